@@ -1,0 +1,2 @@
+//! Kinema
+pub mod math;
