@@ -1,0 +1,11 @@
+//! Forward kinematics: world transforms of every joint and effector in one O(n) pass, and
+//! the world-space motion axes of each DOF that a geometric Jacobian is built from.
+//!
+//! `W_child = W_parent · T(offset) · R(rest) · M(q)` (CONVENTIONS.md, Joints). Joints are
+//! stored parents first, so one forward loop suffices (no recursion, any depth).
+
+mod axes;
+mod world;
+
+pub use axes::{DofAxis, DofKind, dof_axes, point_jacobian_column};
+pub use world::{WorldTransforms, forward};

@@ -1,0 +1,294 @@
+//! [`Pose`]: the coordinates of every joint of one skeleton.
+
+use glam::{DQuat, DVec3};
+
+use crate::math::{rotvec_exp, rotvec_log};
+use crate::skeleton::{JointId, JointKind, Limit, Skeleton, SkeletonError};
+
+/// Coordinates of every joint of one skeleton.
+///
+/// # Invariants
+/// `coords.len() == skeleton.coord_len()`, `rotations.len() == skeleton.rot_len()`, every
+/// quaternion unit length and every number finite, as long as it is changed through the
+/// checked setters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pose {
+    coords: Vec<f64>,
+    rotations: Vec<DQuat>,
+}
+
+/// A coordinate outside its limit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LimitViolation {
+    /// The joint.
+    pub joint: JointId,
+    /// Index of the coordinate within the joint (0-based).
+    pub coord: usize,
+    /// The value.
+    pub value: f64,
+    /// The limit it breaks.
+    pub limit: Limit,
+}
+
+impl Pose {
+    /// The rest pose: every coordinate 0, every quaternion identity (so each joint sits at
+    /// `T(offset) · R(rest)` from its parent).
+    #[must_use]
+    pub fn rest(skeleton: &Skeleton) -> Self {
+        Self {
+            coords: vec![0.0; skeleton.coord_len()],
+            rotations: vec![DQuat::IDENTITY; skeleton.rot_len()],
+        }
+    }
+
+    /// All plain coordinates (see [`Joint::coord_range`](crate::skeleton::Joint::coord_range)).
+    #[must_use]
+    pub fn coords_all(&self) -> &[f64] {
+        &self.coords
+    }
+
+    /// All plain coordinates, mutable. The caller keeps them finite.
+    pub fn coords_all_mut(&mut self) -> &mut [f64] {
+        &mut self.coords
+    }
+
+    /// All quaternions (root first, then free joints in depth-first order).
+    #[must_use]
+    pub fn rotations_all(&self) -> &[DQuat] {
+        &self.rotations
+    }
+
+    /// All quaternions, mutable. The caller keeps them unit.
+    pub fn rotations_all_mut(&mut self) -> &mut [DQuat] {
+        &mut self.rotations
+    }
+
+    /// The plain coordinates of `joint`: the root's translation, or its angles/slides.
+    #[must_use]
+    pub fn coords(&self, skeleton: &Skeleton, joint: JointId) -> &[f64] {
+        self.coords
+            .get(skeleton.joint(joint).coord_range())
+            .unwrap_or(&[])
+    }
+
+    /// The joint's quaternion (root orientation or free joint's rotation), identity for other
+    /// kinds.
+    #[must_use]
+    pub fn rotation(&self, skeleton: &Skeleton, joint: JointId) -> DQuat {
+        skeleton
+            .joint(joint)
+            .rot_slot()
+            .and_then(|s| self.rotations.get(s).copied())
+            .unwrap_or(DQuat::IDENTITY)
+    }
+
+    /// Sets the plain coordinates of `joint`.
+    ///
+    /// # Errors
+    /// [`SkeletonError::WrongLength`] or [`SkeletonError::NonFinite`].
+    pub fn set_coords(
+        &mut self,
+        skeleton: &Skeleton,
+        joint: JointId,
+        values: &[f64],
+    ) -> Result<(), SkeletonError> {
+        let j = skeleton.joint(joint);
+        let range = j.coord_range();
+        if values.len() != range.len() {
+            return Err(SkeletonError::WrongLength {
+                what: format!("{} ({})", j.name(), j.kind().type_name()),
+                expected: range.len(),
+                got: values.len(),
+            });
+        }
+        if values.iter().any(|v| !v.is_finite()) {
+            return Err(SkeletonError::NonFinite {
+                joint: j.name().into(),
+                what: "a coordinate",
+            });
+        }
+        self.coords[range].copy_from_slice(values);
+        Ok(())
+    }
+
+    /// Sets the quaternion of a root or free joint (normalised here).
+    ///
+    /// # Errors
+    /// [`SkeletonError::NoRotation`] for other kinds, [`SkeletonError::ZeroRotation`] or
+    /// [`SkeletonError::NonFinite`] for an unusable quaternion.
+    pub fn set_rotation(
+        &mut self,
+        skeleton: &Skeleton,
+        joint: JointId,
+        q: DQuat,
+    ) -> Result<(), SkeletonError> {
+        let j = skeleton.joint(joint);
+        let slot = j.rot_slot().ok_or_else(|| SkeletonError::NoRotation {
+            joint: j.name().into(),
+        })?;
+        if !q.is_finite() {
+            return Err(SkeletonError::NonFinite {
+                joint: j.name().into(),
+                what: "a rotation",
+            });
+        }
+        let len = q.length();
+        if len < 1e-12 {
+            return Err(SkeletonError::ZeroRotation {
+                joint: j.name().into(),
+            });
+        }
+        self.rotations[slot] = q / len;
+        Ok(())
+    }
+
+    /// Writes `q` (length [`Skeleton::q_len`]) into `out`, in the documented layout.
+    ///
+    /// # Errors
+    /// [`SkeletonError::WrongLength`] if `out` has the wrong length.
+    pub fn write_q(&self, skeleton: &Skeleton, out: &mut [f64]) -> Result<(), SkeletonError> {
+        if out.len() != skeleton.q_len() {
+            return Err(SkeletonError::WrongLength {
+                what: "q".into(),
+                expected: skeleton.q_len(),
+                got: out.len(),
+            });
+        }
+        for j in skeleton.joints() {
+            let q0 = j.q_range().start;
+            let c = &self.coords[j.coord_range()];
+            out[q0..q0 + c.len()].copy_from_slice(c);
+            if let Some(slot) = j.rot_slot() {
+                let v = rotvec_log(self.rotations[slot]);
+                out[q0 + c.len()..q0 + c.len() + 3].copy_from_slice(&v.to_array());
+            }
+        }
+        Ok(())
+    }
+
+    /// The generalized coordinates `q` of this pose.
+    #[must_use]
+    pub fn to_q(&self, skeleton: &Skeleton) -> Vec<f64> {
+        let mut q = vec![0.0; skeleton.q_len()];
+        // The length is right by construction.
+        let _ = self.write_q(skeleton, &mut q);
+        q
+    }
+
+    /// Sets this pose from `q`.
+    ///
+    /// # Errors
+    /// [`SkeletonError::WrongLength`], or [`SkeletonError::NonFinite`] (the pose is unchanged).
+    pub fn set_q(&mut self, skeleton: &Skeleton, q: &[f64]) -> Result<(), SkeletonError> {
+        if q.len() != skeleton.q_len() {
+            return Err(SkeletonError::WrongLength {
+                what: "q".into(),
+                expected: skeleton.q_len(),
+                got: q.len(),
+            });
+        }
+        if let Some(i) = q.iter().position(|v| !v.is_finite()) {
+            let joint = skeleton
+                .joints()
+                .iter()
+                .find(|j| j.q_range().contains(&i))
+                .map_or("", |j| j.name());
+            return Err(SkeletonError::NonFinite {
+                joint: joint.into(),
+                what: "an entry of q",
+            });
+        }
+        for j in skeleton.joints() {
+            let q0 = j.q_range().start;
+            let range = j.coord_range();
+            let n = range.len();
+            self.coords[range].copy_from_slice(&q[q0..q0 + n]);
+            if let Some(slot) = j.rot_slot() {
+                self.rotations[slot] =
+                    rotvec_exp(DVec3::new(q[q0 + n], q[q0 + n + 1], q[q0 + n + 2]));
+            }
+        }
+        Ok(())
+    }
+
+    /// A pose from `q`.
+    ///
+    /// # Errors
+    /// As [`set_q`](Self::set_q).
+    pub fn from_q(skeleton: &Skeleton, q: &[f64]) -> Result<Self, SkeletonError> {
+        let mut pose = Self::rest(skeleton);
+        pose.set_q(skeleton, q)?;
+        Ok(pose)
+    }
+
+    /// Applies a step `dq` in the tangent space of the pose, the parameterisation the IK
+    /// Jacobian uses ([`crate::fk::dof_axes`]): plain coordinates add, and the three rotation
+    /// entries of a root or free joint rotate the joint by `exp(δ)` about its own (child-frame)
+    /// axes, `q_new = q · exp(δ)`, which has no singularity at any angle.
+    ///
+    /// `dq` has [`Skeleton::q_len`] entries in the `q` layout; extra or missing entries are
+    /// ignored. Non-finite entries are skipped.
+    pub fn apply_tangent_step(&mut self, skeleton: &Skeleton, dq: &[f64], scale: f64) {
+        for j in skeleton.joints() {
+            let q0 = j.q_range().start;
+            let range = j.coord_range();
+            let n = range.len();
+            for (k, c) in range.enumerate() {
+                if let Some(d) = dq.get(q0 + k).copied().filter(|d| d.is_finite()) {
+                    self.coords[c] += scale * d;
+                }
+            }
+            if let Some(slot) = j.rot_slot()
+                && let Some(d) = dq.get(q0 + n..q0 + n + 3)
+            {
+                let v = DVec3::new(d[0], d[1], d[2]) * scale;
+                if v.is_finite() {
+                    self.rotations[slot] = (self.rotations[slot] * rotvec_exp(v)).normalize();
+                }
+            }
+        }
+    }
+
+    /// Clamps every limited coordinate into its limit.
+    pub fn clamp_to_limits(&mut self, skeleton: &Skeleton) {
+        for ((c, lo), hi) in self
+            .coords
+            .iter_mut()
+            .zip(skeleton.coord_lo())
+            .zip(skeleton.coord_hi())
+        {
+            *c = c.max(*lo).min(*hi);
+        }
+    }
+
+    /// The coordinates outside their limits by more than `slack`.
+    #[must_use]
+    pub fn limit_violations(&self, skeleton: &Skeleton, slack: f64) -> Vec<LimitViolation> {
+        let mut out = Vec::new();
+        for id in skeleton.joint_ids() {
+            let j = skeleton.joint(id);
+            for (k, &value) in self.coords(skeleton, id).iter().enumerate() {
+                if let Some(limit) = j.limit(k)
+                    && !limit.contains(value, slack)
+                {
+                    out.push(LimitViolation {
+                        joint: id,
+                        coord: k,
+                        value,
+                        limit,
+                    });
+                }
+            }
+        }
+        out
+    }
+
+    /// Whether the joint's kind stores angles; a convenience for printers.
+    #[must_use]
+    pub fn is_angular(skeleton: &Skeleton, joint: JointId) -> bool {
+        matches!(
+            skeleton.joint(joint).kind(),
+            JointKind::Hinge { .. } | JointKind::Universal { .. } | JointKind::Gimbal { .. }
+        )
+    }
+}

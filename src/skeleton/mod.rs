@@ -1,0 +1,22 @@
+//! Skeletons: joints of typed DOF in a flat arena addressed by [`JointId`], parents before
+//! children in depth-first order as declared, plus named effector points.
+//!
+//! Authoring goes through [`SkeletonBuilder`], which validates names, axes, limits and the
+//! hierarchy once; the resulting [`Skeleton`] is immutable (ozz-animation's raw skeleton ->
+//! builder -> runtime skeleton split).
+
+mod builder;
+mod error;
+mod joint;
+mod limit;
+mod names;
+#[allow(clippy::module_inception)]
+mod skeleton;
+
+pub use builder::{DraftId, SkeletonBuilder};
+pub use error::SkeletonError;
+pub(crate) use joint::axis_rotation as joint_axis_rotation;
+pub use joint::{Joint, JointDef, JointKind, MAX_JOINT_DOF};
+pub use limit::Limit;
+pub use names::{closest_names, edit_distance, validate_name};
+pub use skeleton::{Effector, EffectorId, JointId, PointId, Skeleton};

@@ -1,0 +1,328 @@
+//! The immutable runtime [`Skeleton`] and its typed handles.
+
+use std::collections::HashMap;
+
+use glam::DVec3;
+
+use super::{Joint, SkeletonError, closest_names};
+
+/// Handle of a joint in one [`Skeleton`]: its index in depth-first order (parents first).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct JointId(u32);
+
+impl JointId {
+    /// The root joint of every skeleton.
+    pub const ROOT: JointId = JointId(0);
+
+    /// The handle of the joint at `index` in depth-first order. Not checked against any
+    /// skeleton; prefer [`Skeleton::find`].
+    #[must_use]
+    pub const fn from_index(index: usize) -> Self {
+        Self(index as u32)
+    }
+
+    /// Index in depth-first order.
+    #[must_use]
+    pub const fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// Handle of an effector point in one [`Skeleton`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct EffectorId(u32);
+
+impl EffectorId {
+    /// The handle of the effector at `index`.
+    #[must_use]
+    pub const fn from_index(index: usize) -> Self {
+        Self(index as u32)
+    }
+    /// Index among the skeleton's effectors.
+    #[must_use]
+    pub const fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// A point that IK goals and exporters can name: a joint's origin or an effector.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PointId {
+    /// The origin of a joint's frame.
+    Joint(JointId),
+    /// An effector point.
+    Effector(EffectorId),
+}
+
+/// A named point fixed to a joint (a hand, a toe tip): what IK goals usually move.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Effector {
+    pub(crate) name: String,
+    pub(crate) joint: JointId,
+    pub(crate) offset: DVec3,
+}
+
+impl Effector {
+    /// The effector's unique name.
+    #[must_use]
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// The joint it is fixed to.
+    #[must_use]
+    pub fn joint(&self) -> JointId {
+        self.joint
+    }
+    /// Offset in the joint's frame (metres).
+    #[must_use]
+    pub fn offset(&self) -> DVec3 {
+        self.offset
+    }
+}
+
+/// A validated skeleton: joints in depth-first order as declared (so every parent comes
+/// before its children and the root is [`JointId::ROOT`]), effectors, and the layout of the
+/// pose and of the generalized coordinates `q`.
+///
+/// Built by [`SkeletonBuilder`](super::SkeletonBuilder); immutable afterwards.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Skeleton {
+    name: String,
+    joints: Vec<Joint>,
+    effectors: Vec<Effector>,
+    children: Vec<Vec<JointId>>,
+    by_name: HashMap<String, PointId>,
+    coord_len: usize,
+    rot_len: usize,
+    q_len: usize,
+    coord_lo: Vec<f64>,
+    coord_hi: Vec<f64>,
+}
+
+impl Skeleton {
+    pub(crate) fn from_parts(
+        name: String,
+        joints: Vec<Joint>,
+        effectors: Vec<Effector>,
+        coord_len: usize,
+        rot_len: usize,
+        q_len: usize,
+    ) -> Self {
+        let mut children = vec![Vec::new(); joints.len()];
+        let mut by_name = HashMap::with_capacity(joints.len() + effectors.len());
+        let mut coord_lo = vec![f64::NEG_INFINITY; coord_len];
+        let mut coord_hi = vec![f64::INFINITY; coord_len];
+        for (i, j) in joints.iter().enumerate() {
+            if let Some(p) = j.parent {
+                children[p.index()].push(JointId::from_index(i));
+            }
+            by_name.insert(j.name.clone(), PointId::Joint(JointId::from_index(i)));
+            for (k, c) in j.coord_range().enumerate() {
+                if let Some(l) = j.limit(k) {
+                    coord_lo[c] = l.lo;
+                    coord_hi[c] = l.hi;
+                }
+            }
+        }
+        for (i, e) in effectors.iter().enumerate() {
+            by_name.insert(e.name.clone(), PointId::Effector(EffectorId::from_index(i)));
+        }
+        Self {
+            name,
+            joints,
+            effectors,
+            children,
+            by_name,
+            coord_len,
+            rot_len,
+            q_len,
+            coord_lo,
+            coord_hi,
+        }
+    }
+
+    /// The skeleton's name.
+    #[must_use]
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// All joints, in depth-first order (index = [`JointId::index`]).
+    #[must_use]
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+
+    /// Number of joints.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// Whether the skeleton has no joint (never true for a built skeleton).
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.joints.is_empty()
+    }
+
+    /// Iterator over joint ids in depth-first order.
+    pub fn joint_ids(&self) -> impl ExactSizeIterator<Item = JointId> + use<> {
+        (0..self.joints.len()).map(JointId::from_index)
+    }
+
+    /// The joint `id`.
+    ///
+    /// # Panics
+    /// If `id` does not belong to this skeleton (ids come from [`find`](Self::find) or
+    /// iteration, so this is a programming error, not a user-data one).
+    #[must_use]
+    pub fn joint(&self, id: JointId) -> &Joint {
+        &self.joints[id.index()]
+    }
+
+    /// The joint `id`, or `None` if out of range.
+    #[must_use]
+    pub fn get(&self, id: JointId) -> Option<&Joint> {
+        self.joints.get(id.index())
+    }
+
+    /// The children of `id`, in declaration order.
+    #[must_use]
+    pub fn children(&self, id: JointId) -> &[JointId] {
+        self.children.get(id.index()).map_or(&[], Vec::as_slice)
+    }
+
+    /// The effectors.
+    #[must_use]
+    pub fn effectors(&self) -> &[Effector] {
+        &self.effectors
+    }
+
+    /// The effector `id`.
+    ///
+    /// # Panics
+    /// If `id` does not belong to this skeleton.
+    #[must_use]
+    pub fn effector(&self, id: EffectorId) -> &Effector {
+        &self.effectors[id.index()]
+    }
+
+    /// Looks up a joint or an effector by name.
+    ///
+    /// # Errors
+    /// [`SkeletonError::UnknownName`] with up to three close names.
+    pub fn find_point(&self, name: &str) -> Result<PointId, SkeletonError> {
+        self.by_name
+            .get(name)
+            .copied()
+            .ok_or_else(|| SkeletonError::UnknownName {
+                name: name.into(),
+                suggestions: closest_names(name, self.by_name.keys().map(String::as_str)),
+            })
+    }
+
+    /// Looks up a joint by name.
+    ///
+    /// # Errors
+    /// [`SkeletonError::UnknownName`] with up to three close joint names.
+    pub fn find(&self, name: &str) -> Result<JointId, SkeletonError> {
+        match self.by_name.get(name) {
+            Some(PointId::Joint(id)) => Ok(*id),
+            _ => Err(SkeletonError::UnknownName {
+                name: name.into(),
+                suggestions: closest_names(name, self.joints.iter().map(|j| j.name.as_str())),
+            }),
+        }
+    }
+
+    /// Looks up an effector by name.
+    ///
+    /// # Errors
+    /// [`SkeletonError::UnknownName`] with up to three close effector names.
+    pub fn find_effector(&self, name: &str) -> Result<EffectorId, SkeletonError> {
+        match self.by_name.get(name) {
+            Some(PointId::Effector(id)) => Ok(*id),
+            _ => Err(SkeletonError::UnknownName {
+                name: name.into(),
+                suggestions: closest_names(name, self.effectors.iter().map(|e| e.name.as_str())),
+            }),
+        }
+    }
+
+    /// The name of a point.
+    #[must_use]
+    pub fn point_name(&self, p: PointId) -> &str {
+        match p {
+            PointId::Joint(j) => self.joint(j).name(),
+            PointId::Effector(e) => self.effector(e).name(),
+        }
+    }
+
+    /// The joint a point is fixed to, and its offset in that joint's frame.
+    #[must_use]
+    pub fn point_anchor(&self, p: PointId) -> (JointId, DVec3) {
+        match p {
+            PointId::Joint(j) => (j, DVec3::ZERO),
+            PointId::Effector(e) => (self.effector(e).joint, self.effector(e).offset),
+        }
+    }
+
+    /// Path from the root to `id`, both included, root first.
+    #[must_use]
+    pub fn path_from_root(&self, id: JointId) -> Vec<JointId> {
+        let mut path = Vec::with_capacity(self.joint(id).depth + 1);
+        let mut cur = Some(id);
+        while let Some(j) = cur {
+            path.push(j);
+            cur = self.joint(j).parent;
+        }
+        path.reverse();
+        path
+    }
+
+    /// Whether `ancestor` is `id` or one of its ancestors.
+    #[must_use]
+    pub fn is_ancestor_or_self(&self, ancestor: JointId, id: JointId) -> bool {
+        let mut cur = Some(id);
+        while let Some(j) = cur {
+            if j == ancestor {
+                return true;
+            }
+            if j < ancestor {
+                return false; // parents come first: once below `ancestor`'s index, stop.
+            }
+            cur = self.joint(j).parent;
+        }
+        false
+    }
+
+    /// Number of plain coordinates in a pose (all DOF except quaternion rotations).
+    #[must_use]
+    pub fn coord_len(&self) -> usize {
+        self.coord_len
+    }
+
+    /// Number of quaternions in a pose (root and free joints).
+    #[must_use]
+    pub fn rot_len(&self) -> usize {
+        self.rot_len
+    }
+
+    /// Length of the generalized-coordinate vector `q` (total DOF).
+    #[must_use]
+    pub fn q_len(&self) -> usize {
+        self.q_len
+    }
+
+    /// Lower limits of the plain coordinates (`-∞` where unlimited).
+    #[must_use]
+    pub fn coord_lo(&self) -> &[f64] {
+        &self.coord_lo
+    }
+
+    /// Upper limits of the plain coordinates (`+∞` where unlimited).
+    #[must_use]
+    pub fn coord_hi(&self) -> &[f64] {
+        &self.coord_hi
+    }
+}
