@@ -1,4 +1,13 @@
 //! Kinema: a scripting language and interpreter for character animation.
+//!
+//! # Module map (each layer uses only the layers above it in this list)
+//! - [`math`]: rotations: quaternions `(w, x, y, z)`, rotation vectors, Euler orders, BVH order.
+//! - [`skeleton`]: joint kinds, limits, [`skeleton::SkeletonBuilder`] -> immutable
+//!   [`skeleton::Skeleton`] addressed by [`skeleton::JointId`].
+//! - [`pose`]: [`pose::Pose`] and the generalized coordinates `q` with their layout table.
+//! - [`fk`]: forward kinematics into a caller-owned [`fk::WorldTransforms`], Jacobian axes.
+//! - `cli`: the `kinema` command line (the binary is a thin wrapper over it).
+pub mod cli;
 pub mod fk;
 pub mod math;
 pub mod pose;
