@@ -6,9 +6,12 @@
 //!   [`skeleton::Skeleton`] addressed by [`skeleton::JointId`].
 //! - [`pose`]: [`pose::Pose`] and the generalized coordinates `q` with their layout table.
 //! - [`fk`]: forward kinematics into a caller-owned [`fk::WorldTransforms`], Jacobian axes.
+//! - [`model`]: the evaluated [`model::Model`] (skeletons, poses, animations) that scripts
+//!   and generators produce and exporters consume.
 //! - `cli`: the `kinema` command line (the binary is a thin wrapper over it).
 pub mod cli;
 pub mod fk;
 pub mod math;
+pub mod model;
 pub mod pose;
 pub mod skeleton;
