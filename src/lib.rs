@@ -6,6 +6,7 @@
 //!   [`skeleton::Skeleton`] addressed by [`skeleton::JointId`].
 //! - [`pose`]: [`pose::Pose`] and the generalized coordinates `q` with their layout table.
 //! - [`fk`]: forward kinematics into a caller-owned [`fk::WorldTransforms`], Jacobian axes.
+//! - [`rigs`]: ready-made skeletons (a 60-joint humanoid, a 7-DOF arm, hinge chains).
 //! - [`model`]: the evaluated [`model::Model`] (skeletons, poses, animations) that scripts
 //!   and generators produce and exporters consume.
 //! - `cli`: the `kinema` command line (the binary is a thin wrapper over it).
@@ -14,4 +15,5 @@ pub mod fk;
 pub mod math;
 pub mod model;
 pub mod pose;
+pub mod rigs;
 pub mod skeleton;

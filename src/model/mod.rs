@@ -60,7 +60,10 @@ impl Model {
     /// Looks a skeleton up by name.
     #[must_use]
     pub fn find_skeleton(&self, name: &str) -> Option<SkeletonIndex> {
-        self.skeletons.iter().position(|s| s.name() == name).map(SkeletonIndex)
+        self.skeletons
+            .iter()
+            .position(|s| s.name() == name)
+            .map(SkeletonIndex)
     }
 
     /// Looks a pose up by name.
