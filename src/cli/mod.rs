@@ -6,6 +6,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+pub mod json;
+
 /// Kinema: skeletons, poses, inverse kinematics and keyframe animation from text scripts.
 #[derive(Debug, Parser)]
 #[command(name = "kinema", version, about, long_about = None)]

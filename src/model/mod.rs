@@ -21,6 +21,55 @@ pub struct NamedPose {
     pub skeleton: SkeletonIndex,
     /// Joint coordinates.
     pub pose: Pose,
+    /// The IK solves that produced the pose (`solve P2 from P1 { ik ... }`), if any.
+    pub solve: Option<SolveSummary>,
+}
+
+/// What an IK solve reported, kept with the pose it produced (CONVENTIONS.md: every solver
+/// returns a report, never only a pose).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolveSummary {
+    /// The solver's name (`dls`, `ccd`, ...).
+    pub method: String,
+    /// Whether every goal was met within its tolerance.
+    pub converged: bool,
+    /// Iterations used.
+    pub iterations: usize,
+    /// Final position error, metres (the largest over the goals).
+    pub position_error: f64,
+    /// Final orientation error, radians (0 without orientation goals).
+    pub orientation_error: f64,
+    /// Why the solver stopped (`tolerance`, `max_iterations`, `stalled`, `unreachable`).
+    pub stop_reason: String,
+}
+
+/// Drift of a pinned effector over its range, with the pin and without it (the numbers that
+/// show the foot-sliding fix).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PinMetric {
+    /// The animation.
+    pub animation: String,
+    /// The pinned effector.
+    pub effector: String,
+    /// The pin's time range, seconds.
+    pub range: [f64; 2],
+    /// Largest distance from the pinned position over the range, metres, with the pin solved.
+    pub drift_max: f64,
+    /// The same with the pin switched off (plain interpolation).
+    pub drift_max_without: f64,
+}
+
+/// The worst error of an IK goal over its range.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GoalMetric {
+    /// The animation.
+    pub animation: String,
+    /// The goal's effector.
+    pub effector: String,
+    /// The goal's time range, seconds.
+    pub range: [f64; 2],
+    /// Largest position error over the range's frames, metres.
+    pub error_max: f64,
 }
 
 /// A sampled animation: one pose per frame at `times` (seconds, strictly increasing), the
@@ -37,6 +86,10 @@ pub struct BakedAnimation {
     pub times: Vec<f64>,
     /// One pose per frame.
     pub frames: Vec<Pose>,
+    /// Pin drift per pinned effector (empty without pins).
+    pub pins: Vec<PinMetric>,
+    /// Worst error per IK goal (empty without goals).
+    pub goals: Vec<GoalMetric>,
 }
 
 /// Everything a script defines, evaluated.

@@ -1,0 +1,175 @@
+//! The `eval --json` document: world-space results of a [`Model`].
+//!
+//! Schema (language issue): `{"skeletons": {S: {"joints": [{"name", "parent", "type",
+//! "dof"}]}}, "poses": {P: {"skeleton": S, "joints": {J: {"position": [x,y,z], "rotation":
+//! [w,x,y,z]}}, "solve"?: {...}}}, "animations": {A: {"skeleton": S, "fps": F, "frames":
+//! [{"t": sec, "joints": {J: {...}}}]}}}`, plus `"metrics"` on request. Joints include
+//! effectors (type `effector`, dof 0). Rotations are written `(w, x, y, z)`.
+
+use serde_json::{Map, Value, json};
+
+use crate::fk::{WorldTransforms, forward};
+use crate::math::quat_to_wxyz;
+use crate::model::Model;
+use crate::pose::Pose;
+use crate::skeleton::{PointId, Skeleton};
+
+/// Rounds away float noise below 1e-12 so that outputs are stable across platforms, and
+/// maps non-finite numbers (which the model never holds) to `null` rather than invalid JSON.
+fn num(x: f64) -> Value {
+    if !x.is_finite() {
+        return Value::Null;
+    }
+    let r = if x.abs() < 1e-12 { 0.0 } else { x };
+    json!(r)
+}
+
+fn skeleton_json(s: &Skeleton) -> Value {
+    let mut joints: Vec<Value> = s
+        .joints()
+        .iter()
+        .map(|j| {
+            json!({
+                "name": j.name(),
+                "parent": j.parent().map(|p| s.joint(p).name()),
+                "type": j.kind().type_name(),
+                "dof": j.dof(),
+            })
+        })
+        .collect();
+    for e in s.effectors() {
+        joints.push(json!({"name": e.name(), "parent": s.joint(e.joint()).name(), "type": "effector", "dof": 0}));
+    }
+    json!({ "joints": joints })
+}
+
+/// World position and rotation of every joint and effector of `pose`, keyed by name.
+fn joints_json(s: &Skeleton, pose: &Pose, world: &mut WorldTransforms) -> Value {
+    forward(s, pose, world);
+    let mut out = Map::new();
+    let mut put = |name: &str, p: PointId| {
+        let pos = world.position(p);
+        let rot = quat_to_wxyz(world.rotation(p));
+        out.insert(
+            name.to_string(),
+            json!({
+                "position": [num(pos.x), num(pos.y), num(pos.z)],
+                "rotation": rot.iter().map(|&c| num(c)).collect::<Vec<_>>(),
+            }),
+        );
+    };
+    for id in s.joint_ids() {
+        put(s.joint(id).name(), PointId::Joint(id));
+    }
+    for (k, e) in s.effectors().iter().enumerate() {
+        if let Some(id) = s.effector_id(k) {
+            put(e.name(), PointId::Effector(id));
+        }
+    }
+    Value::Object(out)
+}
+
+/// The whole `eval --json` document for `model`; `metrics` adds the pin/goal metrics.
+#[must_use]
+pub fn model_json(model: &Model, metrics: bool) -> Value {
+    let mut skeletons = Map::new();
+    for s in &model.skeletons {
+        skeletons.insert(s.name().to_string(), skeleton_json(s));
+    }
+    let mut poses = Map::new();
+    for p in &model.poses {
+        let Some(s) = model.skeleton(p.skeleton) else {
+            continue;
+        };
+        let mut world = WorldTransforms::new(s);
+        let mut entry = Map::new();
+        entry.insert("skeleton".into(), json!(s.name()));
+        entry.insert("joints".into(), joints_json(s, &p.pose, &mut world));
+        if let Some(r) = &p.solve {
+            entry.insert(
+                "solve".into(),
+                json!({
+                    "method": r.method,
+                    "converged": r.converged,
+                    "iterations": r.iterations,
+                    "position_error": num(r.position_error),
+                    "orientation_error": num(r.orientation_error),
+                    "stop_reason": r.stop_reason,
+                }),
+            );
+        }
+        poses.insert(p.name.clone(), Value::Object(entry));
+    }
+    let mut animations = Map::new();
+    let mut pins = Vec::new();
+    let mut goals = Vec::new();
+    for a in &model.animations {
+        let Some(s) = model.skeleton(a.skeleton) else {
+            continue;
+        };
+        let mut world = WorldTransforms::new(s);
+        let frames: Vec<Value> = a
+            .times
+            .iter()
+            .zip(&a.frames)
+            .map(|(t, pose)| json!({"t": num(*t), "joints": joints_json(s, pose, &mut world)}))
+            .collect();
+        animations.insert(
+            a.name.clone(),
+            json!({"skeleton": s.name(), "fps": num(a.fps), "frames": frames}),
+        );
+        for p in &a.pins {
+            pins.push(json!({
+                "animation": p.animation, "effector": p.effector,
+                "range": [num(p.range[0]), num(p.range[1])],
+                "drift_max": num(p.drift_max), "drift_max_without": num(p.drift_max_without),
+            }));
+        }
+        for g in &a.goals {
+            goals.push(json!({
+                "animation": g.animation, "effector": g.effector,
+                "range": [num(g.range[0]), num(g.range[1])], "error_max": num(g.error_max),
+            }));
+        }
+    }
+    let mut doc = Map::new();
+    doc.insert("skeletons".into(), Value::Object(skeletons));
+    doc.insert("poses".into(), Value::Object(poses));
+    doc.insert("animations".into(), Value::Object(animations));
+    if metrics {
+        doc.insert("metrics".into(), json!({"pins": pins, "goals": goals}));
+    }
+    Value::Object(doc)
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use crate::model::{NamedPose, SkeletonIndex};
+
+    #[test]
+    fn arm_pose_positions() {
+        let s = crate::rigs::hinge_chain(2, 0.5).unwrap();
+        let mut pose = Pose::rest(&s);
+        pose.set_coords(&s, s.find("j0").unwrap(), &[std::f64::consts::FRAC_PI_2])
+            .unwrap();
+        let model = Model {
+            skeletons: vec![s],
+            poses: vec![NamedPose {
+                name: "bent".into(),
+                skeleton: SkeletonIndex(0),
+                pose,
+                solve: None,
+            }],
+            animations: vec![],
+        };
+        let doc = model_json(&model, true);
+        // j0 at y = 0.5 rotates +90° about X: the rest of the chain points along +Z.
+        let tip = &doc["poses"]["bent"]["joints"]["tip"]["position"];
+        assert!((tip[1].as_f64().unwrap() - 0.5).abs() < 1e-12);
+        assert!((tip[2].as_f64().unwrap() - 1.0).abs() < 1e-12);
+        assert_eq!(doc["skeletons"]["chain2"]["joints"][3]["type"], "effector");
+        assert!(doc["metrics"]["pins"].as_array().unwrap().is_empty());
+    }
+}
