@@ -6,9 +6,12 @@
 //!   [`skeleton::Skeleton`] addressed by [`skeleton::JointId`].
 //! - [`pose`]: [`pose::Pose`] and the generalized coordinates `q` with their layout table.
 //! - [`fk`]: forward kinematics into a caller-owned [`fk::WorldTransforms`], Jacobian axes.
+//! - [`ik`]: inverse kinematics: goals, a compiled [`ik::IkProblem`], solvers (DLS default,
+//!   CCD, Jacobian transpose, pseudo-inverses, FABRIK, analytic two-bone), [`ik::IkReport`].
 //! - `cli`: the `kinema` command line (the binary is a thin wrapper over it).
 pub mod cli;
 pub mod fk;
+pub mod ik;
 pub mod math;
 pub mod pose;
 pub mod skeleton;

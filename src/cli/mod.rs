@@ -6,6 +6,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+pub mod ik_bench;
+
 /// Kinema: skeletons, poses, inverse kinematics and keyframe animation from text scripts.
 #[derive(Debug, Parser)]
 #[command(name = "kinema", version, about, long_about = None)]
@@ -18,6 +20,8 @@ pub struct Cli {
 enum Command {
     /// Prints the world positions of a built-in demo skeleton's joints (a smoke test).
     Demo,
+    /// Runs IK solvers on an `ik-cases/1` file and prints success and speed per set.
+    IkBench(ik_bench::IkBenchArgs),
 }
 
 /// Exit code for errors in a script or an input file.
@@ -38,6 +42,7 @@ pub fn main() -> ExitCode {
     };
     match cli.command {
         Command::Demo => demo(),
+        Command::IkBench(args) => ik_bench::run(&args),
     }
 }
 

@@ -1,0 +1,213 @@
+//! Damped least squares, `dq = Jᵀ (J Jᵀ + λ² I)⁻¹ e` (Wampler 1986; Nakamura & Hanafusa
+//! 1986), with a fixed damping `λ = k` or the adaptive Levenberg-Marquardt damping of
+//! Sugihara (2011), `λ² = ½ eᵀe + w̄`, which damps hard far from the target (robust at
+//! singularities and for unreachable targets) and vanishes near it (quadratic convergence).
+//! The default solver of Kinema.
+//!
+//! Only the `m x m` matrix `J Jᵀ + λ² I` (m = 3 or 6 per goal) is factorised (Cholesky), so
+//! an iteration costs `O(m² n)`. An optional secondary objective pulls the joints toward the
+//! start or rest pose in the null space of the task, `dq += (I - J⁺J) z` with the damped
+//! pseudo-inverse `J⁺ = Jᵀ (J Jᵀ + λ² I)⁻¹` (Liégeois 1977).
+
+use super::iterate::{Budget, StepRule, run};
+use super::linalg::{cholesky, cholesky_solve, j_times, jt_times, normal_matrix};
+use super::problem::{Eval, IkProblem};
+use super::{IkError, IkReport, IkSolver};
+use crate::math::rotvec_log;
+use crate::pose::Pose;
+
+/// How [`Dls`] damps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Damping {
+    /// A fixed damping factor `k` (metres: it competes with the singular values of `J`).
+    Fixed(f64),
+    /// Sugihara's adaptive damping `λ² = ½ eᵀe + bias · L²`, with `L` the chain's reach bound
+    /// (so `bias` is scale-free). Sugihara uses a bias of 1e-3 for metre-scale robots.
+    Adaptive {
+        /// The constant part of the damping, relative to the squared reach.
+        bias: f64,
+    },
+}
+
+/// What the null-space objective pulls toward.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NullSpaceTarget {
+    /// The pose at the start of the solve.
+    Start,
+    /// The rest pose (all coordinates 0, rotations identity).
+    Rest,
+}
+
+/// A secondary objective for redundant chains, executed in the null space of the goals.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NullSpace {
+    /// The pose to stay near.
+    pub toward: NullSpaceTarget,
+    /// Fraction of the distance to cover per iteration (0..1, e.g. 0.1).
+    pub gain: f64,
+}
+
+/// Damped least-squares solver (the default). See the module docs for the method.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dls {
+    /// The damping rule.
+    pub damping: Damping,
+    /// Iteration budget, restarts included (default 200, the bench README's budget).
+    pub max_iterations: usize,
+    /// Random restarts inside the limits when a solve stalls (default 30).
+    pub restarts: usize,
+    /// Iterations without 0.1 % progress that count as a stall (default 8).
+    pub stall_iterations: usize,
+    /// Largest change of any coordinate in one iteration (radians or metres, default 0.5).
+    pub max_step: f64,
+    /// Seed of the restarts (deterministic: same seed, same result).
+    pub seed: u64,
+    /// Optional secondary objective in the null space (default none).
+    pub null_space: Option<NullSpace>,
+}
+
+impl Default for Dls {
+    fn default() -> Self {
+        Self {
+            damping: Damping::Adaptive { bias: 1e-4 },
+            max_iterations: 200,
+            restarts: 30,
+            stall_iterations: 8,
+            max_step: 0.5,
+            seed: 0x5EED,
+            null_space: None,
+        }
+    }
+}
+
+impl Dls {
+    /// DLS with a fixed damping `k` and otherwise default settings.
+    #[must_use]
+    pub fn fixed(k: f64) -> Self {
+        Self {
+            damping: Damping::Fixed(k),
+            ..Self::default()
+        }
+    }
+
+    pub(crate) fn budget(&self) -> Budget {
+        Budget {
+            max_iterations: self.max_iterations,
+            restarts: self.restarts,
+            stall_iterations: self.stall_iterations,
+            max_step: self.max_step,
+            seed: self.seed,
+        }
+    }
+
+    fn check(&self) -> Result<(), IkError> {
+        let ok = match self.damping {
+            Damping::Fixed(k) => k.is_finite() && k >= 0.0,
+            Damping::Adaptive { bias } => bias.is_finite() && bias >= 0.0,
+        };
+        if !ok {
+            return Err(IkError::InvalidConfig {
+                name: "damping",
+                why: "must be a finite number >= 0",
+            });
+        }
+        if let Some(ns) = self.null_space
+            && !(ns.gain.is_finite() && (0.0..=1.0).contains(&ns.gain))
+        {
+            return Err(IkError::InvalidConfig {
+                name: "null_space.gain",
+                why: "must lie in [0, 1]",
+            });
+        }
+        Ok(())
+    }
+}
+
+struct DlsRule {
+    damping: Damping,
+    null_space: Option<NullSpace>,
+}
+
+impl StepRule for DlsRule {
+    fn step(&mut self, p: &mut IkProblem, eval: &Eval) -> bool {
+        let m = p.rows;
+        let l2 = p.length_scale * p.length_scale;
+        let lambda2 = match self.damping {
+            Damping::Fixed(k) => k * k,
+            Damping::Adaptive { bias } => 0.5 * eval.cost + bias * l2,
+        };
+        normal_matrix(&p.jac, m, None, &mut p.mat);
+        for i in 0..m {
+            p.mat[i * m + i] += lambda2;
+        }
+        if !cholesky(&mut p.mat, m) {
+            // Singular without damping (λ = 0 at a singularity): damp minimally and retry.
+            normal_matrix(&p.jac, m, None, &mut p.mat);
+            for i in 0..m {
+                p.mat[i * m + i] += lambda2 + 1e-10 * l2;
+            }
+            if !cholesky(&mut p.mat, m) {
+                return false;
+            }
+        }
+        p.y[..m].copy_from_slice(&p.err[..m]);
+        cholesky_solve(&p.mat, m, &mut p.y);
+        jt_times(&p.jac, m, &p.y, &mut p.dq);
+        if let Some(ns) = self.null_space {
+            null_space_step(p, ns);
+        }
+        true
+    }
+}
+
+/// Adds `(I - J⁺J) z` to `p.dq`, `z` pulling toward the reference pose, with `p.mat` holding
+/// the Cholesky factor of `J Jᵀ + λ² I`.
+fn null_space_step(p: &mut IkProblem, ns: NullSpace) {
+    let (m, n) = (p.rows, p.dofs.len());
+    // z into p.grad (free to reuse: the gradient was consumed by the active set).
+    for d in 0..n {
+        let dof = p.dofs[d];
+        let z = match (dof.coord, dof.rotvec) {
+            (Some(_), _) => {
+                let reference = match ns.toward {
+                    NullSpaceTarget::Start => p.start_x[d],
+                    NullSpaceTarget::Rest => 0.0_f64.max(dof.lo).min(dof.hi),
+                };
+                reference - p.x[d]
+            }
+            (None, Some((w, k))) => {
+                let reference = match ns.toward {
+                    NullSpaceTarget::Start => p.start_rots[w],
+                    NullSpaceTarget::Rest => glam::DQuat::IDENTITY,
+                };
+                rotvec_log(p.rots[w].conjugate() * reference)[k]
+            }
+            _ => 0.0,
+        };
+        p.grad[d] = if p.locked[d] { 0.0 } else { ns.gain * z };
+    }
+    j_times(&p.jac, m, &p.grad, &mut p.y);
+    cholesky_solve(&p.mat, m, &mut p.y);
+    jt_times(&p.jac, m, &p.y, &mut p.tmp[..n]);
+    for d in 0..n {
+        p.dq[d] += p.grad[d] - p.tmp[d];
+    }
+}
+
+impl IkSolver for Dls {
+    fn name(&self) -> &'static str {
+        match self.damping {
+            Damping::Fixed(_) => "dls-fixed",
+            Damping::Adaptive { .. } => "dls",
+        }
+    }
+
+    fn solve_problem(&self, problem: &mut IkProblem, pose: &mut Pose) -> Result<IkReport, IkError> {
+        self.check()?;
+        let mut rule = DlsRule {
+            damping: self.damping,
+            null_space: self.null_space,
+        };
+        run(problem, pose, &self.budget(), &mut rule)
+    }
+}

@@ -1,0 +1,131 @@
+//! Small dense linear algebra for the `m x m` normal equations of the Jacobian solvers
+//! (`m` = 3 or 6 per goal): an in-place Cholesky factorisation and solve on caller-owned
+//! slices, so the iteration loop never allocates. Larger problems (the SVD of the
+//! pseudo-inverse solvers) use nalgebra.
+
+/// `mat = J Jᵀ` (row-major `m x m`) for the column-major `m x n` Jacobian `jac`, each column
+/// scaled by `col_scale[d]` (1 for the plain product; `1/w_d` for a weighted one).
+pub(crate) fn normal_matrix(jac: &[f64], m: usize, col_scale: Option<&[f64]>, mat: &mut [f64]) {
+    mat[..m * m].fill(0.0);
+    for (d, col) in jac.chunks_exact(m).enumerate() {
+        let s = col_scale.map_or(1.0, |w| w.get(d).copied().unwrap_or(1.0));
+        if col.iter().all(|v| *v == 0.0) {
+            continue;
+        }
+        for r in 0..m {
+            let a = col[r] * s;
+            for c in r..m {
+                mat[r * m + c] += a * col[c];
+            }
+        }
+    }
+    for r in 0..m {
+        for c in 0..r {
+            mat[r * m + c] = mat[c * m + r];
+        }
+    }
+}
+
+/// Factorises the symmetric positive-definite row-major `m x m` matrix in place into its
+/// lower Cholesky factor `L` (`A = L Lᵀ`, Golub & Van Loan, *Matrix Computations*, §4.2).
+/// Returns `false` if a pivot is not positive (the matrix is not positive definite).
+pub(crate) fn cholesky(mat: &mut [f64], m: usize) -> bool {
+    for j in 0..m {
+        let mut d = mat[j * m + j];
+        for k in 0..j {
+            d -= mat[j * m + k] * mat[j * m + k];
+        }
+        if !(d > 0.0) || !d.is_finite() {
+            return false;
+        }
+        let l = d.sqrt();
+        mat[j * m + j] = l;
+        for i in j + 1..m {
+            let mut s = mat[i * m + j];
+            for k in 0..j {
+                s -= mat[i * m + k] * mat[j * m + k];
+            }
+            mat[i * m + j] = s / l;
+        }
+    }
+    true
+}
+
+/// Solves `L Lᵀ y = b` in place (`y` holds `b` on entry), with `l` from [`cholesky`].
+pub(crate) fn cholesky_solve(l: &[f64], m: usize, y: &mut [f64]) {
+    for i in 0..m {
+        let mut s = y[i];
+        for k in 0..i {
+            s -= l[i * m + k] * y[k];
+        }
+        y[i] = s / l[i * m + i];
+    }
+    for i in (0..m).rev() {
+        let mut s = y[i];
+        for k in i + 1..m {
+            s -= l[k * m + i] * y[k];
+        }
+        y[i] = s / l[i * m + i];
+    }
+}
+
+/// `out = Jᵀ y` (length `n`), for the column-major `m x n` `jac`.
+pub(crate) fn jt_times(jac: &[f64], m: usize, y: &[f64], out: &mut [f64]) {
+    for (o, col) in out.iter_mut().zip(jac.chunks_exact(m)) {
+        *o = col.iter().zip(y).map(|(a, b)| a * b).sum();
+    }
+}
+
+/// `out = J x` (length `m`), for the column-major `m x n` `jac`.
+pub(crate) fn j_times(jac: &[f64], m: usize, x: &[f64], out: &mut [f64]) {
+    out[..m].fill(0.0);
+    for (col, xi) in jac.chunks_exact(m).zip(x) {
+        if *xi != 0.0 {
+            for r in 0..m {
+                out[r] += col[r] * xi;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cholesky_solves_spd_system() {
+        // A = J Jᵀ + I for a 3 x 4 J.
+        let jac = [1.0, 2.0, 0.5, -1.0, 0.0, 3.0, 0.2, 0.1, -0.4, 2.0, 1.0, 1.0];
+        let mut a = [0.0; 9];
+        normal_matrix(&jac, 3, None, &mut a);
+        for i in 0..3 {
+            a[i * 3 + i] += 1.0;
+        }
+        let a0 = a;
+        let b = [1.0, -2.0, 0.5];
+        let mut y = b;
+        assert!(cholesky(&mut a, 3));
+        cholesky_solve(&a, 3, &mut y);
+        for r in 0..3 {
+            let s: f64 = (0..3).map(|c| a0[r * 3 + c] * y[c]).sum();
+            assert!((s - b[r]).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn cholesky_rejects_singular() {
+        let mut a = [1.0, 1.0, 1.0, 1.0];
+        assert!(!cholesky(&mut a, 2));
+    }
+
+    #[test]
+    fn products_match_definitions() {
+        let jac = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]; // 2 x 3, columns (1,2), (3,4), (5,6)
+        let mut out = [0.0; 3];
+        jt_times(&jac, 2, &[1.0, -1.0], &mut out);
+        assert_eq!(out, [-1.0, -1.0, -1.0]);
+        let mut y = [0.0; 2];
+        j_times(&jac, 2, &[1.0, 0.0, 2.0], &mut y);
+        assert_eq!(y, [11.0, 14.0]);
+    }
+}

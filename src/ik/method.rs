@@ -1,0 +1,121 @@
+//! [`Method`]: the solvers by name, for users who pick one per limb (the language layer and
+//! `kinema ik-bench`).
+
+use super::{Ccd, Dls, Fabrik, IkSolver, JacobianTranspose, PseudoInverse, TwoBone, WeightedPseudoInverse};
+
+/// Every IK method Kinema offers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// Damped least squares with adaptive damping (the default).
+    Dls,
+    /// Damped least squares with a fixed damping.
+    DlsFixed,
+    /// Jacobian transpose.
+    JacobianTranspose,
+    /// Pseudo-inverse (SVD with cut-off).
+    PseudoInverse,
+    /// Weighted pseudo-inverse (unit weights unless configured).
+    WeightedPseudoInverse,
+    /// Cyclic coordinate descent.
+    Ccd,
+    /// FABRIK (position goals).
+    Fabrik,
+    /// Analytic two-bone.
+    TwoBone,
+}
+
+impl Method {
+    /// All methods, the default first.
+    pub const ALL: [Method; 8] = [
+        Self::Dls,
+        Self::DlsFixed,
+        Self::JacobianTranspose,
+        Self::PseudoInverse,
+        Self::WeightedPseudoInverse,
+        Self::Ccd,
+        Self::Fabrik,
+        Self::TwoBone,
+    ];
+
+    /// The method's name: `dls`, `dls-fixed`, `jt`, `pinv`, `wpinv`, `ccd`, `fabrik`,
+    /// `two-bone`.
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Dls => "dls",
+            Self::DlsFixed => "dls-fixed",
+            Self::JacobianTranspose => "jt",
+            Self::PseudoInverse => "pinv",
+            Self::WeightedPseudoInverse => "wpinv",
+            Self::Ccd => "ccd",
+            Self::Fabrik => "fabrik",
+            Self::TwoBone => "two-bone",
+        }
+    }
+
+    /// The method named `name` (see [`name`](Self::name)).
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// The method's solver with default settings and the given iteration budget.
+    #[must_use]
+    pub fn solver(self, max_iterations: usize) -> Box<dyn IkSolver + Send + Sync> {
+        let it = max_iterations.max(1);
+        match self {
+            Self::Dls => Box::new(Dls {
+                max_iterations: it,
+                ..Dls::default()
+            }),
+            Self::DlsFixed => Box::new(Dls {
+                max_iterations: it,
+                ..Dls::fixed(Self::FIXED_DAMPING)
+            }),
+            Self::JacobianTranspose => Box::new(JacobianTranspose {
+                max_iterations: it,
+                ..JacobianTranspose::default()
+            }),
+            Self::PseudoInverse => Box::new(PseudoInverse {
+                max_iterations: it,
+                ..PseudoInverse::default()
+            }),
+            Self::WeightedPseudoInverse => Box::new(WeightedPseudoInverse {
+                weights: Vec::new(),
+                base: PseudoInverse {
+                    max_iterations: it,
+                    ..PseudoInverse::default()
+                },
+            }),
+            Self::Ccd => Box::new(Ccd {
+                max_iterations: it,
+                ..Ccd::default()
+            }),
+            Self::Fabrik => Box::new(Fabrik {
+                max_iterations: it,
+                ..Fabrik::default()
+            }),
+            Self::TwoBone => Box::new(TwoBone::default()),
+        }
+    }
+
+    /// The fixed damping of [`Method::DlsFixed`] (metres).
+    pub const FIXED_DAMPING: f64 = 0.05;
+
+    /// The solver's settings as text (its `Debug` form), for result files.
+    #[must_use]
+    pub fn describe(self, max_iterations: usize) -> String {
+        let it = max_iterations.max(1);
+        match self {
+            Self::Dls => format!("{:?}", Dls { max_iterations: it, ..Dls::default() }),
+            Self::DlsFixed => format!("{:?}", Dls { max_iterations: it, ..Dls::fixed(Self::FIXED_DAMPING) }),
+            Self::JacobianTranspose => format!("{:?}", JacobianTranspose { max_iterations: it, ..Default::default() }),
+            Self::PseudoInverse | Self::WeightedPseudoInverse => {
+                format!("{:?}", PseudoInverse { max_iterations: it, ..Default::default() })
+            }
+            Self::Ccd => format!("{:?}", Ccd { max_iterations: it, ..Default::default() }),
+            Self::Fabrik => format!("{:?}", Fabrik { max_iterations: it, ..Default::default() }),
+            Self::TwoBone => format!("{:?}", TwoBone::default()),
+        }
+    }
+}

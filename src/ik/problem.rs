@@ -1,0 +1,808 @@
+//! [`IkProblem`]: goals compiled once into a flat chain of movable DOF, with every buffer a
+//! solve needs (STYLE.md item 9: the caller owns the buffers; no allocation while iterating).
+//!
+//! The problem keeps the joints on the paths from the root to the goals' effectors, in
+//! skeleton order (parents first). Joints outside a goal's movable set keep the local
+//! transform they have in the pose at the start of the solve; movable ones are recomputed on
+//! every forward pass, which also yields the world axis of every DOF, i.e. the columns of the
+//! geometric Jacobian (Siciliano et al., *Robotics*, §3.1.3): `a × (p - o)` for a rotation,
+//! `a` for a slide, and the axis itself in the angular rows.
+
+use glam::{DAffine3, DMat3, DQuat, DVec3};
+
+use super::{IkError, IkGoal, Movable};
+use crate::math::euler::unit_axis;
+use crate::math::{euler_to_mat, rotvec_exp, rotvec_log};
+use crate::pose::Pose;
+use crate::skeleton::{JointId, JointKind, PointId, Skeleton, joint_axis_rotation};
+
+/// A joint of the compiled chain.
+#[derive(Debug, Clone)]
+pub(crate) struct ChainJoint {
+    pub(crate) id: JointId,
+    pub(crate) parent: Option<usize>,
+    pub(crate) pre: DAffine3,
+    pub(crate) pre_is_translation: bool,
+    pub(crate) kind: JointKind,
+    pub(crate) movable: bool,
+    /// First DOF in the problem's DOF list (movable joints only).
+    pub(crate) dof_start: usize,
+    /// First plain coordinate in the pose.
+    pub(crate) coord_start: usize,
+    /// Quaternion slot in the pose (root and free joints).
+    pub(crate) rot_slot: Option<usize>,
+    /// Index into the working quaternions (movable root and free joints).
+    pub(crate) work_rot: Option<usize>,
+    /// `pre · M(q)` of a fixed joint, read from the pose when a solve starts.
+    pub(crate) fixed_local: DAffine3,
+}
+
+/// One movable DOF.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Dof {
+    /// Lower and upper limits (`∓∞` where unlimited).
+    pub(crate) lo: f64,
+    pub(crate) hi: f64,
+    /// Pose coordinate index for plain DOF; `None` for a rotation-vector component.
+    pub(crate) coord: Option<usize>,
+    /// For rotation-vector DOF: working quaternion index and component.
+    pub(crate) rotvec: Option<(usize, usize)>,
+    /// Whether the DOF is an angle (hinge, universal, gimbal, rotation vector).
+    pub(crate) angular: bool,
+}
+
+/// A goal compiled against the chain.
+#[derive(Debug, Clone)]
+pub(crate) struct GoalRows {
+    pub(crate) anchor: usize,
+    pub(crate) offset_local: DVec3,
+    pub(crate) target: DVec3,
+    pub(crate) orientation: Option<DQuat>,
+    pub(crate) weight: f64,
+    pub(crate) pos_tol: f64,
+    pub(crate) rot_tol: f64,
+    pub(crate) row_start: usize,
+    /// `affects[d]`: DOF `d` moves this goal's effector.
+    pub(crate) affects: Vec<bool>,
+    /// Chain index of the first movable joint on the goal's path (the base of its reach).
+    pub(crate) base_joint: Option<usize>,
+    /// Upper bound of the distance from the base point to the effector (∞ if unbounded).
+    pub(crate) reach: f64,
+    /// The base point in world space (fixed during a solve), set by `load`.
+    pub(crate) base_world: DVec3,
+    /// Position and orientation of the effector after the last forward pass.
+    pub(crate) pos: DVec3,
+    pub(crate) rot: DMat3,
+    /// Errors after the last evaluation (metres, radians).
+    pub(crate) pos_err: f64,
+    pub(crate) rot_err: f64,
+}
+
+/// Errors of one evaluation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Eval {
+    /// Weighted squared error `eᵀe`.
+    pub(crate) cost: f64,
+    pub(crate) max_pos: f64,
+    pub(crate) max_rot: f64,
+    pub(crate) converged: bool,
+}
+
+/// Goals compiled against one skeleton: the movable DOF as a flat list, the stacked rows, and
+/// the work buffers of every solver. Build it once per goal set with [`IkProblem::new`], move
+/// the targets with [`IkProblem::set_target`], and solve it as often as needed with
+/// [`IkSolver::solve_problem`](super::IkSolver::solve_problem).
+#[derive(Debug, Clone)]
+pub struct IkProblem {
+    pub(crate) coord_len: usize,
+    pub(crate) rot_len: usize,
+    pub(crate) joints: Vec<ChainJoint>,
+    pub(crate) dofs: Vec<Dof>,
+    pub(crate) goals: Vec<GoalRows>,
+    pub(crate) rows: usize,
+    /// Typical length of the problem (largest finite reach, else 1), for scale-free settings.
+    pub(crate) length_scale: f64,
+    // ---- working state ----
+    /// Values of the plain DOF (rotation-vector entries are unused and stay 0).
+    pub(crate) x: Vec<f64>,
+    pub(crate) rots: Vec<DQuat>,
+    pub(crate) start_x: Vec<f64>,
+    pub(crate) start_rots: Vec<DQuat>,
+    pub(crate) best_x: Vec<f64>,
+    pub(crate) best_rots: Vec<DQuat>,
+    pub(crate) frames: Vec<DAffine3>,
+    pub(crate) axis: Vec<DVec3>,
+    pub(crate) origin: Vec<DVec3>,
+    pub(crate) rotational: Vec<bool>,
+    /// Column-major Jacobian, `rows x n`.
+    pub(crate) jac: Vec<f64>,
+    pub(crate) err: Vec<f64>,
+    pub(crate) dq: Vec<f64>,
+    pub(crate) grad: Vec<f64>,
+    pub(crate) locked: Vec<bool>,
+    /// `rows x rows` scratch (normal matrix / its Cholesky factor) and two `rows` vectors.
+    pub(crate) mat: Vec<f64>,
+    pub(crate) y: Vec<f64>,
+    pub(crate) tmp: Vec<f64>,
+    pub(crate) rot_step: Vec<DVec3>,
+}
+
+impl IkProblem {
+    /// Compiles `goals` against `skeleton`.
+    ///
+    /// # Errors
+    /// [`IkError::NoGoals`], [`IkError::UnknownPoint`], [`IkError::JointNotOnPath`],
+    /// [`IkError::NonFinite`], [`IkError::InvalidGoal`].
+    pub fn new(skeleton: &Skeleton, goals: &[IkGoal]) -> Result<Self, IkError> {
+        if goals.is_empty() {
+            return Err(IkError::NoGoals);
+        }
+        // Which skeleton joints are on a path, and which move.
+        let mut on_path = vec![false; skeleton.len()];
+        let mut moves = vec![false; skeleton.len()];
+        let mut anchors = Vec::with_capacity(goals.len());
+        for (g, goal) in goals.iter().enumerate() {
+            check_goal(g, goal)?;
+            let (anchor, offset) = match goal.effector {
+                PointId::Joint(j) if j.index() < skeleton.len() => (j, glam::DVec3::ZERO),
+                PointId::Effector(e) if e.index() < skeleton.effectors().len() => {
+                    skeleton.point_anchor(goal.effector)
+                }
+                _ => {
+                    return Err(IkError::UnknownPoint {
+                        goal: g,
+                        skeleton: skeleton.name().into(),
+                    });
+                }
+            };
+            let path = skeleton.path_from_root(anchor);
+            let first = match goal.movable {
+                Movable::Chain { from } => path.iter().position(|&j| j == from).ok_or_else(|| {
+                    IkError::JointNotOnPath {
+                        goal: g,
+                        joint: skeleton
+                            .get(from)
+                            .map_or_else(|| format!("#{}", from.index()), |j| j.name().into()),
+                        effector: skeleton.point_name(goal.effector).into(),
+                    }
+                })?,
+                Movable::PathToRoot { include_root } => usize::from(!include_root),
+            };
+            for (k, &j) in path.iter().enumerate() {
+                on_path[j.index()] = true;
+                if k >= first {
+                    moves[j.index()] = true;
+                }
+            }
+            anchors.push((anchor, offset, path, first));
+        }
+        let mut chain_index = vec![usize::MAX; skeleton.len()];
+        let mut joints = Vec::new();
+        let mut dofs = Vec::new();
+        let mut n_rot = 0;
+        for id in skeleton.joint_ids() {
+            if !on_path[id.index()] {
+                continue;
+            }
+            let j = skeleton.joint(id);
+            chain_index[id.index()] = joints.len();
+            let movable = moves[id.index()] && j.dof() > 0;
+            let dof_start = dofs.len();
+            let mut work_rot = None;
+            if movable {
+                for c in j.coord_range() {
+                    dofs.push(Dof {
+                        lo: skeleton.coord_lo().get(c).copied().unwrap_or(f64::NEG_INFINITY),
+                        hi: skeleton.coord_hi().get(c).copied().unwrap_or(f64::INFINITY),
+                        coord: Some(c),
+                        rotvec: None,
+                        angular: j.kind().coord_is_angle(),
+                    });
+                }
+                if j.kind().has_rotation() {
+                    work_rot = Some(n_rot);
+                    for k in 0..3 {
+                        dofs.push(Dof {
+                            lo: f64::NEG_INFINITY,
+                            hi: f64::INFINITY,
+                            coord: None,
+                            rotvec: Some((n_rot, k)),
+                            angular: true,
+                        });
+                    }
+                    n_rot += 1;
+                }
+            }
+            joints.push(ChainJoint {
+                id,
+                parent: j.parent().map(|p| chain_index[p.index()]),
+                pre: j.pre(),
+                pre_is_translation: j.pre_is_translation(),
+                kind: *j.kind(),
+                movable,
+                dof_start,
+                coord_start: j.coord_range().start,
+                rot_slot: j.rot_slot(),
+                work_rot,
+                fixed_local: j.pre(),
+            });
+        }
+        let n = dofs.len();
+        let mut compiled = Vec::with_capacity(goals.len());
+        let mut rows = 0;
+        for (goal, (anchor, offset, path, first)) in goals.iter().zip(anchors) {
+            let mut affects = vec![false; n];
+            let mut reach = offset.length();
+            let mut base_joint = None;
+            for (k, &j) in path.iter().enumerate() {
+                let c = chain_index[j.index()];
+                let cj = &joints[c];
+                if k > first {
+                    reach += cj.pre.translation.length();
+                }
+                if k >= first && cj.movable {
+                    base_joint.get_or_insert(c);
+                    for d in cj.dof_start..cj.dof_start + cj.kind.dof() {
+                        affects[d] = true;
+                    }
+                    reach += translation_bound(&cj.kind, &dofs[cj.dof_start..]);
+                }
+            }
+            compiled.push(GoalRows {
+                anchor: chain_index[anchor.index()],
+                offset_local: offset,
+                target: goal.target_world,
+                orientation: goal.orientation_world.map(DQuat::normalize),
+                weight: goal.weight,
+                pos_tol: goal.position_tolerance,
+                rot_tol: goal.orientation_tolerance,
+                row_start: rows,
+                affects,
+                base_joint,
+                reach,
+                base_world: DVec3::ZERO,
+                pos: DVec3::ZERO,
+                rot: DMat3::IDENTITY,
+                pos_err: 0.0,
+                rot_err: 0.0,
+            });
+            rows += goal.rows();
+        }
+        let length_scale = compiled
+            .iter()
+            .map(|g| g.reach)
+            .filter(|r| r.is_finite() && *r > 1e-9)
+            .fold(0.0f64, f64::max);
+        let length_scale = if length_scale > 0.0 { length_scale } else { 1.0 };
+        let nj = joints.len();
+        Ok(Self {
+            coord_len: skeleton.coord_len(),
+            rot_len: skeleton.rot_len(),
+            joints,
+            dofs,
+            goals: compiled,
+            rows,
+            length_scale,
+            x: vec![0.0; n],
+            rots: vec![DQuat::IDENTITY; n_rot],
+            start_x: vec![0.0; n],
+            start_rots: vec![DQuat::IDENTITY; n_rot],
+            best_x: vec![0.0; n],
+            best_rots: vec![DQuat::IDENTITY; n_rot],
+            frames: vec![DAffine3::IDENTITY; nj],
+            axis: vec![DVec3::ZERO; n],
+            origin: vec![DVec3::ZERO; n],
+            rotational: vec![false; n],
+            jac: vec![0.0; rows * n],
+            err: vec![0.0; rows],
+            dq: vec![0.0; n],
+            grad: vec![0.0; n],
+            locked: vec![false; n],
+            mat: vec![0.0; rows * rows],
+            y: vec![0.0; rows],
+            tmp: vec![0.0; rows.max(n)],
+            rot_step: vec![DVec3::ZERO; n_rot],
+        })
+    }
+
+    /// Number of movable DOF (columns of the Jacobian).
+    #[must_use]
+    pub fn dof_count(&self) -> usize {
+        self.dofs.len()
+    }
+
+    /// Number of stacked rows (3 per position goal, 6 per pose goal).
+    #[must_use]
+    pub fn row_count(&self) -> usize {
+        self.rows
+    }
+
+    /// Number of goals.
+    #[must_use]
+    pub fn goal_count(&self) -> usize {
+        self.goals.len()
+    }
+
+    /// The skeleton joints whose DOF move, in chain order.
+    pub fn movable_joints(&self) -> impl Iterator<Item = JointId> + '_ {
+        self.joints.iter().filter(|j| j.movable).map(|j| j.id)
+    }
+
+    /// Upper bound of the distance goal `goal`'s movable chain can place its effector from the
+    /// chain's base (the first movable joint's origin before its motion), metres; `∞` if a
+    /// slide is unlimited.
+    #[must_use]
+    pub fn reach_bound(&self, goal: usize) -> Option<f64> {
+        self.goals.get(goal).map(|g| g.reach)
+    }
+
+    /// Moves goal `goal`'s target (world space, metres) and orientation, keeping the rest of
+    /// the compiled problem.
+    ///
+    /// # Errors
+    /// [`IkError::GoalIndex`], [`IkError::NonFinite`], [`IkError::InvalidGoal`] (an orientation
+    /// where the goal was compiled without one, or the reverse: recompile for that).
+    pub fn set_target(
+        &mut self,
+        goal: usize,
+        target_world: DVec3,
+        orientation_world: Option<DQuat>,
+    ) -> Result<(), IkError> {
+        let count = self.goals.len();
+        let g = self
+            .goals
+            .get_mut(goal)
+            .ok_or(IkError::GoalIndex { index: goal, count })?;
+        if !target_world.is_finite() {
+            return Err(IkError::NonFinite {
+                goal,
+                what: "the target position",
+            });
+        }
+        if g.orientation.is_some() != orientation_world.is_some() {
+            return Err(IkError::InvalidGoal {
+                goal,
+                what: "set_target cannot add or remove an orientation target",
+            });
+        }
+        if let Some(o) = orientation_world {
+            if !o.is_finite() {
+                return Err(IkError::NonFinite {
+                    goal,
+                    what: "the target orientation",
+                });
+            }
+            if o.length() < 1e-12 {
+                return Err(IkError::InvalidGoal {
+                    goal,
+                    what: "the target orientation has zero length",
+                });
+            }
+            g.orientation = Some(o.normalize());
+        }
+        g.target = target_world;
+        Ok(())
+    }
+
+    /// The stacked, weighted geometric Jacobian at `pose`, column-major
+    /// (`row_count() x dof_count()`, `out[d * rows + r]`): per goal 3 position rows (world
+    /// space, metres per unit of the DOF) and, with an orientation, 3 angular rows. Columns
+    /// follow `q`'s order restricted to the movable joints; a rotation-vector DOF (root
+    /// orientation, free joint) is the tangent step of
+    /// [`Pose::apply_tangent_step`](crate::pose::Pose::apply_tangent_step).
+    ///
+    /// # Errors
+    /// [`IkError::PoseMismatch`], or [`IkError::InvalidConfig`] when `out` has the wrong length.
+    pub fn jacobian_at(&mut self, pose: &Pose, out: &mut [f64]) -> Result<(), IkError> {
+        if out.len() != self.jac.len() {
+            return Err(IkError::InvalidConfig {
+                name: "out",
+                why: "must hold row_count() * dof_count() numbers",
+            });
+        }
+        self.load(pose)?;
+        self.locked.fill(false);
+        self.jacobian();
+        out.copy_from_slice(&self.jac);
+        Ok(())
+    }
+
+    /// Checks the pose's shape and reads the working state (and the fixed joints' transforms)
+    /// from it.
+    pub(crate) fn load(&mut self, pose: &Pose) -> Result<(), IkError> {
+        let (coords, rots) = (pose.coords_all(), pose.rotations_all());
+        if coords.len() != self.coord_len || rots.len() != self.rot_len {
+            return Err(IkError::PoseMismatch {
+                expected: self.coord_len,
+                got: coords.len(),
+                expected_rot: self.rot_len,
+                got_rot: rots.len(),
+            });
+        }
+        for j in &mut self.joints {
+            let n = j.kind.coord_count();
+            let c = coords
+                .get(j.coord_start..j.coord_start + n)
+                .unwrap_or(&[]);
+            if j.movable {
+                for (k, v) in c.iter().enumerate() {
+                    // Start inside the limits: a pose given outside them is clamped.
+                    let d = self.dofs[j.dof_start + k];
+                    self.x[j.dof_start + k] = v.max(d.lo).min(d.hi);
+                }
+                if let (Some(w), Some(s)) = (j.work_rot, j.rot_slot) {
+                    self.rots[w] = rots.get(s).copied().unwrap_or(DQuat::IDENTITY);
+                }
+            } else {
+                let r = j
+                    .rot_slot
+                    .and_then(|s| rots.get(s).copied())
+                    .unwrap_or(DQuat::IDENTITY);
+                j.fixed_local = j.pre * j.kind.motion(c, r);
+            }
+        }
+        self.start_x.copy_from_slice(&self.x);
+        self.start_rots.copy_from_slice(&self.rots);
+        self.forward();
+        for g in 0..self.goals.len() {
+            let base = self.goals[g].base_joint.map_or(DVec3::ZERO, |b| {
+                let j = &self.joints[b];
+                let parent = j.parent.map_or(DAffine3::IDENTITY, |p| self.frames[p]);
+                parent.transform_point3(j.pre.translation)
+            });
+            self.goals[g].base_world = base;
+        }
+        Ok(())
+    }
+
+    /// Writes the working state into `pose` (the movable joints only).
+    pub(crate) fn store(&self, pose: &mut Pose) {
+        let coords = pose.coords_all_mut();
+        for (d, dof) in self.dofs.iter().enumerate() {
+            if let Some(c) = dof.coord
+                && let Some(slot) = coords.get_mut(c)
+            {
+                *slot = self.x[d];
+            }
+        }
+        let rots = pose.rotations_all_mut();
+        for j in &self.joints {
+            if let (Some(w), Some(s)) = (j.work_rot, j.rot_slot)
+                && let Some(slot) = rots.get_mut(s)
+            {
+                *slot = self.rots[w];
+            }
+        }
+    }
+
+    /// Saves the working state as the best so far.
+    pub(crate) fn save_best(&mut self) {
+        self.best_x.copy_from_slice(&self.x);
+        self.best_rots.copy_from_slice(&self.rots);
+    }
+
+    /// Restores the best state.
+    pub(crate) fn restore_best(&mut self) {
+        self.x.copy_from_slice(&self.best_x);
+        self.rots.copy_from_slice(&self.best_rots);
+    }
+
+    /// Restores the start state.
+    pub(crate) fn restore_start(&mut self) {
+        self.x.copy_from_slice(&self.start_x);
+        self.rots.copy_from_slice(&self.start_rots);
+    }
+
+    /// Forward pass over the chain: frames, DOF axes, and the goals' effector poses.
+    pub(crate) fn forward(&mut self) {
+        let (joints, frames, x, rots) = (&self.joints, &mut self.frames, &self.x, &self.rots);
+        let (axes, origins, rotational) = (&mut self.axis, &mut self.origin, &mut self.rotational);
+        let mut set = |d: usize, axis: DVec3, origin: DVec3, rot: bool| {
+            axes[d] = axis;
+            origins[d] = origin;
+            rotational[d] = rot;
+        };
+        for (i, j) in joints.iter().enumerate() {
+            let parent = match j.parent {
+                Some(p) => frames[p],
+                None => DAffine3::IDENTITY,
+            };
+            if !j.movable {
+                frames[i] = parent * j.fixed_local;
+                continue;
+            }
+            let frame = if j.pre_is_translation {
+                DAffine3 {
+                    matrix3: parent.matrix3,
+                    translation: parent.transform_point3(j.pre.translation),
+                }
+            } else {
+                parent * j.pre
+            };
+            let d0 = j.dof_start;
+            let o = frame.translation;
+            let world = match j.kind {
+                JointKind::Hinge { axis } => {
+                    let m = frame.matrix3 * joint_axis_rotation(axis, x[d0]);
+                    set(d0, frame.matrix3 * axis, o, true);
+                    DAffine3 {
+                        matrix3: m,
+                        translation: o,
+                    }
+                }
+                JointKind::Universal { axis1, axis2 } => {
+                    let m1 = frame.matrix3 * joint_axis_rotation(axis1, x[d0]);
+                    let m = m1 * joint_axis_rotation(axis2, x[d0 + 1]);
+                    set(d0, frame.matrix3 * axis1, o, true);
+                    set(d0 + 1, m1 * axis2, o, true);
+                    DAffine3 {
+                        matrix3: m,
+                        translation: o,
+                    }
+                }
+                JointKind::Gimbal { order } => {
+                    let a = [x[d0], x[d0 + 1], x[d0 + 2]];
+                    let m = frame.matrix3 * euler_to_mat(order, a);
+                    // R = R_k(c) R_j(b) R_i(a): the axis of c is e_k, of b R_k(c) e_j, of a R e_i.
+                    let [ai, aj, ak] = order.axes();
+                    set(d0 + 2, frame.matrix3 * unit_axis(ak), o, true);
+                    let bj = joint_axis_rotation(unit_axis(ak), a[2]) * unit_axis(aj);
+                    set(d0 + 1, frame.matrix3 * bj, o, true);
+                    set(d0, m * unit_axis(ai), o, true);
+                    DAffine3 {
+                        matrix3: m,
+                        translation: o,
+                    }
+                }
+                JointKind::Translational { axes, count } => {
+                    let mut t = DVec3::ZERO;
+                    for k in 0..count {
+                        t += axes[k] * x[d0 + k];
+                        set(d0 + k, frame.matrix3 * axes[k], o, false);
+                    }
+                    DAffine3 {
+                        matrix3: frame.matrix3,
+                        translation: o + frame.matrix3 * t,
+                    }
+                }
+                JointKind::Free => {
+                    let r = j.work_rot.map_or(DQuat::IDENTITY, |w| rots[w]);
+                    let m = frame.matrix3 * DMat3::from_quat(r);
+                    for k in 0..3 {
+                        set(d0 + k, m * unit_axis(k), o, true);
+                    }
+                    DAffine3 {
+                        matrix3: m,
+                        translation: o,
+                    }
+                }
+                JointKind::Root => {
+                    let r = j.work_rot.map_or(DQuat::IDENTITY, |w| rots[w]);
+                    let p = DVec3::new(x[d0], x[d0 + 1], x[d0 + 2]);
+                    let t = o + frame.matrix3 * p;
+                    let m = frame.matrix3 * DMat3::from_quat(r);
+                    for k in 0..3 {
+                        set(d0 + k, frame.matrix3 * unit_axis(k), t, false);
+                        set(d0 + 3 + k, m * unit_axis(k), t, true);
+                    }
+                    DAffine3 {
+                        matrix3: m,
+                        translation: t,
+                    }
+                }
+            };
+            frames[i] = world;
+        }
+        for g in &mut self.goals {
+            let f = self.frames[g.anchor];
+            g.pos = f.transform_point3(g.offset_local);
+            g.rot = f.matrix3;
+        }
+    }
+
+    /// Fills the weighted error vector from the last forward pass and measures the errors.
+    pub(crate) fn evaluate(&mut self) -> Eval {
+        let mut cost = 0.0;
+        let (mut max_pos, mut max_rot, mut converged) = (0.0f64, 0.0f64, true);
+        for g in &mut self.goals {
+            let e = g.target - g.pos;
+            g.pos_err = e.length();
+            let w = g.weight;
+            let r0 = g.row_start;
+            self.err[r0] = w * e.x;
+            self.err[r0 + 1] = w * e.y;
+            self.err[r0 + 2] = w * e.z;
+            cost += w * w * e.length_squared();
+            max_pos = max_pos.max(g.pos_err);
+            converged &= w == 0.0 || g.pos_err <= g.pos_tol;
+            if let Some(t) = g.orientation {
+                let cur = DQuat::from_mat3(&g.rot);
+                let v = rotvec_log(t * cur.conjugate());
+                g.rot_err = v.length();
+                self.err[r0 + 3] = w * v.x;
+                self.err[r0 + 4] = w * v.y;
+                self.err[r0 + 5] = w * v.z;
+                cost += w * w * v.length_squared();
+                max_rot = max_rot.max(g.rot_err);
+                converged &= w == 0.0 || g.rot_err <= g.rot_tol;
+            }
+        }
+        Eval {
+            cost,
+            max_pos,
+            max_rot,
+            converged,
+        }
+    }
+
+    /// Fills the weighted Jacobian (column-major, `rows x n`) from the last forward pass.
+    /// Locked DOF get a zero column.
+    pub(crate) fn jacobian(&mut self) {
+        let m = self.rows;
+        self.jac.fill(0.0);
+        for g in &self.goals {
+            let w = g.weight;
+            let r0 = g.row_start;
+            let has_rot = g.orientation.is_some();
+            for d in 0..self.dofs.len() {
+                if !g.affects[d] || self.locked[d] {
+                    continue;
+                }
+                let col = &mut self.jac[d * m + r0..d * m + r0 + if has_rot { 6 } else { 3 }];
+                let a = self.axis[d];
+                if self.rotational[d] {
+                    let v = a.cross(g.pos - self.origin[d]) * w;
+                    col[0] = v.x;
+                    col[1] = v.y;
+                    col[2] = v.z;
+                    if has_rot {
+                        col[3] = a.x * w;
+                        col[4] = a.y * w;
+                        col[5] = a.z * w;
+                    }
+                } else {
+                    col[0] = a.x * w;
+                    col[1] = a.y * w;
+                    col[2] = a.z * w;
+                }
+            }
+        }
+    }
+
+    /// `grad = Jᵀ e` (the steepest-descent direction of `½ eᵀe`), with the current Jacobian.
+    pub(crate) fn gradient(&mut self) {
+        let m = self.rows;
+        for d in 0..self.dofs.len() {
+            let col = &self.jac[d * m..d * m + m];
+            self.grad[d] = col.iter().zip(&self.err).map(|(a, b)| a * b).sum();
+        }
+    }
+
+    /// Locks the DOF that sit at a limit and whose descent direction points outside
+    /// (the active set), from a Jacobian built without locks. Returns whether any changed.
+    pub(crate) fn update_active_set(&mut self) -> bool {
+        let mut changed = false;
+        for d in 0..self.dofs.len() {
+            let dof = self.dofs[d];
+            let x = self.x[d];
+            let g = self.grad[d];
+            let lock = (x <= dof.lo && g < 0.0) || (x >= dof.hi && g > 0.0);
+            if lock != self.locked[d] {
+                changed = true;
+            }
+            self.locked[d] = lock;
+        }
+        changed
+    }
+
+    /// Zeroes the Jacobian columns of locked DOF.
+    pub(crate) fn zero_locked_columns(&mut self) {
+        let m = self.rows;
+        for d in 0..self.dofs.len() {
+            if self.locked[d] {
+                self.jac[d * m..d * m + m].fill(0.0);
+            }
+        }
+    }
+
+    /// Applies `x += scale · dq` (rotation-vector DOF as `q · exp(δ)`), then clamps into the
+    /// limits. Locked DOF do not move.
+    pub(crate) fn apply_step(&mut self, scale: f64) {
+        self.rot_step.fill(DVec3::ZERO);
+        for d in 0..self.dofs.len() {
+            let step = self.dq[d] * scale;
+            if self.locked[d] || !step.is_finite() {
+                continue;
+            }
+            let dof = self.dofs[d];
+            match dof.rotvec {
+                None => self.x[d] = (self.x[d] + step).max(dof.lo).min(dof.hi),
+                Some((w, k)) => self.rot_step[w][k] += step,
+            }
+        }
+        for (r, s) in self.rots.iter_mut().zip(&self.rot_step) {
+            if *s != DVec3::ZERO {
+                *r = (*r * rotvec_exp(*s)).normalize();
+            }
+        }
+    }
+
+    /// Whether goal `g` lies provably beyond its chain's reach.
+    pub(crate) fn beyond_reach(&self) -> bool {
+        self.goals
+            .iter()
+            .any(|g| g.weight > 0.0 && (g.target - g.base_world).length() > g.reach * (1.0 + 1e-9))
+    }
+}
+
+/// Largest displacement a joint's slides can make (0 for rotational joints).
+fn translation_bound(kind: &JointKind, dofs: &[Dof]) -> f64 {
+    let n = match kind {
+        JointKind::Translational { count, .. } => *count,
+        JointKind::Root => 3,
+        _ => return 0.0,
+    };
+    dofs.iter()
+        .take(n)
+        .map(|d| d.lo.abs().max(d.hi.abs()))
+        .sum()
+}
+
+fn check_goal(g: usize, goal: &IkGoal) -> Result<(), IkError> {
+    if !goal.target_world.is_finite() {
+        return Err(IkError::NonFinite {
+            goal: g,
+            what: "the target position",
+        });
+    }
+    if let Some(o) = goal.orientation_world {
+        if !o.is_finite() {
+            return Err(IkError::NonFinite {
+                goal: g,
+                what: "the target orientation",
+            });
+        }
+        if o.length() < 1e-12 {
+            return Err(IkError::InvalidGoal {
+                goal: g,
+                what: "the target orientation has zero length",
+            });
+        }
+    }
+    for (v, what) in [
+        (goal.weight, "the weight"),
+        (goal.position_tolerance, "the position tolerance"),
+        (goal.orientation_tolerance, "the orientation tolerance"),
+    ] {
+        if !v.is_finite() {
+            return Err(IkError::NonFinite { goal: g, what });
+        }
+        if v < 0.0 {
+            return Err(IkError::InvalidGoal {
+                goal: g,
+                what: "weights and tolerances must be >= 0",
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Rotation vector taking `from` to `to` by the shortest arc (world space), zero when either
+/// is (almost) zero; a half turn about a perpendicular axis when they are opposite.
+#[must_use]
+pub(crate) fn shortest_arc(from: DVec3, to: DVec3) -> DVec3 {
+    let (a, b) = (from.normalize_or_zero(), to.normalize_or_zero());
+    if a == DVec3::ZERO || b == DVec3::ZERO {
+        return DVec3::ZERO;
+    }
+    let c = a.cross(b);
+    let s = c.length();
+    let cos = a.dot(b);
+    if s < 1e-12 {
+        if cos > 0.0 {
+            return DVec3::ZERO;
+        }
+        return a.any_orthonormal_vector() * std::f64::consts::PI;
+    }
+    c * (s.atan2(cos) / s)
+}

@@ -1,0 +1,74 @@
+//! The Jacobian-transpose method, `dq = α Jᵀ e` (Wolovich & Elliott 1984), the cheap
+//! baseline: steepest descent on `½ eᵀe`, with Buss's step `α = ⟨e, J Jᵀ e⟩ / |J Jᵀ e|²`
+//! (Buss, *Introduction to Inverse Kinematics with Jacobian Transpose, Pseudoinverse and
+//! Damped Least Squares methods*, 2004, §4), the step that minimises the linearised error.
+
+use super::iterate::{Budget, StepRule, run};
+use super::linalg::{j_times, jt_times};
+use super::problem::{Eval, IkProblem};
+use super::{IkError, IkReport, IkSolver};
+use crate::pose::Pose;
+
+/// Jacobian-transpose solver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JacobianTranspose {
+    /// Iteration budget, restarts included (default 200).
+    pub max_iterations: usize,
+    /// Random restarts inside the limits when a solve stalls (default 10).
+    pub restarts: usize,
+    /// Iterations without 0.1 % progress that count as a stall (default 20).
+    pub stall_iterations: usize,
+    /// Largest change of any coordinate in one iteration (radians or metres, default 0.2).
+    pub max_step: f64,
+    /// Seed of the restarts.
+    pub seed: u64,
+}
+
+impl Default for JacobianTranspose {
+    fn default() -> Self {
+        Self {
+            max_iterations: 200,
+            restarts: 10,
+            stall_iterations: 20,
+            max_step: 0.2,
+            seed: 0x5EED,
+        }
+    }
+}
+
+struct TransposeRule;
+
+impl StepRule for TransposeRule {
+    fn step(&mut self, p: &mut IkProblem, _eval: &Eval) -> bool {
+        let (m, n) = (p.rows, p.dofs.len());
+        jt_times(&p.jac, m, &p.err, &mut p.dq);
+        j_times(&p.jac, m, &p.dq, &mut p.y);
+        let num: f64 = p.err[..m].iter().zip(&p.y).map(|(a, b)| a * b).sum();
+        let den: f64 = p.y[..m].iter().map(|v| v * v).sum();
+        if !(den > 0.0) {
+            return false;
+        }
+        let alpha = num / den;
+        for v in &mut p.dq[..n] {
+            *v *= alpha;
+        }
+        true
+    }
+}
+
+impl IkSolver for JacobianTranspose {
+    fn name(&self) -> &'static str {
+        "jt"
+    }
+
+    fn solve_problem(&self, problem: &mut IkProblem, pose: &mut Pose) -> Result<IkReport, IkError> {
+        let budget = Budget {
+            max_iterations: self.max_iterations,
+            restarts: self.restarts,
+            stall_iterations: self.stall_iterations,
+            max_step: self.max_step,
+            seed: self.seed,
+        };
+        run(problem, pose, &budget, &mut TransposeRule)
+    }
+}

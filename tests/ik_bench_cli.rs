@@ -1,0 +1,96 @@
+//! `kinema ik-bench` end to end: a small file of another seed/size is scored, `--json` and
+//! `--raw` follow the documented shapes, and malformed input is a clean error (no panic).
+#![allow(clippy::unwrap_used)]
+
+use std::process::Command;
+
+use serde_json::Value;
+
+fn kinema() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_kinema"))
+}
+
+/// A two-set file defined only here: a 2-link planar arm and a slider, 3 reachable + 1 not.
+const SMALL: &str = r#"{
+  "format": "ik-cases/1", "seed": 99, "n_reachable_per_set": 3,
+  "success": {"position_tolerance": 1e-4, "orientation_tolerance": 1e-3, "max_iterations": 200, "max_time_ms": 10.0, "limit_slack": 1e-9},
+  "chains": {
+    "two": {"joints": [
+      {"name": "a", "type": "revolute", "offset": [0, 0, 0], "axis": [0, 0, 1], "limits": [-3.14, 3.14]},
+      {"name": "b", "type": "revolute", "offset": [1, 0, 0], "axis": [0, 0, 1], "limits": [-3.0, 3.0]}],
+      "effector_offset": [1, 0, 0]},
+    "lift": {"joints": [
+      {"name": "z", "type": "prismatic", "offset": [0, 0, 0], "axis": [0, 0, 1], "limits": [0, 1]},
+      {"name": "r", "type": "revolute", "offset": [0, 0, 0.5], "axis": [0, 1, 0], "limits": [-1.5, 1.5]}],
+      "effector_offset": [0.5, 0, 0]}
+  },
+  "sets": [
+    {"name": "two", "chain": "two", "goal": "position", "cases": [
+      {"id": "two-0", "reachable": true, "target": {"position": [1.2, 0.8, 0]}, "q_star": null, "q0": [0, 0]},
+      {"id": "two-1", "reachable": true, "target": {"position": [-0.5, 1.1, 0]}, "q_star": null, "q0": [0, 0]},
+      {"id": "two-2", "reachable": true, "target": {"position": [0.3, -0.2, 0]}, "q_star": null, "q0": [0, 0]},
+      {"id": "two-3", "reachable": false, "target": {"position": [3, 0, 0]}, "q_star": null, "q0": [0, 0], "min_position_error": 1.0}]},
+    {"name": "lift", "chain": "lift", "goal": "pose", "cases": [
+      {"id": "lift-0", "reachable": true, "target": {"position": [0.46053049700144255, 0, 0.9947091711543253], "orientation": [0.9800665778412416, 0, -0.19866933079506122, 0]}, "q_star": null, "q0": [0.5, 0]}]}
+  ]
+}"#;
+
+#[test]
+fn scores_a_file_of_another_size_as_json_and_raw() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = dir.path().join("small.json");
+    std::fs::write(&cases, SMALL).unwrap();
+    let raw = dir.path().join("raw.json");
+    let out = kinema()
+        .args(["ik-bench", cases.to_str().unwrap(), "--methods", "dls,ccd", "--json", "--raw"])
+        .arg(&raw)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rows = v["results"].as_array().unwrap();
+    assert_eq!(rows.len(), 4);
+    let dls_two = rows.iter().find(|r| r["set"] == "two" && r["method"] == "dls").unwrap();
+    assert_eq!(dls_two["cases"], 4);
+    assert_eq!(dls_two["success_rate"], 1.0);
+    assert_eq!(dls_two["unreachable"]["claimed_success"], 0);
+    assert_eq!(dls_two["unreachable"]["nan"], 0);
+    let ratio = dls_two["unreachable"]["error_ratio"].as_f64().unwrap();
+    assert!((ratio - 1.0).abs() < 0.01, "{ratio}");
+    let dls_lift = rows.iter().find(|r| r["set"] == "lift" && r["method"] == "dls").unwrap();
+    assert_eq!(dls_lift["success_rate"], 1.0);
+    let raw: Value = serde_json::from_str(&std::fs::read_to_string(&raw).unwrap()).unwrap();
+    assert_eq!(raw["peer"], "kinema");
+    let two = raw["sets"]["two"]["cases"].as_array().unwrap();
+    assert_eq!(two.len(), 4);
+    assert_eq!(two[0]["q"].as_array().unwrap().len(), 2);
+    assert_eq!(two[3]["claimed_success"], false);
+    // The table form prints one line per set and method.
+    let out = kinema().args(["ik-bench", cases.to_str().unwrap(), "--methods", "dls"]).output().unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.lines().any(|l| l.starts_with("two") && l.contains("dls")), "{text}");
+}
+
+#[test]
+fn malformed_input_is_a_clean_error() {
+    let dir = tempfile::tempdir().unwrap();
+    for (text, code) in [
+        ("not json", 1),
+        (r#"{"format": "ik-cases/1", "chains": {}, "sets": [{"name": "s", "chain": "nope", "goal": "position", "cases": []}]}"#, 1),
+        (r#"{"format": "ik-cases/1", "chains": {"c": {"joints": [{"name": "a", "type": "screw", "offset": [0,0,0], "axis": [0,0,1], "limits": [-1, 1]}], "effector_offset": [1,0,0]}}, "sets": []}"#, 1),
+        (r#"{"format": "ik-cases/1", "chains": {"c": {"joints": [{"name": "a", "type": "revolute", "offset": [0,0,0], "axis": [0,0,0], "limits": [-1, 1]}], "effector_offset": [1,0,0]}}, "sets": []}"#, 1),
+        (r#"{"format": "ik-cases/1", "chains": {"c": {"joints": [{"name": "a", "type": "revolute", "offset": [0,0,0], "axis": [0,0,1], "limits": [1, -1]}], "effector_offset": [1,0,0]}}, "sets": []}"#, 1),
+    ] {
+        let p = dir.path().join("bad.json");
+        std::fs::write(&p, text).unwrap();
+        let out = kinema().args(["ik-bench", p.to_str().unwrap()]).output().unwrap();
+        assert_eq!(out.status.code(), Some(code), "{text}: {}", String::from_utf8_lossy(&out.stderr));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.starts_with("error: "), "{err}");
+        assert!(!err.contains("panicked"));
+    }
+    let out = kinema().args(["ik-bench", "/nonexistent/cases.json"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let out = kinema().args(["ik-bench", "x.json", "--methods", "magic"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
