@@ -9,9 +9,12 @@
 //! - [`rigs`]: ready-made skeletons (a 60-joint humanoid, a 7-DOF arm, hinge chains).
 //! - [`model`]: the evaluated [`model::Model`] (skeletons, poses, animations) that scripts
 //!   and generators produce and exporters consume.
+//! - [`ik`]: inverse kinematics: goals, a compiled [`ik::IkProblem`], solvers (DLS default,
+//!   CCD, Jacobian transpose, pseudo-inverses, FABRIK, analytic two-bone), [`ik::IkReport`].
 //! - `cli`: the `kinema` command line (the binary is a thin wrapper over it).
 pub mod cli;
 pub mod fk;
+pub mod ik;
 pub mod math;
 pub mod model;
 pub mod pose;
