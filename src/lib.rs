@@ -1,2 +1,3 @@
 //! Kinema
+pub mod anim;
 pub mod math;

@@ -1,0 +1,84 @@
+//! The one error enum of the animation layer.
+
+/// Invalid input to a curve, channel or sampler of the animation layer.
+///
+/// Not reaching something (an IK target, say) is never an `AnimError`: these are
+/// for data that cannot describe an animation at all. Indices name the offending key
+/// in the order the caller gave the keys (0-based), so the language layer can point
+/// at the key in the script.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AnimError {
+    /// A channel was built from an empty key list.
+    #[error("a channel needs at least one key")]
+    NoKeys,
+    /// Key times must be strictly increasing within a channel.
+    #[error(
+        "key {index} at t = {time} s is not after the previous key at t = {previous} s: \
+         key times must be strictly increasing"
+    )]
+    KeyTimesNotIncreasing {
+        /// Index of the offending key.
+        index: usize,
+        /// Its time (s).
+        time: f64,
+        /// The previous key's time (s).
+        previous: f64,
+    },
+    /// A key holds a NaN or infinite number.
+    #[error("key {index}: its {what} is not a finite number")]
+    NonFinite {
+        /// Index of the offending key.
+        index: usize,
+        /// Which field: "time", "value", "handle", "rotation", ...
+        what: &'static str,
+    },
+    /// A CSS-style `cubic-bezier(x1, y1, x2, y2)` ease whose x control values leave
+    /// `[0, 1]` (time would run backwards) or which is not finite.
+    #[error("ease cubic-bezier({x1}, {y1}, {x2}, {y2}): x1 and x2 must lie in [0, 1]")]
+    EaseOutOfRange {
+        /// First control point, time fraction.
+        x1: f64,
+        /// First control point, value fraction.
+        y1: f64,
+        /// Second control point, time fraction.
+        x2: f64,
+        /// Second control point, value fraction.
+        y2: f64,
+    },
+    /// A Bezier handle with a negative time length, or a zero time length and a
+    /// non-zero value offset (a vertical tangent: infinite velocity).
+    #[error(
+        "key {index}: bezier handle (dt = {dt} s, dv = {dv}) needs dt > 0 \
+         (or dt = dv = 0)"
+    )]
+    BadHandle {
+        /// Index of the offending key.
+        index: usize,
+        /// Handle time length (s).
+        dt: f64,
+        /// Handle value offset.
+        dv: f64,
+    },
+    /// A rotation key that is not (close to) a unit quaternion.
+    #[error("key {index}: rotation is not a unit quaternion (|q| = {norm})")]
+    NotUnitQuaternion {
+        /// Index of the offending key.
+        index: usize,
+        /// Its norm.
+        norm: f64,
+    },
+    /// A sampling rate that is not a finite positive number of frames per second.
+    #[error("frame rate {fps} must be a finite number of frames per second > 0")]
+    BadFrameRate {
+        /// The rate given (1/s).
+        fps: f64,
+    },
+    /// A time range whose end is before its start, or which is not finite.
+    #[error("time range [{start}, {end}] s is not a finite range with start <= end")]
+    BadTimeRange {
+        /// Start (s).
+        start: f64,
+        /// End (s).
+        end: f64,
+    },
+}

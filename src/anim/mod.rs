@@ -1,0 +1,56 @@
+//! Keyframe animation: curves over time (this module), and, above them, clips over
+//! a skeleton and IK along time.
+//!
+//! # Module map
+//! | file | idea |
+//! | --- | --- |
+//! | `error.rs` | [`AnimError`], the one error enum |
+//! | `time.rs` | [`Extrapolation`] (clamp / cycle) and the frame grid [`FrameTimes`] |
+//! | `key.rs` | authoring data: [`ScalarKey`], [`Interpolation`], [`Handles`], [`Handle`] |
+//! | `ease.rs` | [`CubicBezierEase`]: CSS `cubic-bezier` timing functions and presets |
+//! | `bezier.rs` | (time, value) Bezier segments, Newton + bisection solve of `x(u) = s` |
+//! | `tangent.rs` | Catmull-Rom and auto-clamped (no overshoot) slopes |
+//! | `tridiagonal.rs` | Thomas algorithm |
+//! | `bspline.rs` | approximating uniform B-spline, interpolating (natural) spline |
+//! | `segment.rs` | runtime form of one key interval |
+//! | `scalar_channel.rs` | [`ScalarChannel`]: value and velocity at any time |
+//! | `slerp.rs` | quaternion log/exp, [`slerp`], [`nlerp`] with angular velocity |
+//! | `squad.rs` | Shoemake's [`squad`] |
+//! | `rotation_channel.rs` | [`RotationChannel`]: rotation and angular velocity |
+//!
+//! # Conventions
+//! Time in seconds, f64 throughout. A channel is an immutable runtime object built
+//! (and validated) once from its keys; evaluation never allocates and never
+//! panics. Key times are strictly increasing; outside the key range a channel
+//! clamps or cycles ([`Extrapolation`]). Every interpolant gives a value and its
+//! time derivative. Only [`Interpolation::BSpline`] is approximating (it does not
+//! pass through its keys); everything else interpolates.
+
+mod bezier;
+mod bspline;
+mod ease;
+mod error;
+mod key;
+mod rotation_channel;
+mod scalar_channel;
+mod segment;
+mod slerp;
+mod squad;
+mod tangent;
+mod time;
+mod tridiagonal;
+
+#[cfg(test)]
+mod curve_props;
+
+pub use ease::CubicBezierEase;
+pub use error::AnimError;
+pub use key::{Handle, Handles, Interpolation, ScalarKey};
+pub use rotation_channel::{RotationChannel, RotationInterpolation, RotationKey, RotationSample};
+pub use scalar_channel::{ScalarChannel, ScalarSample};
+pub use slerp::{
+    angular_velocity, nlerp, nlerp_with_velocity, quat_exp, quat_log, same_hemisphere, slerp,
+    slerp_with_velocity,
+};
+pub use squad::{squad, squad_control, squad_with_velocity};
+pub use time::{Extrapolation, FrameTimes};

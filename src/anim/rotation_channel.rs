@@ -1,0 +1,324 @@
+//! A rotation channel: unit-quaternion keys interpolated by step, slerp, nlerp or
+//! squad, evaluated for rotation and angular velocity.
+
+use glam::{DQuat, DVec3};
+
+use super::slerp::{nlerp_with_velocity, same_hemisphere, slerp_with_velocity};
+use super::squad::{squad_control, squad_with_velocity};
+use super::{AnimError, Extrapolation};
+
+/// How the segment from a rotation key to the next is interpolated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum RotationInterpolation {
+    /// Hold this key's rotation until the next key.
+    Step,
+    /// Spherical linear interpolation on the short arc: constant angular speed.
+    #[default]
+    Slerp,
+    /// Normalised linear interpolation on the short arc: slerp's path, faster in
+    /// the middle, cheaper.
+    Nlerp,
+    /// Shoemake's squad: a spherical cubic through the keys, C1 at keys whose
+    /// neighbouring intervals are equal.
+    Squad,
+}
+
+/// A key of a rotation channel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RotationKey {
+    /// Time (s). Strictly increasing within a channel.
+    pub time: f64,
+    /// Rotation, a unit quaternion (written `(w, x, y, z)`; glam order inside).
+    pub rotation: DQuat,
+    /// How the segment from this key to the next is interpolated.
+    pub interpolation: RotationInterpolation,
+}
+
+/// Rotation and angular velocity of a rotation channel at one time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RotationSample {
+    /// Unit quaternion, in the hemisphere-continuous chain of the keys.
+    pub rotation: DQuat,
+    /// Angular velocity (rad/s) in the frame the rotation maps into (the parent
+    /// frame for a joint): `dq/dt = ½ ω q`. Zero where held.
+    pub angular_velocity: DVec3,
+}
+
+/// An immutable rotation curve built from [`RotationKey`]s.
+///
+/// Building normalises the keys and flips each to the hemisphere of the previous
+/// one, so every method takes the short arc and consecutive samples are
+/// hemisphere-continuous (what glTF rotation samplers want); a key `q` may thus be
+/// returned as `-q`, the same rotation. Squad control quaternions are computed
+/// once here.
+///
+/// # Invariants
+/// At least one key; times finite and strictly increasing; `aligned[i] ·
+/// aligned[i+1] >= 0`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RotationChannel {
+    keys: Vec<RotationKey>,
+    times: Vec<f64>,
+    aligned: Vec<DQuat>,
+    controls: Vec<DQuat>,
+    extrapolation: Extrapolation,
+    start: f64,
+    end: f64,
+}
+
+impl RotationChannel {
+    /// How far from 1 a key's norm may be (it is then normalised): enough for
+    /// quaternions typed with four decimals.
+    pub const UNIT_TOLERANCE: f64 = 1e-3;
+
+    /// Builds a rotation channel from its keys (in time order).
+    ///
+    /// # Errors
+    /// [`AnimError::NoKeys`], [`AnimError::NonFinite`],
+    /// [`AnimError::KeyTimesNotIncreasing`], and [`AnimError::NotUnitQuaternion`]
+    /// for a key whose norm is off 1 by more than [`Self::UNIT_TOLERANCE`].
+    pub fn new(keys: Vec<RotationKey>, extrapolation: Extrapolation) -> Result<Self, AnimError> {
+        let mut previous = f64::NEG_INFINITY;
+        let mut aligned: Vec<DQuat> = Vec::with_capacity(keys.len());
+        for (index, key) in keys.iter().enumerate() {
+            if !key.time.is_finite() {
+                return Err(AnimError::NonFinite {
+                    index,
+                    what: "time",
+                });
+            }
+            if !key.rotation.is_finite() {
+                return Err(AnimError::NonFinite {
+                    index,
+                    what: "rotation",
+                });
+            }
+            if key.time <= previous {
+                return Err(AnimError::KeyTimesNotIncreasing {
+                    index,
+                    time: key.time,
+                    previous,
+                });
+            }
+            previous = key.time;
+            let norm = key.rotation.length();
+            if (norm - 1.0).abs() > Self::UNIT_TOLERANCE {
+                return Err(AnimError::NotUnitQuaternion { index, norm });
+            }
+            let q = key.rotation * (1.0 / norm);
+            aligned.push(match aligned.last() {
+                Some(&p) => same_hemisphere(p, q),
+                None => q,
+            });
+        }
+        let (Some(first), Some(last)) = (keys.first(), keys.last()) else {
+            return Err(AnimError::NoKeys);
+        };
+        let (start, end) = (first.time, last.time);
+        let n = aligned.len();
+        let controls = (0..n)
+            .map(|i| match (i.checked_sub(1), aligned.get(i + 1)) {
+                (Some(p), Some(&next)) => squad_control(aligned[p], aligned[i], next),
+                _ => aligned[i],
+            })
+            .collect();
+        Ok(Self {
+            times: keys.iter().map(|k| k.time).collect(),
+            keys,
+            aligned,
+            controls,
+            extrapolation,
+            start,
+            end,
+        })
+    }
+
+    /// A channel holding `rotation` forever (normalised; identity if it is zero
+    /// or not finite).
+    #[must_use]
+    pub fn constant(rotation: DQuat) -> Self {
+        let norm = rotation.length();
+        let q = if norm.is_finite() && norm > 1e-12 {
+            rotation * (1.0 / norm)
+        } else {
+            DQuat::IDENTITY
+        };
+        Self {
+            keys: vec![RotationKey {
+                time: 0.0,
+                rotation: q,
+                interpolation: RotationInterpolation::Step,
+            }],
+            times: vec![0.0],
+            aligned: vec![q],
+            controls: vec![q],
+            extrapolation: Extrapolation::Clamp,
+            start: 0.0,
+            end: 0.0,
+        }
+    }
+
+    /// The keys, as given.
+    #[must_use]
+    pub fn keys(&self) -> &[RotationKey] {
+        &self.keys
+    }
+
+    /// The key times (s).
+    #[must_use]
+    pub fn key_times(&self) -> &[f64] {
+        &self.times
+    }
+
+    /// Time of the first key (s).
+    #[must_use]
+    pub fn start_time(&self) -> f64 {
+        self.start
+    }
+
+    /// Time of the last key (s).
+    #[must_use]
+    pub fn end_time(&self) -> f64 {
+        self.end
+    }
+
+    /// `end_time - start_time` (s).
+    #[must_use]
+    pub fn duration(&self) -> f64 {
+        self.end - self.start
+    }
+
+    /// What the channel does outside its key range.
+    #[must_use]
+    pub fn extrapolation(&self) -> Extrapolation {
+        self.extrapolation
+    }
+
+    /// The same channel with another extrapolation.
+    #[must_use]
+    pub fn with_extrapolation(mut self, extrapolation: Extrapolation) -> Self {
+        self.extrapolation = extrapolation;
+        self
+    }
+
+    /// Rotation at time `t` (s).
+    #[must_use]
+    pub fn rotation(&self, t: f64) -> DQuat {
+        self.sample(t).rotation
+    }
+
+    /// Rotation and angular velocity at time `t` (s). Never allocates.
+    #[must_use]
+    pub fn sample(&self, t: f64) -> RotationSample {
+        let (t, held) = self.extrapolation.map_time(t, self.start, self.end);
+        let n = self.times.len();
+        let after = self.times.partition_point(|&k| k <= t);
+        // Segment index and its normalised time; the last key ends the last segment.
+        let (i, u) = if after >= n {
+            (n.saturating_sub(2), 1.0)
+        } else {
+            let i = after.saturating_sub(1);
+            let (t0, t1) = (self.times[i], self.times[i + 1]);
+            (i, ((t - t0) / (t1 - t0)).clamp(0.0, 1.0))
+        };
+        let hold = |q: DQuat| RotationSample {
+            rotation: q,
+            angular_velocity: DVec3::ZERO,
+        };
+        let (Some(&q0), Some(&q1), Some(key)) = (
+            self.aligned.get(i),
+            self.aligned.get(i + 1),
+            self.keys.get(i),
+        ) else {
+            return hold(self.aligned.last().copied().unwrap_or(DQuat::IDENTITY));
+        };
+        let rate = 1.0 / (self.times[i + 1] - self.times[i]);
+        let (rotation, angular_velocity) = match key.interpolation {
+            RotationInterpolation::Step if u >= 1.0 => (q1, DVec3::ZERO),
+            RotationInterpolation::Step => (q0, DVec3::ZERO),
+            RotationInterpolation::Slerp => slerp_with_velocity(q0, q1, u, rate),
+            RotationInterpolation::Nlerp => nlerp_with_velocity(q0, q1, u, rate),
+            RotationInterpolation::Squad => {
+                squad_with_velocity(q0, q1, self.controls[i], self.controls[i + 1], u, rate)
+            }
+        };
+        // Exactly the key at the last key (the formulas reach it up to rounding).
+        let rotation = if after >= n { q1 } else { rotation };
+        RotationSample {
+            rotation,
+            angular_velocity: if held { DVec3::ZERO } else { angular_velocity },
+        }
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    fn key(time: f64, rotation: DQuat, interpolation: RotationInterpolation) -> RotationKey {
+        RotationKey {
+            time,
+            rotation,
+            interpolation,
+        }
+    }
+
+    #[test]
+    fn errors_are_typed() {
+        let q = DQuat::IDENTITY;
+        let slerp = RotationInterpolation::Slerp;
+        assert_eq!(
+            RotationChannel::new(vec![], Extrapolation::Clamp),
+            Err(AnimError::NoKeys)
+        );
+        let e = RotationChannel::new(
+            vec![key(1.0, q, slerp), key(1.0, q, slerp)],
+            Extrapolation::Clamp,
+        );
+        assert!(matches!(
+            e,
+            Err(AnimError::KeyTimesNotIncreasing { index: 1, .. })
+        ));
+        let e = RotationChannel::new(vec![key(0.0, q * 2.0, slerp)], Extrapolation::Clamp);
+        assert!(matches!(
+            e,
+            Err(AnimError::NotUnitQuaternion { index: 0, .. })
+        ));
+    }
+
+    #[test]
+    fn step_holds_and_ends_on_the_last_key() {
+        let a = DQuat::from_rotation_z(0.5);
+        let b = DQuat::from_rotation_z(1.5);
+        let step = RotationInterpolation::Step;
+        let c = RotationChannel::new(
+            vec![key(0.0, a, step), key(1.0, b, step)],
+            Extrapolation::Clamp,
+        )
+        .unwrap();
+        let same = |p: DQuat, q: DQuat| (p.dot(q) - 1.0).abs() < 1e-15;
+        assert!(same(c.rotation(0.99), a));
+        assert!(same(c.rotation(1.0), b));
+        assert!(same(c.rotation(7.0), b));
+        assert_eq!(c.sample(0.5).angular_velocity, DVec3::ZERO);
+    }
+
+    #[test]
+    fn cycle_loops() {
+        let slerp = RotationInterpolation::Slerp;
+        let c = RotationChannel::new(
+            vec![
+                key(0.0, DQuat::IDENTITY, slerp),
+                key(1.0, DQuat::from_rotation_y(1.0), slerp),
+                key(2.0, DQuat::IDENTITY, slerp),
+            ],
+            Extrapolation::Cycle,
+        )
+        .unwrap();
+        let a = c.rotation(0.25);
+        let b = c.rotation(4.25);
+        assert!((a.dot(b) - 1.0).abs() < 1e-12);
+        assert!((c.sample(2.5).angular_velocity.y - 1.0).abs() < 1e-9);
+    }
+}
