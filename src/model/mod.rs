@@ -1,0 +1,133 @@
+//! The evaluated model: what a `.kin` script or a Rhai generator produces and what the
+//! exporters, the REPL and the CLI consume. It sits above the kinematics core and animation,
+//! below the language, so exporters never depend on the language.
+//!
+//! Skeletons, poses and animations are addressed by typed indices; names are kept for
+//! files and diagnostics.
+
+use crate::pose::Pose;
+use crate::skeleton::Skeleton;
+
+/// Index of a skeleton in a [`Model`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct SkeletonIndex(pub usize);
+
+/// A named pose of one skeleton.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NamedPose {
+    /// The pose's name in the script.
+    pub name: String,
+    /// The skeleton it poses.
+    pub skeleton: SkeletonIndex,
+    /// Joint coordinates.
+    pub pose: Pose,
+    /// The IK solves that produced the pose (`solve P2 from P1 { ik ... }`), if any.
+    pub solve: Option<SolveSummary>,
+}
+
+/// What an IK solve reported, kept with the pose it produced (CONVENTIONS.md: every solver
+/// returns a report, never only a pose).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolveSummary {
+    /// The solver's name (`dls`, `ccd`, ...).
+    pub method: String,
+    /// Whether every goal was met within its tolerance.
+    pub converged: bool,
+    /// Iterations used.
+    pub iterations: usize,
+    /// Final position error, metres (the largest over the goals).
+    pub position_error: f64,
+    /// Final orientation error, radians (0 without orientation goals).
+    pub orientation_error: f64,
+    /// Why the solver stopped (`tolerance`, `max_iterations`, `stalled`, `unreachable`).
+    pub stop_reason: String,
+}
+
+/// Drift of a pinned effector over its range, with the pin and without it (the numbers that
+/// show the foot-sliding fix).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PinMetric {
+    /// The animation.
+    pub animation: String,
+    /// The pinned effector.
+    pub effector: String,
+    /// The pin's time range, seconds.
+    pub range: [f64; 2],
+    /// Largest distance from the pinned position over the range, metres, with the pin solved.
+    pub drift_max: f64,
+    /// The same with the pin switched off (plain interpolation).
+    pub drift_max_without: f64,
+}
+
+/// The worst error of an IK goal over its range.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GoalMetric {
+    /// The animation.
+    pub animation: String,
+    /// The goal's effector.
+    pub effector: String,
+    /// The goal's time range, seconds.
+    pub range: [f64; 2],
+    /// Largest position error over the range's frames, metres.
+    pub error_max: f64,
+}
+
+/// A sampled animation: one pose per frame at `times` (seconds, strictly increasing), the
+/// baked form that every reader shows the same way (CONVENTIONS.md, Files).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BakedAnimation {
+    /// The animation's name.
+    pub name: String,
+    /// The skeleton it animates.
+    pub skeleton: SkeletonIndex,
+    /// Sampling rate in frames per second.
+    pub fps: f64,
+    /// Frame times in seconds, `t_k = k / fps` and the last key included.
+    pub times: Vec<f64>,
+    /// One pose per frame.
+    pub frames: Vec<Pose>,
+    /// Pin drift per pinned effector (empty without pins).
+    pub pins: Vec<PinMetric>,
+    /// Worst error per IK goal (empty without goals).
+    pub goals: Vec<GoalMetric>,
+}
+
+/// Everything a script defines, evaluated.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Model {
+    /// Skeletons in declaration order.
+    pub skeletons: Vec<Skeleton>,
+    /// Poses in declaration order.
+    pub poses: Vec<NamedPose>,
+    /// Animations, sampled.
+    pub animations: Vec<BakedAnimation>,
+}
+
+impl Model {
+    /// The skeleton at `index`, if any.
+    #[must_use]
+    pub fn skeleton(&self, index: SkeletonIndex) -> Option<&Skeleton> {
+        self.skeletons.get(index.0)
+    }
+
+    /// Looks a skeleton up by name.
+    #[must_use]
+    pub fn find_skeleton(&self, name: &str) -> Option<SkeletonIndex> {
+        self.skeletons
+            .iter()
+            .position(|s| s.name() == name)
+            .map(SkeletonIndex)
+    }
+
+    /// Looks a pose up by name.
+    #[must_use]
+    pub fn find_pose(&self, name: &str) -> Option<&NamedPose> {
+        self.poses.iter().find(|p| p.name == name)
+    }
+
+    /// Looks an animation up by name.
+    #[must_use]
+    pub fn find_animation(&self, name: &str) -> Option<&BakedAnimation> {
+        self.animations.iter().find(|a| a.name == name)
+    }
+}
