@@ -81,4 +81,81 @@ pub enum AnimError {
         /// End (s).
         end: f64,
     },
+    /// A joint handle that does not belong to the clip's skeleton.
+    #[error("joint #{index} is not a joint of skeleton `{skeleton}`")]
+    UnknownJoint {
+        /// The handle's index.
+        index: usize,
+        /// The skeleton's name.
+        skeleton: String,
+    },
+    /// A coordinate index past the joint's coordinate count.
+    #[error("joint `{joint}` ({kind}) has {count} coordinate(s); there is no coordinate {index}")]
+    NoSuchCoordinate {
+        /// The joint's name.
+        joint: String,
+        /// Its kind's keyword.
+        kind: &'static str,
+        /// The index asked for (0-based).
+        index: usize,
+        /// How many it has.
+        count: usize,
+    },
+    /// A rotation key (or a rotation interpolation) for a joint without a quaternion.
+    #[error("joint `{joint}` ({kind}) has no rotation channel: only the root and free joints do")]
+    NoRotationChannel {
+        /// The joint's name.
+        joint: String,
+        /// Its kind's keyword.
+        kind: &'static str,
+    },
+    /// A gimbal mode for a joint that is not a gimbal joint.
+    #[error("joint `{joint}` ({kind}) is not a gimbal joint: only gimbal joints choose Euler or rotation interpolation")]
+    NotGimbal {
+        /// The joint's name.
+        joint: String,
+        /// Its kind's keyword.
+        kind: &'static str,
+    },
+    /// A pose (or a clip) made for another skeleton.
+    #[error(
+        "pose has {coords} coordinates and {rotations} rotations; the skeleton needs \
+         {expected_coords} and {expected_rotations}"
+    )]
+    PoseMismatch {
+        /// Plain coordinates in the pose.
+        coords: usize,
+        /// Quaternions in the pose.
+        rotations: usize,
+        /// Plain coordinates the skeleton needs.
+        expected_coords: usize,
+        /// Quaternions the skeleton needs.
+        expected_rotations: usize,
+    },
+    /// An IK track whose range or blend times are not usable.
+    #[error(
+        "IK track on `{effector}`: range [{start}, {end}] s with blend in {blend_in} s and \
+         out {blend_out} s is invalid (need start <= end, blends >= 0 and \
+         blend_in + blend_out <= end - start)"
+    )]
+    BadIkTrack {
+        /// The effector's name.
+        effector: String,
+        /// Range start (s).
+        start: f64,
+        /// Range end (s).
+        end: f64,
+        /// Blend-in time (s).
+        blend_in: f64,
+        /// Blend-out time (s).
+        blend_out: f64,
+    },
+    /// The frame solver refused a frame's goals (invalid input, not "unreachable").
+    #[error("IK solve at t = {time} s failed: {message}")]
+    Solver {
+        /// The frame's time (s).
+        time: f64,
+        /// The solver's error, rendered.
+        message: String,
+    },
 }

@@ -17,6 +17,10 @@
 //! | `slerp.rs` | quaternion log/exp, [`slerp`], [`nlerp`] with angular velocity |
 //! | `squad.rs` | Shoemake's [`squad`] |
 //! | `rotation_channel.rs` | [`RotationChannel`]: rotation and angular velocity |
+//! | `clip.rs` | [`Clip`] / [`ClipBuilder`]: channels over a skeleton, sampled into a pose |
+//! | `ik_track.rs` | [`IkTrack`]: an IK goal or pin over a time range, with blending |
+//! | `frame_solver.rs` | [`FrameSolver`], the per-frame IK interface; [`PositionDls`] |
+//! | `bake.rs` | [`bake`]: frames at a rate with IK solved per frame, and metrics |
 //!
 //! # Conventions
 //! Time in seconds, f64 throughout. A channel is an immutable runtime object built
@@ -26,10 +30,14 @@
 //! time derivative. Only [`Interpolation::BSpline`] is approximating (it does not
 //! pass through its keys); everything else interpolates.
 
+mod bake;
 mod bezier;
 mod bspline;
+mod clip;
 mod ease;
 mod error;
+mod frame_solver;
+mod ik_track;
 mod key;
 mod rotation_channel;
 mod scalar_channel;
@@ -43,7 +51,14 @@ mod tridiagonal;
 #[cfg(test)]
 mod curve_props;
 
+pub use bake::{
+    BakeMetrics, Baked, GIMBAL_WARNING_TOLERANCE, GimbalWarning, GoalError, PinDrift, SolveStats,
+    bake, bake_plain,
+};
+pub use clip::{Clip, ClipBuilder, GimbalMode};
 pub use ease::CubicBezierEase;
+pub use frame_solver::{FrameGoal, FrameReport, FrameSolver, PositionDls, UnknownGoalPoint};
+pub use ik_track::{IkTarget, IkTrack};
 pub use error::AnimError;
 pub use key::{Handle, Handles, Interpolation, ScalarKey};
 pub use rotation_channel::{RotationChannel, RotationInterpolation, RotationKey, RotationSample};

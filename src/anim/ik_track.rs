@@ -1,0 +1,221 @@
+//! IK along time: a goal on one effector, active over a time range, with blend-in
+//! and blend-out times so nothing pops at the range edges.
+
+use glam::DVec3;
+
+use super::{AnimError, ScalarChannel};
+use crate::skeleton::{PointId, Skeleton};
+
+/// Where an [`IkTrack`] wants its effector, in world space (metres).
+#[derive(Debug, Clone, PartialEq)]
+pub enum IkTarget {
+    /// A fixed world point (metres).
+    Point(DVec3),
+    /// A target moving along its own curve: world x, y, z (metres) as functions of
+    /// the clip's time.
+    Curve {
+        /// World x (m).
+        x: ScalarChannel,
+        /// World y (m).
+        y: ScalarChannel,
+        /// World z (m).
+        z: ScalarChannel,
+    },
+    /// A pin: the effector keeps the world position it has, in the clip's
+    /// interpolated pose (no IK), at the start of the range. The foot-sliding fix.
+    Pin,
+}
+
+/// An IK goal over a time range `[start, end]` (s) of a clip.
+///
+/// # Blending
+/// The track's weight `w(t)` is 0 outside the range, rises from 0 to 1 over
+/// `[start, start + blend_in]` and falls back over `[end - blend_out, end]`
+/// (smoothstep `3s² - 2s³`, C1, so velocities do not jump either). The frame's
+/// goal is the point `lerp(p_anim(t), target(t), w(t))`, where `p_anim` is the
+/// effector's position in the interpolated pose: at `w = 0` the solve leaves the
+/// pose alone, at `w = 1` it reaches for the target. A zero blend time makes that
+/// edge a hard switch.
+///
+/// # Invariants
+/// `start <= end`, both finite; `blend_in, blend_out >= 0` with
+/// `blend_in + blend_out <= end - start`; `weight > 0`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IkTrack {
+    effector: PointId,
+    start: f64,
+    end: f64,
+    blend_in: f64,
+    blend_out: f64,
+    target: IkTarget,
+    weight: f64,
+}
+
+impl IkTrack {
+    /// A goal on `effector` over `[start, end]` (s), without blending, weight 1.
+    ///
+    /// # Errors
+    /// [`AnimError::BadIkTrack`] for a non-finite or reversed range.
+    pub fn new(
+        skeleton: &Skeleton,
+        effector: PointId,
+        start: f64,
+        end: f64,
+        target: IkTarget,
+    ) -> Result<Self, AnimError> {
+        let track = Self {
+            effector,
+            start,
+            end,
+            blend_in: 0.0,
+            blend_out: 0.0,
+            target,
+            weight: 1.0,
+        };
+        track.validate(skeleton)?;
+        Ok(track)
+    }
+
+    /// The same track with blend-in and blend-out times (s).
+    ///
+    /// # Errors
+    /// [`AnimError::BadIkTrack`] if a blend is negative or not finite, or both do
+    /// not fit in the range.
+    pub fn with_blend(
+        mut self,
+        skeleton: &Skeleton,
+        blend_in: f64,
+        blend_out: f64,
+    ) -> Result<Self, AnimError> {
+        self.blend_in = blend_in;
+        self.blend_out = blend_out;
+        self.validate(skeleton)?;
+        Ok(self)
+    }
+
+    /// The same track with a relative weight (> 0; non-positive or non-finite
+    /// weights are ignored) for solvers that trade goals off.
+    #[must_use]
+    pub fn with_weight(mut self, weight: f64) -> Self {
+        if weight.is_finite() && weight > 0.0 {
+            self.weight = weight;
+        }
+        self
+    }
+
+    fn validate(&self, skeleton: &Skeleton) -> Result<(), AnimError> {
+        let (s, e, bi, bo) = (self.start, self.end, self.blend_in, self.blend_out);
+        let ok = s.is_finite()
+            && e.is_finite()
+            && s <= e
+            && bi.is_finite()
+            && bo.is_finite()
+            && bi >= 0.0
+            && bo >= 0.0
+            && bi + bo <= (e - s) * (1.0 + 1e-12);
+        if ok {
+            Ok(())
+        } else {
+            Err(AnimError::BadIkTrack {
+                effector: point_name(skeleton, self.effector),
+                start: s,
+                end: e,
+                blend_in: bi,
+                blend_out: bo,
+            })
+        }
+    }
+
+    /// The effector (a joint origin or an effector point).
+    #[must_use]
+    pub fn effector(&self) -> PointId {
+        self.effector
+    }
+
+    /// The range `[start, end]` (s).
+    #[must_use]
+    pub fn range(&self) -> [f64; 2] {
+        [self.start, self.end]
+    }
+
+    /// Blend-in and blend-out times (s).
+    #[must_use]
+    pub fn blend(&self) -> (f64, f64) {
+        (self.blend_in, self.blend_out)
+    }
+
+    /// The part of the range where the weight is 1: `[start + blend_in, end -
+    /// blend_out]` (s). Metrics are measured there.
+    #[must_use]
+    pub fn full_range(&self) -> [f64; 2] {
+        [self.start + self.blend_in, self.end - self.blend_out]
+    }
+
+    /// The target.
+    #[must_use]
+    pub fn target(&self) -> &IkTarget {
+        &self.target
+    }
+
+    /// Whether the track is a pin.
+    #[must_use]
+    pub fn is_pin(&self) -> bool {
+        matches!(self.target, IkTarget::Pin)
+    }
+
+    /// The relative weight.
+    #[must_use]
+    pub fn weight(&self) -> f64 {
+        self.weight
+    }
+
+    /// Blend weight `w(t)` in `[0, 1]` (see the type's docs).
+    #[must_use]
+    pub fn blend_weight(&self, t: f64) -> f64 {
+        if !(t >= self.start && t <= self.end) {
+            return 0.0;
+        }
+        let smooth = |s: f64| {
+            let s = s.clamp(0.0, 1.0);
+            s * s * (3.0 - 2.0 * s)
+        };
+        let rise = if self.blend_in > 0.0 {
+            smooth((t - self.start) / self.blend_in)
+        } else {
+            1.0
+        };
+        let fall = if self.blend_out > 0.0 {
+            smooth((self.end - t) / self.blend_out)
+        } else {
+            1.0
+        };
+        rise.min(fall)
+    }
+
+    /// The (unblended) target at time `t` (s), world metres; `pin` is the pinned
+    /// position for a pin track.
+    #[must_use]
+    pub fn target_at(&self, t: f64, pin: DVec3) -> DVec3 {
+        match &self.target {
+            IkTarget::Point(p) => *p,
+            IkTarget::Curve { x, y, z } => DVec3::new(x.value(t), y.value(t), z.value(t)),
+            IkTarget::Pin => pin,
+        }
+    }
+}
+
+/// A point's name, or `#index` for a handle outside the skeleton.
+pub(crate) fn point_name(skeleton: &Skeleton, p: PointId) -> String {
+    let known = match p {
+        PointId::Joint(j) => j.index() < skeleton.len(),
+        PointId::Effector(e) => e.index() < skeleton.effectors().len(),
+    };
+    if known {
+        skeleton.point_name(p).to_string()
+    } else {
+        match p {
+            PointId::Joint(j) => format!("joint #{}", j.index()),
+            PointId::Effector(e) => format!("effector #{}", e.index()),
+        }
+    }
+}
