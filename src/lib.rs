@@ -6,12 +6,15 @@
 //!   [`skeleton::Skeleton`] addressed by [`skeleton::JointId`].
 //! - [`pose`]: [`pose::Pose`] and the generalized coordinates `q` with their layout table.
 //! - [`fk`]: forward kinematics into a caller-owned [`fk::WorldTransforms`], Jacobian axes.
+//! - [`anim`]: keyframe curves (scalar and rotation channels), clips over a skeleton,
+//!   IK along time and baking.
 //! - [`rigs`]: ready-made skeletons (a 60-joint humanoid, a 7-DOF arm, hinge chains).
 //! - [`model`]: the evaluated [`model::Model`] (skeletons, poses, animations) that scripts
 //!   and generators produce and exporters consume.
 //! - [`ik`]: inverse kinematics: goals, a compiled [`ik::IkProblem`], solvers (DLS default,
 //!   CCD, Jacobian transpose, pseudo-inverses, FABRIK, analytic two-bone), [`ik::IkReport`].
 //! - `cli`: the `kinema` command line (the binary is a thin wrapper over it).
+pub mod anim;
 pub mod cli;
 pub mod fk;
 pub mod ik;
