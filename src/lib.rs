@@ -1,2 +1,3 @@
 //! Kinema
 pub mod math;
+pub mod lang;

@@ -1,0 +1,84 @@
+//! The `lang` facade: what the CLI, the REPL and tests call.
+//!
+//! Every function runs its work on a thread with a big stack
+//! ([`crate::lang::limits::on_big_stack`]), so no script can overflow the stack.
+
+use std::path::Path;
+
+use crate::lang::ast::File;
+use crate::lang::program::Program;
+use crate::lang::report::{Diagnostic, Diagnostics, source_file};
+use crate::lang::source::{FsLoader, Loader};
+
+/// Width at which [`render_diagnostics`] wraps (the UI tests use it too).
+pub const RENDER_WIDTH: usize = 100;
+
+/// Parses `src` (shown as `name` in diagnostics) into its AST.
+///
+/// # Errors
+/// The syntax (or nesting) diagnostic.
+pub fn parse_source(name: &str, src: &str) -> Result<File, Diagnostics> {
+    crate::lang::limits::on_big_stack(|| {
+        crate::lang::parser::parse(src).map_err(|e| Diagnostics { items: vec![Diagnostic::new(e, source_file(name, src))] })
+    })
+}
+
+/// Checks `src` as if it were the file at `path` (imports resolve relative to it through
+/// `loader`). Returns the checked program and every diagnostic, errors and warnings.
+#[must_use]
+pub fn check_with(path: &Path, src: &str, loader: &dyn Loader) -> (Program, Diagnostics) {
+    crate::lang::limits::on_big_stack(|| crate::lang::check::check_program(path, src, loader))
+}
+
+/// Checks `src` named `name`; imports are read from disk relative to `name`.
+///
+/// # Errors
+/// All diagnostics (warnings included) when there is at least one error.
+pub fn check_source(name: &str, src: &str) -> Result<(Program, Vec<Diagnostic>), Diagnostics> {
+    split(check_with(Path::new(name), src, &FsLoader))
+}
+
+/// Reads and checks the file at `path` and its imports.
+///
+/// # Errors
+/// All diagnostics when there is at least one error; a file that cannot be read is a
+/// `kinema::import` diagnostic.
+pub fn check_file(path: &Path) -> Result<(Program, Vec<Diagnostic>), Diagnostics> {
+    match std::fs::read_to_string(path) {
+        Ok(src) => split(check_with(path, &src, &FsLoader)),
+        Err(e) => Err(unreadable(path, &e)),
+    }
+}
+
+/// A `kinema::import` diagnostic for a main file that cannot be read.
+pub(crate) fn unreadable(path: &Path, e: &std::io::Error) -> Diagnostics {
+    let name = path.display().to_string();
+    let err = crate::lang::LangError::Import {
+        path: name.clone(),
+        reason: e.to_string(),
+        span: crate::lang::ast::Span::new(0, 0).into(),
+    };
+    Diagnostics { items: vec![Diagnostic::new(err, source_file(&name, ""))] }
+}
+
+fn split((program, diags): (Program, Diagnostics)) -> Result<(Program, Vec<Diagnostic>), Diagnostics> {
+    if diags.has_errors() { Err(diags) } else { Ok((program, diags.items)) }
+}
+
+/// Formats `src` canonically (comments kept).
+///
+/// # Errors
+/// The syntax diagnostic when `src` does not parse.
+pub fn format_source(src: &str) -> Result<String, Diagnostics> {
+    crate::lang::limits::on_big_stack(|| match crate::lang::parser::parse(src) {
+        Ok(ast) => Ok(crate::lang::fmt::format_file(&ast, src)),
+        Err(e) => Err(Diagnostics { items: vec![Diagnostic::new(e, source_file("<input>", src))] }),
+    })
+}
+
+/// Renders diagnostics as plain text (no colour) at [`RENDER_WIDTH`] columns, ending
+/// with a summary line such as `2 errors, 1 warning`.
+#[must_use]
+pub fn render_diagnostics(diags: &[Diagnostic]) -> String {
+    crate::lang::report::render(diags, RENDER_WIDTH)
+}

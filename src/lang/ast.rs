@@ -1,0 +1,135 @@
+//! The Kinema abstract syntax tree.
+//!
+//! Every node carries a byte-offset [`Span`] into the source it came from. The tree is
+//! produced by [`crate::lang::parser`] (the pest parse tree never leaves that module) and
+//! consumed by the checker, the formatter and the evaluator. Values are not evaluated here:
+//! a number keeps its unit, a rotation keeps the form it was written in.
+//!
+//! # Invariants
+//! - Expression trees are at most [`crate::lang::limits::MAX_EXPR_DEPTH`] deep and joint
+//!   trees at most [`crate::lang::limits::MAX_JOINT_DEPTH`] deep (the parser enforces it).
+
+use std::fmt;
+
+/// A half-open byte range `start..end` in one source file.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct Span {
+    /// First byte of the node.
+    pub start: usize,
+    /// One past the last byte of the node.
+    pub end: usize,
+}
+
+impl Span {
+    /// A span from `start` to `end` (bytes).
+    #[must_use]
+    pub const fn new(start: usize, end: usize) -> Self {
+        Self { start, end }
+    }
+
+    /// Length in bytes.
+    #[must_use]
+    pub const fn len(self) -> usize {
+        self.end.saturating_sub(self.start)
+    }
+
+    /// True when the span covers no bytes.
+    #[must_use]
+    pub const fn is_empty(self) -> bool {
+        self.len() == 0
+    }
+
+    /// The smallest span covering both.
+    #[must_use]
+    pub fn join(self, other: Span) -> Span {
+        Span::new(self.start.min(other.start), self.end.max(other.end))
+    }
+}
+
+impl fmt::Debug for Span {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        // The `@a..b` shape lets tests strip spans from Debug output.
+        write!(f, "@{}..{}", self.start, self.end)
+    }
+}
+
+impl From<Span> for miette::SourceSpan {
+    fn from(s: Span) -> Self {
+        miette::SourceSpan::new(s.start.into(), s.len())
+    }
+}
+
+/// A name as written, with its span.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ident {
+    /// The name.
+    pub name: String,
+    /// Where it is written.
+    pub span: Span,
+}
+
+/// One parsed `.kin` file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct File {
+    /// Top-level items in source order.
+    pub items: Vec<Item>,
+    /// The whole file.
+    pub span: Span,
+}
+
+/// A top-level item.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Item {
+    /// `import "other.kin"`.
+    Import(Import),
+    /// `let NAME = EXPR`.
+    Let(Let),
+    /// `skeleton NAME { root ... }`.
+    Skeleton(Skeleton),
+    /// `pose NAME on SKELETON [from rest|from POSE] { ... }`.
+    Pose(Pose),
+    /// `solve NAME from POSE [on SKELETON] [using M(..)] { ik ... }`.
+    Solve(Solve),
+    /// `animation NAME on SKELETON { ... }`.
+    Animation(Animation),
+}
+
+impl Item {
+    /// The span of the whole item.
+    #[must_use]
+    pub fn span(&self) -> Span {
+        match self {
+            Item::Import(i) => i.span,
+            Item::Let(i) => i.span,
+            Item::Skeleton(i) => i.span,
+            Item::Pose(i) => i.span,
+            Item::Solve(i) => i.span,
+            Item::Animation(i) => i.span,
+        }
+    }
+}
+
+/// `import "path"`: the path is relative to the importing file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Import {
+    /// The path as written (without quotes).
+    pub path: String,
+    /// Span of the string literal.
+    pub path_span: Span,
+    /// Span of the item.
+    pub span: Span,
+}
+
+/// `let NAME = EXPR`: a named constant, visible in the rest of the file and in importers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Let {
+    /// The constant's name.
+    pub name: Ident,
+    /// Its value.
+    pub value: Expr,
+    /// Span of the item.
+    pub span: Span,
+}
+
+pub use crate::lang::ast_expr::{Axis, BinOp, Expr, ExprKind, RotOrder, Unit};
+pub use crate::lang::ast_items::*;

@@ -1,0 +1,428 @@
+//! Skeletons, poses, IK solves and animations in the Kinema AST.
+
+use crate::lang::ast::{Ident, Span};
+use crate::lang::ast_expr::{Axis, Expr, RotOrder};
+
+/// `skeleton NAME { root ... }`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Skeleton {
+    /// The skeleton's name.
+    pub name: Ident,
+    /// Its root joint (6 DOF: position, then orientation).
+    pub root: Joint,
+    /// Span of the item.
+    pub span: Span,
+}
+
+/// A root, joint or effector declaration, with its children.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Joint {
+    /// Its name, unique in the skeleton.
+    pub name: Ident,
+    /// Root, a moving joint, or an effector point.
+    pub kind: JointKind,
+    /// `at (x, y, z)`: offset from the parent, in the parent's frame (metres).
+    pub offset: Option<Expr>,
+    /// `rest ROT`: rest orientation relative to the parent.
+    pub rest: Option<Expr>,
+    /// `limits(...)`: per-coordinate ranges, or swing/twist for a free joint.
+    pub limits: Option<Limits>,
+    /// Child joints and effectors in declaration order.
+    pub children: Vec<Joint>,
+    /// Whether a `{ }` body was written (kept so formatting round-trips).
+    pub has_body: bool,
+    /// Span of the declaration including its body.
+    pub span: Span,
+}
+
+/// What a declaration in a skeleton is.
+#[derive(Clone, Debug, PartialEq)]
+pub enum JointKind {
+    /// `root NAME`: 6 DOF.
+    Root,
+    /// `joint NAME: TYPE`.
+    Joint(JointType),
+    /// `effector NAME`: a point fixed to its parent, no DOF.
+    Effector,
+}
+
+/// A joint type with its parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointType {
+    /// The type.
+    pub kind: JointTypeKind,
+    /// Span of the type, e.g. `hinge(x)`.
+    pub span: Span,
+}
+
+/// The joint types of CONVENTIONS.md.
+#[derive(Clone, Debug, PartialEq)]
+pub enum JointTypeKind {
+    /// `translational(a1[, a2[, a3]])`: 1-3 slide axes (metres).
+    Translational(Vec<Axis>),
+    /// `hinge(axis)`: one angle.
+    Hinge(Axis),
+    /// `universal(a1, a2)`: `R(a1, q1) * R(a2, q2)`.
+    Universal(Axis, Axis),
+    /// `gimbal(ORDER)`: three Euler angles.
+    Gimbal(RotOrder, Span),
+    /// `free`: a ball joint, a unit quaternion.
+    Free,
+}
+
+impl JointTypeKind {
+    /// The type's keyword.
+    #[must_use]
+    pub const fn keyword(&self) -> &'static str {
+        match self {
+            JointTypeKind::Translational(_) => "translational",
+            JointTypeKind::Hinge(_) => "hinge",
+            JointTypeKind::Universal(..) => "universal",
+            JointTypeKind::Gimbal(..) => "gimbal",
+            JointTypeKind::Free => "free",
+        }
+    }
+}
+
+/// `limits(...)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Limits {
+    /// The entries in order.
+    pub items: Vec<LimitItem>,
+    /// Span of `limits(...)`.
+    pub span: Span,
+}
+
+/// One entry of `limits(...)`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LimitItem {
+    /// `lo..hi` for the next coordinate.
+    Range(Range),
+    /// `swing: ANGLE`: cone half-angle of a free joint.
+    Swing(Expr, Span),
+    /// `twist: lo..hi`: twist range of a free joint.
+    Twist(Range, Span),
+}
+
+/// `lo..hi`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Range {
+    /// Lower end.
+    pub lo: Expr,
+    /// Upper end.
+    pub hi: Expr,
+    /// Span of the range.
+    pub span: Span,
+}
+
+/// `pose NAME on SKELETON [from rest|from POSE] { assignments }`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pose {
+    /// The pose's name.
+    pub name: Ident,
+    /// The skeleton it poses.
+    pub skeleton: Ident,
+    /// What unassigned joints take (`None` = rest, written as nothing).
+    pub base: Option<PoseBase>,
+    /// `joint = value` lines.
+    pub body: PoseBody,
+    /// Span of the item.
+    pub span: Span,
+}
+
+/// `from rest` or `from POSE`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PoseBase {
+    /// `from rest`.
+    Rest(Span),
+    /// `from OTHER`.
+    Pose(Ident),
+}
+
+/// `{ joint = value ... }`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PoseBody {
+    /// The assignments in order.
+    pub assignments: Vec<Assignment>,
+    /// Span of the braces.
+    pub span: Span,
+}
+
+/// `joint = value` or `root.position = (..)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Assignment {
+    /// The joint.
+    pub joint: Ident,
+    /// `.position` / `.orientation` for a root.
+    pub field: Option<Ident>,
+    /// The value.
+    pub value: Expr,
+    /// Span of the line.
+    pub span: Span,
+}
+
+/// `solve NAME from POSE [on SKELETON] [using M(..)] { ik ... }`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Solve {
+    /// The resulting pose's name.
+    pub name: Ident,
+    /// The start pose.
+    pub from: Ident,
+    /// Optional skeleton (must match the start pose's).
+    pub skeleton: Option<Ident>,
+    /// Default solver for the goals.
+    pub using: Option<Using>,
+    /// The goals, solved together.
+    pub goals: Vec<Goal>,
+    /// Span of the item.
+    pub span: Span,
+}
+
+/// `ik EFFECTOR -> TARGET [options]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Goal {
+    /// The effector or joint that should reach the target.
+    pub effector: Ident,
+    /// The target position.
+    pub target: Target,
+    /// Options in the order written.
+    pub options: Vec<GoalOption>,
+    /// Span of the goal.
+    pub span: Span,
+}
+
+/// A target position: fixed, or a path over time (animations only).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Target {
+    /// A position in world space (metres).
+    Point(Expr),
+    /// `path [MODE] { t: (x, y, z) ... }`.
+    Path(Path),
+}
+
+/// `path [MODE] { t: (x,y,z), ... }`: a moving target.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Path {
+    /// Interpolation between the path keys (default linear).
+    pub mode: Option<(InterpMode, Span)>,
+    /// `(time, position)` keys.
+    pub keys: Vec<(Expr, Expr)>,
+    /// Span of the path.
+    pub span: Span,
+}
+
+/// An option on an IK goal.
+#[derive(Clone, Debug, PartialEq)]
+pub enum GoalOption {
+    /// `orient ROT`: target orientation in world space.
+    Orient(Expr, Span),
+    /// `weight W`: relative weight (>= 0).
+    Weight(Expr, Span),
+    /// `tolerance T`: position tolerance (metres).
+    Tolerance(Expr, Span),
+    /// `chain JOINT`: only joints from JOINT down to the effector move.
+    Chain(Ident, Span),
+    /// `using METHOD(params)`.
+    Using(Using),
+}
+
+impl GoalOption {
+    /// The option's keyword.
+    #[must_use]
+    pub const fn keyword(&self) -> &'static str {
+        match self {
+            GoalOption::Orient(..) => "orient",
+            GoalOption::Weight(..) => "weight",
+            GoalOption::Tolerance(..) => "tolerance",
+            GoalOption::Chain(..) => "chain",
+            GoalOption::Using(_) => "using",
+        }
+    }
+
+    /// Span of the option.
+    #[must_use]
+    pub fn span(&self) -> Span {
+        match self {
+            GoalOption::Orient(_, s)
+            | GoalOption::Weight(_, s)
+            | GoalOption::Tolerance(_, s)
+            | GoalOption::Chain(_, s) => *s,
+            GoalOption::Using(u) => u.span,
+        }
+    }
+}
+
+/// `using METHOD(name: value, ...)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Using {
+    /// The solver: `dls`, `ccd`, `fabrik`, ...
+    pub method: Ident,
+    /// Named parameters.
+    pub params: Vec<(Ident, Expr)>,
+    /// Whether parentheses were written.
+    pub has_parens: bool,
+    /// Span of the clause.
+    pub span: Span,
+}
+
+/// `animation NAME on SKELETON { ... }`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Animation {
+    /// The animation's name.
+    pub name: Ident,
+    /// The skeleton it animates.
+    pub skeleton: Ident,
+    /// Statements in order.
+    pub stmts: Vec<AnimStmt>,
+    /// Span of the item.
+    pub span: Span,
+}
+
+/// A statement in an animation body.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AnimStmt {
+    /// `fps N`: sampling rate (frames per second), also the rate of `f` times.
+    Fps(Expr, Span),
+    /// `loop`: cycle outside the key range.
+    Loop(Span),
+    /// `clamp`: hold the end values outside the key range (the default).
+    Clamp(Span),
+    /// `interpolate JOINT|* MODE`.
+    Interpolate {
+        /// The joint, or `None` for `*` (every joint).
+        joint: Option<Ident>,
+        /// The interpolant.
+        mode: InterpMode,
+        /// Span of the mode name.
+        mode_span: Span,
+        /// Span of the statement.
+        span: Span,
+    },
+    /// A keyframe.
+    Key(Key),
+    /// `ik EFF -> TARGET [options] during t0..t1 [blend T]`.
+    Ik {
+        /// The goal.
+        goal: Goal,
+        /// When it is active.
+        during: Range,
+        /// Blend-in/out time.
+        blend: Option<Expr>,
+        /// Span of the statement.
+        span: Span,
+    },
+    /// `pin EFF during t0..t1 [blend T]`.
+    Pin {
+        /// The effector that keeps its world position.
+        effector: Ident,
+        /// When it is active.
+        during: Range,
+        /// Blend-in/out time.
+        blend: Option<Expr>,
+        /// Span of the statement.
+        span: Span,
+    },
+}
+
+/// `TIME: POSE` or `TIME: { partial pose }` with options.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Key {
+    /// Key time.
+    pub time: Expr,
+    /// What is keyed.
+    pub value: KeyValue,
+    /// `ease ...` for the segment arriving at this key.
+    pub ease: Option<(Easing, Span)>,
+    /// `interpolate MODE` for the segment arriving at this key.
+    pub interp: Option<(InterpMode, Span)>,
+    /// Span of the key.
+    pub span: Span,
+}
+
+/// The value of a key.
+#[derive(Clone, Debug, PartialEq)]
+pub enum KeyValue {
+    /// A named pose: keys every joint.
+    Pose(Ident),
+    /// `{ joint = value ... }`: keys only the listed joints.
+    Partial(PoseBody),
+}
+
+/// Easing of a segment.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Easing {
+    /// `in`: CSS ease-in `cubic-bezier(0.42, 0, 1, 1)`.
+    In,
+    /// `out`: CSS ease-out `cubic-bezier(0, 0, 0.58, 1)`.
+    Out,
+    /// `in-out`: CSS ease-in-out `cubic-bezier(0.42, 0, 0.58, 1)`.
+    InOut,
+    /// `cubic-bezier(x1, y1, x2, y2)` as in CSS.
+    CubicBezier(Box<[Expr; 4]>),
+}
+
+/// An interpolant for a channel or a segment.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum InterpMode {
+    /// Hold the previous key's value.
+    Step,
+    /// Linear in the coordinates.
+    Linear,
+    /// Cubic Bezier with automatic handles.
+    Bezier,
+    /// Catmull-Rom (interpolating, C1).
+    CatmullRom,
+    /// Uniform cubic B-spline (approximating: does not pass through its keys).
+    BSpline,
+    /// Quaternion slerp, shortest arc.
+    Slerp,
+    /// Normalised linear quaternion interpolation.
+    Nlerp,
+    /// Spherical quadrangle (smooth quaternion spline).
+    Squad,
+    /// Per-angle Euler curves of a gimbal joint.
+    Euler,
+}
+
+impl InterpMode {
+    /// Every mode, in the grammar's order.
+    pub const ALL: [InterpMode; 9] = [
+        InterpMode::Step,
+        InterpMode::Linear,
+        InterpMode::Bezier,
+        InterpMode::CatmullRom,
+        InterpMode::BSpline,
+        InterpMode::Slerp,
+        InterpMode::Nlerp,
+        InterpMode::Squad,
+        InterpMode::Euler,
+    ];
+
+    /// The mode's name as written.
+    #[must_use]
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            InterpMode::Step => "step",
+            InterpMode::Linear => "linear",
+            InterpMode::Bezier => "bezier",
+            InterpMode::CatmullRom => "catmull-rom",
+            InterpMode::BSpline => "bspline",
+            InterpMode::Slerp => "slerp",
+            InterpMode::Nlerp => "nlerp",
+            InterpMode::Squad => "squad",
+            InterpMode::Euler => "euler",
+        }
+    }
+
+    /// Parses a mode name.
+    #[must_use]
+    pub fn parse(s: &str) -> Option<InterpMode> {
+        InterpMode::ALL.into_iter().find(|m| m.as_str() == s)
+    }
+
+    /// True for the quaternion-only interpolants.
+    #[must_use]
+    pub const fn is_rotational(self) -> bool {
+        matches!(self, InterpMode::Slerp | InterpMode::Nlerp | InterpMode::Squad)
+    }
+}

@@ -1,0 +1,192 @@
+//! The checker's driver: files and imports, namespaces, and the order of the passes.
+//!
+//! Items are checked in source order: a name must be declared before it is used, and an
+//! `import` makes everything its file declares visible from that point on. Every
+//! diagnostic of every file is collected; nothing stops at the first error.
+
+use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
+
+use crate::lang::ast::{Ident, Item, Span};
+use crate::lang::check_expr::{Env, Sink, eval};
+use crate::lang::diag::LangError;
+use crate::lang::program::{Origin, Program};
+use crate::lang::report::{Diagnostic, Diagnostics, source_file};
+use crate::lang::source::{Loader, normalize, resolve};
+use crate::lang::suggest::did_you_mean;
+use crate::lang::value::Value;
+
+/// Longest name file formats keep unchanged (CONVENTIONS.md).
+pub(crate) const MAX_NAME_BYTES: usize = 63;
+
+/// Checker state shared by all files of one run.
+pub(crate) struct Checker<'l> {
+    pub(crate) loader: &'l dyn Loader,
+    pub(crate) program: Program,
+    pub(crate) diags: Vec<Diagnostic>,
+    pub(crate) lets: HashMap<String, Value>,
+    pub(crate) let_origin: HashMap<String, Origin>,
+    pub(crate) skeleton_names: HashMap<String, usize>,
+    pub(crate) pose_names: HashMap<String, usize>,
+    pub(crate) anim_names: HashMap<String, usize>,
+    loading: Vec<PathBuf>,
+    loaded: HashSet<PathBuf>,
+}
+
+/// Checks `src` (named `path`, which anchors relative imports) and every file it
+/// imports through `loader`.
+pub(crate) fn check_program(path: &Path, src: &str, loader: &dyn Loader) -> (Program, Diagnostics) {
+    let mut c = Checker {
+        loader,
+        program: Program::default(),
+        diags: Vec::new(),
+        lets: HashMap::new(),
+        let_origin: HashMap::new(),
+        skeleton_names: HashMap::new(),
+        pose_names: HashMap::new(),
+        anim_names: HashMap::new(),
+        loading: Vec::new(),
+        loaded: HashSet::new(),
+    };
+    let key = normalize(path);
+    c.loaded.insert(key.clone());
+    c.file(&key, src);
+    let diags = Diagnostics { items: std::mem::take(&mut c.diags) };
+    (c.program, diags)
+}
+
+impl Checker<'_> {
+    /// Parses and checks one file; its diagnostics are appended in source order.
+    fn file(&mut self, path: &Path, src: &str) {
+        let file = self.program.files.len();
+        let sf = source_file(&path.display().to_string(), src);
+        self.program.files.push(sf.clone());
+        let mut sink = Sink::default();
+        match crate::lang::parser::parse(src) {
+            Err(e) => sink.errors.push(e),
+            Ok(ast) => {
+                self.loading.push(path.to_path_buf());
+                for item in &ast.items {
+                    self.item(item, file, path, &mut sink);
+                }
+                self.loading.pop();
+            }
+        }
+        sink.errors.sort_by_key(LangError::offset);
+        // Imported files' diagnostics were appended while checking; keep this file's
+        // after them only when the import came first: insert in one batch here.
+        self.diags.extend(sink.errors.into_iter().map(|e| Diagnostic::new(e, sf.clone())));
+    }
+
+    fn item(&mut self, item: &Item, file: usize, path: &Path, sink: &mut Sink) {
+        match item {
+            Item::Import(i) => self.import(&i.path, i.path_span, path, sink),
+            Item::Let(l) => {
+                if self.name_ok(&l.name, "constant", sink) {
+                    let env = Env { lets: &self.lets, fps: None };
+                    let v = eval(&l.value, &env, sink);
+                    let origin = Origin { file, span: l.name.span };
+                    if let Some(first) = self.let_origin.get(&l.name.name) {
+                        sink.errors.push(dup("constant", &l.name, *first, file));
+                    } else if let Ok(v) = v {
+                        self.lets.insert(l.name.name.clone(), v);
+                        self.let_origin.insert(l.name.name.clone(), origin);
+                    }
+                }
+            }
+            Item::Skeleton(s) => self.skeleton(s, file, sink),
+            Item::Pose(p) => self.pose(p, file, sink),
+            Item::Solve(s) => self.solve(s, file, sink),
+            Item::Animation(a) => self.animation(a, file, sink),
+        }
+    }
+
+    fn import(&mut self, rel: &str, span: Span, from: &Path, sink: &mut Sink) {
+        let target = resolve(from, rel);
+        if let Some(pos) = self.loading.iter().position(|p| *p == target) {
+            let mut chain: Vec<String> = self.loading[pos..].iter().map(|p| p.display().to_string()).collect();
+            chain.push(target.display().to_string());
+            sink.errors.push(LangError::ImportCycle { chain: chain.join(" -> "), span: span.into() });
+            return;
+        }
+        if !self.loaded.insert(target.clone()) {
+            return; // Already imported (a diamond): its names are visible.
+        }
+        match self.loader.load(&target) {
+            Ok(text) => self.file(&target, &text),
+            Err(e) => sink.errors.push(LangError::Import {
+                path: rel.to_owned(),
+                reason: e.to_string(),
+                span: span.into(),
+            }),
+        }
+    }
+
+    /// Checks a declared name's length; false when it is unusable.
+    pub(crate) fn name_ok(&self, id: &Ident, _kind: &str, sink: &mut Sink) -> bool {
+        if id.name.len() > MAX_NAME_BYTES {
+            sink.errors.push(LangError::Name { name: id.name.clone(), len: id.name.len(), span: id.span.into() });
+            return false;
+        }
+        true
+    }
+
+    /// Resolves a skeleton name.
+    pub(crate) fn find_skeleton(&self, id: &Ident, sink: &mut Sink) -> Option<usize> {
+        if let Some(&i) = self.skeleton_names.get(&id.name) {
+            return Some(i);
+        }
+        let mut names: Vec<&str> = self.skeleton_names.keys().map(String::as_str).collect();
+        names.sort_unstable();
+        sink.errors.push(LangError::UnknownSkeleton {
+            name: id.name.clone(),
+            span: id.span.into(),
+            help: did_you_mean(&id.name, names),
+        });
+        None
+    }
+
+    /// Resolves a pose name (poses and solves share a namespace).
+    pub(crate) fn find_pose(&self, id: &Ident, sink: &mut Sink) -> Option<usize> {
+        if let Some(&i) = self.pose_names.get(&id.name) {
+            return Some(i);
+        }
+        let mut names: Vec<&str> = self.pose_names.keys().map(String::as_str).collect();
+        names.sort_unstable();
+        sink.errors.push(LangError::UnknownPose {
+            name: id.name.clone(),
+            span: id.span.into(),
+            help: did_you_mean(&id.name, names),
+        });
+        None
+    }
+
+    /// A `kinema::duplicate_name` when `id` is taken in `names`; registers it otherwise.
+    pub(crate) fn claim(
+        names: &HashMap<String, usize>,
+        origins: impl Fn(usize) -> Origin,
+        kind: &'static str,
+        id: &Ident,
+        file: usize,
+        sink: &mut Sink,
+    ) -> bool {
+        match names.get(&id.name) {
+            Some(&i) => {
+                sink.errors.push(dup(kind, id, origins(i), file));
+                false
+            }
+            None => true,
+        }
+    }
+}
+
+/// A duplicate-name diagnostic; the first declaration is labelled when it is in the
+/// same file.
+pub(crate) fn dup(kind: &'static str, id: &Ident, first: Origin, file: usize) -> LangError {
+    LangError::DuplicateName {
+        kind,
+        name: id.name.clone(),
+        span: id.span.into(),
+        first: (first.file == file).then(|| first.span.into()),
+    }
+}

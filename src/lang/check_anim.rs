@@ -1,0 +1,273 @@
+//! Checking `animation` items: keys in strictly increasing time, easing, interpolation
+//! choices that fit the joint, IK and pin goals over time ranges.
+
+use std::collections::HashMap;
+
+use crate::lang::ast::{AnimStmt, Animation, Easing, InterpMode, KeyValue, Path, Range, Span};
+use crate::lang::check::Checker;
+use crate::lang::check_expr::{Env, Poison, Sink, V, scalar, time, vec3};
+use crate::lang::check_pose::{body, find_joint, goal, positive, using};
+use crate::lang::diag::LangError;
+use crate::lang::program::{AnimationDef, IkTrackDef, JointKindDef, KeyDef, KeyValueDef, Origin, PinDef, SkeletonDef, TargetDef};
+use crate::lang::value::fmt_num;
+
+impl Checker<'_> {
+    pub(crate) fn animation(&mut self, a: &Animation, file: usize, sink: &mut Sink) {
+        let name_ok = self.name_ok(&a.name, "animation", sink);
+        let program = &self.program;
+        let fresh = Checker::claim(&self.anim_names, |i| program.animations[i].origin, "animation", &a.name, file, sink);
+        let Some(si) = self.find_skeleton(&a.skeleton, sink) else {
+            // Still check the expressions we can, without the skeleton.
+            return;
+        };
+        let mut def = AnimationDef {
+            name: a.name.name.clone(),
+            skeleton: si,
+            fps: None,
+            looping: false,
+            keys: Vec::new(),
+            default_interp: None,
+            interp: Vec::new(),
+            ik: Vec::new(),
+            pins: Vec::new(),
+            origin: Origin { file, span: a.name.span },
+        };
+        let mut seen: HashMap<String, Span> = HashMap::new();
+        let mut once = |key: String, span: Span, sink: &mut Sink| -> bool {
+            if let Some(first) = seen.get(&key) {
+                sink.errors.push(LangError::DuplicateOption { option: key, span: span.into(), first: (*first).into() });
+                return false;
+            }
+            seen.insert(key, span);
+            true
+        };
+        let mut prev_key: Option<(f64, Span)> = None;
+        for st in &a.stmts {
+            let env = Env { lets: &self.lets, fps: def.fps };
+            let sk = &self.program.skeletons[si];
+            match st {
+                AnimStmt::Fps(e, span) => {
+                    if once("fps".to_owned(), *span, sink) {
+                        def.fps = positive(scalar(e, &env, sink), "`fps`", e.span, sink).ok();
+                    }
+                }
+                AnimStmt::Loop(span) | AnimStmt::Clamp(span) => {
+                    if once("loop/clamp".to_owned(), *span, sink) {
+                        def.looping = matches!(st, AnimStmt::Loop(_));
+                    }
+                }
+                AnimStmt::Interpolate { joint, mode, mode_span, span } => match joint {
+                    None => {
+                        if once("interpolate *".to_owned(), *span, sink) {
+                            def.default_interp = Some(*mode);
+                        }
+                    }
+                    Some(id) => {
+                        let Ok(j) = find_joint(sk, id, sink) else { continue };
+                        if !once(format!("interpolate {}", id.name), *span, sink) {
+                            continue;
+                        }
+                        if interp_fits(sk, j, *mode, *mode_span, sink).is_ok() {
+                            def.interp.push((j, *mode));
+                        }
+                    }
+                },
+                AnimStmt::Key(k) => {
+                    let t = time(&k.time, &env, sink);
+                    let value = match &k.value {
+                        KeyValue::Pose(id) => self
+                            .find_pose(id, sink)
+                            .filter(|&p| self.same_skeleton(p, Some(si), id, sink))
+                            .map(KeyValueDef::Pose),
+                        KeyValue::Partial(b) => Some(KeyValueDef::Partial(body(sk, b, file, &env, sink))),
+                    };
+                    let ease = k.ease.as_ref().and_then(|(e, s)| easing(e, *s, &env, sink).ok());
+                    let Ok(t) = t else { continue };
+                    if let Some((pt, ps)) = prev_key {
+                        if t <= pt {
+                            sink.errors.push(LangError::TimeOrder {
+                                time: round(t),
+                                prev: round(pt),
+                                span: k.time.span.into(),
+                                prev_span: ps.into(),
+                            });
+                        }
+                    }
+                    prev_key = Some((t, k.time.span));
+                    if let Some(value) = value {
+                        def.keys.push(KeyDef {
+                            time: t,
+                            value,
+                            ease,
+                            interp: k.interp.map(|(m, _)| m),
+                            origin: Origin { file, span: k.span },
+                        });
+                    }
+                }
+                AnimStmt::Ik { goal: g, during, blend, .. } => {
+                    let r = goal(sk, g, file, &env, sink);
+                    let range = time_range(during, &env, sink);
+                    let blend = blend_time(blend.as_ref(), range, &env, sink);
+                    if let (Ok((goal, m)), Ok(range), Ok(blend)) = (r, range, blend) {
+                        def.ik.push(IkTrackDef { goal, method: m.map(|m| m.0), range, blend });
+                    }
+                }
+                AnimStmt::Pin { effector, during, blend, span } => {
+                    let j = find_joint(sk, effector, sink);
+                    let range = time_range(during, &env, sink);
+                    let blend = blend_time(blend.as_ref(), range, &env, sink);
+                    if let (Ok(effector), Ok(range), Ok(blend)) = (j, range, blend) {
+                        def.pins.push(PinDef { effector, range, blend, origin: Origin { file, span: *span } });
+                    }
+                }
+            }
+        }
+        if !a.stmts.iter().any(|s| matches!(s, AnimStmt::Key(_))) {
+            sink.errors.push(LangError::NoKeys { name: a.name.name.clone(), span: a.name.span.into() });
+        }
+        if name_ok && fresh {
+            self.anim_names.insert(a.name.name.clone(), self.program.animations.len());
+        }
+        self.program.animations.push(def);
+    }
+}
+
+/// Rounds a time for messages (microseconds).
+fn round(t: f64) -> f64 {
+    (t * 1e6).round() / 1e6
+}
+
+/// Whether `mode` can interpolate joint `j`.
+fn interp_fits(sk: &SkeletonDef, j: usize, mode: InterpMode, span: Span, sink: &mut Sink) -> V<()> {
+    let Some(jd) = sk.joints.get(j) else { return Err(Poison) };
+    let kind = &jd.kind;
+    let rotational = matches!(kind, JointKindDef::Free | JointKindDef::Gimbal(_) | JointKindDef::Root);
+    let (ok, help) = match (mode, kind) {
+        (_, JointKindDef::Effector) => (false, "an effector has no channels to interpolate".to_owned()),
+        (InterpMode::Euler, JointKindDef::Gimbal(_)) => (true, String::new()),
+        (InterpMode::Euler, _) => (false, "`euler` interpolates the three angles of a gimbal joint".to_owned()),
+        (m, _) if m.is_rotational() && !rotational => (
+            false,
+            format!(
+                "`{}` interpolates rotations (free, gimbal and root joints); a {} joint's coordinates take step, linear, bezier, catmull-rom or bspline",
+                m.as_str(),
+                kind.name()
+            ),
+        ),
+        (m, JointKindDef::Free) if !m.is_rotational() && m != InterpMode::Step => (
+            false,
+            "a free joint's rotation takes slerp, nlerp, squad or step".to_owned(),
+        ),
+        _ => (true, String::new()),
+    };
+    if ok {
+        return Ok(());
+    }
+    sink.push(LangError::Interpolation {
+        message: format!("`{}` cannot interpolate {} joint `{}`", mode.as_str(), kind.name(), jd.name),
+        span: span.into(),
+        help: Some(help),
+    })
+}
+
+fn easing(e: &Easing, span: Span, env: &Env<'_>, sink: &mut Sink) -> V<[f64; 4]> {
+    Ok(match e {
+        Easing::In => [0.42, 0.0, 1.0, 1.0],
+        Easing::Out => [0.0, 0.0, 0.58, 1.0],
+        Easing::InOut => [0.42, 0.0, 0.58, 1.0],
+        Easing::CubicBezier(args) => {
+            let mut out = [0.0; 4];
+            let mut bad = false;
+            for (i, (slot, a)) in out.iter_mut().zip(args.iter()).enumerate() {
+                match scalar(a, env, sink) {
+                    Ok(v) if (i == 0 || i == 2) && !(0.0..=1.0).contains(&v) => {
+                        bad = true;
+                        sink.errors.push(LangError::Value {
+                            message: format!("cubic-bezier x{} must be within 0..1, found {}", i / 2 + 1, fmt_num(v)),
+                            label: "outside 0..1".to_owned(),
+                            span: a.span.into(),
+                            help: Some("as in CSS, the x coordinates of the handles are times within the segment".to_owned()),
+                        });
+                    }
+                    Ok(v) => *slot = v,
+                    Err(Poison) => bad = true,
+                }
+            }
+            let _ = span;
+            if bad {
+                return Err(Poison);
+            }
+            out
+        }
+    })
+}
+
+fn time_range(r: &Range, env: &Env<'_>, sink: &mut Sink) -> V<(f64, f64)> {
+    let a = time(&r.lo, env, sink);
+    let b = time(&r.hi, env, sink);
+    let (a, b) = (a?, b?);
+    if b <= a {
+        return sink.push(LangError::Range {
+            message: format!("time range {} s..{} s is empty", fmt_num(a), fmt_num(b)),
+            span: r.span.into(),
+        });
+    }
+    Ok((a, b))
+}
+
+fn blend_time(e: Option<&crate::lang::ast::Expr>, range: V<(f64, f64)>, env: &Env<'_>, sink: &mut Sink) -> V<f64> {
+    let Some(e) = e else { return Ok(0.0) };
+    let b = time(e, env, sink)?;
+    let half = range.map(|(a, z)| (z - a) / 2.0).unwrap_or(f64::INFINITY);
+    if b < 0.0 || b > half + 1e-12 {
+        return sink.push(LangError::Value {
+            message: format!("blend {} s must be within 0 s..{} s (half the range)", fmt_num(b), fmt_num(half)),
+            label: "blend time".to_owned(),
+            span: e.span.into(),
+            help: Some("the goal blends in over the blend time and out over the same time".to_owned()),
+        });
+    }
+    Ok(b)
+}
+
+/// Checks a moving target `path { t: (x, y, z) ... }`.
+pub(crate) fn path(p: &Path, env: &Env<'_>, sink: &mut Sink) -> V<TargetDef> {
+    let mut keys = Vec::with_capacity(p.keys.len());
+    let mut prev: Option<(f64, Span)> = None;
+    let mut bad = false;
+    for (t, v) in &p.keys {
+        let tv = time(t, env, sink);
+        let pv = vec3(v, "a path point takes", env, sink);
+        match (tv, pv) {
+            (Ok(tv), Ok(pv)) => {
+                if let Some((pt, ps)) = prev {
+                    if tv <= pt {
+                        bad = true;
+                        sink.errors.push(LangError::TimeOrder {
+                            time: round(tv),
+                            prev: round(pt),
+                            span: t.span.into(),
+                            prev_span: ps.into(),
+                        });
+                    }
+                }
+                prev = Some((tv, t.span));
+                keys.push((tv, pv));
+            }
+            _ => bad = true,
+        }
+    }
+    if keys.is_empty() && !bad {
+        return sink.push(LangError::Arity {
+            message: "a path needs at least one key".to_owned(),
+            label: "empty path".to_owned(),
+            span: p.span.into(),
+            help: Some("e.g. `path { 0s: (0, 1, 0), 1s: (0.2, 1, 0) }`".to_owned()),
+        });
+    }
+    if bad {
+        return Err(Poison);
+    }
+    let mode = p.mode.map_or(InterpMode::Linear, |(m, _)| m);
+    Ok(TargetDef::Path { mode, keys })
+}

@@ -1,0 +1,506 @@
+//! Checking `pose` and `solve` items: joint values by joint type (arity and units),
+//! limits (warnings naming the limit), gimbal lock (warnings), IK goals and methods.
+
+use std::collections::HashMap;
+
+use glam::DQuat;
+
+use crate::lang::ast::{Assignment, Goal, GoalOption, Ident, Pose, PoseBase, PoseBody, Solve, Span, Target, Using};
+use crate::lang::check::Checker;
+use crate::lang::check_expr::{Env, Poison, Sink, V, eval, length, quantity, rotation, scalar, tuple_of, vec3};
+use crate::lang::diag::LangError;
+use crate::lang::program::{
+    Assigned, GoalDef, IkMethod, JointDef, JointKindDef, JointValue, Origin, PoseDef, SkeletonDef, SolveDef, SolverSpec,
+    TargetDef,
+};
+use crate::lang::suggest::did_you_mean;
+use crate::lang::value::{Dim, Rotation, Shown, Value, fmt_num};
+
+/// Distance from gimbal lock (radians) below which `kinema::gimbal_lock` warns: 5 degrees.
+pub const GIMBAL_LOCK_TOLERANCE: f64 = 5.0 * std::f64::consts::PI / 180.0;
+
+/// The IK methods, their names and parameters (name, dimension).
+pub(crate) const METHODS: [(&str, IkMethod, &[(&str, Dim)]); 7] = [
+    ("dls", IkMethod::Dls, &[("damping", Dim::Scalar), ("adaptive", Dim::Scalar), ("max_iters", Dim::Scalar), ("tolerance", Dim::Length)]),
+    ("ccd", IkMethod::Ccd, &[("damping", Dim::Scalar), ("max_iters", Dim::Scalar), ("tolerance", Dim::Length)]),
+    ("transpose", IkMethod::Transpose, &[("step", Dim::Scalar), ("max_iters", Dim::Scalar), ("tolerance", Dim::Length)]),
+    ("pinv", IkMethod::Pinv, &[("cutoff", Dim::Scalar), ("max_iters", Dim::Scalar), ("tolerance", Dim::Length)]),
+    ("wpinv", IkMethod::Wpinv, &[("cutoff", Dim::Scalar), ("max_iters", Dim::Scalar), ("tolerance", Dim::Length)]),
+    ("fabrik", IkMethod::Fabrik, &[("max_iters", Dim::Scalar), ("tolerance", Dim::Length)]),
+    ("two_bone", IkMethod::TwoBone, &[("pole", Dim::Length)]),
+];
+
+impl Checker<'_> {
+    pub(crate) fn pose(&mut self, p: &Pose, file: usize, sink: &mut Sink) {
+        let skel = self.find_skeleton(&p.skeleton, sink);
+        let base = match &p.base {
+            Some(PoseBase::Pose(id)) => self.find_pose(id, sink).filter(|&b| self.same_skeleton(b, skel, id, sink)),
+            _ => None,
+        };
+        let values = match skel {
+            Some(s) => {
+                let env = Env { lets: &self.lets, fps: None };
+                body(&self.program.skeletons[s], &p.body, file, &env, sink)
+            }
+            None => Vec::new(),
+        };
+        self.register_pose(&p.name, skel, base, values, None, file, sink);
+    }
+
+    pub(crate) fn solve(&mut self, s: &Solve, file: usize, sink: &mut Sink) {
+        let from = self.find_pose(&s.from, sink);
+        let mut skel = from.map(|f| self.program.poses[f].skeleton);
+        if let Some(id) = &s.skeleton {
+            let named = self.find_skeleton(id, sink);
+            if let (Some(n), Some(f)) = (named, from) {
+                if !self.same_skeleton(f, Some(n), &s.from, sink) {
+                    skel = None;
+                }
+            }
+        }
+        let solve = skel.map(|si| {
+            let env = Env { lets: &self.lets, fps: None };
+            let sk = &self.program.skeletons[si];
+            let mut method = s.using.as_ref().and_then(|u| using(u, &env, sink).ok());
+            let mut method_span = s.using.as_ref().map(|u| u.method.span);
+            let mut goals = Vec::new();
+            for g in &s.goals {
+                if let Target::Path(p) = &g.target {
+                    sink.errors.push(LangError::TypeMismatch {
+                        expected: "a position (x, y, z)".to_owned(),
+                        found: "a path".to_owned(),
+                        span: p.span.into(),
+                        help: Some("a path moves over time: use it in an animation's `ik ... during t0..t1`".to_owned()),
+                    });
+                    continue;
+                }
+                let Ok((goal, m)) = goal(sk, g, file, &env, sink) else { continue };
+                if let Some((m, span)) = m {
+                    match (&method, method_span) {
+                        (Some(prev), Some(first)) if prev.method != m.method => {
+                            sink.errors.push(LangError::SolverConflict { span: span.into(), first: first.into() });
+                        }
+                        (None, _) => {
+                            method = Some(m);
+                            method_span = Some(span);
+                        }
+                        _ => {}
+                    }
+                }
+                goals.push(goal);
+            }
+            SolveDef { method, goals }
+        });
+        self.register_pose(&s.name, skel, from, Vec::new(), solve, file, sink);
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn register_pose(
+        &mut self,
+        name: &Ident,
+        skel: Option<usize>,
+        base: Option<usize>,
+        values: Vec<Assigned>,
+        solve: Option<SolveDef>,
+        file: usize,
+        sink: &mut Sink,
+    ) {
+        let ok = self.name_ok(name, "pose", sink);
+        let program = &self.program;
+        let fresh = Checker::claim(&self.pose_names, |i| program.poses[i].origin, "pose", name, file, sink);
+        let Some(skeleton) = skel else { return };
+        if ok && fresh {
+            self.pose_names.insert(name.name.clone(), self.program.poses.len());
+        }
+        self.program.poses.push(PoseDef {
+            name: name.name.clone(),
+            skeleton,
+            base,
+            values,
+            solve,
+            origin: Origin { file, span: name.span },
+        });
+    }
+
+    /// True when pose `p` is on skeleton `skel`; reports `kinema::skeleton_mismatch` otherwise.
+    pub(crate) fn same_skeleton(&self, p: usize, skel: Option<usize>, id: &Ident, sink: &mut Sink) -> bool {
+        let Some(s) = skel else { return true };
+        let ps = self.program.poses[p].skeleton;
+        if ps == s {
+            return true;
+        }
+        let (a, b) = (&self.program.skeletons[ps].name, &self.program.skeletons[s].name);
+        sink.errors.push(LangError::SkeletonMismatch {
+            message: format!("pose `{}` is on skeleton `{a}`, not `{b}`", id.name),
+            label: format!("a pose of `{a}`"),
+            span: id.span.into(),
+            help: Some(format!("use a pose declared `on {b}`")),
+        });
+        false
+    }
+}
+
+/// Checks `{ joint = value ... }` against a skeleton.
+pub(crate) fn body(sk: &SkeletonDef, b: &PoseBody, file: usize, env: &Env<'_>, sink: &mut Sink) -> Vec<Assigned> {
+    let mut seen: HashMap<(usize, Option<&str>), Span> = HashMap::new();
+    let mut out = Vec::with_capacity(b.assignments.len());
+    for a in &b.assignments {
+        let Ok(v) = assign(sk, a, file, env, sink) else { continue };
+        let key = (v.joint, a.field.as_ref().map(|f| f.name.as_str()));
+        if let Some(first) = seen.get(&key) {
+            let what = match &a.field {
+                Some(f) => format!("{}.{}", a.joint.name, f.name),
+                None => a.joint.name.clone(),
+            };
+            sink.errors.push(LangError::DuplicateOption { option: what, span: a.span.into(), first: (*first).into() });
+            continue;
+        }
+        seen.insert(key, a.span);
+        out.push(v);
+    }
+    out
+}
+
+/// Resolves a joint name in a skeleton, with a suggestion.
+pub(crate) fn find_joint(sk: &SkeletonDef, id: &Ident, sink: &mut Sink) -> V<usize> {
+    if let Some(i) = sk.find(&id.name) {
+        return Ok(i);
+    }
+    let help = did_you_mean(&id.name, sk.joints.iter().map(|j| j.name.as_str()));
+    sink.push(LangError::UnknownJoint { name: id.name.clone(), skeleton: sk.name.clone(), span: id.span.into(), help })
+}
+
+fn assign(sk: &SkeletonDef, a: &Assignment, file: usize, env: &Env<'_>, sink: &mut Sink) -> V<Assigned> {
+    let ji = find_joint(sk, &a.joint, sink)?;
+    let Some(j) = sk.joints.get(ji) else { return Err(Poison) };
+    let origin = Origin { file, span: a.span };
+    let name = &j.name;
+    let e = &a.value;
+    if let JointKindDef::Root = j.kind {
+        let field = a.field.as_ref().map(|f| f.name.as_str());
+        let value = match field {
+            Some("position") => JointValue::RootPosition(vec3(e, &format!("`{name}.position` takes"), env, sink)?),
+            Some("orientation") => JointValue::RootOrientation(rotation(e, env, sink)?),
+            _ => {
+                let (span, label, help) = match &a.field {
+                    Some(f) => (f.span, "not a field of a root", did_you_mean(&f.name, ["position", "orientation"])),
+                    None => (a.joint.span, "a root has two fields", None),
+                };
+                return sink.push(LangError::UnknownField {
+                    message: format!("set the root `{name}` by `{name}.position` or `{name}.orientation`"),
+                    label: label.to_owned(),
+                    span: span.into(),
+                    help: help.or_else(|| Some(format!("e.g. `{name}.position = (0, 1, 0)`"))),
+                });
+            }
+        };
+        return Ok(Assigned { joint: ji, value, origin });
+    }
+    if let Some(f) = &a.field {
+        return sink.push(LangError::UnknownField {
+            message: format!("`{name}` is a {} joint; only a root has fields", j.kind.name()),
+            label: "no such field".to_owned(),
+            span: f.span.into(),
+            help: Some(format!("write `{name} = value`")),
+        });
+    }
+    let value = match &j.kind {
+        JointKindDef::Hinge(_) => {
+            JointValue::Coords(tuple_of(e, 1, Dim::Angle, &format!("hinge joint `{name}` takes"), env, sink)?)
+        }
+        JointKindDef::Universal(..) => {
+            JointValue::Coords(tuple_of(e, 2, Dim::Angle, &format!("universal joint `{name}` takes"), env, sink)?)
+        }
+        JointKindDef::Translational(ax) => JointValue::Coords(tuple_of(
+            e,
+            ax.len(),
+            Dim::Length,
+            &format!("translational joint `{name}` takes"),
+            env,
+            sink,
+        )?),
+        JointKindDef::Gimbal(order) => match eval(e, env, sink)? {
+            Value::Rot(Rotation::Euler(o, angles)) if o == *order => JointValue::Coords(angles.to_vec()),
+            Value::Rot(r) => JointValue::GimbalRotation(r.to_quat()),
+            _ => JointValue::Coords(tuple_of(
+                e,
+                3,
+                Dim::Angle,
+                &format!("gimbal joint `{name}` takes euler({}, ..) or", order.name()),
+                env,
+                sink,
+            )?),
+        },
+        JointKindDef::Free => match eval(e, env, sink)? {
+            Value::Rot(r) => JointValue::Rotation(r.to_quat()),
+            other => {
+                return sink.push(LangError::TypeMismatch {
+                    expected: "a rotation".to_owned(),
+                    found: other.describe(),
+                    span: e.span.into(),
+                    help: Some(format!(
+                        "`{name}` is a free joint: write quat(w, x, y, z), rot(axis, angle) or euler(ORDER, a, b, c)"
+                    )),
+                });
+            }
+        },
+        JointKindDef::Effector => {
+            return sink.push(LangError::TypeMismatch {
+                expected: "a joint with coordinates".to_owned(),
+                found: format!("effector `{name}`"),
+                span: a.joint.span.into(),
+                help: Some("an effector is fixed to its parent; pose the parent joint, or use `solve` with `ik`".to_owned()),
+            });
+        }
+        JointKindDef::Root => return Err(Poison),
+    };
+    warn_value(j, &value, e, sink);
+    Ok(Assigned { joint: ji, value, origin })
+}
+
+/// Limit and gimbal-lock warnings for one joint value.
+pub(crate) fn warn_value(j: &JointDef, value: &JointValue, e: &crate::lang::ast::Expr, sink: &mut Sink) {
+    let spans: Vec<Span> = match &e.kind {
+        crate::lang::ast::ExprKind::Tuple(items) => items.iter().map(|i| i.span).collect(),
+        crate::lang::ast::ExprKind::Euler { angles, .. } => angles.iter().map(|i| i.span).collect(),
+        _ => Vec::new(),
+    };
+    match value {
+        JointValue::Coords(c) => {
+            let dim = if matches!(j.kind, JointKindDef::Translational(_)) { Dim::Length } else { Dim::Angle };
+            for (i, (&v, &(lo, hi))) in c.iter().zip(&j.limits).enumerate() {
+                if v < lo - 1e-12 || v > hi + 1e-12 {
+                    let coord = if c.len() > 1 { format!("{}[{i}]", j.name) } else { j.name.clone() };
+                    sink.warn(LangError::Limit {
+                        joint: coord,
+                        value: Shown(v, dim).to_string(),
+                        limit: format!("{}..{}", Shown(lo, dim), Shown(hi, dim)),
+                        span: spans.get(i).copied().unwrap_or(e.span).into(),
+                    });
+                }
+            }
+            if let JointKindDef::Gimbal(order) = j.kind {
+                if let Some(&b) = c.get(1) {
+                    gimbal_lock(j, order, b, spans.get(1).copied().unwrap_or(e.span), sink);
+                }
+            }
+        }
+        JointValue::Rotation(q) => free_limits(j, *q, e.span, sink),
+        _ => {}
+    }
+}
+
+/// Warns when the middle Euler angle `b` of a gimbal joint is within
+/// [`GIMBAL_LOCK_TOLERANCE`] of lock: ±90° for Tait-Bryan orders, 0° or 180° for proper
+/// Euler orders (CONVENTIONS.md).
+pub(crate) fn gimbal_lock(j: &JointDef, order: crate::lang::ast::RotOrder, b: f64, span: Span, sink: &mut Sink) {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let b = (b + PI).rem_euclid(2.0 * PI) - PI;
+    let dist = if order.is_tait_bryan() { (b.abs() - FRAC_PI_2).abs() } else { b.abs().min(PI - b.abs()) };
+    if dist <= GIMBAL_LOCK_TOLERANCE {
+        let axes = ['X', 'Y', 'Z'];
+        let [a0, a1, a2] = order.axes.map(|a| axes[usize::from(a % 3)]);
+        let lock = if order.is_tait_bryan() { "±90deg" } else { "0deg or 180deg" };
+        sink.warn(LangError::GimbalLock {
+            joint: j.name.clone(),
+            order: order.name(),
+            middle: Shown(b, Dim::Angle).to_string(),
+            distance: Shown(dist, Dim::Angle).to_string(),
+            span: span.into(),
+            help: Some(format!(
+                "order {} locks when its middle angle (about {a1}) is {lock}: {a0} and {a2} then turn about one axis; \
+                 pick an order whose middle axis moves less, or make the joint `free`",
+                order.name()
+            )),
+        });
+    }
+}
+
+/// Swing-twist check of a free joint's rotation: twist about the local Y axis, swing the
+/// rest (`q = swing * twist`).
+fn free_limits(j: &JointDef, q: DQuat, span: Span, sink: &mut Sink) {
+    let twist = DQuat::from_xyzw(0.0, q.y, 0.0, q.w);
+    let twist = if twist.length() < 1e-12 { DQuat::IDENTITY } else { twist.normalize() };
+    let swing = q * twist.inverse();
+    let swing_angle = 2.0 * swing.w.abs().clamp(0.0, 1.0).acos();
+    let twist_angle = 2.0 * twist.y.atan2(twist.w);
+    let twist_angle = (twist_angle + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI;
+    if let Some(cone) = j.swing {
+        if swing_angle > cone + 1e-9 {
+            sink.warn(LangError::Limit {
+                joint: format!("{} swing", j.name),
+                value: Shown(swing_angle, Dim::Angle).to_string(),
+                limit: format!("swing: {}", Shown(cone, Dim::Angle)),
+                span: span.into(),
+            });
+        }
+    }
+    if let Some((lo, hi)) = j.twist {
+        if twist_angle < lo - 1e-9 || twist_angle > hi + 1e-9 {
+            sink.warn(LangError::Limit {
+                joint: format!("{} twist", j.name),
+                value: Shown(twist_angle, Dim::Angle).to_string(),
+                limit: format!("twist: {}..{}", Shown(lo, Dim::Angle), Shown(hi, Dim::Angle)),
+                span: span.into(),
+            });
+        }
+    }
+}
+
+/// Checks an IK goal (not its time range); returns the goal's own `using`, if any.
+pub(crate) fn goal(
+    sk: &SkeletonDef,
+    g: &Goal,
+    file: usize,
+    env: &Env<'_>,
+    sink: &mut Sink,
+) -> V<(GoalDef, Option<(SolverSpec, Span)>)> {
+    let effector = find_joint(sk, &g.effector, sink);
+    let target = match &g.target {
+        Target::Point(e) => vec3(e, "an IK target takes", env, sink).map(TargetDef::Point),
+        Target::Path(p) => crate::lang::check_anim::path(p, env, sink),
+    };
+    let mut def = GoalDef {
+        effector: effector.unwrap_or(0),
+        target: TargetDef::Point(glam::DVec3::ZERO),
+        orient: None,
+        weight: 1.0,
+        tolerance: None,
+        chain_from: None,
+        origin: Origin { file, span: g.span },
+    };
+    let mut method = None;
+    let mut seen: HashMap<&str, Span> = HashMap::new();
+    let mut bad = effector.is_err();
+    for o in &g.options {
+        if let Some(first) = seen.get(o.keyword()) {
+            sink.errors.push(LangError::DuplicateOption {
+                option: o.keyword().to_owned(),
+                span: o.span().into(),
+                first: (*first).into(),
+            });
+            continue;
+        }
+        seen.insert(o.keyword(), o.span());
+        let r: V<()> = match o {
+            GoalOption::Orient(e, _) => rotation(e, env, sink).map(|q| def.orient = Some(q)),
+            GoalOption::Weight(e, _) => non_negative(scalar(e, env, sink), "a weight", e.span, sink).map(|w| def.weight = w),
+            GoalOption::Tolerance(e, _) => {
+                positive(length(e, env, sink), "a tolerance", e.span, sink).map(|t| def.tolerance = Some(t))
+            }
+            GoalOption::Chain(id, _) => find_joint(sk, id, sink).and_then(|c| match effector {
+                Ok(eff) if !sk.is_ancestor(c, eff) => sink.push(LangError::SkeletonMismatch {
+                    message: format!("`chain {}`: `{}` is not on the path from `{}` to the root", id.name, id.name, g.effector.name),
+                    label: "not an ancestor of the effector".to_owned(),
+                    span: id.span.into(),
+                    help: Some("name a joint between the effector and the root".to_owned()),
+                }),
+                _ => {
+                    def.chain_from = Some(c);
+                    Ok(())
+                }
+            }),
+            GoalOption::Using(u) => using(u, env, sink).map(|m| method = Some((m, u.method.span))),
+        };
+        bad |= r.is_err();
+    }
+    match target {
+        Ok(t) => def.target = t,
+        Err(Poison) => bad = true,
+    }
+    if bad { Err(Poison) } else { Ok((def, method)) }
+}
+
+fn non_negative(v: V<f64>, what: &str, span: Span, sink: &mut Sink) -> V<f64> {
+    let v = v?;
+    if v < 0.0 {
+        return sink.push(LangError::Value {
+            message: format!("{what} must not be negative, found {}", fmt_num(v)),
+            label: "negative".to_owned(),
+            span: span.into(),
+            help: None,
+        });
+    }
+    Ok(v)
+}
+
+pub(crate) fn positive(v: V<f64>, what: &str, span: Span, sink: &mut Sink) -> V<f64> {
+    let v = v?;
+    if v <= 0.0 {
+        return sink.push(LangError::Value {
+            message: format!("{what} must be positive, found {}", fmt_num(v)),
+            label: "not positive".to_owned(),
+            span: span.into(),
+            help: None,
+        });
+    }
+    Ok(v)
+}
+
+/// Checks `using METHOD(params)`.
+pub(crate) fn using(u: &Using, env: &Env<'_>, sink: &mut Sink) -> V<SolverSpec> {
+    let Some(&(name, method, params)) = METHODS.iter().find(|m| m.0 == u.method.name) else {
+        let names: Vec<&str> = METHODS.iter().map(|m| m.0).collect();
+        let list = names.join(", ");
+        let help = match did_you_mean(&u.method.name, names) {
+            Some(d) => format!("{d} the methods are: {list}"),
+            None => format!("the methods are: {list}"),
+        };
+        return sink.push(LangError::UnknownMethod { name: u.method.name.clone(), span: u.method.span.into(), help: Some(help) });
+    };
+    let mut spec = SolverSpec { method, name: name.to_owned(), params: Vec::new(), pole: None };
+    let mut seen: HashMap<&str, Span> = HashMap::new();
+    let mut bad = false;
+    for (pname, e) in &u.params {
+        let Some(&(_, dim)) = params.iter().find(|p| p.0 == pname.name) else {
+            let names: Vec<&str> = params.iter().map(|p| p.0).collect();
+            let list = names.join(", ");
+            let help = match did_you_mean(&pname.name, names) {
+                Some(d) => format!("{d} `{name}` takes: {list}"),
+                None => format!("`{name}` takes: {list}"),
+            };
+            sink.errors.push(LangError::UnknownParam {
+                method: name.to_owned(),
+                name: pname.name.clone(),
+                span: pname.span.into(),
+                help: Some(help),
+            });
+            bad = true;
+            continue;
+        };
+        if let Some(first) = seen.insert(pname.name.as_str(), pname.span) {
+            sink.errors.push(LangError::DuplicateOption { option: pname.name.clone(), span: pname.span.into(), first: first.into() });
+            bad = true;
+            continue;
+        }
+        if pname.name == "pole" {
+            match vec3(e, "a pole vector takes", env, sink) {
+                Ok(v) => spec.pole = Some(v),
+                Err(Poison) => bad = true,
+            }
+            continue;
+        }
+        let v = quantity(e, dim, env, sink);
+        let v = if pname.name == "max_iters" {
+            v.and_then(|n| {
+                if n >= 1.0 && n.fract() == 0.0 {
+                    Ok(n)
+                } else {
+                    sink.push(LangError::Value {
+                        message: format!("`max_iters` must be a whole number >= 1, found {}", fmt_num(n)),
+                        label: "not a count".to_owned(),
+                        span: e.span.into(),
+                        help: None,
+                    })
+                }
+            })
+        } else {
+            non_negative(v, &format!("`{}`", pname.name), e.span, sink)
+        };
+        match v {
+            Ok(v) => spec.params.push((pname.name.clone(), v)),
+            Err(Poison) => bad = true,
+        }
+    }
+    if bad { Err(Poison) } else { Ok(spec) }
+}

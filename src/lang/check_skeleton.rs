@@ -1,0 +1,222 @@
+//! Checking `skeleton` items: names, joint types and their axes, offsets, rest
+//! orientations and limits. The joint tree is walked with an explicit stack, so a chain
+//! 2,000 levels deep needs no deep recursion.
+
+use std::collections::HashMap;
+
+use glam::{DQuat, DVec3};
+
+use crate::lang::ast::{Joint, JointKind, JointTypeKind, LimitItem, Limits, Skeleton, Span};
+use crate::lang::check::{Checker, dup};
+use crate::lang::check_expr::{Env, Sink, V, angle, axis, quantity, vec3};
+use crate::lang::diag::LangError;
+use crate::lang::program::{JointDef, JointKindDef, Origin, SkeletonDef};
+use crate::lang::value::{Dim, Shown};
+
+impl Checker<'_> {
+    pub(crate) fn skeleton(&mut self, s: &Skeleton, file: usize, sink: &mut Sink) {
+        let name_ok = self.name_ok(&s.name, "skeleton", sink);
+        let program = &self.program;
+        let fresh = Checker::claim(&self.skeleton_names, |i| program.skeletons[i].origin, "skeleton", &s.name, file, sink);
+        let env = Env { lets: &self.lets, fps: None };
+        let mut joints: Vec<JointDef> = Vec::new();
+        let mut seen: HashMap<&str, Origin> = HashMap::new();
+        let mut stack: Vec<(&Joint, Option<usize>)> = vec![(&s.root, None)];
+        while let Some((j, parent)) = stack.pop() {
+            let origin = Origin { file, span: j.name.span };
+            if let Some(first) = seen.get(j.name.name.as_str()) {
+                sink.errors.push(dup("joint", &j.name, *first, file));
+            } else {
+                seen.insert(&j.name.name, origin);
+            }
+            self.name_ok(&j.name, "joint", sink);
+            let def = joint(j, parent, origin, &env, sink);
+            let idx = joints.len();
+            joints.push(def);
+            for c in j.children.iter().rev() {
+                stack.push((c, Some(idx)));
+            }
+        }
+        if name_ok && fresh {
+            self.skeleton_names.insert(s.name.name.clone(), self.program.skeletons.len());
+        }
+        let mut by_name = HashMap::with_capacity(joints.len());
+        for (i, j) in joints.iter().enumerate() {
+            by_name.entry(j.name.clone()).or_insert(i);
+        }
+        self.program.skeletons.push(SkeletonDef {
+            name: s.name.name.clone(),
+            joints,
+            by_name,
+            origin: Origin { file, span: s.name.span },
+        });
+    }
+}
+
+/// Checks one declaration (not its children).
+fn joint(j: &Joint, parent: Option<usize>, origin: Origin, env: &Env<'_>, sink: &mut Sink) -> JointDef {
+    let what = format!("the offset of `{}` takes", j.name.name);
+    let offset_parent = j.offset.as_ref().and_then(|e| vec3(e, &what, env, sink).ok()).unwrap_or(DVec3::ZERO);
+    let rest = j
+        .rest
+        .as_ref()
+        .and_then(|e| crate::lang::check_expr::rotation(e, env, sink).ok())
+        .unwrap_or(DQuat::IDENTITY);
+    let kind = match &j.kind {
+        JointKind::Root => JointKindDef::Root,
+        JointKind::Effector => JointKindDef::Effector,
+        JointKind::Joint(t) => joint_type(&t.kind, t.span, env, sink).unwrap_or(JointKindDef::Free),
+    };
+    let mut def = JointDef {
+        name: j.name.name.clone(),
+        parent,
+        kind,
+        offset_parent,
+        rest,
+        limits: Vec::new(),
+        swing: None,
+        twist: None,
+        origin,
+    };
+    if let Some(l) = &j.limits {
+        limits(&mut def, l, env, sink);
+    }
+    def
+}
+
+fn joint_type(t: &JointTypeKind, span: Span, env: &Env<'_>, sink: &mut Sink) -> V<JointKindDef> {
+    Ok(match t {
+        JointTypeKind::Hinge(a) => JointKindDef::Hinge(axis(a, env, sink)?),
+        JointTypeKind::Universal(a, b) => {
+            let (u, v) = (axis(a, env, sink), axis(b, env, sink));
+            let (u, v) = (u?, v?);
+            if u.dot(v).abs() > 1e-6 {
+                return sink.push(LangError::Axis {
+                    message: format!(
+                        "the axes of a universal joint must be perpendicular; these meet at {}",
+                        Shown(u.dot(v).clamp(-1.0, 1.0).acos(), Dim::Angle)
+                    ),
+                    span: b.span().into(),
+                    help: Some("e.g. `universal(x, z)`".to_owned()),
+                });
+            }
+            JointKindDef::Universal(u, v)
+        }
+        JointTypeKind::Gimbal(order, _) => JointKindDef::Gimbal(*order),
+        JointTypeKind::Free => JointKindDef::Free,
+        JointTypeKind::Translational(axes) => {
+            if axes.is_empty() || axes.len() > 3 {
+                return sink.push(LangError::Arity {
+                    message: format!("a translational joint takes 1 to 3 axes, found {}", axes.len()),
+                    label: format!("{} axes", axes.len()),
+                    span: span.into(),
+                    help: Some("e.g. `translational(y)` or `translational(x, z)`".to_owned()),
+                });
+            }
+            let mut out: Vec<DVec3> = Vec::with_capacity(axes.len());
+            for a in axes {
+                let v = axis(a, env, sink)?;
+                if let Some(prev) = out.iter().find(|p| p.dot(v).abs() > 1e-6) {
+                    return sink.push(LangError::Axis {
+                        message: format!(
+                            "the axes of a translational joint must be orthonormal; this one is {} from an earlier one",
+                            Shown(prev.dot(v).clamp(-1.0, 1.0).acos(), Dim::Angle)
+                        ),
+                        span: a.span().into(),
+                        help: Some("use perpendicular axes such as `translational(x, y)`".to_owned()),
+                    });
+                }
+                out.push(v);
+            }
+            JointKindDef::Translational(out)
+        }
+    })
+}
+
+fn limits(def: &mut JointDef, l: &Limits, env: &Env<'_>, sink: &mut Sink) {
+    let name = def.name.clone();
+    let (want, dim) = match &def.kind {
+        JointKindDef::Hinge(_) => (1, Dim::Angle),
+        JointKindDef::Universal(..) => (2, Dim::Angle),
+        JointKindDef::Gimbal(_) => (3, Dim::Angle),
+        JointKindDef::Translational(a) => (a.len(), Dim::Length),
+        JointKindDef::Free => (0, Dim::Angle),
+        JointKindDef::Root | JointKindDef::Effector => return,
+    };
+    let is_free = matches!(def.kind, JointKindDef::Free);
+    let mut ranges = 0usize;
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    for item in &l.items {
+        match item {
+            LimitItem::Range(r) => {
+                ranges += 1;
+                if is_free {
+                    sink.errors.push(LangError::TypeMismatch {
+                        expected: "`swing: ANGLE` or `twist: lo..hi`".to_owned(),
+                        found: "a coordinate range".to_owned(),
+                        span: r.span.into(),
+                        help: Some(format!("`{name}` is a free joint: its limits are a swing cone and a twist range")),
+                    });
+                    continue;
+                }
+                let lo = quantity(&r.lo, dim, env, sink);
+                let hi = quantity(&r.hi, dim, env, sink);
+                if let (Ok(lo), Ok(hi)) = (lo, hi) {
+                    if lo > hi {
+                        sink.errors.push(LangError::Range {
+                            message: format!("limit {}..{} of `{name}` is empty", Shown(lo, dim), Shown(hi, dim)),
+                            span: r.span.into(),
+                        });
+                    }
+                    out.push((lo, hi));
+                }
+            }
+            LimitItem::Swing(_, s) | LimitItem::Twist(_, s) if !is_free => {
+                sink.errors.push(LangError::TypeMismatch {
+                    expected: format!("a range `lo..hi` per coordinate of `{name}`"),
+                    found: "a swing or twist limit".to_owned(),
+                    span: (*s).into(),
+                    help: Some("`swing:` and `twist:` limit free joints only".to_owned()),
+                });
+            }
+            LimitItem::Swing(e, _) => {
+                if let Ok(a) = angle(e, env, sink) {
+                    if !(0.0..=std::f64::consts::PI).contains(&a) {
+                        sink.errors.push(LangError::Range {
+                            message: format!("the swing limit of `{name}` must be within 0deg..180deg"),
+                            span: e.span.into(),
+                        });
+                    }
+                    def.swing = Some(a);
+                }
+            }
+            LimitItem::Twist(r, _) => {
+                let lo = angle(&r.lo, env, sink);
+                let hi = angle(&r.hi, env, sink);
+                if let (Ok(lo), Ok(hi)) = (lo, hi) {
+                    if lo > hi {
+                        sink.errors.push(LangError::Range {
+                            message: format!("twist limit {}..{} of `{name}` is empty", Shown(lo, dim), Shown(hi, dim)),
+                            span: r.span.into(),
+                        });
+                    }
+                    def.twist = Some((lo, hi));
+                }
+            }
+        }
+    }
+    if !is_free && ranges != want {
+        let kind = def.kind.name();
+        let plural = if want == 1 { "range" } else { "ranges" };
+        sink.errors.push(LangError::Arity {
+            message: format!("{kind} joint `{name}` takes {want} limit {plural}, found {ranges}"),
+            label: format!("{ranges} range(s)"),
+            span: l.span.into(),
+            help: Some(format!("one `lo..hi` per coordinate: a {kind} joint here has {want}")),
+        });
+        return;
+    }
+    if out.len() == want {
+        def.limits = out;
+    }
+}

@@ -1,0 +1,40 @@
+//! The Kinema language: parser, AST, checker, formatter, diagnostics and evaluator.
+//!
+//! | file | holds |
+//! | --- | --- |
+//! | `grammar/kinema.pest` | the grammar |
+//! | `parser.rs`, `parse_*.rs`, `syntax_error.rs`, `prescan.rs` | source -> [`ast`] |
+//! | `ast*.rs` | the spanned syntax tree |
+//! | `diag.rs`, `report.rs` | diagnostics and their rendering |
+//! | `limits.rs` | nesting limits and the big-stack worker |
+
+pub mod ast;
+pub mod ast_expr;
+pub mod ast_items;
+pub mod diag;
+pub mod limits;
+mod parse_anim;
+mod parse_expr;
+mod parse_items;
+pub mod parser;
+pub mod prescan;
+pub mod report;
+mod syntax_error;
+
+pub use diag::LangError;
+pub use report::{Diagnostic, Diagnostics, SourceFile, render, source_file};
+mod check;
+mod check_anim;
+mod check_expr;
+mod check_pose;
+mod check_skeleton;
+pub mod program;
+pub mod source;
+pub mod suggest;
+pub mod value;
+pub mod comments;
+pub mod fmt;
+mod fmt_expr;
+mod api;
+
+pub use api::{RENDER_WIDTH, check_file, check_source, check_with, format_source, parse_source, render_diagnostics};

@@ -1,0 +1,113 @@
+//! Lowering of `animation` items.
+
+use crate::lang::ast::*;
+use crate::lang::diag::LangError;
+use crate::lang::parse_expr::{expr, range};
+use crate::lang::parse_items::{goal, pose_body};
+use crate::lang::parser::{P, Rule, children, ident, next, span_of};
+
+type R<T> = Result<T, LangError>;
+
+/// Lowers an `animation_item` pair.
+pub(crate) fn animation(p: P<'_>) -> R<Animation> {
+    let span = span_of(&p);
+    let mut it = children(p);
+    let name = ident(&next(&mut it, "animation_item"));
+    let skeleton = ident(&next(&mut it, "animation_item"));
+    let body = next(&mut it, "animation_item");
+    let mut stmts = Vec::new();
+    for s in body.into_inner() {
+        stmts.push(stmt(s)?);
+    }
+    Ok(Animation { name, skeleton, stmts, span })
+}
+
+/// Lowers an `interp_mode` pair.
+pub(crate) fn interp_mode(p: &P<'_>) -> (InterpMode, Span) {
+    match InterpMode::parse(p.as_str()) {
+        Some(m) => (m, span_of(p)),
+        None => unreachable!("grammar rule `interp_mode` accepted {}", p.as_str()),
+    }
+}
+
+fn during_blend(rest: Vec<P<'_>>) -> R<(Range, Option<Expr>)> {
+    let mut during = None;
+    let mut blend = None;
+    for p in rest {
+        match p.as_rule() {
+            Rule::during => during = Some(range(next(&mut children(p), "during"))?),
+            Rule::blend_opt => blend = Some(expr(next(&mut children(p), "blend_opt"))?),
+            r => unreachable!("time range rule {r:?}"),
+        }
+    }
+    match during {
+        Some(d) => Ok((d, blend)),
+        None => unreachable!("ik_track and pin_track have `during`"),
+    }
+}
+
+fn stmt(p: P<'_>) -> R<AnimStmt> {
+    let span = span_of(&p);
+    Ok(match p.as_rule() {
+        Rule::fps_stmt => AnimStmt::Fps(expr(next(&mut children(p), "fps_stmt"))?, span),
+        Rule::loop_stmt => AnimStmt::Loop(span),
+        Rule::clamp_stmt => AnimStmt::Clamp(span),
+        Rule::interp_stmt => {
+            let mut it = children(p);
+            let target = next(&mut it, "interp_stmt");
+            let joint = target.into_inner().next().filter(|t| t.as_rule() == Rule::ident).map(|t| ident(&t));
+            let (mode, mode_span) = interp_mode(&next(&mut it, "interp_stmt"));
+            AnimStmt::Interpolate { joint, mode, mode_span, span }
+        }
+        Rule::ik_track => {
+            let (goal, rest) = goal(p)?;
+            let (during, blend) = during_blend(rest)?;
+            AnimStmt::Ik { goal, during, blend, span }
+        }
+        Rule::pin_track => {
+            let mut it = children(p);
+            let effector = ident(&next(&mut it, "pin_track"));
+            let (during, blend) = during_blend(it.collect())?;
+            AnimStmt::Pin { effector, during, blend, span }
+        }
+        Rule::key => AnimStmt::Key(key(p)?),
+        r => unreachable!("animation statement rule {r:?}"),
+    })
+}
+
+fn key(p: P<'_>) -> R<Key> {
+    let span = span_of(&p);
+    let mut it = children(p);
+    let time = expr(next(&mut it, "key"))?;
+    let v = next(&mut it, "key");
+    let value = match v.as_rule() {
+        Rule::key_pose => KeyValue::Pose(ident(&next(&mut v.into_inner(), "key_pose"))),
+        _ => KeyValue::Partial(pose_body(v)?),
+    };
+    let mut key = Key { time, value, ease: None, interp: None, span };
+    for o in it {
+        let s = span_of(&o);
+        match o.as_rule() {
+            Rule::key_interp => key.interp = Some((interp_mode(&next(&mut children(o), "key_interp")).0, s)),
+            Rule::ease_opt => {
+                let e = next(&mut children(o), "ease_opt");
+                let e = next(&mut e.into_inner(), "easing");
+                let easing = match e.as_rule() {
+                    Rule::ease_in => Easing::In,
+                    Rule::ease_out => Easing::Out,
+                    Rule::ease_in_out => Easing::InOut,
+                    _ => {
+                        let args = children(e).map(expr).collect::<R<Vec<_>>>()?;
+                        let Ok(arr) = <[Expr; 4]>::try_from(args) else {
+                            unreachable!("cubic_bezier has four numbers")
+                        };
+                        Easing::CubicBezier(Box::new(arr))
+                    }
+                };
+                key.ease = Some((easing, s));
+            }
+            r => unreachable!("key option rule {r:?}"),
+        }
+    }
+    Ok(key)
+}

@@ -1,0 +1,331 @@
+//! The checked program: every name resolved to an index, every value evaluated to SI
+//! units. The checker produces it and the evaluator lowers it into the core's types.
+//! Spans stay for diagnostics (`file` indexes [`Program::files`]).
+
+use std::collections::HashMap;
+
+use glam::{DQuat, DVec3};
+
+use crate::lang::ast::{InterpMode, RotOrder, Span};
+use crate::lang::report::SourceFile;
+
+/// Where a definition is written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Origin {
+    /// Index into [`Program::files`].
+    pub file: usize,
+    /// Span in that file.
+    pub span: Span,
+}
+
+/// A checked program (a file and everything it imports).
+#[derive(Clone, Debug, Default)]
+pub struct Program {
+    /// The source files, the main file first.
+    pub files: Vec<SourceFile>,
+    /// Skeletons in declaration order.
+    pub skeletons: Vec<SkeletonDef>,
+    /// Poses (including solved ones) in declaration order.
+    pub poses: Vec<PoseDef>,
+    /// Animations in declaration order.
+    pub animations: Vec<AnimationDef>,
+}
+
+/// A skeleton: joints in depth-first declaration order, parents before children.
+#[derive(Clone, Debug)]
+pub struct SkeletonDef {
+    /// The skeleton's name.
+    pub name: String,
+    /// The joints; index 0 is the root.
+    pub joints: Vec<JointDef>,
+    /// Joint index by name (the first joint of a duplicated name).
+    pub by_name: HashMap<String, usize>,
+    /// Where it is declared.
+    pub origin: Origin,
+}
+
+impl SkeletonDef {
+    /// Index of the joint called `name`.
+    #[must_use]
+    pub fn find(&self, name: &str) -> Option<usize> {
+        self.by_name.get(name).copied()
+    }
+
+    /// True when `ancestor` is `joint` or on its path to the root.
+    #[must_use]
+    pub fn is_ancestor(&self, ancestor: usize, joint: usize) -> bool {
+        let mut j = Some(joint);
+        while let Some(i) = j {
+            if i == ancestor {
+                return true;
+            }
+            j = self.joints.get(i).and_then(|d| d.parent);
+        }
+        false
+    }
+}
+
+/// One joint, root or effector.
+#[derive(Clone, Debug)]
+pub struct JointDef {
+    /// Its name.
+    pub name: String,
+    /// Index of the parent joint (`None` for the root).
+    pub parent: Option<usize>,
+    /// Its motion.
+    pub kind: JointKindDef,
+    /// Offset from the parent, in the parent's frame (metres).
+    pub offset_parent: DVec3,
+    /// Rest orientation relative to the parent.
+    pub rest: DQuat,
+    /// Per-coordinate limits `[lo, hi]` (radians or metres), empty when unlimited.
+    pub limits: Vec<(f64, f64)>,
+    /// Swing cone half-angle of a free joint (radians).
+    pub swing: Option<f64>,
+    /// Twist range of a free joint about its local Y axis (radians).
+    pub twist: Option<(f64, f64)>,
+    /// Where it is declared.
+    pub origin: Origin,
+}
+
+/// The motion of a joint.
+#[derive(Clone, Debug, PartialEq)]
+pub enum JointKindDef {
+    /// 6 DOF: position then orientation.
+    Root,
+    /// 1-3 orthonormal slide axes, in the joint's rest frame.
+    Translational(Vec<DVec3>),
+    /// One rotation axis (unit).
+    Hinge(DVec3),
+    /// Two perpendicular unit axes: `R(a1, q1) * R(a2, q2)`.
+    Universal(DVec3, DVec3),
+    /// Three Euler angles in an order.
+    Gimbal(RotOrder),
+    /// A ball joint.
+    Free,
+    /// A point fixed to its parent.
+    Effector,
+}
+
+impl JointKindDef {
+    /// Number of coordinates (the root counts 6, a free joint 3).
+    #[must_use]
+    pub fn dof(&self) -> usize {
+        match self {
+            JointKindDef::Root => 6,
+            JointKindDef::Translational(a) => a.len(),
+            JointKindDef::Hinge(_) => 1,
+            JointKindDef::Universal(..) => 2,
+            JointKindDef::Gimbal(_) | JointKindDef::Free => 3,
+            JointKindDef::Effector => 0,
+        }
+    }
+
+    /// The type's name as the language writes it.
+    #[must_use]
+    pub const fn name(&self) -> &'static str {
+        match self {
+            JointKindDef::Root => "root",
+            JointKindDef::Translational(_) => "translational",
+            JointKindDef::Hinge(_) => "hinge",
+            JointKindDef::Universal(..) => "universal",
+            JointKindDef::Gimbal(_) => "gimbal",
+            JointKindDef::Free => "free",
+            JointKindDef::Effector => "effector",
+        }
+    }
+}
+
+/// The value given to one joint.
+#[derive(Clone, Debug, PartialEq)]
+pub enum JointValue {
+    /// Coordinates of a hinge (1), universal (2), gimbal (3) or translational (n) joint
+    /// (radians or metres).
+    Coords(Vec<f64>),
+    /// A gimbal joint given a rotation in another form; the evaluator converts it to the
+    /// joint's Euler order.
+    GimbalRotation(DQuat),
+    /// The rotation of a free joint, relative to its rest.
+    Rotation(DQuat),
+    /// The root's position in world space (metres).
+    RootPosition(DVec3),
+    /// The root's orientation in world space.
+    RootOrientation(DQuat),
+}
+
+/// A value for joint `joint`, with where it is written.
+#[derive(Clone, Debug)]
+pub struct Assigned {
+    /// Joint index in the skeleton.
+    pub joint: usize,
+    /// The value.
+    pub value: JointValue,
+    /// Where it is written.
+    pub origin: Origin,
+}
+
+/// A pose: a base and the joints it sets.
+#[derive(Clone, Debug)]
+pub struct PoseDef {
+    /// The pose's name.
+    pub name: String,
+    /// Skeleton index.
+    pub skeleton: usize,
+    /// Pose it starts from (`None` = rest).
+    pub base: Option<usize>,
+    /// Joints set explicitly.
+    pub values: Vec<Assigned>,
+    /// IK goals that turn the base into this pose (`solve`), else empty.
+    pub solve: Option<SolveDef>,
+    /// Where it is declared.
+    pub origin: Origin,
+}
+
+/// How a solve runs: the goals and the method.
+#[derive(Clone, Debug)]
+pub struct SolveDef {
+    /// The solver for all goals (`None` = the default solver).
+    pub method: Option<SolverSpec>,
+    /// The goals, solved together.
+    pub goals: Vec<GoalDef>,
+}
+
+/// The IK methods of the IK issue.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum IkMethod {
+    /// Analytic two-bone (law of cosines).
+    TwoBone,
+    /// Cyclic coordinate descent.
+    Ccd,
+    /// Jacobian transpose.
+    Transpose,
+    /// Pseudo-inverse (SVD).
+    Pinv,
+    /// Weighted pseudo-inverse.
+    Wpinv,
+    /// Damped least squares (the default).
+    Dls,
+    /// FABRIK (positions only).
+    Fabrik,
+}
+
+/// `using METHOD(params)`, checked.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolverSpec {
+    /// The method.
+    pub method: IkMethod,
+    /// Its name as written.
+    pub name: String,
+    /// Named numeric parameters (SI units).
+    pub params: Vec<(String, f64)>,
+    /// A pole vector (two-bone), world space.
+    pub pole: Option<DVec3>,
+}
+
+/// Where an IK target is.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TargetDef {
+    /// A fixed point, world space (metres).
+    Point(DVec3),
+    /// A moving point: `(time s, position m)` keys, strictly increasing in time.
+    Path {
+        /// Interpolation between keys (default linear).
+        mode: InterpMode,
+        /// The keys.
+        keys: Vec<(f64, DVec3)>,
+    },
+}
+
+/// An IK goal.
+#[derive(Clone, Debug)]
+pub struct GoalDef {
+    /// The joint or effector that should reach the target.
+    pub effector: usize,
+    /// The target position.
+    pub target: TargetDef,
+    /// The target orientation, world space.
+    pub orient: Option<DQuat>,
+    /// Relative weight (default 1).
+    pub weight: f64,
+    /// Position tolerance (metres), if given.
+    pub tolerance: Option<f64>,
+    /// Top joint of the chain that may move (`None` = the whole path to the root).
+    pub chain_from: Option<usize>,
+    /// Where it is written.
+    pub origin: Origin,
+}
+
+/// An animation.
+#[derive(Clone, Debug)]
+pub struct AnimationDef {
+    /// Its name.
+    pub name: String,
+    /// Skeleton index.
+    pub skeleton: usize,
+    /// Sampling rate (frames per second), if declared.
+    pub fps: Option<f64>,
+    /// Cycle outside the key range (else clamp).
+    pub looping: bool,
+    /// Keys in strictly increasing time.
+    pub keys: Vec<KeyDef>,
+    /// Default interpolation for every channel (`interpolate * MODE`).
+    pub default_interp: Option<InterpMode>,
+    /// Per-joint interpolation (`interpolate JOINT MODE`).
+    pub interp: Vec<(usize, InterpMode)>,
+    /// IK goals over time ranges.
+    pub ik: Vec<IkTrackDef>,
+    /// Pinned effectors over time ranges.
+    pub pins: Vec<PinDef>,
+    /// Where it is declared.
+    pub origin: Origin,
+}
+
+/// One keyframe.
+#[derive(Clone, Debug)]
+pub struct KeyDef {
+    /// Time (seconds).
+    pub time: f64,
+    /// A whole pose (index into [`Program::poses`]) or some joints.
+    pub value: KeyValueDef,
+    /// Easing of the segment arriving at this key: CSS `cubic-bezier(x1, y1, x2, y2)`.
+    pub ease: Option<[f64; 4]>,
+    /// Interpolation of the segment arriving at this key.
+    pub interp: Option<InterpMode>,
+    /// Where it is written.
+    pub origin: Origin,
+}
+
+/// What a key sets.
+#[derive(Clone, Debug)]
+pub enum KeyValueDef {
+    /// Every joint, from a pose.
+    Pose(usize),
+    /// Only these joints.
+    Partial(Vec<Assigned>),
+}
+
+/// `ik ... during t0..t1 [blend T]`.
+#[derive(Clone, Debug)]
+pub struct IkTrackDef {
+    /// The goal.
+    pub goal: GoalDef,
+    /// The solver.
+    pub method: Option<SolverSpec>,
+    /// Start and end of the range (seconds).
+    pub range: (f64, f64),
+    /// Blend-in/out time (seconds).
+    pub blend: f64,
+}
+
+/// `pin EFF during t0..t1 [blend T]`.
+#[derive(Clone, Debug)]
+pub struct PinDef {
+    /// The effector.
+    pub effector: usize,
+    /// Start and end of the range (seconds).
+    pub range: (f64, f64),
+    /// Blend-in/out time (seconds).
+    pub blend: f64,
+    /// Where it is written.
+    pub origin: Origin,
+}

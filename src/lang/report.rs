@@ -1,0 +1,154 @@
+//! Diagnostics paired with their source file, collected per run, and rendered as text.
+
+use std::fmt;
+use std::sync::Arc;
+
+use miette::{GraphicalReportHandler, GraphicalTheme, NamedSource, SourceCode};
+
+use crate::lang::diag::LangError;
+
+/// A source file shared by every diagnostic that points into it.
+pub type SourceFile = Arc<NamedSource<Arc<str>>>;
+
+/// Makes a [`SourceFile`] from a display name and its text.
+#[must_use]
+pub fn source_file(name: &str, text: &str) -> SourceFile {
+    Arc::new(NamedSource::new(name, Arc::<str>::from(text)))
+}
+
+/// One diagnostic and the file its spans point into.
+#[derive(Clone)]
+pub struct Diagnostic {
+    /// What happened (its code, message, spans).
+    pub error: LangError,
+    /// The file the spans refer to.
+    pub file: SourceFile,
+}
+
+impl Diagnostic {
+    /// Pairs an error with its file.
+    #[must_use]
+    pub fn new(error: LangError, file: SourceFile) -> Self {
+        Self { error, file }
+    }
+
+    /// True for warnings.
+    #[must_use]
+    pub fn is_warning(&self) -> bool {
+        self.error.is_warning()
+    }
+
+    /// The stable code, e.g. `"kinema::unknown_joint"`.
+    #[must_use]
+    pub fn code(&self) -> String {
+        use miette::Diagnostic as _;
+        self.error.code().map(|c| c.to_string()).unwrap_or_default()
+    }
+}
+
+impl fmt::Debug for Diagnostic {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} in {}: {:?}", self.code(), self.file.name(), self.error)
+    }
+}
+
+impl fmt::Display for Diagnostic {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Display::fmt(&self.error, f)
+    }
+}
+
+impl std::error::Error for Diagnostic {}
+
+impl miette::Diagnostic for Diagnostic {
+    fn code<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
+        self.error.code()
+    }
+    fn severity(&self) -> Option<miette::Severity> {
+        self.error.severity()
+    }
+    fn help<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
+        self.error.help()
+    }
+    fn labels(&self) -> Option<Box<dyn Iterator<Item = miette::LabeledSpan> + '_>> {
+        self.error.labels()
+    }
+    fn source_code(&self) -> Option<&dyn SourceCode> {
+        Some(&*self.file)
+    }
+}
+
+/// Every diagnostic of one run: errors and warnings, each file's in source order.
+#[derive(Clone, Debug, Default)]
+pub struct Diagnostics {
+    /// The diagnostics.
+    pub items: Vec<Diagnostic>,
+}
+
+impl Diagnostics {
+    /// True when at least one diagnostic is an error.
+    #[must_use]
+    pub fn has_errors(&self) -> bool {
+        self.items.iter().any(|d| !d.is_warning())
+    }
+
+    /// The number of errors.
+    #[must_use]
+    pub fn error_count(&self) -> usize {
+        self.items.iter().filter(|d| !d.is_warning()).count()
+    }
+
+    /// The warnings only.
+    pub fn warnings(&self) -> impl Iterator<Item = &Diagnostic> {
+        self.items.iter().filter(|d| d.is_warning())
+    }
+
+    /// The codes in order (handy in tests).
+    #[must_use]
+    pub fn codes(&self) -> Vec<String> {
+        self.items.iter().map(Diagnostic::code).collect()
+    }
+
+    /// Renders every diagnostic without colour at `width` columns (see [`render`]).
+    #[must_use]
+    pub fn render(&self, width: usize) -> String {
+        render(&self.items, width)
+    }
+}
+
+impl fmt::Display for Diagnostics {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let errors = self.error_count();
+        let warnings = self.items.len() - errors;
+        write!(f, "{errors} error(s), {warnings} warning(s)")
+    }
+}
+
+impl std::error::Error for Diagnostics {}
+
+impl miette::Diagnostic for Diagnostics {
+    fn related<'a>(&'a self) -> Option<Box<dyn Iterator<Item = &'a dyn miette::Diagnostic> + 'a>> {
+        Some(Box::new(self.items.iter().map(|d| d as &dyn miette::Diagnostic)))
+    }
+}
+
+/// Renders diagnostics with miette's graphical handler, no colour, fixed `width`, one
+/// after the other, followed by a summary line such as `2 errors, 1 warning`. This is the
+/// exact text stored by the UI tests in `tests/ui/`.
+#[must_use]
+pub fn render(items: &[Diagnostic], width: usize) -> String {
+    let handler = GraphicalReportHandler::new_themed(GraphicalTheme::unicode_nocolor())
+        .with_width(width)
+        .with_links(false);
+    let mut out = String::new();
+    for d in items {
+        if handler.render_report(&mut out, d).is_err() {
+            out.push_str(&format!("{}: {}\n", d.code(), d));
+        }
+    }
+    let errors = items.iter().filter(|d| !d.is_warning()).count();
+    let warnings = items.len() - errors;
+    let plural = |n: usize, w: &str| if n == 1 { format!("{n} {w}") } else { format!("{n} {w}s") };
+    out.push_str(&format!("{}, {}\n", plural(errors, "error"), plural(warnings, "warning")));
+    out
+}

@@ -1,0 +1,87 @@
+//! Where source files come from: the file system, or memory (tests, the REPL, fuzzing).
+
+use std::collections::HashMap;
+use std::path::{Component, Path, PathBuf};
+
+/// Reads `.kin` files for `import`.
+pub trait Loader: Sync {
+    /// The text of the file at `path`.
+    ///
+    /// # Errors
+    /// The I/O error when it cannot be read.
+    fn load(&self, path: &Path) -> std::io::Result<String>;
+}
+
+/// Reads files from disk.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FsLoader;
+
+impl Loader for FsLoader {
+    fn load(&self, path: &Path) -> std::io::Result<String> {
+        std::fs::read_to_string(path)
+    }
+}
+
+/// Files held in memory, keyed by normalised path.
+#[derive(Clone, Debug, Default)]
+pub struct MemLoader {
+    files: HashMap<PathBuf, String>,
+}
+
+impl MemLoader {
+    /// An empty set of files.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds (or replaces) a file.
+    pub fn insert(&mut self, path: impl AsRef<Path>, text: impl Into<String>) {
+        self.files.insert(normalize(path.as_ref()), text.into());
+    }
+}
+
+impl Loader for MemLoader {
+    fn load(&self, path: &Path) -> std::io::Result<String> {
+        self.files
+            .get(&normalize(path))
+            .cloned()
+            .ok_or_else(|| std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"))
+    }
+}
+
+/// Removes `.` and resolves `..` lexically, so that one file has one key.
+#[must_use]
+pub fn normalize(path: &Path) -> PathBuf {
+    let mut out = PathBuf::new();
+    for c in path.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir => {
+                if !out.pop() {
+                    out.push("..");
+                }
+            }
+            other => out.push(other.as_os_str()),
+        }
+    }
+    out
+}
+
+/// The path of `import "rel"` written in `from`.
+#[must_use]
+pub fn resolve(from: &Path, rel: &str) -> PathBuf {
+    let base = from.parent().unwrap_or(Path::new(""));
+    normalize(&base.join(rel))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn resolves_relative_imports() {
+        assert_eq!(resolve(Path::new("a/b/main.kin"), "../lib.kin"), PathBuf::from("a/lib.kin"));
+        assert_eq!(resolve(Path::new("main.kin"), "./x.kin"), PathBuf::from("x.kin"));
+    }
+}

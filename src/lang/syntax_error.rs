@@ -1,0 +1,205 @@
+//! Turns pest's errors into `kinema::syntax` diagnostics that name what was expected by
+//! role ("expected a joint type: hinge, universal, gimbal, free or translational"), in
+//! the manner of pest's own `meta/src/parser.rs` (`rename_meta_rule`).
+
+use pest::error::{Error, ErrorVariant, InputLocation};
+
+use crate::lang::ast::Span;
+use crate::lang::diag::LangError;
+use crate::lang::parser::Rule;
+
+/// What a rule means to a user, or `None` for rules never reported on their own.
+#[must_use]
+pub(crate) fn describe(rule: Rule) -> Option<&'static str> {
+    use Rule::*;
+    Some(match rule {
+        EOI => "end of file",
+        import_item => "`import`",
+        let_item => "`let`",
+        skeleton_item => "`skeleton`",
+        pose_item => "`pose`",
+        solve_item => "`solve`",
+        animation_item => "`animation`",
+        ident | variable | key_pose | interp_target => "a name",
+        string | string_text => "a quoted file name",
+        number => "a number",
+        unit => "a unit: deg, rad, s, ms, f, m, cm or mm",
+        quantity => "a number",
+        expr | call | tuple | quat_lit | rot_lit | euler_lit => "an expression",
+        neg | sub => "`-`",
+        add => "`+`",
+        mul => "`*`",
+        div => "`/`",
+        axis | axis_name => "an axis: x, y, z, -x, -y, -z or a vector",
+        order => "a rotation order: XYZ, XZY, YXZ, YZX, ZXY, ZYX (or XYX, XZX, YXY, YZY, ZXZ, ZYZ)",
+        range => "a range `lo..hi`",
+        root_decl => "`root NAME`",
+        joint_decl => "`joint NAME: TYPE`",
+        effector_decl => "`effector NAME`",
+        joint_body => "`{`",
+        at_attr => "`at`",
+        rest_attr => "`rest`",
+        limits_attr => "`limits`",
+        limit | swing_limit | twist_limit => "a limit: `lo..hi`, `swing: ANGLE` or `twist: lo..hi`",
+        joint_type | hinge_type | universal_type | gimbal_type | free_type | translational_type => {
+            "a joint type: hinge, universal, gimbal, free or translational"
+        }
+        pose_base => "`from`",
+        base_rest => "`rest`",
+        pose_body => "`{`",
+        assignment | joint_ref => "`joint = value`",
+        solve_body => "`{`",
+        ik_goal | ik_track => "`ik`",
+        target | path_target => "a target: a position `(x, y, z)` or `path { ... }`",
+        path_key => "a path key `TIME: (x, y, z)`",
+        orient_opt => "`orient`",
+        weight_opt => "`weight`",
+        tolerance_opt => "`tolerance`",
+        chain_opt => "`chain`",
+        using_opt => "`using`",
+        param => "a parameter `name: value`",
+        anim_body => "`{`",
+        fps_stmt => "`fps`",
+        loop_stmt => "`loop`",
+        clamp_stmt => "`clamp`",
+        interp_stmt => "`interpolate`",
+        all_joints => "`*`",
+        interp_mode => {
+            "an interpolation: step, linear, bezier, catmull-rom, bspline, slerp, nlerp, squad or euler"
+        }
+        pin_track => "`pin`",
+        during => "`during`",
+        blend_opt => "`blend`",
+        key => "a key `TIME: POSE`",
+        key_interp => "`interpolate`",
+        ease_opt => "`ease`",
+        easing | ease_in | ease_out | ease_in_out | cubic_bezier => {
+            "an easing: in, out, in-out or cubic-bezier(x1, y1, x2, y2)"
+        }
+        kw_import => "`import`",
+        kw_let => "`let`",
+        kw_skeleton => "`skeleton`",
+        kw_root => "`root`",
+        kw_joint => "`joint`",
+        kw_effector => "`effector`",
+        kw_at => "`at`",
+        kw_rest => "`rest`",
+        kw_limits => "`limits`",
+        kw_swing => "`swing`",
+        kw_twist => "`twist`",
+        kw_hinge => "`hinge`",
+        kw_universal => "`universal`",
+        kw_gimbal => "`gimbal`",
+        kw_free => "`free`",
+        kw_translational => "`translational`",
+        kw_pose => "`pose`",
+        kw_on => "`on`",
+        kw_from => "`from`",
+        kw_solve => "`solve`",
+        kw_ik => "`ik`",
+        kw_orient => "`orient`",
+        kw_weight => "`weight`",
+        kw_tolerance => "`tolerance`",
+        kw_chain => "`chain`",
+        kw_using => "`using`",
+        kw_animation => "`animation`",
+        kw_fps => "`fps`",
+        kw_loop => "`loop`",
+        kw_clamp => "`clamp`",
+        kw_interpolate => "`interpolate`",
+        kw_ease => "`ease`",
+        kw_pin => "`pin`",
+        kw_during => "`during`",
+        kw_blend => "`blend`",
+        kw_path => "`path`",
+        kw_quat => "`quat`",
+        kw_rot => "`rot`",
+        kw_euler => "`euler`",
+        kw_cubic_bezier => "`cubic-bezier`",
+        _ => return None,
+    })
+}
+
+/// A hint for the rule the user most likely meant.
+fn hint(rules: &[Rule]) -> Option<String> {
+    use Rule::*;
+    let has = |r: Rule| rules.contains(&r);
+    let h = if has(joint_type) {
+        "write e.g. `hinge(x)`, `universal(x, z)`, `gimbal(ZXY)`, `free` or `translational(y)`"
+    } else if has(unit) {
+        "a unit follows the number without a space: `30deg`, `0.5s`, `12cm`"
+    } else if has(interp_mode) {
+        "e.g. `interpolate shoulder slerp`"
+    } else if has(easing) {
+        "e.g. `0.5s: wave ease in-out`"
+    } else if has(root_decl) {
+        "a skeleton holds one `root NAME at (x, y, z) { ... }`"
+    } else if has(order) {
+        "the order lists the axes in the order the rotations are applied"
+    } else if has(import_item) && has(let_item) {
+        "a file holds `import`, `let`, `skeleton`, `pose`, `solve` and `animation` items"
+    } else {
+        return None;
+    };
+    Some(h.to_owned())
+}
+
+/// Joins descriptions as "a, b or c", without duplicates.
+fn join_or(items: &[&str]) -> String {
+    let mut v: Vec<&str> = Vec::new();
+    for i in items {
+        if !v.contains(i) {
+            v.push(i);
+        }
+    }
+    match v.as_slice() {
+        [] => "something else".to_owned(),
+        [one] => (*one).to_owned(),
+        [init @ .., last] => format!("{} or {}", init.join(", "), last),
+    }
+}
+
+/// The token that starts at `pos`, for "found ..." and the label's width.
+fn found_at(src: &str, pos: usize) -> (String, usize) {
+    let rest = src.get(pos..).unwrap_or("");
+    let Some(c) = rest.chars().next() else {
+        return ("end of file".to_owned(), 0);
+    };
+    if c.is_ascii_alphanumeric() || c == '_' {
+        let n = rest.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '.')).unwrap_or(rest.len());
+        let word = rest.get(..n).unwrap_or("");
+        return (format!("`{word}`"), n);
+    }
+    if c == '\n' {
+        return ("end of line".to_owned(), 1);
+    }
+    (format!("`{c}`"), c.len_utf8())
+}
+
+/// Converts a pest error into a `kinema::syntax` diagnostic.
+pub(crate) fn from_pest(e: &Error<Rule>, src: &str) -> LangError {
+    let pos = match e.location {
+        InputLocation::Pos(p) => p,
+        InputLocation::Span((s, _)) => s,
+    };
+    let (found, width) = found_at(src, pos);
+    let span = Span::new(pos, pos + width).into();
+    match &e.variant {
+        ErrorVariant::ParsingError { positives, negatives } => {
+            let rules: &[Rule] = if positives.is_empty() { negatives } else { positives };
+            let descs: Vec<&str> = rules.iter().filter_map(|r| describe(*r)).collect();
+            let message = if positives.is_empty() && !negatives.is_empty() {
+                format!("unexpected {}", join_or(&descs))
+            } else {
+                format!("expected {}", join_or(&descs))
+            };
+            LangError::Syntax { message, label: format!("found {found}"), span, help: hint(rules) }
+        }
+        ErrorVariant::CustomError { message } => LangError::Syntax {
+            message: format!("the parser gave up: {message}"),
+            label: "here".to_owned(),
+            span,
+            help: Some("simplify the script around this point".to_owned()),
+        },
+    }
+}
