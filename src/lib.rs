@@ -1,3 +1,22 @@
-//! Kinema
-pub mod math;
+//! Kinema: a scripting language and interpreter for character animation.
+//!
+//! # Module map (each layer uses only the layers above it in this list)
+//! - [`math`]: rotations: quaternions `(w, x, y, z)`, rotation vectors, Euler orders, BVH order.
+//! - [`skeleton`]: joint kinds, limits, [`skeleton::SkeletonBuilder`] -> immutable
+//!   [`skeleton::Skeleton`] addressed by [`skeleton::JointId`].
+//! - [`pose`]: [`pose::Pose`] and the generalized coordinates `q` with their layout table.
+//! - [`fk`]: forward kinematics into a caller-owned [`fk::WorldTransforms`], Jacobian axes.
+//! - [`rigs`]: ready-made skeletons (a 60-joint humanoid, a 7-DOF arm, hinge chains).
+//! - [`model`]: the evaluated [`model::Model`] (skeletons, poses, animations) that scripts
+//!   and generators produce and exporters consume.
+//! - [`lang`]: the Kinema language: pest grammar, spanned AST, checker with miette
+//!   diagnostics, formatter, evaluator into a [`model::Model`].
+//! - `cli`: the `kinema` command line (the binary is a thin wrapper over it).
+pub mod cli;
+pub mod fk;
 pub mod lang;
+pub mod math;
+pub mod model;
+pub mod pose;
+pub mod rigs;
+pub mod skeleton;
