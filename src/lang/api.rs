@@ -82,3 +82,49 @@ pub fn format_source(src: &str) -> Result<String, Diagnostics> {
 pub fn render_diagnostics(diags: &[Diagnostic]) -> String {
     crate::lang::report::render(diags, RENDER_WIDTH)
 }
+
+/// Checks and evaluates `src` (named `name`, imports read from disk relative to it) with
+/// `backend` for solves and animations. On success, the model and the warnings.
+///
+/// # Errors
+/// All diagnostics (warnings included) when checking or evaluation fails.
+pub fn eval_source_with(
+    name: &str,
+    src: &str,
+    loader: &dyn Loader,
+    backend: &dyn crate::lang::eval_backend::Backend,
+) -> Result<(crate::model::Model, Vec<Diagnostic>), Diagnostics> {
+    crate::lang::limits::on_big_stack(|| {
+        let (program, diags) = crate::lang::check::check_program(Path::new(name), src, loader);
+        if diags.has_errors() {
+            return Err(diags);
+        }
+        match crate::lang::eval::evaluate(&program, backend) {
+            Ok(model) => Ok((model, diags.items)),
+            Err(mut e) => {
+                let mut all = diags.items;
+                all.append(&mut e.items);
+                Err(Diagnostics { items: all })
+            }
+        }
+    })
+}
+
+/// Checks and evaluates `src` with this build's [`CoreBackend`](crate::lang::eval_backend::CoreBackend).
+///
+/// # Errors
+/// As [`eval_source_with`].
+pub fn eval_source(name: &str, src: &str) -> Result<(crate::model::Model, Vec<Diagnostic>), Diagnostics> {
+    eval_source_with(name, src, &FsLoader, &crate::lang::eval_backend::CoreBackend)
+}
+
+/// Reads, checks and evaluates the file at `path` and its imports.
+///
+/// # Errors
+/// All diagnostics when the file cannot be read, checked or evaluated.
+pub fn load_file(path: &Path) -> Result<(crate::model::Model, Vec<Diagnostic>), Diagnostics> {
+    match std::fs::read_to_string(path) {
+        Ok(src) => eval_source(&path.display().to_string(), &src),
+        Err(e) => Err(unreadable(path, &e)),
+    }
+}

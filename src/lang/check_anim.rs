@@ -6,7 +6,7 @@ use std::collections::HashMap;
 use crate::lang::ast::{AnimStmt, Animation, Easing, InterpMode, KeyValue, Path, Range, Span};
 use crate::lang::check::Checker;
 use crate::lang::check_expr::{Env, Poison, Sink, V, scalar, time, vec3};
-use crate::lang::check_pose::{body, find_joint, goal, positive, using};
+use crate::lang::check_pose::{body, find_joint, goal, positive};
 use crate::lang::diag::LangError;
 use crate::lang::program::{AnimationDef, IkTrackDef, JointKindDef, KeyDef, KeyValueDef, Origin, PinDef, SkeletonDef, TargetDef};
 use crate::lang::value::fmt_num;

@@ -221,7 +221,7 @@ fn assign(sk: &SkeletonDef, a: &Assignment, file: usize, env: &Env<'_>, sink: &m
         )?),
         JointKindDef::Gimbal(order) => match eval(e, env, sink)? {
             Value::Rot(Rotation::Euler(o, angles)) if o == *order => JointValue::Coords(angles.to_vec()),
-            Value::Rot(r) => JointValue::GimbalRotation(r.to_quat()),
+            Value::Rot(r) => JointValue::Coords(gimbal_angles(*order, r.to_quat()).to_vec()),
             _ => JointValue::Coords(tuple_of(
                 e,
                 3,
@@ -256,6 +256,17 @@ fn assign(sk: &SkeletonDef, a: &Assignment, file: usize, env: &Env<'_>, sink: &m
     };
     warn_value(j, &value, e, sink);
     Ok(Assigned { joint: ji, value, origin })
+}
+
+/// The angles of a gimbal joint with Tait-Bryan `order` for rotation `q`, by the core's
+/// lock-safe conversion ([`crate::math::quat_to_euler`]).
+pub(crate) fn gimbal_angles(order: crate::lang::ast::RotOrder, q: DQuat) -> [f64; 3] {
+    let axes = order.axes.map(usize::from);
+    match crate::math::EulerOrder::from_axes(axes) {
+        Some(o) => crate::math::quat_to_euler(o, q),
+        // The skeleton checker admits Tait-Bryan orders only.
+        None => [0.0; 3],
+    }
 }
 
 /// Limit and gimbal-lock warnings for one joint value.

@@ -102,7 +102,16 @@ fn joint_type(t: &JointTypeKind, span: Span, env: &Env<'_>, sink: &mut Sink) -> 
             }
             JointKindDef::Universal(u, v)
         }
-        JointTypeKind::Gimbal(order, _) => JointKindDef::Gimbal(*order),
+        JointTypeKind::Gimbal(order, ospan) => {
+            if !order.is_tait_bryan() {
+                return sink.push(LangError::Unsupported {
+                    message: format!("gimbal joints take a Tait-Bryan order; `{}` is a proper Euler order", order.name()),
+                    span: (*ospan).into(),
+                    help: Some("use one of XYZ, XZY, YXZ, YZX, ZXY, ZYX (proper orders are fine in `euler(...)` values)".to_owned()),
+                });
+            }
+            JointKindDef::Gimbal(*order)
+        }
         JointTypeKind::Free => JointKindDef::Free,
         JointTypeKind::Translational(axes) => {
             if axes.is_empty() || axes.len() > 3 {

@@ -453,6 +453,20 @@ pub enum LangError {
         span: SourceSpan,
     },
 
+    /// A construct the kinematics core does not support (yet).
+    #[error("{message}")]
+    #[diagnostic(code(kinema::unsupported))]
+    Unsupported {
+        /// What is not supported.
+        message: String,
+        /// Where.
+        #[label("not supported here")]
+        span: SourceSpan,
+        /// What to use instead.
+        #[help]
+        help: Option<String>,
+    },
+
     /// The kinematics core refused the lowered data.
     #[error("{message}")]
     #[diagnostic(code(kinema::eval))]

@@ -37,4 +37,9 @@ pub mod fmt;
 mod fmt_expr;
 mod api;
 
-pub use api::{RENDER_WIDTH, check_file, check_source, check_with, format_source, parse_source, render_diagnostics};
+pub use api::{
+    RENDER_WIDTH, check_file, check_source, check_with, eval_source, eval_source_with, format_source, load_file, parse_source,
+    render_diagnostics,
+};
+pub mod eval;
+pub mod eval_backend;

@@ -5,7 +5,7 @@
 use pest::Parser as _;
 use pest::iterators::Pair;
 
-use crate::lang::ast::{File, Ident, Item, Span};
+use crate::lang::ast::{File, Ident, Span};
 use crate::lang::diag::LangError;
 use crate::lang::prescan;
 
@@ -27,8 +27,7 @@ pub(crate) type P<'i> = Pair<'i, Rule>;
 /// syntax error).
 pub fn parse(src: &str) -> Result<File, LangError> {
     prescan::check_nesting(src)?;
-    let mut pairs = KinemaParser::parse(Rule::file, src)
-        .map_err(|e| crate::lang::syntax_error::from_pest(&e, src))?;
+    let mut pairs = KinemaParser::parse(Rule::file, src).map_err(|_| detailed_error(src))?;
     let Some(file) = pairs.next() else {
         unreachable!("rule `file` always yields one pair")
     };
@@ -40,6 +39,23 @@ pub fn parse(src: &str) -> Result<File, LangError> {
         }
     }
     Ok(File { items, span })
+}
+
+/// Serialises the detailed re-parse: pest's error-detail switch is process-wide.
+static DETAIL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+/// Parses `src` again with pest's error detail on (the literal tokens it expected), which
+/// the fast first parse leaves off, and builds the syntax diagnostic from it.
+fn detailed_error(src: &str) -> LangError {
+    let guard = DETAIL.lock();
+    pest::set_error_detail(true);
+    let result = KinemaParser::parse(Rule::file, src);
+    pest::set_error_detail(false);
+    drop(guard);
+    match result {
+        Err(e) => crate::lang::syntax_error::from_pest(&e, src),
+        Ok(_) => unreachable!("a parse that failed once fails again"),
+    }
 }
 
 /// The byte span of a pair.

@@ -142,12 +142,9 @@ pub enum JointValue {
     /// Coordinates of a hinge (1), universal (2), gimbal (3) or translational (n) joint
     /// (radians or metres).
     Coords(Vec<f64>),
-    /// A gimbal joint given a rotation in another form; the evaluator converts it to the
-    /// joint's Euler order.
-    GimbalRotation(DQuat),
     /// The rotation of a free joint, relative to its rest.
     Rotation(DQuat),
-    /// The root's position in world space (metres).
+    /// The root's position in the parent (world) frame (metres).
     RootPosition(DVec3),
     /// The root's orientation in world space.
     RootOrientation(DQuat),

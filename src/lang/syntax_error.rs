@@ -159,21 +159,35 @@ fn join_or(items: &[&str]) -> String {
     }
 }
 
-/// The token that starts at `pos`, for "found ..." and the label's width.
-fn found_at(src: &str, pos: usize) -> (String, usize) {
+/// The token that starts at `pos`, for "found ..." and the label's span.
+fn found_at(src: &str, pos: usize) -> (String, usize, usize) {
     let rest = src.get(pos..).unwrap_or("");
     let Some(c) = rest.chars().next() else {
-        return ("end of file".to_owned(), 0);
+        // Point at the last character of the file: an empty span at the end shows no label.
+        let end = src.trim_end().len();
+        let start = src.get(..end).and_then(|s| s.char_indices().last()).map_or(0, |(i, _)| i);
+        return ("end of file after this".to_owned(), start, end - start);
     };
     if c.is_ascii_alphanumeric() || c == '_' {
         let n = rest.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '.')).unwrap_or(rest.len());
         let word = rest.get(..n).unwrap_or("");
-        return (format!("`{word}`"), n);
+        return (format!("`{word}`"), pos, n);
     }
-    if c == '\n' {
-        return ("end of line".to_owned(), 1);
+    (format!("`{c}`"), pos, c.len_utf8())
+}
+
+/// Punctuation pest expected (from its error detail), as descriptions.
+fn expected_tokens(e: &Error<Rule>) -> Vec<String> {
+    let Some(attempts) = e.parse_attempts() else { return Vec::new() };
+    let mut out = Vec::new();
+    let punct = [",", ")", "(", "{", "}", ":", "=", "..", "->", "\""];
+    for t in attempts.expected_tokens() {
+        let token = t.to_string();
+        if punct.contains(&token.as_str()) {
+            out.push(format!("`{token}`"));
+        }
     }
-    (format!("`{c}`"), c.len_utf8())
+    out
 }
 
 /// Converts a pest error into a `kinema::syntax` diagnostic.
@@ -182,18 +196,25 @@ pub(crate) fn from_pest(e: &Error<Rule>, src: &str) -> LangError {
         InputLocation::Pos(p) => p,
         InputLocation::Span((s, _)) => s,
     };
-    let (found, width) = found_at(src, pos);
-    let span = Span::new(pos, pos + width).into();
+    let (found, start, width) = found_at(src, pos);
+    let span = Span::new(start, start + width).into();
     match &e.variant {
         ErrorVariant::ParsingError { positives, negatives } => {
             let rules: &[Rule] = if positives.is_empty() { negatives } else { positives };
-            let descs: Vec<&str> = rules.iter().filter_map(|r| describe(*r)).collect();
+            let is_op = |r: &Rule| matches!(r, Rule::add | Rule::sub | Rule::mul | Rule::div | Rule::unit);
+            let tokens = expected_tokens(e);
+            let specific = rules.iter().any(|r| !is_op(r)) || !tokens.is_empty();
+            // An expression could always go on (`+ - * /`, a unit): say so only when
+            // nothing else was expected.
+            let kept: Vec<Rule> = rules.iter().copied().filter(|r| !(specific && is_op(r))).collect();
+            let mut descs: Vec<&str> = kept.iter().filter_map(|r| describe(*r)).collect();
+            descs.extend(tokens.iter().map(String::as_str));
             let message = if positives.is_empty() && !negatives.is_empty() {
                 format!("unexpected {}", join_or(&descs))
             } else {
                 format!("expected {}", join_or(&descs))
             };
-            LangError::Syntax { message, label: format!("found {found}"), span, help: hint(rules) }
+            LangError::Syntax { message, label: format!("found {found}"), span, help: hint(&kept) }
         }
         ErrorVariant::CustomError { message } => LangError::Syntax {
             message: format!("the parser gave up: {message}"),

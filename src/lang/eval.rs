@@ -1,0 +1,267 @@
+//! The evaluator: lowers a checked [`Program`] into the core's types, a [`Model`]
+//! (skeletons through [`SkeletonBuilder`], poses through [`Pose`]'s checked setters), and
+//! hands solves and animations to a [`Backend`].
+//!
+//! Root values: `pelvis.position` is the root's position in the world and
+//! `pelvis.orientation` its world orientation; with `L = T(offset) R(rest) T(p) R(q)`
+//! (CONVENTIONS.md) the stored coordinates are `p = rest⁻¹ (position - offset)` and
+//! `q = rest⁻¹ orientation`. Values outside a joint's limits are clamped (the checker
+//! has warned with `kinema::limit`).
+
+use crate::lang::diag::LangError;
+use crate::lang::eval_backend::{
+    Backend, BakeRequest, GoalRequest, KeyRequest, KeyframeRequest, SolveRequest, TargetRequest,
+};
+use crate::lang::program::{Assigned, GoalDef, JointKindDef, JointValue, KeyValueDef, Origin, Program, TargetDef};
+use crate::lang::report::{Diagnostic, Diagnostics};
+use crate::model::{Model, NamedPose, SkeletonIndex};
+use crate::pose::Pose;
+use crate::skeleton::{DraftId, JointDef, JointId, JointKind, Limit, PointId, Skeleton, SkeletonBuilder};
+
+/// Lowers `program` into a model.
+///
+/// # Errors
+/// Every item the core refuses, as `kinema::eval` (or `kinema::unsupported` from the
+/// backend) diagnostics; evaluation goes on past a failed item where it can.
+pub fn evaluate(program: &Program, backend: &dyn Backend) -> Result<Model, Diagnostics> {
+    let mut model = Model::default();
+    let mut errors: Vec<Diagnostic> = Vec::new();
+    let mut fail = |o: Origin, message: String, unsupported: bool| {
+        let Some(file) = program.files.get(o.file) else { return };
+        let error = if unsupported {
+            LangError::Unsupported { message, span: o.span.into(), help: None }
+        } else {
+            LangError::Eval { message, span: o.span.into() }
+        };
+        errors.push(Diagnostic::new(error, file.clone()));
+    };
+    // Lowered skeletons by program index (None when the core refused one).
+    let mut skeletons: Vec<Option<usize>> = Vec::with_capacity(program.skeletons.len());
+    for s in &program.skeletons {
+        match build_skeleton(s) {
+            Ok(sk) => {
+                skeletons.push(Some(model.skeletons.len()));
+                model.skeletons.push(sk);
+            }
+            Err((o, m)) => {
+                fail(o, m, false);
+                skeletons.push(None);
+            }
+        }
+    }
+    let mut poses: Vec<Option<usize>> = Vec::with_capacity(program.poses.len());
+    for p in &program.poses {
+        let Some(si) = skeletons.get(p.skeleton).copied().flatten() else {
+            poses.push(None);
+            continue;
+        };
+        let sk = &model.skeletons[si];
+        let base = match p.base {
+            Some(b) => match poses.get(b).copied().flatten() {
+                Some(mi) => model.poses[mi].pose.clone(),
+                None => {
+                    poses.push(None);
+                    continue;
+                }
+            },
+            None => Pose::rest(sk),
+        };
+        let mut pose = base;
+        let mut ok = true;
+        for a in &p.values {
+            if let Err(m) = apply(sk, &program.skeletons[p.skeleton], &mut pose, a) {
+                fail(a.origin, m, false);
+                ok = false;
+            }
+        }
+        pose.clamp_to_limits(sk);
+        let mut summary = None;
+        if let Some(solve) = &p.solve {
+            let goals: Vec<GoalRequest> = solve.goals.iter().map(|g| goal_request(sk, &program.skeletons[p.skeleton], g)).collect();
+            let req = SolveRequest { name: &p.name, skeleton: sk, start: &pose, method: solve.method.as_ref(), goals };
+            match backend.solve(&req) {
+                Ok((solved, report)) => {
+                    pose = solved;
+                    summary = Some(report);
+                }
+                Err(m) => {
+                    fail(p.origin, m, true);
+                    ok = false;
+                }
+            }
+        }
+        if ok {
+            poses.push(Some(model.poses.len()));
+            model.poses.push(NamedPose { name: p.name.clone(), skeleton: SkeletonIndex(si), pose, solve: summary });
+        } else {
+            poses.push(None);
+        }
+    }
+    for a in &program.animations {
+        let Some(si) = skeletons.get(a.skeleton).copied().flatten() else { continue };
+        let sk = &model.skeletons[si];
+        let sdef = &program.skeletons[a.skeleton];
+        let mut keys = Vec::with_capacity(a.keys.len());
+        let mut ok = true;
+        for k in &a.keys {
+            let value = match &k.value {
+                KeyValueDef::Pose(p) => match poses.get(*p).copied().flatten() {
+                    Some(mi) => KeyRequest::Pose(model.poses[mi].pose.clone()),
+                    None => {
+                        ok = false;
+                        continue;
+                    }
+                },
+                KeyValueDef::Partial(values) => {
+                    let mut out = Vec::with_capacity(values.len());
+                    for v in values {
+                        match partial(sk, sdef, v) {
+                            Ok(x) => out.push(x),
+                            Err(m) => {
+                                fail(v.origin, m, false);
+                                ok = false;
+                            }
+                        }
+                    }
+                    KeyRequest::Partial(out)
+                }
+            };
+            keys.push(KeyframeRequest { time: k.time, value, ease: k.ease, interp: k.interp });
+        }
+        if !ok {
+            continue;
+        }
+        let req = BakeRequest {
+            name: &a.name,
+            skeleton_index: SkeletonIndex(si),
+            skeleton: sk,
+            fps: a.fps,
+            looping: a.looping,
+            keys,
+            default_interp: a.default_interp,
+            interp: a.interp.iter().filter_map(|&(j, m)| joint_id(sk, sdef, j).ok().map(|id| (id, m))).collect(),
+            ik: a.ik.iter().map(|t| (goal_request(sk, sdef, &t.goal), t.method.as_ref(), t.range, t.blend)).collect(),
+            pins: a.pins.iter().map(|p| (point(sk, sdef, p.effector), p.range, p.blend)).collect(),
+        };
+        match backend.bake(&req) {
+            Ok(baked) => model.animations.push(baked),
+            Err(m) => fail(a.origin, m, true),
+        }
+    }
+    if errors.is_empty() { Ok(model) } else { Err(Diagnostics { items: errors }) }
+}
+
+/// Builds one skeleton; the error names the joint the core refused.
+fn build_skeleton(s: &crate::lang::program::SkeletonDef) -> Result<Skeleton, (Origin, String)> {
+    let mut b = SkeletonBuilder::new(s.name.clone());
+    let mut drafts: Vec<Option<DraftId>> = Vec::with_capacity(s.joints.len());
+    for j in &s.joints {
+        let err = |e: crate::skeleton::SkeletonError| (j.origin, e.to_string());
+        let parent = j.parent.and_then(|p| drafts.get(p).copied().flatten());
+        let kind = match &j.kind {
+            JointKindDef::Root => None,
+            JointKindDef::Effector => {
+                let Some(parent) = parent else {
+                    return Err((j.origin, "an effector needs a parent joint".to_owned()));
+                };
+                b.add_effector(parent, j.name.clone(), j.offset_parent).map_err(err)?;
+                drafts.push(None);
+                continue;
+            }
+            JointKindDef::Translational(axes) => Some(JointKind::translational(axes)),
+            JointKindDef::Hinge(axis) => Some(JointKind::Hinge { axis: *axis }),
+            JointKindDef::Universal(a, c) => Some(JointKind::Universal { axis1: *a, axis2: *c }),
+            JointKindDef::Gimbal(o) => {
+                let Some(order) = crate::math::EulerOrder::from_axes(o.axes.map(usize::from)) else {
+                    return Err((j.origin, format!("gimbal order {} is not supported by the core", o.name())));
+                };
+                Some(JointKind::Gimbal { order })
+            }
+            JointKindDef::Free => Some(JointKind::Free),
+        };
+        let limits: Vec<Option<Limit>> = j.limits.iter().map(|&(lo, hi)| Some(Limit::new(lo, hi))).collect();
+        let id = match (kind, parent) {
+            (None, _) => b.add_root_def(JointDef::new(j.name.clone(), JointKind::Root, j.offset_parent).with_rest(j.rest)),
+            (Some(kind), Some(parent)) => b.add_joint(
+                parent,
+                JointDef::new(j.name.clone(), kind, j.offset_parent).with_rest(j.rest).with_limits(limits),
+            ),
+            (Some(_), None) => return Err((j.origin, "a joint needs a parent".to_owned())),
+        }
+        .map_err(err)?;
+        drafts.push(Some(id));
+    }
+    b.build().map_err(|e| (s.origin, e.to_string()))
+}
+
+/// The core point of program joint `j` (a joint or an effector).
+fn point(sk: &Skeleton, sdef: &crate::lang::program::SkeletonDef, j: usize) -> PointId {
+    let name = sdef.joints.get(j).map_or("", |d| d.name.as_str());
+    sk.find_point(name).unwrap_or(PointId::Joint(JointId::ROOT))
+}
+
+fn joint_id(sk: &Skeleton, sdef: &crate::lang::program::SkeletonDef, j: usize) -> Result<JointId, String> {
+    match point(sk, sdef, j) {
+        PointId::Joint(id) => Ok(id),
+        PointId::Effector(_) => Err("an effector has no coordinates".to_owned()),
+    }
+}
+
+fn goal_request(sk: &Skeleton, sdef: &crate::lang::program::SkeletonDef, g: &GoalDef) -> GoalRequest {
+    GoalRequest {
+        effector: point(sk, sdef, g.effector),
+        target: match &g.target {
+            TargetDef::Point(p) => TargetRequest::Point(*p),
+            TargetDef::Path { mode, keys } => TargetRequest::Path(*mode, keys.clone()),
+        },
+        orient: g.orient,
+        weight: g.weight,
+        tolerance: g.tolerance,
+        chain_from: g.chain_from.and_then(|c| joint_id(sk, sdef, c).ok()),
+    }
+}
+
+/// Root values converted into the stored coordinates (module docs).
+fn root_coords(sk: &Skeleton, id: JointId, v: &JointValue) -> Option<(Vec<f64>, Option<glam::DQuat>)> {
+    let j = sk.get(id)?;
+    match v {
+        JointValue::RootPosition(p) => {
+            let local = j.rest().inverse() * (*p - j.offset());
+            Some((local.to_array().to_vec(), None))
+        }
+        JointValue::RootOrientation(q) => Some((Vec::new(), Some(j.rest().inverse() * *q))),
+        _ => None,
+    }
+}
+
+fn apply(sk: &Skeleton, sdef: &crate::lang::program::SkeletonDef, pose: &mut Pose, a: &Assigned) -> Result<(), String> {
+    let id = joint_id(sk, sdef, a.joint)?;
+    let (coords, rot) = match &a.value {
+        JointValue::Coords(c) => (c.clone(), None),
+        JointValue::Rotation(q) => (Vec::new(), Some(*q)),
+        v => root_coords(sk, id, v).ok_or_else(|| "not a root".to_owned())?,
+    };
+    if !coords.is_empty() {
+        pose.set_coords(sk, id, &coords).map_err(|e| e.to_string())?;
+    }
+    if let Some(q) = rot {
+        pose.set_rotation(sk, id, q).map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+fn partial(
+    sk: &Skeleton,
+    sdef: &crate::lang::program::SkeletonDef,
+    a: &Assigned,
+) -> Result<(JointId, Vec<f64>, Option<glam::DQuat>), String> {
+    let id = joint_id(sk, sdef, a.joint)?;
+    Ok(match &a.value {
+        JointValue::Coords(c) => (id, c.clone(), None),
+        JointValue::Rotation(q) => (id, Vec::new(), Some(*q)),
+        v => {
+            let (c, q) = root_coords(sk, id, v).ok_or_else(|| "not a root".to_owned())?;
+            (id, c, q)
+        }
+    })
+}

@@ -1,0 +1,133 @@
+//! The seam between the evaluator and the layers that solve IK goals and bake
+//! animations. The evaluator lowers a `solve` or an `animation` into core types (a
+//! [`SolveRequest`], a [`BakeRequest`]) and hands it to a [`Backend`].
+//!
+//! The IK and animation layers are being written; until they are wired in,
+//! [`CoreBackend`] reports `kinema::unsupported` for solves and animations instead of
+//! inventing a result.
+
+use glam::{DQuat, DVec3};
+
+use crate::lang::ast::InterpMode;
+use crate::lang::program::SolverSpec;
+use crate::model::{BakedAnimation, SkeletonIndex, SolveSummary};
+use crate::pose::Pose;
+use crate::skeleton::{JointId, PointId, Skeleton};
+
+/// An IK goal in core terms.
+#[derive(Clone, Debug)]
+pub struct GoalRequest {
+    /// The point that should reach the target.
+    pub effector: PointId,
+    /// Target position, world space (metres); for a path, its keys `(seconds, position)`.
+    pub target: TargetRequest,
+    /// Target orientation, world space.
+    pub orient: Option<DQuat>,
+    /// Relative weight (>= 0, default 1).
+    pub weight: f64,
+    /// Position tolerance (metres), if given.
+    pub tolerance: Option<f64>,
+    /// Top joint of the chain that may move (`None` = the whole path to the root).
+    pub chain_from: Option<JointId>,
+}
+
+/// Where a goal's target is.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TargetRequest {
+    /// A fixed point, world space (metres).
+    Point(DVec3),
+    /// A moving point: keys `(seconds, position)` and their interpolation.
+    Path(InterpMode, Vec<(f64, DVec3)>),
+}
+
+/// `solve NAME from START { ik ... }` lowered.
+#[derive(Clone, Debug)]
+pub struct SolveRequest<'a> {
+    /// The resulting pose's name.
+    pub name: &'a str,
+    /// The skeleton.
+    pub skeleton: &'a Skeleton,
+    /// The start pose (warm start).
+    pub start: &'a Pose,
+    /// The solver (`None` = the default, damped least squares).
+    pub method: Option<&'a SolverSpec>,
+    /// The goals, solved together.
+    pub goals: Vec<GoalRequest>,
+}
+
+/// What one key of an animation sets.
+#[derive(Clone, Debug)]
+pub enum KeyRequest {
+    /// A whole pose.
+    Pose(Pose),
+    /// Some joints: plain coordinates or rotations (`(joint, coords, rotation)`).
+    Partial(Vec<(JointId, Vec<f64>, Option<DQuat>)>),
+}
+
+/// One keyframe lowered.
+#[derive(Clone, Debug)]
+pub struct KeyframeRequest {
+    /// Time (seconds).
+    pub time: f64,
+    /// What it keys.
+    pub value: KeyRequest,
+    /// CSS easing of the segment arriving at this key.
+    pub ease: Option<[f64; 4]>,
+    /// Interpolation of the segment arriving at this key.
+    pub interp: Option<InterpMode>,
+}
+
+/// `animation NAME on S { ... }` lowered.
+#[derive(Clone, Debug)]
+pub struct BakeRequest<'a> {
+    /// The animation's name.
+    pub name: &'a str,
+    /// The skeleton's index in the model.
+    pub skeleton_index: SkeletonIndex,
+    /// The skeleton.
+    pub skeleton: &'a Skeleton,
+    /// Sampling rate (frames per second); the caller's `--fps` may override it.
+    pub fps: Option<f64>,
+    /// Cycle outside the key range (else clamp).
+    pub looping: bool,
+    /// Keys in strictly increasing time.
+    pub keys: Vec<KeyframeRequest>,
+    /// Default interpolation (`interpolate * MODE`).
+    pub default_interp: Option<InterpMode>,
+    /// Per-joint interpolation.
+    pub interp: Vec<(JointId, InterpMode)>,
+    /// IK goals over `(t0, t1)` with a blend time (seconds).
+    pub ik: Vec<(GoalRequest, Option<&'a SolverSpec>, (f64, f64), f64)>,
+    /// Pins over `(t0, t1)` with a blend time (seconds).
+    pub pins: Vec<(PointId, (f64, f64), f64)>,
+}
+
+/// Solves IK goals and bakes animations for the evaluator.
+pub trait Backend: Sync {
+    /// Solves `req`, returning the pose and the solver's report.
+    ///
+    /// # Errors
+    /// A message when the request cannot be solved at all (invalid input, or no solver).
+    fn solve(&self, req: &SolveRequest<'_>) -> Result<(Pose, SolveSummary), String>;
+
+    /// Samples `req` into frames.
+    ///
+    /// # Errors
+    /// A message when the animation cannot be baked.
+    fn bake(&self, req: &BakeRequest<'_>) -> Result<BakedAnimation, String>;
+}
+
+/// The backend of this build: the IK and animation layers are not wired in yet, so
+/// solves and animations are reported as unsupported rather than guessed.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct CoreBackend;
+
+impl Backend for CoreBackend {
+    fn solve(&self, _req: &SolveRequest<'_>) -> Result<(Pose, SolveSummary), String> {
+        Err("IK solving is not available in this build yet (the IK layer is not wired into `lang`)".to_owned())
+    }
+
+    fn bake(&self, _req: &BakeRequest<'_>) -> Result<BakedAnimation, String> {
+        Err("animation baking is not available in this build yet (the animation layer is not wired into `lang`)".to_owned())
+    }
+}

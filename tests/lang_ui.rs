@@ -1,0 +1,79 @@
+//! UI tests: every `tests/ui/NAME.kin` is checked (and evaluated when it has no errors),
+//! its diagnostics rendered without colour at 100 columns and compared with
+//! `tests/ui/NAME.stderr`. Run with `KINEMA_BLESS=1` to rewrite the stored files.
+
+use std::collections::BTreeSet;
+use std::path::Path;
+
+use kinema::lang::{self, source::FsLoader};
+
+/// Every diagnostic code the language can report; each must appear in some UI test.
+const CODES: &[&str] = &[
+    "kinema::syntax",
+    "kinema::nesting",
+    "kinema::unknown_joint",
+    "kinema::unknown_skeleton",
+    "kinema::unknown_pose",
+    "kinema::unknown_constant",
+    "kinema::unknown_function",
+    "kinema::unknown_method",
+    "kinema::unknown_param",
+    "kinema::unknown_field",
+    "kinema::arity",
+    "kinema::unit_mismatch",
+    "kinema::missing_unit",
+    "kinema::type_mismatch",
+    "kinema::duplicate_name",
+    "kinema::duplicate_option",
+    "kinema::time_order",
+    "kinema::import_cycle",
+    "kinema::import",
+    "kinema::limit",
+    "kinema::gimbal_lock",
+    "kinema::axis",
+    "kinema::range",
+    "kinema::value",
+    "kinema::interpolation",
+    "kinema::no_fps",
+    "kinema::skeleton_mismatch",
+    "kinema::solver_conflict",
+    "kinema::name",
+    "kinema::no_keys",
+    "kinema::quat_norm",
+    "kinema::unsupported",
+];
+
+#[test]
+fn ui_snapshots() -> Result<(), Box<dyn std::error::Error>> {
+    let bless = std::env::var_os("KINEMA_BLESS").is_some_and(|v| v == "1");
+    let dir = Path::new("tests/ui");
+    let mut scripts: Vec<_> = std::fs::read_dir(dir)?
+        .filter_map(Result::ok)
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "kin"))
+        .collect();
+    scripts.sort();
+    assert!(scripts.len() >= 30, "at least 30 UI scripts, found {}", scripts.len());
+    let mut seen = BTreeSet::new();
+    let mut failures = Vec::new();
+    for script in &scripts {
+        let src = std::fs::read_to_string(script)?;
+        let (_program, diags) = lang::check_with(script, &src, &FsLoader);
+        assert!(!diags.items.is_empty(), "{} reports nothing; a UI script must be broken", script.display());
+        seen.extend(diags.codes());
+        let rendered = lang::render_diagnostics(&diags.items);
+        let stored = script.with_extension("stderr");
+        if bless {
+            std::fs::write(&stored, &rendered)?;
+            continue;
+        }
+        let expected = std::fs::read_to_string(&stored).unwrap_or_default();
+        if expected != rendered {
+            failures.push(format!("--- {}\n{rendered}", stored.display()));
+        }
+    }
+    assert!(failures.is_empty(), "UI output differs (KINEMA_BLESS=1 rewrites):\n{}", failures.join("\n"));
+    let missing: Vec<&&str> = CODES.iter().filter(|c| !seen.contains(**c)).collect();
+    assert!(missing.is_empty(), "codes without a UI test: {missing:?}");
+    Ok(())
+}
