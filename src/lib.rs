@@ -13,11 +13,14 @@
 //!   and generators produce and exporters consume.
 //! - [`ik`]: inverse kinematics: goals, a compiled [`ik::IkProblem`], solvers (DLS default,
 //!   CCD, Jacobian transpose, pseudo-inverses, FABRIK, analytic two-bone), [`ik::IkReport`].
+//! - [`lang`]: the Kinema language: pest grammar, spanned AST, checker with miette
+//!   diagnostics, formatter, evaluator into a [`model::Model`].
 //! - `cli`: the `kinema` command line (the binary is a thin wrapper over it).
 pub mod anim;
 pub mod cli;
 pub mod fk;
 pub mod ik;
+pub mod lang;
 pub mod math;
 pub mod model;
 pub mod pose;
