@@ -31,12 +31,24 @@ fn every_solver_respects_limits_on_the_public_set() {
                     Err(e) => panic!("{} {}: {e}", set.name, method.name()),
                 };
                 let v = pose.limit_violations(&set.skeleton, 1e-9);
-                assert!(v.is_empty(), "{} {} {}: {v:?}", set.name, method.name(), set.cases[i].id);
+                assert!(
+                    v.is_empty(),
+                    "{} {} {}: {v:?}",
+                    set.name,
+                    method.name(),
+                    set.cases[i].id
+                );
                 assert!(pose.coords_all().iter().all(|x| x.is_finite()));
                 assert!(report.position_error.is_finite() && report.orientation_error.is_finite());
                 assert!(report.iterations <= 200);
                 if !set.cases[i].reachable {
-                    assert!(!report.converged, "{} {} {} claims success", set.name, method.name(), set.cases[i].id);
+                    assert!(
+                        !report.converged,
+                        "{} {} {} claims success",
+                        set.name,
+                        method.name(),
+                        set.cases[i].id
+                    );
                 }
                 checked += 1;
             }

@@ -6,7 +6,10 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 /// Layers from the bottom up; each may use only the layers before it.
-const LAYERS: &[&str] = &["math", "skeleton", "pose", "fk", "ik", "anim", "rigs", "model", "lang", "export", "render", "script", "repl", "cli"];
+const LAYERS: &[&str] = &[
+    "math", "skeleton", "pose", "fk", "ik", "anim", "rigs", "model", "lang", "export", "render",
+    "script", "repl", "cli",
+];
 
 /// What a layer may use besides lower layers (sibling presentation layers sit side by side).
 fn allowed_extra(layer: &str) -> &'static [&'static str] {
@@ -24,7 +27,9 @@ fn allowed_extra(layer: &str) -> &'static [&'static str] {
 const CORE_FORBIDDEN_CRATES: &[&str] = &["miette", "rhai", "rustyline", "pest", "clap"];
 
 fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(entries) = fs::read_dir(dir) else { return };
+    let Ok(entries) = fs::read_dir(dir) else {
+        return;
+    };
     for e in entries.flatten() {
         let p = e.path();
         if p.is_dir() {
@@ -50,26 +55,50 @@ fn layer_files(layer: &str) -> Vec<PathBuf> {
 fn layers_depend_only_downwards() {
     let mut problems = Vec::new();
     for (i, layer) in LAYERS.iter().enumerate() {
-        let higher: Vec<&str> = LAYERS[i + 1..].iter().copied().filter(|h| !allowed_extra(layer).contains(h)).collect();
-        let core = LAYERS.iter().position(|l| *l == "model").is_some_and(|m| i <= m);
+        let higher: Vec<&str> = LAYERS[i + 1..]
+            .iter()
+            .copied()
+            .filter(|h| !allowed_extra(layer).contains(h))
+            .collect();
+        let core = LAYERS
+            .iter()
+            .position(|l| *l == "model")
+            .is_some_and(|m| i <= m);
         for file in layer_files(layer) {
-            let Ok(text) = fs::read_to_string(&file) else { continue };
+            let Ok(text) = fs::read_to_string(&file) else {
+                continue;
+            };
             for (n, line) in text.lines().enumerate() {
                 let code = line.split("//").next().unwrap_or("");
                 for h in &higher {
-                    if code.contains(&format!("crate::{h}::")) || code.contains(&format!("crate::{h}}}")) || code.contains(&format!("kinema::{h}::")) {
-                        problems.push(format!("{}:{}: layer `{layer}` uses higher layer `{h}`", file.display(), n + 1));
+                    if code.contains(&format!("crate::{h}::"))
+                        || code.contains(&format!("crate::{h}}}"))
+                        || code.contains(&format!("kinema::{h}::"))
+                    {
+                        problems.push(format!(
+                            "{}:{}: layer `{layer}` uses higher layer `{h}`",
+                            file.display(),
+                            n + 1
+                        ));
                     }
                 }
                 if core {
                     for c in CORE_FORBIDDEN_CRATES {
                         if code.contains(&format!("{c}::")) || code.contains(&format!("use {c}")) {
-                            problems.push(format!("{}:{}: core layer `{layer}` uses `{c}`", file.display(), n + 1));
+                            problems.push(format!(
+                                "{}:{}: core layer `{layer}` uses `{c}`",
+                                file.display(),
+                                n + 1
+                            ));
                         }
                     }
                 }
             }
         }
     }
-    assert!(problems.is_empty(), "layering violations:\n{}", problems.join("\n"));
+    assert!(
+        problems.is_empty(),
+        "layering violations:\n{}",
+        problems.join("\n")
+    );
 }

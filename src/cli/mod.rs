@@ -6,8 +6,10 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-pub mod json;
+mod commands;
 pub mod ik_bench;
+pub mod json;
+mod script;
 
 /// Kinema: skeletons, poses, inverse kinematics and keyframe animation from text scripts.
 #[derive(Debug, Parser)]
@@ -19,8 +21,14 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Prints the world positions of a built-in demo skeleton's joints (a smoke test).
-    Demo,
+    /// Checks a script and prints its diagnostics.
+    Check(commands::CheckArgs),
+    /// Evaluates a script and prints world-space results as JSON.
+    Eval(commands::EvalArgs),
+    /// Prints a script in canonical form (or checks that it is).
+    Fmt(commands::FmtArgs),
+    /// Evaluates a script, prints a summary and writes an output file.
+    Run(commands::RunArgs),
     /// Runs IK solvers on an `ik-cases/1` file and prints success and speed per set.
     IkBench(ik_bench::IkBenchArgs),
 }
@@ -42,12 +50,10 @@ pub fn main() -> ExitCode {
         }
     };
     match cli.command {
-        Command::Demo => demo(),
+        Command::Check(args) => commands::check(&args),
+        Command::Eval(args) => commands::eval(&args),
+        Command::Fmt(args) => commands::fmt(&args),
+        Command::Run(args) => commands::run(&args),
         Command::IkBench(args) => ik_bench::run(&args),
     }
-}
-
-fn demo() -> ExitCode {
-    println!("kinema {}", env!("CARGO_PKG_VERSION"));
-    ExitCode::SUCCESS
 }

@@ -65,12 +65,19 @@ fn layout(p: &IkProblem) -> Result<Layout, IkError> {
     }
     let g = &p.goals[0];
     let movable: Vec<usize> = (0..p.joints.len())
-        .filter(|&ji| p.joints[ji].movable && g.affects.get(p.joints[ji].dof_start).copied().unwrap_or(false))
+        .filter(|&ji| {
+            p.joints[ji].movable
+                && g.affects
+                    .get(p.joints[ji].dof_start)
+                    .copied()
+                    .unwrap_or(false)
+        })
         .collect();
     let Some(&first) = movable.first() else {
         return Err(unsupported("no movable joint"));
     };
-    let rotational = |k: &JointKind| !matches!(k, JointKind::Translational { .. } | JointKind::Root);
+    let rotational =
+        |k: &JointKind| !matches!(k, JointKind::Translational { .. } | JointKind::Root);
     let s = p.frames[first].translation;
     let mut upper = Vec::new();
     for &ji in &movable {
@@ -85,9 +92,13 @@ fn layout(p: &IkProblem) -> Result<Layout, IkError> {
         .get(upper.len())
         .copied()
         .filter(|&ji| matches!(p.joints[ji].kind, JointKind::Hinge { .. }))
-        .ok_or_else(|| unsupported("the chain needs rotational joints at one point, then a hinge"))?;
+        .ok_or_else(|| {
+            unsupported("the chain needs rotational joints at one point, then a hinge")
+        })?;
     if upper.is_empty() {
-        return Err(unsupported("the chain needs rotational joints at one point, then a hinge"));
+        return Err(unsupported(
+            "the chain needs rotational joints at one point, then a hinge",
+        ));
     }
     Ok(Layout { upper, mid })
 }
@@ -95,7 +106,16 @@ fn layout(p: &IkProblem) -> Result<Layout, IkError> {
 /// The middle hinge angle change `Δ` that brings `|e - s|` nearest to `d` within
 /// `[lo - θ0, hi - θ0]`, preferring the smallest motion.
 #[allow(clippy::too_many_arguments)]
-fn middle_delta(s: DVec3, m: DVec3, e: DVec3, axis: DVec3, d: f64, theta0: f64, lo: f64, hi: f64) -> f64 {
+fn middle_delta(
+    s: DVec3,
+    m: DVec3,
+    e: DVec3,
+    axis: DVec3,
+    d: f64,
+    theta0: f64,
+    lo: f64,
+    hi: f64,
+) -> f64 {
     let (u, w) = (e - m, m - s);
     let u_par = axis * axis.dot(u);
     let u_perp = u - u_par;

@@ -2,9 +2,8 @@
 //! animations. The evaluator lowers a `solve` or an `animation` into core types (a
 //! [`SolveRequest`], a [`BakeRequest`]) and hands it to a [`Backend`].
 //!
-//! The IK and animation layers are being written; until they are wired in,
-//! [`CoreBackend`] reports `kinema::unsupported` for solves and animations instead of
-//! inventing a result.
+//! [`CoreBackend`] (in `eval_core.rs`) implements it over `crate::ik` and `crate::anim`;
+//! tests can plug in their own.
 
 use glam::{DQuat, DVec3};
 
@@ -117,17 +116,4 @@ pub trait Backend: Sync {
     fn bake(&self, req: &BakeRequest<'_>) -> Result<BakedAnimation, String>;
 }
 
-/// The backend of this build: the IK and animation layers are not wired in yet, so
-/// solves and animations are reported as unsupported rather than guessed.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct CoreBackend;
-
-impl Backend for CoreBackend {
-    fn solve(&self, _req: &SolveRequest<'_>) -> Result<(Pose, SolveSummary), String> {
-        Err("IK solving is not available in this build yet (the IK layer is not wired into `lang`)".to_owned())
-    }
-
-    fn bake(&self, _req: &BakeRequest<'_>) -> Result<BakedAnimation, String> {
-        Err("animation baking is not available in this build yet (the animation layer is not wired into `lang`)".to_owned())
-    }
-}
+pub use crate::lang::eval_core::CoreBackend;

@@ -66,7 +66,10 @@ pub(crate) fn span_of(p: &P<'_>) -> Span {
 
 /// An identifier pair as an [`Ident`].
 pub(crate) fn ident(p: &P<'_>) -> Ident {
-    Ident { name: p.as_str().to_owned(), span: span_of(p) }
+    Ident {
+        name: p.as_str().to_owned(),
+        span: span_of(p),
+    }
 }
 
 /// True for the keyword rules, which carry no information past parsing.

@@ -1,0 +1,83 @@
+//! Loading a script for the CLI: `.kin` through the language; diagnostics go to stderr.
+
+use std::path::Path;
+use std::process::ExitCode;
+
+use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
+use crate::lang::{self, Diagnostic, Diagnostics};
+use crate::model::Model;
+
+/// Why a script could not be turned into a model.
+pub enum LoadFailure {
+    /// Errors in the script (exit 1).
+    Script,
+    /// The file could not be read, or has an unsupported kind (exit 2).
+    Usage,
+}
+
+impl LoadFailure {
+    /// The process exit code.
+    #[must_use]
+    pub fn exit_code(&self) -> ExitCode {
+        match self {
+            Self::Script => ExitCode::from(EXIT_SCRIPT_ERROR),
+            Self::Usage => ExitCode::from(EXIT_USAGE),
+        }
+    }
+}
+
+/// Prints warnings (or all diagnostics) to stderr.
+pub fn print_diagnostics(diags: &[Diagnostic]) {
+    if !diags.is_empty() {
+        eprint!("{}", lang::render_diagnostics(diags));
+    }
+}
+
+fn readable(path: &Path) -> Result<(), LoadFailure> {
+    if !path.is_file() {
+        eprintln!("error: cannot read `{}`: no such file", path.display());
+        return Err(LoadFailure::Usage);
+    }
+    Ok(())
+}
+
+/// Checks and evaluates the script at `path`, printing its diagnostics; `fps` overrides the
+/// animations' sampling rate.
+///
+/// # Errors
+/// [`LoadFailure`] after printing why.
+pub fn load_model(
+    path: &Path,
+    fps: Option<f64>,
+    args: &[(String, String)],
+) -> Result<Model, LoadFailure> {
+    readable(path)?;
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    match ext {
+        "kin" => {
+            let _ = args;
+            let result = lang::load_file_with_fps(path, fps);
+            finish(result)
+        }
+        other => {
+            eprintln!(
+                "error: `{}`: unknown script kind `.{other}`\n  help: Kinema runs `.kin` scripts (and `.rhai` generators)",
+                path.display()
+            );
+            Err(LoadFailure::Usage)
+        }
+    }
+}
+
+fn finish(result: Result<(Model, Vec<Diagnostic>), Diagnostics>) -> Result<Model, LoadFailure> {
+    match result {
+        Ok((model, warnings)) => {
+            print_diagnostics(&warnings);
+            Ok(model)
+        }
+        Err(diags) => {
+            print_diagnostics(&diags.items);
+            Err(LoadFailure::Script)
+        }
+    }
+}

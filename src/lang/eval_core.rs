@@ -1,0 +1,348 @@
+//! [`CoreBackend`]: the evaluator's IK and animation backend over `crate::ik` and
+//! `crate::anim`.
+//!
+//! A `solve` becomes [`IkGoal`]s solved by the named method (damped least squares by
+//! default); an `animation` becomes an [`anim::Clip`](crate::anim::Clip) with one channel per
+//! coordinate, IK and pin tracks, baked at the requested rate.
+
+use glam::DQuat;
+
+use crate::anim::{
+    self, ClipBuilder, CubicBezierEase, Extrapolation, GimbalMode, IkTarget, IkTrack,
+    Interpolation, RotationInterpolation, RotationKey, ScalarChannel, ScalarKey,
+};
+use crate::ik::{Dls, IkGoal, Method, Movable};
+use crate::lang::ast::InterpMode;
+use crate::lang::eval_backend::{
+    Backend, BakeRequest, GoalRequest, KeyRequest, SolveRequest, TargetRequest,
+};
+use crate::lang::program::{IkMethod, SolverSpec};
+use crate::model::{BakedAnimation, GoalMetric, PinMetric, SolveSummary};
+use crate::pose::Pose;
+use crate::skeleton::{JointId, JointKind};
+
+/// Frames per second when neither the script nor the caller sets a rate.
+pub const DEFAULT_FPS: f64 = 30.0;
+
+/// The backend of this build: IK from `crate::ik`, baking from `crate::anim`.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct CoreBackend {
+    /// Sampling rate that overrides the scripts' `fps` (the CLI's `--fps`).
+    pub fps_override: Option<f64>,
+}
+
+impl CoreBackend {
+    /// A backend whose animations are sampled at `fps` when given.
+    #[must_use]
+    pub fn with_fps(fps: Option<f64>) -> Self {
+        Self { fps_override: fps }
+    }
+}
+
+fn method_of(spec: Option<&SolverSpec>) -> Method {
+    match spec.map(|s| s.method) {
+        None | Some(IkMethod::Dls) => Method::Dls,
+        Some(IkMethod::TwoBone) => Method::TwoBone,
+        Some(IkMethod::Ccd) => Method::Ccd,
+        Some(IkMethod::Transpose) => Method::JacobianTranspose,
+        Some(IkMethod::Pinv) => Method::PseudoInverse,
+        Some(IkMethod::Wpinv) => Method::WeightedPseudoInverse,
+        Some(IkMethod::Fabrik) => Method::Fabrik,
+    }
+}
+
+fn param(spec: Option<&SolverSpec>, names: &[&str]) -> Option<f64> {
+    spec?
+        .params
+        .iter()
+        .find(|(n, _)| names.contains(&n.as_str()))
+        .map(|(_, v)| *v)
+}
+
+fn ik_goal(req: &GoalRequest, t: f64) -> IkGoal {
+    let target = match &req.target {
+        TargetRequest::Point(p) => *p,
+        TargetRequest::Path(_, keys) => {
+            // A solve has no time: a path target means its value at `t`.
+            keys.iter()
+                .rev()
+                .find(|(kt, _)| *kt <= t)
+                .or(keys.first())
+                .map_or(glam::DVec3::ZERO, |(_, p)| *p)
+        }
+    };
+    let mut goal = IkGoal::position(req.effector, target);
+    goal.orientation_world = req.orient;
+    goal.weight = req.weight;
+    if let Some(tol) = req.tolerance {
+        goal.position_tolerance = tol;
+    }
+    goal.movable = match req.chain_from {
+        Some(from) => Movable::Chain { from },
+        None => Movable::PathToRoot {
+            include_root: false,
+        },
+    };
+    goal
+}
+
+impl Backend for CoreBackend {
+    fn solve(&self, req: &SolveRequest<'_>) -> Result<(Pose, SolveSummary), String> {
+        let goals: Vec<IkGoal> = req.goals.iter().map(|g| ik_goal(g, 0.0)).collect();
+        let method = method_of(req.method);
+        let iterations = param(req.method, &["iterations", "max_iterations", "iters"])
+            .map_or(200, |v| v.max(1.0) as usize);
+        let mut pose = req.start.clone();
+        let report = if method == Method::Dls && param(req.method, &["damping"]).is_some() {
+            let k = param(req.method, &["damping"]).unwrap_or(0.05);
+            let solver = Dls {
+                max_iterations: iterations,
+                ..Dls::fixed(k)
+            };
+            crate::ik::IkSolver::solve(&solver, req.skeleton, &mut pose, &goals)
+        } else {
+            method
+                .solver(iterations)
+                .solve(req.skeleton, &mut pose, &goals)
+        }
+        .map_err(|e| e.to_string())?;
+        let summary = SolveSummary {
+            method: req
+                .method
+                .map_or_else(|| "dls".to_string(), |s| s.name.clone()),
+            converged: report.converged,
+            iterations: report.iterations,
+            position_error: report.position_error,
+            orientation_error: report.orientation_error,
+            stop_reason: report.stop.name().to_string(),
+        };
+        Ok((pose, summary))
+    }
+
+    fn bake(&self, req: &BakeRequest<'_>) -> Result<BakedAnimation, String> {
+        let skeleton = req.skeleton;
+        let fps = self.fps_override.or(req.fps).unwrap_or(DEFAULT_FPS);
+        let clip = build_clip(req).map_err(|e| e.to_string())?;
+        let mut tracks = Vec::new();
+        for (goal, _spec, (t0, t1), blend) in &req.ik {
+            let target = match &goal.target {
+                TargetRequest::Point(p) => IkTarget::Point(*p),
+                TargetRequest::Path(mode, keys) => {
+                    let interp = scalar_interp(*mode).unwrap_or(Interpolation::Linear);
+                    let channel = |axis: usize| {
+                        ScalarChannel::new(
+                            keys.iter()
+                                .map(|(t, p)| ScalarKey::new(*t, p[axis], interp))
+                                .collect(),
+                            Extrapolation::Clamp,
+                        )
+                    };
+                    IkTarget::Curve {
+                        x: channel(0).map_err(|e| e.to_string())?,
+                        y: channel(1).map_err(|e| e.to_string())?,
+                        z: channel(2).map_err(|e| e.to_string())?,
+                    }
+                }
+            };
+            let track = IkTrack::new(skeleton, goal.effector, *t0, *t1, target)
+                .and_then(|t| t.with_blend(skeleton, *blend, *blend))
+                .map_err(|e| e.to_string())?;
+            tracks.push(track.with_weight(goal.weight));
+        }
+        for (point, (t0, t1), blend) in &req.pins {
+            let track = IkTrack::new(skeleton, *point, *t0, *t1, IkTarget::Pin)
+                .and_then(|t| t.with_blend(skeleton, *blend, *blend))
+                .map_err(|e| e.to_string())?;
+            tracks.push(track);
+        }
+        let baked = anim::bake(
+            skeleton,
+            &clip,
+            fps,
+            &tracks,
+            &mut anim::PositionDls::default(),
+        )
+        .map_err(|e| e.to_string())?;
+        let name = req.name.to_string();
+        let pins = baked
+            .metrics
+            .pins
+            .iter()
+            .map(|p| PinMetric {
+                animation: name.clone(),
+                effector: p.effector_name.clone(),
+                range: p.range,
+                drift_max: p.drift_max,
+                drift_max_without: p.drift_max_without,
+            })
+            .collect();
+        let goals = baked
+            .metrics
+            .goals
+            .iter()
+            .map(|g| GoalMetric {
+                animation: name.clone(),
+                effector: g.effector_name.clone(),
+                range: g.range,
+                error_max: g.error_max,
+            })
+            .collect();
+        Ok(BakedAnimation {
+            name,
+            skeleton: req.skeleton_index,
+            fps: baked.fps,
+            times: baked.times,
+            frames: baked.frames,
+            pins,
+            goals,
+        })
+    }
+}
+
+fn scalar_interp(mode: InterpMode) -> Option<Interpolation> {
+    Some(match mode {
+        InterpMode::Step => Interpolation::Step,
+        InterpMode::Linear => Interpolation::Linear,
+        InterpMode::Bezier => Interpolation::Bezier,
+        InterpMode::CatmullRom => Interpolation::CatmullRom,
+        InterpMode::BSpline => Interpolation::BSpline,
+        InterpMode::Slerp | InterpMode::Nlerp | InterpMode::Squad | InterpMode::Euler => {
+            return None;
+        }
+    })
+}
+
+fn rotation_interp(mode: InterpMode) -> Option<RotationInterpolation> {
+    Some(match mode {
+        InterpMode::Step => RotationInterpolation::Step,
+        InterpMode::Slerp | InterpMode::Linear => RotationInterpolation::Slerp,
+        InterpMode::Nlerp => RotationInterpolation::Nlerp,
+        InterpMode::Squad | InterpMode::Bezier | InterpMode::CatmullRom | InterpMode::BSpline => {
+            RotationInterpolation::Squad
+        }
+        InterpMode::Euler => return None,
+    })
+}
+
+/// The interpolation of the segment that LEAVES key `i`: the spec of key `i + 1`
+/// (the language attaches easing and interpolation to the segment arriving at a key),
+/// else the joint's mode, else the animation's default.
+struct SegmentSpec {
+    scalar: Option<Interpolation>,
+    rotation: Option<RotationInterpolation>,
+}
+
+fn segment_spec(req: &BakeRequest<'_>, i: usize) -> Result<SegmentSpec, anim::AnimError> {
+    let next = req.keys.get(i + 1);
+    if let Some([x1, y1, x2, y2]) = next.and_then(|k| k.ease) {
+        return Ok(SegmentSpec {
+            scalar: Some(Interpolation::Ease(CubicBezierEase::new(x1, y1, x2, y2)?)),
+            rotation: None,
+        });
+    }
+    let mode = next.and_then(|k| k.interp);
+    Ok(SegmentSpec {
+        scalar: mode.and_then(scalar_interp),
+        rotation: mode.and_then(rotation_interp),
+    })
+}
+
+fn build_clip(req: &BakeRequest<'_>) -> Result<anim::Clip, anim::AnimError> {
+    let skeleton = req.skeleton;
+    let mut b = ClipBuilder::new(skeleton, req.name);
+    if req.looping {
+        b.set_extrapolation(Extrapolation::Cycle);
+    }
+    if let Some(mode) = req.default_interp {
+        if let Some(s) = scalar_interp(mode) {
+            b.set_default_interpolation(s);
+        }
+        if let Some(r) = rotation_interp(mode) {
+            b.set_default_rotation_interpolation(r);
+        }
+    }
+    let mut joint_scalar: Vec<Option<Interpolation>> = vec![None; skeleton.len()];
+    let mut joint_rotation: Vec<Option<RotationInterpolation>> = vec![None; skeleton.len()];
+    for (joint, mode) in &req.interp {
+        let j = skeleton.joint(*joint);
+        match (j.kind(), *mode) {
+            (JointKind::Gimbal { .. }, InterpMode::Euler) => {
+                b.set_gimbal_mode(*joint, GimbalMode::Euler)?
+            }
+            (JointKind::Gimbal { .. }, m)
+                if rotation_interp(m).is_some() && scalar_interp(m).is_none() =>
+            {
+                b.set_gimbal_mode(
+                    *joint,
+                    GimbalMode::Rotation(rotation_interp(m).unwrap_or_default()),
+                )?;
+            }
+            (_, m) => {
+                joint_scalar[joint.index()] = scalar_interp(m);
+                joint_rotation[joint.index()] = rotation_interp(m);
+                if let Some(s) = scalar_interp(m) {
+                    b.set_joint_interpolation(*joint, s)?;
+                }
+                if let Some(r) = rotation_interp(m).filter(|_| j.kind().has_rotation()) {
+                    b.set_joint_rotation_interpolation(*joint, r)?;
+                }
+            }
+        }
+    }
+    let default_scalar = req
+        .default_interp
+        .and_then(scalar_interp)
+        .unwrap_or_default();
+    let default_rotation = req
+        .default_interp
+        .and_then(rotation_interp)
+        .unwrap_or_default();
+    for (i, key) in req.keys.iter().enumerate() {
+        let seg = segment_spec(req, i)?;
+        let mut put = |joint: JointId,
+                       coords: &[f64],
+                       rotation: Option<DQuat>|
+         -> Result<(), anim::AnimError> {
+            let scalar = seg
+                .scalar
+                .or(joint_scalar[joint.index()])
+                .unwrap_or(default_scalar);
+            for (c, &value) in coords.iter().enumerate() {
+                b.key_coord(joint, c, ScalarKey::new(key.time, value, scalar))?;
+            }
+            if let Some(rotation) = rotation {
+                let interpolation = seg
+                    .rotation
+                    .or(joint_rotation[joint.index()])
+                    .unwrap_or(default_rotation);
+                b.key_rotation(
+                    joint,
+                    RotationKey {
+                        time: key.time,
+                        rotation,
+                        interpolation,
+                    },
+                )?;
+            }
+            Ok(())
+        };
+        match &key.value {
+            KeyRequest::Pose(pose) => {
+                for id in skeleton.joint_ids() {
+                    let rot = skeleton
+                        .joint(id)
+                        .kind()
+                        .has_rotation()
+                        .then(|| pose.rotation(skeleton, id));
+                    put(id, pose.coords(skeleton, id), rot)?;
+                }
+            }
+            KeyRequest::Partial(items) => {
+                for (joint, coords, rotation) in items {
+                    put(*joint, coords, *rotation)?;
+                }
+            }
+        }
+    }
+    b.build()
+}
