@@ -31,6 +31,7 @@
 //! pass through its keys); everything else interpolates.
 
 mod bake;
+mod ik_solver;
 mod bezier;
 mod bspline;
 mod clip;
@@ -60,6 +61,7 @@ pub use ease::CubicBezierEase;
 pub use error::AnimError;
 pub use frame_solver::{FrameGoal, FrameReport, FrameSolver, PositionDls, UnknownGoalPoint};
 pub use ik_track::{IkTarget, IkTrack};
+pub use ik_solver::IkFrameSolver;
 pub use key::{Handle, Handles, Interpolation, ScalarKey};
 pub use rotation_channel::{RotationChannel, RotationInterpolation, RotationKey, RotationSample};
 pub use scalar_channel::{ScalarChannel, ScalarSample};

@@ -160,7 +160,7 @@ impl Backend for CoreBackend {
             &clip,
             fps,
             &tracks,
-            &mut anim::PositionDls::default(),
+            &mut anim::IkFrameSolver::default(),
         )
         .map_err(|e| e.to_string())?;
         let name = req.name.to_string();
