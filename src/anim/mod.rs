@@ -31,13 +31,13 @@
 //! pass through its keys); everything else interpolates.
 
 mod bake;
-mod ik_solver;
 mod bezier;
 mod bspline;
 mod clip;
 mod ease;
 mod error;
 mod frame_solver;
+mod ik_solver;
 mod ik_track;
 mod key;
 mod rotation_channel;
@@ -60,8 +60,8 @@ pub use clip::{Clip, ClipBuilder, GimbalMode};
 pub use ease::CubicBezierEase;
 pub use error::AnimError;
 pub use frame_solver::{FrameGoal, FrameReport, FrameSolver, PositionDls, UnknownGoalPoint};
-pub use ik_track::{IkTarget, IkTrack};
 pub use ik_solver::IkFrameSolver;
+pub use ik_track::{IkTarget, IkTrack};
 pub use key::{Handle, Handles, Interpolation, ScalarKey};
 pub use rotation_channel::{RotationChannel, RotationInterpolation, RotationKey, RotationSample};
 pub use scalar_channel::{ScalarChannel, ScalarSample};
