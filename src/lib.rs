@@ -8,8 +8,11 @@
 //! - [`fk`]: forward kinematics into a caller-owned [`fk::WorldTransforms`], Jacobian axes.
 //! - [`model`]: the evaluated [`model::Model`] (skeletons, poses, animations) that scripts
 //!   and generators produce and exporters consume.
+//! - [`export`]: glTF 2.0 (`.gltf`/`.glb`) and BVH writers and readers, over [`model::Model`];
+//!   never uses the language.
 //! - `cli`: the `kinema` command line (the binary is a thin wrapper over it).
 pub mod cli;
+pub mod export;
 pub mod fk;
 pub mod math;
 pub mod model;

@@ -1,0 +1,294 @@
+//! The BVH writer (Biovision hierarchy: `HIERARCHY` with nested `ROOT`/`JOINT`/`End Site`,
+//! then `MOTION` with one line of channel values per frame).
+//!
+//! Layout (CONVENTIONS.md, Files):
+//! - the ROOT has 6 channels, `Xposition Yposition Zposition` then its rotation; its OFFSET is
+//!   `0 0 0` and its rest position is carried in the position channels, because readers
+//!   disagree on whether position channels add to the OFFSET or replace it;
+//! - a gimbal joint writes its three rotation channels in its declared order
+//!   ([`EulerOrder::bvh_channels`]: BVH lists rotations in multiplication order);
+//! - hinge, universal and free joints (and the root) write three rotation channels in
+//!   [`BvhWriteOptions::rotation_order`] (default `YXZ`, i.e. `Zrotation Xrotation Yrotation`,
+//!   the order of most motion-capture files): BVH has no hinge or quaternion channel, and
+//!   three channels are what every reader accepts;
+//! - a translational joint writes `Xposition Yposition Zposition` with OFFSET `0 0 0` (for
+//!   the same reason as the root), plus rotation channels if it has a rest orientation;
+//! - each effector becomes an `End Site` under its joint, and a leaf joint without one gets an
+//!   `End Site` at its origin, since many readers expect a leaf to end in one;
+//! - angles in degrees, lengths in metres times [`BvhWriteOptions::scale`],
+//!   `Frame Time = 1 / fps`.
+//!
+//! A joint's rotation channels carry its whole local rotation `rest · M(q)` (BVH has no rest
+//! orientation), decomposed by [`quat_to_euler`] and unwrapped frame to frame (each angle
+//! within π of the previous frame's), except for a gimbal joint without rest orientation,
+//! whose coordinates are written as they are.
+
+use std::fmt::Write;
+
+use glam::{DQuat, DVec3};
+
+use super::sampling::{local_trs, resample};
+use super::{ExportError, ExportOptions};
+use crate::math::{EulerOrder, quat_to_euler};
+use crate::model::{BakedAnimation, Model};
+use crate::pose::Pose;
+use crate::skeleton::{JointId, JointKind, Skeleton};
+
+/// BVH output options.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BvhWriteOptions {
+    /// File units per metre (1 for metres, 100 for centimetres). Default 1.
+    pub scale: f64,
+    /// Write for a Z-up tool: the root's position and rotation are turned by +90° about X
+    /// (Kinema's +Y up, +Z forward becomes +Z up, -Y forward). Default false.
+    pub z_up: bool,
+    /// The Euler order of root, hinge, universal and free joints. Default [`EulerOrder::YXZ`]
+    /// (`Zrotation Xrotation Yrotation`).
+    pub rotation_order: EulerOrder,
+    /// Frame rate of a single-pose export, frames per second. Default 30.
+    pub pose_fps: f64,
+}
+
+impl Default for BvhWriteOptions {
+    fn default() -> Self {
+        Self {
+            scale: 1.0,
+            z_up: false,
+            rotation_order: EulerOrder::YXZ,
+            pose_fps: 30.0,
+        }
+    }
+}
+
+/// The rotation from Kinema's Y-up frame to a Z-up file's frame (+90° about X).
+#[must_use]
+pub(crate) fn y_up_to_z_up() -> DQuat {
+    DQuat::from_rotation_x(std::f64::consts::FRAC_PI_2)
+}
+
+/// What a joint writes.
+#[derive(Debug, Clone, Copy)]
+struct Channels {
+    position: bool,
+    rotation: Option<EulerOrder>,
+    /// Write the gimbal coordinates directly.
+    direct: bool,
+}
+
+fn channels_of(skeleton: &Skeleton, id: JointId, order: EulerOrder) -> Channels {
+    let j = skeleton.joint(id);
+    let has_rest = j.rest() != DQuat::IDENTITY;
+    match *j.kind() {
+        JointKind::Root => Channels { position: true, rotation: Some(order), direct: false },
+        JointKind::Translational { .. } => Channels {
+            position: true,
+            rotation: has_rest.then_some(order),
+            direct: false,
+        },
+        JointKind::Gimbal { order: own } => Channels { position: false, rotation: Some(own), direct: !has_rest },
+        JointKind::Hinge { .. } | JointKind::Universal { .. } | JointKind::Free => {
+            Channels { position: false, rotation: Some(order), direct: false }
+        }
+    }
+}
+
+fn num(out: &mut String, x: f64) {
+    let s = format!("{x:.6}");
+    out.push_str(if s == "-0.000000" { "0.000000" } else { &s });
+}
+
+fn check(x: f64, what: impl FnOnce() -> String) -> Result<f64, ExportError> {
+    if x.is_finite() { Ok(x) } else { Err(ExportError::NonFinite { what: what() }) }
+}
+
+/// The take to write: the chosen animation, or the chosen pose as one frame, or the first
+/// animation, or the first skeleton's rest pose.
+fn take(model: &Model, options: &ExportOptions) -> Result<(usize, BakedAnimation), ExportError> {
+    let one_frame = |skeleton: usize, name: &str, pose: Pose| BakedAnimation {
+        name: name.into(),
+        skeleton: crate::model::SkeletonIndex(skeleton),
+        fps: options.bake_fps.unwrap_or(options.bvh.pose_fps),
+        times: vec![0.0],
+        frames: vec![pose],
+    };
+    let anim = if let Some(name) = &options.animation {
+        model.find_animation(name).cloned().ok_or_else(|| ExportError::UnknownAnimation {
+            name: name.clone(),
+            available: model.animations.iter().map(|a| a.name.clone()).collect(),
+        })?
+    } else if let Some(name) = &options.pose {
+        let p = model.find_pose(name).ok_or_else(|| ExportError::UnknownPose {
+            name: name.clone(),
+            available: model.poses.iter().map(|p| p.name.clone()).collect(),
+        })?;
+        one_frame(p.skeleton.0, name, p.pose.clone())
+    } else if let Some(a) = model.animations.first() {
+        a.clone()
+    } else {
+        let s = model.skeletons.first().ok_or(ExportError::EmptyModel)?;
+        one_frame(0, "rest", Pose::rest(s))
+    };
+    let anim = match options.bake_fps {
+        Some(fps) if anim.frames.len() > 1 => resample(&anim, fps)?,
+        _ => anim,
+    };
+    Ok((anim.skeleton.0, anim))
+}
+
+/// The BVH text of one take of `model` (see the module docs for the layout and
+/// [`ExportOptions`] for which take).
+///
+/// # Errors
+/// [`ExportError::EmptyModel`], [`ExportError::UnknownAnimation`],
+/// [`ExportError::UnknownPose`], [`ExportError::InvalidFps`],
+/// [`ExportError::Inconsistent`] (frames that do not fit the skeleton), and
+/// [`ExportError::NonFinite`] for any NaN or infinite value.
+pub fn bvh_string(model: &Model, options: &ExportOptions) -> Result<String, ExportError> {
+    let (si, anim) = take(model, options)?;
+    let skeleton = model.skeleton(crate::model::SkeletonIndex(si)).ok_or_else(|| ExportError::Inconsistent {
+        what: format!("animation `{}` refers to a missing skeleton", anim.name),
+    })?;
+    let o = options.bvh;
+    if !(o.scale.is_finite() && o.scale > 0.0) {
+        return Err(ExportError::Inconsistent { what: format!("BVH scale {} is not a positive number", o.scale) });
+    }
+    if !(anim.fps.is_finite() && anim.fps > 0.0) {
+        return Err(ExportError::InvalidFps { fps: anim.fps });
+    }
+    if anim.times.len() != anim.frames.len()
+        || anim.frames.iter().any(|p| p.coords_all().len() != skeleton.coord_len() || p.rotations_all().len() != skeleton.rot_len())
+    {
+        return Err(ExportError::Inconsistent {
+            what: format!("animation `{}` does not fit skeleton `{}`", anim.name, skeleton.name()),
+        });
+    }
+    let chans: Vec<Channels> = skeleton.joint_ids().map(|id| channels_of(skeleton, id, o.rotation_order)).collect();
+    let mut out = String::with_capacity(64 * skeleton.len() + anim.frames.len() * skeleton.len() * 30);
+    out.push_str("HIERARCHY\n");
+    write_hierarchy(&mut out, skeleton, &chans, o.scale)?;
+    out.push_str("MOTION\n");
+    let _ = writeln!(out, "Frames: {}", anim.frames.len());
+    let _ = writeln!(out, "Frame Time: {:.10}", 1.0 / anim.fps);
+    let to_file = if o.z_up { y_up_to_z_up() } else { DQuat::IDENTITY };
+    let mut prev: Vec<[f64; 3]> = vec![[0.0; 3]; skeleton.len()];
+    for (k, pose) in anim.frames.iter().enumerate() {
+        for (i, joint) in skeleton.joints().iter().enumerate() {
+            let c = chans[i];
+            let what = |part: &'static str| move || format!("frame {k}, joint `{}`, {part}", joint.name());
+            let (mut t, mut r) = local_trs(joint, pose);
+            if joint.parent().is_none() {
+                t = to_file * t;
+                r = to_file * r;
+            }
+            if c.position {
+                for x in (t * o.scale).to_array() {
+                    num(&mut out, check(x, what("position"))?);
+                    out.push(' ');
+                }
+            }
+            if let Some(order) = c.rotation {
+                let angles = if c.direct {
+                    let q = pose.coords_all().get(joint.coord_range()).unwrap_or(&[]);
+                    [0, 1, 2].map(|n| q.get(n).copied().unwrap_or(0.0))
+                } else {
+                    let mut a = quat_to_euler(order, r);
+                    if k > 0 {
+                        for (x, p) in a.iter_mut().zip(prev[i]) {
+                            *x += std::f64::consts::TAU * ((p - *x) / std::f64::consts::TAU).round();
+                        }
+                    }
+                    a
+                };
+                prev[i] = angles;
+                // Channels are written in file (multiplication) order: the reverse of the
+                // application order the angles are in.
+                for n in [2, 1, 0] {
+                    num(&mut out, check(angles[n].to_degrees(), what("rotation"))?);
+                    out.push(' ');
+                }
+            }
+        }
+        if out.ends_with(' ') {
+            out.pop();
+        }
+        out.push('\n');
+    }
+    Ok(out)
+}
+
+fn write_hierarchy(out: &mut String, skeleton: &Skeleton, chans: &[Channels], scale: f64) -> Result<(), ExportError> {
+    enum Step {
+        Open(JointId),
+        Close(usize),
+    }
+    let tabs = |out: &mut String, depth: usize| out.extend(std::iter::repeat_n('\t', depth));
+    let offset_line = |out: &mut String, depth: usize, v: DVec3, what: &str| -> Result<(), ExportError> {
+        tabs(out, depth);
+        out.push_str("OFFSET");
+        for x in (v * scale).to_array() {
+            out.push(' ');
+            num(out, check(x, || format!("the offset of `{what}`"))?);
+        }
+        out.push('\n');
+        Ok(())
+    };
+    let mut stack = vec![Step::Open(JointId::ROOT)];
+    while let Some(step) = stack.pop() {
+        match step {
+            Step::Close(depth) => {
+                tabs(out, depth);
+                out.push_str("}\n");
+            }
+            Step::Open(id) => {
+                let j = skeleton.joint(id);
+                let depth = j.depth();
+                let c = chans[id.index()];
+                tabs(out, depth);
+                let _ = writeln!(out, "{} {}", if depth == 0 { "ROOT" } else { "JOINT" }, j.name());
+                tabs(out, depth);
+                out.push_str("{\n");
+                let offset = if c.position { DVec3::ZERO } else { j.offset() };
+                offset_line(out, depth + 1, offset, j.name())?;
+                tabs(out, depth + 1);
+                let n = 3 * usize::from(c.position) + 3 * usize::from(c.rotation.is_some());
+                let _ = write!(out, "CHANNELS {n}");
+                if c.position {
+                    out.push_str(" Xposition Yposition Zposition");
+                }
+                if let Some(order) = c.rotation {
+                    for l in order.bvh_channels() {
+                        let _ = write!(out, " {l}rotation");
+                    }
+                }
+                out.push('\n');
+                // End Sites are written before the child joints are opened (they are leaves
+                // of this joint; the order of siblings carries no meaning in BVH).
+                let effectors: Vec<_> = skeleton.effectors().iter().filter(|e| e.joint() == id).collect();
+                for e in &effectors {
+                    tabs(out, depth + 1);
+                    out.push_str("End Site\n");
+                    tabs(out, depth + 1);
+                    out.push_str("{\n");
+                    offset_line(out, depth + 2, e.offset(), e.name())?;
+                    tabs(out, depth + 1);
+                    out.push_str("}\n");
+                }
+                let kids = skeleton.children(id);
+                if kids.is_empty() && effectors.is_empty() {
+                    tabs(out, depth + 1);
+                    out.push_str("End Site\n");
+                    tabs(out, depth + 1);
+                    out.push_str("{\n");
+                    offset_line(out, depth + 2, DVec3::ZERO, j.name())?;
+                    tabs(out, depth + 1);
+                    out.push_str("}\n");
+                }
+                stack.push(Step::Close(depth));
+                for &k in kids.iter().rev() {
+                    stack.push(Step::Open(k));
+                }
+            }
+        }
+    }
+    Ok(())
+}

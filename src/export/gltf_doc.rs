@@ -1,0 +1,298 @@
+//! Building the glTF 2.0 document of a [`Model`] with gltf-json's types (no hand-formatted
+//! JSON): per skeleton, one node per joint with its rest TRS (or the chosen pose's), one node
+//! per effector under its joint, a skin listing the joints in skeleton order with inverse
+//! bind matrices, the generated body mesh skinned to it (one primitive and material per body
+//! side), and one animation per exported Kinema animation.
+//!
+//! Node layout per skeleton: joints first (in skeleton order), then effectors, then the mesh
+//! node. The scene lists each skeleton's root joint and its mesh node; the mesh node sits at
+//! the scene root without a transform, as glTF 2.0 §3.7.3 asks of skinned meshes.
+
+use std::collections::BTreeMap;
+
+use glam::{DMat4, DQuat, DVec3};
+use gltf_json as json;
+use json::accessor::Type;
+use json::buffer::Target;
+use json::mesh::{Mode, Primitive, Semantic};
+use json::scene::UnitQuaternion;
+use json::validation::{Checked, USize64};
+use json::{Index, Root};
+
+use super::channels::{AnimationTracks, tracks_from_baked, write_animation};
+use super::gltf_buffer::{BufferBuilder, to_f32};
+use super::mesh::{Side, body_mesh};
+use super::sampling::{local_trs, resample};
+use super::{ExportError, ExportOptions};
+use crate::fk::WorldTransforms;
+use crate::model::{Model, SkeletonIndex};
+use crate::pose::Pose;
+use crate::skeleton::Skeleton;
+
+/// A built glTF document and its binary buffer (buffer 0).
+#[derive(Debug)]
+pub struct GltfDocument {
+    /// The JSON document. Its buffer 0 has the right byte length and no `uri`; the writer
+    /// sets the uri for `.gltf` output.
+    pub root: Root,
+    /// The bytes of buffer 0.
+    pub bin: Vec<u8>,
+}
+
+fn vec3(v: DVec3, what: impl Fn() -> String) -> Result<[f32; 3], ExportError> {
+    Ok([to_f32(v.x, &what)?, to_f32(v.y, &what)?, to_f32(v.z, &what)?])
+}
+
+fn quat(q: DQuat, what: impl Fn() -> String) -> Result<[f32; 4], ExportError> {
+    if !q.is_finite() {
+        return Err(ExportError::NonFinite { what: what() });
+    }
+    let q = q.normalize();
+    let v = [q.x as f32, q.y as f32, q.z as f32, q.w as f32];
+    let len = v.iter().map(|x| f64::from(*x).powi(2)).sum::<f64>().sqrt();
+    Ok(v.map(|x| (f64::from(x) / len) as f32))
+}
+
+fn node(name: &str) -> json::Node {
+    json::Node {
+        name: Some(name.to_string()),
+        ..Default::default()
+    }
+}
+
+/// The animations to export, as tracks, per skeleton: the one named in the options, or all
+/// of them; resampled at `bake_fps` when given.
+fn selected_tracks(
+    model: &Model,
+    options: &ExportOptions,
+) -> Result<Vec<(SkeletonIndex, AnimationTracks)>, ExportError> {
+    let chosen: Vec<_> = match &options.animation {
+        Some(name) => vec![model.find_animation(name).ok_or_else(|| ExportError::UnknownAnimation {
+            name: name.clone(),
+            available: model.animations.iter().map(|a| a.name.clone()).collect(),
+        })?],
+        None => model.animations.iter().collect(),
+    };
+    let mut out = Vec::with_capacity(chosen.len());
+    for anim in chosen {
+        let skeleton = model.skeleton(anim.skeleton).ok_or_else(|| ExportError::Inconsistent {
+            what: format!("animation `{}` refers to a missing skeleton", anim.name),
+        })?;
+        let tracks = match options.bake_fps {
+            Some(fps) => tracks_from_baked(skeleton, &resample(anim, fps)?)?,
+            None => tracks_from_baked(skeleton, anim)?,
+        };
+        out.push((anim.skeleton, tracks));
+    }
+    Ok(out)
+}
+
+/// The pose the nodes carry for skeleton `index`: the chosen pose if it belongs to this
+/// skeleton, else the rest pose.
+fn node_pose(model: &Model, index: SkeletonIndex, skeleton: &Skeleton, options: &ExportOptions) -> Result<Pose, ExportError> {
+    if let Some(name) = &options.pose {
+        let p = model.find_pose(name).ok_or_else(|| ExportError::UnknownPose {
+            name: name.clone(),
+            available: model.poses.iter().map(|p| p.name.clone()).collect(),
+        })?;
+        if p.skeleton == index {
+            if p.pose.coords_all().len() != skeleton.coord_len() || p.pose.rotations_all().len() != skeleton.rot_len() {
+                return Err(ExportError::Inconsistent {
+                    what: format!("pose `{name}` does not fit skeleton `{}`", skeleton.name()),
+                });
+            }
+            return Ok(p.pose.clone());
+        }
+    }
+    Ok(Pose::rest(skeleton))
+}
+
+/// Builds the document of `model` (all skeletons; the animations and pose chosen by
+/// `options`).
+///
+/// # Errors
+/// [`ExportError::EmptyModel`], [`ExportError::UnknownAnimation`],
+/// [`ExportError::UnknownPose`], [`ExportError::NonFinite`] for any NaN or infinite value,
+/// [`ExportError::TooManyJoints`], [`ExportError::Inconsistent`], [`ExportError::TooLarge`].
+pub fn build_gltf(model: &Model, options: &ExportOptions) -> Result<GltfDocument, ExportError> {
+    if model.skeletons.is_empty() {
+        return Err(ExportError::EmptyModel);
+    }
+    if let Some(name) = &options.pose
+        && model.find_pose(name).is_none()
+    {
+        return Err(ExportError::UnknownPose {
+            name: name.clone(),
+            available: model.poses.iter().map(|p| p.name.clone()).collect(),
+        });
+    }
+    let animations = selected_tracks(model, options)?;
+    let mut root = Root {
+        asset: json::Asset {
+            generator: Some(format!("kinema {}", env!("CARGO_PKG_VERSION"))),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let mut buffer = BufferBuilder::default();
+    let mut scene_nodes = Vec::new();
+    let mut materials: BTreeMap<Side, Index<json::Material>> = BTreeMap::new();
+    for (si, skeleton) in model.skeletons.iter().enumerate() {
+        let index = SkeletonIndex(si);
+        if skeleton.len() > usize::from(u16::MAX) {
+            return Err(ExportError::TooManyJoints {
+                skeleton: skeleton.name().into(),
+                count: skeleton.len(),
+            });
+        }
+        let pose = node_pose(model, index, skeleton, options)?;
+        // Joint nodes, in skeleton order.
+        let base = root.nodes.len() as u32;
+        let joint_nodes: Vec<Index<json::Node>> =
+            (0..skeleton.len() as u32).map(|k| Index::new(base + k)).collect();
+        for joint in skeleton.joints() {
+            let (t, r) = local_trs(joint, &pose);
+            let what = || format!("skeleton `{}`, joint `{}`", skeleton.name(), joint.name());
+            let mut n = node(joint.name());
+            n.translation = Some(vec3(t, what)?).filter(|v| *v != [0.0; 3]);
+            n.rotation = Some(UnitQuaternion(quat(r, what)?)).filter(|q| q.0 != [0.0, 0.0, 0.0, 1.0]);
+            root.nodes.push(n);
+        }
+        for (k, e) in skeleton.effectors().iter().enumerate() {
+            let what = || format!("skeleton `{}`, effector `{}`", skeleton.name(), e.name());
+            let mut n = node(e.name());
+            n.translation = Some(vec3(e.offset(), what)?).filter(|v| *v != [0.0; 3]);
+            let node_index = Index::new(base + (skeleton.len() + k) as u32);
+            let parent = &mut root.nodes[(base as usize) + e.joint().index()];
+            parent.children.get_or_insert_with(Vec::new).push(node_index);
+            root.nodes.push(n);
+        }
+        for id in skeleton.joint_ids() {
+            let kids = skeleton.children(id);
+            if !kids.is_empty() {
+                let list = root.nodes[base as usize + id.index()]
+                    .children
+                    .get_or_insert_with(Vec::new);
+                // Child joints first, in declaration order, then the effectors pushed above.
+                let eff = std::mem::take(list);
+                list.extend(kids.iter().map(|c| joint_nodes[c.index()]));
+                list.extend(eff);
+            }
+        }
+        scene_nodes.push(joint_nodes[0]);
+
+        // Skin: inverse bind matrices of the rest pose.
+        let rest = WorldTransforms::compute(skeleton, &Pose::rest(skeleton));
+        let mut ibm = Vec::with_capacity(skeleton.len());
+        for (id, w) in skeleton.joint_ids().zip(rest.joints()) {
+            let m = DMat4::from(*w).inverse().to_cols_array();
+            let mut col = [0f32; 16];
+            for (dst, src) in col.iter_mut().zip(m) {
+                *dst = to_f32(src, || format!("inverse bind matrix of joint `{}`", skeleton.joint(id).name()))?;
+            }
+            // The last row is exactly (0, 0, 0, 1) for an affine transform.
+            col[3] = 0.0;
+            col[7] = 0.0;
+            col[11] = 0.0;
+            col[15] = 1.0;
+            ibm.push(col);
+        }
+        let ibm = buffer.f32_accessor(&mut root, &ibm, Type::Mat4, None, false);
+        let skin = root.push(json::Skin {
+            extensions: None,
+            extras: Default::default(),
+            inverse_bind_matrices: Some(ibm),
+            joints: joint_nodes.clone(),
+            name: Some(skeleton.name().to_string()),
+            skeleton: Some(joint_nodes[0]),
+        });
+
+        // Mesh.
+        let body = body_mesh(skeleton, &rest);
+        let what = || format!("the body mesh of skeleton `{}`", skeleton.name());
+        let positions = body.positions.iter().map(|p| vec3(*p, what)).collect::<Result<Vec<_>, _>>()?;
+        let normals = body
+            .normals
+            .iter()
+            .map(|n| {
+                let v = vec3(*n, what)?;
+                let len = v.iter().map(|x| f64::from(*x).powi(2)).sum::<f64>().sqrt();
+                Ok(v.map(|x| (f64::from(x) / len) as f32))
+            })
+            .collect::<Result<Vec<_>, ExportError>>()?;
+        let pos = buffer.f32_accessor(&mut root, &positions, Type::Vec3, Some(Target::ArrayBuffer), true);
+        let nrm = buffer.f32_accessor(&mut root, &normals, Type::Vec3, Some(Target::ArrayBuffer), false);
+        let joints: Vec<[u16; 4]> = body.influences.iter().map(|i| i.joints).collect();
+        let weights: Vec<[f32; 4]> = body.influences.iter().map(|i| i.weights).collect();
+        let jnt = buffer.joints_accessor(&mut root, &joints);
+        let wgt = buffer.f32_accessor(&mut root, &weights, Type::Vec4, Some(Target::ArrayBuffer), false);
+        let mut primitives = Vec::new();
+        for (side, tris) in &body.triangles {
+            let material = match materials.get(side) {
+                Some(m) => *m,
+                None => {
+                    let m = root.push(json::Material {
+                        name: Some(side.material_name().into()),
+                        pbr_metallic_roughness: json::material::PbrMetallicRoughness {
+                            base_color_factor: json::material::PbrBaseColorFactor(side.color()),
+                            metallic_factor: json::material::StrengthFactor(0.0),
+                            roughness_factor: json::material::StrengthFactor(0.8),
+                            ..Default::default()
+                        },
+                        ..Default::default()
+                    });
+                    materials.insert(*side, m);
+                    m
+                }
+            };
+            let indices = buffer.index_accessor(&mut root, tris);
+            let mut attributes = BTreeMap::new();
+            attributes.insert(Checked::Valid(Semantic::Positions), pos);
+            attributes.insert(Checked::Valid(Semantic::Normals), nrm);
+            attributes.insert(Checked::Valid(Semantic::Joints(0)), jnt);
+            attributes.insert(Checked::Valid(Semantic::Weights(0)), wgt);
+            primitives.push(Primitive {
+                attributes,
+                extensions: None,
+                extras: Default::default(),
+                indices: Some(indices),
+                material: Some(material),
+                mode: Checked::Valid(Mode::Triangles),
+                targets: None,
+            });
+        }
+        let mesh = root.push(json::Mesh {
+            extensions: None,
+            extras: Default::default(),
+            name: Some(format!("{}_body", skeleton.name())),
+            primitives,
+            weights: None,
+        });
+        let mut mesh_node = node(&format!("{}_body", skeleton.name()));
+        mesh_node.mesh = Some(mesh);
+        mesh_node.skin = Some(skin);
+        scene_nodes.push(root.push(mesh_node));
+
+        for (_, tracks) in animations.iter().filter(|(s, _)| *s == index) {
+            write_animation(&mut root, &mut buffer, skeleton, &joint_nodes, tracks)?;
+        }
+    }
+    let scene = root.push(json::Scene {
+        extensions: None,
+        extras: Default::default(),
+        name: Some("kinema".into()),
+        nodes: scene_nodes,
+    });
+    root.scene = Some(scene);
+    if u32::try_from(buffer.bin.len()).is_err() {
+        return Err(ExportError::TooLarge { bytes: buffer.bin.len() });
+    }
+    root.push(json::Buffer {
+        byte_length: USize64::from(buffer.bin.len()),
+        name: None,
+        uri: None,
+        extensions: None,
+        extras: Default::default(),
+    });
+    Ok(GltfDocument { root, bin: buffer.bin })
+}

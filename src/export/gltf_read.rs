@@ -1,0 +1,873 @@
+//! The glTF 2.0 reader: `.gltf` (with `.bin` files or `data:` URIs, as Blender and three.js
+//! write them) and `.glb`, into a Kinema skeleton per skin and keyed poses per animation.
+//!
+//! # What becomes what
+//! - Each skin becomes a skeleton. A joint's Kinema parent is its nearest ancestor among the
+//!   skin's joints; non-joint nodes in between (Blender's armature node, a three.js group)
+//!   are folded into the offsets. When the skin's joints have several top joints, their
+//!   lowest common ancestor node (or, failing one, a new `root` at the origin) becomes the
+//!   root. Without skins, each scene root node's subtree is a skeleton.
+//! - Non-joint nodes below a joint without a mesh, camera or joint below them become
+//!   effectors of their nearest joint (this reads back our own effector nodes).
+//! - Joint types are a guess that [`Imported::notes`] states: the root is Kinema's root; a
+//!   joint whose rotation is animated is free; one whose offset is animated is translational;
+//!   one with both is a translational `NAME_slide` carrying a free `NAME`.
+//! - Animations are sampled at the union of their channels' key times (exact at keys for
+//!   LINEAR, STEP and CUBICSPLINE), world transforms are computed with the full node tree
+//!   (scales included), and each key's pose is read back from the world transforms, so the
+//!   world joint positions match the file's at every key.
+//!
+//! # Errors
+//! Structural problems are [`ImportError`]s naming the JSON path (`nodes[4].children[1]`,
+//! `accessors[2]`), JSON syntax errors name line and column, GLB errors the byte offset.
+//! Nothing in a file can make the reader panic or allocate beyond the file's own data.
+
+use std::collections::HashSet;
+use std::path::Path;
+
+use glam::{DMat4, DQuat, DVec3};
+use gltf_json as json;
+use json::accessor::{ComponentType, GenericComponentType, Type};
+use json::animation::{Interpolation as GltfInterpolation, Property};
+use json::validation::Checked;
+
+use super::channels::Interpolation;
+use super::error::FilePosition;
+use super::glb::{from_glb, is_glb};
+use super::imported::{Imported, ImportedAnimation};
+use super::ImportError;
+use crate::model::SkeletonIndex;
+use crate::pose::Pose;
+use crate::skeleton::{DraftId, JointDef, JointKind, Skeleton, SkeletonBuilder, validate_name};
+
+/// Reads a `.gltf` or `.glb` file (told apart by the GLB magic); external buffers are
+/// resolved relative to the file's folder.
+///
+/// # Errors
+/// [`ImportError::Io`] and the errors of [`read_gltf_slice`].
+pub fn read_gltf(path: &Path) -> Result<Imported, ImportError> {
+    let bytes = std::fs::read(path).map_err(|source| ImportError::Io { path: path.to_path_buf(), source })?;
+    read_gltf_slice(&bytes, path.parent())
+}
+
+/// Reads glTF JSON or GLB bytes; `base` is the folder external `.bin` URIs are relative to
+/// (`None`: only embedded data and the GLB chunk are available).
+///
+/// # Errors
+/// [`ImportError::Malformed`] with a JSON path, line and column, or byte offset;
+/// [`ImportError::Unsupported`] (sparse accessors, external files without a base folder);
+/// [`ImportError::Skeleton`].
+pub fn read_gltf_slice(bytes: &[u8], base: Option<&Path>) -> Result<Imported, ImportError> {
+    let (json_bytes, glb_bin) = if is_glb(bytes) { from_glb(bytes)? } else { (bytes, None) };
+    let root = json::Root::from_slice(json_bytes).map_err(|e| ImportError::Malformed {
+        format: "glTF",
+        at: FilePosition::LineColumn { line: e.line(), column: e.column() },
+        message: e.to_string(),
+    })?;
+    let buffers = load_buffers(&root, glb_bin, base)?;
+    Reader { root: &root, buffers }.read()
+}
+
+fn err(path: impl Into<String>, message: impl Into<String>) -> ImportError {
+    ImportError::gltf(path, message)
+}
+
+fn unsupported(path: impl Into<String>, message: impl Into<String>) -> ImportError {
+    ImportError::Unsupported { format: "glTF", at: FilePosition::JsonPath(path.into()), message: message.into() }
+}
+
+fn load_buffers(root: &json::Root, glb_bin: Option<&[u8]>, base: Option<&Path>) -> Result<Vec<Vec<u8>>, ImportError> {
+    let mut out = Vec::with_capacity(root.buffers.len());
+    for (i, b) in root.buffers.iter().enumerate() {
+        let path = format!("buffers[{i}]");
+        let data = match &b.uri {
+            None => match (i, glb_bin) {
+                (0, Some(bin)) => bin.to_vec(),
+                _ => return Err(err(path, "a buffer without `uri` that is not the GLB binary chunk")),
+            },
+            Some(uri) if uri.starts_with("data:") => {
+                let (_, payload) = uri.split_once(";base64,").ok_or_else(|| unsupported(format!("{path}.uri"), "a data URI without base64"))?;
+                decode_base64(payload).ok_or_else(|| err(format!("{path}.uri"), "invalid base64 data"))?
+            }
+            Some(uri) => {
+                let Some(dir) = base else {
+                    return Err(unsupported(format!("{path}.uri"), "an external buffer file without a base folder"));
+                };
+                let rel = percent_decode(uri);
+                if rel.contains("://") {
+                    return Err(unsupported(format!("{path}.uri"), format!("the remote buffer `{uri}`")));
+                }
+                let file = dir.join(rel);
+                std::fs::read(&file).map_err(|source| ImportError::Io { path: file, source })?
+            }
+        };
+        if (data.len() as u64) < b.byte_length.0 {
+            return Err(err(format!("{path}.byteLength"), format!("the buffer has {} bytes, fewer than its byteLength {}", data.len(), b.byte_length.0)));
+        }
+        out.push(data);
+    }
+    Ok(out)
+}
+
+/// Standard base64 (RFC 4648 §4), padding optional, whitespace rejected.
+fn decode_base64(s: &str) -> Option<Vec<u8>> {
+    let val = |c: u8| -> Option<u32> {
+        Some(match c {
+            b'A'..=b'Z' => c - b'A',
+            b'a'..=b'z' => c - b'a' + 26,
+            b'0'..=b'9' => c - b'0' + 52,
+            b'+' => 62,
+            b'/' => 63,
+            _ => return None,
+        } as u32)
+    };
+    let s = s.trim_end_matches('=').as_bytes();
+    let mut out = Vec::with_capacity(s.len() * 3 / 4);
+    for chunk in s.chunks(4) {
+        let mut acc = 0u32;
+        for (k, &c) in chunk.iter().enumerate() {
+            acc |= val(c)? << (18 - 6 * k);
+        }
+        let bytes = acc.to_be_bytes();
+        match chunk.len() {
+            4 => out.extend_from_slice(&bytes[1..4]),
+            3 => out.extend_from_slice(&bytes[1..3]),
+            2 => out.push(bytes[1]),
+            _ => return None,
+        }
+    }
+    Some(out)
+}
+
+fn percent_decode(s: &str) -> String {
+    let b = s.as_bytes();
+    let mut out = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        if b[i] == b'%'
+            && let Some(h) = s.get(i + 1..i + 3).and_then(|h| u8::from_str_radix(h, 16).ok())
+        {
+            out.push(h);
+            i += 3;
+            continue;
+        }
+        out.push(b[i]);
+        i += 1;
+    }
+    String::from_utf8_lossy(&out).into_owned()
+}
+
+/// A node's local transform as translation, rotation, scale.
+#[derive(Debug, Clone, Copy)]
+struct Trs {
+    t: DVec3,
+    r: DQuat,
+    s: DVec3,
+}
+
+impl Trs {
+    fn matrix(&self) -> DMat4 {
+        DMat4::from_scale_rotation_translation(self.s, self.r, self.t)
+    }
+}
+
+/// One channel's keys, read and checked.
+struct ChannelKeys {
+    node: usize,
+    property: Property,
+    interpolation: GltfInterpolation,
+    times: Vec<f64>,
+    /// Values, `width` numbers each (three per key for CUBICSPLINE).
+    values: Vec<f64>,
+    width: usize,
+}
+
+struct Reader<'a> {
+    root: &'a json::Root,
+    buffers: Vec<Vec<u8>>,
+}
+
+impl Reader<'_> {
+    /// Reads accessor `index` as floats, `expect` components per element.
+    fn accessor(&self, index: usize, path: &str, expect: &[Type]) -> Result<(Vec<f64>, usize), ImportError> {
+        let p = format!("accessors[{index}]");
+        let a = self.root.accessors.get(index).ok_or_else(|| err(path, format!("accessor {index} does not exist")))?;
+        let Checked::Valid(ty) = a.type_ else { return Err(err(format!("{p}.type"), "invalid type")) };
+        let Checked::Valid(GenericComponentType(ct)) = a.component_type else {
+            return Err(err(format!("{p}.componentType"), "invalid component type"));
+        };
+        if !expect.contains(&ty) {
+            return Err(err(format!("{p}.type"), format!("expected {expect:?} for {path}, found {ty:?}")));
+        }
+        if a.sparse.is_some() {
+            return Err(unsupported(format!("{p}.sparse"), "a sparse accessor"));
+        }
+        let comps = ty.multiplicity();
+        let count = usize::try_from(a.count.0).map_err(|_| err(format!("{p}.count"), "count too large"))?;
+        let Some(view_index) = a.buffer_view else {
+            // No buffer view: all zeros (glTF 2.0 §3.6.2.3); bounded by the same size limit.
+            if count > 1 << 24 {
+                return Err(err(format!("{p}.count"), "count too large for an accessor without data"));
+            }
+            return Ok((vec![0.0; count * comps], comps));
+        };
+        let vp = format!("bufferViews[{}]", view_index.value());
+        let view = self.root.buffer_views.get(view_index.value()).ok_or_else(|| err(format!("{p}.bufferView"), "the buffer view does not exist"))?;
+        let data = self.buffers.get(view.buffer.value()).ok_or_else(|| err(format!("{vp}.buffer"), "the buffer does not exist"))?;
+        let v_off = view.byte_offset.map_or(0, |o| o.0);
+        let v_len = view.byte_length.0;
+        let v_end = v_off.checked_add(v_len).filter(|e| *e <= data.len() as u64).ok_or_else(|| err(format!("{vp}.byteLength"), "the view runs past the end of its buffer"))?;
+        let view_bytes = &data[v_off as usize..v_end as usize];
+        let size = ct.size();
+        let elem = comps * size;
+        let stride = view.byte_stride.map_or(elem, |s| s.0);
+        if stride < elem {
+            return Err(err(format!("{vp}.byteStride"), format!("stride {stride} is smaller than the element size {elem}")));
+        }
+        let a_off = a.byte_offset.map_or(0, |o| o.0) as usize;
+        if a_off % size != 0 {
+            return Err(err(format!("{p}.byteOffset"), "the offset is not a multiple of the component size"));
+        }
+        if count > 0 {
+            let needed = (count - 1).checked_mul(stride).and_then(|x| x.checked_add(a_off)).and_then(|x| x.checked_add(elem));
+            if needed.is_none_or(|n| n > view_bytes.len()) {
+                return Err(err(format!("{p}.count"), format!("{count} elements do not fit in buffer view {} ({} bytes)", view_index.value(), view_bytes.len())));
+            }
+        }
+        let mut out = Vec::with_capacity(count * comps);
+        for e in 0..count {
+            let start = a_off + e * stride;
+            for c in 0..comps {
+                let o = start + c * size;
+                let b = &view_bytes[o..o + size];
+                let x = match ct {
+                    ComponentType::F32 => f64::from(f32::from_le_bytes([b[0], b[1], b[2], b[3]])),
+                    ComponentType::U8 if a.normalized => f64::from(b[0]) / 255.0,
+                    ComponentType::I8 if a.normalized => (f64::from(b[0] as i8) / 127.0).max(-1.0),
+                    ComponentType::U16 if a.normalized => f64::from(u16::from_le_bytes([b[0], b[1]])) / 65535.0,
+                    ComponentType::I16 if a.normalized => (f64::from(i16::from_le_bytes([b[0], b[1]])) / 32767.0).max(-1.0),
+                    ComponentType::U8 => f64::from(b[0]),
+                    ComponentType::I8 => f64::from(b[0] as i8),
+                    ComponentType::U16 => f64::from(u16::from_le_bytes([b[0], b[1]])),
+                    ComponentType::I16 => f64::from(i16::from_le_bytes([b[0], b[1]])),
+                    ComponentType::U32 => f64::from(u32::from_le_bytes([b[0], b[1], b[2], b[3]])),
+                };
+                if !x.is_finite() {
+                    return Err(err(p.clone(), format!("element {e} is not a finite number")));
+                }
+                out.push(x);
+            }
+        }
+        Ok((out, comps))
+    }
+
+    fn node_trs(&self, i: usize) -> Result<Trs, ImportError> {
+        let n = &self.root.nodes[i];
+        let p = format!("nodes[{i}]");
+        let finite = |v: &[f32], what: &str| {
+            if v.iter().all(|x| x.is_finite()) { Ok(()) } else { Err(err(format!("{p}.{what}"), "not a finite number")) }
+        };
+        if let Some(m) = n.matrix {
+            finite(&m, "matrix")?;
+            let m = DMat4::from_cols_array(&m.map(f64::from));
+            let (s, r, t) = m.to_scale_rotation_translation();
+            if !(s.is_finite() && r.is_finite() && s.abs().min_element() > 1e-12) {
+                return Err(err(format!("{p}.matrix"), "the matrix is not an invertible TRS transform"));
+            }
+            return Ok(Trs { t, r: r.normalize(), s });
+        }
+        let t = n.translation.unwrap_or([0.0; 3]);
+        finite(&t, "translation")?;
+        let r = n.rotation.map_or([0.0, 0.0, 0.0, 1.0], |q| q.0);
+        finite(&r, "rotation")?;
+        let s = n.scale.unwrap_or([1.0; 3]);
+        finite(&s, "scale")?;
+        let q = DQuat::from_xyzw(r[0].into(), r[1].into(), r[2].into(), r[3].into());
+        if q.length() < 1e-6 {
+            return Err(err(format!("{p}.rotation"), "a zero quaternion"));
+        }
+        Ok(Trs { t: DVec3::from_array(t.map(f64::from)), r: q.normalize(), s: DVec3::from_array(s.map(f64::from)) })
+    }
+
+    /// Parent of every node, with children indices checked and cycles rejected; and the
+    /// nodes in an order where parents come first.
+    fn hierarchy(&self) -> Result<(Vec<Option<usize>>, Vec<usize>), ImportError> {
+        let n = self.root.nodes.len();
+        let mut parent: Vec<Option<usize>> = vec![None; n];
+        for (i, node) in self.root.nodes.iter().enumerate() {
+            for (k, c) in node.children.iter().flatten().enumerate() {
+                let c = c.value();
+                let path = format!("nodes[{i}].children[{k}]");
+                if c >= n {
+                    return Err(err(path, format!("node {c} does not exist ({n} nodes)")));
+                }
+                if c == i {
+                    return Err(err(path, format!("node {i} is its own child (a cycle)")));
+                }
+                if let Some(p) = parent[c] {
+                    return Err(err(path, format!("node {c} already has the parent {p}: a node has at most one parent")));
+                }
+                parent[c] = Some(i);
+            }
+        }
+        // With at most one parent each, a cycle is a loop of parents never reaching a root.
+        let mut order = Vec::with_capacity(n);
+        let mut placed = vec![false; n];
+        let mut children: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for (c, p) in parent.iter().enumerate() {
+            if let Some(p) = p {
+                children[*p].push(c);
+            }
+        }
+        for start in (0..n).filter(|i| parent[*i].is_none()) {
+            let mut stack = vec![start];
+            while let Some(x) = stack.pop() {
+                placed[x] = true;
+                order.push(x);
+                stack.extend(children[x].iter().rev());
+            }
+        }
+        if let Some(i) = placed.iter().position(|p| !p) {
+            return Err(err(format!("nodes[{i}]"), format!("node {i} is part of a cycle in the node tree")));
+        }
+        Ok((parent, order))
+    }
+
+    fn read(&self) -> Result<Imported, ImportError> {
+        let (parent, order) = self.hierarchy()?;
+        let n = self.root.nodes.len();
+        let rest: Vec<Trs> = (0..n).map(|i| self.node_trs(i)).collect::<Result<_, _>>()?;
+        let mut notes = Vec::new();
+        let mut children: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for &c in &order {
+            if let Some(p) = parent[c] {
+                children[p].push(c);
+            }
+        }
+
+        // Joint sets: one per skin, or one per root subtree.
+        let mut sets: Vec<(String, Vec<usize>)> = Vec::new();
+        for (s, skin) in self.root.skins.iter().enumerate() {
+            let mut joints = Vec::with_capacity(skin.joints.len());
+            for (k, j) in skin.joints.iter().enumerate() {
+                if j.value() >= n {
+                    return Err(err(format!("skins[{s}].joints[{k}]"), format!("node {} does not exist", j.value())));
+                }
+                joints.push(j.value());
+            }
+            if joints.is_empty() {
+                return Err(err(format!("skins[{s}].joints"), "a skin without joints"));
+            }
+            sets.push((skin.name.clone().unwrap_or_else(|| format!("skin{s}")), joints));
+        }
+        if sets.is_empty() {
+            for r in (0..n).filter(|i| parent[*i].is_none()) {
+                let mut sub = Vec::new();
+                let mut stack = vec![r];
+                while let Some(x) = stack.pop() {
+                    sub.push(x);
+                    stack.extend(children[x].iter().rev());
+                }
+                let name = self.root.nodes[r].name.clone().unwrap_or_else(|| format!("node{r}"));
+                sets.push((name, sub));
+            }
+            if !sets.is_empty() {
+                notes.push("the file has no skin: each root node's tree is read as a skeleton".into());
+            }
+        }
+
+        let anims = self.read_channels()?;
+        let mut imported = Imported::default();
+        for (name, joints) in sets {
+            let sk = SkeletonReader::new(self, &parent, &children, &rest, name, &joints, &mut notes);
+            if let Some((skeleton, animations)) = sk.build(&anims, imported.skeletons.len(), &order, &mut notes)? {
+                imported.skeletons.push(skeleton);
+                imported.animations.extend(animations);
+            }
+        }
+        imported.notes = notes;
+        Ok(imported)
+    }
+
+    /// Every animation's channels, read and checked.
+    fn read_channels(&self) -> Result<Vec<(String, Vec<ChannelKeys>)>, ImportError> {
+        let mut out = Vec::new();
+        for (a, anim) in self.root.animations.iter().enumerate() {
+            let mut list = Vec::new();
+            for (c, ch) in anim.channels.iter().enumerate() {
+                let p = format!("animations[{a}].channels[{c}]");
+                let node = ch.target.node.value();
+                if node >= self.root.nodes.len() {
+                    return Err(err(format!("{p}.target.node"), format!("node {node} does not exist")));
+                }
+                let Checked::Valid(property) = ch.target.path else {
+                    return Err(err(format!("{p}.target.path"), "invalid target path"));
+                };
+                if property == Property::MorphTargetWeights {
+                    continue;
+                }
+                let sp = format!("animations[{a}].samplers[{}]", ch.sampler.value());
+                let sampler = anim.samplers.get(ch.sampler.value()).ok_or_else(|| err(format!("{p}.sampler"), "the sampler does not exist"))?;
+                let Checked::Valid(interpolation) = sampler.interpolation else {
+                    return Err(err(format!("{sp}.interpolation"), "invalid interpolation"));
+                };
+                let (times, _) = self.accessor(sampler.input.value(), &format!("{sp}.input"), &[Type::Scalar])?;
+                if times.is_empty() {
+                    return Err(err(format!("{sp}.input"), "an animation input without keys"));
+                }
+                if let Some(k) = times.windows(2).position(|w| w[1] <= w[0]) {
+                    return Err(err(format!("{sp}.input"), format!("key times are not strictly increasing at key {}", k + 1)));
+                }
+                if times[0] < 0.0 {
+                    return Err(err(format!("{sp}.input"), "a negative key time"));
+                }
+                let ty = if property == Property::Rotation { Type::Vec4 } else { Type::Vec3 };
+                let (values, width) = self.accessor(sampler.output.value(), &format!("{sp}.output"), &[ty])?;
+                let per_key = if interpolation == GltfInterpolation::CubicSpline { 3 } else { 1 };
+                if values.len() != times.len() * per_key * width {
+                    return Err(err(format!("{sp}.output"), format!("{} values for {} keys", values.len() / width.max(1), times.len())));
+                }
+                list.push(ChannelKeys { node, property, interpolation, times, values, width });
+            }
+            let name = anim.name.clone().unwrap_or_else(|| format!("animation{a}"));
+            out.push((name, list));
+        }
+        Ok(out)
+    }
+}
+
+/// Samples one channel at time `t` (seconds): exact at keys, held outside the key range.
+fn sample(ch: &ChannelKeys, t: f64) -> Vec<f64> {
+    let w = ch.width;
+    let n = ch.times.len();
+    let cubic = ch.interpolation == GltfInterpolation::CubicSpline;
+    let value = |k: usize| -> &[f64] {
+        let base = if cubic { (3 * k + 1) * w } else { k * w };
+        &ch.values[base..base + w]
+    };
+    let mut out = if t <= ch.times[0] {
+        value(0).to_vec()
+    } else if t >= ch.times[n - 1] {
+        value(n - 1).to_vec()
+    } else {
+        let k = ch.times.partition_point(|&x| x <= t) - 1;
+        let (t0, t1) = (ch.times[k], ch.times[k + 1]);
+        let dt = t1 - t0;
+        let u = (t - t0) / dt;
+        let (a, b) = (value(k), value(k + 1));
+        match ch.interpolation {
+            GltfInterpolation::Step => a.to_vec(),
+            GltfInterpolation::Linear if w == 4 => {
+                let qa = DQuat::from_xyzw(a[0], a[1], a[2], a[3]).normalize();
+                let mut qb = DQuat::from_xyzw(b[0], b[1], b[2], b[3]).normalize();
+                if qa.dot(qb) < 0.0 {
+                    qb = -qb;
+                }
+                let q = qa.slerp(qb, u);
+                vec![q.x, q.y, q.z, q.w]
+            }
+            GltfInterpolation::Linear => a.iter().zip(b).map(|(x, y)| x + (y - x) * u).collect(),
+            GltfInterpolation::CubicSpline => {
+                let out_tangent = &ch.values[(3 * k + 2) * w..(3 * k + 3) * w];
+                let in_tangent = &ch.values[(3 * (k + 1)) * w..(3 * (k + 1) + 1) * w];
+                let (u2, u3) = (u * u, u * u * u);
+                let h00 = 2.0 * u3 - 3.0 * u2 + 1.0;
+                let h10 = u3 - 2.0 * u2 + u;
+                let h01 = -2.0 * u3 + 3.0 * u2;
+                let h11 = u3 - u2;
+                (0..w).map(|i| h00 * a[i] + h10 * dt * out_tangent[i] + h01 * b[i] + h11 * dt * in_tangent[i]).collect()
+            }
+        }
+    };
+    if w == 4 {
+        let len = out.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if len > 1e-12 {
+            out.iter_mut().for_each(|x| *x /= len);
+        } else {
+            out = vec![0.0, 0.0, 0.0, 1.0];
+        }
+    }
+    out
+}
+
+/// Makes `raw` a valid name not in `used`.
+fn unique_name(raw: &str, used: &mut HashSet<String>, notes: &mut Vec<String>) -> String {
+    let mut base: String = raw
+        .chars()
+        .map(|c| if c.is_whitespace() || c.is_control() || matches!(c, '[' | ']' | '.' | ':' | '/') { '_' } else { c })
+        .collect();
+    if base.is_empty() {
+        base = "joint".into();
+    }
+    let cut = |s: &str, max: usize| {
+        let mut end = s.len().min(max);
+        while !s.is_char_boundary(end) {
+            end -= 1;
+        }
+        s[..end].to_string()
+    };
+    base = cut(&base, 63);
+    let mut name = base.clone();
+    let mut k = 2;
+    while used.contains(&name) || validate_name(&name).is_err() {
+        let suffix = format!("_{k}");
+        name = format!("{}{suffix}", cut(&base, 63 - suffix.len()));
+        k += 1;
+    }
+    if name != raw {
+        notes.push(format!("`{raw}` is named `{name}` (Kinema's name rules)"));
+    }
+    used.insert(name.clone());
+    name
+}
+
+/// Rigid frame (position, rotation) of a world matrix, scale removed.
+fn frame_of(m: &DMat4) -> (DVec3, DQuat) {
+    let (_, r, t) = m.to_scale_rotation_translation();
+    let r = if r.is_finite() && r.length() > 1e-9 { r.normalize() } else { DQuat::IDENTITY };
+    (t, r)
+}
+
+/// Builds one skeleton from a joint set.
+struct SkeletonReader<'r, 'a> {
+    reader: &'r Reader<'a>,
+    parent: &'r [Option<usize>],
+    rest: &'r [Trs],
+    name: String,
+    /// Kinema joints in build order: the node each one reads, `None` for a synthetic root.
+    joints: Vec<Option<usize>>,
+    /// Kinema parent of each joint (index into `joints`).
+    kparent: Vec<Option<usize>>,
+    /// Effector nodes and their joint.
+    effectors: Vec<(usize, usize)>,
+}
+
+impl<'r, 'a> SkeletonReader<'r, 'a> {
+    fn new(
+        reader: &'r Reader<'a>,
+        parent: &'r [Option<usize>],
+        children: &'r [Vec<usize>],
+        rest: &'r [Trs],
+        name: String,
+        set: &[usize],
+        notes: &mut Vec<String>,
+    ) -> Self {
+        let in_set: HashSet<usize> = set.iter().copied().collect();
+        let joint_ancestor = |mut x: usize| {
+            let mut steps = 0;
+            while let Some(p) = parent[x] {
+                if in_set.contains(&p) {
+                    return Some(p);
+                }
+                x = p;
+                steps += 1;
+                if steps > parent.len() {
+                    break;
+                }
+            }
+            None
+        };
+        let tops: Vec<usize> = set.iter().copied().filter(|j| joint_ancestor(*j).is_none()).collect();
+        let ancestors = |x: usize| {
+            let mut v = vec![x];
+            let mut cur = x;
+            while let Some(p) = parent[cur] {
+                v.push(p);
+                cur = p;
+                if v.len() > parent.len() {
+                    break;
+                }
+            }
+            v
+        };
+        // The root: the single top joint, or the lowest common ancestor of all tops.
+        let mut root: Option<usize> = None;
+        let mut synthetic = false;
+        if tops.len() == 1 {
+            root = tops.first().copied();
+        } else if let Some(first) = tops.first() {
+            let common: Vec<usize> = ancestors(*first)
+                .into_iter()
+                .skip(1)
+                .filter(|a| tops.iter().all(|t| ancestors(*t).contains(a)))
+                .collect();
+            root = common.first().copied();
+            synthetic = root.is_none();
+            notes.push(format!(
+                "skin `{name}` has {} top joints: {} is used as the root",
+                tops.len(),
+                root.map_or("a new joint `root` at the origin".to_string(), |r| format!("their common parent node {r}"))
+            ));
+        }
+        let mut s = Self { reader, parent, rest, name, joints: Vec::new(), kparent: Vec::new(), effectors: Vec::new() };
+        // Depth-first over the node tree from the root, keeping joints (and the root).
+        let starts: Vec<usize> = if synthetic { tops.clone() } else { root.into_iter().collect() };
+        if synthetic {
+            s.joints.push(None);
+            s.kparent.push(None);
+        }
+        let mut has_joint_below = vec![false; parent.len()];
+        for &j in set {
+            for a in ancestors(j) {
+                has_joint_below[a] = true;
+            }
+        }
+        let root_node = root;
+        let mut stack: Vec<(usize, Option<usize>)> = starts.iter().rev().map(|n| (*n, if synthetic { Some(0) } else { None })).collect();
+        while let Some((x, kp)) = stack.pop() {
+            let is_joint = in_set.contains(&x) || Some(x) == root_node;
+            let here = if is_joint {
+                s.joints.push(Some(x));
+                s.kparent.push(kp);
+                Some(s.joints.len() - 1)
+            } else {
+                let node = &reader.root.nodes[x];
+                if !has_joint_below[x] && node.mesh.is_none() && node.camera.is_none() && node.skin.is_none() {
+                    if let Some(j) = kp {
+                        s.effectors.push((x, j));
+                    }
+                    continue;
+                }
+                kp
+            };
+            for &c in children[x].iter().rev() {
+                stack.push((c, here));
+            }
+        }
+        s
+    }
+
+    /// World matrices of every node for the given local transforms (parents first).
+    fn worlds(&self, locals: &[Trs], order: &[usize]) -> Vec<DMat4> {
+        let mut w = vec![DMat4::IDENTITY; locals.len()];
+        for &i in order {
+            let m = locals[i].matrix();
+            w[i] = match self.parent[i] {
+                Some(p) => w[p] * m,
+                None => m,
+            };
+        }
+        w
+    }
+
+    /// Rigid world frame of Kinema joint `k`.
+    fn joint_frame(&self, k: usize, worlds: &[DMat4]) -> (DVec3, DQuat) {
+        match self.joints[k] {
+            Some(node) => frame_of(&worlds[node]),
+            None => (DVec3::ZERO, DQuat::IDENTITY),
+        }
+    }
+
+    /// Local (offset, rotation) of every Kinema joint relative to its Kinema parent.
+    fn locals(&self, worlds: &[DMat4]) -> Vec<(DVec3, DQuat)> {
+        let frames: Vec<(DVec3, DQuat)> = (0..self.joints.len()).map(|k| self.joint_frame(k, worlds)).collect();
+        (0..self.joints.len())
+            .map(|k| match self.kparent[k] {
+                None => frames[k],
+                Some(p) => {
+                    let (pp, pr) = frames[p];
+                    let (cp, cr) = frames[k];
+                    let inv = pr.inverse();
+                    (inv * (cp - pp), (inv * cr).normalize())
+                }
+            })
+            .collect()
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn build(
+        self,
+        anims: &[(String, Vec<ChannelKeys>)],
+        skeleton_index: usize,
+        order: &[usize],
+        notes: &mut Vec<String>,
+    ) -> Result<Option<(Skeleton, Vec<ImportedAnimation>)>, ImportError> {
+        if self.joints.is_empty() {
+            return Ok(None);
+        }
+        let rest_worlds = self.worlds(self.rest, order);
+        let rest_locals = self.locals(&rest_worlds);
+        // Which nodes move this skeleton: joints, effectors and their ancestors.
+        let mut relevant = HashSet::new();
+        for x in self.joints.iter().flatten().chain(self.effectors.iter().map(|e| &e.0)) {
+            let mut cur = Some(*x);
+            while let Some(c) = cur {
+                if !relevant.insert(c) {
+                    break;
+                }
+                cur = self.parent[c];
+            }
+        }
+        // Sample every animation that touches this skeleton.
+        let mut sampled: Vec<(String, Vec<f64>, Vec<Vec<(DVec3, DQuat)>>, bool)> = Vec::new();
+        for (name, channels) in anims {
+            let mine: Vec<&ChannelKeys> = channels.iter().filter(|c| relevant.contains(&c.node)).collect();
+            if mine.is_empty() {
+                continue;
+            }
+            let mut times: Vec<f64> = mine.iter().flat_map(|c| c.times.iter().copied()).collect();
+            times.sort_by(f64::total_cmp);
+            times.dedup_by(|a, b| (*a - *b).abs() < 1e-7);
+            let step = mine.iter().all(|c| c.interpolation == GltfInterpolation::Step);
+            let mut frames = Vec::with_capacity(times.len());
+            let mut locals = self.rest.to_vec();
+            for &t in &times {
+                for c in &mine {
+                    let v = sample(c, t);
+                    let l = &mut locals[c.node];
+                    match c.property {
+                        Property::Translation => l.t = DVec3::new(v[0], v[1], v[2]),
+                        Property::Scale => l.s = DVec3::new(v[0], v[1], v[2]),
+                        Property::Rotation => l.r = DQuat::from_xyzw(v[0], v[1], v[2], v[3]),
+                        Property::MorphTargetWeights => {}
+                    }
+                }
+                frames.push(self.locals(&self.worlds(&locals, order)));
+            }
+            sampled.push((name.clone(), times, frames, step));
+        }
+        // Joint kinds: does the offset or the rotation move?
+        let k_len = self.joints.len();
+        let mut moves_t = vec![false; k_len];
+        let mut moves_r = vec![false; k_len];
+        for (_, _, frames, _) in &sampled {
+            for f in frames {
+                for k in 1..k_len {
+                    let (o, r) = f[k];
+                    let (o0, r0) = rest_locals[k];
+                    moves_t[k] |= (o - o0).length() > 1e-6 * (1.0 + o0.length());
+                    moves_r[k] |= r.dot(r0).abs() < 1.0 - 1e-12;
+                }
+            }
+        }
+        let mut used = HashSet::new();
+        let mut b = SkeletonBuilder::new(unique_name(&self.name, &mut HashSet::new(), &mut Vec::new()));
+        let mut drafts: Vec<DraftId> = Vec::with_capacity(k_len);
+        let mut names: Vec<(Option<String>, String)> = Vec::with_capacity(k_len);
+        for k in 0..k_len {
+            let raw = match self.joints[k] {
+                Some(node) => self.reader.root.nodes[node].name.clone().unwrap_or_else(|| format!("node{node}")),
+                None => "root".into(),
+            };
+            let (offset, rest) = rest_locals[k];
+            let Some(p) = self.kparent[k] else {
+                let n = unique_name(&raw, &mut used, notes);
+                drafts.push(b.add_root_def(JointDef::new(n.clone(), JointKind::Root, offset).with_rest(rest))?);
+                names.push((Some(n.clone()), n));
+                continue;
+            };
+            let parent = drafts[p];
+            let d = if moves_t[k] && moves_r[k] {
+                let slide = unique_name(&format!("{raw}_slide"), &mut used, notes);
+                let turn = unique_name(&raw, &mut used, notes);
+                notes.push(format!("`{turn}` moves and turns: imported as translational `{slide}` carrying free `{turn}`"));
+                let s = b.add_joint(parent, JointDef::new(slide.clone(), JointKind::translational(&[DVec3::X, DVec3::Y, DVec3::Z]), offset))?;
+                let d = b.add_joint(s, JointDef::new(turn.clone(), JointKind::Free, DVec3::ZERO).with_rest(rest))?;
+                names.push((Some(slide), turn));
+                d
+            } else if moves_t[k] {
+                let n = unique_name(&raw, &mut used, notes);
+                notes.push(format!("`{n}` moves without turning: imported as a translational joint"));
+                let d = b.add_joint(parent, JointDef::new(n.clone(), JointKind::translational(&[DVec3::X, DVec3::Y, DVec3::Z]), offset).with_rest(rest))?;
+                names.push((Some(n.clone()), n));
+                d
+            } else {
+                let n = unique_name(&raw, &mut used, notes);
+                let d = b.add_joint(parent, JointDef::new(n.clone(), JointKind::Free, offset).with_rest(rest))?;
+                names.push((None, n));
+                d
+            };
+            drafts.push(d);
+        }
+        let rest_world_frames: Vec<(DVec3, DQuat)> = (0..k_len).map(|k| self.joint_frame(k, &rest_worlds)).collect();
+        for &(node, j) in &self.effectors {
+            let raw = self.reader.root.nodes[node].name.clone().unwrap_or_else(|| format!("node{node}"));
+            let n = unique_name(&raw, &mut used, notes);
+            let (jp, jr) = rest_world_frames[j];
+            let (ep, _) = frame_of(&rest_worlds[node]);
+            b.add_effector(drafts[j], n, jr.inverse() * (ep - jp))?;
+        }
+        let skeleton = b.build()?;
+        let mut animations = Vec::new();
+        let mut used_anim = HashSet::new();
+        for (name, times, frames, step) in sampled {
+            let mut poses = Vec::with_capacity(frames.len());
+            for f in &frames {
+                let mut pose = Pose::rest(&skeleton);
+                for k in 0..k_len {
+                    let (o, r) = f[k];
+                    let (o0, r0) = rest_locals[k];
+                    let (slide, turn) = &names[k];
+                    let turn_id = skeleton.find(turn)?;
+                    if k == 0 {
+                        let inv = r0.inverse();
+                        pose.set_coords(&skeleton, turn_id, &(inv * (o - o0)).to_array())?;
+                        pose.set_rotation(&skeleton, turn_id, inv * r)?;
+                        continue;
+                    }
+                    match slide {
+                        Some(s) if s != turn => {
+                            let sid = skeleton.find(s)?;
+                            pose.set_coords(&skeleton, sid, &(o - o0).to_array())?;
+                            pose.set_rotation(&skeleton, turn_id, r0.inverse() * r)?;
+                        }
+                        Some(_) => pose.set_coords(&skeleton, turn_id, &(r0.inverse() * (o - o0)).to_array())?,
+                        None => pose.set_rotation(&skeleton, turn_id, r0.inverse() * r)?,
+                    }
+                }
+                poses.push(pose);
+            }
+            let fps = guess_fps(&times);
+            animations.push(ImportedAnimation {
+                name: unique_name(&name, &mut used_anim, notes),
+                skeleton: SkeletonIndex(skeleton_index),
+                fps,
+                times,
+                frames: poses,
+                interpolation: if step { Interpolation::Step } else { Interpolation::Linear },
+            });
+        }
+        Ok(Some((skeleton, animations)))
+    }
+}
+
+/// The frame rate suggested by key spacing: `1 / median(dt)`, rounded to a whole rate when
+/// within 0.1 % of one; 30 for a single key.
+fn guess_fps(times: &[f64]) -> f64 {
+    let mut dts: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).filter(|d| *d > 0.0).collect();
+    if dts.is_empty() {
+        return 30.0;
+    }
+    dts.sort_by(f64::total_cmp);
+    let fps = 1.0 / dts[dts.len() / 2];
+    let whole = fps.round();
+    if whole >= 1.0 && (fps - whole).abs() < 1e-3 * whole { whole } else { fps }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn base64_decodes() {
+        assert_eq!(decode_base64("TWFu").unwrap(), b"Man");
+        assert_eq!(decode_base64("TWE=").unwrap(), b"Ma");
+        assert_eq!(decode_base64("TQ==").unwrap(), b"M");
+        assert!(decode_base64("T").is_none());
+        assert!(decode_base64("T$==").is_none());
+    }
+
+    #[test]
+    fn percent_decoding() {
+        assert_eq!(percent_decode("my%20walk.bin"), "my walk.bin");
+        assert_eq!(percent_decode("bad%zz"), "bad%zz");
+    }
+
+    #[test]
+    fn fps_guess() {
+        let t: Vec<f64> = (0..10).map(|k| f64::from(k as f32 / 24.0)).collect();
+        assert_eq!(guess_fps(&t), 24.0);
+        assert_eq!(guess_fps(&[0.0]), 30.0);
+    }
+}

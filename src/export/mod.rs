@@ -1,0 +1,210 @@
+//! File formats: glTF 2.0 (`.gltf` + `.bin`, `.glb`) and BVH export of a
+//! [`Model`](crate::model::Model), and import of glTF and BVH files into a core-level
+//! [`Imported`] result (a skeleton and keyed poses, convertible to a `Model`).
+//!
+//! Everything follows CONVENTIONS.md ("Files"): metres, +Y up, +Z forward, f32 only in the
+//! files, no NaN ever written, every write atomic ([`write_atomic`]), and malformed input an
+//! [`ImportError`] with its file position, never a panic.
+//!
+//! | file | idea |
+//! | --- | --- |
+//! | `gltf_doc.rs` | the glTF document: nodes, skin, mesh node, scene |
+//! | `gltf_buffer.rs` | the binary buffer and its typed accessors (f32 checks, min/max) |
+//! | `mesh.rs` | the generated body mesh (tapered capsules, normals, sides) |
+//! | `skinning.rs` | smooth skin weights (≤ 4 influences, normalised) |
+//! | `channels.rs` | animation tracks and glTF animation channels |
+//! | `sampling.rs` | local TRS of a joint, pose interpolation, resampling (`--bake`) |
+//! | `glb.rs` | the GLB container |
+//! | `bvh_write.rs` / `bvh_read.rs` | BVH writer and reader |
+//! | `gltf_read.rs` | glTF reader (Blender, three.js and our own files) |
+//! | `imported.rs` | the importers' result and its conversion to a `Model` |
+//! | `atomic.rs` | atomic file writes |
+//! | `error.rs` | [`ExportError`], [`ImportError`] |
+
+mod atomic;
+mod bvh_read;
+mod bvh_write;
+mod channels;
+mod error;
+mod glb;
+mod gltf_buffer;
+mod gltf_doc;
+mod gltf_read;
+mod imported;
+mod mesh;
+mod sampling;
+mod skinning;
+
+use std::path::{Path, PathBuf};
+
+pub use atomic::{write_atomic, write_atomic_all};
+pub use bvh_read::{BvhReadOptions, read_bvh, read_bvh_str};
+pub use bvh_write::{BvhWriteOptions, bvh_string};
+pub use channels::{AnimationTracks, Interpolation, Track, TrackValues, tracks_from_baked};
+pub use error::{ExportError, FilePosition, ImportError};
+pub use glb::{from_glb, is_glb, to_glb};
+pub use gltf_doc::{GltfDocument, build_gltf};
+pub use gltf_read::{read_gltf, read_gltf_slice};
+pub use imported::{Imported, ImportedAnimation, reduce_keys};
+pub use mesh::{BodyMesh, Side, body_mesh};
+pub use sampling::{frame_times, interpolate_pose, local_trs, resample, sample_at};
+pub use skinning::{Influences, bone_influences};
+
+use crate::model::Model;
+
+/// A file format, chosen by the file's extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// `.gltf`: JSON with the binary data in a `.bin` file beside it.
+    Gltf,
+    /// `.glb`: binary glTF, one file.
+    Glb,
+    /// `.bvh`: Biovision hierarchy (one skeleton, one take).
+    Bvh,
+}
+
+impl Format {
+    /// The format of `path` by its extension (case-insensitive), if known.
+    #[must_use]
+    pub fn from_path(path: &Path) -> Option<Format> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        match ext.as_str() {
+            "gltf" => Some(Format::Gltf),
+            "glb" => Some(Format::Glb),
+            "bvh" => Some(Format::Bvh),
+            _ => None,
+        }
+    }
+}
+
+/// What to export and how. `Default` exports every animation as baked, in metres.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ExportOptions {
+    /// Export only this animation (`--anim A`); `None`: all of them (glTF) or the first (BVH).
+    pub animation: Option<String>,
+    /// Pose the nodes (glTF) or the single frame (BVH, when no animation is exported) take
+    /// (`--pose P`); `None`: the rest pose.
+    pub pose: Option<String>,
+    /// Resample every exported animation at this rate, frames per second (`--bake FPS`);
+    /// `None`: write the animation's own frames.
+    pub bake_fps: Option<f64>,
+    /// BVH specifics.
+    pub bvh: BvhWriteOptions,
+}
+
+/// The `.bin` file that goes with `gltf_path`: same folder and stem.
+#[must_use]
+pub fn bin_path(gltf_path: &Path) -> PathBuf {
+    gltf_path.with_extension("bin")
+}
+
+/// Percent-encodes a file name for a glTF `uri` (RFC 3986 unreserved characters kept).
+fn uri_encode(name: &str) -> String {
+    let mut out = String::with_capacity(name.len());
+    for b in name.bytes() {
+        if b.is_ascii_alphanumeric() || matches!(b, b'-' | b'.' | b'_' | b'~') {
+            out.push(b as char);
+        } else {
+            out.push_str(&format!("%{b:02X}"));
+        }
+    }
+    out
+}
+
+/// The `.gltf` JSON and `.bin` bytes of `model`; the buffer's `uri` is `bin_name`.
+///
+/// # Errors
+/// As [`build_gltf`].
+pub fn gltf_bytes(model: &Model, options: &ExportOptions, bin_name: &str) -> Result<(Vec<u8>, Vec<u8>), ExportError> {
+    let mut doc = build_gltf(model, options)?;
+    if let Some(buffer) = doc.root.buffers.first_mut() {
+        buffer.uri = Some(uri_encode(bin_name));
+    }
+    let json = doc.root.to_vec_pretty()?;
+    Ok((json, doc.bin))
+}
+
+/// The `.glb` bytes of `model`.
+///
+/// # Errors
+/// As [`build_gltf`].
+pub fn glb_bytes(model: &Model, options: &ExportOptions) -> Result<Vec<u8>, ExportError> {
+    let doc = build_gltf(model, options)?;
+    let json = doc.root.to_vec()?;
+    Ok(to_glb(&json, &doc.bin))
+}
+
+/// Writes `model` to `path` in the format its extension names (`.gltf` also writes the
+/// `.bin` beside it). Everything is built and checked in memory first, then written
+/// atomically: on any error no file is created or changed.
+///
+/// # Errors
+/// [`ExportError::UnknownFormat`] for another extension, [`ExportError::Io`], and the
+/// errors of [`build_gltf`] and [`bvh_string`].
+pub fn write_model(model: &Model, path: &Path, options: &ExportOptions) -> Result<(), ExportError> {
+    let format = Format::from_path(path).ok_or_else(|| ExportError::UnknownFormat {
+        path: path.to_path_buf(),
+        extension: path
+            .extension()
+            .map(|e| e.to_string_lossy().into_owned())
+            .unwrap_or_default(),
+    })?;
+    match format {
+        Format::Gltf => {
+            let bin = bin_path(path);
+            let bin_name = bin
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "model.bin".into());
+            let (json, data) = gltf_bytes(model, options, &bin_name)?;
+            write_atomic_all(&[(&bin, &data), (path, &json)])
+        }
+        Format::Glb => write_atomic(path, &glb_bytes(model, options)?),
+        Format::Bvh => write_atomic(path, bvh_string(model, options)?.as_bytes()),
+    }
+}
+
+/// Reads a `.gltf`, `.glb` or `.bvh` file (by extension) into an [`Imported`] result.
+///
+/// # Errors
+/// [`ImportError::UnknownFormat`], [`ImportError::Io`], and the errors of [`read_gltf`] and
+/// [`read_bvh`].
+pub fn read_file(path: &Path, bvh: &BvhReadOptions) -> Result<Imported, ImportError> {
+    match Format::from_path(path) {
+        Some(Format::Gltf | Format::Glb) => read_gltf(path),
+        Some(Format::Bvh) => read_bvh(path, bvh),
+        None => Err(ImportError::UnknownFormat {
+            path: path.to_path_buf(),
+            extension: path
+                .extension()
+                .map(|e| e.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+        }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn formats_by_extension() {
+        assert_eq!(Format::from_path(Path::new("a/b.GLB")), Some(Format::Glb));
+        assert_eq!(Format::from_path(Path::new("x.gltf")), Some(Format::Gltf));
+        assert_eq!(Format::from_path(Path::new("x.bvh")), Some(Format::Bvh));
+        assert_eq!(Format::from_path(Path::new("x.fbx")), None);
+        assert_eq!(Format::from_path(Path::new("x")), None);
+    }
+
+    #[test]
+    fn unknown_extension_is_an_error_and_writes_nothing() {
+        let model = Model::default();
+        let err = write_model(&model, Path::new("/nonexistent/x.obj"), &ExportOptions::default());
+        assert!(matches!(err, Err(ExportError::UnknownFormat { .. })));
+    }
+
+    #[test]
+    fn uri_encoding() {
+        assert_eq!(uri_encode("my walk.bin"), "my%20walk.bin");
+    }
+}

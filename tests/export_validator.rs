@@ -1,0 +1,89 @@
+//! The Khronos glTF-Validator (npm package `gltf-validator`, pinned in .ci/package-lock.json,
+//! installed by .ci/install-validator.sh) must report 0 errors and 0 warnings on everything we
+//! write: `.gltf` + `.bin` and `.glb`, baked and not, animated and static, single joint.
+//!
+//! Without node or the package the test skips loudly, except in CI (env `CI` set), where it
+//! fails.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+mod export_support;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use glam::DVec3;
+use kinema::export::{ExportOptions, write_model};
+use kinema::model::Model;
+use kinema::skeleton::SkeletonBuilder;
+
+/// `node .ci/validate.mjs`, if node and the validator package are installed.
+fn validator() -> Option<(PathBuf, PathBuf)> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let script = root.join(".ci/validate.mjs");
+    let package = root.join(".ci/node_modules/gltf-validator");
+    let node_ok = Command::new("node").arg("--version").output().is_ok_and(|o| o.status.success());
+    let missing = if !node_ok {
+        Some("node is not installed")
+    } else if !package.join("package.json").exists() {
+        Some("the gltf-validator package is not installed (run .ci/install-validator.sh)")
+    } else {
+        None
+    };
+    match missing {
+        None => Some((PathBuf::from("node"), script)),
+        Some(why) if std::env::var_os("CI").is_some() => panic!("glTF validation cannot run in CI: {why}"),
+        Some(why) => {
+            eprintln!("\n*** SKIPPED: glTF-Validator test: {why} ***\n");
+            None
+        }
+    }
+}
+
+/// Runs the validator on `file` and returns (errors, warnings, the report).
+fn validate(node: &Path, script: &Path, file: &Path) -> (u64, u64, serde_json::Value) {
+    let out = Command::new(node).arg(script).arg(file).output().unwrap();
+    assert!(out.status.success(), "validator failed on {}: {}", file.display(), String::from_utf8_lossy(&out.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let issues = &report["issues"];
+    (issues["numErrors"].as_u64().unwrap(), issues["numWarnings"].as_u64().unwrap(), report)
+}
+
+#[test]
+fn validator_reports_no_errors_and_no_warnings() {
+    let Some((node, script)) = validator() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let mut b = SkeletonBuilder::new("dot");
+    b.add_root("dot", DVec3::new(0.0, 1.0, 0.0)).unwrap();
+    let single = Model { skeletons: vec![b.build().unwrap()], ..Default::default() };
+    let humanoid = export_support::humanoid_model(2.0, 30.0);
+    let cases: Vec<(&str, &Model, ExportOptions)> = vec![
+        ("walk", &humanoid, ExportOptions::default()),
+        ("walk_baked", &humanoid, ExportOptions { bake_fps: Some(24.0), ..Default::default() }),
+        ("reach", &humanoid, ExportOptions { pose: Some("reach".into()), animation: Some("walk".into()), ..Default::default() }),
+        ("single", &single, ExportOptions::default()),
+    ];
+    let mut summary = Vec::new();
+    for (name, model, options) in &cases {
+        for ext in ["gltf", "glb"] {
+            let path = dir.path().join(format!("{name}.{ext}"));
+            write_model(model, &path, options).unwrap();
+            let (errors, warnings, report) = validate(&node, &script, &path);
+            let messages: Vec<String> = report["issues"]["messages"]
+                .as_array()
+                .map(|m| m.iter().map(|x| format!("{} {} {}", x["code"], x["pointer"], x["message"])).collect())
+                .unwrap_or_default();
+            summary.push(format!("{name}.{ext}: {errors} errors, {warnings} warnings, {} infos", report["issues"]["numInfos"]));
+            assert_eq!((errors, warnings), (0, 0), "{name}.{ext}: {messages:#?}");
+        }
+    }
+    eprintln!("glTF-Validator {}:\n  {}", validator_version(), summary.join("\n  "));
+}
+
+fn validator_version() -> String {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join(".ci/node_modules/gltf-validator/package.json");
+    std::fs::read_to_string(p)
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| v["version"].as_str().map(str::to_string))
+        .unwrap_or_default()
+}
