@@ -172,7 +172,8 @@ fn malformed_files_report_line_and_column() {
     let e = read_bvh_str(cut, &BvhReadOptions::default()).unwrap_err();
     assert!(line_of(&e) > 100, "{e}");
     // Truncated in the hierarchy.
-    let e = read_bvh_str(&text[..200], &BvhReadOptions::default()).unwrap_err();
+    let cut_at = text.find("JOINT LeftUpLeg").unwrap();
+    let e = read_bvh_str(&text[..cut_at], &BvhReadOptions::default()).unwrap_err();
     assert!(e.to_string().contains("ends"), "{e}");
     // A bad number, with its column.
     let bad = text.replacen("OFFSET 1.36306", "OFFSET 1.3x306", 1);

@@ -169,7 +169,7 @@ fn parse_hierarchy(c: &mut Cursor<'_>) -> Result<Vec<RawJoint>, ImportError> {
     // Open blocks: Some(joint index) for a joint, None for an End Site.
     let mut stack: Vec<Option<usize>> = Vec::new();
     loop {
-        let t = c.expect("`ROOT` or `MOTION`")?;
+        let t = c.expect(if stack.is_empty() { "`ROOT` or `MOTION`" } else { "`OFFSET`, `CHANNELS`, `JOINT`, `End Site` or `}`" })?;
         let word = t.text.to_ascii_uppercase();
         let in_block = !stack.is_empty();
         match word.as_str() {
@@ -347,7 +347,7 @@ fn read_named(text: &str, options: &BvhReadOptions, name: &str) -> Result<Import
     let mut builders: Vec<SkeletonBuilder> = Vec::new();
     let mut drafts: Vec<DraftId> = Vec::with_capacity(raw.len());
     let mut slots: Vec<Slot> = Vec::with_capacity(raw.len());
-    let mut used = HashSet::new();
+    let mut used_by: Vec<HashSet<String>> = Vec::new();
     for j in &raw {
         let err = |e| -> ImportError {
             match e {
@@ -358,14 +358,13 @@ fn read_named(text: &str, options: &BvhReadOptions, name: &str) -> Result<Import
         let positions: Vec<usize> = j.channels.iter().filter_map(|c| if let Channel::Position(a) = c { Some(*a) } else { None }).collect();
         let rotations: Vec<usize> = j.channels.iter().filter_map(|c| if let Channel::Rotation(a) = c { Some(*a) } else { None }).collect();
         let Some(p) = j.parent else {
-            if !builders.is_empty() {
-                used.clear();
-            }
+            used_by.push(HashSet::new());
+            let used = used_by.last_mut().ok_or_else(|| ImportError::bvh(j.line, 1, "internal: no name set"))?;
             let skel_name = if builders.is_empty() { name.to_string() } else { format!("{name}_{}", builders.len() + 1) };
             let mut sink = Vec::new();
             let skel_name = sanitize(&skel_name, &mut HashSet::new(), &mut sink);
             let mut b = SkeletonBuilder::new(skel_name);
-            let jn = sanitize(&j.name, &mut used, &mut notes);
+            let jn = sanitize(&j.name, used, &mut notes);
             let def = JointDef::new(jn.clone(), JointKind::Root, to_y_up * (j.offset * s)).with_rest(to_y_up);
             drafts.push(b.add_root_def(def).map_err(err)?);
             builders.push(b);
@@ -374,12 +373,13 @@ fn read_named(text: &str, options: &BvhReadOptions, name: &str) -> Result<Import
         };
         let skeleton = slots[p].skeleton;
         let b = &mut builders[skeleton];
+        let used = &mut used_by[skeleton];
         let mut parent = drafts[p];
         let mut offset = j.offset * s;
         let mut slot = Slot { skeleton, slide: None, turn: None, kind: TurnKind::Axes };
         if !positions.is_empty() {
             let slide_name = if rotations.is_empty() { j.name.clone() } else { format!("{}_slide", j.name) };
-            let n = sanitize(&slide_name, &mut used, &mut notes);
+            let n = sanitize(&slide_name, used, &mut notes);
             let axes: Vec<DVec3> = positions.iter().map(|a| axis_vec(*a)).collect();
             parent = b.add_joint(parent, JointDef::new(n.clone(), JointKind::translational(&axes), offset)).map_err(err)?;
             offset = DVec3::ZERO;
@@ -389,7 +389,7 @@ fn read_named(text: &str, options: &BvhReadOptions, name: &str) -> Result<Import
             slot.slide = Some(n);
         }
         if !rotations.is_empty() || positions.is_empty() {
-            let n = sanitize(&j.name, &mut used, &mut notes);
+            let n = sanitize(&j.name, used, &mut notes);
             let (kind, turn) = match rotations.as_slice() {
                 [a, b2, c3] => match EulerOrder::from_bvh_channels([a, b2, c3].map(|x| ['X', 'Y', 'Z'][*x])) {
                     Some(order) => (JointKind::Gimbal { order }, TurnKind::Gimbal),
@@ -427,7 +427,7 @@ fn read_named(text: &str, options: &BvhReadOptions, name: &str) -> Result<Import
         for (k, site) in j.end_sites.iter().enumerate() {
             let base = slots[i].turn.clone().or_else(|| slots[i].slide.clone()).unwrap_or_default();
             let n = if k == 0 { format!("{base}_end") } else { format!("{base}_end{}", k + 1) };
-            let n = sanitize(&n, &mut used, &mut Vec::new());
+            let n = sanitize(&n, &mut used_by[slots[i].skeleton], &mut Vec::new());
             b.add_effector(drafts[i], n, *site * s).map_err(|e| ImportError::bvh(j.line, 1, e.to_string()))?;
         }
     }

@@ -206,7 +206,7 @@ impl Reader<'_> {
         let count = usize::try_from(a.count.0).map_err(|_| err(format!("{p}.count"), "count too large"))?;
         let Some(view_index) = a.buffer_view else {
             // No buffer view: all zeros (glTF 2.0 §3.6.2.3); bounded by the same size limit.
-            if count > 1 << 24 {
+            if count > 1 << 16 {
                 return Err(err(format!("{p}.count"), "count too large for an accessor without data"));
             }
             return Ok((vec![0.0; count * comps], comps));
