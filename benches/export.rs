@@ -83,7 +83,7 @@ fn walk(s: &Skeleton, seconds: f64, fps: f64) -> BakedAnimation {
         times.push(t);
         frames.push(p);
     }
-    BakedAnimation { name: "walk".into(), skeleton: SkeletonIndex(0), fps, times, frames }
+    BakedAnimation { name: "walk".into(), skeleton: SkeletonIndex(0), fps, times, frames, pins: Vec::new(), goals: Vec::new() }
 }
 
 fn bench(c: &mut Criterion) {

@@ -110,6 +110,8 @@ fn take(model: &Model, options: &ExportOptions) -> Result<(usize, BakedAnimation
         fps: options.bake_fps.unwrap_or(options.bvh.pose_fps),
         times: vec![0.0],
         frames: vec![pose],
+        pins: Vec::new(),
+        goals: Vec::new(),
     };
     let anim = if let Some(name) = &options.animation {
         model.find_animation(name).cloned().ok_or_else(|| ExportError::UnknownAnimation {

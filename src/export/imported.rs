@@ -50,6 +50,8 @@ impl ImportedAnimation {
             fps: self.fps,
             times: self.times.clone(),
             frames: self.frames.clone(),
+            pins: Vec::new(),
+            goals: Vec::new(),
         };
         if self.is_uniform() || self.interpolation == Interpolation::Step {
             return baked;

@@ -123,6 +123,8 @@ pub fn resample(anim: &BakedAnimation, fps: f64) -> Result<BakedAnimation, Expor
         fps,
         times,
         frames,
+        pins: anim.pins.clone(),
+        goals: anim.goals.clone(),
     })
 }
 

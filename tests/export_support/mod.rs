@@ -103,7 +103,7 @@ pub fn walk(skeleton: &Skeleton, seconds: f64, fps: f64) -> BakedAnimation {
         times.push(t);
         frames.push(pose_at(skeleton, t));
     }
-    BakedAnimation { name: "walk".into(), skeleton: SkeletonIndex(0), fps, times, frames }
+    BakedAnimation { name: "walk".into(), skeleton: SkeletonIndex(0), fps, times, frames, pins: Vec::new(), goals: Vec::new() }
 }
 
 /// The walk's pose at time `t`.
@@ -148,7 +148,7 @@ pub fn humanoid_model(seconds: f64, fps: f64) -> Model {
     let marker = b.build().unwrap();
     Model {
         skeletons: vec![s, marker],
-        poses: vec![NamedPose { name: "reach".into(), skeleton: SkeletonIndex(0), pose }],
+        poses: vec![NamedPose { name: "reach".into(), skeleton: SkeletonIndex(0), pose, solve: None }],
         animations: vec![anim],
     }
 }
