@@ -7,19 +7,27 @@ mod export_support;
 
 use std::path::Path;
 
-use export_support::{humanoid_model, max_joint_error, named_points};
+use export_support::{
+    assert_animations_match, humanoid_model, max_joint_error, named_points, shipped_scripts,
+};
 use glam::{DQuat, DVec3};
 use kinema::export::{
-    BvhReadOptions, BvhWriteOptions, ExportOptions, FilePosition, ImportError, bvh_string, read_bvh, read_bvh_str,
+    BvhReadOptions, BvhWriteOptions, ExportOptions, FilePosition, ImportError, bvh_string,
+    read_bvh, read_bvh_str,
 };
 
 fn fixture(name: &str) -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures")
+        .join(name)
 }
 
 fn round_trip(write: BvhWriteOptions, read: &BvhReadOptions) {
     let model = humanoid_model(2.0, 30.0);
-    let options = ExportOptions { bvh: write, ..Default::default() };
+    let options = ExportOptions {
+        bvh: write,
+        ..Default::default()
+    };
     let text = bvh_string(&model, &options).unwrap();
     let imported = read_bvh_str(&text, read).unwrap();
     let s = &model.skeletons[0];
@@ -36,7 +44,10 @@ fn round_trip(write: BvhWriteOptions, read: &BvhReadOptions) {
         for e in s.effectors() {
             let p = a.iter().find(|(n, _)| n == e.name()).unwrap().1;
             let joint = s.joint(e.joint()).name();
-            let found = b.iter().filter(|(n, _)| n.starts_with(&format!("{joint}_end"))).any(|(_, q)| (p - *q).length() < 1e-4);
+            let found = b
+                .iter()
+                .filter(|(n, _)| n.starts_with(&format!("{joint}_end")))
+                .any(|(_, q)| (p - *q).length() < 1e-4);
             assert!(found, "frame {k}: effector {}", e.name());
         }
     }
@@ -49,14 +60,30 @@ fn round_trip_in_metres() {
 
 #[test]
 fn round_trip_z_up_in_centimetres() {
-    let write = BvhWriteOptions { z_up: true, scale: 100.0, ..Default::default() };
-    round_trip(write, &BvhReadOptions { z_up: true, scale: 0.01 });
+    let write = BvhWriteOptions {
+        z_up: true,
+        scale: 100.0,
+        ..Default::default()
+    };
+    round_trip(
+        write,
+        &BvhReadOptions {
+            z_up: true,
+            scale: 0.01,
+        },
+    );
 }
 
 #[test]
 fn round_trip_in_every_rotation_order() {
     for order in kinema::math::EulerOrder::ALL {
-        round_trip(BvhWriteOptions { rotation_order: order, ..Default::default() }, &BvhReadOptions::default());
+        round_trip(
+            BvhWriteOptions {
+                rotation_order: order,
+                ..Default::default()
+            },
+            &BvhReadOptions::default(),
+        );
     }
 }
 
@@ -68,7 +95,10 @@ fn written_layout_follows_the_conventions() {
     assert_eq!(lines[0], "HIERARCHY");
     assert_eq!(lines[1], "ROOT pelvis");
     assert_eq!(lines[3], "OFFSET 0.000000 0.000000 0.000000");
-    assert_eq!(lines[4], "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation");
+    assert_eq!(
+        lines[4],
+        "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation"
+    );
     // Gimbal joints keep their order: spine is ZXY (applied Z, X, Y: R = Ry Rx Rz).
     let spine = lines.iter().position(|l| *l == "JOINT spine").unwrap();
     assert_eq!(lines[spine + 3], "CHANNELS 3 Yrotation Xrotation Zrotation");
@@ -79,7 +109,11 @@ fn written_layout_follows_the_conventions() {
     assert!(lines.contains(&"Frames: 31"));
     assert!(lines.contains(&"Frame Time: 0.0333333333"));
     // The root's rest position is in its position channels.
-    let first = lines[lines.iter().position(|l| l.starts_with("Frame Time")).unwrap() + 1];
+    let first = lines[lines
+        .iter()
+        .position(|l| l.starts_with("Frame Time"))
+        .unwrap()
+        + 1];
     assert!(first.starts_with("0.000000 1.000000 0.000000 "), "{first}");
 }
 
@@ -90,10 +124,18 @@ fn s_effectors(model: &kinema::model::Model) -> usize {
 #[test]
 fn single_pose_and_rest_exports() {
     let model = humanoid_model(0.5, 30.0);
-    let options = ExportOptions { pose: Some("reach".into()), ..Default::default() };
+    let options = ExportOptions {
+        pose: Some("reach".into()),
+        ..Default::default()
+    };
     let text = bvh_string(&model, &options).unwrap();
     let imported = read_bvh_str(&text, &BvhReadOptions::default()).unwrap();
-    let err = max_joint_error(&model.skeletons[0], &model.poses[0].pose, &imported.skeletons[0], &imported.animations[0].frames[0]);
+    let err = max_joint_error(
+        &model.skeletons[0],
+        &model.poses[0].pose,
+        &imported.skeletons[0],
+        &imported.animations[0].frames[0],
+    );
     assert!(err < 1e-4);
     assert!(text.contains("Frames: 1"));
 }
@@ -103,7 +145,14 @@ fn single_pose_and_rest_exports() {
 #[test]
 fn cmu_style_file_matches_hand_computed_positions() {
     const CMU: f64 = 0.056444; // metres per CMU unit ((1/0.45) * 2.54 / 100)
-    let imported = read_bvh(&fixture("cmu_style.bvh"), &BvhReadOptions { scale: CMU, z_up: false }).unwrap();
+    let imported = read_bvh(
+        &fixture("cmu_style.bvh"),
+        &BvhReadOptions {
+            scale: CMU,
+            z_up: false,
+        },
+    )
+    .unwrap();
     let s = &imported.skeletons[0];
     let anim = &imported.animations[0];
     assert_eq!(s.len(), 25);
@@ -113,7 +162,9 @@ fn cmu_style_file_matches_hand_computed_positions() {
     assert_eq!(s.name(), "cmu_style");
     assert!(s.find_effector("LeftToeBase_end").is_ok());
     let zyx = |z: f64, y: f64, x: f64| {
-        DQuat::from_rotation_z(z.to_radians()) * DQuat::from_rotation_y(y.to_radians()) * DQuat::from_rotation_x(x.to_radians())
+        DQuat::from_rotation_z(z.to_radians())
+            * DQuat::from_rotation_y(y.to_radians())
+            * DQuat::from_rotation_x(x.to_radians())
     };
     let v = |x: f64, y: f64, z: f64| DVec3::new(x, y, z) * CMU;
     // Frame 1: root at (9.5, 17.7, -16.9) turned (10, -20, 5), LeftUpLeg (30, -45, 90).
@@ -124,7 +175,11 @@ fn cmu_style_file_matches_hand_computed_positions() {
     let points = named_points(s, &anim.frames[1]);
     let get = |n: &str| points.iter().find(|(m, _)| m == n).unwrap().1;
     assert!((get("LeftUpLeg") - up_leg).length() < 1e-9);
-    assert!((get("LeftLeg") - leg).length() < 1e-9, "{} vs {leg}", get("LeftLeg"));
+    assert!(
+        (get("LeftLeg") - leg).length() < 1e-9,
+        "{} vs {leg}",
+        get("LeftLeg")
+    );
     // Frame 2 is near gimbal lock at the root (Y = 80°) and stays exact.
     let root_r = zyx(170.0, 80.0, -175.0);
     let points = named_points(s, &anim.frames[2]);
@@ -134,14 +189,35 @@ fn cmu_style_file_matches_hand_computed_positions() {
 
 #[test]
 fn mocap_file_with_two_roots_crlf_and_odd_channels() {
-    let imported = read_bvh(&fixture("mocap_two_roots.bvh"), &BvhReadOptions { scale: 0.01, z_up: false }).unwrap();
+    let imported = read_bvh(
+        &fixture("mocap_two_roots.bvh"),
+        &BvhReadOptions {
+            scale: 0.01,
+            z_up: false,
+        },
+    )
+    .unwrap();
     assert_eq!(imported.skeletons.len(), 2);
     assert_eq!(imported.animations.len(), 2);
     let s = &imported.skeletons[0];
-    for name in ["mixamorig_Hips", "mixamorig_Spine", "Left_Arm", "Prop_slide", "Prop", "Tail"] {
-        assert!(s.find(name).is_ok(), "{name} in {:?}", s.joints().iter().map(|j| j.name()).collect::<Vec<_>>());
+    for name in [
+        "mixamorig_Hips",
+        "mixamorig_Spine",
+        "Left_Arm",
+        "Prop_slide",
+        "Prop",
+        "Tail",
+    ] {
+        assert!(
+            s.find(name).is_ok(),
+            "{name} in {:?}",
+            s.joints().iter().map(|j| j.name()).collect::<Vec<_>>()
+        );
     }
-    assert_eq!(s.joint(s.find("Left_Arm").unwrap()).kind().type_name(), "hinge");
+    assert_eq!(
+        s.joint(s.find("Left_Arm").unwrap()).kind().type_name(),
+        "hinge"
+    );
     assert!(!imported.notes.is_empty());
     // Frame 1: hips at (0, 95, 0) + (10, -5, 3) cm, turned 90° about X (X Y Z order).
     let f = &imported.animations[0].frames[1];
@@ -179,17 +255,53 @@ fn malformed_files_report_line_and_column() {
     let bad = text.replacen("OFFSET 1.36306", "OFFSET 1.3x306", 1);
     let e = read_bvh_str(&bad, &BvhReadOptions::default()).unwrap_err();
     let line = bad.lines().position(|l| l.contains("1.3x306")).unwrap() + 1;
-    assert_eq!(e.position(), Some(&FilePosition::LineColumn { line, column: 11 }), "{e}");
+    assert_eq!(
+        e.position(),
+        Some(&FilePosition::LineColumn { line, column: 11 }),
+        "{e}"
+    );
     // A frame with a missing value.
     let mut lines: Vec<&str> = text.lines().collect();
     let last = lines.len() - 1;
-    let short = lines[last].rsplit_once(' ').unwrap().0.trim_end().rsplit_once(' ').unwrap().0.to_string();
+    let short = lines[last]
+        .rsplit_once(' ')
+        .unwrap()
+        .0
+        .trim_end()
+        .rsplit_once(' ')
+        .unwrap()
+        .0
+        .to_string();
     lines[last] = &short;
     let e = read_bvh_str(&lines.join("\n"), &BvhReadOptions::default()).unwrap_err();
     assert_eq!(line_of(&e), last + 1, "{e}");
     // Unknown channel, unknown keyword.
-    let e = read_bvh_str(&text.replacen("Xposition", "Wposition", 1), &BvhReadOptions::default()).unwrap_err();
+    let e = read_bvh_str(
+        &text.replacen("Xposition", "Wposition", 1),
+        &BvhReadOptions::default(),
+    )
+    .unwrap_err();
     assert_eq!(line_of(&e), 5);
-    let e = read_bvh_str(&text.replacen("JOINT LHipJoint", "JOIN LHipJoint", 1), &BvhReadOptions::default()).unwrap_err();
+    let e = read_bvh_str(
+        &text.replacen("JOINT LHipJoint", "JOIN LHipJoint", 1),
+        &BvhReadOptions::default(),
+    )
+    .unwrap_err();
     assert_eq!(line_of(&e), 6);
+}
+
+#[test]
+fn shipped_scripts_round_trip_through_bvh() {
+    for (name, model) in shipped_scripts() {
+        for anim in &model.animations {
+            let options = ExportOptions {
+                animation: Some(anim.name.clone()),
+                ..Default::default()
+            };
+            let text = bvh_string(&model, &options).unwrap();
+            let imported = read_bvh_str(&text, &BvhReadOptions::default())
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert_animations_match(&model, &imported, 1e-4, Some(&anim.name));
+        }
+    }
 }

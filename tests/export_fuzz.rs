@@ -11,12 +11,23 @@ use kinema::export::{BvhReadOptions, ExportOptions, glb_bytes, read_bvh_str, rea
 use proptest::prelude::*;
 
 fn fixture(name: &str) -> Vec<u8> {
-    std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures").join(name)).unwrap()
+    std::fs::read(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/fixtures")
+            .join(name),
+    )
+    .unwrap()
 }
 
 fn own_glb() -> &'static [u8] {
     static GLB: OnceLock<Vec<u8>> = OnceLock::new();
-    GLB.get_or_init(|| glb_bytes(&export_support::humanoid_model(0.2, 30.0), &ExportOptions::default()).unwrap())
+    GLB.get_or_init(|| {
+        glb_bytes(
+            &export_support::humanoid_model(0.2, 30.0),
+            &ExportOptions::default(),
+        )
+        .unwrap()
+    })
 }
 
 /// Applies byte edits: (position fraction, operation, byte).

@@ -6,17 +6,24 @@ mod export_support;
 
 use std::path::Path;
 
-use export_support::{humanoid_model, max_joint_error, named_points};
+use export_support::{
+    assert_animations_match, humanoid_model, max_joint_error, named_points, shipped_scripts,
+};
 use gltf_json as json;
 use kinema::export::{
-    ExportError, ExportOptions, Imported, build_gltf, glb_bytes, read_gltf, read_gltf_slice, write_model,
+    ExportError, ExportOptions, Imported, build_gltf, glb_bytes, read_gltf, read_gltf_slice,
+    write_model,
 };
 use kinema::model::Model;
 
 fn check_round_trip(model: &Model, imported: &Imported, tol: f64) {
     let original = &model.animations[0];
     let s = &model.skeletons[0];
-    let back = imported.animations.iter().find(|a| a.name == original.name).expect("animation back");
+    let back = imported
+        .animations
+        .iter()
+        .find(|a| a.name == original.name)
+        .expect("animation back");
     let t = &imported.skeletons[back.skeleton.0];
     assert_eq!(back.times.len(), original.times.len());
     for (k, (pose, time)) in original.frames.iter().zip(&original.times).enumerate() {
@@ -50,7 +57,10 @@ fn gltf_and_glb_round_trip_within_1e5() {
 #[test]
 fn bake_resamples_and_still_round_trips() {
     let model = humanoid_model(1.0, 30.0);
-    let options = ExportOptions { bake_fps: Some(60.0), ..Default::default() };
+    let options = ExportOptions {
+        bake_fps: Some(60.0),
+        ..Default::default()
+    };
     let bytes = glb_bytes(&model, &options).unwrap();
     let imported = read_gltf_slice(&bytes, None).unwrap();
     let back = &imported.animations[0];
@@ -73,18 +83,32 @@ fn document_structure_follows_the_conventions() {
     let s = &model.skeletons[0];
     // One node per joint and effector, and the mesh node, per skeleton.
     let marker = &model.skeletons[1];
-    assert_eq!(root.nodes.len(), s.len() + s.effectors().len() + 1 + marker.len() + 1);
+    assert_eq!(
+        root.nodes.len(),
+        s.len() + s.effectors().len() + 1 + marker.len() + 1
+    );
     let skin = &root.skins[0];
     assert_eq!(skin.joints.len(), s.len());
     for (k, j) in skin.joints.iter().enumerate() {
-        assert_eq!(root.nodes[j.value()].name.as_deref(), Some(s.joints()[k].name()));
+        assert_eq!(
+            root.nodes[j.value()].name.as_deref(),
+            Some(s.joints()[k].name())
+        );
     }
     assert!(skin.inverse_bind_matrices.is_some());
     // Min/max on POSITION and on every animation input.
     for mesh in &root.meshes {
         for p in &mesh.primitives {
-            let pos = p.attributes.get(&json::validation::Checked::Valid(json::mesh::Semantic::Positions)).unwrap();
-            assert!(root.accessors[pos.value()].min.is_some() && root.accessors[pos.value()].max.is_some());
+            let pos = p
+                .attributes
+                .get(&json::validation::Checked::Valid(
+                    json::mesh::Semantic::Positions,
+                ))
+                .unwrap();
+            assert!(
+                root.accessors[pos.value()].min.is_some()
+                    && root.accessors[pos.value()].max.is_some()
+            );
             assert!(p.material.is_some());
         }
     }
@@ -100,7 +124,11 @@ fn document_structure_follows_the_conventions() {
         .iter()
         .map(|c| {
             let n = root.nodes[c.target.node.value()].name.clone().unwrap();
-            let p = serde_json::to_value(c.target.path).unwrap().as_str().unwrap().to_string();
+            let p = serde_json::to_value(c.target.path)
+                .unwrap()
+                .as_str()
+                .unwrap()
+                .to_string();
             (n, p)
         })
         .collect();
@@ -112,12 +140,17 @@ fn document_structure_follows_the_conventions() {
     assert!(paths.contains(&("knee_l".into(), "rotation".into())));
     assert!(!paths.contains(&("knee_l".into(), "translation".into())));
     // Materials per side.
-    let names: Vec<_> = root.materials.iter().filter_map(|m| m.name.clone()).collect();
+    let names: Vec<_> = root
+        .materials
+        .iter()
+        .filter_map(|m| m.name.clone())
+        .collect();
     for side in ["kinema_left", "kinema_right", "kinema_center"] {
         assert!(names.iter().any(|n| n == side), "{side}");
     }
     // One input accessor shared by all channels of a baked animation.
-    let inputs: std::collections::HashSet<_> = anim.samplers.iter().map(|s| s.input.value()).collect();
+    let inputs: std::collections::HashSet<_> =
+        anim.samplers.iter().map(|s| s.input.value()).collect();
     assert_eq!(inputs.len(), 1);
 }
 
@@ -156,7 +189,11 @@ fn rotation_samples_are_unit_and_hemisphere_continuous() {
 #[test]
 fn a_pose_exports_as_a_static_scene() {
     let model = humanoid_model(0.5, 30.0);
-    let options = ExportOptions { pose: Some("reach".into()), animation: Some("walk".into()), ..Default::default() };
+    let options = ExportOptions {
+        pose: Some("reach".into()),
+        animation: Some("walk".into()),
+        ..Default::default()
+    };
     let bytes = glb_bytes(&model, &options).unwrap();
     let imported = read_gltf_slice(&bytes, None).unwrap();
     // The imported rest pose is the exported pose.
@@ -170,11 +207,15 @@ fn a_pose_exports_as_a_static_scene() {
 fn single_joint_skeleton_exports() {
     let mut b = kinema::skeleton::SkeletonBuilder::new("dot");
     b.add_root("dot", glam::DVec3::new(0.0, 1.0, 0.0)).unwrap();
-    let model = Model { skeletons: vec![b.build().unwrap()], ..Default::default() };
+    let model = Model {
+        skeletons: vec![b.build().unwrap()],
+        ..Default::default()
+    };
     let doc = build_gltf(&model, &ExportOptions::default()).unwrap();
     assert_eq!(doc.root.skins[0].joints.len(), 1);
     assert!(!doc.root.meshes[0].primitives.is_empty());
-    let imported = read_gltf_slice(&glb_bytes(&model, &ExportOptions::default()).unwrap(), None).unwrap();
+    let imported =
+        read_gltf_slice(&glb_bytes(&model, &ExportOptions::default()).unwrap(), None).unwrap();
     assert_eq!(imported.skeletons[0].len(), 1);
 }
 
@@ -187,7 +228,10 @@ fn nan_is_refused_and_existing_files_are_untouched() {
         let path = dir.path().join(name);
         std::fs::write(&path, b"previous").unwrap();
         let err = write_model(&model, &path, &ExportOptions::default()).unwrap_err();
-        assert!(matches!(err, ExportError::NonFinite { .. }), "{name}: {err}");
+        assert!(
+            matches!(err, ExportError::NonFinite { .. }),
+            "{name}: {err}"
+        );
         assert_eq!(std::fs::read(&path).unwrap(), b"previous");
     }
     assert!(!dir.path().join("x.bin").exists());
@@ -199,13 +243,40 @@ fn nan_is_refused_and_existing_files_are_untouched() {
 fn unknown_names_and_extensions_are_errors() {
     let model = humanoid_model(0.2, 30.0);
     let dir = tempfile::tempdir().unwrap();
-    let err = write_model(&model, &dir.path().join("a.fbx"), &ExportOptions::default()).unwrap_err();
+    let err =
+        write_model(&model, &dir.path().join("a.fbx"), &ExportOptions::default()).unwrap_err();
     assert!(err.to_string().contains(".gltf, .glb or .bvh"), "{err}");
-    let options = ExportOptions { animation: Some("run".into()), ..Default::default() };
+    let options = ExportOptions {
+        animation: Some("run".into()),
+        ..Default::default()
+    };
     let err = write_model(&model, &dir.path().join("a.glb"), &options).unwrap_err();
     assert!(matches!(err, ExportError::UnknownAnimation { .. }));
     assert!(err.to_string().contains("`walk`"));
-    let options = ExportOptions { pose: Some("nope".into()), ..Default::default() };
-    assert!(matches!(write_model(&model, Path::new("a.glb"), &options), Err(ExportError::UnknownPose { .. })));
+    let options = ExportOptions {
+        pose: Some("nope".into()),
+        ..Default::default()
+    };
+    assert!(matches!(
+        write_model(&model, Path::new("a.glb"), &options),
+        Err(ExportError::UnknownPose { .. })
+    ));
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
+
+#[test]
+fn shipped_scripts_round_trip_through_gltf_and_glb() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, model) in shipped_scripts() {
+        if model.skeletons.is_empty() {
+            continue;
+        }
+        for ext in ["gltf", "glb"] {
+            let path = dir.path().join(format!("{name}.{ext}"));
+            write_model(&model, &path, &ExportOptions::default()).unwrap();
+            let imported = read_gltf(&path).unwrap();
+            assert_eq!(imported.skeletons.len(), model.skeletons.len(), "{name}");
+            assert_animations_match(&model, &imported, 1e-5, None);
+        }
+    }
 }

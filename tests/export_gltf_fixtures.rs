@@ -12,18 +12,34 @@ use kinema::export::{FilePosition, ImportError, Interpolation, read_gltf, read_g
 use serde_json::Value;
 
 fn fixture(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures")
+        .join(name)
 }
 
 fn sanitized(name: &str) -> String {
-    name.chars().map(|c| if c.is_whitespace() || "[].:/".contains(c) { '_' } else { c }).collect()
+    name.chars()
+        .map(|c| {
+            if c.is_whitespace() || "[].:/".contains(c) {
+                '_'
+            } else {
+                c
+            }
+        })
+        .collect()
 }
 
 /// Checks every expected point that the import has, and that `required` are among them.
 fn check_against_expected(file: &str, expected: &str, required: &[&str]) {
     let imported = read_gltf(&fixture(file)).unwrap();
-    let exp: Value = serde_json::from_str(&std::fs::read_to_string(fixture(expected)).unwrap()).unwrap();
-    let times: Vec<f64> = exp["times"].as_array().unwrap().iter().map(|t| t.as_f64().unwrap()).collect();
+    let exp: Value =
+        serde_json::from_str(&std::fs::read_to_string(fixture(expected)).unwrap()).unwrap();
+    let times: Vec<f64> = exp["times"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t.as_f64().unwrap())
+        .collect();
     assert_eq!(imported.skeletons.len(), 1, "{file}");
     let anim = &imported.animations[0];
     let s = &imported.skeletons[0];
@@ -33,17 +49,29 @@ fn check_against_expected(file: &str, expected: &str, required: &[&str]) {
         assert!((anim.times[k] - t).abs() < 1e-6);
         let points = named_points(s, &anim.frames[k]);
         for (name, series) in exp["points"].as_object().unwrap() {
-            let Some((_, p)) = points.iter().find(|(n, _)| *n == sanitized(name)) else { continue };
+            let Some((_, p)) = points.iter().find(|(n, _)| *n == sanitized(name)) else {
+                continue;
+            };
             let e = series[k].as_array().unwrap();
-            let e = glam::DVec3::new(e[0].as_f64().unwrap(), e[1].as_f64().unwrap(), e[2].as_f64().unwrap());
-            assert!((*p - e).length() < 1e-5, "{file}: `{name}` at t = {t}: {p} vs {e}");
+            let e = glam::DVec3::new(
+                e[0].as_f64().unwrap(),
+                e[1].as_f64().unwrap(),
+                e[2].as_f64().unwrap(),
+            );
+            assert!(
+                (*p - e).length() < 1e-5,
+                "{file}: `{name}` at t = {t}: {p} vs {e}"
+            );
             if k == 0 {
                 checked.push(sanitized(name));
             }
         }
     }
     for r in required {
-        assert!(checked.iter().any(|c| c == r), "{file}: `{r}` not imported; have {checked:?}");
+        assert!(
+            checked.iter().any(|c| c == r),
+            "{file}: `{r}` not imported; have {checked:?}"
+        );
     }
 }
 
@@ -59,20 +87,35 @@ fn blender_layout() {
     // The armature node is folded into the root; the leaf node is an effector.
     assert_eq!(s.joints()[0].name(), "Hips");
     assert!(s.find_effector("Head_end").is_ok());
-    assert!(imported.notes.iter().any(|n| n.contains("Leg_L")), "{:?}", imported.notes);
+    assert!(
+        imported.notes.iter().any(|n| n.contains("Leg_L")),
+        "{:?}",
+        imported.notes
+    );
     assert_eq!(imported.animations[0].interpolation, Interpolation::Linear);
 }
 
 #[test]
 fn three_layout_gltf_and_glb() {
-    let required = ["Group", "mixamorig_Hips", "mixamorig_Spine", "Tail_Bone", "Tail_Tip"];
+    let required = [
+        "Group",
+        "mixamorig_Hips",
+        "mixamorig_Spine",
+        "Tail_Bone",
+        "Tail_Tip",
+    ];
     check_against_expected("three_style.gltf", "three_style.expected.json", &required);
     check_against_expected("three_style.glb", "three_style.expected.json", &required);
     let imported = read_gltf(&fixture("three_style.glb")).unwrap();
     let s = &imported.skeletons[0];
     // Joint-type guesses: an animated offset makes a translational joint, offset and
     // rotation a slide carrying a free joint.
-    assert_eq!(s.joint(s.find("mixamorig_Spine").unwrap()).kind().type_name(), "translational");
+    assert_eq!(
+        s.joint(s.find("mixamorig_Spine").unwrap())
+            .kind()
+            .type_name(),
+        "translational"
+    );
     assert!(s.find("Tail_Tip_slide").is_ok());
     assert_eq!(imported.animations[0].fps, 30.0);
     assert_eq!(imported.animations[0].name, "Take_001");
@@ -83,7 +126,10 @@ fn blender_json() -> Value {
 }
 
 fn read_value(v: &Value) -> Result<kinema::export::Imported, ImportError> {
-    read_gltf_slice(serde_json::to_string(v).unwrap().as_bytes(), Some(&fixture("")))
+    read_gltf_slice(
+        serde_json::to_string(v).unwrap().as_bytes(),
+        Some(&fixture("")),
+    )
 }
 
 fn path_of(e: &ImportError) -> String {
@@ -121,15 +167,24 @@ fn bad_accessors_and_indices_name_their_path() {
 
     let mut v = blender_json();
     v["animations"][0]["channels"][1]["target"]["node"] = serde_json::json!(40);
-    assert_eq!(path_of(&read_value(&v).unwrap_err()), "animations[0].channels[1].target.node");
+    assert_eq!(
+        path_of(&read_value(&v).unwrap_err()),
+        "animations[0].channels[1].target.node"
+    );
 
     let mut v = blender_json();
     v["animations"][0]["samplers"][0]["input"] = serde_json::json!(1000);
-    assert_eq!(path_of(&read_value(&v).unwrap_err()), "animations[0].samplers[0].input");
+    assert_eq!(
+        path_of(&read_value(&v).unwrap_err()),
+        "animations[0].samplers[0].input"
+    );
 
     let mut v = blender_json();
     v["bufferViews"][5]["byteLength"] = serde_json::json!(1_000_000);
-    assert_eq!(path_of(&read_value(&v).unwrap_err()), "bufferViews[5].byteLength");
+    assert_eq!(
+        path_of(&read_value(&v).unwrap_err()),
+        "bufferViews[5].byteLength"
+    );
 
     let mut v = blender_json();
     v["accessors"][5]["type"] = serde_json::json!("MAT4");
@@ -141,5 +196,8 @@ fn json_syntax_errors_have_line_and_column() {
     let text = std::fs::read_to_string(fixture("blender_style.gltf")).unwrap();
     let broken = text.replacen("\"nodes\": [", "\"nodes\": [[", 1);
     let e = read_gltf_slice(broken.as_bytes(), None).unwrap_err();
-    assert!(matches!(e.position(), Some(FilePosition::LineColumn { line, .. }) if *line > 1), "{e}");
+    assert!(
+        matches!(e.position(), Some(FilePosition::LineColumn { line, .. }) if *line > 1),
+        "{e}"
+    );
 }

@@ -21,7 +21,10 @@ fn validator() -> Option<(PathBuf, PathBuf)> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let script = root.join(".ci/validate.mjs");
     let package = root.join(".ci/node_modules/gltf-validator");
-    let node_ok = Command::new("node").arg("--version").output().is_ok_and(|o| o.status.success());
+    let node_ok = Command::new("node")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
     let missing = if !node_ok {
         Some("node is not installed")
     } else if !package.join("package.json").exists() {
@@ -31,7 +34,9 @@ fn validator() -> Option<(PathBuf, PathBuf)> {
     };
     match missing {
         None => Some((PathBuf::from("node"), script)),
-        Some(why) if std::env::var_os("CI").is_some() => panic!("glTF validation cannot run in CI: {why}"),
+        Some(why) if std::env::var_os("CI").is_some() => {
+            panic!("glTF validation cannot run in CI: {why}")
+        }
         Some(why) => {
             eprintln!("\n*** SKIPPED: glTF-Validator test: {why} ***\n");
             None
@@ -42,45 +47,100 @@ fn validator() -> Option<(PathBuf, PathBuf)> {
 /// Runs the validator on `file` and returns (errors, warnings, the report).
 fn validate(node: &Path, script: &Path, file: &Path) -> (u64, u64, serde_json::Value) {
     let out = Command::new(node).arg(script).arg(file).output().unwrap();
-    assert!(out.status.success(), "validator failed on {}: {}", file.display(), String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "validator failed on {}: {}",
+        file.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
     let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let issues = &report["issues"];
-    (issues["numErrors"].as_u64().unwrap(), issues["numWarnings"].as_u64().unwrap(), report)
+    (
+        issues["numErrors"].as_u64().unwrap(),
+        issues["numWarnings"].as_u64().unwrap(),
+        report,
+    )
 }
 
 #[test]
 fn validator_reports_no_errors_and_no_warnings() {
-    let Some((node, script)) = validator() else { return };
+    let Some((node, script)) = validator() else {
+        return;
+    };
     let dir = tempfile::tempdir().unwrap();
     let mut b = SkeletonBuilder::new("dot");
     b.add_root("dot", DVec3::new(0.0, 1.0, 0.0)).unwrap();
-    let single = Model { skeletons: vec![b.build().unwrap()], ..Default::default() };
+    let single = Model {
+        skeletons: vec![b.build().unwrap()],
+        ..Default::default()
+    };
     let humanoid = export_support::humanoid_model(2.0, 30.0);
     let cases: Vec<(&str, &Model, ExportOptions)> = vec![
         ("walk", &humanoid, ExportOptions::default()),
-        ("walk_baked", &humanoid, ExportOptions { bake_fps: Some(24.0), ..Default::default() }),
-        ("reach", &humanoid, ExportOptions { pose: Some("reach".into()), animation: Some("walk".into()), ..Default::default() }),
+        (
+            "walk_baked",
+            &humanoid,
+            ExportOptions {
+                bake_fps: Some(24.0),
+                ..Default::default()
+            },
+        ),
+        (
+            "reach",
+            &humanoid,
+            ExportOptions {
+                pose: Some("reach".into()),
+                animation: Some("walk".into()),
+                ..Default::default()
+            },
+        ),
         ("single", &single, ExportOptions::default()),
     ];
+    let scripts = export_support::shipped_scripts();
+    let mut cases = cases;
+    for (name, model) in scripts.iter().filter(|(_, m)| !m.skeletons.is_empty()) {
+        cases.push((name.as_str(), model, ExportOptions::default()));
+        cases.push((
+            name.as_str(),
+            model,
+            ExportOptions {
+                bake_fps: Some(30.0),
+                ..Default::default()
+            },
+        ));
+    }
     let mut summary = Vec::new();
-    for (name, model, options) in &cases {
+    for (n, (name, model, options)) in cases.iter().enumerate() {
+        let name = format!("{n}_{name}");
         for ext in ["gltf", "glb"] {
             let path = dir.path().join(format!("{name}.{ext}"));
             write_model(model, &path, options).unwrap();
             let (errors, warnings, report) = validate(&node, &script, &path);
             let messages: Vec<String> = report["issues"]["messages"]
                 .as_array()
-                .map(|m| m.iter().map(|x| format!("{} {} {}", x["code"], x["pointer"], x["message"])).collect())
+                .map(|m| {
+                    m.iter()
+                        .map(|x| format!("{} {} {}", x["code"], x["pointer"], x["message"]))
+                        .collect()
+                })
                 .unwrap_or_default();
-            summary.push(format!("{name}.{ext}: {errors} errors, {warnings} warnings, {} infos", report["issues"]["numInfos"]));
+            summary.push(format!(
+                "{name}.{ext}: {errors} errors, {warnings} warnings, {} infos",
+                report["issues"]["numInfos"]
+            ));
             assert_eq!((errors, warnings), (0, 0), "{name}.{ext}: {messages:#?}");
         }
     }
-    eprintln!("glTF-Validator {}:\n  {}", validator_version(), summary.join("\n  "));
+    eprintln!(
+        "glTF-Validator {}:\n  {}",
+        validator_version(),
+        summary.join("\n  ")
+    );
 }
 
 fn validator_version() -> String {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join(".ci/node_modules/gltf-validator/package.json");
+    let p =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join(".ci/node_modules/gltf-validator/package.json");
     std::fs::read_to_string(p)
         .ok()
         .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())

@@ -79,16 +79,26 @@ fn channels_of(skeleton: &Skeleton, id: JointId, order: EulerOrder) -> Channels 
     let j = skeleton.joint(id);
     let has_rest = j.rest() != DQuat::IDENTITY;
     match *j.kind() {
-        JointKind::Root => Channels { position: true, rotation: Some(order), direct: false },
+        JointKind::Root => Channels {
+            position: true,
+            rotation: Some(order),
+            direct: false,
+        },
         JointKind::Translational { .. } => Channels {
             position: true,
             rotation: has_rest.then_some(order),
             direct: false,
         },
-        JointKind::Gimbal { order: own } => Channels { position: false, rotation: Some(own), direct: !has_rest },
-        JointKind::Hinge { .. } | JointKind::Universal { .. } | JointKind::Free => {
-            Channels { position: false, rotation: Some(order), direct: false }
-        }
+        JointKind::Gimbal { order: own } => Channels {
+            position: false,
+            rotation: Some(own),
+            direct: !has_rest,
+        },
+        JointKind::Hinge { .. } | JointKind::Universal { .. } | JointKind::Free => Channels {
+            position: false,
+            rotation: Some(order),
+            direct: false,
+        },
     }
 }
 
@@ -98,7 +108,11 @@ fn num(out: &mut String, x: f64) {
 }
 
 fn check(x: f64, what: impl FnOnce() -> String) -> Result<f64, ExportError> {
-    if x.is_finite() { Ok(x) } else { Err(ExportError::NonFinite { what: what() }) }
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(ExportError::NonFinite { what: what() })
+    }
 }
 
 /// The take to write: the chosen animation, or the chosen pose as one frame, or the first
@@ -114,15 +128,20 @@ fn take(model: &Model, options: &ExportOptions) -> Result<(usize, BakedAnimation
         goals: Vec::new(),
     };
     let anim = if let Some(name) = &options.animation {
-        model.find_animation(name).cloned().ok_or_else(|| ExportError::UnknownAnimation {
-            name: name.clone(),
-            available: model.animations.iter().map(|a| a.name.clone()).collect(),
-        })?
+        model
+            .find_animation(name)
+            .cloned()
+            .ok_or_else(|| ExportError::UnknownAnimation {
+                name: name.clone(),
+                available: model.animations.iter().map(|a| a.name.clone()).collect(),
+            })?
     } else if let Some(name) = &options.pose {
-        let p = model.find_pose(name).ok_or_else(|| ExportError::UnknownPose {
-            name: name.clone(),
-            available: model.poses.iter().map(|p| p.name.clone()).collect(),
-        })?;
+        let p = model
+            .find_pose(name)
+            .ok_or_else(|| ExportError::UnknownPose {
+                name: name.clone(),
+                available: model.poses.iter().map(|p| p.name.clone()).collect(),
+            })?;
         one_frame(p.skeleton.0, name, p.pose.clone())
     } else if let Some(a) = model.animations.first() {
         a.clone()
@@ -147,36 +166,56 @@ fn take(model: &Model, options: &ExportOptions) -> Result<(usize, BakedAnimation
 /// [`ExportError::NonFinite`] for any NaN or infinite value.
 pub fn bvh_string(model: &Model, options: &ExportOptions) -> Result<String, ExportError> {
     let (si, anim) = take(model, options)?;
-    let skeleton = model.skeleton(crate::model::SkeletonIndex(si)).ok_or_else(|| ExportError::Inconsistent {
-        what: format!("animation `{}` refers to a missing skeleton", anim.name),
-    })?;
+    let skeleton = model
+        .skeleton(crate::model::SkeletonIndex(si))
+        .ok_or_else(|| ExportError::Inconsistent {
+            what: format!("animation `{}` refers to a missing skeleton", anim.name),
+        })?;
     let o = options.bvh;
     if !(o.scale.is_finite() && o.scale > 0.0) {
-        return Err(ExportError::Inconsistent { what: format!("BVH scale {} is not a positive number", o.scale) });
+        return Err(ExportError::Inconsistent {
+            what: format!("BVH scale {} is not a positive number", o.scale),
+        });
     }
     if !(anim.fps.is_finite() && anim.fps > 0.0) {
         return Err(ExportError::InvalidFps { fps: anim.fps });
     }
     if anim.times.len() != anim.frames.len()
-        || anim.frames.iter().any(|p| p.coords_all().len() != skeleton.coord_len() || p.rotations_all().len() != skeleton.rot_len())
+        || anim.frames.iter().any(|p| {
+            p.coords_all().len() != skeleton.coord_len()
+                || p.rotations_all().len() != skeleton.rot_len()
+        })
     {
         return Err(ExportError::Inconsistent {
-            what: format!("animation `{}` does not fit skeleton `{}`", anim.name, skeleton.name()),
+            what: format!(
+                "animation `{}` does not fit skeleton `{}`",
+                anim.name,
+                skeleton.name()
+            ),
         });
     }
-    let chans: Vec<Channels> = skeleton.joint_ids().map(|id| channels_of(skeleton, id, o.rotation_order)).collect();
-    let mut out = String::with_capacity(64 * skeleton.len() + anim.frames.len() * skeleton.len() * 30);
+    let chans: Vec<Channels> = skeleton
+        .joint_ids()
+        .map(|id| channels_of(skeleton, id, o.rotation_order))
+        .collect();
+    let mut out =
+        String::with_capacity(64 * skeleton.len() + anim.frames.len() * skeleton.len() * 30);
     out.push_str("HIERARCHY\n");
     write_hierarchy(&mut out, skeleton, &chans, o.scale)?;
     out.push_str("MOTION\n");
     let _ = writeln!(out, "Frames: {}", anim.frames.len());
     let _ = writeln!(out, "Frame Time: {:.10}", 1.0 / anim.fps);
-    let to_file = if o.z_up { y_up_to_z_up() } else { DQuat::IDENTITY };
+    let to_file = if o.z_up {
+        y_up_to_z_up()
+    } else {
+        DQuat::IDENTITY
+    };
     let mut prev: Vec<[f64; 3]> = vec![[0.0; 3]; skeleton.len()];
     for (k, pose) in anim.frames.iter().enumerate() {
         for (i, joint) in skeleton.joints().iter().enumerate() {
             let c = chans[i];
-            let what = |part: &'static str| move || format!("frame {k}, joint `{}`, {part}", joint.name());
+            let what =
+                |part: &'static str| move || format!("frame {k}, joint `{}`, {part}", joint.name());
             let (mut t, mut r) = local_trs(joint, pose);
             if joint.parent().is_none() {
                 t = to_file * t;
@@ -196,7 +235,8 @@ pub fn bvh_string(model: &Model, options: &ExportOptions) -> Result<String, Expo
                     let mut a = quat_to_euler(order, r);
                     if k > 0 {
                         for (x, p) in a.iter_mut().zip(prev[i]) {
-                            *x += std::f64::consts::TAU * ((p - *x) / std::f64::consts::TAU).round();
+                            *x +=
+                                std::f64::consts::TAU * ((p - *x) / std::f64::consts::TAU).round();
                         }
                     }
                     a
@@ -218,22 +258,28 @@ pub fn bvh_string(model: &Model, options: &ExportOptions) -> Result<String, Expo
     Ok(out)
 }
 
-fn write_hierarchy(out: &mut String, skeleton: &Skeleton, chans: &[Channels], scale: f64) -> Result<(), ExportError> {
+fn write_hierarchy(
+    out: &mut String,
+    skeleton: &Skeleton,
+    chans: &[Channels],
+    scale: f64,
+) -> Result<(), ExportError> {
     enum Step {
         Open(JointId),
         Close(usize),
     }
     let tabs = |out: &mut String, depth: usize| out.extend(std::iter::repeat_n('\t', depth));
-    let offset_line = |out: &mut String, depth: usize, v: DVec3, what: &str| -> Result<(), ExportError> {
-        tabs(out, depth);
-        out.push_str("OFFSET");
-        for x in (v * scale).to_array() {
-            out.push(' ');
-            num(out, check(x, || format!("the offset of `{what}`"))?);
-        }
-        out.push('\n');
-        Ok(())
-    };
+    let offset_line =
+        |out: &mut String, depth: usize, v: DVec3, what: &str| -> Result<(), ExportError> {
+            tabs(out, depth);
+            out.push_str("OFFSET");
+            for x in (v * scale).to_array() {
+                out.push(' ');
+                num(out, check(x, || format!("the offset of `{what}`"))?);
+            }
+            out.push('\n');
+            Ok(())
+        };
     let mut stack = vec![Step::Open(JointId::ROOT)];
     while let Some(step) = stack.pop() {
         match step {
@@ -246,7 +292,12 @@ fn write_hierarchy(out: &mut String, skeleton: &Skeleton, chans: &[Channels], sc
                 let depth = j.depth();
                 let c = chans[id.index()];
                 tabs(out, depth);
-                let _ = writeln!(out, "{} {}", if depth == 0 { "ROOT" } else { "JOINT" }, j.name());
+                let _ = writeln!(
+                    out,
+                    "{} {}",
+                    if depth == 0 { "ROOT" } else { "JOINT" },
+                    j.name()
+                );
                 tabs(out, depth);
                 out.push_str("{\n");
                 let offset = if c.position { DVec3::ZERO } else { j.offset() };
@@ -265,7 +316,11 @@ fn write_hierarchy(out: &mut String, skeleton: &Skeleton, chans: &[Channels], sc
                 out.push('\n');
                 // End Sites are written before the child joints are opened (they are leaves
                 // of this joint; the order of siblings carries no meaning in BVH).
-                let effectors: Vec<_> = skeleton.effectors().iter().filter(|e| e.joint() == id).collect();
+                let effectors: Vec<_> = skeleton
+                    .effectors()
+                    .iter()
+                    .filter(|e| e.joint() == id)
+                    .collect();
                 for e in &effectors {
                     tabs(out, depth + 1);
                     out.push_str("End Site\n");

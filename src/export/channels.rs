@@ -166,12 +166,20 @@ pub fn write_animation(
     for track in &anim.tracks {
         let name: &str = skeleton.get(track.joint).map_or("?", |j| j.name());
         let anim_name: &str = &anim.name;
-        let node = *joint_nodes
-            .get(track.joint.index())
-            .ok_or_else(|| ExportError::Inconsistent {
-                what: format!("animation `{}` targets a joint outside the skeleton", anim.name),
-            })?;
-        let per_key = if track.interpolation == Interpolation::CubicSpline { 3 } else { 1 };
+        let node =
+            *joint_nodes
+                .get(track.joint.index())
+                .ok_or_else(|| ExportError::Inconsistent {
+                    what: format!(
+                        "animation `{}` targets a joint outside the skeleton",
+                        anim.name
+                    ),
+                })?;
+        let per_key = if track.interpolation == Interpolation::CubicSpline {
+            3
+        } else {
+            1
+        };
         if track.values.len() != per_key * track.times.len() || track.times.is_empty() {
             return Err(ExportError::Inconsistent {
                 what: format!(
@@ -198,7 +206,10 @@ pub fn write_animation(
                     let w = what(k / per_key);
                     data.push([to_f32(t.x, &w)?, to_f32(t.y, &w)?, to_f32(t.z, &w)?]);
                 }
-                (buffer.f32_accessor(root, &data, Type::Vec3, None, false), Property::Translation)
+                (
+                    buffer.f32_accessor(root, &data, Type::Vec3, None, false),
+                    Property::Translation,
+                )
             }
             TrackValues::Rotation(v) => {
                 let mut data = Vec::with_capacity(v.len());
@@ -218,7 +229,10 @@ pub fn write_animation(
                     };
                     data.push(unit_f32(q, is_value, &w)?);
                 }
-                (buffer.f32_accessor(root, &data, Type::Vec4, None, false), Property::Rotation)
+                (
+                    buffer.f32_accessor(root, &data, Type::Vec4, None, false),
+                    Property::Rotation,
+                )
             }
         };
         let interpolation = match track.interpolation {
@@ -263,7 +277,12 @@ pub fn write_animation(
 /// x-first on export); values (not tangents) are renormalised in f32 so the stored
 /// quaternion is unit to f32 precision.
 fn unit_f32(q: DQuat, unit: bool, what: &impl Fn() -> String) -> Result<[f32; 4], ExportError> {
-    let mut v = [to_f32(q.x, what)?, to_f32(q.y, what)?, to_f32(q.z, what)?, to_f32(q.w, what)?];
+    let mut v = [
+        to_f32(q.x, what)?,
+        to_f32(q.y, what)?,
+        to_f32(q.z, what)?,
+        to_f32(q.w, what)?,
+    ];
     if unit {
         let len = v.iter().map(|x| f64::from(*x).powi(2)).sum::<f64>().sqrt();
         for x in &mut v {

@@ -66,11 +66,20 @@ pub fn from_glb(bytes: &[u8]) -> Result<(&[u8], Option<&[u8]>), ImportError> {
     }
     let version = u32_at(bytes, 4)?;
     if version != 2 {
-        return Err(bad(4, format!("GLB version {version}; only version 2 is read")));
+        return Err(bad(
+            4,
+            format!("GLB version {version}; only version 2 is read"),
+        ));
     }
     let length = u32_at(bytes, 8)? as usize;
     if length > bytes.len() {
-        return Err(bad(8, format!("the header says {length} bytes but the file has {}", bytes.len())));
+        return Err(bad(
+            8,
+            format!(
+                "the header says {length} bytes but the file has {}",
+                bytes.len()
+            ),
+        ));
     }
     let bytes = &bytes[..length];
     let mut offset = 12;
@@ -83,7 +92,12 @@ pub fn from_glb(bytes: &[u8]) -> Result<(&[u8], Option<&[u8]>), ImportError> {
         let data = start
             .checked_add(len)
             .and_then(|end| bytes.get(start..end))
-            .ok_or_else(|| bad(offset, format!("a chunk of {len} bytes runs past the end of the file")))?;
+            .ok_or_else(|| {
+                bad(
+                    offset,
+                    format!("a chunk of {len} bytes runs past the end of the file"),
+                )
+            })?;
         match (kind, json.is_some()) {
             (CHUNK_JSON, false) => json = Some(data),
             (_, false) => return Err(bad(offset + 4, "the first chunk is not JSON")),

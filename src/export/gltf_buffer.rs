@@ -35,7 +35,12 @@ pub struct BufferBuilder {
 }
 
 impl BufferBuilder {
-    fn view(&mut self, root: &mut Root, bytes: &[u8], target: Option<Target>) -> Index<json::buffer::View> {
+    fn view(
+        &mut self,
+        root: &mut Root,
+        bytes: &[u8],
+        target: Option<Target>,
+    ) -> Index<json::buffer::View> {
         while self.bin.len() % 4 != 0 {
             self.bin.push(0);
         }
@@ -63,7 +68,9 @@ impl BufferBuilder {
         bounds: Option<(Vec<f32>, Vec<f32>)>,
         normalized: bool,
     ) -> Index<json::Accessor> {
-        let to_value = |v: Vec<f32>| json::Value::from(v.into_iter().map(json::Value::from).collect::<Vec<_>>());
+        let to_value = |v: Vec<f32>| {
+            json::Value::from(v.into_iter().map(json::Value::from).collect::<Vec<_>>())
+        };
         let (min, max) = match bounds {
             Some((lo, hi)) => (Some(to_value(lo)), Some(to_value(hi))),
             None => (None, None),
@@ -107,7 +114,15 @@ impl BufferBuilder {
         }
         let view = self.view(root, &bytes, target);
         let bounds = (with_bounds && !data.is_empty()).then(|| (lo.to_vec(), hi.to_vec()));
-        Self::accessor(root, view, data.len(), ComponentType::F32, type_, bounds, false)
+        Self::accessor(
+            root,
+            view,
+            data.len(),
+            ComponentType::F32,
+            type_,
+            bounds,
+            false,
+        )
     }
 
     /// A `VEC4` accessor of joint indices, unsigned byte when every index fits, else
@@ -123,7 +138,11 @@ impl BufferBuilder {
             }
         }
         let view = self.view(root, &bytes, Some(Target::ArrayBuffer));
-        let component = if small { ComponentType::U8 } else { ComponentType::U16 };
+        let component = if small {
+            ComponentType::U8
+        } else {
+            ComponentType::U16
+        };
         Self::accessor(root, view, data.len(), component, Type::Vec4, None, false)
     }
 
@@ -140,8 +159,20 @@ impl BufferBuilder {
             }
         }
         let view = self.view(root, &bytes, Some(Target::ElementArrayBuffer));
-        let component = if small { ComponentType::U16 } else { ComponentType::U32 };
-        Self::accessor(root, view, indices.len(), component, Type::Scalar, None, false)
+        let component = if small {
+            ComponentType::U16
+        } else {
+            ComponentType::U32
+        };
+        Self::accessor(
+            root,
+            view,
+            indices.len(),
+            component,
+            Type::Scalar,
+            None,
+            false,
+        )
     }
 }
 
@@ -163,12 +194,24 @@ mod tests {
         let mut root = Root::default();
         let mut b = BufferBuilder::default();
         b.index_accessor(&mut root, &[0, 1, 2]);
-        let a = b.f32_accessor(&mut root, &[[1.0f32, -2.0, 3.0], [0.5, 4.0, -1.0]], Type::Vec3, None, true);
+        let a = b.f32_accessor(
+            &mut root,
+            &[[1.0f32, -2.0, 3.0], [0.5, 4.0, -1.0]],
+            Type::Vec3,
+            None,
+            true,
+        );
         let view = &root.buffer_views[1];
         assert_eq!(view.byte_offset.unwrap().0 % 4, 0);
         let acc = &root.accessors[a.value()];
-        assert_eq!(acc.min.as_ref().unwrap(), &serde_json::json!([0.5, -2.0, -1.0]));
-        assert_eq!(acc.max.as_ref().unwrap(), &serde_json::json!([1.0, 4.0, 3.0]));
+        assert_eq!(
+            acc.min.as_ref().unwrap(),
+            &serde_json::json!([0.5, -2.0, -1.0])
+        );
+        assert_eq!(
+            acc.max.as_ref().unwrap(),
+            &serde_json::json!([1.0, 4.0, 3.0])
+        );
     }
 
     #[test]

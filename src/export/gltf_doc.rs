@@ -40,7 +40,11 @@ pub struct GltfDocument {
 }
 
 fn vec3(v: DVec3, what: impl Fn() -> String) -> Result<[f32; 3], ExportError> {
-    Ok([to_f32(v.x, &what)?, to_f32(v.y, &what)?, to_f32(v.z, &what)?])
+    Ok([
+        to_f32(v.x, &what)?,
+        to_f32(v.y, &what)?,
+        to_f32(v.z, &what)?,
+    ])
 }
 
 fn quat(q: DQuat, what: impl Fn() -> String) -> Result<[f32; 4], ExportError> {
@@ -67,17 +71,25 @@ fn selected_tracks(
     options: &ExportOptions,
 ) -> Result<Vec<(SkeletonIndex, AnimationTracks)>, ExportError> {
     let chosen: Vec<_> = match &options.animation {
-        Some(name) => vec![model.find_animation(name).ok_or_else(|| ExportError::UnknownAnimation {
-            name: name.clone(),
-            available: model.animations.iter().map(|a| a.name.clone()).collect(),
-        })?],
+        Some(name) => {
+            vec![
+                model
+                    .find_animation(name)
+                    .ok_or_else(|| ExportError::UnknownAnimation {
+                        name: name.clone(),
+                        available: model.animations.iter().map(|a| a.name.clone()).collect(),
+                    })?,
+            ]
+        }
         None => model.animations.iter().collect(),
     };
     let mut out = Vec::with_capacity(chosen.len());
     for anim in chosen {
-        let skeleton = model.skeleton(anim.skeleton).ok_or_else(|| ExportError::Inconsistent {
-            what: format!("animation `{}` refers to a missing skeleton", anim.name),
-        })?;
+        let skeleton = model
+            .skeleton(anim.skeleton)
+            .ok_or_else(|| ExportError::Inconsistent {
+                what: format!("animation `{}` refers to a missing skeleton", anim.name),
+            })?;
         let tracks = match options.bake_fps {
             Some(fps) => tracks_from_baked(skeleton, &resample(anim, fps)?)?,
             None => tracks_from_baked(skeleton, anim)?,
@@ -89,14 +101,23 @@ fn selected_tracks(
 
 /// The pose the nodes carry for skeleton `index`: the chosen pose if it belongs to this
 /// skeleton, else the rest pose.
-fn node_pose(model: &Model, index: SkeletonIndex, skeleton: &Skeleton, options: &ExportOptions) -> Result<Pose, ExportError> {
+fn node_pose(
+    model: &Model,
+    index: SkeletonIndex,
+    skeleton: &Skeleton,
+    options: &ExportOptions,
+) -> Result<Pose, ExportError> {
     if let Some(name) = &options.pose {
-        let p = model.find_pose(name).ok_or_else(|| ExportError::UnknownPose {
-            name: name.clone(),
-            available: model.poses.iter().map(|p| p.name.clone()).collect(),
-        })?;
+        let p = model
+            .find_pose(name)
+            .ok_or_else(|| ExportError::UnknownPose {
+                name: name.clone(),
+                available: model.poses.iter().map(|p| p.name.clone()).collect(),
+            })?;
         if p.skeleton == index {
-            if p.pose.coords_all().len() != skeleton.coord_len() || p.pose.rotations_all().len() != skeleton.rot_len() {
+            if p.pose.coords_all().len() != skeleton.coord_len()
+                || p.pose.rotations_all().len() != skeleton.rot_len()
+            {
                 return Err(ExportError::Inconsistent {
                     what: format!("pose `{name}` does not fit skeleton `{}`", skeleton.name()),
                 });
@@ -148,14 +169,16 @@ pub fn build_gltf(model: &Model, options: &ExportOptions) -> Result<GltfDocument
         let pose = node_pose(model, index, skeleton, options)?;
         // Joint nodes, in skeleton order.
         let base = root.nodes.len() as u32;
-        let joint_nodes: Vec<Index<json::Node>> =
-            (0..skeleton.len() as u32).map(|k| Index::new(base + k)).collect();
+        let joint_nodes: Vec<Index<json::Node>> = (0..skeleton.len() as u32)
+            .map(|k| Index::new(base + k))
+            .collect();
         for joint in skeleton.joints() {
             let (t, r) = local_trs(joint, &pose);
             let what = || format!("skeleton `{}`, joint `{}`", skeleton.name(), joint.name());
             let mut n = node(joint.name());
             n.translation = Some(vec3(t, what)?).filter(|v| *v != [0.0; 3]);
-            n.rotation = Some(UnitQuaternion(quat(r, what)?)).filter(|q| q.0 != [0.0, 0.0, 0.0, 1.0]);
+            n.rotation =
+                Some(UnitQuaternion(quat(r, what)?)).filter(|q| q.0 != [0.0, 0.0, 0.0, 1.0]);
             root.nodes.push(n);
         }
         for (k, e) in skeleton.effectors().iter().enumerate() {
@@ -164,7 +187,10 @@ pub fn build_gltf(model: &Model, options: &ExportOptions) -> Result<GltfDocument
             n.translation = Some(vec3(e.offset(), what)?).filter(|v| *v != [0.0; 3]);
             let node_index = Index::new(base + (skeleton.len() + k) as u32);
             let parent = &mut root.nodes[(base as usize) + e.joint().index()];
-            parent.children.get_or_insert_with(Vec::new).push(node_index);
+            parent
+                .children
+                .get_or_insert_with(Vec::new)
+                .push(node_index);
             root.nodes.push(n);
         }
         for id in skeleton.joint_ids() {
@@ -188,7 +214,12 @@ pub fn build_gltf(model: &Model, options: &ExportOptions) -> Result<GltfDocument
             let m = DMat4::from(*w).inverse().to_cols_array();
             let mut col = [0f32; 16];
             for (dst, src) in col.iter_mut().zip(m) {
-                *dst = to_f32(src, || format!("inverse bind matrix of joint `{}`", skeleton.joint(id).name()))?;
+                *dst = to_f32(src, || {
+                    format!(
+                        "inverse bind matrix of joint `{}`",
+                        skeleton.joint(id).name()
+                    )
+                })?;
             }
             // The last row is exactly (0, 0, 0, 1) for an affine transform.
             col[3] = 0.0;
@@ -210,7 +241,11 @@ pub fn build_gltf(model: &Model, options: &ExportOptions) -> Result<GltfDocument
         // Mesh.
         let body = body_mesh(skeleton, &rest);
         let what = || format!("the body mesh of skeleton `{}`", skeleton.name());
-        let positions = body.positions.iter().map(|p| vec3(*p, what)).collect::<Result<Vec<_>, _>>()?;
+        let positions = body
+            .positions
+            .iter()
+            .map(|p| vec3(*p, what))
+            .collect::<Result<Vec<_>, _>>()?;
         let normals = body
             .normals
             .iter()
@@ -220,12 +255,30 @@ pub fn build_gltf(model: &Model, options: &ExportOptions) -> Result<GltfDocument
                 Ok(v.map(|x| (f64::from(x) / len) as f32))
             })
             .collect::<Result<Vec<_>, ExportError>>()?;
-        let pos = buffer.f32_accessor(&mut root, &positions, Type::Vec3, Some(Target::ArrayBuffer), true);
-        let nrm = buffer.f32_accessor(&mut root, &normals, Type::Vec3, Some(Target::ArrayBuffer), false);
+        let pos = buffer.f32_accessor(
+            &mut root,
+            &positions,
+            Type::Vec3,
+            Some(Target::ArrayBuffer),
+            true,
+        );
+        let nrm = buffer.f32_accessor(
+            &mut root,
+            &normals,
+            Type::Vec3,
+            Some(Target::ArrayBuffer),
+            false,
+        );
         let joints: Vec<[u16; 4]> = body.influences.iter().map(|i| i.joints).collect();
         let weights: Vec<[f32; 4]> = body.influences.iter().map(|i| i.weights).collect();
         let jnt = buffer.joints_accessor(&mut root, &joints);
-        let wgt = buffer.f32_accessor(&mut root, &weights, Type::Vec4, Some(Target::ArrayBuffer), false);
+        let wgt = buffer.f32_accessor(
+            &mut root,
+            &weights,
+            Type::Vec4,
+            Some(Target::ArrayBuffer),
+            false,
+        );
         let mut primitives = Vec::new();
         for (side, tris) in &body.triangles {
             let material = match materials.get(side) {
@@ -285,7 +338,9 @@ pub fn build_gltf(model: &Model, options: &ExportOptions) -> Result<GltfDocument
     });
     root.scene = Some(scene);
     if u32::try_from(buffer.bin.len()).is_err() {
-        return Err(ExportError::TooLarge { bytes: buffer.bin.len() });
+        return Err(ExportError::TooLarge {
+            bytes: buffer.bin.len(),
+        });
     }
     root.push(json::Buffer {
         byte_length: USize64::from(buffer.bin.len()),
@@ -294,5 +349,8 @@ pub fn build_gltf(model: &Model, options: &ExportOptions) -> Result<GltfDocument
         extensions: None,
         extras: Default::default(),
     });
-    Ok(GltfDocument { root, bin: buffer.bin })
+    Ok(GltfDocument {
+        root,
+        bin: buffer.bin,
+    })
 }

@@ -31,11 +31,11 @@ use json::accessor::{ComponentType, GenericComponentType, Type};
 use json::animation::{Interpolation as GltfInterpolation, Property};
 use json::validation::Checked;
 
+use super::ImportError;
 use super::channels::Interpolation;
 use super::error::FilePosition;
 use super::glb::{from_glb, is_glb};
 use super::imported::{Imported, ImportedAnimation};
-use super::ImportError;
 use crate::model::SkeletonIndex;
 use crate::pose::Pose;
 use crate::skeleton::{DraftId, JointDef, JointKind, Skeleton, SkeletonBuilder, validate_name};
@@ -46,7 +46,10 @@ use crate::skeleton::{DraftId, JointDef, JointKind, Skeleton, SkeletonBuilder, v
 /// # Errors
 /// [`ImportError::Io`] and the errors of [`read_gltf_slice`].
 pub fn read_gltf(path: &Path) -> Result<Imported, ImportError> {
-    let bytes = std::fs::read(path).map_err(|source| ImportError::Io { path: path.to_path_buf(), source })?;
+    let bytes = std::fs::read(path).map_err(|source| ImportError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
     read_gltf_slice(&bytes, path.parent())
 }
 
@@ -58,14 +61,25 @@ pub fn read_gltf(path: &Path) -> Result<Imported, ImportError> {
 /// [`ImportError::Unsupported`] (sparse accessors, external files without a base folder);
 /// [`ImportError::Skeleton`].
 pub fn read_gltf_slice(bytes: &[u8], base: Option<&Path>) -> Result<Imported, ImportError> {
-    let (json_bytes, glb_bin) = if is_glb(bytes) { from_glb(bytes)? } else { (bytes, None) };
+    let (json_bytes, glb_bin) = if is_glb(bytes) {
+        from_glb(bytes)?
+    } else {
+        (bytes, None)
+    };
     let root = json::Root::from_slice(json_bytes).map_err(|e| ImportError::Malformed {
         format: "glTF",
-        at: FilePosition::LineColumn { line: e.line(), column: e.column() },
+        at: FilePosition::LineColumn {
+            line: e.line(),
+            column: e.column(),
+        },
         message: e.to_string(),
     })?;
     let buffers = load_buffers(&root, glb_bin, base)?;
-    Reader { root: &root, buffers }.read()
+    Reader {
+        root: &root,
+        buffers,
+    }
+    .read()
 }
 
 fn err(path: impl Into<String>, message: impl Into<String>) -> ImportError {
@@ -73,36 +87,65 @@ fn err(path: impl Into<String>, message: impl Into<String>) -> ImportError {
 }
 
 fn unsupported(path: impl Into<String>, message: impl Into<String>) -> ImportError {
-    ImportError::Unsupported { format: "glTF", at: FilePosition::JsonPath(path.into()), message: message.into() }
+    ImportError::Unsupported {
+        format: "glTF",
+        at: FilePosition::JsonPath(path.into()),
+        message: message.into(),
+    }
 }
 
-fn load_buffers(root: &json::Root, glb_bin: Option<&[u8]>, base: Option<&Path>) -> Result<Vec<Vec<u8>>, ImportError> {
+fn load_buffers(
+    root: &json::Root,
+    glb_bin: Option<&[u8]>,
+    base: Option<&Path>,
+) -> Result<Vec<Vec<u8>>, ImportError> {
     let mut out = Vec::with_capacity(root.buffers.len());
     for (i, b) in root.buffers.iter().enumerate() {
         let path = format!("buffers[{i}]");
         let data = match &b.uri {
             None => match (i, glb_bin) {
                 (0, Some(bin)) => bin.to_vec(),
-                _ => return Err(err(path, "a buffer without `uri` that is not the GLB binary chunk")),
+                _ => {
+                    return Err(err(
+                        path,
+                        "a buffer without `uri` that is not the GLB binary chunk",
+                    ));
+                }
             },
             Some(uri) if uri.starts_with("data:") => {
-                let (_, payload) = uri.split_once(";base64,").ok_or_else(|| unsupported(format!("{path}.uri"), "a data URI without base64"))?;
-                decode_base64(payload).ok_or_else(|| err(format!("{path}.uri"), "invalid base64 data"))?
+                let (_, payload) = uri.split_once(";base64,").ok_or_else(|| {
+                    unsupported(format!("{path}.uri"), "a data URI without base64")
+                })?;
+                decode_base64(payload)
+                    .ok_or_else(|| err(format!("{path}.uri"), "invalid base64 data"))?
             }
             Some(uri) => {
                 let Some(dir) = base else {
-                    return Err(unsupported(format!("{path}.uri"), "an external buffer file without a base folder"));
+                    return Err(unsupported(
+                        format!("{path}.uri"),
+                        "an external buffer file without a base folder",
+                    ));
                 };
                 let rel = percent_decode(uri);
                 if rel.contains("://") {
-                    return Err(unsupported(format!("{path}.uri"), format!("the remote buffer `{uri}`")));
+                    return Err(unsupported(
+                        format!("{path}.uri"),
+                        format!("the remote buffer `{uri}`"),
+                    ));
                 }
                 let file = dir.join(rel);
                 std::fs::read(&file).map_err(|source| ImportError::Io { path: file, source })?
             }
         };
         if (data.len() as u64) < b.byte_length.0 {
-            return Err(err(format!("{path}.byteLength"), format!("the buffer has {} bytes, fewer than its byteLength {}", data.len(), b.byte_length.0)));
+            return Err(err(
+                format!("{path}.byteLength"),
+                format!(
+                    "the buffer has {} bytes, fewer than its byteLength {}",
+                    data.len(),
+                    b.byte_length.0
+                ),
+            ));
         }
         out.push(data);
     }
@@ -145,7 +188,9 @@ fn percent_decode(s: &str) -> String {
     let mut i = 0;
     while i < b.len() {
         if b[i] == b'%'
-            && let Some(h) = s.get(i + 1..i + 3).and_then(|h| u8::from_str_radix(h, 16).ok())
+            && let Some(h) = s
+                .get(i + 1..i + 3)
+                .and_then(|h| u8::from_str_radix(h, 16).ok())
         {
             out.push(h);
             i += 3;
@@ -189,49 +234,98 @@ struct Reader<'a> {
 
 impl Reader<'_> {
     /// Reads accessor `index` as floats, `expect` components per element.
-    fn accessor(&self, index: usize, path: &str, expect: &[Type]) -> Result<(Vec<f64>, usize), ImportError> {
+    fn accessor(
+        &self,
+        index: usize,
+        path: &str,
+        expect: &[Type],
+    ) -> Result<(Vec<f64>, usize), ImportError> {
         let p = format!("accessors[{index}]");
-        let a = self.root.accessors.get(index).ok_or_else(|| err(path, format!("accessor {index} does not exist")))?;
-        let Checked::Valid(ty) = a.type_ else { return Err(err(format!("{p}.type"), "invalid type")) };
+        let a = self
+            .root
+            .accessors
+            .get(index)
+            .ok_or_else(|| err(path, format!("accessor {index} does not exist")))?;
+        let Checked::Valid(ty) = a.type_ else {
+            return Err(err(format!("{p}.type"), "invalid type"));
+        };
         let Checked::Valid(GenericComponentType(ct)) = a.component_type else {
             return Err(err(format!("{p}.componentType"), "invalid component type"));
         };
         if !expect.contains(&ty) {
-            return Err(err(format!("{p}.type"), format!("expected {expect:?} for {path}, found {ty:?}")));
+            return Err(err(
+                format!("{p}.type"),
+                format!("expected {expect:?} for {path}, found {ty:?}"),
+            ));
         }
         if a.sparse.is_some() {
             return Err(unsupported(format!("{p}.sparse"), "a sparse accessor"));
         }
         let comps = ty.multiplicity();
-        let count = usize::try_from(a.count.0).map_err(|_| err(format!("{p}.count"), "count too large"))?;
+        let count =
+            usize::try_from(a.count.0).map_err(|_| err(format!("{p}.count"), "count too large"))?;
         let Some(view_index) = a.buffer_view else {
             // No buffer view: all zeros (glTF 2.0 §3.6.2.3); bounded by the same size limit.
             if count > 1 << 16 {
-                return Err(err(format!("{p}.count"), "count too large for an accessor without data"));
+                return Err(err(
+                    format!("{p}.count"),
+                    "count too large for an accessor without data",
+                ));
             }
             return Ok((vec![0.0; count * comps], comps));
         };
         let vp = format!("bufferViews[{}]", view_index.value());
-        let view = self.root.buffer_views.get(view_index.value()).ok_or_else(|| err(format!("{p}.bufferView"), "the buffer view does not exist"))?;
-        let data = self.buffers.get(view.buffer.value()).ok_or_else(|| err(format!("{vp}.buffer"), "the buffer does not exist"))?;
+        let view = self
+            .root
+            .buffer_views
+            .get(view_index.value())
+            .ok_or_else(|| err(format!("{p}.bufferView"), "the buffer view does not exist"))?;
+        let data = self
+            .buffers
+            .get(view.buffer.value())
+            .ok_or_else(|| err(format!("{vp}.buffer"), "the buffer does not exist"))?;
         let v_off = view.byte_offset.map_or(0, |o| o.0);
         let v_len = view.byte_length.0;
-        let v_end = v_off.checked_add(v_len).filter(|e| *e <= data.len() as u64).ok_or_else(|| err(format!("{vp}.byteLength"), "the view runs past the end of its buffer"))?;
+        let v_end = v_off
+            .checked_add(v_len)
+            .filter(|e| *e <= data.len() as u64)
+            .ok_or_else(|| {
+                err(
+                    format!("{vp}.byteLength"),
+                    "the view runs past the end of its buffer",
+                )
+            })?;
         let view_bytes = &data[v_off as usize..v_end as usize];
         let size = ct.size();
         let elem = comps * size;
         let stride = view.byte_stride.map_or(elem, |s| s.0);
         if stride < elem {
-            return Err(err(format!("{vp}.byteStride"), format!("stride {stride} is smaller than the element size {elem}")));
+            return Err(err(
+                format!("{vp}.byteStride"),
+                format!("stride {stride} is smaller than the element size {elem}"),
+            ));
         }
         let a_off = a.byte_offset.map_or(0, |o| o.0) as usize;
         if a_off % size != 0 {
-            return Err(err(format!("{p}.byteOffset"), "the offset is not a multiple of the component size"));
+            return Err(err(
+                format!("{p}.byteOffset"),
+                "the offset is not a multiple of the component size",
+            ));
         }
         if count > 0 {
-            let needed = (count - 1).checked_mul(stride).and_then(|x| x.checked_add(a_off)).and_then(|x| x.checked_add(elem));
+            let needed = (count - 1)
+                .checked_mul(stride)
+                .and_then(|x| x.checked_add(a_off))
+                .and_then(|x| x.checked_add(elem));
             if needed.is_none_or(|n| n > view_bytes.len()) {
-                return Err(err(format!("{p}.count"), format!("{count} elements do not fit in buffer view {} ({} bytes)", view_index.value(), view_bytes.len())));
+                return Err(err(
+                    format!("{p}.count"),
+                    format!(
+                        "{count} elements do not fit in buffer view {} ({} bytes)",
+                        view_index.value(),
+                        view_bytes.len()
+                    ),
+                ));
             }
         }
         let mut out = Vec::with_capacity(count * comps);
@@ -244,8 +338,12 @@ impl Reader<'_> {
                     ComponentType::F32 => f64::from(f32::from_le_bytes([b[0], b[1], b[2], b[3]])),
                     ComponentType::U8 if a.normalized => f64::from(b[0]) / 255.0,
                     ComponentType::I8 if a.normalized => (f64::from(b[0] as i8) / 127.0).max(-1.0),
-                    ComponentType::U16 if a.normalized => f64::from(u16::from_le_bytes([b[0], b[1]])) / 65535.0,
-                    ComponentType::I16 if a.normalized => (f64::from(i16::from_le_bytes([b[0], b[1]])) / 32767.0).max(-1.0),
+                    ComponentType::U16 if a.normalized => {
+                        f64::from(u16::from_le_bytes([b[0], b[1]])) / 65535.0
+                    }
+                    ComponentType::I16 if a.normalized => {
+                        (f64::from(i16::from_le_bytes([b[0], b[1]])) / 32767.0).max(-1.0)
+                    }
                     ComponentType::U8 => f64::from(b[0]),
                     ComponentType::I8 => f64::from(b[0] as i8),
                     ComponentType::U16 => f64::from(u16::from_le_bytes([b[0], b[1]])),
@@ -253,7 +351,10 @@ impl Reader<'_> {
                     ComponentType::U32 => f64::from(u32::from_le_bytes([b[0], b[1], b[2], b[3]])),
                 };
                 if !x.is_finite() {
-                    return Err(err(p.clone(), format!("element {e} is not a finite number")));
+                    return Err(err(
+                        p.clone(),
+                        format!("element {e} is not a finite number"),
+                    ));
                 }
                 out.push(x);
             }
@@ -265,16 +366,27 @@ impl Reader<'_> {
         let n = &self.root.nodes[i];
         let p = format!("nodes[{i}]");
         let finite = |v: &[f32], what: &str| {
-            if v.iter().all(|x| x.is_finite()) { Ok(()) } else { Err(err(format!("{p}.{what}"), "not a finite number")) }
+            if v.iter().all(|x| x.is_finite()) {
+                Ok(())
+            } else {
+                Err(err(format!("{p}.{what}"), "not a finite number"))
+            }
         };
         if let Some(m) = n.matrix {
             finite(&m, "matrix")?;
             let m = DMat4::from_cols_array(&m.map(f64::from));
             let (s, r, t) = m.to_scale_rotation_translation();
             if !(s.is_finite() && r.is_finite() && s.abs().min_element() > 1e-12) {
-                return Err(err(format!("{p}.matrix"), "the matrix is not an invertible TRS transform"));
+                return Err(err(
+                    format!("{p}.matrix"),
+                    "the matrix is not an invertible TRS transform",
+                ));
             }
-            return Ok(Trs { t, r: r.normalize(), s });
+            return Ok(Trs {
+                t,
+                r: r.normalize(),
+                s,
+            });
         }
         let t = n.translation.unwrap_or([0.0; 3]);
         finite(&t, "translation")?;
@@ -286,7 +398,11 @@ impl Reader<'_> {
         if q.length() < 1e-6 {
             return Err(err(format!("{p}.rotation"), "a zero quaternion"));
         }
-        Ok(Trs { t: DVec3::from_array(t.map(f64::from)), r: q.normalize(), s: DVec3::from_array(s.map(f64::from)) })
+        Ok(Trs {
+            t: DVec3::from_array(t.map(f64::from)),
+            r: q.normalize(),
+            s: DVec3::from_array(s.map(f64::from)),
+        })
     }
 
     /// Parent of every node, with children indices checked and cycles rejected; and the
@@ -305,7 +421,12 @@ impl Reader<'_> {
                     return Err(err(path, format!("node {i} is its own child (a cycle)")));
                 }
                 if let Some(p) = parent[c] {
-                    return Err(err(path, format!("node {c} already has the parent {p}: a node has at most one parent")));
+                    return Err(err(
+                        path,
+                        format!(
+                            "node {c} already has the parent {p}: a node has at most one parent"
+                        ),
+                    ));
                 }
                 parent[c] = Some(i);
             }
@@ -328,7 +449,10 @@ impl Reader<'_> {
             }
         }
         if let Some(i) = placed.iter().position(|p| !p) {
-            return Err(err(format!("nodes[{i}]"), format!("node {i} is part of a cycle in the node tree")));
+            return Err(err(
+                format!("nodes[{i}]"),
+                format!("node {i} is part of a cycle in the node tree"),
+            ));
         }
         Ok((parent, order))
     }
@@ -351,14 +475,20 @@ impl Reader<'_> {
             let mut joints = Vec::with_capacity(skin.joints.len());
             for (k, j) in skin.joints.iter().enumerate() {
                 if j.value() >= n {
-                    return Err(err(format!("skins[{s}].joints[{k}]"), format!("node {} does not exist", j.value())));
+                    return Err(err(
+                        format!("skins[{s}].joints[{k}]"),
+                        format!("node {} does not exist", j.value()),
+                    ));
                 }
                 joints.push(j.value());
             }
             if joints.is_empty() {
                 return Err(err(format!("skins[{s}].joints"), "a skin without joints"));
             }
-            sets.push((skin.name.clone().unwrap_or_else(|| format!("skin{s}")), joints));
+            sets.push((
+                skin.name.clone().unwrap_or_else(|| format!("skin{s}")),
+                joints,
+            ));
         }
         if sets.is_empty() {
             for r in (0..n).filter(|i| parent[*i].is_none()) {
@@ -368,19 +498,27 @@ impl Reader<'_> {
                     sub.push(x);
                     stack.extend(children[x].iter().rev());
                 }
-                let name = self.root.nodes[r].name.clone().unwrap_or_else(|| format!("node{r}"));
+                let name = self.root.nodes[r]
+                    .name
+                    .clone()
+                    .unwrap_or_else(|| format!("node{r}"));
                 sets.push((name, sub));
             }
             if !sets.is_empty() {
-                notes.push("the file has no skin: each root node's tree is read as a skeleton".into());
+                notes.push(
+                    "the file has no skin: each root node's tree is read as a skeleton".into(),
+                );
             }
         }
 
         let anims = self.read_channels()?;
         let mut imported = Imported::default();
         for (name, joints) in sets {
-            let sk = SkeletonReader::new(self, &parent, &children, &rest, name, &joints, &mut notes);
-            if let Some((skeleton, animations)) = sk.build(&anims, imported.skeletons.len(), &order, &mut notes)? {
+            let sk =
+                SkeletonReader::new(self, &parent, &children, &rest, name, &joints, &mut notes);
+            if let Some((skeleton, animations)) =
+                sk.build(&anims, imported.skeletons.len(), &order, &mut notes)?
+            {
                 imported.skeletons.push(skeleton);
                 imported.animations.extend(animations);
             }
@@ -398,7 +536,10 @@ impl Reader<'_> {
                 let p = format!("animations[{a}].channels[{c}]");
                 let node = ch.target.node.value();
                 if node >= self.root.nodes.len() {
-                    return Err(err(format!("{p}.target.node"), format!("node {node} does not exist")));
+                    return Err(err(
+                        format!("{p}.target.node"),
+                        format!("node {node} does not exist"),
+                    ));
                 }
                 let Checked::Valid(property) = ch.target.path else {
                     return Err(err(format!("{p}.target.path"), "invalid target path"));
@@ -407,27 +548,63 @@ impl Reader<'_> {
                     continue;
                 }
                 let sp = format!("animations[{a}].samplers[{}]", ch.sampler.value());
-                let sampler = anim.samplers.get(ch.sampler.value()).ok_or_else(|| err(format!("{p}.sampler"), "the sampler does not exist"))?;
+                let sampler = anim
+                    .samplers
+                    .get(ch.sampler.value())
+                    .ok_or_else(|| err(format!("{p}.sampler"), "the sampler does not exist"))?;
                 let Checked::Valid(interpolation) = sampler.interpolation else {
                     return Err(err(format!("{sp}.interpolation"), "invalid interpolation"));
                 };
-                let (times, _) = self.accessor(sampler.input.value(), &format!("{sp}.input"), &[Type::Scalar])?;
+                let (times, _) = self.accessor(
+                    sampler.input.value(),
+                    &format!("{sp}.input"),
+                    &[Type::Scalar],
+                )?;
                 if times.is_empty() {
-                    return Err(err(format!("{sp}.input"), "an animation input without keys"));
+                    return Err(err(
+                        format!("{sp}.input"),
+                        "an animation input without keys",
+                    ));
                 }
                 if let Some(k) = times.windows(2).position(|w| w[1] <= w[0]) {
-                    return Err(err(format!("{sp}.input"), format!("key times are not strictly increasing at key {}", k + 1)));
+                    return Err(err(
+                        format!("{sp}.input"),
+                        format!("key times are not strictly increasing at key {}", k + 1),
+                    ));
                 }
                 if times[0] < 0.0 {
                     return Err(err(format!("{sp}.input"), "a negative key time"));
                 }
-                let ty = if property == Property::Rotation { Type::Vec4 } else { Type::Vec3 };
-                let (values, width) = self.accessor(sampler.output.value(), &format!("{sp}.output"), &[ty])?;
-                let per_key = if interpolation == GltfInterpolation::CubicSpline { 3 } else { 1 };
+                let ty = if property == Property::Rotation {
+                    Type::Vec4
+                } else {
+                    Type::Vec3
+                };
+                let (values, width) =
+                    self.accessor(sampler.output.value(), &format!("{sp}.output"), &[ty])?;
+                let per_key = if interpolation == GltfInterpolation::CubicSpline {
+                    3
+                } else {
+                    1
+                };
                 if values.len() != times.len() * per_key * width {
-                    return Err(err(format!("{sp}.output"), format!("{} values for {} keys", values.len() / width.max(1), times.len())));
+                    return Err(err(
+                        format!("{sp}.output"),
+                        format!(
+                            "{} values for {} keys",
+                            values.len() / width.max(1),
+                            times.len()
+                        ),
+                    ));
                 }
-                list.push(ChannelKeys { node, property, interpolation, times, values, width });
+                list.push(ChannelKeys {
+                    node,
+                    property,
+                    interpolation,
+                    times,
+                    values,
+                    width,
+                });
             }
             let name = anim.name.clone().unwrap_or_else(|| format!("animation{a}"));
             out.push((name, list));
@@ -475,7 +652,14 @@ fn sample(ch: &ChannelKeys, t: f64) -> Vec<f64> {
                 let h10 = u3 - 2.0 * u2 + u;
                 let h01 = -2.0 * u3 + 3.0 * u2;
                 let h11 = u3 - u2;
-                (0..w).map(|i| h00 * a[i] + h10 * dt * out_tangent[i] + h01 * b[i] + h11 * dt * in_tangent[i]).collect()
+                (0..w)
+                    .map(|i| {
+                        h00 * a[i]
+                            + h10 * dt * out_tangent[i]
+                            + h01 * b[i]
+                            + h11 * dt * in_tangent[i]
+                    })
+                    .collect()
             }
         }
     };
@@ -494,7 +678,13 @@ fn sample(ch: &ChannelKeys, t: f64) -> Vec<f64> {
 fn unique_name(raw: &str, used: &mut HashSet<String>, notes: &mut Vec<String>) -> String {
     let mut base: String = raw
         .chars()
-        .map(|c| if c.is_whitespace() || c.is_control() || matches!(c, '[' | ']' | '.' | ':' | '/') { '_' } else { c })
+        .map(|c| {
+            if c.is_whitespace() || c.is_control() || matches!(c, '[' | ']' | '.' | ':' | '/') {
+                '_'
+            } else {
+                c
+            }
+        })
         .collect();
     if base.is_empty() {
         base = "joint".into();
@@ -524,7 +714,11 @@ fn unique_name(raw: &str, used: &mut HashSet<String>, notes: &mut Vec<String>) -
 /// Rigid frame (position, rotation) of a world matrix, scale removed.
 fn frame_of(m: &DMat4) -> (DVec3, DQuat) {
     let (_, r, t) = m.to_scale_rotation_translation();
-    let r = if r.is_finite() && r.length() > 1e-9 { r.normalize() } else { DQuat::IDENTITY };
+    let r = if r.is_finite() && r.length() > 1e-9 {
+        r.normalize()
+    } else {
+        DQuat::IDENTITY
+    };
     (t, r)
 }
 
@@ -567,7 +761,11 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             }
             None
         };
-        let tops: Vec<usize> = set.iter().copied().filter(|j| joint_ancestor(*j).is_none()).collect();
+        let tops: Vec<usize> = set
+            .iter()
+            .copied()
+            .filter(|j| joint_ancestor(*j).is_none())
+            .collect();
         let ancestors = |x: usize| {
             let mut v = vec![x];
             let mut cur = x;
@@ -596,12 +794,26 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             notes.push(format!(
                 "skin `{name}` has {} top joints: {} is used as the root",
                 tops.len(),
-                root.map_or("a new joint `root` at the origin".to_string(), |r| format!("their common parent node {r}"))
+                root.map_or("a new joint `root` at the origin".to_string(), |r| format!(
+                    "their common parent node {r}"
+                ))
             ));
         }
-        let mut s = Self { reader, parent, rest, name, joints: Vec::new(), kparent: Vec::new(), effectors: Vec::new() };
+        let mut s = Self {
+            reader,
+            parent,
+            rest,
+            name,
+            joints: Vec::new(),
+            kparent: Vec::new(),
+            effectors: Vec::new(),
+        };
         // Depth-first over the node tree from the root, keeping joints (and the root).
-        let starts: Vec<usize> = if synthetic { tops.clone() } else { root.into_iter().collect() };
+        let starts: Vec<usize> = if synthetic {
+            tops.clone()
+        } else {
+            root.into_iter().collect()
+        };
         if synthetic {
             s.joints.push(None);
             s.kparent.push(None);
@@ -613,7 +825,11 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             }
         }
         let root_node = root;
-        let mut stack: Vec<(usize, Option<usize>)> = starts.iter().rev().map(|n| (*n, if synthetic { Some(0) } else { None })).collect();
+        let mut stack: Vec<(usize, Option<usize>)> = starts
+            .iter()
+            .rev()
+            .map(|n| (*n, if synthetic { Some(0) } else { None }))
+            .collect();
         while let Some((x, kp)) = stack.pop() {
             let is_joint = in_set.contains(&x) || Some(x) == root_node;
             let here = if is_joint {
@@ -622,7 +838,11 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
                 Some(s.joints.len() - 1)
             } else {
                 let node = &reader.root.nodes[x];
-                if !has_joint_below[x] && node.mesh.is_none() && node.camera.is_none() && node.skin.is_none() {
+                if !has_joint_below[x]
+                    && node.mesh.is_none()
+                    && node.camera.is_none()
+                    && node.skin.is_none()
+                {
                     if let Some(j) = kp {
                         s.effectors.push((x, j));
                     }
@@ -660,7 +880,9 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
 
     /// Local (offset, rotation) of every Kinema joint relative to its Kinema parent.
     fn locals(&self, worlds: &[DMat4]) -> Vec<(DVec3, DQuat)> {
-        let frames: Vec<(DVec3, DQuat)> = (0..self.joints.len()).map(|k| self.joint_frame(k, worlds)).collect();
+        let frames: Vec<(DVec3, DQuat)> = (0..self.joints.len())
+            .map(|k| self.joint_frame(k, worlds))
+            .collect();
         (0..self.joints.len())
             .map(|k| match self.kparent[k] {
                 None => frames[k],
@@ -689,7 +911,12 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         let rest_locals = self.locals(&rest_worlds);
         // Which nodes move this skeleton: joints, effectors and their ancestors.
         let mut relevant = HashSet::new();
-        for x in self.joints.iter().flatten().chain(self.effectors.iter().map(|e| &e.0)) {
+        for x in self
+            .joints
+            .iter()
+            .flatten()
+            .chain(self.effectors.iter().map(|e| &e.0))
+        {
             let mut cur = Some(*x);
             while let Some(c) = cur {
                 if !relevant.insert(c) {
@@ -701,14 +928,19 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         // Sample every animation that touches this skeleton.
         let mut sampled: Vec<(String, Vec<f64>, Vec<Vec<(DVec3, DQuat)>>, bool)> = Vec::new();
         for (name, channels) in anims {
-            let mine: Vec<&ChannelKeys> = channels.iter().filter(|c| relevant.contains(&c.node)).collect();
+            let mine: Vec<&ChannelKeys> = channels
+                .iter()
+                .filter(|c| relevant.contains(&c.node))
+                .collect();
             if mine.is_empty() {
                 continue;
             }
             let mut times: Vec<f64> = mine.iter().flat_map(|c| c.times.iter().copied()).collect();
             times.sort_by(f64::total_cmp);
             times.dedup_by(|a, b| (*a - *b).abs() < 1e-7);
-            let step = mine.iter().all(|c| c.interpolation == GltfInterpolation::Step);
+            let step = mine
+                .iter()
+                .all(|c| c.interpolation == GltfInterpolation::Step);
             let mut frames = Vec::with_capacity(times.len());
             let mut locals = self.rest.to_vec();
             for &t in &times {
@@ -741,18 +973,27 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             }
         }
         let mut used = HashSet::new();
-        let mut b = SkeletonBuilder::new(unique_name(&self.name, &mut HashSet::new(), &mut Vec::new()));
+        let mut b = SkeletonBuilder::new(unique_name(
+            &self.name,
+            &mut HashSet::new(),
+            &mut Vec::new(),
+        ));
         let mut drafts: Vec<DraftId> = Vec::with_capacity(k_len);
         let mut names: Vec<(Option<String>, String)> = Vec::with_capacity(k_len);
         for k in 0..k_len {
             let raw = match self.joints[k] {
-                Some(node) => self.reader.root.nodes[node].name.clone().unwrap_or_else(|| format!("node{node}")),
+                Some(node) => self.reader.root.nodes[node]
+                    .name
+                    .clone()
+                    .unwrap_or_else(|| format!("node{node}")),
                 None => "root".into(),
             };
             let (offset, rest) = rest_locals[k];
             let Some(p) = self.kparent[k] else {
                 let n = unique_name(&raw, &mut used, notes);
-                drafts.push(b.add_root_def(JointDef::new(n.clone(), JointKind::Root, offset).with_rest(rest))?);
+                drafts.push(b.add_root_def(
+                    JointDef::new(n.clone(), JointKind::Root, offset).with_rest(rest),
+                )?);
                 names.push((Some(n.clone()), n));
                 continue;
             };
@@ -761,27 +1002,55 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
                 let slide = unique_name(&format!("{raw}_slide"), &mut used, notes);
                 let turn = unique_name(&raw, &mut used, notes);
                 notes.push(format!("`{turn}` moves and turns: imported as translational `{slide}` carrying free `{turn}`"));
-                let s = b.add_joint(parent, JointDef::new(slide.clone(), JointKind::translational(&[DVec3::X, DVec3::Y, DVec3::Z]), offset))?;
-                let d = b.add_joint(s, JointDef::new(turn.clone(), JointKind::Free, DVec3::ZERO).with_rest(rest))?;
+                let s = b.add_joint(
+                    parent,
+                    JointDef::new(
+                        slide.clone(),
+                        JointKind::translational(&[DVec3::X, DVec3::Y, DVec3::Z]),
+                        offset,
+                    ),
+                )?;
+                let d = b.add_joint(
+                    s,
+                    JointDef::new(turn.clone(), JointKind::Free, DVec3::ZERO).with_rest(rest),
+                )?;
                 names.push((Some(slide), turn));
                 d
             } else if moves_t[k] {
                 let n = unique_name(&raw, &mut used, notes);
-                notes.push(format!("`{n}` moves without turning: imported as a translational joint"));
-                let d = b.add_joint(parent, JointDef::new(n.clone(), JointKind::translational(&[DVec3::X, DVec3::Y, DVec3::Z]), offset).with_rest(rest))?;
+                notes.push(format!(
+                    "`{n}` moves without turning: imported as a translational joint"
+                ));
+                let d = b.add_joint(
+                    parent,
+                    JointDef::new(
+                        n.clone(),
+                        JointKind::translational(&[DVec3::X, DVec3::Y, DVec3::Z]),
+                        offset,
+                    )
+                    .with_rest(rest),
+                )?;
                 names.push((Some(n.clone()), n));
                 d
             } else {
                 let n = unique_name(&raw, &mut used, notes);
-                let d = b.add_joint(parent, JointDef::new(n.clone(), JointKind::Free, offset).with_rest(rest))?;
+                let d = b.add_joint(
+                    parent,
+                    JointDef::new(n.clone(), JointKind::Free, offset).with_rest(rest),
+                )?;
                 names.push((None, n));
                 d
             };
             drafts.push(d);
         }
-        let rest_world_frames: Vec<(DVec3, DQuat)> = (0..k_len).map(|k| self.joint_frame(k, &rest_worlds)).collect();
+        let rest_world_frames: Vec<(DVec3, DQuat)> = (0..k_len)
+            .map(|k| self.joint_frame(k, &rest_worlds))
+            .collect();
         for &(node, j) in &self.effectors {
-            let raw = self.reader.root.nodes[node].name.clone().unwrap_or_else(|| format!("node{node}"));
+            let raw = self.reader.root.nodes[node]
+                .name
+                .clone()
+                .unwrap_or_else(|| format!("node{node}"));
             let n = unique_name(&raw, &mut used, notes);
             let (jp, jr) = rest_world_frames[j];
             let (ep, _) = frame_of(&rest_worlds[node]);
@@ -811,7 +1080,11 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
                             pose.set_coords(&skeleton, sid, &(o - o0).to_array())?;
                             pose.set_rotation(&skeleton, turn_id, r0.inverse() * r)?;
                         }
-                        Some(_) => pose.set_coords(&skeleton, turn_id, &(r0.inverse() * (o - o0)).to_array())?,
+                        Some(_) => pose.set_coords(
+                            &skeleton,
+                            turn_id,
+                            &(r0.inverse() * (o - o0)).to_array(),
+                        )?,
                         None => pose.set_rotation(&skeleton, turn_id, r0.inverse() * r)?,
                     }
                 }
@@ -824,7 +1097,11 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
                 fps,
                 times,
                 frames: poses,
-                interpolation: if step { Interpolation::Step } else { Interpolation::Linear },
+                interpolation: if step {
+                    Interpolation::Step
+                } else {
+                    Interpolation::Linear
+                },
             });
         }
         Ok(Some((skeleton, animations)))
@@ -834,14 +1111,22 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
 /// The frame rate suggested by key spacing: `1 / median(dt)`, rounded to a whole rate when
 /// within 0.1 % of one; 30 for a single key.
 fn guess_fps(times: &[f64]) -> f64 {
-    let mut dts: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).filter(|d| *d > 0.0).collect();
+    let mut dts: Vec<f64> = times
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .filter(|d| *d > 0.0)
+        .collect();
     if dts.is_empty() {
         return 30.0;
     }
     dts.sort_by(f64::total_cmp);
     let fps = 1.0 / dts[dts.len() / 2];
     let whole = fps.round();
-    if whole >= 1.0 && (fps - whole).abs() < 1e-3 * whole { whole } else { fps }
+    if whole >= 1.0 && (fps - whole).abs() < 1e-3 * whole {
+        whole
+    } else {
+        fps
+    }
 }
 
 #[cfg(test)]

@@ -79,7 +79,11 @@ impl Imported {
         Model {
             skeletons: self.skeletons.clone(),
             poses: Vec::new(),
-            animations: self.animations.iter().map(ImportedAnimation::to_baked).collect(),
+            animations: self
+                .animations
+                .iter()
+                .map(ImportedAnimation::to_baked)
+                .collect(),
         }
     }
 }
@@ -90,7 +94,12 @@ impl Imported {
 /// last frames are always kept. Greedy: each kept frame reaches as far as the tolerance
 /// allows.
 #[must_use]
-pub fn reduce_keys(skeleton: &Skeleton, times: &[f64], frames: &[Pose], tolerance: f64) -> Vec<usize> {
+pub fn reduce_keys(
+    skeleton: &Skeleton,
+    times: &[f64],
+    frames: &[Pose],
+    tolerance: f64,
+) -> Vec<usize> {
     let n = times.len().min(frames.len());
     if n <= 2 {
         return (0..n).collect();
@@ -105,7 +114,10 @@ pub fn reduce_keys(skeleton: &Skeleton, times: &[f64], frames: &[Pose], toleranc
             .map(|w| w.translation)
             .collect::<Vec<_>>()
     };
-    let reference: Vec<_> = frames[..n].iter().map(|p| positions(p, &mut world)).collect();
+    let reference: Vec<_> = frames[..n]
+        .iter()
+        .map(|p| positions(p, &mut world))
+        .collect();
     let fits = |i: usize, j: usize, world: &mut WorldTransforms| {
         (i + 1..j).all(|k| {
             let u = (times[k] - times[i]) / (times[j] - times[i]);
@@ -139,7 +151,11 @@ mod tests {
     fn linear_motion_reduces_to_its_ends() {
         let mut b = SkeletonBuilder::new("s");
         let r = b.add_root("root", DVec3::ZERO).unwrap();
-        b.add_joint(r, JointDef::new("j", JointKind::Hinge { axis: DVec3::Z }, DVec3::X)).unwrap();
+        b.add_joint(
+            r,
+            JointDef::new("j", JointKind::Hinge { axis: DVec3::Z }, DVec3::X),
+        )
+        .unwrap();
         let s = b.build().unwrap();
         let root = s.find("root").unwrap();
         let times: Vec<f64> = (0..10).map(|k| k as f64 / 10.0).collect();

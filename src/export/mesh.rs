@@ -132,19 +132,33 @@ pub fn body_mesh(skeleton: &Skeleton, rest: &WorldTransforms) -> BodyMesh {
         for &c in skeleton.children(id) {
             let end = rest.joint(c).translation;
             let side = side_of([skeleton.joint(c).name(), name], (start + end) / 2.0);
-            bones.push(Bone { joint: id, child: Some(c), start, end, side });
+            bones.push(Bone {
+                joint: id,
+                child: Some(c),
+                start,
+                end,
+                side,
+            });
         }
         for (k, e) in skeleton.effectors().iter().enumerate() {
             if e.joint() == id {
                 let end = rest.effectors().get(k).map_or(start, |w| w.translation);
                 let side = side_of([e.name(), name], (start + end) / 2.0);
-                bones.push(Bone { joint: id, child: None, start, end, side });
+                bones.push(Bone {
+                    joint: id,
+                    child: None,
+                    start,
+                    end,
+                    side,
+                });
             }
         }
     }
     let mut mesh = BodyMesh::default();
     for id in skeleton.joint_ids() {
-        let starts = bones.iter().any(|b| b.joint == id && (b.end - b.start).length() > 1e-4);
+        let starts = bones
+            .iter()
+            .any(|b| b.joint == id && (b.end - b.start).length() > 1e-4);
         let ends = bones
             .iter()
             .any(|b| b.child == Some(id) && (b.end - b.start).length() > 1e-4);
@@ -152,7 +166,9 @@ pub fn body_mesh(skeleton: &Skeleton, rest: &WorldTransforms) -> BodyMesh {
             let c = rest.joint(id).translation;
             let side = side_of([skeleton.joint(id).name(), ""], c);
             let j = id.index() as u16;
-            capsule(&mut mesh, side, c, c, 0.04, 0.04, |_| normalized(&[(j, 1.0)]));
+            capsule(&mut mesh, side, c, c, 0.04, 0.04, |_| {
+                normalized(&[(j, 1.0)])
+            });
         }
     }
     for bone in &bones {
@@ -163,7 +179,10 @@ pub fn body_mesh(skeleton: &Skeleton, rest: &WorldTransforms) -> BodyMesh {
         let r_a = (0.14 * len).clamp(0.006, 0.06);
         let r_b = 0.7 * r_a;
         let a = bone.joint.index() as u16;
-        let parent = skeleton.joint(bone.joint).parent().map(|p| p.index() as u16);
+        let parent = skeleton
+            .joint(bone.joint)
+            .parent()
+            .map(|p| p.index() as u16);
         let child = bone.child.map(|c| c.index() as u16);
         let axis = (bone.end - bone.start) / len;
         let start = bone.start;
@@ -191,7 +210,11 @@ fn capsule(
     let axis = if len > 1e-9 { d / len } else { DVec3::Y };
     let u = axis.any_orthonormal_vector();
     let v = axis.cross(u);
-    let alpha = if len > 1e-9 { ((ra - rb) / len).clamp(-0.9, 0.9).asin() } else { 0.0 };
+    let alpha = if len > 1e-9 {
+        ((ra - rb) / len).clamp(-0.9, 0.9).asin()
+    } else {
+        0.0
+    };
     let half_pi = std::f64::consts::FRAC_PI_2;
     // Rings from the bottom pole to the top pole: (centre, radius, elevation).
     let mut rings: Vec<(DVec3, f64, f64)> = Vec::new();
@@ -253,9 +276,17 @@ mod tests {
         let mut b = SkeletonBuilder::new("s");
         let r = b.add_root("root", DVec3::ZERO).unwrap();
         let k = b
-            .add_joint(r, JointDef::new("knee", JointKind::Hinge { axis: DVec3::X }, DVec3::new(0.1, -0.4, 0.0)))
+            .add_joint(
+                r,
+                JointDef::new(
+                    "knee",
+                    JointKind::Hinge { axis: DVec3::X },
+                    DVec3::new(0.1, -0.4, 0.0),
+                ),
+            )
             .unwrap();
-        b.add_effector(k, "toe", DVec3::new(0.0, -0.4, 0.1)).unwrap();
+        b.add_effector(k, "toe", DVec3::new(0.0, -0.4, 0.1))
+            .unwrap();
         let s = b.build().unwrap();
         let rest = WorldTransforms::compute(&s, &Pose::rest(&s));
         let m = body_mesh(&s, &rest);
@@ -265,7 +296,8 @@ mod tests {
                 let [p0, p1, p2] = [0, 1, 2].map(|i| m.positions[t[i] as usize]);
                 let face = (p1 - p0).cross(p2 - p0);
                 assert!(face.length() > 0.0, "degenerate triangle");
-                let n = m.normals[t[0] as usize] + m.normals[t[1] as usize] + m.normals[t[2] as usize];
+                let n =
+                    m.normals[t[0] as usize] + m.normals[t[1] as usize] + m.normals[t[2] as usize];
                 assert!(face.dot(n) > 0.0, "inward face");
             }
         }

@@ -115,7 +115,11 @@ fn uri_encode(name: &str) -> String {
 ///
 /// # Errors
 /// As [`build_gltf`].
-pub fn gltf_bytes(model: &Model, options: &ExportOptions, bin_name: &str) -> Result<(Vec<u8>, Vec<u8>), ExportError> {
+pub fn gltf_bytes(
+    model: &Model,
+    options: &ExportOptions,
+    bin_name: &str,
+) -> Result<(Vec<u8>, Vec<u8>), ExportError> {
     let mut doc = build_gltf(model, options)?;
     if let Some(buffer) = doc.root.buffers.first_mut() {
         buffer.uri = Some(uri_encode(bin_name));
@@ -199,7 +203,11 @@ mod tests {
     #[test]
     fn unknown_extension_is_an_error_and_writes_nothing() {
         let model = Model::default();
-        let err = write_model(&model, Path::new("/nonexistent/x.obj"), &ExportOptions::default());
+        let err = write_model(
+            &model,
+            Path::new("/nonexistent/x.obj"),
+            &ExportOptions::default(),
+        );
         assert!(matches!(err, Err(ExportError::UnknownFormat { .. })));
     }
 
