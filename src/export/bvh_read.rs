@@ -25,12 +25,12 @@ use std::path::Path;
 use glam::{DQuat, DVec3};
 
 use super::channels::Interpolation;
-use super::imported::{Imported, ImportedAnimation};
+use super::imported::{Imported, ImportedAnimation, unique_name};
 use super::{ImportError, bvh_write::y_up_to_z_up};
 use crate::math::EulerOrder;
 use crate::model::SkeletonIndex;
 use crate::pose::Pose;
-use crate::skeleton::{DraftId, JointDef, JointKind, Skeleton, SkeletonBuilder, validate_name};
+use crate::skeleton::{DraftId, JointDef, JointKind, Skeleton, SkeletonBuilder};
 
 /// BVH input options.
 #[derive(Debug, Clone, PartialEq)]
@@ -360,45 +360,6 @@ fn parse_hierarchy(c: &mut Cursor<'_>) -> Result<Vec<RawJoint>, ImportError> {
     }
 }
 
-/// Makes `raw` a valid, unused Kinema name.
-fn sanitize(raw: &str, used: &mut HashSet<String>, notes: &mut Vec<String>) -> String {
-    let mut name: String = raw
-        .chars()
-        .map(|ch| {
-            if ch.is_whitespace() || ch.is_control() || matches!(ch, '[' | ']' | '.' | ':' | '/') {
-                '_'
-            } else {
-                ch
-            }
-        })
-        .collect();
-    if name.is_empty() {
-        name = "joint".into();
-    }
-    let cut = |s: &str, max: usize| {
-        let mut end = s.len().min(max);
-        while !s.is_char_boundary(end) {
-            end -= 1;
-        }
-        s[..end].to_string()
-    };
-    name = cut(&name, 63);
-    let mut candidate = name.clone();
-    let mut k = 2;
-    while used.contains(&candidate) || validate_name(&candidate).is_err() {
-        let suffix = format!("_{k}");
-        candidate = format!("{}{suffix}", cut(&name, 63 - suffix.len()));
-        k += 1;
-    }
-    if candidate != raw {
-        notes.push(format!(
-            "`{raw}` is named `{candidate}` (Kinema's name rules)"
-        ));
-    }
-    used.insert(candidate.clone());
-    candidate
-}
-
 /// How one raw joint maps to the built skeleton.
 #[derive(Debug, Clone)]
 struct Slot {
@@ -512,9 +473,9 @@ fn read_named(text: &str, options: &BvhReadOptions, name: &str) -> Result<Import
                 format!("{name}_{}", builders.len() + 1)
             };
             let mut sink = Vec::new();
-            let skel_name = sanitize(&skel_name, &mut HashSet::new(), &mut sink);
+            let skel_name = unique_name(&skel_name, &mut HashSet::new(), &mut sink);
             let mut b = SkeletonBuilder::new(skel_name);
-            let jn = sanitize(&j.name, used, &mut notes);
+            let jn = unique_name(&j.name, used, &mut notes);
             let def = JointDef::new(jn.clone(), JointKind::Root, to_y_up * (j.offset * s))
                 .with_rest(to_y_up);
             drafts.push(b.add_root_def(def).map_err(err)?);
@@ -544,7 +505,7 @@ fn read_named(text: &str, options: &BvhReadOptions, name: &str) -> Result<Import
             } else {
                 format!("{}_slide", j.name)
             };
-            let n = sanitize(&slide_name, used, &mut notes);
+            let n = unique_name(&slide_name, used, &mut notes);
             let axes: Vec<DVec3> = positions.iter().map(|a| axis_vec(*a)).collect();
             parent = b
                 .add_joint(
@@ -559,7 +520,7 @@ fn read_named(text: &str, options: &BvhReadOptions, name: &str) -> Result<Import
             slot.slide = Some(n);
         }
         if !rotations.is_empty() || positions.is_empty() {
-            let n = sanitize(&j.name, used, &mut notes);
+            let n = unique_name(&j.name, used, &mut notes);
             let (kind, turn) = match rotations.as_slice() {
                 [a, b2, c3] => {
                     match EulerOrder::from_bvh_channels([a, b2, c3].map(|x| ['X', 'Y', 'Z'][*x])) {
@@ -631,7 +592,7 @@ fn read_named(text: &str, options: &BvhReadOptions, name: &str) -> Result<Import
             } else {
                 format!("{base}_end{}", k + 1)
             };
-            let n = sanitize(&n, &mut used_by[slots[i].skeleton], &mut Vec::new());
+            let n = unique_name(&n, &mut used_by[slots[i].skeleton], &mut Vec::new());
             b.add_effector(drafts[i], n, *site * s)
                 .map_err(|e| ImportError::bvh(j.line, 1, e.to_string()))?;
         }

@@ -2,10 +2,12 @@
 //! so the `.kin` writer (in the CLI) and any other consumer can turn them into a script or a
 //! [`Model`].
 
+use std::collections::HashSet;
+
 use crate::fk::{WorldTransforms, forward};
 use crate::model::{BakedAnimation, Model, SkeletonIndex};
 use crate::pose::Pose;
-use crate::skeleton::Skeleton;
+use crate::skeleton::{Skeleton, validate_name};
 
 use super::channels::Interpolation;
 use super::sampling::{interpolate_pose, resample};
@@ -138,6 +140,49 @@ pub fn reduce_keys(
         i = j;
     }
     keep
+}
+
+/// Makes `raw` a valid Kinema name not in `used` (white space, control characters and
+/// `[ ] . : /` become `_`, at most 63 bytes, `_2`, `_3`, ... against clashes), records it in
+/// `used`, and notes the change when the name had to change.
+pub(super) fn unique_name(
+    raw: &str,
+    used: &mut HashSet<String>,
+    notes: &mut Vec<String>,
+) -> String {
+    let mut base: String = raw
+        .chars()
+        .map(|c| {
+            if c.is_whitespace() || c.is_control() || matches!(c, '[' | ']' | '.' | ':' | '/') {
+                '_'
+            } else {
+                c
+            }
+        })
+        .collect();
+    if base.is_empty() {
+        base = "joint".into();
+    }
+    let cut = |s: &str, max: usize| {
+        let mut end = s.len().min(max);
+        while !s.is_char_boundary(end) {
+            end -= 1;
+        }
+        s[..end].to_string()
+    };
+    base = cut(&base, 63);
+    let mut name = base.clone();
+    let mut k = 2;
+    while used.contains(&name) || validate_name(&name).is_err() {
+        let suffix = format!("_{k}");
+        name = format!("{}{suffix}", cut(&base, 63 - suffix.len()));
+        k += 1;
+    }
+    if name != raw {
+        notes.push(format!("`{raw}` is named `{name}` (Kinema's name rules)"));
+    }
+    used.insert(name.clone());
+    name
 }
 
 #[cfg(test)]

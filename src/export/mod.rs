@@ -16,7 +16,8 @@
 //! | `sampling.rs` | local TRS of a joint, pose interpolation, resampling (`--bake`) |
 //! | `glb.rs` | the GLB container |
 //! | `bvh_write.rs` / `bvh_read.rs` | BVH writer and reader |
-//! | `gltf_read.rs` | glTF reader (Blender, three.js and our own files) |
+//! | `gltf_read.rs` | glTF reader: container, buffers, accessors, node tree, channels |
+//! | `gltf_skin.rs` | glTF skins into skeletons, sampled channels into keyed poses |
 //! | `imported.rs` | the importers' result and its conversion to a `Model` |
 //! | `atomic.rs` | atomic file writes |
 //! | `error.rs` | [`ExportError`], [`ImportError`] |
@@ -30,6 +31,7 @@ mod glb;
 mod gltf_buffer;
 mod gltf_doc;
 mod gltf_read;
+mod gltf_skin;
 mod imported;
 mod mesh;
 mod sampling;
