@@ -31,24 +31,26 @@ fn wide(n: usize) -> String {
     s
 }
 
+/// Runs `f` and checks it took less than `limit` in an optimised build. Unoptimised
+/// builds run the generated parser at opt-level 0 (about 30x slower), so there the bound
+/// is 60x looser: still enough to catch quadratic behaviour.
 fn timed<T>(what: &str, limit: Duration, f: impl FnOnce() -> T) -> T {
     let t = Instant::now();
     let out = f();
     let took = t.elapsed();
-    // Debug builds are slower; the bound is loose enough for them, tight enough to catch
-    // quadratic behaviour.
-    assert!(took < limit, "{what} took {took:?}");
+    let limit = if cfg!(debug_assertions) { limit * 60 } else { limit };
+    assert!(took < limit, "{what} took {took:?} (limit {limit:?})");
     out
 }
 
 #[test]
 fn chain_of_1000_levels() -> Result<(), Box<dyn std::error::Error>> {
     let src = chain(1000);
-    let (program, _) = timed("check", Duration::from_secs(3), || check_source("chain.kin", &src)).map_err(|e| e.render(100))?;
+    let (program, _) = timed("check", Duration::from_secs(1), || check_source("chain.kin", &src)).map_err(|e| e.render(100))?;
     assert_eq!(program.skeletons[0].joints.len(), 1002);
-    let (model, _) = timed("eval", Duration::from_secs(3), || eval_source("chain.kin", &src)).map_err(|e| e.render(100))?;
+    let (model, _) = timed("eval", Duration::from_secs(1), || eval_source("chain.kin", &src)).map_err(|e| e.render(100))?;
     assert_eq!(model.skeletons[0].len(), 1001);
-    let out = timed("fmt", Duration::from_secs(3), || format_source(&src))?;
+    let out = timed("fmt", Duration::from_secs(1), || format_source(&src))?;
     assert!(out.contains("joint j999: hinge(z)"));
     Ok(())
 }
@@ -56,9 +58,9 @@ fn chain_of_1000_levels() -> Result<(), Box<dyn std::error::Error>> {
 #[test]
 fn skeleton_of_10000_joints() -> Result<(), Box<dyn std::error::Error>> {
     let src = wide(10_000);
-    let (model, _) = timed("check+eval", Duration::from_secs(5), || eval_source("wide.kin", &src)).map_err(|e| e.render(100))?;
+    let (model, _) = timed("check+eval", Duration::from_secs(1), || eval_source("wide.kin", &src)).map_err(|e| e.render(100))?;
     assert_eq!(model.skeletons[0].len(), 10_001);
-    timed("fmt", Duration::from_secs(5), || format_source(&src))?;
+    timed("fmt", Duration::from_secs(1), || format_source(&src))?;
     Ok(())
 }
 

@@ -129,3 +129,4 @@ pub(crate) fn next<'i>(it: &mut impl Iterator<Item = P<'i>>, rule: &str) -> P<'i
         None => unreachable!("grammar rule `{rule}` has fewer children than the parser expects"),
     }
 }
+
