@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use super::script::{LoadFailure, load_model, print_diagnostics};
+use super::script::{load_model, print_diagnostics};
 use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
 use crate::lang;
 use crate::model::Model;
@@ -257,12 +257,20 @@ pub fn run(args: &RunArgs) -> ExitCode {
 }
 
 fn write_output(model: &Model, out: &Path, args: &RunArgs) -> ExitCode {
-    let _ = (model, args);
-    let ext = out.extension().and_then(|e| e.to_str()).unwrap_or("");
-    eprintln!(
-        "error: cannot write `{}`: unknown output format `.{ext}`\n  help: use .glb, .gltf or .bvh",
-        out.display()
-    );
-    let _ = LoadFailure::Usage;
-    ExitCode::from(EXIT_USAGE)
+    let options = crate::export::ExportOptions {
+        animation: args.anim.clone(),
+        pose: args.pose.clone(),
+        bake_fps: args.bake,
+        ..crate::export::ExportOptions::default()
+    };
+    match crate::export::write_model(model, out, &options) {
+        Ok(()) => {
+            println!("wrote {}", out.display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: cannot write `{}`: {e}", out.display());
+            ExitCode::from(EXIT_USAGE)
+        }
+    }
 }
