@@ -9,11 +9,16 @@
 //! - [`rigs`]: ready-made skeletons (a 60-joint humanoid, a 7-DOF arm, hinge chains).
 //! - [`model`]: the evaluated [`model::Model`] (skeletons, poses, animations) that scripts
 //!   and generators produce and exporters consume.
+//! - [`render`]: SVG drawings of a skeleton in a pose (front, side, top views).
+//! - [`repl`]: the interactive session: a terminal-free core ([`repl::ReplState`]) and a
+//!   thin rustyline layer ([`repl::run_interactive`]).
 //! - `cli`: the `kinema` command line (the binary is a thin wrapper over it).
 pub mod cli;
 pub mod fk;
 pub mod math;
 pub mod model;
 pub mod pose;
+pub mod render;
+pub mod repl;
 pub mod rigs;
 pub mod skeleton;

@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 pub mod json;
+pub mod render_cmd;
 
 /// Kinema: skeletons, poses, inverse kinematics and keyframe animation from text scripts.
 #[derive(Debug, Parser)]
@@ -20,6 +21,28 @@ pub struct Cli {
 enum Command {
     /// Prints the world positions of a built-in demo skeleton's joints (a smoke test).
     Demo,
+    /// Opens the interactive REPL, loading FILE first when given.
+    Repl {
+        /// A `.kin` script to load.
+        file: Option<std::path::PathBuf>,
+    },
+    /// Draws a skeleton as SVG: front, side and top views.
+    Render {
+        /// The `.kin` script.
+        file: std::path::PathBuf,
+        /// Output file (default: standard output).
+        #[arg(short, long)]
+        output: Option<std::path::PathBuf>,
+        /// A named pose (default: the first skeleton at rest).
+        #[arg(long, conflicts_with = "anim")]
+        pose: Option<String>,
+        /// An animation, drawn at `--time`.
+        #[arg(long, requires = "time")]
+        anim: Option<String>,
+        /// Time in seconds for `--anim`.
+        #[arg(long, requires = "anim")]
+        time: Option<f64>,
+    },
 }
 
 /// Exit code for errors in a script or an input file.
@@ -40,6 +63,15 @@ pub fn main() -> ExitCode {
     };
     match cli.command {
         Command::Demo => demo(),
+        Command::Repl { file } => crate::repl::run_interactive(file.as_deref()),
+        Command::Render { file, output, pose, anim, time } => {
+            let choice = match (pose, anim, time) {
+                (Some(p), _, _) => render_cmd::RenderChoice::Pose(p),
+                (None, Some(a), Some(t)) => render_cmd::RenderChoice::Anim(a, t),
+                _ => render_cmd::RenderChoice::Rest,
+            };
+            render_cmd::run_render(&file, output.as_ref(), &choice)
+        }
     }
 }
 

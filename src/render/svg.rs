@@ -1,0 +1,309 @@
+//! The SVG writer: three views side by side, bones as lines, joints as dots, effectors as
+//! diamonds, IK targets as crossed rings, names in `<title>` elements (shown on hover).
+
+use std::fmt::Write;
+
+use glam::{DVec2, DVec3};
+
+use super::bounds::{Bounds2, common_scale};
+use super::options::RenderOptions;
+use super::view::View;
+use super::xml::escape;
+use crate::fk::WorldTransforms;
+use crate::pose::Pose;
+use crate::skeleton::{PointId, Skeleton};
+
+/// Height of the caption strip above each view (SVG pixels).
+const CAPTION: f64 = 18.0;
+
+const STYLE: &str = "\
+.frame{fill:#fbfbfd;stroke:#c8c8d0;stroke-width:1}\
+.caption{font:12px sans-serif;fill:#444}\
+.bone{stroke:#3a4a6b;stroke-width:2.5;stroke-linecap:round}\
+.link{stroke:#8a6bbd;stroke-width:1.5;stroke-dasharray:3 2}\
+.joint{fill:#2f6fde;stroke:#fff;stroke-width:1}\
+.root{fill:#d9480f}\
+.effector{fill:#f59f00;stroke:#5c3d00;stroke-width:1}\
+.target{fill:none;stroke:#c92a2a;stroke-width:1.5}\
+.miss{stroke:#c92a2a;stroke-width:1;stroke-dasharray:2 2}\
+.name{font:10px sans-serif;fill:#222}";
+
+/// Maps one view's screen coordinates (metres) to SVG pixels inside its panel.
+struct Panel {
+    view: View,
+    bounds: Bounds2,
+    origin_px: DVec2,
+    scale: f64,
+}
+
+impl Panel {
+    fn px(&self, p_world: DVec3) -> DVec2 {
+        let s = self.view.project(p_world);
+        DVec2::new(
+            self.origin_px.x + (s.x - self.bounds.min.x) * self.scale,
+            self.origin_px.y + (self.bounds.max.y - s.y) * self.scale,
+        )
+    }
+}
+
+/// Pixels, two decimals.
+fn n(v: f64) -> String {
+    format!("{v:.2}")
+}
+
+/// Metres, compact, for hover text.
+fn m(v: DVec3) -> String {
+    format!("({:.3}, {:.3}, {:.3})", v.x, v.y, v.z)
+}
+
+/// Draws `skeleton` in `pose` as a standalone SVG document (see the module docs of
+/// [`render`](super) for the views). Every joint appears in every view as a `<circle>` with
+/// class `joint` and attribute `data-joint` holding its name; effectors are `<polygon
+/// class="effector">` with `data-effector`; targets are `<g class="target">`. Points that are
+/// not finite are left out, so the output is always well-formed XML.
+#[must_use]
+pub fn svg(skeleton: &Skeleton, pose: &Pose, options: &RenderOptions) -> String {
+    let world = WorldTransforms::compute(skeleton, pose);
+    let joints: Vec<DVec3> = world.joints().iter().map(|w| w.translation).collect();
+    let effectors: Vec<DVec3> = world.effectors().iter().map(|w| w.translation).collect();
+    let targets: Vec<DVec3> = options.targets.iter().map(|t| t.position_world).collect();
+    let all = || joints.iter().chain(&effectors).chain(&targets).copied();
+
+    let size = if options.view_size.is_finite() {
+        options.view_size.max(16.0)
+    } else {
+        16.0
+    };
+    let margin = if options.margin.is_finite() {
+        options.margin.clamp(0.0, 1e4)
+    } else {
+        0.0
+    };
+    let fallback = Bounds2 {
+        min: DVec2::splat(-0.5),
+        max: DVec2::splat(0.5),
+    };
+    let bounds: Vec<Bounds2> = View::ALL
+        .iter()
+        .map(|v| Bounds2::around(all().map(|p| v.project(p))).unwrap_or(fallback))
+        .collect();
+    let scale = common_scale(&bounds, size);
+    let panel_w = size + 2.0 * margin;
+    let panel_h = size + 2.0 * margin + CAPTION;
+    let panels: Vec<Panel> = View::ALL
+        .iter()
+        .zip(&bounds)
+        .enumerate()
+        .map(|(i, (&view, &b))| {
+            let e = b.extent() * scale;
+            Panel {
+                view,
+                bounds: b,
+                origin_px: DVec2::new(
+                    i as f64 * panel_w + margin + 0.5 * (size - e.x),
+                    CAPTION + margin + 0.5 * (size - e.y),
+                ),
+                scale,
+            }
+        })
+        .collect();
+
+    let title = options.title.as_deref().unwrap_or(skeleton.name());
+    let width = panel_w * panels.len() as f64;
+    let mut out = String::with_capacity(512 + 400 * (joints.len() + effectors.len()) * 3);
+    let _ = write!(
+        out,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" \
+         viewBox=\"0 0 {w} {h}\" data-skeleton=\"{name}\">\n<title>{title}</title>\n\
+         <style>{STYLE}</style>\n",
+        w = n(width),
+        h = n(panel_h),
+        name = escape(skeleton.name()),
+        title = escape(title),
+    );
+    for (i, panel) in panels.iter().enumerate() {
+        write_panel(&mut out, skeleton, panel, i as f64 * panel_w, (panel_w, panel_h), &joints, &effectors, options);
+    }
+    out.push_str("</svg>\n");
+    out
+}
+
+#[allow(clippy::too_many_arguments)]
+fn write_panel(
+    out: &mut String,
+    skeleton: &Skeleton,
+    panel: &Panel,
+    x0: f64,
+    (panel_w, panel_h): (f64, f64),
+    joints: &[DVec3],
+    effectors: &[DVec3],
+    options: &RenderOptions,
+) {
+    let name = panel.view.name();
+    let _ = writeln!(
+        out,
+        "<g class=\"view\" id=\"view-{name}\" data-view=\"{name}\">\n\
+         <rect class=\"frame\" x=\"{x}\" y=\"0\" width=\"{w}\" height=\"{h}\"/>\n\
+         <text class=\"caption\" x=\"{tx}\" y=\"13\">{caption}</text>",
+        x = n(x0 + 0.5),
+        w = n(panel_w - 1.0),
+        h = n(panel_h - 1.0),
+        tx = n(x0 + 6.0),
+        caption = panel.view.caption(),
+    );
+    // Bones: parent origin -> child origin.
+    for (i, joint) in skeleton.joints().iter().enumerate() {
+        let (Some(parent), Some(&to)) = (joint.parent(), joints.get(i)) else {
+            continue;
+        };
+        let Some(&from) = joints.get(parent.index()) else {
+            continue;
+        };
+        if from.is_finite() && to.is_finite() {
+            let (a, b) = (panel.px(from), panel.px(to));
+            let _ = writeln!(
+                out,
+                "<line class=\"bone\" x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\"><title>{} \u{2192} {}</title></line>",
+                n(a.x),
+                n(a.y),
+                n(b.x),
+                n(b.y),
+                escape(skeleton.joint(parent).name()),
+                escape(joint.name()),
+            );
+        }
+    }
+    // Effector links: joint origin -> effector point.
+    for (e, &p) in skeleton.effectors().iter().zip(effectors) {
+        let Some(&from) = joints.get(e.joint().index()) else {
+            continue;
+        };
+        if from.is_finite() && p.is_finite() {
+            let (a, b) = (panel.px(from), panel.px(p));
+            let _ = writeln!(
+                out,
+                "<line class=\"link\" x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\"/>",
+                n(a.x),
+                n(a.y),
+                n(b.x),
+                n(b.y)
+            );
+        }
+    }
+    for (i, joint) in skeleton.joints().iter().enumerate() {
+        let Some(&p) = joints.get(i).filter(|p| p.is_finite()) else {
+            continue;
+        };
+        let c = panel.px(p);
+        let class = if joint.parent().is_none() {
+            "joint root"
+        } else {
+            "joint"
+        };
+        let joint_name = escape(joint.name());
+        let _ = writeln!(
+            out,
+            "<circle class=\"{class}\" cx=\"{}\" cy=\"{}\" r=\"{}\" data-joint=\"{joint_name}\">\
+             <title>{joint_name}: {} ({} DOF) at {} m</title></circle>",
+            n(c.x),
+            n(c.y),
+            if joint.parent().is_none() { 5 } else { 4 },
+            joint.kind().type_name(),
+            joint.dof(),
+            m(p),
+        );
+        if options.labels {
+            name_text(out, c, &joint_name);
+        }
+    }
+    for (e, &p) in skeleton.effectors().iter().zip(effectors) {
+        if !p.is_finite() {
+            continue;
+        }
+        let c = panel.px(p);
+        let r = 5.0;
+        let effector_name = escape(e.name());
+        let _ = writeln!(
+            out,
+            "<polygon class=\"effector\" points=\"{},{} {},{} {},{} {},{}\" data-effector=\"{effector_name}\">\
+             <title>{effector_name}: effector on {} at {} m</title></polygon>",
+            n(c.x),
+            n(c.y - r),
+            n(c.x + r),
+            n(c.y),
+            n(c.x),
+            n(c.y + r),
+            n(c.x - r),
+            n(c.y),
+            escape(skeleton.joint(e.joint()).name()),
+            m(p),
+        );
+        if options.labels {
+            name_text(out, c, &effector_name);
+        }
+    }
+    for target in &options.targets {
+        let p = target.position_world;
+        if !p.is_finite() {
+            continue;
+        }
+        let c = panel.px(p);
+        if let Some(point) = target.point
+            && let Some(from) = point_position(skeleton, joints, effectors, point)
+        {
+            let a = panel.px(from);
+            let _ = writeln!(
+                out,
+                "<line class=\"miss\" x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\"/>",
+                n(a.x),
+                n(a.y),
+                n(c.x),
+                n(c.y)
+            );
+        }
+        let r = 6.0;
+        let _ = writeln!(
+            out,
+            "<g class=\"target\"><title>{}: target at {} m</title>\
+             <circle cx=\"{}\" cy=\"{}\" r=\"{r}\"/>\
+             <line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\"/>\
+             <line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\"/></g>",
+            escape(&target.label),
+            m(p),
+            n(c.x),
+            n(c.y),
+            n(c.x - r - 3.0),
+            n(c.y),
+            n(c.x + r + 3.0),
+            n(c.y),
+            n(c.x),
+            n(c.y - r - 3.0),
+            n(c.x),
+            n(c.y + r + 3.0),
+        );
+    }
+    out.push_str("</g>\n");
+}
+
+fn point_position(
+    skeleton: &Skeleton,
+    joints: &[DVec3],
+    effectors: &[DVec3],
+    point: PointId,
+) -> Option<DVec3> {
+    let p = match point {
+        PointId::Joint(j) => joints.get(j.index()),
+        PointId::Effector(e) if e.index() < skeleton.effectors().len() => effectors.get(e.index()),
+        PointId::Effector(_) => None,
+    };
+    p.copied().filter(|p| p.is_finite())
+}
+
+fn name_text(out: &mut String, at: DVec2, escaped_name: &str) {
+    let _ = writeln!(
+        out,
+        "<text class=\"name\" x=\"{}\" y=\"{}\">{escaped_name}</text>",
+        n(at.x + 6.0),
+        n(at.y - 4.0)
+    );
+}

@@ -1,0 +1,218 @@
+//! Commands that read or write files: `:load`, `:reload`, `:save`, `:show`, `:export`.
+
+use std::path::{Path, PathBuf};
+
+use super::diag::{ReplError, span};
+use super::session::{Document, Source};
+use super::state::{CmdResult, Fail, ReplState};
+use crate::render::{RenderOptions, svg};
+
+/// The path argument of a command: the rest of the line, trimmed, with optional quotes.
+fn path_arg(args: &str, args_at: usize) -> Option<(PathBuf, usize, usize)> {
+    let lead = args.len() - args.trim_start().len();
+    let t = args.trim();
+    if t.is_empty() {
+        return None;
+    }
+    let unquoted = t
+        .strip_prefix('"')
+        .and_then(|s| s.strip_suffix('"'))
+        .unwrap_or(t);
+    Some((PathBuf::from(unquoted), args_at + lead, args_at + lead + t.len()))
+}
+
+fn need_path(args: &str, args_at: usize, cmd: miette::SourceSpan, name: &str, example: &str) -> Result<(PathBuf, usize, usize), ReplError> {
+    path_arg(args, args_at).ok_or_else(|| ReplError::Usage {
+        message: format!("`{name}` needs a file"),
+        span: cmd,
+        label: "here".into(),
+        help: Some(format!("e.g. `{name} {example}`")),
+    })
+}
+
+fn write_file(path: &Path, text: &str, start: usize, end: usize) -> Result<(), ReplError> {
+    std::fs::write(path, text).map_err(|e| ReplError::Io {
+        action: "cannot write",
+        path: path.display().to_string(),
+        message: e.to_string(),
+        span: span(start, end),
+    })
+}
+
+impl ReplState {
+    /// Loads a script as the session (an undoable change): evaluates it, makes its first
+    /// skeleton current at rest, drops the typed statements and takes.
+    ///
+    /// # Errors
+    /// The file cannot be read, or the script has errors (rendered against the file).
+    pub fn load(&mut self, path: &Path) -> Result<String, String> {
+        match self.load_path(path, 0, 0, &format!(":load {}", path.display())) {
+            Ok(text) => Ok(text),
+            Err(Fail::Rendered(t)) => Err(t),
+            Err(Fail::Repl(e)) => Err(super::diag::render_against(e, "", self.style)),
+        }
+    }
+
+    fn load_path(&mut self, path: &Path, start: usize, end: usize, label: &str) -> CmdResult {
+        let text = std::fs::read_to_string(path).map_err(|e| ReplError::Io {
+            action: "cannot read",
+            path: path.display().to_string(),
+            message: e.to_string(),
+            span: span(start, end),
+        })?;
+        self.change(label, |this| {
+            let source = Source {
+                path: Some(path.to_path_buf()),
+                base: text,
+                typed: Vec::new(),
+            };
+            let (model, warnings) = this.evaluate(&source)?;
+            this.doc = Document {
+                model,
+                source,
+                take: this.doc.take.clone(),
+                ..Document::default()
+            };
+            this.doc.reset_current();
+            let mut out = format!("loaded {}: {}", path.display(), this.summary());
+            for w in warnings {
+                out.push('\n');
+                out.push_str(w.trim_end());
+            }
+            Ok(out)
+        })
+    }
+
+    pub(super) fn load_cmd(&mut self, entry: &str, args: &str, args_at: usize) -> CmdResult {
+        let cmd = span(0, args_at);
+        let (path, start, end) = need_path(args, args_at, cmd, ":load", "scripts/arm.kin")?;
+        self.load_path(&path, start, end, entry)
+    }
+
+    pub(super) fn reload_cmd(&mut self, cmd: miette::SourceSpan) -> CmdResult {
+        let Some(path) = self.doc.source.path.clone() else {
+            return Err(ReplError::Usage {
+                message: "no file to reload".into(),
+                span: cmd,
+                label: "nothing was loaded".into(),
+                help: Some("`:load FILE` first".into()),
+            }
+            .into());
+        };
+        let text = std::fs::read_to_string(&path).map_err(|e| ReplError::Io {
+            action: "cannot read",
+            path: path.display().to_string(),
+            message: e.to_string(),
+            span: cmd,
+        })?;
+        self.change(":reload", |this| {
+            let source = Source {
+                path: Some(path.clone()),
+                base: text,
+                typed: this.doc.source.typed.clone(),
+            };
+            let (model, warnings) = this.evaluate(&source)?;
+            this.doc.model = model;
+            this.doc.source = source;
+            this.doc.reconcile();
+            this.bake_takes();
+            let mut out = format!("reloaded {}: {}", path.display(), this.summary());
+            for w in warnings {
+                out.push('\n');
+                out.push_str(w.trim_end());
+            }
+            Ok(out)
+        })
+    }
+
+    /// One line: how many skeletons, poses and animations, and the current skeleton.
+    pub(super) fn summary(&self) -> String {
+        let m = &self.doc.model;
+        let mut s = format!(
+            "{} skeleton{}, {} pose{}, {} animation{}",
+            m.skeletons.len(),
+            if m.skeletons.len() == 1 { "" } else { "s" },
+            m.poses.len(),
+            if m.poses.len() == 1 { "" } else { "s" },
+            m.animations.len(),
+            if m.animations.len() == 1 { "" } else { "s" },
+        );
+        if let Some((_, sk, _)) = self.doc.current() {
+            s.push_str(&format!("; current skeleton `{}` ({} joints, {} DOF)", sk.name(), sk.len(), sk.q_len()));
+        }
+        s
+    }
+
+    /// The session as a `.kin` script: the source (file and typed statements), then the
+    /// working pose as `pose current` (or `current_2`, ... if taken) and every take as an
+    /// animation with its keys. Formatted by the language's formatter.
+    #[must_use]
+    pub fn save_text(&self) -> String {
+        let mut text = self.doc.source.text();
+        if !text.is_empty() && !text.ends_with("\n\n") {
+            text.push('\n');
+        }
+        if let Some((_, skeleton, current)) = self.doc.current() {
+            let name = self.current_pose_name();
+            text.push_str("// the REPL's working pose\n");
+            text.push_str(&super::save::pose_text(&name, skeleton, &current.pose));
+        }
+        for take in &self.doc.takes {
+            let Some(skeleton) = self.doc.model.find_skeleton(&take.skeleton).and_then(|i| self.doc.model.skeleton(i)) else {
+                continue;
+            };
+            text.push('\n');
+            text.push_str(&super::save::animation_text(&take.name, skeleton, take.fps, &take.keys));
+        }
+        self.format_source(&text).unwrap_or(text)
+    }
+
+    /// The name `:save` gives the working pose: `current`, or `current_N` if the script
+    /// already has a pose of that name.
+    #[must_use]
+    pub fn current_pose_name(&self) -> String {
+        let taken = |n: &str| self.doc.model.find_pose(n).is_some();
+        if !taken("current") {
+            return "current".into();
+        }
+        (2..).map(|i| format!("current_{i}")).find(|n| !taken(n)).unwrap_or_default()
+    }
+
+    pub(super) fn save_cmd(&mut self, args: &str, args_at: usize, cmd: miette::SourceSpan) -> CmdResult {
+        let (path, start, end) = need_path(args, args_at, cmd, ":save", "session.kin")?;
+        let text = self.save_text();
+        write_file(&path, &text, start, end)?;
+        Ok(format!(
+            "wrote {} ({} lines; `:load` it and `:pose {}` to continue)",
+            path.display(),
+            text.lines().count(),
+            self.current_pose_name()
+        ))
+    }
+
+    /// The current pose as SVG, with the last IK targets marked.
+    ///
+    /// # Errors
+    /// When the session has no skeleton.
+    pub fn show_svg(&self) -> Result<String, String> {
+        let (_, skeleton, current) = self.doc.current().ok_or("no skeleton in the session")?;
+        let options = RenderOptions {
+            targets: self.doc.targets.clone(),
+            title: Some(match &current.from {
+                Some(p) => format!("{}: {p}", skeleton.name()),
+                None => format!("{}: working pose", skeleton.name()),
+            }),
+            ..RenderOptions::default()
+        };
+        Ok(svg(skeleton, &current.pose, &options))
+    }
+
+    pub(super) fn show_cmd(&mut self, args: &str, args_at: usize, cmd: miette::SourceSpan) -> CmdResult {
+        let (_, skeleton, _) = self.need_current(cmd)?;
+        let summary = format!("{} joints, {} effectors", skeleton.len(), skeleton.effectors().len());
+        let text = self.show_svg().map_err(|_| ReplError::NoSkeleton { span: cmd })?;
+        let (path, start, end) = path_arg(args, args_at).unwrap_or((self.show_path.clone(), cmd.offset(), cmd.offset() + cmd.len()));
+        write_file(&path, &text, start, end)?;
+        Ok(format!("wrote {}: front, side and top views ({summary}); open it in a browser, hover for names", path.display()))
+    }
+}

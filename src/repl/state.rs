@@ -1,0 +1,314 @@
+//! [`ReplState`]: the REPL as a library type. `eval_line` takes what the user typed and
+//! returns what to print; nothing here touches the terminal.
+
+use std::path::PathBuf;
+
+use super::commands::{self, COMMANDS};
+use super::diag::{RenderStyle, ReplError, did_you_mean, render_against, span};
+use super::history::UndoStack;
+use super::input::is_complete;
+use super::session::Document;
+use crate::model::Model;
+use crate::pose::Pose;
+use crate::skeleton::Skeleton;
+
+/// What one entry produced.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct ReplOutput {
+    /// Text to print (may be empty); diagnostics are already rendered.
+    pub text: String,
+    /// Whether the entry failed (the session goes on either way).
+    pub is_error: bool,
+    /// Whether the input so far is incomplete (an unclosed `{`): nothing was evaluated, and
+    /// the next line continues it.
+    pub needs_more: bool,
+    /// Whether the user asked to leave (`:quit`).
+    pub quit: bool,
+}
+
+impl ReplOutput {
+    fn ok(text: impl Into<String>) -> Self {
+        Self {
+            text: text.into(),
+            ..Self::default()
+        }
+    }
+}
+
+/// Why a command failed: a REPL diagnostic (rendered against the typed line) or text the
+/// language layer already rendered against its own source.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Fail {
+    /// A REPL diagnostic with spans into the typed entry.
+    Repl(ReplError),
+    /// Already rendered diagnostics.
+    Rendered(String),
+}
+
+impl From<ReplError> for Fail {
+    fn from(e: ReplError) -> Self {
+        Self::Repl(e)
+    }
+}
+
+/// The result of a command: text to print, or a failure.
+pub type CmdResult = Result<String, Fail>;
+
+/// The state of one interactive session: the document (model, source, working pose, takes),
+/// undo history, an incomplete multi-line entry, and how to render diagnostics.
+///
+/// ```
+/// use kinema::repl::ReplState;
+/// let mut repl = ReplState::new();
+/// let out = repl.eval_line(":hepl");
+/// assert!(out.is_error && out.text.contains("did you mean `:help`?"));
+/// assert!(repl.eval_line(":help").text.contains(":ik EFFECTOR"));
+/// ```
+#[derive(Debug, Clone)]
+pub struct ReplState {
+    pub(super) doc: Document,
+    pub(super) undo: UndoStack<Document>,
+    pending: String,
+    pub(super) style: RenderStyle,
+    /// Where `:show` writes when no file is given.
+    pub(super) show_path: PathBuf,
+}
+
+impl Default for ReplState {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl ReplState {
+    /// An empty session (no skeleton yet), diagnostics without colour.
+    #[must_use]
+    pub fn new() -> Self {
+        Self {
+            doc: Document {
+                take: "take".into(),
+                ..Document::default()
+            },
+            undo: UndoStack::new(200),
+            pending: String::new(),
+            style: RenderStyle::default(),
+            show_path: PathBuf::from("kinema-show.svg"),
+        }
+    }
+
+    /// A session over an existing model (built in code or by a generator); the model is
+    /// written as source (skeletons and poses) so that typed statements can refer to it and
+    /// `:save` reproduces it. The first skeleton is current, at rest.
+    #[must_use]
+    pub fn with_model(model: Model) -> Self {
+        let mut s = Self::new();
+        s.doc.source.base = super::save::model_text(&model);
+        s.doc.model = model;
+        s.doc.reset_current();
+        s
+    }
+
+    /// Sets how diagnostics are rendered (colour in a terminal, width).
+    pub fn set_style(&mut self, style: RenderStyle) {
+        self.style = style;
+    }
+
+    /// Sets where `:show` without a file writes its SVG.
+    pub fn set_show_path(&mut self, path: impl Into<PathBuf>) {
+        self.show_path = path.into();
+    }
+
+    /// The session's model.
+    #[must_use]
+    pub fn model(&self) -> &Model {
+        &self.doc.model
+    }
+
+    /// The current skeleton and working pose, if any.
+    #[must_use]
+    pub fn current(&self) -> Option<(&Skeleton, &Pose)> {
+        self.doc.current().map(|(_, s, c)| (s, &c.pose))
+    }
+
+    /// The session's source text (the loaded file and the statements typed since).
+    #[must_use]
+    pub fn source_text(&self) -> String {
+        self.doc.source.text()
+    }
+
+    /// Whether a multi-line entry is waiting for more lines.
+    #[must_use]
+    pub fn is_pending(&self) -> bool {
+        !self.pending.is_empty()
+    }
+
+    /// Drops an incomplete multi-line entry (Ctrl-C).
+    pub fn cancel_pending(&mut self) {
+        self.pending.clear();
+    }
+
+    /// The prompt for the next line: the current skeleton's name, or `...` inside an open
+    /// `{`.
+    #[must_use]
+    pub fn prompt(&self) -> String {
+        if self.is_pending() {
+            return "   ... ".into();
+        }
+        match self.doc.current() {
+            Some((_, s, _)) => format!("{}> ", s.name()),
+            None => "kinema> ".into(),
+        }
+    }
+
+    /// Evaluates one line of input. A line that leaves a `{` open is buffered and answered
+    /// with `needs_more`; the entry is evaluated when its braces close. `text` may also be a
+    /// whole multi-line entry (what the terminal's validator hands over). Never panics and
+    /// never ends the session on an error.
+    pub fn eval_line(&mut self, line: &str) -> ReplOutput {
+        if self.pending.is_empty() {
+            self.pending = line.to_string();
+        } else {
+            self.pending.push('\n');
+            self.pending.push_str(line);
+        }
+        if !is_complete(&self.pending) {
+            return ReplOutput {
+                needs_more: true,
+                ..ReplOutput::default()
+            };
+        }
+        let entry = std::mem::take(&mut self.pending);
+        self.eval_entry(&entry)
+    }
+
+    fn eval_entry(&mut self, entry: &str) -> ReplOutput {
+        let trimmed = entry.trim();
+        if trimmed.is_empty() || trimmed.starts_with("//") && !trimmed.contains('\n') {
+            return ReplOutput::default();
+        }
+        if matches!(trimmed, ":quit" | ":exit" | ":q!") {
+            return ReplOutput {
+                quit: true,
+                ..ReplOutput::default()
+            };
+        }
+        let result = if trimmed.starts_with(':') {
+            self.command(entry)
+        } else {
+            self.statement(entry)
+        };
+        match result {
+            Ok(text) => ReplOutput::ok(text),
+            Err(Fail::Repl(e)) => ReplOutput {
+                text: render_against(e, entry, self.style),
+                is_error: true,
+                ..ReplOutput::default()
+            },
+            Err(Fail::Rendered(text)) => ReplOutput {
+                text,
+                is_error: true,
+                ..ReplOutput::default()
+            },
+        }
+    }
+
+    /// Runs `f` on the document; keeps the change (recorded for `:undo` as `label`) when it
+    /// succeeds, and restores the document when it fails.
+    pub(super) fn change(
+        &mut self,
+        label: &str,
+        f: impl FnOnce(&mut Self) -> CmdResult,
+    ) -> CmdResult {
+        let before = self.doc.clone();
+        match f(self) {
+            Ok(text) => {
+                self.undo.record(label.trim(), before);
+                Ok(text)
+            }
+            Err(e) => {
+                self.doc = before;
+                Err(e)
+            }
+        }
+    }
+
+    fn command(&mut self, entry: &str) -> CmdResult {
+        let start = entry.len() - entry.trim_start().len();
+        let body = &entry[start..];
+        let name_len = body.find(char::is_whitespace).unwrap_or(body.len());
+        let name = &body[..name_len];
+        let args_at = start + name_len;
+        let args = &entry[args_at..];
+        let no_args = |this: &Self| -> Result<(), ReplError> {
+            if args.trim().is_empty() {
+                Ok(())
+            } else {
+                let _ = this;
+                Err(ReplError::Usage {
+                    message: format!("`{name}` takes no arguments"),
+                    span: span(args_at + (args.len() - args.trim_start().len()), entry.trim_end().len()),
+                    label: "unexpected".into(),
+                    help: None,
+                })
+            }
+        };
+        match name {
+            ":help" | ":h" | ":?" => Ok(commands::help_text()),
+            ":load" => self.load_cmd(entry, args, args_at),
+            ":reload" => {
+                no_args(self)?;
+                self.reload_cmd(span(start, args_at))
+            }
+            ":joints" => {
+                no_args(self)?;
+                let (_, s, _) = self.need_current(span(start, args_at))?;
+                Ok(super::inspect::joints_text(s))
+            }
+            ":q" => {
+                no_args(self)?;
+                let (_, s, c) = self.need_current(span(start, args_at))?;
+                Ok(super::inspect::q_text(s, &c.pose))
+            }
+            ":fk" => self.fk_cmd(args, args_at, span(start, args_at)),
+            ":set" => self.set_cmd(entry, args, args_at, span(start, args_at)),
+            ":pose" => self.pose_cmd(entry, args, args_at, span(start, args_at)),
+            ":anim" => self.anim_cmd(entry, args, args_at),
+            ":key" => self.key_cmd(entry, args, args_at, span(start, args_at)),
+            ":undo" => {
+                no_args(self)?;
+                Ok(match self.undo.undo(&mut self.doc) {
+                    Some(label) => format!("undid `{label}`"),
+                    None => "nothing to undo".into(),
+                })
+            }
+            ":redo" => {
+                no_args(self)?;
+                Ok(match self.undo.redo(&mut self.doc) {
+                    Some(label) => format!("redid `{label}`"),
+                    None => "nothing to redo".into(),
+                })
+            }
+            ":save" => self.save_cmd(args, args_at, span(start, args_at)),
+            ":show" => self.show_cmd(args, args_at, span(start, args_at)),
+            ":export" => self.export_cmd(args, args_at, span(start, args_at)),
+            ":rhai" => self.rhai_cmd(args, args_at),
+            ":ik" => self.ik_cmd(entry, args, args_at, span(start, args_at)),
+            ":compare" => self.compare_cmd(entry, args, args_at, span(start, args_at)),
+            _ => Err(ReplError::UnknownCommand {
+                name: name.to_string(),
+                span: span(start, args_at),
+                help: did_you_mean(name, COMMANDS.iter().map(|c| c.name))
+                    .or_else(|| Some("`:help` lists the commands".into())),
+            }
+            .into()),
+        }
+    }
+
+    /// The current skeleton and pose, or the `no skeleton` diagnostic at `at`.
+    pub(super) fn need_current(
+        &self,
+        at: miette::SourceSpan,
+    ) -> Result<(crate::model::SkeletonIndex, &Skeleton, &super::session::Current), ReplError> {
+        self.doc.current().ok_or(ReplError::NoSkeleton { span: at })
+    }
+}

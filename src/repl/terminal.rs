@@ -1,0 +1,194 @@
+//! The thin terminal layer: a rustyline editor whose helper owns the [`ReplState`] and asks it
+//! for completions, hints, highlighting and whether an entry is complete.
+
+use std::borrow::Cow;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use rustyline::completion::{Completer, Pair};
+use rustyline::error::ReadlineError;
+use rustyline::highlight::{CmdKind, Highlighter};
+use rustyline::hint::Hinter;
+use rustyline::history::DefaultHistory;
+use rustyline::validate::{ValidationContext, ValidationResult, Validator};
+use rustyline::{CompletionType, Config, Context, EditMode, Editor, Helper};
+
+use super::diag::RenderStyle;
+use super::highlight::highlight;
+use super::input::is_complete;
+use super::state::ReplState;
+
+/// The rustyline helper: completion, hints, highlighting and validation, all from the state.
+pub struct KinemaHelper {
+    /// The session.
+    pub state: ReplState,
+    colour: bool,
+}
+
+impl Helper for KinemaHelper {}
+
+impl Completer for KinemaHelper {
+    type Candidate = Pair;
+
+    fn complete(&self, line: &str, pos: usize, _ctx: &Context<'_>) -> rustyline::Result<(usize, Vec<Pair>)> {
+        let (start, words) = self.state.complete(line, pos);
+        Ok((
+            start,
+            words
+                .into_iter()
+                .map(|w| Pair {
+                    display: w.clone(),
+                    replacement: w,
+                })
+                .collect(),
+        ))
+    }
+}
+
+impl Hinter for KinemaHelper {
+    type Hint = String;
+
+    fn hint(&self, line: &str, pos: usize, ctx: &Context<'_>) -> Option<String> {
+        self.state.hint(line, pos).or_else(|| {
+            // Otherwise the rest of the latest history entry that starts with the line.
+            if line.is_empty() || pos < line.len() {
+                return None;
+            }
+            let history = ctx.history();
+            let mut i = history.len();
+            while i > 0 {
+                i -= 1;
+                if let Ok(Some(entry)) = history.get(i, rustyline::history::SearchDirection::Reverse)
+                    && entry.entry.starts_with(line)
+                    && entry.entry.len() > line.len()
+                {
+                    return entry.entry.get(line.len()..).map(str::to_string);
+                }
+            }
+            None
+        })
+    }
+}
+
+impl Highlighter for KinemaHelper {
+    fn highlight<'l>(&self, line: &'l str, _pos: usize) -> Cow<'l, str> {
+        if !self.colour {
+            return Cow::Borrowed(line);
+        }
+        let names = self.state.scope_names();
+        Cow::Owned(highlight(line, &|n| names.contains(n)))
+    }
+
+    fn highlight_hint<'h>(&self, hint: &'h str) -> Cow<'h, str> {
+        if self.colour {
+            Cow::Owned(format!("\x1b[2m{hint}\x1b[0m"))
+        } else {
+            Cow::Borrowed(hint)
+        }
+    }
+
+    fn highlight_char(&self, _line: &str, _pos: usize, _kind: CmdKind) -> bool {
+        self.colour
+    }
+}
+
+impl Validator for KinemaHelper {
+    fn validate(&self, ctx: &mut ValidationContext<'_>) -> rustyline::Result<ValidationResult> {
+        Ok(if is_complete(ctx.input()) {
+            ValidationResult::Valid(None)
+        } else {
+            ValidationResult::Incomplete
+        })
+    }
+}
+
+/// Where the history is kept: `<data dir>/kinema/history.txt` (`~/.local/share` on Linux),
+/// or `KINEMA_HISTORY` when set.
+#[must_use]
+pub fn history_path() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os("KINEMA_HISTORY") {
+        return Some(PathBuf::from(p));
+    }
+    dirs::data_dir().map(|d| d.join("kinema").join("history.txt"))
+}
+
+/// Runs the interactive REPL on the terminal, loading `file` first when given. Returns the
+/// process exit code: 0 when the user leaves (Ctrl-D or `:quit`), 2 when the terminal
+/// cannot be used. Errors inside the session never end it.
+#[must_use]
+pub fn run_interactive(file: Option<&Path>) -> ExitCode {
+    let colour = std::env::var_os("NO_COLOR").is_none();
+    let config = Config::builder()
+        .history_ignore_space(true)
+        .completion_type(CompletionType::List)
+        .edit_mode(EditMode::Emacs)
+        .auto_add_history(false)
+        .build();
+    let mut editor: Editor<KinemaHelper, DefaultHistory> = match Editor::with_config(config) {
+        Ok(e) => e,
+        Err(e) => {
+            eprintln!("error: cannot open the terminal: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let mut state = ReplState::new();
+    state.set_style(RenderStyle { colour, width: 100 });
+    println!("kinema {} REPL: `:help` lists the commands, Ctrl-D leaves", env!("CARGO_PKG_VERSION"));
+    if let Some(path) = file {
+        match state.load(path) {
+            Ok(text) => println!("{text}"),
+            Err(text) => print!("{text}"),
+        }
+    }
+    editor.set_helper(Some(KinemaHelper { state, colour }));
+    let history = history_path();
+    if let Some(h) = &history {
+        let _ = editor.load_history(h);
+    }
+    loop {
+        let prompt = editor.helper().map_or_else(|| "kinema> ".to_string(), |h| h.state.prompt());
+        match editor.readline(&prompt) {
+            Ok(entry) => {
+                if !entry.trim().is_empty() {
+                    let _ = editor.add_history_entry(entry.as_str());
+                }
+                let Some(helper) = editor.helper_mut() else {
+                    break;
+                };
+                let out = helper.state.eval_line(&entry);
+                if out.needs_more {
+                    // The validator normally prevents this; drop the fragment.
+                    helper.state.cancel_pending();
+                }
+                if !out.text.is_empty() {
+                    if out.text.ends_with('\n') {
+                        print!("{}", out.text);
+                    } else {
+                        println!("{}", out.text);
+                    }
+                }
+                if out.quit {
+                    break;
+                }
+            }
+            Err(ReadlineError::Interrupted) => {
+                if let Some(h) = editor.helper_mut() {
+                    h.state.cancel_pending();
+                }
+                println!("^C (line cancelled; Ctrl-D leaves)");
+            }
+            Err(ReadlineError::Eof) => break,
+            Err(e) => {
+                eprintln!("error: {e}");
+                break;
+            }
+        }
+    }
+    if let Some(h) = &history {
+        if let Some(dir) = h.parent() {
+            let _ = std::fs::create_dir_all(dir);
+        }
+        let _ = editor.save_history(h);
+    }
+    ExitCode::SUCCESS
+}
