@@ -6,15 +6,24 @@
 //!   [`skeleton::Skeleton`] addressed by [`skeleton::JointId`].
 //! - [`pose`]: [`pose::Pose`] and the generalized coordinates `q` with their layout table.
 //! - [`fk`]: forward kinematics into a caller-owned [`fk::WorldTransforms`], Jacobian axes.
+//! - [`anim`]: keyframe curves (scalar and rotation channels), clips over a skeleton,
+//!   IK along time and baking.
 //! - [`rigs`]: ready-made skeletons (a 60-joint humanoid, a 7-DOF arm, hinge chains).
 //! - [`model`]: the evaluated [`model::Model`] (skeletons, poses, animations) that scripts
 //!   and generators produce and exporters consume.
+//! - [`ik`]: inverse kinematics: goals, a compiled [`ik::IkProblem`], solvers (DLS default,
+//!   CCD, Jacobian transpose, pseudo-inverses, FABRIK, analytic two-bone), [`ik::IkReport`].
+//! - [`lang`]: the Kinema language: pest grammar, spanned AST, checker with miette
+//!   diagnostics, formatter, evaluator into a [`model::Model`].
 //! - [`render`]: SVG drawings of a skeleton in a pose (front, side, top views).
 //! - [`repl`]: the interactive session: a terminal-free core ([`repl::ReplState`]) and a
 //!   thin rustyline layer ([`repl::run_interactive`]).
 //! - `cli`: the `kinema` command line (the binary is a thin wrapper over it).
+pub mod anim;
 pub mod cli;
 pub mod fk;
+pub mod ik;
+pub mod lang;
 pub mod math;
 pub mod model;
 pub mod pose;
