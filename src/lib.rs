@@ -17,6 +17,9 @@
 //!   diagnostics, formatter, evaluator into a [`model::Model`].
 //! - [`export`]: glTF 2.0 (`.gltf`/`.glb`) and BVH writers and readers, over [`model::Model`];
 //!   never uses the language.
+//! - [`render`]: SVG drawings of a skeleton in a pose (front, side, top views).
+//! - [`repl`]: the interactive session: a terminal-free core ([`repl::ReplState`]) and a
+//!   thin rustyline layer ([`repl::run_interactive`]).
 //! - `cli`: the `kinema` command line (the binary is a thin wrapper over it).
 pub mod anim;
 pub mod cli;
@@ -27,5 +30,7 @@ pub mod lang;
 pub mod math;
 pub mod model;
 pub mod pose;
+pub mod render;
+pub mod repl;
 pub mod rigs;
 pub mod skeleton;
