@@ -56,9 +56,19 @@ fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("lang");
     g.throughput(Throughput::Bytes(big.len() as u64));
     g.sample_size(10);
-    g.bench_function("parse_check_1mb", |b| b.iter(|| assert!(!check(black_box(&big)))));
+    g.bench_function("parse_check_1mb", |b| {
+        b.iter(|| assert!(!check(black_box(&big))))
+    });
     g.bench_function("check_eval_1mb", |b| {
-        b.iter(|| kinema::lang::eval_source_with("bench.kin", black_box(&big), &MemLoader::new(), &CoreBackend).is_ok())
+        b.iter(|| {
+            kinema::lang::eval_source_with(
+                "bench.kin",
+                black_box(&big),
+                &MemLoader::new(),
+                &CoreBackend,
+            )
+            .is_ok()
+        })
     });
     g.finish();
     let mut small = generate(1);
@@ -66,10 +76,16 @@ fn benches(c: &mut Criterion) {
         small = generate(small.len() + 2000);
     }
     let lines: Vec<&str> = small.lines().collect();
-    let cut = lines.iter().take(1000).rposition(|l| l.starts_with('}')).unwrap_or(0);
+    let cut = lines
+        .iter()
+        .take(1000)
+        .rposition(|l| l.starts_with('}'))
+        .unwrap_or(0);
     let thousand = lines[..=cut].join("\n");
     let mut g = c.benchmark_group("lang_small");
-    g.bench_function("check_1000_lines", |b| b.iter(|| assert!(!check(black_box(&thousand)))));
+    g.bench_function("check_1000_lines", |b| {
+        b.iter(|| assert!(!check(black_box(&thousand))))
+    });
     g.finish();
 }
 

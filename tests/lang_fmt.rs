@@ -6,7 +6,9 @@ use std::path::{Path, PathBuf};
 use kinema::lang::{format_source, parse_source};
 
 fn kin_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
     for e in entries.flatten() {
         let p = e.path();
         if p.is_dir() {
@@ -25,7 +27,10 @@ fn shape(src: &str) -> Option<String> {
     let mut chars = dbg.chars().peekable();
     while let Some(c) = chars.next() {
         if c == '@' {
-            while chars.peek().is_some_and(|c| c.is_ascii_digit() || *c == '.') {
+            while chars
+                .peek()
+                .is_some_and(|c| c.is_ascii_digit() || *c == '.')
+            {
                 chars.next();
             }
             continue;
@@ -46,12 +51,28 @@ fn round_trip_on_every_script() -> Result<(), Box<dyn std::error::Error>> {
         let src = std::fs::read_to_string(f)?;
         let Some(before) = shape(&src) else { continue }; // broken on purpose
         let once = format_source(&src).map_err(|e| format!("{}: {e}", f.display()))?;
-        let after = shape(&once).ok_or_else(|| format!("{}: formatted text does not parse:\n{once}", f.display()))?;
-        assert_eq!(before, after, "{}: formatting changed the AST:\n{once}", f.display());
+        let after = shape(&once)
+            .ok_or_else(|| format!("{}: formatted text does not parse:\n{once}", f.display()))?;
+        assert_eq!(
+            before,
+            after,
+            "{}: formatting changed the AST:\n{once}",
+            f.display()
+        );
         let twice = format_source(&once).map_err(|e| format!("{}: {e}", f.display()))?;
         assert_eq!(once, twice, "{}: formatting is not idempotent", f.display());
-        let comments = |s: &str| kinema::lang::comments::scan(s).into_iter().map(|c| c.text).collect::<Vec<_>>();
-        assert_eq!(comments(&src), comments(&once), "{}: comments lost or reordered", f.display());
+        let comments = |s: &str| {
+            kinema::lang::comments::scan(s)
+                .into_iter()
+                .map(|c| c.text)
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(
+            comments(&src),
+            comments(&once),
+            "{}: comments lost or reordered",
+            f.display()
+        );
         checked += 1;
     }
     assert!(checked >= 5, "only {checked} scripts parsed");

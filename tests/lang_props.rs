@@ -12,8 +12,14 @@ use proptest::prelude::*;
 fn scripts() -> Vec<String> {
     let mut out = Vec::new();
     for dir in ["scripts", "tests/ui"] {
-        let Ok(entries) = std::fs::read_dir(Path::new(dir)) else { continue };
-        let mut paths: Vec<_> = entries.flatten().map(|e| e.path()).filter(|p| p.extension().is_some_and(|x| x == "kin")).collect();
+        let Ok(entries) = std::fs::read_dir(Path::new(dir)) else {
+            continue;
+        };
+        let mut paths: Vec<_> = entries
+            .flatten()
+            .map(|e| e.path())
+            .filter(|p| p.extension().is_some_and(|x| x == "kin"))
+            .collect();
         paths.sort();
         for p in paths {
             if let Ok(s) = std::fs::read_to_string(&p) {
@@ -36,11 +42,65 @@ fn exercise(src: &str) {
 }
 
 const TOKENS: &[&str] = &[
-    "{", "}", "(", ")", ",", ":", "=", "..", "->", "-", "+", "*", "/", "deg", "rad", "s", "ms", "f", "cm", "0", "1e309",
-    "90deg", "joint", "root", "effector", "hinge(x)", "free", "gimbal(XYZ)", "universal(x, z)", "translational(y)",
-    "pose", "solve", "animation", "ik", "pin", "during", "blend", "path", "ease", "in-out", "interpolate", "slerp",
-    "quat(1, 0, 0, 0)", "rot(y, 1rad)", "euler(ZXY, 1deg, 2deg, 3deg)", "import \"other.kin\"", "import \"fuzz.kin\"",
-    "let", "limits(", "swing:", "twist:", "\"", "//", "/*", "*/", "\n", "pi", "sin(", "1/0",
+    "{",
+    "}",
+    "(",
+    ")",
+    ",",
+    ":",
+    "=",
+    "..",
+    "->",
+    "-",
+    "+",
+    "*",
+    "/",
+    "deg",
+    "rad",
+    "s",
+    "ms",
+    "f",
+    "cm",
+    "0",
+    "1e309",
+    "90deg",
+    "joint",
+    "root",
+    "effector",
+    "hinge(x)",
+    "free",
+    "gimbal(XYZ)",
+    "universal(x, z)",
+    "translational(y)",
+    "pose",
+    "solve",
+    "animation",
+    "ik",
+    "pin",
+    "during",
+    "blend",
+    "path",
+    "ease",
+    "in-out",
+    "interpolate",
+    "slerp",
+    "quat(1, 0, 0, 0)",
+    "rot(y, 1rad)",
+    "euler(ZXY, 1deg, 2deg, 3deg)",
+    "import \"other.kin\"",
+    "import \"fuzz.kin\"",
+    "let",
+    "limits(",
+    "swing:",
+    "twist:",
+    "\"",
+    "//",
+    "/*",
+    "*/",
+    "\n",
+    "pi",
+    "sin(",
+    "1/0",
 ];
 
 #[derive(Clone, Debug)]
@@ -117,7 +177,12 @@ fn every_script_survives_single_deletions() {
     for src in scripts() {
         let lines: Vec<&str> = src.lines().collect();
         for skip in 0..lines.len() {
-            let text: Vec<&str> = lines.iter().enumerate().filter(|(i, _)| *i != skip).map(|(_, l)| *l).collect();
+            let text: Vec<&str> = lines
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| *i != skip)
+                .map(|(_, l)| *l)
+                .collect();
             exercise(&text.join("\n"));
         }
     }

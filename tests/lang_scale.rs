@@ -21,7 +21,11 @@ fn chain(depth: usize) -> String {
 fn wide(n: usize) -> String {
     let mut s = String::from("skeleton wide {\n  root base {\n");
     for i in 0..n {
-        let _ = writeln!(s, "    joint j{i}: universal(x, z) at ({}, 0, 0.1) limits(-1rad..1rad, -45deg..45deg)", i % 7);
+        let _ = writeln!(
+            s,
+            "    joint j{i}: universal(x, z) at ({}, 0, 0.1) limits(-1rad..1rad, -45deg..45deg)",
+            i % 7
+        );
     }
     s.push_str("  }\n}\npose p on wide {\n");
     for i in (0..n).step_by(10) {
@@ -38,7 +42,11 @@ fn timed<T>(what: &str, limit: Duration, f: impl FnOnce() -> T) -> T {
     let t = Instant::now();
     let out = f();
     let took = t.elapsed();
-    let limit = if cfg!(debug_assertions) { limit * 60 } else { limit };
+    let limit = if cfg!(debug_assertions) {
+        limit * 60
+    } else {
+        limit
+    };
     assert!(took < limit, "{what} took {took:?} (limit {limit:?})");
     out
 }
@@ -46,9 +54,15 @@ fn timed<T>(what: &str, limit: Duration, f: impl FnOnce() -> T) -> T {
 #[test]
 fn chain_of_1000_levels() -> Result<(), Box<dyn std::error::Error>> {
     let src = chain(1000);
-    let (program, _) = timed("check", Duration::from_secs(1), || check_source("chain.kin", &src)).map_err(|e| e.render(100))?;
+    let (program, _) = timed("check", Duration::from_secs(1), || {
+        check_source("chain.kin", &src)
+    })
+    .map_err(|e| e.render(100))?;
     assert_eq!(program.skeletons[0].joints.len(), 1002);
-    let (model, _) = timed("eval", Duration::from_secs(1), || eval_source("chain.kin", &src)).map_err(|e| e.render(100))?;
+    let (model, _) = timed("eval", Duration::from_secs(1), || {
+        eval_source("chain.kin", &src)
+    })
+    .map_err(|e| e.render(100))?;
     assert_eq!(model.skeletons[0].len(), 1001);
     let out = timed("fmt", Duration::from_secs(1), || format_source(&src))?;
     assert!(out.contains("joint j999: hinge(z)"));
@@ -58,7 +72,10 @@ fn chain_of_1000_levels() -> Result<(), Box<dyn std::error::Error>> {
 #[test]
 fn skeleton_of_10000_joints() -> Result<(), Box<dyn std::error::Error>> {
     let src = wide(10_000);
-    let (model, _) = timed("check+eval", Duration::from_secs(1), || eval_source("wide.kin", &src)).map_err(|e| e.render(100))?;
+    let (model, _) = timed("check+eval", Duration::from_secs(1), || {
+        eval_source("wide.kin", &src)
+    })
+    .map_err(|e| e.render(100))?;
     assert_eq!(model.skeletons[0].len(), 10_001);
     timed("fmt", Duration::from_secs(1), || format_source(&src))?;
     Ok(())
@@ -73,8 +90,15 @@ fn deep_nesting_is_a_diagnostic() {
         format!("let a = 1{}", " + 1".repeat(100_000)),
         "(".repeat(100_000),
     ] {
-        let Err(diags) = check_source("deep.kin", &src) else { panic!("deep nesting accepted") };
+        let Err(diags) = check_source("deep.kin", &src) else {
+            panic!("deep nesting accepted")
+        };
         let codes = diags.codes();
-        assert!(codes.iter().any(|c| c == "kinema::nesting" || c == "kinema::syntax"), "{codes:?}");
+        assert!(
+            codes
+                .iter()
+                .any(|c| c == "kinema::nesting" || c == "kinema::syntax"),
+            "{codes:?}"
+        );
     }
 }

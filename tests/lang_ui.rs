@@ -7,7 +7,9 @@ use std::path::Path;
 
 use kinema::lang::{self, source::FsLoader};
 
-/// Every diagnostic code the language can report; each must appear in some UI test.
+/// Every diagnostic code the checker can report; each must appear in some UI test.
+/// (`kinema::eval` wraps an error of the kinematics core during evaluation; the checker
+/// rejects everything the core refuses first, so no script reaches it.)
 const CODES: &[&str] = &[
     "kinema::syntax",
     "kinema::nesting",
@@ -53,13 +55,21 @@ fn ui_snapshots() -> Result<(), Box<dyn std::error::Error>> {
         .filter(|p| p.extension().is_some_and(|x| x == "kin"))
         .collect();
     scripts.sort();
-    assert!(scripts.len() >= 30, "at least 30 UI scripts, found {}", scripts.len());
+    assert!(
+        scripts.len() >= 30,
+        "at least 30 UI scripts, found {}",
+        scripts.len()
+    );
     let mut seen = BTreeSet::new();
     let mut failures = Vec::new();
     for script in &scripts {
         let src = std::fs::read_to_string(script)?;
         let (_program, diags) = lang::check_with(script, &src, &FsLoader);
-        assert!(!diags.items.is_empty(), "{} reports nothing; a UI script must be broken", script.display());
+        assert!(
+            !diags.items.is_empty(),
+            "{} reports nothing; a UI script must be broken",
+            script.display()
+        );
         seen.extend(diags.codes());
         let rendered = lang::render_diagnostics(&diags.items);
         let stored = script.with_extension("stderr");
@@ -72,7 +82,11 @@ fn ui_snapshots() -> Result<(), Box<dyn std::error::Error>> {
             failures.push(format!("--- {}\n{rendered}", stored.display()));
         }
     }
-    assert!(failures.is_empty(), "UI output differs (KINEMA_BLESS=1 rewrites):\n{}", failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "UI output differs (KINEMA_BLESS=1 rewrites):\n{}",
+        failures.join("\n")
+    );
     let missing: Vec<&&str> = CODES.iter().filter(|c| !seen.contains(**c)).collect();
     assert!(missing.is_empty(), "codes without a UI test: {missing:?}");
     Ok(())

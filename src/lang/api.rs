@@ -19,7 +19,9 @@ pub const RENDER_WIDTH: usize = 100;
 /// The syntax (or nesting) diagnostic.
 pub fn parse_source(name: &str, src: &str) -> Result<File, Diagnostics> {
     crate::lang::limits::on_big_stack(|| {
-        crate::lang::parser::parse(src).map_err(|e| Diagnostics { items: vec![Diagnostic::new(e, source_file(name, src))] })
+        crate::lang::parser::parse(src).map_err(|e| Diagnostics {
+            items: vec![Diagnostic::new(*e, source_file(name, src))],
+        })
     })
 }
 
@@ -58,11 +60,19 @@ pub(crate) fn unreadable(path: &Path, e: &std::io::Error) -> Diagnostics {
         reason: e.to_string(),
         span: crate::lang::ast::Span::new(0, 0).into(),
     };
-    Diagnostics { items: vec![Diagnostic::new(err, source_file(&name, ""))] }
+    Diagnostics {
+        items: vec![Diagnostic::new(err, source_file(&name, ""))],
+    }
 }
 
-fn split((program, diags): (Program, Diagnostics)) -> Result<(Program, Vec<Diagnostic>), Diagnostics> {
-    if diags.has_errors() { Err(diags) } else { Ok((program, diags.items)) }
+fn split(
+    (program, diags): (Program, Diagnostics),
+) -> Result<(Program, Vec<Diagnostic>), Diagnostics> {
+    if diags.has_errors() {
+        Err(diags)
+    } else {
+        Ok((program, diags.items))
+    }
 }
 
 /// Formats `src` canonically (comments kept).
@@ -72,7 +82,9 @@ fn split((program, diags): (Program, Diagnostics)) -> Result<(Program, Vec<Diagn
 pub fn format_source(src: &str) -> Result<String, Diagnostics> {
     crate::lang::limits::on_big_stack(|| match crate::lang::parser::parse(src) {
         Ok(ast) => Ok(crate::lang::fmt::format_file(&ast, src)),
-        Err(e) => Err(Diagnostics { items: vec![Diagnostic::new(e, source_file("<input>", src))] }),
+        Err(e) => Err(Diagnostics {
+            items: vec![Diagnostic::new(*e, source_file("<input>", src))],
+        }),
     })
 }
 
@@ -114,8 +126,16 @@ pub fn eval_source_with(
 ///
 /// # Errors
 /// As [`eval_source_with`].
-pub fn eval_source(name: &str, src: &str) -> Result<(crate::model::Model, Vec<Diagnostic>), Diagnostics> {
-    eval_source_with(name, src, &FsLoader, &crate::lang::eval_backend::CoreBackend)
+pub fn eval_source(
+    name: &str,
+    src: &str,
+) -> Result<(crate::model::Model, Vec<Diagnostic>), Diagnostics> {
+    eval_source_with(
+        name,
+        src,
+        &FsLoader,
+        &crate::lang::eval_backend::CoreBackend,
+    )
 }
 
 /// Reads, checks and evaluates the file at `path` and its imports.

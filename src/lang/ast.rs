@@ -85,7 +85,7 @@ pub enum Item {
     /// `let NAME = EXPR`.
     Let(Let),
     /// `skeleton NAME { root ... }`.
-    Skeleton(Skeleton),
+    Skeleton(Box<Skeleton>),
     /// `pose NAME on SKELETON [from rest|from POSE] { ... }`.
     Pose(Pose),
     /// `solve NAME from POSE [on SKELETON] [using M(..)] { ik ... }`.

@@ -130,7 +130,10 @@ impl RotOrder {
     /// The order's name, e.g. `"ZXY"`.
     #[must_use]
     pub fn name(self) -> String {
-        self.axes.iter().map(|a| ['X', 'Y', 'Z'][usize::from(*a % 3)]).collect()
+        self.axes
+            .iter()
+            .map(|a| ['X', 'Y', 'Z'][usize::from(*a % 3)])
+            .collect()
     }
 }
 

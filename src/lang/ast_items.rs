@@ -423,6 +423,9 @@ impl InterpMode {
     /// True for the quaternion-only interpolants.
     #[must_use]
     pub const fn is_rotational(self) -> bool {
-        matches!(self, InterpMode::Slerp | InterpMode::Nlerp | InterpMode::Squad)
+        matches!(
+            self,
+            InterpMode::Slerp | InterpMode::Nlerp | InterpMode::Squad
+        )
     }
 }

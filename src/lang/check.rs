@@ -51,7 +51,9 @@ pub(crate) fn check_program(path: &Path, src: &str, loader: &dyn Loader) -> (Pro
     let key = normalize(path);
     c.loaded.insert(key.clone());
     c.file(&key, src);
-    let diags = Diagnostics { items: std::mem::take(&mut c.diags) };
+    let diags = Diagnostics {
+        items: std::mem::take(&mut c.diags),
+    };
     (c.program, diags)
 }
 
@@ -63,7 +65,7 @@ impl Checker<'_> {
         self.program.files.push(sf.clone());
         let mut sink = Sink::default();
         match crate::lang::parser::parse(src) {
-            Err(e) => sink.errors.push(e),
+            Err(e) => sink.errors.push(*e),
             Ok(ast) => {
                 self.loading.push(path.to_path_buf());
                 for item in &ast.items {
@@ -75,7 +77,11 @@ impl Checker<'_> {
         sink.errors.sort_by_key(LangError::offset);
         // Imported files' diagnostics were appended while checking; keep this file's
         // after them only when the import came first: insert in one batch here.
-        self.diags.extend(sink.errors.into_iter().map(|e| Diagnostic::new(e, sf.clone())));
+        self.diags.extend(
+            sink.errors
+                .into_iter()
+                .map(|e| Diagnostic::new(e, sf.clone())),
+        );
     }
 
     fn item(&mut self, item: &Item, file: usize, path: &Path, sink: &mut Sink) {
@@ -83,9 +89,15 @@ impl Checker<'_> {
             Item::Import(i) => self.import(&i.path, i.path_span, path, sink),
             Item::Let(l) => {
                 if self.name_ok(&l.name, "constant", sink) {
-                    let env = Env { lets: &self.lets, fps: None };
+                    let env = Env {
+                        lets: &self.lets,
+                        fps: None,
+                    };
                     let v = eval(&l.value, &env, sink);
-                    let origin = Origin { file, span: l.name.span };
+                    let origin = Origin {
+                        file,
+                        span: l.name.span,
+                    };
                     if let Some(first) = self.let_origin.get(&l.name.name) {
                         sink.errors.push(dup("constant", &l.name, *first, file));
                     } else if let Ok(v) = v {
@@ -104,9 +116,15 @@ impl Checker<'_> {
     fn import(&mut self, rel: &str, span: Span, from: &Path, sink: &mut Sink) {
         let target = resolve(from, rel);
         if let Some(pos) = self.loading.iter().position(|p| *p == target) {
-            let mut chain: Vec<String> = self.loading[pos..].iter().map(|p| p.display().to_string()).collect();
+            let mut chain: Vec<String> = self.loading[pos..]
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect();
             chain.push(target.display().to_string());
-            sink.errors.push(LangError::ImportCycle { chain: chain.join(" -> "), span: span.into() });
+            sink.errors.push(LangError::ImportCycle {
+                chain: chain.join(" -> "),
+                span: span.into(),
+            });
             return;
         }
         if !self.loaded.insert(target.clone()) {
@@ -125,7 +143,11 @@ impl Checker<'_> {
     /// Checks a declared name's length; false when it is unusable.
     pub(crate) fn name_ok(&self, id: &Ident, _kind: &str, sink: &mut Sink) -> bool {
         if id.name.len() > MAX_NAME_BYTES {
-            sink.errors.push(LangError::Name { name: id.name.clone(), len: id.name.len(), span: id.span.into() });
+            sink.errors.push(LangError::Name {
+                name: id.name.clone(),
+                len: id.name.len(),
+                span: id.span.into(),
+            });
             return false;
         }
         true

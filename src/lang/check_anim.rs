@@ -8,14 +8,24 @@ use crate::lang::check::Checker;
 use crate::lang::check_expr::{Env, Poison, Sink, V, scalar, time, vec3};
 use crate::lang::check_pose::{body, find_joint, goal, positive};
 use crate::lang::diag::LangError;
-use crate::lang::program::{AnimationDef, IkTrackDef, JointKindDef, KeyDef, KeyValueDef, Origin, PinDef, SkeletonDef, TargetDef};
+use crate::lang::program::{
+    AnimationDef, IkTrackDef, JointKindDef, KeyDef, KeyValueDef, Origin, PinDef, SkeletonDef,
+    TargetDef,
+};
 use crate::lang::value::fmt_num;
 
 impl Checker<'_> {
     pub(crate) fn animation(&mut self, a: &Animation, file: usize, sink: &mut Sink) {
         let name_ok = self.name_ok(&a.name, "animation", sink);
         let program = &self.program;
-        let fresh = Checker::claim(&self.anim_names, |i| program.animations[i].origin, "animation", &a.name, file, sink);
+        let fresh = Checker::claim(
+            &self.anim_names,
+            |i| program.animations[i].origin,
+            "animation",
+            &a.name,
+            file,
+            sink,
+        );
         let Some(si) = self.find_skeleton(&a.skeleton, sink) else {
             // Still check the expressions we can, without the skeleton.
             return;
@@ -30,12 +40,19 @@ impl Checker<'_> {
             interp: Vec::new(),
             ik: Vec::new(),
             pins: Vec::new(),
-            origin: Origin { file, span: a.name.span },
+            origin: Origin {
+                file,
+                span: a.name.span,
+            },
         };
         let mut seen: HashMap<String, Span> = HashMap::new();
         let mut once = |key: String, span: Span, sink: &mut Sink| -> bool {
             if let Some(first) = seen.get(&key) {
-                sink.errors.push(LangError::DuplicateOption { option: key, span: span.into(), first: (*first).into() });
+                sink.errors.push(LangError::DuplicateOption {
+                    option: key,
+                    span: span.into(),
+                    first: (*first).into(),
+                });
                 return false;
             }
             seen.insert(key, span);
@@ -43,7 +60,10 @@ impl Checker<'_> {
         };
         let mut prev_key: Option<(f64, Span)> = None;
         for st in &a.stmts {
-            let env = Env { lets: &self.lets, fps: def.fps };
+            let env = Env {
+                lets: &self.lets,
+                fps: def.fps,
+            };
             let sk = &self.program.skeletons[si];
             match st {
                 AnimStmt::Fps(e, span) => {
@@ -56,14 +76,21 @@ impl Checker<'_> {
                         def.looping = matches!(st, AnimStmt::Loop(_));
                     }
                 }
-                AnimStmt::Interpolate { joint, mode, mode_span, span } => match joint {
+                AnimStmt::Interpolate {
+                    joint,
+                    mode,
+                    mode_span,
+                    span,
+                } => match joint {
                     None => {
                         if once("interpolate *".to_owned(), *span, sink) {
                             def.default_interp = Some(*mode);
                         }
                     }
                     Some(id) => {
-                        let Ok(j) = find_joint(sk, id, sink) else { continue };
+                        let Ok(j) = find_joint(sk, id, sink) else {
+                            continue;
+                        };
                         if !once(format!("interpolate {}", id.name), *span, sink) {
                             continue;
                         }
@@ -79,19 +106,24 @@ impl Checker<'_> {
                             .find_pose(id, sink)
                             .filter(|&p| self.same_skeleton(p, Some(si), id, sink))
                             .map(KeyValueDef::Pose),
-                        KeyValue::Partial(b) => Some(KeyValueDef::Partial(body(sk, b, file, &env, sink))),
-                    };
-                    let ease = k.ease.as_ref().and_then(|(e, s)| easing(e, *s, &env, sink).ok());
-                    let Ok(t) = t else { continue };
-                    if let Some((pt, ps)) = prev_key {
-                        if t <= pt {
-                            sink.errors.push(LangError::TimeOrder {
-                                time: round(t),
-                                prev: round(pt),
-                                span: k.time.span.into(),
-                                prev_span: ps.into(),
-                            });
+                        KeyValue::Partial(b) => {
+                            Some(KeyValueDef::Partial(body(sk, b, file, &env, sink)))
                         }
+                    };
+                    let ease = k
+                        .ease
+                        .as_ref()
+                        .and_then(|(e, s)| easing(e, *s, &env, sink).ok());
+                    let Ok(t) = t else { continue };
+                    if let Some((pt, ps)) = prev_key
+                        && t <= pt
+                    {
+                        sink.errors.push(LangError::TimeOrder {
+                            time: round(t),
+                            prev: round(pt),
+                            span: k.time.span.into(),
+                            prev_span: ps.into(),
+                        });
                     }
                     prev_key = Some((t, k.time.span));
                     if let Some(value) = value {
@@ -104,29 +136,53 @@ impl Checker<'_> {
                         });
                     }
                 }
-                AnimStmt::Ik { goal: g, during, blend, .. } => {
+                AnimStmt::Ik {
+                    goal: g,
+                    during,
+                    blend,
+                    ..
+                } => {
                     let r = goal(sk, g, file, &env, sink);
                     let range = time_range(during, &env, sink);
                     let blend = blend_time(blend.as_ref(), range, &env, sink);
                     if let (Ok((goal, m)), Ok(range), Ok(blend)) = (r, range, blend) {
-                        def.ik.push(IkTrackDef { goal, method: m.map(|m| m.0), range, blend });
+                        def.ik.push(IkTrackDef {
+                            goal,
+                            method: m.map(|m| m.0),
+                            range,
+                            blend,
+                        });
                     }
                 }
-                AnimStmt::Pin { effector, during, blend, span } => {
+                AnimStmt::Pin {
+                    effector,
+                    during,
+                    blend,
+                    span,
+                } => {
                     let j = find_joint(sk, effector, sink);
                     let range = time_range(during, &env, sink);
                     let blend = blend_time(blend.as_ref(), range, &env, sink);
                     if let (Ok(effector), Ok(range), Ok(blend)) = (j, range, blend) {
-                        def.pins.push(PinDef { effector, range, blend, origin: Origin { file, span: *span } });
+                        def.pins.push(PinDef {
+                            effector,
+                            range,
+                            blend,
+                            origin: Origin { file, span: *span },
+                        });
                     }
                 }
             }
         }
         if !a.stmts.iter().any(|s| matches!(s, AnimStmt::Key(_))) {
-            sink.errors.push(LangError::NoKeys { name: a.name.name.clone(), span: a.name.span.into() });
+            sink.errors.push(LangError::NoKeys {
+                name: a.name.name.clone(),
+                span: a.name.span.into(),
+            });
         }
         if name_ok && fresh {
-            self.anim_names.insert(a.name.name.clone(), self.program.animations.len());
+            self.anim_names
+                .insert(a.name.name.clone(), self.program.animations.len());
         }
         self.program.animations.push(def);
     }
@@ -139,13 +195,24 @@ fn round(t: f64) -> f64 {
 
 /// Whether `mode` can interpolate joint `j`.
 fn interp_fits(sk: &SkeletonDef, j: usize, mode: InterpMode, span: Span, sink: &mut Sink) -> V<()> {
-    let Some(jd) = sk.joints.get(j) else { return Err(Poison) };
+    let Some(jd) = sk.joints.get(j) else {
+        return Err(Poison);
+    };
     let kind = &jd.kind;
-    let rotational = matches!(kind, JointKindDef::Free | JointKindDef::Gimbal(_) | JointKindDef::Root);
+    let rotational = matches!(
+        kind,
+        JointKindDef::Free | JointKindDef::Gimbal(_) | JointKindDef::Root
+    );
     let (ok, help) = match (mode, kind) {
-        (_, JointKindDef::Effector) => (false, "an effector has no channels to interpolate".to_owned()),
+        (_, JointKindDef::Effector) => (
+            false,
+            "an effector has no channels to interpolate".to_owned(),
+        ),
         (InterpMode::Euler, JointKindDef::Gimbal(_)) => (true, String::new()),
-        (InterpMode::Euler, _) => (false, "`euler` interpolates the three angles of a gimbal joint".to_owned()),
+        (InterpMode::Euler, _) => (
+            false,
+            "`euler` interpolates the three angles of a gimbal joint".to_owned(),
+        ),
         (m, _) if m.is_rotational() && !rotational => (
             false,
             format!(
@@ -164,7 +231,12 @@ fn interp_fits(sk: &SkeletonDef, j: usize, mode: InterpMode, span: Span, sink: &
         return Ok(());
     }
     sink.push(LangError::Interpolation {
-        message: format!("`{}` cannot interpolate {} joint `{}`", mode.as_str(), kind.name(), jd.name),
+        message: format!(
+            "`{}` cannot interpolate {} joint `{}`",
+            mode.as_str(),
+            kind.name(),
+            jd.name
+        ),
         span: span.into(),
         help: Some(help),
     })
@@ -215,16 +287,27 @@ fn time_range(r: &Range, env: &Env<'_>, sink: &mut Sink) -> V<(f64, f64)> {
     Ok((a, b))
 }
 
-fn blend_time(e: Option<&crate::lang::ast::Expr>, range: V<(f64, f64)>, env: &Env<'_>, sink: &mut Sink) -> V<f64> {
+fn blend_time(
+    e: Option<&crate::lang::ast::Expr>,
+    range: V<(f64, f64)>,
+    env: &Env<'_>,
+    sink: &mut Sink,
+) -> V<f64> {
     let Some(e) = e else { return Ok(0.0) };
     let b = time(e, env, sink)?;
     let half = range.map(|(a, z)| (z - a) / 2.0).unwrap_or(f64::INFINITY);
     if b < 0.0 || b > half + 1e-12 {
         return sink.push(LangError::Value {
-            message: format!("blend {} s must be within 0 s..{} s (half the range)", fmt_num(b), fmt_num(half)),
+            message: format!(
+                "blend {} s must be within 0 s..{} s (half the range)",
+                fmt_num(b),
+                fmt_num(half)
+            ),
             label: "blend time".to_owned(),
             span: e.span.into(),
-            help: Some("the goal blends in over the blend time and out over the same time".to_owned()),
+            help: Some(
+                "the goal blends in over the blend time and out over the same time".to_owned(),
+            ),
         });
     }
     Ok(b)
@@ -240,16 +323,16 @@ pub(crate) fn path(p: &Path, env: &Env<'_>, sink: &mut Sink) -> V<TargetDef> {
         let pv = vec3(v, "a path point takes", env, sink);
         match (tv, pv) {
             (Ok(tv), Ok(pv)) => {
-                if let Some((pt, ps)) = prev {
-                    if tv <= pt {
-                        bad = true;
-                        sink.errors.push(LangError::TimeOrder {
-                            time: round(tv),
-                            prev: round(pt),
-                            span: t.span.into(),
-                            prev_span: ps.into(),
-                        });
-                    }
+                if let Some((pt, ps)) = prev
+                    && tv <= pt
+                {
+                    bad = true;
+                    sink.errors.push(LangError::TimeOrder {
+                        time: round(tv),
+                        prev: round(pt),
+                        span: t.span.into(),
+                        prev_span: ps.into(),
+                    });
                 }
                 prev = Some((tv, t.span));
                 keys.push((tv, pv));

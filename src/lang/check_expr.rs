@@ -60,7 +60,13 @@ pub(crate) const FUNCTIONS: [(&str, usize, usize); 14] = [
     ("pi", 0, 0),
 ];
 
-fn mismatch<T>(sink: &mut Sink, expected: &str, found: &str, span: Span, help: Option<String>) -> V<T> {
+fn mismatch<T>(
+    sink: &mut Sink,
+    expected: &str,
+    found: &str,
+    span: Span,
+    help: Option<String>,
+) -> V<T> {
     sink.push(LangError::UnitMismatch {
         expected: expected.to_owned(),
         found: found.to_owned(),
@@ -69,7 +75,13 @@ fn mismatch<T>(sink: &mut Sink, expected: &str, found: &str, span: Span, help: O
     })
 }
 
-fn type_mismatch<T>(sink: &mut Sink, expected: &str, found: &str, span: Span, help: Option<String>) -> V<T> {
+fn type_mismatch<T>(
+    sink: &mut Sink,
+    expected: &str,
+    found: &str,
+    span: Span,
+    help: Option<String>,
+) -> V<T> {
     sink.push(LangError::TypeMismatch {
         expected: expected.to_owned(),
         found: found.to_owned(),
@@ -103,7 +115,11 @@ pub(crate) fn eval(e: &Expr, env: &Env<'_>, sink: &mut Sink) -> V<Value> {
                 Some(Unit::Ms) => (value / 1000.0, Dim::Time),
                 Some(Unit::F) => match env.fps {
                     Some(fps) => (value / fps, Dim::Time),
-                    None => return sink.push(LangError::NoFps { span: e.span.into() }),
+                    None => {
+                        return sink.push(LangError::NoFps {
+                            span: e.span.into(),
+                        });
+                    }
                 },
                 Some(Unit::M) => (*value, Dim::Length),
                 Some(Unit::Cm) => (value / 100.0, Dim::Length),
@@ -141,7 +157,9 @@ pub(crate) fn eval(e: &Expr, env: &Env<'_>, sink: &mut Sink) -> V<Value> {
             let b = eval(rhs, env, sink);
             binary(*op, a?, b?, lhs.span, rhs.span, e.span, sink)
         }
-        ExprKind::Call { name, args } => call(name.name.as_str(), name.span, args, e.span, env, sink),
+        ExprKind::Call { name, args } => {
+            call(name.name.as_str(), name.span, args, e.span, env, sink)
+        }
         ExprKind::Tuple(items) => {
             let mut out = Vec::with_capacity(items.len());
             let mut bad = false;
@@ -150,12 +168,17 @@ pub(crate) fn eval(e: &Expr, env: &Env<'_>, sink: &mut Sink) -> V<Value> {
                     Ok(Value::Num(v, d)) => out.push((v, d)),
                     Ok(other) => {
                         bad = true;
-                        let _ = type_mismatch::<()>(sink, "a number", &other.describe(), it.span, None);
+                        let _ =
+                            type_mismatch::<()>(sink, "a number", &other.describe(), it.span, None);
                     }
                     Err(Poison) => bad = true,
                 }
             }
-            if bad { Err(Poison) } else { Ok(Value::Tuple(out)) }
+            if bad {
+                Err(Poison)
+            } else {
+                Ok(Value::Tuple(out))
+            }
         }
         ExprKind::Quat(parts) => {
             let mut c = [0.0; 4];
@@ -181,11 +204,17 @@ pub(crate) fn eval(e: &Expr, env: &Env<'_>, sink: &mut Sink) -> V<Value> {
                 });
             }
             if (n - 1.0).abs() > 1e-6 {
-                sink.warn(LangError::QuatNorm { norm: fmt_num(n), span: e.span.into() });
+                sink.warn(LangError::QuatNorm {
+                    norm: fmt_num(n),
+                    span: e.span.into(),
+                });
             }
             Ok(Value::Rot(Rotation::Quat(q / n)))
         }
-        ExprKind::Rot { axis: ax, angle: an } => {
+        ExprKind::Rot {
+            axis: ax,
+            angle: an,
+        } => {
             let a = axis(ax, env, sink);
             let t = angle(an, env, sink);
             Ok(Value::Rot(Rotation::Quat(DQuat::from_axis_angle(a?, t?))))
@@ -199,12 +228,24 @@ pub(crate) fn eval(e: &Expr, env: &Env<'_>, sink: &mut Sink) -> V<Value> {
                     Err(Poison) => bad = true,
                 }
             }
-            if bad { Err(Poison) } else { Ok(Value::Rot(Rotation::Euler(*order, out))) }
+            if bad {
+                Err(Poison)
+            } else {
+                Ok(Value::Rot(Rotation::Euler(*order, out)))
+            }
         }
     }
 }
 
-fn binary(op: BinOp, a: Value, b: Value, ls: Span, rs: Span, span: Span, sink: &mut Sink) -> V<Value> {
+fn binary(
+    op: BinOp,
+    a: Value,
+    b: Value,
+    ls: Span,
+    rs: Span,
+    span: Span,
+    sink: &mut Sink,
+) -> V<Value> {
     use Value::{Num, Rot, Tuple};
     let res = match (op, a, b) {
         (_, Num(x, dx), Num(y, dy)) => {
@@ -222,7 +263,12 @@ fn binary(op: BinOp, a: Value, b: Value, ls: Span, rs: Span, span: Span, sink: &
         (BinOp::Add | BinOp::Sub, Tuple(x), Tuple(y)) => {
             if x.len() != y.len() {
                 return sink.push(LangError::Arity {
-                    message: format!("cannot {} tuples of {} and {} values", verb(op), x.len(), y.len()),
+                    message: format!(
+                        "cannot {} tuples of {} and {} values",
+                        verb(op),
+                        x.len(),
+                        y.len()
+                    ),
                     label: format!("{} values", y.len()),
                     span: rs.into(),
                     help: None,
@@ -234,7 +280,8 @@ fn binary(op: BinOp, a: Value, b: Value, ls: Span, rs: Span, span: Span, sink: &
             }
             Tuple(out)
         }
-        (BinOp::Mul, Num(s, Dim::Scalar), Tuple(v)) | (BinOp::Mul | BinOp::Div, Tuple(v), Num(s, Dim::Scalar)) => {
+        (BinOp::Mul, Num(s, Dim::Scalar), Tuple(v))
+        | (BinOp::Mul | BinOp::Div, Tuple(v), Num(s, Dim::Scalar)) => {
             if op == BinOp::Div && s == 0.0 {
                 return sink.push(LangError::Value {
                     message: "division by zero".to_owned(),
@@ -245,9 +292,15 @@ fn binary(op: BinOp, a: Value, b: Value, ls: Span, rs: Span, span: Span, sink: &
             }
             Tuple(v.into_iter().map(|(x, d)| (apply(op, x, s), d)).collect())
         }
-        (BinOp::Mul, Rot(p), Rot(q)) => Rot(Rotation::Quat((p.to_quat() * q.to_quat()).normalize())),
+        (BinOp::Mul, Rot(p), Rot(q)) => {
+            Rot(Rotation::Quat((p.to_quat() * q.to_quat()).normalize()))
+        }
         (op, a, b) => {
-            let (bad, at) = if matches!(a, Num(..)) { (b, rs) } else { (a, ls) };
+            let (bad, at) = if matches!(a, Num(..)) {
+                (b, rs)
+            } else {
+                (a, ls)
+            };
             return type_mismatch(
                 sink,
                 &format!("something to {}", verb(op)),
@@ -291,7 +344,13 @@ fn apply(op: BinOp, x: f64, y: f64) -> f64 {
 
 /// The dimension of `x op y`. A bare number adds to a length (metres); an exact zero
 /// adds to anything.
-fn num_dim(op: BinOp, (x, dx): (f64, Dim), (y, dy): (f64, Dim), rs: Span, sink: &mut Sink) -> V<Dim> {
+fn num_dim(
+    op: BinOp,
+    (x, dx): (f64, Dim),
+    (y, dy): (f64, Dim),
+    rs: Span,
+    sink: &mut Sink,
+) -> V<Dim> {
     use Dim::{Length, Scalar};
     match op {
         BinOp::Add | BinOp::Sub => match (dx, dy) {
@@ -309,13 +368,23 @@ fn num_dim(op: BinOp, (x, dx): (f64, Dim), (y, dy): (f64, Dim), rs: Span, sink: 
                 "a bare number",
                 dy.article(),
                 rs,
-                Some(format!("{} times {} has no unit in Kinema", dx.article(), dy.article())),
+                Some(format!(
+                    "{} times {} has no unit in Kinema",
+                    dx.article(),
+                    dy.article()
+                )),
             ),
         },
         BinOp::Div => match (dx, dy) {
             (d, Scalar) => Ok(d),
             _ if dx == dy => Ok(Scalar),
-            _ => mismatch(sink, &format!("a bare number or {}", dx.article()), dy.article(), rs, None),
+            _ => mismatch(
+                sink,
+                &format!("a bare number or {}", dx.article()),
+                dy.article(),
+                rs,
+                None,
+            ),
         },
     }
 }
@@ -328,7 +397,14 @@ fn unit_help(d: Dim) -> Option<String> {
     }
 }
 
-fn call(name: &str, name_span: Span, args: &[Expr], span: Span, env: &Env<'_>, sink: &mut Sink) -> V<Value> {
+fn call(
+    name: &str,
+    name_span: Span,
+    args: &[Expr],
+    span: Span,
+    env: &Env<'_>,
+    sink: &mut Sink,
+) -> V<Value> {
     let Some(&(_, lo, hi)) = FUNCTIONS.iter().find(|f| f.0 == name) else {
         let mut names: Vec<&str> = FUNCTIONS.iter().map(|f| f.0).collect();
         names.extend(["quat", "rot", "euler"]);
@@ -337,7 +413,11 @@ fn call(name: &str, name_span: Span, args: &[Expr], span: Span, env: &Env<'_>, s
             Some(d) => format!("{d} the functions are: {list}"),
             None => format!("the functions are: {list}"),
         };
-        return sink.push(LangError::UnknownFunction { name: name.to_owned(), span: name_span.into(), help: Some(help) });
+        return sink.push(LangError::UnknownFunction {
+            name: name.to_owned(),
+            span: name_span.into(),
+            help: Some(help),
+        });
     };
     if args.len() < lo || args.len() > hi {
         let want = match (lo, hi) {
@@ -368,7 +448,11 @@ fn call(name: &str, name_span: Span, args: &[Expr], span: Span, env: &Env<'_>, s
             sink.push(LangError::MissingUnit {
                 expected: "an angle",
                 span: s.into(),
-                help: Some(format!("write `{}deg` or `{}rad`; `{name}` takes an angle", fmt_num(x), fmt_num(x))),
+                help: Some(format!(
+                    "write `{}deg` or `{}rad`; `{name}` takes an angle",
+                    fmt_num(x),
+                    fmt_num(x)
+                )),
             })
         } else {
             mismatch(sink, want.article(), d.article(), s, None)
@@ -416,7 +500,11 @@ fn call(name: &str, name_span: Span, args: &[Expr], span: Span, env: &Env<'_>, s
             for &n in nums.iter().skip(1) {
                 let d = num_dim(BinOp::Add, (acc, dim), (n.0, n.1), n.2, sink)?;
                 dim = d;
-                acc = if name == "min" { acc.min(n.0) } else { acc.max(n.0) };
+                acc = if name == "min" {
+                    acc.min(n.0)
+                } else {
+                    acc.max(n.0)
+                };
             }
             Value::Num(acc, dim)
         }
@@ -482,14 +570,27 @@ pub(crate) fn scalar(e: &Expr, env: &Env<'_>, sink: &mut Sink) -> V<f64> {
 
 /// A tuple of exactly `n` numbers of dimension `want`. `what` names the thing for the
 /// arity message ("hinge joint `elbow` takes").
-pub(crate) fn tuple_of(e: &Expr, n: usize, want: Dim, what: &str, env: &Env<'_>, sink: &mut Sink) -> V<Vec<f64>> {
+pub(crate) fn tuple_of(
+    e: &Expr,
+    n: usize,
+    want: Dim,
+    what: &str,
+    env: &Env<'_>,
+    sink: &mut Sink,
+) -> V<Vec<f64>> {
     let noun = match want {
         Dim::Angle => "angle",
         Dim::Length => "length",
         Dim::Time => "time",
         Dim::Scalar => "number",
     };
-    let plural = |k: usize| if k == 1 { format!("one {noun}") } else { format!("{k} {noun}s") };
+    let plural = |k: usize| {
+        if k == 1 {
+            format!("one {noun}")
+        } else {
+            format!("{k} {noun}s")
+        }
+    };
     match eval(e, env, sink)? {
         Value::Num(x, d) if n == 1 => Ok(vec![dim_ok(x, d, want, e.span, sink)?]),
         Value::Tuple(v) if v.len() == n => {
@@ -511,7 +612,11 @@ pub(crate) fn tuple_of(e: &Expr, n: usize, want: Dim, what: &str, env: &Env<'_>,
             message: format!("{what} {}, found one value", plural(n)),
             label: "one value".to_owned(),
             span: e.span.into(),
-            help: Some(format!("write a tuple of {}: ({})", plural(n), vec!["..".to_owned(); n].join(", "))),
+            help: Some(format!(
+                "write a tuple of {}: ({})",
+                plural(n),
+                vec!["..".to_owned(); n].join(", ")
+            )),
         }),
         Value::Tuple(v) => sink.push(LangError::Arity {
             message: format!("{what} {}, found {} values", plural(n), v.len()),
@@ -546,7 +651,9 @@ pub(crate) fn rotation(e: &Expr, env: &Env<'_>, sink: &mut Sink) -> V<DQuat> {
 /// A unit axis: `x`, `-z`, or a non-zero vector (normalised).
 pub(crate) fn axis(a: &Axis, env: &Env<'_>, sink: &mut Sink) -> V<DVec3> {
     match a {
-        Axis::Named { index, negative, .. } => {
+        Axis::Named {
+            index, negative, ..
+        } => {
             let mut v = DVec3::ZERO;
             v[usize::from(*index % 3)] = if *negative { -1.0 } else { 1.0 };
             Ok(v)
@@ -559,7 +666,9 @@ pub(crate) fn axis(a: &Axis, env: &Env<'_>, sink: &mut Sink) -> V<DVec3> {
                 return sink.push(LangError::Axis {
                     message: "an axis must not be the zero vector".to_owned(),
                     span: e.span.into(),
-                    help: Some("write `x`, `y`, `z` or a non-zero direction such as (1, 1, 0)".to_owned()),
+                    help: Some(
+                        "write `x`, `y`, `z` or a non-zero direction such as (1, 1, 0)".to_owned(),
+                    ),
                 });
             }
             Ok(v / n)

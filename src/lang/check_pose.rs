@@ -5,13 +5,17 @@ use std::collections::HashMap;
 
 use glam::DQuat;
 
-use crate::lang::ast::{Assignment, Goal, GoalOption, Ident, Pose, PoseBase, PoseBody, Solve, Span, Target, Using};
+use crate::lang::ast::{
+    Assignment, Goal, GoalOption, Ident, Pose, PoseBase, PoseBody, Solve, Span, Target, Using,
+};
 use crate::lang::check::Checker;
-use crate::lang::check_expr::{Env, Poison, Sink, V, eval, length, quantity, rotation, scalar, tuple_of, vec3};
+use crate::lang::check_expr::{
+    Env, Poison, Sink, V, eval, length, quantity, rotation, scalar, tuple_of, vec3,
+};
 use crate::lang::diag::LangError;
 use crate::lang::program::{
-    Assigned, GoalDef, IkMethod, JointDef, JointKindDef, JointValue, Origin, PoseDef, SkeletonDef, SolveDef, SolverSpec,
-    TargetDef,
+    Assigned, GoalDef, IkMethod, JointDef, JointKindDef, JointValue, Origin, PoseDef, SkeletonDef,
+    SolveDef, SolverSpec, TargetDef,
 };
 use crate::lang::suggest::did_you_mean;
 use crate::lang::value::{Dim, Rotation, Shown, Value, fmt_num};
@@ -19,14 +23,62 @@ use crate::lang::value::{Dim, Rotation, Shown, Value, fmt_num};
 /// Distance from gimbal lock (radians) below which `kinema::gimbal_lock` warns: 5 degrees.
 pub const GIMBAL_LOCK_TOLERANCE: f64 = 5.0 * std::f64::consts::PI / 180.0;
 
-/// The IK methods, their names and parameters (name, dimension).
-pub(crate) const METHODS: [(&str, IkMethod, &[(&str, Dim)]); 7] = [
-    ("dls", IkMethod::Dls, &[("damping", Dim::Scalar), ("adaptive", Dim::Scalar), ("max_iters", Dim::Scalar), ("tolerance", Dim::Length)]),
-    ("ccd", IkMethod::Ccd, &[("damping", Dim::Scalar), ("max_iters", Dim::Scalar), ("tolerance", Dim::Length)]),
-    ("transpose", IkMethod::Transpose, &[("step", Dim::Scalar), ("max_iters", Dim::Scalar), ("tolerance", Dim::Length)]),
-    ("pinv", IkMethod::Pinv, &[("cutoff", Dim::Scalar), ("max_iters", Dim::Scalar), ("tolerance", Dim::Length)]),
-    ("wpinv", IkMethod::Wpinv, &[("cutoff", Dim::Scalar), ("max_iters", Dim::Scalar), ("tolerance", Dim::Length)]),
-    ("fabrik", IkMethod::Fabrik, &[("max_iters", Dim::Scalar), ("tolerance", Dim::Length)]),
+/// One IK method: its name, the method, and its parameters with their dimensions.
+pub(crate) type MethodEntry = (&'static str, IkMethod, &'static [(&'static str, Dim)]);
+
+/// The IK methods of the IK issue and their parameters.
+pub(crate) const METHODS: [MethodEntry; 7] = [
+    (
+        "dls",
+        IkMethod::Dls,
+        &[
+            ("damping", Dim::Scalar),
+            ("adaptive", Dim::Scalar),
+            ("max_iters", Dim::Scalar),
+            ("tolerance", Dim::Length),
+        ],
+    ),
+    (
+        "ccd",
+        IkMethod::Ccd,
+        &[
+            ("damping", Dim::Scalar),
+            ("max_iters", Dim::Scalar),
+            ("tolerance", Dim::Length),
+        ],
+    ),
+    (
+        "transpose",
+        IkMethod::Transpose,
+        &[
+            ("step", Dim::Scalar),
+            ("max_iters", Dim::Scalar),
+            ("tolerance", Dim::Length),
+        ],
+    ),
+    (
+        "pinv",
+        IkMethod::Pinv,
+        &[
+            ("cutoff", Dim::Scalar),
+            ("max_iters", Dim::Scalar),
+            ("tolerance", Dim::Length),
+        ],
+    ),
+    (
+        "wpinv",
+        IkMethod::Wpinv,
+        &[
+            ("cutoff", Dim::Scalar),
+            ("max_iters", Dim::Scalar),
+            ("tolerance", Dim::Length),
+        ],
+    ),
+    (
+        "fabrik",
+        IkMethod::Fabrik,
+        &[("max_iters", Dim::Scalar), ("tolerance", Dim::Length)],
+    ),
     ("two_bone", IkMethod::TwoBone, &[("pole", Dim::Length)]),
 ];
 
@@ -34,12 +86,17 @@ impl Checker<'_> {
     pub(crate) fn pose(&mut self, p: &Pose, file: usize, sink: &mut Sink) {
         let skel = self.find_skeleton(&p.skeleton, sink);
         let base = match &p.base {
-            Some(PoseBase::Pose(id)) => self.find_pose(id, sink).filter(|&b| self.same_skeleton(b, skel, id, sink)),
+            Some(PoseBase::Pose(id)) => self
+                .find_pose(id, sink)
+                .filter(|&b| self.same_skeleton(b, skel, id, sink)),
             _ => None,
         };
         let values = match skel {
             Some(s) => {
-                let env = Env { lets: &self.lets, fps: None };
+                let env = Env {
+                    lets: &self.lets,
+                    fps: None,
+                };
                 body(&self.program.skeletons[s], &p.body, file, &env, sink)
             }
             None => Vec::new(),
@@ -52,10 +109,10 @@ impl Checker<'_> {
         let mut skel = from.map(|f| self.program.poses[f].skeleton);
         if let Some(id) = &s.skeleton {
             let named = self.find_skeleton(id, sink);
-            if let (Some(n), Some(f)) = (named, from) {
-                if !self.same_skeleton(f, Some(n), &s.from, sink) {
-                    skel = None;
-                }
+            if let (Some(n), Some(f)) = (named, from)
+                && !self.same_skeleton(f, Some(n), &s.from, sink)
+            {
+                skel = None;
             }
         }
         let solve = skel.map(|si| {
@@ -107,10 +164,18 @@ impl Checker<'_> {
     ) {
         let ok = self.name_ok(name, "pose", sink);
         let program = &self.program;
-        let fresh = Checker::claim(&self.pose_names, |i| program.poses[i].origin, "pose", name, file, sink);
+        let fresh = Checker::claim(
+            &self.pose_names,
+            |i| program.poses[i].origin,
+            "pose",
+            name,
+            file,
+            sink,
+        );
         let Some(skeleton) = skel else { return };
         if ok && fresh {
-            self.pose_names.insert(name.name.clone(), self.program.poses.len());
+            self.pose_names
+                .insert(name.name.clone(), self.program.poses.len());
         }
         self.program.poses.push(PoseDef {
             name: name.name.clone(),
@@ -118,18 +183,30 @@ impl Checker<'_> {
             base,
             values,
             solve,
-            origin: Origin { file, span: name.span },
+            origin: Origin {
+                file,
+                span: name.span,
+            },
         });
     }
 
     /// True when pose `p` is on skeleton `skel`; reports `kinema::skeleton_mismatch` otherwise.
-    pub(crate) fn same_skeleton(&self, p: usize, skel: Option<usize>, id: &Ident, sink: &mut Sink) -> bool {
+    pub(crate) fn same_skeleton(
+        &self,
+        p: usize,
+        skel: Option<usize>,
+        id: &Ident,
+        sink: &mut Sink,
+    ) -> bool {
         let Some(s) = skel else { return true };
         let ps = self.program.poses[p].skeleton;
         if ps == s {
             return true;
         }
-        let (a, b) = (&self.program.skeletons[ps].name, &self.program.skeletons[s].name);
+        let (a, b) = (
+            &self.program.skeletons[ps].name,
+            &self.program.skeletons[s].name,
+        );
         sink.errors.push(LangError::SkeletonMismatch {
             message: format!("pose `{}` is on skeleton `{a}`, not `{b}`", id.name),
             label: format!("a pose of `{a}`"),
@@ -141,18 +218,30 @@ impl Checker<'_> {
 }
 
 /// Checks `{ joint = value ... }` against a skeleton.
-pub(crate) fn body(sk: &SkeletonDef, b: &PoseBody, file: usize, env: &Env<'_>, sink: &mut Sink) -> Vec<Assigned> {
+pub(crate) fn body(
+    sk: &SkeletonDef,
+    b: &PoseBody,
+    file: usize,
+    env: &Env<'_>,
+    sink: &mut Sink,
+) -> Vec<Assigned> {
     let mut seen: HashMap<(usize, Option<&str>), Span> = HashMap::new();
     let mut out = Vec::with_capacity(b.assignments.len());
     for a in &b.assignments {
-        let Ok(v) = assign(sk, a, file, env, sink) else { continue };
+        let Ok(v) = assign(sk, a, file, env, sink) else {
+            continue;
+        };
         let key = (v.joint, a.field.as_ref().map(|f| f.name.as_str()));
         if let Some(first) = seen.get(&key) {
             let what = match &a.field {
                 Some(f) => format!("{}.{}", a.joint.name, f.name),
                 None => a.joint.name.clone(),
             };
-            sink.errors.push(LangError::DuplicateOption { option: what, span: a.span.into(), first: (*first).into() });
+            sink.errors.push(LangError::DuplicateOption {
+                option: what,
+                span: a.span.into(),
+                first: (*first).into(),
+            });
             continue;
         }
         seen.insert(key, a.span);
@@ -167,50 +256,88 @@ pub(crate) fn find_joint(sk: &SkeletonDef, id: &Ident, sink: &mut Sink) -> V<usi
         return Ok(i);
     }
     let help = did_you_mean(&id.name, sk.joints.iter().map(|j| j.name.as_str()));
-    sink.push(LangError::UnknownJoint { name: id.name.clone(), skeleton: sk.name.clone(), span: id.span.into(), help })
+    sink.push(LangError::UnknownJoint {
+        name: id.name.clone(),
+        skeleton: sk.name.clone(),
+        span: id.span.into(),
+        help,
+    })
 }
 
-fn assign(sk: &SkeletonDef, a: &Assignment, file: usize, env: &Env<'_>, sink: &mut Sink) -> V<Assigned> {
+fn assign(
+    sk: &SkeletonDef,
+    a: &Assignment,
+    file: usize,
+    env: &Env<'_>,
+    sink: &mut Sink,
+) -> V<Assigned> {
     let ji = find_joint(sk, &a.joint, sink)?;
-    let Some(j) = sk.joints.get(ji) else { return Err(Poison) };
+    let Some(j) = sk.joints.get(ji) else {
+        return Err(Poison);
+    };
     let origin = Origin { file, span: a.span };
     let name = &j.name;
     let e = &a.value;
     if let JointKindDef::Root = j.kind {
         let field = a.field.as_ref().map(|f| f.name.as_str());
         let value = match field {
-            Some("position") => JointValue::RootPosition(vec3(e, &format!("`{name}.position` takes"), env, sink)?),
+            Some("position") => {
+                JointValue::RootPosition(vec3(e, &format!("`{name}.position` takes"), env, sink)?)
+            }
             Some("orientation") => JointValue::RootOrientation(rotation(e, env, sink)?),
             _ => {
                 let (span, label, help) = match &a.field {
-                    Some(f) => (f.span, "not a field of a root", did_you_mean(&f.name, ["position", "orientation"])),
+                    Some(f) => (
+                        f.span,
+                        "not a field of a root",
+                        did_you_mean(&f.name, ["position", "orientation"]),
+                    ),
                     None => (a.joint.span, "a root has two fields", None),
                 };
                 return sink.push(LangError::UnknownField {
-                    message: format!("set the root `{name}` by `{name}.position` or `{name}.orientation`"),
+                    message: format!(
+                        "set the root `{name}` by `{name}.position` or `{name}.orientation`"
+                    ),
                     label: label.to_owned(),
                     span: span.into(),
                     help: help.or_else(|| Some(format!("e.g. `{name}.position = (0, 1, 0)`"))),
                 });
             }
         };
-        return Ok(Assigned { joint: ji, value, origin });
+        return Ok(Assigned {
+            joint: ji,
+            value,
+            origin,
+        });
     }
     if let Some(f) = &a.field {
         return sink.push(LangError::UnknownField {
-            message: format!("`{name}` is a {} joint; only a root has fields", j.kind.name()),
+            message: format!(
+                "`{name}` is a {} joint; only a root has fields",
+                j.kind.name()
+            ),
             label: "no such field".to_owned(),
             span: f.span.into(),
             help: Some(format!("write `{name} = value`")),
         });
     }
     let value = match &j.kind {
-        JointKindDef::Hinge(_) => {
-            JointValue::Coords(tuple_of(e, 1, Dim::Angle, &format!("hinge joint `{name}` takes"), env, sink)?)
-        }
-        JointKindDef::Universal(..) => {
-            JointValue::Coords(tuple_of(e, 2, Dim::Angle, &format!("universal joint `{name}` takes"), env, sink)?)
-        }
+        JointKindDef::Hinge(_) => JointValue::Coords(tuple_of(
+            e,
+            1,
+            Dim::Angle,
+            &format!("hinge joint `{name}` takes"),
+            env,
+            sink,
+        )?),
+        JointKindDef::Universal(..) => JointValue::Coords(tuple_of(
+            e,
+            2,
+            Dim::Angle,
+            &format!("universal joint `{name}` takes"),
+            env,
+            sink,
+        )?),
         JointKindDef::Translational(ax) => JointValue::Coords(tuple_of(
             e,
             ax.len(),
@@ -220,7 +347,9 @@ fn assign(sk: &SkeletonDef, a: &Assignment, file: usize, env: &Env<'_>, sink: &m
             sink,
         )?),
         JointKindDef::Gimbal(order) => match eval(e, env, sink)? {
-            Value::Rot(Rotation::Euler(o, angles)) if o == *order => JointValue::Coords(angles.to_vec()),
+            Value::Rot(Rotation::Euler(o, angles)) if o == *order => {
+                JointValue::Coords(angles.to_vec())
+            }
             Value::Rot(r) => JointValue::Coords(gimbal_angles(*order, r.to_quat()).to_vec()),
             _ => JointValue::Coords(tuple_of(
                 e,
@@ -255,7 +384,11 @@ fn assign(sk: &SkeletonDef, a: &Assignment, file: usize, env: &Env<'_>, sink: &m
         JointKindDef::Root => return Err(Poison),
     };
     warn_value(j, &value, e, sink);
-    Ok(Assigned { joint: ji, value, origin })
+    Ok(Assigned {
+        joint: ji,
+        value,
+        origin,
+    })
 }
 
 /// The angles of a gimbal joint with Tait-Bryan `order` for rotation `q`, by the core's
@@ -270,7 +403,12 @@ pub(crate) fn gimbal_angles(order: crate::lang::ast::RotOrder, q: DQuat) -> [f64
 }
 
 /// Limit and gimbal-lock warnings for one joint value.
-pub(crate) fn warn_value(j: &JointDef, value: &JointValue, e: &crate::lang::ast::Expr, sink: &mut Sink) {
+pub(crate) fn warn_value(
+    j: &JointDef,
+    value: &JointValue,
+    e: &crate::lang::ast::Expr,
+    sink: &mut Sink,
+) {
     let spans: Vec<Span> = match &e.kind {
         crate::lang::ast::ExprKind::Tuple(items) => items.iter().map(|i| i.span).collect(),
         crate::lang::ast::ExprKind::Euler { angles, .. } => angles.iter().map(|i| i.span).collect(),
@@ -278,10 +416,18 @@ pub(crate) fn warn_value(j: &JointDef, value: &JointValue, e: &crate::lang::ast:
     };
     match value {
         JointValue::Coords(c) => {
-            let dim = if matches!(j.kind, JointKindDef::Translational(_)) { Dim::Length } else { Dim::Angle };
+            let dim = if matches!(j.kind, JointKindDef::Translational(_)) {
+                Dim::Length
+            } else {
+                Dim::Angle
+            };
             for (i, (&v, &(lo, hi))) in c.iter().zip(&j.limits).enumerate() {
                 if v < lo - 1e-12 || v > hi + 1e-12 {
-                    let coord = if c.len() > 1 { format!("{}[{i}]", j.name) } else { j.name.clone() };
+                    let coord = if c.len() > 1 {
+                        format!("{}[{i}]", j.name)
+                    } else {
+                        j.name.clone()
+                    };
                     sink.warn(LangError::Limit {
                         joint: coord,
                         value: Shown(v, dim).to_string(),
@@ -290,10 +436,10 @@ pub(crate) fn warn_value(j: &JointDef, value: &JointValue, e: &crate::lang::ast:
                     });
                 }
             }
-            if let JointKindDef::Gimbal(order) = j.kind {
-                if let Some(&b) = c.get(1) {
-                    gimbal_lock(j, order, b, spans.get(1).copied().unwrap_or(e.span), sink);
-                }
+            if let JointKindDef::Gimbal(order) = j.kind
+                && let Some(&b) = c.get(1)
+            {
+                gimbal_lock(j, order, b, spans.get(1).copied().unwrap_or(e.span), sink);
             }
         }
         JointValue::Rotation(q) => free_limits(j, *q, e.span, sink),
@@ -304,14 +450,28 @@ pub(crate) fn warn_value(j: &JointDef, value: &JointValue, e: &crate::lang::ast:
 /// Warns when the middle Euler angle `b` of a gimbal joint is within
 /// [`GIMBAL_LOCK_TOLERANCE`] of lock: ±90° for Tait-Bryan orders, 0° or 180° for proper
 /// Euler orders (CONVENTIONS.md).
-pub(crate) fn gimbal_lock(j: &JointDef, order: crate::lang::ast::RotOrder, b: f64, span: Span, sink: &mut Sink) {
+pub(crate) fn gimbal_lock(
+    j: &JointDef,
+    order: crate::lang::ast::RotOrder,
+    b: f64,
+    span: Span,
+    sink: &mut Sink,
+) {
     use std::f64::consts::{FRAC_PI_2, PI};
     let b = (b + PI).rem_euclid(2.0 * PI) - PI;
-    let dist = if order.is_tait_bryan() { (b.abs() - FRAC_PI_2).abs() } else { b.abs().min(PI - b.abs()) };
+    let dist = if order.is_tait_bryan() {
+        (b.abs() - FRAC_PI_2).abs()
+    } else {
+        b.abs().min(PI - b.abs())
+    };
     if dist <= GIMBAL_LOCK_TOLERANCE {
         let axes = ['X', 'Y', 'Z'];
         let [a0, a1, a2] = order.axes.map(|a| axes[usize::from(a % 3)]);
-        let lock = if order.is_tait_bryan() { "±90deg" } else { "0deg or 180deg" };
+        let lock = if order.is_tait_bryan() {
+            "±90deg"
+        } else {
+            "0deg or 180deg"
+        };
         sink.warn(LangError::GimbalLock {
             joint: j.name.clone(),
             order: order.name(),
@@ -331,30 +491,39 @@ pub(crate) fn gimbal_lock(j: &JointDef, order: crate::lang::ast::RotOrder, b: f6
 /// rest (`q = swing * twist`).
 fn free_limits(j: &JointDef, q: DQuat, span: Span, sink: &mut Sink) {
     let twist = DQuat::from_xyzw(0.0, q.y, 0.0, q.w);
-    let twist = if twist.length() < 1e-12 { DQuat::IDENTITY } else { twist.normalize() };
+    let twist = if twist.length() < 1e-12 {
+        DQuat::IDENTITY
+    } else {
+        twist.normalize()
+    };
     let swing = q * twist.inverse();
     let swing_angle = 2.0 * swing.w.abs().clamp(0.0, 1.0).acos();
     let twist_angle = 2.0 * twist.y.atan2(twist.w);
-    let twist_angle = (twist_angle + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI;
-    if let Some(cone) = j.swing {
-        if swing_angle > cone + 1e-9 {
-            sink.warn(LangError::Limit {
-                joint: format!("{} swing", j.name),
-                value: Shown(swing_angle, Dim::Angle).to_string(),
-                limit: format!("swing: {}", Shown(cone, Dim::Angle)),
-                span: span.into(),
-            });
-        }
+    let twist_angle = (twist_angle + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
+        - std::f64::consts::PI;
+    if let Some(cone) = j.swing
+        && swing_angle > cone + 1e-9
+    {
+        sink.warn(LangError::Limit {
+            joint: format!("{} swing", j.name),
+            value: Shown(swing_angle, Dim::Angle).to_string(),
+            limit: format!("swing: {}", Shown(cone, Dim::Angle)),
+            span: span.into(),
+        });
     }
-    if let Some((lo, hi)) = j.twist {
-        if twist_angle < lo - 1e-9 || twist_angle > hi + 1e-9 {
-            sink.warn(LangError::Limit {
-                joint: format!("{} twist", j.name),
-                value: Shown(twist_angle, Dim::Angle).to_string(),
-                limit: format!("twist: {}..{}", Shown(lo, Dim::Angle), Shown(hi, Dim::Angle)),
-                span: span.into(),
-            });
-        }
+    if let Some((lo, hi)) = j.twist
+        && (twist_angle < lo - 1e-9 || twist_angle > hi + 1e-9)
+    {
+        sink.warn(LangError::Limit {
+            joint: format!("{} twist", j.name),
+            value: Shown(twist_angle, Dim::Angle).to_string(),
+            limit: format!(
+                "twist: {}..{}",
+                Shown(lo, Dim::Angle),
+                Shown(hi, Dim::Angle)
+            ),
+            span: span.into(),
+        });
     }
 }
 
@@ -395,13 +564,19 @@ pub(crate) fn goal(
         seen.insert(o.keyword(), o.span());
         let r: V<()> = match o {
             GoalOption::Orient(e, _) => rotation(e, env, sink).map(|q| def.orient = Some(q)),
-            GoalOption::Weight(e, _) => non_negative(scalar(e, env, sink), "a weight", e.span, sink).map(|w| def.weight = w),
+            GoalOption::Weight(e, _) => {
+                non_negative(scalar(e, env, sink), "a weight", e.span, sink).map(|w| def.weight = w)
+            }
             GoalOption::Tolerance(e, _) => {
-                positive(length(e, env, sink), "a tolerance", e.span, sink).map(|t| def.tolerance = Some(t))
+                positive(length(e, env, sink), "a tolerance", e.span, sink)
+                    .map(|t| def.tolerance = Some(t))
             }
             GoalOption::Chain(id, _) => find_joint(sk, id, sink).and_then(|c| match effector {
                 Ok(eff) if !sk.is_ancestor(c, eff) => sink.push(LangError::SkeletonMismatch {
-                    message: format!("`chain {}`: `{}` is not on the path from `{}` to the root", id.name, id.name, g.effector.name),
+                    message: format!(
+                        "`chain {}`: `{}` is not on the path from `{}` to the root",
+                        id.name, id.name, g.effector.name
+                    ),
                     label: "not an ancestor of the effector".to_owned(),
                     span: id.span.into(),
                     help: Some("name a joint between the effector and the root".to_owned()),
@@ -457,9 +632,18 @@ pub(crate) fn using(u: &Using, env: &Env<'_>, sink: &mut Sink) -> V<SolverSpec> 
             Some(d) => format!("{d} the methods are: {list}"),
             None => format!("the methods are: {list}"),
         };
-        return sink.push(LangError::UnknownMethod { name: u.method.name.clone(), span: u.method.span.into(), help: Some(help) });
+        return sink.push(LangError::UnknownMethod {
+            name: u.method.name.clone(),
+            span: u.method.span.into(),
+            help: Some(help),
+        });
     };
-    let mut spec = SolverSpec { method, name: name.to_owned(), params: Vec::new(), pole: None };
+    let mut spec = SolverSpec {
+        method,
+        name: name.to_owned(),
+        params: Vec::new(),
+        pole: None,
+    };
     let mut seen: HashMap<&str, Span> = HashMap::new();
     let mut bad = false;
     for (pname, e) in &u.params {
@@ -480,7 +664,11 @@ pub(crate) fn using(u: &Using, env: &Env<'_>, sink: &mut Sink) -> V<SolverSpec> 
             continue;
         };
         if let Some(first) = seen.insert(pname.name.as_str(), pname.span) {
-            sink.errors.push(LangError::DuplicateOption { option: pname.name.clone(), span: pname.span.into(), first: first.into() });
+            sink.errors.push(LangError::DuplicateOption {
+                option: pname.name.clone(),
+                span: pname.span.into(),
+                first: first.into(),
+            });
             bad = true;
             continue;
         }
@@ -498,7 +686,10 @@ pub(crate) fn using(u: &Using, env: &Env<'_>, sink: &mut Sink) -> V<SolverSpec> 
                     Ok(n)
                 } else {
                     sink.push(LangError::Value {
-                        message: format!("`max_iters` must be a whole number >= 1, found {}", fmt_num(n)),
+                        message: format!(
+                            "`max_iters` must be a whole number >= 1, found {}",
+                            fmt_num(n)
+                        ),
                         label: "not a count".to_owned(),
                         span: e.span.into(),
                         help: None,

@@ -17,13 +17,26 @@ impl Checker<'_> {
     pub(crate) fn skeleton(&mut self, s: &Skeleton, file: usize, sink: &mut Sink) {
         let name_ok = self.name_ok(&s.name, "skeleton", sink);
         let program = &self.program;
-        let fresh = Checker::claim(&self.skeleton_names, |i| program.skeletons[i].origin, "skeleton", &s.name, file, sink);
-        let env = Env { lets: &self.lets, fps: None };
+        let fresh = Checker::claim(
+            &self.skeleton_names,
+            |i| program.skeletons[i].origin,
+            "skeleton",
+            &s.name,
+            file,
+            sink,
+        );
+        let env = Env {
+            lets: &self.lets,
+            fps: None,
+        };
         let mut joints: Vec<JointDef> = Vec::new();
         let mut seen: HashMap<&str, Origin> = HashMap::new();
         let mut stack: Vec<(&Joint, Option<usize>)> = vec![(&s.root, None)];
         while let Some((j, parent)) = stack.pop() {
-            let origin = Origin { file, span: j.name.span };
+            let origin = Origin {
+                file,
+                span: j.name.span,
+            };
             if let Some(first) = seen.get(j.name.name.as_str()) {
                 sink.errors.push(dup("joint", &j.name, *first, file));
             } else {
@@ -38,7 +51,8 @@ impl Checker<'_> {
             }
         }
         if name_ok && fresh {
-            self.skeleton_names.insert(s.name.name.clone(), self.program.skeletons.len());
+            self.skeleton_names
+                .insert(s.name.name.clone(), self.program.skeletons.len());
         }
         let mut by_name = HashMap::with_capacity(joints.len());
         for (i, j) in joints.iter().enumerate() {
@@ -48,15 +62,28 @@ impl Checker<'_> {
             name: s.name.name.clone(),
             joints,
             by_name,
-            origin: Origin { file, span: s.name.span },
+            origin: Origin {
+                file,
+                span: s.name.span,
+            },
         });
     }
 }
 
 /// Checks one declaration (not its children).
-fn joint(j: &Joint, parent: Option<usize>, origin: Origin, env: &Env<'_>, sink: &mut Sink) -> JointDef {
+fn joint(
+    j: &Joint,
+    parent: Option<usize>,
+    origin: Origin,
+    env: &Env<'_>,
+    sink: &mut Sink,
+) -> JointDef {
     let what = format!("the offset of `{}` takes", j.name.name);
-    let offset_parent = j.offset.as_ref().and_then(|e| vec3(e, &what, env, sink).ok()).unwrap_or(DVec3::ZERO);
+    let offset_parent = j
+        .offset
+        .as_ref()
+        .and_then(|e| vec3(e, &what, env, sink).ok())
+        .unwrap_or(DVec3::ZERO);
     let rest = j
         .rest
         .as_ref()
@@ -116,7 +143,10 @@ fn joint_type(t: &JointTypeKind, span: Span, env: &Env<'_>, sink: &mut Sink) -> 
         JointTypeKind::Translational(axes) => {
             if axes.is_empty() || axes.len() > 3 {
                 return sink.push(LangError::Arity {
-                    message: format!("a translational joint takes 1 to 3 axes, found {}", axes.len()),
+                    message: format!(
+                        "a translational joint takes 1 to 3 axes, found {}",
+                        axes.len()
+                    ),
                     label: format!("{} axes", axes.len()),
                     span: span.into(),
                     help: Some("e.g. `translational(y)` or `translational(x, z)`".to_owned()),
@@ -173,7 +203,11 @@ fn limits(def: &mut JointDef, l: &Limits, env: &Env<'_>, sink: &mut Sink) {
                 if let (Ok(lo), Ok(hi)) = (lo, hi) {
                     if lo > hi {
                         sink.errors.push(LangError::Range {
-                            message: format!("limit {}..{} of `{name}` is empty", Shown(lo, dim), Shown(hi, dim)),
+                            message: format!(
+                                "limit {}..{} of `{name}` is empty",
+                                Shown(lo, dim),
+                                Shown(hi, dim)
+                            ),
                             span: r.span.into(),
                         });
                     }
@@ -192,7 +226,9 @@ fn limits(def: &mut JointDef, l: &Limits, env: &Env<'_>, sink: &mut Sink) {
                 if let Ok(a) = angle(e, env, sink) {
                     if !(0.0..=std::f64::consts::PI).contains(&a) {
                         sink.errors.push(LangError::Range {
-                            message: format!("the swing limit of `{name}` must be within 0deg..180deg"),
+                            message: format!(
+                                "the swing limit of `{name}` must be within 0deg..180deg"
+                            ),
                             span: e.span.into(),
                         });
                     }
@@ -205,7 +241,11 @@ fn limits(def: &mut JointDef, l: &Limits, env: &Env<'_>, sink: &mut Sink) {
                 if let (Ok(lo), Ok(hi)) = (lo, hi) {
                     if lo > hi {
                         sink.errors.push(LangError::Range {
-                            message: format!("twist limit {}..{} of `{name}` is empty", Shown(lo, dim), Shown(hi, dim)),
+                            message: format!(
+                                "twist limit {}..{} of `{name}` is empty",
+                                Shown(lo, dim),
+                                Shown(hi, dim)
+                            ),
                             span: r.span.into(),
                         });
                     }
@@ -221,7 +261,9 @@ fn limits(def: &mut JointDef, l: &Limits, env: &Env<'_>, sink: &mut Sink) {
             message: format!("{kind} joint `{name}` takes {want} limit {plural}, found {ranges}"),
             label: format!("{ranges} range(s)"),
             span: l.span.into(),
-            help: Some(format!("one `lo..hi` per coordinate: a {kind} joint here has {want}")),
+            help: Some(format!(
+                "one `lo..hi` per coordinate: a {kind} joint here has {want}"
+            )),
         });
         return;
     }

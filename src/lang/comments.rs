@@ -50,7 +50,11 @@ pub fn scan(src: &str) -> Vec<Comment> {
                     i = (i + 2).min(b.len());
                 }
                 let text = src.get(start..i).unwrap_or("").trim_end().to_owned();
-                out.push(Comment { span: Span::new(start, i), text, own_line: line_blank });
+                out.push(Comment {
+                    span: Span::new(start, i),
+                    text,
+                    own_line: line_blank,
+                });
                 line_blank = false;
                 continue;
             }

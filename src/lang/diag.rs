@@ -30,7 +30,10 @@ pub enum LangError {
 
     /// Brackets or expressions nested deeper than the language allows.
     #[error("{what} nested too deeply (more than {limit} levels)")]
-    #[diagnostic(code(kinema::nesting), help("flatten the script; deeper nesting is refused to keep the parser safe"))]
+    #[diagnostic(
+        code(kinema::nesting),
+        help("flatten the script; deeper nesting is refused to keep the parser safe")
+    )]
     Nesting {
         /// "parentheses", "braces", "expression".
         what: &'static str,
@@ -223,7 +226,10 @@ pub enum LangError {
 
     /// A name declared twice in the same namespace.
     #[error("duplicate {kind} `{name}`")]
-    #[diagnostic(code(kinema::duplicate_name), help("names of {kind}s must be unique; rename one of them"))]
+    #[diagnostic(
+        code(kinema::duplicate_name),
+        help("names of {kind}s must be unique; rename one of them")
+    )]
     DuplicateName {
         /// "joint", "pose", "skeleton", ...
         kind: &'static str,
@@ -253,7 +259,10 @@ pub enum LangError {
 
     /// Key times that do not strictly increase.
     #[error("key times must strictly increase: {time} s comes after {prev} s")]
-    #[diagnostic(code(kinema::time_order), help("sort the keys by time; two keys may not share a time"))]
+    #[diagnostic(
+        code(kinema::time_order),
+        help("sort the keys by time; two keys may not share a time")
+    )]
     TimeOrder {
         /// This key's time (seconds).
         time: f64,
@@ -269,7 +278,12 @@ pub enum LangError {
 
     /// A file imports itself, directly or through others.
     #[error("import cycle: {chain}")]
-    #[diagnostic(code(kinema::import_cycle), help("break the cycle: move shared definitions into a file that imports nothing from the cycle"))]
+    #[diagnostic(
+        code(kinema::import_cycle),
+        help(
+            "break the cycle: move shared definitions into a file that imports nothing from the cycle"
+        )
+    )]
     ImportCycle {
         /// `a.kin -> b.kin -> a.kin`.
         chain: String,
@@ -280,7 +294,10 @@ pub enum LangError {
 
     /// An import that cannot be read.
     #[error("cannot import `{path}`: {reason}")]
-    #[diagnostic(code(kinema::import), help("import paths are relative to the importing file"))]
+    #[diagnostic(
+        code(kinema::import),
+        help("import paths are relative to the importing file")
+    )]
     Import {
         /// The path as written.
         path: String,
@@ -293,7 +310,11 @@ pub enum LangError {
 
     /// A value outside a joint limit (warning).
     #[error("`{joint}` {value} is outside its limit {limit}")]
-    #[diagnostic(code(kinema::limit), severity(Warning), help("the evaluator clamps it to the limit"))]
+    #[diagnostic(
+        code(kinema::limit),
+        severity(Warning),
+        help("the evaluator clamps it to the limit")
+    )]
     Limit {
         /// The joint (and coordinate).
         joint: String,
@@ -307,7 +328,9 @@ pub enum LangError {
     },
 
     /// A gimbal joint at or near gimbal lock (warning).
-    #[error("gimbal `{joint}` ({order}) is {distance} from gimbal lock: its middle angle is {middle}")]
+    #[error(
+        "gimbal `{joint}` ({order}) is {distance} from gimbal lock: its middle angle is {middle}"
+    )]
     #[diagnostic(code(kinema::gimbal_lock), severity(Warning))]
     GimbalLock {
         /// The joint.
@@ -383,7 +406,10 @@ pub enum LangError {
 
     /// A frame time (`12f`) where no `fps` is known.
     #[error("`f` (frames) needs the animation's `fps`")]
-    #[diagnostic(code(kinema::no_fps), help("add `fps 30` (before the keys) to the animation, or write the time in `s` or `ms`"))]
+    #[diagnostic(
+        code(kinema::no_fps),
+        help("add `fps 30` (before the keys) to the animation, or write the time in `s` or `ms`")
+    )]
     NoFps {
         /// The frame count.
         #[label("frames, but no fps is declared before here")]
@@ -408,7 +434,12 @@ pub enum LangError {
 
     /// Goals of one solve asking for different IK methods.
     #[error("the goals of one solve must use one IK method")]
-    #[diagnostic(code(kinema::solver_conflict), help("goals are solved together (stacked); use the same method, or split them into two solves"))]
+    #[diagnostic(
+        code(kinema::solver_conflict),
+        help(
+            "goals are solved together (stacked); use the same method, or split them into two solves"
+        )
+    )]
     SolverConflict {
         /// The second method.
         #[label("this method")]
@@ -420,7 +451,10 @@ pub enum LangError {
 
     /// A name that file formats cannot carry.
     #[error("the name `{name}` is {len} bytes long; names are at most 63 bytes")]
-    #[diagnostic(code(kinema::name), help("glTF and BVH tools keep names up to 63 bytes unchanged; shorten it"))]
+    #[diagnostic(
+        code(kinema::name),
+        help("glTF and BVH tools keep names up to 63 bytes unchanged; shorten it")
+    )]
     Name {
         /// The name.
         name: String,
@@ -433,7 +467,10 @@ pub enum LangError {
 
     /// An animation without keys.
     #[error("animation `{name}` has no keys")]
-    #[diagnostic(code(kinema::no_keys), help("add a key such as `0s: rest_pose` or `0s: {{ elbow = 0deg }}`"))]
+    #[diagnostic(
+        code(kinema::no_keys),
+        help("add a key such as `0s: rest_pose` or `0s: {{ elbow = 0deg }}`")
+    )]
     NoKeys {
         /// The animation.
         name: String,
@@ -444,7 +481,11 @@ pub enum LangError {
 
     /// A quaternion that is not unit length (warning; it is normalised).
     #[error("quaternion has length {norm}; it is normalised")]
-    #[diagnostic(code(kinema::quat_norm), severity(Warning), help("write a unit quaternion (w, x, y, z), or use rot(axis, angle)"))]
+    #[diagnostic(
+        code(kinema::quat_norm),
+        severity(Warning),
+        help("write a unit quaternion (w, x, y, z), or use rot(axis, angle)")
+    )]
     QuatNorm {
         /// Its length (formatted).
         norm: String,
@@ -483,7 +524,10 @@ impl LangError {
     /// True for warnings (`kinema::limit`, `kinema::gimbal_lock`, `kinema::quat_norm`).
     #[must_use]
     pub fn is_warning(&self) -> bool {
-        matches!(self, LangError::Limit { .. } | LangError::GimbalLock { .. } | LangError::QuatNorm { .. })
+        matches!(
+            self,
+            LangError::Limit { .. } | LangError::GimbalLock { .. } | LangError::QuatNorm { .. }
+        )
     }
 
     /// The offset of the primary span (used to sort diagnostics in source order).

@@ -10,13 +10,18 @@
 
 use crate::lang::diag::LangError;
 use crate::lang::eval_backend::{
-    Backend, BakeRequest, GoalRequest, KeyRequest, KeyframeRequest, SolveRequest, TargetRequest,
+    Backend, BakeRequest, GoalRequest, IkTrackRequest, KeyRequest, KeyframeRequest, PinRequest,
+    SolveRequest, TargetRequest,
 };
-use crate::lang::program::{Assigned, GoalDef, JointKindDef, JointValue, KeyValueDef, Origin, Program, TargetDef};
+use crate::lang::program::{
+    Assigned, GoalDef, JointKindDef, JointValue, KeyValueDef, Origin, Program, TargetDef,
+};
 use crate::lang::report::{Diagnostic, Diagnostics};
 use crate::model::{Model, NamedPose, SkeletonIndex};
 use crate::pose::Pose;
-use crate::skeleton::{DraftId, JointDef, JointId, JointKind, Limit, PointId, Skeleton, SkeletonBuilder};
+use crate::skeleton::{
+    DraftId, JointDef, JointId, JointKind, Limit, PointId, Skeleton, SkeletonBuilder,
+};
 
 /// Lowers `program` into a model.
 ///
@@ -27,11 +32,20 @@ pub fn evaluate(program: &Program, backend: &dyn Backend) -> Result<Model, Diagn
     let mut model = Model::default();
     let mut errors: Vec<Diagnostic> = Vec::new();
     let mut fail = |o: Origin, message: String, unsupported: bool| {
-        let Some(file) = program.files.get(o.file) else { return };
+        let Some(file) = program.files.get(o.file) else {
+            return;
+        };
         let error = if unsupported {
-            LangError::Unsupported { message, span: o.span.into(), help: None }
+            LangError::Unsupported {
+                message,
+                span: o.span.into(),
+                help: None,
+            }
         } else {
-            LangError::Eval { message, span: o.span.into() }
+            LangError::Eval {
+                message,
+                span: o.span.into(),
+            }
         };
         errors.push(Diagnostic::new(error, file.clone()));
     };
@@ -77,8 +91,18 @@ pub fn evaluate(program: &Program, backend: &dyn Backend) -> Result<Model, Diagn
         pose.clamp_to_limits(sk);
         let mut summary = None;
         if let Some(solve) = &p.solve {
-            let goals: Vec<GoalRequest> = solve.goals.iter().map(|g| goal_request(sk, &program.skeletons[p.skeleton], g)).collect();
-            let req = SolveRequest { name: &p.name, skeleton: sk, start: &pose, method: solve.method.as_ref(), goals };
+            let goals: Vec<GoalRequest> = solve
+                .goals
+                .iter()
+                .map(|g| goal_request(sk, &program.skeletons[p.skeleton], g))
+                .collect();
+            let req = SolveRequest {
+                name: &p.name,
+                skeleton: sk,
+                start: &pose,
+                method: solve.method.as_ref(),
+                goals,
+            };
             match backend.solve(&req) {
                 Ok((solved, report)) => {
                     pose = solved;
@@ -92,13 +116,20 @@ pub fn evaluate(program: &Program, backend: &dyn Backend) -> Result<Model, Diagn
         }
         if ok {
             poses.push(Some(model.poses.len()));
-            model.poses.push(NamedPose { name: p.name.clone(), skeleton: SkeletonIndex(si), pose, solve: summary });
+            model.poses.push(NamedPose {
+                name: p.name.clone(),
+                skeleton: SkeletonIndex(si),
+                pose,
+                solve: summary,
+            });
         } else {
             poses.push(None);
         }
     }
     for a in &program.animations {
-        let Some(si) = skeletons.get(a.skeleton).copied().flatten() else { continue };
+        let Some(si) = skeletons.get(a.skeleton).copied().flatten() else {
+            continue;
+        };
         let sk = &model.skeletons[si];
         let sdef = &program.skeletons[a.skeleton];
         let mut keys = Vec::with_capacity(a.keys.len());
@@ -126,7 +157,12 @@ pub fn evaluate(program: &Program, backend: &dyn Backend) -> Result<Model, Diagn
                     KeyRequest::Partial(out)
                 }
             };
-            keys.push(KeyframeRequest { time: k.time, value, ease: k.ease, interp: k.interp });
+            keys.push(KeyframeRequest {
+                time: k.time,
+                value,
+                ease: k.ease,
+                interp: k.interp,
+            });
         }
         if !ok {
             continue;
@@ -139,16 +175,41 @@ pub fn evaluate(program: &Program, backend: &dyn Backend) -> Result<Model, Diagn
             looping: a.looping,
             keys,
             default_interp: a.default_interp,
-            interp: a.interp.iter().filter_map(|&(j, m)| joint_id(sk, sdef, j).ok().map(|id| (id, m))).collect(),
-            ik: a.ik.iter().map(|t| (goal_request(sk, sdef, &t.goal), t.method.as_ref(), t.range, t.blend)).collect(),
-            pins: a.pins.iter().map(|p| (point(sk, sdef, p.effector), p.range, p.blend)).collect(),
+            interp: a
+                .interp
+                .iter()
+                .filter_map(|&(j, m)| joint_id(sk, sdef, j).ok().map(|id| (id, m)))
+                .collect(),
+            ik: a
+                .ik
+                .iter()
+                .map(|t| IkTrackRequest {
+                    goal: goal_request(sk, sdef, &t.goal),
+                    method: t.method.as_ref(),
+                    range: t.range,
+                    blend: t.blend,
+                })
+                .collect(),
+            pins: a
+                .pins
+                .iter()
+                .map(|p| PinRequest {
+                    effector: point(sk, sdef, p.effector),
+                    range: p.range,
+                    blend: p.blend,
+                })
+                .collect(),
         };
         match backend.bake(&req) {
             Ok(baked) => model.animations.push(baked),
             Err(m) => fail(a.origin, m, true),
         }
     }
-    if errors.is_empty() { Ok(model) } else { Err(Diagnostics { items: errors }) }
+    if errors.is_empty() {
+        Ok(model)
+    } else {
+        Err(Diagnostics { items: errors })
+    }
 }
 
 /// Builds one skeleton; the error names the joint the core refused.
@@ -164,27 +225,43 @@ fn build_skeleton(s: &crate::lang::program::SkeletonDef) -> Result<Skeleton, (Or
                 let Some(parent) = parent else {
                     return Err((j.origin, "an effector needs a parent joint".to_owned()));
                 };
-                b.add_effector(parent, j.name.clone(), j.offset_parent).map_err(err)?;
+                b.add_effector(parent, j.name.clone(), j.offset_parent)
+                    .map_err(err)?;
                 drafts.push(None);
                 continue;
             }
             JointKindDef::Translational(axes) => Some(JointKind::translational(axes)),
             JointKindDef::Hinge(axis) => Some(JointKind::Hinge { axis: *axis }),
-            JointKindDef::Universal(a, c) => Some(JointKind::Universal { axis1: *a, axis2: *c }),
+            JointKindDef::Universal(a, c) => Some(JointKind::Universal {
+                axis1: *a,
+                axis2: *c,
+            }),
             JointKindDef::Gimbal(o) => {
-                let Some(order) = crate::math::EulerOrder::from_axes(o.axes.map(usize::from)) else {
-                    return Err((j.origin, format!("gimbal order {} is not supported by the core", o.name())));
+                let Some(order) = crate::math::EulerOrder::from_axes(o.axes.map(usize::from))
+                else {
+                    return Err((
+                        j.origin,
+                        format!("gimbal order {} is not supported by the core", o.name()),
+                    ));
                 };
                 Some(JointKind::Gimbal { order })
             }
             JointKindDef::Free => Some(JointKind::Free),
         };
-        let limits: Vec<Option<Limit>> = j.limits.iter().map(|&(lo, hi)| Some(Limit::new(lo, hi))).collect();
+        let limits: Vec<Option<Limit>> = j
+            .limits
+            .iter()
+            .map(|&(lo, hi)| Some(Limit::new(lo, hi)))
+            .collect();
         let id = match (kind, parent) {
-            (None, _) => b.add_root_def(JointDef::new(j.name.clone(), JointKind::Root, j.offset_parent).with_rest(j.rest)),
+            (None, _) => b.add_root_def(
+                JointDef::new(j.name.clone(), JointKind::Root, j.offset_parent).with_rest(j.rest),
+            ),
             (Some(kind), Some(parent)) => b.add_joint(
                 parent,
-                JointDef::new(j.name.clone(), kind, j.offset_parent).with_rest(j.rest).with_limits(limits),
+                JointDef::new(j.name.clone(), kind, j.offset_parent)
+                    .with_rest(j.rest)
+                    .with_limits(limits),
             ),
             (Some(_), None) => return Err((j.origin, "a joint needs a parent".to_owned())),
         }
@@ -200,14 +277,22 @@ fn point(sk: &Skeleton, sdef: &crate::lang::program::SkeletonDef, j: usize) -> P
     sk.find_point(name).unwrap_or(PointId::Joint(JointId::ROOT))
 }
 
-fn joint_id(sk: &Skeleton, sdef: &crate::lang::program::SkeletonDef, j: usize) -> Result<JointId, String> {
+fn joint_id(
+    sk: &Skeleton,
+    sdef: &crate::lang::program::SkeletonDef,
+    j: usize,
+) -> Result<JointId, String> {
     match point(sk, sdef, j) {
         PointId::Joint(id) => Ok(id),
         PointId::Effector(_) => Err("an effector has no coordinates".to_owned()),
     }
 }
 
-fn goal_request(sk: &Skeleton, sdef: &crate::lang::program::SkeletonDef, g: &GoalDef) -> GoalRequest {
+fn goal_request(
+    sk: &Skeleton,
+    sdef: &crate::lang::program::SkeletonDef,
+    g: &GoalDef,
+) -> GoalRequest {
     GoalRequest {
         effector: point(sk, sdef, g.effector),
         target: match &g.target {
@@ -222,7 +307,11 @@ fn goal_request(sk: &Skeleton, sdef: &crate::lang::program::SkeletonDef, g: &Goa
 }
 
 /// Root values converted into the stored coordinates (module docs).
-fn root_coords(sk: &Skeleton, id: JointId, v: &JointValue) -> Option<(Vec<f64>, Option<glam::DQuat>)> {
+fn root_coords(
+    sk: &Skeleton,
+    id: JointId,
+    v: &JointValue,
+) -> Option<(Vec<f64>, Option<glam::DQuat>)> {
     let j = sk.get(id)?;
     match v {
         JointValue::RootPosition(p) => {
@@ -234,7 +323,12 @@ fn root_coords(sk: &Skeleton, id: JointId, v: &JointValue) -> Option<(Vec<f64>, 
     }
 }
 
-fn apply(sk: &Skeleton, sdef: &crate::lang::program::SkeletonDef, pose: &mut Pose, a: &Assigned) -> Result<(), String> {
+fn apply(
+    sk: &Skeleton,
+    sdef: &crate::lang::program::SkeletonDef,
+    pose: &mut Pose,
+    a: &Assigned,
+) -> Result<(), String> {
     let id = joint_id(sk, sdef, a.joint)?;
     let (coords, rot) = match &a.value {
         JointValue::Coords(c) => (c.clone(), None),
@@ -242,7 +336,8 @@ fn apply(sk: &Skeleton, sdef: &crate::lang::program::SkeletonDef, pose: &mut Pos
         v => root_coords(sk, id, v).ok_or_else(|| "not a root".to_owned())?,
     };
     if !coords.is_empty() {
-        pose.set_coords(sk, id, &coords).map_err(|e| e.to_string())?;
+        pose.set_coords(sk, id, &coords)
+            .map_err(|e| e.to_string())?;
     }
     if let Some(q) = rot {
         pose.set_rotation(sk, id, q).map_err(|e| e.to_string())?;

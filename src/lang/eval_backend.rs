@@ -96,10 +96,35 @@ pub struct BakeRequest<'a> {
     pub default_interp: Option<InterpMode>,
     /// Per-joint interpolation.
     pub interp: Vec<(JointId, InterpMode)>,
-    /// IK goals over `(t0, t1)` with a blend time (seconds).
-    pub ik: Vec<(GoalRequest, Option<&'a SolverSpec>, (f64, f64), f64)>,
-    /// Pins over `(t0, t1)` with a blend time (seconds).
-    pub pins: Vec<(PointId, (f64, f64), f64)>,
+    /// IK goals over time ranges.
+    pub ik: Vec<IkTrackRequest<'a>>,
+    /// Pinned effectors over time ranges.
+    pub pins: Vec<PinRequest>,
+}
+
+/// `ik ... during t0..t1 [blend T]` lowered.
+#[derive(Clone, Debug)]
+pub struct IkTrackRequest<'a> {
+    /// The goal.
+    pub goal: GoalRequest,
+    /// Its solver (`None` = the default).
+    pub method: Option<&'a SolverSpec>,
+    /// `(t0, t1)`, seconds.
+    pub range: (f64, f64),
+    /// Blend-in/out time, seconds.
+    pub blend: f64,
+}
+
+/// `pin EFF during t0..t1 [blend T]` lowered: the point keeps the world position it has
+/// at `t0`.
+#[derive(Clone, Debug)]
+pub struct PinRequest {
+    /// The pinned point.
+    pub effector: PointId,
+    /// `(t0, t1)`, seconds.
+    pub range: (f64, f64),
+    /// Blend-in/out time, seconds.
+    pub blend: f64,
 }
 
 /// Solves IK goals and bakes animations for the evaluator.
@@ -124,7 +149,10 @@ pub struct CoreBackend;
 
 impl Backend for CoreBackend {
     fn solve(&self, _req: &SolveRequest<'_>) -> Result<(Pose, SolveSummary), String> {
-        Err("IK solving is not available in this build yet (the IK layer is not wired into `lang`)".to_owned())
+        Err(
+            "IK solving is not available in this build yet (the IK layer is not wired into `lang`)"
+                .to_owned(),
+        )
     }
 
     fn bake(&self, _req: &BakeRequest<'_>) -> Result<BakedAnimation, String> {

@@ -17,7 +17,13 @@ use crate::lang::fmt_expr::{axis, expr};
 #[must_use]
 pub fn format_file(file: &File, src: &str) -> String {
     let comments = scan(src);
-    let mut p = Printer { out: String::new(), comments: &comments, next: 0, indent: 0, line_has_code: false };
+    let mut p = Printer {
+        out: String::new(),
+        comments: &comments,
+        next: 0,
+        indent: 0,
+        line_has_code: false,
+    };
     let mut prev: Option<&Item> = None;
     for item in &file.items {
         if let Some(prev) = prev {
@@ -146,7 +152,8 @@ impl Printer<'_> {
                 self.end_line();
             }
             Item::Pose(p) => {
-                self.out.push_str(&format!("pose {} on {}", p.name.name, p.skeleton.name));
+                self.out
+                    .push_str(&format!("pose {} on {}", p.name.name, p.skeleton.name));
                 match &p.base {
                     Some(PoseBase::Rest(_)) => self.out.push_str(" from rest"),
                     Some(PoseBase::Pose(id)) => {
@@ -160,7 +167,8 @@ impl Printer<'_> {
                 self.end_line();
             }
             Item::Solve(s) => {
-                self.out.push_str(&format!("solve {} from {}", s.name.name, s.from.name));
+                self.out
+                    .push_str(&format!("solve {} from {}", s.name.name, s.from.name));
                 if let Some(sk) = &s.skeleton {
                     self.out.push_str(" on ");
                     self.out.push_str(&sk.name);
@@ -245,7 +253,9 @@ impl Printer<'_> {
     }
 
     fn comment_within(&self, span: Span) -> bool {
-        self.comments.get(self.next).is_some_and(|c| c.span.start < span.end)
+        self.comments
+            .get(self.next)
+            .is_some_and(|c| c.span.start < span.end)
     }
 
     fn joint_type(&mut self, t: &JointTypeKind) {
@@ -391,7 +401,10 @@ impl Printer<'_> {
     }
 
     fn animation(&mut self, a: &Animation) {
-        self.out.push_str(&format!("animation {} on {} {{", a.name.name, a.skeleton.name));
+        self.out.push_str(&format!(
+            "animation {} on {} {{",
+            a.name.name, a.skeleton.name
+        ));
         self.end_line();
         self.indent += 1;
         for st in &a.stmts {
@@ -409,10 +422,13 @@ impl Printer<'_> {
                     self.begin(s.start);
                     self.out.push_str("clamp");
                 }
-                AnimStmt::Interpolate { joint, mode, span, .. } => {
+                AnimStmt::Interpolate {
+                    joint, mode, span, ..
+                } => {
                     self.begin(span.start);
                     self.out.push_str("interpolate ");
-                    self.out.push_str(joint.as_ref().map_or("*", |j| j.name.as_str()));
+                    self.out
+                        .push_str(joint.as_ref().map_or("*", |j| j.name.as_str()));
                     self.out.push(' ');
                     self.out.push_str(mode.as_str());
                 }
@@ -447,12 +463,22 @@ impl Printer<'_> {
                         self.out.push_str(m.as_str());
                     }
                 }
-                AnimStmt::Ik { goal, during, blend, span } => {
+                AnimStmt::Ik {
+                    goal,
+                    during,
+                    blend,
+                    span,
+                } => {
                     self.begin(span.start);
                     self.goal(goal);
                     self.during(during, blend.as_ref());
                 }
-                AnimStmt::Pin { effector, during, blend, span } => {
+                AnimStmt::Pin {
+                    effector,
+                    during,
+                    blend,
+                    span,
+                } => {
                     self.begin(span.start);
                     self.out.push_str("pin ");
                     self.out.push_str(&effector.name);

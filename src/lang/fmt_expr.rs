@@ -10,7 +10,11 @@ pub(crate) fn number(v: f64) -> String {
         return "1e999".to_owned();
     }
     let a = v.abs();
-    if a != 0.0 && !(1e-6..1e15).contains(&a) { format!("{v:e}") } else { format!("{v}") }
+    if a != 0.0 && !(1e-6..1e15).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
 
 /// Appends the canonical text of `e` to `out`.
@@ -97,7 +101,9 @@ fn list<'a>(items: impl Iterator<Item = &'a Expr>, out: &mut String) {
 /// Appends an axis (`x`, `-z` or a vector).
 pub(crate) fn axis(a: &Axis, out: &mut String) {
     match a {
-        Axis::Named { index, negative, .. } => {
+        Axis::Named {
+            index, negative, ..
+        } => {
             if *negative {
                 out.push('-');
             }

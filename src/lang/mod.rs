@@ -23,23 +23,23 @@ mod syntax_error;
 
 pub use diag::LangError;
 pub use report::{Diagnostic, Diagnostics, SourceFile, render, source_file};
+mod api;
 mod check;
 mod check_anim;
 mod check_expr;
 mod check_pose;
 mod check_skeleton;
+pub mod comments;
+pub mod fmt;
+mod fmt_expr;
 pub mod program;
 pub mod source;
 pub mod suggest;
 pub mod value;
-pub mod comments;
-pub mod fmt;
-mod fmt_expr;
-mod api;
 
 pub use api::{
-    RENDER_WIDTH, check_file, check_source, check_with, eval_source, eval_source_with, format_source, load_file, parse_source,
-    render_diagnostics,
+    RENDER_WIDTH, check_file, check_source, check_with, eval_source, eval_source_with,
+    format_source, load_file, parse_source, render_diagnostics,
 };
 pub mod eval;
 pub mod eval_backend;

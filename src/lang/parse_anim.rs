@@ -6,7 +6,7 @@ use crate::lang::parse_expr::{expr, range};
 use crate::lang::parse_items::{goal, pose_body};
 use crate::lang::parser::{P, Rule, children, ident, next, span_of};
 
-type R<T> = Result<T, LangError>;
+type R<T> = Result<T, Box<LangError>>;
 
 /// Lowers an `animation_item` pair.
 pub(crate) fn animation(p: P<'_>) -> R<Animation> {
@@ -19,7 +19,12 @@ pub(crate) fn animation(p: P<'_>) -> R<Animation> {
     for s in body.into_inner() {
         stmts.push(stmt(s)?);
     }
-    Ok(Animation { name, skeleton, stmts, span })
+    Ok(Animation {
+        name,
+        skeleton,
+        stmts,
+        span,
+    })
 }
 
 /// Lowers an `interp_mode` pair.
@@ -55,20 +60,39 @@ fn stmt(p: P<'_>) -> R<AnimStmt> {
         Rule::interp_stmt => {
             let mut it = children(p);
             let target = next(&mut it, "interp_stmt");
-            let joint = target.into_inner().next().filter(|t| t.as_rule() == Rule::ident).map(|t| ident(&t));
+            let joint = target
+                .into_inner()
+                .next()
+                .filter(|t| t.as_rule() == Rule::ident)
+                .map(|t| ident(&t));
             let (mode, mode_span) = interp_mode(&next(&mut it, "interp_stmt"));
-            AnimStmt::Interpolate { joint, mode, mode_span, span }
+            AnimStmt::Interpolate {
+                joint,
+                mode,
+                mode_span,
+                span,
+            }
         }
         Rule::ik_track => {
             let (goal, rest) = goal(p)?;
             let (during, blend) = during_blend(rest)?;
-            AnimStmt::Ik { goal, during, blend, span }
+            AnimStmt::Ik {
+                goal,
+                during,
+                blend,
+                span,
+            }
         }
         Rule::pin_track => {
             let mut it = children(p);
             let effector = ident(&next(&mut it, "pin_track"));
             let (during, blend) = during_blend(it.collect())?;
-            AnimStmt::Pin { effector, during, blend, span }
+            AnimStmt::Pin {
+                effector,
+                during,
+                blend,
+                span,
+            }
         }
         Rule::key => AnimStmt::Key(key(p)?),
         r => unreachable!("animation statement rule {r:?}"),
@@ -84,11 +108,19 @@ fn key(p: P<'_>) -> R<Key> {
         Rule::key_pose => KeyValue::Pose(ident(&next(&mut v.into_inner(), "key_pose"))),
         _ => KeyValue::Partial(pose_body(v)?),
     };
-    let mut key = Key { time, value, ease: None, interp: None, span };
+    let mut key = Key {
+        time,
+        value,
+        ease: None,
+        interp: None,
+        span,
+    };
     for o in it {
         let s = span_of(&o);
         match o.as_rule() {
-            Rule::key_interp => key.interp = Some((interp_mode(&next(&mut children(o), "key_interp")).0, s)),
+            Rule::key_interp => {
+                key.interp = Some((interp_mode(&next(&mut children(o), "key_interp")).0, s))
+            }
             Rule::ease_opt => {
                 let e = next(&mut children(o), "ease_opt");
                 let e = next(&mut e.into_inner(), "easing");

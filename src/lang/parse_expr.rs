@@ -17,17 +17,21 @@ static PRATT: LazyLock<PrattParser<Rule>> = LazyLock::new(|| {
 });
 
 /// An expression and its tree depth, or the nesting error that stopped it.
-type Built = Result<(Expr, usize), LangError>;
+type Built = Result<(Expr, usize), Box<LangError>>;
 
 fn deep(span: Span) -> Built {
-    Err(LangError::Nesting { what: "expression", limit: MAX_EXPR_DEPTH, span: span.into() })
+    Err(Box::new(LangError::Nesting {
+        what: "expression",
+        limit: MAX_EXPR_DEPTH,
+        span: span.into(),
+    }))
 }
 
 /// Lowers an `expr` pair.
 ///
 /// # Errors
 /// `kinema::nesting` when the tree would be deeper than [`MAX_EXPR_DEPTH`].
-pub(crate) fn expr(p: P<'_>) -> Result<Expr, LangError> {
+pub(crate) fn expr(p: P<'_>) -> Result<Expr, Box<LangError>> {
     build(p).map(|(e, _)| e)
 }
 
@@ -40,7 +44,13 @@ fn build(p: P<'_>) -> Built {
             if d + 1 > MAX_EXPR_DEPTH {
                 return deep(span);
             }
-            Ok((Expr { kind: ExprKind::Neg(Box::new(rhs)), span }, d + 1))
+            Ok((
+                Expr {
+                    kind: ExprKind::Neg(Box::new(rhs)),
+                    span,
+                },
+                d + 1,
+            ))
         })
         .map_infix(|lhs, op, rhs| {
             let (lhs, dl) = lhs?;
@@ -57,7 +67,17 @@ fn build(p: P<'_>) -> Built {
                 Rule::div => BinOp::Div,
                 r => unreachable!("infix operator rule {r:?}"),
             };
-            Ok((Expr { kind: ExprKind::Binary { op, lhs: Box::new(lhs), rhs: Box::new(rhs) }, span }, d))
+            Ok((
+                Expr {
+                    kind: ExprKind::Binary {
+                        op,
+                        lhs: Box::new(lhs),
+                        rhs: Box::new(rhs),
+                    },
+                    span,
+                },
+                d,
+            ))
         })
         .parse(p.into_inner())
 }
@@ -81,27 +101,52 @@ fn primary(p: P<'_>) -> Built {
             let mut it = children(p);
             let name = ident(&next(&mut it, "call"));
             let (args, d) = exprs(it)?;
-            Ok((Expr { kind: ExprKind::Call { name, args }, span }, d + 1))
+            Ok((
+                Expr {
+                    kind: ExprKind::Call { name, args },
+                    span,
+                },
+                d + 1,
+            ))
         }
         Rule::tuple => {
             let (mut items, d) = exprs(p.into_inner())?;
             if items.len() == 1 {
                 // A parenthesised expression: the parentheses leave no trace in the tree.
-                let Some(inner) = items.pop() else { unreachable!("one tuple element") };
+                let Some(inner) = items.pop() else {
+                    unreachable!("one tuple element")
+                };
                 return Ok((inner, d));
             }
-            Ok((Expr { kind: ExprKind::Tuple(items), span }, d + 1))
+            Ok((
+                Expr {
+                    kind: ExprKind::Tuple(items),
+                    span,
+                },
+                d + 1,
+            ))
         }
         Rule::quat_lit => {
             let (items, d) = exprs(children(p))?;
-            let Ok(arr) = <[Expr; 4]>::try_from(items) else { unreachable!("quat_lit has four expressions") };
-            Ok((Expr { kind: ExprKind::Quat(Box::new(arr)), span }, d + 1))
+            let Ok(arr) = <[Expr; 4]>::try_from(items) else {
+                unreachable!("quat_lit has four expressions")
+            };
+            Ok((
+                Expr {
+                    kind: ExprKind::Quat(Box::new(arr)),
+                    span,
+                },
+                d + 1,
+            ))
         }
         Rule::rot_lit => {
             let mut it = children(p);
             let (axis, da) = axis_built(next(&mut it, "rot_lit"))?;
             let (angle, dn) = build(next(&mut it, "rot_lit"))?;
-            let kind = ExprKind::Rot { axis: Box::new(axis), angle: Box::new(angle) };
+            let kind = ExprKind::Rot {
+                axis: Box::new(axis),
+                angle: Box::new(angle),
+            };
             Ok((Expr { kind, span }, da.max(dn) + 1))
         }
         Rule::euler_lit => {
@@ -109,15 +154,21 @@ fn primary(p: P<'_>) -> Built {
             let o = next(&mut it, "euler_lit");
             let (order, order_span) = order(&o);
             let (items, d) = exprs(it)?;
-            let Ok(angles) = <[Expr; 3]>::try_from(items) else { unreachable!("euler_lit has three angles") };
-            let kind = ExprKind::Euler { order, order_span, angles: Box::new(angles) };
+            let Ok(angles) = <[Expr; 3]>::try_from(items) else {
+                unreachable!("euler_lit has three angles")
+            };
+            let kind = ExprKind::Euler {
+                order,
+                order_span,
+                angles: Box::new(angles),
+            };
             Ok((Expr { kind, span }, d + 1))
         }
         r => unreachable!("primary rule {r:?}"),
     }
 }
 
-fn exprs<'i>(it: impl Iterator<Item = P<'i>>) -> Result<(Vec<Expr>, usize), LangError> {
+fn exprs<'i>(it: impl Iterator<Item = P<'i>>) -> Result<(Vec<Expr>, usize), Box<LangError>> {
     let mut out = Vec::new();
     let mut depth = 0;
     for p in it {
@@ -136,7 +187,7 @@ pub(crate) fn order(p: &P<'_>) -> (RotOrder, Span) {
     }
 }
 
-fn axis_built(p: P<'_>) -> Result<(Axis, usize), LangError> {
+fn axis_built(p: P<'_>) -> Result<(Axis, usize), Box<LangError>> {
     let mut it = p.into_inner();
     let inner = next(&mut it, "axis");
     if inner.as_rule() == Rule::axis_name {
@@ -147,19 +198,26 @@ fn axis_built(p: P<'_>) -> Result<(Axis, usize), LangError> {
             "y" => 1,
             _ => 2,
         };
-        return Ok((Axis::Named { index, negative, span: span_of(&inner) }, 1));
+        return Ok((
+            Axis::Named {
+                index,
+                negative,
+                span: span_of(&inner),
+            },
+            1,
+        ));
     }
     let (e, d) = build(inner)?;
     Ok((Axis::Vector(e), d))
 }
 
 /// Lowers an `axis` pair.
-pub(crate) fn axis(p: P<'_>) -> Result<Axis, LangError> {
+pub(crate) fn axis(p: P<'_>) -> Result<Axis, Box<LangError>> {
     axis_built(p).map(|(a, _)| a)
 }
 
 /// Lowers a `range` pair (`lo..hi`).
-pub(crate) fn range(p: P<'_>) -> Result<Range, LangError> {
+pub(crate) fn range(p: P<'_>) -> Result<Range, Box<LangError>> {
     let span = span_of(&p);
     let mut it = p.into_inner();
     let lo = expr(next(&mut it, "range"))?;

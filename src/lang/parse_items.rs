@@ -5,7 +5,7 @@ use crate::lang::diag::LangError;
 use crate::lang::parse_expr::{axis, expr, order, range};
 use crate::lang::parser::{P, Rule, children, ident, next, span_of};
 
-type R<T> = Result<T, LangError>;
+type R<T> = Result<T, Box<LangError>>;
 
 /// Lowers one child of `file` (`None` for `EOI`).
 pub(crate) fn item(p: P<'_>) -> R<Option<Item>> {
@@ -15,8 +15,16 @@ pub(crate) fn item(p: P<'_>) -> R<Option<Item>> {
             let mut it = children(p);
             let s = next(&mut it, "import_item");
             let path_span = span_of(&s);
-            let text = s.into_inner().next().map(|t| t.as_str().to_owned()).unwrap_or_default();
-            Item::Import(Import { path: text, path_span, span })
+            let text = s
+                .into_inner()
+                .next()
+                .map(|t| t.as_str().to_owned())
+                .unwrap_or_default();
+            Item::Import(Import {
+                path: text,
+                path_span,
+                span,
+            })
         }
         Rule::let_item => {
             let mut it = children(p);
@@ -28,7 +36,7 @@ pub(crate) fn item(p: P<'_>) -> R<Option<Item>> {
             let mut it = children(p);
             let name = ident(&next(&mut it, "skeleton_item"));
             let root = joint_tree(next(&mut it, "skeleton_item"))?;
-            Item::Skeleton(Skeleton { name, root, span })
+            Item::Skeleton(Box::new(Skeleton { name, root, span }))
         }
         Rule::pose_item => Item::Pose(pose(p)?),
         Rule::solve_item => Item::Solve(solve(p)?),
@@ -109,8 +117,12 @@ fn limits(p: P<'_>) -> R<Limits> {
         let s = span_of(&inner);
         items.push(match inner.as_rule() {
             Rule::range => LimitItem::Range(range(inner)?),
-            Rule::swing_limit => LimitItem::Swing(expr(next(&mut children(inner), "swing_limit"))?, s),
-            Rule::twist_limit => LimitItem::Twist(range(next(&mut children(inner), "twist_limit"))?, s),
+            Rule::swing_limit => {
+                LimitItem::Swing(expr(next(&mut children(inner), "swing_limit"))?, s)
+            }
+            Rule::twist_limit => {
+                LimitItem::Twist(range(next(&mut children(inner), "twist_limit"))?, s)
+            }
             r => unreachable!("limit rule {r:?}"),
         });
     }
@@ -137,8 +149,16 @@ fn pose(p: P<'_>) -> R<Pose> {
             r => unreachable!("pose rule {r:?}"),
         }
     }
-    let Some(body) = body else { unreachable!("pose_item has a body") };
-    Ok(Pose { name, skeleton, base, body, span })
+    let Some(body) = body else {
+        unreachable!("pose_item has a body")
+    };
+    Ok(Pose {
+        name,
+        skeleton,
+        base,
+        body,
+        span,
+    })
 }
 
 /// Lowers `{ joint = value ... }`.
@@ -153,7 +173,12 @@ pub(crate) fn pose_body(p: P<'_>) -> R<PoseBody> {
         let joint = ident(&next(&mut names, "joint_ref"));
         let field = names.next().map(|f| ident(&f));
         let value = expr(next(&mut it, "assignment"))?;
-        assignments.push(Assignment { joint, field, value, span: aspan });
+        assignments.push(Assignment {
+            joint,
+            field,
+            value,
+            span: aspan,
+        });
     }
     Ok(PoseBody { assignments, span })
 }
@@ -163,7 +188,14 @@ fn solve(p: P<'_>) -> R<Solve> {
     let mut it = children(p);
     let name = ident(&next(&mut it, "solve_item"));
     let from = ident(&next(&mut it, "solve_item"));
-    let mut solve = Solve { name, from, skeleton: None, using: None, goals: Vec::new(), span };
+    let mut solve = Solve {
+        name,
+        from,
+        skeleton: None,
+        using: None,
+        goals: Vec::new(),
+        span,
+    };
     for c in it {
         match c.as_rule() {
             Rule::ident => solve.skeleton = Some(ident(&c)),
@@ -193,7 +225,9 @@ pub(crate) fn goal(p: P<'_>) -> R<(Goal, Vec<P<'_>>)> {
         let opt = match o.as_rule() {
             Rule::orient_opt => GoalOption::Orient(expr(next(&mut children(o), "orient_opt"))?, s),
             Rule::weight_opt => GoalOption::Weight(expr(next(&mut children(o), "weight_opt"))?, s),
-            Rule::tolerance_opt => GoalOption::Tolerance(expr(next(&mut children(o), "tolerance_opt"))?, s),
+            Rule::tolerance_opt => {
+                GoalOption::Tolerance(expr(next(&mut children(o), "tolerance_opt"))?, s)
+            }
             Rule::chain_opt => GoalOption::Chain(ident(&next(&mut children(o), "chain_opt")), s),
             Rule::using_opt => GoalOption::Using(using(o)?),
             _ => {
@@ -203,7 +237,15 @@ pub(crate) fn goal(p: P<'_>) -> R<(Goal, Vec<P<'_>>)> {
         };
         options.push(opt);
     }
-    Ok((Goal { effector, target, options, span }, rest))
+    Ok((
+        Goal {
+            effector,
+            target,
+            options,
+            span,
+        },
+        rest,
+    ))
 }
 
 fn target(p: P<'_>) -> R<Target> {
@@ -241,5 +283,10 @@ fn using(p: P<'_>) -> R<Using> {
         let value = expr(next(&mut pt, "param"))?;
         params.push((name, value));
     }
-    Ok(Using { method, params, has_parens, span })
+    Ok(Using {
+        method,
+        params,
+        has_parens,
+        span,
+    })
 }

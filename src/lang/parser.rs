@@ -25,7 +25,7 @@ pub(crate) type P<'i> = Pair<'i, Rule>;
 /// # Errors
 /// One `kinema::syntax` or `kinema::nesting` diagnostic (a parse stops at its first
 /// syntax error).
-pub fn parse(src: &str) -> Result<File, LangError> {
+pub fn parse(src: &str) -> Result<File, Box<LangError>> {
     prescan::check_nesting(src)?;
     let mut pairs = KinemaParser::parse(Rule::file, src).map_err(|_| detailed_error(src))?;
     let Some(file) = pairs.next() else {
@@ -46,14 +46,14 @@ static DETAIL: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 /// Parses `src` again with pest's error detail on (the literal tokens it expected), which
 /// the fast first parse leaves off, and builds the syntax diagnostic from it.
-fn detailed_error(src: &str) -> LangError {
+fn detailed_error(src: &str) -> Box<LangError> {
     let guard = DETAIL.lock();
     pest::set_error_detail(true);
     let result = KinemaParser::parse(Rule::file, src);
     pest::set_error_detail(false);
     drop(guard);
     match result {
-        Err(e) => crate::lang::syntax_error::from_pest(&e, src),
+        Err(e) => Box::new(crate::lang::syntax_error::from_pest(&e, src)),
         Ok(_) => unreachable!("a parse that failed once fails again"),
     }
 }
@@ -66,7 +66,10 @@ pub(crate) fn span_of(p: &P<'_>) -> Span {
 
 /// An identifier pair as an [`Ident`].
 pub(crate) fn ident(p: &P<'_>) -> Ident {
-    Ident { name: p.as_str().to_owned(), span: span_of(p) }
+    Ident {
+        name: p.as_str().to_owned(),
+        span: span_of(p),
+    }
 }
 
 /// True for the keyword rules, which carry no information past parsing.
@@ -129,4 +132,3 @@ pub(crate) fn next<'i>(it: &mut impl Iterator<Item = P<'i>>, rule: &str) -> P<'i
         None => unreachable!("grammar rule `{rule}` has fewer children than the parser expects"),
     }
 }
-

@@ -10,14 +10,16 @@ use crate::lang::limits::{MAX_BRACE_DEPTH, MAX_PAREN_DEPTH, MAX_UNARY_RUN};
 ///
 /// # Errors
 /// A `kinema::nesting` diagnostic at the bracket that crosses the limit.
-pub fn check_nesting(src: &str) -> Result<(), LangError> {
+pub fn check_nesting(src: &str) -> Result<(), Box<LangError>> {
     let b = src.as_bytes();
     let (mut parens, mut braces, mut minus_run) = (0usize, 0usize, 0usize);
     let mut i = 0;
-    let too_deep = |what, limit, at: usize| LangError::Nesting {
-        what,
-        limit,
-        span: Span::new(at, at + 1).into(),
+    let too_deep = |what, limit, at: usize| {
+        Box::new(LangError::Nesting {
+            what,
+            limit,
+            span: Span::new(at, at + 1).into(),
+        })
     };
     while let Some(&c) = b.get(i) {
         match c {

@@ -48,7 +48,13 @@ impl Diagnostic {
 
 impl fmt::Debug for Diagnostic {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} in {}: {:?}", self.code(), self.file.name(), self.error)
+        write!(
+            f,
+            "{} in {}: {:?}",
+            self.code(),
+            self.file.name(),
+            self.error
+        )
     }
 }
 
@@ -128,7 +134,9 @@ impl std::error::Error for Diagnostics {}
 
 impl miette::Diagnostic for Diagnostics {
     fn related<'a>(&'a self) -> Option<Box<dyn Iterator<Item = &'a dyn miette::Diagnostic> + 'a>> {
-        Some(Box::new(self.items.iter().map(|d| d as &dyn miette::Diagnostic)))
+        Some(Box::new(
+            self.items.iter().map(|d| d as &dyn miette::Diagnostic),
+        ))
     }
 }
 
@@ -148,7 +156,17 @@ pub fn render(items: &[Diagnostic], width: usize) -> String {
     }
     let errors = items.iter().filter(|d| !d.is_warning()).count();
     let warnings = items.len() - errors;
-    let plural = |n: usize, w: &str| if n == 1 { format!("{n} {w}") } else { format!("{n} {w}s") };
-    out.push_str(&format!("{}, {}\n", plural(errors, "error"), plural(warnings, "warning")));
+    let plural = |n: usize, w: &str| {
+        if n == 1 {
+            format!("{n} {w}")
+        } else {
+            format!("{n} {w}s")
+        }
+    };
+    out.push_str(&format!(
+        "{}, {}\n",
+        plural(errors, "error"),
+        plural(warnings, "warning")
+    ));
     out
 }

@@ -81,7 +81,13 @@ mod tests {
 
     #[test]
     fn resolves_relative_imports() {
-        assert_eq!(resolve(Path::new("a/b/main.kin"), "../lib.kin"), PathBuf::from("a/lib.kin"));
-        assert_eq!(resolve(Path::new("main.kin"), "./x.kin"), PathBuf::from("x.kin"));
+        assert_eq!(
+            resolve(Path::new("a/b/main.kin"), "../lib.kin"),
+            PathBuf::from("a/lib.kin")
+        );
+        assert_eq!(
+            resolve(Path::new("main.kin"), "./x.kin"),
+            PathBuf::from("x.kin")
+        );
     }
 }

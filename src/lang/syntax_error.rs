@@ -165,11 +165,16 @@ fn found_at(src: &str, pos: usize) -> (String, usize, usize) {
     let Some(c) = rest.chars().next() else {
         // Point at the last character of the file: an empty span at the end shows no label.
         let end = src.trim_end().len();
-        let start = src.get(..end).and_then(|s| s.char_indices().last()).map_or(0, |(i, _)| i);
+        let start = src
+            .get(..end)
+            .and_then(|s| s.char_indices().last())
+            .map_or(0, |(i, _)| i);
         return ("end of file after this".to_owned(), start, end - start);
     };
     if c.is_ascii_alphanumeric() || c == '_' {
-        let n = rest.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '.')).unwrap_or(rest.len());
+        let n = rest
+            .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '.'))
+            .unwrap_or(rest.len());
         let word = rest.get(..n).unwrap_or("");
         return (format!("`{word}`"), pos, n);
     }
@@ -178,7 +183,9 @@ fn found_at(src: &str, pos: usize) -> (String, usize, usize) {
 
 /// Punctuation pest expected (from its error detail), as descriptions.
 fn expected_tokens(e: &Error<Rule>) -> Vec<String> {
-    let Some(attempts) = e.parse_attempts() else { return Vec::new() };
+    let Some(attempts) = e.parse_attempts() else {
+        return Vec::new();
+    };
     let mut out = Vec::new();
     let punct = [",", ")", "(", "{", "}", ":", "=", "..", "->", "\""];
     for t in attempts.expected_tokens() {
@@ -199,14 +206,30 @@ pub(crate) fn from_pest(e: &Error<Rule>, src: &str) -> LangError {
     let (found, start, width) = found_at(src, pos);
     let span = Span::new(start, start + width).into();
     match &e.variant {
-        ErrorVariant::ParsingError { positives, negatives } => {
-            let rules: &[Rule] = if positives.is_empty() { negatives } else { positives };
-            let is_op = |r: &Rule| matches!(r, Rule::add | Rule::sub | Rule::mul | Rule::div | Rule::unit);
+        ErrorVariant::ParsingError {
+            positives,
+            negatives,
+        } => {
+            let rules: &[Rule] = if positives.is_empty() {
+                negatives
+            } else {
+                positives
+            };
+            let is_op = |r: &Rule| {
+                matches!(
+                    r,
+                    Rule::add | Rule::sub | Rule::mul | Rule::div | Rule::unit
+                )
+            };
             let tokens = expected_tokens(e);
             let specific = rules.iter().any(|r| !is_op(r)) || !tokens.is_empty();
             // An expression could always go on (`+ - * /`, a unit): say so only when
             // nothing else was expected.
-            let kept: Vec<Rule> = rules.iter().copied().filter(|r| !(specific && is_op(r))).collect();
+            let kept: Vec<Rule> = rules
+                .iter()
+                .copied()
+                .filter(|r| !(specific && is_op(r)))
+                .collect();
             let mut descs: Vec<&str> = kept.iter().filter_map(|r| describe(*r)).collect();
             descs.extend(tokens.iter().map(String::as_str));
             let message = if positives.is_empty() && !negatives.is_empty() {
@@ -214,7 +237,12 @@ pub(crate) fn from_pest(e: &Error<Rule>, src: &str) -> LangError {
             } else {
                 format!("expected {}", join_or(&descs))
             };
-            LangError::Syntax { message, label: format!("found {found}"), span, help: hint(&kept) }
+            LangError::Syntax {
+                message,
+                label: format!("found {found}"),
+                span,
+                help: hint(&kept),
+            }
         }
         ErrorVariant::CustomError { message } => LangError::Syntax {
             message: format!("the parser gave up: {message}"),

@@ -109,7 +109,11 @@ pub(crate) fn fmt_num(v: f64) -> String {
     if a == 0.0 || (1e-4..1e15).contains(&a) {
         let s = format!("{v:.6}");
         let s = s.trim_end_matches('0').trim_end_matches('.');
-        if s == "-0" { "0".to_owned() } else { s.to_owned() }
+        if s == "-0" {
+            "0".to_owned()
+        } else {
+            s.to_owned()
+        }
     } else {
         format!("{v:e}")
     }
