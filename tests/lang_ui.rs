@@ -7,7 +7,9 @@ use std::path::Path;
 
 use kinema::lang::{self, source::FsLoader};
 
-/// Every diagnostic code the language can report; each must appear in some UI test.
+/// Every diagnostic code the checker can report; each must appear in some UI test.
+/// (`kinema::eval` wraps an error of the kinematics core during evaluation; the checker
+/// rejects everything the core refuses first, so no script reaches it.)
 const CODES: &[&str] = &[
     "kinema::syntax",
     "kinema::nesting",

@@ -20,7 +20,7 @@ pub const RENDER_WIDTH: usize = 100;
 pub fn parse_source(name: &str, src: &str) -> Result<File, Diagnostics> {
     crate::lang::limits::on_big_stack(|| {
         crate::lang::parser::parse(src).map_err(|e| Diagnostics {
-            items: vec![Diagnostic::new(e, source_file(name, src))],
+            items: vec![Diagnostic::new(*e, source_file(name, src))],
         })
     })
 }
@@ -83,7 +83,7 @@ pub fn format_source(src: &str) -> Result<String, Diagnostics> {
     crate::lang::limits::on_big_stack(|| match crate::lang::parser::parse(src) {
         Ok(ast) => Ok(crate::lang::fmt::format_file(&ast, src)),
         Err(e) => Err(Diagnostics {
-            items: vec![Diagnostic::new(e, source_file("<input>", src))],
+            items: vec![Diagnostic::new(*e, source_file("<input>", src))],
         }),
     })
 }

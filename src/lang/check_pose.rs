@@ -23,8 +23,11 @@ use crate::lang::value::{Dim, Rotation, Shown, Value, fmt_num};
 /// Distance from gimbal lock (radians) below which `kinema::gimbal_lock` warns: 5 degrees.
 pub const GIMBAL_LOCK_TOLERANCE: f64 = 5.0 * std::f64::consts::PI / 180.0;
 
-/// The IK methods, their names and parameters (name, dimension).
-pub(crate) const METHODS: [(&str, IkMethod, &[(&str, Dim)]); 7] = [
+/// One IK method: its name, the method, and its parameters with their dimensions.
+pub(crate) type MethodEntry = (&'static str, IkMethod, &'static [(&'static str, Dim)]);
+
+/// The IK methods of the IK issue and their parameters.
+pub(crate) const METHODS: [MethodEntry; 7] = [
     (
         "dls",
         IkMethod::Dls,
@@ -106,10 +109,10 @@ impl Checker<'_> {
         let mut skel = from.map(|f| self.program.poses[f].skeleton);
         if let Some(id) = &s.skeleton {
             let named = self.find_skeleton(id, sink);
-            if let (Some(n), Some(f)) = (named, from) {
-                if !self.same_skeleton(f, Some(n), &s.from, sink) {
-                    skel = None;
-                }
+            if let (Some(n), Some(f)) = (named, from)
+                && !self.same_skeleton(f, Some(n), &s.from, sink)
+            {
+                skel = None;
             }
         }
         let solve = skel.map(|si| {
@@ -433,10 +436,10 @@ pub(crate) fn warn_value(
                     });
                 }
             }
-            if let JointKindDef::Gimbal(order) = j.kind {
-                if let Some(&b) = c.get(1) {
-                    gimbal_lock(j, order, b, spans.get(1).copied().unwrap_or(e.span), sink);
-                }
+            if let JointKindDef::Gimbal(order) = j.kind
+                && let Some(&b) = c.get(1)
+            {
+                gimbal_lock(j, order, b, spans.get(1).copied().unwrap_or(e.span), sink);
             }
         }
         JointValue::Rotation(q) => free_limits(j, *q, e.span, sink),
@@ -498,29 +501,29 @@ fn free_limits(j: &JointDef, q: DQuat, span: Span, sink: &mut Sink) {
     let twist_angle = 2.0 * twist.y.atan2(twist.w);
     let twist_angle = (twist_angle + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
         - std::f64::consts::PI;
-    if let Some(cone) = j.swing {
-        if swing_angle > cone + 1e-9 {
-            sink.warn(LangError::Limit {
-                joint: format!("{} swing", j.name),
-                value: Shown(swing_angle, Dim::Angle).to_string(),
-                limit: format!("swing: {}", Shown(cone, Dim::Angle)),
-                span: span.into(),
-            });
-        }
+    if let Some(cone) = j.swing
+        && swing_angle > cone + 1e-9
+    {
+        sink.warn(LangError::Limit {
+            joint: format!("{} swing", j.name),
+            value: Shown(swing_angle, Dim::Angle).to_string(),
+            limit: format!("swing: {}", Shown(cone, Dim::Angle)),
+            span: span.into(),
+        });
     }
-    if let Some((lo, hi)) = j.twist {
-        if twist_angle < lo - 1e-9 || twist_angle > hi + 1e-9 {
-            sink.warn(LangError::Limit {
-                joint: format!("{} twist", j.name),
-                value: Shown(twist_angle, Dim::Angle).to_string(),
-                limit: format!(
-                    "twist: {}..{}",
-                    Shown(lo, Dim::Angle),
-                    Shown(hi, Dim::Angle)
-                ),
-                span: span.into(),
-            });
-        }
+    if let Some((lo, hi)) = j.twist
+        && (twist_angle < lo - 1e-9 || twist_angle > hi + 1e-9)
+    {
+        sink.warn(LangError::Limit {
+            joint: format!("{} twist", j.name),
+            value: Shown(twist_angle, Dim::Angle).to_string(),
+            limit: format!(
+                "twist: {}..{}",
+                Shown(lo, Dim::Angle),
+                Shown(hi, Dim::Angle)
+            ),
+            span: span.into(),
+        });
     }
 }
 

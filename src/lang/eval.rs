@@ -10,7 +10,8 @@
 
 use crate::lang::diag::LangError;
 use crate::lang::eval_backend::{
-    Backend, BakeRequest, GoalRequest, KeyRequest, KeyframeRequest, SolveRequest, TargetRequest,
+    Backend, BakeRequest, GoalRequest, IkTrackRequest, KeyRequest, KeyframeRequest, PinRequest,
+    SolveRequest, TargetRequest,
 };
 use crate::lang::program::{
     Assigned, GoalDef, JointKindDef, JointValue, KeyValueDef, Origin, Program, TargetDef,
@@ -182,19 +183,21 @@ pub fn evaluate(program: &Program, backend: &dyn Backend) -> Result<Model, Diagn
             ik: a
                 .ik
                 .iter()
-                .map(|t| {
-                    (
-                        goal_request(sk, sdef, &t.goal),
-                        t.method.as_ref(),
-                        t.range,
-                        t.blend,
-                    )
+                .map(|t| IkTrackRequest {
+                    goal: goal_request(sk, sdef, &t.goal),
+                    method: t.method.as_ref(),
+                    range: t.range,
+                    blend: t.blend,
                 })
                 .collect(),
             pins: a
                 .pins
                 .iter()
-                .map(|p| (point(sk, sdef, p.effector), p.range, p.blend))
+                .map(|p| PinRequest {
+                    effector: point(sk, sdef, p.effector),
+                    range: p.range,
+                    blend: p.blend,
+                })
                 .collect(),
         };
         match backend.bake(&req) {

@@ -124,7 +124,8 @@ impl Backend for CoreBackend {
         let fps = self.fps_override.or(req.fps).unwrap_or(DEFAULT_FPS);
         let clip = build_clip(req).map_err(|e| e.to_string())?;
         let mut tracks = Vec::new();
-        for (goal, _spec, (t0, t1), blend) in &req.ik {
+        for track_req in &req.ik {
+            let (goal, (t0, t1), blend) = (&track_req.goal, &track_req.range, &track_req.blend);
             let target = match &goal.target {
                 TargetRequest::Point(p) => IkTarget::Point(*p),
                 TargetRequest::Path(mode, keys) => {
@@ -149,7 +150,8 @@ impl Backend for CoreBackend {
                 .map_err(|e| e.to_string())?;
             tracks.push(track.with_weight(goal.weight));
         }
-        for (point, (t0, t1), blend) in &req.pins {
+        for pin in &req.pins {
+            let (point, (t0, t1), blend) = (&pin.effector, &pin.range, &pin.blend);
             let track = IkTrack::new(skeleton, *point, *t0, *t1, IkTarget::Pin)
                 .and_then(|t| t.with_blend(skeleton, *blend, *blend))
                 .map_err(|e| e.to_string())?;

@@ -6,7 +6,7 @@ use crate::lang::parse_expr::{expr, range};
 use crate::lang::parse_items::{goal, pose_body};
 use crate::lang::parser::{P, Rule, children, ident, next, span_of};
 
-type R<T> = Result<T, LangError>;
+type R<T> = Result<T, Box<LangError>>;
 
 /// Lowers an `animation_item` pair.
 pub(crate) fn animation(p: P<'_>) -> R<Animation> {

@@ -17,21 +17,21 @@ static PRATT: LazyLock<PrattParser<Rule>> = LazyLock::new(|| {
 });
 
 /// An expression and its tree depth, or the nesting error that stopped it.
-type Built = Result<(Expr, usize), LangError>;
+type Built = Result<(Expr, usize), Box<LangError>>;
 
 fn deep(span: Span) -> Built {
-    Err(LangError::Nesting {
+    Err(Box::new(LangError::Nesting {
         what: "expression",
         limit: MAX_EXPR_DEPTH,
         span: span.into(),
-    })
+    }))
 }
 
 /// Lowers an `expr` pair.
 ///
 /// # Errors
 /// `kinema::nesting` when the tree would be deeper than [`MAX_EXPR_DEPTH`].
-pub(crate) fn expr(p: P<'_>) -> Result<Expr, LangError> {
+pub(crate) fn expr(p: P<'_>) -> Result<Expr, Box<LangError>> {
     build(p).map(|(e, _)| e)
 }
 
@@ -168,7 +168,7 @@ fn primary(p: P<'_>) -> Built {
     }
 }
 
-fn exprs<'i>(it: impl Iterator<Item = P<'i>>) -> Result<(Vec<Expr>, usize), LangError> {
+fn exprs<'i>(it: impl Iterator<Item = P<'i>>) -> Result<(Vec<Expr>, usize), Box<LangError>> {
     let mut out = Vec::new();
     let mut depth = 0;
     for p in it {
@@ -187,7 +187,7 @@ pub(crate) fn order(p: &P<'_>) -> (RotOrder, Span) {
     }
 }
 
-fn axis_built(p: P<'_>) -> Result<(Axis, usize), LangError> {
+fn axis_built(p: P<'_>) -> Result<(Axis, usize), Box<LangError>> {
     let mut it = p.into_inner();
     let inner = next(&mut it, "axis");
     if inner.as_rule() == Rule::axis_name {
@@ -212,12 +212,12 @@ fn axis_built(p: P<'_>) -> Result<(Axis, usize), LangError> {
 }
 
 /// Lowers an `axis` pair.
-pub(crate) fn axis(p: P<'_>) -> Result<Axis, LangError> {
+pub(crate) fn axis(p: P<'_>) -> Result<Axis, Box<LangError>> {
     axis_built(p).map(|(a, _)| a)
 }
 
 /// Lowers a `range` pair (`lo..hi`).
-pub(crate) fn range(p: P<'_>) -> Result<Range, LangError> {
+pub(crate) fn range(p: P<'_>) -> Result<Range, Box<LangError>> {
     let span = span_of(&p);
     let mut it = p.into_inner();
     let lo = expr(next(&mut it, "range"))?;
