@@ -25,7 +25,8 @@ fn walk(s: &Skeleton, cycles: usize) -> Clip {
     for k in 0..=2 * cycles {
         let t = k as f64;
         b.key_coord(pelvis, 1, ScalarKey::new(t, 0.9, lin)).unwrap();
-        b.key_coord(pelvis, 2, ScalarKey::new(t, 0.5 * t, lin)).unwrap();
+        b.key_coord(pelvis, 2, ScalarKey::new(t, 0.5 * t, lin))
+            .unwrap();
         // The bent knee (0.2 rad) tilts the leg by about 0.1 rad: a stance from
         // -0.4 to 0.2 sweeps the foot symmetrically under the hip.
         let (l, r) = if k % 2 == 0 { (-0.4, 0.2) } else { (0.2, -0.4) };
@@ -35,14 +36,23 @@ fn walk(s: &Skeleton, cycles: usize) -> Clip {
     for c in 0..cycles {
         let t = 2.0 * c as f64;
         let bz = Interpolation::Bezier;
-        for (dt, l, r) in [(0.0, 0.2, 0.2), (0.5, 0.2, 1.0), (1.0, 0.2, 0.2), (1.5, 1.0, 0.2)] {
-            b.key_coord(calf[0], 0, ScalarKey::new(t + dt, l, bz)).unwrap();
-            b.key_coord(calf[1], 0, ScalarKey::new(t + dt, r, bz)).unwrap();
+        for (dt, l, r) in [
+            (0.0, 0.2, 0.2),
+            (0.5, 0.2, 1.0),
+            (1.0, 0.2, 0.2),
+            (1.5, 1.0, 0.2),
+        ] {
+            b.key_coord(calf[0], 0, ScalarKey::new(t + dt, l, bz))
+                .unwrap();
+            b.key_coord(calf[1], 0, ScalarKey::new(t + dt, r, bz))
+                .unwrap();
         }
     }
     let end = 2.0 * cycles as f64;
-    b.key_coord(calf[0], 0, ScalarKey::new(end, 0.2, Interpolation::Bezier)).unwrap();
-    b.key_coord(calf[1], 0, ScalarKey::new(end, 0.2, Interpolation::Bezier)).unwrap();
+    b.key_coord(calf[0], 0, ScalarKey::new(end, 0.2, Interpolation::Bezier))
+        .unwrap();
+    b.key_coord(calf[1], 0, ScalarKey::new(end, 0.2, Interpolation::Bezier))
+        .unwrap();
     b.build().unwrap()
 }
 
@@ -79,7 +89,11 @@ fn pinned_feet_do_not_slide_and_unpinned_ones_do() {
         assert!(pin.drift_max <= 1e-4, "{pin:?}");
         assert!(pin.drift_max_without > 0.01, "{pin:?}");
     }
-    assert_eq!(baked.metrics.solves.unconverged_frames, 0, "{:?}", baked.metrics.solves);
+    assert_eq!(
+        baked.metrics.solves.unconverged_frames, 0,
+        "{:?}",
+        baked.metrics.solves
+    );
     // Joint limits hold in every frame.
     for f in &baked.frames {
         assert!(f.limit_violations(&s, 1e-9).is_empty());
@@ -106,7 +120,10 @@ fn no_frame_jumps_more_than_the_animation_moves_at_range_edges() {
         let own_max = own.iter().copied().fold(0.0, f64::max);
         let solved = step(&baked.frames, foot);
         let worst = solved.iter().copied().fold(0.0, f64::max);
-        assert!(worst <= own_max * 1.05 + 1e-9, "jump {worst} vs own motion {own_max}");
+        assert!(
+            worst <= own_max * 1.05 + 1e-9,
+            "jump {worst} vs own motion {own_max}"
+        );
     }
 }
 
@@ -137,7 +154,10 @@ fn a_hard_switch_off_pops_and_a_blend_does_not() {
     };
     let (hard_jump, soft_jump) = (jump(&hard), jump(&soft));
     assert!(hard_jump > 0.01, "hard {hard_jump}");
-    assert!(hard_jump > 10.0 * soft_jump, "hard {hard_jump} soft {soft_jump}");
+    assert!(
+        hard_jump > 10.0 * soft_jump,
+        "hard {hard_jump} soft {soft_jump}"
+    );
 }
 
 #[test]
@@ -178,7 +198,8 @@ fn partial_keys_hold_and_gimbal_modes_differ() {
     a.set_coords(&s, thigh, &[0.0, 1.4, 0.0]).unwrap();
     let mut b = Pose::rest(&s);
     b.set_coords(&s, thigh, &[1.4, 0.0, 1.4]).unwrap();
-    b.set_rotation(&s, head, glam::DQuat::from_rotation_y(0.5)).unwrap();
+    b.set_rotation(&s, head, glam::DQuat::from_rotation_y(0.5))
+        .unwrap();
     let build = |mode: GimbalMode| {
         let mut cb = ClipBuilder::new(&s, "c");
         cb.set_default_interpolation(Interpolation::Linear);
@@ -196,7 +217,12 @@ fn partial_keys_hold_and_gimbal_modes_differ() {
             assert!((x - y).abs() < 1e-9, "{x} vs {y}");
         }
         // The head was keyed only at 0 (identity): it holds that value.
-        assert!(clip.pose_at(1.0).rotation(&s, head).angle_between(glam::DQuat::IDENTITY) < 1e-12);
+        assert!(
+            clip.pose_at(1.0)
+                .rotation(&s, head)
+                .angle_between(glam::DQuat::IDENTITY)
+                < 1e-12
+        );
     }
     let mid_e = euler.pose_at(1.0).coords(&s, thigh).to_vec();
     let mid_r = rot.pose_at(1.0).coords(&s, thigh).to_vec();

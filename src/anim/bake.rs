@@ -218,7 +218,9 @@ pub fn bake<S: FrameSolver>(
             }
             let target = track.target_at(t, state.pin);
             state.frames += 1;
-            state.worst = state.worst.max(world.position(track.effector()).distance(target));
+            state.worst = state
+                .worst
+                .max(world.position(track.effector()).distance(target));
             state.worst_without = state
                 .worst_without
                 .max(world_anim.position(track.effector()).distance(target));

@@ -144,7 +144,10 @@ impl Clip {
     /// # Errors
     /// [`AnimError::PoseMismatch`] if `pose` was made for another skeleton.
     pub fn sample(&self, t: f64, pose: &mut Pose) -> Result<(), AnimError> {
-        let (nc, nr) = (self.base.coords_all().len(), self.base.rotations_all().len());
+        let (nc, nr) = (
+            self.base.coords_all().len(),
+            self.base.rotations_all().len(),
+        );
         if pose.coords_all().len() != nc || pose.rotations_all().len() != nr {
             return Err(AnimError::PoseMismatch {
                 coords: pose.coords_all().len(),
@@ -342,7 +345,8 @@ impl<'s> ClipBuilder<'s> {
         for &id in joints {
             let slot = self.joint_slot(id)?;
             let j = self.skeleton.joint(id);
-            let interpolation = self.joint_interpolation[slot].unwrap_or(self.default_interpolation);
+            let interpolation =
+                self.joint_interpolation[slot].unwrap_or(self.default_interpolation);
             for (c, &value) in j.coord_range().zip(pose.coords(self.skeleton, id)) {
                 if let Some(keys) = self.coord_keys.get_mut(c) {
                     keys.push(ScalarKey::new(t, value, interpolation));
@@ -367,11 +371,19 @@ impl<'s> ClipBuilder<'s> {
     ///
     /// # Errors
     /// [`AnimError::UnknownJoint`], [`AnimError::NoSuchCoordinate`].
-    pub fn key_coord(&mut self, joint: JointId, index: usize, key: ScalarKey) -> Result<(), AnimError> {
+    pub fn key_coord(
+        &mut self,
+        joint: JointId,
+        index: usize,
+        key: ScalarKey,
+    ) -> Result<(), AnimError> {
         self.joint_slot(joint)?;
         let j = self.skeleton.joint(joint);
         let range = j.coord_range();
-        let Some(keys) = self.coord_keys.get_mut(range.start + index).filter(|_| index < range.len())
+        let Some(keys) = self
+            .coord_keys
+            .get_mut(range.start + index)
+            .filter(|_| index < range.len())
         else {
             return Err(AnimError::NoSuchCoordinate {
                 joint: j.name().into(),
@@ -426,7 +438,12 @@ impl<'s> ClipBuilder<'s> {
                 let mut curves = Vec::with_capacity(3);
                 let mut times: Vec<f64> = Vec::new();
                 for (k, ks) in keys.iter_mut().enumerate() {
-                    let base = self.base.coords_all().get(range.start + k).copied().unwrap_or(0.0);
+                    let base = self
+                        .base
+                        .coords_all()
+                        .get(range.start + k)
+                        .copied()
+                        .unwrap_or(0.0);
                     let taken = std::mem::take(ks);
                     times.extend(taken.iter().map(|key| key.time));
                     curves.push(if taken.is_empty() {
@@ -440,7 +457,8 @@ impl<'s> ClipBuilder<'s> {
                 let key_angles: Vec<[f64; 3]> = times
                     .iter()
                     .map(|&t| {
-                        let v = |k: usize| curves.get(k).map_or(0.0, |c: &ScalarChannel| c.value(t));
+                        let v =
+                            |k: usize| curves.get(k).map_or(0.0, |c: &ScalarChannel| c.value(t));
                         [v(0), v(1), v(2)]
                     })
                     .collect();

@@ -110,7 +110,9 @@ pub enum AnimError {
         kind: &'static str,
     },
     /// A gimbal mode for a joint that is not a gimbal joint.
-    #[error("joint `{joint}` ({kind}) is not a gimbal joint: only gimbal joints choose Euler or rotation interpolation")]
+    #[error(
+        "joint `{joint}` ({kind}) is not a gimbal joint: only gimbal joints choose Euler or rotation interpolation"
+    )]
     NotGimbal {
         /// The joint's name.
         joint: String,

@@ -152,7 +152,10 @@ impl FrameSolver for PositionDls {
                 return Err(UnknownGoalPoint { index });
             }
         }
-        let mut world = self.world.take().unwrap_or_else(|| WorldTransforms::new(skeleton));
+        let mut world = self
+            .world
+            .take()
+            .unwrap_or_else(|| WorldTransforms::new(skeleton));
         let mut backup = self.backup.take().unwrap_or_else(|| pose.clone());
         // Columns: DOF of joints that carry at least one goal.
         self.columns.clear();

@@ -57,9 +57,9 @@ pub use bake::{
 };
 pub use clip::{Clip, ClipBuilder, GimbalMode};
 pub use ease::CubicBezierEase;
+pub use error::AnimError;
 pub use frame_solver::{FrameGoal, FrameReport, FrameSolver, PositionDls, UnknownGoalPoint};
 pub use ik_track::{IkTarget, IkTrack};
-pub use error::AnimError;
 pub use key::{Handle, Handles, Interpolation, ScalarKey};
 pub use rotation_channel::{RotationChannel, RotationInterpolation, RotationKey, RotationSample};
 pub use scalar_channel::{ScalarChannel, ScalarSample};
