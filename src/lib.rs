@@ -11,10 +11,19 @@
 //! - [`rigs`]: ready-made skeletons (a 60-joint humanoid, a 7-DOF arm, hinge chains).
 //! - [`model`]: the evaluated [`model::Model`] (skeletons, poses, animations) that scripts
 //!   and generators produce and exporters consume.
+//! - [`ik`]: inverse kinematics: goals, a compiled [`ik::IkProblem`], solvers (DLS default,
+//!   CCD, Jacobian transpose, pseudo-inverses, FABRIK, analytic two-bone), [`ik::IkReport`].
+//! - [`lang`]: the Kinema language: pest grammar, spanned AST, checker with miette
+//!   diagnostics, formatter, evaluator into a [`model::Model`].
+//! - [`export`]: glTF 2.0 (`.gltf`/`.glb`) and BVH writers and readers, over [`model::Model`];
+//!   never uses the language.
 //! - `cli`: the `kinema` command line (the binary is a thin wrapper over it).
 pub mod anim;
 pub mod cli;
+pub mod export;
 pub mod fk;
+pub mod ik;
+pub mod lang;
 pub mod math;
 pub mod model;
 pub mod pose;
