@@ -5,7 +5,8 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use kinema::anim::{
-    Clip, ClipBuilder, IkTarget, IkTrack, Interpolation, PositionDls, ScalarKey, bake,
+    Clip, ClipBuilder, IkFrameSolver, IkTarget, IkTrack, Interpolation, PositionDls, ScalarKey,
+    bake,
 };
 use kinema::pose::Pose;
 use kinema::skeleton::{PointId, Skeleton};
@@ -115,12 +116,31 @@ fn bench_anim(c: &mut Criterion) {
         },
     );
     group.sample_size(10);
-    group.bench_function("bake 60 s at 120 fps, 4 pinned effectors", |b| {
-        b.iter(|| bake(&s, &clip, 120.0, &tracks, &mut PositionDls::default()));
-    });
+    group.bench_function(
+        "bake 60 s at 120 fps, 4 pinned effectors, PositionDls",
+        |b| {
+            b.iter(|| bake(&s, &clip, 120.0, &tracks, &mut PositionDls::default()));
+        },
+    );
+    group.bench_function(
+        "bake 60 s at 120 fps, 4 pinned effectors, IkFrameSolver",
+        |b| {
+            b.iter(|| bake(&s, &clip, 120.0, &tracks, &mut IkFrameSolver::default()));
+        },
+    );
     group.finish();
-    // One bake's metrics, for the note.
-    if let Ok(baked) = bake(&s, &clip, 120.0, &tracks, &mut PositionDls::default()) {
+    // One bake's metrics per solver, for the note.
+    for (name, baked) in [
+        (
+            "PositionDls",
+            bake(&s, &clip, 120.0, &tracks, &mut PositionDls::default()),
+        ),
+        (
+            "IkFrameSolver",
+            bake(&s, &clip, 120.0, &tracks, &mut IkFrameSolver::default()),
+        ),
+    ] {
+        let Ok(baked) = baked else { continue };
         let worst = baked
             .metrics
             .pins
@@ -134,7 +154,7 @@ fn bench_anim(c: &mut Criterion) {
             .map(|p| p.drift_max_without)
             .fold(f64::INFINITY, f64::min);
         println!(
-            "bake: {} frames, {:?}, worst pinned drift {worst:.2e} m, smallest unpinned drift {without:.2e} m",
+            "bake ({name}): {} frames, {:?}, worst pinned drift {worst:.2e} m, smallest unpinned drift {without:.2e} m",
             baked.frames.len(),
             baked.metrics.solves
         );

@@ -120,8 +120,10 @@ struct TrackState {
 /// blend weight > 0, solve from that pose (warm start) toward the blended targets
 /// `lerp(p_anim, target, w)` ([`IkTrack`]). Pins take their position from the
 /// interpolated pose at their range's start time (sampled exactly there, on the
-/// grid or not). Frames are independent: a frame's solve never starts from the
-/// previous frame's result, so the bake is reproducible frame by frame.
+/// grid or not). The baker itself hands every solve the frame's interpolated pose;
+/// a solver may keep state between frames ([`super::IkFrameSolver`] starts the
+/// joints it moves from the previous frame's solution, so limbs move
+/// continuously; [`super::PositionDls`] keeps none), so use a fresh solver per bake.
 ///
 /// # Errors
 /// [`AnimError::BadFrameRate`], [`AnimError::PoseMismatch`] (a clip of another
