@@ -219,6 +219,14 @@ impl<'a> Shifted<'a> {
     }
 }
 
+impl Shifted<'_> {
+    /// Whether any label of the inner diagnostic falls inside the entry.
+    #[must_use]
+    pub fn has_labels(&self) -> bool {
+        self.labels().is_some_and(|mut l| l.next().is_some())
+    }
+}
+
 impl std::fmt::Debug for Shifted<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Shifted").field("shift", &self.shift).finish_non_exhaustive()

@@ -147,7 +147,7 @@ impl ReplState {
         })?;
         let value_at = args_at + eq + 1;
         // The language reads the value exactly as in a pose block.
-        let set = self.joint_value(skeleton.name(), name, value, value_at)?;
+        let set = self.joint_value(skeleton.name(), entry, args, args_at)?;
         self.change(entry, |this| {
             let Some(current) = this.doc.current.as_mut() else {
                 return Err(ReplError::NoSkeleton { span: cmd }.into());

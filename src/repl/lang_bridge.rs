@@ -1,22 +1,81 @@
 //! Where the REPL meets the language: evaluating the session's source into a model, reading a
-//! `:set` value as a pose block would, and formatting saved scripts.
+//! `:set` value exactly as a pose block would, formatting saved scripts, and re-anchoring the
+//! language's diagnostics on the typed entry.
 //!
-//! INTERIM (until `src/lang` lands on main): no evaluator is available, so statements and
-//! `:load` report that, and `:set` reads numbers with units directly.
+//! The session is a script: the loaded file (or a model written as source), then every
+//! statement typed and accepted. A new statement is evaluated by evaluating that script with
+//! the statement appended; IK solves and animation bakes go through a memoising backend, so
+//! re-evaluating costs only the parse, check and FK of the script, not its solves.
 
-use glam::DVec3;
+use std::collections::HashMap;
+use std::collections::hash_map::DefaultHasher;
+use std::hash::{Hash, Hasher};
+use std::sync::Mutex;
 
-use super::args::{parse_length, parse_vec3};
-use super::diag::{ReplError, span};
+use super::diag::{Shifted, render_diagnostic};
 use super::session::Source;
 use super::state::{CmdResult, Fail, ReplState};
-use crate::math::quat_from_wxyz;
-use crate::model::Model;
+use crate::lang::eval_backend::{Backend, BakeRequest, CoreBackend, SolveRequest};
+use crate::lang::source::FsLoader;
+use crate::lang::{Diagnostic, Diagnostics};
+use crate::model::{BakedAnimation, Model, SolveSummary};
 use crate::pose::Pose;
-use crate::skeleton::JointKind;
+
+/// The name of the pose block a `:set` value is read in.
+const VALUE_POSE: &str = "__repl_value";
+
+/// The language's [`CoreBackend`] with a cache: the same request (same skeleton, start pose,
+/// goals, keys) gives the same answer, so it is computed once per session.
+#[derive(Debug, Default)]
+pub struct MemoBackend {
+    inner: CoreBackend,
+    solves: Mutex<HashMap<u64, Result<(Pose, SolveSummary), String>>>,
+    bakes: Mutex<HashMap<u64, Result<BakedAnimation, String>>>,
+}
+
+fn key(debug: &str) -> u64 {
+    let mut h = DefaultHasher::new();
+    debug.hash(&mut h);
+    h.finish()
+}
+
+/// Most cached results kept per kind (the cache is cleared past it).
+const MEMO_LIMIT: usize = 512;
+
+impl Backend for MemoBackend {
+    fn solve(&self, req: &SolveRequest<'_>) -> Result<(Pose, SolveSummary), String> {
+        let k = key(&format!("{req:?}"));
+        if let Some(hit) = self.solves.lock().ok().and_then(|m| m.get(&k).cloned()) {
+            return hit;
+        }
+        let out = self.inner.solve(req);
+        if let Ok(mut m) = self.solves.lock() {
+            if m.len() >= MEMO_LIMIT {
+                m.clear();
+            }
+            m.insert(k, out.clone());
+        }
+        out
+    }
+
+    fn bake(&self, req: &BakeRequest<'_>) -> Result<BakedAnimation, String> {
+        let k = key(&format!("{req:?}"));
+        if let Some(hit) = self.bakes.lock().ok().and_then(|m| m.get(&k).cloned()) {
+            return hit;
+        }
+        let out = self.inner.bake(req);
+        if let Ok(mut m) = self.bakes.lock() {
+            if m.len() >= MEMO_LIMIT {
+                m.clear();
+            }
+            m.insert(k, out.clone());
+        }
+        out
+    }
+}
 
 /// A `:set` value read by the language: a pose from rest with only that joint set, and the
-/// rendered warnings (a value outside a limit, say).
+/// rendered warnings about the value (a value outside a limit, say).
 #[derive(Debug, Clone)]
 pub struct JointSet {
     /// The pose from rest with the joint set.
@@ -26,90 +85,116 @@ pub struct JointSet {
 }
 
 impl ReplState {
-    /// Evaluates `source` into a model and its rendered warnings.
-    pub(super) fn evaluate(&self, source: &Source) -> Result<(Model, Vec<String>), Fail> {
-        let _ = source;
-        Err(Fail::Rendered("error: the Kinema language is not in this build yet\n".into()))
+    fn source_name(source: &Source) -> String {
+        source
+            .path
+            .as_ref()
+            .map_or_else(|| "<repl>".to_string(), |p| p.display().to_string())
     }
 
-    /// A language statement typed at the prompt.
+    fn eval_raw(&self, source: &Source) -> Result<(Model, Vec<Diagnostic>), Diagnostics> {
+        crate::lang::eval_source_with(&Self::source_name(source), &source.text(), &FsLoader, &*self.memo)
+    }
+
+    /// Renders diagnostics; those of the session's own file that point at or after byte
+    /// `shift` are shown against `entry` (the typed text) instead of the whole script.
+    fn render_lang<'a>(&self, items: impl IntoIterator<Item = &'a Diagnostic>, source: &Source, shift: Option<(usize, &str)>) -> Vec<String> {
+        let name = Self::source_name(source);
+        items
+            .into_iter()
+            .map(|d| {
+                if let Some((shift, entry)) = shift
+                    && d.file.name() == name
+                {
+                    let shifted = Shifted::new(d, shift, entry);
+                    if shifted.has_labels() {
+                        return render_diagnostic(&shifted, self.style);
+                    }
+                }
+                render_diagnostic(d, self.style)
+            })
+            .collect()
+    }
+
+    /// Evaluates `source` into a model and its rendered warnings.
+    pub(super) fn evaluate(&self, source: &Source) -> Result<(Model, Vec<String>), Fail> {
+        match self.eval_raw(source) {
+            Ok((model, warnings)) => Ok((model, self.render_lang(&warnings, source, None))),
+            Err(d) => Err(Fail::Rendered(self.render_lang(&d.items, source, None).concat())),
+        }
+    }
+
+    /// A language statement typed at the prompt: evaluated after the session's script; on
+    /// success it becomes part of the session (undoable), and what it defined is listed.
     pub(super) fn statement(&mut self, entry: &str) -> CmdResult {
-        let _ = entry;
-        Err(Fail::Rendered("error: the Kinema language is not in this build yet\n".into()))
+        let label = entry.trim().lines().next().unwrap_or("").to_string();
+        self.change(&label, |this| {
+            let mut source = this.doc.source.clone();
+            source.typed.push(entry.to_string());
+            let shift = source.text().len() - entry.len() - 1;
+            let (model, warnings) = match this.eval_raw(&source) {
+                Ok(ok) => ok,
+                Err(d) => return Err(Fail::Rendered(this.render_lang(&d.items, &source, Some((shift, entry))).concat())),
+            };
+            let old = std::mem::replace(&mut this.doc.model, model);
+            this.doc.source = source.clone();
+            let mut out = Vec::new();
+            let new_skeleton = this.doc.model.skeletons.iter().find(|s| old.find_skeleton(s.name()).is_none()).map(|s| (s.name().to_string(), s.len(), s.q_len()));
+            for p in &this.doc.model.poses {
+                if old.find_pose(&p.name).is_none() {
+                    out.push(format!("defined pose `{}` (`:pose {}` makes it current)", p.name, p.name));
+                }
+            }
+            for a in &this.doc.model.animations {
+                if old.find_animation(&a.name).is_none() {
+                    out.push(format!("defined animation `{}`: {} frames at {} fps", a.name, a.frames.len(), a.fps));
+                }
+            }
+            this.doc.reconcile();
+            if let Some((name, joints, dof)) = new_skeleton {
+                if let Some(s) = this.doc.model.find_skeleton(&name).and_then(|i| this.doc.model.skeleton(i)) {
+                    this.doc.current = Some(super::session::Current { skeleton: name.clone(), pose: Pose::rest(s), from: Some("rest".into()) });
+                    this.doc.targets.clear();
+                }
+                out.insert(0, format!("defined skeleton `{name}` ({joints} joints, {dof} DOF); it is now current"));
+            }
+            this.bake_takes();
+            let name = Self::source_name(&source);
+            let mine: Vec<&Diagnostic> = warnings.iter().filter(|w| w.file.name() == name && w.error.offset() >= shift).collect();
+            out.extend(this.render_lang(mine, &source, Some((shift, entry))).into_iter().map(|w| w.trim_end().to_string()));
+            if out.is_empty() {
+                out.push("ok".into());
+            }
+            Ok(out.join("\n"))
+        })
     }
 
     /// Formats a script with the language's formatter (`None` if it does not parse).
     pub(super) fn format_source(&self, text: &str) -> Option<String> {
-        let _ = text;
-        None
+        crate::lang::format_source(text).ok()
     }
 
-    /// Reads `value` (typed at byte `value_at`) for `target` (`joint` or `root.field`) of the
-    /// skeleton `skeleton`.
-    pub(super) fn joint_value(&self, skeleton: &str, target: &str, value: &str, value_at: usize) -> Result<JointSet, Fail> {
-        let Some(s) = self.doc.model.find_skeleton(skeleton).and_then(|i| self.doc.model.skeleton(i)) else {
-            return Err(Fail::Rendered(format!("error: no skeleton `{skeleton}`\n")));
+    /// Reads the `:set` arguments `args` (`JOINT = VALUE`, typed at byte `args_at` of
+    /// `entry`) as the body of a pose block on `skeleton`, from rest, after the session's
+    /// script: the same parser, checker and evaluator as a script, so the same diagnostics.
+    pub(super) fn joint_value(&self, skeleton: &str, entry: &str, args: &str, args_at: usize) -> Result<JointSet, Fail> {
+        let head = format!("pose {VALUE_POSE} on {skeleton} from rest {{ ");
+        let stmt = format!("{head}{args} }}");
+        let mut source = self.doc.source.clone();
+        source.typed.push(stmt.clone());
+        let stmt_at = source.text().len() - stmt.len() - 1;
+        let shift = stmt_at + head.len() - args_at;
+        let (model, warnings) = match self.eval_raw(&source) {
+            Ok(ok) => ok,
+            Err(d) => return Err(Fail::Rendered(self.render_lang(&d.items, &source, Some((shift, entry))).concat())),
         };
-        let (joint_name, field) = target.split_once('.').map_or((target, None), |(j, f)| (j, Some(f)));
-        let id = s.find(joint_name).map_err(|e| Fail::Rendered(format!("error: {e}\n")))?;
-        let mut pose = Pose::rest(s);
-        let lead = value.len() - value.trim_start().len();
-        let end = value_at + value.trim_end().len();
-        let bad = |message: String| ReplError::BadValue {
-            message,
-            span: span(value_at + lead, end),
-            label: "this value".into(),
-            help: Some(super::inspect::value_shape(s, id).into()),
-        };
-        let parts: Vec<&str> = {
-            let t = value.trim();
-            match t.strip_prefix('(').and_then(|b| b.strip_suffix(')')) {
-                Some(inner) => inner.split(',').collect(),
-                None => vec![t],
-            }
-        };
-        let angle = |t: &str| -> Result<f64, ReplError> {
-            let t = t.trim();
-            if let Some(d) = t.strip_suffix("deg") {
-                d.trim().parse::<f64>().map(f64::to_radians).map_err(|_| bad(format!("`{t}` is not an angle")))
-            } else if let Some(r) = t.strip_suffix("rad") {
-                r.trim().parse::<f64>().map_err(|_| bad(format!("`{t}` is not an angle")))
-            } else {
-                Err(bad(format!("`{t}` needs a unit: `deg` or `rad`")))
-            }
-        };
-        let kind = *s.joint(id).kind();
-        let fail = |e: crate::skeleton::SkeletonError| Fail::Repl(bad(e.to_string()));
-        match (kind, field) {
-            (JointKind::Root, Some("position")) => {
-                let p: DVec3 = parse_vec3(value, value_at)?;
-                pose.set_coords(s, id, &p.to_array()).map_err(fail)?;
-            }
-            (JointKind::Root, Some("orientation")) | (JointKind::Free, None) => {
-                let t = value.trim();
-                let inner = t.strip_prefix("quat(").and_then(|b| b.strip_suffix(')')).ok_or_else(|| bad("expected quat(w, x, y, z)".into()))?;
-                let n: Vec<f64> = inner.split(',').map(|p| p.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| bad("expected four numbers".into()))?;
-                let &[w, x, y, z] = n.as_slice() else {
-                    return Err(bad("expected four numbers".into()).into());
-                };
-                pose.set_rotation(s, id, quat_from_wxyz(w, x, y, z)).map_err(fail)?;
-            }
-            (JointKind::Translational { .. }, None) => {
-                let v: Vec<f64> = parts.iter().map(|p| parse_length(p, value_at)).collect::<Result<_, _>>()?;
-                pose.set_coords(s, id, &v).map_err(fail)?;
-            }
-            (JointKind::Hinge { .. } | JointKind::Universal { .. } | JointKind::Gimbal { .. }, None) => {
-                let v: Vec<f64> = parts.iter().map(|p| angle(p)).collect::<Result<_, _>>()?;
-                pose.set_coords(s, id, &v).map_err(fail)?;
-            }
-            _ => return Err(bad(format!("`{target}` cannot be set this way")).into()),
-        }
-        let warnings = pose
-            .limit_violations(s, 1e-9)
-            .iter()
-            .map(|v| format!("warning: `{joint_name}` coordinate {} is outside its limit [{}, {}]", v.coord + 1, v.limit.lo, v.limit.hi))
-            .collect();
-        Ok(JointSet { pose, warnings })
+        let pose = model
+            .find_pose(VALUE_POSE)
+            .map(|p| p.pose.clone())
+            .ok_or_else(|| Fail::Rendered("error: the value did not evaluate to a pose\n".into()))?;
+        // Only the warnings about this value, not the script's own.
+        let mine: Vec<&Diagnostic> = warnings.iter().filter(|w| w.file.name() == Self::source_name(&source) && w.error.offset() >= stmt_at).collect();
+        Ok(JointSet { pose, warnings: self.render_lang(mine, &source, Some((shift, entry))) })
     }
 
     /// Samples every take into the model's animations (replacing earlier bakes of takes).

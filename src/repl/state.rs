@@ -72,6 +72,8 @@ pub struct ReplState {
     pub(super) style: RenderStyle,
     /// Where `:show` writes when no file is given.
     pub(super) show_path: PathBuf,
+    /// The language's backend with a cache of solves and bakes.
+    pub(super) memo: std::sync::Arc<super::lang_bridge::MemoBackend>,
 }
 
 impl Default for ReplState {
@@ -93,6 +95,7 @@ impl ReplState {
             pending: String::new(),
             style: RenderStyle::default(),
             show_path: PathBuf::from("kinema-show.svg"),
+            memo: std::sync::Arc::default(),
         }
     }
 
