@@ -79,7 +79,13 @@ pub fn main() -> ExitCode {
         Command::Run(args) => commands::run(&args),
         Command::IkBench(args) => ik_bench::run(&args),
         Command::Repl { file } => crate::repl::run_interactive(file.as_deref()),
-        Command::Render { file, output, pose, anim, time } => {
+        Command::Render {
+            file,
+            output,
+            pose,
+            anim,
+            time,
+        } => {
             let choice = match (pose, anim, time) {
                 (Some(p), _, _) => render_cmd::RenderChoice::Pose(p),
                 (None, Some(a), Some(t)) => render_cmd::RenderChoice::Anim(a, t),
