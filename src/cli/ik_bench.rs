@@ -43,6 +43,10 @@ pub struct IkBenchArgs {
     /// The method whose per-case results `--raw` writes (default: dls).
     #[arg(long)]
     pub method: Option<String>,
+    /// Solve every case this many times (from the same start; the solvers are
+    /// deterministic) and record the median time, to filter out a loaded machine's noise.
+    #[arg(long, default_value_t = 1)]
+    pub repeat: usize,
 }
 
 // ---------------------------------------------------------------- file format
@@ -343,7 +347,14 @@ struct SetResult {
     outcomes: Vec<Outcome>,
 }
 
-fn run_set(set: &SetSpec, spec: &ChainSpec, chain: &BuiltChain, method: &str, crit: &Criterion) -> SetResult {
+fn run_set(
+    set: &SetSpec,
+    spec: &ChainSpec,
+    chain: &BuiltChain,
+    method: &str,
+    crit: &Criterion,
+    repeat: usize,
+) -> SetResult {
     let skipped = |why: String| SetResult {
         set: set.name.clone(),
         method: method.into(),
@@ -393,14 +404,21 @@ fn run_set(set: &SetSpec, spec: &ChainSpec, chain: &BuiltChain, method: &str, cr
             continue;
         }
         let mut pose = Pose::rest(&chain.skeleton);
-        for (&c, &v) in chain.coord.iter().zip(&case.q0) {
-            if let Some(slot) = pose.coords_all_mut().get_mut(c) {
-                *slot = v;
+        let mut times = Vec::with_capacity(repeat.max(1));
+        let mut result = Err(crate::ik::IkError::NoGoals);
+        for _ in 0..repeat.max(1) {
+            pose = Pose::rest(&chain.skeleton);
+            for (&c, &v) in chain.coord.iter().zip(&case.q0) {
+                if let Some(slot) = pose.coords_all_mut().get_mut(c) {
+                    *slot = v;
+                }
             }
+            let t0 = Instant::now();
+            result = solver.solve_problem(&mut problem, &mut pose);
+            times.push(t0.elapsed().as_secs_f64() * 1e6);
         }
-        let t0 = Instant::now();
-        let result = solver.solve_problem(&mut problem, &mut pose);
-        out.us = t0.elapsed().as_secs_f64() * 1e6;
+        times.sort_by(f64::total_cmp);
+        out.us = times[times.len() / 2];
         match result {
             Ok(report) => {
                 out.iters = report.iterations;
@@ -585,7 +603,7 @@ fn run_inner(args: &IkBenchArgs) -> Result<(), (u8, String)> {
             continue;
         };
         for m in &run_methods {
-            results.push(run_set(set, spec, chain, m, &crit));
+            results.push(run_set(set, spec, chain, m, &crit, args.repeat));
         }
     }
     let shown: Vec<&SetResult> = results.iter().filter(|r| methods.contains(&r.method)).collect();
@@ -611,7 +629,7 @@ fn run_inner(args: &IkBenchArgs) -> Result<(), (u8, String)> {
             .map_err(|e| (EXIT_USAGE, e.to_string()))?;
         println!("{text}");
     } else {
-        print_table(&shown, &crit);
+        print_table(&shown, &crit, args.repeat);
     }
     if let Some(path) = &args.raw {
         write_raw(path, &results, &raw_method, &crit)?;
@@ -619,10 +637,10 @@ fn run_inner(args: &IkBenchArgs) -> Result<(), (u8, String)> {
     Ok(())
 }
 
-fn print_table(rows: &[&SetResult], crit: &Criterion) {
+fn print_table(rows: &[&SetResult], crit: &Criterion, repeat: usize) {
     println!(
-        "budget: {} iterations per case; success: position < {:e}, orientation < {:e} rad, limits +-{:e}",
-        crit.max_iterations, crit.position_tolerance, crit.orientation_tolerance, crit.limit_slack
+        "budget: {} iterations per case; success: position < {:e}, orientation < {:e} rad, limits +-{:e}; time: median of {} solve(s) per case",
+        crit.max_iterations, crit.position_tolerance, crit.orientation_tolerance, crit.limit_slack, repeat.max(1)
     );
     println!(
         "{:<12} {:<10} {:>5} {:>9} {:>10} {:>10} {:>8} | {:>6} {:>4} {:>7} {:>9}",

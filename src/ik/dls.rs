@@ -10,7 +10,7 @@
 //! pseudo-inverse `J⁺ = Jᵀ (J Jᵀ + λ² I)⁻¹` (Liégeois 1977).
 
 use super::iterate::{Budget, StepRule, run};
-use super::linalg::{cholesky, cholesky_solve, j_times, jt_times, normal_matrix};
+use super::linalg::{cholesky, cholesky_solve, damped_solve_fixed, j_times, jt_times, normal_matrix};
 use super::problem::{Eval, IkProblem};
 use super::{IkError, IkReport, IkSolver};
 use crate::math::rotvec_log;
@@ -136,28 +136,42 @@ impl StepRule for DlsRule {
             Damping::Fixed(k) => k * k,
             Damping::Adaptive { bias } => 0.5 * eval.cost + bias * l2,
         };
-        normal_matrix(&p.jac, m, None, &mut p.mat);
-        for i in 0..m {
-            p.mat[i * m + i] += lambda2;
+        // Fast paths on stack arrays for one position or pose goal.
+        let fixed = match m {
+            3 => Some(damped_solve_fixed::<3>(&p.jac, &p.err, lambda2, &mut p.y, &mut p.mat)),
+            6 => Some(damped_solve_fixed::<6>(&p.jac, &p.err, lambda2, &mut p.y, &mut p.mat)),
+            _ => None,
+        };
+        if fixed != Some(true) && !general_solve(p, m, lambda2, l2) {
+            return false;
         }
-        if !cholesky(&mut p.mat, m) {
-            // Singular without damping (λ = 0 at a singularity): damp minimally and retry.
-            normal_matrix(&p.jac, m, None, &mut p.mat);
-            for i in 0..m {
-                p.mat[i * m + i] += lambda2 + 1e-10 * l2;
-            }
-            if !cholesky(&mut p.mat, m) {
-                return false;
-            }
-        }
-        p.y[..m].copy_from_slice(&p.err[..m]);
-        cholesky_solve(&p.mat, m, &mut p.y);
         jt_times(&p.jac, m, &p.y, &mut p.dq);
         if let Some(ns) = self.null_space {
             null_space_step(p, ns);
         }
         true
     }
+}
+
+/// `p.y = (J Jᵀ + λ² I)⁻¹ e` for any row count, the factor left in `p.mat`.
+fn general_solve(p: &mut IkProblem, m: usize, lambda2: f64, l2: f64) -> bool {
+    normal_matrix(&p.jac, m, None, &mut p.mat);
+    for i in 0..m {
+        p.mat[i * m + i] += lambda2;
+    }
+    if !cholesky(&mut p.mat, m) {
+        // Singular without damping (λ = 0 at a singularity): damp minimally and retry.
+        normal_matrix(&p.jac, m, None, &mut p.mat);
+        for i in 0..m {
+            p.mat[i * m + i] += lambda2 + 1e-10 * l2;
+        }
+        if !cholesky(&mut p.mat, m) {
+            return false;
+        }
+    }
+    p.y[..m].copy_from_slice(&p.err[..m]);
+    cholesky_solve(&p.mat, m, &mut p.y);
+    true
 }
 
 /// Adds `(I - J⁺J) z` to `p.dq`, `z` pulling toward the reference pose, with `p.mat` holding

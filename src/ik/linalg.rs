@@ -129,3 +129,99 @@ mod tests {
         assert_eq!(y, [11.0, 14.0]);
     }
 }
+
+/// The damped least-squares core for a fixed row count `M` (3 or 6) on stack arrays:
+/// `y = (J Jᵀ + λ² I)⁻¹ e` by Cholesky, for the column-major `M x n` `jac`. The factor is
+/// also written to `factor` (row-major `M x M`) for a later solve (the null-space step).
+/// Returns `false` if the matrix is not positive definite.
+pub(crate) fn damped_solve_fixed<const M: usize>(
+    jac: &[f64],
+    err: &[f64],
+    lambda2: f64,
+    y: &mut [f64],
+    factor: &mut [f64],
+) -> bool {
+    let mut a = [[0.0f64; M]; M];
+    for col in jac.chunks_exact(M) {
+        let Ok(c) = <&[f64; M]>::try_from(col) else {
+            return false;
+        };
+        for r in 0..M {
+            for k in 0..=r {
+                a[r][k] += c[r] * c[k];
+            }
+        }
+    }
+    // Cholesky on the lower triangle.
+    for j in 0..M {
+        let mut d = a[j][j] + lambda2;
+        for k in 0..j {
+            d -= a[j][k] * a[j][k];
+        }
+        if !(d > 0.0) || !d.is_finite() {
+            return false;
+        }
+        let l = d.sqrt();
+        a[j][j] = l;
+        let inv = 1.0 / l;
+        for i in j + 1..M {
+            let mut s = a[i][j];
+            for k in 0..j {
+                s -= a[i][k] * a[j][k];
+            }
+            a[i][j] = s * inv;
+        }
+    }
+    let mut v = [0.0f64; M];
+    v.copy_from_slice(&err[..M]);
+    for i in 0..M {
+        let mut s = v[i];
+        for k in 0..i {
+            s -= a[i][k] * v[k];
+        }
+        v[i] = s / a[i][i];
+    }
+    for i in (0..M).rev() {
+        let mut s = v[i];
+        for k in i + 1..M {
+            s -= a[k][i] * v[k];
+        }
+        v[i] = s / a[i][i];
+    }
+    y[..M].copy_from_slice(&v);
+    for r in 0..M {
+        for c in 0..M {
+            factor[r * M + c] = if c <= r { a[r][c] } else { 0.0 };
+        }
+    }
+    true
+}
+
+#[cfg(test)]
+mod fixed_tests {
+    use super::*;
+
+    #[test]
+    fn fixed_path_matches_the_general_one() {
+        let jac: Vec<f64> = (0..6 * 7).map(|i| ((i as f64) * 0.37).sin()).collect();
+        let err = [0.1, -0.2, 0.3, 0.05, 0.0, -0.1];
+        let (mut y1, mut f1) = ([0.0; 6], [0.0; 36]);
+        assert!(damped_solve_fixed::<6>(&jac, &err, 0.01, &mut y1, &mut f1));
+        let mut a = [0.0; 36];
+        normal_matrix(&jac, 6, None, &mut a);
+        for i in 0..6 {
+            a[i * 6 + i] += 0.01;
+        }
+        assert!(cholesky(&mut a, 6));
+        let mut y2 = err;
+        cholesky_solve(&a, 6, &mut y2);
+        for i in 0..6 {
+            assert!((y1[i] - y2[i]).abs() < 1e-12);
+        }
+        let mut y3 = err;
+        cholesky_solve(&f1, 6, &mut y3);
+        for i in 0..6 {
+            assert!((y3[i] - y2[i]).abs() < 1e-12);
+        }
+    }
+}

@@ -35,6 +35,8 @@ pub(crate) struct ChainJoint {
     pub(crate) work_rot: Option<usize>,
     /// `pre · M(q)` of a fixed joint, read from the pose when a solve starts.
     pub(crate) fixed_local: DAffine3,
+    /// For a hinge about a principal axis (`X`, `Y`, `Z`): its index, for the fast path.
+    pub(crate) principal: Option<usize>,
 }
 
 /// One movable DOF.
@@ -225,6 +227,10 @@ impl IkProblem {
                 rot_slot: j.rot_slot(),
                 work_rot,
                 fixed_local: j.pre(),
+                principal: match j.kind() {
+                    JointKind::Hinge { axis } => (0..3).find(|&k| unit_axis(k) == *axis),
+                    _ => None,
+                },
             });
         }
         let n = dofs.len();
@@ -522,6 +528,15 @@ impl IkProblem {
             let d0 = j.dof_start;
             let o = frame.translation;
             let world = match j.kind {
+                JointKind::Hinge { .. } if j.principal.is_some() => {
+                    let k = j.principal.unwrap_or(0);
+                    let m = rotate_principal(frame.matrix3, k, x[d0]);
+                    set(d0, frame.matrix3.col(k), o, true);
+                    DAffine3 {
+                        matrix3: m,
+                        translation: o,
+                    }
+                }
                 JointKind::Hinge { axis } => {
                     let m = frame.matrix3 * joint_axis_rotation(axis, x[d0]);
                     set(d0, frame.matrix3 * axis, o, true);
@@ -735,6 +750,18 @@ impl IkProblem {
     }
 }
 
+/// `m · R_k(angle)` for the principal axis `k`, touching only the two columns that change.
+#[inline]
+fn rotate_principal(m: DMat3, k: usize, angle: f64) -> DMat3 {
+    let (s, c) = angle.sin_cos();
+    let (a, b, z) = (m.x_axis, m.y_axis, m.z_axis);
+    match k {
+        0 => DMat3::from_cols(a, b * c + z * s, z * c - b * s),
+        1 => DMat3::from_cols(a * c - z * s, b, a * s + z * c),
+        _ => DMat3::from_cols(a * c + b * s, b * c - a * s, z),
+    }
+}
+
 /// Largest displacement a joint's slides can make (0 for rotational joints).
 fn translation_bound(kind: &JointKind, dofs: &[Dof]) -> f64 {
     let n = match kind {
@@ -805,4 +832,32 @@ pub(crate) fn shortest_arc(from: DVec3, to: DVec3) -> DVec3 {
         return a.any_orthonormal_vector() * std::f64::consts::PI;
     }
     c * (s.atan2(cos) / s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn principal_fast_path_matches_the_general_rotation() {
+        let m = DMat3::from_euler(glam::EulerRot::XYZ, 0.3, -0.7, 1.1);
+        for k in 0..3 {
+            for angle in [-2.5, -0.1, 0.0, 0.4, 3.0] {
+                let fast = rotate_principal(m, k, angle);
+                let slow = m * DMat3::from_axis_angle(unit_axis(k), angle);
+                assert!(fast.abs_diff_eq(slow, 1e-14), "{k} {angle}");
+            }
+        }
+    }
+
+    #[test]
+    fn shortest_arc_cases() {
+        let r = shortest_arc(DVec3::X, DVec3::Y);
+        assert!((r - DVec3::Z * std::f64::consts::FRAC_PI_2).length() < 1e-15);
+        assert_eq!(shortest_arc(DVec3::X, DVec3::X * 2.0), DVec3::ZERO);
+        assert_eq!(shortest_arc(DVec3::ZERO, DVec3::X), DVec3::ZERO);
+        let opposite = shortest_arc(DVec3::X, -DVec3::X);
+        assert!((opposite.length() - std::f64::consts::PI).abs() < 1e-15);
+        assert!(opposite.dot(DVec3::X).abs() < 1e-15);
+    }
 }
