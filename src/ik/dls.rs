@@ -69,7 +69,7 @@ pub struct Dls {
 impl Default for Dls {
     fn default() -> Self {
         Self {
-            damping: Damping::Adaptive { bias: 1e-4 },
+            damping: Damping::Adaptive { bias: 1e-6 },
             max_iterations: 200,
             restarts: 30,
             stall_iterations: 8,
