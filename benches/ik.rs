@@ -24,13 +24,20 @@ fn ik(c: &mut Criterion) {
         if !matches!(set.name.as_str(), "arm7" | "leg6" | "tentacle40") {
             continue;
         }
-        let reachable: Vec<usize> = (0..set.cases.len()).filter(|&i| set.cases[i].reachable).collect();
+        let reachable: Vec<usize> = (0..set.cases.len())
+            .filter(|&i| set.cases[i].reachable)
+            .collect();
         let mut group = c.benchmark_group(set.name.clone());
-        group.sample_size(20).measurement_time(Duration::from_secs(2)).warm_up_time(Duration::from_millis(300));
+        group
+            .sample_size(20)
+            .measurement_time(Duration::from_secs(2))
+            .warm_up_time(Duration::from_millis(300));
         for method in Method::ALL {
             let solver = method.solver(200);
             let mut pose = Pose::rest(&set.skeleton);
-            if set.prepare(reachable[0], &mut pose).is_err() || solver.solve_problem(&mut set.problem, &mut pose).is_err() {
+            if set.prepare(reachable[0], &mut pose).is_err()
+                || solver.solve_problem(&mut set.problem, &mut pose).is_err()
+            {
                 continue; // the method cannot express this set (two-bone on a 40-DOF chain, ...)
             }
             let mut k = 0usize;

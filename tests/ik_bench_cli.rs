@@ -42,22 +42,39 @@ fn scores_a_file_of_another_size_as_json_and_raw() {
     std::fs::write(&cases, SMALL).unwrap();
     let raw = dir.path().join("raw.json");
     let out = kinema()
-        .args(["ik-bench", cases.to_str().unwrap(), "--methods", "dls,ccd", "--json", "--raw"])
+        .args([
+            "ik-bench",
+            cases.to_str().unwrap(),
+            "--methods",
+            "dls,ccd",
+            "--json",
+            "--raw",
+        ])
         .arg(&raw)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     let rows = v["results"].as_array().unwrap();
     assert_eq!(rows.len(), 4);
-    let dls_two = rows.iter().find(|r| r["set"] == "two" && r["method"] == "dls").unwrap();
+    let dls_two = rows
+        .iter()
+        .find(|r| r["set"] == "two" && r["method"] == "dls")
+        .unwrap();
     assert_eq!(dls_two["cases"], 4);
     assert_eq!(dls_two["success_rate"], 1.0);
     assert_eq!(dls_two["unreachable"]["claimed_success"], 0);
     assert_eq!(dls_two["unreachable"]["nan"], 0);
     let ratio = dls_two["unreachable"]["error_ratio"].as_f64().unwrap();
     assert!((ratio - 1.0).abs() < 0.01, "{ratio}");
-    let dls_lift = rows.iter().find(|r| r["set"] == "lift" && r["method"] == "dls").unwrap();
+    let dls_lift = rows
+        .iter()
+        .find(|r| r["set"] == "lift" && r["method"] == "dls")
+        .unwrap();
     assert_eq!(dls_lift["success_rate"], 1.0);
     let raw: Value = serde_json::from_str(&std::fs::read_to_string(&raw).unwrap()).unwrap();
     assert_eq!(raw["peer"], "kinema");
@@ -66,9 +83,16 @@ fn scores_a_file_of_another_size_as_json_and_raw() {
     assert_eq!(two[0]["q"].as_array().unwrap().len(), 2);
     assert_eq!(two[3]["claimed_success"], false);
     // The table form prints one line per set and method.
-    let out = kinema().args(["ik-bench", cases.to_str().unwrap(), "--methods", "dls"]).output().unwrap();
+    let out = kinema()
+        .args(["ik-bench", cases.to_str().unwrap(), "--methods", "dls"])
+        .output()
+        .unwrap();
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.lines().any(|l| l.starts_with("two") && l.contains("dls")), "{text}");
+    assert!(
+        text.lines()
+            .any(|l| l.starts_with("two") && l.contains("dls")),
+        "{text}"
+    );
 }
 
 #[test]
@@ -76,21 +100,47 @@ fn malformed_input_is_a_clean_error() {
     let dir = tempfile::tempdir().unwrap();
     for (text, code) in [
         ("not json", 1),
-        (r#"{"format": "ik-cases/1", "chains": {}, "sets": [{"name": "s", "chain": "nope", "goal": "position", "cases": []}]}"#, 1),
-        (r#"{"format": "ik-cases/1", "chains": {"c": {"joints": [{"name": "a", "type": "screw", "offset": [0,0,0], "axis": [0,0,1], "limits": [-1, 1]}], "effector_offset": [1,0,0]}}, "sets": []}"#, 1),
-        (r#"{"format": "ik-cases/1", "chains": {"c": {"joints": [{"name": "a", "type": "revolute", "offset": [0,0,0], "axis": [0,0,0], "limits": [-1, 1]}], "effector_offset": [1,0,0]}}, "sets": []}"#, 1),
-        (r#"{"format": "ik-cases/1", "chains": {"c": {"joints": [{"name": "a", "type": "revolute", "offset": [0,0,0], "axis": [0,0,1], "limits": [1, -1]}], "effector_offset": [1,0,0]}}, "sets": []}"#, 1),
+        (
+            r#"{"format": "ik-cases/1", "chains": {}, "sets": [{"name": "s", "chain": "nope", "goal": "position", "cases": []}]}"#,
+            1,
+        ),
+        (
+            r#"{"format": "ik-cases/1", "chains": {"c": {"joints": [{"name": "a", "type": "screw", "offset": [0,0,0], "axis": [0,0,1], "limits": [-1, 1]}], "effector_offset": [1,0,0]}}, "sets": []}"#,
+            1,
+        ),
+        (
+            r#"{"format": "ik-cases/1", "chains": {"c": {"joints": [{"name": "a", "type": "revolute", "offset": [0,0,0], "axis": [0,0,0], "limits": [-1, 1]}], "effector_offset": [1,0,0]}}, "sets": []}"#,
+            1,
+        ),
+        (
+            r#"{"format": "ik-cases/1", "chains": {"c": {"joints": [{"name": "a", "type": "revolute", "offset": [0,0,0], "axis": [0,0,1], "limits": [1, -1]}], "effector_offset": [1,0,0]}}, "sets": []}"#,
+            1,
+        ),
     ] {
         let p = dir.path().join("bad.json");
         std::fs::write(&p, text).unwrap();
-        let out = kinema().args(["ik-bench", p.to_str().unwrap()]).output().unwrap();
-        assert_eq!(out.status.code(), Some(code), "{text}: {}", String::from_utf8_lossy(&out.stderr));
+        let out = kinema()
+            .args(["ik-bench", p.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert_eq!(
+            out.status.code(),
+            Some(code),
+            "{text}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.starts_with("error: "), "{err}");
         assert!(!err.contains("panicked"));
     }
-    let out = kinema().args(["ik-bench", "/nonexistent/cases.json"]).output().unwrap();
+    let out = kinema()
+        .args(["ik-bench", "/nonexistent/cases.json"])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
-    let out = kinema().args(["ik-bench", "x.json", "--methods", "magic"]).output().unwrap();
+    let out = kinema()
+        .args(["ik-bench", "x.json", "--methods", "magic"])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
 }

@@ -7,7 +7,9 @@ use std::path::Path;
 
 use glam::{DQuat, DVec3};
 use kinema::fk::WorldTransforms;
-use kinema::ik::{Dls, IkError, IkGoal, IkProblem, IkSolver, NullSpace, NullSpaceTarget, StopReason};
+use kinema::ik::{
+    Dls, IkError, IkGoal, IkProblem, IkSolver, NullSpace, NullSpaceTarget, StopReason,
+};
 use kinema::pose::Pose;
 use kinema::skeleton::{JointDef, JointKind, Skeleton, SkeletonBuilder};
 
@@ -18,7 +20,10 @@ fn planar(n: usize) -> Skeleton {
     for i in 0..n {
         let off = if i == 0 { DVec3::ZERO } else { DVec3::X };
         parent = b
-            .add_joint(parent, JointDef::new(format!("j{i}"), JointKind::Hinge { axis: DVec3::Z }, off))
+            .add_joint(
+                parent,
+                JointDef::new(format!("j{i}"), JointKind::Hinge { axis: DVec3::Z }, off),
+            )
             .unwrap();
     }
     b.add_effector(parent, "tip", DVec3::X).unwrap();
@@ -29,28 +34,48 @@ fn planar(n: usize) -> Skeleton {
 fn beyond_reach_from_the_singular_start_ends_on_the_boundary() {
     let s = planar(3);
     let tip = s.find_point("tip").unwrap();
-    for t in [DVec3::new(5.0, 0.0, 0.0), DVec3::new(-4.0, 0.1, 0.0), DVec3::new(0.0, 3.5, 0.0), DVec3::new(2.0, 2.5, 0.0)] {
+    for t in [
+        DVec3::new(5.0, 0.0, 0.0),
+        DVec3::new(-4.0, 0.1, 0.0),
+        DVec3::new(0.0, 3.5, 0.0),
+        DVec3::new(2.0, 2.5, 0.0),
+    ] {
         // Bounded steps: one iteration at a time, the largest joint change stays below max_step.
         let dls = Dls::default();
         let mut pose = Pose::rest(&s);
         let mut prev = pose.coords_all().to_vec();
         for _ in 0..60 {
-            let one = Dls { max_iterations: 1, restarts: 0, ..dls };
-            let _ = one.solve(&s, &mut pose, &[IkGoal::position(tip, t)]).unwrap();
+            let one = Dls {
+                max_iterations: 1,
+                restarts: 0,
+                ..dls
+            };
+            let _ = one
+                .solve(&s, &mut pose, &[IkGoal::position(tip, t)])
+                .unwrap();
             let now = pose.coords_all().to_vec();
-            let step = now.iter().zip(&prev).fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+            let step = now
+                .iter()
+                .zip(&prev)
+                .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
             assert!(step <= dls.max_step + 1e-12, "{t}: step {step}");
             assert!(now.iter().all(|v| v.is_finite()));
             prev = now;
         }
         let mut pose = Pose::rest(&s);
-        let r = dls.solve(&s, &mut pose, &[IkGoal::position(tip, t)]).unwrap();
+        let r = dls
+            .solve(&s, &mut pose, &[IkGoal::position(tip, t)])
+            .unwrap();
         assert!(!r.converged);
         assert_eq!(r.stop, StopReason::Unreachable);
         let p = WorldTransforms::compute(&s, &pose).position(tip);
         let gap = t.length() - 3.0;
         assert!((p.length() - 3.0).abs() < 1e-4, "{t}: at {p}");
-        assert!((r.position_error - gap).abs() <= 0.01 * gap, "{t}: {} vs {gap}", r.position_error);
+        assert!(
+            (r.position_error - gap).abs() <= 0.01 * gap,
+            "{t}: {} vs {gap}",
+            r.position_error
+        );
     }
 }
 
@@ -67,12 +92,18 @@ fn planar3_unreachable_cases_within_one_percent() {
         }
         let mut pose = Pose::rest(&set.skeleton);
         set.prepare(i, &mut pose).unwrap();
-        let r = Dls::default().solve_problem(&mut set.problem, &mut pose).unwrap();
+        let r = Dls::default()
+            .solve_problem(&mut set.problem, &mut pose)
+            .unwrap();
         assert!(!r.converged);
         let t = set.cases[i].target_world;
         let p = WorldTransforms::compute(&set.skeleton, &pose).position(tip);
         let gap = t.length() - 3.0;
-        assert!(((p - t).length() - gap).abs() <= 0.01 * gap, "{}", set.cases[i].id);
+        assert!(
+            ((p - t).length() - gap).abs() <= 0.01 * gap,
+            "{}",
+            set.cases[i].id
+        );
         n += 1;
     }
     assert!(n >= 5);
@@ -83,16 +114,33 @@ fn stacked_goals_and_weights() {
     // A Y-shaped tree: two arms on a shared spine; both tips reachable at once.
     let mut b = SkeletonBuilder::new("tree");
     let root = b.add_root("root", DVec3::ZERO).unwrap();
-    let spine = b.add_joint(root, JointDef::new("spine", JointKind::Free, DVec3::ZERO)).unwrap();
+    let spine = b
+        .add_joint(root, JointDef::new("spine", JointKind::Free, DVec3::ZERO))
+        .unwrap();
     let mut tips = Vec::new();
     for (k, side) in [-1.0, 1.0].into_iter().enumerate() {
         let a = b
-            .add_joint(spine, JointDef::new(format!("a{k}"), JointKind::Free, DVec3::new(0.2 * side, 0.5, 0.0)))
+            .add_joint(
+                spine,
+                JointDef::new(
+                    format!("a{k}"),
+                    JointKind::Free,
+                    DVec3::new(0.2 * side, 0.5, 0.0),
+                ),
+            )
             .unwrap();
         let e = b
-            .add_joint(a, JointDef::new(format!("e{k}"), JointKind::Hinge { axis: DVec3::Z }, DVec3::X * 0.3 * side))
+            .add_joint(
+                a,
+                JointDef::new(
+                    format!("e{k}"),
+                    JointKind::Hinge { axis: DVec3::Z },
+                    DVec3::X * 0.3 * side,
+                ),
+            )
             .unwrap();
-        b.add_effector(e, format!("tip{k}"), DVec3::X * 0.3 * side).unwrap();
+        b.add_effector(e, format!("tip{k}"), DVec3::X * 0.3 * side)
+            .unwrap();
         tips.push(format!("tip{k}"));
     }
     let s = b.build().unwrap();
@@ -108,7 +156,10 @@ fn stacked_goals_and_weights() {
     // Conflicting goals on one tip: the heavier wins the compromise.
     let a = DVec3::new(0.3, 0.8, 0.0);
     let b2 = DVec3::new(-0.3, 0.8, 0.0);
-    let conflict = [IkGoal::position(t1, a).with_weight(3.0), IkGoal::position(t1, b2)];
+    let conflict = [
+        IkGoal::position(t1, a).with_weight(3.0),
+        IkGoal::position(t1, b2),
+    ];
     let mut pose = Pose::rest(&s);
     let r = Dls::default().solve(&s, &mut pose, &conflict).unwrap();
     assert!(!r.converged);
@@ -128,16 +179,28 @@ fn null_space_pulls_toward_the_start_without_breaking_the_goal() {
     let r = Dls::default().solve(&s, &mut plain, &[goal]).unwrap();
     assert!(r.converged);
     let ns = Dls {
-        null_space: Some(NullSpace { toward: NullSpaceTarget::Start, gain: 0.2 }),
+        null_space: Some(NullSpace {
+            toward: NullSpaceTarget::Start,
+            gain: 0.2,
+        }),
         ..Dls::default()
     };
     let mut pulled = start.clone();
     let r = ns.solve(&s, &mut pulled, &[goal]).unwrap();
     assert!(r.converged, "{r:?}");
     let dist = |p: &Pose| -> f64 {
-        p.coords_all().iter().zip(start.coords_all()).map(|(a, b)| (a - b) * (a - b)).sum()
+        p.coords_all()
+            .iter()
+            .zip(start.coords_all())
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum()
     };
-    assert!(dist(&pulled) <= dist(&plain) + 1e-9, "{} vs {}", dist(&pulled), dist(&plain));
+    assert!(
+        dist(&pulled) <= dist(&plain) + 1e-9,
+        "{} vs {}",
+        dist(&pulled),
+        dist(&plain)
+    );
 }
 
 #[test]
@@ -146,19 +209,37 @@ fn invalid_input_is_an_error_and_nothing_else_is() {
     let tip = s.find_point("tip").unwrap();
     assert_eq!(IkProblem::new(&s, &[]).err(), Some(IkError::NoGoals));
     let nan = IkGoal::position(tip, DVec3::new(f64::NAN, 0.0, 0.0));
-    assert!(matches!(IkProblem::new(&s, &[nan]), Err(IkError::NonFinite { .. })));
+    assert!(matches!(
+        IkProblem::new(&s, &[nan]),
+        Err(IkError::NonFinite { .. })
+    ));
     let neg = IkGoal::position(tip, DVec3::X).with_weight(-1.0);
-    assert!(matches!(IkProblem::new(&s, &[neg]), Err(IkError::InvalidGoal { .. })));
+    assert!(matches!(
+        IkProblem::new(&s, &[neg]),
+        Err(IkError::InvalidGoal { .. })
+    ));
     let other = planar(4);
     let mut pose = Pose::rest(&other);
     let r = Dls::default().solve(&s, &mut pose, &[IkGoal::position(tip, DVec3::X)]);
     assert!(matches!(r, Err(IkError::PoseMismatch { .. })));
-    let bad = Dls { max_iterations: 0, ..Dls::default() };
+    let bad = Dls {
+        max_iterations: 0,
+        ..Dls::default()
+    };
     let mut pose = Pose::rest(&s);
-    assert!(matches!(bad.solve(&s, &mut pose, &[IkGoal::position(tip, DVec3::X)]), Err(IkError::InvalidConfig { .. })));
+    assert!(matches!(
+        bad.solve(&s, &mut pose, &[IkGoal::position(tip, DVec3::X)]),
+        Err(IkError::InvalidConfig { .. })
+    ));
     // Weight 0: nothing to do, the pose is unchanged and the solve reports success.
     let mut pose = Pose::rest(&s);
-    let r = Dls::default().solve(&s, &mut pose, &[IkGoal::position(tip, DVec3::Y * 9.0).with_weight(0.0)]).unwrap();
+    let r = Dls::default()
+        .solve(
+            &s,
+            &mut pose,
+            &[IkGoal::position(tip, DVec3::Y * 9.0).with_weight(0.0)],
+        )
+        .unwrap();
     assert!(r.converged);
     assert_eq!(pose, Pose::rest(&s));
 }

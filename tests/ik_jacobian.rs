@@ -16,14 +16,24 @@ fn every_kind() -> Skeleton {
     let slide = b
         .add_joint(
             root,
-            JointDef::new("slide", JointKind::translational(&[DVec3::X, DVec3::Z]), DVec3::Y * 0.2)
-                .with_rest(DQuat::from_rotation_z(0.4)),
+            JointDef::new(
+                "slide",
+                JointKind::translational(&[DVec3::X, DVec3::Z]),
+                DVec3::Y * 0.2,
+            )
+            .with_rest(DQuat::from_rotation_z(0.4)),
         )
         .unwrap();
     let hinge = b
         .add_joint(
             slide,
-            JointDef::new("hinge", JointKind::Hinge { axis: DVec3::new(1.0, 1.0, 0.0) }, DVec3::Y * 0.3),
+            JointDef::new(
+                "hinge",
+                JointKind::Hinge {
+                    axis: DVec3::new(1.0, 1.0, 0.0),
+                },
+                DVec3::Y * 0.3,
+            ),
         )
         .unwrap();
     let uni = b
@@ -31,7 +41,10 @@ fn every_kind() -> Skeleton {
             hinge,
             JointDef::new(
                 "uni",
-                JointKind::Universal { axis1: DVec3::X, axis2: DVec3::new(0.0, 0.6, 0.8) },
+                JointKind::Universal {
+                    axis1: DVec3::X,
+                    axis2: DVec3::new(0.0, 0.6, 0.8),
+                },
                 DVec3::new(0.05, 0.25, 0.0),
             )
             .with_rest(DQuat::from_rotation_x(-0.3)),
@@ -40,18 +53,30 @@ fn every_kind() -> Skeleton {
     let gim = b
         .add_joint(
             uni,
-            JointDef::new("gim", JointKind::Gimbal { order: EulerOrder::YXZ }, DVec3::new(0.0, 0.2, 0.1)),
+            JointDef::new(
+                "gim",
+                JointKind::Gimbal {
+                    order: EulerOrder::YXZ,
+                },
+                DVec3::new(0.0, 0.2, 0.1),
+            ),
         )
         .unwrap();
     let free = b
-        .add_joint(gim, JointDef::new("ball", JointKind::Free, DVec3::new(0.1, 0.2, 0.0)))
+        .add_joint(
+            gim,
+            JointDef::new("ball", JointKind::Free, DVec3::new(0.1, 0.2, 0.0)),
+        )
         .unwrap();
-    b.add_effector(free, "tip", DVec3::new(0.05, 0.15, 0.1)).unwrap();
+    b.add_effector(free, "tip", DVec3::new(0.05, 0.15, 0.1))
+        .unwrap();
     b.build().unwrap()
 }
 
 fn posed(s: &Skeleton) -> Pose {
-    let q: Vec<f64> = (0..s.q_len()).map(|i| 0.3 * ((i as f64) * 1.7).sin() + 0.1).collect();
+    let q: Vec<f64> = (0..s.q_len())
+        .map(|i| 0.3 * ((i as f64) * 1.7).sin() + 0.1)
+        .collect();
     Pose::from_q(s, &q).unwrap()
 }
 
@@ -80,14 +105,22 @@ fn check(s: &Skeleton, goal: IkGoal) {
         let dp = (pp - pm) / (2.0 * h);
         for r in 0..3 {
             let got = jac[d * m + r];
-            assert!((got - dp[r]).abs() < 1e-6, "dof {d} row {r}: {got} vs {}", dp[r]);
+            assert!(
+                (got - dp[r]).abs() < 1e-6,
+                "dof {d} row {r}: {got} vs {}",
+                dp[r]
+            );
         }
         if m == 6 {
             // Angular velocity: log(R+ R-ᵀ) / 2h, world space.
             let w = rotvec_log(rp * rm.conjugate()) / (2.0 * h);
             for r in 0..3 {
                 let got = jac[d * m + 3 + r];
-                assert!((got - w[r]).abs() < 1e-6, "dof {d} angular row {r}: {got} vs {}", w[r]);
+                assert!(
+                    (got - w[r]).abs() < 1e-6,
+                    "dof {d} angular row {r}: {got} vs {}",
+                    w[r]
+                );
             }
         }
     }

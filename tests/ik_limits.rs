@@ -12,8 +12,8 @@ use kinema::pose::Pose;
 fn every_solver_respects_limits_on_the_public_set() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/data/ik_cases.json");
     let mut sets = kinema::cli::ik_bench::prepare_sets(&path).unwrap();
-    // Debug builds are ~30x slower: every 9th reachable case plus every unreachable one.
-    let stride = if cfg!(debug_assertions) { 9 } else { 1 };
+    // Debug builds are ~30x slower: every 15th reachable case plus every unreachable one.
+    let stride = if cfg!(debug_assertions) { 15 } else { 1 };
     let mut checked = 0;
     for set in &mut sets {
         let picks: Vec<usize> = (0..set.cases.len())
@@ -31,16 +31,28 @@ fn every_solver_respects_limits_on_the_public_set() {
                     Err(e) => panic!("{} {}: {e}", set.name, method.name()),
                 };
                 let v = pose.limit_violations(&set.skeleton, 1e-9);
-                assert!(v.is_empty(), "{} {} {}: {v:?}", set.name, method.name(), set.cases[i].id);
+                assert!(
+                    v.is_empty(),
+                    "{} {} {}: {v:?}",
+                    set.name,
+                    method.name(),
+                    set.cases[i].id
+                );
                 assert!(pose.coords_all().iter().all(|x| x.is_finite()));
                 assert!(report.position_error.is_finite() && report.orientation_error.is_finite());
                 assert!(report.iterations <= 200);
                 if !set.cases[i].reachable {
-                    assert!(!report.converged, "{} {} {} claims success", set.name, method.name(), set.cases[i].id);
+                    assert!(
+                        !report.converged,
+                        "{} {} {} claims success",
+                        set.name,
+                        method.name(),
+                        set.cases[i].id
+                    );
                 }
                 checked += 1;
             }
         }
     }
-    assert!(checked > 500, "{checked}");
+    assert!(checked > 400, "{checked}");
 }

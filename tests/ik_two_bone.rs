@@ -13,7 +13,12 @@ use kinema::skeleton::{JointDef, JointKind, Limit, PointId, Skeleton, SkeletonBu
 fn arm(l1: f64, l2: f64, elbow_limit: Option<Limit>) -> (Skeleton, PointId) {
     let mut b = SkeletonBuilder::new("arm");
     let root = b.add_root("root", DVec3::ZERO).unwrap();
-    let sh = b.add_joint(root, JointDef::new("shoulder", JointKind::Free, DVec3::ZERO)).unwrap();
+    let sh = b
+        .add_joint(
+            root,
+            JointDef::new("shoulder", JointKind::Free, DVec3::ZERO),
+        )
+        .unwrap();
     let el = b
         .add_joint(
             sh,
@@ -46,7 +51,12 @@ fn solve(s: &Skeleton, pose: &mut Pose, goal: IkGoal, solver: TwoBone) -> kinema
 fn exact_and_law_of_cosines() {
     let (l1, l2) = (0.3, 0.25);
     let (s, hand) = arm(l1, l2, None);
-    for t in [DVec3::new(0.2, 0.3, 0.1), DVec3::new(-0.1, -0.2, 0.3), DVec3::new(0.0, 0.5, 0.0), DVec3::new(0.4, 0.0, -0.2)] {
+    for t in [
+        DVec3::new(0.2, 0.3, 0.1),
+        DVec3::new(-0.1, -0.2, 0.3),
+        DVec3::new(0.0, 0.5, 0.0),
+        DVec3::new(0.4, 0.0, -0.2),
+    ] {
         let mut pose = Pose::rest(&s);
         let r = solve(&s, &mut pose, IkGoal::position(hand, t), TwoBone::default());
         assert!(r.converged, "{t}: {r:?}");
@@ -93,7 +103,12 @@ fn zero_length_bone() {
     assert!(r.converged, "{r:?}");
     let (s0, hand0) = arm(0.0, 0.3, None);
     let mut pose0 = Pose::rest(&s0);
-    let r0 = solve(&s0, &mut pose0, IkGoal::position(hand0, t), TwoBone::default());
+    let r0 = solve(
+        &s0,
+        &mut pose0,
+        IkGoal::position(hand0, t),
+        TwoBone::default(),
+    );
     assert!(r0.converged, "{r0:?}");
 }
 
@@ -101,13 +116,26 @@ fn zero_length_bone() {
 fn target_at_the_root() {
     let (s, hand) = arm(0.3, 0.3, None);
     let mut pose = Pose::rest(&s);
-    let r = solve(&s, &mut pose, IkGoal::position(hand, DVec3::ZERO), TwoBone::default());
+    let r = solve(
+        &s,
+        &mut pose,
+        IkGoal::position(hand, DVec3::ZERO),
+        TwoBone::default(),
+    );
     assert!(r.converged, "equal bones fold onto the root: {r:?}");
     let (s2, hand2) = arm(0.3, 0.2, None);
     let mut pose2 = Pose::rest(&s2);
-    let r2 = solve(&s2, &mut pose2, IkGoal::position(hand2, DVec3::ZERO), TwoBone::default());
+    let r2 = solve(
+        &s2,
+        &mut pose2,
+        IkGoal::position(hand2, DVec3::ZERO),
+        TwoBone::default(),
+    );
     assert!(!r2.converged);
-    assert!((r2.position_error - 0.1).abs() < 1e-9, "fully folded: {r2:?}");
+    assert!(
+        (r2.position_error - 0.1).abs() < 1e-9,
+        "fully folded: {r2:?}"
+    );
 }
 
 #[test]
@@ -127,15 +155,34 @@ fn pole_vector_sets_the_bend_plane_and_aligned_pole_is_harmless() {
     let t = DVec3::new(0.0, 0.4, 0.0);
     for pole in [DVec3::X, DVec3::Z, -DVec3::Z] {
         let mut pose = Pose::rest(&s);
-        let r = solve(&s, &mut pose, IkGoal::position(hand, t), TwoBone { pole_world: Some(pole), weight: 1.0 });
+        let r = solve(
+            &s,
+            &mut pose,
+            IkGoal::position(hand, t),
+            TwoBone {
+                pole_world: Some(pole),
+                weight: 1.0,
+            },
+        );
         assert!(r.converged);
         let elbow = world(&s, &pose, "elbow");
         let off = elbow - t.normalize() * t.normalize().dot(elbow);
-        assert!(off.normalize().dot(pole) > 1.0 - 1e-9, "pole {pole}: elbow {elbow}");
+        assert!(
+            off.normalize().dot(pole) > 1.0 - 1e-9,
+            "pole {pole}: elbow {elbow}"
+        );
     }
     // Pole along the target direction: no twist is defined; still exact, no NaN.
     let mut pose = Pose::rest(&s);
-    let r = solve(&s, &mut pose, IkGoal::position(hand, t), TwoBone { pole_world: Some(t), weight: 1.0 });
+    let r = solve(
+        &s,
+        &mut pose,
+        IkGoal::position(hand, t),
+        TwoBone {
+            pole_world: Some(t),
+            weight: 1.0,
+        },
+    );
     assert!(r.converged);
 }
 
@@ -145,14 +192,38 @@ fn weight_zero_and_one() {
     let t = DVec3::new(0.2, 0.3, 0.1);
     let start = Pose::rest(&s);
     let mut pose = start.clone();
-    let r = solve(&s, &mut pose, IkGoal::position(hand, t), TwoBone { pole_world: None, weight: 0.0 });
+    let r = solve(
+        &s,
+        &mut pose,
+        IkGoal::position(hand, t),
+        TwoBone {
+            pole_world: None,
+            weight: 0.0,
+        },
+    );
     assert_eq!(pose, start);
     assert!(!r.converged);
     let mut pose = start.clone();
-    let r = solve(&s, &mut pose, IkGoal::position(hand, t), TwoBone { pole_world: None, weight: 1.0 });
+    let r = solve(
+        &s,
+        &mut pose,
+        IkGoal::position(hand, t),
+        TwoBone {
+            pole_world: None,
+            weight: 1.0,
+        },
+    );
     assert!(r.converged);
     let mut half = start.clone();
-    let _ = solve(&s, &mut half, IkGoal::position(hand, t), TwoBone { pole_world: None, weight: 0.5 });
+    let _ = solve(
+        &s,
+        &mut half,
+        IkGoal::position(hand, t),
+        TwoBone {
+            pole_world: None,
+            weight: 0.5,
+        },
+    );
     assert!((elbow_angle(&s, &half) - 0.5 * elbow_angle(&s, &pose)).abs() < 1e-12);
 }
 
@@ -161,22 +232,47 @@ fn hip_of_three_hinges_is_exact() {
     // leg: hip = hinges x, y, z at one point, knee hinge x, foot.
     let mut b = SkeletonBuilder::new("leg");
     let root = b.add_root("root", DVec3::ZERO).unwrap();
-    let hx = b.add_joint(root, JointDef::new("hx", JointKind::Hinge { axis: DVec3::X }, DVec3::ZERO)).unwrap();
-    let hy = b.add_joint(hx, JointDef::new("hy", JointKind::Hinge { axis: DVec3::Y }, DVec3::ZERO)).unwrap();
-    let hz = b.add_joint(hy, JointDef::new("hz", JointKind::Hinge { axis: DVec3::Z }, DVec3::ZERO)).unwrap();
+    let hx = b
+        .add_joint(
+            root,
+            JointDef::new("hx", JointKind::Hinge { axis: DVec3::X }, DVec3::ZERO),
+        )
+        .unwrap();
+    let hy = b
+        .add_joint(
+            hx,
+            JointDef::new("hy", JointKind::Hinge { axis: DVec3::Y }, DVec3::ZERO),
+        )
+        .unwrap();
+    let hz = b
+        .add_joint(
+            hy,
+            JointDef::new("hz", JointKind::Hinge { axis: DVec3::Z }, DVec3::ZERO),
+        )
+        .unwrap();
     let knee = b
         .add_joint(
             hz,
-            JointDef::new("knee", JointKind::Hinge { axis: DVec3::X }, DVec3::new(0.0, -0.45, 0.0))
-                .with_limits(vec![Some(Limit::new(0.0, 2.6))]),
+            JointDef::new(
+                "knee",
+                JointKind::Hinge { axis: DVec3::X },
+                DVec3::new(0.0, -0.45, 0.0),
+            )
+            .with_limits(vec![Some(Limit::new(0.0, 2.6))]),
         )
         .unwrap();
-    b.add_effector(knee, "ankle", DVec3::new(0.0, -0.42, 0.0)).unwrap();
+    b.add_effector(knee, "ankle", DVec3::new(0.0, -0.42, 0.0))
+        .unwrap();
     let s = b.build().unwrap();
     let ankle = s.find_point("ankle").unwrap();
     let t = DVec3::new(0.1, -0.6, 0.2);
     let mut pose = Pose::rest(&s);
-    let r = solve(&s, &mut pose, IkGoal::position(ankle, t).from_joint(s.find("hx").unwrap()), TwoBone::default());
+    let r = solve(
+        &s,
+        &mut pose,
+        IkGoal::position(ankle, t).from_joint(s.find("hx").unwrap()),
+        TwoBone::default(),
+    );
     assert!(r.converged, "{r:?}");
     assert!(pose.limit_violations(&s, 0.0).is_empty());
 }

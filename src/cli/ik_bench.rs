@@ -24,7 +24,6 @@ use crate::skeleton::{
     JointDef, JointId, JointKind, Limit, PointId, Skeleton, SkeletonBuilder, validate_name,
 };
 
-
 /// Arguments of `kinema ik-bench`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct IkBenchArgs {
@@ -135,7 +134,11 @@ fn build_chain(name: &str, spec: &ChainSpec) -> Result<BuiltChain, String> {
     if spec.joints.is_empty() {
         return Err(format!("chain `{name}` has no joints"));
     }
-    let mut b = SkeletonBuilder::new(if validate_name(name).is_ok() { name } else { "chain" });
+    let mut b = SkeletonBuilder::new(if validate_name(name).is_ok() {
+        name
+    } else {
+        "chain"
+    });
     let mut used = std::collections::HashSet::new();
     let mut unique = |wanted: &str, fallback: String| {
         let n = if validate_name(wanted).is_ok() && !used.contains(wanted) {
@@ -147,7 +150,9 @@ fn build_chain(name: &str, spec: &ChainSpec) -> Result<BuiltChain, String> {
         n
     };
     let root_name = unique("ik_bench_root", "ik_bench_root_".into());
-    let root = b.add_root(root_name, DVec3::ZERO).map_err(|e| e.to_string())?;
+    let root = b
+        .add_root(root_name, DVec3::ZERO)
+        .map_err(|e| e.to_string())?;
     let mut parent = root;
     let mut names = Vec::new();
     for (i, j) in spec.joints.iter().enumerate() {
@@ -171,8 +176,12 @@ fn build_chain(name: &str, spec: &ChainSpec) -> Result<BuiltChain, String> {
         names.push(jname);
     }
     let tip_name = unique("ik_bench_tip", "ik_bench_tip_".into());
-    b.add_effector(parent, tip_name.clone(), DVec3::from_array(spec.effector_offset))
-        .map_err(|e| format!("chain `{name}`: {e}"))?;
+    b.add_effector(
+        parent,
+        tip_name.clone(),
+        DVec3::from_array(spec.effector_offset),
+    )
+    .map_err(|e| format!("chain `{name}`: {e}"))?;
     let skeleton = b.build().map_err(|e| format!("chain `{name}`: {e}"))?;
     let ids: Vec<JointId> = names
         .iter()
@@ -230,7 +239,8 @@ impl PreparedSet {
         let Some(c) = self.cases.get(case) else {
             return Ok(());
         };
-        self.problem.set_target(0, c.target_world, c.orientation_world)?;
+        self.problem
+            .set_target(0, c.target_world, c.orientation_world)?;
         *pose = Pose::rest(&self.skeleton);
         for (&k, &v) in self.coord.iter().zip(&c.q0) {
             if let Some(slot) = pose.coords_all_mut().get_mut(k) {
@@ -461,9 +471,10 @@ fn judge(out: &mut Outcome, spec: &ChainSpec, case: &CaseSpec, pose_goal: bool, 
         out.rot_err = Some(e);
         ok &= e < crit.orientation_tolerance;
     }
-    let inside = spec.joints.iter().zip(&out.q).all(|(j, &v)| {
-        v >= j.limits[0] - crit.limit_slack && v <= j.limits[1] + crit.limit_slack
-    });
+    let inside =
+        spec.joints.iter().zip(&out.q).all(|(j, &v)| {
+            v >= j.limits[0] - crit.limit_slack && v <= j.limits[1] + crit.limit_slack
+        });
     ok &= inside && out.iters <= crit.max_iterations;
     out.success = ok && case.reachable;
 }
@@ -504,7 +515,11 @@ fn stats(r: &SetResult) -> Stats {
         .collect();
     Stats {
         cases: r.outcomes.len(),
-        success_rate: if reach.is_empty() { f64::NAN } else { ok as f64 / reach.len() as f64 },
+        success_rate: if reach.is_empty() {
+            f64::NAN
+        } else {
+            ok as f64 / reach.len() as f64
+        },
         median_us: percentile(&times, 0.5),
         p95_us: percentile(&times, 0.95),
         mean_iters: if r.outcomes.is_empty() {
@@ -512,7 +527,10 @@ fn stats(r: &SetResult) -> Stats {
         } else {
             reach.iter().map(|o| o.iters as f64).sum::<f64>() / reach.len().max(1) as f64
         },
-        nan: unreach.iter().filter(|o| o.nan || !o.pos_err.is_finite()).count(),
+        nan: unreach
+            .iter()
+            .filter(|o| o.nan || !o.pos_err.is_finite())
+            .count(),
         claimed: unreach.iter().filter(|o| o.claimed || o.success).count(),
         error_ratio: (!ratios.is_empty()).then(|| ratios.iter().sum::<f64>() / ratios.len() as f64),
         unreachable: unreach.len(),
@@ -529,33 +547,54 @@ fn load(path: &Path) -> Result<CasesFile, (u8, String)> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| (EXIT_USAGE, format!("cannot read `{}`: {e}", path.display())))?;
     let file: CasesFile = serde_json::from_str(&text).map_err(|e| {
-        (EXIT_SCRIPT_ERROR, format!("`{}` is not a valid ik-cases file: {e}", path.display()))
+        (
+            EXIT_SCRIPT_ERROR,
+            format!("`{}` is not a valid ik-cases file: {e}", path.display()),
+        )
     })?;
     if file.format != "ik-cases/1" {
         return Err((
             EXIT_SCRIPT_ERROR,
-            format!("`{}`: unsupported format `{}` (expected `ik-cases/1`)", path.display(), file.format),
+            format!(
+                "`{}`: unsupported format `{}` (expected `ik-cases/1`)",
+                path.display(),
+                file.format
+            ),
         ));
     }
     for set in &file.sets {
         let chain = file.chains.get(&set.chain).ok_or_else(|| {
-            (EXIT_SCRIPT_ERROR, format!("set `{}` names the unknown chain `{}`", set.name, set.chain))
+            (
+                EXIT_SCRIPT_ERROR,
+                format!("set `{}` names the unknown chain `{}`", set.name, set.chain),
+            )
         })?;
         if set.goal != "position" && set.goal != "pose" {
             return Err((
                 EXIT_SCRIPT_ERROR,
-                format!("set `{}`: unknown goal `{}` (expected \"position\" or \"pose\")", set.name, set.goal),
+                format!(
+                    "set `{}`: unknown goal `{}` (expected \"position\" or \"pose\")",
+                    set.name, set.goal
+                ),
             ));
         }
         for c in &set.cases {
             if c.q0.len() != chain.joints.len() {
                 return Err((
                     EXIT_SCRIPT_ERROR,
-                    format!("case `{}`: q0 has {} values for {} joints", c.id, c.q0.len(), chain.joints.len()),
+                    format!(
+                        "case `{}`: q0 has {} values for {} joints",
+                        c.id,
+                        c.q0.len(),
+                        chain.joints.len()
+                    ),
                 ));
             }
             if set.goal == "pose" && c.target.orientation.is_none() {
-                return Err((EXIT_SCRIPT_ERROR, format!("case `{}`: a pose goal without an orientation", c.id)));
+                return Err((
+                    EXIT_SCRIPT_ERROR,
+                    format!("case `{}`: a pose goal without an orientation", c.id),
+                ));
             }
         }
     }
@@ -576,14 +615,21 @@ pub fn run(args: &IkBenchArgs) -> ExitCode {
 
 fn run_inner(args: &IkBenchArgs) -> Result<(), (u8, String)> {
     let methods: Vec<String> = match &args.methods {
-        Some(list) => list.iter().map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect(),
+        Some(list) => list
+            .iter()
+            .map(|s| s.trim().to_string())
+            .filter(|s| !s.is_empty())
+            .collect(),
         None => Method::ALL.iter().map(|m| m.name().to_string()).collect(),
     };
     let raw_method = args.method.clone().unwrap_or_else(|| "dls".into());
     for m in methods.iter().chain(std::iter::once(&raw_method)) {
         if Method::from_name(m).is_none() {
             let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
-            return Err((EXIT_USAGE, format!("unknown method `{m}`; expected one of {}", names.join(", "))));
+            return Err((
+                EXIT_USAGE,
+                format!("unknown method `{m}`; expected one of {}", names.join(", ")),
+            ));
         }
     }
     let file = load(&args.cases)?;
@@ -599,14 +645,18 @@ fn run_inner(args: &IkBenchArgs) -> Result<(), (u8, String)> {
     }
     let mut results = Vec::new();
     for set in &file.sets {
-        let (Some(spec), Some(chain)) = (file.chains.get(&set.chain), chains.get(&set.chain)) else {
+        let (Some(spec), Some(chain)) = (file.chains.get(&set.chain), chains.get(&set.chain))
+        else {
             continue;
         };
         for m in &run_methods {
             results.push(run_set(set, spec, chain, m, &crit, args.repeat));
         }
     }
-    let shown: Vec<&SetResult> = results.iter().filter(|r| methods.contains(&r.method)).collect();
+    let shown: Vec<&SetResult> = results
+        .iter()
+        .filter(|r| methods.contains(&r.method))
+        .collect();
     if args.json {
         let rows: Vec<Value> = shown
             .iter()
@@ -640,11 +690,25 @@ fn run_inner(args: &IkBenchArgs) -> Result<(), (u8, String)> {
 fn print_table(rows: &[&SetResult], crit: &Criterion, repeat: usize) {
     println!(
         "budget: {} iterations per case; success: position < {:e}, orientation < {:e} rad, limits +-{:e}; time: median of {} solve(s) per case",
-        crit.max_iterations, crit.position_tolerance, crit.orientation_tolerance, crit.limit_slack, repeat.max(1)
+        crit.max_iterations,
+        crit.position_tolerance,
+        crit.orientation_tolerance,
+        crit.limit_slack,
+        repeat.max(1)
     );
     println!(
         "{:<12} {:<10} {:>5} {:>9} {:>10} {:>10} {:>8} | {:>6} {:>4} {:>7} {:>9}",
-        "set", "method", "cases", "success%", "median_us", "p95_us", "iters", "unreach", "nan", "claimed", "err_ratio"
+        "set",
+        "method",
+        "cases",
+        "success%",
+        "median_us",
+        "p95_us",
+        "iters",
+        "unreach",
+        "nan",
+        "claimed",
+        "err_ratio"
     );
     for r in rows {
         if let Some(why) = &r.skipped {
@@ -669,7 +733,12 @@ fn print_table(rows: &[&SetResult], crit: &Criterion, repeat: usize) {
     }
 }
 
-fn write_raw(path: &Path, results: &[SetResult], method: &str, crit: &Criterion) -> Result<(), (u8, String)> {
+fn write_raw(
+    path: &Path,
+    results: &[SetResult],
+    method: &str,
+    crit: &Criterion,
+) -> Result<(), (u8, String)> {
     let mut sets = serde_json::Map::new();
     for r in results.iter().filter(|r| r.method == method) {
         let v = match &r.skipped {
@@ -688,7 +757,12 @@ fn write_raw(path: &Path, results: &[SetResult], method: &str, crit: &Criterion)
         "sets": sets,
     });
     let text = serde_json::to_string_pretty(&doc).map_err(|e| (EXIT_USAGE, e.to_string()))?;
-    std::fs::write(path, text).map_err(|e| (EXIT_USAGE, format!("cannot write `{}`: {e}", path.display())))
+    std::fs::write(path, text).map_err(|e| {
+        (
+            EXIT_USAGE,
+            format!("cannot write `{}`: {e}", path.display()),
+        )
+    })
 }
 
 #[cfg(test)]
@@ -731,13 +805,22 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         for (text, code) in [
             ("{", EXIT_SCRIPT_ERROR),
-            (r#"{"format": "other", "chains": {}, "sets": []}"#, EXIT_SCRIPT_ERROR),
-            (r#"{"format": "ik-cases/1", "chains": {}, "sets": [{"name": "s", "chain": "x", "goal": "position", "cases": []}]}"#, EXIT_SCRIPT_ERROR),
+            (
+                r#"{"format": "other", "chains": {}, "sets": []}"#,
+                EXIT_SCRIPT_ERROR,
+            ),
+            (
+                r#"{"format": "ik-cases/1", "chains": {}, "sets": [{"name": "s", "chain": "x", "goal": "position", "cases": []}]}"#,
+                EXIT_SCRIPT_ERROR,
+            ),
         ] {
             let p = dir.path().join("f.json");
             std::fs::write(&p, text).unwrap();
             assert_eq!(load(&p).err().map(|e| e.0), Some(code));
         }
-        assert_eq!(load(&dir.path().join("missing.json")).err().map(|e| e.0), Some(EXIT_USAGE));
+        assert_eq!(
+            load(&dir.path().join("missing.json")).err().map(|e| e.0),
+            Some(EXIT_USAGE)
+        );
     }
 }

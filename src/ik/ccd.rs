@@ -74,7 +74,11 @@ impl Align {
                 b += self.frame_weight * axis.dot(c.cross(d));
             }
         }
-        if a * a + b * b < 1e-30 { 0.0 } else { b.atan2(a) }
+        if a * a + b * b < 1e-30 {
+            0.0
+        } else {
+            b.atan2(a)
+        }
     }
 
     /// Turns the aligned point and frame by `angle` about `axis` through `origin`.
@@ -88,7 +92,13 @@ impl Align {
 /// One CCD update of chain joint `ji` toward `al`, DOF by DOF from the innermost; returns
 /// nothing, updates `p.x`/`p.rots` and `al`. `only` restricts to DOF the aligned point
 /// depends on.
-pub(crate) fn update_joint(p: &mut IkProblem, ji: usize, al: &mut Align, damping: f64, max_angle: f64) {
+pub(crate) fn update_joint(
+    p: &mut IkProblem,
+    ji: usize,
+    al: &mut Align,
+    damping: f64,
+    max_angle: f64,
+) {
     let j = p.joints[ji].clone();
     let d0 = j.dof_start;
     let hinge = |p: &mut IkProblem, al: &mut Align, d: usize| {
@@ -127,16 +137,22 @@ pub(crate) fn update_joint(p: &mut IkProblem, ji: usize, al: &mut Align, damping
             }
         }
         JointKind::Free | JointKind::Root => {
-            let base = if matches!(j.kind, JointKind::Root) { 3 } else { 0 };
+            let base = if matches!(j.kind, JointKind::Root) {
+                3
+            } else {
+                0
+            };
             if let Some(w) = j.work_rot {
                 let origin = p.origin[d0 + base];
                 let mut world = p.frames[ji].matrix3;
                 for k in 0..3 {
                     let axis = world * unit_axis(k);
-                    let theta = (al.best_angle(axis, origin) * damping).clamp(-max_angle, max_angle);
+                    let theta =
+                        (al.best_angle(axis, origin) * damping).clamp(-max_angle, max_angle);
                     if theta != 0.0 {
                         // World rotation exp(axis θ) = local tangent step e_k θ.
-                        p.rots[w] = (p.rots[w] * DQuat::from_axis_angle(unit_axis(k), theta)).normalize();
+                        p.rots[w] =
+                            (p.rots[w] * DQuat::from_axis_angle(unit_axis(k), theta)).normalize();
                         world = DMat3::from_axis_angle(axis, theta) * world;
                         al.rotate(axis, origin, theta);
                     }
@@ -196,7 +212,13 @@ impl IkSolver for Ccd {
                 };
                 for ji in (0..p.joints.len()).rev() {
                     let j = &p.joints[ji];
-                    if !j.movable || !p.goals[g].affects.get(j.dof_start).copied().unwrap_or(false) {
+                    if !j.movable
+                        || !p.goals[g]
+                            .affects
+                            .get(j.dof_start)
+                            .copied()
+                            .unwrap_or(false)
+                    {
                         continue;
                     }
                     update_joint(p, ji, &mut al, damping, max_angle);

@@ -10,7 +10,9 @@
 //! pseudo-inverse `J⁺ = Jᵀ (J Jᵀ + λ² I)⁻¹` (Liégeois 1977).
 
 use super::iterate::{Budget, StepRule, run};
-use super::linalg::{cholesky, cholesky_solve, damped_solve_fixed, j_times, jt_times, normal_matrix};
+use super::linalg::{
+    cholesky, cholesky_solve, damped_solve_fixed, j_times, jt_times, normal_matrix,
+};
 use super::problem::{Eval, IkProblem};
 use super::{IkError, IkReport, IkSolver};
 use crate::math::rotvec_log;
@@ -138,8 +140,12 @@ impl StepRule for DlsRule {
         };
         // Fast paths on stack arrays for one position or pose goal.
         let fixed = match m {
-            3 => Some(damped_solve_fixed::<3>(&p.jac, &p.err, lambda2, &mut p.y, &mut p.mat)),
-            6 => Some(damped_solve_fixed::<6>(&p.jac, &p.err, lambda2, &mut p.y, &mut p.mat)),
+            3 => Some(damped_solve_fixed::<3>(
+                &p.jac, &p.err, lambda2, &mut p.y, &mut p.mat,
+            )),
+            6 => Some(damped_solve_fixed::<6>(
+                &p.jac, &p.err, lambda2, &mut p.y, &mut p.mat,
+            )),
             _ => None,
         };
         if fixed != Some(true) && !general_solve(p, m, lambda2, l2) {

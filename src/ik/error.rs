@@ -26,7 +26,9 @@ pub enum IkError {
     #[error("goal {goal}: {what}")]
     InvalidGoal { goal: usize, what: &'static str },
     /// The pose does not belong to the problem's skeleton (wrong number of coordinates).
-    #[error("the pose has {got} coordinates and {got_rot} rotations, the skeleton {expected} and {expected_rot}")]
+    #[error(
+        "the pose has {got} coordinates and {got_rot} rotations, the skeleton {expected} and {expected_rot}"
+    )]
     PoseMismatch {
         expected: usize,
         got: usize,
@@ -38,7 +40,10 @@ pub enum IkError {
     GoalIndex { index: usize, count: usize },
     /// A solver setting outside its valid range (negative damping, zero iterations, ...).
     #[error("invalid solver setting `{name}`: {why}")]
-    InvalidConfig { name: &'static str, why: &'static str },
+    InvalidConfig {
+        name: &'static str,
+        why: &'static str,
+    },
     /// The solver cannot express this problem (a two-bone solve on a chain without a middle
     /// hinge, FABRIK with an orientation goal, ...).
     #[error("{solver} cannot solve this problem: {why}")]

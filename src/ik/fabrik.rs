@@ -46,7 +46,13 @@ fn node_groups(p: &IkProblem, g: usize) -> Vec<Vec<usize>> {
     let mut groups: Vec<Vec<usize>> = Vec::new();
     let mut last = None::<DVec3>;
     for (ji, j) in p.joints.iter().enumerate() {
-        if !j.movable || !p.goals[g].affects.get(j.dof_start).copied().unwrap_or(false) {
+        if !j.movable
+            || !p.goals[g]
+                .affects
+                .get(j.dof_start)
+                .copied()
+                .unwrap_or(false)
+        {
             continue;
         }
         let o = p.frames[ji].translation;
@@ -80,7 +86,9 @@ impl IkSolver for Fabrik {
         };
         // Node groups depend on positions only through coincidence, which joint motion keeps.
         problem.load(pose)?;
-        let groups: Vec<Vec<Vec<usize>>> = (0..problem.goals.len()).map(|g| node_groups(problem, g)).collect();
+        let groups: Vec<Vec<Vec<usize>>> = (0..problem.goals.len())
+            .map(|g| node_groups(problem, g))
+            .collect();
         let mut pts: Vec<DVec3> = Vec::new();
         let mut lens: Vec<f64> = Vec::new();
         run_sweeps(problem, pose, &budget, |p| {

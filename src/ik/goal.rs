@@ -105,6 +105,10 @@ impl IkGoal {
     /// Number of rows the goal adds to the stacked Jacobian: 3, or 6 with an orientation.
     #[must_use]
     pub fn rows(&self) -> usize {
-        if self.orientation_world.is_some() { 6 } else { 3 }
+        if self.orientation_world.is_some() {
+            6
+        } else {
+            3
+        }
     }
 }

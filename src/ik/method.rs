@@ -1,7 +1,9 @@
 //! [`Method`]: the solvers by name, for users who pick one per limb (the language layer and
 //! `kinema ik-bench`).
 
-use super::{Ccd, Dls, Fabrik, IkSolver, JacobianTranspose, PseudoInverse, TwoBone, WeightedPseudoInverse};
+use super::{
+    Ccd, Dls, Fabrik, IkSolver, JacobianTranspose, PseudoInverse, TwoBone, WeightedPseudoInverse,
+};
 
 /// Every IK method Kinema offers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -107,14 +109,50 @@ impl Method {
     pub fn describe(self, max_iterations: usize) -> String {
         let it = max_iterations.max(1);
         match self {
-            Self::Dls => format!("{:?}", Dls { max_iterations: it, ..Dls::default() }),
-            Self::DlsFixed => format!("{:?}", Dls { max_iterations: it, ..Dls::fixed(Self::FIXED_DAMPING) }),
-            Self::JacobianTranspose => format!("{:?}", JacobianTranspose { max_iterations: it, ..Default::default() }),
+            Self::Dls => format!(
+                "{:?}",
+                Dls {
+                    max_iterations: it,
+                    ..Dls::default()
+                }
+            ),
+            Self::DlsFixed => format!(
+                "{:?}",
+                Dls {
+                    max_iterations: it,
+                    ..Dls::fixed(Self::FIXED_DAMPING)
+                }
+            ),
+            Self::JacobianTranspose => format!(
+                "{:?}",
+                JacobianTranspose {
+                    max_iterations: it,
+                    ..Default::default()
+                }
+            ),
             Self::PseudoInverse | Self::WeightedPseudoInverse => {
-                format!("{:?}", PseudoInverse { max_iterations: it, ..Default::default() })
+                format!(
+                    "{:?}",
+                    PseudoInverse {
+                        max_iterations: it,
+                        ..Default::default()
+                    }
+                )
             }
-            Self::Ccd => format!("{:?}", Ccd { max_iterations: it, ..Default::default() }),
-            Self::Fabrik => format!("{:?}", Fabrik { max_iterations: it, ..Default::default() }),
+            Self::Ccd => format!(
+                "{:?}",
+                Ccd {
+                    max_iterations: it,
+                    ..Default::default()
+                }
+            ),
+            Self::Fabrik => format!(
+                "{:?}",
+                Fabrik {
+                    max_iterations: it,
+                    ..Default::default()
+                }
+            ),
             Self::TwoBone => format!("{:?}", TwoBone::default()),
         }
     }

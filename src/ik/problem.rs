@@ -159,15 +159,17 @@ impl IkProblem {
             };
             let path = skeleton.path_from_root(anchor);
             let first = match goal.movable {
-                Movable::Chain { from } => path.iter().position(|&j| j == from).ok_or_else(|| {
-                    IkError::JointNotOnPath {
-                        goal: g,
-                        joint: skeleton
-                            .get(from)
-                            .map_or_else(|| format!("#{}", from.index()), |j| j.name().into()),
-                        effector: skeleton.point_name(goal.effector).into(),
-                    }
-                })?,
+                Movable::Chain { from } => {
+                    path.iter()
+                        .position(|&j| j == from)
+                        .ok_or_else(|| IkError::JointNotOnPath {
+                            goal: g,
+                            joint: skeleton
+                                .get(from)
+                                .map_or_else(|| format!("#{}", from.index()), |j| j.name().into()),
+                            effector: skeleton.point_name(goal.effector).into(),
+                        })?
+                }
                 Movable::PathToRoot { include_root } => usize::from(!include_root),
             };
             for (k, &j) in path.iter().enumerate() {
@@ -194,7 +196,11 @@ impl IkProblem {
             if movable {
                 for c in j.coord_range() {
                     dofs.push(Dof {
-                        lo: skeleton.coord_lo().get(c).copied().unwrap_or(f64::NEG_INFINITY),
+                        lo: skeleton
+                            .coord_lo()
+                            .get(c)
+                            .copied()
+                            .unwrap_or(f64::NEG_INFINITY),
                         hi: skeleton.coord_hi().get(c).copied().unwrap_or(f64::INFINITY),
                         coord: Some(c),
                         rotvec: None,
@@ -279,7 +285,11 @@ impl IkProblem {
             .map(|g| g.reach)
             .filter(|r| r.is_finite() && *r > 1e-9)
             .fold(0.0f64, f64::max);
-        let length_scale = if length_scale > 0.0 { length_scale } else { 1.0 };
+        let length_scale = if length_scale > 0.0 {
+            length_scale
+        } else {
+            1.0
+        };
         let nj = joints.len();
         Ok(Self {
             coord_len: skeleton.coord_len(),
@@ -427,9 +437,7 @@ impl IkProblem {
         }
         for j in &mut self.joints {
             let n = j.kind.coord_count();
-            let c = coords
-                .get(j.coord_start..j.coord_start + n)
-                .unwrap_or(&[]);
+            let c = coords.get(j.coord_start..j.coord_start + n).unwrap_or(&[]);
             if j.movable {
                 for (k, v) in c.iter().enumerate() {
                     // Start inside the limits: a pose given outside them is clamped.

@@ -65,12 +65,19 @@ fn layout(p: &IkProblem) -> Result<Layout, IkError> {
     }
     let g = &p.goals[0];
     let movable: Vec<usize> = (0..p.joints.len())
-        .filter(|&ji| p.joints[ji].movable && g.affects.get(p.joints[ji].dof_start).copied().unwrap_or(false))
+        .filter(|&ji| {
+            p.joints[ji].movable
+                && g.affects
+                    .get(p.joints[ji].dof_start)
+                    .copied()
+                    .unwrap_or(false)
+        })
         .collect();
     let Some(&first) = movable.first() else {
         return Err(unsupported("no movable joint"));
     };
-    let rotational = |k: &JointKind| !matches!(k, JointKind::Translational { .. } | JointKind::Root);
+    let rotational =
+        |k: &JointKind| !matches!(k, JointKind::Translational { .. } | JointKind::Root);
     let s = p.frames[first].translation;
     let mut upper = Vec::new();
     for &ji in &movable {
@@ -85,9 +92,13 @@ fn layout(p: &IkProblem) -> Result<Layout, IkError> {
         .get(upper.len())
         .copied()
         .filter(|&ji| matches!(p.joints[ji].kind, JointKind::Hinge { .. }))
-        .ok_or_else(|| unsupported("the chain needs rotational joints at one point, then a hinge"))?;
+        .ok_or_else(|| {
+            unsupported("the chain needs rotational joints at one point, then a hinge")
+        })?;
     if upper.is_empty() {
-        return Err(unsupported("the chain needs rotational joints at one point, then a hinge"));
+        return Err(unsupported(
+            "the chain needs rotational joints at one point, then a hinge",
+        ));
     }
     Ok(Layout { upper, mid })
 }
@@ -95,7 +106,16 @@ fn layout(p: &IkProblem) -> Result<Layout, IkError> {
 /// The middle hinge angle change `Δ` that brings `|e - s|` nearest to `d` within
 /// `[lo - θ0, hi - θ0]`, preferring the smallest motion.
 #[allow(clippy::too_many_arguments)]
-fn middle_delta(s: DVec3, m: DVec3, e: DVec3, axis: DVec3, d: f64, theta0: f64, lo: f64, hi: f64) -> f64 {
+fn middle_delta(
+    s: DVec3,
+    m: DVec3,
+    e: DVec3,
+    axis: DVec3,
+    d: f64,
+    theta0: f64,
+    lo: f64,
+    hi: f64,
+) -> f64 {
     let (u, w) = (e - m, m - s);
     let u_par = axis * axis.dot(u);
     let u_perp = u - u_par;
@@ -262,8 +282,9 @@ impl IkSolver for TwoBone {
             let m1 = r1 * (p.frames[lay.mid].translation - s);
             let (a, b) = (m1 - n * n.dot(m1), pole - n * n.dot(pole));
             if n != DVec3::ZERO && a.length() > 1e-9 && b.length() > 1e-9 {
-                let twist = shortest_arc(a, b);
-                rot = DMat3::from_quat(rotvec_exp(twist)) * r1;
+                // The twist is about n (a and b are normal to it), also when they are opposite.
+                let angle = n.dot(a.cross(b)).atan2(a.dot(b));
+                rot = DMat3::from_axis_angle(n, angle) * r1;
             }
         }
         turn_upper(p, &lay.upper, rot, target);
