@@ -282,8 +282,9 @@ impl IkSolver for TwoBone {
             let m1 = r1 * (p.frames[lay.mid].translation - s);
             let (a, b) = (m1 - n * n.dot(m1), pole - n * n.dot(pole));
             if n != DVec3::ZERO && a.length() > 1e-9 && b.length() > 1e-9 {
-                let twist = shortest_arc(a, b);
-                rot = DMat3::from_quat(rotvec_exp(twist)) * r1;
+                // The twist is about n (a and b are normal to it), also when they are opposite.
+                let angle = n.dot(a.cross(b)).atan2(a.dot(b));
+                rot = DMat3::from_axis_angle(n, angle) * r1;
             }
         }
         turn_upper(p, &lay.upper, rot, target);
