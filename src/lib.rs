@@ -8,10 +8,12 @@
 //! - [`fk`]: forward kinematics into a caller-owned [`fk::WorldTransforms`], Jacobian axes.
 //! - [`model`]: the evaluated [`model::Model`] (skeletons, poses, animations) that scripts
 //!   and generators produce and exporters consume.
+//! - [`script`]: sandboxed Rhai scripts that generate models (`kinema run gen.rhai --arg legs=12`).
 //! - `cli`: the `kinema` command line (the binary is a thin wrapper over it).
 pub mod cli;
 pub mod fk;
 pub mod math;
 pub mod model;
 pub mod pose;
+pub mod script;
 pub mod skeleton;

@@ -1,0 +1,5 @@
+// Doubling a string until it is too long.
+let s = "kinema";
+loop {
+    s += s;
+}

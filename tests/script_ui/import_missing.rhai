@@ -1,0 +1,2 @@
+// No such module next to the script.
+import "nothere" as m;

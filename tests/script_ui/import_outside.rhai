@@ -1,0 +1,2 @@
+// Imports stay inside the script's folder.
+import "../secrets" as s;
