@@ -121,6 +121,8 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
             fps,
             times: (0..st.frames.len()).map(|k| frame_time(k, fps)).collect(),
             frames: std::mem::take(&mut st.frames),
+            pins: Vec::new(),
+            goals: Vec::new(),
         };
         st.saved = true;
         lock(&s).add_animation(anim)

@@ -268,6 +268,7 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
             name,
             skeleton: p.skeleton.index,
             pose: p.pose,
+            solve: None,
         })
     });
 }
