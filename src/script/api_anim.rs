@@ -1,16 +1,26 @@
-//! Animations from Rhai: `let a = animation("wave", sk, 30); a.push(p); save_animation(a);`
+//! Animations from Rhai, in one of two styles:
 //!
-//! Frames are baked: the `k`-th pushed pose is the frame at `t_k = k / fps`
-//! (CONVENTIONS.md, Animation), the form every exporter and reader agrees on. An animation
-//! is a handle (copies share it), since it accumulates frames as a builder does; its frames
-//! count against [`Limits::max_frames`](super::Limits) and the model's number budget as they
-//! are pushed.
+//! - keyed, as the language does: `a.key(0.5, p)` (or `a.key(0.5, p, ["elbow"])` for a
+//!   partial key), `a.interpolate("elbow", "catmull-rom")`, `a.looping(true)`; saving
+//!   builds an [`anim::Clip`](crate::anim::Clip) and bakes it with
+//!   [`anim::bake_plain`](crate::anim::bake_plain) at the animation's rate;
+//! - baked by the script: `a.push(p)` appends the frame at `t_k = k / fps`.
+//!
+//! Either way the model gets a baked animation (CONVENTIONS.md, Animation: frames at
+//! `k / fps`, the last key included). An animation is a handle (copies share it), since it
+//! accumulates keys or frames as a builder does; frames count against
+//! [`Limits::max_frames`](super::Limits) and the model's number budget.
 
 use std::sync::{Arc, Mutex};
 
 use rhai::{Dynamic, Engine, INT};
 
 use super::api_error::{RhaiResult, api, limit};
+use crate::anim::{
+    ClipBuilder, CubicBezierEase, Extrapolation, GimbalMode, Interpolation, RotationInterpolation,
+    bake_plain,
+};
+use crate::skeleton::{JointId, JointKind};
 use super::api_pose::PoseValue;
 use super::api_skeleton::SkeletonHandle;
 use super::sink::{SharedSink, lock};
@@ -24,7 +34,140 @@ struct AnimState {
     skeleton: SkeletonHandle,
     fps: f64,
     frames: Vec<Pose>,
+    keys: Vec<(f64, Pose, Option<Vec<JointId>>)>,
+    default_mode: Option<Mode>,
+    joint_modes: Vec<(JointId, Mode)>,
+    looping: bool,
     saved: bool,
+}
+
+/// An interpolation name of the language (`step`, `linear`, `bezier`, `catmull-rom`,
+/// `bspline`, `slerp`, `nlerp`, `squad`, `euler`) or an ease preset (`ease`, `ease-in`,
+/// `ease-out`, `ease-in-out`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Mode {
+    scalar: Option<Interpolation>,
+    rotation: Option<RotationInterpolation>,
+    euler: bool,
+}
+
+const MODE_NAMES: &str = "step, linear, bezier, catmull-rom, bspline, slerp, nlerp, squad, euler, ease, ease-in, ease-out, ease-in-out";
+
+fn parse_mode(name: &str) -> RhaiResult<Mode> {
+    use Interpolation as I;
+    use RotationInterpolation as R;
+    let (scalar, rotation) = match name {
+        "step" => (Some(I::Step), Some(R::Step)),
+        "linear" => (Some(I::Linear), Some(R::Slerp)),
+        "bezier" => (Some(I::Bezier), Some(R::Squad)),
+        "catmull-rom" => (Some(I::CatmullRom), Some(R::Squad)),
+        "bspline" => (Some(I::BSpline), Some(R::Squad)),
+        "slerp" => (None, Some(R::Slerp)),
+        "nlerp" => (None, Some(R::Nlerp)),
+        "squad" => (None, Some(R::Squad)),
+        "euler" => {
+            return Ok(Mode {
+                scalar: None,
+                rotation: None,
+                euler: true,
+            });
+        }
+        "ease" => (Some(I::Ease(CubicBezierEase::EASE)), Some(R::Slerp)),
+        "ease-in" => (Some(I::Ease(CubicBezierEase::EASE_IN)), Some(R::Slerp)),
+        "ease-out" => (Some(I::Ease(CubicBezierEase::EASE_OUT)), Some(R::Slerp)),
+        "ease-in-out" => (Some(I::Ease(CubicBezierEase::EASE_IN_OUT)), Some(R::Slerp)),
+        other => {
+            return api(
+                format!("`{other}` is not an interpolation"),
+                format!("use one of {MODE_NAMES}"),
+            );
+        }
+    };
+    Ok(Mode {
+        scalar,
+        rotation,
+        euler: false,
+    })
+}
+
+fn anim_error(e: &crate::anim::AnimError) -> Box<rhai::EvalAltResult> {
+    super::api_error::ApiError::new(
+        super::ScriptErrorKind::Api,
+        format!("the animation cannot be built: {e}"),
+        "keys need finite, distinct times; interpolations must suit the joint",
+    )
+    .into_rhai()
+}
+
+impl AnimState {
+    /// Builds the clip of the keys and bakes it.
+    fn bake_keys(&self, max_frames: usize) -> RhaiResult<crate::anim::Baked> {
+        let sk = &self.skeleton.skeleton;
+        let mut b = ClipBuilder::new(sk, self.name.clone());
+        if self.looping {
+            b.set_extrapolation(Extrapolation::Cycle);
+        }
+        if let Some(m) = self.default_mode {
+            if let Some(s) = m.scalar {
+                b.set_default_interpolation(s);
+            }
+            if let Some(r) = m.rotation {
+                b.set_default_rotation_interpolation(r);
+            }
+        }
+        for (joint, m) in &self.joint_modes {
+            let kind = *sk.joint(*joint).kind();
+            let res = match kind {
+                JointKind::Gimbal { .. } if m.euler => b.set_gimbal_mode(*joint, GimbalMode::Euler),
+                JointKind::Gimbal { .. } if m.scalar.is_none() => b.set_gimbal_mode(
+                    *joint,
+                    GimbalMode::Rotation(m.rotation.unwrap_or_default()),
+                ),
+                _ if m.euler => {
+                    return api(
+                        format!("`euler` interpolation is for gimbal joints, not the {} `{}`", kind.type_name(), sk.joint(*joint).name()),
+                        "use it on gimbal joints only",
+                    );
+                }
+                _ if kind.has_rotation() => {
+                    if let Some(s) = m.scalar.filter(|_| kind.coord_count() > 0) {
+                        b.set_joint_interpolation(*joint, s).map_err(|e| anim_error(&e))?;
+                    }
+                    b.set_joint_rotation_interpolation(*joint, m.rotation.unwrap_or_default())
+                }
+                _ => match m.scalar {
+                    Some(s) => b.set_joint_interpolation(*joint, s),
+                    None => {
+                        return api(
+                            format!("`{}` has no rotation to slerp, nlerp or squad", sk.joint(*joint).name()),
+                            "use step, linear, bezier, catmull-rom, bspline or an ease",
+                        );
+                    }
+                },
+            };
+            res.map_err(|e| anim_error(&e))?;
+        }
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for (t, pose, joints) in &self.keys {
+            lo = lo.min(*t);
+            hi = hi.max(*t);
+            match joints {
+                None => b.key_pose(*t, pose),
+                Some(j) => b.key_joints(*t, pose, j),
+            }
+            .map_err(|e| anim_error(&e))?;
+        }
+        let frames = ((hi - lo) * self.fps).ceil() + 1.0;
+        #[allow(clippy::cast_precision_loss)]
+        if !(frames <= max_frames as f64) {
+            return limit(
+                format!("the animation would bake {frames} frames, over the limit of {max_frames}"),
+                "lower the frame rate or the duration, or raise Limits::max_frames",
+            );
+        }
+        let clip = b.build().map_err(|e| anim_error(&e))?;
+        bake_plain(sk, &clip, self.fps).map_err(|e| anim_error(&e))
+    }
 }
 
 /// An animation under construction.
@@ -55,6 +198,10 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
                 skeleton,
                 fps,
                 frames: Vec::new(),
+                keys: Vec::new(),
+                default_mode: None,
+                joint_modes: Vec::new(),
+                looping: false,
                 saved: false,
             }))))
         },
@@ -71,6 +218,12 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
                     p.skeleton.skeleton.name()
                 ),
                 "push poses made with pose(sk) of the animation's skeleton",
+            );
+        }
+        if !st.keys.is_empty() {
+            return api(
+                format!("animation `{}` is keyed; push() adds baked frames", st.name),
+                "use either a.key(t, pose) or a.push(pose) in one animation",
             );
         }
         let max = lock(&s).limits.max_frames;
@@ -98,6 +251,57 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
         };
         Ok(frame_time(k, st.fps))
     });
+    let add_key = |a: &AnimHandle, t: &Dynamic, p: PoseValue, joints: Option<Vec<JointId>>| {
+        let t = to_f64(t, "the key time")?;
+        let mut st = lock(&a.0);
+        if !t.is_finite() {
+            return api("a key time is not finite", "key times are seconds, e.g. 0.5");
+        }
+        if !st.frames.is_empty() {
+            return api(
+                format!("animation `{}` has pushed frames; key() adds keys", st.name),
+                "use either a.key(t, pose) or a.push(pose) in one animation",
+            );
+        }
+        if !Arc::ptr_eq(&st.skeleton.skeleton, &p.skeleton.skeleton) {
+            return api(
+                format!("animation `{}` animates `{}`, but the pose is of `{}`", st.name, st.skeleton.skeleton.name(), p.skeleton.skeleton.name()),
+                "key poses of the animation's skeleton",
+            );
+        }
+        st.keys.push((t, p.pose, joints));
+        Ok(())
+    };
+    engine.register_fn("key", move |a: &mut AnimHandle, t: Dynamic, p: PoseValue| add_key(a, &t, p, None));
+    engine.register_fn(
+        "key",
+        move |a: &mut AnimHandle, t: Dynamic, p: PoseValue, joints: rhai::Array| -> RhaiResult<()> {
+            let ids = joints
+                .iter()
+                .map(|j| p.skeleton.joint_id(&super::value::to_str(j, "a joint name")?))
+                .collect::<RhaiResult<Vec<_>>>()?;
+            add_key(a, &t, p, Some(ids))
+        },
+    );
+    engine.register_fn("interpolate", |a: &mut AnimHandle, mode: &str| -> RhaiResult<()> {
+        lock(&a.0).default_mode = Some(parse_mode(mode)?);
+        Ok(())
+    });
+    engine.register_fn(
+        "interpolate",
+        |a: &mut AnimHandle, joint: &str, mode: &str| -> RhaiResult<()> {
+            let m = parse_mode(mode)?;
+            let mut st = lock(&a.0);
+            let id = st.skeleton.joint_id(joint)?;
+            st.joint_modes.retain(|(j, _)| *j != id);
+            st.joint_modes.push((id, m));
+            Ok(())
+        },
+    );
+    engine.register_fn("looping", |a: &mut AnimHandle, on: bool| {
+        lock(&a.0).looping = on;
+    });
+    engine.register_get("key_count", |a: &mut AnimHandle| lock(&a.0).keys.len() as INT);
     engine.register_fn("to_string", |a: &mut AnimHandle| {
         let st = lock(&a.0);
         format!("animation `{}` ({} frames at {} fps)", st.name, st.frames.len(), st.fps)
@@ -108,10 +312,28 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
         if st.saved {
             return api(format!("animation `{}` is already saved", st.name), "save it once");
         }
+        if !st.keys.is_empty() {
+            let max_frames = lock(&s).limits.max_frames;
+            let baked = st.bake_keys(max_frames)?;
+            let per_frame = st.skeleton.skeleton.coord_len() + 4 * st.skeleton.skeleton.rot_len();
+            lock(&s).charge(baked.frames.len().saturating_mul(per_frame))?;
+            st.saved = true;
+            st.keys.clear();
+            let anim = BakedAnimation {
+                name: st.name.clone(),
+                skeleton: st.skeleton.index,
+                fps: baked.fps,
+                times: baked.times,
+                frames: baked.frames,
+                pins: Vec::new(),
+                goals: Vec::new(),
+            };
+            return lock(&s).add_animation(anim);
+        }
         if st.frames.is_empty() {
             return api(
-                format!("animation `{}` has no frames", st.name),
-                "push at least one pose with a.push(p)",
+                format!("animation `{}` has no keys or frames", st.name),
+                "key poses with a.key(t, pose) or push frames with a.push(pose)",
             );
         }
         let fps = st.fps;

@@ -79,10 +79,13 @@ fn parse_diagnostic(
 /// What the innermost error says: kind, message, help, label.
 fn describe_leaf(err: &EvalAltResult, limits: &Limits) -> (ScriptErrorKind, String, String, String) {
     use EvalAltResult as E;
+    // Rhai's message without its " (line L, position C)" suffix: the label shows that.
     let plain = {
-        let mut e = err.clone();
-        e.clear_position();
-        e.to_string()
+        let text = err.to_string();
+        match text.rfind(" (line ") {
+            Some(i) if text.ends_with(')') => text[..i].to_string(),
+            _ => text,
+        }
     };
     let k = ScriptErrorKind::Limit;
     match err {
@@ -265,8 +268,9 @@ fn add_frames(
         if src == source {
             d = d.with_secondary(line, col, note.clone());
         } else if let Some(text) = sources.get(src) {
+            let kind = d.kind();
             d = d.with_related(
-                ScriptError::new(d.kind(), format!("called from `{src}`"))
+                ScriptError::new(kind, format!("called from `{src}`"))
                     .with_source(src.clone(), Arc::clone(text))
                     .at(line, col, note.clone()),
             );

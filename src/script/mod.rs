@@ -35,6 +35,7 @@
 //! | `api_pose.rs` | poses, FK queries, `save_pose` |
 //! | `api_anim.rs` | baked animations, `save_animation` |
 //! | `api_ik.rs` | IK goals |
+//! | `api_solve.rs` | `solve(pose, goals)` with the IK layer's solvers |
 //! | `rng.rs` | the seeded generator `rng(seed)` |
 //! | `sink.rs` | the model under construction and its budget |
 //!
@@ -46,6 +47,7 @@ mod api_ik;
 mod api_math;
 mod api_pose;
 mod api_skeleton;
+mod api_solve;
 mod args;
 mod engine;
 mod error;
