@@ -58,7 +58,10 @@ fn arguments_are_typed_in_scope_and_through_arg() {
         args,
     )
     .printed;
-    assert_eq!(out, ["i64", "f64", "bool", "string", "13", "1.0", "7", "12.0"]);
+    assert_eq!(
+        out,
+        ["i64", "f64", "bool", "string", "13", "1.0", "7", "12.0"]
+    );
 }
 
 #[test]
@@ -71,7 +74,7 @@ fn keyed_animation_is_interpolated_by_the_anim_layer() {
         let sk = b.build();
         let a = animation("bend", sk, 10);
         a.key(0.0, pose(sk));
-        a.key(1.0, pose(sk).with("elbow", deg(-90)));
+        a.key(1.0, pose(sk).with_joint("elbow", deg(-90)));
         a.interpolate("elbow", "linear");
         save_animation(a);
         "#,
@@ -96,7 +99,7 @@ fn solve_reaches_a_reachable_target() {
         let e = b.joint("elbow", s, hinge("z").limit(deg(-150), deg(150)), vec3(0, 0.3, 0));
         b.effector("hand", e, vec3(0, 0.25, 0));
         let sk = b.build();
-        let target = pose(sk).with("elbow", deg(40)).position("hand");
+        let target = pose(sk).with_joint("elbow", deg(40)).position("hand");
         let res = solve(pose(sk), [goal("hand", target)]);
         print(res.converged);
         print(res.pose.position("hand").distance(target) < 1e-4);
@@ -115,7 +118,10 @@ fn imports_resolve_next_to_the_script() {
     let s = generate_skeleton("tests/script_modules/rig.rhai", &vec![]).unwrap();
     assert_eq!(s.len(), 7);
     let e = Runner::default()
-        .run_file(std::path::Path::new("tests/script_modules/uses_broken.rhai"), &vec![])
+        .run_file(
+            std::path::Path::new("tests/script_modules/uses_broken.rhai"),
+            &vec![],
+        )
         .unwrap_err();
     assert_eq!(e.kind(), ScriptErrorKind::Api);
     assert_eq!(e.source_name(), Some("parts/legs.rhai"));
@@ -131,7 +137,7 @@ fn generator_with_several_skeletons_must_return_one() {
     let path = dir.path().join("two.rhai");
     std::fs::write(
         &path,
-        "let a = skeleton(\"a\"); a.root(\"r\", vec3(0,0,0)); a.build();\nlet b = skeleton(\"b\"); b.root(\"r\", vec3(0,0,0)); b.build();\n",
+        "let a = skeleton(\"a\"); a.root(\"r\", vec3(0,0,0)); a.build();\nlet b = skeleton(\"b\"); b.root(\"r\", vec3(0,0,0)); b.build();\nlet done = true;\n",
     )
     .unwrap();
     let e = generate_skeleton(&path, &vec![]).unwrap_err();

@@ -74,7 +74,10 @@ fn hundred_random_rigs_evaluate_and_ik_converges() {
             .solve(s, &mut pose, &[IkGoal::position(point, target)])
             .unwrap();
         let reached = WorldTransforms::compute(s, &pose).position(point);
-        assert!(pose.limit_violations(s, 1e-9).is_empty(), "seed {seed}: limits broken");
+        assert!(
+            pose.limit_violations(s, 1e-9).is_empty(),
+            "seed {seed}: limits broken"
+        );
         if !report.converged || reached.distance(target) > 1e-4 {
             failures.push(format!(
                 "seed {seed}: {:?}, error {:.2e} m",
@@ -83,5 +86,9 @@ fn hundred_random_rigs_evaluate_and_ik_converges() {
             ));
         }
     }
-    assert!(failures.is_empty(), "IK did not converge:\n{}", failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "IK did not converge:\n{}",
+        failures.join("\n")
+    );
 }

@@ -9,7 +9,9 @@ use kinema::script::{Runner, ScriptArg, ScriptArgs, generate_skeleton};
 use script_common::{check_model, script_path};
 
 fn args(list: &[(&str, ScriptArg)]) -> ScriptArgs {
-    list.iter().map(|(n, v)| ((*n).to_string(), v.clone())).collect()
+    list.iter()
+        .map(|(n, v)| ((*n).to_string(), v.clone()))
+        .collect()
 }
 
 fn run(name: &str, a: &[(&str, ScriptArg)]) -> kinema::script::ScriptOutput {
@@ -47,9 +49,17 @@ fn centipede_joint_count_formula() {
         assert_eq!(s.len(), segments + 3 * legs as usize, "legs = {legs}");
         assert_eq!(s.effectors().len(), legs as usize + 1);
         // Every leg joint has limits on all its coordinates.
-        for j in s.joints().iter().filter(|j| !j.name().starts_with("segment_0")) {
+        for j in s
+            .joints()
+            .iter()
+            .filter(|j| !j.name().starts_with("segment_0"))
+        {
             for k in 0..j.kind().coord_count() {
-                assert!(j.limit(k).is_some(), "{} coordinate {k} unlimited", j.name());
+                assert!(
+                    j.limit(k).is_some(),
+                    "{} coordinate {k} unlimited",
+                    j.name()
+                );
             }
         }
     }
@@ -112,12 +122,22 @@ fn random_rig_joint_count_and_every_type() {
     for seed in 0..20_i64 {
         let out = run(
             "random_rig.rhai",
-            &[("seed", ScriptArg::Int(seed)), ("joints", ScriptArg::Int(15))],
+            &[
+                ("seed", ScriptArg::Int(seed)),
+                ("joints", ScriptArg::Int(15)),
+            ],
         );
         check_model(&out.model).unwrap();
         let s = &out.model.skeletons[0];
         assert_eq!(s.len(), 15);
-        for ty in ["root", "hinge", "universal", "gimbal", "free", "translational"] {
+        for ty in [
+            "root",
+            "hinge",
+            "universal",
+            "gimbal",
+            "free",
+            "translational",
+        ] {
             assert!(
                 s.joints().iter().any(|j| j.kind().type_name() == ty),
                 "seed {seed}: no {ty}"

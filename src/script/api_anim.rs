@@ -16,17 +16,17 @@ use std::sync::{Arc, Mutex};
 use rhai::{Dynamic, Engine, INT};
 
 use super::api_error::{RhaiResult, api, limit};
-use crate::anim::{
-    ClipBuilder, CubicBezierEase, Extrapolation, GimbalMode, Interpolation, RotationInterpolation,
-    bake_plain,
-};
-use crate::skeleton::{JointId, JointKind};
 use super::api_pose::PoseValue;
 use super::api_skeleton::SkeletonHandle;
 use super::sink::{SharedSink, lock};
 use super::value::{to_f64, to_str};
+use crate::anim::{
+    ClipBuilder, CubicBezierEase, Extrapolation, GimbalMode, Interpolation, RotationInterpolation,
+    bake_plain,
+};
 use crate::model::BakedAnimation;
 use crate::pose::Pose;
+use crate::skeleton::{JointId, JointKind};
 
 #[derive(Debug)]
 struct AnimState {
@@ -119,19 +119,23 @@ impl AnimState {
             let kind = *sk.joint(*joint).kind();
             let res = match kind {
                 JointKind::Gimbal { .. } if m.euler => b.set_gimbal_mode(*joint, GimbalMode::Euler),
-                JointKind::Gimbal { .. } if m.scalar.is_none() => b.set_gimbal_mode(
-                    *joint,
-                    GimbalMode::Rotation(m.rotation.unwrap_or_default()),
-                ),
+                JointKind::Gimbal { .. } if m.scalar.is_none() => {
+                    b.set_gimbal_mode(*joint, GimbalMode::Rotation(m.rotation.unwrap_or_default()))
+                }
                 _ if m.euler => {
                     return api(
-                        format!("`euler` interpolation is for gimbal joints, not the {} `{}`", kind.type_name(), sk.joint(*joint).name()),
+                        format!(
+                            "`euler` interpolation is for gimbal joints, not the {} `{}`",
+                            kind.type_name(),
+                            sk.joint(*joint).name()
+                        ),
                         "use it on gimbal joints only",
                     );
                 }
                 _ if kind.has_rotation() => {
                     if let Some(s) = m.scalar.filter(|_| kind.coord_count() > 0) {
-                        b.set_joint_interpolation(*joint, s).map_err(|e| anim_error(&e))?;
+                        b.set_joint_interpolation(*joint, s)
+                            .map_err(|e| anim_error(&e))?;
                     }
                     b.set_joint_rotation_interpolation(*joint, m.rotation.unwrap_or_default())
                 }
@@ -139,7 +143,10 @@ impl AnimState {
                     Some(s) => b.set_joint_interpolation(*joint, s),
                     None => {
                         return api(
-                            format!("`{}` has no rotation to slerp, nlerp or squad", sk.joint(*joint).name()),
+                            format!(
+                                "`{}` has no rotation to slerp, nlerp or squad",
+                                sk.joint(*joint).name()
+                            ),
                             "use step, linear, bezier, catmull-rom, bspline or an ease",
                         );
                     }
@@ -207,37 +214,42 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
         },
     );
     let s = Arc::clone(sink);
-    engine.register_fn("push", move |a: &mut AnimHandle, p: PoseValue| -> RhaiResult<()> {
-        let mut st = lock(&a.0);
-        if !Arc::ptr_eq(&st.skeleton.skeleton, &p.skeleton.skeleton) {
-            return api(
-                format!(
-                    "animation `{}` animates `{}`, but the pose is of `{}`",
-                    st.name,
-                    st.skeleton.skeleton.name(),
-                    p.skeleton.skeleton.name()
-                ),
-                "push poses made with pose(sk) of the animation's skeleton",
-            );
-        }
-        if !st.keys.is_empty() {
-            return api(
-                format!("animation `{}` is keyed; push() adds baked frames", st.name),
-                "use either a.key(t, pose) or a.push(pose) in one animation",
-            );
-        }
-        let max = lock(&s).limits.max_frames;
-        if st.frames.len() >= max {
-            return limit(
-                format!("an animation has at most {max} frames"),
-                "lower the frame rate or the duration, or raise Limits::max_frames",
-            );
-        }
-        lock(&s).charge(p.pose.coords_all().len() + 4 * p.pose.rotations_all().len())?;
-        st.frames.push(p.pose);
-        Ok(())
+    engine.register_fn(
+        "push",
+        move |a: &mut AnimHandle, p: PoseValue| -> RhaiResult<()> {
+            let mut st = lock(&a.0);
+            if !Arc::ptr_eq(&st.skeleton.skeleton, &p.skeleton.skeleton) {
+                return api(
+                    format!(
+                        "animation `{}` animates `{}`, but the pose is of `{}`",
+                        st.name,
+                        st.skeleton.skeleton.name(),
+                        p.skeleton.skeleton.name()
+                    ),
+                    "push poses made with pose(sk) of the animation's skeleton",
+                );
+            }
+            if !st.keys.is_empty() {
+                return api(
+                    format!("animation `{}` is keyed; push() adds baked frames", st.name),
+                    "use either a.key(t, pose) or a.push(pose) in one animation",
+                );
+            }
+            let max = lock(&s).limits.max_frames;
+            if st.frames.len() >= max {
+                return limit(
+                    format!("an animation has at most {max} frames"),
+                    "lower the frame rate or the duration, or raise Limits::max_frames",
+                );
+            }
+            lock(&s).charge(p.pose.coords_all().len() + 4 * p.pose.rotations_all().len())?;
+            st.frames.push(p.pose);
+            Ok(())
+        },
+    );
+    engine.register_get("frame_count", |a: &mut AnimHandle| {
+        lock(&a.0).frames.len() as INT
     });
-    engine.register_get("frame_count", |a: &mut AnimHandle| lock(&a.0).frames.len() as INT);
     engine.register_get("fps", |a: &mut AnimHandle| lock(&a.0).fps);
     engine.register_get("name", |a: &mut AnimHandle| lock(&a.0).name.clone());
     engine.register_get("next_time", |a: &mut AnimHandle| {
@@ -255,7 +267,10 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
         let t = to_f64(t, "the key time")?;
         let mut st = lock(&a.0);
         if !t.is_finite() {
-            return api("a key time is not finite", "key times are seconds, e.g. 0.5");
+            return api(
+                "a key time is not finite",
+                "key times are seconds, e.g. 0.5",
+            );
         }
         if !st.frames.is_empty() {
             return api(
@@ -265,28 +280,46 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
         }
         if !Arc::ptr_eq(&st.skeleton.skeleton, &p.skeleton.skeleton) {
             return api(
-                format!("animation `{}` animates `{}`, but the pose is of `{}`", st.name, st.skeleton.skeleton.name(), p.skeleton.skeleton.name()),
+                format!(
+                    "animation `{}` animates `{}`, but the pose is of `{}`",
+                    st.name,
+                    st.skeleton.skeleton.name(),
+                    p.skeleton.skeleton.name()
+                ),
                 "key poses of the animation's skeleton",
             );
         }
         st.keys.push((t, p.pose, joints));
         Ok(())
     };
-    engine.register_fn("key", move |a: &mut AnimHandle, t: Dynamic, p: PoseValue| add_key(a, &t, p, None));
     engine.register_fn(
         "key",
-        move |a: &mut AnimHandle, t: Dynamic, p: PoseValue, joints: rhai::Array| -> RhaiResult<()> {
+        move |a: &mut AnimHandle, t: Dynamic, p: PoseValue| add_key(a, &t, p, None),
+    );
+    engine.register_fn(
+        "key",
+        move |a: &mut AnimHandle,
+              t: Dynamic,
+              p: PoseValue,
+              joints: rhai::Array|
+              -> RhaiResult<()> {
             let ids = joints
                 .iter()
-                .map(|j| p.skeleton.joint_id(&super::value::to_str(j, "a joint name")?))
+                .map(|j| {
+                    p.skeleton
+                        .joint_id(&super::value::to_str(j, "a joint name")?)
+                })
                 .collect::<RhaiResult<Vec<_>>>()?;
             add_key(a, &t, p, Some(ids))
         },
     );
-    engine.register_fn("interpolate", |a: &mut AnimHandle, mode: &str| -> RhaiResult<()> {
-        lock(&a.0).default_mode = Some(parse_mode(mode)?);
-        Ok(())
-    });
+    engine.register_fn(
+        "interpolate",
+        |a: &mut AnimHandle, mode: &str| -> RhaiResult<()> {
+            lock(&a.0).default_mode = Some(parse_mode(mode)?);
+            Ok(())
+        },
+    );
     engine.register_fn(
         "interpolate",
         |a: &mut AnimHandle, joint: &str, mode: &str| -> RhaiResult<()> {
@@ -301,16 +334,26 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
     engine.register_fn("looping", |a: &mut AnimHandle, on: bool| {
         lock(&a.0).looping = on;
     });
-    engine.register_get("key_count", |a: &mut AnimHandle| lock(&a.0).keys.len() as INT);
+    engine.register_get("key_count", |a: &mut AnimHandle| {
+        lock(&a.0).keys.len() as INT
+    });
     engine.register_fn("to_string", |a: &mut AnimHandle| {
         let st = lock(&a.0);
-        format!("animation `{}` ({} frames at {} fps)", st.name, st.frames.len(), st.fps)
+        format!(
+            "animation `{}` ({} frames at {} fps)",
+            st.name,
+            st.frames.len(),
+            st.fps
+        )
     });
     let s = Arc::clone(sink);
     engine.register_fn("save_animation", move |a: AnimHandle| -> RhaiResult<()> {
         let mut st = lock(&a.0);
         if st.saved {
-            return api(format!("animation `{}` is already saved", st.name), "save it once");
+            return api(
+                format!("animation `{}` is already saved", st.name),
+                "save it once",
+            );
         }
         if !st.keys.is_empty() {
             let max_frames = lock(&s).limits.max_frames;

@@ -78,7 +78,9 @@ pub(crate) fn from_skeleton(e: &SkeletonError) -> Box<EvalAltResult> {
             "a parent must be added before its children; pass the joint handle or its name"
         }
         SkeletonError::ZeroAxis { .. } => "give a non-zero axis, e.g. vec3(1, 0, 0) or \"x\"",
-        SkeletonError::NotPerpendicular { .. } => "a universal joint's two axes must be perpendicular",
+        SkeletonError::NotPerpendicular { .. } => {
+            "a universal joint's two axes must be perpendicular"
+        }
         SkeletonError::AxisCount { .. } => "a translational joint takes 1 to 3 axes",
         SkeletonError::LimitOrder { .. } => "write a limit as (lo, hi) with lo <= hi",
         SkeletonError::LimitCount { .. } => {
@@ -87,7 +89,9 @@ pub(crate) fn from_skeleton(e: &SkeletonError) -> Box<EvalAltResult> {
         SkeletonError::NonFinite { .. } => "a value is NaN or infinite; check divisions by zero",
         SkeletonError::ZeroRotation { .. } => "a rotation must be a non-zero quaternion",
         SkeletonError::NoRoot { .. } => "call b.root(name, offset) first",
-        SkeletonError::SecondRoot { .. } => "a skeleton has one root; add other joints with b.joint",
+        SkeletonError::SecondRoot { .. } => {
+            "a skeleton has one root; add other joints with b.joint"
+        }
         SkeletonError::RootKindBelowRoot { .. } => "only the first joint is a root",
         SkeletonError::UnknownParent { .. } => "use a joint handle returned by this builder",
         SkeletonError::WrongLength { .. } => "give one number per coordinate of the joint",

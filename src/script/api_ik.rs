@@ -41,42 +41,63 @@ fn goal_to_string(g: &GoalValue) -> String {
 /// Registers `goal` and its modifiers.
 pub(crate) fn register(engine: &mut Engine) {
     engine.register_type_with_name::<GoalValue>("Goal");
-    engine.register_fn("goal", |point: Dynamic, target: Dynamic| -> RhaiResult<GoalValue> {
-        let target = to_vec3(&target, "the target")?;
-        if !target.is_finite() {
-            return api("the target is not finite", "give a finite position in metres");
-        }
-        Ok(GoalValue {
-            point: to_str(&point, "the effector name")?,
-            target,
-            orientation: None,
-            weight: 1.0,
-            tolerance: None,
-        })
-    });
-    engine.register_fn("orient", |g: &mut GoalValue, q: Dynamic| -> RhaiResult<GoalValue> {
-        let mut out = g.clone();
-        out.orientation = Some(to_quat(&q, "the target orientation")?);
-        Ok(out)
-    });
-    engine.register_fn("weight", |g: &mut GoalValue, w: Dynamic| -> RhaiResult<GoalValue> {
-        let w = to_f64(&w, "the weight")?;
-        if !(w.is_finite() && w >= 0.0) {
-            return api(format!("a goal's weight must be >= 0, got {w}"), "weights are 0 (off) to 1 (full) or more");
-        }
-        let mut out = g.clone();
-        out.weight = w;
-        Ok(out)
-    });
-    engine.register_fn("tolerance", |g: &mut GoalValue, t: Dynamic| -> RhaiResult<GoalValue> {
-        let t = to_f64(&t, "the tolerance")?;
-        if !(t.is_finite() && t > 0.0) {
-            return api(format!("a tolerance must be > 0 metres, got {t}"), "e.g. 0.001 (1 mm)");
-        }
-        let mut out = g.clone();
-        out.tolerance = Some(t);
-        Ok(out)
-    });
+    engine.register_fn(
+        "goal",
+        |point: Dynamic, target: Dynamic| -> RhaiResult<GoalValue> {
+            let target = to_vec3(&target, "the target")?;
+            if !target.is_finite() {
+                return api(
+                    "the target is not finite",
+                    "give a finite position in metres",
+                );
+            }
+            Ok(GoalValue {
+                point: to_str(&point, "the effector name")?,
+                target,
+                orientation: None,
+                weight: 1.0,
+                tolerance: None,
+            })
+        },
+    );
+    engine.register_fn(
+        "orient",
+        |g: &mut GoalValue, q: Dynamic| -> RhaiResult<GoalValue> {
+            let mut out = g.clone();
+            out.orientation = Some(to_quat(&q, "the target orientation")?);
+            Ok(out)
+        },
+    );
+    engine.register_fn(
+        "weight",
+        |g: &mut GoalValue, w: Dynamic| -> RhaiResult<GoalValue> {
+            let w = to_f64(&w, "the weight")?;
+            if !(w.is_finite() && w >= 0.0) {
+                return api(
+                    format!("a goal's weight must be >= 0, got {w}"),
+                    "weights are 0 (off) to 1 (full) or more",
+                );
+            }
+            let mut out = g.clone();
+            out.weight = w;
+            Ok(out)
+        },
+    );
+    engine.register_fn(
+        "tolerance",
+        |g: &mut GoalValue, t: Dynamic| -> RhaiResult<GoalValue> {
+            let t = to_f64(&t, "the tolerance")?;
+            if !(t.is_finite() && t > 0.0) {
+                return api(
+                    format!("a tolerance must be > 0 metres, got {t}"),
+                    "e.g. 0.001 (1 mm)",
+                );
+            }
+            let mut out = g.clone();
+            out.tolerance = Some(t);
+            Ok(out)
+        },
+    );
     engine.register_get("point", |g: &mut GoalValue| g.point.clone());
     engine.register_get("target", |g: &mut GoalValue| g.target);
     engine.register_fn("to_string", |g: &mut GoalValue| goal_to_string(g));

@@ -92,7 +92,10 @@ fn normalized(q: DQuat) -> RhaiResult<DQuat> {
     let len = q.length();
     if !len.is_finite() || len < 1e-12 {
         return api(
-            format!("{} is not a rotation (zero or non-finite length)", fmt_quat(q)),
+            format!(
+                "{} is not a rotation (zero or non-finite length)",
+                fmt_quat(q)
+            ),
             "a quaternion (w, x, y, z) needs a non-zero length; quat(1, 0, 0, 0) is no rotation",
         );
     }
@@ -108,9 +111,16 @@ pub(crate) fn register(engine: &mut Engine) {
 
 fn register_vec3(engine: &mut Engine) {
     engine.register_type_with_name::<DVec3>("Vec3");
-    engine.register_fn("vec3", |x: Dynamic, y: Dynamic, z: Dynamic| -> RhaiResult<DVec3> {
-        Ok(DVec3::new(to_f64(&x, "x")?, to_f64(&y, "y")?, to_f64(&z, "z")?))
-    });
+    engine.register_fn(
+        "vec3",
+        |x: Dynamic, y: Dynamic, z: Dynamic| -> RhaiResult<DVec3> {
+            Ok(DVec3::new(
+                to_f64(&x, "x")?,
+                to_f64(&y, "y")?,
+                to_f64(&z, "z")?,
+            ))
+        },
+    );
     engine.register_fn("vec3", |a: Array| -> RhaiResult<DVec3> {
         super::value::to_vec3(&Dynamic::from(a), "the array")
     });
@@ -140,9 +150,10 @@ fn register_vec3(engine: &mut Engine) {
         }
         Ok(*a / len)
     });
-    engine.register_fn("lerp", |a: DVec3, b: DVec3, t: Dynamic| -> RhaiResult<DVec3> {
-        Ok(a.lerp(b, to_f64(&t, "t")?))
-    });
+    engine.register_fn(
+        "lerp",
+        |a: DVec3, b: DVec3, t: Dynamic| -> RhaiResult<DVec3> { Ok(a.lerp(b, to_f64(&t, "t")?)) },
+    );
     engine.register_fn("to_string", |a: &mut DVec3| fmt_vec3(*a));
     engine.register_fn("to_debug", |a: &mut DVec3| fmt_vec3(*a));
     engine.register_fn("to_array", |a: &mut DVec3| -> Array {
@@ -152,22 +163,27 @@ fn register_vec3(engine: &mut Engine) {
 
 fn register_quat(engine: &mut Engine) {
     engine.register_type_with_name::<DQuat>("Quat");
-    engine.register_fn(
-        "quat",
-        |w: Dynamic, x: Dynamic, y: Dynamic, z: Dynamic| make_quat(&w, &x, &y, &z),
-    );
-    engine.register_fn("quat_identity", || DQuat::IDENTITY);
-    engine.register_fn("rot", |axis: Dynamic, angle: Dynamic| -> RhaiResult<DQuat> {
-        let a = to_axis(&axis, "the rotation axis")?;
-        let len = a.length();
-        if !len.is_finite() || len < 1e-12 {
-            return api(
-                "the rotation axis has zero length",
-                "give a non-zero axis, e.g. \"y\" or vec3(0, 1, 0)",
-            );
-        }
-        Ok(DQuat::from_axis_angle(a / len, to_angle(&angle, "the angle")?))
+    engine.register_fn("quat", |w: Dynamic, x: Dynamic, y: Dynamic, z: Dynamic| {
+        make_quat(&w, &x, &y, &z)
     });
+    engine.register_fn("quat_identity", || DQuat::IDENTITY);
+    engine.register_fn(
+        "rot",
+        |axis: Dynamic, angle: Dynamic| -> RhaiResult<DQuat> {
+            let a = to_axis(&axis, "the rotation axis")?;
+            let len = a.length();
+            if !len.is_finite() || len < 1e-12 {
+                return api(
+                    "the rotation axis has zero length",
+                    "give a non-zero axis, e.g. \"y\" or vec3(0, 1, 0)",
+                );
+            }
+            Ok(DQuat::from_axis_angle(
+                a / len,
+                to_angle(&angle, "the angle")?,
+            ))
+        },
+    );
     engine.register_fn(
         "euler",
         |order: Dynamic, a: Dynamic, b: Dynamic, c: Dynamic| -> RhaiResult<DQuat> {
@@ -197,16 +213,20 @@ fn register_quat(engine: &mut Engine) {
     engine.register_fn("angle_to", |a: DQuat, b: DQuat| {
         Angle(crate::math::quat_angle_between(a, b))
     });
-    engine.register_fn("to_euler", |q: &mut DQuat, order: Dynamic| -> RhaiResult<Array> {
-        let order = parse_order(&order)?;
-        Ok(quat_to_euler(order, *q)
-            .into_iter()
-            .map(|a| Dynamic::from(Angle(a)))
-            .collect())
-    });
-    engine.register_fn("slerp", |a: DQuat, b: DQuat, t: Dynamic| -> RhaiResult<DQuat> {
-        Ok(a.slerp(b, to_f64(&t, "t")?))
-    });
+    engine.register_fn(
+        "to_euler",
+        |q: &mut DQuat, order: Dynamic| -> RhaiResult<Array> {
+            let order = parse_order(&order)?;
+            Ok(quat_to_euler(order, *q)
+                .into_iter()
+                .map(|a| Dynamic::from(Angle(a)))
+                .collect())
+        },
+    );
+    engine.register_fn(
+        "slerp",
+        |a: DQuat, b: DQuat, t: Dynamic| -> RhaiResult<DQuat> { Ok(a.slerp(b, to_f64(&t, "t")?)) },
+    );
     engine.register_fn("to_string", |q: &mut DQuat| fmt_quat(*q));
     engine.register_fn("to_debug", |q: &mut DQuat| fmt_quat(*q));
 }

@@ -41,9 +41,8 @@ impl PoseValue {
         let sk = Arc::clone(&self.skeleton.skeleton);
         let id = self.skeleton.joint_id(name)?;
         let kind = *sk.joint(id).kind();
-        let set_coords = |pose: &mut Pose, v: &[f64]| {
-            pose.set_coords(&sk, id, v).map_err(|e| from_skeleton(&e))
-        };
+        let set_coords =
+            |pose: &mut Pose, v: &[f64]| pose.set_coords(&sk, id, v).map_err(|e| from_skeleton(&e));
         match kind {
             JointKind::Root => {
                 if value.is::<DVec3>() {
@@ -59,10 +58,14 @@ impl PoseValue {
                                 let p = to_vec3(v, "the root position")?;
                                 set_coords(&mut self.pose, &p.to_array())?;
                             }
-                            "rotation" => self.set_rotation(id, to_quat(v, "the root orientation")?)?,
+                            "rotation" => {
+                                self.set_rotation(id, to_quat(v, "the root orientation")?)?
+                            }
                             other => {
                                 return api(
-                                    format!("a root takes `position` and `rotation`, not `{other}`"),
+                                    format!(
+                                        "a root takes `position` and `rotation`, not `{other}`"
+                                    ),
                                     "write #{ position: vec3(x, y, z), rotation: quat(w, x, y, z) }",
                                 );
                             }
@@ -71,7 +74,10 @@ impl PoseValue {
                     Ok(())
                 } else {
                     type_error(
-                        format!("the root `{name}` takes a vector or a quaternion, got {}", describe(value)),
+                        format!(
+                            "the root `{name}` takes a vector or a quaternion, got {}",
+                            describe(value)
+                        ),
                         "a vec3 sets its position, a quat its orientation",
                     )
                 }
@@ -107,7 +113,10 @@ impl PoseValue {
                 };
                 if v.len() != count {
                     return api(
-                        format!("translational `{name}` has {count} axes, got {} numbers", v.len()),
+                        format!(
+                            "translational `{name}` has {count} axes, got {} numbers",
+                            v.len()
+                        ),
                         "give one slide (metres) per axis",
                     );
                 }
@@ -142,7 +151,9 @@ impl PoseValue {
             }
             JointKind::Free => Dynamic::from(self.pose.rotation(sk, id)),
             JointKind::Hinge { .. } => Dynamic::from(Angle(coords.first().copied().unwrap_or(0.0))),
-            JointKind::Universal { .. } | JointKind::Gimbal { .. } => Dynamic::from_array(angles_of()),
+            JointKind::Universal { .. } | JointKind::Gimbal { .. } => {
+                Dynamic::from_array(angles_of())
+            }
             JointKind::Translational { count: 1, .. } => {
                 Dynamic::from(coords.first().copied().unwrap_or(0.0))
             }
@@ -167,7 +178,10 @@ impl PoseValue {
 fn angles(value: &Dynamic, n: usize, name: &str, ty: &str) -> RhaiResult<Vec<f64>> {
     let Some(a) = value.clone().try_cast::<Array>() else {
         return type_error(
-            format!("{ty} `{name}` takes an array of {n} angles, got {}", describe(value)),
+            format!(
+                "{ty} `{name}` takes an array of {n} angles, got {}",
+                describe(value)
+            ),
             if n == 2 {
                 "write [deg(10), deg(-5)]"
             } else {
@@ -188,12 +202,14 @@ fn angles(value: &Dynamic, n: usize, name: &str, ty: &str) -> RhaiResult<Vec<f64
 pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
     engine.register_type_with_name::<PoseValue>("Pose");
     engine.register_fn("pose", |s: SkeletonHandle| PoseValue::rest(s));
-    engine.register_fn("rest_pose", |s: &mut SkeletonHandle| PoseValue::rest(s.clone()));
+    engine.register_fn("rest_pose", |s: &mut SkeletonHandle| {
+        PoseValue::rest(s.clone())
+    });
     engine.register_fn("set", |p: &mut PoseValue, name: Dynamic, v: Dynamic| {
         p.set(&to_str(&name, "the joint name")?, &v)
     });
     engine.register_fn(
-        "with",
+        "with_joint",
         |p: &mut PoseValue, name: Dynamic, v: Dynamic| -> RhaiResult<PoseValue> {
             let mut out = p.clone();
             out.set(&to_str(&name, "the joint name")?, &v)?;
@@ -212,7 +228,10 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
             .collect()
     });
     engine.register_fn("set_q", |p: &mut PoseValue, q: Array| -> RhaiResult<()> {
-        let q: Vec<f64> = q.iter().map(|x| to_f64(x, "an entry of q")).collect::<RhaiResult<_>>()?;
+        let q: Vec<f64> = q
+            .iter()
+            .map(|x| to_f64(x, "an entry of q"))
+            .collect::<RhaiResult<_>>()?;
         let sk = Arc::clone(&p.skeleton.skeleton);
         p.pose.set_q(&sk, &q).map_err(|e| from_skeleton(&e))
     });
@@ -228,14 +247,20 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
             .map(|v| Dynamic::from(format!("{}[{}]", sk.joint(v.joint).name(), v.coord)))
             .collect()
     });
-    engine.register_fn("position", |p: &mut PoseValue, name: &str| -> RhaiResult<DVec3> {
-        let point = p.point(name)?;
-        Ok(p.world().position(point))
-    });
-    engine.register_fn("rotation", |p: &mut PoseValue, name: &str| -> RhaiResult<DQuat> {
-        let point = p.point(name)?;
-        Ok(p.world().rotation(point))
-    });
+    engine.register_fn(
+        "position",
+        |p: &mut PoseValue, name: &str| -> RhaiResult<DVec3> {
+            let point = p.point(name)?;
+            Ok(p.world().position(point))
+        },
+    );
+    engine.register_fn(
+        "rotation",
+        |p: &mut PoseValue, name: &str| -> RhaiResult<DQuat> {
+            let point = p.point(name)?;
+            Ok(p.world().rotation(point))
+        },
+    );
     engine.register_fn("fk", |p: &mut PoseValue| -> Map {
         let sk = &p.skeleton.skeleton;
         let world = p.world();
@@ -260,15 +285,20 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
     engine.register_fn("to_string", |p: &mut PoseValue| {
         format!("pose of `{}`", p.skeleton.skeleton.name())
     });
-    engine.register_get("dof", |p: &mut PoseValue| p.skeleton.skeleton.q_len() as INT);
-    let s = Arc::clone(sink);
-    engine.register_fn("save_pose", move |name: Dynamic, p: PoseValue| -> RhaiResult<()> {
-        let name = to_str(&name, "the pose name")?;
-        lock(&s).add_pose(NamedPose {
-            name,
-            skeleton: p.skeleton.index,
-            pose: p.pose,
-            solve: None,
-        })
+    engine.register_get("dof", |p: &mut PoseValue| {
+        p.skeleton.skeleton.q_len() as INT
     });
+    let s = Arc::clone(sink);
+    engine.register_fn(
+        "save_pose",
+        move |name: Dynamic, p: PoseValue| -> RhaiResult<()> {
+            let name = to_str(&name, "the pose name")?;
+            lock(&s).add_pose(NamedPose {
+                name,
+                skeleton: p.skeleton.index,
+                pose: p.pose,
+                solve: None,
+            })
+        },
+    );
 }

@@ -77,14 +77,14 @@ impl JointSpec {
             self.limit_value(hi, "the upper limit")?,
         );
         if !(lo.is_finite() && hi.is_finite()) {
-            return api("a limit is not a finite number", "limits are finite numbers");
+            return api(
+                "a limit is not a finite number",
+                "limits are finite numbers",
+            );
         }
         if lo > hi {
             return api(
-                format!(
-                    "limit {} has lo > hi",
-                    self.limits.len() + 1
-                ),
+                format!("limit {} has lo > hi", self.limits.len() + 1),
                 "write a limit as (lo, hi) with lo <= hi",
             );
         }
@@ -161,7 +161,10 @@ impl BuilderState {
         }
         if !d.is_string() {
             return type_error(
-                format!("the parent must be a joint or a joint's name, got {}", describe(d)),
+                format!(
+                    "the parent must be a joint or a joint's name, got {}",
+                    describe(d)
+                ),
                 "pass the handle returned by b.root(...) / b.joint(...), or the joint's name",
             );
         }
@@ -259,7 +262,9 @@ fn validated_kind(kind: JointKind) -> RhaiResult<JointKind> {
                 format!("{ty} axis {index} has zero length"),
                 "give a non-zero axis, e.g. \"x\" or vec3(1, 0, 0)",
             ),
-            E::NotPerpendicular { first, second, cos, .. } => (
+            E::NotPerpendicular {
+                first, second, cos, ..
+            } => (
                 format!("{ty} axes {first} and {second} are not perpendicular (cos = {cos:.3})"),
                 "use perpendicular axes, e.g. universal(\"x\", \"z\")",
             ),
@@ -279,7 +284,10 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
     engine.register_fn("skeleton", |name: Dynamic| -> RhaiResult<BuilderHandle> {
         let name = to_str(&name, "the skeleton name")?;
         if let Err(reason) = validate_name(&name) {
-            return api(format!("invalid skeleton name `{name}`: {reason}"), "names are 1 to 63 bytes, without spaces or `[ ] . : /`");
+            return api(
+                format!("invalid skeleton name `{name}`: {reason}"),
+                "names are 1 to 63 bytes, without spaces or `[ ] . : /`",
+            );
         }
         Ok(BuilderHandle(Arc::new(Mutex::new(BuilderState {
             id: NEXT_BUILDER.fetch_add(1, Ordering::Relaxed),
@@ -333,20 +341,26 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
         },
     );
     let s = Arc::clone(sink);
-    engine.register_fn("build", move |b: &mut BuilderHandle| -> RhaiResult<SkeletonHandle> {
-        let builder = {
-            let mut st = lock(&b.0);
-            st.builder()?;
-            st.builder.take()
-        };
-        let Some(builder) = builder else {
-            return api("the skeleton is already built", "call build() once");
-        };
-        let skeleton = builder.build().map_err(|e| from_skeleton(&e))?;
-        let arc = Arc::new(skeleton.clone());
-        let index = lock(&s).add_skeleton(skeleton)?;
-        Ok(SkeletonHandle { index, skeleton: arc })
-    });
+    engine.register_fn(
+        "build",
+        move |b: &mut BuilderHandle| -> RhaiResult<SkeletonHandle> {
+            let builder = {
+                let mut st = lock(&b.0);
+                st.builder()?;
+                st.builder.take()
+            };
+            let Some(builder) = builder else {
+                return api("the skeleton is already built", "call build() once");
+            };
+            let skeleton = builder.build().map_err(|e| from_skeleton(&e))?;
+            let arc = Arc::new(skeleton.clone());
+            let index = lock(&s).add_skeleton(skeleton)?;
+            Ok(SkeletonHandle {
+                index,
+                skeleton: arc,
+            })
+        },
+    );
     engine.register_get("name", |b: &mut BuilderHandle| lock(&b.0).name.clone());
     engine.register_get("joint_count", |b: &mut BuilderHandle| {
         lock(&b.0).joints.len() as rhai::INT
@@ -359,8 +373,12 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
     });
 
     engine.register_get("name", |j: &mut JointHandle| j.name.clone());
-    engine.register_fn("to_string", |j: &mut JointHandle| format!("joint `{}`", j.name));
-    engine.register_fn("to_debug", |j: &mut JointHandle| format!("joint `{}`", j.name));
+    engine.register_fn("to_string", |j: &mut JointHandle| {
+        format!("joint `{}`", j.name)
+    });
+    engine.register_fn("to_debug", |j: &mut JointHandle| {
+        format!("joint `{}`", j.name)
+    });
 
     register_skeleton_queries(engine);
 }
@@ -371,13 +389,16 @@ fn register_specs(engine: &mut Engine) {
         let axis = to_axis(&axis, "the hinge axis")?;
         Ok(JointSpec::new(validated_kind(JointKind::Hinge { axis })?))
     });
-    engine.register_fn("universal", |a1: Dynamic, a2: Dynamic| -> RhaiResult<JointSpec> {
-        let kind = JointKind::Universal {
-            axis1: to_axis(&a1, "the first axis")?,
-            axis2: to_axis(&a2, "the second axis")?,
-        };
-        Ok(JointSpec::new(validated_kind(kind)?))
-    });
+    engine.register_fn(
+        "universal",
+        |a1: Dynamic, a2: Dynamic| -> RhaiResult<JointSpec> {
+            let kind = JointKind::Universal {
+                axis1: to_axis(&a1, "the first axis")?,
+                axis2: to_axis(&a2, "the second axis")?,
+            };
+            Ok(JointSpec::new(validated_kind(kind)?))
+        },
+    );
     engine.register_fn("gimbal", |order: Dynamic| -> RhaiResult<JointSpec> {
         Ok(JointSpec::new(JointKind::Gimbal {
             order: parse_order(&order)?,
@@ -386,19 +407,28 @@ fn register_specs(engine: &mut Engine) {
     engine.register_fn("free", || JointSpec::new(JointKind::Free));
     engine.register_fn("translational", |axes: Dynamic| -> RhaiResult<JointSpec> {
         let list: Vec<DVec3> = match axes.clone().try_cast::<Array>() {
-            Some(a) if a.iter().all(|x| x.is_string() || x.is::<DVec3>() || x.is_array()) => a
-                .iter()
-                .map(|x| to_axis(x, "a slide axis"))
-                .collect::<RhaiResult<_>>()?,
+            Some(a)
+                if a.iter()
+                    .all(|x| x.is_string() || x.is::<DVec3>() || x.is_array()) =>
+            {
+                a.iter()
+                    .map(|x| to_axis(x, "a slide axis"))
+                    .collect::<RhaiResult<_>>()?
+            }
             _ => vec![to_axis(&axes, "the slide axis")?],
         };
         if list.is_empty() || list.len() > 3 {
             return api(
-                format!("a translational joint takes 1 to 3 axes, got {}", list.len()),
+                format!(
+                    "a translational joint takes 1 to 3 axes, got {}",
+                    list.len()
+                ),
                 "write translational(\"y\") or translational([\"x\", \"z\"])",
             );
         }
-        Ok(JointSpec::new(validated_kind(JointKind::translational(&list))?))
+        Ok(JointSpec::new(validated_kind(JointKind::translational(
+            &list,
+        ))?))
     });
     engine.register_fn(
         "limit",
@@ -408,34 +438,43 @@ fn register_specs(engine: &mut Engine) {
             Ok(out)
         },
     );
-    engine.register_fn("limits", |s: &mut JointSpec, list: Array| -> RhaiResult<JointSpec> {
-        let mut out = s.clone();
-        out.limits.clear();
-        for item in &list {
-            if item.is_unit() {
-                if out.limits.len() >= out.limitable() {
-                    return api("too many limits for the joint", "give one per coordinate");
+    engine.register_fn(
+        "limits",
+        |s: &mut JointSpec, list: Array| -> RhaiResult<JointSpec> {
+            let mut out = s.clone();
+            out.limits.clear();
+            for item in &list {
+                if item.is_unit() {
+                    if out.limits.len() >= out.limitable() {
+                        return api("too many limits for the joint", "give one per coordinate");
+                    }
+                    out.limits.push(None);
+                    continue;
                 }
-                out.limits.push(None);
-                continue;
-            }
-            match item.clone().try_cast::<Array>() {
-                Some(pair) if pair.len() == 2 => out.push_limit(&pair[0], &pair[1])?,
-                _ => {
-                    return type_error(
-                        format!("a limit must be a pair [lo, hi] or (), got {}", describe(item)),
-                        "write limits([[deg(-90), deg(90)], ()])",
-                    );
+                match item.clone().try_cast::<Array>() {
+                    Some(pair) if pair.len() == 2 => out.push_limit(&pair[0], &pair[1])?,
+                    _ => {
+                        return type_error(
+                            format!(
+                                "a limit must be a pair [lo, hi] or (), got {}",
+                                describe(item)
+                            ),
+                            "write limits([[deg(-90), deg(90)], ()])",
+                        );
+                    }
                 }
             }
-        }
-        Ok(out)
-    });
-    engine.register_fn("rest", |s: &mut JointSpec, q: Dynamic| -> RhaiResult<JointSpec> {
-        let mut out = s.clone();
-        out.rest = to_quat(&q, "the rest orientation")?;
-        Ok(out)
-    });
+            Ok(out)
+        },
+    );
+    engine.register_fn(
+        "rest",
+        |s: &mut JointSpec, q: Dynamic| -> RhaiResult<JointSpec> {
+            let mut out = s.clone();
+            out.rest = to_quat(&q, "the rest orientation")?;
+            Ok(out)
+        },
+    );
     engine.register_get("dof", |s: &mut JointSpec| s.kind.dof() as rhai::INT);
     engine.register_get("type", |s: &mut JointSpec| s.kind.type_name().to_string());
     engine.register_fn("to_string", |s: &mut JointSpec| spec_to_string(s));
@@ -443,14 +482,18 @@ fn register_specs(engine: &mut Engine) {
 }
 
 fn register_skeleton_queries(engine: &mut Engine) {
-    engine.register_get("name", |s: &mut SkeletonHandle| s.skeleton.name().to_string());
+    engine.register_get("name", |s: &mut SkeletonHandle| {
+        s.skeleton.name().to_string()
+    });
     engine.register_get("joint_count", |s: &mut SkeletonHandle| {
         s.skeleton.len() as rhai::INT
     });
     engine.register_get("effector_count", |s: &mut SkeletonHandle| {
         s.skeleton.effectors().len() as rhai::INT
     });
-    engine.register_get("dof", |s: &mut SkeletonHandle| s.skeleton.q_len() as rhai::INT);
+    engine.register_get("dof", |s: &mut SkeletonHandle| {
+        s.skeleton.q_len() as rhai::INT
+    });
     engine.register_fn("joint_names", |s: &mut SkeletonHandle| -> Array {
         s.skeleton
             .joints()
@@ -474,12 +517,9 @@ fn register_skeleton_queries(engine: &mut Engine) {
     });
     engine.register_fn("parent", |s: &mut SkeletonHandle, name: &str| {
         let id = s.joint_id(name)?;
-        RhaiResult::Ok(
-            s.skeleton
-                .joint(id)
-                .parent()
-                .map_or(Dynamic::UNIT, |p| s.skeleton.joint(p).name().to_string().into()),
-        )
+        RhaiResult::Ok(s.skeleton.joint(id).parent().map_or(Dynamic::UNIT, |p| {
+            s.skeleton.joint(p).name().to_string().into()
+        }))
     });
     engine.register_fn("layout", |s: &mut SkeletonHandle| -> Array {
         crate::pose::q_layout(&s.skeleton)

@@ -57,7 +57,11 @@ fn solve(p: &PoseValue, goals: &Dynamic, options: &Map) -> RhaiResult<Map> {
                             format!("`{name}` is not an IK method"),
                             format!(
                                 "use one of {}",
-                                Method::ALL.iter().map(|m| format!("\"{}\"", m.name())).collect::<Vec<_>>().join(", ")
+                                Method::ALL
+                                    .iter()
+                                    .map(|m| format!("\"{}\"", m.name()))
+                                    .collect::<Vec<_>>()
+                                    .join(", ")
                             ),
                         )
                     },
@@ -68,7 +72,9 @@ fn solve(p: &PoseValue, goals: &Dynamic, options: &Map) -> RhaiResult<Map> {
                 max_iterations = to_count(v, "max_iterations")?;
                 if max_iterations == 0 || max_iterations > MAX_ITERATIONS {
                     return api(
-                        format!("max_iterations must be 1 to {MAX_ITERATIONS}, got {max_iterations}"),
+                        format!(
+                            "max_iterations must be 1 to {MAX_ITERATIONS}, got {max_iterations}"
+                        ),
                         "the default, 200, suits most rigs",
                     );
                 }
@@ -107,7 +113,9 @@ fn solve(p: &PoseValue, goals: &Dynamic, options: &Map) -> RhaiResult<Map> {
 
 /// Registers `solve(pose, goals)` and `solve(pose, goals, options)`.
 pub(crate) fn register(engine: &mut Engine) {
-    engine.register_fn("solve", |p: PoseValue, goals: Dynamic| solve(&p, &goals, &Map::new()));
+    engine.register_fn("solve", |p: PoseValue, goals: Dynamic| {
+        solve(&p, &goals, &Map::new())
+    });
     engine.register_fn("solve", |p: PoseValue, goals: Dynamic, options: Map| {
         solve(&p, &goals, &options)
     });

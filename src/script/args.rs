@@ -79,11 +79,10 @@ pub type ScriptArgs = Vec<(String, ScriptArg)>;
 /// `kinema::rhai_arg` when there is no `=`, or the name is not a Rhai identifier.
 pub fn parse_arg(text: &str) -> Result<(String, ScriptArg), ScriptError> {
     let Some((name, value)) = text.split_once('=') else {
-        return Err(ScriptError::new(
-            ScriptErrorKind::Arg,
-            format!("`--arg {text}` has no value"),
-        )
-        .with_help("write --arg name=value, e.g. --arg legs=12"));
+        return Err(
+            ScriptError::new(ScriptErrorKind::Arg, format!("`--arg {text}` has no value"))
+                .with_help("write --arg name=value, e.g. --arg legs=12"),
+        );
     };
     let name = name.trim();
     check_name(name)?;
@@ -122,7 +121,10 @@ mod tests {
         assert_eq!(ScriptArg::parse_value("-0.5"), ScriptArg::Float(-0.5));
         assert_eq!(ScriptArg::parse_value("true"), ScriptArg::Bool(true));
         assert_eq!(ScriptArg::parse_value("bug"), ScriptArg::Str("bug".into()));
-        assert_eq!(ScriptArg::parse_value("\"12\""), ScriptArg::Str("12".into()));
+        assert_eq!(
+            ScriptArg::parse_value("\"12\""),
+            ScriptArg::Str("12".into())
+        );
         assert_eq!(ScriptArg::parse_value("inf"), ScriptArg::Str("inf".into()));
     }
 

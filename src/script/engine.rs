@@ -87,13 +87,16 @@ pub(crate) fn build(
 /// `arg(name, default)`, `arg(name)` and `has_arg(name)`.
 fn register_args(engine: &mut Engine, args: Arc<ScriptArgs>) {
     let a = Arc::clone(&args);
-    engine.register_fn("arg", move |name: Dynamic, default: Dynamic| -> RhaiResult<Dynamic> {
-        let name = to_str(&name, "the argument name")?;
-        let Some((_, given)) = a.iter().rev().find(|(n, _)| *n == name) else {
-            return Ok(default);
-        };
-        typed_arg(&name, given, &default)
-    });
+    engine.register_fn(
+        "arg",
+        move |name: Dynamic, default: Dynamic| -> RhaiResult<Dynamic> {
+            let name = to_str(&name, "the argument name")?;
+            let Some((_, given)) = a.iter().rev().find(|(n, _)| *n == name) else {
+                return Ok(default);
+            };
+            typed_arg(&name, given, &default)
+        },
+    );
     let a = Arc::clone(&args);
     engine.register_fn("arg", move |name: Dynamic| -> RhaiResult<Dynamic> {
         let name = to_str(&name, "the argument name")?;
@@ -105,7 +108,9 @@ fn register_args(engine: &mut Engine, args: Arc<ScriptArgs>) {
             ),
         }
     });
-    engine.register_fn("has_arg", move |name: &str| args.iter().any(|(n, _)| n == name));
+    engine.register_fn("has_arg", move |name: &str| {
+        args.iter().any(|(n, _)| n == name)
+    });
 }
 
 /// The argument converted to the default's type: an int default takes an int, a float

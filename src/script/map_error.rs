@@ -19,7 +19,12 @@ use super::{Limits, ScriptError, ScriptErrorKind};
 pub(crate) struct TimeLimitHit;
 
 /// A parse error of the source `name` with text `text`.
-pub(crate) fn from_parse(err: &ParseError, name: &str, text: Arc<str>, limits: &Limits) -> ScriptError {
+pub(crate) fn from_parse(
+    err: &ParseError,
+    name: &str,
+    text: Arc<str>,
+    limits: &Limits,
+) -> ScriptError {
     parse_diagnostic(&err.0, err.1, name, Some(text), limits)
 }
 
@@ -77,7 +82,10 @@ fn parse_diagnostic(
 }
 
 /// What the innermost error says: kind, message, help, label.
-fn describe_leaf(err: &EvalAltResult, limits: &Limits) -> (ScriptErrorKind, String, String, String) {
+fn describe_leaf(
+    err: &EvalAltResult,
+    limits: &Limits,
+) -> (ScriptErrorKind, String, String, String) {
     use EvalAltResult as E;
     // Rhai's message without its " (line L, position C)" suffix: the label shows that.
     let plain = {

@@ -101,7 +101,10 @@ pub fn run_source(name: &str, source: &str, args: &ScriptArgs) -> Result<Model, 
 /// # Errors
 /// As [`run_file`], and `kinema::rhai_output` when the script builds no skeleton or several
 /// without returning one.
-pub fn generate_skeleton(path: impl AsRef<Path>, args: &ScriptArgs) -> Result<Skeleton, ScriptError> {
+pub fn generate_skeleton(
+    path: impl AsRef<Path>,
+    args: &ScriptArgs,
+) -> Result<Skeleton, ScriptError> {
     let path = path.as_ref();
     let out = Runner::with_stderr_echo().run_file(path, args)?;
     pick_skeleton(out, &path.display().to_string())
@@ -116,7 +119,9 @@ fn pick_skeleton(mut out: ScriptOutput, name: &str) -> Result<Skeleton, ScriptEr
                 ScriptErrorKind::Output,
                 format!("`{name}` builds {n} skeletons; a generator must build one or return one"),
             )
-            .with_help("end the script with the skeleton to use, e.g. `b.build()` as its last expression"));
+            .with_help(
+                "end the script with the skeleton to use, e.g. `b.build()` as its last expression",
+            ));
         }
     };
     if index < out.model.skeletons.len() {

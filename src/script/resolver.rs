@@ -70,23 +70,36 @@ impl FolderResolver {
         }
     }
 
-    fn file_for(&self, source: Option<&str>, path: &str, pos: Position) -> Result<(PathBuf, String), Box<EvalAltResult>> {
+    fn file_for(
+        &self,
+        source: Option<&str>,
+        path: &str,
+        pos: Position,
+    ) -> Result<(PathBuf, String), Box<EvalAltResult>> {
         let Some(root) = &self.root else {
             let msg = match &self.policy {
-                ImportPolicy::Disabled => format!("cannot import `{path}`: imports are disabled for this script"),
+                ImportPolicy::Disabled => {
+                    format!("cannot import `{path}`: imports are disabled for this script")
+                }
                 ImportPolicy::Folder(dir) => format!(
                     "cannot import `{path}`: the script folder `{}` cannot be read",
                     dir.display()
                 ),
             };
-            return Err(refuse(msg, "run the script from a file to import modules next to it", pos));
+            return Err(refuse(
+                msg,
+                "run the script from a file to import modules next to it",
+                pos,
+            ));
         };
         let rel = Path::new(path);
         if rel.as_os_str().is_empty()
             || !rel.components().all(|c| matches!(c, Component::Normal(_)))
         {
             return Err(refuse(
-                format!("cannot import `{path}`: only relative paths inside the script's folder are allowed"),
+                format!(
+                    "cannot import `{path}`: only relative paths inside the script's folder are allowed"
+                ),
                 "write a path relative to the script, without `..` or a leading `/`",
                 pos,
             ));
@@ -94,7 +107,9 @@ impl FolderResolver {
         // Modules resolve relative to the importing module's folder (source names of
         // modules are paths relative to the root).
         let base = match source {
-            Some(s) if s != self.main_source => Path::new(s).parent().map_or_else(PathBuf::new, Path::to_path_buf),
+            Some(s) if s != self.main_source => Path::new(s)
+                .parent()
+                .map_or_else(PathBuf::new, Path::to_path_buf),
             _ => PathBuf::new(),
         };
         let mut rel_file = base.join(rel);
@@ -103,7 +118,10 @@ impl FolderResolver {
         }
         let full = root.join(&rel_file);
         let Ok(canonical) = full.canonicalize() else {
-            return Err(Box::new(EvalAltResult::ErrorModuleNotFound(path.to_string(), pos)));
+            return Err(Box::new(EvalAltResult::ErrorModuleNotFound(
+                path.to_string(),
+                pos,
+            )));
         };
         if !canonical.starts_with(root) {
             return Err(refuse(

@@ -55,39 +55,54 @@ pub(crate) fn register(engine: &mut Engine) {
     engine.register_type_with_name::<ScriptRng>("Rng");
     engine.register_fn("rng", |seed: INT| ScriptRng::new(seed as u64));
     engine.register_fn("float", |r: &mut ScriptRng| r.next_f64());
-    engine.register_fn("range", |r: &mut ScriptRng, lo: Dynamic, hi: Dynamic| -> RhaiResult<f64> {
-        let (lo, hi) = (to_f64(&lo, "lo")?, to_f64(&hi, "hi")?);
-        if !(lo <= hi) {
-            return api("range(lo, hi) needs lo <= hi", "swap the bounds");
-        }
-        Ok(lo + (hi - lo) * r.next_f64())
-    });
-    engine.register_fn("angle", |r: &mut ScriptRng, lo: Dynamic, hi: Dynamic| -> RhaiResult<Angle> {
-        let (lo, hi) = (to_angle(&lo, "lo")?, to_angle(&hi, "hi")?);
-        if !(lo <= hi) {
-            return api("angle(lo, hi) needs lo <= hi", "swap the bounds");
-        }
-        Ok(Angle(lo + (hi - lo) * r.next_f64()))
-    });
-    engine.register_fn("int", |r: &mut ScriptRng, lo: INT, hi: INT| -> RhaiResult<INT> {
-        if lo > hi {
-            return api("int(lo, hi) needs lo <= hi", "swap the bounds");
-        }
-        Ok(r.int(lo, hi))
-    });
-    engine.register_fn("chance", |r: &mut ScriptRng, p: Dynamic| -> RhaiResult<bool> {
-        Ok(r.next_f64() < to_f64(&p, "the probability")?)
-    });
-    engine.register_fn("pick", |r: &mut ScriptRng, items: Array| -> RhaiResult<Dynamic> {
-        if items.is_empty() {
-            return api("pick() needs a non-empty array", "give at least one item");
-        }
-        let i = r.int(0, items.len() as i64 - 1);
-        Ok(items
-            .get(usize::try_from(i).unwrap_or(0))
-            .cloned()
-            .unwrap_or(Dynamic::UNIT))
-    });
+    engine.register_fn(
+        "range",
+        |r: &mut ScriptRng, lo: Dynamic, hi: Dynamic| -> RhaiResult<f64> {
+            let (lo, hi) = (to_f64(&lo, "lo")?, to_f64(&hi, "hi")?);
+            if !(lo <= hi) {
+                return api("range(lo, hi) needs lo <= hi", "swap the bounds");
+            }
+            Ok(lo + (hi - lo) * r.next_f64())
+        },
+    );
+    engine.register_fn(
+        "angle",
+        |r: &mut ScriptRng, lo: Dynamic, hi: Dynamic| -> RhaiResult<Angle> {
+            let (lo, hi) = (to_angle(&lo, "lo")?, to_angle(&hi, "hi")?);
+            if !(lo <= hi) {
+                return api("angle(lo, hi) needs lo <= hi", "swap the bounds");
+            }
+            Ok(Angle(lo + (hi - lo) * r.next_f64()))
+        },
+    );
+    engine.register_fn(
+        "int",
+        |r: &mut ScriptRng, lo: INT, hi: INT| -> RhaiResult<INT> {
+            if lo > hi {
+                return api("int(lo, hi) needs lo <= hi", "swap the bounds");
+            }
+            Ok(r.int(lo, hi))
+        },
+    );
+    engine.register_fn(
+        "chance",
+        |r: &mut ScriptRng, p: Dynamic| -> RhaiResult<bool> {
+            Ok(r.next_f64() < to_f64(&p, "the probability")?)
+        },
+    );
+    engine.register_fn(
+        "pick",
+        |r: &mut ScriptRng, items: Array| -> RhaiResult<Dynamic> {
+            if items.is_empty() {
+                return api("pick() needs a non-empty array", "give at least one item");
+            }
+            let i = r.int(0, items.len() as i64 - 1);
+            Ok(items
+                .get(usize::try_from(i).unwrap_or(0))
+                .cloned()
+                .unwrap_or(Dynamic::UNIT))
+        },
+    );
     engine.register_fn("unit_vec3", |r: &mut ScriptRng| {
         // Uniform on the sphere: z uniform in [-1, 1], longitude uniform (Archimedes).
         let z = 2.0 * r.next_f64() - 1.0;

@@ -84,7 +84,13 @@ impl Runner {
         })?;
         let folder = path
             .parent()
-            .map(|p| if p.as_os_str().is_empty() { Path::new(".") } else { p })
+            .map(|p| {
+                if p.as_os_str().is_empty() {
+                    Path::new(".")
+                } else {
+                    p
+                }
+            })
             .unwrap_or(Path::new("."));
         self.run(
             path.display().to_string(),
@@ -105,7 +111,12 @@ impl Runner {
         source: &str,
         args: &ScriptArgs,
     ) -> Result<ScriptOutput, ScriptError> {
-        self.run(name.to_string(), source.to_string(), args, ImportPolicy::Disabled)
+        self.run(
+            name.to_string(),
+            source.to_string(),
+            args,
+            ImportPolicy::Disabled,
+        )
     }
 
     /// Runs `source` with an explicit import policy.
@@ -184,9 +195,7 @@ impl Runner {
         let result = engine.eval_ast_with_scope::<Dynamic>(&mut scope, &ast);
         drop(engine); // releases the closures' handles on the sink
         let value = result.map_err(|e| from_eval(&e, &name, &lock(&sources), &self.limits))?;
-        let returned_skeleton = value
-            .try_cast::<SkeletonHandle>()
-            .map(|h| h.index);
+        let returned_skeleton = value.try_cast::<SkeletonHandle>().map(|h| h.index);
         let model = std::mem::take(&mut lock(&sink).model);
         let printed = std::mem::take(&mut *lock(&log));
         Ok(ScriptOutput {

@@ -55,7 +55,10 @@ impl ModelSink {
     pub(crate) fn add_skeleton(&mut self, skeleton: Skeleton) -> RhaiResult<SkeletonIndex> {
         if self.model.find_skeleton(skeleton.name()).is_some() {
             return api(
-                format!("the model already has a skeleton named `{}`", skeleton.name()),
+                format!(
+                    "the model already has a skeleton named `{}`",
+                    skeleton.name()
+                ),
                 "give each skeleton its own name",
             );
         }

@@ -55,7 +55,10 @@ pub fn check_model(model: &Model) -> Result<(), String> {
         for (k, t) in a.times.iter().enumerate() {
             let expected = k as f64 / a.fps;
             if (t - expected).abs() > 1e-9 {
-                return Err(format!("animation `{}`: frame {k} at {t}, not k/fps", a.name));
+                return Err(format!(
+                    "animation `{}`: frame {k} at {t}, not k/fps",
+                    a.name
+                ));
             }
         }
         if a.times.windows(2).any(|w| w[1] <= w[0]) {
@@ -75,8 +78,7 @@ fn check_pose(s: &kinema::skeleton::Skeleton, p: &kinema::pose::Pose) -> Result<
     if p.coords_all().iter().any(|c| !c.is_finite()) {
         return Err("non-finite coordinate".into());
     }
-    if p
-        .rotations_all()
+    if p.rotations_all()
         .iter()
         .any(|q| !q.is_finite() || (q.length() - 1.0).abs() > 1e-9)
     {
