@@ -20,6 +20,7 @@
 //! - [`render`]: SVG drawings of a skeleton in a pose (front, side, top views).
 //! - [`repl`]: the interactive session: a terminal-free core ([`repl::ReplState`]) and a
 //!   thin rustyline layer ([`repl::run_interactive`]).
+//! - [`script`]: sandboxed Rhai scripts that generate models (`kinema run gen.rhai --arg legs=12`).
 //! - `cli`: the `kinema` command line (the binary is a thin wrapper over it).
 pub mod anim;
 pub mod cli;
@@ -33,4 +34,5 @@ pub mod pose;
 pub mod render;
 pub mod repl;
 pub mod rigs;
+pub mod script;
 pub mod skeleton;
