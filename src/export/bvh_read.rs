@@ -97,7 +97,7 @@ impl<'a> Cursor<'a> {
         )
     }
 
-    fn next(&mut self) -> Option<Token<'a>> {
+    fn next_token(&mut self) -> Option<Token<'a>> {
         while self.line < self.lines.len() {
             let l = self.lines[self.line];
             let rest = l.get(self.byte..).unwrap_or("");
@@ -121,7 +121,7 @@ impl<'a> Cursor<'a> {
     }
 
     fn expect(&mut self, what: &str) -> Result<Token<'a>, ImportError> {
-        self.next().ok_or_else(|| self.end_error(what))
+        self.next_token().ok_or_else(|| self.end_error(what))
     }
 
     fn keyword(&mut self, word: &str) -> Result<Token<'a>, ImportError> {

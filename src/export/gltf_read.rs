@@ -302,7 +302,7 @@ impl Reader<'_> {
             ));
         }
         let a_off = a.byte_offset.map_or(0, |o| o.0) as usize;
-        if a_off % size != 0 {
+        if !a_off.is_multiple_of(size) {
             return Err(err(
                 format!("{p}.byteOffset"),
                 "the offset is not a multiple of the component size",
