@@ -204,7 +204,7 @@ pub fn write_animation(
                 let mut data = Vec::with_capacity(v.len());
                 for (k, t) in v.iter().enumerate() {
                     let w = what(k / per_key);
-                    data.push([to_f32(t.x, &w)?, to_f32(t.y, &w)?, to_f32(t.z, &w)?]);
+                    data.push([to_f32(t.x, w)?, to_f32(t.y, w)?, to_f32(t.z, w)?]);
                 }
                 (
                     buffer.f32_accessor(root, &data, Type::Vec3, None, false),
