@@ -433,6 +433,7 @@ pub(crate) fn warn_value(
                         value: Shown(v, dim).to_string(),
                         limit: format!("{}..{}", Shown(lo, dim), Shown(hi, dim)),
                         span: spans.get(i).copied().unwrap_or(e.span).into(),
+                        help: Some("the evaluator clamps it to the limit".to_owned()),
                     });
                 }
             }
@@ -487,6 +488,10 @@ pub(crate) fn gimbal_lock(
     }
 }
 
+/// Swing and twist limits are reported, not yet enforced by the core.
+const SWING_TWIST_HELP: &str =
+    "swing and twist limits are checked here but not enforced by the evaluator yet";
+
 /// Swing-twist check of a free joint's rotation: twist about the local Y axis, swing the
 /// rest (`q = swing * twist`).
 fn free_limits(j: &JointDef, q: DQuat, span: Span, sink: &mut Sink) {
@@ -509,6 +514,7 @@ fn free_limits(j: &JointDef, q: DQuat, span: Span, sink: &mut Sink) {
             value: Shown(swing_angle, Dim::Angle).to_string(),
             limit: format!("swing: {}", Shown(cone, Dim::Angle)),
             span: span.into(),
+            help: Some(SWING_TWIST_HELP.to_owned()),
         });
     }
     if let Some((lo, hi)) = j.twist
@@ -523,6 +529,7 @@ fn free_limits(j: &JointDef, q: DQuat, span: Span, sink: &mut Sink) {
                 Shown(hi, Dim::Angle)
             ),
             span: span.into(),
+            help: Some(SWING_TWIST_HELP.to_owned()),
         });
     }
 }

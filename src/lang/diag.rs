@@ -310,11 +310,7 @@ pub enum LangError {
 
     /// A value outside a joint limit (warning).
     #[error("`{joint}` {value} is outside its limit {limit}")]
-    #[diagnostic(
-        code(kinema::limit),
-        severity(Warning),
-        help("the evaluator clamps it to the limit")
-    )]
+    #[diagnostic(code(kinema::limit), severity(Warning))]
     Limit {
         /// The joint (and coordinate).
         joint: String,
@@ -325,6 +321,9 @@ pub enum LangError {
         /// The value.
         #[label("outside {limit}")]
         span: SourceSpan,
+        /// What the evaluator does with it.
+        #[help]
+        help: Option<String>,
     },
 
     /// A gimbal joint at or near gimbal lock (warning).
