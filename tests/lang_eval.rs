@@ -64,7 +64,7 @@ fn arm_reach_matches_hand_computed_fk() -> Result<(), Box<dyn std::error::Error>
     );
     assert!(close(pos("lift")?, lift));
     let wrist_rot = world.rotation(skeleton.find_point("wrist").map_err(|e| e.to_string())?);
-    assert!(wrist_rot.angle_between(wrist.0) < 1e-12);
+    assert!((wrist_rot.dot(wrist.0).abs() - 1.0).abs() < 1e-12);
 
     // `wave_up` starts from `reach` and moves the root: world position as written.
     let wave = model.find_pose("wave_up").ok_or("no pose")?;

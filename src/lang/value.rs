@@ -53,9 +53,14 @@ fn axis_quat(axis: u8, angle: f64) -> DQuat {
 }
 
 /// Extrinsic Euler angles to a quaternion: order `ABC` with angles `(a, b, c)` is
-/// `R = R_C(c) * R_B(b) * R_A(a)` (the first axis is applied first, about fixed axes).
+/// `R = R_C(c) * R_B(b) * R_A(a)` (the first axis is applied first, about fixed axes,
+/// CONVENTIONS.md). Tait-Bryan orders use the core's [`crate::math::euler_to_quat`]; the
+/// proper orders (`ZXZ`, ...), which only `euler(...)` values accept, compose the same way.
 #[must_use]
 pub fn euler_to_quat(order: RotOrder, angles: [f64; 3]) -> DQuat {
+    if let Some(o) = crate::math::EulerOrder::from_axes(order.axes.map(usize::from)) {
+        return crate::math::euler_to_quat(o, angles);
+    }
     let [a, b, c] = order.axes;
     axis_quat(c, angles[2]) * axis_quat(b, angles[1]) * axis_quat(a, angles[0])
 }
@@ -130,5 +135,44 @@ impl fmt::Display for Shown {
             Dim::Time => write!(f, "{} s", fmt_num(self.0)),
             Dim::Scalar => write!(f, "{}", fmt_num(self.0)),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn proper_orders_compose_in_application_order() {
+        let Some(zxz) = RotOrder::parse("ZXZ") else {
+            panic!("ZXZ is an order")
+        };
+        let q = euler_to_quat(zxz, [0.3, -0.7, 1.1]);
+        let want = DQuat::from_rotation_z(1.1)
+            * DQuat::from_rotation_x(-0.7)
+            * DQuat::from_rotation_z(0.3);
+        assert!((q.dot(want).abs() - 1.0).abs() < 1e-12, "{q} vs {want}");
+    }
+
+    #[test]
+    fn tait_bryan_orders_match_the_core() {
+        let Some(xyz) = RotOrder::parse("XYZ") else {
+            panic!("XYZ is an order")
+        };
+        let q = euler_to_quat(xyz, [0.2, 0.4, -0.5]);
+        let want = DQuat::from_rotation_z(-0.5)
+            * DQuat::from_rotation_y(0.4)
+            * DQuat::from_rotation_x(0.2);
+        assert!((q.dot(want).abs() - 1.0).abs() < 1e-12, "{q} vs {want}");
+    }
+
+    #[test]
+    fn numbers_print_without_noise() {
+        assert_eq!(fmt_num(0.3), "0.3");
+        assert_eq!(fmt_num(-0.0), "0");
+        assert_eq!(
+            Shown(std::f64::consts::FRAC_PI_2, Dim::Angle).to_string(),
+            "90deg"
+        );
     }
 }
