@@ -7,7 +7,7 @@
 //!
 //! # Invariants
 //! - Expression trees are at most [`crate::lang::limits::MAX_EXPR_DEPTH`] deep and joint
-//!   trees at most [`crate::lang::limits::MAX_JOINT_DEPTH`] deep (the parser enforces it).
+//!   trees at most [`crate::lang::limits::MAX_BRACE_DEPTH`] deep (the parser enforces it).
 
 use std::fmt;
 
