@@ -34,7 +34,7 @@ fn scripts() -> Vec<String> {
 fn exercise(src: &str) {
     let mut loader = MemLoader::new();
     loader.insert("other.kin", "let shared = 1\n");
-    let _ = eval_source_with("fuzz.kin", src, &loader, &CoreBackend);
+    let _ = eval_source_with("fuzz.kin", src, &loader, &CoreBackend::default());
     if let Ok(formatted) = format_source(src) {
         let again = parse_source("formatted.kin", &formatted);
         assert!(again.is_ok(), "formatted text does not parse:\n{formatted}");

@@ -134,7 +134,7 @@ pub fn eval_source(
         name,
         src,
         &FsLoader,
-        &crate::lang::eval_backend::CoreBackend,
+        &crate::lang::eval_backend::CoreBackend::default(),
     )
 }
 
@@ -145,6 +145,22 @@ pub fn eval_source(
 pub fn load_file(path: &Path) -> Result<(crate::model::Model, Vec<Diagnostic>), Diagnostics> {
     match std::fs::read_to_string(path) {
         Ok(src) => eval_source(&path.display().to_string(), &src),
+        Err(e) => Err(unreadable(path, &e)),
+    }
+}
+
+/// Reads, checks and evaluates the file at `path`, sampling animations at `fps` when given
+/// (overriding the scripts' own `fps`).
+///
+/// # Errors
+/// As [`load_file`].
+pub fn load_file_with_fps(
+    path: &Path,
+    fps: Option<f64>,
+) -> Result<(crate::model::Model, Vec<Diagnostic>), Diagnostics> {
+    let backend = crate::lang::eval_backend::CoreBackend::with_fps(fps);
+    match std::fs::read_to_string(path) {
+        Ok(src) => eval_source_with(&path.display().to_string(), &src, &FsLoader, &backend),
         Err(e) => Err(unreadable(path, &e)),
     }
 }

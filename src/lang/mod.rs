@@ -39,7 +39,8 @@ pub mod value;
 
 pub use api::{
     RENDER_WIDTH, check_file, check_source, check_with, eval_source, eval_source_with,
-    format_source, load_file, parse_source, render_diagnostics,
+    format_source, load_file, load_file_with_fps, parse_source, render_diagnostics,
 };
 pub mod eval;
 pub mod eval_backend;
+pub mod eval_core;

@@ -1,0 +1,210 @@
+//! Where the REPL meets the language: evaluating the session's source into a model, reading a
+//! `:set` value exactly as a pose block would, formatting saved scripts, and re-anchoring the
+//! language's diagnostics on the typed entry.
+//!
+//! The session is a script: the loaded file (or a model written as source), then every
+//! statement typed and accepted. A new statement is evaluated by evaluating that script with
+//! the statement appended; IK solves and animation bakes go through a memoising backend, so
+//! re-evaluating costs only the parse, check and FK of the script, not its solves.
+
+use std::collections::HashMap;
+use std::collections::hash_map::DefaultHasher;
+use std::hash::{Hash, Hasher};
+use std::sync::Mutex;
+
+use super::diag::{Shifted, render_diagnostic};
+use super::session::Source;
+use super::state::{CmdResult, Fail, ReplState};
+use crate::lang::eval_backend::{Backend, BakeRequest, CoreBackend, SolveRequest};
+use crate::lang::source::FsLoader;
+use crate::lang::{Diagnostic, Diagnostics};
+use crate::model::{BakedAnimation, Model, SolveSummary};
+use crate::pose::Pose;
+
+/// The name of the pose block a `:set` value is read in.
+const VALUE_POSE: &str = "__repl_value";
+
+/// The language's [`CoreBackend`] with a cache: the same request (same skeleton, start pose,
+/// goals, keys) gives the same answer, so it is computed once per session.
+#[derive(Debug, Default)]
+pub struct MemoBackend {
+    inner: CoreBackend,
+    solves: Mutex<HashMap<u64, Result<(Pose, SolveSummary), String>>>,
+    bakes: Mutex<HashMap<u64, Result<BakedAnimation, String>>>,
+}
+
+fn key(debug: &str) -> u64 {
+    let mut h = DefaultHasher::new();
+    debug.hash(&mut h);
+    h.finish()
+}
+
+/// Most cached results kept per kind (the cache is cleared past it).
+const MEMO_LIMIT: usize = 512;
+
+impl Backend for MemoBackend {
+    fn solve(&self, req: &SolveRequest<'_>) -> Result<(Pose, SolveSummary), String> {
+        let k = key(&format!("{req:?}"));
+        if let Some(hit) = self.solves.lock().ok().and_then(|m| m.get(&k).cloned()) {
+            return hit;
+        }
+        let out = self.inner.solve(req);
+        if let Ok(mut m) = self.solves.lock() {
+            if m.len() >= MEMO_LIMIT {
+                m.clear();
+            }
+            m.insert(k, out.clone());
+        }
+        out
+    }
+
+    fn bake(&self, req: &BakeRequest<'_>) -> Result<BakedAnimation, String> {
+        let k = key(&format!("{req:?}"));
+        if let Some(hit) = self.bakes.lock().ok().and_then(|m| m.get(&k).cloned()) {
+            return hit;
+        }
+        let out = self.inner.bake(req);
+        if let Ok(mut m) = self.bakes.lock() {
+            if m.len() >= MEMO_LIMIT {
+                m.clear();
+            }
+            m.insert(k, out.clone());
+        }
+        out
+    }
+}
+
+/// A `:set` value read by the language: a pose from rest with only that joint set, and the
+/// rendered warnings about the value (a value outside a limit, say).
+#[derive(Debug, Clone)]
+pub struct JointSet {
+    /// The pose from rest with the joint set.
+    pub pose: Pose,
+    /// Rendered warnings.
+    pub warnings: Vec<String>,
+}
+
+impl ReplState {
+    fn source_name(source: &Source) -> String {
+        source
+            .path
+            .as_ref()
+            .map_or_else(|| "<repl>".to_string(), |p| p.display().to_string())
+    }
+
+    fn eval_raw(&self, source: &Source) -> Result<(Model, Vec<Diagnostic>), Diagnostics> {
+        crate::lang::eval_source_with(&Self::source_name(source), &source.text(), &FsLoader, &*self.memo)
+    }
+
+    /// Renders diagnostics; those of the session's own file that point at or after byte
+    /// `shift` are shown against `entry` (the typed text) instead of the whole script.
+    fn render_lang<'a>(&self, items: impl IntoIterator<Item = &'a Diagnostic>, source: &Source, shift: Option<(usize, &str)>) -> Vec<String> {
+        let name = Self::source_name(source);
+        items
+            .into_iter()
+            .map(|d| {
+                if let Some((shift, entry)) = shift
+                    && d.file.name() == name
+                {
+                    let shifted = Shifted::new(d, shift, entry);
+                    if shifted.has_labels() {
+                        return render_diagnostic(&shifted, self.style);
+                    }
+                }
+                render_diagnostic(d, self.style)
+            })
+            .collect()
+    }
+
+    /// Evaluates `source` into a model and its rendered warnings.
+    pub(super) fn evaluate(&self, source: &Source) -> Result<(Model, Vec<String>), Fail> {
+        match self.eval_raw(source) {
+            Ok((model, warnings)) => Ok((model, self.render_lang(&warnings, source, None))),
+            Err(d) => Err(Fail::Rendered(self.render_lang(&d.items, source, None).concat())),
+        }
+    }
+
+    /// A language statement typed at the prompt: evaluated after the session's script; on
+    /// success it becomes part of the session (undoable), and what it defined is listed.
+    pub(super) fn statement(&mut self, entry: &str) -> CmdResult {
+        let label = entry.trim().lines().next().unwrap_or("").to_string();
+        self.change(&label, |this| {
+            let mut source = this.doc.source.clone();
+            source.typed.push(entry.to_string());
+            let shift = source.text().len() - entry.len() - 1;
+            let (model, warnings) = match this.eval_raw(&source) {
+                Ok(ok) => ok,
+                Err(d) => return Err(Fail::Rendered(this.render_lang(&d.items, &source, Some((shift, entry))).concat())),
+            };
+            let old = std::mem::replace(&mut this.doc.model, model);
+            this.doc.source = source.clone();
+            let mut out = Vec::new();
+            let new_skeleton = this.doc.model.skeletons.iter().find(|s| old.find_skeleton(s.name()).is_none()).map(|s| (s.name().to_string(), s.len(), s.q_len()));
+            for p in &this.doc.model.poses {
+                if old.find_pose(&p.name).is_none() {
+                    out.push(format!("defined pose `{}` (`:pose {}` makes it current)", p.name, p.name));
+                }
+            }
+            for a in &this.doc.model.animations {
+                if old.find_animation(&a.name).is_none() {
+                    out.push(format!("defined animation `{}`: {} frames at {} fps", a.name, a.frames.len(), a.fps));
+                }
+            }
+            this.doc.reconcile();
+            if let Some((name, joints, dof)) = new_skeleton {
+                if let Some(s) = this.doc.model.find_skeleton(&name).and_then(|i| this.doc.model.skeleton(i)) {
+                    this.doc.current = Some(super::session::Current { skeleton: name.clone(), pose: Pose::rest(s), from: Some("rest".into()) });
+                    this.doc.targets.clear();
+                }
+                out.insert(0, format!("defined skeleton `{name}` ({joints} joints, {dof} DOF); it is now current"));
+            }
+            this.bake_takes();
+            let name = Self::source_name(&source);
+            let mine: Vec<&Diagnostic> = warnings.iter().filter(|w| w.file.name() == name && w.error.offset() >= shift).collect();
+            out.extend(this.render_lang(mine, &source, Some((shift, entry))).into_iter().map(|w| w.trim_end().to_string()));
+            if out.is_empty() {
+                out.push("ok".into());
+            }
+            Ok(out.join("\n"))
+        })
+    }
+
+    /// Formats a script with the language's formatter (`None` if it does not parse).
+    pub(super) fn format_source(&self, text: &str) -> Option<String> {
+        crate::lang::format_source(text).ok()
+    }
+
+    /// Reads the `:set` arguments `args` (`JOINT = VALUE`, typed at byte `args_at` of
+    /// `entry`) as the body of a pose block on `skeleton`, from rest, after the session's
+    /// script: the same parser, checker and evaluator as a script, so the same diagnostics.
+    pub(super) fn joint_value(&self, skeleton: &str, entry: &str, args: &str, args_at: usize) -> Result<JointSet, Fail> {
+        let head = format!("pose {VALUE_POSE} on {skeleton} from rest {{ ");
+        let stmt = format!("{head}{args} }}");
+        let mut source = self.doc.source.clone();
+        source.typed.push(stmt.clone());
+        let stmt_at = source.text().len() - stmt.len() - 1;
+        let shift = stmt_at + head.len() - args_at;
+        let (model, warnings) = match self.eval_raw(&source) {
+            Ok(ok) => ok,
+            Err(d) => return Err(Fail::Rendered(self.render_lang(&d.items, &source, Some((shift, entry))).concat())),
+        };
+        let pose = model
+            .find_pose(VALUE_POSE)
+            .map(|p| p.pose.clone())
+            .ok_or_else(|| Fail::Rendered("error: the value did not evaluate to a pose\n".into()))?;
+        // Only the warnings about this value, not the script's own.
+        let mine: Vec<&Diagnostic> = warnings.iter().filter(|w| w.file.name() == Self::source_name(&source) && w.error.offset() >= stmt_at).collect();
+        Ok(JointSet { pose, warnings: self.render_lang(mine, &source, Some((shift, entry))) })
+    }
+
+    /// Samples every take into the model's animations (replacing earlier bakes of takes).
+    pub(super) fn bake_takes(&mut self) {
+        let takes = self.doc.takes.clone();
+        self.doc.model.animations.retain(|a| !takes.iter().any(|t| t.name == a.name));
+        for take in &takes {
+            if let Some(baked) = super::bake::bake(&self.doc.model, take) {
+                self.doc.model.animations.push(baked);
+            }
+        }
+    }
+}
