@@ -55,9 +55,27 @@ pub fn load_model(
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
     match ext {
         "kin" => {
-            let _ = args;
             let result = lang::load_file_with_fps(path, fps);
             finish(result)
+        }
+        "rhai" => {
+            let mut script_args = Vec::with_capacity(args.len());
+            for (k, v) in args {
+                match crate::script::parse_arg(&format!("{k}={v}")) {
+                    Ok(a) => script_args.push(a),
+                    Err(e) => {
+                        eprint!("{}", e.render_plain(lang::RENDER_WIDTH));
+                        return Err(LoadFailure::Usage);
+                    }
+                }
+            }
+            match crate::script::run_file(path, &script_args) {
+                Ok(model) => Ok(model),
+                Err(e) => {
+                    eprint!("{}", e.render_plain(lang::RENDER_WIDTH));
+                    Err(LoadFailure::Script)
+                }
+            }
         }
         other => {
             eprintln!(
