@@ -65,7 +65,7 @@ fn benches(c: &mut Criterion) {
                 "bench.kin",
                 black_box(&big),
                 &MemLoader::new(),
-                &CoreBackend,
+                &CoreBackend::default(),
             )
             .is_ok()
         })
