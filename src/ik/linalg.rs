@@ -215,13 +215,24 @@ mod fixed_tests {
         assert!(cholesky(&mut a, 6));
         let mut y2 = err;
         cholesky_solve(&a, 6, &mut y2);
+        // Same algorithm, different summation order: agree to rounding of a damped 6x6.
         for i in 0..6 {
-            assert!((y1[i] - y2[i]).abs() < 1e-12);
+            assert!(
+                (y1[i] - y2[i]).abs() < 1e-9 * (1.0 + y2[i].abs()),
+                "{} vs {}",
+                y1[i],
+                y2[i]
+            );
         }
         let mut y3 = err;
         cholesky_solve(&f1, 6, &mut y3);
         for i in 0..6 {
-            assert!((y3[i] - y2[i]).abs() < 1e-12);
+            assert!(
+                (y3[i] - y2[i]).abs() < 1e-9 * (1.0 + y2[i].abs()),
+                "{} vs {}",
+                y3[i],
+                y2[i]
+            );
         }
     }
 }

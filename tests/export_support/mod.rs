@@ -314,9 +314,16 @@ pub fn shipped_scripts() -> Vec<(String, Model)> {
         .into_iter()
         .map(|p| {
             let name = p.file_name().unwrap().to_string_lossy().into_owned();
-            let model = match kinema::lang::load_file(&p) {
-                Ok((m, _)) => m,
-                Err(d) => panic!("{name} does not load: {d:?}"),
+            let model = if p.extension().is_some_and(|x| x == "rhai") {
+                match kinema::script::run_file(&p, &Vec::new()) {
+                    Ok(m) => m,
+                    Err(e) => panic!("{name} does not run: {e:?}"),
+                }
+            } else {
+                match kinema::lang::load_file(&p) {
+                    Ok((m, _)) => m,
+                    Err(d) => panic!("{name} does not load: {d:?}"),
+                }
             };
             (name, model)
         })
