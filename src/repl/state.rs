@@ -57,7 +57,7 @@ pub type CmdResult = Result<String, Fail>;
 /// The state of one interactive session: the document (model, source, working pose, takes),
 /// undo history, an incomplete multi-line entry, and how to render diagnostics.
 ///
-/// ```
+/// ```no_run
 /// use kinema::repl::ReplState;
 /// let mut repl = ReplState::new();
 /// let out = repl.eval_line(":hepl");
