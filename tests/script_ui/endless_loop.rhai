@@ -1,5 +1,0 @@
-// Never ends.
-let x = 0;
-loop {
-    x += 1;
-}
