@@ -215,7 +215,7 @@ pub fn bake<S: FrameSolver>(
         }
         for (track, state) in tracks.iter().zip(states.iter_mut()) {
             let [a, b] = track.full_range();
-            if t < a || t > b {
+            if !(a..=b).contains(&t) {
                 continue;
             }
             let target = track.target_at(t, state.pin);

@@ -172,7 +172,7 @@ impl IkTrack {
     /// Blend weight `w(t)` in `[0, 1]` (see the type's docs).
     #[must_use]
     pub fn blend_weight(&self, t: f64) -> f64 {
-        if !(t >= self.start && t <= self.end) {
+        if !(self.start..=self.end).contains(&t) {
             return 0.0;
         }
         let smooth = |s: f64| {

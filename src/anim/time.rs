@@ -29,7 +29,7 @@ impl Extrapolation {
         if t.is_nan() {
             return (start, true);
         }
-        if t >= start && t <= end {
+        if (start..=end).contains(&t) {
             return (t, false);
         }
         let duration = end - start;
@@ -203,6 +203,6 @@ mod tests {
         assert_eq!(c.map_time(2.0, 0.0, 2.0), (2.0, false));
         assert_eq!(Extrapolation::Clamp.map_time(3.0, 0.0, 2.0), (2.0, true));
         assert_eq!(Extrapolation::Clamp.map_time(1.0, 0.0, 2.0), (1.0, false));
-        assert_eq!(c.map_time(f64::NAN, 0.0, 2.0).1, true);
+        assert!(c.map_time(f64::NAN, 0.0, 2.0).1);
     }
 }
