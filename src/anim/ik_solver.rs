@@ -125,7 +125,7 @@ impl FrameSolver for IkFrameSolver {
             let mut third = start;
             let r3 = Dls {
                 restarts: 30,
-                ..self.dls.clone()
+                ..self.dls
             }
             .solve_problem(problem, &mut third)?;
             iterations += r3.iterations;
