@@ -247,11 +247,11 @@ mod tests {
         let text = joints_text(&rig());
         let expected = "\
 skeleton arm: 4 joints, 1 effectors, 11 DOF
-pelvis         root              6 DOF
-├─ spine       gimbal(ZXY)       3 DOF
-│  └─ elbow    hinge(x)          1 DOF  limits [-150.00deg, 0.00deg]
-│     · hand   effector                 at (0, -0.25, 0)
-└─ lift        translational(y)  1 DOF  limits [0.0000m, 0.1000m]
+pelvis        root              6 DOF
+├─ spine      gimbal(ZXY)       3 DOF
+│  └─ elbow   hinge(x)          1 DOF  limits [-150.00deg, 0.00deg]
+│     · hand  effector                 at (0, -0.25, 0)
+└─ lift       translational(y)  1 DOF  limits [0.0000m, 0.1000m]
 ";
         assert_eq!(text, expected);
     }
