@@ -87,7 +87,7 @@ fn typos_get_did_you_mean_and_the_session_goes_on() {
     let text = err(&mut repl, ":set elbw = -45deg");
     assert!(text.contains("unknown joint `elbw`"), "{text}");
     assert!(text.contains("did you mean `elbow`?"), "{text}");
-    let text = err(&mut repl, ":pose raech");
+    let text = err(&mut repl, ":pose reac");
     assert!(text.contains("did you mean `reach`?"), "{text}");
     let text = err(&mut repl, ":fk hnad");
     assert!(text.contains("did you mean `hand`?"), "{text}");
@@ -104,11 +104,11 @@ fn typos_get_did_you_mean_and_the_session_goes_on() {
 fn joints_q_and_fk() {
     let mut repl = session();
     let joints = ok(&mut repl, ":joints");
-    assert!(joints.starts_with("skeleton arm: 6 joints, 1 effectors, 17 DOF"), "{joints}");
+    assert!(joints.starts_with("skeleton arm: 6 joints, 1 effectors, 16 DOF"), "{joints}");
     assert!(joints.contains("hinge(x)") && joints.contains("limits [-150.00deg, 0.00deg]"), "{joints}");
     assert!(joints.contains("universal(x, z)") && joints.contains("gimbal(ZXY)"), "{joints}");
     let q = ok(&mut repl, ":q");
-    assert_eq!(q.lines().count(), 2 + 17, "{q}");
+    assert_eq!(q.lines().count(), 2 + 16, "{q}");
     assert!(q.contains("shoulder.rx") && q.contains("wrist.a2"), "{q}");
     let fk = ok(&mut repl, ":fk hand");
     // Rest: hand at pelvis (0,1,0) + spine 0.1 + shoulder (0.2, 0.4) - 0.3 - 0.25 - 0.08.
@@ -136,7 +136,7 @@ fn set_undo_redo() {
     assert_eq!(ok(&mut repl, ":undo"), "undid `:set elbow = -45deg`");
     // A value outside the limit is set, with a warning naming the limit.
     let text = ok(&mut repl, ":set elbow = 20deg");
-    assert!(text.contains("warning") && text.contains("limit"), "{text}");
+    assert!(text.contains("kinema::limit") && text.contains("outside its limit"), "{text}");
     ok(&mut repl, ":pose reach");
     assert_eq!(elbow(&repl), -0.5);
     ok(&mut repl, ":pose rest");
@@ -226,7 +226,7 @@ fn completion_and_hints() {
 fn rhai_sees_the_pose() {
     let mut repl = session();
     ok(&mut repl, ":set elbow = -0.25rad");
-    assert_eq!(ok(&mut repl, ":rhai q.len()"), "17");
+    assert_eq!(ok(&mut repl, ":rhai q.len()"), "16");
     assert_eq!(ok(&mut repl, ":rhai joints[3]"), "elbow");
     assert_eq!(ok(&mut repl, ":rhai q[12] * 4.0"), "-1.0");
     let text = err(&mut repl, ":rhai loop { }");

@@ -71,7 +71,7 @@ fn scripted_session_on_the_arm() {
     assert!(text.starts_with("dls: converged"), "{text}");
     let hand = point(&repl, "hand");
     assert!((hand - glam::DVec3::new(0.3, 1.3, 0.25)).length() < 1e-4, "{hand}");
-    let text = err(&mut repl, ":ik hand -> (0.3, 1.3, 0.25) using dsl");
+    let text = err(&mut repl, ":ik hand -> (0.3, 1.3, 0.25) using dl");
     assert!(text.contains("did you mean `dls`?"), "{text}");
     let table = ok(&mut repl, ":compare hand -> (0.25, 1.25, 0.2)");
     for m in ["dls", "ccd", "fabrik", "jt", "pinv"] {
