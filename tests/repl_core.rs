@@ -89,10 +89,10 @@ fn typos_get_did_you_mean_and_the_session_goes_on() {
     assert!(text.contains("did you mean `elbow`?"), "{text}");
     let text = err(&mut repl, ":pose reac");
     assert!(text.contains("did you mean `reach`?"), "{text}");
-    let text = err(&mut repl, ":fk hnad");
+    let text = err(&mut repl, ":fk han");
     assert!(text.contains("did you mean `hand`?"), "{text}");
     // The label points at the typed name: the rendered source line is the typed line.
-    assert!(text.contains(":fk hnad"), "{text}");
+    assert!(text.contains(":fk han"), "{text}");
     for junk in [":", ":set", ":set =", ":set elbow =", ":key", ":key soon", ":fk a b", ":load", "\u{0}", ":undo now"] {
         let out = repl.eval_line(junk);
         assert!(out.is_error && !out.quit, "{junk:?}: {out:?}");

@@ -102,7 +102,7 @@ fn scripted_session_on_the_arm() {
     ok(&mut again, ":pose current");
     let (s2, p2) = again.current().unwrap();
     assert_eq!(s2.q_len(), s.q_len());
-    assert!(same_pose(p2, &working), "the saved script reproduces the pose");
+    assert!(same_pose(p2, &working), "the saved script reproduces the pose:\n{:?}\n{:?}\n{:?}\n{:?}", p2.coords_all(), working.coords_all(), p2.rotations_all(), working.rotations_all());
     let take = again.model().find_animation("take").expect("the take is saved as an animation");
     assert_eq!(take.times.last().copied(), Some(0.5));
 }

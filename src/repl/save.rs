@@ -141,6 +141,8 @@ pub fn assignments_text(skeleton: &Skeleton, pose: &Pose, indent: &str) -> Strin
                         coords.get(1).copied().unwrap_or(0.0),
                         coords.get(2).copied().unwrap_or(0.0),
                     );
+                    // `root.position` is where the root is: its rest offset plus the motion.
+                    let p = joint.offset() + joint.rest() * p;
                     let _ = writeln!(out, "{indent}{name}.position = {}", vec_text(p));
                 }
                 if rot != DQuat::IDENTITY {
@@ -259,7 +261,7 @@ mod tests {
         pose.set_coords(&s, s.find("pelvis").unwrap(), &[0.0, 0.5, 0.0]).unwrap();
         assert_eq!(
             pose_text("p", &s, &pose),
-            "pose p on arm from rest {\n  pelvis.position = (0, 0.5, 0)\n  elbow = -45deg\n}\n"
+            "pose p on arm from rest {\n  pelvis.position = (0, 1.5, 0)\n  elbow = -45deg\n}\n"
         );
     }
 }
