@@ -58,11 +58,7 @@ fn arm() -> Skeleton {
         .unwrap();
     b.add_joint(
         pelvis,
-        JointDef::new(
-            "lift",
-            JointKind::translational(&[DVec3::Y]),
-            DVec3::ZERO,
-        ),
+        JointDef::new("lift", JointKind::translational(&[DVec3::Y]), DVec3::ZERO),
     )
     .unwrap();
     b.build().unwrap()
@@ -90,7 +86,8 @@ fn title_of(node: roxmltree::Node<'_, '_>) -> String {
 fn every_joint_and_effector_appears_in_every_view() {
     let s = arm();
     let mut pose = Pose::rest(&s);
-    pose.set_coords(&s, s.find("elbow").unwrap(), &[-0.8]).unwrap();
+    pose.set_coords(&s, s.find("elbow").unwrap(), &[-0.8])
+        .unwrap();
     pose.set_rotation(&s, s.find("shoulder").unwrap(), DQuat::from_rotation_z(1.2))
         .unwrap();
     let text = svg(&s, &pose, &RenderOptions::default());
@@ -98,16 +95,31 @@ fn every_joint_and_effector_appears_in_every_view() {
     let root = doc.root_element();
     assert!(root.has_tag_name(("http://www.w3.org/2000/svg", "svg")));
     let views = view_groups(&doc);
-    let names: Vec<_> = views.iter().map(|v| v.attribute("data-view").unwrap()).collect();
+    let names: Vec<_> = views
+        .iter()
+        .map(|v| v.attribute("data-view").unwrap())
+        .collect();
     assert_eq!(names, ["front", "side", "top"]);
     for view in &views {
         for joint in s.joints() {
             let dots: Vec<_> = view
                 .descendants()
-                .filter(|n| n.has_tag_name("circle") && n.attribute("data-joint") == Some(joint.name()))
+                .filter(|n| {
+                    n.has_tag_name("circle") && n.attribute("data-joint") == Some(joint.name())
+                })
                 .collect();
-            assert_eq!(dots.len(), 1, "{} in {:?}", joint.name(), view.attribute("data-view"));
-            assert!(title_of(dots[0]).starts_with(&format!("{}: {}", joint.name(), joint.kind().type_name())));
+            assert_eq!(
+                dots.len(),
+                1,
+                "{} in {:?}",
+                joint.name(),
+                view.attribute("data-view")
+            );
+            assert!(title_of(dots[0]).starts_with(&format!(
+                "{}: {}",
+                joint.name(),
+                joint.kind().type_name()
+            )));
         }
         let diamonds: Vec<_> = view
             .descendants()
@@ -129,8 +141,10 @@ fn every_joint_and_effector_appears_in_every_view() {
 fn positions_follow_the_projection_with_one_scale() {
     let s = arm();
     let mut pose = Pose::rest(&s);
-    pose.set_coords(&s, s.find("spine").unwrap(), &[0.3, -0.4, 0.5]).unwrap();
-    pose.set_coords(&s, s.find("elbow").unwrap(), &[-1.0]).unwrap();
+    pose.set_coords(&s, s.find("spine").unwrap(), &[0.3, -0.4, 0.5])
+        .unwrap();
+    pose.set_coords(&s, s.find("elbow").unwrap(), &[-1.0])
+        .unwrap();
     let text = svg(&s, &pose, &RenderOptions::default());
     let doc = roxmltree::Document::parse(&text).unwrap();
     let world = kinema::fk::WorldTransforms::compute(&s, &pose);
@@ -144,7 +158,11 @@ fn positions_follow_the_projection_with_one_scale() {
             glam::DVec2::new(attr(c, "cx"), attr(c, "cy"))
         };
         let world_of = |name: &str| view.project(world.position(s.find_point(name).unwrap()));
-        for (a, b) in [("pelvis", "wrist"), ("spine", "elbow"), ("shoulder", "wrist")] {
+        for (a, b) in [
+            ("pelvis", "wrist"),
+            ("spine", "elbow"),
+            ("shoulder", "wrist"),
+        ] {
             let d_px = px(b) - px(a);
             let d_w = world_of(b) - world_of(a);
             if d_w.length() > 1e-3 {
@@ -167,7 +185,8 @@ fn everything_fits_inside_the_view_box() {
     let s = arm();
     let mut pose = Pose::rest(&s);
     // Move the whole rig far away: auto-fit must follow it.
-    pose.set_coords(&s, s.find("pelvis").unwrap(), &[120.0, -40.0, 75.0]).unwrap();
+    pose.set_coords(&s, s.find("pelvis").unwrap(), &[120.0, -40.0, 75.0])
+        .unwrap();
     let options = RenderOptions {
         targets: vec![RenderTarget {
             position_world: DVec3::new(121.0, -39.0, 75.5),
@@ -189,7 +208,10 @@ fn everything_fits_inside_the_view_box() {
         let panel_w = vb[2] / 3.0;
         for c in group.descendants().filter(|n| n.has_tag_name("circle")) {
             let (x, y) = (attr(c, "cx"), attr(c, "cy"));
-            assert!(x >= i as f64 * panel_w && x <= (i + 1) as f64 * panel_w, "x {x} in panel {i}");
+            assert!(
+                x >= i as f64 * panel_w && x <= (i + 1) as f64 * panel_w,
+                "x {x} in panel {i}"
+            );
             assert!(y >= 0.0 && y <= vb[3], "y {y}");
         }
         let targets: Vec<_> = group
@@ -199,7 +221,10 @@ fn everything_fits_inside_the_view_box() {
         assert_eq!(targets.len(), 1);
         assert!(title_of(targets[0]).starts_with("hand -> (121, -39, 75.5)"));
         assert_eq!(
-            group.descendants().filter(|n| n.attribute("class") == Some("miss")).count(),
+            group
+                .descendants()
+                .filter(|n| n.attribute("class") == Some("miss"))
+                .count(),
             1,
             "a dashed line joins the effector to its target"
         );
@@ -213,7 +238,10 @@ fn odd_names_are_escaped_and_controls_replaced() {
     let mut b = SkeletonBuilder::new("rig <\"test\"> & 'co'\u{1}");
     let root = b.add_root("r<o>o&t", DVec3::ZERO).unwrap();
     let j = b
-        .add_joint(root, JointDef::new("k\"n'ee", JointKind::Hinge { axis: DVec3::Z }, DVec3::Y))
+        .add_joint(
+            root,
+            JointDef::new("k\"n'ee", JointKind::Hinge { axis: DVec3::Z }, DVec3::Y),
+        )
         .unwrap();
     b.add_effector(j, "t&o<e", DVec3::X).unwrap();
     let s = b.build().unwrap();
@@ -256,11 +284,17 @@ fn odd_names_are_escaped_and_controls_replaced() {
 #[test]
 fn a_single_joint_and_a_big_rig_render() {
     let mut b = SkeletonBuilder::new("one");
-    b.add_root("only", DVec3::new(f64::MAX / 4.0, 0.0, 0.0)).unwrap();
+    b.add_root("only", DVec3::new(f64::MAX / 4.0, 0.0, 0.0))
+        .unwrap();
     let s = b.build().unwrap();
     let doc_text = svg(&s, &Pose::rest(&s), &RenderOptions::default());
     let doc = roxmltree::Document::parse(&doc_text).unwrap();
-    assert_eq!(doc.descendants().filter(|n| n.attribute("data-joint") == Some("only")).count(), 3);
+    assert_eq!(
+        doc.descendants()
+            .filter(|n| n.attribute("data-joint") == Some("only"))
+            .count(),
+        3
+    );
     assert!(!doc_text.contains("NaN") && !doc_text.contains("inf"));
 
     // A 2,000-joint chain with branches renders quickly and shows every joint.
@@ -270,7 +304,11 @@ fn a_single_joint_and_a_big_rig_render() {
         parent = b
             .add_joint(
                 parent,
-                JointDef::new(format!("j{i}"), JointKind::Hinge { axis: DVec3::Z }, DVec3::X * 0.01),
+                JointDef::new(
+                    format!("j{i}"),
+                    JointKind::Hinge { axis: DVec3::Z },
+                    DVec3::X * 0.01,
+                ),
             )
             .unwrap();
     }
@@ -284,7 +322,9 @@ fn a_single_joint_and_a_big_rig_render() {
     let elapsed = started.elapsed();
     let doc = roxmltree::Document::parse(&text).unwrap();
     assert_eq!(
-        doc.descendants().filter(|n| n.attribute("class") == Some("joint")).count(),
+        doc.descendants()
+            .filter(|n| n.attribute("class") == Some("joint"))
+            .count(),
         3 * 1999
     );
     eprintln!("2,000-joint SVG: {} bytes in {elapsed:?}", text.len());

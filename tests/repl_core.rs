@@ -13,28 +13,53 @@ fn arm() -> Skeleton {
     let mut b = SkeletonBuilder::new("arm");
     let pelvis = b.add_root("pelvis", DVec3::new(0.0, 1.0, 0.0)).unwrap();
     let spine = b
-        .add_joint(pelvis, JointDef::new("spine", JointKind::Gimbal { order: EulerOrder::ZXY }, DVec3::new(0.0, 0.1, 0.0)))
+        .add_joint(
+            pelvis,
+            JointDef::new(
+                "spine",
+                JointKind::Gimbal {
+                    order: EulerOrder::ZXY,
+                },
+                DVec3::new(0.0, 0.1, 0.0),
+            ),
+        )
         .unwrap();
     let shoulder = b
-        .add_joint(spine, JointDef::new("shoulder", JointKind::Free, DVec3::new(0.2, 0.4, 0.0)))
+        .add_joint(
+            spine,
+            JointDef::new("shoulder", JointKind::Free, DVec3::new(0.2, 0.4, 0.0)),
+        )
         .unwrap();
     let elbow = b
         .add_joint(
             shoulder,
-            JointDef::new("elbow", JointKind::Hinge { axis: DVec3::X }, DVec3::new(0.0, -0.3, 0.0))
-                .with_limits(vec![Some(Limit::new(-150f64.to_radians(), 0.0))]),
+            JointDef::new(
+                "elbow",
+                JointKind::Hinge { axis: DVec3::X },
+                DVec3::new(0.0, -0.3, 0.0),
+            )
+            .with_limits(vec![Some(Limit::new(-150f64.to_radians(), 0.0))]),
         )
         .unwrap();
     let wrist = b
         .add_joint(
             elbow,
-            JointDef::new("wrist", JointKind::Universal { axis1: DVec3::X, axis2: DVec3::Z }, DVec3::new(0.0, -0.25, 0.0)),
+            JointDef::new(
+                "wrist",
+                JointKind::Universal {
+                    axis1: DVec3::X,
+                    axis2: DVec3::Z,
+                },
+                DVec3::new(0.0, -0.25, 0.0),
+            ),
         )
         .unwrap();
-    b.add_effector(wrist, "hand", DVec3::new(0.0, -0.08, 0.0)).unwrap();
+    b.add_effector(wrist, "hand", DVec3::new(0.0, -0.08, 0.0))
+        .unwrap();
     b.add_joint(
         pelvis,
-        JointDef::new("lift", JointKind::translational(&[DVec3::Y]), DVec3::ZERO).with_limits(vec![Some(Limit::new(0.0, 0.1))]),
+        JointDef::new("lift", JointKind::translational(&[DVec3::Y]), DVec3::ZERO)
+            .with_limits(vec![Some(Limit::new(0.0, 0.1))]),
     )
     .unwrap();
     b.build().unwrap()
@@ -43,10 +68,17 @@ fn arm() -> Skeleton {
 fn session() -> ReplState {
     let s = arm();
     let mut reach = Pose::rest(&s);
-    reach.set_coords(&s, s.find("elbow").unwrap(), &[-0.5]).unwrap();
+    reach
+        .set_coords(&s, s.find("elbow").unwrap(), &[-0.5])
+        .unwrap();
     let model = Model {
         skeletons: vec![s],
-        poses: vec![NamedPose { name: "reach".into(), skeleton: SkeletonIndex(0), pose: reach, solve: None }],
+        poses: vec![NamedPose {
+            name: "reach".into(),
+            skeleton: SkeletonIndex(0),
+            pose: reach,
+            solve: None,
+        }],
         animations: Vec::new(),
     };
     ReplState::with_model(model)
@@ -54,7 +86,11 @@ fn session() -> ReplState {
 
 fn ok(repl: &mut ReplState, line: &str) -> String {
     let out = repl.eval_line(line);
-    assert!(!out.is_error && !out.needs_more, "`{line}` failed:\n{}", out.text);
+    assert!(
+        !out.is_error && !out.needs_more,
+        "`{line}` failed:\n{}",
+        out.text
+    );
     out.text
 }
 
@@ -93,7 +129,18 @@ fn typos_get_did_you_mean_and_the_session_goes_on() {
     assert!(text.contains("did you mean `hand`?"), "{text}");
     // The label points at the typed name: the rendered source line is the typed line.
     assert!(text.contains(":fk han"), "{text}");
-    for junk in [":", ":set", ":set =", ":set elbow =", ":key", ":key soon", ":fk a b", ":load", "\u{0}", ":undo now"] {
+    for junk in [
+        ":",
+        ":set",
+        ":set =",
+        ":set elbow =",
+        ":key",
+        ":key soon",
+        ":fk a b",
+        ":load",
+        "\u{0}",
+        ":undo now",
+    ] {
         let out = repl.eval_line(junk);
         assert!(out.is_error && !out.quit, "{junk:?}: {out:?}");
     }
@@ -104,9 +151,18 @@ fn typos_get_did_you_mean_and_the_session_goes_on() {
 fn joints_q_and_fk() {
     let mut repl = session();
     let joints = ok(&mut repl, ":joints");
-    assert!(joints.starts_with("skeleton arm: 6 joints, 1 effectors, 16 DOF"), "{joints}");
-    assert!(joints.contains("hinge(x)") && joints.contains("limits [-150.00deg, 0.00deg]"), "{joints}");
-    assert!(joints.contains("universal(x, z)") && joints.contains("gimbal(ZXY)"), "{joints}");
+    assert!(
+        joints.starts_with("skeleton arm: 6 joints, 1 effectors, 16 DOF"),
+        "{joints}"
+    );
+    assert!(
+        joints.contains("hinge(x)") && joints.contains("limits [-150.00deg, 0.00deg]"),
+        "{joints}"
+    );
+    assert!(
+        joints.contains("universal(x, z)") && joints.contains("gimbal(ZXY)"),
+        "{joints}"
+    );
     let q = ok(&mut repl, ":q");
     assert_eq!(q.lines().count(), 2 + 16, "{q}");
     assert!(q.contains("shoulder.rx") && q.contains("wrist.a2"), "{q}");
@@ -136,7 +192,10 @@ fn set_undo_redo() {
     assert_eq!(ok(&mut repl, ":undo"), "undid `:set elbow = -45deg`");
     // A value outside the limit is set, with a warning naming the limit.
     let text = ok(&mut repl, ":set elbow = 20deg");
-    assert!(text.contains("kinema::limit") && text.contains("outside its limit"), "{text}");
+    assert!(
+        text.contains("kinema::limit") && text.contains("outside its limit"),
+        "{text}"
+    );
     ok(&mut repl, ":pose reach");
     assert_eq!(elbow(&repl), -0.5);
     ok(&mut repl, ":pose rest");
@@ -151,17 +210,28 @@ fn keys_make_an_animation() {
     let text = ok(&mut repl, ":key 15f");
     assert!(text.contains("2 keys (0s, 0.5s)"), "{text}");
     let anim = repl.model().find_animation("take").unwrap();
-    assert_eq!(anim.times.len(), 16, "0..0.5 s at 30 fps, last key included");
+    assert_eq!(
+        anim.times.len(),
+        16,
+        "0..0.5 s at 30 fps, last key included"
+    );
     let s = &repl.model().skeletons[0];
     let mid = &anim.frames[8];
     let e = mid.coords(s, s.find("elbow").unwrap())[0];
-    assert!((e + 45f64.to_radians() * 8.0 / 7.5).abs() < 1e-9, "linear between keys: {e}");
+    assert!(
+        (e + 45f64.to_radians() * 8.0 / 7.5).abs() < 1e-9,
+        "linear between keys: {e}"
+    );
     // Replacing a key keeps the count; undo removes it again.
     assert!(ok(&mut repl, ":key 0.5s").contains("replaced"));
     ok(&mut repl, ":undo");
     ok(&mut repl, ":undo");
     ok(&mut repl, ":undo");
-    assert!(repl.model().find_animation("take").map_or(true, |a| a.times.len() == 1));
+    assert!(
+        repl.model()
+            .find_animation("take")
+            .map_or(true, |a| a.times.len() == 1)
+    );
     ok(&mut repl, ":anim wave");
     ok(&mut repl, ":key 1s");
     assert!(ok(&mut repl, ":anim").contains("wave on arm: 1 keys (1s)"));
@@ -191,9 +261,18 @@ fn show_writes_a_parseable_svg() {
     let svg = std::fs::read_to_string(&path).unwrap();
     let doc = roxmltree::Document::parse(&svg).unwrap();
     for j in ["pelvis", "spine", "shoulder", "elbow", "wrist", "lift"] {
-        assert_eq!(doc.descendants().filter(|n| n.attribute("data-joint") == Some(j)).count(), 3, "{j}");
+        assert_eq!(
+            doc.descendants()
+                .filter(|n| n.attribute("data-joint") == Some(j))
+                .count(),
+            3,
+            "{j}"
+        );
     }
-    let bad = err(&mut repl, &format!(":show {}", dir.path().join("no/such/dir.svg").display()));
+    let bad = err(
+        &mut repl,
+        &format!(":show {}", dir.path().join("no/such/dir.svg").display()),
+    );
     assert!(bad.contains("cannot write"), "{bad}");
 }
 
@@ -205,7 +284,10 @@ fn completion_and_hints() {
     let (_, poses) = repl.complete(":pose ", 6);
     assert_eq!(poses, ["reach", "rest"]);
     let (start, m) = repl.complete(":ik hand -> (0, 1, 0) using d", 29);
-    assert_eq!((start, m), (28, vec!["dls".to_string(), "dls-fixed".to_string()]));
+    assert_eq!(
+        (start, m),
+        (28, vec!["dls".to_string(), "dls-fixed".to_string()])
+    );
     let (_, words) = repl.complete("pose p on arm from rest { sh", 28);
     assert_eq!(words, ["shoulder"]);
     let (_, words) = repl.complete("ske", 3);
@@ -217,8 +299,17 @@ fn completion_and_hints() {
     let line = format!(":load {}/w", dir.path().display());
     let (start, paths) = repl.complete(&line, line.len());
     assert_eq!(start, 6);
-    assert_eq!(paths, [format!("{}/walk.kin", dir.path().display()), format!("{}/wild/", dir.path().display())]);
-    assert_eq!(repl.hint(":ik", 3).as_deref(), Some(" EFFECTOR -> (x, y, z) [using METHOD]"));
+    assert_eq!(
+        paths,
+        [
+            format!("{}/walk.kin", dir.path().display()),
+            format!("{}/wild/", dir.path().display())
+        ]
+    );
+    assert_eq!(
+        repl.hint(":ik", 3).as_deref(),
+        Some(" EFFECTOR -> (x, y, z) [using METHOD]")
+    );
     assert_eq!(repl.hint(":joints", 7), None);
 }
 
@@ -237,5 +328,11 @@ fn rhai_sees_the_pose() {
 fn quit() {
     let mut repl = ReplState::new();
     let out = repl.eval_line(":quit");
-    assert_eq!(out, ReplOutput { quit: true, ..ReplOutput::default() });
+    assert_eq!(
+        out,
+        ReplOutput {
+            quit: true,
+            ..ReplOutput::default()
+        }
+    );
 }

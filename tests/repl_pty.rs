@@ -59,6 +59,9 @@ fn interactive_session_in_a_pty() -> Result<(), rexpect::error::Error> {
     p.send_control('d')?;
     p.exp_eof()?;
     let saved = std::fs::read_to_string(&history).unwrap_or_default();
-    assert!(saved.contains(":set elbow = -45deg"), "history is kept: {saved}");
+    assert!(
+        saved.contains(":set elbow = -45deg"),
+        "history is kept: {saved}"
+    );
     Ok(())
 }

@@ -11,7 +11,11 @@ use kinema::repl::ReplState;
 
 fn ok(repl: &mut ReplState, line: &str) -> String {
     let out = repl.eval_line(line);
-    assert!(!out.is_error && !out.needs_more, "`{line}` failed:\n{}", out.text);
+    assert!(
+        !out.is_error && !out.needs_more,
+        "`{line}` failed:\n{}",
+        out.text
+    );
     out.text
 }
 
@@ -34,18 +38,30 @@ fn coords(repl: &ReplState, joint: &str) -> Vec<f64> {
 
 fn same_pose(a: &Pose, b: &Pose) -> bool {
     a.coords_all().len() == b.coords_all().len()
-        && a.coords_all().iter().zip(b.coords_all()).all(|(x, y)| (x - y).abs() < 1e-12)
-        && a.rotations_all().iter().zip(b.rotations_all()).all(|(x, y)| x.dot(*y).abs() > 1.0 - 1e-12)
+        && a.coords_all()
+            .iter()
+            .zip(b.coords_all())
+            .all(|(x, y)| (x - y).abs() < 1e-12)
+        && a.rotations_all()
+            .iter()
+            .zip(b.rotations_all())
+            .all(|(x, y)| x.dot(*y).abs() > 1.0 - 1e-12)
 }
 
 #[test]
 fn scripted_session_on_the_arm() {
     let mut repl = ReplState::new();
     let text = ok(&mut repl, ":load scripts/arm.kin");
-    assert!(text.contains("loaded scripts/arm.kin: 1 skeleton, 2 poses"), "{text}");
+    assert!(
+        text.contains("loaded scripts/arm.kin: 1 skeleton, 2 poses"),
+        "{text}"
+    );
     assert_eq!(repl.prompt(), "arm> ");
     let joints = ok(&mut repl, ":joints");
-    assert!(joints.contains("└─ elbow") || joints.contains("├─ elbow"), "{joints}");
+    assert!(
+        joints.contains("└─ elbow") || joints.contains("├─ elbow"),
+        "{joints}"
+    );
     assert!(joints.contains("limits [-150.00deg, 0.00deg]"), "{joints}");
 
     // :set is checked as in a pose block.
@@ -60,9 +76,15 @@ fn scripted_session_on_the_arm() {
     let text = err(&mut repl, ":set elbw = -45deg");
     assert!(text.contains("did you mean `elbow`?"), "{text}");
     let text = err(&mut repl, ":set elbow = 0.5m");
-    assert!(text.contains(":set elbow = 0.5m"), "rendered against the typed line:\n{text}");
+    assert!(
+        text.contains(":set elbow = 0.5m"),
+        "rendered against the typed line:\n{text}"
+    );
     let text = ok(&mut repl, ":set elbow = 30deg");
-    assert!(text.contains("limit"), "a value outside a limit warns:\n{text}");
+    assert!(
+        text.contains("limit"),
+        "a value outside a limit warns:\n{text}"
+    );
     ok(&mut repl, ":undo");
     let before_ik = point(&repl, "hand");
 
@@ -70,16 +92,25 @@ fn scripted_session_on_the_arm() {
     let text = ok(&mut repl, ":ik hand -> (0.3, 1.3, 0.25)");
     assert!(text.starts_with("dls: converged"), "{text}");
     let hand = point(&repl, "hand");
-    assert!((hand - glam::DVec3::new(0.3, 1.3, 0.25)).length() < 1e-4, "{hand}");
+    assert!(
+        (hand - glam::DVec3::new(0.3, 1.3, 0.25)).length() < 1e-4,
+        "{hand}"
+    );
     let text = err(&mut repl, ":ik hand -> (0.3, 1.3, 0.25) using dl");
     assert!(text.contains("did you mean `dls`?"), "{text}");
     let table = ok(&mut repl, ":compare hand -> (0.25, 1.25, 0.2)");
     for m in ["dls", "ccd", "fabrik", "jt", "pinv"] {
         assert!(table.lines().any(|l| l.starts_with(m)), "{m}:\n{table}");
     }
-    assert!((point(&repl, "hand") - hand).length() < 1e-12, ":compare leaves the pose alone");
+    assert!(
+        (point(&repl, "hand") - hand).length() < 1e-12,
+        ":compare leaves the pose alone"
+    );
     ok(&mut repl, ":undo");
-    assert!((point(&repl, "hand") - before_ik).length() < 1e-12, "undo restores the pre-IK pose");
+    assert!(
+        (point(&repl, "hand") - before_ik).length() < 1e-12,
+        "undo restores the pre-IK pose"
+    );
     ok(&mut repl, ":redo");
     assert!((point(&repl, "hand") - hand).length() < 1e-12);
 
@@ -94,7 +125,11 @@ fn scripted_session_on_the_arm() {
     ok(&mut repl, &format!(":save {}", saved.display()));
     let text = std::fs::read_to_string(&saved).unwrap();
     assert!(text.contains("pose current on arm from rest"), "{text}");
-    assert_eq!(kinema::lang::format_source(&text).unwrap(), text, "saved text is formatted");
+    assert_eq!(
+        kinema::lang::format_source(&text).unwrap(),
+        text,
+        "saved text is formatted"
+    );
     let (s, working) = repl.current().map(|(s, p)| (s.clone(), p.clone())).unwrap();
 
     let mut again = ReplState::new();
@@ -102,8 +137,18 @@ fn scripted_session_on_the_arm() {
     ok(&mut again, ":pose current");
     let (s2, p2) = again.current().unwrap();
     assert_eq!(s2.q_len(), s.q_len());
-    assert!(same_pose(p2, &working), "the saved script reproduces the pose:\n{:?}\n{:?}\n{:?}\n{:?}", p2.coords_all(), working.coords_all(), p2.rotations_all(), working.rotations_all());
-    let take = again.model().find_animation("take").expect("the take is saved as an animation");
+    assert!(
+        same_pose(p2, &working),
+        "the saved script reproduces the pose:\n{:?}\n{:?}\n{:?}\n{:?}",
+        p2.coords_all(),
+        working.coords_all(),
+        p2.rotations_all(),
+        working.rotations_all()
+    );
+    let take = again
+        .model()
+        .find_animation("take")
+        .expect("the take is saved as an animation");
     assert_eq!(take.times.last().copied(), Some(0.5));
 }
 
@@ -117,17 +162,33 @@ fn statements_at_the_prompt() {
     assert!((coords(&repl, "elbow")[0] + 30f64.to_radians()).abs() < 1e-12);
     let text = err(&mut repl, "pose oops on arm from rest { elbw = -30deg }");
     assert!(text.contains("did you mean `elbow`?"), "{text}");
-    assert!(text.contains("pose oops on arm from rest { elbw = -30deg }"), "shown against the typed line:\n{text}");
-    assert!(!text.contains("let upper"), "not against the script:\n{text}");
+    assert!(
+        text.contains("pose oops on arm from rest { elbw = -30deg }"),
+        "shown against the typed line:\n{text}"
+    );
+    assert!(
+        !text.contains("let upper"),
+        "not against the script:\n{text}"
+    );
     // A multi-line skeleton typed line by line becomes current.
     assert!(repl.eval_line("skeleton leg {").needs_more);
     assert!(repl.eval_line("  root hip at (0, 1, 0) {").needs_more);
-    assert!(repl.eval_line("    joint knee: hinge(x) at (0, -0.45, 0) { effector foot at (0, -0.45, 0) }").needs_more);
+    assert!(
+        repl.eval_line(
+            "    joint knee: hinge(x) at (0, -0.45, 0) { effector foot at (0, -0.45, 0) }"
+        )
+        .needs_more
+    );
     let out = repl.eval_line("  }");
     assert!(out.needs_more);
     let out = repl.eval_line("}");
     assert!(!out.is_error, "{}", out.text);
-    assert!(out.text.contains("defined skeleton `leg` (2 joints, 7 DOF)"), "{}", out.text);
+    assert!(
+        out.text
+            .contains("defined skeleton `leg` (2 joints, 7 DOF)"),
+        "{}",
+        out.text
+    );
     assert_eq!(repl.prompt(), "leg> ");
     let text = ok(&mut repl, ":ik foot -> (0, 0.3, 0.4)");
     assert!(text.contains("foot at"), "{text}");
@@ -155,7 +216,10 @@ fn response_times_on_the_humanoid() {
         ok(&mut repl, &format!(":set l_elbow = {angle}deg"));
         set_us.push(started.elapsed().as_secs_f64() * 1e6);
         let started = Instant::now();
-        let text = ok(&mut repl, &format!(":ik l_hand -> (0.35, {}, 0.25)", 1.0 + 0.02 * f64::from(i)));
+        let text = ok(
+            &mut repl,
+            &format!(":ik l_hand -> (0.35, {}, 0.25)", 1.0 + 0.02 * f64::from(i)),
+        );
         ik_us.push(started.elapsed().as_secs_f64() * 1e6);
         assert!(text.contains("converged"), "{text}");
     }
@@ -165,8 +229,19 @@ fn response_times_on_the_humanoid() {
     let (set_max, ik_max) = (set_us[9], ik_us[9]);
     eprintln!(
         "humanoid response ({} build): :set median {set_med:.0} µs, max {set_max:.0} µs; :ik median {ik_med:.0} µs, max {ik_max:.0} µs",
-        if cfg!(debug_assertions) { "debug" } else { "release" }
+        if cfg!(debug_assertions) {
+            "debug"
+        } else {
+            "release"
+        }
     );
-    let bound = if cfg!(debug_assertions) { 200_000.0 } else { 20_000.0 };
-    assert!(set_med < bound && ik_med < bound, "set {set_med} µs, ik {ik_med} µs");
+    let bound = if cfg!(debug_assertions) {
+        200_000.0
+    } else {
+        20_000.0
+    };
+    assert!(
+        set_med < bound && ik_med < bound,
+        "set {set_med} µs, ik {ik_med} µs"
+    );
 }

@@ -28,29 +28,66 @@ pub fn render_file(file: &Path, choice: &RenderChoice) -> Result<String, (u8, St
     let mut state = ReplState::new();
     state.load(file).map_err(|t| (EXIT_SCRIPT_ERROR, t))?;
     let model = state.model();
-    let names = |v: Vec<&str>| if v.is_empty() { "none".to_string() } else { v.join(", ") };
+    let names = |v: Vec<&str>| {
+        if v.is_empty() {
+            "none".to_string()
+        } else {
+            v.join(", ")
+        }
+    };
     let (skeleton, pose, title): (_, Pose, String) = match choice {
         RenderChoice::Rest => {
-            let s = model.skeletons.first().ok_or((EXIT_SCRIPT_ERROR, "error: the script defines no skeleton\n".to_string()))?;
+            let s = model.skeletons.first().ok_or((
+                EXIT_SCRIPT_ERROR,
+                "error: the script defines no skeleton\n".to_string(),
+            ))?;
             (s, Pose::rest(s), format!("{}: rest", s.name()))
         }
         RenderChoice::Pose(name) => {
             let p = model.find_pose(name).ok_or_else(|| {
-                (EXIT_USAGE, format!("error: no pose `{name}` (poses: {})\n", names(model.poses.iter().map(|p| p.name.as_str()).collect())))
+                (
+                    EXIT_USAGE,
+                    format!(
+                        "error: no pose `{name}` (poses: {})\n",
+                        names(model.poses.iter().map(|p| p.name.as_str()).collect())
+                    ),
+                )
             })?;
-            let s = model.skeleton(p.skeleton).ok_or((EXIT_SCRIPT_ERROR, "error: the pose has no skeleton\n".to_string()))?;
+            let s = model.skeleton(p.skeleton).ok_or((
+                EXIT_SCRIPT_ERROR,
+                "error: the pose has no skeleton\n".to_string(),
+            ))?;
             (s, p.pose.clone(), format!("{}: {name}", s.name()))
         }
         RenderChoice::Anim(name, t) => {
             let a = model.find_animation(name).ok_or_else(|| {
-                (EXIT_USAGE, format!("error: no animation `{name}` (animations: {})\n", names(model.animations.iter().map(|a| a.name.as_str()).collect())))
+                (
+                    EXIT_USAGE,
+                    format!(
+                        "error: no animation `{name}` (animations: {})\n",
+                        names(model.animations.iter().map(|a| a.name.as_str()).collect())
+                    ),
+                )
             })?;
-            let s = model.skeleton(a.skeleton).ok_or((EXIT_SCRIPT_ERROR, "error: the animation has no skeleton\n".to_string()))?;
-            let pose = frame_at(&a.times, &a.frames, *t).ok_or((EXIT_SCRIPT_ERROR, format!("error: animation `{name}` has no frames\n")))?;
+            let s = model.skeleton(a.skeleton).ok_or((
+                EXIT_SCRIPT_ERROR,
+                "error: the animation has no skeleton\n".to_string(),
+            ))?;
+            let pose = frame_at(&a.times, &a.frames, *t).ok_or((
+                EXIT_SCRIPT_ERROR,
+                format!("error: animation `{name}` has no frames\n"),
+            ))?;
             (s, pose, format!("{}: {name} at {t}s", s.name()))
         }
     };
-    Ok(svg(skeleton, &pose, &RenderOptions { title: Some(title), ..RenderOptions::default() }))
+    Ok(svg(
+        skeleton,
+        &pose,
+        &RenderOptions {
+            title: Some(title),
+            ..RenderOptions::default()
+        },
+    ))
 }
 
 /// The pose at `t` (clamped to the frames), interpolated between the two nearest frames.

@@ -122,7 +122,16 @@ pub fn svg(skeleton: &Skeleton, pose: &Pose, options: &RenderOptions) -> String 
         title = escape(title),
     );
     for (i, panel) in panels.iter().enumerate() {
-        write_panel(&mut out, skeleton, panel, i as f64 * panel_w, (panel_w, panel_h), &joints, &effectors, options);
+        write_panel(
+            &mut out,
+            skeleton,
+            panel,
+            i as f64 * panel_w,
+            (panel_w, panel_h),
+            &joints,
+            &effectors,
+            options,
+        );
     }
     out.push_str("</svg>\n");
     out

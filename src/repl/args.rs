@@ -28,7 +28,10 @@ fn parse_number(text: &str, offset: usize) -> Result<Number, ReplError> {
     let trimmed_start = text.len() - text.trim_start().len();
     let bad = |label: &str| ReplError::BadValue {
         message: format!("expected a number, found `{}`", text.trim()),
-        span: span(offset + trimmed_start, offset + text.trim_end().len().max(trimmed_start)),
+        span: span(
+            offset + trimmed_start,
+            offset + text.trim_end().len().max(trimmed_start),
+        ),
         label: label.into(),
         help: None,
     };
@@ -42,7 +45,9 @@ fn parse_number(text: &str, offset: usize) -> Result<Number, ReplError> {
         .char_indices()
         .find(|&(i, c)| c.is_ascii_alphabetic() && !is_exponent(lexeme, i))
         .map_or(lexeme.len(), |(i, _)| i);
-    let value: f64 = lexeme[..digits_end].parse().map_err(|_| bad("not a number"))?;
+    let value: f64 = lexeme[..digits_end]
+        .parse()
+        .map_err(|_| bad("not a number"))?;
     Ok(Number {
         value: if negative { -value } else { value },
         unit: lexeme[digits_end..].to_string(),

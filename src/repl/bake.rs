@@ -40,7 +40,11 @@ pub fn sample(take: &Take, time: f64) -> Option<Pose> {
     let i = take.keys.iter().position(|(t, _)| *t > time)?;
     let (t0, p0) = take.keys.get(i.checked_sub(1)?)?;
     let (t1, p1) = take.keys.get(i)?;
-    let u = if t1 > t0 { (time - t0) / (t1 - t0) } else { 0.0 };
+    let u = if t1 > t0 {
+        (time - t0) / (t1 - t0)
+    } else {
+        0.0
+    };
     Some(blend(p0, p1, u))
 }
 
@@ -50,7 +54,11 @@ pub fn sample(take: &Take, time: f64) -> Option<Pose> {
 pub fn bake(model: &Model, take: &Take) -> Option<BakedAnimation> {
     let skeleton = model.find_skeleton(&take.skeleton)?;
     let end = take.keys.last()?.0;
-    let fps = if take.fps.is_finite() && take.fps > 0.0 { take.fps } else { 30.0 };
+    let fps = if take.fps.is_finite() && take.fps > 0.0 {
+        take.fps
+    } else {
+        30.0
+    };
     let mut times: Vec<f64> = (0..)
         .map(|k| f64::from(k) / fps)
         .take_while(|t| *t < end - 1e-9)

@@ -14,25 +14,101 @@ pub struct CommandInfo {
 
 /// Every command, in the order `:help` lists them.
 pub const COMMANDS: &[CommandInfo] = &[
-    CommandInfo { name: ":help", args: "", help: "list the commands" },
-    CommandInfo { name: ":load", args: "FILE", help: "evaluate a .kin script and make it the session" },
-    CommandInfo { name: ":reload", args: "", help: "load the last script again (keeps the statements typed since)" },
-    CommandInfo { name: ":joints", args: "", help: "the joint tree of the current skeleton: types, DOF, limits" },
-    CommandInfo { name: ":q", args: "", help: "the generalized coordinates q: layout and current values" },
-    CommandInfo { name: ":set", args: "JOINT = VALUE", help: "set one joint, checked as in a pose block (`elbow = -45deg`)" },
-    CommandInfo { name: ":pose", args: "NAME", help: "make a named pose (or `rest`) the current pose" },
-    CommandInfo { name: ":fk", args: "[JOINT]", help: "world positions and rotations (w, x, y, z) of all joints or one" },
-    CommandInfo { name: ":ik", args: "EFFECTOR -> (x, y, z) [using METHOD]", help: "solve IK, apply the result, print the solver report" },
-    CommandInfo { name: ":compare", args: "EFFECTOR -> (x, y, z)", help: "every IK method on the same goal: converged, iterations, error, time" },
-    CommandInfo { name: ":anim", args: "[NAME]", help: "choose the animation that :key records into (default `take`)" },
-    CommandInfo { name: ":key", args: "TIME", help: "record the current pose as a keyframe of the current animation" },
-    CommandInfo { name: ":undo", args: "", help: "undo the last change to the session" },
-    CommandInfo { name: ":redo", args: "", help: "redo the last undone change" },
-    CommandInfo { name: ":save", args: "FILE", help: "write the session as a formatted .kin script that reproduces it" },
-    CommandInfo { name: ":export", args: "FILE", help: "export the session's model (.gltf, .glb or .bvh)" },
-    CommandInfo { name: ":show", args: "[FILE]", help: "draw the current pose as SVG (front, side, top views)" },
-    CommandInfo { name: ":rhai", args: "EXPR", help: "evaluate a Rhai expression (joint values in scope as `q`)" },
-    CommandInfo { name: ":quit", args: "", help: "leave the session (Ctrl-D does the same)" },
+    CommandInfo {
+        name: ":help",
+        args: "",
+        help: "list the commands",
+    },
+    CommandInfo {
+        name: ":load",
+        args: "FILE",
+        help: "evaluate a .kin script and make it the session",
+    },
+    CommandInfo {
+        name: ":reload",
+        args: "",
+        help: "load the last script again (keeps the statements typed since)",
+    },
+    CommandInfo {
+        name: ":joints",
+        args: "",
+        help: "the joint tree of the current skeleton: types, DOF, limits",
+    },
+    CommandInfo {
+        name: ":q",
+        args: "",
+        help: "the generalized coordinates q: layout and current values",
+    },
+    CommandInfo {
+        name: ":set",
+        args: "JOINT = VALUE",
+        help: "set one joint, checked as in a pose block (`elbow = -45deg`)",
+    },
+    CommandInfo {
+        name: ":pose",
+        args: "NAME",
+        help: "make a named pose (or `rest`) the current pose",
+    },
+    CommandInfo {
+        name: ":fk",
+        args: "[JOINT]",
+        help: "world positions and rotations (w, x, y, z) of all joints or one",
+    },
+    CommandInfo {
+        name: ":ik",
+        args: "EFFECTOR -> (x, y, z) [using METHOD]",
+        help: "solve IK, apply the result, print the solver report",
+    },
+    CommandInfo {
+        name: ":compare",
+        args: "EFFECTOR -> (x, y, z)",
+        help: "every IK method on the same goal: converged, iterations, error, time",
+    },
+    CommandInfo {
+        name: ":anim",
+        args: "[NAME]",
+        help: "choose the animation that :key records into (default `take`)",
+    },
+    CommandInfo {
+        name: ":key",
+        args: "TIME",
+        help: "record the current pose as a keyframe of the current animation",
+    },
+    CommandInfo {
+        name: ":undo",
+        args: "",
+        help: "undo the last change to the session",
+    },
+    CommandInfo {
+        name: ":redo",
+        args: "",
+        help: "redo the last undone change",
+    },
+    CommandInfo {
+        name: ":save",
+        args: "FILE",
+        help: "write the session as a formatted .kin script that reproduces it",
+    },
+    CommandInfo {
+        name: ":export",
+        args: "FILE",
+        help: "export the session's model (.gltf, .glb or .bvh)",
+    },
+    CommandInfo {
+        name: ":show",
+        args: "[FILE]",
+        help: "draw the current pose as SVG (front, side, top views)",
+    },
+    CommandInfo {
+        name: ":rhai",
+        args: "EXPR",
+        help: "evaluate a Rhai expression (joint values in scope as `q`)",
+    },
+    CommandInfo {
+        name: ":quit",
+        args: "",
+        help: "leave the session (Ctrl-D does the same)",
+    },
 ];
 
 /// The command called `name` (with its colon).
@@ -71,7 +147,10 @@ mod tests {
         let text = help_text();
         for c in COMMANDS {
             assert_eq!(
-                text.lines().filter(|l| l.trim_start().starts_with(&format!("{} ", c.name)) || l.trim() == c.name).count(),
+                text.lines()
+                    .filter(|l| l.trim_start().starts_with(&format!("{} ", c.name))
+                        || l.trim() == c.name)
+                    .count(),
                 1,
                 "{}",
                 c.name

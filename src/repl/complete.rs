@@ -9,7 +9,16 @@ use super::input::KEYWORDS;
 use super::state::ReplState;
 
 /// IK methods offered after `using` (the IK layer's names).
-pub const IK_METHODS: &[&str] = &["dls", "dls-fixed", "jt", "pinv", "wpinv", "ccd", "fabrik", "two-bone"];
+pub const IK_METHODS: &[&str] = &[
+    "dls",
+    "dls-fixed",
+    "jt",
+    "pinv",
+    "wpinv",
+    "ccd",
+    "fabrik",
+    "two-bone",
+];
 
 /// Names in scope in the session, by kind.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -32,9 +41,16 @@ impl ScopeNames {
     /// Whether `name` is any known name (for highlighting).
     #[must_use]
     pub fn contains(&self, name: &str) -> bool {
-        [&self.joints, &self.effectors, &self.other_points, &self.skeletons, &self.poses, &self.animations]
-            .iter()
-            .any(|v| v.iter().any(|n| n == name))
+        [
+            &self.joints,
+            &self.effectors,
+            &self.other_points,
+            &self.skeletons,
+            &self.poses,
+            &self.animations,
+        ]
+        .iter()
+        .any(|v| v.iter().any(|n| n == name))
     }
 }
 
@@ -42,12 +58,17 @@ fn word_start(line: &str, pos: usize) -> usize {
     line[..pos]
         .char_indices()
         .rev()
-        .find(|&(_, c)| !(c.is_ascii_alphanumeric() || c == '_' || c == ':' || c == '-' || c == '.'))
+        .find(|&(_, c)| {
+            !(c.is_ascii_alphanumeric() || c == '_' || c == ':' || c == '-' || c == '.')
+        })
         .map_or(0, |(i, c)| i + c.len_utf8())
 }
 
 fn matching(prefix: &str, candidates: impl IntoIterator<Item = String>) -> Vec<String> {
-    let mut out: Vec<String> = candidates.into_iter().filter(|c| c.starts_with(prefix)).collect();
+    let mut out: Vec<String> = candidates
+        .into_iter()
+        .filter(|c| c.starts_with(prefix))
+        .collect();
     out.sort();
     out.dedup();
     out
@@ -61,7 +82,11 @@ pub fn complete_path(typed: &str) -> Vec<String> {
         Some(i) => (&typed[..=i], &typed[i + 1..]),
         None => ("", typed),
     };
-    let read_from = if dir.is_empty() { Path::new(".") } else { Path::new(dir) };
+    let read_from = if dir.is_empty() {
+        Path::new(".")
+    } else {
+        Path::new(dir)
+    };
     let Ok(entries) = std::fs::read_dir(read_from) else {
         return Vec::new();
     };
@@ -72,7 +97,11 @@ pub fn complete_path(typed: &str) -> Vec<String> {
             if !name.starts_with(prefix) || (name.starts_with('.') && !prefix.starts_with('.')) {
                 return None;
             }
-            let slash = if e.file_type().ok()?.is_dir() { "/" } else { "" };
+            let slash = if e.file_type().ok()?.is_dir() {
+                "/"
+            } else {
+                ""
+            };
             Some(format!("{dir}{name}{slash}"))
         })
         .collect();
@@ -92,10 +121,20 @@ impl ReplState {
             names.skeletons.push(s.name().to_string());
             let is_current = current.is_some_and(|c| c.0 == i);
             for j in s.joints() {
-                if is_current { &mut names.joints } else { &mut names.other_points }.push(j.name().to_string());
+                if is_current {
+                    &mut names.joints
+                } else {
+                    &mut names.other_points
+                }
+                .push(j.name().to_string());
             }
             for e in s.effectors() {
-                if is_current { &mut names.effectors } else { &mut names.other_points }.push(e.name().to_string());
+                if is_current {
+                    &mut names.effectors
+                } else {
+                    &mut names.other_points
+                }
+                .push(e.name().to_string());
             }
         }
         names.poses = m.poses.iter().map(|p| p.name.clone()).collect();
@@ -112,16 +151,24 @@ impl ReplState {
     /// word starts and the candidates, sorted.
     #[must_use]
     pub fn complete(&self, line: &str, pos: usize) -> (usize, Vec<String>) {
-        let pos = (0..=pos.min(line.len())).rev().find(|&p| line.is_char_boundary(p)).unwrap_or(0);
+        let pos = (0..=pos.min(line.len()))
+            .rev()
+            .find(|&p| line.is_char_boundary(p))
+            .unwrap_or(0);
         let head = &line[..pos];
         let trimmed = head.trim_start();
-        let command = trimmed.starts_with(':').then(|| trimmed.split_whitespace().next().unwrap_or(""));
+        let command = trimmed
+            .starts_with(':')
+            .then(|| trimmed.split_whitespace().next().unwrap_or(""));
         // The command word itself.
         if let Some(cmd) = command
             && !trimmed.contains(char::is_whitespace)
         {
             let start = head.len() - trimmed.len();
-            return (start, matching(cmd, COMMANDS.iter().map(|c| c.name.to_string())));
+            return (
+                start,
+                matching(cmd, COMMANDS.iter().map(|c| c.name.to_string())),
+            );
         }
         if let Some(cmd) = command
             && matches!(cmd, ":load" | ":save" | ":show" | ":export")
@@ -137,18 +184,50 @@ impl ReplState {
         let previous = head[..start].split_whitespace().last().unwrap_or("");
         let candidates: Vec<String> = match command {
             Some(":set") => names.joints.clone(),
-            Some(":fk") => names.joints.iter().chain(&names.effectors).cloned().collect(),
-            Some(":ik" | ":compare") if previous == "using" => IK_METHODS.iter().map(|m| (*m).to_string()).collect(),
-            Some(":ik" | ":compare") => names.effectors.iter().chain(&names.joints).cloned().chain(["using".to_string()]).collect(),
-            Some(":pose") => names.poses.iter().cloned().chain(["rest".to_string()]).collect(),
+            Some(":fk") => names
+                .joints
+                .iter()
+                .chain(&names.effectors)
+                .cloned()
+                .collect(),
+            Some(":ik" | ":compare") if previous == "using" => {
+                IK_METHODS.iter().map(|m| (*m).to_string()).collect()
+            }
+            Some(":ik" | ":compare") => names
+                .effectors
+                .iter()
+                .chain(&names.joints)
+                .cloned()
+                .chain(["using".to_string()])
+                .collect(),
+            Some(":pose") => names
+                .poses
+                .iter()
+                .cloned()
+                .chain(["rest".to_string()])
+                .collect(),
             Some(":anim") => names.animations.clone(),
             Some(_) => Vec::new(),
             None if previous == "using" => IK_METHODS.iter().map(|m| (*m).to_string()).collect(),
             None => KEYWORDS
                 .iter()
                 .map(|k| (*k).to_string())
-                .chain(names.joints.iter().chain(&names.effectors).chain(&names.other_points).cloned())
-                .chain(names.skeletons.iter().chain(&names.poses).chain(&names.animations).cloned())
+                .chain(
+                    names
+                        .joints
+                        .iter()
+                        .chain(&names.effectors)
+                        .chain(&names.other_points)
+                        .cloned(),
+                )
+                .chain(
+                    names
+                        .skeletons
+                        .iter()
+                        .chain(&names.poses)
+                        .chain(&names.animations)
+                        .cloned(),
+                )
                 .collect(),
         };
         (start, matching(prefix, candidates))

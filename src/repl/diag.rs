@@ -110,7 +110,10 @@ pub enum ReplError {
 
 /// `help: did you mean ...?` for `name` among `candidates`, or `None` without a close one.
 #[must_use]
-pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<String> {
+pub fn did_you_mean<'a>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> Option<String> {
     match closest_names(name, candidates).as_slice() {
         [] => None,
         [one] => Some(format!("did you mean `{one}`?")),
@@ -229,7 +232,9 @@ impl Shifted<'_> {
 
 impl std::fmt::Debug for Shifted<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Shifted").field("shift", &self.shift).finish_non_exhaustive()
+        f.debug_struct("Shifted")
+            .field("shift", &self.shift)
+            .finish_non_exhaustive()
     }
 }
 

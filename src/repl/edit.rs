@@ -38,13 +38,21 @@ pub(super) fn find_point(
 }
 
 impl ReplState {
-    pub(super) fn fk_cmd(&mut self, args: &str, args_at: usize, cmd: miette::SourceSpan) -> CmdResult {
+    pub(super) fn fk_cmd(
+        &mut self,
+        args: &str,
+        args_at: usize,
+        cmd: miette::SourceSpan,
+    ) -> CmdResult {
         let (_, skeleton, current) = self.need_current(cmd)?;
         let (word, lead, rest) = split_word(args);
         if !rest.trim().is_empty() {
             return Err(ReplError::Usage {
                 message: "`:fk` takes at most one joint".into(),
-                span: span(args_at + args.len() - rest.trim_start().len(), args_at + args.trim_end().len()),
+                span: span(
+                    args_at + args.len() - rest.trim_start().len(),
+                    args_at + args.trim_end().len(),
+                ),
                 label: "unexpected".into(),
                 help: Some("`:fk` or `:fk JOINT`".into()),
             }
@@ -53,7 +61,13 @@ impl ReplState {
         let only = if word.is_empty() {
             None
         } else {
-            Some(find_point(skeleton, word, args_at + lead, "joint or effector", false)?)
+            Some(find_point(
+                skeleton,
+                word,
+                args_at + lead,
+                "joint or effector",
+                false,
+            )?)
         };
         Ok(fk_text(skeleton, &current.pose, only))
     }
@@ -71,7 +85,15 @@ impl ReplState {
                 message: "`:pose` takes one pose name".into(),
                 span: span(cmd.offset(), entry.trim_end().len()),
                 label: "here".into(),
-                help: Some(format!("poses: rest{}", self.doc.model.poses.iter().map(|p| format!(", {}", p.name)).collect::<String>())),
+                help: Some(format!(
+                    "poses: rest{}",
+                    self.doc
+                        .model
+                        .poses
+                        .iter()
+                        .map(|p| format!(", {}", p.name))
+                        .collect::<String>()
+                )),
             }
             .into());
         }
@@ -81,7 +103,11 @@ impl ReplState {
                 let (_, skeleton, _) = this.need_current(cmd)?;
                 let pose = Pose::rest(skeleton);
                 let name = skeleton.name().to_string();
-                this.doc.current = Some(Current { skeleton: name.clone(), pose, from: Some("rest".into()) });
+                this.doc.current = Some(Current {
+                    skeleton: name.clone(),
+                    pose,
+                    from: Some("rest".into()),
+                });
                 return Ok(format!("current pose: rest of `{name}`"));
             }
             let Some(named) = this.doc.model.find_pose(word) else {
@@ -90,7 +116,15 @@ impl ReplState {
                     name: word.into(),
                     context: String::new(),
                     span: span(at, at + word.len()),
-                    help: did_you_mean(word, this.doc.model.poses.iter().map(|p| p.name.as_str()).chain(["rest"])),
+                    help: did_you_mean(
+                        word,
+                        this.doc
+                            .model
+                            .poses
+                            .iter()
+                            .map(|p| p.name.as_str())
+                            .chain(["rest"]),
+                    ),
                 }
                 .into());
             };
@@ -117,20 +151,32 @@ impl ReplState {
         args_at: usize,
         cmd: miette::SourceSpan,
     ) -> CmdResult {
-        let usage = |message: String, start: usize, end: usize| ReplError::Usage {
+        let usage = |message: String, start: usize, end: usize| {
+            ReplError::Usage {
             message,
             span: span(start, end),
             label: "here".into(),
             help: Some("`:set JOINT = VALUE`, e.g. `:set elbow = -45deg` or `:set pelvis.position = (0, 1, 0)`".into()),
+        }
         };
         let Some(eq) = args.find('=') else {
-            return Err(usage("expected `JOINT = VALUE`".into(), cmd.offset(), entry.trim_end().len()).into());
+            return Err(usage(
+                "expected `JOINT = VALUE`".into(),
+                cmd.offset(),
+                entry.trim_end().len(),
+            )
+            .into());
         };
         let target = &args[..eq];
         let value = &args[eq + 1..];
         let (name, lead, rest) = split_word(target);
         if name.is_empty() || !rest.trim().is_empty() || value.trim().is_empty() {
-            return Err(usage("expected `JOINT = VALUE`".into(), cmd.offset(), entry.trim_end().len()).into());
+            return Err(usage(
+                "expected `JOINT = VALUE`".into(),
+                cmd.offset(),
+                entry.trim_end().len(),
+            )
+            .into());
         }
         let (joint_name, field) = match name.split_once('.') {
             Some((j, f)) => (j, Some(f)),
@@ -138,13 +184,15 @@ impl ReplState {
         };
         let name_at = args_at + lead;
         let (_, skeleton, _) = self.need_current(cmd)?;
-        let joint = skeleton.find(joint_name).map_err(|_| ReplError::UnknownName {
-            what: "joint",
-            name: joint_name.into(),
-            context: format!(" in skeleton `{}`", skeleton.name()),
-            span: span(name_at, name_at + joint_name.len()),
-            help: did_you_mean(joint_name, skeleton.joints().iter().map(|j| j.name())),
-        })?;
+        let joint = skeleton
+            .find(joint_name)
+            .map_err(|_| ReplError::UnknownName {
+                what: "joint",
+                name: joint_name.into(),
+                context: format!(" in skeleton `{}`", skeleton.name()),
+                span: span(name_at, name_at + joint_name.len()),
+                help: did_you_mean(joint_name, skeleton.joints().iter().map(|j| j.name())),
+            })?;
         let value_at = args_at + eq + 1;
         // The language reads the value exactly as in a pose block.
         let set = self.joint_value(skeleton.name(), entry, args, args_at)?;
@@ -152,7 +200,12 @@ impl ReplState {
             let Some(current) = this.doc.current.as_mut() else {
                 return Err(ReplError::NoSkeleton { span: cmd }.into());
             };
-            let Some(skeleton) = this.doc.model.find_skeleton(&current.skeleton).and_then(|i| this.doc.model.skeleton(i)) else {
+            let Some(skeleton) = this
+                .doc
+                .model
+                .find_skeleton(&current.skeleton)
+                .and_then(|i| this.doc.model.skeleton(i))
+            else {
                 return Err(ReplError::NoSkeleton { span: cmd }.into());
             };
             let kind = *skeleton.joint(joint).kind();
@@ -177,10 +230,14 @@ impl ReplState {
             current.from = None;
             let coords = current.pose.coords(skeleton, joint);
             let mut text = if kind.has_rotation() && field != Some("position") {
-                let [w, x, y, z] = crate::math::quat_to_wxyz(current.pose.rotation(skeleton, joint));
+                let [w, x, y, z] =
+                    crate::math::quat_to_wxyz(current.pose.rotation(skeleton, joint));
                 format!("{name} = quat({w:.4}, {x:.4}, {y:.4}, {z:.4})")
             } else {
-                let shown: Vec<String> = coords.iter().map(|&v| value_text(v, kind.coord_is_angle())).collect();
+                let shown: Vec<String> = coords
+                    .iter()
+                    .map(|&v| value_text(v, kind.coord_is_angle()))
+                    .collect();
                 format!("{name} = {}", shown.join(", "))
             };
             for w in &set.warnings {
@@ -196,12 +253,22 @@ impl ReplState {
         if word.is_empty() {
             let mut out = format!("current animation: `{}`\n", self.doc.take);
             for t in &self.doc.takes {
-                let times: Vec<String> = t.keys.iter().map(|(time, _)| format!("{time}s")).collect();
-                out.push_str(&format!("  {} on {}: {} keys ({})\n", t.name, t.skeleton, t.keys.len(), times.join(", ")));
+                let times: Vec<String> =
+                    t.keys.iter().map(|(time, _)| format!("{time}s")).collect();
+                out.push_str(&format!(
+                    "  {} on {}: {} keys ({})\n",
+                    t.name,
+                    t.skeleton,
+                    t.keys.len(),
+                    times.join(", ")
+                ));
             }
             return Ok(out);
         }
-        if !rest.trim().is_empty() || validate_name(word).is_err() || !word.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+        if !rest.trim().is_empty()
+            || validate_name(word).is_err()
+            || !word.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+        {
             return Err(ReplError::Usage {
                 message: format!("`{word}` is not an animation name"),
                 span: span(args_at + lead, args_at + args.trim_end().len()),
@@ -247,13 +314,18 @@ impl ReplState {
                 && take.skeleton != skeleton_name
             {
                 return Err(ReplError::Failed {
-                    message: format!("animation `{take_name}` animates `{}`, not `{skeleton_name}`", take.skeleton),
+                    message: format!(
+                        "animation `{take_name}` animates `{}`, not `{skeleton_name}`",
+                        take.skeleton
+                    ),
                     span: cmd,
                     label: "here".into(),
                 }
                 .into());
             }
-            if this.doc.model.find_animation(&take_name).is_some() && !this.doc.takes.iter().any(|t| t.name == take_name) {
+            if this.doc.model.find_animation(&take_name).is_some()
+                && !this.doc.takes.iter().any(|t| t.name == take_name)
+            {
                 return Err(ReplError::Failed {
                     message: format!("the script already defines an animation `{take_name}`"),
                     span: cmd,
@@ -264,7 +336,12 @@ impl ReplState {
             let take = match this.doc.takes.iter_mut().position(|t| t.name == take_name) {
                 Some(i) => &mut this.doc.takes[i],
                 None => {
-                    this.doc.takes.push(Take { name: take_name.clone(), skeleton: skeleton_name.clone(), fps: DEFAULT_FPS, keys: Vec::new() });
+                    this.doc.takes.push(Take {
+                        name: take_name.clone(),
+                        skeleton: skeleton_name.clone(),
+                        fps: DEFAULT_FPS,
+                        keys: Vec::new(),
+                    });
                     let last = this.doc.takes.len() - 1;
                     &mut this.doc.takes[last]
                 }

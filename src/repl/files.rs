@@ -18,10 +18,20 @@ fn path_arg(args: &str, args_at: usize) -> Option<(PathBuf, usize, usize)> {
         .strip_prefix('"')
         .and_then(|s| s.strip_suffix('"'))
         .unwrap_or(t);
-    Some((PathBuf::from(unquoted), args_at + lead, args_at + lead + t.len()))
+    Some((
+        PathBuf::from(unquoted),
+        args_at + lead,
+        args_at + lead + t.len(),
+    ))
 }
 
-fn need_path(args: &str, args_at: usize, cmd: miette::SourceSpan, name: &str, example: &str) -> Result<(PathBuf, usize, usize), ReplError> {
+fn need_path(
+    args: &str,
+    args_at: usize,
+    cmd: miette::SourceSpan,
+    name: &str,
+    example: &str,
+) -> Result<(PathBuf, usize, usize), ReplError> {
     path_arg(args, args_at).ok_or_else(|| ReplError::Usage {
         message: format!("`{name}` needs a file"),
         span: cmd,
@@ -138,7 +148,12 @@ impl ReplState {
             if m.animations.len() == 1 { "" } else { "s" },
         );
         if let Some((_, sk, _)) = self.doc.current() {
-            s.push_str(&format!("; current skeleton `{}` ({} joints, {} DOF)", sk.name(), sk.len(), sk.q_len()));
+            s.push_str(&format!(
+                "; current skeleton `{}` ({} joints, {} DOF)",
+                sk.name(),
+                sk.len(),
+                sk.q_len()
+            ));
         }
         s
     }
@@ -158,11 +173,18 @@ impl ReplState {
             text.push_str(&super::save::pose_text(&name, skeleton, &current.pose));
         }
         for take in &self.doc.takes {
-            let Some(skeleton) = self.doc.model.find_skeleton(&take.skeleton).and_then(|i| self.doc.model.skeleton(i)) else {
+            let Some(skeleton) = self
+                .doc
+                .model
+                .find_skeleton(&take.skeleton)
+                .and_then(|i| self.doc.model.skeleton(i))
+            else {
                 continue;
             };
             text.push('\n');
-            text.push_str(&super::save::animation_text(&take.name, skeleton, take.fps, &take.keys));
+            text.push_str(&super::save::animation_text(
+                &take.name, skeleton, take.fps, &take.keys,
+            ));
         }
         self.format_source(&text).unwrap_or(text)
     }
@@ -175,10 +197,18 @@ impl ReplState {
         if !taken("current") {
             return "current".into();
         }
-        (2..).map(|i| format!("current_{i}")).find(|n| !taken(n)).unwrap_or_default()
+        (2..)
+            .map(|i| format!("current_{i}"))
+            .find(|n| !taken(n))
+            .unwrap_or_default()
     }
 
-    pub(super) fn save_cmd(&mut self, args: &str, args_at: usize, cmd: miette::SourceSpan) -> CmdResult {
+    pub(super) fn save_cmd(
+        &mut self,
+        args: &str,
+        args_at: usize,
+        cmd: miette::SourceSpan,
+    ) -> CmdResult {
         let (path, start, end) = need_path(args, args_at, cmd, ":save", "session.kin")?;
         let text = self.save_text();
         write_file(&path, &text, start, end)?;
@@ -207,12 +237,30 @@ impl ReplState {
         Ok(svg(skeleton, &current.pose, &options))
     }
 
-    pub(super) fn show_cmd(&mut self, args: &str, args_at: usize, cmd: miette::SourceSpan) -> CmdResult {
+    pub(super) fn show_cmd(
+        &mut self,
+        args: &str,
+        args_at: usize,
+        cmd: miette::SourceSpan,
+    ) -> CmdResult {
         let (_, skeleton, _) = self.need_current(cmd)?;
-        let summary = format!("{} joints, {} effectors", skeleton.len(), skeleton.effectors().len());
-        let text = self.show_svg().map_err(|_| ReplError::NoSkeleton { span: cmd })?;
-        let (path, start, end) = path_arg(args, args_at).unwrap_or((self.show_path.clone(), cmd.offset(), cmd.offset() + cmd.len()));
+        let summary = format!(
+            "{} joints, {} effectors",
+            skeleton.len(),
+            skeleton.effectors().len()
+        );
+        let text = self
+            .show_svg()
+            .map_err(|_| ReplError::NoSkeleton { span: cmd })?;
+        let (path, start, end) = path_arg(args, args_at).unwrap_or((
+            self.show_path.clone(),
+            cmd.offset(),
+            cmd.offset() + cmd.len(),
+        ));
         write_file(&path, &text, start, end)?;
-        Ok(format!("wrote {}: front, side and top views ({summary}); open it in a browser, hover for names", path.display()))
+        Ok(format!(
+            "wrote {}: front, side and top views ({summary}); open it in a browser, hover for names",
+            path.display()
+        ))
     }
 }

@@ -27,15 +27,28 @@ struct IkArgs {
 
 fn usage(entry: &str, cmd: miette::SourceSpan, name: &str, with_method: bool) -> ReplError {
     ReplError::Usage {
-        message: format!("expected `{name} EFFECTOR -> (x, y, z){}`", if with_method { " [using METHOD]" } else { "" }),
+        message: format!(
+            "expected `{name} EFFECTOR -> (x, y, z){}`",
+            if with_method { " [using METHOD]" } else { "" }
+        ),
         span: span(cmd.offset(), entry.trim_end().len()),
         label: "here".into(),
         help: Some(format!("e.g. `{name} hand -> (0.4, 1.5, 0.2)`")),
     }
 }
 
-fn parse_ik_args(skeleton: &Skeleton, entry: &str, args: &str, args_at: usize, cmd: miette::SourceSpan, name: &str, with_method: bool) -> Result<IkArgs, ReplError> {
-    let arrow = args.find("->").ok_or_else(|| usage(entry, cmd, name, with_method))?;
+fn parse_ik_args(
+    skeleton: &Skeleton,
+    entry: &str,
+    args: &str,
+    args_at: usize,
+    cmd: miette::SourceSpan,
+    name: &str,
+    with_method: bool,
+) -> Result<IkArgs, ReplError> {
+    let arrow = args
+        .find("->")
+        .ok_or_else(|| usage(entry, cmd, name, with_method))?;
     let effector = args[..arrow].trim();
     if effector.is_empty() || effector.contains(char::is_whitespace) {
         return Err(usage(entry, cmd, name, with_method));
@@ -57,7 +70,14 @@ fn parse_ik_args(skeleton: &Skeleton, entry: &str, args: &str, args_at: usize, c
                 context: String::new(),
                 span: span(m_at, m_at + m.len()),
                 help: did_you_mean(m, Method::ALL.iter().map(|m| m.name())).or_else(|| {
-                    Some(format!("methods: {}", Method::ALL.iter().map(|m| m.name()).collect::<Vec<_>>().join(", ")))
+                    Some(format!(
+                        "methods: {}",
+                        Method::ALL
+                            .iter()
+                            .map(|m| m.name())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ))
                 }),
             })?;
             (&rest[..u], Some(method))
@@ -65,39 +85,66 @@ fn parse_ik_args(skeleton: &Skeleton, entry: &str, args: &str, args_at: usize, c
         None => (rest, None),
     };
     let target = parse_vec3(target_text, rest_at)?;
-    Ok(IkArgs { point, target, method })
+    Ok(IkArgs {
+        point,
+        target,
+        method,
+    })
 }
 
 /// Solves one goal with `method` from `pose` (changed in place); the report and the time.
-fn solve(method: Method, skeleton: &Skeleton, pose: &mut Pose, goal: &IkGoal) -> (Result<IkReport, String>, f64) {
+fn solve(
+    method: Method,
+    skeleton: &Skeleton,
+    pose: &mut Pose,
+    goal: &IkGoal,
+) -> (Result<IkReport, String>, f64) {
     let solver = method.solver(IK_ITERATIONS);
     let started = Instant::now();
-    let report = solver.solve(skeleton, pose, std::slice::from_ref(goal)).map_err(|e| e.to_string());
+    let report = solver
+        .solve(skeleton, pose, std::slice::from_ref(goal))
+        .map_err(|e| e.to_string());
     (report, started.elapsed().as_secs_f64() * 1e6)
 }
 
 fn goal_for(point: PointId, target: DVec3) -> IkGoal {
     let mut goal = IkGoal::position(point, target);
-    goal.movable = Movable::PathToRoot { include_root: false };
+    goal.movable = Movable::PathToRoot {
+        include_root: false,
+    };
     goal
 }
 
 impl ReplState {
-    pub(super) fn ik_cmd(&mut self, entry: &str, args: &str, args_at: usize, cmd: miette::SourceSpan) -> CmdResult {
+    pub(super) fn ik_cmd(
+        &mut self,
+        entry: &str,
+        args: &str,
+        args_at: usize,
+        cmd: miette::SourceSpan,
+    ) -> CmdResult {
         let (_, skeleton, current) = self.need_current(cmd)?;
         let a = parse_ik_args(skeleton, entry, args, args_at, cmd, ":ik", true)?;
         let method = a.method.unwrap_or(Method::Dls);
         let goal = goal_for(a.point, a.target);
         let mut pose = current.pose.clone();
         let (report, micros) = solve(method, skeleton, &mut pose, &goal);
-        let report = report.map_err(|message| ReplError::Failed { message, span: span(args_at, entry.trim_end().len()), label: "this goal".into() })?;
+        let report = report.map_err(|message| ReplError::Failed {
+            message,
+            span: span(args_at, entry.trim_end().len()),
+            label: "this goal".into(),
+        })?;
         let name = skeleton.point_name(a.point).to_string();
         let reached = crate::fk::WorldTransforms::compute(skeleton, &pose).position(a.point);
         let t = a.target;
         let text = format!(
             "{}: {} in {} iterations ({}), position error {:.2e} m, {:.0} µs\n{name} at ({:.4}, {:.4}, {:.4}), target ({}, {}, {})",
             method.name(),
-            if report.converged { "converged" } else { "did not converge" },
+            if report.converged {
+                "converged"
+            } else {
+                "did not converge"
+            },
             report.iterations,
             report.stop.name(),
             report.position_error,
@@ -114,12 +161,22 @@ impl ReplState {
                 c.pose = pose;
                 c.from = None;
             }
-            this.doc.targets = vec![RenderTarget { position_world: t, point: Some(a.point), label: format!("{name} -> ({}, {}, {})", t.x, t.y, t.z) }];
+            this.doc.targets = vec![RenderTarget {
+                position_world: t,
+                point: Some(a.point),
+                label: format!("{name} -> ({}, {}, {})", t.x, t.y, t.z),
+            }];
             Ok(text)
         })
     }
 
-    pub(super) fn compare_cmd(&mut self, entry: &str, args: &str, args_at: usize, cmd: miette::SourceSpan) -> CmdResult {
+    pub(super) fn compare_cmd(
+        &mut self,
+        entry: &str,
+        args: &str,
+        args_at: usize,
+        cmd: miette::SourceSpan,
+    ) -> CmdResult {
         let (_, skeleton, current) = self.need_current(cmd)?;
         let a = parse_ik_args(skeleton, entry, args, args_at, cmd, ":compare", false)?;
         let goal = goal_for(a.point, a.target);
@@ -130,7 +187,11 @@ impl ReplState {
             a.target.y,
             a.target.z
         );
-        let _ = writeln!(out, "{:<10} {:<9} {:>10} {:>12} {:>10}  stop", "method", "converged", "iterations", "error (m)", "time (µs)");
+        let _ = writeln!(
+            out,
+            "{:<10} {:<9} {:>10} {:>12} {:>10}  stop",
+            "method", "converged", "iterations", "error (m)", "time (µs)"
+        );
         for method in Method::ALL {
             let mut pose = current.pose.clone();
             match solve(method, skeleton, &mut pose, &goal) {
@@ -154,8 +215,18 @@ impl ReplState {
         Ok(out)
     }
 
-    pub(super) fn export_cmd(&mut self, args: &str, args_at: usize, cmd: miette::SourceSpan) -> CmdResult {
+    pub(super) fn export_cmd(
+        &mut self,
+        args: &str,
+        args_at: usize,
+        cmd: miette::SourceSpan,
+    ) -> CmdResult {
         let _ = (args, args_at);
-        Err(ReplError::Failed { message: "export is not in this build yet (the export layer has not landed)".into(), span: cmd, label: "here".into() }.into())
+        Err(ReplError::Failed {
+            message: "export is not in this build yet (the export layer has not landed)".into(),
+            span: cmd,
+            label: "here".into(),
+        }
+        .into())
     }
 }

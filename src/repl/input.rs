@@ -6,12 +6,56 @@ use std::ops::Range;
 
 /// Keywords of the language (`grammar/kinema.pest`), for highlighting and completion.
 pub const KEYWORDS: &[&str] = &[
-    "import", "let", "skeleton", "root", "joint", "effector", "at", "rest", "limits", "swing",
-    "twist", "hinge", "universal", "gimbal", "free", "translational", "pose", "on", "from",
-    "solve", "ik", "orient", "weight", "tolerance", "chain", "using", "animation", "fps", "loop",
-    "clamp", "interpolate", "ease", "pin", "during", "blend", "path", "quat", "rot", "euler",
-    "step", "linear", "bezier", "catmull-rom", "bspline", "slerp", "nlerp", "squad", "in",
-    "out", "in-out",
+    "import",
+    "let",
+    "skeleton",
+    "root",
+    "joint",
+    "effector",
+    "at",
+    "rest",
+    "limits",
+    "swing",
+    "twist",
+    "hinge",
+    "universal",
+    "gimbal",
+    "free",
+    "translational",
+    "pose",
+    "on",
+    "from",
+    "solve",
+    "ik",
+    "orient",
+    "weight",
+    "tolerance",
+    "chain",
+    "using",
+    "animation",
+    "fps",
+    "loop",
+    "clamp",
+    "interpolate",
+    "ease",
+    "pin",
+    "during",
+    "blend",
+    "path",
+    "quat",
+    "rot",
+    "euler",
+    "step",
+    "linear",
+    "bezier",
+    "catmull-rom",
+    "bspline",
+    "slerp",
+    "nlerp",
+    "squad",
+    "in",
+    "out",
+    "in-out",
 ];
 
 /// Unit suffixes a number may carry.
@@ -225,7 +269,11 @@ mod tests {
         );
         assert_eq!(
             kinds("import \"a{.kin\" // {"),
-            [(Keyword, "import"), (String, "\"a{.kin\""), (Comment, "// {")]
+            [
+                (Keyword, "import"),
+                (String, "\"a{.kin\""),
+                (Comment, "// {")
+            ]
         );
         assert_eq!(kinds("ease in-out")[1], (Keyword, "in-out"));
         assert_eq!(kinds("a:b")[1], (Punct, ":"));
@@ -244,7 +292,14 @@ mod tests {
 
     #[test]
     fn lexer_is_total() {
-        for text in ["\u{0}\u{7f}é→", "\"unterminated", "1e", "1.2.3deg", "-", "//"] {
+        for text in [
+            "\u{0}\u{7f}é→",
+            "\"unterminated",
+            "1e",
+            "1.2.3deg",
+            "-",
+            "//",
+        ] {
             let toks = tokens(text);
             for t in &toks {
                 assert!(text.is_char_boundary(t.range.start) && text.is_char_boundary(t.range.end));

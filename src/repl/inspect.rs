@@ -89,7 +89,11 @@ pub fn joints_text(skeleton: &Skeleton) -> String {
             prefix.push_str(if is_last[anc.index()] { "   " } else { "│  " });
         }
         if joint.parent().is_some() {
-            prefix.push_str(if is_last[id.index()] { "└─ " } else { "├─ " });
+            prefix.push_str(if is_last[id.index()] {
+                "└─ "
+            } else {
+                "├─ "
+            });
         }
         let limits: Vec<String> = (0..joint.kind().coord_count())
             .filter_map(|k| {
@@ -147,8 +151,16 @@ pub fn joints_text(skeleton: &Skeleton) -> String {
 pub fn q_text(skeleton: &Skeleton, pose: &Pose) -> String {
     let q = pose.to_q(skeleton);
     let layout = q_layout(skeleton);
-    let w = layout.iter().map(|e| e.label.len()).max().unwrap_or(5).max(5);
-    let mut out = format!("q: {} entries (root position, root rotation vector, then joints depth-first)\n", q.len());
+    let w = layout
+        .iter()
+        .map(|e| e.label.len())
+        .max()
+        .unwrap_or(5)
+        .max(5);
+    let mut out = format!(
+        "q: {} entries (root position, root rotation vector, then joints depth-first)\n",
+        q.len()
+    );
     let _ = writeln!(out, "{:>4}  {:<w$}  {:<7}  value", "i", "entry", "kind");
     for (e, v) in layout.iter().zip(&q) {
         let (kind, shown) = match e.kind {
@@ -177,7 +189,10 @@ pub fn fk_text(skeleton: &Skeleton, pose: &Pose, only: Option<PointId>) -> Strin
         None => skeleton
             .joint_ids()
             .map(PointId::Joint)
-            .chain((0..skeleton.effectors().len()).filter_map(|i| skeleton.effector_id(i).map(PointId::Effector)))
+            .chain(
+                (0..skeleton.effectors().len())
+                    .filter_map(|i| skeleton.effector_id(i).map(PointId::Effector)),
+            )
             .collect(),
     };
     let w = points
@@ -207,7 +222,9 @@ pub fn fk_text(skeleton: &Skeleton, pose: &Pose, only: Option<PointId>) -> Strin
 pub fn value_shape(skeleton: &Skeleton, joint: JointId) -> &'static str {
     match skeleton.joint(joint).kind() {
         JointKind::Root => "a position (x, y, z) or a rotation",
-        JointKind::Free => "a rotation: quat(w, x, y, z), rot(axis, angle) or euler(ORDER, a, b, c)",
+        JointKind::Free => {
+            "a rotation: quat(w, x, y, z), rot(axis, angle) or euler(ORDER, a, b, c)"
+        }
         JointKind::Hinge { .. } => "one angle, e.g. -45deg",
         JointKind::Universal { .. } => "two angles (a1, a2)",
         JointKind::Gimbal { .. } => "three angles (a, b, c) or euler(ORDER, a, b, c)",
@@ -226,19 +243,35 @@ mod tests {
         let mut b = SkeletonBuilder::new("arm");
         let root = b.add_root("pelvis", DVec3::Y).unwrap();
         let spine = b
-            .add_joint(root, JointDef::new("spine", JointKind::Gimbal { order: EulerOrder::ZXY }, DVec3::Y * 0.1))
+            .add_joint(
+                root,
+                JointDef::new(
+                    "spine",
+                    JointKind::Gimbal {
+                        order: EulerOrder::ZXY,
+                    },
+                    DVec3::Y * 0.1,
+                ),
+            )
             .unwrap();
         let elbow = b
             .add_joint(
                 spine,
-                JointDef::new("elbow", JointKind::Hinge { axis: DVec3::X }, DVec3::NEG_Y * 0.3)
-                    .with_limits(vec![Some(Limit::new(-150f64.to_radians(), 0.0))]),
+                JointDef::new(
+                    "elbow",
+                    JointKind::Hinge { axis: DVec3::X },
+                    DVec3::NEG_Y * 0.3,
+                )
+                .with_limits(vec![Some(Limit::new(-150f64.to_radians(), 0.0))]),
             )
             .unwrap();
         b.add_effector(elbow, "hand", DVec3::NEG_Y * 0.25).unwrap();
-        b.add_joint(root, JointDef::new("lift", JointKind::translational(&[DVec3::Y]), DVec3::ZERO)
-            .with_limits(vec![Some(Limit::new(0.0, 0.1))]))
-            .unwrap();
+        b.add_joint(
+            root,
+            JointDef::new("lift", JointKind::translational(&[DVec3::Y]), DVec3::ZERO)
+                .with_limits(vec![Some(Limit::new(0.0, 0.1))]),
+        )
+        .unwrap();
         b.build().unwrap()
     }
 
@@ -260,13 +293,19 @@ pelvis        root              6 DOF
     fn q_and_fk() {
         let s = rig();
         let mut pose = Pose::rest(&s);
-        pose.set_coords(&s, s.find("elbow").unwrap(), &[-0.5]).unwrap();
+        pose.set_coords(&s, s.find("elbow").unwrap(), &[-0.5])
+            .unwrap();
         let q = q_text(&s, &pose);
         assert!(q.contains("elbow.angle"), "{q}");
         assert!(q.contains("-0.50000  (-28.65deg)"), "{q}");
         assert_eq!(q.lines().count(), 2 + s.q_len());
         let fk = fk_text(&s, &pose, Some(s.find_point("pelvis").unwrap()));
-        assert!(fk.contains("pelvis  (  0.0000,   1.0000,   0.0000)  ( 1.0000,  0.0000,  0.0000,  0.0000)"), "{fk}");
+        assert!(
+            fk.contains(
+                "pelvis  (  0.0000,   1.0000,   0.0000)  ( 1.0000,  0.0000,  0.0000,  0.0000)"
+            ),
+            "{fk}"
+        );
         let all = fk_text(&s, &pose, None);
         assert_eq!(all.lines().count(), 1 + s.len() + 1);
     }

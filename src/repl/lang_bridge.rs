@@ -93,12 +93,22 @@ impl ReplState {
     }
 
     fn eval_raw(&self, source: &Source) -> Result<(Model, Vec<Diagnostic>), Diagnostics> {
-        crate::lang::eval_source_with(&Self::source_name(source), &source.text(), &FsLoader, &*self.memo)
+        crate::lang::eval_source_with(
+            &Self::source_name(source),
+            &source.text(),
+            &FsLoader,
+            &*self.memo,
+        )
     }
 
     /// Renders diagnostics; those of the session's own file that point at or after byte
     /// `shift` are shown against `entry` (the typed text) instead of the whole script.
-    fn render_lang<'a>(&self, items: impl IntoIterator<Item = &'a Diagnostic>, source: &Source, shift: Option<(usize, &str)>) -> Vec<String> {
+    fn render_lang<'a>(
+        &self,
+        items: impl IntoIterator<Item = &'a Diagnostic>,
+        source: &Source,
+        shift: Option<(usize, &str)>,
+    ) -> Vec<String> {
         let name = Self::source_name(source);
         items
             .into_iter()
@@ -120,7 +130,9 @@ impl ReplState {
     pub(super) fn evaluate(&self, source: &Source) -> Result<(Model, Vec<String>), Fail> {
         match self.eval_raw(source) {
             Ok((model, warnings)) => Ok((model, self.render_lang(&warnings, source, None))),
-            Err(d) => Err(Fail::Rendered(self.render_lang(&d.items, source, None).concat())),
+            Err(d) => Err(Fail::Rendered(
+                self.render_lang(&d.items, source, None).concat(),
+            )),
         }
     }
 
@@ -134,34 +146,74 @@ impl ReplState {
             let shift = source.text().len() - entry.len() - 1;
             let (model, warnings) = match this.eval_raw(&source) {
                 Ok(ok) => ok,
-                Err(d) => return Err(Fail::Rendered(this.render_lang(&d.items, &source, Some((shift, entry))).concat())),
+                Err(d) => {
+                    return Err(Fail::Rendered(
+                        this.render_lang(&d.items, &source, Some((shift, entry)))
+                            .concat(),
+                    ));
+                }
             };
             let old = std::mem::replace(&mut this.doc.model, model);
             this.doc.source = source.clone();
             let mut out = Vec::new();
-            let new_skeleton = this.doc.model.skeletons.iter().find(|s| old.find_skeleton(s.name()).is_none()).map(|s| (s.name().to_string(), s.len(), s.q_len()));
+            let new_skeleton = this
+                .doc
+                .model
+                .skeletons
+                .iter()
+                .find(|s| old.find_skeleton(s.name()).is_none())
+                .map(|s| (s.name().to_string(), s.len(), s.q_len()));
             for p in &this.doc.model.poses {
                 if old.find_pose(&p.name).is_none() {
-                    out.push(format!("defined pose `{}` (`:pose {}` makes it current)", p.name, p.name));
+                    out.push(format!(
+                        "defined pose `{}` (`:pose {}` makes it current)",
+                        p.name, p.name
+                    ));
                 }
             }
             for a in &this.doc.model.animations {
                 if old.find_animation(&a.name).is_none() {
-                    out.push(format!("defined animation `{}`: {} frames at {} fps", a.name, a.frames.len(), a.fps));
+                    out.push(format!(
+                        "defined animation `{}`: {} frames at {} fps",
+                        a.name,
+                        a.frames.len(),
+                        a.fps
+                    ));
                 }
             }
             this.doc.reconcile();
             if let Some((name, joints, dof)) = new_skeleton {
-                if let Some(s) = this.doc.model.find_skeleton(&name).and_then(|i| this.doc.model.skeleton(i)) {
-                    this.doc.current = Some(super::session::Current { skeleton: name.clone(), pose: Pose::rest(s), from: Some("rest".into()) });
+                if let Some(s) = this
+                    .doc
+                    .model
+                    .find_skeleton(&name)
+                    .and_then(|i| this.doc.model.skeleton(i))
+                {
+                    this.doc.current = Some(super::session::Current {
+                        skeleton: name.clone(),
+                        pose: Pose::rest(s),
+                        from: Some("rest".into()),
+                    });
                     this.doc.targets.clear();
                 }
-                out.insert(0, format!("defined skeleton `{name}` ({joints} joints, {dof} DOF); it is now current"));
+                out.insert(
+                    0,
+                    format!(
+                        "defined skeleton `{name}` ({joints} joints, {dof} DOF); it is now current"
+                    ),
+                );
             }
             this.bake_takes();
             let name = Self::source_name(&source);
-            let mine: Vec<&Diagnostic> = warnings.iter().filter(|w| w.file.name() == name && w.error.offset() >= shift).collect();
-            out.extend(this.render_lang(mine, &source, Some((shift, entry))).into_iter().map(|w| w.trim_end().to_string()));
+            let mine: Vec<&Diagnostic> = warnings
+                .iter()
+                .filter(|w| w.file.name() == name && w.error.offset() >= shift)
+                .collect();
+            out.extend(
+                this.render_lang(mine, &source, Some((shift, entry)))
+                    .into_iter()
+                    .map(|w| w.trim_end().to_string()),
+            );
             if out.is_empty() {
                 out.push("ok".into());
             }
@@ -177,7 +229,13 @@ impl ReplState {
     /// Reads the `:set` arguments `args` (`JOINT = VALUE`, typed at byte `args_at` of
     /// `entry`) as the body of a pose block on `skeleton`, from rest, after the session's
     /// script: the same parser, checker and evaluator as a script, so the same diagnostics.
-    pub(super) fn joint_value(&self, skeleton: &str, entry: &str, args: &str, args_at: usize) -> Result<JointSet, Fail> {
+    pub(super) fn joint_value(
+        &self,
+        skeleton: &str,
+        entry: &str,
+        args: &str,
+        args_at: usize,
+    ) -> Result<JointSet, Fail> {
         let head = format!("pose {VALUE_POSE} on {skeleton} from rest {{ ");
         let stmt = format!("{head}{args} }}");
         let mut source = self.doc.source.clone();
@@ -186,21 +244,37 @@ impl ReplState {
         let shift = stmt_at + head.len() - args_at;
         let (model, warnings) = match self.eval_raw(&source) {
             Ok(ok) => ok,
-            Err(d) => return Err(Fail::Rendered(self.render_lang(&d.items, &source, Some((shift, entry))).concat())),
+            Err(d) => {
+                return Err(Fail::Rendered(
+                    self.render_lang(&d.items, &source, Some((shift, entry)))
+                        .concat(),
+                ));
+            }
         };
         let pose = model
             .find_pose(VALUE_POSE)
             .map(|p| p.pose.clone())
-            .ok_or_else(|| Fail::Rendered("error: the value did not evaluate to a pose\n".into()))?;
+            .ok_or_else(|| {
+                Fail::Rendered("error: the value did not evaluate to a pose\n".into())
+            })?;
         // Only the warnings about this value, not the script's own.
-        let mine: Vec<&Diagnostic> = warnings.iter().filter(|w| w.file.name() == Self::source_name(&source) && w.error.offset() >= stmt_at).collect();
-        Ok(JointSet { pose, warnings: self.render_lang(mine, &source, Some((shift, entry))) })
+        let mine: Vec<&Diagnostic> = warnings
+            .iter()
+            .filter(|w| w.file.name() == Self::source_name(&source) && w.error.offset() >= stmt_at)
+            .collect();
+        Ok(JointSet {
+            pose,
+            warnings: self.render_lang(mine, &source, Some((shift, entry))),
+        })
     }
 
     /// Samples every take into the model's animations (replacing earlier bakes of takes).
     pub(super) fn bake_takes(&mut self) {
         let takes = self.doc.takes.clone();
-        self.doc.model.animations.retain(|a| !takes.iter().any(|t| t.name == a.name));
+        self.doc
+            .model
+            .animations
+            .retain(|a| !takes.iter().any(|t| t.name == a.name));
         for take in &takes {
             if let Some(baked) = super::bake::bake(&self.doc.model, take) {
                 self.doc.model.animations.push(baked);

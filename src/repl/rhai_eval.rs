@@ -34,8 +34,17 @@ impl ReplState {
         }
         let mut scope = rhai::Scope::new();
         if let Some((_, skeleton, current)) = self.doc.current() {
-            let q: rhai::Array = current.pose.to_q(skeleton).into_iter().map(rhai::Dynamic::from_float).collect();
-            let names: rhai::Array = skeleton.joints().iter().map(|j| rhai::Dynamic::from(j.name().to_string())).collect();
+            let q: rhai::Array = current
+                .pose
+                .to_q(skeleton)
+                .into_iter()
+                .map(rhai::Dynamic::from_float)
+                .collect();
+            let names: rhai::Array = skeleton
+                .joints()
+                .iter()
+                .map(|j| rhai::Dynamic::from(j.name().to_string()))
+                .collect();
             scope.push_constant("q", q);
             scope.push_constant("joints", names);
         }

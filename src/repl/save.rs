@@ -90,7 +90,9 @@ pub fn skeleton_text(skeleton: &Skeleton) -> String {
                         .map(|k| {
                             // An unlimited coordinate between limited ones: a range wider
                             // than any motion.
-                            let l = joint.limit(k).unwrap_or(crate::skeleton::Limit::new(-1e9, 1e9));
+                            let l = joint
+                                .limit(k)
+                                .unwrap_or(crate::skeleton::Limit::new(-1e9, 1e9));
                             if angle {
                                 format!("{}..{}", angle_text(l.lo), angle_text(l.hi))
                             } else {
@@ -101,7 +103,11 @@ pub fn skeleton_text(skeleton: &Skeleton) -> String {
                     let _ = write!(line, " limits({})", ranges.join(", "));
                 }
                 let kids = skeleton.children(id);
-                let effectors: Vec<_> = skeleton.effectors().iter().filter(|e| e.joint() == id).collect();
+                let effectors: Vec<_> = skeleton
+                    .effectors()
+                    .iter()
+                    .filter(|e| e.joint() == id)
+                    .collect();
                 if kids.is_empty() && effectors.is_empty() {
                     out.push_str(&line);
                     out.push('\n');
@@ -110,7 +116,12 @@ pub fn skeleton_text(skeleton: &Skeleton) -> String {
                 out.push_str(&line);
                 out.push_str(" {\n");
                 for e in effectors {
-                    let _ = writeln!(out, "{pad}  effector {} at {}", e.name(), vec_text(e.offset()));
+                    let _ = writeln!(
+                        out,
+                        "{pad}  effector {} at {}",
+                        e.name(),
+                        vec_text(e.offset())
+                    );
                 }
                 stack.push(Step::Close(depth));
                 for &c in kids.iter().rev() {
@@ -182,7 +193,11 @@ pub fn pose_text(name: &str, skeleton: &Skeleton, pose: &Pose) -> String {
 /// `(time in seconds, pose)`.
 #[must_use]
 pub fn animation_text(name: &str, skeleton: &Skeleton, fps: f64, keys: &[(f64, Pose)]) -> String {
-    let mut out = format!("animation {name} on {} {{\n  fps {}\n", skeleton.name(), num(fps));
+    let mut out = format!(
+        "animation {name} on {} {{\n  fps {}\n",
+        skeleton.name(),
+        num(fps)
+    );
     for (t, pose) in keys {
         let _ = writeln!(
             out,
@@ -211,7 +226,12 @@ pub fn model_text(model: &Model) -> String {
         }
     }
     for a in &model.animations {
-        let _ = writeln!(out, "// animation `{}`: {} baked frames, not written", a.name, a.frames.len());
+        let _ = writeln!(
+            out,
+            "// animation `{}`: {} baked frames, not written",
+            a.name,
+            a.frames.len()
+        );
     }
     out
 }
@@ -225,7 +245,13 @@ mod tests {
 
     #[test]
     fn angles_round_trip() {
-        for v in [-45f64.to_radians(), 0.1234567, 80f64.to_radians(), 1e-300, -std::f64::consts::PI] {
+        for v in [
+            -45f64.to_radians(),
+            0.1234567,
+            80f64.to_radians(),
+            1e-300,
+            -std::f64::consts::PI,
+        ] {
             let t = angle_text(v);
             let back = if let Some(d) = t.strip_suffix("deg") {
                 d.parse::<f64>().unwrap().to_radians()
@@ -244,21 +270,31 @@ mod tests {
         let e = b
             .add_joint(
                 root,
-                JointDef::new("elbow", JointKind::Hinge { axis: DVec3::X }, DVec3::new(0.0, -0.3, 0.0))
-                    .with_limits(vec![Some(Limit::new(-150f64.to_radians(), 0.0))]),
+                JointDef::new(
+                    "elbow",
+                    JointKind::Hinge { axis: DVec3::X },
+                    DVec3::new(0.0, -0.3, 0.0),
+                )
+                .with_limits(vec![Some(Limit::new(-150f64.to_radians(), 0.0))]),
             )
             .unwrap();
-        b.add_effector(e, "hand", DVec3::new(0.0, -0.25, 0.0)).unwrap();
-        b.add_joint(root, JointDef::new("lift", JointKind::translational(&[DVec3::Y]), DVec3::ZERO))
+        b.add_effector(e, "hand", DVec3::new(0.0, -0.25, 0.0))
             .unwrap();
+        b.add_joint(
+            root,
+            JointDef::new("lift", JointKind::translational(&[DVec3::Y]), DVec3::ZERO),
+        )
+        .unwrap();
         let s = b.build().unwrap();
         assert_eq!(
             skeleton_text(&s),
             "skeleton arm {\n  root pelvis at (0, 1, 0) {\n    joint elbow: hinge(x) at (0, -0.3, 0) limits(-150deg..0deg) {\n      effector hand at (0, -0.25, 0)\n    }\n    joint lift: translational(y) at (0, 0, 0)\n  }\n}\n"
         );
         let mut pose = Pose::rest(&s);
-        pose.set_coords(&s, s.find("elbow").unwrap(), &[-45f64.to_radians()]).unwrap();
-        pose.set_coords(&s, s.find("pelvis").unwrap(), &[0.0, 0.5, 0.0]).unwrap();
+        pose.set_coords(&s, s.find("elbow").unwrap(), &[-45f64.to_radians()])
+            .unwrap();
+        pose.set_coords(&s, s.find("pelvis").unwrap(), &[0.0, 0.5, 0.0])
+            .unwrap();
         assert_eq!(
             pose_text("p", &s, &pose),
             "pose p on arm from rest {\n  pelvis.position = (0, 1.5, 0)\n  elbow = -45deg\n}\n"

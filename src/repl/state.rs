@@ -249,7 +249,10 @@ impl ReplState {
                 let _ = this;
                 Err(ReplError::Usage {
                     message: format!("`{name}` takes no arguments"),
-                    span: span(args_at + (args.len() - args.trim_start().len()), entry.trim_end().len()),
+                    span: span(
+                        args_at + (args.len() - args.trim_start().len()),
+                        entry.trim_end().len(),
+                    ),
                     label: "unexpected".into(),
                     help: None,
                 })
@@ -311,7 +314,14 @@ impl ReplState {
     pub(super) fn need_current(
         &self,
         at: miette::SourceSpan,
-    ) -> Result<(crate::model::SkeletonIndex, &Skeleton, &super::session::Current), ReplError> {
+    ) -> Result<
+        (
+            crate::model::SkeletonIndex,
+            &Skeleton,
+            &super::session::Current,
+        ),
+        ReplError,
+    > {
         self.doc.current().ok_or(ReplError::NoSkeleton { span: at })
     }
 }

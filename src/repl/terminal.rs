@@ -30,7 +30,12 @@ impl Helper for KinemaHelper {}
 impl Completer for KinemaHelper {
     type Candidate = Pair;
 
-    fn complete(&self, line: &str, pos: usize, _ctx: &Context<'_>) -> rustyline::Result<(usize, Vec<Pair>)> {
+    fn complete(
+        &self,
+        line: &str,
+        pos: usize,
+        _ctx: &Context<'_>,
+    ) -> rustyline::Result<(usize, Vec<Pair>)> {
         let (start, words) = self.state.complete(line, pos);
         Ok((
             start,
@@ -58,7 +63,8 @@ impl Hinter for KinemaHelper {
             let mut i = history.len();
             while i > 0 {
                 i -= 1;
-                if let Ok(Some(entry)) = history.get(i, rustyline::history::SearchDirection::Reverse)
+                if let Ok(Some(entry)) =
+                    history.get(i, rustyline::history::SearchDirection::Reverse)
                     && entry.entry.starts_with(line)
                     && entry.entry.len() > line.len()
                 {
@@ -133,7 +139,10 @@ pub fn run_interactive(file: Option<&Path>) -> ExitCode {
     };
     let mut state = ReplState::new();
     state.set_style(RenderStyle { colour, width: 100 });
-    println!("kinema {} REPL: `:help` lists the commands, Ctrl-D leaves", env!("CARGO_PKG_VERSION"));
+    println!(
+        "kinema {} REPL: `:help` lists the commands, Ctrl-D leaves",
+        env!("CARGO_PKG_VERSION")
+    );
     if let Some(path) = file {
         match state.load(path) {
             Ok(text) => println!("{text}"),
@@ -146,7 +155,9 @@ pub fn run_interactive(file: Option<&Path>) -> ExitCode {
         let _ = editor.load_history(h);
     }
     loop {
-        let prompt = editor.helper().map_or_else(|| "kinema> ".to_string(), |h| h.state.prompt());
+        let prompt = editor
+            .helper()
+            .map_or_else(|| "kinema> ".to_string(), |h| h.state.prompt());
         match editor.readline(&prompt) {
             Ok(entry) => {
                 if !entry.trim().is_empty() {
