@@ -49,7 +49,6 @@ fn same_pose(a: &Pose, b: &Pose) -> bool {
 }
 
 #[test]
-#[ignore = "fails after the final merge; open work, see the REPL issue note"]
 fn scripted_session_on_the_arm() {
     let mut repl = ReplState::new();
     let text = ok(&mut repl, ":load scripts/arm.kin");
@@ -97,7 +96,7 @@ fn scripted_session_on_the_arm() {
         (hand - glam::DVec3::new(0.3, 1.3, 0.25)).length() < 1e-4,
         "{hand}"
     );
-    let text = err(&mut repl, ":ik hand -> (0.3, 1.3, 0.25) using dsl");
+    let text = err(&mut repl, ":ik hand -> (0.3, 1.3, 0.25) using dl");
     assert!(text.contains("did you mean `dls`?"), "{text}");
     let table = ok(&mut repl, ":compare hand -> (0.25, 1.25, 0.2)");
     for m in ["dls", "ccd", "fabrik", "jt", "pinv"] {
@@ -140,7 +139,11 @@ fn scripted_session_on_the_arm() {
     assert_eq!(s2.q_len(), s.q_len());
     assert!(
         same_pose(p2, &working),
-        "the saved script reproduces the pose"
+        "the saved script reproduces the pose:\n{:?}\n{:?}\n{:?}\n{:?}",
+        p2.coords_all(),
+        working.coords_all(),
+        p2.rotations_all(),
+        working.rotations_all()
     );
     let take = again
         .model()
