@@ -1,12 +1,16 @@
 //! Snapshot tests: each broken script in `tests/script_ui/` has its rendered diagnostic
 //! (no colour, 80 columns) stored beside it as `.stderr`. A changed message, code or span
-//! fails; `KINEMA_BLESS=1 cargo test --test script_ui` rewrites the snapshots.
+//! fails; `KINEMA_BLESS=1 cargo test --test script_ui` rewrites the snapshots. The runs use
+//! a small operation budget and a long time limit, so the limit an endless loop hits (and
+//! its message) does not depend on the machine's speed.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::path::Path;
 
-use kinema::script::Runner;
+use std::time::Duration;
+
+use kinema::script::{Limits, Runner};
 
 #[test]
 fn rendered_diagnostics_match_their_snapshots() {
@@ -19,9 +23,18 @@ fn rendered_diagnostics_match_their_snapshots() {
         .collect();
     files.sort();
     assert!(files.len() >= 15, "only {} broken scripts", files.len());
+    let runner = Runner {
+        limits: Limits {
+            max_operations: 2_000_000,
+            time_limit: Duration::from_secs(60),
+            max_array_size: 10_000,
+            ..Limits::default()
+        },
+        echo: None,
+    };
     let mut failures = Vec::new();
     for path in files {
-        let err = match Runner::default().run_file(&path, &vec![]) {
+        let err = match runner.run_file(&path, &vec![]) {
             Ok(_) => {
                 failures.push(format!("{} ran without an error", path.display()));
                 continue;

@@ -49,7 +49,7 @@ impl Default for Limits {
             max_expr_depth: 64,
             max_function_expr_depth: 48,
             max_string_size: 1 << 20,
-            max_array_size: 100_000,
+            max_array_size: 20_000,
             max_map_size: 10_000,
             max_modules: 32,
             max_joints: 100_000,

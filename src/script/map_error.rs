@@ -142,18 +142,18 @@ fn describe_leaf(
             "too deep here".into(),
         ),
         E::ErrorDataTooLarge(what, _) => {
-            let max = match what.as_str() {
+            let (thing, max) = match what.as_str() {
                 w if w.starts_with("Length of string") => {
-                    format!("{} bytes", limits.max_string_size)
+                    ("a string", format!("{} bytes", limits.max_string_size))
                 }
                 w if w.starts_with("Size of object map") => {
-                    format!("{} properties", limits.max_map_size)
+                    ("an object map", format!("{} properties", limits.max_map_size))
                 }
-                _ => format!("{} elements", limits.max_array_size),
+                _ => ("an array", format!("{} elements", limits.max_array_size)),
             };
             (
                 k,
-                format!("{} is over the limit of {max}", what.to_lowercase()),
+                format!("{thing} grew over the limit of {max}"),
                 "build smaller data, or raise the limit in Limits".into(),
                 "too large here".into(),
             )
