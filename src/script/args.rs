@@ -22,7 +22,6 @@ pub enum ScriptArg {
 
 impl ScriptArg {
     /// The Rhai value.
-    #[must_use]
     pub fn to_dynamic(&self) -> Dynamic {
         match self {
             Self::Int(i) => Dynamic::from(*i as INT),

@@ -32,7 +32,7 @@ pub(crate) fn build(
     resolver: FolderResolver,
     args: Arc<ScriptArgs>,
     log: &SharedLog,
-    echo: Option<Arc<dyn Fn(&str) + Send + Sync>>,
+    echo: Option<super::run::EchoFn>,
     deadline: Instant,
 ) -> Engine {
     let mut engine = Engine::new();

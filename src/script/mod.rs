@@ -66,7 +66,7 @@ pub use args::{ScriptArg, ScriptArgs, check_name, parse_arg};
 pub use error::{ScriptError, ScriptErrorKind, ScriptLocation};
 pub use limits::Limits;
 pub use resolver::ImportPolicy;
-pub use run::{Runner, ScriptOutput};
+pub use run::{EchoFn, Runner, ScriptOutput};
 pub use value::Angle;
 
 use crate::model::Model;

@@ -32,13 +32,16 @@ pub struct ScriptOutput {
     pub printed: Vec<String>,
 }
 
+/// A callback that receives each line a script prints.
+pub type EchoFn = Arc<dyn Fn(&str) + Send + Sync>;
+
 /// How scripts run: the sandbox limits, and whether `print` also goes to stderr.
-#[derive(Clone)]
+#[derive(Clone, Default)]
 pub struct Runner {
     /// Sandbox limits.
     pub limits: Limits,
     /// Called with each printed line as it is printed (besides collecting it).
-    pub echo: Option<Arc<dyn Fn(&str) + Send + Sync>>,
+    pub echo: Option<EchoFn>,
 }
 
 impl std::fmt::Debug for Runner {
@@ -47,15 +50,6 @@ impl std::fmt::Debug for Runner {
             .field("limits", &self.limits)
             .field("echo", &self.echo.is_some())
             .finish()
-    }
-}
-
-impl Default for Runner {
-    fn default() -> Self {
-        Self {
-            limits: Limits::default(),
-            echo: None,
-        }
     }
 }
 
