@@ -17,6 +17,9 @@
 //!   diagnostics, formatter, evaluator into a [`model::Model`].
 //! - [`export`]: glTF 2.0 (`.gltf`/`.glb`) and BVH writers and readers, over [`model::Model`];
 //!   never uses the language.
+//! - [`render`]: SVG drawings of a skeleton in a pose (front, side, top views).
+//! - [`repl`]: the interactive session: a terminal-free core ([`repl::ReplState`]) and a
+//!   thin rustyline layer ([`repl::run_interactive`]).
 //! - [`script`]: sandboxed Rhai scripts that generate models (`kinema run gen.rhai --arg legs=12`).
 //! - `cli`: the `kinema` command line (the binary is a thin wrapper over it).
 pub mod anim;
@@ -28,6 +31,8 @@ pub mod lang;
 pub mod math;
 pub mod model;
 pub mod pose;
+pub mod render;
+pub mod repl;
 pub mod rigs;
 pub mod script;
 pub mod skeleton;

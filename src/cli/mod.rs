@@ -9,6 +9,7 @@ use clap::{Parser, Subcommand};
 mod commands;
 pub mod ik_bench;
 pub mod json;
+pub mod render_cmd;
 mod script;
 
 /// Kinema: skeletons, poses, inverse kinematics and keyframe animation from text scripts.
@@ -31,6 +32,28 @@ enum Command {
     Run(commands::RunArgs),
     /// Runs IK solvers on an `ik-cases/1` file and prints success and speed per set.
     IkBench(ik_bench::IkBenchArgs),
+    /// Opens the interactive REPL, loading FILE first when given.
+    Repl {
+        /// A `.kin` script to load.
+        file: Option<std::path::PathBuf>,
+    },
+    /// Draws a skeleton as SVG: front, side and top views.
+    Render {
+        /// The `.kin` script.
+        file: std::path::PathBuf,
+        /// Output file (default: standard output).
+        #[arg(short, long)]
+        output: Option<std::path::PathBuf>,
+        /// A named pose (default: the first skeleton at rest).
+        #[arg(long, conflicts_with = "anim")]
+        pose: Option<String>,
+        /// An animation, drawn at `--time`.
+        #[arg(long, requires = "time")]
+        anim: Option<String>,
+        /// Time in seconds for `--anim`.
+        #[arg(long, requires = "anim")]
+        time: Option<f64>,
+    },
 }
 
 /// Exit code for errors in a script or an input file.
@@ -55,5 +78,20 @@ pub fn main() -> ExitCode {
         Command::Fmt(args) => commands::fmt(&args),
         Command::Run(args) => commands::run(&args),
         Command::IkBench(args) => ik_bench::run(&args),
+        Command::Repl { file } => crate::repl::run_interactive(file.as_deref()),
+        Command::Render {
+            file,
+            output,
+            pose,
+            anim,
+            time,
+        } => {
+            let choice = match (pose, anim, time) {
+                (Some(p), _, _) => render_cmd::RenderChoice::Pose(p),
+                (None, Some(a), Some(t)) => render_cmd::RenderChoice::Anim(a, t),
+                _ => render_cmd::RenderChoice::Rest,
+            };
+            render_cmd::run_render(&file, output.as_ref(), &choice)
+        }
     }
 }

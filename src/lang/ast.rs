@@ -7,7 +7,7 @@
 //!
 //! # Invariants
 //! - Expression trees are at most [`crate::lang::limits::MAX_EXPR_DEPTH`] deep and joint
-//!   trees at most [`crate::lang::limits::MAX_JOINT_DEPTH`] deep (the parser enforces it).
+//!   trees at most [`crate::lang::limits::MAX_BRACE_DEPTH`] deep (the parser enforces it).
 
 use std::fmt;
 
@@ -85,7 +85,7 @@ pub enum Item {
     /// `let NAME = EXPR`.
     Let(Let),
     /// `skeleton NAME { root ... }`.
-    Skeleton(Skeleton),
+    Skeleton(Box<Skeleton>),
     /// `pose NAME on SKELETON [from rest|from POSE] { ... }`.
     Pose(Pose),
     /// `solve NAME from POSE [on SKELETON] [using M(..)] { ik ... }`.

@@ -65,7 +65,7 @@ impl Checker<'_> {
         self.program.files.push(sf.clone());
         let mut sink = Sink::default();
         match crate::lang::parser::parse(src) {
-            Err(e) => sink.errors.push(e),
+            Err(e) => sink.errors.push(*e),
             Ok(ast) => {
                 self.loading.push(path.to_path_buf());
                 for item in &ast.items {

@@ -115,15 +115,15 @@ impl Checker<'_> {
                         .as_ref()
                         .and_then(|(e, s)| easing(e, *s, &env, sink).ok());
                     let Ok(t) = t else { continue };
-                    if let Some((pt, ps)) = prev_key {
-                        if t <= pt {
-                            sink.errors.push(LangError::TimeOrder {
-                                time: round(t),
-                                prev: round(pt),
-                                span: k.time.span.into(),
-                                prev_span: ps.into(),
-                            });
-                        }
+                    if let Some((pt, ps)) = prev_key
+                        && t <= pt
+                    {
+                        sink.errors.push(LangError::TimeOrder {
+                            time: round(t),
+                            prev: round(pt),
+                            span: k.time.span.into(),
+                            prev_span: ps.into(),
+                        });
                     }
                     prev_key = Some((t, k.time.span));
                     if let Some(value) = value {
@@ -323,16 +323,16 @@ pub(crate) fn path(p: &Path, env: &Env<'_>, sink: &mut Sink) -> V<TargetDef> {
         let pv = vec3(v, "a path point takes", env, sink);
         match (tv, pv) {
             (Ok(tv), Ok(pv)) => {
-                if let Some((pt, ps)) = prev {
-                    if tv <= pt {
-                        bad = true;
-                        sink.errors.push(LangError::TimeOrder {
-                            time: round(tv),
-                            prev: round(pt),
-                            span: t.span.into(),
-                            prev_span: ps.into(),
-                        });
-                    }
+                if let Some((pt, ps)) = prev
+                    && tv <= pt
+                {
+                    bad = true;
+                    sink.errors.push(LangError::TimeOrder {
+                        time: round(tv),
+                        prev: round(pt),
+                        span: t.span.into(),
+                        prev_span: ps.into(),
+                    });
                 }
                 prev = Some((tv, t.span));
                 keys.push((tv, pv));

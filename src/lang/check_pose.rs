@@ -23,8 +23,11 @@ use crate::lang::value::{Dim, Rotation, Shown, Value, fmt_num};
 /// Distance from gimbal lock (radians) below which `kinema::gimbal_lock` warns: 5 degrees.
 pub const GIMBAL_LOCK_TOLERANCE: f64 = 5.0 * std::f64::consts::PI / 180.0;
 
-/// The IK methods, their names and parameters (name, dimension).
-pub(crate) const METHODS: [(&str, IkMethod, &[(&str, Dim)]); 7] = [
+/// One IK method: its name, the method, and its parameters with their dimensions.
+pub(crate) type MethodEntry = (&'static str, IkMethod, &'static [(&'static str, Dim)]);
+
+/// The IK methods of the IK issue and their parameters.
+pub(crate) const METHODS: [MethodEntry; 7] = [
     (
         "dls",
         IkMethod::Dls,
@@ -106,10 +109,10 @@ impl Checker<'_> {
         let mut skel = from.map(|f| self.program.poses[f].skeleton);
         if let Some(id) = &s.skeleton {
             let named = self.find_skeleton(id, sink);
-            if let (Some(n), Some(f)) = (named, from) {
-                if !self.same_skeleton(f, Some(n), &s.from, sink) {
-                    skel = None;
-                }
+            if let (Some(n), Some(f)) = (named, from)
+                && !self.same_skeleton(f, Some(n), &s.from, sink)
+            {
+                skel = None;
             }
         }
         let solve = skel.map(|si| {
@@ -430,13 +433,14 @@ pub(crate) fn warn_value(
                         value: Shown(v, dim).to_string(),
                         limit: format!("{}..{}", Shown(lo, dim), Shown(hi, dim)),
                         span: spans.get(i).copied().unwrap_or(e.span).into(),
+                        help: Some("the evaluator clamps it to the limit".to_owned()),
                     });
                 }
             }
-            if let JointKindDef::Gimbal(order) = j.kind {
-                if let Some(&b) = c.get(1) {
-                    gimbal_lock(j, order, b, spans.get(1).copied().unwrap_or(e.span), sink);
-                }
+            if let JointKindDef::Gimbal(order) = j.kind
+                && let Some(&b) = c.get(1)
+            {
+                gimbal_lock(j, order, b, spans.get(1).copied().unwrap_or(e.span), sink);
             }
         }
         JointValue::Rotation(q) => free_limits(j, *q, e.span, sink),
@@ -484,6 +488,10 @@ pub(crate) fn gimbal_lock(
     }
 }
 
+/// Swing and twist limits are reported, not yet enforced by the core.
+const SWING_TWIST_HELP: &str =
+    "swing and twist limits are checked here but not enforced by the evaluator yet";
+
 /// Swing-twist check of a free joint's rotation: twist about the local Y axis, swing the
 /// rest (`q = swing * twist`).
 fn free_limits(j: &JointDef, q: DQuat, span: Span, sink: &mut Sink) {
@@ -498,29 +506,31 @@ fn free_limits(j: &JointDef, q: DQuat, span: Span, sink: &mut Sink) {
     let twist_angle = 2.0 * twist.y.atan2(twist.w);
     let twist_angle = (twist_angle + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
         - std::f64::consts::PI;
-    if let Some(cone) = j.swing {
-        if swing_angle > cone + 1e-9 {
-            sink.warn(LangError::Limit {
-                joint: format!("{} swing", j.name),
-                value: Shown(swing_angle, Dim::Angle).to_string(),
-                limit: format!("swing: {}", Shown(cone, Dim::Angle)),
-                span: span.into(),
-            });
-        }
+    if let Some(cone) = j.swing
+        && swing_angle > cone + 1e-9
+    {
+        sink.warn(LangError::Limit {
+            joint: format!("{} swing", j.name),
+            value: Shown(swing_angle, Dim::Angle).to_string(),
+            limit: format!("swing: {}", Shown(cone, Dim::Angle)),
+            span: span.into(),
+            help: Some(SWING_TWIST_HELP.to_owned()),
+        });
     }
-    if let Some((lo, hi)) = j.twist {
-        if twist_angle < lo - 1e-9 || twist_angle > hi + 1e-9 {
-            sink.warn(LangError::Limit {
-                joint: format!("{} twist", j.name),
-                value: Shown(twist_angle, Dim::Angle).to_string(),
-                limit: format!(
-                    "twist: {}..{}",
-                    Shown(lo, Dim::Angle),
-                    Shown(hi, Dim::Angle)
-                ),
-                span: span.into(),
-            });
-        }
+    if let Some((lo, hi)) = j.twist
+        && (twist_angle < lo - 1e-9 || twist_angle > hi + 1e-9)
+    {
+        sink.warn(LangError::Limit {
+            joint: format!("{} twist", j.name),
+            value: Shown(twist_angle, Dim::Angle).to_string(),
+            limit: format!(
+                "twist: {}..{}",
+                Shown(lo, Dim::Angle),
+                Shown(hi, Dim::Angle)
+            ),
+            span: span.into(),
+            help: Some(SWING_TWIST_HELP.to_owned()),
+        });
     }
 }
 

@@ -5,7 +5,7 @@ use crate::lang::diag::LangError;
 use crate::lang::parse_expr::{axis, expr, order, range};
 use crate::lang::parser::{P, Rule, children, ident, next, span_of};
 
-type R<T> = Result<T, LangError>;
+type R<T> = Result<T, Box<LangError>>;
 
 /// Lowers one child of `file` (`None` for `EOI`).
 pub(crate) fn item(p: P<'_>) -> R<Option<Item>> {
@@ -36,7 +36,7 @@ pub(crate) fn item(p: P<'_>) -> R<Option<Item>> {
             let mut it = children(p);
             let name = ident(&next(&mut it, "skeleton_item"));
             let root = joint_tree(next(&mut it, "skeleton_item"))?;
-            Item::Skeleton(Skeleton { name, root, span })
+            Item::Skeleton(Box::new(Skeleton { name, root, span }))
         }
         Rule::pose_item => Item::Pose(pose(p)?),
         Rule::solve_item => Item::Solve(solve(p)?),
