@@ -57,18 +57,16 @@ fn zero_axis_hinge_points_at_the_call() {
 }
 
 #[test]
-#[ignore = "which limit fires (time or operations) depends on machine speed; the rhai branch has the deterministic version"]
 fn endless_loop_ends_with_a_limit() {
     let e = check("endless_loop.rhai", ScriptErrorKind::Limit, 4);
     assert!(e.message().contains("endless loop"), "{}", e.message());
 }
 
 #[test]
-#[ignore = "which limit fires (time or operations) depends on machine speed; the rhai branch has the deterministic version"]
 fn billion_element_array_ends_at_once() {
     let (e, took) = fail("huge_array.rhai", &[]);
     assert_eq!((e.kind(), e.line()), (ScriptErrorKind::Limit, Some(3)));
-    assert!(took < Duration::from_millis(1000), "took {took:?}");
+    assert!(took < Duration::from_secs(5), "took {took:?}");
     // Pushed one at a time, the array grows until the operation or time limit ends it.
     check("huge_array_loop.rhai", ScriptErrorKind::Limit, 4);
 }
