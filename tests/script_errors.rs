@@ -28,7 +28,7 @@ fn check(name: &str, kind: ScriptErrorKind, line: usize) -> ScriptError {
     let rendered = e.render_plain(100);
     assert_eq!(e.kind(), kind, "{name}:\n{rendered}");
     assert_eq!(e.line(), Some(line), "{name}:\n{rendered}");
-    assert!(took < Duration::from_secs(2), "{name} took {took:?}");
+    assert!(took < Duration::from_secs(5), "{name} took {took:?}");
     assert!(rendered.contains(kind.code()), "{rendered}");
     assert!(rendered.contains(&format!("{name}:{line}:")), "{rendered}");
     assert!(

@@ -1,0 +1,5 @@
+// Never ends.
+let x = 0;
+loop {
+    x += 1;
+}
