@@ -1,9 +1,10 @@
 //! [`WorldTransforms`] and the forward pass.
 
-use glam::{DAffine3, DQuat, DVec3};
+use glam::{DAffine3, DMat3, DQuat, DVec3};
 
 use crate::pose::Pose;
-use crate::skeleton::{EffectorId, JointId, JointKind, PointId, Skeleton};
+use crate::skeleton::fk_step::{NO_PARENT, StepMotion, rotate_principal};
+use crate::skeleton::{EffectorId, JointId, PointId, Skeleton};
 
 /// World transforms of every joint (and effector) of one skeleton: a caller-owned buffer
 /// that [`forward`] fills without allocating.
@@ -84,7 +85,12 @@ impl WorldTransforms {
 }
 
 /// Fills `world` with the world transforms of `pose`: one pass over the joints in
-/// depth-first order, `W_j = W_parent(j) · pre_j · M_j(q_j)`, then the effectors.
+/// depth-first order, `W_j = W_parent(j) · T(offset_j) · R(rest_j) · M_j(q_j)`, then the
+/// effectors.
+///
+/// The motion is applied to the frame in place: each principal-axis angle rotates two of
+/// its columns (12 multiplications instead of a 3x3 product), which is what keeps a 7-DOF
+/// arm's pass near the cost of a hand-written loop (`benches/fk.rs`).
 ///
 /// `world` must come from [`WorldTransforms::new`] for the same skeleton (it is resized if not).
 pub fn forward(skeleton: &Skeleton, pose: &Pose, world: &mut WorldTransforms) {
@@ -93,39 +99,63 @@ pub fn forward(skeleton: &Skeleton, pose: &Pose, world: &mut WorldTransforms) {
     }
     let coords = pose.coords_all();
     let rots = pose.rotations_all();
-    for (i, joint) in skeleton.joints().iter().enumerate() {
-        let c = coords.get(joint.coord_range()).unwrap_or(&[]);
-        let rot = joint
-            .rot_slot()
-            .and_then(|s| rots.get(s).copied())
-            .unwrap_or(DQuat::IDENTITY);
-        let pre = joint.pre();
-        let parent = joint
-            .parent()
-            .map_or(DAffine3::IDENTITY, |p| world.joints[p.index()]);
-        // Fold the parent and the fixed part first: F = W_parent · pre.
-        let frame = if joint.pre_is_translation() {
-            DAffine3 {
-                matrix3: parent.matrix3,
-                translation: parent.transform_point3(pre.translation),
-            }
+    let joints = world.joints.as_mut_slice();
+    for (i, step) in skeleton.fk_steps().iter().enumerate() {
+        let parent = if step.parent == NO_PARENT {
+            DAffine3::IDENTITY
         } else {
-            parent * pre
+            joints
+                .get(step.parent as usize)
+                .copied()
+                .unwrap_or(DAffine3::IDENTITY)
         };
-        world.joints[i] = match joint.kind() {
-            // Rotational kinds leave the origin in place: only the 3x3 part changes.
-            JointKind::Hinge { .. }
-            | JointKind::Universal { .. }
-            | JointKind::Gimbal { .. }
-            | JointKind::Free => {
-                let m = joint.kind().motion(c, rot).matrix3;
-                DAffine3 {
-                    matrix3: frame.matrix3 * m,
-                    translation: frame.translation,
-                }
+        let mut m = parent.matrix3;
+        let mut t = parent.translation + m * step.offset;
+        if let Some(rest) = step.rest {
+            m *= rest;
+        }
+        let at = step.coord as usize;
+        let c = |k: usize| coords.get(at + k).copied().unwrap_or(0.0);
+        let rot = || {
+            rots.get(step.rot as usize)
+                .copied()
+                .unwrap_or(DQuat::IDENTITY)
+        };
+        match step.motion {
+            StepMotion::Principal(axis) => rotate_principal(&mut m, axis, c(0)),
+            StepMotion::Principal2(a, b) => {
+                rotate_principal(&mut m, a, c(0));
+                rotate_principal(&mut m, b, c(1));
             }
-            _ => frame * joint.kind().motion(c, rot),
-        };
+            StepMotion::Euler([ai, aj, ak]) => {
+                // R = R_k(c) R_j(b) R_i(a): the leftmost factor is applied to the frame first.
+                rotate_principal(&mut m, ak, c(2));
+                rotate_principal(&mut m, aj, c(1));
+                rotate_principal(&mut m, ai, c(0));
+            }
+            StepMotion::Axis(axis) => m *= DMat3::from_axis_angle(axis, c(0)),
+            StepMotion::Axis2(a1, a2) => {
+                m *= DMat3::from_axis_angle(a1, c(0)) * DMat3::from_axis_angle(a2, c(1));
+            }
+            StepMotion::Free => m *= DMat3::from_quat(rot()),
+            StepMotion::Root => {
+                t += m * DVec3::new(c(0), c(1), c(2));
+                m *= DMat3::from_quat(rot());
+            }
+            StepMotion::Slide { axes, count } => {
+                let mut d = DVec3::ZERO;
+                for (k, a) in axes.iter().take(usize::from(count)).enumerate() {
+                    d += *a * c(k);
+                }
+                t += m * d;
+            }
+        }
+        if let Some(w) = joints.get_mut(i) {
+            *w = DAffine3 {
+                matrix3: m,
+                translation: t,
+            };
+        }
     }
     for (k, e) in skeleton.effectors().iter().enumerate() {
         let w = world.joints[e.joint().index()];
@@ -133,5 +163,67 @@ pub fn forward(skeleton: &Skeleton, pose: &Pose, world: &mut WorldTransforms) {
             matrix3: w.matrix3,
             translation: w.transform_point3(e.offset()),
         };
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use crate::math::euler::EulerOrder;
+    use crate::skeleton::{JointDef, JointKind, SkeletonBuilder};
+
+    /// Every joint kind, general and principal axes, rest rotations: the specialised pass
+    /// equals the textbook product `W_parent · pre · M(q)` joint by joint.
+    #[test]
+    fn specialised_pass_equals_the_matrix_product() {
+        let v = DVec3::new;
+        let tilt = DQuat::from_axis_angle(v(0.3, 1.0, -0.2).normalize(), 0.7);
+        let kinds = [
+            JointKind::Hinge { axis: DVec3::X },
+            JointKind::Hinge {
+                axis: v(0.2, -0.5, 1.0).normalize(),
+            },
+            JointKind::Universal {
+                axis1: DVec3::Z,
+                axis2: DVec3::Y,
+            },
+            JointKind::Universal {
+                axis1: v(1.0, 1.0, 0.0).normalize(),
+                axis2: v(-1.0, 1.0, 0.0).normalize(),
+            },
+            JointKind::Gimbal {
+                order: EulerOrder::YZX,
+            },
+            JointKind::Gimbal {
+                order: EulerOrder::ZXY,
+            },
+            JointKind::Free,
+            JointKind::translational(&[v(0.0, 1.0, 0.0), v(0.0, 0.0, 1.0)]),
+        ];
+        let mut b = SkeletonBuilder::new("all");
+        let mut parent = b.add_root("root", v(0.1, 0.9, -0.3)).unwrap();
+        for (i, kind) in kinds.iter().enumerate() {
+            let mut def = JointDef::new(format!("j{i}"), *kind, v(0.05, 0.2, 0.01 * i as f64));
+            if i % 2 == 1 {
+                def = def.with_rest(tilt);
+            }
+            parent = b.add_joint(parent, def).unwrap();
+        }
+        let skeleton = b.build().unwrap();
+        let q: Vec<f64> = (0..skeleton.q_len())
+            .map(|i| 0.9 * ((i as f64) * 1.37 + 0.4).sin())
+            .collect();
+        let pose = Pose::from_q(&skeleton, &q).unwrap();
+        let world = WorldTransforms::compute(&skeleton, &pose);
+        for id in skeleton.joint_ids() {
+            let j = skeleton.joint(id);
+            let rot = j
+                .rot_slot()
+                .map_or(DQuat::IDENTITY, |s| pose.rotations_all()[s]);
+            let parent = j.parent().map_or(DAffine3::IDENTITY, |p| world.joint(p));
+            let want = parent * j.pre() * j.kind().motion(pose.coords(&skeleton, id), rot);
+            assert!(world.joint(id).abs_diff_eq(want, 1e-13), "{}", j.name());
+        }
     }
 }

@@ -7,6 +7,7 @@
 
 mod builder;
 mod error;
+pub(crate) mod fk_step;
 mod joint;
 mod limit;
 mod names;

@@ -4,6 +4,7 @@ use std::collections::HashMap;
 
 use glam::DVec3;
 
+use super::fk_step::{FkStep, NO_PARENT, StepMotion};
 use super::{Joint, SkeletonError, closest_names};
 
 /// Handle of a joint in one [`Skeleton`]: its index in depth-first order (parents first).
@@ -97,6 +98,7 @@ pub struct Skeleton {
     q_len: usize,
     coord_lo: Vec<f64>,
     coord_hi: Vec<f64>,
+    fk_steps: Vec<FkStep>,
 }
 
 impl Skeleton {
@@ -124,6 +126,20 @@ impl Skeleton {
                 }
             }
         }
+        let fk_steps = joints
+            .iter()
+            .map(|j| FkStep {
+                parent: j
+                    .parent
+                    .and_then(|p| u32::try_from(p.index()).ok())
+                    .unwrap_or(NO_PARENT),
+                coord: u32::try_from(j.coord_start).unwrap_or(u32::MAX),
+                rot: j.rot_slot.and_then(|r| u32::try_from(r).ok()).unwrap_or(0),
+                offset: j.offset,
+                rest: (!j.pre_is_translation).then(|| glam::DMat3::from_quat(j.rest)),
+                motion: StepMotion::of(&j.kind),
+            })
+            .collect();
         for (i, e) in effectors.iter().enumerate() {
             by_name.insert(e.name.clone(), PointId::Effector(EffectorId::from_index(i)));
         }
@@ -138,7 +154,13 @@ impl Skeleton {
             q_len,
             coord_lo,
             coord_hi,
+            fk_steps,
         }
+    }
+
+    /// The joints as the forward pass reads them (same order and indices as [`joints`](Self::joints)).
+    pub(crate) fn fk_steps(&self) -> &[FkStep] {
+        &self.fk_steps
     }
 
     /// The skeleton's name.

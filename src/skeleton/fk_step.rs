@@ -1,0 +1,154 @@
+//! The forward pass's view of a joint: a small, flat record built once per skeleton, with
+//! the joint's motion specialised to what it really needs.
+//!
+//! Why: a [`Joint`](super::Joint) carries its name, limits and authoring data (hundreds of
+//! bytes); FK touches only the parent index, the fixed transform and the motion. Keeping
+//! those in a dense array and resolving "which axis" at build time (ozz-animation's
+//! runtime/raw split) lets the forward loop rotate two columns of the parent frame per
+//! principal-axis angle instead of building and multiplying 3x3 matrices.
+
+use glam::{DMat3, DVec3};
+
+use super::JointKind;
+use crate::math::euler::unit_axis;
+
+/// Parent index of a root step.
+pub(crate) const NO_PARENT: u32 = u32::MAX;
+
+/// A joint's motion `M(q)`, specialised for the forward pass.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum StepMotion {
+    /// The 6-DOF root: translation `coords[0..3]`, then the rotation slot.
+    Root,
+    /// A free joint: the rotation slot.
+    Free,
+    /// Translation along up to three axes (joint frame).
+    Slide { axes: [DVec3; 3], count: u8 },
+    /// A hinge about the principal axis `e_axis` (0 = X, 1 = Y, 2 = Z).
+    Principal(u8),
+    /// A hinge about a general unit axis.
+    Axis(DVec3),
+    /// A universal joint about two principal axes, `R = R_a1(q0) R_a2(q1)`.
+    Principal2(u8, u8),
+    /// A universal joint about general axes.
+    Axis2(DVec3, DVec3),
+    /// A gimbal joint with axes `[i, j, k]` in application order: `R = R_k(c) R_j(b) R_i(a)`.
+    Euler([u8; 3]),
+}
+
+/// One joint as the forward pass reads it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct FkStep {
+    /// Parent's index, [`NO_PARENT`] for a root. Always less than this step's index.
+    pub parent: u32,
+    /// First coordinate in the pose's coordinate vector.
+    pub coord: u32,
+    /// Rotation slot (free joints and the root), 0 otherwise.
+    pub rot: u32,
+    /// Offset from the parent (parent frame, metres).
+    pub offset: DVec3,
+    /// Rest rotation, `None` when it is the identity.
+    pub rest: Option<DMat3>,
+    /// The motion.
+    pub motion: StepMotion,
+}
+
+/// Index of `axis` if it is exactly a principal axis.
+fn principal(axis: DVec3) -> Option<u8> {
+    (0u8..3).find(|&k| axis == unit_axis(usize::from(k)))
+}
+
+impl StepMotion {
+    /// The specialised motion of `kind` (axes already validated and normalised).
+    pub(crate) fn of(kind: &JointKind) -> Self {
+        match *kind {
+            JointKind::Root => Self::Root,
+            JointKind::Free => Self::Free,
+            JointKind::Translational { axes, count } => Self::Slide {
+                axes,
+                count: u8::try_from(count.min(3)).unwrap_or(3),
+            },
+            JointKind::Hinge { axis } => principal(axis).map_or(Self::Axis(axis), Self::Principal),
+            JointKind::Universal { axis1, axis2 } => match (principal(axis1), principal(axis2)) {
+                (Some(a), Some(b)) => Self::Principal2(a, b),
+                _ => Self::Axis2(axis1, axis2),
+            },
+            JointKind::Gimbal { order } => {
+                let [i, j, k] = order.axes();
+                // `axes()` is a permutation of 0..3, so the casts are exact.
+                Self::Euler([i as u8, j as u8, k as u8])
+            }
+        }
+    }
+}
+
+/// `m · R_axis(angle)` for a principal axis, in place: only two columns change
+/// (`R_x` has columns `e_x, (0, c, s), (0, -s, c)`, and cyclically for Y and Z).
+#[inline(always)]
+pub(crate) fn rotate_principal(m: &mut DMat3, axis: u8, angle: f64) {
+    let (s, c) = angle.sin_cos();
+    let (a, b) = match axis {
+        0 => (m.y_axis, m.z_axis),
+        1 => (m.z_axis, m.x_axis),
+        _ => (m.x_axis, m.y_axis),
+    };
+    let na = a * c + b * s;
+    let nb = b * c - a * s;
+    match axis {
+        0 => {
+            m.y_axis = na;
+            m.z_axis = nb;
+        }
+        1 => {
+            m.z_axis = na;
+            m.x_axis = nb;
+        }
+        _ => {
+            m.x_axis = na;
+            m.y_axis = nb;
+        }
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn principal_rotation_in_place_equals_the_product() {
+        let m = DMat3::from_cols(
+            DVec3::new(0.3, -1.2, 0.7),
+            DVec3::new(2.0, 0.1, -0.4),
+            DVec3::new(-0.5, 0.9, 1.1),
+        );
+        for axis in 0u8..3 {
+            for angle in [-2.5, -0.3, 0.0, 0.8, 3.0] {
+                let mut got = m;
+                rotate_principal(&mut got, axis, angle);
+                let want = m * DMat3::from_axis_angle(unit_axis(usize::from(axis)), angle);
+                assert!(got.abs_diff_eq(want, 1e-14), "axis {axis} angle {angle}");
+            }
+        }
+    }
+
+    #[test]
+    fn kinds_specialise() {
+        assert_eq!(
+            StepMotion::of(&JointKind::Hinge { axis: DVec3::Y }),
+            StepMotion::Principal(1)
+        );
+        let a = DVec3::new(1.0, 1.0, 0.0).normalize();
+        assert_eq!(
+            StepMotion::of(&JointKind::Hinge { axis: a }),
+            StepMotion::Axis(a)
+        );
+        assert_eq!(
+            StepMotion::of(&JointKind::Universal {
+                axis1: DVec3::Z,
+                axis2: DVec3::X
+            }),
+            StepMotion::Principal2(2, 0)
+        );
+    }
+}
