@@ -3,7 +3,7 @@
 
 use glam::{DQuat, DVec3};
 use kinema::fk::WorldTransforms;
-use kinema::lang::{check_file, load_file};
+use kinema::lang::load_file;
 
 fn close(a: DVec3, b: DVec3) -> bool {
     (a - b).length() < 1e-12
@@ -83,8 +83,8 @@ fn every_script_checks() -> Result<(), Box<dyn std::error::Error>> {
         if path.extension().is_none_or(|x| x != "kin") {
             continue;
         }
-        let (_, warnings) =
-            check_file(&path).map_err(|e| format!("{}:\n{}", path.display(), e.render(100)))?;
+        let (_, warnings) = kinema::lang::check_file_with(&path, &kinema::script::ScriptLoader)
+            .map_err(|e| format!("{}:\n{}", path.display(), e.render(100)))?;
         let codes: Vec<String> = warnings
             .iter()
             .map(kinema::lang::Diagnostic::code)

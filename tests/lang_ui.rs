@@ -5,7 +5,8 @@
 use std::collections::BTreeSet;
 use std::path::Path;
 
-use kinema::lang::{self, source::FsLoader};
+use kinema::lang;
+use kinema::script::ScriptLoader;
 
 /// Every diagnostic code the checker can report; each must appear in some UI test.
 /// (`kinema::eval` wraps an error of the kinematics core during evaluation; the checker
@@ -43,6 +44,7 @@ const CODES: &[&str] = &[
     "kinema::no_keys",
     "kinema::quat_norm",
     "kinema::unsupported",
+    "kinema::generate",
 ];
 
 #[test]
@@ -64,7 +66,7 @@ fn ui_snapshots() -> Result<(), Box<dyn std::error::Error>> {
     let mut failures = Vec::new();
     for script in &scripts {
         let src = std::fs::read_to_string(script)?;
-        let (_program, diags) = lang::check_with(script, &src, &FsLoader);
+        let (_program, diags) = lang::check_with(script, &src, &ScriptLoader);
         assert!(
             !diags.items.is_empty(),
             "{} reports nothing; a UI script must be broken",

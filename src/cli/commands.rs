@@ -101,7 +101,7 @@ pub fn check(args: &CheckArgs) -> ExitCode {
             eprintln!("error: cannot read `{}`: no such file", path.display());
             return ExitCode::from(EXIT_USAGE);
         }
-        return match lang::check_file(path) {
+        return match lang::check_file_with(path, &crate::script::ScriptLoader) {
             Ok((_, warnings)) => {
                 print_diagnostics(&warnings);
                 eprintln!("{}: ok", path.display());

@@ -46,8 +46,19 @@ pub fn check_source(name: &str, src: &str) -> Result<(Program, Vec<Diagnostic>),
 /// All diagnostics when there is at least one error; a file that cannot be read is a
 /// `kinema::import` diagnostic.
 pub fn check_file(path: &Path) -> Result<(Program, Vec<Diagnostic>), Diagnostics> {
+    check_file_with(path, &FsLoader)
+}
+
+/// Reads and checks the file at `path`; imports and generators go through `loader`.
+///
+/// # Errors
+/// As [`check_file`].
+pub fn check_file_with(
+    path: &Path,
+    loader: &dyn Loader,
+) -> Result<(Program, Vec<Diagnostic>), Diagnostics> {
     match std::fs::read_to_string(path) {
-        Ok(src) => split(check_with(path, &src, &FsLoader)),
+        Ok(src) => split(check_with(path, &src, loader)),
         Err(e) => Err(unreadable(path, &e)),
     }
 }
@@ -158,9 +169,22 @@ pub fn load_file_with_fps(
     path: &Path,
     fps: Option<f64>,
 ) -> Result<(crate::model::Model, Vec<Diagnostic>), Diagnostics> {
+    load_file_with(path, fps, &FsLoader)
+}
+
+/// Reads, checks and evaluates the file at `path` (animations sampled at `fps` when given);
+/// imports and generators go through `loader`.
+///
+/// # Errors
+/// As [`load_file`].
+pub fn load_file_with(
+    path: &Path,
+    fps: Option<f64>,
+    loader: &dyn Loader,
+) -> Result<(crate::model::Model, Vec<Diagnostic>), Diagnostics> {
     let backend = crate::lang::eval_backend::CoreBackend::with_fps(fps);
     match std::fs::read_to_string(path) {
-        Ok(src) => eval_source_with(&path.display().to_string(), &src, &FsLoader, &backend),
+        Ok(src) => eval_source_with(&path.display().to_string(), &src, loader, &backend),
         Err(e) => Err(unreadable(path, &e)),
     }
 }

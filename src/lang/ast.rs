@@ -86,6 +86,8 @@ pub enum Item {
     Let(Let),
     /// `skeleton NAME { root ... }`.
     Skeleton(Box<Skeleton>),
+    /// `skeleton NAME = generate "FILE.rhai" (name: value, ...)`.
+    Generate(Generate),
     /// `pose NAME on SKELETON [from rest|from POSE] { ... }`.
     Pose(Pose),
     /// `solve NAME from POSE [on SKELETON] [using M(..)] { ik ... }`.
@@ -102,6 +104,7 @@ impl Item {
             Item::Import(i) => i.span,
             Item::Let(i) => i.span,
             Item::Skeleton(i) => i.span,
+            Item::Generate(i) => i.span,
             Item::Pose(i) => i.span,
             Item::Solve(i) => i.span,
             Item::Animation(i) => i.span,
@@ -116,6 +119,24 @@ pub struct Import {
     pub path: String,
     /// Span of the string literal.
     pub path_span: Span,
+    /// Span of the item.
+    pub span: Span,
+}
+
+/// `skeleton NAME = generate "FILE.rhai" (name: value, ...)`: a skeleton built by a
+/// generator script, run while checking (its joints are needed to check what follows).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Generate {
+    /// The skeleton's name.
+    pub name: Ident,
+    /// The script's path as written, relative to this file.
+    pub path: String,
+    /// Span of the string literal.
+    pub path_span: Span,
+    /// Named arguments, passed to the script as variables.
+    pub args: Vec<(Ident, Expr)>,
+    /// Whether parentheses were written.
+    pub has_parens: bool,
     /// Span of the item.
     pub span: Span,
 }

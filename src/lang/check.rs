@@ -27,6 +27,8 @@ pub(crate) struct Checker<'l> {
     pub(crate) lets: HashMap<String, Value>,
     pub(crate) let_origin: HashMap<String, Origin>,
     pub(crate) skeleton_names: HashMap<String, usize>,
+    /// Skeletons whose generator failed (already reported; uses stay quiet).
+    pub(crate) failed_skeletons: HashSet<String>,
     pub(crate) pose_names: HashMap<String, usize>,
     pub(crate) anim_names: HashMap<String, usize>,
     loading: Vec<PathBuf>,
@@ -43,6 +45,7 @@ pub(crate) fn check_program(path: &Path, src: &str, loader: &dyn Loader) -> (Pro
         lets: HashMap::new(),
         let_origin: HashMap::new(),
         skeleton_names: HashMap::new(),
+        failed_skeletons: HashSet::new(),
         pose_names: HashMap::new(),
         anim_names: HashMap::new(),
         loading: Vec::new(),
@@ -107,6 +110,7 @@ impl Checker<'_> {
                 }
             }
             Item::Skeleton(s) => self.skeleton(s, file, sink),
+            Item::Generate(g) => self.generated(g, file, path, sink),
             Item::Pose(p) => self.pose(p, file, sink),
             Item::Solve(s) => self.solve(s, file, sink),
             Item::Animation(a) => self.animation(a, file, sink),
@@ -157,6 +161,9 @@ impl Checker<'_> {
     pub(crate) fn find_skeleton(&self, id: &Ident, sink: &mut Sink) -> Option<usize> {
         if let Some(&i) = self.skeleton_names.get(&id.name) {
             return Some(i);
+        }
+        if self.failed_skeletons.contains(&id.name) {
+            return None;
         }
         let mut names: Vec<&str> = self.skeleton_names.keys().map(String::as_str).collect();
         names.sort_unstable();

@@ -507,6 +507,22 @@ pub enum LangError {
         help: Option<String>,
     },
 
+    /// A `generate` script failed (or no generator runs in this context).
+    #[error("generator `{path}` failed: {message}")]
+    #[diagnostic(code(kinema::generate))]
+    Generate {
+        /// The script's path as written.
+        path: String,
+        /// The script's own diagnostic (with its file, line and column when known).
+        message: String,
+        /// Where.
+        #[label("this script")]
+        span: SourceSpan,
+        /// The script's hint.
+        #[help]
+        help: Option<String>,
+    },
+
     /// The kinematics core refused the lowered data.
     #[error("{message}")]
     #[diagnostic(code(kinema::eval))]

@@ -251,7 +251,8 @@ fn build_skeleton(s: &crate::lang::program::SkeletonDef) -> Result<Skeleton, (Or
         let limits: Vec<Option<Limit>> = j
             .limits
             .iter()
-            .map(|&(lo, hi)| Some(Limit::new(lo, hi)))
+            // An unbounded coordinate before a bounded one (generated skeletons) is unlimited.
+            .map(|&(lo, hi)| (lo.is_finite() || hi.is_finite()).then(|| Limit::new(lo, hi)))
             .collect();
         let id = match (kind, parent) {
             (None, _) => b.add_root_def(

@@ -151,6 +151,26 @@ impl Printer<'_> {
                 self.close(s.span);
                 self.end_line();
             }
+            Item::Generate(g) => {
+                self.out.push_str("skeleton ");
+                self.out.push_str(&g.name.name);
+                self.out.push_str(" = generate \"");
+                self.out.push_str(&g.path);
+                self.out.push('"');
+                if g.has_parens || !g.args.is_empty() {
+                    self.out.push_str(" (");
+                    for (i, (n, v)) in g.args.iter().enumerate() {
+                        if i > 0 {
+                            self.out.push_str(", ");
+                        }
+                        self.out.push_str(&n.name);
+                        self.out.push_str(": ");
+                        self.e(v);
+                    }
+                    self.out.push(')');
+                }
+                self.end_line();
+            }
             Item::Pose(p) => {
                 self.out
                     .push_str(&format!("pose {} on {}", p.name.name, p.skeleton.name));

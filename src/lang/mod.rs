@@ -27,6 +27,7 @@ mod api;
 mod check;
 mod check_anim;
 mod check_expr;
+mod check_generate;
 mod check_pose;
 mod check_skeleton;
 pub mod comments;
@@ -38,8 +39,9 @@ pub mod suggest;
 pub mod value;
 
 pub use api::{
-    RENDER_WIDTH, check_file, check_source, check_with, eval_source, eval_source_with,
-    format_source, load_file, load_file_with_fps, parse_source, render_diagnostics,
+    RENDER_WIDTH, check_file, check_file_with, check_source, check_with, eval_source,
+    eval_source_with, format_source, load_file, load_file_with, load_file_with_fps, parse_source,
+    render_diagnostics,
 };
 pub mod eval;
 pub mod eval_backend;

@@ -35,8 +35,13 @@ pub(crate) fn item(p: P<'_>) -> R<Option<Item>> {
         Rule::skeleton_item => {
             let mut it = children(p);
             let name = ident(&next(&mut it, "skeleton_item"));
-            let root = joint_tree(next(&mut it, "skeleton_item"))?;
-            Item::Skeleton(Box::new(Skeleton { name, root, span }))
+            let body = next(&mut it, "skeleton_item");
+            if body.as_rule() == Rule::generator {
+                Item::Generate(generator(name, body, span)?)
+            } else {
+                let root = joint_tree(body)?;
+                Item::Skeleton(Box::new(Skeleton { name, root, span }))
+            }
         }
         Rule::pose_item => Item::Pose(pose(p)?),
         Rule::solve_item => Item::Solve(solve(p)?),
@@ -269,6 +274,34 @@ fn target(p: P<'_>) -> R<Target> {
         }
     }
     Ok(Target::Path(Path { mode, keys, span }))
+}
+
+/// `= generate "FILE" (name: value, ...)`.
+fn generator(name: Ident, p: P<'_>, span: Span) -> R<Generate> {
+    let has_parens = p.as_str().trim_end().ends_with(')');
+    let mut it = children(p);
+    let s = next(&mut it, "generator");
+    let path_span = span_of(&s);
+    let path = s
+        .into_inner()
+        .next()
+        .map(|t| t.as_str().to_owned())
+        .unwrap_or_default();
+    let mut args = Vec::new();
+    for prm in it {
+        let mut pt = prm.into_inner();
+        let arg = ident(&next(&mut pt, "param"));
+        let value = expr(next(&mut pt, "param"))?;
+        args.push((arg, value));
+    }
+    Ok(Generate {
+        name,
+        path,
+        path_span,
+        args,
+        has_parens,
+        span,
+    })
 }
 
 fn using(p: P<'_>) -> R<Using> {

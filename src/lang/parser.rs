@@ -117,6 +117,7 @@ pub(crate) fn is_keyword(rule: Rule) -> bool {
             | kw_rot
             | kw_euler
             | kw_cubic_bezier
+            | kw_generate
     )
 }
 

@@ -3,13 +3,56 @@
 use std::collections::HashMap;
 use std::path::{Component, Path, PathBuf};
 
-/// Reads `.kin` files for `import`.
+use crate::lang::value::Dim;
+use crate::skeleton::Skeleton;
+
+/// One argument of `skeleton NAME = generate "FILE" (name: value)`, in SI units (lengths
+/// in metres, angles in radians, times in seconds).
+#[derive(Clone, Debug, PartialEq)]
+pub struct GenArg {
+    /// The argument's name (a variable in the script).
+    pub name: String,
+    /// Its value.
+    pub value: f64,
+    /// Its dimension (`Scalar` for a bare number).
+    pub dim: Dim,
+}
+
+/// Why a generator produced no skeleton.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct GenerateError {
+    /// What went wrong, with the script's file, line and column when known.
+    pub message: String,
+    /// How to fix it.
+    pub help: Option<String>,
+}
+
+/// Reads `.kin` files for `import`, and runs generator scripts for `generate`.
+///
+/// The language layer sits below the Rhai layer, so running a generator is the loader's
+/// job: [`FsLoader`] and [`MemLoader`] refuse, `crate::script::ScriptLoader` runs Rhai.
 pub trait Loader: Sync {
     /// The text of the file at `path`.
     ///
     /// # Errors
     /// The I/O error when it cannot be read.
     fn load(&self, path: &Path) -> std::io::Result<String>;
+
+    /// Runs the generator script at `path` with `args` and returns its skeleton.
+    ///
+    /// # Errors
+    /// The script's error; by default, that this loader runs no generators.
+    fn generate(&self, path: &Path, args: &[GenArg]) -> Result<Skeleton, GenerateError> {
+        let _ = (path, args);
+        Err(GenerateError {
+            message: "this loader does not run generator scripts".to_owned(),
+            help: Some(
+                "`kinema check`, `run`, `eval` and the REPL run Rhai generators; in Rust, \
+                 use `kinema::script::ScriptLoader`"
+                    .to_owned(),
+            ),
+        })
+    }
 }
 
 /// Reads files from disk.

@@ -116,6 +116,8 @@ pub(crate) fn describe(rule: Rule) -> Option<&'static str> {
         kw_rot => "`rot`",
         kw_euler => "`euler`",
         kw_cubic_bezier => "`cubic-bezier`",
+        kw_generate => "`generate`",
+        generator => "`= generate \"FILE.rhai\" (name: value, ...)`",
         _ => return None,
     })
 }

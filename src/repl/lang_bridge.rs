@@ -16,7 +16,6 @@ use super::diag::{Shifted, render_diagnostic};
 use super::session::Source;
 use super::state::{CmdResult, Fail, ReplState};
 use crate::lang::eval_backend::{Backend, BakeRequest, CoreBackend, SolveRequest};
-use crate::lang::source::FsLoader;
 use crate::lang::{Diagnostic, Diagnostics};
 use crate::model::{BakedAnimation, Model, SolveSummary};
 use crate::pose::Pose;
@@ -96,7 +95,7 @@ impl ReplState {
         crate::lang::eval_source_with(
             &Self::source_name(source),
             &source.text(),
-            &FsLoader,
+            &crate::script::ScriptLoader,
             &*self.memo,
         )
     }

@@ -320,7 +320,7 @@ pub fn shipped_scripts() -> Vec<(String, Model)> {
                     Err(e) => panic!("{name} does not run: {e:?}"),
                 }
             } else {
-                match kinema::lang::load_file(&p) {
+                match kinema::lang::load_file_with(&p, None, &kinema::script::ScriptLoader) {
                     Ok((m, _)) => m,
                     Err(d) => panic!("{name} does not load: {d:?}"),
                 }

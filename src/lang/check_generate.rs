@@ -1,0 +1,181 @@
+//! Checking `skeleton NAME = generate "FILE.rhai" (name: value, ...)`: the arguments are
+//! evaluated like any constant, the loader runs the script, and the skeleton it returns
+//! joins the program as if it had been written out (every joint's origin is the item's
+//! name, so later diagnostics point at the `generate` line).
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use crate::lang::ast::{Generate, RotOrder};
+use crate::lang::check::{Checker, dup};
+use crate::lang::check_expr::{Env, Sink, eval};
+use crate::lang::diag::LangError;
+use crate::lang::program::{JointDef, JointKindDef, Origin, SkeletonDef};
+use crate::lang::source::{GenArg, resolve};
+use crate::lang::value::Value;
+use crate::skeleton::{JointKind, Skeleton};
+
+impl Checker<'_> {
+    pub(crate) fn generated(&mut self, g: &Generate, file: usize, from: &Path, sink: &mut Sink) {
+        let name_ok = self.name_ok(&g.name, "skeleton", sink);
+        let program = &self.program;
+        let fresh = Checker::claim(
+            &self.skeleton_names,
+            |i| program.skeletons[i].origin,
+            "skeleton",
+            &g.name,
+            file,
+            sink,
+        );
+        let origin = Origin {
+            file,
+            span: g.name.span,
+        };
+        let args = self.generator_args(g, file, sink);
+        let skeleton = args.and_then(|args| {
+            let path = resolve(from, &g.path);
+            self.loader
+                .generate(&path, &args)
+                .map_err(|e| {
+                    sink.errors.push(LangError::Generate {
+                        path: g.path.clone(),
+                        message: e.message,
+                        span: g.path_span.into(),
+                        help: e.help,
+                    });
+                })
+                .ok()
+        });
+        let Some(skeleton) = skeleton else {
+            // Later items on this skeleton would only repeat that it is missing.
+            self.failed_skeletons.insert(g.name.name.clone());
+            return;
+        };
+        let def = skeleton_def(&g.name.name, &skeleton, origin);
+        if name_ok && fresh {
+            self.skeleton_names
+                .insert(g.name.name.clone(), self.program.skeletons.len());
+        }
+        self.program.skeletons.push(def);
+    }
+
+    /// Evaluates the arguments: numbers (with or without a unit), each name once.
+    fn generator_args(&self, g: &Generate, file: usize, sink: &mut Sink) -> Option<Vec<GenArg>> {
+        let env = Env {
+            lets: &self.lets,
+            fps: None,
+        };
+        let mut args: Vec<GenArg> = Vec::with_capacity(g.args.len());
+        let mut seen: HashMap<&str, Origin> = HashMap::new();
+        let mut ok = true;
+        for (name, e) in &g.args {
+            if let Some(first) = seen.get(name.name.as_str()) {
+                sink.errors.push(dup("argument", name, *first, file));
+                ok = false;
+                continue;
+            }
+            seen.insert(
+                &name.name,
+                Origin {
+                    file,
+                    span: name.span,
+                },
+            );
+            match eval(e, &env, sink) {
+                Ok(Value::Num(value, dim)) => args.push(GenArg {
+                    name: name.name.clone(),
+                    value,
+                    dim,
+                }),
+                Ok(other) => {
+                    sink.errors.push(LangError::TypeMismatch {
+                        expected: "a number".to_owned(),
+                        found: other.describe(),
+                        span: e.span.into(),
+                        help: Some(
+                            "generator arguments are numbers, e.g. `(legs: 12, spacing: 20cm)`"
+                                .to_owned(),
+                        ),
+                    });
+                    ok = false;
+                }
+                Err(_) => ok = false,
+            }
+        }
+        ok.then_some(args)
+    }
+}
+
+/// The program's view of a built skeleton: joints in its depth-first order, then the
+/// effectors (after every joint, so each parent comes first).
+fn skeleton_def(name: &str, s: &Skeleton, origin: Origin) -> SkeletonDef {
+    let mut joints: Vec<JointDef> = Vec::with_capacity(s.len() + s.effectors().len());
+    for j in s.joints() {
+        let kind = match *j.kind() {
+            JointKind::Root => JointKindDef::Root,
+            JointKind::Translational { axes, count } => {
+                JointKindDef::Translational(axes.iter().take(count).copied().collect())
+            }
+            JointKind::Hinge { axis } => JointKindDef::Hinge(axis),
+            JointKind::Universal { axis1, axis2 } => JointKindDef::Universal(axis1, axis2),
+            JointKind::Gimbal { order } => {
+                // Tait-Bryan axes are a permutation of 0..3: the casts are exact.
+                let [a, b, c] = order.axes();
+                JointKindDef::Gimbal(RotOrder {
+                    axes: [a as u8, b as u8, c as u8],
+                })
+            }
+            JointKind::Free => JointKindDef::Free,
+        };
+        let coords = if matches!(kind, JointKindDef::Root | JointKindDef::Free) {
+            0
+        } else {
+            kind.dof()
+        };
+        let mut limits: Vec<(f64, f64)> = (0..coords)
+            .map(|k| {
+                j.limit(k)
+                    .map_or((f64::NEG_INFINITY, f64::INFINITY), |l| (l.lo, l.hi))
+            })
+            .collect();
+        // Trailing unlimited coordinates need no entry.
+        while limits.last().is_some_and(|l| !l.0.is_finite()) {
+            limits.pop();
+        }
+        joints.push(JointDef {
+            name: j.name().to_owned(),
+            parent: j.parent().map(|p| p.index()),
+            kind,
+            offset_parent: j.offset(),
+            rest: j.rest(),
+            limits,
+            swing: None,
+            twist: None,
+            origin,
+        });
+    }
+    for e in s.effectors() {
+        joints.push(JointDef {
+            name: e.name().to_owned(),
+            parent: Some(e.joint().index()),
+            kind: JointKindDef::Effector,
+            offset_parent: e.offset(),
+            rest: glam::DQuat::IDENTITY,
+            limits: Vec::new(),
+            swing: None,
+            twist: None,
+            origin,
+        });
+    }
+    let by_name = joints
+        .iter()
+        .enumerate()
+        .map(|(i, j)| (j.name.clone(), i))
+        .collect();
+    SkeletonDef {
+        name: name.to_owned(),
+        joints,
+        by_name,
+        origin,
+    }
+}
