@@ -82,6 +82,20 @@ fn build(p: P<'_>) -> Built {
         .parse(p.into_inner())
 }
 
+/// `kinema::syntax` for letters after a number that are no unit.
+fn unknown_unit(u: &P<'_>) -> LangError {
+    LangError::Syntax {
+        message: format!("unknown unit `{}`", u.as_str()),
+        label: "not a unit".to_owned(),
+        span: span_of(u).into(),
+        help: Some(
+            "units: deg, rad (angles), s, ms, f (times), m, cm, mm (lengths); \
+             a name after a number needs an operator: `2 * x`"
+                .to_owned(),
+        ),
+    }
+}
+
 fn primary(p: P<'_>) -> Built {
     let span = span_of(&p);
     let leaf = |kind| Ok((Expr { kind, span }, 1));
@@ -90,7 +104,13 @@ fn primary(p: P<'_>) -> Built {
             let mut it = p.into_inner();
             let num = next(&mut it, "quantity");
             let value = num.as_str().parse::<f64>().unwrap_or(f64::INFINITY);
-            let unit = it.next().and_then(|u| Unit::from_suffix(u.as_str()));
+            let unit = match it.next() {
+                None => None,
+                Some(u) => match Unit::from_suffix(u.as_str()) {
+                    Some(unit) => Some(unit),
+                    None => return Err(Box::new(unknown_unit(&u))),
+                },
+            };
             leaf(ExprKind::Number { value, unit })
         }
         Rule::variable => {

@@ -12,7 +12,7 @@ use crate::lang::prescan;
 /// The generated parser for `grammar/kinema.pest`.
 #[derive(pest_derive::Parser)]
 #[grammar = "../grammar/kinema.pest"]
-pub(crate) struct KinemaParser;
+pub struct KinemaParser;
 
 pub(crate) type P<'i> = Pair<'i, Rule>;
 
