@@ -31,7 +31,6 @@ fn planar(n: usize) -> Skeleton {
 }
 
 #[test]
-#[ignore = "fails on main; open work, see the IK issue note"]
 fn beyond_reach_from_the_singular_start_ends_on_the_boundary() {
     let s = planar(3);
     let tip = s.find_point("tip").unwrap();
@@ -80,38 +79,64 @@ fn beyond_reach_from_the_singular_start_ends_on_the_boundary() {
     }
 }
 
-#[test]
-fn planar3_unreachable_cases_within_one_percent() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/data/ik_cases.json");
-    let mut sets = kinema::cli::ik_bench::prepare_sets(&path).unwrap();
-    let set = sets.iter_mut().find(|s| s.name == "planar3").unwrap();
-    let tip = set.skeleton.find_point("ik_bench_tip").unwrap();
-    let mut n = 0;
-    for i in 0..set.cases.len() {
-        if set.cases[i].reachable {
-            continue;
+/// The true closest reach of the data set's chains where it is known in closed form:
+/// planar3 (links 1, 1, 1 about z, limits ±π) reaches the whole disc of radius 3, so the best
+/// error is `|t| - 3`; slider_arm (lift z in [0, 1], then yaw / shoulder / elbow at
+/// z = lift + 0.5 with links 0.5 + 0.5, shoulder ±π/2 and yaw ±π cover every direction)
+/// reaches the union of unit balls centred on the segment z in [0.5, 1.5], so the best error is
+/// the distance to that segment minus 1.
+fn true_closest_error(set: &str, t: DVec3) -> Option<f64> {
+    match set {
+        "planar3" => Some(t.length() - 3.0),
+        "slider_arm" => {
+            let c = DVec3::new(0.0, 0.0, t.z.clamp(0.5, 1.5));
+            Some((t - c).length() - 1.0)
         }
-        let mut pose = Pose::rest(&set.skeleton);
-        set.prepare(i, &mut pose).unwrap();
-        let r = Dls::default()
-            .solve_problem(&mut set.problem, &mut pose)
-            .unwrap();
-        assert!(!r.converged);
-        let t = set.cases[i].target_world;
-        let p = WorldTransforms::compute(&set.skeleton, &pose).position(tip);
-        let gap = t.length() - 3.0;
-        assert!(
-            ((p - t).length() - gap).abs() <= 0.01 * gap,
-            "{}",
-            set.cases[i].id
-        );
-        n += 1;
+        _ => None,
     }
-    assert!(n >= 5);
 }
 
 #[test]
-#[ignore = "fails on main; open work, see the IK issue note"]
+fn unreachable_cases_of_the_data_set() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/data/ik_cases.json");
+    let mut sets = kinema::cli::ik_bench::prepare_sets(&path).unwrap();
+    let mut checked = 0;
+    for set in &mut sets {
+        let tip = set.skeleton.find_point("ik_bench_tip").unwrap();
+        for i in 0..set.cases.len() {
+            if set.cases[i].reachable {
+                continue;
+            }
+            let mut pose = Pose::rest(&set.skeleton);
+            set.prepare(i, &mut pose).unwrap();
+            let r = Dls::default()
+                .solve_problem(&mut set.problem, &mut pose)
+                .unwrap();
+            let id = &set.cases[i].id;
+            assert!(!r.converged, "{id} claims success");
+            assert_eq!(r.stop, StopReason::Unreachable, "{id}");
+            assert!(pose.coords_all().iter().all(|v| v.is_finite()), "{id}");
+            let t = set.cases[i].target_world;
+            let err = (WorldTransforms::compute(&set.skeleton, &pose).position(tip) - t).length();
+            assert!(
+                err.is_finite() && (err - r.position_error).abs() < 1e-9,
+                "{id}"
+            );
+            let bound = set.cases[i].min_position_error.unwrap();
+            assert!(err >= bound - 1e-9, "{id}: {err} below the bound {bound}");
+            if let Some(best) = true_closest_error(&set.name, t) {
+                assert!(
+                    (err - best).abs() <= 0.01 * best,
+                    "{id}: error {err}, closest reach {best}"
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 20, "{checked}");
+}
+
+#[test]
 fn stacked_goals_and_weights() {
     // A Y-shaped tree: two arms on a shared spine; both tips reachable at once.
     let mut b = SkeletonBuilder::new("tree");
@@ -148,14 +173,25 @@ fn stacked_goals_and_weights() {
     let s = b.build().unwrap();
     let t0 = s.find_point(&tips[0]).unwrap();
     let t1 = s.find_point(&tips[1]).unwrap();
+    // Targets made by FK from a known pose, so that both goals are reachable at once (q: root
+    // 6, spine 3, then each arm's free joint 3 and elbow 1).
+    let q_star = [
+        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.2, -0.3, 0.25, 0.4, 0.1, -0.5, 0.9, -0.3, 0.6, 0.2, -1.1,
+    ];
+    let star = Pose::from_q(&s, &q_star).unwrap();
+    let w = WorldTransforms::compute(&s, &star);
     let goals = [
-        IkGoal::position(t0, DVec3::new(-0.5, 0.7, 0.2)),
-        IkGoal::pose(t1, DVec3::new(0.4, 0.9, -0.1), DQuat::from_rotation_y(0.5)),
+        IkGoal::position(t0, w.position(t0)),
+        IkGoal::pose(t1, w.position(t1), DQuat::from_mat3(&w.point(t1).matrix3)),
     ];
     let mut pose = Pose::rest(&s);
     let r = Dls::default().solve(&s, &mut pose, &goals).unwrap();
     assert!(r.converged, "{r:?}");
-    // Conflicting goals on one tip: the heavier wins the compromise.
+    let w = WorldTransforms::compute(&s, &pose);
+    assert!((w.position(t0) - goals[0].target_world).length() < 1e-5);
+    assert!((w.position(t1) - goals[1].target_world).length() < 1e-5);
+    // Conflicting goals on one tip: the weighted least-squares point, `(w_a² a + w_b² b) /
+    // (w_a² + w_b²)` (within reach), the heavier goal nearer.
     let a = DVec3::new(0.3, 0.8, 0.0);
     let b2 = DVec3::new(-0.3, 0.8, 0.0);
     let conflict = [
@@ -166,8 +202,8 @@ fn stacked_goals_and_weights() {
     let r = Dls::default().solve(&s, &mut pose, &conflict).unwrap();
     assert!(!r.converged);
     let p = WorldTransforms::compute(&s, &pose).position(t1);
+    assert!((p - (9.0 * a + b2) / 10.0).length() < 1e-4, "{p}");
     assert!((p - a).length() < (p - b2).length());
-    assert!(p.x > 0.0);
 }
 
 #[test]

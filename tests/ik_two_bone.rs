@@ -95,7 +95,6 @@ fn too_close_folds_within_the_limits() {
 }
 
 #[test]
-#[ignore = "fails on main; open work, see the IK issue note"]
 fn zero_length_bone() {
     let (s, hand) = arm(0.3, 0.0, None);
     let t = DVec3::new(0.1, 0.2, 0.2).normalize() * 0.3;

@@ -214,6 +214,8 @@ pub struct PreparedCase {
     pub orientation_world: Option<DQuat>,
     /// Start joint values, in the file's joint order.
     pub q0: Vec<f64>,
+    /// Unreachable cases: the file's lower bound of the position error any pose can reach.
+    pub min_position_error: Option<f64>,
 }
 
 /// A set of an `ik-cases/1` file built for solving (used by `benches/ik.rs`): the chain as a
@@ -273,6 +275,7 @@ pub fn prepare_sets(path: &Path) -> Result<Vec<PreparedSet>, String> {
                     _ => None,
                 },
                 q0: c.q0.clone(),
+                min_position_error: c.min_position_error,
             })
             .collect();
         let Some(first) = cases.first() else { continue };

@@ -1,8 +1,9 @@
 //! Damped least squares, `dq = Jᵀ (J Jᵀ + λ² I)⁻¹ e` (Wampler 1986; Nakamura & Hanafusa
 //! 1986), with a fixed damping `λ = k` or the adaptive Levenberg-Marquardt damping of
 //! Sugihara (2011), `λ² = ½ eᵀe + w̄`, which damps hard far from the target (robust at
-//! singularities and for unreachable targets) and vanishes near it (quadratic convergence).
-//! The default solver of Kinema.
+//! singularities and for unreachable targets) and vanishes near it (quadratic convergence),
+//! scaled by a Levenberg-Marquardt factor that undoes steps which raise the cost (see
+//! [`MU_START`]). The default solver of Kinema.
 //!
 //! Only the `m x m` matrix `J Jᵀ + λ² I` (m = 3 or 6 per goal) is factorised (Cholesky), so
 //! an iteration costs `O(m² n)`. An optional secondary objective pulls the joints toward the
@@ -24,7 +25,9 @@ pub enum Damping {
     /// A fixed damping factor `k` (metres: it competes with the singular values of `J`).
     Fixed(f64),
     /// Sugihara's adaptive damping `λ² = ½ eᵀe + bias · L²`, with `L` the chain's reach bound
-    /// (so `bias` is scale-free). Sugihara uses a bias of 1e-3 for metre-scale robots.
+    /// (so `bias` is scale-free), times a Levenberg-Marquardt factor that grows when a step
+    /// raises the cost (the step is then undone) and shrinks when one lowers it. Sugihara uses
+    /// a bias of 1e-3 for metre-scale robots.
     Adaptive {
         /// The constant part of the damping, relative to the squared reach.
         bias: f64,
@@ -60,7 +63,7 @@ pub struct Dls {
     pub restarts: usize,
     /// Iterations without 0.1 % progress that count as a stall (default 8).
     pub stall_iterations: usize,
-    /// Largest change of any coordinate in one iteration (radians or metres, default 0.5).
+    /// Largest change of any coordinate in one iteration (radians or metres, default 0.8).
     pub max_step: f64,
     /// Seed of the restarts (deterministic: same seed, same result).
     pub seed: u64,
@@ -75,7 +78,7 @@ impl Default for Dls {
             max_iterations: 200,
             restarts: 30,
             stall_iterations: 8,
-            max_step: 0.5,
+            max_step: 0.8,
             seed: 0x5EED,
             null_space: None,
         }
@@ -125,9 +128,30 @@ impl Dls {
     }
 }
 
+/// The Levenberg-Marquardt schedule of the adaptive damping: `λ² = μ (½ eᵀe + bias L²)`.
+/// A step that raises the cost is undone and `μ` grows by [`MU_UP`]; an accepted step that
+/// lowers it shrinks `μ` by [`MU_DOWN`], down to [`MU_MIN`]. With `μ = 1` this is Sugihara's
+/// rule; letting `μ` fall below 1 takes longer steps where the linear model is good, and
+/// letting it grow is what makes a target beyond reach converge onto the reach boundary: there
+/// the residual never vanishes, `J Jᵀ` is singular along the chain, and the only curvature of
+/// the bending directions is the residual term `Σ eᵢ ∇²pᵢ` that Gauss-Newton ignores, so
+/// Sugihara's `½ eᵀe` under-damps and the plain iteration oscillates (Nocedal & Wright,
+/// *Numerical Optimization*, §10.3, large-residual problems).
+const MU_START: f64 = 1.0;
+/// Factor of `μ` after a step that lowered the cost.
+const MU_DOWN: f64 = 0.5;
+/// Factor of `μ` after a rejected step.
+const MU_UP: f64 = 4.0;
+/// Smallest `μ`.
+const MU_MIN: f64 = 0.1;
+/// Largest `μ` (the step is then negligible and the driver's stall rule takes over).
+const MU_MAX: f64 = 1e12;
+
 struct DlsRule {
     damping: Damping,
     null_space: Option<NullSpace>,
+    /// Levenberg-Marquardt multiplier of the adaptive damping.
+    mu: f64,
 }
 
 impl StepRule for DlsRule {
@@ -136,7 +160,7 @@ impl StepRule for DlsRule {
         let l2 = p.length_scale * p.length_scale;
         let lambda2 = match self.damping {
             Damping::Fixed(k) => k * k,
-            Damping::Adaptive { bias } => 0.5 * eval.cost + bias * l2,
+            Damping::Adaptive { bias } => self.mu * (0.5 * eval.cost + bias * l2),
         };
         // Fast paths on stack arrays for one position or pose goal.
         let fixed = match m {
@@ -156,6 +180,22 @@ impl StepRule for DlsRule {
             null_space_step(p, ns);
         }
         true
+    }
+
+    fn reject(&mut self) -> bool {
+        if matches!(self.damping, Damping::Fixed(_)) {
+            return false;
+        }
+        self.mu = (self.mu * MU_UP).min(MU_MAX);
+        true
+    }
+
+    fn accept(&mut self) {
+        self.mu = (self.mu * MU_DOWN).max(MU_MIN);
+    }
+
+    fn reset(&mut self) {
+        self.mu = MU_START;
     }
 }
 
@@ -227,6 +267,7 @@ impl IkSolver for Dls {
         let mut rule = DlsRule {
             damping: self.damping,
             null_space: self.null_space,
+            mu: MU_START,
         };
         run(problem, pose, &self.budget(), &mut rule)
     }

@@ -1,7 +1,9 @@
-//! The iteration driver shared by the Jacobian solvers: evaluate, build the Jacobian, let the
-//! solver's step rule compute `dq`, bound it, apply it inside the limits, keep the best pose,
-//! detect stalls and restart from a random configuration inside the limits (TRAC-IK style,
-//! Beeson & Ames 2015), all within one iteration budget.
+//! The iteration driver shared by every iterative solver (one loop, [`drive`]): advance the
+//! pose (a Jacobian solver builds the Jacobian, lets its step rule compute `dq`, bounds it and
+//! applies it inside the limits; a sweep solver runs its sweep), evaluate, undo a step the
+//! rule rejects (Levenberg-Marquardt), keep the best pose, detect stalls and restart from a
+//! random configuration inside the limits (TRAC-IK style, Beeson & Ames 2015), all within one
+//! iteration budget.
 //!
 //! Limits use clamping plus an active set: a DOF at a limit whose step would push it further
 //! out gets a zero Jacobian column and the step is recomputed, so the remaining DOF make up
@@ -55,19 +57,143 @@ impl Budget {
 pub(crate) trait StepRule {
     /// Writes `p.dq`; returns `false` if no step could be computed.
     fn step(&mut self, p: &mut IkProblem, eval: &Eval) -> bool;
+    /// The last step raised the cost: return `true` to have it undone and the iteration
+    /// retried from the previous pose (a Levenberg-Marquardt rule raises its damping here).
+    /// The default keeps every step.
+    fn reject(&mut self) -> bool {
+        false
+    }
+    /// The last step lowered the cost.
+    fn accept(&mut self) {}
     /// Called after a restart.
     fn reset(&mut self) {}
+}
+
+/// One iteration of a solver: moves the working state of `p` once, inside the limits,
+/// without the forward pass (the driver runs it).
+trait Iteration {
+    /// Returns the largest coordinate change made (radians or metres), `None` if nothing
+    /// could move.
+    fn advance(&mut self, p: &mut IkProblem, eval: &Eval) -> Option<f64>;
+    /// See [`StepRule::reject`].
+    fn reject(&mut self) -> bool {
+        false
+    }
+    /// See [`StepRule::accept`].
+    fn accept(&mut self) {}
+    /// Called after a restart.
+    fn reset(&mut self) {}
+}
+
+/// A Jacobian solver's iteration: Jacobian, active set, the rule's step, bounded by
+/// `max_step`, applied inside the limits.
+struct JacobianStep<'a, R: StepRule> {
+    rule: &'a mut R,
+    max_step: f64,
+}
+
+impl<R: StepRule> Iteration for JacobianStep<'_, R> {
+    fn advance(&mut self, p: &mut IkProblem, eval: &Eval) -> Option<f64> {
+        p.locked.fill(false);
+        p.jacobian();
+        p.gradient();
+        if p.update_active_set() {
+            p.zero_locked_columns();
+        }
+        let mut moved = self.rule.step(p, eval);
+        // Active set: lock DOF at a limit that the step pushes outward, and solve again.
+        for _ in 0..2 {
+            if !moved || !lock_outward(p) {
+                break;
+            }
+            p.zero_locked_columns();
+            moved = self.rule.step(p, eval);
+        }
+        let largest = p.dq.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        if !moved || !largest.is_finite() {
+            return None;
+        }
+        let scale = if largest > self.max_step {
+            self.max_step / largest
+        } else {
+            1.0
+        };
+        p.apply_step(scale);
+        Some(largest * scale)
+    }
+
+    fn reject(&mut self) -> bool {
+        self.rule.reject()
+    }
+
+    fn accept(&mut self) {
+        self.rule.accept();
+    }
+
+    fn reset(&mut self) {
+        self.rule.reset();
+    }
+}
+
+/// A sweep solver's iteration (CCD, FABRIK): the sweep updates the state in place.
+struct Sweep<F: FnMut(&mut IkProblem)>(F);
+
+impl<F: FnMut(&mut IkProblem)> Iteration for Sweep<F> {
+    fn advance(&mut self, p: &mut IkProblem, _eval: &Eval) -> Option<f64> {
+        // The driver saved the state before the sweep in `prev_*`.
+        (self.0)(p);
+        let rot = p
+            .rots
+            .iter()
+            .zip(&p.prev_rots)
+            .fold(0.0f64, |a, (r, r0)| a.max(r0.angle_between(*r)));
+        let largest =
+            p.x.iter()
+                .zip(&p.prev_x)
+                .fold(rot, |a, (x, x0)| a.max((x - x0).abs()));
+        Some(largest)
+    }
 }
 
 /// A relative decrease of the cost smaller than this does not count as progress.
 const MIN_PROGRESS: f64 = 1e-3;
 
-/// Runs `rule` on `p` from `pose`, writes the best pose found back into `pose`.
+/// Runs the Jacobian solver `rule` on `p` from `pose`, writes the best pose found back into
+/// `pose`.
 pub(crate) fn run<R: StepRule>(
     p: &mut IkProblem,
     pose: &mut Pose,
     budget: &Budget,
     rule: &mut R,
+) -> Result<IkReport, IkError> {
+    let mut it = JacobianStep {
+        rule,
+        max_step: budget.max_step,
+    };
+    drive(p, pose, budget, &mut it)
+}
+
+/// Runs a sweep solver (CCD, FABRIK): `sweep` updates the working state in place (inside the
+/// limits) once per iteration; the rest is as in [`run`].
+pub(crate) fn run_sweeps<F: FnMut(&mut IkProblem)>(
+    p: &mut IkProblem,
+    pose: &mut Pose,
+    budget: &Budget,
+    sweep: F,
+) -> Result<IkReport, IkError> {
+    drive(p, pose, budget, &mut Sweep(sweep))
+}
+
+/// The one iteration loop of every iterative solver: advance, evaluate, undo a step the
+/// solver rejects, keep the best pose, detect stalls (progress is measured on the cost above
+/// its lower bound, so that an unreachable target's irreducible error does not hide it) and
+/// restart inside the limits, all within one iteration budget. A target out of reach ends as
+/// soon as the pose is within tolerance of the error's lower bound, or when it stalls.
+fn drive<I: Iteration>(
+    p: &mut IkProblem,
+    pose: &mut Pose,
+    budget: &Budget,
+    it: &mut I,
 ) -> Result<IkReport, IkError> {
     budget.check()?;
     p.load(pose)?;
@@ -76,48 +202,39 @@ pub(crate) fn run<R: StepRule>(
     let mut best = ev;
     p.save_best();
     let unreachable = p.beyond_reach();
+    let floor = p.cost_floor();
     let mut rng = SplitMix64::new(budget.seed);
     let (mut iterations, mut restarts, mut since) = (0, 0, 0);
     let mut stop = StopReason::MaxIterations;
     let n = p.dofs.len();
-    while !best.converged {
-        if iterations >= budget.max_iterations || n == 0 {
-            stop = if n == 0 {
-                StopReason::Stalled
-            } else {
-                StopReason::MaxIterations
-            };
+    while !best.at_floor {
+        if n == 0 {
+            stop = StopReason::Stalled;
+            break;
+        }
+        if iterations >= budget.max_iterations {
+            stop = StopReason::MaxIterations;
             break;
         }
         iterations += 1;
-        p.locked.fill(false);
-        p.jacobian();
-        p.gradient();
-        if p.update_active_set() {
-            p.zero_locked_columns();
-        }
-        let mut moved = rule.step(p, &ev);
-        // Active set: lock DOF at a limit that the step pushes outward, and solve again.
-        for _ in 0..2 {
-            if !moved || !lock_outward(p) {
-                break;
-            }
-            p.zero_locked_columns();
-            moved = rule.step(p, &ev);
-        }
-        let largest = p.dq.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        let scale = if largest > budget.max_step {
-            budget.max_step / largest
-        } else {
-            1.0
-        };
-        if moved && largest.is_finite() {
-            p.apply_step(scale);
+        p.save_prev();
+        let moved = it.advance(p, &ev);
+        if moved.is_some() {
             p.forward();
-            ev = p.evaluate();
+            let next = p.evaluate();
+            if next.cost > ev.cost && it.reject() {
+                p.restore_prev();
+                p.forward();
+                ev = p.evaluate();
+            } else {
+                if next.cost < ev.cost {
+                    it.accept();
+                }
+                ev = next;
+            }
         }
         if ev.cost < best.cost {
-            if ev.cost < best.cost * (1.0 - MIN_PROGRESS) {
+            if ev.cost - floor < (best.cost - floor) * (1.0 - MIN_PROGRESS) {
                 since = 0;
             } else {
                 since += 1;
@@ -127,18 +244,18 @@ pub(crate) fn run<R: StepRule>(
         } else {
             since += 1;
         }
-        if best.converged {
+        if best.at_floor {
             break;
         }
-        let tiny = !moved || !largest.is_finite() || largest * scale < 1e-14;
+        let tiny = moved.is_none_or(|s| s < 1e-14);
         if since >= budget.stall_iterations || tiny {
-            if restarts < budget.restarts && !unreachable {
+            if restarts < budget.restarts {
                 restarts += 1;
                 randomize(p, &mut rng);
                 p.forward();
                 ev = p.evaluate();
                 since = 0;
-                rule.reset();
+                it.reset();
                 if ev.cost < best.cost {
                     best = ev;
                     p.save_best();
@@ -211,85 +328,4 @@ pub(crate) fn randomize(p: &mut IkProblem, rng: &mut SplitMix64) {
         let (t2, t3) = (2.0 * PI * u2, 2.0 * PI * u3);
         *r = DQuat::from_xyzw(a * t2.sin(), a * t2.cos(), b * t3.sin(), b * t3.cos()).normalize();
     }
-}
-
-/// The driver of the sweep solvers (CCD, FABRIK): `sweep` updates the working state in place
-/// (inside the limits) once per iteration; best-pose tracking, stall detection and restarts
-/// are as in [`run`].
-pub(crate) fn run_sweeps<F: FnMut(&mut IkProblem)>(
-    p: &mut IkProblem,
-    pose: &mut Pose,
-    budget: &Budget,
-    mut sweep: F,
-) -> Result<IkReport, IkError> {
-    budget.check()?;
-    p.load(pose)?;
-    p.locked.fill(false);
-    let mut ev = p.evaluate();
-    let mut best = ev;
-    p.save_best();
-    let unreachable = p.beyond_reach();
-    let mut rng = SplitMix64::new(budget.seed);
-    let (mut iterations, mut restarts, mut since) = (0, 0, 0);
-    let mut stop = StopReason::MaxIterations;
-    while !best.converged {
-        if iterations >= budget.max_iterations || p.dofs.is_empty() {
-            if p.dofs.is_empty() {
-                stop = StopReason::Stalled;
-            }
-            break;
-        }
-        iterations += 1;
-        sweep(p);
-        p.forward();
-        let before = ev.cost;
-        ev = p.evaluate();
-        if ev.cost < best.cost {
-            if ev.cost < best.cost * (1.0 - MIN_PROGRESS) {
-                since = 0;
-            } else {
-                since += 1;
-            }
-            best = ev;
-            p.save_best();
-        } else {
-            since += 1;
-        }
-        if best.converged {
-            break;
-        }
-        if since >= budget.stall_iterations || ev.cost == before {
-            if restarts < budget.restarts && !unreachable {
-                restarts += 1;
-                randomize(p, &mut rng);
-                p.forward();
-                ev = p.evaluate();
-                since = 0;
-                if ev.cost < best.cost {
-                    best = ev;
-                    p.save_best();
-                }
-            } else {
-                stop = StopReason::Stalled;
-                break;
-            }
-        }
-    }
-    p.restore_best();
-    p.store(pose);
-    let stop = if best.converged {
-        StopReason::Tolerance
-    } else if unreachable {
-        StopReason::Unreachable
-    } else {
-        stop
-    };
-    Ok(IkReport {
-        converged: best.converged,
-        iterations,
-        restarts,
-        position_error: best.max_pos,
-        orientation_error: best.max_rot,
-        stop,
-    })
 }

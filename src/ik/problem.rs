@@ -72,6 +72,9 @@ pub(crate) struct GoalRows {
     pub(crate) reach: f64,
     /// The base point in world space (fixed during a solve), set by `load`.
     pub(crate) base_world: DVec3,
+    /// `max(0, |target - base_world| - reach)`: a lower bound of the position error (metres),
+    /// positive when the target is provably out of reach; set by `load`.
+    pub(crate) gap: f64,
     /// Position and orientation of the effector after the last forward pass.
     pub(crate) pos: DVec3,
     pub(crate) rot: DMat3,
@@ -88,6 +91,10 @@ pub(crate) struct Eval {
     pub(crate) max_pos: f64,
     pub(crate) max_rot: f64,
     pub(crate) converged: bool,
+    /// Every goal is within its tolerances of its error's lower bound (`gap`): for a target
+    /// out of reach, the pose is as close as any pose can be (within tolerance). Equals
+    /// `converged` when every target is within reach.
+    pub(crate) at_floor: bool,
 }
 
 /// Goals compiled against one skeleton: the movable DOF as a flat list, the stacked rows, and
@@ -112,6 +119,9 @@ pub struct IkProblem {
     pub(crate) start_rots: Vec<DQuat>,
     pub(crate) best_x: Vec<f64>,
     pub(crate) best_rots: Vec<DQuat>,
+    /// The state before the last step, for undoing a rejected one.
+    pub(crate) prev_x: Vec<f64>,
+    pub(crate) prev_rots: Vec<DQuat>,
     pub(crate) frames: Vec<DAffine3>,
     pub(crate) axis: Vec<DVec3>,
     pub(crate) origin: Vec<DVec3>,
@@ -273,6 +283,7 @@ impl IkProblem {
                 base_joint,
                 reach,
                 base_world: DVec3::ZERO,
+                gap: 0.0,
                 pos: DVec3::ZERO,
                 rot: DMat3::IDENTITY,
                 pos_err: 0.0,
@@ -305,6 +316,8 @@ impl IkProblem {
             start_rots: vec![DQuat::IDENTITY; n_rot],
             best_x: vec![0.0; n],
             best_rots: vec![DQuat::IDENTITY; n_rot],
+            prev_x: vec![0.0; n],
+            prev_rots: vec![DQuat::IDENTITY; n_rot],
             frames: vec![DAffine3::IDENTITY; nj],
             axis: vec![DVec3::ZERO; n],
             origin: vec![DVec3::ZERO; n],
@@ -464,7 +477,13 @@ impl IkProblem {
                 let parent = j.parent.map_or(DAffine3::IDENTITY, |p| self.frames[p]);
                 parent.transform_point3(j.pre.translation)
             });
-            self.goals[g].base_world = base;
+            let goal = &mut self.goals[g];
+            goal.base_world = base;
+            goal.gap = if goal.weight > 0.0 {
+                ((goal.target - base).length() - goal.reach * (1.0 + 1e-9)).max(0.0)
+            } else {
+                0.0
+            };
         }
         Ok(())
     }
@@ -499,6 +518,18 @@ impl IkProblem {
     pub(crate) fn restore_best(&mut self) {
         self.x.copy_from_slice(&self.best_x);
         self.rots.copy_from_slice(&self.best_rots);
+    }
+
+    /// Saves the working state before a step ([`restore_prev`](Self::restore_prev) undoes it).
+    pub(crate) fn save_prev(&mut self) {
+        self.prev_x.copy_from_slice(&self.x);
+        self.prev_rots.copy_from_slice(&self.rots);
+    }
+
+    /// Restores the state saved by [`save_prev`](Self::save_prev).
+    pub(crate) fn restore_prev(&mut self) {
+        self.x.copy_from_slice(&self.prev_x);
+        self.rots.copy_from_slice(&self.prev_rots);
     }
 
     /// Restores the start state.
@@ -627,6 +658,7 @@ impl IkProblem {
     pub(crate) fn evaluate(&mut self) -> Eval {
         let mut cost = 0.0;
         let (mut max_pos, mut max_rot, mut converged) = (0.0f64, 0.0f64, true);
+        let mut at_floor = true;
         for g in &mut self.goals {
             let e = g.target - g.pos;
             g.pos_err = e.length();
@@ -638,6 +670,7 @@ impl IkProblem {
             cost += w * w * e.length_squared();
             max_pos = max_pos.max(g.pos_err);
             converged &= w == 0.0 || g.pos_err <= g.pos_tol;
+            at_floor &= w == 0.0 || g.pos_err <= g.gap + g.pos_tol;
             if let Some(t) = g.orientation {
                 let cur = DQuat::from_mat3(&g.rot);
                 let v = rotvec_log(t * cur.conjugate());
@@ -647,7 +680,9 @@ impl IkProblem {
                 self.err[r0 + 5] = w * v.z;
                 cost += w * w * v.length_squared();
                 max_rot = max_rot.max(g.rot_err);
-                converged &= w == 0.0 || g.rot_err <= g.rot_tol;
+                let rot_ok = w == 0.0 || g.rot_err <= g.rot_tol;
+                converged &= rot_ok;
+                at_floor &= rot_ok;
             }
         }
         Eval {
@@ -655,6 +690,7 @@ impl IkProblem {
             max_pos,
             max_rot,
             converged,
+            at_floor,
         }
     }
 
@@ -750,11 +786,17 @@ impl IkProblem {
         }
     }
 
-    /// Whether goal `g` lies provably beyond its chain's reach.
+    /// Whether some goal's target lies provably beyond its chain's reach (after `load`).
     pub(crate) fn beyond_reach(&self) -> bool {
+        self.goals.iter().any(|g| g.gap > 0.0)
+    }
+
+    /// A lower bound of the cost `eᵀe` any pose can reach: `Σ w² gap²` (after `load`).
+    pub(crate) fn cost_floor(&self) -> f64 {
         self.goals
             .iter()
-            .any(|g| g.weight > 0.0 && (g.target - g.base_world).length() > g.reach * (1.0 + 1e-9))
+            .map(|g| g.weight * g.weight * g.gap * g.gap)
+            .sum()
     }
 }
 

@@ -88,10 +88,20 @@ fn layout(p: &IkProblem) -> Result<Layout, IkError> {
             break;
         }
     }
+    let is_hinge = |ji: usize| matches!(p.joints[ji].kind, JointKind::Hinge { .. });
+    // A zero-length upper bone puts the middle hinge at the upper point, where the grouping
+    // above swallowed it: when nothing follows the group, its last hinge is the middle joint
+    // (ozz's zero-length bone edge case).
+    if movable.get(upper.len()).is_none()
+        && upper.len() >= 2
+        && upper.last().is_some_and(|&ji| is_hinge(ji))
+    {
+        upper.pop();
+    }
     let mid = movable
         .get(upper.len())
         .copied()
-        .filter(|&ji| matches!(p.joints[ji].kind, JointKind::Hinge { .. }))
+        .filter(|&ji| is_hinge(ji))
         .ok_or_else(|| {
             unsupported("the chain needs rotational joints at one point, then a hinge")
         })?;
