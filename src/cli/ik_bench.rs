@@ -493,6 +493,7 @@ struct Stats {
     nan: usize,
     claimed: usize,
     error_ratio: Option<f64>,
+    error_ratio_max: Option<f64>,
     unreachable: usize,
 }
 
@@ -536,6 +537,7 @@ fn stats(r: &SetResult) -> Stats {
             .count(),
         claimed: unreach.iter().filter(|o| o.claimed || o.success).count(),
         error_ratio: (!ratios.is_empty()).then(|| ratios.iter().sum::<f64>() / ratios.len() as f64),
+        error_ratio_max: ratios.iter().copied().reduce(f64::max),
         unreachable: unreach.len(),
     }
 }
@@ -670,7 +672,8 @@ fn run_inner(args: &IkBenchArgs) -> Result<(), (u8, String)> {
                     "success_rate": num(s.success_rate), "median_us": num(s.median_us),
                     "p95_us": num(s.p95_us), "mean_iters": num(s.mean_iters),
                     "unreachable": {"nan": s.nan, "claimed_success": s.claimed,
-                                    "error_ratio": s.error_ratio.map_or(Value::Null, num)},
+                                    "error_ratio": s.error_ratio.map_or(Value::Null, num),
+                                    "error_ratio_max": s.error_ratio_max.map_or(Value::Null, num)},
                 });
                 if let Some(why) = &r.skipped {
                     row["skipped"] = json!(why);
@@ -700,7 +703,10 @@ fn print_table(rows: &[&SetResult], crit: &Criterion, repeat: usize) {
         repeat.max(1)
     );
     println!(
-        "{:<12} {:<10} {:>5} {:>9} {:>10} {:>10} {:>8} | {:>6} {:>4} {:>7} {:>9}",
+        "unreachable cases: nan = NaN results, claimed = claimed success, err_ratio = mean (and max) of final error / the file's min_position_error (a lower bound; for planar3 the exact closest reach)"
+    );
+    println!(
+        "{:<12} {:<10} {:>5} {:>9} {:>10} {:>10} {:>8} | {:>6} {:>4} {:>7} {:>9} {:>9}",
         "set",
         "method",
         "cases",
@@ -711,7 +717,8 @@ fn print_table(rows: &[&SetResult], crit: &Criterion, repeat: usize) {
         "unreach",
         "nan",
         "claimed",
-        "err_ratio"
+        "err_ratio",
+        "max_ratio"
     );
     for r in rows {
         if let Some(why) = &r.skipped {
@@ -720,7 +727,7 @@ fn print_table(rows: &[&SetResult], crit: &Criterion, repeat: usize) {
         }
         let s = stats(r);
         println!(
-            "{:<12} {:<10} {:>5} {:>9.2} {:>10.2} {:>10.2} {:>8.1} | {:>6} {:>4} {:>7} {:>9}",
+            "{:<12} {:<10} {:>5} {:>9.2} {:>10.2} {:>10.2} {:>8.1} | {:>6} {:>4} {:>7} {:>9} {:>9}",
             r.set,
             r.method,
             s.cases,
@@ -732,6 +739,7 @@ fn print_table(rows: &[&SetResult], crit: &Criterion, repeat: usize) {
             s.nan,
             s.claimed,
             s.error_ratio.map_or("-".into(), |v| format!("{v:.4}")),
+            s.error_ratio_max.map_or("-".into(), |v| format!("{v:.4}")),
         );
     }
 }

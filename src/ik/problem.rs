@@ -106,6 +106,8 @@ pub struct IkProblem {
     pub(crate) coord_len: usize,
     pub(crate) rot_len: usize,
     pub(crate) joints: Vec<ChainJoint>,
+    /// The skeleton's name of each chain joint (for messages).
+    pub(crate) names: Vec<String>,
     pub(crate) dofs: Vec<Dof>,
     pub(crate) goals: Vec<GoalRows>,
     pub(crate) rows: usize,
@@ -192,6 +194,7 @@ impl IkProblem {
         }
         let mut chain_index = vec![usize::MAX; skeleton.len()];
         let mut joints = Vec::new();
+        let mut names = Vec::new();
         let mut dofs = Vec::new();
         let mut n_rot = 0;
         for id in skeleton.joint_ids() {
@@ -199,6 +202,7 @@ impl IkProblem {
                 continue;
             }
             let j = skeleton.joint(id);
+            names.push(j.name().to_string());
             chain_index[id.index()] = joints.len();
             let movable = moves[id.index()] && j.dof() > 0;
             let dof_start = dofs.len();
@@ -306,6 +310,7 @@ impl IkProblem {
             coord_len: skeleton.coord_len(),
             rot_len: skeleton.rot_len(),
             joints,
+            names,
             dofs,
             goals: compiled,
             rows,
