@@ -1,61 +1,87 @@
-//! Criterion benchmarks of every IK method on the arm7, leg6 and tentacle40 sets of the
-//! vendored `benches/data/ik_cases.json`: the time of the solve call alone (setting the target
-//! and resetting the pose to `q0` are outside the measurement), cycling over the reachable
-//! cases.
+//! Criterion benchmarks of the IK solvers on the vendored `benches/data/ik_cases.json`: the
+//! time of the solve call alone (setting the target and resetting the pose to `q0` are outside
+//! the measurement), cycling over the reachable cases of a set.
+//!
+//! - group `dls`: the default solver on every set (`dls/planar3`, ..., `dls/slider_arm`);
+//! - groups `arm7`, `leg6`, `tentacle40`: every other method that can express the set.
+//!
+//! Short runs, as on a shared machine:
+//! `cargo bench --bench ik -- --warm-up-time 1 --measurement-time 3 '^dls/'`.
 
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-use criterion::{Criterion, criterion_group, criterion_main};
-use kinema::cli::ik_bench::prepare_sets;
-use kinema::ik::Method;
+use criterion::{
+    BenchmarkGroup, Criterion, criterion_group, criterion_main, measurement::WallTime,
+};
+use kinema::cli::ik_bench::{PreparedSet, prepare_sets};
+use kinema::ik::{IkSolver, Method};
 use kinema::pose::Pose;
+
+/// Benches `solver` on the reachable cases of `set` as `group/name`; skips a method that
+/// cannot express the set (two-bone on a 40-DOF chain, FABRIK on a slide, ...).
+fn bench_solver(
+    group: &mut BenchmarkGroup<'_, WallTime>,
+    name: &str,
+    set: &mut PreparedSet,
+    solver: &(dyn IkSolver + Send + Sync),
+) {
+    let reachable: Vec<usize> = (0..set.cases.len())
+        .filter(|&i| set.cases[i].reachable)
+        .collect();
+    let Some(&first) = reachable.first() else {
+        return;
+    };
+    let mut pose = Pose::rest(&set.skeleton);
+    if set.prepare(first, &mut pose).is_err()
+        || solver.solve_problem(&mut set.problem, &mut pose).is_err()
+    {
+        return;
+    }
+    let mut k = 0usize;
+    group.bench_function(name, |b| {
+        b.iter_custom(|iters| {
+            let mut total = Duration::ZERO;
+            for _ in 0..iters {
+                let case = reachable[k % reachable.len()];
+                k += 1;
+                let _ = set.prepare(case, &mut pose);
+                let t0 = Instant::now();
+                let r = solver.solve_problem(&mut set.problem, &mut pose);
+                total += t0.elapsed();
+                std::hint::black_box(r.ok());
+            }
+            total
+        });
+    });
+}
 
 fn ik(c: &mut Criterion) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/data/ik_cases.json");
-    let sets = match prepare_sets(&path) {
+    let mut sets = match prepare_sets(&path) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("cannot read {}: {e}", path.display());
             return;
         }
     };
-    for mut set in sets {
+    let default = Method::Dls.solver(200);
+    let mut group = c.benchmark_group(Method::Dls.name());
+    group.sample_size(20);
+    for set in &mut sets {
+        let name = set.name.clone();
+        bench_solver(&mut group, &name, set, default.as_ref());
+    }
+    group.finish();
+    for set in &mut sets {
         if !matches!(set.name.as_str(), "arm7" | "leg6" | "tentacle40") {
             continue;
         }
-        let reachable: Vec<usize> = (0..set.cases.len())
-            .filter(|&i| set.cases[i].reachable)
-            .collect();
         let mut group = c.benchmark_group(set.name.clone());
-        group
-            .sample_size(20)
-            .measurement_time(Duration::from_secs(2))
-            .warm_up_time(Duration::from_millis(300));
-        for method in Method::ALL {
+        group.sample_size(20);
+        for method in Method::ALL.into_iter().filter(|m| *m != Method::Dls) {
             let solver = method.solver(200);
-            let mut pose = Pose::rest(&set.skeleton);
-            if set.prepare(reachable[0], &mut pose).is_err()
-                || solver.solve_problem(&mut set.problem, &mut pose).is_err()
-            {
-                continue; // the method cannot express this set (two-bone on a 40-DOF chain, ...)
-            }
-            let mut k = 0usize;
-            group.bench_function(method.name(), |b| {
-                b.iter_custom(|iters| {
-                    let mut total = Duration::ZERO;
-                    for _ in 0..iters {
-                        let case = reachable[k % reachable.len()];
-                        k += 1;
-                        let _ = set.prepare(case, &mut pose);
-                        let t0 = Instant::now();
-                        let r = solver.solve_problem(&mut set.problem, &mut pose);
-                        total += t0.elapsed();
-                        std::hint::black_box(r.ok());
-                    }
-                    total
-                });
-            });
+            bench_solver(&mut group, method.name(), set, solver.as_ref());
         }
         group.finish();
     }

@@ -162,13 +162,15 @@ impl StepRule for DlsRule {
             Damping::Fixed(k) => k * k,
             Damping::Adaptive { bias } => self.mu * (0.5 * eval.cost + bias * l2),
         };
-        // Fast paths on stack arrays for one position or pose goal.
+        // Fast paths on stack arrays for one position or pose goal; the factor is kept only
+        // for the null-space step.
+        let factor = self.null_space.is_some().then_some(&mut p.mat[..]);
         let fixed = match m {
             3 => Some(damped_solve_fixed::<3>(
-                &p.jac, &p.err, lambda2, &mut p.y, &mut p.mat,
+                &p.jac, &p.err, lambda2, &mut p.y, factor,
             )),
             6 => Some(damped_solve_fixed::<6>(
-                &p.jac, &p.err, lambda2, &mut p.y, &mut p.mat,
+                &p.jac, &p.err, lambda2, &mut p.y, factor,
             )),
             _ => None,
         };

@@ -131,15 +131,15 @@ mod tests {
 }
 
 /// The damped least-squares core for a fixed row count `M` (3 or 6) on stack arrays:
-/// `y = (J Jᵀ + λ² I)⁻¹ e` by Cholesky, for the column-major `M x n` `jac`. The factor is
-/// also written to `factor` (row-major `M x M`) for a later solve (the null-space step).
-/// Returns `false` if the matrix is not positive definite.
+/// `y = (J Jᵀ + λ² I)⁻¹ e` by Cholesky, for the column-major `M x n` `jac`. With `factor`,
+/// the factor is also written there (row-major `M x M`) for a later solve (the null-space
+/// step). Returns `false` if the matrix is not positive definite.
 pub(crate) fn damped_solve_fixed<const M: usize>(
     jac: &[f64],
     err: &[f64],
     lambda2: f64,
     y: &mut [f64],
-    factor: &mut [f64],
+    factor: Option<&mut [f64]>,
 ) -> bool {
     let mut a = [[0.0f64; M]; M];
     for col in jac.chunks_exact(M) {
@@ -152,7 +152,8 @@ pub(crate) fn damped_solve_fixed<const M: usize>(
             }
         }
     }
-    // Cholesky on the lower triangle.
+    // Cholesky on the lower triangle, keeping the reciprocals of the pivots.
+    let mut inv = [0.0f64; M];
     for j in 0..M {
         let mut d = a[j][j] + lambda2;
         for k in 0..j {
@@ -163,35 +164,40 @@ pub(crate) fn damped_solve_fixed<const M: usize>(
         }
         let l = d.sqrt();
         a[j][j] = l;
-        let inv = 1.0 / l;
+        inv[j] = 1.0 / l;
         for i in j + 1..M {
             let mut s = a[i][j];
             for k in 0..j {
                 s -= a[i][k] * a[j][k];
             }
-            a[i][j] = s * inv;
+            a[i][j] = s * inv[j];
         }
     }
+    let (Some(err), Some(y)) = (err.get(..M), y.get_mut(..M)) else {
+        return false;
+    };
     let mut v = [0.0f64; M];
-    v.copy_from_slice(&err[..M]);
+    v.copy_from_slice(err);
     for i in 0..M {
         let mut s = v[i];
         for k in 0..i {
             s -= a[i][k] * v[k];
         }
-        v[i] = s / a[i][i];
+        v[i] = s * inv[i];
     }
     for i in (0..M).rev() {
         let mut s = v[i];
         for k in i + 1..M {
             s -= a[k][i] * v[k];
         }
-        v[i] = s / a[i][i];
+        v[i] = s * inv[i];
     }
-    y[..M].copy_from_slice(&v);
-    for r in 0..M {
-        for c in 0..M {
-            factor[r * M + c] = if c <= r { a[r][c] } else { 0.0 };
+    y.copy_from_slice(&v);
+    if let Some(factor) = factor {
+        for r in 0..M {
+            for c in 0..M {
+                factor[r * M + c] = if c <= r { a[r][c] } else { 0.0 };
+            }
         }
     }
     true
@@ -206,7 +212,13 @@ mod fixed_tests {
         let jac: Vec<f64> = (0..6 * 7).map(|i| ((i as f64) * 0.37).sin()).collect();
         let err = [0.1, -0.2, 0.3, 0.05, 0.0, -0.1];
         let (mut y1, mut f1) = ([0.0; 6], [0.0; 36]);
-        assert!(damped_solve_fixed::<6>(&jac, &err, 0.01, &mut y1, &mut f1));
+        assert!(damped_solve_fixed::<6>(
+            &jac,
+            &err,
+            0.01,
+            &mut y1,
+            Some(&mut f1)
+        ));
         let mut a = [0.0; 36];
         normal_matrix(&jac, 6, None, &mut a);
         for i in 0..6 {
