@@ -59,7 +59,9 @@ pub struct Dls {
     pub damping: Damping,
     /// Iteration budget, restarts included (default 200, the bench README's budget).
     pub max_iterations: usize,
-    /// Random restarts inside the limits when a solve stalls (default 30).
+    /// Random restarts inside the limits when a solve stalls (default 30), also for a target
+    /// out of reach whose error is not yet at its lower bound (a limit can trap the chain in
+    /// a local minimum there too).
     pub restarts: usize,
     /// Iterations without 0.1 % progress that count as a stall (default 8).
     pub stall_iterations: usize,

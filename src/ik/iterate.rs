@@ -188,7 +188,9 @@ pub(crate) fn run_sweeps<F: FnMut(&mut IkProblem)>(
 /// solver rejects, keep the best pose, detect stalls (progress is measured on the cost above
 /// its lower bound, so that an unreachable target's irreducible error does not hide it) and
 /// restart inside the limits, all within one iteration budget. A target out of reach ends as
-/// soon as the pose is within tolerance of the error's lower bound, or when it stalls.
+/// soon as the pose is within tolerance of the error's lower bound; otherwise (a bound the
+/// chain cannot attain, or a local minimum against the limits) it restarts like any stalled
+/// solve and ends when the restarts or the budget run out, with the best pose found.
 fn drive<I: Iteration>(
     p: &mut IkProblem,
     pose: &mut Pose,
