@@ -8,6 +8,9 @@ use clap::{Parser, Subcommand};
 
 mod commands;
 pub mod ik_bench;
+pub mod import;
+pub mod kin_emit;
+pub mod kin_names;
 pub mod json;
 pub mod render_cmd;
 mod script;
@@ -30,6 +33,8 @@ enum Command {
     Fmt(commands::FmtArgs),
     /// Evaluates a script, prints a summary and writes an output file.
     Run(commands::RunArgs),
+    /// Reads a glTF (.glb, .gltf) or BVH file and writes its skeletons and animations as a `.kin` script.
+    Import(import::ImportArgs),
     /// Runs IK solvers on an `ik-cases/1` file and prints success and speed per set.
     IkBench(ik_bench::IkBenchArgs),
     /// Opens the interactive REPL, loading FILE first when given.
@@ -78,6 +83,7 @@ pub fn main() -> ExitCode {
         Command::Fmt(args) => commands::fmt(&args),
         Command::Run(args) => commands::run(&args),
         Command::IkBench(args) => ik_bench::run(&args),
+        Command::Import(args) => import::import(&args),
         Command::Repl { file } => crate::repl::run_interactive(file.as_deref()),
         Command::Render {
             file,

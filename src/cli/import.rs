@@ -1,0 +1,179 @@
+//! `kinema import FILE -o OUT.kin [--reduce TOL]`: reads a glTF (`.gltf`, `.glb`) or BVH file
+//! with [`crate::export::read_file`] and writes its skeletons and animations as a formatted
+//! `.kin` script.
+//!
+//! The script text comes from [`kin_source`], is formatted with
+//! [`lang::format_source`] and checked with [`lang::check_source`]; only a script that checks
+//! is written, atomically ([`crate::export::write_atomic`]): on any error the output file is
+//! not created or changed. A malformed input file is a diagnostic with its position (line and
+//! column, JSON path or byte offset) and exit code 1; never a panic.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use super::kin_emit::{KinOptions, kin_source};
+use super::script::print_diagnostics;
+use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
+use crate::export::{BvhReadOptions, FilePosition, ImportError, read_file, write_atomic};
+use crate::lang;
+
+/// Most warnings of the check printed in full (mocap takes can warn on every key).
+const MAX_WARNINGS_SHOWN: usize = 5;
+
+/// Arguments of `kinema import`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ImportArgs {
+    /// The file to import: `.glb`, `.gltf` or `.bvh`.
+    pub file: PathBuf,
+    /// The `.kin` script to write.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Keep only the keys needed to reproduce every frame's world joint positions within TOL
+    /// metres (linear interpolation between keys); default: one key per frame.
+    #[arg(long, value_name = "TOL")]
+    pub reduce: Option<f64>,
+    /// BVH: metres per file unit (0.01 for centimetres, 0.0254 for inches).
+    #[arg(long, default_value_t = 1.0)]
+    pub scale: f64,
+    /// BVH: the file comes from a Z-up tool (+Z up, -Y forward); it is turned to +Y up.
+    #[arg(long)]
+    pub z_up: bool,
+}
+
+/// `kinema import FILE -o OUT.kin`.
+#[must_use]
+pub fn import(args: &ImportArgs) -> ExitCode {
+    if let Some(tol) = args.reduce
+        && !(tol.is_finite() && tol >= 0.0)
+    {
+        eprintln!("error: --reduce takes a tolerance in metres, 0 or more, got {tol}");
+        return ExitCode::from(EXIT_USAGE);
+    }
+    if !(args.scale.is_finite() && args.scale > 0.0) {
+        eprintln!(
+            "error: --scale takes a positive number of metres per file unit, got {}",
+            args.scale
+        );
+        return ExitCode::from(EXIT_USAGE);
+    }
+    if !args.output.extension().is_some_and(|e| e == "kin") {
+        eprintln!(
+            "error: the output `{}` must be a `.kin` script",
+            args.output.display()
+        );
+        return ExitCode::from(EXIT_USAGE);
+    }
+    let options = BvhReadOptions {
+        scale: args.scale,
+        z_up: args.z_up,
+    };
+    let imported = match read_file(&args.file, &options) {
+        Ok(i) => i,
+        Err(e) => {
+            eprint!("{}", import_diagnostic(&args.file, &e));
+            return ExitCode::from(match e {
+                ImportError::Io { .. } | ImportError::UnknownFormat { .. } => EXIT_USAGE,
+                _ => EXIT_SCRIPT_ERROR,
+            });
+        }
+    };
+    let kin = KinOptions {
+        source: args
+            .file
+            .file_name()
+            .map_or_else(|| args.file.display().to_string(), |n| n.to_string_lossy().into_owned()),
+        reduce: args.reduce,
+    };
+    let (src, summary) = match kin_source(&imported, &kin) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: cannot import `{}`: {e}", args.file.display());
+            return ExitCode::from(EXIT_SCRIPT_ERROR);
+        }
+    };
+    let name = args.output.display().to_string();
+    let text = match lang::format_source(&src) {
+        Ok(t) => t,
+        Err(d) => return internal_error(&args.file, &d.items),
+    };
+    match lang::check_source(&name, &text) {
+        Ok((_, warnings)) => print_some_warnings(&warnings),
+        Err(d) => return internal_error(&args.file, &d.items),
+    }
+    if let Err(e) = write_atomic(&args.output, text.as_bytes()) {
+        eprintln!("error: cannot write `{name}`: {e}");
+        return ExitCode::from(EXIT_USAGE);
+    }
+    println!(
+        "wrote {name}: {} skeleton(s), {} joints, {} effectors; {} animation(s), {} keys for {} frames",
+        summary.skeletons,
+        summary.joints,
+        summary.effectors,
+        summary.animations,
+        summary.keys,
+        summary.frames
+    );
+    if !imported.notes.is_empty() {
+        println!(
+            "{} note(s) from the importer (guessed joint types, renamed joints) are comments in the script",
+            imported.notes.len()
+        );
+    }
+    ExitCode::SUCCESS
+}
+
+/// The generated script did not format or check: a bug of the writer, reported as such,
+/// with the diagnostics, and nothing written.
+fn internal_error(file: &Path, diags: &[lang::Diagnostic]) -> ExitCode {
+    print_diagnostics(diags);
+    eprintln!(
+        "error: the script made from `{}` does not check (a bug in `kinema import`); nothing was written",
+        file.display()
+    );
+    ExitCode::from(EXIT_SCRIPT_ERROR)
+}
+
+fn print_some_warnings(warnings: &[lang::Diagnostic]) {
+    let shown = warnings.len().min(MAX_WARNINGS_SHOWN);
+    print_diagnostics(&warnings[..shown]);
+    if warnings.len() > shown {
+        eprintln!("... and {} more warnings", warnings.len() - shown);
+    }
+}
+
+/// The diagnostic of a failed import: the error with its position as `file:line:column`
+/// (text formats, with the line shown and a caret under the column), `file: at PATH` (glTF
+/// structure) or `file: byte N` (GLB).
+#[must_use]
+pub fn import_diagnostic(file: &Path, e: &ImportError) -> String {
+    let name = file.display();
+    let mut out = format!("error[kinema::import]: cannot import `{name}`: {e}\n");
+    match e.position() {
+        Some(FilePosition::LineColumn { line, column }) => {
+            out.push_str(&format!("  --> {name}:{line}:{column}\n"));
+            let binary = file
+                .extension()
+                .is_some_and(|x| x.eq_ignore_ascii_case("glb"));
+            if let Some(text) = source_line(file, *line).filter(|_| !binary) {
+                let gutter = line.to_string().len();
+                let caret = " ".repeat(column.saturating_sub(1).min(text.chars().count()));
+                out.push_str(&format!("{:gutter$} |\n", ""));
+                out.push_str(&format!("{line} | {text}\n"));
+                out.push_str(&format!("{:gutter$} | {caret}^\n", ""));
+            }
+        }
+        Some(FilePosition::JsonPath(p)) => out.push_str(&format!("  --> {name}: at {p}\n")),
+        Some(FilePosition::ByteOffset(b)) => out.push_str(&format!("  --> {name}: byte {b}\n")),
+        Some(FilePosition::EndOfFile) => out.push_str(&format!("  --> {name}: end of file\n")),
+        None => {}
+    }
+    out
+}
+
+/// Line `line` (1-based) of a text file, tabs as spaces, at most 200 characters.
+fn source_line(file: &Path, line: usize) -> Option<String> {
+    let bytes = std::fs::read(file).ok()?;
+    let text = String::from_utf8_lossy(&bytes);
+    let l = text.lines().nth(line.checked_sub(1)?)?;
+    Some(l.replace('\t', " ").chars().take(200).collect())
+}
