@@ -11,7 +11,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use super::kin_emit::{KinOptions, kin_source};
+use super::kin_emit::{KinEmitError, KinOptions, KinSummary, kin_source};
 use super::script::print_diagnostics;
 use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
 use crate::export::{BvhReadOptions, FilePosition, ImportError, read_file, write_atomic};
@@ -40,6 +40,72 @@ pub struct ImportArgs {
     pub z_up: bool,
 }
 
+/// Why `kinema import` wrote nothing.
+#[derive(Debug)]
+pub enum ImportFailure {
+    /// The input file could not be read or imported (its diagnostic names the position).
+    Input(ImportError),
+    /// The import holds nothing a script can carry.
+    Emit(KinEmitError),
+    /// The generated script does not format or check: a bug of the writer.
+    Internal(Vec<lang::Diagnostic>),
+}
+
+impl ImportFailure {
+    /// The process exit code: 2 for a file that cannot be read or has an unknown
+    /// extension, 1 for everything else.
+    #[must_use]
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Self::Input(ImportError::Io { .. } | ImportError::UnknownFormat { .. }) => EXIT_USAGE,
+            _ => EXIT_SCRIPT_ERROR,
+        }
+    }
+}
+
+/// A checked script: its formatted text, what it holds, and the checker's warnings.
+#[derive(Debug)]
+pub struct ImportedScript {
+    /// The formatted `.kin` source.
+    pub text: String,
+    /// Counts for the summary line.
+    pub summary: KinSummary,
+    /// The importer's notes (also comments in the text).
+    pub notes: Vec<String>,
+    /// Warnings of the check (gimbal lock near keys, say).
+    pub warnings: Vec<lang::Diagnostic>,
+}
+
+/// Everything `kinema import` does but the write: reads `file`, writes the script text,
+/// formats it and checks it as the file `output_name`.
+///
+/// # Errors
+/// [`ImportFailure`]; never a panic, whatever the file holds.
+pub fn import_script(
+    file: &Path,
+    output_name: &str,
+    bvh: &BvhReadOptions,
+    reduce: Option<f64>,
+) -> Result<ImportedScript, ImportFailure> {
+    let imported = read_file(file, bvh).map_err(ImportFailure::Input)?;
+    let kin = KinOptions {
+        source: file
+            .file_name()
+            .map_or_else(|| file.display().to_string(), |n| n.to_string_lossy().into_owned()),
+        reduce,
+    };
+    let (src, summary) = kin_source(&imported, &kin).map_err(ImportFailure::Emit)?;
+    let text = lang::format_source(&src).map_err(|d| ImportFailure::Internal(d.items))?;
+    let (_, warnings) =
+        lang::check_source(output_name, &text).map_err(|d| ImportFailure::Internal(d.items))?;
+    Ok(ImportedScript {
+        text,
+        summary,
+        notes: imported.notes,
+        warnings,
+    })
+}
+
 /// `kinema import FILE -o OUT.kin`.
 #[must_use]
 pub fn import(args: &ImportArgs) -> ExitCode {
@@ -63,74 +129,47 @@ pub fn import(args: &ImportArgs) -> ExitCode {
         );
         return ExitCode::from(EXIT_USAGE);
     }
-    let options = BvhReadOptions {
+    let bvh = BvhReadOptions {
         scale: args.scale,
         z_up: args.z_up,
     };
-    let imported = match read_file(&args.file, &options) {
-        Ok(i) => i,
-        Err(e) => {
-            eprint!("{}", import_diagnostic(&args.file, &e));
-            return ExitCode::from(match e {
-                ImportError::Io { .. } | ImportError::UnknownFormat { .. } => EXIT_USAGE,
-                _ => EXIT_SCRIPT_ERROR,
-            });
-        }
-    };
-    let kin = KinOptions {
-        source: args
-            .file
-            .file_name()
-            .map_or_else(|| args.file.display().to_string(), |n| n.to_string_lossy().into_owned()),
-        reduce: args.reduce,
-    };
-    let (src, summary) = match kin_source(&imported, &kin) {
-        Ok(r) => r,
-        Err(e) => {
-            eprintln!("error: cannot import `{}`: {e}", args.file.display());
-            return ExitCode::from(EXIT_SCRIPT_ERROR);
-        }
-    };
     let name = args.output.display().to_string();
-    let text = match lang::format_source(&src) {
-        Ok(t) => t,
-        Err(d) => return internal_error(&args.file, &d.items),
+    let script = match import_script(&args.file, &name, &bvh, args.reduce) {
+        Ok(s) => s,
+        Err(failure) => {
+            match &failure {
+                ImportFailure::Input(e) => eprint!("{}", import_diagnostic(&args.file, e)),
+                ImportFailure::Emit(e) => {
+                    eprintln!("error: cannot import `{}`: {e}", args.file.display());
+                }
+                ImportFailure::Internal(d) => {
+                    print_diagnostics(d);
+                    eprintln!(
+                        "error: the script made from `{}` does not check (a bug in `kinema import`); nothing was written",
+                        args.file.display()
+                    );
+                }
+            }
+            return ExitCode::from(failure.exit_code());
+        }
     };
-    match lang::check_source(&name, &text) {
-        Ok((_, warnings)) => print_some_warnings(&warnings),
-        Err(d) => return internal_error(&args.file, &d.items),
-    }
-    if let Err(e) = write_atomic(&args.output, text.as_bytes()) {
+    print_some_warnings(&script.warnings);
+    if let Err(e) = write_atomic(&args.output, script.text.as_bytes()) {
         eprintln!("error: cannot write `{name}`: {e}");
         return ExitCode::from(EXIT_USAGE);
     }
+    let s = &script.summary;
     println!(
         "wrote {name}: {} skeleton(s), {} joints, {} effectors; {} animation(s), {} keys for {} frames",
-        summary.skeletons,
-        summary.joints,
-        summary.effectors,
-        summary.animations,
-        summary.keys,
-        summary.frames
+        s.skeletons, s.joints, s.effectors, s.animations, s.keys, s.frames
     );
-    if !imported.notes.is_empty() {
+    if !script.notes.is_empty() {
         println!(
             "{} note(s) from the importer (guessed joint types, renamed joints) are comments in the script",
-            imported.notes.len()
+            script.notes.len()
         );
     }
     ExitCode::SUCCESS
-}
-
-/// The generated script did not format or check: a bug of the writer, reported as such,
-/// with the diagnostics, and nothing written.
-fn internal_error(file: &Path, diags: &[lang::Diagnostic]) -> ExitCode {
-    print_diagnostics(diags);
-    eprintln!(
-        "error: the script made from `{}` does not check (a bug in `kinema import`); nothing was written",
-        file.display()
-    );
-    ExitCode::from(EXIT_SCRIPT_ERROR)
 }
 
 fn print_some_warnings(warnings: &[lang::Diagnostic]) {
