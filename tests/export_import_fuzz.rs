@@ -1,0 +1,138 @@
+//! Property tests of the whole `kinema import` path (read, write the script, format, check:
+//! [`kinema::cli::import::import_script`], what the command runs before its atomic write) on
+//! truncated and mutated BVH, glTF and GLB files: never a panic, and a file the importer
+//! accepts always becomes a script that formats and checks (no `Internal` failure).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+mod export_support;
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use kinema::cli::import::{ImportFailure, import_script};
+use kinema::export::{BvhReadOptions, ExportOptions, glb_bytes};
+use proptest::prelude::*;
+
+fn fixture(name: &str) -> Vec<u8> {
+    std::fs::read(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/fixtures")
+            .join(name),
+    )
+    .unwrap()
+}
+
+fn own_glb() -> &'static [u8] {
+    static GLB: OnceLock<Vec<u8>> = OnceLock::new();
+    GLB.get_or_init(|| {
+        glb_bytes(
+            &export_support::humanoid_model(0.2, 30.0),
+            &ExportOptions::default(),
+        )
+        .unwrap()
+    })
+}
+
+/// Applies byte edits: (position fraction, operation, byte).
+fn mutate(mut bytes: Vec<u8>, edits: &[(f64, u8, u8)]) -> Vec<u8> {
+    for &(at, op, b) in edits {
+        if bytes.is_empty() {
+            break;
+        }
+        let i = ((at * bytes.len() as f64) as usize).min(bytes.len() - 1);
+        match op % 4 {
+            0 => bytes[i] = b,
+            1 => bytes.insert(i, b),
+            2 => {
+                bytes.remove(i);
+            }
+            _ => bytes[i] = bytes[i].wrapping_add(1),
+        }
+    }
+    bytes
+}
+
+/// Writes `bytes` as `name` in a fresh folder and runs the import path on it; fails the
+/// test on an `Internal` failure (an accepted file whose script does not check).
+fn import(name: &str, bytes: &[u8]) -> Result<(), String> {
+    let dir = tempfile::tempdir().unwrap();
+    let path: PathBuf = dir.path().join(name);
+    std::fs::write(&path, bytes).unwrap();
+    match import_script(&path, "out.kin", &BvhReadOptions::default(), Some(1e-3)) {
+        Ok(script) => {
+            assert!(!script.text.is_empty());
+            Ok(())
+        }
+        Err(ImportFailure::Internal(d)) => Err(format!(
+            "{name}: the script does not check:\n{}",
+            kinema::lang::render_diagnostics(&d)
+        )),
+        Err(ImportFailure::Input(_) | ImportFailure::Emit(_)) => Ok(()),
+    }
+}
+
+#[test]
+fn the_unmutated_fixtures_import() {
+    for name in ["cmu_style.bvh", "mocap_two_roots.bvh", "three_style.glb", "three_style.gltf"] {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join(name);
+        std::fs::write(&path, fixture(name)).unwrap();
+        assert!(
+            import_script(&path, "out.kin", &BvhReadOptions::default(), None).is_ok(),
+            "{name}"
+        );
+    }
+}
+
+#[test]
+fn every_truncation_of_a_bvh_take_is_handled() {
+    let text = fixture("mocap_two_roots.bvh");
+    for n in 0..text.len() {
+        import("take.bvh", &text[..n]).unwrap();
+    }
+}
+
+#[test]
+fn truncations_of_gltf_and_glb_are_handled() {
+    let gltf = fixture("three_style.gltf");
+    for n in (0..gltf.len()).step_by(13) {
+        import("cut.gltf", &gltf[..n]).unwrap();
+    }
+    let glb = own_glb();
+    for n in (0..glb.len()).step_by(glb.len() / 97 + 1) {
+        import("cut.glb", &glb[..n]).unwrap();
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(96))]
+
+    #[test]
+    fn mutated_bvh_imports_or_is_an_error(edits in prop::collection::vec((0.0f64..1.0, any::<u8>(), any::<u8>()), 1..8)) {
+        for name in ["cmu_style.bvh", "mocap_two_roots.bvh"] {
+            let r = import(name, &mutate(fixture(name), &edits));
+            prop_assert!(r.is_ok(), "{}", r.unwrap_err());
+        }
+    }
+
+    #[test]
+    fn mutated_bvh_digits_import_or_are_errors(edits in prop::collection::vec((0.0f64..1.0, 0u8..2, b'0'..=b'9'), 1..6)) {
+        // Digits keep most mutations well formed, so the numbers reach the script.
+        let r = import("cmu_style.bvh", &mutate(fixture("cmu_style.bvh"), &edits));
+        prop_assert!(r.is_ok(), "{}", r.unwrap_err());
+    }
+
+    #[test]
+    fn mutated_gltf_json_imports_or_is_an_error(edits in prop::collection::vec((0.0f64..1.0, any::<u8>(), b'0'..=b'9'), 1..6)) {
+        let r = import("three_style.gltf", &mutate(fixture("three_style.gltf"), &edits));
+        prop_assert!(r.is_ok(), "{}", r.unwrap_err());
+    }
+
+    #[test]
+    fn mutated_glb_imports_or_is_an_error(edits in prop::collection::vec((0.0f64..1.0, any::<u8>(), any::<u8>()), 1..6)) {
+        for bytes in [fixture("three_style.glb"), own_glb().to_vec()] {
+            let r = import("model.glb", &mutate(bytes, &edits));
+            prop_assert!(r.is_ok(), "{}", r.unwrap_err());
+        }
+    }
+}
