@@ -1,6 +1,10 @@
-//! Export of a 60 s, 120 fps walk of a 60-joint humanoid (7201 frames): glTF (`.glb` bytes
-//! and `.gltf` + `.bin` bytes, mesh and skin included) and BVH text. In memory, so the
-//! numbers measure the exporter, not the disk.
+//! Export of 60 s, 120 fps walks (7201 frames): glTF (`.glb` bytes and `.gltf` + `.bin`
+//! bytes, mesh and skin included) and BVH text, for
+//! - `scripts/walk.kin`'s humanoid (22 joints): its 1 s cycle sampled at 120 fps by the
+//!   language (IK pins included) and repeated 60 times, moving on by one cycle's travel;
+//! - a synthetic 60-joint humanoid with every joint type.
+//!
+//! In memory, so the numbers measure the exporter, not the disk.
 #![allow(clippy::unwrap_used)]
 
 use std::f64::consts::TAU;
@@ -237,7 +241,60 @@ fn walk(s: &Skeleton, seconds: f64, fps: f64) -> BakedAnimation {
     }
 }
 
+/// `scripts/walk.kin` at 120 fps, its cycle repeated to `seconds`.
+fn walk_kin(seconds: f64) -> Model {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/walk.kin");
+    let (mut model, _) = kinema::lang::load_file_with_fps(&path, Some(120.0)).unwrap();
+    let cycle = model.find_animation("walk").unwrap().clone();
+    let s = &model.skeletons[cycle.skeleton.0];
+    let root = s.joint_ids().next().unwrap();
+    let first = cycle.frames.first().unwrap().coords(s, root).to_vec();
+    let last = cycle.frames.last().unwrap().coords(s, root).to_vec();
+    let period = cycle.times.last().unwrap() - cycle.times.first().unwrap();
+    let per_cycle = cycle.frames.len() - 1;
+    let total = (seconds / period).round() as usize * per_cycle;
+    let mut times = Vec::with_capacity(total + 1);
+    let mut frames = Vec::with_capacity(total + 1);
+    for k in 0..=total {
+        let (n, i) = (k / per_cycle, k % per_cycle);
+        let (n, i) = if k == total {
+            (n - 1, per_cycle)
+        } else {
+            (n, i)
+        };
+        let mut pose = cycle.frames[i].clone();
+        let p: Vec<f64> = (0..3)
+            .map(|a| pose.coords(s, root)[a] + n as f64 * (last[a] - first[a]))
+            .collect();
+        pose.set_coords(s, root, &p).unwrap();
+        times.push(k as f64 / cycle.fps);
+        frames.push(pose);
+    }
+    model.poses.clear();
+    model.animations = vec![BakedAnimation {
+        times,
+        frames,
+        pins: Vec::new(),
+        goals: Vec::new(),
+        ..cycle
+    }];
+    model
+}
+
 fn bench(c: &mut Criterion) {
+    let model = walk_kin(60.0);
+    assert_eq!(model.animations[0].frames.len(), 7201);
+    let options = ExportOptions::default();
+    let mut g = c.benchmark_group("export_walk_kin_60s_120fps_22_joints");
+    g.sample_size(10);
+    g.bench_function("glb", |b| {
+        b.iter(|| glb_bytes(&model, &options).unwrap().len())
+    });
+    g.bench_function("bvh", |b| {
+        b.iter(|| bvh_string(&model, &options).unwrap().len())
+    });
+    g.finish();
+
     let s = humanoid60();
     let anim = walk(&s, 60.0, 120.0);
     let model = Model {

@@ -38,11 +38,23 @@ struct J {
 }
 
 fn j(name: &'static str, offset: [f64; 3], order: &'static str, children: Vec<J>) -> J {
-    J { name, offset, order, children, end: None }
+    J {
+        name,
+        offset,
+        order,
+        children,
+        end: None,
+    }
 }
 
 fn leaf(name: &'static str, offset: [f64; 3], order: &'static str, end: [f64; 3]) -> J {
-    J { name, offset, order, children: vec![], end: Some(end) }
+    J {
+        name,
+        offset,
+        order,
+        children: vec![],
+        end: Some(end),
+    }
 }
 
 /// A CMU-like figure; `k` varies the proportions between the performers.
@@ -71,14 +83,24 @@ fn figure(k: f64) -> J {
                     "LeftLeg",
                     [2.45, -6.73 * k, 0.0],
                     "ZYX",
-                    vec![leaf("LeftFoot", [2.56, -7.04, 0.0], "ZYX", [0.16, -0.43, 2.32])],
+                    vec![leaf(
+                        "LeftFoot",
+                        [2.56, -7.04, 0.0],
+                        "ZYX",
+                        [0.16, -0.43, 2.32],
+                    )],
                 )],
             ),
             j(
                 "RightUpLeg",
                 [-1.36 * k, -1.79, 0.84],
                 "YXZ",
-                vec![leaf("RightLeg", [-2.45, -6.73 * k, 0.0], "ZYX", [0.0, -7.0, 0.0])],
+                vec![leaf(
+                    "RightLeg",
+                    [-2.45, -6.73 * k, 0.0],
+                    "ZYX",
+                    [0.0, -7.0, 0.0],
+                )],
             ),
         ],
     )
@@ -99,10 +121,18 @@ fn hierarchy(root: &J, out: &mut String) {
         let pad = "\t".repeat(depth);
         let kw = if depth == 0 { "ROOT" } else { "JOINT" };
         let [x, y, z] = j.offset;
-        let _ = writeln!(out, "{pad}{kw} {}\n{pad}{{\n{pad}\tOFFSET {x:.5} {y:.5} {z:.5}", j.name);
+        let _ = writeln!(
+            out,
+            "{pad}{kw} {}\n{pad}{{\n{pad}\tOFFSET {x:.5} {y:.5} {z:.5}",
+            j.name
+        );
         let rot: Vec<String> = j.order.chars().map(|c| format!("{c}rotation")).collect();
         if depth == 0 {
-            let _ = writeln!(out, "{pad}\tCHANNELS 6 Xposition Yposition Zposition {}", rot.join(" "));
+            let _ = writeln!(
+                out,
+                "{pad}\tCHANNELS 6 Xposition Yposition Zposition {}",
+                rot.join(" ")
+            );
         } else {
             let _ = writeln!(out, "{pad}\tCHANNELS 3 {}", rot.join(" "));
         }
@@ -110,7 +140,10 @@ fn hierarchy(root: &J, out: &mut String) {
             go(c, depth + 1, out);
         }
         if let Some([x, y, z]) = j.end {
-            let _ = writeln!(out, "{pad}\tEnd Site\n{pad}\t{{\n{pad}\t\tOFFSET {x:.5} {y:.5} {z:.5}\n{pad}\t}}");
+            let _ = writeln!(
+                out,
+                "{pad}\tEnd Site\n{pad}\t{{\n{pad}\t\tOFFSET {x:.5} {y:.5} {z:.5}\n{pad}\t}}"
+            );
         }
         let _ = writeln!(out, "{pad}}}");
     }
@@ -123,7 +156,11 @@ fn channels(root: &J, p: usize, f: usize) -> Vec<f64> {
     let mut n = 0.0;
     walk(root, &mut |j, depth| {
         if depth == 0 {
-            out.extend([9.5 + p as f64 * 20.0, 17.7 + 0.3 * f as f64, -16.9 + 2.0 * f as f64]);
+            out.extend([
+                9.5 + p as f64 * 20.0,
+                17.7 + 0.3 * f as f64,
+                -16.9 + 2.0 * f as f64,
+            ]);
         }
         n += 1.0;
         for (c, _) in j.order.chars().enumerate() {
@@ -136,10 +173,20 @@ fn channels(root: &J, p: usize, f: usize) -> Vec<f64> {
 
 /// World positions (metres) of every joint and end site, named as the importer names them.
 fn world(root: &J, values: &[f64]) -> Vec<(String, DVec3)> {
-    fn go(j: &J, parent: DMat4, depth: usize, values: &mut std::slice::Iter<'_, f64>, out: &mut Vec<(String, DVec3)>) {
+    fn go(
+        j: &J,
+        parent: DMat4,
+        depth: usize,
+        values: &mut std::slice::Iter<'_, f64>,
+        out: &mut Vec<(String, DVec3)>,
+    ) {
         let mut t = DVec3::from(j.offset) * CMU;
         if depth == 0 {
-            t = DVec3::new(*values.next().unwrap(), *values.next().unwrap(), *values.next().unwrap()) * CMU;
+            t = DVec3::new(
+                *values.next().unwrap(),
+                *values.next().unwrap(),
+                *values.next().unwrap(),
+            ) * CMU;
         }
         let mut r = DQuat::IDENTITY;
         for c in j.order.chars() {
@@ -156,7 +203,10 @@ fn world(root: &J, values: &[f64]) -> Vec<(String, DVec3)> {
             go(c, w, depth + 1, values, out);
         }
         if let Some(e) = j.end {
-            out.push((format!("{}_end", j.name), w.transform_point3(DVec3::from(e) * CMU)));
+            out.push((
+                format!("{}_end", j.name),
+                w.transform_point3(DVec3::from(e) * CMU),
+            ));
         }
     }
     let mut out = Vec::new();
@@ -190,7 +240,14 @@ fn cmu_style_take_with_two_performers() {
     std::fs::write(&bvh, take()).unwrap();
     let kin = dir.path().join("take.kin");
     let scale = CMU.to_string();
-    let (code, out, err) = kinema(&["import", bvh.to_str().unwrap(), "-o", kin.to_str().unwrap(), "--scale", &scale]);
+    let (code, out, err) = kinema(&[
+        "import",
+        bvh.to_str().unwrap(),
+        "-o",
+        kin.to_str().unwrap(),
+        "--scale",
+        &scale,
+    ]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("2 skeleton(s)"), "{out}");
     let text = std::fs::read_to_string(&kin).unwrap();
@@ -214,10 +271,19 @@ fn cmu_style_take_with_two_performers() {
         assert!((anim["fps"].as_f64().unwrap() - 120.0).abs() < 0.01);
         for (f, fr) in frames.iter().enumerate() {
             for (name, e) in world(&figures[p], &channels(&figures[p], p, f)) {
-                let got = fr["joints"][&name]["position"].as_array().unwrap_or_else(|| panic!("{name}"));
-                let got = DVec3::new(got[0].as_f64().unwrap(), got[1].as_f64().unwrap(), got[2].as_f64().unwrap());
+                let got = fr["joints"][&name]["position"]
+                    .as_array()
+                    .unwrap_or_else(|| panic!("{name}"));
+                let got = DVec3::new(
+                    got[0].as_f64().unwrap(),
+                    got[1].as_f64().unwrap(),
+                    got[2].as_f64().unwrap(),
+                );
                 worst = worst.max((got - e).length());
-                assert!((got - e).length() < 1e-4, "performer {p} frame {f} `{name}`: {got} vs {e}");
+                assert!(
+                    (got - e).length() < 1e-4,
+                    "performer {p} frame {f} `{name}`: {got} vs {e}"
+                );
             }
         }
     }
@@ -225,7 +291,12 @@ fn cmu_style_take_with_two_performers() {
 }
 
 fn import_fails(input: &Path, output: &Path) -> (i32, String) {
-    let (code, _, err) = kinema(&["import", input.to_str().unwrap(), "-o", output.to_str().unwrap()]);
+    let (code, _, err) = kinema(&[
+        "import",
+        input.to_str().unwrap(),
+        "-o",
+        output.to_str().unwrap(),
+    ]);
     assert!(!err.contains("panicked"), "{err}");
     (code, err)
 }
@@ -251,20 +322,32 @@ fn bad_files_are_diagnostics_and_leave_the_output_alone() {
 
     // A syntax error in the hierarchy.
     let bad = dir.path().join("bad.bvh");
-    std::fs::write(&bad, text.replacen("OFFSET 0.00000 2.00000", "OFFSET 0.00000 two", 1)).unwrap();
+    std::fs::write(
+        &bad,
+        text.replacen("OFFSET 0.00000 2.00000", "OFFSET 0.00000 two", 1),
+    )
+    .unwrap();
     let (code, err) = import_fails(&bad, &out);
     assert_eq!(code, 1, "{err}");
-    assert!(err.contains(&format!("{}:", bad.display())) && err.contains('^'), "{err}");
+    assert!(
+        err.contains(&format!("{}:", bad.display())) && err.contains('^'),
+        "{err}"
+    );
 
     // A glTF node cycle names its JSON path.
     let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures");
-    let mut doc: Value =
-        serde_json::from_str(&std::fs::read_to_string(fixtures.join("blender_style.gltf")).unwrap())
-            .unwrap();
+    let mut doc: Value = serde_json::from_str(
+        &std::fs::read_to_string(fixtures.join("blender_style.gltf")).unwrap(),
+    )
+    .unwrap();
     doc["nodes"][4]["children"] = serde_json::json!([1]);
     let cyc = dir.path().join("cycle.gltf");
     std::fs::write(&cyc, serde_json::to_vec(&doc).unwrap()).unwrap();
-    std::fs::copy(fixtures.join("blender_style.bin"), dir.path().join("blender_style.bin")).unwrap();
+    std::fs::copy(
+        fixtures.join("blender_style.bin"),
+        dir.path().join("blender_style.bin"),
+    )
+    .unwrap();
     let (code, err) = import_fails(&cyc, &out);
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("at nodes[4].children[0]"), "{err}");
@@ -289,7 +372,14 @@ fn bad_files_are_diagnostics_and_leave_the_output_alone() {
         let (code, err) = import_fails(&input, &output);
         assert_eq!(code, 2, "{}: {err}", input.display());
     }
-    let (code, _, _) = kinema(&["import", bad.to_str().unwrap(), "-o", out.to_str().unwrap(), "--reduce", "-1"]);
+    let (code, _, _) = kinema(&[
+        "import",
+        bad.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--reduce",
+        "-1",
+    ]);
     assert_eq!(code, 2);
     assert_eq!(std::fs::read_to_string(&out).unwrap(), "// keep me\n");
     let leftovers: Vec<_> = std::fs::read_dir(dir.path())

@@ -73,7 +73,12 @@ fn import(name: &str, bytes: &[u8]) -> Result<(), String> {
 
 #[test]
 fn the_unmutated_fixtures_import() {
-    for name in ["cmu_style.bvh", "mocap_two_roots.bvh", "three_style.glb", "three_style.gltf"] {
+    for name in [
+        "cmu_style.bvh",
+        "mocap_two_roots.bvh",
+        "three_style.glb",
+        "three_style.gltf",
+    ] {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join(name);
         std::fs::write(&path, fixture(name)).unwrap();

@@ -42,7 +42,12 @@ fn kinema(args: &[&str]) -> (bool, String, String) {
 /// `eval --json`.
 fn import_and_eval(file: &Path) -> (String, Value) {
     let kin = PathBuf::from(format!("{}.kin", file.display()));
-    let (ok, _, err) = kinema(&["import", file.to_str().unwrap(), "-o", kin.to_str().unwrap()]);
+    let (ok, _, err) = kinema(&[
+        "import",
+        file.to_str().unwrap(),
+        "-o",
+        kin.to_str().unwrap(),
+    ]);
     assert!(ok, "import {}: {err}", file.display());
     let (ok, json, err) = kinema(&["eval", "--json", kin.to_str().unwrap()]);
     assert!(ok, "eval {}: {err}", kin.display());
@@ -110,7 +115,12 @@ fn scene() -> Vec<Node> {
                 vec![1],
             )
         },
-        n("mixamorig:Hips", DVec3::new(0.0, 95.0, 0.0), DQuat::IDENTITY, vec![2, 4]),
+        n(
+            "mixamorig:Hips",
+            DVec3::new(0.0, 95.0, 0.0),
+            DQuat::IDENTITY,
+            vec![2, 4],
+        ),
         Node {
             matrix: Some(spine),
             ..n("mixamorig:Spine", DVec3::ZERO, DQuat::IDENTITY, vec![3])
@@ -127,8 +137,18 @@ fn scene() -> Vec<Node> {
             DQuat::from_rotation_x(5f64.to_radians()),
             vec![6],
         ),
-        n("Head_end", DVec3::new(0.0, 10.0, 0.0), DQuat::IDENTITY, vec![]),
-        n("Left-Foot", DVec3::new(0.0, -40.0, 0.0), DQuat::IDENTITY, vec![]),
+        n(
+            "Head_end",
+            DVec3::new(0.0, 10.0, 0.0),
+            DQuat::IDENTITY,
+            vec![],
+        ),
+        n(
+            "Left-Foot",
+            DVec3::new(0.0, -40.0, 0.0),
+            DQuat::IDENTITY,
+            vec![],
+        ),
     ]
 }
 
@@ -157,8 +177,20 @@ fn animations() -> Vec<(&'static str, Vec<Channel>)> {
         .collect();
     let leg_v1 = DQuat::from_rotation_x(40f64.to_radians());
     let walk = vec![
-        Channel { node: 1, path: "translation", interp: "LINEAR", times: grid.clone(), values: hips_t },
-        Channel { node: 1, path: "rotation", interp: "LINEAR", times: grid.clone(), values: hips_r },
+        Channel {
+            node: 1,
+            path: "translation",
+            interp: "LINEAR",
+            times: grid.clone(),
+            values: hips_t,
+        },
+        Channel {
+            node: 1,
+            path: "rotation",
+            interp: "LINEAR",
+            times: grid.clone(),
+            values: hips_r,
+        },
         Channel {
             node: 3,
             path: "rotation",
@@ -289,7 +321,8 @@ impl Bin {
             "VEC4" => 4,
             _ => 16,
         };
-        self.views.push(json!({"buffer": 0, "byteOffset": offset, "byteLength": data.len() * 4}));
+        self.views
+            .push(json!({"buffer": 0, "byteOffset": offset, "byteLength": data.len() * 4}));
         let mut acc = json!({"bufferView": self.views.len() - 1, "componentType": 5126,
             "count": data.len() / width, "type": kind});
         if min_max {
@@ -306,7 +339,11 @@ impl Bin {
 /// The document (buffer without `uri`) and its binary data.
 fn document() -> (Value, Vec<u8>) {
     let nodes = scene();
-    let mut bin = Bin { bytes: Vec::new(), views: Vec::new(), accessors: Vec::new() };
+    let mut bin = Bin {
+        bytes: Vec::new(),
+        views: Vec::new(),
+        accessors: Vec::new(),
+    };
     // Inverse bind matrices: the inverse world matrices at rest (column-major).
     let rest = expected(&nodes, &[], 0.0);
     let mut world_rest = vec![DMat4::IDENTITY; nodes.len()];
@@ -337,7 +374,9 @@ fn document() -> (Value, Vec<u8>) {
                 .collect();
             let output = bin.push(&data, if width == 4 { "VEC4" } else { "VEC3" }, false);
             samplers.push(json!({"input": input, "output": output, "interpolation": c.interp}));
-            chans.push(json!({"sampler": samplers.len() - 1, "target": {"node": c.node, "path": c.path}}));
+            chans.push(
+                json!({"sampler": samplers.len() - 1, "target": {"node": c.node, "path": c.path}}),
+            );
         }
         anims.push(json!({"name": name, "channels": chans, "samplers": samplers}));
     }
@@ -380,7 +419,11 @@ fn base64(bytes: &[u8]) -> String {
     const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     let mut out = String::new();
     for chunk in bytes.chunks(3) {
-        let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
+        let b = [
+            chunk[0],
+            *chunk.get(1).unwrap_or(&0),
+            *chunk.get(2).unwrap_or(&0),
+        ];
         let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
         for k in 0..4 {
             if k <= chunk.len() {
@@ -396,7 +439,7 @@ fn base64(bytes: &[u8]) -> String {
 /// A GLB container (glTF 2.0 spec §4.4), written here rather than by the exporter.
 fn glb(json: &[u8], bin: &[u8]) -> Vec<u8> {
     let pad = |mut v: Vec<u8>, byte: u8| {
-        while v.len() % 4 != 0 {
+        while !v.len().is_multiple_of(4) {
             v.push(byte);
         }
         v
@@ -438,7 +481,10 @@ fn check_blender_style(text: &str, doc: &Value) {
     let nodes = scene();
     // Names that are not identifiers are mangled, and the original kept in a comment.
     assert!(text.contains("// Named `Left-Foot` in the file."), "{text}");
-    assert!(text.contains("`mixamorig:Hips` is named `mixamorig_Hips`"), "{text}");
+    assert!(
+        text.contains("`mixamorig:Hips` is named `mixamorig_Hips`"),
+        "{text}"
+    );
     // The animated translation of a non-root joint is a guess the script states.
     let guess = text
         .lines()
@@ -458,7 +504,11 @@ fn check_blender_style(text: &str, doc: &Value) {
                 let got = position(&fr["joints"][ident(nodes[i].name)]);
                 let err = (got - p).length();
                 worst = worst.max(err);
-                assert!(err < TOL, "{name} t = {t} `{}`: {got} vs {p}", nodes[i].name);
+                assert!(
+                    err < TOL,
+                    "{name} t = {t} `{}`: {got} vs {p}",
+                    nodes[i].name
+                );
             }
         }
     }
@@ -471,7 +521,10 @@ fn blender_style_gltf_with_data_uri_and_glb_with_bin_chunk() {
     let (mut doc, bin) = document();
     let glb_path = dir.path().join("armature.glb");
     std::fs::write(&glb_path, glb(&serde_json::to_vec(&doc).unwrap(), &bin)).unwrap();
-    doc["buffers"][0]["uri"] = json!(format!("data:application/octet-stream;base64,{}", base64(&bin)));
+    doc["buffers"][0]["uri"] = json!(format!(
+        "data:application/octet-stream;base64,{}",
+        base64(&bin)
+    ));
     let gltf_path = dir.path().join("armature.gltf");
     std::fs::write(&gltf_path, serde_json::to_vec_pretty(&doc).unwrap()).unwrap();
     for path in [&gltf_path, &glb_path] {
@@ -516,8 +569,15 @@ fn shipped_fixtures_through_the_command() {
                     continue;
                 }
                 let e = series[k].as_array().unwrap();
-                let e = DVec3::new(e[0].as_f64().unwrap(), e[1].as_f64().unwrap(), e[2].as_f64().unwrap());
-                assert!((position(got) - e).length() < TOL, "{file} `{name}` t = {t}");
+                let e = DVec3::new(
+                    e[0].as_f64().unwrap(),
+                    e[1].as_f64().unwrap(),
+                    e[2].as_f64().unwrap(),
+                );
+                assert!(
+                    (position(got) - e).length() < TOL,
+                    "{file} `{name}` t = {t}"
+                );
                 checked += 1;
             }
         }

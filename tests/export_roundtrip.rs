@@ -50,13 +50,24 @@ fn eval_json(path: &Path) -> Value {
 
 /// Exports `src` to `dir/stem.ext` with `extra` options, imports it back with
 /// `import_extra`; returns the `.kin` path.
-fn export_import(src: &Path, dir: &Path, file: &str, extra: &[&str], import_extra: &[&str]) -> PathBuf {
+fn export_import(
+    src: &Path,
+    dir: &Path,
+    file: &str,
+    extra: &[&str],
+    import_extra: &[&str],
+) -> PathBuf {
     let out = dir.join(file);
     let back = dir.join(format!("{file}.kin"));
     let mut run = vec!["run", src.to_str().unwrap(), "-o", out.to_str().unwrap()];
     run.extend_from_slice(extra);
     kinema(&run);
-    let mut import = vec!["import", out.to_str().unwrap(), "-o", back.to_str().unwrap()];
+    let mut import = vec![
+        "import",
+        out.to_str().unwrap(),
+        "-o",
+        back.to_str().unwrap(),
+    ];
     import.extend_from_slice(import_extra);
     kinema(&import);
     back
@@ -96,7 +107,10 @@ fn animation_error(orig: &Value, a: &str, back: &Value, b: &str, effectors: bool
     let names = point_names(orig, skel, effectors);
     let end_a = fa.last().unwrap()["t"].as_f64().unwrap();
     let end_b = fb.last().unwrap()["t"].as_f64().unwrap();
-    assert!((end_a - end_b).abs() < 1e-6, "`{a}` lasts {end_a} s, `{b}` {end_b} s");
+    assert!(
+        (end_a - end_b).abs() < 1e-6,
+        "`{a}` lasts {end_a} s, `{b}` {end_b} s"
+    );
     let mut worst: f64 = 0.0;
     for frame in fb {
         let t = frame["t"].as_f64().unwrap();
@@ -187,7 +201,10 @@ fn walk_round_trips_through_glb_gltf_and_bvh() {
         let err = animation_error(&orig, "walk", &back, &name, effectors);
         println!("walk via {file}: max world joint error {err:.3e} m");
         assert!(err < tol, "walk via {file}: {err} m");
-        let frames = back["animations"][&name]["frames"].as_array().unwrap().len();
+        let frames = back["animations"][&name]["frames"]
+            .as_array()
+            .unwrap()
+            .len();
         let expected = if extra.is_empty() { 61 } else { 31 };
         assert_eq!(frames, expected, "{file}");
     }
@@ -212,11 +229,16 @@ fn reduced_keys_stay_within_the_tolerance() {
                 &["--reduce", &tol_text],
             );
             let text = std::fs::read_to_string(&back_path).unwrap();
-            let keys = text.lines().filter(|l| l.trim_end().ends_with("s: {")).count();
+            let keys = text
+                .lines()
+                .filter(|l| l.trim_end().ends_with("s: {"))
+                .count();
             let frames = orig["animations"][anim]["frames"].as_array().unwrap().len();
             let back = eval_json(&back_path);
             let err = animation_error(&orig, anim, &back, anim, true);
-            println!("{anim} reduced within {tol}: {keys} keys of {frames} frames, max error {err:.3e} m");
+            println!(
+                "{anim} reduced within {tol}: {keys} keys of {frames} frames, max error {err:.3e} m"
+            );
             assert!(keys <= previous.min(frames), "{anim}: more keys at {tol}");
             if tol >= 1e-2 {
                 assert!(keys < frames, "{anim}: nothing was reduced at {tol}");
@@ -224,7 +246,10 @@ fn reduced_keys_stay_within_the_tolerance() {
             previous = keys;
             // The tolerance holds against the imported frames, which are within 1e-5 m of
             // the original ones.
-            assert!(err <= tol + GLTF_TOL, "{anim} reduced within {tol}: {err} m");
+            assert!(
+                err <= tol + GLTF_TOL,
+                "{anim} reduced within {tol}: {err} m"
+            );
         }
     }
 }
@@ -311,7 +336,11 @@ fn rhai_rigs_round_trip() {
                 let orig = eval_json(rig);
                 let back = eval_json(&back_path);
                 let a = &model.animations[0].name;
-                let b = if ext == "bvh" { only_animation(&back) } else { a.clone() };
+                let b = if ext == "bvh" {
+                    only_animation(&back)
+                } else {
+                    a.clone()
+                };
                 animation_error(&orig, a, &back, &b, ext == "glb")
             };
             println!("{file}: max world joint error {err:.3e} m");

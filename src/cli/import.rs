@@ -89,9 +89,10 @@ pub fn import_script(
 ) -> Result<ImportedScript, ImportFailure> {
     let imported = read_file(file, bvh).map_err(ImportFailure::Input)?;
     let kin = KinOptions {
-        source: file
-            .file_name()
-            .map_or_else(|| file.display().to_string(), |n| n.to_string_lossy().into_owned()),
+        source: file.file_name().map_or_else(
+            || file.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        ),
         reduce,
     };
     let (src, summary) = kin_source(&imported, &kin).map_err(ImportFailure::Emit)?;
@@ -122,7 +123,7 @@ pub fn import(args: &ImportArgs) -> ExitCode {
         );
         return ExitCode::from(EXIT_USAGE);
     }
-    if !args.output.extension().is_some_and(|e| e == "kin") {
+    if args.output.extension().is_none_or(|e| e != "kin") {
         eprintln!(
             "error: the output `{}` must be a `.kin` script",
             args.output.display()

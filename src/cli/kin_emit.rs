@@ -99,7 +99,11 @@ pub fn number(v: f64) -> String {
     } else {
         format!("{a:e}")
     };
-    if v < 0.0 { format!("-{digits}") } else { digits }
+    if v < 0.0 {
+        format!("-{digits}")
+    } else {
+        digits
+    }
 }
 
 fn vec3_text(out: &mut Out, v: DVec3, what: &dyn Fn() -> String) -> String {
@@ -212,10 +216,7 @@ pub fn kin_source(
                 .map(|si| (si, n.to_owned()))
         });
         match target {
-            Some(key) => joint_notes
-                .entry(key)
-                .or_default()
-                .push(comment_line(note)),
+            Some(key) => joint_notes.entry(key).or_default().push(comment_line(note)),
             None => header_notes.push(comment_line(note)),
         }
     }
@@ -395,11 +396,9 @@ fn kept_frames(s: &Skeleton, a: &ImportedAnimation, reduce: Option<f64>) -> Vec<
     let mut last: Option<Vec<DVec3>> = None;
     for (k, frame) in a.frames.iter().take(n).enumerate() {
         let p = points(frame);
-        let moved = last.as_ref().is_none_or(|l| {
-            l.iter()
-                .zip(&p)
-                .any(|(a, b)| (*a - *b).length() > tol)
-        });
+        let moved = last
+            .as_ref()
+            .is_none_or(|l| l.iter().zip(&p).any(|(a, b)| (*a - *b).length() > tol));
         if moved {
             keep.push(k);
             last = Some(p);
@@ -440,8 +439,7 @@ fn write_animation(
             j.parent().is_none()
                 || kept.iter().filter_map(|&k| a.frames.get(k)).any(|f| {
                     f.coords(s, id) != rest.coords(s, id)
-                        || (j.kind().has_rotation()
-                            && f.rotation(s, id) != rest.rotation(s, id))
+                        || (j.kind().has_rotation() && f.rotation(s, id) != rest.rotation(s, id))
                 })
         })
         .collect();

@@ -9,9 +9,9 @@ use clap::{Parser, Subcommand};
 mod commands;
 pub mod ik_bench;
 pub mod import;
+pub mod json;
 pub mod kin_emit;
 pub mod kin_names;
-pub mod json;
 pub mod render_cmd;
 mod script;
 
