@@ -489,9 +489,27 @@ fn check_blender_style(text: &str, doc: &Value) {
     let guess = text
         .lines()
         .take_while(|l| !l.contains("joint Left_Foot"))
-        .any(|l| l.trim_start().starts_with("//") && l.contains("Left-Foot"));
+        .any(|l| {
+            l.trim_start().starts_with("//")
+                && l.contains("Left-Foot")
+                && l.contains("translational")
+        });
     assert!(guess, "{text}");
     assert!(text.contains("interpolate * linear"));
+    let joints = doc["skeletons"]["Armature"]["joints"].as_array().unwrap();
+    let kind = |n: &str| {
+        joints
+            .iter()
+            .find(|j| j["name"] == n)
+            .map(|j| j["type"].as_str().unwrap().to_owned())
+    };
+    assert_eq!(
+        kind("Left_Foot").as_deref(),
+        Some("translational"),
+        "{joints:?}"
+    );
+    assert_eq!(kind("Bone_001").as_deref(), Some("free"));
+    assert_eq!(kind("Head_end").as_deref(), Some("effector"));
     let mut worst: f64 = 0.0;
     for (name, channels) in animations() {
         let frames = doc["animations"][name]["frames"]

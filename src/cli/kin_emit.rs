@@ -18,6 +18,9 @@ use std::fmt::Write as _;
 use glam::{DQuat, DVec3};
 
 use super::kin_names::Idents;
+use super::kin_text::{
+    Out, comment_line, kind_text, limits_text, quat_text, quoted_names, vec3_text,
+};
 use crate::export::{Imported, ImportedAnimation, Interpolation, reduce_keys};
 use crate::fk::{WorldTransforms, forward};
 use crate::pose::Pose;
@@ -70,101 +73,6 @@ pub enum KinEmitError {
     },
 }
 
-/// Source text with a record of the first non-finite number written.
-struct Out {
-    text: String,
-    bad: Option<String>,
-}
-
-impl Out {
-    fn num(&mut self, v: f64, what: &dyn Fn() -> String) -> String {
-        if !v.is_finite() {
-            self.bad.get_or_insert_with(what);
-            return "0".to_owned();
-        }
-        number(v)
-    }
-}
-
-/// A number that parses back to the same `f64`: plain decimal in `[1e-6, 1e15)`, else
-/// exponent form; the sign as a unary minus; `-0` as `0`.
-#[must_use]
-pub fn number(v: f64) -> String {
-    if v == 0.0 {
-        return "0".to_owned();
-    }
-    let a = v.abs();
-    let digits = if (1e-6..1e15).contains(&a) {
-        format!("{a}")
-    } else {
-        format!("{a:e}")
-    };
-    if v < 0.0 {
-        format!("-{digits}")
-    } else {
-        digits
-    }
-}
-
-fn vec3_text(out: &mut Out, v: DVec3, what: &dyn Fn() -> String) -> String {
-    let [x, y, z] = v.to_array().map(|c| out.num(c, what));
-    format!("({x}, {y}, {z})")
-}
-
-fn quat_text(out: &mut Out, q: DQuat, what: &dyn Fn() -> String) -> String {
-    let q = if q.length_squared() > 0.0 {
-        q.normalize()
-    } else {
-        q
-    };
-    let [w, x, y, z] = [q.w, q.x, q.y, q.z].map(|c| out.num(c, what));
-    format!("quat({w}, {x}, {y}, {z})")
-}
-
-fn axis_text(out: &mut Out, a: DVec3, what: &dyn Fn() -> String) -> String {
-    for (unit, name) in [(DVec3::X, "x"), (DVec3::Y, "y"), (DVec3::Z, "z")] {
-        if a == unit {
-            return name.to_owned();
-        }
-        if a == -unit {
-            return format!("-{name}");
-        }
-    }
-    vec3_text(out, a, what)
-}
-
-/// The joint type as the grammar writes it (`free`, `gimbal(ZXY)`, `hinge(x)`, ...).
-fn kind_text(out: &mut Out, kind: &JointKind, what: &dyn Fn() -> String) -> String {
-    match *kind {
-        JointKind::Root | JointKind::Free => "free".to_owned(),
-        JointKind::Hinge { axis } => format!("hinge({})", axis_text(out, axis, what)),
-        JointKind::Universal { axis1, axis2 } => format!(
-            "universal({}, {})",
-            axis_text(out, axis1, what),
-            axis_text(out, axis2, what)
-        ),
-        JointKind::Gimbal { order } => format!("gimbal({})", order.name()),
-        JointKind::Translational { axes, count } => {
-            let list: Vec<String> = axes
-                .iter()
-                .take(count)
-                .map(|a| axis_text(out, *a, what))
-                .collect();
-            format!("translational({})", list.join(", "))
-        }
-    }
-}
-
-/// Backticked names in an importer note (`` `Leg.L` is named `Leg_L` ``).
-fn quoted_names(note: &str) -> Vec<&str> {
-    note.split('`').skip(1).step_by(2).collect()
-}
-
-/// One line of comment text: no line breaks.
-fn comment_line(text: &str) -> String {
-    text.replace(['\n', '\r'], " ")
-}
-
 /// Identifiers of one skeleton's joints (by index) and effectors (by index).
 struct Names {
     skeleton: String,
@@ -192,10 +100,7 @@ pub fn kin_source(
     if imported.skeletons.is_empty() {
         return Err(KinEmitError::NoSkeleton);
     }
-    let mut out = Out {
-        text: String::new(),
-        bad: None,
-    };
+    let mut out = Out::default();
     let mut summary = KinSummary::default();
     let mut skeleton_ids = Idents::new();
     let names: Vec<Names> = imported
@@ -348,29 +253,6 @@ fn write_skeleton(
     let _ = writeln!(out.text, "}}");
 }
 
-/// `lo..hi` per coordinate when every coordinate of a non-free joint has a limit.
-fn limits_text(
-    out: &mut Out,
-    j: &crate::skeleton::Joint,
-    what: &dyn Fn() -> String,
-) -> Option<String> {
-    let kind = j.kind();
-    if kind.has_rotation() || kind.dof() == 0 {
-        return None;
-    }
-    let unit = if kind.coord_is_angle() { "rad" } else { "" };
-    let mut parts = Vec::new();
-    for i in 0..kind.dof() {
-        let l = j.limit(i)?;
-        parts.push(format!(
-            "{}{unit}..{}{unit}",
-            out.num(l.lo, what),
-            out.num(l.hi, what)
-        ));
-    }
-    Some(parts.join(", "))
-}
-
 /// The frames to key: all of them, or those [`reduce_keys`] keeps (LINEAR animations), or
 /// those that differ from the last kept one by more than the tolerance (STEP animations,
 /// which hold each key until the next).
@@ -504,33 +386,203 @@ fn write_value(
 mod tests {
     use super::*;
 
+    use crate::export::ImportedAnimation;
+    use crate::math::EulerOrder;
+    use crate::model::SkeletonIndex;
+    use crate::skeleton::{JointDef, Limit, SkeletonBuilder};
+
+    /// A skeleton with every joint kind, a rotated root, unusual axes, limits and names
+    /// that are not identifiers.
+    fn rig() -> Skeleton {
+        let mut b = SkeletonBuilder::new("my-rig");
+        let root = b
+            .add_root_def(
+                JointDef::new("Hips", JointKind::Root, DVec3::new(0.1, 0.9, -0.2))
+                    .with_rest(DQuat::from_rotation_x(-0.5)),
+            )
+            .unwrap();
+        let g = b
+            .add_joint(
+                root,
+                JointDef::new(
+                    "Bone-1",
+                    JointKind::Gimbal {
+                        order: EulerOrder::ZXY,
+                    },
+                    DVec3::new(0.0, 0.2, 0.0),
+                ),
+            )
+            .unwrap();
+        let h = b
+            .add_joint(
+                g,
+                JointDef::new(
+                    "1knee",
+                    JointKind::Hinge {
+                        axis: DVec3::new(0.6, 0.8, 0.0),
+                    },
+                    DVec3::new(0.0, 0.3, 0.1),
+                )
+                .with_rest(DQuat::from_rotation_y(0.3))
+                .with_limits(vec![Some(Limit::new(-1.0, 2.0))]),
+            )
+            .unwrap();
+        let u = b
+            .add_joint(
+                h,
+                JointDef::new(
+                    "wrist",
+                    JointKind::Universal {
+                        axis1: -DVec3::Z,
+                        axis2: DVec3::Y,
+                    },
+                    DVec3::new(0.0, 0.25, 0.0),
+                ),
+            )
+            .unwrap();
+        let t = b
+            .add_joint(
+                u,
+                JointDef::new(
+                    "slide",
+                    JointKind::translational(&[DVec3::X, DVec3::Z]),
+                    DVec3::ZERO,
+                ),
+            )
+            .unwrap();
+        let f = b
+            .add_joint(
+                t,
+                JointDef::new("ball", JointKind::Free, DVec3::new(0.0, 0.1, 0.0)),
+            )
+            .unwrap();
+        b.add_effector(f, "tip-end", DVec3::new(0.0, 0.05, 0.0))
+            .unwrap();
+        b.add_joint(
+            root,
+            JointDef::new("still", JointKind::Free, DVec3::new(0.2, 0.0, 0.0)),
+        )
+        .unwrap();
+        b.build().unwrap()
+    }
+
+    fn frame(s: &Skeleton, k: usize) -> Pose {
+        let mut p = Pose::rest(s);
+        let x = k as f64;
+        for id in s.joint_ids() {
+            let j = s.joint(id);
+            if j.name() == "still" {
+                continue;
+            }
+            let n = j.kind().coord_count();
+            let c: Vec<f64> = (0..n)
+                .map(|i| 0.3 * (x + i as f64).sin() + 0.01 * x)
+                .collect();
+            p.set_coords(s, id, &c).unwrap();
+            if j.kind().has_rotation() {
+                let q = DQuat::from_rotation_y(0.4 * x) * DQuat::from_rotation_z(-0.2 * x);
+                p.set_rotation(s, id, q).unwrap();
+            }
+        }
+        p
+    }
+
+    fn imported(interpolation: Interpolation) -> Imported {
+        let s = rig();
+        let frames: Vec<Pose> = (0..6).map(|k| frame(&s, k)).collect();
+        Imported {
+            animations: vec![ImportedAnimation {
+                name: "take 1".into(),
+                skeleton: SkeletonIndex(0),
+                fps: 5.0,
+                times: (0..6).map(|k| k as f64 / 5.0).collect(),
+                frames,
+                interpolation,
+            }],
+            skeletons: vec![s],
+            notes: vec!["`1knee` was guessed\nover two lines".into()],
+        }
+    }
+
+    fn points(s: &Skeleton, p: &Pose) -> Vec<DVec3> {
+        let w = WorldTransforms::compute(s, p);
+        w.joints()
+            .iter()
+            .chain(w.effectors())
+            .map(|m| m.translation)
+            .collect()
+    }
+
     #[test]
-    fn numbers_round_trip() {
-        for v in [
-            0.0,
-            -0.0,
-            1.0,
-            -0.5,
-            1e-7,
-            -3.25e-9,
-            1e20,
-            0.1 + 0.2,
-            std::f64::consts::PI,
-        ] {
-            let t = number(v);
-            let back: f64 = t.trim_start_matches('-').parse().unwrap();
-            let back = if t.starts_with('-') { -back } else { back };
-            assert_eq!(back, if v == 0.0 { 0.0 } else { v }, "{t}");
-            assert!(!t.contains('+'), "{t}");
+    fn the_script_checks_and_evaluates_to_the_imported_frames() {
+        for interpolation in [Interpolation::Linear, Interpolation::Step] {
+            let imp = imported(interpolation);
+            let (src, summary) = kin_source(&imp, &KinOptions::default()).unwrap();
+            assert_eq!(summary.keys, 6);
+            let text = crate::lang::format_source(&src).unwrap();
+            assert!(text.contains("// Named `Bone-1` in the file."), "{text}");
+            assert!(
+                text.contains("// `1knee` was guessed over two lines"),
+                "{text}"
+            );
+            assert!(text.contains("limits(-1rad..2rad)"), "{text}");
+            assert!(
+                !text.contains("still ="),
+                "an unmoved joint is not keyed: {text}"
+            );
+            let (model, _) = crate::lang::eval_source("t.kin", &text).unwrap();
+            let s = &imp.skeletons[0];
+            let back = &model.animations[0];
+            let t = &model.skeletons[0];
+            assert_eq!(back.name, "take_1");
+            assert_eq!(back.frames.len(), 6);
+            for (k, f) in imp.animations[0].frames.iter().enumerate() {
+                let err = points(s, f)
+                    .iter()
+                    .zip(points(t, &back.frames[k]))
+                    .map(|(a, b)| (*a - b).length())
+                    .fold(0.0, f64::max);
+                assert!(err < 1e-12, "frame {k}: {err}");
+            }
         }
     }
 
     #[test]
-    fn notes_name_their_joints() {
+    fn reduction_keeps_the_ends_and_what_moves() {
+        for interpolation in [Interpolation::Linear, Interpolation::Step] {
+            let mut imp = imported(interpolation);
+            // Frames 2..=4 equal frame 1: a hold.
+            let held = imp.animations[0].frames[1].clone();
+            for k in 2..=4 {
+                imp.animations[0].frames[k] = held.clone();
+            }
+            let opts = KinOptions {
+                reduce: Some(1e-9),
+                ..KinOptions::default()
+            };
+            let (_, summary) = kin_source(&imp, &opts).unwrap();
+            // Linear: 0, 1, 4, 5 (the hold needs both ends); step: 0, 1, 5.
+            let expected = if interpolation == Interpolation::Step {
+                3
+            } else {
+                4
+            };
+            assert_eq!(summary.keys, expected, "{interpolation:?}");
+        }
+    }
+
+    #[test]
+    fn non_finite_numbers_and_empty_imports_are_errors() {
+        let mut imp = imported(Interpolation::Linear);
+        // A NaN straight into the pose's storage (the setters refuse it).
+        imp.animations[0].frames[3].coords_all_mut()[4] = f64::NAN;
+        assert!(matches!(
+            kin_source(&imp, &KinOptions::default()),
+            Err(KinEmitError::NonFinite { .. })
+        ));
         assert_eq!(
-            quoted_names("`Leg.L` is named `Leg_L` (rules)"),
-            vec!["Leg.L", "Leg_L"]
+            kin_source(&Imported::default(), &KinOptions::default()),
+            Err(KinEmitError::NoSkeleton)
         );
-        assert!(quoted_names("no names").is_empty());
     }
 }

@@ -12,6 +12,7 @@ pub mod import;
 pub mod json;
 pub mod kin_emit;
 pub mod kin_names;
+mod kin_text;
 pub mod render_cmd;
 mod script;
 
