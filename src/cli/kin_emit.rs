@@ -54,7 +54,7 @@ pub struct KinSummary {
 }
 
 /// Why no script could be written.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum KinEmitError {
     /// The file holds no skeleton.
     #[error("the file holds no skeleton to import")]
@@ -64,6 +64,14 @@ pub enum KinEmitError {
     NonFinite {
         /// Where, e.g. `animation walk, key 3, joint knee`.
         what: String,
+    },
+    /// An animation's frame rate is not a positive number.
+    #[error("animation `{name}` has the frame rate {fps}, not a positive number")]
+    FrameRate {
+        /// The animation.
+        name: String,
+        /// Its rate, frames per second.
+        fps: f64,
     },
     /// An animation refers to a skeleton the import does not have.
     #[error("animation `{name}` refers to a missing skeleton")]
@@ -152,8 +160,22 @@ pub fn kin_source(
                 name: a.name.clone(),
             });
         };
-        let name = anim_ids.claim(&a.name);
         out.text.push('\n');
+        if a.times.is_empty() || a.frames.is_empty() {
+            let _ = writeln!(
+                out.text,
+                "// Animation `{}` has no keys in the file: not written.",
+                comment_line(&a.name)
+            );
+            continue;
+        }
+        if !(a.fps.is_finite() && a.fps > 0.0) {
+            return Err(KinEmitError::FrameRate {
+                name: a.name.clone(),
+                fps: a.fps,
+            });
+        }
+        let name = anim_ids.claim(&a.name);
         let keys = write_animation(&mut out, a, &name, s, &names[a.skeleton.0], options);
         summary.animations += 1;
         summary.keys += keys;
@@ -584,5 +606,15 @@ mod tests {
             kin_source(&Imported::default(), &KinOptions::default()),
             Err(KinEmitError::NoSkeleton)
         );
+        let mut imp = imported(Interpolation::Linear);
+        imp.animations[0].fps = 0.0;
+        assert!(matches!(
+            kin_source(&imp, &KinOptions::default()),
+            Err(KinEmitError::FrameRate { .. })
+        ));
+        imp.animations[0].times.clear();
+        let (text, summary) = kin_source(&imp, &KinOptions::default()).unwrap();
+        assert_eq!(summary.animations, 0);
+        assert!(text.contains("has no keys in the file"), "{text}");
     }
 }
