@@ -102,9 +102,15 @@ fn channels_of(skeleton: &Skeleton, id: JointId, order: EulerOrder) -> Channels 
     }
 }
 
+/// Appends `x` with 6 decimals, straight into `out` (no allocation per number); a value that
+/// rounds to zero is written `0.000000`, without a sign.
 fn num(out: &mut String, x: f64) {
-    let s = format!("{x:.6}");
-    out.push_str(if s == "-0.000000" { "0.000000" } else { &s });
+    let start = out.len();
+    let _ = write!(out, "{x:.6}");
+    if out.get(start..) == Some("-0.000000") {
+        out.truncate(start);
+        out.push_str("0.000000");
+    }
 }
 
 fn check(x: f64, what: impl FnOnce() -> String) -> Result<f64, ExportError> {
@@ -348,4 +354,19 @@ fn write_hierarchy(
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::num;
+
+    #[test]
+    fn numbers_have_six_decimals_and_no_negative_zero() {
+        let mut out = String::from("x ");
+        for v in [-1e-9, -0.5, 1.25, 0.0, -0.0] {
+            num(&mut out, v);
+            out.push(' ');
+        }
+        assert_eq!(out, "x 0.000000 -0.500000 1.250000 0.000000 0.000000 ");
+    }
 }
