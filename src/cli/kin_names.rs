@@ -54,7 +54,7 @@ impl Idents {
     }
 
     /// A unique identifier for `name`: `name` itself when it is an identifier not yet used,
-    /// else its mangled form ([`ident_base`]) with `_2`, `_3`, ... against clashes.
+    /// else its mangled form (every other character `_`, a leading digit prefixed) with `_2`, `_3`, ... against clashes.
     pub fn claim(&mut self, name: &str) -> String {
         let base = if is_ident(name) {
             name.to_owned()

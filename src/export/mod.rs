@@ -1,5 +1,5 @@
 //! File formats: glTF 2.0 (`.gltf` + `.bin`, `.glb`) and BVH export of a
-//! [`Model`](crate::model::Model), and import of glTF and BVH files into a core-level
+//! [`Model`], and import of glTF and BVH files into a core-level
 //! [`Imported`] result (a skeleton and keyed poses, convertible to a `Model`).
 //!
 //! Everything follows CONVENTIONS.md ("Files"): metres, +Y up, +Z forward, f32 only in the
