@@ -8,6 +8,7 @@
 //! not created or changed. A malformed input file is a diagnostic with its position (line and
 //! column, JSON path or byte offset) and exit code 1; never a panic.
 
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -159,13 +160,17 @@ pub fn import(args: &ImportArgs) -> ExitCode {
         eprintln!("error: cannot write `{name}`: {e}");
         return ExitCode::from(EXIT_USAGE);
     }
+    // A closed stdout (`| head`) is no reason to fail or panic: the file is written.
+    let mut stdout = std::io::stdout();
     let s = &script.summary;
-    println!(
+    let _ = writeln!(
+        stdout,
         "wrote {name}: {} skeleton(s), {} joints, {} effectors; {} animation(s), {} keys for {} frames",
         s.skeletons, s.joints, s.effectors, s.animations, s.keys, s.frames
     );
     if !script.notes.is_empty() {
-        println!(
+        let _ = writeln!(
+            stdout,
             "{} note(s) from the importer (guessed joint types, renamed joints) are comments in the script",
             script.notes.len()
         );
