@@ -135,7 +135,7 @@ pub fn eval(args: &EvalArgs) -> ExitCode {
     let doc = super::json::model_json(&model, args.metrics);
     match serde_json::to_string_pretty(&doc) {
         Ok(text) => {
-            println!("{text}");
+            outln!("{text}");
             ExitCode::SUCCESS
         }
         Err(e) => {
@@ -169,7 +169,7 @@ pub fn fmt(args: &FmtArgs) -> ExitCode {
             }
         }
         Ok(formatted) => {
-            print!("{formatted}");
+            out!("{formatted}");
             ExitCode::SUCCESS
         }
         Err(diags) => {
@@ -249,7 +249,7 @@ pub fn run(args: &RunArgs) -> ExitCode {
         Ok(m) => m,
         Err(e) => return e.exit_code(),
     };
-    print!("{}", summary(&model));
+    out!("{}", summary(&model));
     if let Some(out) = &args.output {
         return write_output(&model, out, args);
     }
@@ -265,7 +265,7 @@ fn write_output(model: &Model, out: &Path, args: &RunArgs) -> ExitCode {
     };
     match crate::export::write_model(model, out, &options) {
         Ok(()) => {
-            println!("wrote {}", out.display());
+            outln!("wrote {}", out.display());
             ExitCode::SUCCESS
         }
         Err(e) => {

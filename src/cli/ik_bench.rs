@@ -683,7 +683,7 @@ fn run_inner(args: &IkBenchArgs) -> Result<(), (u8, String)> {
             .collect();
         let text = serde_json::to_string_pretty(&json!({"results": rows}))
             .map_err(|e| (EXIT_USAGE, e.to_string()))?;
-        println!("{text}");
+        outln!("{text}");
     } else {
         print_table(&shown, &crit, args.repeat);
     }
@@ -694,7 +694,7 @@ fn run_inner(args: &IkBenchArgs) -> Result<(), (u8, String)> {
 }
 
 fn print_table(rows: &[&SetResult], crit: &Criterion, repeat: usize) {
-    println!(
+    outln!(
         "budget: {} iterations per case; success: position < {:e}, orientation < {:e} rad, limits +-{:e}; time: median of {} solve(s) per case",
         crit.max_iterations,
         crit.position_tolerance,
@@ -702,10 +702,10 @@ fn print_table(rows: &[&SetResult], crit: &Criterion, repeat: usize) {
         crit.limit_slack,
         repeat.max(1)
     );
-    println!(
+    outln!(
         "unreachable cases: nan = NaN results, claimed = claimed success, err_ratio = mean (and max) of final error / the file's min_position_error (a lower bound; for planar3 the exact closest reach)"
     );
-    println!(
+    outln!(
         "{:<12} {:<10} {:>5} {:>9} {:>10} {:>10} {:>8} | {:>6} {:>4} {:>7} {:>9} {:>9}",
         "set",
         "method",
@@ -722,11 +722,11 @@ fn print_table(rows: &[&SetResult], crit: &Criterion, repeat: usize) {
     );
     for r in rows {
         if let Some(why) = &r.skipped {
-            println!("{:<12} {:<10} skipped: {why}", r.set, r.method);
+            outln!("{:<12} {:<10} skipped: {why}", r.set, r.method);
             continue;
         }
         let s = stats(r);
-        println!(
+        outln!(
             "{:<12} {:<10} {:>5} {:>9.2} {:>10.2} {:>10.2} {:>8.1} | {:>6} {:>4} {:>7} {:>9} {:>9}",
             r.set,
             r.method,

@@ -122,7 +122,7 @@ pub fn run_render(file: &Path, out: Option<&PathBuf>, choice: &RenderChoice) -> 
                 }
             },
             None => {
-                print!("{text}");
+                out!("{text}");
                 ExitCode::SUCCESS
             }
         },

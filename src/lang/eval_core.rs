@@ -2,7 +2,7 @@
 //! `crate::anim`.
 //!
 //! A `solve` becomes [`IkGoal`]s solved by the named method (damped least squares by
-//! default); an `animation` becomes an [`anim::Clip`](crate::anim::Clip) with one channel per
+//! default); an `animation` becomes an [`anim::Clip`] with one channel per
 //! coordinate, IK and pin tracks, baked at the requested rate.
 
 use glam::DQuat;
