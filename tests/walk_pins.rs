@@ -68,12 +68,14 @@ fn feet_stay_pinned() {
     }
 }
 
-/// Known failure: the free hip lets the knee swivel about the hip-foot line, and some frames'
-/// solves land on another swivel angle than their neighbours (a knee step of up to 0.19 m where
-/// the animation's own largest step is 0.08 m). Needs a swivel (pole) objective in the frame
-/// solver; kept here so the fix is measured.
+/// Known failure, narrowed: the frame solver now converges to the reaching pose nearest the
+/// interpolated one (the swivel no longer flips, and blended pins return to the animation), so
+/// the 0.19 m knee flip is gone. What is left is one fast but continuous move: right after the
+/// right foot's pin blends in, the stance leg has to go from straight to a 0.3 rad knee bend
+/// within two frames (the keys' hips rise and then pass over the pinned foot), a 0.082 m knee
+/// step at 60 fps where the animation's own largest step is 0.079 m.
 #[test]
-#[ignore = "knee swivel pops in the pinned walk (open work, see the animation issue note)"]
+#[ignore = "one 0.082 m knee step vs 0.079 m own motion in the pinned walk (see the doc comment)"]
 fn pins_add_no_pops() {
     let src = walk_source();
     let pinned = load(&src);

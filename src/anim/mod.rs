@@ -19,7 +19,9 @@
 //! | `rotation_channel.rs` | [`RotationChannel`]: rotation and angular velocity |
 //! | `clip.rs` | [`Clip`] / [`ClipBuilder`]: channels over a skeleton, sampled into a pose |
 //! | `ik_track.rs` | [`IkTrack`]: an IK goal or pin over a time range, with blending |
-//! | `frame_solver.rs` | [`FrameSolver`], the per-frame IK interface; [`PositionDls`] |
+//! | `frame_solver.rs` | [`FrameSolver`], the per-frame IK interface |
+//! | `position_dls.rs` | [`PositionDls`]: position goals, nearest the interpolated pose |
+//! | `ik_solver.rs` | [`IkFrameSolver`]: that, with `crate::ik`'s DLS as the fallback |
 //! | `bake.rs` | [`bake`]: frames at a rate with IK solved per frame, and metrics |
 //!
 //! # Conventions
@@ -40,6 +42,7 @@ mod frame_solver;
 mod ik_solver;
 mod ik_track;
 mod key;
+mod position_dls;
 mod rotation_channel;
 mod scalar_channel;
 mod segment;
@@ -59,10 +62,11 @@ pub use bake::{
 pub use clip::{Clip, ClipBuilder, GimbalMode};
 pub use ease::CubicBezierEase;
 pub use error::AnimError;
-pub use frame_solver::{FrameGoal, FrameReport, FrameSolver, PositionDls, UnknownGoalPoint};
+pub use frame_solver::{FrameGoal, FrameReport, FrameSolver, UnknownGoalPoint};
 pub use ik_solver::IkFrameSolver;
 pub use ik_track::{IkTarget, IkTrack};
 pub use key::{Handle, Handles, Interpolation, ScalarKey};
+pub use position_dls::PositionDls;
 pub use rotation_channel::{RotationChannel, RotationInterpolation, RotationKey, RotationSample};
 pub use scalar_channel::{ScalarChannel, ScalarSample};
 pub use slerp::{

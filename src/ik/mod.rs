@@ -37,7 +37,7 @@ mod error;
 mod fabrik;
 mod goal;
 mod iterate;
-mod linalg;
+pub(crate) mod linalg;
 mod method;
 mod pinv;
 mod problem;

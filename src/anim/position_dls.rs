@@ -1,0 +1,599 @@
+//! [`PositionDls`]: a position-only damped-least-squares frame solver that keeps the limb as
+//! close as the goals allow to the interpolated pose.
+//!
+//! # Why a reference objective
+//! A position goal on a limb with a free (3-DOF) hip leaves the swivel of the knee about the
+//! hip-foot line, and part of the ankle, in the null space of the task: every swivel angle
+//! reaches the target. A solver that only drives the position error to zero keeps whatever
+//! swivel its start had, and different starts (the previous frame, a fallback) land on
+//! different swivels, so the knee pops; and where a goal blends out, the solution does not
+//! return to the animation. This solver instead converges to the pose nearest the
+//! animation among those that reach the targets:
+//!
+//! `min ½ ‖q − q_ref‖²  subject to  p(q) = target`,
+//!
+//! `q_ref` being the pose the baker hands in (the interpolated frame). Each iteration takes
+//! the damped step that stays nearest `z = q_ref − q` while reducing the error `e`,
+//!
+//! `min ‖J dq − e‖² + λ² ‖dq − z‖²  ⇒  dq = z + Jᵀ (J Jᵀ + λ² I)⁻¹ (e − J z)`,
+//!
+//! the damped least squares of Wampler (1986) with the rest-pose secondary task of Liégeois
+//! (1977) at full gain: for `λ → 0` it is `dq = J⁺ e + (I − J⁺ J) z` (Nakamura, *Advanced
+//! Robotics: Redundancy and Optimization*, 1991, §4), a Gauss-Newton step on the problem's
+//! KKT conditions, whose fixed points (`e = 0`, `z ∈ range(Jᵀ)`) are the constrained minima.
+//! The solution is a function of the frame's targets and interpolated pose, not of the solve's
+//! history, so it moves as smoothly as they do, and where a blended goal's target meets the
+//! animated position the solution is the animation itself.
+//!
+//! `λ` follows Sugihara's adaptive rule (2011), `λ² = ½ eᵀe + λ₀²`. Limits are clamped after
+//! every step, with an active set: a DOF at a limit whose step points outward gets a zero
+//! column and the step is solved again. The solve is warm-started with the previous frame's
+//! IK correction added to this frame's interpolated pose, so consecutive frames need a few
+//! iterations. Buffers are owned by the solver and reused: a bake does not allocate per frame
+//! once they have grown.
+
+use glam::DVec3;
+
+use super::frame_solver::{FrameGoal, FrameReport, FrameSolver, UnknownGoalPoint};
+use crate::fk::{DofAxis, DofKind, WorldTransforms, dof_axes, forward, point_jacobian_column};
+use crate::ik::linalg::{cholesky, cholesky_solve, j_times, jt_times, normal_matrix};
+use crate::math::rotvec_log;
+use crate::pose::Pose;
+use crate::skeleton::{JointId, MAX_JOINT_DOF, PointId, Skeleton};
+
+/// Shortest lever (m) of the metric: a rotation DOF whose axis passes within `ℓ` of the goal
+/// effector it moves counts its deviation from the reference as `Δθ / ℓ`, i.e. stiffer the
+/// nearer it is to the effector (`ℓ` at least this).
+const MIN_LEVER: f64 = 0.05;
+
+/// How far inside its limits a coordinate starts a solve (rad or m).
+const START_MARGIN: f64 = 0.05;
+
+/// How far inside a limit the second start puts a coordinate that the first solve left on
+/// it (rad or m).
+const PROBE_DEPTH: f64 = 0.5;
+
+/// A position-only damped least squares solver over all joints that carry the goals'
+/// effectors, converging to the reaching pose nearest the interpolated one (see the module
+/// docs for the method and its sources).
+#[derive(Debug, Clone)]
+pub struct PositionDls {
+    /// The constant part `λ₀` of the adaptive damping (m); default 1e-3.
+    pub damping: f64,
+    /// Iteration cap per frame (default 50).
+    pub max_iters: usize,
+    /// Converged when every goal is within this distance (m); default 1e-6.
+    pub tolerance: f64,
+    /// Converged when, in addition, no coordinate still moves more than this toward the
+    /// interpolated pose in one step (rad or m); default 1e-6.
+    pub reference_tolerance: f64,
+    /// Largest change of any coordinate in one step (rad or m); default 0.3.
+    pub max_step: f64,
+    /// Keep the root's six DOF out of the solve (the usual choice for limbs).
+    pub lock_root: bool,
+    /// Start each frame from its interpolated pose plus the previous frame's correction
+    /// (default true). The result does not depend on it, only the iteration count does.
+    pub warm_start: bool,
+    world: Option<WorldTransforms>,
+    reference: Option<Pose>,
+    backup: Option<Pose>,
+    probe: Option<Pose>,
+    /// The previous frame's interpolated pose and solution, for the warm start.
+    last: Option<(Pose, Pose)>,
+    /// Pose `q` index of every column.
+    columns: Vec<usize>,
+    /// Joints carrying goals, with their first column.
+    chain: Vec<(JointId, usize)>,
+    /// Column-major `m x n` Jacobian.
+    jacobian: Vec<f64>,
+    locked: Vec<bool>,
+    error: Vec<f64>,
+    system: Vec<f64>,
+    projector: Vec<f64>,
+    projected: Vec<f64>,
+    rhs: Vec<f64>,
+    toward: Vec<f64>,
+    lever: Vec<f64>,
+    step: Vec<f64>,
+    dq: Vec<f64>,
+}
+
+impl Default for PositionDls {
+    fn default() -> Self {
+        Self {
+            damping: 1e-3,
+            max_iters: 50,
+            tolerance: 1e-6,
+            reference_tolerance: 1e-6,
+            max_step: 0.3,
+            lock_root: true,
+            warm_start: true,
+            world: None,
+            reference: None,
+            backup: None,
+            probe: None,
+            last: None,
+            columns: Vec::new(),
+            chain: Vec::new(),
+            jacobian: Vec::new(),
+            locked: Vec::new(),
+            error: Vec::new(),
+            system: Vec::new(),
+            projector: Vec::new(),
+            projected: Vec::new(),
+            rhs: Vec::new(),
+            toward: Vec::new(),
+            lever: Vec::new(),
+            step: Vec::new(),
+            dq: Vec::new(),
+        }
+    }
+}
+
+/// The work buffers of one solve, borrowed from the solver.
+struct Work<'a> {
+    skeleton: &'a Skeleton,
+    goals: &'a [FrameGoal],
+    world: &'a mut WorldTransforms,
+    chain: &'a [(JointId, usize)],
+    columns: &'a [usize],
+    jacobian: &'a mut [f64],
+    locked: &'a mut [bool],
+    error: &'a mut [f64],
+    system: &'a mut [f64],
+    projector: &'a mut [f64],
+    projected: &'a mut [f64],
+    rhs: &'a mut [f64],
+    toward: &'a mut [f64],
+    lever: &'a mut [f64],
+    step: &'a mut [f64],
+}
+
+impl Work<'_> {
+    /// Weighted errors `√w (target − p)` into `error`; returns the largest unweighted
+    /// distance and the weighted squared sum.
+    fn errors(&mut self) -> (f64, f64) {
+        let (mut worst, mut cost) = (0.0f64, 0.0);
+        for (g, goal) in self.goals.iter().enumerate() {
+            let d = goal.target_world - self.world.position(goal.effector);
+            worst = worst.max(d.length());
+            let s = goal.weight.sqrt();
+            cost += goal.weight * d.length_squared();
+            self.error[3 * g..3 * g + 3].copy_from_slice(&(d * s).to_array());
+        }
+        (worst, cost)
+    }
+
+    /// The weighted Jacobian of the goals at `pose` (column-major, 3 rows per goal), and
+    /// `toward = q_ref − q` in the tangent coordinates of the columns.
+    fn linearise(&mut self, pose: &Pose, reference: &Pose) {
+        let (skeleton, m) = (self.skeleton, 3 * self.goals.len());
+        self.jacobian.fill(0.0);
+        let mut axes = [DofAxis {
+            kind: DofKind::Translation,
+            axis_world: DVec3::ZERO,
+            origin_world: DVec3::ZERO,
+        }; MAX_JOINT_DOF];
+        for &(id, col) in self.chain {
+            let count = dof_axes(skeleton, pose, self.world, id, &mut axes);
+            for (k, axis) in axes.iter().take(count).enumerate() {
+                let column = &mut self.jacobian[(col + k) * m..(col + k + 1) * m];
+                let mut lever = f64::INFINITY;
+                for (g, goal) in self.goals.iter().enumerate() {
+                    let (anchor, _) = skeleton.point_anchor(goal.effector);
+                    if !skeleton.is_ancestor_or_self(id, anchor) {
+                        continue;
+                    }
+                    let p = self.world.position(goal.effector);
+                    lever = lever.min(p.distance(axis.origin_world));
+                    let v = point_jacobian_column(axis, p) * goal.weight.sqrt();
+                    column[3 * g..3 * g + 3].copy_from_slice(&v.to_array());
+                }
+                self.lever[col + k] = match axis.kind {
+                    DofKind::Rotation if lever.is_finite() => lever.max(MIN_LEVER),
+                    _ => 1.0,
+                };
+            }
+            // Toward the reference: coordinates subtract, a rotation is `log(q⁻¹ q_ref)`,
+            // the tangent of `q · exp(δ)` (Pose::apply_tangent_step).
+            let (now, target) = (pose.coords(skeleton, id), reference.coords(skeleton, id));
+            let n = now.len();
+            for k in 0..n {
+                self.toward[col + k] = target.get(k).copied().unwrap_or(0.0) - now[k];
+            }
+            if skeleton.joint(id).rot_slot().is_some() {
+                let v = rotvec_log(
+                    pose.rotation(skeleton, id).conjugate() * reference.rotation(skeleton, id),
+                );
+                self.toward[col + n..col + n + 3].copy_from_slice(&v.to_array());
+            }
+        }
+    }
+
+    /// `step = Jᵀ (J Jᵀ + λ² I)⁻¹ e + (I − Jᵀ (J Jᵀ + ε² I)⁻¹ J) z` with `z = toward`, the
+    /// locked columns zeroed (their `z` too). Returns `false` if the damped system is not
+    /// positive definite.
+    fn solve(&mut self, lambda2: f64, eps2: f64) -> bool {
+        let m = 3 * self.goals.len();
+        for (d, &locked) in self.locked.iter().enumerate() {
+            if locked {
+                self.jacobian[d * m..(d + 1) * m].fill(0.0);
+                self.toward[d] = 0.0;
+            }
+        }
+        // The metric: `u = q / ℓ` per DOF (see `MIN_LEVER`), so columns scale by `ℓ`, the
+        // pull toward the reference by `1 / ℓ`, and the step back by `ℓ`.
+        for (d, l) in self.lever.iter().enumerate() {
+            for v in &mut self.jacobian[d * m..(d + 1) * m] {
+                *v *= l;
+            }
+            self.toward[d] /= l;
+        }
+        normal_matrix(self.jacobian, m, None, self.system);
+        self.projector.copy_from_slice(self.system);
+        for i in 0..m {
+            self.system[i * m + i] += lambda2;
+            self.projector[i * m + i] += eps2;
+        }
+        if !cholesky(self.system, m) {
+            return false;
+        }
+        // The task: the damped step toward the targets.
+        self.rhs.copy_from_slice(self.error);
+        cholesky_solve(self.system, m, self.rhs);
+        jt_times(self.jacobian, m, self.rhs, self.step);
+        // The secondary task, projected (all but exactly) onto the null space of J.
+        if cholesky(self.projector, m) {
+            j_times(self.jacobian, m, self.toward, self.rhs);
+            cholesky_solve(self.projector, m, self.rhs);
+            jt_times(self.jacobian, m, self.rhs, self.projected);
+            for ((s, z), p) in self
+                .step
+                .iter_mut()
+                .zip(self.toward.iter())
+                .zip(self.projected.iter())
+            {
+                *s += z - p;
+            }
+        }
+        for (s, l) in self.step.iter_mut().zip(self.lever.iter()) {
+            *s *= l;
+        }
+        self.step.iter().all(|s| s.is_finite())
+    }
+
+    /// Locks the unlocked plain DOF at a limit that the step pushes outward; returns
+    /// whether any was.
+    fn lock_outward(&mut self, pose: &Pose) -> bool {
+        let (lo, hi) = (self.skeleton.coord_lo(), self.skeleton.coord_hi());
+        let mut any = false;
+        for &(id, col) in self.chain {
+            let range = self.skeleton.joint(id).coord_range();
+            for (k, c) in range.enumerate() {
+                let d = col + k;
+                let (Some(&x), Some(&l), Some(&h)) =
+                    (pose.coords_all().get(c), lo.get(c), hi.get(c))
+                else {
+                    continue;
+                };
+                let s = self.step[d];
+                if !self.locked[d] && ((x <= l && s < 0.0) || (x >= h && s > 0.0)) {
+                    self.locked[d] = true;
+                    any = true;
+                }
+            }
+        }
+        any
+    }
+}
+
+impl PositionDls {
+    /// Collects the joints that carry at least one goal and their columns.
+    fn build_chain(&mut self, skeleton: &Skeleton, goals: &[FrameGoal]) {
+        self.columns.clear();
+        self.chain.clear();
+        for id in skeleton.joint_ids() {
+            if self.lock_root && id == JointId::ROOT {
+                continue;
+            }
+            let carries = goals
+                .iter()
+                .any(|g| skeleton.is_ancestor_or_self(id, skeleton.point_anchor(g.effector).0));
+            if carries {
+                self.chain.push((id, self.columns.len()));
+                self.columns.extend(skeleton.joint(id).q_range());
+            }
+        }
+    }
+
+    /// Adds the previous frame's correction (solution relative to its interpolated pose) to
+    /// `pose`, for the joints of the chain.
+    fn apply_warm_start(&self, skeleton: &Skeleton, pose: &mut Pose) {
+        let Some((last_ref, last_sol)) = self.last.as_ref().filter(|_| self.warm_start) else {
+            return;
+        };
+        for &(id, _) in &self.chain {
+            let range = skeleton.joint(id).coord_range();
+            let coords = pose.coords_all_mut();
+            for c in range {
+                if let (Some(x), Some(a), Some(b)) = (
+                    coords.get_mut(c),
+                    last_ref.coords_all().get(c),
+                    last_sol.coords_all().get(c),
+                ) {
+                    *x += b - a;
+                }
+            }
+            if let Some(slot) = skeleton.joint(id).rot_slot() {
+                let rots = pose.rotations_all_mut();
+                if let (Some(r), Some(a), Some(b)) = (
+                    rots.get_mut(slot),
+                    last_ref.rotations_all().get(slot),
+                    last_sol.rotations_all().get(slot),
+                ) {
+                    *r = (*r * (a.conjugate() * *b)).normalize();
+                }
+            }
+        }
+        pose.clamp_to_limits(skeleton);
+    }
+
+    /// Moves every chain coordinate that sits at a limit `START_MARGIN` inside it. A limb
+    /// stretched straight against its knee limit is singular there: bending the knee changes
+    /// the hip-foot distance only to second order, so a step computed at the limit never
+    /// bends it again, and the ankle alone would have to shorten the leg. Started just
+    /// inside, the knee's first-order effect is back and the solve picks the cheaper branch.
+    fn start_inside_limits(&self, skeleton: &Skeleton, pose: &mut Pose) {
+        let (lo, hi) = (skeleton.coord_lo(), skeleton.coord_hi());
+        for &(id, _) in &self.chain {
+            for c in skeleton.joint(id).coord_range() {
+                let (Some(&l), Some(&h)) = (lo.get(c), hi.get(c)) else {
+                    continue;
+                };
+                if let Some(x) = pose.coords_all_mut().get_mut(c)
+                    && h - l > 4.0 * START_MARGIN
+                {
+                    *x = x.max(l + START_MARGIN).min(h - START_MARGIN);
+                }
+            }
+        }
+    }
+}
+
+/// Checks that every goal names a point of `skeleton`.
+fn check_goals(skeleton: &Skeleton, goals: &[FrameGoal]) -> Result<(), UnknownGoalPoint> {
+    for (index, g) in goals.iter().enumerate() {
+        let ok = match g.effector {
+            PointId::Joint(j) => j.index() < skeleton.len(),
+            PointId::Effector(e) => e.index() < skeleton.effectors().len(),
+        };
+        if !ok {
+            return Err(UnknownGoalPoint { index });
+        }
+    }
+    Ok(())
+}
+
+/// Result of one run of the iteration.
+struct Outcome {
+    worst: f64,
+    iterations: usize,
+    /// `Σ (Δq / ℓ)²` from the reference, the objective.
+    distance: f64,
+}
+
+impl PositionDls {
+    /// Iterates from `pose` toward the goals and the reference (the buffers sized).
+    fn iterate(
+        &mut self,
+        skeleton: &Skeleton,
+        goals: &[FrameGoal],
+        pose: &mut Pose,
+        reference: &Pose,
+        world: &mut WorldTransforms,
+        backup: &mut Pose,
+    ) -> Outcome {
+        let n = self.columns.len();
+        let mut work = Work {
+            skeleton,
+            goals,
+            world,
+            chain: &self.chain,
+            columns: &self.columns,
+            jacobian: &mut self.jacobian,
+            locked: &mut self.locked,
+            error: &mut self.error,
+            system: &mut self.system,
+            projector: &mut self.projector,
+            projected: &mut self.projected,
+            rhs: &mut self.rhs,
+            toward: &mut self.toward,
+            lever: &mut self.lever,
+            step: &mut self.step,
+        };
+        forward(skeleton, pose, work.world);
+        let (mut worst, mut cost) = work.errors();
+        let lambda0 = self.damping * self.damping;
+        // The projector's regularisation: tiny, so that the secondary task leaks nothing
+        // measurable into the goals' directions (a damped projector would bias the solution
+        // by about `λ² (J Jᵀ)⁻¹ J z`), yet keeps the system definite at a singularity.
+        let eps2 = 1e-12;
+        let mut iterations = 0;
+        // Step scale: halved after a step that moved away from the targets, regrown after
+        // one that did not (a trust region on top of the step cap).
+        let mut scale: f64 = 1.0;
+        while iterations < self.max_iters && n > 0 {
+            iterations += 1;
+            work.linearise(pose, reference);
+            work.locked.fill(false);
+            let lambda2 = 0.5 * cost + lambda0;
+            let mut solved = work.solve(lambda2, eps2);
+            for _ in 0..2 {
+                if !solved || !work.lock_outward(pose) {
+                    break;
+                }
+                work.linearise(pose, reference);
+                solved = work.solve(lambda2, eps2);
+            }
+            if !solved {
+                break;
+            }
+            let largest = work.step.iter().fold(0.0f64, |a, s| a.max(s.abs()));
+            if worst <= self.tolerance && largest <= self.reference_tolerance {
+                break;
+            }
+            let s = scale * (self.max_step / largest).min(1.0);
+            self.dq.fill(0.0);
+            for (k, &q_index) in work.columns.iter().enumerate() {
+                if let Some(slot) = self.dq.get_mut(q_index) {
+                    *slot = work.step[k] * s;
+                }
+            }
+            backup.clone_from(pose);
+            pose.apply_tangent_step(skeleton, &self.dq, 1.0);
+            pose.clamp_to_limits(skeleton);
+            forward(skeleton, pose, work.world);
+            let (new_worst, new_cost) = work.errors();
+            // Accept a step that lowers the error, or any step near the targets (there the
+            // step mostly moves along the solution set, toward the reference).
+            if new_cost <= cost || new_worst <= 1e-3 {
+                (worst, cost) = (new_worst, new_cost);
+                scale = (scale * 2.0).min(1.0);
+            } else {
+                pose.clone_from(backup);
+                forward(skeleton, pose, work.world);
+                (worst, cost) = work.errors();
+                scale *= 0.5;
+                if scale < 1e-6 {
+                    break;
+                }
+            }
+        }
+        work.linearise(pose, reference);
+        let distance = work
+            .toward
+            .iter()
+            .zip(work.lever.iter())
+            .map(|(z, l)| (z / l) * (z / l))
+            .sum();
+        Outcome {
+            worst,
+            iterations,
+            distance,
+        }
+    }
+
+    /// Whether some chain coordinate of `pose` sits at one of its limits.
+    fn at_a_limit(&self, skeleton: &Skeleton, pose: &Pose) -> bool {
+        let (lo, hi) = (skeleton.coord_lo(), skeleton.coord_hi());
+        self.chain.iter().any(|&(id, _)| {
+            skeleton.joint(id).coord_range().any(|c| {
+                match (pose.coords_all().get(c), lo.get(c), hi.get(c)) {
+                    (Some(&x), Some(&l), Some(&h)) => x <= l || x >= h,
+                    _ => false,
+                }
+            })
+        })
+    }
+
+    /// `reference` with every chain coordinate that `solved` left at a limit moved
+    /// `PROBE_DEPTH` inside it (at most to mid-range), written into `out`.
+    fn probe_start(&self, skeleton: &Skeleton, solved: &Pose, reference: &Pose, out: &mut Pose) {
+        out.clone_from(reference);
+        let (lo, hi) = (skeleton.coord_lo(), skeleton.coord_hi());
+        for &(id, _) in &self.chain {
+            for c in skeleton.joint(id).coord_range() {
+                let (Some(&x), Some(&l), Some(&h)) =
+                    (solved.coords_all().get(c), lo.get(c), hi.get(c))
+                else {
+                    continue;
+                };
+                let mid = 0.5 * (l + h);
+                if let Some(slot) = out.coords_all_mut().get_mut(c) {
+                    if x <= l {
+                        *slot = (l + PROBE_DEPTH).min(mid);
+                    } else if x >= h {
+                        *slot = (h - PROBE_DEPTH).max(mid);
+                    }
+                }
+            }
+        }
+    }
+}
+
+impl FrameSolver for PositionDls {
+    type Error = UnknownGoalPoint;
+
+    fn solve_frame(
+        &mut self,
+        skeleton: &Skeleton,
+        pose: &mut Pose,
+        goals: &[FrameGoal],
+    ) -> Result<FrameReport, UnknownGoalPoint> {
+        check_goals(skeleton, goals)?;
+        let mut world = self
+            .world
+            .take()
+            .unwrap_or_else(|| WorldTransforms::new(skeleton));
+        let mut reference = self.reference.take().unwrap_or_else(|| pose.clone());
+        reference.clone_from(pose);
+        let mut backup = self.backup.take().unwrap_or_else(|| pose.clone());
+        let mut probe = self.probe.take().unwrap_or_else(|| pose.clone());
+        self.build_chain(skeleton, goals);
+        let (m, n) = (3 * goals.len(), self.columns.len());
+        self.error.resize(m, 0.0);
+        self.rhs.resize(m, 0.0);
+        self.system.resize(m * m, 0.0);
+        self.projector.resize(m * m, 0.0);
+        self.projected.resize(n, 0.0);
+        self.jacobian.resize(m * n, 0.0);
+        self.locked.resize(n, false);
+        self.toward.resize(n, 0.0);
+        self.lever.resize(n, 1.0);
+        self.step.resize(n, 0.0);
+        self.dq.resize(skeleton.q_len(), 0.0);
+        self.apply_warm_start(skeleton, pose);
+        self.start_inside_limits(skeleton, pose);
+        let mut best = self.iterate(skeleton, goals, pose, &reference, &mut world, &mut backup);
+        // A solution resting on a limit may be a local minimum that a bent limb beats (see
+        // `start_inside_limits`): try once more from the reference with those coordinates
+        // well inside, and keep the nearer of the two reaching poses.
+        if self.at_a_limit(skeleton, pose) {
+            self.probe_start(skeleton, pose, &reference, &mut probe);
+            let other = self.iterate(
+                skeleton,
+                goals,
+                &mut probe,
+                &reference,
+                &mut world,
+                &mut backup,
+            );
+            let ok = |o: &Outcome| o.worst <= self.tolerance;
+            let iterations = best.iterations + other.iterations;
+            if (ok(&other) && (!ok(&best) || other.distance < best.distance))
+                || (!ok(&best) && other.worst < best.worst)
+            {
+                std::mem::swap(pose, &mut probe);
+                best = other;
+            }
+            best.iterations = iterations;
+        }
+        let worst = best.worst;
+        self.world = Some(world);
+        self.backup = Some(backup);
+        self.probe = Some(probe);
+        let mut last = self
+            .last
+            .take()
+            .unwrap_or_else(|| (reference.clone(), pose.clone()));
+        last.0.clone_from(&reference);
+        last.1.clone_from(pose);
+        self.last = Some(last);
+        self.reference = Some(reference);
+        Ok(FrameReport {
+            converged: worst <= self.tolerance,
+            iterations: best.iterations,
+            position_error: worst,
+        })
+    }
+}
