@@ -6,6 +6,7 @@
 //! | --- | --- |
 //! | `error.rs` | [`AnimError`], the one error enum |
 //! | `time.rs` | [`Extrapolation`] (clamp / cycle) and the frame grid [`FrameTimes`] |
+//! | `key_times.rs` | `KeyTimes`: validated key times and where a time falls (both channels) |
 //! | `key.rs` | authoring data: [`ScalarKey`], [`Interpolation`], [`Handles`], [`Handle`] |
 //! | `ease.rs` | [`CubicBezierEase`]: CSS `cubic-bezier` timing functions and presets |
 //! | `bezier.rs` | (time, value) Bezier segments, Newton + bisection solve of `x(u) = s` |
@@ -42,6 +43,7 @@ mod frame_solver;
 mod ik_solver;
 mod ik_track;
 mod key;
+mod key_times;
 mod position_dls;
 mod rotation_channel;
 mod scalar_channel;

@@ -3,6 +3,7 @@
 
 use glam::{DQuat, DVec3};
 
+use super::key_times::KeyTimes;
 use super::slerp::{nlerp_with_velocity, same_hemisphere, slerp_with_velocity};
 use super::squad::{squad_control, squad_with_velocity};
 use super::{AnimError, Extrapolation};
@@ -58,12 +59,9 @@ pub struct RotationSample {
 #[derive(Debug, Clone, PartialEq)]
 pub struct RotationChannel {
     keys: Vec<RotationKey>,
-    times: Vec<f64>,
+    times: KeyTimes,
     aligned: Vec<DQuat>,
     controls: Vec<DQuat>,
-    extrapolation: Extrapolation,
-    start: f64,
-    end: f64,
 }
 
 impl RotationChannel {
@@ -78,29 +76,15 @@ impl RotationChannel {
     /// [`AnimError::KeyTimesNotIncreasing`], and [`AnimError::NotUnitQuaternion`]
     /// for a key whose norm is off 1 by more than [`Self::UNIT_TOLERANCE`].
     pub fn new(keys: Vec<RotationKey>, extrapolation: Extrapolation) -> Result<Self, AnimError> {
-        let mut previous = f64::NEG_INFINITY;
+        let times = KeyTimes::new(keys.iter().map(|k| k.time).collect(), extrapolation)?;
         let mut aligned: Vec<DQuat> = Vec::with_capacity(keys.len());
         for (index, key) in keys.iter().enumerate() {
-            if !key.time.is_finite() {
-                return Err(AnimError::NonFinite {
-                    index,
-                    what: "time",
-                });
-            }
             if !key.rotation.is_finite() {
                 return Err(AnimError::NonFinite {
                     index,
                     what: "rotation",
                 });
             }
-            if key.time <= previous {
-                return Err(AnimError::KeyTimesNotIncreasing {
-                    index,
-                    time: key.time,
-                    previous,
-                });
-            }
-            previous = key.time;
             let norm = key.rotation.length();
             if (norm - 1.0).abs() > Self::UNIT_TOLERANCE {
                 return Err(AnimError::NotUnitQuaternion { index, norm });
@@ -111,10 +95,6 @@ impl RotationChannel {
                 None => q,
             });
         }
-        let (Some(first), Some(last)) = (keys.first(), keys.last()) else {
-            return Err(AnimError::NoKeys);
-        };
-        let (start, end) = (first.time, last.time);
         let n = aligned.len();
         let controls = (0..n)
             .map(|i| match (i.checked_sub(1), aligned.get(i + 1)) {
@@ -123,13 +103,10 @@ impl RotationChannel {
             })
             .collect();
         Ok(Self {
-            times: keys.iter().map(|k| k.time).collect(),
+            times,
             keys,
             aligned,
             controls,
-            extrapolation,
-            start,
-            end,
         })
     }
 
@@ -149,12 +126,9 @@ impl RotationChannel {
                 rotation: q,
                 interpolation: RotationInterpolation::Step,
             }],
-            times: vec![0.0],
+            times: KeyTimes::single(),
             aligned: vec![q],
             controls: vec![q],
-            extrapolation: Extrapolation::Clamp,
-            start: 0.0,
-            end: 0.0,
         }
     }
 
@@ -167,37 +141,37 @@ impl RotationChannel {
     /// The key times (s).
     #[must_use]
     pub fn key_times(&self) -> &[f64] {
-        &self.times
+        self.times.times()
     }
 
     /// Time of the first key (s).
     #[must_use]
     pub fn start_time(&self) -> f64 {
-        self.start
+        self.times.start()
     }
 
     /// Time of the last key (s).
     #[must_use]
     pub fn end_time(&self) -> f64 {
-        self.end
+        self.times.end()
     }
 
     /// `end_time - start_time` (s).
     #[must_use]
     pub fn duration(&self) -> f64 {
-        self.end - self.start
+        self.times.end() - self.times.start()
     }
 
     /// What the channel does outside its key range.
     #[must_use]
     pub fn extrapolation(&self) -> Extrapolation {
-        self.extrapolation
+        self.times.extrapolation()
     }
 
     /// The same channel with another extrapolation.
     #[must_use]
     pub fn with_extrapolation(mut self, extrapolation: Extrapolation) -> Self {
-        self.extrapolation = extrapolation;
+        self.times.set_extrapolation(extrapolation);
         self
     }
 
@@ -210,21 +184,14 @@ impl RotationChannel {
     /// Rotation and angular velocity at time `t` (s). Never allocates.
     #[must_use]
     pub fn sample(&self, t: f64) -> RotationSample {
-        let (t, held) = self.extrapolation.map_time(t, self.start, self.end);
-        let n = self.times.len();
-        let after = self.times.partition_point(|&k| k <= t);
-        // Segment index and its normalised time; the last key ends the last segment.
-        let (i, u) = if after >= n {
-            (n.saturating_sub(2), 1.0)
-        } else {
-            let i = after.saturating_sub(1);
-            let (t0, t1) = (self.times[i], self.times[i + 1]);
-            (i, ((t - t0) / (t1 - t0)).clamp(0.0, 1.0))
-        };
         let hold = |q: DQuat| RotationSample {
             rotation: q,
             angular_velocity: DVec3::ZERO,
         };
+        let (Some(span), held) = self.times.locate(t) else {
+            return hold(self.aligned.last().copied().unwrap_or(DQuat::IDENTITY));
+        };
+        let (i, u) = (span.index, span.u);
         let (Some(&q0), Some(&q1), Some(key)) = (
             self.aligned.get(i),
             self.aligned.get(i + 1),
@@ -232,7 +199,7 @@ impl RotationChannel {
         ) else {
             return hold(self.aligned.last().copied().unwrap_or(DQuat::IDENTITY));
         };
-        let rate = 1.0 / (self.times[i + 1] - self.times[i]);
+        let rate = 1.0 / span.dt;
         let (rotation, angular_velocity) = match key.interpolation {
             RotationInterpolation::Step if u >= 1.0 => (q1, DVec3::ZERO),
             RotationInterpolation::Step => (q0, DVec3::ZERO),
@@ -243,7 +210,7 @@ impl RotationChannel {
             }
         };
         // Exactly the key at the last key (the formulas reach it up to rounding).
-        let rotation = if after >= n { q1 } else { rotation };
+        let rotation = if span.at_end { q1 } else { rotation };
         RotationSample {
             rotation,
             angular_velocity: if held { DVec3::ZERO } else { angular_velocity },

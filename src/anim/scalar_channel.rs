@@ -3,6 +3,7 @@
 
 use super::bezier::BezierSegment;
 use super::bspline::{approximating_run, interpolating_run};
+use super::key_times::KeyTimes;
 use super::segment::Segment;
 use super::tangent::{Point, catmull_rom_slope, clamped_slope};
 use super::{AnimError, Extrapolation, Handle, Handles, Interpolation, ScalarKey};
@@ -31,11 +32,8 @@ pub struct ScalarSample {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScalarChannel {
     keys: Vec<ScalarKey>,
-    times: Vec<f64>,
+    times: KeyTimes,
     segments: Vec<Segment>,
-    extrapolation: Extrapolation,
-    start: f64,
-    end: f64,
     last_value: f64,
 }
 
@@ -55,12 +53,10 @@ impl ScalarChannel {
     /// a key is not strictly after the previous one, [`AnimError::BadHandle`] for
     /// an explicit handle with `dt < 0`, or `dt = 0` and `dv != 0`.
     pub fn new(keys: Vec<ScalarKey>, extrapolation: Extrapolation) -> Result<Self, AnimError> {
+        let key_times = KeyTimes::new(keys.iter().map(|k| k.time).collect(), extrapolation)?;
         validate(&keys)?;
-        let (Some(first), Some(last)) = (keys.first(), keys.last()) else {
-            return Err(AnimError::NoKeys);
-        };
-        let (start, end, last_value) = (first.time, last.time, last.value);
-        let times: Vec<f64> = keys.iter().map(|k| k.time).collect();
+        let last_value = keys.last().map_or(0.0, |k| k.value);
+        let times = key_times.times();
         let points: Vec<Point> = keys.iter().map(|k| (k.time, k.value)).collect();
         let resolved: Vec<Resolved> = (0..keys.len())
             .map(|i| resolve(&keys, &points, i))
@@ -96,11 +92,8 @@ impl ScalarChannel {
         }
         Ok(Self {
             keys,
-            times,
+            times: key_times,
             segments,
-            extrapolation,
-            start,
-            end,
             last_value,
         })
     }
@@ -127,11 +120,8 @@ impl ScalarChannel {
     pub fn constant(value: f64) -> Self {
         Self {
             keys: vec![ScalarKey::new(0.0, value, Interpolation::Step)],
-            times: vec![0.0],
+            times: KeyTimes::single(),
             segments: Vec::new(),
-            extrapolation: Extrapolation::Clamp,
-            start: 0.0,
-            end: 0.0,
             last_value: value,
         }
     }
@@ -145,37 +135,37 @@ impl ScalarChannel {
     /// The key times (s), strictly increasing.
     #[must_use]
     pub fn key_times(&self) -> &[f64] {
-        &self.times
+        self.times.times()
     }
 
     /// Time of the first key (s).
     #[must_use]
     pub fn start_time(&self) -> f64 {
-        self.start
+        self.times.start()
     }
 
     /// Time of the last key (s).
     #[must_use]
     pub fn end_time(&self) -> f64 {
-        self.end
+        self.times.end()
     }
 
     /// `end_time - start_time` (s); 0 for a single key.
     #[must_use]
     pub fn duration(&self) -> f64 {
-        self.end - self.start
+        self.times.end() - self.times.start()
     }
 
     /// What the channel does outside its key range.
     #[must_use]
     pub fn extrapolation(&self) -> Extrapolation {
-        self.extrapolation
+        self.times.extrapolation()
     }
 
     /// The same channel with another extrapolation.
     #[must_use]
     pub fn with_extrapolation(mut self, extrapolation: Extrapolation) -> Self {
-        self.extrapolation = extrapolation;
+        self.times.set_extrapolation(extrapolation);
         self
     }
 
@@ -189,37 +179,22 @@ impl ScalarChannel {
     /// keys (a NaN `t` is treated as the start time).
     #[must_use]
     pub fn sample(&self, t: f64) -> ScalarSample {
-        let (t, held) = self.extrapolation.map_time(t, self.start, self.end);
-        // Number of keys at or before t: >= 1 because t >= start.
-        let after = self.times.partition_point(|&k| k <= t);
-        let (index, u) = if after >= self.times.len() {
-            // At the last key: the end of the last segment, if any.
-            match self.segments.last() {
-                Some(Segment::Hold(_)) | None => {
-                    return ScalarSample {
-                        value: self.last_value,
-                        velocity: 0.0,
-                    };
-                }
-                Some(_) => (self.segments.len() - 1, 1.0),
-            }
-        } else {
-            let index = after.saturating_sub(1);
-            let t0 = self.times.get(index).copied().unwrap_or(self.start);
-            let t1 = self.times.get(index + 1).copied().unwrap_or(self.end);
-            (index, ((t - t0) / (t1 - t0)).clamp(0.0, 1.0))
+        let hold = ScalarSample {
+            value: self.last_value,
+            velocity: 0.0,
         };
-        let (Some(segment), Some(&t0), Some(&t1)) = (
-            self.segments.get(index),
-            self.times.get(index),
-            self.times.get(index + 1),
-        ) else {
-            return ScalarSample {
-                value: self.last_value,
-                velocity: 0.0,
-            };
+        let (Some(span), held) = self.times.locate(t) else {
+            return hold;
         };
-        let (value, velocity) = segment.eval(u, t1 - t0);
+        // At the last key after a step: the held value (the step's own value is the
+        // previous key's).
+        if span.at_end && matches!(self.segments.last(), Some(Segment::Hold(_)) | None) {
+            return hold;
+        }
+        let Some(segment) = self.segments.get(span.index) else {
+            return hold;
+        };
+        let (value, velocity) = segment.eval(span.u, span.dt);
         ScalarSample {
             value,
             velocity: if held { 0.0 } else { velocity },
@@ -227,32 +202,15 @@ impl ScalarChannel {
     }
 }
 
+/// Checks the values and handles (the times are [`KeyTimes::new`]'s).
 fn validate(keys: &[ScalarKey]) -> Result<(), AnimError> {
-    if keys.is_empty() {
-        return Err(AnimError::NoKeys);
-    }
-    let mut previous = f64::NEG_INFINITY;
     for (index, key) in keys.iter().enumerate() {
-        if !key.time.is_finite() {
-            return Err(AnimError::NonFinite {
-                index,
-                what: "time",
-            });
-        }
         if !key.value.is_finite() {
             return Err(AnimError::NonFinite {
                 index,
                 what: "value",
             });
         }
-        if key.time <= previous {
-            return Err(AnimError::KeyTimesNotIncreasing {
-                index,
-                time: key.time,
-                previous,
-            });
-        }
-        previous = key.time;
         match key.handles {
             Handles::Slope(m) if !m.is_finite() => {
                 return Err(AnimError::NonFinite {
