@@ -1,7 +1,10 @@
 //! Keyframe animation on the 60-joint humanoid: sampling one frame of a clip that keys
 //! every joint, and baking 60 s at 120 fps (7201 frames) of a walk with 4 pinned
 //! effectors (both feet during their stances, both hands in short holds), IK solved per
-//! frame by `PositionDls`, warm-started from the interpolated pose.
+//! frame by `PositionDls` (the reaching pose nearest the interpolated one, warm-started
+//! with the previous frame's correction) and by `IkFrameSolver` (the same, with the IK
+//! layer's DLS as its fallback; the language's default). Aims: a sample under 5 µs, a
+//! bake under 0.25 s (240x real time).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use kinema::anim::{

@@ -65,7 +65,8 @@ pub struct PositionDls {
     /// Converged when every goal is within this distance (m); default 1e-6.
     pub tolerance: f64,
     /// Converged when, in addition, no coordinate still moves more than this toward the
-    /// interpolated pose in one step (rad or m); default 1e-6.
+    /// interpolated pose in one step (rad or m); default 1e-5 (a hundredth of a millimetre
+    /// at a metre's lever: the solution is settled far below what a frame shows).
     pub reference_tolerance: f64,
     /// Largest change of any coordinate in one step (rad or m); default 0.3.
     pub max_step: f64,
@@ -84,6 +85,11 @@ pub struct PositionDls {
     columns: Vec<usize>,
     /// Joints carrying goals, with their first column.
     chain: Vec<(JointId, usize)>,
+    /// Per chain joint, per goal: whether the joint moves the goal's effector.
+    carries: Vec<bool>,
+    /// The goals' effectors and root setting the chain was built for.
+    chain_goals: Vec<PointId>,
+    chain_root_locked: Option<bool>,
     /// Column-major `m x n` Jacobian.
     jacobian: Vec<f64>,
     locked: Vec<bool>,
@@ -104,7 +110,7 @@ impl Default for PositionDls {
             damping: 1e-3,
             max_iters: 50,
             tolerance: 1e-6,
-            reference_tolerance: 1e-6,
+            reference_tolerance: 1e-5,
             max_step: 0.3,
             lock_root: true,
             warm_start: true,
@@ -115,6 +121,9 @@ impl Default for PositionDls {
             last: None,
             columns: Vec::new(),
             chain: Vec::new(),
+            carries: Vec::new(),
+            chain_goals: Vec::new(),
+            chain_root_locked: None,
             jacobian: Vec::new(),
             locked: Vec::new(),
             error: Vec::new(),
@@ -136,6 +145,8 @@ struct Work<'a> {
     goals: &'a [FrameGoal],
     world: &'a mut WorldTransforms,
     chain: &'a [(JointId, usize)],
+    /// `carries[c * goals + g]`: chain joint `c` moves goal `g`'s effector.
+    carries: &'a [bool],
     columns: &'a [usize],
     jacobian: &'a mut [f64],
     locked: &'a mut [bool],
@@ -147,6 +158,8 @@ struct Work<'a> {
     toward: &'a mut [f64],
     lever: &'a mut [f64],
     step: &'a mut [f64],
+    /// The step in the pose's `q` layout.
+    dq: &'a mut [f64],
 }
 
 impl Work<'_> {
@@ -174,16 +187,22 @@ impl Work<'_> {
             axis_world: DVec3::ZERO,
             origin_world: DVec3::ZERO,
         }; MAX_JOINT_DOF];
-        for &(id, col) in self.chain {
+        for (c, &(id, col)) in self.chain.iter().enumerate() {
+            let carries = self
+                .carries
+                .get(c * self.goals.len()..(c + 1) * self.goals.len())
+                .unwrap_or(&[]);
             let count = dof_axes(skeleton, pose, self.world, id, &mut axes);
             for (k, axis) in axes.iter().take(count).enumerate() {
                 let column = &mut self.jacobian[(col + k) * m..(col + k + 1) * m];
                 let mut lever = f64::INFINITY;
-                for (g, goal) in self.goals.iter().enumerate() {
-                    let (anchor, _) = skeleton.point_anchor(goal.effector);
-                    if !skeleton.is_ancestor_or_self(id, anchor) {
-                        continue;
-                    }
+                for ((g, goal), _) in self
+                    .goals
+                    .iter()
+                    .enumerate()
+                    .zip(carries)
+                    .filter(|(_, c)| **c)
+                {
                     let p = self.world.position(goal.effector);
                     lever = lever.min(p.distance(axis.origin_world));
                     let v = point_jacobian_column(axis, p) * goal.weight.sqrt();
@@ -290,18 +309,45 @@ impl Work<'_> {
 impl PositionDls {
     /// Collects the joints that carry at least one goal and their columns.
     fn build_chain(&mut self, skeleton: &Skeleton, goals: &[FrameGoal]) {
+        let same = self.chain_root_locked == Some(self.lock_root)
+            && self.chain_goals.len() == goals.len()
+            && self
+                .chain_goals
+                .iter()
+                .zip(goals)
+                .all(|(p, g)| *p == g.effector);
+        if same {
+            return;
+        }
+        self.chain_goals.clear();
+        self.chain_goals.extend(goals.iter().map(|g| g.effector));
+        self.chain_root_locked = Some(self.lock_root);
+        // Which goals each joint carries: walk up from every goal's anchor (allocates, but
+        // only when the set of goals changes).
+        let mut carries = vec![false; skeleton.len() * goals.len()];
+        for (g, goal) in goals.iter().enumerate() {
+            let mut cur = Some(skeleton.point_anchor(goal.effector).0);
+            while let Some(j) = cur {
+                if let Some(slot) = carries.get_mut(j.index() * goals.len() + g) {
+                    *slot = true;
+                }
+                cur = skeleton.joint(j).parent();
+            }
+        }
         self.columns.clear();
         self.chain.clear();
+        self.carries.clear();
         for id in skeleton.joint_ids() {
             if self.lock_root && id == JointId::ROOT {
                 continue;
             }
-            let carries = goals
-                .iter()
-                .any(|g| skeleton.is_ancestor_or_self(id, skeleton.point_anchor(g.effector).0));
-            if carries {
+            let row = carries
+                .get(id.index() * goals.len()..(id.index() + 1) * goals.len())
+                .unwrap_or(&[]);
+            if row.iter().any(|c| *c) {
                 self.chain.push((id, self.columns.len()));
                 self.columns.extend(skeleton.joint(id).q_range());
+                self.carries.extend_from_slice(row);
             }
         }
     }
@@ -378,27 +424,22 @@ fn check_goals(skeleton: &Skeleton, goals: &[FrameGoal]) -> Result<(), UnknownGo
 struct Outcome {
     worst: f64,
     iterations: usize,
-    /// `Σ (Δq / ℓ)²` from the reference, the objective.
-    distance: f64,
 }
 
 impl PositionDls {
-    /// Iterates from `pose` toward the goals and the reference (the buffers sized).
-    fn iterate(
-        &mut self,
-        skeleton: &Skeleton,
-        goals: &[FrameGoal],
-        pose: &mut Pose,
-        reference: &Pose,
-        world: &mut WorldTransforms,
-        backup: &mut Pose,
-    ) -> Outcome {
-        let n = self.columns.len();
-        let mut work = Work {
+    /// The solver's buffers, borrowed for one solve.
+    fn work<'a>(
+        &'a mut self,
+        skeleton: &'a Skeleton,
+        goals: &'a [FrameGoal],
+        world: &'a mut WorldTransforms,
+    ) -> Work<'a> {
+        Work {
             skeleton,
             goals,
             world,
             chain: &self.chain,
+            carries: &self.carries,
             columns: &self.columns,
             jacobian: &mut self.jacobian,
             locked: &mut self.locked,
@@ -410,10 +451,27 @@ impl PositionDls {
             toward: &mut self.toward,
             lever: &mut self.lever,
             step: &mut self.step,
-        };
+            dq: &mut self.dq,
+        }
+    }
+
+    /// Iterates from `pose` toward the goals and the reference (the buffers sized).
+    fn iterate(
+        &mut self,
+        skeleton: &Skeleton,
+        goals: &[FrameGoal],
+        pose: &mut Pose,
+        reference: &Pose,
+        world: &mut WorldTransforms,
+        backup: &mut Pose,
+    ) -> Outcome {
+        let n = self.columns.len();
+        let (tolerance, reference_tolerance) = (self.tolerance, self.reference_tolerance);
+        let (max_iters, max_step) = (self.max_iters, self.max_step);
+        let lambda0 = self.damping * self.damping;
+        let mut work = self.work(skeleton, goals, world);
         forward(skeleton, pose, work.world);
         let (mut worst, mut cost) = work.errors();
-        let lambda0 = self.damping * self.damping;
         // The projector's regularisation: tiny, so that the secondary task leaks nothing
         // measurable into the goals' directions (a damped projector would bias the solution
         // by about `λ² (J Jᵀ)⁻¹ J z`), yet keeps the system definite at a singularity.
@@ -422,7 +480,7 @@ impl PositionDls {
         // Step scale: halved after a step that moved away from the targets, regrown after
         // one that did not (a trust region on top of the step cap).
         let mut scale: f64 = 1.0;
-        while iterations < self.max_iters && n > 0 {
+        while iterations < max_iters && n > 0 {
             iterations += 1;
             work.linearise(pose, reference);
             work.locked.fill(false);
@@ -439,18 +497,18 @@ impl PositionDls {
                 break;
             }
             let largest = work.step.iter().fold(0.0f64, |a, s| a.max(s.abs()));
-            if worst <= self.tolerance && largest <= self.reference_tolerance {
+            if worst <= tolerance && largest <= reference_tolerance {
                 break;
             }
-            let s = scale * (self.max_step / largest).min(1.0);
-            self.dq.fill(0.0);
+            let s = scale * (max_step / largest).min(1.0);
+            work.dq.fill(0.0);
             for (k, &q_index) in work.columns.iter().enumerate() {
-                if let Some(slot) = self.dq.get_mut(q_index) {
+                if let Some(slot) = work.dq.get_mut(q_index) {
                     *slot = work.step[k] * s;
                 }
             }
             backup.clone_from(pose);
-            pose.apply_tangent_step(skeleton, &self.dq, 1.0);
+            pose.apply_tangent_step(skeleton, work.dq, 1.0);
             pose.clamp_to_limits(skeleton);
             forward(skeleton, pose, work.world);
             let (new_worst, new_cost) = work.errors();
@@ -469,18 +527,26 @@ impl PositionDls {
                 }
             }
         }
+        Outcome { worst, iterations }
+    }
+
+    /// The objective `Σ (Δq / ℓ)²` of `pose` relative to `reference`.
+    fn distance(
+        &mut self,
+        skeleton: &Skeleton,
+        goals: &[FrameGoal],
+        pose: &Pose,
+        reference: &Pose,
+        world: &mut WorldTransforms,
+    ) -> f64 {
+        let mut work = self.work(skeleton, goals, world);
+        forward(skeleton, pose, work.world);
         work.linearise(pose, reference);
-        let distance = work
-            .toward
+        work.toward
             .iter()
             .zip(work.lever.iter())
             .map(|(z, l)| (z / l) * (z / l))
-            .sum();
-        Outcome {
-            worst,
-            iterations,
-            distance,
-        }
+            .sum()
     }
 
     /// Whether some chain coordinate of `pose` sits at one of its limits.
@@ -559,6 +625,7 @@ impl FrameSolver for PositionDls {
         // `start_inside_limits`): try once more from the reference with those coordinates
         // well inside, and keep the nearer of the two reaching poses.
         if self.at_a_limit(skeleton, pose) {
+            let first = self.distance(skeleton, goals, pose, &reference, &mut world);
             self.probe_start(skeleton, pose, &reference, &mut probe);
             let other = self.iterate(
                 skeleton,
@@ -568,9 +635,10 @@ impl FrameSolver for PositionDls {
                 &mut world,
                 &mut backup,
             );
+            let second = self.distance(skeleton, goals, &probe, &reference, &mut world);
             let ok = |o: &Outcome| o.worst <= self.tolerance;
             let iterations = best.iterations + other.iterations;
-            if (ok(&other) && (!ok(&best) || other.distance < best.distance))
+            if (ok(&other) && (!ok(&best) || second < first))
                 || (!ok(&best) && other.worst < best.worst)
             {
                 std::mem::swap(pose, &mut probe);
@@ -595,5 +663,164 @@ impl FrameSolver for PositionDls {
             iterations: best.iterations,
             position_error: worst,
         })
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use glam::{DQuat, DVec3};
+
+    use super::*;
+    use crate::skeleton::{EffectorId, JointDef, JointKind, Limit, SkeletonBuilder};
+
+    /// A leg: free hip, knee hinge (0..150°), ankle hinge (-45..30°), a sole ahead of the
+    /// ankle (so the ankle changes the hip-sole distance, as in the humanoid).
+    fn leg() -> Skeleton {
+        let mut b = SkeletonBuilder::new("leg");
+        let root = b.add_root("pelvis", DVec3::new(0.0, 1.0, 0.0)).unwrap();
+        let hip = b
+            .add_joint(root, JointDef::new("hip", JointKind::Free, DVec3::ZERO))
+            .unwrap();
+        let knee = JointDef::new(
+            "knee",
+            JointKind::Hinge { axis: DVec3::X },
+            DVec3::new(0.0, -0.45, 0.0),
+        )
+        .with_limits(vec![Some(Limit::new(0.0, 2.6))]);
+        let knee = b.add_joint(hip, knee).unwrap();
+        let ankle = JointDef::new(
+            "ankle",
+            JointKind::Hinge { axis: DVec3::X },
+            DVec3::new(0.0, -0.45, 0.0),
+        )
+        .with_limits(vec![Some(Limit::new(-0.8, 0.5))]);
+        let ankle = b.add_joint(knee, ankle).unwrap();
+        b.add_effector(ankle, "sole", DVec3::new(0.0, -0.08, 0.04))
+            .unwrap();
+        b.build().unwrap()
+    }
+
+    fn sole(s: &Skeleton) -> PointId {
+        PointId::Effector(s.find_effector("sole").unwrap())
+    }
+
+    /// The leg with a bent knee and a slight hip swing: the interpolated pose of a frame.
+    fn animated(s: &Skeleton, knee: f64) -> Pose {
+        let mut p = Pose::rest(s);
+        p.set_rotation(s, s.find("hip").unwrap(), DQuat::from_rotation_x(-0.3))
+            .unwrap();
+        p.set_coords(s, s.find("knee").unwrap(), &[knee]).unwrap();
+        p
+    }
+
+    fn goal(effector: PointId, target_world: DVec3) -> FrameGoal {
+        FrameGoal {
+            effector,
+            target_world,
+            weight: 1.0,
+        }
+    }
+
+    /// Largest difference of any coordinate or rotation (rad or m).
+    fn q_distance(a: &Pose, b: &Pose) -> f64 {
+        let coords = a
+            .coords_all()
+            .iter()
+            .zip(b.coords_all())
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        let rots = a
+            .rotations_all()
+            .iter()
+            .zip(b.rotations_all())
+            .map(|(p, q)| p.angle_between(*q))
+            .fold(0.0, f64::max);
+        coords.max(rots)
+    }
+
+    #[test]
+    fn a_target_at_the_animated_position_keeps_the_animation() {
+        let s = leg();
+        let anim = animated(&s, 0.4);
+        let at = WorldTransforms::compute(&s, &anim).position(sole(&s));
+        let mut pose = anim.clone();
+        let r = PositionDls::default()
+            .solve_frame(&s, &mut pose, &[goal(sole(&s), at)])
+            .unwrap();
+        assert!(r.converged);
+        assert!(q_distance(&pose, &anim) < 1e-9);
+    }
+
+    #[test]
+    fn the_solution_does_not_depend_on_the_warm_start() {
+        let s = leg();
+        let anim = animated(&s, 0.4);
+        let at = WorldTransforms::compute(&s, &anim).position(sole(&s));
+        let target = at + DVec3::new(0.03, 0.06, -0.04);
+        // A fresh solver, and one whose previous frame had another target (its correction
+        // is the warm start of this frame). The problem is not convex, so a start far away
+        // may end in another local minimum; a neighbouring frame's does not.
+        let mut fresh = anim.clone();
+        let r1 = PositionDls::default()
+            .solve_frame(&s, &mut fresh, &[goal(sole(&s), target)])
+            .unwrap();
+        let mut solver = PositionDls::default();
+        let mut elsewhere = anim.clone();
+        solver
+            .solve_frame(
+                &s,
+                &mut elsewhere,
+                &[goal(sole(&s), at + DVec3::new(0.06, 0.03, 0.02))],
+            )
+            .unwrap();
+        let mut warm = anim.clone();
+        let r2 = solver
+            .solve_frame(&s, &mut warm, &[goal(sole(&s), target)])
+            .unwrap();
+        assert!(r1.converged && r2.converged, "{r1:?} {r2:?}");
+        assert!(
+            q_distance(&fresh, &warm) < 1e-4,
+            "{:?} vs {:?}",
+            fresh.coords_all(),
+            warm.coords_all()
+        );
+        // And it is a least-change solution: the swivel about the hip-sole line stays near
+        // the animated one, so the knee leaves the leg's plane (x = 0) by less than the
+        // sole, which is moved 3 cm sideways.
+        let knee = PointId::Joint(s.find("knee").unwrap());
+        let knee_x = WorldTransforms::compute(&s, &fresh).position(knee).x;
+        assert!(knee_x.abs() < 0.03, "knee x {knee_x}");
+    }
+
+    #[test]
+    fn a_straight_knee_is_bent_again_rather_than_the_ankle_forced() {
+        let s = leg();
+        // Knee straight at its limit, and the target 5 cm nearer the hip: the first-order
+        // model sees no use for the knee there.
+        let anim = animated(&s, 0.0);
+        let w = WorldTransforms::compute(&s, &anim);
+        let hip = w.position(PointId::Joint(s.find("hip").unwrap()));
+        let at = w.position(sole(&s));
+        let target = at + (hip - at).normalize() * 0.05;
+        let mut pose = anim.clone();
+        let r = PositionDls::default()
+            .solve_frame(&s, &mut pose, &[goal(sole(&s), target)])
+            .unwrap();
+        assert!(r.converged, "{r:?}");
+        let knee = pose.coords(&s, s.find("knee").unwrap())[0];
+        let ankle = pose.coords(&s, s.find("ankle").unwrap())[0];
+        assert!(knee > 0.3, "knee {knee}, ankle {ankle}");
+        assert!(ankle.abs() < 0.2, "knee {knee}, ankle {ankle}");
+        assert!(pose.limit_violations(&s, 1e-12).is_empty());
+    }
+
+    #[test]
+    fn unknown_points_are_errors() {
+        let s = leg();
+        let mut pose = Pose::rest(&s);
+        let bad = PointId::Effector(EffectorId::from_index(7));
+        let e = PositionDls::default().solve_frame(&s, &mut pose, &[goal(bad, DVec3::ZERO)]);
+        assert_eq!(e, Err(UnknownGoalPoint { index: 0 }));
     }
 }
