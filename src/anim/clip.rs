@@ -81,7 +81,10 @@ struct GimbalTrack {
 pub struct Clip {
     name: String,
     base: Pose,
+    /// Sorted so that tracks with the same key times are adjacent.
     coords: Vec<CoordTrack>,
+    /// `coords[a..b]` share their key times: the time is located once per group.
+    coord_groups: Vec<(usize, usize)>,
     rotations: Vec<RotationTrack>,
     gimbals: Vec<GimbalTrack>,
     extrapolation: Extrapolation,
@@ -159,9 +162,17 @@ impl Clip {
         let (t, _) = self.extrapolation.map_time(t, self.start, self.end);
         let coords = pose.coords_all_mut();
         coords.copy_from_slice(self.base.coords_all());
-        for track in &self.coords {
-            if let Some(c) = coords.get_mut(track.index) {
-                *c = track.channel.value(t);
+        for &(a, b) in &self.coord_groups {
+            let Some(tracks) = self.coords.get(a..b) else {
+                continue;
+            };
+            let Some(located) = tracks.first().map(|track| track.channel.locate(t)) else {
+                continue;
+            };
+            for track in tracks {
+                if let Some(c) = coords.get_mut(track.index) {
+                    *c = track.channel.sample_located(located).value;
+                }
             }
         }
         for g in &self.gimbals {
@@ -500,6 +511,26 @@ impl<'s> ClipBuilder<'s> {
                 channel: RotationChannel::new(keys, Extrapolation::Clamp)?,
             });
         }
+        // Channels keyed together (a pose key sets every coordinate of its joints) share
+        // their key times: group them, so a sample searches the times once per group.
+        coords.sort_by(|a, b| {
+            let (x, y) = (a.channel.key_times(), b.channel.key_times());
+            x.len()
+                .cmp(&y.len())
+                .then_with(|| x.partial_cmp(y).unwrap_or(std::cmp::Ordering::Equal))
+        });
+        let mut coord_groups = Vec::new();
+        let mut first = 0;
+        for i in 1..=coords.len() {
+            let same = match (coords.get(first), coords.get(i)) {
+                (Some(a), Some(b)) => a.channel.key_times() == b.channel.key_times(),
+                _ => false,
+            };
+            if !same {
+                coord_groups.push((first, i));
+                first = i;
+            }
+        }
         key_times.sort_by(f64::total_cmp);
         key_times.dedup();
         let start = key_times.first().copied().unwrap_or(0.0);
@@ -508,6 +539,7 @@ impl<'s> ClipBuilder<'s> {
             name: self.name,
             base: self.base,
             coords,
+            coord_groups,
             rotations,
             gimbals,
             extrapolation: self.extrapolation,

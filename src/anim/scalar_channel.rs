@@ -3,7 +3,7 @@
 
 use super::bezier::BezierSegment;
 use super::bspline::{approximating_run, interpolating_run};
-use super::key_times::KeyTimes;
+use super::key_times::{KeyTimes, Span};
 use super::segment::Segment;
 use super::tangent::{Point, catmull_rom_slope, clamped_slope};
 use super::{AnimError, Extrapolation, Handle, Handles, Interpolation, ScalarKey};
@@ -179,11 +179,23 @@ impl ScalarChannel {
     /// keys (a NaN `t` is treated as the start time).
     #[must_use]
     pub fn sample(&self, t: f64) -> ScalarSample {
+        self.sample_located(self.times.locate(t))
+    }
+
+    /// Where `t` (s) falls among the keys ([`KeyTimes::locate`]): the part of [`Self::sample`]
+    /// that channels with the same key times can share.
+    pub(crate) fn locate(&self, t: f64) -> (Option<Span>, bool) {
+        self.times.locate(t)
+    }
+
+    /// [`Self::sample`] at a time located by [`Self::locate`] on this channel or one with the
+    /// same key times and extrapolation.
+    pub(crate) fn sample_located(&self, located: (Option<Span>, bool)) -> ScalarSample {
         let hold = ScalarSample {
             value: self.last_value,
             velocity: 0.0,
         };
-        let (Some(span), held) = self.times.locate(t) else {
+        let (Some(span), held) = located else {
             return hold;
         };
         // At the last key after a step: the held value (the step's own value is the
