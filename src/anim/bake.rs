@@ -121,9 +121,10 @@ struct TrackState {
 /// `lerp(p_anim, target, w)` ([`IkTrack`]). Pins take their position from the
 /// interpolated pose at their range's start time (sampled exactly there, on the
 /// grid or not). The baker itself hands every solve the frame's interpolated pose;
-/// a solver may keep state between frames ([`super::IkFrameSolver`] starts the
-/// joints it moves from the previous frame's solution, so limbs move
-/// continuously; [`super::PositionDls`] keeps none), so use a fresh solver per bake.
+/// that pose is also what the solvers stay nearest ([`super::PositionDls`]: the
+/// reaching pose closest to the animation, so a blended goal returns to it). A
+/// solver may keep state between frames ([`super::PositionDls`] warm-starts from the
+/// previous frame's correction), so use a fresh solver per bake.
 ///
 /// # Errors
 /// [`AnimError::BadFrameRate`], [`AnimError::PoseMismatch`] (a clip of another

@@ -35,7 +35,9 @@
 use glam::DVec3;
 
 use super::frame_solver::{FrameGoal, FrameReport, FrameSolver, UnknownGoalPoint};
-use crate::fk::{DofAxis, DofKind, WorldTransforms, dof_axes, forward, point_jacobian_column};
+use crate::fk::{
+    DofAxis, DofKind, WorldTransforms, dof_axes, forward, forward_joints, point_jacobian_column,
+};
 use crate::ik::linalg::{cholesky, cholesky_solve, j_times, jt_times, normal_matrix};
 use crate::math::rotvec_log;
 use crate::pose::Pose;
@@ -85,6 +87,7 @@ pub struct PositionDls {
     columns: Vec<usize>,
     /// Joints carrying goals, with their first column.
     chain: Vec<(JointId, usize)>,
+    chain_ids: Vec<JointId>,
     /// Per chain joint, per goal: whether the joint moves the goal's effector.
     carries: Vec<bool>,
     /// The goals' effectors and root setting the chain was built for.
@@ -121,6 +124,7 @@ impl Default for PositionDls {
             last: None,
             columns: Vec::new(),
             chain: Vec::new(),
+            chain_ids: Vec::new(),
             carries: Vec::new(),
             chain_goals: Vec::new(),
             chain_root_locked: None,
@@ -145,6 +149,8 @@ struct Work<'a> {
     goals: &'a [FrameGoal],
     world: &'a mut WorldTransforms,
     chain: &'a [(JointId, usize)],
+    /// The chain's joints alone (parents first), for the partial forward pass.
+    chain_ids: &'a [JointId],
     /// `carries[c * goals + g]`: chain joint `c` moves goal `g`'s effector.
     carries: &'a [bool],
     columns: &'a [usize],
@@ -336,6 +342,7 @@ impl PositionDls {
         }
         self.columns.clear();
         self.chain.clear();
+        self.chain_ids.clear();
         self.carries.clear();
         for id in skeleton.joint_ids() {
             if self.lock_root && id == JointId::ROOT {
@@ -346,6 +353,7 @@ impl PositionDls {
                 .unwrap_or(&[]);
             if row.iter().any(|c| *c) {
                 self.chain.push((id, self.columns.len()));
+                self.chain_ids.push(id);
                 self.columns.extend(skeleton.joint(id).q_range());
                 self.carries.extend_from_slice(row);
             }
@@ -439,6 +447,7 @@ impl PositionDls {
             goals,
             world,
             chain: &self.chain,
+            chain_ids: &self.chain_ids,
             carries: &self.carries,
             columns: &self.columns,
             jacobian: &mut self.jacobian,
@@ -510,7 +519,7 @@ impl PositionDls {
             backup.clone_from(pose);
             pose.apply_tangent_step(skeleton, work.dq, 1.0);
             pose.clamp_to_limits(skeleton);
-            forward(skeleton, pose, work.world);
+            forward_joints(skeleton, pose, work.world, work.chain_ids);
             let (new_worst, new_cost) = work.errors();
             // Accept a step that lowers the error, or any step near the targets (there the
             // step mostly moves along the solution set, toward the reference).
@@ -519,7 +528,7 @@ impl PositionDls {
                 scale = (scale * 2.0).min(1.0);
             } else {
                 pose.clone_from(backup);
-                forward(skeleton, pose, work.world);
+                forward_joints(skeleton, pose, work.world, work.chain_ids);
                 (worst, cost) = work.errors();
                 scale *= 0.5;
                 if scale < 1e-6 {

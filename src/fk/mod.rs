@@ -8,4 +8,4 @@ mod axes;
 mod world;
 
 pub use axes::{DofAxis, DofKind, dof_axes, point_jacobian_column};
-pub use world::{WorldTransforms, forward};
+pub use world::{WorldTransforms, forward, forward_joints};
