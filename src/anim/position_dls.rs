@@ -67,8 +67,8 @@ pub struct PositionDls {
     /// Converged when every goal is within this distance (m); default 1e-6.
     pub tolerance: f64,
     /// Converged when, in addition, no coordinate still moves more than this toward the
-    /// interpolated pose in one step (rad or m); default 1e-5 (a hundredth of a millimetre
-    /// at a metre's lever: the solution is settled far below what a frame shows).
+    /// interpolated pose in one step (rad or m); default 1e-4 (a tenth of a millimetre at
+    /// a metre's lever: settled far below what a frame shows).
     pub reference_tolerance: f64,
     /// Largest change of any coordinate in one step (rad or m); default 0.3.
     pub max_step: f64,
@@ -113,7 +113,7 @@ impl Default for PositionDls {
             damping: 1e-3,
             max_iters: 50,
             tolerance: 1e-6,
-            reference_tolerance: 1e-5,
+            reference_tolerance: 1e-4,
             max_step: 0.3,
             lock_root: true,
             warm_start: true,

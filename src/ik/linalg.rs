@@ -14,6 +14,9 @@ pub(crate) fn normal_matrix(jac: &[f64], m: usize, col_scale: Option<&[f64]>, ma
         }
         for r in 0..m {
             let a = col[r] * s;
+            if a == 0.0 {
+                continue; // a goal's rows that this DOF does not move
+            }
             for c in r..m {
                 mat[r * m + c] += a * col[c];
             }
