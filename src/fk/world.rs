@@ -3,7 +3,7 @@
 use glam::{DAffine3, DMat3, DQuat, DVec3};
 
 use crate::pose::Pose;
-use crate::skeleton::fk_step::{NO_PARENT, StepMotion, rotate_principal};
+use crate::skeleton::fk_step::{FkStep, NO_PARENT, StepMotion, rotate_principal};
 use crate::skeleton::{EffectorId, JointId, PointId, Skeleton};
 
 /// World transforms of every joint (and effector) of one skeleton: a caller-owned buffer
@@ -97,64 +97,12 @@ pub fn forward(skeleton: &Skeleton, pose: &Pose, world: &mut WorldTransforms) {
     if world.joints.len() != skeleton.len() || world.effectors.len() != skeleton.effectors().len() {
         *world = WorldTransforms::new(skeleton);
     }
-    let coords = pose.coords_all();
-    let rots = pose.rotations_all();
+    let (coords, rots) = (pose.coords_all(), pose.rotations_all());
     let joints = world.joints.as_mut_slice();
     for (i, step) in skeleton.fk_steps().iter().enumerate() {
-        let parent = if step.parent == NO_PARENT {
-            DAffine3::IDENTITY
-        } else {
-            joints
-                .get(step.parent as usize)
-                .copied()
-                .unwrap_or(DAffine3::IDENTITY)
-        };
-        let mut m = parent.matrix3;
-        let mut t = parent.translation + m * step.offset;
-        if let Some(rest) = step.rest {
-            m *= rest;
-        }
-        let at = step.coord as usize;
-        let c = |k: usize| coords.get(at + k).copied().unwrap_or(0.0);
-        let rot = || {
-            rots.get(step.rot as usize)
-                .copied()
-                .unwrap_or(DQuat::IDENTITY)
-        };
-        match step.motion {
-            StepMotion::Principal(axis) => rotate_principal(&mut m, axis, c(0)),
-            StepMotion::Principal2(a, b) => {
-                rotate_principal(&mut m, a, c(0));
-                rotate_principal(&mut m, b, c(1));
-            }
-            StepMotion::Euler([ai, aj, ak]) => {
-                // R = R_k(c) R_j(b) R_i(a): the leftmost factor is applied to the frame first.
-                rotate_principal(&mut m, ak, c(2));
-                rotate_principal(&mut m, aj, c(1));
-                rotate_principal(&mut m, ai, c(0));
-            }
-            StepMotion::Axis(axis) => m *= DMat3::from_axis_angle(axis, c(0)),
-            StepMotion::Axis2(a1, a2) => {
-                m *= DMat3::from_axis_angle(a1, c(0)) * DMat3::from_axis_angle(a2, c(1));
-            }
-            StepMotion::Free => m *= DMat3::from_quat(rot()),
-            StepMotion::Root => {
-                t += m * DVec3::new(c(0), c(1), c(2));
-                m *= DMat3::from_quat(rot());
-            }
-            StepMotion::Slide { axes, count } => {
-                let mut d = DVec3::ZERO;
-                for (k, a) in axes.iter().take(usize::from(count)).enumerate() {
-                    d += *a * c(k);
-                }
-                t += m * d;
-            }
-        }
-        if let Some(w) = joints.get_mut(i) {
-            *w = DAffine3 {
-                matrix3: m,
-                translation: t,
-            };
+        let w = step_world(step, joints, coords, rots);
+        if let Some(slot) = joints.get_mut(i) {
+            *slot = w;
         }
     }
     for (k, e) in skeleton.effectors().iter().enumerate() {
@@ -163,6 +111,97 @@ pub fn forward(skeleton: &Skeleton, pose: &Pose, world: &mut WorldTransforms) {
             matrix3: w.matrix3,
             translation: w.transform_point3(e.offset()),
         };
+    }
+}
+
+/// Recomputes only `joints` (each after its parent, e.g. one chain root to tip) and the
+/// effectors on them; every other transform in `world` must already hold the FK of `pose`.
+/// An IK solver that moves one limb per step pays for that limb, not the whole skeleton.
+pub fn forward_joints(
+    skeleton: &Skeleton,
+    pose: &Pose,
+    world: &mut WorldTransforms,
+    joints: &[JointId],
+) {
+    if world.joints.len() != skeleton.len() || world.effectors.len() != skeleton.effectors().len() {
+        forward(skeleton, pose, world);
+        return;
+    }
+    let (coords, rots) = (pose.coords_all(), pose.rotations_all());
+    let steps = skeleton.fk_steps();
+    for &id in joints {
+        let Some(step) = steps.get(id.index()) else {
+            continue;
+        };
+        let w = step_world(step, &world.joints, coords, rots);
+        world.joints[id.index()] = w;
+    }
+    for (k, e) in skeleton.effectors().iter().enumerate() {
+        if joints.contains(&e.joint()) {
+            let w = world.joints[e.joint().index()];
+            world.effectors[k] = DAffine3 {
+                matrix3: w.matrix3,
+                translation: w.transform_point3(e.offset()),
+            };
+        }
+    }
+}
+
+/// One joint's world transform from its parent's (already in `joints`).
+#[inline(always)]
+fn step_world(step: &FkStep, joints: &[DAffine3], coords: &[f64], rots: &[DQuat]) -> DAffine3 {
+    let parent = if step.parent == NO_PARENT {
+        DAffine3::IDENTITY
+    } else {
+        joints
+            .get(step.parent as usize)
+            .copied()
+            .unwrap_or(DAffine3::IDENTITY)
+    };
+    let mut m = parent.matrix3;
+    let mut t = parent.translation + m * step.offset;
+    if let Some(rest) = step.rest {
+        m *= rest;
+    }
+    let at = step.coord as usize;
+    let c = |k: usize| coords.get(at + k).copied().unwrap_or(0.0);
+    let rot = || {
+        rots.get(step.rot as usize)
+            .copied()
+            .unwrap_or(DQuat::IDENTITY)
+    };
+    match step.motion {
+        StepMotion::Principal(axis) => rotate_principal(&mut m, axis, c(0)),
+        StepMotion::Principal2(a, b) => {
+            rotate_principal(&mut m, a, c(0));
+            rotate_principal(&mut m, b, c(1));
+        }
+        StepMotion::Euler([ai, aj, ak]) => {
+            // R = R_k(c) R_j(b) R_i(a): the leftmost factor is applied to the frame first.
+            rotate_principal(&mut m, ak, c(2));
+            rotate_principal(&mut m, aj, c(1));
+            rotate_principal(&mut m, ai, c(0));
+        }
+        StepMotion::Axis(axis) => m *= DMat3::from_axis_angle(axis, c(0)),
+        StepMotion::Axis2(a1, a2) => {
+            m *= DMat3::from_axis_angle(a1, c(0)) * DMat3::from_axis_angle(a2, c(1));
+        }
+        StepMotion::Free => m *= DMat3::from_quat(rot()),
+        StepMotion::Root => {
+            t += m * DVec3::new(c(0), c(1), c(2));
+            m *= DMat3::from_quat(rot());
+        }
+        StepMotion::Slide { axes, count } => {
+            let mut d = DVec3::ZERO;
+            for (k, a) in axes.iter().take(usize::from(count)).enumerate() {
+                d += *a * c(k);
+            }
+            t += m * d;
+        }
+    }
+    DAffine3 {
+        matrix3: m,
+        translation: t,
     }
 }
 
@@ -225,5 +264,33 @@ mod tests {
             let want = parent * j.pre() * j.kind().motion(pose.coords(&skeleton, id), rot);
             assert!(world.joint(id).abs_diff_eq(want, 1e-13), "{}", j.name());
         }
+    }
+
+    #[test]
+    fn forward_joints_matches_a_full_pass_on_the_listed_chain() {
+        let mut b = SkeletonBuilder::new("y");
+        let root = b.add_root("root", DVec3::new(0.0, 1.0, 0.0)).unwrap();
+        let hinge =
+            |n: &str, axis: DVec3, at: DVec3| JointDef::new(n, JointKind::Hinge { axis }, at);
+        let a = b
+            .add_joint(root, hinge("a", DVec3::X, DVec3::Y * 0.3))
+            .unwrap();
+        let c = b
+            .add_joint(a, hinge("c", DVec3::Z, DVec3::Y * 0.4))
+            .unwrap();
+        b.add_effector(c, "tip", DVec3::new(0.1, 0.2, 0.0)).unwrap();
+        let side = b
+            .add_joint(root, hinge("side", DVec3::Y, DVec3::X * 0.2))
+            .unwrap();
+        b.add_effector(side, "side_tip", DVec3::X * 0.1).unwrap();
+        let s = b.build().unwrap();
+        let (a, c) = (s.find("a").unwrap(), s.find("c").unwrap());
+        let mut pose = Pose::rest(&s);
+        let mut world = WorldTransforms::compute(&s, &pose);
+        pose.set_coords(&s, a, &[0.7]).unwrap();
+        pose.set_coords(&s, c, &[-0.4]).unwrap();
+        forward_joints(&s, &pose, &mut world, &[a, c]);
+        let full = WorldTransforms::compute(&s, &pose);
+        assert_eq!(world, full);
     }
 }
