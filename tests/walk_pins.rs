@@ -68,14 +68,13 @@ fn feet_stay_pinned() {
     }
 }
 
-/// Known failure, narrowed: the frame solver now converges to the reaching pose nearest the
-/// interpolated one (the swivel no longer flips, and blended pins return to the animation), so
-/// the 0.19 m knee flip is gone. What is left is one fast but continuous move: right after the
-/// right foot's pin blends in, the stance leg has to go from straight to a 0.3 rad knee bend
-/// within two frames (the keys' hips rise and then pass over the pinned foot), a 0.082 m knee
-/// step at 60 fps where the animation's own largest step is 0.079 m.
+/// Pins add no pops: no point of the pinned walk moves farther in one frame than the
+/// animation's own largest step. The frame solver converges to the reaching pose nearest the
+/// interpolated one (the knee swivel cannot flip, and a blended-out pin returns to the
+/// animation). Right after a pin blends in, the stance knee must bend from straight to about
+/// 0.3 rad; `walk.kin`'s 0.15 s blends spread that over enough frames (worst knee step
+/// 0.063 m against the animation's own 0.079 m at 60 fps; with 0.1 s blends it was 0.082 m).
 #[test]
-#[ignore = "one 0.082 m knee step vs 0.079 m own motion in the pinned walk (see the doc comment)"]
 fn pins_add_no_pops() {
     let src = walk_source();
     let pinned = load(&src);
