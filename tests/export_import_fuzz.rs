@@ -6,51 +6,13 @@
 
 mod export_support;
 
-use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
+use std::path::PathBuf;
 
 use kinema::cli::import::{ImportFailure, import_script};
-use kinema::export::{BvhReadOptions, ExportOptions, glb_bytes};
+use kinema::export::BvhReadOptions;
 use proptest::prelude::*;
 
-fn fixture(name: &str) -> Vec<u8> {
-    std::fs::read(
-        Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("tests/fixtures")
-            .join(name),
-    )
-    .unwrap()
-}
-
-fn own_glb() -> &'static [u8] {
-    static GLB: OnceLock<Vec<u8>> = OnceLock::new();
-    GLB.get_or_init(|| {
-        glb_bytes(
-            &export_support::humanoid_model(0.2, 30.0),
-            &ExportOptions::default(),
-        )
-        .unwrap()
-    })
-}
-
-/// Applies byte edits: (position fraction, operation, byte).
-fn mutate(mut bytes: Vec<u8>, edits: &[(f64, u8, u8)]) -> Vec<u8> {
-    for &(at, op, b) in edits {
-        if bytes.is_empty() {
-            break;
-        }
-        let i = ((at * bytes.len() as f64) as usize).min(bytes.len() - 1);
-        match op % 4 {
-            0 => bytes[i] = b,
-            1 => bytes.insert(i, b),
-            2 => {
-                bytes.remove(i);
-            }
-            _ => bytes[i] = bytes[i].wrapping_add(1),
-        }
-    }
-    bytes
-}
+use export_support::{fixture_bytes as fixture, mutate, own_glb};
 
 /// Writes `bytes` as `name` in a fresh folder and runs the import path on it; fails the
 /// test on an `Internal` failure (an accepted file whose script does not check).

@@ -158,16 +158,8 @@ impl Printer<'_> {
                 self.out.push_str(&g.path);
                 self.out.push('"');
                 if g.has_parens || !g.args.is_empty() {
-                    self.out.push_str(" (");
-                    for (i, (n, v)) in g.args.iter().enumerate() {
-                        if i > 0 {
-                            self.out.push_str(", ");
-                        }
-                        self.out.push_str(&n.name);
-                        self.out.push_str(": ");
-                        self.e(v);
-                    }
-                    self.out.push(')');
+                    self.out.push(' ');
+                    self.params(&g.args);
                 }
                 self.end_line();
             }
@@ -348,17 +340,22 @@ impl Printer<'_> {
         self.out.push_str("using ");
         self.out.push_str(&u.method.name);
         if u.has_parens || !u.params.is_empty() {
-            self.out.push('(');
-            for (i, (n, v)) in u.params.iter().enumerate() {
-                if i > 0 {
-                    self.out.push_str(", ");
-                }
-                self.out.push_str(&n.name);
-                self.out.push_str(": ");
-                self.e(v);
-            }
-            self.out.push(')');
+            self.params(&u.params);
         }
+    }
+
+    /// `(name: value, ...)`.
+    fn params(&mut self, params: &[(Ident, Expr)]) {
+        self.out.push('(');
+        for (i, (n, v)) in params.iter().enumerate() {
+            if i > 0 {
+                self.out.push_str(", ");
+            }
+            self.out.push_str(&n.name);
+            self.out.push_str(": ");
+            self.e(v);
+        }
+        self.out.push(')');
     }
 
     fn goal(&mut self, g: &Goal) {

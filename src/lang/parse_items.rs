@@ -287,13 +287,7 @@ fn generator(name: Ident, p: P<'_>, span: Span) -> R<Generate> {
         .next()
         .map(|t| t.as_str().to_owned())
         .unwrap_or_default();
-    let mut args = Vec::new();
-    for prm in it {
-        let mut pt = prm.into_inner();
-        let arg = ident(&next(&mut pt, "param"));
-        let value = expr(next(&mut pt, "param"))?;
-        args.push((arg, value));
-    }
+    let args = params(it)?;
     Ok(Generate {
         name,
         path,
@@ -309,17 +303,22 @@ fn using(p: P<'_>) -> R<Using> {
     let has_parens = p.as_str().trim_end().ends_with(')');
     let mut it = children(p);
     let method = ident(&next(&mut it, "using_opt"));
-    let mut params = Vec::new();
-    for prm in it {
-        let mut pt = prm.into_inner();
-        let name = ident(&next(&mut pt, "param"));
-        let value = expr(next(&mut pt, "param"))?;
-        params.push((name, value));
-    }
     Ok(Using {
         method,
-        params,
+        params: params(it)?,
         has_parens,
         span,
     })
+}
+
+/// `name: value` pairs (`param` rules).
+fn params<'i>(pairs: impl Iterator<Item = P<'i>>) -> R<Vec<(Ident, Expr)>> {
+    let mut out = Vec::new();
+    for prm in pairs {
+        let mut pt = prm.into_inner();
+        let name = ident(&next(&mut pt, "param"));
+        let value = expr(next(&mut pt, "param"))?;
+        out.push((name, value));
+    }
+    Ok(out)
 }

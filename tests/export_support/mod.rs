@@ -367,3 +367,44 @@ pub fn assert_animations_match(
         }
     }
 }
+
+/// The bytes of `tests/fixtures/<name>`.
+pub fn fixture_bytes(name: &str) -> Vec<u8> {
+    std::fs::read(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/fixtures")
+            .join(name),
+    )
+    .unwrap()
+}
+
+/// Our own export of a short humanoid clip as GLB bytes (built once per test binary).
+pub fn own_glb() -> &'static [u8] {
+    static GLB: std::sync::OnceLock<Vec<u8>> = std::sync::OnceLock::new();
+    GLB.get_or_init(|| {
+        kinema::export::glb_bytes(
+            &humanoid_model(0.2, 30.0),
+            &kinema::export::ExportOptions::default(),
+        )
+        .unwrap()
+    })
+}
+
+/// Applies byte edits to `bytes` for fuzzing: (position fraction, operation, byte).
+pub fn mutate(mut bytes: Vec<u8>, edits: &[(f64, u8, u8)]) -> Vec<u8> {
+    for &(at, op, b) in edits {
+        if bytes.is_empty() {
+            break;
+        }
+        let i = ((at * bytes.len() as f64) as usize).min(bytes.len() - 1);
+        match op % 4 {
+            0 => bytes[i] = b,
+            1 => bytes.insert(i, b),
+            2 => {
+                bytes.remove(i);
+            }
+            _ => bytes[i] = bytes[i].wrapping_add(1),
+        }
+    }
+    bytes
+}
