@@ -25,6 +25,7 @@
 pub mod anim;
 pub mod cli;
 pub mod export;
+pub mod files;
 pub mod fk;
 pub mod ik;
 pub mod lang;

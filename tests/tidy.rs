@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 
 /// Layers from the bottom up; each may use only the layers before it.
 const LAYERS: &[&str] = &[
-    "math", "skeleton", "pose", "fk", "ik", "anim", "rigs", "model", "lang", "export", "render",
-    "script", "repl", "cli",
+    "files", "math", "skeleton", "pose", "fk", "ik", "anim", "rigs", "model", "lang", "export",
+    "render", "script", "repl", "cli",
 ];
 
 /// What a layer may use besides lower layers (sibling presentation layers sit side by side).
@@ -16,9 +16,6 @@ fn allowed_extra(layer: &str) -> &'static [&'static str] {
     match layer {
         // The REPL drives everything below the CLI.
         "repl" => &["export", "render", "script"],
-        // Rhai generators feed the language's `generate`; the language calls script::.
-        "lang" => &["script"],
-        "script" => &["lang"],
         "render" => &[],
         _ => &[],
     }

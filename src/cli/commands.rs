@@ -148,7 +148,7 @@ pub fn eval(args: &EvalArgs) -> ExitCode {
 /// `kinema fmt FILE [--check]`.
 #[must_use]
 pub fn fmt(args: &FmtArgs) -> ExitCode {
-    let src = match std::fs::read_to_string(&args.file) {
+    let src = match crate::files::read_source(&args.file) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: cannot read `{}`: {e}", args.file.display());

@@ -549,7 +549,11 @@ fn num(v: f64) -> Value {
 // ---------------------------------------------------------------- the command
 
 fn load(path: &Path) -> Result<CasesFile, (u8, String)> {
-    let text = std::fs::read_to_string(path)
+    let text = crate::files::read_bytes(path, crate::files::MAX_DATA_BYTES)
+        .and_then(|b| {
+            String::from_utf8(b)
+                .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))
+        })
         .map_err(|e| (EXIT_USAGE, format!("cannot read `{}`: {e}", path.display())))?;
     let file: CasesFile = serde_json::from_str(&text).map_err(|e| {
         (

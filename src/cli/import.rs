@@ -217,7 +217,7 @@ pub fn import_diagnostic(file: &Path, e: &ImportError) -> String {
 
 /// Line `line` (1-based) of a text file, tabs as spaces, at most 200 characters.
 fn source_line(file: &Path, line: usize) -> Option<String> {
-    let bytes = std::fs::read(file).ok()?;
+    let bytes = crate::files::read_bytes(file, crate::files::MAX_DATA_BYTES).ok()?;
     let text = String::from_utf8_lossy(&bytes);
     let l = text.lines().nth(line.checked_sub(1)?)?;
     Some(l.replace('\t', " ").chars().take(200).collect())

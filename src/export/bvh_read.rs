@@ -398,9 +398,11 @@ pub fn read_bvh_str(text: &str, options: &BvhReadOptions) -> Result<Imported, Im
 /// # Errors
 /// [`ImportError::Io`] and the errors of [`read_bvh_str`].
 pub fn read_bvh(path: &Path, options: &BvhReadOptions) -> Result<Imported, ImportError> {
-    let bytes = std::fs::read(path).map_err(|source| ImportError::Io {
-        path: path.to_path_buf(),
-        source,
+    let bytes = crate::files::read_bytes(path, crate::files::MAX_DATA_BYTES).map_err(|source| {
+        ImportError::Io {
+            path: path.to_path_buf(),
+            source,
+        }
     })?;
     let text = String::from_utf8_lossy(&bytes);
     let stem = path

@@ -42,9 +42,11 @@ use super::imported::Imported;
 /// # Errors
 /// [`ImportError::Io`] and the errors of [`read_gltf_slice`].
 pub fn read_gltf(path: &Path) -> Result<Imported, ImportError> {
-    let bytes = std::fs::read(path).map_err(|source| ImportError::Io {
-        path: path.to_path_buf(),
-        source,
+    let bytes = crate::files::read_bytes(path, crate::files::MAX_DATA_BYTES).map_err(|source| {
+        ImportError::Io {
+            path: path.to_path_buf(),
+            source,
+        }
     })?;
     read_gltf_slice(&bytes, path.parent())
 }
@@ -130,7 +132,8 @@ fn load_buffers(
                     ));
                 }
                 let file = dir.join(rel);
-                std::fs::read(&file).map_err(|source| ImportError::Io { path: file, source })?
+                crate::files::read_bytes(&file, crate::files::MAX_DATA_BYTES)
+                    .map_err(|source| ImportError::Io { path: file, source })?
             }
         };
         if (data.len() as u64) < b.byte_length.0 {

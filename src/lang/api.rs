@@ -57,7 +57,7 @@ pub fn check_file_with(
     path: &Path,
     loader: &dyn Loader,
 ) -> Result<(Program, Vec<Diagnostic>), Diagnostics> {
-    match std::fs::read_to_string(path) {
+    match crate::files::read_source(path) {
         Ok(src) => split(check_with(path, &src, loader)),
         Err(e) => Err(unreadable(path, &e)),
     }
@@ -154,7 +154,7 @@ pub fn eval_source(
 /// # Errors
 /// All diagnostics when the file cannot be read, checked or evaluated.
 pub fn load_file(path: &Path) -> Result<(crate::model::Model, Vec<Diagnostic>), Diagnostics> {
-    match std::fs::read_to_string(path) {
+    match crate::files::read_source(path) {
         Ok(src) => eval_source(&path.display().to_string(), &src),
         Err(e) => Err(unreadable(path, &e)),
     }
@@ -183,7 +183,7 @@ pub fn load_file_with(
     loader: &dyn Loader,
 ) -> Result<(crate::model::Model, Vec<Diagnostic>), Diagnostics> {
     let backend = crate::lang::eval_backend::CoreBackend::with_fps(fps);
-    match std::fs::read_to_string(path) {
+    match crate::files::read_source(path) {
         Ok(src) => eval_source_with(&path.display().to_string(), &src, loader, &backend),
         Err(e) => Err(unreadable(path, &e)),
     }

@@ -48,7 +48,7 @@ pub trait Loader: Sync {
             message: "this loader does not run generator scripts".to_owned(),
             help: Some(
                 "`kinema check`, `run`, `eval` and the REPL run Rhai generators; in Rust, \
-                 use `kinema::script::ScriptLoader`"
+                 pass the Rhai module's `ScriptLoader`"
                     .to_owned(),
             ),
         })
@@ -61,7 +61,7 @@ pub struct FsLoader;
 
 impl Loader for FsLoader {
     fn load(&self, path: &Path) -> std::io::Result<String> {
-        std::fs::read_to_string(path)
+        crate::files::read_source(path)
     }
 }
 

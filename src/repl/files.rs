@@ -64,7 +64,7 @@ impl ReplState {
     }
 
     fn load_path(&mut self, path: &Path, start: usize, end: usize, label: &str) -> CmdResult {
-        let text = std::fs::read_to_string(path).map_err(|e| ReplError::Io {
+        let text = crate::files::read_source(path).map_err(|e| ReplError::Io {
             action: "cannot read",
             path: path.display().to_string(),
             message: e.to_string(),
@@ -109,7 +109,7 @@ impl ReplState {
             }
             .into());
         };
-        let text = std::fs::read_to_string(&path).map_err(|e| ReplError::Io {
+        let text = crate::files::read_source(&path).map_err(|e| ReplError::Io {
             action: "cannot read",
             path: path.display().to_string(),
             message: e.to_string(),

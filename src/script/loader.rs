@@ -16,7 +16,7 @@ pub struct ScriptLoader;
 
 impl Loader for ScriptLoader {
     fn load(&self, path: &Path) -> std::io::Result<String> {
-        std::fs::read_to_string(path)
+        crate::files::read_source(path)
     }
 
     fn generate(&self, path: &Path, args: &[GenArg]) -> Result<Skeleton, GenerateError> {

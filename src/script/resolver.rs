@@ -162,7 +162,7 @@ impl ModuleResolver for FolderResolver {
                 pos,
             ));
         }
-        let text: Arc<str> = match std::fs::read_to_string(&file) {
+        let text: Arc<str> = match crate::files::read_source(&file) {
             Ok(t) => t.into(),
             Err(e) => {
                 return Err(refuse(

@@ -69,7 +69,7 @@ impl Runner {
     /// # Errors
     /// `kinema::rhai_io` if the file cannot be read, else as [`run_source`](Self::run_source).
     pub fn run_file(&self, path: &Path, args: &ScriptArgs) -> Result<ScriptOutput, ScriptError> {
-        let text = std::fs::read_to_string(path).map_err(|e| {
+        let text = crate::files::read_source(path).map_err(|e| {
             ScriptError::new(
                 ScriptErrorKind::Io,
                 format!("cannot read `{}`: {e}", path.display()),
