@@ -230,7 +230,7 @@ fn keys_make_an_animation() {
     assert!(
         repl.model()
             .find_animation("take")
-            .map_or(true, |a| a.times.len() == 1)
+            .is_none_or(|a| a.times.len() == 1)
     );
     ok(&mut repl, ":anim wave");
     ok(&mut repl, ":key 1s");

@@ -7,6 +7,8 @@ use super::{AnimError, ScalarChannel};
 use crate::skeleton::{PointId, Skeleton};
 
 /// Where an [`IkTrack`] wants its effector, in world space (metres).
+// A clip holds a handful of tracks: the curve variant's size costs nothing worth a box.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum IkTarget {
     /// A fixed world point (metres).

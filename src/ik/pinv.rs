@@ -43,21 +43,12 @@ impl Default for PseudoInverse {
 
 /// Weighted pseudo-inverse solver: per-DOF weights (in the problem's DOF order,
 /// [`IkProblem::dof_count`] entries; missing entries weigh 1).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct WeightedPseudoInverse {
     /// Weight of each DOF (> 0; larger = stiffer).
     pub weights: Vec<f64>,
     /// The pseudo-inverse settings.
     pub base: PseudoInverse,
-}
-
-impl Default for WeightedPseudoInverse {
-    fn default() -> Self {
-        Self {
-            weights: Vec::new(),
-            base: PseudoInverse::default(),
-        }
-    }
 }
 
 struct PinvRule<'a> {

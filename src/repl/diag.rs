@@ -179,26 +179,6 @@ pub fn span(start: usize, end: usize) -> SourceSpan {
     SourceSpan::new(start.into(), end.saturating_sub(start))
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn renders_with_label_and_help() {
-        let line = ":sett elbow = 1deg";
-        let e = ReplError::UnknownCommand {
-            name: ":sett".into(),
-            span: span(0, 5),
-            help: did_you_mean(":sett", [":set", ":show"]),
-        };
-        let text = render_against(e, line, RenderStyle::default());
-        assert!(text.contains("kinema::repl::unknown_command"), "{text}");
-        assert!(text.contains("did you mean `:set`?"), "{text}");
-        assert!(text.contains(line), "{text}");
-        assert!(text.contains("not a REPL command"), "{text}");
-    }
-}
-
 /// A diagnostic from a larger source, re-anchored on the typed entry: labels are moved back
 /// by `shift` bytes (labels outside the entry are dropped) and the source shown is the
 /// entry itself, so the user sees the line they typed, not the session's whole script.
@@ -275,5 +255,25 @@ impl Diagnostic for Shifted<'_> {
             })
             .collect();
         Some(Box::new(labels.into_iter()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn renders_with_label_and_help() {
+        let line = ":sett elbow = 1deg";
+        let e = ReplError::UnknownCommand {
+            name: ":sett".into(),
+            span: span(0, 5),
+            help: did_you_mean(":sett", [":set", ":show"]),
+        };
+        let text = render_against(e, line, RenderStyle::default());
+        assert!(text.contains("kinema::repl::unknown_command"), "{text}");
+        assert!(text.contains("did you mean `:set`?"), "{text}");
+        assert!(text.contains(line), "{text}");
+        assert!(text.contains("not a REPL command"), "{text}");
     }
 }

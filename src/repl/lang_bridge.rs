@@ -28,9 +28,12 @@ const VALUE_POSE: &str = "__repl_value";
 #[derive(Debug, Default)]
 pub struct MemoBackend {
     inner: CoreBackend,
-    solves: Mutex<HashMap<u64, Result<(Pose, SolveSummary), String>>>,
+    solves: Mutex<HashMap<u64, SolveResult>>,
     bakes: Mutex<HashMap<u64, Result<BakedAnimation, String>>>,
 }
+
+/// What a solve request answers (cached per request).
+type SolveResult = Result<(Pose, SolveSummary), String>;
 
 fn key(debug: &str) -> u64 {
     let mut h = DefaultHasher::new();
