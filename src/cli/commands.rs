@@ -98,7 +98,12 @@ pub fn check(args: &CheckArgs) -> ExitCode {
     let path = &args.file;
     if path.extension().is_some_and(|e| e == "kin") {
         if !path.is_file() {
-            eprintln!("error: cannot read `{}`: no such file", path.display());
+            let why = if path.exists() {
+                "not a regular file"
+            } else {
+                "no such file"
+            };
+            eprintln!("error: cannot read `{}`: {why}", path.display());
             return ExitCode::from(EXIT_USAGE);
         }
         return match lang::check_file_with(path, &crate::script::ScriptLoader) {

@@ -35,7 +35,12 @@ pub fn print_diagnostics(diags: &[Diagnostic]) {
 
 fn readable(path: &Path) -> Result<(), LoadFailure> {
     if !path.is_file() {
-        eprintln!("error: cannot read `{}`: no such file", path.display());
+        let why = if path.exists() {
+            "not a regular file"
+        } else {
+            "no such file"
+        };
+        eprintln!("error: cannot read `{}`: {why}", path.display());
         return Err(LoadFailure::Usage);
     }
     Ok(())
