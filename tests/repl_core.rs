@@ -2,67 +2,14 @@
 //! language-backed session is in `repl_session.rs`).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use glam::DVec3;
-use kinema::math::EulerOrder;
 use kinema::model::{Model, NamedPose, SkeletonIndex};
 use kinema::pose::Pose;
 use kinema::repl::{ReplOutput, ReplState};
-use kinema::skeleton::{JointDef, JointKind, Limit, Skeleton, SkeletonBuilder};
+use kinema::skeleton::Skeleton;
 
+/// An arm with every joint type, like `scripts/arm.kin`.
 fn arm() -> Skeleton {
-    let mut b = SkeletonBuilder::new("arm");
-    let pelvis = b.add_root("pelvis", DVec3::new(0.0, 1.0, 0.0)).unwrap();
-    let spine = b
-        .add_joint(
-            pelvis,
-            JointDef::new(
-                "spine",
-                JointKind::Gimbal {
-                    order: EulerOrder::ZXY,
-                },
-                DVec3::new(0.0, 0.1, 0.0),
-            ),
-        )
-        .unwrap();
-    let shoulder = b
-        .add_joint(
-            spine,
-            JointDef::new("shoulder", JointKind::Free, DVec3::new(0.2, 0.4, 0.0)),
-        )
-        .unwrap();
-    let elbow = b
-        .add_joint(
-            shoulder,
-            JointDef::new(
-                "elbow",
-                JointKind::Hinge { axis: DVec3::X },
-                DVec3::new(0.0, -0.3, 0.0),
-            )
-            .with_limits(vec![Some(Limit::new(-150f64.to_radians(), 0.0))]),
-        )
-        .unwrap();
-    let wrist = b
-        .add_joint(
-            elbow,
-            JointDef::new(
-                "wrist",
-                JointKind::Universal {
-                    axis1: DVec3::X,
-                    axis2: DVec3::Z,
-                },
-                DVec3::new(0.0, -0.25, 0.0),
-            ),
-        )
-        .unwrap();
-    b.add_effector(wrist, "hand", DVec3::new(0.0, -0.08, 0.0))
-        .unwrap();
-    b.add_joint(
-        pelvis,
-        JointDef::new("lift", JointKind::translational(&[DVec3::Y]), DVec3::ZERO)
-            .with_limits(vec![Some(Limit::new(0.0, 0.1))]),
-    )
-    .unwrap();
-    b.build().unwrap()
+    kinema::rigs::every_kind_arm().unwrap()
 }
 
 fn session() -> ReplState {

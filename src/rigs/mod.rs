@@ -23,6 +23,58 @@ fn lim(lo_deg: f64, hi_deg: f64) -> Option<Limit> {
     Some(Limit::new(deg(lo_deg), deg(hi_deg)))
 }
 
+/// The arm of `scripts/arm.kin`: one joint of every type. A 6-DOF `pelvis` at (0, 1, 0),
+/// `spine` gimbal(ZXY), `shoulder` free, `elbow` hinge(x) limited to -150..0 deg, `wrist`
+/// universal(x, z) with the effector `hand`, and `lift` translational(y) limited to 0..0.1 m.
+///
+/// # Errors
+/// Never for these fixed definitions; the `Result` is the builder's.
+pub fn every_kind_arm() -> Result<Skeleton, SkeletonError> {
+    let mut b = SkeletonBuilder::new("arm");
+    let pelvis = b.add_root("pelvis", v(0.0, 1.0, 0.0))?;
+    let spine = b.add_joint(
+        pelvis,
+        JointDef::new(
+            "spine",
+            JointKind::Gimbal {
+                order: EulerOrder::ZXY,
+            },
+            v(0.0, 0.1, 0.0),
+        ),
+    )?;
+    let shoulder = b.add_joint(
+        spine,
+        JointDef::new("shoulder", JointKind::Free, v(0.2, 0.4, 0.0)),
+    )?;
+    let elbow = b.add_joint(
+        shoulder,
+        JointDef::new(
+            "elbow",
+            JointKind::Hinge { axis: DVec3::X },
+            v(0.0, -0.3, 0.0),
+        )
+        .with_limits(vec![lim(-150.0, 0.0)]),
+    )?;
+    let wrist = b.add_joint(
+        elbow,
+        JointDef::new(
+            "wrist",
+            JointKind::Universal {
+                axis1: DVec3::X,
+                axis2: DVec3::Z,
+            },
+            v(0.0, -0.25, 0.0),
+        ),
+    )?;
+    b.add_effector(wrist, "hand", v(0.0, -0.08, 0.0))?;
+    b.add_joint(
+        pelvis,
+        JointDef::new("lift", JointKind::translational(&[DVec3::Y]), DVec3::ZERO)
+            .with_limits(vec![Some(Limit::new(0.0, 0.1))]),
+    )?;
+    b.build()
+}
+
 /// A 60-joint humanoid, about 1.75 m tall, standing at the origin (pelvis at 0.95 m):
 /// a 6-DOF pelvis, four gimbal spine joints, chest, two neck joints, head, jaw and eyes,
 /// arms with free shoulders, hinge elbows and universal wrists, five three-joint fingers per
