@@ -83,8 +83,9 @@ fn every_script_checks() -> Result<(), Box<dyn std::error::Error>> {
         if path.extension().is_none_or(|x| x != "kin") {
             continue;
         }
-        let (_, warnings) = kinema::lang::check_file_with(&path, &kinema::script::ScriptLoader)
-            .map_err(|e| format!("{}:\n{}", path.display(), e.render(100)))?;
+        let (_, warnings) =
+            kinema::lang::check_file_with(&path, &kinema::script::ScriptLoader::default())
+                .map_err(|e| format!("{}:\n{}", path.display(), e.render(100)))?;
         let codes: Vec<String> = warnings
             .iter()
             .map(kinema::lang::Diagnostic::code)

@@ -14,7 +14,7 @@ fn eval(src: &str) -> kinema::model::Model {
     lang::eval_source_with(
         "scripts/inline.kin",
         src,
-        &ScriptLoader,
+        &ScriptLoader::default(),
         &CoreBackend::default(),
     )
     .map_err(|d| lang::render_diagnostics(&d.items))
@@ -80,7 +80,7 @@ fn the_shipped_crawl_runs() {
     let (model, warnings) = lang::load_file_with(
         Path::new("scripts/centipede_crawl.kin"),
         None,
-        &ScriptLoader,
+        &ScriptLoader::default(),
     )
     .map_err(|d| lang::render_diagnostics(&d.items))
     .unwrap();

@@ -66,7 +66,7 @@ fn ui_snapshots() -> Result<(), Box<dyn std::error::Error>> {
     let mut failures = Vec::new();
     for script in &scripts {
         let src = std::fs::read_to_string(script)?;
-        let (_program, diags) = lang::check_with(script, &src, &ScriptLoader);
+        let (_program, diags) = lang::check_with(script, &src, &ScriptLoader::default());
         assert!(
             !diags.items.is_empty(),
             "{} reports nothing; a UI script must be broken",

@@ -106,7 +106,7 @@ pub fn check(args: &CheckArgs) -> ExitCode {
             eprintln!("error: cannot read `{}`: {why}", path.display());
             return ExitCode::from(EXIT_USAGE);
         }
-        return match lang::check_file_with(path, &crate::script::ScriptLoader) {
+        return match lang::check_file_with(path, &crate::script::ScriptLoader::default()) {
             Ok((_, warnings)) => {
                 print_diagnostics(&warnings);
                 eprintln!("{}: ok", path.display());

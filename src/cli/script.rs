@@ -60,7 +60,7 @@ pub fn load_model(
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
     match ext {
         "kin" => {
-            let result = lang::load_file_with(path, fps, &crate::script::ScriptLoader);
+            let result = lang::load_file_with(path, fps, &crate::script::ScriptLoader::default());
             finish(result)
         }
         "rhai" => {

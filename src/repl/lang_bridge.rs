@@ -98,7 +98,7 @@ impl ReplState {
         crate::lang::eval_source_with(
             &Self::source_name(source),
             &source.text(),
-            &crate::script::ScriptLoader,
+            &*self.loader,
             &*self.memo,
         )
     }

@@ -74,6 +74,8 @@ pub struct ReplState {
     pub(super) show_path: PathBuf,
     /// The language's backend with a cache of solves and bakes.
     pub(super) memo: std::sync::Arc<super::lang_bridge::MemoBackend>,
+    /// Reads imports and runs (and remembers) `generate` scripts for the session.
+    pub(super) loader: std::sync::Arc<crate::script::ScriptLoader>,
 }
 
 impl Default for ReplState {
@@ -96,6 +98,7 @@ impl ReplState {
             style: RenderStyle::default(),
             show_path: PathBuf::from("kinema-show.svg"),
             memo: std::sync::Arc::default(),
+            loader: std::sync::Arc::default(),
         }
     }
 

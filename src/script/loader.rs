@@ -1,7 +1,10 @@
 //! [`ScriptLoader`]: the language's file loader with Rhai generators, so that a `.kin`
 //! file can say `skeleton bugs = generate "centipede.rhai" (legs: 12)`.
 
-use std::path::Path;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::SystemTime;
 
 use crate::lang::source::{GenArg, GenerateError, Loader};
 use crate::lang::value::Dim;
@@ -11,8 +14,23 @@ use super::{ScriptArg, ScriptArgs, ScriptError};
 
 /// Reads `.kin` files from disk and runs `generate` scripts in the Rhai sandbox (default
 /// [`Limits`](super::Limits); printed lines go to stderr).
-#[derive(Clone, Copy, Debug, Default)]
-pub struct ScriptLoader;
+///
+/// A loader remembers what it generated: the same script (unchanged on disk: same length
+/// and modification time) with the same arguments is run once. The REPL keeps one loader
+/// per session, so a line typed after `generate` does not run the generator again.
+#[derive(Debug, Default)]
+pub struct ScriptLoader {
+    generated: Mutex<HashMap<GenKey, Skeleton>>,
+}
+
+/// A generator run: the script, its state on disk, and the arguments (bits of the values).
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+struct GenKey {
+    path: PathBuf,
+    modified: Option<SystemTime>,
+    len: u64,
+    args: Vec<(String, u64, Dim)>,
+}
 
 impl Loader for ScriptLoader {
     fn load(&self, path: &Path) -> std::io::Result<String> {
@@ -20,11 +38,34 @@ impl Loader for ScriptLoader {
     }
 
     fn generate(&self, path: &Path, args: &[GenArg]) -> Result<Skeleton, GenerateError> {
-        let args: ScriptArgs = args
+        let meta = std::fs::metadata(path).ok();
+        let key = GenKey {
+            path: path.to_path_buf(),
+            modified: meta.as_ref().and_then(|m| m.modified().ok()),
+            len: meta.as_ref().map_or(0, std::fs::Metadata::len),
+            args: args
+                .iter()
+                .map(|a| (a.name.clone(), a.value.to_bits(), a.dim))
+                .collect(),
+        };
+        if let Some(s) = self
+            .generated
+            .lock()
+            .ok()
+            .and_then(|c| c.get(&key).cloned())
+        {
+            return Ok(s);
+        }
+        let script_args: ScriptArgs = args
             .iter()
             .map(|a| (a.name.clone(), script_arg(a)))
             .collect();
-        super::generate_skeleton(path, &args).map_err(|e| generate_error(path, &e))
+        let skeleton =
+            super::generate_skeleton(path, &script_args).map_err(|e| generate_error(path, &e))?;
+        if let Ok(mut cache) = self.generated.lock() {
+            cache.insert(key, skeleton.clone());
+        }
+        Ok(skeleton)
     }
 }
 
@@ -66,6 +107,29 @@ mod tests {
             value,
             dim,
         })
+    }
+
+    #[test]
+    fn a_changed_script_is_run_again() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("gen.rhai");
+        let write = |joints: usize| {
+            let mut src =
+                String::from("let b = skeleton(\"g\");\nlet p = b.root(\"r\", vec3(0, 1, 0));\n");
+            for i in 0..joints {
+                src.push_str(&format!(
+                    "p = b.joint(\"j{i}\", p, hinge(\"x\"), vec3(0, 0.1, 0));\n"
+                ));
+            }
+            src.push_str("b.build()\n");
+            std::fs::write(&path, src).unwrap();
+        };
+        let loader = ScriptLoader::default();
+        write(2);
+        assert_eq!(loader.generate(&path, &[]).unwrap().len(), 3);
+        assert_eq!(loader.generate(&path, &[]).unwrap().len(), 3);
+        write(5); // a different length, so a different key even within one mtime tick
+        assert_eq!(loader.generate(&path, &[]).unwrap().len(), 6);
     }
 
     #[test]

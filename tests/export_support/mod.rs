@@ -320,7 +320,11 @@ pub fn shipped_scripts() -> Vec<(String, Model)> {
                     Err(e) => panic!("{name} does not run: {e:?}"),
                 }
             } else {
-                match kinema::lang::load_file_with(&p, None, &kinema::script::ScriptLoader) {
+                match kinema::lang::load_file_with(
+                    &p,
+                    None,
+                    &kinema::script::ScriptLoader::default(),
+                ) {
                     Ok((m, _)) => m,
                     Err(d) => panic!("{name} does not load: {d:?}"),
                 }
