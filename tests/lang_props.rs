@@ -2,36 +2,17 @@
 //! language panic, hang or overflow the stack; whatever parses formats to text that
 //! parses again.
 
-use std::path::Path;
-
 use kinema::lang::eval_backend::CoreBackend;
 use kinema::lang::source::MemLoader;
 use kinema::lang::{eval_source_with, format_source, parse_source};
 use proptest::prelude::*;
 
-fn scripts() -> Vec<String> {
-    let mut out = Vec::new();
-    for dir in ["scripts", "tests/ui"] {
-        let Ok(entries) = std::fs::read_dir(Path::new(dir)) else {
-            continue;
-        };
-        let mut paths: Vec<_> = entries
-            .flatten()
-            .map(|e| e.path())
-            .filter(|p| p.extension().is_some_and(|x| x == "kin"))
-            .collect();
-        paths.sort();
-        for p in paths {
-            if let Ok(s) = std::fs::read_to_string(&p) {
-                out.push(s);
-            }
-        }
-    }
-    out
-}
+mod lang_common;
+use lang_common::{parsers_agree, scripts};
 
 /// Runs everything the language offers on `src`; panics only on a bug.
 fn exercise(src: &str) {
+    let _ = parsers_agree(src);
     let mut loader = MemLoader::new();
     loader.insert("other.kin", "let shared = 1\n");
     let _ = eval_source_with("fuzz.kin", src, &loader, &CoreBackend::default());

@@ -3,7 +3,8 @@
 //! | file | holds |
 //! | --- | --- |
 //! | `grammar/kinema.pest` | the grammar |
-//! | `parser.rs`, `parse_*.rs`, `syntax_error.rs`, `prescan.rs` | source -> [`ast`] |
+//! | `parser.rs`, `parse_*.rs`, `syntax_error.rs`, `prescan.rs` | source -> [`ast`] with pest |
+//! | `descent/` | the same, hand-written: the fast path for scripts that parse |
 //! | `ast*.rs` | the spanned syntax tree |
 //! | `diag.rs`, `report.rs` | diagnostics and their rendering |
 //! | `limits.rs` | nesting limits and the big-stack worker |
@@ -11,6 +12,7 @@
 pub mod ast;
 pub mod ast_expr;
 pub mod ast_items;
+pub mod descent;
 pub mod diag;
 pub mod limits;
 mod parse_anim;

@@ -1,6 +1,7 @@
 //! Lowering of item pairs (imports, lets, skeletons, poses, solves, animations).
 
 use crate::lang::ast::*;
+use crate::lang::descent::Cursor;
 use crate::lang::diag::LangError;
 use crate::lang::parse_expr::{axis, expr, order, range};
 use crate::lang::parser::{P, Rule, children, ident, next, span_of};
@@ -278,10 +279,10 @@ fn target(p: P<'_>) -> R<Target> {
 
 /// `= generate "FILE" (name: value, ...)`.
 fn generator(name: Ident, p: P<'_>, span: Span) -> R<Generate> {
-    let has_parens = p.as_str().trim_end().ends_with(')');
     let mut it = children(p);
     let s = next(&mut it, "generator");
     let path_span = span_of(&s);
+    let has_parens = Cursor::paren_follows(s.get_input(), path_span.end);
     let path = s
         .into_inner()
         .next()
@@ -300,9 +301,12 @@ fn generator(name: Ident, p: P<'_>, span: Span) -> R<Generate> {
 
 fn using(p: P<'_>) -> R<Using> {
     let span = span_of(&p);
-    let has_parens = p.as_str().trim_end().ends_with(')');
+    let input = p.get_input();
     let mut it = children(p);
     let method = ident(&next(&mut it, "using_opt"));
+    // The parentheses may enclose nothing, so look for them after the name (a comment
+    // that ends in `)` is no parenthesis).
+    let has_parens = Cursor::paren_follows(input, method.span.end);
     Ok(Using {
         method,
         params: params(it)?,

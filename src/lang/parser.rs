@@ -27,6 +27,19 @@ pub(crate) type P<'i> = Pair<'i, Rule>;
 /// syntax error).
 pub fn parse(src: &str) -> Result<File, Box<LangError>> {
     prescan::check_nesting(src)?;
+    match crate::lang::descent::parse(src) {
+        Some(file) => Ok(file),
+        None => parse_with_pest(src),
+    }
+}
+
+/// Parses one file with pest alone, as [`parse`] does when the fast recursive descent
+/// ([`crate::lang::descent`]) gives up. Public so that tests can compare the two.
+///
+/// # Errors
+/// As [`parse`].
+pub fn parse_with_pest(src: &str) -> Result<File, Box<LangError>> {
+    prescan::check_nesting(src)?;
     let mut pairs = KinemaParser::parse(Rule::file, src).map_err(|_| detailed_error(src))?;
     let Some(file) = pairs.next() else {
         unreachable!("rule `file` always yields one pair")

@@ -5,6 +5,18 @@ use crate::lang::ast::Span;
 use crate::lang::diag::LangError;
 use crate::lang::limits::{MAX_BRACE_DEPTH, MAX_PAREN_DEPTH, MAX_UNARY_RUN};
 
+/// The bytes the scan acts on: comment and string openers, brackets, minus.
+static SPECIAL: [bool; 256] = {
+    let mut t = [false; 256];
+    let mut k = 0;
+    let special = b"/\"(){}-";
+    while k < special.len() {
+        t[special[k] as usize] = true;
+        k += 1;
+    }
+    t
+};
+
 /// Scans `src` once, skipping comments and strings, and reports the first place where
 /// parentheses, braces or a run of unary minus signs nest too deeply.
 ///
@@ -22,6 +34,23 @@ pub fn check_nesting(src: &str) -> Result<(), Box<LangError>> {
         })
     };
     while let Some(&c) = b.get(i) {
+        if !SPECIAL[usize::from(c)] {
+            // Most bytes are names, digits and spaces: with no run of minus signs open
+            // they change nothing, so step over all of them at once.
+            if minus_run == 0 {
+                let rest = &b[i..];
+                i += rest
+                    .iter()
+                    .position(|&c| SPECIAL[usize::from(c)])
+                    .unwrap_or(rest.len());
+            } else {
+                if !c.is_ascii_whitespace() {
+                    minus_run = 0;
+                }
+                i += 1;
+            }
+            continue;
+        }
         match c {
             b'/' if b.get(i + 1) == Some(&b'/') => {
                 while b.get(i).is_some_and(|&c| c != b'\n') {

@@ -1,0 +1,227 @@
+//! Animations: `animation_item` and its statements, rule by rule as
+//! `grammar/kinema.pest` writes them.
+
+use crate::lang::ast::*;
+use crate::lang::descent::cursor::{Cursor, is_ident_char};
+use crate::lang::descent::expr::{expr, range};
+use crate::lang::descent::items::{goal_head, kw, lit, name, pose_body};
+
+/// `animation_item = { kw_animation ~ ident ~ kw_on ~ ident ~ anim_body }` with
+/// `anim_body = { "{" ~ anim_stmt* ~ "}" }`.
+pub(crate) fn animation_item(c: &mut Cursor<'_>) -> Option<Animation> {
+    let start = c.pos;
+    kw(c, "animation")?;
+    let name = name(c)?;
+    kw(c, "on")?;
+    let skeleton = name_skip(c)?;
+    lit(c, b'{')?;
+    let stmts = c.many(stmt);
+    c.skip();
+    if !c.eat(b'}') {
+        return None;
+    }
+    Some(Animation {
+        name,
+        skeleton,
+        stmts,
+        span: Span::new(start, c.pos),
+    })
+}
+
+fn name_skip(c: &mut Cursor<'_>) -> Option<Ident> {
+    name(c)
+}
+
+/// `anim_stmt = _{ fps_stmt | loop_stmt | clamp_stmt | interp_stmt | ik_track |
+/// pin_track | key }`: a keyword statement is tried where its keyword stands, and a key
+/// (whose time may be a name such as `fps`) after it fails.
+fn stmt(c: &mut Cursor<'_>) -> Option<AnimStmt> {
+    let start = c.pos;
+    let span = |c: &Cursor<'_>| Span::new(start, c.pos);
+    let keyword = match c.peek() {
+        b'f' if c.at_keyword("fps") => c.attempt(|c| {
+            kw(c, "fps")?;
+            let e = expr(c)?;
+            Some(AnimStmt::Fps(e, span(c)))
+        }),
+        b'l' if c.at_keyword("loop") => {
+            c.pos += 4;
+            return Some(AnimStmt::Loop(span(c)));
+        }
+        b'c' if c.at_keyword("clamp") => {
+            c.pos += 5;
+            return Some(AnimStmt::Clamp(span(c)));
+        }
+        b'i' if c.at_keyword("interpolate") => c.attempt(|c| {
+            kw(c, "interpolate")?;
+            let joint = if c.eat(b'*') { None } else { Some(c.ident()?) };
+            c.skip();
+            let (mode, mode_span) = interp_mode(c)?;
+            Some(AnimStmt::Interpolate {
+                joint,
+                mode,
+                mode_span,
+                span: span(c),
+            })
+        }),
+        b'i' if c.at_keyword("ik") => c.attempt(|c| {
+            let (effector, target, options) = goal_head(c)?;
+            c.skip();
+            let (during, blend) = during_blend(c)?;
+            let s = span(c);
+            Some(AnimStmt::Ik {
+                goal: Goal {
+                    effector,
+                    target,
+                    options,
+                    span: s,
+                },
+                during,
+                blend,
+                span: s,
+            })
+        }),
+        b'p' if c.at_keyword("pin") => c.attempt(|c| {
+            kw(c, "pin")?;
+            let effector = name(c)?;
+            let (during, blend) = during_blend(c)?;
+            Some(AnimStmt::Pin {
+                effector,
+                during,
+                blend,
+                span: span(c),
+            })
+        }),
+        _ => None,
+    };
+    if keyword.is_some() || c.bail {
+        return keyword;
+    }
+    key(c).map(AnimStmt::Key)
+}
+
+/// `during ~ blend_opt?` with `during = { kw_during ~ range }` and
+/// `blend_opt = { kw_blend ~ expr }`.
+fn during_blend(c: &mut Cursor<'_>) -> Option<(Range, Option<Expr>)> {
+    kw(c, "during")?;
+    let during = range(c)?;
+    c.skip();
+    let blend = c.attempt(|c| {
+        kw(c, "blend")?;
+        expr(c)
+    });
+    Some((during, blend))
+}
+
+/// `key = { expr ~ ":" ~ (key_pose | pose_body) ~ (ease_opt ~ key_interp? | key_interp ~
+/// ease_opt?)? }`.
+fn key(c: &mut Cursor<'_>) -> Option<Key> {
+    let start = c.pos;
+    let time = expr(c)?;
+    c.skip();
+    lit(c, b':')?;
+    let value = if c.peek() == b'{' {
+        KeyValue::Partial(pose_body(c)?)
+    } else {
+        KeyValue::Pose(c.ident()?)
+    };
+    c.skip();
+    let mut key = Key {
+        time,
+        value,
+        ease: None,
+        interp: None,
+        span: Span::default(),
+    };
+    if c.at_keyword("ease") {
+        if let Some(e) = c.attempt(ease_opt) {
+            key.ease = Some(e);
+            c.skip();
+            key.interp = c.attempt(key_interp);
+        }
+    } else if c.at_keyword("interpolate")
+        && let Some(i) = c.attempt(key_interp)
+    {
+        key.interp = Some(i);
+        c.skip();
+        key.ease = c.attempt(ease_opt);
+    }
+    if c.bail {
+        return None;
+    }
+    key.span = Span::new(start, c.pos);
+    Some(key)
+}
+
+/// `key_interp = { kw_interpolate ~ interp_mode }`.
+fn key_interp(c: &mut Cursor<'_>) -> Option<(InterpMode, Span)> {
+    let start = c.pos;
+    kw(c, "interpolate")?;
+    let (mode, _) = interp_mode(c)?;
+    Some((mode, Span::new(start, c.pos)))
+}
+
+/// `ease_opt = { kw_ease ~ easing }`.
+fn ease_opt(c: &mut Cursor<'_>) -> Option<(Easing, Span)> {
+    let start = c.pos;
+    kw(c, "ease")?;
+    let easing = if let Some(e) = word(c, &["in-out", "in", "out"]) {
+        match e {
+            "in-out" => Easing::InOut,
+            "in" => Easing::In,
+            _ => Easing::Out,
+        }
+    } else {
+        kw(c, "cubic-bezier")?;
+        lit(c, b'(')?;
+        let a = expr(c)?;
+        let mut next = || -> Option<Expr> {
+            c.skip();
+            lit(c, b',')?;
+            expr(c)
+        };
+        let (b, x, y) = (next()?, next()?, next()?);
+        c.skip();
+        if !c.eat(b')') {
+            return None;
+        }
+        Easing::CubicBezier(Box::new([a, b, x, y]))
+    };
+    Some((easing, Span::new(start, c.pos)))
+}
+
+/// The first of `words` at the cursor not followed by a name character or `-`
+/// (`@{ "word" ~ !(ident_char | "-") }`), consumed. Like pest's ordered choice, a word
+/// that matches but is followed by such a character fails the rule, unless a later word
+/// matches.
+fn word(c: &mut Cursor<'_>, words: &[&'static str]) -> Option<&'static str> {
+    let rest = &c.b[c.pos..];
+    for &w in words {
+        if rest.starts_with(w.as_bytes()) {
+            let after = rest.get(w.len()).copied().unwrap_or(0);
+            if !(is_ident_char(after) || after == b'-') {
+                c.pos += w.len();
+                return Some(w);
+            }
+        }
+    }
+    None
+}
+
+/// `interp_mode = @{ ("step" | "linear" | ... | "euler") ~ !(ident_char | "-") }`; no
+/// mode name is a prefix of another, so trying each is the grammar's ordered choice.
+pub(crate) fn interp_mode(c: &mut Cursor<'_>) -> Option<(InterpMode, Span)> {
+    let start = c.pos;
+    for m in InterpMode::ALL {
+        let w = m.as_str();
+        if c.b[c.pos..].starts_with(w.as_bytes()) {
+            let after = c.b.get(c.pos + w.len()).copied().unwrap_or(0);
+            if is_ident_char(after) || after == b'-' {
+                return None;
+            }
+            c.pos += w.len();
+            return Some((m, Span::new(start, c.pos)));
+        }
+    }
+    None
+}

@@ -1,0 +1,496 @@
+//! Items: imports, lets, skeletons (declared or generated), poses and solves, rule by rule
+//! as `grammar/kinema.pest` writes them.
+
+use crate::lang::ast::*;
+use crate::lang::descent::cursor::Cursor;
+use crate::lang::descent::expr::{axis, expr, order, range};
+
+/// `file = { SOI ~ item* ~ EOI }`.
+pub(crate) fn file(c: &mut Cursor<'_>) -> Option<File> {
+    c.skip();
+    let items = c.many(item);
+    c.skip();
+    if !c.at_end() || c.bail {
+        return None;
+    }
+    Some(File {
+        items,
+        span: Span::new(0, c.b.len()),
+    })
+}
+
+/// `item = _{ import_item | let_item | skeleton_item | pose_item | solve_item |
+/// animation_item }`: each starts with its own keyword, so one is tried.
+fn item(c: &mut Cursor<'_>) -> Option<Item> {
+    match c.peek() {
+        b'i' => import_item(c),
+        b'l' => let_item(c),
+        b's' if c.at_keyword("skeleton") => skeleton_item(c),
+        b's' => solve_item(c).map(Item::Solve),
+        b'p' => pose_item(c).map(Item::Pose),
+        b'a' => crate::lang::descent::anim::animation_item(c).map(Item::Animation),
+        _ => None,
+    }
+}
+
+/// A keyword, then a skip.
+pub(crate) fn kw(c: &mut Cursor<'_>, word: &str) -> Option<Span> {
+    let s = c.keyword(word)?;
+    c.skip();
+    Some(s)
+}
+
+/// A literal byte, then a skip.
+pub(crate) fn lit(c: &mut Cursor<'_>, b: u8) -> Option<()> {
+    if !c.eat(b) {
+        return None;
+    }
+    c.skip();
+    Some(())
+}
+
+/// A name, then a skip.
+pub(crate) fn name(c: &mut Cursor<'_>) -> Option<Ident> {
+    let n = c.ident()?;
+    c.skip();
+    Some(n)
+}
+
+fn import_item(c: &mut Cursor<'_>) -> Option<Item> {
+    let start = c.pos;
+    kw(c, "import")?;
+    let (path, path_span) = c.string()?;
+    Some(Item::Import(Import {
+        path,
+        path_span,
+        span: Span::new(start, c.pos),
+    }))
+}
+
+fn let_item(c: &mut Cursor<'_>) -> Option<Item> {
+    let start = c.pos;
+    kw(c, "let")?;
+    let name = name(c)?;
+    lit(c, b'=')?;
+    let value = expr(c)?;
+    Some(Item::Let(Let {
+        name,
+        value,
+        span: Span::new(start, c.pos),
+    }))
+}
+
+/// `skeleton_item = { kw_skeleton ~ ident ~ (("{" ~ root_decl ~ "}") | generator) }`.
+fn skeleton_item(c: &mut Cursor<'_>) -> Option<Item> {
+    let start = c.pos;
+    kw(c, "skeleton")?;
+    let name = name(c)?;
+    let root = c.attempt(|c| {
+        lit(c, b'{')?;
+        let root = root_decl(c)?;
+        c.skip();
+        c.eat(b'}').then_some(root)
+    });
+    if let Some(root) = root {
+        let span = Span::new(start, c.pos);
+        return Some(Item::Skeleton(Box::new(Skeleton { name, root, span })));
+    }
+    // generator = { "=" ~ kw_generate ~ string ~ ("(" ~ params ~ ")")? }
+    lit(c, b'=')?;
+    kw(c, "generate")?;
+    let (path, path_span) = c.string()?;
+    c.skip();
+    let args = c.attempt(paren_params);
+    Some(Item::Generate(Generate {
+        name,
+        path,
+        path_span,
+        has_parens: args.is_some(),
+        args: args.unwrap_or_default(),
+        span: Span::new(start, c.pos),
+    }))
+}
+
+/// `"(" ~ (param ~ ("," ~ param)* ~ ","?)? ~ ")"` with `param = { ident ~ ":" ~ expr }`.
+fn paren_params(c: &mut Cursor<'_>) -> Option<Vec<(Ident, Expr)>> {
+    lit(c, b'(')?;
+    let params = c
+        .attempt(|c| {
+            let list = c.comma_list(|c| {
+                let n = name(c)?;
+                lit(c, b':')?;
+                Some((n, expr(c)?))
+            })?;
+            c.skip();
+            c.eat(b',');
+            Some(list)
+        })
+        .unwrap_or_default();
+    c.skip();
+    c.eat(b')').then_some(params)
+}
+
+/// A joint with no attributes yet.
+fn bare_joint(name: Ident, kind: JointKind) -> Joint {
+    Joint {
+        name,
+        kind,
+        offset: None,
+        rest: None,
+        limits: None,
+        children: Vec::new(),
+        has_body: false,
+        span: Span::default(),
+    }
+}
+
+/// `KEYWORD ~ expr` (`at_attr`, `rest_attr`).
+fn keyword_expr(c: &mut Cursor<'_>, word: &str) -> Option<Expr> {
+    kw(c, word)?;
+    expr(c)
+}
+
+/// `root_decl = { kw_root ~ ident ~ at_attr? ~ rest_attr? ~ joint_body? }`.
+fn root_decl(c: &mut Cursor<'_>) -> Option<Joint> {
+    let start = c.pos;
+    kw(c, "root")?;
+    let n = c.ident()?;
+    let mut j = bare_joint(n, JointKind::Root);
+    c.skip();
+    j.offset = c.attempt(|c| keyword_expr(c, "at"));
+    c.skip();
+    j.rest = c.attempt(|c| keyword_expr(c, "rest"));
+    c.skip();
+    body(c, &mut j);
+    j.span = Span::new(start, c.pos);
+    Some(j)
+}
+
+/// `joint_decl = { kw_joint ~ ident ~ ":" ~ joint_type ~ at_attr? ~ rest_attr? ~
+/// limits_attr? ~ joint_body? }`.
+fn joint_decl(c: &mut Cursor<'_>) -> Option<Joint> {
+    let start = c.pos;
+    kw(c, "joint")?;
+    let n = name(c)?;
+    lit(c, b':')?;
+    let ty = joint_type(c)?;
+    let mut j = bare_joint(n, JointKind::Joint(ty));
+    c.skip();
+    j.offset = c.attempt(|c| keyword_expr(c, "at"));
+    c.skip();
+    j.rest = c.attempt(|c| keyword_expr(c, "rest"));
+    c.skip();
+    j.limits = c.attempt(limits);
+    c.skip();
+    body(c, &mut j);
+    j.span = Span::new(start, c.pos);
+    Some(j)
+}
+
+/// `effector_decl = { kw_effector ~ ident ~ at_attr? }`.
+fn effector_decl(c: &mut Cursor<'_>) -> Option<Joint> {
+    let start = c.pos;
+    kw(c, "effector")?;
+    let n = c.ident()?;
+    let mut j = bare_joint(n, JointKind::Effector);
+    c.skip();
+    j.offset = c.attempt(|c| keyword_expr(c, "at"));
+    j.span = Span::new(start, c.pos);
+    Some(j)
+}
+
+/// `joint_body? = ("{" ~ (joint_decl | effector_decl)* ~ "}")?` into `j`.
+fn body(c: &mut Cursor<'_>, j: &mut Joint) {
+    let children = c.attempt(|c| {
+        lit(c, b'{')?;
+        let children = c.many(|c| match c.peek() {
+            b'j' => joint_decl(c),
+            b'e' => effector_decl(c),
+            _ => None,
+        });
+        c.skip();
+        c.eat(b'}').then_some(children)
+    });
+    if let Some(children) = children {
+        j.children = children;
+        j.has_body = true;
+    }
+}
+
+/// `joint_type = { hinge_type | universal_type | gimbal_type | free_type |
+/// translational_type }`.
+fn joint_type(c: &mut Cursor<'_>) -> Option<JointType> {
+    let start = c.pos;
+    let kind = if c.at_keyword("free") {
+        c.pos += 4;
+        JointTypeKind::Free
+    } else {
+        let word = if c.at_keyword("hinge") {
+            "hinge"
+        } else if c.at_keyword("universal") {
+            "universal"
+        } else if c.at_keyword("gimbal") {
+            "gimbal"
+        } else {
+            "translational"
+        };
+        kw(c, word)?;
+        lit(c, b'(')?;
+        let kind = match word {
+            "hinge" => JointTypeKind::Hinge(axis(c)?),
+            "universal" => {
+                let a = axis(c)?;
+                c.skip();
+                lit(c, b',')?;
+                JointTypeKind::Universal(a, axis(c)?)
+            }
+            "gimbal" => {
+                let (o, s) = order(c)?;
+                JointTypeKind::Gimbal(o, s)
+            }
+            _ => JointTypeKind::Translational(c.comma_list(axis)?),
+        };
+        c.skip();
+        if !c.eat(b')') {
+            return None;
+        }
+        kind
+    };
+    Some(JointType {
+        kind,
+        span: Span::new(start, c.pos),
+    })
+}
+
+/// `limits_attr = { kw_limits ~ "(" ~ limit ~ ("," ~ limit)* ~ ","? ~ ")" }`.
+fn limits(c: &mut Cursor<'_>) -> Option<Limits> {
+    let start = c.pos;
+    kw(c, "limits")?;
+    lit(c, b'(')?;
+    let items = c.comma_list(limit)?;
+    c.skip();
+    c.eat(b',');
+    c.skip();
+    if !c.eat(b')') {
+        return None;
+    }
+    Some(Limits {
+        items,
+        span: Span::new(start, c.pos),
+    })
+}
+
+/// `limit = { swing_limit | twist_limit | range }`; `swing` and `twist` may also be
+/// names in a range, so each alternative is tried in turn.
+fn limit(c: &mut Cursor<'_>) -> Option<LimitItem> {
+    let start = c.pos;
+    if c.at_keyword("swing")
+        && let Some(e) = c.attempt(|c| {
+            kw(c, "swing")?;
+            lit(c, b':')?;
+            expr(c)
+        })
+    {
+        return Some(LimitItem::Swing(e, Span::new(start, c.pos)));
+    }
+    if c.at_keyword("twist")
+        && let Some(r) = c.attempt(|c| {
+            kw(c, "twist")?;
+            lit(c, b':')?;
+            range(c)
+        })
+    {
+        return Some(LimitItem::Twist(r, Span::new(start, c.pos)));
+    }
+    range(c).map(LimitItem::Range)
+}
+
+/// `pose_item = { kw_pose ~ ident ~ kw_on ~ ident ~ pose_base? ~ pose_body }`.
+fn pose_item(c: &mut Cursor<'_>) -> Option<Pose> {
+    let start = c.pos;
+    kw(c, "pose")?;
+    let name = name(c)?;
+    kw(c, "on")?;
+    let skeleton = name_then_skip(c)?;
+    let base = c.attempt(|c| {
+        kw(c, "from")?;
+        match c.keyword("rest") {
+            Some(s) => Some(PoseBase::Rest(s)),
+            None => c.ident().map(PoseBase::Pose),
+        }
+    });
+    c.skip();
+    let body = pose_body(c)?;
+    Some(Pose {
+        name,
+        skeleton,
+        base,
+        body,
+        span: Span::new(start, c.pos),
+    })
+}
+
+fn name_then_skip(c: &mut Cursor<'_>) -> Option<Ident> {
+    name(c)
+}
+
+/// `pose_body = { "{" ~ assignment* ~ "}" }` with `assignment = { joint_ref ~ "=" ~ expr }`
+/// and `joint_ref = ${ ident ~ ("." ~ ident)? }`.
+pub(crate) fn pose_body(c: &mut Cursor<'_>) -> Option<PoseBody> {
+    let start = c.pos;
+    lit(c, b'{')?;
+    let assignments = c.many(|c| {
+        let start = c.pos;
+        let joint = c.ident()?;
+        let field = c.attempt(|c| {
+            if !c.eat(b'.') {
+                return None;
+            }
+            c.ident()
+        });
+        c.skip();
+        lit(c, b'=')?;
+        let value = expr(c)?;
+        Some(Assignment {
+            joint,
+            field,
+            value,
+            span: Span::new(start, c.pos),
+        })
+    });
+    c.skip();
+    if !c.eat(b'}') {
+        return None;
+    }
+    Some(PoseBody {
+        assignments,
+        span: Span::new(start, c.pos),
+    })
+}
+
+/// `solve_item = { kw_solve ~ ident ~ kw_from ~ ident ~ (kw_on ~ ident)? ~ using_opt? ~
+/// solve_body }`.
+fn solve_item(c: &mut Cursor<'_>) -> Option<Solve> {
+    let start = c.pos;
+    kw(c, "solve")?;
+    let solve_name = name(c)?;
+    kw(c, "from")?;
+    let from = name(c)?;
+    let skeleton = c.attempt(|c| {
+        kw(c, "on")?;
+        c.ident()
+    });
+    c.skip();
+    let using = c.attempt(using);
+    c.skip();
+    lit(c, b'{')?;
+    let goals = c.many(|c| {
+        let start = c.pos;
+        let (effector, target, options) = goal_head(c)?;
+        Some(Goal {
+            effector,
+            target,
+            options,
+            span: Span::new(start, c.pos),
+        })
+    });
+    c.skip();
+    if !c.eat(b'}') {
+        return None;
+    }
+    Some(Solve {
+        name: solve_name,
+        from,
+        skeleton,
+        using,
+        goals,
+        span: Span::new(start, c.pos),
+    })
+}
+
+/// `kw_ik ~ ident ~ "->" ~ target ~ goal_opt*`, shared by `ik_goal` and `ik_track`.
+pub(crate) fn goal_head(c: &mut Cursor<'_>) -> Option<(Ident, Target, Vec<GoalOption>)> {
+    kw(c, "ik")?;
+    let effector = name(c)?;
+    if !c.eat2(b"->") {
+        return None;
+    }
+    c.skip();
+    let target = match c.attempt(path_target) {
+        Some(p) => Target::Path(p),
+        None if c.bail => return None,
+        None => Target::Point(expr(c)?),
+    };
+    c.skip();
+    let options = c.many(goal_opt);
+    Some((effector, target, options))
+}
+
+/// `path_target = { kw_path ~ interp_mode? ~ "{" ~ path_key* ~ "}" }` with
+/// `path_key = { expr ~ ":" ~ expr ~ ","? }`.
+fn path_target(c: &mut Cursor<'_>) -> Option<Path> {
+    let start = c.pos;
+    kw(c, "path")?;
+    let mode = c.attempt(crate::lang::descent::anim::interp_mode);
+    c.skip();
+    lit(c, b'{')?;
+    let keys = c.many(|c| {
+        let t = expr(c)?;
+        c.skip();
+        lit(c, b':')?;
+        let v = expr(c)?;
+        c.skip();
+        c.eat(b',');
+        Some((t, v))
+    });
+    c.skip();
+    if !c.eat(b'}') {
+        return None;
+    }
+    Some(Path {
+        mode,
+        keys,
+        span: Span::new(start, c.pos),
+    })
+}
+
+/// `goal_opt = _{ orient_opt | weight_opt | tolerance_opt | chain_opt | using_opt }`.
+fn goal_opt(c: &mut Cursor<'_>) -> Option<GoalOption> {
+    let start = c.pos;
+    let span = |c: &Cursor<'_>| Span::new(start, c.pos);
+    match c.peek() {
+        b'o' => {
+            let e = keyword_expr(c, "orient")?;
+            Some(GoalOption::Orient(e, span(c)))
+        }
+        b'w' => {
+            let e = keyword_expr(c, "weight")?;
+            Some(GoalOption::Weight(e, span(c)))
+        }
+        b't' => {
+            let e = keyword_expr(c, "tolerance")?;
+            Some(GoalOption::Tolerance(e, span(c)))
+        }
+        b'c' => {
+            kw(c, "chain")?;
+            let j = c.ident()?;
+            Some(GoalOption::Chain(j, span(c)))
+        }
+        b'u' => using(c).map(GoalOption::Using),
+        _ => None,
+    }
+}
+
+/// `using_opt = { kw_using ~ ident ~ ("(" ~ (param ~ ("," ~ param)* ~ ","?)? ~ ")")? }`.
+fn using(c: &mut Cursor<'_>) -> Option<Using> {
+    let start = c.pos;
+    kw(c, "using")?;
+    let method = name(c)?;
+    let params = c.attempt(paren_params);
+    Some(Using {
+        method,
+        has_parens: params.is_some(),
+        params: params.unwrap_or_default(),
+        span: Span::new(start, c.pos),
+    })
+}

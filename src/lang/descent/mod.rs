@@ -1,0 +1,31 @@
+//! A hand-written recursive-descent parser for `grammar/kinema.pest`: the fast path.
+//!
+//! pest stays the grammar of record and the source of every syntax diagnostic; this
+//! parser only makes the common case, a script that parses, about ten times cheaper
+//! (pest spends some 400 instructions a byte on the bench script, `benches/lang.rs`).
+//! Each rule is transliterated with PEG semantics: ordered choice with backtracking,
+//! greedy repetition undone to its last success, and pest's implicit whitespace
+//! (`skip`) between the elements of a sequence, so that the AST, spans included, is the
+//! one `parser.rs` lowers from pest's tree. Where pest's lowering would report an error
+//! (an unknown unit, an expression too deep), or where the input does not parse, this
+//! parser gives up (`None`) and the caller runs pest for the diagnostic.
+//!
+//! `tests/lang_descent.rs` checks the two parsers against each other on every script
+//! and on mutated and random input.
+
+mod anim;
+mod cursor;
+mod expr;
+mod items;
+
+pub(crate) use cursor::Cursor;
+
+use crate::lang::ast::File;
+
+/// Parses `src` into its AST, or `None` when pest must decide (a syntax error, or an
+/// error of the lowering). Nesting must be bounded first ([`crate::lang::prescan`]).
+#[must_use]
+pub fn parse(src: &str) -> Option<File> {
+    let mut c = Cursor::new(src);
+    items::file(&mut c)
+}

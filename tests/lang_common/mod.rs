@@ -1,0 +1,52 @@
+//! Shared helpers of the `lang_*` tests: the example scripts, and the check that the fast
+//! recursive descent (`kinema::lang::descent`) and pest agree.
+
+#![allow(dead_code)]
+
+use std::path::Path;
+
+/// The text of every `.kin` file in `scripts/` and `tests/ui/` (sorted by path).
+pub fn scripts() -> Vec<String> {
+    let mut out = Vec::new();
+    for dir in ["scripts", "tests/ui", "tests/ui/imports"] {
+        let Ok(entries) = std::fs::read_dir(Path::new(dir)) else {
+            continue;
+        };
+        let mut paths: Vec<_> = entries
+            .flatten()
+            .map(|e| e.path())
+            .filter(|p| p.extension().is_some_and(|x| x == "kin"))
+            .collect();
+        paths.sort();
+        for p in paths {
+            if let Ok(s) = std::fs::read_to_string(&p) {
+                out.push(s);
+            }
+        }
+    }
+    out
+}
+
+/// The fast recursive descent and pest agree: the same AST, spans included, or both
+/// give up (`kinema::lang::descent`). Returns whether the text parsed.
+pub fn parsers_agree(src: &str) -> bool {
+    kinema::lang::limits::on_big_stack(|| {
+        if kinema::lang::prescan::check_nesting(src).is_err() {
+            return false;
+        }
+        let fast = kinema::lang::descent::parse(src);
+        let pest = kinema::lang::parser::parse_with_pest(src);
+        match (fast, pest) {
+            (Some(f), Ok(p)) => {
+                assert!(f == p, "ASTs differ on:\n{src}\nfast: {f:?}\npest: {p:?}");
+                true
+            }
+            (None, Err(_)) => false,
+            (f, p) => panic!(
+                "fast parse {} but pest {} on:\n{src}",
+                if f.is_some() { "succeeds" } else { "gives up" },
+                if p.is_ok() { "succeeds" } else { "fails" }
+            ),
+        }
+    })
+}
