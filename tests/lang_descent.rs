@@ -200,6 +200,36 @@ fn grammar_corners() {
 }
 
 #[test]
+fn nesting_limits_hold_without_the_prescan() {
+    let parens = |n: usize| format!("let a = {}1{}", "(".repeat(n), ")".repeat(n));
+    assert!(parsers_agree(&parens(256)));
+    assert!(!parsers_agree(&parens(257)));
+    let minus = |n: usize, sep: &str| format!("let a = 1 {}1", format!("-{sep}").repeat(n));
+    assert!(parsers_agree(&minus(256, " ")));
+    assert!(!parsers_agree(&minus(257, " ")));
+    assert!(!parsers_agree(&minus(257, " /* c */ ")));
+    assert!(!parsers_agree(&minus(257, "\n")));
+    // A vertical tab is whitespace to the grammar but ends a run for the pre-scan.
+    assert!(parsers_agree(&minus(300, "\x0B")));
+    assert!(parsers_agree(&minus(200, " \x0B -")));
+    assert!(!parsers_agree(&minus(300, " /* \x0B */ ")));
+    let braces = |n: usize| {
+        let mut s = String::from("skeleton s { root r ");
+        for i in 0..n {
+            s.push_str(&format!("{{ joint j{i}: free "));
+        }
+        s.push_str(&"}".repeat(n));
+        s.push_str(" }");
+        s
+    };
+    assert!(parsers_agree(&braces(2_046)));
+    assert!(!parsers_agree(&braces(2_048)));
+    assert!(!parsers_agree(&"(".repeat(100_000)));
+    assert!(!parsers_agree(&format!("let a = {}", "(".repeat(100_000))));
+    assert!(!parsers_agree(&format!("let a = {}", "-".repeat(100_000))));
+}
+
+#[test]
 fn large_generated_rig() {
     let mut src = String::from("skeleton big {\n  root r {\n");
     for i in 0..2_000 {

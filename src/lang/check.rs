@@ -4,7 +4,7 @@
 //! `import` makes everything its file declares visible from that point on. Every
 //! diagnostic of every file is collected; nothing stops at the first error.
 
-use std::collections::{HashMap, HashSet};
+use foldhash::{HashMap, HashMapExt as _, HashSet, HashSetExt as _};
 use std::path::{Path, PathBuf};
 
 use crate::lang::ast::{Ident, Item, Span};

@@ -1,7 +1,7 @@
 //! Checking `animation` items: keys in strictly increasing time, easing, interpolation
 //! choices that fit the joint, IK and pin goals over time ranges.
 
-use std::collections::HashMap;
+use foldhash::{HashMap, HashMapExt as _};
 
 use crate::lang::ast::{AnimStmt, Animation, Easing, InterpMode, KeyValue, Path, Range, Span};
 use crate::lang::check::Checker;
@@ -320,7 +320,7 @@ pub(crate) fn path(p: &Path, env: &Env<'_>, sink: &mut Sink) -> V<TargetDef> {
     let mut bad = false;
     for (t, v) in &p.keys {
         let tv = time(t, env, sink);
-        let pv = vec3(v, "a path point takes", env, sink);
+        let pv = vec3(v, &"a path point takes", env, sink);
         match (tv, pv) {
             (Ok(tv), Ok(pv)) => {
                 if let Some((pt, ps)) = prev

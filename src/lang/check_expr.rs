@@ -2,7 +2,7 @@
 //! helpers the item checkers use. Every problem is pushed to the sink; a `Poison` result
 //! means "already reported", so one mistake gives one diagnostic.
 
-use std::collections::HashMap;
+use foldhash::HashMap;
 
 use glam::{DQuat, DVec3};
 
@@ -574,7 +574,7 @@ pub(crate) fn tuple_of(
     e: &Expr,
     n: usize,
     want: Dim,
-    what: &str,
+    what: &dyn std::fmt::Display,
     env: &Env<'_>,
     sink: &mut Sink,
 ) -> V<Vec<f64>> {
@@ -594,13 +594,14 @@ pub(crate) fn tuple_of(
     match eval(e, env, sink)? {
         Value::Num(x, d) if n == 1 => Ok(vec![dim_ok(x, d, want, e.span, sink)?]),
         Value::Tuple(v) if v.len() == n => {
-            let spans: Vec<Span> = match &e.kind {
-                ExprKind::Tuple(items) => items.iter().map(|i| i.span).collect(),
-                _ => vec![e.span; n],
+            let items = match &e.kind {
+                ExprKind::Tuple(items) => items.as_slice(),
+                _ => &[],
             };
             let mut out = Vec::with_capacity(n);
             let mut bad = false;
-            for ((x, d), s) in v.into_iter().zip(spans) {
+            for (i, (x, d)) in v.into_iter().enumerate() {
+                let s = items.get(i).map_or(e.span, |item| item.span);
                 match dim_ok(x, d, want, s, sink) {
                     Ok(x) => out.push(x),
                     Err(Poison) => bad = true,
@@ -629,7 +630,12 @@ pub(crate) fn tuple_of(
 }
 
 /// A position `(x, y, z)` in metres.
-pub(crate) fn vec3(e: &Expr, what: &str, env: &Env<'_>, sink: &mut Sink) -> V<DVec3> {
+pub(crate) fn vec3(
+    e: &Expr,
+    what: &dyn std::fmt::Display,
+    env: &Env<'_>,
+    sink: &mut Sink,
+) -> V<DVec3> {
     let v = tuple_of(e, 3, Dim::Length, what, env, sink)?;
     Ok(DVec3::new(v[0], v[1], v[2]))
 }
@@ -659,7 +665,7 @@ pub(crate) fn axis(a: &Axis, env: &Env<'_>, sink: &mut Sink) -> V<DVec3> {
             Ok(v)
         }
         Axis::Vector(e) => {
-            let v = tuple_of(e, 3, Dim::Scalar, "an axis takes", env, sink)?;
+            let v = tuple_of(e, 3, Dim::Scalar, &"an axis takes", env, sink)?;
             let v = DVec3::new(v[0], v[1], v[2]);
             let n = v.length();
             if n < 1e-9 {

@@ -3,7 +3,7 @@
 //! joins the program as if it had been written out (every joint's origin is the item's
 //! name, so later diagnostics point at the `generate` line).
 
-use std::collections::HashMap;
+use foldhash::{HashMap, HashMapExt as _};
 use std::path::Path;
 
 use crate::lang::ast::{Generate, RotOrder};

@@ -1,7 +1,7 @@
 //! Checking `pose` and `solve` items: joint values by joint type (arity and units),
 //! limits (warnings naming the limit), gimbal lock (warnings), IK goals and methods.
 
-use std::collections::HashMap;
+use foldhash::{HashMap, HashMapExt as _};
 
 use glam::DQuat;
 
@@ -281,9 +281,12 @@ fn assign(
     if let JointKindDef::Root = j.kind {
         let field = a.field.as_ref().map(|f| f.name.as_str());
         let value = match field {
-            Some("position") => {
-                JointValue::RootPosition(vec3(e, &format!("`{name}.position` takes"), env, sink)?)
-            }
+            Some("position") => JointValue::RootPosition(vec3(
+                e,
+                &format_args!("`{name}.position` takes"),
+                env,
+                sink,
+            )?),
             Some("orientation") => JointValue::RootOrientation(rotation(e, env, sink)?),
             _ => {
                 let (span, label, help) = match &a.field {
@@ -326,7 +329,7 @@ fn assign(
             e,
             1,
             Dim::Angle,
-            &format!("hinge joint `{name}` takes"),
+            &format_args!("hinge joint `{name}` takes"),
             env,
             sink,
         )?),
@@ -334,7 +337,7 @@ fn assign(
             e,
             2,
             Dim::Angle,
-            &format!("universal joint `{name}` takes"),
+            &format_args!("universal joint `{name}` takes"),
             env,
             sink,
         )?),
@@ -342,7 +345,7 @@ fn assign(
             e,
             ax.len(),
             Dim::Length,
-            &format!("translational joint `{name}` takes"),
+            &format_args!("translational joint `{name}` takes"),
             env,
             sink,
         )?),
@@ -355,7 +358,7 @@ fn assign(
                 e,
                 3,
                 Dim::Angle,
-                &format!("gimbal joint `{name}` takes euler({}, ..) or", order.name()),
+                &format_args!("gimbal joint `{name}` takes euler({}, ..) or", order.name()),
                 env,
                 sink,
             )?),
@@ -544,7 +547,7 @@ pub(crate) fn goal(
 ) -> V<(GoalDef, Option<(SolverSpec, Span)>)> {
     let effector = find_joint(sk, &g.effector, sink);
     let target = match &g.target {
-        Target::Point(e) => vec3(e, "an IK target takes", env, sink).map(TargetDef::Point),
+        Target::Point(e) => vec3(e, &"an IK target takes", env, sink).map(TargetDef::Point),
         Target::Path(p) => crate::lang::check_anim::path(p, env, sink),
     };
     let mut def = GoalDef {
@@ -680,7 +683,7 @@ pub(crate) fn using(u: &Using, env: &Env<'_>, sink: &mut Sink) -> V<SolverSpec> 
             continue;
         }
         if pname.name == "pole" {
-            match vec3(e, "a pole vector takes", env, sink) {
+            match vec3(e, &"a pole vector takes", env, sink) {
                 Ok(v) => spec.pole = Some(v),
                 Err(Poison) => bad = true,
             }

@@ -2,7 +2,7 @@
 //! orientations and limits. The joint tree is walked with an explicit stack, so a chain
 //! 2,000 levels deep needs no deep recursion.
 
-use std::collections::HashMap;
+use foldhash::{HashMap, HashMapExt as _};
 
 use glam::{DQuat, DVec3};
 
@@ -78,11 +78,18 @@ fn joint(
     env: &Env<'_>,
     sink: &mut Sink,
 ) -> JointDef {
-    let what = format!("the offset of `{}` takes", j.name.name);
     let offset_parent = j
         .offset
         .as_ref()
-        .and_then(|e| vec3(e, &what, env, sink).ok())
+        .and_then(|e| {
+            vec3(
+                e,
+                &format_args!("the offset of `{}` takes", j.name.name),
+                env,
+                sink,
+            )
+            .ok()
+        })
         .unwrap_or(DVec3::ZERO);
     let rest = j
         .rest

@@ -18,15 +18,16 @@ pub(crate) type P<'i> = Pair<'i, Rule>;
 
 /// Parses one file into its AST.
 ///
-/// Nesting is checked first ([`prescan::check_nesting`]); the recursive descent needs
-/// about a kilobyte of stack per nesting level, so call this on a big stack
+/// The hand-written recursive descent ([`crate::lang::descent`]) parses first; when it
+/// gives up, nesting is checked ([`prescan::check_nesting`]) and pest parses and reports.
+/// Either needs about a kilobyte of stack per nesting level, so call this on a big stack
 /// ([`crate::lang::limits::on_big_stack`]) as the `lang` API functions do.
 ///
 /// # Errors
 /// One `kinema::syntax` or `kinema::nesting` diagnostic (a parse stops at its first
 /// syntax error).
 pub fn parse(src: &str) -> Result<File, Box<LangError>> {
-    prescan::check_nesting(src)?;
+    // The fast path enforces the pre-scan's limits itself; pest's path runs the pre-scan.
     match crate::lang::descent::parse(src) {
         Some(file) => Ok(file),
         None => parse_with_pest(src),

@@ -2,7 +2,7 @@
 //! units. The checker produces it and the evaluator lowers it into the core's types.
 //! Spans stay for diagnostics (`file` indexes [`Program::files`]).
 
-use std::collections::HashMap;
+use foldhash::HashMap;
 
 use glam::{DQuat, DVec3};
 

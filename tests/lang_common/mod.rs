@@ -28,12 +28,11 @@ pub fn scripts() -> Vec<String> {
 }
 
 /// The fast recursive descent and pest agree: the same AST, spans included, or both
-/// give up (`kinema::lang::descent`). Returns whether the text parsed.
+/// give up (`kinema::lang::descent`). The fast path runs without the nesting pre-scan,
+/// which `parse_with_pest` runs, so this also checks that it refuses what the pre-scan
+/// refuses. Returns whether the text parsed.
 pub fn parsers_agree(src: &str) -> bool {
     kinema::lang::limits::on_big_stack(|| {
-        if kinema::lang::prescan::check_nesting(src).is_err() {
-            return false;
-        }
         let fast = kinema::lang::descent::parse(src);
         let pest = kinema::lang::parser::parse_with_pest(src);
         match (fast, pest) {

@@ -5,6 +5,7 @@
 //! returns `None`/`false`, so a failed alternative leaves the cursor where it was.
 
 use crate::lang::ast::{Ident, Span};
+use crate::lang::limits::{MAX_BRACE_DEPTH, MAX_PAREN_DEPTH};
 
 /// The position in one source, and whether the parse must give up to pest.
 pub(crate) struct Cursor<'s> {
@@ -15,8 +16,14 @@ pub(crate) struct Cursor<'s> {
     /// The byte offset of the next token.
     pub pos: usize,
     /// Set when the input parses but its lowering would fail (an unknown unit, an
-    /// expression too deep): pest's path reports those.
+    /// expression too deep), or when it nests deeper than the pre-scan allows: pest's
+    /// path reports those.
     pub bail: bool,
+    /// Open parentheses and braces at the cursor. In a script that parses, these are the
+    /// counts [`crate::lang::prescan::check_nesting`] keeps at each bracket, so bailing
+    /// past its limits lets the fast path skip the pre-scan.
+    parens: usize,
+    braces: usize,
 }
 
 /// `ident_char = ASCII_ALPHANUMERIC | "_"`.
@@ -45,6 +52,8 @@ impl<'s> Cursor<'s> {
             b: src.as_bytes(),
             pos: 0,
             bail: false,
+            parens: 0,
+            braces: 0,
         }
     }
 
@@ -75,32 +84,63 @@ impl<'s> Cursor<'s> {
             while is_space(self.peek()) {
                 self.pos += 1;
             }
-            if self.peek() != b'/' {
+            if self.peek() != b'/' || !self.skip_comment() {
                 return;
-            }
-            match self.peek_at(1) {
-                b'/' => {
-                    let rest = &self.b[self.pos..];
-                    self.pos += rest.iter().position(|&c| c == b'\n').unwrap_or(rest.len());
-                }
-                b'*' => match find_block_end(self.b, self.pos + 2) {
-                    Some(end) => self.pos = end + 2,
-                    None => return,
-                },
-                _ => return,
             }
         }
     }
 
-    /// Consumes the literal `c` (one ASCII byte).
+    /// Steps over one comment at the cursor; false when none starts here.
+    #[inline]
+    pub fn skip_comment(&mut self) -> bool {
+        if self.peek() != b'/' {
+            return false;
+        }
+        match self.peek_at(1) {
+            b'/' => {
+                let rest = &self.b[self.pos..];
+                self.pos += rest.iter().position(|&c| c == b'\n').unwrap_or(rest.len());
+                true
+            }
+            b'*' => match find_block_end(self.b, self.pos + 2) {
+                Some(end) => {
+                    self.pos = end + 2;
+                    true
+                }
+                None => false,
+            },
+            _ => false,
+        }
+    }
+
+    /// Consumes the literal `c` (one ASCII byte), counting brackets; an opening bracket
+    /// past the nesting limits bails instead.
     #[inline]
     pub fn eat(&mut self, c: u8) -> bool {
-        if self.peek() == c {
-            self.pos += 1;
-            true
-        } else {
-            false
+        if self.peek() != c {
+            return false;
         }
+        match c {
+            b'(' => {
+                self.parens += 1;
+                if self.parens > MAX_PAREN_DEPTH {
+                    self.bail = true;
+                    return false;
+                }
+            }
+            b')' => self.parens = self.parens.saturating_sub(1),
+            b'{' => {
+                self.braces += 1;
+                if self.braces > MAX_BRACE_DEPTH {
+                    self.bail = true;
+                    return false;
+                }
+            }
+            b'}' => self.braces = self.braces.saturating_sub(1),
+            _ => {}
+        }
+        self.pos += 1;
+        true
     }
 
     /// Consumes the two-byte literal `s` (`..`, `->`).
@@ -218,10 +258,10 @@ impl<'s> Cursor<'s> {
         if self.bail {
             return None;
         }
-        let start = self.pos;
+        let (start, parens, braces) = (self.pos, self.parens, self.braces);
         let r = f(self);
         if r.is_none() {
-            self.pos = start;
+            (self.pos, self.parens, self.braces) = (start, parens, braces);
         }
         r
     }
@@ -267,7 +307,7 @@ impl<'s> Cursor<'s> {
         let mut save = self.pos;
         while !self.bail && self.eat(b',') {
             self.skip();
-            match f(self) {
+            match self.attempt(&mut f) {
                 Some(v) => out.push(v),
                 None => break,
             }

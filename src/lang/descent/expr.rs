@@ -4,7 +4,7 @@
 
 use crate::lang::ast::{Axis, BinOp, Expr, ExprKind, Range, RotOrder, Span, Unit};
 use crate::lang::descent::cursor::Cursor;
-use crate::lang::limits::MAX_EXPR_DEPTH;
+use crate::lang::limits::{MAX_EXPR_DEPTH, MAX_UNARY_RUN};
 
 /// An expression and its tree depth (leaves are 1), as `parse_expr.rs` counts it.
 type Built = (Expr, usize);
@@ -15,7 +15,7 @@ pub(crate) fn expr(c: &mut Cursor<'_>) -> Option<Expr> {
 }
 
 fn built(c: &mut Cursor<'_>) -> Option<Built> {
-    let first = operand(c)?;
+    let first = operand(c, 0)?;
     // The skip between the first operand and the repetition stays in the span even when
     // no operator follows (pest's sequence), as it does in the pest path.
     c.skip();
@@ -60,9 +60,11 @@ fn infix_operand(c: &mut Cursor<'_>) -> Option<(BinOp, Built)> {
         b'/' => BinOp::Div,
         _ => return None,
     };
+    let at = c.pos;
     c.pos += 1;
     c.skip();
-    Some((op, operand(c)?))
+    let run = usize::from(op == BinOp::Sub && !ends_run(c, at));
+    Some((op, operand(c, run)?))
 }
 
 /// `lhs op rhs`, or a bail when the tree grows deeper than [`MAX_EXPR_DEPTH`].
@@ -82,16 +84,25 @@ fn combine(c: &mut Cursor<'_>, (lhs, dl): Built, op: BinOp, (rhs, dr): Built) ->
 }
 
 /// `prefix* ~ primary`: unary minus signs bind only the primary (the Pratt parser's
-/// prefix has the highest precedence). The recursion is bounded by the pre-scan's
-/// [`crate::lang::limits::MAX_UNARY_RUN`].
-fn operand(c: &mut Cursor<'_>) -> Option<Built> {
+/// prefix has the highest precedence).
+///
+/// `run` counts the minus signs just before (a `-` operator): in a script that parses,
+/// a run of minus signs is one optional `-` operator and the prefixes after it, so
+/// bailing past [`MAX_UNARY_RUN`] refuses what the pre-scan refuses, and bounds the
+/// recursion.
+fn operand(c: &mut Cursor<'_>, run: usize) -> Option<Built> {
     if c.peek() != b'-' {
         return primary(c);
+    }
+    if run + 1 > MAX_UNARY_RUN {
+        c.bail = true;
+        return None;
     }
     let at = c.pos;
     c.pos += 1;
     c.skip();
-    let (e, d) = operand(c)?;
+    let next = if ends_run(c, at) { 0 } else { run + 1 };
+    let (e, d) = operand(c, next)?;
     if d + 1 > MAX_EXPR_DEPTH {
         c.bail = true;
         return None;
@@ -99,6 +110,29 @@ fn operand(c: &mut Cursor<'_>) -> Option<Built> {
     let span = Span::new(at, at + 1).join(e.span);
     let kind = ExprKind::Neg(Box::new(e));
     Some((Expr { kind, span }, d + 1))
+}
+
+/// True when the gap skipped after the `-` at `at` holds a vertical tab: whitespace to
+/// the grammar, but the end of a run of minus signs to the pre-scan.
+/// Comments in the gap do not count (the pre-scan steps over them whole).
+fn ends_run(c: &Cursor<'_>, at: usize) -> bool {
+    let gap = c.b.get(at + 1..c.pos).unwrap_or_default();
+    if !gap.contains(&0x0B) {
+        return false;
+    }
+    let mut g = Cursor::new(c.src);
+    g.pos = at + 1;
+    while g.pos < c.pos {
+        if g.peek() == 0x0B {
+            return true;
+        }
+        let before = g.pos;
+        g.skip_comment();
+        if g.pos == before {
+            g.pos += 1;
+        }
+    }
+    false
 }
 
 /// `primary = quantity | tuple | quat_lit | rot_lit | euler_lit | call | variable`, each
@@ -137,7 +171,7 @@ fn primary(c: &mut Cursor<'_>) -> Option<Built> {
 /// `quantity = ${ number ~ unit? }`; an unknown unit bails (pest's path names it).
 fn quantity(c: &mut Cursor<'_>) -> Option<Built> {
     let start = c.pos;
-    let value = c.number()?.parse::<f64>().unwrap_or(f64::INFINITY);
+    let value = number_value(c.number()?);
     let unit = match c.name_end() {
         None => None,
         Some(end) => {
@@ -158,6 +192,39 @@ fn quantity(c: &mut Cursor<'_>) -> Option<Built> {
         },
         1,
     ))
+}
+
+/// The value of a number as written, equal to `str::parse::<f64>` (infinite when too
+/// large, as the pest path has it).
+///
+/// Fast path (Clinger 1990, "How to read floating point numbers accurately"): with at
+/// most 15 digits and no exponent, the digits are an exact integer `m < 2^53` and the
+/// scale an exact power `10^k` (`k <= 15`), so the one rounding of `m / 10^k` is the
+/// correctly rounded value that `parse` returns.
+fn number_value(text: &str) -> f64 {
+    const POW10: [f64; 16] = [
+        1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+    ];
+    let b = text.as_bytes();
+    if b.len() <= 16 && !b.iter().any(|&c| c == b'e' || c == b'E') {
+        let mut m: u64 = 0;
+        let mut digits = 0usize;
+        let mut frac = None;
+        for (i, &c) in b.iter().enumerate() {
+            if c == b'.' {
+                frac = Some(b.len() - i - 1);
+            } else {
+                m = m * 10 + u64::from(c - b'0');
+                digits += 1;
+            }
+        }
+        let k = frac.unwrap_or(0);
+        if digits <= 15 && k < POW10.len() {
+            #[allow(clippy::cast_precision_loss)] // m < 10^15 < 2^53: exact
+            return m as f64 / POW10[k];
+        }
+    }
+    text.parse::<f64>().unwrap_or(f64::INFINITY)
 }
 
 /// The expressions of `x ~ ("," ~ x)*` and their deepest depth.
@@ -372,4 +439,52 @@ pub(crate) fn range(c: &mut Cursor<'_>) -> Option<Range> {
         hi,
         span: Span::new(start, c.pos),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::number_value;
+
+    #[test]
+    fn fast_numbers_equal_parse() {
+        let cases = [
+            "0",
+            "1",
+            "0.1",
+            "0.3",
+            "1.5",
+            "3.14159265358979",
+            "123456789012345",
+            "0.000000000000001",
+            "999999999999999",
+            "0.02",
+            "2.675",
+            "1.0000000000000002",
+            "1234567890123456",
+            "12345678901234567890",
+            "1e309",
+            "7e-3",
+            "1.5E2",
+        ];
+        for t in cases {
+            let want = t.parse::<f64>().unwrap_or(f64::INFINITY);
+            assert_eq!(number_value(t).to_bits(), want.to_bits(), "{t}");
+        }
+        // Every short decimal with up to 6 digits and any point position.
+        for m in (0..1_000_000u32).step_by(7) {
+            let s = m.to_string();
+            for k in 0..s.len() {
+                let t = format!("{}.{}", &s[..s.len() - k], &s[s.len() - k..]);
+                let t = t.trim_end_matches('.');
+                if t.starts_with('.') {
+                    continue;
+                }
+                assert_eq!(
+                    number_value(t).to_bits(),
+                    t.parse::<f64>().map(f64::to_bits).unwrap_or(0),
+                    "{t}"
+                );
+            }
+        }
+    }
 }

@@ -22,8 +22,9 @@ pub(crate) use cursor::Cursor;
 
 use crate::lang::ast::File;
 
-/// Parses `src` into its AST, or `None` when pest must decide (a syntax error, or an
-/// error of the lowering). Nesting must be bounded first ([`crate::lang::prescan`]).
+/// Parses `src` into its AST, or `None` when pest must decide (a syntax error, an error
+/// of the lowering, or nesting past the limits of [`crate::lang::prescan`], which this
+/// parser enforces as it goes, so that its recursion stays bounded).
 #[must_use]
 pub fn parse(src: &str) -> Option<File> {
     let mut c = Cursor::new(src);
