@@ -1,5 +1,13 @@
 //! Language throughput: parse+check (and check+eval) of a generated 1 MB script, and
 //! the check of a 1,000-line script. `cargo bench --bench lang`.
+//!
+//! This measures what `kinema check` and `kinema run` do, so it runs with the binary's
+//! allocator (mimalloc, src/main.rs); `cargo bench --bench lang --no-default-features`
+//! measures the same with the system allocator.
+
+#[cfg(feature = "mimalloc")]
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 use std::fmt::Write as _;
 use std::hint::black_box;

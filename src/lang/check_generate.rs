@@ -167,11 +167,7 @@ fn skeleton_def(name: &str, s: &Skeleton, origin: Origin) -> SkeletonDef {
             origin,
         });
     }
-    let by_name = joints
-        .iter()
-        .enumerate()
-        .map(|(i, j)| (j.name.clone(), i))
-        .collect();
+    let by_name = crate::skeleton::name_index::NameIndex::build(&joints, |j| j.name.as_str());
     SkeletonDef {
         name: name.to_owned(),
         joints,

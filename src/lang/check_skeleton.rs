@@ -2,8 +2,6 @@
 //! orientations and limits. The joint tree is walked with an explicit stack, so a chain
 //! 2,000 levels deep needs no deep recursion.
 
-use foldhash::{HashMap, HashMapExt as _};
-
 use glam::{DQuat, DVec3};
 
 use crate::lang::ast::{Joint, JointKind, JointTypeKind, LimitItem, Limits, Skeleton, Span};
@@ -12,6 +10,7 @@ use crate::lang::check_expr::{Env, Sink, V, angle, axis, quantity, vec3};
 use crate::lang::diag::LangError;
 use crate::lang::program::{JointDef, JointKindDef, Origin, SkeletonDef};
 use crate::lang::value::{Dim, Shown};
+use crate::skeleton::name_index::NameIndex;
 
 impl Checker<'_> {
     pub(crate) fn skeleton(&mut self, s: &Skeleton, file: usize, sink: &mut Sink) {
@@ -30,22 +29,24 @@ impl Checker<'_> {
             fps: None,
         };
         let mut joints: Vec<JointDef> = Vec::new();
-        let mut seen: HashMap<&str, Origin> = HashMap::new();
+        // Indexed as they come: a name already there is a duplicate.
+        let mut by_name = NameIndex::default();
         let mut stack: Vec<(&Joint, Option<usize>)> = vec![(&s.root, None)];
         while let Some((j, parent)) = stack.pop() {
             let origin = Origin {
                 file,
                 span: j.name.span,
             };
-            if let Some(first) = seen.get(j.name.name.as_str()) {
-                sink.errors.push(dup("joint", &j.name, *first, file));
-            } else {
-                seen.insert(&j.name.name, origin);
-            }
             self.name_ok(&j.name, "joint", sink);
             let def = joint(j, parent, origin, &env, sink);
             let idx = joints.len();
             joints.push(def);
+            let name_at = |k: usize| joints.get(k).map_or("", |d: &JointDef| d.name.as_str());
+            if let Some(first) = by_name.insert(idx, name_at)
+                && let Some(first) = joints.get(first)
+            {
+                sink.errors.push(dup("joint", &j.name, first.origin, file));
+            }
             for c in j.children.iter().rev() {
                 stack.push((c, Some(idx)));
             }
@@ -53,10 +54,6 @@ impl Checker<'_> {
         if name_ok && fresh {
             self.skeleton_names
                 .insert(s.name.name.clone(), self.program.skeletons.len());
-        }
-        let mut by_name = HashMap::with_capacity(joints.len());
-        for (i, j) in joints.iter().enumerate() {
-            by_name.entry(j.name.clone()).or_insert(i);
         }
         self.program.skeletons.push(SkeletonDef {
             name: s.name.name.clone(),

@@ -2,8 +2,6 @@
 //! units. The checker produces it and the evaluator lowers it into the core's types.
 //! Spans stay for diagnostics (`file` indexes [`Program::files`]).
 
-use foldhash::HashMap;
-
 use glam::{DQuat, DVec3};
 
 use crate::lang::ast::{InterpMode, RotOrder, Span};
@@ -39,7 +37,7 @@ pub struct SkeletonDef {
     /// The joints; index 0 is the root.
     pub joints: Vec<JointDef>,
     /// Joint index by name (the first joint of a duplicated name).
-    pub by_name: HashMap<String, usize>,
+    pub by_name: crate::skeleton::name_index::NameIndex,
     /// Where it is declared.
     pub origin: Origin,
 }
@@ -48,7 +46,8 @@ impl SkeletonDef {
     /// Index of the joint called `name`.
     #[must_use]
     pub fn find(&self, name: &str) -> Option<usize> {
-        self.by_name.get(name).copied()
+        self.by_name
+            .find(name, |k| self.joints.get(k).map_or("", |j| j.name.as_str()))
     }
 
     /// True when `ancestor` is `joint` or on its path to the root.

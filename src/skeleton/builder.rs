@@ -1,9 +1,8 @@
 //! [`SkeletonBuilder`]: validates joint definitions once and lays out the runtime skeleton.
 
-use std::collections::HashSet;
-
 use glam::{DAffine3, DVec3};
 
+use super::name_index::NameIndex;
 use super::{
     Effector, EffectorId, Joint, JointDef, JointId, JointKind, Skeleton, SkeletonError,
     validate_name,
@@ -40,7 +39,22 @@ pub struct SkeletonBuilder {
     name: String,
     drafts: Vec<Draft>,
     effectors: Vec<(usize, String, DVec3)>,
-    names: HashSet<String>,
+    /// Every name so far, joints and effectors, over the names the drafts hold.
+    names: NameIndex<Named>,
+}
+
+/// A named thing of a builder: a joint draft or an effector, by position.
+#[derive(Debug, Clone, Copy)]
+enum Named {
+    Draft(usize),
+    Effector(usize),
+}
+
+fn name_in<'a>(drafts: &'a [Draft], effectors: &'a [(usize, String, DVec3)], n: Named) -> &'a str {
+    match n {
+        Named::Draft(i) => drafts.get(i).map_or("", |d| d.def.name.as_str()),
+        Named::Effector(i) => effectors.get(i).map_or("", |e| e.1.as_str()),
+    }
 }
 
 impl SkeletonBuilder {
@@ -51,7 +65,7 @@ impl SkeletonBuilder {
             name: name.into(),
             drafts: Vec::new(),
             effectors: Vec::new(),
-            names: HashSet::new(),
+            names: NameIndex::default(),
         }
     }
 
@@ -132,7 +146,7 @@ impl SkeletonBuilder {
         if joint.0 >= self.drafts.len() {
             return Err(SkeletonError::UnknownParent { index: joint.0 });
         }
-        self.claim_name(&name)?;
+        self.check_name(&name)?;
         if !offset.is_finite() {
             return Err(SkeletonError::NonFinite {
                 joint: name,
@@ -140,29 +154,31 @@ impl SkeletonBuilder {
             });
         }
         self.effectors.push((joint.0, name, offset));
+        let named = Named::Effector(self.effectors.len() - 1);
+        self.names
+            .insert(named, |n| name_in(&self.drafts, &self.effectors, n));
         Ok(())
     }
 
-    fn claim_name(&mut self, name: &str) -> Result<(), SkeletonError> {
+    /// Checks a new name: valid and not taken.
+    fn check_name(&self, name: &str) -> Result<(), SkeletonError> {
         validate_name(name).map_err(|reason| SkeletonError::InvalidName {
             name: name.into(),
             reason,
         })?;
-        if !self.names.insert(name.to_string()) {
+        let taken = self
+            .names
+            .find(name, |n| name_in(&self.drafts, &self.effectors, n));
+        if taken.is_some() {
             return Err(SkeletonError::DuplicateName { name: name.into() });
         }
         Ok(())
     }
 
     fn push(&mut self, mut def: JointDef, parent: Option<usize>) -> Result<DraftId, SkeletonError> {
-        let name = def.name.clone();
-        validate_name(&name).map_err(|reason| SkeletonError::InvalidName {
-            name: name.clone(),
-            reason,
-        })?;
-        if self.names.contains(&name) {
-            return Err(SkeletonError::DuplicateName { name });
-        }
+        self.check_name(&def.name)?;
+        // The errors below own the name; the draft takes it otherwise.
+        let name = std::mem::take(&mut def.name);
         if !def.offset.is_finite() {
             return Err(SkeletonError::NonFinite {
                 joint: name,
@@ -211,12 +227,15 @@ impl SkeletonBuilder {
                 }
             }
         }
-        self.names.insert(name);
+        def.name = name;
         let id = self.drafts.len();
         self.drafts.push(Draft {
             def,
             parent,
             children: Vec::new(),
+        });
+        self.names.insert(Named::Draft(id), |n| {
+            name_in(&self.drafts, &self.effectors, n)
         });
         if let Some(p) = parent {
             self.drafts[p].children.push(id);
@@ -250,8 +269,9 @@ impl SkeletonBuilder {
         }
         let mut joints = Vec::with_capacity(order.len());
         let (mut coord, mut rot, mut q) = (0usize, 0usize, 0usize);
-        let drafts = self.drafts;
+        let mut drafts = self.drafts;
         for &d in &order {
+            let name = std::mem::take(&mut drafts[d].def.name);
             let draft = &drafts[d];
             let def = &draft.def;
             let mut limits = [None; 3];
@@ -263,7 +283,7 @@ impl SkeletonBuilder {
                 rot - 1
             });
             joints.push(Joint {
-                name: def.name.clone(),
+                name,
                 parent: draft.parent.map(|p| JointId::from_index(new_index[p])),
                 kind: def.kind,
                 offset: def.offset,

@@ -10,6 +10,7 @@ mod error;
 pub(crate) mod fk_step;
 mod joint;
 mod limit;
+pub mod name_index;
 mod names;
 #[allow(clippy::module_inception)]
 mod skeleton;

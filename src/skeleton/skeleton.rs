@@ -1,10 +1,9 @@
 //! The immutable runtime [`Skeleton`] and its typed handles.
 
-use std::collections::HashMap;
-
 use glam::DVec3;
 
 use super::fk_step::{FkStep, NO_PARENT, StepMotion};
+use super::name_index::NameIndex;
 use super::{Joint, SkeletonError, closest_names};
 
 /// Handle of a joint in one [`Skeleton`]: its index in depth-first order (parents first).
@@ -92,13 +91,21 @@ pub struct Skeleton {
     joints: Vec<Joint>,
     effectors: Vec<Effector>,
     children: Vec<Vec<JointId>>,
-    by_name: HashMap<String, PointId>,
+    by_name: NameIndex<PointId>,
     coord_len: usize,
     rot_len: usize,
     q_len: usize,
     coord_lo: Vec<f64>,
     coord_hi: Vec<f64>,
     fk_steps: Vec<FkStep>,
+}
+
+/// The name of a point in the lists of a skeleton being built ("" for a handle outside them).
+fn point_name<'a>(joints: &'a [Joint], effectors: &'a [Effector], p: PointId) -> &'a str {
+    match p {
+        PointId::Joint(j) => joints.get(j.index()).map_or("", |j| j.name.as_str()),
+        PointId::Effector(e) => effectors.get(e.index()).map_or("", |e| e.name.as_str()),
+    }
 }
 
 impl Skeleton {
@@ -111,14 +118,16 @@ impl Skeleton {
         q_len: usize,
     ) -> Self {
         let mut children = vec![Vec::new(); joints.len()];
-        let mut by_name = HashMap::with_capacity(joints.len() + effectors.len());
+        let mut by_name = NameIndex::with_capacity(joints.len() + effectors.len());
         let mut coord_lo = vec![f64::NEG_INFINITY; coord_len];
         let mut coord_hi = vec![f64::INFINITY; coord_len];
         for (i, j) in joints.iter().enumerate() {
             if let Some(p) = j.parent {
                 children[p.index()].push(JointId::from_index(i));
             }
-            by_name.insert(j.name.clone(), PointId::Joint(JointId::from_index(i)));
+            by_name.insert(PointId::Joint(JointId::from_index(i)), |p| {
+                point_name(&joints, &effectors, p)
+            });
             for (k, c) in j.coord_range().enumerate() {
                 if let Some(l) = j.limit(k) {
                     coord_lo[c] = l.lo;
@@ -140,8 +149,10 @@ impl Skeleton {
                 motion: StepMotion::of(&j.kind),
             })
             .collect();
-        for (i, e) in effectors.iter().enumerate() {
-            by_name.insert(e.name.clone(), PointId::Effector(EffectorId::from_index(i)));
+        for i in 0..effectors.len() {
+            by_name.insert(PointId::Effector(EffectorId::from_index(i)), |p| {
+                point_name(&joints, &effectors, p)
+            });
         }
         Self {
             name,
@@ -229,18 +240,24 @@ impl Skeleton {
         &self.effectors[id.index()]
     }
 
+    fn lookup(&self, name: &str) -> Option<PointId> {
+        self.by_name
+            .find(name, |p| point_name(&self.joints, &self.effectors, p))
+    }
+
     /// Looks up a joint or an effector by name.
     ///
     /// # Errors
     /// [`SkeletonError::UnknownName`] with up to three close names.
     pub fn find_point(&self, name: &str) -> Result<PointId, SkeletonError> {
-        self.by_name
-            .get(name)
-            .copied()
-            .ok_or_else(|| SkeletonError::UnknownName {
-                name: name.into(),
-                suggestions: closest_names(name, self.by_name.keys().map(String::as_str)),
-            })
+        self.lookup(name).ok_or_else(|| SkeletonError::UnknownName {
+            name: name.into(),
+            suggestions: closest_names(
+                name,
+                (self.joints.iter().map(|j| j.name.as_str()))
+                    .chain(self.effectors.iter().map(|e| e.name.as_str())),
+            ),
+        })
     }
 
     /// Looks up a joint by name.
@@ -248,8 +265,8 @@ impl Skeleton {
     /// # Errors
     /// [`SkeletonError::UnknownName`] with up to three close joint names.
     pub fn find(&self, name: &str) -> Result<JointId, SkeletonError> {
-        match self.by_name.get(name) {
-            Some(PointId::Joint(id)) => Ok(*id),
+        match self.lookup(name) {
+            Some(PointId::Joint(id)) => Ok(id),
             _ => Err(SkeletonError::UnknownName {
                 name: name.into(),
                 suggestions: closest_names(name, self.joints.iter().map(|j| j.name.as_str())),
@@ -262,8 +279,8 @@ impl Skeleton {
     /// # Errors
     /// [`SkeletonError::UnknownName`] with up to three close effector names.
     pub fn find_effector(&self, name: &str) -> Result<EffectorId, SkeletonError> {
-        match self.by_name.get(name) {
-            Some(PointId::Effector(id)) => Ok(*id),
+        match self.lookup(name) {
+            Some(PointId::Effector(id)) => Ok(id),
             _ => Err(SkeletonError::UnknownName {
                 name: name.into(),
                 suggestions: closest_names(name, self.effectors.iter().map(|e| e.name.as_str())),
