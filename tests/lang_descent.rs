@@ -82,6 +82,8 @@ fn respaced(src: &str) -> Vec<String> {
         src.replace(' ', "\t\r\n"),
         src.replace('\n', " // note )\n"),
         src.replace('\n', "\n\n  /* a\n b */\n"),
+        src.replace('\n', "\r\n"),
+        src.replace('\n', "\x0B\x0C\n"),
         src.replace(", ", ","),
         src.replace(" {", "{").replace("{\n", "{"),
         format!("/* head */{src}// tail"),

@@ -12,7 +12,7 @@ fuzz_target!(|data: &[u8]| {
     };
     let mut loader = MemLoader::new();
     loader.insert("other.kin", "let shared = 1\n");
-    let _ = kinema::lang::eval_source_with("fuzz.kin", src, &loader, &CoreBackend);
+    let _ = kinema::lang::eval_source_with("fuzz.kin", src, &loader, &CoreBackend::default());
     if let Ok(formatted) = kinema::lang::format_source(src) {
         assert!(
             kinema::lang::parse_source("formatted.kin", &formatted).is_ok(),
