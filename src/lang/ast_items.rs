@@ -35,6 +35,23 @@ pub struct Joint {
     pub span: Span,
 }
 
+impl Joint {
+    /// A declaration with no attributes, children or body yet.
+    #[must_use]
+    pub fn new(name: Ident, kind: JointKind, span: Span) -> Self {
+        Joint {
+            name,
+            kind,
+            offset: None,
+            rest: None,
+            limits: None,
+            children: Vec::new(),
+            has_body: false,
+            span,
+        }
+    }
+}
+
 /// What a declaration in a skeleton is.
 #[derive(Clone, Debug, PartialEq)]
 pub enum JointKind {

@@ -65,16 +65,7 @@ fn joint_tree(p: P<'_>) -> R<Joint> {
         Rule::joint_decl => JointKind::Joint(joint_type(next(&mut it, "joint_decl"))?),
         r => unreachable!("joint rule {r:?}"),
     };
-    let mut joint = Joint {
-        name,
-        kind,
-        offset: None,
-        rest: None,
-        limits: None,
-        children: Vec::new(),
-        has_body: false,
-        span,
-    };
+    let mut joint = Joint::new(name, kind, span);
     for attr in it {
         match attr.as_rule() {
             Rule::at_attr => joint.offset = Some(expr(next(&mut children(attr), "at_attr"))?),

@@ -4,32 +4,25 @@
 use crate::lang::ast::*;
 use crate::lang::descent::cursor::{Cursor, is_ident_char};
 use crate::lang::descent::expr::{expr, range};
-use crate::lang::descent::items::{goal_head, kw, lit, name, pose_body};
+use crate::lang::descent::items::{goal_head, ident, kw, lit, pose_body};
 
 /// `animation_item = { kw_animation ~ ident ~ kw_on ~ ident ~ anim_body }` with
 /// `anim_body = { "{" ~ anim_stmt* ~ "}" }`.
 pub(crate) fn animation_item(c: &mut Cursor<'_>) -> Option<Animation> {
     let start = c.pos;
     kw(c, "animation")?;
-    let name = name(c)?;
+    let name = ident(c)?;
     kw(c, "on")?;
-    let skeleton = name_skip(c)?;
+    let skeleton = ident(c)?;
     lit(c, b'{')?;
     let stmts = c.many(stmt);
-    c.skip();
-    if !c.eat(b'}') {
-        return None;
-    }
+    c.close(b'}')?;
     Some(Animation {
         name,
         skeleton,
         stmts,
         span: Span::new(start, c.pos),
     })
-}
-
-fn name_skip(c: &mut Cursor<'_>) -> Option<Ident> {
-    name(c)
 }
 
 /// `anim_stmt = _{ fps_stmt | loop_stmt | clamp_stmt | interp_stmt | ik_track |
@@ -83,7 +76,7 @@ fn stmt(c: &mut Cursor<'_>) -> Option<AnimStmt> {
         }),
         b'p' if c.at_keyword("pin") => c.attempt(|c| {
             kw(c, "pin")?;
-            let effector = name(c)?;
+            let effector = ident(c)?;
             let (during, blend) = during_blend(c)?;
             Some(AnimStmt::Pin {
                 effector,
@@ -181,10 +174,7 @@ fn ease_opt(c: &mut Cursor<'_>) -> Option<(Easing, Span)> {
             expr(c)
         };
         let (b, x, y) = (next()?, next()?, next()?);
-        c.skip();
-        if !c.eat(b')') {
-            return None;
-        }
+        c.close(b')')?;
         Easing::CubicBezier(Box::new([a, b, x, y]))
     };
     Some((easing, Span::new(start, c.pos)))

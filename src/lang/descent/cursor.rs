@@ -120,27 +120,32 @@ impl<'s> Cursor<'s> {
         if self.peek() != c {
             return false;
         }
-        match c {
-            b'(' => {
-                self.parens += 1;
-                if self.parens > MAX_PAREN_DEPTH {
-                    self.bail = true;
-                    return false;
-                }
+        let (depth, limit) = match c {
+            b'(' | b')' => (&mut self.parens, MAX_PAREN_DEPTH),
+            b'{' | b'}' => (&mut self.braces, MAX_BRACE_DEPTH),
+            _ => {
+                self.pos += 1;
+                return true;
             }
-            b')' => self.parens = self.parens.saturating_sub(1),
-            b'{' => {
-                self.braces += 1;
-                if self.braces > MAX_BRACE_DEPTH {
-                    self.bail = true;
-                    return false;
-                }
+        };
+        if c == b'(' || c == b'{' {
+            *depth += 1;
+            if *depth > limit {
+                self.bail = true;
+                return false;
             }
-            b'}' => self.braces = self.braces.saturating_sub(1),
-            _ => {}
+        } else {
+            *depth = depth.saturating_sub(1);
         }
         self.pos += 1;
         true
+    }
+
+    /// A skip, then the closing bracket `c`.
+    #[inline]
+    pub fn close(&mut self, c: u8) -> Option<()> {
+        self.skip();
+        self.eat(c).then_some(())
     }
 
     /// Consumes the two-byte literal `s` (`..`, `->`).

@@ -249,10 +249,7 @@ fn tuple(c: &mut Cursor<'_>) -> Option<Built> {
     let (mut items, d) = exprs(c)?;
     c.skip();
     c.eat(b',');
-    c.skip();
-    if !c.eat(b')') {
-        return None;
-    }
+    c.close(b')')?;
     if items.len() == 1 {
         return items.pop().map(|e| (e, d));
     }
@@ -288,10 +285,7 @@ fn call(c: &mut Cursor<'_>) -> Option<Built> {
             Some(list)
         })
         .unwrap_or_default();
-    c.skip();
-    if !c.eat(b')') {
-        return None;
-    }
+    c.close(b')')?;
     let span = Span::new(start, c.pos);
     Some((
         Expr {
@@ -324,12 +318,6 @@ fn open(c: &mut Cursor<'_>, keyword: &str) -> Option<usize> {
     Some(start)
 }
 
-/// A skip, then `")"`.
-fn close(c: &mut Cursor<'_>) -> Option<()> {
-    c.skip();
-    c.eat(b')').then_some(())
-}
-
 /// `quat_lit = { kw_quat ~ "(" ~ expr ~ "," ~ expr ~ "," ~ expr ~ "," ~ expr ~ ")" }`.
 fn quat_lit(c: &mut Cursor<'_>) -> Option<Built> {
     let start = open(c, "quat")?;
@@ -337,7 +325,7 @@ fn quat_lit(c: &mut Cursor<'_>) -> Option<Built> {
     let x = comma(c, built)?;
     let y = comma(c, built)?;
     let z = comma(c, built)?;
-    close(c)?;
+    c.close(b')')?;
     let d = w.1.max(x.1).max(y.1).max(z.1) + 1;
     let kind = ExprKind::Quat(Box::new([w.0, x.0, y.0, z.0]));
     let span = Span::new(start, c.pos);
@@ -349,7 +337,7 @@ fn rot_lit(c: &mut Cursor<'_>) -> Option<Built> {
     let start = open(c, "rot")?;
     let (axis, da) = axis_built(c)?;
     let (angle, dn) = comma(c, built)?;
-    close(c)?;
+    c.close(b')')?;
     let kind = ExprKind::Rot {
         axis: Box::new(axis),
         angle: Box::new(angle),
@@ -365,7 +353,7 @@ fn euler_lit(c: &mut Cursor<'_>) -> Option<Built> {
     let a = comma(c, built)?;
     let b = comma(c, built)?;
     let g = comma(c, built)?;
-    close(c)?;
+    c.close(b')')?;
     let d = a.1.max(b.1).max(g.1) + 1;
     let kind = ExprKind::Euler {
         order,

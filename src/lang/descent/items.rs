@@ -50,7 +50,7 @@ pub(crate) fn lit(c: &mut Cursor<'_>, b: u8) -> Option<()> {
 }
 
 /// A name, then a skip.
-pub(crate) fn name(c: &mut Cursor<'_>) -> Option<Ident> {
+pub(crate) fn ident(c: &mut Cursor<'_>) -> Option<Ident> {
     let n = c.ident()?;
     c.skip();
     Some(n)
@@ -70,7 +70,7 @@ fn import_item(c: &mut Cursor<'_>) -> Option<Item> {
 fn let_item(c: &mut Cursor<'_>) -> Option<Item> {
     let start = c.pos;
     kw(c, "let")?;
-    let name = name(c)?;
+    let name = ident(c)?;
     lit(c, b'=')?;
     let value = expr(c)?;
     Some(Item::Let(Let {
@@ -84,7 +84,7 @@ fn let_item(c: &mut Cursor<'_>) -> Option<Item> {
 fn skeleton_item(c: &mut Cursor<'_>) -> Option<Item> {
     let start = c.pos;
     kw(c, "skeleton")?;
-    let name = name(c)?;
+    let name = ident(c)?;
     let root = c.attempt(|c| {
         lit(c, b'{')?;
         let root = root_decl(c)?;
@@ -117,7 +117,7 @@ fn paren_params(c: &mut Cursor<'_>) -> Option<Vec<(Ident, Expr)>> {
     let params = c
         .attempt(|c| {
             let list = c.comma_list(|c| {
-                let n = name(c)?;
+                let n = ident(c)?;
                 lit(c, b':')?;
                 Some((n, expr(c)?))
             })?;
@@ -128,20 +128,6 @@ fn paren_params(c: &mut Cursor<'_>) -> Option<Vec<(Ident, Expr)>> {
         .unwrap_or_default();
     c.skip();
     c.eat(b')').then_some(params)
-}
-
-/// A joint with no attributes yet.
-fn bare_joint(name: Ident, kind: JointKind) -> Joint {
-    Joint {
-        name,
-        kind,
-        offset: None,
-        rest: None,
-        limits: None,
-        children: Vec::new(),
-        has_body: false,
-        span: Span::default(),
-    }
 }
 
 /// `KEYWORD ~ expr` (`at_attr`, `rest_attr`).
@@ -155,7 +141,7 @@ fn root_decl(c: &mut Cursor<'_>) -> Option<Joint> {
     let start = c.pos;
     kw(c, "root")?;
     let n = c.ident()?;
-    let mut j = bare_joint(n, JointKind::Root);
+    let mut j = Joint::new(n, JointKind::Root, Span::default());
     c.skip();
     j.offset = c.attempt(|c| keyword_expr(c, "at"));
     c.skip();
@@ -171,10 +157,10 @@ fn root_decl(c: &mut Cursor<'_>) -> Option<Joint> {
 fn joint_decl(c: &mut Cursor<'_>) -> Option<Joint> {
     let start = c.pos;
     kw(c, "joint")?;
-    let n = name(c)?;
+    let n = ident(c)?;
     lit(c, b':')?;
     let ty = joint_type(c)?;
-    let mut j = bare_joint(n, JointKind::Joint(ty));
+    let mut j = Joint::new(n, JointKind::Joint(ty), Span::default());
     c.skip();
     j.offset = c.attempt(|c| keyword_expr(c, "at"));
     c.skip();
@@ -192,7 +178,7 @@ fn effector_decl(c: &mut Cursor<'_>) -> Option<Joint> {
     let start = c.pos;
     kw(c, "effector")?;
     let n = c.ident()?;
-    let mut j = bare_joint(n, JointKind::Effector);
+    let mut j = Joint::new(n, JointKind::Effector, Span::default());
     c.skip();
     j.offset = c.attempt(|c| keyword_expr(c, "at"));
     j.span = Span::new(start, c.pos);
@@ -250,10 +236,7 @@ fn joint_type(c: &mut Cursor<'_>) -> Option<JointType> {
             }
             _ => JointTypeKind::Translational(c.comma_list(axis)?),
         };
-        c.skip();
-        if !c.eat(b')') {
-            return None;
-        }
+        c.close(b')')?;
         kind
     };
     Some(JointType {
@@ -270,10 +253,7 @@ fn limits(c: &mut Cursor<'_>) -> Option<Limits> {
     let items = c.comma_list(limit)?;
     c.skip();
     c.eat(b',');
-    c.skip();
-    if !c.eat(b')') {
-        return None;
-    }
+    c.close(b')')?;
     Some(Limits {
         items,
         span: Span::new(start, c.pos),
@@ -309,9 +289,9 @@ fn limit(c: &mut Cursor<'_>) -> Option<LimitItem> {
 fn pose_item(c: &mut Cursor<'_>) -> Option<Pose> {
     let start = c.pos;
     kw(c, "pose")?;
-    let name = name(c)?;
+    let name = ident(c)?;
     kw(c, "on")?;
-    let skeleton = name_then_skip(c)?;
+    let skeleton = ident(c)?;
     let base = c.attempt(|c| {
         kw(c, "from")?;
         match c.keyword("rest") {
@@ -328,10 +308,6 @@ fn pose_item(c: &mut Cursor<'_>) -> Option<Pose> {
         body,
         span: Span::new(start, c.pos),
     })
-}
-
-fn name_then_skip(c: &mut Cursor<'_>) -> Option<Ident> {
-    name(c)
 }
 
 /// `pose_body = { "{" ~ assignment* ~ "}" }` with `assignment = { joint_ref ~ "=" ~ expr }`
@@ -358,10 +334,7 @@ pub(crate) fn pose_body(c: &mut Cursor<'_>) -> Option<PoseBody> {
             span: Span::new(start, c.pos),
         })
     });
-    c.skip();
-    if !c.eat(b'}') {
-        return None;
-    }
+    c.close(b'}')?;
     Some(PoseBody {
         assignments,
         span: Span::new(start, c.pos),
@@ -373,9 +346,9 @@ pub(crate) fn pose_body(c: &mut Cursor<'_>) -> Option<PoseBody> {
 fn solve_item(c: &mut Cursor<'_>) -> Option<Solve> {
     let start = c.pos;
     kw(c, "solve")?;
-    let solve_name = name(c)?;
+    let solve_name = ident(c)?;
     kw(c, "from")?;
-    let from = name(c)?;
+    let from = ident(c)?;
     let skeleton = c.attempt(|c| {
         kw(c, "on")?;
         c.ident()
@@ -394,10 +367,7 @@ fn solve_item(c: &mut Cursor<'_>) -> Option<Solve> {
             span: Span::new(start, c.pos),
         })
     });
-    c.skip();
-    if !c.eat(b'}') {
-        return None;
-    }
+    c.close(b'}')?;
     Some(Solve {
         name: solve_name,
         from,
@@ -411,7 +381,7 @@ fn solve_item(c: &mut Cursor<'_>) -> Option<Solve> {
 /// `kw_ik ~ ident ~ "->" ~ target ~ goal_opt*`, shared by `ik_goal` and `ik_track`.
 pub(crate) fn goal_head(c: &mut Cursor<'_>) -> Option<(Ident, Target, Vec<GoalOption>)> {
     kw(c, "ik")?;
-    let effector = name(c)?;
+    let effector = ident(c)?;
     if !c.eat2(b"->") {
         return None;
     }
@@ -443,10 +413,7 @@ fn path_target(c: &mut Cursor<'_>) -> Option<Path> {
         c.eat(b',');
         Some((t, v))
     });
-    c.skip();
-    if !c.eat(b'}') {
-        return None;
-    }
+    c.close(b'}')?;
     Some(Path {
         mode,
         keys,
@@ -485,7 +452,7 @@ fn goal_opt(c: &mut Cursor<'_>) -> Option<GoalOption> {
 fn using(c: &mut Cursor<'_>) -> Option<Using> {
     let start = c.pos;
     kw(c, "using")?;
-    let method = name(c)?;
+    let method = ident(c)?;
     let params = c.attempt(paren_params);
     Some(Using {
         method,
