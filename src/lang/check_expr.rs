@@ -9,7 +9,7 @@ use glam::{DQuat, DVec3};
 use crate::lang::ast::{Axis, BinOp, Expr, ExprKind, Span, Unit};
 use crate::lang::diag::LangError;
 use crate::lang::suggest::did_you_mean;
-use crate::lang::value::{Dim, Rotation, Value, fmt_num};
+use crate::lang::value::{Dim, Numbers, Rotation, Value, fmt_num};
 
 /// The error was reported already.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -161,7 +161,7 @@ pub(crate) fn eval(e: &Expr, env: &Env<'_>, sink: &mut Sink) -> V<Value> {
             call(name.name.as_str(), name.span, args, e.span, env, sink)
         }
         ExprKind::Tuple(items) => {
-            let mut out = Vec::with_capacity(items.len());
+            let mut out = Numbers::with_capacity(items.len());
             let mut bad = false;
             for it in items {
                 match eval(it, env, sink) {
@@ -274,7 +274,7 @@ fn binary(
                     help: None,
                 });
             }
-            let mut out = Vec::with_capacity(x.len());
+            let mut out = Numbers::with_capacity(x.len());
             for (p, q) in x.into_iter().zip(y) {
                 out.push((apply(op, p.0, q.0), num_dim(op, p, q, rs, sink)?));
             }
@@ -577,7 +577,7 @@ pub(crate) fn tuple_of(
     what: &dyn std::fmt::Display,
     env: &Env<'_>,
     sink: &mut Sink,
-) -> V<Vec<f64>> {
+) -> V<Coords> {
     let noun = match want {
         Dim::Angle => "angle",
         Dim::Length => "length",
@@ -592,13 +592,13 @@ pub(crate) fn tuple_of(
         }
     };
     match eval(e, env, sink)? {
-        Value::Num(x, d) if n == 1 => Ok(vec![dim_ok(x, d, want, e.span, sink)?]),
+        Value::Num(x, d) if n == 1 => Ok(smallvec::smallvec![dim_ok(x, d, want, e.span, sink)?]),
         Value::Tuple(v) if v.len() == n => {
             let items = match &e.kind {
                 ExprKind::Tuple(items) => items.as_slice(),
                 _ => &[],
             };
-            let mut out = Vec::with_capacity(n);
+            let mut out = Coords::with_capacity(n);
             let mut bad = false;
             for (i, (x, d)) in v.into_iter().enumerate() {
                 let s = items.get(i).map_or(e.span, |item| item.span);
@@ -628,6 +628,9 @@ pub(crate) fn tuple_of(
         Value::Rot(_) => type_mismatch(sink, &plural(n), "a rotation", e.span, None),
     }
 }
+
+/// Numbers of one dimension; up to four stay inline.
+pub(crate) type Coords = smallvec::SmallVec<[f64; 4]>;
 
 /// A position `(x, y, z)` in metres.
 pub(crate) fn vec3(

@@ -325,43 +325,55 @@ fn assign(
         });
     }
     let value = match &j.kind {
-        JointKindDef::Hinge(_) => JointValue::Coords(tuple_of(
-            e,
-            1,
-            Dim::Angle,
-            &format_args!("hinge joint `{name}` takes"),
-            env,
-            sink,
-        )?),
-        JointKindDef::Universal(..) => JointValue::Coords(tuple_of(
-            e,
-            2,
-            Dim::Angle,
-            &format_args!("universal joint `{name}` takes"),
-            env,
-            sink,
-        )?),
-        JointKindDef::Translational(ax) => JointValue::Coords(tuple_of(
-            e,
-            ax.len(),
-            Dim::Length,
-            &format_args!("translational joint `{name}` takes"),
-            env,
-            sink,
-        )?),
+        JointKindDef::Hinge(_) => JointValue::Coords(
+            tuple_of(
+                e,
+                1,
+                Dim::Angle,
+                &format_args!("hinge joint `{name}` takes"),
+                env,
+                sink,
+            )?
+            .to_vec(),
+        ),
+        JointKindDef::Universal(..) => JointValue::Coords(
+            tuple_of(
+                e,
+                2,
+                Dim::Angle,
+                &format_args!("universal joint `{name}` takes"),
+                env,
+                sink,
+            )?
+            .to_vec(),
+        ),
+        JointKindDef::Translational(ax) => JointValue::Coords(
+            tuple_of(
+                e,
+                ax.len(),
+                Dim::Length,
+                &format_args!("translational joint `{name}` takes"),
+                env,
+                sink,
+            )?
+            .to_vec(),
+        ),
         JointKindDef::Gimbal(order) => match eval(e, env, sink)? {
             Value::Rot(Rotation::Euler(o, angles)) if o == *order => {
                 JointValue::Coords(angles.to_vec())
             }
             Value::Rot(r) => JointValue::Coords(gimbal_angles(*order, r.to_quat()).to_vec()),
-            _ => JointValue::Coords(tuple_of(
-                e,
-                3,
-                Dim::Angle,
-                &format_args!("gimbal joint `{name}` takes euler({}, ..) or", order.name()),
-                env,
-                sink,
-            )?),
+            _ => JointValue::Coords(
+                tuple_of(
+                    e,
+                    3,
+                    Dim::Angle,
+                    &format_args!("gimbal joint `{name}` takes euler({}, ..) or", order.name()),
+                    env,
+                    sink,
+                )?
+                .to_vec(),
+            ),
         },
         JointKindDef::Free => match eval(e, env, sink)? {
             Value::Rot(r) => JointValue::Rotation(r.to_quat()),

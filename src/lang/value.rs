@@ -76,13 +76,16 @@ impl Rotation {
     }
 }
 
+/// The numbers of a tuple with their dimensions; up to four stay inline.
+pub type Numbers = smallvec::SmallVec<[(f64, Dim); 4]>;
+
 /// A compile-time value.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Value {
     /// A number with its dimension (SI units).
     Num(f64, Dim),
     /// Two or more numbers: a vector, or several coordinates.
-    Tuple(Vec<(f64, Dim)>),
+    Tuple(Numbers),
     /// A rotation.
     Rot(Rotation),
 }
