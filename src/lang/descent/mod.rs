@@ -1,8 +1,9 @@
 //! A hand-written recursive-descent parser for `grammar/kinema.pest`: the fast path.
 //!
 //! pest stays the grammar of record and the source of every syntax diagnostic; this
-//! parser only makes the common case, a script that parses, about ten times cheaper
-//! (pest spends some 400 instructions a byte on the bench script, `benches/lang.rs`).
+//! parser only makes the common case, a script that parses, cheaper: on the bench script
+//! of `benches/lang.rs`, parsing and lowering take 5.7x fewer instructions (callgrind:
+//! about 100 a byte, syntax tree included, against pest's 560).
 //! Each rule is transliterated with PEG semantics: ordered choice with backtracking,
 //! greedy repetition undone to its last success, and pest's implicit whitespace
 //! (`skip`) between the elements of a sequence, so that the AST, spans included, is the
@@ -10,8 +11,8 @@
 //! (an unknown unit, an expression too deep), or where the input does not parse, this
 //! parser gives up (`None`) and the caller runs pest for the diagnostic.
 //!
-//! `tests/lang_descent.rs` checks the two parsers against each other on every script
-//! and on mutated and random input.
+//! `tests/lang_descent.rs`, `tests/lang_props.rs` and the fuzz target `parse_diff` check
+//! the two parsers against each other on every script and on mutated and random input.
 
 mod anim;
 mod cursor;
