@@ -15,15 +15,15 @@
 //! | `bspline.rs` | approximating uniform B-spline, interpolating (natural) spline |
 //! | `segment.rs` | runtime form of one key interval |
 //! | `scalar_channel.rs` | [`ScalarChannel`]: value and velocity at any time |
-//! | `slerp.rs` | quaternion log/exp, [`slerp`], [`nlerp`] with angular velocity |
-//! | `squad.rs` | Shoemake's [`squad`] |
+//! | `slerp.rs` | quaternion log/exp, [`slerp()`], [`nlerp()`] with angular velocity |
+//! | `squad.rs` | Shoemake's [`squad()`] |
 //! | `rotation_channel.rs` | [`RotationChannel`]: rotation and angular velocity |
 //! | `clip.rs` | [`Clip`] / [`ClipBuilder`]: channels over a skeleton, sampled into a pose |
 //! | `ik_track.rs` | [`IkTrack`]: an IK goal or pin over a time range, with blending |
 //! | `frame_solver.rs` | [`FrameSolver`], the per-frame IK interface |
 //! | `position_dls.rs` | [`PositionDls`]: position goals, nearest the interpolated pose |
 //! | `ik_solver.rs` | [`IkFrameSolver`]: that, with `crate::ik`'s DLS as the fallback |
-//! | `bake.rs` | [`bake`]: frames at a rate with IK solved per frame, and metrics |
+//! | `bake.rs` | [`bake()`]: frames at a rate with IK solved per frame, and metrics |
 //!
 //! # Conventions
 //! Time in seconds, f64 throughout. A channel is an immutable runtime object built

@@ -16,7 +16,7 @@ pub struct RenderTarget {
     pub label: String,
 }
 
-/// How [`svg`](super::svg) draws a skeleton.
+/// How [`svg`](super::svg()) draws a skeleton.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RenderOptions {
     /// IK targets to mark (crossed circles). Default: none.
