@@ -17,16 +17,7 @@ use crate::skeleton::{JointKind, Skeleton};
 
 impl Checker<'_> {
     pub(crate) fn generated(&mut self, g: &Generate, file: usize, from: &Path, sink: &mut Sink) {
-        let name_ok = self.name_ok(&g.name, "skeleton", sink);
-        let program = &self.program;
-        let fresh = Checker::claim(
-            &self.skeleton_names,
-            |i| program.skeletons[i].origin,
-            "skeleton",
-            &g.name,
-            file,
-            sink,
-        );
+        let claimed = self.claim_skeleton(&g.name, file, sink);
         let origin = Origin {
             file,
             span: g.name.span,
@@ -51,12 +42,7 @@ impl Checker<'_> {
             self.failed_skeletons.insert(g.name.name.clone());
             return;
         };
-        let def = skeleton_def(&g.name.name, &skeleton, origin);
-        if name_ok && fresh {
-            self.skeleton_names
-                .insert(g.name.name.clone(), self.program.skeletons.len());
-        }
-        self.program.skeletons.push(def);
+        self.add_skeleton(skeleton_def(&g.name.name, &skeleton, origin), claimed);
     }
 
     /// Evaluates the arguments: numbers (with or without a unit), each name once.

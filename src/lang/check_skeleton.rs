@@ -4,7 +4,7 @@
 
 use glam::{DQuat, DVec3};
 
-use crate::lang::ast::{Joint, JointKind, JointTypeKind, LimitItem, Limits, Skeleton, Span};
+use crate::lang::ast::{Ident, Joint, JointKind, JointTypeKind, LimitItem, Limits, Skeleton, Span};
 use crate::lang::check::{Checker, dup};
 use crate::lang::check_expr::{Env, Sink, V, angle, axis, quantity, vec3};
 use crate::lang::diag::LangError;
@@ -13,17 +13,33 @@ use crate::lang::value::{Dim, Shown};
 use crate::skeleton::name_index::NameIndex;
 
 impl Checker<'_> {
-    pub(crate) fn skeleton(&mut self, s: &Skeleton, file: usize, sink: &mut Sink) {
-        let name_ok = self.name_ok(&s.name, "skeleton", sink);
+    /// Checks a skeleton's name: valid, and not taken (each is reported). True when the
+    /// skeleton may be registered under it ([`Checker::add_skeleton`]).
+    pub(crate) fn claim_skeleton(&mut self, name: &Ident, file: usize, sink: &mut Sink) -> bool {
+        let name_ok = self.name_ok(name, "skeleton", sink);
         let program = &self.program;
         let fresh = Checker::claim(
             &self.skeleton_names,
             |i| program.skeletons[i].origin,
             "skeleton",
-            &s.name,
+            name,
             file,
             sink,
         );
+        name_ok && fresh
+    }
+
+    /// Adds a checked skeleton to the program; names it when `claimed`.
+    pub(crate) fn add_skeleton(&mut self, def: SkeletonDef, claimed: bool) {
+        if claimed {
+            self.skeleton_names
+                .insert(def.name.clone(), self.program.skeletons.len());
+        }
+        self.program.skeletons.push(def);
+    }
+
+    pub(crate) fn skeleton(&mut self, s: &Skeleton, file: usize, sink: &mut Sink) {
+        let claimed = self.claim_skeleton(&s.name, file, sink);
         let env = Env {
             lets: &self.lets,
             fps: None,
@@ -51,11 +67,7 @@ impl Checker<'_> {
                 stack.push((c, Some(idx)));
             }
         }
-        if name_ok && fresh {
-            self.skeleton_names
-                .insert(s.name.name.clone(), self.program.skeletons.len());
-        }
-        self.program.skeletons.push(SkeletonDef {
+        let def = SkeletonDef {
             name: s.name.name.clone(),
             joints,
             by_name,
@@ -63,7 +75,8 @@ impl Checker<'_> {
                 file,
                 span: s.name.span,
             },
-        });
+        };
+        self.add_skeleton(def, claimed);
     }
 }
 

@@ -37,14 +37,8 @@ fn stmt(c: &mut Cursor<'_>) -> Option<AnimStmt> {
             let e = expr(c)?;
             Some(AnimStmt::Fps(e, span(c)))
         }),
-        b'l' if c.at_keyword("loop") => {
-            c.pos += 4;
-            return Some(AnimStmt::Loop(span(c)));
-        }
-        b'c' if c.at_keyword("clamp") => {
-            c.pos += 5;
-            return Some(AnimStmt::Clamp(span(c)));
-        }
+        b'l' if c.at_keyword("loop") => return c.keyword("loop").map(AnimStmt::Loop),
+        b'c' if c.at_keyword("clamp") => return c.keyword("clamp").map(AnimStmt::Clamp),
         b'i' if c.at_keyword("interpolate") => c.attempt(|c| {
             kw(c, "interpolate")?;
             let joint = if c.eat(b'*') { None } else { Some(c.ident()?) };
@@ -199,19 +193,10 @@ fn word(c: &mut Cursor<'_>, words: &[&'static str]) -> Option<&'static str> {
 }
 
 /// `interp_mode = @{ ("step" | "linear" | ... | "euler") ~ !(ident_char | "-") }`; no
-/// mode name is a prefix of another, so trying each is the grammar's ordered choice.
+/// mode name is a prefix of another, so [`word`]'s trying on past a refused word never
+/// finds a second match, and this is the grammar's ordered choice.
 pub(crate) fn interp_mode(c: &mut Cursor<'_>) -> Option<(InterpMode, Span)> {
     let start = c.pos;
-    for m in InterpMode::ALL {
-        let w = m.as_str();
-        if c.b[c.pos..].starts_with(w.as_bytes()) {
-            let after = c.b.get(c.pos + w.len()).copied().unwrap_or(0);
-            if is_ident_char(after) || after == b'-' {
-                return None;
-            }
-            c.pos += w.len();
-            return Some((m, Span::new(start, c.pos)));
-        }
-    }
-    None
+    let mode = InterpMode::parse(word(c, &InterpMode::ALL.map(InterpMode::as_str))?)?;
+    Some((mode, Span::new(start, c.pos)))
 }
