@@ -192,9 +192,8 @@ pub fn bake<S: FrameSolver>(
                 let p = world_anim.position(track.effector());
                 let target = track.target_at(t, state.pin);
                 goals.push(FrameGoal {
-                    effector: track.effector(),
-                    target_world: p.lerp(target, w),
-                    weight: track.weight(),
+                    settings: *track.settings(),
+                    ..FrameGoal::new(track.effector(), p.lerp(target, w), track.weight())
                 });
             }
         }

@@ -4,10 +4,35 @@
 //! reaching pose nearest the interpolated one) and [`super::IkFrameSolver`] (that, with the
 //! IK layer's damped least squares and its restarts as the fallback).
 
-use glam::DVec3;
+use glam::{DQuat, DVec3};
 
+use crate::ik::MethodConfig;
 use crate::pose::Pose;
-use crate::skeleton::{PointId, Skeleton};
+use crate::skeleton::{JointId, PointId, Skeleton};
+
+/// What a goal says beyond its target: its own solver, chain, tolerance and orientation.
+/// A goal with all of them unset is solved by the frame solver's default method; one with
+/// any set is solved by its method (default damped least squares) over its chain, after the
+/// default goals of the frame, so that everything a goal says is honoured.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct GoalSettings {
+    /// The solver (`None`: the frame solver's default).
+    pub method: Option<MethodConfig>,
+    /// Top joint of the chain that may move (`None`: the path to the root, root excluded).
+    pub chain_from: Option<JointId>,
+    /// Position tolerance, metres (`None`: the method's `tolerance`, else the default).
+    pub tolerance: Option<f64>,
+    /// Target orientation, world space (`None`: position only).
+    pub orient: Option<DQuat>,
+}
+
+impl GoalSettings {
+    /// True when nothing is set (the goal is a plain position goal).
+    #[must_use]
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+}
 
 /// One goal of one frame: put `effector` at `target_world`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -18,6 +43,21 @@ pub struct FrameGoal {
     pub target_world: DVec3,
     /// Relative weight (> 0).
     pub weight: f64,
+    /// Its own solver, chain, tolerance and orientation, if any.
+    pub settings: GoalSettings,
+}
+
+impl FrameGoal {
+    /// A plain position goal: `effector` to `target_world` with `weight`.
+    #[must_use]
+    pub fn new(effector: PointId, target_world: DVec3, weight: f64) -> Self {
+        Self {
+            effector,
+            target_world,
+            weight,
+            settings: GoalSettings::default(),
+        }
+    }
 }
 
 /// What a frame solve reported.

@@ -9,7 +9,7 @@
 //! ([`IkProblem::set_target`]); it is recompiled when the set of effectors or their weights
 //! changes.
 
-use crate::ik::{Dls, IkError, IkGoal, IkProblem, IkSolver, Movable};
+use crate::ik::{Dls, IkError, IkGoal, IkProblem, IkReport, IkSolver, Method, MethodConfig, Movable};
 use crate::pose::Pose;
 use crate::skeleton::{PointId, Skeleton};
 
@@ -100,7 +100,78 @@ impl IkFrameSolver {
 impl FrameSolver for IkFrameSolver {
     type Error = IkError;
 
+    /// Solves the frame's plain goals with the default method, then each group of goals
+    /// that names its own method (or chain, tolerance, orientation) with that method, in
+    /// the order the groups first appear.
     fn solve_frame(
+        &mut self,
+        skeleton: &Skeleton,
+        pose: &mut Pose,
+        goals: &[FrameGoal],
+    ) -> Result<FrameReport, IkError> {
+        if goals.iter().all(|g| g.settings.is_default()) {
+            return self.solve_plain(skeleton, pose, goals);
+        }
+        let plain: Vec<FrameGoal> = goals
+            .iter()
+            .filter(|g| g.settings.is_default())
+            .copied()
+            .collect();
+        let mut report = self.solve_plain(skeleton, pose, &plain)?;
+        let own: Vec<&FrameGoal> = goals.iter().filter(|g| !g.settings.is_default()).collect();
+        let config_of = |g: &FrameGoal| {
+            g.settings
+                .method
+                .unwrap_or_else(|| MethodConfig::new(Method::Dls))
+        };
+        let mut done = vec![false; own.len()];
+        for i in 0..own.len() {
+            if done[i] {
+                continue;
+            }
+            let config = config_of(own[i]);
+            let mut group = Vec::new();
+            for (j, g) in own.iter().enumerate().skip(i) {
+                if !done[j] && config_of(g) == config {
+                    done[j] = true;
+                    group.push(own_goal(g, &config));
+                }
+            }
+            let r = config.solver().solve(skeleton, pose, &group)?;
+            merge(&mut report, &r);
+        }
+        Ok(report)
+    }
+}
+
+/// The `crate::ik` goal of a frame goal that says how it is solved.
+fn own_goal(g: &FrameGoal, config: &MethodConfig) -> IkGoal {
+    let mut goal = match g.settings.orient {
+        Some(q) => IkGoal::pose(g.effector, g.target_world, q),
+        None => IkGoal::position(g.effector, g.target_world),
+    };
+    goal.weight = g.weight;
+    if let Some(t) = g.settings.tolerance.or(config.tolerance()) {
+        goal.position_tolerance = t;
+    }
+    goal.movable = match g.settings.chain_from {
+        Some(from) => Movable::Chain { from },
+        None => Movable::PathToRoot {
+            include_root: false,
+        },
+    };
+    goal
+}
+
+fn merge(report: &mut FrameReport, r: &IkReport) {
+    report.converged &= r.converged;
+    report.iterations += r.iterations;
+    report.position_error = report.position_error.max(r.position_error);
+}
+
+impl IkFrameSolver {
+    /// Goals without settings of their own: [`PositionDls`], then the DLS fallback.
+    fn solve_plain(
         &mut self,
         skeleton: &Skeleton,
         pose: &mut Pose,

@@ -3,7 +3,7 @@
 
 use glam::DVec3;
 
-use super::{AnimError, ScalarChannel};
+use super::{AnimError, GoalSettings, ScalarChannel};
 use crate::skeleton::{PointId, Skeleton};
 
 /// Where an [`IkTrack`] wants its effector, in world space (metres).
@@ -51,6 +51,7 @@ pub struct IkTrack {
     blend_out: f64,
     target: IkTarget,
     weight: f64,
+    settings: GoalSettings,
 }
 
 impl IkTrack {
@@ -73,6 +74,7 @@ impl IkTrack {
             blend_out: 0.0,
             target,
             weight: 1.0,
+            settings: GoalSettings::default(),
         };
         track.validate(skeleton)?;
         Ok(track)
@@ -103,6 +105,19 @@ impl IkTrack {
             self.weight = weight;
         }
         self
+    }
+
+    /// The same track with the goal's own solver, chain, tolerance and orientation.
+    #[must_use]
+    pub fn with_settings(mut self, settings: GoalSettings) -> Self {
+        self.settings = settings;
+        self
+    }
+
+    /// The goal's own solver, chain, tolerance and orientation.
+    #[must_use]
+    pub fn settings(&self) -> &GoalSettings {
+        &self.settings
     }
 
     fn validate(&self, skeleton: &Skeleton) -> Result<(), AnimError> {

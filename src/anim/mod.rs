@@ -64,7 +64,7 @@ pub use bake::{
 pub use clip::{Clip, ClipBuilder, GimbalMode};
 pub use ease::CubicBezierEase;
 pub use error::AnimError;
-pub use frame_solver::{FrameGoal, FrameReport, FrameSolver, UnknownGoalPoint};
+pub use frame_solver::{FrameGoal, FrameReport, FrameSolver, GoalSettings, UnknownGoalPoint};
 pub use ik_solver::IkFrameSolver;
 pub use ik_track::{IkTarget, IkTrack};
 pub use key::{Handle, Handles, Interpolation, ScalarKey};

@@ -47,11 +47,7 @@ fn animated(s: &Skeleton, knee: f64) -> Pose {
 }
 
 fn goal(effector: PointId, target_world: DVec3) -> FrameGoal {
-    FrameGoal {
-        effector,
-        target_world,
-        weight: 1.0,
-    }
+    FrameGoal::new(effector, target_world, 1.0)
 }
 
 /// Largest difference of any coordinate or rotation (rad or m).

@@ -92,7 +92,8 @@ fn valid_fps(fps: Option<f64>) -> Result<(), ExitCode> {
     }
 }
 
-/// `kinema check FILE`: diagnostics only.
+/// `kinema check FILE`: diagnostics only; the script is evaluated (solves run, animations
+/// bake) but nothing is written.
 #[must_use]
 pub fn check(args: &CheckArgs) -> ExitCode {
     let path = &args.file;
@@ -106,7 +107,9 @@ pub fn check(args: &CheckArgs) -> ExitCode {
             eprintln!("error: cannot read `{}`: {why}", path.display());
             return ExitCode::from(EXIT_USAGE);
         }
-        return match lang::check_file_with(path, &crate::script::ScriptLoader::default()) {
+        // Checking evaluates too (solves and bakes, nothing written), so that what `check`
+        // accepts runs: a solver that cannot take a chain is only known when it is asked.
+        return match lang::load_file_with(path, None, &crate::script::ScriptLoader::default()) {
             Ok((_, warnings)) => {
                 print_diagnostics(&warnings);
                 eprintln!("{}: ok", path.display());

@@ -28,7 +28,7 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Checks a script and prints its diagnostics.
+    /// Checks a script (evaluating its solves and animations, writing nothing) and prints its diagnostics.
     Check(commands::CheckArgs),
     /// Evaluates a script and prints world-space results as JSON.
     Eval(commands::EvalArgs),

@@ -55,10 +55,11 @@ impl Method {
         }
     }
 
-    /// The method named `name` (see [`name`](Self::name)).
+    /// The method named `name`: its id (see [`name`](Self::name)) or its name in
+    /// [`super::params::METHODS`] (`transpose`, `two_bone`).
     #[must_use]
     pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|m| m.name() == name)
+        super::params::find_method(name).map(|m| m.method)
     }
 
     /// The method's solver with default settings and the given iteration budget.

@@ -8,7 +8,8 @@
 //! - Solvers, each a config struct with `Default` and [`IkSolver::solve`]:
 //!   [`Dls`] (damped least squares, adaptive damping: the default), [`JacobianTranspose`],
 //!   [`PseudoInverse`], [`WeightedPseudoInverse`], [`Ccd`], [`Fabrik`], [`TwoBone`];
-//!   [`Method`] names them.
+//!   [`Method`] names them, and [`params::METHODS`] is the one table of their names and
+//!   parameters ([`MethodConfig`] builds a solver from it).
 //! - Every solve returns an [`IkReport`]; `Err(`[`IkError`]`)` is for invalid input only.
 //!   Joint limits hold in every result (clamping plus an active set).
 //!
@@ -39,6 +40,7 @@ mod goal;
 mod iterate;
 pub(crate) mod linalg;
 mod method;
+pub mod params;
 mod pinv;
 mod problem;
 mod report;
@@ -53,6 +55,7 @@ pub use error::IkError;
 pub use fabrik::Fabrik;
 pub use goal::{IkGoal, Movable};
 pub use method::Method;
+pub use params::{MethodConfig, ParamValue};
 pub use pinv::{PseudoInverse, WeightedPseudoInverse};
 pub use problem::IkProblem;
 pub use report::{IkReport, StopReason};

@@ -6,7 +6,7 @@ use foldhash::{HashMap, HashMapExt as _};
 use crate::lang::ast::{AnimStmt, Animation, Easing, InterpMode, KeyValue, Path, Range, Span};
 use crate::lang::check::Checker;
 use crate::lang::check_expr::{Env, Poison, Sink, V, scalar, time, vec3};
-use crate::lang::check_pose::{body, find_joint, goal, positive};
+use crate::lang::check_pose::{REST, body, find_joint, goal, positive};
 use crate::lang::diag::LangError;
 use crate::lang::program::{
     AnimationDef, IkTrackDef, JointKindDef, KeyDef, KeyValueDef, Origin, PinDef, SkeletonDef,
@@ -102,6 +102,7 @@ impl Checker<'_> {
                 AnimStmt::Key(k) => {
                     let t = time(&k.time, &env, sink);
                     let value = match &k.value {
+                        KeyValue::Pose(id) if id.name == REST => Some(KeyValueDef::Rest),
                         KeyValue::Pose(id) => self
                             .find_pose(id, sink)
                             .filter(|&p| self.same_skeleton(p, Some(si), id, sink))

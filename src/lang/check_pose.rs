@@ -14,73 +14,18 @@ use crate::lang::check_expr::{
 };
 use crate::lang::diag::LangError;
 use crate::lang::program::{
-    Assigned, GoalDef, IkMethod, JointDef, JointKindDef, JointValue, Origin, PoseDef, SkeletonDef,
+    Assigned, GoalDef, JointDef, JointKindDef, JointValue, Origin, PoseDef, SkeletonDef,
     SolveDef, SolverSpec, TargetDef,
 };
 use crate::lang::suggest::did_you_mean;
 use crate::lang::value::{Dim, Rotation, Shown, Value, fmt_num};
 
+/// The name of every skeleton's rest pose, which `from rest`, `solve .. from rest` and an
+/// animation key `0s: rest` name; no pose may take it.
+pub(crate) const REST: &str = "rest";
+
 /// Distance from gimbal lock (radians) below which `kinema::gimbal_lock` warns: 5 degrees.
 pub const GIMBAL_LOCK_TOLERANCE: f64 = 5.0 * std::f64::consts::PI / 180.0;
-
-/// One IK method: its name, the method, and its parameters with their dimensions.
-pub(crate) type MethodEntry = (&'static str, IkMethod, &'static [(&'static str, Dim)]);
-
-/// The IK methods of the IK issue and their parameters.
-pub(crate) const METHODS: [MethodEntry; 7] = [
-    (
-        "dls",
-        IkMethod::Dls,
-        &[
-            ("damping", Dim::Scalar),
-            ("adaptive", Dim::Scalar),
-            ("max_iters", Dim::Scalar),
-            ("tolerance", Dim::Length),
-        ],
-    ),
-    (
-        "ccd",
-        IkMethod::Ccd,
-        &[
-            ("damping", Dim::Scalar),
-            ("max_iters", Dim::Scalar),
-            ("tolerance", Dim::Length),
-        ],
-    ),
-    (
-        "transpose",
-        IkMethod::Transpose,
-        &[
-            ("step", Dim::Scalar),
-            ("max_iters", Dim::Scalar),
-            ("tolerance", Dim::Length),
-        ],
-    ),
-    (
-        "pinv",
-        IkMethod::Pinv,
-        &[
-            ("cutoff", Dim::Scalar),
-            ("max_iters", Dim::Scalar),
-            ("tolerance", Dim::Length),
-        ],
-    ),
-    (
-        "wpinv",
-        IkMethod::Wpinv,
-        &[
-            ("cutoff", Dim::Scalar),
-            ("max_iters", Dim::Scalar),
-            ("tolerance", Dim::Length),
-        ],
-    ),
-    (
-        "fabrik",
-        IkMethod::Fabrik,
-        &[("max_iters", Dim::Scalar), ("tolerance", Dim::Length)],
-    ),
-    ("two_bone", IkMethod::TwoBone, &[("pole", Dim::Length)]),
-];
 
 impl Checker<'_> {
     pub(crate) fn pose(&mut self, p: &Pose, file: usize, sink: &mut Sink) {
@@ -105,6 +50,26 @@ impl Checker<'_> {
     }
 
     pub(crate) fn solve(&mut self, s: &Solve, file: usize, sink: &mut Sink) {
+        if s.from.name == REST {
+            // `from rest`: the rest pose of the named (or only) skeleton.
+            let skel = match &s.skeleton {
+                Some(id) => self.find_skeleton(id, sink),
+                None if self.program.skeletons.len() == 1 => Some(0),
+                None => {
+                    sink.errors.push(LangError::Value {
+                        message: "`from rest` needs a skeleton: every skeleton has a rest pose"
+                            .to_owned(),
+                        label: "the rest pose of which skeleton?".to_owned(),
+                        span: s.from.span.into(),
+                        help: Some(format!("write `solve {} from rest on SKELETON`", s.name.name)),
+                    });
+                    None
+                }
+            };
+            let solve = skel.map(|si| self.solve_def(s, si, file, sink));
+            self.register_pose(&s.name, skel, None, Vec::new(), solve, file, sink);
+            return;
+        }
         let from = self.find_pose(&s.from, sink);
         let mut skel = from.map(|f| self.program.poses[f].skeleton);
         if let Some(id) = &s.skeleton {
@@ -115,7 +80,13 @@ impl Checker<'_> {
                 skel = None;
             }
         }
-        let solve = skel.map(|si| {
+        let solve = skel.map(|si| self.solve_def(s, si, file, sink));
+        self.register_pose(&s.name, skel, from, Vec::new(), solve, file, sink);
+    }
+
+    /// The goals and method of solve `s` on skeleton `si`.
+    fn solve_def(&self, s: &Solve, si: usize, file: usize, sink: &mut Sink) -> SolveDef {
+        {
             let env = Env { lets: &self.lets, fps: None };
             let sk = &self.program.skeletons[si];
             let mut method = s.using.as_ref().and_then(|u| using(u, &env, sink).ok());
@@ -134,7 +105,7 @@ impl Checker<'_> {
                 let Ok((goal, m)) = goal(sk, g, file, &env, sink) else { continue };
                 if let Some((m, span)) = m {
                     match (&method, method_span) {
-                        (Some(prev), Some(first)) if prev.method != m.method => {
+                        (Some(prev), Some(first)) if *prev != m => {
                             sink.errors.push(LangError::SolverConflict { span: span.into(), first: first.into() });
                         }
                         (None, _) => {
@@ -147,8 +118,7 @@ impl Checker<'_> {
                 goals.push(goal);
             }
             SolveDef { method, goals }
-        });
-        self.register_pose(&s.name, skel, from, Vec::new(), solve, file, sink);
+        }
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -162,7 +132,17 @@ impl Checker<'_> {
         file: usize,
         sink: &mut Sink,
     ) {
-        let ok = self.name_ok(name, "pose", sink);
+        let mut ok = self.name_ok(name, "pose", sink);
+        if name.name == REST {
+            sink.errors.push(LangError::Value {
+                message: "`rest` is the rest pose of every skeleton and cannot be redefined"
+                    .to_owned(),
+                label: "a reserved pose name".to_owned(),
+                span: name.span.into(),
+                help: Some("pick another name, e.g. `neutral`".to_owned()),
+            });
+            ok = false;
+        }
         let program = &self.program;
         let fresh = Checker::claim(
             &self.pose_names,
@@ -645,11 +625,13 @@ pub(crate) fn positive(v: V<f64>, what: &str, span: Span, sink: &mut Sink) -> V<
     Ok(v)
 }
 
-/// Checks `using METHOD(params)`.
+/// Checks `using METHOD(params)` against the one table of methods and parameters
+/// ([`crate::ik::params::METHODS`]): names, units, ranges and conflicts.
 pub(crate) fn using(u: &Using, env: &Env<'_>, sink: &mut Sink) -> V<SolverSpec> {
-    let Some(&(name, method, params)) = METHODS.iter().find(|m| m.0 == u.method.name) else {
-        let names: Vec<&str> = METHODS.iter().map(|m| m.0).collect();
-        let list = names.join(", ");
+    use crate::ik::params::{METHODS, ParamUnit, ParamValue, find_method, method_list};
+    let Some(row) = find_method(&u.method.name) else {
+        let list = method_list();
+        let names = METHODS.iter().flat_map(|m| std::iter::once(m.name).chain(m.aliases.iter().copied()));
         let help = match did_you_mean(&u.method.name, names) {
             Some(d) => format!("{d} the methods are: {list}"),
             None => format!("the methods are: {list}"),
@@ -660,19 +642,14 @@ pub(crate) fn using(u: &Using, env: &Env<'_>, sink: &mut Sink) -> V<SolverSpec> 
             help: Some(help),
         });
     };
-    let mut spec = SolverSpec {
-        method,
-        name: name.to_owned(),
-        params: Vec::new(),
-        pole: None,
-    };
+    let name = row.name;
+    let mut spec = SolverSpec::new(row.method);
     let mut seen: HashMap<&str, Span> = HashMap::new();
     let mut bad = false;
     for (pname, e) in &u.params {
-        let Some(&(_, dim)) = params.iter().find(|p| p.0 == pname.name) else {
-            let names: Vec<&str> = params.iter().map(|p| p.0).collect();
-            let list = names.join(", ");
-            let help = match did_you_mean(&pname.name, names) {
+        let Some(param) = row.param(&pname.name) else {
+            let list = row.param_list();
+            let help = match did_you_mean(&pname.name, row.params.iter().map(|p| p.name)) {
                 Some(d) => format!("{d} `{name}` takes: {list}"),
                 None => format!("`{name}` takes: {list}"),
             };
@@ -694,36 +671,39 @@ pub(crate) fn using(u: &Using, env: &Env<'_>, sink: &mut Sink) -> V<SolverSpec> 
             bad = true;
             continue;
         }
-        if pname.name == "pole" {
-            match vec3(e, &"a pole vector takes", env, sink) {
-                Ok(v) => spec.pole = Some(v),
-                Err(Poison) => bad = true,
+        let value = match param.unit {
+            ParamUnit::Direction => {
+                vec3(e, &"a pole vector takes", env, sink).map(ParamValue::Direction)
             }
-            continue;
-        }
-        let v = quantity(e, dim, env, sink);
-        let v = if pname.name == "max_iters" {
-            v.and_then(|n| {
-                if n >= 1.0 && n.fract() == 0.0 {
-                    Ok(n)
-                } else {
-                    sink.push(LangError::Value {
-                        message: format!(
-                            "`max_iters` must be a whole number >= 1, found {}",
-                            fmt_num(n)
-                        ),
-                        label: "not a count".to_owned(),
-                        span: e.span.into(),
-                        help: None,
-                    })
-                }
-            })
-        } else {
-            non_negative(v, &format!("`{}`", pname.name), e.span, sink)
+            ParamUnit::Length => quantity(e, Dim::Length, env, sink).map(ParamValue::Number),
+            ParamUnit::Angle => quantity(e, Dim::Angle, env, sink).map(ParamValue::Number),
+            ParamUnit::Count | ParamUnit::Ratio | ParamUnit::Coordinate => {
+                quantity(e, Dim::Scalar, env, sink).map(ParamValue::Number)
+            }
         };
-        match v {
-            Ok(v) => spec.params.push((pname.name.clone(), v)),
-            Err(Poison) => bad = true,
+        let Ok(value) = value else {
+            bad = true;
+            continue;
+        };
+        if let Err(message) = spec.set(param.name, value) {
+            let label = if message.contains("together") {
+                "conflicting parameter"
+            } else {
+                "out of range"
+            };
+            sink.errors.push(LangError::Value {
+                message,
+                label: label.to_owned(),
+                span: e.span.into(),
+                help: Some(format!(
+                    "`{name}.{}`: {} ({}), default {}",
+                    param.name,
+                    param.range_text(),
+                    param.unit.name(),
+                    param.default
+                )),
+            });
+            bad = true;
         }
     }
     if bad { Err(Poison) } else { Ok(spec) }

@@ -143,6 +143,7 @@ pub fn evaluate(program: &Program, backend: &dyn Backend) -> Result<Model, Diagn
                         continue;
                     }
                 },
+                KeyValueDef::Rest => KeyRequest::Pose(Pose::rest(sk)),
                 KeyValueDef::Partial(values) => {
                     let mut out = Vec::with_capacity(values.len());
                     for v in values {

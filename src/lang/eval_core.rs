@@ -11,12 +11,11 @@ use crate::anim::{
     self, ClipBuilder, CubicBezierEase, Extrapolation, GimbalMode, IkTarget, IkTrack,
     Interpolation, RotationInterpolation, RotationKey, ScalarChannel, ScalarKey,
 };
-use crate::ik::{Dls, IkGoal, Method, Movable};
+use crate::ik::{IkGoal, MethodConfig, Movable};
 use crate::lang::ast::InterpMode;
 use crate::lang::eval_backend::{
     Backend, BakeRequest, GoalRequest, KeyRequest, SolveRequest, TargetRequest,
 };
-use crate::lang::program::{IkMethod, SolverSpec};
 use crate::model::{BakedAnimation, GoalMetric, PinMetric, SolveSummary};
 use crate::pose::Pose;
 use crate::skeleton::{JointId, JointKind};
@@ -37,26 +36,6 @@ impl CoreBackend {
     pub fn with_fps(fps: Option<f64>) -> Self {
         Self { fps_override: fps }
     }
-}
-
-fn method_of(spec: Option<&SolverSpec>) -> Method {
-    match spec.map(|s| s.method) {
-        None | Some(IkMethod::Dls) => Method::Dls,
-        Some(IkMethod::TwoBone) => Method::TwoBone,
-        Some(IkMethod::Ccd) => Method::Ccd,
-        Some(IkMethod::Transpose) => Method::JacobianTranspose,
-        Some(IkMethod::Pinv) => Method::PseudoInverse,
-        Some(IkMethod::Wpinv) => Method::WeightedPseudoInverse,
-        Some(IkMethod::Fabrik) => Method::Fabrik,
-    }
-}
-
-fn param(spec: Option<&SolverSpec>, names: &[&str]) -> Option<f64> {
-    spec?
-        .params
-        .iter()
-        .find(|(n, _)| names.contains(&n.as_str()))
-        .map(|(_, v)| *v)
 }
 
 fn ik_goal(req: &GoalRequest, t: f64) -> IkGoal {
@@ -88,28 +67,20 @@ fn ik_goal(req: &GoalRequest, t: f64) -> IkGoal {
 
 impl Backend for CoreBackend {
     fn solve(&self, req: &SolveRequest<'_>) -> Result<(Pose, SolveSummary), String> {
-        let goals: Vec<IkGoal> = req.goals.iter().map(|g| ik_goal(g, 0.0)).collect();
-        let method = method_of(req.method);
-        let iterations = param(req.method, &["iterations", "max_iterations", "iters"])
-            .map_or(200, |v| v.max(1.0) as usize);
+        let mut goals: Vec<IkGoal> = req.goals.iter().map(|g| ik_goal(g, 0.0)).collect();
+        let config = req
+            .method
+            .copied()
+            .unwrap_or_else(|| MethodConfig::new(crate::ik::Method::Dls));
+        let explicit: Vec<bool> = req.goals.iter().map(|g| g.tolerance.is_some()).collect();
+        config.apply_tolerance(&mut goals, &explicit);
         let mut pose = req.start.clone();
-        let report = if method == Method::Dls && param(req.method, &["damping"]).is_some() {
-            let k = param(req.method, &["damping"]).unwrap_or(0.05);
-            let solver = Dls {
-                max_iterations: iterations,
-                ..Dls::fixed(k)
-            };
-            crate::ik::IkSolver::solve(&solver, req.skeleton, &mut pose, &goals)
-        } else {
-            method
-                .solver(iterations)
-                .solve(req.skeleton, &mut pose, &goals)
-        }
-        .map_err(|e| e.to_string())?;
+        let report = config
+            .solver()
+            .solve(req.skeleton, &mut pose, &goals)
+            .map_err(|e| e.to_string())?;
         let summary = SolveSummary {
-            method: req
-                .method
-                .map_or_else(|| "dls".to_string(), |s| s.name.clone()),
+            method: config.spec().name.to_string(),
             converged: report.converged,
             iterations: report.iterations,
             position_error: report.position_error,
@@ -148,7 +119,13 @@ impl Backend for CoreBackend {
             let track = IkTrack::new(skeleton, goal.effector, *t0, *t1, target)
                 .and_then(|t| t.with_blend(skeleton, *blend, *blend))
                 .map_err(|e| e.to_string())?;
-            tracks.push(track.with_weight(goal.weight));
+            let settings = anim::GoalSettings {
+                method: track_req.method.copied(),
+                chain_from: goal.chain_from,
+                tolerance: goal.tolerance,
+                orient: goal.orient,
+            };
+            tracks.push(track.with_weight(goal.weight).with_settings(settings));
         }
         for pin in &req.pins {
             let (point, (t0, t1), blend) = (&pin.effector, &pin.range, &pin.blend);

@@ -186,37 +186,9 @@ pub struct SolveDef {
     pub goals: Vec<GoalDef>,
 }
 
-/// The IK methods of the IK issue.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum IkMethod {
-    /// Analytic two-bone (law of cosines).
-    TwoBone,
-    /// Cyclic coordinate descent.
-    Ccd,
-    /// Jacobian transpose.
-    Transpose,
-    /// Pseudo-inverse (SVD).
-    Pinv,
-    /// Weighted pseudo-inverse.
-    Wpinv,
-    /// Damped least squares (the default).
-    Dls,
-    /// FABRIK (positions only).
-    Fabrik,
-}
-
-/// `using METHOD(params)`, checked.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SolverSpec {
-    /// The method.
-    pub method: IkMethod,
-    /// Its name as written.
-    pub name: String,
-    /// Named numeric parameters (SI units).
-    pub params: Vec<(String, f64)>,
-    /// A pole vector (two-bone), world space.
-    pub pole: Option<DVec3>,
-}
+/// `using METHOD(params)`, checked against the one table of methods and parameters
+/// ([`crate::ik::params::METHODS`]).
+pub type SolverSpec = crate::ik::MethodConfig;
 
 /// Where an IK target is.
 #[derive(Clone, Debug, PartialEq)]
@@ -296,6 +268,8 @@ pub struct KeyDef {
 pub enum KeyValueDef {
     /// Every joint, from a pose.
     Pose(usize),
+    /// Every joint at rest (`0s: rest`).
+    Rest,
     /// Only these joints.
     Partial(Vec<Assigned>),
 }
