@@ -56,7 +56,7 @@ pub const COMMANDS: &[CommandInfo] = &[
     },
     CommandInfo {
         name: ":ik",
-        args: "EFFECTOR -> (x, y, z) [using METHOD]",
+        args: "EFFECTOR -> (x, y, z) [using METHOD(k: v, ..)]",
         help: "solve IK, apply the result, print the solver report",
     },
     CommandInfo {

@@ -1,4 +1,5 @@
-//! `:ik EFFECTOR -> (x, y, z) [using METHOD]` (solve, apply, report) and `:compare` (every
+//! `:ik EFFECTOR -> (x, y, z) [using METHOD(k: v, ..)]` (solve, apply, report; methods and
+//! parameters from the one table, [`crate::ik::params::METHODS`]) and `:compare` (every
 //! method on the same goal, in a table). `:export` waits for the export layer.
 
 use std::fmt::Write;
@@ -10,19 +11,20 @@ use super::args::parse_vec3;
 use super::diag::{ReplError, did_you_mean, span};
 use super::edit::find_point;
 use super::state::{CmdResult, ReplState};
-use crate::ik::{IkGoal, IkReport, Method, Movable};
+use crate::ik::params::{METHODS, ParamUnit, ParamValue, find_method, method_list};
+use crate::ik::{IkGoal, IkReport, Method, MethodConfig, Movable};
 use crate::pose::Pose;
 use crate::render::RenderTarget;
 use crate::skeleton::{PointId, Skeleton};
 
 /// Iteration budget of `:ik` and `:compare` (the language's default too).
-pub const IK_ITERATIONS: usize = 200;
+pub const IK_ITERATIONS: usize = crate::ik::params::DEFAULT_ITERATIONS;
 
 /// A parsed `EFFECTOR -> (x, y, z) [using METHOD]`.
 struct IkArgs {
     point: PointId,
     target: DVec3,
-    method: Option<Method>,
+    method: Option<MethodConfig>,
 }
 
 fn usage(entry: &str, cmd: miette::SourceSpan, name: &str, with_method: bool) -> ReplError {
@@ -64,22 +66,7 @@ fn parse_ik_args(
             if !with_method {
                 return Err(usage(entry, cmd, name, false));
             }
-            let method = Method::from_name(m).ok_or_else(|| ReplError::UnknownName {
-                what: "IK method",
-                name: m.into(),
-                context: String::new(),
-                span: span(m_at, m_at + m.len()),
-                help: did_you_mean(m, Method::ALL.iter().map(|m| m.name())).or_else(|| {
-                    Some(format!(
-                        "methods: {}",
-                        Method::ALL
-                            .iter()
-                            .map(|m| m.name())
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ))
-                }),
-            })?;
+            let method = parse_method(m, m_at)?;
             (&rest[..u], Some(method))
         }
         None => (rest, None),
@@ -92,17 +79,112 @@ fn parse_ik_args(
     })
 }
 
+/// `NAME` or `NAME(k: v, ..)` (numbers in SI units, a direction as `(x, y, z)`), checked
+/// against the table of methods and parameters.
+fn parse_method(text: &str, at: usize) -> Result<MethodConfig, ReplError> {
+    let (name, params) = match text.find('(') {
+        Some(open) => (text[..open].trim_end(), Some(open)),
+        None => (text, None),
+    };
+    let row = find_method(name).ok_or_else(|| ReplError::UnknownName {
+        what: "IK method",
+        name: name.into(),
+        context: String::new(),
+        span: span(at, at + name.len()),
+        help: did_you_mean(
+            name,
+            METHODS
+                .iter()
+                .flat_map(|m| std::iter::once(m.name).chain(m.aliases.iter().copied())),
+        )
+        .or_else(|| Some(format!("methods: {}", method_list()))),
+    })?;
+    let mut config = MethodConfig::new(row.method);
+    let Some(open) = params else {
+        return Ok(config);
+    };
+    let bad = |message: String, from: usize, to: usize| ReplError::Usage {
+        message,
+        span: span(at + from, at + to.max(from + 1)),
+        label: "here".into(),
+        help: Some(format!(
+            "`{}` takes: {} (numbers in metres or radians), e.g. `using {}({}: {})`",
+            row.name,
+            row.param_list(),
+            row.name,
+            row.params.first().map_or("", |p| p.name),
+            row.params.first().map_or_else(String::new, |p| match p.example {
+                ParamValue::Number(v) => v.to_string(),
+                ParamValue::Direction(d) => format!("({}, {}, {})", d.x, d.y, d.z),
+            })
+        )),
+    };
+    let Some(inner) = text[open + 1..].strip_suffix(')') else {
+        return Err(bad("the parameter list has no closing `)`".into(), open, text.len()));
+    };
+    // Split at commas outside parentheses (a direction holds its own).
+    let mut items = Vec::new();
+    let (mut depth, mut start) = (0usize, 0usize);
+    for (i, c) in inner.char_indices() {
+        match c {
+            '(' => depth += 1,
+            ')' => depth = depth.saturating_sub(1),
+            ',' if depth == 0 => {
+                items.push((start, &inner[start..i]));
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    if !inner[start..].trim().is_empty() || !items.is_empty() {
+        items.push((start, &inner[start..]));
+    }
+    for (off, item) in items {
+        let from = open + 1 + off;
+        let to = from + item.len();
+        let Some((key, value)) = item.split_once(':') else {
+            return Err(bad(format!("expected `name: value`, found `{}`", item.trim()), from, to));
+        };
+        let key = key.trim();
+        let Some(param) = row.param(key) else {
+            return Err(bad(
+                format!("`{}` has no parameter `{key}`", row.name),
+                from,
+                to,
+            ));
+        };
+        let value = if param.unit == ParamUnit::Direction {
+            ParamValue::Direction(parse_vec3(value, at + from + key.len() + 1)?)
+        } else {
+            match value.trim().parse::<f64>() {
+                Ok(v) => ParamValue::Number(v),
+                Err(_) => {
+                    return Err(bad(
+                        format!("`{key}` takes a number, found `{}`", value.trim()),
+                        from,
+                        to,
+                    ));
+                }
+            }
+        };
+        config.set(key, value).map_err(|m| bad(m, from, to))?;
+    }
+    Ok(config)
+}
+
 /// Solves one goal with `method` from `pose` (changed in place); the report and the time.
 fn solve(
-    method: Method,
+    method: MethodConfig,
     skeleton: &Skeleton,
     pose: &mut Pose,
     goal: &IkGoal,
 ) -> (Result<IkReport, String>, f64) {
-    let solver = method.solver(IK_ITERATIONS);
+    let solver = method.solver();
+    let mut goals = [goal.clone()];
+    method.apply_tolerance(&mut goals, &[false]);
     let started = Instant::now();
     let report = solver
-        .solve(skeleton, pose, std::slice::from_ref(goal))
+        .solve(skeleton, pose, &goals)
         .map_err(|e| e.to_string());
     (report, started.elapsed().as_secs_f64() * 1e6)
 }
@@ -125,7 +207,7 @@ impl ReplState {
     ) -> CmdResult {
         let (_, skeleton, current) = self.need_current(cmd)?;
         let a = parse_ik_args(skeleton, entry, args, args_at, cmd, ":ik", true)?;
-        let method = a.method.unwrap_or(Method::Dls);
+        let method = a.method.unwrap_or_else(|| MethodConfig::new(Method::Dls));
         let goal = goal_for(a.point, a.target);
         let mut pose = current.pose.clone();
         let (report, micros) = solve(method, skeleton, &mut pose, &goal);
@@ -139,7 +221,7 @@ impl ReplState {
         let t = a.target;
         let text = format!(
             "{}: {} in {} iterations ({}), position error {:.2e} m, {:.0} µs\n{name} at ({:.4}, {:.4}, {:.4}), target ({}, {}, {})",
-            method.name(),
+            method.to_source(),
             if report.converged {
                 "converged"
             } else {
@@ -194,12 +276,12 @@ impl ReplState {
         );
         for method in Method::ALL {
             let mut pose = current.pose.clone();
-            match solve(method, skeleton, &mut pose, &goal) {
+            match solve(MethodConfig::new(method), skeleton, &mut pose, &goal) {
                 (Ok(r), us) => {
                     let _ = writeln!(
                         out,
                         "{:<10} {:<9} {:>10} {:>12.3e} {:>10.0}  {}",
-                        method.name(),
+                        method.spec().name,
                         if r.converged { "yes" } else { "no" },
                         r.iterations,
                         r.position_error,
@@ -208,7 +290,7 @@ impl ReplState {
                     );
                 }
                 (Err(e), _) => {
-                    let _ = writeln!(out, "{:<10} {:<9} {e}", method.name(), "-");
+                    let _ = writeln!(out, "{:<10} {:<9} {e}", method.spec().name, "-");
                 }
             }
         }

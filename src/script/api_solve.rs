@@ -7,14 +7,12 @@ use rhai::{Array, Dynamic, Engine, INT, Map};
 use super::api_error::{RhaiResult, api, type_error};
 use super::api_ik::GoalValue;
 use super::api_pose::PoseValue;
-use super::value::{describe, to_count, to_str};
-use crate::ik::{IkError, IkGoal, Method};
+use super::value::{describe, to_angle, to_f64, to_str, to_vec3};
+use crate::ik::params::{ParamUnit, find_method, method_list};
+use crate::ik::{IkError, IkGoal, Method, MethodConfig, ParamValue};
 
-/// Most iterations a script may ask of one solve (a native call does not count Rhai
-/// operations, so it is capped here).
-const MAX_ITERATIONS: usize = 10_000;
-
-fn goals_of(p: &PoseValue, goals: &Dynamic) -> RhaiResult<Vec<IkGoal>> {
+/// The goals, and for each whether it gave its own tolerance.
+fn goals_of(p: &PoseValue, goals: &Dynamic) -> RhaiResult<Vec<(IkGoal, bool)>> {
     let list: Array = match goals.clone().try_cast::<Array>() {
         Some(a) => a,
         None => vec![goals.clone()],
@@ -39,57 +37,56 @@ fn goals_of(p: &PoseValue, goals: &Dynamic) -> RhaiResult<Vec<IkGoal>> {
             if let Some(t) = g.tolerance {
                 goal = goal.with_tolerances(t, goal.orientation_tolerance);
             }
-            Ok(goal)
+            Ok((goal, g.tolerance.is_some()))
         })
         .collect()
 }
 
+/// `solve(pose, goals, #{method: "ccd", max_iters: 50, ..})`: the method and its
+/// parameters from the one table ([`crate::ik::params::METHODS`]); `max_iterations` is the
+/// older spelling of `max_iters`.
 fn solve(p: &PoseValue, goals: &Dynamic, options: &Map) -> RhaiResult<Map> {
-    let mut method = Method::Dls;
-    let mut max_iterations = 200;
-    for (k, v) in options {
-        match k.as_str() {
-            "method" => {
-                let name = to_str(v, "the method")?;
-                method = Method::from_name(&name).map_or_else(
-                    || {
-                        api(
-                            format!("`{name}` is not an IK method"),
-                            format!(
-                                "use one of {}",
-                                Method::ALL
-                                    .iter()
-                                    .map(|m| format!("\"{}\"", m.name()))
-                                    .collect::<Vec<_>>()
-                                    .join(", ")
-                            ),
-                        )
-                    },
-                    Ok,
-                )?;
-            }
-            "max_iterations" => {
-                max_iterations = to_count(v, "max_iterations")?;
-                if max_iterations == 0 || max_iterations > MAX_ITERATIONS {
+    let method = match options.get("method") {
+        Some(v) => {
+            let name = to_str(v, "the method")?;
+            match find_method(&name) {
+                Some(row) => row.method,
+                None => {
                     return api(
-                        format!(
-                            "max_iterations must be 1 to {MAX_ITERATIONS}, got {max_iterations}"
-                        ),
-                        "the default, 200, suits most rigs",
+                        format!("`{name}` is not an IK method"),
+                        format!("use one of {}", method_list()),
                     );
                 }
             }
-            other => {
-                return api(
-                    format!("solve() has no option `{other}`"),
-                    "options are `method` and `max_iterations`",
-                );
-            }
+        }
+        None => Method::Dls,
+    };
+    let mut config = MethodConfig::new(method);
+    for (k, v) in options {
+        let key = match k.as_str() {
+            "method" => continue,
+            "max_iterations" => "max_iters",
+            other => other,
+        };
+        let Some(param) = config.spec().param(key) else {
+            return api(
+                format!("solve() with `{}` has no option `{k}`", config.spec().name),
+                format!("options are `method` and: {}", config.spec().param_list()),
+            );
+        };
+        let value = match param.unit {
+            ParamUnit::Direction => ParamValue::Direction(to_vec3(v, param.name)?),
+            ParamUnit::Angle => ParamValue::Number(to_angle(v, param.name)?),
+            _ => ParamValue::Number(to_f64(v, param.name)?),
+        };
+        if let Err(m) = config.set(key, value) {
+            return api(m, format!("`{key}`: {}, default {}", param.range_text(), param.default));
         }
     }
-    let goals = goals_of(p, goals)?;
+    let (mut goals, explicit): (Vec<IkGoal>, Vec<bool>) = goals_of(p, goals)?.into_iter().unzip();
+    config.apply_tolerance(&mut goals, &explicit);
     let mut pose = p.clone();
-    let solver = method.solver(max_iterations);
+    let solver = config.solver();
     let report = solver
         .solve(&p.skeleton.skeleton, &mut pose.pose, &goals)
         .map_err(|e: IkError| {
@@ -107,7 +104,7 @@ fn solve(p: &PoseValue, goals: &Dynamic, options: &Map) -> RhaiResult<Map> {
     out.insert("position_error".into(), report.position_error.into());
     out.insert("orientation_error".into(), report.orientation_error.into());
     out.insert("stop".into(), report.stop.name().to_string().into());
-    out.insert("method".into(), method.name().to_string().into());
+    out.insert("method".into(), config.spec().name.to_string().into());
     Ok(out)
 }
 

@@ -156,22 +156,6 @@ pub(crate) fn to_str(d: &Dynamic, what: &str) -> RhaiResult<String> {
     )
 }
 
-/// A count from a non-negative `INT`.
-///
-/// # Errors
-/// `kinema::rhai_type` for other values or negative ones.
-pub(crate) fn to_count(d: &Dynamic, what: &str) -> RhaiResult<usize> {
-    if let Some(i) = d.clone().try_cast::<INT>()
-        && let Ok(n) = usize::try_from(i)
-    {
-        return Ok(n);
-    }
-    type_error(
-        format!("{what} must be a non-negative integer, got {}", describe(d)),
-        "write a whole number such as 3",
-    )
-}
-
 /// `x` printed briefly: rounded to 9 decimals, without trailing zeros (`0.3`, `-1`, `1e-12`
 /// prints as `0`).
 #[must_use]
