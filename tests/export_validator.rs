@@ -2,8 +2,9 @@
 //! installed by .ci/install-validator.sh) must report 0 errors and 0 warnings on everything we
 //! write: `.gltf` + `.bin` and `.glb`, baked and not, animated and static, single joint.
 //!
-//! Without node or the package the test skips loudly, except in CI (env `CI` set), where it
-//! fails.
+//! The test needs node and the package, so it is `#[ignore]`d: plain `cargo test` lists it
+//! as ignored (with the reason), never as passed. `.ci/run` installs the validator and runs
+//! it with `--ignored`; run that way without node or the package, it fails.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 mod export_support;
@@ -16,8 +17,8 @@ use kinema::export::{ExportOptions, write_model};
 use kinema::model::Model;
 use kinema::skeleton::SkeletonBuilder;
 
-/// `node .ci/validate.mjs`, if node and the validator package are installed.
-fn validator() -> Option<(PathBuf, PathBuf)> {
+/// `node .ci/validate.mjs`; panics (the test fails) when node or the package is missing.
+fn validator() -> (PathBuf, PathBuf) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let script = root.join(".ci/validate.mjs");
     let package = root.join(".ci/node_modules/gltf-validator");
@@ -25,23 +26,12 @@ fn validator() -> Option<(PathBuf, PathBuf)> {
         .arg("--version")
         .output()
         .is_ok_and(|o| o.status.success());
-    let missing = if !node_ok {
-        Some("node is not installed")
-    } else if !package.join("package.json").exists() {
-        Some("the gltf-validator package is not installed (run .ci/install-validator.sh)")
-    } else {
-        None
-    };
-    match missing {
-        None => Some((PathBuf::from("node"), script)),
-        Some(why) if std::env::var_os("CI").is_some() => {
-            panic!("glTF validation cannot run in CI: {why}")
-        }
-        Some(why) => {
-            eprintln!("\n*** SKIPPED: glTF-Validator test: {why} ***\n");
-            None
-        }
-    }
+    assert!(node_ok, "glTF validation cannot run: node is not installed");
+    assert!(
+        package.join("package.json").exists(),
+        "glTF validation cannot run: the gltf-validator package is not installed (run .ci/install-validator.sh)"
+    );
+    (PathBuf::from("node"), script)
 }
 
 /// Runs the validator on `file` and returns (errors, warnings, the report).
@@ -63,10 +53,9 @@ fn validate(node: &Path, script: &Path, file: &Path) -> (u64, u64, serde_json::V
 }
 
 #[test]
+#[ignore = "needs node and .ci/node_modules/gltf-validator (.ci/install-validator.sh); .ci/run runs it with --ignored"]
 fn validator_reports_no_errors_and_no_warnings() {
-    let Some((node, script)) = validator() else {
-        return;
-    };
+    let (node, script) = validator();
     let dir = tempfile::tempdir().unwrap();
     let mut b = SkeletonBuilder::new("dot");
     b.add_root("dot", DVec3::new(0.0, 1.0, 0.0)).unwrap();

@@ -233,7 +233,7 @@ fn completion_and_hints() {
     let (start, m) = repl.complete(":ik hand -> (0, 1, 0) using d", 29);
     assert_eq!(
         (start, m),
-        (28, vec!["dls".to_string(), "dls-fixed".to_string()])
+        (28, vec!["dls".to_string(), "dls_fixed".to_string()])
     );
     let (_, words) = repl.complete("pose p on arm from rest { sh", 28);
     assert_eq!(words, ["shoulder"]);
@@ -255,7 +255,7 @@ fn completion_and_hints() {
     );
     assert_eq!(
         repl.hint(":ik", 3).as_deref(),
-        Some(" EFFECTOR -> (x, y, z) [using METHOD]")
+        Some(" EFFECTOR -> (x, y, z) [using METHOD(k: v, ..)]")
     );
     assert_eq!(repl.hint(":joints", 7), None);
 }
