@@ -64,3 +64,96 @@ mod tests {
         assert!(read_source(&p).is_err());
     }
 }
+
+/// What a file is to Kinema, by its extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FileKind {
+    /// A Kinema script (`.kin`): checked, evaluated, formatted, rendered.
+    Script,
+    /// A Rhai generator (`.rhai`): run to make a model (`--arg` feeds it).
+    Generator,
+    /// A glTF scene (`.glb`, `.gltf`): written by `run`, read by `import`.
+    Gltf,
+    /// A BVH motion (`.bvh`): written by `run`, read by `import`.
+    Bvh,
+    /// An SVG drawing (`.svg`): written by `render`.
+    Svg,
+}
+
+/// One row of [`FILE_TYPES`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FileType {
+    /// The extension, without the dot.
+    pub ext: &'static str,
+    /// What it is.
+    pub kind: FileKind,
+    /// What it is, for messages: "a Kinema script".
+    pub what: &'static str,
+}
+
+/// The one table of the file types the CLI and the REPL know: every command asks it what a
+/// path is, and accepts or refuses that kind with the same words.
+pub const FILE_TYPES: [FileType; 6] = [
+    FileType {
+        ext: "kin",
+        kind: FileKind::Script,
+        what: "a Kinema script",
+    },
+    FileType {
+        ext: "rhai",
+        kind: FileKind::Generator,
+        what: "a Rhai generator",
+    },
+    FileType {
+        ext: "glb",
+        kind: FileKind::Gltf,
+        what: "a binary glTF file",
+    },
+    FileType {
+        ext: "gltf",
+        kind: FileKind::Gltf,
+        what: "a glTF file",
+    },
+    FileType {
+        ext: "bvh",
+        kind: FileKind::Bvh,
+        what: "a BVH motion file",
+    },
+    FileType {
+        ext: "svg",
+        kind: FileKind::Svg,
+        what: "an SVG drawing",
+    },
+];
+
+/// The row of `path`'s extension, if Kinema knows it.
+#[must_use]
+pub fn file_type(path: &Path) -> Option<&'static FileType> {
+    let ext = path.extension()?.to_str()?;
+    FILE_TYPES.iter().find(|t| t.ext.eq_ignore_ascii_case(ext))
+}
+
+/// `path`'s kind when `command` takes one of `accepted`.
+///
+/// # Errors
+/// A message naming what the file is and what `command` takes.
+pub fn accept(path: &Path, command: &str, accepted: &[FileKind]) -> Result<FileKind, String> {
+    let takes: Vec<String> = FILE_TYPES
+        .iter()
+        .filter(|t| accepted.contains(&t.kind))
+        .map(|t| format!("`.{}` ({})", t.ext, t.what))
+        .collect();
+    let takes = takes.join(" or ");
+    match file_type(path) {
+        Some(t) if accepted.contains(&t.kind) => Ok(t.kind),
+        Some(t) => Err(format!(
+            "`{}` is {}; `{command}` takes {takes}",
+            path.display(),
+            t.what
+        )),
+        None => Err(format!(
+            "`{}`: unknown file type; `{command}` takes {takes}",
+            path.display()
+        )),
+    }
+}

@@ -97,31 +97,9 @@ fn valid_fps(fps: Option<f64>) -> Result<(), ExitCode> {
 #[must_use]
 pub fn check(args: &CheckArgs) -> ExitCode {
     let path = &args.file;
-    if path.extension().is_some_and(|e| e == "kin") {
-        if !path.is_file() {
-            let why = if path.exists() {
-                "not a regular file"
-            } else {
-                "no such file"
-            };
-            eprintln!("error: cannot read `{}`: {why}", path.display());
-            return ExitCode::from(EXIT_USAGE);
-        }
-        // Checking evaluates too (solves and bakes, nothing written), so that what `check`
-        // accepts runs: a solver that cannot take a chain is only known when it is asked.
-        return match lang::load_file_with(path, None, &crate::script::ScriptLoader::default()) {
-            Ok((_, warnings)) => {
-                print_diagnostics(&warnings);
-                eprintln!("{}: ok", path.display());
-                ExitCode::SUCCESS
-            }
-            Err(diags) => {
-                print_diagnostics(&diags.items);
-                ExitCode::from(EXIT_SCRIPT_ERROR)
-            }
-        };
-    }
-    match load_model(path, None, &[]) {
+    // Checking evaluates too (solves and bakes, nothing written), so that what `check`
+    // accepts runs: a solver that cannot take a chain is only known when it is asked.
+    match load_model(path, "check", None, &[]) {
         Ok(_) => {
             eprintln!("{}: ok", path.display());
             ExitCode::SUCCESS
@@ -136,7 +114,7 @@ pub fn eval(args: &EvalArgs) -> ExitCode {
     if let Err(code) = valid_fps(args.fps) {
         return code;
     }
-    let model = match load_model(&args.file, args.fps, &args.args) {
+    let model = match load_model(&args.file, "eval", args.fps, &args.args) {
         Ok(m) => m,
         Err(e) => return e.exit_code(),
     };
@@ -156,6 +134,10 @@ pub fn eval(args: &EvalArgs) -> ExitCode {
 /// `kinema fmt FILE [--check]`.
 #[must_use]
 pub fn fmt(args: &FmtArgs) -> ExitCode {
+    if let Err(message) = crate::files::accept(&args.file, "fmt", &[crate::files::FileKind::Script]) {
+        eprintln!("error: {message}");
+        return ExitCode::from(EXIT_USAGE);
+    }
     let src = match crate::files::read_source(&args.file) {
         Ok(s) => s,
         Err(e) => {
@@ -253,7 +235,7 @@ pub fn run(args: &RunArgs) -> ExitCode {
     if let Err(code) = valid_fps(args.fps).and(valid_fps(args.bake)) {
         return code;
     }
-    let model = match load_model(&args.file, args.fps, &args.args) {
+    let model = match load_model(&args.file, "run", args.fps, &args.args) {
         Ok(m) => m,
         Err(e) => return e.exit_code(),
     };

@@ -25,6 +25,9 @@ pub enum RenderChoice {
 /// # Errors
 /// Rendered diagnostics (exit code 1) or a usage message (exit code 2).
 pub fn render_file(file: &Path, choice: &RenderChoice) -> Result<String, (u8, String)> {
+    use crate::files::FileKind;
+    crate::files::accept(file, "render", &[FileKind::Script, FileKind::Generator])
+        .map_err(|m| (EXIT_USAGE, format!("error: {m}\n")))?;
     let mut state = ReplState::new();
     state.load(file).map_err(|t| (EXIT_SCRIPT_ERROR, t))?;
     let model = state.model();

@@ -4,6 +4,7 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
+use crate::files::FileKind;
 use crate::lang::{self, Diagnostic, Diagnostics};
 use crate::model::Model;
 
@@ -47,23 +48,28 @@ fn readable(path: &Path) -> Result<(), LoadFailure> {
 }
 
 /// Checks and evaluates the script at `path`, printing its diagnostics; `fps` overrides the
-/// animations' sampling rate.
+/// animations' sampling rate; `command` names the command in messages.
 ///
 /// # Errors
 /// [`LoadFailure`] after printing why.
 pub fn load_model(
     path: &Path,
+    command: &str,
     fps: Option<f64>,
     args: &[(String, String)],
 ) -> Result<Model, LoadFailure> {
     readable(path)?;
-    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
-    match ext {
-        "kin" => {
+    let kind = crate::files::accept(path, command, &[FileKind::Script, FileKind::Generator])
+        .map_err(|message| {
+            eprintln!("error: {message}");
+            LoadFailure::Usage
+        })?;
+    match kind {
+        FileKind::Script => {
             let result = lang::load_file_with(path, fps, &crate::script::ScriptLoader::default());
             finish(result)
         }
-        "rhai" => {
+        FileKind::Generator => {
             let mut script_args = Vec::with_capacity(args.len());
             for (k, v) in args {
                 match crate::script::parse_arg(&format!("{k}={v}")) {
@@ -82,13 +88,8 @@ pub fn load_model(
                 }
             }
         }
-        other => {
-            eprintln!(
-                "error: `{}`: unknown script kind `.{other}`\n  help: Kinema runs `.kin` scripts (and `.rhai` generators)",
-                path.display()
-            );
-            Err(LoadFailure::Usage)
-        }
+        // `accept` let only scripts and generators through.
+        FileKind::Gltf | FileKind::Bvh | FileKind::Svg => Err(LoadFailure::Usage),
     }
 }
 

@@ -64,12 +64,30 @@ impl ReplState {
     }
 
     fn load_path(&mut self, path: &Path, start: usize, end: usize, label: &str) -> CmdResult {
-        let text = crate::files::read_source(path).map_err(|e| ReplError::Io {
-            action: "cannot read",
-            path: path.display().to_string(),
-            message: e.to_string(),
-            span: span(start, end),
-        })?;
+        use crate::files::FileKind;
+        let kind = crate::files::accept(path, ":load", &[FileKind::Script, FileKind::Generator])
+            .map_err(|message| ReplError::Usage {
+                message,
+                span: span(start, end),
+                label: "this file".into(),
+                help: Some("generate a `.kin` with `kinema import` for glTF and BVH files".into()),
+            })?;
+        let text = if kind == FileKind::Generator {
+            // A generator runs once; the session holds the model it made, as `.kin` text.
+            let model = crate::script::run_file(path, &Vec::new()).map_err(|e| ReplError::Failed {
+                message: e.render_plain(crate::lang::RENDER_WIDTH),
+                span: span(start, end),
+                label: "this generator".into(),
+            })?;
+            super::save::model_text(&model)
+        } else {
+            crate::files::read_source(path).map_err(|e| ReplError::Io {
+                action: "cannot read",
+                path: path.display().to_string(),
+                message: e.to_string(),
+                span: span(start, end),
+            })?
+        };
         self.change(label, |this| {
             let source = Source {
                 path: Some(path.to_path_buf()),

@@ -25,12 +25,17 @@ pub(crate) type SharedLog = Arc<Mutex<Vec<String>>>;
 /// How often (in operations) the progress callback looks at the clock.
 const CLOCK_EVERY: u64 = 1024;
 
+/// The argument names a run asked for with `arg` or `has_arg` (given or not).
+pub(crate) type SharedAsked = Arc<Mutex<Vec<String>>>;
+
 /// Builds the engine of one run.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn build(
     limits: &Limits,
     sink: &SharedSink,
     resolver: FolderResolver,
     args: Arc<ScriptArgs>,
+    asked: &SharedAsked,
     log: &SharedLog,
     echo: Option<super::run::EchoFn>,
     deadline: Instant,
@@ -80,17 +85,20 @@ pub(crate) fn build(
     api_ik::register(&mut engine);
     api_solve::register(&mut engine);
     rng::register(&mut engine);
-    register_args(&mut engine, args);
+    register_args(&mut engine, args, asked);
     engine
 }
 
-/// `arg(name, default)`, `arg(name)` and `has_arg(name)`.
-fn register_args(engine: &mut Engine, args: Arc<ScriptArgs>) {
+/// `arg(name, default)`, `arg(name)` and `has_arg(name)`; each records the name it asks
+/// for in `asked`, so that a given argument nothing asked for is reported.
+fn register_args(engine: &mut Engine, args: Arc<ScriptArgs>, asked: &SharedAsked) {
     let a = Arc::clone(&args);
+    let seen = Arc::clone(asked);
     engine.register_fn(
         "arg",
         move |name: Dynamic, default: Dynamic| -> RhaiResult<Dynamic> {
             let name = to_str(&name, "the argument name")?;
+            lock(&seen).push(name.clone());
             let Some((_, given)) = a.iter().rev().find(|(n, _)| *n == name) else {
                 return Ok(default);
             };
@@ -98,8 +106,10 @@ fn register_args(engine: &mut Engine, args: Arc<ScriptArgs>) {
         },
     );
     let a = Arc::clone(&args);
+    let seen = Arc::clone(asked);
     engine.register_fn("arg", move |name: Dynamic| -> RhaiResult<Dynamic> {
         let name = to_str(&name, "the argument name")?;
+        lock(&seen).push(name.clone());
         match a.iter().rev().find(|(n, _)| *n == name) {
             Some((_, v)) => Ok(v.to_dynamic()),
             None => api(
@@ -108,7 +118,9 @@ fn register_args(engine: &mut Engine, args: Arc<ScriptArgs>) {
             ),
         }
     });
+    let seen = Arc::clone(asked);
     engine.register_fn("has_arg", move |name: &str| {
+        lock(&seen).push(name.to_owned());
         args.iter().any(|(n, _)| n == name)
     });
 }

@@ -169,11 +169,13 @@ impl Runner {
             self.limits.max_modules,
         );
         let args = Arc::new(args);
+        let asked: engine::SharedAsked = Arc::new(Mutex::new(Vec::new()));
         let engine = engine::build(
             &self.limits,
             &sink,
             resolver,
             Arc::clone(&args),
+            &asked,
             &log,
             self.echo.clone(),
             deadline,
@@ -189,6 +191,7 @@ impl Runner {
         let result = engine.eval_ast_with_scope::<Dynamic>(&mut scope, &ast);
         drop(engine); // releases the closures' handles on the sink
         let value = result.map_err(|e| from_eval(&e, &name, &lock(&sources), &self.limits))?;
+        unread_args(&args, &lock(&asked), &text)?;
         let returned_skeleton = value.try_cast::<SkeletonHandle>().map(|h| h.index);
         let model = std::mem::take(&mut lock(&sink).model);
         let printed = std::mem::take(&mut *lock(&log));
@@ -198,4 +201,68 @@ impl Runner {
             printed,
         })
     }
+}
+
+/// The names `source` asks for as `arg("NAME"` or `has_arg("NAME"` (whether or not that
+/// line ran).
+fn names_in_calls(source: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    for call in ["arg(\"", "has_arg(\""] {
+        let mut rest = source;
+        while let Some(i) = rest.find(call) {
+            let after = &rest[i + call.len()..];
+            let preceded = rest[..i]
+                .chars()
+                .next_back()
+                .is_some_and(|c| c.is_alphanumeric() || c == '_');
+            if let Some(end) = after.find('"')
+                && !preceded
+            {
+                out.push(after[..end].to_owned());
+            }
+            rest = after;
+        }
+    }
+    out
+}
+
+/// True when `source` names `word` as an identifier (a given argument is also a constant
+/// of that name, which a script may read directly).
+fn reads_constant(source: &str, word: &str) -> bool {
+    let ident = |c: char| c.is_alphanumeric() || c == '_';
+    source.match_indices(word).any(|(i, _)| {
+        let before = source[..i].chars().next_back();
+        let after = source[i + word.len()..].chars().next();
+        !before.is_some_and(ident) && !after.is_some_and(ident) && before != Some('"')
+    })
+}
+
+/// A `--arg` (or `generate (name: value)`) that the script never reads is an error naming
+/// the arguments it does read, so that a typo is not silently replaced by a default.
+fn unread_args(args: &ScriptArgs, asked: &[String], source: &str) -> Result<(), ScriptError> {
+    let mut reads: Vec<String> = asked.to_vec();
+    reads.extend(names_in_calls(source));
+    reads.sort_unstable();
+    reads.dedup();
+    for (name, _) in args {
+        if reads.iter().any(|r| r == name) || reads_constant(source, name) {
+            continue;
+        }
+        let list = if reads.is_empty() {
+            "it reads no arguments".to_owned()
+        } else {
+            format!("it reads: {}", reads.join(", "))
+        };
+        let hint = crate::lang::suggest::did_you_mean(name, reads.iter().map(String::as_str));
+        let help = match hint {
+            Some(d) => format!("{d} {list}"),
+            None => list,
+        };
+        return Err(ScriptError::new(
+            ScriptErrorKind::Arg,
+            format!("the generator never reads the argument `{name}`"),
+        )
+        .with_help(help));
+    }
+    Ok(())
 }
