@@ -14,7 +14,7 @@ use std::hint::black_box;
 use std::path::Path;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use kinema::lang::eval_backend::CoreBackend;
+use kinema::lang::eval::backend::CoreBackend;
 use kinema::lang::source::MemLoader;
 
 /// A script of about `bytes` bytes: arm-like skeletons, each with poses.

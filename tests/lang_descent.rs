@@ -1,4 +1,4 @@
-//! The fast recursive-descent parser (`kinema::lang::descent`) against pest, the grammar
+//! The fast recursive-descent parser (`kinema::lang::syntax::descent`) against pest, the grammar
 //! of record: on every script, on scripts with comments and whitespace moved into every
 //! gap (where pest's spans are the subtlest), and on the grammar's corners. The random
 //! and mutated inputs of `lang_props.rs` run the same comparison.

@@ -62,7 +62,7 @@ fn round_trip_on_every_script() -> Result<(), Box<dyn std::error::Error>> {
         let twice = format_source(&once).map_err(|e| format!("{}: {e}", f.display()))?;
         assert_eq!(once, twice, "{}: formatting is not idempotent", f.display());
         let comments = |s: &str| {
-            kinema::lang::comments::scan(s)
+            kinema::lang::syntax::comments::scan(s)
                 .into_iter()
                 .map(|c| c.text)
                 .collect::<Vec<_>>()

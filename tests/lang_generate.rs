@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use kinema::fk::WorldTransforms;
-use kinema::lang::{self, eval_backend::CoreBackend, source::MemLoader};
+use kinema::lang::{self, eval::backend::CoreBackend, source::MemLoader};
 use kinema::pose::Pose;
 use kinema::script::{ScriptArg, ScriptLoader};
 

@@ -2,7 +2,7 @@
 //! language panic, hang or overflow the stack; whatever parses formats to text that
 //! parses again.
 
-use kinema::lang::eval_backend::CoreBackend;
+use kinema::lang::eval::backend::CoreBackend;
 use kinema::lang::source::MemLoader;
 use kinema::lang::{eval_source_with, format_source, parse_source};
 use proptest::prelude::*;

@@ -2,7 +2,7 @@
 //! Run from the repository root: `cargo +nightly fuzz run check` (see the README).
 #![no_main]
 
-use kinema::lang::eval_backend::CoreBackend;
+use kinema::lang::eval::backend::CoreBackend;
 use kinema::lang::source::MemLoader;
 use libfuzzer_sys::fuzz_target;
 

@@ -1,5 +1,5 @@
 //! Differential fuzzing of the two parsers: the hand-written recursive descent
-//! (`kinema::lang::descent`, the fast path) must give the AST that pest gives, spans
+//! (`kinema::lang::syntax::descent`, the fast path) must give the AST that pest gives, spans
 //! included, or give up where pest fails. Run from the repository root:
 //! `cargo +nightly fuzz run parse_diff` (see the README).
 #![no_main]
@@ -10,9 +10,9 @@ fuzz_target!(|data: &[u8]| {
     let Ok(src) = std::str::from_utf8(data) else {
         return;
     };
-    kinema::lang::limits::on_big_stack(|| {
-        let fast = kinema::lang::descent::parse(src);
-        let pest = kinema::lang::parser::parse_with_pest(src);
+    kinema::lang::syntax::limits::on_big_stack(|| {
+        let fast = kinema::lang::syntax::descent::parse(src);
+        let pest = kinema::lang::syntax::parse_with_pest(src);
         match (fast, pest) {
             (Some(f), Ok(p)) => assert!(f == p, "the parsers build different trees"),
             (None, Err(_)) => {}

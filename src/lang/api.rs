@@ -1,12 +1,12 @@
 //! The `lang` facade: what the CLI, the REPL and tests call.
 //!
 //! Every function runs its work on a thread with a big stack
-//! ([`crate::lang::limits::on_big_stack`]), so no script can overflow the stack.
+//! ([`crate::lang::syntax::limits::on_big_stack`]), so no script can overflow the stack.
 
 use std::path::Path;
 
 use crate::lang::ast::File;
-use crate::lang::program::Program;
+use crate::lang::check::program::Program;
 use crate::lang::report::{Diagnostic, Diagnostics, source_file};
 use crate::lang::source::{FsLoader, Loader};
 
@@ -18,8 +18,8 @@ pub const RENDER_WIDTH: usize = 100;
 /// # Errors
 /// The syntax (or nesting) diagnostic.
 pub fn parse_source(name: &str, src: &str) -> Result<File, Diagnostics> {
-    crate::lang::limits::on_big_stack(|| {
-        crate::lang::parser::parse(src).map_err(|e| Diagnostics {
+    crate::lang::syntax::limits::on_big_stack(|| {
+        crate::lang::syntax::parse(src).map_err(|e| Diagnostics {
             items: vec![Diagnostic::new(*e, source_file(name, src))],
         })
     })
@@ -29,7 +29,9 @@ pub fn parse_source(name: &str, src: &str) -> Result<File, Diagnostics> {
 /// `loader`). Returns the checked program and every diagnostic, errors and warnings.
 #[must_use]
 pub fn check_with(path: &Path, src: &str, loader: &dyn Loader) -> (Program, Diagnostics) {
-    crate::lang::limits::on_big_stack(|| crate::lang::check::check_program(path, src, loader))
+    crate::lang::syntax::limits::on_big_stack(|| {
+        crate::lang::check::check_program(path, src, loader)
+    })
 }
 
 /// Checks `src` named `name`; imports are read from disk relative to `name`.
@@ -91,7 +93,7 @@ fn split(
 /// # Errors
 /// The syntax diagnostic when `src` does not parse.
 pub fn format_source(src: &str) -> Result<String, Diagnostics> {
-    crate::lang::limits::on_big_stack(|| match crate::lang::parser::parse(src) {
+    crate::lang::syntax::limits::on_big_stack(|| match crate::lang::syntax::parse(src) {
         Ok(ast) => Ok(crate::lang::fmt::format_file(&ast, src)),
         Err(e) => Err(Diagnostics {
             items: vec![Diagnostic::new(*e, source_file("<input>", src))],
@@ -115,9 +117,9 @@ pub fn eval_source_with(
     name: &str,
     src: &str,
     loader: &dyn Loader,
-    backend: &dyn crate::lang::eval_backend::Backend,
+    backend: &dyn crate::lang::eval::backend::Backend,
 ) -> Result<(crate::model::Model, Vec<Diagnostic>), Diagnostics> {
-    crate::lang::limits::on_big_stack(|| {
+    crate::lang::syntax::limits::on_big_stack(|| {
         let (program, diags) = crate::lang::check::check_program(Path::new(name), src, loader);
         if diags.has_errors() {
             return Err(diags);
@@ -133,7 +135,7 @@ pub fn eval_source_with(
     })
 }
 
-/// Checks and evaluates `src` with this build's [`CoreBackend`](crate::lang::eval_backend::CoreBackend).
+/// Checks and evaluates `src` with this build's [`CoreBackend`](crate::lang::eval::backend::CoreBackend).
 ///
 /// # Errors
 /// As [`eval_source_with`].
@@ -145,7 +147,7 @@ pub fn eval_source(
         name,
         src,
         &FsLoader,
-        &crate::lang::eval_backend::CoreBackend::default(),
+        &crate::lang::eval::backend::CoreBackend::default(),
     )
 }
 
@@ -182,7 +184,7 @@ pub fn load_file_with(
     fps: Option<f64>,
     loader: &dyn Loader,
 ) -> Result<(crate::model::Model, Vec<Diagnostic>), Diagnostics> {
-    let backend = crate::lang::eval_backend::CoreBackend::with_fps(fps);
+    let backend = crate::lang::eval::backend::CoreBackend::with_fps(fps);
     match crate::files::read_source(path) {
         Ok(src) => eval_source_with(&path.display().to_string(), &src, loader, &backend),
         Err(e) => Err(unreadable(path, &e)),

@@ -1,50 +1,33 @@
-//! The Kinema language: parser, AST, checker, formatter, diagnostics and evaluator.
+//! The Kinema language, in the order a script travels through it:
 //!
-//! | file | holds |
-//! | --- | --- |
-//! | `grammar/kinema.pest` | the grammar |
-//! | `parser.rs`, `parse_*.rs`, `syntax_error.rs`, `prescan.rs` | source -> [`ast`] with pest |
-//! | `descent/` | the same, hand-written: the fast path for scripts that parse |
-//! | `ast*.rs` | the spanned syntax tree |
-//! | `diag.rs`, `report.rs` | diagnostics and their rendering |
-//! | `limits.rs` | nesting limits and the big-stack worker |
+//! | room | takes | hands on |
+//! | --- | --- | --- |
+//! | [`syntax`] | source text | the spanned syntax tree ([`ast`]), by the fast parser or pest |
+//! | [`check`] | syntax trees, imports, generators ([`source`]) | a resolved [`check::program::Program`], or diagnostics |
+//! | [`eval`] | a program | a [`crate::model::Model`]: skeletons, poses, solves, sampled animations |
+//! | [`fmt`] | a syntax tree and its comments | canonical source text |
+//!
+//! At the top: [`diag`] (every diagnostic the language reports), [`report`] (their
+//! rendering), [`suggest`] (did-you-mean), [`source`] (where files come from) and the
+//! public API functions (`api.rs`), which run each room on a big stack.
 
-pub mod ast;
-pub mod ast_expr;
-pub mod ast_items;
-pub mod descent;
+pub mod check;
 pub mod diag;
-pub mod limits;
-mod parse_anim;
-mod parse_expr;
-mod parse_items;
-pub mod parser;
-pub mod prescan;
+pub mod eval;
+pub mod fmt;
 pub mod report;
-mod syntax_error;
+pub mod source;
+pub mod suggest;
+pub mod syntax;
+
+mod api;
 
 pub use diag::LangError;
 pub use report::{Diagnostic, Diagnostics, SourceFile, render, source_file};
-mod api;
-mod check;
-mod check_anim;
-mod check_expr;
-mod check_generate;
-mod check_pose;
-mod check_skeleton;
-pub mod comments;
-pub mod fmt;
-mod fmt_expr;
-pub mod program;
-pub mod source;
-pub mod suggest;
-pub mod value;
+pub use syntax::ast;
 
 pub use api::{
     RENDER_WIDTH, check_file, check_file_with, check_source, check_with, eval_source,
     eval_source_with, format_source, load_file, load_file_with, load_file_with_fps, parse_source,
     render_diagnostics,
 };
-pub mod eval;
-pub mod eval_backend;
-pub mod eval_core;

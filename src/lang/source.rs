@@ -3,7 +3,7 @@
 use std::collections::HashMap;
 use std::path::{Component, Path, PathBuf};
 
-use crate::lang::value::Dim;
+use crate::lang::check::value::Dim;
 use crate::skeleton::Skeleton;
 
 /// One argument of `skeleton NAME = generate "FILE" (name: value)`, in SI units (lengths

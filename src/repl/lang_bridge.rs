@@ -15,7 +15,7 @@ use std::sync::Mutex;
 use super::diag::{Shifted, render_diagnostic};
 use super::session::Source;
 use super::state::{CmdResult, Fail, ReplState};
-use crate::lang::eval_backend::{Backend, BakeRequest, CoreBackend, SolveRequest};
+use crate::lang::eval::backend::{Backend, BakeRequest, CoreBackend, SolveRequest};
 use crate::lang::{Diagnostic, Diagnostics};
 use crate::model::{BakedAnimation, Model, SolveSummary};
 use crate::pose::Pose;

@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::SystemTime;
 
+use crate::lang::check::value::Dim;
 use crate::lang::source::{GenArg, GenerateError, Loader};
-use crate::lang::value::Dim;
 use crate::skeleton::Skeleton;
 
 use super::{ScriptArg, ScriptArgs, ScriptError};

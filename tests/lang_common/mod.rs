@@ -1,5 +1,5 @@
 //! Shared helpers of the `lang_*` tests: the example scripts, and the check that the fast
-//! recursive descent (`kinema::lang::descent`) and pest agree.
+//! recursive descent (`kinema::lang::syntax::descent`) and pest agree.
 
 #![allow(dead_code)]
 
@@ -28,13 +28,13 @@ pub fn scripts() -> Vec<String> {
 }
 
 /// The fast recursive descent and pest agree: the same AST, spans included, or both
-/// give up (`kinema::lang::descent`). The fast path runs without the nesting pre-scan,
+/// give up (`kinema::lang::syntax::descent`). The fast path runs without the nesting pre-scan,
 /// which `parse_with_pest` runs, so this also checks that it refuses what the pre-scan
 /// refuses. Returns whether the text parsed.
 pub fn parsers_agree(src: &str) -> bool {
-    kinema::lang::limits::on_big_stack(|| {
-        let fast = kinema::lang::descent::parse(src);
-        let pest = kinema::lang::parser::parse_with_pest(src);
+    kinema::lang::syntax::limits::on_big_stack(|| {
+        let fast = kinema::lang::syntax::descent::parse(src);
+        let pest = kinema::lang::syntax::parse_with_pest(src);
         match (fast, pest) {
             (Some(f), Ok(p)) => {
                 assert!(f == p, "ASTs differ on:\n{src}\nfast: {f:?}\npest: {p:?}");

@@ -15,16 +15,18 @@
 //! the two parsers against each other on every script and on mutated and random input.
 
 mod anim;
+mod body;
 mod cursor;
 mod expr;
 mod items;
+mod tokens;
 
 pub(crate) use cursor::Cursor;
 
 use crate::lang::ast::File;
 
 /// Parses `src` into its AST, or `None` when pest must decide (a syntax error, an error
-/// of the lowering, or nesting past the limits of [`crate::lang::prescan`], which this
+/// of the lowering, or nesting past the limits of [`crate::lang::syntax::prescan`], which this
 /// parser enforces as it goes, so that its recursion stays bounded).
 #[must_use]
 pub fn parse(src: &str) -> Option<File> {

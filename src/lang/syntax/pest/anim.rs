@@ -2,9 +2,9 @@
 
 use crate::lang::ast::*;
 use crate::lang::diag::LangError;
-use crate::lang::parse_expr::{expr, range};
-use crate::lang::parse_items::{goal, pose_body};
-use crate::lang::parser::{P, Rule, children, ident, next, span_of};
+use crate::lang::syntax::pest::body::{goal, interp_mode, pose_body};
+use crate::lang::syntax::pest::expr::{expr, range};
+use crate::lang::syntax::pest::grammar::{P, Rule, children, ident, next, span_of};
 
 type R<T> = Result<T, Box<LangError>>;
 
@@ -25,14 +25,6 @@ pub(crate) fn animation(p: P<'_>) -> R<Animation> {
         stmts,
         span,
     })
-}
-
-/// Lowers an `interp_mode` pair.
-pub(crate) fn interp_mode(p: &P<'_>) -> (InterpMode, Span) {
-    match InterpMode::parse(p.as_str()) {
-        Some(m) => (m, span_of(p)),
-        None => unreachable!("grammar rule `interp_mode` accepted {}", p.as_str()),
-    }
 }
 
 fn during_blend(rest: Vec<P<'_>>) -> R<(Range, Option<Expr>)> {

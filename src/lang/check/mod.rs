@@ -1,20 +1,32 @@
+//! Checking: takes the syntax tree of a file (and of what it imports) and hands on a
+//! [`program::Program`], every name resolved, every value in SI units, or the
+//! diagnostics of every mistake found.
+//!
 //! The checker's driver: files and imports, namespaces, and the order of the passes.
 //!
 //! Items are checked in source order: a name must be declared before it is used, and an
 //! `import` makes everything its file declares visible from that point on. Every
 //! diagnostic of every file is collected; nothing stops at the first error.
 
+mod anim;
+mod expr;
+mod generate;
+mod pose;
+pub mod program;
+mod skeleton;
+pub mod value;
+
 use foldhash::{HashMap, HashMapExt as _, HashSet, HashSetExt as _};
 use std::path::{Path, PathBuf};
 
 use crate::lang::ast::{Ident, Item, Span};
-use crate::lang::check_expr::{Env, Sink, eval};
+use crate::lang::check::expr::{Env, Sink, eval};
+use crate::lang::check::program::{Origin, Program};
+use crate::lang::check::value::Value;
 use crate::lang::diag::LangError;
-use crate::lang::program::{Origin, Program};
 use crate::lang::report::{Diagnostic, Diagnostics, source_file};
 use crate::lang::source::{Loader, normalize, resolve};
 use crate::lang::suggest::did_you_mean;
-use crate::lang::value::Value;
 
 /// Longest name file formats keep unchanged (CONVENTIONS.md).
 pub(crate) const MAX_NAME_BYTES: usize = 63;
@@ -67,7 +79,7 @@ impl Checker<'_> {
         let sf = source_file(&path.display().to_string(), src);
         self.program.files.push(sf.clone());
         let mut sink = Sink::default();
-        match crate::lang::parser::parse(src) {
+        match crate::lang::syntax::parse(src) {
             Err(e) => sink.errors.push(*e),
             Ok(ast) => {
                 self.loading.push(path.to_path_buf());

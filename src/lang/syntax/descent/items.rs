@@ -2,8 +2,11 @@
 //! as `grammar/kinema.pest` writes them.
 
 use crate::lang::ast::*;
-use crate::lang::descent::cursor::Cursor;
-use crate::lang::descent::expr::{axis, expr, order, range};
+use crate::lang::syntax::descent::anim::animation_item;
+use crate::lang::syntax::descent::body::{goal_head, keyword_expr, paren_params, pose_body, using};
+use crate::lang::syntax::descent::cursor::Cursor;
+use crate::lang::syntax::descent::expr::{axis, expr, order, range};
+use crate::lang::syntax::descent::tokens::{ident, kw, lit};
 
 /// `file = { SOI ~ item* ~ EOI }`.
 pub(crate) fn file(c: &mut Cursor<'_>) -> Option<File> {
@@ -28,32 +31,9 @@ fn item(c: &mut Cursor<'_>) -> Option<Item> {
         b's' if c.at_keyword("skeleton") => skeleton_item(c),
         b's' => solve_item(c).map(Item::Solve),
         b'p' => pose_item(c).map(Item::Pose),
-        b'a' => crate::lang::descent::anim::animation_item(c).map(Item::Animation),
+        b'a' => animation_item(c).map(Item::Animation),
         _ => None,
     }
-}
-
-/// A keyword, then a skip.
-pub(crate) fn kw(c: &mut Cursor<'_>, word: &str) -> Option<Span> {
-    let s = c.keyword(word)?;
-    c.skip();
-    Some(s)
-}
-
-/// A literal byte, then a skip.
-pub(crate) fn lit(c: &mut Cursor<'_>, b: u8) -> Option<()> {
-    if !c.eat(b) {
-        return None;
-    }
-    c.skip();
-    Some(())
-}
-
-/// A name, then a skip.
-pub(crate) fn ident(c: &mut Cursor<'_>) -> Option<Ident> {
-    let n = c.ident()?;
-    c.skip();
-    Some(n)
 }
 
 fn import_item(c: &mut Cursor<'_>) -> Option<Item> {
@@ -109,31 +89,6 @@ fn skeleton_item(c: &mut Cursor<'_>) -> Option<Item> {
         args: args.unwrap_or_default(),
         span: Span::new(start, c.pos),
     }))
-}
-
-/// `"(" ~ (param ~ ("," ~ param)* ~ ","?)? ~ ")"` with `param = { ident ~ ":" ~ expr }`.
-fn paren_params(c: &mut Cursor<'_>) -> Option<Vec<(Ident, Expr)>> {
-    lit(c, b'(')?;
-    let params = c
-        .attempt(|c| {
-            let list = c.comma_list(|c| {
-                let n = ident(c)?;
-                lit(c, b':')?;
-                Some((n, expr(c)?))
-            })?;
-            c.skip();
-            c.eat(b',');
-            Some(list)
-        })
-        .unwrap_or_default();
-    c.skip();
-    c.eat(b')').then_some(params)
-}
-
-/// `KEYWORD ~ expr` (`at_attr`, `rest_attr`).
-fn keyword_expr(c: &mut Cursor<'_>, word: &str) -> Option<Expr> {
-    kw(c, word)?;
-    expr(c)
 }
 
 /// `root_decl = { kw_root ~ ident ~ at_attr? ~ rest_attr? ~ joint_body? }`.
@@ -310,37 +265,6 @@ fn pose_item(c: &mut Cursor<'_>) -> Option<Pose> {
     })
 }
 
-/// `pose_body = { "{" ~ assignment* ~ "}" }` with `assignment = { joint_ref ~ "=" ~ expr }`
-/// and `joint_ref = ${ ident ~ ("." ~ ident)? }`.
-pub(crate) fn pose_body(c: &mut Cursor<'_>) -> Option<PoseBody> {
-    let start = c.pos;
-    lit(c, b'{')?;
-    let assignments = c.many(|c| {
-        let start = c.pos;
-        let joint = c.ident()?;
-        let field = c.attempt(|c| {
-            if !c.eat(b'.') {
-                return None;
-            }
-            c.ident()
-        });
-        c.skip();
-        lit(c, b'=')?;
-        let value = expr(c)?;
-        Some(Assignment {
-            joint,
-            field,
-            value,
-            span: Span::new(start, c.pos),
-        })
-    });
-    c.close(b'}')?;
-    Some(PoseBody {
-        assignments,
-        span: Span::new(start, c.pos),
-    })
-}
-
 /// `solve_item = { kw_solve ~ ident ~ kw_from ~ ident ~ (kw_on ~ ident)? ~ using_opt? ~
 /// solve_body }`.
 fn solve_item(c: &mut Cursor<'_>) -> Option<Solve> {
@@ -374,90 +298,6 @@ fn solve_item(c: &mut Cursor<'_>) -> Option<Solve> {
         skeleton,
         using,
         goals,
-        span: Span::new(start, c.pos),
-    })
-}
-
-/// `kw_ik ~ ident ~ "->" ~ target ~ goal_opt*`, shared by `ik_goal` and `ik_track`.
-pub(crate) fn goal_head(c: &mut Cursor<'_>) -> Option<(Ident, Target, Vec<GoalOption>)> {
-    kw(c, "ik")?;
-    let effector = ident(c)?;
-    if !c.eat2(b"->") {
-        return None;
-    }
-    c.skip();
-    let target = match c.attempt(path_target) {
-        Some(p) => Target::Path(p),
-        None if c.bail => return None,
-        None => Target::Point(expr(c)?),
-    };
-    c.skip();
-    let options = c.many(goal_opt);
-    Some((effector, target, options))
-}
-
-/// `path_target = { kw_path ~ interp_mode? ~ "{" ~ path_key* ~ "}" }` with
-/// `path_key = { expr ~ ":" ~ expr ~ ","? }`.
-fn path_target(c: &mut Cursor<'_>) -> Option<Path> {
-    let start = c.pos;
-    kw(c, "path")?;
-    let mode = c.attempt(crate::lang::descent::anim::interp_mode);
-    c.skip();
-    lit(c, b'{')?;
-    let keys = c.many(|c| {
-        let t = expr(c)?;
-        c.skip();
-        lit(c, b':')?;
-        let v = expr(c)?;
-        c.skip();
-        c.eat(b',');
-        Some((t, v))
-    });
-    c.close(b'}')?;
-    Some(Path {
-        mode,
-        keys,
-        span: Span::new(start, c.pos),
-    })
-}
-
-/// `goal_opt = _{ orient_opt | weight_opt | tolerance_opt | chain_opt | using_opt }`.
-fn goal_opt(c: &mut Cursor<'_>) -> Option<GoalOption> {
-    let start = c.pos;
-    let span = |c: &Cursor<'_>| Span::new(start, c.pos);
-    match c.peek() {
-        b'o' => {
-            let e = keyword_expr(c, "orient")?;
-            Some(GoalOption::Orient(e, span(c)))
-        }
-        b'w' => {
-            let e = keyword_expr(c, "weight")?;
-            Some(GoalOption::Weight(e, span(c)))
-        }
-        b't' => {
-            let e = keyword_expr(c, "tolerance")?;
-            Some(GoalOption::Tolerance(e, span(c)))
-        }
-        b'c' => {
-            kw(c, "chain")?;
-            let j = c.ident()?;
-            Some(GoalOption::Chain(j, span(c)))
-        }
-        b'u' => using(c).map(GoalOption::Using),
-        _ => None,
-    }
-}
-
-/// `using_opt = { kw_using ~ ident ~ ("(" ~ (param ~ ("," ~ param)* ~ ","?)? ~ ")")? }`.
-fn using(c: &mut Cursor<'_>) -> Option<Using> {
-    let start = c.pos;
-    kw(c, "using")?;
-    let method = ident(c)?;
-    let params = c.attempt(paren_params);
-    Some(Using {
-        method,
-        has_parens: params.is_some(),
-        params: params.unwrap_or_default(),
         span: Span::new(start, c.pos),
     })
 }

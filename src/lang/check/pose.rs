@@ -9,16 +9,16 @@ use crate::lang::ast::{
     Assignment, Goal, GoalOption, Ident, Pose, PoseBase, PoseBody, Solve, Span, Target, Using,
 };
 use crate::lang::check::Checker;
-use crate::lang::check_expr::{
+use crate::lang::check::expr::{
     Env, Poison, Sink, V, eval, length, quantity, rotation, scalar, tuple_of, vec3,
 };
-use crate::lang::diag::LangError;
-use crate::lang::program::{
+use crate::lang::check::program::{
     Assigned, GoalDef, IkMethod, JointDef, JointKindDef, JointValue, Origin, PoseDef, SkeletonDef,
     SolveDef, SolverSpec, TargetDef,
 };
+use crate::lang::check::value::{Dim, Rotation, Shown, Value, fmt_num};
+use crate::lang::diag::LangError;
 use crate::lang::suggest::did_you_mean;
-use crate::lang::value::{Dim, Rotation, Shown, Value, fmt_num};
 
 /// Distance from gimbal lock (radians) below which `kinema::gimbal_lock` warns: 5 degrees.
 pub const GIMBAL_LOCK_TOLERANCE: f64 = 5.0 * std::f64::consts::PI / 180.0;
@@ -560,7 +560,7 @@ pub(crate) fn goal(
     let effector = find_joint(sk, &g.effector, sink);
     let target = match &g.target {
         Target::Point(e) => vec3(e, &"an IK target takes", env, sink).map(TargetDef::Point),
-        Target::Path(p) => crate::lang::check_anim::path(p, env, sink),
+        Target::Path(p) => crate::lang::check::anim::path(p, env, sink),
     };
     let mut def = GoalDef {
         effector: effector.unwrap_or(0),

@@ -5,11 +5,11 @@
 use glam::{DQuat, DVec3};
 
 use crate::lang::ast::{Ident, Joint, JointKind, JointTypeKind, LimitItem, Limits, Skeleton, Span};
+use crate::lang::check::expr::{Env, Sink, V, angle, axis, quantity, vec3};
+use crate::lang::check::program::{JointDef, JointKindDef, Origin, SkeletonDef};
+use crate::lang::check::value::{Dim, Shown};
 use crate::lang::check::{Checker, dup};
-use crate::lang::check_expr::{Env, Sink, V, angle, axis, quantity, vec3};
 use crate::lang::diag::LangError;
-use crate::lang::program::{JointDef, JointKindDef, Origin, SkeletonDef};
-use crate::lang::value::{Dim, Shown};
 use crate::skeleton::name_index::NameIndex;
 
 impl Checker<'_> {
@@ -104,7 +104,7 @@ fn joint(
     let rest = j
         .rest
         .as_ref()
-        .and_then(|e| crate::lang::check_expr::rotation(e, env, sink).ok())
+        .and_then(|e| crate::lang::check::expr::rotation(e, env, sink).ok())
         .unwrap_or(DQuat::IDENTITY);
     let kind = match &j.kind {
         JointKind::Root => JointKindDef::Root,

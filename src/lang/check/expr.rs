@@ -7,9 +7,9 @@ use foldhash::HashMap;
 use glam::{DQuat, DVec3};
 
 use crate::lang::ast::{Axis, BinOp, Expr, ExprKind, Span, Unit};
+use crate::lang::check::value::{Dim, Numbers, Rotation, Value, fmt_num};
 use crate::lang::diag::LangError;
 use crate::lang::suggest::did_you_mean;
-use crate::lang::value::{Dim, Numbers, Rotation, Value, fmt_num};
 
 /// The error was reported already.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

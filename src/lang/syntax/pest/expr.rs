@@ -6,8 +6,8 @@ use pest::pratt_parser::{Assoc, Op, PrattParser};
 
 use crate::lang::ast::{Axis, BinOp, Expr, ExprKind, Range, RotOrder, Span, Unit};
 use crate::lang::diag::LangError;
-use crate::lang::limits::MAX_EXPR_DEPTH;
-use crate::lang::parser::{P, Rule, children, ident, next, span_of};
+use crate::lang::syntax::limits::MAX_EXPR_DEPTH;
+use crate::lang::syntax::pest::grammar::{P, Rule, children, ident, next, span_of};
 
 static PRATT: LazyLock<PrattParser<Rule>> = LazyLock::new(|| {
     PrattParser::new()

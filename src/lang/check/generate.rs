@@ -7,12 +7,12 @@ use foldhash::{HashMap, HashMapExt as _};
 use std::path::Path;
 
 use crate::lang::ast::{Generate, RotOrder};
+use crate::lang::check::expr::{Env, Sink, eval};
+use crate::lang::check::program::{JointDef, JointKindDef, Origin, SkeletonDef};
+use crate::lang::check::value::Value;
 use crate::lang::check::{Checker, dup};
-use crate::lang::check_expr::{Env, Sink, eval};
 use crate::lang::diag::LangError;
-use crate::lang::program::{JointDef, JointKindDef, Origin, SkeletonDef};
 use crate::lang::source::{GenArg, resolve};
-use crate::lang::value::Value;
 use crate::skeleton::{JointKind, Skeleton};
 
 impl Checker<'_> {

@@ -2,9 +2,10 @@
 //! `grammar/kinema.pest` writes them.
 
 use crate::lang::ast::*;
-use crate::lang::descent::cursor::{Cursor, is_ident_char};
-use crate::lang::descent::expr::{expr, range};
-use crate::lang::descent::items::{goal_head, ident, kw, lit, pose_body};
+use crate::lang::syntax::descent::body::{goal_head, interp_mode, pose_body};
+use crate::lang::syntax::descent::cursor::Cursor;
+use crate::lang::syntax::descent::expr::{expr, range};
+use crate::lang::syntax::descent::tokens::{ident, kw, lit, word};
 
 /// `animation_item = { kw_animation ~ ident ~ kw_on ~ ident ~ anim_body }` with
 /// `anim_body = { "{" ~ anim_stmt* ~ "}" }`.
@@ -172,31 +173,4 @@ fn ease_opt(c: &mut Cursor<'_>) -> Option<(Easing, Span)> {
         Easing::CubicBezier(Box::new([a, b, x, y]))
     };
     Some((easing, Span::new(start, c.pos)))
-}
-
-/// The first of `words` at the cursor not followed by a name character or `-`
-/// (`@{ "word" ~ !(ident_char | "-") }`), consumed. Like pest's ordered choice, a word
-/// that matches but is followed by such a character fails the rule, unless a later word
-/// matches.
-fn word(c: &mut Cursor<'_>, words: &[&'static str]) -> Option<&'static str> {
-    let rest = &c.b[c.pos..];
-    for &w in words {
-        if rest.starts_with(w.as_bytes()) {
-            let after = rest.get(w.len()).copied().unwrap_or(0);
-            if !(is_ident_char(after) || after == b'-') {
-                c.pos += w.len();
-                return Some(w);
-            }
-        }
-    }
-    None
-}
-
-/// `interp_mode = @{ ("step" | "linear" | ... | "euler") ~ !(ident_char | "-") }`; no
-/// mode name is a prefix of another, so [`word`]'s trying on past a refused word never
-/// finds a second match, and this is the grammar's ordered choice.
-pub(crate) fn interp_mode(c: &mut Cursor<'_>) -> Option<(InterpMode, Span)> {
-    let start = c.pos;
-    let mode = InterpMode::parse(word(c, &InterpMode::ALL.map(InterpMode::as_str))?)?;
-    Some((mode, Span::new(start, c.pos)))
 }

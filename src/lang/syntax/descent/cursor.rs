@@ -5,7 +5,7 @@
 //! returns `None`/`false`, so a failed alternative leaves the cursor where it was.
 
 use crate::lang::ast::{Ident, Span};
-use crate::lang::limits::{MAX_BRACE_DEPTH, MAX_PAREN_DEPTH};
+use crate::lang::syntax::limits::{MAX_BRACE_DEPTH, MAX_PAREN_DEPTH};
 
 /// The position in one source, and whether the parse must give up to pest.
 pub(crate) struct Cursor<'s> {
@@ -20,7 +20,7 @@ pub(crate) struct Cursor<'s> {
     /// path reports those.
     pub bail: bool,
     /// Open parentheses and braces at the cursor. In a script that parses, these are the
-    /// counts [`crate::lang::prescan::check_nesting`] keeps at each bracket, so bailing
+    /// counts [`crate::lang::syntax::prescan::check_nesting`] keeps at each bracket, so bailing
     /// past its limits lets the fast path skip the pre-scan.
     parens: usize,
     braces: usize,

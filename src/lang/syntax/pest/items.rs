@@ -1,10 +1,12 @@
 //! Lowering of item pairs (imports, lets, skeletons, poses, solves, animations).
 
 use crate::lang::ast::*;
-use crate::lang::descent::Cursor;
 use crate::lang::diag::LangError;
-use crate::lang::parse_expr::{axis, expr, order, range};
-use crate::lang::parser::{P, Rule, children, ident, next, span_of};
+use crate::lang::syntax::descent::Cursor;
+use crate::lang::syntax::pest::anim::animation;
+use crate::lang::syntax::pest::body::{goal, params, pose_body, using};
+use crate::lang::syntax::pest::expr::{axis, expr, order, range};
+use crate::lang::syntax::pest::grammar::{P, Rule, children, ident, next, span_of};
 
 type R<T> = Result<T, Box<LangError>>;
 
@@ -46,14 +48,14 @@ pub(crate) fn item(p: P<'_>) -> R<Option<Item>> {
         }
         Rule::pose_item => Item::Pose(pose(p)?),
         Rule::solve_item => Item::Solve(solve(p)?),
-        Rule::animation_item => Item::Animation(crate::lang::parse_anim::animation(p)?),
+        Rule::animation_item => Item::Animation(animation(p)?),
         Rule::EOI => return Ok(None),
         r => unreachable!("item rule {r:?}"),
     }))
 }
 
 /// Lowers a declaration and its subtree. The recursion is as deep as the joint tree,
-/// which the pre-scan bounds by [`crate::lang::limits::MAX_BRACE_DEPTH`].
+/// which the pre-scan bounds by [`crate::lang::syntax::limits::MAX_BRACE_DEPTH`].
 fn joint_tree(p: P<'_>) -> R<Joint> {
     let span = span_of(&p);
     let rule = p.as_rule();
@@ -158,28 +160,6 @@ fn pose(p: P<'_>) -> R<Pose> {
     })
 }
 
-/// Lowers `{ joint = value ... }`.
-pub(crate) fn pose_body(p: P<'_>) -> R<PoseBody> {
-    let span = span_of(&p);
-    let mut assignments = Vec::new();
-    for a in p.into_inner() {
-        let aspan = span_of(&a);
-        let mut it = a.into_inner();
-        let jr = next(&mut it, "assignment");
-        let mut names = jr.into_inner();
-        let joint = ident(&next(&mut names, "joint_ref"));
-        let field = names.next().map(|f| ident(&f));
-        let value = expr(next(&mut it, "assignment"))?;
-        assignments.push(Assignment {
-            joint,
-            field,
-            value,
-            span: aspan,
-        });
-    }
-    Ok(PoseBody { assignments, span })
-}
-
 fn solve(p: P<'_>) -> R<Solve> {
     let span = span_of(&p);
     let mut it = children(p);
@@ -208,66 +188,6 @@ fn solve(p: P<'_>) -> R<Solve> {
     Ok(solve)
 }
 
-/// Lowers `ik EFF -> TARGET options...`; also returns the pairs after the options
-/// (`during`, `blend_opt` of an animation's `ik`).
-pub(crate) fn goal(p: P<'_>) -> R<(Goal, Vec<P<'_>>)> {
-    let span = span_of(&p);
-    let mut it = children(p);
-    let effector = ident(&next(&mut it, "ik_goal"));
-    let target = target(next(&mut it, "ik_goal"))?;
-    let mut options = Vec::new();
-    let mut rest = Vec::new();
-    for o in it {
-        let s = span_of(&o);
-        let opt = match o.as_rule() {
-            Rule::orient_opt => GoalOption::Orient(expr(next(&mut children(o), "orient_opt"))?, s),
-            Rule::weight_opt => GoalOption::Weight(expr(next(&mut children(o), "weight_opt"))?, s),
-            Rule::tolerance_opt => {
-                GoalOption::Tolerance(expr(next(&mut children(o), "tolerance_opt"))?, s)
-            }
-            Rule::chain_opt => GoalOption::Chain(ident(&next(&mut children(o), "chain_opt")), s),
-            Rule::using_opt => GoalOption::Using(using(o)?),
-            _ => {
-                rest.push(o);
-                continue;
-            }
-        };
-        options.push(opt);
-    }
-    Ok((
-        Goal {
-            effector,
-            target,
-            options,
-            span,
-        },
-        rest,
-    ))
-}
-
-fn target(p: P<'_>) -> R<Target> {
-    let inner = next(&mut p.into_inner(), "target");
-    if inner.as_rule() != Rule::path_target {
-        return Ok(Target::Point(expr(inner)?));
-    }
-    let span = span_of(&inner);
-    let mut mode = None;
-    let mut keys = Vec::new();
-    for c in children(inner) {
-        match c.as_rule() {
-            Rule::interp_mode => mode = Some(crate::lang::parse_anim::interp_mode(&c)),
-            Rule::path_key => {
-                let mut kt = c.into_inner();
-                let t = expr(next(&mut kt, "path_key"))?;
-                let v = expr(next(&mut kt, "path_key"))?;
-                keys.push((t, v));
-            }
-            r => unreachable!("path rule {r:?}"),
-        }
-    }
-    Ok(Target::Path(Path { mode, keys, span }))
-}
-
 /// `= generate "FILE" (name: value, ...)`.
 fn generator(name: Ident, p: P<'_>, span: Span) -> R<Generate> {
     let mut it = children(p);
@@ -288,32 +208,4 @@ fn generator(name: Ident, p: P<'_>, span: Span) -> R<Generate> {
         has_parens,
         span,
     })
-}
-
-fn using(p: P<'_>) -> R<Using> {
-    let span = span_of(&p);
-    let input = p.get_input();
-    let mut it = children(p);
-    let method = ident(&next(&mut it, "using_opt"));
-    // The parentheses may enclose nothing, so look for them after the name (a comment
-    // that ends in `)` is no parenthesis).
-    let has_parens = Cursor::paren_follows(input, method.span.end);
-    Ok(Using {
-        method,
-        params: params(it)?,
-        has_parens,
-        span,
-    })
-}
-
-/// `name: value` pairs (`param` rules).
-fn params<'i>(pairs: impl Iterator<Item = P<'i>>) -> R<Vec<(Ident, Expr)>> {
-    let mut out = Vec::new();
-    for prm in pairs {
-        let mut pt = prm.into_inner();
-        let name = ident(&next(&mut pt, "param"));
-        let value = expr(next(&mut pt, "param"))?;
-        out.push((name, value));
-    }
-    Ok(out)
 }

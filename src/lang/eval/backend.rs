@@ -2,13 +2,13 @@
 //! animations. The evaluator lowers a `solve` or an `animation` into core types (a
 //! [`SolveRequest`], a [`BakeRequest`]) and hands it to a [`Backend`].
 //!
-//! [`CoreBackend`] (in `eval_core.rs`) implements it over `crate::ik` and `crate::anim`;
+//! [`CoreBackend`] (in `core_backend.rs`) implements it over `crate::ik` and `crate::anim`;
 //! tests can plug in their own.
 
 use glam::{DQuat, DVec3};
 
 use crate::lang::ast::InterpMode;
-use crate::lang::program::SolverSpec;
+use crate::lang::check::program::SolverSpec;
 use crate::model::{BakedAnimation, SkeletonIndex, SolveSummary};
 use crate::pose::Pose;
 use crate::skeleton::{JointId, PointId, Skeleton};
@@ -141,4 +141,4 @@ pub trait Backend: Sync {
     fn bake(&self, req: &BakeRequest<'_>) -> Result<BakedAnimation, String>;
 }
 
-pub use crate::lang::eval_core::CoreBackend;
+pub use crate::lang::eval::core_backend::CoreBackend;

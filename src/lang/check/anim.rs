@@ -5,14 +5,14 @@ use foldhash::{HashMap, HashMapExt as _};
 
 use crate::lang::ast::{AnimStmt, Animation, Easing, InterpMode, KeyValue, Path, Range, Span};
 use crate::lang::check::Checker;
-use crate::lang::check_expr::{Env, Poison, Sink, V, scalar, time, vec3};
-use crate::lang::check_pose::{body, find_joint, goal, positive};
-use crate::lang::diag::LangError;
-use crate::lang::program::{
+use crate::lang::check::expr::{Env, Poison, Sink, V, scalar, time, vec3};
+use crate::lang::check::pose::{body, find_joint, goal, positive};
+use crate::lang::check::program::{
     AnimationDef, IkTrackDef, JointKindDef, KeyDef, KeyValueDef, Origin, PinDef, SkeletonDef,
     TargetDef,
 };
-use crate::lang::value::fmt_num;
+use crate::lang::check::value::fmt_num;
+use crate::lang::diag::LangError;
 
 impl Checker<'_> {
     pub(crate) fn animation(&mut self, a: &Animation, file: usize, sink: &mut Sink) {

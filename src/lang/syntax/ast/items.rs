@@ -1,7 +1,7 @@
 //! Skeletons, poses, IK solves and animations in the Kinema AST.
 
-use crate::lang::ast::{Ident, Span};
-use crate::lang::ast_expr::{Axis, Expr, RotOrder};
+use super::expr::{Axis, Expr, RotOrder};
+use crate::lang::syntax::span::{Ident, Span};
 
 /// `skeleton NAME { root ... }`.
 #[derive(Clone, Debug, PartialEq)]

@@ -6,7 +6,7 @@ use pest::error::{Error, ErrorVariant, InputLocation};
 
 use crate::lang::ast::Span;
 use crate::lang::diag::LangError;
-use crate::lang::parser::Rule;
+use crate::lang::syntax::pest::grammar::Rule;
 
 /// What a rule means to a user, or `None` for rules never reported on their own.
 #[must_use]

@@ -13,10 +13,10 @@ use crate::anim::{
 };
 use crate::ik::{Dls, IkGoal, Method, Movable};
 use crate::lang::ast::InterpMode;
-use crate::lang::eval_backend::{
+use crate::lang::check::program::{IkMethod, SolverSpec};
+use crate::lang::eval::backend::{
     Backend, BakeRequest, GoalRequest, KeyRequest, SolveRequest, TargetRequest,
 };
-use crate::lang::program::{IkMethod, SolverSpec};
 use crate::model::{BakedAnimation, GoalMetric, PinMetric, SolveSummary};
 use crate::pose::Pose;
 use crate::skeleton::{JointId, JointKind};

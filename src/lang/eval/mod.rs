@@ -1,3 +1,6 @@
+//! Evaluation: takes a checked [`Program`] and hands on a [`Model`] (skeletons, poses,
+//! solves, sampled animations), through a [`Backend`] that does the kinematics.
+//!
 //! The evaluator: lowers a checked [`Program`] into the core's types, a [`Model`]
 //! (skeletons through [`SkeletonBuilder`], poses through [`Pose`]'s checked setters), and
 //! hands solves and animations to a [`Backend`].
@@ -8,13 +11,16 @@
 //! `q = rest⁻¹ orientation`. Values outside a joint's limits are clamped (the checker
 //! has warned with `kinema::limit`).
 
+pub mod backend;
+pub mod core_backend;
+
+use crate::lang::check::program::{
+    Assigned, GoalDef, JointKindDef, JointValue, KeyValueDef, Origin, Program, TargetDef,
+};
 use crate::lang::diag::LangError;
-use crate::lang::eval_backend::{
+use crate::lang::eval::backend::{
     Backend, BakeRequest, GoalRequest, IkTrackRequest, KeyRequest, KeyframeRequest, PinRequest,
     SolveRequest, TargetRequest,
-};
-use crate::lang::program::{
-    Assigned, GoalDef, JointKindDef, JointValue, KeyValueDef, Origin, Program, TargetDef,
 };
 use crate::lang::report::{Diagnostic, Diagnostics};
 use crate::model::{Model, NamedPose, SkeletonIndex};
@@ -213,7 +219,9 @@ pub fn evaluate(program: &Program, backend: &dyn Backend) -> Result<Model, Diagn
 }
 
 /// Builds one skeleton; the error names the joint the core refused.
-fn build_skeleton(s: &crate::lang::program::SkeletonDef) -> Result<Skeleton, (Origin, String)> {
+fn build_skeleton(
+    s: &crate::lang::check::program::SkeletonDef,
+) -> Result<Skeleton, (Origin, String)> {
     let mut b = SkeletonBuilder::new(s.name.clone());
     let mut drafts: Vec<Option<DraftId>> = Vec::with_capacity(s.joints.len());
     for j in &s.joints {
@@ -273,14 +281,14 @@ fn build_skeleton(s: &crate::lang::program::SkeletonDef) -> Result<Skeleton, (Or
 }
 
 /// The core point of program joint `j` (a joint or an effector).
-fn point(sk: &Skeleton, sdef: &crate::lang::program::SkeletonDef, j: usize) -> PointId {
+fn point(sk: &Skeleton, sdef: &crate::lang::check::program::SkeletonDef, j: usize) -> PointId {
     let name = sdef.joints.get(j).map_or("", |d| d.name.as_str());
     sk.find_point(name).unwrap_or(PointId::Joint(JointId::ROOT))
 }
 
 fn joint_id(
     sk: &Skeleton,
-    sdef: &crate::lang::program::SkeletonDef,
+    sdef: &crate::lang::check::program::SkeletonDef,
     j: usize,
 ) -> Result<JointId, String> {
     match point(sk, sdef, j) {
@@ -291,7 +299,7 @@ fn joint_id(
 
 fn goal_request(
     sk: &Skeleton,
-    sdef: &crate::lang::program::SkeletonDef,
+    sdef: &crate::lang::check::program::SkeletonDef,
     g: &GoalDef,
 ) -> GoalRequest {
     GoalRequest {
@@ -326,7 +334,7 @@ fn root_coords(
 
 fn apply(
     sk: &Skeleton,
-    sdef: &crate::lang::program::SkeletonDef,
+    sdef: &crate::lang::check::program::SkeletonDef,
     pose: &mut Pose,
     a: &Assigned,
 ) -> Result<(), String> {
@@ -348,7 +356,7 @@ fn apply(
 
 fn partial(
     sk: &Skeleton,
-    sdef: &crate::lang::program::SkeletonDef,
+    sdef: &crate::lang::check::program::SkeletonDef,
     a: &Assigned,
 ) -> Result<(JointId, Vec<f64>, Option<glam::DQuat>), String> {
     let id = joint_id(sk, sdef, a.joint)?;

@@ -3,8 +3,8 @@
 //! pest path's Pratt lowering in `parse_expr.rs`.
 
 use crate::lang::ast::{Axis, BinOp, Expr, ExprKind, Range, RotOrder, Span, Unit};
-use crate::lang::descent::cursor::Cursor;
-use crate::lang::limits::{MAX_EXPR_DEPTH, MAX_UNARY_RUN};
+use crate::lang::syntax::descent::cursor::Cursor;
+use crate::lang::syntax::limits::{MAX_EXPR_DEPTH, MAX_UNARY_RUN};
 
 /// An expression and its tree depth (leaves are 1), as `parse_expr.rs` counts it.
 type Built = (Expr, usize);
@@ -370,7 +370,7 @@ pub(crate) fn order(c: &mut Cursor<'_>) -> Option<(RotOrder, Span)> {
     let start = c.pos;
     let word = c.src.get(start..start + 3)?;
     let o = RotOrder::parse(word)?;
-    if crate::lang::descent::cursor::is_ident_char(c.peek_at(3)) {
+    if crate::lang::syntax::descent::cursor::is_ident_char(c.peek_at(3)) {
         return None;
     }
     c.pos += 3;
@@ -390,7 +390,7 @@ fn axis_built(c: &mut Cursor<'_>) -> Option<(Axis, usize)> {
         _ => None,
     };
     if let Some(index) = index
-        && !crate::lang::descent::cursor::is_ident_char(c.peek_at(at + 1))
+        && !crate::lang::syntax::descent::cursor::is_ident_char(c.peek_at(at + 1))
     {
         c.pos += at + 1;
         let span = Span::new(start, c.pos);

@@ -1,3 +1,6 @@
+//! Formatting: takes the syntax tree and the comments of a file and hands on its
+//! canonical text.
+//!
 //! The formatter: canonical source from the AST, keeping comments.
 //!
 //! Two-space indentation, one statement per line, one blank line between items (none
@@ -9,9 +12,11 @@
 //! `parse(format(parse(x)))` equals `parse(x)` up to spans, and formatting is
 //! idempotent (tested on every script in `scripts/` and `tests/`).
 
+mod expr;
+
 use crate::lang::ast::*;
-use crate::lang::comments::{Comment, scan};
-use crate::lang::fmt_expr::{axis, expr};
+use crate::lang::fmt::expr::{axis, expr};
+use crate::lang::syntax::comments::{Comment, scan};
 
 /// Formats a parsed file; `src` is the text it was parsed from (for its comments).
 #[must_use]

@@ -1,9 +1,9 @@
-//! A linear pre-scan that refuses nesting deeper than [`crate::lang::limits`] allows,
+//! A linear pre-scan that refuses nesting deeper than [`crate::lang::syntax::limits`] allows,
 //! before the recursive-descent parser sees the input.
 
 use crate::lang::ast::Span;
 use crate::lang::diag::LangError;
-use crate::lang::limits::{MAX_BRACE_DEPTH, MAX_PAREN_DEPTH, MAX_UNARY_RUN};
+use crate::lang::syntax::limits::{MAX_BRACE_DEPTH, MAX_PAREN_DEPTH, MAX_UNARY_RUN};
 
 /// The bytes the scan acts on: comment and string openers, brackets, minus.
 static SPECIAL: [bool; 256] = {

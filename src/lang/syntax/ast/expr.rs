@@ -1,7 +1,7 @@
 //! Expressions of the Kinema AST: numbers with units, arithmetic, function calls,
 //! tuples and rotation literals.
 
-use crate::lang::ast::{Ident, Span};
+use crate::lang::syntax::span::{Ident, Span};
 
 /// A unit suffix written right after a number (`30deg`, `250ms`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -1,72 +1,15 @@
 //! The Kinema abstract syntax tree.
 //!
 //! Every node carries a byte-offset [`Span`] into the source it came from. The tree is
-//! produced by [`crate::lang::parser`] (the pest parse tree never leaves that module) and
+//! produced by [`crate::lang::syntax::pest`] (the pest parse tree never leaves that module) and
 //! consumed by the checker, the formatter and the evaluator. Values are not evaluated here:
 //! a number keeps its unit, a rotation keeps the form it was written in.
 //!
 //! # Invariants
-//! - Expression trees are at most [`crate::lang::limits::MAX_EXPR_DEPTH`] deep and joint
-//!   trees at most [`crate::lang::limits::MAX_BRACE_DEPTH`] deep (the parser enforces it).
+//! - Expression trees are at most [`crate::lang::syntax::limits::MAX_EXPR_DEPTH`] deep and joint
+//!   trees at most [`crate::lang::syntax::limits::MAX_BRACE_DEPTH`] deep (the parser enforces it).
 
-use std::fmt;
-
-/// A half-open byte range `start..end` in one source file.
-#[derive(Clone, Copy, PartialEq, Eq, Hash, Default)]
-pub struct Span {
-    /// First byte of the node.
-    pub start: usize,
-    /// One past the last byte of the node.
-    pub end: usize,
-}
-
-impl Span {
-    /// A span from `start` to `end` (bytes).
-    #[must_use]
-    pub const fn new(start: usize, end: usize) -> Self {
-        Self { start, end }
-    }
-
-    /// Length in bytes.
-    #[must_use]
-    pub const fn len(self) -> usize {
-        self.end.saturating_sub(self.start)
-    }
-
-    /// True when the span covers no bytes.
-    #[must_use]
-    pub const fn is_empty(self) -> bool {
-        self.len() == 0
-    }
-
-    /// The smallest span covering both.
-    #[must_use]
-    pub fn join(self, other: Span) -> Span {
-        Span::new(self.start.min(other.start), self.end.max(other.end))
-    }
-}
-
-impl fmt::Debug for Span {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        // The `@a..b` shape lets tests strip spans from Debug output.
-        write!(f, "@{}..{}", self.start, self.end)
-    }
-}
-
-impl From<Span> for miette::SourceSpan {
-    fn from(s: Span) -> Self {
-        miette::SourceSpan::new(s.start.into(), s.len())
-    }
-}
-
-/// A name as written, with its span.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Ident {
-    /// The name.
-    pub name: String,
-    /// Where it is written.
-    pub span: Span,
-}
+pub use crate::lang::syntax::span::{Ident, Span};
 
 /// One parsed `.kin` file.
 #[derive(Clone, Debug, PartialEq)]
@@ -152,5 +95,8 @@ pub struct Let {
     pub span: Span,
 }
 
-pub use crate::lang::ast_expr::{Axis, BinOp, Expr, ExprKind, RotOrder, Unit};
-pub use crate::lang::ast_items::*;
+mod expr;
+mod items;
+
+pub use expr::{Axis, BinOp, Expr, ExprKind, RotOrder, Unit};
+pub use items::*;
