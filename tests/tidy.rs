@@ -1,9 +1,19 @@
 //! Tidy checks (as rust-analyzer runs inside `cargo test`): the layers' dependencies point one
 //! way. The core never uses the language, the REPL, Rhai, miette, pest or rustyline; the
 //! exporters never use the language.
+//!
+//! The check reads the module paths each file really names (`tidy_support/paths.rs`: every
+//! `crate::`, `super::` and `self::` path, grouped or not, in `use` items or inline), so a
+//! grouped import, a `super::super::` or a path in an expression cannot walk around it; the
+//! fixture `tidy_fixtures/evasions.rs` holds each evasion and must fail it.
+
+#[path = "tidy_support/paths.rs"]
+mod paths;
 
 use std::fs;
 use std::path::{Path, PathBuf};
+
+use paths::named_paths;
 
 /// Layers from the bottom up; each may use only the layers before it.
 const LAYERS: &[&str] = &[
@@ -16,12 +26,13 @@ fn allowed_extra(layer: &str) -> &'static [&'static str] {
     match layer {
         // The REPL drives everything below the CLI.
         "repl" => &["export", "render", "script"],
-        "render" => &[],
         _ => &[],
     }
 }
 
-const CORE_FORBIDDEN_CRATES: &[&str] = &["miette", "rhai", "rustyline", "pest", "clap"];
+/// Crates the core (every layer up to `model`) must not use.
+const CORE_FORBIDDEN_CRATES: &[&str] =
+    &["miette", "rhai", "rustyline", "pest", "pest_derive", "clap"];
 
 fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
     let Ok(entries) = fs::read_dir(dir) else {
@@ -37,65 +48,114 @@ fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
-fn layer_files(layer: &str) -> Vec<PathBuf> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let mut files = Vec::new();
-    rust_files(&root.join(layer), &mut files);
-    let single = root.join(format!("{layer}.rs"));
-    if single.exists() {
-        files.push(single);
+/// The module path of a file under `src/` (`src/ik/problem.rs` -> `["ik", "problem"]`,
+/// `src/ik/mod.rs` -> `["ik"]`).
+fn module_of(src: &Path, file: &Path) -> Vec<String> {
+    let rel = file.strip_prefix(src).unwrap_or(file).with_extension("");
+    let mut m: Vec<String> = rel
+        .components()
+        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+        .collect();
+    if m.last()
+        .is_some_and(|l| l == "mod" || l == "lib" || l == "main")
+    {
+        m.pop();
     }
-    files
+    m
+}
+
+/// Every layering problem of one file of `layer`, as `file:line: message`.
+fn problems_of(file_name: &str, text: &str, module: &[String], layer: &str) -> Vec<String> {
+    let Some(i) = LAYERS.iter().position(|l| *l == layer) else {
+        return Vec::new();
+    };
+    let higher: Vec<&str> = LAYERS[i + 1..]
+        .iter()
+        .copied()
+        .filter(|h| !allowed_extra(layer).contains(h))
+        .collect();
+    let core = LAYERS
+        .iter()
+        .position(|l| *l == "model")
+        .is_some_and(|m| i <= m);
+    let mut out = Vec::new();
+    for p in named_paths(text, module, CORE_FORBIDDEN_CRATES) {
+        let first = p.segments.first().map_or("", String::as_str);
+        if p.external {
+            if core {
+                out.push(format!(
+                    "{file_name}:{}: core layer `{layer}` uses `{first}`",
+                    p.line
+                ));
+            }
+        } else if first == "<crate alias>" {
+            out.push(format!(
+                "{file_name}:{}: `crate as ..` hides which layer a path names",
+                p.line
+            ));
+        } else if higher.contains(&first) {
+            out.push(format!(
+                "{file_name}:{}: layer `{layer}` uses higher layer `{first}` ({})",
+                p.line,
+                p.segments.join("::")
+            ));
+        }
+    }
+    out
 }
 
 #[test]
 fn layers_depend_only_downwards() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    files.sort();
     let mut problems = Vec::new();
-    for (i, layer) in LAYERS.iter().enumerate() {
-        let higher: Vec<&str> = LAYERS[i + 1..]
-            .iter()
-            .copied()
-            .filter(|h| !allowed_extra(layer).contains(h))
-            .collect();
-        let core = LAYERS
-            .iter()
-            .position(|l| *l == "model")
-            .is_some_and(|m| i <= m);
-        for file in layer_files(layer) {
-            let Ok(text) = fs::read_to_string(&file) else {
-                continue;
-            };
-            for (n, line) in text.lines().enumerate() {
-                let code = line.split("//").next().unwrap_or("");
-                for h in &higher {
-                    if code.contains(&format!("crate::{h}::"))
-                        || code.contains(&format!("crate::{h}}}"))
-                        || code.contains(&format!("kinema::{h}::"))
-                    {
-                        problems.push(format!(
-                            "{}:{}: layer `{layer}` uses higher layer `{h}`",
-                            file.display(),
-                            n + 1
-                        ));
-                    }
-                }
-                if core {
-                    for c in CORE_FORBIDDEN_CRATES {
-                        if code.contains(&format!("{c}::")) || code.contains(&format!("use {c}")) {
-                            problems.push(format!(
-                                "{}:{}: core layer `{layer}` uses `{c}`",
-                                file.display(),
-                                n + 1
-                            ));
-                        }
-                    }
-                }
-            }
-        }
+    let mut checked = 0;
+    for file in &files {
+        let module = module_of(&src, file);
+        let Some(layer) = module.first() else {
+            continue;
+        };
+        let Ok(text) = fs::read_to_string(file) else {
+            continue;
+        };
+        checked += 1;
+        problems.extend(problems_of(
+            &file.display().to_string(),
+            &text,
+            &module,
+            layer,
+        ));
     }
+    assert!(checked > 100, "only {checked} files under src/ were read");
     assert!(
         problems.is_empty(),
         "layering violations:\n{}",
         problems.join("\n")
     );
+}
+
+/// The check itself: every evasion in the fixture is caught, on its own line, and nothing
+/// else is.
+#[test]
+fn every_evasion_fails_the_check() {
+    let fixture = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/tidy_fixtures/evasions.rs");
+    let text = fs::read_to_string(&fixture).expect("the fixture is readable");
+    let module = vec!["ik".to_owned(), "evasions".to_owned()];
+    let found = problems_of("evasions.rs", &text, &module, "ik");
+    let mut flagged: Vec<usize> = found
+        .iter()
+        .filter_map(|p| p.split(':').nth(1)?.parse().ok())
+        .collect();
+    flagged.sort_unstable();
+    flagged.dedup();
+    let expected: Vec<usize> = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| l.contains("// EVASION"))
+        .map(|(n, _)| n + 1)
+        .collect();
+    assert!(expected.len() >= 10, "the fixture lost its evasions");
+    assert_eq!(flagged, expected, "problems found:\n{}", found.join("\n"));
 }
