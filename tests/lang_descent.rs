@@ -224,8 +224,9 @@ fn nesting_limits_hold_without_the_prescan() {
         s.push_str(" }");
         s
     };
-    assert!(parsers_agree(&braces(2_046)));
-    assert!(!parsers_agree(&braces(2_048)));
+    let max = kinema::lang::syntax::limits::MAX_BRACE_DEPTH;
+    assert!(parsers_agree(&braces(max - 2)));
+    assert!(!parsers_agree(&braces(max)));
     assert!(!parsers_agree(&"(".repeat(100_000)));
     assert!(!parsers_agree(&format!("let a = {}", "(".repeat(100_000))));
     assert!(!parsers_agree(&format!("let a = {}", "-".repeat(100_000))));

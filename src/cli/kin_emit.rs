@@ -23,6 +23,7 @@ use super::kin_text::{
 };
 use crate::export::{Imported, ImportedAnimation, Interpolation, reduce_keys};
 use crate::fk::{WorldTransforms, forward};
+use crate::lang::fmt::MAX_INDENT;
 use crate::pose::Pose;
 use crate::skeleton::{JointId, JointKind, Skeleton};
 
@@ -218,12 +219,12 @@ fn write_skeleton(
         let (id, depth) = match step {
             Step::Open(id, depth) => (id, depth),
             Step::Close(depth) => {
-                let _ = writeln!(out.text, "{}}}", "  ".repeat(depth));
+                let _ = writeln!(out.text, "{}}}", "  ".repeat(depth.min(MAX_INDENT)));
                 continue;
             }
         };
         let j = s.joint(id);
-        let pad = "  ".repeat(depth);
+        let pad = "  ".repeat(depth.min(MAX_INDENT));
         let ident = &names.joints[id.index()];
         for n in notes.get(&(si, j.name().to_owned())).into_iter().flatten() {
             let _ = writeln!(out.text, "{pad}// {n}");

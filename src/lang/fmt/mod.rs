@@ -3,7 +3,8 @@
 //!
 //! The formatter: canonical source from the AST, keeping comments.
 //!
-//! Two-space indentation, one statement per line, one blank line between items (none
+//! Two-space indentation (at most [`MAX_INDENT`] levels: deeper lines stay at that
+//! column), one statement per line, one blank line between items (none
 //! between consecutive `import`s or `let`s). Comments are re-attached by position: a
 //! comment on its own line is printed on its own line before the next statement, a
 //! comment after code stays at the end of that line.
@@ -14,6 +15,10 @@
 
 mod expr;
 
+
+/// Deepest indentation written, in levels of two spaces: a joint chain deeper than this
+/// keeps its lines at this column (the braces still nest), so its text is linear in length.
+pub const MAX_INDENT: usize = 32;
 use crate::lang::ast::*;
 use crate::lang::fmt::expr::{axis, expr};
 use crate::lang::syntax::comments::{Comment, scan};
@@ -94,7 +99,9 @@ impl Printer<'_> {
     }
 
     fn pad(&mut self) {
-        for _ in 0..self.indent {
+        // Indentation stops growing at MAX_INDENT levels, so that the text of a chain of
+        // thousands of joints grows linearly with its length, not quadratically.
+        for _ in 0..self.indent.min(MAX_INDENT) {
             self.out.push_str("  ");
         }
     }

@@ -6,8 +6,11 @@
 
 /// Deepest parenthesis nesting accepted (expressions, tuples, calls).
 pub const MAX_PAREN_DEPTH: usize = 256;
-/// Deepest brace nesting accepted (a joint chain of 2,000 levels fits).
-pub const MAX_BRACE_DEPTH: usize = 2_048;
+/// Deepest brace nesting accepted: a joint chain as deep as the largest skeleton a Rhai
+/// generator may build (100,000 joints) fits, so that whatever Kinema writes (an imported
+/// or exported chain) it reads back. Every recursive pass runs on the [`STACK_BYTES`] worker
+/// stack, measured to hold this depth with room to spare (tests/lang_deep_chain.rs).
+pub const MAX_BRACE_DEPTH: usize = 120_000;
 /// Longest run of unary minus signs accepted.
 pub const MAX_UNARY_RUN: usize = 256;
 /// Deepest expression tree accepted (a long `a + b + c ...` chain is deep too).
