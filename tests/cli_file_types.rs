@@ -23,10 +23,16 @@ fn kinema(args: &[&str]) -> (Option<i32>, String, String) {
 fn render_runs_a_generator_and_fmt_refuses_it_by_name() {
     let (code, svg, err) = kinema(&["render", "scripts/centipede.rhai"]);
     assert_eq!(code, Some(0), "{err}");
-    assert!(svg.starts_with("<svg") || svg.contains("<svg"), "{svg:.200}");
+    assert!(
+        svg.starts_with("<svg") || svg.contains("<svg"),
+        "{svg:.200}"
+    );
     let (code, _, err) = kinema(&["fmt", "scripts/centipede.rhai"]);
     assert_eq!(code, Some(2), "{err}");
-    assert!(err.contains("is a Rhai generator; `fmt` takes `.kin`"), "{err}");
+    assert!(
+        err.contains("is a Rhai generator; `fmt` takes `.kin`"),
+        "{err}"
+    );
     assert!(!err.contains("syntax"), "{err}");
 }
 
@@ -40,7 +46,10 @@ fn every_script_command_names_what_it_takes() {
         let (code, _, err) = kinema(&[cmd, &svg]);
         assert_eq!(code, Some(2), "{cmd}: {err}");
         assert!(err.contains("is an SVG drawing;"), "{cmd}: {err}");
-        assert!(err.contains(&format!("`{cmd}` takes `.kin`")), "{cmd}: {err}");
+        assert!(
+            err.contains(&format!("`{cmd}` takes `.kin`")),
+            "{cmd}: {err}"
+        );
     }
 }
 
@@ -50,18 +59,26 @@ fn an_argument_nothing_reads_is_an_error_with_a_suggestion() {
     assert_eq!(code, Some(1), "{err}");
     assert!(err.contains("never reads the argument `lgs`"), "{err}");
     assert!(err.contains("did you mean `legs`?"), "{err}");
-    assert!(err.contains("it reads: foot, legs, name, segment, shin, thigh"), "{err}");
+    assert!(
+        err.contains("it reads: foot, legs, name, segment, shin, thigh"),
+        "{err}"
+    );
     let (code, _, err) = kinema(&["run", "scripts/centipede.rhai", "--arg", "legs=8"]);
     assert_eq!(code, Some(0), "{err}");
 
     let src = "let b = skeleton(\"s\"); b.root(\"r\", vec3(0, n, 0)); b.build()";
     let args = vec![("n".to_string(), ScriptArg::Int(2))];
-    assert!(run_source("const.rhai", src, &args).is_ok(), "read as a constant");
+    assert!(
+        run_source("const.rhai", src, &args).is_ok(),
+        "read as a constant"
+    );
     let args = vec![
         ("n".to_string(), ScriptArg::Int(2)),
         ("m".to_string(), ScriptArg::Int(2)),
     ];
-    let e = run_source("const.rhai", src, &args).err().expect("m is never read");
+    let e = run_source("const.rhai", src, &args)
+        .err()
+        .expect("m is never read");
     assert!(format!("{e:?}").contains("`m`"), "{e:?}");
 
     let dir = tempfile::tempdir().unwrap();

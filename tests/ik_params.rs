@@ -29,10 +29,7 @@ const TARGET: &str = "(0.25, 0.35, 0.3)";
 fn model(src: &str) -> Model {
     match eval_source("test.kin", src) {
         Ok((m, _)) => m,
-        Err(d) => panic!(
-            "{}\n{src}",
-            kinema::lang::render_diagnostics(&d.items)
-        ),
+        Err(d) => panic!("{}\n{src}", kinema::lang::render_diagnostics(&d.items)),
     }
 }
 
@@ -95,18 +92,29 @@ fn max_iters_is_the_iteration_budget() {
             row.name
         ));
         let s = pose(&m, "a").solve.as_ref().expect("solve");
-        assert!(s.iterations <= 1, "{}: {} iterations", row.name, s.iterations);
+        assert!(
+            s.iterations <= 1,
+            "{}: {} iterations",
+            row.name,
+            s.iterations
+        );
     }
 }
 
 #[test]
 fn out_of_range_parameters_are_errors_naming_the_range() {
-    let src = format!("{LEG}solve a from p0 on leg using ccd(damping: 2) {{ ik foot -> {TARGET} }}\n");
+    let src =
+        format!("{LEG}solve a from p0 on leg using ccd(damping: 2) {{ ik foot -> {TARGET} }}\n");
     let d = eval_source("t.kin", &src).err().expect("an error");
     let text = kinema::lang::render_diagnostics(&d.items);
     assert!(text.contains("> 0 and <= 1"), "{text}");
-    let src = format!("{LEG}solve a from p0 on leg using dls(damping: 0.1, bias: 0.1) {{ ik foot -> {TARGET} }}\n");
-    assert!(eval_source("t.kin", &src).is_err(), "damping and bias together");
+    let src = format!(
+        "{LEG}solve a from p0 on leg using dls(damping: 0.1, bias: 0.1) {{ ik foot -> {TARGET} }}\n"
+    );
+    assert!(
+        eval_source("t.kin", &src).is_err(),
+        "damping and bias together"
+    );
 }
 
 #[test]
@@ -137,16 +145,28 @@ fn five_poles_give_five_knees_each_in_its_poles_plane() {
     for (i, pole) in poles.iter().enumerate() {
         let w = WorldTransforms::compute(sk, &pose(&m, &format!("s{i}")).pose);
         let (h, k) = (w.position(hip), w.position(knee));
-        assert!((w.position(foot) - target).length() < 1e-6, "pole {pole}: foot off target");
+        assert!(
+            (w.position(foot) - target).length() < 1e-6,
+            "pole {pole}: foot off target"
+        );
         let axis = (target - h).normalize();
         let normal = axis.cross(*pole).normalize();
         let off_plane = (k - h).dot(normal).abs();
-        assert!(off_plane < 1e-6, "pole {pole}: knee {off_plane} m off the pole's plane");
+        assert!(
+            off_plane < 1e-6,
+            "pole {pole}: knee {off_plane} m off the pole's plane"
+        );
         let bend = (k - h) - axis * (k - h).dot(axis);
         let pole_perp = *pole - axis * pole.dot(axis);
-        assert!(bend.dot(pole_perp) > 0.0, "pole {pole}: knee bends away from it");
+        assert!(
+            bend.dot(pole_perp) > 0.0,
+            "pole {pole}: knee bends away from it"
+        );
         for other in &knees {
-            assert!((*other - k).length() > 1e-3, "pole {pole}: the same knee as another pole");
+            assert!(
+                (*other - k).length() > 1e-3,
+                "pole {pole}: the same knee as another pole"
+            );
         }
         knees.push(k);
     }
@@ -180,7 +200,11 @@ fn an_animation_goal_honours_using_and_chain_and_matches_a_solve() {
     let plain = model(&anim(""));
     let own = model(&anim("using ccd chain knee"));
     let frame = |m: &Model| m.animations[0].frames[5].to_q(&m.skeletons[0]);
-    assert_ne!(frame(&plain), frame(&own), "`using ccd chain knee` changed nothing");
+    assert_ne!(
+        frame(&plain),
+        frame(&own),
+        "`using ccd chain knee` changed nothing"
+    );
     // Only the knee and below moved: the thigh keeps p0's rotation.
     let sk = &own.skeletons[0];
     let thigh = sk.find("thigh").unwrap();
@@ -196,7 +220,11 @@ fn an_animation_goal_honours_using_and_chain_and_matches_a_solve() {
         assert!((a - b).abs() < 1e-9, "frame {a} vs solve {b}");
     }
     let pole = model(&anim("using two_bone(pole: (1, 0, 0))"));
-    assert_ne!(frame(&pole), frame(&plain), "an animation's two_bone pole changed nothing");
+    assert_ne!(
+        frame(&pole),
+        frame(&plain),
+        "an animation's two_bone pole changed nothing"
+    );
 }
 
 #[test]
@@ -218,7 +246,10 @@ animation w on leg { 0s: rest  1s: { knee = 20deg } }
     let rest = kinema::pose::Pose::rest(sk);
     assert_eq!(m.animations[0].frames[0].to_q(sk), rest.to_q(sk));
     let redefine = "skeleton k { root r at (0, 0, 0) }\npose rest on k from rest { }\n";
-    assert!(eval_source("t.kin", redefine).is_err(), "`pose rest` is reserved");
+    assert!(
+        eval_source("t.kin", redefine).is_err(),
+        "`pose rest` is reserved"
+    );
 }
 
 #[test]
@@ -235,7 +266,11 @@ fn the_readme_table_is_the_table() {
             .expect("write README.md");
         return;
     }
-    assert_eq!(&readme[begin..end], table, "run with KINEMA_BLESS=1 to update README.md");
+    assert_eq!(
+        &readme[begin..end],
+        table,
+        "run with KINEMA_BLESS=1 to update README.md"
+    );
 }
 
 #[test]
@@ -274,7 +309,11 @@ solve s from p on arm using fabrik { ik tip -> (0.2, 0.5, 0.1) }
             .arg(&ok)
             .output()
             .unwrap();
-        assert!(out.status.success(), "{cmd}: {}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "{cmd}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

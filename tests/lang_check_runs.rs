@@ -140,7 +140,11 @@ fn script(p: &Plan) -> String {
         "solve s from {from} on rig using {using} {{\n  ik tip -> ({x}, {y}, {z}){options}\n}}"
     );
     let first = if p.rest_key { "rest" } else { "p0" };
-    let _ = writeln!(s, "animation a on rig {{\n  fps 12\n  0s: {first}\n  0.5s: {{ j0 = {} }}\n  1s: s", value_for(p.joints[0].kind, 15.0));
+    let _ = writeln!(
+        s,
+        "animation a on rig {{\n  fps 12\n  0s: {first}\n  0.5s: {{ j0 = {} }}\n  1s: s",
+        value_for(p.joints[0].kind, 15.0)
+    );
     let mut anim_opts = String::new();
     if let Some(m) = p.anim_method {
         let _ = write!(anim_opts, " using {}", METHODS[m % METHODS.len()].name);
@@ -287,10 +291,22 @@ fn cli_check_ok_means_eval_and_run_ok() {
         }
         passed += 1;
         let eval = out(&["eval", &f, "--json"]);
-        assert!(eval.status.success(), "eval: {}", String::from_utf8_lossy(&eval.stderr));
-        let glb = dir.path().join(format!("s{i}.glb")).to_string_lossy().into_owned();
+        assert!(
+            eval.status.success(),
+            "eval: {}",
+            String::from_utf8_lossy(&eval.stderr)
+        );
+        let glb = dir
+            .path()
+            .join(format!("s{i}.glb"))
+            .to_string_lossy()
+            .into_owned();
         let run = out(&["run", &f, "-o", &glb]);
-        assert!(run.status.success(), "run: {}", String::from_utf8_lossy(&run.stderr));
+        assert!(
+            run.status.success(),
+            "run: {}",
+            String::from_utf8_lossy(&run.stderr)
+        );
     }
     assert!(passed > 0, "no generated script passed check");
 }

@@ -35,19 +35,34 @@ fn a_chain_of_twelve_thousand_joints_reads_back() {
     let (model, _) = eval_source("deep.kin", &src).expect("a deep chain evaluates");
     assert_eq!(model.skeletons[0].len(), n + 1);
     let formatted = format_source(&src).expect("formats");
-    assert!(formatted.len() < 2 * src.len(), "formatting is linear: {} bytes", formatted.len());
+    assert!(
+        formatted.len() < 2 * src.len(),
+        "formatting is linear: {} bytes",
+        formatted.len()
+    );
     let pest = on_big_stack(|| parse_with_pest(&src).map(|_| ()).map_err(|e| e.to_string()));
     assert!(pest.is_ok(), "pest: {pest:?}");
     // A syntax error at the end: the fallback parser and its error path hold the depth too.
-    let broken = src.replace("pose p on s from rest { j0 = 10deg }", "pose p on s from { j0 = }");
+    let broken = src.replace(
+        "pose p on s from rest { j0 = 10deg }",
+        "pose p on s from { j0 = }",
+    );
     let d = check_source("broken.kin", &broken).err().expect("an error");
     let text = kinema::lang::render_diagnostics(&d.items);
-    assert!(!text.contains(&" ".repeat(200)), "a screen of spaces:\n{text:.2000}");
+    assert!(
+        !text.contains(&" ".repeat(200)),
+        "a screen of spaces:\n{text:.2000}"
+    );
     let past = chain(MAX_BRACE_DEPTH);
-    let d = check_source("past.kin", &past).err().expect("past the limit");
+    let d = check_source("past.kin", &past)
+        .err()
+        .expect("past the limit");
     let text = kinema::lang::render_diagnostics(&d.items);
     assert!(text.contains("kinema::nesting"), "{text:.500}");
-    assert!(!text.contains(&" ".repeat(200)), "a screen of spaces:\n{text:.2000}");
+    assert!(
+        !text.contains(&" ".repeat(200)),
+        "a screen of spaces:\n{text:.2000}"
+    );
 }
 
 #[test]

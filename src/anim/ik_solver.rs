@@ -9,7 +9,9 @@
 //! ([`IkProblem::set_target`]); it is recompiled when the set of effectors or their weights
 //! changes.
 
-use crate::ik::{Dls, IkError, IkGoal, IkProblem, IkReport, IkSolver, Method, MethodConfig, Movable};
+use crate::ik::{
+    Dls, IkError, IkGoal, IkProblem, IkReport, IkSolver, Method, MethodConfig, Movable,
+};
 use crate::pose::Pose;
 use crate::skeleton::{PointId, Skeleton};
 

@@ -134,7 +134,8 @@ pub fn eval(args: &EvalArgs) -> ExitCode {
 /// `kinema fmt FILE [--check]`.
 #[must_use]
 pub fn fmt(args: &FmtArgs) -> ExitCode {
-    if let Err(message) = crate::files::accept(&args.file, "fmt", &[crate::files::FileKind::Script]) {
+    if let Err(message) = crate::files::accept(&args.file, "fmt", &[crate::files::FileKind::Script])
+    {
         eprintln!("error: {message}");
         return ExitCode::from(EXIT_USAGE);
     }

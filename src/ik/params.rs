@@ -7,8 +7,8 @@
 use glam::DVec3;
 
 use super::{
-    Ccd, Damping, Dls, Fabrik, IkGoal, IkSolver, JacobianTranspose, Method, PseudoInverse,
-    TwoBone, WeightedPseudoInverse,
+    Ccd, Damping, Dls, Fabrik, IkGoal, IkSolver, JacobianTranspose, Method, PseudoInverse, TwoBone,
+    WeightedPseudoInverse,
 };
 
 /// What a parameter measures, and so how it is written.
@@ -133,10 +133,7 @@ impl ParamSpec {
                     } else {
                         format!("({}) {}", unit.name(), self.range_text())
                     };
-                    Err(format!(
-                        "`{}` must be {what} {range}, found {v}",
-                        self.name
-                    ))
+                    Err(format!("`{}` must be {what} {range}, found {v}", self.name))
                 }
             }
         }
@@ -657,7 +654,11 @@ mod tests {
     fn every_method_has_one_row_and_unique_names() {
         for m in Method::ALL {
             assert_eq!(METHODS.iter().filter(|r| r.method == m).count(), 1, "{m:?}");
-            assert!(find_method(m.name()).is_some(), "bench id {} resolves", m.name());
+            assert!(
+                find_method(m.name()).is_some(),
+                "bench id {} resolves",
+                m.name()
+            );
         }
         for r in &METHODS {
             assert!(r.params.len() <= MAX_PARAMS);

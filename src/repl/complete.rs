@@ -186,9 +186,7 @@ impl ReplState {
                 .chain(&names.effectors)
                 .cloned()
                 .collect(),
-            Some(":ik" | ":compare") if previous == "using" => {
-                ik_methods()
-            }
+            Some(":ik" | ":compare") if previous == "using" => ik_methods(),
             Some(":ik" | ":compare") => names
                 .effectors
                 .iter()

@@ -74,11 +74,12 @@ impl ReplState {
             })?;
         let text = if kind == FileKind::Generator {
             // A generator runs once; the session holds the model it made, as `.kin` text.
-            let model = crate::script::run_file(path, &Vec::new()).map_err(|e| ReplError::Failed {
-                message: e.render_plain(crate::lang::RENDER_WIDTH),
-                span: span(start, end),
-                label: "this generator".into(),
-            })?;
+            let model =
+                crate::script::run_file(path, &Vec::new()).map_err(|e| ReplError::Failed {
+                    message: e.render_plain(crate::lang::RENDER_WIDTH),
+                    span: span(start, end),
+                    label: "this generator".into(),
+                })?;
             super::save::model_text(&model)
         } else {
             crate::files::read_source(path).map_err(|e| ReplError::Io {

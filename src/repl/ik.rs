@@ -113,14 +113,20 @@ fn parse_method(text: &str, at: usize) -> Result<MethodConfig, ReplError> {
             row.param_list(),
             row.name,
             row.params.first().map_or("", |p| p.name),
-            row.params.first().map_or_else(String::new, |p| match p.example {
-                ParamValue::Number(v) => v.to_string(),
-                ParamValue::Direction(d) => format!("({}, {}, {})", d.x, d.y, d.z),
-            })
+            row.params
+                .first()
+                .map_or_else(String::new, |p| match p.example {
+                    ParamValue::Number(v) => v.to_string(),
+                    ParamValue::Direction(d) => format!("({}, {}, {})", d.x, d.y, d.z),
+                })
         )),
     };
     let Some(inner) = text[open + 1..].strip_suffix(')') else {
-        return Err(bad("the parameter list has no closing `)`".into(), open, text.len()));
+        return Err(bad(
+            "the parameter list has no closing `)`".into(),
+            open,
+            text.len(),
+        ));
     };
     // Split at commas outside parentheses (a direction holds its own).
     let mut items = Vec::new();
@@ -143,7 +149,11 @@ fn parse_method(text: &str, at: usize) -> Result<MethodConfig, ReplError> {
         let from = open + 1 + off;
         let to = from + item.len();
         let Some((key, value)) = item.split_once(':') else {
-            return Err(bad(format!("expected `name: value`, found `{}`", item.trim()), from, to));
+            return Err(bad(
+                format!("expected `name: value`, found `{}`", item.trim()),
+                from,
+                to,
+            ));
         };
         let key = key.trim();
         let Some(param) = row.param(key) else {

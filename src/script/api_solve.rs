@@ -80,7 +80,10 @@ fn solve(p: &PoseValue, goals: &Dynamic, options: &Map) -> RhaiResult<Map> {
             _ => ParamValue::Number(to_f64(v, param.name)?),
         };
         if let Err(m) = config.set(key, value) {
-            return api(m, format!("`{key}`: {}, default {}", param.range_text(), param.default));
+            return api(
+                m,
+                format!("`{key}`: {}, default {}", param.range_text(), param.default),
+            );
         }
     }
     let (mut goals, explicit): (Vec<IkGoal>, Vec<bool>) = goals_of(p, goals)?.into_iter().unzip();

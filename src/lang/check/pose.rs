@@ -13,8 +13,8 @@ use crate::lang::check::expr::{
     Env, Poison, Sink, V, eval, length, quantity, rotation, scalar, tuple_of, vec3,
 };
 use crate::lang::check::program::{
-    Assigned, GoalDef, JointDef, JointKindDef, JointValue, Origin, PoseDef, SkeletonDef,
-    SolveDef, SolverSpec, TargetDef,
+    Assigned, GoalDef, JointDef, JointKindDef, JointValue, Origin, PoseDef, SkeletonDef, SolveDef,
+    SolverSpec, TargetDef,
 };
 use crate::lang::check::value::{Dim, Rotation, Shown, Value, fmt_num};
 use crate::lang::diag::LangError;
@@ -61,7 +61,10 @@ impl Checker<'_> {
                             .to_owned(),
                         label: "the rest pose of which skeleton?".to_owned(),
                         span: s.from.span.into(),
-                        help: Some(format!("write `solve {} from rest on SKELETON`", s.name.name)),
+                        help: Some(format!(
+                            "write `solve {} from rest on SKELETON`",
+                            s.name.name
+                        )),
                     });
                     None
                 }
@@ -87,7 +90,10 @@ impl Checker<'_> {
     /// The goals and method of solve `s` on skeleton `si`.
     fn solve_def(&self, s: &Solve, si: usize, file: usize, sink: &mut Sink) -> SolveDef {
         {
-            let env = Env { lets: &self.lets, fps: None };
+            let env = Env {
+                lets: &self.lets,
+                fps: None,
+            };
             let sk = &self.program.skeletons[si];
             let mut method = s.using.as_ref().and_then(|u| using(u, &env, sink).ok());
             let mut method_span = s.using.as_ref().map(|u| u.method.span);
@@ -102,11 +108,16 @@ impl Checker<'_> {
                     });
                     continue;
                 }
-                let Ok((goal, m)) = goal(sk, g, file, &env, sink) else { continue };
+                let Ok((goal, m)) = goal(sk, g, file, &env, sink) else {
+                    continue;
+                };
                 if let Some((m, span)) = m {
                     match (&method, method_span) {
                         (Some(prev), Some(first)) if *prev != m => {
-                            sink.errors.push(LangError::SolverConflict { span: span.into(), first: first.into() });
+                            sink.errors.push(LangError::SolverConflict {
+                                span: span.into(),
+                                first: first.into(),
+                            });
                         }
                         (None, _) => {
                             method = Some(m);
@@ -631,7 +642,9 @@ pub(crate) fn using(u: &Using, env: &Env<'_>, sink: &mut Sink) -> V<SolverSpec> 
     use crate::ik::params::{METHODS, ParamUnit, ParamValue, find_method, method_list};
     let Some(row) = find_method(&u.method.name) else {
         let list = method_list();
-        let names = METHODS.iter().flat_map(|m| std::iter::once(m.name).chain(m.aliases.iter().copied()));
+        let names = METHODS
+            .iter()
+            .flat_map(|m| std::iter::once(m.name).chain(m.aliases.iter().copied()));
         let help = match did_you_mean(&u.method.name, names) {
             Some(d) => format!("{d} the methods are: {list}"),
             None => format!("the methods are: {list}"),

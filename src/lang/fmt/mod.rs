@@ -15,7 +15,6 @@
 
 mod expr;
 
-
 /// Deepest indentation written, in levels of two spaces: a joint chain deeper than this
 /// keeps its lines at this column (the braces still nest), so its text is linear in length.
 pub const MAX_INDENT: usize = 32;
