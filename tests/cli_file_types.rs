@@ -1,6 +1,7 @@
 //! One table of file types (`kinema::files::FILE_TYPES`): every command treats `.kin` and
 //! `.rhai` the same way or refuses with a message naming what it takes; a generator argument
 //! nothing reads is an error naming the ones it does read.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::process::Command;
 
@@ -76,9 +77,7 @@ fn an_argument_nothing_reads_is_an_error_with_a_suggestion() {
         ("n".to_string(), ScriptArg::Int(2)),
         ("m".to_string(), ScriptArg::Int(2)),
     ];
-    let e = run_source("const.rhai", src, &args)
-        .err()
-        .expect("m is never read");
+    let e = run_source("const.rhai", src, &args).expect_err("m is never read");
     assert!(format!("{e:?}").contains("`m`"), "{e:?}");
 
     let dir = tempfile::tempdir().unwrap();

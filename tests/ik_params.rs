@@ -2,6 +2,7 @@
 //! every documented parameter of every method, set in a script, changes the solve; the pole
 //! of `two_bone` places the knee; an animation goal's `using` and `chain` are honoured; the
 //! README's table is the table.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use glam::DVec3;
 use kinema::fk::WorldTransforms;
@@ -105,7 +106,7 @@ fn max_iters_is_the_iteration_budget() {
 fn out_of_range_parameters_are_errors_naming_the_range() {
     let src =
         format!("{LEG}solve a from p0 on leg using ccd(damping: 2) {{ ik foot -> {TARGET} }}\n");
-    let d = eval_source("t.kin", &src).err().expect("an error");
+    let d = eval_source("t.kin", &src).expect_err("an error");
     let text = kinema::lang::render_diagnostics(&d.items);
     assert!(text.contains("> 0 and <= 1"), "{text}");
     let src = format!(

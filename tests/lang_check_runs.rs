@@ -3,6 +3,7 @@
 //! parameters and goal options, `from rest`, animations with pose, rest and partial keys,
 //! IK goals with `using` and `chain`, pins) that `kinema check` passes also `eval` and `run`
 //! (export to glTF and BVH). Library API for speed, plus CLI cases.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::fmt::Write as _;
 

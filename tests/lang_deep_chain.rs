@@ -1,6 +1,7 @@
 //! Whatever Kinema writes, it reads back: a deep joint chain parses (both parsers, also when it has an error), checks, evaluates and
 //! formats to text that grows linearly; a chain far deeper than the old limit of 2,048
 //! levels, exported to glTF, imports with `kinema import` and checks.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::fmt::Write as _;
 
@@ -47,16 +48,14 @@ fn a_chain_of_twelve_thousand_joints_reads_back() {
         "pose p on s from rest { j0 = 10deg }",
         "pose p on s from { j0 = }",
     );
-    let d = check_source("broken.kin", &broken).err().expect("an error");
+    let d = check_source("broken.kin", &broken).expect_err("an error");
     let text = kinema::lang::render_diagnostics(&d.items);
     assert!(
         !text.contains(&" ".repeat(200)),
         "a screen of spaces:\n{text:.2000}"
     );
     let past = chain(MAX_BRACE_DEPTH);
-    let d = check_source("past.kin", &past)
-        .err()
-        .expect("past the limit");
+    let d = check_source("past.kin", &past).expect_err("past the limit");
     let text = kinema::lang::render_diagnostics(&d.items);
     assert!(text.contains("kinema::nesting"), "{text:.500}");
     assert!(

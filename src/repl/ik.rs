@@ -190,7 +190,7 @@ fn solve(
     goal: &IkGoal,
 ) -> (Result<IkReport, String>, f64) {
     let solver = method.solver();
-    let mut goals = [goal.clone()];
+    let mut goals = [*goal];
     method.apply_tolerance(&mut goals, &[false]);
     let started = Instant::now();
     let report = solver
