@@ -1,8 +1,22 @@
-//! Reading input files with a size bound, so that a path such as `/dev/zero` (or a huge file
-//! named by a hostile script's `import`) is an I/O error, not a hang or an out-of-memory.
+//! Reading input files safely: every reader opens files through [`open_regular`], so that a
+//! FIFO, a device or a folder is refused at once (no hang, no endless read) and a size bound
+//! holds; scripts read through a [`ReadScope`], the folders they may read from; and every run
+//! remembers its [`Inputs`], so that no writer replaces a file the same run read.
+//!
+//! | file | holds |
+//! | --- | --- |
+//! | `files.rs` | [`open_regular`], [`read_bytes`], [`read_source`], size caps |
+//! | `files/scope.rs` | [`ReadScope`]: the folders a script may read, `--allow-path`, `KINEMA_PATH` |
+//! | `files/inputs.rs` | [`Inputs`]: the files a run read, by identity, checked by writers |
 
 use std::io::Read as _;
 use std::path::Path;
+
+mod inputs;
+mod scope;
+
+pub use inputs::{FileId, Inputs};
+pub use scope::{ALLOW_PATH_HELP, KINEMA_PATH, OutsideScope, ReadScope, allowed_folders};
 
 /// Largest script (`.kin`, `.rhai`, REPL file) read: far above any real script.
 pub const MAX_SOURCE_BYTES: u64 = 32 << 20;
@@ -10,34 +24,98 @@ pub const MAX_SOURCE_BYTES: u64 = 32 << 20;
 /// Largest binary input (`.glb`, `.bin`, `.bvh`) read.
 pub const MAX_DATA_BYTES: u64 = 1 << 30;
 
-/// The bytes of `path`, at most `limit` of them.
+/// Opens `path` for reading if it is a regular file (symbolic links followed), and returns
+/// it with its identity and length in bytes.
+///
+/// The file is opened without blocking (`O_NONBLOCK` on Unix) and checked on the open
+/// handle, so a FIFO or a device is refused at once, whatever was at the path when it was
+/// looked at before.
 ///
 /// # Errors
-/// The I/O error, or `InvalidData` when the file holds more than `limit` bytes.
-pub fn read_bytes(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
-    let file = std::fs::File::open(path)?;
-    let mut bytes = Vec::new();
-    file.take(limit.saturating_add(1)).read_to_end(&mut bytes)?;
-    if bytes.len() as u64 > limit {
-        return Err(std::io::Error::new(
-            std::io::ErrorKind::InvalidData,
-            format!("the file is larger than {} MiB", limit >> 20),
-        ));
+/// The I/O error; `InvalidInput` ("not a regular file") for a FIFO, device, socket or folder.
+pub fn open_regular(path: &Path) -> std::io::Result<(std::fs::File, FileId, u64)> {
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt as _;
+        options.custom_flags(libc::O_NONBLOCK);
     }
-    Ok(bytes)
+    #[cfg(not(unix))]
+    {
+        // No non-blocking open: look before opening.
+        if !std::fs::metadata(path)?.is_file() {
+            return Err(not_regular());
+        }
+    }
+    let file = options.open(path)?;
+    let meta = file.metadata()?;
+    if !meta.is_file() {
+        return Err(not_regular());
+    }
+    Ok((file, FileId::of(&meta, path), meta.len()))
 }
 
-/// The UTF-8 text of `path`, at most [`MAX_SOURCE_BYTES`] long.
+fn not_regular() -> std::io::Error {
+    std::io::Error::new(
+        std::io::ErrorKind::InvalidInput,
+        "not a regular file (a folder, device, FIFO or socket)",
+    )
+}
+
+/// The error of a file larger than `limit` bytes (its size is not named).
+fn too_large(limit: u64) -> std::io::Error {
+    std::io::Error::new(
+        std::io::ErrorKind::InvalidData,
+        format!("the file is larger than {} MiB", limit >> 20),
+    )
+}
+
+/// The bytes of the regular file `path`, at most `limit` of them, with its identity.
 ///
 /// # Errors
-/// The I/O error, `InvalidData` for a larger file or one that is not UTF-8.
-pub fn read_source(path: &Path) -> std::io::Result<String> {
-    String::from_utf8(read_bytes(path, MAX_SOURCE_BYTES)?).map_err(|_| {
+/// As [`open_regular`]; `InvalidData` when the file holds more than `limit` bytes.
+pub fn read_bytes_id(path: &Path, limit: u64) -> std::io::Result<(Vec<u8>, FileId)> {
+    let (file, id, len) = open_regular(path)?;
+    if len > limit {
+        return Err(too_large(limit));
+    }
+    // `len` fits (it is at most `limit`); a file that grows meanwhile still stops at the cap.
+    let mut bytes = Vec::with_capacity(usize::try_from(len).unwrap_or(0));
+    file.take(limit.saturating_add(1)).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > limit {
+        return Err(too_large(limit));
+    }
+    Ok((bytes, id))
+}
+
+/// The bytes of the regular file `path`, at most `limit` of them.
+///
+/// # Errors
+/// As [`read_bytes_id`].
+pub fn read_bytes(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
+    read_bytes_id(path, limit).map(|(b, _)| b)
+}
+
+/// Bytes as UTF-8 text; the error names no byte of the file.
+///
+/// # Errors
+/// `InvalidData` when the bytes are not UTF-8.
+pub fn utf8(bytes: Vec<u8>) -> std::io::Result<String> {
+    String::from_utf8(bytes).map_err(|_| {
         std::io::Error::new(
             std::io::ErrorKind::InvalidData,
             "the file is not UTF-8 text",
         )
     })
+}
+
+/// The UTF-8 text of the regular file `path`, at most [`MAX_SOURCE_BYTES`] long.
+///
+/// # Errors
+/// As [`read_bytes`]; `InvalidData` for a larger file or one that is not UTF-8.
+pub fn read_source(path: &Path) -> std::io::Result<String> {
+    utf8(read_bytes(path, MAX_SOURCE_BYTES)?)
 }
 
 #[cfg(test)]
@@ -46,20 +124,47 @@ mod tests {
     use super::*;
 
     #[test]
-    fn endless_devices_end_at_the_bound() {
+    fn devices_are_refused_at_once() {
         let zero = Path::new("/dev/zero");
         if zero.exists() {
             let e = read_bytes(zero, 1 << 16).unwrap_err();
-            assert_eq!(e.kind(), std::io::ErrorKind::InvalidData);
+            assert_eq!(e.kind(), std::io::ErrorKind::InvalidInput, "{e}");
+            assert!(e.to_string().contains("not a regular file"), "{e}");
         }
     }
 
     #[test]
-    fn small_files_read_whole() {
+    fn folders_are_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let e = read_source(dir.path()).unwrap_err();
+        assert!(e.to_string().contains("not a regular file"), "{e}");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_fifo_fails_at_once_and_through_a_link() {
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("pipe.kin");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        assert!(made.is_ok_and(|s| s.success()), "mkfifo failed");
+        let link = dir.path().join("link.kin");
+        std::os::unix::fs::symlink(&fifo, &link).unwrap();
+        for p in [&fifo, &link] {
+            let start = std::time::Instant::now();
+            let e = read_source(p).unwrap_err();
+            assert!(e.to_string().contains("not a regular file"), "{e}");
+            assert!(start.elapsed() < std::time::Duration::from_secs(2));
+        }
+    }
+
+    #[test]
+    fn small_files_read_whole_and_large_ones_not_at_all() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("a.kin");
         std::fs::write(&p, "let a = 1\n").unwrap();
         assert_eq!(read_source(&p).unwrap(), "let a = 1\n");
+        let e = read_bytes(&p, 4).unwrap_err();
+        assert_eq!(e.kind(), std::io::ErrorKind::InvalidData);
         std::fs::write(&p, [0xff, 0xfe]).unwrap();
         assert!(read_source(&p).is_err());
     }

@@ -51,7 +51,8 @@ fn gltf_and_glb_round_trip_within_1e5() {
         assert_eq!(imported.skeletons.len(), 2, "{name}");
         check_round_trip(&model, &imported, 1e-5);
     }
-    assert!(dir.path().join("walk.bin").exists());
+    let bin = kinema::export::bin_path(&dir.path().join("walk.gltf")).unwrap();
+    assert!(bin.exists(), "{}", bin.display());
 }
 
 #[test]

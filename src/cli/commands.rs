@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use super::script::{load_model, print_diagnostics};
+use super::script::{ReadArgs, load_model, print_diagnostics};
 use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
 use crate::lang;
 use crate::model::Model;
@@ -13,6 +13,9 @@ use crate::model::Model;
 pub struct CheckArgs {
     /// The script.
     pub file: PathBuf,
+    /// Folders scripts may read besides their own.
+    #[command(flatten)]
+    pub read: ReadArgs,
 }
 
 /// Arguments of `kinema eval`.
@@ -32,6 +35,9 @@ pub struct EvalArgs {
     /// Arguments for a Rhai generator: `--arg name=value` (repeatable).
     #[arg(long = "arg", value_parser = parse_key_value)]
     pub args: Vec<(String, String)>,
+    /// Folders scripts may read besides their own.
+    #[command(flatten)]
+    pub read: ReadArgs,
 }
 
 /// Arguments of `kinema fmt`.
@@ -67,6 +73,9 @@ pub struct RunArgs {
     /// Arguments for a Rhai generator: `--arg name=value` (repeatable).
     #[arg(long = "arg", value_parser = parse_key_value)]
     pub args: Vec<(String, String)>,
+    /// Folders scripts may read besides their own.
+    #[command(flatten)]
+    pub read: ReadArgs,
 }
 
 /// Parses `name=value`.
@@ -106,7 +115,7 @@ pub fn check(args: &CheckArgs) -> ExitCode {
             eprintln!("error: cannot read `{}`: {why}", path.display());
             return ExitCode::from(EXIT_USAGE);
         }
-        return match lang::check_file_with(path, &crate::script::ScriptLoader::default()) {
+        return match lang::check_file_with(path, &args.read.loader()) {
             Ok((_, warnings)) => {
                 print_diagnostics(&warnings);
                 eprintln!("{}: ok", path.display());
@@ -118,7 +127,7 @@ pub fn check(args: &CheckArgs) -> ExitCode {
             }
         };
     }
-    match load_model(path, None, &[]) {
+    match load_model(path, None, &[], &args.read.loader()) {
         Ok(_) => {
             eprintln!("{}: ok", path.display());
             ExitCode::SUCCESS
@@ -133,7 +142,7 @@ pub fn eval(args: &EvalArgs) -> ExitCode {
     if let Err(code) = valid_fps(args.fps) {
         return code;
     }
-    let model = match load_model(&args.file, args.fps, &args.args) {
+    let model = match load_model(&args.file, args.fps, &args.args, &args.read.loader()) {
         Ok(m) => m,
         Err(e) => return e.exit_code(),
     };
@@ -250,12 +259,17 @@ pub fn run(args: &RunArgs) -> ExitCode {
     if let Err(code) = valid_fps(args.fps).and(valid_fps(args.bake)) {
         return code;
     }
-    let model = match load_model(&args.file, args.fps, &args.args) {
+    let loader = args.read.loader();
+    let model = match load_model(&args.file, args.fps, &args.args, &loader) {
         Ok(m) => m,
         Err(e) => return e.exit_code(),
     };
     out!("{}", summary(&model));
     if let Some(out) = &args.output {
+        if let Err(e) = loader.inputs().check_writable(out) {
+            eprintln!("error: cannot write `{}`: {e}", out.display());
+            return ExitCode::from(EXIT_USAGE);
+        }
         return write_output(&model, out, args);
     }
     ExitCode::SUCCESS

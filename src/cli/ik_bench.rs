@@ -550,10 +550,7 @@ fn num(v: f64) -> Value {
 
 fn load(path: &Path) -> Result<CasesFile, (u8, String)> {
     let text = crate::files::read_bytes(path, crate::files::MAX_DATA_BYTES)
-        .and_then(|b| {
-            String::from_utf8(b)
-                .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))
-        })
+        .and_then(crate::files::utf8)
         .map_err(|e| (EXIT_USAGE, format!("cannot read `{}`: {e}", path.display())))?;
     let file: CasesFile = serde_json::from_str(&text).map_err(|e| {
         (
@@ -642,6 +639,13 @@ fn run_inner(args: &IkBenchArgs) -> Result<(), (u8, String)> {
         }
     }
     let file = load(&args.cases)?;
+    if let Some(raw) = &args.raw {
+        let inputs = crate::files::Inputs::new();
+        inputs.record_path(&args.cases);
+        inputs
+            .check_writable(raw)
+            .map_err(|e| (EXIT_USAGE, format!("cannot write `{}`: {e}", raw.display())))?;
+    }
     let crit = file.success.unwrap_or_default();
     let mut chains = BTreeMap::new();
     for (name, spec) in &file.chains {
@@ -772,11 +776,12 @@ fn write_raw(
         "sets": sets,
     });
     let text = serde_json::to_string_pretty(&doc).map_err(|e| (EXIT_USAGE, e.to_string()))?;
-    std::fs::write(path, text).map_err(|e| {
-        (
-            EXIT_USAGE,
-            format!("cannot write `{}`: {e}", path.display()),
-        )
+    crate::export::write_atomic(path, text.as_bytes()).map_err(|e| {
+        let why = match e {
+            crate::export::ExportError::Io { source, .. } => source.to_string(),
+            other => other.to_string(),
+        };
+        (EXIT_USAGE, format!("cannot write `{}`: {why}", path.display()))
     })
 }
 

@@ -156,6 +156,12 @@ pub fn import(args: &ImportArgs) -> ExitCode {
         }
     };
     print_some_warnings(&script.warnings);
+    let inputs = crate::files::Inputs::new();
+    inputs.record_path(&args.file);
+    if let Err(e) = inputs.check_writable(&args.output) {
+        eprintln!("error: cannot write `{name}`: {e}");
+        return ExitCode::from(EXIT_USAGE);
+    }
     if let Err(e) = write_atomic(&args.output, script.text.as_bytes()) {
         eprintln!("error: cannot write `{name}`: {e}");
         return ExitCode::from(EXIT_USAGE);

@@ -44,6 +44,9 @@ enum Command {
     Repl {
         /// A `.kin` script to load.
         file: Option<std::path::PathBuf>,
+        /// Folders scripts may read besides their own.
+        #[command(flatten)]
+        read: script::ReadArgs,
     },
     /// Draws a skeleton as SVG: front, side and top views.
     Render {
@@ -61,6 +64,9 @@ enum Command {
         /// Time in seconds for `--anim`.
         #[arg(long, requires = "anim")]
         time: Option<f64>,
+        /// Folders scripts may read besides their own.
+        #[command(flatten)]
+        read: script::ReadArgs,
     },
 }
 
@@ -87,20 +93,21 @@ pub fn main() -> ExitCode {
         Command::Run(args) => commands::run(&args),
         Command::IkBench(args) => ik_bench::run(&args),
         Command::Import(args) => import::import(&args),
-        Command::Repl { file } => crate::repl::run_interactive(file.as_deref()),
+        Command::Repl { file, read } => crate::repl::run_interactive(file.as_deref(), read.folders()),
         Command::Render {
             file,
             output,
             pose,
             anim,
             time,
+            read,
         } => {
             let choice = match (pose, anim, time) {
                 (Some(p), _, _) => render_cmd::RenderChoice::Pose(p),
                 (None, Some(a), Some(t)) => render_cmd::RenderChoice::Anim(a, t),
                 _ => render_cmd::RenderChoice::Rest,
             };
-            render_cmd::run_render(&file, output.as_ref(), &choice)
+            render_cmd::run_render(&file, output.as_ref(), &choice, read.folders())
         }
     }
 }

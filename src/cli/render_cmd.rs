@@ -25,7 +25,18 @@ pub enum RenderChoice {
 /// # Errors
 /// Rendered diagnostics (exit code 1) or a usage message (exit code 2).
 pub fn render_file(file: &Path, choice: &RenderChoice) -> Result<String, (u8, String)> {
-    let mut state = ReplState::new();
+    render_in(&mut ReplState::new(), file, choice)
+}
+
+/// As [`render_file`], loading `file` into `state` (whose loader then knows the inputs).
+///
+/// # Errors
+/// As [`render_file`].
+pub fn render_in(
+    state: &mut ReplState,
+    file: &Path,
+    choice: &RenderChoice,
+) -> Result<String, (u8, String)> {
     state.load(file).map_err(|t| (EXIT_SCRIPT_ERROR, t))?;
     let model = state.model();
     let names = |v: Vec<&str>| {
@@ -106,12 +117,29 @@ fn frame_at(times: &[f64], frames: &[Pose], t: f64) -> Option<Pose> {
     }
 }
 
-/// Runs `kinema render`: writes the SVG to `out` or prints it.
+fn write_svg(path: &Path, text: &str) -> std::io::Result<()> {
+    crate::export::write_atomic(path, text.as_bytes()).map_err(|e| match e {
+        crate::export::ExportError::Io { source, .. } => source,
+        other => std::io::Error::other(other.to_string()),
+    })
+}
+
+/// Runs `kinema render`: writes the SVG to `out` (atomically, never over the script or
+/// one of its inputs) or prints it; scripts may also read the `allowed` folders.
 #[must_use]
-pub fn run_render(file: &Path, out: Option<&PathBuf>, choice: &RenderChoice) -> ExitCode {
-    match render_file(file, choice) {
+pub fn run_render(
+    file: &Path,
+    out: Option<&PathBuf>,
+    choice: &RenderChoice,
+    allowed: Vec<PathBuf>,
+) -> ExitCode {
+    let mut state = ReplState::with_allowed(allowed);
+    match render_in(&mut state, file, choice) {
         Ok(text) => match out {
-            Some(path) => match std::fs::write(path, &text) {
+            Some(path) => match state
+                .check_writable(path, true)
+                .and_then(|()| write_svg(path, &text))
+            {
                 Ok(()) => {
                     eprintln!("wrote {}", path.display());
                     ExitCode::SUCCESS

@@ -7,6 +7,30 @@ use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
 use crate::lang::{self, Diagnostic, Diagnostics};
 use crate::model::Model;
 
+/// Where scripts may read from, besides their own folder: `--allow-path DIR`, repeatable,
+/// and the `KINEMA_PATH` variable.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct ReadArgs {
+    /// Let scripts import, generate from and load modules in DIR (and below), besides their
+    /// own folder; repeatable. `KINEMA_PATH` (colon-separated) adds more.
+    #[arg(long = "allow-path", value_name = "DIR")]
+    pub allow_path: Vec<std::path::PathBuf>,
+}
+
+impl ReadArgs {
+    /// The allowed folders: the flags', then `KINEMA_PATH`'s.
+    #[must_use]
+    pub fn folders(&self) -> Vec<std::path::PathBuf> {
+        crate::files::allowed_folders(&self.allow_path)
+    }
+
+    /// A loader reading inside these folders (and each script's own).
+    #[must_use]
+    pub fn loader(&self) -> crate::script::ScriptLoader {
+        crate::script::ScriptLoader::with_allowed(self.folders())
+    }
+}
+
 /// Why a script could not be turned into a model.
 pub enum LoadFailure {
     /// Errors in the script (exit 1).
@@ -47,7 +71,8 @@ fn readable(path: &Path) -> Result<(), LoadFailure> {
 }
 
 /// Checks and evaluates the script at `path`, printing its diagnostics; `fps` overrides the
-/// animations' sampling rate.
+/// animations' sampling rate. Every file read is recorded in `loader`'s inputs, the script
+/// included.
 ///
 /// # Errors
 /// [`LoadFailure`] after printing why.
@@ -55,12 +80,14 @@ pub fn load_model(
     path: &Path,
     fps: Option<f64>,
     args: &[(String, String)],
+    loader: &crate::script::ScriptLoader,
 ) -> Result<Model, LoadFailure> {
     readable(path)?;
+    loader.inputs().record_path(path);
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
     match ext {
         "kin" => {
-            let result = lang::load_file_with(path, fps, &crate::script::ScriptLoader::default());
+            let result = lang::load_file_with(path, fps, loader);
             finish(result)
         }
         "rhai" => {
@@ -74,8 +101,18 @@ pub fn load_model(
                     }
                 }
             }
-            match crate::script::run_file(path, &script_args) {
-                Ok(model) => Ok(model),
+            let scope = crate::files::ReadScope::for_script(
+                path,
+                crate::lang::source::Loader::allowed_folders(loader),
+            );
+            let run = crate::script::Runner::with_stderr_echo().run_file_in(
+                path,
+                &script_args,
+                &scope,
+                Some(loader.inputs()),
+            );
+            match run {
+                Ok(out) => Ok(out.model),
                 Err(e) => {
                     eprint!("{}", e.render_plain(lang::RENDER_WIDTH));
                     Err(LoadFailure::Script)

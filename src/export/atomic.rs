@@ -1,32 +1,82 @@
 //! Atomic file writes: every output is written to a temporary file in the destination's
-//! folder, flushed to disk, then renamed over the destination. A failure before the renames
-//! removes the temporaries and leaves any existing file untouched; a reader never sees a
+//! folder, flushed to disk, then renamed over the destination. A failure before the rename
+//! removes the temporary and leaves any existing file untouched; a reader never sees a
 //! half-written file (rename within one folder is atomic on POSIX and on NTFS).
+//!
+//! Temporaries are created exclusively (`O_EXCL`) under random names
+//! (`.NAME.<random>.kinema-tmp`, the `tempfile` crate), so a symbolic link planted in the
+//! folder is never written through. A replaced file keeps its permissions; a new one gets
+//! the usual `0666` less the umask. Temporaries of ours left by a crash (older than
+//! [`STALE_AFTER`]) are removed by the next write to the same destination.
 
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::{Duration, SystemTime};
 
 use super::ExportError;
 
-static COUNTER: AtomicU64 = AtomicU64::new(0);
+/// Suffix of our temporaries.
+const TEMP_SUFFIX: &str = ".kinema-tmp";
 
-/// The temporary sibling of `path`: `.NAME.kinema-tmp-PID-N` in the same folder, so the final
-/// rename never crosses a file system.
-fn temp_sibling(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
-    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    path.with_file_name(format!(".{name}.kinema-tmp-{}-{n}", std::process::id()))
-}
+/// Age after which a temporary of ours is a crash's leftover, not a concurrent writer's.
+pub const STALE_AFTER: Duration = Duration::from_secs(3600);
 
-fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> ExportError + '_ {
+pub(super) fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> ExportError + '_ {
     move |source| ExportError::Io {
         path: path.to_path_buf(),
         source,
     }
+}
+
+/// The folder a destination lives in (`.` for a bare file name).
+pub(super) fn folder_of(path: &Path) -> &Path {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    }
+}
+
+fn name_of(path: &Path) -> String {
+    path.file_name()
+        .map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned())
+}
+
+/// A new, empty file created exclusively in `dir` as `PREFIX<random>SUFFIX`, with the
+/// permissions of `like` when it exists (else `0666` less the umask).
+///
+/// # Errors
+/// The I/O error.
+pub(super) fn exclusive_file(
+    dir: &Path,
+    prefix: &str,
+    suffix: &str,
+    like: &Path,
+) -> std::io::Result<tempfile::NamedTempFile> {
+    let existing = fs::metadata(like).ok().map(|m| m.permissions());
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(prefix).suffix(suffix).rand_bytes(10);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt as _;
+        builder.permissions(fs::Permissions::from_mode(0o666));
+    }
+    let file = builder.tempfile_in(dir)?;
+    if let Some(p) = existing {
+        // Exactly the old mode (the umask applied at creation would narrow it).
+        file.as_file().set_permissions(p)?;
+    }
+    Ok(file)
+}
+
+/// Flushes a folder's entries (new names, renames) to disk, where the system allows it.
+pub(super) fn sync_folder(dir: &Path) {
+    #[cfg(unix)]
+    if let Ok(d) = fs::File::open(dir) {
+        let _ = d.sync_all();
+    }
+    #[cfg(not(unix))]
+    let _ = dir;
 }
 
 /// Writes `bytes` to `path` atomically.
@@ -34,43 +84,56 @@ fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> ExportError + '_ {
 /// # Errors
 /// [`ExportError::Io`] naming the file; the destination is then unchanged.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ExportError> {
-    write_atomic_all(&[(path, bytes)])
+    let dir = folder_of(path);
+    let name = name_of(path);
+    let mut tmp =
+        exclusive_file(dir, &format!(".{name}."), TEMP_SUFFIX, path).map_err(io_err(path))?;
+    tmp.write_all(bytes)
+        .and_then(|()| tmp.as_file().sync_all())
+        .map_err(io_err(path))?;
+    tmp.persist(path).map_err(|e| io_err(path)(e.error))?;
+    sync_folder(dir);
+    remove_stale_temporaries(dir, &name);
+    Ok(())
 }
 
-/// Writes several files (a `.gltf` and its `.bin`) so that each is replaced atomically: all
-/// temporaries are written and flushed first, then renamed in the order given (put the file
-/// that references the others last). If any temporary cannot be written, none of the
-/// destinations is touched.
-///
-/// # Errors
-/// [`ExportError::Io`] naming the file that failed.
-pub fn write_atomic_all(files: &[(&Path, &[u8])]) -> Result<(), ExportError> {
-    let mut temps: Vec<PathBuf> = Vec::with_capacity(files.len());
-    let cleanup = |temps: &[PathBuf]| {
-        for t in temps {
-            let _ = fs::remove_file(t);
-        }
+/// Whether `file_name` is one of our temporaries for the destination `name`: the current
+/// form `.NAME.<random>.kinema-tmp` or the older `.NAME.kinema-tmp-PID-N`.
+fn is_our_temporary(file_name: &str, name: &str) -> bool {
+    let Some(rest) = file_name
+        .strip_prefix('.')
+        .and_then(|r| r.strip_prefix(name))
+    else {
+        return false;
     };
-    for (path, bytes) in files {
-        let tmp = temp_sibling(path);
-        let result = (|| {
-            let mut f = fs::File::create(&tmp)?;
-            f.write_all(bytes)?;
-            f.sync_all()
-        })();
-        temps.push(tmp);
-        if let Err(e) = result {
-            cleanup(&temps);
-            return Err(io_err(path)(e));
-        }
+    rest.strip_prefix('.')
+        .and_then(|r| r.strip_suffix(TEMP_SUFFIX))
+        .is_some_and(|random| !random.is_empty() && !random.contains('.'))
+        || rest
+            .strip_prefix(".kinema-tmp-")
+            .is_some_and(|n| n.bytes().all(|b| b.is_ascii_digit() || b == b'-'))
+}
+
+/// Removes our temporaries for `name` in `dir` older than [`STALE_AFTER`] (a link is removed,
+/// never followed). Younger ones may belong to a writer still at work.
+fn remove_stale_temporaries(dir: &Path, name: &str) {
+    let Ok(entries) = fs::read_dir(dir) else {
+        return;
+    };
+    let now = SystemTime::now();
+    let stale: Vec<PathBuf> = entries
+        .filter_map(Result::ok)
+        .filter(|e| e.file_name().to_str().is_some_and(|f| is_our_temporary(f, name)))
+        .filter(|e| {
+            fs::symlink_metadata(e.path())
+                .and_then(|m| m.modified())
+                .is_ok_and(|t| now.duration_since(t).is_ok_and(|age| age > STALE_AFTER))
+        })
+        .map(|e| e.path())
+        .collect();
+    for p in stale {
+        let _ = fs::remove_file(p);
     }
-    for (i, ((path, _), tmp)) in files.iter().zip(&temps).enumerate() {
-        if let Err(e) = fs::rename(tmp, path) {
-            cleanup(&temps[i..]);
-            return Err(io_err(path)(e));
-        }
-    }
-    Ok(())
 }
 
 #[cfg(test)]
@@ -94,9 +157,72 @@ mod tests {
         let good = dir.path().join("a.bin");
         fs::write(&good, b"keep").unwrap();
         let bad = dir.path().join("missing_folder").join("a.gltf");
-        let err = write_atomic_all(&[(&good, b"x"), (&bad, b"y")]).unwrap_err();
+        let err = write_atomic(&bad, b"y").unwrap_err();
         assert!(matches!(err, ExportError::Io { .. }));
         assert_eq!(fs::read(&good).unwrap(), b"keep");
         assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn recognises_only_our_temporaries() {
+        assert!(is_our_temporary(".out.glb.kinema-tmp-123-0", "out.glb"));
+        assert!(is_our_temporary(".out.glb.Ab3dE9xYz0.kinema-tmp", "out.glb"));
+        assert!(!is_our_temporary(".out.glb", "out.glb"));
+        assert!(!is_our_temporary("out.glb", "out.glb"));
+        assert!(!is_our_temporary(".out.glb.x.y.kinema-tmp", "out.glb"));
+        assert!(!is_our_temporary(".other.glb.kinema-tmp-1-0", "out.glb"));
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn permissions_are_kept_and_new_files_follow_the_umask() {
+        use std::os::unix::fs::PermissionsExt as _;
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("a.kin");
+        fs::write(&p, b"old").unwrap();
+        fs::set_permissions(&p, fs::Permissions::from_mode(0o640)).unwrap();
+        write_atomic(&p, b"new").unwrap();
+        assert_eq!(fs::metadata(&p).unwrap().permissions().mode() & 0o777, 0o640);
+        let fresh = dir.path().join("b.kin");
+        fs::write(&fresh, b"plain").unwrap();
+        let plain = fs::metadata(&fresh).unwrap().permissions().mode() & 0o777;
+        fs::remove_file(&fresh).unwrap();
+        write_atomic(&fresh, b"new").unwrap();
+        assert_eq!(fs::metadata(&fresh).unwrap().permissions().mode() & 0o777, plain);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_planted_link_is_never_written_through_and_stale_temporaries_go() {
+        let dir = tempfile::tempdir().unwrap();
+        let victim = dir.path().join("victim.txt");
+        fs::write(&victim, b"precious").unwrap();
+        let out = dir.path().join("out.glb");
+        for n in 0..64 {
+            let planted = dir
+                .path()
+                .join(format!(".out.glb.kinema-tmp-{}-{n}", std::process::id()));
+            std::os::unix::fs::symlink(&victim, planted).unwrap();
+        }
+        let stale = dir.path().join(".out.glb.AAAAAAAAAA.kinema-tmp");
+        fs::write(&stale, b"left by a crash").unwrap();
+        let old = SystemTime::now() - STALE_AFTER - Duration::from_secs(60);
+        fs::File::options()
+            .write(true)
+            .open(&stale)
+            .unwrap()
+            .set_modified(old)
+            .unwrap();
+        write_atomic(&out, b"model").unwrap();
+        assert_eq!(fs::read(&victim).unwrap(), b"precious");
+        assert_eq!(fs::read(&out).unwrap(), b"model");
+        assert!(!stale.exists(), "a stale temporary was left");
+        // The planted links are young: they might be a concurrent writer's; still links.
+        let links = fs::read_dir(dir.path())
+            .unwrap()
+            .filter_map(Result::ok)
+            .filter(|e| e.file_type().is_ok_and(|t| t.is_symlink()))
+            .count();
+        assert_eq!(links, 64);
     }
 }

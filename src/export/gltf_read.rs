@@ -131,9 +131,7 @@ fn load_buffers(
                         format!("the remote buffer `{uri}`"),
                     ));
                 }
-                let file = dir.join(rel);
-                crate::files::read_bytes(&file, crate::files::MAX_DATA_BYTES)
-                    .map_err(|source| ImportError::Io { path: file, source })?
+                external_buffer(dir, &rel, b.byte_length.0, &path, uri)?
             }
         };
         if (data.len() as u64) < b.byte_length.0 {
@@ -149,6 +147,74 @@ fn load_buffers(
         out.push(data);
     }
     Ok(out)
+}
+
+/// The first `byte_length` bytes of the buffer file `rel` beside the glTF file (in `dir`)
+/// or below it: a regular file, at least `byte_length` long. Nothing outside `dir` is opened,
+/// and no error names another file's size.
+fn external_buffer(
+    dir: &Path,
+    rel: &str,
+    byte_length: u64,
+    json_path: &str,
+    uri: &str,
+) -> Result<Vec<u8>, ImportError> {
+    use std::io::Read as _;
+    let at = format!("{json_path}.uri");
+    if byte_length > crate::files::MAX_DATA_BYTES {
+        return Err(err(
+            format!("{json_path}.byteLength"),
+            format!(
+                "a buffer of {byte_length} bytes, more than the {} MiB read",
+                crate::files::MAX_DATA_BYTES >> 20
+            ),
+        ));
+    }
+    let folder = if dir.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        dir
+    };
+    let scope = crate::files::ReadScope::new([folder.to_path_buf()]);
+    let file = folder.join(rel);
+    let (handle, _, len) = match scope.open(&file) {
+        Ok(opened) => opened,
+        Err(e) if crate::files::OutsideScope::is(&e) => {
+            return Err(err(
+                at,
+                format!(
+                    "the buffer `{uri}` is outside the glTF file's folder; a buffer URI may \
+                     only name a file beside the .gltf or below it"
+                ),
+            ));
+        }
+        Err(e) if e.kind() == std::io::ErrorKind::InvalidInput => {
+            return Err(err(at, format!("the buffer `{uri}` is {e}")));
+        }
+        Err(source) => return Err(ImportError::Io { path: file, source }),
+    };
+    if len < byte_length {
+        return Err(err(
+            format!("{json_path}.byteLength"),
+            format!("the buffer file `{uri}` is shorter than its byteLength {byte_length}"),
+        ));
+    }
+    // At most `MAX_DATA_BYTES`, so it fits in memory's address range.
+    let mut data = Vec::with_capacity(usize::try_from(byte_length).unwrap_or(0));
+    handle
+        .take(byte_length)
+        .read_to_end(&mut data)
+        .map_err(|source| ImportError::Io {
+            path: file.clone(),
+            source,
+        })?;
+    if (data.len() as u64) < byte_length {
+        return Err(err(
+            format!("{json_path}.byteLength"),
+            format!("the buffer file `{uri}` is shorter than its byteLength {byte_length}"),
+        ));
+    }
+    Ok(data)
 }
 
 /// Standard base64 (RFC 4648 §4), padding optional, whitespace rejected.
@@ -181,7 +247,7 @@ fn decode_base64(s: &str) -> Option<Vec<u8>> {
     Some(out)
 }
 
-fn percent_decode(s: &str) -> String {
+pub(super) fn percent_decode(s: &str) -> String {
     let b = s.as_bytes();
     let mut out = Vec::with_capacity(b.len());
     let mut i = 0;

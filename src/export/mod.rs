@@ -19,7 +19,8 @@
 //! | `gltf_read.rs` | glTF reader: container, buffers, accessors, node tree, channels |
 //! | `gltf_skin.rs` | glTF skins into skeletons, sampled channels into keyed poses |
 //! | `imported.rs` | the importers' result and its conversion to a `Model` |
-//! | `atomic.rs` | atomic file writes |
+//! | `atomic.rs` | atomic file writes (exclusive random temporaries, permissions kept) |
+//! | `gltf_publish.rs` | publishing a `.gltf` and its uniquely named `.bin` as a consistent pair |
 //! | `error.rs` | [`ExportError`], [`ImportError`] |
 
 mod atomic;
@@ -30,6 +31,7 @@ mod error;
 mod glb;
 mod gltf_buffer;
 mod gltf_doc;
+mod gltf_publish;
 mod gltf_read;
 mod gltf_skin;
 mod imported;
@@ -37,15 +39,16 @@ mod mesh;
 mod sampling;
 mod skinning;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-pub use atomic::{write_atomic, write_atomic_all};
+pub use atomic::{STALE_AFTER, write_atomic};
 pub use bvh_read::{BvhReadOptions, read_bvh, read_bvh_str};
 pub use bvh_write::{BvhWriteOptions, bvh_string};
 pub use channels::{AnimationTracks, Interpolation, Track, TrackValues, tracks_from_baked};
 pub use error::{ExportError, FilePosition, ImportError};
 pub use glb::{from_glb, is_glb, to_glb};
 pub use gltf_doc::{GltfDocument, build_gltf};
+pub use gltf_publish::{bin_path, write_gltf_pair};
 pub use gltf_read::{read_gltf, read_gltf_slice};
 pub use imported::{Imported, ImportedAnimation, reduce_keys};
 pub use mesh::{BodyMesh, Side, body_mesh};
@@ -94,12 +97,6 @@ pub struct ExportOptions {
     pub bvh: BvhWriteOptions,
 }
 
-/// The `.bin` file that goes with `gltf_path`: same folder and stem.
-#[must_use]
-pub fn bin_path(gltf_path: &Path) -> PathBuf {
-    gltf_path.with_extension("bin")
-}
-
 /// Percent-encodes a file name for a glTF `uri` (RFC 3986 unreserved characters kept).
 fn uri_encode(name: &str) -> String {
     let mut out = String::with_capacity(name.len());
@@ -140,8 +137,8 @@ pub fn glb_bytes(model: &Model, options: &ExportOptions) -> Result<Vec<u8>, Expo
     Ok(to_glb(&json, &doc.bin))
 }
 
-/// Writes `model` to `path` in the format its extension names (`.gltf` also writes the
-/// `.bin` beside it). Everything is built and checked in memory first, then written
+/// Writes `model` to `path` in the format its extension names (`.gltf` also writes a
+/// `.bin` beside it, under a new name each time: see [`write_gltf_pair`]). Everything is built and checked in memory first, then written
 /// atomically: on any error no file is created or changed.
 ///
 /// # Errors
@@ -157,13 +154,7 @@ pub fn write_model(model: &Model, path: &Path, options: &ExportOptions) -> Resul
     })?;
     match format {
         Format::Gltf => {
-            let bin = bin_path(path);
-            let bin_name = bin
-                .file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_else(|| "model.bin".into());
-            let (json, data) = gltf_bytes(model, options, &bin_name)?;
-            write_atomic_all(&[(&bin, &data), (path, &json)])
+            write_gltf_pair(path, |bin_name| gltf_bytes(model, options, bin_name)).map(|_| ())
         }
         Format::Glb => write_atomic(path, &glb_bytes(model, options)?),
         Format::Bvh => write_atomic(path, bvh_string(model, options)?.as_bytes()),

@@ -66,11 +66,7 @@ pub fn check_file_with(
 /// A `kinema::import` diagnostic for a main file that cannot be read.
 pub(crate) fn unreadable(path: &Path, e: &std::io::Error) -> Diagnostics {
     let name = path.display().to_string();
-    let err = crate::lang::LangError::Import {
-        path: name.clone(),
-        reason: e.to_string(),
-        span: crate::lang::ast::Span::new(0, 0).into(),
-    };
+    let err = crate::lang::LangError::import(&name, e, crate::lang::ast::Span::new(0, 0));
     Diagnostics {
         items: vec![Diagnostic::new(err, source_file(&name, ""))],
     }

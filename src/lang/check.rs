@@ -33,6 +33,9 @@ pub(crate) struct Checker<'l> {
     pub(crate) anim_names: HashMap<String, usize>,
     loading: Vec<PathBuf>,
     loaded: HashSet<PathBuf>,
+    /// What imports and generators may read: the main script's folder and the loader's
+    /// allowed folders.
+    pub(crate) scope: crate::files::ReadScope,
 }
 
 /// Checks `src` (named `path`, which anchors relative imports) and every file it
@@ -50,6 +53,7 @@ pub(crate) fn check_program(path: &Path, src: &str, loader: &dyn Loader) -> (Pro
         anim_names: HashMap::new(),
         loading: Vec::new(),
         loaded: HashSet::new(),
+        scope: crate::files::ReadScope::for_script(path, loader.allowed_folders()),
     };
     let key = normalize(path);
     c.loaded.insert(key.clone());
@@ -134,13 +138,9 @@ impl Checker<'_> {
         if !self.loaded.insert(target.clone()) {
             return; // Already imported (a diamond): its names are visible.
         }
-        match self.loader.load(&target) {
+        match self.loader.load(&target, &self.scope) {
             Ok(text) => self.file(&target, &text),
-            Err(e) => sink.errors.push(LangError::Import {
-                path: rel.to_owned(),
-                reason: e.to_string(),
-                span: span.into(),
-            }),
+            Err(e) => sink.errors.push(LangError::import(rel, &e, span)),
         }
     }
 

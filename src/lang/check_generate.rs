@@ -26,7 +26,7 @@ impl Checker<'_> {
         let skeleton = args.and_then(|args| {
             let path = resolve(from, &g.path);
             self.loader
-                .generate(&path, &args)
+                .generate(&path, &args, &self.scope)
                 .map_err(|e| {
                     sink.errors.push(LangError::Generate {
                         path: g.path.clone(),

@@ -294,18 +294,18 @@ pub enum LangError {
 
     /// An import that cannot be read.
     #[error("cannot import `{path}`: {reason}")]
-    #[diagnostic(
-        code(kinema::import),
-        help("import paths are relative to the importing file")
-    )]
+    #[diagnostic(code(kinema::import))]
     Import {
         /// The path as written.
         path: String,
-        /// The I/O error.
+        /// The I/O error (never a byte of the file).
         reason: String,
         /// The import.
         #[label("cannot read this file")]
         span: SourceSpan,
+        /// How to fix it: where paths start, or how to allow a folder.
+        #[help]
+        help: String,
     },
 
     /// A value outside a joint limit (warning).
@@ -536,6 +536,23 @@ pub enum LangError {
 }
 
 impl LangError {
+    /// The `kinema::import` diagnostic of `import "rel"` failing with `e`: a refused read
+    /// hints at `--allow-path`, any other at how paths resolve.
+    #[must_use]
+    pub fn import(rel: &str, e: &std::io::Error, span: crate::lang::ast::Span) -> Self {
+        let help = if crate::files::OutsideScope::is(e) {
+            crate::files::ALLOW_PATH_HELP
+        } else {
+            "import paths are relative to the importing file"
+        };
+        LangError::Import {
+            path: rel.to_owned(),
+            reason: e.to_string(),
+            span: span.into(),
+            help: help.to_owned(),
+        }
+    }
+
     /// True for warnings (`kinema::limit`, `kinema::gimbal_lock`, `kinema::quat_norm`).
     #[must_use]
     pub fn is_warning(&self) -> bool {

@@ -3,6 +3,7 @@
 use std::collections::HashMap;
 use std::path::{Component, Path, PathBuf};
 
+use crate::files::ReadScope;
 use crate::lang::value::Dim;
 use crate::skeleton::Skeleton;
 
@@ -31,19 +32,29 @@ pub struct GenerateError {
 ///
 /// The language layer sits below the Rhai layer, so running a generator is the loader's
 /// job: [`FsLoader`] and [`MemLoader`] refuse, `crate::script::ScriptLoader` runs Rhai.
+///
+/// Reads from disk go through the [`ReadScope`] of the main script: its folder and below,
+/// and [`allowed_folders`](Self::allowed_folders).
 pub trait Loader: Sync {
-    /// The text of the file at `path`.
+    /// The text of the file at `path`, read inside `scope`.
     ///
     /// # Errors
-    /// The I/O error when it cannot be read.
-    fn load(&self, path: &Path) -> std::io::Result<String>;
+    /// The I/O error when it cannot be read; `PermissionDenied` wrapping
+    /// [`crate::files::OutsideScope`] when it lies outside `scope`.
+    fn load(&self, path: &Path, scope: &ReadScope) -> std::io::Result<String>;
 
-    /// Runs the generator script at `path` with `args` and returns its skeleton.
+    /// Runs the generator script at `path` (inside `scope`, as are its modules) with
+    /// `args` and returns its skeleton.
     ///
     /// # Errors
     /// The script's error; by default, that this loader runs no generators.
-    fn generate(&self, path: &Path, args: &[GenArg]) -> Result<Skeleton, GenerateError> {
-        let _ = (path, args);
+    fn generate(
+        &self,
+        path: &Path,
+        args: &[GenArg],
+        scope: &ReadScope,
+    ) -> Result<Skeleton, GenerateError> {
+        let _ = (path, args, scope);
         Err(GenerateError {
             message: "this loader does not run generator scripts".to_owned(),
             help: Some(
@@ -53,15 +64,21 @@ pub trait Loader: Sync {
             ),
         })
     }
+
+    /// Folders besides the main script's own that scripts may read (`--allow-path`,
+    /// `KINEMA_PATH`).
+    fn allowed_folders(&self) -> &[PathBuf] {
+        &[]
+    }
 }
 
-/// Reads files from disk.
+/// Reads files from disk, inside the main script's folder.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct FsLoader;
 
 impl Loader for FsLoader {
-    fn load(&self, path: &Path) -> std::io::Result<String> {
-        crate::files::read_source(path)
+    fn load(&self, path: &Path, scope: &ReadScope) -> std::io::Result<String> {
+        scope.read_source(path).map(|(text, _)| text)
     }
 }
 
@@ -85,7 +102,8 @@ impl MemLoader {
 }
 
 impl Loader for MemLoader {
-    fn load(&self, path: &Path) -> std::io::Result<String> {
+    /// In-memory files are whatever the caller put there: `scope` does not apply.
+    fn load(&self, path: &Path, _scope: &ReadScope) -> std::io::Result<String> {
         self.files
             .get(&normalize(path))
             .cloned()

@@ -40,12 +40,29 @@ fn need_path(
     })
 }
 
-fn write_file(path: &Path, text: &str, start: usize, end: usize) -> Result<(), ReplError> {
-    std::fs::write(path, text).map_err(|e| ReplError::Io {
+/// Writes `text` to `path` atomically, unless the session read that file (with
+/// `loaded_too`, the loaded script counts as read).
+fn write_file(
+    state: &ReplState,
+    path: &Path,
+    text: &str,
+    (start, end): (usize, usize),
+    loaded_too: bool,
+) -> Result<(), ReplError> {
+    let fail = |message: String| ReplError::Io {
         action: "cannot write",
         path: path.display().to_string(),
-        message: e.to_string(),
+        message,
         span: span(start, end),
+    };
+    state
+        .check_writable(path, loaded_too)
+        .map_err(|e| fail(e.to_string()))?;
+    crate::export::write_atomic(path, text.as_bytes()).map_err(|e| {
+        fail(match e {
+            crate::export::ExportError::Io { source, .. } => source.to_string(),
+            other => other.to_string(),
+        })
     })
 }
 
@@ -211,7 +228,7 @@ impl ReplState {
     ) -> CmdResult {
         let (path, start, end) = need_path(args, args_at, cmd, ":save", "session.kin")?;
         let text = self.save_text();
-        write_file(&path, &text, start, end)?;
+        write_file(self, &path, &text, (start, end), false)?;
         Ok(format!(
             "wrote {} ({} lines; `:load` it and `:pose {}` to continue)",
             path.display(),
@@ -257,7 +274,7 @@ impl ReplState {
             cmd.offset(),
             cmd.offset() + cmd.len(),
         ));
-        write_file(&path, &text, start, end)?;
+        write_file(self, &path, &text, (start, end), true)?;
         Ok(format!(
             "wrote {}: front, side and top views ({summary}); open it in a browser, hover for names",
             path.display()

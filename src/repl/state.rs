@@ -102,6 +102,40 @@ impl ReplState {
         }
     }
 
+    /// An empty session whose scripts may also read from `folders` (`--allow-path`,
+    /// `KINEMA_PATH`: see [`crate::files::allowed_folders`]).
+    #[must_use]
+    pub fn with_allowed(folders: Vec<PathBuf>) -> Self {
+        Self {
+            loader: std::sync::Arc::new(crate::script::ScriptLoader::with_allowed(folders)),
+            ..Self::new()
+        }
+    }
+
+    /// Refuses a write over a file the session read: an import or generator of its
+    /// scripts, and with `loaded_too` the loaded script itself (which `:save` may replace
+    /// with the session, but an SVG may not).
+    ///
+    /// # Errors
+    /// `AlreadyExists`, naming the input.
+    pub fn check_writable(&self, path: &std::path::Path, loaded_too: bool) -> std::io::Result<()> {
+        self.loader.inputs().check_writable(path)?;
+        if loaded_too
+            && let Some(script) = &self.doc.source.path
+            && let Some(id) = crate::files::FileId::of_path(path)
+            && crate::files::FileId::of_path(script) == Some(id)
+        {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::AlreadyExists,
+                format!(
+                    "it is `{}`, the session's script; write the output to another file",
+                    script.display()
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// A session over an existing model (built in code or by a generator); the model is
     /// written as source (skeletons and poses) so that typed statements can refer to it and
     /// `:save` reproduces it. The first skeleton is current, at rest.

@@ -118,11 +118,12 @@ pub fn history_path() -> Option<PathBuf> {
     dirs::data_dir().map(|d| d.join("kinema").join("history.txt"))
 }
 
-/// Runs the interactive REPL on the terminal, loading `file` first when given. Returns the
+/// Runs the interactive REPL on the terminal, loading `file` first when given; scripts may
+/// also read the `allowed` folders (`--allow-path`, `KINEMA_PATH`). Returns the
 /// process exit code: 0 when the user leaves (Ctrl-D or `:quit`), 2 when the terminal
 /// cannot be used. Errors inside the session never end it.
 #[must_use]
-pub fn run_interactive(file: Option<&Path>) -> ExitCode {
+pub fn run_interactive(file: Option<&Path>, allowed: Vec<PathBuf>) -> ExitCode {
     let colour = std::env::var_os("NO_COLOR").is_none();
     let config = Config::builder()
         .history_ignore_space(true)
@@ -137,7 +138,7 @@ pub fn run_interactive(file: Option<&Path>) -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let mut state = ReplState::new();
+    let mut state = ReplState::with_allowed(allowed);
     state.set_style(RenderStyle { colour, width: 100 });
     println!(
         "kinema {} REPL: `:help` lists the commands, Ctrl-D leaves",

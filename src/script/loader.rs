@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::SystemTime;
 
+use crate::files::{ALLOW_PATH_HELP, Inputs, OutsideScope, ReadScope};
 use crate::lang::source::{GenArg, GenerateError, Loader};
 use crate::lang::value::Dim;
 use crate::skeleton::Skeleton;
@@ -18,9 +19,33 @@ use super::{ScriptArg, ScriptArgs, ScriptError};
 /// A loader remembers what it generated: the same script (unchanged on disk: same length
 /// and modification time) with the same arguments is run once. The REPL keeps one loader
 /// per session, so a line typed after `generate` does not run the generator again.
+///
+/// Reads stay inside the main script's [`ReadScope`] widened by
+/// [`with_allowed`](Self::with_allowed); every file read is remembered in
+/// [`inputs`](Self::inputs), so that no output of the run replaces one.
 #[derive(Debug, Default)]
 pub struct ScriptLoader {
     generated: Mutex<HashMap<GenKey, Skeleton>>,
+    allowed: Vec<PathBuf>,
+    inputs: Inputs,
+}
+
+impl ScriptLoader {
+    /// A loader that also reads from `folders` (`--allow-path`, `KINEMA_PATH`: see
+    /// [`crate::files::allowed_folders`]).
+    #[must_use]
+    pub fn with_allowed(folders: Vec<PathBuf>) -> Self {
+        Self {
+            allowed: folders,
+            ..Self::default()
+        }
+    }
+
+    /// The files read so far: imports, generators and their modules.
+    #[must_use]
+    pub fn inputs(&self) -> &Inputs {
+        &self.inputs
+    }
 }
 
 /// A generator run: the script, its state on disk, and the arguments (bits of the values).
@@ -33,11 +58,36 @@ struct GenKey {
 }
 
 impl Loader for ScriptLoader {
-    fn load(&self, path: &Path) -> std::io::Result<String> {
-        crate::files::read_source(path)
+    fn load(&self, path: &Path, scope: &ReadScope) -> std::io::Result<String> {
+        let (text, id) = scope.read_source(path)?;
+        self.inputs.record(id, path);
+        Ok(text)
     }
 
-    fn generate(&self, path: &Path, args: &[GenArg]) -> Result<Skeleton, GenerateError> {
+    fn allowed_folders(&self) -> &[PathBuf] {
+        &self.allowed
+    }
+
+    fn generate(
+        &self,
+        path: &Path,
+        args: &[GenArg],
+        scope: &ReadScope,
+    ) -> Result<Skeleton, GenerateError> {
+        if let Err(e) = scope.resolve(path) {
+            let outside = OutsideScope::is(&e);
+            return Err(GenerateError {
+                message: format!("cannot read `{}`: {e}", path.display()),
+                help: Some(
+                    if outside {
+                        ALLOW_PATH_HELP
+                    } else {
+                        "generator paths are relative to the importing file"
+                    }
+                    .to_owned(),
+                ),
+            });
+        }
         let meta = std::fs::metadata(path).ok();
         let key = GenKey {
             path: path.to_path_buf(),
@@ -60,8 +110,11 @@ impl Loader for ScriptLoader {
             .iter()
             .map(|a| (a.name.clone(), script_arg(a)))
             .collect();
+        let out = super::Runner::with_stderr_echo()
+            .run_file_in(path, &script_args, scope, Some(&self.inputs))
+            .map_err(|e| generate_error(path, &e))?;
         let skeleton =
-            super::generate_skeleton(path, &script_args).map_err(|e| generate_error(path, &e))?;
+            super::pick_skeleton(out, &path.display().to_string()).map_err(|e| generate_error(path, &e))?;
         if let Ok(mut cache) = self.generated.lock() {
             cache.insert(key, skeleton.clone());
         }
@@ -125,11 +178,12 @@ mod tests {
             std::fs::write(&path, src).unwrap();
         };
         let loader = ScriptLoader::default();
+        let scope = ReadScope::for_script(&path, &[]);
         write(2);
-        assert_eq!(loader.generate(&path, &[]).unwrap().len(), 3);
-        assert_eq!(loader.generate(&path, &[]).unwrap().len(), 3);
+        assert_eq!(loader.generate(&path, &[], &scope).unwrap().len(), 3);
+        assert_eq!(loader.generate(&path, &[], &scope).unwrap().len(), 3);
         write(5); // a different length, so a different key even within one mtime tick
-        assert_eq!(loader.generate(&path, &[]).unwrap().len(), 6);
+        assert_eq!(loader.generate(&path, &[], &scope).unwrap().len(), 6);
     }
 
     #[test]

@@ -112,7 +112,7 @@ pub fn generate_skeleton(
     pick_skeleton(out, &path.display().to_string())
 }
 
-fn pick_skeleton(mut out: ScriptOutput, name: &str) -> Result<Skeleton, ScriptError> {
+pub(crate) fn pick_skeleton(mut out: ScriptOutput, name: &str) -> Result<Skeleton, ScriptError> {
     let index = match (out.returned_skeleton, out.model.skeletons.len()) {
         (Some(i), _) => i.0,
         (None, 1) => 0,

@@ -1,18 +1,22 @@
-//! Module imports confined to the script's own folder.
+//! Module imports confined to the script's [`ReadScope`].
 //!
-//! `import "legs" as legs;` loads `legs.rhai` next to the importing script. A path must be
-//! relative, without `..`, and must resolve (symbolic links followed) inside the folder of
-//! the script that started the run; anything else, and every import of a script run from a
-//! string, is refused with a `kinema::rhai_import` diagnostic. Import cycles are refused too.
-//! Every source read is remembered, so a diagnostic inside a module shows that module.
+//! `import "legs" as legs;` loads `legs.rhai` next to the importing script. A path is
+//! relative to the importing file (or absolute) and must resolve, symbolic links followed,
+//! inside the scope: the folder of the script that started the run and below, plus the
+//! folders allowed with `--allow-path` / `KINEMA_PATH`. Anything else, and every import of a
+//! script run from a string, is refused with a `kinema::rhai_import` diagnostic before the
+//! file is opened, so nothing of it is shown. Only regular files are read. Import cycles are
+//! refused too. Every source read is remembered, so a diagnostic inside a module shows that
+//! module.
 
 use std::collections::HashMap;
-use std::path::{Component, Path, PathBuf};
+use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 use rhai::{Engine, EvalAltResult, Module, ModuleResolver, Position, Scope, Shared};
 
 use super::ScriptErrorKind;
+use crate::files::{ALLOW_PATH_HELP, OutsideScope, ReadScope};
 use super::api_error::ApiError;
 use super::sink::lock;
 
@@ -27,13 +31,22 @@ pub enum ImportPolicy {
     Disabled,
     /// Files inside this folder only (the main script's folder).
     Folder(PathBuf),
+    /// Modules relative to `folder` (the main script's), read inside `scope`.
+    Scope {
+        /// The main script's folder.
+        folder: PathBuf,
+        /// Where modules may be read.
+        scope: ReadScope,
+    },
 }
 
 /// The resolver Kinema installs on its engine.
 pub(crate) struct FolderResolver {
     policy: ImportPolicy,
-    /// The canonical folder, when imports are allowed.
+    /// The main script's canonical folder, when imports are allowed.
     root: Option<PathBuf>,
+    /// Where modules may be read.
+    scope: ReadScope,
     main_source: String,
     sources: SharedSources,
     loading: Mutex<Vec<PathBuf>>,
@@ -55,13 +68,18 @@ impl FolderResolver {
         sources: SharedSources,
         max_modules: usize,
     ) -> Self {
-        let root = match &policy {
-            ImportPolicy::Folder(dir) => dir.canonicalize().ok(),
-            ImportPolicy::Disabled => None,
+        let (root, scope) = match &policy {
+            ImportPolicy::Folder(dir) => (
+                dir.canonicalize().ok(),
+                ReadScope::new([dir.clone()]),
+            ),
+            ImportPolicy::Scope { folder, scope } => (folder.canonicalize().ok(), scope.clone()),
+            ImportPolicy::Disabled => (None, ReadScope::default()),
         };
         Self {
             policy,
             root,
+            scope,
             main_source,
             sources,
             loading: Mutex::new(Vec::new()),
@@ -81,7 +99,7 @@ impl FolderResolver {
                 ImportPolicy::Disabled => {
                     format!("cannot import `{path}`: imports are disabled for this script")
                 }
-                ImportPolicy::Folder(dir) => format!(
+                ImportPolicy::Folder(dir) | ImportPolicy::Scope { folder: dir, .. } => format!(
                     "cannot import `{path}`: the script folder `{}` cannot be read",
                     dir.display()
                 ),
@@ -93,48 +111,55 @@ impl FolderResolver {
             ));
         };
         let rel = Path::new(path);
-        if rel.as_os_str().is_empty()
-            || !rel.components().all(|c| matches!(c, Component::Normal(_)))
-        {
+        if rel.as_os_str().is_empty() {
             return Err(refuse(
-                format!(
-                    "cannot import `{path}`: only relative paths inside the script's folder are allowed"
-                ),
-                "write a path relative to the script, without `..` or a leading `/`",
+                "cannot import ``: the path is empty".to_owned(),
+                "write a path relative to the script, e.g. `import \"legs\" as legs;`",
                 pos,
             ));
         }
-        // Modules resolve relative to the importing module's folder (source names of
-        // modules are paths relative to the root).
+        // Modules resolve relative to the importing module's folder. A module's source
+        // name is its path relative to the root, or its absolute path outside the root.
         let base = match source {
-            Some(s) if s != self.main_source => Path::new(s)
-                .parent()
-                .map_or_else(PathBuf::new, Path::to_path_buf),
-            _ => PathBuf::new(),
+            Some(s) if s != self.main_source => {
+                let module = Path::new(s);
+                let file = if module.is_absolute() {
+                    module.to_path_buf()
+                } else {
+                    root.join(module)
+                };
+                file.parent().map_or_else(|| root.clone(), Path::to_path_buf)
+            }
+            _ => root.clone(),
         };
-        let mut rel_file = base.join(rel);
-        if rel_file.extension().is_none() {
-            rel_file.set_extension("rhai");
+        let mut full = base.join(rel);
+        if full.extension().is_none() {
+            full.set_extension("rhai");
         }
-        let full = root.join(&rel_file);
-        let Ok(canonical) = full.canonicalize() else {
-            return Err(Box::new(EvalAltResult::ErrorModuleNotFound(
-                path.to_string(),
-                pos,
-            )));
+        let canonical = match self.scope.resolve(&full) {
+            Ok(c) => c,
+            Err(e) if OutsideScope::is(&e) => {
+                return Err(refuse(
+                    format!("cannot import `{path}`: it is outside the folders this script may read"),
+                    ALLOW_PATH_HELP,
+                    pos,
+                ));
+            }
+            Err(_) => {
+                return Err(Box::new(EvalAltResult::ErrorModuleNotFound(
+                    path.to_string(),
+                    pos,
+                )));
+            }
         };
-        if !canonical.starts_with(root) {
-            return Err(refuse(
-                format!("cannot import `{path}`: it resolves outside the script's folder"),
-                "keep imported modules inside the script's folder",
-                pos,
-            ));
-        }
-        let name = rel_file
-            .components()
-            .map(|c| c.as_os_str().to_string_lossy().into_owned())
-            .collect::<Vec<_>>()
-            .join("/");
+        let name = match canonical.strip_prefix(root) {
+            Ok(inside) => inside
+                .components()
+                .map(|c| c.as_os_str().to_string_lossy().into_owned())
+                .collect::<Vec<_>>()
+                .join("/"),
+            Err(_) => canonical.display().to_string(),
+        };
         Ok((canonical, name))
     }
 }

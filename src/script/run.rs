@@ -15,6 +15,7 @@ use super::map_error::{from_eval, from_parse};
 use super::resolver::{FolderResolver, ImportPolicy, SharedSources};
 use super::sink::{ModelSink, lock};
 use super::{Limits, ScriptError, ScriptErrorKind};
+use crate::files::{ALLOW_PATH_HELP, Inputs, OutsideScope, ReadScope};
 use crate::model::{Model, SkeletonIndex};
 
 /// Stack of the evaluation thread: deep (but limited) script recursion and nesting must be
@@ -69,28 +70,50 @@ impl Runner {
     /// # Errors
     /// `kinema::rhai_io` if the file cannot be read, else as [`run_source`](Self::run_source).
     pub fn run_file(&self, path: &Path, args: &ScriptArgs) -> Result<ScriptOutput, ScriptError> {
-        let text = crate::files::read_source(path).map_err(|e| {
+        self.run_file_in(path, args, &ReadScope::for_script(path, &[]), None)
+    }
+
+    /// Runs the script file at `path`, which must lie inside `scope`; its modules resolve
+    /// relative to the importing file and must lie inside `scope` too. The script file is
+    /// recorded in `inputs` when given.
+    ///
+    /// # Errors
+    /// `kinema::rhai_io` if the file cannot be read or lies outside `scope`, else as
+    /// [`run_source`](Self::run_source).
+    pub fn run_file_in(
+        &self,
+        path: &Path,
+        args: &ScriptArgs,
+        scope: &ReadScope,
+        inputs: Option<&Inputs>,
+    ) -> Result<ScriptOutput, ScriptError> {
+        let (text, id) = scope.read_source(path).map_err(|e| {
+            let help = if OutsideScope::is(&e) {
+                ALLOW_PATH_HELP
+            } else {
+                "check the path and that the file is UTF-8 text"
+            };
             ScriptError::new(
                 ScriptErrorKind::Io,
                 format!("cannot read `{}`: {e}", path.display()),
             )
-            .with_help("check the path and that the file is UTF-8 text")
+            .with_help(help)
         })?;
-        let folder = path
-            .parent()
-            .map(|p| {
-                if p.as_os_str().is_empty() {
-                    Path::new(".")
-                } else {
-                    p
-                }
-            })
-            .unwrap_or(Path::new("."));
+        if let Some(inputs) = inputs {
+            inputs.record(id, path);
+        }
+        let folder = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => std::path::PathBuf::from("."),
+        };
         self.run(
             path.display().to_string(),
             text,
             args,
-            ImportPolicy::Folder(folder.to_path_buf()),
+            ImportPolicy::Scope {
+                folder,
+                scope: scope.clone(),
+            },
         )
     }
 
