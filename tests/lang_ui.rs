@@ -66,7 +66,9 @@ fn ui_snapshots() -> Result<(), Box<dyn std::error::Error>> {
     let mut failures = Vec::new();
     for script in &scripts {
         let src = std::fs::read_to_string(script)?;
-        let (_program, diags) = lang::check_with(script, &src, &ScriptLoader::default());
+        // Some UI scripts generate from `scripts/`, as with `--allow-path scripts`.
+        let loader = ScriptLoader::with_allowed(vec!["scripts".into()]);
+        let (_program, diags) = lang::check_with(script, &src, &loader);
         assert!(
             !diags.items.is_empty(),
             "{} reports nothing; a UI script must be broken",

@@ -74,18 +74,13 @@ impl Loader for ScriptLoader {
         args: &[GenArg],
         scope: &ReadScope,
     ) -> Result<Skeleton, GenerateError> {
-        if let Err(e) = scope.resolve(path) {
-            let outside = OutsideScope::is(&e);
+        // Refused before anything is opened; other errors come from the run below.
+        if let Err(e) = scope.resolve(path)
+            && OutsideScope::is(&e)
+        {
             return Err(GenerateError {
                 message: format!("cannot read `{}`: {e}", path.display()),
-                help: Some(
-                    if outside {
-                        ALLOW_PATH_HELP
-                    } else {
-                        "generator paths are relative to the importing file"
-                    }
-                    .to_owned(),
-                ),
+                help: Some(ALLOW_PATH_HELP.to_owned()),
             });
         }
         let meta = std::fs::metadata(path).ok();
