@@ -172,14 +172,22 @@ fn allowed_folders_widen_the_scope() {
     write(&s.proj.join("main.kin"), "import \"../lib/arm.kin\"\n");
     let (code, out) = kinema(&s.proj, &["check", "main.kin"], &[]);
     assert_eq!(code, 1, "{out}");
-    let (code, out) = kinema(&s.proj, &["check", "main.kin", "--allow-path", "../lib"], &[]);
+    let (code, out) = kinema(
+        &s.proj,
+        &["check", "main.kin", "--allow-path", "../lib"],
+        &[],
+    );
     assert_eq!(code, 0, "{out}");
     let env = format!("/nonexistent:{}", lib.display());
     let (code, out) = kinema(&s.proj, &["eval", "main.kin"], &[("KINEMA_PATH", &env)]);
     assert_eq!(code, 0, "{out}");
     // Inside the allowed folder, the secret folder is still out of reach.
     write(&lib.join("arm.kin"), "import \"../secret/s.kin\"\n");
-    let (code, out) = kinema(&s.proj, &["check", "main.kin", "--allow-path", "../lib"], &[]);
+    let (code, out) = kinema(
+        &s.proj,
+        &["check", "main.kin", "--allow-path", "../lib"],
+        &[],
+    );
     assert_eq!(code, 1, "{out}");
     assert!(!out.contains(SECRET), "{out}");
 }
@@ -195,7 +203,10 @@ fn generators_and_rhai_modules_stay_inside() {
     );
     let (code, out) = kinema(&s.proj, &["check", "main.kin"], &[]);
     assert_eq!(code, 1, "{out}");
-    assert!(out.contains("kinema::generate") && out.contains("--allow-path"), "{out}");
+    assert!(
+        out.contains("kinema::generate") && out.contains("--allow-path"),
+        "{out}"
+    );
     assert_untouched(&s, &out, &ctl);
     // A generator inside whose module import leaves the folder (relative, absolute, link).
     age(&ctl);
@@ -219,7 +230,10 @@ fn generators_and_rhai_modules_stay_inside() {
         );
         let (code, out) = kinema(&s.proj, &["check", "main.kin"], &[]);
         assert_eq!(code, 1, "{imp}: {out}");
-        assert!(out.contains("rhai_import") && out.contains("--allow-path"), "{imp}: {out}");
+        assert!(
+            out.contains("rhai_import") && out.contains("--allow-path"),
+            "{imp}: {out}"
+        );
         assert_untouched(&s, &out, &ctl);
         age(&ctl);
         // The same generator run directly.
@@ -259,7 +273,11 @@ fn gltf_buffers_only_beside_the_file_regular_and_of_their_length() {
         let start = Instant::now();
         let (code, out) = kinema(&s.proj, &["import", "m.gltf", "-o", "m.kin"], &[]);
         assert_ne!(code, 0, "{uri}: {out}");
-        assert!(start.elapsed() < Duration::from_secs(5), "{uri} took {:?}", start.elapsed());
+        assert!(
+            start.elapsed() < Duration::from_secs(5),
+            "{uri} took {:?}",
+            start.elapsed()
+        );
         assert!(!out.contains(SECRET), "{uri}: {out}");
         assert!(!out.contains(&size), "{uri}: the size leaked: {out}");
         assert!(!s.proj.join("m.kin").exists());
@@ -282,29 +300,48 @@ fn mkfifo(p: &Path) {
     assert!(ok, "mkfifo {}", p.display());
 }
 
+/// A command and the file it needs written first (name, text).
+#[cfg(unix)]
+type Case<'a> = (Vec<&'a str>, Option<(&'a str, &'a str)>);
+
 #[cfg(unix)]
 #[test]
 fn fifos_and_devices_fail_at_once_everywhere() {
     let s = setup();
     let fifo = s.proj.join("pipe.kin");
     mkfifo(&fifo);
-    for name in ["pipe.rhai", "pipe.bvh", "pipe.gltf", "pipe.json", "pipe.bin"] {
+    for name in [
+        "pipe.rhai",
+        "pipe.bvh",
+        "pipe.gltf",
+        "pipe.json",
+        "pipe.bin",
+    ] {
         mkfifo(&s.proj.join(name));
     }
     let not_regular = "not a regular file";
     let pipe_buffer = gltf_with_buffer("pipe.bin", 4);
-    let cases: Vec<(Vec<&str>, Option<(&str, &str)>)> = vec![
-        (vec!["check", "main.kin"], Some(("main.kin", "import \"pipe.kin\"\n"))),
+    let cases: Vec<Case<'_>> = vec![
+        (
+            vec!["check", "main.kin"],
+            Some(("main.kin", "import \"pipe.kin\"\n")),
+        ),
         (
             vec!["check", "main.kin"],
             Some(("main.kin", "skeleton g = generate \"pipe.rhai\"\n")),
         ),
-        (vec!["run", "gen.rhai"], Some(("gen.rhai", "import \"pipe\" as p;\n"))),
+        (
+            vec!["run", "gen.rhai"],
+            Some(("gen.rhai", "import \"pipe\" as p;\n")),
+        ),
         (vec!["eval", "pipe.kin"], None),
         (vec!["run", "pipe.rhai"], None),
         (vec!["import", "pipe.bvh", "-o", "x.kin"], None),
         (vec!["import", "pipe.gltf", "-o", "x.kin"], None),
-        (vec!["import", "m.gltf", "-o", "x.kin"], Some(("m.gltf", &pipe_buffer))),
+        (
+            vec!["import", "m.gltf", "-o", "x.kin"],
+            Some(("m.gltf", &pipe_buffer)),
+        ),
         (vec!["ik-bench", "pipe.json"], None),
         (vec!["render", "pipe.kin"], None),
     ];
@@ -315,10 +352,7 @@ fn fifos_and_devices_fail_at_once_everywhere() {
         let start = Instant::now();
         let (code, out) = kinema(&s.proj, &args, &[]);
         assert_ne!(code, 0, "{args:?}: {out}");
-        assert!(
-            flat(&out).contains(not_regular),
-            "{args:?}: {out}"
-        );
+        assert!(flat(&out).contains(not_regular), "{args:?}: {out}");
         assert!(start.elapsed() < Duration::from_secs(5), "{args:?}: slow");
     }
 }
@@ -332,7 +366,11 @@ fn the_repl_refuses_a_fifo_at_once() {
     let mut repl = kinema::repl::ReplState::new();
     let start = Instant::now();
     let out = repl.eval_line(&format!(":load {}", fifo.display()));
-    assert!(out.is_error && out.text.contains("not a regular file"), "{}", out.text);
+    assert!(
+        out.is_error && out.text.contains("not a regular file"),
+        "{}",
+        out.text
+    );
     let out = repl.eval_line(&format!("import \"{}\"", fifo.display()));
     assert!(out.is_error, "{}", out.text);
     assert!(start.elapsed() < Duration::from_secs(5));

@@ -62,12 +62,21 @@ fn outputs_never_replace_an_input_of_the_same_run() {
         let before = std::fs::read(d.join(victim)).unwrap();
         let out = kinema(d, &args);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {}", text(&out));
-        assert!(text(&out).contains("an input of this run") || text(&out).contains("the session's script"), "{}", text(&out));
+        assert!(
+            text(&out).contains("an input of this run")
+                || text(&out).contains("the session's script"),
+            "{}",
+            text(&out)
+        );
         assert_eq!(std::fs::read(d.join(victim)).unwrap(), before, "{args:?}");
     }
     let out = kinema(d, &["render", "r.kin", "-o", "r.svg"]);
     assert!(out.status.success(), "{}", text(&out));
-    assert!(std::fs::read_to_string(d.join("r.svg")).unwrap().contains("<svg"));
+    assert!(
+        std::fs::read_to_string(d.join("r.svg"))
+            .unwrap()
+            .contains("<svg")
+    );
 }
 
 #[test]
@@ -76,7 +85,10 @@ fn ik_bench_raw_never_replaces_its_cases() {
     let cases = dir.path().join("cases.json");
     let body = r#"{"format": "ik-cases/1", "seed": 1, "n_reachable_per_set": 0, "chains": {}, "sets": []}"#;
     std::fs::write(&cases, body).unwrap();
-    let out = kinema(dir.path(), &["ik-bench", "cases.json", "--raw", "cases.json"]);
+    let out = kinema(
+        dir.path(),
+        &["ik-bench", "cases.json", "--raw", "cases.json"],
+    );
     assert_eq!(out.status.code(), Some(2), "{}", text(&out));
     assert_eq!(std::fs::read_to_string(&cases).unwrap(), body);
 }
@@ -92,15 +104,30 @@ fn repl_save_refuses_an_import_and_show_the_script() {
     let mut repl = kinema::repl::ReplState::new();
     assert!(repl.load(&main).is_ok());
     let out = repl.eval_line(&format!(":save {}", lib.display()));
-    assert!(out.is_error && out.text.contains("an input of this run"), "{}", out.text);
+    assert!(
+        out.is_error && out.text.contains("an input of this run"),
+        "{}",
+        out.text
+    );
     assert_eq!(std::fs::read_to_string(&lib).unwrap(), ARM);
     let out = repl.eval_line(&format!(":show {}", main.display()));
-    assert!(out.is_error && out.text.contains("the session's"), "{}", out.text);
-    assert_eq!(std::fs::read_to_string(&main).unwrap(), "import \"lib.kin\"\n");
+    assert!(
+        out.is_error && out.text.contains("the session's"),
+        "{}",
+        out.text
+    );
+    assert_eq!(
+        std::fs::read_to_string(&main).unwrap(),
+        "import \"lib.kin\"\n"
+    );
     // Saving the session over its own script is what `:save` is for; it is atomic.
     let out = repl.eval_line(&format!(":save {}", main.display()));
     assert!(!out.is_error, "{}", out.text);
-    assert!(std::fs::read_to_string(&main).unwrap().contains("import \"lib.kin\""));
+    assert!(
+        std::fs::read_to_string(&main)
+            .unwrap()
+            .contains("import \"lib.kin\"")
+    );
     let out = repl.eval_line(&format!(":show {}", d.join("pose.svg").display()));
     assert!(!out.is_error, "{}", out.text);
     // No temporary left behind.

@@ -781,7 +781,10 @@ fn write_raw(
             crate::export::ExportError::Io { source, .. } => source.to_string(),
             other => other.to_string(),
         };
-        (EXIT_USAGE, format!("cannot write `{}`: {why}", path.display()))
+        (
+            EXIT_USAGE,
+            format!("cannot write `{}`: {why}", path.display()),
+        )
     })
 }
 

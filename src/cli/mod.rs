@@ -93,7 +93,9 @@ pub fn main() -> ExitCode {
         Command::Run(args) => commands::run(&args),
         Command::IkBench(args) => ik_bench::run(&args),
         Command::Import(args) => import::import(&args),
-        Command::Repl { file, read } => crate::repl::run_interactive(file.as_deref(), read.folders()),
+        Command::Repl { file, read } => {
+            crate::repl::run_interactive(file.as_deref(), read.folders())
+        }
         Command::Render {
             file,
             output,

@@ -123,7 +123,11 @@ fn remove_stale_temporaries(dir: &Path, name: &str) {
     let now = SystemTime::now();
     let stale: Vec<PathBuf> = entries
         .filter_map(Result::ok)
-        .filter(|e| e.file_name().to_str().is_some_and(|f| is_our_temporary(f, name)))
+        .filter(|e| {
+            e.file_name()
+                .to_str()
+                .is_some_and(|f| is_our_temporary(f, name))
+        })
         .filter(|e| {
             fs::symlink_metadata(e.path())
                 .and_then(|m| m.modified())
@@ -166,7 +170,10 @@ mod tests {
     #[test]
     fn recognises_only_our_temporaries() {
         assert!(is_our_temporary(".out.glb.kinema-tmp-123-0", "out.glb"));
-        assert!(is_our_temporary(".out.glb.Ab3dE9xYz0.kinema-tmp", "out.glb"));
+        assert!(is_our_temporary(
+            ".out.glb.Ab3dE9xYz0.kinema-tmp",
+            "out.glb"
+        ));
         assert!(!is_our_temporary(".out.glb", "out.glb"));
         assert!(!is_our_temporary("out.glb", "out.glb"));
         assert!(!is_our_temporary(".out.glb.x.y.kinema-tmp", "out.glb"));
@@ -182,13 +189,19 @@ mod tests {
         fs::write(&p, b"old").unwrap();
         fs::set_permissions(&p, fs::Permissions::from_mode(0o640)).unwrap();
         write_atomic(&p, b"new").unwrap();
-        assert_eq!(fs::metadata(&p).unwrap().permissions().mode() & 0o777, 0o640);
+        assert_eq!(
+            fs::metadata(&p).unwrap().permissions().mode() & 0o777,
+            0o640
+        );
         let fresh = dir.path().join("b.kin");
         fs::write(&fresh, b"plain").unwrap();
         let plain = fs::metadata(&fresh).unwrap().permissions().mode() & 0o777;
         fs::remove_file(&fresh).unwrap();
         write_atomic(&fresh, b"new").unwrap();
-        assert_eq!(fs::metadata(&fresh).unwrap().permissions().mode() & 0o777, plain);
+        assert_eq!(
+            fs::metadata(&fresh).unwrap().permissions().mode() & 0o777,
+            plain
+        );
     }
 
     #[cfg(unix)]

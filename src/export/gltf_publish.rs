@@ -93,7 +93,11 @@ fn our_bin_named_by(gltf: &Path, stem: &str) -> Option<PathBuf> {
 fn bin_uri(gltf: &Path) -> Option<String> {
     let bytes = crate::files::read_bytes(gltf, crate::files::MAX_SOURCE_BYTES).ok()?;
     let v: serde_json::Value = serde_json::from_slice(&bytes).ok()?;
-    v.get("buffers")?.get(0)?.get("uri")?.as_str().map(str::to_owned)
+    v.get("buffers")?
+        .get(0)?
+        .get("uri")?
+        .as_str()
+        .map(str::to_owned)
 }
 
 /// The `.bin` file that the `.gltf` at `gltf` names, beside it.
@@ -158,7 +162,11 @@ mod tests {
         // A `.gltf` of another tool naming a shared file: that file is not ours to remove.
         let shared = dir.path().join("shared.bin");
         fs::write(&shared, b"abc").unwrap();
-        fs::write(&gltf, br#"{"buffers":[{"uri":"shared.bin","byteLength":3}]}"#).unwrap();
+        fs::write(
+            &gltf,
+            br#"{"buffers":[{"uri":"shared.bin","byteLength":3}]}"#,
+        )
+        .unwrap();
         write_gltf_pair(&gltf, fake).unwrap();
         assert!(shared.exists());
     }

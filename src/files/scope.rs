@@ -201,9 +201,11 @@ mod tests {
             let e = scope.read_source(&p).unwrap_err();
             assert!(OutsideScope::is(&e), "{}: {e}", p.display());
         }
-        let e = scope.read_source(&proj.join("sub/missing.kin")).unwrap_err();
+        let e = scope
+            .read_source(&proj.join("sub/missing.kin"))
+            .unwrap_err();
         assert_eq!(e.kind(), std::io::ErrorKind::NotFound);
-        let allowed = ReadScope::for_script(&proj.join("main.kin"), &[secret.clone()]);
+        let allowed = ReadScope::for_script(&proj.join("main.kin"), std::slice::from_ref(&secret));
         assert!(allowed.read_source(&proj.join("../secret/key.txt")).is_ok());
     }
 
@@ -214,7 +216,11 @@ mod tests {
         std::os::unix::fs::symlink(secret.join("key.txt"), proj.join("key.kin")).unwrap();
         std::os::unix::fs::symlink(&secret, proj.join("out")).unwrap();
         let scope = ReadScope::for_script(&proj.join("main.kin"), &[]);
-        for p in [proj.join("key.kin"), proj.join("out/key.txt"), proj.join("out/nope")] {
+        for p in [
+            proj.join("key.kin"),
+            proj.join("out/key.txt"),
+            proj.join("out/nope"),
+        ] {
             let e = scope.read_source(&p).unwrap_err();
             assert!(OutsideScope::is(&e), "{}: {e}", p.display());
         }

@@ -108,8 +108,8 @@ impl Loader for ScriptLoader {
         let out = super::Runner::with_stderr_echo()
             .run_file_in(path, &script_args, scope, Some(&self.inputs))
             .map_err(|e| generate_error(path, &e))?;
-        let skeleton =
-            super::pick_skeleton(out, &path.display().to_string()).map_err(|e| generate_error(path, &e))?;
+        let skeleton = super::pick_skeleton(out, &path.display().to_string())
+            .map_err(|e| generate_error(path, &e))?;
         if let Ok(mut cache) = self.generated.lock() {
             cache.insert(key, skeleton.clone());
         }

@@ -16,9 +16,9 @@ use std::sync::{Arc, Mutex};
 use rhai::{Engine, EvalAltResult, Module, ModuleResolver, Position, Scope, Shared};
 
 use super::ScriptErrorKind;
-use crate::files::{ALLOW_PATH_HELP, OutsideScope, ReadScope};
 use super::api_error::ApiError;
 use super::sink::lock;
+use crate::files::{ALLOW_PATH_HELP, OutsideScope, ReadScope};
 
 /// Source texts by source name (the main script's name, then each module's path relative
 /// to the script folder).
@@ -69,10 +69,7 @@ impl FolderResolver {
         max_modules: usize,
     ) -> Self {
         let (root, scope) = match &policy {
-            ImportPolicy::Folder(dir) => (
-                dir.canonicalize().ok(),
-                ReadScope::new([dir.clone()]),
-            ),
+            ImportPolicy::Folder(dir) => (dir.canonicalize().ok(), ReadScope::new([dir.clone()])),
             ImportPolicy::Scope { folder, scope } => (folder.canonicalize().ok(), scope.clone()),
             ImportPolicy::Disabled => (None, ReadScope::default()),
         };
@@ -128,7 +125,8 @@ impl FolderResolver {
                 } else {
                     root.join(module)
                 };
-                file.parent().map_or_else(|| root.clone(), Path::to_path_buf)
+                file.parent()
+                    .map_or_else(|| root.clone(), Path::to_path_buf)
             }
             _ => root.clone(),
         };
@@ -140,7 +138,9 @@ impl FolderResolver {
             Ok(c) => c,
             Err(e) if OutsideScope::is(&e) => {
                 return Err(refuse(
-                    format!("cannot import `{path}`: it is outside the folders this script may read"),
+                    format!(
+                        "cannot import `{path}`: it is outside the folders this script may read"
+                    ),
                     ALLOW_PATH_HELP,
                     pos,
                 ));
