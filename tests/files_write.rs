@@ -70,6 +70,21 @@ fn outputs_never_replace_an_input_of_the_same_run() {
         );
         assert_eq!(std::fs::read(d.join(victim)).unwrap(), before, "{args:?}");
     }
+    // A Rhai module is an input too, whatever its name.
+    std::fs::write(d.join("mod.bvh"), "fn f() { 1 }\n").unwrap();
+    std::fs::write(
+        d.join("gen.rhai"),
+        "import \"mod.bvh\" as m;\nlet b = skeleton(\"g\");\nb.root(\"r\", vec3(0, 1, 0));\nb.build()\n",
+    )
+    .unwrap();
+    let out = kinema(d, &["run", "gen.rhai", "-o", "mod.bvh"]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    assert_eq!(
+        std::fs::read_to_string(d.join("mod.bvh")).unwrap(),
+        "fn f() { 1 }\n"
+    );
+    let out = kinema(d, &["run", "gen.rhai", "-o", "gen.bvh"]);
+    assert!(out.status.success(), "{}", text(&out));
     let out = kinema(d, &["render", "r.kin", "-o", "r.svg"]);
     assert!(out.status.success(), "{}", text(&out));
     assert!(
@@ -77,6 +92,30 @@ fn outputs_never_replace_an_input_of_the_same_run() {
             .unwrap()
             .contains("<svg")
     );
+}
+
+#[test]
+fn import_never_replaces_its_input_or_a_buffer_of_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures");
+    // The buffer file named `take.kin`: the output name the user asks for.
+    let gltf = std::fs::read_to_string(fixtures.join("blender_style.gltf"))
+        .unwrap()
+        .replace("blender_style.bin", "take.kin");
+    std::fs::write(d.join("m.gltf"), gltf).unwrap();
+    std::fs::copy(fixtures.join("blender_style.bin"), d.join("take.kin")).unwrap();
+    let before = std::fs::read(d.join("take.kin")).unwrap();
+    let out = kinema(d, &["import", "m.gltf", "-o", "take.kin"]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    assert!(
+        text(&out).contains("an input of this run"),
+        "{}",
+        text(&out)
+    );
+    assert_eq!(std::fs::read(d.join("take.kin")).unwrap(), before);
+    let out = kinema(d, &["import", "m.gltf", "-o", "other.kin"]);
+    assert!(out.status.success(), "{}", text(&out));
 }
 
 #[test]

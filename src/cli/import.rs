@@ -158,6 +158,9 @@ pub fn import(args: &ImportArgs) -> ExitCode {
     print_some_warnings(&script.warnings);
     let inputs = crate::files::Inputs::new();
     inputs.record_path(&args.file);
+    for buffer in crate::export::buffer_files(&args.file) {
+        inputs.record_path(&buffer);
+    }
     if let Err(e) = inputs.check_writable(&args.output) {
         eprintln!("error: cannot write `{name}`: {e}");
         return ExitCode::from(EXIT_USAGE);

@@ -108,6 +108,27 @@ pub fn bin_path(gltf: &Path) -> Option<PathBuf> {
     (!name.contains(['/', '\\'])).then(|| folder_of(gltf).join(name))
 }
 
+/// Every external buffer file the `.gltf` at `gltf` names (resolved beside it; `data:`
+/// URIs left out), for a caller that must not write over them.
+#[must_use]
+pub fn buffer_files(gltf: &Path) -> Vec<PathBuf> {
+    let Ok(bytes) = crate::files::read_bytes(gltf, crate::files::MAX_SOURCE_BYTES) else {
+        return Vec::new();
+    };
+    let Ok(v) = serde_json::from_slice::<serde_json::Value>(&bytes) else {
+        return Vec::new();
+    };
+    let Some(buffers) = v.get("buffers").and_then(serde_json::Value::as_array) else {
+        return Vec::new();
+    };
+    buffers
+        .iter()
+        .filter_map(|b| b.get("uri")?.as_str())
+        .filter(|u| !u.starts_with("data:"))
+        .map(|u| folder_of(gltf).join(super::gltf_read::percent_decode(u)))
+        .collect()
+}
+
 /// Removes our `.bin` files for `stem` that the current `.gltf` does not name and that are
 /// older than [`STALE_AFTER`] (left by a crash or a lost race).
 fn remove_stale_bins(dir: &Path, stem: &str, gltf: &Path) {

@@ -48,7 +48,7 @@ pub use channels::{AnimationTracks, Interpolation, Track, TrackValues, tracks_fr
 pub use error::{ExportError, FilePosition, ImportError};
 pub use glb::{from_glb, is_glb, to_glb};
 pub use gltf_doc::{GltfDocument, build_gltf};
-pub use gltf_publish::{bin_path, write_gltf_pair};
+pub use gltf_publish::{bin_path, buffer_files, write_gltf_pair};
 pub use gltf_read::{read_gltf, read_gltf_slice};
 pub use imported::{Imported, ImportedAnimation, reduce_keys};
 pub use mesh::{BodyMesh, Side, body_mesh};

@@ -24,6 +24,9 @@ use crate::files::{ALLOW_PATH_HELP, OutsideScope, ReadScope};
 /// to the script folder).
 pub(crate) type SharedSources = Arc<Mutex<HashMap<String, Arc<str>>>>;
 
+/// The module files read, canonical, in the order of reading.
+pub(crate) type ModuleFiles = Arc<Mutex<Vec<PathBuf>>>;
+
 /// Where imports may come from.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum ImportPolicy {
@@ -49,6 +52,7 @@ pub(crate) struct FolderResolver {
     scope: ReadScope,
     main_source: String,
     sources: SharedSources,
+    files: ModuleFiles,
     loading: Mutex<Vec<PathBuf>>,
     loaded: Mutex<usize>,
     max_modules: usize,
@@ -65,7 +69,7 @@ impl FolderResolver {
     pub(crate) fn new(
         policy: ImportPolicy,
         main_source: String,
-        sources: SharedSources,
+        (sources, files): (SharedSources, ModuleFiles),
         max_modules: usize,
     ) -> Self {
         let (root, scope) = match &policy {
@@ -79,6 +83,7 @@ impl FolderResolver {
             scope,
             main_source,
             sources,
+            files,
             loading: Mutex::new(Vec::new()),
             loaded: Mutex::new(0),
             max_modules,
@@ -198,6 +203,7 @@ impl ModuleResolver for FolderResolver {
             }
         };
         lock(&self.sources).insert(name.clone(), Arc::clone(&text));
+        lock(&self.files).push(file.clone());
         let mut ast = engine
             .compile(&*text)
             .map_err(|e| Box::new(EvalAltResult::ErrorInModule(name.clone(), e.into(), pos)))?;

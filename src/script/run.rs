@@ -12,7 +12,7 @@ use super::api_skeleton::SkeletonHandle;
 use super::args::{ScriptArgs, check_name};
 use super::engine::{self, SharedLog};
 use super::map_error::{from_eval, from_parse};
-use super::resolver::{FolderResolver, ImportPolicy, SharedSources};
+use super::resolver::{FolderResolver, ImportPolicy, ModuleFiles, SharedSources};
 use super::sink::{ModelSink, lock};
 use super::{Limits, ScriptError, ScriptErrorKind};
 use crate::files::{ALLOW_PATH_HELP, Inputs, OutsideScope, ReadScope};
@@ -31,6 +31,8 @@ pub struct ScriptOutput {
     pub returned_skeleton: Option<SkeletonIndex>,
     /// Lines printed with `print` / `debug`.
     pub printed: Vec<String>,
+    /// The module files `import` read (canonical paths), so a caller can protect them.
+    pub modules: Vec<std::path::PathBuf>,
 }
 
 /// A callback that receives each line a script prints.
@@ -106,7 +108,7 @@ impl Runner {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => std::path::PathBuf::from("."),
         };
-        self.run(
+        let out = self.run(
             path.display().to_string(),
             text,
             args,
@@ -114,7 +116,13 @@ impl Runner {
                 folder,
                 scope: scope.clone(),
             },
-        )
+        )?;
+        if let Some(inputs) = inputs {
+            for m in &out.modules {
+                inputs.record_path(m);
+            }
+        }
+        Ok(out)
     }
 
     /// Runs `source`, named `name` in diagnostics; `import` is disabled.
@@ -185,10 +193,11 @@ impl Runner {
         lock(&sources).insert(name.clone(), Arc::clone(&text));
         let sink = ModelSink::new(self.limits.clone());
         let log: SharedLog = Arc::new(Mutex::new(Vec::new()));
+        let modules: ModuleFiles = Arc::default();
         let resolver = FolderResolver::new(
             imports,
             name.clone(),
-            Arc::clone(&sources),
+            (Arc::clone(&sources), Arc::clone(&modules)),
             self.limits.max_modules,
         );
         let args = Arc::new(args);
@@ -215,10 +224,12 @@ impl Runner {
         let returned_skeleton = value.try_cast::<SkeletonHandle>().map(|h| h.index);
         let model = std::mem::take(&mut lock(&sink).model);
         let printed = std::mem::take(&mut *lock(&log));
+        let modules = std::mem::take(&mut *lock(&modules));
         Ok(ScriptOutput {
             model,
             returned_skeleton,
             printed,
+            modules,
         })
     }
 }
