@@ -7,8 +7,8 @@ use std::sync::Mutex;
 use std::time::SystemTime;
 
 use crate::files::{ALLOW_PATH_HELP, Inputs, OutsideScope, ReadScope};
+use crate::lang::check::value::Dim;
 use crate::lang::source::{GenArg, GenerateError, Loader};
-use crate::lang::value::Dim;
 use crate::skeleton::Skeleton;
 
 use super::{ScriptArg, ScriptArgs, ScriptError};
