@@ -18,11 +18,11 @@ use crate::lang::syntax::ast::File;
 use crate::lang::syntax::prescan;
 use grammar::{KinemaParser, Rule, span_of};
 
-/// Parses one file with pest alone, as [`parse`] does when the fast recursive descent
+/// Parses one file with pest alone, as [`crate::lang::syntax::parse`] does when the fast recursive descent
 /// ([`crate::lang::syntax::descent`]) gives up. Public so that tests can compare the two.
 ///
 /// # Errors
-/// As [`parse`].
+/// As [`crate::lang::syntax::parse`].
 pub fn parse_with_pest(src: &str) -> Result<File, Box<LangError>> {
     prescan::check_nesting(src)?;
     let mut pairs = KinemaParser::parse(Rule::file, src).map_err(|_| detailed_error(src))?;
