@@ -18,8 +18,9 @@ use crate::lang::syntax::ast::File;
 use crate::lang::syntax::prescan;
 use grammar::{KinemaParser, Rule, span_of};
 
-/// Parses one file with pest alone, as [`crate::lang::syntax::parse`] does when the fast recursive descent
-/// ([`crate::lang::syntax::descent`]) gives up. Public so that tests can compare the two.
+/// Parses one file with pest alone, as [`crate::lang::syntax::parse`] does when the fast
+/// recursive descent ([`crate::lang::syntax::descent`]) gives up. Public so that tests can
+/// compare the two.
 ///
 /// # Errors
 /// As [`crate::lang::syntax::parse`].
