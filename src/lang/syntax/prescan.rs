@@ -110,7 +110,7 @@ mod tests {
     fn accepts_shallow_and_refuses_deep() {
         assert!(check_nesting("let a = ((1))").is_ok());
         assert!(check_nesting(&"(".repeat(100_000)).is_err());
-        assert!(check_nesting(&"{".repeat(100_000)).is_err());
+        assert!(check_nesting(&"{".repeat(super::MAX_BRACE_DEPTH + 1)).is_err());
         assert!(check_nesting(&"- ".repeat(1000)).is_err());
         // Brackets inside comments and strings do not count.
         let commented = format!("// {}\nlet a = 1", "(".repeat(1000));
