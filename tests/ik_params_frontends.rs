@@ -27,7 +27,11 @@ fn repl_ik_takes_the_tables_parameters() {
     assert!(out.is_error, "{}", out.text);
     assert!(out.text.contains("1 to 10000"), "{}", out.text);
     let out = repl.eval_line(":ik hand -> (0.3, 1.3, 0.25) using ccd(stepp: 1)");
-    assert!(out.is_error && out.text.contains("no parameter `stepp`"), "{}", out.text);
+    assert!(
+        out.is_error && out.text.contains("no parameter `stepp`"),
+        "{}",
+        out.text
+    );
 }
 
 const RHAI: &str = r#"
@@ -54,5 +58,8 @@ fn rhai_solve_takes_the_tables_parameters() {
     let e = run_source("solve.rhai", &bad, &Vec::new()).expect_err("max_iters 0");
     assert!(format!("{e:?}").contains("1 to 10000"), "{e:?}");
     let bad = RHAI.replace("max_iters: 1", "damping: 0.1, bias: 0.1");
-    assert!(run_source("solve.rhai", &bad, &Vec::new()).is_err(), "conflict");
+    assert!(
+        run_source("solve.rhai", &bad, &Vec::new()).is_err(),
+        "conflict"
+    );
 }

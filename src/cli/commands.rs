@@ -123,7 +123,13 @@ pub fn eval(args: &EvalArgs) -> ExitCode {
     if let Err(code) = valid_fps(args.fps) {
         return code;
     }
-    let model = match load_model(&args.file, "eval", args.fps, &args.args, &args.read.loader()) {
+    let model = match load_model(
+        &args.file,
+        "eval",
+        args.fps,
+        &args.args,
+        &args.read.loader(),
+    ) {
         Ok(m) => m,
         Err(e) => return e.exit_code(),
     };
