@@ -354,7 +354,7 @@ impl ReplState {
                 take.keys.len(),
                 times.join(", ")
             );
-            this.bake_takes();
+            this.bake_takes()?;
             Ok(summary)
         })
     }

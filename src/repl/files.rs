@@ -125,7 +125,7 @@ impl ReplState {
             this.doc.model = model;
             this.doc.source = source;
             this.doc.reconcile();
-            this.bake_takes();
+            this.bake_takes()?;
             let mut out = format!("reloaded {}: {}", path.display(), this.summary());
             for w in warnings {
                 out.push('\n');

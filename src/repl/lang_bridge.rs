@@ -205,7 +205,7 @@ impl ReplState {
                     ),
                 );
             }
-            this.bake_takes();
+            this.bake_takes()?;
             let name = Self::source_name(&source);
             let mine: Vec<&Diagnostic> = warnings
                 .iter()
@@ -270,17 +270,42 @@ impl ReplState {
         })
     }
 
-    /// Samples every take into the model's animations (replacing earlier bakes of takes).
-    pub(super) fn bake_takes(&mut self) {
+    /// Bakes every take into the model's animations (replacing earlier bakes of takes) with
+    /// the language: each take is written as the `animation` item `:save` writes for it
+    /// (every joint in every key, linear), appended to the session's script and evaluated.
+    /// So a saved session re-evaluates to the same frames as the session shows and exports.
+    ///
+    /// # Errors
+    /// The language's diagnostics when a take cannot be baked (rendered).
+    pub(super) fn bake_takes(&mut self) -> Result<(), Fail> {
         let takes = self.doc.takes.clone();
         self.doc
             .model
             .animations
             .retain(|a| !takes.iter().any(|t| t.name == a.name));
+        let mut source = self.doc.source.clone();
         for take in &takes {
-            if let Some(baked) = super::bake::bake(&self.doc.model, take) {
-                self.doc.model.animations.push(baked);
+            if let Some(skeleton) = self
+                .doc
+                .model
+                .find_skeleton(&take.skeleton)
+                .and_then(|i| self.doc.model.skeleton(i))
+                && !take.keys.is_empty()
+            {
+                source.typed.push(super::save::animation_text(
+                    &take.name, skeleton, take.fps, &take.keys,
+                ));
             }
         }
+        if source.typed.len() == self.doc.source.typed.len() {
+            return Ok(());
+        }
+        let (model, _) = self.evaluate(&source)?;
+        for take in &takes {
+            if let Some(baked) = model.find_animation(&take.name) {
+                self.doc.model.animations.push(baked.clone());
+            }
+        }
+        Ok(())
     }
 }

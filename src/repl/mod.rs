@@ -15,7 +15,7 @@
 //! | `edit.rs`, `files.rs`, `ik.rs`, `rhai_eval.rs` | the commands |
 //! | `inspect.rs` | `:joints`, `:q`, `:fk` text |
 //! | `save.rs` | model and pose as `.kin` source (`:save`) |
-//! | `bake.rs` | sampling `:key` takes into animations |
+//! | `bake.rs` | blending two poses (linear, slerp) |
 //! | `lang_bridge.rs` | evaluating statements and `:set` values with the language |
 //! | `args.rs` | command arguments: lengths, times, vectors |
 //! | `input.rs`, `highlight.rs`, `complete.rs` | lexing, colours, completion |

@@ -138,6 +138,18 @@ pub fn skeleton_text(skeleton: &Skeleton) -> String {
 /// not at rest, indented by `indent`.
 #[must_use]
 pub fn assignments_text(skeleton: &Skeleton, pose: &Pose, indent: &str) -> String {
+    assignments(skeleton, pose, indent, false)
+}
+
+/// The assignments of a keyframe: one line for EVERY joint, at rest or not. A key sets only
+/// the joints it names and the others interpolate through it, so a key at the rest pose
+/// written with only the joints off rest would be `{}` and hold nothing.
+#[must_use]
+pub fn key_assignments_text(skeleton: &Skeleton, pose: &Pose, indent: &str) -> String {
+    assignments(skeleton, pose, indent, true)
+}
+
+fn assignments(skeleton: &Skeleton, pose: &Pose, indent: &str, all: bool) -> String {
     let mut out = String::new();
     for id in skeleton.joint_ids() {
         let joint = skeleton.joint(id);
@@ -146,7 +158,7 @@ pub fn assignments_text(skeleton: &Skeleton, pose: &Pose, indent: &str) -> Strin
         let name = joint.name();
         match joint.kind() {
             JointKind::Root => {
-                if coords.iter().any(|&c| c != 0.0) {
+                if all || coords.iter().any(|&c| c != 0.0) {
                     let p = glam::DVec3::new(
                         coords.first().copied().unwrap_or(0.0),
                         coords.get(1).copied().unwrap_or(0.0),
@@ -156,17 +168,17 @@ pub fn assignments_text(skeleton: &Skeleton, pose: &Pose, indent: &str) -> Strin
                     let p = joint.offset() + joint.rest() * p;
                     let _ = writeln!(out, "{indent}{name}.position = {}", vec_text(p));
                 }
-                if rot != DQuat::IDENTITY {
+                if all || rot != DQuat::IDENTITY {
                     let _ = writeln!(out, "{indent}{name}.orientation = {}", quat_text(rot));
                 }
             }
             JointKind::Free => {
-                if rot != DQuat::IDENTITY {
+                if all || rot != DQuat::IDENTITY {
                     let _ = writeln!(out, "{indent}{name} = {}", quat_text(rot));
                 }
             }
             kind => {
-                if coords.iter().any(|&c| c != 0.0) {
+                if all || coords.iter().any(|&c| c != 0.0) {
                     let _ = writeln!(
                         out,
                         "{indent}{name} = {}",
@@ -189,12 +201,13 @@ pub fn pose_text(name: &str, skeleton: &Skeleton, pose: &Pose) -> String {
     )
 }
 
-/// An `animation NAME on SKELETON { fps F  t: { ... } ... }` item with one key per
-/// `(time in seconds, pose)`.
+/// An `animation NAME on SKELETON { fps F  interpolate * linear  t: { ... } ... }` item
+/// with one key per `(time in seconds, pose)`, each key naming every joint. Linear (slerp for
+/// rotations) is how the REPL means its keys: the session bakes its takes from this text.
 #[must_use]
 pub fn animation_text(name: &str, skeleton: &Skeleton, fps: f64, keys: &[(f64, Pose)]) -> String {
     let mut out = format!(
-        "animation {name} on {} {{\n  fps {}\n",
+        "animation {name} on {} {{\n  fps {}\n  interpolate * linear\n",
         skeleton.name(),
         num(fps)
     );
@@ -203,7 +216,7 @@ pub fn animation_text(name: &str, skeleton: &Skeleton, fps: f64, keys: &[(f64, P
             out,
             "  {}s: {{\n{}  }}",
             num(*t),
-            assignments_text(skeleton, pose, "    ")
+            key_assignments_text(skeleton, pose, "    ")
         );
     }
     out.push_str("}\n");
