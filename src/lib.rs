@@ -1,6 +1,7 @@
 //! Kinema: a scripting language and interpreter for character animation.
 //!
 //! # Module map (each layer uses only the layers above it in this list)
+//! - [`plural`]: counts with their noun in messages (`1 iteration`, `2 iterations`).
 //! - [`math`]: rotations: quaternions `(w, x, y, z)`, rotation vectors, Euler orders, BVH order.
 //! - [`skeleton`]: joint kinds, limits, [`skeleton::SkeletonBuilder`] -> immutable
 //!   [`skeleton::Skeleton`] addressed by [`skeleton::JointId`].
@@ -31,6 +32,7 @@ pub mod ik;
 pub mod lang;
 pub mod math;
 pub mod model;
+pub mod plural;
 pub mod pose;
 pub mod render;
 pub mod repl;

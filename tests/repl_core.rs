@@ -110,7 +110,7 @@ fn joints_q_and_fk() {
         joints.contains("universal(x, z)") && joints.contains("gimbal(ZXY)"),
         "{joints}"
     );
-    let q = ok(&mut repl, ":q");
+    let q = ok(&mut repl, ":coords");
     assert_eq!(q.lines().count(), 2 + 16, "{q}");
     assert!(q.contains("shoulder.rx") && q.contains("wrist.a2"), "{q}");
     let fk = ok(&mut repl, ":fk hand");
@@ -231,10 +231,7 @@ fn completion_and_hints() {
     let (_, poses) = repl.complete(":pose ", 6);
     assert_eq!(poses, ["reach", "rest"]);
     let (start, m) = repl.complete(":ik hand -> (0, 1, 0) using d", 29);
-    assert_eq!(
-        (start, m),
-        (28, vec!["dls".to_string(), "dls-fixed".to_string()])
-    );
+    assert_eq!((start, m), (28, vec!["dls".to_string()]));
     let (_, words) = repl.complete("pose p on arm from rest { sh", 28);
     assert_eq!(words, ["shoulder"]);
     let (_, words) = repl.complete("ske", 3);
@@ -255,7 +252,7 @@ fn completion_and_hints() {
     );
     assert_eq!(
         repl.hint(":ik", 3).as_deref(),
-        Some(" EFFECTOR -> (x, y, z) [using METHOD]")
+        Some(" EFFECTOR -> (x, y, z) [using METHOD] [chain JOINT] [orient ROTATION]")
     );
     assert_eq!(repl.hint(":joints", 7), None);
 }

@@ -74,3 +74,87 @@ fn keys_at_rest_survive_save_frame_for_frame() {
     let first = elbow_of(&saved, &again.frames[0]);
     assert!((first + 90f64.to_radians()).abs() < 1e-9, "{first}");
 }
+
+/// `:ik` accepts what a `solve` block's `ik` accepts, and rejects what it rejects with the
+/// same message: both go through the language's parser and checker.
+#[test]
+fn ik_goals_are_read_by_the_language() {
+    let script = std::fs::read_to_string("scripts/arm.kin").unwrap();
+    let goals = [
+        (
+            "hand -> (0.3, 1.2, 0.3) using dls(damping: 0.1) chain shoulder",
+            true,
+        ),
+        ("hand -> (0.3, 1.2, 0.3) using transpose", true),
+        ("hand -> (0.3, 1.2, 0.3) using ccd", true),
+        (
+            "hand -> (0.3, 1.2, 0.3) chain shoulder orient rot(x, 90deg)",
+            true,
+        ),
+        ("hand -> (0.3, 1.2, 0.3) weight 0.5 tolerance 1mm", true),
+        ("hand -> (0.3, 1.2, 0.3) using jt", false),
+        ("hand -> (0.3, 1.2, 0.3) using two-bone", false),
+        ("hand -> (0.3, 1.2, 0.3) using dls(dampng: 0.1)", false),
+        ("hand -> (0.3, 1.2, 0.3) chain shouldr", false),
+        ("hnd -> (0.3, 1.2, 0.3)", false),
+        ("hand -> (0.3, 1.2, 0.3) orient 5", false),
+    ];
+    for (goal, accepted) in goals {
+        let text = format!("{script}\nsolve s from reach {{\n  ik {goal}\n}}\n");
+        let in_script = kinema::lang::eval_source("t.kin", &text);
+        assert_eq!(in_script.is_ok(), accepted, "script: {goal}");
+        let mut repl = arm();
+        if accepted {
+            let out = ok(&mut repl, &format!(":ik {goal}"));
+            assert!(out.contains("hand at ("), "{out}");
+        } else {
+            let out = err(&mut repl, &format!(":ik {goal}"));
+            let first = in_script.err().unwrap().items[0].error.to_string();
+            assert!(
+                out.contains(&first),
+                ":ik {goal}\n{out}\nshould say: {first}"
+            );
+        }
+    }
+    // The REPL's own old dialect is gone from completion too: `using` offers the language's
+    // names.
+    let repl = arm();
+    let line = ":ik hand -> (0, 1, 0) using tw";
+    let (_, found) = repl.complete(line, line.len());
+    assert!(found.iter().any(|c| c == "two_bone"), "{found:?}");
+}
+
+/// `:q` and `:quit` leave (as in ghci, psql, vim); the coordinates are `:coords`; a bare
+/// `elbow = -20deg` is `:set`; `:s` suggests the commands it starts; `:help CMD` shows the
+/// command's syntax with an example, for every command in the table.
+#[test]
+fn conventions_users_bring_along() {
+    let mut repl = arm();
+    for quit in [":q", ":quit", ":exit"] {
+        assert!(repl.eval_line(quit).quit, "{quit}");
+    }
+    let coords = ok(&mut repl, ":coords");
+    assert!(coords.contains("elbow"), "{coords}");
+    let set = ok(&mut repl, "elbow = -20deg");
+    assert!(set.contains("elbow = -20.00deg"), "{set}");
+    let (s, p) = repl.current().unwrap();
+    let elbow = p.coords(s, s.find("elbow").unwrap())[0];
+    assert!((elbow + 20f64.to_radians()).abs() < 1e-12);
+    ok(&mut repl, "pelvis.position = (0, 1.1, 0)");
+    let bad = err(&mut repl, "elbw = -20deg");
+    assert!(bad.contains("did you mean `elbow`?"), "{bad}");
+    let s = err(&mut repl, ":s");
+    assert!(
+        s.contains("did you mean one of `:set`, `:save`, `:show`?"),
+        "{s}"
+    );
+    let sa = err(&mut repl, ":sav x.kin");
+    assert!(sa.contains("did you mean `:save`?"), "{sa}");
+    for c in kinema::repl::commands::COMMANDS {
+        let help = ok(&mut repl, &format!(":help {}", &c.name[1..]));
+        assert!(help.contains(c.name) && help.contains(c.args), "{help}");
+        assert!(help.contains(&format!("example: {}", c.example)), "{help}");
+    }
+    let unknown = err(&mut repl, ":help nope");
+    assert!(unknown.contains("unknown command"), "{unknown}");
+}

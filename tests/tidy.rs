@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 
 /// Layers from the bottom up; each may use only the layers before it.
 const LAYERS: &[&str] = &[
-    "files", "math", "skeleton", "pose", "fk", "ik", "anim", "rigs", "model", "lang", "export",
-    "render", "script", "repl", "cli",
+    "plural", "files", "math", "skeleton", "pose", "fk", "ik", "anim", "rigs", "model", "lang",
+    "export", "render", "script", "repl", "cli",
 ];
 
 /// What a layer may use besides lower layers (sibling presentation layers sit side by side).

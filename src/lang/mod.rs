@@ -23,6 +23,9 @@ pub mod prescan;
 pub mod report;
 mod syntax_error;
 
+/// The IK methods a `using` accepts and their parameters: the checker's one table, read by
+/// the REPL's `:compare` and completion too.
+pub(crate) use check_pose::METHODS as IK_METHODS;
 pub use diag::LangError;
 pub use report::{Diagnostic, Diagnostics, SourceFile, render, source_file};
 mod api;

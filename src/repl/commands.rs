@@ -10,111 +10,181 @@ pub struct CommandInfo {
     pub args: &'static str,
     /// One line of help.
     pub help: &'static str,
+    /// Other names that run the same command (`:q` for `:quit`).
+    pub aliases: &'static [&'static str],
+    /// An example line, shown by `:help NAME`.
+    pub example: &'static str,
 }
 
 /// Every command, in the order `:help` lists them.
 pub const COMMANDS: &[CommandInfo] = &[
     CommandInfo {
         name: ":help",
-        args: "",
-        help: "list the commands",
+        args: "[COMMAND]",
+        help: "list the commands, or show one with an example",
+        aliases: &[":h", ":?"],
+        example: ":help ik",
     },
     CommandInfo {
         name: ":load",
         args: "FILE",
         help: "evaluate a .kin script and make it the session",
+        aliases: &[],
+        example: ":load scripts/arm.kin",
     },
     CommandInfo {
         name: ":reload",
         args: "",
         help: "load the last script again (keeps the statements typed since)",
+        aliases: &[],
+        example: ":reload",
     },
     CommandInfo {
         name: ":joints",
         args: "",
         help: "the joint tree of the current skeleton: types, DOF, limits",
+        aliases: &[],
+        example: ":joints",
     },
     CommandInfo {
-        name: ":q",
+        name: ":coords",
         args: "",
         help: "the generalized coordinates q: layout and current values",
+        aliases: &[],
+        example: ":coords",
     },
     CommandInfo {
         name: ":set",
         args: "JOINT = VALUE",
         help: "set one joint, checked as in a pose block (`elbow = -45deg`)",
+        aliases: &[],
+        example: ":set elbow = -45deg",
     },
     CommandInfo {
         name: ":pose",
         args: "NAME",
         help: "make a named pose (or `rest`) the current pose",
+        aliases: &[],
+        example: ":pose reach",
     },
     CommandInfo {
         name: ":fk",
         args: "[JOINT]",
         help: "world positions and rotations (w, x, y, z) of all joints or one",
+        aliases: &[],
+        example: ":fk hand",
     },
     CommandInfo {
         name: ":ik",
-        args: "EFFECTOR -> (x, y, z) [using METHOD]",
-        help: "solve IK, apply the result, print the solver report",
+        args: "EFFECTOR -> (x, y, z) [using METHOD] [chain JOINT] [orient ROTATION]",
+        help: "solve IK as a `solve` block's `ik GOAL` does, apply it, print the report",
+        aliases: &[],
+        example: ":ik hand -> (0.3, 1.2, 0.3) using dls(damping: 0.1) chain shoulder",
     },
     CommandInfo {
         name: ":compare",
-        args: "EFFECTOR -> (x, y, z)",
+        args: "EFFECTOR -> (x, y, z) [chain JOINT] [orient ROTATION]",
         help: "every IK method on the same goal: converged, iterations, error, time",
+        aliases: &[],
+        example: ":compare hand -> (0.3, 1.2, 0.3)",
     },
     CommandInfo {
         name: ":anim",
         args: "[NAME]",
         help: "choose the animation that :key records into (default `take`)",
+        aliases: &[],
+        example: ":anim wave",
     },
     CommandInfo {
         name: ":key",
         args: "TIME",
         help: "record the current pose as a keyframe of the current animation",
+        aliases: &[],
+        example: ":key 0.5s",
     },
     CommandInfo {
         name: ":undo",
         args: "",
         help: "undo the last change to the session",
+        aliases: &[],
+        example: ":undo",
     },
     CommandInfo {
         name: ":redo",
         args: "",
         help: "redo the last undone change",
+        aliases: &[],
+        example: ":redo",
     },
     CommandInfo {
         name: ":save",
         args: "FILE",
         help: "write the session as a formatted .kin script that reproduces it",
+        aliases: &[],
+        example: ":save session.kin",
     },
     CommandInfo {
         name: ":export",
-        args: "FILE",
-        help: "export the session's model (.gltf, .glb or .bvh)",
+        args: "FILE [--anim NAME] [--pose NAME] [--bake FPS]",
+        help: "write the session's model as .glb, .gltf (+ .bin) or .bvh, as `kinema run -o` does",
+        aliases: &[],
+        example: ":export arm.glb --bake 30",
     },
     CommandInfo {
         name: ":show",
         args: "[FILE]",
         help: "draw the current pose as SVG (front, side, top views)",
+        aliases: &[],
+        example: ":show arm.svg",
     },
     CommandInfo {
         name: ":rhai",
         args: "EXPR",
         help: "evaluate a Rhai expression (joint values in scope as `q`)",
+        aliases: &[],
+        example: ":rhai q.len()",
     },
     CommandInfo {
         name: ":quit",
         args: "",
         help: "leave the session (Ctrl-D does the same)",
+        aliases: &[":q", ":exit"],
+        example: ":quit",
     },
 ];
 
-/// The command called `name` (with its colon).
+/// The command called `name` or one of its aliases (with or without its colon).
 #[must_use]
 pub fn find(name: &str) -> Option<&'static CommandInfo> {
-    COMMANDS.iter().find(|c| c.name == name)
+    let name = name.strip_prefix(':').unwrap_or(name);
+    COMMANDS
+        .iter()
+        .find(|c| c.name[1..] == *name || c.aliases.iter().any(|a| a.get(1..) == Some(name)))
+}
+
+/// Commands whose name starts with `typed` (a prefix of a command is the likeliest slip:
+/// `:s` means `:set`, `:save` or `:show`), in table order.
+#[must_use]
+pub fn with_prefix(typed: &str) -> Vec<&'static str> {
+    if typed.len() < 2 {
+        return Vec::new();
+    }
+    COMMANDS
+        .iter()
+        .filter(|c| c.name.starts_with(typed))
+        .map(|c| c.name)
+        .collect()
+}
+
+/// The `:help NAME` text: the command's syntax, what it does, its aliases and an example.
+#[must_use]
+pub fn help_for(c: &CommandInfo) -> String {
+    let mut out = format!("{} {}\n  {}\n", c.name, c.args, c.help);
+    if !c.aliases.is_empty() {
+        out.push_str(&format!("  also: {}\n", c.aliases.join(", ")));
+    }
+    out.push_str(&format!("  example: {}\n", c.example));
+    out
 }
 
 /// The `:help` text: one line per command, arguments aligned.
@@ -134,6 +204,7 @@ pub fn help_text() -> String {
         };
         out.push_str(&format!("  {usage:<width$}  {}\n", c.help));
     }
+    out.push_str("`:help COMMAND` shows one with an example; `:q` leaves; a bare `JOINT = VALUE` is `:set`\n");
     out.push_str("keys: Tab completes, Ctrl-C cancels the line, Ctrl-D leaves; an open `{` continues on the next line\n");
     out
 }
@@ -158,5 +229,12 @@ mod tests {
             assert!(!c.help.contains('\n'));
         }
         assert!(find(":ik").is_some() && find(":nope").is_none());
+        assert_eq!(find(":q").map(|c| c.name), Some(":quit"));
+        assert_eq!(find("ik").map(|c| c.name), Some(":ik"));
+        assert_eq!(with_prefix(":s"), [":set", ":save", ":show"]);
+        for c in COMMANDS {
+            assert!(c.example.starts_with(c.name), "{}", c.name);
+            assert!(help_for(c).contains("example: "));
+        }
     }
 }

@@ -8,17 +8,13 @@ use super::commands::COMMANDS;
 use super::input::KEYWORDS;
 use super::state::ReplState;
 
-/// IK methods offered after `using` (the IK layer's names).
-pub const IK_METHODS: &[&str] = &[
-    "dls",
-    "dls-fixed",
-    "jt",
-    "pinv",
-    "wpinv",
-    "ccd",
-    "fabrik",
-    "two-bone",
-];
+/// IK methods offered after `using`: the language's names, from the checker's table.
+fn ik_methods() -> Vec<String> {
+    crate::lang::IK_METHODS
+        .iter()
+        .map(|m| m.0.to_string())
+        .collect()
+}
 
 /// Names in scope in the session, by kind.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -190,9 +186,7 @@ impl ReplState {
                 .chain(&names.effectors)
                 .cloned()
                 .collect(),
-            Some(":ik" | ":compare") if previous == "using" => {
-                IK_METHODS.iter().map(|m| (*m).to_string()).collect()
-            }
+            Some(":ik" | ":compare") if previous == "using" => ik_methods(),
             Some(":ik" | ":compare") => names
                 .effectors
                 .iter()
@@ -208,7 +202,7 @@ impl ReplState {
                 .collect(),
             Some(":anim") => names.animations.clone(),
             Some(_) => Vec::new(),
-            None if previous == "using" => IK_METHODS.iter().map(|m| (*m).to_string()).collect(),
+            None if previous == "using" => ik_methods(),
             None => KEYWORDS
                 .iter()
                 .map(|k| (*k).to_string())

@@ -1,121 +1,166 @@
-//! `:ik EFFECTOR -> (x, y, z) [using METHOD]` (solve, apply, report) and `:compare` (every
-//! method on the same goal, in a table). `:export` waits for the export layer.
+//! `:ik GOAL` (solve, apply, report) and `:compare GOAL` (every method on the same goal, in
+//! a table). GOAL is what follows `ik` in a script's `solve` block, read by the language's
+//! own parser and checker: `hand -> (0.4, 1.5, 0.2) using dls(damping: 0.1) chain shoulder
+//! orient rot(x, 90deg) weight 1 tolerance 1mm` is accepted exactly when a `solve` block
+//! accepts it, with the same diagnostics, shown against the typed line.
 
 use std::fmt::Write;
+use std::sync::Mutex;
 use std::time::Instant;
 
 use glam::DVec3;
 
-use super::args::parse_vec3;
-use super::diag::{ReplError, did_you_mean, span};
-use super::edit::find_point;
-use super::state::{CmdResult, ReplState};
-use crate::ik::{IkGoal, IkReport, Method, Movable};
+use super::diag::ReplError;
+use super::lang_bridge::MemoBackend;
+use super::state::{CmdResult, Fail, ReplState};
+use crate::lang::eval_backend::{Backend, BakeRequest, CoreBackend, SolveRequest, TargetRequest};
+use crate::lang::program::SolverSpec;
+use crate::model::{BakedAnimation, SolveSummary};
+use crate::plural::count;
 use crate::pose::Pose;
 use crate::render::RenderTarget;
-use crate::skeleton::{PointId, Skeleton};
+use crate::skeleton::PointId;
 
-/// Iteration budget of `:ik` and `:compare` (the language's default too).
-pub const IK_ITERATIONS: usize = 200;
+/// The pose the REPL's solve starts from (the working pose, written as a pose block).
+const IK_START: &str = "__repl_ik_start";
+/// The REPL's solve block.
+const IK_SOLVE: &str = "__repl_ik";
 
-/// A parsed `EFFECTOR -> (x, y, z) [using METHOD]`.
-struct IkArgs {
-    point: PointId,
-    target: DVec3,
-    method: Option<Method>,
+/// One solve of the REPL's goal: the method as named, the result and the time.
+struct Run {
+    method: String,
+    result: Result<(Pose, SolveSummary), String>,
+    micros: f64,
 }
 
-fn usage(entry: &str, cmd: miette::SourceSpan, name: &str, with_method: bool) -> ReplError {
-    ReplError::Usage {
-        message: format!(
-            "expected `{name} EFFECTOR -> (x, y, z){}`",
-            if with_method { " [using METHOD]" } else { "" }
-        ),
-        span: span(cmd.offset(), entry.trim_end().len()),
-        label: "here".into(),
-        help: Some(format!("e.g. `{name} hand -> (0.4, 1.5, 0.2)`")),
-    }
+/// The backend `:ik` and `:compare` evaluate with: the script's own solves go to the session's
+/// memo; the REPL's solve is run fresh and timed, as written (`methods` empty) or once per
+/// method of the language's table.
+struct IkBackend<'a> {
+    memo: &'a MemoBackend,
+    methods: Vec<SolverSpec>,
+    runs: Mutex<Vec<Run>>,
+    /// The goal's effector and fixed target, as the language lowered them.
+    goal: Mutex<Option<(PointId, Option<DVec3>)>>,
 }
 
-fn parse_ik_args(
-    skeleton: &Skeleton,
-    entry: &str,
-    args: &str,
-    args_at: usize,
-    cmd: miette::SourceSpan,
-    name: &str,
-    with_method: bool,
-) -> Result<IkArgs, ReplError> {
-    let arrow = args
-        .find("->")
-        .ok_or_else(|| usage(entry, cmd, name, with_method))?;
-    let effector = args[..arrow].trim();
-    if effector.is_empty() || effector.contains(char::is_whitespace) {
-        return Err(usage(entry, cmd, name, with_method));
-    }
-    let effector_at = args_at + args[..arrow].find(effector).unwrap_or(0);
-    let point = find_point(skeleton, effector, effector_at, "effector or joint", false)?;
-    let rest = &args[arrow + 2..];
-    let rest_at = args_at + arrow + 2;
-    let (target_text, method) = match rest.find(" using ") {
-        Some(u) => {
-            let m = rest[u + 7..].trim();
-            let m_at = rest_at + u + 7 + (rest[u + 7..].len() - rest[u + 7..].trim_start().len());
-            if !with_method {
-                return Err(usage(entry, cmd, name, false));
-            }
-            let method = Method::from_name(m).ok_or_else(|| ReplError::UnknownName {
-                what: "IK method",
-                name: m.into(),
-                context: String::new(),
-                span: span(m_at, m_at + m.len()),
-                help: did_you_mean(m, Method::ALL.iter().map(|m| m.name())).or_else(|| {
-                    Some(format!(
-                        "methods: {}",
-                        Method::ALL
-                            .iter()
-                            .map(|m| m.name())
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ))
-                }),
-            })?;
-            (&rest[..u], Some(method))
+impl IkBackend<'_> {
+    fn timed(req: &SolveRequest<'_>) -> Run {
+        let started = Instant::now();
+        let result = CoreBackend::default().solve(req);
+        Run {
+            method: req
+                .method
+                .map_or_else(|| "dls".to_string(), |m| m.name.clone()),
+            result,
+            micros: started.elapsed().as_secs_f64() * 1e6,
         }
-        None => (rest, None),
-    };
-    let target = parse_vec3(target_text, rest_at)?;
-    Ok(IkArgs {
-        point,
-        target,
-        method,
-    })
+    }
 }
 
-/// Solves one goal with `method` from `pose` (changed in place); the report and the time.
-fn solve(
-    method: Method,
-    skeleton: &Skeleton,
-    pose: &mut Pose,
-    goal: &IkGoal,
-) -> (Result<IkReport, String>, f64) {
-    let solver = method.solver(IK_ITERATIONS);
-    let started = Instant::now();
-    let report = solver
-        .solve(skeleton, pose, std::slice::from_ref(goal))
-        .map_err(|e| e.to_string());
-    (report, started.elapsed().as_secs_f64() * 1e6)
+impl Backend for IkBackend<'_> {
+    fn solve(&self, req: &SolveRequest<'_>) -> Result<(Pose, SolveSummary), String> {
+        if req.name != IK_SOLVE {
+            return self.memo.solve(req);
+        }
+        if let (Ok(mut g), Some(first)) = (self.goal.lock(), req.goals.first()) {
+            let target = match first.target {
+                TargetRequest::Point(p) => Some(p),
+                TargetRequest::Path(..) => None,
+            };
+            *g = Some((first.effector, target));
+        }
+        let runs: Vec<Run> = if self.methods.is_empty() {
+            vec![Self::timed(req)]
+        } else {
+            self.methods
+                .iter()
+                .map(|spec| {
+                    Self::timed(&SolveRequest {
+                        method: Some(spec),
+                        ..req.clone()
+                    })
+                })
+                .collect()
+        };
+        let answer = runs
+            .iter()
+            .find(|r| r.result.is_ok())
+            .or(runs.first())
+            .map_or_else(|| Err("no IK method".to_string()), |r| r.result.clone());
+        if let Ok(mut all) = self.runs.lock() {
+            all.extend(runs);
+        }
+        answer
+    }
+
+    fn bake(&self, req: &BakeRequest<'_>) -> Result<BakedAnimation, String> {
+        self.memo.bake(req)
+    }
 }
 
-fn goal_for(point: PointId, target: DVec3) -> IkGoal {
-    let mut goal = IkGoal::position(point, target);
-    goal.movable = Movable::PathToRoot {
-        include_root: false,
-    };
-    goal
+/// What the language made of a typed goal.
+struct Solved {
+    runs: Vec<Run>,
+    effector: PointId,
+    target: Option<DVec3>,
+    warnings: Vec<String>,
 }
 
 impl ReplState {
+    /// Evaluates `solve __repl_ik from <working pose> { ik ARGS }` after the session's script
+    /// and solves it with `methods` (empty: as written).
+    fn solve_typed(
+        &self,
+        entry: &str,
+        args: &str,
+        args_at: usize,
+        cmd: miette::SourceSpan,
+        methods: Vec<SolverSpec>,
+    ) -> Result<Solved, Fail> {
+        let (_, skeleton, current) = self.need_current(cmd)?;
+        if args.trim().is_empty() {
+            return Err(ReplError::Usage {
+                message: "expected a goal: `EFFECTOR -> (x, y, z)` and the options of a `solve` block's `ik`".into(),
+                span: cmd,
+                label: "here".into(),
+                help: Some("e.g. `:ik hand -> (0.4, 1.5, 0.2) using dls(damping: 0.1) chain shoulder`".into()),
+            }
+            .into());
+        }
+        let start = super::save::pose_text(IK_START, skeleton, &current.pose);
+        let head = format!("solve {IK_SOLVE} from {IK_START} {{\n  ik ");
+        let backend = IkBackend {
+            memo: &self.memo,
+            methods,
+            runs: Mutex::new(Vec::new()),
+            goal: Mutex::new(None),
+        };
+        let (_, warnings) = self.eval_embedded(
+            (&head, "\n}"),
+            Some(&start),
+            entry,
+            (args, args_at),
+            &backend,
+        )?;
+        let runs = backend.runs.into_inner().unwrap_or_default();
+        let goal = backend.goal.into_inner().ok().flatten();
+        match goal {
+            Some((effector, target)) if !runs.is_empty() => Ok(Solved {
+                runs,
+                effector,
+                target,
+                warnings,
+            }),
+            _ => Err(ReplError::Failed {
+                message: "the goal did not reach the solver".into(),
+                span: cmd,
+                label: "here".into(),
+            }
+            .into()),
+        }
+    }
+
     pub(super) fn ik_cmd(
         &mut self,
         entry: &str,
@@ -123,49 +168,64 @@ impl ReplState {
         args_at: usize,
         cmd: miette::SourceSpan,
     ) -> CmdResult {
-        let (_, skeleton, current) = self.need_current(cmd)?;
-        let a = parse_ik_args(skeleton, entry, args, args_at, cmd, ":ik", true)?;
-        let method = a.method.unwrap_or(Method::Dls);
-        let goal = goal_for(a.point, a.target);
-        let mut pose = current.pose.clone();
-        let (report, micros) = solve(method, skeleton, &mut pose, &goal);
-        let report = report.map_err(|message| ReplError::Failed {
+        let solved = self.solve_typed(entry, args, args_at, cmd, Vec::new())?;
+        let Some(run) = solved.runs.into_iter().next() else {
+            return Err(Fail::Rendered("error: nothing was solved\n".into()));
+        };
+        let (pose, report) = run.result.map_err(|message| ReplError::Failed {
             message,
-            span: span(args_at, entry.trim_end().len()),
+            span: super::diag::span(args_at, entry.trim_end().len()),
             label: "this goal".into(),
         })?;
-        let name = skeleton.point_name(a.point).to_string();
-        let reached = crate::fk::WorldTransforms::compute(skeleton, &pose).position(a.point);
-        let t = a.target;
-        let text = format!(
-            "{}: {} in {} iterations ({}), position error {:.2e} m, {:.0} µs\n{name} at ({:.4}, {:.4}, {:.4}), target ({}, {}, {})",
-            method.name(),
+        let (_, skeleton, _) = self.need_current(cmd)?;
+        let name = skeleton.point_name(solved.effector).to_string();
+        let reached =
+            crate::fk::WorldTransforms::compute(skeleton, &pose).position(solved.effector);
+        let mut text = format!(
+            "{}: {} in {} ({}), position error {:.2e} m",
+            run.method,
             if report.converged {
                 "converged"
             } else {
                 "did not converge"
             },
-            report.iterations,
-            report.stop.name(),
+            count(report.iterations, "iteration"),
+            report.stop_reason,
             report.position_error,
-            micros,
-            reached.x,
-            reached.y,
-            reached.z,
-            t.x,
-            t.y,
-            t.z,
         );
+        if report.orientation_error > 0.0 {
+            let _ = write!(
+                text,
+                ", orientation error {:.2e} rad",
+                report.orientation_error
+            );
+        }
+        let _ = write!(
+            text,
+            ", {:.0} µs\n{name} at ({:.4}, {:.4}, {:.4})",
+            run.micros, reached.x, reached.y, reached.z
+        );
+        if let Some(t) = solved.target {
+            let _ = write!(text, ", target ({}, {}, {})", t.x, t.y, t.z);
+        }
+        for w in &solved.warnings {
+            text.push('\n');
+            text.push_str(w.trim_end());
+        }
+        let (effector, target) = (solved.effector, solved.target);
         self.change(entry, move |this| {
             if let Some(c) = this.doc.current.as_mut() {
                 c.pose = pose;
                 c.from = None;
             }
-            this.doc.targets = vec![RenderTarget {
-                position_world: t,
-                point: Some(a.point),
-                label: format!("{name} -> ({}, {}, {})", t.x, t.y, t.z),
-            }];
+            this.doc.targets = target
+                .map(|t| RenderTarget {
+                    position_world: t,
+                    point: Some(effector),
+                    label: format!("{name} -> ({}, {}, {})", t.x, t.y, t.z),
+                })
+                .into_iter()
+                .collect();
             Ok(text)
         })
     }
@@ -177,40 +237,52 @@ impl ReplState {
         args_at: usize,
         cmd: miette::SourceSpan,
     ) -> CmdResult {
-        let (_, skeleton, current) = self.need_current(cmd)?;
-        let a = parse_ik_args(skeleton, entry, args, args_at, cmd, ":compare", false)?;
-        let goal = goal_for(a.point, a.target);
+        let methods = crate::lang::IK_METHODS
+            .iter()
+            .map(|&(name, method, _)| SolverSpec {
+                method,
+                name: name.to_string(),
+                params: Vec::new(),
+                pole: None,
+            })
+            .collect();
+        let solved = self.solve_typed(entry, args, args_at, cmd, methods)?;
+        let (_, skeleton, _) = self.need_current(cmd)?;
         let mut out = format!(
-            "{} -> ({}, {}, {}) from the current pose, {IK_ITERATIONS} iterations at most (the pose is not changed)\n",
-            skeleton.point_name(a.point),
-            a.target.x,
-            a.target.y,
-            a.target.z
+            "{}{} from the current pose, each method with its defaults (the pose is not changed)\n",
+            skeleton.point_name(solved.effector),
+            solved
+                .target
+                .map(|t| format!(" -> ({}, {}, {})", t.x, t.y, t.z))
+                .unwrap_or_default(),
         );
         let _ = writeln!(
             out,
             "{:<10} {:<9} {:>10} {:>12} {:>10}  stop",
             "method", "converged", "iterations", "error (m)", "time (µs)"
         );
-        for method in Method::ALL {
-            let mut pose = current.pose.clone();
-            match solve(method, skeleton, &mut pose, &goal) {
-                (Ok(r), us) => {
+        for run in &solved.runs {
+            match &run.result {
+                Ok((_, r)) => {
                     let _ = writeln!(
                         out,
                         "{:<10} {:<9} {:>10} {:>12.3e} {:>10.0}  {}",
-                        method.name(),
+                        run.method,
                         if r.converged { "yes" } else { "no" },
                         r.iterations,
                         r.position_error,
-                        us,
-                        r.stop.name()
+                        run.micros,
+                        r.stop_reason
                     );
                 }
-                (Err(e), _) => {
-                    let _ = writeln!(out, "{:<10} {:<9} {e}", method.name(), "-");
+                Err(e) => {
+                    let _ = writeln!(out, "{:<10} {:<9} {e}", run.method, "-");
                 }
             }
+        }
+        for w in &solved.warnings {
+            out.push_str(w.trim_end());
+            out.push('\n');
         }
         Ok(out)
     }

@@ -1,5 +1,5 @@
 //! Read-only views of the session: the joint tree (`:joints`), the generalized coordinates
-//! (`:q`) and world transforms (`:fk`). Pure functions from a skeleton and pose to text.
+//! (`:coords`) and world transforms (`:fk`). Pure functions from a skeleton and pose to text.
 
 use std::fmt::Write;
 
@@ -145,7 +145,7 @@ pub fn joints_text(skeleton: &Skeleton) -> String {
     out
 }
 
-/// The `:q` text: every entry of `q` with its index, label, kind and value (angles also in
+/// The `:coords` text: every entry of `q` with its index, label, kind and value (angles also in
 /// degrees).
 #[must_use]
 pub fn q_text(skeleton: &Skeleton, pose: &Pose) -> String {

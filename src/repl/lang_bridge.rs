@@ -228,6 +228,49 @@ impl ReplState {
         crate::lang::format_source(text).ok()
     }
 
+    /// Evaluates the session's script followed by `head`, the command's arguments `args`
+    /// (typed at byte `args_at` of `entry`) and `tail`, with `backend` (and `prelude`, an
+    /// item of the REPL's own, between the script and the statement): the language's own
+    /// parser, checker and evaluator read the arguments, and their diagnostics are shown
+    /// against the typed entry. Returns the model and the rendered warnings about the
+    /// arguments (not the script's own).
+    pub(super) fn eval_embedded(
+        &self,
+        (head, tail): (&str, &str),
+        prelude: Option<&str>,
+        entry: &str,
+        (args, args_at): (&str, usize),
+        backend: &dyn Backend,
+    ) -> Result<(Model, Vec<String>), Fail> {
+        let stmt = format!("{head}{args}{tail}");
+        let mut source = self.doc.source.clone();
+        source.typed.extend(prelude.map(str::to_string));
+        source.typed.push(stmt.clone());
+        let stmt_at = source.text().len() - stmt.len() - 1;
+        let shift = stmt_at + head.len() - args_at;
+        let result = crate::lang::eval_source_with(
+            &Self::source_name(&source),
+            &source.text(),
+            &*self.loader,
+            backend,
+        );
+        let (model, warnings) = match result {
+            Ok(ok) => ok,
+            Err(d) => {
+                return Err(Fail::Rendered(
+                    self.render_lang(&d.items, &source, Some((shift, entry)))
+                        .concat(),
+                ));
+            }
+        };
+        let mine: Vec<&Diagnostic> = warnings
+            .iter()
+            .filter(|w| w.file.name() == Self::source_name(&source) && w.error.offset() >= stmt_at)
+            .collect();
+        let rendered = self.render_lang(mine, &source, Some((shift, entry)));
+        Ok((model, rendered))
+    }
+
     /// Reads the `:set` arguments `args` (`JOINT = VALUE`, typed at byte `args_at` of
     /// `entry`) as the body of a pose block on `skeleton`, from rest, after the session's
     /// script: the same parser, checker and evaluator as a script, so the same diagnostics.
@@ -239,35 +282,15 @@ impl ReplState {
         args_at: usize,
     ) -> Result<JointSet, Fail> {
         let head = format!("pose {VALUE_POSE} on {skeleton} from rest {{ ");
-        let stmt = format!("{head}{args} }}");
-        let mut source = self.doc.source.clone();
-        source.typed.push(stmt.clone());
-        let stmt_at = source.text().len() - stmt.len() - 1;
-        let shift = stmt_at + head.len() - args_at;
-        let (model, warnings) = match self.eval_raw(&source) {
-            Ok(ok) => ok,
-            Err(d) => {
-                return Err(Fail::Rendered(
-                    self.render_lang(&d.items, &source, Some((shift, entry)))
-                        .concat(),
-                ));
-            }
-        };
+        let (model, warnings) =
+            self.eval_embedded((&head, " }"), None, entry, (args, args_at), &*self.memo)?;
         let pose = model
             .find_pose(VALUE_POSE)
             .map(|p| p.pose.clone())
             .ok_or_else(|| {
                 Fail::Rendered("error: the value did not evaluate to a pose\n".into())
             })?;
-        // Only the warnings about this value, not the script's own.
-        let mine: Vec<&Diagnostic> = warnings
-            .iter()
-            .filter(|w| w.file.name() == Self::source_name(&source) && w.error.offset() >= stmt_at)
-            .collect();
-        Ok(JointSet {
-            pose,
-            warnings: self.render_lang(mine, &source, Some((shift, entry))),
-        })
+        Ok(JointSet { pose, warnings })
     }
 
     /// Bakes every take into the model's animations (replacing earlier bakes of takes) with

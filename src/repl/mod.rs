@@ -13,7 +13,7 @@
 //! | `session.rs` | the undoable document: model, source, working pose, takes |
 //! | `commands.rs` | the command table (`:help`, completion, hints) |
 //! | `edit.rs`, `files.rs`, `ik.rs`, `rhai_eval.rs` | the commands |
-//! | `inspect.rs` | `:joints`, `:q`, `:fk` text |
+//! | `inspect.rs` | `:joints`, `:coords`, `:fk` text |
 //! | `save.rs` | model and pose as `.kin` source (`:save`) |
 //! | `bake.rs` | blending two poses (linear, slerp) |
 //! | `lang_bridge.rs` | evaluating statements and `:set` values with the language |

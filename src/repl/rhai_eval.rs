@@ -1,6 +1,6 @@
 //! `:rhai EXPR`: a sandboxed Rhai expression with the session in scope.
 //!
-//! Scope: `q` (array of the current pose's generalized coordinates, see `:q`) and
+//! Scope: `q` (array of the current pose's generalized coordinates, see `:coords`) and
 //! `joints` (array of the current skeleton's joint names). Limits: 100,000 operations,
 //! expression depth 64, strings of 64 KiB, arrays of 100,000 items, no modules.
 

@@ -12,6 +12,53 @@ use crate::model::Model;
 use crate::pose::Pose;
 use crate::skeleton::Skeleton;
 
+/// The diagnostic for an unknown command typed at `start..end`: the commands it is a prefix
+/// of first (`:s`: `:set`, `:save`, `:show`), else the closest names.
+fn unknown_command(name: &str, start: usize, end: usize) -> ReplError {
+    let colon = if name.starts_with(':') {
+        name.to_string()
+    } else {
+        format!(":{name}")
+    };
+    let prefixed = commands::with_prefix(&colon);
+    let help = match prefixed.as_slice() {
+        [] => did_you_mean(&colon, COMMANDS.iter().map(|c| c.name)),
+        [one] => Some(format!("did you mean `{one}`?")),
+        many => Some(format!(
+            "did you mean one of {}?",
+            many.iter()
+                .map(|n| format!("`{n}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )),
+    };
+    ReplError::UnknownCommand {
+        name: name.to_string(),
+        span: span(start, end),
+        help: help.or_else(|| Some("`:help` lists the commands".into())),
+    }
+}
+
+/// Whether `entry` is a bare `JOINT = VALUE` (or `JOINT.FIELD = VALUE`): the byte offset of
+/// the joint name if so. The language's items all start with a keyword, so such a line is
+/// never a statement.
+fn bare_assignment(entry: &str) -> Option<usize> {
+    let at = entry.len() - entry.trim_start().len();
+    let body = &entry[at..];
+    let name_end = body
+        .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '.'))
+        .unwrap_or(body.len());
+    let name = &body[..name_end];
+    let rest = body[name_end..].trim_start();
+    let first = name.chars().next()?;
+    let keyword = super::input::KEYWORDS.contains(&name);
+    (!keyword
+        && (first.is_ascii_alphabetic() || first == '_')
+        && rest.starts_with('=')
+        && !rest.starts_with("=="))
+    .then_some(at)
+}
+
 /// What one entry produced.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct ReplOutput {
@@ -192,7 +239,7 @@ impl ReplState {
         if trimmed.is_empty() || trimmed.starts_with("//") && !trimmed.contains('\n') {
             return ReplOutput::default();
         }
-        if matches!(trimmed, ":quit" | ":exit" | ":q!") {
+        if trimmed == ":q!" || commands::find(trimmed).is_some_and(|c| c.name == ":quit") {
             return ReplOutput {
                 quit: true,
                 ..ReplOutput::default()
@@ -200,6 +247,10 @@ impl ReplState {
         }
         let result = if trimmed.starts_with(':') {
             self.command(entry)
+        } else if let Some(assignment) = bare_assignment(entry) {
+            // `elbow = -20deg` is not an item of the language (items start with a keyword):
+            // it can only mean `:set`.
+            self.set_cmd(entry, entry, 0, span(assignment, assignment))
         } else {
             self.statement(entry)
         };
@@ -261,8 +312,18 @@ impl ReplState {
                 })
             }
         };
+        let name = commands::find(name).map_or(name, |c| c.name);
         match name {
-            ":help" | ":h" | ":?" => Ok(commands::help_text()),
+            ":help" => match args.trim() {
+                "" => Ok(commands::help_text()),
+                topic => match commands::find(topic) {
+                    Some(c) => Ok(commands::help_for(c)),
+                    None => {
+                        let at = args_at + (args.len() - args.trim_start().len());
+                        Err(unknown_command(topic, at, at + topic.len()).into())
+                    }
+                },
+            },
             ":load" => self.load_cmd(entry, args, args_at),
             ":reload" => {
                 no_args(self)?;
@@ -273,7 +334,7 @@ impl ReplState {
                 let (_, s, _) = self.need_current(span(start, args_at))?;
                 Ok(super::inspect::joints_text(s))
             }
-            ":q" => {
+            ":coords" => {
                 no_args(self)?;
                 let (_, s, c) = self.need_current(span(start, args_at))?;
                 Ok(super::inspect::q_text(s, &c.pose))
@@ -303,13 +364,7 @@ impl ReplState {
             ":rhai" => self.rhai_cmd(args, args_at),
             ":ik" => self.ik_cmd(entry, args, args_at, span(start, args_at)),
             ":compare" => self.compare_cmd(entry, args, args_at, span(start, args_at)),
-            _ => Err(ReplError::UnknownCommand {
-                name: name.to_string(),
-                span: span(start, args_at),
-                help: did_you_mean(name, COMMANDS.iter().map(|c| c.name))
-                    .or_else(|| Some("`:help` lists the commands".into())),
-            }
-            .into()),
+            _ => Err(unknown_command(name, start, args_at).into()),
         }
     }
 
