@@ -249,7 +249,7 @@ fn cmu_style_take_with_two_performers() {
         &scale,
     ]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("2 skeleton(s)"), "{out}");
+    assert!(out.contains("2 skeletons"), "{out}");
     let text = std::fs::read_to_string(&kin).unwrap();
     // Channel order to Kinema order (CONVENTIONS.md): `Z Y X` multiplies Rz·Ry·Rx = XYZ,
     // `Z X Y` is YXZ, `Y X Z` is ZXY.

@@ -158,3 +158,74 @@ fn conventions_users_bring_along() {
     let unknown = err(&mut repl, ":help nope");
     assert!(unknown.contains("unknown command"), "{unknown}");
 }
+
+/// `:export` writes `.glb`, `.gltf` (+ `.bin`) and `.bvh` through the export layer's one
+/// function (the CLI's `run -o`): the same bytes as `kinema run` on the saved session, with
+/// `--anim`, `--pose` and `--bake`; a bad line writes nothing.
+#[test]
+fn export_writes_what_run_writes_from_the_saved_script() {
+    let dir = tempfile::tempdir().unwrap();
+    let at = |name: &str| dir.path().join(name);
+    let mut repl = arm();
+    ok(&mut repl, ":set elbow = -90deg");
+    ok(&mut repl, ":key 0s");
+    ok(&mut repl, ":pose rest");
+    ok(&mut repl, ":key 1s");
+    let glb = ok(&mut repl, &format!(":export {}", at("a.glb").display()));
+    assert!(
+        glb.starts_with(&format!("wrote {}", at("a.glb").display()))
+            && glb.contains("animation `take` (31 frames)"),
+        "{glb}"
+    );
+    let gltf = ok(
+        &mut repl,
+        &format!(
+            ":export {} --bake 10 --pose current",
+            at("a.gltf").display()
+        ),
+    );
+    assert!(
+        gltf.contains("a.bin") && gltf.contains("resampled at 10 fps"),
+        "{gltf}"
+    );
+    let bvh = ok(
+        &mut repl,
+        &format!(":export {} --anim take", at("a.bvh").display()),
+    );
+    assert!(bvh.contains("as BVH"), "{bvh}");
+
+    ok(&mut repl, &format!(":save {}", at("s.kin").display()));
+    let (saved, _) = kinema::lang::load_file(&at("s.kin")).unwrap();
+    let options = kinema::export::ExportOptions::default();
+    kinema::export::write_model(&saved, &at("b.glb"), &options).unwrap();
+    assert_eq!(
+        std::fs::read(at("a.glb")).unwrap(),
+        std::fs::read(at("b.glb")).unwrap()
+    );
+    let back = kinema::export::read_file(&at("a.bvh"), &Default::default()).unwrap();
+    assert!(format!("{back:?}").contains("elbow"));
+
+    for (line, says) in [
+        (
+            format!(":export {}", at("x.obj").display()),
+            "names no format",
+        ),
+        (
+            format!(":export {} --anmi x", at("x.glb").display()),
+            "did you mean `--anim`?",
+        ),
+        (
+            format!(":export {} --anim nope", at("x.glb").display()),
+            "no animation named `nope`",
+        ),
+        (
+            format!(":export {} --bake -1", at("x.glb").display()),
+            "needs frames per second",
+        ),
+        (":export".to_string(), "needs a file"),
+    ] {
+        let out = err(&mut repl, &line);
+        assert!(out.contains(says), "{line}: {out}");
+    }
+    assert!(!at("x.glb").exists() && !at("x.obj").exists());
+}

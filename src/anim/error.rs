@@ -90,7 +90,7 @@ pub enum AnimError {
         skeleton: String,
     },
     /// A coordinate index past the joint's coordinate count.
-    #[error("joint `{joint}` ({kind}) has {count} coordinate(s); there is no coordinate {index}")]
+    #[error("joint `{joint}` ({kind}) has {}; there is no coordinate {index}", crate::plural::count(*count, "coordinate"))]
     NoSuchCoordinate {
         /// The joint's name.
         joint: String,

@@ -7,6 +7,7 @@ use super::script::{load_model, print_diagnostics};
 use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
 use crate::lang;
 use crate::model::Model;
+use crate::plural::count;
 
 /// Arguments of `kinema check`.
 #[derive(Debug, Clone, clap::Args)]
@@ -53,13 +54,13 @@ pub struct RunArgs {
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// Export only this animation.
-    #[arg(long)]
+    #[arg(long = crate::export::FLAG_ANIM, value_name = "NAME")]
     pub anim: Option<String>,
     /// Export this pose as a static scene.
-    #[arg(long)]
+    #[arg(long = crate::export::FLAG_POSE, value_name = "NAME")]
     pub pose: Option<String>,
     /// Bake animations at this rate (frames per second) into LINEAR keys.
-    #[arg(long)]
+    #[arg(long = crate::export::FLAG_BAKE, value_name = "FPS")]
     pub bake: Option<f64>,
     /// Sampling rate of animations, frames per second (overrides the script's `fps`).
     #[arg(long)]
@@ -82,9 +83,10 @@ pub fn parse_key_value(s: &str) -> Result<(String, String), String> {
 
 fn valid_fps(fps: Option<f64>) -> Result<(), ExitCode> {
     match fps {
-        Some(f) if !(f.is_finite() && f > 0.0 && f <= 10_000.0) => {
+        Some(f) if !(f.is_finite() && f > 0.0 && f <= crate::export::MAX_FPS) => {
             eprintln!(
-                "error: --fps must be a positive number of frames per second up to 10000, got {f}"
+                "error: --fps and --bake take a positive number of frames per second up to {}, got {f}",
+                crate::export::MAX_FPS
             );
             Err(ExitCode::from(EXIT_USAGE))
         }
@@ -192,10 +194,10 @@ pub fn summary(model: &Model) -> String {
     for s in &model.skeletons {
         let _ = writeln!(
             out,
-            "skeleton {}: {} joints, {} effectors, {} DOF",
+            "skeleton {}: {}, {}, {} DOF",
             s.name(),
-            s.len(),
-            s.effectors().len(),
+            count(s.len(), "joint"),
+            count(s.effectors().len(), "effector"),
             s.q_len()
         );
     }
@@ -205,7 +207,7 @@ pub fn summary(model: &Model) -> String {
             Some(r) => {
                 let _ = writeln!(
                     out,
-                    "pose {} on {skel}: solved by {} ({}, {} iterations, error {:.2e} m)",
+                    "pose {} on {skel}: solved by {} ({}, {}, error {:.2e} m)",
                     p.name,
                     r.method,
                     if r.converged {
@@ -213,7 +215,7 @@ pub fn summary(model: &Model) -> String {
                     } else {
                         "not converged"
                     },
-                    r.iterations,
+                    count(r.iterations, "iteration"),
                     r.position_error
                 );
             }
@@ -227,10 +229,10 @@ pub fn summary(model: &Model) -> String {
         let dur = a.times.last().copied().unwrap_or(0.0) - a.times.first().copied().unwrap_or(0.0);
         let _ = writeln!(
             out,
-            "animation {} on {skel}: {:.3} s, {} frames at {} fps",
+            "animation {} on {skel}: {:.3} s, {} at {} fps",
             a.name,
             dur,
-            a.frames.len(),
+            count(a.frames.len(), "frame"),
             a.fps
         );
         for p in &a.pins {
@@ -258,6 +260,10 @@ pub fn run(args: &RunArgs) -> ExitCode {
     if let Some(out) = &args.output {
         return write_output(&model, out, args);
     }
+    eprintln!(
+        "nothing was written: add `-o FILE` to export (`kinema run {} -o out.glb`; .glb, .gltf or .bvh)",
+        args.file.display()
+    );
     ExitCode::SUCCESS
 }
 
@@ -268,9 +274,9 @@ fn write_output(model: &Model, out: &Path, args: &RunArgs) -> ExitCode {
         bake_fps: args.bake,
         ..crate::export::ExportOptions::default()
     };
-    match crate::export::write_model(model, out, &options) {
-        Ok(()) => {
-            outln!("wrote {}", out.display());
+    match crate::export::export_model(model, out, &options) {
+        Ok(written) => {
+            outln!("{written}");
             ExitCode::SUCCESS
         }
         Err(e) => {

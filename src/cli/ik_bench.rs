@@ -699,12 +699,12 @@ fn run_inner(args: &IkBenchArgs) -> Result<(), (u8, String)> {
 
 fn print_table(rows: &[&SetResult], crit: &Criterion, repeat: usize) {
     outln!(
-        "budget: {} iterations per case; success: position < {:e}, orientation < {:e} rad, limits +-{:e}; time: median of {} solve(s) per case",
-        crit.max_iterations,
+        "budget: {} per case; success: position < {:e}, orientation < {:e} rad, limits +-{:e}; time: median of {} per case",
+        crate::plural::count(crit.max_iterations, "iteration"),
         crit.position_tolerance,
         crit.orientation_tolerance,
         crit.limit_slack,
-        repeat.max(1)
+        crate::plural::count(repeat.max(1), "solve")
     );
     outln!(
         "unreachable cases: nan = NaN results, claimed = claimed success, err_ratio = mean (and max) of final error / the file's min_position_error (a lower bound; for planar3 the exact closest reach)"

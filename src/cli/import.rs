@@ -9,6 +9,8 @@
 //! column, JSON path or byte offset) and exit code 1; never a panic.
 
 use std::io::Write as _;
+
+use crate::plural::count;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -165,14 +167,19 @@ pub fn import(args: &ImportArgs) -> ExitCode {
     let s = &script.summary;
     let _ = writeln!(
         stdout,
-        "wrote {name}: {} skeleton(s), {} joints, {} effectors; {} animation(s), {} keys for {} frames",
-        s.skeletons, s.joints, s.effectors, s.animations, s.keys, s.frames
+        "wrote {name}: {}, {}, {}; {}, {} for {}",
+        count(s.skeletons, "skeleton"),
+        count(s.joints, "joint"),
+        count(s.effectors, "effector"),
+        count(s.animations, "animation"),
+        count(s.keys, "key"),
+        count(s.frames, "frame")
     );
     if !script.notes.is_empty() {
         let _ = writeln!(
             stdout,
-            "{} note(s) from the importer (guessed joint types, renamed joints) are comments in the script",
-            script.notes.len()
+            "{} from the importer (guessed joint types, renamed joints) are comments in the script",
+            count(script.notes.len(), "note")
         );
     }
     ExitCode::SUCCESS

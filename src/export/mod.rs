@@ -20,6 +20,7 @@
 //! | `gltf_skin.rs` | glTF skins into skeletons, sampled channels into keyed poses |
 //! | `imported.rs` | the importers' result and its conversion to a `Model` |
 //! | `atomic.rs` | atomic file writes |
+//! | `written.rs` | one export as `run -o` and `:export` do it, and what it wrote |
 //! | `error.rs` | [`ExportError`], [`ImportError`] |
 
 mod atomic;
@@ -36,6 +37,7 @@ mod imported;
 mod mesh;
 mod sampling;
 mod skinning;
+mod written;
 
 use std::path::{Path, PathBuf};
 
@@ -51,6 +53,7 @@ pub use imported::{Imported, ImportedAnimation, reduce_keys};
 pub use mesh::{BodyMesh, Side, body_mesh};
 pub use sampling::{frame_times, interpolate_pose, local_trs, resample, sample_at};
 pub use skinning::{Influences, bone_influences};
+pub use written::{FLAG_ANIM, FLAG_BAKE, FLAG_POSE, MAX_FPS, Written, export_model};
 
 use crate::model::Model;
 

@@ -428,7 +428,7 @@ fn call(
         };
         return sink.push(LangError::Arity {
             message: format!("`{name}` takes {want}, found {}", args.len()),
-            label: format!("{} argument(s)", args.len()),
+            label: crate::plural::count(args.len(), "argument"),
             span: span.into(),
             help: None,
         });

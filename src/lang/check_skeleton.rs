@@ -276,7 +276,7 @@ fn limits(def: &mut JointDef, l: &Limits, env: &Env<'_>, sink: &mut Sink) {
         let plural = if want == 1 { "range" } else { "ranges" };
         sink.errors.push(LangError::Arity {
             message: format!("{kind} joint `{name}` takes {want} limit {plural}, found {ranges}"),
-            label: format!("{ranges} range(s)"),
+            label: crate::plural::count(ranges, "range"),
             span: l.span.into(),
             help: Some(format!(
                 "one `lo..hi` per coordinate: a {kind} joint here has {want}"

@@ -126,7 +126,12 @@ impl fmt::Display for Diagnostics {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let errors = self.error_count();
         let warnings = self.items.len() - errors;
-        write!(f, "{errors} error(s), {warnings} warning(s)")
+        write!(
+            f,
+            "{}, {}",
+            crate::plural::count(errors, "error"),
+            crate::plural::count(warnings, "warning")
+        )
     }
 }
 

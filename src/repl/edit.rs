@@ -256,10 +256,10 @@ impl ReplState {
                 let times: Vec<String> =
                     t.keys.iter().map(|(time, _)| format!("{time}s")).collect();
                 out.push_str(&format!(
-                    "  {} on {}: {} keys ({})\n",
+                    "  {} on {}: {} ({})\n",
                     t.name,
                     t.skeleton,
-                    t.keys.len(),
+                    crate::plural::count(t.keys.len(), "key"),
                     times.join(", ")
                 ));
             }
@@ -349,9 +349,9 @@ impl ReplState {
             let replaced = take.insert(time, pose);
             let times: Vec<String> = take.keys.iter().map(|(t, _)| format!("{t}s")).collect();
             let summary = format!(
-                "{} key at {time}s in `{take_name}`: {} keys ({})",
+                "{} key at {time}s in `{take_name}`: {} ({})",
                 if replaced { "replaced the" } else { "added a" },
-                take.keys.len(),
+                crate::plural::count(take.keys.len(), "key"),
                 times.join(", ")
             );
             this.bake_takes()?;

@@ -2,9 +2,10 @@
 
 use std::path::{Path, PathBuf};
 
-use super::diag::{ReplError, span};
+use super::diag::{ReplError, did_you_mean, span};
 use super::session::{Document, Source};
 use super::state::{CmdResult, Fail, ReplState};
+use crate::plural::count;
 use crate::render::{RenderOptions, svg};
 
 /// The path argument of a command: the rest of the line, trimmed, with optional quotes.
@@ -139,19 +140,16 @@ impl ReplState {
     pub(super) fn summary(&self) -> String {
         let m = &self.doc.model;
         let mut s = format!(
-            "{} skeleton{}, {} pose{}, {} animation{}",
-            m.skeletons.len(),
-            if m.skeletons.len() == 1 { "" } else { "s" },
-            m.poses.len(),
-            if m.poses.len() == 1 { "" } else { "s" },
-            m.animations.len(),
-            if m.animations.len() == 1 { "" } else { "s" },
+            "{}, {}, {}",
+            count(m.skeletons.len(), "skeleton"),
+            count(m.poses.len(), "pose"),
+            count(m.animations.len(), "animation"),
         );
         if let Some((_, sk, _)) = self.doc.current() {
             s.push_str(&format!(
-                "; current skeleton `{}` ({} joints, {} DOF)",
+                "; current skeleton `{}` ({}, {} DOF)",
                 sk.name(),
-                sk.len(),
+                count(sk.len(), "joint"),
                 sk.q_len()
             ));
         }
@@ -213,9 +211,9 @@ impl ReplState {
         let text = self.save_text();
         write_file(&path, &text, start, end)?;
         Ok(format!(
-            "wrote {} ({} lines; `:load` it and `:pose {}` to continue)",
+            "wrote {} ({}; `:load` it and `:pose {}` to continue)",
             path.display(),
-            text.lines().count(),
+            count(text.lines().count(), "line"),
             self.current_pose_name()
         ))
     }
@@ -245,9 +243,9 @@ impl ReplState {
     ) -> CmdResult {
         let (_, skeleton, _) = self.need_current(cmd)?;
         let summary = format!(
-            "{} joints, {} effectors",
-            skeleton.len(),
-            skeleton.effectors().len()
+            "{}, {}",
+            count(skeleton.len(), "joint"),
+            count(skeleton.effectors().len(), "effector")
         );
         let text = self
             .show_svg()
@@ -263,4 +261,164 @@ impl ReplState {
             path.display()
         ))
     }
+
+    /// The session's model as `:export` writes it: the model with the working pose added as
+    /// the pose `:save` names it (`current`), so `:export F` writes what `kinema run` writes
+    /// from the saved script, and `--pose current` exports the working pose.
+    #[must_use]
+    pub fn export_model(&self) -> crate::model::Model {
+        let mut model = self.doc.model.clone();
+        if let Some((index, _, current)) = self.doc.current() {
+            model.poses.push(crate::model::NamedPose {
+                name: self.current_pose_name(),
+                skeleton: index,
+                pose: current.pose.clone(),
+                solve: None,
+            });
+        }
+        model
+    }
+
+    /// `:export FILE [--anim NAME] [--pose NAME] [--bake FPS]`: the CLI's `run -o` export
+    /// (the same flags and the same function, [`crate::export::export_model`]).
+    pub(super) fn export_cmd(
+        &mut self,
+        args: &str,
+        args_at: usize,
+        cmd: miette::SourceSpan,
+    ) -> CmdResult {
+        self.need_current(cmd)?;
+        let request = export_args(args, args_at, cmd)?;
+        let model = self.export_model();
+        let written = crate::export::export_model(&model, &request.path, &request.options)
+            .map_err(|e| ReplError::Failed {
+                message: format!("nothing was written: {e}"),
+                span: span(request.path_span.0, request.path_span.1),
+                label: "this export".into(),
+            })?;
+        Ok(written.to_string())
+    }
+}
+
+/// A parsed `:export` line.
+struct ExportLine {
+    path: PathBuf,
+    path_span: (usize, usize),
+    options: crate::export::ExportOptions,
+}
+
+/// Words of `args` with their byte ranges; `"..."` keeps spaces in one word.
+fn words(args: &str, args_at: usize) -> Vec<(String, usize, usize)> {
+    let mut out = Vec::new();
+    let bytes = args.as_bytes();
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i].is_ascii_whitespace() {
+            i += 1;
+            continue;
+        }
+        let start = i;
+        let word = if bytes[i] == b'"' {
+            let close = args[i + 1..].find('"').map_or(args.len(), |c| i + 1 + c);
+            let w = args[i + 1..close].to_string();
+            i = (close + 1).min(args.len());
+            w
+        } else {
+            let end = args[i..]
+                .find(char::is_whitespace)
+                .map_or(args.len(), |e| i + e);
+            let w = args[i..end].to_string();
+            i = end;
+            w
+        };
+        out.push((word, args_at + start, args_at + i));
+    }
+    out
+}
+
+fn export_args(
+    args: &str,
+    args_at: usize,
+    cmd: miette::SourceSpan,
+) -> Result<ExportLine, ReplError> {
+    use crate::export::{FLAG_ANIM, FLAG_BAKE, FLAG_POSE, MAX_FPS};
+    let usage =
+        |message: String, start: usize, end: usize, help: Option<String>| ReplError::Usage {
+            message,
+            span: span(start, end),
+            label: "here".into(),
+            help: help.or_else(|| {
+                Some("e.g. `:export arm.glb`, `:export walk.bvh --anim take --bake 30`".into())
+            }),
+        };
+    let mut path = None;
+    let mut options = crate::export::ExportOptions::default();
+    let mut it = words(args, args_at).into_iter();
+    while let Some((word, start, end)) = it.next() {
+        let Some(flag) = word.strip_prefix("--") else {
+            if path.is_some() {
+                return Err(usage("`:export` writes one file".into(), start, end, None));
+            }
+            path = Some((PathBuf::from(word), (start, end)));
+            continue;
+        };
+        let (flag, inline) = match flag.split_once('=') {
+            Some((f, v)) => (f.to_string(), Some(v.to_string())),
+            None => (flag.to_string(), None),
+        };
+        if ![FLAG_ANIM, FLAG_POSE, FLAG_BAKE].contains(&flag.as_str()) {
+            let known = [FLAG_ANIM, FLAG_POSE, FLAG_BAKE].map(|f| format!("--{f}"));
+            return Err(usage(
+                format!("`:export` has no flag `--{flag}`"),
+                start,
+                end,
+                did_you_mean(&format!("--{flag}"), known.iter().map(String::as_str))
+                    .or_else(|| Some(format!("flags: {}", known.join(", ")))),
+            ));
+        }
+        let (value, v_start, v_end) = match inline {
+            Some(v) => (v, start, end),
+            None => it
+                .next()
+                .ok_or_else(|| usage(format!("`--{flag}` needs a value"), start, end, None))?,
+        };
+        match flag.as_str() {
+            f if f == FLAG_ANIM => options.animation = Some(value),
+            f if f == FLAG_POSE => options.pose = Some(value),
+            _ => {
+                let fps = value
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|f| f.is_finite() && *f > 0.0 && *f <= MAX_FPS)
+                    .ok_or_else(|| {
+                        usage(
+                            format!("`--{FLAG_BAKE}` needs frames per second, got `{value}`"),
+                            v_start,
+                            v_end,
+                            Some(format!("e.g. `--{FLAG_BAKE} 30` (up to {MAX_FPS})")),
+                        )
+                    })?;
+                options.bake_fps = Some(fps);
+            }
+        }
+    }
+    let (path, path_span) = path.ok_or_else(|| ReplError::Usage {
+        message: "`:export` needs a file (.glb, .gltf or .bvh)".into(),
+        span: cmd,
+        label: "here".into(),
+        help: Some("e.g. `:export arm.glb`, `:export walk.bvh --anim take --bake 30`".into()),
+    })?;
+    if crate::export::Format::from_path(&path).is_none() {
+        return Err(usage(
+            format!("`{}`: the file's extension names no format", path.display()),
+            path_span.0,
+            path_span.1,
+            Some("`.glb` (binary glTF), `.gltf` (+ `.bin`) or `.bvh`".into()),
+        ));
+    }
+    Ok(ExportLine {
+        path,
+        path_span,
+        options,
+    })
 }

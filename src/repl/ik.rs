@@ -286,19 +286,4 @@ impl ReplState {
         }
         Ok(out)
     }
-
-    pub(super) fn export_cmd(
-        &mut self,
-        args: &str,
-        args_at: usize,
-        cmd: miette::SourceSpan,
-    ) -> CmdResult {
-        let _ = (args, args_at);
-        Err(ReplError::Failed {
-            message: "export is not in this build yet (the export layer has not landed)".into(),
-            span: cmd,
-            label: "here".into(),
-        }
-        .into())
-    }
 }

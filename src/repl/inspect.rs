@@ -130,10 +130,10 @@ pub fn joints_text(skeleton: &Skeleton) -> String {
     let w0 = rows.iter().map(|r| r.0.chars().count()).max().unwrap_or(0);
     let w1 = rows.iter().map(|r| r.1.len()).max().unwrap_or(0);
     let mut out = format!(
-        "skeleton {}: {} joints, {} effectors, {} DOF\n",
+        "skeleton {}: {}, {}, {} DOF\n",
         skeleton.name(),
-        skeleton.len(),
-        skeleton.effectors().len(),
+        crate::plural::count(skeleton.len(), "joint"),
+        crate::plural::count(skeleton.effectors().len(), "effector"),
         skeleton.q_len()
     );
     for (name, kind, dof, limits) in rows {

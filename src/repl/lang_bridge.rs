@@ -176,9 +176,9 @@ impl ReplState {
             for a in &this.doc.model.animations {
                 if old.find_animation(&a.name).is_none() {
                     out.push(format!(
-                        "defined animation `{}`: {} frames at {} fps",
+                        "defined animation `{}`: {} at {} fps",
                         a.name,
-                        a.frames.len(),
+                        crate::plural::count(a.frames.len(), "frame"),
                         a.fps
                     ));
                 }
@@ -201,7 +201,8 @@ impl ReplState {
                 out.insert(
                     0,
                     format!(
-                        "defined skeleton `{name}` ({joints} joints, {dof} DOF); it is now current"
+                        "defined skeleton `{name}` ({}, {dof} DOF); it is now current",
+                        crate::plural::count(joints, "joint")
                     ),
                 );
             }

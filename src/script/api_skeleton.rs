@@ -64,9 +64,9 @@ impl JointSpec {
         if self.limits.len() >= self.limitable() {
             return api(
                 format!(
-                    "a {} joint takes {} limit(s); this would be limit {}",
+                    "a {} joint takes {}; this would be limit {}",
                     self.kind.type_name(),
-                    self.limitable(),
+                    crate::plural::count(self.limitable(), "limit"),
                     self.limits.len() + 1
                 ),
                 "give one limit per coordinate: hinge 1, universal 2, gimbal 3, translational 1-3, free and root none",
@@ -244,7 +244,10 @@ fn spec_to_string(s: &JointSpec) -> String {
         out.push_str(&format!(" rest {}", fmt_quat(s.rest)));
     }
     if !s.limits.is_empty() {
-        out.push_str(&format!(" with {} limit(s)", s.limits.len()));
+        out.push_str(&format!(
+            " with {}",
+            crate::plural::count(s.limits.len(), "limit")
+        ));
     }
     out
 }
