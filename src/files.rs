@@ -31,6 +31,30 @@ pub fn read_bytes(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
 ///
 /// # Errors
 /// The I/O error, `InvalidData` for a larger file or one that is not UTF-8.
+/// The path that means standard input on the command line: `-`.
+pub const STDIN: &str = "-";
+
+/// Reads a script from standard input, at most [`MAX_SOURCE_BYTES`], as UTF-8.
+///
+/// # Errors
+/// An I/O error, more than the limit, or text that is not UTF-8.
+pub fn read_stdin_source() -> std::io::Result<String> {
+    use std::io::Read as _;
+    let mut bytes = Vec::new();
+    std::io::stdin()
+        .lock()
+        .take(MAX_SOURCE_BYTES + 1)
+        .read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > MAX_SOURCE_BYTES {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("standard input is larger than {MAX_SOURCE_BYTES} bytes"),
+        ));
+    }
+    String::from_utf8(bytes)
+        .map_err(|_| std::io::Error::new(std::io::ErrorKind::InvalidData, "not UTF-8 text"))
+}
+
 pub fn read_source(path: &Path) -> std::io::Result<String> {
     String::from_utf8(read_bytes(path, MAX_SOURCE_BYTES)?).map_err(|_| {
         std::io::Error::new(

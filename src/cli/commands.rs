@@ -11,17 +11,21 @@ use crate::plural::count;
 
 /// Arguments of `kinema check`.
 #[derive(Debug, Clone, clap::Args)]
+#[command(
+    after_help = "Example: kinema check scripts/arm.kin   (or `- < arm.kin` for standard input)"
+)]
 pub struct CheckArgs {
-    /// The script.
+    /// The script (`.kin` or `.rhai`; `-` reads a `.kin` script from standard input).
     pub file: PathBuf,
 }
 
 /// Arguments of `kinema eval`.
 #[derive(Debug, Clone, clap::Args)]
+#[command(after_help = "Example: kinema eval scripts/arm.kin --json | jq '.poses[0]'")]
 pub struct EvalArgs {
-    /// The script.
+    /// The script (`.kin` or `.rhai`; `-` reads a `.kin` script from standard input).
     pub file: PathBuf,
-    /// Print world-space results as JSON (the only output format).
+    /// Print world-space results as JSON (without it: a readable summary of the same).
     #[arg(long)]
     pub json: bool,
     /// Sampling rate of animations, frames per second (overrides the script's `fps`).
@@ -37,18 +41,25 @@ pub struct EvalArgs {
 
 /// Arguments of `kinema fmt`.
 #[derive(Debug, Clone, clap::Args)]
+#[command(
+    after_help = "Example: kinema fmt --write scripts/arm.kin   (`kinema fmt --check` in CI)"
+)]
 pub struct FmtArgs {
-    /// The script.
+    /// The script (`-` reads it from standard input and prints the result).
     pub file: PathBuf,
     /// Exit 1 (and print nothing) when the file is not formatted canonically.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "write")]
     pub check: bool,
+    /// Rewrite the file in place (atomically) instead of printing it.
+    #[arg(short, long)]
+    pub write: bool,
 }
 
 /// Arguments of `kinema run`.
 #[derive(Debug, Clone, clap::Args)]
+#[command(after_help = "Example: kinema run scripts/walk.kin -o walk.glb --bake 30")]
 pub struct RunArgs {
-    /// The script (`.kin` or `.rhai`).
+    /// The script (`.kin` or `.rhai`; `-` reads a `.kin` script from standard input).
     pub file: PathBuf,
     /// Output file; the format follows the extension (`.glb`, `.gltf`, `.bvh`).
     #[arg(short, long)]
@@ -98,6 +109,19 @@ fn valid_fps(fps: Option<f64>) -> Result<(), ExitCode> {
 #[must_use]
 pub fn check(args: &CheckArgs) -> ExitCode {
     let path = &args.file;
+    if super::script::is_stdin(path) {
+        let Ok(src) = super::script::read_script(path) else {
+            return ExitCode::from(EXIT_USAGE);
+        };
+        let loader = crate::script::ScriptLoader::default();
+        let (_, diags) = lang::check_with(Path::new(super::script::STDIN_NAME), &src, &loader);
+        print_diagnostics(&diags.items);
+        if diags.has_errors() {
+            return ExitCode::from(EXIT_SCRIPT_ERROR);
+        }
+        eprintln!("{}: ok", super::script::STDIN_NAME);
+        return ExitCode::SUCCESS;
+    }
     if path.extension().is_some_and(|e| e == "kin") {
         if !path.is_file() {
             let why = if path.exists() {
@@ -139,6 +163,10 @@ pub fn eval(args: &EvalArgs) -> ExitCode {
         Ok(m) => m,
         Err(e) => return e.exit_code(),
     };
+    if !args.json {
+        out!("{}", super::eval_text::eval_text(&model, args.metrics));
+        return ExitCode::SUCCESS;
+    }
     let doc = super::json::model_json(&model, args.metrics);
     match serde_json::to_string_pretty(&doc) {
         Ok(text) => {
@@ -152,27 +180,46 @@ pub fn eval(args: &EvalArgs) -> ExitCode {
     }
 }
 
-/// `kinema fmt FILE [--check]`.
+/// `kinema fmt FILE [--check | --write]`.
 #[must_use]
 pub fn fmt(args: &FmtArgs) -> ExitCode {
-    let src = match crate::files::read_source(&args.file) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("error: cannot read `{}`: {e}", args.file.display());
-            return ExitCode::from(EXIT_USAGE);
-        }
+    let stdin = super::script::is_stdin(&args.file);
+    if stdin && args.write {
+        eprintln!("error: `--write` needs a file; `kinema fmt -` prints the formatted script");
+        return ExitCode::from(EXIT_USAGE);
+    }
+    let Ok(src) = super::script::read_script(&args.file) else {
+        return ExitCode::from(EXIT_USAGE);
     };
     match lang::format_source(&src) {
         Ok(formatted) if args.check => {
             if formatted == src {
                 ExitCode::SUCCESS
             } else {
-                eprintln!(
-                    "{}: not formatted (run `kinema fmt {}`)",
-                    args.file.display(),
-                    args.file.display()
-                );
+                let name = args.file.display();
+                let fix = if stdin {
+                    "kinema fmt - prints it formatted".to_string()
+                } else {
+                    format!("run `kinema fmt --write {name}` to format it")
+                };
+                eprintln!("{name}: not formatted ({fix})");
                 ExitCode::from(EXIT_SCRIPT_ERROR)
+            }
+        }
+        Ok(formatted) if args.write => {
+            if formatted == src {
+                eprintln!("{}: already formatted", args.file.display());
+                return ExitCode::SUCCESS;
+            }
+            match crate::export::write_atomic(&args.file, formatted.as_bytes()) {
+                Ok(()) => {
+                    eprintln!("{}: formatted", args.file.display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: cannot write `{}`: {e}", args.file.display());
+                    ExitCode::from(EXIT_USAGE)
+                }
             }
         }
         Ok(formatted) => {

@@ -1,5 +1,5 @@
 //! `kinema ik-bench CASES.json`: runs IK solvers on the case format of
-//! `shared/bench/README.md` (`ik-cases/1`) and scores them by the README's criterion.
+//! docs/ik-cases.md (`ik-cases/1`) and scores them by that format's criterion.
 //!
 //! Each chain of the file becomes a Kinema skeleton (root fixed at the origin, outside the
 //! movable set; a revolute is a hinge, a prismatic a one-axis translational joint; an effector
@@ -26,8 +26,9 @@ use crate::skeleton::{
 
 /// Arguments of `kinema ik-bench`.
 #[derive(Debug, Clone, clap::Args)]
+#[command(after_help = "Example: kinema ik-bench cases.json --methods dls,ccd")]
 pub struct IkBenchArgs {
-    /// The cases file (format `ik-cases/1`, see `shared/bench/README.md`).
+    /// The cases file (format `ik-cases/1`, see docs/ik-cases.md).
     pub cases: PathBuf,
     /// Comma-separated methods to run (default: all). One of: dls, dls-fixed, jt, pinv,
     /// wpinv, ccd, fabrik, two-bone.
@@ -36,7 +37,7 @@ pub struct IkBenchArgs {
     /// Print the results as JSON instead of a table.
     #[arg(long)]
     pub json: bool,
-    /// Also write the per-case results file (bench README) for the `--method` solver.
+    /// Also write the per-case results file (docs/ik-cases.md) for the `--method` solver.
     #[arg(long)]
     pub raw: Option<PathBuf>,
     /// The method whose per-case results `--raw` writes (default: dls).

@@ -25,6 +25,7 @@ const MAX_WARNINGS_SHOWN: usize = 5;
 
 /// Arguments of `kinema import`.
 #[derive(Debug, Clone, clap::Args)]
+#[command(after_help = "Example: kinema import take.bvh -o take.kin --scale 0.01 --reduce 0.001")]
 pub struct ImportArgs {
     /// The file to import: `.glb`, `.gltf` or `.bvh`.
     pub file: PathBuf,

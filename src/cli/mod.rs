@@ -9,6 +9,7 @@ use clap::{Parser, Subcommand};
 #[macro_use]
 mod stdout;
 mod commands;
+mod eval_text;
 pub mod ik_bench;
 pub mod import;
 pub mod json;
@@ -20,7 +21,13 @@ mod script;
 
 /// Kinema: skeletons, poses, inverse kinematics and keyframe animation from text scripts.
 #[derive(Debug, Parser)]
-#[command(name = "kinema", version, about, long_about = None)]
+#[command(
+    name = "kinema",
+    version,
+    about,
+    long_about = None,
+    after_help = "Example: kinema run scripts/walk.kin -o walk.glb   (`kinema repl scripts/arm.kin` to try things)"
+)]
 pub struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -41,11 +48,13 @@ enum Command {
     /// Runs IK solvers on an `ik-cases/1` file and prints success and speed per set.
     IkBench(ik_bench::IkBenchArgs),
     /// Opens the interactive REPL, loading FILE first when given.
+    #[command(after_help = "Example: kinema repl scripts/arm.kin   (then `:help`)")]
     Repl {
         /// A `.kin` script to load.
         file: Option<std::path::PathBuf>,
     },
     /// Draws a skeleton as SVG: front, side and top views.
+    #[command(after_help = "Example: kinema render scripts/arm.kin --pose reach -o reach.svg")]
     Render {
         /// The `.kin` script.
         file: std::path::PathBuf,

@@ -33,6 +33,37 @@ pub fn print_diagnostics(diags: &[Diagnostic]) {
     }
 }
 
+/// Whether `path` is `-`, standard input.
+#[must_use]
+pub fn is_stdin(path: &Path) -> bool {
+    path == Path::new(crate::files::STDIN)
+}
+
+/// The name diagnostics give a script read from standard input.
+pub const STDIN_NAME: &str = "<stdin>";
+
+/// The script at `path`, or standard input for `-`.
+///
+/// # Errors
+/// [`LoadFailure::Usage`] after printing why it cannot be read.
+pub fn read_script(path: &Path) -> Result<String, LoadFailure> {
+    let read = if is_stdin(path) {
+        crate::files::read_stdin_source()
+    } else {
+        readable(path)?;
+        crate::files::read_source(path)
+    };
+    read.map_err(|e| {
+        let name = if is_stdin(path) {
+            "standard input".to_string()
+        } else {
+            format!("`{}`", path.display())
+        };
+        eprintln!("error: cannot read {name}: {e}");
+        LoadFailure::Usage
+    })
+}
+
 fn readable(path: &Path) -> Result<(), LoadFailure> {
     if !path.is_file() {
         let why = if path.exists() {
@@ -56,6 +87,13 @@ pub fn load_model(
     fps: Option<f64>,
     args: &[(String, String)],
 ) -> Result<Model, LoadFailure> {
+    if is_stdin(path) {
+        // `-`: a `.kin` script on standard input; imports resolve from the working folder.
+        let src = read_script(path)?;
+        let backend = crate::lang::eval_backend::CoreBackend::with_fps(fps);
+        let loader = crate::script::ScriptLoader::default();
+        return finish(lang::eval_source_with(STDIN_NAME, &src, &loader, &backend));
+    }
     readable(path)?;
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
     match ext {
