@@ -26,6 +26,15 @@ mod syntax_error;
 /// The IK methods a `using` accepts and their parameters: the checker's one table, read by
 /// the REPL's `:compare` and completion too.
 pub(crate) use check_pose::METHODS as IK_METHODS;
+#[cfg(test)]
+mod reference_doc;
+
+/// The functions an expression may call, with their arity `(min, max)` (the checker's
+/// table; docs/language.md lists them).
+#[cfg(test)]
+pub(crate) fn check_expr_functions() -> &'static [(&'static str, usize, usize)] {
+    &check_expr::FUNCTIONS
+}
 pub use diag::LangError;
 pub use report::{Diagnostic, Diagnostics, SourceFile, render, source_file};
 mod api;

@@ -1,0 +1,92 @@
+//! docs/language.md quotes the language's tables: the IK methods and their parameters, the
+//! interpolation modes and the expression functions. These tests generate those sections
+//! from the tables and fail when the document says something else
+//! (`KINEMA_BLESS=1 cargo test --lib reference_doc` rewrites them).
+
+use std::fmt::Write as _;
+
+use crate::lang::IK_METHODS;
+use crate::lang::ast::InterpMode;
+use crate::lang::value::Dim;
+
+fn dim_text(d: Dim) -> &'static str {
+    match d {
+        Dim::Scalar => "number",
+        Dim::Length => "length (m; `cm`, `mm`)",
+        Dim::Angle => "angle (`deg`, `rad`)",
+        Dim::Time => "time (`s`, `ms`, `f`)",
+    }
+}
+
+fn methods() -> String {
+    let mut out = String::from("| method | parameters |\n| --- | --- |\n");
+    for (name, _, params) in IK_METHODS {
+        let list: Vec<String> = params
+            .iter()
+            .map(|(p, d)| format!("`{p}`: {}", dim_text(*d)))
+            .collect();
+        let _ = writeln!(out, "| `{name}` | {} |", list.join(", "));
+    }
+    out
+}
+
+fn interpolations() -> String {
+    let mut out = String::from("| mode | applies to |\n| --- | --- |\n");
+    for m in InterpMode::ALL {
+        let what = match m {
+            InterpMode::Euler => "gimbal joints: one curve per Euler angle",
+            m if m.is_rotational() => "rotations (free joints, root orientation)",
+            _ => "coordinates; rotations use slerp",
+        };
+        let _ = writeln!(out, "| `{}` | {what} |", m.as_str());
+    }
+    out
+}
+
+fn functions() -> String {
+    let mut out = String::from("| function | arguments |\n| --- | --- |\n");
+    for &(name, lo, hi) in crate::lang::check_expr_functions() {
+        let args = match (lo, hi) {
+            (l, h) if l == h => format!("{l}"),
+            (l, usize::MAX) => format!("{l} or more"),
+            (l, h) => format!("{l} to {h}"),
+        };
+        let _ = writeln!(out, "| `{name}` | {args} |");
+    }
+    out
+}
+
+/// `doc` with the section between `<!-- generated:NAME -->` and `<!-- end:NAME -->` set to
+/// `body`, or `None` when the markers are missing.
+fn with_section(doc: &str, name: &str, body: &str) -> Option<String> {
+    let open = format!("<!-- generated:{name} -->\n");
+    let close = format!("<!-- end:{name} -->");
+    let start = doc.find(&open)? + open.len();
+    let end = start + doc[start..].find(&close)?;
+    Some(format!("{}{body}{}", &doc[..start], &doc[end..]))
+}
+
+#[test]
+fn language_reference_quotes_the_tables() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/language.md");
+    let doc = std::fs::read_to_string(&path).unwrap_or_default();
+    let mut want = doc.clone();
+    for (name, body) in [
+        ("methods", methods()),
+        ("interpolations", interpolations()),
+        ("functions", functions()),
+    ] {
+        match with_section(&want, name, &body) {
+            Some(next) => want = next,
+            None => panic!("docs/language.md has no `<!-- generated:{name} -->` section"),
+        }
+    }
+    if std::env::var_os("KINEMA_BLESS").is_some() {
+        let _ = std::fs::write(&path, &want);
+        return;
+    }
+    assert!(
+        doc == want,
+        "docs/language.md differs from the language's tables; `KINEMA_BLESS=1 cargo test --lib reference_doc` rewrites its generated sections"
+    );
+}
