@@ -8,59 +8,13 @@
 
 mod export_support;
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 
+use export_support::validator::{validate, validator};
 use glam::DVec3;
 use kinema::export::{ExportOptions, write_model};
 use kinema::model::Model;
 use kinema::skeleton::SkeletonBuilder;
-
-/// `node .ci/validate.mjs`, if node and the validator package are installed.
-fn validator() -> Option<(PathBuf, PathBuf)> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let script = root.join(".ci/validate.mjs");
-    let package = root.join(".ci/node_modules/gltf-validator");
-    let node_ok = Command::new("node")
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success());
-    let missing = if !node_ok {
-        Some("node is not installed")
-    } else if !package.join("package.json").exists() {
-        Some("the gltf-validator package is not installed (run .ci/install-validator.sh)")
-    } else {
-        None
-    };
-    match missing {
-        None => Some((PathBuf::from("node"), script)),
-        Some(why) if std::env::var_os("CI").is_some() => {
-            panic!("glTF validation cannot run in CI: {why}")
-        }
-        Some(why) => {
-            eprintln!("\n*** SKIPPED: glTF-Validator test: {why} ***\n");
-            None
-        }
-    }
-}
-
-/// Runs the validator on `file` and returns (errors, warnings, the report).
-fn validate(node: &Path, script: &Path, file: &Path) -> (u64, u64, serde_json::Value) {
-    let out = Command::new(node).arg(script).arg(file).output().unwrap();
-    assert!(
-        out.status.success(),
-        "validator failed on {}: {}",
-        file.display(),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let issues = &report["issues"];
-    (
-        issues["numErrors"].as_u64().unwrap(),
-        issues["numWarnings"].as_u64().unwrap(),
-        report,
-    )
-}
 
 #[test]
 fn validator_reports_no_errors_and_no_warnings() {
