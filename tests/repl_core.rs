@@ -252,7 +252,7 @@ fn completion_and_hints() {
     );
     assert_eq!(
         repl.hint(":ik", 3).as_deref(),
-        Some(" EFFECTOR -> (x, y, z) [using METHOD] [chain JOINT] [orient ROTATION]")
+        Some(" EFFECTOR -> (x, y, z) [OPTIONS]")
     );
     assert_eq!(repl.hint(":joints", 7), None);
 }

@@ -229,3 +229,40 @@ fn export_writes_what_run_writes_from_the_saved_script() {
     }
     assert!(!at("x.glb").exists() && !at("x.obj").exists());
 }
+
+/// Every command `:help` lists works: its own example runs in a session (files go to a
+/// temporary folder), and `:compare` refuses a `using` it would ignore.
+#[test]
+fn every_listed_command_runs_its_example() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut repl = arm();
+    for c in kinema::repl::commands::COMMANDS {
+        let line = match c.name {
+            ":save" | ":export" | ":show" => {
+                let mut words = c.example.split(' ');
+                let name = words.nth(1).unwrap();
+                let rest: Vec<&str> = words.collect();
+                format!(
+                    "{} {} {}",
+                    c.name,
+                    dir.path().join(name).display(),
+                    rest.join(" ")
+                )
+            }
+            _ => c.example.to_string(),
+        };
+        let out = repl.eval_line(&line);
+        if c.name == ":quit" {
+            assert!(out.quit, "{line}");
+            continue;
+        }
+        assert!(!out.is_error, "`{line}` failed:\n{}", out.text);
+        assert!(
+            !out.text.contains("not in this build"),
+            "{line}: {}",
+            out.text
+        );
+    }
+    let out = err(&mut repl, ":compare hand -> (0.3, 1.2, 0.3) using ccd");
+    assert!(out.contains("takes no `using ccd`"), "{out}");
+}

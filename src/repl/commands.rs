@@ -76,14 +76,14 @@ pub const COMMANDS: &[CommandInfo] = &[
     },
     CommandInfo {
         name: ":ik",
-        args: "EFFECTOR -> (x, y, z) [using METHOD] [chain JOINT] [orient ROTATION]",
-        help: "solve IK as a `solve` block's `ik GOAL` does, apply it, print the report",
+        args: "EFFECTOR -> (x, y, z) [OPTIONS]",
+        help: "solve IK as `ik` in a `solve` block does (using, chain, orient, weight, tolerance), apply it",
         aliases: &[],
         example: ":ik hand -> (0.3, 1.2, 0.3) using dls(damping: 0.1) chain shoulder",
     },
     CommandInfo {
         name: ":compare",
-        args: "EFFECTOR -> (x, y, z) [chain JOINT] [orient ROTATION]",
+        args: "EFFECTOR -> (x, y, z) [OPTIONS]",
         help: "every IK method on the same goal: converged, iterations, error, time",
         aliases: &[],
         example: ":compare hand -> (0.3, 1.2, 0.3)",
@@ -125,7 +125,7 @@ pub const COMMANDS: &[CommandInfo] = &[
     },
     CommandInfo {
         name: ":export",
-        args: "FILE [--anim NAME] [--pose NAME] [--bake FPS]",
+        args: "FILE [--anim A] [--pose P] [--bake FPS]",
         help: "write the session's model as .glb, .gltf (+ .bin) or .bvh, as `kinema run -o` does",
         aliases: &[],
         example: ":export arm.glb --bake 30",
@@ -179,7 +179,11 @@ pub fn with_prefix(typed: &str) -> Vec<&'static str> {
 /// The `:help NAME` text: the command's syntax, what it does, its aliases and an example.
 #[must_use]
 pub fn help_for(c: &CommandInfo) -> String {
-    let mut out = format!("{} {}\n  {}\n", c.name, c.args, c.help);
+    let mut out = if c.args.is_empty() {
+        format!("{}\n  {}\n", c.name, c.help)
+    } else {
+        format!("{} {}\n  {}\n", c.name, c.args, c.help)
+    };
     if !c.aliases.is_empty() {
         out.push_str(&format!("  also: {}\n", c.aliases.join(", ")));
     }

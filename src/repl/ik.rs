@@ -42,6 +42,8 @@ struct IkBackend<'a> {
     runs: Mutex<Vec<Run>>,
     /// The goal's effector and fixed target, as the language lowered them.
     goal: Mutex<Option<(PointId, Option<DVec3>)>>,
+    /// The method the typed goal names with `using`, if any.
+    typed_method: Mutex<Option<String>>,
 }
 
 impl IkBackend<'_> {
@@ -69,6 +71,9 @@ impl Backend for IkBackend<'_> {
                 TargetRequest::Path(..) => None,
             };
             *g = Some((first.effector, target));
+        }
+        if let (Ok(mut m), Some(spec)) = (self.typed_method.lock(), req.method) {
+            *m = Some(spec.name.clone());
         }
         let runs: Vec<Run> = if self.methods.is_empty() {
             vec![Self::timed(req)]
@@ -105,6 +110,8 @@ struct Solved {
     effector: PointId,
     target: Option<DVec3>,
     warnings: Vec<String>,
+    /// The method the goal named with `using`, if any.
+    typed_method: Option<String>,
 }
 
 impl ReplState {
@@ -135,6 +142,7 @@ impl ReplState {
             methods,
             runs: Mutex::new(Vec::new()),
             goal: Mutex::new(None),
+            typed_method: Mutex::new(None),
         };
         let (_, warnings) = self.eval_embedded(
             (&head, "\n}"),
@@ -145,12 +153,14 @@ impl ReplState {
         )?;
         let runs = backend.runs.into_inner().unwrap_or_default();
         let goal = backend.goal.into_inner().ok().flatten();
+        let typed_method = backend.typed_method.into_inner().ok().flatten();
         match goal {
             Some((effector, target)) if !runs.is_empty() => Ok(Solved {
                 runs,
                 effector,
                 target,
                 warnings,
+                typed_method,
             }),
             _ => Err(ReplError::Failed {
                 message: "the goal did not reach the solver".into(),
@@ -247,6 +257,16 @@ impl ReplState {
             })
             .collect();
         let solved = self.solve_typed(entry, args, args_at, cmd, methods)?;
+        if let Some(method) = &solved.typed_method {
+            let at = args.find("using").map_or(args_at, |u| args_at + u);
+            return Err(ReplError::Usage {
+                message: format!("`:compare` runs every method, so it takes no `using {method}`"),
+                span: super::diag::span(at, entry.trim_end().len()),
+                label: "leave this out".into(),
+                help: Some(format!("`:ik ... using {method}` solves with one method")),
+            }
+            .into());
+        }
         let (_, skeleton, _) = self.need_current(cmd)?;
         let mut out = format!(
             "{}{} from the current pose, each method with its defaults (the pose is not changed)\n",

@@ -279,7 +279,7 @@ mod tests {
     fn joint_tree() {
         let text = joints_text(&rig());
         let expected = "\
-skeleton arm: 4 joints, 1 effectors, 11 DOF
+skeleton arm: 4 joints, 1 effector, 11 DOF
 pelvis        root              6 DOF
 ├─ spine      gimbal(ZXY)       3 DOF
 │  └─ elbow   hinge(x)          1 DOF  limits [-150.00deg, 0.00deg]
