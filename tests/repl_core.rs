@@ -99,7 +99,7 @@ fn joints_q_and_fk() {
     let mut repl = session();
     let joints = ok(&mut repl, ":joints");
     assert!(
-        joints.starts_with("skeleton arm: 6 joints, 1 effectors, 16 DOF"),
+        joints.starts_with("skeleton arm: 6 joints, 1 effector, 16 DOF"),
         "{joints}"
     );
     assert!(
@@ -181,7 +181,7 @@ fn keys_make_an_animation() {
     );
     ok(&mut repl, ":anim wave");
     ok(&mut repl, ":key 1s");
-    assert!(ok(&mut repl, ":anim").contains("wave on arm: 1 keys (1s)"));
+    assert!(ok(&mut repl, ":anim").contains("wave on arm: 1 key (1s)"));
 }
 
 #[test]
