@@ -99,7 +99,7 @@ fn scripted_session_on_the_arm() {
     let text = err(&mut repl, ":ik hand -> (0.3, 1.3, 0.25) using dl");
     assert!(text.contains("did you mean `dls`?"), "{text}");
     let table = ok(&mut repl, ":compare hand -> (0.25, 1.25, 0.2)");
-    for m in ["dls", "ccd", "fabrik", "jt", "pinv"] {
+    for m in ["dls", "ccd", "fabrik", "transpose", "pinv"] {
         assert!(table.lines().any(|l| l.starts_with(m)), "{m}:\n{table}");
     }
     assert!(
