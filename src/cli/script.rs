@@ -90,7 +90,7 @@ pub fn load_model(
     if is_stdin(path) {
         // `-`: a `.kin` script on standard input; imports resolve from the working folder.
         let src = read_script(path)?;
-        let backend = crate::lang::eval_backend::CoreBackend::with_fps(fps);
+        let backend = crate::lang::eval::backend::CoreBackend::with_fps(fps);
         let loader = crate::script::ScriptLoader::default();
         return finish(lang::eval_source_with(STDIN_NAME, &src, &loader, &backend));
     }

@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 
 use crate::lang::IK_METHODS;
 use crate::lang::ast::InterpMode;
-use crate::lang::value::Dim;
+use crate::lang::check::value::Dim;
 
 fn dim_text(d: Dim) -> &'static str {
     match d {
