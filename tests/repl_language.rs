@@ -185,7 +185,7 @@ fn export_writes_what_run_writes_from_the_saved_script() {
         ),
     );
     assert!(
-        gltf.contains("a.bin") && gltf.contains("resampled at 10 fps"),
+        gltf.contains(".bin (") && gltf.contains("resampled at 10 fps"),
         "{gltf}"
     );
     let bvh = ok(

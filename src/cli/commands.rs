@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use super::script::{load_model, print_diagnostics};
+use super::script::{ReadArgs, load_model, print_diagnostics};
 use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
 use crate::lang;
 use crate::model::Model;
@@ -17,6 +17,9 @@ use crate::plural::count;
 pub struct CheckArgs {
     /// The script (`.kin` or `.rhai`; `-` reads a `.kin` script from standard input).
     pub file: PathBuf,
+    /// Folders scripts may read besides their own.
+    #[command(flatten)]
+    pub read: ReadArgs,
 }
 
 /// Arguments of `kinema eval`.
@@ -37,6 +40,9 @@ pub struct EvalArgs {
     /// Arguments for a Rhai generator: `--arg name=value` (repeatable).
     #[arg(long = "arg", value_parser = parse_key_value)]
     pub args: Vec<(String, String)>,
+    /// Folders scripts may read besides their own.
+    #[command(flatten)]
+    pub read: ReadArgs,
 }
 
 /// Arguments of `kinema fmt`.
@@ -79,6 +85,9 @@ pub struct RunArgs {
     /// Arguments for a Rhai generator: `--arg name=value` (repeatable).
     #[arg(long = "arg", value_parser = parse_key_value)]
     pub args: Vec<(String, String)>,
+    /// Folders scripts may read besides their own.
+    #[command(flatten)]
+    pub read: ReadArgs,
 }
 
 /// Parses `name=value`.
@@ -132,7 +141,7 @@ pub fn check(args: &CheckArgs) -> ExitCode {
             eprintln!("error: cannot read `{}`: {why}", path.display());
             return ExitCode::from(EXIT_USAGE);
         }
-        return match lang::check_file_with(path, &crate::script::ScriptLoader::default()) {
+        return match lang::check_file_with(path, &args.read.loader()) {
             Ok((_, warnings)) => {
                 print_diagnostics(&warnings);
                 eprintln!("{}: ok", path.display());
@@ -144,7 +153,7 @@ pub fn check(args: &CheckArgs) -> ExitCode {
             }
         };
     }
-    match load_model(path, None, &[]) {
+    match load_model(path, None, &[], &args.read.loader()) {
         Ok(_) => {
             eprintln!("{}: ok", path.display());
             ExitCode::SUCCESS
@@ -159,7 +168,7 @@ pub fn eval(args: &EvalArgs) -> ExitCode {
     if let Err(code) = valid_fps(args.fps) {
         return code;
     }
-    let model = match load_model(&args.file, args.fps, &args.args) {
+    let model = match load_model(&args.file, args.fps, &args.args, &args.read.loader()) {
         Ok(m) => m,
         Err(e) => return e.exit_code(),
     };
@@ -299,12 +308,17 @@ pub fn run(args: &RunArgs) -> ExitCode {
     if let Err(code) = valid_fps(args.fps).and(valid_fps(args.bake)) {
         return code;
     }
-    let model = match load_model(&args.file, args.fps, &args.args) {
+    let loader = args.read.loader();
+    let model = match load_model(&args.file, args.fps, &args.args, &loader) {
         Ok(m) => m,
         Err(e) => return e.exit_code(),
     };
     out!("{}", summary(&model));
     if let Some(out) = &args.output {
+        if let Err(e) = loader.inputs().check_writable(out) {
+            eprintln!("error: cannot write `{}`: {e}", out.display());
+            return ExitCode::from(EXIT_USAGE);
+        }
         return write_output(&model, out, args);
     }
     eprintln!(

@@ -1,11 +1,11 @@
 //! One export as the command line (`kinema run -o FILE`) and the REPL (`:export FILE`) both do
-//! it: the same flags, the same atomic write ([`write_model`]), and the same account of what
+//! it: the same flags, the same atomic write ([`super::write_model`]), and the same account of what
 //! was written.
 
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-use super::{ExportError, ExportOptions, Format, bin_path, write_model};
+use super::{ExportError, ExportOptions, Format, write_model_files};
 use crate::model::Model;
 use crate::plural::count;
 
@@ -40,18 +40,14 @@ pub struct Written {
 /// or changed) and says what was written.
 ///
 /// # Errors
-/// As [`write_model`]: an unknown extension, an unknown animation or pose, a bad rate, I/O.
+/// As [`super::write_model`]: an unknown extension, an unknown animation or pose, a bad rate, I/O.
 pub fn export_model(
     model: &Model,
     path: &Path,
     options: &ExportOptions,
 ) -> Result<Written, ExportError> {
-    write_model(model, path, options)?;
+    let paths = write_model_files(model, path, options)?;
     let format = Format::from_path(path).unwrap_or(Format::Glb);
-    let mut paths = vec![path.to_path_buf()];
-    if format == Format::Gltf {
-        paths.push(bin_path(path));
-    }
     let files = paths
         .into_iter()
         .map(|p| {
