@@ -99,7 +99,7 @@ fn joints_q_and_fk() {
     let mut repl = session();
     let joints = ok(&mut repl, ":joints");
     assert!(
-        joints.starts_with("skeleton arm: 6 joints, 1 effectors, 16 DOF"),
+        joints.starts_with("skeleton arm: 6 joints, 1 effector, 16 DOF"),
         "{joints}"
     );
     assert!(
@@ -110,7 +110,7 @@ fn joints_q_and_fk() {
         joints.contains("universal(x, z)") && joints.contains("gimbal(ZXY)"),
         "{joints}"
     );
-    let q = ok(&mut repl, ":q");
+    let q = ok(&mut repl, ":coords");
     assert_eq!(q.lines().count(), 2 + 16, "{q}");
     assert!(q.contains("shoulder.rx") && q.contains("wrist.a2"), "{q}");
     let fk = ok(&mut repl, ":fk hand");
@@ -181,7 +181,7 @@ fn keys_make_an_animation() {
     );
     ok(&mut repl, ":anim wave");
     ok(&mut repl, ":key 1s");
-    assert!(ok(&mut repl, ":anim").contains("wave on arm: 1 keys (1s)"));
+    assert!(ok(&mut repl, ":anim").contains("wave on arm: 1 key (1s)"));
 }
 
 #[test]
@@ -255,7 +255,7 @@ fn completion_and_hints() {
     );
     assert_eq!(
         repl.hint(":ik", 3).as_deref(),
-        Some(" EFFECTOR -> (x, y, z) [using METHOD(k: v, ..)]")
+        Some(" EFFECTOR -> (x, y, z) [OPTIONS]")
     );
     assert_eq!(repl.hint(":joints", 7), None);
 }

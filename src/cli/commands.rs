@@ -7,11 +7,15 @@ use super::script::{ReadArgs, load_model, print_diagnostics};
 use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
 use crate::lang;
 use crate::model::Model;
+use crate::plural::count;
 
 /// Arguments of `kinema check`.
 #[derive(Debug, Clone, clap::Args)]
+#[command(
+    after_help = "Example: kinema check scripts/arm.kin   (or `- < arm.kin` for standard input)"
+)]
 pub struct CheckArgs {
-    /// The script.
+    /// The script (`.kin` or `.rhai`; `-` reads a `.kin` script from standard input).
     pub file: PathBuf,
     /// Folders scripts may read besides their own.
     #[command(flatten)]
@@ -20,10 +24,11 @@ pub struct CheckArgs {
 
 /// Arguments of `kinema eval`.
 #[derive(Debug, Clone, clap::Args)]
+#[command(after_help = "Example: kinema eval scripts/arm.kin --json | jq '.poses[0]'")]
 pub struct EvalArgs {
-    /// The script.
+    /// The script (`.kin` or `.rhai`; `-` reads a `.kin` script from standard input).
     pub file: PathBuf,
-    /// Print world-space results as JSON (the only output format).
+    /// Print world-space results as JSON (without it: a readable summary of the same).
     #[arg(long)]
     pub json: bool,
     /// Sampling rate of animations, frames per second (overrides the script's `fps`).
@@ -42,30 +47,37 @@ pub struct EvalArgs {
 
 /// Arguments of `kinema fmt`.
 #[derive(Debug, Clone, clap::Args)]
+#[command(
+    after_help = "Example: kinema fmt --write scripts/arm.kin   (`kinema fmt --check` in CI)"
+)]
 pub struct FmtArgs {
-    /// The script.
+    /// The script (`-` reads it from standard input and prints the result).
     pub file: PathBuf,
     /// Exit 1 (and print nothing) when the file is not formatted canonically.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "write")]
     pub check: bool,
+    /// Rewrite the file in place (atomically) instead of printing it.
+    #[arg(short, long)]
+    pub write: bool,
 }
 
 /// Arguments of `kinema run`.
 #[derive(Debug, Clone, clap::Args)]
+#[command(after_help = "Example: kinema run scripts/walk.kin -o walk.glb --bake 30")]
 pub struct RunArgs {
-    /// The script (`.kin` or `.rhai`).
+    /// The script (`.kin` or `.rhai`; `-` reads a `.kin` script from standard input).
     pub file: PathBuf,
     /// Output file; the format follows the extension (`.glb`, `.gltf`, `.bvh`).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// Export only this animation.
-    #[arg(long)]
+    #[arg(long = crate::export::FLAG_ANIM, value_name = "NAME")]
     pub anim: Option<String>,
     /// Export this pose as a static scene.
-    #[arg(long)]
+    #[arg(long = crate::export::FLAG_POSE, value_name = "NAME")]
     pub pose: Option<String>,
     /// Bake animations at this rate (frames per second) into LINEAR keys.
-    #[arg(long)]
+    #[arg(long = crate::export::FLAG_BAKE, value_name = "FPS")]
     pub bake: Option<f64>,
     /// Sampling rate of animations, frames per second (overrides the script's `fps`).
     #[arg(long)]
@@ -91,9 +103,10 @@ pub fn parse_key_value(s: &str) -> Result<(String, String), String> {
 
 fn valid_fps(fps: Option<f64>) -> Result<(), ExitCode> {
     match fps {
-        Some(f) if !(f.is_finite() && f > 0.0 && f <= 10_000.0) => {
+        Some(f) if !(f.is_finite() && f > 0.0 && f <= crate::export::MAX_FPS) => {
             eprintln!(
-                "error: --fps must be a positive number of frames per second up to 10000, got {f}"
+                "error: --fps and --bake take a positive number of frames per second up to {}, got {f}",
+                crate::export::MAX_FPS
             );
             Err(ExitCode::from(EXIT_USAGE))
         }
@@ -110,7 +123,11 @@ pub fn check(args: &CheckArgs) -> ExitCode {
     // accepts runs: a solver that cannot take a chain is only known when it is asked.
     match load_model(path, "check", None, &[], &args.read.loader()) {
         Ok(_) => {
-            eprintln!("{}: ok", path.display());
+            if super::script::is_stdin(path) {
+                eprintln!("{}: ok", super::script::STDIN_NAME);
+            } else {
+                eprintln!("{}: ok", path.display());
+            }
             ExitCode::SUCCESS
         }
         Err(e) => e.exit_code(),
@@ -133,6 +150,10 @@ pub fn eval(args: &EvalArgs) -> ExitCode {
         Ok(m) => m,
         Err(e) => return e.exit_code(),
     };
+    if !args.json {
+        out!("{}", super::eval_text::eval_text(&model, args.metrics));
+        return ExitCode::SUCCESS;
+    }
     let doc = super::json::model_json(&model, args.metrics);
     match serde_json::to_string_pretty(&doc) {
         Ok(text) => {
@@ -146,32 +167,53 @@ pub fn eval(args: &EvalArgs) -> ExitCode {
     }
 }
 
-/// `kinema fmt FILE [--check]`.
+/// `kinema fmt FILE [--check | --write]`.
 #[must_use]
 pub fn fmt(args: &FmtArgs) -> ExitCode {
-    if let Err(message) = crate::files::accept(&args.file, "fmt", &[crate::files::FileKind::Script])
+    let stdin = super::script::is_stdin(&args.file);
+    if stdin && args.write {
+        eprintln!("error: `--write` needs a file; `kinema fmt -` prints the formatted script");
+        return ExitCode::from(EXIT_USAGE);
+    }
+    if !stdin
+        && let Err(message) =
+            crate::files::accept(&args.file, "fmt", &[crate::files::FileKind::Script])
     {
         eprintln!("error: {message}");
         return ExitCode::from(EXIT_USAGE);
     }
-    let src = match crate::files::read_source(&args.file) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("error: cannot read `{}`: {e}", args.file.display());
-            return ExitCode::from(EXIT_USAGE);
-        }
+    let Ok(src) = super::script::read_script(&args.file) else {
+        return ExitCode::from(EXIT_USAGE);
     };
     match lang::format_source(&src) {
         Ok(formatted) if args.check => {
             if formatted == src {
                 ExitCode::SUCCESS
             } else {
-                eprintln!(
-                    "{}: not formatted (run `kinema fmt {}`)",
-                    args.file.display(),
-                    args.file.display()
-                );
+                let name = args.file.display();
+                let fix = if stdin {
+                    "kinema fmt - prints it formatted".to_string()
+                } else {
+                    format!("run `kinema fmt --write {name}` to format it")
+                };
+                eprintln!("{name}: not formatted ({fix})");
                 ExitCode::from(EXIT_SCRIPT_ERROR)
+            }
+        }
+        Ok(formatted) if args.write => {
+            if formatted == src {
+                eprintln!("{}: already formatted", args.file.display());
+                return ExitCode::SUCCESS;
+            }
+            match crate::export::write_atomic(&args.file, formatted.as_bytes()) {
+                Ok(()) => {
+                    eprintln!("{}: formatted", args.file.display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: cannot write `{}`: {e}", args.file.display());
+                    ExitCode::from(EXIT_USAGE)
+                }
             }
         }
         Ok(formatted) => {
@@ -193,10 +235,10 @@ pub fn summary(model: &Model) -> String {
     for s in &model.skeletons {
         let _ = writeln!(
             out,
-            "skeleton {}: {} joints, {} effectors, {} DOF",
+            "skeleton {}: {}, {}, {} DOF",
             s.name(),
-            s.len(),
-            s.effectors().len(),
+            count(s.len(), "joint"),
+            count(s.effectors().len(), "effector"),
             s.q_len()
         );
     }
@@ -206,7 +248,7 @@ pub fn summary(model: &Model) -> String {
             Some(r) => {
                 let _ = writeln!(
                     out,
-                    "pose {} on {skel}: solved by {} ({}, {} iterations, error {:.2e} m)",
+                    "pose {} on {skel}: solved by {} ({}, {}, error {:.2e} m)",
                     p.name,
                     r.method,
                     if r.converged {
@@ -214,7 +256,7 @@ pub fn summary(model: &Model) -> String {
                     } else {
                         "not converged"
                     },
-                    r.iterations,
+                    count(r.iterations, "iteration"),
                     r.position_error
                 );
             }
@@ -228,10 +270,10 @@ pub fn summary(model: &Model) -> String {
         let dur = a.times.last().copied().unwrap_or(0.0) - a.times.first().copied().unwrap_or(0.0);
         let _ = writeln!(
             out,
-            "animation {} on {skel}: {:.3} s, {} frames at {} fps",
+            "animation {} on {skel}: {:.3} s, {} at {} fps",
             a.name,
             dur,
-            a.frames.len(),
+            count(a.frames.len(), "frame"),
             a.fps
         );
         for p in &a.pins {
@@ -264,6 +306,10 @@ pub fn run(args: &RunArgs) -> ExitCode {
         }
         return write_output(&model, out, args);
     }
+    eprintln!(
+        "nothing was written: add `-o FILE` to export (`kinema run {} -o out.glb`; .glb, .gltf or .bvh)",
+        args.file.display()
+    );
     ExitCode::SUCCESS
 }
 
@@ -274,9 +320,9 @@ fn write_output(model: &Model, out: &Path, args: &RunArgs) -> ExitCode {
         bake_fps: args.bake,
         ..crate::export::ExportOptions::default()
     };
-    match crate::export::write_model(model, out, &options) {
-        Ok(()) => {
-            outln!("wrote {}", out.display());
+    match crate::export::export_model(model, out, &options) {
+        Ok(written) => {
+            outln!("{written}");
             ExitCode::SUCCESS
         }
         Err(e) => {

@@ -21,6 +21,7 @@
 //! | `imported.rs` | the importers' result and its conversion to a `Model` |
 //! | `atomic.rs` | atomic file writes (exclusive random temporaries, permissions kept) |
 //! | `gltf_publish.rs` | publishing a `.gltf` and its uniquely named `.bin` as a consistent pair |
+//! | `written.rs` | one export as `run -o` and `:export` do it, and what it wrote |
 //! | `error.rs` | [`ExportError`], [`ImportError`] |
 
 mod atomic;
@@ -38,6 +39,7 @@ mod imported;
 mod mesh;
 mod sampling;
 mod skinning;
+mod written;
 
 use std::path::Path;
 
@@ -54,6 +56,7 @@ pub use imported::{Imported, ImportedAnimation, reduce_keys};
 pub use mesh::{BodyMesh, Side, body_mesh};
 pub use sampling::{frame_times, interpolate_pose, local_trs, resample, sample_at};
 pub use skinning::{Influences, bone_influences};
+pub use written::{FLAG_ANIM, FLAG_BAKE, FLAG_POSE, MAX_FPS, Written, export_model};
 
 use crate::model::Model;
 
@@ -145,6 +148,19 @@ pub fn glb_bytes(model: &Model, options: &ExportOptions) -> Result<Vec<u8>, Expo
 /// [`ExportError::UnknownFormat`] for another extension, [`ExportError::Io`], and the
 /// errors of [`build_gltf`] and [`bvh_string`].
 pub fn write_model(model: &Model, path: &Path, options: &ExportOptions) -> Result<(), ExportError> {
+    write_model_files(model, path, options).map(|_| ())
+}
+
+/// [`write_model`], returning the files it wrote: `path`, and for a `.gltf` then its `.bin`
+/// (whose name is new each time).
+///
+/// # Errors
+/// As [`write_model`].
+pub fn write_model_files(
+    model: &Model,
+    path: &Path,
+    options: &ExportOptions,
+) -> Result<Vec<std::path::PathBuf>, ExportError> {
     let format = Format::from_path(path).ok_or_else(|| ExportError::UnknownFormat {
         path: path.to_path_buf(),
         extension: path
@@ -154,10 +170,13 @@ pub fn write_model(model: &Model, path: &Path, options: &ExportOptions) -> Resul
     })?;
     match format {
         Format::Gltf => {
-            write_gltf_pair(path, |bin_name| gltf_bytes(model, options, bin_name)).map(|_| ())
+            let bin = write_gltf_pair(path, |bin_name| gltf_bytes(model, options, bin_name))?;
+            Ok(vec![path.to_path_buf(), bin])
         }
-        Format::Glb => write_atomic(path, &glb_bytes(model, options)?),
-        Format::Bvh => write_atomic(path, bvh_string(model, options)?.as_bytes()),
+        Format::Glb => write_atomic(path, &glb_bytes(model, options)?).map(|()| vec![path.into()]),
+        Format::Bvh => {
+            write_atomic(path, bvh_string(model, options)?.as_bytes()).map(|()| vec![path.into()])
+        }
     }
 }
 

@@ -22,6 +22,17 @@ pub mod syntax;
 
 mod api;
 
+/// The IK methods a `using` accepts and their parameters: the checker's one table, read by
+/// the REPL's `:compare` and completion too.
+#[cfg(test)]
+mod reference_doc;
+
+/// The functions an expression may call, with their arity `(min, max)` (the checker's
+/// table; docs/language.md lists them).
+#[cfg(test)]
+pub(crate) fn check_expr_functions() -> &'static [(&'static str, usize, usize)] {
+    &check::FUNCTIONS
+}
 pub use diag::LangError;
 pub use report::{Diagnostic, Diagnostics, SourceFile, render, source_file};
 pub use syntax::ast;

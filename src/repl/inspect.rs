@@ -1,5 +1,5 @@
 //! Read-only views of the session: the joint tree (`:joints`), the generalized coordinates
-//! (`:q`) and world transforms (`:fk`). Pure functions from a skeleton and pose to text.
+//! (`:coords`) and world transforms (`:fk`). Pure functions from a skeleton and pose to text.
 
 use std::fmt::Write;
 
@@ -130,10 +130,10 @@ pub fn joints_text(skeleton: &Skeleton) -> String {
     let w0 = rows.iter().map(|r| r.0.chars().count()).max().unwrap_or(0);
     let w1 = rows.iter().map(|r| r.1.len()).max().unwrap_or(0);
     let mut out = format!(
-        "skeleton {}: {} joints, {} effectors, {} DOF\n",
+        "skeleton {}: {}, {}, {} DOF\n",
         skeleton.name(),
-        skeleton.len(),
-        skeleton.effectors().len(),
+        crate::plural::count(skeleton.len(), "joint"),
+        crate::plural::count(skeleton.effectors().len(), "effector"),
         skeleton.q_len()
     );
     for (name, kind, dof, limits) in rows {
@@ -145,7 +145,7 @@ pub fn joints_text(skeleton: &Skeleton) -> String {
     out
 }
 
-/// The `:q` text: every entry of `q` with its index, label, kind and value (angles also in
+/// The `:coords` text: every entry of `q` with its index, label, kind and value (angles also in
 /// degrees).
 #[must_use]
 pub fn q_text(skeleton: &Skeleton, pose: &Pose) -> String {
@@ -279,7 +279,7 @@ mod tests {
     fn joint_tree() {
         let text = joints_text(&rig());
         let expected = "\
-skeleton arm: 4 joints, 1 effectors, 11 DOF
+skeleton arm: 4 joints, 1 effector, 11 DOF
 pelvis        root              6 DOF
 ├─ spine      gimbal(ZXY)       3 DOF
 │  └─ elbow   hinge(x)          1 DOF  limits [-150.00deg, 0.00deg]

@@ -16,6 +16,10 @@ pub mod program;
 mod skeleton;
 pub mod value;
 
+/// The expression functions and their arity (`expr.rs`), for the language reference.
+#[cfg(test)]
+pub(crate) use expr::FUNCTIONS;
+
 use foldhash::{HashMap, HashMapExt as _, HashSet, HashSetExt as _};
 use std::path::{Path, PathBuf};
 
