@@ -269,7 +269,8 @@ fn invalid_input_is_an_error_and_nothing_else_is() {
         bad.solve(&s, &mut pose, &[IkGoal::position(tip, DVec3::X)]),
         Err(IkError::InvalidConfig { .. })
     ));
-    // Weight 0: nothing to do, the pose is unchanged and the solve reports success.
+    // Weight 0: nothing to do, the pose is unchanged, and the goal is reported unmet (it is
+    // 9 m away): a report never claims what did not happen.
     let mut pose = Pose::rest(&s);
     let r = Dls::default()
         .solve(
@@ -278,6 +279,7 @@ fn invalid_input_is_an_error_and_nothing_else_is() {
             &[IkGoal::position(tip, DVec3::Y * 9.0).with_weight(0.0)],
         )
         .unwrap();
-    assert!(r.converged);
+    assert!(!r.converged);
+    assert!(r.position_error > 1.0, "{r:?}");
     assert_eq!(pose, Pose::rest(&s));
 }

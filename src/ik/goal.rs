@@ -37,7 +37,8 @@ pub struct IkGoal {
     /// position-only goal.
     pub orientation_world: Option<DQuat>,
     /// Relative importance (>= 0; default 1). Rows of the goal are scaled by it; weight 0
-    /// ignores the goal.
+    /// leaves the goal out of the solve, but the report still counts it: it is converged only
+    /// if the goal happens to be within tolerance.
     pub weight: f64,
     /// Position tolerance (metres, default 1e-5): the goal is reached when the distance to
     /// the target is below it.

@@ -274,6 +274,9 @@ fn drive<I: Iteration>(
         StopReason::Tolerance
     } else if unreachable {
         StopReason::Unreachable
+    } else if iterations == 0 {
+        // Nothing to do (every unmet goal has weight 0): no iteration ran out.
+        StopReason::Stalled
     } else {
         stop
     };

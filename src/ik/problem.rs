@@ -674,7 +674,9 @@ impl IkProblem {
             self.err[r0 + 2] = w * e.z;
             cost += w * w * e.length_squared();
             max_pos = max_pos.max(g.pos_err);
-            converged &= w == 0.0 || g.pos_err <= g.pos_tol;
+            // A goal of weight 0 is not solved for, but it is reached only if it is within
+            // tolerance: the report never claims what did not happen.
+            converged &= g.pos_err <= g.pos_tol;
             at_floor &= w == 0.0 || g.pos_err <= g.gap + g.pos_tol;
             if let Some(t) = g.orientation {
                 let cur = DQuat::from_mat3(&g.rot);
@@ -685,9 +687,9 @@ impl IkProblem {
                 self.err[r0 + 5] = w * v.z;
                 cost += w * w * v.length_squared();
                 max_rot = max_rot.max(g.rot_err);
-                let rot_ok = w == 0.0 || g.rot_err <= g.rot_tol;
+                let rot_ok = g.rot_err <= g.rot_tol;
                 converged &= rot_ok;
-                at_floor &= rot_ok;
+                at_floor &= w == 0.0 || rot_ok;
             }
         }
         Eval {

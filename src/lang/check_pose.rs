@@ -587,7 +587,7 @@ pub(crate) fn goal(
         let r: V<()> = match o {
             GoalOption::Orient(e, _) => rotation(e, env, sink).map(|q| def.orient = Some(q)),
             GoalOption::Weight(e, _) => {
-                non_negative(scalar(e, env, sink), "a weight", e.span, sink).map(|w| def.weight = w)
+                positive_weight(scalar(e, env, sink), e.span, sink).map(|w| def.weight = w)
             }
             GoalOption::Tolerance(e, _) => {
                 positive(length(e, env, sink), "a tolerance", e.span, sink)
@@ -627,6 +627,25 @@ fn non_negative(v: V<f64>, what: &str, span: Span, sink: &mut Sink) -> V<f64> {
             label: "negative".to_owned(),
             span: span.into(),
             help: None,
+        });
+    }
+    Ok(v)
+}
+
+/// A goal's weight: positive. Weight 0 would switch the goal off while its report still
+/// counted it, so it is refused (drop the goal instead).
+fn positive_weight(v: V<f64>, span: Span, sink: &mut Sink) -> V<f64> {
+    let v = non_negative(v, "a weight", span, sink)?;
+    if v == 0.0 {
+        return sink.push(LangError::Value {
+            message: "a weight must be positive, found 0".to_owned(),
+            label: "zero weight".to_owned(),
+            span: span.into(),
+            help: Some(
+                "a goal of weight 0 is never solved; remove the goal instead, or give it a \
+                 small weight such as 0.1"
+                    .to_owned(),
+            ),
         });
     }
     Ok(v)

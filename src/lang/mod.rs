@@ -15,6 +15,7 @@ pub mod ast_items;
 pub mod descent;
 pub mod diag;
 pub mod limits;
+pub mod long_lines;
 mod parse_anim;
 mod parse_expr;
 mod parse_items;

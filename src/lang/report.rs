@@ -140,33 +140,108 @@ impl miette::Diagnostic for Diagnostics {
     }
 }
 
+/// Most diagnostics [`render`] shows; the rest are counted in one line. Each rendering
+/// reads its file from the start (miette), so the cap also keeps the time linear in the
+/// file's size: 16,000 diagnostics once took 16.7 s.
+pub const MAX_RENDERED: usize = 100;
+
 /// Renders diagnostics with miette's graphical handler, no colour, fixed `width`, one
-/// after the other, followed by a summary line such as `2 errors, 1 warning`. This is the
-/// exact text stored by the UI tests in `tests/ui/`.
+/// after the other (at most [`MAX_RENDERED`], then a line such as `... and 15,900 more
+/// errors`), followed by a summary line such as `2 errors, 1 warning`. Long lines are cut
+/// around the labels ([`long_lines`](super::long_lines)). This is the exact text stored by
+/// the UI tests in `tests/ui/`.
 #[must_use]
 pub fn render(items: &[Diagnostic], width: usize) -> String {
     let handler = GraphicalReportHandler::new_themed(GraphicalTheme::unicode_nocolor())
         .with_width(width)
         .with_links(false);
     let mut out = String::new();
-    for d in items {
-        if handler.render_report(&mut out, d).is_err() {
+    for d in items.iter().take(MAX_RENDERED) {
+        if super::long_lines::render_report(&handler, &mut out, d).is_err() {
             out.push_str(&format!("{}: {}\n", d.code(), d));
         }
     }
-    let errors = items.iter().filter(|d| !d.is_warning()).count();
-    let warnings = items.len() - errors;
+    let count = |list: &[Diagnostic]| {
+        let errors = list.iter().filter(|d| !d.is_warning()).count();
+        (errors, list.len() - errors)
+    };
     let plural = |n: usize, w: &str| {
         if n == 1 {
-            format!("{n} {w}")
+            format!("{} {w}", thousands(n))
         } else {
-            format!("{n} {w}s")
+            format!("{} {w}s", thousands(n))
         }
     };
+    if let Some(rest) = items.get(MAX_RENDERED..).filter(|r| !r.is_empty()) {
+        let (errors, warnings) = count(rest);
+        let what = match (errors, warnings) {
+            (e, 0) => plural(e, "more error"),
+            (0, w) => plural(w, "more warning"),
+            (e, w) => format!("{} and {}", plural(e, "more error"), plural(w, "more warning")),
+        };
+        out.push_str(&format!("... and {what} (not shown)\n"));
+    }
+    let (errors, warnings) = count(items);
     out.push_str(&format!(
         "{}, {}\n",
         plural(errors, "error"),
         plural(warnings, "warning")
     ));
     out
+}
+
+/// `n` with a comma between groups of three digits (`15,900`).
+fn thousands(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::with_capacity(digits.len() + digits.len() / 3);
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thousands_groups_digits() {
+        assert_eq!(thousands(0), "0");
+        assert_eq!(thousands(999), "999");
+        assert_eq!(thousands(15_900), "15,900");
+        assert_eq!(thousands(1_234_567), "1,234,567");
+    }
+
+    #[test]
+    fn sixteen_thousand_diagnostics_render_capped_and_fast() {
+        let n = 16_000;
+        let src: String = (0..n).map(|i| format!("let a{i} = zz{i}\n")).collect();
+        let file = source_file("many.kin", &src);
+        let mut items = Vec::new();
+        let mut at = 0;
+        for line in src.lines() {
+            let s = at + line.find("zz").unwrap();
+            items.push(Diagnostic::new(
+                LangError::Value {
+                    message: "bad".into(),
+                    label: "here".into(),
+                    span: (s, 2).into(),
+                    help: None,
+                },
+                file.clone(),
+            ));
+            at += line.len() + 1;
+        }
+        let start = std::time::Instant::now();
+        let out = render(&items, 100);
+        let took = start.elapsed();
+        assert_eq!(out.matches("kinema::value").count(), MAX_RENDERED, "{out}");
+        assert!(out.contains("... and 15,900 more errors (not shown)\n"), "{out}");
+        assert!(out.ends_with("16,000 errors, 0 warnings\n"), "{out}");
+        assert!(took < std::time::Duration::from_secs(3), "took {took:?}");
+    }
 }

@@ -167,7 +167,7 @@ pub fn render_against(error: ReplError, source: &str, style: RenderStyle) -> Str
 #[must_use]
 pub fn render_diagnostic(diagnostic: &dyn Diagnostic, style: RenderStyle) -> String {
     let mut out = String::new();
-    if handler(style).render_report(&mut out, diagnostic).is_err() {
+    if crate::lang::long_lines::render_report(&handler(style), &mut out, diagnostic).is_err() {
         out = format!("error: {diagnostic}\n");
     }
     out

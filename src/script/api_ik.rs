@@ -72,10 +72,11 @@ pub(crate) fn register(engine: &mut Engine) {
         "weight",
         |g: &mut GoalValue, w: Dynamic| -> RhaiResult<GoalValue> {
             let w = to_f64(&w, "the weight")?;
-            if !(w.is_finite() && w >= 0.0) {
+            if !(w.is_finite() && w > 0.0) {
                 return api(
-                    format!("a goal's weight must be >= 0, got {w}"),
-                    "weights are 0 (off) to 1 (full) or more",
+                    format!("a goal's weight must be positive, got {w}"),
+                    "a goal of weight 0 is never solved: leave the goal out instead; weights \
+                     are relative, 1 by default",
                 );
             }
             let mut out = g.clone();

@@ -207,7 +207,7 @@ impl ScriptError {
             miette::GraphicalReportHandler::new_themed(miette::GraphicalTheme::unicode_nocolor())
                 .with_width(width);
         let mut out = String::new();
-        if handler.render_report(&mut out, self).is_err() {
+        if crate::lang::long_lines::render_report(&handler, &mut out, self).is_err() {
             out = self.to_string();
         }
         out
