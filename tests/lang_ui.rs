@@ -45,6 +45,7 @@ const CODES: &[&str] = &[
     "kinema::quat_norm",
     "kinema::unsupported",
     "kinema::generate",
+    "kinema::frame_budget",
 ];
 
 #[test]

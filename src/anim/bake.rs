@@ -138,6 +138,7 @@ pub fn bake<S: FrameSolver>(
     solver: &mut S,
 ) -> Result<Baked, AnimError> {
     let grid = FrameTimes::new(clip.start_time(), clip.end_time(), fps)?;
+    super::check_joint_frames(grid.frame_count() as f64, skeleton.len())?;
     let mut anim = Pose::rest(skeleton);
     let mut world_anim = WorldTransforms::new(skeleton);
     let mut world = WorldTransforms::new(skeleton);

@@ -8,6 +8,9 @@
 /// at the key in the script.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum AnimError {
+    /// Sampling would exceed the frame budget ([`super::check_joint_frames`]).
+    #[error(transparent)]
+    FrameBudget(#[from] super::FrameBudgetError),
     /// A channel was built from an empty key list.
     #[error("a channel needs at least one key")]
     NoKeys,

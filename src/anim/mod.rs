@@ -24,6 +24,7 @@
 //! | `position_dls.rs` | [`PositionDls`]: position goals, nearest the interpolated pose |
 //! | `ik_solver.rs` | [`IkFrameSolver`]: that, with `crate::ik`'s DLS as the fallback |
 //! | `bake.rs` | [`bake()`]: frames at a rate with IK solved per frame, and metrics |
+//! | `budget.rs` | the frame budget every sampler checks before it allocates ([`check_joint_frames`]) |
 //!
 //! # Conventions
 //! Time in seconds, f64 throughout. A channel is an immutable runtime object built
@@ -34,6 +35,7 @@
 //! pass through its keys); everything else interpolates.
 
 mod bake;
+mod budget;
 mod bezier;
 mod bspline;
 mod clip;
@@ -60,6 +62,10 @@ mod curve_props;
 pub use bake::{
     BakeMetrics, Baked, GIMBAL_WARNING_TOLERANCE, GimbalWarning, GoalError, PinDrift, SolveStats,
     bake, bake_plain,
+};
+pub use budget::{
+    DEFAULT_MAX_JOINT_FRAMES, FrameBudgetError, check_joint_frames, grid_frames, max_joint_frames,
+    set_max_joint_frames,
 };
 pub use clip::{Clip, ClipBuilder, GimbalMode};
 pub use ease::CubicBezierEase;

@@ -273,6 +273,11 @@ fn write_output(model: &Model, out: &Path, args: &RunArgs) -> ExitCode {
             outln!("wrote {}", out.display());
             ExitCode::SUCCESS
         }
+        // Over the frame budget: the input asks for too much, an error in the script.
+        Err(e @ crate::export::ExportError::FrameBudget(_)) => {
+            eprintln!("error: cannot write `{}`: {e}", out.display());
+            ExitCode::from(EXIT_SCRIPT_ERROR)
+        }
         Err(e) => {
             eprintln!("error: cannot write `{}`: {e}", out.display());
             ExitCode::from(EXIT_USAGE)

@@ -43,7 +43,8 @@ pub struct IkBenchArgs {
     #[arg(long)]
     pub method: Option<String>,
     /// Solve every case this many times (from the same start; the solvers are
-    /// deterministic) and record the median time, to filter out a loaded machine's noise.
+    /// deterministic) and record the median time, to filter out a loaded machine's noise
+    /// (1 to 10000).
     #[arg(long, default_value_t = 1)]
     pub repeat: usize,
 }
@@ -622,7 +623,19 @@ pub fn run(args: &IkBenchArgs) -> ExitCode {
     }
 }
 
+/// Largest `--repeat`: the per-case times are kept to take their median.
+pub const MAX_REPEAT: usize = 10_000;
+
 fn run_inner(args: &IkBenchArgs) -> Result<(), (u8, String)> {
+    if !(1..=MAX_REPEAT).contains(&args.repeat) {
+        return Err((
+            EXIT_USAGE,
+            format!(
+                "--repeat must be 1 to {MAX_REPEAT} (solves per case), got {}",
+                args.repeat
+            ),
+        ));
+    }
     let methods: Vec<String> = match &args.methods {
         Some(list) => list
             .iter()

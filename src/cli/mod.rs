@@ -24,6 +24,11 @@ mod script;
 pub struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Frame budget: the most joint-frames (frames times joints) one sampling may produce
+    /// (default 10000000). Checked before anything is allocated, in every command.
+    #[arg(long, global = true, value_name = "N",
+          value_parser = clap::value_parser!(u64).range(1..))]
+    max_frames: Option<u64>,
 }
 
 #[derive(Debug, Subcommand)]
@@ -80,6 +85,9 @@ pub fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
+    if let Some(n) = cli.max_frames {
+        crate::anim::set_max_joint_frames(n);
+    }
     match cli.command {
         Command::Check(args) => commands::check(&args),
         Command::Eval(args) => commands::eval(&args),
@@ -95,6 +103,10 @@ pub fn main() -> ExitCode {
             anim,
             time,
         } => {
+            if let Some(t) = time.filter(|t| !t.is_finite()) {
+                eprintln!("error: --time must be a finite number of seconds, got {t}");
+                return ExitCode::from(EXIT_USAGE);
+            }
             let choice = match (pose, anim, time) {
                 (Some(p), _, _) => render_cmd::RenderChoice::Pose(p),
                 (None, Some(a), Some(t)) => render_cmd::RenderChoice::Anim(a, t),

@@ -669,15 +669,19 @@ fn read_named(text: &str, options: &BvhReadOptions, name: &str) -> Result<Import
             continue;
         }
         values.clear();
-        let mut col = 0;
+        // Byte and character position after the last token, advanced token by token so a
+        // long line is read in linear time (a 600,000-value line once took 18 s).
+        let (mut col, mut chars) = (0, 0);
         for tok in l.split_whitespace() {
             let at = l[col..].find(tok).map_or(col, |p| col + p);
-            col = at + tok.len();
+            chars += l[col..at].chars().count();
             let t = Token {
                 text: tok,
                 line,
-                column: l[..at].chars().count() + 1,
+                column: chars + 1,
             };
+            chars += tok.chars().count();
+            col = at + tok.len();
             values.push(parse_number(t, "a channel value")?);
         }
         if values.len() != total {

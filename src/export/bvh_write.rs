@@ -156,7 +156,10 @@ fn take(model: &Model, options: &ExportOptions) -> Result<(usize, BakedAnimation
         one_frame(0, "rest", Pose::rest(s))
     };
     let anim = match options.bake_fps {
-        Some(fps) if anim.frames.len() > 1 => resample(&anim, fps)?,
+        Some(fps) if anim.frames.len() > 1 => {
+            let joints = model.skeletons.get(anim.skeleton.0).map_or(1, Skeleton::len);
+            resample(&anim, fps, joints)?
+        }
         _ => anim,
     };
     Ok((anim.skeleton.0, anim))
@@ -264,6 +267,10 @@ pub fn bvh_string(model: &Model, options: &ExportOptions) -> Result<String, Expo
     Ok(out)
 }
 
+/// Deepest indentation written (tabs); deeper joints are written at this depth, so the file
+/// stays linear in the number of joints.
+pub const MAX_INDENT: usize = 32;
+
 fn write_hierarchy(
     out: &mut String,
     skeleton: &Skeleton,
@@ -274,7 +281,10 @@ fn write_hierarchy(
         Open(JointId),
         Close(usize),
     }
-    let tabs = |out: &mut String, depth: usize| out.extend(std::iter::repeat_n('\t', depth));
+    // Indentation stops deepening at MAX_INDENT tabs: braces carry the nesting, and a
+    // 99,999-joint chain indented in full was quadratic in size (OOM at 24 GB).
+    let tabs =
+        |out: &mut String, depth: usize| out.extend(std::iter::repeat_n('\t', depth.min(MAX_INDENT)));
     let offset_line =
         |out: &mut String, depth: usize, v: DVec3, what: &str| -> Result<(), ExportError> {
             tabs(out, depth);

@@ -86,6 +86,9 @@ pub enum ExportError {
         /// Its size.
         bytes: usize,
     },
+    /// Resampling would exceed the frame budget.
+    #[error(transparent)]
+    FrameBudget(#[from] crate::anim::FrameBudgetError),
     /// The JSON serializer failed.
     #[error("could not serialize the glTF document: {0}")]
     Json(#[from] serde_json::Error),
@@ -174,6 +177,9 @@ pub enum ImportError {
         /// What.
         message: String,
     },
+    /// Sampling the file's animations would exceed the frame budget.
+    #[error("{0}")]
+    FrameBudget(#[from] crate::anim::FrameBudgetError),
     /// The skeleton read from the file is not a valid Kinema skeleton.
     #[error("the skeleton read from the file is invalid: {0}")]
     Skeleton(#[from] SkeletonError),

@@ -91,7 +91,7 @@ fn selected_tracks(
                 what: format!("animation `{}` refers to a missing skeleton", anim.name),
             })?;
         let tracks = match options.bake_fps {
-            Some(fps) => tracks_from_baked(skeleton, &resample(anim, fps)?)?,
+            Some(fps) => tracks_from_baked(skeleton, &resample(anim, fps, skeleton.len())?)?,
             None => tracks_from_baked(skeleton, anim)?,
         };
         out.push((anim.skeleton, tracks));

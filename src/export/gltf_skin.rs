@@ -244,6 +244,9 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             let step = mine
                 .iter()
                 .all(|c| c.interpolation == GltfInterpolation::Step);
+            // One frame per distinct key time, each of every joint: bounded by the frame
+            // budget before allocating (keys spread over many channels multiply).
+            crate::anim::check_joint_frames(times.len() as f64, self.joints.len())?;
             let mut frames = Vec::with_capacity(times.len());
             let mut locals = self.rest.to_vec();
             for &t in &times {

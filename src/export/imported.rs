@@ -58,7 +58,9 @@ impl ImportedAnimation {
         if self.is_uniform() || self.interpolation == Interpolation::Step {
             return baked;
         }
-        resample(&baked, self.fps).unwrap_or(baked)
+        // Imported joints carry one rotation each: the rotation slots count the joints.
+        let joints = self.frames.first().map_or(1, |p| p.rotations_all().len());
+        resample(&baked, self.fps, joints).unwrap_or(baked)
     }
 }
 

@@ -41,7 +41,7 @@ use std::path::{Path, PathBuf};
 
 pub use atomic::{write_atomic, write_atomic_all};
 pub use bvh_read::{BvhReadOptions, read_bvh, read_bvh_str};
-pub use bvh_write::{BvhWriteOptions, bvh_string};
+pub use bvh_write::{BvhWriteOptions, MAX_INDENT as MAX_BVH_INDENT, bvh_string};
 pub use channels::{AnimationTracks, Interpolation, Track, TrackValues, tracks_from_baked};
 pub use error::{ExportError, FilePosition, ImportError};
 pub use glb::{from_glb, is_glb, to_glb};

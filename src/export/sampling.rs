@@ -92,13 +92,19 @@ pub fn frame_times(start: f64, end: f64, fps: f64) -> Vec<f64> {
     times
 }
 
-/// `anim` resampled at `fps`: frames at `t_k = t_0 + k / fps` and the last time, each the
-/// interpolated pose ([`sample_at`]).
+/// `anim` (of a skeleton of `joints` joints) resampled at `fps`: frames at
+/// `t_k = t_0 + k / fps` and the last time, each the interpolated pose ([`sample_at`]).
 ///
 /// # Errors
 /// [`ExportError::InvalidFps`] for a non-positive or non-finite rate,
-/// [`ExportError::Inconsistent`] for an animation without frames.
-pub fn resample(anim: &BakedAnimation, fps: f64) -> Result<BakedAnimation, ExportError> {
+/// [`ExportError::Inconsistent`] for an animation without frames,
+/// [`ExportError::FrameBudget`] when the frames would exceed the frame budget
+/// ([`crate::anim::check_joint_frames`]), checked before anything is allocated.
+pub fn resample(
+    anim: &BakedAnimation,
+    fps: f64,
+    joints: usize,
+) -> Result<BakedAnimation, ExportError> {
     if !(fps.is_finite() && fps > 0.0) {
         return Err(ExportError::InvalidFps { fps });
     }
@@ -107,6 +113,7 @@ pub fn resample(anim: &BakedAnimation, fps: f64) -> Result<BakedAnimation, Expor
             what: format!("animation `{}` has no frames", anim.name),
         });
     };
+    crate::anim::check_joint_frames(crate::anim::grid_frames(start, end, fps), joints)?;
     if !(start.is_finite() && end.is_finite()) || (end - start) * fps > 1e8 {
         return Err(ExportError::Inconsistent {
             what: format!("animation `{}` has an unusable time range", anim.name),

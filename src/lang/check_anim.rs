@@ -59,6 +59,7 @@ impl Checker<'_> {
             true
         };
         let mut prev_key: Option<(f64, Span)> = None;
+        let mut fps_span: Option<Span> = None;
         for st in &a.stmts {
             let env = Env {
                 lets: &self.lets,
@@ -68,6 +69,7 @@ impl Checker<'_> {
             match st {
                 AnimStmt::Fps(e, span) => {
                     if once("fps".to_owned(), *span, sink) {
+                        fps_span = Some(e.span);
                         def.fps = positive(scalar(e, &env, sink), "`fps`", e.span, sink).ok();
                     }
                 }
@@ -174,6 +176,7 @@ impl Checker<'_> {
                 }
             }
         }
+        frame_budget(&def, &self.program.skeletons[si], fps_span, sink);
         if !a.stmts.iter().any(|s| matches!(s, AnimStmt::Key(_))) {
             sink.errors.push(LangError::NoKeys {
                 name: a.name.name.clone(),
@@ -185,6 +188,28 @@ impl Checker<'_> {
                 .insert(a.name.name.clone(), self.program.animations.len());
         }
         self.program.animations.push(def);
+    }
+}
+
+/// Reports an animation whose frames (at its `fps`, or the evaluator's default rate) times
+/// its skeleton's joints exceed the frame budget, as `eval` would refuse it.
+fn frame_budget(def: &AnimationDef, sk: &SkeletonDef, fps_span: Option<Span>, sink: &mut Sink) {
+    let (Some(first), Some(last)) = (def.keys.first(), def.keys.last()) else {
+        return;
+    };
+    let fps = def.fps.unwrap_or(crate::lang::eval_core::DEFAULT_FPS);
+    let joints = sk
+        .joints
+        .iter()
+        .filter(|j| !matches!(j.kind, JointKindDef::Effector))
+        .count();
+    let frames = crate::anim::grid_frames(first.time, last.time, fps);
+    if let Err(e) = crate::anim::check_joint_frames(frames, joints) {
+        sink.errors.push(LangError::FrameBudget {
+            message: format!("animation `{}`: {e}", def.name),
+            span: last.origin.span.into(),
+            fps: fps_span.map(Into::into),
+        });
     }
 }
 

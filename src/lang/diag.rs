@@ -415,6 +415,27 @@ pub enum LangError {
         span: SourceSpan,
     },
 
+    /// An animation whose sampling would exceed the frame budget
+    /// ([`crate::anim::check_joint_frames`]).
+    #[error("{message}")]
+    #[diagnostic(
+        code(kinema::frame_budget),
+        help(
+            "lower `fps` or the time range; a longer take can raise the budget with \
+             `--max-frames N` (joint-frames: frames times joints)"
+        )
+    )]
+    FrameBudget {
+        /// How many joint-frames were asked for, and the budget.
+        message: String,
+        /// The last key (where the time range ends).
+        #[label("the animation ends here")]
+        span: SourceSpan,
+        /// The `fps` value, when the animation declares one.
+        #[label("sampled at this rate")]
+        fps: Option<SourceSpan>,
+    },
+
     /// A pose or goal used with a skeleton it does not belong to.
     #[error("{message}")]
     #[diagnostic(code(kinema::skeleton_mismatch))]

@@ -48,8 +48,9 @@ pub fn sample(take: &Take, time: f64) -> Option<Pose> {
     Some(blend(p0, p1, u))
 }
 
-/// The take sampled at its fps over `[0, last key]`, or `None` when it has no keys or its
-/// skeleton is gone.
+/// The take sampled at its fps over `[0, last key]`, or `None` when it has no keys, its
+/// skeleton is gone, or its frames would exceed the frame budget
+/// ([`crate::anim::check_joint_frames`]).
 #[must_use]
 pub fn bake(model: &Model, take: &Take) -> Option<BakedAnimation> {
     let skeleton = model.find_skeleton(&take.skeleton)?;
@@ -59,6 +60,8 @@ pub fn bake(model: &Model, take: &Take) -> Option<BakedAnimation> {
     } else {
         30.0
     };
+    let joints = model.skeletons.get(skeleton.0).map_or(1, crate::skeleton::Skeleton::len);
+    crate::anim::check_joint_frames(crate::anim::grid_frames(0.0, end, fps), joints).ok()?;
     let mut times: Vec<f64> = (0..)
         .map(|k| f64::from(k) / fps)
         .take_while(|t| *t < end - 1e-9)

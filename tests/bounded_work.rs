@@ -1,0 +1,264 @@
+//! Bounded work on hostile input (issue #21): the worst small inputs end with a diagnostic,
+//! in bounded memory and time, never with the OS killing the process or a panic.
+//!
+//! The memory tests run the binary under an address-space limit (`ulimit -v`, about
+//! 2.5 GB including the worker thread's 1 GiB stack reservation) and expect the frame
+//! budget's diagnostic: without the budget these inputs allocate 8-10 GB and die.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::path::Path;
+use std::process::{Command, Output};
+use std::time::{Duration, Instant};
+
+const KINEMA: &str = env!("CARGO_BIN_EXE_kinema");
+
+/// Address-space limit of the memory tests, KiB.
+const LIMIT_KIB: u64 = 2_500_000;
+
+/// A three-joint arm and a rest pose, the prefix of every script here.
+const ARM: &str = "skeleton arm {
+  root pelvis at (0, 1, 0) {
+    joint elbow: hinge(x) at (0, -0.3, 0) limits(-150deg..0deg) {
+      effector hand at (0, -0.08, 0)
+    }
+  }
+}
+pose start on arm {}
+";
+
+fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// Runs `kinema ARGS` under the memory limit and returns its output.
+fn limited(args: &[&str]) -> Output {
+    let mut script = format!("ulimit -v {LIMIT_KIB} && exec \"$0\"");
+    for i in 1..=args.len() {
+        script.push_str(&format!(" \"${i}\""));
+    }
+    Command::new("sh")
+        .arg("-c")
+        .arg(script)
+        .arg(KINEMA)
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Expects exit 1 with the frame budget's diagnostic (no panic, no OOM kill).
+fn refused_by_budget(o: &Output, what: &str) {
+    let err = stderr(o);
+    assert_eq!(o.status.code(), Some(1), "{what}: {err}");
+    assert!(err.contains("joint-frames"), "{what}: {err}");
+    assert!(err.contains("budget of 10,000,000"), "{what}: {err}");
+    assert!(!err.contains("panicked"), "{what}: {err}");
+}
+
+#[test]
+fn worst_small_inputs_end_with_the_frame_budget_in_bounded_memory() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let fps = write(
+        d,
+        "fps.kin",
+        &format!("{ARM}animation a on arm {{\n  fps 1e9\n  0s: start\n  1s: start\n}}\n"),
+    );
+    let far = write(
+        d,
+        "far.kin",
+        &format!("{ARM}animation a on arm {{\n  fps 30\n  0s: start\n  1000000s: start\n}}\n"),
+    );
+    // A long clip that passes `check` at its own rate.
+    let long = write(
+        d,
+        "long.kin",
+        &format!("{ARM}animation a on arm {{\n  fps 1\n  0s: start\n  100000s: start\n}}\n"),
+    );
+    for (args, what) in [
+        (vec!["check", fps.to_str().unwrap()], "check fps 1e9"),
+        (vec!["eval", fps.to_str().unwrap()], "eval fps 1e9"),
+        (vec!["check", far.to_str().unwrap()], "check a key at 1000000s"),
+        (vec!["eval", far.to_str().unwrap()], "eval a key at 1000000s"),
+        (
+            vec!["eval", "--fps", "10000", long.to_str().unwrap()],
+            "eval --fps 10000 on a long clip",
+        ),
+    ] {
+        let o = limited(&args);
+        refused_by_budget(&o, what);
+        assert!(stderr(&o).contains("kinema::"), "{what}: a diagnostic");
+    }
+    let out = d.join("out.bvh");
+    let o = limited(&[
+        "run",
+        long.to_str().unwrap(),
+        "--bake",
+        "10000",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    refused_by_budget(&o, "run --bake 10000 on a long clip");
+    assert!(!out.exists(), "no output written");
+    // The long clip itself is within the budget: the limit is not what refuses it.
+    let o = limited(&["check", long.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
+#[test]
+fn max_frames_raises_the_budget_and_the_script_names_where_it_comes_from() {
+    let dir = tempfile::tempdir().unwrap();
+    // 30 fps for 100,000 s, 2 joints: 3,000,001 frames, 6,000,002 joint-frames.
+    let p = write(
+        dir.path(),
+        "a.kin",
+        &format!("{ARM}animation a on arm {{\n  fps 30\n  0s: start\n  100000s: start\n}}\n"),
+    );
+    let o = Command::new(KINEMA)
+        .args(["--max-frames", "1000000", "check", p.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("kinema::frame_budget"), "{err}");
+    assert!(
+        err.contains("3,000,001 frames x 2 joints = 6,000,002 joint-frames"),
+        "{err}"
+    );
+    assert!(err.contains("budget of 1,000,000"), "{err}");
+    assert!(err.contains("a.kin:10:7]"), "the span of `fps 30`: {err}");
+    let o = Command::new(KINEMA)
+        .args(["--max-frames", "7000000", "check", p.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = Command::new(KINEMA)
+        .args(["--max-frames", "0", "check", p.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
+
+#[test]
+fn a_99999_joint_chain_exports_as_bvh_in_linear_size() {
+    use kinema::skeleton::{JointDef, JointKind, SkeletonBuilder};
+    let mut b = SkeletonBuilder::new("chain");
+    let mut parent = b
+        .add_root_def(JointDef::new("j0", JointKind::Root, glam::DVec3::ZERO))
+        .unwrap();
+    for i in 1..99_999 {
+        let def = JointDef::new(
+            format!("j{i}"),
+            JointKind::Hinge {
+                axis: glam::DVec3::X,
+            },
+            glam::DVec3::new(0.0, 0.01, 0.0),
+        );
+        parent = b.add_joint(parent, def).unwrap();
+    }
+    let model = kinema::model::Model {
+        skeletons: vec![b.build().unwrap()],
+        ..Default::default()
+    };
+    let text = kinema::export::bvh_string(&model, &Default::default()).unwrap();
+    // Linear: a few hundred bytes per joint (fully indented, ~250 KB each: 24 GB in all).
+    assert!(text.len() < 99_999 * 400, "{} bytes", text.len());
+    assert!(text.contains("JOINT j99998"));
+    let deepest = text.lines().map(|l| l.len() - l.trim_start().len()).max();
+    assert_eq!(deepest, Some(kinema::export::MAX_BVH_INDENT));
+}
+
+#[test]
+fn a_600000_value_bvh_frame_line_is_read_in_linear_time() {
+    let mut text = String::from(
+        "HIERARCHY\nROOT hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition \
+         Zrotation Xrotation Yrotation\n  End Site\n  {\n    OFFSET 0 1 0\n  }\n}\nMOTION\n\
+         Frames: 1\nFrame Time: 0.0333\n",
+    );
+    for _ in 0..600_000 {
+        text.push_str("0.5 ");
+    }
+    text.push('\n');
+    let start = Instant::now();
+    let r = kinema::export::read_bvh_str(&text, &kinema::export::BvhReadOptions::default());
+    let took = start.elapsed();
+    let e = r.err().expect("600,000 values for 6 channels is an error").to_string();
+    assert!(e.contains("600000 values"), "{e}");
+    assert!(took < Duration::from_secs(3), "took {took:?}");
+}
+
+#[test]
+fn ik_bench_repeat_is_bounded_with_a_clear_error() {
+    let o = Command::new(KINEMA)
+        .args([
+            "ik-bench",
+            "/nonexistent.json",
+            "--repeat",
+            "18446744073709551615",
+        ])
+        .output()
+        .unwrap();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("--repeat must be 1 to 10000"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn render_time_nan_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(
+        dir.path(),
+        "a.kin",
+        &format!("{ARM}animation a on arm {{\n  fps 30\n  0s: start\n  1s: start\n}}\n"),
+    );
+    for t in ["NaN", "inf"] {
+        let o = Command::new(KINEMA)
+            .args(["render", p.to_str().unwrap(), "--anim", "a", "--time", t])
+            .output()
+            .unwrap();
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{t}: {err}");
+        assert!(err.contains("--time must be a finite number"), "{err}");
+        assert!(o.stdout.is_empty(), "no SVG for {t}");
+    }
+}
+
+#[test]
+fn a_label_past_column_65535_renders_in_every_command() {
+    let dir = tempfile::tempdir().unwrap();
+    let pad = " ".repeat(70_000);
+    // An error far right (check, eval, run, render) and a warning-only script (run).
+    let bad = write(dir.path(), "bad.kin", &format!("let a = 1\nlet b = {pad}zzz\n"));
+    let imp = write(dir.path(), "imp.kin", "import \"bad.kin\"\n");
+    let out = dir.path().join("o.bvh");
+    for args in [
+        vec!["check", bad.to_str().unwrap()],
+        vec!["eval", bad.to_str().unwrap()],
+        vec!["run", bad.to_str().unwrap(), "-o", out.to_str().unwrap()],
+        vec!["render", bad.to_str().unwrap()],
+        vec!["check", imp.to_str().unwrap()],
+    ] {
+        let o = Command::new(KINEMA).args(&args).output().unwrap();
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(err.contains("bad.kin:2:70009]"), "{args:?}: {err}");
+        assert!(err.contains("zzz"), "{args:?}: {err}");
+    }
+    // `fmt` of a script with a syntax error far right.
+    let syn = write(dir.path(), "syn.kin", &format!("let b = {pad}(\n"));
+    let o = Command::new(KINEMA)
+        .args(["fmt", syn.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
