@@ -262,3 +262,99 @@ fn a_label_past_column_65535_renders_in_every_command() {
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(!err.contains("panicked"), "{err}");
 }
+
+/// A glTF chain of `n` nodes, one skin over all of them, no buffers.
+fn gltf_chain(n: usize) -> Vec<u8> {
+    let nodes: Vec<serde_json::Value> = (0..n)
+        .map(|i| {
+            let mut node = serde_json::json!({"name": format!("n{i}"), "translation": [0, 0.01, 0]});
+            if i + 1 < n {
+                node["children"] = serde_json::json!([i + 1]);
+            }
+            node
+        })
+        .collect();
+    serde_json::to_vec(&serde_json::json!({
+        "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+        "nodes": nodes, "skins": [{"joints": (0..n).collect::<Vec<_>>()}]
+    }))
+    .unwrap()
+}
+
+#[test]
+fn a_14000_node_gltf_chain_imports_into_linear_text() {
+    let bytes = gltf_chain(14_000);
+    let imported = kinema::export::read_gltf_slice(&bytes, None).unwrap();
+    let (text, _) =
+        kinema::cli::kin_emit::kin_source(&imported, &Default::default()).unwrap();
+    // Linear in the joints (indented in full it was 2 x 7,000 spaces a line on average:
+    // 200 MB of text, 818 MB at the peak).
+    assert!(text.len() < 14_000 * 300, "{} bytes", text.len());
+    assert!(text.contains("n13999"));
+}
+
+#[test]
+fn a_small_gltf_with_spread_keys_is_refused_by_the_budget() {
+    // 10,000 nodes, each with one rotation key at its own time: 10,000 distinct times x
+    // 10,000 joints = 100 million joint-frames of sampling from a file of ~1 MB.
+    let n = 10_000;
+    let mut doc: serde_json::Value = serde_json::from_slice(&gltf_chain(n)).unwrap();
+    let mut bin: Vec<u8> = Vec::new();
+    for i in 0..n {
+        bin.extend_from_slice(&(i as f32).to_le_bytes());
+    }
+    let times_len = bin.len();
+    for _ in 0..n {
+        for v in [0.0f32, 0.0, 0.0, 1.0] {
+            bin.extend_from_slice(&v.to_le_bytes());
+        }
+    }
+    use base64_like::encode;
+    doc["buffers"] = serde_json::json!([{
+        "byteLength": bin.len(),
+        "uri": format!("data:application/octet-stream;base64,{}", encode(&bin))
+    }]);
+    let mut views = Vec::new();
+    let mut accessors = Vec::new();
+    let mut samplers = Vec::new();
+    let mut channels = Vec::new();
+    for i in 0..n {
+        views.push(serde_json::json!({"buffer": 0, "byteOffset": i * 4, "byteLength": 4}));
+        views.push(serde_json::json!({"buffer": 0, "byteOffset": times_len + i * 16, "byteLength": 16}));
+        accessors.push(serde_json::json!({"bufferView": 2 * i, "componentType": 5126, "count": 1,
+            "type": "SCALAR", "min": [i as f32], "max": [i as f32]}));
+        accessors.push(serde_json::json!({"bufferView": 2 * i + 1, "componentType": 5126, "count": 1, "type": "VEC4"}));
+        samplers.push(serde_json::json!({"input": 2 * i, "output": 2 * i + 1}));
+        channels.push(serde_json::json!({"sampler": i, "target": {"node": i, "path": "rotation"}}));
+    }
+    doc["bufferViews"] = serde_json::json!(views);
+    doc["accessors"] = serde_json::json!(accessors);
+    doc["animations"] = serde_json::json!([{"samplers": samplers, "channels": channels}]);
+    let bytes = serde_json::to_vec(&doc).unwrap();
+    let e = kinema::export::read_gltf_slice(&bytes, None)
+        .err()
+        .expect("over the frame budget")
+        .to_string();
+    assert!(e.contains("10,000 frames x 10,000 joints"), "{e}");
+    assert!(e.contains("budget of 10,000,000"), "{e}");
+}
+
+/// Base64 (standard alphabet, padded), enough for a data URI.
+mod base64_like {
+    pub fn encode(bytes: &[u8]) -> String {
+        const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+        let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+        for c in bytes.chunks(3) {
+            let b = [c[0], *c.get(1).unwrap_or(&0), *c.get(2).unwrap_or(&0)];
+            let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
+            for k in 0..4 {
+                if k <= c.len() {
+                    out.push(A[(n >> (18 - 6 * k)) as usize & 63] as char);
+                } else {
+                    out.push('=');
+                }
+            }
+        }
+        out
+    }
+}

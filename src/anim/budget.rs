@@ -37,6 +37,7 @@ pub fn set_max_joint_frames(n: u64) {
      budget of {limit} (lower the frame rate or the time range, or raise the budget with \
      --max-frames)",
     frames = Count(*frames),
+    joints = Count(*joints as f64),
     asked = Count(frames * (*joints).max(1) as f64),
     limit = Count(*limit as f64)
 )]

@@ -26,6 +26,10 @@ use crate::fk::{WorldTransforms, forward};
 use crate::pose::Pose;
 use crate::skeleton::{JointId, JointKind, Skeleton};
 
+/// Deepest indentation written (levels of two spaces): braces carry the nesting, and a
+/// 14,000-joint chain indented in full was quadratic in size.
+const MAX_INDENT: usize = 32;
+
 /// How to write the script.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct KinOptions {
@@ -218,12 +222,12 @@ fn write_skeleton(
         let (id, depth) = match step {
             Step::Open(id, depth) => (id, depth),
             Step::Close(depth) => {
-                let _ = writeln!(out.text, "{}}}", "  ".repeat(depth));
+                let _ = writeln!(out.text, "{}}}", "  ".repeat(depth.min(MAX_INDENT)));
                 continue;
             }
         };
         let j = s.joint(id);
-        let pad = "  ".repeat(depth);
+        let pad = "  ".repeat(depth.min(MAX_INDENT));
         let ident = &names.joints[id.index()];
         for n in notes.get(&(si, j.name().to_owned())).into_iter().flatten() {
             let _ = writeln!(out.text, "{pad}// {n}");
