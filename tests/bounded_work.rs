@@ -358,3 +358,43 @@ mod base64_like {
         out
     }
 }
+
+/// Runs `kinema repl scripts/arm.kin` with `input` on a pipe.
+fn repl_with(input: &[u8]) -> Output {
+    use std::io::Write as _;
+    let dir = tempfile::tempdir().unwrap();
+    let mut child = Command::new(KINEMA)
+        .args(["repl", "scripts/arm.kin"])
+        .env("KINEMA_HISTORY", dir.path().join("h.txt"))
+        .env("NO_COLOR", "1")
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(input).unwrap();
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn a_repl_line_that_is_not_utf8_is_skipped_and_the_session_goes_on() {
+    let o = repl_with(b":joints\n\xff\n:set elbow = -45deg\n");
+    let (out, err) = (String::from_utf8_lossy(&o.stdout), stderr(&o));
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(err.contains("that line is not UTF-8 text; it was skipped"), "{err}");
+    assert!(out.contains("skeleton arm: 7 joints"), "{out}");
+    assert!(out.contains("elbow = -45.00deg"), "the line after it runs: {out}");
+}
+
+#[test]
+fn a_repl_line_far_right_renders_its_diagnostic_and_the_session_goes_on() {
+    let mut input = format!(":set elbow = {}zzz\n", " ".repeat(70_000)).into_bytes();
+    input.extend_from_slice(b":set elbow = -45deg\n");
+    let o = repl_with(&input);
+    let (out, err) = (String::from_utf8_lossy(&o.stdout), stderr(&o));
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    let all = format!("{out}{err}");
+    assert!(!all.contains("panicked"), "{all}");
+    assert!(all.contains("zzz"), "{all}");
+    assert!(out.contains("elbow = -45.00deg"), "{all}");
+}

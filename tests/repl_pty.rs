@@ -65,3 +65,28 @@ fn interactive_session_in_a_pty() -> Result<(), rexpect::error::Error> {
     );
     Ok(())
 }
+
+#[test]
+fn a_paste_without_bracketed_paste_runs_every_line() -> Result<(), rexpect::error::Error> {
+    let dir = tempfile::tempdir().unwrap();
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_kinema"));
+    cmd.arg("repl")
+        .arg("scripts/arm.kin")
+        .env("KINEMA_HISTORY", dir.path().join("history.txt"))
+        .env("NO_COLOR", "1")
+        .env("TERM", "xterm");
+    let mut p = spawn_command(cmd, Some(20_000))?;
+    p.exp_string("arm> ")?;
+    // Five lines in one write, as a terminal without bracketed paste delivers a paste.
+    let lines: Vec<String> = (1..=5)
+        .map(|k| format!(":set elbow = -{}deg\n", 10 * k))
+        .collect();
+    p.send(&lines.concat())?;
+    p.flush()?;
+    for k in 1..=5 {
+        p.exp_string(&format!("elbow = -{}.00deg", 10 * k))?;
+    }
+    p.send_control('d')?;
+    p.exp_eof()?;
+    Ok(())
+}

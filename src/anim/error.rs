@@ -27,6 +27,19 @@ pub enum AnimError {
         /// The previous key's time (s).
         previous: f64,
     },
+    /// Two keys closer than [`super::MIN_KEY_GAP`] (slopes over the gap would overflow).
+    #[error(
+        "key {index} at t = {time:e} s is less than a nanosecond after the previous key at \
+         t = {previous:e} s: keys must be at least 1 ns apart"
+    )]
+    KeysTooClose {
+        /// Index of the offending key.
+        index: usize,
+        /// Its time (s).
+        time: f64,
+        /// The previous key's time (s).
+        previous: f64,
+    },
     /// A key holds a NaN or infinite number.
     #[error("key {index}: its {what} is not a finite number")]
     NonFinite {

@@ -29,12 +29,18 @@ pub(crate) struct KeyTimes {
     extrapolation: Extrapolation,
 }
 
+/// Smallest time between two keys of a channel (s). Slopes divide by the gap: keys a
+/// subnormal time apart (5e-324 s) made Catmull-Rom tangents infinite and the samples NaN.
+/// A nanosecond is far below any frame time and far above rounding.
+pub const MIN_KEY_GAP: f64 = 1e-9;
+
 impl KeyTimes {
     /// Checks and keeps `times`.
     ///
     /// # Errors
     /// [`AnimError::NoKeys`], [`AnimError::NonFinite`] for a NaN or infinite time,
-    /// [`AnimError::KeyTimesNotIncreasing`] (each naming the first offending key).
+    /// [`AnimError::KeyTimesNotIncreasing`], [`AnimError::KeysTooClose`] (each naming the
+    /// first offending key).
     pub(crate) fn new(times: Vec<f64>, extrapolation: Extrapolation) -> Result<Self, AnimError> {
         if times.is_empty() {
             return Err(AnimError::NoKeys);
@@ -49,6 +55,13 @@ impl KeyTimes {
             }
             if time <= previous {
                 return Err(AnimError::KeyTimesNotIncreasing {
+                    index,
+                    time,
+                    previous,
+                });
+            }
+            if time - previous < MIN_KEY_GAP {
+                return Err(AnimError::KeysTooClose {
                     index,
                     time,
                     previous,
@@ -152,6 +165,11 @@ mod tests {
             KeyTimes::new(vec![0.0, 1.0, 1.0], Extrapolation::Clamp),
             Err(AnimError::KeyTimesNotIncreasing { index: 2, .. })
         ));
+        assert!(matches!(
+            KeyTimes::new(vec![0.0, 5e-324, 1.0], Extrapolation::Clamp),
+            Err(AnimError::KeysTooClose { index: 1, .. })
+        ));
+        assert!(KeyTimes::new(vec![0.0, MIN_KEY_GAP, 1.0], Extrapolation::Clamp).is_ok());
     }
 
     #[test]

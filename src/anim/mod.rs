@@ -73,6 +73,7 @@ pub use error::AnimError;
 pub use frame_solver::{FrameGoal, FrameReport, FrameSolver, UnknownGoalPoint};
 pub use ik_solver::IkFrameSolver;
 pub use ik_track::{IkTarget, IkTrack};
+pub use key_times::MIN_KEY_GAP;
 pub use key::{Handle, Handles, Interpolation, ScalarKey};
 pub use position_dls::PositionDls;
 pub use rotation_channel::{RotationChannel, RotationInterpolation, RotationKey, RotationSample};

@@ -126,6 +126,21 @@ impl Checker<'_> {
                             span: k.time.span.into(),
                             prev_span: ps.into(),
                         });
+                    } else if let Some((pt, _)) = prev_key
+                        && t - pt < crate::anim::MIN_KEY_GAP
+                    {
+                        sink.errors.push(LangError::Value {
+                            message: format!(
+                                "this key is {:e} s after the previous one; keys must be at \
+                                 least 1 ns apart",
+                                t - pt
+                            ),
+                            label: "less than 1 ns after the previous key".to_owned(),
+                            span: k.time.span.into(),
+                            help: Some(
+                                "move the key later, or merge it with the previous one".to_owned(),
+                            ),
+                        });
                     }
                     prev_key = Some((t, k.time.span));
                     if let Some(value) = value {

@@ -194,7 +194,15 @@ pub(crate) fn eval(e: &Expr, env: &Env<'_>, sink: &mut Sink) -> V<Value> {
             }
             // Written (w, x, y, z); glam stores (x, y, z, w).
             let q = DQuat::from_xyzw(c[1], c[2], c[3], c[0]);
-            let n = q.length();
+            // Scaled by the largest component first, so that no square overflows (a
+            // length of 1e200 is normalised, as `eval` needs it) or underflows.
+            let big = c.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let (q, n) = if big > 0.0 && big.is_finite() {
+                let s = q / big;
+                (s, s.length() * big)
+            } else {
+                (q, q.length())
+            };
             if n < 1e-12 {
                 return sink.push(LangError::Value {
                     message: "a zero quaternion is not a rotation".to_owned(),
@@ -209,7 +217,7 @@ pub(crate) fn eval(e: &Expr, env: &Env<'_>, sink: &mut Sink) -> V<Value> {
                     span: e.span.into(),
                 });
             }
-            Ok(Value::Rot(Rotation::Quat(q / n)))
+            Ok(Value::Rot(Rotation::Quat(q.normalize())))
         }
         ExprKind::Rot {
             axis: ax,

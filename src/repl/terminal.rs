@@ -118,6 +118,9 @@ pub fn history_path() -> Option<PathBuf> {
     dirs::data_dir().map(|d| d.join("kinema").join("history.txt"))
 }
 
+/// Most lines in a row that are not UTF-8 before the session ends.
+const MAX_NOT_TEXT: usize = 100;
+
 /// Runs the interactive REPL on the terminal, loading `file` first when given. Returns the
 /// process exit code: 0 when the user leaves (Ctrl-D or `:quit`), 2 when the terminal
 /// cannot be used. Errors inside the session never end it.
@@ -154,12 +157,16 @@ pub fn run_interactive(file: Option<&Path>) -> ExitCode {
     if let Some(h) = &history {
         let _ = editor.load_history(h);
     }
+    // Lines in a row that were not UTF-8: one is reported and skipped; an input that is
+    // nothing but such bytes (a binary file on stdin) ends the session.
+    let mut not_text = 0;
     loop {
         let prompt = editor
             .helper()
             .map_or_else(|| "kinema> ".to_string(), |h| h.state.prompt());
         match editor.readline(&prompt) {
             Ok(entry) => {
+                not_text = 0;
                 if !entry.trim().is_empty() {
                     let _ = editor.add_history_entry(entry.as_str());
                 }
@@ -189,6 +196,14 @@ pub fn run_interactive(file: Option<&Path>) -> ExitCode {
                 println!("^C (line cancelled; Ctrl-D leaves)");
             }
             Err(ReadlineError::Eof) => break,
+            Err(ReadlineError::Io(e)) if e.kind() == std::io::ErrorKind::InvalidData => {
+                not_text += 1;
+                if not_text > MAX_NOT_TEXT {
+                    eprintln!("error: the input is not UTF-8 text; leaving");
+                    break;
+                }
+                eprintln!("error: that line is not UTF-8 text; it was skipped");
+            }
             Err(e) => {
                 eprintln!("error: {e}");
                 break;
