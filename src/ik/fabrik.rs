@@ -224,9 +224,15 @@ impl IkSolver for Fabrik {
                     pts[i + 1] = pts[i] + dir * lens[i];
                 }
                 // Joints, base first: each node's group aims the next node at its new place.
+                // Only the frames from the group just turned up to the nodes this step reads
+                // (the next two, or the effector) are recomputed: a whole forward pass per
+                // node made an iteration O(n^2) (16 s for one solve of 10,000 joints).
+                let anchor = p.goals[g].anchor;
+                let upto = |i: usize| nodes.get(i).map_or(anchor, |n| n[0]).min(anchor) + 1;
                 for (i, group) in nodes.iter().enumerate() {
+                    let span = (group[0], upto(i + 2).max(group[group.len() - 1] + 1));
                     if i > 0 {
-                        p.forward();
+                        p.forward_span(nodes[i - 1][0], span.1);
                     }
                     let next = if i + 1 < nodes.len() {
                         p.frames[nodes[i + 1][0]].translation
@@ -276,7 +282,7 @@ impl IkSolver for Fabrik {
                             update_joint(p, ji, &mut al, 1.0, std::f64::consts::PI);
                         }
                         if passes > 1 {
-                            p.forward();
+                            p.forward_span(span.0, span.1);
                         }
                     }
                 }

@@ -218,6 +218,10 @@ fn drive<I: Iteration>(
             stop = StopReason::MaxIterations;
             break;
         }
+        if iterations % super::CHECK_EVERY == 0 && p.cancel.is_cancelled() {
+            stop = StopReason::Cancelled;
+            break;
+        }
         iterations += 1;
         p.save_prev();
         let moved = it.advance(p, &ev);
@@ -272,6 +276,8 @@ fn drive<I: Iteration>(
     p.store(pose);
     let stop = if best.converged {
         StopReason::Tolerance
+    } else if stop == StopReason::Cancelled {
+        stop
     } else if unreachable {
         StopReason::Unreachable
     } else if iterations == 0 {

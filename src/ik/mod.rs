@@ -31,6 +31,7 @@
 //! assert!(report.converged);
 //! ```
 
+mod cancel;
 mod ccd;
 mod dls;
 mod error;
@@ -47,6 +48,7 @@ mod solver;
 mod transpose;
 mod two_bone;
 
+pub use cancel::{CHECK_EVERY, Cancel};
 pub use ccd::Ccd;
 pub use dls::{Damping, Dls, NullSpace, NullSpaceTarget};
 pub use error::IkError;

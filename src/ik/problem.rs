@@ -139,6 +139,8 @@ pub struct IkProblem {
     pub(crate) y: Vec<f64>,
     pub(crate) tmp: Vec<f64>,
     pub(crate) rot_step: Vec<DVec3>,
+    /// When an iterative solve gives up early ([`Cancel`](super::Cancel)); never by default.
+    pub(crate) cancel: super::Cancel,
 }
 
 impl IkProblem {
@@ -336,6 +338,7 @@ impl IkProblem {
             y: vec![0.0; rows],
             tmp: vec![0.0; rows.max(n)],
             rot_step: vec![DVec3::ZERO; n_rot],
+            cancel: super::Cancel::never(),
         })
     }
 
@@ -368,6 +371,13 @@ impl IkProblem {
     #[must_use]
     pub fn reach_bound(&self, goal: usize) -> Option<f64> {
         self.goals.get(goal).map(|g| g.reach)
+    }
+
+    /// Makes the iterative solves of this problem stop at `cancel` (checked every
+    /// [`CHECK_EVERY`](super::CHECK_EVERY) iterations), with
+    /// [`StopReason::Cancelled`](super::StopReason::Cancelled) and the best pose so far.
+    pub fn set_cancel(&mut self, cancel: super::Cancel) {
+        self.cancel = cancel;
     }
 
     /// Moves goal `goal`'s target (world space, metres) and orientation, keeping the rest of
@@ -545,6 +555,14 @@ impl IkProblem {
 
     /// Forward pass over the chain: frames, DOF axes, and the goals' effector poses.
     pub(crate) fn forward(&mut self) {
+        self.forward_span(0, self.joints.len());
+    }
+
+    /// The forward pass over chain joints `lo..hi` only (and the effectors anchored there),
+    /// for a sweep that changed joints from `lo` on and needs frames up to `hi`: the frames
+    /// of joints before `lo` must be current. Chain joints are parents first, so a joint's
+    /// descendants all come after it.
+    pub(crate) fn forward_span(&mut self, lo: usize, hi: usize) {
         let (joints, frames, x, rots) = (&self.joints, &mut self.frames, &self.x, &self.rots);
         let (axes, origins, rotational) = (&mut self.axis, &mut self.origin, &mut self.rotational);
         let mut set = |d: usize, axis: DVec3, origin: DVec3, rot: bool| {
@@ -552,7 +570,7 @@ impl IkProblem {
             origins[d] = origin;
             rotational[d] = rot;
         };
-        for (i, j) in joints.iter().enumerate() {
+        for (i, j) in joints.iter().enumerate().take(hi).skip(lo) {
             let parent = match j.parent {
                 Some(p) => frames[p],
                 None => DAffine3::IDENTITY,
@@ -653,9 +671,11 @@ impl IkProblem {
             frames[i] = world;
         }
         for g in &mut self.goals {
-            let f = self.frames[g.anchor];
-            g.pos = f.transform_point3(g.offset_local);
-            g.rot = f.matrix3;
+            if (lo..hi).contains(&g.anchor) {
+                let f = self.frames[g.anchor];
+                g.pos = f.transform_point3(g.offset_local);
+                g.rot = f.matrix3;
+            }
         }
     }
 

@@ -11,10 +11,14 @@ pub enum StopReason {
     Stalled,
     /// A target lies beyond the chain's reach: the pose is the best reachable one.
     Unreachable,
+    /// The solve's [`Cancel`](super::Cancel) fired (a time limit or Ctrl-C): the pose is the
+    /// best one found so far.
+    Cancelled,
 }
 
 impl StopReason {
-    /// A short lower-case name (`tolerance`, `max-iterations`, `stalled`, `unreachable`).
+    /// A short lower-case name (`tolerance`, `max-iterations`, `stalled`, `unreachable`,
+    /// `cancelled`).
     #[must_use]
     pub const fn name(self) -> &'static str {
         match self {
@@ -22,6 +26,7 @@ impl StopReason {
             Self::MaxIterations => "max-iterations",
             Self::Stalled => "stalled",
             Self::Unreachable => "unreachable",
+            Self::Cancelled => "cancelled",
         }
     }
 }

@@ -2,13 +2,15 @@
 //! returns the solved pose and the solver's report (CONVENTIONS.md: every solve reports,
 //! not reaching a target is `converged: false`, not an error).
 
+use std::time::Instant;
+
 use rhai::{Array, Dynamic, Engine, INT, Map};
 
 use super::api_error::{RhaiResult, api, type_error};
 use super::api_ik::GoalValue;
 use super::api_pose::PoseValue;
 use super::value::{describe, to_count, to_str};
-use crate::ik::{IkError, IkGoal, Method};
+use crate::ik::{Cancel, IkError, IkGoal, IkProblem, Method, StopReason};
 
 /// Most iterations a script may ask of one solve (a native call does not count Rhai
 /// operations, so it is capped here).
@@ -44,7 +46,9 @@ fn goals_of(p: &PoseValue, goals: &Dynamic) -> RhaiResult<Vec<IkGoal>> {
         .collect()
 }
 
-fn solve(p: &PoseValue, goals: &Dynamic, options: &Map) -> RhaiResult<Map> {
+/// `solve(...)`, stopped at the run's `deadline` like the script itself: Rhai's limit
+/// counts operations, and one native solve is a single operation.
+fn solve(p: &PoseValue, goals: &Dynamic, options: &Map, deadline: Instant) -> RhaiResult<Map> {
     let mut method = Method::Dls;
     let mut max_iterations = 200;
     for (k, v) in options {
@@ -90,8 +94,11 @@ fn solve(p: &PoseValue, goals: &Dynamic, options: &Map) -> RhaiResult<Map> {
     let goals = goals_of(p, goals)?;
     let mut pose = p.clone();
     let solver = method.solver(max_iterations);
-    let report = solver
-        .solve(&p.skeleton.skeleton, &mut pose.pose, &goals)
+    let report = IkProblem::new(&p.skeleton.skeleton, &goals)
+        .and_then(|mut problem| {
+            problem.set_cancel(Cancel::never().with_deadline(deadline));
+            solver.solve_problem(&mut problem, &mut pose.pose)
+        })
         .map_err(|e: IkError| {
             super::api_error::ApiError::new(
                 super::ScriptErrorKind::Api,
@@ -100,6 +107,13 @@ fn solve(p: &PoseValue, goals: &Dynamic, options: &Map) -> RhaiResult<Map> {
             )
             .into_rhai()
         })?;
+    if report.stop == StopReason::Cancelled {
+        // The run's time limit passed inside the solve: end the run as `on_progress` does.
+        return Err(Box::new(rhai::EvalAltResult::ErrorTerminated(
+            Dynamic::from(super::map_error::TimeLimitHit),
+            rhai::Position::NONE,
+        )));
+    }
     let mut out = Map::new();
     out.insert("pose".into(), Dynamic::from(pose));
     out.insert("converged".into(), report.converged.into());
@@ -112,11 +126,11 @@ fn solve(p: &PoseValue, goals: &Dynamic, options: &Map) -> RhaiResult<Map> {
 }
 
 /// Registers `solve(pose, goals)` and `solve(pose, goals, options)`.
-pub(crate) fn register(engine: &mut Engine) {
-    engine.register_fn("solve", |p: PoseValue, goals: Dynamic| {
-        solve(&p, &goals, &Map::new())
+pub(crate) fn register(engine: &mut Engine, deadline: Instant) {
+    engine.register_fn("solve", move |p: PoseValue, goals: Dynamic| {
+        solve(&p, &goals, &Map::new(), deadline)
     });
-    engine.register_fn("solve", |p: PoseValue, goals: Dynamic, options: Map| {
-        solve(&p, &goals, &options)
+    engine.register_fn("solve", move |p: PoseValue, goals: Dynamic, options: Map| {
+        solve(&p, &goals, &options, deadline)
     });
 }

@@ -78,7 +78,7 @@ pub(crate) fn build(
     api_pose::register(&mut engine, sink);
     api_anim::register(&mut engine, sink);
     api_ik::register(&mut engine);
-    api_solve::register(&mut engine);
+    api_solve::register(&mut engine, deadline);
     rng::register(&mut engine);
     register_args(&mut engine, args);
     engine
