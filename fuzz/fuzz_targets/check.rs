@@ -1,22 +1,12 @@
-//! Fuzzes the whole language: parse, check, evaluate and format arbitrary input.
-//! Run from the repository root: `cargo +nightly fuzz run check` (see the README).
+//! Fuzzes every command's path on a script: check, eval, fmt, render and export, with the
+//! diagnostics rendered ([`kinema::cli::fuzz_paths::script`], also run as property tests in
+//! `tests/fuzz_paths.rs`). Run from the repository root: `cargo +nightly fuzz run check`.
 #![no_main]
 
-use kinema::lang::eval_backend::CoreBackend;
-use kinema::lang::source::MemLoader;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    let Ok(src) = std::str::from_utf8(data) else {
-        return;
-    };
-    let mut loader = MemLoader::new();
-    loader.insert("other.kin", "let shared = 1\n");
-    let _ = kinema::lang::eval_source_with("fuzz.kin", src, &loader, &CoreBackend::default());
-    if let Ok(formatted) = kinema::lang::format_source(src) {
-        assert!(
-            kinema::lang::parse_source("formatted.kin", &formatted).is_ok(),
-            "formatted text must parse"
-        );
+    if let Ok(src) = std::str::from_utf8(data) {
+        kinema::cli::fuzz_paths::script(src);
     }
 });

@@ -9,6 +9,7 @@ use clap::{Parser, Subcommand};
 #[macro_use]
 mod stdout;
 mod commands;
+pub mod fuzz_paths;
 pub mod ik_bench;
 pub mod import;
 pub mod json;
