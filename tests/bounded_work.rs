@@ -84,8 +84,14 @@ fn worst_small_inputs_end_with_the_frame_budget_in_bounded_memory() {
     for (args, what) in [
         (vec!["check", fps.to_str().unwrap()], "check fps 1e9"),
         (vec!["eval", fps.to_str().unwrap()], "eval fps 1e9"),
-        (vec!["check", far.to_str().unwrap()], "check a key at 1000000s"),
-        (vec!["eval", far.to_str().unwrap()], "eval a key at 1000000s"),
+        (
+            vec!["check", far.to_str().unwrap()],
+            "check a key at 1000000s",
+        ),
+        (
+            vec!["eval", far.to_str().unwrap()],
+            "eval a key at 1000000s",
+        ),
         (
             vec!["eval", "--fps", "10000", long.to_str().unwrap()],
             "eval --fps 10000 on a long clip",
@@ -188,7 +194,9 @@ fn a_600000_value_bvh_frame_line_is_read_in_linear_time() {
     let start = Instant::now();
     let r = kinema::export::read_bvh_str(&text, &kinema::export::BvhReadOptions::default());
     let took = start.elapsed();
-    let e = r.err().expect("600,000 values for 6 channels is an error").to_string();
+    let e = r
+        .expect_err("600,000 values for 6 channels is an error")
+        .to_string();
     assert!(e.contains("600000 values"), "{e}");
     assert!(took < Duration::from_secs(3), "took {took:?}");
 }
@@ -235,7 +243,11 @@ fn a_label_past_column_65535_renders_in_every_command() {
     let dir = tempfile::tempdir().unwrap();
     let pad = " ".repeat(70_000);
     // An error far right (check, eval, run, render) and a warning-only script (run).
-    let bad = write(dir.path(), "bad.kin", &format!("let a = 1\nlet b = {pad}zzz\n"));
+    let bad = write(
+        dir.path(),
+        "bad.kin",
+        &format!("let a = 1\nlet b = {pad}zzz\n"),
+    );
     let imp = write(dir.path(), "imp.kin", "import \"bad.kin\"\n");
     let out = dir.path().join("o.bvh");
     for args in [
@@ -267,7 +279,8 @@ fn a_label_past_column_65535_renders_in_every_command() {
 fn gltf_chain(n: usize) -> Vec<u8> {
     let nodes: Vec<serde_json::Value> = (0..n)
         .map(|i| {
-            let mut node = serde_json::json!({"name": format!("n{i}"), "translation": [0, 0.01, 0]});
+            let mut node =
+                serde_json::json!({"name": format!("n{i}"), "translation": [0, 0.01, 0]});
             if i + 1 < n {
                 node["children"] = serde_json::json!([i + 1]);
             }
@@ -285,8 +298,7 @@ fn gltf_chain(n: usize) -> Vec<u8> {
 fn a_14000_node_gltf_chain_imports_into_linear_text() {
     let bytes = gltf_chain(14_000);
     let imported = kinema::export::read_gltf_slice(&bytes, None).unwrap();
-    let (text, _) =
-        kinema::cli::kin_emit::kin_source(&imported, &Default::default()).unwrap();
+    let (text, _) = kinema::cli::kin_emit::kin_source(&imported, &Default::default()).unwrap();
     // Linear in the joints (indented in full it was 2 x 7,000 spaces a line on average:
     // 200 MB of text, 818 MB at the peak).
     assert!(text.len() < 14_000 * 300, "{} bytes", text.len());
@@ -320,9 +332,13 @@ fn a_small_gltf_with_spread_keys_is_refused_by_the_budget() {
     let mut channels = Vec::new();
     for i in 0..n {
         views.push(serde_json::json!({"buffer": 0, "byteOffset": i * 4, "byteLength": 4}));
-        views.push(serde_json::json!({"buffer": 0, "byteOffset": times_len + i * 16, "byteLength": 16}));
-        accessors.push(serde_json::json!({"bufferView": 2 * i, "componentType": 5126, "count": 1,
-            "type": "SCALAR", "min": [i as f32], "max": [i as f32]}));
+        views.push(
+            serde_json::json!({"buffer": 0, "byteOffset": times_len + i * 16, "byteLength": 16}),
+        );
+        accessors.push(
+            serde_json::json!({"bufferView": 2 * i, "componentType": 5126, "count": 1,
+            "type": "SCALAR", "min": [i as f32], "max": [i as f32]}),
+        );
         accessors.push(serde_json::json!({"bufferView": 2 * i + 1, "componentType": 5126, "count": 1, "type": "VEC4"}));
         samplers.push(serde_json::json!({"input": 2 * i, "output": 2 * i + 1}));
         channels.push(serde_json::json!({"sampler": i, "target": {"node": i, "path": "rotation"}}));
@@ -332,8 +348,7 @@ fn a_small_gltf_with_spread_keys_is_refused_by_the_budget() {
     doc["animations"] = serde_json::json!([{"samplers": samplers, "channels": channels}]);
     let bytes = serde_json::to_vec(&doc).unwrap();
     let e = kinema::export::read_gltf_slice(&bytes, None)
-        .err()
-        .expect("over the frame budget")
+        .expect_err("over the frame budget")
         .to_string();
     assert!(e.contains("10,000 frames x 10,000 joints"), "{e}");
     assert!(e.contains("budget of 10,000,000"), "{e}");
@@ -381,9 +396,15 @@ fn a_repl_line_that_is_not_utf8_is_skipped_and_the_session_goes_on() {
     let o = repl_with(b":joints\n\xff\n:set elbow = -45deg\n");
     let (out, err) = (String::from_utf8_lossy(&o.stdout), stderr(&o));
     assert_eq!(o.status.code(), Some(0), "{err}");
-    assert!(err.contains("that line is not UTF-8 text; it was skipped"), "{err}");
+    assert!(
+        err.contains("that line is not UTF-8 text; it was skipped"),
+        "{err}"
+    );
     assert!(out.contains("skeleton arm: 7 joints"), "{out}");
-    assert!(out.contains("elbow = -45.00deg"), "the line after it runs: {out}");
+    assert!(
+        out.contains("elbow = -45.00deg"),
+        "the line after it runs: {out}"
+    );
 }
 
 #[test]

@@ -27,8 +27,24 @@ fn seeds() -> Vec<String> {
 
 /// Tokens that once crashed or exhausted something (issue #21), and a few more.
 const HOSTILE: &[&str] = &[
-    "1e9", "1e200", "5e-324", "1e308", "-0", "0", "1000000s", "5e-324s", "weight 0",
-    "fps 1e9", "quat(1e200, 0, 0, 0)", "NaN", "((((", "}}}}", "\u{ff}", "é", "\t", "\r\n",
+    "1e9",
+    "1e200",
+    "5e-324",
+    "1e308",
+    "-0",
+    "0",
+    "1000000s",
+    "5e-324s",
+    "weight 0",
+    "fps 1e9",
+    "quat(1e200, 0, 0, 0)",
+    "NaN",
+    "((((",
+    "}}}}",
+    "\u{ff}",
+    "é",
+    "\t",
+    "\r\n",
 ];
 
 fn splice(src: &str, edits: &[(f64, u8, u8)]) -> String {
@@ -86,7 +102,12 @@ fn the_issue_inputs_keep_every_invariant() {
 
 #[test]
 fn the_fixtures_run_the_import_path() {
-    for name in ["cmu_style.bvh", "mocap_two_roots.bvh", "three_style.gltf", "three_style.glb"] {
+    for name in [
+        "cmu_style.bvh",
+        "mocap_two_roots.bvh",
+        "three_style.gltf",
+        "three_style.glb",
+    ] {
         let bytes = std::fs::read(Path::new("tests/fixtures").join(name)).unwrap();
         fuzz_paths::model_file(&bytes);
     }

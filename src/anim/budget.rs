@@ -96,7 +96,7 @@ impl std::fmt::Display for Count {
         }
         let digits = format!("{v:.0}");
         for (i, c) in digits.chars().enumerate() {
-            if i > 0 && (digits.len() - i) % 3 == 0 {
+            if i > 0 && (digits.len() - i).is_multiple_of(3) {
                 f.write_str(",")?;
             }
             write!(f, "{c}")?;

@@ -35,9 +35,9 @@
 //! pass through its keys); everything else interpolates.
 
 mod bake;
-mod budget;
 mod bezier;
 mod bspline;
+mod budget;
 mod clip;
 mod ease;
 mod error;
@@ -73,8 +73,8 @@ pub use error::AnimError;
 pub use frame_solver::{FrameGoal, FrameReport, FrameSolver, UnknownGoalPoint};
 pub use ik_solver::IkFrameSolver;
 pub use ik_track::{IkTarget, IkTrack};
-pub use key_times::MIN_KEY_GAP;
 pub use key::{Handle, Handles, Interpolation, ScalarKey};
+pub use key_times::MIN_KEY_GAP;
 pub use position_dls::PositionDls;
 pub use rotation_channel::{RotationChannel, RotationInterpolation, RotationKey, RotationSample};
 pub use scalar_channel::{ScalarChannel, ScalarSample};

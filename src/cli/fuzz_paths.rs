@@ -91,7 +91,10 @@ fn no_null_numbers(v: &serde_json::Value, key: &str) {
 /// other than a resource limit.
 pub fn model_file(bytes: &[u8]) {
     if let Ok(text) = std::str::from_utf8(bytes) {
-        imported(crate::export::read_bvh_str(text, &BvhReadOptions::default()));
+        imported(crate::export::read_bvh_str(
+            text,
+            &BvhReadOptions::default(),
+        ));
     }
     imported(crate::export::read_gltf_slice(bytes, None));
 }
@@ -104,7 +107,8 @@ fn imported(result: Result<crate::export::Imported, crate::export::ImportError>)
             return;
         }
     };
-    let Ok((src, _)) = super::kin_emit::kin_source(&imported, &super::kin_emit::KinOptions::default())
+    let Ok((src, _)) =
+        super::kin_emit::kin_source(&imported, &super::kin_emit::KinOptions::default())
     else {
         return;
     };

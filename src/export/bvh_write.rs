@@ -157,7 +157,10 @@ fn take(model: &Model, options: &ExportOptions) -> Result<(usize, BakedAnimation
     };
     let anim = match options.bake_fps {
         Some(fps) if anim.frames.len() > 1 => {
-            let joints = model.skeletons.get(anim.skeleton.0).map_or(1, Skeleton::len);
+            let joints = model
+                .skeletons
+                .get(anim.skeleton.0)
+                .map_or(1, Skeleton::len);
             resample(&anim, fps, joints)?
         }
         _ => anim,
@@ -283,8 +286,9 @@ fn write_hierarchy(
     }
     // Indentation stops deepening at MAX_INDENT tabs: braces carry the nesting, and a
     // 99,999-joint chain indented in full was quadratic in size (OOM at 24 GB).
-    let tabs =
-        |out: &mut String, depth: usize| out.extend(std::iter::repeat_n('\t', depth.min(MAX_INDENT)));
+    let tabs = |out: &mut String, depth: usize| {
+        out.extend(std::iter::repeat_n('\t', depth.min(MAX_INDENT)))
+    };
     let offset_line =
         |out: &mut String, depth: usize, v: DVec3, what: &str| -> Result<(), ExportError> {
             tabs(out, depth);

@@ -54,7 +54,9 @@ impl Cancel {
     /// Whether the work should stop now: the flag is set or the deadline has passed.
     #[must_use]
     pub fn is_cancelled(&self) -> bool {
-        self.flag.as_ref().is_some_and(|f| f.load(Ordering::Relaxed))
+        self.flag
+            .as_ref()
+            .is_some_and(|f| f.load(Ordering::Relaxed))
             || self.deadline.is_some_and(|d| Instant::now() >= d)
     }
 }

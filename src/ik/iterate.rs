@@ -218,7 +218,7 @@ fn drive<I: Iteration>(
             stop = StopReason::MaxIterations;
             break;
         }
-        if iterations % super::CHECK_EVERY == 0 && p.cancel.is_cancelled() {
+        if iterations.is_multiple_of(super::CHECK_EVERY) && p.cancel.is_cancelled() {
             stop = StopReason::Cancelled;
             break;
         }

@@ -147,7 +147,10 @@ impl CutSource {
     /// Where the original byte offset `o` lies in the cut text (clamped into a cut line's
     /// window).
     fn map(&self, o: usize) -> usize {
-        let i = self.lines.partition_point(|&(s, _)| s <= o).saturating_sub(1);
+        let i = self
+            .lines
+            .partition_point(|&(s, _)| s <= o)
+            .saturating_sub(1);
         let Some(&(old, new)) = self.lines.get(i) else {
             return o.min(self.text.len());
         };
@@ -262,9 +265,8 @@ mod tests {
             help: None,
         };
         let d = LangDiagnostic::new(err, source_file("long.kin", src));
-        let handler =
-            GraphicalReportHandler::new_themed(miette::GraphicalTheme::unicode_nocolor())
-                .with_width(100);
+        let handler = GraphicalReportHandler::new_themed(miette::GraphicalTheme::unicode_nocolor())
+            .with_width(100);
         let mut out = String::new();
         render_report(&handler, &mut out, &d).unwrap();
         out
@@ -278,8 +280,14 @@ mod tests {
         assert!(out.contains("[long.kin:2:70009]"), "{out}");
         assert!(out.contains("zzz"), "{out}");
         assert!(out.contains('…'), "{out}");
-        assert!(out.lines().all(|l| l.chars().count() < MAX_LINE + 40), "{out}");
-        assert!(out.contains("let a = 1") && out.contains("let c = 2"), "{out}");
+        assert!(
+            out.lines().all(|l| l.chars().count() < MAX_LINE + 40),
+            "{out}"
+        );
+        assert!(
+            out.contains("let a = 1") && out.contains("let c = 2"),
+            "{out}"
+        );
     }
 
     #[test]
@@ -296,6 +304,9 @@ mod tests {
     fn short_lines_render_as_before() {
         let src = "let a = zzz\n";
         let out = render(src, 8, 3);
-        assert!(out.contains("[long.kin:1:9]") && !out.contains('…'), "{out}");
+        assert!(
+            out.contains("[long.kin:1:9]") && !out.contains('…'),
+            "{out}"
+        );
     }
 }

@@ -177,7 +177,11 @@ pub fn render(items: &[Diagnostic], width: usize) -> String {
         let what = match (errors, warnings) {
             (e, 0) => plural(e, "more error"),
             (0, w) => plural(w, "more warning"),
-            (e, w) => format!("{} and {}", plural(e, "more error"), plural(w, "more warning")),
+            (e, w) => format!(
+                "{} and {}",
+                plural(e, "more error"),
+                plural(w, "more warning")
+            ),
         };
         out.push_str(&format!("... and {what} (not shown)\n"));
     }
@@ -195,7 +199,7 @@ fn thousands(n: usize) -> String {
     let digits = n.to_string();
     let mut out = String::with_capacity(digits.len() + digits.len() / 3);
     for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i) % 3 == 0 {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
             out.push(',');
         }
         out.push(c);
@@ -240,7 +244,10 @@ mod tests {
         let out = render(&items, 100);
         let took = start.elapsed();
         assert_eq!(out.matches("kinema::value").count(), MAX_RENDERED, "{out}");
-        assert!(out.contains("... and 15,900 more errors (not shown)\n"), "{out}");
+        assert!(
+            out.contains("... and 15,900 more errors (not shown)\n"),
+            "{out}"
+        );
         assert!(out.ends_with("16,000 errors, 0 warnings\n"), "{out}");
         assert!(took < std::time::Duration::from_secs(3), "took {took:?}");
     }

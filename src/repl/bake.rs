@@ -60,7 +60,10 @@ pub fn bake(model: &Model, take: &Take) -> Option<BakedAnimation> {
     } else {
         30.0
     };
-    let joints = model.skeletons.get(skeleton.0).map_or(1, crate::skeleton::Skeleton::len);
+    let joints = model
+        .skeletons
+        .get(skeleton.0)
+        .map_or(1, crate::skeleton::Skeleton::len);
     crate::anim::check_joint_frames(crate::anim::grid_frames(0.0, end, fps), joints).ok()?;
     let mut times: Vec<f64> = (0..)
         .map(|k| f64::from(k) / fps)

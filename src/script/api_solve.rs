@@ -130,7 +130,8 @@ pub(crate) fn register(engine: &mut Engine, deadline: Instant) {
     engine.register_fn("solve", move |p: PoseValue, goals: Dynamic| {
         solve(&p, &goals, &Map::new(), deadline)
     });
-    engine.register_fn("solve", move |p: PoseValue, goals: Dynamic, options: Map| {
-        solve(&p, &goals, &options, deadline)
-    });
+    engine.register_fn(
+        "solve",
+        move |p: PoseValue, goals: Dynamic, options: Map| solve(&p, &goals, &options, deadline),
+    );
 }
