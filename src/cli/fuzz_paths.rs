@@ -11,7 +11,7 @@
 
 use crate::export::{BvhReadOptions, ExportOptions};
 use crate::lang;
-use crate::lang::eval_backend::CoreBackend;
+use crate::lang::eval::core_backend::CoreBackend;
 use crate::lang::source::MemLoader;
 use crate::model::Model;
 use crate::pose::Pose;

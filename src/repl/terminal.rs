@@ -121,11 +121,12 @@ pub fn history_path() -> Option<PathBuf> {
 /// Most lines in a row that are not UTF-8 before the session ends.
 const MAX_NOT_TEXT: usize = 100;
 
-/// Runs the interactive REPL on the terminal, loading `file` first when given. Returns the
+/// Runs the interactive REPL on the terminal, loading `file` first when given; scripts may
+/// also read the `allowed` folders (`--allow-path`, `KINEMA_PATH`). Returns the
 /// process exit code: 0 when the user leaves (Ctrl-D or `:quit`), 2 when the terminal
 /// cannot be used. Errors inside the session never end it.
 #[must_use]
-pub fn run_interactive(file: Option<&Path>) -> ExitCode {
+pub fn run_interactive(file: Option<&Path>, allowed: Vec<PathBuf>) -> ExitCode {
     let colour = std::env::var_os("NO_COLOR").is_none();
     let config = Config::builder()
         .history_ignore_space(true)
@@ -140,7 +141,7 @@ pub fn run_interactive(file: Option<&Path>) -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let mut state = ReplState::new();
+    let mut state = ReplState::with_allowed(allowed);
     state.set_style(RenderStyle { colour, width: 100 });
     println!(
         "kinema {} REPL: `:help` lists the commands, Ctrl-D leaves",

@@ -1,0 +1,176 @@
+//! Animations: `animation_item` and its statements, rule by rule as
+//! `grammar/kinema.pest` writes them.
+
+use crate::lang::ast::*;
+use crate::lang::syntax::descent::body::{goal_head, interp_mode, pose_body};
+use crate::lang::syntax::descent::cursor::Cursor;
+use crate::lang::syntax::descent::expr::{expr, range};
+use crate::lang::syntax::descent::tokens::{ident, kw, lit, word};
+
+/// `animation_item = { kw_animation ~ ident ~ kw_on ~ ident ~ anim_body }` with
+/// `anim_body = { "{" ~ anim_stmt* ~ "}" }`.
+pub(crate) fn animation_item(c: &mut Cursor<'_>) -> Option<Animation> {
+    let start = c.pos;
+    kw(c, "animation")?;
+    let name = ident(c)?;
+    kw(c, "on")?;
+    let skeleton = ident(c)?;
+    lit(c, b'{')?;
+    let stmts = c.many(stmt);
+    c.close(b'}')?;
+    Some(Animation {
+        name,
+        skeleton,
+        stmts,
+        span: Span::new(start, c.pos),
+    })
+}
+
+/// `anim_stmt = _{ fps_stmt | loop_stmt | clamp_stmt | interp_stmt | ik_track |
+/// pin_track | key }`: a keyword statement is tried where its keyword stands, and a key
+/// (whose time may be a name such as `fps`) after it fails.
+fn stmt(c: &mut Cursor<'_>) -> Option<AnimStmt> {
+    let start = c.pos;
+    let span = |c: &Cursor<'_>| Span::new(start, c.pos);
+    let keyword = match c.peek() {
+        b'f' if c.at_keyword("fps") => c.attempt(|c| {
+            kw(c, "fps")?;
+            let e = expr(c)?;
+            Some(AnimStmt::Fps(e, span(c)))
+        }),
+        b'l' if c.at_keyword("loop") => return c.keyword("loop").map(AnimStmt::Loop),
+        b'c' if c.at_keyword("clamp") => return c.keyword("clamp").map(AnimStmt::Clamp),
+        b'i' if c.at_keyword("interpolate") => c.attempt(|c| {
+            kw(c, "interpolate")?;
+            let joint = if c.eat(b'*') { None } else { Some(c.ident()?) };
+            c.skip();
+            let (mode, mode_span) = interp_mode(c)?;
+            Some(AnimStmt::Interpolate {
+                joint,
+                mode,
+                mode_span,
+                span: span(c),
+            })
+        }),
+        b'i' if c.at_keyword("ik") => c.attempt(|c| {
+            let (effector, target, options) = goal_head(c)?;
+            c.skip();
+            let (during, blend) = during_blend(c)?;
+            let s = span(c);
+            Some(AnimStmt::Ik {
+                goal: Goal {
+                    effector,
+                    target,
+                    options,
+                    span: s,
+                },
+                during,
+                blend,
+                span: s,
+            })
+        }),
+        b'p' if c.at_keyword("pin") => c.attempt(|c| {
+            kw(c, "pin")?;
+            let effector = ident(c)?;
+            let (during, blend) = during_blend(c)?;
+            Some(AnimStmt::Pin {
+                effector,
+                during,
+                blend,
+                span: span(c),
+            })
+        }),
+        _ => None,
+    };
+    if keyword.is_some() || c.bail {
+        return keyword;
+    }
+    key(c).map(AnimStmt::Key)
+}
+
+/// `during ~ blend_opt?` with `during = { kw_during ~ range }` and
+/// `blend_opt = { kw_blend ~ expr }`.
+fn during_blend(c: &mut Cursor<'_>) -> Option<(Range, Option<Expr>)> {
+    kw(c, "during")?;
+    let during = range(c)?;
+    c.skip();
+    let blend = c.attempt(|c| {
+        kw(c, "blend")?;
+        expr(c)
+    });
+    Some((during, blend))
+}
+
+/// `key = { expr ~ ":" ~ (key_pose | pose_body) ~ (ease_opt ~ key_interp? | key_interp ~
+/// ease_opt?)? }`.
+fn key(c: &mut Cursor<'_>) -> Option<Key> {
+    let start = c.pos;
+    let time = expr(c)?;
+    c.skip();
+    lit(c, b':')?;
+    let value = if c.peek() == b'{' {
+        KeyValue::Partial(pose_body(c)?)
+    } else {
+        KeyValue::Pose(c.ident()?)
+    };
+    c.skip();
+    let mut key = Key {
+        time,
+        value,
+        ease: None,
+        interp: None,
+        span: Span::default(),
+    };
+    if c.at_keyword("ease") {
+        if let Some(e) = c.attempt(ease_opt) {
+            key.ease = Some(e);
+            c.skip();
+            key.interp = c.attempt(key_interp);
+        }
+    } else if c.at_keyword("interpolate")
+        && let Some(i) = c.attempt(key_interp)
+    {
+        key.interp = Some(i);
+        c.skip();
+        key.ease = c.attempt(ease_opt);
+    }
+    if c.bail {
+        return None;
+    }
+    key.span = Span::new(start, c.pos);
+    Some(key)
+}
+
+/// `key_interp = { kw_interpolate ~ interp_mode }`.
+fn key_interp(c: &mut Cursor<'_>) -> Option<(InterpMode, Span)> {
+    let start = c.pos;
+    kw(c, "interpolate")?;
+    let (mode, _) = interp_mode(c)?;
+    Some((mode, Span::new(start, c.pos)))
+}
+
+/// `ease_opt = { kw_ease ~ easing }`.
+fn ease_opt(c: &mut Cursor<'_>) -> Option<(Easing, Span)> {
+    let start = c.pos;
+    kw(c, "ease")?;
+    let easing = if let Some(e) = word(c, &["in-out", "in", "out"]) {
+        match e {
+            "in-out" => Easing::InOut,
+            "in" => Easing::In,
+            _ => Easing::Out,
+        }
+    } else {
+        kw(c, "cubic-bezier")?;
+        lit(c, b'(')?;
+        let a = expr(c)?;
+        let mut next = || -> Option<Expr> {
+            c.skip();
+            lit(c, b',')?;
+            expr(c)
+        };
+        let (b, x, y) = (next()?, next()?, next()?);
+        c.close(b')')?;
+        Easing::CubicBezier(Box::new([a, b, x, y]))
+    };
+    Some((easing, Span::new(start, c.pos)))
+}
