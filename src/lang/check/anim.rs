@@ -212,7 +212,9 @@ fn frame_budget(def: &AnimationDef, sk: &SkeletonDef, fps_span: Option<Span>, si
     let (Some(first), Some(last)) = (def.keys.first(), def.keys.last()) else {
         return;
     };
-    let fps = def.fps.unwrap_or(crate::lang::eval::core_backend::DEFAULT_FPS);
+    let fps = def
+        .fps
+        .unwrap_or(crate::lang::eval::core_backend::DEFAULT_FPS);
     let joints = sk
         .joints
         .iter()
