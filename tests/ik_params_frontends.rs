@@ -21,8 +21,12 @@ fn repl_ik_takes_the_tables_parameters() {
     let mut repl = arm_session();
     let out = repl.eval_line(":ik hand -> (0.3, 1.3, 0.25) using ccd(max_iters: 1)");
     assert!(!out.is_error, "{}", out.text);
-    assert!(out.text.starts_with("ccd(max_iters: 1): "), "{}", out.text);
-    assert!(out.text.contains(" in 1 iterations"), "{}", out.text);
+    assert!(out.text.starts_with("ccd: "), "{}", out.text);
+    assert!(
+        out.text.contains(" in 1 iteration (max-iterations)"),
+        "{}",
+        out.text
+    );
     let out = repl.eval_line(":ik hand -> (0.3, 1.3, 0.25) using transpose(max_iters: 0)");
     assert!(out.is_error, "{}", out.text);
     assert!(out.text.contains("1 to 10000"), "{}", out.text);

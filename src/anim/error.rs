@@ -8,6 +8,9 @@
 /// at the key in the script.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum AnimError {
+    /// Sampling would exceed the frame budget ([`super::check_joint_frames`]).
+    #[error(transparent)]
+    FrameBudget(#[from] super::FrameBudgetError),
     /// A channel was built from an empty key list.
     #[error("a channel needs at least one key")]
     NoKeys,
@@ -17,6 +20,19 @@ pub enum AnimError {
          key times must be strictly increasing"
     )]
     KeyTimesNotIncreasing {
+        /// Index of the offending key.
+        index: usize,
+        /// Its time (s).
+        time: f64,
+        /// The previous key's time (s).
+        previous: f64,
+    },
+    /// Two keys closer than [`super::MIN_KEY_GAP`] (slopes over the gap would overflow).
+    #[error(
+        "key {index} at t = {time:e} s is less than a nanosecond after the previous key at \
+         t = {previous:e} s: keys must be at least 1 ns apart"
+    )]
+    KeysTooClose {
         /// Index of the offending key.
         index: usize,
         /// Its time (s).

@@ -24,6 +24,7 @@
 //! | `position_dls.rs` | [`PositionDls`]: position goals, nearest the interpolated pose |
 //! | `ik_solver.rs` | [`IkFrameSolver`]: that, with `crate::ik`'s DLS as the fallback |
 //! | `bake.rs` | [`bake()`]: frames at a rate with IK solved per frame, and metrics |
+//! | `budget.rs` | the frame budget every sampler checks before it allocates ([`check_joint_frames`]) |
 //!
 //! # Conventions
 //! Time in seconds, f64 throughout. A channel is an immutable runtime object built
@@ -36,6 +37,7 @@
 mod bake;
 mod bezier;
 mod bspline;
+mod budget;
 mod clip;
 mod ease;
 mod error;
@@ -61,6 +63,10 @@ pub use bake::{
     BakeMetrics, Baked, GIMBAL_WARNING_TOLERANCE, GimbalWarning, GoalError, PinDrift, SolveStats,
     bake, bake_plain,
 };
+pub use budget::{
+    DEFAULT_MAX_JOINT_FRAMES, FrameBudgetError, check_joint_frames, grid_frames, max_joint_frames,
+    set_max_joint_frames,
+};
 pub use clip::{Clip, ClipBuilder, GimbalMode};
 pub use ease::CubicBezierEase;
 pub use error::AnimError;
@@ -68,6 +74,7 @@ pub use frame_solver::{FrameGoal, FrameReport, FrameSolver, GoalSettings, Unknow
 pub use ik_solver::IkFrameSolver;
 pub use ik_track::{IkTarget, IkTrack};
 pub use key::{Handle, Handles, Interpolation, ScalarKey};
+pub use key_times::MIN_KEY_GAP;
 pub use position_dls::PositionDls;
 pub use rotation_channel::{RotationChannel, RotationInterpolation, RotationKey, RotationSample};
 pub use scalar_channel::{ScalarChannel, ScalarSample};

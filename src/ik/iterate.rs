@@ -218,6 +218,10 @@ fn drive<I: Iteration>(
             stop = StopReason::MaxIterations;
             break;
         }
+        if iterations.is_multiple_of(super::CHECK_EVERY) && p.cancel.is_cancelled() {
+            stop = StopReason::Cancelled;
+            break;
+        }
         iterations += 1;
         p.save_prev();
         let moved = it.advance(p, &ev);
@@ -272,8 +276,13 @@ fn drive<I: Iteration>(
     p.store(pose);
     let stop = if best.converged {
         StopReason::Tolerance
+    } else if stop == StopReason::Cancelled {
+        stop
     } else if unreachable {
         StopReason::Unreachable
+    } else if iterations == 0 {
+        // Nothing to do (every unmet goal has weight 0): no iteration ran out.
+        StopReason::Stalled
     } else {
         stop
     };

@@ -32,6 +32,7 @@
 //! assert!(report.converged);
 //! ```
 
+mod cancel;
 mod ccd;
 mod dls;
 mod error;
@@ -49,6 +50,7 @@ mod solver;
 mod transpose;
 mod two_bone;
 
+pub use cancel::{CHECK_EVERY, Cancel};
 pub use ccd::Ccd;
 pub use dls::{Damping, Dls, NullSpace, NullSpaceTarget};
 pub use error::IkError;

@@ -8,13 +8,15 @@
 //! | [`fmt`] | a syntax tree and its comments | canonical source text |
 //!
 //! At the top: [`diag`] (every diagnostic the language reports), [`report`] (their
-//! rendering), [`suggest`] (did-you-mean), [`source`] (where files come from) and the
-//! public API functions (`api.rs`), which run each room on a big stack.
+//! rendering; [`long_lines`] cuts long source lines first), [`suggest`] (did-you-mean),
+//! [`source`] (where files come from) and the public API functions (`api.rs`), which run
+//! each room on a big stack.
 
 pub mod check;
 pub mod diag;
 pub mod eval;
 pub mod fmt;
+pub mod long_lines;
 pub mod report;
 pub mod source;
 pub mod suggest;

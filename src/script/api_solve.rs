@@ -2,6 +2,8 @@
 //! returns the solved pose and the solver's report (CONVENTIONS.md: every solve reports,
 //! not reaching a target is `converged: false`, not an error).
 
+use std::time::Instant;
+
 use rhai::{Array, Dynamic, Engine, INT, Map};
 
 use super::api_error::{RhaiResult, api, type_error};
@@ -9,7 +11,7 @@ use super::api_ik::GoalValue;
 use super::api_pose::PoseValue;
 use super::value::{describe, to_angle, to_f64, to_str, to_vec3};
 use crate::ik::params::{ParamUnit, find_method, method_list};
-use crate::ik::{IkError, IkGoal, Method, MethodConfig, ParamValue};
+use crate::ik::{Cancel, IkError, IkGoal, IkProblem, Method, MethodConfig, ParamValue, StopReason};
 
 /// The goals, and for each whether it gave its own tolerance.
 fn goals_of(p: &PoseValue, goals: &Dynamic) -> RhaiResult<Vec<(IkGoal, bool)>> {
@@ -44,8 +46,9 @@ fn goals_of(p: &PoseValue, goals: &Dynamic) -> RhaiResult<Vec<(IkGoal, bool)>> {
 
 /// `solve(pose, goals, #{method: "ccd", max_iters: 50, ..})`: the method and its
 /// parameters from the one table ([`crate::ik::params::METHODS`]); `max_iterations` is the
-/// older spelling of `max_iters`.
-fn solve(p: &PoseValue, goals: &Dynamic, options: &Map) -> RhaiResult<Map> {
+/// older spelling of `max_iters`. The solve stops at the run's `deadline` like the script
+/// itself: Rhai's limit counts operations, and one native solve is a single operation.
+fn solve(p: &PoseValue, goals: &Dynamic, options: &Map, deadline: Instant) -> RhaiResult<Map> {
     let method = match options.get("method") {
         Some(v) => {
             let name = to_str(v, "the method")?;
@@ -90,8 +93,11 @@ fn solve(p: &PoseValue, goals: &Dynamic, options: &Map) -> RhaiResult<Map> {
     config.apply_tolerance(&mut goals, &explicit);
     let mut pose = p.clone();
     let solver = config.solver();
-    let report = solver
-        .solve(&p.skeleton.skeleton, &mut pose.pose, &goals)
+    let report = IkProblem::new(&p.skeleton.skeleton, &goals)
+        .and_then(|mut problem| {
+            problem.set_cancel(Cancel::never().with_deadline(deadline));
+            solver.solve_problem(&mut problem, &mut pose.pose)
+        })
         .map_err(|e: IkError| {
             super::api_error::ApiError::new(
                 super::ScriptErrorKind::Api,
@@ -100,6 +106,13 @@ fn solve(p: &PoseValue, goals: &Dynamic, options: &Map) -> RhaiResult<Map> {
             )
             .into_rhai()
         })?;
+    if report.stop == StopReason::Cancelled {
+        // The run's time limit passed inside the solve: end the run as `on_progress` does.
+        return Err(Box::new(rhai::EvalAltResult::ErrorTerminated(
+            Dynamic::from(super::map_error::TimeLimitHit),
+            rhai::Position::NONE,
+        )));
+    }
     let mut out = Map::new();
     out.insert("pose".into(), Dynamic::from(pose));
     out.insert("converged".into(), report.converged.into());
@@ -112,11 +125,12 @@ fn solve(p: &PoseValue, goals: &Dynamic, options: &Map) -> RhaiResult<Map> {
 }
 
 /// Registers `solve(pose, goals)` and `solve(pose, goals, options)`.
-pub(crate) fn register(engine: &mut Engine) {
-    engine.register_fn("solve", |p: PoseValue, goals: Dynamic| {
-        solve(&p, &goals, &Map::new())
+pub(crate) fn register(engine: &mut Engine, deadline: Instant) {
+    engine.register_fn("solve", move |p: PoseValue, goals: Dynamic| {
+        solve(&p, &goals, &Map::new(), deadline)
     });
-    engine.register_fn("solve", |p: PoseValue, goals: Dynamic, options: Map| {
-        solve(&p, &goals, &options)
-    });
+    engine.register_fn(
+        "solve",
+        move |p: PoseValue, goals: Dynamic, options: Map| solve(&p, &goals, &options, deadline),
+    );
 }
