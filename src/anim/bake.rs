@@ -5,18 +5,20 @@ use glam::DVec3;
 
 use super::frame_solver::{FrameGoal, FrameSolver};
 use super::ik_track::point_name;
-use super::{AnimError, Clip, FrameTimes, IkTrack, PositionDls};
+use super::{AnimError, Clip, Extrapolation, FrameTimes, IkTrack, PositionDls};
 use crate::fk::{WorldTransforms, forward};
-use crate::math::gimbal_lock_distance;
-use crate::pose::Pose;
-use crate::skeleton::{JointId, JointKind, PointId, Skeleton};
+pub use crate::pose::GIMBAL_WARNING_TOLERANCE;
+use crate::pose::{Pose, gimbal_near_lock};
+use crate::skeleton::{JointId, PointId, Skeleton};
 
-/// A gimbal joint comes "near lock" when its middle angle is within this many
-/// radians (5°) of ±90°.
-pub const GIMBAL_WARNING_TOLERANCE: f64 = 5.0 * std::f64::consts::PI / 180.0;
+/// A goal counts as missed at a frame of its declared range when its effector is farther
+/// than this from the target there (m): a tenth of a millimetre, far above what the frame
+/// solver leaves on a reachable goal (1e-6 m) and below anything a viewer sees.
+pub const GOAL_MISS_TOLERANCE: f64 = 1e-4;
 
 /// How well a pin held: drift of the effector from its pinned position over the
-/// pin's full-weight range ([`IkTrack::full_range`]), with and without IK.
+/// pin's declared range (where its weight is 1, [`IkTrack`]), measured on the baked
+/// frames themselves, with and without IK.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PinDrift {
     /// Index of the track in the bake's track list.
@@ -25,9 +27,11 @@ pub struct PinDrift {
     pub effector: PointId,
     /// Its name.
     pub effector_name: String,
-    /// The track's range `[start, end]` (s).
+    /// The track's declared range `[start, end]` (s): the range measured.
     pub range: [f64; 2],
-    /// Frames measured (those inside the full-weight range).
+    /// Blend time of the ramps outside the range (s): the larger of blend-in and out.
+    pub blend: f64,
+    /// Frames measured (those inside the declared range).
     pub frames: usize,
     /// Largest distance from the pinned position with the pin solved (m).
     pub drift_max: f64,
@@ -35,7 +39,8 @@ pub struct PinDrift {
     pub drift_max_without: f64,
 }
 
-/// The worst position error of a (non-pin) IK track over its full-weight range.
+/// The worst position error of a (non-pin) IK track over its declared range, measured on
+/// the baked frames.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GoalError {
     /// Index of the track in the bake's track list.
@@ -44,12 +49,18 @@ pub struct GoalError {
     pub effector: PointId,
     /// Its name.
     pub effector_name: String,
-    /// The track's range `[start, end]` (s).
+    /// The track's declared range `[start, end]` (s): the range measured.
     pub range: [f64; 2],
-    /// Frames measured.
+    /// Blend time of the ramps outside the range (s): the larger of blend-in and out.
+    pub blend: f64,
+    /// Frames measured (those inside the declared range).
     pub frames: usize,
     /// Largest distance from the target (m).
     pub error_max: f64,
+    /// Time of the frame with the largest distance (s); the range's start without frames.
+    pub worst_time: f64,
+    /// Frames of the range where the distance exceeds [`GOAL_MISS_TOLERANCE`].
+    pub frames_missed: usize,
 }
 
 /// Totals of the per-frame solves.
@@ -110,14 +121,25 @@ struct TrackState {
     pin: DVec3,
     frames: usize,
     worst: f64,
+    worst_time: f64,
     worst_without: f64,
+    missed: usize,
+}
+
+/// Whether `t` (s) lies in the track's declared range, or, in a clip looping with
+/// `period` (s; not finite = no loop), in the same range one period earlier or later.
+fn in_declared_range(track: &IkTrack, t: f64, period: f64) -> bool {
+    let [a, b] = track.range();
+    let inside = |t: f64| (a..=b).contains(&t);
+    inside(t) || (period.is_finite() && period > 0.0 && (inside(t - period) || inside(t + period)))
 }
 
 /// Bakes `clip` on `skeleton` at `fps` frames per second over the clip's key range,
 /// solving the active `tracks` per frame with `solver`.
 ///
 /// Each frame: sample the clip (the interpolated pose), then, if some track has a
-/// blend weight > 0, solve from that pose (warm start) toward the blended targets
+/// blend weight > 0 ([`IkTrack::weight_in_loop`] with the clip's duration as the period
+/// when the clip cycles), solve from that pose (warm start) toward the blended targets
 /// `lerp(p_anim, target, w)` ([`IkTrack`]). Pins take their position from the
 /// interpolated pose at their range's start time (sampled exactly there, on the
 /// grid or not). The baker itself hands every solve the frame's interpolated pose;
@@ -169,15 +191,17 @@ pub fn bake<S: FrameSolver>(
             pin,
             frames: 0,
             worst: 0.0,
+            worst_time: track.range()[0],
             worst_without: 0.0,
+            missed: 0,
         });
     }
-    let gimbals: Vec<(JointId, usize)> = skeleton
-        .joint_ids()
-        .filter(|&id| matches!(skeleton.joint(id).kind(), JointKind::Gimbal { .. }))
-        .map(|id| (id, skeleton.joint(id).coord_range().start))
-        .collect();
-    let mut near_lock: Vec<Option<(f64, f64)>> = vec![None; gimbals.len()];
+    let period = match clip.extrapolation() {
+        Extrapolation::Cycle => clip.duration(),
+        Extrapolation::Clamp => f64::NAN,
+    };
+    // Per joint: the first time near lock and the smallest distance.
+    let mut near_lock: Vec<Option<(f64, f64)>> = vec![None; skeleton.len()];
     let mut goals: Vec<FrameGoal> = Vec::with_capacity(tracks.len());
     let mut stats = SolveStats::default();
     let mut times = Vec::with_capacity(grid.frame_count());
@@ -187,7 +211,7 @@ pub fn bake<S: FrameSolver>(
         forward(skeleton, &anim, &mut world_anim);
         goals.clear();
         for (track, state) in tracks.iter().zip(&states) {
-            let w = track.blend_weight(t);
+            let w = track.weight_in_loop(t, period);
             if w > 0.0 {
                 let p = world_anim.position(track.effector());
                 let target = track.target_at(t, state.pin);
@@ -215,24 +239,24 @@ pub fn bake<S: FrameSolver>(
             forward(skeleton, &pose, &mut world);
         }
         for (track, state) in tracks.iter().zip(states.iter_mut()) {
-            let [a, b] = track.full_range();
-            if !(a..=b).contains(&t) {
+            if !in_declared_range(track, t, period) {
                 continue;
             }
             let target = track.target_at(t, state.pin);
             state.frames += 1;
-            state.worst = state
-                .worst
-                .max(world.position(track.effector()).distance(target));
+            let d = world.position(track.effector()).distance(target);
+            if d > state.worst {
+                state.worst = d;
+                state.worst_time = t;
+            }
+            state.missed += usize::from(d > GOAL_MISS_TOLERANCE);
             state.worst_without = state
                 .worst_without
                 .max(world_anim.position(track.effector()).distance(target));
         }
-        for (slot, &(_, start)) in near_lock.iter_mut().zip(&gimbals) {
-            let c = pose.coords_all();
-            let angles = [0, 1, 2].map(|k| c.get(start + k).copied().unwrap_or(0.0));
-            let d = gimbal_lock_distance(angles);
-            if d < GIMBAL_WARNING_TOLERANCE {
+        for lock in gimbal_near_lock(skeleton, &pose, GIMBAL_WARNING_TOLERANCE) {
+            if let Some(slot) = near_lock.get_mut(lock.joint.index()) {
+                let d = lock.distance;
                 *slot = Some(slot.map_or((t, d), |(first, min)| (first, min.min(d))));
             }
         }
@@ -251,6 +275,7 @@ pub fn bake<S: FrameSolver>(
                 effector: track.effector(),
                 effector_name,
                 range: track.range(),
+                blend: track.blend().0.max(track.blend().1),
                 frames: state.frames,
                 drift_max: state.worst,
                 drift_max_without: state.worst_without,
@@ -261,12 +286,15 @@ pub fn bake<S: FrameSolver>(
                 effector: track.effector(),
                 effector_name,
                 range: track.range(),
+                blend: track.blend().0.max(track.blend().1),
                 frames: state.frames,
                 error_max: state.worst,
+                worst_time: state.worst_time,
+                frames_missed: state.missed,
             });
         }
     }
-    for (&(joint, _), slot) in gimbals.iter().zip(&near_lock) {
+    for (joint, slot) in skeleton.joint_ids().zip(&near_lock) {
         if let Some((first_time, min_distance)) = *slot {
             metrics.gimbal_warnings.push(GimbalWarning {
                 joint,

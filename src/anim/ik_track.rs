@@ -1,5 +1,5 @@
-//! IK along time: a goal on one effector, active over a time range, with blend-in
-//! and blend-out times so nothing pops at the range edges.
+//! IK along time: a goal on one effector, held at full weight over a time range, with
+//! blend-in and blend-out ramps outside it so nothing pops at the range edges.
 
 use glam::DVec3;
 
@@ -30,18 +30,29 @@ pub enum IkTarget {
 
 /// An IK goal over a time range `[start, end]` (s) of a clip.
 ///
-/// # Blending
-/// The track's weight `w(t)` is 0 outside the range, rises from 0 to 1 over
-/// `[start, start + blend_in]` and falls back over `[end - blend_out, end]`
-/// (smoothstep `3s² - 2s³`, C1, so velocities do not jump either). The frame's
-/// goal is the point `lerp(p_anim(t), target(t), w(t))`, where `p_anim` is the
-/// effector's position in the interpolated pose: at `w = 0` the solve leaves the
-/// pose alone, at `w = 1` it reaches for the target. A zero blend time makes that
-/// edge a hard switch.
+/// # Weight over time
+/// The declared range is where the goal holds: for a pin, the contact phase, where the
+/// effector must not move. The weight `w(t)` is 1 over the whole of `[start, end]`, rises
+/// from 0 over `[start - blend_in, start]` and falls back over `[end, end + blend_out]`
+/// (smoothstep `3s² - 2s³`, C1, so velocities do not jump either), and is 0 elsewhere:
+///
+/// ```text
+///  w
+///  1 |         ___________________
+///    |        /:                 :\
+///    |       / :                 : \
+///  0 |______/  :                 :  \______  t
+///          a-t a                 b  b+t
+/// ```
+///
+/// The frame's goal is the point `lerp(p_anim(t), target(t), w(t))`, where `p_anim` is the
+/// effector's position in the interpolated pose: at `w = 0` the solve leaves the pose
+/// alone, at `w = 1` it reaches for the target. A zero blend time makes that edge a hard
+/// switch. A ramp that reaches past a clamped clip's ends is cut there (those times are
+/// never sampled); in a looping clip it wraps around ([`IkTrack::weight_in_loop`]).
 ///
 /// # Invariants
-/// `start <= end`, both finite; `blend_in, blend_out >= 0` with
-/// `blend_in + blend_out <= end - start`; `weight > 0`.
+/// `start <= end`, both finite; `blend_in, blend_out >= 0` and finite; `weight > 0`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct IkTrack {
     effector: PointId,
@@ -81,8 +92,7 @@ impl IkTrack {
     /// The same track with blend-in and blend-out times (s).
     ///
     /// # Errors
-    /// [`AnimError::BadIkTrack`] if a blend is negative or not finite, or both do
-    /// not fit in the range.
+    /// [`AnimError::BadIkTrack`] if a blend is negative or not finite.
     pub fn with_blend(
         mut self,
         skeleton: &Skeleton,
@@ -113,8 +123,7 @@ impl IkTrack {
             && bi.is_finite()
             && bo.is_finite()
             && bi >= 0.0
-            && bo >= 0.0
-            && bi + bo <= (e - s) * (1.0 + 1e-12);
+            && bo >= 0.0;
         if ok {
             Ok(())
         } else {
@@ -146,11 +155,11 @@ impl IkTrack {
         (self.blend_in, self.blend_out)
     }
 
-    /// The part of the range where the weight is 1: `[start + blend_in, end -
-    /// blend_out]` (s). Metrics are measured there.
+    /// Where the weight is above 0, ramps included: `[start - blend_in, end + blend_out]`
+    /// (s), before any clipping or wrapping by the clip.
     #[must_use]
-    pub fn full_range(&self) -> [f64; 2] {
-        [self.start + self.blend_in, self.end - self.blend_out]
+    pub fn support(&self) -> [f64; 2] {
+        [self.start - self.blend_in, self.end + self.blend_out]
     }
 
     /// The target.
@@ -171,27 +180,39 @@ impl IkTrack {
         self.weight
     }
 
-    /// Blend weight `w(t)` in `[0, 1]` (see the type's docs).
+    /// Blend weight `w(t)` in `[0, 1]` (see the type's docs): 1 on `[start, end]`, the
+    /// ramps outside it, 0 elsewhere.
     #[must_use]
     pub fn blend_weight(&self, t: f64) -> f64 {
-        if !(self.start..=self.end).contains(&t) {
-            return 0.0;
+        if (self.start..=self.end).contains(&t) {
+            return 1.0;
         }
         let smooth = |s: f64| {
             let s = s.clamp(0.0, 1.0);
             s * s * (3.0 - 2.0 * s)
         };
-        let rise = if self.blend_in > 0.0 {
-            smooth((t - self.start) / self.blend_in)
+        if t < self.start && self.blend_in > 0.0 {
+            smooth(1.0 - (self.start - t) / self.blend_in)
+        } else if t > self.end && self.blend_out > 0.0 {
+            smooth(1.0 - (t - self.end) / self.blend_out)
         } else {
-            1.0
-        };
-        let fall = if self.blend_out > 0.0 {
-            smooth((self.end - t) / self.blend_out)
-        } else {
-            1.0
-        };
-        rise.min(fall)
+            0.0
+        }
+    }
+
+    /// The weight at time `t` (s) of a clip that loops with period `period` (s): the
+    /// largest of [`IkTrack::blend_weight`] at `t` and at the same point one period
+    /// earlier and later, so a ramp that runs past the clip's end comes back at its start
+    /// and one before the start comes back at the end. A period that is not finite and
+    /// positive means no wrapping.
+    #[must_use]
+    pub fn weight_in_loop(&self, t: f64, period: f64) -> f64 {
+        let w = self.blend_weight(t);
+        if !(period.is_finite() && period > 0.0) {
+            return w;
+        }
+        w.max(self.blend_weight(t - period))
+            .max(self.blend_weight(t + period))
     }
 
     /// The (unblended) target at time `t` (s), world metres; `pin` is the pinned

@@ -58,7 +58,8 @@ mod tridiagonal;
 mod curve_props;
 
 pub use bake::{
-    BakeMetrics, Baked, GIMBAL_WARNING_TOLERANCE, GimbalWarning, GoalError, PinDrift, SolveStats,
+    BakeMetrics, Baked, GIMBAL_WARNING_TOLERANCE, GOAL_MISS_TOLERANCE, GimbalWarning, GoalError,
+    PinDrift, SolveStats,
     bake, bake_plain,
 };
 pub use clip::{Clip, ClipBuilder, GimbalMode};

@@ -236,8 +236,21 @@ pub fn summary(model: &Model) -> String {
         for p in &a.pins {
             let _ = writeln!(
                 out,
-                "  pin {} {:.3}..{:.3} s: drift {:.2e} m (without the pin {:.2e} m)",
-                p.effector, p.range[0], p.range[1], p.drift_max, p.drift_max_without
+                "  pin {} {:.3}..{:.3} s: drift {:.2e} m over {} frames (without the pin {:.2e} m)",
+                p.effector, p.range[0], p.range[1], p.drift_max, p.frames, p.drift_max_without
+            );
+        }
+        for g in &a.goals {
+            let _ = writeln!(
+                out,
+                "  ik {} {:.3}..{:.3} s: error {:.2e} m over {} frames (worst at {:.3} s, {} frames missed)",
+                g.effector,
+                g.range[0],
+                g.range[1],
+                g.error_max,
+                g.frames,
+                g.worst_time,
+                g.frames_missed
             );
         }
     }

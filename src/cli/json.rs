@@ -121,14 +121,17 @@ pub fn model_json(model: &Model, metrics: bool) -> Value {
         for p in &a.pins {
             pins.push(json!({
                 "animation": p.animation, "effector": p.effector,
-                "range": [num(p.range[0]), num(p.range[1])],
+                "range": [num(p.range[0]), num(p.range[1])], "blend": num(p.blend),
+                "frames": p.frames, "unit": "m",
                 "drift_max": num(p.drift_max), "drift_max_without": num(p.drift_max_without),
             }));
         }
         for g in &a.goals {
             goals.push(json!({
                 "animation": g.animation, "effector": g.effector,
-                "range": [num(g.range[0]), num(g.range[1])], "error_max": num(g.error_max),
+                "range": [num(g.range[0]), num(g.range[1])], "blend": num(g.blend),
+                "frames": g.frames, "unit": "m", "error_max": num(g.error_max),
+                "worst_time": num(g.worst_time), "frames_missed": g.frames_missed,
             }));
         }
     }

@@ -75,7 +75,13 @@ pub fn load_model(
                 }
             }
             match crate::script::run_file(path, &script_args) {
-                Ok(model) => Ok(model),
+                Ok(model) => {
+                    // The checker never sees a Rhai script's poses: look at every one.
+                    for finding in model.gimbal_findings() {
+                        eprintln!("warning[kinema::gimbal_lock]: {}", finding.message());
+                    }
+                    Ok(model)
+                }
                 Err(e) => {
                     eprint!("{}", e.render_plain(lang::RENDER_WIDTH));
                     Err(LoadFailure::Script)

@@ -123,7 +123,11 @@ pub fn eval_source_with(
             return Err(diags);
         }
         match crate::lang::eval::evaluate(&program, backend) {
-            Ok(model) => Ok((model, diags.items)),
+            Ok(model) => {
+                let mut all = diags.items;
+                all.extend(crate::lang::eval_warn::eval_warnings(&program, &model));
+                Ok((model, all))
+            }
             Err(mut e) => {
                 let mut all = diags.items;
                 all.append(&mut e.items);

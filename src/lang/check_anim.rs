@@ -5,6 +5,7 @@ use foldhash::{HashMap, HashMapExt as _};
 
 use crate::lang::ast::{AnimStmt, Animation, Easing, InterpMode, KeyValue, Path, Range, Span};
 use crate::lang::check::Checker;
+use crate::lang::check_anim_tracks::{TrackSpan, warn_tracks};
 use crate::lang::check_expr::{Env, Poison, Sink, V, scalar, time, vec3};
 use crate::lang::check_pose::{body, find_joint, goal, positive};
 use crate::lang::diag::LangError;
@@ -59,6 +60,7 @@ impl Checker<'_> {
             true
         };
         let mut prev_key: Option<(f64, Span)> = None;
+        let mut tracks: Vec<TrackSpan> = Vec::new();
         for st in &a.stmts {
             let env = Env {
                 lets: &self.lets,
@@ -140,12 +142,19 @@ impl Checker<'_> {
                     goal: g,
                     during,
                     blend,
-                    ..
+                    span,
                 } => {
                     let r = goal(sk, g, file, &env, sink);
                     let range = time_range(during, &env, sink);
-                    let blend = blend_time(blend.as_ref(), range, &env, sink);
+                    let blend = blend_time(blend.as_ref(), &env, sink);
                     if let (Ok((goal, m)), Ok(range), Ok(blend)) = (r, range, blend) {
+                        tracks.push(TrackSpan {
+                            pin: false,
+                            effector: goal.effector,
+                            range,
+                            blend,
+                            span: *span,
+                        });
                         def.ik.push(IkTrackDef {
                             goal,
                             method: m.map(|m| m.0),
@@ -162,8 +171,15 @@ impl Checker<'_> {
                 } => {
                     let j = find_joint(sk, effector, sink);
                     let range = time_range(during, &env, sink);
-                    let blend = blend_time(blend.as_ref(), range, &env, sink);
+                    let blend = blend_time(blend.as_ref(), &env, sink);
                     if let (Ok(effector), Ok(range), Ok(blend)) = (j, range, blend) {
+                        tracks.push(TrackSpan {
+                            pin: true,
+                            effector,
+                            range,
+                            blend,
+                            span: *span,
+                        });
                         def.pins.push(PinDef {
                             effector,
                             range,
@@ -173,6 +189,13 @@ impl Checker<'_> {
                     }
                 }
             }
+        }
+        let key_times = def.keys.iter().map(|k| k.time);
+        let first = key_times.clone().fold(f64::INFINITY, f64::min);
+        let last = key_times.fold(f64::NEG_INFINITY, f64::max);
+        if first <= last {
+            let sk = &self.program.skeletons[si];
+            warn_tracks(sk, &tracks, (first, last), def.looping, sink);
         }
         if !a.stmts.iter().any(|s| matches!(s, AnimStmt::Key(_))) {
             sink.errors.push(LangError::NoKeys {
@@ -289,24 +312,20 @@ fn time_range(r: &Range, env: &Env<'_>, sink: &mut Sink) -> V<(f64, f64)> {
 
 fn blend_time(
     e: Option<&crate::lang::ast::Expr>,
-    range: V<(f64, f64)>,
     env: &Env<'_>,
     sink: &mut Sink,
 ) -> V<f64> {
     let Some(e) = e else { return Ok(0.0) };
     let b = time(e, env, sink)?;
-    let half = range.map(|(a, z)| (z - a) / 2.0).unwrap_or(f64::INFINITY);
-    if b < 0.0 || b > half + 1e-12 {
+    if b < 0.0 {
         return sink.push(LangError::Value {
-            message: format!(
-                "blend {} s must be within 0 s..{} s (half the range)",
-                fmt_num(b),
-                fmt_num(half)
-            ),
+            message: format!("blend {} s must not be negative", fmt_num(b)),
             label: "blend time".to_owned(),
             span: e.span.into(),
             help: Some(
-                "the goal blends in over the blend time and out over the same time".to_owned(),
+                "the goal holds over its whole range and ramps in over the blend time before \
+                 it and out over the same time after it"
+                    .to_owned(),
             ),
         });
     }

@@ -493,6 +493,68 @@ pub enum LangError {
         span: SourceSpan,
     },
 
+    /// A gimbal joint near lock in a sampled frame or an IK result (warning): the checker's
+    /// [`LangError::GimbalLock`] sees key values, this one what the evaluator made of them.
+    #[error("{message}")]
+    #[diagnostic(code(kinema::gimbal_lock), severity(Warning))]
+    GimbalLockAt {
+        /// What came near lock, where and when.
+        message: String,
+        /// The animation or pose.
+        #[label("here")]
+        span: SourceSpan,
+        /// Why it matters.
+        #[help]
+        help: Option<String>,
+    },
+
+    /// A pin or IK range that lies (partly) outside the animation's keys (warning).
+    #[error("{message}")]
+    #[diagnostic(code(kinema::anim_range), severity(Warning))]
+    TrackRange {
+        /// Which range, and the animation's.
+        message: String,
+        /// The statement.
+        #[label("{label}")]
+        span: SourceSpan,
+        /// The label.
+        label: String,
+        /// What happens there.
+        #[help]
+        help: Option<String>,
+    },
+
+    /// Two goals (a pin and an IK goal, say) on one effector at overlapping times (warning).
+    #[error("{message}")]
+    #[diagnostic(code(kinema::goal_overlap), severity(Warning))]
+    GoalOverlap {
+        /// Which goals and when.
+        message: String,
+        /// The later statement.
+        #[label("overlaps the other goal")]
+        span: SourceSpan,
+        /// The earlier statement.
+        #[label("this one")]
+        other: SourceSpan,
+        /// What the solver does then.
+        #[help]
+        help: Option<String>,
+    },
+
+    /// An animation IK goal out of reach at some frames (warning).
+    #[error("{message}")]
+    #[diagnostic(code(kinema::ik_unreached), severity(Warning))]
+    GoalUnreached {
+        /// The goal, its worst error and when.
+        message: String,
+        /// The goal.
+        #[label("not reached at every frame")]
+        span: SourceSpan,
+        /// What to change.
+        #[help]
+        help: Option<String>,
+    },
+
     /// A construct the kinematics core does not support (yet).
     #[error("{message}")]
     #[diagnostic(code(kinema::unsupported))]
@@ -536,12 +598,19 @@ pub enum LangError {
 }
 
 impl LangError {
-    /// True for warnings (`kinema::limit`, `kinema::gimbal_lock`, `kinema::quat_norm`).
+    /// True for warnings (`kinema::limit`, `kinema::gimbal_lock`, `kinema::quat_norm`,
+    /// `kinema::anim_range`, `kinema::goal_overlap`, `kinema::ik_unreached`).
     #[must_use]
     pub fn is_warning(&self) -> bool {
         matches!(
             self,
-            LangError::Limit { .. } | LangError::GimbalLock { .. } | LangError::QuatNorm { .. }
+            LangError::Limit { .. }
+                | LangError::GimbalLock { .. }
+                | LangError::QuatNorm { .. }
+                | LangError::GimbalLockAt { .. }
+                | LangError::TrackRange { .. }
+                | LangError::GoalOverlap { .. }
+                | LangError::GoalUnreached { .. }
         )
     }
 

@@ -14,7 +14,7 @@ use crate::anim::{
 use crate::ik::{Dls, IkGoal, Method, Movable};
 use crate::lang::ast::InterpMode;
 use crate::lang::eval_backend::{
-    Backend, BakeRequest, GoalRequest, KeyRequest, SolveRequest, TargetRequest,
+    Backend, BakeRequest, GoalRequest, KeyRequest, KeyframeRequest, SolveRequest, TargetRequest,
 };
 use crate::lang::program::{IkMethod, SolverSpec};
 use crate::model::{BakedAnimation, GoalMetric, PinMetric, SolveSummary};
@@ -174,6 +174,8 @@ impl Backend for CoreBackend {
                 animation: name.clone(),
                 effector: p.effector_name.clone(),
                 range: p.range,
+                blend: p.blend,
+                frames: p.frames,
                 drift_max: p.drift_max,
                 drift_max_without: p.drift_max_without,
             })
@@ -186,7 +188,11 @@ impl Backend for CoreBackend {
                 animation: name.clone(),
                 effector: g.effector_name.clone(),
                 range: g.range,
+                blend: g.blend,
+                frames: g.frames,
                 error_max: g.error_max,
+                worst_time: g.worst_time,
+                frames_missed: g.frames_missed,
             })
             .collect();
         Ok(BakedAnimation {
@@ -234,8 +240,8 @@ struct SegmentSpec {
     rotation: Option<RotationInterpolation>,
 }
 
-fn segment_spec(req: &BakeRequest<'_>, i: usize) -> Result<SegmentSpec, anim::AnimError> {
-    let next = req.keys.get(i + 1);
+fn segment_spec(keys: &[KeyframeRequest], i: usize) -> Result<SegmentSpec, anim::AnimError> {
+    let next = keys.get(i + 1);
     if let Some([x1, y1, x2, y2]) = next.and_then(|k| k.ease) {
         return Ok(SegmentSpec {
             scalar: Some(Interpolation::Ease(CubicBezierEase::new(x1, y1, x2, y2)?)),
@@ -249,7 +255,54 @@ fn segment_spec(req: &BakeRequest<'_>, i: usize) -> Result<SegmentSpec, anim::An
     })
 }
 
+/// Whether a key sets nothing (`0s: {}`).
+fn is_empty_key(key: &KeyframeRequest) -> bool {
+    matches!(&key.value, KeyRequest::Partial(items) if items.is_empty())
+}
+
+/// The clip of `req`. An empty key (`0s: {}`) is a key at its time holding the pose the
+/// other keys interpolate to there, or the base (rest) pose when no key that sets
+/// something comes before it: it is never dropped, so it can start, hold or end the clip.
 fn build_clip(req: &BakeRequest<'_>) -> Result<anim::Clip, anim::AnimError> {
+    if !req.keys.iter().any(is_empty_key) {
+        return build_clip_from(req, &req.keys);
+    }
+    let setting: Vec<KeyframeRequest> = req
+        .keys
+        .iter()
+        .filter(|k| !is_empty_key(k))
+        .cloned()
+        .collect();
+    let first_setting = setting.first().map(|k| k.time);
+    let reference = if setting.is_empty() {
+        None
+    } else {
+        Some(build_clip_from(req, &setting)?)
+    };
+    let keys: Vec<KeyframeRequest> = req
+        .keys
+        .iter()
+        .map(|k| {
+            if !is_empty_key(k) {
+                return k.clone();
+            }
+            let pose = match (&reference, first_setting) {
+                (Some(clip), Some(t0)) if k.time > t0 => clip.pose_at(k.time),
+                _ => Pose::rest(req.skeleton),
+            };
+            KeyframeRequest {
+                value: KeyRequest::Pose(pose),
+                ..k.clone()
+            }
+        })
+        .collect();
+    build_clip_from(req, &keys)
+}
+
+fn build_clip_from(
+    req: &BakeRequest<'_>,
+    keys: &[KeyframeRequest],
+) -> Result<anim::Clip, anim::AnimError> {
     let skeleton = req.skeleton;
     let mut b = ClipBuilder::new(skeleton, req.name);
     if req.looping {
@@ -299,8 +352,8 @@ fn build_clip(req: &BakeRequest<'_>) -> Result<anim::Clip, anim::AnimError> {
         .default_interp
         .and_then(rotation_interp)
         .unwrap_or_default();
-    for (i, key) in req.keys.iter().enumerate() {
-        let seg = segment_spec(req, i)?;
+    for (i, key) in keys.iter().enumerate() {
+        let seg = segment_spec(keys, i)?;
         let mut put = |joint: JointId,
                        coords: &[f64],
                        rotation: Option<DQuat>|

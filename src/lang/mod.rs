@@ -28,6 +28,7 @@ pub use report::{Diagnostic, Diagnostics, SourceFile, render, source_file};
 mod api;
 mod check;
 mod check_anim;
+mod check_anim_tracks;
 mod check_expr;
 mod check_generate;
 mod check_pose;
@@ -48,3 +49,4 @@ pub use api::{
 pub mod eval;
 pub mod eval_backend;
 pub mod eval_core;
+mod eval_warn;

@@ -5,6 +5,10 @@
 //! Skeletons, poses and animations are addressed by typed indices; names are kept for
 //! files and diagnostics.
 
+mod gimbal;
+
+pub use gimbal::{GimbalFinding, LockSite};
+
 use crate::pose::Pose;
 use crate::skeleton::Skeleton;
 
@@ -43,33 +47,48 @@ pub struct SolveSummary {
     pub stop_reason: String,
 }
 
-/// Drift of a pinned effector over its range, with the pin and without it (the numbers that
-/// show the foot-sliding fix).
+/// Drift of a pinned effector over its declared range (where the pin's weight is 1),
+/// measured on the sampled frames, with the pin and without it (the numbers that show the
+/// foot-sliding fix).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PinMetric {
     /// The animation.
     pub animation: String,
     /// The pinned effector.
     pub effector: String,
-    /// The pin's time range, seconds.
+    /// The pin's declared time range, seconds: the range measured.
     pub range: [f64; 2],
+    /// Blend time (s) of the ramps outside the range, `[range.0 - blend, range.0]` and
+    /// `[range.1, range.1 + blend]`.
+    pub blend: f64,
+    /// Frames measured (the sampled frames inside the range).
+    pub frames: usize,
     /// Largest distance from the pinned position over the range, metres, with the pin solved.
     pub drift_max: f64,
     /// The same with the pin switched off (plain interpolation).
     pub drift_max_without: f64,
 }
 
-/// The worst error of an IK goal over its range.
+/// The worst error of an IK goal over its declared range, measured on the sampled frames.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GoalMetric {
     /// The animation.
     pub animation: String,
     /// The goal's effector.
     pub effector: String,
-    /// The goal's time range, seconds.
+    /// The goal's declared time range, seconds: the range measured.
     pub range: [f64; 2],
+    /// Blend time (s) of the ramps outside the range.
+    pub blend: f64,
+    /// Frames measured (the sampled frames inside the range).
+    pub frames: usize,
     /// Largest position error over the range's frames, metres.
     pub error_max: f64,
+    /// Time of the frame with the largest error, seconds.
+    pub worst_time: f64,
+    /// Frames whose error exceeds [`crate::anim::GOAL_MISS_TOLERANCE`] (the goal is out of
+    /// reach there).
+    pub frames_missed: usize,
 }
 
 /// A sampled animation: one pose per frame at `times` (seconds, strictly increasing), the
