@@ -137,8 +137,7 @@ pub enum AnimError {
     /// An IK track whose range or blend times are not usable.
     #[error(
         "IK track on `{effector}`: range [{start}, {end}] s with blend in {blend_in} s and \
-         out {blend_out} s is invalid (need start <= end, blends >= 0 and \
-         blend_in + blend_out <= end - start)"
+         out {blend_out} s is invalid (need finite times, start <= end and blends >= 0)"
     )]
     BadIkTrack {
         /// The effector's name.

@@ -242,3 +242,53 @@ pub(crate) fn point_name(skeleton: &Skeleton, p: PointId) -> String {
         }
     }
 }
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use crate::skeleton::JointId;
+
+    fn track(start: f64, end: f64, blend: f64) -> IkTrack {
+        let s = crate::rigs::hinge_chain(1, 0.5).unwrap();
+        IkTrack::new(&s, PointId::Joint(JointId::ROOT), start, end, IkTarget::Pin)
+            .unwrap()
+            .with_blend(&s, blend, blend)
+            .unwrap()
+    }
+
+    #[test]
+    fn full_weight_over_the_declared_range_ramps_outside() {
+        let t = track(1.0, 2.0, 0.5);
+        for x in [1.0, 1.2, 1.5, 1.8, 2.0] {
+            assert_eq!(t.blend_weight(x), 1.0, "at {x}");
+        }
+        assert_eq!(t.blend_weight(0.5), 0.0);
+        assert_eq!(t.blend_weight(2.5), 0.0);
+        assert_eq!(t.blend_weight(0.4), 0.0);
+        assert!((t.blend_weight(0.75) - 0.5).abs() < 1e-12);
+        assert!((t.blend_weight(2.25) - 0.5).abs() < 1e-12);
+        assert!(t.blend_weight(0.6) < t.blend_weight(0.9));
+        assert_eq!(t.support(), [0.5, 2.5]);
+    }
+
+    #[test]
+    fn a_blend_longer_than_half_the_range_is_fine() {
+        let t = track(1.0, 1.2, 0.5);
+        assert_eq!(t.blend_weight(1.1), 1.0);
+        assert!(t.blend_weight(0.7) > 0.0);
+    }
+
+    #[test]
+    fn ramps_wrap_around_a_loop() {
+        // A loop of period 1 s: the ramp out of [0.7, 1.0] comes back at 0..0.2.
+        let t = track(0.7, 1.0, 0.2);
+        assert_eq!(t.blend_weight(0.1), 0.0);
+        assert!((t.weight_in_loop(0.1, 1.0) - 0.5).abs() < 1e-12);
+        assert_eq!(t.weight_in_loop(0.3, 1.0), 0.0);
+        // The ramp in of [0.0, 0.3] comes back at 0.8..1.0.
+        let u = track(0.0, 0.3, 0.2);
+        assert!((u.weight_in_loop(0.9, 1.0) - 0.5).abs() < 1e-12);
+        assert_eq!(u.weight_in_loop(0.9, f64::NAN), 0.0);
+    }
+}
