@@ -22,6 +22,24 @@
 //!   thin rustyline layer ([`repl::run_interactive`]).
 //! - [`script`]: sandboxed Rhai scripts that generate models (`kinema run gen.rhai --arg legs=12`).
 //! - `cli`: the `kinema` command line (the binary is a thin wrapper over it).
+//!
+//! # Pins and IK goals over time
+//! A pin or an IK goal `during a..b blend t` ([`anim::IkTrack`]) holds at full weight over
+//! the whole declared range `[a, b]` (for a pin, the contact phase: the effector does not
+//! move there) and ramps in over `[a - t, a]` and out over `[b, b + t]`, outside the range
+//! (a smoothstep); a ramp past a clamped clip's ends is cut there, and in a looping clip it
+//! wraps around. Every metric names the range it measured: [`anim::PinDrift`] and
+//! [`anim::GoalError`] are measured on the baked frames over the declared range, with their
+//! frame count. Weight over time:
+//!
+//! ```text
+//!  weight
+//!  1 |         ________________________
+//!    |        /:                      :\
+//!    |       / :   full weight: a..b  : \
+//!  0 |______/  :                      :  \______  time
+//!         a-t  a                      b  b+t
+//! ```
 pub mod anim;
 pub mod cli;
 pub mod export;

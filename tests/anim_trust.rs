@@ -74,13 +74,24 @@ fn a_pin_holds_over_its_whole_declared_range_and_ramps_outside_it() {
     let (with, without) = (tips(&pinned.0), tips(&plain.0));
     let held = at(&with, 0.3);
     // Full weight from the first frame of the range to its last, measured on the frames.
-    for (t, p) in with.iter().filter(|(t, _)| (0.3 - 1e-9..=0.6 + 1e-9).contains(t)) {
-        assert!(p.distance(held) <= 1e-6, "tip moves {} m at {t} s", p.distance(held));
+    for (t, p) in with
+        .iter()
+        .filter(|(t, _)| (0.3 - 1e-9..=0.6 + 1e-9).contains(t))
+    {
+        assert!(
+            p.distance(held) <= 1e-6,
+            "tip moves {} m at {t} s",
+            p.distance(held)
+        );
     }
     // Ramps outside the range: half way at their middles, the animation beyond them.
     for (t, d) in [(0.2, true), (0.7, true), (0.05, false), (0.95, false)] {
         let moved = at(&with, t).distance(at(&without, t));
-        assert_eq!(moved > 1e-3, d, "at {t} s the pin moves the tip by {moved} m");
+        assert_eq!(
+            moved > 1e-3,
+            d,
+            "at {t} s the pin moves the tip by {moved} m"
+        );
     }
     let metric = &pinned.0.animations[0].pins[0];
     assert_eq!(metric.range, [0.3, 0.6]);
@@ -105,7 +116,10 @@ fn a_ramp_is_clipped_at_a_clamped_clips_end_and_wraps_in_a_looping_one() {
 
 #[test]
 fn an_ik_goal_holds_over_its_whole_declared_range() {
-    let (model, warnings) = eval(&arm("ik tip -> (0.6, 0.5, 0) during 0.4s..0.6s blend 0.1s", false));
+    let (model, warnings) = eval(&arm(
+        "ik tip -> (0.6, 0.5, 0) during 0.4s..0.6s blend 0.1s",
+        false,
+    ));
     assert!(warnings.is_empty(), "{:?}", codes(&warnings));
     let target = glam::DVec3::new(0.6, 0.5, 0.0);
     for (t, p) in tips(&model).iter().filter(|(t, _)| (0.4..=0.6).contains(t)) {
@@ -137,7 +151,11 @@ animation a on s {
     let a = &model.animations[0];
     let s = model.skeleton(a.skeleton).unwrap();
     let elbow = s.find("elbow").unwrap();
-    assert_eq!(a.times.first(), Some(&0.0), "the empty first key starts the clip");
+    assert_eq!(
+        a.times.first(),
+        Some(&0.0),
+        "the empty first key starts the clip"
+    );
     assert_eq!(a.times.last(), Some(&2.0), "the empty last key ends it");
     let angle = |t: f64| {
         let k = a.times.iter().position(|x| (x - t).abs() < 1e-9).unwrap();
@@ -145,7 +163,10 @@ animation a on s {
     };
     assert!(angle(0.0).abs() < 1e-9, "first: the base pose");
     assert!((angle(0.5) - 20.0).abs() < 1e-9);
-    assert!((angle(1.5) - 40.0).abs() < 1e-9, "last: the interpolated pose (a hold)");
+    assert!(
+        (angle(1.5) - 40.0).abs() < 1e-9,
+        "last: the interpolated pose (a hold)"
+    );
     // In the middle, the key holds what the others interpolate to there.
     let middle = src
         .replace("0s: {}", "0s: { elbow = 0deg }")
@@ -184,7 +205,10 @@ animation turn on g {{
     let (_, warnings) = eval(&src);
     assert_eq!(codes(&warnings), ["kinema::gimbal_lock"]);
     let text = kinema::lang::render_diagnostics(&warnings);
-    assert!(text.contains("`head`") && text.contains("0.500 s"), "{text}");
+    assert!(
+        text.contains("`head`") && text.contains("0.500 s"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -222,12 +246,18 @@ save_pose("locked", p);
 fn a_range_outside_the_keys_is_warned_about() {
     let (_, w) = kinema::lang::check_source(
         "w.kin",
-        &arm("pin tip during 0.5s..1.5s\n  ik tip -> (0.5, 0.5, 0) during 2s..3s", false),
+        &arm(
+            "pin tip during 0.5s..1.5s\n  ik tip -> (0.5, 0.5, 0) during 2s..3s",
+            false,
+        ),
     )
     .unwrap();
     assert_eq!(codes(&w), ["kinema::anim_range", "kinema::anim_range"]);
     let text = kinema::lang::render_diagnostics(&w);
-    assert!(text.contains("reaches past") && text.contains("lies outside"), "{text}");
+    assert!(
+        text.contains("reaches past") && text.contains("lies outside"),
+        "{text}"
+    );
 }
 
 #[test]

@@ -127,7 +127,12 @@ fn eval_json_at_120_fps_shows_a_walk_that_looks_right() {
         .collect();
     assert_eq!(pins.len(), 6);
     let report = check_walk(&s, &pins);
-    for (p, measured) in doc["metrics"]["pins"].as_array().unwrap().iter().zip(&report.drift) {
+    for (p, measured) in doc["metrics"]["pins"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(&report.drift)
+    {
         assert_eq!(p["frames"].as_u64().unwrap() as usize, measured.2);
         assert!(p["drift_max"].as_f64().unwrap() <= 1e-4, "{p}");
     }

@@ -83,7 +83,13 @@ fn blender_plays_the_exported_walk_as_kinema_does() {
     let (dir, glb) = export_walk();
     let json = dir.path().join("blender.json");
     let out = Command::new("blender")
-        .args(["-b", "--factory-startup", "--python-exit-code", "1", "--python"])
+        .args([
+            "-b",
+            "--factory-startup",
+            "--python-exit-code",
+            "1",
+            "--python",
+        ])
         .arg(root().join(".ci/blender_sample.py"))
         .arg("--")
         .arg(&glb)

@@ -59,8 +59,7 @@ mod curve_props;
 
 pub use bake::{
     BakeMetrics, Baked, GIMBAL_WARNING_TOLERANCE, GOAL_MISS_TOLERANCE, GimbalWarning, GoalError,
-    PinDrift, SolveStats,
-    bake, bake_plain,
+    PinDrift, SolveStats, bake, bake_plain,
 };
 pub use clip::{Clip, ClipBuilder, GimbalMode};
 pub use ease::CubicBezierEase;

@@ -310,11 +310,7 @@ fn time_range(r: &Range, env: &Env<'_>, sink: &mut Sink) -> V<(f64, f64)> {
     Ok((a, b))
 }
 
-fn blend_time(
-    e: Option<&crate::lang::ast::Expr>,
-    env: &Env<'_>,
-    sink: &mut Sink,
-) -> V<f64> {
+fn blend_time(e: Option<&crate::lang::ast::Expr>, env: &Env<'_>, sink: &mut Sink) -> V<f64> {
     let Some(e) = e else { return Ok(0.0) };
     let b = time(e, env, sink)?;
     if b < 0.0 {

@@ -26,7 +26,10 @@ pub(crate) struct TrackSpan {
 
 impl TrackSpan {
     fn what(&self, sk: &SkeletonDef) -> String {
-        let name = sk.joints.get(self.effector).map_or("?", |j| j.name.as_str());
+        let name = sk
+            .joints
+            .get(self.effector)
+            .map_or("?", |j| j.name.as_str());
         let kind = if self.pin { "pin" } else { "IK goal" };
         format!(
             "{kind} on `{name}` during {} s..{} s",
@@ -69,7 +72,11 @@ pub(crate) fn warn_tracks(
             message: format!(
                 "{} {} the animation's keys ({} s..{} s)",
                 t.what(sk),
-                if outside { "lies outside" } else { "reaches past" },
+                if outside {
+                    "lies outside"
+                } else {
+                    "reaches past"
+                },
                 fmt_num(key_start),
                 fmt_num(key_end)
             ),

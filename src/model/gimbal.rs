@@ -72,8 +72,7 @@ impl Model {
             let Some(s) = self.skeleton(a.skeleton) else {
                 continue;
             };
-            // Per joint: (first time, worst time, frames, middle, distance).
-            let mut per_joint: Vec<Option<(f64, f64, usize, f64, f64)>> = vec![None; s.len()];
+            let mut per_joint: Vec<Option<JointLock>> = vec![None; s.len()];
             for (&t, pose) in a.times.iter().zip(&a.frames) {
                 for lock in gimbal_near_lock(s, pose, GIMBAL_WARNING_TOLERANCE) {
                     let Some(slot) = per_joint.get_mut(lock.joint.index()) else {
@@ -109,6 +108,10 @@ impl Model {
         out
     }
 }
+
+/// One joint's lock over an animation: first time, worst time, frames near lock, middle
+/// angle and distance at the worst frame.
+type JointLock = (f64, f64, usize, f64, f64);
 
 fn order_name(s: &crate::skeleton::Skeleton, joint: crate::skeleton::JointId) -> &'static str {
     match s.joint(joint).kind() {

@@ -27,7 +27,10 @@ pub fn foot_points(side: char) -> Vec<String> {
 
 /// Every foot point of both feet.
 pub fn all_foot_points() -> Vec<String> {
-    foot_points('l').into_iter().chain(foot_points('r')).collect()
+    foot_points('l')
+        .into_iter()
+        .chain(foot_points('r'))
+        .collect()
 }
 
 /// World positions of named points at sample times.
@@ -225,11 +228,13 @@ pub fn check_walk(s: &Samples, pins: &[Pin]) -> WalkReport {
     //    against its steps elsewhere.
     let dt = s.times.get(1).map_or(0.0, |t| t - s.times[0]);
     let near_edge = |side: char, t: f64| {
-        pins.iter().filter(|p| p.effector.starts_with(side)).any(|p| {
-            let w = p.blend + dt + eps;
-            (t >= p.range[0] - w && t <= p.range[0] + dt + eps)
-                || (t >= p.range[1] - dt - eps && t <= p.range[1] + w)
-        })
+        pins.iter()
+            .filter(|p| p.effector.starts_with(side))
+            .any(|p| {
+                let w = p.blend + dt + eps;
+                (t >= p.range[0] - w && t <= p.range[0] + dt + eps)
+                    || (t >= p.range[1] - dt - eps && t <= p.range[1] + w)
+            })
     };
     for name in all_foot_points() {
         let ps = s.at(&name);
@@ -247,7 +252,12 @@ pub fn check_walk(s: &Samples, pins: &[Pin]) -> WalkReport {
         .drift
         .iter()
         .filter(|d| d.3 > DRIFT_MAX)
-        .map(|d| format!("pin {} {:?} drifts {:.3e} m over {} samples", d.0, d.1, d.3, d.2))
+        .map(|d| {
+            format!(
+                "pin {} {:?} drifts {:.3e} m over {} samples",
+                d.0, d.1, d.3, d.2
+            )
+        })
         .chain(
             report
                 .lowest
