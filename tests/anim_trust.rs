@@ -301,3 +301,33 @@ fn an_unreachable_animation_goal_is_warned_about_and_run_prints_its_error() {
     );
     assert!(String::from_utf8_lossy(&out.stderr).contains("kinema::ik_unreached"));
 }
+
+#[test]
+fn gimbal_lock_in_an_ik_result_is_found() {
+    // The only way to put `top` at the target is the middle angle at 90 degrees.
+    let src = "skeleton g {
+  root base at (0, 0, 0) {
+    joint head: gimbal(XYZ) at (0, 0.1, 0) {
+      effector top at (0.1, 0, 0)
+    }
+  }
+}
+
+pose start on g {
+  head = (0deg, 10deg, 0deg)
+}
+
+solve up from start on g {
+  ik top -> (0, 0.1, -0.1)
+}
+";
+    let (_, checked) = kinema::lang::check_source("g.kin", src).unwrap();
+    assert!(checked.is_empty(), "{:?}", codes(&checked));
+    let (_, warnings) = eval(src);
+    assert_eq!(codes(&warnings), ["kinema::gimbal_lock"]);
+    let text = warnings[0].to_string();
+    assert!(
+        text.contains("`head`") && text.contains("pose `up`"),
+        "{text}"
+    );
+}

@@ -33,6 +33,8 @@ const CODES: &[&str] = &[
     "kinema::import",
     "kinema::limit",
     "kinema::gimbal_lock",
+    "kinema::anim_range",
+    "kinema::goal_overlap",
     "kinema::axis",
     "kinema::range",
     "kinema::value",

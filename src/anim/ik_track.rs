@@ -250,7 +250,9 @@ mod tests {
     use crate::skeleton::JointId;
 
     fn track(start: f64, end: f64, blend: f64) -> IkTrack {
-        let s = crate::rigs::hinge_chain(1, 0.5).unwrap();
+        let mut b = crate::skeleton::SkeletonBuilder::new("t");
+        b.add_root("base", DVec3::ZERO).unwrap();
+        let s = b.build().unwrap();
         IkTrack::new(&s, PointId::Joint(JointId::ROOT), start, end, IkTarget::Pin)
             .unwrap()
             .with_blend(&s, blend, blend)

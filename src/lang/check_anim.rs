@@ -144,6 +144,7 @@ impl Checker<'_> {
                     blend,
                     span,
                 } => {
+                    let stmt_span = written(*span, during, blend.as_ref());
                     let r = goal(sk, g, file, &env, sink);
                     let range = time_range(during, &env, sink);
                     let blend = blend_time(blend.as_ref(), &env, sink);
@@ -153,7 +154,7 @@ impl Checker<'_> {
                             effector: goal.effector,
                             range,
                             blend,
-                            span: *span,
+                            span: stmt_span,
                         });
                         def.ik.push(IkTrackDef {
                             goal,
@@ -169,6 +170,7 @@ impl Checker<'_> {
                     blend,
                     span,
                 } => {
+                    let stmt_span = written(*span, during, blend.as_ref());
                     let j = find_joint(sk, effector, sink);
                     let range = time_range(during, &env, sink);
                     let blend = blend_time(blend.as_ref(), &env, sink);
@@ -178,7 +180,7 @@ impl Checker<'_> {
                             effector,
                             range,
                             blend,
-                            span: *span,
+                            span: stmt_span,
                         });
                         def.pins.push(PinDef {
                             effector,
@@ -209,6 +211,13 @@ impl Checker<'_> {
         }
         self.program.animations.push(def);
     }
+}
+
+/// A goal statement's span from its start to the end of its range or blend time (the
+/// statement's own span runs on to the next one).
+fn written(stmt: Span, during: &Range, blend: Option<&crate::lang::ast::Expr>) -> Span {
+    let end = blend.map_or(during.hi.span.end, |b| b.span.end.max(during.hi.span.end));
+    Span::new(stmt.start, end.max(stmt.start))
 }
 
 /// Rounds a time for messages (microseconds).
