@@ -15,7 +15,7 @@ use kinema::skeleton::PointId;
 use walk_support::{Samples, check_walk, walk_path, walk_pins};
 
 fn load(src: &str, fps: Option<f64>) -> Model {
-    let backend = kinema::lang::eval_backend::CoreBackend::with_fps(fps);
+    let backend = kinema::lang::eval::backend::CoreBackend::with_fps(fps);
     let (model, warnings) = kinema::lang::eval_source_with(
         &walk_path().display().to_string(),
         src,
