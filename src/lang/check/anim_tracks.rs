@@ -5,9 +5,9 @@
 
 use crate::lang::ast::Span;
 use crate::lang::check::expr::Sink;
-use crate::lang::diag::LangError;
 use crate::lang::check::program::SkeletonDef;
 use crate::lang::check::value::fmt_num;
+use crate::lang::diag::LangError;
 
 /// A pin or an IK goal of an animation, as the checks here need it.
 #[derive(Clone, Copy, Debug)]

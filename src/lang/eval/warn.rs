@@ -3,8 +3,8 @@
 //! of reach at some frames. Each points at the item in the script.
 
 use crate::anim::GOAL_MISS_TOLERANCE;
-use crate::lang::diag::LangError;
 use crate::lang::check::program::{Origin, Program};
+use crate::lang::diag::LangError;
 use crate::lang::report::Diagnostic;
 use crate::model::{LockSite, Model};
 
