@@ -37,6 +37,9 @@ pub fn render_in(
     file: &Path,
     choice: &RenderChoice,
 ) -> Result<String, (u8, String)> {
+    use crate::files::FileKind;
+    crate::files::accept(file, "render", &[FileKind::Script, FileKind::Generator])
+        .map_err(|m| (EXIT_USAGE, format!("error: {m}\n")))?;
     state.load(file).map_err(|t| (EXIT_SCRIPT_ERROR, t))?;
     let model = state.model();
     let names = |v: Vec<&str>| {

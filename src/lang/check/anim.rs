@@ -7,7 +7,7 @@ use crate::lang::ast::{AnimStmt, Animation, Easing, InterpMode, KeyValue, Path, 
 use crate::lang::check::Checker;
 use crate::lang::check::anim_tracks::{TrackSpan, warn_tracks};
 use crate::lang::check::expr::{Env, Poison, Sink, V, scalar, time, vec3};
-use crate::lang::check::pose::{body, find_joint, goal, positive};
+use crate::lang::check::pose::{REST, body, find_joint, goal, positive};
 use crate::lang::check::program::{
     AnimationDef, IkTrackDef, JointKindDef, KeyDef, KeyValueDef, Origin, PinDef, SkeletonDef,
     TargetDef,
@@ -104,6 +104,7 @@ impl Checker<'_> {
                 AnimStmt::Key(k) => {
                     let t = time(&k.time, &env, sink);
                     let value = match &k.value {
+                        KeyValue::Pose(id) if id.name == REST => Some(KeyValueDef::Rest),
                         KeyValue::Pose(id) => self
                             .find_pose(id, sink)
                             .filter(|&p| self.same_skeleton(p, Some(si), id, sink))
