@@ -156,7 +156,13 @@ pub fn load_model(
                 Some(loader.inputs()),
             );
             match run {
-                Ok(out) => Ok(out.model),
+                Ok(out) => {
+                    // The checker never sees a Rhai script's poses: look at every one.
+                    for finding in out.model.gimbal_findings() {
+                        eprintln!("warning[kinema::gimbal_lock]: {}", finding.message());
+                    }
+                    Ok(out.model)
+                }
                 Err(e) => {
                     eprint!("{}", e.render_plain(lang::RENDER_WIDTH));
                     Err(LoadFailure::Script)

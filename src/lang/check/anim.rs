@@ -5,6 +5,7 @@ use foldhash::{HashMap, HashMapExt as _};
 
 use crate::lang::ast::{AnimStmt, Animation, Easing, InterpMode, KeyValue, Path, Range, Span};
 use crate::lang::check::Checker;
+use crate::lang::check::anim_tracks::{TrackSpan, warn_tracks};
 use crate::lang::check::expr::{Env, Poison, Sink, V, scalar, time, vec3};
 use crate::lang::check::pose::{REST, body, find_joint, goal, positive};
 use crate::lang::check::program::{
@@ -60,6 +61,7 @@ impl Checker<'_> {
         };
         let mut prev_key: Option<(f64, Span)> = None;
         let mut fps_span: Option<Span> = None;
+        let mut tracks: Vec<TrackSpan> = Vec::new();
         for st in &a.stmts {
             let env = Env {
                 lets: &self.lets,
@@ -158,12 +160,20 @@ impl Checker<'_> {
                     goal: g,
                     during,
                     blend,
-                    ..
+                    span,
                 } => {
+                    let stmt_span = written(*span, during, blend.as_ref());
                     let r = goal(sk, g, file, &env, sink);
                     let range = time_range(during, &env, sink);
-                    let blend = blend_time(blend.as_ref(), range, &env, sink);
+                    let blend = blend_time(blend.as_ref(), &env, sink);
                     if let (Ok((goal, m)), Ok(range), Ok(blend)) = (r, range, blend) {
+                        tracks.push(TrackSpan {
+                            pin: false,
+                            effector: goal.effector,
+                            range,
+                            blend,
+                            span: stmt_span,
+                        });
                         def.ik.push(IkTrackDef {
                             goal,
                             method: m.map(|m| m.0),
@@ -178,10 +188,18 @@ impl Checker<'_> {
                     blend,
                     span,
                 } => {
+                    let stmt_span = written(*span, during, blend.as_ref());
                     let j = find_joint(sk, effector, sink);
                     let range = time_range(during, &env, sink);
-                    let blend = blend_time(blend.as_ref(), range, &env, sink);
+                    let blend = blend_time(blend.as_ref(), &env, sink);
                     if let (Ok(effector), Ok(range), Ok(blend)) = (j, range, blend) {
+                        tracks.push(TrackSpan {
+                            pin: true,
+                            effector,
+                            range,
+                            blend,
+                            span: stmt_span,
+                        });
                         def.pins.push(PinDef {
                             effector,
                             range,
@@ -193,6 +211,13 @@ impl Checker<'_> {
             }
         }
         frame_budget(&def, &self.program.skeletons[si], fps_span, sink);
+        let key_times = def.keys.iter().map(|k| k.time);
+        let first = key_times.clone().fold(f64::INFINITY, f64::min);
+        let last = key_times.fold(f64::NEG_INFINITY, f64::max);
+        if first <= last {
+            let sk = &self.program.skeletons[si];
+            warn_tracks(sk, &tracks, (first, last), def.looping, sink);
+        }
         if !a.stmts.iter().any(|s| matches!(s, AnimStmt::Key(_))) {
             sink.errors.push(LangError::NoKeys {
                 name: a.name.name.clone(),
@@ -229,6 +254,13 @@ fn frame_budget(def: &AnimationDef, sk: &SkeletonDef, fps_span: Option<Span>, si
             fps: fps_span.map(Into::into),
         });
     }
+}
+
+/// A goal statement's span from its start to the end of its range or blend time (the
+/// statement's own span runs on to the next one).
+fn written(stmt: Span, during: &Range, blend: Option<&crate::lang::ast::Expr>) -> Span {
+    let end = blend.map_or(during.hi.span.end, |b| b.span.end.max(during.hi.span.end));
+    Span::new(stmt.start, end.max(stmt.start))
 }
 
 /// Rounds a time for messages (microseconds).
@@ -330,26 +362,18 @@ fn time_range(r: &Range, env: &Env<'_>, sink: &mut Sink) -> V<(f64, f64)> {
     Ok((a, b))
 }
 
-fn blend_time(
-    e: Option<&crate::lang::ast::Expr>,
-    range: V<(f64, f64)>,
-    env: &Env<'_>,
-    sink: &mut Sink,
-) -> V<f64> {
+fn blend_time(e: Option<&crate::lang::ast::Expr>, env: &Env<'_>, sink: &mut Sink) -> V<f64> {
     let Some(e) = e else { return Ok(0.0) };
     let b = time(e, env, sink)?;
-    let half = range.map(|(a, z)| (z - a) / 2.0).unwrap_or(f64::INFINITY);
-    if b < 0.0 || b > half + 1e-12 {
+    if b < 0.0 {
         return sink.push(LangError::Value {
-            message: format!(
-                "blend {} s must be within 0 s..{} s (half the range)",
-                fmt_num(b),
-                fmt_num(half)
-            ),
+            message: format!("blend {} s must not be negative", fmt_num(b)),
             label: "blend time".to_owned(),
             span: e.span.into(),
             help: Some(
-                "the goal blends in over the blend time and out over the same time".to_owned(),
+                "the goal holds over its whole range and ramps in over the blend time before \
+                 it and out over the same time after it"
+                    .to_owned(),
             ),
         });
     }

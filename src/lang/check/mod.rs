@@ -9,6 +9,7 @@
 //! diagnostic of every file is collected; nothing stops at the first error.
 
 mod anim;
+mod anim_tracks;
 mod expr;
 mod generate;
 mod pose;

@@ -13,6 +13,9 @@
 
 pub mod backend;
 pub mod core_backend;
+mod warn;
+
+pub(crate) use warn::eval_warnings;
 
 use crate::lang::check::program::{
     Assigned, GoalDef, JointKindDef, JointValue, KeyValueDef, Origin, Program, TargetDef,
