@@ -148,16 +148,18 @@ pub fn build_gltf(model: &Model, options: &ExportOptions) -> Result<GltfDocument
         });
     }
     let animations = selected_tracks(model, options)?;
-    let mut root = Root {
-        asset: json::Asset {
-            generator: Some(format!("kinema {}", env!("CARGO_PKG_VERSION"))),
+    let mut doc = DocBuilder {
+        root: Root {
+            asset: json::Asset {
+                generator: Some(format!("kinema {}", env!("CARGO_PKG_VERSION"))),
+                ..Default::default()
+            },
             ..Default::default()
         },
-        ..Default::default()
+        buffer: BufferBuilder::default(),
+        materials: BTreeMap::new(),
     };
-    let mut buffer = BufferBuilder::default();
     let mut scene_nodes = Vec::new();
-    let mut materials: BTreeMap<Side, Index<json::Material>> = BTreeMap::new();
     for (si, skeleton) in model.skeletons.iter().enumerate() {
         let index = SkeletonIndex(si);
         if skeleton.len() > usize::from(u16::MAX) {
@@ -167,13 +169,47 @@ pub fn build_gltf(model: &Model, options: &ExportOptions) -> Result<GltfDocument
             });
         }
         let pose = node_pose(model, index, skeleton, options)?;
-        // Joint nodes, in skeleton order.
+        let joint_nodes = doc.push_joint_nodes(skeleton, &pose)?;
+        scene_nodes.push(joint_nodes[0]);
+        let rest = WorldTransforms::compute(skeleton, &Pose::rest(skeleton));
+        let skin = doc.push_skin(skeleton, &rest, &joint_nodes)?;
+        scene_nodes.push(doc.push_body(skeleton, &rest, skin)?);
+        for (_, tracks) in animations.iter().filter(|(s, _)| *s == index) {
+            write_animation(
+                &mut doc.root,
+                &mut doc.buffer,
+                skeleton,
+                &joint_nodes,
+                tracks,
+            )?;
+        }
+    }
+    doc.finish(scene_nodes)
+}
+
+/// The document under construction: the JSON root, buffer 0, and one material per body side
+/// (shared by every skeleton's mesh).
+struct DocBuilder {
+    root: Root,
+    buffer: BufferBuilder,
+    materials: BTreeMap<Side, Index<json::Material>>,
+}
+
+impl DocBuilder {
+    /// Pushes one node per joint (skeleton order, with the pose's local TRS) and one per
+    /// effector, and links the children; returns the joint nodes, indexed by joint.
+    fn push_joint_nodes(
+        &mut self,
+        skeleton: &Skeleton,
+        pose: &Pose,
+    ) -> Result<Vec<Index<json::Node>>, ExportError> {
+        let root = &mut self.root;
         let base = root.nodes.len() as u32;
         let joint_nodes: Vec<Index<json::Node>> = (0..skeleton.len() as u32)
             .map(|k| Index::new(base + k))
             .collect();
         for joint in skeleton.joints() {
-            let (t, r) = local_trs(joint, &pose);
+            let (t, r) = local_trs(joint, pose);
             let what = || format!("skeleton `{}`, joint `{}`", skeleton.name(), joint.name());
             let mut n = node(joint.name());
             n.translation = Some(vec3(t, what)?).filter(|v| *v != [0.0; 3]);
@@ -205,10 +241,17 @@ pub fn build_gltf(model: &Model, options: &ExportOptions) -> Result<GltfDocument
                 list.extend(eff);
             }
         }
-        scene_nodes.push(joint_nodes[0]);
+        Ok(joint_nodes)
+    }
 
-        // Skin: inverse bind matrices of the rest pose.
-        let rest = WorldTransforms::compute(skeleton, &Pose::rest(skeleton));
+    /// Pushes the skin: the joints in skeleton order and the inverse bind matrices of the rest
+    /// pose `rest`.
+    fn push_skin(
+        &mut self,
+        skeleton: &Skeleton,
+        rest: &WorldTransforms,
+        joint_nodes: &[Index<json::Node>],
+    ) -> Result<Index<json::Skin>, ExportError> {
         let mut ibm = Vec::with_capacity(skeleton.len());
         for (id, w) in skeleton.joint_ids().zip(rest.joints()) {
             let m = DMat4::from(*w).inverse().to_cols_array();
@@ -228,18 +271,28 @@ pub fn build_gltf(model: &Model, options: &ExportOptions) -> Result<GltfDocument
             col[15] = 1.0;
             ibm.push(col);
         }
-        let ibm = buffer.f32_accessor(&mut root, &ibm, Type::Mat4, None, false);
-        let skin = root.push(json::Skin {
+        let ibm = self
+            .buffer
+            .f32_accessor(&mut self.root, &ibm, Type::Mat4, None, false);
+        Ok(self.root.push(json::Skin {
             extensions: None,
             extras: Default::default(),
             inverse_bind_matrices: Some(ibm),
-            joints: joint_nodes.clone(),
+            joints: joint_nodes.to_vec(),
             name: Some(skeleton.name().to_string()),
             skeleton: Some(joint_nodes[0]),
-        });
+        }))
+    }
 
-        // Mesh.
-        let body = body_mesh(skeleton, &rest);
+    /// Pushes the generated body mesh of `skeleton` (one primitive per body side) and the
+    /// node that binds it to `skin`; returns that node.
+    fn push_body(
+        &mut self,
+        skeleton: &Skeleton,
+        rest: &WorldTransforms,
+        skin: Index<json::Skin>,
+    ) -> Result<Index<json::Node>, ExportError> {
+        let body = body_mesh(skeleton, rest);
         let what = || format!("the body mesh of skeleton `{}`", skeleton.name());
         let positions = body
             .positions
@@ -255,57 +308,25 @@ pub fn build_gltf(model: &Model, options: &ExportOptions) -> Result<GltfDocument
                 Ok(v.map(|x| (f64::from(x) / len) as f32))
             })
             .collect::<Result<Vec<_>, ExportError>>()?;
-        let pos = buffer.f32_accessor(
-            &mut root,
-            &positions,
-            Type::Vec3,
-            Some(Target::ArrayBuffer),
-            true,
-        );
-        let nrm = buffer.f32_accessor(
-            &mut root,
-            &normals,
-            Type::Vec3,
-            Some(Target::ArrayBuffer),
-            false,
-        );
         let joints: Vec<[u16; 4]> = body.influences.iter().map(|i| i.joints).collect();
         let weights: Vec<[f32; 4]> = body.influences.iter().map(|i| i.weights).collect();
-        let jnt = buffer.joints_accessor(&mut root, &joints);
-        let wgt = buffer.f32_accessor(
-            &mut root,
-            &weights,
-            Type::Vec4,
-            Some(Target::ArrayBuffer),
-            false,
-        );
+        let (root, buffer) = (&mut self.root, &mut self.buffer);
+        let vertex = Some(Target::ArrayBuffer);
+        let mut attributes = BTreeMap::new();
+        let pos = buffer.f32_accessor(root, &positions, Type::Vec3, vertex, true);
+        attributes.insert(Checked::Valid(Semantic::Positions), pos);
+        let nrm = buffer.f32_accessor(root, &normals, Type::Vec3, vertex, false);
+        attributes.insert(Checked::Valid(Semantic::Normals), nrm);
+        let jnt = buffer.joints_accessor(root, &joints);
+        attributes.insert(Checked::Valid(Semantic::Joints(0)), jnt);
+        let wgt = buffer.f32_accessor(root, &weights, Type::Vec4, vertex, false);
+        attributes.insert(Checked::Valid(Semantic::Weights(0)), wgt);
         let mut primitives = Vec::new();
         for (side, tris) in &body.triangles {
-            let material = match materials.get(side) {
-                Some(m) => *m,
-                None => {
-                    let m = root.push(json::Material {
-                        name: Some(side.material_name().into()),
-                        pbr_metallic_roughness: json::material::PbrMetallicRoughness {
-                            base_color_factor: json::material::PbrBaseColorFactor(side.color()),
-                            metallic_factor: json::material::StrengthFactor(0.0),
-                            roughness_factor: json::material::StrengthFactor(0.8),
-                            ..Default::default()
-                        },
-                        ..Default::default()
-                    });
-                    materials.insert(*side, m);
-                    m
-                }
-            };
-            let indices = buffer.index_accessor(&mut root, tris);
-            let mut attributes = BTreeMap::new();
-            attributes.insert(Checked::Valid(Semantic::Positions), pos);
-            attributes.insert(Checked::Valid(Semantic::Normals), nrm);
-            attributes.insert(Checked::Valid(Semantic::Joints(0)), jnt);
-            attributes.insert(Checked::Valid(Semantic::Weights(0)), wgt);
+            let material = self.material(*side);
+            let indices = self.buffer.index_accessor(&mut self.root, tris);
             primitives.push(Primitive {
-                attributes,
+                attributes: attributes.clone(),
                 extensions: None,
                 extras: Default::default(),
                 indices: Some(indices),
@@ -314,7 +335,7 @@ pub fn build_gltf(model: &Model, options: &ExportOptions) -> Result<GltfDocument
                 targets: None,
             });
         }
-        let mesh = root.push(json::Mesh {
+        let mesh = self.root.push(json::Mesh {
             extensions: None,
             extras: Default::default(),
             name: Some(format!("{}_body", skeleton.name())),
@@ -324,33 +345,52 @@ pub fn build_gltf(model: &Model, options: &ExportOptions) -> Result<GltfDocument
         let mut mesh_node = node(&format!("{}_body", skeleton.name()));
         mesh_node.mesh = Some(mesh);
         mesh_node.skin = Some(skin);
-        scene_nodes.push(root.push(mesh_node));
+        Ok(self.root.push(mesh_node))
+    }
 
-        for (_, tracks) in animations.iter().filter(|(s, _)| *s == index) {
-            write_animation(&mut root, &mut buffer, skeleton, &joint_nodes, tracks)?;
+    /// The material of body side `side`, pushed the first time a side is asked for.
+    fn material(&mut self, side: Side) -> Index<json::Material> {
+        if let Some(m) = self.materials.get(&side) {
+            return *m;
         }
-    }
-    let scene = root.push(json::Scene {
-        extensions: None,
-        extras: Default::default(),
-        name: Some("kinema".into()),
-        nodes: scene_nodes,
-    });
-    root.scene = Some(scene);
-    if u32::try_from(buffer.bin.len()).is_err() {
-        return Err(ExportError::TooLarge {
-            bytes: buffer.bin.len(),
+        let m = self.root.push(json::Material {
+            name: Some(side.material_name().into()),
+            pbr_metallic_roughness: json::material::PbrMetallicRoughness {
+                base_color_factor: json::material::PbrBaseColorFactor(side.color()),
+                metallic_factor: json::material::StrengthFactor(0.0),
+                roughness_factor: json::material::StrengthFactor(0.8),
+                ..Default::default()
+            },
+            ..Default::default()
         });
+        self.materials.insert(side, m);
+        m
     }
-    root.push(json::Buffer {
-        byte_length: USize64::from(buffer.bin.len()),
-        name: None,
-        uri: None,
-        extensions: None,
-        extras: Default::default(),
-    });
-    Ok(GltfDocument {
-        root,
-        bin: buffer.bin,
-    })
+
+    /// Pushes the scene (`scene_nodes` at its root) and buffer 0, whose length must fit the
+    /// u32 byte offsets of a GLB.
+    fn finish(mut self, scene_nodes: Vec<Index<json::Node>>) -> Result<GltfDocument, ExportError> {
+        let scene = self.root.push(json::Scene {
+            extensions: None,
+            extras: Default::default(),
+            name: Some("kinema".into()),
+            nodes: scene_nodes,
+        });
+        self.root.scene = Some(scene);
+        let bin = self.buffer.bin;
+        if u32::try_from(bin.len()).is_err() {
+            return Err(ExportError::TooLarge { bytes: bin.len() });
+        }
+        self.root.push(json::Buffer {
+            byte_length: USize64::from(bin.len()),
+            name: None,
+            uri: None,
+            extensions: None,
+            extras: Default::default(),
+        });
+        Ok(GltfDocument {
+            root: self.root,
+            bin,
+        })
+    }
 }

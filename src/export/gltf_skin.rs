@@ -50,58 +50,8 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         notes: &mut Vec<String>,
     ) -> Self {
         let in_set: HashSet<usize> = set.iter().copied().collect();
-        let joint_ancestor = |mut x: usize| {
-            let mut steps = 0;
-            while let Some(p) = parent[x] {
-                if in_set.contains(&p) {
-                    return Some(p);
-                }
-                x = p;
-                steps += 1;
-                if steps > parent.len() {
-                    break;
-                }
-            }
-            None
-        };
-        let tops: Vec<usize> = set
-            .iter()
-            .copied()
-            .filter(|j| joint_ancestor(*j).is_none())
-            .collect();
-        let ancestors = |x: usize| {
-            let mut v = vec![x];
-            let mut cur = x;
-            while let Some(p) = parent[cur] {
-                v.push(p);
-                cur = p;
-                if v.len() > parent.len() {
-                    break;
-                }
-            }
-            v
-        };
-        // The root: the single top joint, or the lowest common ancestor of all tops.
-        let mut root: Option<usize> = None;
-        let mut synthetic = false;
-        if tops.len() == 1 {
-            root = tops.first().copied();
-        } else if let Some(first) = tops.first() {
-            let common: Vec<usize> = ancestors(*first)
-                .into_iter()
-                .skip(1)
-                .filter(|a| tops.iter().all(|t| ancestors(*t).contains(a)))
-                .collect();
-            root = common.first().copied();
-            synthetic = root.is_none();
-            notes.push(format!(
-                "skin `{name}` has {} top joints: {} is used as the root",
-                tops.len(),
-                root.map_or("a new joint `root` at the origin".to_string(), |r| format!(
-                    "their common parent node {r}"
-                ))
-            ));
-        }
+        let tops = top_joints(parent, set, &in_set);
+        let (root, synthetic) = choose_root(parent, &tops, &name, notes);
         let mut s = Self {
             reader,
             parent,
@@ -123,18 +73,17 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         }
         let mut has_joint_below = vec![false; parent.len()];
         for &j in set {
-            for a in ancestors(j) {
+            for a in ancestors(parent, j) {
                 has_joint_below[a] = true;
             }
         }
-        let root_node = root;
         let mut stack: Vec<(usize, Option<usize>)> = starts
             .iter()
             .rev()
             .map(|n| (*n, if synthetic { Some(0) } else { None }))
             .collect();
         while let Some((x, kp)) = stack.pop() {
-            let is_joint = in_set.contains(&x) || Some(x) == root_node;
+            let is_joint = in_set.contains(&x) || Some(x) == root;
             let here = if is_joint {
                 s.joints.push(Some(x));
                 s.kparent.push(kp);
@@ -199,7 +148,6 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             .collect()
     }
 
-    #[allow(clippy::type_complexity)]
     pub(super) fn build(
         self,
         anims: &[(String, Vec<ChannelKeys>)],
@@ -212,7 +160,85 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         }
         let rest_worlds = self.worlds(self.rest, order);
         let rest_locals = self.locals(&rest_worlds);
-        // Which nodes move this skeleton: joints, effectors and their ancestors.
+        let relevant = self.relevant_nodes();
+        let sampled: Vec<Sampled> = anims
+            .iter()
+            .filter_map(|(name, channels)| self.sample(name, channels, &relevant, order))
+            .collect();
+        let (moves_t, moves_r) = moving_joints(&sampled, &rest_locals);
+        let mut used = HashSet::new();
+        let mut b = SkeletonBuilder::new(unique_name(
+            &self.name,
+            &mut HashSet::new(),
+            &mut Vec::new(),
+        ));
+        let mut drafts: Vec<DraftId> = Vec::with_capacity(self.joints.len());
+        let mut names: Vec<JointNames> = Vec::with_capacity(self.joints.len());
+        for (k, &(offset, rest)) in rest_locals.iter().enumerate() {
+            let raw = match self.joints[k] {
+                Some(node) => self.node_name(node),
+                None => "root".into(),
+            };
+            let (d, n) = match self.kparent[k] {
+                None => {
+                    let n = unique_name(&raw, &mut used, notes);
+                    let def = JointDef::new(n.clone(), JointKind::Root, offset).with_rest(rest);
+                    (b.add_root_def(def)?, (Some(n.clone()), n))
+                }
+                Some(p) => {
+                    let motion = (moves_t[k], moves_r[k]);
+                    let bone = (drafts[p], offset, rest);
+                    add_imported_joint(&mut b, bone, &raw, motion, &mut used, notes)?
+                }
+            };
+            drafts.push(d);
+            names.push(n);
+        }
+        let rest_world_frames: Vec<(DVec3, DQuat)> = (0..self.joints.len())
+            .map(|k| self.joint_frame(k, &rest_worlds))
+            .collect();
+        for &(node, j) in &self.effectors {
+            let n = unique_name(&self.node_name(node), &mut used, notes);
+            let (jp, jr) = rest_world_frames[j];
+            let (ep, _) = frame_of(&rest_worlds[node]);
+            b.add_effector(drafts[j], n, jr.inverse() * (ep - jp))?;
+        }
+        let skeleton = b.build()?;
+        let mut animations = Vec::new();
+        let mut used_anim = HashSet::new();
+        for anim in sampled {
+            let poses = anim
+                .frames
+                .iter()
+                .map(|f| keyed_pose(&skeleton, f, &rest_locals, &names))
+                .collect::<Result<Vec<_>, _>>()?;
+            let fps = guess_fps(&anim.times);
+            animations.push(ImportedAnimation {
+                name: unique_name(&anim.name, &mut used_anim, notes),
+                skeleton: SkeletonIndex(skeleton_index),
+                fps,
+                times: anim.times,
+                frames: poses,
+                interpolation: if anim.step {
+                    Interpolation::Step
+                } else {
+                    Interpolation::Linear
+                },
+            });
+        }
+        Ok(Some((skeleton, animations)))
+    }
+
+    /// The name of glTF node `node`, or `node<N>` for an unnamed one.
+    fn node_name(&self, node: usize) -> String {
+        self.reader.root.nodes[node]
+            .name
+            .clone()
+            .unwrap_or_else(|| format!("node{node}"))
+    }
+
+    /// The nodes that move this skeleton: its joints, its effectors and their ancestors.
+    fn relevant_nodes(&self) -> HashSet<usize> {
         let mut relevant = HashSet::new();
         for x in self
             .joints
@@ -228,187 +254,233 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
                 cur = self.parent[c];
             }
         }
-        // Sample every animation that touches this skeleton.
-        let mut sampled: Vec<(String, Vec<f64>, Vec<Vec<(DVec3, DQuat)>>, bool)> = Vec::new();
-        for (name, channels) in anims {
-            let mine: Vec<&ChannelKeys> = channels
-                .iter()
-                .filter(|c| relevant.contains(&c.node))
-                .collect();
-            if mine.is_empty() {
-                continue;
-            }
-            let mut times: Vec<f64> = mine.iter().flat_map(|c| c.times.iter().copied()).collect();
-            times.sort_by(f64::total_cmp);
-            times.dedup_by(|a, b| (*a - *b).abs() < 1e-7);
-            let step = mine
-                .iter()
-                .all(|c| c.interpolation == GltfInterpolation::Step);
-            let mut frames = Vec::with_capacity(times.len());
-            let mut locals = self.rest.to_vec();
-            for &t in &times {
-                for c in &mine {
-                    let v = sample(c, t);
-                    let l = &mut locals[c.node];
-                    match c.property {
-                        Property::Translation => l.t = DVec3::new(v[0], v[1], v[2]),
-                        Property::Scale => l.s = DVec3::new(v[0], v[1], v[2]),
-                        Property::Rotation => l.r = DQuat::from_xyzw(v[0], v[1], v[2], v[3]),
-                        Property::MorphTargetWeights => {}
-                    }
-                }
-                frames.push(self.locals(&self.worlds(&locals, order)));
-            }
-            sampled.push((name.clone(), times, frames, step));
-        }
-        // Joint kinds: does the offset or the rotation move?
-        let k_len = self.joints.len();
-        let mut moves_t = vec![false; k_len];
-        let mut moves_r = vec![false; k_len];
-        for (_, _, frames, _) in &sampled {
-            for f in frames {
-                for k in 1..k_len {
-                    let (o, r) = f[k];
-                    let (o0, r0) = rest_locals[k];
-                    moves_t[k] |= (o - o0).length() > 1e-6 * (1.0 + o0.length());
-                    moves_r[k] |= r.dot(r0).abs() < 1.0 - 1e-12;
-                }
-            }
-        }
-        let mut used = HashSet::new();
-        let mut b = SkeletonBuilder::new(unique_name(
-            &self.name,
-            &mut HashSet::new(),
-            &mut Vec::new(),
-        ));
-        let mut drafts: Vec<DraftId> = Vec::with_capacity(k_len);
-        let mut names: Vec<(Option<String>, String)> = Vec::with_capacity(k_len);
-        for k in 0..k_len {
-            let raw = match self.joints[k] {
-                Some(node) => self.reader.root.nodes[node]
-                    .name
-                    .clone()
-                    .unwrap_or_else(|| format!("node{node}")),
-                None => "root".into(),
-            };
-            let (offset, rest) = rest_locals[k];
-            let Some(p) = self.kparent[k] else {
-                let n = unique_name(&raw, &mut used, notes);
-                drafts.push(b.add_root_def(
-                    JointDef::new(n.clone(), JointKind::Root, offset).with_rest(rest),
-                )?);
-                names.push((Some(n.clone()), n));
-                continue;
-            };
-            let parent = drafts[p];
-            let d = if moves_t[k] && moves_r[k] {
-                let slide = unique_name(&format!("{raw}_slide"), &mut used, notes);
-                let turn = unique_name(&raw, &mut used, notes);
-                notes.push(format!("`{turn}` moves and turns: imported as translational `{slide}` carrying free `{turn}`"));
-                let s = b.add_joint(
-                    parent,
-                    JointDef::new(
-                        slide.clone(),
-                        JointKind::translational(&[DVec3::X, DVec3::Y, DVec3::Z]),
-                        offset,
-                    ),
-                )?;
-                let d = b.add_joint(
-                    s,
-                    JointDef::new(turn.clone(), JointKind::Free, DVec3::ZERO).with_rest(rest),
-                )?;
-                names.push((Some(slide), turn));
-                d
-            } else if moves_t[k] {
-                let n = unique_name(&raw, &mut used, notes);
-                notes.push(format!(
-                    "`{n}` moves without turning: imported as a translational joint"
-                ));
-                let d = b.add_joint(
-                    parent,
-                    JointDef::new(
-                        n.clone(),
-                        JointKind::translational(&[DVec3::X, DVec3::Y, DVec3::Z]),
-                        offset,
-                    )
-                    .with_rest(rest),
-                )?;
-                names.push((Some(n.clone()), n));
-                d
-            } else {
-                let n = unique_name(&raw, &mut used, notes);
-                let d = b.add_joint(
-                    parent,
-                    JointDef::new(n.clone(), JointKind::Free, offset).with_rest(rest),
-                )?;
-                names.push((None, n));
-                d
-            };
-            drafts.push(d);
-        }
-        let rest_world_frames: Vec<(DVec3, DQuat)> = (0..k_len)
-            .map(|k| self.joint_frame(k, &rest_worlds))
-            .collect();
-        for &(node, j) in &self.effectors {
-            let raw = self.reader.root.nodes[node]
-                .name
-                .clone()
-                .unwrap_or_else(|| format!("node{node}"));
-            let n = unique_name(&raw, &mut used, notes);
-            let (jp, jr) = rest_world_frames[j];
-            let (ep, _) = frame_of(&rest_worlds[node]);
-            b.add_effector(drafts[j], n, jr.inverse() * (ep - jp))?;
-        }
-        let skeleton = b.build()?;
-        let mut animations = Vec::new();
-        let mut used_anim = HashSet::new();
-        for (name, times, frames, step) in sampled {
-            let mut poses = Vec::with_capacity(frames.len());
-            for f in &frames {
-                let mut pose = Pose::rest(&skeleton);
-                for k in 0..k_len {
-                    let (o, r) = f[k];
-                    let (o0, r0) = rest_locals[k];
-                    let (slide, turn) = &names[k];
-                    let turn_id = skeleton.find(turn)?;
-                    if k == 0 {
-                        let inv = r0.inverse();
-                        pose.set_coords(&skeleton, turn_id, &(inv * (o - o0)).to_array())?;
-                        pose.set_rotation(&skeleton, turn_id, inv * r)?;
-                        continue;
-                    }
-                    match slide {
-                        Some(s) if s != turn => {
-                            let sid = skeleton.find(s)?;
-                            pose.set_coords(&skeleton, sid, &(o - o0).to_array())?;
-                            pose.set_rotation(&skeleton, turn_id, r0.inverse() * r)?;
-                        }
-                        Some(_) => pose.set_coords(
-                            &skeleton,
-                            turn_id,
-                            &(r0.inverse() * (o - o0)).to_array(),
-                        )?,
-                        None => pose.set_rotation(&skeleton, turn_id, r0.inverse() * r)?,
-                    }
-                }
-                poses.push(pose);
-            }
-            let fps = guess_fps(&times);
-            animations.push(ImportedAnimation {
-                name: unique_name(&name, &mut used_anim, notes),
-                skeleton: SkeletonIndex(skeleton_index),
-                fps,
-                times,
-                frames: poses,
-                interpolation: if step {
-                    Interpolation::Step
-                } else {
-                    Interpolation::Linear
-                },
-            });
-        }
-        Ok(Some((skeleton, animations)))
+        relevant
     }
+
+    /// Samples animation `name` at the union of its key times (within 1e-7 s), as Kinema
+    /// joint locals per time; `None` when none of its channels touches this skeleton.
+    fn sample(
+        &self,
+        name: &str,
+        channels: &[ChannelKeys],
+        relevant: &HashSet<usize>,
+        order: &[usize],
+    ) -> Option<Sampled> {
+        let mine: Vec<&ChannelKeys> = channels
+            .iter()
+            .filter(|c| relevant.contains(&c.node))
+            .collect();
+        if mine.is_empty() {
+            return None;
+        }
+        let mut times: Vec<f64> = mine.iter().flat_map(|c| c.times.iter().copied()).collect();
+        times.sort_by(f64::total_cmp);
+        times.dedup_by(|a, b| (*a - *b).abs() < 1e-7);
+        let step = mine
+            .iter()
+            .all(|c| c.interpolation == GltfInterpolation::Step);
+        let mut frames = Vec::with_capacity(times.len());
+        let mut locals = self.rest.to_vec();
+        for &t in &times {
+            for c in &mine {
+                let v = sample(c, t);
+                let l = &mut locals[c.node];
+                match c.property {
+                    Property::Translation => l.t = DVec3::new(v[0], v[1], v[2]),
+                    Property::Scale => l.s = DVec3::new(v[0], v[1], v[2]),
+                    Property::Rotation => l.r = DQuat::from_xyzw(v[0], v[1], v[2], v[3]),
+                    Property::MorphTargetWeights => {}
+                }
+            }
+            frames.push(self.locals(&self.worlds(&locals, order)));
+        }
+        Some(Sampled {
+            name: name.to_string(),
+            times,
+            frames,
+            step,
+        })
+    }
+}
+
+/// One glTF animation sampled for one skeleton.
+struct Sampled {
+    name: String,
+    /// Key times, seconds, strictly increasing.
+    times: Vec<f64>,
+    /// Per time, the (offset, rotation) of every Kinema joint relative to its parent.
+    frames: Vec<Vec<(DVec3, DQuat)>>,
+    /// Every channel is STEP.
+    step: bool,
+}
+
+/// The Kinema names an imported joint became: `(slide, turn)`, where `slide` is the
+/// translational joint carrying its offset (the same name as `turn` for one that only
+/// moves, `None` for one that only turns) and `turn` the joint carrying its rotation.
+type JointNames = (Option<String>, String);
+
+/// Nodes in the skin's set with no ancestor in the set.
+fn top_joints(parent: &[Option<usize>], set: &[usize], in_set: &HashSet<usize>) -> Vec<usize> {
+    let joint_ancestor = |mut x: usize| {
+        let mut steps = 0;
+        while let Some(p) = parent[x] {
+            if in_set.contains(&p) {
+                return Some(p);
+            }
+            x = p;
+            steps += 1;
+            if steps > parent.len() {
+                break;
+            }
+        }
+        None
+    };
+    set.iter()
+        .copied()
+        .filter(|j| joint_ancestor(*j).is_none())
+        .collect()
+}
+
+/// Node `x` and its ancestors, nearest first (cut at the node count, so a cycle ends).
+fn ancestors(parent: &[Option<usize>], x: usize) -> Vec<usize> {
+    let mut v = vec![x];
+    let mut cur = x;
+    while let Some(p) = parent[cur] {
+        v.push(p);
+        cur = p;
+        if v.len() > parent.len() {
+            break;
+        }
+    }
+    v
+}
+
+/// The root: the single top joint, or the lowest common ancestor of all tops; `(None,
+/// true)` when they have none, and a synthetic root at the origin is to carry them.
+fn choose_root(
+    parent: &[Option<usize>],
+    tops: &[usize],
+    name: &str,
+    notes: &mut Vec<String>,
+) -> (Option<usize>, bool) {
+    if tops.len() == 1 {
+        return (tops.first().copied(), false);
+    }
+    let Some(first) = tops.first() else {
+        return (None, false);
+    };
+    let common: Vec<usize> = ancestors(parent, *first)
+        .into_iter()
+        .skip(1)
+        .filter(|a| tops.iter().all(|t| ancestors(parent, *t).contains(a)))
+        .collect();
+    let root = common.first().copied();
+    notes.push(format!(
+        "skin `{name}` has {} top joints: {} is used as the root",
+        tops.len(),
+        root.map_or("a new joint `root` at the origin".to_string(), |r| format!(
+            "their common parent node {r}"
+        ))
+    ));
+    (root, root.is_none())
+}
+
+/// Which Kinema joints move in any sampled frame: `(offset moves, rotation moves)` per
+/// joint, the root (joint 0) never flagged (it is a 6-DOF root either way).
+fn moving_joints(sampled: &[Sampled], rest_locals: &[(DVec3, DQuat)]) -> (Vec<bool>, Vec<bool>) {
+    let k_len = rest_locals.len();
+    let mut moves_t = vec![false; k_len];
+    let mut moves_r = vec![false; k_len];
+    for anim in sampled {
+        for f in &anim.frames {
+            for k in 1..k_len {
+                let (o, r) = f[k];
+                let (o0, r0) = rest_locals[k];
+                moves_t[k] |= (o - o0).length() > 1e-6 * (1.0 + o0.length());
+                moves_r[k] |= r.dot(r0).abs() < 1.0 - 1e-12;
+            }
+        }
+    }
+    (moves_t, moves_r)
+}
+
+/// Adds the joint(s) of one non-root imported node under `parent`, by what moves in its
+/// animations `(offset, rotation)`: both, a translational joint carrying a free one; the
+/// offset only, a translational joint; else a free joint. `bone` is `(parent, rest offset
+/// (m, parent frame), rest rotation)`.
+fn add_imported_joint(
+    b: &mut SkeletonBuilder,
+    bone: (DraftId, DVec3, DQuat),
+    raw: &str,
+    (moves_t, moves_r): (bool, bool),
+    used: &mut HashSet<String>,
+    notes: &mut Vec<String>,
+) -> Result<(DraftId, JointNames), ImportError> {
+    let (parent, offset, rest) = bone;
+    let slide_axes = || JointKind::translational(&[DVec3::X, DVec3::Y, DVec3::Z]);
+    if moves_t && moves_r {
+        let slide = unique_name(&format!("{raw}_slide"), used, notes);
+        let turn = unique_name(raw, used, notes);
+        notes.push(format!(
+            "`{turn}` moves and turns: imported as translational `{slide}` carrying free `{turn}`"
+        ));
+        let s = b.add_joint(parent, JointDef::new(slide.clone(), slide_axes(), offset))?;
+        let d = b.add_joint(
+            s,
+            JointDef::new(turn.clone(), JointKind::Free, DVec3::ZERO).with_rest(rest),
+        )?;
+        Ok((d, (Some(slide), turn)))
+    } else if moves_t {
+        let n = unique_name(raw, used, notes);
+        notes.push(format!(
+            "`{n}` moves without turning: imported as a translational joint"
+        ));
+        let d = b.add_joint(
+            parent,
+            JointDef::new(n.clone(), slide_axes(), offset).with_rest(rest),
+        )?;
+        Ok((d, (Some(n.clone()), n)))
+    } else {
+        let n = unique_name(raw, used, notes);
+        let d = b.add_joint(
+            parent,
+            JointDef::new(n.clone(), JointKind::Free, offset).with_rest(rest),
+        )?;
+        Ok((d, (None, n)))
+    }
+}
+
+/// The pose of one sampled frame `f` (joint locals) on the imported skeleton: the root's
+/// coordinates and rotation relative to its rest, each slide's offset change and each
+/// turn's rotation relative to its rest.
+fn keyed_pose(
+    skeleton: &Skeleton,
+    f: &[(DVec3, DQuat)],
+    rest_locals: &[(DVec3, DQuat)],
+    names: &[JointNames],
+) -> Result<Pose, ImportError> {
+    let mut pose = Pose::rest(skeleton);
+    for (k, (slide, turn)) in names.iter().enumerate() {
+        let (o, r) = f[k];
+        let (o0, r0) = rest_locals[k];
+        let turn_id = skeleton.find(turn)?;
+        if k == 0 {
+            let inv = r0.inverse();
+            pose.set_coords(skeleton, turn_id, &(inv * (o - o0)).to_array())?;
+            pose.set_rotation(skeleton, turn_id, inv * r)?;
+            continue;
+        }
+        match slide {
+            Some(s) if s != turn => {
+                let sid = skeleton.find(s)?;
+                pose.set_coords(skeleton, sid, &(o - o0).to_array())?;
+                pose.set_rotation(skeleton, turn_id, r0.inverse() * r)?;
+            }
+            Some(_) => pose.set_coords(skeleton, turn_id, &(r0.inverse() * (o - o0)).to_array())?,
+            None => pose.set_rotation(skeleton, turn_id, r0.inverse() * r)?,
+        }
+    }
+    Ok(pose)
 }
 
 /// The frame rate suggested by key spacing: `1 / median(dt)`, rounded to a whole rate when
