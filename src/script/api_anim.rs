@@ -189,46 +189,67 @@ fn frame_time(k: usize, fps: f64) -> f64 {
 /// Registers `animation`, its methods and `save_animation`.
 pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
     engine.register_type_with_name::<AnimHandle>("Animation");
-    engine.register_fn(
-        "animation",
-        |name: Dynamic, skeleton: SkeletonHandle, fps: Dynamic| -> RhaiResult<AnimHandle> {
-            let name = to_str(&name, "the animation name")?;
-            let fps = to_f64(&fps, "the frame rate")?;
-            if !(fps.is_finite() && fps > 0.0 && fps <= 1000.0) {
-                return api(
-                    format!("the frame rate must be in (0, 1000] frames per second, got {fps}"),
-                    "use a rate such as 24, 30 or 60",
-                );
-            }
-            Ok(AnimHandle(Arc::new(Mutex::new(AnimState {
-                name,
-                skeleton,
-                fps,
-                frames: Vec::new(),
-                keys: Vec::new(),
-                default_mode: None,
-                joint_modes: Vec::new(),
-                looping: false,
-                saved: false,
-            }))))
-        },
-    );
+    engine.register_fn("animation", new_animation);
+    register_frames(engine, sink);
+    register_keys(engine);
+    let s = Arc::clone(sink);
+    engine.register_fn("save_animation", move |a: AnimHandle| {
+        save_animation(&a, &s)
+    });
+}
+
+/// `animation(name, skeleton, fps)`: an empty animation at `fps` frames per second.
+fn new_animation(name: Dynamic, skeleton: SkeletonHandle, fps: Dynamic) -> RhaiResult<AnimHandle> {
+    let name = to_str(&name, "the animation name")?;
+    let fps = to_f64(&fps, "the frame rate")?;
+    if !(fps.is_finite() && fps > 0.0 && fps <= 1000.0) {
+        return api(
+            format!("the frame rate must be in (0, 1000] frames per second, got {fps}"),
+            "use a rate such as 24, 30 or 60",
+        );
+    }
+    Ok(AnimHandle(Arc::new(Mutex::new(AnimState {
+        name,
+        skeleton,
+        fps,
+        frames: Vec::new(),
+        keys: Vec::new(),
+        default_mode: None,
+        joint_modes: Vec::new(),
+        looping: false,
+        saved: false,
+    }))))
+}
+
+/// The pose `p` is of the animation's skeleton; else an error with `hint`.
+fn check_skeleton(st: &AnimState, p: &PoseValue, hint: &str) -> RhaiResult<()> {
+    if Arc::ptr_eq(&st.skeleton.skeleton, &p.skeleton.skeleton) {
+        return Ok(());
+    }
+    api(
+        format!(
+            "animation `{}` animates `{}`, but the pose is of `{}`",
+            st.name,
+            st.skeleton.skeleton.name(),
+            p.skeleton.skeleton.name()
+        ),
+        hint,
+    )
+}
+
+/// The baked style: `push`, and the frame getters `frame_count`, `fps`, `name`,
+/// `next_time`, `time_of`.
+fn register_frames(engine: &mut Engine, sink: &SharedSink) {
     let s = Arc::clone(sink);
     engine.register_fn(
         "push",
         move |a: &mut AnimHandle, p: PoseValue| -> RhaiResult<()> {
             let mut st = lock(&a.0);
-            if !Arc::ptr_eq(&st.skeleton.skeleton, &p.skeleton.skeleton) {
-                return api(
-                    format!(
-                        "animation `{}` animates `{}`, but the pose is of `{}`",
-                        st.name,
-                        st.skeleton.skeleton.name(),
-                        p.skeleton.skeleton.name()
-                    ),
-                    "push poses made with pose(sk) of the animation's skeleton",
-                );
-            }
+            check_skeleton(
+                &st,
+                &p,
+                "push poses made with pose(sk) of the animation's skeleton",
+            )?;
             if !st.keys.is_empty() {
                 return api(
                     format!("animation `{}` is keyed; push() adds baked frames", st.name),
@@ -263,35 +284,46 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
         };
         Ok(frame_time(k, st.fps))
     });
-    let add_key = |a: &AnimHandle, t: &Dynamic, p: PoseValue, joints: Option<Vec<JointId>>| {
-        let t = to_f64(t, "the key time")?;
-        let mut st = lock(&a.0);
-        if !t.is_finite() {
-            return api(
-                "a key time is not finite",
-                "key times are seconds, e.g. 0.5",
-            );
-        }
-        if !st.frames.is_empty() {
-            return api(
-                format!("animation `{}` has pushed frames; key() adds keys", st.name),
-                "use either a.key(t, pose) or a.push(pose) in one animation",
-            );
-        }
-        if !Arc::ptr_eq(&st.skeleton.skeleton, &p.skeleton.skeleton) {
-            return api(
-                format!(
-                    "animation `{}` animates `{}`, but the pose is of `{}`",
-                    st.name,
-                    st.skeleton.skeleton.name(),
-                    p.skeleton.skeleton.name()
-                ),
-                "key poses of the animation's skeleton",
-            );
-        }
-        st.keys.push((t, p.pose, joints));
-        Ok(())
-    };
+    engine.register_fn("to_string", |a: &mut AnimHandle| {
+        let st = lock(&a.0);
+        format!(
+            "animation `{}` ({} frames at {} fps)",
+            st.name,
+            st.frames.len(),
+            st.fps
+        )
+    });
+}
+
+/// Adds a key at `t` seconds: the whole pose, or only `joints`.
+fn add_key(
+    a: &AnimHandle,
+    t: &Dynamic,
+    p: PoseValue,
+    joints: Option<Vec<JointId>>,
+) -> RhaiResult<()> {
+    let t = to_f64(t, "the key time")?;
+    let mut st = lock(&a.0);
+    if !t.is_finite() {
+        return api(
+            "a key time is not finite",
+            "key times are seconds, e.g. 0.5",
+        );
+    }
+    if !st.frames.is_empty() {
+        return api(
+            format!("animation `{}` has pushed frames; key() adds keys", st.name),
+            "use either a.key(t, pose) or a.push(pose) in one animation",
+        );
+    }
+    check_skeleton(&st, &p, "key poses of the animation's skeleton")?;
+    st.keys.push((t, p.pose, joints));
+    Ok(())
+}
+
+/// The keyed style: `key` (whole or partial), `interpolate` (default or per joint),
+/// `looping`, `key_count`.
+fn register_keys(engine: &mut Engine) {
     engine.register_fn(
         "key",
         move |a: &mut AnimHandle, t: Dynamic, p: PoseValue| add_key(a, &t, p, None),
@@ -337,59 +369,51 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
     engine.register_get("key_count", |a: &mut AnimHandle| {
         lock(&a.0).keys.len() as INT
     });
-    engine.register_fn("to_string", |a: &mut AnimHandle| {
-        let st = lock(&a.0);
-        format!(
-            "animation `{}` ({} frames at {} fps)",
-            st.name,
-            st.frames.len(),
-            st.fps
-        )
-    });
-    let s = Arc::clone(sink);
-    engine.register_fn("save_animation", move |a: AnimHandle| -> RhaiResult<()> {
-        let mut st = lock(&a.0);
-        if st.saved {
-            return api(
-                format!("animation `{}` is already saved", st.name),
-                "save it once",
-            );
-        }
-        if !st.keys.is_empty() {
-            let max_frames = lock(&s).limits.max_frames;
-            let baked = st.bake_keys(max_frames)?;
-            let per_frame = st.skeleton.skeleton.coord_len() + 4 * st.skeleton.skeleton.rot_len();
-            lock(&s).charge(baked.frames.len().saturating_mul(per_frame))?;
-            st.saved = true;
-            st.keys.clear();
-            let anim = BakedAnimation {
-                name: st.name.clone(),
-                skeleton: st.skeleton.index,
-                fps: baked.fps,
-                times: baked.times,
-                frames: baked.frames,
-                pins: Vec::new(),
-                goals: Vec::new(),
-            };
-            return lock(&s).add_animation(anim);
-        }
-        if st.frames.is_empty() {
-            return api(
-                format!("animation `{}` has no keys or frames", st.name),
-                "key poses with a.key(t, pose) or push frames with a.push(pose)",
-            );
-        }
-        let fps = st.fps;
+}
+
+/// `save_animation(a)`: bakes the keys (or takes the pushed frames) into the model, once.
+fn save_animation(a: &AnimHandle, s: &SharedSink) -> RhaiResult<()> {
+    let mut st = lock(&a.0);
+    if st.saved {
+        return api(
+            format!("animation `{}` is already saved", st.name),
+            "save it once",
+        );
+    }
+    if !st.keys.is_empty() {
+        let max_frames = lock(s).limits.max_frames;
+        let baked = st.bake_keys(max_frames)?;
+        let per_frame = st.skeleton.skeleton.coord_len() + 4 * st.skeleton.skeleton.rot_len();
+        lock(s).charge(baked.frames.len().saturating_mul(per_frame))?;
+        st.saved = true;
+        st.keys.clear();
         let anim = BakedAnimation {
             name: st.name.clone(),
             skeleton: st.skeleton.index,
-            fps,
-            times: (0..st.frames.len()).map(|k| frame_time(k, fps)).collect(),
-            frames: std::mem::take(&mut st.frames),
+            fps: baked.fps,
+            times: baked.times,
+            frames: baked.frames,
             pins: Vec::new(),
             goals: Vec::new(),
         };
-        st.saved = true;
-        lock(&s).add_animation(anim)
-    });
+        return lock(s).add_animation(anim);
+    }
+    if st.frames.is_empty() {
+        return api(
+            format!("animation `{}` has no keys or frames", st.name),
+            "key poses with a.key(t, pose) or push frames with a.push(pose)",
+        );
+    }
+    let fps = st.fps;
+    let anim = BakedAnimation {
+        name: st.name.clone(),
+        skeleton: st.skeleton.index,
+        fps,
+        times: (0..st.frames.len()).map(|k| frame_time(k, fps)).collect(),
+        frames: std::mem::take(&mut st.frames),
+        pins: Vec::new(),
+        goals: Vec::new(),
+    };
+    st.saved = true;
+    lock(s).add_animation(anim)
 }
