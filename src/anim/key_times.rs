@@ -3,6 +3,51 @@
 
 use super::{AnimError, Extrapolation};
 
+/// The key-time accessors every channel has (`key_times`, `start_time`, `end_time`,
+/// `duration`, `extrapolation`, `with_extrapolation`), for an `impl` block of a type whose
+/// `times` field is a [`KeyTimes`]: one copy for the scalar and the rotation channels.
+macro_rules! key_time_accessors {
+    () => {
+        /// The key times (s), strictly increasing.
+        #[must_use]
+        pub fn key_times(&self) -> &[f64] {
+            self.times.times()
+        }
+
+        /// Time of the first key (s).
+        #[must_use]
+        pub fn start_time(&self) -> f64 {
+            self.times.start()
+        }
+
+        /// Time of the last key (s).
+        #[must_use]
+        pub fn end_time(&self) -> f64 {
+            self.times.end()
+        }
+
+        /// `end_time - start_time` (s); 0 for a single key.
+        #[must_use]
+        pub fn duration(&self) -> f64 {
+            self.times.end() - self.times.start()
+        }
+
+        /// What the channel does outside its key range.
+        #[must_use]
+        pub fn extrapolation(&self) -> Extrapolation {
+            self.times.extrapolation()
+        }
+
+        /// The same channel with another extrapolation.
+        #[must_use]
+        pub fn with_extrapolation(mut self, extrapolation: Extrapolation) -> Self {
+            self.times.set_extrapolation(extrapolation);
+            self
+        }
+    };
+}
+pub(crate) use key_time_accessors;
+
 /// Where a time falls among the keys: in key interval `index` (`[t_index, t_index+1]`) at
 /// normalised time `u ∈ [0, 1]`.
 #[derive(Debug, Clone, Copy, PartialEq)]

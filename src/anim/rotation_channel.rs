@@ -3,7 +3,7 @@
 
 use glam::{DQuat, DVec3};
 
-use super::key_times::KeyTimes;
+use super::key_times::{self, KeyTimes};
 use super::slerp::{nlerp_with_velocity, same_hemisphere, slerp_with_velocity};
 use super::squad::{squad_control, squad_with_velocity};
 use super::{AnimError, Extrapolation};
@@ -138,42 +138,7 @@ impl RotationChannel {
         &self.keys
     }
 
-    /// The key times (s).
-    #[must_use]
-    pub fn key_times(&self) -> &[f64] {
-        self.times.times()
-    }
-
-    /// Time of the first key (s).
-    #[must_use]
-    pub fn start_time(&self) -> f64 {
-        self.times.start()
-    }
-
-    /// Time of the last key (s).
-    #[must_use]
-    pub fn end_time(&self) -> f64 {
-        self.times.end()
-    }
-
-    /// `end_time - start_time` (s).
-    #[must_use]
-    pub fn duration(&self) -> f64 {
-        self.times.end() - self.times.start()
-    }
-
-    /// What the channel does outside its key range.
-    #[must_use]
-    pub fn extrapolation(&self) -> Extrapolation {
-        self.times.extrapolation()
-    }
-
-    /// The same channel with another extrapolation.
-    #[must_use]
-    pub fn with_extrapolation(mut self, extrapolation: Extrapolation) -> Self {
-        self.times.set_extrapolation(extrapolation);
-        self
-    }
+    key_times::key_time_accessors!();
 
     /// Rotation at time `t` (s).
     #[must_use]

@@ -3,7 +3,7 @@
 
 use super::bezier::BezierSegment;
 use super::bspline::{approximating_run, interpolating_run};
-use super::key_times::{KeyTimes, Span};
+use super::key_times::{self, KeyTimes, Span};
 use super::segment::Segment;
 use super::tangent::{Point, catmull_rom_slope, clamped_slope};
 use super::{AnimError, Extrapolation, Handle, Handles, Interpolation, ScalarKey};
@@ -132,42 +132,7 @@ impl ScalarChannel {
         &self.keys
     }
 
-    /// The key times (s), strictly increasing.
-    #[must_use]
-    pub fn key_times(&self) -> &[f64] {
-        self.times.times()
-    }
-
-    /// Time of the first key (s).
-    #[must_use]
-    pub fn start_time(&self) -> f64 {
-        self.times.start()
-    }
-
-    /// Time of the last key (s).
-    #[must_use]
-    pub fn end_time(&self) -> f64 {
-        self.times.end()
-    }
-
-    /// `end_time - start_time` (s); 0 for a single key.
-    #[must_use]
-    pub fn duration(&self) -> f64 {
-        self.times.end() - self.times.start()
-    }
-
-    /// What the channel does outside its key range.
-    #[must_use]
-    pub fn extrapolation(&self) -> Extrapolation {
-        self.times.extrapolation()
-    }
-
-    /// The same channel with another extrapolation.
-    #[must_use]
-    pub fn with_extrapolation(mut self, extrapolation: Extrapolation) -> Self {
-        self.times.set_extrapolation(extrapolation);
-        self
-    }
+    key_times::key_time_accessors!();
 
     /// Value at time `t` (s).
     #[must_use]

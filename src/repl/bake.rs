@@ -6,26 +6,8 @@ use super::session::Take;
 use crate::model::{BakedAnimation, Model};
 use crate::pose::Pose;
 
-/// The pose between `a` (at 0) and `b` (at 1).
-#[must_use]
-pub fn blend(a: &Pose, b: &Pose, u: f64) -> Pose {
-    let mut out = a.clone();
-    for (o, (x, y)) in out
-        .coords_all_mut()
-        .iter_mut()
-        .zip(a.coords_all().iter().zip(b.coords_all()))
-    {
-        *o = x + (y - x) * u;
-    }
-    for (o, (x, y)) in out
-        .rotations_all_mut()
-        .iter_mut()
-        .zip(a.rotations_all().iter().zip(b.rotations_all()))
-    {
-        *o = x.slerp(*y, u).normalize();
-    }
-    out
-}
+/// The pose between `a` (at 0) and `b` (at 1): the one pose interpolation of the exporters.
+pub use crate::export::interpolate_pose as blend;
 
 /// The take's pose at `time` (clamped to its keys), or `None` without keys.
 #[must_use]
