@@ -148,6 +148,9 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             .collect()
     }
 
+    /// Builds the skeleton (joint kinds from what moves, effectors) and its animations as
+    /// keyed poses; `None` for an empty joint set. 80 lines: the build order (joints,
+    /// effectors, skeleton, then poses that need it) reads best in one place.
     pub(super) fn build(
         self,
         anims: &[(String, Vec<ChannelKeys>)],

@@ -14,6 +14,7 @@ use super::{IkError, IkGoal, Movable};
 use crate::math::euler::unit_axis;
 use crate::math::{euler_to_mat, rotvec_exp, rotvec_log};
 use crate::pose::Pose;
+use crate::skeleton::fk_step::{principal_axis, rotate_principal};
 use crate::skeleton::{JointId, JointKind, PointId, Skeleton, joint_axis_rotation};
 
 /// A joint of the compiled chain.
@@ -36,7 +37,7 @@ pub(crate) struct ChainJoint {
     /// `pre · M(q)` of a fixed joint, read from the pose when a solve starts.
     pub(crate) fixed_local: DAffine3,
     /// For a hinge about a principal axis (`X`, `Y`, `Z`): its index, for the fast path.
-    pub(crate) principal: Option<usize>,
+    pub(crate) principal: Option<u8>,
 }
 
 /// One movable DOF.
@@ -151,148 +152,16 @@ impl IkProblem {
         if goals.is_empty() {
             return Err(IkError::NoGoals);
         }
-        // Which skeleton joints are on a path, and which move.
-        let mut on_path = vec![false; skeleton.len()];
-        let mut moves = vec![false; skeleton.len()];
-        let mut anchors = Vec::with_capacity(goals.len());
-        for (g, goal) in goals.iter().enumerate() {
-            check_goal(g, goal)?;
-            let (anchor, offset) = match goal.effector {
-                PointId::Joint(j) if j.index() < skeleton.len() => (j, glam::DVec3::ZERO),
-                PointId::Effector(e) if e.index() < skeleton.effectors().len() => {
-                    skeleton.point_anchor(goal.effector)
-                }
-                _ => {
-                    return Err(IkError::UnknownPoint {
-                        goal: g,
-                        skeleton: skeleton.name().into(),
-                    });
-                }
-            };
-            let path = skeleton.path_from_root(anchor);
-            let first = match goal.movable {
-                Movable::Chain { from } => {
-                    path.iter()
-                        .position(|&j| j == from)
-                        .ok_or_else(|| IkError::JointNotOnPath {
-                            goal: g,
-                            joint: skeleton
-                                .get(from)
-                                .map_or_else(|| format!("#{}", from.index()), |j| j.name().into()),
-                            effector: skeleton.point_name(goal.effector).into(),
-                        })?
-                }
-                Movable::PathToRoot { include_root } => usize::from(!include_root),
-            };
-            for (k, &j) in path.iter().enumerate() {
-                on_path[j.index()] = true;
-                if k >= first {
-                    moves[j.index()] = true;
-                }
-            }
-            anchors.push((anchor, offset, path, first));
-        }
-        let mut chain_index = vec![usize::MAX; skeleton.len()];
-        let mut joints = Vec::new();
-        let mut names = Vec::new();
-        let mut dofs = Vec::new();
-        let mut n_rot = 0;
-        for id in skeleton.joint_ids() {
-            if !on_path[id.index()] {
-                continue;
-            }
-            let j = skeleton.joint(id);
-            names.push(j.name().to_string());
-            chain_index[id.index()] = joints.len();
-            let movable = moves[id.index()] && j.dof() > 0;
-            let dof_start = dofs.len();
-            let mut work_rot = None;
-            if movable {
-                for c in j.coord_range() {
-                    dofs.push(Dof {
-                        lo: skeleton
-                            .coord_lo()
-                            .get(c)
-                            .copied()
-                            .unwrap_or(f64::NEG_INFINITY),
-                        hi: skeleton.coord_hi().get(c).copied().unwrap_or(f64::INFINITY),
-                        coord: Some(c),
-                        rotvec: None,
-                        angular: j.kind().coord_is_angle(),
-                    });
-                }
-                if j.kind().has_rotation() {
-                    work_rot = Some(n_rot);
-                    for k in 0..3 {
-                        dofs.push(Dof {
-                            lo: f64::NEG_INFINITY,
-                            hi: f64::INFINITY,
-                            coord: None,
-                            rotvec: Some((n_rot, k)),
-                            angular: true,
-                        });
-                    }
-                    n_rot += 1;
-                }
-            }
-            joints.push(ChainJoint {
-                id,
-                parent: j.parent().map(|p| chain_index[p.index()]),
-                pre: j.pre(),
-                pre_is_translation: j.pre_is_translation(),
-                kind: *j.kind(),
-                movable,
-                dof_start,
-                coord_start: j.coord_range().start,
-                rot_slot: j.rot_slot(),
-                work_rot,
-                fixed_local: j.pre(),
-                principal: match j.kind() {
-                    JointKind::Hinge { axis } => (0..3).find(|&k| unit_axis(k) == *axis),
-                    _ => None,
-                },
-            });
-        }
-        let n = dofs.len();
+        let paths = goals
+            .iter()
+            .enumerate()
+            .map(|(g, goal)| GoalPath::of(skeleton, g, goal))
+            .collect::<Result<Vec<_>, _>>()?;
+        let chain = Chain::compile(skeleton, &paths);
         let mut compiled = Vec::with_capacity(goals.len());
         let mut rows = 0;
-        for (goal, (anchor, offset, path, first)) in goals.iter().zip(anchors) {
-            let mut affects = vec![false; n];
-            let mut reach = offset.length();
-            let mut base_joint = None;
-            for (k, &j) in path.iter().enumerate() {
-                let c = chain_index[j.index()];
-                let cj = &joints[c];
-                if k > first {
-                    reach += cj.pre.translation.length();
-                }
-                if k >= first && cj.movable {
-                    base_joint.get_or_insert(c);
-                    for d in cj.dof_start..cj.dof_start + cj.kind.dof() {
-                        affects[d] = true;
-                    }
-                    reach += translation_bound(&cj.kind, &dofs[cj.dof_start..]);
-                }
-            }
-            compiled.push(GoalRows {
-                anchor: chain_index[anchor.index()],
-                offset_local: offset,
-                target: goal.target_world,
-                orientation: goal.orientation_world.map(DQuat::normalize),
-                weight: goal.weight,
-                pos_tol: goal.position_tolerance,
-                rot_tol: goal.orientation_tolerance,
-                row_start: rows,
-                affects,
-                base_joint,
-                reach,
-                base_world: DVec3::ZERO,
-                gap: 0.0,
-                pos: DVec3::ZERO,
-                rot: DMat3::IDENTITY,
-                pos_err: 0.0,
-                rot_err: 0.0,
-            });
+        for (goal, path) in goals.iter().zip(&paths) {
+            compiled.push(chain.goal_rows(goal, path, rows));
             rows += goal.rows();
         }
         let length_scale = compiled
@@ -305,13 +174,13 @@ impl IkProblem {
         } else {
             1.0
         };
-        let nj = joints.len();
+        let (n, n_rot, nj) = (chain.dofs.len(), chain.n_rot, chain.joints.len());
         Ok(Self {
             coord_len: skeleton.coord_len(),
             rot_len: skeleton.rot_len(),
-            joints,
-            names,
-            dofs,
+            joints: chain.joints,
+            names: chain.names,
+            dofs: chain.dofs,
             goals: compiled,
             rows,
             length_scale,
@@ -544,6 +413,14 @@ impl IkProblem {
     }
 
     /// Forward pass over the chain: frames, DOF axes, and the goals' effector poses.
+    ///
+    /// Why not [`fk::forward`](crate::fk::forward) plus [`fk::dof_axes`](crate::fk::dof_axes):
+    /// this pass reads the solver's working state (DOF-indexed `x`, working quaternions),
+    /// skips the joints off the goals' paths, reuses the cached local transform of fixed
+    /// joints, and writes every DOF's world axis in the same visit, where the FK pass plus a
+    /// separate axes pass would visit each joint twice on the solvers' hottest path
+    /// (`benches/ik.rs`). The principal-axis fast path is the FK pass's own
+    /// [`rotate_principal`].
     pub(crate) fn forward(&mut self) {
         let (joints, frames, x, rots) = (&self.joints, &mut self.frames, &self.x, &self.rots);
         let (axes, origins, rotational) = (&mut self.axis, &mut self.origin, &mut self.rotational);
@@ -569,88 +446,7 @@ impl IkProblem {
             } else {
                 parent * j.pre
             };
-            let d0 = j.dof_start;
-            let o = frame.translation;
-            let world = match j.kind {
-                JointKind::Hinge { .. } if j.principal.is_some() => {
-                    let k = j.principal.unwrap_or(0);
-                    let m = rotate_principal(frame.matrix3, k, x[d0]);
-                    set(d0, frame.matrix3.col(k), o, true);
-                    DAffine3 {
-                        matrix3: m,
-                        translation: o,
-                    }
-                }
-                JointKind::Hinge { axis } => {
-                    let m = frame.matrix3 * joint_axis_rotation(axis, x[d0]);
-                    set(d0, frame.matrix3 * axis, o, true);
-                    DAffine3 {
-                        matrix3: m,
-                        translation: o,
-                    }
-                }
-                JointKind::Universal { axis1, axis2 } => {
-                    let m1 = frame.matrix3 * joint_axis_rotation(axis1, x[d0]);
-                    let m = m1 * joint_axis_rotation(axis2, x[d0 + 1]);
-                    set(d0, frame.matrix3 * axis1, o, true);
-                    set(d0 + 1, m1 * axis2, o, true);
-                    DAffine3 {
-                        matrix3: m,
-                        translation: o,
-                    }
-                }
-                JointKind::Gimbal { order } => {
-                    let a = [x[d0], x[d0 + 1], x[d0 + 2]];
-                    let m = frame.matrix3 * euler_to_mat(order, a);
-                    // R = R_k(c) R_j(b) R_i(a): the axis of c is e_k, of b R_k(c) e_j, of a R e_i.
-                    let [ai, aj, ak] = order.axes();
-                    set(d0 + 2, frame.matrix3 * unit_axis(ak), o, true);
-                    let bj = joint_axis_rotation(unit_axis(ak), a[2]) * unit_axis(aj);
-                    set(d0 + 1, frame.matrix3 * bj, o, true);
-                    set(d0, m * unit_axis(ai), o, true);
-                    DAffine3 {
-                        matrix3: m,
-                        translation: o,
-                    }
-                }
-                JointKind::Translational { axes, count } => {
-                    let mut t = DVec3::ZERO;
-                    for k in 0..count {
-                        t += axes[k] * x[d0 + k];
-                        set(d0 + k, frame.matrix3 * axes[k], o, false);
-                    }
-                    DAffine3 {
-                        matrix3: frame.matrix3,
-                        translation: o + frame.matrix3 * t,
-                    }
-                }
-                JointKind::Free => {
-                    let r = j.work_rot.map_or(DQuat::IDENTITY, |w| rots[w]);
-                    let m = frame.matrix3 * DMat3::from_quat(r);
-                    for k in 0..3 {
-                        set(d0 + k, m * unit_axis(k), o, true);
-                    }
-                    DAffine3 {
-                        matrix3: m,
-                        translation: o,
-                    }
-                }
-                JointKind::Root => {
-                    let r = j.work_rot.map_or(DQuat::IDENTITY, |w| rots[w]);
-                    let p = DVec3::new(x[d0], x[d0 + 1], x[d0 + 2]);
-                    let t = o + frame.matrix3 * p;
-                    let m = frame.matrix3 * DMat3::from_quat(r);
-                    for k in 0..3 {
-                        set(d0 + k, frame.matrix3 * unit_axis(k), t, false);
-                        set(d0 + 3 + k, m * unit_axis(k), t, true);
-                    }
-                    DAffine3 {
-                        matrix3: m,
-                        translation: t,
-                    }
-                }
-            };
-            frames[i] = world;
+            frames[i] = moved_frame(j, frame, x, rots, &mut set);
         }
         for g in &mut self.goals {
             let f = self.frames[g.anchor];
@@ -805,15 +601,289 @@ impl IkProblem {
     }
 }
 
-/// `m · R_k(angle)` for the principal axis `k`, touching only the two columns that change.
-#[inline]
-fn rotate_principal(m: DMat3, k: usize, angle: f64) -> DMat3 {
-    let (s, c) = angle.sin_cos();
-    let (a, b, z) = (m.x_axis, m.y_axis, m.z_axis);
-    match k {
-        0 => DMat3::from_cols(a, b * c + z * s, z * c - b * s),
-        1 => DMat3::from_cols(a * c - z * s, b, a * s + z * c),
-        _ => DMat3::from_cols(a * c + b * s, b * c - a * s, z),
+/// World frame of movable chain joint `j` whose frame before its motion is `frame`
+/// (`W_parent · pre`): its motion `M(q)` read from the working state (`x` by DOF, `rots`
+/// by working quaternion), and each of its DOF's world axis and origin passed to `set`
+/// (`set(dof, axis, origin, rotational)`), the columns of the geometric Jacobian.
+///
+/// Over 80 lines: one arm per joint kind, the table of motions, kept as one match so that
+/// the solvers' inner loop is one branch per joint.
+#[inline(always)]
+fn moved_frame(
+    j: &ChainJoint,
+    frame: DAffine3,
+    x: &[f64],
+    rots: &[DQuat],
+    set: &mut impl FnMut(usize, DVec3, DVec3, bool),
+) -> DAffine3 {
+    let d0 = j.dof_start;
+    let o = frame.translation;
+    match j.kind {
+        JointKind::Hinge { .. } if j.principal.is_some() => {
+            let k = j.principal.unwrap_or(0);
+            let mut m = frame.matrix3;
+            rotate_principal(&mut m, k, x[d0]);
+            set(d0, frame.matrix3.col(usize::from(k)), o, true);
+            DAffine3 {
+                matrix3: m,
+                translation: o,
+            }
+        }
+        JointKind::Hinge { axis } => {
+            let m = frame.matrix3 * joint_axis_rotation(axis, x[d0]);
+            set(d0, frame.matrix3 * axis, o, true);
+            DAffine3 {
+                matrix3: m,
+                translation: o,
+            }
+        }
+        JointKind::Universal { axis1, axis2 } => {
+            let m1 = frame.matrix3 * joint_axis_rotation(axis1, x[d0]);
+            let m = m1 * joint_axis_rotation(axis2, x[d0 + 1]);
+            set(d0, frame.matrix3 * axis1, o, true);
+            set(d0 + 1, m1 * axis2, o, true);
+            DAffine3 {
+                matrix3: m,
+                translation: o,
+            }
+        }
+        JointKind::Gimbal { order } => {
+            let a = [x[d0], x[d0 + 1], x[d0 + 2]];
+            let m = frame.matrix3 * euler_to_mat(order, a);
+            // R = R_k(c) R_j(b) R_i(a): the axis of c is e_k, of b R_k(c) e_j, of a R e_i.
+            let [ai, aj, ak] = order.axes();
+            set(d0 + 2, frame.matrix3 * unit_axis(ak), o, true);
+            let bj = joint_axis_rotation(unit_axis(ak), a[2]) * unit_axis(aj);
+            set(d0 + 1, frame.matrix3 * bj, o, true);
+            set(d0, m * unit_axis(ai), o, true);
+            DAffine3 {
+                matrix3: m,
+                translation: o,
+            }
+        }
+        JointKind::Translational { axes, count } => {
+            let mut t = DVec3::ZERO;
+            for k in 0..count {
+                t += axes[k] * x[d0 + k];
+                set(d0 + k, frame.matrix3 * axes[k], o, false);
+            }
+            DAffine3 {
+                matrix3: frame.matrix3,
+                translation: o + frame.matrix3 * t,
+            }
+        }
+        JointKind::Free => {
+            let r = j.work_rot.map_or(DQuat::IDENTITY, |w| rots[w]);
+            let m = frame.matrix3 * DMat3::from_quat(r);
+            for k in 0..3 {
+                set(d0 + k, m * unit_axis(k), o, true);
+            }
+            DAffine3 {
+                matrix3: m,
+                translation: o,
+            }
+        }
+        JointKind::Root => {
+            let r = j.work_rot.map_or(DQuat::IDENTITY, |w| rots[w]);
+            let p = DVec3::new(x[d0], x[d0 + 1], x[d0 + 2]);
+            let t = o + frame.matrix3 * p;
+            let m = frame.matrix3 * DMat3::from_quat(r);
+            for k in 0..3 {
+                set(d0 + k, frame.matrix3 * unit_axis(k), t, false);
+                set(d0 + 3 + k, m * unit_axis(k), t, true);
+            }
+            DAffine3 {
+                matrix3: m,
+                translation: t,
+            }
+        }
+    }
+}
+
+/// One goal's path through the skeleton, resolved: the joint its effector hangs on, the
+/// effector's offset in that joint's frame (metres), the joints from the root to it, and
+/// the first of them that moves.
+struct GoalPath {
+    anchor: JointId,
+    offset_local: DVec3,
+    path: Vec<JointId>,
+    first: usize,
+}
+
+impl GoalPath {
+    /// Checks goal `g` and resolves its effector and movable set against `skeleton`.
+    fn of(skeleton: &Skeleton, g: usize, goal: &IkGoal) -> Result<Self, IkError> {
+        check_goal(g, goal)?;
+        let (anchor, offset_local) = match goal.effector {
+            PointId::Joint(j) if j.index() < skeleton.len() => (j, glam::DVec3::ZERO),
+            PointId::Effector(e) if e.index() < skeleton.effectors().len() => {
+                skeleton.point_anchor(goal.effector)
+            }
+            _ => {
+                return Err(IkError::UnknownPoint {
+                    goal: g,
+                    skeleton: skeleton.name().into(),
+                });
+            }
+        };
+        let path = skeleton.path_from_root(anchor);
+        let first = match goal.movable {
+            Movable::Chain { from } => {
+                path.iter()
+                    .position(|&j| j == from)
+                    .ok_or_else(|| IkError::JointNotOnPath {
+                        goal: g,
+                        joint: skeleton
+                            .get(from)
+                            .map_or_else(|| format!("#{}", from.index()), |j| j.name().into()),
+                        effector: skeleton.point_name(goal.effector).into(),
+                    })?
+            }
+            Movable::PathToRoot { include_root } => usize::from(!include_root),
+        };
+        Ok(Self {
+            anchor,
+            offset_local,
+            path,
+            first,
+        })
+    }
+}
+
+/// The joints on the goals' paths, in skeleton order, and their movable DOF.
+struct Chain {
+    joints: Vec<ChainJoint>,
+    names: Vec<String>,
+    dofs: Vec<Dof>,
+    /// Number of working quaternions (movable root and free joints).
+    n_rot: usize,
+    /// Chain index of each skeleton joint, `usize::MAX` off the paths.
+    chain_index: Vec<usize>,
+}
+
+impl Chain {
+    /// Keeps the joints on some path; a joint moves when it is at or below some goal's
+    /// first movable joint and has DOF.
+    fn compile(skeleton: &Skeleton, paths: &[GoalPath]) -> Self {
+        let mut on_path = vec![false; skeleton.len()];
+        let mut moves = vec![false; skeleton.len()];
+        for p in paths {
+            for (k, &j) in p.path.iter().enumerate() {
+                on_path[j.index()] = true;
+                if k >= p.first {
+                    moves[j.index()] = true;
+                }
+            }
+        }
+        let mut chain = Self {
+            joints: Vec::new(),
+            names: Vec::new(),
+            dofs: Vec::new(),
+            n_rot: 0,
+            chain_index: vec![usize::MAX; skeleton.len()],
+        };
+        for id in skeleton.joint_ids().filter(|id| on_path[id.index()]) {
+            chain.push_joint(skeleton, id, moves[id.index()]);
+        }
+        chain
+    }
+
+    /// Appends joint `id` and, when it moves, its DOF: its plain coordinates with their
+    /// limits, then three rotation-vector components for a rotation slot.
+    fn push_joint(&mut self, skeleton: &Skeleton, id: JointId, moves: bool) {
+        let j = skeleton.joint(id);
+        self.names.push(j.name().to_string());
+        self.chain_index[id.index()] = self.joints.len();
+        let movable = moves && j.dof() > 0;
+        let dof_start = self.dofs.len();
+        let mut work_rot = None;
+        if movable {
+            for c in j.coord_range() {
+                self.dofs.push(Dof {
+                    lo: skeleton
+                        .coord_lo()
+                        .get(c)
+                        .copied()
+                        .unwrap_or(f64::NEG_INFINITY),
+                    hi: skeleton.coord_hi().get(c).copied().unwrap_or(f64::INFINITY),
+                    coord: Some(c),
+                    rotvec: None,
+                    angular: j.kind().coord_is_angle(),
+                });
+            }
+            if j.kind().has_rotation() {
+                work_rot = Some(self.n_rot);
+                for k in 0..3 {
+                    self.dofs.push(Dof {
+                        lo: f64::NEG_INFINITY,
+                        hi: f64::INFINITY,
+                        coord: None,
+                        rotvec: Some((self.n_rot, k)),
+                        angular: true,
+                    });
+                }
+                self.n_rot += 1;
+            }
+        }
+        self.joints.push(ChainJoint {
+            id,
+            parent: j.parent().map(|p| self.chain_index[p.index()]),
+            pre: j.pre(),
+            pre_is_translation: j.pre_is_translation(),
+            kind: *j.kind(),
+            movable,
+            dof_start,
+            coord_start: j.coord_range().start,
+            rot_slot: j.rot_slot(),
+            work_rot,
+            fixed_local: j.pre(),
+            principal: match j.kind() {
+                JointKind::Hinge { axis } => principal_axis(*axis),
+                _ => None,
+            },
+        });
+    }
+
+    /// Goal `goal` compiled against the chain, its rows starting at `row_start`: which DOF
+    /// move its effector, the first movable joint, and the reach bound (metres): the bone
+    /// lengths below that joint plus the slides' largest displacements.
+    fn goal_rows(&self, goal: &IkGoal, p: &GoalPath, row_start: usize) -> GoalRows {
+        let mut affects = vec![false; self.dofs.len()];
+        let mut reach = p.offset_local.length();
+        let mut base_joint = None;
+        for (k, &j) in p.path.iter().enumerate() {
+            let c = self.chain_index[j.index()];
+            let cj = &self.joints[c];
+            if k > p.first {
+                reach += cj.pre.translation.length();
+            }
+            if k >= p.first && cj.movable {
+                base_joint.get_or_insert(c);
+                for d in cj.dof_start..cj.dof_start + cj.kind.dof() {
+                    affects[d] = true;
+                }
+                reach += translation_bound(&cj.kind, &self.dofs[cj.dof_start..]);
+            }
+        }
+        GoalRows {
+            anchor: self.chain_index[p.anchor.index()],
+            offset_local: p.offset_local,
+            target: goal.target_world,
+            orientation: goal.orientation_world.map(DQuat::normalize),
+            weight: goal.weight,
+            pos_tol: goal.position_tolerance,
+            rot_tol: goal.orientation_tolerance,
+            row_start,
+            affects,
+            base_joint,
+            reach,
+            base_world: DVec3::ZERO,
+            gap: 0.0,
+            pos: DVec3::ZERO,
+            rot: DMat3::IDENTITY,
+            pos_err: 0.0,
+            rot_err: 0.0,
+        }
     }
 }
 
@@ -892,18 +962,6 @@ pub(crate) fn shortest_arc(from: DVec3, to: DVec3) -> DVec3 {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn principal_fast_path_matches_the_general_rotation() {
-        let m = DMat3::from_euler(glam::EulerRot::XYZ, 0.3, -0.7, 1.1);
-        for k in 0..3 {
-            for angle in [-2.5, -0.1, 0.0, 0.4, 3.0] {
-                let fast = rotate_principal(m, k, angle);
-                let slow = m * DMat3::from_axis_angle(unit_axis(k), angle);
-                assert!(fast.abs_diff_eq(slow, 1e-14), "{k} {angle}");
-            }
-        }
-    }
 
     #[test]
     fn shortest_arc_cases() {

@@ -53,8 +53,8 @@ pub(crate) struct FkStep {
     pub motion: StepMotion,
 }
 
-/// Index of `axis` if it is exactly a principal axis.
-fn principal(axis: DVec3) -> Option<u8> {
+/// Index of `axis` if it is exactly a principal axis (0 = X, 1 = Y, 2 = Z).
+pub(crate) fn principal_axis(axis: DVec3) -> Option<u8> {
     (0u8..3).find(|&k| axis == unit_axis(usize::from(k)))
 }
 
@@ -68,11 +68,15 @@ impl StepMotion {
                 axes,
                 count: u8::try_from(count.min(3)).unwrap_or(3),
             },
-            JointKind::Hinge { axis } => principal(axis).map_or(Self::Axis(axis), Self::Principal),
-            JointKind::Universal { axis1, axis2 } => match (principal(axis1), principal(axis2)) {
-                (Some(a), Some(b)) => Self::Principal2(a, b),
-                _ => Self::Axis2(axis1, axis2),
-            },
+            JointKind::Hinge { axis } => {
+                principal_axis(axis).map_or(Self::Axis(axis), Self::Principal)
+            }
+            JointKind::Universal { axis1, axis2 } => {
+                match (principal_axis(axis1), principal_axis(axis2)) {
+                    (Some(a), Some(b)) => Self::Principal2(a, b),
+                    _ => Self::Axis2(axis1, axis2),
+                }
+            }
             JointKind::Gimbal { order } => {
                 let [i, j, k] = order.axes();
                 // `axes()` is a permutation of 0..3, so the casts are exact.
