@@ -160,138 +160,178 @@ fn write_panel(
         tx = n(x0 + 6.0),
         caption = panel.view.caption(),
     );
-    // Bones: parent origin -> child origin.
-    for (i, joint) in skeleton.joints().iter().enumerate() {
-        let (Some(parent), Some(&to)) = (joint.parent(), joints.get(i)) else {
-            continue;
-        };
-        let Some(&from) = joints.get(parent.index()) else {
-            continue;
-        };
-        if from.is_finite() && to.is_finite() {
-            let (a, b) = (panel.px(from), panel.px(to));
-            let _ = writeln!(
-                out,
-                "<line class=\"bone\" x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\"><title>{} \u{2192} {}</title></line>",
-                n(a.x),
-                n(a.y),
-                n(b.x),
-                n(b.y),
-                escape(skeleton.joint(parent).name()),
-                escape(joint.name()),
-            );
-        }
-    }
-    // Effector links: joint origin -> effector point.
-    for (e, &p) in skeleton.effectors().iter().zip(effectors) {
-        let Some(&from) = joints.get(e.joint().index()) else {
-            continue;
-        };
-        if from.is_finite() && p.is_finite() {
-            let (a, b) = (panel.px(from), panel.px(p));
-            let _ = writeln!(
-                out,
-                "<line class=\"link\" x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\"/>",
-                n(a.x),
-                n(a.y),
-                n(b.x),
-                n(b.y)
-            );
-        }
-    }
-    for (i, joint) in skeleton.joints().iter().enumerate() {
-        let Some(&p) = joints.get(i).filter(|p| p.is_finite()) else {
-            continue;
-        };
-        let c = panel.px(p);
-        let class = if joint.parent().is_none() {
-            "joint root"
-        } else {
-            "joint"
-        };
-        let joint_name = escape(joint.name());
-        let _ = writeln!(
-            out,
-            "<circle class=\"{class}\" cx=\"{}\" cy=\"{}\" r=\"{}\" data-joint=\"{joint_name}\">\
-             <title>{joint_name}: {} ({} DOF) at {} m</title></circle>",
-            n(c.x),
-            n(c.y),
-            if joint.parent().is_none() { 5 } else { 4 },
-            joint.kind().type_name(),
-            joint.dof(),
-            m(p),
-        );
-        if options.labels {
-            name_text(out, c, &joint_name);
-        }
-    }
-    for (e, &p) in skeleton.effectors().iter().zip(effectors) {
-        if !p.is_finite() {
-            continue;
-        }
-        let c = panel.px(p);
-        let r = 5.0;
-        let effector_name = escape(e.name());
-        let _ = writeln!(
-            out,
-            "<polygon class=\"effector\" points=\"{},{} {},{} {},{} {},{}\" data-effector=\"{effector_name}\">\
-             <title>{effector_name}: effector on {} at {} m</title></polygon>",
-            n(c.x),
-            n(c.y - r),
-            n(c.x + r),
-            n(c.y),
-            n(c.x),
-            n(c.y + r),
-            n(c.x - r),
-            n(c.y),
-            escape(skeleton.joint(e.joint()).name()),
-            m(p),
-        );
-        if options.labels {
-            name_text(out, c, &effector_name);
-        }
-    }
-    for target in &options.targets {
-        let p = target.position_world;
-        if !p.is_finite() {
-            continue;
-        }
-        let c = panel.px(p);
-        if let Some(point) = target.point
-            && let Some(from) = point_position(skeleton, joints, effectors, point)
-        {
-            let a = panel.px(from);
-            let _ = writeln!(
-                out,
-                "<line class=\"miss\" x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\"/>",
-                n(a.x),
-                n(a.y),
-                n(c.x),
-                n(c.y)
-            );
-        }
-        let r = 6.0;
-        let _ = writeln!(
-            out,
-            "<g class=\"target\"><title>{}: target at {} m</title>\
-             <circle cx=\"{}\" cy=\"{}\" r=\"{r}\"/>\
-             <line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\"/>\
-             <line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\"/></g>",
-            escape(&target.label),
-            m(p),
-            n(c.x),
-            n(c.y),
-            n(c.x - r - 3.0),
-            n(c.y),
-            n(c.x + r + 3.0),
-            n(c.y),
-            n(c.x),
-            n(c.y - r - 3.0),
-            n(c.x),
-            n(c.y + r + 3.0),
-        );
-    }
+    let w = PanelWriter {
+        skeleton,
+        panel,
+        joints,
+        effectors,
+    };
+    // Back to front: bones, effector links, joints, effectors, targets.
+    w.bones(out);
+    w.links(out);
+    w.joint_marks(out, options.labels);
+    w.effector_marks(out, options.labels);
+    w.targets(out, options);
     out.push_str("</g>\n");
+}
+
+/// One panel's drawing: the skeleton and its world positions (metres) projected by `panel`.
+struct PanelWriter<'a> {
+    skeleton: &'a Skeleton,
+    panel: &'a Panel,
+    joints: &'a [DVec3],
+    effectors: &'a [DVec3],
+}
+
+impl PanelWriter<'_> {
+    /// A `<line>` of `class` from world point `from` to `to`, with an optional `<title>`.
+    fn line(&self, out: &mut String, class: &str, from: DVec3, to: DVec3, title: Option<&str>) {
+        let (a, b) = (self.panel.px(from), self.panel.px(to));
+        let _ = write!(
+            out,
+            "<line class=\"{class}\" x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\"",
+            n(a.x),
+            n(a.y),
+            n(b.x),
+            n(b.y),
+        );
+        match title {
+            Some(t) => {
+                let _ = writeln!(out, "><title>{t}</title></line>");
+            }
+            None => out.push_str("/>\n"),
+        }
+    }
+
+    /// Bones: parent origin -> child origin.
+    fn bones(&self, out: &mut String) {
+        let (skeleton, joints) = (self.skeleton, self.joints);
+        for (i, joint) in skeleton.joints().iter().enumerate() {
+            let (Some(parent), Some(&to)) = (joint.parent(), joints.get(i)) else {
+                continue;
+            };
+            let Some(&from) = joints.get(parent.index()) else {
+                continue;
+            };
+            if from.is_finite() && to.is_finite() {
+                let title = format!(
+                    "{} \u{2192} {}",
+                    escape(skeleton.joint(parent).name()),
+                    escape(joint.name()),
+                );
+                self.line(out, "bone", from, to, Some(&title));
+            }
+        }
+    }
+
+    /// Effector links: joint origin -> effector point.
+    fn links(&self, out: &mut String) {
+        for (e, &p) in self.skeleton.effectors().iter().zip(self.effectors) {
+            let Some(&from) = self.joints.get(e.joint().index()) else {
+                continue;
+            };
+            if from.is_finite() && p.is_finite() {
+                self.line(out, "link", from, p, None);
+            }
+        }
+    }
+
+    /// A circle per joint (larger for the root), titled with its type, DOF and position.
+    fn joint_marks(&self, out: &mut String, labels: bool) {
+        for (i, joint) in self.skeleton.joints().iter().enumerate() {
+            let Some(&p) = self.joints.get(i).filter(|p| p.is_finite()) else {
+                continue;
+            };
+            let c = self.panel.px(p);
+            let class = if joint.parent().is_none() {
+                "joint root"
+            } else {
+                "joint"
+            };
+            let joint_name = escape(joint.name());
+            let _ = writeln!(
+                out,
+                "<circle class=\"{class}\" cx=\"{}\" cy=\"{}\" r=\"{}\" data-joint=\"{joint_name}\">\
+                 <title>{joint_name}: {} ({} DOF) at {} m</title></circle>",
+                n(c.x),
+                n(c.y),
+                if joint.parent().is_none() { 5 } else { 4 },
+                joint.kind().type_name(),
+                joint.dof(),
+                m(p),
+            );
+            if labels {
+                name_text(out, c, &joint_name);
+            }
+        }
+    }
+
+    /// A diamond per effector, titled with its joint and position.
+    fn effector_marks(&self, out: &mut String, labels: bool) {
+        for (e, &p) in self.skeleton.effectors().iter().zip(self.effectors) {
+            if !p.is_finite() {
+                continue;
+            }
+            let c = self.panel.px(p);
+            let r = 5.0;
+            let effector_name = escape(e.name());
+            let _ = writeln!(
+                out,
+                "<polygon class=\"effector\" points=\"{},{} {},{} {},{} {},{}\" data-effector=\"{effector_name}\">\
+                 <title>{effector_name}: effector on {} at {} m</title></polygon>",
+                n(c.x),
+                n(c.y - r),
+                n(c.x + r),
+                n(c.y),
+                n(c.x),
+                n(c.y + r),
+                n(c.x - r),
+                n(c.y),
+                escape(self.skeleton.joint(e.joint()).name()),
+                m(p),
+            );
+            if labels {
+                name_text(out, c, &effector_name);
+            }
+        }
+    }
+
+    /// A crosshair per IK target, and a `miss` line from its point to it.
+    fn targets(&self, out: &mut String, options: &RenderOptions) {
+        for target in &options.targets {
+            let p = target.position_world;
+            if !p.is_finite() {
+                continue;
+            }
+            if let Some(point) = target.point
+                && let Some(from) =
+                    point_position(self.skeleton, self.joints, self.effectors, point)
+            {
+                self.line(out, "miss", from, p, None);
+            }
+            let c = self.panel.px(p);
+            let r = 6.0;
+            let _ = writeln!(
+                out,
+                "<g class=\"target\"><title>{}: target at {} m</title>\
+                 <circle cx=\"{}\" cy=\"{}\" r=\"{r}\"/>\
+                 <line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\"/>\
+                 <line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\"/></g>",
+                escape(&target.label),
+                m(p),
+                n(c.x),
+                n(c.y),
+                n(c.x - r - 3.0),
+                n(c.y),
+                n(c.x + r + 3.0),
+                n(c.y),
+                n(c.x),
+                n(c.y - r - 3.0),
+                n(c.x),
+                n(c.y + r + 3.0),
+            );
+        }
+    }
 }
 
 fn point_position(
