@@ -27,15 +27,25 @@ pub fn read_bytes(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
     Ok(bytes)
 }
 
-/// The UTF-8 text of `path`, at most [`MAX_SOURCE_BYTES`] long.
+/// The UTF-8 text of `path`, at most [`MAX_SOURCE_BYTES`] long. A byte-order mark is
+/// kept: the parsers skip it, so spans stay offsets into the file as it is.
 ///
 /// # Errors
-/// The I/O error, `InvalidData` for a larger file or one that is not UTF-8.
+/// The I/O error, `InvalidData` for a larger file or one that is not UTF-8 (the message
+/// says where the first byte that is not UTF-8 is).
 pub fn read_source(path: &Path) -> std::io::Result<String> {
-    String::from_utf8(read_bytes(path, MAX_SOURCE_BYTES)?).map_err(|_| {
+    String::from_utf8(read_bytes(path, MAX_SOURCE_BYTES)?).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        let line = bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+        let what = if bytes.starts_with(&[0xff, 0xfe]) || bytes.starts_with(&[0xfe, 0xff]) {
+            " (it starts with a UTF-16 byte-order mark)"
+        } else {
+            ""
+        };
         std::io::Error::new(
             std::io::ErrorKind::InvalidData,
-            "the file is not UTF-8 text",
+            format!("the file is not UTF-8 text{what}: byte {at} (line {line}) is not UTF-8"),
         )
     })
 }

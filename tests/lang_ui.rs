@@ -31,6 +31,7 @@ const CODES: &[&str] = &[
     "kinema::time_order",
     "kinema::import_cycle",
     "kinema::import",
+    "kinema::read",
     "kinema::limit",
     "kinema::gimbal_lock",
     "kinema::axis",
@@ -65,8 +66,14 @@ fn ui_snapshots() -> Result<(), Box<dyn std::error::Error>> {
     let mut seen = BTreeSet::new();
     let mut failures = Vec::new();
     for script in &scripts {
-        let src = std::fs::read_to_string(script)?;
-        let (_program, diags) = lang::check_with(script, &src, &ScriptLoader::default());
+        // A script that is not UTF-8 goes through the file API, as `kinema check` reads it.
+        let diags = match std::fs::read_to_string(script) {
+            Ok(src) => lang::check_with(script, &src, &ScriptLoader::default()).1,
+            Err(_) => match lang::check_file_with(script, &ScriptLoader::default()) {
+                Err(diags) => diags,
+                Ok((_, warnings)) => lang::Diagnostics { items: warnings },
+            },
+        };
         assert!(
             !diags.items.is_empty(),
             "{} reports nothing; a UI script must be broken",

@@ -46,7 +46,7 @@ pub fn check_source(name: &str, src: &str) -> Result<(Program, Vec<Diagnostic>),
 ///
 /// # Errors
 /// All diagnostics when there is at least one error; a file that cannot be read is a
-/// `kinema::import` diagnostic.
+/// `kinema::read` diagnostic.
 pub fn check_file(path: &Path) -> Result<(Program, Vec<Diagnostic>), Diagnostics> {
     check_file_with(path, &FsLoader)
 }
@@ -65,13 +65,15 @@ pub fn check_file_with(
     }
 }
 
-/// A `kinema::import` diagnostic for a main file that cannot be read.
+/// A `kinema::read` diagnostic for a main file that cannot be read or is not UTF-8.
 pub(crate) fn unreadable(path: &Path, e: &std::io::Error) -> Diagnostics {
     let name = path.display().to_string();
-    let err = crate::lang::LangError::Import {
+    let help = (e.kind() == std::io::ErrorKind::InvalidData && e.to_string().contains("UTF-8"))
+        .then(|| "save the script as UTF-8 (with or without a byte-order mark)".to_owned());
+    let err = crate::lang::LangError::Read {
         path: name.clone(),
         reason: e.to_string(),
-        span: crate::lang::ast::Span::new(0, 0).into(),
+        help,
     };
     Diagnostics {
         items: vec![Diagnostic::new(err, source_file(&name, ""))],

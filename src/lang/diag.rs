@@ -236,7 +236,7 @@ pub enum LangError {
         /// The name.
         name: String,
         /// The second declaration.
-        #[label("declared again here")]
+        #[label(primary, "declared again here")]
         span: SourceSpan,
         /// The first declaration (in the same file), if known.
         #[label("first declared here")]
@@ -250,7 +250,7 @@ pub enum LangError {
         /// The option or joint.
         option: String,
         /// The second one.
-        #[label("given again here")]
+        #[label(primary, "given again here")]
         span: SourceSpan,
         /// The first one.
         #[label("first given here")]
@@ -258,7 +258,7 @@ pub enum LangError {
     },
 
     /// Key times that do not strictly increase.
-    #[error("key times must strictly increase: {time} s comes after {prev} s")]
+    #[error("{}", time_order_message(*time, *prev))]
     #[diagnostic(
         code(kinema::time_order),
         help("sort the keys by time; two keys may not share a time")
@@ -269,10 +269,10 @@ pub enum LangError {
         /// The previous key's time (seconds).
         prev: f64,
         /// This key.
-        #[label("this key is at {time} s")]
+        #[label(primary, "this key is at {time} s")]
         span: SourceSpan,
-        /// The previous key.
-        #[label("the previous key is at {prev} s")]
+        /// The previous key (labelled "first declared here" for the same time).
+        #[label("{}", if time == prev { "first declared here".to_owned() } else { format!("the previous key is at {prev} s") })]
         prev_span: SourceSpan,
     },
 
@@ -306,6 +306,20 @@ pub enum LangError {
         /// The import.
         #[label("cannot read this file")]
         span: SourceSpan,
+    },
+
+    /// The main file cannot be read or is not text (an import that cannot be read is
+    /// [`LangError::Import`]).
+    #[error("cannot read `{path}`: {reason}")]
+    #[diagnostic(code(kinema::read))]
+    Read {
+        /// The path given.
+        path: String,
+        /// What is wrong ("the file is not UTF-8 text: ...").
+        reason: String,
+        /// How to fix it.
+        #[help]
+        help: Option<String>,
     },
 
     /// A value outside a joint limit (warning).
@@ -441,7 +455,7 @@ pub enum LangError {
     )]
     SolverConflict {
         /// The second method.
-        #[label("this method")]
+        #[label(primary, "this method")]
         span: SourceSpan,
         /// The first method.
         #[label("differs from this one")]
@@ -533,6 +547,15 @@ pub enum LangError {
         #[label("while evaluating this")]
         span: SourceSpan,
     },
+}
+
+/// "duplicate key time 0.5 s" for two keys at one time, else the order that is wrong.
+fn time_order_message(time: f64, prev: f64) -> String {
+    if time == prev {
+        format!("duplicate key time {time} s")
+    } else {
+        format!("key times must strictly increase: {time} s comes after {prev} s")
+    }
 }
 
 impl LangError {

@@ -3,17 +3,18 @@
 use std::fmt;
 use std::sync::Arc;
 
-use miette::{GraphicalReportHandler, GraphicalTheme, NamedSource, SourceCode};
+use miette::{GraphicalReportHandler, GraphicalTheme, SourceCode};
 
 use crate::lang::diag::LangError;
+use crate::lang::script_text::ScriptText;
 
 /// A source file shared by every diagnostic that points into it.
-pub type SourceFile = Arc<NamedSource<Arc<str>>>;
+pub type SourceFile = Arc<ScriptText>;
 
 /// Makes a [`SourceFile`] from a display name and its text.
 #[must_use]
 pub fn source_file(name: &str, text: &str) -> SourceFile {
-    Arc::new(NamedSource::new(name, Arc::<str>::from(text)))
+    Arc::new(ScriptText::new(name, Arc::<str>::from(text)))
 }
 
 /// One diagnostic and the file its spans point into.

@@ -27,18 +27,29 @@ pub fn validate_name(name: &str) -> Result<(), &'static str> {
     Ok(())
 }
 
-/// Levenshtein distance between `a` and `b`, counted in chars (two-row dynamic programme).
+/// Edit distance between `a` and `b` in chars, as rustc's suggestions count it: insertions,
+/// deletions, substitutions and transpositions of two neighbours (`idel` -> `idle`) cost one
+/// each, and letters that differ only in case match (`CCD` -> `ccd` costs nothing). The one
+/// edit distance of the project: the language's and the REPL's suggestions use it too.
 #[must_use]
 pub fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
+    let a: Vec<char> = a.chars().flat_map(char::to_lowercase).collect();
+    let b: Vec<char> = b.chars().flat_map(char::to_lowercase).collect();
+    // Three rows of the optimal-string-alignment table: before last, last, current.
+    let mut before: Vec<usize> = vec![0; b.len() + 1];
     let mut prev: Vec<usize> = (0..=b.len()).collect();
     let mut cur = vec![0; b.len() + 1];
-    for (i, ca) in a.chars().enumerate() {
+    for (i, &ca) in a.iter().enumerate() {
         cur[0] = i + 1;
         for (j, &cb) in b.iter().enumerate() {
             let sub = prev[j] + usize::from(ca != cb);
-            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
+            let mut d = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
+            if i > 0 && j > 0 && ca == b[j - 1] && a[i - 1] == cb {
+                d = d.min(before[j - 1] + 1);
+            }
+            cur[j + 1] = d;
         }
+        std::mem::swap(&mut before, &mut prev);
         std::mem::swap(&mut prev, &mut cur);
     }
     prev[b.len()]
@@ -51,7 +62,7 @@ pub fn closest_names<'a>(name: &str, candidates: impl IntoIterator<Item = &'a st
     let mut scored: Vec<(usize, &str)> = candidates
         .into_iter()
         .filter_map(|c| {
-            let d = edit_distance(&name.to_lowercase(), &c.to_lowercase());
+            let d = edit_distance(name, c);
             let bound = (name.chars().count().max(c.chars().count()) / 3).clamp(1, 3);
             (d <= bound).then_some((d, c))
         })
@@ -74,6 +85,11 @@ mod tests {
         assert_eq!(edit_distance("elbw", "elbow"), 1);
         assert_eq!(edit_distance("", "abc"), 3);
         assert_eq!(edit_distance("kitten", "sitting"), 3);
+        assert_eq!(edit_distance("idel", "idle"), 1);
+        assert_eq!(edit_distance("r_hpi", "r_hip"), 1);
+        assert_eq!(edit_distance("CCD", "ccd"), 0);
+        assert_eq!(edit_distance("ab", "ba"), 1);
+        assert_eq!(edit_distance("abc", "ca"), 3);
     }
 
     #[test]
