@@ -28,6 +28,28 @@ pub enum LangError {
         help: Option<String>,
     },
 
+    /// A `{` that is never closed, or a `}` that closes nothing (found when a file does
+    /// not parse, by [`crate::lang::syntax::recover`]).
+    #[error("{message}")]
+    #[diagnostic(code(kinema::syntax))]
+    Brace {
+        /// "the `{` of joint `l_elbow` at 14:77 is never closed".
+        message: String,
+        /// Label text.
+        label: String,
+        /// The brace.
+        #[label(primary, "{label}")]
+        span: SourceSpan,
+        /// Second label's text.
+        context_label: String,
+        /// Where the construct should have ended, or the block a `}` follows.
+        #[label("{context_label}")]
+        context: Option<SourceSpan>,
+        /// How to fix it.
+        #[help]
+        help: Option<String>,
+    },
+
     /// Brackets or expressions nested deeper than the language allows.
     #[error("{what} nested too deeply (more than {limit} levels)")]
     #[diagnostic(

@@ -31,6 +31,32 @@ pub fn did_you_mean<'a>(
     closest(name, candidates).map(|c| format!("did you mean `{c}`?"))
 }
 
+/// Names listed when nothing is close.
+const LISTED: usize = 12;
+
+/// "did you mean `x`?" when a candidate is close; otherwise the list of what is there,
+/// `what` first: "joints of `quad`: hips, l_paw, r_paw, ... (25 in all)".
+#[must_use]
+pub fn did_you_mean_or_list<'a>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'a str> + Clone,
+    what: &str,
+) -> Option<String> {
+    if let Some(close) = did_you_mean(name, candidates.clone()) {
+        return Some(close);
+    }
+    let all: Vec<&str> = candidates.into_iter().collect();
+    if all.is_empty() {
+        return None;
+    }
+    let shown = all[..all.len().min(LISTED)].join(", ");
+    Some(if all.len() > LISTED {
+        format!("{what}: {shown}, ... ({} in all)", all.len())
+    } else {
+        format!("{what}: {shown}")
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -41,6 +67,19 @@ mod tests {
         assert_eq!(edit_distance("elbw", "elbow"), 1);
         assert_eq!(edit_distance("kitten", "sitting"), 3);
         assert_eq!(edit_distance("", "abc"), 3);
+    }
+
+    #[test]
+    fn lists_what_is_there_when_nothing_is_close() {
+        let paws = ["l_paw", "r_paw"];
+        assert_eq!(
+            did_you_mean_or_list("tail", paws, "effectors of `quad`").as_deref(),
+            Some("effectors of `quad`: l_paw, r_paw")
+        );
+        assert_eq!(
+            did_you_mean_or_list("l_pw", paws, "effectors of `quad`").as_deref(),
+            Some("did you mean `l_paw`?")
+        );
     }
 
     #[test]

@@ -62,13 +62,19 @@ impl Checker<'_> {
         for st in &a.stmts {
             let env = Env {
                 lets: &self.lets,
+                    failed_lets: &self.failed_lets,
                 fps: def.fps,
             };
             let sk = &self.program.skeletons[si];
             match st {
                 AnimStmt::Fps(e, span) => {
                     if once("fps".to_owned(), *span, sink) {
-                        def.fps = positive(scalar(e, &env, sink), "`fps`", e.span, sink).ok();
+                        // A bad fps (reported) still stands for one, so that frame times
+                        // do not report "no fps"; any positive rate keeps the keys' order,
+                        // and the program has an error, so it is never sampled.
+                        def.fps = Some(
+                            positive(scalar(e, &env, sink), "`fps`", e.span, sink).unwrap_or(1.0),
+                        );
                     }
                 }
                 AnimStmt::Loop(span) | AnimStmt::Clamp(span) => {

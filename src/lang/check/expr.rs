@@ -38,6 +38,8 @@ impl Sink {
 pub(crate) struct Env<'a> {
     /// `let` constants declared so far (in this file and its imports).
     pub(crate) lets: &'a HashMap<String, Value>,
+    /// Constants declared but broken (reported where declared; uses stay quiet).
+    pub(crate) failed_lets: &'a foldhash::HashSet<String>,
     /// The animation's rate, for `f` times.
     pub(crate) fps: Option<f64>,
 }
@@ -130,6 +132,7 @@ pub(crate) fn eval(e: &Expr, env: &Env<'_>, sink: &mut Sink) -> V<Value> {
         ExprKind::Var(id) => match env.lets.get(&id.name) {
             Some(v) => Ok(v.clone()),
             None if id.name == "pi" => Ok(Value::Num(std::f64::consts::PI, Dim::Scalar)),
+            None if env.failed_lets.contains(&id.name) => Err(Poison),
             None => {
                 let mut names: Vec<&str> = env.lets.keys().map(String::as_str).collect();
                 names.sort_unstable();

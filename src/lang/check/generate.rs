@@ -49,6 +49,7 @@ impl Checker<'_> {
     fn generator_args(&self, g: &Generate, file: usize, sink: &mut Sink) -> Option<Vec<GenArg>> {
         let env = Env {
             lets: &self.lets,
+                    failed_lets: &self.failed_lets,
             fps: None,
         };
         let mut args: Vec<GenArg> = Vec::with_capacity(g.args.len());

@@ -42,6 +42,13 @@ pub(crate) struct Checker<'l> {
     /// Skeletons whose generator failed (already reported; uses stay quiet).
     pub(crate) failed_skeletons: HashSet<String>,
     pub(crate) pose_names: HashMap<String, usize>,
+    /// Poses and solves that did not parse (already reported; uses stay quiet).
+    pub(crate) failed_poses: HashSet<String>,
+    /// Constants that did not parse or whose value failed (already reported).
+    pub(crate) failed_lets: HashSet<String>,
+    /// An import failed (reported): what it declared is unknown, so unknown skeleton and
+    /// pose names stay quiet from then on.
+    pub(crate) failed_import: bool,
     pub(crate) anim_names: HashMap<String, usize>,
     loading: Vec<PathBuf>,
     loaded: HashSet<PathBuf>,
@@ -59,6 +66,9 @@ pub(crate) fn check_program(path: &Path, src: &str, loader: &dyn Loader) -> (Pro
         skeleton_names: HashMap::new(),
         failed_skeletons: HashSet::new(),
         pose_names: HashMap::new(),
+        failed_poses: HashSet::new(),
+        failed_lets: HashSet::new(),
+        failed_import: false,
         anim_names: HashMap::new(),
         loading: Vec::new(),
         loaded: HashSet::new(),
@@ -79,16 +89,32 @@ impl Checker<'_> {
         let sf = source_file(&path.display().to_string(), src);
         self.program.files.push(sf.clone());
         let mut sink = Sink::default();
-        match crate::lang::syntax::parse(src) {
-            Err(e) => sink.errors.push(*e),
-            Ok(ast) => {
-                self.loading.push(path.to_path_buf());
-                for item in &ast.items {
-                    self.item(item, file, path, &mut sink);
+        let items = match crate::lang::syntax::parse(src) {
+            Ok(ast) => ast.items,
+            Err(e) => {
+                // Every syntax error, and the items that parse are checked still; the
+                // names broken items declare are poisoned: declared, but unknown.
+                let r = crate::lang::syntax::recover::recover(src);
+                if r.errors.is_empty() {
+                    sink.errors.push(*e);
                 }
-                self.loading.pop();
+                sink.errors.extend(r.errors);
+                for (kind, name) in r.broken {
+                    match kind {
+                        "skeleton" => self.failed_skeletons.insert(name),
+                        "pose" | "solve" => self.failed_poses.insert(name),
+                        "let" => self.failed_lets.insert(name),
+                        _ => false,
+                    };
+                }
+                r.items
             }
+        };
+        self.loading.push(path.to_path_buf());
+        for item in &items {
+            self.item(item, file, path, &mut sink);
         }
+        self.loading.pop();
         sink.errors.sort_by_key(LangError::offset);
         // Imported files' diagnostics were appended while checking; keep this file's
         // after them only when the import came first: insert in one batch here.
@@ -106,6 +132,7 @@ impl Checker<'_> {
                 if self.name_ok(&l.name, "constant", sink) {
                     let env = Env {
                         lets: &self.lets,
+                        failed_lets: &self.failed_lets,
                         fps: None,
                     };
                     let v = eval(&l.value, &env, sink);
@@ -118,6 +145,9 @@ impl Checker<'_> {
                     } else if let Ok(v) = v {
                         self.lets.insert(l.name.name.clone(), v);
                         self.let_origin.insert(l.name.name.clone(), origin);
+                    } else {
+                        // Reported already: its uses stay quiet.
+                        self.failed_lets.insert(l.name.name.clone());
                     }
                 }
             }
@@ -148,11 +178,14 @@ impl Checker<'_> {
         }
         match self.loader.load(&target) {
             Ok(text) => self.file(&target, &text),
-            Err(e) => sink.errors.push(LangError::Import {
+            Err(e) => {
+                self.failed_import = true;
+                sink.errors.push(LangError::Import {
                 path: rel.to_owned(),
-                reason: e.to_string(),
-                span: span.into(),
-            }),
+                    reason: e.to_string(),
+                    span: span.into(),
+                });
+            }
         }
     }
 
@@ -174,7 +207,7 @@ impl Checker<'_> {
         if let Some(&i) = self.skeleton_names.get(&id.name) {
             return Some(i);
         }
-        if self.failed_skeletons.contains(&id.name) {
+        if self.failed_import || self.failed_skeletons.contains(&id.name) {
             return None;
         }
         let mut names: Vec<&str> = self.skeleton_names.keys().map(String::as_str).collect();
@@ -191,6 +224,9 @@ impl Checker<'_> {
     pub(crate) fn find_pose(&self, id: &Ident, sink: &mut Sink) -> Option<usize> {
         if let Some(&i) = self.pose_names.get(&id.name) {
             return Some(i);
+        }
+        if self.failed_import || self.failed_poses.contains(&id.name) {
+            return None;
         }
         let mut names: Vec<&str> = self.pose_names.keys().map(String::as_str).collect();
         names.sort_unstable();

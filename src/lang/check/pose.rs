@@ -95,6 +95,7 @@ impl Checker<'_> {
             Some(s) => {
                 let env = Env {
                     lets: &self.lets,
+                    failed_lets: &self.failed_lets,
                     fps: None,
                 };
                 body(&self.program.skeletons[s], &p.body, file, &env, sink)
@@ -116,7 +117,8 @@ impl Checker<'_> {
             }
         }
         let solve = skel.map(|si| {
-            let env = Env { lets: &self.lets, fps: None };
+            let env = Env { lets: &self.lets,
+                    failed_lets: &self.failed_lets, fps: None };
             let sk = &self.program.skeletons[si];
             let mut method = s.using.as_ref().and_then(|u| using(u, &env, sink).ok());
             let mut method_span = s.using.as_ref().map(|u| u.method.span);
@@ -172,7 +174,11 @@ impl Checker<'_> {
             file,
             sink,
         );
-        let Some(skeleton) = skel else { return };
+        let Some(skeleton) = skel else {
+            // Its skeleton or base failed (reported): uses of the pose stay quiet.
+            self.failed_poses.insert(name.name.clone());
+            return;
+        };
         if ok && fresh {
             self.pose_names
                 .insert(name.name.clone(), self.program.poses.len());
@@ -255,7 +261,11 @@ pub(crate) fn find_joint(sk: &SkeletonDef, id: &Ident, sink: &mut Sink) -> V<usi
     if let Some(i) = sk.find(&id.name) {
         return Ok(i);
     }
-    let help = did_you_mean(&id.name, sk.joints.iter().map(|j| j.name.as_str()));
+    let help = crate::lang::suggest::did_you_mean_or_list(
+        &id.name,
+        sk.joints.iter().map(|j| j.name.as_str()),
+        &format!("the joints and effectors of `{}` are", sk.name),
+    );
     sink.push(LangError::UnknownJoint {
         name: id.name.clone(),
         skeleton: sk.name.clone(),

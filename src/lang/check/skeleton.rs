@@ -4,7 +4,7 @@
 
 use glam::{DQuat, DVec3};
 
-use crate::lang::ast::{Ident, Joint, JointKind, JointTypeKind, LimitItem, Limits, Skeleton, Span};
+use crate::lang::ast::{Ident, Joint, JointKind, JointTypeKind, LimitItem, Limits, RotOrder, Skeleton, Span};
 use crate::lang::check::expr::{Env, Sink, V, angle, axis, quantity, vec3};
 use crate::lang::check::program::{JointDef, JointKindDef, Origin, SkeletonDef};
 use crate::lang::check::value::{Dim, Shown};
@@ -42,6 +42,7 @@ impl Checker<'_> {
         let claimed = self.claim_skeleton(&s.name, file, sink);
         let env = Env {
             lets: &self.lets,
+                    failed_lets: &self.failed_lets,
             fps: None,
         };
         let mut joints: Vec<JointDef> = Vec::new();
@@ -109,7 +110,9 @@ fn joint(
     let kind = match &j.kind {
         JointKind::Root => JointKindDef::Root,
         JointKind::Effector => JointKindDef::Effector,
-        JointKind::Joint(t) => joint_type(&t.kind, t.span, env, sink).unwrap_or(JointKindDef::Free),
+        // A type that failed (reported) keeps its shape, so that its limits and the poses
+        // that set it report nothing more; the program has an error and is never run.
+        JointKind::Joint(t) => joint_type(&t.kind, t.span, env, sink).unwrap_or_else(|_| poisoned(&t.kind)),
     };
     let mut def = JointDef {
         name: j.name.name.clone(),
@@ -126,6 +129,27 @@ fn joint(
         limits(&mut def, l, env, sink);
     }
     def
+}
+
+/// The stand-in for a joint type that failed: the same kind with as many coordinates.
+fn poisoned(t: &JointTypeKind) -> JointKindDef {
+    match t {
+        JointTypeKind::Hinge(_) => JointKindDef::Hinge(DVec3::X),
+        JointTypeKind::Universal(..) => JointKindDef::Universal(DVec3::X, DVec3::Z),
+        // A proper order was refused: a Tait-Bryan stand-in warns of no gimbal lock.
+        JointTypeKind::Gimbal(order, _) => JointKindDef::Gimbal(if order.is_tait_bryan() {
+            *order
+        } else {
+            RotOrder::parse("ZXY").unwrap_or(*order)
+        }),
+        JointTypeKind::Free => JointKindDef::Free,
+        JointTypeKind::Translational(axes) => JointKindDef::Translational(
+            [DVec3::X, DVec3::Y, DVec3::Z]
+                .into_iter()
+                .take(axes.len().clamp(1, 3))
+                .collect(),
+        ),
+    }
 }
 
 fn joint_type(t: &JointTypeKind, span: Span, env: &Env<'_>, sink: &mut Sink) -> V<JointKindDef> {

@@ -10,6 +10,7 @@
 //! | `descent/` | the fast parser |
 //! | `pest/` | pest's parser, the lowering of its tree, its syntax diagnostics |
 //! | `prescan.rs`, `limits.rs` | nesting limits, checked before pest runs, and the big stack |
+//! | `recover.rs` | recovery in a file that does not parse: every syntax error, every item that parses |
 //! | `comments.rs` | comments, which the tree leaves out, for the formatter |
 
 pub mod ast;
@@ -18,6 +19,7 @@ pub mod descent;
 pub mod limits;
 pub mod pest;
 pub mod prescan;
+pub mod recover;
 pub mod span;
 
 pub use pest::parse_with_pest;

@@ -28,7 +28,7 @@ pub(crate) fn file(c: &mut Cursor<'_>) -> Option<File> {
 
 /// `item = _{ import_item | let_item | skeleton_item | pose_item | solve_item |
 /// animation_item }`: each starts with its own keyword, so one is tried.
-fn item(c: &mut Cursor<'_>) -> Option<Item> {
+pub(crate) fn item(c: &mut Cursor<'_>) -> Option<Item> {
     match c.peek() {
         b'i' => import_item(c),
         b'l' => let_item(c),

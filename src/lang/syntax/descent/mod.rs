@@ -33,3 +33,17 @@ pub fn parse(src: &str) -> Option<File> {
     let mut c = Cursor::new(src);
     items::file(&mut c)
 }
+
+/// Parses the one item that starts at `start` and ends with `src` (the caller cuts the
+/// text after the item off), or `None` when it does not parse or pest must decide. Spans
+/// are offsets into `src`, so into the whole file. Used by
+/// [`crate::lang::syntax::recover`] to parse the items of a file that does not parse.
+#[must_use]
+pub fn parse_item(src: &str, start: usize) -> Option<crate::lang::ast::Item> {
+    let mut c = Cursor::new(src);
+    c.pos = start;
+    c.skip();
+    let item = items::item(&mut c)?;
+    c.skip();
+    (c.at_end() && !c.bail).then_some(item)
+}

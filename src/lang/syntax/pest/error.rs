@@ -199,6 +199,28 @@ fn expected_tokens(e: &Error<Rule>) -> Vec<String> {
     out
 }
 
+/// "names are ASCII" when a name with a non-ASCII letter (`coudé`) starts at `pos`.
+fn non_ascii_name(src: &str, pos: usize) -> Option<LangError> {
+    let rest = src.get(pos..)?;
+    let len: usize = rest
+        .chars()
+        .take_while(|c| c.is_alphanumeric() || *c == '_')
+        .map(char::len_utf8)
+        .sum();
+    let word = rest.get(..len)?;
+    let bad = word.chars().find(|c| !c.is_ascii())?;
+    Some(LangError::Syntax {
+        message: format!("names are ASCII; `{word}` has `{bad}`"),
+        label: "not an ASCII name".to_owned(),
+        span: Span::new(pos, pos + len).into(),
+        help: Some(
+            "a name is ASCII letters, digits and `_`, starting with a letter or `_` \
+             (file formats and DCC tools keep such names unchanged)"
+                .to_owned(),
+        ),
+    })
+}
+
 /// Converts a pest error into a `kinema::syntax` diagnostic.
 pub(crate) fn from_pest(e: &Error<Rule>, src: &str) -> LangError {
     let pos = match e.location {
@@ -239,6 +261,36 @@ pub(crate) fn from_pest(e: &Error<Rule>, src: &str) -> LangError {
             } else {
                 format!("expected {}", join_or(&descs))
             };
+            if let Some(e) = non_ascii_name(src, pos) {
+                return e;
+            }
+            // pest stops at the `}` before a second `root` (or at the `root` itself).
+            let second_root = if found == "`root`" {
+                Some(span)
+            } else {
+                src.get(pos..)
+                    .and_then(|r| r.strip_prefix('}'))
+                    .map(|r| (pos + 1 + (r.len() - r.trim_start().len()), r.trim_start()))
+                    .filter(|(_, r)| {
+                        r.strip_prefix("root")
+                            .is_some_and(|t| !t.starts_with(|c: char| c.is_ascii_alphanumeric() || c == '_'))
+                    })
+                    .map(|(at, _)| Span::new(at, at + 4).into())
+            };
+            if let Some(span) = second_root
+                && descs.contains(&"`}`")
+            {
+                return LangError::Syntax {
+                    message: "a skeleton has one root; this is a second `root`".to_owned(),
+                    label: "a second root".to_owned(),
+                    span,
+                    help: Some(
+                        "make it a joint of the first root: `joint NAME: TYPE at (x, y, z) { ... }`, \
+                         or declare a second skeleton"
+                            .to_owned(),
+                    ),
+                };
+            }
             LangError::Syntax {
                 message,
                 label: format!("found {found}"),
