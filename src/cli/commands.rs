@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use super::script::{load_model, print_diagnostics};
+use super::script::{MessageFormat, load_model, print_diagnostics, print_ok, set_message_format};
 use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
 use crate::lang;
 use crate::model::Model;
@@ -13,6 +13,9 @@ use crate::model::Model;
 pub struct CheckArgs {
     /// The script.
     pub file: PathBuf,
+    /// How diagnostics are printed: `human` or `json` (one object a line on stderr).
+    #[arg(long, value_enum, default_value_t = MessageFormat::Human)]
+    pub message_format: MessageFormat,
 }
 
 /// Arguments of `kinema eval`.
@@ -20,6 +23,9 @@ pub struct CheckArgs {
 pub struct EvalArgs {
     /// The script.
     pub file: PathBuf,
+    /// How diagnostics are printed: `human` or `json` (one object a line on stderr).
+    #[arg(long, value_enum, default_value_t = MessageFormat::Human)]
+    pub message_format: MessageFormat,
     /// Print world-space results as JSON (the only output format).
     #[arg(long)]
     pub json: bool,
@@ -49,6 +55,9 @@ pub struct FmtArgs {
 pub struct RunArgs {
     /// The script (`.kin` or `.rhai`).
     pub file: PathBuf,
+    /// How diagnostics are printed: `human` or `json` (one object a line on stderr).
+    #[arg(long, value_enum, default_value_t = MessageFormat::Human)]
+    pub message_format: MessageFormat,
     /// Output file; the format follows the extension (`.glb`, `.gltf`, `.bvh`).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
@@ -95,6 +104,7 @@ fn valid_fps(fps: Option<f64>) -> Result<(), ExitCode> {
 /// `kinema check FILE`: diagnostics only.
 #[must_use]
 pub fn check(args: &CheckArgs) -> ExitCode {
+    set_message_format(args.message_format);
     let path = &args.file;
     if path.extension().is_some_and(|e| e == "kin") {
         if !path.is_file() {
@@ -109,7 +119,7 @@ pub fn check(args: &CheckArgs) -> ExitCode {
         return match lang::check_file_with(path, &crate::script::ScriptLoader::default()) {
             Ok((_, warnings)) => {
                 print_diagnostics(&warnings);
-                eprintln!("{}: ok", path.display());
+                print_ok(path);
                 ExitCode::SUCCESS
             }
             Err(diags) => {
@@ -120,7 +130,7 @@ pub fn check(args: &CheckArgs) -> ExitCode {
     }
     match load_model(path, None, &[]) {
         Ok(_) => {
-            eprintln!("{}: ok", path.display());
+            print_ok(path);
             ExitCode::SUCCESS
         }
         Err(e) => e.exit_code(),
@@ -130,6 +140,7 @@ pub fn check(args: &CheckArgs) -> ExitCode {
 /// `kinema eval FILE --json [--fps N] [--metrics]`.
 #[must_use]
 pub fn eval(args: &EvalArgs) -> ExitCode {
+    set_message_format(args.message_format);
     if let Err(code) = valid_fps(args.fps) {
         return code;
     }
@@ -247,6 +258,7 @@ pub fn summary(model: &Model) -> String {
 /// `kinema run FILE [-o OUT]`: evaluate, print a summary, write OUT.
 #[must_use]
 pub fn run(args: &RunArgs) -> ExitCode {
+    set_message_format(args.message_format);
     if let Err(code) = valid_fps(args.fps).and(valid_fps(args.bake)) {
         return code;
     }

@@ -26,10 +26,47 @@ impl LoadFailure {
     }
 }
 
-/// Prints warnings (or all diagnostics) to stderr.
+/// How diagnostics are printed (`--message-format`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum MessageFormat {
+    /// Rendered for people: colour on a terminal (`NO_COLOR`, `CLICOLOR_FORCE`), the
+    /// terminal's width, ASCII art when `TERM=dumb`.
+    #[default]
+    Human,
+    /// One JSON object per diagnostic per line (schema: `docs/diagnostic.schema.json`).
+    Json,
+}
+
+/// The format this run prints in (one command per process).
+static FORMAT: std::sync::OnceLock<MessageFormat> = std::sync::OnceLock::new();
+
+/// Sets the format for the rest of the run.
+pub fn set_message_format(format: MessageFormat) {
+    let _ = FORMAT.set(format);
+}
+
+fn message_format() -> MessageFormat {
+    FORMAT.get().copied().unwrap_or_default()
+}
+
+/// Prints warnings (or all diagnostics) to stderr, rendered or as JSON lines.
 pub fn print_diagnostics(diags: &[Diagnostic]) {
-    if !diags.is_empty() {
-        eprint!("{}", lang::render_diagnostics(diags));
+    if diags.is_empty() {
+        return;
+    }
+    match message_format() {
+        MessageFormat::Human => eprint!(
+            "{}",
+            lang::report::render_styled(diags, lang::style::Style::for_stderr())
+        ),
+        MessageFormat::Json => eprint!("{}", lang::report_json::json_lines(diags)),
+    }
+}
+
+/// Says `FILE: ok` on stderr (not in JSON, where stderr holds only JSON lines).
+pub fn print_ok(path: &Path) {
+    if message_format() == MessageFormat::Human {
+        eprintln!("{}: ok", path.display());
     }
 }
 

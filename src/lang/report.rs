@@ -3,10 +3,11 @@
 use std::fmt;
 use std::sync::Arc;
 
-use miette::{GraphicalReportHandler, GraphicalTheme, SourceCode};
+use miette::{GraphicalReportHandler, SourceCode};
 
 use crate::lang::diag::LangError;
 use crate::lang::script_text::ScriptText;
+use crate::lang::style::Style;
 
 /// A source file shared by every diagnostic that points into it.
 pub type SourceFile = Arc<ScriptText>;
@@ -146,8 +147,15 @@ impl miette::Diagnostic for Diagnostics {
 /// exact text stored by the UI tests in `tests/ui/`.
 #[must_use]
 pub fn render(items: &[Diagnostic], width: usize) -> String {
-    let handler = GraphicalReportHandler::new_themed(GraphicalTheme::unicode_nocolor())
-        .with_width(width)
+    render_styled(items, Style::plain(width))
+}
+
+/// Renders diagnostics as [`render`] does, in `style` (colour, width, ASCII art: see
+/// [`Style::for_stderr`]).
+#[must_use]
+pub fn render_styled(items: &[Diagnostic], style: Style) -> String {
+    let handler = GraphicalReportHandler::new_themed(style.theme())
+        .with_width(style.width)
         .with_links(false);
     let mut out = String::new();
     for d in items {

@@ -1,7 +1,7 @@
 //! The REPL's own diagnostics (bad commands and arguments), as miette diagnostics with spans
 //! into the typed line, and the one function that renders any diagnostic for the terminal.
 
-use miette::{Diagnostic, GraphicalReportHandler, GraphicalTheme, NamedSource, SourceSpan};
+use miette::{Diagnostic, GraphicalReportHandler, NamedSource, SourceSpan};
 use thiserror::Error;
 
 use crate::skeleton::closest_names;
@@ -134,6 +134,8 @@ pub struct RenderStyle {
     pub colour: bool,
     /// Line width for wrapping.
     pub width: usize,
+    /// ASCII box drawing (`TERM=dumb`).
+    pub ascii: bool,
 }
 
 impl Default for RenderStyle {
@@ -142,16 +144,18 @@ impl Default for RenderStyle {
         Self {
             colour: false,
             width: 100,
+            ascii: false,
         }
     }
 }
 
 fn handler(style: RenderStyle) -> GraphicalReportHandler {
-    let theme = if style.colour {
-        GraphicalTheme::unicode()
-    } else {
-        GraphicalTheme::unicode_nocolor()
-    };
+    let theme = crate::lang::style::Style {
+        colour: style.colour,
+        width: style.width,
+        ascii: style.ascii,
+    }
+    .theme();
     GraphicalReportHandler::new_themed(theme).with_width(style.width)
 }
 

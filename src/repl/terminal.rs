@@ -123,7 +123,8 @@ pub fn history_path() -> Option<PathBuf> {
 /// cannot be used. Errors inside the session never end it.
 #[must_use]
 pub fn run_interactive(file: Option<&Path>) -> ExitCode {
-    let colour = std::env::var_os("NO_COLOR").is_none();
+    // The REPL prints diagnostics on stdout: colour, width and ASCII art follow it.
+    let style = crate::lang::style::Style::for_stdout();
     let config = Config::builder()
         .history_ignore_space(true)
         .completion_type(CompletionType::List)
@@ -138,7 +139,11 @@ pub fn run_interactive(file: Option<&Path>) -> ExitCode {
         }
     };
     let mut state = ReplState::new();
-    state.set_style(RenderStyle { colour, width: 100 });
+    state.set_style(RenderStyle {
+        colour: style.colour,
+        width: style.width,
+        ascii: style.ascii,
+    });
     println!(
         "kinema {} REPL: `:help` lists the commands, Ctrl-D leaves",
         env!("CARGO_PKG_VERSION")
@@ -149,6 +154,7 @@ pub fn run_interactive(file: Option<&Path>) -> ExitCode {
             Err(text) => print!("{text}"),
         }
     }
+    let colour = style.colour;
     editor.set_helper(Some(KinemaHelper { state, colour }));
     let history = history_path();
     if let Some(h) = &history {
