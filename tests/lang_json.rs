@@ -48,7 +48,12 @@ fn validate(schema: &Value, root: &Value, v: &Value, at: &str, errs: &mut Vec<St
     }
     if let Some(obj) = v.as_object() {
         let props = schema.get("properties").and_then(Value::as_object);
-        for r in schema.get("required").and_then(Value::as_array).into_iter().flatten() {
+        for r in schema
+            .get("required")
+            .and_then(Value::as_array)
+            .into_iter()
+            .flatten()
+        {
             if let Some(r) = r.as_str()
                 && !obj.contains_key(r)
             {
@@ -104,8 +109,8 @@ fn every_ui_diagnostic_holds_to_the_schema() -> Result<(), Box<dyn std::error::E
 }
 
 #[test]
-fn the_cli_prints_one_object_a_line_with_character_columns() -> Result<(), Box<dyn std::error::Error>>
-{
+fn the_cli_prints_one_object_a_line_with_character_columns()
+-> Result<(), Box<dyn std::error::Error>> {
     let out = Command::new(env!("CARGO_BIN_EXE_kinema"))
         .args(["check", "--message-format", "json"])
         .arg(Path::new("tests/ui/columns_after_umlaut.kin"))

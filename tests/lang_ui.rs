@@ -66,10 +66,12 @@ fn ui_snapshots() -> Result<(), Box<dyn std::error::Error>> {
     let mut seen = BTreeSet::new();
     let mut failures = Vec::new();
     for script in &scripts {
+        // Some UI scripts generate from `scripts/`, as with `--allow-path scripts`.
+        let loader = ScriptLoader::with_allowed(vec!["scripts".into()]);
         // A script that is not UTF-8 goes through the file API, as `kinema check` reads it.
         let diags = match std::fs::read_to_string(script) {
-            Ok(src) => lang::check_with(script, &src, &ScriptLoader::default()).1,
-            Err(_) => match lang::check_file_with(script, &ScriptLoader::default()) {
+            Ok(src) => lang::check_with(script, &src, &loader).1,
+            Err(_) => match lang::check_file_with(script, &loader) {
                 Err(diags) => diags,
                 Ok((_, warnings)) => lang::Diagnostics { items: warnings },
             },

@@ -3,7 +3,9 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use super::script::{MessageFormat, load_model, print_diagnostics, print_ok, set_message_format};
+use super::script::{
+    MessageFormat, ReadArgs, load_model, print_diagnostics, print_ok, set_message_format,
+};
 use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
 use crate::lang;
 use crate::model::Model;
@@ -16,6 +18,9 @@ pub struct CheckArgs {
     /// How diagnostics are printed: `human` or `json` (one object a line on stderr).
     #[arg(long, value_enum, default_value_t = MessageFormat::Human)]
     pub message_format: MessageFormat,
+    /// Folders scripts may read besides their own.
+    #[command(flatten)]
+    pub read: ReadArgs,
 }
 
 /// Arguments of `kinema eval`.
@@ -38,6 +43,9 @@ pub struct EvalArgs {
     /// Arguments for a Rhai generator: `--arg name=value` (repeatable).
     #[arg(long = "arg", value_parser = parse_key_value)]
     pub args: Vec<(String, String)>,
+    /// Folders scripts may read besides their own.
+    #[command(flatten)]
+    pub read: ReadArgs,
 }
 
 /// Arguments of `kinema fmt`.
@@ -76,6 +84,9 @@ pub struct RunArgs {
     /// Arguments for a Rhai generator: `--arg name=value` (repeatable).
     #[arg(long = "arg", value_parser = parse_key_value)]
     pub args: Vec<(String, String)>,
+    /// Folders scripts may read besides their own.
+    #[command(flatten)]
+    pub read: ReadArgs,
 }
 
 /// Parses `name=value`.
@@ -116,7 +127,7 @@ pub fn check(args: &CheckArgs) -> ExitCode {
             eprintln!("error: cannot read `{}`: {why}", path.display());
             return ExitCode::from(EXIT_USAGE);
         }
-        return match lang::check_file_with(path, &crate::script::ScriptLoader::default()) {
+        return match lang::check_file_with(path, &args.read.loader()) {
             Ok((_, warnings)) => {
                 print_diagnostics(&warnings);
                 print_ok(path);
@@ -128,7 +139,7 @@ pub fn check(args: &CheckArgs) -> ExitCode {
             }
         };
     }
-    match load_model(path, None, &[]) {
+    match load_model(path, None, &[], &args.read.loader()) {
         Ok(_) => {
             print_ok(path);
             ExitCode::SUCCESS
@@ -144,7 +155,7 @@ pub fn eval(args: &EvalArgs) -> ExitCode {
     if let Err(code) = valid_fps(args.fps) {
         return code;
     }
-    let model = match load_model(&args.file, args.fps, &args.args) {
+    let model = match load_model(&args.file, args.fps, &args.args, &args.read.loader()) {
         Ok(m) => m,
         Err(e) => return e.exit_code(),
     };
@@ -262,12 +273,17 @@ pub fn run(args: &RunArgs) -> ExitCode {
     if let Err(code) = valid_fps(args.fps).and(valid_fps(args.bake)) {
         return code;
     }
-    let model = match load_model(&args.file, args.fps, &args.args) {
+    let loader = args.read.loader();
+    let model = match load_model(&args.file, args.fps, &args.args, &loader) {
         Ok(m) => m,
         Err(e) => return e.exit_code(),
     };
     out!("{}", summary(&model));
     if let Some(out) = &args.output {
+        if let Err(e) = loader.inputs().check_writable(out) {
+            eprintln!("error: cannot write `{}`: {e}", out.display());
+            return ExitCode::from(EXIT_USAGE);
+        }
         return write_output(&model, out, args);
     }
     ExitCode::SUCCESS

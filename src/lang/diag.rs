@@ -316,18 +316,18 @@ pub enum LangError {
 
     /// An import that cannot be read.
     #[error("cannot import `{path}`: {reason}")]
-    #[diagnostic(
-        code(kinema::import),
-        help("import paths are relative to the importing file")
-    )]
+    #[diagnostic(code(kinema::import))]
     Import {
         /// The path as written.
         path: String,
-        /// The I/O error.
+        /// The I/O error (never a byte of the file).
         reason: String,
         /// The import.
         #[label("cannot read this file")]
         span: SourceSpan,
+        /// How to fix it: where paths start, or how to allow a folder.
+        #[help]
+        help: String,
     },
 
     /// The main file cannot be read or is not text (an import that cannot be read is
@@ -581,6 +581,23 @@ fn time_order_message(time: f64, prev: f64) -> String {
 }
 
 impl LangError {
+    /// The `kinema::import` diagnostic of `import "rel"` failing with `e`: a refused read
+    /// hints at `--allow-path`, any other at how paths resolve.
+    #[must_use]
+    pub fn import(rel: &str, e: &std::io::Error, span: crate::lang::ast::Span) -> Self {
+        let help = if crate::files::OutsideScope::is(e) {
+            crate::files::ALLOW_PATH_HELP
+        } else {
+            "import paths are relative to the importing file"
+        };
+        LangError::Import {
+            path: rel.to_owned(),
+            reason: e.to_string(),
+            span: span.into(),
+            help: help.to_owned(),
+        }
+    }
+
     /// True for warnings (`kinema::limit`, `kinema::gimbal_lock`, `kinema::quat_norm`).
     #[must_use]
     pub fn is_warning(&self) -> bool {

@@ -19,8 +19,8 @@ pub mod position;
 pub mod report;
 pub mod report_json;
 pub mod script_text;
-pub mod style;
 pub mod source;
+pub mod style;
 pub mod suggest;
 pub mod syntax;
 

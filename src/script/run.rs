@@ -12,9 +12,10 @@ use super::api_skeleton::SkeletonHandle;
 use super::args::{ScriptArgs, check_name};
 use super::engine::{self, SharedLog};
 use super::map_error::{from_eval, from_parse};
-use super::resolver::{FolderResolver, ImportPolicy, SharedSources};
+use super::resolver::{FolderResolver, ImportPolicy, ModuleFiles, SharedSources};
 use super::sink::{ModelSink, lock};
 use super::{Limits, ScriptError, ScriptErrorKind};
+use crate::files::{ALLOW_PATH_HELP, Inputs, OutsideScope, ReadScope};
 use crate::model::{Model, SkeletonIndex};
 
 /// Stack of the evaluation thread: deep (but limited) script recursion and nesting must be
@@ -30,6 +31,8 @@ pub struct ScriptOutput {
     pub returned_skeleton: Option<SkeletonIndex>,
     /// Lines printed with `print` / `debug`.
     pub printed: Vec<String>,
+    /// The module files `import` read (canonical paths), so a caller can protect them.
+    pub modules: Vec<std::path::PathBuf>,
 }
 
 /// A callback that receives each line a script prints.
@@ -69,29 +72,57 @@ impl Runner {
     /// # Errors
     /// `kinema::rhai_io` if the file cannot be read, else as [`run_source`](Self::run_source).
     pub fn run_file(&self, path: &Path, args: &ScriptArgs) -> Result<ScriptOutput, ScriptError> {
-        let text = crate::files::read_source(path).map_err(|e| {
+        self.run_file_in(path, args, &ReadScope::for_script(path, &[]), None)
+    }
+
+    /// Runs the script file at `path`, which must lie inside `scope`; its modules resolve
+    /// relative to the importing file and must lie inside `scope` too. The script file is
+    /// recorded in `inputs` when given.
+    ///
+    /// # Errors
+    /// `kinema::rhai_io` if the file cannot be read or lies outside `scope`, else as
+    /// [`run_source`](Self::run_source).
+    pub fn run_file_in(
+        &self,
+        path: &Path,
+        args: &ScriptArgs,
+        scope: &ReadScope,
+        inputs: Option<&Inputs>,
+    ) -> Result<ScriptOutput, ScriptError> {
+        let (text, id) = scope.read_source(path).map_err(|e| {
+            let help = if OutsideScope::is(&e) {
+                ALLOW_PATH_HELP
+            } else {
+                "check the path and that the file is UTF-8 text"
+            };
             ScriptError::new(
                 ScriptErrorKind::Io,
                 format!("cannot read `{}`: {e}", path.display()),
             )
-            .with_help("check the path and that the file is UTF-8 text")
+            .with_help(help)
         })?;
-        let folder = path
-            .parent()
-            .map(|p| {
-                if p.as_os_str().is_empty() {
-                    Path::new(".")
-                } else {
-                    p
-                }
-            })
-            .unwrap_or(Path::new("."));
-        self.run(
+        if let Some(inputs) = inputs {
+            inputs.record(id, path);
+        }
+        let folder = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => std::path::PathBuf::from("."),
+        };
+        let out = self.run(
             path.display().to_string(),
             text,
             args,
-            ImportPolicy::Folder(folder.to_path_buf()),
-        )
+            ImportPolicy::Scope {
+                folder,
+                scope: scope.clone(),
+            },
+        )?;
+        if let Some(inputs) = inputs {
+            for m in &out.modules {
+                inputs.record_path(m);
+            }
+        }
+        Ok(out)
     }
 
     /// Runs `source`, named `name` in diagnostics; `import` is disabled.
@@ -162,10 +193,11 @@ impl Runner {
         lock(&sources).insert(name.clone(), Arc::clone(&text));
         let sink = ModelSink::new(self.limits.clone());
         let log: SharedLog = Arc::new(Mutex::new(Vec::new()));
+        let modules: ModuleFiles = Arc::default();
         let resolver = FolderResolver::new(
             imports,
             name.clone(),
-            Arc::clone(&sources),
+            (Arc::clone(&sources), Arc::clone(&modules)),
             self.limits.max_modules,
         );
         let args = Arc::new(args);
@@ -192,10 +224,12 @@ impl Runner {
         let returned_skeleton = value.try_cast::<SkeletonHandle>().map(|h| h.index);
         let model = std::mem::take(&mut lock(&sink).model);
         let printed = std::mem::take(&mut *lock(&log));
+        let modules = std::mem::take(&mut *lock(&modules));
         Ok(ScriptOutput {
             model,
             returned_skeleton,
             printed,
+            modules,
         })
     }
 }

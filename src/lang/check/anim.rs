@@ -62,7 +62,7 @@ impl Checker<'_> {
         for st in &a.stmts {
             let env = Env {
                 lets: &self.lets,
-                    failed_lets: &self.failed_lets,
+                failed_lets: &self.failed_lets,
                 fps: def.fps,
             };
             let sk = &self.program.skeletons[si];

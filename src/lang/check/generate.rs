@@ -26,7 +26,7 @@ impl Checker<'_> {
         let skeleton = args.and_then(|args| {
             let path = resolve(from, &g.path);
             self.loader
-                .generate(&path, &args)
+                .generate(&path, &args, &self.scope)
                 .map_err(|e| {
                     sink.errors.push(LangError::Generate {
                         path: g.path.clone(),
@@ -49,7 +49,7 @@ impl Checker<'_> {
     fn generator_args(&self, g: &Generate, file: usize, sink: &mut Sink) -> Option<Vec<GenArg>> {
         let env = Env {
             lets: &self.lets,
-                    failed_lets: &self.failed_lets,
+            failed_lets: &self.failed_lets,
             fps: None,
         };
         let mut args: Vec<GenArg> = Vec::with_capacity(g.args.len());

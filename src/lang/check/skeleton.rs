@@ -4,7 +4,9 @@
 
 use glam::{DQuat, DVec3};
 
-use crate::lang::ast::{Ident, Joint, JointKind, JointTypeKind, LimitItem, Limits, RotOrder, Skeleton, Span};
+use crate::lang::ast::{
+    Ident, Joint, JointKind, JointTypeKind, LimitItem, Limits, RotOrder, Skeleton, Span,
+};
 use crate::lang::check::expr::{Env, Sink, V, angle, axis, quantity, vec3};
 use crate::lang::check::program::{JointDef, JointKindDef, Origin, SkeletonDef};
 use crate::lang::check::value::{Dim, Shown};
@@ -42,7 +44,7 @@ impl Checker<'_> {
         let claimed = self.claim_skeleton(&s.name, file, sink);
         let env = Env {
             lets: &self.lets,
-                    failed_lets: &self.failed_lets,
+            failed_lets: &self.failed_lets,
             fps: None,
         };
         let mut joints: Vec<JointDef> = Vec::new();
@@ -112,7 +114,9 @@ fn joint(
         JointKind::Effector => JointKindDef::Effector,
         // A type that failed (reported) keeps its shape, so that its limits and the poses
         // that set it report nothing more; the program has an error and is never run.
-        JointKind::Joint(t) => joint_type(&t.kind, t.span, env, sink).unwrap_or_else(|_| poisoned(&t.kind)),
+        JointKind::Joint(t) => {
+            joint_type(&t.kind, t.span, env, sink).unwrap_or_else(|_| poisoned(&t.kind))
+        }
     };
     let mut def = JointDef {
         name: j.name.name.clone(),

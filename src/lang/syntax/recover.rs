@@ -102,7 +102,10 @@ fn tokens(src: &str) -> Vec<Tok<'_>> {
             }
             c if c.is_ascii_alphanumeric() || c == b'_' => {
                 let start = i;
-                while b.get(i).is_some_and(|&c| c.is_ascii_alphanumeric() || c == b'_') {
+                while b
+                    .get(i)
+                    .is_some_and(|&c| c.is_ascii_alphanumeric() || c == b'_')
+                {
                     i += 1;
                 }
                 out.push(Tok {
@@ -326,7 +329,11 @@ mod tests {
     use super::*;
 
     fn messages(src: &str) -> Vec<String> {
-        recover(src).errors.iter().map(ToString::to_string).collect()
+        recover(src)
+            .errors
+            .iter()
+            .map(ToString::to_string)
+            .collect()
     }
 
     #[test]

@@ -272,8 +272,9 @@ pub(crate) fn from_pest(e: &Error<Rule>, src: &str) -> LangError {
                     .and_then(|r| r.strip_prefix('}'))
                     .map(|r| (pos + 1 + (r.len() - r.trim_start().len()), r.trim_start()))
                     .filter(|(_, r)| {
-                        r.strip_prefix("root")
-                            .is_some_and(|t| !t.starts_with(|c: char| c.is_ascii_alphanumeric() || c == '_'))
+                        r.strip_prefix("root").is_some_and(|t| {
+                            !t.starts_with(|c: char| c.is_ascii_alphanumeric() || c == '_')
+                        })
                     })
                     .map(|(at, _)| Span::new(at, at + 4).into())
             };
