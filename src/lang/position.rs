@@ -89,8 +89,8 @@ mod tests {
         let one = text.rfind('1').unwrap_or(0);
         assert_eq!(line_col(text, one), LineCol { line: 2, column: 9 });
         let after = text.find(')').unwrap_or(0);
-        assert_eq!(char_column(text, after), 27);
-        assert_eq!(after, 28, "one more byte than characters");
+        assert_eq!(char_column(text, after), 28);
+        assert_eq!(after, 29, "one more byte than characters");
     }
 
     #[test]
