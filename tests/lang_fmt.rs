@@ -48,7 +48,10 @@ fn round_trip_on_every_script() -> Result<(), Box<dyn std::error::Error>> {
     files.sort();
     let mut checked = 0;
     for f in &files {
-        let src = std::fs::read_to_string(f)?;
+        // `tests/ui/not_utf8.kin` is not UTF-8 on purpose.
+        let Ok(src) = std::fs::read_to_string(f) else {
+            continue;
+        };
         let Some(before) = shape(&src) else { continue }; // broken on purpose
         let once = format_source(&src).map_err(|e| format!("{}: {e}", f.display()))?;
         let after = shape(&once)

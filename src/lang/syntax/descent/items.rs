@@ -10,8 +10,10 @@ use crate::lang::syntax::descent::tokens::{ident, kw, lit};
 
 /// `file = { SOI ~ item* ~ EOI }`.
 pub(crate) fn file(c: &mut Cursor<'_>) -> Option<File> {
-    // `BOM?`: a UTF-8 byte-order mark, as editors on Windows write it.
-    if c.b.starts_with("\u{feff}".as_bytes()) {
+    // `SOI ~ BOM?`: a UTF-8 byte-order mark, as editors on Windows write it (pest's
+    // implicit whitespace and comments may come before it too).
+    c.skip();
+    if c.b[c.pos..].starts_with("\u{feff}".as_bytes()) {
         c.pos += 3;
     }
     c.skip();
