@@ -97,15 +97,25 @@ pub fn read_bytes(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
     read_bytes_id(path, limit).map(|(b, _)| b)
 }
 
-/// Bytes as UTF-8 text; the error names no byte of the file.
+/// Bytes as UTF-8 text; the error names no byte of the file, only where the first one that
+/// is not UTF-8 is (offset and line). A byte-order mark is kept: the parsers skip it, so
+/// spans stay offsets into the file as it is.
 ///
 /// # Errors
 /// `InvalidData` when the bytes are not UTF-8.
 pub fn utf8(bytes: Vec<u8>) -> std::io::Result<String> {
-    String::from_utf8(bytes).map_err(|_| {
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        let line = bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+        let what = if bytes.starts_with(&[0xff, 0xfe]) || bytes.starts_with(&[0xfe, 0xff]) {
+            " (it starts with a UTF-16 byte-order mark)"
+        } else {
+            ""
+        };
         std::io::Error::new(
             std::io::ErrorKind::InvalidData,
-            "the file is not UTF-8 text",
+            format!("the file is not UTF-8 text{what}: byte {at} (line {line}) is not UTF-8"),
         )
     })
 }

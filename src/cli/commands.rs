@@ -3,7 +3,9 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use super::script::{ReadArgs, load_model, print_diagnostics};
+use super::script::{
+    MessageFormat, ReadArgs, load_model, print_diagnostics, print_ok, set_message_format,
+};
 use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
 use crate::lang;
 use crate::model::Model;
@@ -17,6 +19,9 @@ use crate::plural::count;
 pub struct CheckArgs {
     /// The script (`.kin` or `.rhai`; `-` reads a `.kin` script from standard input).
     pub file: PathBuf,
+    /// How diagnostics are printed: `human` or `json` (one object a line on stderr).
+    #[arg(long, value_enum, default_value_t = MessageFormat::Human)]
+    pub message_format: MessageFormat,
     /// Folders scripts may read besides their own.
     #[command(flatten)]
     pub read: ReadArgs,
@@ -28,6 +33,9 @@ pub struct CheckArgs {
 pub struct EvalArgs {
     /// The script (`.kin` or `.rhai`; `-` reads a `.kin` script from standard input).
     pub file: PathBuf,
+    /// How diagnostics are printed: `human` or `json` (one object a line on stderr).
+    #[arg(long, value_enum, default_value_t = MessageFormat::Human)]
+    pub message_format: MessageFormat,
     /// Print world-space results as JSON (without it: a readable summary of the same).
     #[arg(long)]
     pub json: bool,
@@ -67,6 +75,9 @@ pub struct FmtArgs {
 pub struct RunArgs {
     /// The script (`.kin` or `.rhai`; `-` reads a `.kin` script from standard input).
     pub file: PathBuf,
+    /// How diagnostics are printed: `human` or `json` (one object a line on stderr).
+    #[arg(long, value_enum, default_value_t = MessageFormat::Human)]
+    pub message_format: MessageFormat,
     /// Output file; the format follows the extension (`.glb`, `.gltf`, `.bvh`).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
@@ -118,15 +129,16 @@ fn valid_fps(fps: Option<f64>) -> Result<(), ExitCode> {
 /// bake) but nothing is written.
 #[must_use]
 pub fn check(args: &CheckArgs) -> ExitCode {
+    set_message_format(args.message_format);
     let path = &args.file;
     // Checking evaluates too (solves and bakes, nothing written), so that what `check`
     // accepts runs: a solver that cannot take a chain is only known when it is asked.
     match load_model(path, "check", None, &[], &args.read.loader()) {
         Ok(_) => {
             if super::script::is_stdin(path) {
-                eprintln!("{}: ok", super::script::STDIN_NAME);
+                print_ok(Path::new(super::script::STDIN_NAME));
             } else {
-                eprintln!("{}: ok", path.display());
+                print_ok(path);
             }
             ExitCode::SUCCESS
         }
@@ -137,6 +149,7 @@ pub fn check(args: &CheckArgs) -> ExitCode {
 /// `kinema eval FILE --json [--fps N] [--metrics]`.
 #[must_use]
 pub fn eval(args: &EvalArgs) -> ExitCode {
+    set_message_format(args.message_format);
     if let Err(code) = valid_fps(args.fps) {
         return code;
     }
@@ -303,6 +316,7 @@ pub fn summary(model: &Model) -> String {
 /// `kinema run FILE [-o OUT]`: evaluate, print a summary, write OUT.
 #[must_use]
 pub fn run(args: &RunArgs) -> ExitCode {
+    set_message_format(args.message_format);
     if let Err(code) = valid_fps(args.fps).and(valid_fps(args.bake)) {
         return code;
     }

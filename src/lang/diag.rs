@@ -28,6 +28,28 @@ pub enum LangError {
         help: Option<String>,
     },
 
+    /// A `{` that is never closed, or a `}` that closes nothing (found when a file does
+    /// not parse, by [`crate::lang::syntax::recover`]).
+    #[error("{message}")]
+    #[diagnostic(code(kinema::syntax))]
+    Brace {
+        /// "the `{` of joint `l_elbow` at 14:77 is never closed".
+        message: String,
+        /// Label text.
+        label: String,
+        /// The brace.
+        #[label(primary, "{label}")]
+        span: SourceSpan,
+        /// Second label's text.
+        context_label: String,
+        /// Where the construct should have ended, or the block a `}` follows.
+        #[label("{context_label}")]
+        context: Option<SourceSpan>,
+        /// How to fix it.
+        #[help]
+        help: Option<String>,
+    },
+
     /// Brackets or expressions nested deeper than the language allows.
     #[error("{what} nested too deeply (more than {limit} levels)")]
     #[diagnostic(
@@ -236,7 +258,7 @@ pub enum LangError {
         /// The name.
         name: String,
         /// The second declaration.
-        #[label("declared again here")]
+        #[label(primary, "declared again here")]
         span: SourceSpan,
         /// The first declaration (in the same file), if known.
         #[label("first declared here")]
@@ -250,7 +272,7 @@ pub enum LangError {
         /// The option or joint.
         option: String,
         /// The second one.
-        #[label("given again here")]
+        #[label(primary, "given again here")]
         span: SourceSpan,
         /// The first one.
         #[label("first given here")]
@@ -258,7 +280,7 @@ pub enum LangError {
     },
 
     /// Key times that do not strictly increase.
-    #[error("key times must strictly increase: {time} s comes after {prev} s")]
+    #[error("{}", time_order_message(*time, *prev))]
     #[diagnostic(
         code(kinema::time_order),
         help("sort the keys by time; two keys may not share a time")
@@ -269,10 +291,10 @@ pub enum LangError {
         /// The previous key's time (seconds).
         prev: f64,
         /// This key.
-        #[label("this key is at {time} s")]
+        #[label(primary, "this key is at {time} s")]
         span: SourceSpan,
-        /// The previous key.
-        #[label("the previous key is at {prev} s")]
+        /// The previous key (labelled "first declared here" for the same time).
+        #[label("{}", if time == prev { "first declared here".to_owned() } else { format!("the previous key is at {prev} s") })]
         prev_span: SourceSpan,
     },
 
@@ -306,6 +328,20 @@ pub enum LangError {
         /// How to fix it: where paths start, or how to allow a folder.
         #[help]
         help: String,
+    },
+
+    /// The main file cannot be read or is not text (an import that cannot be read is
+    /// [`LangError::Import`]).
+    #[error("cannot read `{path}`: {reason}")]
+    #[diagnostic(code(kinema::read))]
+    Read {
+        /// The path given.
+        path: String,
+        /// What is wrong ("the file is not UTF-8 text: ...").
+        reason: String,
+        /// How to fix it.
+        #[help]
+        help: Option<String>,
     },
 
     /// A value outside a joint limit (warning).
@@ -462,7 +498,7 @@ pub enum LangError {
     )]
     SolverConflict {
         /// The second method.
-        #[label("this method")]
+        #[label(primary, "this method")]
         span: SourceSpan,
         /// The first method.
         #[label("differs from this one")]
@@ -616,6 +652,15 @@ pub enum LangError {
         #[label("while evaluating this")]
         span: SourceSpan,
     },
+}
+
+/// "duplicate key time 0.5 s" for two keys at one time, else the order that is wrong.
+fn time_order_message(time: f64, prev: f64) -> String {
+    if time == prev {
+        format!("duplicate key time {time} s")
+    } else {
+        format!("key times must strictly increase: {time} s comes after {prev} s")
+    }
 }
 
 impl LangError {

@@ -17,8 +17,12 @@ pub mod diag;
 pub mod eval;
 pub mod fmt;
 pub mod long_lines;
+pub mod position;
 pub mod report;
+pub mod report_json;
+pub mod script_text;
 pub mod source;
+pub mod style;
 pub mod suggest;
 pub mod syntax;
 

@@ -3,17 +3,19 @@
 use std::fmt;
 use std::sync::Arc;
 
-use miette::{GraphicalReportHandler, GraphicalTheme, NamedSource, SourceCode};
+use miette::{GraphicalReportHandler, SourceCode};
 
 use crate::lang::diag::LangError;
+use crate::lang::script_text::ScriptText;
+use crate::lang::style::Style;
 
 /// A source file shared by every diagnostic that points into it.
-pub type SourceFile = Arc<NamedSource<Arc<str>>>;
+pub type SourceFile = Arc<ScriptText>;
 
 /// Makes a [`SourceFile`] from a display name and its text.
 #[must_use]
 pub fn source_file(name: &str, text: &str) -> SourceFile {
-    Arc::new(NamedSource::new(name, Arc::<str>::from(text)))
+    Arc::new(ScriptText::new(name, Arc::<str>::from(text)))
 }
 
 /// One diagnostic and the file its spans point into.
@@ -157,8 +159,15 @@ pub const MAX_RENDERED: usize = 100;
 /// the UI tests in `tests/ui/`.
 #[must_use]
 pub fn render(items: &[Diagnostic], width: usize) -> String {
-    let handler = GraphicalReportHandler::new_themed(GraphicalTheme::unicode_nocolor())
-        .with_width(width)
+    render_styled(items, Style::plain(width))
+}
+
+/// Renders diagnostics as [`render`] does, in `style` (colour, width, ASCII art: see
+/// [`Style::for_stderr`]).
+#[must_use]
+pub fn render_styled(items: &[Diagnostic], style: Style) -> String {
+    let handler = GraphicalReportHandler::new_themed(style.theme())
+        .with_width(style.width)
         .with_links(false);
     let mut out = String::new();
     for d in items.iter().take(MAX_RENDERED) {

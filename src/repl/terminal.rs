@@ -127,7 +127,8 @@ const MAX_NOT_TEXT: usize = 100;
 /// cannot be used. Errors inside the session never end it.
 #[must_use]
 pub fn run_interactive(file: Option<&Path>, allowed: Vec<PathBuf>) -> ExitCode {
-    let colour = std::env::var_os("NO_COLOR").is_none();
+    // The REPL prints diagnostics on stdout: colour, width and ASCII art follow it.
+    let style = crate::lang::style::Style::for_stdout();
     let config = Config::builder()
         .history_ignore_space(true)
         .completion_type(CompletionType::List)
@@ -142,7 +143,11 @@ pub fn run_interactive(file: Option<&Path>, allowed: Vec<PathBuf>) -> ExitCode {
         }
     };
     let mut state = ReplState::with_allowed(allowed);
-    state.set_style(RenderStyle { colour, width: 100 });
+    state.set_style(RenderStyle {
+        colour: style.colour,
+        width: style.width,
+        ascii: style.ascii,
+    });
     println!(
         "kinema {} REPL: `:help` lists the commands, Ctrl-D leaves",
         env!("CARGO_PKG_VERSION")
@@ -153,6 +158,7 @@ pub fn run_interactive(file: Option<&Path>, allowed: Vec<PathBuf>) -> ExitCode {
             Err(text) => print!("{text}"),
         }
     }
+    let colour = style.colour;
     editor.set_helper(Some(KinemaHelper { state, colour }));
     let history = history_path();
     if let Some(h) = &history {

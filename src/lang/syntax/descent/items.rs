@@ -10,6 +10,12 @@ use crate::lang::syntax::descent::tokens::{ident, kw, lit};
 
 /// `file = { SOI ~ item* ~ EOI }`.
 pub(crate) fn file(c: &mut Cursor<'_>) -> Option<File> {
+    // `SOI ~ BOM?`: a UTF-8 byte-order mark, as editors on Windows write it (pest's
+    // implicit whitespace and comments may come before it too).
+    c.skip();
+    if c.b[c.pos..].starts_with("\u{feff}".as_bytes()) {
+        c.pos += 3;
+    }
     c.skip();
     let items = c.many(item);
     c.skip();
@@ -24,7 +30,7 @@ pub(crate) fn file(c: &mut Cursor<'_>) -> Option<File> {
 
 /// `item = _{ import_item | let_item | skeleton_item | pose_item | solve_item |
 /// animation_item }`: each starts with its own keyword, so one is tried.
-fn item(c: &mut Cursor<'_>) -> Option<Item> {
+pub(crate) fn item(c: &mut Cursor<'_>) -> Option<Item> {
     match c.peek() {
         b'i' => import_item(c),
         b'l' => let_item(c),
