@@ -21,6 +21,8 @@
 //! - [`repl`]: the interactive session: a terminal-free core ([`repl::ReplState`]) and a
 //!   thin rustyline layer ([`repl::run_interactive`]).
 //! - [`script`]: sandboxed Rhai scripts that generate models (`kinema run gen.rhai --arg legs=12`).
+//! - [`preview`]: `kinema preview` (a local page that draws the script with three.js and
+//!   reloads it on save) and `kinema run --watch`.
 //! - `cli`: the `kinema` command line (the binary is a thin wrapper over it).
 pub mod anim;
 pub mod cli;
@@ -32,6 +34,7 @@ pub mod lang;
 pub mod math;
 pub mod model;
 pub mod pose;
+pub mod preview;
 pub mod render;
 pub mod repl;
 pub mod rigs;

@@ -67,6 +67,9 @@ pub struct RunArgs {
     /// Arguments for a Rhai generator: `--arg name=value` (repeatable).
     #[arg(long = "arg", value_parser = parse_key_value)]
     pub args: Vec<(String, String)>,
+    /// Keep running: rewrite OUT on every change of the script or a file it reads (`.kin`).
+    #[arg(long, requires = "output")]
+    pub watch: bool,
 }
 
 /// Parses `name=value`.
@@ -250,6 +253,9 @@ pub fn run(args: &RunArgs) -> ExitCode {
     if let Err(code) = valid_fps(args.fps).and(valid_fps(args.bake)) {
         return code;
     }
+    if args.watch {
+        return super::preview_cmd::run_watch(args, &export_options(args));
+    }
     let model = match load_model(&args.file, args.fps, &args.args) {
         Ok(m) => m,
         Err(e) => return e.exit_code(),
@@ -261,14 +267,18 @@ pub fn run(args: &RunArgs) -> ExitCode {
     ExitCode::SUCCESS
 }
 
-fn write_output(model: &Model, out: &Path, args: &RunArgs) -> ExitCode {
-    let options = crate::export::ExportOptions {
+/// The export options `run` takes from its flags.
+fn export_options(args: &RunArgs) -> crate::export::ExportOptions {
+    crate::export::ExportOptions {
         animation: args.anim.clone(),
         pose: args.pose.clone(),
         bake_fps: args.bake,
         ..crate::export::ExportOptions::default()
-    };
-    match crate::export::write_model(model, out, &options) {
+    }
+}
+
+fn write_output(model: &Model, out: &Path, args: &RunArgs) -> ExitCode {
+    match crate::export::write_model(model, out, &export_options(args)) {
         Ok(()) => {
             outln!("wrote {}", out.display());
             ExitCode::SUCCESS

@@ -15,6 +15,7 @@ pub mod json;
 pub mod kin_emit;
 pub mod kin_names;
 mod kin_text;
+mod preview_cmd;
 pub mod render_cmd;
 mod script;
 
@@ -40,6 +41,8 @@ enum Command {
     Import(import::ImportArgs),
     /// Runs IK solvers on an `ik-cases/1` file and prints success and speed per set.
     IkBench(ik_bench::IkBenchArgs),
+    /// Serves a live preview of a script in the browser, reloaded on every save.
+    Preview(preview_cmd::PreviewArgs),
     /// Opens the interactive REPL, loading FILE first when given.
     Repl {
         /// A `.kin` script to load.
@@ -85,6 +88,7 @@ pub fn main() -> ExitCode {
         Command::Eval(args) => commands::eval(&args),
         Command::Fmt(args) => commands::fmt(&args),
         Command::Run(args) => commands::run(&args),
+        Command::Preview(args) => preview_cmd::preview(&args),
         Command::IkBench(args) => ik_bench::run(&args),
         Command::Import(args) => import::import(&args),
         Command::Repl { file } => crate::repl::run_interactive(file.as_deref()),
