@@ -2,7 +2,7 @@
 //! change of the script's files. A broken script keeps the last OUT; each rebuild reports one
 //! [`RebuildLine`].
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
 use super::build::build;
@@ -51,15 +51,18 @@ pub fn clock(t: SystemTime) -> String {
     )
 }
 
-/// One build of `script` written to `out`; reports it and returns the files to watch.
+/// One build of `script` written to `out`; watches the files it read, then reports it (so a
+/// change made right after the report is seen).
 fn once(
     script: &Path,
     out: &Path,
     fps: Option<f64>,
     options: &ExportOptions,
+    watcher: &mut Watcher,
     report: &mut dyn FnMut(RebuildLine<'_>),
-) -> Vec<PathBuf> {
+) -> notify::Result<()> {
     let b = build(script, fps, options);
+    watcher.watch(&b.deps)?;
     let write = match &b.model {
         Some(model) if b.export_error.is_none() => {
             Some(write_model(model, out, options).map_err(|e| e.to_string()))
@@ -87,7 +90,7 @@ fn once(
             error: b.export_error.clone(),
         }),
     }
-    b.deps
+    Ok(())
 }
 
 /// Builds `script` into `out` (format by extension, as `run -o`), then again on every
@@ -107,11 +110,9 @@ pub fn run_watch(
         ignored.push(crate::export::bin_path(out));
     }
     let mut watcher = Watcher::new(&ignored)?;
-    let deps = once(script, out, fps, options, report);
-    watcher.watch(&deps)?;
+    once(script, out, fps, options, &mut watcher, report)?;
     while watcher.wait() {
-        let deps = once(script, out, fps, options, report);
-        watcher.watch(&deps)?;
+        once(script, out, fps, options, &mut watcher, report)?;
     }
     Ok(())
 }

@@ -181,15 +181,16 @@ impl Preview {
         let options = ExportOptions::default();
         let mut watcher = Watcher::new(&[]).map_err(io::Error::other)?;
         let b = build(&self.options.script, self.options.fps, &options);
+        watcher.watch(&b.deps).map_err(io::Error::other)?;
         self.publish(&b);
         report(&b);
-        watcher.watch(&b.deps).map_err(io::Error::other)?;
         self.serve_in_background()?;
         while watcher.wait() {
             let b = build(&self.options.script, self.options.fps, &options);
+            // Watch the new set before publishing, so an edit made on seeing it counts.
+            watcher.watch(&b.deps).map_err(io::Error::other)?;
             self.publish(&b);
             report(&b);
-            watcher.watch(&b.deps).map_err(io::Error::other)?;
         }
         Ok(())
     }
