@@ -47,7 +47,10 @@ fn raw(port: u16, head: &str) -> (u16, String, Vec<u8>) {
 }
 
 fn get(port: u16, path: &str) -> (u16, String, Vec<u8>) {
-    raw(port, &format!("GET {path} HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\n\r\n"))
+    raw(
+        port,
+        &format!("GET {path} HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\n\r\n"),
+    )
 }
 
 #[test]
@@ -58,7 +61,12 @@ fn serves_the_page_the_vendored_modules_and_the_exported_glb() {
     assert_eq!(status, 200);
     assert!(headers.contains("text/html"));
     assert!(String::from_utf8(body).unwrap().contains("importmap"));
-    for path in ["/app.js", "/style.css", "/vendor/three/build/three.module.min.js", "/vendor/three/examples/jsm/loaders/GLTFLoader.js"] {
+    for path in [
+        "/app.js",
+        "/style.css",
+        "/vendor/three/build/three.module.min.js",
+        "/vendor/three/examples/jsm/loaders/GLTFLoader.js",
+    ] {
         assert_eq!(get(port, path).0, 200, "{path}");
     }
     let (status, headers, glb) = get(port, "/model.glb?v=1");
@@ -73,9 +81,15 @@ fn serves_the_page_the_vendored_modules_and_the_exported_glb() {
     assert_eq!(state["file"], "walk.kin");
     assert_eq!(state["scene"]["animations"][0]["name"], "walk");
     // Localhost names the same loopback address.
-    let (status, _, _) = raw(port, &format!("GET / HTTP/1.1\r\nHost: localhost:{port}\r\n\r\n"));
+    let (status, _, _) = raw(
+        port,
+        &format!("GET / HTTP/1.1\r\nHost: localhost:{port}\r\n\r\n"),
+    );
     assert_eq!(status, 200);
-    let (status, headers, body) = raw(port, &format!("HEAD /model.glb HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\n\r\n"));
+    let (status, headers, body) = raw(
+        port,
+        &format!("HEAD /model.glb HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\n\r\n"),
+    );
     assert_eq!(status, 200);
     assert!(body.is_empty());
     assert!(headers.contains(&format!("Content-Length: {}", glb.len())));
@@ -86,13 +100,36 @@ fn refuses_foreign_hosts_other_methods_and_unknown_paths() {
     let (p, port) = server(&walk());
     p.publish(&build(&walk(), None, &ExportOptions::default()));
     // DNS rebinding: the attacker's name in Host.
-    for host in [format!("evil.example:{port}"), "127.0.0.1".into(), format!("127.0.0.1:{}", port.wrapping_add(1))] {
-        let (status, _, _) = raw(port, &format!("GET /model.glb HTTP/1.1\r\nHost: {host}\r\n\r\n"));
+    for host in [
+        format!("evil.example:{port}"),
+        "127.0.0.1".into(),
+        format!("127.0.0.1:{}", port.wrapping_add(1)),
+    ] {
+        let (status, _, _) = raw(
+            port,
+            &format!("GET /model.glb HTTP/1.1\r\nHost: {host}\r\n\r\n"),
+        );
         assert_eq!(status, 403, "{host}");
     }
     assert_eq!(raw(port, "GET / HTTP/1.1\r\n\r\n").0, 403, "no Host");
-    assert_eq!(raw(port, &format!("POST /api/state HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nContent-Length: 0\r\n\r\n")).0, 405);
-    for path in ["/nope", "/../Cargo.toml", "/scripts/walk.kin", "/walk.kin", "/vendor/", "/vendor/three/package.json"] {
+    assert_eq!(
+        raw(
+            port,
+            &format!(
+                "POST /api/state HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nContent-Length: 0\r\n\r\n"
+            )
+        )
+        .0,
+        405
+    );
+    for path in [
+        "/nope",
+        "/../Cargo.toml",
+        "/scripts/walk.kin",
+        "/walk.kin",
+        "/vendor/",
+        "/vendor/three/package.json",
+    ] {
         assert_eq!(get(port, path).0, 404, "{path}");
     }
     assert_eq!(raw(port, "BROKEN\r\n\r\n").0, 400);
@@ -102,11 +139,21 @@ fn refuses_foreign_hosts_other_methods_and_unknown_paths() {
 fn a_broken_rebuild_keeps_the_model_and_reports_its_diagnostics() {
     let dir = tempfile::tempdir().unwrap();
     for f in ["walk.kin", "humanoid.kin"] {
-        std::fs::copy(Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts").join(f), dir.path().join(f)).unwrap();
+        std::fs::copy(
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("scripts")
+                .join(f),
+            dir.path().join(f),
+        )
+        .unwrap();
     }
     let script = dir.path().join("walk.kin");
     let (p, port) = server(&script);
-    assert_eq!(get(port, "/model.glb").0, 503, "no model before the first build");
+    assert_eq!(
+        get(port, "/model.glb").0,
+        503,
+        "no model before the first build"
+    );
     p.publish(&build(&script, None, &ExportOptions::default()));
     let good = get(port, "/model.glb").2;
     let text = std::fs::read_to_string(&script).unwrap();
@@ -129,7 +176,8 @@ fn events_stream_a_version_per_rebuild() {
     p.publish(&build(&walk(), None, &ExportOptions::default()));
     let mut s = TcpStream::connect(("127.0.0.1", port)).unwrap();
     s.set_read_timeout(Some(Duration::from_secs(10))).unwrap();
-    s.write_all(format!("GET /events HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\n\r\n").as_bytes()).unwrap();
+    s.write_all(format!("GET /events HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\n\r\n").as_bytes())
+        .unwrap();
     let mut seen = String::new();
     let mut buf = [0u8; 4096];
     while !seen.contains("data: 1\n\n") {

@@ -27,12 +27,24 @@ fn next_line(lines: &Receiver<String>) -> String {
 fn a_change_rewrites_out_and_a_broken_change_keeps_it() {
     let dir = tempfile::tempdir().unwrap();
     for f in ["walk.kin", "humanoid.kin"] {
-        std::fs::copy(Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts").join(f), dir.path().join(f)).unwrap();
+        std::fs::copy(
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("scripts")
+                .join(f),
+            dir.path().join(f),
+        )
+        .unwrap();
     }
     let script = dir.path().join("walk.kin");
     let out = dir.path().join("walk.glb");
     let mut child = Command::new(env!("CARGO_BIN_EXE_kinema"))
-        .args(["run", script.to_str().unwrap(), "-o", out.to_str().unwrap(), "--watch"])
+        .args([
+            "run",
+            script.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--watch",
+        ])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
@@ -48,7 +60,11 @@ fn a_change_rewrites_out_and_a_broken_change_keeps_it() {
     });
     let (etx, errors) = channel();
     std::thread::spawn(move || {
-        let text: String = BufReader::new(stderr).lines().map_while(Result::ok).map(|l| l + "\n").collect();
+        let text: String = BufReader::new(stderr)
+            .lines()
+            .map_while(Result::ok)
+            .map(|l| l + "\n")
+            .collect();
         let _ = etx.send(text);
     });
 
@@ -58,7 +74,11 @@ fn a_change_rewrites_out_and_a_broken_change_keeps_it() {
 
     // A key changes: OUT is rewritten with the new model.
     let text = std::fs::read_to_string(&script).unwrap();
-    let edited = text.replacen("hips.position = (0, 0.93, 0)", "hips.position = (0, 1.03, 0)", 1);
+    let edited = text.replacen(
+        "hips.position = (0, 0.93, 0)",
+        "hips.position = (0, 1.03, 0)",
+        1,
+    );
     assert_ne!(edited, text);
     std::fs::write(&script, &edited).unwrap();
     let second = next_line(&lines);
@@ -66,15 +86,25 @@ fn a_change_rewrites_out_and_a_broken_change_keeps_it() {
     let v2 = std::fs::read(&out).unwrap();
     assert_ne!(v1, v2);
     let (model, _) = kinema::lang::load_file(&script).unwrap();
-    assert_eq!(v2, kinema::export::glb_bytes(&model, &Default::default()).unwrap());
+    assert_eq!(
+        v2,
+        kinema::export::glb_bytes(&model, &Default::default()).unwrap()
+    );
 
     // A broken change: OUT stays as it was, the line says so.
-    std::fs::write(&script, edited.replacen("l_knee = 5deg", "l_kneee = 5deg", 1)).unwrap();
+    std::fs::write(
+        &script,
+        edited.replacen("l_knee = 5deg", "l_kneee = 5deg", 1),
+    )
+    .unwrap();
     let third = next_line(&lines);
     assert!(third.contains("kept"), "{third}");
     assert_eq!(std::fs::read(&out).unwrap(), v2);
     // No temporary is left beside OUT.
-    let names: Vec<String> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    let names: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
     assert!(names.iter().all(|n| !n.contains("kinema-tmp")), "{names:?}");
     drop(_child);
     let stderr = errors.recv_timeout(Duration::from_secs(10)).unwrap();

@@ -81,10 +81,20 @@ mod tests {
     fn vendored_three_is_the_pinned_version() {
         let lock = include_str!("../../.ci/package-lock.json");
         let lock: serde_json::Value = serde_json::from_str(lock).unwrap();
-        let version = lock["packages"]["node_modules/three"]["version"].as_str().unwrap();
+        let version = lock["packages"]["node_modules/three"]["version"]
+            .as_str()
+            .unwrap();
         let revision = version.split('.').nth(1).unwrap();
-        let core = std::str::from_utf8(asset("/vendor/three/build/three.core.min.js").unwrap().bytes).unwrap();
-        assert!(core.contains(&format!("const t=\"{revision}\"")), "three {version}");
+        let core = std::str::from_utf8(
+            asset("/vendor/three/build/three.core.min.js")
+                .unwrap()
+                .bytes,
+        )
+        .unwrap();
+        assert!(
+            core.contains(&format!("const t=\"{revision}\"")),
+            "three {version}"
+        );
         assert_eq!(version, "0.182.0");
     }
 
@@ -117,12 +127,18 @@ mod tests {
                 for seg in spec.split('/') {
                     match seg {
                         "." => {}
-                        ".." => { parts.pop(); }
+                        ".." => {
+                            parts.pop();
+                        }
                         s => parts.push(s),
                     }
                 }
                 let route = parts.join("/");
-                assert!(asset(&route).is_some(), "{} imports {spec}: {route} not embedded", a.route);
+                assert!(
+                    asset(&route).is_some(),
+                    "{} imports {spec}: {route} not embedded",
+                    a.route
+                );
             }
         }
     }

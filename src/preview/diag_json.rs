@@ -60,7 +60,10 @@ mod tests {
         let err = crate::lang::check_source("t.kin", "// c\npose p on nowhere {\n}\n").unwrap_err();
         let v = diagnostics_json(&err.items);
         assert_eq!(v[0]["severity"], "error");
-        assert!(v[0]["code"].as_str().unwrap().starts_with("kinema::"), "{v}");
+        assert!(
+            v[0]["code"].as_str().unwrap().starts_with("kinema::"),
+            "{v}"
+        );
         assert_eq!(v[0]["line"], 2);
         assert_eq!(v[0]["file"], "t.kin");
     }

@@ -114,7 +114,10 @@ mod tests {
 
     #[test]
     fn reads_method_path_and_host() {
-        let r = read_request(&b"GET /model.glb?v=3 HTTP/1.1\r\nHost: 127.0.0.1:8080\r\nAccept: */*\r\n\r\n"[..]).unwrap();
+        let r = read_request(
+            &b"GET /model.glb?v=3 HTTP/1.1\r\nHost: 127.0.0.1:8080\r\nAccept: */*\r\n\r\n"[..],
+        )
+        .unwrap();
         assert_eq!(r.method, "GET");
         assert_eq!(r.path, "/model.glb");
         assert_eq!(r.host.as_deref(), Some("127.0.0.1:8080"));

@@ -31,9 +31,11 @@ fn pose_json(s: &Skeleton, pose: &Pose) -> Value {
 
 /// The frame of `a` nearest to time `t` (s).
 fn frame_at(a: &BakedAnimation, t: f64) -> Option<&Pose> {
-    let k = a.times.iter().enumerate().min_by(|(_, x), (_, y)| {
-        (*x - t).abs().total_cmp(&(*y - t).abs())
-    })?;
+    let k = a
+        .times
+        .iter()
+        .enumerate()
+        .min_by(|(_, x), (_, y)| (*x - t).abs().total_cmp(&(*y - t).abs()))?;
     a.frames.get(k.0)
 }
 
@@ -113,8 +115,16 @@ mod tests {
         let v = scene_json(&model);
         assert_eq!(v["skeletons"][0]["name"], "human");
         assert_eq!(v["skeletons"][0]["root"], "hips");
-        let poses: Vec<&str> = v["poses"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
-        assert!(poses.contains(&"contact_l") && poses.contains(&"passing_r"), "{poses:?}");
+        let poses: Vec<&str> = v["poses"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p["name"].as_str().unwrap())
+            .collect();
+        assert!(
+            poses.contains(&"contact_l") && poses.contains(&"passing_r"),
+            "{poses:?}"
+        );
         let walk = &v["animations"][0];
         assert_eq!(walk["name"], "walk");
         assert_eq!(walk["fps"], 60.0);
@@ -127,7 +137,12 @@ mod tests {
         let y = pins[0]["position"][1].as_f64().unwrap();
         assert!(y.abs() < 0.05, "{y}");
         // contact_l puts the hips at (0, 0.93, 0).
-        let contact = v["poses"].as_array().unwrap().iter().find(|p| p["name"] == "contact_l").unwrap();
+        let contact = v["poses"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|p| p["name"] == "contact_l")
+            .unwrap();
         assert_eq!(contact["joints"]["hips"]["t"][1], 0.93);
     }
 }

@@ -140,7 +140,10 @@ impl Preview {
     /// # Errors
     /// The socket's address cannot be read.
     pub fn url(&self) -> io::Result<String> {
-        Ok(format!("http://{}/", host_names(self.listener.local_addr()?)[0]))
+        Ok(format!(
+            "http://{}/",
+            host_names(self.listener.local_addr()?)[0]
+        ))
     }
 
     /// Publishes a rebuild: its diagnostics always, its model when it has one (a broken
@@ -201,7 +204,13 @@ fn accept_loop(listener: &TcpListener, shared: &Arc<Shared>) {
         let Ok(mut stream) = stream else { continue };
         if shared.connections.fetch_add(1, Ordering::SeqCst) >= MAX_CONNECTIONS {
             shared.connections.fetch_sub(1, Ordering::SeqCst);
-            let _ = write_response(&mut stream, 503, "text/plain", b"too many connections\n", false);
+            let _ = write_response(
+                &mut stream,
+                503,
+                "text/plain",
+                b"too many connections\n",
+                false,
+            );
             continue;
         }
         let shared = Arc::clone(shared);
@@ -213,7 +222,13 @@ fn accept_loop(listener: &TcpListener, shared: &Arc<Shared>) {
 }
 
 fn text(stream: &mut TcpStream, status: u16, body: &str, head_only: bool) -> io::Result<()> {
-    write_response(stream, status, "text/plain; charset=utf-8", body.as_bytes(), head_only)
+    write_response(
+        stream,
+        status,
+        "text/plain; charset=utf-8",
+        body.as_bytes(),
+        head_only,
+    )
 }
 
 fn handle(stream: &mut TcpStream, shared: &Shared) -> io::Result<()> {
@@ -246,7 +261,12 @@ fn respond(stream: &mut TcpStream, shared: &Shared, req: &Request) -> io::Result
             let glb = shared.lock().glb.clone();
             match glb {
                 Some(bytes) => write_response(stream, 200, "model/gltf-binary", &bytes, head_only),
-                None => text(stream, 503, "no model yet: the script has errors\n", head_only),
+                None => text(
+                    stream,
+                    503,
+                    "no model yet: the script has errors\n",
+                    head_only,
+                ),
             }
         }
         "/api/state" => {

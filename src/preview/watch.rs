@@ -91,9 +91,7 @@ impl Watcher {
             let hidden = p
                 .file_name()
                 .is_some_and(|n| n.to_string_lossy().starts_with('.'));
-            let script = p
-                .extension()
-                .is_some_and(|e| e == "kin" || e == "rhai");
+            let script = p.extension().is_some_and(|e| e == "kin" || e == "rhai");
             !hidden && !self.ignored.contains(p) && (self.files.contains(p) || script)
         })
     }

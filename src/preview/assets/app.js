@@ -21,6 +21,9 @@ camera.position.set(2.5, 1.6, 3.0);
 const controls = new OrbitControls(camera, renderer.domElement);
 controls.target.set(0, 0.9, 0);
 controls.update();
+// Frames are drawn only when something changed (software renderers and laptops thank us).
+let dirty = true;
+controls.addEventListener('change', () => { dirty = true; });
 
 // What is shown: `choice` is "anim:NAME", "pose:NAME" or "rest:SKELETON".
 const view = { root: null, gltf: null, mixer: null, actions: {}, doc: null, markers: [],
@@ -32,7 +35,7 @@ function resize() {
   camera.aspect = w / h;
   camera.updateProjectionMatrix();
 }
-window.addEventListener('resize', resize);
+window.addEventListener('resize', () => { resize(); dirty = true; });
 resize();
 
 const animation = () => view.choice.startsWith('anim:')
@@ -139,6 +142,7 @@ function show() {
     m.obj.visible = !m.range || (a && view.time >= m.range[0] && view.time <= m.range[1]);
   }
   view.root.updateMatrixWorld(true);
+  dirty = true;
 }
 
 function showDiagnostics(state) {
@@ -179,6 +183,7 @@ async function loadModel(state) {
     view.actions[clip.name] = action;
   }
   view.modelVersion = state.model_version;
+  view.swappedAt = Date.now();
 }
 
 // Fetches the state and swaps the model in, keeping the camera, the choice and the time.
@@ -221,7 +226,7 @@ renderer.setAnimationLoop((now) => {
     show();
   }
   controls.update();
-  renderer.render(scene, camera);
+  if (dirty) { dirty = false; renderer.render(scene, camera); }
 });
 
 new EventSource('/events').onmessage = () => refresh();
