@@ -13,12 +13,12 @@ use kinema::preview::scene::scene_json;
 fn rebuild(c: &mut Criterion) {
     let walk = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/walk.kin");
     let options = ExportOptions::default();
-    assert!(build(&walk, None, &options).is_ok());
+    assert!(build(&walk, None, &options, &[]).is_ok());
     c.bench_function(
         "preview rebuild walk.kin (check + eval + glb + scene JSON)",
         |b| {
             b.iter(|| {
-                let built = build(&walk, None, &options);
+                let built = build(&walk, None, &options, &[]);
                 let scene = built.model.as_ref().map(scene_json);
                 std::hint::black_box((built.glb, scene))
             });

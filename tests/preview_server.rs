@@ -21,6 +21,7 @@ fn server(script: &Path) -> (Preview, u16) {
         host: None,
         port: 0,
         fps: None,
+        allowed: Vec::new(),
     })
     .unwrap();
     let url = p.url().unwrap();
@@ -56,7 +57,7 @@ fn get(port: u16, path: &str) -> (u16, String, Vec<u8>) {
 #[test]
 fn serves_the_page_the_vendored_modules_and_the_exported_glb() {
     let (p, port) = server(&walk());
-    p.publish(&build(&walk(), None, &ExportOptions::default()));
+    p.publish(&build(&walk(), None, &ExportOptions::default(), &[]));
     let (status, headers, body) = get(port, "/");
     assert_eq!(status, 200);
     assert!(headers.contains("text/html"));
@@ -98,7 +99,7 @@ fn serves_the_page_the_vendored_modules_and_the_exported_glb() {
 #[test]
 fn refuses_foreign_hosts_other_methods_and_unknown_paths() {
     let (p, port) = server(&walk());
-    p.publish(&build(&walk(), None, &ExportOptions::default()));
+    p.publish(&build(&walk(), None, &ExportOptions::default(), &[]));
     // DNS rebinding: the attacker's name in Host.
     for host in [
         format!("evil.example:{port}"),
@@ -154,11 +155,11 @@ fn a_broken_rebuild_keeps_the_model_and_reports_its_diagnostics() {
         503,
         "no model before the first build"
     );
-    p.publish(&build(&script, None, &ExportOptions::default()));
+    p.publish(&build(&script, None, &ExportOptions::default(), &[]));
     let good = get(port, "/model.glb").2;
     let text = std::fs::read_to_string(&script).unwrap();
     std::fs::write(&script, text.replacen("l_knee = 5deg", "l_kneee = 5deg", 1)).unwrap();
-    p.publish(&build(&script, None, &ExportOptions::default()));
+    p.publish(&build(&script, None, &ExportOptions::default(), &[]));
     assert_eq!(get(port, "/model.glb").2, good);
     let state: serde_json::Value = serde_json::from_slice(&get(port, "/api/state").2).unwrap();
     assert_eq!(state["ok"], false);
@@ -173,7 +174,7 @@ fn a_broken_rebuild_keeps_the_model_and_reports_its_diagnostics() {
 #[test]
 fn events_stream_a_version_per_rebuild() {
     let (p, port) = server(&walk());
-    p.publish(&build(&walk(), None, &ExportOptions::default()));
+    p.publish(&build(&walk(), None, &ExportOptions::default(), &[]));
     let mut s = TcpStream::connect(("127.0.0.1", port)).unwrap();
     s.set_read_timeout(Some(Duration::from_secs(10))).unwrap();
     s.write_all(format!("GET /events HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\n\r\n").as_bytes())
@@ -186,7 +187,7 @@ fn events_stream_a_version_per_rebuild() {
         seen.push_str(&String::from_utf8_lossy(&buf[..n]));
     }
     assert!(seen.contains("text/event-stream"));
-    p.publish(&build(&walk(), None, &ExportOptions::default()));
+    p.publish(&build(&walk(), None, &ExportOptions::default(), &[]));
     while !seen.contains("data: 2\n\n") {
         let n = s.read(&mut buf).unwrap();
         assert!(n > 0);
@@ -203,6 +204,7 @@ fn binds_loopback_only_unless_asked_and_never_the_wildcard() {
         host: Some("0.0.0.0".parse().unwrap()),
         port: 0,
         fps: None,
+        allowed: Vec::new(),
     });
     assert!(wild.is_err());
 }

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use std::time::SystemTime;
 
 use super::commands::RunArgs;
-use super::script::print_diagnostics;
+use super::script::{ReadArgs, print_diagnostics};
 use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
 use crate::export::ExportOptions;
 use crate::preview::run_watch::clock;
@@ -34,6 +34,9 @@ pub struct PreviewArgs {
     /// Sampling rate of animations, frames per second (overrides the script's `fps`).
     #[arg(long)]
     pub fps: Option<f64>,
+    /// Folders scripts may read besides their own.
+    #[command(flatten)]
+    pub read: ReadArgs,
 }
 
 /// Watching works on `.kin` scripts: they name every file they read.
@@ -90,6 +93,7 @@ pub fn preview(args: &PreviewArgs) -> ExitCode {
         host: args.host,
         port: args.port,
         fps: args.fps,
+        allowed: args.read.folders(),
     }) {
         Ok(p) => p,
         Err(e) => {
@@ -154,7 +158,14 @@ pub fn run_watch(args: &RunArgs, options: &ExportOptions) -> ExitCode {
             outln!("[{clock}] errors: kept {}", out.display());
         }
     };
-    match crate::preview::run_watch(&args.file, out, args.fps, options, &mut report) {
+    match crate::preview::run_watch(
+        &args.file,
+        out,
+        args.fps,
+        options,
+        &args.read.folders(),
+        &mut report,
+    ) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: cannot watch `{}`: {e}", args.file.display());

@@ -7,6 +7,7 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use crate::export::{ExportOptions, glb_bytes};
+use crate::files::ReadScope;
 use crate::lang::source::{GenArg, GenerateError, Loader};
 use crate::lang::{self, Diagnostic};
 use crate::model::Model;
@@ -32,14 +33,23 @@ impl RecordingLoader {
 }
 
 impl Loader for RecordingLoader {
-    fn load(&self, path: &Path) -> std::io::Result<String> {
+    fn load(&self, path: &Path, scope: &ReadScope) -> std::io::Result<String> {
         self.record(path);
-        self.inner.load(path)
+        self.inner.load(path, scope)
     }
 
-    fn generate(&self, path: &Path, args: &[GenArg]) -> Result<Skeleton, GenerateError> {
+    fn allowed_folders(&self) -> &[PathBuf] {
+        self.inner.allowed_folders()
+    }
+
+    fn generate(
+        &self,
+        path: &Path,
+        args: &[GenArg],
+        scope: &ReadScope,
+    ) -> Result<Skeleton, GenerateError> {
         self.record(path);
-        self.inner.generate(path, args)
+        self.inner.generate(path, args, scope)
     }
 }
 
@@ -59,6 +69,8 @@ pub struct Build {
     pub deps: Vec<PathBuf>,
     /// Wall time of check + evaluate + export.
     pub elapsed: Duration,
+    /// The loader, which knows what was read (so an output never overwrites an input).
+    loader: ScriptLoader,
 }
 
 impl Build {
@@ -67,15 +79,28 @@ impl Build {
     pub fn is_ok(&self) -> bool {
         self.glb.is_some()
     }
+
+    /// Refuses `target` when it is one of the files this build read (the same file under
+    /// any name).
+    ///
+    /// # Errors
+    /// `PermissionDenied` naming the input.
+    pub fn check_writable(&self, target: &Path) -> std::io::Result<()> {
+        self.loader.inputs().check_writable(target)
+    }
 }
 
 /// Checks, evaluates and exports the `.kin` script at `path` with `options` (the export
 /// options `run -o x.glb` uses; the default exports every animation); `fps` overrides the
-/// animations' sampling rate.
+/// animations' sampling rate; scripts may read beside themselves and in `allowed` (as
+/// `--allow-path`).
 #[must_use]
-pub fn build(path: &Path, fps: Option<f64>, options: &ExportOptions) -> Build {
+pub fn build(path: &Path, fps: Option<f64>, options: &ExportOptions, allowed: &[PathBuf]) -> Build {
     let start = Instant::now();
-    let loader = RecordingLoader::default();
+    let loader = RecordingLoader {
+        inner: ScriptLoader::with_allowed(allowed.to_vec()),
+        paths: Mutex::default(),
+    };
     loader.record(path);
     let (model, diagnostics) = match lang::load_file_with(path, fps, &loader) {
         Ok((model, warnings)) => (Some(model), warnings),
@@ -90,6 +115,7 @@ pub fn build(path: &Path, fps: Option<f64>, options: &ExportOptions) -> Build {
     };
     let deps = loader.paths.into_inner().unwrap_or_default();
     Build {
+        loader: loader.inner,
         model,
         glb,
         export_error,
@@ -111,7 +137,7 @@ mod tests {
     #[test]
     fn walk_builds_the_same_glb_as_the_exporter_and_records_its_import() {
         let path = scripts().join("walk.kin");
-        let b = build(&path, None, &ExportOptions::default());
+        let b = build(&path, None, &ExportOptions::default(), &[]);
         assert!(b.is_ok(), "{:?}", b.diagnostics);
         let (model, _) = lang::load_file(&path).unwrap();
         let expected = glb_bytes(&model, &ExportOptions::default()).unwrap();
@@ -129,7 +155,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("bad.kin");
         std::fs::write(&path, "pose p on nowhere {\n}\n").unwrap();
-        let b = build(&path, None, &ExportOptions::default());
+        let b = build(&path, None, &ExportOptions::default(), &[]);
         assert!(!b.is_ok());
         assert!(b.model.is_none());
         assert!(b.diagnostics.iter().any(|d| !d.is_warning()));

@@ -2,7 +2,7 @@
 //! change of the script's files. A broken script keeps the last OUT; each rebuild reports one
 //! [`RebuildLine`].
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
 use super::build::build;
@@ -58,15 +58,18 @@ fn once(
     out: &Path,
     fps: Option<f64>,
     options: &ExportOptions,
+    allowed: &[PathBuf],
     watcher: &mut Watcher,
     report: &mut dyn FnMut(RebuildLine<'_>),
 ) -> notify::Result<()> {
-    let b = build(script, fps, options);
+    let b = build(script, fps, options, allowed);
     watcher.watch(&b.deps)?;
     let write = match &b.model {
-        Some(model) if b.export_error.is_none() => {
-            Some(write_model(model, out, options).map_err(|e| e.to_string()))
-        }
+        Some(model) if b.export_error.is_none() => Some(
+            b.check_writable(out)
+                .map_err(|e| e.to_string())
+                .and_then(|()| write_model(model, out, options).map_err(|e| e.to_string())),
+        ),
         _ => None,
     };
     let clock = clock(SystemTime::now());
@@ -94,7 +97,8 @@ fn once(
 }
 
 /// Builds `script` into `out` (format by extension, as `run -o`), then again on every
-/// change, until the watcher stops. The writes are atomic (`export::write_atomic`).
+/// change, until the watcher stops. The writes are atomic (`export::write_atomic`); scripts
+/// may read beside themselves and in `allowed`, and OUT is never one of the files read.
 ///
 /// # Errors
 /// The file watcher could not be set up.
@@ -103,16 +107,17 @@ pub fn run_watch(
     out: &Path,
     fps: Option<f64>,
     options: &ExportOptions,
+    allowed: &[PathBuf],
     report: &mut dyn FnMut(RebuildLine<'_>),
 ) -> notify::Result<()> {
     let mut ignored = vec![out.to_path_buf()];
     if crate::export::Format::from_path(out) == Some(crate::export::Format::Gltf) {
-        ignored.push(crate::export::bin_path(out));
+        ignored.extend(crate::export::bin_path(out));
     }
     let mut watcher = Watcher::new(&ignored)?;
-    once(script, out, fps, options, &mut watcher, report)?;
+    once(script, out, fps, options, allowed, &mut watcher, report)?;
     while watcher.wait() {
-        once(script, out, fps, options, &mut watcher, report)?;
+        once(script, out, fps, options, allowed, &mut watcher, report)?;
     }
     Ok(())
 }

@@ -48,6 +48,8 @@ pub struct PreviewOptions {
     pub port: u16,
     /// Sampling rate override, frames per second.
     pub fps: Option<f64>,
+    /// Folders the script may read besides its own (`--allow-path`).
+    pub allowed: Vec<PathBuf>,
 }
 
 /// The published state of the last rebuild.
@@ -183,13 +185,23 @@ impl Preview {
     pub fn run(&self, report: &mut dyn FnMut(&Build)) -> io::Result<()> {
         let options = ExportOptions::default();
         let mut watcher = Watcher::new(&[]).map_err(io::Error::other)?;
-        let b = build(&self.options.script, self.options.fps, &options);
+        let b = build(
+            &self.options.script,
+            self.options.fps,
+            &options,
+            &self.options.allowed,
+        );
         watcher.watch(&b.deps).map_err(io::Error::other)?;
         self.publish(&b);
         report(&b);
         self.serve_in_background()?;
         while watcher.wait() {
-            let b = build(&self.options.script, self.options.fps, &options);
+            let b = build(
+                &self.options.script,
+                self.options.fps,
+                &options,
+                &self.options.allowed,
+            );
             // Watch the new set before publishing, so an edit made on seeing it counts.
             watcher.watch(&b.deps).map_err(io::Error::other)?;
             self.publish(&b);

@@ -1,13 +1,16 @@
-//! Module imports confined to the script's own folder.
+//! Module imports confined to the script's [`ReadScope`].
 //!
-//! `import "legs" as legs;` loads `legs.rhai` next to the importing script. A path must be
-//! relative, without `..`, and must resolve (symbolic links followed) inside the folder of
-//! the script that started the run; anything else, and every import of a script run from a
-//! string, is refused with a `kinema::rhai_import` diagnostic. Import cycles are refused too.
-//! Every source read is remembered, so a diagnostic inside a module shows that module.
+//! `import "legs" as legs;` loads `legs.rhai` next to the importing script. A path is
+//! relative to the importing file (or absolute) and must resolve, symbolic links followed,
+//! inside the scope: the folder of the script that started the run and below, plus the
+//! folders allowed with `--allow-path` / `KINEMA_PATH`. Anything else, and every import of a
+//! script run from a string, is refused with a `kinema::rhai_import` diagnostic before the
+//! file is opened, so nothing of it is shown. Only regular files are read. Import cycles are
+//! refused too. Every source read is remembered, so a diagnostic inside a module shows that
+//! module.
 
 use std::collections::HashMap;
-use std::path::{Component, Path, PathBuf};
+use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 use rhai::{Engine, EvalAltResult, Module, ModuleResolver, Position, Scope, Shared};
@@ -15,10 +18,14 @@ use rhai::{Engine, EvalAltResult, Module, ModuleResolver, Position, Scope, Share
 use super::ScriptErrorKind;
 use super::api_error::ApiError;
 use super::sink::lock;
+use crate::files::{ALLOW_PATH_HELP, OutsideScope, ReadScope};
 
 /// Source texts by source name (the main script's name, then each module's path relative
 /// to the script folder).
 pub(crate) type SharedSources = Arc<Mutex<HashMap<String, Arc<str>>>>;
+
+/// The module files read, canonical, in the order of reading.
+pub(crate) type ModuleFiles = Arc<Mutex<Vec<PathBuf>>>;
 
 /// Where imports may come from.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -27,15 +34,25 @@ pub enum ImportPolicy {
     Disabled,
     /// Files inside this folder only (the main script's folder).
     Folder(PathBuf),
+    /// Modules relative to `folder` (the main script's), read inside `scope`.
+    Scope {
+        /// The main script's folder.
+        folder: PathBuf,
+        /// Where modules may be read.
+        scope: ReadScope,
+    },
 }
 
 /// The resolver Kinema installs on its engine.
 pub(crate) struct FolderResolver {
     policy: ImportPolicy,
-    /// The canonical folder, when imports are allowed.
+    /// The main script's canonical folder, when imports are allowed.
     root: Option<PathBuf>,
+    /// Where modules may be read.
+    scope: ReadScope,
     main_source: String,
     sources: SharedSources,
+    files: ModuleFiles,
     loading: Mutex<Vec<PathBuf>>,
     loaded: Mutex<usize>,
     max_modules: usize,
@@ -52,18 +69,21 @@ impl FolderResolver {
     pub(crate) fn new(
         policy: ImportPolicy,
         main_source: String,
-        sources: SharedSources,
+        (sources, files): (SharedSources, ModuleFiles),
         max_modules: usize,
     ) -> Self {
-        let root = match &policy {
-            ImportPolicy::Folder(dir) => dir.canonicalize().ok(),
-            ImportPolicy::Disabled => None,
+        let (root, scope) = match &policy {
+            ImportPolicy::Folder(dir) => (dir.canonicalize().ok(), ReadScope::new([dir.clone()])),
+            ImportPolicy::Scope { folder, scope } => (folder.canonicalize().ok(), scope.clone()),
+            ImportPolicy::Disabled => (None, ReadScope::default()),
         };
         Self {
             policy,
             root,
+            scope,
             main_source,
             sources,
+            files,
             loading: Mutex::new(Vec::new()),
             loaded: Mutex::new(0),
             max_modules,
@@ -81,7 +101,7 @@ impl FolderResolver {
                 ImportPolicy::Disabled => {
                     format!("cannot import `{path}`: imports are disabled for this script")
                 }
-                ImportPolicy::Folder(dir) => format!(
+                ImportPolicy::Folder(dir) | ImportPolicy::Scope { folder: dir, .. } => format!(
                     "cannot import `{path}`: the script folder `{}` cannot be read",
                     dir.display()
                 ),
@@ -93,48 +113,58 @@ impl FolderResolver {
             ));
         };
         let rel = Path::new(path);
-        if rel.as_os_str().is_empty()
-            || !rel.components().all(|c| matches!(c, Component::Normal(_)))
-        {
+        if rel.as_os_str().is_empty() {
             return Err(refuse(
-                format!(
-                    "cannot import `{path}`: only relative paths inside the script's folder are allowed"
-                ),
-                "write a path relative to the script, without `..` or a leading `/`",
+                "cannot import ``: the path is empty".to_owned(),
+                "write a path relative to the script, e.g. `import \"legs\" as legs;`",
                 pos,
             ));
         }
-        // Modules resolve relative to the importing module's folder (source names of
-        // modules are paths relative to the root).
+        // Modules resolve relative to the importing module's folder. A module's source
+        // name is its path relative to the root, or its absolute path outside the root.
         let base = match source {
-            Some(s) if s != self.main_source => Path::new(s)
-                .parent()
-                .map_or_else(PathBuf::new, Path::to_path_buf),
-            _ => PathBuf::new(),
+            Some(s) if s != self.main_source => {
+                let module = Path::new(s);
+                let file = if module.is_absolute() {
+                    module.to_path_buf()
+                } else {
+                    root.join(module)
+                };
+                file.parent()
+                    .map_or_else(|| root.clone(), Path::to_path_buf)
+            }
+            _ => root.clone(),
         };
-        let mut rel_file = base.join(rel);
-        if rel_file.extension().is_none() {
-            rel_file.set_extension("rhai");
+        let mut full = base.join(rel);
+        if full.extension().is_none() {
+            full.set_extension("rhai");
         }
-        let full = root.join(&rel_file);
-        let Ok(canonical) = full.canonicalize() else {
-            return Err(Box::new(EvalAltResult::ErrorModuleNotFound(
-                path.to_string(),
-                pos,
-            )));
+        let canonical = match self.scope.resolve(&full) {
+            Ok(c) => c,
+            Err(e) if OutsideScope::is(&e) => {
+                return Err(refuse(
+                    format!(
+                        "cannot import `{path}`: it is outside the folders this script may read"
+                    ),
+                    ALLOW_PATH_HELP,
+                    pos,
+                ));
+            }
+            Err(_) => {
+                return Err(Box::new(EvalAltResult::ErrorModuleNotFound(
+                    path.to_string(),
+                    pos,
+                )));
+            }
         };
-        if !canonical.starts_with(root) {
-            return Err(refuse(
-                format!("cannot import `{path}`: it resolves outside the script's folder"),
-                "keep imported modules inside the script's folder",
-                pos,
-            ));
-        }
-        let name = rel_file
-            .components()
-            .map(|c| c.as_os_str().to_string_lossy().into_owned())
-            .collect::<Vec<_>>()
-            .join("/");
+        let name = match canonical.strip_prefix(root) {
+            Ok(inside) => inside
+                .components()
+                .map(|c| c.as_os_str().to_string_lossy().into_owned())
+                .collect::<Vec<_>>()
+                .join("/"),
+            Err(_) => canonical.display().to_string(),
+        };
         Ok((canonical, name))
     }
 }
@@ -173,6 +203,7 @@ impl ModuleResolver for FolderResolver {
             }
         };
         lock(&self.sources).insert(name.clone(), Arc::clone(&text));
+        lock(&self.files).push(file.clone());
         let mut ast = engine
             .compile(&*text)
             .map_err(|e| Box::new(EvalAltResult::ErrorInModule(name.clone(), e.into(), pos)))?;
