@@ -22,6 +22,8 @@
 //! - [`repl`]: the interactive session: a terminal-free core ([`repl::ReplState`]) and a
 //!   thin rustyline layer ([`repl::run_interactive`]).
 //! - [`script`]: sandboxed Rhai scripts that generate models (`kinema run gen.rhai --arg legs=12`).
+//! - [`preview`]: `kinema preview` (a local page that draws the script with three.js and
+//!   reloads it on save) and `kinema run --watch`.
 //! - `cli`: the `kinema` command line (the binary is a thin wrapper over it).
 //!
 //! # Pins and IK goals over time
@@ -52,6 +54,7 @@ pub mod math;
 pub mod model;
 pub mod plural;
 pub mod pose;
+pub mod preview;
 pub mod render;
 pub mod repl;
 pub mod rigs;

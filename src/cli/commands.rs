@@ -99,6 +99,9 @@ pub struct RunArgs {
     /// Folders scripts may read besides their own.
     #[command(flatten)]
     pub read: ReadArgs,
+    /// Keep running: rewrite OUT on every change of the script or a file it reads (`.kin`).
+    #[arg(long, requires = "output")]
+    pub watch: bool,
 }
 
 /// Parses `name=value`.
@@ -320,6 +323,9 @@ pub fn run(args: &RunArgs) -> ExitCode {
     if let Err(code) = valid_fps(args.fps).and(valid_fps(args.bake)) {
         return code;
     }
+    if args.watch {
+        return super::preview_cmd::run_watch(args, &export_options(args));
+    }
     let loader = args.read.loader();
     let model = match load_model(&args.file, "run", args.fps, &args.args, &loader) {
         Ok(m) => m,
@@ -340,14 +346,18 @@ pub fn run(args: &RunArgs) -> ExitCode {
     ExitCode::SUCCESS
 }
 
-fn write_output(model: &Model, out: &Path, args: &RunArgs) -> ExitCode {
-    let options = crate::export::ExportOptions {
+/// The export options `run` takes from its flags.
+fn export_options(args: &RunArgs) -> crate::export::ExportOptions {
+    crate::export::ExportOptions {
         animation: args.anim.clone(),
         pose: args.pose.clone(),
         bake_fps: args.bake,
         ..crate::export::ExportOptions::default()
-    };
-    match crate::export::export_model(model, out, &options) {
+    }
+}
+
+fn write_output(model: &Model, out: &Path, args: &RunArgs) -> ExitCode {
+    match crate::export::export_model(model, out, &export_options(args)) {
         Ok(written) => {
             outln!("{written}");
             ExitCode::SUCCESS
