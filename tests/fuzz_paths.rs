@@ -19,7 +19,9 @@ fn seeds() -> Vec<String> {
             .filter(|p| p.extension().is_some_and(|e| e == "kin"))
             .collect();
         files.sort();
-        out.extend(files.iter().map(|p| std::fs::read_to_string(p).unwrap()));
+        // A UI script may be deliberately not UTF-8 (`not_utf8.kin`): its text is what the
+        // readers would refuse, so it is no seed for the script paths.
+        out.extend(files.iter().filter_map(|p| std::fs::read_to_string(p).ok()));
     }
     assert!(out.len() > 40, "{} seeds", out.len());
     out

@@ -158,7 +158,11 @@ fn a_broken_rebuild_keeps_the_model_and_reports_its_diagnostics() {
     p.publish(&build(&script, None, &ExportOptions::default(), &[]));
     let good = get(port, "/model.glb").2;
     let text = std::fs::read_to_string(&script).unwrap();
-    std::fs::write(&script, text.replacen("l_knee = 5deg", "l_kneee = 5deg", 1)).unwrap();
+    std::fs::write(
+        &script,
+        text.replacen("l_knee = 22.02deg", "l_kneee = 22.02deg", 1),
+    )
+    .unwrap();
     p.publish(&build(&script, None, &ExportOptions::default(), &[]));
     assert_eq!(get(port, "/model.glb").2, good);
     let state: serde_json::Value = serde_json::from_slice(&get(port, "/api/state").2).unwrap();
@@ -167,7 +171,7 @@ fn a_broken_rebuild_keeps_the_model_and_reports_its_diagnostics() {
     assert_eq!(state["model_version"], 1);
     let d = &state["diagnostics"][0];
     assert_eq!(d["severity"], "error");
-    assert_eq!(d["line"], 15);
+    assert_eq!(d["line"], 21);
     assert!(d["code"].as_str().unwrap().starts_with("kinema::"));
 }
 

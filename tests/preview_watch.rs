@@ -75,8 +75,8 @@ fn a_change_rewrites_out_and_a_broken_change_keeps_it() {
     // A key changes: OUT is rewritten with the new model.
     let text = std::fs::read_to_string(&script).unwrap();
     let edited = text.replacen(
-        "hips.position = (0, 0.93, 0)",
-        "hips.position = (0, 1.03, 0)",
+        "hips.position = (0, 0.94, 0)",
+        "hips.position = (0, 1.04, 0)",
         1,
     );
     assert_ne!(edited, text);
@@ -94,7 +94,7 @@ fn a_change_rewrites_out_and_a_broken_change_keeps_it() {
     // A broken change: OUT stays as it was, the line says so.
     std::fs::write(
         &script,
-        edited.replacen("l_knee = 5deg", "l_kneee = 5deg", 1),
+        edited.replacen("l_knee = 22.02deg", "l_kneee = 22.02deg", 1),
     )
     .unwrap();
     let third = next_line(&lines);

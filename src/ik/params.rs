@@ -382,6 +382,13 @@ pub fn find_method(name: &str) -> Option<&'static MethodSpec> {
         .find(|m| m.name == name || m.aliases.contains(&name))
 }
 
+/// The method whose language name is `name` (`dls`, `two_bone`): scripts, the REPL and Rhai
+/// write one spelling each; the aliases are the IK bench's ids only.
+#[must_use]
+pub fn find_language_method(name: &str) -> Option<&'static MethodSpec> {
+    METHODS.iter().find(|m| m.name == name)
+}
+
 /// The methods' names, comma-separated (for messages).
 #[must_use]
 pub fn method_list() -> String {

@@ -122,7 +122,7 @@ mod tests {
             .map(|p| p["name"].as_str().unwrap())
             .collect();
         assert!(
-            poses.contains(&"contact_l") && poses.contains(&"passing_r"),
+            poses.contains(&"contact_l") && poses.contains(&"r_passing"),
             "{poses:?}"
         );
         let walk = &v["animations"][0];
@@ -130,19 +130,19 @@ mod tests {
         assert_eq!(walk["fps"], 60.0);
         assert_eq!(walk["end"], 1.0);
         let pins = walk["pins"].as_array().unwrap();
-        assert_eq!(pins.len(), 2);
+        assert_eq!(pins.len(), 6);
         assert_eq!(pins[0]["effector"], "l_sole");
-        assert_eq!(pins[0]["range"][1], 0.6);
+        assert_eq!(pins[0]["range"][1], 0.55);
         // The left sole is on the ground (y near 0) when its pin holds.
         let y = pins[0]["position"][1].as_f64().unwrap();
         assert!(y.abs() < 0.05, "{y}");
-        // contact_l puts the hips at (0, 0.93, 0).
+        // contact_l puts the hips at (0, 0.94, 0).
         let contact = v["poses"]
             .as_array()
             .unwrap()
             .iter()
             .find(|p| p["name"] == "contact_l")
             .unwrap();
-        assert_eq!(contact["joints"]["hips"]["t"][1], 0.93);
+        assert_eq!(contact["joints"]["hips"]["t"][1], 0.94);
     }
 }

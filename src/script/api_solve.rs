@@ -10,7 +10,7 @@ use super::api_error::{RhaiResult, api, type_error};
 use super::api_ik::GoalValue;
 use super::api_pose::PoseValue;
 use super::value::{describe, to_angle, to_f64, to_str, to_vec3};
-use crate::ik::params::{ParamUnit, find_method, method_list};
+use crate::ik::params::{ParamUnit, find_language_method, method_list};
 use crate::ik::{Cancel, IkError, IkGoal, IkProblem, Method, MethodConfig, ParamValue, StopReason};
 
 /// The goals, and for each whether it gave its own tolerance.
@@ -52,7 +52,7 @@ fn solve(p: &PoseValue, goals: &Dynamic, options: &Map, deadline: Instant) -> Rh
     let method = match options.get("method") {
         Some(v) => {
             let name = to_str(v, "the method")?;
-            match find_method(&name) {
+            match find_language_method(&name) {
                 Some(row) => row.method,
                 None => {
                     return api(

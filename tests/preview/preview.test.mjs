@@ -67,11 +67,11 @@ try {
   const s = worst(scrubbed, frameAt(doc, 0.5));
   check(`scrubbing to 0.5 s shows that pose (worst ${s.w.toExponential(2)} m; "${clock}")`, s.w <= TOL && clock.includes('frame 30'));
 
-  // An edit to a key reaches the page: contact_l's hips go from y = 0.93 to 1.03.
+  // An edit to a key reaches the page: contact_l's hips go from y = 0.94 to 1.04.
   const text = fs.readFileSync(script, 'utf8');
   const camBefore = await page.evaluate(() => window.kinema.view.root && [window.kinema.view.choice, window.kinema.view.time]);
   const v0 = await page.evaluate(() => window.kinema.view.modelVersion);
-  const edited = text.replace('hips.position = (0, 0.93, 0)', 'hips.position = (0, 1.03, 0)');
+  const edited = text.replace('hips.position = (0, 0.94, 0)', 'hips.position = (0, 1.04, 0)');
   const wrote = Date.now();
   fs.writeFileSync(script, edited);
   await page.waitForFunction((v0) => window.kinema.view.modelVersion > v0, v0, { timeout: 10000 });
@@ -81,11 +81,11 @@ try {
   const kept = await page.evaluate(() => [window.kinema.view.choice, window.kinema.view.time]);
   check('the swap keeps the animation and the time', JSON.stringify(kept) === JSON.stringify(camBefore), `${kept} vs ${camBefore}`);
   const hips = (await page.evaluate(() => window.kinema.jointWorldPositions(0))).hips;
-  check(`the edit moves the hips to y = 1.03 at t = 0 (got ${hips[1]})`, Math.abs(hips[1] - 1.03) <= TOL);
+  check(`the edit moves the hips to y = 1.04 at t = 0 (got ${hips[1]})`, Math.abs(hips[1] - 1.04) <= TOL);
   check(`the edit reaches the page within 300 ms (${latency} ms)`, latency <= 300);
 
   // Breaking the script shows an overlay with the code and line; the model stays.
-  const broken = edited.replace('l_knee = 5deg', 'l_kneee = 5deg');
+  const broken = edited.replace('l_knee = 22.02deg', 'l_kneee = 22.02deg');
   const line = broken.slice(0, broken.indexOf('l_kneee')).split('\n').length;
   let code = '';
   fs.writeFileSync(path.join(WORK, 'probe', 'walk.kin'), broken);
@@ -97,7 +97,7 @@ try {
   check('the last good model stays', await page.evaluate(() => window.kinema.view.root !== null));
 
   // Fixing it removes the overlay and shows the new pose.
-  const fixed = edited.replace('hips.position = (0, 1.03, 0)', 'hips.position = (0, 1.13, 0)');
+  const fixed = edited.replace('hips.position = (0, 1.04, 0)', 'hips.position = (0, 1.14, 0)');
   fs.writeFileSync(script, fixed);
   await page.waitForFunction(() => window.kinema.overlay() === null, null, { timeout: 10000 });
   doc = evalJson();

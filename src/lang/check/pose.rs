@@ -668,8 +668,8 @@ pub(crate) fn positive(v: V<f64>, what: &str, span: Span, sink: &mut Sink) -> V<
 /// Checks `using METHOD(params)` against the one table of methods and parameters
 /// ([`crate::ik::params::METHODS`]): names, units, ranges and conflicts.
 pub(crate) fn using(u: &Using, env: &Env<'_>, sink: &mut Sink) -> V<SolverSpec> {
-    use crate::ik::params::{METHODS, ParamUnit, ParamValue, find_method, method_list};
-    let Some(row) = find_method(&u.method.name) else {
+    use crate::ik::params::{METHODS, ParamUnit, ParamValue, find_language_method, method_list};
+    let Some(row) = find_language_method(&u.method.name) else {
         let list = method_list();
         let names = METHODS
             .iter()
