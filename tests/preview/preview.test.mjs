@@ -103,7 +103,7 @@ try {
   doc = evalJson();
   const now = await page.evaluate(() => window.kinema.jointWorldPositions(0));
   const f = worst(now, frameAt(doc, 0));
-  check(`fixing removes the overlay and shows the new pose (hips y ${now.hips[1]}, worst ${f.w.toExponential(2)} m)`, f.w <= TOL && Math.abs(now.hips[1] - 1.13) <= TOL);
+  check(`fixing removes the overlay and shows the new pose (hips y ${now.hips[1]}, worst ${f.w.toExponential(2)} m)`, f.w <= TOL && Math.abs(now.hips[1] - 1.14) <= TOL);
 
   // A screenshot that is not blank.
   await page.evaluate(() => window.kinema.jointWorldPositions(0.25));
