@@ -22,6 +22,8 @@
 //! - [`repl`]: the interactive session: a terminal-free core ([`repl::ReplState`]) and a
 //!   thin rustyline layer ([`repl::run_interactive`]).
 //! - [`script`]: sandboxed Rhai scripts that generate models (`kinema run gen.rhai --arg legs=12`).
+//! - [`lsp`]: `kinema lsp`, the language server for editors (diagnostics, hover, go-to,
+//!   rename, completion, quick fixes) over [`lang`] and its index of names.
 //! - [`preview`]: `kinema preview` (a local page that draws the script with three.js and
 //!   reloads it on save) and `kinema run --watch`.
 //! - `cli`: the `kinema` command line (the binary is a thin wrapper over it).
@@ -50,6 +52,7 @@ pub mod files;
 pub mod fk;
 pub mod ik;
 pub mod lang;
+pub mod lsp;
 pub mod math;
 pub mod model;
 pub mod plural;

@@ -56,6 +56,11 @@ enum Command {
     IkBench(ik_bench::IkBenchArgs),
     /// Serves a live preview of a script in the browser, reloaded on every save.
     Preview(preview_cmd::PreviewArgs),
+    /// Runs the language server (LSP over stdin and stdout) for editors.
+    #[command(
+        after_help = "Editors start it themselves: see editors/ and the README's \"Editor support\"."
+    )]
+    Lsp,
     /// Opens the interactive REPL, loading FILE first when given.
     #[command(after_help = "Example: kinema repl scripts/arm.kin   (then `:help`)")]
     Repl {
@@ -113,6 +118,7 @@ pub fn main() -> ExitCode {
         Command::Fmt(args) => commands::fmt(&args),
         Command::Run(args) => commands::run(&args),
         Command::Preview(args) => preview_cmd::preview(&args),
+        Command::Lsp => crate::lsp::run_stdio(),
         Command::IkBench(args) => ik_bench::run(&args),
         Command::Import(args) => import::import(&args),
         Command::Repl { file, read } => {

@@ -14,8 +14,10 @@
 
 pub mod check;
 pub mod diag;
+pub mod diag_codes;
 pub mod eval;
 pub mod fmt;
+pub mod index;
 pub mod long_lines;
 pub mod position;
 pub mod report;

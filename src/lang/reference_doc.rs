@@ -57,6 +57,7 @@ fn language_reference_quotes_the_tables() {
         ("methods", methods()),
         ("interpolations", interpolations()),
         ("functions", functions()),
+        ("codes", crate::lang::diag_codes::markdown_table()),
     ] {
         match with_section(&want, name, &body) {
             Some(next) => want = next,

@@ -25,6 +25,19 @@ pub enum Unit {
 }
 
 impl Unit {
+    /// Every unit, lengths, angles, then times (the language server's completion lists
+    /// them).
+    pub const ALL: [Unit; 8] = [
+        Unit::M,
+        Unit::Cm,
+        Unit::Mm,
+        Unit::Deg,
+        Unit::Rad,
+        Unit::S,
+        Unit::Ms,
+        Unit::F,
+    ];
+
     /// The suffix as written.
     #[must_use]
     pub const fn as_str(self) -> &'static str {

@@ -365,6 +365,9 @@ pub enum KeyValue {
     Partial(PoseBody),
 }
 
+/// The easings as written after `ease` (the last takes four numbers in parentheses).
+pub const EASING_NAMES: [&str; 4] = ["in", "out", "in-out", "cubic-bezier"];
+
 /// Easing of a segment.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Easing {

@@ -1,0 +1,61 @@
+//! The language's keywords (grammar/kinema.pest's `kw_*` rules, held to it by a test):
+//! offered by completion, refused as new names by rename, coloured by the grammars.
+
+/// Every keyword, in the grammar's order.
+pub const KEYWORDS: &[&str] = &[
+    "import",
+    "let",
+    "skeleton",
+    "root",
+    "joint",
+    "effector",
+    "at",
+    "rest",
+    "limits",
+    "swing",
+    "twist",
+    "hinge",
+    "universal",
+    "gimbal",
+    "free",
+    "translational",
+    "pose",
+    "on",
+    "from",
+    "solve",
+    "ik",
+    "orient",
+    "weight",
+    "tolerance",
+    "chain",
+    "using",
+    "animation",
+    "fps",
+    "loop",
+    "clamp",
+    "interpolate",
+    "ease",
+    "pin",
+    "during",
+    "blend",
+    "path",
+    "quat",
+    "rot",
+    "euler",
+    "cubic-bezier",
+    "generate",
+];
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_list_is_the_grammars() {
+        let grammar = include_str!("../../grammar/kinema.pest");
+        let declared: Vec<&str> = grammar
+            .lines()
+            .filter(|l| l.starts_with("kw_"))
+            .filter_map(|l| l.split('"').nth(1))
+            .collect();
+        assert_eq!(declared, super::KEYWORDS);
+    }
+}
