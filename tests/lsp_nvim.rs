@@ -17,7 +17,12 @@ fn neovim_gets_diagnostics_hover_and_definition() {
         .current_dir(root)
         .args(["--headless", "-u", "NONE", "-i", "NONE", "-n", "--cmd"])
         .arg(format!("let g:kinema_cmd = '{bin}'"))
-        .args(["-c", "luafile editors/nvim.lua", "-c", "luafile tests/nvim/lsp_test.lua"])
+        .args([
+            "-c",
+            "luafile editors/nvim.lua",
+            "-c",
+            "luafile tests/nvim/lsp_test.lua",
+        ])
         .env("KINEMA_NVIM_SCRIPT", root.join("tests/nvim/broken.kin"))
         .stdin(Stdio::null())
         .stdout(out.reopen().unwrap_or_else(|e| panic!("{e}")))

@@ -177,6 +177,9 @@ pub fn folding(a: &Analysis, enc: Encoding) -> Vec<FoldingRange> {
     let mut out: Vec<FoldingRange> = spans
         .into_iter()
         .filter_map(|s| {
+            // An item's span runs on to the next item: fold what it writes.
+            let written = text.get(s.start..s.end).map_or(0, |t| t.trim_end().len());
+            let s = Span::new(s.start, s.start + written);
             let r = a.doc.lines.range(text, s, enc);
             (r.end.line > r.start.line).then_some(FoldingRange {
                 start_line: r.start.line,

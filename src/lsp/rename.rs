@@ -120,7 +120,7 @@ pub fn rename(
     }
     if new_name != s.name && taken(a, s, new_name) {
         return Err(refuse(format!(
-            "`{new_name}` is already a {} here",
+            "`{new_name}` is already declared where this {} is named",
             s.kind.word()
         )));
     }
