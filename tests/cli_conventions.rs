@@ -119,7 +119,7 @@ fn every_help_has_an_example() {
     assert_eq!(code, 0);
     assert!(top.contains("Example: kinema "), "{top}");
     for sub in [
-        "check", "eval", "fmt", "run", "import", "ik-bench", "repl", "render",
+        "check", "eval", "fmt", "run", "import", "ik-bench", "repl", "render", "lsp",
     ] {
         let (code, out, err) = kinema(&[sub, "--help"], "");
         assert_eq!(code, 0, "{sub}: {err}");

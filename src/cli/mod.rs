@@ -58,7 +58,7 @@ enum Command {
     Preview(preview_cmd::PreviewArgs),
     /// Runs the language server (LSP over stdin and stdout) for editors.
     #[command(
-        after_help = "Editors start it themselves: see editors/ and the README's \"Editor support\"."
+        after_help = "Example: kinema lsp   (editors start it: editors/vscode/, editors/nvim.lua)"
     )]
     Lsp,
     /// Opens the interactive REPL, loading FILE first when given.
