@@ -18,7 +18,8 @@
 //! | `slerp.rs` | quaternion log/exp, [`slerp()`], [`nlerp()`] with angular velocity |
 //! | `squad.rs` | Shoemake's [`squad()`] |
 //! | `rotation_channel.rs` | [`RotationChannel`]: rotation and angular velocity |
-//! | `clip.rs` | [`Clip`] / [`ClipBuilder`]: channels over a skeleton, sampled into a pose |
+//! | `clip.rs` | [`Clip`]: channels over a skeleton, sampled into a pose |
+//! | `clip_builder.rs` | [`ClipBuilder`]: keys from poses and channels, validated into a clip |
 //! | `ik_track.rs` | [`IkTrack`]: an IK goal or pin over a time range, with blending |
 //! | `frame_solver.rs` | [`FrameSolver`], the per-frame IK interface |
 //! | `position_dls.rs` | [`PositionDls`]: position goals, nearest the interpolated pose |
@@ -39,6 +40,7 @@ mod bezier;
 mod bspline;
 mod budget;
 mod clip;
+mod clip_builder;
 mod ease;
 mod error;
 mod frame_solver;
@@ -67,7 +69,8 @@ pub use budget::{
     DEFAULT_MAX_JOINT_FRAMES, FrameBudgetError, check_joint_frames, grid_frames, max_joint_frames,
     set_max_joint_frames,
 };
-pub use clip::{Clip, ClipBuilder, GimbalMode};
+pub use clip::{Clip, GimbalMode};
+pub use clip_builder::ClipBuilder;
 pub use ease::CubicBezierEase;
 pub use error::AnimError;
 pub use frame_solver::{FrameGoal, FrameReport, FrameSolver, GoalSettings, UnknownGoalPoint};

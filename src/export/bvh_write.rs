@@ -184,6 +184,74 @@ pub fn bvh_string(model: &Model, options: &ExportOptions) -> Result<String, Expo
             what: format!("animation `{}` refers to a missing skeleton", anim.name),
         })?;
     let o = options.bvh;
+    check_take(skeleton, &anim, &o)?;
+    let chans: Vec<Channels> = skeleton
+        .joint_ids()
+        .map(|id| channels_of(skeleton, id, o.rotation_order))
+        .collect();
+    let mut out =
+        String::with_capacity(64 * skeleton.len() + anim.frames.len() * skeleton.len() * 30);
+    out.push_str("HIERARCHY\n");
+    Hierarchy {
+        out: &mut out,
+        skeleton,
+        chans: &chans,
+        scale: o.scale,
+    }
+    .write()?;
+    out.push_str("MOTION\n");
+    let _ = writeln!(out, "Frames: {}", anim.frames.len());
+    let _ = writeln!(out, "Frame Time: {:.10}", 1.0 / anim.fps);
+    let to_file = if o.z_up {
+        y_up_to_z_up()
+    } else {
+        DQuat::IDENTITY
+    };
+    let mut prev: Vec<[f64; 3]> = vec![[0.0; 3]; skeleton.len()];
+    for (k, pose) in anim.frames.iter().enumerate() {
+        for (i, joint) in skeleton.joints().iter().enumerate() {
+            let what =
+                |part: &'static str| move || format!("frame {k}, joint `{}`, {part}", joint.name());
+            let (mut t, mut r) = local_trs(joint, pose);
+            if joint.parent().is_none() {
+                t = to_file * t;
+                r = to_file * r;
+            }
+            let c = chans[i];
+            if c.position {
+                for x in (t * o.scale).to_array() {
+                    num(&mut out, check(x, what("position"))?);
+                    out.push(' ');
+                }
+            }
+            if let Some(order) = c.rotation {
+                let direct = c.direct.then(|| pose.coords_all().get(joint.coord_range()));
+                let angles =
+                    rotation_angles(order, r, direct.flatten(), (k > 0).then_some(prev[i]));
+                prev[i] = angles;
+                // Channels are written in file (multiplication) order: the reverse of the
+                // application order the angles are in.
+                for n in [2, 1, 0] {
+                    num(&mut out, check(angles[n].to_degrees(), what("rotation"))?);
+                    out.push(' ');
+                }
+            }
+        }
+        if out.ends_with(' ') {
+            out.pop();
+        }
+        out.push('\n');
+    }
+    Ok(out)
+}
+
+/// Refuses a take that cannot be written: a scale or rate that is not a positive number,
+/// frames that do not fit the skeleton.
+fn check_take(
+    skeleton: &Skeleton,
+    anim: &BakedAnimation,
+    o: &BvhWriteOptions,
+) -> Result<(), ExportError> {
     if !(o.scale.is_finite() && o.scale > 0.0) {
         return Err(ExportError::Inconsistent {
             what: format!("BVH scale {} is not a positive number", o.scale),
@@ -206,168 +274,139 @@ pub fn bvh_string(model: &Model, options: &ExportOptions) -> Result<String, Expo
             ),
         });
     }
-    let chans: Vec<Channels> = skeleton
-        .joint_ids()
-        .map(|id| channels_of(skeleton, id, o.rotation_order))
-        .collect();
-    let mut out =
-        String::with_capacity(64 * skeleton.len() + anim.frames.len() * skeleton.len() * 30);
-    out.push_str("HIERARCHY\n");
-    write_hierarchy(&mut out, skeleton, &chans, o.scale)?;
-    out.push_str("MOTION\n");
-    let _ = writeln!(out, "Frames: {}", anim.frames.len());
-    let _ = writeln!(out, "Frame Time: {:.10}", 1.0 / anim.fps);
-    let to_file = if o.z_up {
-        y_up_to_z_up()
-    } else {
-        DQuat::IDENTITY
-    };
-    let mut prev: Vec<[f64; 3]> = vec![[0.0; 3]; skeleton.len()];
-    for (k, pose) in anim.frames.iter().enumerate() {
-        for (i, joint) in skeleton.joints().iter().enumerate() {
-            let c = chans[i];
-            let what =
-                |part: &'static str| move || format!("frame {k}, joint `{}`, {part}", joint.name());
-            let (mut t, mut r) = local_trs(joint, pose);
-            if joint.parent().is_none() {
-                t = to_file * t;
-                r = to_file * r;
-            }
-            if c.position {
-                for x in (t * o.scale).to_array() {
-                    num(&mut out, check(x, what("position"))?);
-                    out.push(' ');
-                }
-            }
-            if let Some(order) = c.rotation {
-                let angles = if c.direct {
-                    let q = pose.coords_all().get(joint.coord_range()).unwrap_or(&[]);
-                    [0, 1, 2].map(|n| q.get(n).copied().unwrap_or(0.0))
-                } else {
-                    let mut a = quat_to_euler(order, r);
-                    if k > 0 {
-                        for (x, p) in a.iter_mut().zip(prev[i]) {
-                            *x +=
-                                std::f64::consts::TAU * ((p - *x) / std::f64::consts::TAU).round();
-                        }
-                    }
-                    a
-                };
-                prev[i] = angles;
-                // Channels are written in file (multiplication) order: the reverse of the
-                // application order the angles are in.
-                for n in [2, 1, 0] {
-                    num(&mut out, check(angles[n].to_degrees(), what("rotation"))?);
-                    out.push(' ');
-                }
-            }
-        }
-        if out.ends_with(' ') {
-            out.pop();
-        }
-        out.push('\n');
+    Ok(())
+}
+
+/// A joint's rotation angles in application order (radians): its gimbal coordinates as
+/// they are (`direct`), or its local rotation `r` decomposed in `order`, each angle within
+/// π of the previous frame's (`prev`).
+fn rotation_angles(
+    order: EulerOrder,
+    r: DQuat,
+    direct: Option<&[f64]>,
+    prev: Option<[f64; 3]>,
+) -> [f64; 3] {
+    if let Some(q) = direct {
+        return [0, 1, 2].map(|n| q.get(n).copied().unwrap_or(0.0));
     }
-    Ok(out)
+    let mut a = quat_to_euler(order, r);
+    if let Some(prev) = prev {
+        for (x, p) in a.iter_mut().zip(prev) {
+            *x += std::f64::consts::TAU * ((p - *x) / std::f64::consts::TAU).round();
+        }
+    }
+    a
 }
 
 /// Deepest indentation written (tabs); deeper joints are written at this depth, so the file
 /// stays linear in the number of joints.
 pub const MAX_INDENT: usize = 32;
 
-fn write_hierarchy(
-    out: &mut String,
-    skeleton: &Skeleton,
-    chans: &[Channels],
+/// The `HIERARCHY` section: each joint's `ROOT`/`JOINT` block with its OFFSET and CHANNELS,
+/// its End Sites, then its children, written depth first without recursion (a chain of any
+/// length fits the stack).
+struct Hierarchy<'a> {
+    out: &'a mut String,
+    skeleton: &'a Skeleton,
+    chans: &'a [Channels],
+    /// File units per metre.
     scale: f64,
-) -> Result<(), ExportError> {
-    enum Step {
-        Open(JointId),
-        Close(usize),
-    }
-    // Indentation stops deepening at MAX_INDENT tabs: braces carry the nesting, and a
-    // 99,999-joint chain indented in full was quadratic in size (OOM at 24 GB).
-    let tabs = |out: &mut String, depth: usize| {
-        out.extend(std::iter::repeat_n('\t', depth.min(MAX_INDENT)))
-    };
-    let offset_line =
-        |out: &mut String, depth: usize, v: DVec3, what: &str| -> Result<(), ExportError> {
-            tabs(out, depth);
-            out.push_str("OFFSET");
-            for x in (v * scale).to_array() {
-                out.push(' ');
-                num(out, check(x, || format!("the offset of `{what}`"))?);
-            }
-            out.push('\n');
-            Ok(())
-        };
-    let mut stack = vec![Step::Open(JointId::ROOT)];
-    while let Some(step) = stack.pop() {
-        match step {
-            Step::Close(depth) => {
-                tabs(out, depth);
-                out.push_str("}\n");
-            }
-            Step::Open(id) => {
-                let j = skeleton.joint(id);
-                let depth = j.depth();
-                let c = chans[id.index()];
-                tabs(out, depth);
-                let _ = writeln!(
-                    out,
-                    "{} {}",
-                    if depth == 0 { "ROOT" } else { "JOINT" },
-                    j.name()
-                );
-                tabs(out, depth);
-                out.push_str("{\n");
-                let offset = if c.position { DVec3::ZERO } else { j.offset() };
-                offset_line(out, depth + 1, offset, j.name())?;
-                tabs(out, depth + 1);
-                let n = 3 * usize::from(c.position) + 3 * usize::from(c.rotation.is_some());
-                let _ = write!(out, "CHANNELS {n}");
-                if c.position {
-                    out.push_str(" Xposition Yposition Zposition");
-                }
-                if let Some(order) = c.rotation {
-                    for l in order.bvh_channels() {
-                        let _ = write!(out, " {l}rotation");
+}
+
+impl Hierarchy<'_> {
+    fn write(&mut self) -> Result<(), ExportError> {
+        enum Step {
+            Open(JointId),
+            Close(usize),
+        }
+        let mut stack = vec![Step::Open(JointId::ROOT)];
+        while let Some(step) = stack.pop() {
+            match step {
+                Step::Close(depth) => self.line(depth, "}"),
+                Step::Open(id) => {
+                    let depth = self.joint(id)?;
+                    stack.push(Step::Close(depth));
+                    for &k in self.skeleton.children(id).iter().rev() {
+                        stack.push(Step::Open(k));
                     }
-                }
-                out.push('\n');
-                // End Sites are written before the child joints are opened (they are leaves
-                // of this joint; the order of siblings carries no meaning in BVH).
-                let effectors: Vec<_> = skeleton
-                    .effectors()
-                    .iter()
-                    .filter(|e| e.joint() == id)
-                    .collect();
-                for e in &effectors {
-                    tabs(out, depth + 1);
-                    out.push_str("End Site\n");
-                    tabs(out, depth + 1);
-                    out.push_str("{\n");
-                    offset_line(out, depth + 2, e.offset(), e.name())?;
-                    tabs(out, depth + 1);
-                    out.push_str("}\n");
-                }
-                let kids = skeleton.children(id);
-                if kids.is_empty() && effectors.is_empty() {
-                    tabs(out, depth + 1);
-                    out.push_str("End Site\n");
-                    tabs(out, depth + 1);
-                    out.push_str("{\n");
-                    offset_line(out, depth + 2, DVec3::ZERO, j.name())?;
-                    tabs(out, depth + 1);
-                    out.push_str("}\n");
-                }
-                stack.push(Step::Close(depth));
-                for &k in kids.iter().rev() {
-                    stack.push(Step::Open(k));
                 }
             }
         }
+        Ok(())
     }
-    Ok(())
+
+    /// Opens joint `id`'s block: its header, OFFSET, CHANNELS and End Sites; returns its
+    /// depth.
+    fn joint(&mut self, id: JointId) -> Result<usize, ExportError> {
+        let j = self.skeleton.joint(id);
+        let depth = j.depth();
+        let c = self.chans[id.index()];
+        self.tabs(depth);
+        let _ = writeln!(
+            self.out,
+            "{} {}",
+            if depth == 0 { "ROOT" } else { "JOINT" },
+            j.name()
+        );
+        self.line(depth, "{");
+        let offset = if c.position { DVec3::ZERO } else { j.offset() };
+        self.offset(depth + 1, offset, j.name())?;
+        self.tabs(depth + 1);
+        let n = 3 * usize::from(c.position) + 3 * usize::from(c.rotation.is_some());
+        let _ = write!(self.out, "CHANNELS {n}");
+        if c.position {
+            self.out.push_str(" Xposition Yposition Zposition");
+        }
+        if let Some(order) = c.rotation {
+            for l in order.bvh_channels() {
+                let _ = write!(self.out, " {l}rotation");
+            }
+        }
+        self.out.push('\n');
+        // End Sites are written before the child joints are opened (they are leaves of this
+        // joint; the order of siblings carries no meaning in BVH).
+        let mut sites = 0;
+        for e in self.skeleton.effectors().iter().filter(|e| e.joint() == id) {
+            self.end_site(depth + 1, e.offset(), e.name())?;
+            sites += 1;
+        }
+        if sites == 0 && self.skeleton.children(id).is_empty() {
+            self.end_site(depth + 1, DVec3::ZERO, j.name())?;
+        }
+        Ok(depth)
+    }
+
+    fn end_site(&mut self, depth: usize, offset: DVec3, what: &str) -> Result<(), ExportError> {
+        self.line(depth, "End Site");
+        self.line(depth, "{");
+        self.offset(depth + 1, offset, what)?;
+        self.line(depth, "}");
+        Ok(())
+    }
+
+    fn offset(&mut self, depth: usize, v: DVec3, what: &str) -> Result<(), ExportError> {
+        self.tabs(depth);
+        self.out.push_str("OFFSET");
+        for x in (v * self.scale).to_array() {
+            self.out.push(' ');
+            num(self.out, check(x, || format!("the offset of `{what}`"))?);
+        }
+        self.out.push('\n');
+        Ok(())
+    }
+
+    fn line(&mut self, depth: usize, text: &str) {
+        self.tabs(depth);
+        self.out.push_str(text);
+        self.out.push('\n');
+    }
+
+    /// Indentation stops deepening at [`MAX_INDENT`] tabs: braces carry the nesting, and a
+    /// 99,999-joint chain indented in full was quadratic in size (OOM at 24 GB).
+    fn tabs(&mut self, depth: usize) {
+        self.out
+            .extend(std::iter::repeat_n('\t', depth.min(MAX_INDENT)));
+    }
 }
 
 #[cfg(test)]

@@ -165,7 +165,6 @@ pub fn write_animation(
     let mut channels = Vec::new();
     for track in &anim.tracks {
         let name: &str = skeleton.get(track.joint).map_or("?", |j| j.name());
-        let anim_name: &str = &anim.name;
         let node =
             *joint_nodes
                 .get(track.joint.index())
@@ -175,21 +174,8 @@ pub fn write_animation(
                         anim.name
                     ),
                 })?;
-        let per_key = if track.interpolation == Interpolation::CubicSpline {
-            3
-        } else {
-            1
-        };
-        if track.values.len() != per_key * track.times.len() || track.times.is_empty() {
-            return Err(ExportError::Inconsistent {
-                what: format!(
-                    "animation `{}`, joint `{name}`: {} values for {} keys",
-                    anim.name,
-                    track.values.len(),
-                    track.times.len()
-                ),
-            });
-        }
+        let per_key = values_per_key(track, &anim.name, name)?;
+        // One input accessor per distinct time list (tracks share theirs by `Arc`).
         let input = match inputs.iter().find(|(t, _)| Arc::ptr_eq(t, &track.times)) {
             Some((_, index)) => *index,
             None => {
@@ -198,6 +184,7 @@ pub fn write_animation(
                 index
             }
         };
+        let anim_name: &str = &anim.name;
         let what = |k: usize| move || format!("animation `{anim_name}`, joint `{name}`, key {k}");
         let (output, property) = match &track.values {
             TrackValues::Translation(v) => {
@@ -206,46 +193,21 @@ pub fn write_animation(
                     let w = what(k / per_key);
                     data.push([to_f32(t.x, w)?, to_f32(t.y, w)?, to_f32(t.z, w)?]);
                 }
-                (
-                    buffer.f32_accessor(root, &data, Type::Vec3, None, false),
-                    Property::Translation,
-                )
+                let output = buffer.f32_accessor(root, &data, Type::Vec3, None, false);
+                (output, Property::Translation)
             }
             TrackValues::Rotation(v) => {
-                let mut data = Vec::with_capacity(v.len());
-                let mut prev = DQuat::IDENTITY;
-                for (k, q) in v.iter().enumerate() {
-                    let w = what(k / per_key);
-                    let is_value = per_key == 1 || k % 3 == 1;
-                    let q = if is_value {
-                        if !q.is_finite() || q.length() < 1e-12 {
-                            return Err(ExportError::NonFinite { what: w() });
-                        }
-                        let q = hemisphere_continuous(prev, q.normalize());
-                        prev = q;
-                        q
-                    } else {
-                        *q
-                    };
-                    data.push(unit_f32(q, is_value, &w)?);
-                }
-                (
-                    buffer.f32_accessor(root, &data, Type::Vec4, None, false),
-                    Property::Rotation,
-                )
+                let data = rotation_data(v, per_key, what)?;
+                let output = buffer.f32_accessor(root, &data, Type::Vec4, None, false);
+                (output, Property::Rotation)
             }
-        };
-        let interpolation = match track.interpolation {
-            Interpolation::Linear => GltfInterpolation::Linear,
-            Interpolation::Step => GltfInterpolation::Step,
-            Interpolation::CubicSpline => GltfInterpolation::CubicSpline,
         };
         let sampler = Index::new(samplers.len() as u32);
         samplers.push(json::animation::Sampler {
             extensions: None,
             extras: Default::default(),
             input,
-            interpolation: Checked::Valid(interpolation),
+            interpolation: Checked::Valid(track.interpolation.to_gltf()),
             output,
         });
         channels.push(json::animation::Channel {
@@ -271,6 +233,64 @@ pub fn write_animation(
         samplers,
     });
     Ok(())
+}
+
+impl Interpolation {
+    /// The glTF sampler interpolation.
+    fn to_gltf(self) -> GltfInterpolation {
+        match self {
+            Self::Linear => GltfInterpolation::Linear,
+            Self::Step => GltfInterpolation::Step,
+            Self::CubicSpline => GltfInterpolation::CubicSpline,
+        }
+    }
+}
+
+/// How many values `track` holds per key (3 for CUBICSPLINE: in-tangent, value,
+/// out-tangent), after checking that they fit its key count.
+fn values_per_key(track: &Track, anim: &str, joint: &str) -> Result<usize, ExportError> {
+    let per_key = if track.interpolation == Interpolation::CubicSpline {
+        3
+    } else {
+        1
+    };
+    if track.values.len() != per_key * track.times.len() || track.times.is_empty() {
+        return Err(ExportError::Inconsistent {
+            what: format!(
+                "animation `{anim}`, joint `{joint}`: {} values for {} keys",
+                track.values.len(),
+                track.times.len()
+            ),
+        });
+    }
+    Ok(per_key)
+}
+
+/// The f32 `[x, y, z, w]` data of a rotation track: values unit and hemisphere-continuous
+/// with the previous value, tangents as they are. `what(k)` names key `k` in errors.
+fn rotation_data<W: Fn() -> String>(
+    v: &[DQuat],
+    per_key: usize,
+    what: impl Fn(usize) -> W,
+) -> Result<Vec<[f32; 4]>, ExportError> {
+    let mut data = Vec::with_capacity(v.len());
+    let mut prev = DQuat::IDENTITY;
+    for (k, q) in v.iter().enumerate() {
+        let w = what(k / per_key);
+        let is_value = per_key == 1 || k % 3 == 1;
+        let q = if is_value {
+            if !q.is_finite() || q.length() < 1e-12 {
+                return Err(ExportError::NonFinite { what: w() });
+            }
+            let q = hemisphere_continuous(prev, q.normalize());
+            prev = q;
+            q
+        } else {
+            *q
+        };
+        data.push(unit_f32(q, is_value, &w)?);
+    }
+    Ok(data)
 }
 
 /// A quaternion as glTF's `[x, y, z, w]` f32 (the one place the component order flips to

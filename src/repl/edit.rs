@@ -7,7 +7,7 @@ use super::inspect::{fk_text, value_text};
 use super::session::{Current, Take};
 use super::state::{CmdResult, ReplState};
 use crate::pose::Pose;
-use crate::skeleton::{PointId, Skeleton, validate_name};
+use crate::skeleton::{JointId, PointId, Skeleton, validate_name};
 
 /// A joint or effector of `skeleton` named `name` (typed at `at`), or the diagnostic.
 pub(super) fn find_point(
@@ -151,32 +151,22 @@ impl ReplState {
         args_at: usize,
         cmd: miette::SourceSpan,
     ) -> CmdResult {
-        let usage = |message: String, start: usize, end: usize| {
+        let malformed = || {
             ReplError::Usage {
-            message,
-            span: span(start, end),
+            message: "expected `JOINT = VALUE`".into(),
+            span: span(cmd.offset(), entry.trim_end().len()),
             label: "here".into(),
             help: Some("`:set JOINT = VALUE`, e.g. `:set elbow = -45deg` or `:set pelvis.position = (0, 1, 0)`".into()),
         }
         };
         let Some(eq) = args.find('=') else {
-            return Err(usage(
-                "expected `JOINT = VALUE`".into(),
-                cmd.offset(),
-                entry.trim_end().len(),
-            )
-            .into());
+            return Err(malformed().into());
         };
         let target = &args[..eq];
         let value = &args[eq + 1..];
         let (name, lead, rest) = split_word(target);
         if name.is_empty() || !rest.trim().is_empty() || value.trim().is_empty() {
-            return Err(usage(
-                "expected `JOINT = VALUE`".into(),
-                cmd.offset(),
-                entry.trim_end().len(),
-            )
-            .into());
+            return Err(malformed().into());
         }
         let (joint_name, field) = match name.split_once('.') {
             Some((j, f)) => (j, Some(f)),
@@ -208,38 +198,9 @@ impl ReplState {
             else {
                 return Err(ReplError::NoSkeleton { span: cmd }.into());
             };
-            let kind = *skeleton.joint(joint).kind();
-            let from_pose = &set.pose;
-            let fail = |e: crate::skeleton::SkeletonError| ReplError::Failed {
-                message: e.to_string(),
-                span: span(value_at, args_at + args.trim_end().len()),
-                label: "this value".into(),
-            };
-            if field != Some("orientation") {
-                current
-                    .pose
-                    .set_coords(skeleton, joint, from_pose.coords(skeleton, joint))
-                    .map_err(fail)?;
-            }
-            if kind.has_rotation() && field != Some("position") {
-                current
-                    .pose
-                    .set_rotation(skeleton, joint, from_pose.rotation(skeleton, joint))
-                    .map_err(fail)?;
-            }
-            current.from = None;
-            let coords = current.pose.coords(skeleton, joint);
-            let mut text = if kind.has_rotation() && field != Some("position") {
-                let [w, x, y, z] =
-                    crate::math::quat_to_wxyz(current.pose.rotation(skeleton, joint));
-                format!("{name} = quat({w:.4}, {x:.4}, {y:.4}, {z:.4})")
-            } else {
-                let shown: Vec<String> = coords
-                    .iter()
-                    .map(|&v| value_text(v, kind.coord_is_angle()))
-                    .collect();
-                format!("{name} = {}", shown.join(", "))
-            };
+            let value_span = span(value_at, args_at + args.trim_end().len());
+            set_joint(current, skeleton, joint, field, &set.pose, value_span)?;
+            let mut text = joint_text(current, skeleton, joint, field, name);
             for w in &set.warnings {
                 text.push('\n');
                 text.push_str(w.trim_end());
@@ -357,5 +318,60 @@ impl ReplState {
             this.bake_takes()?;
             Ok(summary)
         })
+    }
+}
+
+/// Copies `joint`'s value from `from_pose` into the current pose: coordinates unless only
+/// the orientation is set (`root.orientation`), the rotation unless only the position is.
+fn set_joint(
+    current: &mut Current,
+    skeleton: &Skeleton,
+    joint: JointId,
+    field: Option<&str>,
+    from_pose: &Pose,
+    value_span: miette::SourceSpan,
+) -> Result<(), ReplError> {
+    let fail = |e: crate::skeleton::SkeletonError| ReplError::Failed {
+        message: e.to_string(),
+        span: value_span,
+        label: "this value".into(),
+    };
+    if field != Some("orientation") {
+        current
+            .pose
+            .set_coords(skeleton, joint, from_pose.coords(skeleton, joint))
+            .map_err(fail)?;
+    }
+    if skeleton.joint(joint).kind().has_rotation() && field != Some("position") {
+        current
+            .pose
+            .set_rotation(skeleton, joint, from_pose.rotation(skeleton, joint))
+            .map_err(fail)?;
+    }
+    current.from = None;
+    Ok(())
+}
+
+/// `name = VALUE` as the joint now stands: a quaternion `(w, x, y, z)` for a rotation, else
+/// its coordinates (angles in degrees).
+fn joint_text(
+    current: &Current,
+    skeleton: &Skeleton,
+    joint: JointId,
+    field: Option<&str>,
+    name: &str,
+) -> String {
+    let kind = *skeleton.joint(joint).kind();
+    if kind.has_rotation() && field != Some("position") {
+        let [w, x, y, z] = crate::math::quat_to_wxyz(current.pose.rotation(skeleton, joint));
+        format!("{name} = quat({w:.4}, {x:.4}, {y:.4}, {z:.4})")
+    } else {
+        let shown: Vec<String> = current
+            .pose
+            .coords(skeleton, joint)
+            .iter()
+            .map(|&v| value_text(v, kind.coord_is_angle()))
+            .collect();
+        format!("{name} = {}", shown.join(", "))
     }
 }

@@ -38,91 +38,79 @@ impl PoseValue {
 
     /// Sets joint `name` from a script value whose shape depends on the joint's type.
     pub(crate) fn set(&mut self, name: &str, value: &Dynamic) -> RhaiResult<()> {
-        let sk = Arc::clone(&self.skeleton.skeleton);
         let id = self.skeleton.joint_id(name)?;
-        let kind = *sk.joint(id).kind();
-        let set_coords =
-            |pose: &mut Pose, v: &[f64]| pose.set_coords(&sk, id, v).map_err(|e| from_skeleton(&e));
+        let kind = *self.skeleton.skeleton.joint(id).kind();
         match kind {
-            JointKind::Root => {
-                if value.is::<DVec3>() {
-                    let p = to_vec3(value, "the root position")?;
-                    set_coords(&mut self.pose, &p.to_array())
-                } else if value.is::<DQuat>() {
-                    let q = to_quat(value, "the root orientation")?;
-                    self.set_rotation(id, q)
-                } else if let Some(m) = value.clone().try_cast::<Map>() {
-                    for (k, v) in &m {
-                        match k.as_str() {
-                            "position" => {
-                                let p = to_vec3(v, "the root position")?;
-                                set_coords(&mut self.pose, &p.to_array())?;
-                            }
-                            "rotation" => {
-                                self.set_rotation(id, to_quat(v, "the root orientation")?)?
-                            }
-                            other => {
-                                return api(
-                                    format!(
-                                        "a root takes `position` and `rotation`, not `{other}`"
-                                    ),
-                                    "write #{ position: vec3(x, y, z), rotation: quat(w, x, y, z) }",
-                                );
-                            }
-                        }
-                    }
-                    Ok(())
-                } else {
-                    type_error(
-                        format!(
-                            "the root `{name}` takes a vector or a quaternion, got {}",
-                            describe(value)
-                        ),
-                        "a vec3 sets its position, a quat its orientation",
-                    )
-                }
-            }
+            JointKind::Root => self.set_root(id, name, value),
             JointKind::Free => {
                 let q = to_quat(value, &format!("free joint `{name}`'s value"))?;
                 self.set_rotation(id, q)
             }
             JointKind::Hinge { .. } => {
                 let a = to_angle(value, &format!("hinge `{name}`'s value"))?;
-                set_coords(&mut self.pose, &[a])
+                self.set_coords(id, &[a])
             }
             JointKind::Universal { .. } => {
                 let v = angles(value, 2, name, "universal")?;
-                set_coords(&mut self.pose, &v)
+                self.set_coords(id, &v)
             }
             JointKind::Gimbal { order } => {
                 if value.is::<DQuat>() {
                     let q = to_quat(value, "the rotation")?;
-                    set_coords(&mut self.pose, &quat_to_euler(order, q))
+                    self.set_coords(id, &quat_to_euler(order, q))
                 } else {
                     let v = angles(value, 3, name, "gimbal")?;
-                    set_coords(&mut self.pose, &v)
+                    self.set_coords(id, &v)
                 }
             }
             JointKind::Translational { count, .. } => {
-                let v: Vec<f64> = match value.clone().try_cast::<Array>() {
-                    Some(a) => a
-                        .iter()
-                        .map(|x| to_f64(x, "a slide"))
-                        .collect::<RhaiResult<_>>()?,
-                    None => vec![to_f64(value, &format!("translational `{name}`'s value"))?],
-                };
-                if v.len() != count {
-                    return api(
-                        format!(
-                            "translational `{name}` has {count} axes, got {} numbers",
-                            v.len()
-                        ),
-                        "give one slide (metres) per axis",
-                    );
-                }
-                set_coords(&mut self.pose, &v)
+                let v = slides(value, count, name)?;
+                self.set_coords(id, &v)
             }
         }
+    }
+
+    /// Sets the root from a vec3 (position), a quat (orientation) or a map of both.
+    fn set_root(&mut self, id: JointId, name: &str, value: &Dynamic) -> RhaiResult<()> {
+        if value.is::<DVec3>() {
+            let p = to_vec3(value, "the root position")?;
+            return self.set_coords(id, &p.to_array());
+        }
+        if value.is::<DQuat>() {
+            let q = to_quat(value, "the root orientation")?;
+            return self.set_rotation(id, q);
+        }
+        let Some(m) = value.clone().try_cast::<Map>() else {
+            return type_error(
+                format!(
+                    "the root `{name}` takes a vector or a quaternion, got {}",
+                    describe(value)
+                ),
+                "a vec3 sets its position, a quat its orientation",
+            );
+        };
+        for (k, v) in &m {
+            match k.as_str() {
+                "position" => {
+                    let p = to_vec3(v, "the root position")?;
+                    self.set_coords(id, &p.to_array())?;
+                }
+                "rotation" => self.set_rotation(id, to_quat(v, "the root orientation")?)?,
+                other => {
+                    return api(
+                        format!("a root takes `position` and `rotation`, not `{other}`"),
+                        "write #{ position: vec3(x, y, z), rotation: quat(w, x, y, z) }",
+                    );
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn set_coords(&mut self, id: JointId, v: &[f64]) -> RhaiResult<()> {
+        self.pose
+            .set_coords(&self.skeleton.skeleton, id, v)
+            .map_err(|e| from_skeleton(&e))
     }
 
     fn set_rotation(&mut self, id: JointId, q: DQuat) -> RhaiResult<()> {
@@ -198,6 +186,28 @@ fn angles(value: &Dynamic, n: usize, name: &str, ty: &str) -> RhaiResult<Vec<f64
     a.iter().map(|x| to_angle(x, "an angle")).collect()
 }
 
+/// The slides (metres) of translational joint `name` with `count` axes: a number, or an
+/// array of one per axis.
+fn slides(value: &Dynamic, count: usize, name: &str) -> RhaiResult<Vec<f64>> {
+    let v: Vec<f64> = match value.clone().try_cast::<Array>() {
+        Some(a) => a
+            .iter()
+            .map(|x| to_f64(x, "a slide"))
+            .collect::<RhaiResult<_>>()?,
+        None => vec![to_f64(value, &format!("translational `{name}`'s value"))?],
+    };
+    if v.len() != count {
+        return api(
+            format!(
+                "translational `{name}` has {count} axes, got {} numbers",
+                v.len()
+            ),
+            "give one slide (metres) per axis",
+        );
+    }
+    Ok(v)
+}
+
 /// Registers poses, their setters and getters, FK queries and `save_pose`.
 pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
     engine.register_type_with_name::<PoseValue>("Pose");
@@ -247,41 +257,7 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
             .map(|v| Dynamic::from(format!("{}[{}]", sk.joint(v.joint).name(), v.coord)))
             .collect()
     });
-    engine.register_fn(
-        "position",
-        |p: &mut PoseValue, name: &str| -> RhaiResult<DVec3> {
-            let point = p.point(name)?;
-            Ok(p.world().position(point))
-        },
-    );
-    engine.register_fn(
-        "rotation",
-        |p: &mut PoseValue, name: &str| -> RhaiResult<DQuat> {
-            let point = p.point(name)?;
-            Ok(p.world().rotation(point))
-        },
-    );
-    engine.register_fn("fk", |p: &mut PoseValue| -> Map {
-        let sk = &p.skeleton.skeleton;
-        let world = p.world();
-        let mut out = Map::new();
-        let mut add = |name: &str, point| {
-            let mut m = Map::new();
-            m.insert("position".into(), Dynamic::from(world.position(point)));
-            m.insert("rotation".into(), Dynamic::from(world.rotation(point)));
-            out.insert(name.into(), Dynamic::from_map(m));
-        };
-        for id in sk.joint_ids() {
-            add(sk.joint(id).name(), crate::skeleton::PointId::Joint(id));
-        }
-        for (i, e) in sk.effectors().iter().enumerate() {
-            add(
-                e.name(),
-                crate::skeleton::PointId::Effector(crate::skeleton::EffectorId::from_index(i)),
-            );
-        }
-        out
-    });
+    register_fk(engine);
     engine.register_fn("to_string", |p: &mut PoseValue| {
         format!("pose of `{}`", p.skeleton.skeleton.name())
     });
@@ -301,4 +277,47 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
             })
         },
     );
+}
+
+/// The world-space queries by forward kinematics: `p.position(name)`, `p.rotation(name)`
+/// and `p.fk()`.
+fn register_fk(engine: &mut Engine) {
+    engine.register_fn(
+        "position",
+        |p: &mut PoseValue, name: &str| -> RhaiResult<DVec3> {
+            let point = p.point(name)?;
+            Ok(p.world().position(point))
+        },
+    );
+    engine.register_fn(
+        "rotation",
+        |p: &mut PoseValue, name: &str| -> RhaiResult<DQuat> {
+            let point = p.point(name)?;
+            Ok(p.world().rotation(point))
+        },
+    );
+    engine.register_fn("fk", fk);
+}
+
+/// `p.fk()`: every joint's and effector's world position and rotation, by name.
+fn fk(p: &mut PoseValue) -> Map {
+    let sk = &p.skeleton.skeleton;
+    let world = p.world();
+    let mut out = Map::new();
+    let mut add = |name: &str, point| {
+        let mut m = Map::new();
+        m.insert("position".into(), Dynamic::from(world.position(point)));
+        m.insert("rotation".into(), Dynamic::from(world.rotation(point)));
+        out.insert(name.into(), Dynamic::from_map(m));
+    };
+    for id in sk.joint_ids() {
+        add(sk.joint(id).name(), crate::skeleton::PointId::Joint(id));
+    }
+    for (i, e) in sk.effectors().iter().enumerate() {
+        add(
+            e.name(),
+            crate::skeleton::PointId::Effector(crate::skeleton::EffectorId::from_index(i)),
+        );
+    }
+    out
 }

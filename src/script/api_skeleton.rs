@@ -283,7 +283,32 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
     engine.register_type_with_name::<BuilderHandle>("SkeletonBuilder");
     engine.register_type_with_name::<JointHandle>("Joint");
     engine.register_type_with_name::<SkeletonHandle>("Skeleton");
+    register_builder(engine, sink);
+    engine.register_get("name", |b: &mut BuilderHandle| lock(&b.0).name.clone());
+    engine.register_get("joint_count", |b: &mut BuilderHandle| {
+        lock(&b.0).joints.len() as rhai::INT
+    });
+    engine.register_fn("has", |b: &mut BuilderHandle, name: &str| {
+        lock(&b.0).joints.contains_key(name)
+    });
+    engine.register_fn("to_string", |b: &mut BuilderHandle| {
+        format!("skeleton builder `{}`", lock(&b.0).name)
+    });
 
+    engine.register_get("name", |j: &mut JointHandle| j.name.clone());
+    engine.register_fn("to_string", |j: &mut JointHandle| {
+        format!("joint `{}`", j.name)
+    });
+    engine.register_fn("to_debug", |j: &mut JointHandle| {
+        format!("joint `{}`", j.name)
+    });
+
+    register_skeleton_queries(engine);
+}
+
+/// The builder's steps: `skeleton(name)`, then `root`, `joint` and `effector`, then
+/// `build()`, which hands the skeleton to the run's sink.
+fn register_builder(engine: &mut Engine, sink: &SharedSink) {
     engine.register_fn("skeleton", |name: Dynamic| -> RhaiResult<BuilderHandle> {
         let name = to_str(&name, "the skeleton name")?;
         if let Err(reason) = validate_name(&name) {
@@ -364,26 +389,6 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
             })
         },
     );
-    engine.register_get("name", |b: &mut BuilderHandle| lock(&b.0).name.clone());
-    engine.register_get("joint_count", |b: &mut BuilderHandle| {
-        lock(&b.0).joints.len() as rhai::INT
-    });
-    engine.register_fn("has", |b: &mut BuilderHandle, name: &str| {
-        lock(&b.0).joints.contains_key(name)
-    });
-    engine.register_fn("to_string", |b: &mut BuilderHandle| {
-        format!("skeleton builder `{}`", lock(&b.0).name)
-    });
-
-    engine.register_get("name", |j: &mut JointHandle| j.name.clone());
-    engine.register_fn("to_string", |j: &mut JointHandle| {
-        format!("joint `{}`", j.name)
-    });
-    engine.register_fn("to_debug", |j: &mut JointHandle| {
-        format!("joint `{}`", j.name)
-    });
-
-    register_skeleton_queries(engine);
 }
 
 fn register_specs(engine: &mut Engine) {
@@ -408,31 +413,7 @@ fn register_specs(engine: &mut Engine) {
         }))
     });
     engine.register_fn("free", || JointSpec::new(JointKind::Free));
-    engine.register_fn("translational", |axes: Dynamic| -> RhaiResult<JointSpec> {
-        let list: Vec<DVec3> = match axes.clone().try_cast::<Array>() {
-            Some(a)
-                if a.iter()
-                    .all(|x| x.is_string() || x.is::<DVec3>() || x.is_array()) =>
-            {
-                a.iter()
-                    .map(|x| to_axis(x, "a slide axis"))
-                    .collect::<RhaiResult<_>>()?
-            }
-            _ => vec![to_axis(&axes, "the slide axis")?],
-        };
-        if list.is_empty() || list.len() > 3 {
-            return api(
-                format!(
-                    "a translational joint takes 1 to 3 axes, got {}",
-                    list.len()
-                ),
-                "write translational(\"y\") or translational([\"x\", \"z\"])",
-            );
-        }
-        Ok(JointSpec::new(validated_kind(JointKind::translational(
-            &list,
-        ))?))
-    });
+    engine.register_fn("translational", translational);
     engine.register_fn(
         "limit",
         |s: &mut JointSpec, lo: Dynamic, hi: Dynamic| -> RhaiResult<JointSpec> {
@@ -441,35 +422,7 @@ fn register_specs(engine: &mut Engine) {
             Ok(out)
         },
     );
-    engine.register_fn(
-        "limits",
-        |s: &mut JointSpec, list: Array| -> RhaiResult<JointSpec> {
-            let mut out = s.clone();
-            out.limits.clear();
-            for item in &list {
-                if item.is_unit() {
-                    if out.limits.len() >= out.limitable() {
-                        return api("too many limits for the joint", "give one per coordinate");
-                    }
-                    out.limits.push(None);
-                    continue;
-                }
-                match item.clone().try_cast::<Array>() {
-                    Some(pair) if pair.len() == 2 => out.push_limit(&pair[0], &pair[1])?,
-                    _ => {
-                        return type_error(
-                            format!(
-                                "a limit must be a pair [lo, hi] or (), got {}",
-                                describe(item)
-                            ),
-                            "write limits([[deg(-90), deg(90)], ()])",
-                        );
-                    }
-                }
-            }
-            Ok(out)
-        },
-    );
+    engine.register_fn("limits", with_limits);
     engine.register_fn(
         "rest",
         |s: &mut JointSpec, q: Dynamic| -> RhaiResult<JointSpec> {
@@ -482,6 +435,62 @@ fn register_specs(engine: &mut Engine) {
     engine.register_get("type", |s: &mut JointSpec| s.kind.type_name().to_string());
     engine.register_fn("to_string", |s: &mut JointSpec| spec_to_string(s));
     engine.register_fn("to_debug", |s: &mut JointSpec| spec_to_string(s));
+}
+
+/// `translational(axis)` or `translational([a1, a2, a3])`: a joint sliding along 1 to 3
+/// orthonormal axes.
+fn translational(axes: Dynamic) -> RhaiResult<JointSpec> {
+    let list: Vec<DVec3> = match axes.clone().try_cast::<Array>() {
+        Some(a)
+            if a.iter()
+                .all(|x| x.is_string() || x.is::<DVec3>() || x.is_array()) =>
+        {
+            a.iter()
+                .map(|x| to_axis(x, "a slide axis"))
+                .collect::<RhaiResult<_>>()?
+        }
+        _ => vec![to_axis(&axes, "the slide axis")?],
+    };
+    if list.is_empty() || list.len() > 3 {
+        return api(
+            format!(
+                "a translational joint takes 1 to 3 axes, got {}",
+                list.len()
+            ),
+            "write translational(\"y\") or translational([\"x\", \"z\"])",
+        );
+    }
+    Ok(JointSpec::new(validated_kind(JointKind::translational(
+        &list,
+    ))?))
+}
+
+/// `spec.limits([[lo, hi], (), ...])`: one limit or `()` (unlimited) per coordinate.
+fn with_limits(s: &mut JointSpec, list: Array) -> RhaiResult<JointSpec> {
+    let mut out = s.clone();
+    out.limits.clear();
+    for item in &list {
+        if item.is_unit() {
+            if out.limits.len() >= out.limitable() {
+                return api("too many limits for the joint", "give one per coordinate");
+            }
+            out.limits.push(None);
+            continue;
+        }
+        match item.clone().try_cast::<Array>() {
+            Some(pair) if pair.len() == 2 => out.push_limit(&pair[0], &pair[1])?,
+            _ => {
+                return type_error(
+                    format!(
+                        "a limit must be a pair [lo, hi] or (), got {}",
+                        describe(item)
+                    ),
+                    "write limits([[deg(-90), deg(90)], ()])",
+                );
+            }
+        }
+    }
+    Ok(out)
 }
 
 fn register_skeleton_queries(engine: &mut Engine) {

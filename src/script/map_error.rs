@@ -81,21 +81,24 @@ fn parse_diagnostic(
     e
 }
 
-/// What the innermost error says: kind, message, help, label.
-fn describe_leaf(
-    err: &EvalAltResult,
-    limits: &Limits,
-) -> (ScriptErrorKind, String, String, String) {
+/// What an error says: kind, message, help, label.
+type Described = (ScriptErrorKind, String, String, String);
+
+/// What the innermost error says: a limit of the sandbox, a Kinema function's refusal, a
+/// `throw`, a missing name, or Rhai's own message.
+fn describe_leaf(err: &EvalAltResult, limits: &Limits) -> Described {
     use EvalAltResult as E;
+    if let Some(limit) = describe_limit(err, limits) {
+        return limit;
+    }
     // Rhai's message without its " (line L, position C)" suffix: the label shows that.
-    let plain = {
+    let plain = || {
         let text = err.to_string();
         match text.rfind(" (line ") {
             Some(i) if text.ends_with(')') => text[..i].to_string(),
             _ => text,
         }
     };
-    let k = ScriptErrorKind::Limit;
     match err {
         E::ErrorRuntime(d, _) => {
             if let Some(api) = d.clone().try_cast::<ApiError>() {
@@ -114,6 +117,47 @@ fn describe_leaf(
                 "thrown here".into(),
             )
         }
+        E::ErrorModuleNotFound(name, _) => (
+            ScriptErrorKind::Import,
+            format!("no module `{name}` next to the script"),
+            "an import names a `.rhai` file relative to the importing script".into(),
+            "not found".into(),
+        ),
+        E::ErrorVariableNotFound(name, _) => (
+            ScriptErrorKind::Runtime,
+            format!("there is no variable `{name}`"),
+            format!(
+                "declare it with `let {name} = ...;`, pass it with `--arg {name}=VALUE`, or read an optional input with `arg(\"{name}\", default)`; functions do not see the script's variables"
+            ),
+            "unknown variable".into(),
+        ),
+        E::ErrorFunctionNotFound(sig, _) => (
+            ScriptErrorKind::Runtime,
+            format!("there is no function `{sig}`"),
+            "check the name and the types of the arguments; docs/rhai.md lists Kinema's functions (angles are deg(..)/rad(..), vectors vec3(..))".into(),
+            "no such function".into(),
+        ),
+        E::ErrorParsing(..) => (
+            ScriptErrorKind::Syntax,
+            plain(),
+            "see the Rhai book (rhai.rs/book) for the syntax".into(),
+            "here".into(),
+        ),
+        _ => (
+            ScriptErrorKind::Runtime,
+            plain(),
+            "see the Rhai book (rhai.rs/book) on runtime errors".into(),
+            "here".into(),
+        ),
+    }
+}
+
+/// A sandbox limit the script hit, with the limit's value from `limits`; None for any
+/// other error.
+fn describe_limit(err: &EvalAltResult, limits: &Limits) -> Option<Described> {
+    use EvalAltResult as E;
+    let k = ScriptErrorKind::Limit;
+    Some(match err {
         E::ErrorTooManyOperations(_) => (
             k,
             format!(
@@ -146,9 +190,10 @@ fn describe_leaf(
                 w if w.starts_with("Length of string") => {
                     ("a string", format!("{} bytes", limits.max_string_size))
                 }
-                w if w.starts_with("Size of object map") => {
-                    ("an object map", format!("{} properties", limits.max_map_size))
-                }
+                w if w.starts_with("Size of object map") => (
+                    "an object map",
+                    format!("{} properties", limits.max_map_size),
+                ),
                 _ => ("an array", format!("{} elements", limits.max_array_size)),
             };
             (
@@ -160,7 +205,10 @@ fn describe_leaf(
         }
         E::ErrorTooManyModules(_) => (
             k,
-            format!("the script imports more than {} modules", limits.max_modules),
+            format!(
+                "the script imports more than {} modules",
+                limits.max_modules
+            ),
             "import fewer modules (every `import` counts, repeated ones too)".into(),
             "one import too many".into(),
         ),
@@ -170,39 +218,8 @@ fn describe_leaf(
             "use arrays or maps for bulk data".into(),
             "here".into(),
         ),
-        E::ErrorModuleNotFound(name, _) => (
-            ScriptErrorKind::Import,
-            format!("no module `{name}` next to the script"),
-            "an import names a `.rhai` file relative to the importing script".into(),
-            "not found".into(),
-        ),
-        E::ErrorVariableNotFound(name, _) => (
-            ScriptErrorKind::Runtime,
-            format!("there is no variable `{name}`"),
-            format!(
-                "declare it with `let {name} = ...;`, pass it with `--arg {name}=VALUE`, or read an optional input with `arg(\"{name}\", default)`; functions do not see the script's variables"
-            ),
-            "unknown variable".into(),
-        ),
-        E::ErrorFunctionNotFound(sig, _) => (
-            ScriptErrorKind::Runtime,
-            format!("there is no function `{sig}`"),
-            "check the name and the types of the arguments; docs/rhai.md lists Kinema's functions (angles are deg(..)/rad(..), vectors vec3(..))".into(),
-            "no such function".into(),
-        ),
-        E::ErrorParsing(..) => (
-            ScriptErrorKind::Syntax,
-            plain,
-            "see the Rhai book (rhai.rs/book) for the syntax".into(),
-            "here".into(),
-        ),
-        _ => (
-            ScriptErrorKind::Runtime,
-            plain,
-            "see the Rhai book (rhai.rs/book) on runtime errors".into(),
-            "here".into(),
-        ),
-    }
+        _ => return None,
+    })
 }
 
 fn pos_of(p: Position) -> Option<(usize, usize)> {

@@ -3,11 +3,14 @@
 
 use foldhash::{HashMap, HashMapExt as _};
 
-use crate::lang::ast::{AnimStmt, Animation, Easing, InterpMode, KeyValue, Path, Range, Span};
+use crate::lang::ast::{
+    AnimStmt, Animation, Easing, Expr, Ident, InterpMode, Key, KeyValue, Path, Range, Span,
+};
 use crate::lang::check::Checker;
 use crate::lang::check::anim_tracks::{TrackSpan, warn_tracks};
 use crate::lang::check::expr::{Env, Poison, Sink, V, scalar, time, vec3};
-use crate::lang::check::pose::{REST, body, find_joint, goal, positive};
+use crate::lang::check::goal::{goal, positive};
+use crate::lang::check::pose::{REST, body, find_joint};
 use crate::lang::check::program::{
     AnimationDef, IkTrackDef, JointKindDef, KeyDef, KeyValueDef, Origin, PinDef, SkeletonDef,
     TargetDef,
@@ -16,6 +19,8 @@ use crate::lang::check::value::fmt_num;
 use crate::lang::diag::LangError;
 
 impl Checker<'_> {
+    /// Checks an `animation` item: its options once each, its keys in time order, its
+    /// interpolations against the joints, its IK and pin tracks, then the whole clip.
     pub(crate) fn animation(&mut self, a: &Animation, file: usize, sink: &mut Sink) {
         let name_ok = self.name_ok(&a.name, "animation", sink);
         let program = &self.program;
@@ -31,9 +36,169 @@ impl Checker<'_> {
             // Still check the expressions we can, without the skeleton.
             return;
         };
-        let mut def = AnimationDef {
+        let mut st = AnimState::new(a, si, file);
+        for stmt in &a.stmts {
+            self.anim_stmt(stmt, &mut st, sink);
+        }
+        self.finish_animation(a, st, sink);
+        if name_ok && fresh {
+            self.anim_names
+                .insert(a.name.name.clone(), self.program.animations.len() - 1);
+        }
+    }
+
+    /// Checks one statement of an animation body against its skeleton and the options so far.
+    fn anim_stmt(&self, stmt: &AnimStmt, st: &mut AnimState, sink: &mut Sink) {
+        let env = Env {
+            lets: &self.lets,
+            failed_lets: &self.failed_lets,
+            fps: st.def.fps,
+        };
+        let sk = &self.program.skeletons[st.def.skeleton];
+        match stmt {
+            AnimStmt::Fps(e, span) => st.fps(e, *span, &env, sink),
+            AnimStmt::Loop(span) | AnimStmt::Clamp(span) => {
+                if st.once("loop/clamp".to_owned(), *span, sink) {
+                    st.def.looping = matches!(stmt, AnimStmt::Loop(_));
+                }
+            }
+            AnimStmt::Interpolate {
+                joint,
+                mode,
+                mode_span,
+                span,
+            } => st.interpolate(sk, joint.as_ref(), (*mode, *mode_span), *span, sink),
+            AnimStmt::Key(k) => self.key(k, st, &env, sink),
+            AnimStmt::Ik {
+                goal: g,
+                during,
+                blend,
+                span,
+            } => {
+                let stmt_span = written(*span, during, blend.as_ref());
+                let r = goal(sk, g, st.file, &env, sink);
+                let range = time_range(during, &env, sink);
+                let blend = blend_time(blend.as_ref(), &env, sink);
+                if let (Ok((goal, m)), Ok(range), Ok(blend)) = (r, range, blend) {
+                    st.track(false, goal.effector, range, blend, stmt_span);
+                    st.def.ik.push(IkTrackDef {
+                        goal,
+                        method: m.map(|m| m.0),
+                        range,
+                        blend,
+                    });
+                }
+            }
+            AnimStmt::Pin {
+                effector,
+                during,
+                blend,
+                span,
+            } => {
+                let stmt_span = written(*span, during, blend.as_ref());
+                let j = find_joint(sk, effector, sink);
+                let range = time_range(during, &env, sink);
+                let blend = blend_time(blend.as_ref(), &env, sink);
+                if let (Ok(effector), Ok(range), Ok(blend)) = (j, range, blend) {
+                    st.track(true, effector, range, blend, stmt_span);
+                    let origin = Origin {
+                        file: st.file,
+                        span: *span,
+                    };
+                    st.def.pins.push(PinDef {
+                        effector,
+                        range,
+                        blend,
+                        origin,
+                    });
+                }
+            }
+        }
+    }
+
+    /// Checks a keyframe: its time after the previous key's, its pose on the animation's
+    /// skeleton, its easing.
+    fn key(&self, k: &Key, st: &mut AnimState, env: &Env<'_>, sink: &mut Sink) {
+        let si = st.def.skeleton;
+        let t = time(&k.time, env, sink);
+        let value = match &k.value {
+            KeyValue::Pose(id) if id.name == REST => Some(KeyValueDef::Rest),
+            KeyValue::Pose(id) => self
+                .find_pose(id, sink)
+                .filter(|&p| self.same_skeleton(p, Some(si), id, sink))
+                .map(KeyValueDef::Pose),
+            KeyValue::Partial(b) => Some(KeyValueDef::Partial(body(
+                &self.program.skeletons[si],
+                b,
+                st.file,
+                env,
+                sink,
+            ))),
+        };
+        let ease = k
+            .ease
+            .as_ref()
+            .and_then(|(e, s)| easing(e, *s, env, sink).ok());
+        let Ok(t) = t else { return };
+        key_order(st.prev_key, t, k.time.span, sink);
+        st.prev_key = Some((t, k.time.span));
+        if let Some(value) = value {
+            st.def.keys.push(KeyDef {
+                time: t,
+                value,
+                ease,
+                interp: k.interp.map(|(m, _)| m),
+                origin: Origin {
+                    file: st.file,
+                    span: k.span,
+                },
+            });
+        }
+    }
+
+    /// The checks on the whole clip (frame budget, tracks against the key range, at least one
+    /// key), then the clip joins the program.
+    fn finish_animation(&mut self, a: &Animation, st: AnimState, sink: &mut Sink) {
+        let def = st.def;
+        let sk = &self.program.skeletons[def.skeleton];
+        frame_budget(&def, sk, st.fps_span, sink);
+        let key_times = def.keys.iter().map(|k| k.time);
+        let first = key_times.clone().fold(f64::INFINITY, f64::min);
+        let last = key_times.fold(f64::NEG_INFINITY, f64::max);
+        if first <= last {
+            warn_tracks(sk, &st.tracks, (first, last), def.looping, sink);
+        }
+        if !a.stmts.iter().any(|s| matches!(s, AnimStmt::Key(_))) {
+            sink.errors.push(LangError::NoKeys {
+                name: a.name.name.clone(),
+                span: a.name.span.into(),
+            });
+        }
+        self.program.animations.push(def);
+    }
+}
+
+/// What the statements of one `animation` gather while they are checked in order.
+struct AnimState {
+    /// The clip being built.
+    def: AnimationDef,
+    /// The file the animation is in.
+    file: usize,
+    /// Options given once (`fps`, `loop`/`clamp`, `interpolate J`), at their first span.
+    seen: HashMap<String, Span>,
+    /// The previous key's time (s) and span.
+    prev_key: Option<(f64, Span)>,
+    /// Where `fps` was written.
+    fps_span: Option<Span>,
+    /// The IK and pin tracks, for the overlap warnings.
+    tracks: Vec<TrackSpan>,
+}
+
+impl AnimState {
+    fn new(a: &Animation, skeleton: usize, file: usize) -> Self {
+        let def = AnimationDef {
             name: a.name.name.clone(),
-            skeleton: si,
+            skeleton,
             fps: None,
             looping: false,
             keys: Vec::new(),
@@ -46,195 +211,100 @@ impl Checker<'_> {
                 span: a.name.span,
             },
         };
-        let mut seen: HashMap<String, Span> = HashMap::new();
-        let mut once = |key: String, span: Span, sink: &mut Sink| -> bool {
-            if let Some(first) = seen.get(&key) {
-                sink.errors.push(LangError::DuplicateOption {
-                    option: key,
-                    span: span.into(),
-                    first: (*first).into(),
-                });
-                return false;
-            }
-            seen.insert(key, span);
-            true
-        };
-        let mut prev_key: Option<(f64, Span)> = None;
-        let mut fps_span: Option<Span> = None;
-        let mut tracks: Vec<TrackSpan> = Vec::new();
-        for st in &a.stmts {
-            let env = Env {
-                lets: &self.lets,
-                failed_lets: &self.failed_lets,
-                fps: def.fps,
-            };
-            let sk = &self.program.skeletons[si];
-            match st {
-                AnimStmt::Fps(e, span) => {
-                    if once("fps".to_owned(), *span, sink) {
-                        fps_span = Some(e.span);
-                        // A bad fps (reported) still stands for one, so that frame times
-                        // do not report "no fps"; any positive rate keeps the keys' order,
-                        // and the program has an error, so it is never sampled.
-                        def.fps = Some(
-                            positive(scalar(e, &env, sink), "`fps`", e.span, sink).unwrap_or(1.0),
-                        );
-                    }
-                }
-                AnimStmt::Loop(span) | AnimStmt::Clamp(span) => {
-                    if once("loop/clamp".to_owned(), *span, sink) {
-                        def.looping = matches!(st, AnimStmt::Loop(_));
-                    }
-                }
-                AnimStmt::Interpolate {
-                    joint,
-                    mode,
-                    mode_span,
-                    span,
-                } => match joint {
-                    None => {
-                        if once("interpolate *".to_owned(), *span, sink) {
-                            def.default_interp = Some(*mode);
-                        }
-                    }
-                    Some(id) => {
-                        let Ok(j) = find_joint(sk, id, sink) else {
-                            continue;
-                        };
-                        if !once(format!("interpolate {}", id.name), *span, sink) {
-                            continue;
-                        }
-                        if interp_fits(sk, j, *mode, *mode_span, sink).is_ok() {
-                            def.interp.push((j, *mode));
-                        }
-                    }
-                },
-                AnimStmt::Key(k) => {
-                    let t = time(&k.time, &env, sink);
-                    let value = match &k.value {
-                        KeyValue::Pose(id) if id.name == REST => Some(KeyValueDef::Rest),
-                        KeyValue::Pose(id) => self
-                            .find_pose(id, sink)
-                            .filter(|&p| self.same_skeleton(p, Some(si), id, sink))
-                            .map(KeyValueDef::Pose),
-                        KeyValue::Partial(b) => {
-                            Some(KeyValueDef::Partial(body(sk, b, file, &env, sink)))
-                        }
-                    };
-                    let ease = k
-                        .ease
-                        .as_ref()
-                        .and_then(|(e, s)| easing(e, *s, &env, sink).ok());
-                    let Ok(t) = t else { continue };
-                    if let Some((pt, ps)) = prev_key
-                        && t <= pt
-                    {
-                        sink.errors.push(LangError::TimeOrder {
-                            time: round(t),
-                            prev: round(pt),
-                            span: k.time.span.into(),
-                            prev_span: ps.into(),
-                        });
-                    } else if let Some((pt, _)) = prev_key
-                        && t - pt < crate::anim::MIN_KEY_GAP
-                    {
-                        sink.errors.push(LangError::Value {
-                            message: format!(
-                                "this key is {:e} s after the previous one; keys must be at \
-                                 least 1 ns apart",
-                                t - pt
-                            ),
-                            label: "less than 1 ns after the previous key".to_owned(),
-                            span: k.time.span.into(),
-                            help: Some(
-                                "move the key later, or merge it with the previous one".to_owned(),
-                            ),
-                        });
-                    }
-                    prev_key = Some((t, k.time.span));
-                    if let Some(value) = value {
-                        def.keys.push(KeyDef {
-                            time: t,
-                            value,
-                            ease,
-                            interp: k.interp.map(|(m, _)| m),
-                            origin: Origin { file, span: k.span },
-                        });
-                    }
-                }
-                AnimStmt::Ik {
-                    goal: g,
-                    during,
-                    blend,
-                    span,
-                } => {
-                    let stmt_span = written(*span, during, blend.as_ref());
-                    let r = goal(sk, g, file, &env, sink);
-                    let range = time_range(during, &env, sink);
-                    let blend = blend_time(blend.as_ref(), &env, sink);
-                    if let (Ok((goal, m)), Ok(range), Ok(blend)) = (r, range, blend) {
-                        tracks.push(TrackSpan {
-                            pin: false,
-                            effector: goal.effector,
-                            range,
-                            blend,
-                            span: stmt_span,
-                        });
-                        def.ik.push(IkTrackDef {
-                            goal,
-                            method: m.map(|m| m.0),
-                            range,
-                            blend,
-                        });
-                    }
-                }
-                AnimStmt::Pin {
-                    effector,
-                    during,
-                    blend,
-                    span,
-                } => {
-                    let stmt_span = written(*span, during, blend.as_ref());
-                    let j = find_joint(sk, effector, sink);
-                    let range = time_range(during, &env, sink);
-                    let blend = blend_time(blend.as_ref(), &env, sink);
-                    if let (Ok(effector), Ok(range), Ok(blend)) = (j, range, blend) {
-                        tracks.push(TrackSpan {
-                            pin: true,
-                            effector,
-                            range,
-                            blend,
-                            span: stmt_span,
-                        });
-                        def.pins.push(PinDef {
-                            effector,
-                            range,
-                            blend,
-                            origin: Origin { file, span: *span },
-                        });
-                    }
-                }
-            }
+        AnimState {
+            def,
+            file,
+            seen: HashMap::new(),
+            prev_key: None,
+            fps_span: None,
+            tracks: Vec::new(),
         }
-        frame_budget(&def, &self.program.skeletons[si], fps_span, sink);
-        let key_times = def.keys.iter().map(|k| k.time);
-        let first = key_times.clone().fold(f64::INFINITY, f64::min);
-        let last = key_times.fold(f64::NEG_INFINITY, f64::max);
-        if first <= last {
-            let sk = &self.program.skeletons[si];
-            warn_tracks(sk, &tracks, (first, last), def.looping, sink);
-        }
-        if !a.stmts.iter().any(|s| matches!(s, AnimStmt::Key(_))) {
-            sink.errors.push(LangError::NoKeys {
-                name: a.name.name.clone(),
-                span: a.name.span.into(),
+    }
+
+    /// True the first time option `key` is given; reports `kinema::duplicate_option` after.
+    fn once(&mut self, key: String, span: Span, sink: &mut Sink) -> bool {
+        if let Some(first) = self.seen.get(&key) {
+            sink.errors.push(LangError::DuplicateOption {
+                option: key,
+                span: span.into(),
+                first: (*first).into(),
             });
+            return false;
         }
-        if name_ok && fresh {
-            self.anim_names
-                .insert(a.name.name.clone(), self.program.animations.len());
+        self.seen.insert(key, span);
+        true
+    }
+
+    /// `fps N`.
+    fn fps(&mut self, e: &Expr, span: Span, env: &Env<'_>, sink: &mut Sink) {
+        if self.once("fps".to_owned(), span, sink) {
+            self.fps_span = Some(e.span);
+            // A bad fps (reported) still stands for one, so that frame times do not report
+            // "no fps"; any positive rate keeps the keys' order, and the program has an
+            // error, so it is never sampled.
+            self.def.fps =
+                Some(positive(scalar(e, env, sink), "`fps`", e.span, sink).unwrap_or(1.0));
         }
-        self.program.animations.push(def);
+    }
+
+    /// `interpolate * MODE` or `interpolate JOINT MODE`.
+    fn interpolate(
+        &mut self,
+        sk: &SkeletonDef,
+        joint: Option<&Ident>,
+        (mode, mode_span): (InterpMode, Span),
+        span: Span,
+        sink: &mut Sink,
+    ) {
+        let Some(id) = joint else {
+            if self.once("interpolate *".to_owned(), span, sink) {
+                self.def.default_interp = Some(mode);
+            }
+            return;
+        };
+        let Ok(j) = find_joint(sk, id, sink) else {
+            return;
+        };
+        if self.once(format!("interpolate {}", id.name), span, sink)
+            && interp_fits(sk, j, mode, mode_span, sink).is_ok()
+        {
+            self.def.interp.push((j, mode));
+        }
+    }
+
+    /// Records an IK goal's or a pin's time span for the overlap warnings.
+    fn track(&mut self, pin: bool, effector: usize, range: (f64, f64), blend: f64, span: Span) {
+        self.tracks.push(TrackSpan {
+            pin,
+            effector,
+            range,
+            blend,
+            span,
+        });
+    }
+}
+
+/// Reports a key at or before the previous one (`kinema::time_order`), or less than
+/// [`crate::anim::MIN_KEY_GAP`] after it.
+fn key_order(prev_key: Option<(f64, Span)>, t: f64, span: Span, sink: &mut Sink) {
+    let Some((pt, ps)) = prev_key else { return };
+    if t <= pt {
+        sink.errors.push(LangError::TimeOrder {
+            time: round(t),
+            prev: round(pt),
+            span: span.into(),
+            prev_span: ps.into(),
+        });
+    } else if t - pt < crate::anim::MIN_KEY_GAP {
+        sink.errors.push(LangError::Value {
+            message: format!(
+                "this key is {:e} s after the previous one; keys must be at least 1 ns apart",
+                t - pt
+            ),
+            label: "less than 1 ns after the previous key".to_owned(),
+            span: span.into(),
+            help: Some("move the key later, or merge it with the previous one".to_owned()),
+        });
     }
 }
 
@@ -264,7 +334,7 @@ fn frame_budget(def: &AnimationDef, sk: &SkeletonDef, fps_span: Option<Span>, si
 
 /// A goal statement's span from its start to the end of its range or blend time (the
 /// statement's own span runs on to the next one).
-fn written(stmt: Span, during: &Range, blend: Option<&crate::lang::ast::Expr>) -> Span {
+fn written(stmt: Span, during: &Range, blend: Option<&Expr>) -> Span {
     let end = blend.map_or(during.hi.span.end, |b| b.span.end.max(during.hi.span.end));
     Span::new(stmt.start, end.max(stmt.start))
 }
@@ -368,7 +438,7 @@ fn time_range(r: &Range, env: &Env<'_>, sink: &mut Sink) -> V<(f64, f64)> {
     Ok((a, b))
 }
 
-fn blend_time(e: Option<&crate::lang::ast::Expr>, env: &Env<'_>, sink: &mut Sink) -> V<f64> {
+fn blend_time(e: Option<&Expr>, env: &Env<'_>, sink: &mut Sink) -> V<f64> {
     let Some(e) = e else { return Ok(0.0) };
     let b = time(e, env, sink)?;
     if b < 0.0 {

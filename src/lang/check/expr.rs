@@ -6,7 +6,8 @@ use foldhash::HashMap;
 
 use glam::{DQuat, DVec3};
 
-use crate::lang::ast::{Axis, BinOp, Expr, ExprKind, Span, Unit};
+use crate::lang::ast::{Axis, BinOp, Expr, ExprKind, Ident, Span, Unit};
+use crate::lang::check::call::call;
 use crate::lang::check::value::{Dim, Numbers, Rotation, Value, fmt_num};
 use crate::lang::diag::LangError;
 use crate::lang::suggest::did_you_mean;
@@ -44,25 +45,7 @@ pub(crate) struct Env<'a> {
     pub(crate) fps: Option<f64>,
 }
 
-/// The functions an expression may call, with their arity (min, max).
-pub(crate) const FUNCTIONS: [(&str, usize, usize); 14] = [
-    ("sin", 1, 1),
-    ("cos", 1, 1),
-    ("tan", 1, 1),
-    ("asin", 1, 1),
-    ("acos", 1, 1),
-    ("atan", 1, 1),
-    ("atan2", 2, 2),
-    ("sqrt", 1, 1),
-    ("abs", 1, 1),
-    ("min", 2, usize::MAX),
-    ("max", 2, usize::MAX),
-    ("deg", 1, 1),
-    ("rad", 1, 1),
-    ("pi", 0, 0),
-];
-
-fn mismatch<T>(
+pub(crate) fn mismatch<T>(
     sink: &mut Sink,
     expected: &str,
     found: &str,
@@ -77,7 +60,7 @@ fn mismatch<T>(
     })
 }
 
-fn type_mismatch<T>(
+pub(crate) fn type_mismatch<T>(
     sink: &mut Sink,
     expected: &str,
     found: &str,
@@ -92,7 +75,7 @@ fn type_mismatch<T>(
     })
 }
 
-fn finite(v: f64, span: Span, sink: &mut Sink) -> V<f64> {
+pub(crate) fn finite(v: f64, span: Span, sink: &mut Sink) -> V<f64> {
     if v.is_finite() {
         Ok(v)
     } else {
@@ -108,42 +91,8 @@ fn finite(v: f64, span: Span, sink: &mut Sink) -> V<f64> {
 /// Evaluates an expression.
 pub(crate) fn eval(e: &Expr, env: &Env<'_>, sink: &mut Sink) -> V<Value> {
     match &e.kind {
-        ExprKind::Number { value, unit } => {
-            let (v, d) = match unit {
-                None => (*value, Dim::Scalar),
-                Some(Unit::Deg) => (value.to_radians(), Dim::Angle),
-                Some(Unit::Rad) => (*value, Dim::Angle),
-                Some(Unit::S) => (*value, Dim::Time),
-                Some(Unit::Ms) => (value / 1000.0, Dim::Time),
-                Some(Unit::F) => match env.fps {
-                    Some(fps) => (value / fps, Dim::Time),
-                    None => {
-                        return sink.push(LangError::NoFps {
-                            span: e.span.into(),
-                        });
-                    }
-                },
-                Some(Unit::M) => (*value, Dim::Length),
-                Some(Unit::Cm) => (value / 100.0, Dim::Length),
-                Some(Unit::Mm) => (value / 1000.0, Dim::Length),
-            };
-            Ok(Value::Num(finite(v, e.span, sink)?, d))
-        }
-        ExprKind::Var(id) => match env.lets.get(&id.name) {
-            Some(v) => Ok(v.clone()),
-            None if id.name == "pi" => Ok(Value::Num(std::f64::consts::PI, Dim::Scalar)),
-            None if env.failed_lets.contains(&id.name) => Err(Poison),
-            None => {
-                let mut names: Vec<&str> = env.lets.keys().map(String::as_str).collect();
-                names.sort_unstable();
-                names.push("pi");
-                sink.push(LangError::UnknownConstant {
-                    name: id.name.clone(),
-                    span: id.span.into(),
-                    help: did_you_mean(&id.name, names),
-                })
-            }
-        },
+        ExprKind::Number { value, unit } => number(*value, *unit, e.span, env, sink),
+        ExprKind::Var(id) => constant(id, env, sink),
         ExprKind::Neg(inner) => match eval(inner, env, sink)? {
             Value::Num(v, d) => Ok(Value::Num(-v, d)),
             Value::Tuple(v) => Ok(Value::Tuple(v.into_iter().map(|(x, d)| (-x, d)).collect())),
@@ -164,63 +113,19 @@ pub(crate) fn eval(e: &Expr, env: &Env<'_>, sink: &mut Sink) -> V<Value> {
             call(name.name.as_str(), name.span, args, e.span, env, sink)
         }
         ExprKind::Tuple(items) => {
-            let mut out = Numbers::with_capacity(items.len());
-            let mut bad = false;
-            for it in items {
-                match eval(it, env, sink) {
-                    Ok(Value::Num(v, d)) => out.push((v, d)),
-                    Ok(other) => {
-                        bad = true;
-                        let _ =
-                            type_mismatch::<()>(sink, "a number", &other.describe(), it.span, None);
-                    }
-                    Err(Poison) => bad = true,
+            let mut out = Numbers::from_elem((0.0, Dim::Scalar), items.len());
+            fill(&mut out, items, sink, |it, sink| {
+                match eval(it, env, sink)? {
+                    Value::Num(v, d) => Ok((v, d)),
+                    other => type_mismatch(sink, "a number", &other.describe(), it.span, None),
                 }
-            }
-            if bad {
-                Err(Poison)
-            } else {
-                Ok(Value::Tuple(out))
-            }
+            })?;
+            Ok(Value::Tuple(out))
         }
         ExprKind::Quat(parts) => {
             let mut c = [0.0; 4];
-            let mut bad = false;
-            for (slot, p) in c.iter_mut().zip(parts.iter()) {
-                match scalar(p, env, sink) {
-                    Ok(v) => *slot = v,
-                    Err(Poison) => bad = true,
-                }
-            }
-            if bad {
-                return Err(Poison);
-            }
-            // Written (w, x, y, z); glam stores (x, y, z, w).
-            let q = DQuat::from_xyzw(c[1], c[2], c[3], c[0]);
-            // Scaled by the largest component first, so that no square overflows (a
-            // length of 1e200 is normalised, as `eval` needs it) or underflows.
-            let big = c.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            let (q, n) = if big > 0.0 && big.is_finite() {
-                let s = q / big;
-                (s, s.length() * big)
-            } else {
-                (q, q.length())
-            };
-            if n < 1e-12 {
-                return sink.push(LangError::Value {
-                    message: "a zero quaternion is not a rotation".to_owned(),
-                    label: "length 0".to_owned(),
-                    span: e.span.into(),
-                    help: Some("the identity is quat(1, 0, 0, 0)".to_owned()),
-                });
-            }
-            if (n - 1.0).abs() > 1e-6 {
-                sink.warn(LangError::QuatNorm {
-                    norm: fmt_num(n),
-                    span: e.span.into(),
-                });
-            }
-            Ok(Value::Rot(Rotation::Quat(q.normalize())))
+            fill(&mut c, &parts[..], sink, |p, sink| scalar(p, env, sink))?;
+            quat(c, e.span, sink)
         }
         ExprKind::Rot {
             axis: ax,
@@ -232,20 +137,98 @@ pub(crate) fn eval(e: &Expr, env: &Env<'_>, sink: &mut Sink) -> V<Value> {
         }
         ExprKind::Euler { order, angles, .. } => {
             let mut out = [0.0; 3];
-            let mut bad = false;
-            for (slot, a) in out.iter_mut().zip(angles.iter()) {
-                match angle(a, env, sink) {
-                    Ok(v) => *slot = v,
-                    Err(Poison) => bad = true,
-                }
-            }
-            if bad {
-                Err(Poison)
-            } else {
-                Ok(Value::Rot(Rotation::Euler(*order, out)))
-            }
+            fill(&mut out, &angles[..], sink, |a, sink| angle(a, env, sink))?;
+            Ok(Value::Rot(Rotation::Euler(*order, out)))
         }
     }
+}
+
+/// Evaluates each of `items` into its slot of `out`, reporting every failure, not only the
+/// first; `Poison` when any failed.
+pub(crate) fn fill<T>(
+    out: &mut [T],
+    items: &[Expr],
+    sink: &mut Sink,
+    mut one: impl FnMut(&Expr, &mut Sink) -> V<T>,
+) -> V<()> {
+    let mut bad = false;
+    for (slot, it) in out.iter_mut().zip(items) {
+        match one(it, sink) {
+            Ok(v) => *slot = v,
+            Err(Poison) => bad = true,
+        }
+    }
+    if bad { Err(Poison) } else { Ok(()) }
+}
+
+/// A number with its unit, converted to seconds, metres or radians; frames (`f`) take the
+/// animation's rate.
+fn number(value: f64, unit: Option<Unit>, span: Span, env: &Env<'_>, sink: &mut Sink) -> V<Value> {
+    let (v, d) = match unit {
+        None => (value, Dim::Scalar),
+        Some(Unit::Deg) => (value.to_radians(), Dim::Angle),
+        Some(Unit::Rad) => (value, Dim::Angle),
+        Some(Unit::S) => (value, Dim::Time),
+        Some(Unit::Ms) => (value / 1000.0, Dim::Time),
+        Some(Unit::F) => match env.fps {
+            Some(fps) => (value / fps, Dim::Time),
+            None => return sink.push(LangError::NoFps { span: span.into() }),
+        },
+        Some(Unit::M) => (value, Dim::Length),
+        Some(Unit::Cm) => (value / 100.0, Dim::Length),
+        Some(Unit::Mm) => (value / 1000.0, Dim::Length),
+    };
+    Ok(Value::Num(finite(v, span, sink)?, d))
+}
+
+/// A `let` constant, or `pi`.
+fn constant(id: &Ident, env: &Env<'_>, sink: &mut Sink) -> V<Value> {
+    match env.lets.get(&id.name) {
+        Some(v) => Ok(v.clone()),
+        None if id.name == "pi" => Ok(Value::Num(std::f64::consts::PI, Dim::Scalar)),
+        None if env.failed_lets.contains(&id.name) => Err(Poison),
+        None => {
+            let mut names: Vec<&str> = env.lets.keys().map(String::as_str).collect();
+            names.sort_unstable();
+            names.push("pi");
+            sink.push(LangError::UnknownConstant {
+                name: id.name.clone(),
+                span: id.span.into(),
+                help: did_you_mean(&id.name, names),
+            })
+        }
+    }
+}
+
+/// `quat(w, x, y, z)`, normalised; a zero quaternion is an error, one far from unit length
+/// a warning.
+fn quat(c: [f64; 4], span: Span, sink: &mut Sink) -> V<Value> {
+    // Written (w, x, y, z); glam stores (x, y, z, w).
+    let q = DQuat::from_xyzw(c[1], c[2], c[3], c[0]);
+    // Scaled by the largest component first, so that no square overflows (a length of
+    // 1e200 is normalised, as `eval` needs it) or underflows.
+    let big = c.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let (q, n) = if big > 0.0 && big.is_finite() {
+        let s = q / big;
+        (s, s.length() * big)
+    } else {
+        (q, q.length())
+    };
+    if n < 1e-12 {
+        return sink.push(LangError::Value {
+            message: "a zero quaternion is not a rotation".to_owned(),
+            label: "length 0".to_owned(),
+            span: span.into(),
+            help: Some("the identity is quat(1, 0, 0, 0)".to_owned()),
+        });
+    }
+    if (n - 1.0).abs() > 1e-6 {
+        sink.warn(LangError::QuatNorm {
+            norm: fmt_num(n),
+            span: span.into(),
+        });
+    }
+    Ok(Value::Rot(Rotation::Quat(q.normalize())))
 }
 
 fn binary(
@@ -355,7 +338,7 @@ fn apply(op: BinOp, x: f64, y: f64) -> f64 {
 
 /// The dimension of `x op y`. A bare number adds to a length (metres); an exact zero
 /// adds to anything.
-fn num_dim(
+pub(crate) fn num_dim(
     op: BinOp,
     (x, dx): (f64, Dim),
     (y, dy): (f64, Dim),
@@ -406,127 +389,6 @@ fn unit_help(d: Dim) -> Option<String> {
         Dim::Time => Some("give the number a unit: `0.5s`, `250ms` or `12f`".to_owned()),
         _ => None,
     }
-}
-
-fn call(
-    name: &str,
-    name_span: Span,
-    args: &[Expr],
-    span: Span,
-    env: &Env<'_>,
-    sink: &mut Sink,
-) -> V<Value> {
-    let Some(&(_, lo, hi)) = FUNCTIONS.iter().find(|f| f.0 == name) else {
-        let mut names: Vec<&str> = FUNCTIONS.iter().map(|f| f.0).collect();
-        names.extend(["quat", "rot", "euler"]);
-        let list = names.join(", ");
-        let help = match did_you_mean(name, names) {
-            Some(d) => format!("{d} the functions are: {list}"),
-            None => format!("the functions are: {list}"),
-        };
-        return sink.push(LangError::UnknownFunction {
-            name: name.to_owned(),
-            span: name_span.into(),
-            help: Some(help),
-        });
-    };
-    if args.len() < lo || args.len() > hi {
-        let want = match (lo, hi) {
-            (0, 0) => "no arguments".to_owned(),
-            (1, 1) => "one argument".to_owned(),
-            (2, 2) => "two arguments".to_owned(),
-            (l, _) => format!("at least {l} arguments"),
-        };
-        return sink.push(LangError::Arity {
-            message: format!("`{name}` takes {want}, found {}", args.len()),
-            label: crate::plural::count(args.len(), "argument"),
-            span: span.into(),
-            help: None,
-        });
-    }
-    let vals: Vec<V<Value>> = args.iter().map(|a| eval(a, env, sink)).collect();
-    let mut nums = Vec::with_capacity(vals.len());
-    for (v, a) in vals.into_iter().zip(args) {
-        match v? {
-            Value::Num(x, d) => nums.push((x, d, a.span)),
-            other => return type_mismatch(sink, "a number", &other.describe(), a.span, None),
-        }
-    }
-    let need = |sink: &mut Sink, (x, d, s): (f64, Dim, Span), want: Dim| -> V<f64> {
-        if d == want || (x == 0.0 && d == Dim::Scalar) {
-            Ok(x)
-        } else if d == Dim::Scalar && want == Dim::Angle {
-            sink.push(LangError::MissingUnit {
-                expected: "an angle",
-                span: s.into(),
-                help: Some(format!(
-                    "write `{}deg` or `{}rad`; `{name}` takes an angle",
-                    fmt_num(x),
-                    fmt_num(x)
-                )),
-            })
-        } else {
-            mismatch(sink, want.article(), d.article(), s, None)
-        }
-    };
-    let first = nums.first().copied().unwrap_or((0.0, Dim::Scalar, span));
-    let out = match name {
-        "sin" => Value::Num(need(sink, first, Dim::Angle)?.sin(), Dim::Scalar),
-        "cos" => Value::Num(need(sink, first, Dim::Angle)?.cos(), Dim::Scalar),
-        "tan" => Value::Num(need(sink, first, Dim::Angle)?.tan(), Dim::Scalar),
-        "asin" | "acos" => {
-            let x = need(sink, first, Dim::Scalar)?;
-            if !(-1.0..=1.0).contains(&x) {
-                return sink.push(LangError::Value {
-                    message: format!("`{name}` takes a number in -1..1, found {}", fmt_num(x)),
-                    label: "out of range".to_owned(),
-                    span: first.2.into(),
-                    help: None,
-                });
-            }
-            Value::Num(if name == "asin" { x.asin() } else { x.acos() }, Dim::Angle)
-        }
-        "atan" => Value::Num(need(sink, first, Dim::Scalar)?.atan(), Dim::Angle),
-        "atan2" => {
-            let (y, x) = (first, nums.get(1).copied().unwrap_or(first));
-            let xv = need(sink, x, y.1)?;
-            Value::Num(y.0.atan2(xv), Dim::Angle)
-        }
-        "sqrt" => {
-            let x = need(sink, first, Dim::Scalar)?;
-            if x < 0.0 {
-                return sink.push(LangError::Value {
-                    message: format!("`sqrt` of a negative number ({})", fmt_num(x)),
-                    label: "negative".to_owned(),
-                    span: first.2.into(),
-                    help: None,
-                });
-            }
-            Value::Num(x.sqrt(), Dim::Scalar)
-        }
-        "abs" => Value::Num(first.0.abs(), first.1),
-        "min" | "max" => {
-            let mut dim = first.1;
-            let mut acc = first.0;
-            for &n in nums.iter().skip(1) {
-                let d = num_dim(BinOp::Add, (acc, dim), (n.0, n.1), n.2, sink)?;
-                dim = d;
-                acc = if name == "min" {
-                    acc.min(n.0)
-                } else {
-                    acc.max(n.0)
-                };
-            }
-            Value::Num(acc, dim)
-        }
-        "deg" => Value::Num(need(sink, first, Dim::Scalar)?.to_radians(), Dim::Angle),
-        "rad" => Value::Num(need(sink, first, Dim::Scalar)?, Dim::Angle),
-        _ => Value::Num(std::f64::consts::PI, Dim::Scalar),
-    };
-    if let Value::Num(v, _) = out {
-        finite(v, span, sink)?;
-    }
-    Ok(out)
 }
 
 /// A number of dimension `want`; a bare number is accepted as metres where a length

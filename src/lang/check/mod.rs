@@ -10,8 +10,10 @@
 
 mod anim;
 mod anim_tracks;
+mod call;
 mod expr;
 mod generate;
+mod goal;
 mod pose;
 pub mod program;
 mod skeleton;
@@ -19,7 +21,7 @@ pub mod value;
 
 /// The expression functions and their arity (`expr.rs`), for the language reference.
 #[cfg(test)]
-pub(crate) use expr::FUNCTIONS;
+pub(crate) use call::FUNCTIONS;
 
 use foldhash::{HashMap, HashMapExt as _, HashSet, HashSetExt as _};
 use std::path::{Path, PathBuf};

@@ -5,18 +5,14 @@ use foldhash::{HashMap, HashMapExt as _};
 
 use glam::DQuat;
 
-use crate::lang::ast::{
-    Assignment, Goal, GoalOption, Ident, Pose, PoseBase, PoseBody, Solve, Span, Target, Using,
-};
+use crate::lang::ast::{Assignment, Ident, Pose, PoseBase, PoseBody, Solve, Span, Target};
 use crate::lang::check::Checker;
-use crate::lang::check::expr::{
-    Env, Poison, Sink, V, eval, length, quantity, rotation, scalar, tuple_of, vec3,
-};
+use crate::lang::check::expr::{Env, Poison, Sink, V, eval, rotation, tuple_of, vec3};
+use crate::lang::check::goal::{goal, using};
 use crate::lang::check::program::{
-    Assigned, GoalDef, JointDef, JointKindDef, JointValue, Origin, PoseDef, SkeletonDef, SolveDef,
-    SolverSpec, TargetDef,
+    Assigned, JointDef, JointKindDef, JointValue, Origin, PoseDef, SkeletonDef, SolveDef,
 };
-use crate::lang::check::value::{Dim, Rotation, Shown, Value, fmt_num};
+use crate::lang::check::value::{Dim, Rotation, Shown, Value};
 use crate::lang::diag::LangError;
 use crate::lang::suggest::did_you_mean;
 
@@ -265,6 +261,7 @@ pub(crate) fn find_joint(sk: &SkeletonDef, id: &Ident, sink: &mut Sink) -> V<usi
     })
 }
 
+/// Checks `joint = value` or `root.field = value` against the joint's kind.
 fn assign(
     sk: &SkeletonDef,
     a: &Assignment,
@@ -277,37 +274,8 @@ fn assign(
         return Err(Poison);
     };
     let origin = Origin { file, span: a.span };
-    let name = &j.name;
-    let e = &a.value;
     if let JointKindDef::Root = j.kind {
-        let field = a.field.as_ref().map(|f| f.name.as_str());
-        let value = match field {
-            Some("position") => JointValue::RootPosition(vec3(
-                e,
-                &format_args!("`{name}.position` takes"),
-                env,
-                sink,
-            )?),
-            Some("orientation") => JointValue::RootOrientation(rotation(e, env, sink)?),
-            _ => {
-                let (span, label, help) = match &a.field {
-                    Some(f) => (
-                        f.span,
-                        "not a field of a root",
-                        did_you_mean(&f.name, ["position", "orientation"]),
-                    ),
-                    None => (a.joint.span, "a root has two fields", None),
-                };
-                return sink.push(LangError::UnknownField {
-                    message: format!(
-                        "set the root `{name}` by `{name}.position` or `{name}.orientation`"
-                    ),
-                    label: label.to_owned(),
-                    span: span.into(),
-                    help: help.or_else(|| Some(format!("e.g. `{name}.position = (0, 1, 0)`"))),
-                });
-            }
-        };
+        let value = root_value(j, a, env, sink)?;
         return Ok(Assigned {
             joint: ji,
             value,
@@ -315,6 +283,7 @@ fn assign(
         });
     }
     if let Some(f) = &a.field {
+        let name = &j.name;
         return sink.push(LangError::UnknownField {
             message: format!(
                 "`{name}` is a {} joint; only a root has fields",
@@ -325,86 +294,110 @@ fn assign(
             help: Some(format!("write `{name} = value`")),
         });
     }
-    let value = match &j.kind {
-        JointKindDef::Hinge(_) => JointValue::Coords(
-            tuple_of(
-                e,
-                1,
-                Dim::Angle,
-                &format_args!("hinge joint `{name}` takes"),
-                env,
-                sink,
-            )?
-            .to_vec(),
-        ),
-        JointKindDef::Universal(..) => JointValue::Coords(
-            tuple_of(
-                e,
-                2,
-                Dim::Angle,
-                &format_args!("universal joint `{name}` takes"),
-                env,
-                sink,
-            )?
-            .to_vec(),
-        ),
-        JointKindDef::Translational(ax) => JointValue::Coords(
-            tuple_of(
-                e,
-                ax.len(),
-                Dim::Length,
-                &format_args!("translational joint `{name}` takes"),
-                env,
-                sink,
-            )?
-            .to_vec(),
-        ),
-        JointKindDef::Gimbal(order) => match eval(e, env, sink)? {
-            Value::Rot(Rotation::Euler(o, angles)) if o == *order => {
-                JointValue::Coords(angles.to_vec())
-            }
-            Value::Rot(r) => JointValue::Coords(gimbal_angles(*order, r.to_quat()).to_vec()),
-            _ => JointValue::Coords(
-                tuple_of(
-                    e,
-                    3,
-                    Dim::Angle,
-                    &format_args!("gimbal joint `{name}` takes euler({}, ..) or", order.name()),
-                    env,
-                    sink,
-                )?
-                .to_vec(),
-            ),
-        },
-        JointKindDef::Free => match eval(e, env, sink)? {
-            Value::Rot(r) => JointValue::Rotation(r.to_quat()),
-            other => {
-                return sink.push(LangError::TypeMismatch {
-                    expected: "a rotation".to_owned(),
-                    found: other.describe(),
-                    span: e.span.into(),
-                    help: Some(format!(
-                        "`{name}` is a free joint: write quat(w, x, y, z), rot(axis, angle) or euler(ORDER, a, b, c)"
-                    )),
-                });
-            }
-        },
-        JointKindDef::Effector => {
-            return sink.push(LangError::TypeMismatch {
-                expected: "a joint with coordinates".to_owned(),
-                found: format!("effector `{name}`"),
-                span: a.joint.span.into(),
-                help: Some("an effector is fixed to its parent; pose the parent joint, or use `solve` with `ik`".to_owned()),
-            });
-        }
-        JointKindDef::Root => return Err(Poison),
-    };
-    warn_value(j, &value, e, sink);
+    let value = joint_value(j, a, env, sink)?;
+    warn_value(j, &value, &a.value, sink);
     Ok(Assigned {
         joint: ji,
         value,
         origin,
     })
+}
+
+/// `root.position = (x, y, z)` or `root.orientation = ROTATION`.
+fn root_value(j: &JointDef, a: &Assignment, env: &Env<'_>, sink: &mut Sink) -> V<JointValue> {
+    let name = &j.name;
+    let e = &a.value;
+    match a.field.as_ref().map(|f| f.name.as_str()) {
+        Some("position") => Ok(JointValue::RootPosition(vec3(
+            e,
+            &format_args!("`{name}.position` takes"),
+            env,
+            sink,
+        )?)),
+        Some("orientation") => Ok(JointValue::RootOrientation(rotation(e, env, sink)?)),
+        _ => {
+            let (span, label, help) = match &a.field {
+                Some(f) => (
+                    f.span,
+                    "not a field of a root",
+                    did_you_mean(&f.name, ["position", "orientation"]),
+                ),
+                None => (a.joint.span, "a root has two fields", None),
+            };
+            sink.push(LangError::UnknownField {
+                message: format!(
+                    "set the root `{name}` by `{name}.position` or `{name}.orientation`"
+                ),
+                label: label.to_owned(),
+                span: span.into(),
+                help: help.or_else(|| Some(format!("e.g. `{name}.position = (0, 1, 0)`"))),
+            })
+        }
+    }
+}
+
+/// The value of a non-root joint: its coordinates by kind (angles for hinge, universal and
+/// gimbal, lengths for translational), or a rotation for a free joint.
+fn joint_value(j: &JointDef, a: &Assignment, env: &Env<'_>, sink: &mut Sink) -> V<JointValue> {
+    let name = &j.name;
+    let e = &a.value;
+    let coords = |n: usize, dim: Dim, what: &dyn std::fmt::Display, sink: &mut Sink| {
+        Ok(JointValue::Coords(
+            tuple_of(e, n, dim, what, env, sink)?.to_vec(),
+        ))
+    };
+    match &j.kind {
+        JointKindDef::Hinge(_) => coords(
+            1,
+            Dim::Angle,
+            &format_args!("hinge joint `{name}` takes"),
+            sink,
+        ),
+        JointKindDef::Universal(..) => coords(
+            2,
+            Dim::Angle,
+            &format_args!("universal joint `{name}` takes"),
+            sink,
+        ),
+        JointKindDef::Translational(ax) => coords(
+            ax.len(),
+            Dim::Length,
+            &format_args!("translational joint `{name}` takes"),
+            sink,
+        ),
+        JointKindDef::Gimbal(order) => match eval(e, env, sink)? {
+            Value::Rot(Rotation::Euler(o, angles)) if o == *order => {
+                Ok(JointValue::Coords(angles.to_vec()))
+            }
+            Value::Rot(r) => Ok(JointValue::Coords(
+                gimbal_angles(*order, r.to_quat()).to_vec(),
+            )),
+            _ => coords(
+                3,
+                Dim::Angle,
+                &format_args!("gimbal joint `{name}` takes euler({}, ..) or", order.name()),
+                sink,
+            ),
+        },
+        JointKindDef::Free => match eval(e, env, sink)? {
+            Value::Rot(r) => Ok(JointValue::Rotation(r.to_quat())),
+            other => sink.push(LangError::TypeMismatch {
+                expected: "a rotation".to_owned(),
+                found: other.describe(),
+                span: e.span.into(),
+                help: Some(format!(
+                    "`{name}` is a free joint: write quat(w, x, y, z), rot(axis, angle) or euler(ORDER, a, b, c)"
+                )),
+            }),
+        },
+        JointKindDef::Effector => sink.push(LangError::TypeMismatch {
+            expected: "a joint with coordinates".to_owned(),
+            found: format!("effector `{name}`"),
+            span: a.joint.span.into(),
+            help: Some("an effector is fixed to its parent; pose the parent joint, or use `solve` with `ik`".to_owned()),
+        }),
+        JointKindDef::Root => Err(Poison),
+    }
 }
 
 /// The angles of a gimbal joint with Tait-Bryan `order` for rotation `q`, by the core's
@@ -548,205 +541,4 @@ fn free_limits(j: &JointDef, q: DQuat, span: Span, sink: &mut Sink) {
             help: Some(SWING_TWIST_HELP.to_owned()),
         });
     }
-}
-
-/// Checks an IK goal (not its time range); returns the goal's own `using`, if any.
-pub(crate) fn goal(
-    sk: &SkeletonDef,
-    g: &Goal,
-    file: usize,
-    env: &Env<'_>,
-    sink: &mut Sink,
-) -> V<(GoalDef, Option<(SolverSpec, Span)>)> {
-    let effector = find_joint(sk, &g.effector, sink);
-    let target = match &g.target {
-        Target::Point(e) => vec3(e, &"an IK target takes", env, sink).map(TargetDef::Point),
-        Target::Path(p) => crate::lang::check::anim::path(p, env, sink),
-    };
-    let mut def = GoalDef {
-        effector: effector.unwrap_or(0),
-        target: TargetDef::Point(glam::DVec3::ZERO),
-        orient: None,
-        weight: 1.0,
-        tolerance: None,
-        chain_from: None,
-        origin: Origin { file, span: g.span },
-    };
-    let mut method = None;
-    let mut seen: HashMap<&str, Span> = HashMap::new();
-    let mut bad = effector.is_err();
-    for o in &g.options {
-        if let Some(first) = seen.get(o.keyword()) {
-            sink.errors.push(LangError::DuplicateOption {
-                option: o.keyword().to_owned(),
-                span: o.span().into(),
-                first: (*first).into(),
-            });
-            continue;
-        }
-        seen.insert(o.keyword(), o.span());
-        let r: V<()> = match o {
-            GoalOption::Orient(e, _) => rotation(e, env, sink).map(|q| def.orient = Some(q)),
-            GoalOption::Weight(e, _) => {
-                positive_weight(scalar(e, env, sink), e.span, sink).map(|w| def.weight = w)
-            }
-            GoalOption::Tolerance(e, _) => {
-                positive(length(e, env, sink), "a tolerance", e.span, sink)
-                    .map(|t| def.tolerance = Some(t))
-            }
-            GoalOption::Chain(id, _) => find_joint(sk, id, sink).and_then(|c| match effector {
-                Ok(eff) if !sk.is_ancestor(c, eff) => sink.push(LangError::SkeletonMismatch {
-                    message: format!(
-                        "`chain {}`: `{}` is not on the path from `{}` to the root",
-                        id.name, id.name, g.effector.name
-                    ),
-                    label: "not an ancestor of the effector".to_owned(),
-                    span: id.span.into(),
-                    help: Some("name a joint between the effector and the root".to_owned()),
-                }),
-                _ => {
-                    def.chain_from = Some(c);
-                    Ok(())
-                }
-            }),
-            GoalOption::Using(u) => using(u, env, sink).map(|m| method = Some((m, u.method.span))),
-        };
-        bad |= r.is_err();
-    }
-    match target {
-        Ok(t) => def.target = t,
-        Err(Poison) => bad = true,
-    }
-    if bad { Err(Poison) } else { Ok((def, method)) }
-}
-
-fn non_negative(v: V<f64>, what: &str, span: Span, sink: &mut Sink) -> V<f64> {
-    let v = v?;
-    if v < 0.0 {
-        return sink.push(LangError::Value {
-            message: format!("{what} must not be negative, found {}", fmt_num(v)),
-            label: "negative".to_owned(),
-            span: span.into(),
-            help: None,
-        });
-    }
-    Ok(v)
-}
-
-/// A goal's weight: positive. Weight 0 would switch the goal off while its report still
-/// counted it, so it is refused (drop the goal instead).
-fn positive_weight(v: V<f64>, span: Span, sink: &mut Sink) -> V<f64> {
-    let v = non_negative(v, "a weight", span, sink)?;
-    if v == 0.0 {
-        return sink.push(LangError::Value {
-            message: "a weight must be positive, found 0".to_owned(),
-            label: "zero weight".to_owned(),
-            span: span.into(),
-            help: Some(
-                "a goal of weight 0 is never solved; remove the goal instead, or give it a \
-                 small weight such as 0.1"
-                    .to_owned(),
-            ),
-        });
-    }
-    Ok(v)
-}
-
-pub(crate) fn positive(v: V<f64>, what: &str, span: Span, sink: &mut Sink) -> V<f64> {
-    let v = v?;
-    if v <= 0.0 {
-        return sink.push(LangError::Value {
-            message: format!("{what} must be positive, found {}", fmt_num(v)),
-            label: "not positive".to_owned(),
-            span: span.into(),
-            help: None,
-        });
-    }
-    Ok(v)
-}
-
-/// Checks `using METHOD(params)` against the one table of methods and parameters
-/// ([`crate::ik::params::METHODS`]): names, units, ranges and conflicts.
-pub(crate) fn using(u: &Using, env: &Env<'_>, sink: &mut Sink) -> V<SolverSpec> {
-    use crate::ik::params::{METHODS, ParamUnit, ParamValue, find_language_method, method_list};
-    let Some(row) = find_language_method(&u.method.name) else {
-        let list = method_list();
-        let names = METHODS
-            .iter()
-            .flat_map(|m| std::iter::once(m.name).chain(m.aliases.iter().copied()));
-        let help = match did_you_mean(&u.method.name, names) {
-            Some(d) => format!("{d} the methods are: {list}"),
-            None => format!("the methods are: {list}"),
-        };
-        return sink.push(LangError::UnknownMethod {
-            name: u.method.name.clone(),
-            span: u.method.span.into(),
-            help: Some(help),
-        });
-    };
-    let name = row.name;
-    let mut spec = SolverSpec::new(row.method);
-    let mut seen: HashMap<&str, Span> = HashMap::new();
-    let mut bad = false;
-    for (pname, e) in &u.params {
-        let Some(param) = row.param(&pname.name) else {
-            let list = row.param_list();
-            let help = match did_you_mean(&pname.name, row.params.iter().map(|p| p.name)) {
-                Some(d) => format!("{d} `{name}` takes: {list}"),
-                None => format!("`{name}` takes: {list}"),
-            };
-            sink.errors.push(LangError::UnknownParam {
-                method: name.to_owned(),
-                name: pname.name.clone(),
-                span: pname.span.into(),
-                help: Some(help),
-            });
-            bad = true;
-            continue;
-        };
-        if let Some(first) = seen.insert(pname.name.as_str(), pname.span) {
-            sink.errors.push(LangError::DuplicateOption {
-                option: pname.name.clone(),
-                span: pname.span.into(),
-                first: first.into(),
-            });
-            bad = true;
-            continue;
-        }
-        let value = match param.unit {
-            ParamUnit::Direction => {
-                vec3(e, &"a pole vector takes", env, sink).map(ParamValue::Direction)
-            }
-            ParamUnit::Length => quantity(e, Dim::Length, env, sink).map(ParamValue::Number),
-            ParamUnit::Angle => quantity(e, Dim::Angle, env, sink).map(ParamValue::Number),
-            ParamUnit::Count | ParamUnit::Ratio | ParamUnit::Coordinate => {
-                quantity(e, Dim::Scalar, env, sink).map(ParamValue::Number)
-            }
-        };
-        let Ok(value) = value else {
-            bad = true;
-            continue;
-        };
-        if let Err(message) = spec.set(param.name, value) {
-            let label = if message.contains("together") {
-                "conflicting parameter"
-            } else {
-                "out of range"
-            };
-            sink.errors.push(LangError::Value {
-                message,
-                label: label.to_owned(),
-                span: e.span.into(),
-                help: Some(format!(
-                    "`{name}.{}`: {} ({}), default {}",
-                    param.name,
-                    param.range_text(),
-                    param.unit.name(),
-                    param.default
-                )),
-            });
-            bad = true;
-        }
-    }
-    if bad { Err(Poison) } else { Ok(spec) }
 }

@@ -217,6 +217,8 @@ fn joint_type(t: &JointTypeKind, span: Span, env: &Env<'_>, sink: &mut Sink) -> 
     })
 }
 
+/// Checks a joint's `limits { .. }`: one `lo..hi` per coordinate (radians or metres), or
+/// for a free joint a swing cone and a twist range.
 fn limits(def: &mut JointDef, l: &Limits, env: &Env<'_>, sink: &mut Sink) {
     let name = def.name.clone();
     let (want, dim) = match &def.kind {
@@ -232,31 +234,21 @@ fn limits(def: &mut JointDef, l: &Limits, env: &Env<'_>, sink: &mut Sink) {
     let mut out: Vec<(f64, f64)> = Vec::new();
     for item in &l.items {
         match item {
+            LimitItem::Range(r) if is_free => {
+                ranges += 1;
+                sink.errors.push(LangError::TypeMismatch {
+                    expected: "`swing: ANGLE` or `twist: lo..hi`".to_owned(),
+                    found: "a coordinate range".to_owned(),
+                    span: r.span.into(),
+                    help: Some(format!(
+                        "`{name}` is a free joint: its limits are a swing cone and a twist range"
+                    )),
+                });
+            }
             LimitItem::Range(r) => {
                 ranges += 1;
-                if is_free {
-                    sink.errors.push(LangError::TypeMismatch {
-                        expected: "`swing: ANGLE` or `twist: lo..hi`".to_owned(),
-                        found: "a coordinate range".to_owned(),
-                        span: r.span.into(),
-                        help: Some(format!("`{name}` is a free joint: its limits are a swing cone and a twist range")),
-                    });
-                    continue;
-                }
-                let lo = quantity(&r.lo, dim, env, sink);
-                let hi = quantity(&r.hi, dim, env, sink);
-                if let (Ok(lo), Ok(hi)) = (lo, hi) {
-                    if lo > hi {
-                        sink.errors.push(LangError::Range {
-                            message: format!(
-                                "limit {}..{} of `{name}` is empty",
-                                Shown(lo, dim),
-                                Shown(hi, dim)
-                            ),
-                            span: r.span.into(),
-                        });
-                    }
-                    out.push((lo, hi));
+                if let Some(range) = limit_range(r, dim, "limit", &name, env, sink) {
+                    out.push(range);
                 }
             }
             LimitItem::Swing(_, s) | LimitItem::Twist(_, s) if !is_free => {
@@ -281,21 +273,8 @@ fn limits(def: &mut JointDef, l: &Limits, env: &Env<'_>, sink: &mut Sink) {
                 }
             }
             LimitItem::Twist(r, _) => {
-                let lo = angle(&r.lo, env, sink);
-                let hi = angle(&r.hi, env, sink);
-                if let (Ok(lo), Ok(hi)) = (lo, hi) {
-                    if lo > hi {
-                        sink.errors.push(LangError::Range {
-                            message: format!(
-                                "twist limit {}..{} of `{name}` is empty",
-                                Shown(lo, dim),
-                                Shown(hi, dim)
-                            ),
-                            span: r.span.into(),
-                        });
-                    }
-                    def.twist = Some((lo, hi));
-                }
+                def.twist =
+                    limit_range(r, Dim::Angle, "twist limit", &name, env, sink).or(def.twist);
             }
         }
     }
@@ -315,4 +294,32 @@ fn limits(def: &mut JointDef, l: &Limits, env: &Env<'_>, sink: &mut Sink) {
     if out.len() == want {
         def.limits = out;
     }
+}
+
+/// A limit range `lo..hi` of dimension `dim`; an empty one (`lo > hi`) is reported and
+/// still returned, so that one mistake gives one diagnostic.
+fn limit_range(
+    r: &crate::lang::ast::Range,
+    dim: Dim,
+    what: &str,
+    name: &str,
+    env: &Env<'_>,
+    sink: &mut Sink,
+) -> Option<(f64, f64)> {
+    let lo = quantity(&r.lo, dim, env, sink);
+    let hi = quantity(&r.hi, dim, env, sink);
+    let (Ok(lo), Ok(hi)) = (lo, hi) else {
+        return None;
+    };
+    if lo > hi {
+        sink.errors.push(LangError::Range {
+            message: format!(
+                "{what} {}..{} of `{name}` is empty",
+                Shown(lo, dim),
+                Shown(hi, dim)
+            ),
+            span: r.span.into(),
+        });
+    }
+    Some((lo, hi))
 }

@@ -5,7 +5,7 @@
 //! default); an `animation` becomes an [`anim::Clip`] with one channel per
 //! coordinate, IK and pin tracks, baked at the requested rate.
 
-use glam::DQuat;
+use glam::{DQuat, DVec3};
 
 use crate::anim::{
     self, ClipBuilder, CubicBezierEase, Extrapolation, GimbalMode, IkTarget, IkTrack,
@@ -91,96 +91,109 @@ impl Backend for CoreBackend {
     }
 
     fn bake(&self, req: &BakeRequest<'_>) -> Result<BakedAnimation, String> {
-        let skeleton = req.skeleton;
         let fps = self.fps_override.or(req.fps).unwrap_or(DEFAULT_FPS);
         let clip = build_clip(req).map_err(|e| e.to_string())?;
-        let mut tracks = Vec::new();
-        for track_req in &req.ik {
-            let (goal, (t0, t1), blend) = (&track_req.goal, &track_req.range, &track_req.blend);
-            let target = match &goal.target {
-                TargetRequest::Point(p) => IkTarget::Point(*p),
-                TargetRequest::Path(mode, keys) => {
-                    let interp = scalar_interp(*mode).unwrap_or(Interpolation::Linear);
-                    let channel = |axis: usize| {
-                        ScalarChannel::new(
-                            keys.iter()
-                                .map(|(t, p)| ScalarKey::new(*t, p[axis], interp))
-                                .collect(),
-                            Extrapolation::Clamp,
-                        )
-                    };
-                    IkTarget::Curve {
-                        x: channel(0).map_err(|e| e.to_string())?,
-                        y: channel(1).map_err(|e| e.to_string())?,
-                        z: channel(2).map_err(|e| e.to_string())?,
-                    }
-                }
-            };
-            let track = IkTrack::new(skeleton, goal.effector, *t0, *t1, target)
-                .and_then(|t| t.with_blend(skeleton, *blend, *blend))
-                .map_err(|e| e.to_string())?;
-            let settings = anim::GoalSettings {
-                method: track_req.method.copied(),
-                chain_from: goal.chain_from,
-                tolerance: goal.tolerance,
-                orient: goal.orient,
-            };
-            tracks.push(track.with_weight(goal.weight).with_settings(settings));
-        }
-        for pin in &req.pins {
-            let (point, (t0, t1), blend) = (&pin.effector, &pin.range, &pin.blend);
-            let track = IkTrack::new(skeleton, *point, *t0, *t1, IkTarget::Pin)
-                .and_then(|t| t.with_blend(skeleton, *blend, *blend))
-                .map_err(|e| e.to_string())?;
-            tracks.push(track);
-        }
+        let tracks = ik_tracks(req).map_err(|e| e.to_string())?;
         let baked = anim::bake(
-            skeleton,
+            req.skeleton,
             &clip,
             fps,
             &tracks,
             &mut anim::IkFrameSolver::default(),
         )
         .map_err(|e| e.to_string())?;
-        let name = req.name.to_string();
-        let pins = baked
-            .metrics
-            .pins
-            .iter()
-            .map(|p| PinMetric {
-                animation: name.clone(),
-                effector: p.effector_name.clone(),
-                range: p.range,
-                blend: p.blend,
-                frames: p.frames,
-                drift_max: p.drift_max,
-                drift_max_without: p.drift_max_without,
-            })
-            .collect();
-        let goals = baked
-            .metrics
-            .goals
-            .iter()
-            .map(|g| GoalMetric {
-                animation: name.clone(),
-                effector: g.effector_name.clone(),
-                range: g.range,
-                blend: g.blend,
-                frames: g.frames,
-                error_max: g.error_max,
-                worst_time: g.worst_time,
-                frames_missed: g.frames_missed,
-            })
-            .collect();
-        Ok(BakedAnimation {
-            name,
-            skeleton: req.skeleton_index,
-            fps: baked.fps,
-            times: baked.times,
-            frames: baked.frames,
-            pins,
-            goals,
+        Ok(baked_animation(req, baked))
+    }
+}
+
+/// The IK goals and pins of `req` as tracks over their ranges, blended in and out.
+fn ik_tracks(req: &BakeRequest<'_>) -> Result<Vec<IkTrack>, anim::AnimError> {
+    let skeleton = req.skeleton;
+    let mut tracks = Vec::new();
+    for track_req in &req.ik {
+        let (goal, (t0, t1), blend) = (&track_req.goal, &track_req.range, &track_req.blend);
+        let target = match &goal.target {
+            TargetRequest::Point(p) => IkTarget::Point(*p),
+            TargetRequest::Path(mode, keys) => path_target(*mode, keys)?,
+        };
+        let track = IkTrack::new(skeleton, goal.effector, *t0, *t1, target)
+            .and_then(|t| t.with_blend(skeleton, *blend, *blend))?;
+        let settings = anim::GoalSettings {
+            method: track_req.method.copied(),
+            chain_from: goal.chain_from,
+            tolerance: goal.tolerance,
+            orient: goal.orient,
+        };
+        tracks.push(track.with_weight(goal.weight).with_settings(settings));
+    }
+    for pin in &req.pins {
+        let (point, (t0, t1), blend) = (&pin.effector, &pin.range, &pin.blend);
+        let track = IkTrack::new(skeleton, *point, *t0, *t1, IkTarget::Pin)
+            .and_then(|t| t.with_blend(skeleton, *blend, *blend))?;
+        tracks.push(track);
+    }
+    Ok(tracks)
+}
+
+/// A moving target `path { t: (x, y, z) .. }`: one curve per world axis (metres).
+fn path_target(mode: InterpMode, keys: &[(f64, DVec3)]) -> Result<IkTarget, anim::AnimError> {
+    let interp = scalar_interp(mode).unwrap_or(Interpolation::Linear);
+    let channel = |axis: usize| {
+        ScalarChannel::new(
+            keys.iter()
+                .map(|(t, p)| ScalarKey::new(*t, p[axis], interp))
+                .collect(),
+            Extrapolation::Clamp,
+        )
+    };
+    Ok(IkTarget::Curve {
+        x: channel(0)?,
+        y: channel(1)?,
+        z: channel(2)?,
+    })
+}
+
+/// The model's form of a bake: its frames, and each pin's and goal's metrics named by the
+/// animation.
+fn baked_animation(req: &BakeRequest<'_>, baked: anim::Baked) -> BakedAnimation {
+    let name = req.name.to_string();
+    let pins = baked
+        .metrics
+        .pins
+        .iter()
+        .map(|p| PinMetric {
+            animation: name.clone(),
+            effector: p.effector_name.clone(),
+            range: p.range,
+            blend: p.blend,
+            frames: p.frames,
+            drift_max: p.drift_max,
+            drift_max_without: p.drift_max_without,
         })
+        .collect();
+    let goals = baked
+        .metrics
+        .goals
+        .iter()
+        .map(|g| GoalMetric {
+            animation: name.clone(),
+            effector: g.effector_name.clone(),
+            range: g.range,
+            blend: g.blend,
+            frames: g.frames,
+            error_max: g.error_max,
+            worst_time: g.worst_time,
+            frames_missed: g.frames_missed,
+        })
+        .collect();
+    BakedAnimation {
+        name,
+        skeleton: req.skeleton_index,
+        fps: baked.fps,
+        times: baked.times,
+        frames: baked.frames,
+        pins,
+        goals,
     }
 }
 
@@ -276,6 +289,8 @@ fn build_clip(req: &BakeRequest<'_>) -> Result<anim::Clip, anim::AnimError> {
     build_clip_from(req, &keys)
 }
 
+/// The clip of `keys` with `req`'s options: extrapolation, the default and per-joint
+/// interpolations, then every key's coordinates and rotations.
 fn build_clip_from(
     req: &BakeRequest<'_>,
     keys: &[KeyframeRequest],
@@ -293,70 +308,11 @@ fn build_clip_from(
             b.set_default_rotation_interpolation(r);
         }
     }
-    let mut joint_scalar: Vec<Option<Interpolation>> = vec![None; skeleton.len()];
-    let mut joint_rotation: Vec<Option<RotationInterpolation>> = vec![None; skeleton.len()];
-    for (joint, mode) in &req.interp {
-        let j = skeleton.joint(*joint);
-        match (j.kind(), *mode) {
-            (JointKind::Gimbal { .. }, InterpMode::Euler) => {
-                b.set_gimbal_mode(*joint, GimbalMode::Euler)?
-            }
-            (JointKind::Gimbal { .. }, m)
-                if rotation_interp(m).is_some() && scalar_interp(m).is_none() =>
-            {
-                b.set_gimbal_mode(
-                    *joint,
-                    GimbalMode::Rotation(rotation_interp(m).unwrap_or_default()),
-                )?;
-            }
-            (_, m) => {
-                joint_scalar[joint.index()] = scalar_interp(m);
-                joint_rotation[joint.index()] = rotation_interp(m);
-                if let Some(s) = scalar_interp(m) {
-                    b.set_joint_interpolation(*joint, s)?;
-                }
-                if let Some(r) = rotation_interp(m).filter(|_| j.kind().has_rotation()) {
-                    b.set_joint_rotation_interpolation(*joint, r)?;
-                }
-            }
-        }
-    }
-    let default_scalar = req
-        .default_interp
-        .and_then(scalar_interp)
-        .unwrap_or_default();
-    let default_rotation = req
-        .default_interp
-        .and_then(rotation_interp)
-        .unwrap_or_default();
+    let modes = Modes::set(&mut b, req)?;
     for (i, key) in keys.iter().enumerate() {
         let seg = segment_spec(keys, i)?;
-        let mut put = |joint: JointId,
-                       coords: &[f64],
-                       rotation: Option<DQuat>|
-         -> Result<(), anim::AnimError> {
-            let scalar = seg
-                .scalar
-                .or(joint_scalar[joint.index()])
-                .unwrap_or(default_scalar);
-            for (c, &value) in coords.iter().enumerate() {
-                b.key_coord(joint, c, ScalarKey::new(key.time, value, scalar))?;
-            }
-            if let Some(rotation) = rotation {
-                let interpolation = seg
-                    .rotation
-                    .or(joint_rotation[joint.index()])
-                    .unwrap_or(default_rotation);
-                b.key_rotation(
-                    joint,
-                    RotationKey {
-                        time: key.time,
-                        rotation,
-                        interpolation,
-                    },
-                )?;
-            }
-            Ok(())
+        let mut put = |joint: JointId, coords: &[f64], rotation: Option<DQuat>| {
+            modes.key(&mut b, &seg, key.time, joint, coords, rotation)
         };
         match &key.value {
             KeyRequest::Pose(pose) => {
@@ -377,4 +333,96 @@ fn build_clip_from(
         }
     }
     b.build()
+}
+
+/// The interpolation each joint's keys take when their segment says nothing: the joint's
+/// `interpolate J MODE`, else the animation's `interpolate * MODE`, else the core's default.
+struct Modes {
+    joint_scalar: Vec<Option<Interpolation>>,
+    joint_rotation: Vec<Option<RotationInterpolation>>,
+    default_scalar: Interpolation,
+    default_rotation: RotationInterpolation,
+}
+
+impl Modes {
+    /// Reads the per-joint modes of `req` and hands them to the builder (a gimbal joint's
+    /// rotational mode switches it to rotation interpolation).
+    fn set(b: &mut ClipBuilder<'_>, req: &BakeRequest<'_>) -> Result<Self, anim::AnimError> {
+        let skeleton = req.skeleton;
+        let mut joint_scalar: Vec<Option<Interpolation>> = vec![None; skeleton.len()];
+        let mut joint_rotation: Vec<Option<RotationInterpolation>> = vec![None; skeleton.len()];
+        for (joint, mode) in &req.interp {
+            let j = skeleton.joint(*joint);
+            match (j.kind(), *mode) {
+                (JointKind::Gimbal { .. }, InterpMode::Euler) => {
+                    b.set_gimbal_mode(*joint, GimbalMode::Euler)?
+                }
+                (JointKind::Gimbal { .. }, m)
+                    if rotation_interp(m).is_some() && scalar_interp(m).is_none() =>
+                {
+                    b.set_gimbal_mode(
+                        *joint,
+                        GimbalMode::Rotation(rotation_interp(m).unwrap_or_default()),
+                    )?;
+                }
+                (_, m) => {
+                    joint_scalar[joint.index()] = scalar_interp(m);
+                    joint_rotation[joint.index()] = rotation_interp(m);
+                    if let Some(s) = scalar_interp(m) {
+                        b.set_joint_interpolation(*joint, s)?;
+                    }
+                    if let Some(r) = rotation_interp(m).filter(|_| j.kind().has_rotation()) {
+                        b.set_joint_rotation_interpolation(*joint, r)?;
+                    }
+                }
+            }
+        }
+        Ok(Modes {
+            joint_scalar,
+            joint_rotation,
+            default_scalar: req
+                .default_interp
+                .and_then(scalar_interp)
+                .unwrap_or_default(),
+            default_rotation: req
+                .default_interp
+                .and_then(rotation_interp)
+                .unwrap_or_default(),
+        })
+    }
+
+    /// Keys `joint` at `time` (s): each coordinate, and the rotation if it has one, with
+    /// the segment's interpolation, else the joint's, else the default.
+    fn key(
+        &self,
+        b: &mut ClipBuilder<'_>,
+        seg: &SegmentSpec,
+        time: f64,
+        joint: JointId,
+        coords: &[f64],
+        rotation: Option<DQuat>,
+    ) -> Result<(), anim::AnimError> {
+        let scalar = seg
+            .scalar
+            .or(self.joint_scalar[joint.index()])
+            .unwrap_or(self.default_scalar);
+        for (c, &value) in coords.iter().enumerate() {
+            b.key_coord(joint, c, ScalarKey::new(time, value, scalar))?;
+        }
+        if let Some(rotation) = rotation {
+            let interpolation = seg
+                .rotation
+                .or(self.joint_rotation[joint.index()])
+                .unwrap_or(self.default_rotation);
+            b.key_rotation(
+                joint,
+                RotationKey {
+                    time,
+                    rotation,
+                    interpolation,
+                },
+            )?;
+        }
+        Ok(())
+    }
 }

@@ -18,7 +18,8 @@ mod warn;
 pub(crate) use warn::eval_warnings;
 
 use crate::lang::check::program::{
-    Assigned, GoalDef, JointKindDef, JointValue, KeyValueDef, Origin, Program, TargetDef,
+    AnimationDef, Assigned, GoalDef, JointKindDef, JointValue, KeyValueDef, Origin, PoseDef,
+    Program, SkeletonDef, TargetDef,
 };
 use crate::lang::diag::LangError;
 use crate::lang::eval::backend::{
@@ -38,10 +39,48 @@ use crate::skeleton::{
 /// Every item the core refuses, as `kinema::eval` (or `kinema::unsupported` from the
 /// backend) diagnostics; evaluation goes on past a failed item where it can.
 pub fn evaluate(program: &Program, backend: &dyn Backend) -> Result<Model, Diagnostics> {
-    let mut model = Model::default();
-    let mut errors: Vec<Diagnostic> = Vec::new();
-    let mut fail = |o: Origin, message: String, unsupported: bool| {
-        let Some(file) = program.files.get(o.file) else {
+    let mut low = Lowering {
+        program,
+        backend,
+        model: Model::default(),
+        errors: Vec::new(),
+        skeletons: Vec::with_capacity(program.skeletons.len()),
+        poses: Vec::with_capacity(program.poses.len()),
+    };
+    for s in &program.skeletons {
+        low.skeleton(s);
+    }
+    for p in &program.poses {
+        let lowered = low.pose(p);
+        low.poses.push(lowered);
+    }
+    for a in &program.animations {
+        low.animation(a);
+    }
+    if low.errors.is_empty() {
+        Ok(low.model)
+    } else {
+        Err(Diagnostics { items: low.errors })
+    }
+}
+
+/// The state of one evaluation: the model so far, the errors, and where each program item
+/// went in the model.
+struct Lowering<'a> {
+    program: &'a Program,
+    backend: &'a dyn Backend,
+    model: Model,
+    errors: Vec<Diagnostic>,
+    /// Lowered skeletons by program index (None when the core refused one).
+    skeletons: Vec<Option<usize>>,
+    /// Lowered poses by program index (None when one failed or its skeleton did).
+    poses: Vec<Option<usize>>,
+}
+
+impl Lowering<'_> {
+    /// Reports a refusal at `o`: `kinema::unsupported` from the backend, else `kinema::eval`.
+    fn fail(&mut self, o: Origin, message: String, unsupported: bool) {
+        let Some(file) = self.program.files.get(o.file) else {
             return;
         };
         let error = if unsupported {
@@ -56,54 +95,47 @@ pub fn evaluate(program: &Program, backend: &dyn Backend) -> Result<Model, Diagn
                 span: o.span.into(),
             }
         };
-        errors.push(Diagnostic::new(error, file.clone()));
-    };
-    // Lowered skeletons by program index (None when the core refused one).
-    let mut skeletons: Vec<Option<usize>> = Vec::with_capacity(program.skeletons.len());
-    for s in &program.skeletons {
+        self.errors.push(Diagnostic::new(error, file.clone()));
+    }
+
+    fn skeleton(&mut self, s: &SkeletonDef) {
         match build_skeleton(s) {
             Ok(sk) => {
-                skeletons.push(Some(model.skeletons.len()));
-                model.skeletons.push(sk);
+                self.skeletons.push(Some(self.model.skeletons.len()));
+                self.model.skeletons.push(sk);
             }
             Err((o, m)) => {
-                fail(o, m, false);
-                skeletons.push(None);
+                self.fail(o, m, false);
+                self.skeletons.push(None);
             }
         }
     }
-    let mut poses: Vec<Option<usize>> = Vec::with_capacity(program.poses.len());
-    for p in &program.poses {
-        let Some(si) = skeletons.get(p.skeleton).copied().flatten() else {
-            poses.push(None);
-            continue;
+
+    /// A pose: its base (rest or another pose), its assignments clamped to the limits, then
+    /// its solve; returns its index in the model.
+    fn pose(&mut self, p: &PoseDef) -> Option<usize> {
+        let si = self.skeletons.get(p.skeleton).copied().flatten()?;
+        let program = self.program;
+        let sdef = &program.skeletons[p.skeleton];
+        let mut pose = match p.base {
+            Some(b) => self.model_pose(b)?,
+            None => Pose::rest(&self.model.skeletons[si]),
         };
-        let sk = &model.skeletons[si];
-        let base = match p.base {
-            Some(b) => match poses.get(b).copied().flatten() {
-                Some(mi) => model.poses[mi].pose.clone(),
-                None => {
-                    poses.push(None);
-                    continue;
-                }
-            },
-            None => Pose::rest(sk),
-        };
-        let mut pose = base;
         let mut ok = true;
         for a in &p.values {
-            if let Err(m) = apply(sk, &program.skeletons[p.skeleton], &mut pose, a) {
-                fail(a.origin, m, false);
+            if let Err(m) = apply(&self.model.skeletons[si], sdef, &mut pose, a) {
+                self.fail(a.origin, m, false);
                 ok = false;
             }
         }
+        let sk = &self.model.skeletons[si];
         pose.clamp_to_limits(sk);
         let mut summary = None;
         if let Some(solve) = &p.solve {
             let goals: Vec<GoalRequest> = solve
                 .goals
                 .iter()
-                .map(|g| goal_request(sk, &program.skeletons[p.skeleton], g))
+                .map(|g| goal_request(sk, sdef, g))
                 .collect();
             let req = SolveRequest {
                 name: &p.name,
@@ -112,71 +144,45 @@ pub fn evaluate(program: &Program, backend: &dyn Backend) -> Result<Model, Diagn
                 method: solve.method.as_ref(),
                 goals,
             };
-            match backend.solve(&req) {
+            match self.backend.solve(&req) {
                 Ok((solved, report)) => {
                     pose = solved;
                     summary = Some(report);
                 }
                 Err(m) => {
-                    fail(p.origin, m, true);
+                    self.fail(p.origin, m, true);
                     ok = false;
                 }
             }
         }
-        if ok {
-            poses.push(Some(model.poses.len()));
-            model.poses.push(NamedPose {
-                name: p.name.clone(),
-                skeleton: SkeletonIndex(si),
-                pose,
-                solve: summary,
-            });
-        } else {
-            poses.push(None);
-        }
-    }
-    for a in &program.animations {
-        let Some(si) = skeletons.get(a.skeleton).copied().flatten() else {
-            continue;
-        };
-        let sk = &model.skeletons[si];
-        let sdef = &program.skeletons[a.skeleton];
-        let mut keys = Vec::with_capacity(a.keys.len());
-        let mut ok = true;
-        for k in &a.keys {
-            let value = match &k.value {
-                KeyValueDef::Pose(p) => match poses.get(*p).copied().flatten() {
-                    Some(mi) => KeyRequest::Pose(model.poses[mi].pose.clone()),
-                    None => {
-                        ok = false;
-                        continue;
-                    }
-                },
-                KeyValueDef::Rest => KeyRequest::Pose(Pose::rest(sk)),
-                KeyValueDef::Partial(values) => {
-                    let mut out = Vec::with_capacity(values.len());
-                    for v in values {
-                        match partial(sk, sdef, v) {
-                            Ok(x) => out.push(x),
-                            Err(m) => {
-                                fail(v.origin, m, false);
-                                ok = false;
-                            }
-                        }
-                    }
-                    KeyRequest::Partial(out)
-                }
-            };
-            keys.push(KeyframeRequest {
-                time: k.time,
-                value,
-                ease: k.ease,
-                interp: k.interp,
-            });
-        }
         if !ok {
-            continue;
+            return None;
         }
+        self.model.poses.push(NamedPose {
+            name: p.name.clone(),
+            skeleton: SkeletonIndex(si),
+            pose,
+            solve: summary,
+        });
+        Some(self.model.poses.len() - 1)
+    }
+
+    /// A copy of program pose `p` as lowered, or None when it failed.
+    fn model_pose(&self, p: usize) -> Option<Pose> {
+        let mi = self.poses.get(p).copied().flatten()?;
+        Some(self.model.poses[mi].pose.clone())
+    }
+
+    /// An animation: its keys as poses, its tracks as requests, baked by the backend.
+    fn animation(&mut self, a: &AnimationDef) {
+        let Some(si) = self.skeletons.get(a.skeleton).copied().flatten() else {
+            return;
+        };
+        let Some(keys) = self.keys(a, si) else {
+            return;
+        };
+        let sk = &self.model.skeletons[si];
+        let sdef = &self.program.skeletons[a.skeleton];
         let req = BakeRequest {
             name: &a.name,
             skeleton_index: SkeletonIndex(si),
@@ -210,22 +216,56 @@ pub fn evaluate(program: &Program, backend: &dyn Backend) -> Result<Model, Diagn
                 })
                 .collect(),
         };
-        match backend.bake(&req) {
-            Ok(baked) => model.animations.push(baked),
-            Err(m) => fail(a.origin, m, true),
+        match self.backend.bake(&req) {
+            Ok(baked) => self.model.animations.push(baked),
+            Err(m) => self.fail(a.origin, m, true),
         }
     }
-    if errors.is_empty() {
-        Ok(model)
-    } else {
-        Err(Diagnostics { items: errors })
+
+    /// The keys of animation `a` on model skeleton `si`, or None when one refers to a failed
+    /// pose or holds a value the core refuses (reported).
+    fn keys(&mut self, a: &AnimationDef, si: usize) -> Option<Vec<KeyframeRequest>> {
+        let program = self.program;
+        let sdef = &program.skeletons[a.skeleton];
+        let mut keys = Vec::with_capacity(a.keys.len());
+        let mut ok = true;
+        for k in &a.keys {
+            let value = match &k.value {
+                KeyValueDef::Pose(p) => match self.model_pose(*p) {
+                    Some(pose) => KeyRequest::Pose(pose),
+                    None => {
+                        ok = false;
+                        continue;
+                    }
+                },
+                KeyValueDef::Rest => KeyRequest::Pose(Pose::rest(&self.model.skeletons[si])),
+                KeyValueDef::Partial(values) => {
+                    let mut out = Vec::with_capacity(values.len());
+                    for v in values {
+                        match partial(&self.model.skeletons[si], sdef, v) {
+                            Ok(x) => out.push(x),
+                            Err(m) => {
+                                self.fail(v.origin, m, false);
+                                ok = false;
+                            }
+                        }
+                    }
+                    KeyRequest::Partial(out)
+                }
+            };
+            keys.push(KeyframeRequest {
+                time: k.time,
+                value,
+                ease: k.ease,
+                interp: k.interp,
+            });
+        }
+        ok.then_some(keys)
     }
 }
 
 /// Builds one skeleton; the error names the joint the core refused.
-fn build_skeleton(
-    s: &crate::lang::check::program::SkeletonDef,
-) -> Result<Skeleton, (Origin, String)> {
+fn build_skeleton(s: &SkeletonDef) -> Result<Skeleton, (Origin, String)> {
     let mut b = SkeletonBuilder::new(s.name.clone());
     let mut drafts: Vec<Option<DraftId>> = Vec::with_capacity(s.joints.len());
     for j in &s.joints {
@@ -285,27 +325,19 @@ fn build_skeleton(
 }
 
 /// The core point of program joint `j` (a joint or an effector).
-fn point(sk: &Skeleton, sdef: &crate::lang::check::program::SkeletonDef, j: usize) -> PointId {
+fn point(sk: &Skeleton, sdef: &SkeletonDef, j: usize) -> PointId {
     let name = sdef.joints.get(j).map_or("", |d| d.name.as_str());
     sk.find_point(name).unwrap_or(PointId::Joint(JointId::ROOT))
 }
 
-fn joint_id(
-    sk: &Skeleton,
-    sdef: &crate::lang::check::program::SkeletonDef,
-    j: usize,
-) -> Result<JointId, String> {
+fn joint_id(sk: &Skeleton, sdef: &SkeletonDef, j: usize) -> Result<JointId, String> {
     match point(sk, sdef, j) {
         PointId::Joint(id) => Ok(id),
         PointId::Effector(_) => Err("an effector has no coordinates".to_owned()),
     }
 }
 
-fn goal_request(
-    sk: &Skeleton,
-    sdef: &crate::lang::check::program::SkeletonDef,
-    g: &GoalDef,
-) -> GoalRequest {
+fn goal_request(sk: &Skeleton, sdef: &SkeletonDef, g: &GoalDef) -> GoalRequest {
     GoalRequest {
         effector: point(sk, sdef, g.effector),
         target: match &g.target {
@@ -336,12 +368,7 @@ fn root_coords(
     }
 }
 
-fn apply(
-    sk: &Skeleton,
-    sdef: &crate::lang::check::program::SkeletonDef,
-    pose: &mut Pose,
-    a: &Assigned,
-) -> Result<(), String> {
+fn apply(sk: &Skeleton, sdef: &SkeletonDef, pose: &mut Pose, a: &Assigned) -> Result<(), String> {
     let id = joint_id(sk, sdef, a.joint)?;
     let (coords, rot) = match &a.value {
         JointValue::Coords(c) => (c.clone(), None),
@@ -360,7 +387,7 @@ fn apply(
 
 fn partial(
     sk: &Skeleton,
-    sdef: &crate::lang::check::program::SkeletonDef,
+    sdef: &SkeletonDef,
     a: &Assigned,
 ) -> Result<(JointId, Vec<f64>, Option<glam::DQuat>), String> {
     let id = joint_id(sk, sdef, a.joint)?;

@@ -1,0 +1,226 @@
+//! Checking IK goals (`ik EFF -> TARGET weight .. tolerance .. chain .. using ..`) and
+//! `using METHOD(params)` against the one table of methods and parameters.
+
+use foldhash::{HashMap, HashMapExt as _};
+
+use crate::ik::params::{
+    METHODS, MethodSpec, ParamSpec, ParamUnit, ParamValue, find_language_method, method_list,
+};
+use crate::lang::ast::{Expr, Goal, GoalOption, Ident, Span, Target, Using};
+use crate::lang::check::expr::{Env, Poison, Sink, V, length, quantity, rotation, scalar, vec3};
+use crate::lang::check::pose::find_joint;
+use crate::lang::check::program::{GoalDef, Origin, SkeletonDef, SolverSpec, TargetDef};
+use crate::lang::check::value::{Dim, fmt_num};
+use crate::lang::diag::LangError;
+use crate::lang::suggest::did_you_mean;
+
+/// Checks an IK goal (not its time range); returns the goal's own `using`, if any.
+pub(crate) fn goal(
+    sk: &SkeletonDef,
+    g: &Goal,
+    file: usize,
+    env: &Env<'_>,
+    sink: &mut Sink,
+) -> V<(GoalDef, Option<(SolverSpec, Span)>)> {
+    let effector = find_joint(sk, &g.effector, sink);
+    let target = match &g.target {
+        Target::Point(e) => vec3(e, &"an IK target takes", env, sink).map(TargetDef::Point),
+        Target::Path(p) => crate::lang::check::anim::path(p, env, sink),
+    };
+    let mut def = GoalDef {
+        effector: effector.unwrap_or(0),
+        target: TargetDef::Point(glam::DVec3::ZERO),
+        orient: None,
+        weight: 1.0,
+        tolerance: None,
+        chain_from: None,
+        origin: Origin { file, span: g.span },
+    };
+    let mut method = None;
+    let mut seen: HashMap<&str, Span> = HashMap::new();
+    let mut bad = effector.is_err();
+    for o in &g.options {
+        if let Some(first) = seen.get(o.keyword()) {
+            sink.errors.push(LangError::DuplicateOption {
+                option: o.keyword().to_owned(),
+                span: o.span().into(),
+                first: (*first).into(),
+            });
+            continue;
+        }
+        seen.insert(o.keyword(), o.span());
+        let r: V<()> = match o {
+            GoalOption::Orient(e, _) => rotation(e, env, sink).map(|q| def.orient = Some(q)),
+            GoalOption::Weight(e, _) => {
+                positive_weight(scalar(e, env, sink), e.span, sink).map(|w| def.weight = w)
+            }
+            GoalOption::Tolerance(e, _) => {
+                positive(length(e, env, sink), "a tolerance", e.span, sink)
+                    .map(|t| def.tolerance = Some(t))
+            }
+            GoalOption::Chain(id, _) => find_joint(sk, id, sink).and_then(|c| match effector {
+                Ok(eff) if !sk.is_ancestor(c, eff) => sink.push(LangError::SkeletonMismatch {
+                    message: format!(
+                        "`chain {}`: `{}` is not on the path from `{}` to the root",
+                        id.name, id.name, g.effector.name
+                    ),
+                    label: "not an ancestor of the effector".to_owned(),
+                    span: id.span.into(),
+                    help: Some("name a joint between the effector and the root".to_owned()),
+                }),
+                _ => {
+                    def.chain_from = Some(c);
+                    Ok(())
+                }
+            }),
+            GoalOption::Using(u) => using(u, env, sink).map(|m| method = Some((m, u.method.span))),
+        };
+        bad |= r.is_err();
+    }
+    match target {
+        Ok(t) => def.target = t,
+        Err(Poison) => bad = true,
+    }
+    if bad { Err(Poison) } else { Ok((def, method)) }
+}
+
+fn non_negative(v: V<f64>, what: &str, span: Span, sink: &mut Sink) -> V<f64> {
+    let v = v?;
+    if v < 0.0 {
+        return sink.push(LangError::Value {
+            message: format!("{what} must not be negative, found {}", fmt_num(v)),
+            label: "negative".to_owned(),
+            span: span.into(),
+            help: None,
+        });
+    }
+    Ok(v)
+}
+
+/// A goal's weight: positive. Weight 0 would switch the goal off while its report still
+/// counted it, so it is refused (drop the goal instead).
+fn positive_weight(v: V<f64>, span: Span, sink: &mut Sink) -> V<f64> {
+    let v = non_negative(v, "a weight", span, sink)?;
+    if v == 0.0 {
+        return sink.push(LangError::Value {
+            message: "a weight must be positive, found 0".to_owned(),
+            label: "zero weight".to_owned(),
+            span: span.into(),
+            help: Some(
+                "a goal of weight 0 is never solved; remove the goal instead, or give it a \
+                 small weight such as 0.1"
+                    .to_owned(),
+            ),
+        });
+    }
+    Ok(v)
+}
+
+pub(crate) fn positive(v: V<f64>, what: &str, span: Span, sink: &mut Sink) -> V<f64> {
+    let v = v?;
+    if v <= 0.0 {
+        return sink.push(LangError::Value {
+            message: format!("{what} must be positive, found {}", fmt_num(v)),
+            label: "not positive".to_owned(),
+            span: span.into(),
+            help: None,
+        });
+    }
+    Ok(v)
+}
+
+/// Checks `using METHOD(params)` against the one table of methods and parameters
+/// ([`crate::ik::params::METHODS`]): names, units, ranges and conflicts.
+pub(crate) fn using(u: &Using, env: &Env<'_>, sink: &mut Sink) -> V<SolverSpec> {
+    let row = method_row(&u.method, sink)?;
+    let name = row.name;
+    let mut spec = SolverSpec::new(row.method);
+    let mut seen: HashMap<&str, Span> = HashMap::new();
+    let mut bad = false;
+    for (pname, e) in &u.params {
+        let Some(param) = row.param(&pname.name) else {
+            let list = row.param_list();
+            let help = match did_you_mean(&pname.name, row.params.iter().map(|p| p.name)) {
+                Some(d) => format!("{d} `{name}` takes: {list}"),
+                None => format!("`{name}` takes: {list}"),
+            };
+            sink.errors.push(LangError::UnknownParam {
+                method: name.to_owned(),
+                name: pname.name.clone(),
+                span: pname.span.into(),
+                help: Some(help),
+            });
+            bad = true;
+            continue;
+        };
+        if let Some(first) = seen.insert(pname.name.as_str(), pname.span) {
+            sink.errors.push(LangError::DuplicateOption {
+                option: pname.name.clone(),
+                span: pname.span.into(),
+                first: first.into(),
+            });
+            bad = true;
+            continue;
+        }
+        let Ok(value) = param_value(param, e, env, sink) else {
+            bad = true;
+            continue;
+        };
+        if let Err(message) = spec.set(param.name, value) {
+            let label = if message.contains("together") {
+                "conflicting parameter"
+            } else {
+                "out of range"
+            };
+            sink.errors.push(LangError::Value {
+                message,
+                label: label.to_owned(),
+                span: e.span.into(),
+                help: Some(format!(
+                    "`{name}.{}`: {} ({}), default {}",
+                    param.name,
+                    param.range_text(),
+                    param.unit.name(),
+                    param.default
+                )),
+            });
+            bad = true;
+        }
+    }
+    if bad { Err(Poison) } else { Ok(spec) }
+}
+
+/// The row of the one table of IK methods that `method` names, or
+/// `kinema::unknown_method` with the list.
+fn method_row(method: &Ident, sink: &mut Sink) -> V<&'static MethodSpec> {
+    if let Some(row) = find_language_method(&method.name) {
+        return Ok(row);
+    }
+    let list = method_list();
+    let names = METHODS
+        .iter()
+        .flat_map(|m| std::iter::once(m.name).chain(m.aliases.iter().copied()));
+    let help = match did_you_mean(&method.name, names) {
+        Some(d) => format!("{d} the methods are: {list}"),
+        None => format!("the methods are: {list}"),
+    };
+    sink.push(LangError::UnknownMethod {
+        name: method.name.clone(),
+        span: method.span.into(),
+        help: Some(help),
+    })
+}
+
+/// A method parameter's value in the unit its row declares.
+fn param_value(param: &ParamSpec, e: &Expr, env: &Env<'_>, sink: &mut Sink) -> V<ParamValue> {
+    match param.unit {
+        ParamUnit::Direction => {
+            vec3(e, &"a pole vector takes", env, sink).map(ParamValue::Direction)
+        }
+        ParamUnit::Length => quantity(e, Dim::Length, env, sink).map(ParamValue::Number),
+        ParamUnit::Angle => quantity(e, Dim::Angle, env, sink).map(ParamValue::Number),
+        ParamUnit::Count | ParamUnit::Ratio | ParamUnit::Coordinate => {
+            quantity(e, Dim::Scalar, env, sink).map(ParamValue::Number)
+        }
+    }
+}
