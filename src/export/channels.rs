@@ -210,17 +210,7 @@ pub fn write_animation(
             interpolation: Checked::Valid(track.interpolation.to_gltf()),
             output,
         });
-        channels.push(json::animation::Channel {
-            sampler,
-            target: json::animation::Target {
-                extensions: None,
-                extras: Default::default(),
-                node,
-                path: Checked::Valid(property),
-            },
-            extensions: None,
-            extras: Default::default(),
-        });
+        channels.push(channel(sampler, node, property));
     }
     if channels.is_empty() {
         return Ok(());
@@ -233,6 +223,25 @@ pub fn write_animation(
         samplers,
     });
     Ok(())
+}
+
+/// The channel that animates `property` of `node` by `sampler`.
+fn channel(
+    sampler: Index<json::animation::Sampler>,
+    node: Index<json::Node>,
+    property: Property,
+) -> json::animation::Channel {
+    json::animation::Channel {
+        sampler,
+        target: json::animation::Target {
+            extensions: None,
+            extras: Default::default(),
+            node,
+            path: Checked::Valid(property),
+        },
+        extensions: None,
+        extras: Default::default(),
+    }
 }
 
 impl Interpolation {

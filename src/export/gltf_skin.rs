@@ -149,7 +149,7 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
     }
 
     /// Builds the skeleton (joint kinds from what moves, effectors) and its animations as
-    /// keyed poses; `None` for an empty joint set. 80 lines: the build order (joints,
+    /// keyed poses; `None` for an empty joint set. 82 lines: the build order (joints,
     /// effectors, skeleton, then poses that need it) reads best in one place.
     pub(super) fn build(
         self,

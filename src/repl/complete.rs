@@ -178,52 +178,7 @@ impl ReplState {
         let prefix = &line[start..pos];
         let names = self.scope_names();
         let previous = head[..start].split_whitespace().last().unwrap_or("");
-        let candidates: Vec<String> = match command {
-            Some(":set") => names.joints.clone(),
-            Some(":fk") => names
-                .joints
-                .iter()
-                .chain(&names.effectors)
-                .cloned()
-                .collect(),
-            Some(":ik" | ":compare") if previous == "using" => ik_methods(),
-            Some(":ik" | ":compare") => names
-                .effectors
-                .iter()
-                .chain(&names.joints)
-                .cloned()
-                .chain(["using".to_string()])
-                .collect(),
-            Some(":pose") => names
-                .poses
-                .iter()
-                .cloned()
-                .chain(["rest".to_string()])
-                .collect(),
-            Some(":anim") => names.animations.clone(),
-            Some(_) => Vec::new(),
-            None if previous == "using" => ik_methods(),
-            None => KEYWORDS
-                .iter()
-                .map(|k| (*k).to_string())
-                .chain(
-                    names
-                        .joints
-                        .iter()
-                        .chain(&names.effectors)
-                        .chain(&names.other_points)
-                        .cloned(),
-                )
-                .chain(
-                    names
-                        .skeletons
-                        .iter()
-                        .chain(&names.poses)
-                        .chain(&names.animations)
-                        .cloned(),
-                )
-                .collect(),
-        };
+        let candidates = candidates(&names, command, previous);
         (start, matching(prefix, candidates))
     }
 
@@ -247,5 +202,56 @@ impl ReplState {
         } else {
             None
         }
+    }
+}
+
+/// The names that may follow `previous` in a line of `command` (`None` for a language
+/// statement).
+fn candidates(names: &ScopeNames, command: Option<&str>, previous: &str) -> Vec<String> {
+    match command {
+        Some(":set") => names.joints.clone(),
+        Some(":fk") => names
+            .joints
+            .iter()
+            .chain(&names.effectors)
+            .cloned()
+            .collect(),
+        Some(":ik" | ":compare") if previous == "using" => ik_methods(),
+        Some(":ik" | ":compare") => names
+            .effectors
+            .iter()
+            .chain(&names.joints)
+            .cloned()
+            .chain(["using".to_string()])
+            .collect(),
+        Some(":pose") => names
+            .poses
+            .iter()
+            .cloned()
+            .chain(["rest".to_string()])
+            .collect(),
+        Some(":anim") => names.animations.clone(),
+        Some(_) => Vec::new(),
+        None if previous == "using" => ik_methods(),
+        None => KEYWORDS
+            .iter()
+            .map(|k| (*k).to_string())
+            .chain(
+                names
+                    .joints
+                    .iter()
+                    .chain(&names.effectors)
+                    .chain(&names.other_points)
+                    .cloned(),
+            )
+            .chain(
+                names
+                    .skeletons
+                    .iter()
+                    .chain(&names.poses)
+                    .chain(&names.animations)
+                    .cloned(),
+            )
+            .collect(),
     }
 }

@@ -372,21 +372,42 @@ fn words(args: &str, args_at: usize) -> Vec<(String, usize, usize)> {
     out
 }
 
+/// A usage error of `:export` at bytes `start..end`, with `help` or an example.
+fn usage(message: String, start: usize, end: usize, help: Option<String>) -> ReplError {
+    ReplError::Usage {
+        message,
+        span: span(start, end),
+        label: "here".into(),
+        help: help.or_else(|| {
+            Some("e.g. `:export arm.glb`, `:export walk.bvh --anim take --bake 30`".into())
+        }),
+    }
+}
+
+/// The rate of `--bake FPS`: a positive number of frames per second, at most `MAX_FPS`.
+fn bake_fps(value: &str, start: usize, end: usize) -> Result<f64, ReplError> {
+    use crate::export::{FLAG_BAKE, MAX_FPS};
+    value
+        .parse::<f64>()
+        .ok()
+        .filter(|f| f.is_finite() && *f > 0.0 && *f <= MAX_FPS)
+        .ok_or_else(|| {
+            usage(
+                format!("`--{FLAG_BAKE}` needs frames per second, got `{value}`"),
+                start,
+                end,
+                Some(format!("e.g. `--{FLAG_BAKE} 30` (up to {MAX_FPS})")),
+            )
+        })
+}
+
+/// Parses `:export FILE [--anim NAME | --pose NAME] [--bake FPS]`.
 fn export_args(
     args: &str,
     args_at: usize,
     cmd: miette::SourceSpan,
 ) -> Result<ExportLine, ReplError> {
-    use crate::export::{FLAG_ANIM, FLAG_BAKE, FLAG_POSE, MAX_FPS};
-    let usage =
-        |message: String, start: usize, end: usize, help: Option<String>| ReplError::Usage {
-            message,
-            span: span(start, end),
-            label: "here".into(),
-            help: help.or_else(|| {
-                Some("e.g. `:export arm.glb`, `:export walk.bvh --anim take --bake 30`".into())
-            }),
-        };
+    use crate::export::{FLAG_ANIM, FLAG_BAKE, FLAG_POSE};
     let mut path = None;
     let mut options = crate::export::ExportOptions::default();
     let mut it = words(args, args_at).into_iter();
@@ -421,21 +442,7 @@ fn export_args(
         match flag.as_str() {
             f if f == FLAG_ANIM => options.animation = Some(value),
             f if f == FLAG_POSE => options.pose = Some(value),
-            _ => {
-                let fps = value
-                    .parse::<f64>()
-                    .ok()
-                    .filter(|f| f.is_finite() && *f > 0.0 && *f <= MAX_FPS)
-                    .ok_or_else(|| {
-                        usage(
-                            format!("`--{FLAG_BAKE}` needs frames per second, got `{value}`"),
-                            v_start,
-                            v_end,
-                            Some(format!("e.g. `--{FLAG_BAKE} 30` (up to {MAX_FPS})")),
-                        )
-                    })?;
-                options.bake_fps = Some(fps);
-            }
+            _ => options.bake_fps = Some(bake_fps(&value, v_start, v_end)?),
         }
     }
     let (path, path_span) = path.ok_or_else(|| ReplError::Usage {

@@ -101,97 +101,107 @@ fn is_ident_char(c: char) -> bool {
 /// every non-blank byte.
 #[must_use]
 pub fn tokens(text: &str) -> Vec<Token> {
+    let sc = Scanner {
+        text,
+        chars: text.char_indices().collect(),
+    };
     let mut out = Vec::new();
-    let chars: Vec<(usize, char)> = text.char_indices().collect();
-    let end_of = |k: usize| chars.get(k).map_or(text.len(), |&(b, _)| b);
     let mut k = 0;
-    while let Some(&(start, c)) = chars.get(k) {
+    while let Some(&(start, c)) = sc.chars.get(k) {
         if c.is_whitespace() {
             k += 1;
             continue;
         }
-        let mut j = k + 1;
-        let kind = if c == '/' && chars.get(k + 1).map(|&(_, c)| c) == Some('/') {
-            while chars.get(j).is_some_and(|&(_, c)| c != '\n') {
-                j += 1;
-            }
-            TokenKind::Comment
+        let (j, kind) = if c == '/' && sc.is(k + 1, |c| c == '/') {
+            (sc.skip(k + 1, |c| c != '\n'), TokenKind::Comment)
         } else if c == '"' {
-            while chars.get(j).is_some_and(|&(_, c)| c != '"' && c != '\n') {
-                j += 1;
-            }
-            if chars.get(j).is_some_and(|&(_, c)| c == '"') {
-                j += 1;
-            }
-            TokenKind::String
+            let j = sc.skip(k + 1, |c| c != '"' && c != '\n');
+            let j = if sc.is(j, |c| c == '"') { j + 1 } else { j };
+            (j, TokenKind::String)
         } else if c == ':' && text[..start].trim().is_empty() {
-            while chars.get(j).is_some_and(|&(_, c)| is_ident_char(c)) {
-                j += 1;
-            }
-            TokenKind::Command
-        } else if c.is_ascii_digit()
-            || (c == '.' && chars.get(k + 1).is_some_and(|&(_, c)| c.is_ascii_digit()))
-        {
-            while chars
-                .get(j)
-                .is_some_and(|&(_, c)| c.is_ascii_digit() || c == '.')
-            {
-                j += 1;
-            }
-            // Exponent.
-            if chars.get(j).is_some_and(|&(_, c)| c == 'e' || c == 'E') {
-                let mut e = j + 1;
-                if chars.get(e).is_some_and(|&(_, c)| c == '+' || c == '-') {
-                    e += 1;
-                }
-                if chars.get(e).is_some_and(|&(_, c)| c.is_ascii_digit()) {
-                    j = e;
-                    while chars.get(j).is_some_and(|&(_, c)| c.is_ascii_digit()) {
-                        j += 1;
-                    }
-                }
-            }
-            // Unit suffix: letters right after the number.
-            let mut u = j;
-            while chars.get(u).is_some_and(|&(_, c)| is_ident_char(c)) {
-                u += 1;
-            }
-            if UNITS.contains(&&text[end_of(j)..end_of(u)]) {
-                j = u;
-            }
-            TokenKind::Number
+            (sc.skip(k + 1, is_ident_char), TokenKind::Command)
+        } else if c.is_ascii_digit() || (c == '.' && sc.is(k + 1, |c| c.is_ascii_digit())) {
+            (sc.number(k), TokenKind::Number)
         } else if is_ident_start(c) {
-            while chars.get(j).is_some_and(|&(_, c)| is_ident_char(c)) {
-                j += 1;
-            }
-            // Hyphenated keywords: `in-out`, `catmull-rom`, `cubic-bezier`.
-            let word_end = j;
-            if chars.get(j).is_some_and(|&(_, c)| c == '-') {
-                let mut h = j + 1;
-                while chars.get(h).is_some_and(|&(_, c)| is_ident_char(c)) {
-                    h += 1;
-                }
-                let word = &text[start..end_of(h)];
-                if KEYWORDS.contains(&word) || word == "cubic-bezier" {
-                    j = h;
-                }
-            }
-            let word = &text[start..end_of(j)];
-            if j == word_end && !KEYWORDS.contains(&word) {
-                TokenKind::Name
-            } else {
-                TokenKind::Keyword
-            }
+            sc.word(k)
         } else {
-            TokenKind::Punct
+            (k + 1, TokenKind::Punct)
         };
         out.push(Token {
             kind,
-            range: start..end_of(j),
+            range: start..sc.end_of(j),
         });
         k = j;
     }
     out
+}
+
+/// The characters of a line with their byte offsets, scanned by character index.
+struct Scanner<'a> {
+    text: &'a str,
+    chars: Vec<(usize, char)>,
+}
+
+impl Scanner<'_> {
+    /// The byte offset of character `k` (the text's length past the end).
+    fn end_of(&self, k: usize) -> usize {
+        self.chars.get(k).map_or(self.text.len(), |&(b, _)| b)
+    }
+
+    /// Whether character `k` exists and satisfies `p`.
+    fn is(&self, k: usize, p: impl Fn(char) -> bool) -> bool {
+        self.chars.get(k).is_some_and(|&(_, c)| p(c))
+    }
+
+    /// The first index from `k` whose character does not satisfy `p`.
+    fn skip(&self, mut k: usize, p: impl Fn(char) -> bool) -> usize {
+        while self.is(k, &p) {
+            k += 1;
+        }
+        k
+    }
+
+    /// The end of the number starting at `k`: digits and dots, an exponent, then a unit
+    /// suffix when it is one of [`UNITS`].
+    fn number(&self, k: usize) -> usize {
+        let mut j = self.skip(k + 1, |c| c.is_ascii_digit() || c == '.');
+        if self.is(j, |c| c == 'e' || c == 'E') {
+            let mut e = j + 1;
+            if self.is(e, |c| c == '+' || c == '-') {
+                e += 1;
+            }
+            if self.is(e, |c| c.is_ascii_digit()) {
+                j = self.skip(e, |c| c.is_ascii_digit());
+            }
+        }
+        // Unit suffix: letters right after the number.
+        let u = self.skip(j, is_ident_char);
+        if UNITS.contains(&&self.text[self.end_of(j)..self.end_of(u)]) {
+            j = u;
+        }
+        j
+    }
+
+    /// The word starting at `k`, a name or a keyword; hyphenated keywords (`in-out`,
+    /// `catmull-rom`, `cubic-bezier`) are one word.
+    fn word(&self, k: usize) -> (usize, TokenKind) {
+        let start = self.end_of(k);
+        let mut j = self.skip(k + 1, is_ident_char);
+        let word_end = j;
+        if self.is(j, |c| c == '-') {
+            let h = self.skip(j + 1, is_ident_char);
+            let word = &self.text[start..self.end_of(h)];
+            if KEYWORDS.contains(&word) || word == "cubic-bezier" {
+                j = h;
+            }
+        }
+        let word = &self.text[start..self.end_of(j)];
+        if j == word_end && !KEYWORDS.contains(&word) {
+            (j, TokenKind::Name)
+        } else {
+            (j, TokenKind::Keyword)
+        }
+    }
 }
 
 /// How many `{` are still open at the end of `text` (negative when there are more `}`),

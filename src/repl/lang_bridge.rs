@@ -157,7 +157,7 @@ impl ReplState {
             };
             let old = std::mem::replace(&mut this.doc.model, model);
             this.doc.source = source.clone();
-            let mut out = Vec::new();
+            let mut out = defined(&old, &this.doc.model);
             let new_skeleton = this
                 .doc
                 .model
@@ -165,39 +165,9 @@ impl ReplState {
                 .iter()
                 .find(|s| old.find_skeleton(s.name()).is_none())
                 .map(|s| (s.name().to_string(), s.len(), s.q_len()));
-            for p in &this.doc.model.poses {
-                if old.find_pose(&p.name).is_none() {
-                    out.push(format!(
-                        "defined pose `{}` (`:pose {}` makes it current)",
-                        p.name, p.name
-                    ));
-                }
-            }
-            for a in &this.doc.model.animations {
-                if old.find_animation(&a.name).is_none() {
-                    out.push(format!(
-                        "defined animation `{}`: {} at {} fps",
-                        a.name,
-                        crate::plural::count(a.frames.len(), "frame"),
-                        a.fps
-                    ));
-                }
-            }
             this.doc.reconcile();
             if let Some((name, joints, dof)) = new_skeleton {
-                if let Some(s) = this
-                    .doc
-                    .model
-                    .find_skeleton(&name)
-                    .and_then(|i| this.doc.model.skeleton(i))
-                {
-                    this.doc.current = Some(super::session::Current {
-                        skeleton: name.clone(),
-                        pose: Pose::rest(s),
-                        from: Some("rest".into()),
-                    });
-                    this.doc.targets.clear();
-                }
+                this.make_current(&name);
                 out.insert(
                     0,
                     format!(
@@ -222,6 +192,19 @@ impl ReplState {
             }
             Ok(out.join("\n"))
         })
+    }
+
+    /// Makes the rest pose of skeleton `name` the current pose.
+    fn make_current(&mut self, name: &str) {
+        let model = &self.doc.model;
+        if let Some(s) = model.find_skeleton(name).and_then(|i| model.skeleton(i)) {
+            self.doc.current = Some(super::session::Current {
+                skeleton: name.to_string(),
+                pose: Pose::rest(s),
+                from: Some("rest".into()),
+            });
+            self.doc.targets.clear();
+        }
     }
 
     /// Formats a script with the language's formatter (`None` if it does not parse).
@@ -332,4 +315,28 @@ impl ReplState {
         }
         Ok(())
     }
+}
+
+/// One line for each pose and animation that `model` defines and `old` did not.
+fn defined(old: &Model, model: &Model) -> Vec<String> {
+    let mut out = Vec::new();
+    for p in &model.poses {
+        if old.find_pose(&p.name).is_none() {
+            out.push(format!(
+                "defined pose `{}` (`:pose {}` makes it current)",
+                p.name, p.name
+            ));
+        }
+    }
+    for a in &model.animations {
+        if old.find_animation(&a.name).is_none() {
+            out.push(format!(
+                "defined animation `{}`: {} at {} fps",
+                a.name,
+                crate::plural::count(a.frames.len(), "frame"),
+                a.fps
+            ));
+        }
+    }
+    out
 }

@@ -125,6 +125,8 @@ const MAX_NOT_TEXT: usize = 100;
 /// also read the `allowed` folders (`--allow-path`, `KINEMA_PATH`). Returns the
 /// process exit code: 0 when the user leaves (Ctrl-D or `:quit`), 2 when the terminal
 /// cannot be used. Errors inside the session never end it.
+// 99 lines: the session's life in order (terminal, state, history, the loop over the
+// editor's outcomes, history saved), each arm short; the loop is where Ctrl-C is handled.
 #[must_use]
 pub fn run_interactive(file: Option<&Path>, allowed: Vec<PathBuf>) -> ExitCode {
     // The REPL prints diagnostics on stdout: colour, width and ASCII art follow it.

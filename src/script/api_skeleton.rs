@@ -309,22 +309,7 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
 /// The builder's steps: `skeleton(name)`, then `root`, `joint` and `effector`, then
 /// `build()`, which hands the skeleton to the run's sink.
 fn register_builder(engine: &mut Engine, sink: &SharedSink) {
-    engine.register_fn("skeleton", |name: Dynamic| -> RhaiResult<BuilderHandle> {
-        let name = to_str(&name, "the skeleton name")?;
-        if let Err(reason) = validate_name(&name) {
-            return api(
-                format!("invalid skeleton name `{name}`: {reason}"),
-                "names are 1 to 63 bytes, without spaces or `[ ] . : /`",
-            );
-        }
-        Ok(BuilderHandle(Arc::new(Mutex::new(BuilderState {
-            id: NEXT_BUILDER.fetch_add(1, Ordering::Relaxed),
-            builder: Some(SkeletonBuilder::new(name.clone())),
-            name,
-            joints: HashMap::new(),
-            effectors: Vec::new(),
-        }))))
-    });
+    engine.register_fn("skeleton", new_builder);
     let s = Arc::clone(sink);
     engine.register_fn(
         "root",
@@ -354,20 +339,7 @@ fn register_builder(engine: &mut Engine, sink: &SharedSink) {
             b.add(&s, &name, Some(&parent), spec, &offset)
         },
     );
-    engine.register_fn(
-        "effector",
-        |b: &mut BuilderHandle, name: Dynamic, joint: Dynamic, offset: Dynamic| -> RhaiResult<()> {
-            let name = to_str(&name, "the effector name")?;
-            let offset = to_vec3(&offset, "the offset")?;
-            let mut st = lock(&b.0);
-            let joint = st.parent(&joint)?;
-            st.builder()?
-                .add_effector(joint, name.clone(), offset)
-                .map_err(|e| from_skeleton(&e))?;
-            st.effectors.push(name);
-            Ok(())
-        },
-    );
+    engine.register_fn("effector", add_effector);
     let s = Arc::clone(sink);
     engine.register_fn(
         "build",
@@ -435,6 +407,43 @@ fn register_specs(engine: &mut Engine) {
     engine.register_get("type", |s: &mut JointSpec| s.kind.type_name().to_string());
     engine.register_fn("to_string", |s: &mut JointSpec| spec_to_string(s));
     engine.register_fn("to_debug", |s: &mut JointSpec| spec_to_string(s));
+}
+
+/// `skeleton(name)`: a builder for a skeleton with a valid name.
+fn new_builder(name: Dynamic) -> RhaiResult<BuilderHandle> {
+    let name = to_str(&name, "the skeleton name")?;
+    if let Err(reason) = validate_name(&name) {
+        return api(
+            format!("invalid skeleton name `{name}`: {reason}"),
+            "names are 1 to 63 bytes, without spaces or `[ ] . : /`",
+        );
+    }
+    Ok(BuilderHandle(Arc::new(Mutex::new(BuilderState {
+        id: NEXT_BUILDER.fetch_add(1, Ordering::Relaxed),
+        builder: Some(SkeletonBuilder::new(name.clone())),
+        name,
+        joints: HashMap::new(),
+        effectors: Vec::new(),
+    }))))
+}
+
+/// `b.effector(name, joint, offset)`: a point fixed to `joint` at `offset` (metres, in the
+/// joint's frame).
+fn add_effector(
+    b: &mut BuilderHandle,
+    name: Dynamic,
+    joint: Dynamic,
+    offset: Dynamic,
+) -> RhaiResult<()> {
+    let name = to_str(&name, "the effector name")?;
+    let offset = to_vec3(&offset, "the offset")?;
+    let mut st = lock(&b.0);
+    let joint = st.parent(&joint)?;
+    st.builder()?
+        .add_effector(joint, name.clone(), offset)
+        .map_err(|e| from_skeleton(&e))?;
+    st.effectors.push(name);
+    Ok(())
 }
 
 /// `translational(axis)` or `translational([a1, a2, a3])`: a joint sliding along 1 to 3

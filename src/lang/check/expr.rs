@@ -245,44 +245,15 @@ fn binary(
         (_, Num(x, dx), Num(y, dy)) => {
             let d = num_dim(op, (x, dx), (y, dy), rs, sink)?;
             if op == BinOp::Div && y == 0.0 {
-                return sink.push(LangError::Value {
-                    message: "division by zero".to_owned(),
-                    label: "this is zero".to_owned(),
-                    span: rs.into(),
-                    help: None,
-                });
+                return division_by_zero(rs, sink);
             }
             Num(apply(op, x, y), d)
         }
-        (BinOp::Add | BinOp::Sub, Tuple(x), Tuple(y)) => {
-            if x.len() != y.len() {
-                return sink.push(LangError::Arity {
-                    message: format!(
-                        "cannot {} tuples of {} and {} values",
-                        verb(op),
-                        x.len(),
-                        y.len()
-                    ),
-                    label: format!("{} values", y.len()),
-                    span: rs.into(),
-                    help: None,
-                });
-            }
-            let mut out = Numbers::with_capacity(x.len());
-            for (p, q) in x.into_iter().zip(y) {
-                out.push((apply(op, p.0, q.0), num_dim(op, p, q, rs, sink)?));
-            }
-            Tuple(out)
-        }
+        (BinOp::Add | BinOp::Sub, Tuple(x), Tuple(y)) => Tuple(tuple_sum(op, x, y, rs, sink)?),
         (BinOp::Mul, Num(s, Dim::Scalar), Tuple(v))
         | (BinOp::Mul | BinOp::Div, Tuple(v), Num(s, Dim::Scalar)) => {
             if op == BinOp::Div && s == 0.0 {
-                return sink.push(LangError::Value {
-                    message: "division by zero".to_owned(),
-                    label: "this is zero".to_owned(),
-                    span: rs.into(),
-                    help: None,
-                });
+                return division_by_zero(rs, sink);
             }
             Tuple(v.into_iter().map(|(x, d)| (apply(op, x, s), d)).collect())
         }
@@ -316,6 +287,37 @@ fn binary(
         Rot(_) => {}
     }
     Ok(res)
+}
+
+fn division_by_zero<T>(rs: Span, sink: &mut Sink) -> V<T> {
+    sink.push(LangError::Value {
+        message: "division by zero".to_owned(),
+        label: "this is zero".to_owned(),
+        span: rs.into(),
+        help: None,
+    })
+}
+
+/// `x + y` or `x - y` of two tuples, element by element; they must have the same length.
+fn tuple_sum(op: BinOp, x: Numbers, y: Numbers, rs: Span, sink: &mut Sink) -> V<Numbers> {
+    if x.len() != y.len() {
+        return sink.push(LangError::Arity {
+            message: format!(
+                "cannot {} tuples of {} and {} values",
+                verb(op),
+                x.len(),
+                y.len()
+            ),
+            label: format!("{} values", y.len()),
+            span: rs.into(),
+            help: None,
+        });
+    }
+    let mut out = Numbers::with_capacity(x.len());
+    for (p, q) in x.into_iter().zip(y) {
+        out.push((apply(op, p.0, q.0), num_dim(op, p, q, rs, sink)?));
+    }
+    Ok(out)
 }
 
 const fn verb(op: BinOp) -> &'static str {

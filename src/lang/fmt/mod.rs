@@ -189,29 +189,7 @@ impl Printer<'_> {
                 self.body(&p.body, false);
                 self.end_line();
             }
-            Item::Solve(s) => {
-                self.out
-                    .push_str(&format!("solve {} from {}", s.name.name, s.from.name));
-                if let Some(sk) = &s.skeleton {
-                    self.out.push_str(" on ");
-                    self.out.push_str(&sk.name);
-                }
-                if let Some(u) = &s.using {
-                    self.out.push(' ');
-                    self.using(u);
-                }
-                self.out.push_str(" {");
-                self.end_line();
-                self.indent += 1;
-                for g in &s.goals {
-                    self.begin(g.span.start);
-                    self.goal(g);
-                    self.end_line();
-                }
-                self.indent -= 1;
-                self.close(s.span);
-                self.end_line();
-            }
+            Item::Solve(s) => self.solve(s),
             Item::Animation(a) => self.animation(a),
         }
     }
@@ -460,37 +438,7 @@ impl Printer<'_> {
                     self.out.push(' ');
                     self.out.push_str(mode.as_str());
                 }
-                AnimStmt::Key(k) => {
-                    self.begin(k.span.start);
-                    self.e(&k.time);
-                    self.out.push_str(": ");
-                    match &k.value {
-                        KeyValue::Pose(id) => self.out.push_str(&id.name),
-                        KeyValue::Partial(b) => self.body(b, true),
-                    }
-                    if let Some((e, _)) = &k.ease {
-                        self.out.push_str(" ease ");
-                        match e {
-                            Easing::In => self.out.push_str("in"),
-                            Easing::Out => self.out.push_str("out"),
-                            Easing::InOut => self.out.push_str("in-out"),
-                            Easing::CubicBezier(args) => {
-                                self.out.push_str("cubic-bezier(");
-                                for (i, x) in args.iter().enumerate() {
-                                    if i > 0 {
-                                        self.out.push_str(", ");
-                                    }
-                                    self.e(x);
-                                }
-                                self.out.push(')');
-                            }
-                        }
-                    }
-                    if let Some((m, _)) = k.interp {
-                        self.out.push_str(" interpolate ");
-                        self.out.push_str(m.as_str());
-                    }
-                }
+                AnimStmt::Key(k) => self.key(k),
                 AnimStmt::Ik {
                     goal,
                     during,
@@ -517,6 +465,64 @@ impl Printer<'_> {
         }
         self.indent -= 1;
         self.close(a.span);
+        self.end_line();
+    }
+
+    /// `TIME: POSE` or `TIME: { .. }`, then its `ease` and `interpolate` options.
+    fn key(&mut self, k: &Key) {
+        self.begin(k.span.start);
+        self.e(&k.time);
+        self.out.push_str(": ");
+        match &k.value {
+            KeyValue::Pose(id) => self.out.push_str(&id.name),
+            KeyValue::Partial(b) => self.body(b, true),
+        }
+        if let Some((e, _)) = &k.ease {
+            self.out.push_str(" ease ");
+            match e {
+                Easing::In => self.out.push_str("in"),
+                Easing::Out => self.out.push_str("out"),
+                Easing::InOut => self.out.push_str("in-out"),
+                Easing::CubicBezier(args) => {
+                    self.out.push_str("cubic-bezier(");
+                    for (i, x) in args.iter().enumerate() {
+                        if i > 0 {
+                            self.out.push_str(", ");
+                        }
+                        self.e(x);
+                    }
+                    self.out.push(')');
+                }
+            }
+        }
+        if let Some((m, _)) = k.interp {
+            self.out.push_str(" interpolate ");
+            self.out.push_str(m.as_str());
+        }
+    }
+
+    /// `solve NAME from POSE [on SKELETON] [using ..] { goals }`.
+    fn solve(&mut self, s: &Solve) {
+        self.out
+            .push_str(&format!("solve {} from {}", s.name.name, s.from.name));
+        if let Some(sk) = &s.skeleton {
+            self.out.push_str(" on ");
+            self.out.push_str(&sk.name);
+        }
+        if let Some(u) = &s.using {
+            self.out.push(' ');
+            self.using(u);
+        }
+        self.out.push_str(" {");
+        self.end_line();
+        self.indent += 1;
+        for g in &s.goals {
+            self.begin(g.span.start);
+            self.goal(g);
+            self.end_line();
+        }
+        self.indent -= 1;
+        self.close(s.span);
         self.end_line();
     }
 }

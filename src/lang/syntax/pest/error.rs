@@ -76,6 +76,15 @@ pub(crate) fn describe(rule: Rule) -> Option<&'static str> {
         easing | ease_in | ease_out | ease_in_out | cubic_bezier => {
             "an easing: in, out, in-out or cubic-bezier(x1, y1, x2, y2)"
         }
+        generator => "`= generate \"FILE.rhai\" (name: value, ...)`",
+        _ => return keyword(rule),
+    })
+}
+
+/// A keyword rule as the user writes it.
+fn keyword(rule: Rule) -> Option<&'static str> {
+    use Rule::*;
+    Some(match rule {
         kw_import => "`import`",
         kw_let => "`let`",
         kw_skeleton => "`skeleton`",
@@ -117,7 +126,6 @@ pub(crate) fn describe(rule: Rule) -> Option<&'static str> {
         kw_euler => "`euler`",
         kw_cubic_bezier => "`cubic-bezier`",
         kw_generate => "`generate`",
-        generator => "`= generate \"FILE.rhai\" (name: value, ...)`",
         _ => return None,
     })
 }
@@ -221,6 +229,34 @@ fn non_ascii_name(src: &str, pos: usize) -> Option<LangError> {
     })
 }
 
+/// "a skeleton has one root" when pest stopped at a second `root`: at the `}` before it,
+/// or at the `root` itself.
+fn second_root(src: &str, pos: usize, found: &str, span: miette::SourceSpan) -> Option<LangError> {
+    let span = if found == "`root`" {
+        span
+    } else {
+        src.get(pos..)
+            .and_then(|r| r.strip_prefix('}'))
+            .map(|r| (pos + 1 + (r.len() - r.trim_start().len()), r.trim_start()))
+            .filter(|(_, r)| {
+                r.strip_prefix("root").is_some_and(|t| {
+                    !t.starts_with(|c: char| c.is_ascii_alphanumeric() || c == '_')
+                })
+            })
+            .map(|(at, _)| Span::new(at, at + 4).into())?
+    };
+    Some(LangError::Syntax {
+        message: "a skeleton has one root; this is a second `root`".to_owned(),
+        label: "a second root".to_owned(),
+        span,
+        help: Some(
+            "make it a joint of the first root: `joint NAME: TYPE at (x, y, z) { ... }`, \
+             or declare a second skeleton"
+                .to_owned(),
+        ),
+    })
+}
+
 /// Converts a pest error into a `kinema::syntax` diagnostic.
 pub(crate) fn from_pest(e: &Error<Rule>, src: &str) -> LangError {
     let pos = match e.location {
@@ -264,33 +300,10 @@ pub(crate) fn from_pest(e: &Error<Rule>, src: &str) -> LangError {
             if let Some(e) = non_ascii_name(src, pos) {
                 return e;
             }
-            // pest stops at the `}` before a second `root` (or at the `root` itself).
-            let second_root = if found == "`root`" {
-                Some(span)
-            } else {
-                src.get(pos..)
-                    .and_then(|r| r.strip_prefix('}'))
-                    .map(|r| (pos + 1 + (r.len() - r.trim_start().len()), r.trim_start()))
-                    .filter(|(_, r)| {
-                        r.strip_prefix("root").is_some_and(|t| {
-                            !t.starts_with(|c: char| c.is_ascii_alphanumeric() || c == '_')
-                        })
-                    })
-                    .map(|(at, _)| Span::new(at, at + 4).into())
-            };
-            if let Some(span) = second_root
-                && descs.contains(&"`}`")
+            if descs.contains(&"`}`")
+                && let Some(e) = second_root(src, pos, &found, span)
             {
-                return LangError::Syntax {
-                    message: "a skeleton has one root; this is a second `root`".to_owned(),
-                    label: "a second root".to_owned(),
-                    span,
-                    help: Some(
-                        "make it a joint of the first root: `joint NAME: TYPE at (x, y, z) { ... }`, \
-                         or declare a second skeleton"
-                            .to_owned(),
-                    ),
-                };
+                return e;
             }
             LangError::Syntax {
                 message,

@@ -96,38 +96,23 @@ fn unknown_unit(u: &P<'_>) -> LangError {
     }
 }
 
+/// A primary expression: a number with its unit, a constant, a call, a tuple or
+/// parenthesised expression, or a rotation literal; with the depth of its tree.
 fn primary(p: P<'_>) -> Built {
     let span = span_of(&p);
-    let leaf = |kind| Ok((Expr { kind, span }, 1));
+    // A node over children `d` deep.
+    let node = |kind, d: usize| Ok((Expr { kind, span }, d + 1));
     match p.as_rule() {
-        Rule::quantity => {
-            let mut it = p.into_inner();
-            let num = next(&mut it, "quantity");
-            let value = num.as_str().parse::<f64>().unwrap_or(f64::INFINITY);
-            let unit = match it.next() {
-                None => None,
-                Some(u) => match Unit::from_suffix(u.as_str()) {
-                    Some(unit) => Some(unit),
-                    None => return Err(Box::new(unknown_unit(&u))),
-                },
-            };
-            leaf(ExprKind::Number { value, unit })
-        }
+        Rule::quantity => node(quantity(p)?, 0),
         Rule::variable => {
             let mut it = p.into_inner();
-            leaf(ExprKind::Var(ident(&next(&mut it, "variable"))))
+            node(ExprKind::Var(ident(&next(&mut it, "variable"))), 0)
         }
         Rule::call => {
             let mut it = children(p);
             let name = ident(&next(&mut it, "call"));
             let (args, d) = exprs(it)?;
-            Ok((
-                Expr {
-                    kind: ExprKind::Call { name, args },
-                    span,
-                },
-                d + 1,
-            ))
+            node(ExprKind::Call { name, args }, d)
         }
         Rule::tuple => {
             let (mut items, d) = exprs(p.into_inner())?;
@@ -138,26 +123,14 @@ fn primary(p: P<'_>) -> Built {
                 };
                 return Ok((inner, d));
             }
-            Ok((
-                Expr {
-                    kind: ExprKind::Tuple(items),
-                    span,
-                },
-                d + 1,
-            ))
+            node(ExprKind::Tuple(items), d)
         }
         Rule::quat_lit => {
             let (items, d) = exprs(children(p))?;
             let Ok(arr) = <[Expr; 4]>::try_from(items) else {
                 unreachable!("quat_lit has four expressions")
             };
-            Ok((
-                Expr {
-                    kind: ExprKind::Quat(Box::new(arr)),
-                    span,
-                },
-                d + 1,
-            ))
+            node(ExprKind::Quat(Box::new(arr)), d)
         }
         Rule::rot_lit => {
             let mut it = children(p);
@@ -167,7 +140,7 @@ fn primary(p: P<'_>) -> Built {
                 axis: Box::new(axis),
                 angle: Box::new(angle),
             };
-            Ok((Expr { kind, span }, da.max(dn) + 1))
+            node(kind, da.max(dn))
         }
         Rule::euler_lit => {
             let mut it = children(p);
@@ -182,10 +155,25 @@ fn primary(p: P<'_>) -> Built {
                 order_span,
                 angles: Box::new(angles),
             };
-            Ok((Expr { kind, span }, d + 1))
+            node(kind, d)
         }
         r => unreachable!("primary rule {r:?}"),
     }
+}
+
+/// `NUMBER [UNIT]`; a number too large for f64 reads as infinity (the checker reports it).
+fn quantity(p: P<'_>) -> Result<ExprKind, Box<LangError>> {
+    let mut it = p.into_inner();
+    let num = next(&mut it, "quantity");
+    let value = num.as_str().parse::<f64>().unwrap_or(f64::INFINITY);
+    let unit = match it.next() {
+        None => None,
+        Some(u) => match Unit::from_suffix(u.as_str()) {
+            Some(unit) => Some(unit),
+            None => return Err(Box::new(unknown_unit(&u))),
+        },
+    };
+    Ok(ExprKind::Number { value, unit })
 }
 
 fn exprs<'i>(it: impl Iterator<Item = P<'i>>) -> Result<(Vec<Expr>, usize), Box<LangError>> {
