@@ -48,7 +48,7 @@ impl Client {
             if let Message::Response(r) = self.conn.receiver.recv().unwrap()
                 && r.id == id
             {
-                return r.result.unwrap_or(Value::Null);
+                return r.response_result.unwrap_or(Value::Null);
             }
         }
     }
@@ -117,10 +117,13 @@ fn bench(crit: &mut Criterion) {
         });
     });
     // Inside the last pose, at the start of a new line: the joints of `arm`.
-    let pos = json!({ "textDocument": { "uri": uri }, "position": { "line": line + 1, "character": 2 } });
+    let pos =
+        json!({ "textDocument": { "uri": uri }, "position": { "line": line + 1, "character": 2 } });
     let items = c.request("textDocument/completion", pos.clone());
     assert!(
-        items.as_array().is_some_and(|v| v.iter().any(|i| i["label"] == "elbow")),
+        items
+            .as_array()
+            .is_some_and(|v| v.iter().any(|i| i["label"] == "elbow")),
         "{items}"
     );
     crit.bench_function("lsp completion in a pose, 1,000-line script", |b| {

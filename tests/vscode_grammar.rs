@@ -24,11 +24,22 @@ fn the_manifest_names_its_parts() {
         let f = file.unwrap_or_else(|| panic!("a part is missing from package.json"));
         assert!(root().join("editors/vscode").join(f).is_file(), "{f}");
     }
-    let client = std::fs::read_to_string(root().join("editors/vscode/extension.js")).unwrap_or_default();
-    assert!(client.contains("args: [\"lsp\"]"), "the client starts `kinema lsp`");
-    for json in ["language-configuration.json", "syntaxes/kinema.tmLanguage.json"] {
-        let t = std::fs::read_to_string(root().join("editors/vscode").join(json)).unwrap_or_default();
-        assert!(serde_json::from_str::<serde_json::Value>(&t).is_ok(), "{json} is not JSON");
+    let client =
+        std::fs::read_to_string(root().join("editors/vscode/extension.js")).unwrap_or_default();
+    assert!(
+        client.contains("args: [\"lsp\"]"),
+        "the client starts `kinema lsp`"
+    );
+    for json in [
+        "language-configuration.json",
+        "syntaxes/kinema.tmLanguage.json",
+    ] {
+        let t =
+            std::fs::read_to_string(root().join("editors/vscode").join(json)).unwrap_or_default();
+        assert!(
+            serde_json::from_str::<serde_json::Value>(&t).is_ok(),
+            "{json} is not JSON"
+        );
     }
 }
 
