@@ -24,40 +24,20 @@ pub struct CubicBezierEase {
 
 impl CubicBezierEase {
     /// CSS `ease-in`: `cubic-bezier(0.42, 0, 1, 1)`: starts slowly.
-    pub const EASE_IN: Self = Self {
-        x1: 0.42,
-        y1: 0.0,
-        x2: 1.0,
-        y2: 1.0,
-    };
+    pub const EASE_IN: Self = Self::preset(0.42, 0.0, 1.0, 1.0);
     /// CSS `ease-out`: `cubic-bezier(0, 0, 0.58, 1)`: ends slowly.
-    pub const EASE_OUT: Self = Self {
-        x1: 0.0,
-        y1: 0.0,
-        x2: 0.58,
-        y2: 1.0,
-    };
+    pub const EASE_OUT: Self = Self::preset(0.0, 0.0, 0.58, 1.0);
     /// CSS `ease-in-out`: `cubic-bezier(0.42, 0, 0.58, 1)`: slow at both ends.
-    pub const EASE_IN_OUT: Self = Self {
-        x1: 0.42,
-        y1: 0.0,
-        x2: 0.58,
-        y2: 1.0,
-    };
+    pub const EASE_IN_OUT: Self = Self::preset(0.42, 0.0, 0.58, 1.0);
     /// CSS `ease`: `cubic-bezier(0.25, 0.1, 0.25, 1)`.
-    pub const EASE: Self = Self {
-        x1: 0.25,
-        y1: 0.1,
-        x2: 0.25,
-        y2: 1.0,
-    };
+    pub const EASE: Self = Self::preset(0.25, 0.1, 0.25, 1.0);
     /// CSS `linear` as a cubic Bezier: `cubic-bezier(0, 0, 1, 1)`.
-    pub const LINEAR: Self = Self {
-        x1: 0.0,
-        y1: 0.0,
-        x2: 1.0,
-        y2: 1.0,
-    };
+    pub const LINEAR: Self = Self::preset(0.0, 0.0, 1.0, 1.0);
+
+    /// A preset's numbers, checked by the tests (`x1`, `x2` within `[0, 1]`).
+    const fn preset(x1: f64, y1: f64, x2: f64, y2: f64) -> Self {
+        Self { x1, y1, x2, y2 }
+    }
 
     /// The timing function `cubic-bezier(x1, y1, x2, y2)`.
     ///

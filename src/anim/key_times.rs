@@ -3,11 +3,18 @@
 
 use super::{AnimError, Extrapolation};
 
-/// The key-time accessors every channel has (`key_times`, `start_time`, `end_time`,
+/// The key accessors every channel has (`keys`, `key_times`, `start_time`, `end_time`,
 /// `duration`, `extrapolation`, `with_extrapolation`), for an `impl` block of a type whose
-/// `times` field is a [`KeyTimes`]: one copy for the scalar and the rotation channels.
+/// `keys` field holds keys of type `$key` and whose `times` field is a [`KeyTimes`]: one
+/// copy for the scalar and the rotation channels.
 macro_rules! key_time_accessors {
-    () => {
+    ($key:ty) => {
+        /// The keys, as given.
+        #[must_use]
+        pub fn keys(&self) -> &[$key] {
+            &self.keys
+        }
+
         /// The key times (s), strictly increasing.
         #[must_use]
         pub fn key_times(&self) -> &[f64] {

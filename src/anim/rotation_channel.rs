@@ -132,13 +132,7 @@ impl RotationChannel {
         }
     }
 
-    /// The keys, as given.
-    #[must_use]
-    pub fn keys(&self) -> &[RotationKey] {
-        &self.keys
-    }
-
-    key_times::key_time_accessors!();
+    key_times::key_time_accessors!(RotationKey);
 
     /// Rotation at time `t` (s).
     #[must_use]

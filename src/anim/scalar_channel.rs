@@ -126,13 +126,7 @@ impl ScalarChannel {
         }
     }
 
-    /// The keys, as given.
-    #[must_use]
-    pub fn keys(&self) -> &[ScalarKey] {
-        &self.keys
-    }
-
-    key_times::key_time_accessors!();
+    key_times::key_time_accessors!(ScalarKey);
 
     /// Value at time `t` (s).
     #[must_use]

@@ -27,6 +27,7 @@ use std::fmt::Write;
 
 use glam::{DQuat, DVec3};
 
+use super::error::{named_animation, named_pose};
 use super::sampling::{local_trs, resample};
 use super::{ExportError, ExportOptions};
 use crate::math::{EulerOrder, quat_to_euler};
@@ -134,20 +135,9 @@ fn take(model: &Model, options: &ExportOptions) -> Result<(usize, BakedAnimation
         goals: Vec::new(),
     };
     let anim = if let Some(name) = &options.animation {
-        model
-            .find_animation(name)
-            .cloned()
-            .ok_or_else(|| ExportError::UnknownAnimation {
-                name: name.clone(),
-                available: model.animations.iter().map(|a| a.name.clone()).collect(),
-            })?
+        named_animation(model, name)?.clone()
     } else if let Some(name) = &options.pose {
-        let p = model
-            .find_pose(name)
-            .ok_or_else(|| ExportError::UnknownPose {
-                name: name.clone(),
-                available: model.poses.iter().map(|p| p.name.clone()).collect(),
-            })?;
+        let p = named_pose(model, name)?;
         one_frame(p.skeleton.0, name, p.pose.clone())
     } else if let Some(a) = model.animations.first() {
         a.clone()

@@ -215,3 +215,29 @@ impl ImportError {
         }
     }
 }
+
+/// The animation `name` of `model`, or [`ExportError::UnknownAnimation`] listing them.
+pub(crate) fn named_animation<'m>(
+    model: &'m crate::model::Model,
+    name: &str,
+) -> Result<&'m crate::model::BakedAnimation, ExportError> {
+    model
+        .find_animation(name)
+        .ok_or_else(|| ExportError::UnknownAnimation {
+            name: name.to_owned(),
+            available: model.animations.iter().map(|a| a.name.clone()).collect(),
+        })
+}
+
+/// The pose `name` of `model`, or [`ExportError::UnknownPose`] listing them.
+pub(crate) fn named_pose<'m>(
+    model: &'m crate::model::Model,
+    name: &str,
+) -> Result<&'m crate::model::NamedPose, ExportError> {
+    model
+        .find_pose(name)
+        .ok_or_else(|| ExportError::UnknownPose {
+            name: name.to_owned(),
+            available: model.poses.iter().map(|p| p.name.clone()).collect(),
+        })
+}

@@ -20,6 +20,7 @@ use json::validation::{Checked, USize64};
 use json::{Index, Root};
 
 use super::channels::{AnimationTracks, tracks_from_baked, write_animation};
+use super::error::{named_animation, named_pose};
 use super::gltf_buffer::{BufferBuilder, to_f32};
 use super::mesh::{Side, body_mesh};
 use super::sampling::{local_trs, resample};
@@ -72,14 +73,7 @@ fn selected_tracks(
 ) -> Result<Vec<(SkeletonIndex, AnimationTracks)>, ExportError> {
     let chosen: Vec<_> = match &options.animation {
         Some(name) => {
-            vec![
-                model
-                    .find_animation(name)
-                    .ok_or_else(|| ExportError::UnknownAnimation {
-                        name: name.clone(),
-                        available: model.animations.iter().map(|a| a.name.clone()).collect(),
-                    })?,
-            ]
+            vec![named_animation(model, name)?]
         }
         None => model.animations.iter().collect(),
     };
@@ -108,12 +102,7 @@ fn node_pose(
     options: &ExportOptions,
 ) -> Result<Pose, ExportError> {
     if let Some(name) = &options.pose {
-        let p = model
-            .find_pose(name)
-            .ok_or_else(|| ExportError::UnknownPose {
-                name: name.clone(),
-                available: model.poses.iter().map(|p| p.name.clone()).collect(),
-            })?;
+        let p = named_pose(model, name)?;
         if p.skeleton == index {
             if p.pose.coords_all().len() != skeleton.coord_len()
                 || p.pose.rotations_all().len() != skeleton.rot_len()
@@ -139,13 +128,8 @@ pub fn build_gltf(model: &Model, options: &ExportOptions) -> Result<GltfDocument
     if model.skeletons.is_empty() {
         return Err(ExportError::EmptyModel);
     }
-    if let Some(name) = &options.pose
-        && model.find_pose(name).is_none()
-    {
-        return Err(ExportError::UnknownPose {
-            name: name.clone(),
-            available: model.poses.iter().map(|p| p.name.clone()).collect(),
-        });
+    if let Some(name) = &options.pose {
+        named_pose(model, name)?;
     }
     let animations = selected_tracks(model, options)?;
     let mut doc = DocBuilder {

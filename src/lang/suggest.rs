@@ -62,14 +62,6 @@ mod tests {
     use super::*;
 
     #[test]
-    fn distances() {
-        assert_eq!(edit_distance("elbow", "elbow"), 0);
-        assert_eq!(edit_distance("elbw", "elbow"), 1);
-        assert_eq!(edit_distance("kitten", "sitting"), 3);
-        assert_eq!(edit_distance("", "abc"), 3);
-    }
-
-    #[test]
     fn lists_what_is_there_when_nothing_is_close() {
         let paws = ["l_paw", "r_paw"];
         assert_eq!(

@@ -16,6 +16,17 @@ pub struct Asset {
 
 const JS: &str = "text/javascript; charset=utf-8";
 
+/// The asset at `route`, whose file is `assets/` + `route`.
+macro_rules! served {
+    ($content_type:expr, $route:literal) => {
+        Asset {
+            route: $route,
+            content_type: $content_type,
+            bytes: include_bytes!(concat!("assets", $route)),
+        }
+    };
+}
+
 /// Every embedded file the server answers with.
 pub const ASSETS: &[Asset] = &[
     Asset {
@@ -23,46 +34,17 @@ pub const ASSETS: &[Asset] = &[
         content_type: "text/html; charset=utf-8",
         bytes: include_bytes!("assets/index.html"),
     },
-    Asset {
-        route: "/app.js",
-        content_type: JS,
-        bytes: include_bytes!("assets/app.js"),
-    },
-    Asset {
-        route: "/style.css",
-        content_type: "text/css; charset=utf-8",
-        bytes: include_bytes!("assets/style.css"),
-    },
-    Asset {
-        route: "/vendor/three/build/three.module.min.js",
-        content_type: JS,
-        bytes: include_bytes!("assets/vendor/three/build/three.module.min.js"),
-    },
-    Asset {
-        route: "/vendor/three/build/three.core.min.js",
-        content_type: JS,
-        bytes: include_bytes!("assets/vendor/three/build/three.core.min.js"),
-    },
-    Asset {
-        route: "/vendor/three/examples/jsm/loaders/GLTFLoader.js",
-        content_type: JS,
-        bytes: include_bytes!("assets/vendor/three/examples/jsm/loaders/GLTFLoader.js"),
-    },
-    Asset {
-        route: "/vendor/three/examples/jsm/controls/OrbitControls.js",
-        content_type: JS,
-        bytes: include_bytes!("assets/vendor/three/examples/jsm/controls/OrbitControls.js"),
-    },
-    Asset {
-        route: "/vendor/three/examples/jsm/utils/BufferGeometryUtils.js",
-        content_type: JS,
-        bytes: include_bytes!("assets/vendor/three/examples/jsm/utils/BufferGeometryUtils.js"),
-    },
-    Asset {
-        route: "/vendor/three/LICENSE",
-        content_type: "text/plain; charset=utf-8",
-        bytes: include_bytes!("assets/vendor/three/LICENSE"),
-    },
+    served!(JS, "/app.js"),
+    served!("text/css; charset=utf-8", "/style.css"),
+    served!(JS, "/vendor/three/build/three.module.min.js"),
+    served!(JS, "/vendor/three/build/three.core.min.js"),
+    served!(JS, "/vendor/three/examples/jsm/loaders/GLTFLoader.js"),
+    served!(JS, "/vendor/three/examples/jsm/controls/OrbitControls.js"),
+    served!(
+        JS,
+        "/vendor/three/examples/jsm/utils/BufferGeometryUtils.js"
+    ),
+    served!("text/plain; charset=utf-8", "/vendor/three/LICENSE"),
 ];
 
 /// The embedded file at `route`.

@@ -185,17 +185,7 @@ impl Preview {
     pub fn run(&self, report: &mut dyn FnMut(&Build)) -> io::Result<()> {
         let options = ExportOptions::default();
         let mut watcher = Watcher::new(&[]).map_err(io::Error::other)?;
-        let b = build(
-            &self.options.script,
-            self.options.fps,
-            &options,
-            &self.options.allowed,
-        );
-        watcher.watch(&b.deps).map_err(io::Error::other)?;
-        self.publish(&b);
-        report(&b);
-        self.serve_in_background()?;
-        while watcher.wait() {
+        let mut rebuild = |watcher: &mut Watcher| -> io::Result<()> {
             let b = build(
                 &self.options.script,
                 self.options.fps,
@@ -206,6 +196,12 @@ impl Preview {
             watcher.watch(&b.deps).map_err(io::Error::other)?;
             self.publish(&b);
             report(&b);
+            Ok(())
+        };
+        rebuild(&mut watcher)?;
+        self.serve_in_background()?;
+        while watcher.wait() {
+            rebuild(&mut watcher)?;
         }
         Ok(())
     }

@@ -79,15 +79,25 @@ pub fn parse_length(text: &str, offset: usize) -> Result<f64, ReplError> {
         "cm" => 0.01,
         "mm" => 0.001,
         other => {
-            return Err(ReplError::BadValue {
-                message: format!("expected a length, found a number in `{other}`"),
-                span: span(n.start, n.end),
-                label: "not a length".into(),
-                help: Some("lengths are metres, or carry `m`, `cm` or `mm`".into()),
-            });
+            return Err(wrong_unit(
+                &n,
+                other,
+                "length",
+                "metres, or carry `m`, `cm` or `mm`",
+            ));
         }
     };
     finite(n.value * scale, n.start, n.end)
+}
+
+/// `expected a WHAT, found a number in `UNIT``, with the units a WHAT takes as help.
+fn wrong_unit(n: &Number, unit: &str, what: &str, takes: &str) -> ReplError {
+    ReplError::BadValue {
+        message: format!("expected a {what}, found a number in `{unit}`"),
+        span: span(n.start, n.end),
+        label: format!("not a {what}"),
+        help: Some(format!("{what}s are {takes}")),
+    }
 }
 
 /// A time in seconds: a bare number is seconds; `s`, `ms` convert, `f` counts frames at `fps`.
@@ -101,12 +111,12 @@ pub fn parse_time(text: &str, offset: usize, fps: f64) -> Result<f64, ReplError>
         "ms" => n.value * 1e-3,
         "f" => n.value / fps,
         other => {
-            return Err(ReplError::BadValue {
-                message: format!("expected a time, found a number in `{other}`"),
-                span: span(n.start, n.end),
-                label: "not a time".into(),
-                help: Some("times are seconds, or carry `s`, `ms` or `f` (frames)".into()),
-            });
+            return Err(wrong_unit(
+                &n,
+                other,
+                "time",
+                "seconds, or carry `s`, `ms` or `f` (frames)",
+            ));
         }
     };
     if seconds < 0.0 {

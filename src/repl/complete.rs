@@ -116,21 +116,13 @@ impl ReplState {
         for (i, s) in m.skeletons.iter().enumerate() {
             names.skeletons.push(s.name().to_string());
             let is_current = current.is_some_and(|c| c.0 == i);
-            for j in s.joints() {
-                if is_current {
-                    &mut names.joints
-                } else {
-                    &mut names.other_points
-                }
-                .push(j.name().to_string());
-            }
-            for e in s.effectors() {
-                if is_current {
-                    &mut names.effectors
-                } else {
-                    &mut names.other_points
-                }
-                .push(e.name().to_string());
+            let joints = s.joints().iter().map(|j| j.name().to_string());
+            let effectors = s.effectors().iter().map(|e| e.name().to_string());
+            if is_current {
+                names.joints.extend(joints);
+                names.effectors.extend(effectors);
+            } else {
+                names.other_points.extend(joints.chain(effectors));
             }
         }
         names.poses = m.poses.iter().map(|p| p.name.clone()).collect();

@@ -108,13 +108,33 @@ pub enum ReplError {
     },
 }
 
+impl ReplError {
+    /// [`ReplError::Usage`] labelled "here": a command line that does not follow the
+    /// command's syntax, with the syntax or an example as `help`.
+    #[must_use]
+    pub fn usage(message: String, span: SourceSpan, help: Option<String>) -> Self {
+        Self::Usage {
+            message,
+            span,
+            label: "here".into(),
+            help,
+        }
+    }
+}
+
 /// `help: did you mean ...?` for `name` among `candidates`, or `None` without a close one.
 #[must_use]
 pub fn did_you_mean<'a>(
     name: &str,
     candidates: impl IntoIterator<Item = &'a str>,
 ) -> Option<String> {
-    match closest_names(name, candidates).as_slice() {
+    one_of(&closest_names(name, candidates))
+}
+
+/// `did you mean `x`?` or `did you mean one of `x`, `y`?`, or `None` for no names.
+#[must_use]
+pub fn one_of(names: &[impl std::fmt::Display]) -> Option<String> {
+    match names {
         [] => None,
         [one] => Some(format!("did you mean `{one}`?")),
         many => Some(format!(

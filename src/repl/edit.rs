@@ -81,11 +81,10 @@ impl ReplState {
     ) -> CmdResult {
         let (word, lead, rest) = split_word(args);
         if word.is_empty() || !rest.trim().is_empty() {
-            return Err(ReplError::Usage {
-                message: "`:pose` takes one pose name".into(),
-                span: span(cmd.offset(), entry.trim_end().len()),
-                label: "here".into(),
-                help: Some(format!(
+            return Err(ReplError::usage(
+                "`:pose` takes one pose name".into(),
+                span(cmd.offset(), entry.trim_end().len()),
+                Some(format!(
                     "poses: rest{}",
                     self.doc
                         .model
@@ -94,7 +93,7 @@ impl ReplState {
                         .map(|p| format!(", {}", p.name))
                         .collect::<String>()
                 )),
-            }
+            )
             .into());
         }
         let at = args_at + lead;
@@ -152,12 +151,7 @@ impl ReplState {
         cmd: miette::SourceSpan,
     ) -> CmdResult {
         let malformed = || {
-            ReplError::Usage {
-            message: "expected `JOINT = VALUE`".into(),
-            span: span(cmd.offset(), entry.trim_end().len()),
-            label: "here".into(),
-            help: Some("`:set JOINT = VALUE`, e.g. `:set elbow = -45deg` or `:set pelvis.position = (0, 1, 0)`".into()),
-        }
+            ReplError::usage("expected `JOINT = VALUE`".into(), span(cmd.offset(), entry.trim_end().len()), Some("`:set JOINT = VALUE`, e.g. `:set elbow = -45deg` or `:set pelvis.position = (0, 1, 0)`".into()))
         };
         let Some(eq) = args.find('=') else {
             return Err(malformed().into());
@@ -230,12 +224,11 @@ impl ReplState {
             || validate_name(word).is_err()
             || !word.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
         {
-            return Err(ReplError::Usage {
-                message: format!("`{word}` is not an animation name"),
-                span: span(args_at + lead, args_at + args.trim_end().len()),
-                label: "here".into(),
-                help: Some("`:anim NAME` with NAME letters, digits and `_`".into()),
-            }
+            return Err(ReplError::usage(
+                format!("`{word}` is not an animation name"),
+                span(args_at + lead, args_at + args.trim_end().len()),
+                Some("`:anim NAME` with NAME letters, digits and `_`".into()),
+            )
             .into());
         }
         self.change(entry, |this| {
@@ -252,12 +245,11 @@ impl ReplState {
         cmd: miette::SourceSpan,
     ) -> CmdResult {
         if args.trim().is_empty() {
-            return Err(ReplError::Usage {
-                message: "`:key` needs a time".into(),
-                span: cmd,
-                label: "here".into(),
-                help: Some("`:key 0.5s` (also `500ms`, `15f`)".into()),
-            }
+            return Err(ReplError::usage(
+                "`:key` needs a time".into(),
+                cmd,
+                Some("`:key 0.5s` (also `500ms`, `15f`)".into()),
+            )
             .into());
         }
         let fps = self

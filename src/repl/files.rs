@@ -33,11 +33,12 @@ fn need_path(
     name: &str,
     example: &str,
 ) -> Result<(PathBuf, usize, usize), ReplError> {
-    path_arg(args, args_at).ok_or_else(|| ReplError::Usage {
-        message: format!("`{name}` needs a file"),
-        span: cmd,
-        label: "here".into(),
-        help: Some(format!("e.g. `{name} {example}`")),
+    path_arg(args, args_at).ok_or_else(|| {
+        ReplError::usage(
+            format!("`{name}` needs a file"),
+            cmd,
+            Some(format!("e.g. `{name} {example}`")),
+        )
     })
 }
 
@@ -372,16 +373,13 @@ fn words(args: &str, args_at: usize) -> Vec<(String, usize, usize)> {
     out
 }
 
+/// What `:export` help shows when nothing more specific applies.
+const EXPORT_EXAMPLE: &str = "e.g. `:export arm.glb`, `:export walk.bvh --anim take --bake 30`";
+
 /// A usage error of `:export` at bytes `start..end`, with `help` or an example.
 fn usage(message: String, start: usize, end: usize, help: Option<String>) -> ReplError {
-    ReplError::Usage {
-        message,
-        span: span(start, end),
-        label: "here".into(),
-        help: help.or_else(|| {
-            Some("e.g. `:export arm.glb`, `:export walk.bvh --anim take --bake 30`".into())
-        }),
-    }
+    let help = help.or_else(|| Some(EXPORT_EXAMPLE.into()));
+    ReplError::usage(message, span(start, end), help)
 }
 
 /// The rate of `--bake FPS`: a positive number of frames per second, at most `MAX_FPS`.
@@ -445,11 +443,12 @@ fn export_args(
             _ => options.bake_fps = Some(bake_fps(&value, v_start, v_end)?),
         }
     }
-    let (path, path_span) = path.ok_or_else(|| ReplError::Usage {
-        message: "`:export` needs a file (.glb, .gltf or .bvh)".into(),
-        span: cmd,
-        label: "here".into(),
-        help: Some("e.g. `:export arm.glb`, `:export walk.bvh --anim take --bake 30`".into()),
+    let (path, path_span) = path.ok_or_else(|| {
+        ReplError::usage(
+            "`:export` needs a file (.glb, .gltf or .bvh)".into(),
+            cmd,
+            Some(EXPORT_EXAMPLE.into()),
+        )
     })?;
     if crate::export::Format::from_path(&path).is_none() {
         return Err(usage(

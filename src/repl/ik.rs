@@ -127,12 +127,7 @@ impl ReplState {
     ) -> Result<Solved, Fail> {
         let (_, skeleton, current) = self.need_current(cmd)?;
         if args.trim().is_empty() {
-            return Err(ReplError::Usage {
-                message: "expected a goal: `EFFECTOR -> (x, y, z)` and the options of a `solve` block's `ik`".into(),
-                span: cmd,
-                label: "here".into(),
-                help: Some("e.g. `:ik hand -> (0.4, 1.5, 0.2) using dls(damping: 0.1) chain shoulder`".into()),
-            }
+            return Err(ReplError::usage("expected a goal: `EFFECTOR -> (x, y, z)` and the options of a `solve` block's `ik`".into(), cmd, Some("e.g. `:ik hand -> (0.4, 1.5, 0.2) using dls(damping: 0.1) chain shoulder`".into()))
             .into());
         }
         let start = super::save::pose_text(IK_START, skeleton, &current.pose);

@@ -41,38 +41,33 @@ fn key(debug: &str) -> u64 {
     h.finish()
 }
 
+/// The answer cached in `cache` for the request printed as `debug`, or `compute`'s, cached;
+/// a poisoned lock only loses the cache.
+fn memo<T: Clone>(cache: &Mutex<HashMap<u64, T>>, debug: &str, compute: impl FnOnce() -> T) -> T {
+    let k = key(debug);
+    if let Some(hit) = cache.lock().ok().and_then(|m| m.get(&k).cloned()) {
+        return hit;
+    }
+    let out = compute();
+    if let Ok(mut m) = cache.lock() {
+        if m.len() >= MEMO_LIMIT {
+            m.clear();
+        }
+        m.insert(k, out.clone());
+    }
+    out
+}
+
 /// Most cached results kept per kind (the cache is cleared past it).
 const MEMO_LIMIT: usize = 512;
 
 impl Backend for MemoBackend {
     fn solve(&self, req: &SolveRequest<'_>) -> Result<(Pose, SolveSummary), String> {
-        let k = key(&format!("{req:?}"));
-        if let Some(hit) = self.solves.lock().ok().and_then(|m| m.get(&k).cloned()) {
-            return hit;
-        }
-        let out = self.inner.solve(req);
-        if let Ok(mut m) = self.solves.lock() {
-            if m.len() >= MEMO_LIMIT {
-                m.clear();
-            }
-            m.insert(k, out.clone());
-        }
-        out
+        memo(&self.solves, &format!("{req:?}"), || self.inner.solve(req))
     }
 
     fn bake(&self, req: &BakeRequest<'_>) -> Result<BakedAnimation, String> {
-        let k = key(&format!("{req:?}"));
-        if let Some(hit) = self.bakes.lock().ok().and_then(|m| m.get(&k).cloned()) {
-            return hit;
-        }
-        let out = self.inner.bake(req);
-        if let Ok(mut m) = self.bakes.lock() {
-            if m.len() >= MEMO_LIMIT {
-                m.clear();
-            }
-            m.insert(k, out.clone());
-        }
-        out
+        memo(&self.bakes, &format!("{req:?}"), || self.inner.bake(req))
     }
 }
 

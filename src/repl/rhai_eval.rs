@@ -24,12 +24,11 @@ impl ReplState {
         let lead = args.len() - args.trim_start().len();
         let expr = args.trim();
         if expr.is_empty() {
-            return Err(ReplError::Usage {
-                message: "`:rhai` needs an expression".into(),
-                span: span(0, args_at),
-                label: "here".into(),
-                help: Some("e.g. `:rhai q.len()` or `:rhai joints[1]`".into()),
-            }
+            return Err(ReplError::usage(
+                "`:rhai` needs an expression".into(),
+                span(0, args_at),
+                Some("e.g. `:rhai q.len()` or `:rhai joints[1]`".into()),
+            )
             .into());
         }
         let mut scope = rhai::Scope::new();

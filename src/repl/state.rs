@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use super::commands::{self, COMMANDS};
-use super::diag::{RenderStyle, ReplError, did_you_mean, render_against, span};
+use super::diag::{RenderStyle, ReplError, did_you_mean, one_of, render_against, span};
 use super::history::UndoStack;
 use super::input::is_complete;
 use super::session::Document;
@@ -21,16 +21,10 @@ fn unknown_command(name: &str, start: usize, end: usize) -> ReplError {
         format!(":{name}")
     };
     let prefixed = commands::with_prefix(&colon);
-    let help = match prefixed.as_slice() {
-        [] => did_you_mean(&colon, COMMANDS.iter().map(|c| c.name)),
-        [one] => Some(format!("did you mean `{one}`?")),
-        many => Some(format!(
-            "did you mean one of {}?",
-            many.iter()
-                .map(|n| format!("`{n}`"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        )),
+    let help = if prefixed.is_empty() {
+        did_you_mean(&colon, COMMANDS.iter().map(|c| c.name))
+    } else {
+        one_of(&prefixed)
     };
     ReplError::UnknownCommand {
         name: name.to_string(),

@@ -71,36 +71,50 @@ pub(crate) fn register(engine: &mut Engine) {
     engine.register_fn(
         "weight",
         |g: &mut GoalValue, w: Dynamic| -> RhaiResult<GoalValue> {
-            let w = to_f64(&w, "the weight")?;
-            if !(w.is_finite() && w > 0.0) {
-                return api(
+            let w = positive(&w, "the weight", |w| {
+                api(
                     format!("a goal's weight must be positive, got {w}"),
                     "a goal of weight 0 is never solved: leave the goal out instead; weights \
                      are relative, 1 by default",
-                );
-            }
-            let mut out = g.clone();
-            out.weight = w;
-            Ok(out)
+                )
+            })?;
+            Ok(GoalValue {
+                weight: w,
+                ..g.clone()
+            })
         },
     );
     engine.register_fn(
         "tolerance",
         |g: &mut GoalValue, t: Dynamic| -> RhaiResult<GoalValue> {
-            let t = to_f64(&t, "the tolerance")?;
-            if !(t.is_finite() && t > 0.0) {
-                return api(
+            let t = positive(&t, "the tolerance", |t| {
+                api(
                     format!("a tolerance must be > 0 metres, got {t}"),
                     "e.g. 0.001 (1 mm)",
-                );
-            }
-            let mut out = g.clone();
-            out.tolerance = Some(t);
-            Ok(out)
+                )
+            })?;
+            Ok(GoalValue {
+                tolerance: Some(t),
+                ..g.clone()
+            })
         },
     );
     engine.register_get("point", |g: &mut GoalValue| g.point.clone());
     engine.register_get("target", |g: &mut GoalValue| g.target);
     engine.register_fn("to_string", |g: &mut GoalValue| goal_to_string(g));
     engine.register_fn("to_debug", |g: &mut GoalValue| goal_to_string(g));
+}
+
+/// `v` as a finite positive number, or the error `refuse` makes for it.
+fn positive(
+    v: &Dynamic,
+    what: &str,
+    refuse: impl FnOnce(f64) -> RhaiResult<f64>,
+) -> RhaiResult<f64> {
+    let x = to_f64(v, what)?;
+    if x.is_finite() && x > 0.0 {
+        Ok(x)
+    } else {
+        refuse(x)
+    }
 }

@@ -211,37 +211,37 @@ impl Checker<'_> {
 
     /// Resolves a skeleton name.
     pub(crate) fn find_skeleton(&self, id: &Ident, sink: &mut Sink) -> Option<usize> {
-        if let Some(&i) = self.skeleton_names.get(&id.name) {
-            return Some(i);
-        }
-        if self.failed_import || self.failed_skeletons.contains(&id.name) {
-            return None;
-        }
-        let mut names: Vec<&str> = self.skeleton_names.keys().map(String::as_str).collect();
-        names.sort_unstable();
-        sink.errors.push(LangError::UnknownSkeleton {
-            name: id.name.clone(),
-            span: id.span.into(),
-            help: did_you_mean(&id.name, names),
-        });
-        None
+        let err = |name, span, help| LangError::UnknownSkeleton { name, span, help };
+        self.find_named(&self.skeleton_names, &self.failed_skeletons, id, err, sink)
     }
 
     /// Resolves a pose name (poses and solves share a namespace).
     pub(crate) fn find_pose(&self, id: &Ident, sink: &mut Sink) -> Option<usize> {
-        if let Some(&i) = self.pose_names.get(&id.name) {
+        let err = |name, span, help| LangError::UnknownPose { name, span, help };
+        self.find_named(&self.pose_names, &self.failed_poses, id, err, sink)
+    }
+
+    /// Resolves `id` in `names`; quiet when it failed where it was declared (`failed`) or
+    /// an import failed, else the error `unknown` makes, with the closest name.
+    fn find_named(
+        &self,
+        names: &HashMap<String, usize>,
+        failed: &HashSet<String>,
+        id: &Ident,
+        unknown: impl FnOnce(String, miette::SourceSpan, Option<String>) -> LangError,
+        sink: &mut Sink,
+    ) -> Option<usize> {
+        if let Some(&i) = names.get(&id.name) {
             return Some(i);
         }
-        if self.failed_import || self.failed_poses.contains(&id.name) {
+        if self.failed_import || failed.contains(&id.name) {
             return None;
         }
-        let mut names: Vec<&str> = self.pose_names.keys().map(String::as_str).collect();
-        names.sort_unstable();
-        sink.errors.push(LangError::UnknownPose {
-            name: id.name.clone(),
-            span: id.span.into(),
-            help: did_you_mean(&id.name, names),
-        });
+        let mut known: Vec<&str> = names.keys().map(String::as_str).collect();
+        known.sort_unstable();
+        let help = did_you_mean(&id.name, known);
+        sink.errors
+            .push(unknown(id.name.clone(), id.span.into(), help));
         None
     }
 

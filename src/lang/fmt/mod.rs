@@ -303,16 +303,28 @@ impl Printer<'_> {
             self.out.push_str(" }");
             return;
         }
+        self.block(&b.assignments, b.span, |a| a.span.start, Self::assignment);
+    }
+
+    /// `{`, one line per item (`start` gives its offset, for the comments before it), `}`
+    /// at `span`'s end.
+    fn block<T>(
+        &mut self,
+        items: &[T],
+        span: Span,
+        start: impl Fn(&T) -> usize,
+        mut line: impl FnMut(&mut Self, &T),
+    ) {
         self.out.push('{');
         self.end_line();
         self.indent += 1;
-        for a in &b.assignments {
-            self.begin(a.span.start);
-            self.assignment(a);
+        for x in items {
+            self.begin(start(x));
+            line(self, x);
             self.end_line();
         }
         self.indent -= 1;
-        self.close(b.span);
+        self.close(span);
     }
 
     fn assignment(&mut self, a: &Assignment) {
@@ -513,16 +525,8 @@ impl Printer<'_> {
             self.out.push(' ');
             self.using(u);
         }
-        self.out.push_str(" {");
-        self.end_line();
-        self.indent += 1;
-        for g in &s.goals {
-            self.begin(g.span.start);
-            self.goal(g);
-            self.end_line();
-        }
-        self.indent -= 1;
-        self.close(s.span);
+        self.out.push(' ');
+        self.block(&s.goals, s.span, |g| g.span.start, Self::goal);
         self.end_line();
     }
 }

@@ -28,27 +28,13 @@ pub fn scan(src: &str) -> Vec<Comment> {
                 continue;
             }
             b'"' => {
-                i += 1;
-                while b.get(i).is_some_and(|&c| c != b'"' && c != b'\n') {
-                    i += 1;
-                }
-                i += 1;
+                i = string_end(b, i);
                 line_blank = false;
                 continue;
             }
             b'/' if matches!(b.get(i + 1), Some(b'/') | Some(b'*')) => {
                 let start = i;
-                if b[i + 1] == b'/' {
-                    while b.get(i).is_some_and(|&c| c != b'\n') {
-                        i += 1;
-                    }
-                } else {
-                    i += 2;
-                    while i < b.len() && !(b[i] == b'*' && b.get(i + 1) == Some(&b'/')) {
-                        i += 1;
-                    }
-                    i = (i + 2).min(b.len());
-                }
+                i = comment_end(b, i).unwrap_or(i + 1);
                 let text = src.get(start..i).unwrap_or("").trim_end().to_owned();
                 out.push(Comment {
                     span: Span::new(start, i),
@@ -64,4 +50,37 @@ pub fn scan(src: &str) -> Vec<Comment> {
         i += 1;
     }
     out
+}
+
+/// The end of the comment starting at byte `i` of `b`: a `//` comment ends before its
+/// newline, a `/* .. */` one after its `*/` (or at the end of the text); `None` when no
+/// comment starts there. The one rule every scanner of the source (comments, the nesting
+/// prescan, brace recovery) uses.
+#[must_use]
+pub(crate) fn comment_end(b: &[u8], i: usize) -> Option<usize> {
+    if b.get(i) != Some(&b'/') {
+        return None;
+    }
+    let rest = b.get(i + 2..).unwrap_or(&[]);
+    match b.get(i + 1) {
+        Some(b'/') => Some(i + 2 + rest.iter().position(|&c| c == b'\n').unwrap_or(rest.len())),
+        Some(b'*') => Some(
+            rest.windows(2)
+                .position(|w| w == b"*/")
+                .map_or(b.len(), |n| i + 2 + n + 2),
+        ),
+        _ => None,
+    }
+}
+
+/// The end of the string starting at byte `i` of `b` (a `"`): after its closing quote, or
+/// after the newline that ends an unclosed one (strings do not span lines).
+#[must_use]
+pub(crate) fn string_end(b: &[u8], i: usize) -> usize {
+    let rest = b.get(i + 1..).unwrap_or(&[]);
+    i + 1
+        + rest
+            .iter()
+            .position(|&c| c == b'"' || c == b'\n')
+            .map_or(rest.len(), |n| n + 1)
 }

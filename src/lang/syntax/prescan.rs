@@ -3,6 +3,7 @@
 
 use crate::lang::ast::Span;
 use crate::lang::diag::LangError;
+use crate::lang::syntax::comments::{comment_end, string_end};
 use crate::lang::syntax::limits::{MAX_BRACE_DEPTH, MAX_PAREN_DEPTH, MAX_UNARY_RUN};
 
 /// The bytes the scan acts on: comment and string openers, brackets, minus.
@@ -52,25 +53,14 @@ pub fn check_nesting(src: &str) -> Result<(), Box<LangError>> {
             continue;
         }
         match c {
-            b'/' if b.get(i + 1) == Some(&b'/') => {
-                while b.get(i).is_some_and(|&c| c != b'\n') {
-                    i += 1;
-                }
-                continue;
-            }
-            b'/' if b.get(i + 1) == Some(&b'*') => {
-                i += 2;
-                while i < b.len() && !(b[i] == b'*' && b.get(i + 1) == Some(&b'/')) {
-                    i += 1;
-                }
-                i += 2;
+            b'/' if comment_end(b, i).is_some() => {
+                i = comment_end(b, i).unwrap_or(b.len());
                 continue;
             }
             b'"' => {
-                i += 1;
-                while b.get(i).is_some_and(|&c| c != b'"' && c != b'\n') {
-                    i += 1;
-                }
+                i = string_end(b, i);
+                minus_run = 0;
+                continue;
             }
             b'(' => {
                 parens += 1;

@@ -15,6 +15,7 @@
 use crate::lang::ast::{Item, Span};
 use crate::lang::diag::LangError;
 use crate::lang::position::line_col;
+use crate::lang::syntax::comments::{comment_end, string_end};
 
 /// Items whose pest re-parse is paid for (each costs the length of the text before it);
 /// later broken items still poison their names but report nothing.
@@ -69,28 +70,17 @@ fn tokens(src: &str) -> Vec<Tok<'_>> {
                 continue;
             }
             b'/' if b.get(i + 1) == Some(&b'/') => {
-                while b.get(i).is_some_and(|&c| c != b'\n') {
-                    i += 1;
-                }
+                i = comment_end(b, i).unwrap_or(b.len());
                 continue;
             }
             b'/' if b.get(i + 1) == Some(&b'*') => {
-                i += 2;
-                while i < b.len() && !(b[i] == b'*' && b.get(i + 1) == Some(&b'/')) {
-                    if b[i] == b'\n' {
-                        line_start = i + 1;
-                    }
-                    i += 1;
+                let end = comment_end(b, i).unwrap_or(b.len()).min(b.len());
+                if let Some(n) = b[i..end].iter().rposition(|&c| c == b'\n') {
+                    line_start = i + n + 1;
                 }
-                i = (i + 2).min(b.len());
+                i = end;
             }
-            b'"' => {
-                i += 1;
-                while b.get(i).is_some_and(|&c| c != b'"' && c != b'\n') {
-                    i += 1;
-                }
-                i += 1;
-            }
+            b'"' => i = string_end(b, i),
             b'{' | b'}' => {
                 out.push(Tok {
                     text: &src[i..=i],
