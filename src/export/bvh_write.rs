@@ -27,6 +27,7 @@ use std::fmt::Write;
 
 use glam::{DQuat, DVec3};
 
+use super::channels::check_frames;
 use super::error::{named_animation, named_pose};
 use super::sampling::{local_trs, resample};
 use super::{ExportError, ExportOptions};
@@ -250,21 +251,7 @@ fn check_take(
     if !(anim.fps.is_finite() && anim.fps > 0.0) {
         return Err(ExportError::InvalidFps { fps: anim.fps });
     }
-    if anim.times.len() != anim.frames.len()
-        || anim.frames.iter().any(|p| {
-            p.coords_all().len() != skeleton.coord_len()
-                || p.rotations_all().len() != skeleton.rot_len()
-        })
-    {
-        return Err(ExportError::Inconsistent {
-            what: format!(
-                "animation `{}` does not fit skeleton `{}`",
-                anim.name,
-                skeleton.name()
-            ),
-        });
-    }
-    Ok(())
+    check_frames(skeleton, anim)
 }
 
 /// A joint's rotation angles in application order (radians): its gimbal coordinates as

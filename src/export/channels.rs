@@ -91,28 +91,7 @@ pub fn tracks_from_baked(
     skeleton: &Skeleton,
     anim: &BakedAnimation,
 ) -> Result<AnimationTracks, ExportError> {
-    if anim.times.len() != anim.frames.len() || anim.frames.is_empty() {
-        return Err(ExportError::Inconsistent {
-            what: format!(
-                "animation `{}` has {} times for {} frames",
-                anim.name,
-                anim.times.len(),
-                anim.frames.len()
-            ),
-        });
-    }
-    if let Some(k) = anim.frames.iter().position(|p| {
-        p.coords_all().len() != skeleton.coord_len()
-            || p.rotations_all().len() != skeleton.rot_len()
-    }) {
-        return Err(ExportError::Inconsistent {
-            what: format!(
-                "frame {k} of animation `{}` does not fit skeleton `{}`",
-                anim.name,
-                skeleton.name()
-            ),
-        });
-    }
+    check_frames(skeleton, anim)?;
     let times: Arc<[f64]> = anim.times.clone().into();
     let mut tracks = Vec::new();
     for id in skeleton.joint_ids() {
@@ -144,6 +123,34 @@ pub fn tracks_from_baked(
         name: anim.name.clone(),
         tracks,
     })
+}
+
+/// Refuses an animation without frames, with times and frames that differ in number, or
+/// with a frame that does not fit `skeleton` ([`ExportError::Inconsistent`]).
+pub(super) fn check_frames(skeleton: &Skeleton, anim: &BakedAnimation) -> Result<(), ExportError> {
+    if anim.times.len() != anim.frames.len() || anim.frames.is_empty() {
+        return Err(ExportError::Inconsistent {
+            what: format!(
+                "animation `{}` has {} times for {} frames",
+                anim.name,
+                anim.times.len(),
+                anim.frames.len()
+            ),
+        });
+    }
+    if let Some(k) = anim.frames.iter().position(|p| {
+        p.coords_all().len() != skeleton.coord_len()
+            || p.rotations_all().len() != skeleton.rot_len()
+    }) {
+        return Err(ExportError::Inconsistent {
+            what: format!(
+                "frame {k} of animation `{}` does not fit skeleton `{}`",
+                anim.name,
+                skeleton.name()
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// Appends `anim` to the document as one glTF animation whose channels target

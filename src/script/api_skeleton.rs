@@ -502,6 +502,11 @@ fn with_limits(s: &mut JointSpec, list: Array) -> RhaiResult<JointSpec> {
     Ok(out)
 }
 
+/// Names as a Rhai array of strings.
+fn names<'a>(names: impl Iterator<Item = &'a str>) -> Array {
+    names.map(|n| Dynamic::from(n.to_string())).collect()
+}
+
 fn register_skeleton_queries(engine: &mut Engine) {
     engine.register_get("name", |s: &mut SkeletonHandle| {
         s.skeleton.name().to_string()
@@ -515,19 +520,11 @@ fn register_skeleton_queries(engine: &mut Engine) {
     engine.register_get("dof", |s: &mut SkeletonHandle| {
         s.skeleton.q_len() as rhai::INT
     });
-    engine.register_fn("joint_names", |s: &mut SkeletonHandle| -> Array {
-        s.skeleton
-            .joints()
-            .iter()
-            .map(|j| Dynamic::from(j.name().to_string()))
-            .collect()
+    engine.register_fn("joint_names", |s: &mut SkeletonHandle| {
+        names(s.skeleton.joints().iter().map(|j| j.name()))
     });
-    engine.register_fn("effector_names", |s: &mut SkeletonHandle| -> Array {
-        s.skeleton
-            .effectors()
-            .iter()
-            .map(|e| Dynamic::from(e.name().to_string()))
-            .collect()
+    engine.register_fn("effector_names", |s: &mut SkeletonHandle| {
+        names(s.skeleton.effectors().iter().map(|e| e.name()))
     });
     engine.register_fn("has", |s: &mut SkeletonHandle, name: &str| {
         s.skeleton.find_point(name).is_ok()

@@ -59,20 +59,14 @@ pub(crate) fn register(engine: &mut Engine) {
         "range",
         |r: &mut ScriptRng, lo: Dynamic, hi: Dynamic| -> RhaiResult<f64> {
             let (lo, hi) = (to_f64(&lo, "lo")?, to_f64(&hi, "hi")?);
-            if !(lo <= hi) {
-                return api("range(lo, hi) needs lo <= hi", "swap the bounds");
-            }
-            Ok(lo + (hi - lo) * r.next_f64())
+            uniform(r, "range", lo, hi)
         },
     );
     engine.register_fn(
         "angle",
         |r: &mut ScriptRng, lo: Dynamic, hi: Dynamic| -> RhaiResult<Angle> {
             let (lo, hi) = (to_angle(&lo, "lo")?, to_angle(&hi, "hi")?);
-            if !(lo <= hi) {
-                return api("angle(lo, hi) needs lo <= hi", "swap the bounds");
-            }
-            Ok(Angle(lo + (hi - lo) * r.next_f64()))
+            uniform(r, "angle", lo, hi).map(Angle)
         },
     );
     engine.register_fn(
@@ -118,6 +112,14 @@ pub(crate) fn register(engine: &mut Engine) {
         DQuat::from_xyzw(a * t2.sin(), a * t2.cos(), b * t3.sin(), b * t3.cos()).normalize()
     });
     engine.register_fn("to_string", |_: &mut ScriptRng| "rng".to_string());
+}
+
+/// A uniform number in `lo..hi` for `name(lo, hi)`; refused unless `lo <= hi`.
+fn uniform(r: &mut ScriptRng, name: &str, lo: f64, hi: f64) -> RhaiResult<f64> {
+    if !(lo <= hi) {
+        return api(format!("{name}(lo, hi) needs lo <= hi"), "swap the bounds");
+    }
+    Ok(lo + (hi - lo) * r.next_f64())
 }
 
 #[cfg(test)]

@@ -84,17 +84,34 @@ pub(crate) fn goal(
     if bad { Err(Poison) } else { Ok((def, method)) }
 }
 
+/// `v`, refused when negative.
 fn non_negative(v: V<f64>, what: &str, span: Span, sink: &mut Sink) -> V<f64> {
-    let v = v?;
-    if v < 0.0 {
-        return sink.push(LangError::Value {
-            message: format!("{what} must not be negative, found {}", fmt_num(v)),
-            label: "negative".to_owned(),
-            span: span.into(),
-            help: None,
-        });
+    refuse_if(
+        v?,
+        |v| v < 0.0,
+        (what, "must not be negative", "negative"),
+        span,
+        sink,
+    )
+}
+
+/// `v`, refused (with `what`, the rule and a label) when `bad` says so.
+fn refuse_if(
+    v: f64,
+    bad: impl Fn(f64) -> bool,
+    (what, rule, label): (&str, &str, &str),
+    span: Span,
+    sink: &mut Sink,
+) -> V<f64> {
+    if !bad(v) {
+        return Ok(v);
     }
-    Ok(v)
+    sink.push(LangError::Value {
+        message: format!("{what} {rule}, found {}", fmt_num(v)),
+        label: label.to_owned(),
+        span: span.into(),
+        help: None,
+    })
 }
 
 /// A goal's weight: positive. Weight 0 would switch the goal off while its report still
@@ -116,17 +133,15 @@ fn positive_weight(v: V<f64>, span: Span, sink: &mut Sink) -> V<f64> {
     Ok(v)
 }
 
+/// `v`, refused when zero or negative.
 pub(crate) fn positive(v: V<f64>, what: &str, span: Span, sink: &mut Sink) -> V<f64> {
-    let v = v?;
-    if v <= 0.0 {
-        return sink.push(LangError::Value {
-            message: format!("{what} must be positive, found {}", fmt_num(v)),
-            label: "not positive".to_owned(),
-            span: span.into(),
-            help: None,
-        });
-    }
-    Ok(v)
+    refuse_if(
+        v?,
+        |v| v <= 0.0,
+        (what, "must be positive", "not positive"),
+        span,
+        sink,
+    )
 }
 
 /// Checks `using METHOD(params)` against the one table of methods and parameters

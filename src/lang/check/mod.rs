@@ -7,6 +7,17 @@
 //! Items are checked in source order: a name must be declared before it is used, and an
 //! `import` makes everything its file declares visible from that point on. Every
 //! diagnostic of every file is collected; nothing stops at the first error.
+//!
+//! | file | checks |
+//! | --- | --- |
+//! | `expr.rs` | constant expressions, their dimensions, the "expect a ..." helpers |
+//! | `call.rs` | the built-in functions (`sin`, `min`, ...): their one table and their calls |
+//! | `skeleton.rs` | skeletons: joints, types, axes, limits |
+//! | `pose.rs` | poses and solves: joint values by type, limit and gimbal-lock warnings |
+//! | `goal.rs` | IK goals and `using METHOD(params)` against the one table of methods |
+//! | `anim.rs` | animations: options, keys in time order, interpolations, IK and pin tracks |
+//! | `anim_tracks.rs` | warnings on overlapping tracks and tracks outside the keys |
+//! | `generate.rs` | `skeleton NAME = generate "FILE.rhai"` |
 
 mod anim;
 mod anim_tracks;
@@ -19,7 +30,7 @@ pub mod program;
 mod skeleton;
 pub mod value;
 
-/// The expression functions and their arity (`expr.rs`), for the language reference.
+/// The expression functions and their arity (`call.rs`), for the language reference.
 #[cfg(test)]
 pub(crate) use call::FUNCTIONS;
 

@@ -135,6 +135,12 @@ impl Printer<'_> {
         expr(e, &mut self.out);
     }
 
+    /// A keyword (with its separator) and an expression: `weight 0.5`, `swing: 30deg`.
+    fn word_expr(&mut self, word: &str, e: &Expr) {
+        self.out.push_str(word);
+        self.e(e);
+    }
+
     fn item(&mut self, item: &Item) {
         self.begin(item.span().start);
         match item {
@@ -224,10 +230,7 @@ impl Printer<'_> {
                 }
                 match item {
                     LimitItem::Range(r) => self.range(r),
-                    LimitItem::Swing(e, _) => {
-                        self.out.push_str("swing: ");
-                        self.e(e);
-                    }
+                    LimitItem::Swing(e, _) => self.word_expr("swing: ", e),
                     LimitItem::Twist(r, _) => {
                         self.out.push_str("twist: ");
                         self.range(r);
@@ -388,18 +391,9 @@ impl Printer<'_> {
         for o in &g.options {
             self.out.push(' ');
             match o {
-                GoalOption::Orient(e, _) => {
-                    self.out.push_str("orient ");
-                    self.e(e);
-                }
-                GoalOption::Weight(e, _) => {
-                    self.out.push_str("weight ");
-                    self.e(e);
-                }
-                GoalOption::Tolerance(e, _) => {
-                    self.out.push_str("tolerance ");
-                    self.e(e);
-                }
+                GoalOption::Orient(e, _) => self.word_expr("orient ", e),
+                GoalOption::Weight(e, _) => self.word_expr("weight ", e),
+                GoalOption::Tolerance(e, _) => self.word_expr("tolerance ", e),
                 GoalOption::Chain(id, _) => {
                     self.out.push_str("chain ");
                     self.out.push_str(&id.name);
