@@ -243,6 +243,7 @@ impl<'s> ClipBuilder<'s> {
                 }
             }
         }
+        // One loop per channel type (scalar, rotation): the same steps over two key types.
         let mut coords = Vec::new();
         for (index, keys) in coord_keys.into_iter().enumerate() {
             if !keys.is_empty() {

@@ -102,21 +102,21 @@ pub fn tracks_from_baked(
         );
         let rotates = !matches!(joint.kind(), JointKind::Translational { .. });
         let trs: Vec<(DVec3, DQuat)> = anim.frames.iter().map(|p| local_trs(joint, p)).collect();
+        let linear = |values| Track {
+            joint: id,
+            interpolation: Interpolation::Linear,
+            times: times.clone(),
+            values,
+        };
         if translates {
-            tracks.push(Track {
-                joint: id,
-                interpolation: Interpolation::Linear,
-                times: times.clone(),
-                values: TrackValues::Translation(trs.iter().map(|x| x.0).collect()),
-            });
+            tracks.push(linear(TrackValues::Translation(
+                trs.iter().map(|x| x.0).collect(),
+            )));
         }
         if rotates {
-            tracks.push(Track {
-                joint: id,
-                interpolation: Interpolation::Linear,
-                times: times.clone(),
-                values: TrackValues::Rotation(trs.iter().map(|x| x.1).collect()),
-            });
+            tracks.push(linear(TrackValues::Rotation(
+                trs.iter().map(|x| x.1).collect(),
+            )));
         }
     }
     Ok(AnimationTracks {

@@ -146,6 +146,8 @@ pub enum ImportError {
         /// The operating system's error.
         source: std::io::Error,
     },
+    // The same words as `ExportError::UnknownFormat`, kept in both enums: reading and
+    // writing report through different error types.
     /// The extension names no format this crate reads.
     #[error(
         "cannot tell the format of `{}`: the extension `{extension}` is not one of .gltf, .glb or .bvh",

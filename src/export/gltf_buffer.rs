@@ -146,6 +146,8 @@ impl BufferBuilder {
         Self::accessor(root, view, data.len(), component, Type::Vec4, None, false)
     }
 
+    // Same shape as the joint accessor above, with other component types (u16/u32 here,
+    // u8/u16 there) and another buffer target: glTF fixes each pair.
     /// A `SCALAR` index accessor: unsigned short when every index is below 65535 (which is
     /// the primitive-restart value and may not appear), else unsigned int.
     pub fn index_accessor(&mut self, root: &mut Root, indices: &[u32]) -> Index<json::Accessor> {

@@ -9,6 +9,8 @@
 use miette::SourceSpan;
 use thiserror::Error;
 
+// Many variants share the shape message/label/span/help on purpose: each is its own
+// diagnostic code with its own label text, which miette derives per variant.
 /// Every error and warning the language reports. The code of a variant never changes.
 #[derive(Debug, Clone, PartialEq, Error, miette::Diagnostic)]
 pub enum LangError {

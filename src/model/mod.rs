@@ -138,6 +138,12 @@ impl Model {
             .map(SkeletonIndex)
     }
 
+    /// The skeleton named `name`, if any.
+    #[must_use]
+    pub fn skeleton_named(&self, name: &str) -> Option<&Skeleton> {
+        self.skeletons.iter().find(|s| s.name() == name)
+    }
+
     /// Looks a pose up by name.
     #[must_use]
     pub fn find_pose(&self, name: &str) -> Option<&NamedPose> {

@@ -6,6 +6,7 @@ use thiserror::Error;
 
 use crate::skeleton::closest_names;
 
+// Variants share a shape on purpose, as in `LangError`: one code and label per variant.
 /// An error in a REPL command line. Spans are byte ranges of the typed line.
 #[derive(Debug, Clone, PartialEq, Error, Diagnostic)]
 pub enum ReplError {

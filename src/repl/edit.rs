@@ -184,12 +184,7 @@ impl ReplState {
             let Some(current) = this.doc.current.as_mut() else {
                 return Err(ReplError::NoSkeleton { span: cmd }.into());
             };
-            let Some(skeleton) = this
-                .doc
-                .model
-                .find_skeleton(&current.skeleton)
-                .and_then(|i| this.doc.model.skeleton(i))
-            else {
+            let Some(skeleton) = this.doc.model.skeleton_named(&current.skeleton) else {
                 return Err(ReplError::NoSkeleton { span: cmd }.into());
             };
             let value_span = span(value_at, args_at + args.trim_end().len());

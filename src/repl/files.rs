@@ -208,12 +208,7 @@ impl ReplState {
             text.push_str(&super::save::pose_text(&name, skeleton, &current.pose));
         }
         for take in &self.doc.takes {
-            let Some(skeleton) = self
-                .doc
-                .model
-                .find_skeleton(&take.skeleton)
-                .and_then(|i| self.doc.model.skeleton(i))
-            else {
+            let Some(skeleton) = self.doc.model.skeleton_named(&take.skeleton) else {
                 continue;
             };
             text.push('\n');

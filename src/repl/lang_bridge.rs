@@ -192,7 +192,7 @@ impl ReplState {
     /// Makes the rest pose of skeleton `name` the current pose.
     fn make_current(&mut self, name: &str) {
         let model = &self.doc.model;
-        if let Some(s) = model.find_skeleton(name).and_then(|i| model.skeleton(i)) {
+        if let Some(s) = model.skeleton_named(name) {
             self.doc.current = Some(super::session::Current {
                 skeleton: name.to_string(),
                 pose: Pose::rest(s),
@@ -287,11 +287,7 @@ impl ReplState {
             .retain(|a| !takes.iter().any(|t| t.name == a.name));
         let mut source = self.doc.source.clone();
         for take in &takes {
-            if let Some(skeleton) = self
-                .doc
-                .model
-                .find_skeleton(&take.skeleton)
-                .and_then(|i| self.doc.model.skeleton(i))
+            if let Some(skeleton) = self.doc.model.skeleton_named(&take.skeleton)
                 && !take.keys.is_empty()
             {
                 source.typed.push(super::save::animation_text(

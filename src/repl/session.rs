@@ -121,13 +121,10 @@ impl Document {
     /// skeleton whose layout changed are dropped.
     pub fn reconcile(&mut self) {
         fn fits_in(model: &Model, name: &str, pose: &Pose) -> bool {
-            model
-                .find_skeleton(name)
-                .and_then(|i| model.skeleton(i))
-                .is_some_and(|s| {
-                    pose.coords_all().len() == s.coord_len()
-                        && pose.rotations_all().len() == s.rot_len()
-                })
+            model.skeleton_named(name).is_some_and(|s| {
+                pose.coords_all().len() == s.coord_len()
+                    && pose.rotations_all().len() == s.rot_len()
+            })
         }
         let keep = self
             .current

@@ -27,6 +27,8 @@ where
     engine.register_fn(name, move |a: T, b: INT| g(a, int_f(b)));
 }
 
+// The mirror of `reg_num`: Rhai matches signatures by argument order, so each order is
+// registered on its own.
 /// Registers `name(b: number, a: T)` for both Rhai number types.
 fn reg_num_left<T, R, F>(engine: &mut Engine, name: &str, f: F)
 where

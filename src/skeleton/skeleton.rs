@@ -28,6 +28,8 @@ impl JointId {
     }
 }
 
+// Same shape as `JointId` on purpose: two handle types, so a joint index is never taken
+// for an effector index (STYLE.md, typed handles).
 /// Handle of an effector point in one [`Skeleton`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct EffectorId(u32);

@@ -45,6 +45,8 @@ pub(crate) struct Env<'a> {
     pub(crate) fps: Option<f64>,
 }
 
+/// `kinema::unit_mismatch` (a number of another dimension); `type_mismatch` below is the
+/// same shape for `kinema::type_mismatch` (another kind of value): two codes, kept apart.
 pub(crate) fn mismatch<T>(
     sink: &mut Sink,
     expected: &str,
