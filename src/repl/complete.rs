@@ -225,25 +225,19 @@ fn candidates(names: &ScopeNames, command: Option<&str>, previous: &str) -> Vec<
         Some(":anim") => names.animations.clone(),
         Some(_) => Vec::new(),
         None if previous == "using" => ik_methods(),
-        None => KEYWORDS
-            .iter()
-            .map(|k| (*k).to_string())
-            .chain(
-                names
-                    .joints
-                    .iter()
-                    .chain(&names.effectors)
-                    .chain(&names.other_points)
-                    .cloned(),
-            )
-            .chain(
-                names
-                    .skeletons
-                    .iter()
-                    .chain(&names.poses)
-                    .chain(&names.animations)
-                    .cloned(),
-            )
-            .collect(),
+        None => {
+            let in_scope = [
+                &names.joints,
+                &names.effectors,
+                &names.other_points,
+                &names.skeletons,
+                &names.poses,
+                &names.animations,
+            ];
+            let keywords = KEYWORDS.iter().map(|k| (*k).to_string());
+            keywords
+                .chain(in_scope.into_iter().flatten().cloned())
+                .collect()
+        }
     }
 }

@@ -71,13 +71,10 @@ pub(crate) fn register(engine: &mut Engine) {
     engine.register_fn(
         "weight",
         |g: &mut GoalValue, w: Dynamic| -> RhaiResult<GoalValue> {
-            let w = positive(&w, "the weight", |w| {
-                api(
-                    format!("a goal's weight must be positive, got {w}"),
-                    "a goal of weight 0 is never solved: leave the goal out instead; weights \
-                     are relative, 1 by default",
-                )
-            })?;
+            let refused = "a goal's weight must be positive";
+            let help = "a goal of weight 0 is never solved: leave the goal out instead; weights \
+                        are relative, 1 by default";
+            let w = positive(&w, "the weight", refused, help)?;
             Ok(GoalValue {
                 weight: w,
                 ..g.clone()
@@ -87,12 +84,8 @@ pub(crate) fn register(engine: &mut Engine) {
     engine.register_fn(
         "tolerance",
         |g: &mut GoalValue, t: Dynamic| -> RhaiResult<GoalValue> {
-            let t = positive(&t, "the tolerance", |t| {
-                api(
-                    format!("a tolerance must be > 0 metres, got {t}"),
-                    "e.g. 0.001 (1 mm)",
-                )
-            })?;
+            let refused = "a tolerance must be > 0 metres";
+            let t = positive(&t, "the tolerance", refused, "e.g. 0.001 (1 mm)")?;
             Ok(GoalValue {
                 tolerance: Some(t),
                 ..g.clone()
@@ -105,16 +98,12 @@ pub(crate) fn register(engine: &mut Engine) {
     engine.register_fn("to_debug", |g: &mut GoalValue| goal_to_string(g));
 }
 
-/// `v` as a finite positive number, or the error `refuse` makes for it.
-fn positive(
-    v: &Dynamic,
-    what: &str,
-    refuse: impl FnOnce(f64) -> RhaiResult<f64>,
-) -> RhaiResult<f64> {
+/// `v` as a finite positive number; otherwise "`refused`, got `v`" with `help`.
+fn positive(v: &Dynamic, what: &str, refused: &str, help: &str) -> RhaiResult<f64> {
     let x = to_f64(v, what)?;
     if x.is_finite() && x > 0.0 {
         Ok(x)
     } else {
-        refuse(x)
+        api(format!("{refused}, got {x}"), help)
     }
 }
