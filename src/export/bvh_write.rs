@@ -27,6 +27,8 @@ use std::fmt::Write;
 
 use glam::{DQuat, DVec3};
 
+use super::channels::check_frames;
+use super::error::{named_animation, named_pose};
 use super::sampling::{local_trs, resample};
 use super::{ExportError, ExportOptions};
 use crate::math::{EulerOrder, quat_to_euler};
@@ -134,20 +136,9 @@ fn take(model: &Model, options: &ExportOptions) -> Result<(usize, BakedAnimation
         goals: Vec::new(),
     };
     let anim = if let Some(name) = &options.animation {
-        model
-            .find_animation(name)
-            .cloned()
-            .ok_or_else(|| ExportError::UnknownAnimation {
-                name: name.clone(),
-                available: model.animations.iter().map(|a| a.name.clone()).collect(),
-            })?
+        named_animation(model, name)?.clone()
     } else if let Some(name) = &options.pose {
-        let p = model
-            .find_pose(name)
-            .ok_or_else(|| ExportError::UnknownPose {
-                name: name.clone(),
-                available: model.poses.iter().map(|p| p.name.clone()).collect(),
-            })?;
+        let p = named_pose(model, name)?;
         one_frame(p.skeleton.0, name, p.pose.clone())
     } else if let Some(a) = model.animations.first() {
         a.clone()
@@ -260,21 +251,7 @@ fn check_take(
     if !(anim.fps.is_finite() && anim.fps > 0.0) {
         return Err(ExportError::InvalidFps { fps: anim.fps });
     }
-    if anim.times.len() != anim.frames.len()
-        || anim.frames.iter().any(|p| {
-            p.coords_all().len() != skeleton.coord_len()
-                || p.rotations_all().len() != skeleton.rot_len()
-        })
-    {
-        return Err(ExportError::Inconsistent {
-            what: format!(
-                "animation `{}` does not fit skeleton `{}`",
-                anim.name,
-                skeleton.name()
-            ),
-        });
-    }
-    Ok(())
+    check_frames(skeleton, anim)
 }
 
 /// A joint's rotation angles in application order (radians): its gimbal coordinates as

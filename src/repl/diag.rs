@@ -6,6 +6,7 @@ use thiserror::Error;
 
 use crate::skeleton::closest_names;
 
+// Variants share a shape on purpose, as in `LangError`: one code and label per variant.
 /// An error in a REPL command line. Spans are byte ranges of the typed line.
 #[derive(Debug, Clone, PartialEq, Error, Diagnostic)]
 pub enum ReplError {
@@ -108,13 +109,33 @@ pub enum ReplError {
     },
 }
 
+impl ReplError {
+    /// [`ReplError::Usage`] labelled "here": a command line that does not follow the
+    /// command's syntax, with the syntax or an example as `help`.
+    #[must_use]
+    pub fn usage(message: String, span: SourceSpan, help: Option<String>) -> Self {
+        Self::Usage {
+            message,
+            span,
+            label: "here".into(),
+            help,
+        }
+    }
+}
+
 /// `help: did you mean ...?` for `name` among `candidates`, or `None` without a close one.
 #[must_use]
 pub fn did_you_mean<'a>(
     name: &str,
     candidates: impl IntoIterator<Item = &'a str>,
 ) -> Option<String> {
-    match closest_names(name, candidates).as_slice() {
+    one_of(&closest_names(name, candidates))
+}
+
+/// `did you mean `x`?` or `did you mean one of `x`, `y`?`, or `None` for no names.
+#[must_use]
+pub fn one_of(names: &[impl std::fmt::Display]) -> Option<String> {
+    match names {
         [] => None,
         [one] => Some(format!("did you mean `{one}`?")),
         many => Some(format!(
