@@ -24,6 +24,9 @@
 //! | `position_dls.rs` | [`PositionDls`]: position goals, nearest the interpolated pose |
 //! | `ik_solver.rs` | [`IkFrameSolver`]: that, with `crate::ik`'s DLS as the fallback |
 //! | `bake.rs` | [`bake()`]: frames at a rate with IK solved per frame, and metrics |
+//! | `contacts.rs` | [`find_contacts`]: foot contacts found (low and slow), pinned ([`contact_tracks`]) |
+//! | `footskate.rs` | [`foot_skate`] (Kovar et al. 2002) and [`largest_step`] (pops) |
+//! | `cleanup.rs` | [`clean_up`]: contacts found, pinned, solved, skate before and after |
 //! | `budget.rs` | the frame budget every sampler checks before it allocates ([`check_joint_frames`]) |
 //!
 //! # Conventions
@@ -38,9 +41,12 @@ mod bake;
 mod bezier;
 mod bspline;
 mod budget;
+mod cleanup;
 mod clip;
+mod contacts;
 mod ease;
 mod error;
+mod footskate;
 mod frame_solver;
 mod ik_solver;
 mod ik_track;
@@ -67,9 +73,15 @@ pub use budget::{
     DEFAULT_MAX_JOINT_FRAMES, FrameBudgetError, check_joint_frames, grid_frames, max_joint_frames,
     set_max_joint_frames,
 };
+pub use cleanup::{Cleaned, clean_up, find_feet, frame_clip};
 pub use clip::{Clip, ClipBuilder, GimbalMode};
+pub use contacts::{
+    CONTACT_PARAMS, ContactInterval, ContactParamError, ContactParamSpec, ContactParams,
+    ContactUnit, FootContacts, contact_tracks, contacts_on_path, find_contacts, point_paths,
+};
 pub use ease::CubicBezierEase;
 pub use error::AnimError;
+pub use footskate::{FootSkate, foot_skate, largest_step};
 pub use frame_solver::{FrameGoal, FrameReport, FrameSolver, GoalSettings, UnknownGoalPoint};
 pub use ik_solver::IkFrameSolver;
 pub use ik_track::{IkTarget, IkTrack};

@@ -17,7 +17,7 @@ use std::process::ExitCode;
 use super::kin_emit::{KinEmitError, KinOptions, KinSummary, kin_source};
 use super::script::print_diagnostics;
 use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
-use crate::export::{BvhReadOptions, FilePosition, ImportError, read_file, write_atomic};
+use crate::export::{BvhReadOptions, FilePosition, ImportError, Imported, read_file, write_atomic};
 use crate::lang;
 
 /// Most warnings of the check printed in full (mocap takes can warn on every key).
@@ -109,6 +109,34 @@ pub fn import_script(
         notes: imported.notes,
         warnings,
     })
+}
+
+/// The checked `.kin` text of `imported` (read from `source`, to be written as `output`), made
+/// the way `kinema import` makes it: for commands that write a motion as a script
+/// (`kinema cleanup`, `kinema retarget`).
+///
+/// # Errors
+/// A message: nothing to write, or (a bug) a script that does not check.
+pub fn imported_kin_text(
+    imported: &Imported,
+    source: &Path,
+    output: &Path,
+) -> Result<String, String> {
+    let kin = KinOptions {
+        source: source.file_name().map_or_else(
+            || source.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        ),
+        reduce: None,
+    };
+    let (src, _) = kin_source(imported, &kin).map_err(|e| e.to_string())?;
+    let internal = |d: lang::Diagnostics| {
+        print_diagnostics(&d.items);
+        "the script made does not check (a bug); nothing was written".to_owned()
+    };
+    let text = lang::format_source(&src).map_err(internal)?;
+    lang::check_source(&output.display().to_string(), &text).map_err(internal)?;
+    Ok(text)
 }
 
 /// `kinema import FILE -o OUT.kin`.

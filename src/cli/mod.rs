@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 
 #[macro_use]
 mod stdout;
+mod cleanup;
 mod commands;
 mod eval_text;
 pub mod fuzz_paths;
@@ -17,6 +18,7 @@ pub mod json;
 pub mod kin_emit;
 pub mod kin_names;
 mod kin_text;
+mod motion_in;
 mod preview_cmd;
 pub mod render_cmd;
 mod script;
@@ -52,6 +54,8 @@ enum Command {
     Run(commands::RunArgs),
     /// Reads a glTF (.glb, .gltf) or BVH file and writes its skeletons and animations as a `.kin` script.
     Import(import::ImportArgs),
+    /// Finds foot contacts in a motion, pins them, solves and writes the cleaned motion, with the foot skate before and after.
+    Cleanup(cleanup::CleanupArgs),
     /// Runs IK solvers on an `ik-cases/1` file and prints success and speed per set.
     IkBench(ik_bench::IkBenchArgs),
     /// Serves a live preview of a script in the browser, reloaded on every save.
@@ -115,6 +119,7 @@ pub fn main() -> ExitCode {
         Command::Preview(args) => preview_cmd::preview(&args),
         Command::IkBench(args) => ik_bench::run(&args),
         Command::Import(args) => import::import(&args),
+        Command::Cleanup(args) => cleanup::cleanup(&args),
         Command::Repl { file, read } => {
             crate::repl::run_interactive(file.as_deref(), read.folders())
         }

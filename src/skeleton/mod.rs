@@ -5,6 +5,7 @@
 //! hierarchy once; the resulting [`Skeleton`] is immutable (ozz-animation's raw skeleton ->
 //! builder -> runtime skeleton split).
 
+pub mod aliases;
 mod builder;
 mod error;
 pub(crate) mod fk_step;
@@ -15,6 +16,7 @@ mod names;
 #[allow(clippy::module_inception)]
 mod skeleton;
 
+pub use aliases::{Side, body_part, canonical_name};
 pub use builder::{DraftId, SkeletonBuilder};
 pub use error::SkeletonError;
 pub(crate) use joint::axis_rotation as joint_axis_rotation;
