@@ -14,6 +14,8 @@
 //!   and generators produce and exporters consume.
 //! - [`ik`]: inverse kinematics: goals, a compiled [`ik::IkProblem`], solvers (DLS default,
 //!   CCD, Jacobian transpose, pseudo-inverses, FABRIK, analytic two-bone), [`ik::IkReport`].
+//! - [`retarget`]: a motion moved onto another skeleton: joints matched by name (one alias
+//!   table) or a map file, rotations relative to each rest, root motion scaled, feet re-pinned.
 //! - [`lang`]: the Kinema language: pest grammar, spanned AST, checker with miette
 //!   diagnostics, formatter, evaluator into a [`model::Model`].
 //! - [`export`]: glTF 2.0 (`.gltf`/`.glb`) and BVH writers and readers, over [`model::Model`];
@@ -57,6 +59,7 @@ pub mod pose;
 pub mod preview;
 pub mod render;
 pub mod repl;
+pub mod retarget;
 pub mod rigs;
 pub mod script;
 pub mod skeleton;

@@ -21,6 +21,7 @@ mod kin_text;
 mod motion_in;
 mod preview_cmd;
 pub mod render_cmd;
+mod retarget_cmd;
 mod script;
 
 /// Kinema: skeletons, poses, inverse kinematics and keyframe animation from text scripts.
@@ -56,6 +57,8 @@ enum Command {
     Import(import::ImportArgs),
     /// Finds foot contacts in a motion, pins them, solves and writes the cleaned motion, with the foot skate before and after.
     Cleanup(cleanup::CleanupArgs),
+    /// Moves a motion (.bvh, .glb, .gltf) onto the skeleton of a script, feet re-pinned, and writes it.
+    Retarget(retarget_cmd::RetargetArgs),
     /// Runs IK solvers on an `ik-cases/1` file and prints success and speed per set.
     IkBench(ik_bench::IkBenchArgs),
     /// Serves a live preview of a script in the browser, reloaded on every save.
@@ -120,6 +123,7 @@ pub fn main() -> ExitCode {
         Command::IkBench(args) => ik_bench::run(&args),
         Command::Import(args) => import::import(&args),
         Command::Cleanup(args) => cleanup::cleanup(&args),
+        Command::Retarget(args) => retarget_cmd::retarget_cmd(&args),
         Command::Repl { file, read } => {
             crate::repl::run_interactive(file.as_deref(), read.folders())
         }
