@@ -18,7 +18,8 @@
 //! | `slerp.rs` | quaternion log/exp, [`slerp()`], [`nlerp()`] with angular velocity |
 //! | `squad.rs` | Shoemake's [`squad()`] |
 //! | `rotation_channel.rs` | [`RotationChannel`]: rotation and angular velocity |
-//! | `clip.rs` | [`Clip`] / [`ClipBuilder`]: channels over a skeleton, sampled into a pose |
+//! | `clip.rs` | [`Clip`]: channels over a skeleton, sampled into a pose |
+//! | `clip_builder.rs` | [`ClipBuilder`]: keys from poses and channels, validated into a clip |
 //! | `ik_track.rs` | [`IkTrack`]: an IK goal or pin over a time range, with blending |
 //! | `frame_solver.rs` | [`FrameSolver`], the per-frame IK interface |
 //! | `position_dls.rs` | [`PositionDls`]: position goals, nearest the interpolated pose |
@@ -43,6 +44,7 @@ mod bspline;
 mod budget;
 mod cleanup;
 mod clip;
+mod clip_builder;
 mod contacts;
 mod ease;
 mod error;
@@ -74,7 +76,8 @@ pub use budget::{
     set_max_joint_frames,
 };
 pub use cleanup::{Cleaned, clean_up, find_feet, frame_clip};
-pub use clip::{Clip, ClipBuilder, GimbalMode};
+pub use clip::{Clip, GimbalMode};
+pub use clip_builder::ClipBuilder;
 pub use contacts::{
     CONTACT_PARAMS, ContactInterval, ContactParamError, ContactParamSpec, ContactParams,
     ContactUnit, FootContacts, contact_tracks, contacts_on_path, find_contacts, point_paths,
