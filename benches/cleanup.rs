@@ -25,8 +25,13 @@ fn take() -> Option<(Skeleton, Vec<f64>, Vec<Pose>)> {
         .collect();
     let name = root.join("walk_without_pins.kin");
     let backend = kinema::lang::eval::backend::CoreBackend::with_fps(Some(120.0));
-    let (model, _) =
-        kinema::lang::eval_source_with(&name.display().to_string(), &src, &kinema::lang::source::FsLoader, &backend).ok()?;
+    let (model, _) = kinema::lang::eval_source_with(
+        &name.display().to_string(),
+        &src,
+        &kinema::lang::source::FsLoader,
+        &backend,
+    )
+    .ok()?;
     let anim = model.animations.first()?;
     let skeleton = model.skeletons.get(anim.skeleton.0)?.clone();
     let cycle = anim.frames.len() - 1;
@@ -40,7 +45,11 @@ fn take() -> Option<(Skeleton, Vec<f64>, Vec<Pose>)> {
         for k in 0..cycle {
             let mut pose = anim.frames[k].clone();
             let c = pose.coords(&skeleton, JointId::ROOT).to_vec();
-            let moved = [c[0] + stride.x * rep as f64, c[1], c[2] + stride.z * rep as f64];
+            let moved = [
+                c[0] + stride.x * rep as f64,
+                c[1],
+                c[2] + stride.z * rep as f64,
+            ];
             pose.set_coords(&skeleton, JointId::ROOT, &moved).ok()?;
             times.push((rep * cycle + k) as f64 / 120.0);
             frames.push(pose);
@@ -68,7 +77,9 @@ fn bench_cleanup(c: &mut Criterion) {
     let mut group = c.benchmark_group("cleanup");
     group.sample_size(10);
     group.bench_function("60 s at 120 fps, humanoid (7201 frames, 2 feet)", |b| {
-        b.iter(|| black_box(clean_up(&s, &clip, 120.0, &feet, &params).map(|r| r.baked.frames.len())));
+        b.iter(|| {
+            black_box(clean_up(&s, &clip, 120.0, &feet, &params).map(|r| r.baked.frames.len()))
+        });
     });
     group.finish();
 }
