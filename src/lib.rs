@@ -15,9 +15,12 @@
 //! - [`ik`]: inverse kinematics: goals, a compiled [`ik::IkProblem`], solvers (DLS default,
 //!   CCD, Jacobian transpose, pseudo-inverses, FABRIK, analytic two-bone), [`ik::IkReport`].
 //! - [`lang`]: the Kinema language: pest grammar, spanned AST, checker with miette
-//!   diagnostics, formatter, evaluator into a [`model::Model`].
+//!   diagnostics, formatter, evaluator into a [`model::Model`], and the one writer of
+//!   `.kin` source ([`lang::emit`]).
 //! - [`export`]: glTF 2.0 (`.gltf`/`.glb`) and BVH writers and readers, over [`model::Model`];
 //!   never uses the language.
+//! - [`import`]: glTF and BVH files as `.kin` scripts (`kinema import`): reads with
+//!   [`export`], writes with [`lang::emit`].
 //! - [`render`]: SVG drawings of a skeleton in a pose (front, side, top views).
 //! - [`repl`]: the interactive session: a terminal-free core ([`repl::ReplState`]) and a
 //!   thin rustyline layer ([`repl::run_interactive`]).
@@ -49,6 +52,7 @@ pub mod export;
 pub mod files;
 pub mod fk;
 pub mod ik;
+pub mod import;
 pub mod lang;
 pub mod math;
 pub mod model;

@@ -298,7 +298,7 @@ fn gltf_chain(n: usize) -> Vec<u8> {
 fn a_14000_node_gltf_chain_imports_into_linear_text() {
     let bytes = gltf_chain(14_000);
     let imported = kinema::export::read_gltf_slice(&bytes, None).unwrap();
-    let (text, _) = kinema::cli::kin_emit::kin_source(&imported, &Default::default()).unwrap();
+    let (text, _) = kinema::import::imported_text(&imported, "chain.gltf", None).unwrap();
     // Linear in the joints (indented in full it was 2 x 7,000 spaces a line on average:
     // 200 MB of text, 818 MB at the peak).
     assert!(text.len() < 14_000 * 300, "{} bytes", text.len());

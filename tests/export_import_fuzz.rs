@@ -1,5 +1,5 @@
 //! Property tests of the whole `kinema import` path (read, write the script, format, check:
-//! [`kinema::cli::import::import_script`], what the command runs before its atomic write) on
+//! [`kinema::import::import_script`], what the command runs before its atomic write) on
 //! truncated and mutated BVH, glTF and GLB files: never a panic, and a file the importer
 //! accepts always becomes a script that formats and checks (no `Internal` failure).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
@@ -8,7 +8,7 @@ mod export_support;
 
 use std::path::PathBuf;
 
-use kinema::cli::import::{ImportFailure, import_script};
+use kinema::import::{ImportFailure, import_script};
 use kinema::export::BvhReadOptions;
 use proptest::prelude::*;
 

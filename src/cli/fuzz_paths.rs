@@ -107,19 +107,15 @@ fn imported(result: Result<crate::export::Imported, crate::export::ImportError>)
             return;
         }
     };
-    let Ok((src, _)) =
-        super::kin_emit::kin_source(&imported, &super::kin_emit::KinOptions::default())
-    else {
+    let Ok((text, _)) = crate::import::imported_text(&imported, "fuzz", None) else {
         return;
     };
-    if let Ok(text) = lang::format_source(&src) {
-        match lang::check_source("imported.kin", &text) {
-            Ok((_, warnings)) => {
-                let _ = lang::render_diagnostics(&warnings);
-            }
-            Err(d) => {
-                let _ = lang::render_diagnostics(&d.items);
-            }
+    match lang::check_source("imported.kin", &text) {
+        Ok((_, warnings)) => {
+            let _ = lang::render_diagnostics(&warnings);
+        }
+        Err(d) => {
+            let _ = lang::render_diagnostics(&d.items);
         }
     }
 }

@@ -1,11 +1,7 @@
-//! `kinema import FILE -o OUT.kin [--reduce TOL]`: reads a glTF (`.gltf`, `.glb`) or BVH file
-//! with [`crate::export::read_file`] and writes its skeletons and animations as a formatted
-//! `.kin` script.
-//!
-//! The script text comes from [`kin_source`], is formatted with
-//! [`lang::format_source`] and checked with [`lang::check_source`]; only a script that checks
-//! is written, atomically ([`crate::export::write_atomic`]): on any error the output file is
-//! not created or changed. A malformed input file is a diagnostic with its position (line and
+//! `kinema import FILE -o OUT.kin [--reduce TOL]`: the arguments, the messages and the
+//! atomic write ([`crate::export::write_atomic`]) of the import that [`crate::import`] runs
+//! (read the file, write the script with the language's emitter, check it): on any error
+//! the output file is not created or changed. A malformed input file is a diagnostic with its position (line and
 //! column, JSON path or byte offset) and exit code 1; never a panic.
 
 use std::io::Write as _;
@@ -14,10 +10,10 @@ use crate::plural::count;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use super::kin_emit::{KinEmitError, KinOptions, KinSummary, kin_source};
 use super::script::print_diagnostics;
 use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
-use crate::export::{BvhReadOptions, FilePosition, ImportError, read_file, write_atomic};
+use crate::export::{BvhReadOptions, FilePosition, ImportError, write_atomic};
+pub use crate::import::{ImportFailure, ImportedScript, import_script};
 use crate::lang;
 
 /// Most warnings of the check printed in full (mocap takes can warn on every key).
@@ -44,71 +40,16 @@ pub struct ImportArgs {
     pub z_up: bool,
 }
 
-/// Why `kinema import` wrote nothing.
-#[derive(Debug)]
-pub enum ImportFailure {
-    /// The input file could not be read or imported (its diagnostic names the position).
-    Input(ImportError),
-    /// The import holds nothing a script can carry.
-    Emit(KinEmitError),
-    /// The generated script does not format or check: a bug of the writer.
-    Internal(Vec<lang::Diagnostic>),
-}
-
-impl ImportFailure {
-    /// The process exit code: 2 for a file that cannot be read or has an unknown
-    /// extension, 1 for everything else.
-    #[must_use]
-    pub fn exit_code(&self) -> u8 {
-        match self {
-            Self::Input(ImportError::Io { .. } | ImportError::UnknownFormat { .. }) => EXIT_USAGE,
-            _ => EXIT_SCRIPT_ERROR,
+/// The process exit code of a failed import: 2 for a file that cannot be read or has an
+/// unknown extension, 1 for everything else.
+#[must_use]
+pub fn exit_code(failure: &ImportFailure) -> u8 {
+    match failure {
+        ImportFailure::Input(ImportError::Io { .. } | ImportError::UnknownFormat { .. }) => {
+            EXIT_USAGE
         }
+        _ => EXIT_SCRIPT_ERROR,
     }
-}
-
-/// A checked script: its formatted text, what it holds, and the checker's warnings.
-#[derive(Debug)]
-pub struct ImportedScript {
-    /// The formatted `.kin` source.
-    pub text: String,
-    /// Counts for the summary line.
-    pub summary: KinSummary,
-    /// The importer's notes (also comments in the text).
-    pub notes: Vec<String>,
-    /// Warnings of the check (gimbal lock near keys, say).
-    pub warnings: Vec<lang::Diagnostic>,
-}
-
-/// Everything `kinema import` does but the write: reads `file`, writes the script text,
-/// formats it and checks it as the file `output_name`.
-///
-/// # Errors
-/// [`ImportFailure`]; never a panic, whatever the file holds.
-pub fn import_script(
-    file: &Path,
-    output_name: &str,
-    bvh: &BvhReadOptions,
-    reduce: Option<f64>,
-) -> Result<ImportedScript, ImportFailure> {
-    let imported = read_file(file, bvh).map_err(ImportFailure::Input)?;
-    let kin = KinOptions {
-        source: file.file_name().map_or_else(
-            || file.display().to_string(),
-            |n| n.to_string_lossy().into_owned(),
-        ),
-        reduce,
-    };
-    let (src, summary) = kin_source(&imported, &kin).map_err(ImportFailure::Emit)?;
-    let text = lang::format_source(&src).map_err(|d| ImportFailure::Internal(d.items))?;
-    let (_, warnings) =
-        lang::check_source(output_name, &text).map_err(|d| ImportFailure::Internal(d.items))?;
-    Ok(ImportedScript {
-        text,
-        summary,
-        notes: imported.notes,
-        warnings,
-    })
 }
 
 /// `kinema import FILE -o OUT.kin`.
@@ -155,7 +96,7 @@ pub fn import(args: &ImportArgs) -> ExitCode {
                     );
                 }
             }
-            return ExitCode::from(failure.exit_code());
+            return ExitCode::from(exit_code(&failure));
         }
     };
     print_some_warnings(&script.warnings);

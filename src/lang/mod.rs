@@ -6,6 +6,7 @@
 //! | [`check`] | syntax trees, imports, generators ([`source`]) | a resolved [`check::program::Program`], or diagnostics |
 //! | [`eval`] | a program | a [`crate::model::Model`]: skeletons, poses, solves, sampled animations |
 //! | [`fmt`] | a syntax tree and its comments | canonical source text |
+//! | [`emit`] | a program (checked, or built from a model) | its syntax tree, printed by [`fmt`] |
 //!
 //! At the top: [`diag`] (every diagnostic the language reports), [`report`] (their
 //! rendering; [`long_lines`] cuts long source lines first), [`suggest`] (did-you-mean),
@@ -14,6 +15,7 @@
 
 pub mod check;
 pub mod diag;
+pub mod emit;
 pub mod eval;
 pub mod fmt;
 pub mod long_lines;

@@ -1,0 +1,204 @@
+//! Imported motion ([`Imported`]: skeletons and keyed poses from a glTF or BVH file) as the
+//! [`Program`] the emitter writes: one skeleton per file skeleton, one animation per take
+//! with a key per kept frame (`interpolate * linear` or `step`, as the file keys), keying
+//! only the joints that leave their rest, and the importer's notes as comments (above the
+//! joint a note names, else at the top).
+
+use crate::export::{Imported, ImportedAnimation, Interpolation, reduce_keys};
+use crate::fk::{WorldTransforms, forward};
+use crate::lang::ast::InterpMode;
+use crate::lang::check::program::Program;
+use crate::lang::emit::{EmitOptions, JointNote, keyed_animation, moving_joints, skeleton_def};
+use crate::pose::Pose;
+use crate::skeleton::Skeleton;
+
+/// What the script holds, for the command's summary line.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct ImportSummary {
+    /// Skeletons written.
+    pub skeletons: usize,
+    /// Joints written, over all skeletons.
+    pub joints: usize,
+    /// Effectors written, over all skeletons.
+    pub effectors: usize,
+    /// Animations written.
+    pub animations: usize,
+    /// Keys written, over all animations.
+    pub keys: usize,
+    /// Frames in the file, over all animations.
+    pub frames: usize,
+}
+
+/// Why an import holds nothing a script can carry.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ImportEmitError {
+    /// The file holds no skeleton.
+    #[error("the file holds no skeleton to import")]
+    NoSkeleton,
+    /// A number read from the file is NaN or infinite.
+    #[error("{what} is not a finite number")]
+    NonFinite {
+        /// Where, e.g. `animation walk, key 3`.
+        what: String,
+    },
+    /// An animation's frame rate is not a positive number.
+    #[error("animation `{name}` has the frame rate {fps}, not a positive number")]
+    FrameRate {
+        /// The animation.
+        name: String,
+        /// Its rate, frames per second.
+        fps: f64,
+    },
+    /// An animation refers to a skeleton the import does not have.
+    #[error("animation `{name}` refers to a missing skeleton")]
+    MissingSkeleton {
+        /// The animation.
+        name: String,
+    },
+}
+
+/// Backticked names in an importer note (`` `Leg.L` is named `Leg_L` ``).
+fn quoted_names(note: &str) -> Vec<&str> {
+    note.split('`').skip(1).step_by(2).collect()
+}
+
+/// The program of `imported`, the comments to write with it, and its counts. `source` is
+/// the file's name (for the header), `reduce` the `--reduce` tolerance in metres.
+///
+/// # Errors
+/// [`ImportEmitError`] when there is nothing to write or a take is malformed.
+pub fn imported_program(
+    imported: &Imported,
+    source: &str,
+    reduce: Option<f64>,
+) -> Result<(Program, EmitOptions, ImportSummary), ImportEmitError> {
+    if imported.skeletons.is_empty() {
+        return Err(ImportEmitError::NoSkeleton);
+    }
+    let mut options = EmitOptions {
+        header: vec![
+            format!("Imported by `kinema import` from {source}."),
+            "Lengths in metres, angles in radians, rotations quat(w, x, y, z) relative to each joint's rest.".to_owned(),
+        ],
+        ..EmitOptions::default()
+    };
+    for note in &imported.notes {
+        let target = quoted_names(note).into_iter().find_map(|n| {
+            let si = imported
+                .skeletons
+                .iter()
+                .position(|s| s.find_point(n).is_ok())?;
+            Some((si, n))
+        });
+        match target {
+            Some((skeleton, joint)) => options.notes.push(JointNote {
+                skeleton,
+                joint: joint.to_owned(),
+                text: note.clone(),
+            }),
+            None => options.header.push(format!("Note: {note}")),
+        }
+    }
+    let mut summary = ImportSummary::default();
+    let mut program = Program::default();
+    for s in &imported.skeletons {
+        program.skeletons.push(skeleton_def(s));
+        summary.skeletons += 1;
+        summary.joints += s.len();
+        summary.effectors += s.effectors().len();
+    }
+    for a in &imported.animations {
+        let Some(s) = imported.skeletons.get(a.skeleton.0) else {
+            return Err(ImportEmitError::MissingSkeleton {
+                name: a.name.clone(),
+            });
+        };
+        if a.times.is_empty() || a.frames.is_empty() {
+            options.header.push(format!(
+                "Animation `{}` has no keys in the file: not written.",
+                a.name
+            ));
+            continue;
+        }
+        if !(a.fps.is_finite() && a.fps > 0.0) {
+            return Err(ImportEmitError::FrameRate {
+                name: a.name.clone(),
+                fps: a.fps,
+            });
+        }
+        let kept = kept_frames(s, a, reduce);
+        let keys: Vec<(f64, &Pose)> = kept
+            .iter()
+            .filter_map(|&k| Some((*a.times.get(k)?, a.frames.get(k)?)))
+            .collect();
+        let joints = moving_joints(s, keys.iter().map(|(_, p)| *p));
+        let mode = if a.interpolation == Interpolation::Step {
+            InterpMode::Step
+        } else {
+            InterpMode::Linear
+        };
+        program.animations.push(keyed_animation(
+            &a.name,
+            a.skeleton.0,
+            s,
+            Some(a.fps),
+            &keys,
+            mode,
+            &joints,
+        ));
+        summary.animations += 1;
+        summary.keys += keys.len();
+        summary.frames += a.times.len().min(a.frames.len());
+    }
+    Ok((program, options, summary))
+}
+
+/// The frames to key: all of them, or those [`reduce_keys`] keeps (LINEAR animations), or
+/// those that differ from the last kept one by more than the tolerance (STEP animations,
+/// which hold each key until the next).
+fn kept_frames(s: &Skeleton, a: &ImportedAnimation, reduce: Option<f64>) -> Vec<usize> {
+    let n = a.times.len().min(a.frames.len());
+    let Some(tol) = reduce else {
+        return (0..n).collect();
+    };
+    if a.interpolation != Interpolation::Step {
+        return reduce_keys(s, &a.times[..n], &a.frames[..n], tol);
+    }
+    let mut world = WorldTransforms::new(s);
+    let mut points = |p: &Pose| {
+        forward(s, p, &mut world);
+        world
+            .joints()
+            .iter()
+            .chain(world.effectors())
+            .map(|m| m.translation)
+            .collect::<Vec<_>>()
+    };
+    let mut keep = Vec::new();
+    let mut last: Option<Vec<glam::DVec3>> = None;
+    for (k, frame) in a.frames.iter().take(n).enumerate() {
+        let p = points(frame);
+        let moved = last
+            .as_ref()
+            .is_none_or(|l| l.iter().zip(&p).any(|(a, b)| (*a - *b).length() > tol));
+        if moved {
+            keep.push(k);
+            last = Some(p);
+        }
+    }
+    keep
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn notes_name_their_joints() {
+        assert_eq!(
+            quoted_names("`Leg.L` is named `Leg_L` (rules)"),
+            vec!["Leg.L", "Leg_L"]
+        );
+        assert!(quoted_names("no names").is_empty());
+    }
+}

@@ -1,0 +1,119 @@
+//! A checked animation ([`AnimationDef`]) as an `animation NAME on SKELETON { ... }` item:
+//! `fps`, `loop`, the interpolation statements, the keys (with their easing and segment
+//! interpolation), then the IK goals and pins over their time ranges.
+
+use super::goal::goal;
+use super::layout::Layout;
+use super::number::Numbers;
+use super::skeleton::ident;
+use super::values::body;
+use crate::lang::ast::{AnimStmt, Animation, Easing, Expr, Key, KeyValue, Range, Span};
+use crate::lang::check::program::{AnimationDef, KeyValueDef, SkeletonDef};
+
+/// Identifiers the animation refers to.
+pub(super) struct AnimNames<'a> {
+    /// The animation's identifier.
+    pub ident: &'a str,
+    /// Its skeleton's identifier.
+    pub skeleton: &'a str,
+    /// The skeleton's joint identifiers, by index.
+    pub joints: &'a [String],
+    /// Every pose's identifier, by program index.
+    pub poses: &'a [String],
+}
+
+/// The `animation` item.
+pub(super) fn animation(
+    a: &AnimationDef,
+    def: &SkeletonDef,
+    names: &AnimNames<'_>,
+    nums: &mut Numbers,
+    layout: &mut Layout,
+) -> Animation {
+    if names.ident != a.name {
+        layout.comment(&format!("Animation `{}` in the file.", a.name));
+    }
+    let start = layout.mark();
+    let mut stmts = Vec::new();
+    nums.here = format!("animation {}, fps", a.name);
+    if let Some(fps) = a.fps {
+        stmts.push(AnimStmt::Fps(nums.scalar(fps), layout.leaf()));
+    }
+    if a.looping {
+        stmts.push(AnimStmt::Loop(layout.leaf()));
+    }
+    let joint = |i: usize| names.joints.get(i).map(|n| ident(n));
+    if let Some(mode) = a.default_interp {
+        stmts.push(AnimStmt::Interpolate {
+            joint: None,
+            mode,
+            mode_span: Span::default(),
+            span: layout.leaf(),
+        });
+    }
+    for &(j, mode) in &a.interp {
+        stmts.push(AnimStmt::Interpolate {
+            joint: joint(j),
+            mode,
+            mode_span: Span::default(),
+            span: layout.leaf(),
+        });
+    }
+    for (k, key) in a.keys.iter().enumerate() {
+        nums.here = format!("animation {}, key {k}", a.name);
+        let value = match &key.value {
+            KeyValueDef::Rest => KeyValue::Pose(ident(crate::lang::check::REST_POSE)),
+            KeyValueDef::Pose(p) => {
+                KeyValue::Pose(ident(names.poses.get(*p).map_or("", String::as_str)))
+            }
+            KeyValueDef::Partial(values) => {
+                KeyValue::Partial(body(values, def, names.joints, nums, Span::default()))
+            }
+        };
+        let ease = key.ease.map(|e| {
+            let args: [Expr; 4] = e.map(|x| nums.scalar(x));
+            (Easing::CubicBezier(Box::new(args)), Span::default())
+        });
+        stmts.push(AnimStmt::Key(Key {
+            time: nums.seconds(key.time),
+            value,
+            ease,
+            interp: key.interp.map(|m| (m, Span::default())),
+            span: layout.leaf(),
+        }));
+    }
+    for (k, track) in a.ik.iter().enumerate() {
+        nums.here = format!("animation {}, goal {k}", a.name);
+        let span = layout.leaf();
+        stmts.push(AnimStmt::Ik {
+            goal: goal(&track.goal, track.method.as_ref(), names.joints, nums, span),
+            during: range(track.range, nums),
+            blend: (track.blend != 0.0).then(|| nums.seconds(track.blend)),
+            span,
+        });
+    }
+    for (k, pin) in a.pins.iter().enumerate() {
+        nums.here = format!("animation {}, pin {k}", a.name);
+        stmts.push(AnimStmt::Pin {
+            effector: joint(pin.effector).unwrap_or_else(|| ident("")),
+            during: range(pin.range, nums),
+            blend: (pin.blend != 0.0).then(|| nums.seconds(pin.blend)),
+            span: layout.leaf(),
+        });
+    }
+    Animation {
+        name: ident(names.ident),
+        skeleton: ident(names.skeleton),
+        stmts,
+        span: layout.since(start),
+    }
+}
+
+/// `t0..t1` in seconds.
+fn range((lo, hi): (f64, f64), nums: &mut Numbers) -> Range {
+    Range {
+        lo: nums.seconds(lo),
+        hi: nums.seconds(hi),
+        span: Span::default(),
+    }
+}

@@ -1,0 +1,247 @@
+//! The core's types as the program the emitter writes: a [`Skeleton`] as a
+//! [`SkeletonDef`], a [`Pose`] as joint values, a list of keyed poses as an
+//! [`AnimationDef`], and a whole evaluated [`Model`] as a [`Program`] (its baked animations
+//! as one key per frame). `kinema import`, the REPL's `:save` and the commands that write
+//! scripts build their program with these, then call [`super::script`].
+//!
+//! Joint indices: a skeleton's joints keep their [`JointId`] index; its effectors follow,
+//! the `k`-th effector at index `len + k`.
+
+use glam::DVec3;
+
+use crate::lang::ast::{InterpMode, RotOrder, Span};
+use crate::lang::check::program::{
+    AnimationDef, Assigned, JointDef, JointKindDef, JointValue, KeyDef, KeyValueDef, Origin,
+    PoseDef, Program, SkeletonDef,
+};
+use crate::model::Model;
+use crate::pose::Pose;
+use crate::skeleton::name_index::NameIndex;
+use crate::skeleton::{JointId, JointKind, Skeleton};
+
+/// Where a definition made from the core's types is "written": nowhere.
+const NOWHERE: Origin = Origin {
+    file: usize::MAX,
+    span: Span { start: 0, end: 0 },
+};
+
+/// `skeleton` as a checked definition: joints by [`JointId`] index, then effectors.
+/// Per-coordinate limits are kept when any coordinate of the joint has one; an unlimited
+/// coordinate among limited ones is `(-inf, inf)`, as for generated skeletons.
+#[must_use]
+pub fn skeleton_def(skeleton: &Skeleton) -> SkeletonDef {
+    let mut joints: Vec<JointDef> = skeleton
+        .joints()
+        .iter()
+        .map(|j| {
+            let kind = j.kind();
+            let limited = !kind.has_rotation();
+            let n = kind.coord_count();
+            let limits = if limited && (0..n).any(|i| j.limit(i).is_some()) {
+                (0..n)
+                    .map(|i| {
+                        j.limit(i)
+                            .map_or((f64::NEG_INFINITY, f64::INFINITY), |l| (l.lo, l.hi))
+                    })
+                    .collect()
+            } else {
+                Vec::new()
+            };
+            JointDef {
+                name: j.name().to_owned(),
+                parent: j.parent().map(JointId::index),
+                kind: kind_def(kind),
+                offset_parent: j.offset(),
+                rest: j.rest(),
+                limits,
+                swing: None,
+                twist: None,
+                origin: NOWHERE,
+            }
+        })
+        .collect();
+    joints.extend(skeleton.effectors().iter().map(|e| JointDef {
+        name: e.name().to_owned(),
+        parent: Some(e.joint().index()),
+        kind: JointKindDef::Effector,
+        offset_parent: e.offset(),
+        rest: glam::DQuat::IDENTITY,
+        limits: Vec::new(),
+        swing: None,
+        twist: None,
+        origin: NOWHERE,
+    }));
+    let by_name = NameIndex::build(&joints, |j: &JointDef| j.name.as_str());
+    SkeletonDef {
+        name: skeleton.name().to_owned(),
+        joints,
+        by_name,
+        origin: NOWHERE,
+    }
+}
+
+fn kind_def(kind: &JointKind) -> JointKindDef {
+    match *kind {
+        JointKind::Root => JointKindDef::Root,
+        JointKind::Free => JointKindDef::Free,
+        JointKind::Hinge { axis } => JointKindDef::Hinge(axis),
+        JointKind::Universal { axis1, axis2 } => JointKindDef::Universal(axis1, axis2),
+        JointKind::Gimbal { order } => {
+            let [a, b, c] = order.axes();
+            JointKindDef::Gimbal(RotOrder {
+                axes: [a as u8, b as u8, c as u8],
+            })
+        }
+        JointKind::Translational { axes, count } => {
+            JointKindDef::Translational(axes.iter().take(count).copied().collect())
+        }
+    }
+}
+
+/// Whether joint `id` of `pose` differs from the rest pose.
+#[must_use]
+pub fn is_off_rest(skeleton: &Skeleton, pose: &Pose, id: JointId) -> bool {
+    let rest = Pose::rest(skeleton);
+    pose.coords(skeleton, id) != rest.coords(skeleton, id)
+        || (skeleton.joint(id).kind().has_rotation()
+            && pose.rotation(skeleton, id) != rest.rotation(skeleton, id))
+}
+
+/// The values of `joints` in `pose`, as a script writes them: a root's world position
+/// `offset + rest * p` and world orientation `rest * q` (the evaluator's inverse,
+/// `lang/eval/mod.rs`), a free joint's rotation, the other joints' coordinates.
+#[must_use]
+pub fn pose_values(skeleton: &Skeleton, pose: &Pose, joints: &[JointId]) -> Vec<Assigned> {
+    let mut out = Vec::with_capacity(joints.len() + 1);
+    for &id in joints {
+        let j = skeleton.joint(id);
+        let coords = pose.coords(skeleton, id);
+        let assign = |value| Assigned {
+            joint: id.index(),
+            value,
+            origin: NOWHERE,
+        };
+        match j.kind() {
+            JointKind::Root => {
+                let c = |i: usize| coords.get(i).copied().unwrap_or(0.0);
+                let p = DVec3::new(c(0), c(1), c(2));
+                out.push(assign(JointValue::RootPosition(j.offset() + j.rest() * p)));
+                out.push(assign(JointValue::RootOrientation(
+                    j.rest() * pose.rotation(skeleton, id),
+                )));
+            }
+            JointKind::Free => out.push(assign(JointValue::Rotation(pose.rotation(skeleton, id)))),
+            _ => out.push(assign(JointValue::Coords(coords.to_vec()))),
+        }
+    }
+    out
+}
+
+/// The joints of `pose` that are off rest (a `pose NAME from rest` names only these).
+#[must_use]
+pub fn off_rest_joints(skeleton: &Skeleton, pose: &Pose) -> Vec<JointId> {
+    skeleton
+        .joint_ids()
+        .filter(|&id| is_off_rest(skeleton, pose, id))
+        .collect()
+}
+
+/// A pose of skeleton `skeleton_index` from rest, naming the joints off rest.
+#[must_use]
+pub fn pose_def(name: &str, skeleton_index: usize, skeleton: &Skeleton, pose: &Pose) -> PoseDef {
+    PoseDef {
+        name: name.to_owned(),
+        skeleton: skeleton_index,
+        base: None,
+        values: pose_values(skeleton, pose, &off_rest_joints(skeleton, pose)),
+        solve: None,
+        origin: NOWHERE,
+    }
+}
+
+/// An animation whose keys are whole poses `(time s, pose)`, each key setting `joints`
+/// (a key sets only the joints it names; the others interpolate through it, so a key
+/// meant to hold a joint must name it), every channel interpolated by `mode`.
+#[must_use]
+pub fn keyed_animation(
+    name: &str,
+    skeleton_index: usize,
+    skeleton: &Skeleton,
+    fps: Option<f64>,
+    keys: &[(f64, &Pose)],
+    mode: InterpMode,
+    joints: &[JointId],
+) -> AnimationDef {
+    AnimationDef {
+        name: name.to_owned(),
+        skeleton: skeleton_index,
+        fps,
+        looping: false,
+        keys: keys
+            .iter()
+            .map(|&(time, pose)| KeyDef {
+                time,
+                value: KeyValueDef::Partial(pose_values(skeleton, pose, joints)),
+                ease: None,
+                interp: None,
+                origin: NOWHERE,
+            })
+            .collect(),
+        default_interp: Some(mode),
+        interp: Vec::new(),
+        ik: Vec::new(),
+        pins: Vec::new(),
+        origin: NOWHERE,
+    }
+}
+
+/// The joints that leave their rest in any of `poses`, and the root always (it places the
+/// skeleton).
+#[must_use]
+pub fn moving_joints<'p>(
+    skeleton: &Skeleton,
+    poses: impl Iterator<Item = &'p Pose> + Clone,
+) -> Vec<JointId> {
+    skeleton
+        .joint_ids()
+        .filter(|&id| {
+            skeleton.joint(id).parent().is_none()
+                || poses.clone().any(|p| is_off_rest(skeleton, p, id))
+        })
+        .collect()
+}
+
+/// An evaluated model as a program: its skeletons, its poses (from rest), and each baked
+/// animation as one linear key per frame over the joints that move (sampling it again at
+/// its rate gives back its frames).
+#[must_use]
+pub fn program_from_model(model: &Model) -> Program {
+    let mut program = Program {
+        skeletons: model.skeletons.iter().map(skeleton_def).collect(),
+        ..Program::default()
+    };
+    for p in &model.poses {
+        if let Some(s) = model.skeleton(p.skeleton) {
+            program
+                .poses
+                .push(pose_def(&p.name, p.skeleton.0, s, &p.pose));
+        }
+    }
+    for a in &model.animations {
+        let Some(s) = model.skeleton(a.skeleton) else {
+            continue;
+        };
+        let keys: Vec<(f64, &Pose)> = a.times.iter().copied().zip(&a.frames).collect();
+        let joints = moving_joints(s, a.frames.iter());
+        program.animations.push(keyed_animation(
+            &a.name,
+            a.skeleton.0,
+            s,
+            Some(a.fps),
+            &keys,
+            InterpMode::Linear,
+            &joints,
+        ));
+    }
+    program
+}
