@@ -76,7 +76,7 @@ fn a_model_s_baked_animations_survive_save() {
     let repl = ReplState::with_model(model.clone());
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out.kin");
-    std::fs::write(&out, repl.save_text()).unwrap();
+    std::fs::write(&out, repl.save_text().unwrap()).unwrap();
     let (saved, _) = kinema::lang::load_file(&out).unwrap();
     for a in &model.animations {
         same_frames(&model, &saved, &a.name);

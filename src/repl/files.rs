@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use super::diag::{ReplError, did_you_mean, span};
 use super::session::{Document, Source};
 use super::state::{CmdResult, Fail, ReplState};
+use crate::lang::emit::EmitError;
 use crate::plural::count;
 use crate::render::{RenderOptions, svg};
 
@@ -98,7 +99,11 @@ impl ReplState {
                     span: span(start, end),
                     label: "this generator".into(),
                 })?;
-            super::save::model_text(&model)
+            super::save::model_text(&model).map_err(|e| ReplError::Failed {
+                message: e.to_string(),
+                span: span(start, end),
+                label: "this generator".into(),
+            })?
         } else {
             crate::files::read_source(path).map_err(|e| ReplError::Io {
                 action: "cannot read",
@@ -195,8 +200,10 @@ impl ReplState {
     /// The session as a `.kin` script: the source (file and typed statements), then the
     /// working pose as `pose current` (or `current_2`, ... if taken) and every take as an
     /// animation with its keys. Formatted by the language's formatter.
-    #[must_use]
-    pub fn save_text(&self) -> String {
+    ///
+    /// # Errors
+    /// [`EmitError`] when a pose or key holds a number that is not finite.
+    pub fn save_text(&self) -> Result<String, EmitError> {
         let mut text = self.doc.source.text();
         if !text.is_empty() && !text.ends_with("\n\n") {
             text.push('\n');
@@ -204,7 +211,7 @@ impl ReplState {
         if let Some((_, skeleton, current)) = self.doc.current() {
             let name = self.current_pose_name();
             text.push_str("// the REPL's working pose\n");
-            text.push_str(&super::save::pose_text(&name, skeleton, &current.pose));
+            text.push_str(&super::save::pose_text(&name, skeleton, &current.pose)?);
         }
         for take in &self.doc.takes {
             let Some(skeleton) = self
@@ -218,9 +225,9 @@ impl ReplState {
             text.push('\n');
             text.push_str(&super::save::animation_text(
                 &take.name, skeleton, take.fps, &take.keys,
-            ));
+            )?);
         }
-        self.format_source(&text).unwrap_or(text)
+        Ok(self.format_source(&text).unwrap_or(text))
     }
 
     /// The name `:save` gives the working pose: `current`, or `current_N` if the script
@@ -244,7 +251,11 @@ impl ReplState {
         cmd: miette::SourceSpan,
     ) -> CmdResult {
         let (path, start, end) = need_path(args, args_at, cmd, ":save", "session.kin")?;
-        let text = self.save_text();
+        let text = self.save_text().map_err(|e| ReplError::Failed {
+            message: e.to_string(),
+            span: cmd,
+            label: "nothing was written".into(),
+        })?;
         write_file(self, &path, &text, (start, end), false)?;
         Ok(format!(
             "wrote {} ({}; `:load` it and `:pose {}` to continue)",

@@ -135,7 +135,8 @@ impl ReplState {
             }
             .into());
         }
-        let start = super::save::pose_text(IK_START, skeleton, &current.pose);
+        let start = super::save::pose_text(IK_START, skeleton, &current.pose)
+            .map_err(|e| Fail::Rendered(format!("error: {e}\n")))?;
         let head = format!("solve {IK_SOLVE} from {IK_START} {{\n  ik ");
         let backend = IkBackend {
             memo: &self.memo,

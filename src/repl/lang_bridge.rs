@@ -316,9 +316,10 @@ impl ReplState {
                 .and_then(|i| self.doc.model.skeleton(i))
                 && !take.keys.is_empty()
             {
-                source.typed.push(super::save::animation_text(
-                    &take.name, skeleton, take.fps, &take.keys,
-                ));
+                source.typed.push(
+                    super::save::animation_text(&take.name, skeleton, take.fps, &take.keys)
+                        .map_err(|e| Fail::Rendered(format!("error: {e}\n")))?,
+                );
             }
         }
         if source.typed.len() == self.doc.source.typed.len() {

@@ -189,7 +189,10 @@ impl ReplState {
     #[must_use]
     pub fn with_model(model: Model) -> Self {
         let mut s = Self::new();
-        s.doc.source.base = super::save::model_text(&model);
+        // A model holds finite numbers (the pose setters and the builder refuse others); a
+        // comment says so if one got in.
+        s.doc.source.base = super::save::model_text(&model)
+            .unwrap_or_else(|e| format!("// the model cannot be written as source: {e}\n"));
         s.doc.model = model;
         s.doc.reset_current();
         s
