@@ -220,7 +220,15 @@ pub(crate) fn eval(e: &Expr, env: &Env<'_>, sink: &mut Sink) -> V<Value> {
                     span: e.span.into(),
                 });
             }
-            Ok(Value::Rot(Rotation::Quat(q.normalize())))
+            // A quaternion that is unit to rounding stays as written, so that the emitter's
+            // text (`lang::emit`) reads back to the very same bits.
+            let written = DQuat::from_xyzw(c[1], c[2], c[3], c[0]);
+            let q = if (n - 1.0).abs() <= UNIT_AS_WRITTEN {
+                written
+            } else {
+                q.normalize()
+            };
+            Ok(Value::Rot(Rotation::Quat(q)))
         }
         ExprKind::Rot {
             axis: ax,
@@ -691,7 +699,12 @@ pub(crate) fn axis(a: &Axis, env: &Env<'_>, sink: &mut Sink) -> V<DVec3> {
                     ),
                 });
             }
-            Ok(v / n)
+            // Unit to rounding: as written (see the quaternions above).
+            Ok(if (n - 1.0).abs() <= UNIT_AS_WRITTEN { v } else { v / n })
         }
     }
 }
+
+/// How far from 1 the length of a written quaternion or axis may be for it to be kept as
+/// written rather than normalised: a few rounding steps of `f64`.
+const UNIT_AS_WRITTEN: f64 = 8.0 * f64::EPSILON;

@@ -73,13 +73,9 @@ impl Numbers {
         tuple(items)
     }
 
-    /// `quat(w, x, y, z)` of a unit quaternion (normalised first when it is not zero).
+    /// `quat(w, x, y, z)` of a unit quaternion, exactly as it is: the checker keeps a
+    /// quaternion that is unit to rounding as written, so the same bits come back.
     pub fn quat(&mut self, q: DQuat) -> Expr {
-        let q = if q.length_squared() > 0.0 && q.is_finite() {
-            q.normalize()
-        } else {
-            q
-        };
         let parts = [q.w, q.x, q.y, q.z].map(|c| self.scalar(c));
         Expr {
             kind: ExprKind::Quat(Box::new(parts)),
