@@ -8,8 +8,8 @@ mod export_support;
 
 use std::path::PathBuf;
 
-use kinema::import::{ImportFailure, import_script};
 use kinema::export::BvhReadOptions;
+use kinema::import::{ImportFailure, import_script};
 use proptest::prelude::*;
 
 use export_support::{fixture_bytes as fixture, mutate, own_glb};

@@ -11,10 +11,8 @@ use std::path::{Path, PathBuf};
 
 use glam::DVec3;
 use kinema::lang::ast::InterpMode;
-use kinema::lang::emit::{
-    EmitOptions, keyed_animation, program_from_model, script, skeleton_def,
-};
 use kinema::lang::check::program::Program;
+use kinema::lang::emit::{EmitOptions, keyed_animation, program_from_model, script, skeleton_def};
 use kinema::pose::Pose;
 use kinema::script::ScriptLoader;
 use support::{evaluate, round_trip, same_model};
@@ -60,17 +58,21 @@ fn every_shipped_script_survives_emit_of_its_evaluated_model() {
             kinema::lang::load_file_with(&path, None, &ScriptLoader::default()).unwrap();
         let (text, again) =
             round_trip(&program_from_model(&model)).unwrap_or_else(|e| panic!("{path:?}: {e}"));
-        same_model(&model, &again).unwrap_or_else(|e| panic!("{path:?}: {e}\n{}", support::head(&text)));
+        same_model(&model, &again)
+            .unwrap_or_else(|e| panic!("{path:?}: {e}\n{}", support::head(&text)));
     }
 }
 
 #[test]
 fn emitted_text_is_canonical() {
     for path in shipped_scripts() {
-        let (program, _) =
-            kinema::lang::check_file_with(&path, &ScriptLoader::default()).unwrap();
+        let (program, _) = kinema::lang::check_file_with(&path, &ScriptLoader::default()).unwrap();
         let text = script(&program, &EmitOptions::default()).unwrap();
-        assert_eq!(kinema::lang::format_source(&text).unwrap(), text, "{path:?}");
+        assert_eq!(
+            kinema::lang::format_source(&text).unwrap(),
+            text,
+            "{path:?}"
+        );
     }
 }
 
@@ -90,7 +92,11 @@ fn a_10000_joint_chain_round_trips() {
             p
         })
         .collect();
-    let keys: Vec<(f64, &Pose)> = poses.iter().enumerate().map(|(k, p)| (0.4 * k as f64, p)).collect();
+    let keys: Vec<(f64, &Pose)> = poses
+        .iter()
+        .enumerate()
+        .map(|(k, p)| (0.4 * k as f64, p))
+        .collect();
     let joints: Vec<_> = s.joint_ids().collect();
     let program = Program {
         skeletons: vec![skeleton_def(&s)],
@@ -109,12 +115,17 @@ fn a_10000_joint_chain_round_trips() {
     let (text, again) = round_trip(&program).unwrap();
     assert!(text.len() < N * 400, "{} bytes", text.len());
     same_model(&original, &again).unwrap();
-    let tip = again.skeletons[0].joints().last().unwrap().name().to_owned();
+    let tip = again.skeletons[0]
+        .joints()
+        .last()
+        .unwrap()
+        .name()
+        .to_owned();
     assert!(text.contains(&tip), "{tip}");
 }
 
-/// Imported names that are no identifiers (or are keywords) get unique identifiers, with the
-/// original in a comment, and the script still evaluates to the same frames.
+/// Imported names that are no identifiers get unique identifiers, with the original in a
+/// comment; keywords stay (they are names like any other where a name stands).
 #[test]
 fn names_are_made_valid_and_unique() {
     let mut b = kinema::skeleton::SkeletonBuilder::new("my rig");
@@ -147,8 +158,7 @@ fn names_are_made_valid_and_unique() {
     let (text, again) = round_trip(&program).unwrap();
     for expected in [
         "skeleton my_rig {",
-        "// Named `rest` in the file.",
-        "joint rest_: hinge(x)",
+        "joint rest: hinge(x)",
         "joint Bone_1_2: free",
         "effector Bone_1 at (0, 1, 0)",
     ] {

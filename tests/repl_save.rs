@@ -30,7 +30,10 @@ fn same_frames(a: &Model, b: &Model, name: &str) {
         let wb = WorldTransforms::compute(sb, fb);
         for (ma, mb) in wa.joints().iter().zip(wb.joints()) {
             let d = (ma.translation - mb.translation).length();
-            let r = (ma.matrix3 - mb.matrix3).to_cols_array().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let r = (ma.matrix3 - mb.matrix3)
+                .to_cols_array()
+                .iter()
+                .fold(0.0f64, |m, v| m.max(v.abs()));
             assert!(d <= 1e-12 && r <= 1e-12, "frame {k}: {d} m, {r}");
         }
     }

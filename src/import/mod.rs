@@ -75,8 +75,7 @@ pub fn import_script(
         || file.display().to_string(),
         |n| n.to_string_lossy().into_owned(),
     );
-    let (text, summary) =
-        imported_text(&imported, &source, reduce).map_err(ImportFailure::Emit)?;
+    let (text, summary) = imported_text(&imported, &source, reduce).map_err(ImportFailure::Emit)?;
     let (_, warnings) =
         lang::check_source(output_name, &text).map_err(|d| ImportFailure::Internal(d.items))?;
     Ok(ImportedScript {

@@ -12,7 +12,10 @@ use crate::model::SkeletonIndex;
 use crate::pose::Pose;
 use crate::skeleton::{JointDef, JointKind, Limit, Skeleton, SkeletonBuilder};
 
-fn kin_source(imp: &Imported, reduce: Option<f64>) -> Result<(String, ImportSummary), ImportEmitError> {
+fn kin_source(
+    imp: &Imported,
+    reduce: Option<f64>,
+) -> Result<(String, ImportSummary), ImportEmitError> {
     imported_text(imp, "t.bvh", reduce)
 }
 /// A skeleton with every joint kind, a rotated root, unusual axes, limits and names

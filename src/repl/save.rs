@@ -30,7 +30,9 @@ fn fragment(skeleton: &Skeleton, program: impl FnOnce(&mut Program)) -> Result<S
 /// # Errors
 /// [`EmitError`] when the pose holds a number that is not finite.
 pub fn pose_text(name: &str, skeleton: &Skeleton, pose: &Pose) -> Result<String, EmitError> {
-    fragment(skeleton, |p| p.poses.push(pose_def(name, 0, skeleton, pose)))
+    fragment(skeleton, |p| {
+        p.poses.push(pose_def(name, 0, skeleton, pose))
+    })
 }
 
 /// An `animation NAME on SKELETON { fps F  interpolate * linear  t: { ... } ... }` item

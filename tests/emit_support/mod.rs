@@ -139,7 +139,11 @@ pub fn same_model(a: &Model, b: &Model) -> Result<(), String> {
     for (xa, xb) in a.animations.iter().zip(&b.animations) {
         let (sa, sb) = (&a.skeletons[xa.skeleton.0], &b.skeletons[xb.skeleton.0]);
         if xa.times.len() != xb.times.len()
-            || xa.times.iter().zip(&xb.times).any(|(x, y)| (x - y).abs() > TOL)
+            || xa
+                .times
+                .iter()
+                .zip(&xb.times)
+                .any(|(x, y)| (x - y).abs() > TOL)
         {
             return Err(format!("animation `{}`: frame times differ", xa.name));
         }
@@ -167,7 +171,13 @@ pub fn evaluate(program: &Program) -> Model {
 pub fn round_trip(program: &Program) -> Result<(String, Model), String> {
     let text = script(program, &EmitOptions::default()).map_err(|e| e.to_string())?;
     let model = kinema::lang::eval_source("emitted.kin", &text)
-        .map_err(|d| format!("{}\n{}", kinema::lang::render_diagnostics(&d.items), head(&text)))?
+        .map_err(|d| {
+            format!(
+                "{}\n{}",
+                kinema::lang::render_diagnostics(&d.items),
+                head(&text)
+            )
+        })?
         .0;
     Ok((text, model))
 }

@@ -700,7 +700,11 @@ pub(crate) fn axis(a: &Axis, env: &Env<'_>, sink: &mut Sink) -> V<DVec3> {
                 });
             }
             // Unit to rounding: as written (see the quaternions above).
-            Ok(if (n - 1.0).abs() <= UNIT_AS_WRITTEN { v } else { v / n })
+            Ok(if (n - 1.0).abs() <= UNIT_AS_WRITTEN {
+                v
+            } else {
+                v / n
+            })
         }
     }
 }

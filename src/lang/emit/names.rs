@@ -2,31 +2,19 @@
 //! joints, effectors, poses, animations) goes through [`Idents::assign`].
 //!
 //! A Kinema identifier is `[A-Za-z_][A-Za-z0-9_]*` (the grammar's `ident`), at most
-//! [`MAX_NAME_BYTES`] bytes (the file rule of CONVENTIONS.md), and no keyword of the grammar
-//! (a joint called `rest` or `at` would read as the keyword). Imported files bring names such
-//! as `Bone-1`, `Épaule`, `1st` or `at`: each becomes a unique identifier, and the emitter
-//! writes the original in a comment beside the declaration, so the mapping can be undone by
-//! hand.
+//! [`MAX_NAME_BYTES`] bytes (the file rule of CONVENTIONS.md). Keywords are names like any
+//! other where a name stands (the grammar's keywords are atomic rules: `joint at: hinge(x)`
+//! parses); the one name a namespace may refuse is passed to [`Idents::with_taken`] (`rest`
+//! among poses). Imported files bring names such as `Bone-1`, `Épaule` or `1st`: each becomes
+//! a unique identifier, and the emitter writes the original in a comment beside the
+//! declaration, so the mapping can be undone by hand.
 
 use std::collections::HashSet;
 
 /// Longest name the checker accepts (bytes; `lang::check::MAX_NAME_BYTES`).
 pub const MAX_NAME_BYTES: usize = crate::lang::check::MAX_NAME_BYTES;
 
-/// The grammar's keywords (`kw_*` in `grammar/kinema.pest`) and the words the language gives
-/// a meaning where a name may stand: `rest` (the rest pose), `pi` (a constant) and the
-/// interpolation and easing names. A test keeps this list equal to the grammar's.
-pub const RESERVED: &[&str] = &[
-    "import", "let", "skeleton", "root", "joint", "effector", "at", "rest", "limits", "swing",
-    "twist", "hinge", "universal", "gimbal", "free", "translational", "pose", "on", "from",
-    "solve", "ik", "orient", "weight", "tolerance", "chain", "using", "animation", "fps",
-    "loop", "clamp", "interpolate", "ease", "pin", "during", "blend", "path", "quat", "rot",
-    "euler", "generate", "pi", "step", "linear", "bezier", "bspline", "slerp", "nlerp",
-    "squad", "in", "out",
-];
-
-/// Whether `name` can be written as it is: an identifier of the grammar, short enough, and
-/// not reserved.
+/// Whether `name` can be written as it is: an identifier of the grammar, short enough.
 #[must_use]
 pub fn is_ident(name: &str) -> bool {
     let mut chars = name.chars();
@@ -36,13 +24,11 @@ pub fn is_ident(name: &str) -> bool {
     name.len() <= MAX_NAME_BYTES
         && (first.is_ascii_alphabetic() || first == '_')
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
-        && !RESERVED.contains(&name)
 }
 
 /// The identifier base for `name`: every character outside `[A-Za-z0-9_]` becomes `_`, a
 /// leading digit gets a `_` in front, a name of nothing but replaced characters (or none)
-/// is prefixed with `fallback`, a reserved word gets a `_` behind, and the result is cut to
-/// [`MAX_NAME_BYTES`].
+/// is prefixed with `fallback`, and the result is cut to [`MAX_NAME_BYTES`].
 fn ident_base(name: &str, fallback: &str) -> String {
     let mut out: String = name
         .chars()
@@ -53,9 +39,6 @@ fn ident_base(name: &str, fallback: &str) -> String {
     }
     if out.starts_with(|c: char| c.is_ascii_digit()) {
         out.insert(0, '_');
-    }
-    if RESERVED.contains(&out.as_str()) {
-        out.push('_');
     }
     out.truncate(MAX_NAME_BYTES);
     out
@@ -75,7 +58,8 @@ impl Idents {
         Self::default()
     }
 
-    /// A namespace in which `taken` are already used (e.g. `rest` among poses).
+    /// A namespace in which `taken` are already used (`rest` among poses): a name in it is
+    /// mangled like an invalid one (`rest` -> `rest_2`).
     #[must_use]
     pub fn with_taken(taken: &[&str]) -> Self {
         Self {
@@ -133,14 +117,14 @@ mod tests {
     fn valid_names_stay_and_others_are_mangled_uniquely() {
         let mut ids = Idents::new();
         let names = [
-            "Bone-1", "hips", "Bone_1", "Bone 1", "1st", "Épaule", "€", "€", "at", "rest", "hips",
+            "Bone-1", "hips", "Bone_1", "Bone 1", "1st", "Épaule", "€", "€", "at", "hips",
         ];
         let got = ids.assign(&names, "joint");
         assert_eq!(
             got,
             [
                 "Bone_1_2", "hips", "Bone_1", "Bone_1_3", "_1st", "_paule", "joint_", "joint__2",
-                "at_", "rest_", "hips_2"
+                "at", "hips_2"
             ]
         );
         let long = "é".repeat(40);
@@ -155,28 +139,12 @@ mod tests {
         assert!(!is_ident("1a"));
         assert!(!is_ident(""));
         assert!(!is_ident("a-b"));
-        assert!(!is_ident("loop"));
         assert!(!is_ident(&"a".repeat(64)));
     }
 
-    /// Every `kw_*` word of the grammar is reserved (the list cannot fall behind it).
     #[test]
-    fn every_grammar_keyword_is_reserved() {
-        let grammar = include_str!("../../../grammar/kinema.pest");
-        let mut n = 0;
-        for line in grammar.lines() {
-            let Some(rest) = line.strip_prefix("kw_") else {
-                continue;
-            };
-            let Some(word) = rest.split('"').nth(1) else {
-                continue;
-            };
-            n += 1;
-            if word.contains('-') {
-                continue; // `cubic-bezier` is no identifier anyway.
-            }
-            assert!(RESERVED.contains(&word), "`{word}` is not reserved");
-        }
-        assert!(n > 40, "only {n} keywords read");
+    fn taken_names_are_mangled() {
+        let mut poses = Idents::with_taken(&["rest"]);
+        assert_eq!(poses.assign(&["rest", "p"], "pose"), ["rest_2", "p"]);
     }
 }

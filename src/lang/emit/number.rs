@@ -87,7 +87,13 @@ impl Numbers {
     pub fn coords(&mut self, values: &[f64], angles: bool) -> Expr {
         let mut items: Vec<Expr> = values
             .iter()
-            .map(|&v| if angles { self.angle(v) } else { self.scalar(v) })
+            .map(|&v| {
+                if angles {
+                    self.angle(v)
+                } else {
+                    self.scalar(v)
+                }
+            })
             .collect();
         if items.len() == 1 {
             items.remove(0)

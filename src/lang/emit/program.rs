@@ -24,6 +24,7 @@ struct Names {
 impl Names {
     fn of(program: &Program) -> Self {
         let assign = |names: Vec<&str>, fallback: &str| Idents::new().assign(&names, fallback);
+        let rest = crate::lang::check::REST_POSE;
         Names {
             skeletons: assign(
                 program.skeletons.iter().map(|s| s.name.as_str()).collect(),
@@ -34,8 +35,12 @@ impl Names {
                 .iter()
                 .map(|s| assign(s.joints.iter().map(|j| j.name.as_str()).collect(), "joint"))
                 .collect(),
-            poses: assign(
-                program.poses.iter().map(|p| p.name.as_str()).collect(),
+            poses: Idents::with_taken(&[rest]).assign(
+                &program
+                    .poses
+                    .iter()
+                    .map(|p| p.name.as_str())
+                    .collect::<Vec<_>>(),
                 "pose",
             ),
             animations: assign(
@@ -150,7 +155,13 @@ fn pose(
         });
     }
     let body_start = layout.mark();
-    let pose_body = body(&p.values, def, joints, nums, Span::new(body_start, body_start));
+    let pose_body = body(
+        &p.values,
+        def,
+        joints,
+        nums,
+        Span::new(body_start, body_start),
+    );
     Item::Pose(Pose {
         name: ident(ident_text),
         skeleton: ident(&names.skeletons[si]),

@@ -102,9 +102,10 @@ pub(super) fn skeleton(
             _ => built[k] = Some(node),
         }
     }
-    let root = built.into_iter().flatten().next().unwrap_or_else(|| {
-        ast::Joint::new(ident("root"), ast::JointKind::Root, Span::default())
-    });
+    let root =
+        built.into_iter().flatten().next().unwrap_or_else(|| {
+            ast::Joint::new(ident("root"), ast::JointKind::Root, Span::default())
+        });
     ast::Skeleton {
         name: ident(names.ident),
         root,
@@ -179,10 +180,18 @@ fn limits(j: &JointDef, nums: &mut Numbers) -> Option<Limits> {
             nums.scalar(v)
         }
     };
-    let mut items: Vec<LimitItem> = j
+    // An unlimited coordinate among limited ones (generated skeletons) has no literal: it
+    // is written as the widest finite range, which limits nothing.
+    let widest = |v: f64| v.clamp(-f64::MAX, f64::MAX);
+    let unlimited = j
         .limits
         .iter()
-        .map(|&(lo, hi)| {
+        .all(|&(lo, hi)| lo == f64::NEG_INFINITY && hi == f64::INFINITY);
+    let ranges = if unlimited { &[][..] } else { &j.limits[..] };
+    let mut items: Vec<LimitItem> = ranges
+        .iter()
+        .map(|&(lo, hi)| (widest(lo), widest(hi)))
+        .map(|(lo, hi)| {
             LimitItem::Range(Range {
                 lo: value(nums, lo),
                 hi: value(nums, hi),
