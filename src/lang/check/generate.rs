@@ -95,7 +95,7 @@ impl Checker<'_> {
 
 /// The program's view of a built skeleton: joints in its depth-first order, then the
 /// effectors (after every joint, so each parent comes first).
-fn skeleton_def(name: &str, s: &Skeleton, origin: Origin) -> SkeletonDef {
+pub(crate) fn skeleton_def(name: &str, s: &Skeleton, origin: Origin) -> SkeletonDef {
     let mut joints: Vec<JointDef> = Vec::with_capacity(s.len() + s.effectors().len());
     for j in s.joints() {
         let kind = match *j.kind() {

@@ -20,6 +20,7 @@ pub mod value;
 /// The expression functions and their arity (`expr.rs`), for the language reference.
 #[cfg(test)]
 pub(crate) use expr::FUNCTIONS;
+pub(crate) use generate::skeleton_def as built_skeleton_def;
 pub(crate) use pose::REST as REST_POSE;
 
 use foldhash::{HashMap, HashMapExt as _, HashSet, HashSetExt as _};

@@ -9,14 +9,12 @@
 
 use glam::DVec3;
 
-use crate::lang::ast::{InterpMode, RotOrder, Span};
+use crate::lang::ast::{InterpMode, Span};
 use crate::lang::check::program::{
-    AnimationDef, Assigned, JointDef, JointKindDef, JointValue, KeyDef, KeyValueDef, Origin,
-    PoseDef, Program, SkeletonDef,
+    AnimationDef, Assigned, JointValue, KeyDef, KeyValueDef, Origin, PoseDef, Program, SkeletonDef,
 };
 use crate::model::Model;
 use crate::pose::Pose;
-use crate::skeleton::name_index::NameIndex;
 use crate::skeleton::{JointId, JointKind, Skeleton};
 
 /// Where a definition made from the core's types is "written": nowhere.
@@ -25,77 +23,12 @@ const NOWHERE: Origin = Origin {
     span: Span { start: 0, end: 0 },
 };
 
-/// `skeleton` as a checked definition: joints by [`JointId`] index, then effectors.
-/// Per-coordinate limits are kept when any coordinate of the joint has one; an unlimited
-/// coordinate among limited ones is `(-inf, inf)`, as for generated skeletons.
+/// `skeleton` as a checked definition: joints by [`JointId`] index, then effectors (the
+/// checker's view of a generated skeleton, `lang/check/generate.rs`). An unlimited
+/// coordinate among limited ones is `(-inf, inf)`.
 #[must_use]
 pub fn skeleton_def(skeleton: &Skeleton) -> SkeletonDef {
-    let mut joints: Vec<JointDef> = skeleton
-        .joints()
-        .iter()
-        .map(|j| {
-            let kind = j.kind();
-            let limited = !kind.has_rotation();
-            let n = kind.coord_count();
-            let limits = if limited && (0..n).any(|i| j.limit(i).is_some()) {
-                (0..n)
-                    .map(|i| {
-                        j.limit(i)
-                            .map_or((f64::NEG_INFINITY, f64::INFINITY), |l| (l.lo, l.hi))
-                    })
-                    .collect()
-            } else {
-                Vec::new()
-            };
-            JointDef {
-                name: j.name().to_owned(),
-                parent: j.parent().map(JointId::index),
-                kind: kind_def(kind),
-                offset_parent: j.offset(),
-                rest: j.rest(),
-                limits,
-                swing: None,
-                twist: None,
-                origin: NOWHERE,
-            }
-        })
-        .collect();
-    joints.extend(skeleton.effectors().iter().map(|e| JointDef {
-        name: e.name().to_owned(),
-        parent: Some(e.joint().index()),
-        kind: JointKindDef::Effector,
-        offset_parent: e.offset(),
-        rest: glam::DQuat::IDENTITY,
-        limits: Vec::new(),
-        swing: None,
-        twist: None,
-        origin: NOWHERE,
-    }));
-    let by_name = NameIndex::build(&joints, |j: &JointDef| j.name.as_str());
-    SkeletonDef {
-        name: skeleton.name().to_owned(),
-        joints,
-        by_name,
-        origin: NOWHERE,
-    }
-}
-
-fn kind_def(kind: &JointKind) -> JointKindDef {
-    match *kind {
-        JointKind::Root => JointKindDef::Root,
-        JointKind::Free => JointKindDef::Free,
-        JointKind::Hinge { axis } => JointKindDef::Hinge(axis),
-        JointKind::Universal { axis1, axis2 } => JointKindDef::Universal(axis1, axis2),
-        JointKind::Gimbal { order } => {
-            let [a, b, c] = order.axes();
-            JointKindDef::Gimbal(RotOrder {
-                axes: [a as u8, b as u8, c as u8],
-            })
-        }
-        JointKind::Translational { axes, count } => {
-            JointKindDef::Translational(axes.iter().take(count).copied().collect())
-        }
-    }
+    crate::lang::check::built_skeleton_def(skeleton.name(), skeleton, NOWHERE)
 }
 
 /// Whether joint `id` of `pose` differs from the rest pose.

@@ -187,7 +187,16 @@ fn limits(j: &JointDef, nums: &mut Numbers) -> Option<Limits> {
         .limits
         .iter()
         .all(|&(lo, hi)| lo == f64::NEG_INFINITY && hi == f64::INFINITY);
-    let ranges = if unlimited { &[][..] } else { &j.limits[..] };
+    // One range per coordinate: the trailing unlimited ones that a definition may leave
+    // out are written too (the checker wants them all).
+    let mut ranges = if unlimited {
+        Vec::new()
+    } else {
+        j.limits.clone()
+    };
+    if !ranges.is_empty() {
+        ranges.resize(j.kind.dof(), (f64::NEG_INFINITY, f64::INFINITY));
+    }
     let mut items: Vec<LimitItem> = ranges
         .iter()
         .map(|&(lo, hi)| (widest(lo), widest(hi)))
