@@ -68,7 +68,7 @@ fn a_root_with_a_rest_orientation_keeps_its_keyed_orientation() {
     let current = saved.find_pose("current").unwrap();
     let w = WorldTransforms::compute(s, &current.pose);
     let want = glam::DQuat::from_rotation_y(30f64.to_radians());
-    let got = glam::DQuat::from_mat3(&w.joints()[0].matrix3.into());
+    let got = glam::DQuat::from_mat3(&w.joints()[0].matrix3);
     assert!(got.dot(want).abs() > 1.0 - 1e-12, "{got} vs {want}");
 }
 

@@ -22,9 +22,13 @@
 //!
 //! ```
 //! use kinema::lang::emit::{EmitOptions, program_from_model, script};
-//! let (model, _) = kinema::lang::eval_source("a.kin", "skeleton s { root r }").unwrap();
+//! let src = "skeleton s {\n  root r at (0, 1, 0) {\n    joint k: hinge(x) at (0, -0.5, 0)\n  }\n}\n\
+//!            animation a on s {\n  fps 10\n  0s: { k = 10deg }\n  1s: { k = -0.5rad }\n}\n";
+//! let (model, _) = kinema::lang::eval_source("a.kin", src).unwrap();
 //! let text = script(&program_from_model(&model), &EmitOptions::default()).unwrap();
-//! assert_eq!(text, "skeleton s {\n  root r\n}\n");
+//! let (again, _) = kinema::lang::eval_source("again.kin", &text).unwrap();
+//! assert_eq!(again.animations[0].times, model.animations[0].times);
+//! assert!(text.contains("0s: {"), "{text}");
 //! ```
 
 mod anim;
