@@ -10,8 +10,10 @@
 
 mod anim;
 mod anim_tracks;
+mod call;
 mod expr;
 mod generate;
+mod goal;
 mod pose;
 pub mod program;
 mod skeleton;
@@ -19,7 +21,7 @@ pub mod value;
 
 /// The expression functions and their arity (`expr.rs`), for the language reference.
 #[cfg(test)]
-pub(crate) use expr::FUNCTIONS;
+pub(crate) use call::FUNCTIONS;
 pub(crate) use generate::skeleton_def as built_skeleton_def;
 pub(crate) use pose::REST as REST_POSE;
 
