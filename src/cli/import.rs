@@ -55,6 +55,8 @@ pub fn exit_code(failure: &ImportFailure) -> u8 {
 /// `kinema import FILE -o OUT.kin`.
 #[must_use]
 pub fn import(args: &ImportArgs) -> ExitCode {
+    // Over 80 lines: each argument's check and each failure's message, in the order a user
+    // meets them; the work itself is `crate::import::import_script`.
     if let Some(tol) = args.reduce
         && !(tol.is_finite() && tol >= 0.0)
     {

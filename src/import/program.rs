@@ -75,30 +75,7 @@ pub fn imported_program(
     if imported.skeletons.is_empty() {
         return Err(ImportEmitError::NoSkeleton);
     }
-    let mut options = EmitOptions {
-        header: vec![
-            format!("Imported by `kinema import` from {source}."),
-            "Lengths in metres, angles in radians, rotations quat(w, x, y, z) relative to each joint's rest.".to_owned(),
-        ],
-        ..EmitOptions::default()
-    };
-    for note in &imported.notes {
-        let target = quoted_names(note).into_iter().find_map(|n| {
-            let si = imported
-                .skeletons
-                .iter()
-                .position(|s| s.find_point(n).is_ok())?;
-            Some((si, n))
-        });
-        match target {
-            Some((skeleton, joint)) => options.notes.push(JointNote {
-                skeleton,
-                joint: joint.to_owned(),
-                text: note.clone(),
-            }),
-            None => options.header.push(format!("Note: {note}")),
-        }
-    }
+    let mut options = options(imported, source);
     let mut summary = ImportSummary::default();
     let mut program = Program::default();
     for s in &imported.skeletons {
@@ -151,6 +128,35 @@ pub fn imported_program(
         summary.frames += a.times.len().min(a.frames.len());
     }
     Ok((program, options, summary))
+}
+
+/// The header (with the notes that name no joint) and the notes above joints.
+fn options(imported: &Imported, source: &str) -> EmitOptions {
+    let mut options = EmitOptions {
+        header: vec![
+            format!("Imported by `kinema import` from {source}."),
+            "Lengths in metres, angles in radians, rotations quat(w, x, y, z) relative to each joint's rest.".to_owned(),
+        ],
+        ..EmitOptions::default()
+    };
+    for note in &imported.notes {
+        let target = quoted_names(note).into_iter().find_map(|n| {
+            let si = imported
+                .skeletons
+                .iter()
+                .position(|s| s.find_point(n).is_ok())?;
+            Some((si, n))
+        });
+        match target {
+            Some((skeleton, joint)) => options.notes.push(JointNote {
+                skeleton,
+                joint: joint.to_owned(),
+                text: note.clone(),
+            }),
+            None => options.header.push(format!("Note: {note}")),
+        }
+    }
+    options
 }
 
 /// The frames to key: all of them, or those [`reduce_keys`] keeps (LINEAR animations), or

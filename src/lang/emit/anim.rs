@@ -82,6 +82,24 @@ pub(super) fn animation(
             span: layout.leaf(),
         }));
     }
+    tracks(a, names, nums, layout, &mut stmts);
+    Animation {
+        name: ident(names.ident),
+        skeleton: ident(names.skeleton),
+        stmts,
+        span: layout.since(start),
+    }
+}
+
+/// The IK goals and pins over their time ranges.
+fn tracks(
+    a: &AnimationDef,
+    names: &AnimNames<'_>,
+    nums: &mut Numbers,
+    layout: &mut Layout,
+    stmts: &mut Vec<AnimStmt>,
+) {
+    let joint = |i: usize| names.joints.get(i).map(|n| ident(n));
     for (k, track) in a.ik.iter().enumerate() {
         nums.here = format!("animation {}, goal {k}", a.name);
         let span = layout.leaf();
@@ -100,12 +118,6 @@ pub(super) fn animation(
             blend: (pin.blend != 0.0).then(|| nums.seconds(pin.blend)),
             span: layout.leaf(),
         });
-    }
-    Animation {
-        name: ident(names.ident),
-        skeleton: ident(names.skeleton),
-        stmts,
-        span: layout.since(start),
     }
 }
 
