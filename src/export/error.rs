@@ -146,6 +146,8 @@ pub enum ImportError {
         /// The operating system's error.
         source: std::io::Error,
     },
+    // The same words as `ExportError::UnknownFormat`, kept in both enums: reading and
+    // writing report through different error types.
     /// The extension names no format this crate reads.
     #[error(
         "cannot tell the format of `{}`: the extension `{extension}` is not one of .gltf, .glb or .bvh",
@@ -214,4 +216,30 @@ impl ImportError {
             _ => None,
         }
     }
+}
+
+/// The animation `name` of `model`, or [`ExportError::UnknownAnimation`] listing them.
+pub(crate) fn named_animation<'m>(
+    model: &'m crate::model::Model,
+    name: &str,
+) -> Result<&'m crate::model::BakedAnimation, ExportError> {
+    model
+        .find_animation(name)
+        .ok_or_else(|| ExportError::UnknownAnimation {
+            name: name.to_owned(),
+            available: model.animations.iter().map(|a| a.name.clone()).collect(),
+        })
+}
+
+/// The pose `name` of `model`, or [`ExportError::UnknownPose`] listing them.
+pub(crate) fn named_pose<'m>(
+    model: &'m crate::model::Model,
+    name: &str,
+) -> Result<&'m crate::model::NamedPose, ExportError> {
+    model
+        .find_pose(name)
+        .ok_or_else(|| ExportError::UnknownPose {
+            name: name.to_owned(),
+            available: model.poses.iter().map(|p| p.name.clone()).collect(),
+        })
 }

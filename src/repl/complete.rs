@@ -116,21 +116,13 @@ impl ReplState {
         for (i, s) in m.skeletons.iter().enumerate() {
             names.skeletons.push(s.name().to_string());
             let is_current = current.is_some_and(|c| c.0 == i);
-            for j in s.joints() {
-                if is_current {
-                    &mut names.joints
-                } else {
-                    &mut names.other_points
-                }
-                .push(j.name().to_string());
-            }
-            for e in s.effectors() {
-                if is_current {
-                    &mut names.effectors
-                } else {
-                    &mut names.other_points
-                }
-                .push(e.name().to_string());
+            let joints = s.joints().iter().map(|j| j.name().to_string());
+            let effectors = s.effectors().iter().map(|e| e.name().to_string());
+            if is_current {
+                names.joints.extend(joints);
+                names.effectors.extend(effectors);
+            } else {
+                names.other_points.extend(joints.chain(effectors));
             }
         }
         names.poses = m.poses.iter().map(|p| p.name.clone()).collect();
@@ -233,25 +225,19 @@ fn candidates(names: &ScopeNames, command: Option<&str>, previous: &str) -> Vec<
         Some(":anim") => names.animations.clone(),
         Some(_) => Vec::new(),
         None if previous == "using" => ik_methods(),
-        None => KEYWORDS
-            .iter()
-            .map(|k| (*k).to_string())
-            .chain(
-                names
-                    .joints
-                    .iter()
-                    .chain(&names.effectors)
-                    .chain(&names.other_points)
-                    .cloned(),
-            )
-            .chain(
-                names
-                    .skeletons
-                    .iter()
-                    .chain(&names.poses)
-                    .chain(&names.animations)
-                    .cloned(),
-            )
-            .collect(),
+        None => {
+            let in_scope = [
+                &names.joints,
+                &names.effectors,
+                &names.other_points,
+                &names.skeletons,
+                &names.poses,
+                &names.animations,
+            ];
+            let keywords = KEYWORDS.iter().map(|k| (*k).to_string());
+            keywords
+                .chain(in_scope.into_iter().flatten().cloned())
+                .collect()
+        }
     }
 }

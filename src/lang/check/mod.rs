@@ -7,6 +7,17 @@
 //! Items are checked in source order: a name must be declared before it is used, and an
 //! `import` makes everything its file declares visible from that point on. Every
 //! diagnostic of every file is collected; nothing stops at the first error.
+//!
+//! | file | checks |
+//! | --- | --- |
+//! | `expr.rs` | constant expressions, their dimensions, the "expect a ..." helpers |
+//! | `call.rs` | the built-in functions (`sin`, `min`, ...): their one table and their calls |
+//! | `skeleton.rs` | skeletons: joints, types, axes, limits |
+//! | `pose.rs` | poses and solves: joint values by type, limit and gimbal-lock warnings |
+//! | `goal.rs` | IK goals and `using METHOD(params)` against the one table of methods |
+//! | `anim.rs` | animations: options, keys in time order, interpolations, IK and pin tracks |
+//! | `anim_tracks.rs` | warnings on overlapping tracks and tracks outside the keys |
+//! | `generate.rs` | `skeleton NAME = generate "FILE.rhai"` |
 
 mod anim;
 mod anim_tracks;
@@ -19,7 +30,7 @@ pub mod program;
 mod skeleton;
 pub mod value;
 
-/// The expression functions and their arity (`expr.rs`), for the language reference.
+/// The expression functions and their arity (`call.rs`), for the language reference.
 #[cfg(test)]
 pub(crate) use call::FUNCTIONS;
 pub(crate) use generate::skeleton_def as built_skeleton_def;
@@ -213,37 +224,37 @@ impl Checker<'_> {
 
     /// Resolves a skeleton name.
     pub(crate) fn find_skeleton(&self, id: &Ident, sink: &mut Sink) -> Option<usize> {
-        if let Some(&i) = self.skeleton_names.get(&id.name) {
-            return Some(i);
-        }
-        if self.failed_import || self.failed_skeletons.contains(&id.name) {
-            return None;
-        }
-        let mut names: Vec<&str> = self.skeleton_names.keys().map(String::as_str).collect();
-        names.sort_unstable();
-        sink.errors.push(LangError::UnknownSkeleton {
-            name: id.name.clone(),
-            span: id.span.into(),
-            help: did_you_mean(&id.name, names),
-        });
-        None
+        let err = |name, span, help| LangError::UnknownSkeleton { name, span, help };
+        self.find_named(&self.skeleton_names, &self.failed_skeletons, id, err, sink)
     }
 
     /// Resolves a pose name (poses and solves share a namespace).
     pub(crate) fn find_pose(&self, id: &Ident, sink: &mut Sink) -> Option<usize> {
-        if let Some(&i) = self.pose_names.get(&id.name) {
+        let err = |name, span, help| LangError::UnknownPose { name, span, help };
+        self.find_named(&self.pose_names, &self.failed_poses, id, err, sink)
+    }
+
+    /// Resolves `id` in `names`; quiet when it failed where it was declared (`failed`) or
+    /// an import failed, else the error `unknown` makes, with the closest name.
+    fn find_named(
+        &self,
+        names: &HashMap<String, usize>,
+        failed: &HashSet<String>,
+        id: &Ident,
+        unknown: impl FnOnce(String, miette::SourceSpan, Option<String>) -> LangError,
+        sink: &mut Sink,
+    ) -> Option<usize> {
+        if let Some(&i) = names.get(&id.name) {
             return Some(i);
         }
-        if self.failed_import || self.failed_poses.contains(&id.name) {
+        if self.failed_import || failed.contains(&id.name) {
             return None;
         }
-        let mut names: Vec<&str> = self.pose_names.keys().map(String::as_str).collect();
-        names.sort_unstable();
-        sink.errors.push(LangError::UnknownPose {
-            name: id.name.clone(),
-            span: id.span.into(),
-            help: did_you_mean(&id.name, names),
-        });
+        let mut known: Vec<&str> = names.keys().map(String::as_str).collect();
+        known.sort_unstable();
+        let help = did_you_mean(&id.name, known);
+        sink.errors
+            .push(unknown(id.name.clone(), id.span.into(), help));
         None
     }
 

@@ -135,6 +135,12 @@ impl Printer<'_> {
         expr(e, &mut self.out);
     }
 
+    /// A keyword (with its separator) and an expression: `weight 0.5`, `swing: 30deg`.
+    fn word_expr(&mut self, word: &str, e: &Expr) {
+        self.out.push_str(word);
+        self.e(e);
+    }
+
     fn item(&mut self, item: &Item) {
         self.begin(item.span().start);
         match item {
@@ -224,10 +230,7 @@ impl Printer<'_> {
                 }
                 match item {
                     LimitItem::Range(r) => self.range(r),
-                    LimitItem::Swing(e, _) => {
-                        self.out.push_str("swing: ");
-                        self.e(e);
-                    }
+                    LimitItem::Swing(e, _) => self.word_expr("swing: ", e),
                     LimitItem::Twist(r, _) => {
                         self.out.push_str("twist: ");
                         self.range(r);
@@ -303,16 +306,28 @@ impl Printer<'_> {
             self.out.push_str(" }");
             return;
         }
+        self.block(&b.assignments, b.span, |a| a.span.start, Self::assignment);
+    }
+
+    /// `{`, one line per item (`start` gives its offset, for the comments before it), `}`
+    /// at `span`'s end.
+    fn block<T>(
+        &mut self,
+        items: &[T],
+        span: Span,
+        start: impl Fn(&T) -> usize,
+        mut line: impl FnMut(&mut Self, &T),
+    ) {
         self.out.push('{');
         self.end_line();
         self.indent += 1;
-        for a in &b.assignments {
-            self.begin(a.span.start);
-            self.assignment(a);
+        for x in items {
+            self.begin(start(x));
+            line(self, x);
             self.end_line();
         }
         self.indent -= 1;
-        self.close(b.span);
+        self.close(span);
     }
 
     fn assignment(&mut self, a: &Assignment) {
@@ -376,18 +391,9 @@ impl Printer<'_> {
         for o in &g.options {
             self.out.push(' ');
             match o {
-                GoalOption::Orient(e, _) => {
-                    self.out.push_str("orient ");
-                    self.e(e);
-                }
-                GoalOption::Weight(e, _) => {
-                    self.out.push_str("weight ");
-                    self.e(e);
-                }
-                GoalOption::Tolerance(e, _) => {
-                    self.out.push_str("tolerance ");
-                    self.e(e);
-                }
+                GoalOption::Orient(e, _) => self.word_expr("orient ", e),
+                GoalOption::Weight(e, _) => self.word_expr("weight ", e),
+                GoalOption::Tolerance(e, _) => self.word_expr("tolerance ", e),
                 GoalOption::Chain(id, _) => {
                     self.out.push_str("chain ");
                     self.out.push_str(&id.name);
@@ -513,16 +519,8 @@ impl Printer<'_> {
             self.out.push(' ');
             self.using(u);
         }
-        self.out.push_str(" {");
-        self.end_line();
-        self.indent += 1;
-        for g in &s.goals {
-            self.begin(g.span.start);
-            self.goal(g);
-            self.end_line();
-        }
-        self.indent -= 1;
-        self.close(s.span);
+        self.out.push(' ');
+        self.block(&s.goals, s.span, |g| g.span.start, Self::goal);
         self.end_line();
     }
 }
