@@ -130,7 +130,8 @@ impl ReplState {
             return Err(ReplError::usage("expected a goal: `EFFECTOR -> (x, y, z)` and the options of a `solve` block's `ik`".into(), cmd, Some("e.g. `:ik hand -> (0.4, 1.5, 0.2) using dls(damping: 0.1) chain shoulder`".into()))
             .into());
         }
-        let start = super::save::pose_text(IK_START, skeleton, &current.pose);
+        let start = super::save::pose_text(IK_START, skeleton, &current.pose)
+            .map_err(|e| Fail::Rendered(format!("error: {e}\n")))?;
         let head = format!("solve {IK_SOLVE} from {IK_START} {{\n  ik ");
         let backend = IkBackend {
             memo: &self.memo,

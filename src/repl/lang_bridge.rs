@@ -290,9 +290,10 @@ impl ReplState {
             if let Some(skeleton) = self.doc.model.skeleton_named(&take.skeleton)
                 && !take.keys.is_empty()
             {
-                source.typed.push(super::save::animation_text(
-                    &take.name, skeleton, take.fps, &take.keys,
-                ));
+                source.typed.push(
+                    super::save::animation_text(&take.name, skeleton, take.fps, &take.keys)
+                        .map_err(|e| Fail::Rendered(format!("error: {e}\n")))?,
+                );
             }
         }
         if source.typed.len() == self.doc.source.typed.len() {

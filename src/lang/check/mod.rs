@@ -33,6 +33,8 @@ pub mod value;
 /// The expression functions and their arity (`call.rs`), for the language reference.
 #[cfg(test)]
 pub(crate) use call::FUNCTIONS;
+pub(crate) use generate::skeleton_def as built_skeleton_def;
+pub(crate) use pose::REST as REST_POSE;
 
 use foldhash::{HashMap, HashMapExt as _, HashSet, HashSetExt as _};
 use std::path::{Path, PathBuf};
