@@ -7,6 +7,7 @@ use super::frame_solver::{FrameGoal, FrameSolver};
 use super::ik_track::point_name;
 use super::{AnimError, Clip, Extrapolation, FrameTimes, IkTrack, PositionDls};
 use crate::fk::{WorldTransforms, forward};
+use crate::ik::Cancel;
 pub use crate::pose::GIMBAL_WARNING_TOLERANCE;
 use crate::pose::{Pose, gimbal_near_lock};
 use crate::skeleton::{JointId, PointId, Skeleton};
@@ -159,6 +160,25 @@ pub fn bake<S: FrameSolver>(
     tracks: &[IkTrack],
     solver: &mut S,
 ) -> Result<Baked, AnimError> {
+    bake_until(skeleton, clip, fps, tracks, solver, &Cancel::never())
+}
+
+/// [`bake`] that stops when `cancel` fires (checked before every frame; a frame solver
+/// that holds the same [`Cancel`] also stops inside a frame's solve), so that Ctrl-C in
+/// the REPL ends a long bake within a frame.
+///
+/// # Errors
+/// As [`bake`], and [`AnimError::Cancelled`] when `cancel` fires.
+// Long: one pass over the frames that samples, solves and measures each (kept together so
+// that a frame is touched once).
+pub fn bake_until<S: FrameSolver>(
+    skeleton: &Skeleton,
+    clip: &Clip,
+    fps: f64,
+    tracks: &[IkTrack],
+    solver: &mut S,
+    cancel: &Cancel,
+) -> Result<Baked, AnimError> {
     let grid = FrameTimes::new(clip.start_time(), clip.end_time(), fps)?;
     super::check_joint_frames(grid.frame_count() as f64, skeleton.len())?;
     let mut anim = Pose::rest(skeleton);
@@ -208,6 +228,9 @@ pub fn bake<S: FrameSolver>(
     let mut times = Vec::with_capacity(grid.frame_count());
     let mut frames = Vec::with_capacity(grid.frame_count());
     for t in grid {
+        if cancel.is_cancelled() {
+            return Err(AnimError::Cancelled { time: t });
+        }
         clip.sample(t, &mut anim)?;
         forward(skeleton, &anim, &mut world_anim);
         goals.clear();
@@ -263,11 +286,30 @@ pub fn bake<S: FrameSolver>(
         times.push(t);
         frames.push(pose);
     }
+    let metrics = metrics_of(skeleton, tracks, &states, stats, &near_lock);
+    Ok(Baked {
+        fps,
+        times,
+        frames,
+        metrics,
+    })
+}
+
+/// What the bake measured: each track's drift or error over its declared range, the solver
+/// totals and the gimbal joints near lock (`near_lock`: per joint, the first time near lock
+/// and the smallest distance, rad).
+fn metrics_of(
+    skeleton: &Skeleton,
+    tracks: &[IkTrack],
+    states: &[TrackState],
+    stats: SolveStats,
+    near_lock: &[Option<(f64, f64)>],
+) -> BakeMetrics {
     let mut metrics = BakeMetrics {
         solves: stats,
         ..BakeMetrics::default()
     };
-    for (index, (track, state)) in tracks.iter().zip(&states).enumerate() {
+    for (index, (track, state)) in tracks.iter().zip(states).enumerate() {
         let effector_name = point_name(skeleton, track.effector());
         if track.is_pin() {
             metrics.pins.push(PinDrift {
@@ -294,7 +336,7 @@ pub fn bake<S: FrameSolver>(
             });
         }
     }
-    for (joint, slot) in skeleton.joint_ids().zip(&near_lock) {
+    for (joint, slot) in skeleton.joint_ids().zip(near_lock) {
         if let Some((first_time, min_distance)) = *slot {
             metrics.gimbal_warnings.push(GimbalWarning {
                 joint,
@@ -304,12 +346,7 @@ pub fn bake<S: FrameSolver>(
             });
         }
     }
-    Ok(Baked {
-        fps,
-        times,
-        frames,
-        metrics,
-    })
+    metrics
 }
 
 /// Bakes `clip` without IK: the interpolated pose at every frame.

@@ -175,4 +175,11 @@ pub enum AnimError {
         /// The solver's error, rendered.
         message: String,
     },
+    /// The bake's [`Cancel`](crate::ik::Cancel) fired (Ctrl-C, a time limit) before the
+    /// frame at `time`: nothing is kept of a partial bake.
+    #[error("baking was cancelled at t = {time} s")]
+    Cancelled {
+        /// The time of the first frame not baked (s).
+        time: f64,
+    },
 }

@@ -10,7 +10,7 @@
 //! changes.
 
 use crate::ik::{
-    Dls, IkError, IkGoal, IkProblem, IkReport, IkSolver, Method, MethodConfig, Movable,
+    Cancel, Dls, IkError, IkGoal, IkProblem, IkReport, IkSolver, Method, MethodConfig, Movable,
 };
 use crate::pose::Pose;
 use crate::skeleton::{PointId, Skeleton};
@@ -29,6 +29,8 @@ pub struct IkFrameSolver {
     pub dls: Dls,
     /// Position tolerance per goal, metres (default 1e-6).
     pub tolerance: f64,
+    /// When the `crate::ik` solves give up early (Ctrl-C, a time limit); never by default.
+    pub cancel: Cancel,
     key: Vec<(PointId, u64)>,
     problem: Option<IkProblem>,
     goals: Vec<IkGoal>,
@@ -45,6 +47,7 @@ impl Default for IkFrameSolver {
                 ..Dls::default()
             },
             tolerance: 1e-6,
+            cancel: Cancel::never(),
             key: Vec::new(),
             problem: None,
             goals: Vec::new(),
@@ -86,7 +89,7 @@ impl IkFrameSolver {
                 .map(|g| (g.effector, g.weight.to_bits()))
                 .collect();
         }
-        let problem = match self.problem.take() {
+        let mut problem = match self.problem.take() {
             Some(mut p) => {
                 for (i, g) in goals.iter().enumerate() {
                     p.set_target(i, g.target_world, None)?;
@@ -95,6 +98,7 @@ impl IkFrameSolver {
             }
             None => IkProblem::new(skeleton, &self.goals)?,
         };
+        problem.set_cancel(self.cancel.clone());
         Ok(self.problem.insert(problem))
     }
 }
@@ -139,7 +143,9 @@ impl FrameSolver for IkFrameSolver {
                     group.push(own_goal(g, &config));
                 }
             }
-            let r = config.solver().solve(skeleton, pose, &group)?;
+            let mut problem = IkProblem::new(skeleton, &group)?;
+            problem.set_cancel(self.cancel.clone());
+            let r = config.solver().solve_problem(&mut problem, pose)?;
             merge(&mut report, &r);
         }
         Ok(report)

@@ -61,7 +61,7 @@ mod curve_props;
 
 pub use bake::{
     BakeMetrics, Baked, GIMBAL_WARNING_TOLERANCE, GOAL_MISS_TOLERANCE, GimbalWarning, GoalError,
-    PinDrift, SolveStats, bake, bake_plain,
+    PinDrift, SolveStats, bake, bake_plain, bake_until,
 };
 pub use budget::{
     DEFAULT_MAX_JOINT_FRAMES, FrameBudgetError, check_joint_frames, grid_frames, max_joint_frames,

@@ -27,7 +27,7 @@ use std::fmt::Write;
 
 use glam::{DQuat, DVec3};
 
-use super::sampling::{local_trs, resample};
+use super::sampling::{CANCEL_EVERY, local_trs, resample_until};
 use super::{ExportError, ExportOptions};
 use crate::math::{EulerOrder, quat_to_euler};
 use crate::model::{BakedAnimation, Model};
@@ -161,7 +161,7 @@ fn take(model: &Model, options: &ExportOptions) -> Result<(usize, BakedAnimation
                 .skeletons
                 .get(anim.skeleton.0)
                 .map_or(1, Skeleton::len);
-            resample(&anim, fps, joints)?
+            resample_until(&anim, fps, joints, &options.cancel)?
         }
         _ => anim,
     };
@@ -224,6 +224,9 @@ pub fn bvh_string(model: &Model, options: &ExportOptions) -> Result<String, Expo
     };
     let mut prev: Vec<[f64; 3]> = vec![[0.0; 3]; skeleton.len()];
     for (k, pose) in anim.frames.iter().enumerate() {
+        if k % CANCEL_EVERY == 0 && options.cancel.is_cancelled() {
+            return Err(ExportError::Cancelled);
+        }
         for (i, joint) in skeleton.joints().iter().enumerate() {
             let c = chans[i];
             let what =

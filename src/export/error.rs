@@ -66,6 +66,9 @@ pub enum ExportError {
         /// What does not fit.
         what: String,
     },
+    /// The export's [`Cancel`](crate::ik::Cancel) fired (Ctrl-C): nothing was written.
+    #[error("the export was cancelled; nothing was written")]
+    Cancelled,
     /// A sampling rate that is not a positive finite number.
     #[error("the frame rate {fps} is not a positive number")]
     InvalidFps {

@@ -22,7 +22,7 @@ use json::{Index, Root};
 use super::channels::{AnimationTracks, tracks_from_baked, write_animation};
 use super::gltf_buffer::{BufferBuilder, to_f32};
 use super::mesh::{Side, body_mesh};
-use super::sampling::{local_trs, resample};
+use super::sampling::{local_trs, resample_until};
 use super::{ExportError, ExportOptions};
 use crate::fk::WorldTransforms;
 use crate::model::{Model, SkeletonIndex};
@@ -90,8 +90,14 @@ fn selected_tracks(
             .ok_or_else(|| ExportError::Inconsistent {
                 what: format!("animation `{}` refers to a missing skeleton", anim.name),
             })?;
+        if options.cancel.is_cancelled() {
+            return Err(ExportError::Cancelled);
+        }
         let tracks = match options.bake_fps {
-            Some(fps) => tracks_from_baked(skeleton, &resample(anim, fps, skeleton.len())?)?,
+            Some(fps) => tracks_from_baked(
+                skeleton,
+                &resample_until(anim, fps, skeleton.len(), &options.cancel)?,
+            )?,
             None => tracks_from_baked(skeleton, anim)?,
         };
         out.push((anim.skeleton, tracks));

@@ -54,7 +54,7 @@ pub use gltf_publish::{bin_path, buffer_files, write_gltf_pair};
 pub use gltf_read::{read_gltf, read_gltf_slice};
 pub use imported::{Imported, ImportedAnimation, reduce_keys};
 pub use mesh::{BodyMesh, Side, body_mesh};
-pub use sampling::{frame_times, interpolate_pose, local_trs, resample, sample_at};
+pub use sampling::{frame_times, interpolate_pose, local_trs, resample, resample_until, sample_at};
 pub use skinning::{Influences, bone_influences};
 pub use written::{FLAG_ANIM, FLAG_BAKE, FLAG_POSE, MAX_FPS, Written, export_model};
 
@@ -98,6 +98,9 @@ pub struct ExportOptions {
     pub bake_fps: Option<f64>,
     /// BVH specifics.
     pub bvh: BvhWriteOptions,
+    /// When a long export gives up (the REPL's Ctrl-C): checked while frames are sampled
+    /// and written; nothing is written then. Never by default.
+    pub cancel: crate::ik::Cancel,
 }
 
 /// Percent-encodes a file name for a glTF `uri` (RFC 3986 unreserved characters kept).

@@ -92,6 +92,10 @@ pub fn frame_times(start: f64, end: f64, fps: f64) -> Vec<f64> {
     times
 }
 
+/// Frames between two checks of an export's cancel flag: a check is an atomic load, a frame
+/// of a large skeleton a few microseconds or more.
+pub const CANCEL_EVERY: usize = 16;
+
 /// `anim` (of a skeleton of `joints` joints) resampled at `fps`: frames at
 /// `t_k = t_0 + k / fps` and the last time, each the interpolated pose ([`sample_at`]).
 ///
@@ -104,6 +108,19 @@ pub fn resample(
     anim: &BakedAnimation,
     fps: f64,
     joints: usize,
+) -> Result<BakedAnimation, ExportError> {
+    resample_until(anim, fps, joints, &crate::ik::Cancel::never())
+}
+
+/// [`resample`] that stops when `cancel` fires (checked every [`CANCEL_EVERY`] frames).
+///
+/// # Errors
+/// As [`resample`], and [`ExportError::Cancelled`].
+pub fn resample_until(
+    anim: &BakedAnimation,
+    fps: f64,
+    joints: usize,
+    cancel: &crate::ik::Cancel,
 ) -> Result<BakedAnimation, ExportError> {
     if !(fps.is_finite() && fps > 0.0) {
         return Err(ExportError::InvalidFps { fps });
@@ -120,10 +137,13 @@ pub fn resample(
         });
     }
     let times = frame_times(start, end, fps);
-    let frames = times
-        .iter()
-        .filter_map(|&t| sample_at(anim, t))
-        .collect::<Vec<_>>();
+    let mut frames = Vec::with_capacity(times.len());
+    for (k, &t) in times.iter().enumerate() {
+        if k % CANCEL_EVERY == 0 && cancel.is_cancelled() {
+            return Err(ExportError::Cancelled);
+        }
+        frames.extend(sample_at(anim, t));
+    }
     Ok(BakedAnimation {
         name: anim.name.clone(),
         skeleton: anim.skeleton,

@@ -51,6 +51,14 @@ impl Cancel {
         self.deadline.is_some() || self.flag.is_some()
     }
 
+    /// Whether the flag (not the deadline) is set: the user asked to stop.
+    #[must_use]
+    pub fn is_interrupted(&self) -> bool {
+        self.flag
+            .as_ref()
+            .is_some_and(|f| f.load(Ordering::Relaxed))
+    }
+
     /// Whether the work should stop now: the flag is set or the deadline has passed.
     #[must_use]
     pub fn is_cancelled(&self) -> bool {
@@ -58,6 +66,19 @@ impl Cancel {
             .as_ref()
             .is_some_and(|f| f.load(Ordering::Relaxed))
             || self.deadline.is_some_and(|d| Instant::now() >= d)
+    }
+}
+
+/// Two cancels are equal when they have the same deadline and the same flag (the same
+/// allocation, not the same value): options that carry one stay comparable.
+impl PartialEq for Cancel {
+    fn eq(&self, other: &Self) -> bool {
+        self.deadline == other.deadline
+            && match (&self.flag, &other.flag) {
+                (None, None) => true,
+                (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+                _ => false,
+            }
     }
 }
 

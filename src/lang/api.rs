@@ -129,7 +129,10 @@ pub fn eval_source_with(
         match crate::lang::eval::evaluate(&program, backend) {
             Ok(model) => {
                 let mut all = diags.items;
-                all.extend(crate::lang::eval::eval_warnings(&program, &model));
+                // A cancelled run's result is thrown away: no need to look for warnings.
+                if !backend.is_cancelled() {
+                    all.extend(crate::lang::eval::eval_warnings(&program, &model));
+                }
                 Ok((model, all))
             }
             Err(mut e) => {

@@ -209,7 +209,7 @@ pub fn help_text() -> String {
         out.push_str(&format!("  {usage:<width$}  {}\n", c.help));
     }
     out.push_str("`:help COMMAND` shows one with an example; `:q` leaves; a bare `JOINT = VALUE` is `:set`\n");
-    out.push_str("keys: Tab completes, Ctrl-C cancels the line, Ctrl-D leaves; an open `{` continues on the next line\n");
+    out.push_str("keys: Tab completes, Ctrl-C cancels the line (or stops a running command), Ctrl-D leaves; an open `{` continues on the next line\n");
     out
 }
 

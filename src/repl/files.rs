@@ -324,7 +324,8 @@ impl ReplState {
         cmd: miette::SourceSpan,
     ) -> CmdResult {
         self.need_current(cmd)?;
-        let request = export_args(args, args_at, cmd)?;
+        let mut request = export_args(args, args_at, cmd)?;
+        request.options.cancel = self.cancel.clone();
         let model = self.export_model();
         let written = crate::export::export_model(&model, &request.path, &request.options)
             .map_err(|e| ReplError::Failed {

@@ -14,7 +14,7 @@ use super::diag::ReplError;
 use super::lang_bridge::MemoBackend;
 use super::state::{CmdResult, Fail, ReplState};
 use crate::lang::check::program::SolverSpec;
-use crate::lang::eval::backend::{Backend, BakeRequest, CoreBackend, SolveRequest, TargetRequest};
+use crate::lang::eval::backend::{Backend, BakeRequest, SolveRequest, TargetRequest};
 use crate::model::{BakedAnimation, SolveSummary};
 use crate::plural::count;
 use crate::pose::Pose;
@@ -47,9 +47,9 @@ struct IkBackend<'a> {
 }
 
 impl IkBackend<'_> {
-    fn timed(req: &SolveRequest<'_>) -> Run {
+    fn timed(&self, req: &SolveRequest<'_>) -> Run {
         let started = Instant::now();
-        let result = CoreBackend::default().solve(req);
+        let result = self.memo.core().solve(req);
         Run {
             method: req
                 .method
@@ -76,12 +76,14 @@ impl Backend for IkBackend<'_> {
             *m = Some(spec.spec().name.to_string());
         }
         let runs: Vec<Run> = if self.methods.is_empty() {
-            vec![Self::timed(req)]
+            vec![self.timed(req)]
         } else {
             self.methods
                 .iter()
+                // After Ctrl-C the methods not yet run are left out.
+                .take_while(|_| !self.memo.is_cancelled())
                 .map(|spec| {
-                    Self::timed(&SolveRequest {
+                    self.timed(&SolveRequest {
                         method: Some(spec),
                         ..req.clone()
                     })
@@ -101,6 +103,10 @@ impl Backend for IkBackend<'_> {
 
     fn bake(&self, req: &BakeRequest<'_>) -> Result<BakedAnimation, String> {
         self.memo.bake(req)
+    }
+
+    fn is_cancelled(&self) -> bool {
+        self.memo.is_cancelled()
     }
 }
 

@@ -32,6 +32,29 @@ pub struct MemoBackend {
     bakes: Mutex<HashMap<u64, Result<BakedAnimation, String>>>,
 }
 
+impl MemoBackend {
+    /// An empty cache over a backend whose solves and bakes stop when `cancel` fires.
+    #[must_use]
+    pub fn with_cancel(cancel: crate::ik::Cancel) -> Self {
+        Self {
+            inner: CoreBackend::default().with_cancel(cancel),
+            ..Self::default()
+        }
+    }
+
+    /// The backend under the cache (with its cancel).
+    #[must_use]
+    pub fn core(&self) -> CoreBackend {
+        self.inner.clone()
+    }
+
+    /// Whether an answer may be kept: not when the work was cancelled (a cancelled solve
+    /// stops early, and asking again must solve again).
+    fn keeps(&self) -> bool {
+        !self.inner.cancel.is_cancelled()
+    }
+}
+
 /// What a solve request answers (cached per request).
 type SolveResult = Result<(Pose, SolveSummary), String>;
 
@@ -45,12 +68,19 @@ fn key(debug: &str) -> u64 {
 const MEMO_LIMIT: usize = 512;
 
 impl Backend for MemoBackend {
+    fn is_cancelled(&self) -> bool {
+        self.inner.is_cancelled()
+    }
+
     fn solve(&self, req: &SolveRequest<'_>) -> Result<(Pose, SolveSummary), String> {
         let k = key(&format!("{req:?}"));
         if let Some(hit) = self.solves.lock().ok().and_then(|m| m.get(&k).cloned()) {
             return hit;
         }
         let out = self.inner.solve(req);
+        if !self.keeps() {
+            return out;
+        }
         if let Ok(mut m) = self.solves.lock() {
             if m.len() >= MEMO_LIMIT {
                 m.clear();
@@ -66,6 +96,9 @@ impl Backend for MemoBackend {
             return hit;
         }
         let out = self.inner.bake(req);
+        if !self.keeps() {
+            return out;
+        }
         if let Ok(mut m) = self.bakes.lock() {
             if m.len() >= MEMO_LIMIT {
                 m.clear();

@@ -22,6 +22,7 @@
 //! | `diag.rs` | the REPL's miette diagnostics and their rendering |
 //! | `history.rs` | the undo stack |
 //! | `terminal.rs` | rustyline: history file, completion, hints, highlighting, validation |
+//! | `interrupt.rs` | Ctrl-C while a command runs: a SIGINT handler that cancels it |
 
 pub mod args;
 pub mod bake;
@@ -35,6 +36,7 @@ pub mod history;
 mod ik;
 pub mod input;
 pub mod inspect;
+pub mod interrupt;
 mod lang_bridge;
 mod rhai_eval;
 pub mod save;

@@ -59,6 +59,12 @@ fn bare_assignment(entry: &str) -> Option<usize> {
     .then_some(at)
 }
 
+/// The answer to a command stopped by Ctrl-C: what it was and that nothing changed.
+fn cancelled_text(entry: &str) -> String {
+    let what = entry.split_whitespace().next().unwrap_or("the command");
+    format!("^C: `{what}` was cancelled; the session is as it was before it\n")
+}
+
 /// What one entry produced.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct ReplOutput {
@@ -123,6 +129,8 @@ pub struct ReplState {
     pub(super) memo: std::sync::Arc<super::lang_bridge::MemoBackend>,
     /// Reads imports and runs (and remembers) `generate` scripts for the session.
     pub(super) loader: std::sync::Arc<crate::script::ScriptLoader>,
+    /// What stops a running command's long work (Ctrl-C): solves, bakes, exports.
+    pub(super) cancel: crate::ik::Cancel,
 }
 
 impl Default for ReplState {
@@ -146,7 +154,18 @@ impl ReplState {
             show_path: PathBuf::from("kinema-show.svg"),
             memo: std::sync::Arc::default(),
             loader: std::sync::Arc::default(),
+            cancel: crate::ik::Cancel::never(),
         }
+    }
+
+    /// Makes every command's solves, bakes and exports stop when `cancel` fires (the
+    /// terminal hands the flag its Ctrl-C handler sets); such a command then fails with
+    /// "cancelled" and leaves the session as it was. Clears the cache of solves and bakes.
+    pub fn set_cancel(&mut self, cancel: crate::ik::Cancel) {
+        self.memo = std::sync::Arc::new(super::lang_bridge::MemoBackend::with_cancel(
+            cancel.clone(),
+        ));
+        self.cancel = cancel;
     }
 
     /// An empty session whose scripts may also read from `folders` (`--allow-path`,
@@ -288,6 +307,11 @@ impl ReplState {
         } else {
             self.statement(entry)
         };
+        let result = if self.cancel.is_interrupted() {
+            Err(Fail::Rendered(cancelled_text(trimmed)))
+        } else {
+            result
+        };
         match result {
             Ok(text) => ReplOutput::ok(text),
             Err(Fail::Repl(e)) => ReplOutput {
@@ -312,6 +336,11 @@ impl ReplState {
     ) -> CmdResult {
         let before = self.doc.clone();
         match f(self) {
+            // Ctrl-C: what the command computed may be partial (a solve stopped early).
+            Ok(_) if self.cancel.is_interrupted() => {
+                self.doc = before;
+                Err(Fail::Rendered(cancelled_text(label)))
+            }
             Ok(text) => {
                 self.undo.record(label.trim(), before);
                 Ok(text)

@@ -143,6 +143,17 @@ pub fn run_interactive(file: Option<&Path>, allowed: Vec<PathBuf>) -> ExitCode {
         }
     };
     let mut state = ReplState::with_allowed(allowed);
+    // Ctrl-C while a command runs cancels it (see `interrupt.rs`).
+    let interrupt = match super::interrupt::Interrupt::install() {
+        Ok(i) => {
+            state.set_cancel(i.cancel());
+            Some(i)
+        }
+        Err(e) => {
+            eprintln!("warning: Ctrl-C cannot stop commands in this session: {e}");
+            None
+        }
+    };
     state.set_style(RenderStyle {
         colour: style.colour,
         width: style.width,
@@ -153,6 +164,7 @@ pub fn run_interactive(file: Option<&Path>, allowed: Vec<PathBuf>) -> ExitCode {
         env!("CARGO_PKG_VERSION")
     );
     if let Some(path) = file {
+        let _running = interrupt.as_ref().map(super::interrupt::Interrupt::command);
         match state.load(path) {
             Ok(text) => println!("{text}"),
             Err(text) => print!("{text}"),
@@ -180,7 +192,9 @@ pub fn run_interactive(file: Option<&Path>, allowed: Vec<PathBuf>) -> ExitCode {
                 let Some(helper) = editor.helper_mut() else {
                     break;
                 };
+                let running = interrupt.as_ref().map(super::interrupt::Interrupt::command);
                 let out = helper.state.eval_line(&entry);
+                drop(running);
                 if out.needs_more {
                     // The validator normally prevents this; drop the fragment.
                     helper.state.cancel_pending();

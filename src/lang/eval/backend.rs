@@ -139,6 +139,12 @@ pub trait Backend: Sync {
     /// # Errors
     /// A message when the animation cannot be baked.
     fn bake(&self, req: &BakeRequest<'_>) -> Result<BakedAnimation, String>;
+
+    /// Whether the work was cancelled (the REPL's Ctrl-C): the evaluator then stops at the
+    /// item it is on. Never, by default.
+    fn is_cancelled(&self) -> bool {
+        false
+    }
 }
 
 pub use crate::lang::eval::core_backend::CoreBackend;

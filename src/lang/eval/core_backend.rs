@@ -11,7 +11,7 @@ use crate::anim::{
     self, ClipBuilder, CubicBezierEase, Extrapolation, GimbalMode, IkTarget, IkTrack,
     Interpolation, RotationInterpolation, RotationKey, ScalarChannel, ScalarKey,
 };
-use crate::ik::{IkGoal, MethodConfig, Movable};
+use crate::ik::{Cancel, IkGoal, IkProblem, MethodConfig, Movable};
 use crate::lang::ast::InterpMode;
 use crate::lang::eval::backend::{
     Backend, BakeRequest, GoalRequest, KeyRequest, KeyframeRequest, SolveRequest, TargetRequest,
@@ -24,17 +24,29 @@ use crate::skeleton::{JointId, JointKind};
 pub const DEFAULT_FPS: f64 = 30.0;
 
 /// The backend of this build: IK from `crate::ik`, baking from `crate::anim`.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub struct CoreBackend {
     /// Sampling rate that overrides the scripts' `fps` (the CLI's `--fps`).
     pub fps_override: Option<f64>,
+    /// When solves and bakes give up early (the REPL's Ctrl-C); never by default. A
+    /// cancelled solve ends with stop reason `cancelled`, a cancelled bake is an error.
+    pub cancel: Cancel,
 }
 
 impl CoreBackend {
     /// A backend whose animations are sampled at `fps` when given.
     #[must_use]
     pub fn with_fps(fps: Option<f64>) -> Self {
-        Self { fps_override: fps }
+        Self {
+            fps_override: fps,
+            cancel: Cancel::never(),
+        }
+    }
+
+    /// The same backend, stopping its solves and bakes when `cancel` fires.
+    #[must_use]
+    pub fn with_cancel(self, cancel: Cancel) -> Self {
+        Self { cancel, ..self }
     }
 }
 
@@ -75,9 +87,11 @@ impl Backend for CoreBackend {
         let explicit: Vec<bool> = req.goals.iter().map(|g| g.tolerance.is_some()).collect();
         config.apply_tolerance(&mut goals, &explicit);
         let mut pose = req.start.clone();
+        let mut problem = IkProblem::new(req.skeleton, &goals).map_err(|e| e.to_string())?;
+        problem.set_cancel(self.cancel.clone());
         let report = config
             .solver()
-            .solve(req.skeleton, &mut pose, &goals)
+            .solve_problem(&mut problem, &mut pose)
             .map_err(|e| e.to_string())?;
         let summary = SolveSummary {
             method: config.spec().name.to_string(),
@@ -134,14 +148,10 @@ impl Backend for CoreBackend {
                 .map_err(|e| e.to_string())?;
             tracks.push(track);
         }
-        let baked = anim::bake(
-            skeleton,
-            &clip,
-            fps,
-            &tracks,
-            &mut anim::IkFrameSolver::default(),
-        )
-        .map_err(|e| e.to_string())?;
+        let mut solver = anim::IkFrameSolver::default();
+        solver.cancel = self.cancel.clone();
+        let baked = anim::bake_until(skeleton, &clip, fps, &tracks, &mut solver, &self.cancel)
+            .map_err(|e| e.to_string())?;
         let name = req.name.to_string();
         let pins = baked
             .metrics
@@ -181,6 +191,10 @@ impl Backend for CoreBackend {
             pins,
             goals,
         })
+    }
+
+    fn is_cancelled(&self) -> bool {
+        self.cancel.is_cancelled()
     }
 }
 

@@ -32,6 +32,9 @@ use crate::skeleton::{
     DraftId, JointDef, JointId, JointKind, Limit, PointId, Skeleton, SkeletonBuilder,
 };
 
+/// The error of the item a cancelled evaluation stopped at (the REPL's Ctrl-C).
+pub const CANCELLED: &str = "cancelled (Ctrl-C): the evaluation stopped here";
+
 /// Lowers `program` into a model.
 ///
 /// # Errors
@@ -122,6 +125,10 @@ pub fn evaluate(program: &Program, backend: &dyn Backend) -> Result<Model, Diagn
                     ok = false;
                 }
             }
+            if backend.is_cancelled() {
+                fail(p.origin, CANCELLED.to_owned(), false);
+                break;
+            }
         }
         if ok {
             poses.push(Some(model.poses.len()));
@@ -136,6 +143,10 @@ pub fn evaluate(program: &Program, backend: &dyn Backend) -> Result<Model, Diagn
         }
     }
     for a in &program.animations {
+        if backend.is_cancelled() {
+            fail(a.origin, CANCELLED.to_owned(), false);
+            break;
+        }
         let Some(si) = skeletons.get(a.skeleton).copied().flatten() else {
             continue;
         };
