@@ -207,6 +207,11 @@ impl<'a> Shifted<'a> {
 }
 
 impl Shifted<'_> {
+    /// The end of the entry's text, trailing blanks left out.
+    fn entry_text_end(&self) -> usize {
+        self.entry.inner().trim_end().len()
+    }
+
     /// Whether any label of the inner diagnostic falls inside the entry.
     #[must_use]
     pub fn has_labels(&self) -> bool {
@@ -252,10 +257,22 @@ impl Diagnostic for Shifted<'_> {
             .labels()?
             .filter_map(|l| {
                 let start = l.offset().checked_sub(self.shift)?;
-                (start <= self.entry_len).then(|| {
-                    let len = l.len().min(self.entry_len - start);
-                    miette::LabeledSpan::new(l.label().map(str::to_string), start, len)
-                })
+                if start >= self.entry_text_end() {
+                    // Past what was typed (the REPL's own closing of the statement, as
+                    // when a `:ik` goal ends too early): at the entry's last character.
+                    let (at, c) = self.entry.inner().trim_end().char_indices().last()?;
+                    return Some(miette::LabeledSpan::new(
+                        l.label().map(|t| format!("{t} (after the end of the line)")),
+                        at,
+                        c.len_utf8(),
+                    ));
+                }
+                let len = l.len().min(self.entry_len - start);
+                Some(miette::LabeledSpan::new(
+                    l.label().map(str::to_string),
+                    start,
+                    len,
+                ))
             })
             .collect();
         Some(Box::new(labels.into_iter()))

@@ -678,6 +678,23 @@ pub(crate) fn axis(a: &Axis, env: &Env<'_>, sink: &mut Sink) -> V<DVec3> {
             v[usize::from(*index % 3)] = if *negative { -1.0 } else { 1.0 };
             Ok(v)
         }
+        // A lone name that is no constant (`hinge(w)`): a misspelt axis, said once.
+        Axis::Vector(Expr {
+            kind: ExprKind::Var(id),
+            span,
+        }) if !env.lets.contains_key(&id.name) && !env.failed_lets.contains(&id.name) => {
+            let names = crate::lang::ast::AXIS_NAMES;
+            let close = crate::lang::suggest::did_you_mean(&id.name, names.iter().copied());
+            sink.push(LangError::Axis {
+                message: format!("`{}` is not an axis, nor a constant", id.name),
+                span: (*span).into(),
+                help: Some(format!(
+                    "{}an axis is {} or a direction such as (1, 1, 0)",
+                    close.map_or_else(String::new, |c| format!("{c} ")),
+                    names.join(", ")
+                )),
+            })
+        }
         Axis::Vector(e) => {
             let v = tuple_of(e, 3, Dim::Scalar, &"an axis takes", env, sink)?;
             let v = DVec3::new(v[0], v[1], v[2]);

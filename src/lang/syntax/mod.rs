@@ -10,12 +10,14 @@
 //! | `descent/` | the fast parser |
 //! | `pest/` | pest's parser, the lowering of its tree, its syntax diagnostics |
 //! | `prescan.rs`, `limits.rs` | nesting limits, checked before pest runs, and the big stack |
+//! | `explain.rs` | syntax errors inside a known construct, in the construct's words |
 //! | `recover.rs` | recovery in a file that does not parse: every syntax error, every item that parses |
 //! | `comments.rs` | comments, which the tree leaves out, for the formatter |
 
 pub mod ast;
 pub mod comments;
 pub mod descent;
+pub(crate) mod explain;
 pub mod limits;
 pub mod pest;
 pub mod prescan;

@@ -264,6 +264,137 @@ fn blank(text: &str) -> bool {
     c.at_end()
 }
 
+/// pest parses a file's recovery may run in all (each costs the length of the text before
+/// its item); past them, a broken item reports its first error only.
+const MAX_PARSES: usize = 300;
+
+/// Statements of one item blanked out (or stood in for) before the item is given up.
+const MAX_STATEMENT_ERRORS: usize = 20;
+
+/// Parses the item `src[start..end]` with pest; at each syntax error inside the item's
+/// block, the statement on the error's line is reported and taken out (blanked, offsets
+/// kept), and the item parsed again, so that a block with three independent mistakes
+/// reports three and the rest of it is checked. A joint or effector line is not taken out
+/// but stood in for by its bare declaration (`effector hand`, `joint elbow: hinge(x)`, or
+/// `joint elbow: free` when its type is what is broken), so that its children and the
+/// poses that name it report nothing more. The items, when the item parsed in the end.
+fn statements(
+    src: &str,
+    start: usize,
+    end: usize,
+    budget: &mut usize,
+) -> (Option<Vec<Item>>, Vec<LangError>) {
+    let mut text = format!("{}{}", " ".repeat(start), &src[start..end]);
+    let mut errors: Vec<LangError> = Vec::new();
+    let mut tried_free = false;
+    loop {
+        *budget = budget.saturating_sub(1);
+        match crate::lang::syntax::pest::parse_with_pest(&text) {
+            Ok(file) => return (Some(file.items), errors),
+            Err(e) => {
+                let at = e.offset();
+                let same_line = errors
+                    .last()
+                    .is_some_and(|p| line_of(&text, p.offset()) == line_of(&text, at));
+                if errors.len() >= MAX_STATEMENT_ERRORS || *budget == 0 {
+                    return (None, errors);
+                }
+                if !same_line {
+                    errors.push(*e);
+                    tried_free = false;
+                } else if tried_free {
+                    return (None, errors);
+                } else {
+                    tried_free = true;
+                }
+                let Some((from, to, stand_in)) = statement_at(&text, start, at, tried_free)
+                else {
+                    return (None, errors);
+                };
+                let pad = (to - from).saturating_sub(stand_in.len());
+                text.replace_range(from..to, &format!("{stand_in}{}", " ".repeat(pad)));
+            }
+        }
+    }
+}
+
+/// The byte range of the line holding `at`.
+fn line_of(text: &str, at: usize) -> (usize, usize) {
+    let at = at.min(text.len());
+    let from = text[..at].rfind('\n').map_or(0, |i| i + 1);
+    let to = text[at..].find('\n').map_or(text.len(), |i| at + i);
+    (from, to)
+}
+
+/// The statement to take out for an error at `at` of an item starting at `item`: the
+/// error's line (or, at a line's closing `}`, the line before it), when it lies inside the
+/// item's block and holds one whole statement. Returns its range and what stands in for
+/// it (empty: blanked). `free`: a joint's type is replaced too.
+fn statement_at(text: &str, item: usize, at: usize, free: bool) -> Option<(usize, usize, String)> {
+    let (mut from, mut to) = line_of(text, at);
+    if text[from..to].trim_start().starts_with('}') || text[from..at].trim().is_empty() && at >= to
+    {
+        let before = text[..from].trim_end().len();
+        (from, to) = line_of(text, before.checked_sub(1)?);
+    }
+    // Inside the item's block, not its header line.
+    if from <= item || !text[item..from].contains('{') {
+        return None;
+    }
+    let line = &text[from..to];
+    let body = line.split("//").next().unwrap_or(line);
+    let count = |c: char| body.matches(c).count();
+    if count('(') != count(')') || count('}') > 0 || count('{') > 1 {
+        return None;
+    }
+    let trimmed = body.trim_start();
+    let indent = &line[..line.len() - line.trim_start().len()];
+    let mut words = trimmed.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'));
+    let first = words.next().unwrap_or("");
+    let name = words.find(|w| !w.is_empty()).unwrap_or("");
+    let opens = count('{') == 1;
+    let stand_in = match first {
+        "joint" | "effector" | "root" if name.is_empty() => return None,
+        "joint" => {
+            let ty = trimmed
+                .split_once(':')
+                .map(|(_, rest)| rest.trim_start())
+                .map(|rest| {
+                    let end = rest.find(')').map_or_else(
+                        || rest.find(|c: char| !c.is_ascii_alphanumeric()).unwrap_or(rest.len()),
+                        |i| i + 1,
+                    );
+                    &rest[..end]
+                })
+                .filter(|t| !t.is_empty())
+                .unwrap_or("free");
+            let ty = if free { corrected_type(ty) } else { ty.to_owned() };
+            format!("{indent}joint {name}: {ty}{}", if opens { " {" } else { "" })
+        }
+        "effector" | "root" => format!("{indent}{first} {name}{}", if opens { " {" } else { "" }),
+        _ if opens => return None,
+        _ => String::new(),
+    };
+    if stand_in.len() > to - from {
+        return None;
+    }
+    Some((from, to, stand_in))
+}
+
+/// The joint types, as written (the grammar's `joint_type`).
+const JOINT_TYPES: [&str; 5] = ["hinge", "universal", "gimbal", "free", "translational"];
+
+/// `hing(x)` -> `hinge(x)`: the closest joint type with the same arguments, else `free`.
+fn corrected_type(ty: &str) -> String {
+    let word_end = ty
+        .find(|c: char| !c.is_ascii_alphanumeric())
+        .unwrap_or(ty.len());
+    match crate::lang::suggest::closest(&ty[..word_end], JOINT_TYPES) {
+        Some(t) if t != "free" => format!("{t}{}", &ty[word_end..]),
+        _ => "free".to_owned(),
+    }
+}
+
 /// Parses a file that [`crate::lang::syntax::parse`] refused, item by item.
 #[must_use]
 pub fn recover(src: &str) -> Recovered {
@@ -274,6 +405,7 @@ pub fn recover(src: &str) -> Recovered {
     };
     let spoiled: Vec<usize> = out.errors.iter().map(LangError::offset).collect();
     let mut reported = 0;
+    let mut parses = MAX_PARSES;
     for (start, end) in item_ranges(src, &toks) {
         let text = &src[start..end];
         if blank(text) {
@@ -284,22 +416,24 @@ pub fn recover(src: &str) -> Recovered {
             out.items.push(item);
             continue;
         }
-        // The fast parser gave up: pest parses the item alone, at its place.
-        let padded = format!("{}{text}", " ".repeat(start));
+        // The fast parser gave up: pest parses the item alone, at its place, statement by
+        // statement.
         let parsed = if reported < MAX_REPORTED {
             reported += 1;
-            Some(crate::lang::syntax::pest::parse_with_pest(&padded))
+            Some(statements(src, start, end, &mut parses))
         } else {
             None
         };
+        let quiet = spoiled.iter().any(|&o| o >= start && o < end);
         match parsed {
-            Some(Ok(file)) => {
-                out.items.extend(file.items);
+            Some((Some(items), errors)) => {
+                if !quiet {
+                    out.errors.extend(errors);
+                }
+                out.items.extend(items);
                 continue;
             }
-            Some(Err(e)) if !spoiled.iter().any(|&o| o >= start && o < end) => {
-                out.errors.push(*e);
-            }
+            Some((None, errors)) if !quiet => out.errors.extend(errors),
             _ => {}
         }
         let words: Vec<&str> = toks

@@ -25,6 +25,60 @@ pub enum Unit {
 }
 
 impl Unit {
+    /// Every unit, the one table the parser, the checker and the messages read.
+    pub const ALL: [Unit; 8] = [
+        Unit::Deg,
+        Unit::Rad,
+        Unit::S,
+        Unit::Ms,
+        Unit::F,
+        Unit::M,
+        Unit::Cm,
+        Unit::Mm,
+    ];
+
+    /// What the unit measures: "angle", "time" or "length".
+    #[must_use]
+    pub const fn quantity(self) -> &'static str {
+        match self {
+            Unit::Deg | Unit::Rad => "angle",
+            Unit::S | Unit::Ms | Unit::F => "time",
+            Unit::M | Unit::Cm | Unit::Mm => "length",
+        }
+    }
+
+    /// "deg, rad (angles), s, ms, f (times), m, cm, mm (lengths)", from [`Unit::ALL`].
+    #[must_use]
+    pub fn listing() -> String {
+        let mut groups: Vec<(&str, Vec<&str>)> = Vec::new();
+        for u in Self::ALL {
+            match groups.last_mut() {
+                Some((q, names)) if *q == u.quantity() => names.push(u.as_str()),
+                _ => groups.push((u.quantity(), vec![u.as_str()])),
+            }
+        }
+        groups
+            .iter()
+            .map(|(q, names)| format!("{} ({q}s)", names.join(", ")))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// The unit a misspelt suffix most likely means: the closest by edit distance
+    /// (`degs` -> `deg`), else the longest unit of two letters or more that starts it
+    /// (`degrees` -> `deg`, `msec` -> `ms`).
+    #[must_use]
+    pub fn closest(word: &str) -> Option<Unit> {
+        let names = Self::ALL.map(Unit::as_str);
+        if let Some(c) = crate::lang::suggest::closest(word, names) {
+            return Self::from_suffix(c);
+        }
+        Self::ALL
+            .into_iter()
+            .filter(|u| u.as_str().len() >= 2 && word.starts_with(u.as_str()))
+            .max_by_key(|u| u.as_str().len())
+    }
+
     /// The suffix as written.
     #[must_use]
     pub const fn as_str(self) -> &'static str {
@@ -43,17 +97,7 @@ impl Unit {
     /// Parses a suffix.
     #[must_use]
     pub fn from_suffix(s: &str) -> Option<Unit> {
-        Some(match s {
-            "deg" => Unit::Deg,
-            "rad" => Unit::Rad,
-            "s" => Unit::S,
-            "ms" => Unit::Ms,
-            "f" => Unit::F,
-            "m" => Unit::M,
-            "cm" => Unit::Cm,
-            "mm" => Unit::Mm,
-            _ => return None,
-        })
+        Self::ALL.into_iter().find(|u| u.as_str() == s)
     }
 }
 
@@ -101,6 +145,11 @@ pub struct RotOrder {
 }
 
 impl RotOrder {
+    /// Every order the grammar accepts: the six Tait-Bryan orders, then the six proper ones.
+    pub const NAMES: [&'static str; 12] = [
+        "XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX", "XYX", "XZX", "YXY", "YZY", "ZXZ", "ZYZ",
+    ];
+
     /// Parses `XYZ`, `ZXY`, ..., the six Tait-Bryan and six proper orders.
     #[must_use]
     pub fn parse(s: &str) -> Option<RotOrder> {
@@ -136,6 +185,9 @@ impl RotOrder {
             .collect()
     }
 }
+
+/// The named axes, as written (the grammar's `axis_name`): the unit axes and their negatives.
+pub const AXIS_NAMES: [&str; 6] = ["x", "y", "z", "-x", "-y", "-z"];
 
 /// An axis: a named unit axis (`x`, `-z`) or a vector expression.
 #[derive(Clone, Debug, PartialEq)]

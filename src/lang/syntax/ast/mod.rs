@@ -98,5 +98,5 @@ pub struct Let {
 mod expr;
 mod items;
 
-pub use expr::{Axis, BinOp, Expr, ExprKind, RotOrder, Unit};
+pub use expr::{AXIS_NAMES, Axis, BinOp, Expr, ExprKind, RotOrder, Unit};
 pub use items::*;

@@ -264,6 +264,9 @@ pub(crate) fn from_pest(e: &Error<Rule>, src: &str) -> LangError {
             if let Some(e) = non_ascii_name(src, pos) {
                 return e;
             }
+            if let Some(e) = crate::lang::syntax::explain::explain(src, pos) {
+                return e;
+            }
             // pest stops at the `}` before a second `root` (or at the `root` itself).
             let second_root = if found == "`root`" {
                 Some(span)

@@ -84,15 +84,18 @@ fn build(p: P<'_>) -> Built {
 
 /// `kinema::syntax` for letters after a number that are no unit.
 fn unknown_unit(u: &P<'_>) -> LangError {
+    let word = u.as_str();
+    let mean = Unit::closest(word).map_or_else(String::new, |c| {
+        format!("did you mean `{}`? ", c.as_str())
+    });
     LangError::Syntax {
-        message: format!("unknown unit `{}`", u.as_str()),
+        message: format!("unknown unit `{word}`"),
         label: "not a unit".to_owned(),
         span: span_of(u).into(),
-        help: Some(
-            "units: deg, rad (angles), s, ms, f (times), m, cm, mm (lengths); \
-             a name after a number needs an operator: `2 * x`"
-                .to_owned(),
-        ),
+        help: Some(format!(
+            "{mean}units: {}; a name after a number needs an operator: `2 * x`",
+            Unit::listing()
+        )),
     }
 }
 
