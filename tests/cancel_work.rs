@@ -41,8 +41,12 @@ fn swing(s: &Skeleton) -> kinema::anim::Clip {
     let j0 = s.joint_ids().nth(1).unwrap();
     for k in 0..=10 {
         let v = if k % 2 == 0 { 0.0 } else { 0.5 };
-        b.key_coord(j0, 0, ScalarKey::new(f64::from(k), v, Interpolation::Linear))
-            .unwrap();
+        b.key_coord(
+            j0,
+            0,
+            ScalarKey::new(f64::from(k), v, Interpolation::Linear),
+        )
+        .unwrap();
     }
     b.build().unwrap()
 }
@@ -66,7 +70,10 @@ fn a_set_cancel_stops_a_bake_before_its_first_frame() {
     flag.store(false, Ordering::Relaxed);
     let baked = bake_until(&s, &clip, 30.0, &[], &mut IkFrameSolver::default(), &cancel).unwrap();
     assert_eq!(baked.frames.len(), 301);
-    assert_eq!(baked, bake(&s, &clip, 30.0, &[], &mut IkFrameSolver::default()).unwrap());
+    assert_eq!(
+        baked,
+        bake(&s, &clip, 30.0, &[], &mut IkFrameSolver::default()).unwrap()
+    );
 }
 
 #[test]
@@ -75,8 +82,14 @@ fn a_flag_set_during_a_bake_with_ik_stops_it_within_a_frame() {
     // with its restarts runs on every frame, minutes in all.
     let s = chain(400);
     let clip = swing(&s);
-    let track = IkTrack::new(&s, tip(), 0.0, 10.0, IkTarget::Point(DVec3::new(9.0, 9.0, 0.0)))
-        .unwrap();
+    let track = IkTrack::new(
+        &s,
+        tip(),
+        0.0,
+        10.0,
+        IkTarget::Point(DVec3::new(9.0, 9.0, 0.0)),
+    )
+    .unwrap();
     let flag = Arc::new(AtomicBool::new(false));
     let cancel = Cancel::never().with_flag(Arc::clone(&flag));
     let mut solver = IkFrameSolver::default();
@@ -127,8 +140,8 @@ fn a_cancelled_backend_stops_the_evaluation_at_its_item() {
         .expect_err("a cancelled evaluation fails");
     let text = kinema::lang::render_diagnostics(&d.items);
     assert!(text.contains("cancelled (Ctrl-C)"), "{text}");
-    // It stopped at the animation, before baking it.
-    assert!(text.contains("27 │ animation a on s"), "{text}");
+    // It stopped at the first item after the flag went up, the pose, before the bake.
+    assert!(text.contains("26 │ pose bent on s"), "{text}");
     assert_eq!(d.items.len(), 1, "{text}");
 }
 
@@ -184,11 +197,19 @@ fn a_cancelled_repl_command_leaves_the_session_as_it_was() {
         assert!(out.is_error, "{line}: {}", out.text);
         assert!(out.text.contains("was cancelled"), "{line}: {}", out.text);
         assert_eq!(repl.source_text(), before, "{line}");
-        assert_eq!(repl.current().map(|(_, p)| p.clone()), pose_before, "{line}");
+        assert_eq!(
+            repl.current().map(|(_, p)| p.clone()),
+            pose_before,
+            "{line}"
+        );
     }
     // Down again, the same goal is solved (nothing cancelled was cached).
     flag.store(false, Ordering::Relaxed);
     let out = repl.eval_line(":ik tip -> (0.05, 0.05, 0)");
-    assert!(!out.is_error && out.text.contains("converged"), "{}", out.text);
+    assert!(
+        !out.is_error && out.text.contains("converged"),
+        "{}",
+        out.text
+    );
     assert!(!out.text.contains("cancelled"), "{}", out.text);
 }

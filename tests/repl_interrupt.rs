@@ -52,7 +52,10 @@ fn ctrl_c_stops_a_compare_on_a_sixty_thousand_joint_chain() -> Result<(), rexpec
     p.exp_string("`:compare` was cancelled")?;
     let took = sent.elapsed();
     p.exp_string("s> ")?;
-    assert!(took < Duration::from_secs(3), "the prompt came back after {took:?}");
+    assert!(
+        took < Duration::from_secs(3),
+        "the prompt came back after {took:?}"
+    );
 
     // The session goes on, its skeleton intact.
     p.send_line(":set j0 = 10deg")?;

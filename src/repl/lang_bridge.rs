@@ -64,6 +64,32 @@ fn key(debug: &str) -> u64 {
     h.finish()
 }
 
+/// The answer cached in `cache` for the request printed as `debug`, or `compute`'s, cached;
+/// a poisoned lock only loses the cache; an answer `keeps` refuses (cancelled work) is
+/// not cached.
+fn memo<T: Clone>(
+    cache: &Mutex<HashMap<u64, T>>,
+    debug: &str,
+    compute: impl FnOnce() -> T,
+    keeps: impl FnOnce() -> bool,
+) -> T {
+    let k = key(debug);
+    if let Some(hit) = cache.lock().ok().and_then(|m| m.get(&k).cloned()) {
+        return hit;
+    }
+    let out = compute();
+    if !keeps() {
+        return out;
+    }
+    if let Ok(mut m) = cache.lock() {
+        if m.len() >= MEMO_LIMIT {
+            m.clear();
+        }
+        m.insert(k, out.clone());
+    }
+    out
+}
+
 /// Most cached results kept per kind (the cache is cleared past it).
 const MEMO_LIMIT: usize = 512;
 
@@ -73,39 +99,21 @@ impl Backend for MemoBackend {
     }
 
     fn solve(&self, req: &SolveRequest<'_>) -> Result<(Pose, SolveSummary), String> {
-        let k = key(&format!("{req:?}"));
-        if let Some(hit) = self.solves.lock().ok().and_then(|m| m.get(&k).cloned()) {
-            return hit;
-        }
-        let out = self.inner.solve(req);
-        if !self.keeps() {
-            return out;
-        }
-        if let Ok(mut m) = self.solves.lock() {
-            if m.len() >= MEMO_LIMIT {
-                m.clear();
-            }
-            m.insert(k, out.clone());
-        }
-        out
+        memo(
+            &self.solves,
+            &format!("{req:?}"),
+            || self.inner.solve(req),
+            || self.keeps(),
+        )
     }
 
     fn bake(&self, req: &BakeRequest<'_>) -> Result<BakedAnimation, String> {
-        let k = key(&format!("{req:?}"));
-        if let Some(hit) = self.bakes.lock().ok().and_then(|m| m.get(&k).cloned()) {
-            return hit;
-        }
-        let out = self.inner.bake(req);
-        if !self.keeps() {
-            return out;
-        }
-        if let Ok(mut m) = self.bakes.lock() {
-            if m.len() >= MEMO_LIMIT {
-                m.clear();
-            }
-            m.insert(k, out.clone());
-        }
-        out
+        memo(
+            &self.bakes,
+            &format!("{req:?}"),
+            || self.inner.bake(req),
+            || self.keeps(),
+        )
     }
 }
 
@@ -190,7 +198,7 @@ impl ReplState {
             };
             let old = std::mem::replace(&mut this.doc.model, model);
             this.doc.source = source.clone();
-            let mut out = Vec::new();
+            let mut out = defined(&old, &this.doc.model);
             let new_skeleton = this
                 .doc
                 .model
@@ -198,39 +206,9 @@ impl ReplState {
                 .iter()
                 .find(|s| old.find_skeleton(s.name()).is_none())
                 .map(|s| (s.name().to_string(), s.len(), s.q_len()));
-            for p in &this.doc.model.poses {
-                if old.find_pose(&p.name).is_none() {
-                    out.push(format!(
-                        "defined pose `{}` (`:pose {}` makes it current)",
-                        p.name, p.name
-                    ));
-                }
-            }
-            for a in &this.doc.model.animations {
-                if old.find_animation(&a.name).is_none() {
-                    out.push(format!(
-                        "defined animation `{}`: {} at {} fps",
-                        a.name,
-                        crate::plural::count(a.frames.len(), "frame"),
-                        a.fps
-                    ));
-                }
-            }
             this.doc.reconcile();
             if let Some((name, joints, dof)) = new_skeleton {
-                if let Some(s) = this
-                    .doc
-                    .model
-                    .find_skeleton(&name)
-                    .and_then(|i| this.doc.model.skeleton(i))
-                {
-                    this.doc.current = Some(super::session::Current {
-                        skeleton: name.clone(),
-                        pose: Pose::rest(s),
-                        from: Some("rest".into()),
-                    });
-                    this.doc.targets.clear();
-                }
+                this.make_current(&name);
                 out.insert(
                     0,
                     format!(
@@ -255,6 +233,19 @@ impl ReplState {
             }
             Ok(out.join("\n"))
         })
+    }
+
+    /// Makes the rest pose of skeleton `name` the current pose.
+    fn make_current(&mut self, name: &str) {
+        let model = &self.doc.model;
+        if let Some(s) = model.skeleton_named(name) {
+            self.doc.current = Some(super::session::Current {
+                skeleton: name.to_string(),
+                pose: Pose::rest(s),
+                from: Some("rest".into()),
+            });
+            self.doc.targets.clear();
+        }
     }
 
     /// Formats a script with the language's formatter (`None` if it does not parse).
@@ -342,11 +333,7 @@ impl ReplState {
             .retain(|a| !takes.iter().any(|t| t.name == a.name));
         let mut source = self.doc.source.clone();
         for take in &takes {
-            if let Some(skeleton) = self
-                .doc
-                .model
-                .find_skeleton(&take.skeleton)
-                .and_then(|i| self.doc.model.skeleton(i))
+            if let Some(skeleton) = self.doc.model.skeleton_named(&take.skeleton)
                 && !take.keys.is_empty()
             {
                 source.typed.push(super::save::animation_text(
@@ -365,4 +352,28 @@ impl ReplState {
         }
         Ok(())
     }
+}
+
+/// One line for each pose and animation that `model` defines and `old` did not.
+fn defined(old: &Model, model: &Model) -> Vec<String> {
+    let mut out = Vec::new();
+    for p in &model.poses {
+        if old.find_pose(&p.name).is_none() {
+            out.push(format!(
+                "defined pose `{}` (`:pose {}` makes it current)",
+                p.name, p.name
+            ));
+        }
+    }
+    for a in &model.animations {
+        if old.find_animation(&a.name).is_none() {
+            out.push(format!(
+                "defined animation `{}`: {} at {} fps",
+                a.name,
+                crate::plural::count(a.frames.len(), "frame"),
+                a.fps
+            ));
+        }
+    }
+    out
 }

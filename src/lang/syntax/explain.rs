@@ -372,19 +372,28 @@ fn takes(head: &str) -> Option<(&'static str, String)> {
     Some(match head {
         "hinge" => (
             "`hinge` takes one axis",
-            format!("e.g. `hinge(x)`; an axis is {axes} or a direction such as (1, 1, 0); two axes make a `universal(x, z)` joint"),
+            format!(
+                "e.g. `hinge(x)`; an axis is {axes} or a direction such as (1, 1, 0); two axes make a `universal(x, z)` joint"
+            ),
         ),
         "universal" => (
             "`universal` takes two axes",
-            format!("e.g. `universal(x, z)`: first about x, then about the turned z; an axis is {axes} or a direction"),
+            format!(
+                "e.g. `universal(x, z)`: first about x, then about the turned z; an axis is {axes} or a direction"
+            ),
         ),
         "translational" => (
             "`translational` takes one to three axes",
-            format!("e.g. `translational(y)` or `translational(x, z)`; an axis is {axes} or a direction"),
+            format!(
+                "e.g. `translational(y)` or `translational(x, z)`; an axis is {axes} or a direction"
+            ),
         ),
         "gimbal" => (
             "`gimbal` takes a rotation order",
-            format!("orders: {}; the order lists the axes in the order the rotations are applied", RotOrder::NAMES.join(", ")),
+            format!(
+                "orders: {}; the order lists the axes in the order the rotations are applied",
+                RotOrder::NAMES.join(", ")
+            ),
         ),
         "rot" => (
             "`rot` takes an axis and an angle",
@@ -396,7 +405,10 @@ fn takes(head: &str) -> Option<(&'static str, String)> {
         ),
         "euler" => (
             "`euler` takes a rotation order and three angles",
-            format!("e.g. `euler(ZXY, 10deg, 0deg, 5deg)`; orders: {}", RotOrder::NAMES.join(", ")),
+            format!(
+                "e.g. `euler(ZXY, 10deg, 0deg, 5deg)`; orders: {}",
+                RotOrder::NAMES.join(", ")
+            ),
         ),
         "cubic-bezier" => (
             "`cubic-bezier` takes four numbers",
@@ -414,7 +426,11 @@ fn in_call(src: &str, pos: usize, cx: &Context<'_>, found: &str) -> Option<LangE
     {
         let open = pos + found.len();
         let close = expression_end(src, open + 1);
-        let end = if src[close..].starts_with(')') { close + 1 } else { close };
+        let end = if src[close..].starts_with(')') {
+            close + 1
+        } else {
+            close
+        };
         return Some(syntax(
             message.to_owned(),
             &format!("this `{found}`"),
@@ -434,7 +450,10 @@ fn in_call(src: &str, pos: usize, cx: &Context<'_>, found: &str) -> Option<LangE
         );
         let example = crate::ik::params::find_language_method(head)
             .and_then(|m| m.params.first())
-            .map_or_else(|| "name: value".to_owned(), |p| format!("{}: {}", p.name, p.default));
+            .map_or_else(
+                || "name: value".to_owned(),
+                |p| format!("{}: {}", p.name, p.default),
+            );
         return Some(syntax(
             format!("`using {head}(...)` takes parameters `name: value`"),
             &format!("found `{found}`"),
@@ -498,16 +517,22 @@ fn after_keyword(pos: usize, cx: &Context<'_>, found: &str) -> Option<LangError>
             "e.g. `chain shoulder`".to_owned(),
         ),
         "weight" | "tolerance" | "orient" => (
-            format!("`{kw}` takes {}", match kw {
-                "weight" => "a number greater than 0",
-                "tolerance" => "a length",
-                _ => "a rotation",
-            }),
-            format!("e.g. `{}`", match kw {
-                "weight" => "weight 0.5",
-                "tolerance" => "tolerance 1mm",
-                _ => "orient rot(x, 90deg)",
-            }),
+            format!(
+                "`{kw}` takes {}",
+                match kw {
+                    "weight" => "a number greater than 0",
+                    "tolerance" => "a length",
+                    _ => "a rotation",
+                }
+            ),
+            format!(
+                "e.g. `{}`",
+                match kw {
+                    "weight" => "weight 0.5",
+                    "tolerance" => "tolerance 1mm",
+                    _ => "orient rot(x, 90deg)",
+                }
+            ),
         ),
         _ => return None,
     };
@@ -523,7 +548,9 @@ fn at_line_start(src: &str, pos: usize, cx: &Context<'_>, found: &str) -> Option
         return None;
     }
     let line_start = src[..pos].rfind('\n').map_or(0, |i| i + 1);
-    if cx.toks.first().is_some_and(|t| t.at != line_start + (src[line_start..].len() - src[line_start..].trim_start().len())) {
+    if cx.toks.first().is_some_and(|t| {
+        t.at != line_start + (src[line_start..].len() - src[line_start..].trim_start().len())
+    }) {
         return None;
     }
     let before = src[..line_start].trim_end();
