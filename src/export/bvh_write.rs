@@ -29,7 +29,7 @@ use glam::{DQuat, DVec3};
 
 use super::channels::check_frames;
 use super::error::{named_animation, named_pose};
-use super::sampling::{local_trs, resample};
+use super::sampling::{CANCEL_EVERY, local_trs, resample_until};
 use super::{ExportError, ExportOptions};
 use crate::math::{EulerOrder, quat_to_euler};
 use crate::model::{BakedAnimation, Model};
@@ -152,7 +152,7 @@ fn take(model: &Model, options: &ExportOptions) -> Result<(usize, BakedAnimation
                 .skeletons
                 .get(anim.skeleton.0)
                 .map_or(1, Skeleton::len);
-            resample(&anim, fps, joints)?
+            resample_until(&anim, fps, joints, &options.cancel)?
         }
         _ => anim,
     };
@@ -200,6 +200,9 @@ pub fn bvh_string(model: &Model, options: &ExportOptions) -> Result<String, Expo
     };
     let mut prev: Vec<[f64; 3]> = vec![[0.0; 3]; skeleton.len()];
     for (k, pose) in anim.frames.iter().enumerate() {
+        if k % CANCEL_EVERY == 0 && options.cancel.is_cancelled() {
+            return Err(ExportError::Cancelled);
+        }
         for (i, joint) in skeleton.joints().iter().enumerate() {
             let what =
                 |part: &'static str| move || format!("frame {k}, joint `{}`, {part}", joint.name());

@@ -32,6 +32,29 @@ pub struct MemoBackend {
     bakes: Mutex<HashMap<u64, Result<BakedAnimation, String>>>,
 }
 
+impl MemoBackend {
+    /// An empty cache over a backend whose solves and bakes stop when `cancel` fires.
+    #[must_use]
+    pub fn with_cancel(cancel: crate::ik::Cancel) -> Self {
+        Self {
+            inner: CoreBackend::default().with_cancel(cancel),
+            ..Self::default()
+        }
+    }
+
+    /// The backend under the cache (with its cancel).
+    #[must_use]
+    pub fn core(&self) -> CoreBackend {
+        self.inner.clone()
+    }
+
+    /// Whether an answer may be kept: not when the work was cancelled (a cancelled solve
+    /// stops early, and asking again must solve again).
+    fn keeps(&self) -> bool {
+        !self.inner.cancel.is_cancelled()
+    }
+}
+
 /// What a solve request answers (cached per request).
 type SolveResult = Result<(Pose, SolveSummary), String>;
 
@@ -42,13 +65,22 @@ fn key(debug: &str) -> u64 {
 }
 
 /// The answer cached in `cache` for the request printed as `debug`, or `compute`'s, cached;
-/// a poisoned lock only loses the cache.
-fn memo<T: Clone>(cache: &Mutex<HashMap<u64, T>>, debug: &str, compute: impl FnOnce() -> T) -> T {
+/// a poisoned lock only loses the cache; an answer `keeps` refuses (cancelled work) is
+/// not cached.
+fn memo<T: Clone>(
+    cache: &Mutex<HashMap<u64, T>>,
+    debug: &str,
+    compute: impl FnOnce() -> T,
+    keeps: impl FnOnce() -> bool,
+) -> T {
     let k = key(debug);
     if let Some(hit) = cache.lock().ok().and_then(|m| m.get(&k).cloned()) {
         return hit;
     }
     let out = compute();
+    if !keeps() {
+        return out;
+    }
     if let Ok(mut m) = cache.lock() {
         if m.len() >= MEMO_LIMIT {
             m.clear();
@@ -62,12 +94,26 @@ fn memo<T: Clone>(cache: &Mutex<HashMap<u64, T>>, debug: &str, compute: impl FnO
 const MEMO_LIMIT: usize = 512;
 
 impl Backend for MemoBackend {
+    fn is_cancelled(&self) -> bool {
+        self.inner.is_cancelled()
+    }
+
     fn solve(&self, req: &SolveRequest<'_>) -> Result<(Pose, SolveSummary), String> {
-        memo(&self.solves, &format!("{req:?}"), || self.inner.solve(req))
+        memo(
+            &self.solves,
+            &format!("{req:?}"),
+            || self.inner.solve(req),
+            || self.keeps(),
+        )
     }
 
     fn bake(&self, req: &BakeRequest<'_>) -> Result<BakedAnimation, String> {
-        memo(&self.bakes, &format!("{req:?}"), || self.inner.bake(req))
+        memo(
+            &self.bakes,
+            &format!("{req:?}"),
+            || self.inner.bake(req),
+            || self.keeps(),
+        )
     }
 }
 

@@ -33,6 +33,9 @@ use crate::skeleton::{
     DraftId, JointDef, JointId, JointKind, Limit, PointId, Skeleton, SkeletonBuilder,
 };
 
+/// The error of the item a cancelled evaluation stopped at (the REPL's Ctrl-C).
+pub const CANCELLED: &str = "cancelled (Ctrl-C): the evaluation stopped here";
+
 /// Lowers `program` into a model.
 ///
 /// # Errors
@@ -53,8 +56,18 @@ pub fn evaluate(program: &Program, backend: &dyn Backend) -> Result<Model, Diagn
     for p in &program.poses {
         let lowered = low.pose(p);
         low.poses.push(lowered);
+        if backend.is_cancelled() {
+            low.fail(p.origin, CANCELLED.to_owned(), false);
+            break;
+        }
     }
     for a in &program.animations {
+        if backend.is_cancelled() {
+            if low.errors.is_empty() {
+                low.fail(a.origin, CANCELLED.to_owned(), false);
+            }
+            break;
+        }
         low.animation(a);
     }
     if low.errors.is_empty() {

@@ -300,6 +300,9 @@ pub(crate) fn from_pest(e: &Error<Rule>, src: &str) -> LangError {
             if let Some(e) = non_ascii_name(src, pos) {
                 return e;
             }
+            if let Some(e) = crate::lang::syntax::explain::explain(src, pos) {
+                return e;
+            }
             if descs.contains(&"`}`")
                 && let Some(e) = second_root(src, pos, &found, span)
             {
