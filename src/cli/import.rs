@@ -17,7 +17,9 @@ use std::process::ExitCode;
 use super::kin_emit::{KinEmitError, KinOptions, KinSummary, kin_source};
 use super::script::print_diagnostics;
 use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
-use crate::export::{BvhReadOptions, FilePosition, ImportError, read_file, write_atomic};
+use crate::export::{
+    BvhPositions, BvhReadOptions, FilePosition, ImportError, read_file, write_atomic,
+};
 use crate::lang;
 
 /// Most warnings of the check printed in full (mocap takes can warn on every key).
@@ -42,6 +44,20 @@ pub struct ImportArgs {
     /// BVH: the file comes from a Z-up tool (+Z up, -Y forward); it is turned to +Y up.
     #[arg(long)]
     pub z_up: bool,
+    /// BVH: how position channels combine with a joint's OFFSET.
+    #[arg(long, value_name = "READING", default_value = BvhPositions::Replace.name(), value_parser = bvh_positions())]
+    pub bvh_positions: BvhPositions,
+}
+
+/// The values of `--bvh-positions`, from [`BvhPositions::TABLE`].
+fn bvh_positions() -> impl clap::builder::TypedValueParser<Value = BvhPositions> {
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser as _};
+    PossibleValuesParser::new(
+        BvhPositions::TABLE
+            .iter()
+            .map(|(name, _, help)| PossibleValue::new(*name).help(*help)),
+    )
+    .map(|name| BvhPositions::from_name(&name).unwrap_or_default())
 }
 
 /// Why `kinema import` wrote nothing.
@@ -76,6 +92,8 @@ pub struct ImportedScript {
     pub summary: KinSummary,
     /// The importer's notes (also comments in the text).
     pub notes: Vec<String>,
+    /// What the script does not carry exactly as the file has it (also among the notes).
+    pub lossy: Vec<String>,
     /// Warnings of the check (gimbal lock near keys, say).
     pub warnings: Vec<lang::Diagnostic>,
 }
@@ -107,6 +125,7 @@ pub fn import_script(
         text,
         summary,
         notes: imported.notes,
+        lossy: imported.lossy,
         warnings,
     })
 }
@@ -137,6 +156,7 @@ pub fn import(args: &ImportArgs) -> ExitCode {
     let bvh = BvhReadOptions {
         scale: args.scale,
         z_up: args.z_up,
+        positions: args.bvh_positions,
     };
     let name = args.output.display().to_string();
     let script = match import_script(&args.file, &name, &bvh, args.reduce) {
@@ -159,6 +179,9 @@ pub fn import(args: &ImportArgs) -> ExitCode {
         }
     };
     print_some_warnings(&script.warnings);
+    for l in &script.lossy {
+        eprintln!("note: {l}");
+    }
     let inputs = crate::files::Inputs::new();
     inputs.record_path(&args.file);
     for buffer in crate::export::buffer_files(&args.file) {

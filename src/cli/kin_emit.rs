@@ -348,6 +348,19 @@ fn write_animation(
                 })
         })
         .collect();
+    // Joints keyed otherwise than the animation's default (glTF STEP and LINEAR channels
+    // in one animation).
+    for &id in &moving {
+        let own = a.joint_mode(id.index());
+        if own != a.interpolation {
+            let m = if own == Interpolation::Step {
+                "step"
+            } else {
+                "linear"
+            };
+            let _ = writeln!(out.text, "  interpolate {} {m}", names.joints[id.index()]);
+        }
+    }
     for &k in &kept {
         let (Some(t), Some(frame)) = (a.times.get(k), a.frames.get(k)) else {
             continue;
@@ -521,9 +534,11 @@ mod tests {
                 times: (0..6).map(|k| k as f64 / 5.0).collect(),
                 frames,
                 interpolation,
+                joint_interpolation: Vec::new(),
             }],
             skeletons: vec![s],
             notes: vec!["`1knee` was guessed\nover two lines".into()],
+            lossy: Vec::new(),
         }
     }
 

@@ -581,9 +581,13 @@ impl Reader<'_> {
         for (name, joints) in sets {
             let sk =
                 SkeletonReader::new(self, &parent, &children, &rest, name, &joints, &mut notes);
-            if let Some((skeleton, animations)) =
-                sk.build(&anims, imported.skeletons.len(), &order, &mut notes)?
-            {
+            if let Some((skeleton, animations)) = sk.build(
+                &anims,
+                imported.skeletons.len(),
+                &order,
+                &mut notes,
+                &mut imported.lossy,
+            )? {
                 imported.skeletons.push(skeleton);
                 imported.animations.extend(animations);
             }

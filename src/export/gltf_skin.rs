@@ -9,6 +9,9 @@ use gltf_json::animation::{Interpolation as GltfInterpolation, Property};
 use super::ImportError;
 use super::channels::Interpolation;
 use super::gltf_read::{ChannelKeys, Reader, Trs, sample};
+use super::gltf_read_motion::{
+    DENSE_TOLERANCE, JointKeys, Keyed, needs_dense, pieces, sampling_rate, scale_moves, union_times,
+};
 use super::imported::{ImportedAnimation, unique_name};
 use crate::model::SkeletonIndex;
 use crate::pose::Pose;
@@ -51,7 +54,19 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
     ) -> Self {
         let in_set: HashSet<usize> = set.iter().copied().collect();
         let tops = top_joints(parent, set, &in_set);
-        let (root, synthetic) = choose_root(parent, &tops, &name, notes);
+        let (skin_root, synthetic) = choose_root(parent, &tops, &name, notes);
+        // Animated nodes above the root are joints too (the topmost becomes the root), so
+        // that their motion composes exactly between keys instead of being folded in.
+        let animated = animated_nodes(reader);
+        let path = skin_root.map_or_else(Vec::new, |r| animated_path(parent, r, &animated));
+        let root = path.last().copied().or(skin_root);
+        if let Some(top) = path.last() {
+            notes.push(format!(
+                "node {} above the skin's joints is animated: imported as the root joint `{}` so that its motion composes exactly",
+                top,
+                reader.root.nodes[*top].name.clone().unwrap_or_else(|| format!("node{top}"))
+            ));
+        }
         let mut s = Self {
             reader,
             parent,
@@ -83,7 +98,9 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             .map(|n| (*n, if synthetic { Some(0) } else { None }))
             .collect();
         while let Some((x, kp)) = stack.pop() {
-            let is_joint = in_set.contains(&x) || Some(x) == root;
+            let on_path = path.contains(&x);
+            let is_joint =
+                in_set.contains(&x) || Some(x) == root || (on_path && animated.contains(&x));
             let here = if is_joint {
                 s.joints.push(Some(x));
                 s.kparent.push(kp);
@@ -103,7 +120,10 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
                 kp
             };
             for &c in children[x].iter().rev() {
-                stack.push((c, here));
+                // Above the skin's root only the way down to it is followed.
+                if !on_path || path.contains(&c) || Some(c) == skin_root {
+                    stack.push((c, here));
+                }
             }
         }
         s
@@ -149,14 +169,15 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
     }
 
     /// Builds the skeleton (joint kinds from what moves, effectors) and its animations as
-    /// keyed poses; `None` for an empty joint set. 80 lines: the build order (joints,
-    /// effectors, skeleton, then poses that need it) reads best in one place.
+    /// keyed poses; `None` for an empty joint set. What the script cannot carry exactly
+    /// goes to `lossy` (and to `notes`).
     pub(super) fn build(
         self,
         anims: &[(String, Vec<ChannelKeys>)],
         skeleton_index: usize,
         order: &[usize],
         notes: &mut Vec<String>,
+        lossy: &mut Vec<String>,
     ) -> Result<Option<(Skeleton, Vec<ImportedAnimation>)>, ImportError> {
         if self.joints.is_empty() {
             return Ok(None);
@@ -170,7 +191,35 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
                 sampled.push(s);
             }
         }
-        let (moves_t, moves_r) = moving_joints(&sampled, &rest_locals);
+        self.scale_notes(&relevant, anims, lossy);
+        let (skeleton, names) = self.build_skeleton(&sampled, &rest_worlds, &rest_locals, notes)?;
+        let built = Built {
+            skeleton,
+            names,
+            rest_locals,
+            index: SkeletonIndex(skeleton_index),
+        };
+        let mut animations = Vec::new();
+        let mut used_anim = HashSet::new();
+        for anim in sampled {
+            let name = unique_name(&anim.name, &mut used_anim, notes);
+            animations.push(built.animation(anim, name, lossy)?);
+        }
+        lossy.dedup();
+        notes.extend(lossy.iter().cloned());
+        Ok(Some((built.skeleton, animations)))
+    }
+
+    /// The skeleton: the root, each joint as what moves in the samples makes it, the
+    /// effectors; and the Kinema names each joint became.
+    fn build_skeleton(
+        &self,
+        sampled: &[Sampled],
+        rest_worlds: &[DMat4],
+        rest_locals: &[(DVec3, DQuat)],
+        notes: &mut Vec<String>,
+    ) -> Result<(Skeleton, Vec<JointNames>), ImportError> {
+        let (moves_t, moves_r) = moving_joints(sampled, rest_locals);
         let mut used = HashSet::new();
         let mut b = SkeletonBuilder::new(unique_name(
             &self.name,
@@ -200,7 +249,7 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             names.push(n);
         }
         let rest_world_frames: Vec<(DVec3, DQuat)> = (0..self.joints.len())
-            .map(|k| self.joint_frame(k, &rest_worlds))
+            .map(|k| self.joint_frame(k, rest_worlds))
             .collect();
         for &(node, j) in &self.effectors {
             let n = unique_name(&self.node_name(node), &mut used, notes);
@@ -208,30 +257,39 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             let (ep, _) = frame_of(&rest_worlds[node]);
             b.add_effector(drafts[j], n, jr.inverse() * (ep - jp))?;
         }
-        let skeleton = b.build()?;
-        let mut animations = Vec::new();
-        let mut used_anim = HashSet::new();
-        for anim in sampled {
-            let poses = anim
-                .frames
-                .iter()
-                .map(|f| keyed_pose(&skeleton, f, &rest_locals, &names))
-                .collect::<Result<Vec<_>, _>>()?;
-            let fps = guess_fps(&anim.times);
-            animations.push(ImportedAnimation {
-                name: unique_name(&anim.name, &mut used_anim, notes),
-                skeleton: SkeletonIndex(skeleton_index),
-                fps,
-                times: anim.times,
-                frames: poses,
-                interpolation: if anim.step {
-                    Interpolation::Step
-                } else {
-                    Interpolation::Linear
-                },
+        Ok((b.build()?, names))
+    }
+
+    /// Says which scales the joints cannot carry: a node's rest scale other than 1 (kept in
+    /// the offsets below it, so the world joint positions are the file's, but not in the
+    /// joints' own frames) and scale channels that change (sampled into offsets).
+    fn scale_notes(
+        &self,
+        relevant: &HashSet<usize>,
+        anims: &[(String, Vec<ChannelKeys>)],
+        lossy: &mut Vec<String>,
+    ) {
+        let mut nodes: Vec<usize> = relevant.iter().copied().collect();
+        nodes.sort_unstable();
+        for n in nodes {
+            let s = self.rest[n].s;
+            if (s - DVec3::ONE).abs().max_element() > 1e-6 {
+                lossy.push(format!(
+                    "node `{}` has the scale ({}, {}, {}): Kinema joints carry no scale, so it is kept only in the offsets below it (world joint positions are the file's) and dropped from the joints' own frames",
+                    self.node_name(n), s.x, s.y, s.z
+                ));
+            }
+            let animated = anims.iter().any(|(_, chs)| {
+                chs.iter()
+                    .any(|c| c.node == n && c.property == Property::Scale && scale_moves(c))
             });
+            if animated {
+                lossy.push(format!(
+                    "node `{}` has a scale channel: Kinema joints carry no scale, so its effect on the joints below it is sampled densely into their offsets (within {DENSE_TOLERANCE} m) and dropped from the joints' own frames",
+                    self.node_name(n)
+                ));
+            }
         }
-        Ok(Some((skeleton, animations)))
     }
 
     /// The name of glTF node `node`, or `node<N>` for an unnamed one.
@@ -262,8 +320,10 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         relevant
     }
 
-    /// Samples animation `name` at the union of its key times (within 1e-7 s), as Kinema
-    /// joint locals per time; `None` when none of its channels touches this skeleton.
+    /// Samples animation `name` at the union of its key times (within 1e-7 s), plus the
+    /// dense samples of the stretches the language cannot interpolate as the file does
+    /// (see `gltf_read_motion.rs`), as Kinema joint locals per time; `None` when none of its
+    /// channels touches this skeleton.
     fn sample(
         &self,
         name: &str,
@@ -274,22 +334,23 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         let mine: Vec<&ChannelKeys> = channels
             .iter()
             .filter(|c| relevant.contains(&c.node))
+            .filter(|c| c.property != Property::Scale || scale_moves(c))
             .collect();
         if mine.is_empty() {
             return Ok(None);
         }
-        let mut times: Vec<f64> = mine.iter().flat_map(|c| c.times.iter().copied()).collect();
-        times.sort_by(f64::total_cmp);
-        times.dedup_by(|a, b| (*a - *b).abs() < 1e-7);
-        let step = mine
+        let keys = union_times(&mine);
+        let joint_keys = self.joint_keys(&mine);
+        let dense: Vec<&ChannelKeys> = mine
             .iter()
-            .all(|c| c.interpolation == GltfInterpolation::Step);
+            .copied()
+            .filter(|c| needs_dense(c) || self.is_folded(c.node))
+            .collect();
         // One frame per distinct key time, each of every joint: bounded by the frame
         // budget before allocating (keys spread over many channels multiply).
-        crate::anim::check_joint_frames(times.len() as f64, self.joints.len())?;
-        let mut frames = Vec::with_capacity(times.len());
+        crate::anim::check_joint_frames(keys.len() as f64, self.joints.len())?;
         let mut locals = self.rest.to_vec();
-        for &t in &times {
+        let mut eval = |t: f64| {
             for c in &mine {
                 let v = sample(c, t);
                 let l = &mut locals[c.node];
@@ -300,32 +361,211 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
                     Property::MorphTargetWeights => {}
                 }
             }
-            frames.push(self.locals(&self.worlds(&locals, order)));
+            self.locals(&self.worlds(&locals, order))
+        };
+        let mut times = Vec::with_capacity(keys.len());
+        let mut added = 0;
+        for (i, &t0) in keys.iter().enumerate() {
+            times.push(t0);
+            let Some(&t1) = keys.get(i + 1) else { break };
+            if dense.iter().any(|c| spans(c, t0, t1)) {
+                let n = pieces(t0, t1, &self.kparent, &joint_keys, &mut eval);
+                times.extend((1..n).map(|k| t0 + (t1 - t0) * k as f64 / n as f64));
+                added += n - 1;
+                crate::anim::check_joint_frames(times.len() as f64, self.joints.len())?;
+            }
         }
+        let frames = times.iter().map(|&t| eval(t)).collect();
+        let dense_nodes: Vec<String> = {
+            let mut v: Vec<String> = dense.iter().map(|c| self.node_name(c.node)).collect();
+            v.dedup();
+            v
+        };
         Ok(Some(Sampled {
             name: name.to_string(),
+            fps: sampling_rate(&keys),
             times,
             frames,
-            step,
+            step: mine
+                .iter()
+                .all(|c| c.interpolation == GltfInterpolation::Step),
+            joint_keys,
+            dense: (added > 0).then_some((dense_nodes, added)),
         }))
+    }
+
+    /// How each Kinema joint's offset and rotation are keyed by `mine`: its node's own
+    /// translation and rotation channels; channels of nodes folded between it and its
+    /// Kinema parent, and a changing scale of its parent node, make it dense.
+    fn joint_keys(&self, mine: &[&ChannelKeys]) -> Vec<JointKeys> {
+        let on = |node: usize| mine.iter().filter(move |c| c.node == node);
+        (0..self.joints.len())
+            .map(|k| {
+                let mut keys = JointKeys::default();
+                let Some(n) = self.joints[k] else {
+                    return keys;
+                };
+                for c in on(n) {
+                    match c.property {
+                        Property::Translation => keys.t = keys.t.and(Keyed::of(c.interpolation)),
+                        Property::Rotation => keys.r = keys.r.and(Keyed::of(c.interpolation)),
+                        _ => {}
+                    }
+                }
+                let stop = self.kparent[k].and_then(|p| self.joints[p]);
+                let mut cur = self.parent[n];
+                while let Some(a) = cur {
+                    if Some(a) == stop {
+                        if on(a).any(|c| c.property == Property::Scale) {
+                            keys.t = keys.t.and(Keyed::Dense);
+                        }
+                        break;
+                    }
+                    if on(a).next().is_some() {
+                        keys.t = keys.t.and(Keyed::Dense);
+                        keys.r = keys.r.and(Keyed::Dense);
+                    }
+                    cur = self.parent[a];
+                }
+                keys
+            })
+            .collect()
+    }
+
+    /// Whether `node` is folded into a joint: neither a joint nor an effector of this
+    /// skeleton (an animated one then moves the joints below it as no joint of theirs can).
+    fn is_folded(&self, node: usize) -> bool {
+        !self.joints.contains(&Some(node)) && !self.effectors.iter().any(|e| e.0 == node)
+    }
+}
+
+/// Whether channel `c` has keys on both sides of some time inside `(t0, t1)`, so that it
+/// changes there.
+fn spans(c: &ChannelKeys, t0: f64, t1: f64) -> bool {
+    match (c.times.first(), c.times.last()) {
+        (Some(&a), Some(&b)) => a < t1 - 1e-9 && b > t0 + 1e-9,
+        _ => false,
+    }
+}
+
+/// A built skeleton and what its animations need to become keyed poses.
+struct Built {
+    skeleton: Skeleton,
+    names: Vec<JointNames>,
+    rest_locals: Vec<(DVec3, DQuat)>,
+    index: SkeletonIndex,
+}
+
+impl Built {
+    /// One sampled animation as keyed poses, each Kinema joint with the interpolation of
+    /// the channels it was read from.
+    fn animation(
+        &self,
+        anim: Sampled,
+        name: String,
+        lossy: &mut Vec<String>,
+    ) -> Result<ImportedAnimation, ImportError> {
+        let frames = anim
+            .frames
+            .iter()
+            .map(|f| keyed_pose(&self.skeleton, f, &self.rest_locals, &self.names))
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut modes = vec![Interpolation::Linear; self.skeleton.len()];
+        for ((slide, turn), keys) in self.names.iter().zip(&anim.joint_keys) {
+            let mut set = |joint: &str, keyed: Keyed| {
+                if let Ok(id) = self.skeleton.find(joint) {
+                    modes[id.index()] = keyed.interpolation();
+                }
+            };
+            match slide {
+                Some(s) if s != turn => {
+                    set(s, keys.t);
+                    set(turn, keys.r);
+                }
+                _ => {
+                    let both = keys.t.and(keys.r);
+                    if matches!(
+                        (keys.t, keys.r),
+                        (Keyed::Step, Keyed::Linear) | (Keyed::Linear, Keyed::Step)
+                    ) {
+                        lossy.push(format!(
+                            "animation `{name}`: `{turn}` has STEP and LINEAR channels but one interpolation in Kinema: both are interpolated linearly"
+                        ));
+                    }
+                    set(turn, both);
+                }
+            }
+        }
+        if let Some((nodes, added)) = &anim.dense {
+            lossy.push(format!(
+                "animation `{name}`: the channels of {} are sampled densely ({added} keys added between the file's keys, within {DENSE_TOLERANCE} m of the file's curves): the language has no CUBICSPLINE tangents, joint scale or folded animated nodes",
+                nodes.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+            ));
+        }
+        Ok(ImportedAnimation {
+            name,
+            skeleton: self.index,
+            fps: anim.fps,
+            times: anim.times,
+            frames,
+            interpolation: if anim.step {
+                Interpolation::Step
+            } else {
+                Interpolation::Linear
+            },
+            joint_interpolation: modes,
+        })
     }
 }
 
 /// One glTF animation sampled for one skeleton.
 struct Sampled {
     name: String,
+    /// The sampling rate (frames per second) its keys suggest.
+    fps: f64,
     /// Key times, seconds, strictly increasing.
     times: Vec<f64>,
     /// Per time, the (offset, rotation) of every Kinema joint relative to its parent.
     frames: Vec<Vec<(DVec3, DQuat)>>,
     /// Every channel is STEP.
     step: bool,
+    /// How each Kinema joint (by build index) is keyed.
+    joint_keys: Vec<JointKeys>,
+    /// The nodes whose channels were sampled densely, and how many samples that added.
+    dense: Option<(Vec<String>, usize)>,
 }
 
 /// The Kinema names an imported joint became: `(slide, turn)`, where `slide` is the
 /// translational joint carrying its offset (the same name as `turn` for one that only
 /// moves, `None` for one that only turns) and `turn` the joint carrying its rotation.
 type JointNames = (Option<String>, String);
+
+/// The nodes any animation channel (translation, rotation, scale) targets.
+fn animated_nodes(reader: &Reader<'_>) -> HashSet<usize> {
+    reader
+        .root
+        .animations
+        .iter()
+        .flat_map(|a| a.channels.iter())
+        .filter(|c| {
+            !matches!(
+                c.target.path,
+                gltf_json::validation::Checked::Valid(Property::MorphTargetWeights)
+            )
+        })
+        .map(|c| c.target.node.value())
+        .collect()
+}
+
+/// The ancestors of `root` up to the topmost animated one, nearest first (empty when none
+/// above `root` is animated).
+fn animated_path(parent: &[Option<usize>], root: usize, animated: &HashSet<usize>) -> Vec<usize> {
+    let above: Vec<usize> = ancestors(parent, root).into_iter().skip(1).collect();
+    match above.iter().rposition(|a| animated.contains(a)) {
+        Some(top) => above[..=top].to_vec(),
+        None => Vec::new(),
+    }
+}
 
 /// Nodes in the skin's set with no ancestor in the set.
 fn top_joints(parent: &[Option<usize>], set: &[usize], in_set: &HashSet<usize>) -> Vec<usize> {
@@ -489,37 +729,4 @@ fn keyed_pose(
         }
     }
     Ok(pose)
-}
-
-/// The frame rate suggested by key spacing: `1 / median(dt)`, rounded to a whole rate when
-/// within 0.1 % of one; 30 for a single key.
-fn guess_fps(times: &[f64]) -> f64 {
-    let mut dts: Vec<f64> = times
-        .windows(2)
-        .map(|w| w[1] - w[0])
-        .filter(|d| *d > 0.0)
-        .collect();
-    if dts.is_empty() {
-        return 30.0;
-    }
-    dts.sort_by(f64::total_cmp);
-    let fps = 1.0 / dts[dts.len() / 2];
-    let whole = fps.round();
-    if whole >= 1.0 && (fps - whole).abs() < 1e-3 * whole {
-        whole
-    } else {
-        fps
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn fps_guess() {
-        let t: Vec<f64> = (0..10).map(|k| f64::from(k as f32 / 24.0)).collect();
-        assert_eq!(guess_fps(&t), 24.0);
-        assert_eq!(guess_fps(&[0.0]), 30.0);
-    }
 }

@@ -10,7 +10,7 @@ use crate::pose::Pose;
 use crate::skeleton::{Skeleton, validate_name};
 
 use super::channels::Interpolation;
-use super::sampling::{interpolate_pose, resample};
+use super::sampling::{frame_times, interpolate_pose};
 
 /// An animation read from a file: one pose per key time.
 #[derive(Debug, Clone, PartialEq)]
@@ -19,17 +19,25 @@ pub struct ImportedAnimation {
     pub name: String,
     /// The skeleton it animates, an index into [`Imported::skeletons`].
     pub skeleton: SkeletonIndex,
-    /// The file's frame rate (BVH `Frame Time`), or the rate guessed from the key spacing
-    /// (glTF), in frames per second.
+    /// A sampling rate in frames per second, never a grid the keys are moved onto: the
+    /// file's frame rate (BVH `Frame Time`), or for glTF the smallest common rate whose
+    /// frame grid holds every key time (30 when none does).
     pub fps: f64,
-    /// Key times in seconds, strictly increasing.
+    /// Key times in seconds, strictly increasing, exactly the file's (glTF: the union of
+    /// its channels' key times, plus the dense samples of channels the language cannot
+    /// interpolate as the file does, see [`Imported::lossy`]).
     pub times: Vec<f64>,
     /// One pose per key.
     pub frames: Vec<Pose>,
-    /// How the file interpolates between the keys: [`Interpolation::Step`] when every glTF
-    /// channel was STEP, else [`Interpolation::Linear`] (CUBICSPLINE channels are sampled at
-    /// their keys and at the keys of the other channels, exactly).
+    /// How the joints interpolate between the keys when [`Self::joint_interpolation`] does
+    /// not say: [`Interpolation::Step`] when every joint steps, else
+    /// [`Interpolation::Linear`] (plain coordinates linearly, rotations by slerp).
     pub interpolation: Interpolation,
+    /// Per joint of the skeleton (by [`crate::skeleton::JointId`] index), how it
+    /// interpolates between keys: glTF STEP channels [`Interpolation::Step`], LINEAR ones
+    /// [`Interpolation::Linear`] (CUBICSPLINE ones are sampled densely and
+    /// [`Interpolation::Linear`]). Empty: every joint as [`Self::interpolation`].
+    pub joint_interpolation: Vec<Interpolation>,
 }
 
 impl ImportedAnimation {
@@ -43,25 +51,100 @@ impl ImportedAnimation {
             .all(|(k, t)| (t - (t0 + k as f64 / self.fps)).abs() < 1e-6)
     }
 
-    /// The animation as baked frames at its rate (resampled if its keys are not uniform).
+    /// How joint `index` interpolates between keys.
     #[must_use]
-    pub fn to_baked(&self) -> BakedAnimation {
-        let baked = BakedAnimation {
+    pub fn joint_mode(&self, index: usize) -> Interpolation {
+        self.joint_interpolation
+            .get(index)
+            .copied()
+            .unwrap_or(self.interpolation)
+    }
+
+    /// The pose at time `t` (seconds) on `skeleton`: each joint interpolated between its
+    /// neighbouring keys as [`Self::joint_mode`] says, held outside the key range.
+    #[must_use]
+    pub fn pose_at(&self, skeleton: &Skeleton, t: f64) -> Option<Pose> {
+        let n = self.times.len().min(self.frames.len());
+        if n == 0 {
+            return None;
+        }
+        let k = self.times[..n].partition_point(|&x| x <= t);
+        if k == 0 || k == n {
+            return Some(self.frames[k.saturating_sub(1)].clone());
+        }
+        let (t0, t1) = (self.times[k - 1], self.times[k]);
+        let (a, b) = (&self.frames[k - 1], &self.frames[k]);
+        let mut out = interpolate_pose(a, b, (t - t0) / (t1 - t0));
+        for id in skeleton.joint_ids() {
+            if self.joint_mode(id.index()) != Interpolation::Step {
+                continue;
+            }
+            let j = skeleton.joint(id);
+            let range = j.coord_range();
+            if let (Some(dst), Some(src)) = (
+                out.coords_all_mut().get_mut(range.clone()),
+                a.coords_all().get(range),
+            ) {
+                dst.copy_from_slice(src);
+            }
+            if let Some(slot) = j.rot_slot()
+                && let (Some(dst), Some(src)) = (
+                    out.rotations_all_mut().get_mut(slot),
+                    a.rotations_all().get(slot),
+                )
+            {
+                *dst = *src;
+            }
+        }
+        Some(out)
+    }
+
+    /// The animation as baked frames on `skeleton`: every key at its exact time, and the
+    /// frames of its rate in between (CONVENTIONS.md, Animation: `fps` is a sampling rate).
+    #[must_use]
+    pub fn to_baked(&self, skeleton: &Skeleton) -> BakedAnimation {
+        let n = self.times.len().min(self.frames.len());
+        let (times, frames) = match (self.times.first(), self.times.get(n.wrapping_sub(1))) {
+            (Some(&start), Some(&end))
+                if self.fps.is_finite() && self.fps > 0.0 && (end - start) * self.fps < 1e7 =>
+            {
+                let times = merge_times(&frame_times(start, end, self.fps), &self.times[..n]);
+                let frames = times
+                    .iter()
+                    .filter_map(|t| self.pose_at(skeleton, *t))
+                    .collect();
+                (times, frames)
+            }
+            _ => (self.times[..n].to_vec(), self.frames[..n].to_vec()),
+        };
+        BakedAnimation {
             name: self.name.clone(),
             skeleton: self.skeleton,
             fps: self.fps,
-            times: self.times.clone(),
-            frames: self.frames.clone(),
+            times,
+            frames,
             pins: Vec::new(),
             goals: Vec::new(),
-        };
-        if self.is_uniform() || self.interpolation == Interpolation::Step {
-            return baked;
         }
-        // Imported joints carry one rotation each: the rotation slots count the joints.
-        let joints = self.frames.first().map_or(1, |p| p.rotations_all().len());
-        resample(&baked, self.fps, joints).unwrap_or(baked)
     }
+}
+
+/// The sorted union of frame times and key times, a frame within 1e-9 s of a key giving
+/// way to the key (whose time is exact).
+fn merge_times(frames: &[f64], keys: &[f64]) -> Vec<f64> {
+    let mut all: Vec<f64> = keys.to_vec();
+    all.extend(
+        frames
+            .iter()
+            .filter(|f| {
+                let i = keys.partition_point(|k| k < f);
+                let near = |j: usize| keys.get(j).is_some_and(|k| (k - *f).abs() < 1e-9);
+                !(near(i) || i > 0 && near(i - 1))
+            })
+            .copied(),
+    );
+    all.sort_by(f64::total_cmp);
+    all
 }
 
 /// The result of an import.
@@ -74,6 +157,10 @@ pub struct Imported {
     /// What the importer guessed, renamed or dropped, one sentence each (joint-type guesses,
     /// names changed to fit the name rules, unsupported channels), for the user to read.
     pub notes: Vec<String>,
+    /// What the script cannot carry as the file has it, one sentence each (channels
+    /// sampled densely because the language cannot interpolate them as the file does, node
+    /// scale dropped): also in [`Self::notes`]; `kinema import` prints these on stderr.
+    pub lossy: Vec<String>,
 }
 
 impl Imported {
@@ -86,7 +173,7 @@ impl Imported {
             animations: self
                 .animations
                 .iter()
-                .map(ImportedAnimation::to_baked)
+                .filter_map(|a| Some(a.to_baked(self.skeletons.get(a.skeleton.0)?)))
                 .collect(),
         }
     }

@@ -15,9 +15,11 @@
 //! | `channels.rs` | animation tracks and glTF animation channels |
 //! | `sampling.rs` | local TRS of a joint, pose interpolation, resampling (`--bake`) |
 //! | `glb.rs` | the GLB container |
-//! | `bvh_write.rs` / `bvh_read.rs` | BVH writer and reader |
+//! | `bvh_write.rs` / `bvh_read.rs` | BVH writer and reader (reader: joints from channels) |
+//! | `bvh_read_syntax.rs` / `bvh_read_motion.rs` | BVH reader: tokens and HIERARCHY; MOTION |
 //! | `gltf_read.rs` | glTF reader: container, buffers, accessors, node tree, channels |
 //! | `gltf_skin.rs` | glTF skins into skeletons, sampled channels into keyed poses |
+//! | `gltf_read_motion.rs` | glTF reader: kept key times, per-joint interpolation, dense sampling |
 //! | `imported.rs` | the importers' result and its conversion to a `Model` |
 //! | `atomic.rs` | atomic file writes (exclusive random temporaries, permissions kept) |
 //! | `gltf_publish.rs` | publishing a `.gltf` and its uniquely named `.bin` as a consistent pair |
@@ -26,6 +28,8 @@
 
 mod atomic;
 mod bvh_read;
+mod bvh_read_motion;
+mod bvh_read_syntax;
 mod bvh_write;
 mod channels;
 mod error;
@@ -34,6 +38,7 @@ mod gltf_buffer;
 mod gltf_doc;
 mod gltf_publish;
 mod gltf_read;
+mod gltf_read_motion;
 mod gltf_skin;
 mod imported;
 mod mesh;
@@ -44,7 +49,7 @@ mod written;
 use std::path::Path;
 
 pub use atomic::{STALE_AFTER, write_atomic};
-pub use bvh_read::{BvhReadOptions, read_bvh, read_bvh_str};
+pub use bvh_read::{BvhPositions, BvhReadOptions, read_bvh, read_bvh_str};
 pub use bvh_write::{BvhWriteOptions, MAX_INDENT as MAX_BVH_INDENT, bvh_string};
 pub use channels::{AnimationTracks, Interpolation, Track, TrackValues, tracks_from_baked};
 pub use error::{ExportError, FilePosition, ImportError};

@@ -1,0 +1,225 @@
+//! The BVH reader's MOTION section: `Frames:`, `Frame Time:`, then one line of channel
+//! values per frame, each line turned into one pose per skeleton (position channels
+//! replacing or adding to the OFFSET as [`BvhPositions`] says; angles in degrees).
+
+use glam::{DQuat, DVec3};
+
+use super::ImportError;
+use super::bvh_read::{BvhReadOptions, Slot, TurnKind, axis_vec};
+use super::bvh_read_syntax::{Channel, Cursor, RawJoint, Token, parse_number};
+use super::channels::Interpolation;
+use super::imported::ImportedAnimation;
+use crate::model::SkeletonIndex;
+use crate::pose::Pose;
+use crate::skeleton::Skeleton;
+
+#[cfg(doc)]
+use super::bvh_read::BvhPositions;
+
+/// Reads the MOTION section after the hierarchy: one animation per skeleton with a frame.
+pub(super) fn read_motion(
+    c: &mut Cursor<'_>,
+    raw: &[RawJoint],
+    slots: &[Slot],
+    skeletons: &[Skeleton],
+    options: &BvhReadOptions,
+    notes: &mut Vec<String>,
+) -> Result<Vec<ImportedAnimation>, ImportError> {
+    let (frame_count, dt, mut line) = motion_header(c)?;
+    let total: usize = raw.iter().map(|j| j.channels.len()).sum();
+    let mut frames: Vec<Vec<Pose>> = skeletons
+        .iter()
+        .map(|_| Vec::with_capacity(frame_count.min(c.lines.len())))
+        .collect();
+    let mut values = Vec::with_capacity(total);
+    let lines = &c.lines;
+    let mut read = 0;
+    while read < frame_count {
+        let Some(l) = lines.get(line) else {
+            return Err(ImportError::bvh(
+                lines.len().max(1),
+                1,
+                format!("the file ends after {read} of {frame_count} frames"),
+            ));
+        };
+        line += 1;
+        if l.trim().is_empty() {
+            continue;
+        }
+        frame_values(l, line, &mut values)?;
+        if values.len() != total {
+            return Err(ImportError::bvh(
+                line,
+                1,
+                format!(
+                    "frame {} has {} values; the hierarchy has {total} channels",
+                    read + 1,
+                    values.len()
+                ),
+            ));
+        }
+        let poses = frame_poses(&values, raw, slots, skeletons, options)?;
+        for (list, p) in frames.iter_mut().zip(poses) {
+            list.push(p);
+        }
+        read += 1;
+    }
+    if lines[line.min(lines.len())..]
+        .iter()
+        .any(|l| !l.trim().is_empty())
+    {
+        notes.push(format!("the file has more data lines than its {frame_count} frames; the extra lines were ignored"));
+    }
+    let fps = 1.0 / dt;
+    let times: Vec<f64> = (0..frame_count).map(|k| k as f64 * dt).collect();
+    Ok(frames
+        .into_iter()
+        .enumerate()
+        .filter(|(_, f)| !f.is_empty())
+        .map(|(k, frames)| ImportedAnimation {
+            name: skeletons[k].name().to_string(),
+            skeleton: SkeletonIndex(k),
+            fps,
+            times: times.clone(),
+            frames,
+            interpolation: Interpolation::Linear,
+            joint_interpolation: Vec::new(),
+        })
+        .collect())
+}
+
+/// `Frames: N` and `Frame Time: DT` (either with its colon apart): the frame count, the
+/// frame time in seconds (positive) and the 1-based line of the frame time (data starts on
+/// the next line).
+fn motion_header(c: &mut Cursor<'_>) -> Result<(usize, f64, usize), ImportError> {
+    let frames_tok = c.expect("`Frames:`")?;
+    let count = if frames_tok.text.eq_ignore_ascii_case("frames:") {
+        c.expect("the frame count")?
+    } else if frames_tok.text.eq_ignore_ascii_case("frames") {
+        c.keyword(":")?;
+        c.expect("the frame count")?
+    } else {
+        return Err(ImportError::bvh(
+            frames_tok.line,
+            frames_tok.column,
+            format!("expected `Frames:`, found `{}`", frames_tok.text),
+        ));
+    };
+    let frame_count = count.text.parse::<usize>().map_err(|_| {
+        ImportError::bvh(
+            count.line,
+            count.column,
+            format!("expected a frame count, found `{}`", count.text),
+        )
+    })?;
+    c.keyword("Frame")?;
+    let time_tok = c.expect("`Time:`")?;
+    if !time_tok.text.eq_ignore_ascii_case("time:") {
+        if time_tok.text.eq_ignore_ascii_case("time") {
+            c.keyword(":")?;
+        } else {
+            return Err(ImportError::bvh(
+                time_tok.line,
+                time_tok.column,
+                format!("expected `Time:`, found `{}`", time_tok.text),
+            ));
+        }
+    }
+    let dt_tok = c.expect("the frame time")?;
+    let dt = parse_number(dt_tok, "the frame time in seconds")?;
+    if dt <= 0.0 {
+        return Err(ImportError::bvh(
+            dt_tok.line,
+            dt_tok.column,
+            format!("the frame time {dt} is not positive"),
+        ));
+    }
+    Ok((frame_count, dt, dt_tok.line))
+}
+
+/// The numbers of one frame line (`line`, 1-based) into `values`.
+fn frame_values(l: &str, line: usize, values: &mut Vec<f64>) -> Result<(), ImportError> {
+    values.clear();
+    // Byte and character position after the last token, advanced token by token so a
+    // long line is read in linear time (a 600,000-value line once took 18 s).
+    let (mut col, mut chars) = (0, 0);
+    for tok in l.split_whitespace() {
+        let at = l[col..].find(tok).map_or(col, |p| col + p);
+        chars += l[col..at].chars().count();
+        let t = Token {
+            text: tok,
+            line,
+            column: chars + 1,
+        };
+        chars += tok.chars().count();
+        col = at + tok.len();
+        values.push(parse_number(t, "a channel value")?);
+    }
+    Ok(())
+}
+
+/// One frame's values as one pose per skeleton.
+fn frame_poses(
+    values: &[f64],
+    raw: &[RawJoint],
+    slots: &[Slot],
+    skeletons: &[Skeleton],
+    options: &BvhReadOptions,
+) -> Result<Vec<Pose>, ImportError> {
+    let s = options.scale;
+    let mut next = 0;
+    let mut poses: Vec<Pose> = skeletons.iter().map(Pose::rest).collect();
+    for (j, slot) in raw.iter().zip(slots) {
+        let sk = &skeletons[slot.skeleton];
+        let pose = &mut poses[slot.skeleton];
+        let v = &values[next..next + j.channels.len()];
+        next += j.channels.len();
+        let mut pos = Vec::new();
+        let mut rot_axes = Vec::new();
+        let mut rot_vals = Vec::new();
+        for (ch, x) in j.channels.iter().zip(v) {
+            match ch {
+                Channel::Position(a) => {
+                    pos.push((*a, options.positions.displacement(*a, *x, j.offset, s)));
+                }
+                Channel::Rotation(a) => {
+                    rot_axes.push(*a);
+                    rot_vals.push(x.to_radians());
+                }
+            }
+        }
+        let quat = rot_axes
+            .iter()
+            .zip(&rot_vals)
+            .fold(DQuat::IDENTITY, |q, (a, x)| {
+                q * DQuat::from_axis_angle(axis_vec(*a), *x)
+            });
+        if slot.kind == TurnKind::Root {
+            let id = sk.find(slot.turn.as_deref().unwrap_or(""))?;
+            let mut p = DVec3::ZERO;
+            for (a, x) in &pos {
+                p[*a] += x;
+            }
+            pose.set_coords(sk, id, &p.to_array())?;
+            pose.set_rotation(sk, id, quat)?;
+            continue;
+        }
+        if let Some(n) = &slot.slide {
+            let id = sk.find(n)?;
+            let p: Vec<f64> = pos.iter().map(|x| x.1).collect();
+            pose.set_coords(sk, id, &p)?;
+        }
+        if let Some(n) = &slot.turn {
+            let id = sk.find(n)?;
+            match slot.kind {
+                TurnKind::Gimbal => {
+                    pose.set_coords(sk, id, &[rot_vals[2], rot_vals[1], rot_vals[0]])?;
+                }
+                TurnKind::Free => pose.set_rotation(sk, id, quat)?,
+                TurnKind::Axes if rot_vals.is_empty() => {}
+                _ => pose.set_coords(sk, id, &rot_vals)?,
+            }
+        }
+    }
+    Ok(poses)
+}
