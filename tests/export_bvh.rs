@@ -12,8 +12,8 @@ use export_support::{
 };
 use glam::{DQuat, DVec3};
 use kinema::export::{
-    BvhReadOptions, BvhWriteOptions, ExportOptions, FilePosition, ImportError, bvh_string,
-    read_bvh, read_bvh_str,
+    BvhPositions, BvhReadOptions, BvhWriteOptions, ExportOptions, FilePosition, ImportError,
+    bvh_string, read_bvh, read_bvh_str,
 };
 
 fn fixture(name: &str) -> std::path::PathBuf {
@@ -70,6 +70,7 @@ fn round_trip_z_up_in_centimetres() {
         &BvhReadOptions {
             z_up: true,
             scale: 0.01,
+            ..BvhReadOptions::default()
         },
     );
 }
@@ -150,6 +151,7 @@ fn cmu_style_file_matches_hand_computed_positions() {
         &BvhReadOptions {
             scale: CMU,
             z_up: false,
+            ..BvhReadOptions::default()
         },
     )
     .unwrap();
@@ -194,6 +196,7 @@ fn mocap_file_with_two_roots_crlf_and_odd_channels() {
         &BvhReadOptions {
             scale: 0.01,
             z_up: false,
+            ..BvhReadOptions::default()
         },
     )
     .unwrap();
@@ -219,14 +222,39 @@ fn mocap_file_with_two_roots_crlf_and_odd_channels() {
         "hinge"
     );
     assert!(!imported.notes.is_empty());
-    // Frame 1: hips at (0, 95, 0) + (10, -5, 3) cm, turned 90° about X (X Y Z order).
+    // Frame 1: hips at (10, -5, 3) cm, its position channels replacing its OFFSET (0, 95, 0)
+    // as Blender, bvhio and MotionBuilder read them; turned 90° about X (X Y Z order).
     let f = &imported.animations[0].frames[1];
     let points = named_points(s, f);
-    let hips = DVec3::new(0.10, 0.90, 0.03);
+    let hips = DVec3::new(0.10, -0.05, 0.03);
     let get = |n: &str| points.iter().find(|(m, _)| m == n).unwrap().1;
     assert!((get("mixamorig_Hips") - hips).length() < 1e-12);
     let spine = hips + DQuat::from_rotation_x(90f64.to_radians()) * DVec3::new(0.0, 0.10, 0.0);
     assert!((get("mixamorig_Spine") - spine).length() < 1e-12);
+    // Read as three.js does, the channels add to the OFFSET: (0, 95, 0) + (10, -5, 3) cm;
+    // the prop at (1, 2, 3) cm from the spine either way but for its OFFSET (0, 5, 5) cm.
+    let add = read_bvh(
+        &fixture("mocap_two_roots.bvh"),
+        &BvhReadOptions {
+            scale: 0.01,
+            positions: BvhPositions::Add,
+            ..BvhReadOptions::default()
+        },
+    )
+    .unwrap();
+    let added = named_points(&add.skeletons[0], &add.animations[0].frames[1]);
+    let get_added = |n: &str| added.iter().find(|(m, _)| m == n).unwrap().1;
+    assert!((get_added("mixamorig_Hips") - DVec3::new(0.10, 0.90, 0.03)).length() < 1e-12);
+    let prop = |p: &[(String, DVec3)]| {
+        let spine = p.iter().find(|(m, _)| m == "mixamorig_Spine").unwrap().1;
+        let prop = p.iter().find(|(m, _)| m == "Prop").unwrap().1;
+        prop - spine
+    };
+    // The hips' 90° about X, then the spine's 45° about Z.
+    let turn =
+        DQuat::from_rotation_x(90f64.to_radians()) * DQuat::from_rotation_z(45f64.to_radians());
+    assert!((prop(&points) - turn * DVec3::new(0.01, 0.02, 0.03)).length() < 1e-12);
+    assert!((prop(&added) - turn * DVec3::new(0.01, 0.07, 0.08)).length() < 1e-12);
     // The second root only translates.
     let ball = &imported.skeletons[1];
     let p = named_points(ball, &imported.animations[1].frames[1]);

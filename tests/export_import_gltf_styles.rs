@@ -515,7 +515,13 @@ fn check_blender_style(text: &str, doc: &Value) {
         let frames = doc["animations"][name]["frames"]
             .as_array()
             .unwrap_or_else(|| panic!("animation {name} missing: {doc}"));
-        assert_eq!(frames.len(), if name == "Walk" { 5 } else { 3 }, "{name}");
+        // Sampled at a common rate whose grid holds the keys (Walk's CUBICSPLINE channel
+        // also densely between its 5 keys); every frame is checked against the file below.
+        assert!(
+            frames.len() > if name == "Walk" { 5 } else { 3 },
+            "{name}: {}",
+            frames.len()
+        );
         for fr in frames {
             let t = fr["t"].as_f64().unwrap();
             for (i, p) in expected(&nodes, &channels, t) {

@@ -159,8 +159,10 @@ pub fn bake<S: FrameSolver>(
     tracks: &[IkTrack],
     solver: &mut S,
 ) -> Result<Baked, AnimError> {
+    // Every key at its exact time too: `fps` is a sampling rate, not a grid for the keys.
     let grid = FrameTimes::new(clip.start_time(), clip.end_time(), fps)?;
     super::check_joint_frames(grid.frame_count() as f64, skeleton.len())?;
+    let grid = super::time::with_key_times(grid, clip.key_times());
     let mut anim = Pose::rest(skeleton);
     let mut world_anim = WorldTransforms::new(skeleton);
     let mut world = WorldTransforms::new(skeleton);
@@ -205,8 +207,8 @@ pub fn bake<S: FrameSolver>(
     let mut near_lock: Vec<Option<(f64, f64)>> = vec![None; skeleton.len()];
     let mut goals: Vec<FrameGoal> = Vec::with_capacity(tracks.len());
     let mut stats = SolveStats::default();
-    let mut times = Vec::with_capacity(grid.frame_count());
-    let mut frames = Vec::with_capacity(grid.frame_count());
+    let mut times = Vec::with_capacity(grid.len());
+    let mut frames = Vec::with_capacity(grid.len());
     for t in grid {
         clip.sample(t, &mut anim)?;
         forward(skeleton, &anim, &mut world_anim);

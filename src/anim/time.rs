@@ -146,6 +146,41 @@ impl Iterator for FrameTimes {
 
 impl ExactSizeIterator for FrameTimes {}
 
+/// The frame times of `grid` and the key times `keys` (sorted) inside its range, in order:
+/// a frame within [`FrameTimes::ON_GRID_TOLERANCE`] frames of a key gives way to the key,
+/// whose time is exact (CONVENTIONS.md, Animation: an export at a rate includes every key
+/// time). At most `keys.len()` more times than the grid.
+#[must_use]
+pub fn with_key_times(grid: FrameTimes, keys: &[f64]) -> Vec<f64> {
+    let (start, end, tol) = (
+        grid.start,
+        grid.end,
+        FrameTimes::ON_GRID_TOLERANCE / grid.fps,
+    );
+    let keys: Vec<f64> = keys
+        .iter()
+        .copied()
+        .filter(|k| *k >= start - tol && *k <= end + tol)
+        .collect();
+    let mut out = Vec::with_capacity(grid.frame_count() + keys.len());
+    let mut k = 0;
+    for t in grid {
+        while k < keys.len() && keys[k] < t - tol {
+            out.push(keys[k]);
+            k += 1;
+        }
+        if k < keys.len() && (keys[k] - t).abs() <= tol {
+            out.push(keys[k]);
+            k += 1;
+        } else {
+            out.push(t);
+        }
+    }
+    out.extend_from_slice(&keys[k..]);
+    out.dedup();
+    out
+}
+
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
 mod tests {
@@ -153,6 +188,20 @@ mod tests {
 
     fn frames(start: f64, end: f64, fps: f64) -> Vec<f64> {
         FrameTimes::new(start, end, fps).unwrap().collect()
+    }
+
+    #[test]
+    fn key_times_are_kept_exactly_among_the_frames() {
+        let grid = FrameTimes::new(0.0, 1.0, 2.0).unwrap();
+        assert_eq!(
+            with_key_times(grid, &[0.0, 0.37, 0.5 + 1e-9, 1.0]),
+            vec![0.0, 0.37, 0.5 + 1e-9, 1.0]
+        );
+        let grid = FrameTimes::new(0.0, 1.0, 4.0).unwrap();
+        assert_eq!(
+            with_key_times(grid, &[0.1, 0.9]),
+            vec![0.0, 0.1, 0.25, 0.5, 0.75, 0.9, 1.0]
+        );
     }
 
     #[test]

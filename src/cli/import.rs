@@ -130,7 +130,8 @@ pub fn import_script(
     })
 }
 
-/// `kinema import FILE -o OUT.kin`.
+/// `kinema import FILE -o OUT.kin`. 85 lines: the checks, the import and the write, each
+/// with its message, in the order the user meets them.
 #[must_use]
 pub fn import(args: &ImportArgs) -> ExitCode {
     if let Some(tol) = args.reduce

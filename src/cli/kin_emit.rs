@@ -21,7 +21,7 @@ use super::kin_names::Idents;
 use super::kin_text::{
     Out, comment_line, kind_text, limits_text, quat_text, quoted_names, vec3_text,
 };
-use crate::export::{Imported, ImportedAnimation, Interpolation, reduce_keys};
+use crate::export::{Imported, ImportedAnimation, Interpolation};
 use crate::fk::{WorldTransforms, forward};
 use crate::lang::fmt::MAX_INDENT;
 use crate::pose::Pose;
@@ -276,7 +276,7 @@ fn write_skeleton(
     let _ = writeln!(out.text, "}}");
 }
 
-/// The frames to key: all of them, or those [`reduce_keys`] keeps (LINEAR animations), or
+/// The frames to key: all of them, or those [`ImportedAnimation::reduce`] keeps (LINEAR animations), or
 /// those that differ from the last kept one by more than the tolerance (STEP animations,
 /// which hold each key until the next).
 fn kept_frames(s: &Skeleton, a: &ImportedAnimation, reduce: Option<f64>) -> Vec<usize> {
@@ -285,7 +285,7 @@ fn kept_frames(s: &Skeleton, a: &ImportedAnimation, reduce: Option<f64>) -> Vec<
         return (0..n).collect();
     };
     if a.interpolation != Interpolation::Step {
-        return reduce_keys(s, &a.times[..n], &a.frames[..n], tol);
+        return a.reduce(s, tol);
     }
     let mut world = WorldTransforms::new(s);
     let mut points = |p: &Pose| {

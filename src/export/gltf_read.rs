@@ -398,23 +398,7 @@ impl Reader<'_> {
             let start = a_off + e * stride;
             for c in 0..comps {
                 let o = start + c * size;
-                let b = &view_bytes[o..o + size];
-                let x = match ct {
-                    ComponentType::F32 => f64::from(f32::from_le_bytes([b[0], b[1], b[2], b[3]])),
-                    ComponentType::U8 if a.normalized => f64::from(b[0]) / 255.0,
-                    ComponentType::I8 if a.normalized => (f64::from(b[0] as i8) / 127.0).max(-1.0),
-                    ComponentType::U16 if a.normalized => {
-                        f64::from(u16::from_le_bytes([b[0], b[1]])) / 65535.0
-                    }
-                    ComponentType::I16 if a.normalized => {
-                        (f64::from(i16::from_le_bytes([b[0], b[1]])) / 32767.0).max(-1.0)
-                    }
-                    ComponentType::U8 => f64::from(b[0]),
-                    ComponentType::I8 => f64::from(b[0] as i8),
-                    ComponentType::U16 => f64::from(u16::from_le_bytes([b[0], b[1]])),
-                    ComponentType::I16 => f64::from(i16::from_le_bytes([b[0], b[1]])),
-                    ComponentType::U32 => f64::from(u32::from_le_bytes([b[0], b[1], b[2], b[3]])),
-                };
+                let x = component(ct, a.normalized, &view_bytes[o..o + size]);
                 if !x.is_finite() {
                     return Err(err(
                         p.clone(),
@@ -596,7 +580,8 @@ impl Reader<'_> {
         Ok(imported)
     }
 
-    /// Every animation's channels, read and checked.
+    /// Every animation's channels, read and checked. 83 lines: one check after another in
+    /// the order the specification lists them, each with its own JSON path.
     fn read_channels(&self) -> Result<Vec<(String, Vec<ChannelKeys>)>, ImportError> {
         let mut out = Vec::new();
         for (a, anim) in self.root.animations.iter().enumerate() {
@@ -679,6 +664,25 @@ impl Reader<'_> {
             out.push((name, list));
         }
         Ok(out)
+    }
+}
+
+/// One accessor component from its little-endian bytes `b` (`ct.size()` of them), as a
+/// float; normalized integers mapped to [0, 1] or [-1, 1] (glTF 2.0 §3.6.2.4).
+fn component(ct: ComponentType, normalized: bool, b: &[u8]) -> f64 {
+    match ct {
+        ComponentType::F32 => f64::from(f32::from_le_bytes([b[0], b[1], b[2], b[3]])),
+        ComponentType::U8 if normalized => f64::from(b[0]) / 255.0,
+        ComponentType::I8 if normalized => (f64::from(b[0] as i8) / 127.0).max(-1.0),
+        ComponentType::U16 if normalized => f64::from(u16::from_le_bytes([b[0], b[1]])) / 65535.0,
+        ComponentType::I16 if normalized => {
+            (f64::from(i16::from_le_bytes([b[0], b[1]])) / 32767.0).max(-1.0)
+        }
+        ComponentType::U8 => f64::from(b[0]),
+        ComponentType::I8 => f64::from(b[0] as i8),
+        ComponentType::U16 => f64::from(u16::from_le_bytes([b[0], b[1]])),
+        ComponentType::I16 => f64::from(i16::from_le_bytes([b[0], b[1]])),
+        ComponentType::U32 => f64::from(u32::from_le_bytes([b[0], b[1], b[2], b[3]])),
     }
 }
 

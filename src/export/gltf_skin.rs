@@ -43,6 +43,8 @@ pub(super) struct SkeletonReader<'r, 'a> {
 }
 
 impl<'r, 'a> SkeletonReader<'r, 'a> {
+    /// The joints and effectors of joint set `set`. 85 lines: the root choice and the one
+    /// depth-first walk that sorts nodes into joints, folded nodes and effectors.
     pub(super) fn new(
         reader: &'r Reader<'a>,
         parent: &'r [Option<usize>],

@@ -73,8 +73,20 @@ impl ImportedAnimation {
             return Some(self.frames[k.saturating_sub(1)].clone());
         }
         let (t0, t1) = (self.times[k - 1], self.times[k]);
-        let (a, b) = (&self.frames[k - 1], &self.frames[k]);
-        let mut out = interpolate_pose(a, b, (t - t0) / (t1 - t0));
+        let out = self.blend(
+            skeleton,
+            &self.frames[k - 1],
+            &self.frames[k],
+            (t - t0) / (t1 - t0),
+        );
+        Some(out)
+    }
+
+    /// The pose a fraction `u` of the way from key `a` to key `b`: each joint as
+    /// [`Self::joint_mode`] says (step joints hold `a`, the others as [`interpolate_pose`]).
+    #[must_use]
+    pub fn blend(&self, skeleton: &Skeleton, a: &Pose, b: &Pose, u: f64) -> Pose {
+        let mut out = interpolate_pose(a, b, u);
         for id in skeleton.joint_ids() {
             if self.joint_mode(id.index()) != Interpolation::Step {
                 continue;
@@ -96,7 +108,22 @@ impl ImportedAnimation {
                 *dst = *src;
             }
         }
-        Some(out)
+        out
+    }
+
+    /// The keys to keep so that interpolating between them as the animation does
+    /// ([`Self::blend`]) reproduces every dropped key's world joint and effector positions
+    /// within `tolerance` metres; see [`reduce_keys`].
+    #[must_use]
+    pub fn reduce(&self, skeleton: &Skeleton, tolerance: f64) -> Vec<usize> {
+        let n = self.times.len().min(self.frames.len());
+        reduce_keys_with(
+            skeleton,
+            &self.times[..n],
+            &self.frames[..n],
+            tolerance,
+            |a, b, u| self.blend(skeleton, a, b, u),
+        )
     }
 
     /// The animation as baked frames on `skeleton`: every key at its exact time, and the
@@ -191,6 +218,17 @@ pub fn reduce_keys(
     frames: &[Pose],
     tolerance: f64,
 ) -> Vec<usize> {
+    reduce_keys_with(skeleton, times, frames, tolerance, interpolate_pose)
+}
+
+/// [`reduce_keys`] with the interpolation `blend(a, b, u)` between two kept frames.
+fn reduce_keys_with(
+    skeleton: &Skeleton,
+    times: &[f64],
+    frames: &[Pose],
+    tolerance: f64,
+    blend: impl Fn(&Pose, &Pose, f64) -> Pose,
+) -> Vec<usize> {
     let n = times.len().min(frames.len());
     if n <= 2 {
         return (0..n).collect();
@@ -212,7 +250,7 @@ pub fn reduce_keys(
     let fits = |i: usize, j: usize, world: &mut WorldTransforms| {
         (i + 1..j).all(|k| {
             let u = (times[k] - times[i]) / (times[j] - times[i]);
-            let p = positions(&interpolate_pose(&frames[i], &frames[j], u), world);
+            let p = positions(&blend(&frames[i], &frames[j], u), world);
             p.iter()
                 .zip(&reference[k])
                 .all(|(a, b)| (*a - *b).length() <= tolerance)
