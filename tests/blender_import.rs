@@ -252,3 +252,17 @@ fn node_scale_is_kept_in_the_positions_and_said() {
         assert!(d <= BOUND, "{t} s: `{bone}` is {d} m off the file");
     }
 }
+
+/// `fps` is a sampling rate: a key off the frame grid is baked at its own time (issue 20,
+/// point 4: `fps 1.111` once made `run -o` write 3 frames and skip keys).
+#[test]
+fn keys_off_the_frame_grid_keep_their_times() {
+    let src = "skeleton s {\n  root r at (0, 0, 0) {\n    joint j: hinge(z) at (1, 0, 0)\n  }\n}\n\
+               animation a on s {\n  fps 2\n  interpolate * linear\n  0s: { j = 0rad }\n  0.37s: { j = 1rad }\n  1.2s: { j = 0.5rad }\n}\n";
+    let (model, _) = kinema::lang::eval_source("k.kin", src).unwrap();
+    let times = &model.animations[0].times;
+    for key in [0.0, 0.37, 1.2] {
+        assert!(times.contains(&key), "{key} s not in {times:?}");
+    }
+    assert!(times.contains(&0.5) && times.contains(&1.0), "{times:?}");
+}
