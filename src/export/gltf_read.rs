@@ -298,7 +298,9 @@ pub(super) struct Reader<'a> {
 }
 
 impl Reader<'_> {
-    /// Reads accessor `index` as floats, `expect` components per element.
+    /// Reads accessor `index` as floats, `expect` components per element. 111 lines: each
+    /// bound (type, view, buffer, stride, offset, count) is checked with its own JSON path
+    /// before a byte is read.
     fn accessor(
         &self,
         index: usize,
