@@ -205,6 +205,8 @@ fn walk_round_trips_through_glb_gltf_and_bvh() {
             .as_array()
             .unwrap()
             .len();
+        // The script's own 61 frames (its keys on the 60 fps grid, read back from f32 key
+        // times without doubling a frame), or 31 when `--bake` resamples.
         let expected = if extra.is_empty() { 61 } else { 31 };
         assert_eq!(frames, expected, "{file}");
     }

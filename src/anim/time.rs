@@ -147,16 +147,14 @@ impl Iterator for FrameTimes {
 impl ExactSizeIterator for FrameTimes {}
 
 /// The frame times of `grid` and the key times `keys` (sorted) inside its range, in order:
-/// a frame within [`FrameTimes::ON_GRID_TOLERANCE`] frames of a key gives way to the key,
+/// a frame within [`FrameTimes::ON_GRID_TOLERANCE`] frames, or within f32 rounding
+/// (`2e-7 · |t|`: key times read from glTF files are f32), of a key gives way to the key,
 /// whose time is exact (CONVENTIONS.md, Animation: an export at a rate includes every key
 /// time). At most `keys.len()` more times than the grid.
 #[must_use]
 pub fn with_key_times(grid: FrameTimes, keys: &[f64]) -> Vec<f64> {
-    let (start, end, tol) = (
-        grid.start,
-        grid.end,
-        FrameTimes::ON_GRID_TOLERANCE / grid.fps,
-    );
+    let (start, end) = (grid.start, grid.end);
+    let tol = FrameTimes::ON_GRID_TOLERANCE / grid.fps + 2e-7 * start.abs().max(end.abs());
     let keys: Vec<f64> = keys
         .iter()
         .copied()
