@@ -91,6 +91,43 @@ pub fn tracks_from_baked(
     skeleton: &Skeleton,
     anim: &BakedAnimation,
 ) -> Result<AnimationTracks, ExportError> {
+    check_frames(skeleton, anim)?;
+    let times: Arc<[f64]> = anim.times.clone().into();
+    let mut tracks = Vec::new();
+    for id in skeleton.joint_ids() {
+        let joint = skeleton.joint(id);
+        let translates = matches!(
+            joint.kind(),
+            JointKind::Root | JointKind::Translational { .. }
+        );
+        let rotates = !matches!(joint.kind(), JointKind::Translational { .. });
+        let trs: Vec<(DVec3, DQuat)> = anim.frames.iter().map(|p| local_trs(joint, p)).collect();
+        let linear = |values| Track {
+            joint: id,
+            interpolation: Interpolation::Linear,
+            times: times.clone(),
+            values,
+        };
+        if translates {
+            tracks.push(linear(TrackValues::Translation(
+                trs.iter().map(|x| x.0).collect(),
+            )));
+        }
+        if rotates {
+            tracks.push(linear(TrackValues::Rotation(
+                trs.iter().map(|x| x.1).collect(),
+            )));
+        }
+    }
+    Ok(AnimationTracks {
+        name: anim.name.clone(),
+        tracks,
+    })
+}
+
+/// Refuses an animation without frames, with times and frames that differ in number, or
+/// with a frame that does not fit `skeleton` ([`ExportError::Inconsistent`]).
+pub(super) fn check_frames(skeleton: &Skeleton, anim: &BakedAnimation) -> Result<(), ExportError> {
     if anim.times.len() != anim.frames.len() || anim.frames.is_empty() {
         return Err(ExportError::Inconsistent {
             what: format!(
@@ -113,37 +150,7 @@ pub fn tracks_from_baked(
             ),
         });
     }
-    let times: Arc<[f64]> = anim.times.clone().into();
-    let mut tracks = Vec::new();
-    for id in skeleton.joint_ids() {
-        let joint = skeleton.joint(id);
-        let translates = matches!(
-            joint.kind(),
-            JointKind::Root | JointKind::Translational { .. }
-        );
-        let rotates = !matches!(joint.kind(), JointKind::Translational { .. });
-        let trs: Vec<(DVec3, DQuat)> = anim.frames.iter().map(|p| local_trs(joint, p)).collect();
-        if translates {
-            tracks.push(Track {
-                joint: id,
-                interpolation: Interpolation::Linear,
-                times: times.clone(),
-                values: TrackValues::Translation(trs.iter().map(|x| x.0).collect()),
-            });
-        }
-        if rotates {
-            tracks.push(Track {
-                joint: id,
-                interpolation: Interpolation::Linear,
-                times: times.clone(),
-                values: TrackValues::Rotation(trs.iter().map(|x| x.1).collect()),
-            });
-        }
-    }
-    Ok(AnimationTracks {
-        name: anim.name.clone(),
-        tracks,
-    })
+    Ok(())
 }
 
 /// Appends `anim` to the document as one glTF animation whose channels target
