@@ -248,8 +248,10 @@ pub(crate) fn write_motion(
                     times: baked.times.clone(),
                     frames: baked.frames.clone(),
                     interpolation: crate::export::Interpolation::Linear,
+                    joint_interpolation: Vec::new(),
                 }],
                 notes: Vec::new(),
+                lossy: Vec::new(),
             };
             imported_kin_text(&imported, source, output).and_then(|text| {
                 crate::export::write_atomic(output, text.as_bytes()).map_err(|e| e.to_string())

@@ -12,7 +12,9 @@ use std::process::ExitCode;
 
 use super::script::print_diagnostics;
 use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
-use crate::export::{BvhReadOptions, FilePosition, ImportError, Imported, write_atomic};
+use crate::export::{
+    BvhPositions, BvhReadOptions, FilePosition, ImportError, Imported, write_atomic,
+};
 pub use crate::import::{ImportFailure, ImportedScript, import_script};
 use crate::lang;
 
@@ -38,6 +40,20 @@ pub struct ImportArgs {
     /// BVH: the file comes from a Z-up tool (+Z up, -Y forward); it is turned to +Y up.
     #[arg(long)]
     pub z_up: bool,
+    /// BVH: how position channels combine with a joint's OFFSET.
+    #[arg(long, value_name = "READING", default_value = BvhPositions::Replace.name(), value_parser = bvh_positions())]
+    pub bvh_positions: BvhPositions,
+}
+
+/// The values of `--bvh-positions`, from [`BvhPositions::TABLE`].
+fn bvh_positions() -> impl clap::builder::TypedValueParser<Value = BvhPositions> {
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser as _};
+    PossibleValuesParser::new(
+        BvhPositions::TABLE
+            .iter()
+            .map(|(name, _, help)| PossibleValue::new(*name).help(*help)),
+    )
+    .map(|name| BvhPositions::from_name(&name).unwrap_or_default())
 }
 
 /// The process exit code of a failed import: 2 for a file that cannot be read or has an
@@ -76,7 +92,8 @@ pub fn imported_kin_text(
     Ok(text)
 }
 
-/// `kinema import FILE -o OUT.kin`.
+/// `kinema import FILE -o OUT.kin`. 85 lines: the checks, the import and the write, each
+/// with its message, in the order the user meets them.
 #[must_use]
 pub fn import(args: &ImportArgs) -> ExitCode {
     // Over 80 lines: each argument's check and each failure's message, in the order a user
@@ -104,6 +121,7 @@ pub fn import(args: &ImportArgs) -> ExitCode {
     let bvh = BvhReadOptions {
         scale: args.scale,
         z_up: args.z_up,
+        positions: args.bvh_positions,
     };
     let name = args.output.display().to_string();
     let script = match import_script(&args.file, &name, &bvh, args.reduce) {
@@ -126,6 +144,9 @@ pub fn import(args: &ImportArgs) -> ExitCode {
         }
     };
     print_some_warnings(&script.warnings);
+    for l in &script.lossy {
+        eprintln!("note: {l}");
+    }
     let inputs = crate::files::Inputs::new();
     inputs.record_path(&args.file);
     for buffer in crate::export::buffer_files(&args.file) {

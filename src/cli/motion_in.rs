@@ -98,6 +98,7 @@ pub fn load_motion(
         let bvh = BvhReadOptions {
             scale: args.scale,
             z_up: args.z_up,
+            ..BvhReadOptions::default()
         };
         let imported = read_file(path, &bvh).map_err(|e| {
             eprint!("{}", import_diagnostic(path, &e));

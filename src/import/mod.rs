@@ -39,6 +39,8 @@ pub struct ImportedScript {
     pub summary: ImportSummary,
     /// The importer's notes (also comments in the text).
     pub notes: Vec<String>,
+    /// What the script does not carry exactly as the file has it (also among the notes).
+    pub lossy: Vec<String>,
     /// Warnings of the check (gimbal lock near keys, say).
     pub warnings: Vec<lang::Diagnostic>,
 }
@@ -82,6 +84,7 @@ pub fn import_script(
         text,
         summary,
         notes: imported.notes,
+        lossy: imported.lossy,
         warnings,
     })
 }

@@ -4,7 +4,7 @@
 //! only the joints that leave their rest, and the importer's notes as comments (above the
 //! joint a note names, else at the top).
 
-use crate::export::{Imported, ImportedAnimation, Interpolation, reduce_keys};
+use crate::export::{Imported, ImportedAnimation, Interpolation};
 use crate::fk::{WorldTransforms, forward};
 use crate::lang::ast::InterpMode;
 use crate::lang::check::program::Program;
@@ -114,15 +114,24 @@ pub fn imported_program(
         } else {
             InterpMode::Linear
         };
-        program.animations.push(keyed_animation(
-            &a.name,
-            a.skeleton.0,
-            s,
-            Some(a.fps),
-            &keys,
-            mode,
-            &joints,
-        ));
+        let mut def = keyed_animation(&a.name, a.skeleton.0, s, Some(a.fps), &keys, mode, &joints);
+        // Joints keyed otherwise than the animation's default (glTF STEP and LINEAR channels
+        // in one animation): `interpolate JOINT step|linear`.
+        def.interp = joints
+            .iter()
+            .filter_map(|&id| {
+                let own = a.joint_mode(id.index());
+                (own != a.interpolation).then_some((
+                    id.index(),
+                    if own == Interpolation::Step {
+                        InterpMode::Step
+                    } else {
+                        InterpMode::Linear
+                    },
+                ))
+            })
+            .collect();
+        program.animations.push(def);
         summary.animations += 1;
         summary.keys += keys.len();
         summary.frames += a.times.len().min(a.frames.len());
@@ -159,7 +168,7 @@ fn options(imported: &Imported, source: &str) -> EmitOptions {
     options
 }
 
-/// The frames to key: all of them, or those [`reduce_keys`] keeps (LINEAR animations), or
+/// The frames to key: all of them, or those [`ImportedAnimation::reduce`] keeps (LINEAR animations), or
 /// those that differ from the last kept one by more than the tolerance (STEP animations,
 /// which hold each key until the next).
 fn kept_frames(s: &Skeleton, a: &ImportedAnimation, reduce: Option<f64>) -> Vec<usize> {
@@ -168,7 +177,7 @@ fn kept_frames(s: &Skeleton, a: &ImportedAnimation, reduce: Option<f64>) -> Vec<
         return (0..n).collect();
     };
     if a.interpolation != Interpolation::Step {
-        return reduce_keys(s, &a.times[..n], &a.frames[..n], tol);
+        return a.reduce(s, tol);
     }
     let mut world = WorldTransforms::new(s);
     let mut points = |p: &Pose| {

@@ -125,9 +125,11 @@ fn imported(interpolation: Interpolation) -> Imported {
             times: (0..6).map(|k| k as f64 / 5.0).collect(),
             frames,
             interpolation,
+            joint_interpolation: Vec::new(),
         }],
         skeletons: vec![s],
         notes: vec!["`1knee` was guessed\nover two lines".into()],
+        lossy: Vec::new(),
     }
 }
 
