@@ -24,6 +24,8 @@
 //! - [`script`]: sandboxed Rhai scripts that generate models (`kinema run gen.rhai --arg legs=12`).
 //! - [`preview`]: `kinema preview` (a local page that draws the script with three.js and
 //!   reloads it on save) and `kinema run --watch`.
+//! - [`batch`]: `kinema batch`: a TOML jobs file's inputs on every core (rayon), as shards of a
+//!   cluster job array, with progress and a JSON report.
 //! - `cli`: the `kinema` command line (the binary is a thin wrapper over it).
 //!
 //! # Pins and IK goals over time
@@ -44,6 +46,7 @@
 //!         a-t  a                      b  b+t
 //! ```
 pub mod anim;
+pub mod batch;
 pub mod cli;
 pub mod export;
 pub mod files;

@@ -18,7 +18,7 @@ use paths::named_paths;
 /// Layers from the bottom up; each may use only the layers before it.
 const LAYERS: &[&str] = &[
     "plural", "files", "math", "skeleton", "pose", "fk", "ik", "anim", "rigs", "model", "lang",
-    "export", "render", "script", "preview", "repl", "cli",
+    "export", "render", "script", "batch", "preview", "repl", "cli",
 ];
 
 /// What a layer may use besides lower layers (sibling presentation layers sit side by side).

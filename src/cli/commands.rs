@@ -76,10 +76,10 @@ pub struct RunArgs {
     /// The script (`.kin` or `.rhai`; `-` reads a `.kin` script from standard input).
     pub file: PathBuf,
     /// How diagnostics are printed: `human` or `json` (one object a line on stderr).
-    #[arg(long, value_enum, default_value_t = MessageFormat::Human)]
+    #[arg(long = crate::batch::FLAG_MESSAGE_FORMAT, value_enum, default_value_t = MessageFormat::Human)]
     pub message_format: MessageFormat,
     /// Output file; the format follows the extension (`.glb`, `.gltf`, `.bvh`).
-    #[arg(short, long)]
+    #[arg(short, long = crate::batch::FLAG_OUTPUT)]
     pub output: Option<PathBuf>,
     /// Export only this animation.
     #[arg(long = crate::export::FLAG_ANIM, value_name = "NAME")]
@@ -91,16 +91,16 @@ pub struct RunArgs {
     #[arg(long = crate::export::FLAG_BAKE, value_name = "FPS")]
     pub bake: Option<f64>,
     /// Sampling rate of animations, frames per second (overrides the script's `fps`).
-    #[arg(long)]
+    #[arg(long = crate::batch::FLAG_FPS)]
     pub fps: Option<f64>,
     /// Arguments for a Rhai generator: `--arg name=value` (repeatable).
-    #[arg(long = "arg", value_parser = parse_key_value)]
+    #[arg(long = crate::batch::FLAG_ARG, value_parser = parse_key_value)]
     pub args: Vec<(String, String)>,
     /// Folders scripts may read besides their own.
     #[command(flatten)]
     pub read: ReadArgs,
     /// Keep running: rewrite OUT on every change of the script or a file it reads (`.kin`).
-    #[arg(long, requires = "output")]
+    #[arg(long = crate::batch::FLAG_WATCH, requires = "output")]
     pub watch: bool,
 }
 

@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 
 #[macro_use]
 mod stdout;
+mod batch_cmd;
 mod commands;
 mod eval_text;
 pub mod fuzz_paths;
@@ -56,6 +57,8 @@ enum Command {
     IkBench(ik_bench::IkBenchArgs),
     /// Serves a live preview of a script in the browser, reloaded on every save.
     Preview(preview_cmd::PreviewArgs),
+    /// Runs a jobs file's inputs on every core (or one shard of them), with progress and a report.
+    Batch(batch_cmd::BatchArgs),
     /// Opens the interactive REPL, loading FILE first when given.
     #[command(after_help = "Example: kinema repl scripts/arm.kin   (then `:help`)")]
     Repl {
@@ -115,6 +118,7 @@ pub fn main() -> ExitCode {
         Command::Preview(args) => preview_cmd::preview(&args),
         Command::IkBench(args) => ik_bench::run(&args),
         Command::Import(args) => import::import(&args),
+        Command::Batch(args) => batch_cmd::batch(&args),
         Command::Repl { file, read } => {
             crate::repl::run_interactive(file.as_deref(), read.folders())
         }

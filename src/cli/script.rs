@@ -14,7 +14,7 @@ use crate::model::Model;
 pub struct ReadArgs {
     /// Let scripts import, generate from and load modules in DIR (and below), besides their
     /// own folder; repeatable. `KINEMA_PATH` (colon-separated) adds more.
-    #[arg(long = "allow-path", value_name = "DIR")]
+    #[arg(long = crate::batch::FLAG_ALLOW_PATH, value_name = "DIR")]
     pub allow_path: Vec<std::path::PathBuf>,
 }
 

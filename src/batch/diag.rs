@@ -1,0 +1,90 @@
+//! [`JobsFileError`]: a problem in a jobs file, with its span in the TOML, a label and a help
+//! line, rendered as the language's diagnostics are (miette, no colour, a fixed width).
+
+use std::sync::Arc;
+
+use miette::{GraphicalReportHandler, GraphicalTheme, NamedSource, SourceSpan};
+
+/// One problem of a jobs file.
+#[derive(Debug, Clone, thiserror::Error, miette::Diagnostic)]
+#[error("{message}")]
+pub struct JobsFileError {
+    /// What is wrong.
+    pub message: String,
+    /// The stable code, e.g. `kinema::batch_unknown_key`.
+    #[diagnostic(code)]
+    pub code: &'static str,
+    /// Where, in the jobs file's text.
+    #[label("{label}")]
+    pub span: SourceSpan,
+    /// The label on the span.
+    pub label: String,
+    /// How to fix it.
+    #[help]
+    pub help: Option<String>,
+    /// The jobs file.
+    #[source_code]
+    pub file: Arc<NamedSource<String>>,
+}
+
+impl JobsFileError {
+    /// The code without the `kinema::` prefix is what the report's JSON carries.
+    #[must_use]
+    pub fn code(&self) -> &'static str {
+        self.code
+    }
+
+    /// Rendered without colour at `width` columns.
+    #[must_use]
+    pub fn render(&self, width: usize) -> String {
+        let handler =
+            GraphicalReportHandler::new_themed(GraphicalTheme::unicode_nocolor()).with_width(width);
+        let mut out = String::new();
+        if handler.render_report(&mut out, self).is_err() {
+            out = format!("error: {}\n", self.message);
+        }
+        out
+    }
+}
+
+/// Builds the errors of one jobs file: it holds the file's name and text once.
+#[derive(Debug, Clone)]
+pub struct Reporter {
+    file: Arc<NamedSource<String>>,
+}
+
+impl Reporter {
+    /// A reporter for the file `name` with `text`.
+    #[must_use]
+    pub fn new(name: &str, text: &str) -> Self {
+        Self {
+            file: Arc::new(NamedSource::new(name, text.to_string())),
+        }
+    }
+
+    /// An error with `code` at the byte range `span`.
+    #[must_use]
+    pub fn error(
+        &self,
+        code: &'static str,
+        span: std::ops::Range<usize>,
+        message: impl Into<String>,
+        label: impl Into<String>,
+        help: Option<String>,
+    ) -> JobsFileError {
+        JobsFileError {
+            message: message.into(),
+            code,
+            span: (span.start, span.end.saturating_sub(span.start)).into(),
+            label: label.into(),
+            help,
+            file: Arc::clone(&self.file),
+        }
+    }
+}
+
+/// Every error, rendered one after the other.
+#[must_use]
+pub fn render_all(errors: &[JobsFileError], width: usize) -> String {
+    errors.iter().map(|e| e.render(width)).collect()
+}

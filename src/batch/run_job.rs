@@ -1,0 +1,185 @@
+//! The `run` job: what `kinema run FILE -o OUT` does, with its diagnostics collected for the
+//! log and the report instead of printed, so that jobs running side by side do not mix them.
+
+use std::path::{Path, PathBuf};
+
+use super::kinds::{JobAction, JobDone, JobFailure, OptionValues, PinReport};
+use super::options::{
+    DiagnosticFormat, FLAG_ALLOW_PATH, FLAG_ARG, FLAG_FPS, FLAG_MESSAGE_FORMAT, RunSettings,
+};
+use crate::files::FileKind;
+use crate::lang::{self, Diagnostic};
+use crate::model::Model;
+
+/// Exit status of errors in the input (as `kinema run`).
+const STATUS_INPUT: u8 = 1;
+/// Exit status of usage and I/O errors (as `kinema run`).
+const STATUS_USAGE: u8 = 2;
+
+/// The `run` kind's [`super::kinds::JobKind::prepare`].
+pub(super) fn prepare(values: &OptionValues) -> Box<dyn JobAction> {
+    Box::new(RunJob {
+        settings: RunSettings {
+            message_format: values.format(FLAG_MESSAGE_FORMAT),
+            anim: values.text(crate::export::FLAG_ANIM),
+            pose: values.text(crate::export::FLAG_POSE),
+            bake: values.number(crate::export::FLAG_BAKE),
+            fps: values.number(FLAG_FPS),
+            args: values.name_values(FLAG_ARG),
+            allow_path: values.folders(FLAG_ALLOW_PATH),
+        },
+    })
+}
+
+/// A prepared `run` job.
+#[derive(Debug, Clone)]
+pub struct RunJob {
+    /// Its options.
+    pub settings: RunSettings,
+}
+
+impl RunJob {
+    fn render(&self, diags: &[Diagnostic]) -> String {
+        if diags.is_empty() {
+            return String::new();
+        }
+        match self.settings.message_format {
+            DiagnosticFormat::Human => lang::report::render(diags, lang::RENDER_WIDTH),
+            DiagnosticFormat::Json => lang::report_json::json_lines(diags),
+        }
+    }
+
+    fn usage(message: String) -> JobFailure {
+        JobFailure {
+            status: STATUS_USAGE,
+            diagnostics: format!("error: {message}\n"),
+        }
+    }
+
+    /// Evaluates the script at `input`; warnings are returned rendered.
+    fn load(
+        &self,
+        input: &Path,
+        loader: &crate::script::ScriptLoader,
+    ) -> Result<(Model, String), JobFailure> {
+        if !input.is_file() {
+            return Err(Self::usage(format!(
+                "cannot read `{}`: no such regular file",
+                input.display()
+            )));
+        }
+        loader.inputs().record_path(input);
+        let kind = crate::files::accept(input, "run", &[FileKind::Script, FileKind::Generator])
+            .map_err(Self::usage)?;
+        if kind == FileKind::Generator {
+            return self.load_generator(input, loader);
+        }
+        match lang::load_file_with(input, self.settings.fps, loader) {
+            Ok((model, warnings)) => Ok((model, self.render(&warnings))),
+            Err(diags) => Err(JobFailure {
+                status: STATUS_INPUT,
+                diagnostics: self.render(&diags.items),
+            }),
+        }
+    }
+
+    fn load_generator(
+        &self,
+        input: &Path,
+        loader: &crate::script::ScriptLoader,
+    ) -> Result<(Model, String), JobFailure> {
+        let mut args = Vec::with_capacity(self.settings.args.len());
+        for (k, v) in &self.settings.args {
+            let arg = crate::script::parse_arg(&format!("{k}={v}")).map_err(|e| JobFailure {
+                status: STATUS_USAGE,
+                diagnostics: e.render_plain(lang::RENDER_WIDTH),
+            })?;
+            args.push(arg);
+        }
+        let scope = crate::files::ReadScope::for_script(
+            input,
+            crate::lang::source::Loader::allowed_folders(loader),
+        );
+        let run = crate::script::Runner::default().run_file_in(
+            input,
+            &args,
+            &scope,
+            Some(loader.inputs()),
+        );
+        match run {
+            Ok(out) => {
+                let warnings: String = out
+                    .model
+                    .gimbal_findings()
+                    .iter()
+                    .map(|f| format!("warning[kinema::gimbal_lock]: {}\n", f.message()))
+                    .collect();
+                Ok((out.model, warnings))
+            }
+            Err(e) => Err(JobFailure {
+                status: STATUS_INPUT,
+                diagnostics: e.render_plain(lang::RENDER_WIDTH),
+            }),
+        }
+    }
+}
+
+impl JobAction for RunJob {
+    fn run(&self, input: &Path, output: &Path) -> Result<JobDone, JobFailure> {
+        for fps in [self.settings.fps, self.settings.bake]
+            .into_iter()
+            .flatten()
+        {
+            if !(fps.is_finite() && fps > 0.0 && fps <= crate::export::MAX_FPS) {
+                return Err(Self::usage(format!(
+                    "fps and bake take a positive number of frames per second up to {}, got {fps}",
+                    crate::export::MAX_FPS
+                )));
+            }
+        }
+        let loader = crate::script::ScriptLoader::with_allowed(crate::files::allowed_folders(
+            &self.settings.allow_path,
+        ));
+        let (model, warnings) = self.load(input, &loader)?;
+        if let Err(e) = loader.inputs().check_writable(output) {
+            return Err(Self::usage(format!(
+                "cannot write `{}`: {e}",
+                output.display()
+            )));
+        }
+        let written = crate::export::export_model(&model, output, &self.settings.export_options())
+            .map_err(|e| JobFailure {
+                status: match e {
+                    crate::export::ExportError::FrameBudget(_) => STATUS_INPUT,
+                    _ => STATUS_USAGE,
+                },
+                diagnostics: format!("error: cannot write `{}`: {e}\n", output.display()),
+            })?;
+        let frames = written.animations.iter().map(|(_, n)| n).sum();
+        let exported: Vec<&str> = written.animations.iter().map(|(n, _)| n.as_str()).collect();
+        let pins = model
+            .animations
+            .iter()
+            .filter(|a| exported.contains(&a.name.as_str()))
+            .flat_map(|a| &a.pins)
+            .map(|p| PinReport {
+                animation: p.animation.clone(),
+                effector: p.effector.clone(),
+                range: p.range,
+                frames: p.frames,
+                drift_max: p.drift_max,
+                drift_max_without: p.drift_max_without,
+            })
+            .collect();
+        Ok(JobDone {
+            frames,
+            pins,
+            warnings,
+            files: written
+                .files
+                .into_iter()
+                .map(|(p, _)| p)
+                .collect::<Vec<PathBuf>>(),
+        })
+    }
+}
