@@ -6,25 +6,44 @@ use std::sync::Arc;
 use miette::{GraphicalReportHandler, GraphicalTheme, NamedSource, SourceSpan};
 
 /// One problem of a jobs file.
-#[derive(Debug, Clone, thiserror::Error, miette::Diagnostic)]
+#[derive(Debug, Clone, thiserror::Error)]
 #[error("{message}")]
 pub struct JobsFileError {
     /// What is wrong.
     pub message: String,
     /// The stable code, e.g. `kinema::batch_unknown_key`.
-    #[diagnostic(code)]
     pub code: &'static str,
     /// Where, in the jobs file's text.
-    #[label("{label}")]
     pub span: SourceSpan,
     /// The label on the span.
     pub label: String,
     /// How to fix it.
-    #[help]
     pub help: Option<String>,
     /// The jobs file.
-    #[source_code]
     pub file: Arc<NamedSource<String>>,
+}
+
+// By hand: the derive takes a code fixed per type, and these codes differ per error.
+impl miette::Diagnostic for JobsFileError {
+    fn code<'a>(&'a self) -> Option<Box<dyn std::fmt::Display + 'a>> {
+        Some(Box::new(self.code))
+    }
+
+    fn help<'a>(&'a self) -> Option<Box<dyn std::fmt::Display + 'a>> {
+        self.help
+            .as_ref()
+            .map(|h| Box::new(h) as Box<dyn std::fmt::Display>)
+    }
+
+    fn source_code(&self) -> Option<&dyn miette::SourceCode> {
+        Some(self.file.as_ref())
+    }
+
+    fn labels(&self) -> Option<Box<dyn Iterator<Item = miette::LabeledSpan> + '_>> {
+        Some(Box::new(std::iter::once(
+            miette::LabeledSpan::new_with_span(Some(self.label.clone()), self.span),
+        )))
+    }
 }
 
 impl JobsFileError {
