@@ -134,6 +134,55 @@ fn in_declared_range(track: &IkTrack, t: f64, period: f64) -> bool {
     inside(t) || (period.is_finite() && period > 0.0 && (inside(t - period) || inside(t + period)))
 }
 
+/// The tracks whose support (`[start - blend_in, end + blend_out]`) holds the frame time,
+/// in track order, kept by a sweep over the increasing frame times: a long clip's hundreds
+/// of pins cost per frame only the few that are on. In a looping clip every track is kept
+/// (a support may wrap around).
+struct ActiveTracks {
+    /// Track indices by support start.
+    by_start: Vec<usize>,
+    next: usize,
+    /// Active track indices, ascending.
+    indices: Vec<usize>,
+    looping: bool,
+}
+
+impl ActiveTracks {
+    fn new(tracks: &[IkTrack], period: f64) -> Self {
+        let looping = period.is_finite() && period > 0.0;
+        let mut by_start: Vec<usize> = (0..tracks.len()).collect();
+        by_start.sort_by(|&a, &b| tracks[a].support()[0].total_cmp(&tracks[b].support()[0]));
+        Self {
+            indices: if looping {
+                (0..tracks.len()).collect()
+            } else {
+                Vec::new()
+            },
+            by_start,
+            next: 0,
+            looping,
+        }
+    }
+
+    /// Moves to frame time `t` (not below the last one).
+    fn advance(&mut self, tracks: &[IkTrack], t: f64) {
+        if self.looping {
+            return;
+        }
+        self.indices.retain(|&k| tracks[k].support()[1] >= t);
+        while let Some(&k) = self.by_start.get(self.next) {
+            if tracks[k].support()[0] > t {
+                break;
+            }
+            self.next += 1;
+            if tracks[k].support()[1] >= t {
+                let at = self.indices.partition_point(|&i| i < k);
+                self.indices.insert(at, k);
+            }
+        }
+    }
+}
+
 /// Bakes `clip` on `skeleton` at `fps` frames per second over the clip's key range,
 /// solving the active `tracks` per frame with `solver`.
 ///
@@ -207,11 +256,14 @@ pub fn bake<S: FrameSolver>(
     let mut stats = SolveStats::default();
     let mut times = Vec::with_capacity(grid.frame_count());
     let mut frames = Vec::with_capacity(grid.frame_count());
+    let mut active = ActiveTracks::new(tracks, period);
     for t in grid {
         clip.sample(t, &mut anim)?;
         forward(skeleton, &anim, &mut world_anim);
         goals.clear();
-        for (track, state) in tracks.iter().zip(&states) {
+        active.advance(tracks, t);
+        for &k in &active.indices {
+            let (track, state) = (&tracks[k], &states[k]);
             let w = track.weight_in_loop(t, period);
             if w > 0.0 {
                 let p = world_anim.position(track.effector());
@@ -238,7 +290,8 @@ pub fn bake<S: FrameSolver>(
             stats.unconverged_frames += usize::from(!report.converged);
             forward(skeleton, &pose, &mut world);
         }
-        for (track, state) in tracks.iter().zip(states.iter_mut()) {
+        for &k in &active.indices {
+            let (track, state) = (&tracks[k], &mut states[k]);
             if !in_declared_range(track, t, period) {
                 continue;
             }

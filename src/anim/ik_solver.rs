@@ -17,6 +17,14 @@ use crate::skeleton::{PointId, Skeleton};
 
 use super::{FrameGoal, FrameReport, FrameSolver, PositionDls};
 
+/// The fallback runs only when [`PositionDls`] leaves a goal farther than this (m): a goal
+/// missed by less is reached as far as any metric ([`super::GOAL_MISS_TOLERANCE`]) or viewer
+/// can tell. What remains there is mostly the inconsistency of blended targets: two points
+/// of one rigid foot (a sole and a toe) moved toward their pins by the same ramp weight
+/// are no longer a rigid pair, no pose meets both exactly, and thirty random restarts
+/// (most of a walk's bake time, perf) only trade the swivel of the knee for a few microns.
+pub const FALLBACK_ABOVE: f64 = super::GOAL_MISS_TOLERANCE;
+
 /// A [`FrameSolver`] over the goals' paths to the root (the root itself stays as the keys
 /// put it: limbs reach, the body follows the animation): [`PositionDls`] first, `crate::ik`'s
 /// [`Dls`] as the fallback.
@@ -205,7 +213,7 @@ impl IkFrameSolver {
         };
         // 2. The IK layer's DLS from the interpolated pose, then with random restarts inside
         //    the limits, as a last resort (a target out of reach, a limb stuck at a limit).
-        if !report.converged {
+        if !report.converged && report.position_error > FALLBACK_ABOVE {
             let dls = self.dls;
             let problem = self.problem(skeleton, goals)?;
             for restarts in [dls.restarts, dls.restarts.max(30)] {

@@ -48,6 +48,10 @@ use crate::skeleton::{JointId, MAX_JOINT_DOF, PointId, Skeleton};
 /// nearer it is to the effector (`ℓ` at least this).
 const MIN_LEVER: f64 = 0.05;
 
+/// An accepted step no larger than `reference_tolerance` that leaves more than this share of
+/// the error ends the solve (it has settled; see `iterate`).
+const STALL_RATIO: f64 = 0.5;
+
 /// How far inside its limits a coordinate starts a solve (rad or m).
 const START_MARGIN: f64 = 0.05;
 
@@ -524,8 +528,15 @@ impl PositionDls {
             // Accept a step that lowers the error, or any step near the targets (there the
             // step mostly moves along the solution set, toward the reference).
             if new_cost <= cost || new_worst <= 1e-3 {
+                // Settled: a step this small that does not even halve the error is the
+                // least-squares pose of targets no pose meets exactly (blended pins of one
+                // rigid foot); the iterations left would change nothing a frame shows.
+                let stalled = largest <= reference_tolerance && new_worst > STALL_RATIO * worst;
                 (worst, cost) = (new_worst, new_cost);
                 scale = (scale * 2.0).min(1.0);
+                if stalled {
+                    break;
+                }
             } else {
                 pose.clone_from(backup);
                 forward_joints(skeleton, pose, work.world, work.chain_ids);

@@ -9,7 +9,7 @@ use rayon::prelude::*;
 use super::jobs_file::JobsFile;
 use super::kinds::{JobAction, JobDone, JobFailure};
 use super::plan::{PlannedJob, Shard};
-use super::progress::Progress;
+use super::progress::{Progress, ProgressMode};
 
 /// How a batch runs.
 #[derive(Debug, Clone)]
@@ -20,8 +20,8 @@ pub struct BatchOptions {
     pub shard: Shard,
     /// Redo outputs that are up to date.
     pub force: bool,
-    /// A progress bar (a terminal) or one line per job (a pipe, a log).
-    pub bar: bool,
+    /// A progress bar (a terminal), one line per job (a pipe, a log), or nothing.
+    pub progress: ProgressMode,
 }
 
 /// What became of one job.
@@ -139,7 +139,7 @@ pub fn run_batch(
         .collect();
     let kinds: Vec<&'static str> = file.jobs.iter().map(|j| j.kind.name).collect();
     let mine: Vec<&PlannedJob> = jobs.iter().filter(|j| options.shard.takes(j.id)).collect();
-    let progress = Progress::new(mine.len(), options.bar);
+    let progress = Progress::new(mine.len(), options.progress);
     let started = Instant::now();
     let records: Vec<JobRecord> = pool.install(|| {
         mine.par_iter()

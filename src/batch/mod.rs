@@ -38,5 +38,5 @@ pub use options::{
 };
 pub use pattern::PLACEHOLDERS;
 pub use plan::{PlannedJob, Shard, plan};
-pub use progress::{job_line, summary};
+pub use progress::{ProgressMode, job_line, summary};
 pub use report::{REPORT_FORMAT, merge_reports, report_json};

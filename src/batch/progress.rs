@@ -9,8 +9,20 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use super::execute::{BatchRun, JobRecord, JobStatus};
 
+/// How progress is shown.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ProgressMode {
+    /// An indicatif bar on stderr (a terminal); failures and warnings printed above it.
+    Bar,
+    /// One line per job on stderr, and a summary line.
+    Lines,
+    /// Nothing (a library caller, a benchmark).
+    Silent,
+}
+
 /// Counts and the bar, shared by the worker threads.
 pub struct Progress {
+    mode: ProgressMode,
     bar: Option<ProgressBar>,
     failed: AtomicUsize,
     skipped: AtomicUsize,
@@ -35,10 +47,10 @@ pub fn job_line(record: &JobRecord) -> String {
 }
 
 impl Progress {
-    /// Progress over `len` jobs, as a bar when `bar`.
+    /// Progress over `len` jobs, shown as `mode` says.
     #[must_use]
-    pub fn new(len: usize, bar: bool) -> Self {
-        let bar = bar.then(|| {
+    pub fn new(len: usize, mode: ProgressMode) -> Self {
+        let bar = (mode == ProgressMode::Bar).then(|| {
             let b = ProgressBar::new(len as u64);
             let style = ProgressStyle::with_template(
                 "{elapsed_precise} {wide_bar} {pos}/{len} jobs, {per_sec}, ETA {eta} {msg}",
@@ -48,6 +60,7 @@ impl Progress {
             b
         });
         Self {
+            mode,
             bar,
             failed: AtomicUsize::new(0),
             skipped: AtomicUsize::new(0),
@@ -69,6 +82,9 @@ impl Progress {
                 self.failed.fetch_add(1, Ordering::Relaxed);
             }
         }
+        if self.mode == ProgressMode::Silent {
+            return;
+        }
         let mut text = job_line(record);
         if let JobStatus::Done(d) = &record.status
             && !d.warnings.is_empty()
@@ -82,9 +98,7 @@ impl Progress {
         }
         match &self.bar {
             Some(bar) => {
-                if !matches!(record.status, JobStatus::Done(_) | JobStatus::Skipped)
-                    || text.contains('\n')
-                {
+                if text.contains('\n') {
                     bar.println(&text);
                 }
                 bar.set_message(self.counts());
@@ -109,7 +123,9 @@ impl Progress {
         if let Some(bar) = &self.bar {
             bar.finish_and_clear();
         }
-        eprintln!("{}", summary(run));
+        if self.mode != ProgressMode::Silent {
+            eprintln!("{}", summary(run));
+        }
     }
 }
 

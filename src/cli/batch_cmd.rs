@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
-use crate::batch::{self, BatchOptions, Shard};
+use crate::batch::{self, BatchOptions, ProgressMode, Shard};
 
 /// Arguments of `kinema batch`.
 #[derive(Debug, Clone, clap::Args)]
@@ -82,7 +82,11 @@ pub fn batch(args: &BatchArgs) -> ExitCode {
         threads: args.threads.map(usize::from),
         shard: args.shard.unwrap_or(Shard::ALL),
         force: args.force,
-        bar: std::io::stderr().is_terminal(),
+        progress: if std::io::stderr().is_terminal() {
+            ProgressMode::Bar
+        } else {
+            ProgressMode::Lines
+        },
     };
     let run = match batch::run_batch(&file, path, &jobs, &options) {
         Ok(run) => run,

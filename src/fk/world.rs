@@ -99,11 +99,17 @@ pub fn forward(skeleton: &Skeleton, pose: &Pose, world: &mut WorldTransforms) {
     }
     let (coords, rots) = (pose.coords_all(), pose.rotations_all());
     let joints = world.joints.as_mut_slice();
+    // The frame just computed, kept in registers: in a chain (most steps of a rig) the next
+    // joint's parent is the previous joint, and reading it back from `joints` right after
+    // storing it stalls on store-to-load forwarding (28 % of the arm's pass, perf).
+    let mut prev = DAffine3::IDENTITY;
     for (i, step) in skeleton.fk_steps().iter().enumerate() {
-        let w = step_world(step, joints, coords, rots);
+        let parent = parent_frame(step, i, prev, joints);
+        let w = step_world(step, parent, coords, rots);
         if let Some(slot) = joints.get_mut(i) {
             *slot = w;
         }
+        prev = w;
     }
     for (k, e) in skeleton.effectors().iter().enumerate() {
         let w = world.joints[e.joint().index()];
@@ -133,7 +139,8 @@ pub fn forward_joints(
         let Some(step) = steps.get(id.index()) else {
             continue;
         };
-        let w = step_world(step, &world.joints, coords, rots);
+        let parent = parent_frame(step, usize::MAX, DAffine3::IDENTITY, &world.joints);
+        let w = step_world(step, parent, coords, rots);
         world.joints[id.index()] = w;
     }
     for (k, e) in skeleton.effectors().iter().enumerate() {
@@ -147,17 +154,25 @@ pub fn forward_joints(
     }
 }
 
-/// One joint's world transform from its parent's (already in `joints`).
+/// The world frame of step `i`'s parent: `prev` (step `i - 1`'s) when that is the parent,
+/// else read from `joints`; the identity for a root.
 #[inline(always)]
-fn step_world(step: &FkStep, joints: &[DAffine3], coords: &[f64], rots: &[DQuat]) -> DAffine3 {
-    let parent = if step.parent == NO_PARENT {
+fn parent_frame(step: &FkStep, i: usize, prev: DAffine3, joints: &[DAffine3]) -> DAffine3 {
+    if step.parent == NO_PARENT {
         DAffine3::IDENTITY
+    } else if (step.parent as usize).wrapping_add(1) == i {
+        prev
     } else {
         joints
             .get(step.parent as usize)
             .copied()
             .unwrap_or(DAffine3::IDENTITY)
-    };
+    }
+}
+
+/// One joint's world transform from its parent's.
+#[inline(always)]
+fn step_world(step: &FkStep, parent: DAffine3, coords: &[f64], rots: &[DQuat]) -> DAffine3 {
     let mut m = parent.matrix3;
     let mut t = parent.translation + m * step.offset;
     if let Some(rest) = step.rest {

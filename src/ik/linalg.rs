@@ -17,8 +17,10 @@ pub(crate) fn normal_matrix(jac: &[f64], m: usize, col_scale: Option<&[f64]>, ma
             if a == 0.0 {
                 continue; // a goal's rows that this DOF does not move
             }
-            for c in r..m {
-                mat[r * m + c] += a * col[c];
+            // Slices, not indices: no bounds check per product, so the row vectorises.
+            let row = &mut mat[r * m + r..r * m + m];
+            for (x, v) in row.iter_mut().zip(&col[r..]) {
+                *x += a * v;
             }
         }
     }
@@ -34,21 +36,18 @@ pub(crate) fn normal_matrix(jac: &[f64], m: usize, col_scale: Option<&[f64]>, ma
 /// Returns `false` if a pivot is not positive (the matrix is not positive definite).
 pub(crate) fn cholesky(mat: &mut [f64], m: usize) -> bool {
     for j in 0..m {
-        let mut d = mat[j * m + j];
-        for k in 0..j {
-            d -= mat[j * m + k] * mat[j * m + k];
-        }
+        let row_j = &mat[j * m..j * m + j];
+        let d = mat[j * m + j] - row_j.iter().map(|v| v * v).sum::<f64>();
         if !(d > 0.0) || !d.is_finite() {
             return false;
         }
         let l = d.sqrt();
         mat[j * m + j] = l;
         for i in j + 1..m {
-            let mut s = mat[i * m + j];
-            for k in 0..j {
-                s -= mat[i * m + k] * mat[j * m + k];
-            }
-            mat[i * m + j] = s / l;
+            let (head, tail) = mat.split_at_mut(i * m);
+            let row_j = &head[j * m..j * m + j];
+            let dot: f64 = tail[..j].iter().zip(row_j).map(|(a, b)| a * b).sum();
+            tail[j] = (tail[j] - dot) / l;
         }
     }
     true
@@ -57,11 +56,12 @@ pub(crate) fn cholesky(mat: &mut [f64], m: usize) -> bool {
 /// Solves `L Lᵀ y = b` in place (`y` holds `b` on entry), with `l` from [`cholesky`].
 pub(crate) fn cholesky_solve(l: &[f64], m: usize, y: &mut [f64]) {
     for i in 0..m {
-        let mut s = y[i];
-        for k in 0..i {
-            s -= l[i * m + k] * y[k];
-        }
-        y[i] = s / l[i * m + i];
+        let dot: f64 = l[i * m..i * m + i]
+            .iter()
+            .zip(&y[..i])
+            .map(|(a, b)| a * b)
+            .sum();
+        y[i] = (y[i] - dot) / l[i * m + i];
     }
     for i in (0..m).rev() {
         let mut s = y[i];

@@ -447,13 +447,18 @@ impl IkProblem {
             origins[d] = origin;
             rotational[d] = rot;
         };
+        // The last frame computed stays in registers: a chain's next parent is usually it,
+        // and reading it back right after the store stalls (as in `fk::forward`).
+        let mut prev = (usize::MAX, DAffine3::IDENTITY);
         for (i, j) in joints.iter().enumerate().take(hi).skip(lo) {
             let parent = match j.parent {
+                Some(p) if p == prev.0 => prev.1,
                 Some(p) => frames[p],
                 None => DAffine3::IDENTITY,
             };
             if !j.movable {
                 frames[i] = parent * j.fixed_local;
+                prev = (i, frames[i]);
                 continue;
             }
             let frame = if j.pre_is_translation {
@@ -465,6 +470,7 @@ impl IkProblem {
                 parent * j.pre
             };
             frames[i] = moved_frame(j, frame, x, rots, &mut set);
+            prev = (i, frames[i]);
         }
         for g in &mut self.goals {
             if (lo..hi).contains(&g.anchor) {
