@@ -2,6 +2,8 @@
 //! broken) with `-j 2`; the rerun that skips; shards that cover the list once; a run killed
 //! mid-way that leaves no partial output and resumes.
 
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 #[path = "batch_support/mod.rs"]
 mod batch_support;
 

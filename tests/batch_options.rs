@@ -2,6 +2,8 @@
 //! under the same name (one table, `kinema::batch::RUN_OPTIONS`), and every problem of a jobs
 //! file is a diagnostic with its span in the TOML and a help line.
 
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use clap::CommandFactory as _;
 use kinema::batch::{InBatch, RUN_OPTIONS, read_jobs};
 

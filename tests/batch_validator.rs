@@ -2,6 +2,8 @@
 //! glTF-Validator: no errors, no warnings. Needs node and the validator package: ignored in a
 //! plain `cargo test`, run by `.ci/run` with `--ignored`.
 
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 #[path = "batch_support/mod.rs"]
 mod batch_support;
 #[path = "export_support/validator.rs"]

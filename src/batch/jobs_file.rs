@@ -230,16 +230,16 @@ fn read_job(
             Some(format!("add one of {}", names.join(", "))),
         ));
     }
-    if let Some(out) = &output {
-        if let Err(e) = super::pattern::check(&out.text) {
-            errors.push(reporter.error(
-                "kinema::batch_output",
-                out.span.clone(),
-                e.message,
-                e.label,
-                Some(e.help),
-            ));
-        }
+    if let Some(out) = &output
+        && let Err(e) = super::pattern::check(&out.text)
+    {
+        errors.push(reporter.error(
+            "kinema::batch_output",
+            out.span.clone(),
+            e.message,
+            e.label,
+            Some(e.help),
+        ));
     }
     match (inputs, output, kind) {
         (Some(inputs), Some(output), Some((kind, values))) if errors.is_empty() => Ok(JobSpec {

@@ -33,9 +33,7 @@ fn expand_input(dir: &Path, input: &Located) -> Result<Vec<PathBuf>, String> {
         return Ok(vec![dir.join(&input.text)]);
     }
     let base = glob::Pattern::escape(&dir.to_string_lossy());
-    let full = if Path::new(&input.text).is_absolute() {
-        input.text.clone()
-    } else if base.is_empty() {
+    let full = if Path::new(&input.text).is_absolute() || base.is_empty() {
         input.text.clone()
     } else {
         format!("{base}/{}", input.text)
