@@ -31,6 +31,8 @@
 //!   rename, completion, quick fixes) over [`lang`] and its index of names.
 //! - [`preview`]: `kinema preview` (a local page that draws the script with three.js and
 //!   reloads it on save) and `kinema run --watch`.
+//! - [`batch`]: `kinema batch`: a TOML jobs file's inputs on every core (rayon), as shards of a
+//!   cluster job array, with progress and a JSON report.
 //! - `cli`: the `kinema` command line (the binary is a thin wrapper over it).
 //!
 //! # Pins and IK goals over time
@@ -51,6 +53,7 @@
 //!         a-t  a                      b  b+t
 //! ```
 pub mod anim;
+pub mod batch;
 pub mod cli;
 pub mod export;
 pub mod files;

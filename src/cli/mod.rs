@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 
 #[macro_use]
 mod stdout;
+mod batch_cmd;
 mod cleanup;
 mod commands;
 mod eval_text;
@@ -65,6 +66,8 @@ enum Command {
         after_help = "Example: kinema lsp   (editors start it: editors/vscode/, editors/nvim.lua)"
     )]
     Lsp,
+    /// Runs a jobs file's inputs on every core (or one shard of them), with progress and a report.
+    Batch(batch_cmd::BatchArgs),
     /// Opens the interactive REPL, loading FILE first when given.
     #[command(after_help = "Example: kinema repl scripts/arm.kin   (then `:help`)")]
     Repl {
@@ -127,6 +130,7 @@ pub fn main() -> ExitCode {
         Command::Import(args) => import::import(&args),
         Command::Cleanup(args) => cleanup::cleanup(&args),
         Command::Retarget(args) => retarget_cmd::retarget_cmd(&args),
+        Command::Batch(args) => batch_cmd::batch(&args),
         Command::Repl { file, read } => {
             crate::repl::run_interactive(file.as_deref(), read.folders())
         }
