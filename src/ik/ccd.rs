@@ -6,8 +6,9 @@
 //! joint is handled DOF by DOF from the innermost axis outward (each axis depends only on
 //! the DOF above it, so every update is exact), a free joint about its three current axes,
 //! which is its shortest arc projected onto its DOF; a slide moves by the projection of the
-//! remaining error on its axis. Every update is clamped into the limits; `damping` scales
-//! the angles against oscillation.
+//! remaining error on its axis. Every update is clamped into the limits (a free joint's
+//! rotation projected into its swing cone and twist range after each of its three turns);
+//! `damping` scales the angles against oscillation.
 
 use glam::{DMat3, DQuat, DVec3};
 
@@ -83,7 +84,11 @@ impl Align {
 
     /// Turns the aligned point and frame by `angle` about `axis` through `origin`.
     pub(crate) fn rotate(&mut self, axis: DVec3, origin: DVec3, angle: f64) {
-        let r = DMat3::from_axis_angle(axis, angle);
+        self.rotate_by(DMat3::from_axis_angle(axis, angle), origin);
+    }
+
+    /// Turns the aligned point and frame by the world rotation `r` about `origin`.
+    pub(crate) fn rotate_by(&mut self, r: DMat3, origin: DVec3) {
         self.point = origin + r * (self.point - origin);
         self.frame = r * self.frame;
     }
@@ -149,10 +154,23 @@ pub(crate) fn update_joint(
                     let axis = world * unit_axis(k);
                     let theta =
                         (al.best_angle(axis, origin) * damping).clamp(-max_angle, max_angle);
-                    if theta != 0.0 {
-                        // World rotation exp(axis θ) = local tangent step e_k θ.
-                        p.rots[w] =
-                            (p.rots[w] * DQuat::from_axis_angle(unit_axis(k), theta)).normalize();
+                    if theta == 0.0 {
+                        continue;
+                    }
+                    // World rotation exp(axis θ) = local tangent step e_k θ.
+                    let old = p.rots[w];
+                    let turned = (old * DQuat::from_axis_angle(unit_axis(k), theta)).normalize();
+                    if let Some(st) = j.swing_twist {
+                        // Clamped into the cone and twist range: the turn actually made is
+                        // `old⁻¹ new` in the joint's frame, `world · that · worldᵀ` in the world.
+                        let new = st.project(turned);
+                        p.rots[w] = new;
+                        let delta =
+                            world * DMat3::from_quat(old.conjugate() * new) * world.transpose();
+                        world = delta * world;
+                        al.rotate_by(delta, origin);
+                    } else {
+                        p.rots[w] = turned;
                         world = DMat3::from_axis_angle(axis, theta) * world;
                         al.rotate(axis, origin, theta);
                     }

@@ -7,7 +7,8 @@
 //!
 //! Limits use clamping plus an active set: a DOF at a limit whose step would push it further
 //! out gets a zero Jacobian column and the step is recomputed, so the remaining DOF make up
-//! for it instead of wasting the iteration.
+//! for it instead of wasting the iteration. A free joint on its swing cone or at a twist end
+//! has the limit's outward normal taken out of its columns instead (`ik/limits.rs`).
 
 use std::f64::consts::PI;
 
@@ -274,6 +275,12 @@ fn drive<I: Iteration>(
     }
     p.restore_best();
     p.store(pose);
+    // Whether the limits hold the answer back (only asked of a solve that missed a goal).
+    let limited = !best.converged && {
+        p.forward();
+        p.evaluate();
+        p.held_by_limits()
+    };
     let stop = if best.converged {
         StopReason::Tolerance
     } else if stop == StopReason::Cancelled {
@@ -293,6 +300,7 @@ fn drive<I: Iteration>(
         position_error: best.max_pos,
         orientation_error: best.max_rot,
         stop,
+        limited,
     })
 }
 
@@ -309,6 +317,9 @@ fn lock_outward(p: &mut IkProblem) -> bool {
             p.locked[d] = true;
             any = true;
         }
+    }
+    if p.has_rot_limits {
+        any |= p.lock_outward_rot();
     }
     any
 }
@@ -333,8 +344,13 @@ pub(crate) fn randomize(p: &mut IkProblem, rng: &mut SplitMix64) {
             p.x[d] = rng.uniform(lo, hi).max(dof.lo).min(dof.hi);
         }
     }
-    for r in &mut p.rots {
+    for (r, lim) in p.rots.iter_mut().zip(&p.rot_limits) {
         let (u1, u2, u3) = (rng.next_f64(), rng.next_f64(), rng.next_f64());
+        if let Some((st, _)) = lim {
+            // Uniform over the limits' own parameters, so that every restart starts inside.
+            *r = st.sample([u1, u2, u3]);
+            continue;
+        }
         let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
         let (t2, t3) = (2.0 * PI * u2, 2.0 * PI * u3);
         *r = DQuat::from_xyzw(a * t2.sin(), a * t2.cos(), b * t3.sin(), b * t3.cos()).normalize();

@@ -11,7 +11,8 @@
 //!   [`Method`] names them, and [`params::METHODS`] is the one table of their names and
 //!   parameters ([`MethodConfig`] builds a solver from it).
 //! - Every solve returns an [`IkReport`]; `Err(`[`IkError`]`)` is for invalid input only.
-//!   Joint limits hold in every result (clamping plus an active set).
+//!   Joint limits hold in every result (clamping plus an active set), the swing-twist limits
+//!   of free joints ([`SwingTwist`](crate::skeleton::SwingTwist)) included.
 //!
 //! ```
 //! use glam::DVec3;
@@ -39,6 +40,7 @@ mod error;
 mod fabrik;
 mod goal;
 mod iterate;
+mod limits;
 pub(crate) mod linalg;
 mod method;
 pub mod params;

@@ -15,7 +15,7 @@ use crate::math::euler::unit_axis;
 use crate::math::{euler_to_mat, rotvec_exp, rotvec_log};
 use crate::pose::Pose;
 use crate::skeleton::fk_step::{principal_axis, rotate_principal};
-use crate::skeleton::{JointId, JointKind, PointId, Skeleton, joint_axis_rotation};
+use crate::skeleton::{JointId, JointKind, PointId, Skeleton, SwingTwist, joint_axis_rotation};
 
 /// A joint of the compiled chain.
 #[derive(Debug, Clone)]
@@ -38,6 +38,8 @@ pub(crate) struct ChainJoint {
     pub(crate) fixed_local: DAffine3,
     /// For a hinge about a principal axis (`X`, `Y`, `Z`): its index, for the fast path.
     pub(crate) principal: Option<u8>,
+    /// Swing-twist limits of a movable free joint.
+    pub(crate) swing_twist: Option<SwingTwist>,
 }
 
 /// One movable DOF.
@@ -140,6 +142,13 @@ pub struct IkProblem {
     pub(crate) y: Vec<f64>,
     pub(crate) tmp: Vec<f64>,
     pub(crate) rot_step: Vec<DVec3>,
+    /// Per working quaternion: its swing-twist limits and its first DOF (`ik/limits.rs`).
+    pub(crate) rot_limits: Vec<Option<(SwingTwist, usize)>>,
+    /// Per working quaternion: the outward normals (local tangent space, orthonormal, zero
+    /// when unused) of the swing-twist limits active in this iteration.
+    pub(crate) rot_active: Vec<[DVec3; 2]>,
+    /// Whether any working quaternion has swing-twist limits.
+    pub(crate) has_rot_limits: bool,
     /// When an iterative solve gives up early ([`Cancel`](super::Cancel)); never by default.
     pub(crate) cancel: super::Cancel,
 }
@@ -177,6 +186,13 @@ impl IkProblem {
             1.0
         };
         let (n, n_rot, nj) = (chain.dofs.len(), chain.n_rot, chain.joints.len());
+        let mut rot_limits = vec![None; n_rot];
+        for j in &chain.joints {
+            if let (Some(w), Some(st)) = (j.work_rot, j.swing_twist) {
+                rot_limits[w] = Some((st, j.dof_start));
+            }
+        }
+        let has_rot_limits = rot_limits.iter().any(Option::is_some);
         Ok(Self {
             coord_len: skeleton.coord_len(),
             rot_len: skeleton.rot_len(),
@@ -207,6 +223,9 @@ impl IkProblem {
             y: vec![0.0; rows],
             tmp: vec![0.0; rows.max(n)],
             rot_step: vec![DVec3::ZERO; n_rot],
+            rot_limits,
+            rot_active: vec![[DVec3::ZERO; 2]; n_rot],
+            has_rot_limits,
             cancel: super::Cancel::never(),
         })
     }
@@ -352,6 +371,7 @@ impl IkProblem {
                 j.fixed_local = j.pre * j.kind.motion(c, r);
             }
         }
+        self.project_rotations();
         self.start_x.copy_from_slice(&self.x);
         self.start_rots.copy_from_slice(&self.rots);
         self.forward();
@@ -574,16 +594,23 @@ impl IkProblem {
             }
             self.locked[d] = lock;
         }
+        if self.has_rot_limits {
+            changed |= self.update_rot_active();
+        }
         changed
     }
 
-    /// Zeroes the Jacobian columns of locked DOF.
+    /// Zeroes the Jacobian columns of locked DOF, and takes the active swing-twist normals
+    /// out of the free joints' columns.
     pub(crate) fn zero_locked_columns(&mut self) {
         let m = self.rows;
         for d in 0..self.dofs.len() {
             if self.locked[d] {
                 self.jac[d * m..d * m + m].fill(0.0);
             }
+        }
+        if self.has_rot_limits {
+            self.project_active_columns();
         }
     }
 
@@ -607,6 +634,7 @@ impl IkProblem {
                 *r = (*r * rotvec_exp(*s)).normalize();
             }
         }
+        self.project_rotations();
     }
 
     /// Whether some goal's target lies provably beyond its chain's reach (after `load`).
@@ -863,6 +891,7 @@ impl Chain {
                 JointKind::Hinge { axis } => principal_axis(*axis),
                 _ => None,
             },
+            swing_twist: j.swing_twist().filter(|_| movable),
         });
     }
 

@@ -47,4 +47,9 @@ pub struct IkReport {
     pub orientation_error: f64,
     /// Why the solve stopped.
     pub stop: StopReason,
+    /// A joint limit held the answer back: at the returned pose some joint sits on a limit
+    /// (a coordinate's end, a swing cone, a twist end) that the missed goals pull against,
+    /// so the pose is as close as the limits let it come (for the analytic two-bone: a
+    /// limit clamped its answer). Always `false` when `converged`.
+    pub limited: bool,
 }

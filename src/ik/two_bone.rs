@@ -187,8 +187,8 @@ fn hinge_order(p: &IkProblem, upper: &[usize]) -> Option<EulerOrder> {
     EulerOrder::from_axes(axes)
 }
 
-/// Applies the world rotation `delta` to the upper group.
-fn turn_upper(p: &mut IkProblem, upper: &[usize], delta: DMat3, target: DVec3) {
+/// Applies the world rotation `delta` to the upper group; returns whether a limit clamped it.
+fn turn_upper(p: &mut IkProblem, upper: &[usize], delta: DMat3, target: DVec3) -> bool {
     let first = upper[0];
     let j = p.joints[first].clone();
     let parent = j.parent.map_or(glam::DAffine3::IDENTITY, |q| p.frames[q]);
@@ -196,14 +196,18 @@ fn turn_upper(p: &mut IkProblem, upper: &[usize], delta: DMat3, target: DVec3) {
     let last_world = p.frames[upper[upper.len() - 1]].matrix3;
     // The group's new local rotation in its frame.
     let local = frame.transpose() * delta * last_world;
-    let clamp = |p: &mut IkProblem, d: usize, v: f64| {
+    let mut clamped = false;
+    let mut clamp = |p: &mut IkProblem, d: usize, v: f64| {
         let dof = p.dofs[d];
         p.x[d] = v.max(dof.lo).min(dof.hi);
+        clamped |= p.x[d] != v;
     };
     match (upper.len(), j.kind) {
         (1, JointKind::Free) => {
             if let Some(w) = j.work_rot {
-                p.rots[w] = DQuat::from_mat3(&local).normalize();
+                let want = DQuat::from_mat3(&local).normalize();
+                p.rots[w] = j.swing_twist.map_or(want, |st| st.project(want));
+                clamped |= p.rots[w] != want;
             }
         }
         (1, JointKind::Gimbal { order }) => {
@@ -237,6 +241,7 @@ fn turn_upper(p: &mut IkProblem, upper: &[usize], delta: DMat3, target: DVec3) {
             }
         }
     }
+    clamped
 }
 
 impl IkSolver for TwoBone {
@@ -282,6 +287,8 @@ impl IkSolver for TwoBone {
             p.dofs[md].hi,
         );
         p.x[md] = (p.x[md] + delta).max(p.dofs[md].lo).min(p.dofs[md].hi);
+        // The middle angle is chosen inside its range: it was clamped when it ends on an end.
+        let mut clamped = p.x[md] <= p.dofs[md].lo || p.x[md] >= p.dofs[md].hi;
         p.forward();
         // 2. The upper group turns e onto the target, then twists toward the pole.
         let e = p.goals[0].pos;
@@ -297,7 +304,7 @@ impl IkSolver for TwoBone {
                 rot = DMat3::from_axis_angle(n, angle) * r1;
             }
         }
-        turn_upper(p, &lay.upper, rot, target);
+        clamped |= turn_upper(p, &lay.upper, rot, target);
         // 3. Blend with the start pose.
         let w = self.weight.clamp(0.0, 1.0);
         if w == 0.0 {
@@ -327,6 +334,7 @@ impl IkSolver for TwoBone {
             position_error: ev.max_pos,
             orientation_error: ev.max_rot,
             stop,
+            limited: clamped && !ev.converged,
         })
     }
 }

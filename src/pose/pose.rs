@@ -3,7 +3,7 @@
 use glam::{DQuat, DVec3};
 
 use crate::math::{rotvec_exp, rotvec_log};
-use crate::skeleton::{JointId, JointKind, Limit, Skeleton, SkeletonError};
+use crate::skeleton::{JointId, JointKind, Limit, Skeleton, SkeletonError, SwingTwist};
 
 /// Coordinates of every joint of one skeleton.
 ///
@@ -17,7 +17,8 @@ pub struct Pose {
     rotations: Vec<DQuat>,
 }
 
-/// A coordinate outside its limit.
+/// A coordinate outside its limit; for a free joint with swing-twist limits, coordinate 0
+/// is its swing and 1 its twist (see [`Pose::limit_violations`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct LimitViolation {
     /// The joint.
@@ -249,7 +250,8 @@ impl Pose {
         }
     }
 
-    /// Clamps every limited coordinate into its limit.
+    /// Clamps every limited coordinate into its limit, and projects every free joint's
+    /// rotation into its swing-twist limits ([`SwingTwist::project`]).
     pub fn clamp_to_limits(&mut self, skeleton: &Skeleton) {
         for ((c, lo), hi) in self
             .coords
@@ -259,9 +261,19 @@ impl Pose {
         {
             *c = c.max(*lo).min(*hi);
         }
+        for id in skeleton.joint_ids() {
+            let j = skeleton.joint(id);
+            if let (Some(st), Some(slot)) = (j.swing_twist(), j.rot_slot())
+                && let Some(r) = self.rotations.get_mut(slot)
+            {
+                *r = st.project(*r);
+            }
+        }
     }
 
-    /// The coordinates outside their limits by more than `slack`.
+    /// The coordinates outside their limits by more than `slack`, and the free joints outside
+    /// their swing cone (coordinate 0: the swing angle against `[0, the cone's half-angle in
+    /// that direction]`) or twist range (coordinate 1), radians.
     #[must_use]
     pub fn limit_violations(&self, skeleton: &Skeleton, slack: f64) -> Vec<LimitViolation> {
         let mut out = Vec::new();
@@ -279,6 +291,19 @@ impl Pose {
                     });
                 }
             }
+            if let (Some(st), Some(slot)) = (j.swing_twist(), j.rot_slot()) {
+                let q = self.rotations.get(slot).copied().unwrap_or(DQuat::IDENTITY);
+                out.extend(
+                    swing_twist_violations(st, q, slack).map(|(coord, value, limit)| {
+                        LimitViolation {
+                            joint: id,
+                            coord,
+                            value,
+                            limit,
+                        }
+                    }),
+                );
+            }
         }
         out
     }
@@ -291,4 +316,29 @@ impl Pose {
             JointKind::Hinge { .. } | JointKind::Universal { .. } | JointKind::Gimbal { .. }
         )
     }
+}
+
+/// The swing-twist limits `st` that `q` breaks by more than `slack`, as
+/// `(coordinate, value, limit)`: coordinate 0 is the swing (its angle, radians, against
+/// `[0, the cone's half-angle in the swing's direction]`), 1 the twist about local Y.
+fn swing_twist_violations(
+    st: SwingTwist,
+    q: DQuat,
+    slack: f64,
+) -> impl Iterator<Item = (usize, f64, Limit)> {
+    let (s, t) = SwingTwist::decompose(q);
+    let angle = s.length();
+    let ratio = st.swing_ratio(s);
+    let half = if ratio > 0.0 {
+        angle / ratio
+    } else {
+        st.swing.map_or(f64::INFINITY, |(a, b)| a.max(b))
+    };
+    let swing =
+        (st.swing.is_some() && angle > half + slack).then(|| (0, angle, Limit::new(0.0, half)));
+    let twist = st
+        .twist
+        .filter(|l| !l.contains(t, slack))
+        .map(|l| (1, t, l));
+    swing.into_iter().chain(twist)
 }

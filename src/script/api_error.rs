@@ -87,6 +87,9 @@ pub(crate) fn from_skeleton(e: &SkeletonError) -> Box<EvalAltResult> {
             "give at most one limit per coordinate; free joints and the root take none"
         }
         SkeletonError::NonFinite { .. } => "a value is NaN or infinite; check divisions by zero",
+        SkeletonError::SwingTwist { .. } => {
+            "a free joint's swing half-angles lie in 0..PI and its twist range in -PI..PI"
+        }
         SkeletonError::ZeroRotation { .. } => "a rotation must be a non-zero quaternion",
         SkeletonError::NoRoot { .. } => "call b.root(name, offset) first",
         SkeletonError::SecondRoot { .. } => {

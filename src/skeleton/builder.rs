@@ -4,7 +4,7 @@ use glam::{DAffine3, DVec3};
 
 use super::name_index::NameIndex;
 use super::{
-    Effector, EffectorId, Joint, JointDef, JointId, JointKind, Skeleton, SkeletonError,
+    Effector, EffectorId, Joint, JointDef, JointId, JointKind, Skeleton, SkeletonError, SwingTwist,
     validate_name,
 };
 
@@ -227,6 +227,12 @@ impl SkeletonBuilder {
                 }
             }
         }
+        if let Some(st) = def.swing_twist {
+            check_swing_twist(&def.kind, st).map_err(|why| SkeletonError::SwingTwist {
+                joint: name.clone(),
+                why,
+            })?;
+        }
         def.name = name;
         let id = self.drafts.len();
         self.drafts.push(Draft {
@@ -289,6 +295,7 @@ impl SkeletonBuilder {
                 offset: def.offset,
                 rest: def.rest,
                 limits,
+                swing_twist: def.swing_twist.filter(SwingTwist::is_limiting),
                 pre: DAffine3::from_rotation_translation(def.rest, def.offset),
                 pre_is_translation: def.rest == glam::DQuat::IDENTITY,
                 coord_start: coord,
@@ -320,4 +327,23 @@ impl Skeleton {
     pub fn effector_id(&self, index: usize) -> Option<EffectorId> {
         (index < self.effectors().len()).then(|| EffectorId::from_index(index))
     }
+}
+
+/// Why swing-twist limits `st` do not fit a joint of `kind`, if they do not.
+fn check_swing_twist(kind: &JointKind, st: SwingTwist) -> Result<(), &'static str> {
+    use std::f64::consts::PI;
+    if !matches!(kind, JointKind::Free) {
+        return Err("only a free joint takes a swing cone and a twist range");
+    }
+    if let Some((a, b)) = st.swing
+        && !((0.0..=PI).contains(&a) && (0.0..=PI).contains(&b))
+    {
+        return Err("a swing half-angle must lie in [0, π]");
+    }
+    if let Some(t) = st.twist
+        && !(t.lo.is_finite() && t.hi.is_finite() && -PI <= t.lo && t.lo <= t.hi && t.hi <= PI)
+    {
+        return Err("the twist range must be a non-empty range within [-π, π]");
+    }
+    Ok(())
 }

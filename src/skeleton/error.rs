@@ -50,6 +50,10 @@ pub enum SkeletonError {
     /// A NaN or infinite number in a definition or a pose value.
     #[error("joint `{joint}`: {what} is not a finite number")]
     NonFinite { joint: String, what: &'static str },
+    /// Swing-twist limits on a joint that is not free, or with a half-angle outside
+    /// `[0, π]` or a twist range outside `[-π, π]` or empty.
+    #[error("joint `{joint}`: swing-twist limits: {why}")]
+    SwingTwist { joint: String, why: &'static str },
     /// The rest orientation is not a usable rotation (zero-length quaternion).
     #[error("joint `{joint}`: the rest orientation has zero length")]
     ZeroRotation { joint: String },

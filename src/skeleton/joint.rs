@@ -5,7 +5,7 @@
 
 use glam::{DAffine3, DMat3, DQuat, DVec3};
 
-use super::{JointId, Limit, SkeletonError};
+use super::{JointId, Limit, SkeletonError, SwingTwist};
 use crate::math::{EulerOrder, euler_to_mat};
 
 /// Most DOF of any joint (the root: 3 translations, then 3 rotations).
@@ -239,6 +239,8 @@ pub struct JointDef {
     /// Per-coordinate limits `[lo, hi]` (radians or metres); `None` for an unlimited
     /// coordinate. May be shorter than the coordinate count (the rest are unlimited).
     pub limits: Vec<Option<Limit>>,
+    /// Swing-twist limits of a free joint (`None`: unlimited).
+    pub swing_twist: Option<SwingTwist>,
 }
 
 impl JointDef {
@@ -251,6 +253,7 @@ impl JointDef {
             offset,
             rest: DQuat::IDENTITY,
             limits: Vec::new(),
+            swing_twist: None,
         }
     }
 
@@ -267,6 +270,13 @@ impl JointDef {
         self.limits = limits;
         self
     }
+
+    /// Sets the swing-twist limits (free joints only; the builder checks it).
+    #[must_use]
+    pub fn with_swing_twist(mut self, limits: SwingTwist) -> Self {
+        self.swing_twist = Some(limits);
+        self
+    }
 }
 
 /// A joint of a built [`Skeleton`](super::Skeleton): validated, with its place in the pose
@@ -279,6 +289,7 @@ pub struct Joint {
     pub(crate) offset: DVec3,
     pub(crate) rest: DQuat,
     pub(crate) limits: [Option<Limit>; 3],
+    pub(crate) swing_twist: Option<SwingTwist>,
     pub(crate) pre: DAffine3,
     pub(crate) pre_is_translation: bool,
     pub(crate) coord_start: usize,
@@ -328,6 +339,11 @@ impl Joint {
     #[must_use]
     pub fn limit(&self, i: usize) -> Option<Limit> {
         self.limits.get(i).copied().flatten()
+    }
+    /// The swing-twist limits of a free joint, if any.
+    #[must_use]
+    pub fn swing_twist(&self) -> Option<SwingTwist> {
+        self.swing_twist
     }
     /// DOF count (the joint's share of `q`).
     #[must_use]

@@ -14,6 +14,7 @@ pub mod name_index;
 mod names;
 #[allow(clippy::module_inception)]
 mod skeleton;
+mod swing_twist;
 
 pub use builder::{DraftId, SkeletonBuilder};
 pub use error::SkeletonError;
@@ -22,3 +23,4 @@ pub use joint::{Joint, JointDef, JointKind, MAX_JOINT_DOF};
 pub use limit::Limit;
 pub use names::{closest_names, edit_distance, validate_name};
 pub use skeleton::{Effector, EffectorId, JointId, PointId, Skeleton};
+pub use swing_twist::SwingTwist;

@@ -19,6 +19,7 @@ use crate::lang::check::program::{
 use crate::lang::check::value::{Dim, Rotation, Shown, Value, fmt_num};
 use crate::lang::diag::LangError;
 use crate::lang::suggest::did_you_mean;
+use crate::skeleton::SwingTwist;
 
 /// The name of every skeleton's rest pose, which `from rest`, `solve .. from rest` and an
 /// animation key `0s: rest` name; no pose may take it.
@@ -504,31 +505,32 @@ pub(crate) fn gimbal_lock(
     }
 }
 
-/// Swing and twist limits are reported, not yet enforced by the core.
+/// What the evaluator does with a rotation outside a free joint's limits.
 const SWING_TWIST_HELP: &str =
-    "swing and twist limits are checked here but not enforced by the evaluator yet";
+    "the evaluator moves it onto the nearest edge of the cone and twist range";
 
-/// Swing-twist check of a free joint's rotation: twist about the local Y axis, swing the
-/// rest (`q = swing * twist`).
+/// Swing-twist check of a free joint's rotation, with the core's decomposition
+/// ([`SwingTwist`]: twist about the local Y axis, `q = swing * twist`).
 fn free_limits(j: &JointDef, q: DQuat, span: Span, sink: &mut Sink) {
-    let twist = DQuat::from_xyzw(0.0, q.y, 0.0, q.w);
-    let twist = if twist.length() < 1e-12 {
-        DQuat::IDENTITY
-    } else {
-        twist.normalize()
+    let limits = SwingTwist {
+        swing: j.swing,
+        twist: j.twist.map(|(lo, hi)| crate::skeleton::Limit::new(lo, hi)),
     };
-    let swing = q * twist.inverse();
-    let swing_angle = 2.0 * swing.w.abs().clamp(0.0, 1.0).acos();
-    let twist_angle = 2.0 * twist.y.atan2(twist.w);
-    let twist_angle = (twist_angle + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
-        - std::f64::consts::PI;
-    if let Some(cone) = j.swing
-        && swing_angle > cone + 1e-9
+    let (swing, twist_angle) = SwingTwist::decompose(q);
+    let swing_angle = swing.length();
+    let ratio = limits.swing_ratio(swing);
+    if let Some((ax, az)) = j.swing
+        && ratio > 1.0 + 1e-9
     {
+        let cone = if ax == az {
+            Shown(ax, Dim::Angle).to_string()
+        } else {
+            format!("({}, {})", Shown(ax, Dim::Angle), Shown(az, Dim::Angle))
+        };
         sink.warn(LangError::Limit {
             joint: format!("{} swing", j.name),
             value: Shown(swing_angle, Dim::Angle).to_string(),
-            limit: format!("swing: {}", Shown(cone, Dim::Angle)),
+            limit: format!("swing: {cone}"),
             span: span.into(),
             help: Some(SWING_TWIST_HELP.to_owned()),
         });

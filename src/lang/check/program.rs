@@ -79,8 +79,9 @@ pub struct JointDef {
     pub rest: DQuat,
     /// Per-coordinate limits `[lo, hi]` (radians or metres), empty when unlimited.
     pub limits: Vec<(f64, f64)>,
-    /// Swing cone half-angle of a free joint (radians).
-    pub swing: Option<f64>,
+    /// Swing cone half-angles of a free joint, about its local X and Z axes (radians; equal
+    /// for a circular cone).
+    pub swing: Option<(f64, f64)>,
     /// Twist range of a free joint about its local Y axis (radians).
     pub twist: Option<(f64, f64)>,
     /// Where it is declared.

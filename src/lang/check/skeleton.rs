@@ -5,7 +5,8 @@
 use glam::{DQuat, DVec3};
 
 use crate::lang::ast::{
-    Ident, Joint, JointKind, JointTypeKind, LimitItem, Limits, RotOrder, Skeleton, Span,
+    Expr, ExprKind, Ident, Joint, JointKind, JointTypeKind, LimitItem, Limits, RotOrder, Skeleton,
+    Span,
 };
 use crate::lang::check::expr::{Env, Sink, V, angle, axis, quantity, vec3};
 use crate::lang::check::program::{JointDef, JointKindDef, Origin, SkeletonDef};
@@ -267,19 +268,7 @@ fn limits(def: &mut JointDef, l: &Limits, env: &Env<'_>, sink: &mut Sink) {
                     help: Some("`swing:` and `twist:` limit free joints only".to_owned()),
                 });
             }
-            LimitItem::Swing(e, _) => {
-                if let Ok(a) = angle(e, env, sink) {
-                    if !(0.0..=std::f64::consts::PI).contains(&a) {
-                        sink.errors.push(LangError::Range {
-                            message: format!(
-                                "the swing limit of `{name}` must be within 0deg..180deg"
-                            ),
-                            span: e.span.into(),
-                        });
-                    }
-                    def.swing = Some(a);
-                }
-            }
+            LimitItem::Swing(e, _) => def.swing = swing(e, &name, env, sink),
             LimitItem::Twist(r, _) => {
                 let lo = angle(&r.lo, env, sink);
                 let hi = angle(&r.hi, env, sink);
@@ -294,7 +283,16 @@ fn limits(def: &mut JointDef, l: &Limits, env: &Env<'_>, sink: &mut Sink) {
                             span: r.span.into(),
                         });
                     }
-                    def.twist = Some((lo, hi));
+                    let pi = std::f64::consts::PI;
+                    if lo < -pi - 1e-12 || hi > pi + 1e-12 {
+                        sink.errors.push(LangError::Range {
+                            message: format!(
+                                "the twist limit of `{name}` must be within -180deg..180deg"
+                            ),
+                            span: r.span.into(),
+                        });
+                    }
+                    def.twist = Some((lo.max(-pi), hi.min(pi)));
                 }
             }
         }
@@ -314,5 +312,45 @@ fn limits(def: &mut JointDef, l: &Limits, env: &Env<'_>, sink: &mut Sink) {
     }
     if out.len() == want {
         def.limits = out;
+    }
+}
+
+/// A swing limit: one half-angle (a circular cone) or two, `(about x, about z)`, an
+/// elliptical cone; each within `0deg..180deg`.
+fn swing(e: &Expr, name: &str, env: &Env<'_>, sink: &mut Sink) -> Option<(f64, f64)> {
+    let parts: Vec<&Expr> = match &e.kind {
+        ExprKind::Tuple(items) => items.iter().collect(),
+        _ => vec![e],
+    };
+    if parts.len() > 2 {
+        sink.errors.push(LangError::Arity {
+            message: format!(
+                "a swing limit takes one half-angle or two, found {}",
+                parts.len()
+            ),
+            label: crate::plural::count(parts.len(), "angle"),
+            span: e.span.into(),
+            help: Some(
+                "`swing: 60deg` (a circular cone) or `swing: (60deg, 30deg)` (half-angles about x and z)"
+                    .to_owned(),
+            ),
+        });
+        return None;
+    }
+    let mut out = Vec::with_capacity(2);
+    for part in parts {
+        let a = angle(part, env, sink).ok()?;
+        if !(0.0..=std::f64::consts::PI).contains(&a) {
+            sink.errors.push(LangError::Range {
+                message: format!("the swing limit of `{name}` must be within 0deg..180deg"),
+                span: part.span.into(),
+            });
+        }
+        out.push(a);
+    }
+    match out.as_slice() {
+        [a] => Some((*a, *a)),
+        [a, b] => Some((*a, *b)),
+        _ => None,
     }
 }

@@ -29,7 +29,7 @@ use crate::lang::report::{Diagnostic, Diagnostics};
 use crate::model::{Model, NamedPose, SkeletonIndex};
 use crate::pose::Pose;
 use crate::skeleton::{
-    DraftId, JointDef, JointId, JointKind, Limit, PointId, Skeleton, SkeletonBuilder,
+    DraftId, JointDef, JointId, JointKind, Limit, PointId, Skeleton, SkeletonBuilder, SwingTwist,
 };
 
 /// Lowers `program` into a model.
@@ -270,12 +270,18 @@ fn build_skeleton(
             (None, _) => b.add_root_def(
                 JointDef::new(j.name.clone(), JointKind::Root, j.offset_parent).with_rest(j.rest),
             ),
-            (Some(kind), Some(parent)) => b.add_joint(
-                parent,
-                JointDef::new(j.name.clone(), kind, j.offset_parent)
+            (Some(kind), Some(parent)) => {
+                let mut def = JointDef::new(j.name.clone(), kind, j.offset_parent)
                     .with_rest(j.rest)
-                    .with_limits(limits),
-            ),
+                    .with_limits(limits);
+                if j.swing.is_some() || j.twist.is_some() {
+                    def = def.with_swing_twist(SwingTwist {
+                        swing: j.swing,
+                        twist: j.twist.map(|(lo, hi)| Limit::new(lo, hi)),
+                    });
+                }
+                b.add_joint(parent, def)
+            }
             (Some(_), None) => return Err((j.origin, "a joint needs a parent".to_owned())),
         }
         .map_err(err)?;
