@@ -114,6 +114,41 @@ fn solve_reaches_a_reachable_target() {
 }
 
 #[test]
+fn a_free_joint_takes_swing_and_twist_and_solves_stay_inside() {
+    let out = run(
+        r#"
+        let b = skeleton("arm");
+        let r = b.root("base", vec3(0, 0, 0));
+        let s = b.joint("shoulder", r, free().swing(deg(30), deg(15)).twist(deg(-10), deg(10)), vec3(0, 0, 0));
+        b.effector("hand", s, vec3(0, -0.5, 0));
+        let sk = b.build();
+        let side = solve(pose(sk), goal("hand", vec3(0.5, 0, 0)));
+        print(side.converged);
+        print(side.limited);
+        save_pose("side", side.pose);
+        let near = solve(pose(sk), goal("hand", vec3(0.0, -0.48, 0.14)));
+        print(near.converged);
+        print(near.limited);
+        "#,
+        vec![],
+    );
+    assert_eq!(out.printed, ["false", "true", "true", "false"]);
+    let model = &out.model;
+    let sk = &model.skeletons[0];
+    for p in &model.poses {
+        assert!(p.pose.limit_violations(sk, 1e-9).is_empty(), "{}", p.name);
+    }
+    let err = Runner::default()
+        .run_source("t.rhai", "hinge(\"x\").swing(deg(10))", &vec![])
+        .unwrap_err();
+    assert!(
+        err.render_plain(100).contains("takes no swing"),
+        "{}",
+        err.render_plain(100)
+    );
+}
+
+#[test]
 fn imports_resolve_next_to_the_script() {
     let s = generate_skeleton("tests/script_modules/rig.rhai", &vec![]).unwrap();
     assert_eq!(s.len(), 7);

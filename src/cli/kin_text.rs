@@ -109,6 +109,29 @@ pub(super) fn comment_line(text: &str) -> String {
 /// `lo..hi` per coordinate when every coordinate of a non-free joint has a limit.
 pub(super) fn limits_text(out: &mut Out, j: &Joint, what: &dyn Fn() -> String) -> Option<String> {
     let kind = j.kind();
+    if let Some(st) = j.swing_twist() {
+        // A free joint: its swing cone (one half-angle or two) and twist range.
+        let mut parts = Vec::new();
+        if let Some((ax, az)) = st.swing {
+            parts.push(if ax == az {
+                format!("swing: {}rad", out.num(ax, what))
+            } else {
+                format!(
+                    "swing: ({}rad, {}rad)",
+                    out.num(ax, what),
+                    out.num(az, what)
+                )
+            });
+        }
+        if let Some(t) = st.twist {
+            parts.push(format!(
+                "twist: {}rad..{}rad",
+                out.num(t.lo, what),
+                out.num(t.hi, what)
+            ));
+        }
+        return (!parts.is_empty()).then(|| parts.join(", "));
+    }
     if kind.has_rotation() || kind.dof() == 0 {
         return None;
     }

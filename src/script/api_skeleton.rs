@@ -20,7 +20,8 @@ use super::sink::{SharedSink, lock};
 use super::value::{describe, to_angle, to_axis, to_f64, to_quat, to_str, to_vec3};
 use crate::model::SkeletonIndex;
 use crate::skeleton::{
-    DraftId, JointDef, JointKind, Limit, Skeleton, SkeletonBuilder, closest_names, validate_name,
+    DraftId, JointDef, JointKind, Limit, Skeleton, SkeletonBuilder, SwingTwist, closest_names,
+    validate_name,
 };
 
 /// A joint's motion, rest orientation and limits, before it has a name and a place.
@@ -32,6 +33,8 @@ pub struct JointSpec {
     pub rest: DQuat,
     /// Limits of the plain coordinates, in order; `None` is unlimited.
     pub limits: Vec<Option<Limit>>,
+    /// Swing-twist limits of a free joint (`.swing(..)`, `.twist(..)`).
+    pub swing_twist: Option<SwingTwist>,
 }
 
 impl JointSpec {
@@ -40,7 +43,29 @@ impl JointSpec {
             kind,
             rest: DQuat::IDENTITY,
             limits: Vec::new(),
+            swing_twist: None,
         }
+    }
+
+    /// The spec with swing-twist limits changed by `f`; free joints only.
+    fn with_swing_twist(&self, f: impl FnOnce(&mut SwingTwist)) -> RhaiResult<JointSpec> {
+        if !matches!(self.kind, JointKind::Free) {
+            return api(
+                format!(
+                    "a {} joint takes no swing or twist limit",
+                    self.kind.type_name()
+                ),
+                "swing and twist limit free joints: free().swing(deg(60)).twist(deg(-45), deg(45))",
+            );
+        }
+        let mut out = self.clone();
+        let mut st = out.swing_twist.unwrap_or(SwingTwist {
+            swing: None,
+            twist: None,
+        });
+        f(&mut st);
+        out.swing_twist = Some(st);
+        Ok(out)
     }
 
     /// How many coordinates may carry a limit (free joints and the root: none).
@@ -221,9 +246,10 @@ impl BuilderHandle {
                 "build a smaller rig, or raise Limits::max_joints",
             );
         }
-        let def = JointDef::new(name.clone(), spec.kind, offset)
+        let mut def = JointDef::new(name.clone(), spec.kind, offset)
             .with_rest(spec.rest)
             .with_limits(spec.limits);
+        def.swing_twist = spec.swing_twist;
         let draft = match parent {
             None => b.add_root_def(def),
             Some(p) => b.add_joint(p, def),
@@ -439,6 +465,29 @@ fn register_specs(engine: &mut Engine) {
             let mut out = s.clone();
             out.push_limit(&lo, &hi)?;
             Ok(out)
+        },
+    );
+    engine.register_fn(
+        "swing",
+        |s: &mut JointSpec, a: Dynamic| -> RhaiResult<JointSpec> {
+            let a = to_angle(&a, "the swing half-angle")?;
+            s.with_swing_twist(|st| st.swing = Some((a, a)))
+        },
+    );
+    engine.register_fn(
+        "swing",
+        |s: &mut JointSpec, ax: Dynamic, az: Dynamic| -> RhaiResult<JointSpec> {
+            let ax = to_angle(&ax, "the swing half-angle about x")?;
+            let az = to_angle(&az, "the swing half-angle about z")?;
+            s.with_swing_twist(|st| st.swing = Some((ax, az)))
+        },
+    );
+    engine.register_fn(
+        "twist",
+        |s: &mut JointSpec, lo: Dynamic, hi: Dynamic| -> RhaiResult<JointSpec> {
+            let lo = to_angle(&lo, "the lower twist limit")?;
+            let hi = to_angle(&hi, "the upper twist limit")?;
+            s.with_swing_twist(|st| st.twist = Some(Limit::new(lo, hi)))
         },
     );
     engine.register_fn(

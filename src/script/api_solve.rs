@@ -120,6 +120,7 @@ fn solve(p: &PoseValue, goals: &Dynamic, options: &Map, deadline: Instant) -> Rh
     out.insert("position_error".into(), report.position_error.into());
     out.insert("orientation_error".into(), report.orientation_error.into());
     out.insert("stop".into(), report.stop.name().to_string().into());
+    out.insert("limited".into(), report.limited.into());
     out.insert("method".into(), config.spec().name.to_string().into());
     Ok(out)
 }
