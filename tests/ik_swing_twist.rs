@@ -87,6 +87,87 @@ fn assert_inside(s: &Skeleton, pose: &Pose, what: &str) {
     assert!(v.is_empty(), "{what}: {v:?}");
 }
 
+/// The arm with a gimbal shoulder (ZXY, limited) and a universal wrist (limited) instead:
+/// universal and gimbal limits in every solver.
+fn gimbal_arm() -> Skeleton {
+    let mut b = SkeletonBuilder::new("garm");
+    let root = b.add_root("base", DVec3::ZERO).unwrap();
+    let shoulder = b
+        .add_joint(
+            root,
+            JointDef::new(
+                "shoulder",
+                JointKind::Gimbal {
+                    order: kinema::math::EulerOrder::ZXY,
+                },
+                DVec3::ZERO,
+            )
+            .with_limits(vec![
+                Some(Limit::new(-0.8, 0.5)),
+                Some(Limit::new(-0.4, 0.9)),
+                Some(Limit::new(-0.3, 0.3)),
+            ]),
+        )
+        .unwrap();
+    let elbow = b
+        .add_joint(
+            shoulder,
+            JointDef::new(
+                "elbow",
+                JointKind::Hinge { axis: DVec3::X },
+                DVec3::NEG_Y * UPPER,
+            )
+            .with_limits(vec![Some(Limit::new(-150f64.to_radians(), 0.0))]),
+        )
+        .unwrap();
+    let wrist = b
+        .add_joint(
+            elbow,
+            JointDef::new(
+                "wrist",
+                JointKind::Universal {
+                    axis1: DVec3::X,
+                    axis2: DVec3::Z,
+                },
+                DVec3::NEG_Y * LOWER,
+            )
+            .with_limits(vec![
+                Some(Limit::new(-0.5, 0.5)),
+                Some(Limit::new(-0.2, 0.3)),
+            ]),
+        )
+        .unwrap();
+    b.add_effector(wrist, "hand", DVec3::NEG_Y * 0.08).unwrap();
+    b.build().unwrap()
+}
+
+#[test]
+fn every_solver_keeps_universal_and_gimbal_limits() {
+    let s = gimbal_arm();
+    let hand = s.find_point("hand").unwrap();
+    let mut rng = Rng(9);
+    for method in Method::ALL {
+        let solver = method.solver(200);
+        for case in 0..30 {
+            let target = if case % 2 == 0 {
+                let p = random_pose(&s, &mut rng);
+                WorldTransforms::compute(&s, &p).position(hand)
+            } else {
+                let d = DVec3::new(rng.f() - 0.5, rng.f() - 0.5, rng.f() - 0.5).normalize();
+                d * (0.1 + 0.7 * rng.f())
+            };
+            let mut pose = Pose::rest(&s);
+            match solver.solve(&s, &mut pose, &[IkGoal::position(hand, target)]) {
+                Ok(r) => assert!(r.position_error.is_finite()),
+                // Two-bone needs a hinge right below the upper group: not this wrist's arm.
+                Err(kinema::ik::IkError::Unsupported { .. }) => break,
+                Err(e) => panic!("{}: {e}", method.name()),
+            }
+            assert_inside(&s, &pose, &format!("{} case {case}", method.name()));
+        }
+    }
+}
+
 #[test]
 fn every_solver_stays_inside_the_cone_and_twist() {
     let s = arm(limits());
