@@ -144,8 +144,17 @@ fn joint_text(p: &Program, sk: usize, j: usize) -> String {
             .collect();
         let _ = write!(out, "\n\nlimits: {}", ranges.join(", "));
     }
-    if let Some(sw) = d.swing {
-        let _ = write!(out, "\n\nswing: {}°", num(sw.to_degrees()));
+    if let Some((ax, az)) = d.swing {
+        if ax == az {
+            let _ = write!(out, "\n\nswing: {}°", num(ax.to_degrees()));
+        } else {
+            let _ = write!(
+                out,
+                "\n\nswing: {}° about x, {}° about z",
+                num(ax.to_degrees()),
+                num(az.to_degrees())
+            );
+        }
     }
     if let Some((lo, hi)) = d.twist {
         let _ = write!(

@@ -136,8 +136,11 @@ pub(crate) fn skeleton_def(name: &str, s: &Skeleton, origin: Origin) -> Skeleton
             offset_parent: j.offset(),
             rest: j.rest(),
             limits,
-            swing: None,
-            twist: None,
+            swing: j.swing_twist().and_then(|st| st.swing),
+            twist: j
+                .swing_twist()
+                .and_then(|st| st.twist)
+                .map(|t| (t.lo, t.hi)),
             origin,
         });
     }

@@ -5,7 +5,8 @@
 use glam::{DQuat, DVec3};
 
 use crate::lang::ast::{
-    Ident, Joint, JointKind, JointTypeKind, LimitItem, Limits, RotOrder, Skeleton, Span,
+    Expr, ExprKind, Ident, Joint, JointKind, JointTypeKind, LimitItem, Limits, RotOrder, Skeleton,
+    Span,
 };
 use crate::lang::check::expr::{Env, Sink, V, angle, axis, quantity, vec3};
 use crate::lang::check::program::{JointDef, JointKindDef, Origin, SkeletonDef};
@@ -259,22 +260,21 @@ fn limits(def: &mut JointDef, l: &Limits, env: &Env<'_>, sink: &mut Sink) {
                     help: Some("`swing:` and `twist:` limit free joints only".to_owned()),
                 });
             }
-            LimitItem::Swing(e, _) => {
-                if let Ok(a) = angle(e, env, sink) {
-                    if !(0.0..=std::f64::consts::PI).contains(&a) {
+            LimitItem::Swing(e, _) => def.swing = swing(e, &name, env, sink),
+            LimitItem::Twist(r, _) => {
+                if let Some((lo, hi)) = limit_range(r, Dim::Angle, "twist limit", &name, env, sink)
+                {
+                    let pi = std::f64::consts::PI;
+                    if lo < -pi - 1e-12 || hi > pi + 1e-12 {
                         sink.errors.push(LangError::Range {
                             message: format!(
-                                "the swing limit of `{name}` must be within 0deg..180deg"
+                                "the twist limit of `{name}` must be within -180deg..180deg"
                             ),
-                            span: e.span.into(),
+                            span: r.span.into(),
                         });
                     }
-                    def.swing = Some(a);
+                    def.twist = Some((lo.max(-pi), hi.min(pi)));
                 }
-            }
-            LimitItem::Twist(r, _) => {
-                def.twist =
-                    limit_range(r, Dim::Angle, "twist limit", &name, env, sink).or(def.twist);
             }
         }
     }
@@ -293,6 +293,46 @@ fn limits(def: &mut JointDef, l: &Limits, env: &Env<'_>, sink: &mut Sink) {
     }
     if out.len() == want {
         def.limits = out;
+    }
+}
+
+/// A swing limit: one half-angle (a circular cone) or two, `(about x, about z)`, an
+/// elliptical cone; each within `0deg..180deg`.
+fn swing(e: &Expr, name: &str, env: &Env<'_>, sink: &mut Sink) -> Option<(f64, f64)> {
+    let parts: Vec<&Expr> = match &e.kind {
+        ExprKind::Tuple(items) => items.iter().collect(),
+        _ => vec![e],
+    };
+    if parts.len() > 2 {
+        sink.errors.push(LangError::Arity {
+            message: format!(
+                "a swing limit takes one half-angle or two, found {}",
+                parts.len()
+            ),
+            label: crate::plural::count(parts.len(), "angle"),
+            span: e.span.into(),
+            help: Some(
+                "`swing: 60deg` (a circular cone) or `swing: (60deg, 30deg)` (half-angles about x and z)"
+                    .to_owned(),
+            ),
+        });
+        return None;
+    }
+    let mut out = Vec::with_capacity(2);
+    for part in parts {
+        let a = angle(part, env, sink).ok()?;
+        if !(0.0..=std::f64::consts::PI).contains(&a) {
+            sink.errors.push(LangError::Range {
+                message: format!("the swing limit of `{name}` must be within 0deg..180deg"),
+                span: part.span.into(),
+            });
+        }
+        out.push(a);
+    }
+    match out.as_slice() {
+        [a] => Some((*a, *a)),
+        [a, b] => Some((*a, *b)),
+        _ => None,
     }
 }
 

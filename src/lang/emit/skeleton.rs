@@ -208,8 +208,14 @@ fn limits(j: &JointDef, nums: &mut Numbers) -> Option<Limits> {
             })
         })
         .collect();
-    if let Some(s) = j.swing {
-        items.push(LimitItem::Swing(nums.angle(s), Span::default()));
+    if let Some((ax, az)) = j.swing {
+        // One half-angle for a circular cone, `(about X, about Z)` for an elliptical one.
+        let cone = if ax == az {
+            nums.angle(ax)
+        } else {
+            super::number::tuple(vec![nums.angle(ax), nums.angle(az)])
+        };
+        items.push(LimitItem::Swing(cone, Span::default()));
     }
     if let Some((lo, hi)) = j.twist {
         let range = Range {
