@@ -75,7 +75,9 @@ fn fifty_clips_one_broken_then_a_rerun_skips_the_rest() {
         .iter()
         .find(|j| j["input"] == "clips/c00_walk.kin")
         .unwrap();
-    assert_eq!(walk["frames"], 31);
+    // 31 frames of the 30 fps grid and the 4 keys off it (0.05, 0.25, 0.55, 0.75 s), each
+    // at its exact time.
+    assert_eq!(walk["frames"], 35);
     let pins = walk["pins"].as_array().unwrap();
     assert_eq!(pins.len(), 6);
     for p in pins {

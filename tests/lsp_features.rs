@@ -275,7 +275,7 @@ fn completion_by_context() {
             &format!("{anim}\n  1s: {{ elbow = 30de"),
             "g }\n}\n"
         ),
-        ["m", "cm", "mm", "deg", "rad", "s", "ms", "f"]
+        ["deg", "rad", "s", "ms", "f", "m", "cm", "mm"]
     );
     assert_eq!(complete(&mut c, &format!("{head}pose p on "), ""), ["arm"]);
     assert_eq!(

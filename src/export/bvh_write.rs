@@ -146,17 +146,37 @@ fn take(model: &Model, options: &ExportOptions) -> Result<(usize, BakedAnimation
         let s = model.skeletons.first().ok_or(ExportError::EmptyModel)?;
         one_frame(0, "rest", Pose::rest(s))
     };
+    let joints = model
+        .skeletons
+        .get(anim.skeleton.0)
+        .map_or(1, Skeleton::len);
     let anim = match options.bake_fps {
-        Some(fps) if anim.frames.len() > 1 => {
-            let joints = model
-                .skeletons
-                .get(anim.skeleton.0)
-                .map_or(1, Skeleton::len);
-            resample_until(&anim, fps, joints, &options.cancel)?
+        Some(fps) if anim.frames.len() > 1 => resample_until(&anim, fps, joints, &options.cancel)?,
+        // BVH holds frames one `Frame Time` apart: a bake that keeps its keys' exact times
+        // off its grid is resampled onto the grid (glTF keeps the key times).
+        _ if anim.frames.len() > 1 && !on_grid(&anim) => {
+            resample_until(&anim, anim.fps, joints, &options.cancel)?
         }
         _ => anim,
     };
     Ok((anim.skeleton.0, anim))
+}
+
+/// Whether `anim`'s frames stand at `start + k / fps` (the last one at the end), the only
+/// times a BVH file can hold.
+fn on_grid(anim: &BakedAnimation) -> bool {
+    let (Some(&start), Some(&end)) = (anim.times.first(), anim.times.last()) else {
+        return true;
+    };
+    if !(anim.fps.is_finite() && anim.fps > 0.0 && (end - start) * anim.fps < 1e8) {
+        return true; // refused later, with its own message
+    }
+    let grid = super::sampling::frame_times(start, end, anim.fps);
+    grid.len() == anim.times.len()
+        && grid
+            .iter()
+            .zip(&anim.times)
+            .all(|(g, t)| (g - t).abs() <= 1e-9 * (1.0 + g.abs()))
 }
 
 /// The BVH text of one take of `model` (see the module docs for the layout and

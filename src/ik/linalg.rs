@@ -36,8 +36,10 @@ pub(crate) fn normal_matrix(jac: &[f64], m: usize, col_scale: Option<&[f64]>, ma
 /// Returns `false` if a pivot is not positive (the matrix is not positive definite).
 pub(crate) fn cholesky(mat: &mut [f64], m: usize) -> bool {
     for j in 0..m {
+        // Slices, not indices (no bounds checks), subtracting in the textbook's order so the
+        // rounding is that of the sequential loop.
         let row_j = &mat[j * m..j * m + j];
-        let d = mat[j * m + j] - row_j.iter().map(|v| v * v).sum::<f64>();
+        let d = row_j.iter().fold(mat[j * m + j], |d, v| d - v * v);
         if !(d > 0.0) || !d.is_finite() {
             return false;
         }
@@ -46,8 +48,11 @@ pub(crate) fn cholesky(mat: &mut [f64], m: usize) -> bool {
         for i in j + 1..m {
             let (head, tail) = mat.split_at_mut(i * m);
             let row_j = &head[j * m..j * m + j];
-            let dot: f64 = tail[..j].iter().zip(row_j).map(|(a, b)| a * b).sum();
-            tail[j] = (tail[j] - dot) / l;
+            let s = tail[..j]
+                .iter()
+                .zip(row_j)
+                .fold(tail[j], |s, (a, b)| s - a * b);
+            tail[j] = s / l;
         }
     }
     true
@@ -56,12 +61,11 @@ pub(crate) fn cholesky(mat: &mut [f64], m: usize) -> bool {
 /// Solves `L Lᵀ y = b` in place (`y` holds `b` on entry), with `l` from [`cholesky`].
 pub(crate) fn cholesky_solve(l: &[f64], m: usize, y: &mut [f64]) {
     for i in 0..m {
-        let dot: f64 = l[i * m..i * m + i]
+        let s = l[i * m..i * m + i]
             .iter()
             .zip(&y[..i])
-            .map(|(a, b)| a * b)
-            .sum();
-        y[i] = (y[i] - dot) / l[i * m + i];
+            .fold(y[i], |s, (a, b)| s - a * b);
+        y[i] = s / l[i * m + i];
     }
     for i in (0..m).rev() {
         let mut s = y[i];

@@ -473,12 +473,11 @@ mod tests {
     fn every_broken_item_reports_and_the_rest_parse() {
         let src = "let a = 1,\nlet b = 2\npose p on s {\n  x = \n}\nlet c = 3\n";
         let r = recover(src);
-        assert_eq!(r.items.len(), 2, "{r:?}");
+        // The pose keeps its place: only its broken statement is blanked (recovery inside
+        // blocks), so `p` is declared and only `let a` is poisoned.
+        assert_eq!(r.items.len(), 3, "{r:?}");
         assert_eq!(r.errors.len(), 2, "{r:?}");
-        assert_eq!(
-            r.broken,
-            vec![("let", "a".to_owned()), ("pose", "p".to_owned())]
-        );
+        assert_eq!(r.broken, vec![("let", "a".to_owned())]);
     }
 
     #[test]
