@@ -9,9 +9,9 @@ use lsp_types::{CompletionItem, CompletionItemKind, CompletionTextEdit, Range, T
 
 use crate::lang::ast::{EASING_NAMES, InterpMode, Unit};
 use crate::lang::check::program::JointKindDef;
+use crate::lang::syntax::keywords::KEYWORDS;
 use crate::lsp::analysis::Analysis;
 use crate::lsp::context::{self, Context};
-use crate::lsp::keywords::KEYWORDS;
 
 /// What to offer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

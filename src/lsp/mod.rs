@@ -29,7 +29,6 @@ pub mod documents;
 pub mod format;
 pub mod handlers;
 pub mod hover;
-pub mod keywords;
 pub mod navigate;
 pub mod outline;
 pub mod position;

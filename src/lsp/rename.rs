@@ -9,8 +9,8 @@ use lsp_server::ErrorCode;
 use lsp_types::{PrepareRenameResponse, TextEdit, Url, WorkspaceEdit};
 
 use crate::lang::index::{Occurrence, Symbol, SymbolKind};
+use crate::lang::syntax::keywords::KEYWORDS;
 use crate::lsp::analysis::Analysis;
-use crate::lsp::keywords::KEYWORDS;
 use crate::lsp::navigate::location;
 use crate::lsp::position::Encoding;
 

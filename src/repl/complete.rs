@@ -5,7 +5,6 @@
 use std::path::Path;
 
 use super::commands::COMMANDS;
-use super::input::KEYWORDS;
 use super::state::ReplState;
 
 /// IK methods offered after `using`: the names of the one table of methods.
@@ -234,7 +233,7 @@ fn candidates(names: &ScopeNames, command: Option<&str>, previous: &str) -> Vec<
                 &names.poses,
                 &names.animations,
             ];
-            let keywords = KEYWORDS.iter().map(|k| (*k).to_string());
+            let keywords = super::input::keywords().map(str::to_string);
             keywords
                 .chain(in_scope.into_iter().flatten().cloned())
                 .collect()

@@ -4,62 +4,32 @@
 
 use std::ops::Range;
 
-/// Keywords of the language (`grammar/kinema.pest`), for highlighting and completion.
-pub const KEYWORDS: &[&str] = &[
-    "import",
-    "let",
-    "skeleton",
-    "root",
-    "joint",
-    "effector",
-    "at",
-    "rest",
-    "limits",
-    "swing",
-    "twist",
-    "hinge",
-    "universal",
-    "gimbal",
-    "free",
-    "translational",
-    "pose",
-    "on",
-    "from",
-    "solve",
-    "ik",
-    "orient",
-    "weight",
-    "tolerance",
-    "chain",
-    "using",
-    "animation",
-    "fps",
-    "loop",
-    "clamp",
-    "interpolate",
-    "ease",
-    "pin",
-    "during",
-    "blend",
-    "path",
-    "quat",
-    "rot",
-    "euler",
-    "step",
-    "linear",
-    "bezier",
-    "catmull-rom",
-    "bspline",
-    "slerp",
-    "nlerp",
-    "squad",
-    "in",
-    "out",
-    "in-out",
-];
+/// The words the REPL colours and completes as the language's: its keywords, then the
+/// interpolation and easing names, each from the language's one table.
+pub fn keywords() -> impl Iterator<Item = &'static str> {
+    use crate::lang::ast::{EASING_NAMES, InterpMode};
+    let keywords = crate::lang::syntax::keywords::KEYWORDS;
+    // `euler` and `cubic-bezier` are keywords too: each word once.
+    keywords.iter().copied().chain(
+        InterpMode::ALL
+            .map(InterpMode::as_str)
+            .into_iter()
+            .chain(EASING_NAMES)
+            .filter(|w| !keywords.contains(w)),
+    )
+}
 
-/// Unit suffixes a number may carry.
-pub const UNITS: &[&str] = &["deg", "rad", "ms", "s", "f", "mm", "cm", "m"];
+/// Whether `word` is one of [`keywords`].
+pub fn is_keyword(word: &str) -> bool {
+    keywords().any(|k| k == word)
+}
+
+/// Whether `suffix` is a unit a number may carry ([`crate::lang::ast::Unit::ALL`]).
+fn is_unit(suffix: &str) -> bool {
+    crate::lang::ast::Unit::ALL
+        .iter()
+        .any(|u| u.as_str() == suffix)
+}
 
 /// What a token is, for colouring.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -162,7 +132,7 @@ impl Scanner<'_> {
     }
 
     /// The end of the number starting at `k`: digits and dots, an exponent, then a unit
-    /// suffix when it is one of [`UNITS`].
+    /// suffix when it is a unit ([`is_unit`]).
     fn number(&self, k: usize) -> usize {
         let mut j = self.skip(k + 1, |c| c.is_ascii_digit() || c == '.');
         if self.is(j, |c| c == 'e' || c == 'E') {
@@ -176,7 +146,7 @@ impl Scanner<'_> {
         }
         // Unit suffix: letters right after the number.
         let u = self.skip(j, is_ident_char);
-        if UNITS.contains(&&self.text[self.end_of(j)..self.end_of(u)]) {
+        if is_unit(&self.text[self.end_of(j)..self.end_of(u)]) {
             j = u;
         }
         j
@@ -191,12 +161,12 @@ impl Scanner<'_> {
         if self.is(j, |c| c == '-') {
             let h = self.skip(j + 1, is_ident_char);
             let word = &self.text[start..self.end_of(h)];
-            if KEYWORDS.contains(&word) || word == "cubic-bezier" {
+            if is_keyword(word) {
                 j = h;
             }
         }
         let word = &self.text[start..self.end_of(j)];
-        if j == word_end && !KEYWORDS.contains(&word) {
+        if j == word_end && !is_keyword(word) {
             (j, TokenKind::Name)
         } else {
             (j, TokenKind::Keyword)

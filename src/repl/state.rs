@@ -45,7 +45,7 @@ fn bare_assignment(entry: &str) -> Option<usize> {
     let name = &body[..name_end];
     let rest = body[name_end..].trim_start();
     let first = name.chars().next()?;
-    let keyword = super::input::KEYWORDS.contains(&name);
+    let keyword = super::input::is_keyword(name);
     (!keyword
         && (first.is_ascii_alphabetic() || first == '_')
         && rest.starts_with('=')

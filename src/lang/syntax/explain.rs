@@ -10,7 +10,7 @@ use crate::lang::diag::LangError;
 use crate::lang::suggest::did_you_mean;
 
 /// The easings of `ease`, as written (the grammar's `easing`).
-pub const EASING_NAMES: [&str; 4] = ["in", "out", "in-out", "cubic-bezier"];
+use crate::lang::syntax::ast::EASING_NAMES;
 
 /// How far back (lines) a statement is looked for.
 const MAX_LINES: usize = 20;

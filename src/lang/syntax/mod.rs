@@ -18,6 +18,7 @@ pub mod ast;
 pub mod comments;
 pub mod descent;
 pub(crate) mod explain;
+pub mod keywords;
 pub mod limits;
 pub mod pest;
 pub mod prescan;

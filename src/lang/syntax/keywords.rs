@@ -1,5 +1,6 @@
-//! The language's keywords (grammar/kinema.pest's `kw_*` rules, held to it by a test):
-//! offered by completion, refused as new names by rename, coloured by the grammars.
+//! The language's keywords (grammar/kinema.pest's `kw_*` rules, held to it by a test): the
+//! one list that the language server's and the REPL's completion offer, that rename refuses
+//! as new names and that the REPL colours.
 
 /// Every keyword, in the grammar's order.
 pub const KEYWORDS: &[&str] = &[
@@ -50,7 +51,7 @@ pub const KEYWORDS: &[&str] = &[
 mod tests {
     #[test]
     fn the_list_is_the_grammars() {
-        let grammar = include_str!("../../grammar/kinema.pest");
+        let grammar = include_str!("../../../grammar/kinema.pest");
         let declared: Vec<&str> = grammar
             .lines()
             .filter(|l| l.starts_with("kw_"))
