@@ -1,5 +1,5 @@
 //! Syntax errors inside a known construct, said in the construct's words: `swing:
-//! 60deg..60deg` is "`swing` takes one angle, the cone's half-angle", not pest's
+//! 60deg..60deg` is "`swing` takes the cone's half-angle, one angle (or two for an elliptical cone)", not pest's
 //! "expected `-`, `)` or `,`". The construct is read from the text before the error (the
 //! innermost open `(` and the word before it, the statement's last keyword), and what it
 //! takes from the tables the checker reads (units, axes, orders, interpolations, easings,
@@ -282,7 +282,7 @@ fn unit_after_space(pos: usize, cx: &Context<'_>, found: &str) -> Option<LangErr
     ))
 }
 
-/// Inside `limits(...)`: `swing` takes one angle, `twist` a range, a hinge's limit a range.
+/// Inside `limits(...)`: `swing` takes an angle (or two), `twist` a range, a hinge's limit a range.
 fn in_limits(src: &str, pos: usize, cx: &Context<'_>) -> Option<LangError> {
     if cx.head()? != "limits" || cx.after_using() {
         return None;
@@ -299,11 +299,13 @@ fn in_limits(src: &str, pos: usize, cx: &Context<'_>) -> Option<LangError> {
     let has_range = arg.iter().any(|t| t.text == "..") || rest.contains("..");
     match named {
         Some("swing") if has_range => Some(syntax(
-            "`swing` takes one angle, the cone's half-angle".to_owned(),
-            "a range; `swing` takes one angle",
+            "`swing` takes the cone's half-angle, one angle (or two for an elliptical cone)"
+                .to_owned(),
+            "a range; `swing` takes an angle",
             (value_at, expression_end(src, pos)),
             "write `swing: 60deg`: the largest angle the bone may turn away from its rest \
-             direction; a range `lo..hi` is what `twist` takes"
+             direction (`swing: (60deg, 30deg)`: about x, about z); a range `lo..hi` is what \
+             `twist` takes"
                 .to_owned(),
         )),
         Some("twist") if !has_range => Some(syntax(
