@@ -1,9 +1,9 @@
-//! Syntax errors inside a known construct, said in the construct's words: `swing:
-//! 60deg..60deg` is "`swing` takes the cone's half-angle, one angle (or two for an
-//! elliptical cone)", not pest's "expected `-`, `)` or `,`". The construct is read from the
-//! text before the error (the innermost open `(` and the word before it, the statement's last keyword), and what it
-//! takes from the tables the checker reads (units, axes, orders, interpolations, easings,
-//! the IK methods' parameters). Anything not recognised keeps pest's message.
+//! Syntax errors inside a known construct, said in the construct's words: `swing: 60deg..60deg` is
+//! "`swing` takes the cone's half-angle, one angle (or two for an elliptical cone)", not pest's
+//! "expected `-`, `)` or `,`". The construct is read from the text before the error (the innermost
+//! open `(` and the word before it, the statement's last keyword), and what it takes from the
+//! tables the checker reads (units, axes, orders, interpolations, easings, the IK methods'
+//! parameters). Anything not recognised keeps pest's message.
 
 use crate::lang::ast::{AXIS_NAMES, InterpMode, RotOrder, Span, Unit};
 use crate::lang::diag::LangError;
