@@ -235,39 +235,8 @@ pub fn bake_until<S: FrameSolver>(
     let mut anim = Pose::rest(skeleton);
     let mut world_anim = WorldTransforms::new(skeleton);
     let mut world = WorldTransforms::new(skeleton);
-    for track in tracks {
-        let ok = match track.effector() {
-            PointId::Joint(j) => j.index() < skeleton.len(),
-            PointId::Effector(e) => e.index() < skeleton.effectors().len(),
-        };
-        if !ok {
-            return Err(AnimError::UnknownJoint {
-                index: match track.effector() {
-                    PointId::Joint(j) => j.index(),
-                    PointId::Effector(e) => e.index(),
-                },
-                skeleton: skeleton.name().into(),
-            });
-        }
-    }
-    // Pinned positions, from the interpolated pose at each pin's start.
-    let mut states = Vec::with_capacity(tracks.len());
-    for track in tracks {
-        let mut pin = DVec3::ZERO;
-        if track.is_pin() {
-            clip.sample(track.range()[0], &mut anim)?;
-            forward(skeleton, &anim, &mut world_anim);
-            pin = world_anim.position(track.effector());
-        }
-        states.push(TrackState {
-            pin,
-            frames: 0,
-            worst: 0.0,
-            worst_time: track.range()[0],
-            worst_without: 0.0,
-            missed: 0,
-        });
-    }
+    check_tracks(skeleton, tracks)?;
+    let mut states = track_states(skeleton, clip, tracks, &mut anim, &mut world_anim)?;
     let period = match clip.extrapolation() {
         Extrapolation::Cycle => clip.duration(),
         Extrapolation::Clamp => f64::NAN,
@@ -316,21 +285,9 @@ pub fn bake_until<S: FrameSolver>(
             forward(skeleton, &pose, &mut world);
         }
         for &k in &active.indices {
-            let (track, state) = (&tracks[k], &mut states[k]);
-            if !in_declared_range(track, t, period) {
-                continue;
+            if in_declared_range(&tracks[k], t, period) {
+                states[k].measure(&tracks[k], t, &world, &world_anim);
             }
-            let target = track.target_at(t, state.pin);
-            state.frames += 1;
-            let d = world.position(track.effector()).distance(target);
-            if d > state.worst {
-                state.worst = d;
-                state.worst_time = t;
-            }
-            state.missed += usize::from(d > GOAL_MISS_TOLERANCE);
-            state.worst_without = state
-                .worst_without
-                .max(world_anim.position(track.effector()).distance(target));
         }
         for lock in gimbal_near_lock(skeleton, &pose, GIMBAL_WARNING_TOLERANCE) {
             if let Some(slot) = near_lock.get_mut(lock.joint.index()) {
@@ -348,6 +305,77 @@ pub fn bake_until<S: FrameSolver>(
         frames,
         metrics,
     })
+}
+
+/// Every track's effector is a joint or effector of `skeleton`.
+fn check_tracks(skeleton: &Skeleton, tracks: &[IkTrack]) -> Result<(), AnimError> {
+    for track in tracks {
+        let (index, ok) = match track.effector() {
+            PointId::Joint(j) => (j.index(), j.index() < skeleton.len()),
+            PointId::Effector(e) => (e.index(), e.index() < skeleton.effectors().len()),
+        };
+        if !ok {
+            return Err(AnimError::UnknownJoint {
+                index,
+                skeleton: skeleton.name().into(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Each track's state before the first frame: a pin holds where the interpolated pose puts
+/// its effector at the pin's start.
+fn track_states(
+    skeleton: &Skeleton,
+    clip: &Clip,
+    tracks: &[IkTrack],
+    anim: &mut Pose,
+    world_anim: &mut WorldTransforms,
+) -> Result<Vec<TrackState>, AnimError> {
+    let mut states = Vec::with_capacity(tracks.len());
+    for track in tracks {
+        let mut pin = DVec3::ZERO;
+        if track.is_pin() {
+            clip.sample(track.range()[0], anim)?;
+            forward(skeleton, anim, world_anim);
+            pin = world_anim.position(track.effector());
+        }
+        states.push(TrackState {
+            pin,
+            frames: 0,
+            worst: 0.0,
+            worst_time: track.range()[0],
+            worst_without: 0.0,
+            missed: 0,
+        });
+    }
+    Ok(states)
+}
+
+impl TrackState {
+    /// One frame at `t` inside the track's declared range: the solved effector's distance
+    /// from its target (`world`), and the interpolated one's (`world_anim`, the drift
+    /// without the pin).
+    fn measure(
+        &mut self,
+        track: &IkTrack,
+        t: f64,
+        world: &WorldTransforms,
+        world_anim: &WorldTransforms,
+    ) {
+        let target = track.target_at(t, self.pin);
+        self.frames += 1;
+        let d = world.position(track.effector()).distance(target);
+        if d > self.worst {
+            self.worst = d;
+            self.worst_time = t;
+        }
+        self.missed += usize::from(d > GOAL_MISS_TOLERANCE);
+        self.worst_without = self
+            .worst_without
+            .max(world_anim.position(track.effector()).distance(target));
+    }
 }
 
 /// What the bake measured: each track's drift or error over its declared range, the solver
