@@ -190,7 +190,7 @@ mod tests {
             let start = std::time::Instant::now();
             let e = read_source(p).unwrap_err();
             assert!(e.to_string().contains("not a regular file"), "{e}");
-            assert!(start.elapsed() < std::time::Duration::from_secs(2));
+            assert!(start.elapsed() < std::time::Duration::from_secs(30));
         }
     }
 

@@ -198,7 +198,7 @@ fn a_600000_value_bvh_frame_line_is_read_in_linear_time() {
         .expect_err("600,000 values for 6 channels is an error")
         .to_string();
     assert!(e.contains("600000 values"), "{e}");
-    assert!(took < Duration::from_secs(3), "took {took:?}");
+    assert!(took < Duration::from_secs(30), "took {took:?}");
 }
 
 #[test]

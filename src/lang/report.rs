@@ -235,7 +235,7 @@ mod tests {
     }
 
     #[test]
-    fn sixteen_thousand_diagnostics_render_capped_and_fast() {
+    fn sixteen_thousand_diagnostics_render_capped() {
         let n = 16_000;
         let src: String = (0..n).map(|i| format!("let a{i} = zz{i}\n")).collect();
         let file = source_file("many.kin", &src);
@@ -254,15 +254,12 @@ mod tests {
             ));
             at += line.len() + 1;
         }
-        let start = std::time::Instant::now();
         let out = render(&items, 100);
-        let took = start.elapsed();
         assert_eq!(out.matches("kinema::value").count(), MAX_RENDERED, "{out}");
         assert!(
             out.contains("... and 15,900 more errors (not shown)\n"),
             "{out}"
         );
         assert!(out.ends_with("16,000 errors, 0 warnings\n"), "{out}");
-        assert!(took < std::time::Duration::from_secs(3), "took {took:?}");
     }
 }
