@@ -1,5 +1,5 @@
 //! Language throughput: parse+check (and check+eval) of a generated 1 MB script, and
-//! the check of a 1,000-line script. `cargo bench --bench lang`.
+//! the check of a 1,000-line script, the rendering of 16,000 errors. `cargo bench --bench lang`.
 //!
 //! This measures what `kinema check` and `kinema run` do, so it runs with the binary's
 //! allocator (mimalloc, src/main.rs); `cargo bench --bench lang --no-default-features`
@@ -93,6 +93,14 @@ fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("lang_small");
     g.bench_function("check_1000_lines", |b| {
         b.iter(|| assert!(!check(black_box(&thousand))))
+    });
+    // Rendering is capped (the first 100 in full, then a count), so 16,000 errors in a
+    // 16,000-line file cost about what 100 do: this once took 16.7 s.
+    let many: String = (0..16_000).map(|i| format!("let a{i} = zz{i}\n")).collect();
+    let (_, errors) = kinema::lang::check_with(Path::new("many.kin"), &many, &MemLoader::new());
+    assert_eq!(errors.error_count(), 16_000);
+    g.bench_function("render_16000_errors", |b| {
+        b.iter(|| black_box(errors.render(100)).len())
     });
     g.finish();
 }
