@@ -16,10 +16,7 @@ use crate::skeleton::SkeletonError;
 #[derive(Debug, Error)]
 pub enum ExportError {
     /// The output's extension names no format this crate writes.
-    #[error(
-        "cannot tell the format of `{}`: the extension `{extension}` is not one of .gltf, .glb or .bvh",
-        path.display()
-    )]
+    #[error("{}", unknown_format(path, extension))]
     UnknownFormat {
         /// The output path.
         path: PathBuf,
@@ -138,6 +135,14 @@ impl std::fmt::Display for FilePosition {
     }
 }
 
+/// The message of both `UnknownFormat` variants: the formats are the same both ways.
+fn unknown_format(path: &std::path::Path, extension: &str) -> String {
+    format!(
+        "cannot tell the format of `{}`: the extension `{extension}` is not one of .gltf, .glb or .bvh",
+        path.display()
+    )
+}
+
 /// Why an input file could not be imported. Never a panic: every malformed input ends here.
 #[derive(Debug, Error)]
 pub enum ImportError {
@@ -149,13 +154,10 @@ pub enum ImportError {
         /// The operating system's error.
         source: std::io::Error,
     },
-    // The same words as `ExportError::UnknownFormat`, kept in both enums: reading and
-    // writing report through different error types.
+    // The same variant as `ExportError::UnknownFormat`, kept in both enums (reading and
+    // writing report through different error types), with its words in one place.
     /// The extension names no format this crate reads.
-    #[error(
-        "cannot tell the format of `{}`: the extension `{extension}` is not one of .gltf, .glb or .bvh",
-        path.display()
-    )]
+    #[error("{}", unknown_format(path, extension))]
     UnknownFormat {
         /// The input path.
         path: PathBuf,

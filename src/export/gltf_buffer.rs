@@ -128,44 +128,28 @@ impl BufferBuilder {
     /// A `VEC4` accessor of joint indices, unsigned byte when every index fits, else
     /// unsigned short (the two types glTF allows for `JOINTS_0`).
     pub fn joints_accessor(&mut self, root: &mut Root, data: &[[u16; 4]]) -> Index<json::Accessor> {
-        let small = data.iter().flatten().all(|&j| j <= u16::from(u8::MAX));
-        let mut bytes = Vec::with_capacity(data.len() * if small { 4 } else { 8 });
-        for &j in data.iter().flatten() {
-            if small {
-                bytes.push(j as u8);
-            } else {
-                bytes.extend_from_slice(&j.to_le_bytes());
-            }
-        }
+        let (bytes, component) = narrowest(
+            data.iter().flatten().copied(),
+            |j| j <= u16::from(u8::MAX),
+            |j| [j as u8],
+            u16::to_le_bytes,
+            [ComponentType::U8, ComponentType::U16],
+        );
         let view = self.view(root, &bytes, Some(Target::ArrayBuffer));
-        let component = if small {
-            ComponentType::U8
-        } else {
-            ComponentType::U16
-        };
         Self::accessor(root, view, data.len(), component, Type::Vec4, None, false)
     }
 
-    // Same shape as the joint accessor above, with other component types (u16/u32 here,
-    // u8/u16 there) and another buffer target: glTF fixes each pair.
     /// A `SCALAR` index accessor: unsigned short when every index is below 65535 (which is
     /// the primitive-restart value and may not appear), else unsigned int.
     pub fn index_accessor(&mut self, root: &mut Root, indices: &[u32]) -> Index<json::Accessor> {
-        let small = indices.iter().all(|&i| i < u32::from(u16::MAX));
-        let mut bytes = Vec::with_capacity(indices.len() * if small { 2 } else { 4 });
-        for &i in indices {
-            if small {
-                bytes.extend_from_slice(&(i as u16).to_le_bytes());
-            } else {
-                bytes.extend_from_slice(&i.to_le_bytes());
-            }
-        }
+        let (bytes, component) = narrowest(
+            indices.iter().copied(),
+            |i| i < u32::from(u16::MAX),
+            |i| (i as u16).to_le_bytes(),
+            u32::to_le_bytes,
+            [ComponentType::U16, ComponentType::U32],
+        );
         let view = self.view(root, &bytes, Some(Target::ElementArrayBuffer));
-        let component = if small {
-            ComponentType::U16
-        } else {
-            ComponentType::U32
-        };
         Self::accessor(
             root,
             view,
@@ -175,6 +159,23 @@ impl BufferBuilder {
             None,
             false,
         )
+    }
+}
+
+/// `values` as little-endian bytes in the smaller of the two component types glTF allows
+/// for them (`types[0]`, written by `small`) when every value `fits` it, else in the larger
+/// (`types[1]`, written by `large`): the bytes and the type chosen.
+fn narrowest<T: Copy, const S: usize, const L: usize>(
+    values: impl Iterator<Item = T> + Clone,
+    fits: impl Fn(T) -> bool,
+    small: impl Fn(T) -> [u8; S],
+    large: impl Fn(T) -> [u8; L],
+    types: [ComponentType; 2],
+) -> (Vec<u8>, ComponentType) {
+    if values.clone().all(fits) {
+        (values.flat_map(small).collect(), types[0])
+    } else {
+        (values.flat_map(large).collect(), types[1])
     }
 }
 
@@ -228,5 +229,38 @@ mod tests {
         };
         assert_eq!(ct(0), ComponentType::U8);
         assert_eq!(ct(1), ComponentType::U16);
+    }
+
+    #[test]
+    fn index_type_avoids_the_restart_value() {
+        let mut root = Root::default();
+        let mut b = BufferBuilder::default();
+        b.index_accessor(&mut root, &[0, 65534]);
+        b.index_accessor(&mut root, &[0, 65535]);
+        let ct = |i: usize| match root.accessors[i].component_type {
+            Checked::Valid(GenericComponentType(c)) => c,
+            Checked::Invalid => panic!("invalid"),
+        };
+        assert_eq!(ct(0), ComponentType::U16);
+        assert_eq!(ct(1), ComponentType::U32);
+    }
+
+    #[test]
+    fn narrowed_values_are_little_endian() {
+        let types = [ComponentType::U16, ComponentType::U32];
+        let narrow = |v: &[u32]| {
+            narrowest(
+                v.iter().copied(),
+                |i| i < 0x1_0000,
+                |i| (i as u16).to_le_bytes(),
+                u32::to_le_bytes,
+                types,
+            )
+        };
+        assert_eq!(narrow(&[1, 0x0203]), (vec![1, 0, 3, 2], ComponentType::U16));
+        assert_eq!(
+            narrow(&[1, 0x1_0203]),
+            (vec![1, 0, 0, 0, 3, 2, 1, 0], ComponentType::U32)
+        );
     }
 }

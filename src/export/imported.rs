@@ -221,6 +221,23 @@ pub fn reduce_keys(
     reduce_keys_with(skeleton, times, frames, tolerance, interpolate_pose)
 }
 
+/// Where every joint and then every effector of `skeleton` stands in `pose` (world space,
+/// metres): what key reduction compares between a frame and its interpolation. `world` is
+/// the scratch the forward pass writes.
+pub(crate) fn point_positions(
+    skeleton: &Skeleton,
+    pose: &Pose,
+    world: &mut WorldTransforms,
+) -> Vec<glam::DVec3> {
+    forward(skeleton, pose, world);
+    world
+        .joints()
+        .iter()
+        .chain(world.effectors())
+        .map(|w| w.translation)
+        .collect()
+}
+
 /// [`reduce_keys`] with the interpolation `blend(a, b, u)` between two kept frames.
 fn reduce_keys_with(
     skeleton: &Skeleton,
@@ -234,15 +251,8 @@ fn reduce_keys_with(
         return (0..n).collect();
     }
     let mut world = WorldTransforms::new(skeleton);
-    let positions = |pose: &Pose, world: &mut WorldTransforms| {
-        forward(skeleton, pose, world);
-        world
-            .joints()
-            .iter()
-            .chain(world.effectors())
-            .map(|w| w.translation)
-            .collect::<Vec<_>>()
-    };
+    let positions =
+        |pose: &Pose, world: &mut WorldTransforms| point_positions(skeleton, pose, world);
     let reference: Vec<_> = frames[..n]
         .iter()
         .map(|p| positions(p, &mut world))

@@ -4,8 +4,8 @@
 //! only the joints that leave their rest, and the importer's notes as comments (above the
 //! joint a note names, else at the top).
 
-use crate::export::{Imported, ImportedAnimation, Interpolation};
-use crate::fk::{WorldTransforms, forward};
+use crate::export::{Imported, ImportedAnimation, Interpolation, point_positions};
+use crate::fk::WorldTransforms;
 use crate::lang::ast::InterpMode;
 use crate::lang::check::program::Program;
 use crate::lang::emit::{EmitOptions, JointNote, keyed_animation, moving_joints, skeleton_def};
@@ -180,15 +180,7 @@ fn kept_frames(s: &Skeleton, a: &ImportedAnimation, reduce: Option<f64>) -> Vec<
         return a.reduce(s, tol);
     }
     let mut world = WorldTransforms::new(s);
-    let mut points = |p: &Pose| {
-        forward(s, p, &mut world);
-        world
-            .joints()
-            .iter()
-            .chain(world.effectors())
-            .map(|m| m.translation)
-            .collect::<Vec<_>>()
-    };
+    let mut points = |p: &Pose| point_positions(s, p, &mut world);
     let mut keep = Vec::new();
     let mut last: Option<Vec<glam::DVec3>> = None;
     for (k, frame) in a.frames.iter().take(n).enumerate() {

@@ -28,61 +28,35 @@ fn rig() -> Skeleton {
                 .with_rest(DQuat::from_rotation_x(-0.5)),
         )
         .unwrap();
-    let g = b
-        .add_joint(
-            root,
-            JointDef::new(
-                "Bone-1",
-                JointKind::Gimbal {
-                    order: EulerOrder::ZXY,
-                },
-                DVec3::new(0.0, 0.2, 0.0),
-            ),
-        )
-        .unwrap();
-    let h = b
-        .add_joint(
-            g,
-            JointDef::new(
-                "1knee",
-                JointKind::Hinge {
-                    axis: DVec3::new(0.6, 0.8, 0.0),
-                },
-                DVec3::new(0.0, 0.3, 0.1),
-            )
-            .with_rest(DQuat::from_rotation_y(0.3))
-            .with_limits(vec![Some(Limit::new(-1.0, 2.0))]),
-        )
-        .unwrap();
-    let u = b
-        .add_joint(
-            h,
-            JointDef::new(
-                "wrist",
-                JointKind::Universal {
-                    axis1: -DVec3::Z,
-                    axis2: DVec3::Y,
-                },
-                DVec3::new(0.0, 0.25, 0.0),
-            ),
-        )
-        .unwrap();
-    let t = b
-        .add_joint(
-            u,
-            JointDef::new(
-                "slide",
-                JointKind::translational(&[DVec3::X, DVec3::Z]),
-                DVec3::ZERO,
-            ),
-        )
-        .unwrap();
-    let f = b
-        .add_joint(
-            t,
-            JointDef::new("ball", JointKind::Free, DVec3::new(0.0, 0.1, 0.0)),
-        )
-        .unwrap();
+    let mut add = |parent, def| b.add_joint(parent, def).unwrap();
+    let gimbal = JointKind::Gimbal {
+        order: EulerOrder::ZXY,
+    };
+    let g = add(
+        root,
+        JointDef::new("Bone-1", gimbal, DVec3::new(0.0, 0.2, 0.0)),
+    );
+    let hinge = JointKind::Hinge {
+        axis: DVec3::new(0.6, 0.8, 0.0),
+    };
+    let knee = JointDef::new("1knee", hinge, DVec3::new(0.0, 0.3, 0.1))
+        .with_rest(DQuat::from_rotation_y(0.3))
+        .with_limits(vec![Some(Limit::new(-1.0, 2.0))]);
+    let h = add(g, knee);
+    let universal = JointKind::Universal {
+        axis1: -DVec3::Z,
+        axis2: DVec3::Y,
+    };
+    let u = add(
+        h,
+        JointDef::new("wrist", universal, DVec3::new(0.0, 0.25, 0.0)),
+    );
+    let slide = JointKind::translational(&[DVec3::X, DVec3::Z]);
+    let t = add(u, JointDef::new("slide", slide, DVec3::ZERO));
+    let f = add(
+        t,
+        JointDef::new("ball", JointKind::Free, DVec3::new(0.0, 0.1, 0.0)),
+    );
     b.add_effector(f, "tip-end", DVec3::new(0.0, 0.05, 0.0))
         .unwrap();
     b.add_joint(

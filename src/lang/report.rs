@@ -3,7 +3,7 @@
 use std::fmt;
 use std::sync::Arc;
 
-use miette::{GraphicalReportHandler, SourceCode};
+use miette::GraphicalReportHandler;
 
 use crate::lang::diag::LangError;
 use crate::lang::script_text::ScriptText;
@@ -18,12 +18,15 @@ pub fn source_file(name: &str, text: &str) -> SourceFile {
     Arc::new(ScriptText::new(name, Arc::<str>::from(text)))
 }
 
-/// One diagnostic and the file its spans point into.
-#[derive(Clone)]
+/// One diagnostic and the file its spans point into: miette sees the error's code, help,
+/// severity and labels, drawn against the file.
+#[derive(Clone, miette::Diagnostic)]
+#[diagnostic(forward(error))]
 pub struct Diagnostic {
     /// What happened (its code, message, spans).
     pub error: LangError,
     /// The file the spans refer to.
+    #[source_code]
     pub file: SourceFile,
 }
 
@@ -67,24 +70,6 @@ impl fmt::Display for Diagnostic {
 }
 
 impl std::error::Error for Diagnostic {}
-
-impl miette::Diagnostic for Diagnostic {
-    fn code<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
-        self.error.code()
-    }
-    fn severity(&self) -> Option<miette::Severity> {
-        self.error.severity()
-    }
-    fn help<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
-        self.error.help()
-    }
-    fn labels(&self) -> Option<Box<dyn Iterator<Item = miette::LabeledSpan> + '_>> {
-        self.error.labels()
-    }
-    fn source_code(&self) -> Option<&dyn SourceCode> {
-        Some(&*self.file)
-    }
-}
 
 /// Every diagnostic of one run: errors and warnings, each file's in source order.
 #[derive(Clone, Debug, Default)]

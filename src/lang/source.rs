@@ -28,6 +28,11 @@ pub struct GenerateError {
     pub help: Option<String>,
 }
 
+/// What [`Loader::generate`] hands back: the generated skeleton, or why there is none.
+/// Named so that the loaders (files, memory, the editor's buffers, the preview's
+/// recorder, Rhai) state the one signature on one line.
+pub type Generated = Result<Skeleton, GenerateError>;
+
 /// Reads `.kin` files for `import`, and runs generator scripts for `generate`.
 ///
 /// The language layer sits below the Rhai layer, so running a generator is the loader's
@@ -48,12 +53,7 @@ pub trait Loader: Sync {
     ///
     /// # Errors
     /// The script's error; by default, that this loader runs no generators.
-    fn generate(
-        &self,
-        path: &Path,
-        args: &[GenArg],
-        scope: &ReadScope,
-    ) -> Result<Skeleton, GenerateError> {
+    fn generate(&self, path: &Path, args: &[GenArg], scope: &ReadScope) -> Generated {
         let _ = (path, args, scope);
         Err(GenerateError {
             message: "this loader does not run generator scripts".to_owned(),

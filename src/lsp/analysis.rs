@@ -10,12 +10,11 @@ use crate::files::{OutsideScope, ReadScope};
 use crate::lang::check::program::Program;
 use crate::lang::index::Index;
 use crate::lang::report::Diagnostics;
-use crate::lang::source::{GenArg, GenerateError, Loader};
+use crate::lang::source::{GenArg, Generated, Loader};
 use crate::lsp::documents::Document;
 use crate::lsp::position::LineIndex;
 use crate::model::Model;
 use crate::script::ScriptLoader;
-use crate::skeleton::Skeleton;
 
 /// What the checker found in one document at one version.
 pub struct Analysis {
@@ -115,12 +114,7 @@ impl Loader for Overlay<'_> {
         self.base.load(path, scope)
     }
 
-    fn generate(
-        &self,
-        path: &Path,
-        args: &[GenArg],
-        scope: &ReadScope,
-    ) -> Result<Skeleton, GenerateError> {
+    fn generate(&self, path: &Path, args: &[GenArg], scope: &ReadScope) -> Generated {
         self.base.generate(path, args, scope)
     }
 

@@ -8,13 +8,14 @@ use lsp_types::{
     CodeActionParams, CompletionParams, DocumentFormattingParams, DocumentSymbolParams,
     FoldingRangeParams, GotoDefinitionParams, Hover, HoverContents, HoverParams, InlayHintParams,
     MarkupContent, MarkupKind, ReferenceParams, RenameParams, SemanticTokensParams,
-    TextDocumentPositionParams, Url,
+    TextDocumentIdentifier, TextDocumentPositionParams, Url,
 };
 use serde::de::DeserializeOwned;
 use serde_json::Value;
 
 use crate::lsp::analysis::Analysis;
 use crate::lsp::worker::{Answer, Worker};
+use crate::lsp::{actions, format, outline, tokens};
 
 fn parse<P: DeserializeOwned>(params: Value) -> Result<P, (ErrorCode, String)> {
     serde_json::from_value(params).map_err(|e| (ErrorCode::InvalidParams, e.to_string()))
@@ -42,6 +43,20 @@ fn at(
     let a = analysis(w, &p.text_document.uri)?;
     let offset = a.doc.lines.offset(&a.doc.text, p.position, w.enc);
     Ok((a, offset))
+}
+
+/// Answers a request about a whole document: its parameters `P` decoded, then the
+/// analysis of the document they name (every such request names it as `textDocument`), then
+/// `answer` asked. Decoding `P` first keeps its error for parameters that are off.
+fn whole<P: DeserializeOwned>(
+    w: &mut Worker,
+    params: Value,
+    answer: impl FnOnce(&Analysis, P) -> Answer,
+) -> Answer {
+    let doc = params.get("textDocument").cloned().unwrap_or_default();
+    let p: P = parse(params)?;
+    let doc: TextDocumentIdentifier = parse(doc)?;
+    answer(&*analysis(w, &doc.uri)?, p)
 }
 
 /// Answers `method`.
@@ -101,36 +116,24 @@ pub fn dispatch(w: &mut Worker, method: &str, params: Value) -> Answer {
             });
             ok(items)
         }
-        DocumentSymbolRequest::METHOD => {
-            let p: DocumentSymbolParams = parse(params)?;
-            let a = analysis(w, &p.text_document.uri)?;
-            ok(crate::lsp::outline::symbols(&a, enc))
-        }
-        FoldingRangeRequest::METHOD => {
-            let p: FoldingRangeParams = parse(params)?;
-            let a = analysis(w, &p.text_document.uri)?;
-            ok(crate::lsp::outline::folding(&a, enc))
-        }
-        SemanticTokensFullRequest::METHOD => {
-            let p: SemanticTokensParams = parse(params)?;
-            let a = analysis(w, &p.text_document.uri)?;
-            ok(crate::lsp::tokens::semantic(&a, enc))
-        }
-        InlayHintRequest::METHOD => {
-            let p: InlayHintParams = parse(params)?;
-            let a = analysis(w, &p.text_document.uri)?;
-            ok(crate::lsp::tokens::inlay_hints(&a, p.range, enc))
-        }
-        Formatting::METHOD => {
-            let p: DocumentFormattingParams = parse(params)?;
-            let a = analysis(w, &p.text_document.uri)?;
-            ok(crate::lsp::format::format(&a, enc))
-        }
-        CodeActionRequest::METHOD => {
-            let p: CodeActionParams = parse(params)?;
-            let a = analysis(w, &p.text_document.uri)?;
-            ok(crate::lsp::actions::quick_fixes(&a, p.range, enc))
-        }
+        DocumentSymbolRequest::METHOD => whole(w, params, |a, _: DocumentSymbolParams| {
+            ok(outline::symbols(a, enc))
+        }),
+        FoldingRangeRequest::METHOD => whole(w, params, |a, _: FoldingRangeParams| {
+            ok(outline::folding(a, enc))
+        }),
+        SemanticTokensFullRequest::METHOD => whole(w, params, |a, _: SemanticTokensParams| {
+            ok(tokens::semantic(a, enc))
+        }),
+        InlayHintRequest::METHOD => whole(w, params, |a, p: InlayHintParams| {
+            ok(tokens::inlay_hints(a, p.range, enc))
+        }),
+        Formatting::METHOD => whole(w, params, |a, _: DocumentFormattingParams| {
+            ok(format::format(a, enc))
+        }),
+        CodeActionRequest::METHOD => whole(w, params, |a, p: CodeActionParams| {
+            ok(actions::quick_fixes(a, p.range, enc))
+        }),
         // Tests of the panic guard: answered only when KINEMA_LSP_DEBUG is set.
         "kinema/debugPanic" if std::env::var_os("KINEMA_LSP_DEBUG").is_some() => {
             panic!("kinema/debugPanic asked for a panic")

@@ -45,13 +45,7 @@ fn symbol_text(a: &Analysis, s: &Symbol) -> String {
 /// A length or angle for people: up to 4 decimals, trailing zeros cut.
 #[must_use]
 pub fn num(x: f64) -> String {
-    let s = format!("{x:.4}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".to_owned()
-    } else {
-        s.to_owned()
-    }
+    crate::lang::check::value::decimals(x, 4)
 }
 
 /// The index of each joint's first coordinate in `q` (CONVENTIONS.md: depth-first, the

@@ -4,7 +4,7 @@
 
 use lsp_types::{DocumentSymbol, FoldingRange, FoldingRangeKind, SymbolKind};
 
-use crate::lang::ast::{Item, Joint, JointKind, Span};
+use crate::lang::ast::{Ident, Item, Joint, JointKind, Span};
 use crate::lsp::analysis::Analysis;
 use crate::lsp::position::Encoding;
 
@@ -65,6 +65,40 @@ fn joint_symbol(a: &Analysis, j: &Joint, depth: usize, enc: Encoding) -> Documen
     s
 }
 
+/// An item's name and where the name is written.
+fn named(id: &Ident) -> (&str, Span) {
+    (&id.name, id.span)
+}
+
+/// What the outline shows of an item: its name (and where it is written), the detail line
+/// and the symbol kind. One row per kind of item, so the outline reads as a table.
+fn item_entry(it: &Item) -> ((&str, Span), String, SymbolKind) {
+    use SymbolKind as K;
+    match it {
+        Item::Import(i) => ((&i.path, i.path_span), "import".into(), K::FILE),
+        Item::Let(l) => (named(&l.name), "let".into(), K::CONSTANT),
+        Item::Skeleton(s) => (named(&s.name), "skeleton".into(), K::STRUCT),
+        Item::Generate(g) => {
+            let detail = format!("skeleton = generate \"{}\"", g.path);
+            (named(&g.name), detail, K::STRUCT)
+        }
+        Item::Pose(p) => (
+            named(&p.name),
+            format!("pose on {}", p.skeleton.name),
+            K::VARIABLE,
+        ),
+        Item::Solve(s) => (
+            named(&s.name),
+            format!("solve from {}", s.from.name),
+            K::FUNCTION,
+        ),
+        Item::Animation(an) => {
+            let detail = format!("animation on {}", an.skeleton.name);
+            (named(&an.name), detail, K::EVENT)
+        }
+    }
+}
+
 /// The document's outline.
 #[must_use]
 pub fn symbols(a: &Analysis, enc: Encoding) -> Vec<DocumentSymbol> {
@@ -73,74 +107,13 @@ pub fn symbols(a: &Analysis, enc: Encoding) -> Vec<DocumentSymbol> {
     };
     items
         .iter()
-        .map(|it| match it {
-            Item::Import(i) => symbol(
-                a,
-                &i.path,
-                Some("import".into()),
-                SymbolKind::FILE,
-                i.span,
-                i.path_span,
-                enc,
-            ),
-            Item::Let(l) => symbol(
-                a,
-                &l.name.name,
-                Some("let".into()),
-                SymbolKind::CONSTANT,
-                l.span,
-                l.name.span,
-                enc,
-            ),
-            Item::Skeleton(s) => {
-                let mut sym = symbol(
-                    a,
-                    &s.name.name,
-                    Some("skeleton".into()),
-                    SymbolKind::STRUCT,
-                    s.span,
-                    s.name.span,
-                    enc,
-                );
+        .map(|it| {
+            let ((name, name_span), detail, kind) = item_entry(it);
+            let mut sym = symbol(a, name, Some(detail), kind, it.span(), name_span, enc);
+            if let Item::Skeleton(s) = it {
                 sym.children = Some(vec![joint_symbol(a, &s.root, 0, enc)]);
-                sym
             }
-            Item::Generate(g) => symbol(
-                a,
-                &g.name.name,
-                Some(format!("skeleton = generate \"{}\"", g.path)),
-                SymbolKind::STRUCT,
-                g.span,
-                g.name.span,
-                enc,
-            ),
-            Item::Pose(p) => symbol(
-                a,
-                &p.name.name,
-                Some(format!("pose on {}", p.skeleton.name)),
-                SymbolKind::VARIABLE,
-                p.span,
-                p.name.span,
-                enc,
-            ),
-            Item::Solve(s) => symbol(
-                a,
-                &s.name.name,
-                Some(format!("solve from {}", s.from.name)),
-                SymbolKind::FUNCTION,
-                s.span,
-                s.name.span,
-                enc,
-            ),
-            Item::Animation(an) => symbol(
-                a,
-                &an.name.name,
-                Some(format!("animation on {}", an.skeleton.name)),
-                SymbolKind::EVENT,
-                an.span,
-                an.name.span,
-                enc,
-            ),
+            sym
         })
         .collect()
 }

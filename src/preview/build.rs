@@ -8,11 +8,10 @@ use std::time::{Duration, Instant};
 
 use crate::export::{ExportOptions, glb_bytes};
 use crate::files::ReadScope;
-use crate::lang::source::{GenArg, GenerateError, Loader};
+use crate::lang::source::{GenArg, Generated, Loader};
 use crate::lang::{self, Diagnostic};
 use crate::model::Model;
 use crate::script::ScriptLoader;
-use crate::skeleton::Skeleton;
 
 /// A [`ScriptLoader`] that remembers every path it was asked for, read or not (an import
 /// that does not exist yet is watched too, so creating it triggers a rebuild).
@@ -42,12 +41,7 @@ impl Loader for RecordingLoader {
         self.inner.allowed_folders()
     }
 
-    fn generate(
-        &self,
-        path: &Path,
-        args: &[GenArg],
-        scope: &ReadScope,
-    ) -> Result<Skeleton, GenerateError> {
+    fn generate(&self, path: &Path, args: &[GenArg], scope: &ReadScope) -> Generated {
         self.record(path);
         self.inner.generate(path, args, scope)
     }

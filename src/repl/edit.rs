@@ -5,7 +5,7 @@ use super::args::{DEFAULT_FPS, parse_time, split_word};
 use super::diag::{ReplError, did_you_mean, span};
 use super::inspect::{fk_text, value_text};
 use super::session::{Current, Take};
-use super::state::{CmdResult, ReplState};
+use super::state::{CmdLine, CmdResult, ReplState};
 use crate::pose::Pose;
 use crate::skeleton::{JointId, PointId, Skeleton, validate_name};
 
@@ -38,12 +38,8 @@ pub(super) fn find_point(
 }
 
 impl ReplState {
-    pub(super) fn fk_cmd(
-        &mut self,
-        args: &str,
-        args_at: usize,
-        cmd: miette::SourceSpan,
-    ) -> CmdResult {
+    pub(super) fn fk_cmd(&mut self, line: CmdLine<'_>) -> CmdResult {
+        let (args, args_at, cmd) = (line.args, line.args_at, line.cmd);
         let (_, skeleton, current) = self.need_current(cmd)?;
         let (word, lead, rest) = split_word(args);
         if !rest.trim().is_empty() {
@@ -72,13 +68,8 @@ impl ReplState {
         Ok(fk_text(skeleton, &current.pose, only))
     }
 
-    pub(super) fn pose_cmd(
-        &mut self,
-        entry: &str,
-        args: &str,
-        args_at: usize,
-        cmd: miette::SourceSpan,
-    ) -> CmdResult {
+    pub(super) fn pose_cmd(&mut self, line: CmdLine<'_>) -> CmdResult {
+        let (entry, args, args_at, cmd) = (line.entry, line.args, line.args_at, line.cmd);
         let (word, lead, rest) = split_word(args);
         if word.is_empty() || !rest.trim().is_empty() {
             return Err(ReplError::usage(
@@ -143,13 +134,8 @@ impl ReplState {
         })
     }
 
-    pub(super) fn set_cmd(
-        &mut self,
-        entry: &str,
-        args: &str,
-        args_at: usize,
-        cmd: miette::SourceSpan,
-    ) -> CmdResult {
+    pub(super) fn set_cmd(&mut self, line: CmdLine<'_>) -> CmdResult {
+        let (entry, args, args_at, cmd) = (line.entry, line.args, line.args_at, line.cmd);
         let malformed = || {
             ReplError::usage("expected `JOINT = VALUE`".into(), span(cmd.offset(), entry.trim_end().len()), Some("`:set JOINT = VALUE`, e.g. `:set elbow = -45deg` or `:set pelvis.position = (0, 1, 0)`".into()))
         };
@@ -232,13 +218,8 @@ impl ReplState {
         })
     }
 
-    pub(super) fn key_cmd(
-        &mut self,
-        entry: &str,
-        args: &str,
-        args_at: usize,
-        cmd: miette::SourceSpan,
-    ) -> CmdResult {
+    pub(super) fn key_cmd(&mut self, line: CmdLine<'_>) -> CmdResult {
+        let (entry, args, args_at, cmd) = (line.entry, line.args, line.args_at, line.cmd);
         if args.trim().is_empty() {
             return Err(ReplError::usage(
                 "`:key` needs a time".into(),

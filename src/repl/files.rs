@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use super::diag::{ReplError, did_you_mean, span};
 use super::session::{Document, Source};
-use super::state::{CmdResult, Fail, ReplState};
+use super::state::{CmdLine, CmdResult, Fail, ReplState};
 use crate::lang::emit::EmitError;
 use crate::plural::count;
 use crate::render::{RenderOptions, svg};
@@ -240,12 +240,8 @@ impl ReplState {
             .unwrap_or_default()
     }
 
-    pub(super) fn save_cmd(
-        &mut self,
-        args: &str,
-        args_at: usize,
-        cmd: miette::SourceSpan,
-    ) -> CmdResult {
+    pub(super) fn save_cmd(&mut self, line: CmdLine<'_>) -> CmdResult {
+        let (args, args_at, cmd) = (line.args, line.args_at, line.cmd);
         let (path, start, end) = need_path(args, args_at, cmd, ":save", "session.kin")?;
         let text = self.save_text().map_err(|e| ReplError::Failed {
             message: e.to_string(),
@@ -278,12 +274,8 @@ impl ReplState {
         Ok(svg(skeleton, &current.pose, &options))
     }
 
-    pub(super) fn show_cmd(
-        &mut self,
-        args: &str,
-        args_at: usize,
-        cmd: miette::SourceSpan,
-    ) -> CmdResult {
+    pub(super) fn show_cmd(&mut self, line: CmdLine<'_>) -> CmdResult {
+        let (args, args_at, cmd) = (line.args, line.args_at, line.cmd);
         let (_, skeleton, _) = self.need_current(cmd)?;
         let summary = format!(
             "{}, {}",
@@ -324,12 +316,8 @@ impl ReplState {
 
     /// `:export FILE [--anim NAME] [--pose NAME] [--bake FPS]`: the CLI's `run -o` export
     /// (the same flags and the same function, [`crate::export::export_model`]).
-    pub(super) fn export_cmd(
-        &mut self,
-        args: &str,
-        args_at: usize,
-        cmd: miette::SourceSpan,
-    ) -> CmdResult {
+    pub(super) fn export_cmd(&mut self, line: CmdLine<'_>) -> CmdResult {
+        let (args, args_at, cmd) = (line.args, line.args_at, line.cmd);
         self.need_current(cmd)?;
         let mut request = export_args(args, args_at, cmd)?;
         request.options.cancel = self.cancel.clone();

@@ -12,7 +12,7 @@ use glam::DVec3;
 
 use super::diag::ReplError;
 use super::lang_bridge::MemoBackend;
-use super::state::{CmdResult, Fail, ReplState};
+use super::state::{CmdLine, CmdResult, Fail, ReplState};
 use crate::lang::check::program::SolverSpec;
 use crate::lang::eval::backend::{Backend, BakeRequest, SolveRequest, TargetRequest};
 use crate::model::{BakedAnimation, SolveSummary};
@@ -123,14 +123,8 @@ struct Solved {
 impl ReplState {
     /// Evaluates `solve __repl_ik from <working pose> { ik ARGS }` after the session's script
     /// and solves it with `methods` (empty: as written).
-    fn solve_typed(
-        &self,
-        entry: &str,
-        args: &str,
-        args_at: usize,
-        cmd: miette::SourceSpan,
-        methods: Vec<SolverSpec>,
-    ) -> Result<Solved, Fail> {
+    fn solve_typed(&self, line: CmdLine<'_>, methods: Vec<SolverSpec>) -> Result<Solved, Fail> {
+        let (entry, args, args_at, cmd) = (line.entry, line.args, line.args_at, line.cmd);
         let (_, skeleton, current) = self.need_current(cmd)?;
         if args.trim().is_empty() {
             return Err(ReplError::usage("expected a goal: `EFFECTOR -> (x, y, z)` and the options of a `solve` block's `ik`".into(), cmd, Some("e.g. `:ik hand -> (0.4, 1.5, 0.2) using dls(damping: 0.1) chain shoulder`".into()))
@@ -173,14 +167,9 @@ impl ReplState {
         }
     }
 
-    pub(super) fn ik_cmd(
-        &mut self,
-        entry: &str,
-        args: &str,
-        args_at: usize,
-        cmd: miette::SourceSpan,
-    ) -> CmdResult {
-        let solved = self.solve_typed(entry, args, args_at, cmd, Vec::new())?;
+    pub(super) fn ik_cmd(&mut self, line: CmdLine<'_>) -> CmdResult {
+        let (entry, args_at, cmd) = (line.entry, line.args_at, line.cmd);
+        let solved = self.solve_typed(line, Vec::new())?;
         let Some(run) = solved.runs.into_iter().next() else {
             return Err(Fail::Rendered("error: nothing was solved\n".into()));
         };
@@ -242,18 +231,13 @@ impl ReplState {
         })
     }
 
-    pub(super) fn compare_cmd(
-        &mut self,
-        entry: &str,
-        args: &str,
-        args_at: usize,
-        cmd: miette::SourceSpan,
-    ) -> CmdResult {
+    pub(super) fn compare_cmd(&mut self, line: CmdLine<'_>) -> CmdResult {
+        let (entry, args, args_at, cmd) = (line.entry, line.args, line.args_at, line.cmd);
         let methods = crate::ik::params::METHODS
             .iter()
             .map(|m| SolverSpec::new(m.method))
             .collect();
-        let solved = self.solve_typed(entry, args, args_at, cmd, methods)?;
+        let solved = self.solve_typed(line, methods)?;
         if let Some(method) = &solved.typed_method {
             let at = args.find("using").map_or(args_at, |u| args_at + u);
             return Err(ReplError::Usage {

@@ -101,6 +101,22 @@ impl From<ReplError> for Fail {
 /// The result of a command: text to print, or a failure.
 pub type CmdResult = Result<String, Fail>;
 
+/// A typed command line as its handler reads it: the whole entry (for spans to its end), the
+/// text after the command's name and the byte where that text starts, and the span of the
+/// name itself (where "needs a skeleton" points). One value, so that every handler takes
+/// the same argument instead of restating four.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct CmdLine<'a> {
+    /// The whole entry as typed.
+    pub(super) entry: &'a str,
+    /// The text after the command's name.
+    pub(super) args: &'a str,
+    /// Where `args` starts in `entry`.
+    pub(super) args_at: usize,
+    /// The command's name.
+    pub(super) cmd: miette::SourceSpan,
+}
+
 /// The state of one interactive session: the document (model, source, working pose, takes),
 /// undo history, an incomplete multi-line entry, and how to render diagnostics.
 ///
@@ -299,7 +315,12 @@ impl ReplState {
         } else if let Some(assignment) = bare_assignment(entry) {
             // `elbow = -20deg` is not an item of the language (items start with a keyword):
             // it can only mean `:set`.
-            self.set_cmd(entry, entry, 0, span(assignment, assignment))
+            self.set_cmd(CmdLine {
+                entry,
+                args: entry,
+                args_at: 0,
+                cmd: span(assignment, assignment),
+            })
         } else {
             self.statement(entry)
         };
@@ -355,6 +376,12 @@ impl ReplState {
         let name = &body[..name_len];
         let args_at = start + name_len;
         let args = &entry[args_at..];
+        let line = CmdLine {
+            entry,
+            args,
+            args_at,
+            cmd: span(start, args_at),
+        };
         let no_args = |this: &Self| -> Result<(), ReplError> {
             if args.trim().is_empty() {
                 Ok(())
@@ -398,11 +425,11 @@ impl ReplState {
                 let (_, s, c) = self.need_current(span(start, args_at))?;
                 Ok(super::inspect::q_text(s, &c.pose))
             }
-            ":fk" => self.fk_cmd(args, args_at, span(start, args_at)),
-            ":set" => self.set_cmd(entry, args, args_at, span(start, args_at)),
-            ":pose" => self.pose_cmd(entry, args, args_at, span(start, args_at)),
+            ":fk" => self.fk_cmd(line),
+            ":set" => self.set_cmd(line),
+            ":pose" => self.pose_cmd(line),
             ":anim" => self.anim_cmd(entry, args, args_at),
-            ":key" => self.key_cmd(entry, args, args_at, span(start, args_at)),
+            ":key" => self.key_cmd(line),
             ":undo" => {
                 no_args(self)?;
                 Ok(match self.undo.undo(&mut self.doc) {
@@ -417,12 +444,12 @@ impl ReplState {
                     None => "nothing to redo".into(),
                 })
             }
-            ":save" => self.save_cmd(args, args_at, span(start, args_at)),
-            ":show" => self.show_cmd(args, args_at, span(start, args_at)),
-            ":export" => self.export_cmd(args, args_at, span(start, args_at)),
+            ":save" => self.save_cmd(line),
+            ":show" => self.show_cmd(line),
+            ":export" => self.export_cmd(line),
             ":rhai" => self.rhai_cmd(args, args_at),
-            ":ik" => self.ik_cmd(entry, args, args_at, span(start, args_at)),
-            ":compare" => self.compare_cmd(entry, args, args_at, span(start, args_at)),
+            ":ik" => self.ik_cmd(line),
+            ":compare" => self.compare_cmd(line),
             _ => Err(unknown_command(name, start, args_at).into()),
         }
     }

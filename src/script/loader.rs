@@ -8,7 +8,7 @@ use std::time::SystemTime;
 
 use crate::files::{ALLOW_PATH_HELP, Inputs, OutsideScope, ReadScope};
 use crate::lang::check::value::Dim;
-use crate::lang::source::{GenArg, GenerateError, Loader};
+use crate::lang::source::{GenArg, GenerateError, Generated, Loader};
 use crate::skeleton::Skeleton;
 
 use super::{ScriptArg, ScriptArgs, ScriptError};
@@ -68,12 +68,7 @@ impl Loader for ScriptLoader {
         &self.allowed
     }
 
-    fn generate(
-        &self,
-        path: &Path,
-        args: &[GenArg],
-        scope: &ReadScope,
-    ) -> Result<Skeleton, GenerateError> {
+    fn generate(&self, path: &Path, args: &[GenArg], scope: &ReadScope) -> Generated {
         // Refused before anything is opened; other errors come from the run below.
         if let Err(e) = scope.resolve(path)
             && OutsideScope::is(&e)

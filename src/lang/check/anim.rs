@@ -6,7 +6,6 @@ use foldhash::{HashMap, HashMapExt as _};
 use crate::lang::ast::{
     AnimStmt, Animation, Easing, Expr, Ident, InterpMode, Key, KeyValue, Path, Range, Span,
 };
-use crate::lang::check::Checker;
 use crate::lang::check::anim_tracks::{TrackSpan, warn_tracks};
 use crate::lang::check::expr::{Env, Poison, Sink, V, scalar, time, vec3};
 use crate::lang::check::goal::{goal, positive};
@@ -16,6 +15,7 @@ use crate::lang::check::program::{
     TargetDef,
 };
 use crate::lang::check::value::fmt_num;
+use crate::lang::check::{Checker, Namespace};
 use crate::lang::diag::LangError;
 
 impl Checker<'_> {
@@ -23,15 +23,7 @@ impl Checker<'_> {
     /// interpolations against the joints, its IK and pin tracks, then the whole clip.
     pub(crate) fn animation(&mut self, a: &Animation, file: usize, sink: &mut Sink) {
         let name_ok = self.name_ok(&a.name, "animation", sink);
-        let program = &self.program;
-        let fresh = Checker::claim(
-            &self.anim_names,
-            |i| program.animations[i].origin,
-            "animation",
-            &a.name,
-            file,
-            sink,
-        );
+        let fresh = self.claim(Namespace::Animation, &a.name, file, sink);
         let Some(si) = self.find_skeleton(&a.skeleton, sink) else {
             // Still check the expressions we can, without the skeleton.
             return;

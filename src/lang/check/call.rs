@@ -2,7 +2,7 @@
 //! table, and their calls checked for name, arity and the dimension of each argument.
 
 use crate::lang::ast::{BinOp, Expr, Span};
-use crate::lang::check::expr::{Env, Sink, V, eval, finite, mismatch, num_dim, type_mismatch};
+use crate::lang::check::expr::{Env, Mismatch, Sink, V, eval, finite, mismatch, num_dim};
 use crate::lang::check::value::{Dim, Value, fmt_num};
 use crate::lang::diag::LangError;
 use crate::lang::suggest::did_you_mean;
@@ -58,7 +58,16 @@ pub(crate) fn call(
     for (v, a) in vals.into_iter().zip(args) {
         match v? {
             Value::Num(x, d) => nums.push((x, d, a.span)),
-            other => return type_mismatch(sink, "a number", &other.describe(), a.span, None),
+            other => {
+                return mismatch(
+                    sink,
+                    Mismatch::Type,
+                    "a number",
+                    &other.describe(),
+                    a.span,
+                    None,
+                );
+            }
         }
     }
     let out = apply(name, &nums, span, sink)?;
@@ -149,7 +158,7 @@ fn need(name: &str, sink: &mut Sink, (x, d, s): Arg, want: Dim) -> V<f64> {
             )),
         })
     } else {
-        mismatch(sink, want.article(), d.article(), s, None)
+        mismatch(sink, Mismatch::Unit, want.article(), d.article(), s, None)
     }
 }
 

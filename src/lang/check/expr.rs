@@ -45,35 +45,39 @@ pub(crate) struct Env<'a> {
     pub(crate) fps: Option<f64>,
 }
 
-/// `kinema::unit_mismatch` (a number of another dimension); `type_mismatch` below is the
-/// same shape for `kinema::type_mismatch` (another kind of value): two codes, kept apart.
-pub(crate) fn mismatch<T>(
-    sink: &mut Sink,
-    expected: &str,
-    found: &str,
-    span: Span,
-    help: Option<String>,
-) -> V<T> {
-    sink.push(LangError::UnitMismatch {
-        expected: expected.to_owned(),
-        found: found.to_owned(),
-        span: span.into(),
-        help,
-    })
+/// Which of the two codes a value that does not fit reports.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Mismatch {
+    /// `kinema::unit_mismatch`: a number of another dimension.
+    Unit,
+    /// `kinema::type_mismatch`: another kind of value.
+    Type,
 }
 
-pub(crate) fn type_mismatch<T>(
+/// Reports that `found` stands where `expected` belongs, under the code `kind` names (two
+/// codes with the same words, so that a unit error can be told from a type error).
+pub(crate) fn mismatch<T>(
     sink: &mut Sink,
+    kind: Mismatch,
     expected: &str,
     found: &str,
     span: Span,
     help: Option<String>,
 ) -> V<T> {
-    sink.push(LangError::TypeMismatch {
-        expected: expected.to_owned(),
-        found: found.to_owned(),
-        span: span.into(),
-        help,
+    let (expected, found, span) = (expected.to_owned(), found.to_owned(), span.into());
+    sink.push(match kind {
+        Mismatch::Unit => LangError::UnitMismatch {
+            expected,
+            found,
+            span,
+            help,
+        },
+        Mismatch::Type => LangError::TypeMismatch {
+            expected,
+            found,
+            span,
+            help,
+        },
     })
 }
 
@@ -98,8 +102,9 @@ pub(crate) fn eval(e: &Expr, env: &Env<'_>, sink: &mut Sink) -> V<Value> {
         ExprKind::Neg(inner) => match eval(inner, env, sink)? {
             Value::Num(v, d) => Ok(Value::Num(-v, d)),
             Value::Tuple(v) => Ok(Value::Tuple(v.into_iter().map(|(x, d)| (-x, d)).collect())),
-            Value::Rot(_) => type_mismatch(
+            Value::Rot(_) => mismatch(
                 sink,
+                Mismatch::Type,
                 "a number or a tuple",
                 "a rotation",
                 inner.span,
@@ -119,7 +124,14 @@ pub(crate) fn eval(e: &Expr, env: &Env<'_>, sink: &mut Sink) -> V<Value> {
             fill(&mut out, items, sink, |it, sink| {
                 match eval(it, env, sink)? {
                     Value::Num(v, d) => Ok((v, d)),
-                    other => type_mismatch(sink, "a number", &other.describe(), it.span, None),
+                    other => mismatch(
+                        sink,
+                        Mismatch::Type,
+                        "a number",
+                        &other.describe(),
+                        it.span,
+                        None,
+                    ),
                 }
             })?;
             Ok(Value::Tuple(out))
@@ -276,8 +288,9 @@ fn binary(
             } else {
                 (a, ls)
             };
-            return type_mismatch(
+            return mismatch(
                 sink,
+                Mismatch::Type,
                 &format!("something to {}", verb(op)),
                 &bad.describe(),
                 at,
@@ -364,13 +377,21 @@ pub(crate) fn num_dim(
             (Scalar, Length) | (Length, Scalar) => Ok(Length),
             (Scalar, d) if x == 0.0 => Ok(d),
             (d, Scalar) if y == 0.0 => Ok(d),
-            (d, Scalar) => mismatch(sink, d.article(), dy.article(), rs, unit_help(d)),
-            _ => mismatch(sink, dx.article(), dy.article(), rs, None),
+            (d, Scalar) => mismatch(
+                sink,
+                Mismatch::Unit,
+                d.article(),
+                dy.article(),
+                rs,
+                unit_help(d),
+            ),
+            _ => mismatch(sink, Mismatch::Unit, dx.article(), dy.article(), rs, None),
         },
         BinOp::Mul => match (dx, dy) {
             (Scalar, d) | (d, Scalar) => Ok(d),
             _ => mismatch(
                 sink,
+                Mismatch::Unit,
                 "a bare number",
                 dy.article(),
                 rs,
@@ -386,6 +407,7 @@ pub(crate) fn num_dim(
             _ if dx == dy => Ok(Scalar),
             _ => mismatch(
                 sink,
+                Mismatch::Unit,
                 &format!("a bare number or {}", dx.article()),
                 dy.article(),
                 rs,
@@ -409,7 +431,14 @@ fn unit_help(d: Dim) -> Option<String> {
 pub(crate) fn quantity(e: &Expr, want: Dim, env: &Env<'_>, sink: &mut Sink) -> V<f64> {
     match eval(e, env, sink)? {
         Value::Num(x, d) => dim_ok(x, d, want, e.span, sink),
-        other => type_mismatch(sink, want.article(), &other.describe(), e.span, None),
+        other => mismatch(
+            sink,
+            Mismatch::Type,
+            want.article(),
+            &other.describe(),
+            e.span,
+            None,
+        ),
     }
 }
 
@@ -429,7 +458,14 @@ pub(crate) fn dim_ok(x: f64, d: Dim, want: Dim, span: Span, sink: &mut Sink) -> 
             span: span.into(),
             help: Some(format!("write `{0}s`, `{0}ms` or `{0}f`", fmt_num(x))),
         }),
-        _ => mismatch(sink, want.article(), d.article(), span, unit_help(want)),
+        _ => mismatch(
+            sink,
+            Mismatch::Unit,
+            want.article(),
+            d.article(),
+            span,
+            unit_help(want),
+        ),
     }
 }
 
@@ -510,7 +546,7 @@ pub(crate) fn tuple_of(
             span: e.span.into(),
             help: None,
         }),
-        Value::Rot(_) => type_mismatch(sink, &plural(n), "a rotation", e.span, None),
+        Value::Rot(_) => mismatch(sink, Mismatch::Type, &plural(n), "a rotation", e.span, None),
     }
 }
 
@@ -532,8 +568,9 @@ pub(crate) fn vec3(
 pub(crate) fn rotation(e: &Expr, env: &Env<'_>, sink: &mut Sink) -> V<DQuat> {
     match eval(e, env, sink)? {
         Value::Rot(r) => Ok(r.to_quat()),
-        other => type_mismatch(
+        other => mismatch(
             sink,
+            Mismatch::Type,
             "a rotation",
             &other.describe(),
             e.span,

@@ -258,23 +258,37 @@ impl Checker<'_> {
         None
     }
 
-    /// A `kinema::duplicate_name` when `id` is taken in `names`; registers it otherwise.
-    pub(crate) fn claim(
-        names: &HashMap<String, usize>,
-        origins: impl Fn(usize) -> Origin,
-        kind: &'static str,
-        id: &Ident,
-        file: usize,
-        sink: &mut Sink,
-    ) -> bool {
-        match names.get(&id.name) {
-            Some(&i) => {
-                sink.errors.push(dup(kind, id, origins(i), file));
-                false
-            }
-            None => true,
-        }
+    /// A `kinema::duplicate_name` when `id` is taken among the items of `ns` (the first
+    /// declaration labelled); true when it is free.
+    pub(crate) fn claim(&self, ns: Namespace, id: &Ident, file: usize, sink: &mut Sink) -> bool {
+        let p = &self.program;
+        let (names, kind): (_, &'static str) = match ns {
+            Namespace::Skeleton => (&self.skeleton_names, "skeleton"),
+            Namespace::Pose => (&self.pose_names, "pose"),
+            Namespace::Animation => (&self.anim_names, "animation"),
+        };
+        let Some(&i) = names.get(&id.name) else {
+            return true;
+        };
+        let first = match ns {
+            Namespace::Skeleton => p.skeletons[i].origin,
+            Namespace::Pose => p.poses[i].origin,
+            Namespace::Animation => p.animations[i].origin,
+        };
+        sink.errors.push(dup(kind, id, first, file));
+        false
     }
+}
+
+/// The kinds of item whose names must be unique among their own kind.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Namespace {
+    /// `skeleton NAME`.
+    Skeleton,
+    /// `pose NAME` and `solve NAME` (a solve declares a pose).
+    Pose,
+    /// `animation NAME`.
+    Animation,
 }
 
 /// A duplicate-name diagnostic; the first declaration is labelled when it is in the

@@ -6,13 +6,13 @@ use foldhash::{HashMap, HashMapExt as _};
 use glam::DQuat;
 
 use crate::lang::ast::{Assignment, Ident, Pose, PoseBase, PoseBody, Solve, Span, Target};
-use crate::lang::check::Checker;
 use crate::lang::check::expr::{Env, Poison, Sink, V, eval, rotation, tuple_of, vec3};
 use crate::lang::check::goal::{goal, using};
 use crate::lang::check::program::{
     Assigned, JointDef, JointKindDef, JointValue, Origin, PoseDef, SkeletonDef, SolveDef,
 };
 use crate::lang::check::value::{Dim, Rotation, Shown, Value};
+use crate::lang::check::{Checker, Namespace};
 use crate::lang::diag::LangError;
 use crate::lang::suggest::did_you_mean;
 use crate::skeleton::SwingTwist;
@@ -153,15 +153,7 @@ impl Checker<'_> {
             });
             ok = false;
         }
-        let program = &self.program;
-        let fresh = Checker::claim(
-            &self.pose_names,
-            |i| program.poses[i].origin,
-            "pose",
-            name,
-            file,
-            sink,
-        );
+        let fresh = self.claim(Namespace::Pose, name, file, sink);
         let Some(skeleton) = skel else {
             // Its skeleton or base failed (reported): uses of the pose stay quiet.
             self.failed_poses.insert(name.name.clone());

@@ -11,7 +11,7 @@ use crate::lang::ast::{
 use crate::lang::check::expr::{Env, Sink, V, angle, axis, quantity, vec3};
 use crate::lang::check::program::{JointDef, JointKindDef, Origin, SkeletonDef};
 use crate::lang::check::value::{Dim, Shown};
-use crate::lang::check::{Checker, dup};
+use crate::lang::check::{Checker, Namespace, dup};
 use crate::lang::diag::LangError;
 use crate::skeleton::name_index::NameIndex;
 
@@ -20,15 +20,7 @@ impl Checker<'_> {
     /// skeleton may be registered under it ([`Checker::add_skeleton`]).
     pub(crate) fn claim_skeleton(&mut self, name: &Ident, file: usize, sink: &mut Sink) -> bool {
         let name_ok = self.name_ok(name, "skeleton", sink);
-        let program = &self.program;
-        let fresh = Checker::claim(
-            &self.skeleton_names,
-            |i| program.skeletons[i].origin,
-            "skeleton",
-            name,
-            file,
-            sink,
-        );
+        let fresh = self.claim(Namespace::Skeleton, name, file, sink);
         name_ok && fresh
     }
 
@@ -157,17 +149,23 @@ fn poisoned(t: &JointTypeKind) -> JointKindDef {
     }
 }
 
+/// The angle between unit axes `u` and `v` for a message, or `None` when they are
+/// perpendicular (to 1e-6 in the cosine, what the joint types need).
+fn askew(u: DVec3, v: DVec3) -> Option<Shown> {
+    let cos = u.dot(v);
+    (cos.abs() > 1e-6).then(|| Shown(cos.clamp(-1.0, 1.0).acos(), Dim::Angle))
+}
+
 fn joint_type(t: &JointTypeKind, span: Span, env: &Env<'_>, sink: &mut Sink) -> V<JointKindDef> {
     Ok(match t {
         JointTypeKind::Hinge(a) => JointKindDef::Hinge(axis(a, env, sink)?),
         JointTypeKind::Universal(a, b) => {
             let (u, v) = (axis(a, env, sink), axis(b, env, sink));
             let (u, v) = (u?, v?);
-            if u.dot(v).abs() > 1e-6 {
+            if let Some(angle) = askew(u, v) {
                 return sink.push(LangError::Axis {
                     message: format!(
-                        "the axes of a universal joint must be perpendicular; these meet at {}",
-                        Shown(u.dot(v).clamp(-1.0, 1.0).acos(), Dim::Angle)
+                        "the axes of a universal joint must be perpendicular; these meet at {angle}"
                     ),
                     span: b.span().into(),
                     help: Some("e.g. `universal(x, z)`".to_owned()),
@@ -201,12 +199,9 @@ fn joint_type(t: &JointTypeKind, span: Span, env: &Env<'_>, sink: &mut Sink) -> 
             let mut out: Vec<DVec3> = Vec::with_capacity(axes.len());
             for a in axes {
                 let v = axis(a, env, sink)?;
-                if let Some(prev) = out.iter().find(|p| p.dot(v).abs() > 1e-6) {
+                if let Some(angle) = out.iter().find_map(|&p| askew(p, v)) {
                     return sink.push(LangError::Axis {
-                        message: format!(
-                            "the axes of a translational joint must be orthonormal; this one is {} from an earlier one",
-                            Shown(prev.dot(v).clamp(-1.0, 1.0).acos(), Dim::Angle)
-                        ),
+                        message: format!("the axes of a translational joint must be orthonormal; this one is {angle} from an earlier one"),
                         span: a.span().into(),
                         help: Some("use perpendicular axes such as `translational(x, y)`".to_owned()),
                     });

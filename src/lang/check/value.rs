@@ -115,15 +115,21 @@ impl Value {
 pub(crate) fn fmt_num(v: f64) -> String {
     let a = v.abs();
     if a == 0.0 || (1e-4..1e15).contains(&a) {
-        let s = format!("{v:.6}");
-        let s = s.trim_end_matches('0').trim_end_matches('.');
-        if s == "-0" {
-            "0".to_owned()
-        } else {
-            s.to_owned()
-        }
+        decimals(v, 6)
     } else {
         format!("{v:e}")
+    }
+}
+
+/// `v` rounded to `places` decimals with the trailing zeros (and a bare point) cut, and a
+/// negative that rounds to zero written `0`: `0.3`, `-1.25`, `2`.
+pub(crate) fn decimals(v: f64, places: usize) -> String {
+    let s = format!("{v:.places$}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".to_owned()
+    } else {
+        s.to_owned()
     }
 }
 
@@ -144,6 +150,17 @@ impl fmt::Display for Shown {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn decimals_cut_trailing_zeros_and_negative_zero() {
+        assert_eq!(decimals(0.3, 6), "0.3");
+        assert_eq!(decimals(-1.25, 4), "-1.25");
+        assert_eq!(decimals(2.0, 4), "2");
+        assert_eq!(decimals(10.0, 6), "10");
+        assert_eq!(decimals(0.000_04, 4), "0");
+        assert_eq!(decimals(-0.000_04, 4), "0");
+        assert_eq!(decimals(1.234_56, 4), "1.2346");
+    }
 
     #[test]
     fn proper_orders_compose_in_application_order() {

@@ -100,18 +100,24 @@ impl Builder<'_> {
         self.index.symbols.len() - 1
     }
 
+    /// The symbol of the `i`-th skeleton, pose or animation of its kind, defined where the
+    /// checker says it is declared.
+    fn item_symbol(&mut self, kind: SymbolKind, name: &str, origin: Origin, i: usize) -> usize {
+        self.symbol(Symbol {
+            kind,
+            name: name.to_owned(),
+            def: Some(origin),
+            target: Some((i, 0)),
+            path: None,
+        })
+    }
+
     /// The checker's skeletons (with their joints), poses and animations; the first of a
     /// duplicated name is the one names resolve to, as in the checker.
     fn definitions(&mut self) {
         let p = self.program;
         for (i, s) in p.skeletons.iter().enumerate() {
-            let sym = self.symbol(Symbol {
-                kind: SymbolKind::Skeleton,
-                name: s.name.clone(),
-                def: Some(s.origin),
-                target: Some((i, 0)),
-                path: None,
-            });
+            let sym = self.item_symbol(SymbolKind::Skeleton, &s.name, s.origin, i);
             self.skeleton_sym.push(sym);
             self.skeletons.entry(s.name.clone()).or_insert(i);
             for (j, joint) in s.joints.iter().enumerate() {
@@ -142,24 +148,12 @@ impl Builder<'_> {
             } else {
                 SymbolKind::Pose
             };
-            let sym = self.symbol(Symbol {
-                kind,
-                name: pose.name.clone(),
-                def: Some(pose.origin),
-                target: Some((i, 0)),
-                path: None,
-            });
+            let sym = self.item_symbol(kind, &pose.name, pose.origin, i);
             self.pose_sym.push(sym);
             self.poses.entry(pose.name.clone()).or_insert(i);
         }
         for (i, a) in p.animations.iter().enumerate() {
-            let sym = self.symbol(Symbol {
-                kind: SymbolKind::Animation,
-                name: a.name.clone(),
-                def: Some(a.origin),
-                target: Some((i, 0)),
-                path: None,
-            });
+            let sym = self.item_symbol(SymbolKind::Animation, &a.name, a.origin, i);
             self.anim_sym.push(sym);
             self.animations.entry(a.name.clone()).or_insert(i);
         }
