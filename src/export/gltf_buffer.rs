@@ -217,18 +217,25 @@ mod tests {
         );
     }
 
+    /// The component types of the accessors of `root`, in order.
+    fn component_types(root: &Root) -> Vec<ComponentType> {
+        root.accessors
+            .iter()
+            .map(|a| match a.component_type {
+                Checked::Valid(GenericComponentType(c)) => c,
+                Checked::Invalid => panic!("invalid"),
+            })
+            .collect()
+    }
+
     #[test]
     fn joint_index_type_follows_the_largest_index() {
         let mut root = Root::default();
         let mut b = BufferBuilder::default();
         b.joints_accessor(&mut root, &[[0, 1, 255, 0]]);
         b.joints_accessor(&mut root, &[[0, 1, 256, 0]]);
-        let ct = |i: usize| match root.accessors[i].component_type {
-            Checked::Valid(GenericComponentType(c)) => c,
-            Checked::Invalid => panic!("invalid"),
-        };
-        assert_eq!(ct(0), ComponentType::U8);
-        assert_eq!(ct(1), ComponentType::U16);
+        let want = [ComponentType::U8, ComponentType::U16];
+        assert_eq!(component_types(&root), want);
     }
 
     #[test]
@@ -237,12 +244,8 @@ mod tests {
         let mut b = BufferBuilder::default();
         b.index_accessor(&mut root, &[0, 65534]);
         b.index_accessor(&mut root, &[0, 65535]);
-        let ct = |i: usize| match root.accessors[i].component_type {
-            Checked::Valid(GenericComponentType(c)) => c,
-            Checked::Invalid => panic!("invalid"),
-        };
-        assert_eq!(ct(0), ComponentType::U16);
-        assert_eq!(ct(1), ComponentType::U32);
+        let want = [ComponentType::U16, ComponentType::U32];
+        assert_eq!(component_types(&root), want);
     }
 
     #[test]
