@@ -78,6 +78,13 @@ pub(crate) struct GoalRows {
     /// `max(0, |target - base_world| - reach)`: a lower bound of the position error (metres),
     /// positive when the target is provably out of reach; set by `load`.
     pub(crate) gap: f64,
+    /// Factor of the orientation rows (set by `load`): 1 for a target within reach; for one
+    /// beyond it, `pos_tol / rot_tol` (at most 1), which weighs a radian as the goal's success
+    /// criterion does (one tolerance of each costs the same). Equal weights would let the
+    /// orientation pull the effector off the closest point (the bench's unreachable
+    /// `arm7_pose` cases ended 1.2x farther than the least position error); with 0.1 the
+    /// position is minimised first and the orientation turned as far as that point allows.
+    pub(crate) rot_weight: f64,
     /// Position and orientation of the effector after the last forward pass.
     pub(crate) pos: DVec3,
     pub(crate) rot: DMat3,
@@ -388,6 +395,11 @@ impl IkProblem {
             } else {
                 0.0
             };
+            goal.rot_weight = if goal.gap > 0.0 && goal.rot_tol > 0.0 {
+                (goal.pos_tol / goal.rot_tol).min(1.0)
+            } else {
+                1.0
+            };
         }
         Ok(())
     }
@@ -524,10 +536,11 @@ impl IkProblem {
                 let cur = DQuat::from_mat3(&g.rot);
                 let v = rotvec_log(t * cur.conjugate());
                 g.rot_err = v.length();
-                self.err[r0 + 3] = w * v.x;
-                self.err[r0 + 4] = w * v.y;
-                self.err[r0 + 5] = w * v.z;
-                cost += w * w * v.length_squared();
+                let wr = w * g.rot_weight;
+                self.err[r0 + 3] = wr * v.x;
+                self.err[r0 + 4] = wr * v.y;
+                self.err[r0 + 5] = wr * v.z;
+                cost += wr * wr * v.length_squared();
                 max_rot = max_rot.max(g.rot_err);
                 let rot_ok = g.rot_err <= g.rot_tol;
                 converged &= rot_ok;
@@ -550,6 +563,7 @@ impl IkProblem {
         self.jac.fill(0.0);
         for g in &self.goals {
             let w = g.weight;
+            let wr = w * g.rot_weight;
             let r0 = g.row_start;
             let has_rot = g.orientation.is_some();
             for d in 0..self.dofs.len() {
@@ -564,9 +578,9 @@ impl IkProblem {
                     col[1] = v.y;
                     col[2] = v.z;
                     if has_rot {
-                        col[3] = a.x * w;
-                        col[4] = a.y * w;
-                        col[5] = a.z * w;
+                        col[3] = a.x * wr;
+                        col[4] = a.y * wr;
+                        col[5] = a.z * wr;
                     }
                 } else {
                     col[0] = a.x * w;
@@ -936,6 +950,7 @@ impl Chain {
             reach,
             base_world: DVec3::ZERO,
             gap: 0.0,
+            rot_weight: 1.0,
             pos: DVec3::ZERO,
             rot: DMat3::IDENTITY,
             pos_err: 0.0,
@@ -1029,5 +1044,37 @@ mod tests {
         let opposite = shortest_arc(DVec3::X, -DVec3::X);
         assert!((opposite.length() - std::f64::consts::PI).abs() < 1e-15);
         assert!(opposite.dot(DVec3::X).abs() < 1e-15);
+    }
+
+    #[test]
+    fn orientation_rows_weigh_by_the_tolerances_only_beyond_reach() {
+        use crate::skeleton::{JointDef, SkeletonBuilder};
+        let mut b = SkeletonBuilder::new("arm");
+        let root = b
+            .add_root("base", DVec3::ZERO)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let hinge = JointKind::Hinge { axis: DVec3::Z };
+        let j = b
+            .add_joint(root, JointDef::new("j", hinge, DVec3::ZERO))
+            .unwrap_or_else(|e| panic!("{e}"));
+        b.add_effector(j, "tip", DVec3::X)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let s = b.build().unwrap_or_else(|e| panic!("{e}"));
+        let tip = s.find_point("tip").unwrap_or_else(|e| panic!("{e}"));
+        let j = s.find("j").unwrap_or_else(|e| panic!("{e}"));
+        let turn = DQuat::from_rotation_x(0.5);
+        let pose = Pose::rest(&s);
+        for (target, rot_weight) in [(DVec3::X, 1.0), (DVec3::X * 3.0, 1e-4 / 1e-3)] {
+            let goal = IkGoal::pose(tip, target, turn).from_joint(j);
+            let mut p = IkProblem::new(&s, &[goal]).unwrap_or_else(|e| panic!("{e}"));
+            p.load(&pose).unwrap_or_else(|e| panic!("{e}"));
+            assert!((p.goals[0].rot_weight - rot_weight).abs() < 1e-15);
+            // The rest pose is off by 0.5 rad about x, and by 2 m along x beyond reach.
+            let ev = p.evaluate();
+            let pos = (target - DVec3::X).length();
+            let want = pos * pos + (rot_weight * 0.5) * (rot_weight * 0.5);
+            assert!((ev.cost - want).abs() < 1e-12, "{} vs {want}", ev.cost);
+            assert!((p.goals[0].rot_err - 0.5).abs() < 1e-12);
+        }
     }
 }
