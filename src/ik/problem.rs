@@ -1047,27 +1047,22 @@ mod tests {
     }
 
     #[test]
-    fn orientation_rows_weigh_by_the_tolerances_only_beyond_reach() {
+    fn orientation_rows_weigh_by_the_tolerances_only_beyond_reach()
+    -> Result<(), Box<dyn std::error::Error>> {
         use crate::skeleton::{JointDef, SkeletonBuilder};
+        // One hinge about z with the tip 1 m along x: it reaches the unit circle only.
         let mut b = SkeletonBuilder::new("arm");
-        let root = b
-            .add_root("base", DVec3::ZERO)
-            .unwrap_or_else(|e| panic!("{e}"));
-        let hinge = JointKind::Hinge { axis: DVec3::Z };
-        let j = b
-            .add_joint(root, JointDef::new("j", hinge, DVec3::ZERO))
-            .unwrap_or_else(|e| panic!("{e}"));
-        b.add_effector(j, "tip", DVec3::X)
-            .unwrap_or_else(|e| panic!("{e}"));
-        let s = b.build().unwrap_or_else(|e| panic!("{e}"));
-        let tip = s.find_point("tip").unwrap_or_else(|e| panic!("{e}"));
-        let j = s.find("j").unwrap_or_else(|e| panic!("{e}"));
+        let hinge = JointDef::new("j", JointKind::Hinge { axis: DVec3::Z }, DVec3::ZERO);
+        let root = b.add_root("base", DVec3::ZERO)?;
+        let j = b.add_joint(root, hinge)?;
+        b.add_effector(j, "tip", DVec3::X)?;
+        let s = b.build()?;
+        let (tip, j) = (s.find_point("tip")?, s.find("j")?);
         let turn = DQuat::from_rotation_x(0.5);
         let pose = Pose::rest(&s);
         for (target, rot_weight) in [(DVec3::X, 1.0), (DVec3::X * 3.0, 1e-4 / 1e-3)] {
-            let goal = IkGoal::pose(tip, target, turn).from_joint(j);
-            let mut p = IkProblem::new(&s, &[goal]).unwrap_or_else(|e| panic!("{e}"));
-            p.load(&pose).unwrap_or_else(|e| panic!("{e}"));
+            let mut p = IkProblem::new(&s, &[IkGoal::pose(tip, target, turn).from_joint(j)])?;
+            p.load(&pose)?;
             assert!((p.goals[0].rot_weight - rot_weight).abs() < 1e-15);
             // The rest pose is off by 0.5 rad about x, and by 2 m along x beyond reach.
             let ev = p.evaluate();
@@ -1076,5 +1071,6 @@ mod tests {
             assert!((ev.cost - want).abs() < 1e-12, "{} vs {want}", ev.cost);
             assert!((p.goals[0].rot_err - 0.5).abs() < 1e-12);
         }
+        Ok(())
     }
 }
