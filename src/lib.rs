@@ -12,6 +12,8 @@
 //! - [`rigs`]: ready-made skeletons (a 60-joint humanoid, a 7-DOF arm, hinge chains).
 //! - [`model`]: the evaluated [`model::Model`] (skeletons, poses, animations) that scripts
 //!   and generators produce and exporters consume.
+//! - [`report`]: what `kinema eval` and `run` print of a model: the `eval --json` document
+//!   (world-space joints, solves, metrics) and the text summary.
 //! - [`ik`]: inverse kinematics: goals, a compiled [`ik::IkProblem`], solvers (DLS default,
 //!   CCD, Jacobian transpose, pseudo-inverses, FABRIK, analytic two-bone), [`ik::IkReport`].
 //! - [`retarget`]: a motion moved onto another skeleton: joints matched by name (one alias
@@ -24,6 +26,9 @@
 //! - [`import`]: glTF and BVH files as `.kin` scripts (`kinema import`): reads with
 //!   [`export`], writes with [`lang::emit`].
 //! - [`render`]: SVG drawings of a skeleton in a pose (front, side, top views).
+//! - [`fuzz`]: every command's path on arbitrary input (script text, model files), with
+//!   the invariants checked: the bodies of the fuzz targets in `fuzz/` and of
+//!   `tests/fuzz_paths.rs`.
 //! - [`repl`]: the interactive session: a terminal-free core ([`repl::ReplState`]) and a
 //!   thin rustyline layer ([`repl::run_interactive`]).
 //! - [`script`]: sandboxed Rhai scripts that generate models (`kinema run gen.rhai --arg legs=12`).
@@ -58,6 +63,7 @@ pub mod cli;
 pub mod export;
 pub mod files;
 pub mod fk;
+pub mod fuzz;
 pub mod ik;
 pub mod import;
 pub mod lang;
@@ -69,6 +75,7 @@ pub mod pose;
 pub mod preview;
 pub mod render;
 pub mod repl;
+pub mod report;
 pub mod retarget;
 pub mod rigs;
 pub mod script;

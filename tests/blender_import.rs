@@ -15,9 +15,9 @@ use std::path::Path;
 
 use blender_support::{GltfFile, blender_eval, fixtures};
 use glam::DVec3;
-use kinema::cli::import::import_script;
 use kinema::export::{BvhPositions, BvhReadOptions};
 use kinema::fk::WorldTransforms;
+use kinema::import::import_script;
 use kinema::model::Model;
 
 /// The acceptance bound of issue 20 (m).

@@ -1,4 +1,4 @@
-//! The fuzz targets' code ([`kinema::cli::fuzz_paths`]) as property tests, since no nightly
+//! The fuzz targets' code ([`kinema::fuzz`]) as property tests, since no nightly
 //! toolchain (cargo-fuzz) is at hand: every shipped and UI script, mutated and with hostile
 //! tokens spliced in, goes through check, eval, fmt, render and export with its diagnostics
 //! rendered; the fixtures, mutated, go through import. A panic or a broken invariant fails.
@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use kinema::cli::fuzz_paths;
+use kinema::fuzz;
 use proptest::prelude::*;
 
 /// Every `.kin` under `scripts/` and `tests/ui/`, sorted.
@@ -75,7 +75,7 @@ fn splice(src: &str, edits: &[(f64, u8, u8)]) -> String {
 #[test]
 fn every_seed_runs_every_path() {
     for src in seeds() {
-        fuzz_paths::script(&src);
+        fuzz::script(&src);
     }
 }
 
@@ -98,7 +98,7 @@ fn the_issue_inputs_keep_every_invariant() {
         format!("{arm}pose w on arm from start {{\n  elbow = {pad}-10\n}}\n"),
         format!("{arm}solve p from start {{\n  ik hand -> (0, 5, 5) weight 0\n}}\n"),
     ] {
-        fuzz_paths::script(&src);
+        fuzz::script(&src);
     }
 }
 
@@ -111,7 +111,7 @@ fn the_fixtures_run_the_import_path() {
         "three_style.glb",
     ] {
         let bytes = std::fs::read(Path::new("tests/fixtures").join(name)).unwrap();
-        fuzz_paths::model_file(&bytes);
+        fuzz::model_file(&bytes);
     }
 }
 
@@ -125,7 +125,7 @@ proptest! {
     ) {
         let seeds = seeds();
         let src = splice(&seeds[seed.index(seeds.len())], &edits);
-        fuzz_paths::script(&src);
+        fuzz::script(&src);
     }
 
     #[test]
@@ -147,6 +147,6 @@ proptest! {
                 _ => bytes.truncate(i),
             }
         }
-        fuzz_paths::model_file(&bytes);
+        fuzz::model_file(&bytes);
     }
 }

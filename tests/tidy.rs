@@ -6,7 +6,13 @@
 //! `crate::`, `super::` and `self::` path, grouped or not, in `use` items or inline), so a
 //! grouped import, a `super::super::` or a path in an expression cannot walk around it; the
 //! fixture `tidy_fixtures/evasions.rs` holds each evasion and must fail it.
+//!
+//! `src/cli/` holds argument handling only (`tidy_support/cli_rules.rs`: no kinematics, no
+//! long functions, no behaviour for library types); `tidy_fixtures/cli_logic.rs` breaks each
+//! rule and must fail it.
 
+#[path = "tidy_support/cli_rules.rs"]
+mod cli_rules;
 #[path = "tidy_support/paths.rs"]
 mod paths;
 
@@ -17,8 +23,9 @@ use paths::named_paths;
 
 /// Layers from the bottom up; each may use only the layers before it.
 const LAYERS: &[&str] = &[
-    "plural", "files", "math", "skeleton", "pose", "fk", "ik", "anim", "rigs", "model", "retarget",
-    "lang", "export", "import", "render", "script", "batch", "lsp", "preview", "repl", "cli",
+    "plural", "files", "math", "skeleton", "pose", "fk", "ik", "anim", "rigs", "model", "report",
+    "retarget", "lang", "export", "import", "render", "fuzz", "script", "batch", "lsp", "preview",
+    "repl", "cli",
 ];
 
 /// What a layer may use besides lower layers (sibling presentation layers sit side by side).
@@ -104,6 +111,26 @@ fn problems_of(file_name: &str, text: &str, module: &[String], layer: &str) -> V
     out
 }
 
+/// The lines (1-based, sorted, once each) that `file:line: message` problems name.
+fn flagged_lines(problems: &[String]) -> Vec<usize> {
+    let mut flagged: Vec<usize> = problems
+        .iter()
+        .filter_map(|p| p.split(':').nth(1)?.parse().ok())
+        .collect();
+    flagged.sort_unstable();
+    flagged.dedup();
+    flagged
+}
+
+/// The lines (1-based) of a fixture that carry `marker`: the ones a check must flag.
+fn marked_lines(text: &str, marker: &str) -> Vec<usize> {
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| l.contains(marker))
+        .map(|(n, _)| n + 1)
+        .collect()
+}
+
 #[test]
 fn layers_depend_only_downwards() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
@@ -136,26 +163,107 @@ fn layers_depend_only_downwards() {
     );
 }
 
+/// Runs `check` on the fixture `tests/tidy_fixtures/NAME` and asserts that it flags exactly
+/// the lines marked `marker` (at least `min` of them).
+#[allow(clippy::expect_used)] // a test helper: a missing fixture fails the test
+fn assert_flags_marked(name: &str, marker: &str, min: usize, check: fn(&str) -> Vec<String>) {
+    let fixture = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/tidy_fixtures")
+        .join(name);
+    let text = fs::read_to_string(&fixture).expect("the fixture is readable");
+    let found = check(&text);
+    let expected = marked_lines(&text, marker);
+    assert!(expected.len() >= min, "{name} lost its cases");
+    assert_eq!(
+        flagged_lines(&found),
+        expected,
+        "problems found:\n{}",
+        found.join("\n")
+    );
+}
+
 /// The check itself: every evasion in the fixture is caught, on its own line, and nothing
 /// else is.
 #[test]
 fn every_evasion_fails_the_check() {
-    let fixture = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/tidy_fixtures/evasions.rs");
-    let text = fs::read_to_string(&fixture).expect("the fixture is readable");
-    let module = vec!["ik".to_owned(), "evasions".to_owned()];
-    let found = problems_of("evasions.rs", &text, &module, "ik");
-    let mut flagged: Vec<usize> = found
-        .iter()
-        .filter_map(|p| p.split(':').nth(1)?.parse().ok())
-        .collect();
-    flagged.sort_unstable();
-    flagged.dedup();
-    let expected: Vec<usize> = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| l.contains("// EVASION"))
-        .map(|(n, _)| n + 1)
-        .collect();
-    assert!(expected.len() >= 10, "the fixture lost its evasions");
-    assert_eq!(flagged, expected, "problems found:\n{}", found.join("\n"));
+    assert_flags_marked("evasions.rs", "// EVASION", 10, |text| {
+        let module = vec!["ik".to_owned(), "evasions".to_owned()];
+        problems_of("evasions.rs", text, &module, "ik")
+    });
+}
+
+/// Files of `src/cli/` not yet held to the argument-handling rules, each with the work that
+/// moves its logic into the library; remove a line once that work lands.
+const CLI_EXEMPT: &[(&str, &str)] = &[
+    // Moved by the IK bench work (the `ik-cases/1` reader and the solver runs).
+    ("ik_bench.rs", "the IK bench work"),
+    // Moved by the motion-in work (foot contacts, pins and the cleaned motion).
+    ("cleanup.rs", "the motion-in work"),
+    // Moved by the motion-in work (retargeting a motion onto a script's skeleton).
+    ("retarget_cmd.rs", "the motion-in work"),
+    // Moved by the motion-in work (reading a motion file for cleanup and retarget).
+    ("motion_in.rs", "the motion-in work"),
+];
+
+#[test]
+fn cli_holds_argument_handling_only() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    rust_files(&src.join("cli"), &mut files);
+    files.sort();
+    let mut problems = Vec::new();
+    let mut checked = 0;
+    for (name, work) in CLI_EXEMPT {
+        assert!(
+            src.join("cli").join(name).is_file(),
+            "src/cli/{name} is gone: remove its exemption ({work})"
+        );
+    }
+    for file in &files {
+        let name = file.file_name().map(|n| n.to_string_lossy().into_owned());
+        if CLI_EXEMPT
+            .iter()
+            .any(|(exempt, _)| name.as_deref() == Some(*exempt))
+        {
+            continue;
+        }
+        let Ok(text) = fs::read_to_string(file) else {
+            continue;
+        };
+        checked += 1;
+        let module = module_of(&src, file);
+        problems.extend(cli_rules::cli_problems(
+            &file.display().to_string(),
+            &text,
+            &module,
+        ));
+    }
+    assert!(checked >= 8, "only {checked} files of src/cli/ were read");
+    assert!(
+        problems.is_empty(),
+        "src/cli/ holds more than argument handling:\n{}",
+        problems.join("\n")
+    );
+}
+
+/// The CLI rules themselves: each line of the fixture marked `// CLI-LOGIC` is flagged, and
+/// nothing else is (a long function at its `fn` line).
+#[test]
+fn every_piece_of_logic_fails_the_cli_check() {
+    assert_flags_marked("cli_logic.rs", "// CLI-LOGIC", 6, |text| {
+        let module = vec!["cli".to_owned(), "cli_logic".to_owned()];
+        cli_rules::cli_problems("cli_logic.rs", text, &module)
+    });
+}
+
+/// Function lengths are measured from `fn` to its closing brace, braces in strings and
+/// comments ignored.
+#[test]
+fn function_lengths_count_fn_to_brace() {
+    let code = "fn a() {\n    let s = \"}\";\n}\n// fn b() {\nfn c(f: fn(u8) -> u8) -> u8 {\n    f(1)\n}\n";
+    let found = cli_rules::functions(&paths::blank_non_code(code));
+    assert_eq!(
+        found,
+        vec![(1, "a".to_string(), 3), (5, "c".to_string(), 3)]
+    );
 }

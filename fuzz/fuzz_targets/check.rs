@@ -1,5 +1,5 @@
 //! Fuzzes every command's path on a script: check, eval, fmt, render and export, with the
-//! diagnostics rendered ([`kinema::cli::fuzz_paths::script`], also run as property tests in
+//! diagnostics rendered ([`kinema::fuzz::script`], also run as property tests in
 //! `tests/fuzz_paths.rs`); then renders every diagnostic of the language as text, in colour
 //! with ASCII art, and as JSON, so that a renderer crash is found too.
 //! Run from the repository root: `cargo +nightly fuzz run check`.
@@ -13,7 +13,7 @@ fuzz_target!(|data: &[u8]| {
     let Ok(src) = std::str::from_utf8(data) else {
         return;
     };
-    kinema::cli::fuzz_paths::script(src);
+    kinema::fuzz::script(src);
     let mut loader = MemLoader::new();
     loader.insert("other.kin", "let shared = 1\n");
     let diags = match kinema::lang::eval_source_with("fuzz.kin", src, &loader, &CoreBackend::default()) {

@@ -1,5 +1,5 @@
 //! Fuzzes `kinema import` on arbitrary bytes as BVH, glTF and GLB, then the `.kin` emission
-//! and its check, with the diagnostics rendered ([`kinema::cli::fuzz_paths::model_file`],
+//! and its check, with the diagnostics rendered ([`kinema::fuzz::model_file`],
 //! also run as property tests in `tests/fuzz_paths.rs`). Run from the repository root:
 //! `cargo +nightly fuzz run import`.
 #![no_main]
@@ -7,5 +7,5 @@
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    kinema::cli::fuzz_paths::model_file(data);
+    kinema::fuzz::model_file(data);
 });

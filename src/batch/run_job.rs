@@ -7,9 +7,9 @@ use super::kinds::{JobAction, JobDone, JobFailure, OptionValues, PinReport};
 use super::options::{
     DiagnosticFormat, FLAG_ALLOW_PATH, FLAG_ARG, FLAG_FPS, FLAG_MESSAGE_FORMAT, RunSettings,
 };
-use crate::files::FileKind;
 use crate::lang::{self, Diagnostic};
 use crate::model::Model;
+use crate::script::LoadError;
 
 /// Exit status of errors in the input (as `kinema run`).
 const STATUS_INPUT: u8 = 1;
@@ -56,70 +56,42 @@ impl RunJob {
         }
     }
 
-    /// Evaluates the script at `input`; warnings are returned rendered.
+    /// Evaluates the script at `input` ([`crate::script::load_file`], as `kinema run`);
+    /// warnings are returned rendered.
     fn load(
         &self,
         input: &Path,
         loader: &crate::script::ScriptLoader,
     ) -> Result<(Model, String), JobFailure> {
-        if !input.is_file() {
-            return Err(Self::usage(format!(
-                "cannot read `{}`: no such regular file",
-                input.display()
-            )));
+        let runner = crate::script::Runner::default();
+        let args = &self.settings.args;
+        let loaded =
+            crate::script::load_file(input, "run", self.settings.fps, args, loader, &runner)
+                .map_err(|e| self.failure(&e))?;
+        let mut warnings = self.render(&loaded.warnings);
+        for finding in &loaded.gimbal {
+            warnings.push_str(&format!(
+                "warning[kinema::gimbal_lock]: {}\n",
+                finding.message()
+            ));
         }
-        loader.inputs().record_path(input);
-        let kind = crate::files::accept(input, "run", &[FileKind::Script, FileKind::Generator])
-            .map_err(Self::usage)?;
-        if kind == FileKind::Generator {
-            return self.load_generator(input, loader);
-        }
-        match lang::load_file_with(input, self.settings.fps, loader) {
-            Ok((model, warnings)) => Ok((model, self.render(&warnings))),
-            Err(diags) => Err(JobFailure {
-                status: STATUS_INPUT,
-                diagnostics: self.render(&diags.items),
-            }),
-        }
+        Ok((loaded.model, warnings))
     }
 
-    fn load_generator(
-        &self,
-        input: &Path,
-        loader: &crate::script::ScriptLoader,
-    ) -> Result<(Model, String), JobFailure> {
-        let mut args = Vec::with_capacity(self.settings.args.len());
-        for (k, v) in &self.settings.args {
-            let arg = crate::script::parse_arg(&format!("{k}={v}")).map_err(|e| JobFailure {
-                status: STATUS_USAGE,
-                diagnostics: e.render_plain(lang::RENDER_WIDTH),
-            })?;
-            args.push(arg);
-        }
-        let scope = crate::files::ReadScope::for_script(
-            input,
-            crate::lang::source::Loader::allowed_folders(loader),
-        );
-        let run = crate::script::Runner::default().run_file_in(
-            input,
-            &args,
-            &scope,
-            Some(loader.inputs()),
-        );
-        match run {
-            Ok(out) => {
-                let warnings: String = out
-                    .model
-                    .gimbal_findings()
-                    .iter()
-                    .map(|f| format!("warning[kinema::gimbal_lock]: {}\n", f.message()))
-                    .collect();
-                Ok((out.model, warnings))
-            }
-            Err(e) => Err(JobFailure {
-                status: STATUS_INPUT,
-                diagnostics: e.render_plain(lang::RENDER_WIDTH),
-            }),
+    /// Why the script gave no model, rendered as `kinema run` prints it.
+    fn failure(&self, e: &LoadError) -> JobFailure {
+        let diagnostics = match e {
+            LoadError::Script(diags) => self.render(&diags.items),
+            LoadError::Arg(e) | LoadError::Generator(e) => e.render_plain(lang::RENDER_WIDTH),
+            LoadError::Unreadable { .. } | LoadError::Kind(_) => format!("error: {e}\n"),
+        };
+        JobFailure {
+            status: if e.is_usage() {
+                STATUS_USAGE
+            } else {
+                STATUS_INPUT
+            },
+            diagnostics,
         }
     }
 }

@@ -47,6 +47,25 @@ fn write_report(path: &std::path::Path, value: &serde_json::Value) -> Result<(),
     })
 }
 
+/// The jobs file at `path`, read and planned, or the exit code after its errors.
+fn planned(path: &std::path::Path) -> Result<(batch::JobsFile, Vec<batch::PlannedJob>), ExitCode> {
+    let text = crate::files::read_source(path).map_err(|e| {
+        eprintln!("error: cannot read `{}`: {e}", path.display());
+        ExitCode::from(EXIT_USAGE)
+    })?;
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let name = path.display().to_string();
+    batch::read_jobs(&name, &text, dir)
+        .and_then(|file| batch::plan(&file).map(|jobs| (file, jobs)))
+        .map_err(|errors| {
+            eprint!("{}", batch::render_all(&errors, crate::lang::RENDER_WIDTH));
+            ExitCode::from(EXIT_SCRIPT_ERROR)
+        })
+}
+
 /// `kinema batch`.
 #[must_use]
 pub fn batch(args: &BatchArgs) -> ExitCode {
@@ -57,27 +76,11 @@ pub fn batch(args: &BatchArgs) -> ExitCode {
         eprintln!("error: name a jobs file (`kinema batch jobs.toml`) or `--merge` reports");
         return ExitCode::from(EXIT_USAGE);
     };
-    let text = match crate::files::read_source(path) {
-        Ok(t) => t,
-        Err(e) => {
-            eprintln!("error: cannot read `{}`: {e}", path.display());
-            return ExitCode::from(EXIT_USAGE);
-        }
-    };
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
+    let (file, jobs) = match planned(path) {
+        Ok(p) => p,
+        Err(code) => return code,
     };
     let name = path.display().to_string();
-    let planned = batch::read_jobs(&name, &text, dir)
-        .and_then(|file| batch::plan(&file).map(|jobs| (file, jobs)));
-    let (file, jobs) = match planned {
-        Ok(p) => p,
-        Err(errors) => {
-            eprint!("{}", batch::render_all(&errors, crate::lang::RENDER_WIDTH));
-            return ExitCode::from(EXIT_SCRIPT_ERROR);
-        }
-    };
     let options = BatchOptions {
         threads: args.threads.map(usize::from),
         shard: args.shard.unwrap_or(Shard::ALL),
@@ -107,10 +110,11 @@ pub fn batch(args: &BatchArgs) -> ExitCode {
     }
 }
 
-/// `kinema batch --merge R1 R2 ..`.
-fn merge(args: &BatchArgs) -> ExitCode {
+/// The reports named by `--merge`, each with its path, or the exit code after the first
+/// that cannot be read.
+fn read_reports(paths: &[PathBuf]) -> Result<Vec<(String, serde_json::Value)>, ExitCode> {
     let mut reports = Vec::new();
-    for path in &args.merge {
+    for path in paths {
         let parsed = std::fs::read_to_string(path)
             .map_err(|e| e.to_string())
             .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).map_err(|e| e.to_string()));
@@ -118,10 +122,19 @@ fn merge(args: &BatchArgs) -> ExitCode {
             Ok(v) => reports.push((path.display().to_string(), v)),
             Err(e) => {
                 eprintln!("error: cannot read the report `{}`: {e}", path.display());
-                return ExitCode::from(EXIT_USAGE);
+                return Err(ExitCode::from(EXIT_USAGE));
             }
         }
     }
+    Ok(reports)
+}
+
+/// `kinema batch --merge R1 R2 ..`.
+fn merge(args: &BatchArgs) -> ExitCode {
+    let reports = match read_reports(&args.merge) {
+        Ok(r) => r,
+        Err(code) => return code,
+    };
     let merged = match batch::merge_reports(&reports) {
         Ok(m) => m,
         Err(e) => {

@@ -9,7 +9,6 @@ use super::script::{
 use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
 use crate::lang;
 use crate::model::Model;
-use crate::plural::count;
 
 /// Arguments of `kinema check`.
 #[derive(Debug, Clone, clap::Args)]
@@ -167,10 +166,10 @@ pub fn eval(args: &EvalArgs) -> ExitCode {
         Err(e) => return e.exit_code(),
     };
     if !args.json {
-        out!("{}", super::eval_text::eval_text(&model, args.metrics));
+        out!("{}", crate::report::eval_text(&model, args.metrics));
         return ExitCode::SUCCESS;
     }
-    let doc = super::json::model_json(&model, args.metrics);
+    let doc = crate::report::model_json(&model, args.metrics);
     match serde_json::to_string_pretty(&doc) {
         Ok(text) => {
             outln!("{text}");
@@ -202,36 +201,8 @@ pub fn fmt(args: &FmtArgs) -> ExitCode {
         return ExitCode::from(EXIT_USAGE);
     };
     match lang::format_source(&src) {
-        Ok(formatted) if args.check => {
-            if formatted == src {
-                ExitCode::SUCCESS
-            } else {
-                let name = args.file.display();
-                let fix = if stdin {
-                    "kinema fmt - prints it formatted".to_string()
-                } else {
-                    format!("run `kinema fmt --write {name}` to format it")
-                };
-                eprintln!("{name}: not formatted ({fix})");
-                ExitCode::from(EXIT_SCRIPT_ERROR)
-            }
-        }
-        Ok(formatted) if args.write => {
-            if formatted == src {
-                eprintln!("{}: already formatted", args.file.display());
-                return ExitCode::SUCCESS;
-            }
-            match crate::export::write_atomic(&args.file, formatted.as_bytes()) {
-                Ok(()) => {
-                    eprintln!("{}: formatted", args.file.display());
-                    ExitCode::SUCCESS
-                }
-                Err(e) => {
-                    eprintln!("error: cannot write `{}`: {e}", args.file.display());
-                    ExitCode::from(EXIT_USAGE)
-                }
-            }
-        }
+        Ok(formatted) if args.check => check_formatted(args, stdin, formatted == src),
+        Ok(formatted) if args.write => write_formatted(&args.file, &src, &formatted),
         Ok(formatted) => {
             out!("{formatted}");
             ExitCode::SUCCESS
@@ -243,77 +214,29 @@ pub fn fmt(args: &FmtArgs) -> ExitCode {
     }
 }
 
-/// A one-screen summary of a model.
-#[must_use]
-pub fn summary(model: &Model) -> String {
-    use std::fmt::Write as _;
-    let mut out = String::new();
-    for s in &model.skeletons {
-        let _ = writeln!(
-            out,
-            "skeleton {}: {}, {}, {} DOF",
-            s.name(),
-            count(s.len(), "joint"),
-            count(s.effectors().len(), "effector"),
-            s.q_len()
-        );
+/// `kinema fmt --check`: exit 1, saying how to fix it, when the text is not canonical.
+fn check_formatted(args: &FmtArgs, stdin: bool, canonical: bool) -> ExitCode {
+    if canonical {
+        return ExitCode::SUCCESS;
     }
-    for p in &model.poses {
-        let skel = model.skeleton(p.skeleton).map_or("?", |s| s.name());
-        match &p.solve {
-            Some(r) => {
-                let _ = writeln!(
-                    out,
-                    "pose {} on {skel}: solved by {} ({}, {}, error {:.2e} m)",
-                    p.name,
-                    r.method,
-                    if r.converged {
-                        "converged"
-                    } else {
-                        "not converged"
-                    },
-                    count(r.iterations, "iteration"),
-                    r.position_error
-                );
-            }
-            None => {
-                let _ = writeln!(out, "pose {} on {skel}", p.name);
-            }
-        }
+    let name = args.file.display();
+    let fix = if stdin {
+        "kinema fmt - prints it formatted".to_string()
+    } else {
+        format!("run `kinema fmt --write {name}` to format it")
+    };
+    eprintln!("{name}: not formatted ({fix})");
+    ExitCode::from(EXIT_SCRIPT_ERROR)
+}
+
+/// `kinema fmt --write`: rewrites `file` atomically unless it is already canonical.
+fn write_formatted(file: &Path, src: &str, formatted: &str) -> ExitCode {
+    if formatted == src {
+        eprintln!("{}: already formatted", file.display());
+        return ExitCode::SUCCESS;
     }
-    for a in &model.animations {
-        let skel = model.skeleton(a.skeleton).map_or("?", |s| s.name());
-        let dur = a.times.last().copied().unwrap_or(0.0) - a.times.first().copied().unwrap_or(0.0);
-        let _ = writeln!(
-            out,
-            "animation {} on {skel}: {:.3} s, {} at {} fps",
-            a.name,
-            dur,
-            count(a.frames.len(), "frame"),
-            a.fps
-        );
-        for p in &a.pins {
-            let _ = writeln!(
-                out,
-                "  pin {} {:.3}..{:.3} s: drift {:.2e} m over {} frames (without the pin {:.2e} m)",
-                p.effector, p.range[0], p.range[1], p.drift_max, p.frames, p.drift_max_without
-            );
-        }
-        for g in &a.goals {
-            let _ = writeln!(
-                out,
-                "  ik {} {:.3}..{:.3} s: error {:.2e} m over {} frames (worst at {:.3} s, {} frames missed)",
-                g.effector,
-                g.range[0],
-                g.range[1],
-                g.error_max,
-                g.frames,
-                g.worst_time,
-                g.frames_missed
-            );
-        }
-    }
-    out
+    let written = crate::export::write_atomic(file, formatted.as_bytes());
+    super::stdout::write_outcome(file, written, &format!("{}: formatted", file.display()))
 }
 
 /// `kinema run FILE [-o OUT]`: evaluate, print a summary, write OUT.
@@ -331,7 +254,7 @@ pub fn run(args: &RunArgs) -> ExitCode {
         Ok(m) => m,
         Err(e) => return e.exit_code(),
     };
-    out!("{}", summary(&model));
+    out!("{}", crate::report::summary(&model));
     if let Some(out) = &args.output {
         if let Err(e) = loader.inputs().check_writable(out) {
             eprintln!("error: cannot write `{}`: {e}", out.display());

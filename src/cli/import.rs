@@ -1,22 +1,20 @@
 //! `kinema import FILE -o OUT.kin [--reduce TOL]`: the arguments, the messages and the
 //! atomic write ([`crate::export::write_atomic`]) of the import that [`crate::import`] runs
 //! (read the file, write the script with the language's emitter, check it): on any error
-//! the output file is not created or changed. A malformed input file is a diagnostic with its position (line and
-//! column, JSON path or byte offset) and exit code 1; never a panic.
+//! the output file is not created or changed. A malformed input file is a diagnostic with
+//! its position ([`crate::import::import_diagnostic`]) and exit code 1; never a panic.
 
 use std::io::Write as _;
-
-use crate::plural::count;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use super::script::print_diagnostics;
 use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
-use crate::export::{
-    BvhPositions, BvhReadOptions, FilePosition, ImportError, Imported, write_atomic,
-};
-pub use crate::import::{ImportFailure, ImportedScript, import_script};
+use crate::export::{BvhPositions, BvhReadOptions, ImportError, Imported, write_atomic};
+pub use crate::import::import_diagnostic;
+use crate::import::{ImportFailure, ImportedScript, import_script};
 use crate::lang;
+use crate::plural::count;
 
 /// Most warnings of the check printed in full (mocap takes can warn on every key).
 const MAX_WARNINGS_SHOWN: usize = 5;
@@ -68,9 +66,8 @@ pub fn exit_code(failure: &ImportFailure) -> u8 {
     }
 }
 
-/// The checked `.kin` text of `imported` (read from `source`, to be written as `output`), made
-/// by the writer `kinema import` uses ([`crate::import::imported_text`]): for commands that
-/// write a motion as a script (`kinema cleanup`, `kinema retarget`).
+/// [`crate::import::checked_text`] for the commands that write a motion as a script
+/// (`kinema cleanup`, `kinema retarget`), a failed check's diagnostics printed.
 ///
 /// # Errors
 /// A message: nothing to write, or (a bug) a script that does not check.
@@ -79,67 +76,75 @@ pub fn imported_kin_text(
     source: &Path,
     output: &Path,
 ) -> Result<String, String> {
-    let name = source.file_name().map_or_else(
-        || source.display().to_string(),
-        |n| n.to_string_lossy().into_owned(),
-    );
-    let (text, _) =
-        crate::import::imported_text(imported, &name, None).map_err(|e| e.to_string())?;
-    lang::check_source(&output.display().to_string(), &text).map_err(|d: lang::Diagnostics| {
-        print_diagnostics(&d.items);
-        "the script made does not check (a bug); nothing was written".to_owned()
-    })?;
-    Ok(text)
+    crate::import::checked_text(imported, source, output).map_err(|failure| match failure {
+        ImportFailure::Internal(d) => {
+            print_diagnostics(&d);
+            "the script made does not check (a bug); nothing was written".to_owned()
+        }
+        ImportFailure::Emit(e) => e.to_string(),
+        ImportFailure::Input(e) => e.to_string(),
+    })
 }
 
-/// `kinema import FILE -o OUT.kin`. 85 lines: the checks, the import and the write, each
-/// with its message, in the order the user meets them.
-#[must_use]
-pub fn import(args: &ImportArgs) -> ExitCode {
-    // Over 80 lines: each argument's check and each failure's message, in the order a user
-    // meets them; the work itself is `crate::import::import_script`.
+/// The BVH reading options of valid arguments, or the exit code after saying which is not.
+fn read_options(args: &ImportArgs) -> Result<BvhReadOptions, ExitCode> {
     if let Some(tol) = args.reduce
         && !(tol.is_finite() && tol >= 0.0)
     {
         eprintln!("error: --reduce takes a tolerance in metres, 0 or more, got {tol}");
-        return ExitCode::from(EXIT_USAGE);
+        return Err(ExitCode::from(EXIT_USAGE));
     }
     if !(args.scale.is_finite() && args.scale > 0.0) {
         eprintln!(
             "error: --scale takes a positive number of metres per file unit, got {}",
             args.scale
         );
-        return ExitCode::from(EXIT_USAGE);
+        return Err(ExitCode::from(EXIT_USAGE));
     }
     if args.output.extension().is_none_or(|e| e != "kin") {
         eprintln!(
             "error: the output `{}` must be a `.kin` script",
             args.output.display()
         );
-        return ExitCode::from(EXIT_USAGE);
+        return Err(ExitCode::from(EXIT_USAGE));
     }
-    let bvh = BvhReadOptions {
+    Ok(BvhReadOptions {
         scale: args.scale,
         z_up: args.z_up,
         positions: args.bvh_positions,
+    })
+}
+
+/// Prints why `file` was not imported.
+fn print_failure(file: &Path, failure: &ImportFailure) {
+    match failure {
+        ImportFailure::Input(e) => eprint!("{}", import_diagnostic(file, e)),
+        ImportFailure::Emit(e) => {
+            eprintln!("error: cannot import `{}`: {e}", file.display());
+        }
+        ImportFailure::Internal(d) => {
+            print_diagnostics(d);
+            eprintln!(
+                "error: the script made from `{}` does not check (a bug in `kinema import`); nothing was written",
+                file.display()
+            );
+        }
+    }
+}
+
+/// `kinema import FILE -o OUT.kin`: the checks, the import and the write, each with its
+/// message, in the order the user meets them.
+#[must_use]
+pub fn import(args: &ImportArgs) -> ExitCode {
+    let bvh = match read_options(args) {
+        Ok(o) => o,
+        Err(code) => return code,
     };
     let name = args.output.display().to_string();
     let script = match import_script(&args.file, &name, &bvh, args.reduce) {
         Ok(s) => s,
         Err(failure) => {
-            match &failure {
-                ImportFailure::Input(e) => eprint!("{}", import_diagnostic(&args.file, e)),
-                ImportFailure::Emit(e) => {
-                    eprintln!("error: cannot import `{}`: {e}", args.file.display());
-                }
-                ImportFailure::Internal(d) => {
-                    print_diagnostics(d);
-                    eprintln!(
-                        "error: the script made from `{}` does not check (a bug in `kinema import`); nothing was written",
-                        args.file.display()
-                    );
-                }
-            }
+            print_failure(&args.file, &failure);
             return ExitCode::from(exit_code(&failure));
         }
     };
@@ -160,7 +165,13 @@ pub fn import(args: &ImportArgs) -> ExitCode {
         eprintln!("error: cannot write `{name}`: {e}");
         return ExitCode::from(EXIT_USAGE);
     }
-    // A closed stdout (`| head`) is no reason to fail or panic: the file is written.
+    print_written(&name, &script);
+    ExitCode::SUCCESS
+}
+
+/// The summary of a written import on stdout; a closed stdout (`| head`) is no reason to
+/// fail or panic: the file is written.
+fn print_written(name: &str, script: &ImportedScript) {
     let mut stdout = std::io::stdout();
     let s = &script.summary;
     let _ = writeln!(
@@ -180,7 +191,6 @@ pub fn import(args: &ImportArgs) -> ExitCode {
             count(script.notes.len(), "note")
         );
     }
-    ExitCode::SUCCESS
 }
 
 fn print_some_warnings(warnings: &[lang::Diagnostic]) {
@@ -189,41 +199,4 @@ fn print_some_warnings(warnings: &[lang::Diagnostic]) {
     if warnings.len() > shown {
         eprintln!("... and {} more warnings", warnings.len() - shown);
     }
-}
-
-/// The diagnostic of a failed import: the error with its position as `file:line:column`
-/// (text formats, with the line shown and a caret under the column), `file: at PATH` (glTF
-/// structure) or `file: byte N` (GLB).
-#[must_use]
-pub fn import_diagnostic(file: &Path, e: &ImportError) -> String {
-    let name = file.display();
-    let mut out = format!("error[kinema::import]: cannot import `{name}`: {e}\n");
-    match e.position() {
-        Some(FilePosition::LineColumn { line, column }) => {
-            out.push_str(&format!("  --> {name}:{line}:{column}\n"));
-            let binary = file
-                .extension()
-                .is_some_and(|x| x.eq_ignore_ascii_case("glb"));
-            if let Some(text) = source_line(file, *line).filter(|_| !binary) {
-                let gutter = line.to_string().len();
-                let caret = " ".repeat(column.saturating_sub(1).min(text.chars().count()));
-                out.push_str(&format!("{:gutter$} |\n", ""));
-                out.push_str(&format!("{line} | {text}\n"));
-                out.push_str(&format!("{:gutter$} | {caret}^\n", ""));
-            }
-        }
-        Some(FilePosition::JsonPath(p)) => out.push_str(&format!("  --> {name}: at {p}\n")),
-        Some(FilePosition::ByteOffset(b)) => out.push_str(&format!("  --> {name}: byte {b}\n")),
-        Some(FilePosition::EndOfFile) => out.push_str(&format!("  --> {name}: end of file\n")),
-        None => {}
-    }
-    out
-}
-
-/// Line `line` (1-based) of a text file, tabs as spaces, at most 200 characters.
-fn source_line(file: &Path, line: usize) -> Option<String> {
-    let bytes = crate::files::read_bytes(file, crate::files::MAX_DATA_BYTES).ok()?;
-    let text = String::from_utf8_lossy(&bytes);
-    let l = text.lines().nth(line.checked_sub(1)?)?;
-    Some(l.replace('\t', " ").chars().take(200).collect())
 }

@@ -1,4 +1,8 @@
-//! The command-line interface: argument parsing (clap) and one file per subcommand.
+//! The command-line interface: argument parsing (clap) and one file per subcommand, each
+//! mapping its arguments to a library call, its messages and an exit code. The work is in
+//! the library ([`crate::report`], [`crate::render::model_svg`], [`crate::script::load_file`],
+//! [`crate::import`], ...); `tests/tidy.rs` holds these files to that (no kinematics, no long
+//! functions, no behaviour for library types).
 //!
 //! Exit codes: 0 success, 1 errors in a script or input file, 2 usage or I/O errors.
 
@@ -11,14 +15,11 @@ mod stdout;
 mod batch_cmd;
 mod cleanup;
 mod commands;
-mod eval_text;
-pub mod fuzz_paths;
 pub mod ik_bench;
 pub mod import;
-pub mod json;
 mod motion_in;
 mod preview_cmd;
-pub mod render_cmd;
+mod render_cmd;
 mod retarget_cmd;
 mod script;
 
@@ -147,9 +148,9 @@ pub fn main() -> ExitCode {
                 return ExitCode::from(EXIT_USAGE);
             }
             let choice = match (pose, anim, time) {
-                (Some(p), _, _) => render_cmd::RenderChoice::Pose(p),
-                (None, Some(a), Some(t)) => render_cmd::RenderChoice::Anim(a, t),
-                _ => render_cmd::RenderChoice::Rest,
+                (Some(p), _, _) => crate::render::RenderChoice::Pose(p),
+                (None, Some(a), Some(t)) => crate::render::RenderChoice::Anim(a, t),
+                _ => crate::render::RenderChoice::Rest,
             };
             render_cmd::run_render(&file, output.as_ref(), &choice, read.folders())
         }

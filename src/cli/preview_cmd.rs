@@ -55,19 +55,6 @@ fn watchable(path: &Path) -> Result<(), ExitCode> {
     Ok(())
 }
 
-fn open_in_browser(url: &str) {
-    let program = if cfg!(target_os = "macos") {
-        "open"
-    } else if cfg!(windows) {
-        "explorer"
-    } else {
-        "xdg-open"
-    };
-    if let Err(e) = std::process::Command::new(program).arg(url).spawn() {
-        eprintln!("warning: cannot open a browser ({program}: {e}); open {url} yourself");
-    }
-}
-
 fn report_build(b: &Build) {
     let clock = clock(SystemTime::now());
     let ms = b.elapsed.as_secs_f64() * 1e3;
@@ -109,8 +96,10 @@ pub fn preview(args: &PreviewArgs) -> ExitCode {
         }
     };
     outln!("preview of {} at {url}", args.file.display());
-    if args.open {
-        open_in_browser(&url);
+    if args.open
+        && let Err(e) = crate::preview::open_in_browser(&url)
+    {
+        eprintln!("warning: {e}; open {url} yourself");
     }
     match preview.run(&mut |b| report_build(b)) {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,12 +1,13 @@
-//! Loading a script for the CLI: `.kin` through the language; diagnostics go to stderr.
+//! Loading a script for the CLI ([`crate::script::load_file`]) with its diagnostics printed
+//! to stderr in the `--message-format`, and the `--allow-path` folders.
 
 use std::path::Path;
 use std::process::ExitCode;
 
 use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
-use crate::files::FileKind;
-use crate::lang::{self, Diagnostic, Diagnostics};
+use crate::lang::{self, Diagnostic};
 use crate::model::Model;
+use crate::script::LoadError;
 
 /// Where scripts may read from, besides their own folder: `--allow-path DIR`, repeatable,
 /// and the `KINEMA_PATH` variable.
@@ -127,21 +128,16 @@ pub fn read_script(path: &Path) -> Result<String, LoadFailure> {
 }
 
 fn readable(path: &Path) -> Result<(), LoadFailure> {
-    if !path.is_file() {
-        let why = if path.exists() {
-            "not a regular file"
-        } else {
-            "no such file"
-        };
-        eprintln!("error: cannot read `{}`: {why}", path.display());
-        return Err(LoadFailure::Usage);
-    }
-    Ok(())
+    crate::script::check_regular_file(path).map_err(|e| {
+        eprintln!("error: {e}");
+        LoadFailure::Usage
+    })
 }
 
-/// Checks and evaluates the script at `path`, printing its diagnostics; `fps` overrides the
-/// animations' sampling rate; `command` names the command in messages. Every file read is
-/// recorded in `loader`'s inputs, the script included.
+/// Checks and evaluates the script at `path` ([`crate::script::load_file`], standard input
+/// for `-`), printing its diagnostics; `fps` overrides the animations' sampling rate;
+/// `command` names the command in messages. Every file read is recorded in `loader`'s
+/// inputs, the script included.
 ///
 /// # Errors
 /// [`LoadFailure`] after printing why.
@@ -152,74 +148,40 @@ pub fn load_model(
     args: &[(String, String)],
     loader: &crate::script::ScriptLoader,
 ) -> Result<Model, LoadFailure> {
-    if is_stdin(path) {
+    let loaded = if is_stdin(path) {
         // `-`: a `.kin` script on standard input; imports resolve from the working folder.
         let src = read_script(path)?;
         let backend = crate::lang::eval::backend::CoreBackend::with_fps(fps);
         let loader = crate::script::ScriptLoader::default();
-        return finish(lang::eval_source_with(STDIN_NAME, &src, &loader, &backend));
-    }
-    readable(path)?;
-    loader.inputs().record_path(path);
-    let kind = crate::files::accept(path, command, &[FileKind::Script, FileKind::Generator])
-        .map_err(|message| {
-            eprintln!("error: {message}");
-            LoadFailure::Usage
-        })?;
-    match kind {
-        FileKind::Script => {
-            let result = lang::load_file_with(path, fps, loader);
-            finish(result)
-        }
-        FileKind::Generator => {
-            let mut script_args = Vec::with_capacity(args.len());
-            for (k, v) in args {
-                match crate::script::parse_arg(&format!("{k}={v}")) {
-                    Ok(a) => script_args.push(a),
-                    Err(e) => {
-                        eprint!("{}", e.render_plain(lang::RENDER_WIDTH));
-                        return Err(LoadFailure::Usage);
-                    }
-                }
+        crate::script::from_lang(lang::eval_source_with(STDIN_NAME, &src, &loader, &backend))
+    } else {
+        let runner = crate::script::Runner::with_stderr_echo();
+        crate::script::load_file(path, command, fps, args, loader, &runner)
+    };
+    match loaded {
+        Ok(loaded) => {
+            print_diagnostics(&loaded.warnings);
+            for finding in &loaded.gimbal {
+                eprintln!("warning[kinema::gimbal_lock]: {}", finding.message());
             }
-            let scope = crate::files::ReadScope::for_script(
-                path,
-                crate::lang::source::Loader::allowed_folders(loader),
-            );
-            let run = crate::script::Runner::with_stderr_echo().run_file_in(
-                path,
-                &script_args,
-                &scope,
-                Some(loader.inputs()),
-            );
-            match run {
-                Ok(out) => {
-                    // The checker never sees a Rhai script's poses: look at every one.
-                    for finding in out.model.gimbal_findings() {
-                        eprintln!("warning[kinema::gimbal_lock]: {}", finding.message());
-                    }
-                    Ok(out.model)
-                }
-                Err(e) => {
-                    eprint!("{}", e.render_plain(lang::RENDER_WIDTH));
-                    Err(LoadFailure::Script)
-                }
-            }
+            Ok(loaded.model)
         }
-        // `accept` let only scripts and generators through.
-        FileKind::Gltf | FileKind::Bvh | FileKind::Svg => Err(LoadFailure::Usage),
+        Err(e) => Err(print_load_error(&e)),
     }
 }
 
-fn finish(result: Result<(Model, Vec<Diagnostic>), Diagnostics>) -> Result<Model, LoadFailure> {
-    match result {
-        Ok((model, warnings)) => {
-            print_diagnostics(&warnings);
-            Ok(model)
+/// Prints why a script gave no model; its [`LoadFailure`].
+fn print_load_error(e: &LoadError) -> LoadFailure {
+    match e {
+        LoadError::Script(diags) => print_diagnostics(&diags.items),
+        LoadError::Arg(e) | LoadError::Generator(e) => {
+            eprint!("{}", e.render_plain(lang::RENDER_WIDTH));
         }
-        Err(diags) => {
-            print_diagnostics(&diags.items);
-            Err(LoadFailure::Script)
-        }
+        LoadError::Unreadable { .. } | LoadError::Kind(_) => eprintln!("error: {e}"),
+    }
+    if e.is_usage() {
+        LoadFailure::Usage
+    } else {
+        LoadFailure::Script
     }
 }

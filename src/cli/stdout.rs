@@ -28,3 +28,22 @@ macro_rules! out {
 macro_rules! outln {
     ($($t:tt)*) => { $crate::cli::stdout::write_out(format_args!($($t)*), true) };
 }
+
+/// The exit code of a file write, said on stderr: `done` on success (`wrote out.svg`), else
+/// why `path` could not be written (exit code 2).
+pub(crate) fn write_outcome<E: std::fmt::Display>(
+    path: &std::path::Path,
+    result: Result<(), E>,
+    done: &str,
+) -> std::process::ExitCode {
+    match result {
+        Ok(()) => {
+            eprintln!("{done}");
+            std::process::ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: cannot write `{}`: {e}", path.display());
+            std::process::ExitCode::from(super::EXIT_USAGE)
+        }
+    }
+}

@@ -2,15 +2,17 @@
 //! [`crate::export::read_file`], turned into a program ([`imported_program`]), written by
 //! the language's one emitter ([`crate::lang::emit::script`]) and checked
 //! ([`crate::lang::check_source`]). Only a script that checks is handed on; the CLI writes
-//! it atomically.
+//! it atomically. A file that cannot be read becomes [`import_diagnostic`].
 //!
 //! This layer sits above both `export` and `lang`: the export layer never uses the language
 //! (STYLE.md, layering).
 
+mod diagnostic;
 mod program;
 #[cfg(test)]
 mod tests;
 
+pub use diagnostic::{diagnostic_text, import_diagnostic};
 pub use program::{ImportEmitError, ImportSummary, imported_program};
 
 use std::path::Path;
@@ -73,11 +75,8 @@ pub fn import_script(
     reduce: Option<f64>,
 ) -> Result<ImportedScript, ImportFailure> {
     let imported = read_file(file, bvh).map_err(ImportFailure::Input)?;
-    let source = file.file_name().map_or_else(
-        || file.display().to_string(),
-        |n| n.to_string_lossy().into_owned(),
-    );
-    let (text, summary) = imported_text(&imported, &source, reduce).map_err(ImportFailure::Emit)?;
+    let (text, summary) =
+        imported_text(&imported, &file_label(file), reduce).map_err(ImportFailure::Emit)?;
     let (_, warnings) =
         lang::check_source(output_name, &text).map_err(|d| ImportFailure::Internal(d.items))?;
     Ok(ImportedScript {
@@ -87,4 +86,31 @@ pub fn import_script(
         lossy: imported.lossy,
         warnings,
     })
+}
+
+/// The checked `.kin` text of `imported` (read from `source`, checked as the file `output`),
+/// one key per frame, made as `kinema import` makes it: for the commands that write a motion
+/// as a script (`kinema cleanup`, `kinema retarget`).
+///
+/// # Errors
+/// [`ImportFailure::Emit`] when there is nothing to write, [`ImportFailure::Internal`]
+/// (a bug) when the script does not check.
+pub fn checked_text(
+    imported: &crate::export::Imported,
+    source: &Path,
+    output: &Path,
+) -> Result<String, ImportFailure> {
+    let (text, _) =
+        imported_text(imported, &file_label(source), None).map_err(ImportFailure::Emit)?;
+    lang::check_source(&output.display().to_string(), &text)
+        .map_err(|d| ImportFailure::Internal(d.items))?;
+    Ok(text)
+}
+
+/// The name a script's comments give the file it was imported from: its file name.
+fn file_label(file: &Path) -> String {
+    file.file_name().map_or_else(
+        || file.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    )
 }

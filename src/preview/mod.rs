@@ -15,8 +15,10 @@
 //! - [`http`]: a minimal HTTP/1.1 request reader and response writer over `std::net`.
 //! - [`assets`]: the page and the vendored three.js, embedded in the binary.
 //! - [`server`]: routes, the `Host` check and server-sent events.
+//! - `browser.rs`: [`open_in_browser`] for `--open`.
 
 pub mod assets;
+mod browser;
 pub mod build;
 pub mod diag_json;
 pub mod http;
@@ -25,6 +27,7 @@ pub mod scene;
 pub mod server;
 pub mod watch;
 
+pub use browser::{BROWSER_OPENER, open_in_browser};
 pub use build::{Build, build};
 pub use run_watch::{RebuildLine, run_watch};
 pub use server::{Preview, PreviewOptions};

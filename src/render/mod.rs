@@ -1,4 +1,5 @@
-//! SVG drawings of a skeleton in a pose, for `:show` in the REPL and `kinema render`.
+//! SVG drawings of a skeleton in a pose, for `:show` in the REPL and `kinema render` (which
+//! pose of a model: [`RenderChoice`]).
 //!
 //! Three orthographic views side by side (front, side, top; see [`View`] for the exact
 //! projections in the +Y up, +Z forward world), one common scale fitted to the skeleton, its
@@ -21,12 +22,14 @@
 //! ```
 
 mod bounds;
+mod choice;
 mod options;
 mod svg;
 mod view;
 mod xml;
 
 pub use bounds::{Bounds2, MIN_EXTENT, common_scale};
+pub use choice::{ChoiceError, RenderChoice, model_svg, pose_at};
 pub use options::{RenderOptions, RenderTarget};
 pub use svg::svg;
 pub use view::View;

@@ -24,6 +24,7 @@
 //! | `run.rs` | [`Runner`]: compile + evaluate on a big-stack thread, collect the model |
 //! | `engine.rs` | the sandboxed engine: limits, no `eval`, captured `print`, deadline, `arg()` |
 //! | `limits.rs` | [`Limits`] of the sandbox |
+//! | `load.rs` | [`load_file`]: a `.kin` script or a `.rhai` generator to a [`Model`] |
 //! | `args.rs` | [`ScriptArg`]: typed `--arg name=value` inputs |
 //! | `resolver.rs` | imports confined to the script's folder ([`ImportPolicy`]) |
 //! | `error.rs` | [`ScriptError`]: the miette diagnostic, codes `kinema::rhai_*` |
@@ -52,6 +53,7 @@ mod args;
 mod engine;
 mod error;
 mod limits;
+mod load;
 mod loader;
 mod map_error;
 mod resolver;
@@ -66,6 +68,7 @@ pub use api_error::ApiError;
 pub use args::{ScriptArg, ScriptArgs, check_name, parse_arg};
 pub use error::{ScriptError, ScriptErrorKind, ScriptLocation};
 pub use limits::Limits;
+pub use load::{LoadError, Loaded, check_regular_file, from_lang, load_file};
 pub use loader::ScriptLoader;
 pub use resolver::ImportPolicy;
 pub use run::{EchoFn, Runner, ScriptOutput};

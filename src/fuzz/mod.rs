@@ -14,7 +14,7 @@ use crate::lang;
 use crate::lang::eval::core_backend::CoreBackend;
 use crate::lang::source::MemLoader;
 use crate::model::Model;
-use crate::pose::Pose;
+use crate::render::RenderChoice;
 
 /// Runs `src` through check, eval, fmt, render and export (module docs).
 ///
@@ -49,17 +49,27 @@ pub fn script(src: &str) {
     }
 }
 
-/// Everything the CLI writes from an evaluated model: JSON, SVG, glTF, GLB and BVH.
+/// Everything the CLI writes from an evaluated model: JSON, SVG (every choice of `kinema
+/// render`), glTF, GLB and BVH.
 fn outputs(model: &Model) {
-    no_null_numbers(&super::json::model_json(model, true), "");
-    for s in &model.skeletons {
-        let svg = crate::render::svg(s, &Pose::rest(s), &crate::render::RenderOptions::default());
-        assert!(!svg.contains("NaN"), "NaN in the SVG");
+    no_null_numbers(&crate::report::model_json(model, true), "");
+    let _ = crate::report::eval_text(model, true);
+    let mut choices = vec![RenderChoice::Rest];
+    choices.extend(
+        model
+            .poses
+            .iter()
+            .map(|p| RenderChoice::Pose(p.name.clone())),
+    );
+    for a in &model.animations {
+        if let (Some(t0), Some(t1)) = (a.times.first(), a.times.last()) {
+            choices.push(RenderChoice::Anim(a.name.clone(), *t0));
+            choices.push(RenderChoice::Anim(a.name.clone(), 0.5 * (t0 + t1)));
+        }
     }
-    for p in &model.poses {
-        if let Some(s) = model.skeleton(p.skeleton) {
-            let svg = crate::render::svg(s, &p.pose, &crate::render::RenderOptions::default());
-            assert!(!svg.contains("NaN"), "NaN in the SVG of pose {}", p.name);
+    for choice in &choices {
+        if let Ok(svg) = crate::render::model_svg(model, choice) {
+            assert!(!svg.contains("NaN"), "NaN in the SVG of {choice:?}");
         }
     }
     let options = ExportOptions::default();

@@ -1,0 +1,215 @@
+//! The text reports of a model. [`summary`]: one line per skeleton, pose (with its solve) and
+//! animation (with its pins' drift and its goals' error), what `kinema run` prints.
+//! [`eval_text`]: `kinema eval FILE` without `--json`, the same results as the JSON for a
+//! reader: the summary, then where each effector is, world space (metres), in every pose and
+//! at the first and last frame of every animation.
+
+use std::fmt::Write as _;
+
+use crate::fk::WorldTransforms;
+use crate::model::Model;
+use crate::plural::count;
+use crate::pose::Pose;
+use crate::skeleton::{PointId, Skeleton};
+
+fn effectors_at(out: &mut String, skeleton: &Skeleton, pose: &Pose, indent: &str) {
+    let world = WorldTransforms::compute(skeleton, pose);
+    for e in skeleton.effectors() {
+        let Ok(id) = skeleton.find_effector(e.name()) else {
+            continue;
+        };
+        let p = world.position(PointId::Effector(id));
+        let _ = writeln!(
+            out,
+            "{indent}{} at ({:.4}, {:.4}, {:.4}) m",
+            e.name(),
+            p.x,
+            p.y,
+            p.z
+        );
+    }
+}
+
+/// A one-screen summary of a model.
+#[must_use]
+pub fn summary(model: &Model) -> String {
+    let mut out = String::new();
+    for s in &model.skeletons {
+        let _ = writeln!(
+            out,
+            "skeleton {}: {}, {}, {} DOF",
+            s.name(),
+            count(s.len(), "joint"),
+            count(s.effectors().len(), "effector"),
+            s.q_len()
+        );
+    }
+    for p in &model.poses {
+        let skel = model.skeleton(p.skeleton).map_or("?", |s| s.name());
+        match &p.solve {
+            Some(r) => {
+                let _ = writeln!(
+                    out,
+                    "pose {} on {skel}: solved by {} ({}, {}, error {:.2e} m)",
+                    p.name,
+                    r.method,
+                    if r.converged {
+                        "converged"
+                    } else {
+                        "not converged"
+                    },
+                    count(r.iterations, "iteration"),
+                    r.position_error
+                );
+            }
+            None => {
+                let _ = writeln!(out, "pose {} on {skel}", p.name);
+            }
+        }
+    }
+    for a in &model.animations {
+        let skel = model.skeleton(a.skeleton).map_or("?", |s| s.name());
+        let dur = a.times.last().copied().unwrap_or(0.0) - a.times.first().copied().unwrap_or(0.0);
+        let _ = writeln!(
+            out,
+            "animation {} on {skel}: {:.3} s, {} at {} fps",
+            a.name,
+            dur,
+            count(a.frames.len(), "frame"),
+            a.fps
+        );
+        for p in &a.pins {
+            let _ = writeln!(
+                out,
+                "  pin {} {:.3}..{:.3} s: drift {:.2e} m over {} frames (without the pin {:.2e} m)",
+                p.effector, p.range[0], p.range[1], p.drift_max, p.frames, p.drift_max_without
+            );
+        }
+        for g in &a.goals {
+            let _ = writeln!(
+                out,
+                "  ik {} {:.3}..{:.3} s: error {:.2e} m over {} frames (worst at {:.3} s, {} frames missed)",
+                g.effector,
+                g.range[0],
+                g.range[1],
+                g.error_max,
+                g.frames,
+                g.worst_time,
+                g.frames_missed
+            );
+        }
+    }
+    out
+}
+
+/// The readable text of `kinema eval` (`metrics`: also the pins' drift, as `--metrics` adds
+/// to the JSON).
+#[must_use]
+pub fn eval_text(model: &Model, metrics: bool) -> String {
+    let mut out = summary(model);
+    if !metrics {
+        out = out
+            .lines()
+            .filter(|l| !l.trim_start().starts_with("pin "))
+            .map(|l| format!("{l}\n"))
+            .collect();
+    }
+    for p in &model.poses {
+        let Some(s) = model.skeleton(p.skeleton) else {
+            continue;
+        };
+        if s.effectors().is_empty() {
+            continue;
+        }
+        let _ = writeln!(out, "pose {}:", p.name);
+        effectors_at(&mut out, s, &p.pose, "  ");
+    }
+    for a in &model.animations {
+        let Some(s) = model.skeleton(a.skeleton) else {
+            continue;
+        };
+        if s.effectors().is_empty() {
+            continue;
+        }
+        for (label, frame, time) in [
+            ("first", a.frames.first(), a.times.first()),
+            ("last", a.frames.last(), a.times.last()),
+        ] {
+            if let (Some(f), Some(t)) = (frame, time) {
+                let _ = writeln!(out, "animation {} at {t:.3} s ({label} frame):", a.name);
+                effectors_at(&mut out, s, f, "  ");
+            }
+        }
+    }
+    out.push_str("(`--json` prints every joint's world position and rotation)\n");
+    out
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use crate::model::{BakedAnimation, NamedPose, PinMetric, SkeletonIndex};
+
+    fn model() -> Model {
+        let s = crate::rigs::hinge_chain(2, 0.5).unwrap();
+        let rest = Pose::rest(&s);
+        Model {
+            poses: vec![NamedPose {
+                name: "still".into(),
+                skeleton: SkeletonIndex(0),
+                pose: rest.clone(),
+                solve: None,
+            }],
+            animations: vec![BakedAnimation {
+                name: "hold".into(),
+                skeleton: SkeletonIndex(0),
+                fps: 2.0,
+                times: vec![0.0, 0.5, 1.0],
+                frames: vec![rest.clone(), rest.clone(), rest],
+                pins: vec![PinMetric {
+                    animation: "hold".into(),
+                    effector: "tip".into(),
+                    range: [0.0, 1.0],
+                    blend: 0.0,
+                    frames: 3,
+                    drift_max: 0.0,
+                    drift_max_without: 0.25,
+                }],
+                goals: vec![],
+            }],
+            skeletons: vec![s],
+        }
+    }
+
+    #[test]
+    fn the_summary_has_a_line_per_skeleton_pose_animation_and_pin() {
+        let text = summary(&model());
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), 4, "{text}");
+        assert!(lines[0].starts_with("skeleton chain2: "), "{text}");
+        assert_eq!(lines[1], "pose still on chain2");
+        assert_eq!(
+            lines[2],
+            "animation hold on chain2: 1.000 s, 3 frames at 2 fps"
+        );
+        assert!(lines[3].starts_with("  pin tip 0.000..1.000 s: drift 0.00e0 m over 3 frames"));
+    }
+
+    #[test]
+    fn eval_text_shows_pins_only_with_metrics_and_every_effector() {
+        let m = model();
+        let plain = eval_text(&m, false);
+        assert!(!plain.contains("pin tip"), "{plain}");
+        assert!(eval_text(&m, true).contains("pin tip"));
+        // The tip of a straight chain at rest: two 0.5 m links above the root, then 0.5 m.
+        assert!(
+            plain.contains("pose still:\n  tip at (0.0000, 1.5000, 0.0000) m"),
+            "{plain}"
+        );
+        assert!(
+            plain.contains("animation hold at 1.000 s (last frame):"),
+            "{plain}"
+        );
+    }
+}
