@@ -227,13 +227,11 @@ mod tests {
     use crate::math::euler::EulerOrder;
     use crate::skeleton::{JointDef, JointKind, SkeletonBuilder};
 
-    /// Every joint kind, general and principal axes, rest rotations: the specialised pass
-    /// equals the textbook product `W_parent · pre · M(q)` joint by joint.
-    #[test]
-    fn specialised_pass_equals_the_matrix_product() {
+    /// A skeleton with every joint kind, general and principal axes, rest rotations.
+    fn all_kinds() -> Skeleton {
         let v = DVec3::new;
         let tilt = DQuat::from_axis_angle(v(0.3, 1.0, -0.2).normalize(), 0.7);
-        let kinds = [
+        let mut kinds = vec![
             JointKind::Hinge { axis: DVec3::X },
             JointKind::Hinge {
                 axis: v(0.2, -0.5, 1.0).normalize(),
@@ -246,15 +244,19 @@ mod tests {
                 axis1: v(1.0, 1.0, 0.0).normalize(),
                 axis2: v(-1.0, 1.0, 0.0).normalize(),
             },
-            JointKind::Gimbal {
-                order: EulerOrder::YZX,
-            },
-            JointKind::Gimbal {
-                order: EulerOrder::ZXY,
-            },
             JointKind::Free,
             JointKind::translational(&[v(0.0, 1.0, 0.0), v(0.0, 0.0, 1.0)]),
+            JointKind::Hinge { axis: DVec3::Z },
+            JointKind::Universal {
+                axis1: DVec3::X,
+                axis2: DVec3::Z,
+            },
         ];
+        kinds.extend(
+            EulerOrder::ALL
+                .iter()
+                .map(|&order| JointKind::Gimbal { order }),
+        );
         let mut b = SkeletonBuilder::new("all");
         let mut parent = b.add_root("root", v(0.1, 0.9, -0.3)).unwrap();
         for (i, kind) in kinds.iter().enumerate() {
@@ -264,20 +266,52 @@ mod tests {
             }
             parent = b.add_joint(parent, def).unwrap();
         }
-        let skeleton = b.build().unwrap();
-        let q: Vec<f64> = (0..skeleton.q_len())
-            .map(|i| 0.9 * ((i as f64) * 1.37 + 0.4).sin())
-            .collect();
-        let pose = Pose::from_q(&skeleton, &q).unwrap();
-        let world = WorldTransforms::compute(&skeleton, &pose);
+        b.build().unwrap()
+    }
+
+    /// The specialised pass of `q` against the textbook product `W_parent · pre · M(q)`,
+    /// joint by joint: the largest difference of any entry.
+    fn largest_difference(skeleton: &Skeleton, q: &[f64]) -> f64 {
+        let pose = Pose::from_q(skeleton, q).unwrap();
+        let world = WorldTransforms::compute(skeleton, &pose);
+        let mut worst = 0.0f64;
         for id in skeleton.joint_ids() {
             let j = skeleton.joint(id);
             let rot = j
                 .rot_slot()
                 .map_or(DQuat::IDENTITY, |s| pose.rotations_all()[s]);
             let parent = j.parent().map_or(DAffine3::IDENTITY, |p| world.joint(p));
-            let want = parent * j.pre() * j.kind().motion(pose.coords(&skeleton, id), rot);
-            assert!(world.joint(id).abs_diff_eq(want, 1e-13), "{}", j.name());
+            let want = parent * j.pre() * j.kind().motion(pose.coords(skeleton, id), rot);
+            let got = world.joint(id);
+            let d = (got.matrix3 - want.matrix3).to_cols_array().map(f64::abs);
+            let dt = (got.translation - want.translation).abs();
+            worst = worst.max(d.into_iter().fold(dt.max_element(), f64::max));
+        }
+        worst
+    }
+
+    /// Every joint kind, general and principal axes, rest rotations: the specialised pass
+    /// equals the textbook product joint by joint.
+    #[test]
+    fn specialised_pass_equals_the_matrix_product() {
+        let skeleton = all_kinds();
+        let q: Vec<f64> = (0..skeleton.q_len())
+            .map(|i| 0.9 * ((i as f64) * 1.37 + 0.4).sin())
+            .collect();
+        assert!(largest_difference(&skeleton, &q) < 1e-13);
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(300))]
+        /// The same for any coordinates (angles up to two turns, slides up to 2 m).
+        #[test]
+        fn specialised_pass_equals_the_matrix_product_anywhere(
+            q in proptest::collection::vec(-12.0f64..12.0, 64),
+        ) {
+            let skeleton = all_kinds();
+            let q: Vec<f64> = q.into_iter().cycle().take(skeleton.q_len()).collect();
+            let d = largest_difference(&skeleton, &q);
+            proptest::prop_assert!(d < 1e-12, "{d}");
         }
     }
 

@@ -14,7 +14,7 @@ use super::{IkError, IkGoal, Movable};
 use crate::math::euler::unit_axis;
 use crate::math::{euler_to_mat, rotvec_exp, rotvec_log};
 use crate::pose::Pose;
-use crate::skeleton::fk_step::{principal_axis, rotate_principal};
+use crate::skeleton::fk_step::{StepMotion, rotate_principal};
 use crate::skeleton::{JointId, JointKind, PointId, Skeleton, SwingTwist, joint_axis_rotation};
 
 /// A joint of the compiled chain.
@@ -36,8 +36,9 @@ pub(crate) struct ChainJoint {
     pub(crate) work_rot: Option<usize>,
     /// `pre · M(q)` of a fixed joint, read from the pose when a solve starts.
     pub(crate) fixed_local: DAffine3,
-    /// For a hinge about a principal axis (`X`, `Y`, `Z`): its index, for the fast path.
-    pub(crate) principal: Option<u8>,
+    /// The motion as the FK pass specialises it at build time ([`StepMotion`]): hinges,
+    /// universal and gimbal joints about principal axes take the column-rotation path.
+    pub(crate) motion: StepMotion,
     /// Swing-twist limits of a movable free joint.
     pub(crate) swing_twist: Option<SwingTwist>,
 }
@@ -662,8 +663,12 @@ impl IkProblem {
 /// by working quaternion), and each of its DOF's world axis and origin passed to `set`
 /// (`set(dof, axis, origin, rotational)`), the columns of the geometric Jacobian.
 ///
-/// Over 80 lines: one arm per joint kind, the table of motions, kept as one match so that
-/// the solvers' inner loop is one branch per joint.
+/// Joints about principal axes (the motion resolved at build time, [`StepMotion`]) rotate
+/// two columns of the frame per angle ([`rotate_principal`]), and each DOF's world axis is
+/// a column of the frame at the moment its rotation is applied: for `R = R_a(q0) R_b(q1)`
+/// the axis of `q0` is `F e_a`, the first column rotated about, and the axis of `q1` is
+/// `F R_a(q0) e_b`, a column after the first rotation (Siciliano et al. §3.1.3). Every
+/// other joint takes [`general_moved_frame`].
 #[inline(always)]
 fn moved_frame(
     j: &ChainJoint,
@@ -674,17 +679,48 @@ fn moved_frame(
 ) -> DAffine3 {
     let d0 = j.dof_start;
     let o = frame.translation;
-    match j.kind {
-        JointKind::Hinge { .. } if j.principal.is_some() => {
-            let k = j.principal.unwrap_or(0);
-            let mut m = frame.matrix3;
-            rotate_principal(&mut m, k, x[d0]);
-            set(d0, frame.matrix3.col(usize::from(k)), o, true);
-            DAffine3 {
-                matrix3: m,
-                translation: o,
-            }
+    let mut m = frame.matrix3;
+    // Rotates `m` about its principal axis `k` by DOF `d`, whose world axis is that column.
+    let mut turn = |m: &mut DMat3, k: u8, d: usize| {
+        set(d, m.col(usize::from(k)), o, true);
+        rotate_principal(m, k, x[d]);
+    };
+    match j.motion {
+        StepMotion::Principal(k) => turn(&mut m, k, d0),
+        StepMotion::Principal2(a, b) => {
+            turn(&mut m, a, d0);
+            turn(&mut m, b, d0 + 1);
         }
+        StepMotion::Euler([i, jj, k]) => {
+            // R = R_k(c) R_j(b) R_i(a): the leftmost factor is applied to the frame first.
+            turn(&mut m, k, d0 + 2);
+            turn(&mut m, jj, d0 + 1);
+            turn(&mut m, i, d0);
+        }
+        _ => return general_moved_frame(j, frame, x, rots, set),
+    }
+    DAffine3 {
+        matrix3: m,
+        translation: o,
+    }
+}
+
+/// [`moved_frame`] by the general formulas, for any axes: `M(q)` as 3x3 matrix products
+/// (axis-angle rotations, Euler matrices, quaternions) and the axes as matrix-vector
+/// products. The principal-axis joints are tested against it.
+///
+/// Over 70 lines: one arm per joint kind, the table of motions.
+#[inline(always)]
+fn general_moved_frame(
+    j: &ChainJoint,
+    frame: DAffine3,
+    x: &[f64],
+    rots: &[DQuat],
+    set: &mut impl FnMut(usize, DVec3, DVec3, bool),
+) -> DAffine3 {
+    let d0 = j.dof_start;
+    let o = frame.translation;
+    match j.kind {
         JointKind::Hinge { axis } => {
             let m = frame.matrix3 * joint_axis_rotation(axis, x[d0]);
             set(d0, frame.matrix3 * axis, o, true);
@@ -893,10 +929,7 @@ impl Chain {
             rot_slot: j.rot_slot(),
             work_rot,
             fixed_local: j.pre(),
-            principal: match j.kind() {
-                JointKind::Hinge { axis } => principal_axis(*axis),
-                _ => None,
-            },
+            motion: StepMotion::of(j.kind()),
             swing_twist: j.swing_twist().filter(|_| movable),
         });
     }
@@ -1031,3 +1064,7 @@ mod tests {
         assert!(opposite.dot(DVec3::X).abs() < 1e-15);
     }
 }
+
+#[cfg(test)]
+#[path = "moved_frame_props.rs"]
+mod moved_frame_props;

@@ -54,7 +54,7 @@ pub(crate) struct FkStep {
 }
 
 /// Index of `axis` if it is exactly a principal axis (0 = X, 1 = Y, 2 = Z).
-pub(crate) fn principal_axis(axis: DVec3) -> Option<u8> {
+fn principal_axis(axis: DVec3) -> Option<u8> {
     (0u8..3).find(|&k| axis == unit_axis(usize::from(k)))
 }
 
