@@ -34,7 +34,7 @@ fn run(general: bool, j: &ChainJoint, frame: DAffine3, x: &[f64]) -> Moved {
     let mut axes = [(DVec3::ZERO, DVec3::ZERO, false); 3];
     let mut set = |d: usize, a: DVec3, o: DVec3, r: bool| axes[d] = (a, o, r);
     let w = if general {
-        general_moved_frame(j, frame, x, &[], &mut set)
+        general_moved_frame(j, frame, (x, &[]), &mut set)
     } else {
         moved_frame(j, frame, x, &[], &mut set)
     };

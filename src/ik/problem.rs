@@ -697,7 +697,7 @@ fn moved_frame(
             turn(&mut m, jj, d0 + 1);
             turn(&mut m, i, d0);
         }
-        _ => return general_moved_frame(j, frame, x, rots, set),
+        _ => return general_moved_frame(j, frame, (x, rots), set),
     }
     DAffine3 {
         matrix3: m,
@@ -714,12 +714,10 @@ fn moved_frame(
 fn general_moved_frame(
     j: &ChainJoint,
     frame: DAffine3,
-    x: &[f64],
-    rots: &[DQuat],
+    (x, rots): (&[f64], &[DQuat]),
     set: &mut impl FnMut(usize, DVec3, DVec3, bool),
 ) -> DAffine3 {
-    let d0 = j.dof_start;
-    let o = frame.translation;
+    let (d0, o) = (j.dof_start, frame.translation);
     match j.kind {
         JointKind::Hinge { axis } => {
             let m = frame.matrix3 * joint_axis_rotation(axis, x[d0]);
