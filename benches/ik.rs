@@ -14,7 +14,7 @@ use std::time::{Duration, Instant};
 use criterion::{
     BenchmarkGroup, Criterion, criterion_group, criterion_main, measurement::WallTime,
 };
-use kinema::cli::ik_bench::{PreparedSet, prepare_sets};
+use kinema::ik::cases::{PreparedSet, prepare_sets};
 use kinema::ik::{IkSolver, Method};
 use kinema::pose::Pose;
 

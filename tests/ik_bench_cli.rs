@@ -69,7 +69,9 @@ fn scores_a_file_of_another_size_as_json_and_raw() {
     assert_eq!(dls_two["success_rate"], 1.0);
     assert_eq!(dls_two["unreachable"]["claimed_success"], 0);
     assert_eq!(dls_two["unreachable"]["nan"], 0);
-    let ratio = dls_two["unreachable"]["error_ratio"].as_f64().unwrap();
+    let ratio = dls_two["unreachable"]["error_ratio_median"]
+        .as_f64()
+        .unwrap();
     assert!((ratio - 1.0).abs() < 0.01, "{ratio}");
     let dls_lift = rows
         .iter()

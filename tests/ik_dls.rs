@@ -99,7 +99,7 @@ fn true_closest_error(set: &str, t: DVec3) -> Option<f64> {
 #[test]
 fn unreachable_cases_of_the_data_set() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/data/ik_cases.json");
-    let mut sets = kinema::cli::ik_bench::prepare_sets(&path).unwrap();
+    let mut sets = kinema::ik::cases::prepare_sets(&path).unwrap();
     let mut checked = 0;
     for set in &mut sets {
         let tip = set.skeleton.find_point("ik_bench_tip").unwrap();

@@ -11,7 +11,7 @@ use kinema::pose::Pose;
 #[test]
 fn every_solver_respects_limits_on_the_public_set() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/data/ik_cases.json");
-    let mut sets = kinema::cli::ik_bench::prepare_sets(&path).unwrap();
+    let mut sets = kinema::ik::cases::prepare_sets(&path).unwrap();
     // Debug builds are ~30x slower: every 15th reachable case plus every unreachable one.
     let stride = if cfg!(debug_assertions) { 15 } else { 1 };
     let mut checked = 0;

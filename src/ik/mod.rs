@@ -13,6 +13,8 @@
 //! - Every solve returns an [`IkReport`]; `Err(`[`IkError`]`)` is for invalid input only.
 //!   Joint limits hold in every result (clamping plus an active set), the swing-twist limits
 //!   of free joints ([`SwingTwist`](crate::skeleton::SwingTwist)) included.
+//! - [`cases`]: the `ik-cases/1` benchmark files (docs/ik-cases.md): read, run, judge with an
+//!   independent FK, and report (`kinema ik-bench`).
 //!
 //! ```
 //! use glam::DVec3;
@@ -34,6 +36,7 @@
 //! ```
 
 mod cancel;
+pub mod cases;
 mod ccd;
 mod dls;
 mod error;

@@ -1,0 +1,24 @@
+//! The IK case files of docs/ik-cases.md (`ik-cases/1`): read them, build each chain as a
+//! skeleton, run solvers on every case, judge the answers with an independent FK and sum
+//! them up per set. `kinema ik-bench` is a thin command over this module; `benches/ik.rs` and
+//! the tests use [`prepare_sets`].
+//!
+//! - [`format`]: the file's data model and its validation ([`CasesFile::load`]).
+//! - [`chain`]: a chain of the file as a Kinema skeleton; [`PreparedSet`] for benches.
+//! - [`judge`]: the README's FK, written apart from the library's, and the success criterion.
+//! - [`run`]: one method on one set ([`SetResult`]), and every method on every set.
+//! - [`stats`]: a set's numbers ([`SetStats`]): success rate, time percentiles, and the
+//!   median and max ratio of final to least possible error on unreachable cases.
+//! - [`report`]: the table, the JSON summary and the per-case results file.
+
+pub mod chain;
+pub mod format;
+pub mod judge;
+pub mod report;
+pub mod run;
+pub mod stats;
+
+pub use chain::{PreparedCase, PreparedSet, prepare_sets};
+pub use format::{CasesError, CasesFile, Criterion};
+pub use run::{MAX_REPEAT, SetResult, run_file};
+pub use stats::SetStats;

@@ -1,0 +1,127 @@
+//! The three outputs of a run: the table, the JSON summary (`--json`) and the per-case results
+//! file (`--raw`, docs/ik-cases.md), each naming what it measured.
+
+use std::fmt::Write as _;
+
+use serde_json::{Value, json};
+
+use super::format::Criterion;
+use super::run::SetResult;
+use crate::ik::Method;
+
+fn num(v: f64) -> Value {
+    if v.is_finite() { json!(v) } else { Value::Null }
+}
+
+fn opt(v: Option<f64>) -> Value {
+    v.map_or(Value::Null, num)
+}
+
+/// The table of `rows`: a header naming the criterion and the columns, one line per set and
+/// method.
+#[must_use]
+pub fn table(rows: &[&SetResult], crit: &Criterion, repeat: usize) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "budget: {} per case; success: position < {:e}, orientation < {:e} rad, limits +-{:e}; time: median of {} per case",
+        crate::plural::count(crit.max_iterations, "iteration"),
+        crit.position_tolerance,
+        crit.orientation_tolerance,
+        crit.limit_slack,
+        crate::plural::count(repeat.max(1), "solve")
+    );
+    let _ = writeln!(
+        s,
+        "unreachable cases: nan = NaN results, claimed = claimed success, ratio_med and ratio_max = median and max over the unreachable cases of final error / the file's min_position_error (a lower bound; for planar3 the exact closest reach)"
+    );
+    let _ = writeln!(
+        s,
+        "{:<12} {:<10} {:>5} {:>9} {:>10} {:>10} {:>8} | {:>7} {:>4} {:>7} {:>9} {:>9}",
+        "set",
+        "method",
+        "cases",
+        "success%",
+        "median_us",
+        "p95_us",
+        "iters",
+        "unreach",
+        "nan",
+        "claimed",
+        "ratio_med",
+        "ratio_max"
+    );
+    for r in rows {
+        if let Some(why) = &r.skipped {
+            let _ = writeln!(s, "{:<12} {:<10} skipped: {why}", r.set, r.method.name());
+            continue;
+        }
+        let st = r.stats();
+        let ratio = |v: Option<f64>| v.map_or("-".into(), |v| format!("{v:.4}"));
+        let _ = writeln!(
+            s,
+            "{:<12} {:<10} {:>5} {:>9.2} {:>10.2} {:>10.2} {:>8.1} | {:>7} {:>4} {:>7} {:>9} {:>9}",
+            r.set,
+            r.method.name(),
+            st.cases,
+            100.0 * st.success_rate,
+            st.median_us,
+            st.p95_us,
+            st.mean_iters,
+            st.unreachable,
+            st.nan,
+            st.claimed,
+            ratio(st.error_ratio_median),
+            ratio(st.error_ratio_max),
+        );
+    }
+    s
+}
+
+/// The JSON summary of `rows` (`{"results": [...]}`, one object per set and method).
+#[must_use]
+pub fn summary(rows: &[&SetResult]) -> Value {
+    let rows: Vec<Value> = rows
+        .iter()
+        .map(|r| {
+            let s = r.stats();
+            let mut row = json!({
+                "set": r.set, "method": r.method.name(), "cases": s.cases,
+                "reachable": s.reachable,
+                "success_rate": num(s.success_rate), "median_us": num(s.median_us),
+                "p95_us": num(s.p95_us), "mean_iters": num(s.mean_iters),
+                "unreachable": {"cases": s.unreachable, "nan": s.nan, "claimed_success": s.claimed,
+                                "ratio_cases": s.ratio_cases,
+                                "error_ratio_median": opt(s.error_ratio_median),
+                                "error_ratio_max": opt(s.error_ratio_max)},
+            });
+            if let Some(why) = &r.skipped {
+                row["skipped"] = json!(why);
+            }
+            row
+        })
+        .collect();
+    json!({ "results": rows })
+}
+
+/// The per-case results file of `method` (docs/ik-cases.md, "Per-case results file").
+#[must_use]
+pub fn raw(results: &[SetResult], method: Method, crit: &Criterion) -> Value {
+    let mut sets = serde_json::Map::new();
+    for r in results.iter().filter(|r| r.method == method) {
+        let v = match &r.skipped {
+            Some(why) => json!({"status": "skipped", "reason": why}),
+            None => json!({"status": "ok", "cases": r.outcomes.iter().map(|o| json!({
+                "id": o.id, "q": o.q.iter().map(|v| num(*v)).collect::<Vec<_>>(), "us": o.us,
+                "iters": o.iters, "claimed_success": o.claimed, "error": o.error,
+            })).collect::<Vec<_>>()}),
+        };
+        sets.insert(r.set.clone(), v);
+    }
+    json!({
+        "peer": "kinema", "version": env!("CARGO_PKG_VERSION"),
+        "budget": format!("iterations: {}", crit.max_iterations),
+        "config": {"method": method.name(), "settings": method.describe(crit.max_iterations)},
+        "sets": sets,
+    })
+}

@@ -1,0 +1,224 @@
+//! Runs one method on one set of a cases file, timing the solve call alone (setting the target
+//! and resetting to `q0` are outside the clock), and judges every answer.
+
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+use glam::DVec3;
+
+use super::chain::{BuiltChain, orientation_of};
+use super::format::{CasesError, CasesFile, ChainSpec, Criterion, SetSpec};
+use super::judge::judge;
+use super::stats::SetStats;
+use crate::ik::{IkError, IkProblem, Method};
+
+/// Largest number of solves per case (`--repeat`): the per-case times are kept to take their
+/// median.
+pub const MAX_REPEAT: usize = 10_000;
+
+/// One case's outcome.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    /// The case id.
+    pub id: String,
+    /// Whether the file marks it reachable.
+    pub reachable: bool,
+    /// The returned joint values, in `joints` order.
+    pub q: Vec<f64>,
+    /// Solve time, the median over the repeats (microseconds).
+    pub us: f64,
+    /// Iterations the solver reported.
+    pub iters: usize,
+    /// Whether the solver claimed convergence.
+    pub claimed: bool,
+    /// The solver's error message, when it refused.
+    pub error: Option<String>,
+    /// Position error by the judge's FK (NaN when not judged).
+    pub pos_err: f64,
+    /// Orientation error by the judge's FK (pose goals).
+    pub rot_err: Option<f64>,
+    /// The judge's verdict.
+    pub success: bool,
+    /// Whether the answer has a NaN or infinite value.
+    pub nan: bool,
+    /// The file's lower bound of the error (unreachable cases).
+    pub min_err: Option<f64>,
+}
+
+/// Results of one method on one set.
+#[derive(Debug, Clone)]
+pub struct SetResult {
+    /// The set's name.
+    pub set: String,
+    /// The method run.
+    pub method: Method,
+    /// Why the method did not run on this set (it cannot express its goal, ...).
+    pub skipped: Option<String>,
+    /// One outcome per case, in file order (empty when skipped).
+    pub outcomes: Vec<Outcome>,
+}
+
+impl SetResult {
+    /// The set's numbers.
+    #[must_use]
+    pub fn stats(&self) -> SetStats {
+        SetStats::of(&self.outcomes)
+    }
+}
+
+/// Runs `method` on every case of `set`, each solved `repeat` times (at least once).
+#[must_use]
+pub fn run_set(
+    set: &SetSpec,
+    spec: &ChainSpec,
+    chain: &BuiltChain,
+    method: Method,
+    crit: &Criterion,
+    repeat: usize,
+) -> SetResult {
+    let skipped = |why: String| SetResult {
+        set: set.name.clone(),
+        method,
+        skipped: Some(why),
+        outcomes: Vec::new(),
+    };
+    let solver = method.solver(crit.max_iterations);
+    let goal_of = |c: &super::format::CaseSpec| {
+        chain.goal(
+            DVec3::from_array(c.target.position),
+            orientation_of(set, c.target.orientation),
+        )
+    };
+    let Some(first) = set.cases.first() else {
+        return skipped("no cases".into());
+    };
+    let mut problem = match IkProblem::new(&chain.skeleton, &[goal_of(first)]) {
+        Ok(p) => p,
+        Err(e) => return skipped(e.to_string()),
+    };
+    let mut outcomes = Vec::with_capacity(set.cases.len());
+    for case in &set.cases {
+        let goal = goal_of(case);
+        let mut out = Outcome {
+            id: case.id.clone(),
+            reachable: case.reachable,
+            q: Vec::new(),
+            us: 0.0,
+            iters: 0,
+            claimed: false,
+            error: None,
+            pos_err: f64::NAN,
+            rot_err: None,
+            success: false,
+            nan: false,
+            min_err: case.min_position_error,
+        };
+        if let Err(e) = problem.set_target(0, goal.target_world, goal.orientation_world) {
+            out.error = Some(e.to_string());
+            outcomes.push(out);
+            continue;
+        }
+        let mut pose = chain.pose_at(&case.q0);
+        let mut times = Vec::with_capacity(repeat.max(1));
+        let mut result = Err(IkError::NoGoals);
+        for _ in 0..repeat.max(1) {
+            pose = chain.pose_at(&case.q0);
+            let t0 = Instant::now();
+            result = solver.solve_problem(&mut problem, &mut pose);
+            times.push(t0.elapsed().as_secs_f64() * 1e6);
+        }
+        times.sort_by(f64::total_cmp);
+        out.us = times[times.len() / 2];
+        match result {
+            Ok(report) => {
+                out.iters = report.iterations;
+                out.claimed = report.converged;
+            }
+            Err(e @ IkError::Unsupported { .. }) => return skipped(e.to_string()),
+            Err(e) => out.error = Some(e.to_string()),
+        }
+        out.q = chain.values_of(&pose);
+        let v = judge(spec, case, set.is_pose(), &out.q, out.iters, crit);
+        out.nan = v.nan;
+        if out.error.is_none() && !v.nan {
+            out.pos_err = v.position_error;
+            out.rot_err = v.orientation_error;
+            out.success = v.success;
+        }
+        outcomes.push(out);
+    }
+    SetResult {
+        set: set.name.clone(),
+        method,
+        skipped: None,
+        outcomes,
+    }
+}
+
+/// Runs every method of `methods` on every set of `file`, set by set, each case solved
+/// `repeat` times.
+///
+/// # Errors
+/// [`CasesError::Invalid`] when a chain cannot be built.
+pub fn run_file(
+    file: &CasesFile,
+    methods: &[Method],
+    repeat: usize,
+) -> Result<Vec<SetResult>, CasesError> {
+    let crit = file.criterion();
+    let mut chains = BTreeMap::new();
+    for (name, spec) in &file.chains {
+        let built = BuiltChain::build(name, spec).map_err(CasesError::Invalid)?;
+        chains.insert(name.clone(), built);
+    }
+    let mut results = Vec::new();
+    for set in &file.sets {
+        let (Some(spec), Some(chain)) = (file.chains.get(&set.chain), chains.get(&set.chain))
+        else {
+            continue;
+        };
+        for &m in methods {
+            results.push(run_set(set, spec, chain, m, &crit, repeat));
+        }
+    }
+    Ok(results)
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    const TWO: &str = r#"{"format": "ik-cases/1",
+      "chains": {"two": {"joints": [
+        {"name": "a", "type": "revolute", "offset": [0, 0, 0], "axis": [0, 0, 1], "limits": [-3.14, 3.14]},
+        {"name": "b", "type": "revolute", "offset": [1, 0, 0], "axis": [0, 0, 1], "limits": [-3.0, 3.0]}],
+        "effector_offset": [1, 0, 0]}},
+      "sets": [{"name": "two", "chain": "two", "goal": "position", "cases": [
+        {"id": "r", "reachable": true, "target": {"position": [1.2, 0.8, 0]}, "q0": [0, 0]},
+        {"id": "u", "reachable": false, "target": {"position": [3, 0, 0]}, "q0": [0, 0], "min_position_error": 1.0}]}]}"#;
+
+    #[test]
+    fn the_default_solver_reaches_and_never_claims_the_unreachable() {
+        let file = CasesFile::parse(TWO, "two").unwrap();
+        let results = run_file(&file, &[Method::Dls, Method::Fabrik], 2).unwrap();
+        assert_eq!(results.len(), 2);
+        let dls = &results[0];
+        assert!(dls.skipped.is_none());
+        assert!(dls.outcomes[0].success && dls.outcomes[0].pos_err < 1e-4);
+        let u = &dls.outcomes[1];
+        assert!(!u.success && !u.claimed && !u.nan);
+        // Stretched straight at the target: 1 short of it, the least error possible.
+        assert!((u.pos_err - 1.0).abs() < 1e-6, "{}", u.pos_err);
+    }
+
+    #[test]
+    fn a_chain_that_cannot_be_built_is_invalid() {
+        let text = TWO.replace("\"revolute\", \"offset\": [1", "\"screw\", \"offset\": [1");
+        let file = CasesFile::parse(&text, "two").unwrap();
+        assert!(matches!(
+            run_file(&file, &[Method::Dls], 1),
+            Err(CasesError::Invalid(m)) if m.contains("unknown type `screw`")
+        ));
+    }
+}

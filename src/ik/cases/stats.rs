@@ -1,0 +1,136 @@
+//! A set's numbers, as docs/ik-cases.md asks for them: the success rate and the time
+//! percentiles over the reachable cases, and on the unreachable ones the NaN count, the
+//! claimed successes, and the ratio of the final position error to the file's
+//! `min_position_error` (its median and its max: the acceptance is on the median).
+
+use super::run::Outcome;
+
+/// The numbers of one method on one set.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SetStats {
+    /// All cases, reachable or not.
+    pub cases: usize,
+    /// Reachable cases.
+    pub reachable: usize,
+    /// Successes / reachable cases (NaN when there is none).
+    pub success_rate: f64,
+    /// Median solve time of the reachable cases (microseconds).
+    pub median_us: f64,
+    /// 95th percentile of the same (microseconds).
+    pub p95_us: f64,
+    /// Mean iterations over the reachable cases.
+    pub mean_iters: f64,
+    /// Unreachable cases.
+    pub unreachable: usize,
+    /// Unreachable cases that returned NaN (or whose error is not finite).
+    pub nan: usize,
+    /// Unreachable cases whose answer claimed success.
+    pub claimed: usize,
+    /// Unreachable cases with a positive `min_position_error`: the sample of the two ratios.
+    pub ratio_cases: usize,
+    /// Median over those of final position error / `min_position_error` (>= 1 up to the
+    /// bound's slack; 1 is the best a solver can do when the bound is exact).
+    pub error_ratio_median: Option<f64>,
+    /// Max of the same ratio.
+    pub error_ratio_max: Option<f64>,
+}
+
+/// The `p` quantile (0..=1) of `sorted`, linearly interpolated between ranks (NaN when empty).
+#[must_use]
+pub fn percentile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let rank = p * (sorted.len() - 1) as f64;
+    let (lo, hi) = (rank.floor() as usize, rank.ceil() as usize);
+    let t = rank - lo as f64;
+    sorted[lo] * (1.0 - t) + sorted[hi.min(sorted.len() - 1)] * t
+}
+
+impl SetStats {
+    /// The numbers of `outcomes` (one set, one method).
+    #[must_use]
+    pub fn of(outcomes: &[Outcome]) -> Self {
+        let reach: Vec<&Outcome> = outcomes.iter().filter(|o| o.reachable).collect();
+        let unreach: Vec<&Outcome> = outcomes.iter().filter(|o| !o.reachable).collect();
+        let mut times: Vec<f64> = reach.iter().map(|o| o.us).collect();
+        times.sort_by(f64::total_cmp);
+        let ok = reach.iter().filter(|o| o.success).count();
+        let mut ratios: Vec<f64> = unreach
+            .iter()
+            .filter_map(|o| o.min_err.filter(|m| *m > 0.0).map(|m| o.pos_err / m))
+            .collect();
+        ratios.sort_by(f64::total_cmp);
+        let per_reachable = |x: f64| {
+            if reach.is_empty() {
+                f64::NAN
+            } else {
+                x / reach.len() as f64
+            }
+        };
+        Self {
+            cases: outcomes.len(),
+            reachable: reach.len(),
+            success_rate: per_reachable(ok as f64),
+            median_us: percentile(&times, 0.5),
+            p95_us: percentile(&times, 0.95),
+            mean_iters: per_reachable(reach.iter().map(|o| o.iters as f64).sum()),
+            unreachable: unreach.len(),
+            nan: unreach
+                .iter()
+                .filter(|o| o.nan || !o.pos_err.is_finite())
+                .count(),
+            claimed: unreach.iter().filter(|o| o.claimed || o.success).count(),
+            ratio_cases: ratios.len(),
+            error_ratio_median: (!ratios.is_empty()).then(|| percentile(&ratios, 0.5)),
+            error_ratio_max: ratios.last().copied(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn unreachable(pos_err: f64, min_err: f64) -> Outcome {
+        Outcome {
+            id: "u".into(),
+            reachable: false,
+            q: vec![0.0],
+            us: 1.0,
+            iters: 3,
+            claimed: false,
+            error: None,
+            pos_err,
+            rot_err: None,
+            success: false,
+            nan: false,
+            min_err: Some(min_err),
+        }
+    }
+
+    #[test]
+    fn the_ratio_is_a_median_not_a_mean() {
+        // Ratios 1.0, 1.02, 1.04 and one outlier of 3: mean 1.515, median 1.03, max 3.
+        let o = [
+            unreachable(2.0, 2.0),
+            unreachable(1.02, 1.0),
+            unreachable(3.0, 1.0),
+            unreachable(0.52, 0.5),
+        ];
+        let s = SetStats::of(&o);
+        assert_eq!((s.unreachable, s.ratio_cases), (4, 4));
+        assert!((s.error_ratio_median.unwrap_or(0.0) - 1.03).abs() < 1e-12);
+        assert_eq!(s.error_ratio_max, Some(3.0));
+        assert!(s.success_rate.is_nan());
+    }
+
+    #[test]
+    fn percentiles_interpolate_between_ranks() {
+        let v = [1.0, 2.0, 3.0, 4.0];
+        assert_eq!(percentile(&v, 0.5), 2.5);
+        assert_eq!(percentile(&v, 0.0), 1.0);
+        assert_eq!(percentile(&v, 1.0), 4.0);
+        assert!(percentile(&[], 0.5).is_nan());
+    }
+}
