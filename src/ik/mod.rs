@@ -13,6 +13,11 @@
 //! - Every solve returns an [`IkReport`]; `Err(`[`IkError`]`)` is for invalid input only.
 //!   Joint limits hold in every result (clamping plus an active set), the swing-twist limits
 //!   of free joints ([`SwingTwist`](crate::skeleton::SwingTwist)) included.
+//! - [`priority`]: several goals at once (positions, orientations, look-at) on any effectors,
+//!   with weights and priority levels, each level in the null space of the ones above
+//!   ([`PrioritySolver`], [`IkTask`]); the report gives each task's error.
+//! - [`balance`]: segment masses, the centre of mass and the support polygon; a
+//!   [`BalanceTask`](balance::BalanceTask) joins a priority stack.
 //! - [`cases`]: the `ik-cases/1` benchmark files (docs/ik-cases.md): read, run, judge with an
 //!   independent FK, and report (`kinema ik-bench`).
 //!
@@ -35,6 +40,7 @@
 //! assert!(report.converged);
 //! ```
 
+pub mod balance;
 mod cancel;
 pub mod cases;
 mod ccd;
@@ -48,6 +54,7 @@ pub(crate) mod linalg;
 mod method;
 pub mod params;
 mod pinv;
+pub mod priority;
 mod problem;
 mod report;
 mod rng;
@@ -64,6 +71,7 @@ pub use goal::{IkGoal, Movable};
 pub use method::Method;
 pub use params::{MethodConfig, ParamValue};
 pub use pinv::{PseudoInverse, WeightedPseudoInverse};
+pub use priority::{IkTask, PriorityReport, PrioritySolver, TaskOutcome, TaskTarget};
 pub use problem::IkProblem;
 pub use report::{IkReport, StopReason};
 pub use solver::IkSolver;

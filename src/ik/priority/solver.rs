@@ -1,0 +1,797 @@
+//! [`PrioritySolver`]: damped task-priority IK with joint limits.
+//!
+//! Each iteration stacks the rows of each priority level `k` into `J_k` (weighted) and the
+//! clamped errors into `e_k`, then, from `N_0` (the identity without the DOF held by a
+//! limit), for `k = 0, 1, ..`:
+//!
+//! ```text
+//! Ĵ_k = J_k N_k
+//! dq += Ĵ_k^#λ (e_k - J_k dq)          damped inverse Σ σ/(σ²+λ²) v uᵀ of the SVD of Ĵ_k
+//! N_{k+1} = N_k - Ĵ_k⁺ Ĵ_k             projector: Σ v vᵀ over the non-zero σ removed
+//! ```
+//!
+//! the recursive null-space form of Siciliano & Slotine (1991), damped as in Chiaverini
+//! ("Singularity-robust task-priority redundancy resolution", IEEE T-RA 13(3), 1997) and
+//! with the joint limits handled as in Baerlocher & Boulic ("An inverse kinematics
+//! architecture enforcing an arbitrary number of strict priority levels", The Visual
+//! Computer 20, 2004): a DOF whose step would leave its range is moved to the limit, taken
+//! out of `N_0` and the rest is solved again; a free joint on its swing-twist boundary loses
+//! the outward direction the same way (`ik/limits.rs`). A step is accepted when it lowers
+//! the levels' costs in lexicographic order (the first level whose cost changes by more than
+//! its noise floor, a hundredth of its tolerances squared, decides), with one adaptive
+//! damping per level (Levenberg-Marquardt): a rejected step damps the lowest level first.
+//!
+//! The tasks' movable sets are united: every movable joint above an effector serves that
+//! effector's task (a joint that moves a pinned foot is in the foot's rows even if only the
+//! hand's task made it movable), so a higher level is never disturbed behind its back.
+//!
+//! The balance task's rows are those of the centre of mass, `J_com = Σ mᵢ J(cᵢ) / Σ mᵢ`
+//! over the segment centres `cᵢ`, restricted to the ground plane (x and z).
+
+use glam::{DMat3, DQuat, DVec3};
+use nalgebra::{DMatrix, DVector};
+
+use super::report::{BalanceOutcome, PriorityReport, TaskOutcome};
+use super::task::{IkTask, TaskTarget};
+use crate::ik::balance::{BalanceTask, Support, support};
+use crate::ik::iterate::randomize;
+use crate::ik::problem::{IkProblem, shortest_arc};
+use crate::ik::rng::SplitMix64;
+use crate::ik::{IkError, IkGoal, Movable};
+use crate::math::rotvec_log;
+use crate::pose::Pose;
+use crate::skeleton::{PointId, Skeleton};
+
+/// The task-priority solver (see the module docs for the method and its sources).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PrioritySolver {
+    /// Iteration budget, rejected trial steps included (default 200).
+    pub max_iterations: usize,
+    /// Smallest damping, relative to the problem's length scale (default 1e-3).
+    pub damping: f64,
+    /// Largest task-space step per iteration: position errors are clamped to this fraction
+    /// of the length scale, angles to 2.5 times this many radians (default 0.2).
+    pub max_step: f64,
+    /// Random restarts inside the limits when a solve is stuck short of its tasks
+    /// (default 10; the best state found is returned).
+    pub restarts: usize,
+    /// Seed of the restarts.
+    pub seed: u64,
+}
+
+impl Default for PrioritySolver {
+    fn default() -> Self {
+        Self {
+            max_iterations: 200,
+            damping: 1e-3,
+            max_step: 0.2,
+            restarts: 10,
+            seed: 0x5EED,
+        }
+    }
+}
+
+/// Errors of one task, from the last forward pass.
+struct TaskState {
+    /// Position error `target - p` (metres), position and pose tasks.
+    pos: Option<DVec3>,
+    /// Angular error as a rotation vector (radians), orientation, pose and look-at tasks.
+    ang: Option<DVec3>,
+}
+
+/// The balance task's state: the CoM and the ground-plane error to the support (y = 0).
+struct BalanceState {
+    com: DVec3,
+    err: DVec3,
+}
+
+/// Every state after one forward pass.
+struct States {
+    tasks: Vec<TaskState>,
+    balance: Option<BalanceState>,
+}
+
+/// What a solve compiled: the problem (tasks' goals first, then one weight-0 goal per mass
+/// segment, then one per support point) and which DOF move which compiled goal.
+struct Setup<'a> {
+    tasks: &'a [IkTask],
+    balance: Option<&'a BalanceTask>,
+    /// `affects[g][d]`: DOF `d` is movable and above compiled goal `g`'s effector.
+    affects: Vec<Vec<bool>>,
+    levels: Vec<u32>,
+}
+
+impl Setup<'_> {
+    fn segments_start(&self) -> usize {
+        self.tasks.len()
+    }
+
+    fn support_start(&self) -> usize {
+        self.tasks.len() + self.balance.map_or(0, |b| b.masses.segments().len())
+    }
+}
+
+impl PrioritySolver {
+    /// Solves `tasks` on `skeleton` from `pose`, writing the result into `pose`.
+    ///
+    /// # Errors
+    /// Invalid input only: as [`IkProblem::new`], a non-finite or zero orientation or aiming
+    /// axis, a pose of another skeleton, or an invalid setting
+    /// ([`IkError::InvalidConfig`]). Not meeting a task is a report.
+    pub fn solve(
+        &self,
+        skeleton: &Skeleton,
+        pose: &mut Pose,
+        tasks: &[IkTask],
+    ) -> Result<PriorityReport, IkError> {
+        self.solve_with(skeleton, pose, tasks, None)
+    }
+
+    /// [`solve`](Self::solve) with a balance task in the same stack.
+    ///
+    /// # Errors
+    /// As [`solve`](Self::solve), and an invalid balance task ([`IkError::InvalidConfig`]).
+    pub fn solve_balanced(
+        &self,
+        skeleton: &Skeleton,
+        pose: &mut Pose,
+        tasks: &[IkTask],
+        balance: &BalanceTask,
+    ) -> Result<PriorityReport, IkError> {
+        self.solve_with(skeleton, pose, tasks, Some(balance))
+    }
+
+    fn solve_with(
+        &self,
+        skeleton: &Skeleton,
+        pose: &mut Pose,
+        tasks: &[IkTask],
+        balance: Option<&BalanceTask>,
+    ) -> Result<PriorityReport, IkError> {
+        self.check()?;
+        for (i, t) in tasks.iter().enumerate() {
+            t.check(i)?;
+        }
+        let mut goals: Vec<IkGoal> = tasks.iter().map(IkTask::goal).collect();
+        if let Some(b) = balance {
+            b.check()?;
+            let anchor = |p: PointId| {
+                let mut g = IkGoal::position(p, DVec3::ZERO).with_weight(0.0);
+                g.movable = Movable::PathToRoot {
+                    include_root: b.move_root,
+                };
+                g
+            };
+            goals.extend(
+                b.masses
+                    .segments()
+                    .iter()
+                    .map(|s| anchor(PointId::Joint(s.joint))),
+            );
+            if let Support::Polygon(points) = &b.support {
+                goals.extend(points.iter().map(|&p| anchor(p)));
+            }
+        }
+        let mut p = IkProblem::new(skeleton, &goals)?;
+        p.load(pose)?;
+        let mut levels: Vec<u32> = tasks.iter().map(|t| t.priority).collect();
+        levels.extend(balance.map(|b| b.priority));
+        levels.sort_unstable();
+        levels.dedup();
+        let setup = Setup {
+            tasks,
+            balance,
+            affects: affects_of(&p),
+            levels,
+        };
+        let n = p.dofs.len();
+        let scale = p.length_scale;
+        let (lam_min, lam_max) = (self.damping * scale, 1e3 * scale);
+        // One damping per level: a rejected step first damps the lowest level that can
+        // still be damped, so a stuck lower level cannot hold a higher one back.
+        let lam0 = (10.0 * self.damping * scale).max(lam_min);
+        let mut lams = vec![lam0; setup.levels.len()];
+        let mut states = measure(&p, &setup);
+        let mut costs = level_costs(&setup, &states);
+        let eps = level_noise(&setup);
+        let mut best: Option<Vec<f64>> = None;
+        let mut rng = SplitMix64::new(self.seed);
+        let (mut iterations, mut restarts) = (0, 0);
+        let mut limited = false;
+        let mut stalls = 0;
+        let mut strict = false;
+        while iterations < self.max_iterations && !all_met(&setup, &states) && n > 0 {
+            iterations += 1;
+            let rows: Vec<(DMatrix<f64>, DVector<f64>)> = setup
+                .levels
+                .iter()
+                .map(|&l| self.level_rows(&p, &setup, &states, l))
+                .collect();
+            limited = step(&mut p, &rows, &lams);
+            p.save_prev();
+            p.locked.fill(false);
+            p.apply_step(1.0);
+            p.forward();
+            let trial = measure(&p, &setup);
+            let trial_costs = level_costs(&setup, &trial);
+            let mut stuck = false;
+            if better(&costs, &trial_costs, &eps, strict) {
+                // Progress is judged per level: a higher level still closing in counts even
+                // when an unreachable lower one has stopped moving.
+                let progress = costs
+                    .iter()
+                    .zip(&trial_costs)
+                    .any(|(old, new)| *new < *old * (1.0 - 1e-6));
+                stalls = if progress { 0 } else { stalls + 1 };
+                costs = trial_costs;
+                states = trial;
+                for lam in &mut lams {
+                    *lam = (*lam * 0.3).max(lam_min);
+                }
+            } else {
+                p.restore_prev();
+                p.forward();
+                stalls += 1;
+                match lams.iter_mut().rev().find(|l| **l < lam_max) {
+                    Some(lam) => *lam = (*lam * 8.0).min(lam_max),
+                    None => stuck = true,
+                }
+            }
+            if (stuck || stalls >= 10) && !strict {
+                // The loose phase is done: now every level keeps what it has.
+                strict = true;
+                lams.fill(lam0);
+                stalls = 0;
+            } else if stuck || stalls >= 10 {
+                // A local minimum: keep the best state so far and start again from a random
+                // one inside the limits (the restarts of the other solvers, ik/iterate.rs).
+                if best.as_ref().is_none_or(|b| better(b, &costs, &eps, true)) {
+                    p.save_best();
+                    best = Some(costs.clone());
+                }
+                if restarts >= self.restarts {
+                    break;
+                }
+                restarts += 1;
+                randomize(&mut p, &mut rng);
+                p.forward();
+                states = measure(&p, &setup);
+                costs = level_costs(&setup, &states);
+                lams.fill(lam0);
+                stalls = 0;
+                strict = false;
+            }
+        }
+        if let Some(b) = &best
+            && better(&costs, b, &eps, true)
+        {
+            p.restore_best();
+            p.forward();
+            states = measure(&p, &setup);
+        }
+        p.store(pose);
+        let outcomes: Vec<TaskOutcome> = tasks
+            .iter()
+            .zip(&states.tasks)
+            .map(|(t, s)| outcome(t, s))
+            .collect();
+        let balance = balance_outcome(&setup, &states);
+        Ok(PriorityReport {
+            converged: outcomes.iter().all(|o| o.met) && balance.is_none_or(|b| b.met),
+            iterations,
+            restarts,
+            tasks: outcomes,
+            limited,
+            balance,
+        })
+    }
+
+    fn check(&self) -> Result<(), IkError> {
+        if !(self.damping.is_finite() && self.damping > 0.0) {
+            return Err(IkError::InvalidConfig {
+                name: "damping",
+                why: "must be a positive finite number",
+            });
+        }
+        if !(self.max_step.is_finite() && self.max_step > 0.0) {
+            return Err(IkError::InvalidConfig {
+                name: "max_step",
+                why: "must be a positive finite number",
+            });
+        }
+        Ok(())
+    }
+
+    /// The weighted rows and clamped errors of the tasks of level `level`.
+    fn level_rows(
+        &self,
+        p: &IkProblem,
+        setup: &Setup<'_>,
+        states: &States,
+        level: u32,
+    ) -> (DMatrix<f64>, DVector<f64>) {
+        let tasks = setup.tasks;
+        let picked: Vec<usize> = (0..tasks.len())
+            .filter(|&i| tasks[i].priority == level && tasks[i].weight > 0.0)
+            .collect();
+        let balance = setup
+            .balance
+            .filter(|b| b.priority == level && b.weight > 0.0);
+        let m: usize = picked.iter().map(|&i| tasks[i].rows()).sum::<usize>()
+            + 3 * usize::from(balance.is_some());
+        let n = p.dofs.len();
+        let mut j = DMatrix::zeros(m, n);
+        let mut e = DVector::zeros(m);
+        let max_pos = self.max_step * p.length_scale;
+        let max_ang = 2.5 * self.max_step;
+        let mut r0 = 0;
+        for &i in &picked {
+            let (t, s, g) = (&tasks[i], &states.tasks[i], &p.goals[i]);
+            let w = t.weight;
+            let pos_rows = s.pos.map(|v| {
+                put(&mut e, r0, w * clamp(v, max_pos));
+                r0
+            });
+            let ang_row = pos_rows.map_or(r0, |r| r + 3);
+            if let Some(v) = s.ang {
+                put(&mut e, ang_row, w * clamp(v, max_ang));
+            }
+            // The look-at rows: P (J_ω + [d]x J_v / r), P = I - d dᵀ, d the unit direction
+            // to the point at distance r (the aim turns with the joints and with the
+            // effector's own motion).
+            let look = match t.target {
+                TaskTarget::LookAt { target, .. } => {
+                    let to = target - g.pos;
+                    let r = to.length();
+                    Some((r > 1e-12).then(|| (to / r, r)))
+                }
+                _ => None,
+            };
+            for d in 0..n {
+                if !setup.affects[i][d] {
+                    continue;
+                }
+                let (lin, ang) = column(p, d, g.pos);
+                if let Some(r) = pos_rows {
+                    put_col(&mut j, r, d, w * lin);
+                }
+                match look {
+                    Some(Some((dir, dist))) => {
+                        let v = ang + dir.cross(lin) / dist;
+                        put_col(&mut j, ang_row, d, w * (v - dir * dir.dot(v)));
+                    }
+                    Some(None) => {}
+                    None if s.ang.is_some() => put_col(&mut j, ang_row, d, w * ang),
+                    None => {}
+                }
+            }
+            r0 += t.rows();
+        }
+        if let (Some(b), Some(bs)) = (balance, &states.balance) {
+            let w = b.weight;
+            put(&mut e, r0, w * clamp(bs.err, max_pos));
+            // Inside the polygon the error is zero and the rows stay zero: an inequality
+            // does not take motion away from the levels below.
+            if bs.err != DVec3::ZERO {
+                let k0 = setup.segments_start();
+                let total = b.masses.total();
+                for (k, seg) in b.masses.segments().iter().enumerate() {
+                    let g = &p.goals[k0 + k];
+                    let c = g.pos + g.rot * seg.com_local;
+                    let share = w * seg.mass / total;
+                    for d in 0..n {
+                        if setup.affects[k0 + k][d] {
+                            let (lin, _) = column(p, d, c);
+                            j[(r0, d)] += share * lin.x;
+                            j[(r0 + 2, d)] += share * lin.z;
+                        }
+                    }
+                }
+            }
+        }
+        (j, e)
+    }
+}
+
+fn put(e: &mut DVector<f64>, r: usize, v: DVec3) {
+    e[r] = v.x;
+    e[r + 1] = v.y;
+    e[r + 2] = v.z;
+}
+
+fn put_col(j: &mut DMatrix<f64>, r: usize, d: usize, v: DVec3) {
+    j[(r, d)] = v.x;
+    j[(r + 1, d)] = v.y;
+    j[(r + 2, d)] = v.z;
+}
+
+/// The linear and angular Jacobian columns of DOF `d` at the world point `at`.
+fn column(p: &IkProblem, d: usize, at: DVec3) -> (DVec3, DVec3) {
+    let a = p.axis[d];
+    if p.rotational[d] {
+        (a.cross(at - p.origin[d]), a)
+    } else {
+        (a, DVec3::ZERO)
+    }
+}
+
+/// `affects[g][d]` for every compiled goal: DOF `d` belongs to a movable joint on the path
+/// from the root to goal `g`'s effector.
+fn affects_of(p: &IkProblem) -> Vec<Vec<bool>> {
+    let n = p.dofs.len();
+    p.goals
+        .iter()
+        .map(|g| {
+            let mut a = vec![false; n];
+            let mut c = Some(g.anchor);
+            while let Some(i) = c {
+                let j = &p.joints[i];
+                if j.movable {
+                    for slot in a.iter_mut().skip(j.dof_start).take(j.kind.dof()) {
+                        *slot = true;
+                    }
+                }
+                c = j.parent;
+            }
+            a
+        })
+        .collect()
+}
+
+/// Computes the step into `p.dq` with the clamping loop; returns whether a limit held some
+/// DOF back.
+fn step(p: &mut IkProblem, rows: &[(DMatrix<f64>, DVector<f64>)], lams: &[f64]) -> bool {
+    let n = p.dofs.len();
+    let mut held = vec![false; n];
+    let mut fixed = DVector::<f64>::zeros(n);
+    for w in &mut p.rot_active {
+        *w = [DVec3::ZERO; 2];
+    }
+    let mut any = false;
+    let mut dq = DVector::<f64>::zeros(n);
+    for _ in 0..=n.min(16) {
+        let n0 = free_projector(p, &held);
+        dq = &fixed + recursive_solve(rows, &fixed, n0, lams);
+        let mut newly = false;
+        for d in 0..n {
+            let dof = p.dofs[d];
+            if held[d] || dof.rotvec.is_some() {
+                continue;
+            }
+            let to = p.x[d] + dq[d];
+            if to < dof.lo || to > dof.hi {
+                held[d] = true;
+                fixed[d] = to.clamp(dof.lo, dof.hi) - p.x[d];
+                newly = true;
+            }
+        }
+        if p.has_rot_limits {
+            for d in 0..n {
+                p.dq[d] = dq[d];
+            }
+            newly |= p.lock_outward_rot();
+        }
+        any |= newly;
+        if !newly {
+            break;
+        }
+    }
+    for d in 0..n {
+        p.dq[d] = if dq[d].is_finite() { dq[d] } else { 0.0 };
+    }
+    any
+}
+
+/// `N_0`: the identity without the held DOF, and without the active swing-twist normals in
+/// the free joints' blocks.
+fn free_projector(p: &IkProblem, held: &[bool]) -> DMatrix<f64> {
+    let n = held.len();
+    let mut m = DMatrix::identity(n, n);
+    for (d, &h) in held.iter().enumerate() {
+        if h {
+            m[(d, d)] = 0.0;
+        }
+    }
+    for (w, lim) in p.rot_limits.iter().enumerate() {
+        let Some((_, d0)) = lim else { continue };
+        for nrm in p.rot_active[w] {
+            for a in 0..3 {
+                for b in 0..3 {
+                    m[(d0 + a, d0 + b)] -= nrm[a] * nrm[b];
+                }
+            }
+        }
+    }
+    m
+}
+
+/// The recursive damped null-space solve over the levels (module docs), from `N_0 = null`,
+/// for the errors left after the fixed part `fixed` of the step; level `k` is damped by
+/// `lams[k]`.
+fn recursive_solve(
+    rows: &[(DMatrix<f64>, DVector<f64>)],
+    fixed: &DVector<f64>,
+    mut null: DMatrix<f64>,
+    lams: &[f64],
+) -> DVector<f64> {
+    let n = fixed.len();
+    let mut dq = DVector::<f64>::zeros(n);
+    for ((j, e), &lam) in rows.iter().zip(lams) {
+        if j.nrows() == 0 {
+            continue;
+        }
+        let jh = j * &null;
+        let r = e - j * (fixed + &dq);
+        let svd = jh.svd(true, true);
+        let (Some(u), Some(vt)) = (svd.u.as_ref(), svd.v_t.as_ref()) else {
+            continue;
+        };
+        let smax = svd.singular_values.iter().fold(0.0f64, |a, v| a.max(*v));
+        let cut = 1e-9 * smax.max(1e-300);
+        for (k, &sigma) in svd.singular_values.iter().enumerate() {
+            if !(sigma > cut) {
+                continue;
+            }
+            let v = vt.row(k).transpose();
+            let c = u.column(k).dot(&r) * sigma / (sigma * sigma + lam * lam);
+            dq.axpy(c, &v, 1.0);
+            null -= &v * v.transpose();
+        }
+    }
+    dq
+}
+
+/// Every state after the last forward pass.
+fn measure(p: &IkProblem, setup: &Setup<'_>) -> States {
+    let tasks = setup
+        .tasks
+        .iter()
+        .zip(&p.goals)
+        .map(|(t, g)| {
+            let orient = |q: DQuat| {
+                let cur = DQuat::from_mat3(&g.rot);
+                rotvec_log(q.normalize() * cur.conjugate())
+            };
+            match t.target {
+                TaskTarget::Position(x) => TaskState {
+                    pos: Some(x - g.pos),
+                    ang: None,
+                },
+                TaskTarget::Orientation(q) => TaskState {
+                    pos: None,
+                    ang: Some(orient(q)),
+                },
+                TaskTarget::Pose {
+                    position,
+                    orientation,
+                } => TaskState {
+                    pos: Some(position - g.pos),
+                    ang: Some(orient(orientation)),
+                },
+                TaskTarget::LookAt { target, axis_local } => TaskState {
+                    pos: None,
+                    ang: Some(shortest_arc(aim_of(g.rot, axis_local), target - g.pos)),
+                },
+            }
+        })
+        .collect();
+    let balance = setup.balance.map(|b| {
+        let k0 = setup.segments_start();
+        let com = b
+            .masses
+            .segments()
+            .iter()
+            .enumerate()
+            .map(|(k, s)| {
+                let g = &p.goals[k0 + k];
+                (g.pos + g.rot * s.com_local) * s.mass
+            })
+            .sum::<DVec3>()
+            / b.masses.total();
+        let at = support::ground(com);
+        let to = match &b.support {
+            Support::Point(x) => support::ground(*x),
+            Support::Polygon(points) => {
+                let s0 = setup.support_start();
+                let ground: Vec<_> = (0..points.len())
+                    .map(|i| support::ground(p.goals[s0 + i].pos))
+                    .collect();
+                support::closest_point(&support::convex_hull(&ground), at)
+            }
+        };
+        let d = to - at;
+        BalanceState {
+            com,
+            err: DVec3::new(d.x, 0.0, d.y),
+        }
+    });
+    States { tasks, balance }
+}
+
+/// The world aiming axis of an effector frame.
+fn aim_of(rot: DMat3, axis_local: DVec3) -> DVec3 {
+    (rot * axis_local).normalize_or_zero()
+}
+
+fn clamp(v: DVec3, max: f64) -> DVec3 {
+    let l = v.length();
+    if l > max { v * (max / l) } else { v }
+}
+
+fn outcome(t: &IkTask, s: &TaskState) -> TaskOutcome {
+    let position_error = s.pos.map(DVec3::length);
+    let angle_error = s.ang.map(DVec3::length);
+    TaskOutcome {
+        position_error,
+        angle_error,
+        met: position_error.is_none_or(|e| e <= t.position_tolerance)
+            && angle_error.is_none_or(|e| e <= t.orientation_tolerance),
+    }
+}
+
+fn balance_outcome(setup: &Setup<'_>, states: &States) -> Option<BalanceOutcome> {
+    let (b, s) = (setup.balance?, states.balance.as_ref()?);
+    let distance = s.err.length();
+    Some(BalanceOutcome {
+        com: s.com,
+        distance,
+        met: distance <= b.tolerance,
+    })
+}
+
+fn all_met(setup: &Setup<'_>, states: &States) -> bool {
+    setup
+        .tasks
+        .iter()
+        .zip(&states.tasks)
+        .all(|(t, s)| outcome(t, s).met)
+        && balance_outcome(setup, states).is_none_or(|b| b.met)
+}
+
+/// Each level's cost `Σ_{tasks of the level} w² |e|²` (full, unclamped errors), in level
+/// order.
+fn level_costs(setup: &Setup<'_>, states: &States) -> Vec<f64> {
+    setup
+        .levels
+        .iter()
+        .map(|&l| {
+            let mut level: f64 = setup
+                .tasks
+                .iter()
+                .zip(&states.tasks)
+                .filter(|(t, _)| t.priority == l)
+                .map(|(t, s)| {
+                    let e = s.pos.map_or(0.0, DVec3::length_squared)
+                        + s.ang.map_or(0.0, DVec3::length_squared);
+                    t.weight * t.weight * e
+                })
+                .sum();
+            if let (Some(b), Some(s)) = (setup.balance, &states.balance)
+                && b.priority == l
+            {
+                level += b.weight * b.weight * s.err.length_squared();
+            }
+            level
+        })
+        .collect()
+}
+
+/// A level's cost thresholds, from `T = Σ w² tol²` over its tasks (the position tolerance
+/// for tasks with position rows, the angle tolerance otherwise).
+struct Noise {
+    /// A cost change below it is rounding, not progress: `T / 100`.
+    noise: f64,
+    /// In the final (strict) phase, a level below it is met well enough that the levels
+    /// below may move it: `0.09 T` (each error within about 0.3 tol).
+    strict: f64,
+    /// In the first (loose) phase: `100 T` (errors within about 10 tol, which the level's
+    /// own next step takes back), so that the second-order effect of a lower level's
+    /// null-space step on a higher level does not stall it.
+    loose: f64,
+}
+
+/// Each level's [`Noise`].
+fn level_noise(setup: &Setup<'_>) -> Vec<Noise> {
+    setup
+        .levels
+        .iter()
+        .map(|&l| {
+            let mut tol2: f64 = setup
+                .tasks
+                .iter()
+                .filter(|t| t.priority == l)
+                .map(|t| {
+                    let tol = if t.has_position() {
+                        t.position_tolerance
+                    } else {
+                        t.orientation_tolerance
+                    };
+                    (t.weight * tol).powi(2)
+                })
+                .sum();
+            if let Some(b) = setup.balance.filter(|b| b.priority == l) {
+                tol2 += (b.weight * b.tolerance).powi(2);
+            }
+            Noise {
+                noise: 0.01 * tol2,
+                strict: 0.09 * tol2,
+                loose: 100.0 * tol2,
+            }
+        })
+        .collect()
+}
+
+/// Whether the level costs `new` are lexicographically below `old`: levels below their floor
+/// in both are passed over, and the first level whose cost moves by more than its noise
+/// decides.
+fn better(old: &[f64], new: &[f64], eps: &[Noise], strict: bool) -> bool {
+    for ((o, n), e) in old.iter().zip(new).zip(eps) {
+        let floor = if strict { e.strict } else { e.loose };
+        if *n <= floor && *o <= floor {
+            continue;
+        }
+        if *n < *o - e.noise {
+            return true;
+        }
+        if *n > *o + e.noise {
+            return false;
+        }
+    }
+    // Every change is within the noise: take the step if the total went down.
+    new.iter().sum::<f64>() < old.iter().sum::<f64>()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_lower_level_moves_only_in_the_null_space_of_the_higher() {
+        // Level 0: dq0 = 1. Level 1: dq0 + dq1 = 5, which only dq1 can still serve.
+        let rows = vec![
+            (
+                DMatrix::from_row_slice(1, 3, &[1.0, 0.0, 0.0]),
+                DVector::from_vec(vec![1.0]),
+            ),
+            (
+                DMatrix::from_row_slice(1, 3, &[1.0, 1.0, 0.0]),
+                DVector::from_vec(vec![5.0]),
+            ),
+        ];
+        let dq = recursive_solve(
+            &rows,
+            &DVector::zeros(3),
+            DMatrix::identity(3, 3),
+            &[1e-6, 1e-6],
+        );
+        assert!((dq[0] - 1.0).abs() < 1e-9, "{dq}");
+        assert!((dq[1] - 4.0).abs() < 1e-9, "{dq}");
+        assert!(dq[2].abs() < 1e-12, "{dq}");
+        // Held DOF 1 (N_0 without it): level 1 cannot be served at all.
+        let mut n0 = DMatrix::identity(3, 3);
+        n0[(1, 1)] = 0.0;
+        let dq = recursive_solve(&rows, &DVector::zeros(3), n0, &[1e-6, 1e-6]);
+        assert!((dq[0] - 1.0).abs() < 1e-9 && dq[1] == 0.0, "{dq}");
+    }
+
+    #[test]
+    fn steps_are_judged_level_by_level() {
+        let e = || Noise {
+            noise: 1e-12,
+            strict: 1e-10,
+            loose: 1e-6,
+        };
+        let eps = [e(), e()];
+        // A higher level that improves wins over a lower one that worsens, and back.
+        assert!(better(&[1e-3, 1.0], &[1e-5, 2.0], &eps, false));
+        assert!(!better(&[1e-5, 2.0], &[1e-3, 1.0], &eps, false));
+        // A higher level below its floor in both leaves the decision to the lower level.
+        assert!(better(&[1e-13, 2.0], &[5e-11, 1.0], &eps, true));
+        assert!(!better(&[1e-13, 1.0], &[5e-11, 2.0], &eps, true));
+        // Leaving the floor counts against the step; the loose floor is wider.
+        assert!(!better(&[1e-13, 2.0], &[5e-10, 1.0], &eps, true));
+        assert!(better(&[1e-13, 2.0], &[5e-10, 1.0], &eps, false));
+        assert_eq!(clamp(DVec3::X * 3.0, 1.0), DVec3::X);
+        assert_eq!(clamp(DVec3::X * 0.5, 1.0), DVec3::X * 0.5);
+    }
+}
