@@ -3,7 +3,11 @@
 //! support polygon of the feet, without it the reach pulls it out.
 #![allow(clippy::unwrap_used)]
 
+#[path = "ik_support/mod.rs"]
+mod ik_support;
+
 use glam::DVec3;
+use ik_support::add_arms;
 use kinema::fk::WorldTransforms;
 use kinema::ik::balance::{BalanceTask, MassModel, Support, support};
 use kinema::ik::{IkTask, Movable, PrioritySolver};
@@ -59,36 +63,7 @@ fn figure() -> Skeleton {
     let chest = b
         .add_joint(spine, hinge_x("chest", DVec3::Y * 0.25, -0.4, 0.8))
         .unwrap();
-    for (side, s) in [("l", 1.0), ("r", -1.0)] {
-        let shoulder = b
-            .add_joint(
-                chest,
-                JointDef::new(
-                    format!("{side}_shoulder"),
-                    JointKind::Free,
-                    DVec3::new(0.18 * s, 0.25, 0.0),
-                )
-                .with_swing_twist(SwingTwist::cone(1.5).with_twist(-1.0, 1.0)),
-            )
-            .unwrap();
-        let elbow = b
-            .add_joint(
-                shoulder,
-                JointDef::new(
-                    format!("{side}_elbow"),
-                    JointKind::Hinge { axis: DVec3::Y },
-                    DVec3::X * 0.28 * s,
-                )
-                .with_limits(vec![Some(if s > 0.0 {
-                    Limit::new(0.0, 2.5)
-                } else {
-                    Limit::new(-2.5, 0.0)
-                })]),
-            )
-            .unwrap();
-        b.add_effector(elbow, format!("{side}_hand"), DVec3::X * 0.25 * s)
-            .unwrap();
-    }
+    add_arms(&mut b, chest, 1.5, 1.0);
     let neck = b
         .add_joint(chest, hinge_x("neck", DVec3::Y * 0.3, -0.5, 0.5))
         .unwrap();

@@ -4,25 +4,15 @@
 //! bad input is an error, never a panic.
 #![allow(clippy::unwrap_used)]
 
-use std::f64::consts::PI;
+#[path = "ik_support/mod.rs"]
+mod ik_support;
 
 use glam::{DQuat, DVec3};
+use ik_support::{Rng, add_arms, assert_inside, random_pose};
 use kinema::fk::WorldTransforms;
 use kinema::ik::{IkError, IkTask, PrioritySolver};
 use kinema::pose::Pose;
 use kinema::skeleton::{JointDef, JointKind, Limit, Skeleton, SkeletonBuilder, SwingTwist};
-
-/// SplitMix64, so that the cases are reproducible.
-struct Rng(u64);
-impl Rng {
-    fn f(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 fn body() -> Skeleton {
     let mut b = SkeletonBuilder::new("body");
@@ -41,36 +31,7 @@ fn body() -> Skeleton {
                 .with_limits(vec![Some(Limit::new(-0.3, 0.5))]),
         )
         .unwrap();
-    for (side, s) in [("l", 1.0), ("r", -1.0)] {
-        let shoulder = b
-            .add_joint(
-                chest,
-                JointDef::new(
-                    format!("{side}_shoulder"),
-                    JointKind::Free,
-                    DVec3::new(0.18 * s, 0.25, 0.0),
-                )
-                .with_swing_twist(SwingTwist::cone(1.4).with_twist(-0.8, 0.8)),
-            )
-            .unwrap();
-        let elbow = b
-            .add_joint(
-                shoulder,
-                JointDef::new(
-                    format!("{side}_elbow"),
-                    JointKind::Hinge { axis: DVec3::Y },
-                    DVec3::X * 0.28 * s,
-                )
-                .with_limits(vec![Some(if s > 0.0 {
-                    Limit::new(0.0, 2.5)
-                } else {
-                    Limit::new(-2.5, 0.0)
-                })]),
-            )
-            .unwrap();
-        b.add_effector(elbow, format!("{side}_hand"), DVec3::X * 0.25 * s)
-            .unwrap();
-    }
+    add_arms(&mut b, chest, 1.4, 0.8);
     let neck = b
         .add_joint(
             chest,
@@ -80,27 +41,6 @@ fn body() -> Skeleton {
         .unwrap();
     b.add_effector(neck, "head", DVec3::Y * 0.12).unwrap();
     b.build().unwrap()
-}
-
-/// A random pose inside every limit (the root at rest).
-fn random_pose(s: &Skeleton, rng: &mut Rng) -> Pose {
-    let mut pose = Pose::rest(s);
-    for id in s.joint_ids().skip(1) {
-        let j = s.joint(id);
-        for (k, c) in j.coord_range().enumerate() {
-            let (lo, hi) = j.limit(k).map_or((-PI, PI), |l| (l.lo, l.hi));
-            pose.coords_all_mut()[c] = lo + (hi - lo) * rng.f();
-        }
-        if let (Some(slot), Some(st)) = (j.rot_slot(), j.swing_twist()) {
-            pose.rotations_all_mut()[slot] = st.sample([rng.f(), rng.f(), rng.f()]);
-        }
-    }
-    pose
-}
-
-fn assert_inside(s: &Skeleton, pose: &Pose, what: &str) {
-    let v = pose.limit_violations(s, 1e-9);
-    assert!(v.is_empty(), "{what}: {v:?}");
 }
 
 #[test]

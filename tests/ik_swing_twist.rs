@@ -3,28 +3,19 @@
 //! where the limits let the effector come closest, and say so (`limited`).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use std::f64::consts::PI;
+#[path = "ik_support/mod.rs"]
+mod ik_support;
+
 use std::path::Path;
 
 use glam::{DQuat, DVec3};
+use ik_support::{Rng, assert_inside, random_pose};
 use kinema::fk::WorldTransforms;
 use kinema::ik::{Dls, IkGoal, IkSolver, Method, TwoBone};
 use kinema::pose::Pose;
 use kinema::skeleton::{
     JointDef, JointId, JointKind, Limit, PointId, Skeleton, SkeletonBuilder, SwingTwist,
 };
-
-/// SplitMix64, so that the cases are reproducible.
-struct Rng(u64);
-impl Rng {
-    fn f(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 const UPPER: f64 = 0.3;
 const LOWER: f64 = 0.25;
@@ -59,32 +50,6 @@ fn limits() -> SwingTwist {
     SwingTwist::cone(0.0)
         .with_ellipse(0.9, 0.5)
         .with_twist(-0.6, 0.4)
-}
-
-/// A random pose inside every limit of `s` (the root at rest).
-fn random_pose(s: &Skeleton, rng: &mut Rng) -> Pose {
-    let mut pose = Pose::rest(s);
-    for id in s.joint_ids().skip(1) {
-        let j = s.joint(id);
-        let range = j.coord_range();
-        for (k, c) in range.enumerate() {
-            let (lo, hi) = j.limit(k).map_or((-PI, PI), |l| (l.lo, l.hi));
-            pose.coords_all_mut()[c] = lo + (hi - lo) * rng.f();
-        }
-        if let Some(slot) = j.rot_slot() {
-            let st = j.swing_twist().unwrap_or(SwingTwist {
-                swing: None,
-                twist: None,
-            });
-            pose.rotations_all_mut()[slot] = st.sample([rng.f(), rng.f(), rng.f()]);
-        }
-    }
-    pose
-}
-
-fn assert_inside(s: &Skeleton, pose: &Pose, what: &str) {
-    let v = pose.limit_violations(s, 1e-9);
-    assert!(v.is_empty(), "{what}: {v:?}");
 }
 
 /// The arm with a gimbal shoulder (ZXY, limited) and a universal wrist (limited) instead:
