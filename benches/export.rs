@@ -238,6 +238,7 @@ fn walk(s: &Skeleton, seconds: f64, fps: f64) -> BakedAnimation {
         frames,
         pins: Vec::new(),
         goals: Vec::new(),
+        contacts: Vec::new(),
     }
 }
 
@@ -276,6 +277,7 @@ fn walk_kin(seconds: f64) -> Model {
         frames,
         pins: Vec::new(),
         goals: Vec::new(),
+        contacts: Vec::new(),
         ..cycle
     }];
     model

@@ -27,6 +27,8 @@
 //! - [`repl`]: the interactive session: a terminal-free core ([`repl::ReplState`]) and a
 //!   thin rustyline layer ([`repl::run_interactive`]).
 //! - [`script`]: sandboxed Rhai scripts that generate models (`kinema run gen.rhai --arg legs=12`).
+//! - [`motion`]: the jobs of `kinema cleanup` and `kinema retarget` (a motion loaded from a
+//!   take or a script, cleaned or retargeted, written by extension), for any caller.
 //! - [`lsp`]: `kinema lsp`, the language server for editors (diagnostics, hover, go-to,
 //!   rename, completion, quick fixes) over [`lang`] and its index of names.
 //! - [`preview`]: `kinema preview` (a local page that draws the script with three.js and
@@ -64,6 +66,7 @@ pub mod lang;
 pub mod lsp;
 pub mod math;
 pub mod model;
+pub mod motion;
 pub mod plural;
 pub mod pose;
 pub mod preview;

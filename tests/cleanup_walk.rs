@@ -17,15 +17,14 @@ fn cleanup_finds_the_walks_contacts_and_removes_the_skate() {
     let dir = tempfile::tempdir().unwrap();
     let bvh = walk_bvh(dir.path());
     let out = dir.path().join("clean.bvh");
-    // The walk's stance foot slides at up to 0.38 m/s without its pins (swing: 2 m/s and
-    // more), so the speed threshold sits above that.
+    // Default flags: the 0.3 m/s. The unpinned stance foot is faster than that for
+    // up to three frames at a time around its keys (0.38 m/s), while it stays on the floor:
+    // the detector keeps such a skid inside the contact.
     let (code, stdout, err) = kinema(&[
         "cleanup",
         bvh.to_str().unwrap(),
         "-o",
         out.to_str().unwrap(),
-        "--speed",
-        "0.4",
     ]);
     assert_eq!(code, 0, "{err}\n{stdout}");
     // BVH keeps effectors as End Sites: the soles come back as `l_ankle_end`, `r_ankle_end`,

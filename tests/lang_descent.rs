@@ -49,6 +49,9 @@ animation wave on arm {
   ik hand -> path bezier { 0s: (0.4, 1.5, 0.2), 1s: (0.3, 1.4, 0.2), } using dls during 0.2s..0.8s blend 0.1s
   ik hand -> (0, 1, 0) during 0s..1s
   pin tail during 0.8s..1s
+  pin hand, tail auto(height: 2cm, speed: 0.3m/s, blend: 3f,)
+  pin tail auto
+  pin tail auto ( )
   clamp
 }
 "#;

@@ -18,7 +18,8 @@ use paths::named_paths;
 /// Layers from the bottom up; each may use only the layers before it.
 const LAYERS: &[&str] = &[
     "plural", "files", "math", "skeleton", "pose", "fk", "ik", "anim", "rigs", "model", "retarget",
-    "lang", "export", "import", "render", "script", "batch", "lsp", "preview", "repl", "cli",
+    "lang", "export", "import", "render", "script", "motion", "batch", "lsp", "preview", "repl",
+    "cli",
 ];
 
 /// What a layer may use besides lower layers (sibling presentation layers sit side by side).

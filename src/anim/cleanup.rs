@@ -133,3 +133,40 @@ pub fn find_feet(skeleton: &Skeleton) -> Result<Vec<PointId>, String> {
     }
     Ok(feet)
 }
+
+/// The feet named by `names` (joints or effectors), or found from the skeleton's names
+/// ([`find_feet`]) when `names` is empty.
+///
+/// # Errors
+/// A sentence for the caller's diagnostic, with a `help:` line: the closest names for a
+/// name that is not there, or how to name the feet.
+pub fn resolve_feet(skeleton: &Skeleton, names: &[String]) -> Result<Vec<PointId>, String> {
+    if names.is_empty() {
+        return find_feet(skeleton).map_err(|e| {
+            format!("{e}\n  help: name the feet: `--feet LEFT,RIGHT` (joints or effectors)")
+        });
+    }
+    names
+        .iter()
+        .map(|n| {
+            skeleton.find_point(n).map_err(|_| {
+                let all = skeleton
+                    .joints()
+                    .iter()
+                    .map(|j| j.name().to_owned())
+                    .chain(skeleton.effectors().iter().map(|e| e.name().to_owned()))
+                    .collect::<Vec<_>>();
+                let near = crate::skeleton::closest_names(n, all.iter().map(String::as_str));
+                let hint = if near.is_empty() {
+                    String::new()
+                } else {
+                    format!("\n  help: did you mean `{}`?", near.join("`, `"))
+                };
+                format!(
+                    "skeleton `{}` has no joint or effector `{n}`{hint}",
+                    skeleton.name()
+                )
+            })
+        })
+        .collect()
+}

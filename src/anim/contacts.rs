@@ -19,6 +19,17 @@
 //! contact is closed (one noisy frame does not split a step) and a run shorter than
 //! `min_duration` is dropped (a swing foot passing low and slow for a frame is no contact).
 //!
+//! A gap is also closed when the foot stays **low all through it**: between two slow
+//! stretches it slid along the floor, fast, and did not step (a step lifts it above
+//! `height`). Such a skid is exactly the skate a cleanup removes; splitting the contact
+//! there would leave it in. `scripts/walk.kin` without its pins shows it: the interpolated
+//! stance foot kinks at its keys and moves at up to 0.38 m/s for three frames in a row
+//! (its sole's central-difference speed at 0.533, 0.55, 0.567 s: 0.374, 0.377, 0.377 m/s)
+//! while it never leaves the floor; at the 0.3 m/s the right foot's second contact
+//! was found from 0.583 s instead of 0.5 s (a 3-frame run at 0.517 s dropped as noise).
+//! With the rule it is found from 0.517 s (one frame after the declared 0.5 s). The price:
+//! a deliberate shuffle, a foot slid along the floor between two stands, is one contact.
+//!
 //! # Where the foot is pinned
 //! At its MEAN position over the interval ([`ContactInterval::position`], a fixed target,
 //! [`IkTarget::Point`]). A skating foot drifts by some distance `s` over its contact; pinned
@@ -184,6 +195,18 @@ impl ContactParams {
         CONTACT_PARAMS.iter().find(|s| s.name == name)
     }
 
+    /// The value of the parameter `name` (SI units); an unknown name reads `min_duration`,
+    /// as every name here comes from [`CONTACT_PARAMS`].
+    #[must_use]
+    pub fn get(&self, name: &str) -> f64 {
+        match name {
+            "height" => self.height,
+            "speed" => self.speed,
+            "blend" => self.blend,
+            _ => self.min_duration,
+        }
+    }
+
     fn slot(&mut self, name: &str) -> &mut f64 {
         match name {
             "height" => &mut self.height,
@@ -299,18 +322,19 @@ pub fn contacts_on_path(
 ) -> (f64, Vec<ContactInterval>) {
     let n = path.len().min(times.len());
     let floor = path[..n].iter().map(|p| p.y).fold(f64::INFINITY, f64::min);
-    let low_slow: Vec<bool> = (0..n)
-        .map(|k| {
-            path[k].y - floor <= params.height
-                && horizontal_speed(times, &path[..n], k) <= params.speed
-        })
+    let low: Vec<bool> = path[..n]
+        .iter()
+        .map(|p| p.y - floor <= params.height)
         .collect();
-    // Runs of contact frames, as (first, last).
+    // Runs of contact frames, as (first, last). A gap is closed when it is short, or when
+    // the foot stays low all through it: it slid along the floor between two slow
+    // stretches (the skate to remove), it did not step.
     let mut runs: Vec<(usize, usize)> = Vec::new();
-    for k in (0..n).filter(|&k| low_slow[k]) {
+    for k in (0..n).filter(|&k| low[k] && horizontal_speed(times, &path[..n], k) <= params.speed) {
         match runs.last_mut() {
             Some(run) if run.1 + 1 == k => run.1 = k,
             Some(run) if times[k] - times[run.1] <= params.min_duration => run.1 = k,
+            Some(run) if low[run.1..k].iter().all(|&l| l) => run.1 = k,
             _ => runs.push((k, k)),
         }
     }
@@ -466,6 +490,30 @@ mod tests {
         let (_, found) = contacts_on_path(&times, &path, &ContactParams::default());
         assert_eq!(found.len(), 1, "{found:?}");
         assert_eq!((found[0].first, found[0].last), (0, 39));
+    }
+
+    #[test]
+    fn a_skid_along_the_floor_stays_inside_the_contact_and_a_step_does_not() {
+        let times = grid(60, 60.0);
+        // Standing, a 5-frame skid at 1 m/s on the floor, standing again.
+        let mut z = 0.0;
+        let mut path: Vec<DVec3> = (0..60)
+            .map(|k| {
+                if (20..25).contains(&k) {
+                    z += 1.0 / 60.0;
+                }
+                DVec3::new(0.0, 0.0, z)
+            })
+            .collect();
+        let (_, found) = contacts_on_path(&times, &path, &ContactParams::default());
+        assert_eq!(found.len(), 1, "{found:?}");
+        assert_eq!((found[0].first, found[0].last), (0, 59));
+        // The same with the foot lifted 5 cm during the move: a step, two contacts.
+        for p in &mut path[20..25] {
+            p.y = 0.05;
+        }
+        let (_, found) = contacts_on_path(&times, &path, &ContactParams::default());
+        assert_eq!(found.len(), 2, "{found:?}");
     }
 
     #[test]

@@ -28,6 +28,7 @@
 //! | `contacts.rs` | [`find_contacts`]: foot contacts found (low and slow), pinned ([`contact_tracks`]) |
 //! | `footskate.rs` | [`foot_skate`] (Kovar et al. 2002) and [`largest_step`] (pops) |
 //! | `cleanup.rs` | [`clean_up`]: contacts found, pinned, solved, skate before and after |
+//! | `cleanup_report.rs` | [`Cleaned::report`]: what a cleanup found and measured, as text |
 //! | `budget.rs` | the frame budget every sampler checks before it allocates ([`check_joint_frames`]) |
 //!
 //! # Conventions
@@ -43,6 +44,7 @@ mod bezier;
 mod bspline;
 mod budget;
 mod cleanup;
+mod cleanup_report;
 mod clip;
 mod clip_builder;
 mod contacts;
@@ -75,7 +77,7 @@ pub use budget::{
     DEFAULT_MAX_JOINT_FRAMES, FrameBudgetError, check_joint_frames, grid_frames, max_joint_frames,
     set_max_joint_frames,
 };
-pub use cleanup::{Cleaned, clean_up, find_feet, frame_clip};
+pub use cleanup::{Cleaned, clean_up, find_feet, frame_clip, resolve_feet};
 pub use clip::{Clip, GimbalMode};
 pub use clip_builder::ClipBuilder;
 pub use contacts::{

@@ -299,6 +299,9 @@ pub fn summary(model: &Model) -> String {
                 p.effector, p.range[0], p.range[1], p.drift_max, p.frames, p.drift_max_without
             );
         }
+        for c in &a.contacts {
+            out.push_str(&format!("  contact {c}\n"));
+        }
         for g in &a.goals {
             let _ = writeln!(
                 out,

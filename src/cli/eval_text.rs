@@ -36,7 +36,10 @@ pub fn eval_text(model: &Model, metrics: bool) -> String {
     if !metrics {
         out = out
             .lines()
-            .filter(|l| !l.trim_start().starts_with("pin "))
+            .filter(|l| {
+                let l = l.trim_start();
+                !(l.starts_with("pin ") || l.starts_with("contact "))
+            })
             .map(|l| format!("{l}\n"))
             .collect();
     }

@@ -12,9 +12,7 @@ use std::process::ExitCode;
 
 use super::script::print_diagnostics;
 use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
-use crate::export::{
-    BvhPositions, BvhReadOptions, FilePosition, ImportError, Imported, write_atomic,
-};
+use crate::export::{BvhPositions, BvhReadOptions, FilePosition, ImportError, write_atomic};
 pub use crate::import::{ImportFailure, ImportedScript, import_script};
 use crate::lang;
 
@@ -66,30 +64,6 @@ pub fn exit_code(failure: &ImportFailure) -> u8 {
         }
         _ => EXIT_SCRIPT_ERROR,
     }
-}
-
-/// The checked `.kin` text of `imported` (read from `source`, to be written as `output`), made
-/// by the writer `kinema import` uses ([`crate::import::imported_text`]): for commands that
-/// write a motion as a script (`kinema cleanup`, `kinema retarget`).
-///
-/// # Errors
-/// A message: nothing to write, or (a bug) a script that does not check.
-pub fn imported_kin_text(
-    imported: &Imported,
-    source: &Path,
-    output: &Path,
-) -> Result<String, String> {
-    let name = source.file_name().map_or_else(
-        || source.display().to_string(),
-        |n| n.to_string_lossy().into_owned(),
-    );
-    let (text, _) =
-        crate::import::imported_text(imported, &name, None).map_err(|e| e.to_string())?;
-    lang::check_source(&output.display().to_string(), &text).map_err(|d: lang::Diagnostics| {
-        print_diagnostics(&d.items);
-        "the script made does not check (a bug); nothing was written".to_owned()
-    })?;
-    Ok(text)
 }
 
 /// `kinema import FILE -o OUT.kin`. 85 lines: the checks, the import and the write, each

@@ -103,6 +103,7 @@ pub fn model_json(model: &Model, metrics: bool) -> Value {
     let mut animations = Map::new();
     let mut pins = Vec::new();
     let mut goals = Vec::new();
+    let mut contacts = Vec::new();
     for a in &model.animations {
         let Some(s) = model.skeleton(a.skeleton) else {
             continue;
@@ -126,6 +127,12 @@ pub fn model_json(model: &Model, metrics: bool) -> Value {
                 "drift_max": num(p.drift_max), "drift_max_without": num(p.drift_max_without),
             }));
         }
+        for c in &a.contacts {
+            contacts.push(json!({
+                "animation": c.animation, "effector": c.effector,
+                "range": [num(c.range[0]), num(c.range[1])], "frames": c.frames,
+            }));
+        }
         for g in &a.goals {
             goals.push(json!({
                 "animation": g.animation, "effector": g.effector,
@@ -140,7 +147,10 @@ pub fn model_json(model: &Model, metrics: bool) -> Value {
     doc.insert("poses".into(), Value::Object(poses));
     doc.insert("animations".into(), Value::Object(animations));
     if metrics {
-        doc.insert("metrics".into(), json!({"pins": pins, "goals": goals}));
+        doc.insert(
+            "metrics".into(),
+            json!({"pins": pins, "goals": goals, "contacts": contacts}),
+        );
     }
     Value::Object(doc)
 }

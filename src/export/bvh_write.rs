@@ -134,6 +134,7 @@ fn take(model: &Model, options: &ExportOptions) -> Result<(usize, BakedAnimation
         frames: vec![pose],
         pins: Vec::new(),
         goals: Vec::new(),
+        contacts: Vec::new(),
     };
     let anim = if let Some(name) = &options.animation {
         named_animation(model, name)?.clone()

@@ -152,6 +152,7 @@ impl ImportedAnimation {
             frames,
             pins: Vec::new(),
             goals: Vec::new(),
+            contacts: Vec::new(),
         }
     }
 }

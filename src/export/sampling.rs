@@ -152,6 +152,7 @@ pub fn resample_until(
         frames,
         pins: anim.pins.clone(),
         goals: anim.goals.clone(),
+        contacts: anim.contacts.clone(),
     })
 }
 

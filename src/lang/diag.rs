@@ -267,6 +267,20 @@ pub enum LangError {
         first: Option<SourceSpan>,
     },
 
+    /// A parameter that `pin ... auto(..)` does not take ([`crate::anim::CONTACT_PARAMS`]).
+    #[error("`auto` has no parameter `{name}`")]
+    #[diagnostic(code(kinema::unknown_param))]
+    UnknownContactParam {
+        /// The parameter.
+        name: String,
+        /// Where.
+        #[label("unknown parameter")]
+        span: SourceSpan,
+        /// Suggestion and the list of parameters.
+        #[help]
+        help: Option<String>,
+    },
+
     /// An option or assignment given twice.
     #[error("`{option}` is given twice")]
     #[diagnostic(code(kinema::duplicate_option), help("remove one of them"))]

@@ -1,5 +1,5 @@
 //! docs/language.md quotes the language's tables: the IK methods and their parameters, the
-//! interpolation modes and the expression functions. These tests generate those sections
+//! interpolation modes, the contact parameters and the expression functions. These tests generate those sections
 //! from the tables and fail when the document says something else
 //! (`KINEMA_BLESS=1 cargo test --lib reference_doc` rewrites them).
 
@@ -21,6 +21,26 @@ fn interpolations() -> String {
             _ => "coordinates; rotations use slerp",
         };
         let _ = writeln!(out, "| `{}` | {what} |", m.as_str());
+    }
+    out
+}
+
+/// The parameters of `pin A, B auto(..)`: the table `anim::CONTACT_PARAMS`.
+fn contacts() -> String {
+    let mut out = String::from(
+        "| parameter | unit | range | default | meaning |\n| --- | --- | --- | --- | --- |\n",
+    );
+    for p in crate::anim::CONTACT_PARAMS {
+        let _ = writeln!(
+            out,
+            "| `{}` | {} | {} to {} | `{}` | {} |",
+            p.name,
+            p.unit.name(),
+            p.min,
+            p.max,
+            p.default_text,
+            p.doc
+        );
     }
     out
 }
@@ -56,6 +76,7 @@ fn language_reference_quotes_the_tables() {
     for (name, body) in [
         ("methods", methods()),
         ("interpolations", interpolations()),
+        ("contacts", contacts()),
         ("functions", functions()),
         ("codes", crate::lang::diag_codes::markdown_table()),
     ] {

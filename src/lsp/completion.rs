@@ -20,6 +20,7 @@ enum Offer {
     Interpolations,
     Methods,
     Params,
+    ContactParams,
     Easings,
     Units,
     Skeletons,
@@ -40,6 +41,7 @@ const GOAL_OPTIONS: &[&str] = &[
     "using",
     "during",
     "blend",
+    "auto",
 ];
 
 /// The completions at byte `offset` of the document in `range_of` (which turns the
@@ -75,6 +77,9 @@ fn offers(ctx: &Context<'_>, src: &str) -> Vec<Offer> {
     let prev = ctx.back(0).map_or("", |t| t.text);
     if (prev == "(" || prev == ",") && method_of(ctx).is_some() {
         return vec![Offer::Params];
+    }
+    if (prev == "(" || prev == ",") && in_auto(ctx) {
+        return vec![Offer::ContactParams];
     }
     let statement_interpolate =
         |t: Option<&context::Tok<'_>>| t.is_some_and(|t| t.text == "interpolate" && t.first);
@@ -138,6 +143,14 @@ fn method_of<'s>(ctx: &Context<'s>) -> Option<&'s str> {
     let m = ctx.item.get(open.checked_sub(1)?)?;
     let u = ctx.item.get(open.checked_sub(2)?)?;
     (u.text == "using").then_some(m.text)
+}
+
+/// Whether the innermost open parenthesis is `auto(` (a `pin ... auto(..)` statement).
+fn in_auto(ctx: &Context<'_>) -> bool {
+    ctx.parens
+        .last()
+        .and_then(|&open| ctx.item.get(open.checked_sub(1)?))
+        .is_some_and(|t| t.text == "auto")
 }
 
 /// The skeleton the cursor's item works on: `on SKELETON`, or a solve's start pose's.
@@ -215,6 +228,22 @@ fn items(a: &Analysis, ctx: &Context<'_>, o: Offer, out: &mut Vec<CompletionItem
                     prm.name,
                     CompletionItemKind::PROPERTY,
                     Some(format!("{} (default {})", prm.range_text(), prm.default)),
+                );
+                it.documentation = Some(lsp_types::Documentation::String(prm.doc.to_owned()));
+                it.insert_text = Some(format!("{}: ", prm.name));
+                out.push(it);
+            }
+        }
+        Offer::ContactParams => {
+            for prm in crate::anim::CONTACT_PARAMS {
+                let mut it = item(
+                    prm.name,
+                    CompletionItemKind::PROPERTY,
+                    Some(format!(
+                        "{} (default {})",
+                        prm.range_text(),
+                        prm.default_text
+                    )),
                 );
                 it.documentation = Some(lsp_types::Documentation::String(prm.doc.to_owned()));
                 it.insert_text = Some(format!("{}: ", prm.name));

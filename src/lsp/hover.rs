@@ -336,5 +336,7 @@ fn number_text(n: &NumberLit) -> Option<String> {
         Unit::M => format!("{written} = {} m", num(v)),
         Unit::Cm => format!("{written} = {} m", num(v / 100.0)),
         Unit::Mm => format!("{written} = {} m", num(v / 1000.0)),
+        Unit::MPerS => format!("{written} = {} m/s", num(v)),
+        Unit::CmPerS => format!("{written} = {} m/s", num(v / 100.0)),
     })
 }

@@ -69,6 +69,50 @@ pub struct PinMetric {
     pub drift_max_without: f64,
 }
 
+/// A contact found by `pin A, B auto(..)` and pinned: an interval where the effector is low
+/// and slow in the motion the keys make ([`crate::anim::find_contacts`]). Its pin is a goal
+/// at the interval's mean position, measured among [`BakedAnimation::goals`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContactMetric {
+    /// The animation.
+    pub animation: String,
+    /// The effector.
+    pub effector: String,
+    /// Times of the first and last contact frame, seconds.
+    pub range: [f64; 2],
+    /// Frames in the interval.
+    pub frames: usize,
+}
+
+impl std::fmt::Display for ContactMetric {
+    /// `l_sole 0.000..0.533 s: 33 frames (found by `pin .. auto`, pinned)`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let [a, b] = self.range;
+        let frames = crate::plural::count(self.frames, "frame");
+        write!(
+            f,
+            "{} {a:.3}..{b:.3} s: {frames} (found by `pin .. auto`, pinned)",
+            self.effector
+        )
+    }
+}
+
+impl PinMetric {
+    /// The model's form of a bake's pin drift, named by its animation.
+    #[must_use]
+    pub fn of(animation: &str, p: &crate::anim::PinDrift) -> Self {
+        Self {
+            animation: animation.to_owned(),
+            effector: p.effector_name.clone(),
+            range: p.range,
+            blend: p.blend,
+            frames: p.frames,
+            drift_max: p.drift_max,
+            drift_max_without: p.drift_max_without,
+        }
+    }
+}
+
 /// The worst error of an IK goal over its declared range, measured on the sampled frames.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GoalMetric {
@@ -109,6 +153,8 @@ pub struct BakedAnimation {
     pub pins: Vec<PinMetric>,
     /// Worst error per IK goal (empty without goals).
     pub goals: Vec<GoalMetric>,
+    /// The contacts `pin A, B auto(..)` found and pinned (empty without such a pin).
+    pub contacts: Vec<ContactMetric>,
 }
 
 /// Everything a script defines, evaluated.

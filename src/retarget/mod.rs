@@ -5,6 +5,7 @@
 //! | `joint_map.rs` | [`JointMap`]: which source joint drives each target joint (names, map files) |
 //! | `transfer.rs` | [`Transfer`]: world-space rotations relative to each rest, rest alignment |
 //! | `project.rs` | a wanted local rotation onto a joint's degrees of freedom |
+//! | `report.rs` | [`Retargeted::report`]: what was matched and measured, as text |
 //! | this file | [`retarget`]: the whole job, root motion scaled, feet re-pinned |
 //!
 //! The job: each frame's rotations are transferred ([`Transfer`]); the root's position is
@@ -18,6 +19,7 @@
 
 mod joint_map;
 mod project;
+mod report;
 mod transfer;
 
 pub use joint_map::JointMap;

@@ -395,6 +395,7 @@ fn save_animation(a: &AnimHandle, s: &SharedSink) -> RhaiResult<()> {
             frames: baked.frames,
             pins: Vec::new(),
             goals: Vec::new(),
+            contacts: Vec::new(),
         };
         return lock(s).add_animation(anim);
     }
@@ -413,6 +414,7 @@ fn save_animation(a: &AnimHandle, s: &SharedSink) -> RhaiResult<()> {
         frames: std::mem::take(&mut st.frames),
         pins: Vec::new(),
         goals: Vec::new(),
+        contacts: Vec::new(),
     };
     st.saved = true;
     lock(s).add_animation(anim)

@@ -198,6 +198,7 @@ pub fn walk(skeleton: &Skeleton, seconds: f64, fps: f64) -> BakedAnimation {
         frames,
         pins: Vec::new(),
         goals: Vec::new(),
+        contacts: Vec::new(),
     }
 }
 

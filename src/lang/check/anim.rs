@@ -8,12 +8,13 @@ use crate::lang::ast::{
 };
 use crate::lang::check::Checker;
 use crate::lang::check::anim_tracks::{TrackSpan, warn_tracks};
+use crate::lang::check::contact::contact_params;
 use crate::lang::check::expr::{Env, Poison, Sink, V, scalar, time, vec3};
 use crate::lang::check::goal::{goal, positive};
 use crate::lang::check::pose::{REST, body, find_joint};
 use crate::lang::check::program::{
-    AnimationDef, IkTrackDef, JointKindDef, KeyDef, KeyValueDef, Origin, PinDef, SkeletonDef,
-    TargetDef,
+    AnimationDef, AutoPinDef, IkTrackDef, JointKindDef, KeyDef, KeyValueDef, Origin, PinDef,
+    SkeletonDef, TargetDef,
 };
 use crate::lang::check::value::fmt_num;
 use crate::lang::diag::LangError;
@@ -113,6 +114,37 @@ impl Checker<'_> {
                     });
                 }
             }
+            AnimStmt::PinAuto {
+                effectors,
+                params,
+                span,
+            } => {
+                let mut points: Vec<V<usize>> =
+                    effectors.iter().map(|e| find_joint(sk, e, sink)).collect();
+                // One effector twice would be two pins pulling it at once.
+                for (i, e) in effectors.iter().enumerate() {
+                    if let Some(first) = effectors[..i].iter().find(|f| f.name == e.name) {
+                        sink.errors.push(LangError::DuplicateOption {
+                            option: e.name.clone(),
+                            span: e.span.into(),
+                            first: first.span.into(),
+                        });
+                        points[i] = Err(Poison);
+                    }
+                }
+                let params = contact_params(params, &env, sink);
+                let points: Option<Vec<usize>> = points.into_iter().map(Result::ok).collect();
+                if let (Some(effectors), Ok(params)) = (points, params) {
+                    st.def.auto_pins.push(AutoPinDef {
+                        effectors,
+                        params,
+                        origin: Origin {
+                            file: st.file,
+                            span: *span,
+                        },
+                    });
+                }
+            }
         }
     }
 
@@ -206,6 +238,7 @@ impl AnimState {
             interp: Vec::new(),
             ik: Vec::new(),
             pins: Vec::new(),
+            auto_pins: Vec::new(),
             origin: Origin {
                 file,
                 span: a.name.span,

@@ -179,6 +179,8 @@ fn number(value: f64, unit: Option<Unit>, span: Span, env: &Env<'_>, sink: &mut 
         Some(Unit::M) => (value, Dim::Length),
         Some(Unit::Cm) => (value / 100.0, Dim::Length),
         Some(Unit::Mm) => (value / 1000.0, Dim::Length),
+        Some(Unit::MPerS) => (value, Dim::Speed),
+        Some(Unit::CmPerS) => (value / 100.0, Dim::Speed),
     };
     Ok(Value::Num(finite(v, span, sink)?, d))
 }
@@ -399,6 +401,7 @@ fn unit_help(d: Dim) -> Option<String> {
     match d {
         Dim::Angle => Some("give the number a unit: `30deg` or `0.5rad`".to_owned()),
         Dim::Time => Some("give the number a unit: `0.5s`, `250ms` or `12f`".to_owned()),
+        Dim::Speed => Some("give the number a unit: `0.3m/s` or `30cm/s`".to_owned()),
         _ => None,
     }
 }
@@ -428,6 +431,11 @@ pub(crate) fn dim_ok(x: f64, d: Dim, want: Dim, span: Span, sink: &mut Sink) -> 
             expected: "a time",
             span: span.into(),
             help: Some(format!("write `{0}s`, `{0}ms` or `{0}f`", fmt_num(x))),
+        }),
+        (Dim::Scalar, Dim::Speed) => sink.push(LangError::MissingUnit {
+            expected: "a speed",
+            span: span.into(),
+            help: Some(format!("write `{0}m/s` or `{0}cm/s`", fmt_num(x))),
         }),
         _ => mismatch(sink, want.article(), d.article(), span, unit_help(want)),
     }
@@ -467,6 +475,7 @@ pub(crate) fn tuple_of(
         Dim::Angle => "angle",
         Dim::Length => "length",
         Dim::Time => "time",
+        Dim::Speed => "speed",
         Dim::Scalar => "number",
     };
     let plural = |k: usize| {

@@ -168,12 +168,7 @@ pub(crate) fn using(u: &Using, env: &Env<'_>, sink: &mut Sink) -> V<SolverSpec> 
             bad = true;
             continue;
         };
-        if let Some(first) = seen.insert(pname.name.as_str(), pname.span) {
-            sink.errors.push(LangError::DuplicateOption {
-                option: pname.name.clone(),
-                span: pname.span.into(),
-                first: first.into(),
-            });
+        if !given_once(&mut seen, pname, sink) {
             bad = true;
             continue;
         }
@@ -203,6 +198,24 @@ pub(crate) fn using(u: &Using, env: &Env<'_>, sink: &mut Sink) -> V<SolverSpec> 
         }
     }
     if bad { Err(Poison) } else { Ok(spec) }
+}
+
+/// Records the option `name` as given; `false` (after `kinema::duplicate_option`, pointing
+/// at both) when `seen` holds it already.
+pub(crate) fn given_once<'a>(
+    seen: &mut HashMap<&'a str, Span>,
+    name: &'a Ident,
+    sink: &mut Sink,
+) -> bool {
+    let Some(first) = seen.insert(name.name.as_str(), name.span) else {
+        return true;
+    };
+    sink.errors.push(LangError::DuplicateOption {
+        option: name.name.clone(),
+        span: name.span.into(),
+        first: first.into(),
+    });
+    false
 }
 
 /// The row of the one table of IK methods that `method` names, or

@@ -22,6 +22,7 @@
 mod anim;
 mod anim_tracks;
 mod call;
+mod contact;
 mod expr;
 mod generate;
 mod goal;

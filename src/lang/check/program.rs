@@ -245,6 +245,8 @@ pub struct AnimationDef {
     pub ik: Vec<IkTrackDef>,
     /// Pinned effectors over time ranges.
     pub pins: Vec<PinDef>,
+    /// Effectors pinned over the contacts found in the motion (`pin A, B auto(..)`).
+    pub auto_pins: Vec<AutoPinDef>,
     /// Where it is declared.
     pub origin: Origin,
 }
@@ -286,6 +288,18 @@ pub struct IkTrackDef {
     pub range: (f64, f64),
     /// Blend-in/out time (seconds).
     pub blend: f64,
+}
+
+/// `pin A, B auto(name: value, ...)`: each effector pinned over the intervals where it is
+/// low and slow in the keyed motion ([`crate::anim::find_contacts`]).
+#[derive(Clone, Debug)]
+pub struct AutoPinDef {
+    /// The effectors (skeleton point indices, as [`PinDef::effector`]).
+    pub effectors: Vec<usize>,
+    /// The detection settings: the table's defaults with the written ones set.
+    pub params: crate::anim::ContactParams,
+    /// Where it is written.
+    pub origin: Origin,
 }
 
 /// `pin EFF during t0..t1 [blend T]`.

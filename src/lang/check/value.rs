@@ -19,6 +19,8 @@ pub enum Dim {
     Angle,
     /// Seconds.
     Time,
+    /// Metres per second (`0.3m/s`).
+    Speed,
 }
 
 impl Dim {
@@ -30,6 +32,7 @@ impl Dim {
             Dim::Length => "a length",
             Dim::Angle => "an angle",
             Dim::Time => "a time",
+            Dim::Speed => "a speed",
         }
     }
 }
@@ -136,6 +139,7 @@ impl fmt::Display for Shown {
             Dim::Angle => write!(f, "{}deg", fmt_num(self.0.to_degrees())),
             Dim::Length => write!(f, "{} m", fmt_num(self.0)),
             Dim::Time => write!(f, "{} s", fmt_num(self.0)),
+            Dim::Speed => write!(f, "{} m/s", fmt_num(self.0)),
             Dim::Scalar => write!(f, "{}", fmt_num(self.0)),
         }
     }

@@ -7,7 +7,8 @@ use super::layout::Layout;
 use super::number::Numbers;
 use super::skeleton::ident;
 use super::values::body;
-use crate::lang::ast::{AnimStmt, Animation, Easing, Expr, Key, KeyValue, Range, Span};
+use crate::anim::{CONTACT_PARAMS, ContactParams, ContactUnit};
+use crate::lang::ast::{AnimStmt, Animation, Easing, Expr, Ident, Key, KeyValue, Range, Span};
 use crate::lang::check::program::{AnimationDef, KeyValueDef, SkeletonDef};
 
 /// Identifiers the animation refers to.
@@ -119,6 +120,37 @@ fn tracks(
             span: layout.leaf(),
         });
     }
+    for (k, auto) in a.auto_pins.iter().enumerate() {
+        nums.here = format!("animation {}, auto pin {k}", a.name);
+        stmts.push(AnimStmt::PinAuto {
+            effectors: auto
+                .effectors
+                .iter()
+                .map(|&e| joint(e).unwrap_or_else(|| ident("")))
+                .collect(),
+            params: contact_params(&auto.params, nums),
+            span: layout.leaf(),
+        });
+    }
+}
+
+/// The parameters that differ from the table's defaults, in the table's order, each in
+/// its row's unit (metres bare, speeds `m/s`, times `s`).
+fn contact_params(params: &ContactParams, nums: &mut Numbers) -> Vec<(Ident, Expr)> {
+    let default = ContactParams::default();
+    CONTACT_PARAMS
+        .iter()
+        .filter(|spec| params.get(spec.name) != default.get(spec.name))
+        .map(|spec| {
+            let v = params.get(spec.name);
+            let e = match spec.unit {
+                ContactUnit::Length => nums.scalar(v),
+                ContactUnit::Speed => nums.speed(v),
+                ContactUnit::Time => nums.seconds(v),
+            };
+            (ident(spec.name), e)
+        })
+        .collect()
 }
 
 /// `t0..t1` in seconds.

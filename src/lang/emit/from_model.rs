@@ -124,6 +124,7 @@ pub fn keyed_animation(
         interp: Vec::new(),
         ik: Vec::new(),
         pins: Vec::new(),
+        auto_pins: Vec::new(),
         origin: NOWHERE,
     }
 }

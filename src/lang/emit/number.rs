@@ -59,6 +59,11 @@ impl Numbers {
         self.literal(v, Some(Unit::S))
     }
 
+    /// A speed in metres per second, `0.3m/s`.
+    pub fn speed(&mut self, v: f64) -> Expr {
+        self.literal(v, Some(Unit::MPerS))
+    }
+
     /// An angle in radians: `30deg` when exact, else `0.5235987755982988rad`.
     pub fn angle(&mut self, rad: f64) -> Expr {
         match exact_degrees(rad) {

@@ -99,6 +99,8 @@ pub struct BakeRequest<'a> {
     pub ik: Vec<IkTrackRequest<'a>>,
     /// Pinned effectors over time ranges.
     pub pins: Vec<PinRequest>,
+    /// Effectors pinned over the contacts found in the keyed motion.
+    pub auto_pins: Vec<AutoPinRequest>,
 }
 
 /// `ik ... during t0..t1 [blend T]` lowered.
@@ -124,6 +126,17 @@ pub struct PinRequest {
     pub range: (f64, f64),
     /// Blend-in/out time, seconds.
     pub blend: f64,
+}
+
+/// `pin A, B auto(..)` lowered: the contacts of each point are found in the motion the
+/// keys make (without IK) and each is pinned ([`crate::anim::find_contacts`],
+/// [`crate::anim::contact_tracks`]).
+#[derive(Clone, Debug)]
+pub struct AutoPinRequest {
+    /// The points whose contacts are found.
+    pub effectors: Vec<PointId>,
+    /// The detection settings.
+    pub params: crate::anim::ContactParams,
 }
 
 /// Solves IK goals and bakes animations for the evaluator.

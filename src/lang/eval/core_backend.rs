@@ -16,7 +16,7 @@ use crate::lang::ast::InterpMode;
 use crate::lang::eval::backend::{
     Backend, BakeRequest, GoalRequest, KeyRequest, KeyframeRequest, SolveRequest, TargetRequest,
 };
-use crate::model::{BakedAnimation, GoalMetric, PinMetric, SolveSummary};
+use crate::model::{BakedAnimation, ContactMetric, GoalMetric, PinMetric, SolveSummary};
 use crate::pose::Pose;
 use crate::skeleton::{JointId, JointKind};
 
@@ -107,12 +107,15 @@ impl Backend for CoreBackend {
     fn bake(&self, req: &BakeRequest<'_>) -> Result<BakedAnimation, String> {
         let fps = self.fps_override.or(req.fps).unwrap_or(DEFAULT_FPS);
         let clip = build_clip(req).map_err(|e| e.to_string())?;
-        let tracks = ik_tracks(req).map_err(|e| e.to_string())?;
+        let mut tracks = ik_tracks(req).map_err(|e| e.to_string())?;
+        let contacts = auto_pins(req, &clip, fps, &mut tracks).map_err(|e| e.to_string())?;
         let mut solver = anim::IkFrameSolver::default();
         solver.cancel = self.cancel.clone();
         let baked = anim::bake_until(req.skeleton, &clip, fps, &tracks, &mut solver, &self.cancel)
             .map_err(|e| e.to_string())?;
-        Ok(baked_animation(req, baked))
+        let mut out = baked_animation(req, baked);
+        out.contacts = contact_metrics(req.name, &contacts);
+        Ok(out)
     }
 
     fn is_cancelled(&self) -> bool {
@@ -149,6 +152,48 @@ fn ik_tracks(req: &BakeRequest<'_>) -> Result<Vec<IkTrack>, anim::AnimError> {
     Ok(tracks)
 }
 
+/// The contacts of `req`'s `pin A, B auto(..)` statements, found in `clip` sampled at `fps`
+/// without IK (the motion the keys make), each pinned: their tracks join `tracks`.
+fn auto_pins(
+    req: &BakeRequest<'_>,
+    clip: &anim::Clip,
+    fps: f64,
+    tracks: &mut Vec<IkTrack>,
+) -> Result<Vec<anim::FootContacts>, anim::AnimError> {
+    if req.auto_pins.is_empty() {
+        return Ok(Vec::new());
+    }
+    let plain = anim::bake_plain(req.skeleton, clip, fps)?;
+    let mut found = Vec::new();
+    for auto in &req.auto_pins {
+        let contacts = anim::find_contacts(
+            req.skeleton,
+            &plain.times,
+            &plain.frames,
+            &auto.effectors,
+            &auto.params,
+        );
+        tracks.extend(anim::contact_tracks(req.skeleton, &contacts, &auto.params)?);
+        found.extend(contacts);
+    }
+    Ok(found)
+}
+
+/// One metric per contact found, named by the animation.
+fn contact_metrics(animation: &str, contacts: &[anim::FootContacts]) -> Vec<ContactMetric> {
+    contacts
+        .iter()
+        .flat_map(|foot| {
+            foot.intervals.iter().map(|c| ContactMetric {
+                animation: animation.to_owned(),
+                effector: foot.effector_name.clone(),
+                range: [c.start, c.end],
+                frames: c.frames(),
+            })
+        })
+        .collect()
+}
+
 /// A moving target `path { t: (x, y, z) .. }`: one curve per world axis (metres).
 fn path_target(mode: InterpMode, keys: &[(f64, DVec3)]) -> Result<IkTarget, anim::AnimError> {
     let interp = scalar_interp(mode).unwrap_or(Interpolation::Linear);
@@ -175,15 +220,7 @@ fn baked_animation(req: &BakeRequest<'_>, baked: anim::Baked) -> BakedAnimation 
         .metrics
         .pins
         .iter()
-        .map(|p| PinMetric {
-            animation: name.clone(),
-            effector: p.effector_name.clone(),
-            range: p.range,
-            blend: p.blend,
-            frames: p.frames,
-            drift_max: p.drift_max,
-            drift_max_without: p.drift_max_without,
-        })
+        .map(|p| PinMetric::of(&name, p))
         .collect();
     let goals = baked
         .metrics
@@ -208,6 +245,7 @@ fn baked_animation(req: &BakeRequest<'_>, baked: anim::Baked) -> BakedAnimation 
         frames: baked.frames,
         pins,
         goals,
+        contacts: Vec::new(),
     }
 }
 

@@ -23,8 +23,8 @@ use crate::lang::check::program::{
 };
 use crate::lang::diag::LangError;
 use crate::lang::eval::backend::{
-    Backend, BakeRequest, GoalRequest, IkTrackRequest, KeyRequest, KeyframeRequest, PinRequest,
-    SolveRequest, TargetRequest,
+    AutoPinRequest, Backend, BakeRequest, GoalRequest, IkTrackRequest, KeyRequest, KeyframeRequest,
+    PinRequest, SolveRequest, TargetRequest,
 };
 use crate::lang::report::{Diagnostic, Diagnostics};
 use crate::model::{Model, NamedPose, SkeletonIndex};
@@ -226,6 +226,14 @@ impl Lowering<'_> {
                     effector: point(sk, sdef, p.effector),
                     range: p.range,
                     blend: p.blend,
+                })
+                .collect(),
+            auto_pins: a
+                .auto_pins
+                .iter()
+                .map(|p| AutoPinRequest {
+                    effectors: p.effectors.iter().map(|&e| point(sk, sdef, e)).collect(),
+                    params: p.params,
                 })
                 .collect(),
         };

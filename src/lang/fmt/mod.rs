@@ -466,6 +466,24 @@ impl Printer<'_> {
                     self.out.push_str(&effector.name);
                     self.during(during, blend.as_ref());
                 }
+                AnimStmt::PinAuto {
+                    effectors,
+                    params,
+                    span,
+                } => {
+                    self.begin(span.start);
+                    self.out.push_str("pin ");
+                    for (i, e) in effectors.iter().enumerate() {
+                        if i > 0 {
+                            self.out.push_str(", ");
+                        }
+                        self.out.push_str(&e.name);
+                    }
+                    self.out.push_str(" auto");
+                    if !params.is_empty() {
+                        self.params(params);
+                    }
+                }
             }
             self.end_line();
         }

@@ -416,6 +416,17 @@ impl Builder<'_> {
                 self.joint_ref(skel, effector);
                 self.times(&during.lo, &during.hi, blend.as_ref());
             }
+            AnimStmt::PinAuto {
+                effectors, params, ..
+            } => {
+                for e in effectors {
+                    self.joint_ref(skel, e);
+                }
+                let fps = self.fps;
+                for (_, e) in params {
+                    self.expr(e, fps);
+                }
+            }
         }
     }
 

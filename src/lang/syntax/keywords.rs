@@ -39,6 +39,7 @@ pub const KEYWORDS: &[&str] = &[
     "pin",
     "during",
     "blend",
+    "auto",
     "path",
     "quat",
     "rot",

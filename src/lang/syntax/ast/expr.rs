@@ -22,11 +22,15 @@ pub enum Unit {
     Cm,
     /// Millimetres (length).
     Mm,
+    /// Metres per second (speed): `0.3m/s`.
+    MPerS,
+    /// Centimetres per second (speed): `30cm/s`.
+    CmPerS,
 }
 
 impl Unit {
     /// Every unit, the one table the parser, the checker and the messages read.
-    pub const ALL: [Unit; 8] = [
+    pub const ALL: [Unit; 10] = [
         Unit::Deg,
         Unit::Rad,
         Unit::S,
@@ -35,15 +39,18 @@ impl Unit {
         Unit::M,
         Unit::Cm,
         Unit::Mm,
+        Unit::MPerS,
+        Unit::CmPerS,
     ];
 
-    /// What the unit measures: "angle", "time" or "length".
+    /// What the unit measures: "angle", "time", "length" or "speed".
     #[must_use]
     pub const fn quantity(self) -> &'static str {
         match self {
             Unit::Deg | Unit::Rad => "angle",
             Unit::S | Unit::Ms | Unit::F => "time",
             Unit::M | Unit::Cm | Unit::Mm => "length",
+            Unit::MPerS | Unit::CmPerS => "speed",
         }
     }
 
@@ -91,6 +98,8 @@ impl Unit {
             Unit::M => "m",
             Unit::Cm => "cm",
             Unit::Mm => "mm",
+            Unit::MPerS => "m/s",
+            Unit::CmPerS => "cm/s",
         }
     }
 

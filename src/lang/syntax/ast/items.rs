@@ -339,6 +339,16 @@ pub enum AnimStmt {
         /// Span of the statement.
         span: Span,
     },
+    /// `pin EFF, EFF auto(name: value, ...)`: each effector pinned over the contacts found
+    /// in the motion (low and slow: [`crate::anim::CONTACT_PARAMS`]).
+    PinAuto {
+        /// The effectors, at least one.
+        effectors: Vec<Ident>,
+        /// `name: value` parameters, in written order.
+        params: Vec<(Ident, Expr)>,
+        /// Span of the statement.
+        span: Span,
+    },
 }
 
 /// `TIME: POSE` or `TIME: { partial pose }` with options.

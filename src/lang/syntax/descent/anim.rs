@@ -2,7 +2,7 @@
 //! `grammar/kinema.pest` writes them.
 
 use crate::lang::ast::*;
-use crate::lang::syntax::descent::body::{goal_head, interp_mode, pose_body};
+use crate::lang::syntax::descent::body::{goal_head, interp_mode, paren_params, pose_body};
 use crate::lang::syntax::descent::cursor::Cursor;
 use crate::lang::syntax::descent::expr::{expr, range};
 use crate::lang::syntax::descent::tokens::{ident, kw, lit, word};
@@ -27,7 +27,7 @@ pub(crate) fn animation_item(c: &mut Cursor<'_>) -> Option<Animation> {
 }
 
 /// `anim_stmt = _{ fps_stmt | loop_stmt | clamp_stmt | interp_stmt | ik_track |
-/// pin_track | key }`: a keyword statement is tried where its keyword stands, and a key
+/// pin_track | pin_auto | key }`: a keyword statement is tried where its keyword stands, and a key
 /// (whose time may be a name such as `fps`) after it fails.
 fn stmt(c: &mut Cursor<'_>) -> Option<AnimStmt> {
     let start = c.pos;
@@ -69,23 +69,41 @@ fn stmt(c: &mut Cursor<'_>) -> Option<AnimStmt> {
                 span: s,
             })
         }),
-        b'p' if c.at_keyword("pin") => c.attempt(|c| {
-            kw(c, "pin")?;
-            let effector = ident(c)?;
-            let (during, blend) = during_blend(c)?;
-            Some(AnimStmt::Pin {
-                effector,
-                during,
-                blend,
-                span: span(c),
+        b'p' if c.at_keyword("pin") => c
+            .attempt(|c| {
+                kw(c, "pin")?;
+                let effector = ident(c)?;
+                let (during, blend) = during_blend(c)?;
+                Some(AnimStmt::Pin {
+                    effector,
+                    during,
+                    blend,
+                    span: span(c),
+                })
             })
-        }),
+            .or_else(|| c.attempt(|c| pin_auto(c, start))),
         _ => None,
     };
     if keyword.is_some() || c.bail {
         return keyword;
     }
     key(c).map(AnimStmt::Key)
+}
+
+/// `pin_auto = { kw_pin ~ ident ~ ("," ~ ident)* ~ kw_auto ~ ("(" ~ (param ~ ("," ~
+/// param)* ~ ","?)? ~ ")")? }`, the statement starting at `start`.
+fn pin_auto(c: &mut Cursor<'_>, start: usize) -> Option<AnimStmt> {
+    kw(c, "pin")?;
+    let effectors = c.comma_list(ident)?;
+    c.skip();
+    // As pest has it: the skip after `auto` belongs to the statement even without `(..)`.
+    kw(c, "auto")?;
+    let params = c.attempt(paren_params).unwrap_or_default();
+    Some(AnimStmt::PinAuto {
+        effectors,
+        params,
+        span: Span::new(start, c.pos),
+    })
 }
 
 /// `during ~ blend_opt?` with `during = { kw_during ~ range }` and

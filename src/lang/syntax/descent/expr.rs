@@ -175,6 +175,13 @@ fn quantity(c: &mut Cursor<'_>) -> Option<Built> {
     let unit = match c.name_end() {
         None => None,
         Some(end) => {
+            // `unit = @{ (ASCII_ALPHA | "_") ~ ident_char* ~ ("/s" ~ !ident_char)? }`.
+            let rest = &c.src.as_bytes()[end..];
+            let per_s = rest.starts_with(b"/s")
+                && !rest
+                    .get(2)
+                    .is_some_and(|b| b.is_ascii_alphanumeric() || *b == b'_');
+            let end = if per_s { end + 2 } else { end };
             let unit = Unit::from_suffix(&c.src[c.pos..end]);
             if unit.is_none() {
                 c.bail = true;

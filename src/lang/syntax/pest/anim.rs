@@ -86,6 +86,22 @@ fn stmt(p: P<'_>) -> R<AnimStmt> {
                 span,
             }
         }
+        Rule::pin_auto => {
+            let mut effectors = Vec::new();
+            let mut params = Vec::new();
+            for c in children(p) {
+                match c.as_rule() {
+                    Rule::ident => effectors.push(ident(&c)),
+                    Rule::param => params.push(c),
+                    r => unreachable!("pin_auto rule {r:?}"),
+                }
+            }
+            AnimStmt::PinAuto {
+                effectors,
+                params: super::body::params(params.into_iter())?,
+                span,
+            }
+        }
         Rule::key => AnimStmt::Key(key(p)?),
         r => unreachable!("animation statement rule {r:?}"),
     })

@@ -68,6 +68,7 @@ pub(crate) fn describe(rule: Rule) -> Option<&'static str> {
             "an interpolation: step, linear, bezier, catmull-rom, bspline, slerp, nlerp, squad or euler"
         }
         pin_track => "`pin`",
+        pin_auto => "`pin EFFECTOR, ... auto(...)`",
         during => "`during`",
         blend_opt => "`blend`",
         key => "a key `TIME: POSE`",
@@ -120,6 +121,7 @@ fn keyword(rule: Rule) -> Option<&'static str> {
         kw_pin => "`pin`",
         kw_during => "`during`",
         kw_blend => "`blend`",
+        kw_auto => "`auto`",
         kw_path => "`path`",
         kw_quat => "`quat`",
         kw_rot => "`rot`",

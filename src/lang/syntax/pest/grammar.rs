@@ -67,6 +67,7 @@ pub(crate) fn is_keyword(rule: Rule) -> bool {
             | kw_pin
             | kw_during
             | kw_blend
+            | kw_auto
             | kw_path
             | kw_quat
             | kw_rot

@@ -1,0 +1,82 @@
+//! Checking `pin A, B auto(name: value, ...)`: each parameter a row of the one table of
+//! contact parameters ([`crate::anim::CONTACT_PARAMS`], which `kinema cleanup`'s flags, the
+//! LSP and the REPL read too), in its row's unit and range, given once.
+
+use foldhash::{HashMap, HashMapExt as _};
+
+use crate::anim::{CONTACT_PARAMS, ContactParams, ContactUnit};
+use crate::lang::ast::{Expr, Ident, Span};
+use crate::lang::check::expr::{Env, Poison, Sink, V, quantity};
+use crate::lang::check::goal::given_once;
+use crate::lang::check::value::Dim;
+use crate::lang::diag::LangError;
+use crate::lang::suggest::did_you_mean;
+
+/// The language's dimension of a contact parameter's unit.
+fn dim(unit: ContactUnit) -> Dim {
+    match unit {
+        ContactUnit::Length => Dim::Length,
+        ContactUnit::Speed => Dim::Speed,
+        ContactUnit::Time => Dim::Time,
+    }
+}
+
+/// The table's parameters as the help lists them: `height (2cm), speed (0.3m/s), ...`.
+fn param_list() -> String {
+    CONTACT_PARAMS
+        .iter()
+        .map(|p| format!("{} ({})", p.name, p.default_text))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The contact parameters `params` set over the table's defaults; every bad one reported.
+pub(crate) fn contact_params(
+    params: &[(Ident, Expr)],
+    env: &Env<'_>,
+    sink: &mut Sink,
+) -> V<ContactParams> {
+    let mut out = ContactParams::default();
+    let mut seen: HashMap<&str, Span> = HashMap::new();
+    let mut bad = false;
+    for (name, e) in params {
+        let Some(spec) = ContactParams::spec(&name.name) else {
+            let list = param_list();
+            let help = match did_you_mean(&name.name, CONTACT_PARAMS.iter().map(|p| p.name)) {
+                Some(d) => format!("{d} `auto` takes: {list}"),
+                None => format!("`auto` takes: {list}"),
+            };
+            sink.errors.push(LangError::UnknownContactParam {
+                name: name.name.clone(),
+                span: name.span.into(),
+                help: Some(help),
+            });
+            bad = true;
+            continue;
+        };
+        if !given_once(&mut seen, name, sink) {
+            bad = true;
+            continue;
+        }
+        let Ok(value) = quantity(e, dim(spec.unit), env, sink) else {
+            bad = true;
+            continue;
+        };
+        if let Err(err) = out.set(spec.name, value) {
+            sink.errors.push(LangError::Value {
+                message: err.to_string(),
+                label: "out of range".to_owned(),
+                span: e.span.into(),
+                help: Some(format!(
+                    "`{}`: {}, default {} ({})",
+                    spec.name,
+                    spec.range_text(),
+                    spec.default_text,
+                    spec.doc
+                )),
+            });
+            bad = true;
+        }
+    }
+    if bad { Err(Poison) } else { Ok(out) }
+}
