@@ -263,6 +263,14 @@ fn completion_by_context() {
     let got = complete(&mut c, &format!("{anim}\n  interpolate "), "\n}\n");
     assert_eq!(got.first().map(String::as_str), Some("*"));
     assert!(got.contains(&"elbow".to_owned()));
+    // `pin .. auto(`: the contact table's parameters.
+    assert_eq!(
+        complete(&mut c, &format!("{anim}\n  pin hand auto("), ")\n}\n"),
+        kinema::anim::CONTACT_PARAMS
+            .iter()
+            .map(|p| p.name.to_owned())
+            .collect::<Vec<_>>()
+    );
     assert_eq!(
         complete(&mut c, &format!("{anim}\n  pin "), "\n}\n")
             .first()
@@ -275,7 +283,7 @@ fn completion_by_context() {
             &format!("{anim}\n  1s: {{ elbow = 30de"),
             "g }\n}\n"
         ),
-        ["deg", "rad", "s", "ms", "f", "m", "cm", "mm"]
+        ["deg", "rad", "s", "ms", "f", "m", "cm", "mm", "m/s", "cm/s"]
     );
     assert_eq!(complete(&mut c, &format!("{head}pose p on "), ""), ["arm"]);
     assert_eq!(
