@@ -24,8 +24,8 @@ use paths::named_paths;
 /// Layers from the bottom up; each may use only the layers before it.
 const LAYERS: &[&str] = &[
     "plural", "files", "math", "skeleton", "pose", "fk", "ik", "anim", "rigs", "model", "report",
-    "retarget", "lang", "export", "import", "render", "fuzz", "script", "batch", "lsp", "preview",
-    "repl", "cli",
+    "retarget", "lang", "export", "import", "render", "fuzz", "script", "motion", "batch", "lsp",
+    "preview", "repl", "cli",
 ];
 
 /// What a layer may use besides lower layers (sibling presentation layers sit side by side).
@@ -192,19 +192,6 @@ fn every_evasion_fails_the_check() {
     });
 }
 
-/// Files of `src/cli/` not yet held to the argument-handling rules, each with the work that
-/// moves its logic into the library; remove a line once that work lands.
-const CLI_EXEMPT: &[(&str, &str)] = &[
-    // Moved by the IK bench work (the `ik-cases/1` reader and the solver runs).
-    ("ik_bench.rs", "the IK bench work"),
-    // Moved by the motion-in work (foot contacts, pins and the cleaned motion).
-    ("cleanup.rs", "the motion-in work"),
-    // Moved by the motion-in work (retargeting a motion onto a script's skeleton).
-    ("retarget_cmd.rs", "the motion-in work"),
-    // Moved by the motion-in work (reading a motion file for cleanup and retarget).
-    ("motion_in.rs", "the motion-in work"),
-];
-
 #[test]
 fn cli_holds_argument_handling_only() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
@@ -213,20 +200,7 @@ fn cli_holds_argument_handling_only() {
     files.sort();
     let mut problems = Vec::new();
     let mut checked = 0;
-    for (name, work) in CLI_EXEMPT {
-        assert!(
-            src.join("cli").join(name).is_file(),
-            "src/cli/{name} is gone: remove its exemption ({work})"
-        );
-    }
     for file in &files {
-        let name = file.file_name().map(|n| n.to_string_lossy().into_owned());
-        if CLI_EXEMPT
-            .iter()
-            .any(|(exempt, _)| name.as_deref() == Some(*exempt))
-        {
-            continue;
-        }
         let Ok(text) = fs::read_to_string(file) else {
             continue;
         };
@@ -238,7 +212,7 @@ fn cli_holds_argument_handling_only() {
             &module,
         ));
     }
-    assert!(checked >= 8, "only {checked} files of src/cli/ were read");
+    assert!(checked >= 12, "only {checked} files of src/cli/ were read");
     assert!(
         problems.is_empty(),
         "src/cli/ holds more than argument handling:\n{}",

@@ -59,7 +59,8 @@ fn method_named(name: &str) -> Result<Method, (u8, String)> {
     })
 }
 
-fn run_inner(args: &IkBenchArgs) -> Result<(), (u8, String)> {
+/// The methods to show and the one `--raw` writes, after checking `--repeat`.
+fn methods_of(args: &IkBenchArgs) -> Result<(Vec<Method>, Method), (u8, String)> {
     if !(1..=MAX_REPEAT).contains(&args.repeat) {
         return Err((
             EXIT_USAGE,
@@ -79,10 +80,19 @@ fn run_inner(args: &IkBenchArgs) -> Result<(), (u8, String)> {
         None => Method::ALL.to_vec(),
     };
     let raw_method = method_named(args.method.as_deref().unwrap_or("dls"))?;
-    let input = |e: CasesError| match e {
+    Ok((methods, raw_method))
+}
+
+/// The exit code and message of a cases file that cannot be read or is invalid.
+fn input(e: CasesError) -> (u8, String) {
+    match e {
         CasesError::Read { .. } => (EXIT_USAGE, e.to_string()),
         CasesError::Invalid(_) => (EXIT_SCRIPT_ERROR, e.to_string()),
-    };
+    }
+}
+
+fn run_inner(args: &IkBenchArgs) -> Result<(), (u8, String)> {
+    let (methods, raw_method) = methods_of(args)?;
     let file = CasesFile::load(&args.cases).map_err(input)?;
     if let Some(raw) = &args.raw {
         let inputs = crate::files::Inputs::new();
@@ -110,19 +120,26 @@ fn run_inner(args: &IkBenchArgs) -> Result<(), (u8, String)> {
             cases::report::table(&shown, &file.criterion(), args.repeat)
         );
     }
-    if let Some(path) = &args.raw {
-        let doc = cases::report::raw(&results, raw_method, &file.criterion());
-        let text = serde_json::to_string_pretty(&doc).map_err(|e| (EXIT_USAGE, e.to_string()))?;
-        crate::export::write_atomic(path, text.as_bytes()).map_err(|e| {
-            let why = match e {
-                crate::export::ExportError::Io { source, .. } => source.to_string(),
-                other => other.to_string(),
-            };
-            (
-                EXIT_USAGE,
-                format!("cannot write `{}`: {why}", path.display()),
-            )
-        })?;
+    match &args.raw {
+        Some(path) => write_raw(
+            path,
+            &cases::report::raw(&results, raw_method, &file.criterion()),
+        ),
+        None => Ok(()),
     }
-    Ok(())
+}
+
+/// Writes the per-case results file atomically.
+fn write_raw(path: &std::path::Path, doc: &serde_json::Value) -> Result<(), (u8, String)> {
+    let text = serde_json::to_string_pretty(doc).map_err(|e| (EXIT_USAGE, e.to_string()))?;
+    crate::export::write_atomic(path, text.as_bytes()).map_err(|e| {
+        let why = match e {
+            crate::export::ExportError::Io { source, .. } => source.to_string(),
+            other => other.to_string(),
+        };
+        (
+            EXIT_USAGE,
+            format!("cannot write `{}`: {why}", path.display()),
+        )
+    })
 }

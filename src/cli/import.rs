@@ -10,7 +10,7 @@ use std::process::ExitCode;
 
 use super::script::print_diagnostics;
 use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
-use crate::export::{BvhPositions, BvhReadOptions, ImportError, Imported, write_atomic};
+use crate::export::{BvhPositions, BvhReadOptions, ImportError, write_atomic};
 pub use crate::import::import_diagnostic;
 use crate::import::{ImportFailure, ImportedScript, import_script};
 use crate::lang;
@@ -64,26 +64,6 @@ pub fn exit_code(failure: &ImportFailure) -> u8 {
         }
         _ => EXIT_SCRIPT_ERROR,
     }
-}
-
-/// [`crate::import::checked_text`] for the commands that write a motion as a script
-/// (`kinema cleanup`, `kinema retarget`), a failed check's diagnostics printed.
-///
-/// # Errors
-/// A message: nothing to write, or (a bug) a script that does not check.
-pub fn imported_kin_text(
-    imported: &Imported,
-    source: &Path,
-    output: &Path,
-) -> Result<String, String> {
-    crate::import::checked_text(imported, source, output).map_err(|failure| match failure {
-        ImportFailure::Internal(d) => {
-            print_diagnostics(&d);
-            "the script made does not check (a bug); nothing was written".to_owned()
-        }
-        ImportFailure::Emit(e) => e.to_string(),
-        ImportFailure::Input(e) => e.to_string(),
-    })
 }
 
 /// The BVH reading options of valid arguments, or the exit code after saying which is not.

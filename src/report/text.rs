@@ -85,6 +85,9 @@ pub fn summary(model: &Model) -> String {
                 p.effector, p.range[0], p.range[1], p.drift_max, p.frames, p.drift_max_without
             );
         }
+        for c in &a.contacts {
+            let _ = writeln!(out, "  contact {c}");
+        }
         for g in &a.goals {
             let _ = writeln!(
                 out,
@@ -110,7 +113,10 @@ pub fn eval_text(model: &Model, metrics: bool) -> String {
     if !metrics {
         out = out
             .lines()
-            .filter(|l| !l.trim_start().starts_with("pin "))
+            .filter(|l| {
+                let l = l.trim_start();
+                !(l.starts_with("pin ") || l.starts_with("contact "))
+            })
             .map(|l| format!("{l}\n"))
             .collect();
     }

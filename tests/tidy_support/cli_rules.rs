@@ -21,9 +21,17 @@ pub const KINEMATICS_LAYERS: &[&str] = &[
 /// Crates of the same computation (vectors and quaternions).
 pub const KINEMATICS_CRATES: &[&str] = &["glam"];
 
-/// Paths into [`KINEMATICS_LAYERS`] that are settings, not computation: the global
-/// `--max-frames` flag sets the frame budget where sampling checks it.
-pub const ALLOWED_PATHS: &[&str] = &["anim::set_max_joint_frames"];
+/// Paths into [`KINEMATICS_LAYERS`] that are settings, tables or one entry point, not
+/// computation: the global `--max-frames` flag sets the frame budget where sampling checks
+/// it; `ik-bench` parses its methods from the solvers' table and hands the file to the case
+/// runner; `cleanup` reads its contact flags from the detector's one parameter table.
+pub const ALLOWED_PATHS: &[&str] = &[
+    "anim::set_max_joint_frames",
+    "ik::Method",
+    "ik::cases",
+    "anim::CONTACT_PARAMS",
+    "anim::ContactParams",
+];
 
 /// The longest function a command may have: the checks of its arguments, one library call
 /// and a message per failure fit; a loop over data does not.
