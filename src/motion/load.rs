@@ -86,20 +86,9 @@ fn is_script(path: &Path) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case("kin") || e.eq_ignore_ascii_case("rhai"))
 }
 
-/// Fails with a usage error unless `path` is a regular file.
+/// Fails with a usage error unless `path` is a regular file (the scripts' own check).
 pub(super) fn readable(path: &Path) -> Result<(), MotionError> {
-    if path.is_file() {
-        return Ok(());
-    }
-    let why = if path.exists() {
-        "not a regular file"
-    } else {
-        "no such file"
-    };
-    Err(MotionError::Usage(format!(
-        "cannot read `{}`: {why}",
-        path.display()
-    )))
+    crate::script::check_regular_file(path).map_err(|e| MotionError::Usage(e.to_string()))
 }
 
 /// A script's model: a `.kin` through the language, a `.rhai` through the sandbox; files
