@@ -1,12 +1,15 @@
 //! Kinema: a scripting language and interpreter for character animation.
 //!
-//! # Module map (each layer uses only the layers above it in this list)
+//! # Module map (each layer uses only the layers above it in this list; `tests/tidy.rs`
+//! holds the same order, fails on a path into a later layer, and checks this list)
 //! - [`plural`]: counts with their noun in messages (`1 iteration`, `2 iterations`).
 //! - [`math`]: rotations: quaternions `(w, x, y, z)`, rotation vectors, Euler orders, BVH order.
 //! - [`skeleton`]: joint kinds, limits, [`skeleton::SkeletonBuilder`] -> immutable
 //!   [`skeleton::Skeleton`] addressed by [`skeleton::JointId`].
 //! - [`pose`]: [`pose::Pose`] and the generalized coordinates `q` with their layout table.
 //! - [`fk`]: forward kinematics into a caller-owned [`fk::WorldTransforms`], Jacobian axes.
+//! - [`ik`]: inverse kinematics: goals, a compiled [`ik::IkProblem`], solvers (DLS default,
+//!   CCD, Jacobian transpose, pseudo-inverses, FABRIK, analytic two-bone), [`ik::IkReport`].
 //! - [`anim`]: keyframe curves (scalar and rotation channels), clips over a skeleton,
 //!   IK along time and baking.
 //! - [`rigs`]: ready-made skeletons (a 60-joint humanoid, a 7-DOF arm, hinge chains).
@@ -14,8 +17,6 @@
 //!   and generators produce and exporters consume.
 //! - [`report`]: what `kinema eval` and `run` print of a model: the `eval --json` document
 //!   (world-space joints, solves, metrics) and the text summary.
-//! - [`ik`]: inverse kinematics: goals, a compiled [`ik::IkProblem`], solvers (DLS default,
-//!   CCD, Jacobian transpose, pseudo-inverses, FABRIK, analytic two-bone), [`ik::IkReport`].
 //! - [`retarget`]: a motion moved onto another skeleton: joints matched by name (one alias
 //!   table) or a map file, rotations relative to each rest, root motion scaled, feet re-pinned.
 //! - [`lang`]: the Kinema language: pest grammar, spanned AST, checker with miette
@@ -29,17 +30,17 @@
 //! - [`fuzz`]: every command's path on arbitrary input (script text, model files), with
 //!   the invariants checked: the bodies of the fuzz targets in `fuzz/` and of
 //!   `tests/fuzz_paths.rs`.
-//! - [`repl`]: the interactive session: a terminal-free core ([`repl::ReplState`]) and a
-//!   thin rustyline layer ([`repl::run_interactive`]).
 //! - [`script`]: sandboxed Rhai scripts that generate models (`kinema run gen.rhai --arg legs=12`).
 //! - [`motion`]: the jobs of `kinema cleanup` and `kinema retarget` (a motion loaded from a
 //!   take or a script, cleaned or retargeted, written by extension), for any caller.
+//! - [`batch`]: `kinema batch`: a TOML jobs file's inputs on every core (rayon), as shards of a
+//!   cluster job array, with progress and a JSON report.
 //! - [`lsp`]: `kinema lsp`, the language server for editors (diagnostics, hover, go-to,
 //!   rename, completion, quick fixes) over [`lang`] and its index of names.
 //! - [`preview`]: `kinema preview` (a local page that draws the script with three.js and
 //!   reloads it on save) and `kinema run --watch`.
-//! - [`batch`]: `kinema batch`: a TOML jobs file's inputs on every core (rayon), as shards of a
-//!   cluster job array, with progress and a JSON report.
+//! - [`repl`]: the interactive session: a terminal-free core ([`repl::ReplState`]) and a
+//!   thin rustyline layer ([`repl::run_interactive`]).
 //! - `cli`: the `kinema` command line (the binary is a thin wrapper over it).
 //!
 //! # Pins and IK goals over time

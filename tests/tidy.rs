@@ -241,3 +241,30 @@ fn function_lengths_count_fn_to_brace() {
         vec![(1, "a".to_string(), 3), (5, "c".to_string(), 3)]
     );
 }
+
+/// The crate docs' module map lists the layers in the order [`LAYERS`] holds them, so the
+/// map a newcomer reads is the one this test enforces.
+#[test]
+#[allow(clippy::expect_used)] // a test: a missing lib.rs fails it
+fn the_crate_docs_list_the_layers_in_order() {
+    let lib = fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("src/lib.rs"))
+        .expect("src/lib.rs is readable");
+    let listed: Vec<&str> = lib
+        .lines()
+        .filter_map(|l| l.strip_prefix("//! - [`"))
+        .filter_map(|l| l.split_once('`').map(|(name, _)| name))
+        .collect();
+    let in_order: Vec<&str> = LAYERS
+        .iter()
+        .copied()
+        .filter(|l| listed.contains(l))
+        .collect();
+    assert!(
+        listed.len() >= 20,
+        "the module map lost its entries: {listed:?}"
+    );
+    assert_eq!(
+        listed, in_order,
+        "src/lib.rs's module map is not in layer order"
+    );
+}
