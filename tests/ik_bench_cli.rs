@@ -69,10 +69,16 @@ fn scores_a_file_of_another_size_as_json_and_raw() {
     assert_eq!(dls_two["success_rate"], 1.0);
     assert_eq!(dls_two["unreachable"]["claimed_success"], 0);
     assert_eq!(dls_two["unreachable"]["nan"], 0);
-    let ratio = dls_two["unreachable"]["error_ratio_median"]
-        .as_f64()
-        .unwrap();
-    assert!((ratio - 1.0).abs() < 0.01, "{ratio}");
+    for key in [
+        "least_ratio_median",
+        "least_ratio_max",
+        "bound_ratio_median",
+    ] {
+        let ratio = dls_two["unreachable"][key].as_f64().unwrap();
+        assert!((ratio - 1.0).abs() < 0.01, "{key}: {ratio}");
+    }
+    assert_eq!(dls_two["unreachable"]["least_cases"], 1);
+    assert_eq!(dls_two["unreachable"]["bound_cases"], 1);
     let dls_lift = rows
         .iter()
         .find(|r| r["set"] == "lift" && r["method"] == "dls")
@@ -90,11 +96,74 @@ fn scores_a_file_of_another_size_as_json_and_raw() {
         .output()
         .unwrap();
     let text = String::from_utf8(out.stdout).unwrap();
+    let header = text.lines().find(|l| l.starts_with("set ")).unwrap();
+    for col in ["least_med", "least_max", "bound_med", "bound_max"] {
+        assert!(header.contains(col), "{header}");
+    }
     assert!(
         text.lines()
             .any(|l| l.starts_with("two") && l.contains("dls")),
         "{text}"
     );
+}
+
+/// The shipped file's planar3 and arm7 sets cut to their unreachable cases (and one reachable
+/// case each, to keep the sets whole), to stay fast.
+fn shipped_subset() -> String {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/data/ik_cases.json");
+    let mut v: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let sets = v["sets"].as_array_mut().unwrap();
+    sets.retain(|s| s["name"] == "planar3" || s["name"] == "arm7");
+    for set in sets.iter_mut() {
+        let cases = set["cases"].as_array_mut().unwrap();
+        let first = cases[0].clone();
+        cases.retain(|c| c["reachable"] == false);
+        cases.insert(0, first);
+    }
+    v.to_string()
+}
+
+#[test]
+fn no_solver_beats_the_least_error_on_shipped_unreachable_cases() {
+    use kinema::ik::Method;
+    use kinema::ik::cases::{CasesFile, run_file};
+    let file = CasesFile::parse(&shipped_subset(), "subset").unwrap();
+    let results = run_file(&file, &Method::ALL, 1).unwrap();
+    let mut checked = 0;
+    for r in results.iter().filter(|r| r.skipped.is_none()) {
+        for o in r
+            .outcomes
+            .iter()
+            .filter(|o| !o.reachable && o.pos_err.is_finite())
+        {
+            let least = o.least_err.unwrap();
+            let bound = o.min_err.unwrap();
+            // The least error sits between the file's lower bound and every solver's answer.
+            assert!(
+                least >= bound - 1e-9,
+                "{}: least {least} < bound {bound}",
+                o.id
+            );
+            let ratio = o.pos_err / least;
+            assert!(
+                ratio >= 1.0 - 1e-9,
+                "{} {}: {} beats the least error {least}",
+                r.method.name(),
+                o.id,
+                o.pos_err
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 20, "{checked}");
+    let dls_arm7 = results
+        .iter()
+        .find(|r| r.set == "arm7" && r.method == Method::Dls)
+        .unwrap()
+        .stats();
+    assert_eq!(dls_arm7.least_cases, 10);
+    // On arm7 the limits keep the least error above the straight-reach bound.
+    assert!(dls_arm7.bound_ratio_median.unwrap() > dls_arm7.least_ratio_median.unwrap());
 }
 
 #[test]

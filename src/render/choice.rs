@@ -196,6 +196,7 @@ mod tests {
                 frames,
                 pins: vec![],
                 goals: vec![],
+                contacts: vec![],
             }],
             skeletons: vec![s],
         }

@@ -183,6 +183,7 @@ mod tests {
                     drift_max_without: 0.25,
                 }],
                 goals: vec![],
+                contacts: vec![],
             }],
             skeletons: vec![s],
         }

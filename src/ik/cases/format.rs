@@ -124,6 +124,10 @@ pub struct CaseSpec {
     /// Unreachable cases: a lower bound of the position error any joint vector can reach.
     #[serde(default)]
     pub min_position_error: Option<f64>,
+    /// Unreachable cases, optional: the least position error any joint vector inside the
+    /// limits reaches (`kinema ik-bench` searches for it when absent, see [`super::least`]).
+    #[serde(default)]
+    pub least_position_error: Option<f64>,
 }
 
 /// A case's target.
@@ -156,8 +160,8 @@ impl CasesFile {
     ///
     /// # Errors
     /// [`CasesError::Invalid`]: not JSON of this shape, another format, a set naming an
-    /// unknown chain or goal, a case whose `q0` does not match its chain, a pose case
-    /// without an orientation.
+    /// unknown chain or goal, a case whose `q0` does not match its chain, a negative or
+    /// non-finite `least_position_error`, a pose case without an orientation.
     pub fn parse(text: &str, name: &str) -> Result<Self, CasesError> {
         let bad = CasesError::Invalid;
         let file: CasesFile = serde_json::from_str(text)
@@ -188,6 +192,14 @@ impl CasesFile {
                         c.id,
                         c.q0.len(),
                         chain.joints.len()
+                    )));
+                }
+                if c.least_position_error
+                    .is_some_and(|v| !(v.is_finite() && v >= 0.0))
+                {
+                    return Err(bad(format!(
+                        "case `{}`: least_position_error must be a finite number >= 0",
+                        c.id
                     )));
                 }
                 if set.is_pose() && c.target.orientation.is_none() {

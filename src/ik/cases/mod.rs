@@ -6,14 +6,18 @@
 //! - [`format`]: the file's data model and its validation ([`CasesFile::load`]).
 //! - [`chain`]: a chain of the file as a Kinema skeleton; [`PreparedSet`] for benches.
 //! - [`judge`]: the README's FK, written apart from the library's, and the success criterion.
+//! - [`least`]: the least position error of an unreachable case, by a search apart from
+//!   the solvers.
 //! - [`run`]: one method on one set ([`SetResult`]), and every method on every set.
 //! - [`stats`]: a set's numbers ([`SetStats`]): success rate, time percentiles, and the
-//!   median and max ratio of final to least possible error on unreachable cases.
+//!   median and max ratio of final to least possible error on unreachable cases (and to the
+//!   file's lower bound).
 //! - [`report`]: the table, the JSON summary and the per-case results file.
 
 pub mod chain;
 pub mod format;
 pub mod judge;
+pub mod least;
 pub mod report;
 pub mod run;
 pub mod stats;

@@ -33,11 +33,11 @@ pub fn table(rows: &[&SetResult], crit: &Criterion, repeat: usize) -> String {
     );
     let _ = writeln!(
         s,
-        "unreachable cases: nan = NaN results, claimed = claimed success, ratio_med and ratio_max = median and max over the unreachable cases of final error / the file's min_position_error (a lower bound; for planar3 the exact closest reach)"
+        "unreachable cases: nan = NaN results, claimed = claimed success; least_med/least_max = median/max of final error / least error inside the limits (searched, docs/ik-cases.md); bound_med/bound_max = the same over the file's min_position_error (a lower bound)"
     );
     let _ = writeln!(
         s,
-        "{:<12} {:<10} {:>5} {:>9} {:>10} {:>10} {:>8} | {:>7} {:>4} {:>7} {:>9} {:>9}",
+        "{:<12} {:<10} {:>5} {:>9} {:>10} {:>10} {:>8} | {:>7} {:>4} {:>7} {:>9} {:>9} {:>9} {:>9}",
         "set",
         "method",
         "cases",
@@ -48,8 +48,10 @@ pub fn table(rows: &[&SetResult], crit: &Criterion, repeat: usize) -> String {
         "unreach",
         "nan",
         "claimed",
-        "ratio_med",
-        "ratio_max"
+        "least_med",
+        "least_max",
+        "bound_med",
+        "bound_max"
     );
     for r in rows {
         if let Some(why) = &r.skipped {
@@ -60,7 +62,7 @@ pub fn table(rows: &[&SetResult], crit: &Criterion, repeat: usize) -> String {
         let ratio = |v: Option<f64>| v.map_or("-".into(), |v| format!("{v:.4}"));
         let _ = writeln!(
             s,
-            "{:<12} {:<10} {:>5} {:>9.2} {:>10.2} {:>10.2} {:>8.1} | {:>7} {:>4} {:>7} {:>9} {:>9}",
+            "{:<12} {:<10} {:>5} {:>9.2} {:>10.2} {:>10.2} {:>8.1} | {:>7} {:>4} {:>7} {:>9} {:>9} {:>9} {:>9}",
             r.set,
             r.method.name(),
             st.cases,
@@ -71,8 +73,10 @@ pub fn table(rows: &[&SetResult], crit: &Criterion, repeat: usize) -> String {
             st.unreachable,
             st.nan,
             st.claimed,
-            ratio(st.error_ratio_median),
-            ratio(st.error_ratio_max),
+            ratio(st.least_ratio_median),
+            ratio(st.least_ratio_max),
+            ratio(st.bound_ratio_median),
+            ratio(st.bound_ratio_max),
         );
     }
     s
@@ -91,9 +95,12 @@ pub fn summary(rows: &[&SetResult]) -> Value {
                 "success_rate": num(s.success_rate), "median_us": num(s.median_us),
                 "p95_us": num(s.p95_us), "mean_iters": num(s.mean_iters),
                 "unreachable": {"cases": s.unreachable, "nan": s.nan, "claimed_success": s.claimed,
-                                "ratio_cases": s.ratio_cases,
-                                "error_ratio_median": opt(s.error_ratio_median),
-                                "error_ratio_max": opt(s.error_ratio_max)},
+                                "least_cases": s.least_cases,
+                                "least_ratio_median": opt(s.least_ratio_median),
+                                "least_ratio_max": opt(s.least_ratio_max),
+                                "bound_cases": s.bound_cases,
+                                "bound_ratio_median": opt(s.bound_ratio_median),
+                                "bound_ratio_max": opt(s.bound_ratio_max)},
             });
             if let Some(why) = &r.skipped {
                 row["skipped"] = json!(why);

@@ -9,6 +9,7 @@ use glam::DVec3;
 use super::chain::{BuiltChain, orientation_of};
 use super::format::{CasesError, CasesFile, ChainSpec, Criterion, SetSpec};
 use super::judge::judge;
+use super::least::least_position_error;
 use super::stats::SetStats;
 use crate::ik::{IkError, IkProblem, Method};
 
@@ -43,6 +44,9 @@ pub struct Outcome {
     pub nan: bool,
     /// The file's lower bound of the error (unreachable cases).
     pub min_err: Option<f64>,
+    /// The least error any joint vector inside the limits reaches (unreachable cases): the
+    /// file's `least_position_error`, or else [`least_position_error`]'s search.
+    pub least_err: Option<f64>,
 }
 
 /// Results of one method on one set.
@@ -66,7 +70,24 @@ impl SetResult {
     }
 }
 
-/// Runs `method` on every case of `set`, each solved `repeat` times (at least once).
+/// The least position error of each case of `set` (`None` for reachable cases): the file's
+/// `least_position_error` when it has one, otherwise the search of [`super::least`]. Done once
+/// per set, whatever the number of methods.
+#[must_use]
+pub fn least_errors(set: &SetSpec, spec: &ChainSpec) -> Vec<Option<f64>> {
+    set.cases
+        .iter()
+        .map(|c| {
+            (!c.reachable).then(|| {
+                c.least_position_error
+                    .unwrap_or_else(|| least_position_error(spec, &c.q0, c.target.position))
+            })
+        })
+        .collect()
+}
+
+/// Runs `method` on every case of `set`, each solved `repeat` times (at least once); `least`
+/// is [`least_errors`] of the set (or empty, to leave them out).
 #[must_use]
 pub fn run_set(
     set: &SetSpec,
@@ -75,6 +96,7 @@ pub fn run_set(
     method: Method,
     crit: &Criterion,
     repeat: usize,
+    least: &[Option<f64>],
 ) -> SetResult {
     let skipped = |why: String| SetResult {
         set: set.name.clone(),
@@ -97,7 +119,7 @@ pub fn run_set(
         Err(e) => return skipped(e.to_string()),
     };
     let mut outcomes = Vec::with_capacity(set.cases.len());
-    for case in &set.cases {
+    for (i, case) in set.cases.iter().enumerate() {
         let goal = goal_of(case);
         let mut out = Outcome {
             id: case.id.clone(),
@@ -112,6 +134,7 @@ pub fn run_set(
             success: false,
             nan: false,
             min_err: case.min_position_error,
+            least_err: least.get(i).copied().flatten(),
         };
         if let Err(e) = problem.set_target(0, goal.target_world, goal.orientation_world) {
             out.error = Some(e.to_string());
@@ -177,8 +200,9 @@ pub fn run_file(
         else {
             continue;
         };
+        let least = least_errors(set, spec);
         for &m in methods {
-            results.push(run_set(set, spec, chain, m, &crit, repeat));
+            results.push(run_set(set, spec, chain, m, &crit, repeat, &least));
         }
     }
     Ok(results)
@@ -210,6 +234,29 @@ mod tests {
         assert!(!u.success && !u.claimed && !u.nan);
         // Stretched straight at the target: 1 short of it, the least error possible.
         assert!((u.pos_err - 1.0).abs() < 1e-6, "{}", u.pos_err);
+        // The search finds the same least error (straight at the target is inside the box).
+        let least = u.least_err.unwrap();
+        assert!((least - 1.0).abs() < 1e-9, "{least}");
+        assert_eq!(dls.outcomes[0].least_err, None);
+    }
+
+    #[test]
+    fn a_files_least_error_is_used_instead_of_searching() {
+        let text = TWO.replace(
+            "\"min_position_error\": 1.0",
+            "\"min_position_error\": 1.0, \"least_position_error\": 0.5",
+        );
+        let file = CasesFile::parse(&text, "two").unwrap();
+        let results = run_file(&file, &[Method::Dls], 1).unwrap();
+        assert_eq!(results[0].outcomes[1].least_err, Some(0.5));
+        let bad = TWO.replace(
+            "\"min_position_error\": 1.0",
+            "\"least_position_error\": -1",
+        );
+        assert!(matches!(
+            CasesFile::parse(&bad, "two"),
+            Err(CasesError::Invalid(m)) if m.contains("least_position_error")
+        ));
     }
 
     #[test]

@@ -1,7 +1,9 @@
 //! A set's numbers, as docs/ik-cases.md asks for them: the success rate and the time
 //! percentiles over the reachable cases, and on the unreachable ones the NaN count, the
-//! claimed successes, and the ratio of the final position error to the file's
-//! `min_position_error` (its median and its max: the acceptance is on the median).
+//! claimed successes, and two ratios of the final position error (median and max of each:
+//! the acceptance is on the median): to the least error the limits allow
+//! ([`super::least`], `least_*`), and to the file's lower bound `min_position_error`
+//! (`bound_*`, kept for comparison: it is 15-40 % below the least error on limited chains).
 
 use super::run::Outcome;
 
@@ -26,13 +28,35 @@ pub struct SetStats {
     pub nan: usize,
     /// Unreachable cases whose answer claimed success.
     pub claimed: usize,
-    /// Unreachable cases with a positive `min_position_error`: the sample of the two ratios.
-    pub ratio_cases: usize,
-    /// Median over those of final position error / `min_position_error` (>= 1 up to the
-    /// bound's slack; 1 is the best a solver can do when the bound is exact).
-    pub error_ratio_median: Option<f64>,
+    /// Unreachable cases with a positive least error: the sample of the `least_*` ratios.
+    pub least_cases: usize,
+    /// Median over those of final position error / least possible error (>= 1 when the
+    /// least error is exact: 1 is as close as the limits let the effector come).
+    pub least_ratio_median: Option<f64>,
     /// Max of the same ratio.
-    pub error_ratio_max: Option<f64>,
+    pub least_ratio_max: Option<f64>,
+    /// Unreachable cases with a positive `min_position_error`: the sample of the `bound_*`
+    /// ratios.
+    pub bound_cases: usize,
+    /// Median over those of final position error / `min_position_error`, the file's lower
+    /// bound (above 1 even for a perfect answer wherever the bound is not tight).
+    pub bound_ratio_median: Option<f64>,
+    /// Max of the same ratio.
+    pub bound_ratio_max: Option<f64>,
+}
+
+/// The sorted ratios `pos_err / denom` of `cases` that have a positive `denom`.
+fn ratios(cases: &[&Outcome], denom: impl Fn(&Outcome) -> Option<f64>) -> Vec<f64> {
+    let mut r: Vec<f64> = cases
+        .iter()
+        .filter_map(|o| denom(o).filter(|m| *m > 0.0).map(|m| o.pos_err / m))
+        .collect();
+    r.sort_by(f64::total_cmp);
+    r
+}
+
+fn median(sorted: &[f64]) -> Option<f64> {
+    (!sorted.is_empty()).then(|| percentile(sorted, 0.5))
 }
 
 /// The `p` quantile (0..=1) of `sorted`, linearly interpolated between ranks (NaN when empty).
@@ -56,11 +80,8 @@ impl SetStats {
         let mut times: Vec<f64> = reach.iter().map(|o| o.us).collect();
         times.sort_by(f64::total_cmp);
         let ok = reach.iter().filter(|o| o.success).count();
-        let mut ratios: Vec<f64> = unreach
-            .iter()
-            .filter_map(|o| o.min_err.filter(|m| *m > 0.0).map(|m| o.pos_err / m))
-            .collect();
-        ratios.sort_by(f64::total_cmp);
+        let least = ratios(&unreach, |o| o.least_err);
+        let bound = ratios(&unreach, |o| o.min_err);
         let per_reachable = |x: f64| {
             if reach.is_empty() {
                 f64::NAN
@@ -81,9 +102,12 @@ impl SetStats {
                 .filter(|o| o.nan || !o.pos_err.is_finite())
                 .count(),
             claimed: unreach.iter().filter(|o| o.claimed || o.success).count(),
-            ratio_cases: ratios.len(),
-            error_ratio_median: (!ratios.is_empty()).then(|| percentile(&ratios, 0.5)),
-            error_ratio_max: ratios.last().copied(),
+            least_cases: least.len(),
+            least_ratio_median: median(&least),
+            least_ratio_max: least.last().copied(),
+            bound_cases: bound.len(),
+            bound_ratio_median: median(&bound),
+            bound_ratio_max: bound.last().copied(),
         }
     }
 }
@@ -92,7 +116,7 @@ impl SetStats {
 mod tests {
     use super::*;
 
-    fn unreachable(pos_err: f64, min_err: f64) -> Outcome {
+    fn unreachable(pos_err: f64, min_err: f64, least_err: f64) -> Outcome {
         Outcome {
             id: "u".into(),
             reachable: false,
@@ -106,22 +130,26 @@ mod tests {
             success: false,
             nan: false,
             min_err: Some(min_err),
+            least_err: Some(least_err),
         }
     }
 
     #[test]
     fn the_ratio_is_a_median_not_a_mean() {
-        // Ratios 1.0, 1.02, 1.04 and one outlier of 3: mean 1.515, median 1.03, max 3.
+        // Bound ratios 1.0, 1.02, 1.04 and one outlier of 3: mean 1.515, median 1.03, max 3.
+        // Least ratios 1, 1, 1.5 and one case without a least error (0: left out).
         let o = [
-            unreachable(2.0, 2.0),
-            unreachable(1.02, 1.0),
-            unreachable(3.0, 1.0),
-            unreachable(0.52, 0.5),
+            unreachable(2.0, 2.0, 2.0),
+            unreachable(1.02, 1.0, 1.02),
+            unreachable(3.0, 1.0, 2.0),
+            unreachable(0.52, 0.5, 0.0),
         ];
         let s = SetStats::of(&o);
-        assert_eq!((s.unreachable, s.ratio_cases), (4, 4));
-        assert!((s.error_ratio_median.unwrap_or(0.0) - 1.03).abs() < 1e-12);
-        assert_eq!(s.error_ratio_max, Some(3.0));
+        assert_eq!((s.unreachable, s.bound_cases, s.least_cases), (4, 4, 3));
+        assert!((s.bound_ratio_median.unwrap_or(0.0) - 1.03).abs() < 1e-12);
+        assert_eq!(s.bound_ratio_max, Some(3.0));
+        assert_eq!(s.least_ratio_median, Some(1.0));
+        assert_eq!(s.least_ratio_max, Some(1.5));
         assert!(s.success_rate.is_nan());
     }
 
