@@ -90,6 +90,8 @@ fn scores_a_file_of_another_size_as_json_and_raw() {
     assert_eq!(two.len(), 4);
     assert_eq!(two[0]["q"].as_array().unwrap().len(), 2);
     assert_eq!(two[3]["claimed_success"], false);
+    assert!((two[3]["least_position_error"].as_f64().unwrap() - 1.0).abs() < 1e-9);
+    assert!(two[0].get("least_position_error").is_none());
     // The table form prints one line per set and method.
     let out = kinema()
         .args(["ik-bench", cases.to_str().unwrap(), "--methods", "dls"])

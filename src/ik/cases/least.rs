@@ -21,6 +21,7 @@
 use glam::{DMat3, DVec3};
 
 use super::format::ChainSpec;
+use crate::ik::rng::SplitMix64;
 
 /// Starts per case.
 pub const STARTS: usize = 64;
@@ -66,19 +67,6 @@ fn value_and_gradient(spec: &ChainSpec, q: &[f64], t: DVec3, grad: &mut [f64]) -
         *g = col.dot(u);
     }
     f
-}
-
-/// SplitMix64 (Steele, Lea & Flood 2014): a tiny deterministic source of uniform draws.
-struct SplitMix(u64);
-
-impl SplitMix {
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
 }
 
 /// `steps` projected descent steps from `q` (kept inside the box); returns the final error.
@@ -127,7 +115,7 @@ fn descend(spec: &ChainSpec, q: &mut [f64], t: DVec3, steps: usize) -> f64 {
 #[must_use]
 pub fn least_position_error(spec: &ChainSpec, q0: &[f64], target: [f64; 3]) -> f64 {
     let t = DVec3::from_array(target);
-    let mut rng = SplitMix(SEED);
+    let mut rng = SplitMix64::new(SEED);
     let mut best = (f64::INFINITY, Vec::new());
     for s in 0..STARTS {
         let mut q: Vec<f64> = spec
@@ -139,7 +127,7 @@ pub fn least_position_error(spec: &ChainSpec, q0: &[f64], target: [f64; 3]) -> f
                 match s {
                     0 => q0.get(i).copied().unwrap_or(0.0).clamp(lo, hi),
                     1 => 0.5 * (lo + hi),
-                    _ => lo + (hi - lo) * rng.unit(),
+                    _ => rng.uniform(lo, hi),
                 }
             })
             .collect();

@@ -111,6 +111,18 @@ pub fn summary(rows: &[&SetResult]) -> Value {
     json!({ "results": rows })
 }
 
+/// One case of the per-case results file; `least_position_error` on unreachable cases only.
+fn raw_case(o: &super::run::Outcome) -> Value {
+    let mut v = json!({
+        "id": o.id, "q": o.q.iter().map(|v| num(*v)).collect::<Vec<_>>(), "us": o.us,
+        "iters": o.iters, "claimed_success": o.claimed, "error": o.error,
+    });
+    if let Some(least) = o.least_err {
+        v["least_position_error"] = num(least);
+    }
+    v
+}
+
 /// The per-case results file of `method` (docs/ik-cases.md, "Per-case results file").
 #[must_use]
 pub fn raw(results: &[SetResult], method: Method, crit: &Criterion) -> Value {
@@ -118,10 +130,9 @@ pub fn raw(results: &[SetResult], method: Method, crit: &Criterion) -> Value {
     for r in results.iter().filter(|r| r.method == method) {
         let v = match &r.skipped {
             Some(why) => json!({"status": "skipped", "reason": why}),
-            None => json!({"status": "ok", "cases": r.outcomes.iter().map(|o| json!({
-                "id": o.id, "q": o.q.iter().map(|v| num(*v)).collect::<Vec<_>>(), "us": o.us,
-                "iters": o.iters, "claimed_success": o.claimed, "error": o.error,
-            })).collect::<Vec<_>>()}),
+            None => {
+                json!({"status": "ok", "cases": r.outcomes.iter().map(raw_case).collect::<Vec<_>>()})
+            }
         };
         sets.insert(r.set.clone(), v);
     }
