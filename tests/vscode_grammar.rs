@@ -62,3 +62,44 @@ fn the_textmate_grammar_scopes_every_shipped_script() {
     );
     assert!(printed.contains("grammar ok: "), "{printed}");
 }
+
+/// Every keyword of the language (its one table) is in the TextMate grammar's patterns, so
+/// a keyword added to the grammar cannot reach editors as a plain name (`auto` once did).
+#[test]
+fn the_textmate_grammar_knows_every_keyword() {
+    let text =
+        std::fs::read_to_string(root().join("editors/vscode/syntaxes/kinema.tmLanguage.json"))
+            .unwrap_or_else(|e| panic!("{e}"));
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}"));
+    let mut patterns = Vec::new();
+    collect_matches(&v, &mut patterns);
+    let words: std::collections::HashSet<&str> = patterns
+        .iter()
+        .flat_map(|p| p.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '-')))
+        .collect();
+    let missing: Vec<&str> = kinema::lang::syntax::keywords::KEYWORDS
+        .iter()
+        .copied()
+        .filter(|k| !words.contains(k))
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "keywords the TextMate grammar does not know: {missing:?}"
+    );
+}
+
+/// Every `match`, `begin` and `end` pattern of a TextMate grammar.
+fn collect_matches(v: &serde_json::Value, out: &mut Vec<String>) {
+    match v {
+        serde_json::Value::Object(map) => {
+            for (k, x) in map {
+                match (k.as_str(), x.as_str()) {
+                    ("match" | "begin" | "end", Some(p)) => out.push(p.to_owned()),
+                    _ => collect_matches(x, out),
+                }
+            }
+        }
+        serde_json::Value::Array(items) => items.iter().for_each(|x| collect_matches(x, out)),
+        _ => {}
+    }
+}
