@@ -50,10 +50,13 @@ impl Chain {
             + self.effector.length()
     }
 
-    /// The least position error to `t` over the joint box: the best of a grid of about 20 000
-    /// points (`k` values per joint), refined by a pattern search (halving steps down to
-    /// 1e-9 rad) from the eight best grid points.
-    fn least_error(&self, t: DVec3) -> f64 {
+    /// The least position error to `t` over the joint box that a search finds: the best of a
+    /// grid of about 20 000 points (`k` values per joint), refined by a pattern search (halving
+    /// steps down to 1e-9 rad) from the eight best grid points and from `also` (the solver's
+    /// answer). A search is not a proof of the global minimum: the solver may land in a better
+    /// basin than the grid's best eight, so its answer seeds one more refinement and the
+    /// reference is the least error known, never above the solver's.
+    fn least_error(&self, t: DVec3, also: &[f64]) -> f64 {
         let n = self.hinges.len();
         let k = (20_000f64.powf(1.0 / n as f64) as usize).max(2);
         let err = |q: &[f64]| (self.fk(q).0 - t).length();
@@ -81,8 +84,10 @@ impl Chain {
             }
         }
         grid.sort_by(|a, b| a.0.total_cmp(&b.0));
+        grid.truncate(8);
+        grid.push((err(also), also.to_vec()));
         let mut best = f64::INFINITY;
-        for (mut e, mut q) in grid.into_iter().take(8) {
+        for (mut e, mut q) in grid {
             let mut step = 0.1;
             while step > 1e-9 {
                 let mut improved = false;
@@ -203,11 +208,10 @@ proptest! {
     fn a_position_beyond_reach_ends_within_5_percent_of_the_least_error(
         (chain, t) in chain_and_target()
     ) {
-        let least = chain.least_error(t);
         let (q, claimed) = solve(&chain, |tip| IkGoal::position(tip, t));
         prop_assert!(!claimed);
         let err = (chain.fk(&q).0 - t).length();
-        prop_assert!(err >= least * (1.0 - 1e-6), "{err} below the least {least}?");
+        let least = chain.least_error(t, &q);
         prop_assert!(err <= 1.05 * least, "error {err}, least {least}");
     }
 
@@ -217,10 +221,10 @@ proptest! {
         turn in prop::array::uniform3(-2.0f64..2.0),
     ) {
         let o = DQuat::from_scaled_axis(DVec3::from_array(turn));
-        let least = chain.least_error(t);
         let (q, claimed) = solve(&chain, |tip| IkGoal::pose(tip, t, o));
         prop_assert!(!claimed);
         let err = (chain.fk(&q).0 - t).length();
+        let least = chain.least_error(t, &q);
         prop_assert!(err <= 1.05 * least, "error {err}, least position error {least}");
     }
 }
