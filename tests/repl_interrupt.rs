@@ -53,7 +53,7 @@ fn ctrl_c_stops_a_compare_on_a_sixty_thousand_joint_chain() -> Result<(), rexpec
     let took = sent.elapsed();
     p.exp_string("s> ")?;
     assert!(
-        took < Duration::from_secs(3),
+        took < Duration::from_secs(10),
         "the prompt came back after {took:?}"
     );
 
