@@ -84,14 +84,23 @@ fn a_pin_holds_over_its_whole_declared_range_and_ramps_outside_it() {
             p.distance(held)
         );
     }
-    // Ramps outside the range: half way at their middles, the animation beyond them.
-    for (t, d) in [(0.2, true), (0.7, true), (0.05, false), (0.95, false)] {
+    // The ramps blend the correction the range's edge needs, not the target: a pin's
+    // correction at its start is zero (it pins where the tip is), so its blend-in leaves the
+    // animation alone; its blend-out fades out the drift it held back, never more, and the
+    // animation is back beyond it.
+    let held_back = at(&with, 0.6).distance(at(&without, 0.6));
+    assert!(held_back > 0.1, "{held_back}");
+    for (t, d) in [(0.2, false), (0.7, true), (0.05, false), (0.95, false)] {
         let moved = at(&with, t).distance(at(&without, t));
         assert_eq!(
             moved > 1e-3,
             d,
             "at {t} s the pin moves the tip by {moved} m"
         );
+    }
+    for (t, p) in with.iter().filter(|(t, _)| (0.6..=0.8).contains(t)) {
+        let moved = p.distance(at(&without, *t));
+        assert!(moved <= held_back + 1e-6, "{t} s: {moved} > {held_back}");
     }
     let metric = &pinned.0.animations[0].pins[0];
     assert_eq!(metric.range, [0.3, 0.6]);

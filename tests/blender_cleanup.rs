@@ -1,11 +1,12 @@
 //! Issue 20's cleanup acceptance on a Blender-made take: `tests/fixtures/blender/make_walk.py`
-//! keys a two-legged walk whose planted feet slide and exports it as BVH with the stance
-//! intervals it keyed. `kinema cleanup` with default flags must find each foot's contacts
-//! within two frames of them, cut the skate by at least 100x and add no pop.
+//! keys a two-legged walk whose planted feet creep (6 cm/s) and exports it as BVH with the
+//! stance intervals it keyed. `kinema cleanup` with default flags must find each foot's
+//! contacts within two frames of them, cut the skate by at least 100x and add no pop (no
+//! joint's frame-to-frame step above the take's own largest).
 //!
-//! Needs Blender (Debian's 3.4, which `.ci/run` installs); the fixture, made by it, is
-//! committed and remade by the test when missing. Not yet passing (see the ignore reason):
-//! contacts and skate removal hold (skate 0.37 -> 1.7e-6 m/s), the interval ends do not.
+//! The fixture, made by Blender (Debian's 3.4, which `.ci/run` installs), is committed, so
+//! the test needs Blender only to remake it when its files are missing (and then fails
+//! plainly if Blender is absent).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 #[path = "cleanup_support/mod.rs"]
@@ -38,7 +39,6 @@ fn make_fixture() -> (PathBuf, serde_json::Value) {
 }
 
 #[test]
-#[ignore = "needs blender, and fails today: Blender's keyed stance skates at up to 0.7 m/s near its ends, so the detector (0.3 m/s) finds each contact 5-6 frames inside the keyed one (criterion: 2); not run by .ci/run until the fixture or the detector is fixed"]
 fn cleanup_finds_blenders_contacts_and_removes_the_skate() {
     let (bvh, meta) = make_fixture();
     let frame = 1.0 / meta["fps"].as_f64().unwrap();

@@ -10,7 +10,7 @@
 mod support;
 
 use glam::DVec3;
-use kinema::anim::{ContactParams, find_contacts, find_feet};
+use kinema::anim::{ContactParams, Extrapolation, find_contacts, find_feet};
 use kinema::model::Model;
 use support::*;
 
@@ -27,6 +27,7 @@ fn contacts_of(model: &Model) -> Vec<Vec<(f64, f64)>> {
         &anim.frames,
         &feet,
         &ContactParams::default(),
+        Extrapolation::Clamp,
     )
     .into_iter()
     .map(|c| c.intervals.iter().map(|i| (i.start, i.end)).collect())

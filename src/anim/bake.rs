@@ -4,7 +4,7 @@
 use glam::DVec3;
 
 use super::frame_solver::{FrameGoal, FrameSolver};
-use super::ik_track::point_name;
+use super::ik_track::{Ramp, point_name};
 use super::{AnimError, Clip, Extrapolation, FrameTimes, IkTrack, PositionDls};
 use crate::fk::{WorldTransforms, forward};
 use crate::ik::Cancel;
@@ -120,6 +120,10 @@ pub struct Baked {
 /// Per-track state during a bake.
 struct TrackState {
     pin: DVec3,
+    /// `target(start) - p_anim(start)`: what the blend-in ramp fades in ([`IkTrack`]).
+    start_correction: DVec3,
+    /// `target(end) - p_anim(end)`: what the blend-out ramp fades out.
+    end_correction: DVec3,
     frames: usize,
     worst: f64,
     worst_time: f64,
@@ -190,7 +194,8 @@ impl ActiveTracks {
 /// Each frame: sample the clip (the interpolated pose), then, if some track has a
 /// blend weight > 0 ([`IkTrack::weight_in_loop`] with the clip's duration as the period
 /// when the clip cycles), solve from that pose (warm start) toward the blended targets
-/// `lerp(p_anim, target, w)` ([`IkTrack`]). Pins take their position from the
+/// on the ramps, the animated position plus the edge's faded correction ([`IkTrack`],
+/// [`Ramp`]). Pins take their position from the
 /// interpolated pose at their range's start time (sampled exactly there, on the
 /// grid or not). The baker itself hands every solve the frame's interpolated pose;
 /// that pose is also what the solvers stay nearest ([`super::PositionDls`]: the
@@ -258,15 +263,17 @@ pub fn bake_until<S: FrameSolver>(
         active.advance(tracks, t);
         for &k in &active.indices {
             let (track, state) = (&tracks[k], &states[k]);
-            let w = track.weight_in_loop(t, period);
-            if w > 0.0 {
-                let p = world_anim.position(track.effector());
-                let target = track.target_at(t, state.pin);
-                goals.push(FrameGoal {
-                    settings: *track.settings(),
-                    ..FrameGoal::new(track.effector(), p.lerp(target, w), track.weight())
-                });
-            }
+            let p = world_anim.position(track.effector());
+            let goal = match track.ramp_in_loop(t, period) {
+                Ramp::Off => continue,
+                Ramp::Inside => track.target_at(t, state.pin),
+                Ramp::In(w) => p + w * state.start_correction,
+                Ramp::Out(w) => p + w * state.end_correction,
+            };
+            goals.push(FrameGoal {
+                settings: *track.settings(),
+                ..FrameGoal::new(track.effector(), goal, track.weight())
+            });
         }
         let mut pose = anim.clone();
         if goals.is_empty() {
@@ -335,14 +342,18 @@ fn track_states(
 ) -> Result<Vec<TrackState>, AnimError> {
     let mut states = Vec::with_capacity(tracks.len());
     for track in tracks {
-        let mut pin = DVec3::ZERO;
-        if track.is_pin() {
-            clip.sample(track.range()[0], anim)?;
+        let [start, end] = track.range();
+        let mut at = |t: f64| -> Result<DVec3, AnimError> {
+            clip.sample(t, anim)?;
             forward(skeleton, anim, world_anim);
-            pin = world_anim.position(track.effector());
-        }
+            Ok(world_anim.position(track.effector()))
+        };
+        let (p_start, p_end) = (at(start)?, at(end)?);
+        let pin = if track.is_pin() { p_start } else { DVec3::ZERO };
         states.push(TrackState {
             pin,
+            start_correction: track.target_at(start, pin) - p_start,
+            end_correction: track.target_at(end, pin) - p_end,
             frames: 0,
             worst: 0.0,
             worst_time: track.range()[0],

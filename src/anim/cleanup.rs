@@ -43,7 +43,14 @@ pub fn clean_up(
     params: &ContactParams,
 ) -> Result<Cleaned, AnimError> {
     let plain = bake_plain(skeleton, clip, fps)?;
-    let contacts = find_contacts(skeleton, &plain.times, &plain.frames, feet, params);
+    let contacts = find_contacts(
+        skeleton,
+        &plain.times,
+        &plain.frames,
+        feet,
+        params,
+        clip.extrapolation(),
+    );
     let tracks = contact_tracks(skeleton, &contacts, params)?;
     let baked = bake(skeleton, clip, fps, &tracks, &mut IkFrameSolver::default())?;
     let skates = |frames: &[Pose]| -> Vec<FootSkate> {

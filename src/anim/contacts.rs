@@ -38,10 +38,21 @@
 //! and the largest correction over the contact is halved. Measured on `scripts/walk.kin`
 //! without its pins: with the mean, no frame-to-frame step of the cleaned motion exceeds the
 //! input's own largest one (tests/cleanup_walk.rs).
+//!
+//! A contact that runs into the first or the last frame of a motion that does not loop
+//! ([`Extrapolation::Clamp`]) went on before or goes on after it: the ramp at that edge lies
+//! outside the motion and is never sampled, so no correction needs fading there. Such a
+//! contact is pinned where the foot is at its OTHER edge, the one inside the motion
+//! ([`pin_point`]): nothing is left to fade out (or in) there, and the foot leaves (or lands)
+//! exactly as the motion has it. Measured on the Blender walk of tests/blender_cleanup.rs,
+//! whose stances creep 3 cm and whose every contact touches an end: at the mean the knee's
+//! largest frame-to-frame step grew from 6.12 to 6.44 cm in the blend-out after lift-off;
+//! pinned at the lift-off point it stays 6.12 cm. In a looping motion the ramp wraps around
+//! and is sampled: there the mean is kept.
 
 use glam::DVec3;
 
-use super::{AnimError, IkTarget, IkTrack};
+use super::{AnimError, Extrapolation, IkTarget, IkTrack};
 use crate::fk::{WorldTransforms, forward};
 use crate::pose::Pose;
 use crate::skeleton::{PointId, Skeleton};
@@ -254,7 +265,8 @@ pub struct ContactInterval {
     pub first: usize,
     /// Index of the last contact frame.
     pub last: usize,
-    /// Where the effector is pinned: its mean world position over the interval (m).
+    /// Where the effector is pinned (m): its mean world position over the interval, or its
+    /// position at the interval's edge inside the motion ([`pin_point`]).
     pub position: DVec3,
 }
 
@@ -312,13 +324,32 @@ fn horizontal_speed(times: &[f64], path: &[DVec3], k: usize) -> f64 {
     (d.x * d.x + d.z * d.z).sqrt() / dt
 }
 
+/// Where a contact over frames `first..=last` of `path` is pinned: its mean position, or,
+/// in a motion that does not loop (`ends` is [`Extrapolation::Clamp`]), for a contact that
+/// touches the first or the last frame (but not both), the foot's position at its edge
+/// inside the motion (see the module docs).
+///
+/// # Panics
+/// Never for `first <= last < path.len()`.
+#[must_use]
+pub fn pin_point(path: &[DVec3], first: usize, last: usize, ends: Extrapolation) -> DVec3 {
+    let open = ends == Extrapolation::Clamp;
+    match (open && first == 0, open && last + 1 == path.len()) {
+        (true, false) => path[last],
+        (false, true) => path[first],
+        _ => path[first..=last].iter().copied().sum::<DVec3>() / (last - first + 1) as f64,
+    }
+}
+
 /// The contact intervals of one effector's `path` (world m) at `times` (s), and its floor
-/// (lowest y). `times` and `path` have the same length; an empty path has no contacts.
+/// (lowest y); `ends` says whether the motion loops ([`pin_point`]). `times` and `path` have
+/// the same length; an empty path has no contacts.
 #[must_use]
 pub fn contacts_on_path(
     times: &[f64],
     path: &[DVec3],
     params: &ContactParams,
+    ends: Extrapolation,
 ) -> (f64, Vec<ContactInterval>) {
     let n = path.len().min(times.len());
     let floor = path[..n].iter().map(|p| p.y).fold(f64::INFINITY, f64::min);
@@ -346,13 +377,14 @@ pub fn contacts_on_path(
             end: times[last],
             first,
             last,
-            position: path[first..=last].iter().copied().sum::<DVec3>() / (last - first + 1) as f64,
+            position: pin_point(&path[..n], first, last, ends),
         })
         .collect();
     (if n == 0 { 0.0 } else { floor }, intervals)
 }
 
-/// The contacts of each of `effectors` in the motion `frames` at `times` (s).
+/// The contacts of each of `effectors` in the motion `frames` at `times` (s); `ends` says
+/// whether the motion loops (where a contact at its ends is pinned: [`pin_point`]).
 #[must_use]
 pub fn find_contacts(
     skeleton: &Skeleton,
@@ -360,13 +392,14 @@ pub fn find_contacts(
     frames: &[Pose],
     effectors: &[PointId],
     params: &ContactParams,
+    ends: Extrapolation,
 ) -> Vec<FootContacts> {
     let paths = point_paths(skeleton, frames, effectors);
     effectors
         .iter()
         .zip(&paths)
         .map(|(&effector, path)| {
-            let (floor, intervals) = contacts_on_path(times, path, params);
+            let (floor, intervals) = contacts_on_path(times, path, params, ends);
             FootContacts {
                 effector,
                 effector_name: skeleton.point_name(effector).to_owned(),
@@ -377,7 +410,7 @@ pub fn find_contacts(
         .collect()
 }
 
-/// One pin per contact interval (a fixed target at the interval's mean position), at full weight over the interval and blending over
+/// One pin per contact interval (a fixed target at [`ContactInterval::position`]), at full weight over the interval and blending over
 /// `params.blend` outside it; a ramp is cut to half the gap to the same effector's
 /// neighbouring contact, so that two pins of one foot never pull it at once.
 ///
@@ -460,8 +493,12 @@ mod tests {
     #[test]
     fn a_step_has_two_contacts_measured_from_the_lowest_height() {
         let times = grid(80, 60.0);
-        let (floor, found) =
-            contacts_on_path(&times, &step_path(&times), &ContactParams::default());
+        let (floor, found) = contacts_on_path(
+            &times,
+            &step_path(&times),
+            &ContactParams::default(),
+            Extrapolation::Clamp,
+        );
         assert!((floor - 0.05).abs() < 1e-12, "{floor}");
         assert_eq!(found.len(), 2, "{found:?}");
         assert_eq!(found[0].first, 0);
@@ -487,7 +524,12 @@ mod tests {
             p.y = 0.2;
         }
         path[50].y = 0.0;
-        let (_, found) = contacts_on_path(&times, &path, &ContactParams::default());
+        let (_, found) = contacts_on_path(
+            &times,
+            &path,
+            &ContactParams::default(),
+            Extrapolation::Clamp,
+        );
         assert_eq!(found.len(), 1, "{found:?}");
         assert_eq!((found[0].first, found[0].last), (0, 39));
     }
@@ -505,20 +547,31 @@ mod tests {
                 DVec3::new(0.0, 0.0, z)
             })
             .collect();
-        let (_, found) = contacts_on_path(&times, &path, &ContactParams::default());
+        let (_, found) = contacts_on_path(
+            &times,
+            &path,
+            &ContactParams::default(),
+            Extrapolation::Clamp,
+        );
         assert_eq!(found.len(), 1, "{found:?}");
         assert_eq!((found[0].first, found[0].last), (0, 59));
         // The same with the foot lifted 5 cm during the move: a step, two contacts.
         for p in &mut path[20..25] {
             p.y = 0.05;
         }
-        let (_, found) = contacts_on_path(&times, &path, &ContactParams::default());
+        let (_, found) = contacts_on_path(
+            &times,
+            &path,
+            &ContactParams::default(),
+            Extrapolation::Clamp,
+        );
         assert_eq!(found.len(), 2, "{found:?}");
     }
 
     #[test]
     fn an_empty_path_has_no_contacts() {
-        let (floor, found) = contacts_on_path(&[], &[], &ContactParams::default());
+        let (floor, found) =
+            contacts_on_path(&[], &[], &ContactParams::default(), Extrapolation::Clamp);
         assert_eq!((floor, found.len()), (0.0, 0));
     }
 }

@@ -45,10 +45,20 @@ pub enum IkTarget {
 ///          a-t a                 b  b+t
 /// ```
 ///
-/// The frame's goal is the point `lerp(p_anim(t), target(t), w(t))`, where `p_anim` is the
-/// effector's position in the interpolated pose: at `w = 0` the solve leaves the pose
-/// alone, at `w = 1` it reaches for the target. A zero blend time makes that edge a hard
-/// switch. A ramp that reaches past a clamped clip's ends is cut there (those times are
+/// Inside the range the frame's goal is the target itself. On a ramp it is the effector's
+/// position in the interpolated pose plus the correction the range's nearest edge `e`
+/// needs, faded by the weight: `p_anim(t) + w(t) (target(e) - p_anim(e))` ([`Ramp`]), so
+/// at `w = 0` the solve leaves the pose alone and at the edge it meets the target. The
+/// correction, not the target, is blended (a displacement map: Bruderlin and Williams,
+/// "Motion signal processing", SIGGRAPH 1995; Kovar, Schreiner and Gleicher 2002 blend
+/// their footskate corrections the same way): blending toward the fixed target instead,
+/// `lerp(p_anim(t), target, w(t))`, drags the foot back toward the floor point while the
+/// animation already lifts it away, and the further it has gone the larger the pull, so
+/// the foot lags and then snaps to its path at the ramp's end (measured on a Blender walk
+/// whose stance creeps 3 cm: the knee's largest frame-to-frame step grew from 6.1 to
+/// 6.6 cm). A pin's correction is zero at its start (it pins where the foot is), so its
+/// blend-in changes nothing; its blend-out fades out the drift it held back. A zero blend
+/// time makes that edge a hard switch. A ramp that reaches past a clamped clip's ends is cut there (those times are
 /// never sampled); in a looping clip it wraps around ([`IkTrack::weight_in_loop`]).
 ///
 /// # Invariants
@@ -215,6 +225,36 @@ impl IkTrack {
         }
     }
 
+    /// Where `t` (s) lies for this track in a clip looping with period `period` (s; not
+    /// finite and positive means no loop): inside the range, on the ramp of one of its
+    /// edges (with the weight [`IkTrack::weight_in_loop`] gives), or outside the support.
+    #[must_use]
+    pub fn ramp_in_loop(&self, t: f64, period: f64) -> Ramp {
+        let looping = period.is_finite() && period > 0.0;
+        let times = if looping {
+            [t, t - period, t + period]
+        } else {
+            [t; 3]
+        };
+        let mut best = Ramp::Off;
+        for u in times {
+            let w = self.blend_weight(u);
+            let here = if (self.start..=self.end).contains(&u) {
+                Ramp::Inside
+            } else if w <= 0.0 {
+                Ramp::Off
+            } else if u < self.start {
+                Ramp::In(w)
+            } else {
+                Ramp::Out(w)
+            };
+            if here.weight() > best.weight() {
+                best = here;
+            }
+        }
+        best
+    }
+
     /// The weight at time `t` (s) of a clip that loops with period `period` (s): the
     /// largest of [`IkTrack::blend_weight`] at `t` and at the same point one period
     /// earlier and later, so a ramp that runs past the clip's end comes back at its start
@@ -238,6 +278,31 @@ impl IkTrack {
             IkTarget::Point(p) => *p,
             IkTarget::Curve { x, y, z } => DVec3::new(x.value(t), y.value(t), z.value(t)),
             IkTarget::Pin => pin,
+        }
+    }
+}
+
+/// Where a frame time lies for an [`IkTrack`]: what its goal is made of.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Ramp {
+    /// Outside the support: no goal.
+    Off,
+    /// On the blend-in ramp, with this weight in `(0, 1)`: the start's correction, faded.
+    In(f64),
+    /// Inside the declared range: the target itself, at full weight.
+    Inside,
+    /// On the blend-out ramp, with this weight in `(0, 1)`: the end's correction, faded.
+    Out(f64),
+}
+
+impl Ramp {
+    /// The blend weight: 0 off, 1 inside.
+    #[must_use]
+    pub const fn weight(self) -> f64 {
+        match self {
+            Self::Off => 0.0,
+            Self::In(w) | Self::Out(w) => w,
+            Self::Inside => 1.0,
         }
     }
 }

@@ -82,14 +82,15 @@ pub use clip::{Clip, GimbalMode};
 pub use clip_builder::ClipBuilder;
 pub use contacts::{
     CONTACT_PARAMS, ContactInterval, ContactParamError, ContactParamSpec, ContactParams,
-    ContactUnit, FootContacts, contact_tracks, contacts_on_path, find_contacts, point_paths,
+    ContactUnit, FootContacts, contact_tracks, contacts_on_path, find_contacts, pin_point,
+    point_paths,
 };
 pub use ease::CubicBezierEase;
 pub use error::AnimError;
 pub use footskate::{FootSkate, foot_skate, largest_step};
 pub use frame_solver::{FrameGoal, FrameReport, FrameSolver, GoalSettings, UnknownGoalPoint};
 pub use ik_solver::IkFrameSolver;
-pub use ik_track::{IkTarget, IkTrack};
+pub use ik_track::{IkTarget, IkTrack, Ramp};
 pub use key::{Handle, Handles, Interpolation, ScalarKey};
 pub use key_times::MIN_KEY_GAP;
 pub use position_dls::PositionDls;

@@ -27,8 +27,8 @@ pub use project::{coords_for_rotation, local_rotation};
 pub use transfer::Transfer;
 
 use crate::anim::{
-    AnimError, Baked, ContactParams, FootContacts, FootSkate, IkFrameSolver, bake, contact_tracks,
-    find_contacts, find_feet, foot_skate, frame_clip, point_paths,
+    AnimError, Baked, ContactParams, Extrapolation, FootContacts, FootSkate, IkFrameSolver, bake,
+    contact_tracks, find_contacts, find_feet, foot_skate, frame_clip, pin_point, point_paths,
 };
 use crate::fk::{WorldTransforms, forward};
 use crate::pose::Pose;
@@ -138,7 +138,9 @@ pub fn retarget(
             out
         })
         .collect();
-    let source_contacts = find_contacts(source, times, frames, &source_feet, params);
+    // The source's frames hold no loop: a contact at either end goes on beyond it.
+    let ends = Extrapolation::Clamp;
+    let source_contacts = find_contacts(source, times, frames, &source_feet, params, ends);
     let paths = point_paths(target, &raw, &target_feet);
     let contacts: Vec<FootContacts> = source_contacts
         .iter()
@@ -153,8 +155,8 @@ pub fn retarget(
                 .iter()
                 .map(|iv| {
                     let mut iv = *iv;
-                    let span = &path[iv.first..=iv.last.min(path.len() - 1)];
-                    iv.position = span.iter().copied().sum::<glam::DVec3>() / span.len() as f64;
+                    let last = iv.last.min(path.len() - 1);
+                    iv.position = pin_point(path, iv.first.min(last), last, ends);
                     iv
                 })
                 .collect(),

@@ -172,6 +172,7 @@ fn auto_pins(
             &plain.frames,
             &auto.effectors,
             &auto.params,
+            clip.extrapolation(),
         );
         tracks.extend(anim::contact_tracks(req.skeleton, &contacts, &auto.params)?);
         found.extend(contacts);
