@@ -229,14 +229,7 @@ impl IkSolver for Ccd {
                     frame_weight,
                 };
                 for ji in (0..p.joints.len()).rev() {
-                    let j = &p.joints[ji];
-                    if !j.movable
-                        || !p.goals[g]
-                            .affects
-                            .get(j.dof_start)
-                            .copied()
-                            .unwrap_or(false)
-                    {
+                    if !p.moves_goal(ji, g) {
                         continue;
                     }
                     update_joint(p, ji, &mut al, damping, max_angle);

@@ -55,14 +55,8 @@ impl Default for Fabrik {
 fn node_groups(p: &IkProblem, g: usize) -> Vec<Vec<usize>> {
     let mut groups: Vec<Vec<usize>> = Vec::new();
     let mut last = None::<DVec3>;
-    for (ji, j) in p.joints.iter().enumerate() {
-        if !j.movable
-            || !p.goals[g]
-                .affects
-                .get(j.dof_start)
-                .copied()
-                .unwrap_or(false)
-        {
+    for ji in 0..p.joints.len() {
+        if !p.moves_goal(ji, g) {
             continue;
         }
         let o = p.frames[ji].translation;

@@ -162,6 +162,18 @@ pub struct IkProblem {
 }
 
 impl IkProblem {
+    /// Whether chain joint `ji` can move and moves goal `g`'s effector (its first DOF is on
+    /// the goal's path): the joints a per-joint solver (CCD, FABRIK, two-bone) visits.
+    pub(crate) fn moves_goal(&self, ji: usize, g: usize) -> bool {
+        let j = &self.joints[ji];
+        j.movable
+            && self.goals[g]
+                .affects
+                .get(j.dof_start)
+                .copied()
+                .unwrap_or(false)
+    }
+
     /// Compiles `goals` against `skeleton`.
     ///
     /// # Errors

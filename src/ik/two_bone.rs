@@ -63,15 +63,8 @@ fn layout(p: &IkProblem) -> Result<Layout, IkError> {
     if p.goals.len() != 1 {
         return Err(unsupported("it takes exactly one goal"));
     }
-    let g = &p.goals[0];
     let movable: Vec<usize> = (0..p.joints.len())
-        .filter(|&ji| {
-            p.joints[ji].movable
-                && g.affects
-                    .get(p.joints[ji].dof_start)
-                    .copied()
-                    .unwrap_or(false)
-        })
+        .filter(|&ji| p.moves_goal(ji, 0))
         .collect();
     let Some(&first) = movable.first() else {
         return Err(unsupported("no movable joint"));
