@@ -452,6 +452,23 @@ pub fn contact_tracks(
 mod tests {
     use super::*;
 
+    /// The contacts of `path` with the default parameters, in a motion that does not loop.
+    fn on_path(times: &[f64], path: &[DVec3]) -> (f64, Vec<ContactInterval>) {
+        contacts_on_path(times, path, &ContactParams::default(), Extrapolation::Clamp)
+    }
+
+    #[test]
+    fn a_contact_at_an_open_end_is_pinned_at_its_edge_inside_the_motion() {
+        let path: Vec<DVec3> = (0..5).map(|k| DVec3::X * f64::from(k)).collect();
+        let mean = DVec3::X * 2.0;
+        assert_eq!(pin_point(&path, 0, 2, Extrapolation::Clamp), path[2]);
+        assert_eq!(pin_point(&path, 2, 4, Extrapolation::Clamp), path[2]);
+        assert_eq!(pin_point(&path, 1, 3, Extrapolation::Clamp), mean);
+        assert_eq!(pin_point(&path, 0, 4, Extrapolation::Clamp), mean);
+        // A looping motion plays the ramps beyond its ends: the mean.
+        assert_eq!(pin_point(&path, 0, 2, Extrapolation::Cycle), DVec3::X);
+    }
+
     fn grid(n: usize, fps: f64) -> Vec<f64> {
         (0..n).map(|k| k as f64 / fps).collect()
     }
@@ -493,12 +510,7 @@ mod tests {
     #[test]
     fn a_step_has_two_contacts_measured_from_the_lowest_height() {
         let times = grid(80, 60.0);
-        let (floor, found) = contacts_on_path(
-            &times,
-            &step_path(&times),
-            &ContactParams::default(),
-            Extrapolation::Clamp,
-        );
+        let (floor, found) = on_path(&times, &step_path(&times));
         assert!((floor - 0.05).abs() < 1e-12, "{floor}");
         assert_eq!(found.len(), 2, "{found:?}");
         assert_eq!(found[0].first, 0);
@@ -524,12 +536,7 @@ mod tests {
             p.y = 0.2;
         }
         path[50].y = 0.0;
-        let (_, found) = contacts_on_path(
-            &times,
-            &path,
-            &ContactParams::default(),
-            Extrapolation::Clamp,
-        );
+        let (_, found) = on_path(&times, &path);
         assert_eq!(found.len(), 1, "{found:?}");
         assert_eq!((found[0].first, found[0].last), (0, 39));
     }
@@ -547,31 +554,20 @@ mod tests {
                 DVec3::new(0.0, 0.0, z)
             })
             .collect();
-        let (_, found) = contacts_on_path(
-            &times,
-            &path,
-            &ContactParams::default(),
-            Extrapolation::Clamp,
-        );
+        let (_, found) = on_path(&times, &path);
         assert_eq!(found.len(), 1, "{found:?}");
         assert_eq!((found[0].first, found[0].last), (0, 59));
         // The same with the foot lifted 5 cm during the move: a step, two contacts.
         for p in &mut path[20..25] {
             p.y = 0.05;
         }
-        let (_, found) = contacts_on_path(
-            &times,
-            &path,
-            &ContactParams::default(),
-            Extrapolation::Clamp,
-        );
+        let (_, found) = on_path(&times, &path);
         assert_eq!(found.len(), 2, "{found:?}");
     }
 
     #[test]
     fn an_empty_path_has_no_contacts() {
-        let (floor, found) =
-            contacts_on_path(&[], &[], &ContactParams::default(), Extrapolation::Clamp);
+        let (floor, found) = on_path(&[], &[]);
         assert_eq!((floor, found.len()), (0.0, 0));
     }
 }
