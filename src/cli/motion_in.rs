@@ -8,6 +8,7 @@ use std::process::ExitCode;
 use super::import::import_diagnostic;
 use super::script::print_diagnostics;
 use super::{EXIT_SCRIPT_ERROR, EXIT_USAGE};
+use crate::anim::{CONTACT_PARAMS, ContactParams};
 use crate::motion::{Done, MotionError, MotionJob, MotionReadOptions};
 
 /// How an input motion is read.
@@ -38,6 +39,54 @@ impl MotionInArgs {
                 allowed: self.read.folders(),
             },
         }
+    }
+}
+
+/// How foot contacts are found and pinned: one flag per row of [`CONTACT_PARAMS`] (`kinema
+/// cleanup` and `kinema retarget`, whose re-pinned contacts are found with them).
+#[derive(Debug, Clone, clap::Args)]
+pub struct ContactArgs {
+    /// Contact: at most this far above the foot's lowest height, metres (default 0.02).
+    #[arg(long, value_name = "M")]
+    pub height: Option<f64>,
+    /// Contact: horizontal speed at most this, metres per second (default 0.3).
+    #[arg(long, value_name = "M/S")]
+    pub speed: Option<f64>,
+    /// Ramp of each pin in and out, seconds (default 0.1).
+    #[arg(long, value_name = "S")]
+    pub blend: Option<f64>,
+    /// Contacts and gaps inside one shorter than this are noise, seconds (default 0.04).
+    #[arg(long, value_name = "S")]
+    pub min_duration: Option<f64>,
+}
+
+impl ContactArgs {
+    /// The flag's value for each row of [`CONTACT_PARAMS`].
+    fn param(&self, name: &str) -> Option<f64> {
+        match name {
+            "height" => self.height,
+            "speed" => self.speed,
+            "blend" => self.blend,
+            "min_duration" => self.min_duration,
+            _ => None,
+        }
+    }
+
+    /// The contact parameters: the table's defaults, then each flag given, checked against
+    /// the table's range.
+    ///
+    /// # Errors
+    /// The flag and the range it is outside.
+    pub fn params(&self) -> Result<ContactParams, String> {
+        let mut params = ContactParams::default();
+        for spec in CONTACT_PARAMS {
+            if let Some(v) = self.param(spec.name) {
+                params
+                    .set(spec.name, v)
+                    .map_err(|e| format!("{}: {e}", crate::retarget::flag_of(spec.name)))?;
+            }
+        }
+        Ok(params)
     }
 }
 

@@ -1,11 +1,12 @@
-//! `kinema retarget IN --onto RIG.kin [--map MAP.toml] -o OUT`: the flags, one call to the
+//! `kinema retarget IN --onto RIG.kin [--map MAP.toml] -o OUT`: the flags (the rows of
+//! [`crate::retarget::RETARGET_OPTIONS`] and the contact parameters, besides the input and the rig), one call to the
 //! job ([`crate::motion::retarget`]: the motion moved onto the rig's skeleton, feet re-pinned,
 //! written) and its report or error on the terminal.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use super::motion_in::{MotionInArgs, finish};
+use super::motion_in::{ContactArgs, MotionInArgs, finish};
 use crate::motion::RetargetJob;
 
 /// Arguments of `kinema retarget`.
@@ -33,11 +34,21 @@ pub struct RetargetArgs {
     /// How the input is read.
     #[command(flatten)]
     pub input: MotionInArgs,
+    /// How the source's foot contacts are found (they are re-pinned on the target).
+    #[command(flatten)]
+    pub contact: ContactArgs,
 }
 
 /// `kinema retarget`.
 #[must_use]
 pub fn retarget_cmd(args: &RetargetArgs) -> ExitCode {
+    let contacts = match args.contact.params() {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(super::EXIT_USAGE);
+        }
+    };
     let job = RetargetJob {
         motion: args
             .input
@@ -45,6 +56,7 @@ pub fn retarget_cmd(args: &RetargetArgs) -> ExitCode {
         onto: args.onto.clone(),
         skeleton: args.skeleton.clone(),
         map: args.map.clone(),
+        contacts,
     };
     finish(crate::motion::retarget(&job), &args.output)
 }

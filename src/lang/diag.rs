@@ -281,6 +281,21 @@ pub enum LangError {
         help: Option<String>,
     },
 
+    /// An option that `retarget` does not take ([`crate::retarget::RETARGET_OPTIONS`],
+    /// [`crate::anim::CONTACT_PARAMS`]).
+    #[error("`retarget` has no option `{name}`")]
+    #[diagnostic(code(kinema::unknown_option))]
+    UnknownRetargetOption {
+        /// The option.
+        name: String,
+        /// Where.
+        #[label("unknown option")]
+        span: SourceSpan,
+        /// Suggestion and the list of options.
+        #[help]
+        help: Option<String>,
+    },
+
     /// An option or assignment given twice.
     #[error("`{option}` is given twice")]
     #[diagnostic(code(kinema::duplicate_option), help("remove one of them"))]
@@ -638,6 +653,24 @@ pub enum LangError {
         #[label("not supported here")]
         span: SourceSpan,
         /// What to use instead.
+        #[help]
+        help: Option<String>,
+    },
+
+    /// A `retarget` file that cannot be read, or a motion that cannot be moved.
+    #[error("cannot retarget `{path}`: {message}")]
+    #[diagnostic(code(kinema::retarget))]
+    Retarget {
+        /// The file as written (the motion file, or the map file).
+        path: String,
+        /// Why.
+        message: String,
+        /// Where.
+        #[label("{label}")]
+        span: SourceSpan,
+        /// What the label says.
+        label: String,
+        /// How to fix it.
         #[help]
         help: Option<String>,
     },

@@ -143,6 +143,14 @@ pub const CODES: &[(&str, &str)] = &[
         "A `generate` script failed (or no generator runs in this context).",
     ),
     (
+        "kinema::retarget",
+        "A `retarget` motion or map file that cannot be read, or a motion that cannot be moved onto the skeleton.",
+    ),
+    (
+        "kinema::unknown_option",
+        "An option that `retarget` does not take.",
+    ),
+    (
         "kinema::eval",
         "The kinematics core refused the lowered data.",
     ),

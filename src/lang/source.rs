@@ -33,7 +33,35 @@ pub struct GenerateError {
 /// recorder, Rhai) state the one signature on one line.
 pub type Generated = Result<Skeleton, GenerateError>;
 
-/// Reads `.kin` files for `import`, and runs generator scripts for `generate`.
+/// How [`Loader::read_motion`] reads a motion file: the reading rows of
+/// [`crate::retarget::RETARGET_OPTIONS`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct MotionRead {
+    /// The animation to read (default: the first).
+    pub anim: Option<String>,
+    /// BVH: metres per file unit.
+    pub scale: f64,
+    /// BVH: the file is Z-up (turned to +Y up).
+    pub z_up: bool,
+}
+
+/// A motion file's skeleton and one of its animations, sampled (what `retarget` moves).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MotionFile {
+    /// The file's skeleton.
+    pub skeleton: Skeleton,
+    /// The animation's name.
+    pub name: String,
+    /// Its sampling rate (frames per second).
+    pub fps: f64,
+    /// Frame times (s), increasing.
+    pub times: Vec<f64>,
+    /// One pose of `skeleton` per frame.
+    pub frames: Vec<crate::pose::Pose>,
+}
+
+/// Reads `.kin` files for `import`, runs generator scripts for `generate`, and reads
+/// motion files for `retarget`.
 ///
 /// The language layer sits below the Rhai layer, so running a generator is the loader's
 /// job: [`FsLoader`] and [`MemLoader`] refuse, `crate::script::ScriptLoader` runs Rhai.
@@ -60,6 +88,29 @@ pub trait Loader: Sync {
             help: Some(
                 "`kinema check`, `run`, `eval` and the REPL run Rhai generators; in Rust, \
                  pass the Rhai module's `ScriptLoader`"
+                    .to_owned(),
+            ),
+        })
+    }
+
+    /// Reads the motion file at `path` (`.bvh`, `.glb`, `.gltf`, inside `scope`) for
+    /// `animation A on S = retarget "FILE"`.
+    ///
+    /// # Errors
+    /// Why it cannot be read; by default, that this loader reads no motion files (the
+    /// importers sit above the language: `crate::script::ScriptLoader` reads them).
+    fn read_motion(
+        &self,
+        path: &Path,
+        read: &MotionRead,
+        scope: &ReadScope,
+    ) -> Result<MotionFile, GenerateError> {
+        let _ = (path, read, scope);
+        Err(GenerateError {
+            message: "this loader does not read motion files".to_owned(),
+            help: Some(
+                "`kinema check`, `run`, `eval` and the REPL read them; in Rust, pass the \
+                 Rhai module's `ScriptLoader`"
                     .to_owned(),
             ),
         })

@@ -114,6 +114,15 @@ impl Loader for Overlay<'_> {
         self.base.load(path, scope)
     }
 
+    fn read_motion(
+        &self,
+        path: &Path,
+        read: &crate::lang::source::MotionRead,
+        scope: &ReadScope,
+    ) -> Result<crate::lang::source::MotionFile, crate::lang::source::GenerateError> {
+        self.base.read_motion(path, read, scope)
+    }
+
     fn generate(&self, path: &Path, args: &[GenArg], scope: &ReadScope) -> Generated {
         self.base.generate(path, args, scope)
     }

@@ -24,6 +24,8 @@ pub struct RetargetJob {
     pub skeleton: Option<String>,
     /// A map file: `target_joint = "source_joint"` lines.
     pub map: Option<PathBuf>,
+    /// How the source's contacts are found and the target's pinned.
+    pub contacts: ContactParams,
 }
 
 /// A finished retarget: what was moved and measured; its report is
@@ -100,7 +102,7 @@ pub fn retarget(job: &RetargetJob) -> Result<RetargetDone, MotionError> {
         anim.fps,
         &target,
         &map,
-        &ContactParams::default(),
+        &job.contacts,
     )
     .map_err(|e| {
         MotionError::Input(format!(

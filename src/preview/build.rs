@@ -41,6 +41,16 @@ impl Loader for RecordingLoader {
         self.inner.allowed_folders()
     }
 
+    fn read_motion(
+        &self,
+        path: &Path,
+        read: &crate::lang::source::MotionRead,
+        scope: &ReadScope,
+    ) -> Result<crate::lang::source::MotionFile, crate::lang::source::GenerateError> {
+        self.record(path);
+        self.inner.read_motion(path, read, scope)
+    }
+
     fn generate(&self, path: &Path, args: &[GenArg], scope: &ReadScope) -> Generated {
         self.record(path);
         self.inner.generate(path, args, scope)

@@ -5,6 +5,7 @@
 //! | `joint_map.rs` | [`JointMap`]: which source joint drives each target joint (names, map files) |
 //! | `transfer.rs` | [`Transfer`]: world-space rotations relative to each rest, rest alignment |
 //! | `project.rs` | a wanted local rotation onto a joint's degrees of freedom |
+//! | `options.rs` | [`RETARGET_OPTIONS`]: the one table of options, the CLI's flags and the language's |
 //! | `report.rs` | [`Retargeted::report`]: what was matched and measured, as text |
 //! | this file | [`retarget`]: the whole job, root motion scaled, feet re-pinned |
 //!
@@ -18,11 +19,16 @@
 //! The feet on both sides come from the names ([`crate::anim::find_feet`]).
 
 mod joint_map;
+mod options;
 mod project;
 mod report;
 mod transfer;
 
 pub use joint_map::JointMap;
+pub use options::{
+    RETARGET_OPTIONS, RetargetOptionKind, RetargetOptionSpec, RetargetOptions, flag_of,
+    option_list, option_names, option_spec,
+};
 pub use project::{coords_for_rotation, local_rotation};
 pub use transfer::Transfer;
 

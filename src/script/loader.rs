@@ -1,5 +1,6 @@
 //! [`ScriptLoader`]: the language's file loader with Rhai generators, so that a `.kin`
-//! file can say `skeleton bugs = generate "centipede.rhai" (legs: 12)`.
+//! file can say `skeleton bugs = generate "centipede.rhai" (legs: 12)`, and with the
+//! importers, so that it can say `animation a on s = retarget "walk.bvh"`.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -8,7 +9,7 @@ use std::time::SystemTime;
 
 use crate::files::{ALLOW_PATH_HELP, Inputs, OutsideScope, ReadScope};
 use crate::lang::check::value::Dim;
-use crate::lang::source::{GenArg, GenerateError, Generated, Loader};
+use crate::lang::source::{GenArg, GenerateError, Generated, Loader, MotionFile, MotionRead};
 use crate::skeleton::Skeleton;
 
 use super::{ScriptArg, ScriptArgs, ScriptError};
@@ -66,6 +67,15 @@ impl Loader for ScriptLoader {
 
     fn allowed_folders(&self) -> &[PathBuf] {
         &self.allowed
+    }
+
+    fn read_motion(
+        &self,
+        path: &Path,
+        read: &MotionRead,
+        scope: &ReadScope,
+    ) -> Result<MotionFile, GenerateError> {
+        super::motion_file::read_motion_file(path, read, scope, &self.inputs)
     }
 
     fn generate(&self, path: &Path, args: &[GenArg], scope: &ReadScope) -> Generated {

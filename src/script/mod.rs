@@ -26,6 +26,7 @@
 //! | `limits.rs` | [`Limits`] of the sandbox |
 //! | `load.rs` | [`load_file`]: a `.kin` script or a `.rhai` generator to a [`Model`] |
 //! | `args.rs` | [`ScriptArg`]: typed `--arg name=value` inputs |
+//! | `motion_file.rs` | a `.bvh`/`.glb`/`.gltf` read for `retarget`, confined like an import |
 //! | `resolver.rs` | imports confined to the script's folder ([`ImportPolicy`]) |
 //! | `error.rs` | [`ScriptError`]: the miette diagnostic, codes `kinema::rhai_*` |
 //! | `map_error.rs` | Rhai's parse and runtime errors -> [`ScriptError`] |
@@ -56,6 +57,7 @@ mod limits;
 mod load;
 mod loader;
 mod map_error;
+mod motion_file;
 mod resolver;
 mod rng;
 mod run;

@@ -22,7 +22,15 @@ use crate::lang::diag::LangError;
 impl Checker<'_> {
     /// Checks an `animation` item: its options once each, its keys in time order, its
     /// interpolations against the joints, its IK and pin tracks, then the whole clip.
-    pub(crate) fn animation(&mut self, a: &Animation, file: usize, sink: &mut Sink) {
+    /// A retargeted one (`= retarget "FILE"`) takes its keys and rate from the file
+    /// (`retarget.rs`), and its body may not add keys.
+    pub(crate) fn animation(
+        &mut self,
+        a: &Animation,
+        file: usize,
+        from: &std::path::Path,
+        sink: &mut Sink,
+    ) {
         let name_ok = self.name_ok(&a.name, "animation", sink);
         let fresh = self.claim(Namespace::Animation, &a.name, file, sink);
         let Some(si) = self.find_skeleton(&a.skeleton, sink) else {
@@ -30,7 +38,30 @@ impl Checker<'_> {
             return;
         };
         let mut st = AnimState::new(a, si, file);
+        if let Some(r) = &a.source {
+            if let Some(got) = self.retargeted(r, si, file, from, sink) {
+                st.def.keys = got.keys;
+                st.def.fps = Some(got.fps);
+                st.def.default_interp = Some(InterpMode::Linear);
+            }
+            for stmt in &a.stmts {
+                if let AnimStmt::Key(k) = stmt {
+                    sink.errors.push(LangError::Value {
+                        message: "a retargeted animation takes its keys from its file".to_owned(),
+                        label: "a key".to_owned(),
+                        span: k.span.into(),
+                        help: Some(
+                            "pin or solve on top of the motion (`pin`, `ik`), or key a new `animation`"
+                                .to_owned(),
+                        ),
+                    });
+                }
+            }
+        }
         for stmt in &a.stmts {
+            if a.source.is_some() && matches!(stmt, AnimStmt::Key(_)) {
+                continue;
+            }
             self.anim_stmt(stmt, &mut st, sink);
         }
         self.finish_animation(a, st, sink);
@@ -192,7 +223,7 @@ impl Checker<'_> {
         if first <= last {
             warn_tracks(sk, &st.tracks, (first, last), def.looping, sink);
         }
-        if !a.stmts.iter().any(|s| matches!(s, AnimStmt::Key(_))) {
+        if a.source.is_none() && !a.stmts.iter().any(|s| matches!(s, AnimStmt::Key(_))) {
             sink.errors.push(LangError::NoKeys {
                 name: a.name.name.clone(),
                 span: a.name.span.into(),

@@ -18,6 +18,7 @@
 //! | `anim.rs` | animations: options, keys in time order, interpolations, IK and pin tracks |
 //! | `anim_tracks.rs` | warnings on overlapping tracks and tracks outside the keys |
 //! | `generate.rs` | `skeleton NAME = generate "FILE.rhai"` |
+//! | `retarget.rs` | `animation NAME on S = retarget "FILE.bvh" (..)`: options, files, the keys |
 
 mod anim;
 mod anim_tracks;
@@ -28,6 +29,7 @@ mod generate;
 mod goal;
 mod pose;
 pub mod program;
+mod retarget;
 mod skeleton;
 pub mod value;
 
@@ -180,7 +182,7 @@ impl Checker<'_> {
             Item::Generate(g) => self.generated(g, file, path, sink),
             Item::Pose(p) => self.pose(p, file, sink),
             Item::Solve(s) => self.solve(s, file, sink),
-            Item::Animation(a) => self.animation(a, file, sink),
+            Item::Animation(a) => self.animation(a, file, path, sink),
         }
     }
 

@@ -85,6 +85,7 @@ pub(super) fn animation(
     }
     tracks(a, names, nums, layout, &mut stmts);
     Animation {
+        source: None,
         name: ident(names.ident),
         skeleton: ident(names.skeleton),
         stmts,

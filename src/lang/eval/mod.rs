@@ -286,7 +286,7 @@ impl Lowering<'_> {
 }
 
 /// Builds one skeleton; the error names the joint the core refused.
-fn build_skeleton(s: &SkeletonDef) -> Result<Skeleton, (Origin, String)> {
+pub(crate) fn build_skeleton(s: &SkeletonDef) -> Result<Skeleton, (Origin, String)> {
     let mut b = SkeletonBuilder::new(s.name.clone());
     let mut drafts: Vec<Option<DraftId>> = Vec::with_capacity(s.joints.len());
     for j in &s.joints {

@@ -46,6 +46,7 @@ pub const KEYWORDS: &[&str] = &[
     "euler",
     "cubic-bezier",
     "generate",
+    "retarget",
 ];
 
 #[cfg(test)]

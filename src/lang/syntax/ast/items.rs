@@ -291,8 +291,48 @@ pub struct Animation {
     pub skeleton: Ident,
     /// Statements in order.
     pub stmts: Vec<AnimStmt>,
+    /// `= retarget "FILE" (..)`: the keys come from a motion file (then the body is
+    /// optional and holds no keys).
+    pub source: Option<Box<Retarget>>,
     /// Span of the item.
     pub span: Span,
+}
+
+/// `= retarget "FILE" (name: value, ...)`: a motion file's animation moved onto the
+/// animation's skeleton ([`crate::retarget::retarget`]); the options are rows of
+/// [`crate::retarget::RETARGET_OPTIONS`] and [`crate::anim::CONTACT_PARAMS`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Retarget {
+    /// The motion file's path as written, relative to this file.
+    pub path: String,
+    /// Span of the string literal.
+    pub path_span: Span,
+    /// The options in order.
+    pub options: Vec<(Ident, RetargetValue)>,
+    /// Whether parentheses were written.
+    pub has_parens: bool,
+    /// Span of `= retarget ... )`.
+    pub span: Span,
+}
+
+/// The value of a retarget option: a string (a file, a name) or an expression.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RetargetValue {
+    /// A string literal's text (without quotes) and the literal's span.
+    Text(String, Span),
+    /// Anything else.
+    Expr(Expr),
+}
+
+impl RetargetValue {
+    /// The span of the value as written.
+    #[must_use]
+    pub fn span(&self) -> Span {
+        match self {
+            Self::Text(_, s) => *s,
+            Self::Expr(e) => e.span,
+        }
+    }
 }
 
 /// A statement in an animation body.

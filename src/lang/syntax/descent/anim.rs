@@ -7,21 +7,82 @@ use crate::lang::syntax::descent::cursor::Cursor;
 use crate::lang::syntax::descent::expr::{expr, range};
 use crate::lang::syntax::descent::tokens::{ident, kw, lit, word};
 
-/// `animation_item = { kw_animation ~ ident ~ kw_on ~ ident ~ anim_body }` with
-/// `anim_body = { "{" ~ anim_stmt* ~ "}" }`.
+/// `animation_item = { kw_animation ~ ident ~ kw_on ~ ident ~ (anim_body | retarget_src ~
+/// anim_body?) }` with `anim_body = { "{" ~ anim_stmt* ~ "}" }`.
 pub(crate) fn animation_item(c: &mut Cursor<'_>) -> Option<Animation> {
     let start = c.pos;
     kw(c, "animation")?;
     let name = ident(c)?;
     kw(c, "on")?;
     let skeleton = ident(c)?;
-    lit(c, b'{')?;
-    let stmts = c.many(stmt);
-    c.close(b'}')?;
+    c.skip();
+    let source = if c.peek() == b'=' {
+        Some(Box::new(retarget_src(c)?))
+    } else {
+        None
+    };
+    let stmts = if source.is_some() {
+        c.skip();
+        if c.peek() == b'{' {
+            anim_body(c)?
+        } else {
+            Vec::new()
+        }
+    } else {
+        anim_body(c)?
+    };
     Some(Animation {
         name,
         skeleton,
         stmts,
+        source,
+        span: Span::new(start, c.pos),
+    })
+}
+
+/// `anim_body = { "{" ~ anim_stmt* ~ "}" }`.
+fn anim_body(c: &mut Cursor<'_>) -> Option<Vec<AnimStmt>> {
+    lit(c, b'{')?;
+    let stmts = c.many(stmt);
+    c.close(b'}')?;
+    Some(stmts)
+}
+
+/// `retarget_src = { "=" ~ kw_retarget ~ string ~ ("(" ~ (retarget_opt ~ ("," ~
+/// retarget_opt)* ~ ","?)? ~ ")")? }` with `retarget_opt = { ident ~ ":" ~ (string | expr) }`.
+fn retarget_src(c: &mut Cursor<'_>) -> Option<Retarget> {
+    let start = c.pos;
+    lit(c, b'=')?;
+    kw(c, "retarget")?;
+    let (path, path_span) = c.string()?;
+    c.skip();
+    let options = c.attempt(|c| {
+        lit(c, b'(')?;
+        let options = c
+            .attempt(|c| {
+                let list = c.comma_list(|c| {
+                    let n = ident(c)?;
+                    lit(c, b':')?;
+                    c.skip();
+                    let value = match c.string() {
+                        Some((text, span)) => RetargetValue::Text(text, span),
+                        None => RetargetValue::Expr(expr(c)?),
+                    };
+                    Some((n, value))
+                })?;
+                c.skip();
+                c.eat(b',');
+                Some(list)
+            })
+            .unwrap_or_default();
+        c.skip();
+        c.eat(b')').then_some(options)
+    });
+    Some(Retarget {
+        path,
+        path_span,
+        has_parens: options.is_some(),
+        options: options.unwrap_or_default(),
         span: Span::new(start, c.pos),
     })
 }

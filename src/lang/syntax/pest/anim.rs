@@ -2,6 +2,7 @@
 
 use crate::lang::ast::*;
 use crate::lang::diag::LangError;
+use crate::lang::syntax::descent::Cursor;
 use crate::lang::syntax::pest::body::{goal, interp_mode, pose_body};
 use crate::lang::syntax::pest::expr::{expr, range};
 use crate::lang::syntax::pest::grammar::{P, Rule, children, ident, next, span_of};
@@ -14,17 +15,64 @@ pub(crate) fn animation(p: P<'_>) -> R<Animation> {
     let mut it = children(p);
     let name = ident(&next(&mut it, "animation_item"));
     let skeleton = ident(&next(&mut it, "animation_item"));
-    let body = next(&mut it, "animation_item");
     let mut stmts = Vec::new();
-    for s in body.into_inner() {
-        stmts.push(stmt(s)?);
+    let mut source = None;
+    for part in it {
+        match part.as_rule() {
+            Rule::retarget_src => source = Some(Box::new(retarget_src(part)?)),
+            Rule::anim_body => {
+                for s in part.into_inner() {
+                    stmts.push(stmt(s)?);
+                }
+            }
+            r => unreachable!("animation_item rule {r:?}"),
+        }
     }
     Ok(Animation {
         name,
         skeleton,
         stmts,
+        source,
         span,
     })
+}
+
+/// Lowers `= retarget "FILE" (name: value, ...)`.
+fn retarget_src(p: P<'_>) -> R<Retarget> {
+    let span = span_of(&p);
+    let mut it = children(p);
+    let s = next(&mut it, "retarget_src");
+    let path_span = span_of(&s);
+    let has_parens = Cursor::paren_follows(s.get_input(), path_span.end);
+    let path = string_text(s);
+    let mut options = Vec::new();
+    for o in it {
+        let mut ot = children(o);
+        let name = ident(&next(&mut ot, "retarget_opt"));
+        let v = next(&mut ot, "retarget_opt");
+        let value = if v.as_rule() == Rule::string {
+            let vs = span_of(&v);
+            RetargetValue::Text(string_text(v), vs)
+        } else {
+            RetargetValue::Expr(expr(v)?)
+        };
+        options.push((name, value));
+    }
+    Ok(Retarget {
+        path,
+        path_span,
+        options,
+        has_parens,
+        span,
+    })
+}
+
+/// The text of a `string` pair, without its quotes.
+fn string_text(s: P<'_>) -> String {
+    s.into_inner()
+        .next()
+        .map(|t| t.as_str().to_owned())
+        .unwrap_or_default()
 }
 
 fn during_blend(rest: Vec<P<'_>>) -> R<(Range, Option<Expr>)> {

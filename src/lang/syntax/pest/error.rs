@@ -78,6 +78,8 @@ pub(crate) fn describe(rule: Rule) -> Option<&'static str> {
             "an easing: in, out, in-out or cubic-bezier(x1, y1, x2, y2)"
         }
         generator => "`= generate \"FILE.rhai\" (name: value, ...)`",
+        retarget_src => "`= retarget \"FILE.bvh\" (name: value, ...)`",
+        retarget_opt => "a retarget option `name: value`",
         _ => return keyword(rule),
     })
 }
@@ -128,6 +130,7 @@ fn keyword(rule: Rule) -> Option<&'static str> {
         kw_euler => "`euler`",
         kw_cubic_bezier => "`cubic-bezier`",
         kw_generate => "`generate`",
+        kw_retarget => "`retarget`",
         _ => return None,
     })
 }

@@ -74,6 +74,7 @@ pub(crate) fn is_keyword(rule: Rule) -> bool {
             | kw_euler
             | kw_cubic_bezier
             | kw_generate
+            | kw_retarget
     )
 }
 
