@@ -362,6 +362,32 @@ impl Printer<'_> {
         self.out.push(')');
     }
 
+    /// ` = retarget "FILE" (name: value, ...)`.
+    fn retarget(&mut self, r: &Retarget) {
+        self.out.push_str(" = retarget \"");
+        self.out.push_str(&r.path);
+        self.out.push('"');
+        if r.has_parens || !r.options.is_empty() {
+            self.out.push_str(" (");
+            for (i, (n, v)) in r.options.iter().enumerate() {
+                if i > 0 {
+                    self.out.push_str(", ");
+                }
+                self.out.push_str(&n.name);
+                self.out.push_str(": ");
+                match v {
+                    RetargetValue::Text(t, _) => {
+                        self.out.push('"');
+                        self.out.push_str(t);
+                        self.out.push('"');
+                    }
+                    RetargetValue::Expr(e) => self.e(e),
+                }
+            }
+            self.out.push(')');
+        }
+    }
+
     fn goal(&mut self, g: &Goal) {
         self.out.push_str("ik ");
         self.out.push_str(&g.effector.name);
@@ -413,10 +439,16 @@ impl Printer<'_> {
     }
 
     fn animation(&mut self, a: &Animation) {
-        self.out.push_str(&format!(
-            "animation {} on {} {{",
-            a.name.name, a.skeleton.name
-        ));
+        self.out
+            .push_str(&format!("animation {} on {}", a.name.name, a.skeleton.name));
+        if let Some(r) = &a.source {
+            self.retarget(r);
+            if a.stmts.is_empty() {
+                self.end_line();
+                return;
+            }
+        }
+        self.out.push_str(" {");
         self.end_line();
         self.indent += 1;
         for st in &a.stmts {
