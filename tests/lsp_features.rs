@@ -271,6 +271,17 @@ fn completion_by_context() {
             .map(|p| p.name.to_owned())
             .collect::<Vec<_>>()
     );
+    // `= retarget "FILE" (`: the one table of retarget options, contact parameters after.
+    assert_eq!(
+        complete(
+            &mut c,
+            &format!("{head}animation w on arm = retarget \"walk.bvh\" (map: \"m.toml\", "),
+            ")\n"
+        ),
+        kinema::retarget::option_names()
+            .map(str::to_owned)
+            .collect::<Vec<_>>()
+    );
     assert_eq!(
         complete(&mut c, &format!("{anim}\n  pin "), "\n}\n")
             .first()

@@ -16,15 +16,22 @@ use crate::lsp::context::{self, Context};
 /// What to offer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Offer {
-    Joints { effectors_first: bool, star: bool },
+    Joints {
+        effectors_first: bool,
+        star: bool,
+    },
     Interpolations,
     Methods,
     Params,
     ContactParams,
+    /// The options of `= retarget "FILE" (..)`: the one table and the contact parameters.
+    RetargetOptions,
     Easings,
     Units,
     Skeletons,
-    Poses { rest: bool },
+    Poses {
+        rest: bool,
+    },
     Keywords(&'static [&'static str]),
 }
 
@@ -80,6 +87,9 @@ fn offers(ctx: &Context<'_>, src: &str) -> Vec<Offer> {
     }
     if (prev == "(" || prev == ",") && in_auto(ctx) {
         return vec![Offer::ContactParams];
+    }
+    if (prev == "(" || prev == ",") && in_retarget(ctx) {
+        return vec![Offer::RetargetOptions];
     }
     let statement_interpolate =
         |t: Option<&context::Tok<'_>>| t.is_some_and(|t| t.text == "interpolate" && t.first);
@@ -151,6 +161,14 @@ fn in_auto(ctx: &Context<'_>) -> bool {
         .last()
         .and_then(|&open| ctx.item.get(open.checked_sub(1)?))
         .is_some_and(|t| t.text == "auto")
+}
+
+/// Whether the innermost open parenthesis follows `retarget "FILE"`.
+fn in_retarget(ctx: &Context<'_>) -> bool {
+    ctx.parens
+        .last()
+        .and_then(|&open| ctx.item.get(open.checked_sub(2)?))
+        .is_some_and(|t| t.text == "retarget")
 }
 
 /// The skeleton the cursor's item works on: `on SKELETON`, or a solve's start pose's.
@@ -235,6 +253,32 @@ fn items(a: &Analysis, ctx: &Context<'_>, o: Offer, out: &mut Vec<CompletionItem
             }
         }
         Offer::ContactParams => {
+            for prm in crate::anim::CONTACT_PARAMS {
+                let mut it = item(
+                    prm.name,
+                    CompletionItemKind::PROPERTY,
+                    Some(format!(
+                        "{} (default {})",
+                        prm.range_text(),
+                        prm.default_text
+                    )),
+                );
+                it.documentation = Some(lsp_types::Documentation::String(prm.doc.to_owned()));
+                it.insert_text = Some(format!("{}: ", prm.name));
+                out.push(it);
+            }
+        }
+        Offer::RetargetOptions => {
+            for o in crate::retarget::RETARGET_OPTIONS {
+                let mut it = item(
+                    o.name,
+                    CompletionItemKind::PROPERTY,
+                    Some(o.kind.describe().to_owned()),
+                );
+                it.documentation = Some(lsp_types::Documentation::String(o.doc.to_owned()));
+                it.insert_text = Some(format!("{}: ", o.name));
+                out.push(it);
+            }
             for prm in crate::anim::CONTACT_PARAMS {
                 let mut it = item(
                     prm.name,

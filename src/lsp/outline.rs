@@ -93,7 +93,13 @@ fn item_entry(it: &Item) -> ((&str, Span), String, SymbolKind) {
             K::FUNCTION,
         ),
         Item::Animation(an) => {
-            let detail = format!("animation on {}", an.skeleton.name);
+            let detail = match &an.source {
+                Some(r) => format!(
+                    "animation on {} = retarget \"{}\"",
+                    an.skeleton.name, r.path
+                ),
+                None => format!("animation on {}", an.skeleton.name),
+            };
             (named(&an.name), detail, K::EVENT)
         }
     }

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use crate::lang::ast::{
     AnimStmt, Axis, Easing, Expr, ExprKind, Goal, GoalOption, Ident, Item, Joint, JointKind,
-    KeyValue, LimitItem, PoseBase, PoseBody, Span, Target, Unit,
+    KeyValue, LimitItem, PoseBase, PoseBody, RetargetValue, Span, Target, Unit,
 };
 use crate::lang::check::program::{JointKindDef, Origin, Program};
 use crate::lang::index::{Index, JointTypeAt, NumberLit, Occurrence, Symbol, SymbolKind};
@@ -294,6 +294,19 @@ impl Builder<'_> {
                     .get(&a.name.name)
                     .and_then(|&i| self.program.animations.get(i))
                     .and_then(|d| d.fps);
+                if let Some(r) = &a.source {
+                    self.file_ref(&r.path, r.path_span);
+                    for (name, v) in &r.options {
+                        match v {
+                            // The map file is a file of the program, as the motion is.
+                            RetargetValue::Text(text, span) if name.name == "map" => {
+                                self.file_ref(text, *span);
+                            }
+                            RetargetValue::Text(..) => {}
+                            RetargetValue::Expr(e) => self.expr(e, None),
+                        }
+                    }
+                }
                 for st in &a.stmts {
                     self.anim_stmt(st, skel);
                 }
