@@ -48,6 +48,8 @@ const CODES: &[&str] = &[
     "kinema::quat_norm",
     "kinema::unsupported",
     "kinema::generate",
+    "kinema::retarget",
+    "kinema::unknown_option",
     "kinema::frame_budget",
 ];
 

@@ -37,7 +37,11 @@ pub fn read_motion_file(
     let outside = |e: &std::io::Error| {
         fail(
             format!("cannot read `{}`: {e}", path.display()),
-            OutsideScope::is(e).then_some(ALLOW_PATH_HELP),
+            Some(if OutsideScope::is(e) {
+                ALLOW_PATH_HELP
+            } else {
+                "the path is relative to the script's folder"
+            }),
         )
     };
     let (bytes, id) = scope.read(path, MAX_DATA_BYTES).map_err(|e| outside(&e))?;
