@@ -45,6 +45,27 @@ fn contacts() -> String {
     out
 }
 
+/// The options of `= retarget "FILE" (..)`: the table `retarget::RETARGET_OPTIONS`, then
+/// the contact parameters.
+fn retarget_options() -> String {
+    let mut out = String::from("| option | value | meaning |\n| --- | --- | --- |\n");
+    for o in crate::retarget::RETARGET_OPTIONS {
+        let _ = writeln!(out, "| `{}` | {} | {} |", o.name, o.kind.describe(), o.doc);
+    }
+    for p in crate::anim::CONTACT_PARAMS {
+        let _ = writeln!(
+            out,
+            "| `{}` | {} ({}, default `{}`) | contacts: {} |",
+            p.name,
+            p.unit.name(),
+            p.range_text(),
+            p.default_text,
+            p.doc
+        );
+    }
+    out
+}
+
 fn functions() -> String {
     let mut out = String::from("| function | arguments |\n| --- | --- |\n");
     for &(name, lo, hi) in crate::lang::check_expr_functions() {
@@ -77,6 +98,7 @@ fn language_reference_quotes_the_tables() {
         ("methods", methods()),
         ("interpolations", interpolations()),
         ("contacts", contacts()),
+        ("retarget", retarget_options()),
         ("functions", functions()),
         ("codes", crate::lang::diag_codes::markdown_table()),
     ] {
