@@ -17,13 +17,9 @@ use support::{kinema, repo};
 /// A folder with `walk.bvh` (the walk of `scripts/walk.kin`) and `tall_apose.kin`.
 fn setup() -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
-    let walk = dir.path().join("walk.bvh");
-    let (code, _, err) = kinema(&[
-        "run",
-        repo("scripts/walk.kin").to_str().unwrap(),
-        "-o",
-        walk.to_str().unwrap(),
-    ]);
+    let (walk, out) = (repo("scripts/walk.kin"), dir.path().join("walk.bvh"));
+    let args = ["run", walk.to_str().unwrap(), "-o", out.to_str().unwrap()];
+    let (code, _, err) = kinema(&args);
     assert_eq!(code, 0, "{err}");
     std::fs::copy(
         repo("tests/fixtures/retarget/tall_apose.kin"),
@@ -37,6 +33,28 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
     p
+}
+
+/// The model of the script at `path`, read through the script loader.
+fn load(path: &Path) -> kinema::model::Model {
+    let loader = ScriptLoader::default();
+    match kinema::lang::load_file_with(path, None, &loader) {
+        Ok((model, warnings)) => {
+            assert!(warnings.is_empty(), "{warnings:?}");
+            model
+        }
+        Err(e) => panic!("{}", e.render(100)),
+    }
+}
+
+/// The model of `animation walk2 on tall = retarget "walk.bvh" TAIL` written to `name` in `d`.
+fn walk2(d: &Path, name: &str, tail: &str) -> (PathBuf, kinema::model::Model) {
+    let text = format!(
+        "import \"tall_apose.kin\"\nanimation walk2 on tall = retarget \"walk.bvh\"{tail}\n"
+    );
+    let script = write(d, name, &text);
+    let model = load(&script);
+    (script, model)
 }
 
 /// Every coordinate of two frame sequences, worst difference.
@@ -64,15 +82,7 @@ fn worst(
 fn a_script_retargets_exactly_as_the_command_does() {
     let dir = setup();
     let d = dir.path();
-    let script = write(
-        d,
-        "walk2.kin",
-        "import \"tall_apose.kin\"\nanimation walk2 on tall = retarget \"walk.bvh\" (speed: 0.3m/s, scale: 1)\n",
-    );
-    let (model, warnings) = kinema::lang::load_file_with(&script, None, &ScriptLoader::default())
-        .map_err(|e| e.render(100))
-        .unwrap();
-    assert!(warnings.is_empty(), "{warnings:?}");
+    let (script, model) = walk2(d, "walk2.kin", " (speed: 0.3m/s, scale: 1)");
     let anim = model.find_animation("walk2").expect("walk2");
     let sk = model.skeleton(anim.skeleton).unwrap();
     let job = RetargetJob {
@@ -105,14 +115,7 @@ fn a_script_retargets_exactly_as_the_command_does() {
         std::fs::read_to_string(d.join("cli.bvh")).unwrap()
     );
     // Options reach the motion: other contact thresholds give other frames.
-    let loose = write(
-        d,
-        "loose.kin",
-        "import \"tall_apose.kin\"\nanimation walk2 on tall = retarget \"walk.bvh\" (speed: 2m/s, height: 20cm)\n",
-    );
-    let (m2, _) = kinema::lang::load_file_with(&loose, None, &ScriptLoader::default())
-        .map_err(|e| e.render(100))
-        .unwrap();
+    let (_, m2) = walk2(d, "loose.kin", " (speed: 2m/s, height: 20cm)");
     let other = &m2.find_animation("walk2").unwrap().frames;
     assert!(
         worst(other, &baked.frames, sk) > 1e-4,
@@ -124,14 +127,11 @@ fn a_script_retargets_exactly_as_the_command_does() {
 fn the_body_builds_on_the_retargeted_motion() {
     let dir = setup();
     let d = dir.path();
-    let script = write(
+    let (_, model) = walk2(
         d,
         "pinned.kin",
-        "import \"tall_apose.kin\"\nanimation walk2 on tall = retarget \"walk.bvh\" {\n  pin l_hand during 0.4s..0.6s blend 0.1s\n}\n",
+        " {\n  pin l_hand during 0.4s..0.6s blend 0.1s\n}",
     );
-    let (model, _) = kinema::lang::load_file_with(&script, None, &ScriptLoader::default())
-        .map_err(|e| e.render(100))
-        .unwrap();
     let anim = model.find_animation("walk2").unwrap();
     assert_eq!(anim.frames.len(), 61, "a frame per key");
     assert_eq!(anim.pins.len(), 1);

@@ -665,12 +665,10 @@ pub enum LangError {
         path: String,
         /// Why.
         message: String,
-        /// Where.
+        /// What the label calls the string: `this file`, `this map file`.
+        label: &'static str,
         #[label("{label}")]
         span: SourceSpan,
-        /// What the label says.
-        label: String,
-        /// How to fix it.
         #[help]
         help: Option<String>,
     },

@@ -52,17 +52,16 @@ fn retarget_options() -> String {
     for o in crate::retarget::RETARGET_OPTIONS {
         let _ = writeln!(out, "| `{}` | {} | {} |", o.name, o.kind.describe(), o.doc);
     }
-    for p in crate::anim::CONTACT_PARAMS {
-        let _ = writeln!(
-            out,
-            "| `{}` | {} ({}, default `{}`) | contacts: {} |",
-            p.name,
+    let contact = |p: &crate::anim::ContactParamSpec| {
+        let value = format!(
+            "{} ({}, default `{}`)",
             p.unit.name(),
             p.range_text(),
-            p.default_text,
-            p.doc
+            p.default_text
         );
-    }
+        format!("| `{}` | {value} | contacts: {} |\n", p.name, p.doc)
+    };
+    out.extend(crate::anim::CONTACT_PARAMS.iter().map(contact));
     out
 }
 

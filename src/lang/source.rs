@@ -60,6 +60,10 @@ pub struct MotionFile {
     pub frames: Vec<crate::pose::Pose>,
 }
 
+/// What [`Loader::read_motion`] hands back (named, as [`Generated`], so that each loader
+/// states the signature on one line).
+pub type ReadMotion = Result<MotionFile, GenerateError>;
+
 /// Reads `.kin` files for `import`, runs generator scripts for `generate`, and reads
 /// motion files for `retarget`.
 ///
@@ -99,20 +103,13 @@ pub trait Loader: Sync {
     /// # Errors
     /// Why it cannot be read; by default, that this loader reads no motion files (the
     /// importers sit above the language: `crate::script::ScriptLoader` reads them).
-    fn read_motion(
-        &self,
-        path: &Path,
-        read: &MotionRead,
-        scope: &ReadScope,
-    ) -> Result<MotionFile, GenerateError> {
+    fn read_motion(&self, path: &Path, read: &MotionRead, scope: &ReadScope) -> ReadMotion {
         let _ = (path, read, scope);
+        let help = "`kinema check`, `run`, `eval` and the REPL read them (the importers sit \
+                    above the language); in Rust, pass `crate::script::ScriptLoader`";
         Err(GenerateError {
             message: "this loader does not read motion files".to_owned(),
-            help: Some(
-                "`kinema check`, `run`, `eval` and the REPL read them; in Rust, pass the \
-                 Rhai module's `ScriptLoader`"
-                    .to_owned(),
-            ),
+            help: Some(help.to_owned()),
         })
     }
 

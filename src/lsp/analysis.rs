@@ -10,7 +10,7 @@ use crate::files::{OutsideScope, ReadScope};
 use crate::lang::check::program::Program;
 use crate::lang::index::Index;
 use crate::lang::report::Diagnostics;
-use crate::lang::source::{GenArg, Generated, Loader};
+use crate::lang::source::{GenArg, Generated, Loader, MotionRead, ReadMotion};
 use crate::lsp::documents::Document;
 use crate::lsp::position::LineIndex;
 use crate::model::Model;
@@ -114,12 +114,7 @@ impl Loader for Overlay<'_> {
         self.base.load(path, scope)
     }
 
-    fn read_motion(
-        &self,
-        path: &Path,
-        read: &crate::lang::source::MotionRead,
-        scope: &ReadScope,
-    ) -> Result<crate::lang::source::MotionFile, crate::lang::source::GenerateError> {
+    fn read_motion(&self, path: &Path, read: &MotionRead, scope: &ReadScope) -> ReadMotion {
         self.base.read_motion(path, read, scope)
     }
 

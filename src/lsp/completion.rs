@@ -171,6 +171,22 @@ fn in_retarget(ctx: &Context<'_>) -> bool {
         .is_some_and(|t| t.text == "retarget")
 }
 
+/// A `name: ` completion with its detail and documentation.
+fn param_item(name: &str, detail: String, doc: &str) -> CompletionItem {
+    let mut it = item(name, CompletionItemKind::PROPERTY, Some(detail));
+    it.documentation = Some(lsp_types::Documentation::String(doc.to_owned()));
+    it.insert_text = Some(format!("{name}: "));
+    it
+}
+
+/// The contact parameters ([`crate::anim::CONTACT_PARAMS`]), of `auto(..)` and `retarget`.
+fn contact_items(out: &mut Vec<CompletionItem>) {
+    for prm in crate::anim::CONTACT_PARAMS {
+        let detail = format!("{} (default {})", prm.range_text(), prm.default_text);
+        out.push(param_item(prm.name, detail, prm.doc));
+    }
+}
+
 /// The skeleton the cursor's item works on: `on SKELETON`, or a solve's start pose's.
 fn skeleton_in_scope(a: &Analysis, ctx: &Context<'_>) -> Option<usize> {
     let p = &a.program;
@@ -252,47 +268,13 @@ fn items(a: &Analysis, ctx: &Context<'_>, o: Offer, out: &mut Vec<CompletionItem
                 out.push(it);
             }
         }
-        Offer::ContactParams => {
-            for prm in crate::anim::CONTACT_PARAMS {
-                let mut it = item(
-                    prm.name,
-                    CompletionItemKind::PROPERTY,
-                    Some(format!(
-                        "{} (default {})",
-                        prm.range_text(),
-                        prm.default_text
-                    )),
-                );
-                it.documentation = Some(lsp_types::Documentation::String(prm.doc.to_owned()));
-                it.insert_text = Some(format!("{}: ", prm.name));
-                out.push(it);
-            }
-        }
+        Offer::ContactParams => contact_items(out),
         Offer::RetargetOptions => {
             for o in crate::retarget::RETARGET_OPTIONS {
-                let mut it = item(
-                    o.name,
-                    CompletionItemKind::PROPERTY,
-                    Some(o.kind.describe().to_owned()),
-                );
-                it.documentation = Some(lsp_types::Documentation::String(o.doc.to_owned()));
-                it.insert_text = Some(format!("{}: ", o.name));
-                out.push(it);
+                let detail = o.kind.describe().to_owned();
+                out.push(param_item(o.name, detail, o.doc));
             }
-            for prm in crate::anim::CONTACT_PARAMS {
-                let mut it = item(
-                    prm.name,
-                    CompletionItemKind::PROPERTY,
-                    Some(format!(
-                        "{} (default {})",
-                        prm.range_text(),
-                        prm.default_text
-                    )),
-                );
-                it.documentation = Some(lsp_types::Documentation::String(prm.doc.to_owned()));
-                it.insert_text = Some(format!("{}: ", prm.name));
-                out.push(it);
-            }
+            contact_items(out);
         }
         Offer::Easings => {
             for e in EASING_NAMES {

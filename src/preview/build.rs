@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use crate::export::{ExportOptions, glb_bytes};
 use crate::files::ReadScope;
-use crate::lang::source::{GenArg, Generated, Loader};
+use crate::lang::source::{GenArg, Generated, Loader, MotionRead, ReadMotion};
 use crate::lang::{self, Diagnostic};
 use crate::model::Model;
 use crate::script::ScriptLoader;
@@ -41,12 +41,7 @@ impl Loader for RecordingLoader {
         self.inner.allowed_folders()
     }
 
-    fn read_motion(
-        &self,
-        path: &Path,
-        read: &crate::lang::source::MotionRead,
-        scope: &ReadScope,
-    ) -> Result<crate::lang::source::MotionFile, crate::lang::source::GenerateError> {
+    fn read_motion(&self, path: &Path, read: &MotionRead, scope: &ReadScope) -> ReadMotion {
         self.record(path);
         self.inner.read_motion(path, read, scope)
     }

@@ -40,20 +40,12 @@ impl RetargetOptionKind {
 /// One row of [`RETARGET_OPTIONS`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RetargetOptionSpec {
-    /// The name as the language writes it (`z_up`); the CLI flag is [`Self::flag`].
+    /// The name as the language writes it (`z_up`); the CLI flag is [`flag_of`] it.
     pub name: &'static str,
     /// What it takes.
     pub kind: RetargetOptionKind,
     /// What it does, one line.
     pub doc: &'static str,
-}
-
-impl RetargetOptionSpec {
-    /// The command-line flag: `--z-up` for `z_up`.
-    #[must_use]
-    pub fn flag(&self) -> String {
-        flag_of(self.name)
-    }
 }
 
 /// The command-line flag of the option `name`: `--min-duration` for `min_duration`.
@@ -146,7 +138,7 @@ mod tests {
         }
         assert_eq!(flag_of("min_duration"), "--min-duration");
         assert_eq!(
-            option_spec("z_up").map(RetargetOptionSpec::flag),
+            option_spec("z_up").map(|o| flag_of(o.name)),
             Some("--z-up".to_owned())
         );
         assert!(

@@ -9,7 +9,7 @@ use std::time::SystemTime;
 
 use crate::files::{ALLOW_PATH_HELP, Inputs, OutsideScope, ReadScope};
 use crate::lang::check::value::Dim;
-use crate::lang::source::{GenArg, GenerateError, Generated, Loader, MotionFile, MotionRead};
+use crate::lang::source::{GenArg, GenerateError, Generated, Loader, MotionRead, ReadMotion};
 use crate::skeleton::Skeleton;
 
 use super::{ScriptArg, ScriptArgs, ScriptError};
@@ -69,12 +69,7 @@ impl Loader for ScriptLoader {
         &self.allowed
     }
 
-    fn read_motion(
-        &self,
-        path: &Path,
-        read: &MotionRead,
-        scope: &ReadScope,
-    ) -> Result<MotionFile, GenerateError> {
+    fn read_motion(&self, path: &Path, read: &MotionRead, scope: &ReadScope) -> ReadMotion {
         super::motion_file::read_motion_file(path, read, scope, &self.inputs)
     }
 

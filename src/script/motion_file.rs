@@ -7,7 +7,7 @@ use std::path::Path;
 
 use crate::export::{BvhReadOptions, Format, read_bvh_str, read_gltf_slice};
 use crate::files::{ALLOW_PATH_HELP, Inputs, MAX_DATA_BYTES, OutsideScope, ReadScope};
-use crate::lang::source::{GenerateError, MotionFile, MotionRead};
+use crate::lang::source::{GenerateError, MotionFile, MotionRead, ReadMotion};
 
 /// The file's extensions that hold motion, for messages.
 const MOTION_FILES: &str = "`.bvh`, `.glb` or `.gltf`";
@@ -23,7 +23,7 @@ pub fn read_motion_file(
     read: &MotionRead,
     scope: &ReadScope,
     inputs: &Inputs,
-) -> Result<MotionFile, GenerateError> {
+) -> ReadMotion {
     let fail = |message: String, help: Option<&str>| GenerateError {
         message,
         help: help.map(str::to_owned),

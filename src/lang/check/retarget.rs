@@ -59,15 +59,16 @@ impl Checker<'_> {
             fps: None,
         };
         let checked = options(r, from, &env, sink).ok()?;
-        let fail = |path: &str, message: String, span: Span, label: &str, help: Option<String>| {
-            LangError::Retarget {
-                path: path.to_owned(),
-                message,
-                span: span.into(),
-                label: label.to_owned(),
-                help,
-            }
-        };
+        let fail =
+            |path: &str, message: String, span: Span, label: &'static str, help: Option<String>| {
+                LangError::Retarget {
+                    path: path.to_owned(),
+                    message,
+                    label,
+                    span: span.into(),
+                    help,
+                }
+            };
         // The checker built this skeleton's definition: the core refuses it only where the
         // evaluator reports it too.
         let sdef = &self.program.skeletons[si];
@@ -209,77 +210,23 @@ fn options(r: &Retarget, from: &Path, env: &Env<'_>, sink: &mut Sink) -> V<Check
     let mut contacts: Vec<(Ident, Expr)> = Vec::new();
     let mut bad = false;
     for (name, value) in &r.options {
-        let known = option_names().any(|n| n == name.name);
-        if !known {
-            let list = option_list();
-            let help = match did_you_mean(&name.name, option_names()) {
-                Some(d) => format!("{d} `retarget` takes: {list}"),
-                None => format!("`retarget` takes: {list}"),
-            };
-            sink.errors.push(LangError::UnknownRetargetOption {
-                name: name.name.clone(),
-                span: name.span.into(),
-                help: Some(help),
-            });
+        if !option_names().any(|n| n == name.name) {
+            sink.errors.push(unknown_option(name));
             bad = true;
-            continue;
-        }
-        if !given_once(&mut seen, name, sink) {
+        } else if !given_once(&mut seen, name, sink) {
             bad = true;
-            continue;
-        }
-        let Some(spec) = option_spec(&name.name) else {
+        } else if option_spec(&name.name).is_none() {
             // A contact parameter: checked by its own table below.
             match value {
                 RetargetValue::Expr(e) => contacts.push((name.clone(), e.clone())),
                 RetargetValue::Text(..) => {
-                    mismatch(
-                        name,
-                        value,
-                        "a number with its unit (`2cm`, `0.3m/s`)",
-                        sink,
-                    );
+                    mismatch(name, value, "a number with its unit (`2cm`)", sink);
                     bad = true;
                 }
             }
-            continue;
-        };
-        let ok = match (spec.kind, value) {
-            (RetargetOptionKind::File, RetargetValue::Text(text, span)) => {
-                out.options.map = Some(resolve(from, text));
-                out.map = Some((text.clone(), *span));
-                true
-            }
-            (RetargetOptionKind::Name, RetargetValue::Text(text, _)) => {
-                out.options.anim = Some(text.clone());
-                true
-            }
-            (RetargetOptionKind::Positive, RetargetValue::Expr(e)) => {
-                let what = format!("`{}`", spec.name);
-                match positive(scalar(e, env, sink), &what, e.span, sink) {
-                    Ok(v) => {
-                        out.options.scale = v;
-                        true
-                    }
-                    Err(Poison) => false,
-                }
-            }
-            (RetargetOptionKind::Switch, RetargetValue::Expr(e)) => match switch(e) {
-                Some(v) => {
-                    out.options.z_up = v;
-                    true
-                }
-                None => {
-                    mismatch(name, value, spec.kind.describe(), sink);
-                    false
-                }
-            },
-            _ => {
-                mismatch(name, value, spec.kind.describe(), sink);
-                false
-            }
-        };
-        bad |= !ok;
+        } else if set(name, value, from, env, &mut out, sink).is_err() {
+            bad = true;
+        }
     }
     if !contacts.is_empty() {
         match contact_params(&contacts, env, sink) {
@@ -288,6 +235,55 @@ fn options(r: &Retarget, from: &Path, env: &Env<'_>, sink: &mut Sink) -> V<Check
         }
     }
     if bad { Err(Poison) } else { Ok(out) }
+}
+
+/// `kinema::unknown_option` with the nearest name and the list.
+fn unknown_option(name: &Ident) -> LangError {
+    let list = option_list();
+    let help = did_you_mean(&name.name, option_names()).map_or_else(
+        || format!("`retarget` takes: {list}"),
+        |d| format!("{d} `retarget` takes: {list}"),
+    );
+    LangError::UnknownRetargetOption {
+        name: name.name.clone(),
+        span: name.span.into(),
+        help: Some(help),
+    }
+}
+
+/// Sets retargeting's own option `name` (a row of the table) to `value` in `out`.
+fn set(
+    name: &Ident,
+    value: &RetargetValue,
+    from: &Path,
+    env: &Env<'_>,
+    out: &mut Checked,
+    sink: &mut Sink,
+) -> V<()> {
+    let Some(spec) = option_spec(&name.name) else {
+        return Err(Poison);
+    };
+    match (spec.kind, value) {
+        (RetargetOptionKind::File, RetargetValue::Text(text, span)) => {
+            out.options.map = Some(resolve(from, text));
+            out.map = Some((text.clone(), *span));
+        }
+        (RetargetOptionKind::Name, RetargetValue::Text(text, _)) => {
+            out.options.anim = Some(text.clone());
+        }
+        (RetargetOptionKind::Positive, RetargetValue::Expr(e)) => {
+            let what = format!("`{}`", spec.name);
+            out.options.scale = positive(scalar(e, env, sink), &what, e.span, sink)?;
+        }
+        (RetargetOptionKind::Switch, RetargetValue::Expr(e)) if switch(e).is_some() => {
+            out.options.z_up = switch(e) == Some(true);
+        }
+        _ => {
+            mismatch(name, value, spec.kind.describe(), sink);
+            return Err(Poison);
+        }
+    }
+    Ok(())
 }
 
 /// `true` or `false` written as a bare word.

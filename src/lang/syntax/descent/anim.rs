@@ -2,7 +2,9 @@
 //! `grammar/kinema.pest` writes them.
 
 use crate::lang::ast::*;
-use crate::lang::syntax::descent::body::{goal_head, interp_mode, paren_params, pose_body};
+use crate::lang::syntax::descent::body::{
+    goal_head, interp_mode, paren_list, paren_params, pose_body,
+};
 use crate::lang::syntax::descent::cursor::Cursor;
 use crate::lang::syntax::descent::expr::{expr, range};
 use crate::lang::syntax::descent::tokens::{ident, kw, lit, word};
@@ -57,26 +59,16 @@ fn retarget_src(c: &mut Cursor<'_>) -> Option<Retarget> {
     let (path, path_span) = c.string()?;
     c.skip();
     let options = c.attempt(|c| {
-        lit(c, b'(')?;
-        let options = c
-            .attempt(|c| {
-                let list = c.comma_list(|c| {
-                    let n = ident(c)?;
-                    lit(c, b':')?;
-                    c.skip();
-                    let value = match c.string() {
-                        Some((text, span)) => RetargetValue::Text(text, span),
-                        None => RetargetValue::Expr(expr(c)?),
-                    };
-                    Some((n, value))
-                })?;
-                c.skip();
-                c.eat(b',');
-                Some(list)
-            })
-            .unwrap_or_default();
-        c.skip();
-        c.eat(b')').then_some(options)
+        paren_list(c, |c| {
+            let n = ident(c)?;
+            lit(c, b':')?;
+            c.skip();
+            let value = match c.string() {
+                Some((text, span)) => RetargetValue::Text(text, span),
+                None => RetargetValue::Expr(expr(c)?),
+            };
+            Some((n, value))
+        })
     });
     Some(Retarget {
         path,

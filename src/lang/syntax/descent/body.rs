@@ -124,21 +124,29 @@ pub(crate) fn using(c: &mut Cursor<'_>) -> Option<Using> {
 
 /// `"(" ~ (param ~ ("," ~ param)* ~ ","?)? ~ ")"` with `param = { ident ~ ":" ~ expr }`.
 pub(crate) fn paren_params(c: &mut Cursor<'_>) -> Option<Vec<(Ident, Expr)>> {
+    paren_list(c, |c| {
+        let n = ident(c)?;
+        lit(c, b':')?;
+        Some((n, expr(c)?))
+    })
+}
+
+/// `"(" ~ (one ~ ("," ~ one)* ~ ","?)? ~ ")"`.
+pub(crate) fn paren_list<'s, T>(
+    c: &mut Cursor<'s>,
+    one: impl FnMut(&mut Cursor<'s>) -> Option<T>,
+) -> Option<Vec<T>> {
     lit(c, b'(')?;
-    let params = c
+    let list = c
         .attempt(|c| {
-            let list = c.comma_list(|c| {
-                let n = ident(c)?;
-                lit(c, b':')?;
-                Some((n, expr(c)?))
-            })?;
+            let list = c.comma_list(one)?;
             c.skip();
             c.eat(b',');
             Some(list)
         })
         .unwrap_or_default();
     c.skip();
-    c.eat(b')').then_some(params)
+    c.eat(b')').then_some(list)
 }
 
 /// `KEYWORD ~ expr` (`at_attr`, `rest_attr`).
