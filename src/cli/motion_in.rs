@@ -83,7 +83,7 @@ impl ContactArgs {
             if let Some(v) = self.param(spec.name) {
                 params
                     .set(spec.name, v)
-                    .map_err(|e| format!("{}: {e}", crate::retarget::flag_of(spec.name)))?;
+                    .map_err(|e| format!("--{}: {e}", spec.name.replace('_', "-")))?;
             }
         }
         Ok(params)
