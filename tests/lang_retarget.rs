@@ -105,6 +105,7 @@ fn a_script_retargets_exactly_as_the_command_does() {
         assert!((t - u).abs() < 1e-9, "{t} vs {u}");
     }
     let w = worst(&anim.frames, &baked.frames, sk);
+    eprintln!("script vs kinema retarget: worst coordinate difference {w:e}");
     assert!(w < 1e-9, "script vs kinema retarget: {w:e}");
     // And the files the two commands write are the same.
     let ran = d.join("ran.bvh");
