@@ -10,7 +10,7 @@ use crate::files::{OutsideScope, ReadScope};
 use crate::lang::check::program::Program;
 use crate::lang::index::Index;
 use crate::lang::report::Diagnostics;
-use crate::lang::source::{GenArg, Generated, Loader};
+use crate::lang::source::{GenArg, Generated, Loader, MotionRead, ReadMotion};
 use crate::lsp::documents::Document;
 use crate::lsp::position::LineIndex;
 use crate::model::Model;
@@ -112,6 +112,10 @@ impl Loader for Overlay<'_> {
             return Ok(text.to_string());
         }
         self.base.load(path, scope)
+    }
+
+    fn read_motion(&self, path: &Path, read: &MotionRead, scope: &ReadScope) -> ReadMotion {
+        self.base.read_motion(path, read, scope)
     }
 
     fn generate(&self, path: &Path, args: &[GenArg], scope: &ReadScope) -> Generated {

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use crate::export::{ExportOptions, glb_bytes};
 use crate::files::ReadScope;
-use crate::lang::source::{GenArg, Generated, Loader};
+use crate::lang::source::{GenArg, Generated, Loader, MotionRead, ReadMotion};
 use crate::lang::{self, Diagnostic};
 use crate::model::Model;
 use crate::script::ScriptLoader;
@@ -39,6 +39,11 @@ impl Loader for RecordingLoader {
 
     fn allowed_folders(&self) -> &[PathBuf] {
         self.inner.allowed_folders()
+    }
+
+    fn read_motion(&self, path: &Path, read: &MotionRead, scope: &ReadScope) -> ReadMotion {
+        self.record(path);
+        self.inner.read_motion(path, read, scope)
     }
 
     fn generate(&self, path: &Path, args: &[GenArg], scope: &ReadScope) -> Generated {
