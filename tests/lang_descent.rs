@@ -10,10 +10,10 @@ use lang_common::{parsers_agree, scripts};
 const TOUR: &str = r#"
 let upper = 0.3
 skeleton arm {
-  root pelvis at (0, 1, 0) rest rot(y, 10deg) {
+  root pelvis at (0, 1, 0) rest rot(y, 10deg) mass 8kg {
     joint spine: gimbal(ZXY) at (0, 0.1, 0) limits(-30deg..30deg, -20deg..20deg, -45deg..45deg) {
       joint shoulder: free at (0.2, 0.4, 0) limits(swing: 120deg, twist: -90deg..90deg,) {
-        joint elbow: hinge(-x) at (0, -upper, 0) limits(-150deg..0deg) {
+        joint elbow: hinge(-x) at (0, -upper, 0) limits(-150deg..0deg) mass 1200g com at (0, -0.1, 0) {
           joint wrist: universal(x, (0, 0, 1)) at (0, -0.25, 0) {
             effector hand at (0, -0.08, 0)
           }
@@ -35,6 +35,12 @@ pose bend on arm from reach { elbow = - - 90deg }
 solve reach2 from reach on arm using dls(damping: 0.05, iterations: 40,) {
   ik hand -> (0.4, 1.5, 0.2) orient rot((0, 1, 0), 30deg) weight 2 tolerance 1mm chain shoulder
   ik tail -> (0, 0.5, 0) using ccd
+}
+solve poised from reach {
+  ik hand -> (0.4, 1.5, 0.2) priority 1 weight 2
+  balance over tail, hand weight 2 tolerance 1mm priority 0
+  ik tail -> (0, 0.5, 0)
+  balance over (0, 0, 0.1 + 1cm) priority 2
 }
 animation wave on arm {
   fps 30

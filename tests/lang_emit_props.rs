@@ -134,6 +134,7 @@ fn goal(s: &Skeleton, rng: &mut Rng, k: usize, target: DVec3) -> GoalDef {
         weight: if rng.coin() { 1.0 } else { rng.range(0.5, 2.0) },
         tolerance: rng.coin().then(|| rng.range(1e-4, 1e-3)),
         chain_from: None,
+        priority: 0,
         origin: HERE,
     }
 }
@@ -190,6 +191,7 @@ fn random_program(seed: i64, joints: i64, rng: &mut Rng, mode: InterpMode) -> Pr
         solve: Some(SolveDef {
             method: method(rng),
             goals: vec![goal(&s, rng, 0, reach)],
+            balance: None,
         }),
         origin: HERE,
     };

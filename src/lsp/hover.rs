@@ -332,5 +332,7 @@ fn number_text(n: &NumberLit) -> Option<String> {
         Unit::Mm => format!("{written} = {} m", num(v / 1000.0)),
         Unit::MPerS => format!("{written} = {} m/s", num(v)),
         Unit::CmPerS => format!("{written} = {} m/s", num(v / 100.0)),
+        Unit::Kg => format!("{written} = {} kg", num(v)),
+        Unit::G => format!("{written} = {} kg", num(v / 1000.0)),
     })
 }

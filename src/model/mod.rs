@@ -45,6 +45,21 @@ pub struct SolveSummary {
     pub orientation_error: f64,
     /// Why the solver stopped (`tolerance`, `max_iterations`, `stalled`, `unreachable`).
     pub stop_reason: String,
+    /// The centre of mass and its distance from the support, for a solve with `balance`.
+    pub balance: Option<BalanceSummary>,
+}
+
+/// Where a solve's balance ended: the centre of mass and its ground projection's distance
+/// from the support (CONVENTIONS.md: +Y up, the ground is the XZ plane).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BalanceSummary {
+    /// The centre of mass, world space (metres).
+    pub com: glam::DVec3,
+    /// Distance of its ground projection from the support polygon or point (metres; 0
+    /// inside the polygon).
+    pub distance: f64,
+    /// Whether the distance is within the balance's tolerance.
+    pub met: bool,
 }
 
 /// Drift of a pinned effector over its declared range (where the pin's weight is 1),

@@ -70,6 +70,7 @@ impl Checker<'_> {
             } => {
                 let stmt_span = written(*span, during, blend.as_ref());
                 let r = goal(sk, g, st.file, &env, sink);
+                crate::lang::check::balance::no_priority_in_animation(g, sink);
                 let range = time_range(during, &env, sink);
                 let blend = blend_time(blend.as_ref(), &env, sink);
                 if let (Ok((goal, m)), Ok(range), Ok(blend)) = (r, range, blend) {

@@ -193,6 +193,8 @@ fn number(value: f64, unit: Option<Unit>, span: Span, env: &Env<'_>, sink: &mut 
         Some(Unit::Mm) => (value / 1000.0, Dim::Length),
         Some(Unit::MPerS) => (value, Dim::Speed),
         Some(Unit::CmPerS) => (value / 100.0, Dim::Speed),
+        Some(Unit::Kg) => (value, Dim::Mass),
+        Some(Unit::G) => (value / 1000.0, Dim::Mass),
     };
     Ok(Value::Num(finite(v, span, sink)?, d))
 }
@@ -424,6 +426,7 @@ fn unit_help(d: Dim) -> Option<String> {
         Dim::Angle => Some("give the number a unit: `30deg` or `0.5rad`".to_owned()),
         Dim::Time => Some("give the number a unit: `0.5s`, `250ms` or `12f`".to_owned()),
         Dim::Speed => Some("give the number a unit: `0.3m/s` or `30cm/s`".to_owned()),
+        Dim::Mass => Some("give the number a unit: `8kg` or `450g`".to_owned()),
         _ => None,
     }
 }
@@ -465,6 +468,11 @@ pub(crate) fn dim_ok(x: f64, d: Dim, want: Dim, span: Span, sink: &mut Sink) -> 
             expected: "a speed",
             span: span.into(),
             help: Some(format!("write `{0}m/s` or `{0}cm/s`", fmt_num(x))),
+        }),
+        (Dim::Scalar, Dim::Mass) => sink.push(LangError::MissingUnit {
+            expected: "a mass",
+            span: span.into(),
+            help: Some(format!("write `{0}kg` or `{0}g`", fmt_num(x))),
         }),
         _ => mismatch(
             sink,
@@ -512,6 +520,7 @@ pub(crate) fn tuple_of(
         Dim::Length => "length",
         Dim::Time => "time",
         Dim::Speed => "speed",
+        Dim::Mass => "mass",
         Dim::Scalar => "number",
     };
     let plural = |k: usize| {

@@ -141,6 +141,7 @@ pub(crate) fn skeleton_def(name: &str, s: &Skeleton, origin: Origin) -> Skeleton
                 .swing_twist()
                 .and_then(|st| st.twist)
                 .map(|t| (t.lo, t.hi)),
+            mass: None,
             origin,
         });
     }
@@ -154,6 +155,7 @@ pub(crate) fn skeleton_def(name: &str, s: &Skeleton, origin: Origin) -> Skeleton
             limits: Vec::new(),
             swing: None,
             twist: None,
+            mass: None,
             origin,
         });
     }

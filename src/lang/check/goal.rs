@@ -34,6 +34,7 @@ pub(crate) fn goal(
         weight: 1.0,
         tolerance: None,
         chain_from: None,
+        priority: 0,
         origin: Origin { file, span: g.span },
     };
     let mut method = None;
@@ -74,6 +75,9 @@ pub(crate) fn goal(
                 }
             }),
             GoalOption::Using(u) => using(u, env, sink).map(|m| method = Some((m, u.method.span))),
+            GoalOption::Priority(e, _) => {
+                crate::lang::check::balance::priority(e, env, sink).map(|p| def.priority = p)
+            }
         };
         bad |= r.is_err();
     }
@@ -116,7 +120,7 @@ fn refuse_if(
 
 /// A goal's weight: positive. Weight 0 would switch the goal off while its report still
 /// counted it, so it is refused (drop the goal instead).
-fn positive_weight(v: V<f64>, span: Span, sink: &mut Sink) -> V<f64> {
+pub(crate) fn positive_weight(v: V<f64>, span: Span, sink: &mut Sink) -> V<f64> {
     let v = non_negative(v, "a weight", span, sink)?;
     if v == 0.0 {
         return sink.push(LangError::Value {

@@ -21,6 +21,7 @@
 
 mod anim;
 mod anim_tracks;
+mod balance;
 mod call;
 mod contact;
 mod expr;

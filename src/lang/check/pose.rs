@@ -127,7 +127,45 @@ impl Checker<'_> {
                 }
                 goals.push(goal);
             }
-            SolveDef { method, goals }
+            let mut balance = None;
+            for (i, b) in s.balance.iter().enumerate() {
+                if i > 0 {
+                    sink.errors.push(LangError::DuplicateOption {
+                        option: "balance".to_owned(),
+                        span: crate::lang::check::balance::keyword_span(b).into(),
+                        first: crate::lang::check::balance::keyword_span(&s.balance[0]).into(),
+                    });
+                    continue;
+                }
+                balance = crate::lang::check::balance::balance(sk, b, file, &env, sink).ok();
+            }
+            let def = SolveDef {
+                method,
+                goals,
+                balance,
+            };
+            let prioritized = !s.balance.is_empty()
+                || s.goals.iter().any(|g| {
+                    g.options
+                        .iter()
+                        .any(|o| matches!(o, crate::lang::ast::GoalOption::Priority(..)))
+                });
+            if prioritized {
+                let usings = s
+                    .using
+                    .iter()
+                    .map(|u| u.span)
+                    .chain(s.goals.iter().flat_map(|g| {
+                        g.options.iter().filter_map(|o| match o {
+                            crate::lang::ast::GoalOption::Using(u) => Some(u.span),
+                            _ => None,
+                        })
+                    }));
+                for span in usings {
+                    crate::lang::check::balance::using_refused(span, sink);
+                }
+            }
+            def
         }
     }
 

@@ -84,6 +84,10 @@ pub struct JointDef {
     pub swing: Option<(f64, f64)>,
     /// Twist range of a free joint about its local Y axis (radians).
     pub twist: Option<(f64, f64)>,
+    /// `mass M [com at C]`: the mass of the segment the joint moves (kg, > 0) and its centre
+    /// in the joint's frame (metres; `None` = the segment's midpoint,
+    /// [`crate::ik::balance::MassModel::midpoint`]).
+    pub mass: Option<(f64, Option<DVec3>)>,
     /// Where it is declared.
     pub origin: Origin,
 }
@@ -185,6 +189,43 @@ pub struct SolveDef {
     pub method: Option<SolverSpec>,
     /// The goals, solved together.
     pub goals: Vec<GoalDef>,
+    /// `balance over ..`: the centre of mass kept over the support, in the same stack.
+    pub balance: Option<BalanceDef>,
+}
+
+impl SolveDef {
+    /// Whether the solve needs the task-priority solver ([`crate::ik::PrioritySolver`]): a
+    /// balance statement, or a goal with a priority other than 0.
+    #[must_use]
+    pub fn is_prioritized(&self) -> bool {
+        self.balance.is_some() || self.goals.iter().any(|g| g.priority != 0)
+    }
+}
+
+/// Where a balance statement keeps the centre of mass.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SupportDef {
+    /// Inside the convex hull of these points' ground projections (skeleton indices, as
+    /// [`GoalDef::effector`]).
+    Points(Vec<usize>),
+    /// Above this world point (metres).
+    Point(DVec3),
+}
+
+/// `balance over SUPPORT [weight W] [tolerance T] [priority N]`.
+#[derive(Clone, Debug)]
+pub struct BalanceDef {
+    /// The support.
+    pub support: SupportDef,
+    /// Weight within its level (> 0, default 1).
+    pub weight: f64,
+    /// Largest distance of the CoM's ground projection from the support that counts as met
+    /// (metres), if given.
+    pub tolerance: Option<f64>,
+    /// Priority level (0 first).
+    pub priority: u32,
+    /// Where it is written.
+    pub origin: Origin,
 }
 
 /// `using METHOD(params)`, checked against the one table of methods and parameters
@@ -220,6 +261,8 @@ pub struct GoalDef {
     pub tolerance: Option<f64>,
     /// Top joint of the chain that may move (`None` = the whole path to the root).
     pub chain_from: Option<usize>,
+    /// Priority level (0, the default, first; solves only).
+    pub priority: u32,
     /// Where it is written.
     pub origin: Origin,
 }

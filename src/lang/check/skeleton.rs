@@ -120,10 +120,14 @@ fn joint(
         limits: Vec::new(),
         swing: None,
         twist: None,
+        mass: None,
         origin,
     };
     if let Some(l) = &j.limits {
         limits(&mut def, l, env, sink);
+    }
+    if let Some(m) = &j.mass {
+        def.mass = crate::lang::check::balance::mass(m, &j.name.name, env, sink).ok();
     }
     def
 }

@@ -21,6 +21,8 @@ pub enum Dim {
     Time,
     /// Metres per second (`0.3m/s`).
     Speed,
+    /// Kilograms (`8kg`).
+    Mass,
 }
 
 impl Dim {
@@ -33,6 +35,7 @@ impl Dim {
             Dim::Angle => "an angle",
             Dim::Time => "a time",
             Dim::Speed => "a speed",
+            Dim::Mass => "a mass",
         }
     }
 }
@@ -146,6 +149,7 @@ impl fmt::Display for Shown {
             Dim::Length => write!(f, "{} m", fmt_num(self.0)),
             Dim::Time => write!(f, "{} s", fmt_num(self.0)),
             Dim::Speed => write!(f, "{} m/s", fmt_num(self.0)),
+            Dim::Mass => write!(f, "{} kg", fmt_num(self.0)),
             Dim::Scalar => write!(f, "{}", fmt_num(self.0)),
         }
     }

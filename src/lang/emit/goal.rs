@@ -4,8 +4,8 @@
 use super::number::Numbers;
 use super::skeleton::ident;
 use crate::ik::params::{ParamUnit, ParamValue};
-use crate::lang::ast::{Goal, GoalOption, Path, Span, Target, Using};
-use crate::lang::check::program::{GoalDef, SolverSpec, TargetDef};
+use crate::lang::ast::{Balance, BalanceSupport, Goal, GoalOption, Path, Span, Target, Using};
+use crate::lang::check::program::{BalanceDef, GoalDef, SolverSpec, SupportDef, TargetDef};
 
 /// `using METHOD(name: value, ...)` with the parameters that were set, in the table's order
 /// and units ([`crate::ik::params::METHODS`]).
@@ -65,9 +65,51 @@ pub(super) fn goal(
     if let Some(m) = method {
         options.push(GoalOption::Using(using(m, nums)));
     }
+    if g.priority != 0 {
+        options.push(GoalOption::Priority(
+            nums.scalar(f64::from(g.priority)),
+            Span::default(),
+        ));
+    }
     Goal {
         effector: name(g.effector),
         target,
+        options,
+        span,
+    }
+}
+
+/// `balance over A, B [weight ..] [tolerance ..] [priority ..]` or `balance over (x, y, z) ..`.
+pub(super) fn balance(
+    b: &BalanceDef,
+    joints: &[String],
+    nums: &mut Numbers,
+    span: Span,
+) -> Balance {
+    let support = match &b.support {
+        SupportDef::Points(points) => BalanceSupport::Points(
+            points
+                .iter()
+                .map(|&i| ident(joints.get(i).map_or("", String::as_str)))
+                .collect(),
+        ),
+        SupportDef::Point(p) => BalanceSupport::Point(nums.vec3(*p)),
+    };
+    let mut options = Vec::new();
+    if b.weight != 1.0 {
+        options.push(GoalOption::Weight(nums.scalar(b.weight), Span::default()));
+    }
+    if let Some(t) = b.tolerance {
+        options.push(GoalOption::Tolerance(nums.scalar(t), Span::default()));
+    }
+    if b.priority != 0 {
+        options.push(GoalOption::Priority(
+            nums.scalar(f64::from(b.priority)),
+            Span::default(),
+        ));
+    }
+    Balance {
+        support,
         options,
         span,
     }

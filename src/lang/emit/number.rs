@@ -54,6 +54,11 @@ impl Numbers {
         self.literal(v, None)
     }
 
+    /// A mass in kilograms, `8kg`.
+    pub fn kg(&mut self, v: f64) -> Expr {
+        self.literal(v, Some(Unit::Kg))
+    }
+
     /// A time in seconds, `0.5s`.
     pub fn seconds(&mut self, v: f64) -> Expr {
         self.literal(v, Some(Unit::S))

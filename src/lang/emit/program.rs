@@ -145,12 +145,21 @@ fn pose(
                 goal(g, None, joints, nums, span)
             })
             .collect();
+        let balance = solve
+            .balance
+            .iter()
+            .map(|b| {
+                let span = layout.leaf();
+                super::goal::balance(b, joints, nums, span)
+            })
+            .collect();
         return Item::Solve(Solve {
             name: ident(ident_text),
             from: ident(base_name.map_or(crate::lang::check::REST_POSE, String::as_str)),
             skeleton: Some(ident(&names.skeletons[si])),
             using: solve.method.as_ref().map(|m| using(m, nums)),
             goals,
+            balance,
             span: layout.since(start),
         });
     }

@@ -139,6 +139,11 @@ fn joint(j: &JointDef, name: &str, span: Span, nums: &mut Numbers) -> ast::Joint
         node.rest = Some(nums.quat(j.rest));
     }
     node.limits = limits(j, nums);
+    node.mass = j.mass.map(|(kg, com)| ast::Mass {
+        value: nums.kg(kg),
+        com: com.map(|c| nums.vec3(c)),
+        span: Span::default(),
+    });
     node
 }
 

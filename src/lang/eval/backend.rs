@@ -28,6 +28,24 @@ pub struct GoalRequest {
     pub tolerance: Option<f64>,
     /// Top joint of the chain that may move (`None` = the whole path to the root).
     pub chain_from: Option<JointId>,
+    /// Priority level (0 first; solves only).
+    pub priority: u32,
+}
+
+/// `balance over ..` lowered: the skeleton's segment masses and the support.
+#[derive(Clone, Debug)]
+pub struct BalanceRequest {
+    /// `(joint, mass in kg, centre in the joint's frame or None for the midpoint)`, as
+    /// [`crate::ik::balance::MassModel::new`] takes them.
+    pub masses: Vec<(JointId, f64, Option<DVec3>)>,
+    /// Where the centre of mass must stay.
+    pub support: crate::ik::balance::Support,
+    /// Weight within its level (> 0).
+    pub weight: f64,
+    /// Largest distance from the support that counts as met (metres), if given.
+    pub tolerance: Option<f64>,
+    /// Priority level (0 first).
+    pub priority: u32,
 }
 
 /// Where a goal's target is.
@@ -52,6 +70,11 @@ pub struct SolveRequest<'a> {
     pub method: Option<&'a SolverSpec>,
     /// The goals, solved together.
     pub goals: Vec<GoalRequest>,
+    /// The balance statement, if any.
+    pub balance: Option<BalanceRequest>,
+    /// Whether the task-priority solver runs the solve (a balance, or a priority other
+    /// than 0; `method` is then `None`).
+    pub prioritized: bool,
 }
 
 /// What one key of an animation sets.

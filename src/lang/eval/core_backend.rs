@@ -79,6 +79,9 @@ fn ik_goal(req: &GoalRequest, t: f64) -> IkGoal {
 
 impl Backend for CoreBackend {
     fn solve(&self, req: &SolveRequest<'_>) -> Result<(Pose, SolveSummary), String> {
+        if req.prioritized {
+            return crate::lang::eval::priority_solve::solve(req);
+        }
         let mut goals: Vec<IkGoal> = req.goals.iter().map(|g| ik_goal(g, 0.0)).collect();
         let config = req
             .method
@@ -100,6 +103,7 @@ impl Backend for CoreBackend {
             position_error: report.position_error,
             orientation_error: report.orientation_error,
             stop_reason: report.stop.name().to_string(),
+            balance: None,
         };
         Ok((pose, summary))
     }

@@ -13,6 +13,7 @@
 
 pub mod backend;
 pub mod core_backend;
+pub mod priority_solve;
 mod warn;
 
 pub(crate) use warn::eval_warnings;
@@ -156,6 +157,8 @@ impl Lowering<'_> {
                 start: &pose,
                 method: solve.method.as_ref(),
                 goals,
+                balance: solve.balance.as_ref().map(|b| balance_request(sk, sdef, b)),
+                prioritized: solve.is_prioritized(),
             };
             match self.backend.solve(&req) {
                 Ok((solved, report)) => {
@@ -375,6 +378,39 @@ fn goal_request(sk: &Skeleton, sdef: &SkeletonDef, g: &GoalDef) -> GoalRequest {
         weight: g.weight,
         tolerance: g.tolerance,
         chain_from: g.chain_from.and_then(|c| joint_id(sk, sdef, c).ok()),
+        priority: g.priority,
+    }
+}
+
+/// A balance statement with the skeleton's masses (`mass` on its joints).
+fn balance_request(
+    sk: &Skeleton,
+    sdef: &SkeletonDef,
+    b: &crate::lang::check::program::BalanceDef,
+) -> crate::lang::eval::backend::BalanceRequest {
+    use crate::ik::balance::Support;
+    use crate::lang::check::program::SupportDef;
+    let masses = sdef
+        .joints
+        .iter()
+        .enumerate()
+        .filter_map(|(i, j)| {
+            let (kg, com) = j.mass?;
+            Some((joint_id(sk, sdef, i).ok()?, kg, com))
+        })
+        .collect();
+    let support = match &b.support {
+        SupportDef::Points(points) => {
+            Support::Polygon(points.iter().map(|&i| point(sk, sdef, i)).collect())
+        }
+        SupportDef::Point(p) => Support::Point(*p),
+    };
+    crate::lang::eval::backend::BalanceRequest {
+        masses,
+        support,
+        weight: b.weight,
+        tolerance: b.tolerance,
+        priority: b.priority,
     }
 }
 

@@ -239,6 +239,12 @@ impl Printer<'_> {
             }
             self.out.push(')');
         }
+        if let Some(m) = &j.mass {
+            self.word_expr(" mass ", &m.value);
+            if let Some(c) = &m.com {
+                self.word_expr(" com at ", c);
+            }
+        }
         if j.has_body {
             if j.children.is_empty() && !self.comment_within(j.span) {
                 self.out.push_str(" {}");
@@ -388,7 +394,12 @@ impl Printer<'_> {
                 self.close(p.span);
             }
         }
-        for o in &g.options {
+        self.goal_options(&g.options);
+    }
+
+    /// ` orient ..`, ` weight ..`, ...: each option after a space.
+    fn goal_options(&mut self, options: &[GoalOption]) {
+        for o in options {
             self.out.push(' ');
             match o {
                 GoalOption::Orient(e, _) => self.word_expr("orient ", e),
@@ -399,8 +410,23 @@ impl Printer<'_> {
                     self.out.push_str(&id.name);
                 }
                 GoalOption::Using(u) => self.using(u),
+                GoalOption::Priority(e, _) => self.word_expr("priority ", e),
             }
         }
+    }
+
+    /// `balance over A, B [options]` or `balance over (x, y, z) [options]`.
+    fn balance(&mut self, b: &Balance) {
+        self.out.push_str("balance over ");
+        match &b.support {
+            BalanceSupport::Points(names) => {
+                let names: Vec<&str> = names.iter().map(|n| n.name.as_str()).collect();
+                self.out.push_str(&names.join(", "));
+            }
+            BalanceSupport::Point(e) => self.e(e),
+        }
+        // The grammar's `balance_opt` takes `weight`, `tolerance` and `priority` only.
+        self.goal_options(&b.options);
     }
 
     fn during(&mut self, during: &Range, blend: Option<&Expr>) {
@@ -538,7 +564,29 @@ impl Printer<'_> {
             self.using(u);
         }
         self.out.push(' ');
-        self.block(&s.goals, s.span, |g| g.span.start, Self::goal);
+        // Goals and `balance` statements in source order.
+        let mut stmts: Vec<SolveStmt<'_>> = s.goals.iter().map(SolveStmt::Goal).collect();
+        stmts.extend(s.balance.iter().map(SolveStmt::Balance));
+        stmts.sort_by_key(SolveStmt::start);
+        self.block(&stmts, s.span, SolveStmt::start, |f, st| match st {
+            SolveStmt::Goal(g) => f.goal(g),
+            SolveStmt::Balance(b) => f.balance(b),
+        });
         self.end_line();
+    }
+}
+
+/// A line of a solve body.
+enum SolveStmt<'a> {
+    Goal(&'a Goal),
+    Balance(&'a Balance),
+}
+
+impl SolveStmt<'_> {
+    fn start(&self) -> usize {
+        match self {
+            SolveStmt::Goal(g) => g.span.start,
+            SolveStmt::Balance(b) => b.span.start,
+        }
     }
 }

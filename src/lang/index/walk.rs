@@ -6,8 +6,8 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use crate::lang::ast::{
-    AnimStmt, Axis, Easing, Expr, ExprKind, Goal, GoalOption, Ident, Item, Joint, JointKind,
-    KeyValue, LimitItem, PoseBase, PoseBody, Span, Target, Unit,
+    AnimStmt, Axis, Balance, BalanceSupport, Easing, Expr, ExprKind, Goal, GoalOption, Ident, Item,
+    Joint, JointKind, KeyValue, LimitItem, PoseBase, PoseBody, Span, Target, Unit,
 };
 use crate::lang::check::program::{JointKindDef, Origin, Program};
 use crate::lang::index::{Index, JointTypeAt, NumberLit, Occurrence, Symbol, SymbolKind};
@@ -286,6 +286,9 @@ impl Builder<'_> {
                 for g in &s.goals {
                     self.goal(g, skel);
                 }
+                for b in &s.balance {
+                    self.balance(b, skel);
+                }
             }
             Item::Animation(a) => {
                 let skel = self.skeleton_ref(&a.skeleton);
@@ -318,6 +321,11 @@ impl Builder<'_> {
             }
             for e in [&j.offset, &j.rest].into_iter().flatten() {
                 self.expr(e, None);
+            }
+            if let Some(m) = &j.mass {
+                for e in std::iter::once(&m.value).chain(&m.com) {
+                    self.expr(e, None);
+                }
             }
             if let Some(l) = &j.limits {
                 for item in &l.items {
@@ -361,9 +369,29 @@ impl Builder<'_> {
         for o in &g.options {
             match o {
                 GoalOption::Orient(e, _) | GoalOption::Weight(e, _) => self.expr(e, None),
-                GoalOption::Tolerance(e, _) => self.expr(e, None),
+                GoalOption::Tolerance(e, _) | GoalOption::Priority(e, _) => self.expr(e, None),
                 GoalOption::Chain(id, _) => self.joint_ref(skel, id),
                 GoalOption::Using(u) => self.using(&u.params),
+            }
+        }
+    }
+
+    /// `balance over A, B | (x, y, z) [options]`: the support points are joint references.
+    fn balance(&mut self, b: &Balance, skel: Option<usize>) {
+        match &b.support {
+            BalanceSupport::Points(names) => {
+                for n in names {
+                    self.joint_ref(skel, n);
+                }
+            }
+            BalanceSupport::Point(e) => self.expr(e, None),
+        }
+        for o in &b.options {
+            if let GoalOption::Weight(ref e, _)
+            | GoalOption::Tolerance(ref e, _)
+            | GoalOption::Priority(ref e, _) = *o
+            {
+                self.expr(e, None);
             }
         }
     }

@@ -46,6 +46,11 @@ pub const KEYWORDS: &[&str] = &[
     "euler",
     "cubic-bezier",
     "generate",
+    "mass",
+    "com",
+    "balance",
+    "over",
+    "priority",
 ];
 
 #[cfg(test)]

@@ -26,11 +26,15 @@ pub enum Unit {
     MPerS,
     /// Centimetres per second (speed): `30cm/s`.
     CmPerS,
+    /// Kilograms (mass): `8kg`.
+    Kg,
+    /// Grams (mass): `450g`.
+    G,
 }
 
 impl Unit {
     /// Every unit, the one table the parser, the checker and the messages read.
-    pub const ALL: [Unit; 10] = [
+    pub const ALL: [Unit; 12] = [
         Unit::Deg,
         Unit::Rad,
         Unit::S,
@@ -41,9 +45,11 @@ impl Unit {
         Unit::Mm,
         Unit::MPerS,
         Unit::CmPerS,
+        Unit::Kg,
+        Unit::G,
     ];
 
-    /// What the unit measures: "angle", "time", "length" or "speed".
+    /// What the unit measures: "angle", "time", "length", "speed" or "mass".
     #[must_use]
     pub const fn quantity(self) -> &'static str {
         match self {
@@ -51,6 +57,7 @@ impl Unit {
             Unit::S | Unit::Ms | Unit::F => "time",
             Unit::M | Unit::Cm | Unit::Mm => "length",
             Unit::MPerS | Unit::CmPerS => "speed",
+            Unit::Kg | Unit::G => "mass",
         }
     }
 
@@ -100,6 +107,8 @@ impl Unit {
             Unit::Mm => "mm",
             Unit::MPerS => "m/s",
             Unit::CmPerS => "cm/s",
+            Unit::Kg => "kg",
+            Unit::G => "g",
         }
     }
 

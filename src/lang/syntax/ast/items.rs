@@ -27,6 +27,8 @@ pub struct Joint {
     pub rest: Option<Expr>,
     /// `limits(...)`: per-coordinate ranges, or swing/twist for a free joint.
     pub limits: Option<Limits>,
+    /// `mass M [com at (x, y, z)]`: the mass of the segment the joint moves.
+    pub mass: Option<Mass>,
     /// Child joints and effectors in declaration order.
     pub children: Vec<Joint>,
     /// Whether a `{ }` body was written (kept so formatting round-trips).
@@ -45,6 +47,7 @@ impl Joint {
             offset: None,
             rest: None,
             limits: None,
+            mass: None,
             children: Vec::new(),
             has_body: false,
             span,
@@ -121,6 +124,18 @@ pub enum LimitItem {
     Twist(Range, Span),
 }
 
+/// `mass M [com at (x, y, z)]` on a root or joint.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mass {
+    /// The segment's mass (kg).
+    pub value: Expr,
+    /// `com at (x, y, z)`: the centre of the segment's mass in the joint's frame (metres);
+    /// `None` = the segment's midpoint.
+    pub com: Option<Expr>,
+    /// Span of the attribute.
+    pub span: Span,
+}
+
 /// `lo..hi`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Range {
@@ -191,8 +206,31 @@ pub struct Solve {
     pub using: Option<Using>,
     /// The goals, solved together.
     pub goals: Vec<Goal>,
+    /// `balance over ...` statements, solved with the goals (the checker takes one).
+    pub balance: Vec<Balance>,
     /// Span of the item.
     pub span: Span,
+}
+
+/// `balance over A, B [weight W] [tolerance T] [priority N]` or `balance over (x, y, z) ..`:
+/// the centre of mass kept above the support polygon of points, or above a point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Balance {
+    /// Where the centre of mass must stay.
+    pub support: BalanceSupport,
+    /// `weight`, `tolerance` and `priority` in the order written.
+    pub options: Vec<GoalOption>,
+    /// Span of the statement.
+    pub span: Span,
+}
+
+/// The support of a [`Balance`].
+#[derive(Clone, Debug, PartialEq)]
+pub enum BalanceSupport {
+    /// Inside the convex hull of these effectors' or joints' ground projections.
+    Points(Vec<Ident>),
+    /// Above this world point (an expression in parentheses, metres).
+    Point(Expr),
 }
 
 /// `ik EFFECTOR -> TARGET [options]`.
@@ -241,6 +279,9 @@ pub enum GoalOption {
     Chain(Ident, Span),
     /// `using METHOD(params)`.
     Using(Using),
+    /// `priority N`: the goal's level (0 first; a larger level acts in the null space of
+    /// the smaller ones).
+    Priority(Expr, Span),
 }
 
 impl GoalOption {
@@ -253,6 +294,7 @@ impl GoalOption {
             GoalOption::Tolerance(..) => "tolerance",
             GoalOption::Chain(..) => "chain",
             GoalOption::Using(_) => "using",
+            GoalOption::Priority(..) => "priority",
         }
     }
 
@@ -263,7 +305,8 @@ impl GoalOption {
             GoalOption::Orient(_, s)
             | GoalOption::Weight(_, s)
             | GoalOption::Tolerance(_, s)
-            | GoalOption::Chain(_, s) => *s,
+            | GoalOption::Chain(_, s)
+            | GoalOption::Priority(_, s) => *s,
             GoalOption::Using(u) => u.span,
         }
     }

@@ -81,7 +81,8 @@ pub(crate) fn path_target(c: &mut Cursor<'_>) -> Option<Path> {
     })
 }
 
-/// `goal_opt = _{ orient_opt | weight_opt | tolerance_opt | chain_opt | using_opt }`.
+/// `goal_opt = _{ orient_opt | weight_opt | tolerance_opt | chain_opt | using_opt |
+/// priority_opt }`.
 pub(crate) fn goal_opt(c: &mut Cursor<'_>) -> Option<GoalOption> {
     let start = c.pos;
     let span = |c: &Cursor<'_>| Span::new(start, c.pos);
@@ -104,6 +105,10 @@ pub(crate) fn goal_opt(c: &mut Cursor<'_>) -> Option<GoalOption> {
             Some(GoalOption::Chain(j, span(c)))
         }
         b'u' => using(c).map(GoalOption::Using),
+        b'p' => {
+            let e = keyword_expr(c, "priority")?;
+            Some(GoalOption::Priority(e, span(c)))
+        }
         _ => None,
     }
 }

@@ -3,7 +3,9 @@
 
 use crate::lang::ast::*;
 use crate::lang::syntax::descent::anim::animation_item;
-use crate::lang::syntax::descent::body::{goal_head, keyword_expr, paren_params, pose_body, using};
+use crate::lang::syntax::descent::body::{
+    goal_head, goal_opt, keyword_expr, paren_params, pose_body, using,
+};
 use crate::lang::syntax::descent::cursor::Cursor;
 use crate::lang::syntax::descent::expr::{axis, expr, order, range};
 use crate::lang::syntax::descent::tokens::{ident, kw, lit};
@@ -97,7 +99,7 @@ fn skeleton_item(c: &mut Cursor<'_>) -> Option<Item> {
     }))
 }
 
-/// `root_decl = { kw_root ~ ident ~ at_attr? ~ rest_attr? ~ joint_body? }`.
+/// `root_decl = { kw_root ~ ident ~ at_attr? ~ rest_attr? ~ mass_attr? ~ joint_body? }`.
 fn root_decl(c: &mut Cursor<'_>) -> Option<Joint> {
     let start = c.pos;
     kw(c, "root")?;
@@ -108,13 +110,31 @@ fn root_decl(c: &mut Cursor<'_>) -> Option<Joint> {
     c.skip();
     j.rest = c.attempt(|c| keyword_expr(c, "rest"));
     c.skip();
+    j.mass = c.attempt(mass);
+    c.skip();
     body(c, &mut j);
     j.span = Span::new(start, c.pos);
     Some(j)
 }
 
+/// `mass_attr = { kw_mass ~ expr ~ com_attr? }` with `com_attr = { kw_com ~ kw_at ~ expr }`.
+fn mass(c: &mut Cursor<'_>) -> Option<Mass> {
+    let start = c.pos;
+    let value = keyword_expr(c, "mass")?;
+    c.skip();
+    let com = c.attempt(|c| {
+        kw(c, "com")?;
+        keyword_expr(c, "at")
+    });
+    Some(Mass {
+        value,
+        com,
+        span: Span::new(start, c.pos),
+    })
+}
+
 /// `joint_decl = { kw_joint ~ ident ~ ":" ~ joint_type ~ at_attr? ~ rest_attr? ~
-/// limits_attr? ~ joint_body? }`.
+/// limits_attr? ~ mass_attr? ~ joint_body? }`.
 fn joint_decl(c: &mut Cursor<'_>) -> Option<Joint> {
     let start = c.pos;
     kw(c, "joint")?;
@@ -128,6 +148,8 @@ fn joint_decl(c: &mut Cursor<'_>) -> Option<Joint> {
     j.rest = c.attempt(|c| keyword_expr(c, "rest"));
     c.skip();
     j.limits = c.attempt(limits);
+    c.skip();
+    j.mass = c.attempt(mass);
     c.skip();
     body(c, &mut j);
     j.span = Span::new(start, c.pos);
@@ -287,15 +309,23 @@ fn solve_item(c: &mut Cursor<'_>) -> Option<Solve> {
     let using = c.attempt(using);
     c.skip();
     lit(c, b'{')?;
-    let goals = c.many(|c| {
+    let mut goals = Vec::new();
+    let mut balance = Vec::new();
+    // `solve_body = { "{" ~ (ik_goal | balance_goal)* ~ "}" }`.
+    let _: Vec<()> = c.many(|c| {
         let start = c.pos;
+        if c.at_keyword("balance") {
+            balance.push(balance_goal(c)?);
+            return Some(());
+        }
         let (effector, target, options) = goal_head(c)?;
-        Some(Goal {
+        goals.push(Goal {
             effector,
             target,
             options,
             span: Span::new(start, c.pos),
-        })
+        });
+        Some(())
     });
     c.close(b'}')?;
     Some(Solve {
@@ -304,6 +334,34 @@ fn solve_item(c: &mut Cursor<'_>) -> Option<Solve> {
         skeleton,
         using,
         goals,
+        balance,
+        span: Span::new(start, c.pos),
+    })
+}
+
+/// `balance_goal = { kw_balance ~ kw_over ~ balance_support ~ balance_opt* }` with
+/// `balance_support = { balance_point | balance_points }`, `balance_point = { &"(" ~ expr }`,
+/// `balance_points = { ident ~ ("," ~ ident)* }` and `balance_opt = _{ weight_opt |
+/// tolerance_opt | priority_opt }`.
+fn balance_goal(c: &mut Cursor<'_>) -> Option<Balance> {
+    let start = c.pos;
+    kw(c, "balance")?;
+    kw(c, "over")?;
+    let support = if c.peek() == b'(' {
+        BalanceSupport::Point(expr(c)?)
+    } else {
+        BalanceSupport::Points(c.comma_list(ident)?)
+    };
+    c.skip();
+    let options = c.many(|c| match goal_opt(c)? {
+        o @ (GoalOption::Weight(..) | GoalOption::Tolerance(..) | GoalOption::Priority(..)) => {
+            Some(o)
+        }
+        _ => None,
+    });
+    Some(Balance {
+        support,
+        options,
         span: Span::new(start, c.pos),
     })
 }

@@ -51,6 +51,9 @@ pub(crate) fn goal(p: P<'_>) -> R<(Goal, Vec<P<'_>>)> {
             }
             Rule::chain_opt => GoalOption::Chain(ident(&next(&mut children(o), "chain_opt")), s),
             Rule::using_opt => GoalOption::Using(using(o)?),
+            Rule::priority_opt => {
+                GoalOption::Priority(expr(next(&mut children(o), "priority_opt"))?, s)
+            }
             _ => {
                 rest.push(o);
                 continue;
@@ -67,6 +70,41 @@ pub(crate) fn goal(p: P<'_>) -> R<(Goal, Vec<P<'_>>)> {
         },
         rest,
     ))
+}
+
+/// Lowers `balance over SUPPORT options...`.
+pub(crate) fn balance(p: P<'_>) -> R<Balance> {
+    let span = span_of(&p);
+    let mut it = children(p);
+    let sup = next(
+        &mut next(&mut it, "balance_goal").into_inner(),
+        "balance_support",
+    );
+    let support = match sup.as_rule() {
+        Rule::balance_point => {
+            BalanceSupport::Point(expr(next(&mut children(sup), "balance_point"))?)
+        }
+        _ => BalanceSupport::Points(children(sup).map(|i| ident(&i)).collect()),
+    };
+    let mut options = Vec::new();
+    for o in it {
+        let s = span_of(&o);
+        options.push(match o.as_rule() {
+            Rule::weight_opt => GoalOption::Weight(expr(next(&mut children(o), "weight_opt"))?, s),
+            Rule::tolerance_opt => {
+                GoalOption::Tolerance(expr(next(&mut children(o), "tolerance_opt"))?, s)
+            }
+            Rule::priority_opt => {
+                GoalOption::Priority(expr(next(&mut children(o), "priority_opt"))?, s)
+            }
+            r => unreachable!("balance option rule {r:?}"),
+        });
+    }
+    Ok(Balance {
+        support,
+        options,
+        span,
+    })
 }
 
 pub(crate) fn target(p: P<'_>) -> R<Target> {

@@ -40,6 +40,8 @@ pub(crate) fn describe(rule: Rule) -> Option<&'static str> {
         at_attr => "`at`",
         rest_attr => "`rest`",
         limits_attr => "`limits`",
+        mass_attr => "`mass`",
+        com_attr => "`com at`",
         limit | swing_limit | twist_limit => "a limit: `lo..hi`, `swing: ANGLE` or `twist: lo..hi`",
         joint_type | hinge_type | universal_type | gimbal_type | free_type | translational_type => {
             "a joint type: hinge, universal, gimbal, free or translational"
@@ -57,6 +59,11 @@ pub(crate) fn describe(rule: Rule) -> Option<&'static str> {
         tolerance_opt => "`tolerance`",
         chain_opt => "`chain`",
         using_opt => "`using`",
+        priority_opt => "`priority`",
+        balance_goal => "`balance over`",
+        balance_support | balance_point | balance_points => {
+            "a support: effector names `l_sole, r_sole` or a point `(x, y, z)`"
+        }
         param => "a parameter `name: value`",
         anim_body => "`{`",
         fps_stmt => "`fps`",
@@ -128,6 +135,11 @@ fn keyword(rule: Rule) -> Option<&'static str> {
         kw_euler => "`euler`",
         kw_cubic_bezier => "`cubic-bezier`",
         kw_generate => "`generate`",
+        kw_mass => "`mass`",
+        kw_com => "`com`",
+        kw_balance => "`balance`",
+        kw_over => "`over`",
+        kw_priority => "`priority`",
         _ => return None,
     })
 }

@@ -74,6 +74,11 @@ pub(crate) fn is_keyword(rule: Rule) -> bool {
             | kw_euler
             | kw_cubic_bezier
             | kw_generate
+            | kw_mass
+            | kw_com
+            | kw_balance
+            | kw_over
+            | kw_priority
     )
 }
 

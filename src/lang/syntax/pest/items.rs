@@ -4,7 +4,7 @@ use crate::lang::ast::*;
 use crate::lang::diag::LangError;
 use crate::lang::syntax::descent::Cursor;
 use crate::lang::syntax::pest::anim::animation;
-use crate::lang::syntax::pest::body::{goal, params, pose_body, using};
+use crate::lang::syntax::pest::body::{balance, goal, params, pose_body, using};
 use crate::lang::syntax::pest::expr::{axis, expr, order, range};
 use crate::lang::syntax::pest::grammar::{P, Rule, children, ident, next, span_of};
 
@@ -73,6 +73,7 @@ fn joint_tree(p: P<'_>) -> R<Joint> {
             Rule::at_attr => joint.offset = Some(expr(next(&mut children(attr), "at_attr"))?),
             Rule::rest_attr => joint.rest = Some(expr(next(&mut children(attr), "rest_attr"))?),
             Rule::limits_attr => joint.limits = Some(limits(attr)?),
+            Rule::mass_attr => joint.mass = Some(mass(attr)?),
             Rule::joint_body => {
                 joint.has_body = true;
                 for c in attr.into_inner() {
@@ -106,6 +107,18 @@ fn joint_type(p: P<'_>) -> R<JointType> {
         r => unreachable!("joint type rule {r:?}"),
     };
     Ok(JointType { kind, span })
+}
+
+/// `mass_attr = { kw_mass ~ expr ~ com_attr? }` with `com_attr = { kw_com ~ kw_at ~ expr }`.
+fn mass(p: P<'_>) -> R<Mass> {
+    let span = span_of(&p);
+    let mut it = children(p);
+    let value = expr(next(&mut it, "mass_attr"))?;
+    let com = match it.next() {
+        Some(c) => Some(expr(next(&mut children(c), "com_attr"))?),
+        None => None,
+    };
+    Ok(Mass { value, com, span })
 }
 
 fn limits(p: P<'_>) -> R<Limits> {
@@ -171,6 +184,7 @@ fn solve(p: P<'_>) -> R<Solve> {
         skeleton: None,
         using: None,
         goals: Vec::new(),
+        balance: Vec::new(),
         span,
     };
     for c in it {
@@ -179,7 +193,11 @@ fn solve(p: P<'_>) -> R<Solve> {
             Rule::using_opt => solve.using = Some(using(c)?),
             Rule::solve_body => {
                 for g in c.into_inner() {
-                    solve.goals.push(goal(g)?.0);
+                    if g.as_rule() == Rule::balance_goal {
+                        solve.balance.push(balance(g)?);
+                    } else {
+                        solve.goals.push(goal(g)?.0);
+                    }
                 }
             }
             r => unreachable!("solve rule {r:?}"),
