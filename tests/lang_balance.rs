@@ -265,3 +265,29 @@ solve shift from rest on legs {{
     let p1 = &again_model.find_pose("shift").unwrap().pose;
     assert_eq!(p0, p1, "{text}");
 }
+
+#[test]
+fn metrics_report_the_distance_of_the_centre_of_mass_from_the_support() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/reach_balance.kin");
+    let (_, model) = load(&path);
+    let doc = kinema::report::model_json(&model, true);
+    let balance = doc["metrics"]["balance"].as_array().unwrap();
+    assert_eq!(balance.len(), 1, "{balance:?}");
+    assert_eq!(balance[0]["pose"], "reach");
+    assert_eq!(balance[0]["unit"], "m");
+    assert_eq!(balance[0]["frames"], 1);
+    let d = balance[0]["distance_max"].as_f64().unwrap();
+    assert!((0.0..=1e-4).contains(&d), "{d}");
+    assert_eq!(doc["poses"]["reach"]["solve"]["method"], "priority");
+    // Without `--metrics` there is no metrics object; the text says it with metrics only.
+    assert!(
+        kinema::report::model_json(&model, false)
+            .get("metrics")
+            .is_none()
+    );
+    let with = kinema::report::eval_text(&model, true);
+    assert!(with.contains("balance: CoM ("), "{with}");
+    assert!(with.contains("from the support (met)"), "{with}");
+    assert!(!kinema::report::eval_text(&model, false).contains("balance: "));
+    assert!(kinema::report::summary(&model).contains("balance: CoM ("));
+}

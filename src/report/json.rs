@@ -3,7 +3,8 @@
 //! Schema (language issue): `{"skeletons": {S: {"joints": [{"name", "parent", "type",
 //! "dof"}]}}, "poses": {P: {"skeleton": S, "joints": {J: {"position": [x,y,z], "rotation":
 //! [w,x,y,z]}}, "solve"?: {...}}}, "animations": {A: {"skeleton": S, "fps": F, "frames":
-//! [{"t": sec, "joints": {J: {...}}}]}}}`, plus `"metrics"` on request. Joints include
+//! [{"t": sec, "joints": {J: {...}}}]}}}`, plus `"metrics"` on request (`pins`, `goals`,
+//! `contacts`, and `balance`: each balanced solve's CoM and its distance from the support). Joints include
 //! effectors (type `effector`, dof 0). Rotations are written `(w, x, y, z)`.
 
 use serde_json::{Map, Value, json};
@@ -77,6 +78,7 @@ pub fn model_json(model: &Model, metrics: bool) -> Value {
         skeletons.insert(s.name().to_string(), skeleton_json(s));
     }
     let mut poses = Map::new();
+    let mut balances = Vec::new();
     for p in &model.poses {
         let Some(s) = model.skeleton(p.skeleton) else {
             continue;
@@ -97,6 +99,13 @@ pub fn model_json(model: &Model, metrics: bool) -> Value {
                     "stop_reason": r.stop_reason,
                 }),
             );
+            if let Some(b) = &r.balance {
+                balances.push(json!({
+                    "pose": p.name, "frames": 1, "unit": "m",
+                    "com": [num(b.com.x), num(b.com.y), num(b.com.z)],
+                    "distance_max": num(b.distance), "met": b.met,
+                }));
+            }
         }
         poses.insert(p.name.clone(), Value::Object(entry));
     }
@@ -149,7 +158,7 @@ pub fn model_json(model: &Model, metrics: bool) -> Value {
     if metrics {
         doc.insert(
             "metrics".into(),
-            json!({"pins": pins, "goals": goals, "contacts": contacts}),
+            json!({"pins": pins, "goals": goals, "contacts": contacts, "balance": balances}),
         );
     }
     Value::Object(doc)

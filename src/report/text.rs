@@ -61,6 +61,9 @@ pub fn summary(model: &Model) -> String {
                     count(r.iterations, "iteration"),
                     r.position_error
                 );
+                if let Some(b) = &r.balance {
+                    let _ = writeln!(out, "  {}", balance_line(b));
+                }
             }
             None => {
                 let _ = writeln!(out, "pose {} on {skel}", p.name);
@@ -105,6 +108,19 @@ pub fn summary(model: &Model) -> String {
     out
 }
 
+/// `balance: CoM (x, y, z) m, its ground projection 0.00e0 m from the support (met)`.
+#[must_use]
+pub fn balance_line(b: &crate::model::BalanceSummary) -> String {
+    format!(
+        "balance: CoM ({:.4}, {:.4}, {:.4}) m, its ground projection {:.2e} m from the support ({})",
+        b.com.x,
+        b.com.y,
+        b.com.z,
+        b.distance,
+        if b.met { "met" } else { "not met" }
+    )
+}
+
 /// The readable text of `kinema eval` (`metrics`: also the pins' drift, as `--metrics` adds
 /// to the JSON).
 #[must_use]
@@ -115,7 +131,7 @@ pub fn eval_text(model: &Model, metrics: bool) -> String {
             .lines()
             .filter(|l| {
                 let l = l.trim_start();
-                !(l.starts_with("pin ") || l.starts_with("contact "))
+                !(l.starts_with("pin ") || l.starts_with("contact ") || l.starts_with("balance: "))
             })
             .map(|l| format!("{l}\n"))
             .collect();
