@@ -300,6 +300,7 @@ fn bench(c: &mut Criterion) {
     let s = humanoid60();
     let anim = walk(&s, 60.0, 120.0);
     let model = Model {
+        masses: Vec::new(),
         skeletons: vec![s],
         poses: Vec::new(),
         animations: vec![anim],

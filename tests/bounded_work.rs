@@ -169,6 +169,7 @@ fn a_99999_joint_chain_exports_as_bvh_in_linear_size() {
         parent = b.add_joint(parent, def).unwrap();
     }
     let model = kinema::model::Model {
+        masses: Vec::new(),
         skeletons: vec![b.build().unwrap()],
         ..Default::default()
     };

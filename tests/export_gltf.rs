@@ -209,6 +209,7 @@ fn single_joint_skeleton_exports() {
     let mut b = kinema::skeleton::SkeletonBuilder::new("dot");
     b.add_root("dot", glam::DVec3::new(0.0, 1.0, 0.0)).unwrap();
     let model = Model {
+        masses: Vec::new(),
         skeletons: vec![b.build().unwrap()],
         ..Default::default()
     };

@@ -25,6 +25,7 @@ fn validator_reports_no_errors_and_no_warnings() {
     let mut b = SkeletonBuilder::new("dot");
     b.add_root("dot", DVec3::new(0.0, 1.0, 0.0)).unwrap();
     let single = Model {
+        masses: Vec::new(),
         skeletons: vec![b.build().unwrap()],
         ..Default::default()
     };

@@ -10,6 +10,7 @@ use kinema::script::run_source;
 fn arm_session() -> ReplState {
     let s = kinema::rigs::every_kind_arm().unwrap();
     ReplState::with_model(Model {
+        masses: Vec::new(),
         skeletons: vec![s],
         poses: Vec::new(),
         animations: Vec::new(),

@@ -19,6 +19,7 @@ fn session() -> ReplState {
         .set_coords(&s, s.find("elbow").unwrap(), &[-0.5])
         .unwrap();
     let model = Model {
+        masses: Vec::new(),
         skeletons: vec![s],
         poses: vec![NamedPose {
             name: "reach".into(),

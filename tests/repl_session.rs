@@ -1,6 +1,7 @@
 //! The acceptance session of the REPL core, without a terminal: load `scripts/arm.kin`, set
 //! joints, solve IK, undo, key, save; the saved `.kin` re-evaluates to the same pose. Also
-//! statements typed at the prompt, their diagnostics, and response times on the humanoid.
+//! statements typed at the prompt, their diagnostics, and response times on the humanoid;
+//! `:com` and `:ik` with several goals (balance, priorities) on `scripts/reach_balance.kin`.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::time::Instant;
@@ -244,4 +245,72 @@ fn response_times_on_the_humanoid() {
         set_med < bound && ik_med < bound,
         "set {set_med} µs, ik {ik_med} µs"
     );
+}
+
+/// The distance `:com` printed, metres.
+fn distance(text: &str) -> f64 {
+    let after = text.split("its ground projection is ").nth(1).unwrap();
+    after.split(' ').next().unwrap().parse().unwrap()
+}
+
+const FEET: &str = "l_sole, r_sole, l_toe_tip, r_toe_tip";
+
+#[test]
+fn com_and_several_goals_with_balance() {
+    let mut repl = ReplState::new();
+    ok(&mut repl, ":load scripts/reach_balance.kin");
+    ok(&mut repl, ":pose stand");
+    let text = ok(&mut repl, ":com");
+    assert!(text.starts_with("CoM ("), "{text}");
+    assert!(text.contains("of 73 kg (17 segments)"), "{text}");
+    let text = ok(&mut repl, &format!(":com {FEET}"));
+    assert!(
+        text.contains(&format!("from the support polygon of {FEET}")),
+        "{text}"
+    );
+    // Standing, the CoM is above the ankles, behind the soles (humanoid.kin has no heel
+    // points): outside the polygon by the 4 cm from ankle to sole.
+    let standing = distance(&text);
+    assert!((0.02..0.05).contains(&standing), "{text}");
+    assert!(text.ends_with("(outside)"), "{text}");
+    // A typo in a support point: the name is suggested.
+    let text = err(&mut repl, ":com l_sole, r_sloe");
+    assert!(text.contains("r_sloe") && text.contains("r_sole"), "{text}");
+    // Reach forward at priority 1, feet and balance at 0: four goals in one line.
+    let line = format!(
+        ":ik l_sole -> (0.09, -0.04, 0.04) orient quat(1, 0, 0, 0); \
+         ik r_sole -> (-0.09, -0.04, 0.04) orient quat(1, 0, 0, 0); \
+         balance over {FEET}; ik r_hand -> (-0.15, 1.1, 0.7) priority 1"
+    );
+    let text = ok(&mut repl, &line);
+    assert!(text.starts_with("priority: converged"), "{text}");
+    assert!(text.contains("\nr_sole at ("), "{text}");
+    assert!(
+        text.contains("\nr_hand at (-0.1500, 1.1000, 0.7000)"),
+        "{text}"
+    );
+    assert!(text.contains("\nbalance: CoM ("), "{text}");
+    // The pose was applied: the CoM is still over the feet.
+    let text = ok(&mut repl, &format!(":com {FEET}"));
+    assert!(distance(&text) <= 1e-4, "{text}");
+    // `:compare` has no methods to compare on a prioritized solve.
+    let text = err(&mut repl, ":compare r_hand -> (-0.15, 1.1, 0.6) priority 1");
+    assert!(text.contains("one solver"), "{text}");
+    // A mistake in a later goal points into the typed line.
+    let text = err(
+        &mut repl,
+        ":ik l_sole -> (0.09, 0, 0.04); ik r_sloe -> (0, 0, 0)",
+    );
+    assert!(
+        text.contains("r_sloe") && text.contains("did you mean `r_sole`"),
+        "{text}"
+    );
+}
+
+#[test]
+fn com_needs_masses() {
+    let mut repl = ReplState::new();
+    ok(&mut repl, ":load scripts/arm.kin");
+    let text = err(&mut repl, ":com");
+    assert!(text.contains("has a mass"), "{text}");
 }

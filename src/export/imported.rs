@@ -203,6 +203,7 @@ impl Imported {
                 .iter()
                 .filter_map(|a| Some(a.to_baked(self.skeletons.get(a.skeleton.0)?)))
                 .collect(),
+            masses: Vec::new(),
         }
     }
 }

@@ -181,6 +181,18 @@ pub struct Model {
     pub poses: Vec<NamedPose>,
     /// Animations, sampled.
     pub animations: Vec<BakedAnimation>,
+    /// Segment masses of the skeletons that declare them (`mass` on joints), for the centre
+    /// of mass (REPL `:com`, `kinema render`).
+    pub masses: Vec<SkeletonMasses>,
+}
+
+/// The segment masses of one skeleton, as [`crate::ik::balance::MassModel::new`] takes them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SkeletonMasses {
+    /// The skeleton.
+    pub skeleton: SkeletonIndex,
+    /// `(joint, mass in kg, centre in the joint's frame or None for the segment's midpoint)`.
+    pub segments: Vec<(crate::skeleton::JointId, f64, Option<glam::DVec3>)>,
 }
 
 impl Model {
@@ -209,6 +221,12 @@ impl Model {
     #[must_use]
     pub fn find_pose(&self, name: &str) -> Option<&NamedPose> {
         self.poses.iter().find(|p| p.name == name)
+    }
+
+    /// The segment masses of skeleton `index`, if it declares any.
+    #[must_use]
+    pub fn masses_of(&self, index: SkeletonIndex) -> Option<&SkeletonMasses> {
+        self.masses.iter().find(|m| m.skeleton == index)
     }
 
     /// Looks an animation up by name.

@@ -107,6 +107,7 @@ pub fn write_motion(
             let model = Model {
                 skeletons: vec![skeleton.clone()],
                 poses: Vec::new(),
+                masses: Vec::new(),
                 animations: vec![BakedAnimation {
                     name: name.to_owned(),
                     skeleton: SkeletonIndex(0),

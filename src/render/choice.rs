@@ -182,6 +182,7 @@ mod tests {
         let pose = bent(&s, 0.5);
         let frames = vec![bent(&s, 0.0), bent(&s, 1.0)];
         Model {
+            masses: vec![],
             poses: vec![NamedPose {
                 name: "bent".into(),
                 skeleton: SkeletonIndex(0),

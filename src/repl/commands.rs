@@ -77,7 +77,7 @@ pub const COMMANDS: &[CommandInfo] = &[
     CommandInfo {
         name: ":ik",
         args: "EFFECTOR -> (x, y, z) [OPTIONS]",
-        help: "solve IK as `ik` in a `solve` block does (using, chain, orient, weight, tolerance), apply it",
+        help: "solve IK as `ik` in a `solve` block does (using, chain, orient, weight, tolerance, priority), apply it; several goals separated by `;` (`; ik B -> ..`, `; balance over A, B`)",
         aliases: &[],
         example: ":ik hand -> (0.3, 1.2, 0.3) using dls(damping: 0.1) chain shoulder",
     },
@@ -87,6 +87,13 @@ pub const COMMANDS: &[CommandInfo] = &[
         help: "every IK method on the same goal: converged, iterations, error, time",
         aliases: &[],
         example: ":compare hand -> (0.3, 1.2, 0.3)",
+    },
+    CommandInfo {
+        name: ":com",
+        args: "[POINT, ...]",
+        help: "the centre of mass (from the script's `mass`), and its distance to the support polygon of the points",
+        aliases: &[],
+        example: ":com l_sole, r_sole, l_toe_tip, r_toe_tip",
     },
     CommandInfo {
         name: ":anim",

@@ -40,8 +40,8 @@ struct IkBackend<'a> {
     memo: &'a MemoBackend,
     methods: Vec<SolverSpec>,
     runs: Mutex<Vec<Run>>,
-    /// The goal's effector and fixed target, as the language lowered them.
-    goal: Mutex<Option<(PointId, Option<DVec3>)>>,
+    /// The goals' effectors and fixed targets, as the language lowered them.
+    goal: Mutex<Vec<(PointId, Option<DVec3>)>>,
     /// The method the typed goal names with `using`, if any.
     typed_method: Mutex<Option<String>>,
 }
@@ -50,10 +50,15 @@ impl IkBackend<'_> {
     fn timed(&self, req: &SolveRequest<'_>) -> Run {
         let started = Instant::now();
         let result = self.memo.core().solve(req);
-        Run {
-            method: req
+        // The method that ran, as the solve's report names it.
+        let method = match &result {
+            Ok((_, summary)) => summary.method.clone(),
+            Err(_) => req
                 .method
                 .map_or_else(|| "dls".to_string(), |m| m.spec().name.to_string()),
+        };
+        Run {
+            method,
             result,
             micros: started.elapsed().as_secs_f64() * 1e6,
         }
@@ -65,12 +70,22 @@ impl Backend for IkBackend<'_> {
         if req.name != IK_SOLVE {
             return self.memo.solve(req);
         }
-        if let (Ok(mut g), Some(first)) = (self.goal.lock(), req.goals.first()) {
-            let target = match first.target {
-                TargetRequest::Point(p) => Some(p),
-                TargetRequest::Path(..) => None,
-            };
-            *g = Some((first.effector, target));
+        if req.prioritized && !self.methods.is_empty() {
+            return Err(
+                "`:compare` runs every method on one goal; goals with `balance` or `priority` \
+                 have one solver (use `:ik`)"
+                    .to_owned(),
+            );
+        }
+        if let Ok(mut g) = self.goal.lock() {
+            let goals = req.goals.iter().map(|goal| {
+                let target = match goal.target {
+                    TargetRequest::Point(p) => Some(p),
+                    TargetRequest::Path(..) => None,
+                };
+                (goal.effector, target)
+            });
+            *g = goals.collect();
         }
         if let (Ok(mut m), Some(spec)) = (self.typed_method.lock(), req.method) {
             *m = Some(spec.spec().name.to_string());
@@ -115,6 +130,8 @@ struct Solved {
     runs: Vec<Run>,
     effector: PointId,
     target: Option<DVec3>,
+    /// The goals after the first (`:ik A -> .. ; ik B -> ..`).
+    more: Vec<(PointId, Option<DVec3>)>,
     warnings: Vec<String>,
     /// The method the goal named with `using`, if any.
     typed_method: Option<String>,
@@ -137,24 +154,29 @@ impl ReplState {
             memo: &self.memo,
             methods,
             runs: Mutex::new(Vec::new()),
-            goal: Mutex::new(None),
+            goal: Mutex::new(Vec::new()),
             typed_method: Mutex::new(None),
         };
+        // Several goals are separated by `;` (each after the first written as in a solve
+        // block: `ik B -> ..` or `balance over ..`): a `;` becomes a line break, one byte for
+        // one, so the diagnostics still point into the typed line.
+        let lines = args.replace(';', "\n");
         let (_, warnings) = self.eval_embedded(
             (&head, "\n}"),
             Some(&start),
             entry,
-            (args, args_at),
+            (&lines, args_at),
             &backend,
         )?;
         let runs = backend.runs.into_inner().unwrap_or_default();
-        let goal = backend.goal.into_inner().ok().flatten();
+        let goal = backend.goal.into_inner().unwrap_or_default();
         let typed_method = backend.typed_method.into_inner().ok().flatten();
-        match goal {
-            Some((effector, target)) if !runs.is_empty() => Ok(Solved {
+        match goal.as_slice() {
+            [(effector, target), more @ ..] if !runs.is_empty() => Ok(Solved {
                 runs,
-                effector,
-                target,
+                effector: *effector,
+                target: *target,
+                more: more.to_vec(),
                 warnings,
                 typed_method,
             }),
@@ -209,23 +231,53 @@ impl ReplState {
         if let Some(t) = solved.target {
             let _ = write!(text, ", target ({}, {}, {})", t.x, t.y, t.z);
         }
+        let world = crate::fk::WorldTransforms::compute(skeleton, &pose);
+        for (p, t) in &solved.more {
+            let at = world.position(*p);
+            let _ = write!(
+                text,
+                "\n{} at ({:.4}, {:.4}, {:.4})",
+                skeleton.point_name(*p),
+                at.x,
+                at.y,
+                at.z
+            );
+            if let Some(t) = t {
+                let _ = write!(text, ", target ({}, {}, {})", t.x, t.y, t.z);
+            }
+        }
+        if let Some(b) = &report.balance {
+            text.push('\n');
+            text.push_str(&crate::report::balance_line(b));
+        }
         for w in &solved.warnings {
             text.push('\n');
             text.push_str(w.trim_end());
         }
-        let (effector, target) = (solved.effector, solved.target);
+        let goals: Vec<(PointId, Option<DVec3>)> =
+            std::iter::once((solved.effector, solved.target))
+                .chain(solved.more.iter().copied())
+                .collect();
+        let names: Vec<String> = goals
+            .iter()
+            .map(|(p, _)| skeleton.point_name(*p).to_string())
+            .collect();
         self.change(entry, move |this| {
             if let Some(c) = this.doc.current.as_mut() {
                 c.pose = pose;
                 c.from = None;
             }
-            this.doc.targets = target
-                .map(|t| RenderTarget {
-                    position_world: t,
-                    point: Some(effector),
-                    label: format!("{name} -> ({}, {}, {})", t.x, t.y, t.z),
+            this.doc.targets = goals
+                .iter()
+                .zip(&names)
+                .filter_map(|((effector, target), name)| {
+                    let t = (*target)?;
+                    Some(RenderTarget {
+                        position_world: t,
+                        point: Some(*effector),
+                        label: format!("{name} -> ({}, {}, {})", t.x, t.y, t.z),
+                    })
                 })
-                .into_iter()
                 .collect();
             Ok(text)
         })

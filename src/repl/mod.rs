@@ -26,6 +26,7 @@
 
 pub mod args;
 pub mod bake;
+mod balance;
 pub mod commands;
 pub mod complete;
 pub mod diag;

@@ -450,6 +450,7 @@ impl ReplState {
             ":rhai" => self.rhai_cmd(args, args_at),
             ":ik" => self.ik_cmd(line),
             ":compare" => self.compare_cmd(line),
+            ":com" => self.com_cmd(line),
             _ => Err(unknown_command(name, start, args_at).into()),
         }
     }

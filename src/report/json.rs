@@ -185,6 +185,7 @@ mod tests {
                 solve: None,
             }],
             animations: vec![],
+            masses: vec![],
         };
         let doc = model_json(&model, true);
         // j0 at y = 0.5 rotates +90° about X: the rest of the chain points along +Z.

@@ -202,6 +202,7 @@ mod tests {
                 contacts: vec![],
             }],
             skeletons: vec![s],
+            masses: vec![],
         }
     }
 

@@ -248,6 +248,7 @@ pub fn humanoid_model(seconds: f64, fps: f64) -> Model {
     b.add_root("marker", DVec3::new(1.0, 0.5, 0.0)).unwrap();
     let marker = b.build().unwrap();
     Model {
+        masses: Vec::new(),
         skeletons: vec![s, marker],
         poses: vec![NamedPose {
             name: "reach".into(),

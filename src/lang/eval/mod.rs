@@ -115,7 +115,15 @@ impl Lowering<'_> {
     fn skeleton(&mut self, s: &SkeletonDef) {
         match build_skeleton(s) {
             Ok(sk) => {
-                self.skeletons.push(Some(self.model.skeletons.len()));
+                let index = SkeletonIndex(self.model.skeletons.len());
+                let segments = segment_masses(&sk, s);
+                if !segments.is_empty() {
+                    self.model.masses.push(crate::model::SkeletonMasses {
+                        skeleton: index,
+                        segments,
+                    });
+                }
+                self.skeletons.push(Some(index.0));
                 self.model.skeletons.push(sk);
             }
             Err((o, m)) => {
@@ -382,6 +390,18 @@ fn goal_request(sk: &Skeleton, sdef: &SkeletonDef, g: &GoalDef) -> GoalRequest {
     }
 }
 
+/// The `mass` attributes of `sdef`'s joints on the lowered skeleton `sk`.
+fn segment_masses(sk: &Skeleton, sdef: &SkeletonDef) -> Vec<(JointId, f64, Option<glam::DVec3>)> {
+    sdef.joints
+        .iter()
+        .enumerate()
+        .filter_map(|(i, j)| {
+            let (kg, com) = j.mass?;
+            Some((joint_id(sk, sdef, i).ok()?, kg, com))
+        })
+        .collect()
+}
+
 /// A balance statement with the skeleton's masses (`mass` on its joints).
 fn balance_request(
     sk: &Skeleton,
@@ -390,15 +410,7 @@ fn balance_request(
 ) -> crate::lang::eval::backend::BalanceRequest {
     use crate::ik::balance::Support;
     use crate::lang::check::program::SupportDef;
-    let masses = sdef
-        .joints
-        .iter()
-        .enumerate()
-        .filter_map(|(i, j)| {
-            let (kg, com) = j.mass?;
-            Some((joint_id(sk, sdef, i).ok()?, kg, com))
-        })
-        .collect();
+    let masses = segment_masses(sk, sdef);
     let support = match &b.support {
         SupportDef::Points(points) => {
             Support::Polygon(points.iter().map(|&i| point(sk, sdef, i)).collect())
