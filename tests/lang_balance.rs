@@ -109,7 +109,8 @@ fn reach_balance_keeps_the_feet_and_the_centre_of_mass_over_them() {
     let hung = rest.position(sk.find_point("r_hand").unwrap());
     assert!(hand.z - hung.z > 0.5, "from {hung} to {hand}");
     // The report's balance is the one measured here.
-    let b = summary.balance.unwrap();
+    let b = summary.balance.as_ref().unwrap();
+    assert_eq!(b.support_world.len(), 4, "the four support points");
     assert!((b.com - com).length() < 1e-9);
     assert!(b.met && b.distance <= 1e-4);
 }
@@ -290,4 +291,30 @@ fn metrics_report_the_distance_of_the_centre_of_mass_from_the_support() {
     assert!(with.contains("from the support (met)"), "{with}");
     assert!(!kinema::report::eval_text(&model, false).contains("balance: "));
     assert!(kinema::report::summary(&model).contains("balance: CoM ("));
+}
+
+#[test]
+fn render_draws_the_centre_of_mass_and_the_support_polygon() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/reach_balance.kin");
+    let (_, model) = load(&path);
+    let choice = kinema::render::RenderChoice::Pose("reach".into());
+    let svg = kinema::render::model_svg(&model, &choice).unwrap();
+    // One polygon, plumb line and CoM per view (front, side, top).
+    assert_eq!(
+        svg.matches("<polygon class=\"support\"").count(),
+        3,
+        "{svg}"
+    );
+    assert_eq!(svg.matches("<circle class=\"com\"").count(), 3);
+    assert_eq!(svg.matches("class=\"plumb\"").count(), 3);
+    assert!(
+        svg.contains("ground projection is 0.00 m from it"),
+        "inside the polygon"
+    );
+    // The stand pose has no balanced solve: the CoM only.
+    let svg =
+        kinema::render::model_svg(&model, &kinema::render::RenderChoice::Pose("stand".into()))
+            .unwrap();
+    assert_eq!(svg.matches("<circle class=\"com\"").count(), 3);
+    assert!(!svg.contains("class=\"support\""));
 }

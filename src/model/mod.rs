@@ -51,7 +51,7 @@ pub struct SolveSummary {
 
 /// Where a solve's balance ended: the centre of mass and its ground projection's distance
 /// from the support (CONVENTIONS.md: +Y up, the ground is the XZ plane).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct BalanceSummary {
     /// The centre of mass, world space (metres).
     pub com: glam::DVec3,
@@ -60,6 +60,10 @@ pub struct BalanceSummary {
     pub distance: f64,
     /// Whether the distance is within the balance's tolerance.
     pub met: bool,
+    /// The support points where the solve left them, world space (metres): the support
+    /// polygon is the convex hull of their ground projections (one point for `balance over
+    /// (x, y, z)`).
+    pub support_world: Vec<glam::DVec3>,
 }
 
 /// Drift of a pinned effector over its declared range (where the pin's weight is 1),

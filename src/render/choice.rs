@@ -125,9 +125,36 @@ pub fn model_svg(model: &Model, choice: &RenderChoice) -> Result<String, ChoiceE
     };
     let options = RenderOptions {
         title: Some(title),
+        balance: balance(model, skeleton, &pose, choice),
         ..RenderOptions::default()
     };
     Ok(svg(skeleton, &pose, &options))
+}
+
+/// The centre of mass of `pose` when the model has the skeleton's masses, with the support
+/// points of the chosen pose's balanced solve, if any.
+fn balance(
+    model: &Model,
+    skeleton: &crate::skeleton::Skeleton,
+    pose: &Pose,
+    choice: &RenderChoice,
+) -> Option<super::RenderBalance> {
+    let index = model.find_skeleton(skeleton.name())?;
+    let masses = model.masses_of(index)?;
+    let m = crate::ik::balance::MassModel::new(skeleton, &masses.segments).ok()?;
+    let com_world = m.com(&crate::fk::WorldTransforms::compute(skeleton, pose));
+    let support_world = match choice {
+        RenderChoice::Pose(name) => model
+            .find_pose(name)
+            .and_then(|p| p.solve.as_ref()?.balance.as_ref())
+            .map(|b| b.support_world.clone())
+            .unwrap_or_default(),
+        _ => Vec::new(),
+    };
+    Some(super::RenderBalance {
+        com_world,
+        support_world,
+    })
 }
 
 /// The pose at `t` seconds of frames sampled at `times` (ascending): clamped to the first and

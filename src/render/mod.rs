@@ -30,7 +30,7 @@ mod xml;
 
 pub use bounds::{Bounds2, MIN_EXTENT, common_scale};
 pub use choice::{ChoiceError, RenderChoice, model_svg, pose_at};
-pub use options::{RenderOptions, RenderTarget};
+pub use options::{RenderBalance, RenderOptions, RenderTarget};
 pub use svg::svg;
 pub use view::View;
 pub use xml::escape;

@@ -16,6 +16,16 @@ pub struct RenderTarget {
     pub label: String,
 }
 
+/// The balance to draw: the centre of mass, its ground projection, and the support polygon.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RenderBalance {
+    /// The centre of mass, world space (metres).
+    pub com_world: DVec3,
+    /// The support points, world space (metres); the polygon drawn is the convex hull of
+    /// their ground projections, at their mean height. Empty: only the CoM is drawn.
+    pub support_world: Vec<DVec3>,
+}
+
 /// How [`svg`](super::svg()) draws a skeleton.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RenderOptions {
@@ -31,6 +41,8 @@ pub struct RenderOptions {
     pub labels: bool,
     /// A title for the document; the skeleton's name when `None`.
     pub title: Option<String>,
+    /// The centre of mass and support polygon to draw. Default: none.
+    pub balance: Option<RenderBalance>,
 }
 
 impl Default for RenderOptions {
@@ -41,6 +53,7 @@ impl Default for RenderOptions {
             margin: 24.0,
             labels: false,
             title: None,
+            balance: None,
         }
     }
 }

@@ -26,7 +26,10 @@ const STYLE: &str = "\
 .effector{fill:#f59f00;stroke:#5c3d00;stroke-width:1}\
 .target{fill:none;stroke:#c92a2a;stroke-width:1.5}\
 .miss{stroke:#c92a2a;stroke-width:1;stroke-dasharray:2 2}\
-.name{font:10px sans-serif;fill:#222}";
+.name{font:10px sans-serif;fill:#222}\
+.support{fill:#2b8a3e22;stroke:#2b8a3e;stroke-width:1.5}\
+.com{fill:#2b8a3e;stroke:#fff;stroke-width:1}\
+.plumb{stroke:#2b8a3e;stroke-width:1;stroke-dasharray:4 2}";
 
 /// Maps one view's screen coordinates (metres) to SVG pixels inside its panel.
 struct Panel {
@@ -172,6 +175,9 @@ fn write_panel(
     w.joint_marks(out, options.labels);
     w.effector_marks(out, options.labels);
     w.targets(out, options);
+    if let Some(b) = &options.balance {
+        w.balance(out, b);
+    }
     out.push_str("</g>\n");
 }
 
@@ -331,6 +337,59 @@ impl PanelWriter<'_> {
                 n(c.y + r + 3.0),
             );
         }
+    }
+}
+
+impl PanelWriter<'_> {
+    /// The support polygon (`<polygon class="support">`, the hull of the support points'
+    /// ground projections at their mean height), the plumb line from the CoM down to that
+    /// height and the CoM (`<circle class="com">`).
+    fn balance(&self, out: &mut String, b: &super::RenderBalance) {
+        use crate::ik::balance::support;
+        let c = b.com_world;
+        if !c.is_finite() {
+            return;
+        }
+        let pts: Vec<DVec3> = b
+            .support_world
+            .iter()
+            .copied()
+            .filter(|p| p.is_finite())
+            .collect();
+        let floor = if pts.is_empty() {
+            c.y
+        } else {
+            pts.iter().map(|p| p.y).sum::<f64>() / pts.len() as f64
+        };
+        let ground: Vec<_> = pts.iter().map(|&p| support::ground(p)).collect();
+        let hull = support::convex_hull(&ground);
+        if !hull.is_empty() {
+            let corners: Vec<String> = hull
+                .iter()
+                .map(|g| {
+                    let px = self.panel.px(DVec3::new(g.x, floor, g.y));
+                    format!("{},{}", n(px.x), n(px.y))
+                })
+                .collect();
+            let d = support::distance(&hull, support::ground(c));
+            let _ = writeln!(
+                out,
+                "<polygon class=\"support\" points=\"{}\"><title>support polygon; the CoM's \
+                 ground projection is {} m from it</title></polygon>",
+                corners.join(" "),
+                n(d)
+            );
+        }
+        let foot = DVec3::new(c.x, floor, c.z);
+        self.line(out, "plumb", c, foot, None);
+        let px = self.panel.px(c);
+        let _ = writeln!(
+            out,
+            "<circle class=\"com\" cx=\"{}\" cy=\"{}\" r=\"5\"><title>centre of mass at {} m</title></circle>",
+            n(px.x),
+            n(px.y),
+            m(c)
+        );
     }
 }
 

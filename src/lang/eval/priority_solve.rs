@@ -2,7 +2,7 @@
 //! [`BalanceTask`], solved by the task-priority solver ([`PrioritySolver`], Siciliano &
 //! Slotine 1991), and the report in the model's terms.
 
-use crate::ik::balance::{BalanceTask, MassModel};
+use crate::ik::balance::{BalanceTask, MassModel, Support};
 use crate::ik::{IkTask, PriorityReport, PrioritySolver, TaskTarget};
 use crate::lang::eval::backend::{GoalRequest, SolveRequest, TargetRequest};
 use crate::model::{BalanceSummary, SolveSummary};
@@ -59,7 +59,15 @@ pub fn solve(req: &SolveRequest<'_>) -> Result<(Pose, SolveSummary), String> {
         None => solver.solve(req.skeleton, &mut pose, &tasks),
     }
     .map_err(|e| e.to_string())?;
-    Ok((pose, summary(&report)))
+    let mut out = summary(&report);
+    if let (Some(b), Some(req_b)) = (out.balance.as_mut(), &req.balance) {
+        let world = crate::fk::WorldTransforms::compute(req.skeleton, &pose);
+        b.support_world = match &req_b.support {
+            Support::Point(p) => vec![*p],
+            Support::Polygon(points) => points.iter().map(|&p| world.position(p)).collect(),
+        };
+    }
+    Ok((pose, out))
 }
 
 /// The model's summary of a priority report: the largest errors over the goals, the balance.
@@ -86,6 +94,7 @@ pub fn summary(report: &PriorityReport) -> SolveSummary {
             com: b.com,
             distance: b.distance,
             met: b.met,
+            support_world: Vec::new(),
         }),
     }
 }
