@@ -178,3 +178,49 @@ fn generator_with_several_skeletons_must_return_one() {
     let e = generate_skeleton(&path, &vec![]).unwrap_err();
     assert_eq!(e.kind(), ScriptErrorKind::Output);
 }
+
+#[test]
+fn com_and_support_distance_weigh_the_segments() {
+    let out = run(
+        r#"
+        let b = skeleton("legs");
+        let r = b.root("hips", vec3(0, 1, 0));
+        let l = b.joint("l_hip", r, free(), vec3(0.1, 0, 0));
+        b.effector("l_sole", l, vec3(0, -1, 0));
+        let rr = b.joint("r_hip", r, free(), vec3(-0.1, 0, 0));
+        b.effector("r_sole", rr, vec3(0, -1, 0.2));
+        let sk = b.build();
+        let p = pose(sk);
+        // Legs of 10 kg centred halfway down, hips of 20 kg at their origin (no offset
+        // children on average: (0.1 - 0.1) / 2 = 0).
+        let m = #{ hips: 20.0, l_hip: 10, r_hip: 10.0 };
+        let c = p.com(m);
+        print(c);
+        print(p.support_distance(m, ["l_sole", "r_sole"]));
+        print(p.support_distance(m, ["l_sole"]));
+        "#,
+        vec![],
+    );
+    // z: r_hip's segment centre is at z = 0.1 (half its effector's offset): 10 * 0.1 / 40.
+    assert_eq!(out.printed[0], "vec3(0, 0.75, 0.025)");
+    // The segment from (0.1, 0) to (-0.1, 0.2) in (x, z): the CoM (0, 0.025) is off it.
+    let d: f64 = out.printed[1].parse().unwrap();
+    let want = (0.1f64 - 0.025) / 2f64.sqrt();
+    assert!((d - want).abs() < 1e-9, "{d} vs {want}");
+    let d: f64 = out.printed[2].parse().unwrap();
+    assert!((d - (0.1f64.powi(2) + 0.025f64.powi(2)).sqrt()).abs() < 1e-9);
+    let err = Runner::default()
+        .run_source(
+            "t.rhai",
+            r#"let b = skeleton("s"); let r = b.root("base", vec3(0, 0, 0));
+               b.effector("tip", r, vec3(0, 1, 0)); let sk = b.build();
+               pose(sk).com(#{ base: -1.0 })"#,
+            &vec![],
+        )
+        .unwrap_err();
+    assert!(
+        err.render_plain(100).contains("positive"),
+        "{}",
+        err.render_plain(100)
+    );
+}

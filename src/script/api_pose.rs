@@ -151,11 +151,11 @@ impl PoseValue {
         })
     }
 
-    fn world(&self) -> WorldTransforms {
+    pub(crate) fn world(&self) -> WorldTransforms {
         WorldTransforms::compute(&self.skeleton.skeleton, &self.pose)
     }
 
-    fn point(&self, name: &str) -> RhaiResult<crate::skeleton::PointId> {
+    pub(crate) fn point(&self, name: &str) -> RhaiResult<crate::skeleton::PointId> {
         self.skeleton
             .skeleton
             .find_point(name)

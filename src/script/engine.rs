@@ -17,7 +17,9 @@ use super::map_error::TimeLimitHit;
 use super::resolver::FolderResolver;
 use super::sink::{SharedSink, lock};
 use super::value::{describe, to_str};
-use super::{Limits, api_anim, api_ik, api_math, api_pose, api_skeleton, api_solve, rng};
+use super::{
+    Limits, api_anim, api_balance, api_ik, api_math, api_pose, api_skeleton, api_solve, rng,
+};
 
 /// Lines the script printed, in order (`print` as is, `debug` prefixed with `[debug]`).
 pub(crate) type SharedLog = Arc<Mutex<Vec<String>>>;
@@ -83,6 +85,7 @@ pub(crate) fn build(
     api_pose::register(&mut engine, sink);
     api_anim::register(&mut engine, sink);
     api_ik::register(&mut engine);
+    api_balance::register(&mut engine);
     api_solve::register(&mut engine, deadline);
     rng::register(&mut engine);
     register_args(&mut engine, args, asked);

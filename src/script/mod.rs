@@ -43,6 +43,7 @@
 //! The Rhai-side API is documented in `docs/rhai.md`.
 
 mod api_anim;
+mod api_balance;
 mod api_error;
 mod api_ik;
 mod api_math;
