@@ -283,7 +283,9 @@ fn completion_by_context() {
             &format!("{anim}\n  1s: {{ elbow = 30de"),
             "g }\n}\n"
         ),
-        ["deg", "rad", "s", "ms", "f", "m", "cm", "mm", "m/s", "cm/s"]
+        [
+            "deg", "rad", "s", "ms", "f", "m", "cm", "mm", "m/s", "cm/s", "kg", "g"
+        ]
     );
     assert_eq!(complete(&mut c, &format!("{head}pose p on "), ""), ["arm"]);
     assert_eq!(
