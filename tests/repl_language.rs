@@ -110,8 +110,10 @@ fn ik_goals_are_read_by_the_language() {
         } else {
             let out = err(&mut repl, &format!(":ik {goal}"));
             let first = in_script.err().unwrap().items[0].error.to_string();
+            // A long message wraps in the rendered box.
+            let unwrapped = out.replace("\n  │ ", " ");
             assert!(
-                out.contains(&first),
+                unwrapped.contains(&first),
                 ":ik {goal}\n{out}\nshould say: {first}"
             );
         }
@@ -248,6 +250,14 @@ fn every_listed_command_runs_its_example() {
                     dir.path().join(name).display(),
                     rest.join(" ")
                 )
+            }
+            ":com" => {
+                // The arm has no masses: the humanoid of reach_balance.kin has.
+                let mut h = kinema::repl::ReplState::new();
+                assert!(!h.eval_line(":load scripts/reach_balance.kin").is_error);
+                let out = h.eval_line(c.example);
+                assert!(!out.is_error, "`{}` failed:\n{}", c.example, out.text);
+                continue;
             }
             _ => c.example.to_string(),
         };
