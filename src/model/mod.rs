@@ -45,6 +45,25 @@ pub struct SolveSummary {
     pub orientation_error: f64,
     /// Why the solver stopped (`tolerance`, `max_iterations`, `stalled`, `unreachable`).
     pub stop_reason: String,
+    /// The centre of mass and its distance from the support, for a solve with `balance`.
+    pub balance: Option<BalanceSummary>,
+}
+
+/// Where a solve's balance ended: the centre of mass and its ground projection's distance
+/// from the support (CONVENTIONS.md: +Y up, the ground is the XZ plane).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BalanceSummary {
+    /// The centre of mass, world space (metres).
+    pub com: glam::DVec3,
+    /// Distance of its ground projection from the support polygon or point (metres; 0
+    /// inside the polygon).
+    pub distance: f64,
+    /// Whether the distance is within the balance's tolerance.
+    pub met: bool,
+    /// The support points where the solve left them, world space (metres): the support
+    /// polygon is the convex hull of their ground projections (one point for `balance over
+    /// (x, y, z)`).
+    pub support_world: Vec<glam::DVec3>,
 }
 
 /// Drift of a pinned effector over its declared range (where the pin's weight is 1),
@@ -166,6 +185,18 @@ pub struct Model {
     pub poses: Vec<NamedPose>,
     /// Animations, sampled.
     pub animations: Vec<BakedAnimation>,
+    /// Segment masses of the skeletons that declare them (`mass` on joints), for the centre
+    /// of mass (REPL `:com`, `kinema render`).
+    pub masses: Vec<SkeletonMasses>,
+}
+
+/// The segment masses of one skeleton, as [`crate::ik::balance::MassModel::new`] takes them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SkeletonMasses {
+    /// The skeleton.
+    pub skeleton: SkeletonIndex,
+    /// `(joint, mass in kg, centre in the joint's frame or None for the segment's midpoint)`.
+    pub segments: Vec<(crate::skeleton::JointId, f64, Option<glam::DVec3>)>,
 }
 
 impl Model {
@@ -194,6 +225,12 @@ impl Model {
     #[must_use]
     pub fn find_pose(&self, name: &str) -> Option<&NamedPose> {
         self.poses.iter().find(|p| p.name == name)
+    }
+
+    /// The segment masses of skeleton `index`, if it declares any.
+    #[must_use]
+    pub fn masses_of(&self, index: SkeletonIndex) -> Option<&SkeletonMasses> {
+        self.masses.iter().find(|m| m.skeleton == index)
     }
 
     /// Looks an animation up by name.

@@ -47,6 +47,11 @@ pub const KEYWORDS: &[&str] = &[
     "cubic-bezier",
     "generate",
     "retarget",
+    "mass",
+    "com",
+    "balance",
+    "over",
+    "priority",
 ];
 
 #[cfg(test)]

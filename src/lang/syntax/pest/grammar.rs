@@ -75,6 +75,11 @@ pub(crate) fn is_keyword(rule: Rule) -> bool {
             | kw_cubic_bezier
             | kw_generate
             | kw_retarget
+            | kw_mass
+            | kw_com
+            | kw_balance
+            | kw_over
+            | kw_priority
     )
 }
 
