@@ -3,7 +3,10 @@
 //! the measurement), cycling over the reachable cases of a set.
 //!
 //! - group `dls`: the default solver on every set (`dls/planar3`, ..., `dls/slider_arm`);
-//! - groups `arm7`, `leg6`, `tentacle40`: every other method that can express the set.
+//! - groups `arm7`, `leg6`, `tentacle40`: every other method that can express the set;
+//! - from `benches/data/ik_whole_body.json` (`ik-cases/2`): `dls/shoulder_cone`, and group
+//!   `priority`, the task-priority solver on the multi-goal sets (`priority/humanoid_4goals`,
+//!   `priority/humanoid_balance`), as `kinema ik-bench` runs them.
 //!
 //! Short runs, as on a shared machine:
 //! `cargo bench --bench ik -- --warm-up-time 1 --measurement-time 3 '^dls/'`.
@@ -15,7 +18,7 @@ use criterion::{
     BenchmarkGroup, Criterion, criterion_group, criterion_main, measurement::WallTime,
 };
 use kinema::ik::cases::{PreparedSet, prepare_sets};
-use kinema::ik::{IkSolver, Method};
+use kinema::ik::{IkSolver, Method, PrioritySolver};
 use kinema::pose::Pose;
 
 /// Benches `solver` on the reachable cases of `set` as `group/name`; skips a method that
@@ -56,21 +59,66 @@ fn bench_solver(
     });
 }
 
+/// Benches the task-priority solver on the reachable cases of the multi-goal `set`.
+fn bench_priority(group: &mut BenchmarkGroup<'_, WallTime>, set: &mut PreparedSet) {
+    let reachable: Vec<usize> = (0..set.cases.len())
+        .filter(|&i| set.cases[i].reachable)
+        .collect();
+    if reachable.is_empty() || set.multi.is_none() {
+        return;
+    }
+    let solver = PrioritySolver::default();
+    let mut pose = Pose::rest(&set.skeleton);
+    let mut k = 0usize;
+    let name = set.name.clone();
+    group.bench_function(name, |b| {
+        b.iter_custom(|iters| {
+            let mut total = Duration::ZERO;
+            for _ in 0..iters {
+                let case = reachable[k % reachable.len()];
+                k += 1;
+                let _ = set.prepare(case, &mut pose);
+                let Some(m) = set.multi.as_ref() else {
+                    continue;
+                };
+                let t0 = Instant::now();
+                let r = m.solve(&solver, &set.skeleton, &mut pose);
+                total += t0.elapsed();
+                std::hint::black_box(r.ok());
+            }
+            total
+        });
+    });
+}
+
+fn read(name: &str) -> Vec<PreparedSet> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("benches/data")
+        .join(name);
+    prepare_sets(&path).unwrap_or_else(|e| {
+        eprintln!("cannot read {}: {e}", path.display());
+        Vec::new()
+    })
+}
+
 fn ik(c: &mut Criterion) {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/data/ik_cases.json");
-    let mut sets = match prepare_sets(&path) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("cannot read {}: {e}", path.display());
-            return;
-        }
-    };
+    let mut sets = read("ik_cases.json");
+    let (mut multi, single): (Vec<_>, Vec<_>) = read("ik_whole_body.json")
+        .into_iter()
+        .partition(|s| s.multi.is_some());
+    sets.extend(single);
     let default = Method::Dls.solver(200);
     let mut group = c.benchmark_group(Method::Dls.name());
     group.sample_size(20);
     for set in &mut sets {
         let name = set.name.clone();
         bench_solver(&mut group, &name, set, default.as_ref());
+    }
+    group.finish();
+    let mut group = c.benchmark_group("priority");
+    group.sample_size(10);
+    for set in &mut multi {
+        bench_priority(&mut group, set);
     }
     group.finish();
     for set in &mut sets {

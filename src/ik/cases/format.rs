@@ -1,5 +1,10 @@
-//! The data model of an `ik-cases/1` file (docs/ik-cases.md) and its validation: a file that
-//! loads names only known chains and goals, and every case has one start value per joint.
+//! The data model of an `ik-cases/1` or `ik-cases/2` file (docs/ik-cases.md) and its
+//! validation: a file that loads names only known chains, joints, effectors and goals, and
+//! every case has one start value per degree of freedom.
+//!
+//! `ik-cases/2` adds, all optional so that every `ik-cases/1` file reads as before: free
+//! (ball) joints with swing-cone and twist limits, trees (`parent`), named effectors,
+//! segment masses, sets with several goals (with priorities) and a balance goal.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -7,8 +12,10 @@ use std::path::Path;
 use serde::Deserialize;
 use thiserror::Error;
 
-/// The format tag this module reads.
+/// The first format tag this module reads.
 pub const FORMAT: &str = "ik-cases/1";
+/// The extended format tag (free joints, trees, several goals, balance).
+pub const FORMAT_2: &str = "ik-cases/2";
 
 /// Why a cases file cannot be used.
 #[derive(Debug, Error)]
@@ -64,49 +71,203 @@ impl Default for Criterion {
     }
 }
 
-/// A serial chain: 1-DOF joints, then the effector offset.
+/// A chain: joints (a serial list, or a tree through `parent`), the default effector's
+/// offset and further named effectors.
 #[derive(Debug, Clone, Deserialize)]
 pub struct ChainSpec {
-    /// The joints, base first.
+    /// The joints, base first; a joint's parent comes before it.
     pub joints: Vec<JointSpec>,
-    /// Translation after the last joint, in its frame.
+    /// Translation after the last joint, in its frame: the default effector (origin of the
+    /// last joint when absent).
+    #[serde(default)]
     pub effector_offset: [f64; 3],
+    /// Further effectors by name (`ik-cases/2`), for the goals of multi-goal sets.
+    #[serde(default)]
+    pub effectors: BTreeMap<String, EffectorSpec>,
 }
 
-/// One 1-DOF joint of a chain.
+/// A named effector: a point fixed to a joint.
+#[derive(Debug, Clone, Deserialize)]
+pub struct EffectorSpec {
+    /// The joint it is fixed to (a `name` of the chain's joints).
+    pub joint: String,
+    /// Its position in that joint's frame (after the joint's motion).
+    pub offset: [f64; 3],
+}
+
+/// `[-inf, inf]`: no limit (free joints have none of this kind).
+fn unlimited() -> [f64; 2] {
+    [f64::NEG_INFINITY, f64::INFINITY]
+}
+
+/// One joint of a chain: 1 DOF (`revolute`, `prismatic`) or 3 (`free`).
 #[derive(Debug, Clone, Deserialize)]
 pub struct JointSpec {
     /// The joint's name in the file.
     pub name: String,
-    /// `revolute` or `prismatic`.
+    /// `revolute`, `prismatic` or `free` (`ik-cases/2`).
     #[serde(rename = "type")]
     pub kind: String,
-    /// Translation from the previous frame, applied before the joint's motion.
+    /// The joint this one hangs from (`ik-cases/2`): a name of an earlier joint; absent: the
+    /// previous joint of the list (the chain's base for the first).
+    #[serde(default)]
+    pub parent: Option<String>,
+    /// Translation from the parent's frame, applied before the joint's motion.
     pub offset: [f64; 3],
-    /// Rotation axis or slide direction, in the joint's frame.
+    /// Rotation axis or slide direction, in the joint's frame (unused by free joints).
+    #[serde(default)]
     pub axis: [f64; 3],
-    /// Inclusive range `[lo, hi]` (radians or metres).
+    /// Inclusive range `[lo, hi]` (radians or metres); required for revolute and prismatic
+    /// joints, unused by free ones.
+    #[serde(default = "unlimited")]
     pub limits: [f64; 2],
+    /// Free joints: the swing cone's half-angle `[a]`, or its two half-angles `[about x,
+    /// about z]` (radians, in `[0, π]`), about the rest direction, the joint's local +Y.
+    #[serde(default)]
+    pub swing: Option<Vec<f64>>,
+    /// Free joints: the twist range `[lo, hi]` about the joint's local +Y (radians).
+    #[serde(default)]
+    pub twist: Option<[f64; 2]>,
+    /// The mass of the segment this joint moves (kg, > 0), for balance goals.
+    #[serde(default)]
+    pub mass: Option<f64>,
+    /// The centre of that mass in the joint's frame (metres); absent: the segment's
+    /// midpoint, half the mean offset of the joint's children and effectors.
+    #[serde(default)]
+    pub com: Option<[f64; 3]>,
 }
 
-/// A named set of cases on one chain with one kind of goal.
+impl JointSpec {
+    /// Number of values the joint takes in `q`: 3 for a free joint (a rotation vector), 1
+    /// otherwise.
+    #[must_use]
+    pub fn dof(&self) -> usize {
+        if self.is_free() { 3 } else { 1 }
+    }
+
+    /// Whether the joint is a free (ball) joint.
+    #[must_use]
+    pub fn is_free(&self) -> bool {
+        self.kind == "free"
+    }
+
+    /// The swing half-angles `(about x, about z)` of a free joint, when it has a cone.
+    #[must_use]
+    pub fn cone(&self) -> Option<(f64, f64)> {
+        match self.swing.as_deref()? {
+            [a] => Some((*a, *a)),
+            [a, b] => Some((*a, *b)),
+            _ => None,
+        }
+    }
+}
+
+impl ChainSpec {
+    /// Number of values of `q`: the joints' DOF summed.
+    #[must_use]
+    pub fn dof(&self) -> usize {
+        self.joints.iter().map(JointSpec::dof).sum()
+    }
+
+    /// The index of each joint's parent (`None`: the base), by the `parent` rule.
+    ///
+    /// # Errors
+    /// A message when a `parent` names no earlier joint.
+    pub fn parents(&self) -> Result<Vec<Option<usize>>, String> {
+        let mut out = Vec::with_capacity(self.joints.len());
+        for (i, j) in self.joints.iter().enumerate() {
+            out.push(match &j.parent {
+                None => i.checked_sub(1),
+                Some(name) => Some(
+                    self.joints[..i]
+                        .iter()
+                        .position(|p| &p.name == name)
+                        .ok_or_else(|| {
+                            format!(
+                                "joint `{}`: parent `{name}` is not an earlier joint",
+                                j.name
+                            )
+                        })?,
+                ),
+            });
+        }
+        Ok(out)
+    }
+
+    /// Whether every joint is a 1-DOF joint of a serial chain (the `ik-cases/1` model).
+    #[must_use]
+    pub fn is_serial(&self) -> bool {
+        self.joints.iter().all(|j| !j.is_free())
+            && self.parents().is_ok_and(|p| {
+                p.iter()
+                    .enumerate()
+                    .all(|(i, &par)| par == i.checked_sub(1))
+            })
+    }
+}
+
+/// A named set of cases on one chain: one goal on the default effector (`goal`), or several
+/// (`goals`, `ik-cases/2`) and an optional balance goal.
 #[derive(Debug, Clone, Deserialize)]
 pub struct SetSpec {
     /// The set's name.
     pub name: String,
     /// The chain it uses (a key of [`CasesFile::chains`]).
     pub chain: String,
-    /// `position` or `pose`.
+    /// `position` or `pose` (one goal on the default effector), or `multi` (`goals`).
     pub goal: String,
+    /// Multi-goal sets: the goals, in the order of each case's `targets`.
+    #[serde(default)]
+    pub goals: Vec<GoalSpec>,
+    /// Multi-goal sets, optional: the centre of mass kept over the support polygon.
+    #[serde(default)]
+    pub balance: Option<BalanceSpec>,
     /// The cases.
     pub cases: Vec<CaseSpec>,
 }
 
+/// One goal of a multi-goal set.
+#[derive(Debug, Clone, Deserialize)]
+pub struct GoalSpec {
+    /// The effector (a key of the chain's `effectors`).
+    pub effector: String,
+    /// `position` or `pose`.
+    pub kind: String,
+    /// Priority level: 0 first; a larger level acts only in the null space of the smaller.
+    #[serde(default)]
+    pub priority: u32,
+}
+
+impl GoalSpec {
+    /// Whether the goal includes an orientation.
+    #[must_use]
+    pub fn is_pose(&self) -> bool {
+        self.kind == "pose"
+    }
+}
+
+/// A balance goal: the ground projection (x, z with +Y up) of the centre of mass of the
+/// chain's `mass`es inside the convex hull of the support effectors' projections.
+#[derive(Debug, Clone, Deserialize)]
+pub struct BalanceSpec {
+    /// The support effectors (keys of the chain's `effectors`).
+    pub support: Vec<String>,
+    /// Priority level (as a goal's).
+    #[serde(default)]
+    pub priority: u32,
+}
+
 impl SetSpec {
-    /// Whether the set's goals include an orientation.
+    /// Whether the set's single goal includes an orientation.
     #[must_use]
     pub fn is_pose(&self) -> bool {
         self.goal == "pose"
+    }
+
+    /// Whether the set has several goals (`goal: "multi"`).
+    #[must_use]
+    pub fn is_multi(&self) -> bool {
+        self.goal == "multi"
     }
 }
 
@@ -117,9 +278,13 @@ pub struct CaseSpec {
     pub id: String,
     /// Whether some joint vector reaches the target.
     pub reachable: bool,
-    /// The target.
-    pub target: TargetSpec,
-    /// Start joint values, in `joints` order.
+    /// The target (single-goal sets).
+    #[serde(default)]
+    pub target: Option<TargetSpec>,
+    /// One target per goal of a multi-goal set, in the order of its `goals`.
+    #[serde(default)]
+    pub targets: Vec<TargetSpec>,
+    /// Start joint values, in `joints` order (three for a free joint: its rotation vector).
     pub q0: Vec<f64>,
     /// Unreachable cases: a lower bound of the position error any joint vector can reach.
     #[serde(default)]
@@ -131,7 +296,7 @@ pub struct CaseSpec {
 }
 
 /// A case's target.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize)]
 pub struct TargetSpec {
     /// Effector position, in the chain's base frame.
     pub position: [f64; 3],
@@ -166,11 +331,14 @@ impl CasesFile {
         let bad = CasesError::Invalid;
         let file: CasesFile = serde_json::from_str(text)
             .map_err(|e| bad(format!("`{name}` is not a valid ik-cases file: {e}")))?;
-        if file.format != FORMAT {
+        if file.format != FORMAT && file.format != FORMAT_2 {
             return Err(bad(format!(
-                "`{name}`: unsupported format `{}` (expected `{FORMAT}`)",
+                "`{name}`: unsupported format `{}` (expected `{FORMAT}` or `{FORMAT_2}`)",
                 file.format
             )));
+        }
+        for (cname, chain) in &file.chains {
+            check_chain(cname, chain).map_err(bad)?;
         }
         for set in &file.sets {
             let chain = file.chains.get(&set.chain).ok_or_else(|| {
@@ -179,36 +347,7 @@ impl CasesFile {
                     set.name, set.chain
                 ))
             })?;
-            if set.goal != "position" && set.goal != "pose" {
-                return Err(bad(format!(
-                    "set `{}`: unknown goal `{}` (expected \"position\" or \"pose\")",
-                    set.name, set.goal
-                )));
-            }
-            for c in &set.cases {
-                if c.q0.len() != chain.joints.len() {
-                    return Err(bad(format!(
-                        "case `{}`: q0 has {} values for {} joints",
-                        c.id,
-                        c.q0.len(),
-                        chain.joints.len()
-                    )));
-                }
-                if c.least_position_error
-                    .is_some_and(|v| !(v.is_finite() && v >= 0.0))
-                {
-                    return Err(bad(format!(
-                        "case `{}`: least_position_error must be a finite number >= 0",
-                        c.id
-                    )));
-                }
-                if set.is_pose() && c.target.orientation.is_none() {
-                    return Err(bad(format!(
-                        "case `{}`: a pose goal without an orientation",
-                        c.id
-                    )));
-                }
-            }
+            check_set(set, chain).map_err(bad)?;
         }
         Ok(file)
     }
@@ -217,6 +356,177 @@ impl CasesFile {
     #[must_use]
     pub fn criterion(&self) -> Criterion {
         self.success.unwrap_or_default()
+    }
+}
+
+/// The checks of one chain: known joint types, limits where they are needed, cones and
+/// twists in range, parents and effectors that name joints, masses > 0.
+fn check_chain(name: &str, chain: &ChainSpec) -> Result<(), String> {
+    chain
+        .parents()
+        .map_err(|e| format!("chain `{name}`: {e}"))?;
+    for j in &chain.joints {
+        let at = || format!("chain `{name}`, joint `{}`", j.name);
+        match j.kind.as_str() {
+            "revolute" | "prismatic" => {
+                if !(j.limits[0].is_finite() && j.limits[1].is_finite()) {
+                    return Err(format!(
+                        "{}: a {} joint needs finite `limits`",
+                        at(),
+                        j.kind
+                    ));
+                }
+            }
+            "free" => {
+                if j.swing.is_some() && j.cone().is_none() {
+                    return Err(format!("{}: `swing` has one or two half-angles", at()));
+                }
+                let half = |v: f64| (0.0..=std::f64::consts::PI).contains(&v);
+                if j.cone().is_some_and(|(a, b)| !(half(a) && half(b))) {
+                    return Err(format!("{}: swing half-angles must be in [0, pi]", at()));
+                }
+                if let Some([lo, hi]) = j.twist
+                    && !(lo.is_finite() && hi.is_finite() && lo <= hi)
+                {
+                    return Err(format!("{}: `twist` must be [lo, hi] with lo <= hi", at()));
+                }
+            }
+            // The builder names the unknown type with what it expects.
+            _ => {}
+        }
+        if j.mass.is_some_and(|m| !(m.is_finite() && m > 0.0)) {
+            return Err(format!("{}: `mass` must be a positive number of kg", at()));
+        }
+        if j.com.is_some_and(|c| c.iter().any(|v| !v.is_finite())) {
+            return Err(format!("{}: `com` must be finite", at()));
+        }
+    }
+    for (e, spec) in &chain.effectors {
+        if !chain.joints.iter().any(|j| j.name == spec.joint) {
+            return Err(format!(
+                "chain `{name}`, effector `{e}`: unknown joint `{}`",
+                spec.joint
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The checks of one set against its chain: the goal kinds, effectors that exist, one
+/// target per goal and one start value per DOF in every case.
+fn check_set(set: &SetSpec, chain: &ChainSpec) -> Result<(), String> {
+    let multi = set.is_multi();
+    if !multi && set.goal != "position" && set.goal != "pose" {
+        return Err(format!(
+            "set `{}`: unknown goal `{}` (expected \"position\", \"pose\" or \"multi\")",
+            set.name, set.goal
+        ));
+    }
+    if multi && set.goals.is_empty() {
+        return Err(format!(
+            "set `{}`: a multi-goal set needs `goals`",
+            set.name
+        ));
+    }
+    if !multi && (!set.goals.is_empty() || set.balance.is_some()) {
+        return Err(format!(
+            "set `{}`: `goals` and `balance` need `\"goal\": \"multi\"`",
+            set.name
+        ));
+    }
+    let known = |e: &str| chain.effectors.contains_key(e);
+    for g in &set.goals {
+        if g.kind != "position" && g.kind != "pose" {
+            return Err(format!(
+                "set `{}`: goal kind `{}` (expected \"position\" or \"pose\")",
+                set.name, g.kind
+            ));
+        }
+        if !known(&g.effector) {
+            return Err(format!(
+                "set `{}`: unknown effector `{}`",
+                set.name, g.effector
+            ));
+        }
+    }
+    if let Some(b) = &set.balance {
+        if b.support.is_empty() {
+            return Err(format!(
+                "set `{}`: balance needs support effectors",
+                set.name
+            ));
+        }
+        if let Some(e) = b.support.iter().find(|e| !known(e)) {
+            return Err(format!(
+                "set `{}`: unknown support effector `{e}`",
+                set.name
+            ));
+        }
+        if !chain.joints.iter().any(|j| j.mass.is_some()) {
+            return Err(format!(
+                "set `{}`: balance needs a chain with masses",
+                set.name
+            ));
+        }
+    }
+    let dof = chain.dof();
+    for c in &set.cases {
+        if c.q0.len() != dof {
+            return Err(format!(
+                "case `{}`: q0 has {} values for {dof} degrees of freedom",
+                c.id,
+                c.q0.len(),
+            ));
+        }
+        if c.least_position_error
+            .is_some_and(|v| !(v.is_finite() && v >= 0.0))
+        {
+            return Err(format!(
+                "case `{}`: least_position_error must be a finite number >= 0",
+                c.id
+            ));
+        }
+        if multi {
+            if c.targets.len() != set.goals.len() {
+                return Err(format!(
+                    "case `{}`: {} targets for {} goals",
+                    c.id,
+                    c.targets.len(),
+                    set.goals.len()
+                ));
+            }
+            for (t, g) in c.targets.iter().zip(&set.goals) {
+                if g.is_pose() && t.orientation.is_none() {
+                    return Err(format!(
+                        "case `{}`: a pose goal without an orientation",
+                        c.id
+                    ));
+                }
+            }
+        } else {
+            let Some(t) = &c.target else {
+                return Err(format!("case `{}`: no `target`", c.id));
+            };
+            if set.is_pose() && t.orientation.is_none() {
+                return Err(format!(
+                    "case `{}`: a pose goal without an orientation",
+                    c.id
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+impl CaseSpec {
+    /// The target of a single-goal case (the first target of a multi-goal one; the origin
+    /// when there is none, which [`CasesFile::parse`] refuses).
+    #[must_use]
+    pub fn single(&self) -> TargetSpec {
+        self.target
+            .clone()
+            .or_else(|| self.targets.first().cloned())
+            .unwrap_or_default()
     }
 }
 

@@ -4,32 +4,202 @@
 
 use glam::{DMat3, DQuat, DVec3};
 
-use super::format::{CaseSpec, ChainSpec, Criterion};
+use super::format::{CaseSpec, ChainSpec, Criterion, JointSpec, SetSpec};
+use crate::ik::balance::support;
+
+/// Rodrigues: the rotation by `angle` about the unit `a`, `I + sin q [a]x + (1 - cos q) [a]x²`.
+fn rodrigues(a: DVec3, angle: f64) -> DMat3 {
+    let k = DMat3::from_cols(
+        DVec3::new(0.0, a.z, -a.y),
+        DVec3::new(-a.z, 0.0, a.x),
+        DVec3::new(a.y, -a.x, 0.0),
+    );
+    DMat3::IDENTITY + k * angle.sin() + (k * k) * (1.0 - angle.cos())
+}
+
+/// The rotation of a free joint's value `v` (a rotation vector: angle `|v|` about `v/|v|`).
+fn rotvec_matrix(v: DVec3) -> DMat3 {
+    let angle = v.length();
+    if angle < 1e-300 {
+        DMat3::IDENTITY
+    } else {
+        rodrigues(v / angle, angle)
+    }
+}
+
+/// The README's FK of every joint: the position and rotation of each joint's frame after its
+/// motion, `W_j = W_parent(j) Tr(offset_j) M_j(q_j)`, in `joints` order (parents first).
+/// A joint with an unknown parent hangs from the base.
+#[must_use]
+pub fn judge_frames(spec: &ChainSpec, q: &[f64]) -> Vec<(DVec3, DMat3)> {
+    let parents = spec.parents().unwrap_or_default();
+    let mut out: Vec<(DVec3, DMat3)> = Vec::with_capacity(spec.joints.len());
+    let mut k = 0;
+    for (i, j) in spec.joints.iter().enumerate() {
+        let (mut p, mut r) = parents
+            .get(i)
+            .copied()
+            .flatten()
+            .and_then(|pi| out.get(pi).copied())
+            .unwrap_or((DVec3::ZERO, DMat3::IDENTITY));
+        p += r * DVec3::from_array(j.offset);
+        let a = DVec3::from_array(j.axis);
+        let v = |d: usize| q.get(k + d).copied().unwrap_or(0.0);
+        match j.kind.as_str() {
+            "prismatic" => p += r * (a * v(0)),
+            "free" => r *= rotvec_matrix(DVec3::new(v(0), v(1), v(2))),
+            _ => r *= rodrigues(a, v(0)),
+        }
+        k += j.dof();
+        out.push((p, r));
+    }
+    out
+}
 
 /// The README's FK: position and rotation of
 /// `T = Tr(o1) M1(q1) ... Tr(on) Mn(qn) Tr(effector_offset)`.
 #[must_use]
 pub fn judge_fk(spec: &ChainSpec, q: &[f64]) -> (DVec3, DMat3) {
-    let mut r = DMat3::IDENTITY;
-    let mut p = DVec3::ZERO;
-    for (j, &v) in spec.joints.iter().zip(q) {
-        p += r * DVec3::from_array(j.offset);
-        let a = DVec3::from_array(j.axis);
-        if j.kind == "prismatic" {
-            p += r * (a * v);
-        } else {
-            // Rodrigues: R = I + sin q [a]x + (1 - cos q) [a]x².
-            let k = DMat3::from_cols(
-                DVec3::new(0.0, a.z, -a.y),
-                DVec3::new(-a.z, 0.0, a.x),
-                DVec3::new(a.y, -a.x, 0.0),
-            );
-            let rot = DMat3::IDENTITY + k * v.sin() + (k * k) * (1.0 - v.cos());
-            r *= rot;
+    let frames = judge_frames(spec, q);
+    let (p, r) = frames
+        .last()
+        .copied()
+        .unwrap_or((DVec3::ZERO, DMat3::IDENTITY));
+    (p + r * DVec3::from_array(spec.effector_offset), r)
+}
+
+/// The world position and rotation of the named effector, from [`judge_frames`].
+#[must_use]
+pub fn effector_at(
+    spec: &ChainSpec,
+    frames: &[(DVec3, DMat3)],
+    name: &str,
+) -> Option<(DVec3, DMat3)> {
+    let e = spec.effectors.get(name)?;
+    let i = spec.joints.iter().position(|j| j.name == e.joint)?;
+    let (p, r) = frames.get(i)?;
+    Some((*p + *r * DVec3::from_array(e.offset), *r))
+}
+
+/// The centre of mass of the chain's `mass`es, world space: `Σ mᵢ W_i(cᵢ) / Σ mᵢ`, each
+/// centre `cᵢ` the joint's `com` or its segment's midpoint (half the mean offset of its child
+/// joints and effectors). `None` without masses.
+#[must_use]
+pub fn centre_of_mass(spec: &ChainSpec, frames: &[(DVec3, DMat3)]) -> Option<DVec3> {
+    let parents = spec.parents().unwrap_or_default();
+    let (mut sum, mut total) = (DVec3::ZERO, 0.0);
+    for (i, j) in spec.joints.iter().enumerate() {
+        let Some(m) = j.mass else { continue };
+        let c = j.com.map_or_else(
+            || {
+                let mut offs: Vec<DVec3> = spec
+                    .joints
+                    .iter()
+                    .zip(&parents)
+                    .filter(|(_, p)| **p == Some(i))
+                    .map(|(c, _)| DVec3::from_array(c.offset))
+                    .collect();
+                offs.extend(
+                    spec.effectors
+                        .values()
+                        .filter(|e| e.joint == j.name)
+                        .map(|e| DVec3::from_array(e.offset)),
+                );
+                if offs.is_empty() {
+                    DVec3::ZERO
+                } else {
+                    offs.iter().sum::<DVec3>() * (0.5 / offs.len() as f64)
+                }
+            },
+            DVec3::from_array,
+        );
+        let (p, r) = frames.get(i)?;
+        sum += (*p + *r * c) * m;
+        total += m;
+    }
+    (total > 0.0).then(|| sum / total)
+}
+
+/// How far the free joint `j`'s rotation vector `v` lies outside its swing cone and twist
+/// range (radians, 0 inside): `q = swing · twist` with the twist about local +Y (the
+/// normalised projection of `q`'s vector part on Y), the swing `(sx, 0, sz)` as a rotation
+/// vector; the cone holds `(sx/ax)² + (sz/az)² <= 1`, and a swing outside it is
+/// `|s| (1 - 1/ratio)` out (along its own direction).
+#[must_use]
+pub fn free_violation(j: &JointSpec, v: DVec3) -> f64 {
+    let angle = v.length();
+    let mut q = if angle < 1e-300 {
+        DQuat::IDENTITY
+    } else {
+        DQuat::from_axis_angle(v / angle, angle)
+    };
+    if q.w < 0.0 {
+        q = -q;
+    }
+    let n = q.y.hypot(q.w);
+    let (twist_q, twist) = if n < 1e-12 {
+        (DQuat::IDENTITY, 0.0)
+    } else {
+        (
+            DQuat::from_xyzw(0.0, q.y / n, 0.0, q.w / n),
+            2.0 * q.y.atan2(q.w),
+        )
+    };
+    let sq = q * twist_q.conjugate();
+    let sq = if sq.w < 0.0 { -sq } else { sq };
+    let half = sq.xyz().length();
+    let s = if half < 1e-300 {
+        DVec3::ZERO
+    } else {
+        sq.xyz() * (2.0 * half.atan2(sq.w) / half)
+    };
+    let mut out = 0.0f64;
+    if let Some((ax, az)) = j.cone() {
+        let part = |x: f64, a: f64| {
+            if x.abs() < 1e-300 {
+                0.0
+            } else if a <= 0.0 {
+                f64::INFINITY
+            } else {
+                (x / a).powi(2)
+            }
+        };
+        let ratio = (part(s.x, ax) + part(s.z, az)).sqrt();
+        if ratio > 1.0 {
+            let len = DVec3::new(s.x, 0.0, s.z).length();
+            out = out.max(if ratio.is_finite() {
+                len * (1.0 - 1.0 / ratio)
+            } else {
+                len
+            });
         }
     }
-    p += r * DVec3::from_array(spec.effector_offset);
-    (p, r)
+    if let Some([lo, hi]) = j.twist {
+        out = out.max(lo - twist).max(twist - hi);
+    }
+    out
+}
+
+/// Whether every value of `q` is inside its joint's limits within `slack`.
+#[must_use]
+pub fn inside_limits(spec: &ChainSpec, q: &[f64], slack: f64) -> bool {
+    let mut k = 0;
+    for j in &spec.joints {
+        let ok = if j.is_free() {
+            match q.get(k..k + 3) {
+                Some(v) => free_violation(j, DVec3::new(v[0], v[1], v[2])) <= slack,
+                None => false,
+            }
+        } else {
+            q.get(k)
+                .is_some_and(|&x| x >= j.limits[0] - slack && x <= j.limits[1] + slack)
+        };
+        if !ok {
+            return false;
+        }
+        k += j.dof();
+    }
+    true
 }
 
 /// The angle of `R_target^T R` (radians), from both its sine and cosine (stable near 0).
@@ -58,6 +228,9 @@ pub struct Verdict {
     pub success: bool,
     /// Some joint value is NaN or infinite.
     pub nan: bool,
+    /// Balance goals: the distance of the centre of mass's ground projection from the
+    /// support polygon (metres, 0 inside).
+    pub balance_distance: Option<f64>,
 }
 
 /// Judges the joint values `q` a solver returned for `case` after `iterations`.
@@ -76,23 +249,85 @@ pub fn judge(
         inside_limits: false,
         success: false,
         nan: q.iter().any(|v| !v.is_finite()),
+        balance_distance: None,
     };
     if v.nan {
         return v;
     }
     let (p, r) = judge_fk(spec, q);
-    v.position_error = (p - DVec3::from_array(case.target.position)).length();
+    let target = case.single();
+    v.position_error = (p - DVec3::from_array(target.position)).length();
     let mut ok = v.position_error < crit.position_tolerance;
-    if pose_goal && let Some([w, x, y, z]) = case.target.orientation {
+    if pose_goal && let Some([w, x, y, z]) = target.orientation {
         let t = DMat3::from_quat(DQuat::from_xyzw(x, y, z, w).normalize());
         let e = rotation_angle(t, r);
         v.orientation_error = Some(e);
         ok &= e < crit.orientation_tolerance;
     }
-    v.inside_limits =
-        spec.joints.iter().zip(q).all(|(j, &x)| {
-            x >= j.limits[0] - crit.limit_slack && x <= j.limits[1] + crit.limit_slack
+    v.inside_limits = inside_limits(spec, q, crit.limit_slack);
+    v.success = ok && v.inside_limits && iterations <= crit.max_iterations && case.reachable;
+    v
+}
+
+/// Judges the joint values `q` a solver returned for `case` of the multi-goal `set`: the
+/// position error is the largest over the goals, the orientation error the largest over the
+/// pose goals, and a balance goal needs the centre of mass's ground projection within the
+/// position tolerance of the support polygon.
+#[must_use]
+pub fn judge_multi(
+    spec: &ChainSpec,
+    set: &SetSpec,
+    case: &CaseSpec,
+    q: &[f64],
+    iterations: usize,
+    crit: &Criterion,
+) -> Verdict {
+    let mut v = Verdict {
+        position_error: f64::NAN,
+        orientation_error: None,
+        inside_limits: false,
+        success: false,
+        nan: q.iter().any(|v| !v.is_finite()),
+        balance_distance: None,
+    };
+    if v.nan {
+        return v;
+    }
+    let frames = judge_frames(spec, q);
+    let mut ok = true;
+    let (mut pos, mut rot) = (0.0f64, None::<f64>);
+    for (g, t) in set.goals.iter().zip(&case.targets) {
+        let Some((p, r)) = effector_at(spec, &frames, &g.effector) else {
+            return v;
+        };
+        let e = (p - DVec3::from_array(t.position)).length();
+        pos = pos.max(e);
+        ok &= e < crit.position_tolerance;
+        if g.is_pose()
+            && let Some([w, x, y, z]) = t.orientation
+        {
+            let target = DMat3::from_quat(DQuat::from_xyzw(x, y, z, w).normalize());
+            let a = rotation_angle(target, r);
+            rot = Some(rot.map_or(a, |m: f64| m.max(a)));
+            ok &= a < crit.orientation_tolerance;
+        }
+    }
+    v.position_error = pos;
+    v.orientation_error = rot;
+    if let Some(b) = &set.balance {
+        let ground: Vec<_> = b
+            .support
+            .iter()
+            .filter_map(|e| effector_at(spec, &frames, e))
+            .map(|(p, _)| support::ground(p))
+            .collect();
+        let d = centre_of_mass(spec, &frames).map_or(f64::INFINITY, |c| {
+            support::distance(&support::convex_hull(&ground), support::ground(c))
         });
+        v.balance_distance = Some(d);
+        ok &= d < crit.position_tolerance;
+    }
+    v.inside_limits = inside_limits(spec, q, crit.limit_slack);
     v.success = ok && v.inside_limits && iterations <= crit.max_iterations && case.reachable;
     v
 }

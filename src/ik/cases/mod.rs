@@ -8,6 +8,7 @@
 //! - [`judge`]: the README's FK, written apart from the library's, and the success criterion.
 //! - [`least`]: the least position error of an unreachable case, by a search apart from
 //!   the solvers.
+//! - [`multi`]: a multi-goal set's goals and balance as task-priority tasks.
 //! - [`run`]: one method on one set ([`SetResult`]), and every method on every set.
 //! - [`stats`]: a set's numbers ([`SetStats`]): success rate, time percentiles, and the
 //!   median and max ratio of final to least possible error on unreachable cases (and to the
@@ -18,11 +19,13 @@ pub mod chain;
 pub mod format;
 pub mod judge;
 pub mod least;
+pub mod multi;
 pub mod report;
 pub mod run;
 pub mod stats;
 
 pub use chain::{PreparedCase, PreparedSet, prepare_sets};
 pub use format::{CasesError, CasesFile, Criterion};
+pub use multi::MultiProblem;
 pub use run::{MAX_REPEAT, SetResult, run_file};
 pub use stats::SetStats;

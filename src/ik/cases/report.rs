@@ -37,7 +37,7 @@ pub fn table(rows: &[&SetResult], crit: &Criterion, repeat: usize) -> String {
     );
     let _ = writeln!(
         s,
-        "{:<12} {:<10} {:>5} {:>9} {:>10} {:>10} {:>8} | {:>7} {:>4} {:>7} {:>9} {:>9} {:>9} {:>9}",
+        "{:<16} {:<10} {:>5} {:>9} {:>10} {:>10} {:>8} | {:>7} {:>4} {:>7} {:>9} {:>9} {:>9} {:>9}",
         "set",
         "method",
         "cases",
@@ -55,16 +55,16 @@ pub fn table(rows: &[&SetResult], crit: &Criterion, repeat: usize) -> String {
     );
     for r in rows {
         if let Some(why) = &r.skipped {
-            let _ = writeln!(s, "{:<12} {:<10} skipped: {why}", r.set, r.method.name());
+            let _ = writeln!(s, "{:<16} {:<10} skipped: {why}", r.set, r.solver);
             continue;
         }
         let st = r.stats();
         let ratio = |v: Option<f64>| v.map_or("-".into(), |v| format!("{v:.4}"));
         let _ = writeln!(
             s,
-            "{:<12} {:<10} {:>5} {:>9.2} {:>10.2} {:>10.2} {:>8.1} | {:>7} {:>4} {:>7} {:>9} {:>9} {:>9} {:>9}",
+            "{:<16} {:<10} {:>5} {:>9.2} {:>10.2} {:>10.2} {:>8.1} | {:>7} {:>4} {:>7} {:>9} {:>9} {:>9} {:>9}",
             r.set,
-            r.method.name(),
+            r.solver,
             st.cases,
             100.0 * st.success_rate,
             st.median_us,
@@ -90,7 +90,7 @@ pub fn summary(rows: &[&SetResult]) -> Value {
         .map(|r| {
             let s = r.stats();
             let mut row = json!({
-                "set": r.set, "method": r.method.name(), "cases": s.cases,
+                "set": r.set, "method": r.solver, "cases": s.cases,
                 "reachable": s.reachable,
                 "success_rate": num(s.success_rate), "median_us": num(s.median_us),
                 "p95_us": num(s.p95_us), "mean_iters": num(s.mean_iters),

@@ -8,10 +8,11 @@ use glam::DVec3;
 
 use super::chain::{BuiltChain, orientation_of};
 use super::format::{CasesError, CasesFile, ChainSpec, Criterion, SetSpec};
-use super::judge::judge;
+use super::judge::{judge, judge_multi};
 use super::least::least_position_error;
+use super::multi::MultiProblem;
 use super::stats::SetStats;
-use crate::ik::{IkError, IkProblem, Method};
+use crate::ik::{IkError, IkProblem, Method, PrioritySolver};
 
 /// Largest number of solves per case (`--repeat`): the per-case times are kept to take their
 /// median.
@@ -56,6 +57,9 @@ pub struct SetResult {
     pub set: String,
     /// The method run.
     pub method: Method,
+    /// The solver's name in the table: the method's, or `priority` where a multi-goal set
+    /// runs the task-priority solver in the default method's row.
+    pub solver: &'static str,
     /// Why the method did not run on this set (it cannot express its goal, ...).
     pub skipped: Option<String>,
     /// One outcome per case, in file order (empty when skipped).
@@ -73,14 +77,20 @@ impl SetResult {
 /// The least position error of each case of `set` (`None` for reachable cases): the file's
 /// `least_position_error` when it has one, otherwise the search of [`super::least`]. Done once
 /// per set, whatever the number of methods.
+///
+/// The search knows serial chains of 1-DOF joints only: on a multi-goal set, or a chain with
+/// a free joint or a branch, a case has a least error only when the file gives it.
 #[must_use]
 pub fn least_errors(set: &SetSpec, spec: &ChainSpec) -> Vec<Option<f64>> {
+    let searchable = !set.is_multi() && spec.is_serial();
     set.cases
         .iter()
         .map(|c| {
-            (!c.reachable).then(|| {
-                c.least_position_error
-                    .unwrap_or_else(|| least_position_error(spec, &c.q0, c.target.position))
+            if c.reachable {
+                return None;
+            }
+            c.least_position_error.or_else(|| {
+                searchable.then(|| least_position_error(spec, &c.q0, c.single().position))
             })
         })
         .collect()
@@ -101,14 +111,25 @@ pub fn run_set(
     let skipped = |why: String| SetResult {
         set: set.name.clone(),
         method,
+        solver: method.name(),
         skipped: Some(why),
         outcomes: Vec::new(),
     };
+    if set.is_multi() {
+        if method != Method::Dls {
+            return skipped(
+                "several goals with priorities: the task-priority solver runs in the dls row"
+                    .into(),
+            );
+        }
+        return run_multi(set, spec, chain, crit, repeat, least);
+    }
     let solver = method.solver(crit.max_iterations);
     let goal_of = |c: &super::format::CaseSpec| {
+        let t = c.single();
         chain.goal(
-            DVec3::from_array(c.target.position),
-            orientation_of(set, c.target.orientation),
+            DVec3::from_array(t.position),
+            orientation_of(set, t.orientation),
         )
     };
     let Some(first) = set.cases.first() else {
@@ -121,21 +142,7 @@ pub fn run_set(
     let mut outcomes = Vec::with_capacity(set.cases.len());
     for (i, case) in set.cases.iter().enumerate() {
         let goal = goal_of(case);
-        let mut out = Outcome {
-            id: case.id.clone(),
-            reachable: case.reachable,
-            q: Vec::new(),
-            us: 0.0,
-            iters: 0,
-            claimed: false,
-            error: None,
-            pos_err: f64::NAN,
-            rot_err: None,
-            success: false,
-            nan: false,
-            min_err: case.min_position_error,
-            least_err: least.get(i).copied().flatten(),
-        };
+        let mut out = blank(case, least.get(i).copied().flatten());
         if let Err(e) = problem.set_target(0, goal.target_world, goal.orientation_world) {
             out.error = Some(e.to_string());
             outcomes.push(out);
@@ -173,9 +180,91 @@ pub fn run_set(
     SetResult {
         set: set.name.clone(),
         method,
+        solver: method.name(),
         skipped: None,
         outcomes,
     }
+}
+
+/// A fresh outcome of `case` before the solve.
+fn blank(case: &super::format::CaseSpec, least: Option<f64>) -> Outcome {
+    Outcome {
+        id: case.id.clone(),
+        reachable: case.reachable,
+        q: Vec::new(),
+        us: 0.0,
+        iters: 0,
+        claimed: false,
+        error: None,
+        pos_err: f64::NAN,
+        rot_err: None,
+        success: false,
+        nan: false,
+        min_err: case.min_position_error,
+        least_err: least,
+    }
+}
+
+/// Runs the task-priority solver on every case of the multi-goal `set` (docs/ik-cases.md):
+/// in the default method's row, named `priority`.
+fn run_multi(
+    set: &SetSpec,
+    spec: &ChainSpec,
+    chain: &BuiltChain,
+    crit: &Criterion,
+    repeat: usize,
+    least: &[Option<f64>],
+) -> SetResult {
+    let mut result = SetResult {
+        set: set.name.clone(),
+        method: Method::Dls,
+        solver: "priority",
+        skipped: None,
+        outcomes: Vec::new(),
+    };
+    let mut problem = match MultiProblem::new(set, chain) {
+        Ok(p) => p,
+        Err(e) => {
+            result.skipped = Some(e);
+            return result;
+        }
+    };
+    let solver = PrioritySolver {
+        max_iterations: crit.max_iterations,
+        ..PrioritySolver::default()
+    };
+    for (i, case) in set.cases.iter().enumerate() {
+        let mut out = blank(case, least.get(i).copied().flatten());
+        problem.point_at(case);
+        let mut pose = chain.pose_at(&case.q0);
+        let mut times = Vec::with_capacity(repeat.max(1));
+        let mut report = Err(IkError::NoGoals);
+        for _ in 0..repeat.max(1) {
+            pose = chain.pose_at(&case.q0);
+            let t0 = Instant::now();
+            report = problem.solve(&solver, &chain.skeleton, &mut pose);
+            times.push(t0.elapsed().as_secs_f64() * 1e6);
+        }
+        times.sort_by(f64::total_cmp);
+        out.us = times[times.len() / 2];
+        match report {
+            Ok(r) => {
+                out.iters = r.iterations;
+                out.claimed = r.converged;
+            }
+            Err(e) => out.error = Some(e.to_string()),
+        }
+        out.q = chain.values_of(&pose);
+        let v = judge_multi(spec, set, case, &out.q, out.iters, crit);
+        out.nan = v.nan;
+        if out.error.is_none() && !v.nan {
+            out.pos_err = v.position_error;
+            out.rot_err = v.orientation_error;
+            out.success = v.success;
+        }
+        result.outcomes.push(out);
+    }
+    result
 }
 
 /// Runs every method of `methods` on every set of `file`, set by set, each case solved

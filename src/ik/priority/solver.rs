@@ -6,8 +6,8 @@
 //!
 //! ```text
 //! Ĵ_k = J_k N_k
-//! dq += Ĵ_k^#λ (e_k - J_k dq)          damped inverse Σ σ/(σ²+λ²) v uᵀ of the SVD of Ĵ_k
-//! N_{k+1} = N_k - Ĵ_k⁺ Ĵ_k             projector: Σ v vᵀ over the non-zero σ removed
+//! dq += Ĵ_k^#λ (e_k - J_k dq)          damped inverse Ĵ_kᵀ (Ĵ_k Ĵ_kᵀ + λ² I)⁻¹
+//! N_{k+1} = N_k - Ĵ_k⁺ Ĵ_k             projector, kept factored (never an n × n matrix)
 //! ```
 //!
 //! the recursive null-space form of Siciliano & Slotine (1991), damped as in Chiaverini
@@ -24,6 +24,10 @@
 //! The tasks' movable sets are united: every movable joint above an effector serves that
 //! effector's task (a joint that moves a pinned foot is in the foot's rows even if only the
 //! hand's task made it movable), so a higher level is never disturbed behind its back.
+//!
+//! Speed: each level solves its small `m × m` Gram matrix by Cholesky rather than an SVD of
+//! the `m × n` matrix, and the projectors stay factored ([`recursive_solve`]), so a 48-DOF
+//! humanoid with four pose goals costs `O(m n)` per level and iteration, not `O(m n²)`.
 //!
 //! The balance task's rows are those of the centre of mass, `J_com = Σ mᵢ J(cᵢ) / Σ mᵢ`
 //! over the segment centres `cᵢ`, restricted to the ground plane (x and z).
@@ -450,8 +454,8 @@ fn step(p: &mut IkProblem, rows: &[(DMatrix<f64>, DVector<f64>)], lams: &[f64]) 
     let mut any = false;
     let mut dq = DVector::<f64>::zeros(n);
     for _ in 0..=n.min(16) {
-        let n0 = free_projector(p, &held);
-        dq = &fixed + recursive_solve(rows, &fixed, n0, lams);
+        let free = FreeSpace::of(p, &held);
+        dq = &fixed + recursive_solve(rows, &fixed, &free, lams);
         let mut newly = false;
         for d in 0..n {
             let dof = p.dofs[d];
@@ -482,60 +486,121 @@ fn step(p: &mut IkProblem, rows: &[(DMatrix<f64>, DVector<f64>)], lams: &[f64]) 
     any
 }
 
-/// `N_0`: the identity without the held DOF, and without the active swing-twist normals in
-/// the free joints' blocks.
-fn free_projector(p: &IkProblem, held: &[bool]) -> DMatrix<f64> {
-    let n = held.len();
-    let mut m = DMatrix::identity(n, n);
-    for (d, &h) in held.iter().enumerate() {
-        if h {
-            m[(d, d)] = 0.0;
+/// `N_0`, the motion the limits leave free, kept in factored form: the identity without the
+/// held DOF, and without the active swing-twist normals (orthonormal, `ik/limits.rs`) in the
+/// free joints' 3-DOF blocks. Applying it to the rows of a level costs `O(m n)`, where the
+/// dense `J N_0` cost `O(m n²)`.
+struct FreeSpace {
+    held: Vec<bool>,
+    /// `(first DOF of the block, its active normals)`.
+    blocks: Vec<(usize, [DVec3; 2])>,
+}
+
+impl FreeSpace {
+    fn of(p: &IkProblem, held: &[bool]) -> Self {
+        let blocks = p
+            .rot_limits
+            .iter()
+            .zip(&p.rot_active)
+            .filter_map(|(lim, act)| {
+                let (_, d0) = (*lim)?;
+                (*act != [DVec3::ZERO; 2]).then_some((d0, *act))
+            })
+            .collect();
+        Self {
+            held: held.to_vec(),
+            blocks,
         }
     }
-    for (w, lim) in p.rot_limits.iter().enumerate() {
-        let Some((_, d0)) = lim else { continue };
-        for nrm in p.rot_active[w] {
-            for a in 0..3 {
-                for b in 0..3 {
-                    m[(d0 + a, d0 + b)] -= nrm[a] * nrm[b];
+
+    /// `j ← j N_0`.
+    fn apply(&self, j: &mut DMatrix<f64>) {
+        for (d, &h) in self.held.iter().enumerate() {
+            if h {
+                j.column_mut(d).fill(0.0);
+            }
+        }
+        for &(d0, normals) in &self.blocks {
+            for nrm in normals {
+                if nrm == DVec3::ZERO {
+                    continue;
+                }
+                for r in 0..j.nrows() {
+                    let row = DVec3::new(j[(r, d0)], j[(r, d0 + 1)], j[(r, d0 + 2)]);
+                    let v = row - nrm * row.dot(nrm);
+                    j[(r, d0)] = v.x;
+                    j[(r, d0 + 1)] = v.y;
+                    j[(r, d0 + 2)] = v.z;
                 }
             }
         }
     }
-    m
 }
 
-/// The recursive damped null-space solve over the levels (module docs), from `N_0 = null`,
-/// for the errors left after the fixed part `fixed` of the step; level `k` is damped by
-/// `lams[k]`.
+/// The Cholesky factor of `a + shift I`, the shift raised tenfold until the factor exists
+/// (a few times at most: `a` is a Gram matrix, positive semi-definite up to rounding).
+fn cholesky_shifted(
+    a: &DMatrix<f64>,
+    shift: f64,
+) -> Option<nalgebra::Cholesky<f64, nalgebra::Dyn>> {
+    let mut s = shift.max(1e-300);
+    for _ in 0..8 {
+        let mut m = a.clone();
+        for i in 0..m.nrows() {
+            m[(i, i)] += s;
+        }
+        if let Some(c) = m.cholesky() {
+            return Some(c);
+        }
+        s *= 10.0;
+    }
+    None
+}
+
+/// The recursive damped null-space solve over the levels (module docs), from the free space
+/// `N_0`, for the errors left after the fixed part `fixed` of the step; level `k` is damped
+/// by `lams[k]`.
+///
+/// Each level works on its small `m × m` Gram matrix instead of an SVD of `Ĵ_k = J_k N_k`:
+/// the damped inverse is `Ĵᵀ (Ĵ Ĵᵀ + λ² I)⁻¹` (the same `Σ σ/(σ²+λ²) v uᵀ`), solved by
+/// Cholesky, and the projector is never formed: `N_k = N_0 - Σ_{l<k} Ĵ_lᵀ G_l⁻¹ Ĵ_l` with
+/// `G_l = Ĵ_l Ĵ_lᵀ + ε I` (ε = 1e-18 of its mean diagonal: directions with
+/// `σ² ≲ ε`, the SVD's cut-off of 1e-9 σ_max, are left to the lower levels), so that
+/// `J_k N_k = J_k N_0 - Σ (G_l⁻¹ Ĵ_l J_kᵀ)ᵀ Ĵ_l`. Cost per level `O(m n (1 + Σ m_l))`
+/// instead of the SVD's and the dense projector's `O(m n² + n² m)`.
 fn recursive_solve(
     rows: &[(DMatrix<f64>, DVector<f64>)],
     fixed: &DVector<f64>,
-    mut null: DMatrix<f64>,
+    free: &FreeSpace,
     lams: &[f64],
 ) -> DVector<f64> {
     let n = fixed.len();
     let mut dq = DVector::<f64>::zeros(n);
-    for ((j, e), &lam) in rows.iter().zip(lams) {
+    let last = rows.iter().rposition(|(j, _)| j.nrows() > 0);
+    let mut prev: Vec<(DMatrix<f64>, nalgebra::Cholesky<f64, nalgebra::Dyn>)> = Vec::new();
+    for (k, ((j, e), &lam)) in rows.iter().zip(lams).enumerate() {
         if j.nrows() == 0 {
             continue;
         }
-        let jh = j * &null;
+        let mut jh = j.clone();
+        free.apply(&mut jh);
+        for (jl, gl) in &prev {
+            // X = G_l⁻¹ Ĵ_l J_kᵀ (m_l × m); Ĵ_k -= Xᵀ Ĵ_l.
+            let x = gl.solve(&(jl * j.transpose()));
+            jh.gemm(-1.0, &x.transpose(), jl, 1.0);
+        }
         let r = e - j * (fixed + &dq);
-        let svd = jh.svd(true, true);
-        let (Some(u), Some(vt)) = (svd.u.as_ref(), svd.v_t.as_ref()) else {
+        let gram = &jh * jh.transpose();
+        let Some(damped) = cholesky_shifted(&gram, lam * lam) else {
             continue;
         };
-        let smax = svd.singular_values.iter().fold(0.0f64, |a, v| a.max(*v));
-        let cut = 1e-9 * smax.max(1e-300);
-        for (k, &sigma) in svd.singular_values.iter().enumerate() {
-            if !(sigma > cut) {
-                continue;
+        let y = damped.solve(&r);
+        dq.gemv_tr(1.0, &jh, &y, 1.0);
+        if Some(k) != last {
+            let mean = gram.trace() / gram.nrows() as f64;
+            if let Some(g) = cholesky_shifted(&gram, 1e-18 * mean) {
+                prev.push((jh, g));
             }
-            let v = vt.row(k).transpose();
-            let c = u.column(k).dot(&r) * sigma / (sigma * sigma + lam * lam);
-            dq.axpy(c, &v, 1.0);
-            null -= &v * v.transpose();
         }
     }
     dq
@@ -758,19 +823,20 @@ mod tests {
                 DVector::from_vec(vec![5.0]),
             ),
         ];
-        let dq = recursive_solve(
-            &rows,
-            &DVector::zeros(3),
-            DMatrix::identity(3, 3),
-            &[1e-6, 1e-6],
-        );
+        let all = FreeSpace {
+            held: vec![false; 3],
+            blocks: Vec::new(),
+        };
+        let dq = recursive_solve(&rows, &DVector::zeros(3), &all, &[1e-6, 1e-6]);
         assert!((dq[0] - 1.0).abs() < 1e-9, "{dq}");
         assert!((dq[1] - 4.0).abs() < 1e-9, "{dq}");
         assert!(dq[2].abs() < 1e-12, "{dq}");
         // Held DOF 1 (N_0 without it): level 1 cannot be served at all.
-        let mut n0 = DMatrix::identity(3, 3);
-        n0[(1, 1)] = 0.0;
-        let dq = recursive_solve(&rows, &DVector::zeros(3), n0, &[1e-6, 1e-6]);
+        let n0 = FreeSpace {
+            held: vec![false, true, false],
+            blocks: Vec::new(),
+        };
+        let dq = recursive_solve(&rows, &DVector::zeros(3), &n0, &[1e-6, 1e-6]);
         assert!((dq[0] - 1.0).abs() < 1e-9 && dq[1] == 0.0, "{dq}");
     }
 
