@@ -570,4 +570,40 @@ mod tests {
             (1e-4, 1e-3, 200)
         );
     }
+
+    #[test]
+    fn version_2_checks_free_joints_parents_goals_and_targets() {
+        let ok = r#"{"format": "ik-cases/2", "chains": {"c": {"joints": [
+            {"name": "a", "type": "free", "offset": [0,0,0], "swing": [1.0], "twist": [-1, 1], "mass": 2},
+            {"name": "b", "type": "revolute", "parent": "a", "offset": [0,1,0], "axis": [1,0,0], "limits": [-1, 1]}],
+            "effectors": {"e": {"joint": "b", "offset": [0,1,0]}}}},
+          "sets": [{"name": "s", "chain": "c", "goal": "multi",
+            "goals": [{"effector": "e", "kind": "pose", "priority": 1}],
+            "balance": {"support": ["e"]},
+            "cases": [{"id": "x", "reachable": true, "q0": [0,0,0,0],
+              "targets": [{"position": [0,2,0], "orientation": [1,0,0,0]}]}]}]}"#;
+        let f = CasesFile::parse(ok, "f").unwrap();
+        assert_eq!(f.chains["c"].dof(), 4);
+        assert!(!f.chains["c"].is_serial());
+        assert_eq!(f.sets[0].goals[0].priority, 1);
+        for (from, to) in [
+            ("\"q0\": [0,0,0,0]", "\"q0\": [0]"),
+            ("\"parent\": \"a\"", "\"parent\": \"zz\""),
+            ("\"swing\": [1.0]", "\"swing\": [4.0]"),
+            ("\"twist\": [-1, 1]", "\"twist\": [1, -1]"),
+            ("\"mass\": 2", "\"mass\": -2"),
+            ("\"effector\": \"e\"", "\"effector\": \"nope\""),
+            ("\"support\": [\"e\"]", "\"support\": []"),
+            (", \"orientation\": [1,0,0,0]", ""),
+            ("\"goal\": \"multi\"", "\"goal\": \"position\""),
+            ("\"limits\": [-1, 1]", "\"limits\": null"),
+        ] {
+            let text = ok.replace(from, to);
+            assert_ne!(text, ok, "{from}");
+            assert!(
+                matches!(CasesFile::parse(&text, "f"), Err(CasesError::Invalid(_))),
+                "{to}"
+            );
+        }
+    }
 }

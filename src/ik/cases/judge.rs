@@ -390,4 +390,70 @@ mod tests {
         case.reachable = false;
         assert!(!judge(&spec, &case, false, &q, 5, &crit).success);
     }
+
+    /// A tree with a free joint (cone and twist), a branch and named effectors.
+    fn tree() -> ChainSpec {
+        serde_json::from_str(
+            r#"{"joints": [
+                {"name": "base", "type": "revolute", "offset": [0, 0.5, 0], "axis": [0, 1, 0], "limits": [-3, 3], "mass": 4},
+                {"name": "ball", "type": "free", "offset": [0.2, 0, 0], "swing": [1.0, 0.6], "twist": [-0.5, 0.8], "mass": 2},
+                {"name": "hinge", "type": "revolute", "offset": [0, -0.3, 0], "axis": [1, 0, 0], "limits": [-2, 0]},
+                {"name": "other", "type": "prismatic", "parent": "base", "offset": [-0.2, 0, 0], "axis": [0, 0, 1], "limits": [0, 1], "mass": 1, "com": [0, 0.1, 0]}],
+                "effectors": {"hand": {"joint": "hinge", "offset": [0, -0.25, 0]},
+                              "foot": {"joint": "other", "offset": [0, -0.4, 0.1]}}}"#,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn tree_frames_effectors_and_com_match_the_library() {
+        let spec = tree();
+        let chain = BuiltChain::build("t", &spec).unwrap();
+        let q = [0.4, 0.3, -0.2, 0.5, -1.1, 0.7];
+        let pose = chain.pose_at(&q);
+        let back = chain.values_of(&pose);
+        assert!(
+            back.iter().zip(&q).all(|(a, b)| (a - b).abs() < 1e-12),
+            "{back:?}"
+        );
+        let w = crate::fk::WorldTransforms::compute(&chain.skeleton, &pose);
+        let frames = judge_frames(&spec, &q);
+        for (name, p) in &chain.effectors {
+            let (at, r) = effector_at(&spec, &frames, name).unwrap();
+            assert!((w.position(*p) - at).length() < 1e-12, "{name}");
+            assert!(rotation_angle(r, w.point(*p).matrix3) < 1e-7, "{name}");
+        }
+        let model = crate::ik::balance::MassModel::new(&chain.skeleton, &chain.masses).unwrap();
+        let com = centre_of_mass(&spec, &frames).unwrap();
+        assert!((model.com(&w) - com).length() < 1e-12, "{com}");
+    }
+
+    #[test]
+    fn free_limits_agree_with_the_library_swing_twist() {
+        let spec = tree();
+        let ball = &spec.joints[1];
+        let st = crate::skeleton::SwingTwist {
+            swing: ball.cone(),
+            twist: ball
+                .twist
+                .map(|[lo, hi]| crate::skeleton::Limit::new(lo, hi)),
+        };
+        let mut rng = crate::ik::rng::SplitMix64::new(3);
+        for _ in 0..500 {
+            let v = DVec3::new(
+                rng.uniform(-2.0, 2.0),
+                rng.uniform(-2.0, 2.0),
+                rng.uniform(-2.0, 2.0),
+            );
+            let lib = st.violation(crate::math::rotvec_exp(v));
+            let ours = free_violation(ball, v);
+            assert!((lib - ours).abs() < 1e-9, "{v}: {lib} vs {ours}");
+        }
+        assert!(inside_limits(&spec, &[0.0; 6], 0.0));
+        assert!(!inside_limits(
+            &spec,
+            &[0.0, 0.0, 1.0, 0.0, -1.0, 0.5],
+            1e-9
+        ));
+    }
 }

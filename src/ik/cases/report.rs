@@ -33,11 +33,11 @@ pub fn table(rows: &[&SetResult], crit: &Criterion, repeat: usize) -> String {
     );
     let _ = writeln!(
         s,
-        "unreachable cases: nan = NaN results, claimed = claimed success; least_med/least_max = median/max of final error / least error inside the limits (searched, docs/ik-cases.md); bound_med/bound_max = the same over the file's min_position_error (a lower bound)"
+        "out_lim = answers outside a joint limit (all cases); unreachable cases: nan = NaN results, claimed = claimed success; least_med/least_max = median/max of final error / least error inside the limits (searched, docs/ik-cases.md); bound_med/bound_max = the same over the file's min_position_error (a lower bound)"
     );
     let _ = writeln!(
         s,
-        "{:<16} {:<10} {:>5} {:>9} {:>10} {:>10} {:>8} | {:>7} {:>4} {:>7} {:>9} {:>9} {:>9} {:>9}",
+        "{:<16} {:<10} {:>5} {:>9} {:>10} {:>10} {:>8} {:>7} | {:>7} {:>4} {:>7} {:>9} {:>9} {:>9} {:>9}",
         "set",
         "method",
         "cases",
@@ -45,6 +45,7 @@ pub fn table(rows: &[&SetResult], crit: &Criterion, repeat: usize) -> String {
         "median_us",
         "p95_us",
         "iters",
+        "out_lim",
         "unreach",
         "nan",
         "claimed",
@@ -62,7 +63,7 @@ pub fn table(rows: &[&SetResult], crit: &Criterion, repeat: usize) -> String {
         let ratio = |v: Option<f64>| v.map_or("-".into(), |v| format!("{v:.4}"));
         let _ = writeln!(
             s,
-            "{:<16} {:<10} {:>5} {:>9.2} {:>10.2} {:>10.2} {:>8.1} | {:>7} {:>4} {:>7} {:>9} {:>9} {:>9} {:>9}",
+            "{:<16} {:<10} {:>5} {:>9.2} {:>10.2} {:>10.2} {:>8.1} {:>7} | {:>7} {:>4} {:>7} {:>9} {:>9} {:>9} {:>9}",
             r.set,
             r.solver,
             st.cases,
@@ -70,6 +71,7 @@ pub fn table(rows: &[&SetResult], crit: &Criterion, repeat: usize) -> String {
             st.median_us,
             st.p95_us,
             st.mean_iters,
+            st.outside_limits,
             st.unreachable,
             st.nan,
             st.claimed,
@@ -94,6 +96,7 @@ pub fn summary(rows: &[&SetResult]) -> Value {
                 "reachable": s.reachable,
                 "success_rate": num(s.success_rate), "median_us": num(s.median_us),
                 "p95_us": num(s.p95_us), "mean_iters": num(s.mean_iters),
+                "outside_limits": s.outside_limits,
                 "unreachable": {"cases": s.unreachable, "nan": s.nan, "claimed_success": s.claimed,
                                 "least_cases": s.least_cases,
                                 "least_ratio_median": opt(s.least_ratio_median),

@@ -43,6 +43,8 @@ pub struct Outcome {
     pub success: bool,
     /// Whether the answer has a NaN or infinite value.
     pub nan: bool,
+    /// Whether every joint value of the answer is inside its limits (the criterion's slack).
+    pub inside_limits: bool,
     /// The file's lower bound of the error (unreachable cases).
     pub min_err: Option<f64>,
     /// The least error any joint vector inside the limits reaches (unreachable cases): the
@@ -170,6 +172,7 @@ pub fn run_set(
         out.q = chain.values_of(&pose);
         let v = judge(spec, case, set.is_pose(), &out.q, out.iters, crit);
         out.nan = v.nan;
+        out.inside_limits = v.inside_limits;
         if out.error.is_none() && !v.nan {
             out.pos_err = v.position_error;
             out.rot_err = v.orientation_error;
@@ -200,6 +203,7 @@ fn blank(case: &super::format::CaseSpec, least: Option<f64>) -> Outcome {
         rot_err: None,
         success: false,
         nan: false,
+        inside_limits: false,
         min_err: case.min_position_error,
         least_err: least,
     }
@@ -257,6 +261,7 @@ fn run_multi(
         out.q = chain.values_of(&pose);
         let v = judge_multi(spec, set, case, &out.q, out.iters, crit);
         out.nan = v.nan;
+        out.inside_limits = v.inside_limits;
         if out.error.is_none() && !v.nan {
             out.pos_err = v.position_error;
             out.rot_err = v.orientation_error;

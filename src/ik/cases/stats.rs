@@ -22,6 +22,8 @@ pub struct SetStats {
     pub p95_us: f64,
     /// Mean iterations over the reachable cases.
     pub mean_iters: f64,
+    /// Answers (reachable or not) with some joint value outside its limits.
+    pub outside_limits: usize,
     /// Unreachable cases.
     pub unreachable: usize,
     /// Unreachable cases that returned NaN (or whose error is not finite).
@@ -96,6 +98,10 @@ impl SetStats {
             median_us: percentile(&times, 0.5),
             p95_us: percentile(&times, 0.95),
             mean_iters: per_reachable(reach.iter().map(|o| o.iters as f64).sum()),
+            outside_limits: outcomes
+                .iter()
+                .filter(|o| o.error.is_none() && !o.inside_limits)
+                .count(),
             unreachable: unreach.len(),
             nan: unreach
                 .iter()
@@ -129,6 +135,7 @@ mod tests {
             rot_err: None,
             success: false,
             nan: false,
+            inside_limits: true,
             min_err: Some(min_err),
             least_err: Some(least_err),
         }
