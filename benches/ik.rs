@@ -41,36 +41,41 @@ fn bench_solver(
     {
         return;
     }
-    let mut k = 0usize;
-    group.bench_function(name, |b| {
-        b.iter_custom(|iters| {
-            let mut total = Duration::ZERO;
-            for _ in 0..iters {
-                let case = reachable[k % reachable.len()];
-                k += 1;
-                let _ = set.prepare(case, &mut pose);
-                let t0 = Instant::now();
-                let r = solver.solve_problem(&mut set.problem, &mut pose);
-                total += t0.elapsed();
-                std::hint::black_box(r.ok());
-            }
-            total
-        });
+    cycle(group, name, set, |set, pose| {
+        solver.solve_problem(&mut set.problem, pose).is_ok()
     });
 }
 
 /// Benches the task-priority solver on the reachable cases of the multi-goal `set`.
 fn bench_priority(group: &mut BenchmarkGroup<'_, WallTime>, set: &mut PreparedSet) {
-    let reachable: Vec<usize> = (0..set.cases.len())
-        .filter(|&i| set.cases[i].reachable)
-        .collect();
-    if reachable.is_empty() || set.multi.is_none() {
+    if set.multi.is_none() || !set.cases.iter().any(|c| c.reachable) {
         return;
     }
     let solver = PrioritySolver::default();
+    let name = set.name.clone();
+    cycle(group, &name, set, |set, pose| {
+        set.multi
+            .as_ref()
+            .map(|m| m.solve(&solver, &set.skeleton, pose).is_ok())
+    });
+}
+
+/// Benches `solve` as `group/name`, cycling over the reachable cases of `set`, the clock
+/// around `solve` alone.
+fn cycle<R>(
+    group: &mut BenchmarkGroup<'_, WallTime>,
+    name: &str,
+    set: &mut PreparedSet,
+    mut solve: impl FnMut(&mut PreparedSet, &mut Pose) -> R,
+) {
+    let reachable: Vec<usize> = (0..set.cases.len())
+        .filter(|&i| set.cases[i].reachable)
+        .collect();
+    if reachable.is_empty() {
+        return;
+    }
     let mut pose = Pose::rest(&set.skeleton);
     let mut k = 0usize;
-    let name = set.name.clone();
     group.bench_function(name, |b| {
         b.iter_custom(|iters| {
             let mut total = Duration::ZERO;
@@ -78,13 +83,10 @@ fn bench_priority(group: &mut BenchmarkGroup<'_, WallTime>, set: &mut PreparedSe
                 let case = reachable[k % reachable.len()];
                 k += 1;
                 let _ = set.prepare(case, &mut pose);
-                let Some(m) = set.multi.as_ref() else {
-                    continue;
-                };
                 let t0 = Instant::now();
-                let r = m.solve(&solver, &set.skeleton, &mut pose);
+                let r = solve(set, &mut pose);
                 total += t0.elapsed();
-                std::hint::black_box(r.ok());
+                std::hint::black_box(r);
             }
             total
         });

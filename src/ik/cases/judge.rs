@@ -136,16 +136,9 @@ pub fn free_violation(j: &JointSpec, v: DVec3) -> f64 {
     if q.w < 0.0 {
         q = -q;
     }
-    let n = q.y.hypot(q.w);
-    let (twist_q, twist) = if n < 1e-12 {
-        (DQuat::IDENTITY, 0.0)
-    } else {
-        (
-            DQuat::from_xyzw(0.0, q.y / n, 0.0, q.w / n),
-            2.0 * q.y.atan2(q.w),
-        )
-    };
-    let sq = q * twist_q.conjugate();
+    // atan2(0, 0) = 0: a half-turn swing (no Y or W part) has no twist.
+    let twist = 2.0 * q.y.atan2(q.w);
+    let sq = q * DQuat::from_rotation_y(-twist);
     let sq = if sq.w < 0.0 { -sq } else { sq };
     let half = sq.xyz().length();
     let s = if half < 1e-300 {
@@ -233,6 +226,20 @@ pub struct Verdict {
     pub balance_distance: Option<f64>,
 }
 
+impl Verdict {
+    /// Nothing judged yet: no errors, not inside, no success; `nan` from `q`.
+    fn unjudged(q: &[f64]) -> Self {
+        Self {
+            position_error: f64::NAN,
+            orientation_error: None,
+            inside_limits: false,
+            success: false,
+            nan: q.iter().any(|v| !v.is_finite()),
+            balance_distance: None,
+        }
+    }
+}
+
 /// Judges the joint values `q` a solver returned for `case` after `iterations`.
 #[must_use]
 pub fn judge(
@@ -243,14 +250,7 @@ pub fn judge(
     iterations: usize,
     crit: &Criterion,
 ) -> Verdict {
-    let mut v = Verdict {
-        position_error: f64::NAN,
-        orientation_error: None,
-        inside_limits: false,
-        success: false,
-        nan: q.iter().any(|v| !v.is_finite()),
-        balance_distance: None,
-    };
+    let mut v = Verdict::unjudged(q);
     if v.nan {
         return v;
     }
@@ -282,14 +282,7 @@ pub fn judge_multi(
     iterations: usize,
     crit: &Criterion,
 ) -> Verdict {
-    let mut v = Verdict {
-        position_error: f64::NAN,
-        orientation_error: None,
-        inside_limits: false,
-        success: false,
-        nan: q.iter().any(|v| !v.is_finite()),
-        balance_distance: None,
-    };
+    let mut v = Verdict::unjudged(q);
     if v.nan {
         return v;
     }

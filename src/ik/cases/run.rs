@@ -151,16 +151,13 @@ pub fn run_set(
             continue;
         }
         let mut pose = chain.pose_at(&case.q0);
-        let mut times = Vec::with_capacity(repeat.max(1));
-        let mut result = Err(IkError::NoGoals);
-        for _ in 0..repeat.max(1) {
-            pose = chain.pose_at(&case.q0);
-            let t0 = Instant::now();
-            result = solver.solve_problem(&mut problem, &mut pose);
-            times.push(t0.elapsed().as_secs_f64() * 1e6);
-        }
-        times.sort_by(f64::total_cmp);
-        out.us = times[times.len() / 2];
+        let (result, us) = timed(
+            repeat,
+            &mut pose,
+            |p| *p = chain.pose_at(&case.q0),
+            |p| solver.solve_problem(&mut problem, p),
+        );
+        out.us = us;
         match result {
             Ok(report) => {
                 out.iters = report.iterations;
@@ -187,6 +184,29 @@ pub fn run_set(
         skipped: None,
         outcomes,
     }
+}
+
+/// Runs `solve` on `state` `repeat` times (at least once), each after `reset` (outside the
+/// clock); returns the last result and the median time of the solves (microseconds).
+fn timed<S, R>(
+    repeat: usize,
+    state: &mut S,
+    reset: impl Fn(&mut S),
+    mut solve: impl FnMut(&mut S) -> R,
+) -> (R, f64) {
+    let mut times = Vec::with_capacity(repeat.max(1));
+    reset(state);
+    let t0 = Instant::now();
+    let mut last = solve(state);
+    times.push(t0.elapsed().as_secs_f64() * 1e6);
+    for _ in 1..repeat.max(1) {
+        reset(state);
+        let t0 = Instant::now();
+        last = solve(state);
+        times.push(t0.elapsed().as_secs_f64() * 1e6);
+    }
+    times.sort_by(f64::total_cmp);
+    (last, times[times.len() / 2])
 }
 
 /// A fresh outcome of `case` before the solve.
@@ -241,16 +261,13 @@ fn run_multi(
         let mut out = blank(case, least.get(i).copied().flatten());
         problem.point_at(case);
         let mut pose = chain.pose_at(&case.q0);
-        let mut times = Vec::with_capacity(repeat.max(1));
-        let mut report = Err(IkError::NoGoals);
-        for _ in 0..repeat.max(1) {
-            pose = chain.pose_at(&case.q0);
-            let t0 = Instant::now();
-            report = problem.solve(&solver, &chain.skeleton, &mut pose);
-            times.push(t0.elapsed().as_secs_f64() * 1e6);
-        }
-        times.sort_by(f64::total_cmp);
-        out.us = times[times.len() / 2];
+        let (report, us) = timed(
+            repeat,
+            &mut pose,
+            |p| *p = chain.pose_at(&case.q0),
+            |p| problem.solve(&solver, &chain.skeleton, p),
+        );
+        out.us = us;
         match report {
             Ok(r) => {
                 out.iters = r.iterations;
