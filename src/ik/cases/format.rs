@@ -368,14 +368,12 @@ fn check_chain(name: &str, chain: &ChainSpec) -> Result<(), String> {
     for j in &chain.joints {
         let at = || format!("chain `{name}`, joint `{}`", j.name);
         match j.kind.as_str() {
-            "revolute" | "prismatic" => {
-                if !(j.limits[0].is_finite() && j.limits[1].is_finite()) {
-                    return Err(format!(
-                        "{}: a {} joint needs finite `limits`",
-                        at(),
-                        j.kind
-                    ));
-                }
+            "revolute" | "prismatic" if !(j.limits[0].is_finite() && j.limits[1].is_finite()) => {
+                return Err(format!(
+                    "{}: a {} joint needs finite `limits`",
+                    at(),
+                    j.kind
+                ));
             }
             "free" => {
                 if j.swing.is_some() && j.cone().is_none() {
