@@ -238,6 +238,21 @@ impl Verdict {
             balance_distance: None,
         }
     }
+
+    /// The limit check and the verdict: a success is `ok` (the goals met), inside the limits
+    /// and `allowed` (reachable, within the budget).
+    fn finish(
+        mut self,
+        spec: &ChainSpec,
+        q: &[f64],
+        ok: bool,
+        allowed: bool,
+        crit: &Criterion,
+    ) -> Self {
+        self.inside_limits = inside_limits(spec, q, crit.limit_slack);
+        self.success = ok && self.inside_limits && allowed;
+        self
+    }
 }
 
 /// Judges the joint values `q` a solver returned for `case` after `iterations`.
@@ -264,9 +279,13 @@ pub fn judge(
         v.orientation_error = Some(e);
         ok &= e < crit.orientation_tolerance;
     }
-    v.inside_limits = inside_limits(spec, q, crit.limit_slack);
-    v.success = ok && v.inside_limits && iterations <= crit.max_iterations && case.reachable;
-    v
+    v.finish(
+        spec,
+        q,
+        ok,
+        iterations <= crit.max_iterations && case.reachable,
+        crit,
+    )
 }
 
 /// Judges the joint values `q` a solver returned for `case` of the multi-goal `set`: the
@@ -320,9 +339,13 @@ pub fn judge_multi(
         v.balance_distance = Some(d);
         ok &= d < crit.position_tolerance;
     }
-    v.inside_limits = inside_limits(spec, q, crit.limit_slack);
-    v.success = ok && v.inside_limits && iterations <= crit.max_iterations && case.reachable;
-    v
+    v.finish(
+        spec,
+        q,
+        ok,
+        iterations <= crit.max_iterations && case.reachable,
+        crit,
+    )
 }
 
 #[cfg(test)]

@@ -68,6 +68,19 @@ pub struct SetResult {
     pub outcomes: Vec<Outcome>,
 }
 
+impl Outcome {
+    /// Takes the judge's verdict (its errors only when the solver returned an answer).
+    fn record(&mut self, v: &super::judge::Verdict) {
+        self.nan = v.nan;
+        self.inside_limits = v.inside_limits;
+        if self.error.is_none() && !v.nan {
+            self.pos_err = v.position_error;
+            self.rot_err = v.orientation_error;
+            self.success = v.success;
+        }
+    }
+}
+
 impl SetResult {
     /// The set's numbers.
     #[must_use]
@@ -168,13 +181,7 @@ pub fn run_set(
         }
         out.q = chain.values_of(&pose);
         let v = judge(spec, case, set.is_pose(), &out.q, out.iters, crit);
-        out.nan = v.nan;
-        out.inside_limits = v.inside_limits;
-        if out.error.is_none() && !v.nan {
-            out.pos_err = v.position_error;
-            out.rot_err = v.orientation_error;
-            out.success = v.success;
-        }
+        out.record(&v);
         outcomes.push(out);
     }
     SetResult {
@@ -277,13 +284,7 @@ fn run_multi(
         }
         out.q = chain.values_of(&pose);
         let v = judge_multi(spec, set, case, &out.q, out.iters, crit);
-        out.nan = v.nan;
-        out.inside_limits = v.inside_limits;
-        if out.error.is_none() && !v.nan {
-            out.pos_err = v.position_error;
-            out.rot_err = v.orientation_error;
-            out.success = v.success;
-        }
+        out.record(&v);
         result.outcomes.push(out);
     }
     result
