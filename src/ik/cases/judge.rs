@@ -239,18 +239,20 @@ impl Verdict {
         }
     }
 
-    /// The limit check and the verdict: a success is `ok` (the goals met), inside the limits
-    /// and `allowed` (reachable, within the budget).
+    /// The limit check and the verdict: a success has `ok` (the goals met), every value
+    /// inside its limits, a reachable case and `iterations` within the budget.
     fn finish(
         mut self,
         spec: &ChainSpec,
+        case: &CaseSpec,
         q: &[f64],
         ok: bool,
-        allowed: bool,
+        iterations: usize,
         crit: &Criterion,
     ) -> Self {
         self.inside_limits = inside_limits(spec, q, crit.limit_slack);
-        self.success = ok && self.inside_limits && allowed;
+        self.success =
+            ok && self.inside_limits && iterations <= crit.max_iterations && case.reachable;
         self
     }
 }
@@ -279,13 +281,7 @@ pub fn judge(
         v.orientation_error = Some(e);
         ok &= e < crit.orientation_tolerance;
     }
-    v.finish(
-        spec,
-        q,
-        ok,
-        iterations <= crit.max_iterations && case.reachable,
-        crit,
-    )
+    v.finish(spec, case, q, ok, iterations, crit)
 }
 
 /// Judges the joint values `q` a solver returned for `case` of the multi-goal `set`: the
@@ -339,13 +335,7 @@ pub fn judge_multi(
         v.balance_distance = Some(d);
         ok &= d < crit.position_tolerance;
     }
-    v.finish(
-        spec,
-        q,
-        ok,
-        iterations <= crit.max_iterations && case.reachable,
-        crit,
-    )
+    v.finish(spec, case, q, ok, iterations, crit)
 }
 
 #[cfg(test)]
