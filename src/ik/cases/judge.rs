@@ -298,10 +298,11 @@ pub fn judge_multi(
     crit: &Criterion,
 ) -> Verdict {
     let mut v = Verdict::unjudged(q);
+    // NaN values only make NaN frames; the verdict is decided before they are used.
+    let frames = judge_frames(spec, q);
     if v.nan {
         return v;
     }
-    let frames = judge_frames(spec, q);
     let mut ok = true;
     let (mut pos, mut rot) = (0.0f64, None::<f64>);
     for (g, t) in set.goals.iter().zip(&case.targets) {
