@@ -14,8 +14,16 @@ use std::time::Duration;
 use criterion::{Criterion, SamplingMode, criterion_group, criterion_main};
 use kinema::batch::{BatchOptions, ProgressMode, Shard, plan, read_jobs, run_batch};
 
-/// Copies of the walk.
+/// Copies of the walk (`KINEMA_BATCH_COPIES` overrides it, for a quick profile run).
 const COPIES: usize = 200;
+
+fn copies() -> usize {
+    std::env::var("KINEMA_BATCH_COPIES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .filter(|&n| n > 0)
+        .unwrap_or(COPIES)
+}
 /// Frames of each: 60 s at 120 fps, both ends included.
 const FRAMES: usize = 7201;
 
@@ -28,7 +36,7 @@ fn workspace() -> Option<tempfile::TempDir> {
         std::fs::copy(scripts.join(name), clips.join(name)).ok()?;
     }
     let text = long_walk::long_walk(60, 120);
-    for i in 0..COPIES {
+    for i in 0..copies() {
         std::fs::write(clips.join(format!("walk_{i:03}.kin")), &text).ok()?;
     }
     let jobs = "[[job]]\ninputs = [\"clips/walk_*.kin\"]\noutput = \"out/{stem}.glb\"\nrun = { anim = \"long_walk\" }\n";
@@ -59,11 +67,11 @@ fn bench_batch(c: &mut Criterion) {
             progress: ProgressMode::Silent,
         };
         group.bench_function(
-            format!("{COPIES} walks x {FRAMES} pinned frames, -j {threads}"),
+            format!("{} walks x {FRAMES} pinned frames, -j {threads}", copies()),
             |b| {
                 b.iter(|| {
                     let run = run_batch(&file, &jobs_path, &list, &options);
-                    assert!(run.is_ok_and(|r| r.failed() == 0 && r.records.len() == COPIES));
+                    assert!(run.is_ok_and(|r| r.failed() == 0 && r.records.len() == copies()));
                 });
             },
         );

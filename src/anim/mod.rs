@@ -14,6 +14,7 @@
 //! | `tridiagonal.rs` | Thomas algorithm |
 //! | `bspline.rs` | approximating uniform B-spline, interpolating (natural) spline |
 //! | `segment.rs` | runtime form of one key interval |
+//! | `block_cholesky.rs` | the frame solver's normal equations, one diagonal block at a time |
 //! | `scalar_channel.rs` | [`ScalarChannel`]: value and velocity at any time |
 //! | `slerp.rs` | quaternion log/exp, [`slerp()`], [`nlerp()`] with angular velocity |
 //! | `squad.rs` | Shoemake's [`squad()`] |
@@ -41,6 +42,7 @@
 
 mod bake;
 mod bezier;
+mod block_cholesky;
 mod bspline;
 mod budget;
 mod cleanup;

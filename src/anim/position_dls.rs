@@ -31,14 +31,19 @@
 //! IK correction added to this frame's interpolated pose, so consecutive frames need a few
 //! iterations. Buffers are owned by the solver and reused: a bake does not allocate per frame
 //! once they have grown.
+//!
+//! Goals are solved in an order that groups those on limbs sharing no moving joint (each
+//! foot below a locked root), so that `J Jᵀ` is block-diagonal and is formed and factorised
+//! block by block ([`super::block_cholesky`]).
 
 use glam::DVec3;
 
+use super::block_cholesky::{cholesky_blocks, cholesky_solve_blocks, normal_matrix_blocks};
 use super::frame_solver::{FrameGoal, FrameReport, FrameSolver, UnknownGoalPoint};
 use crate::fk::{
     DofAxis, DofKind, WorldTransforms, dof_axes, forward, forward_joints, point_jacobian_column,
 };
-use crate::ik::linalg::{cholesky, cholesky_solve, j_times, jt_times, normal_matrix};
+use crate::ik::linalg::{j_times, jt_times};
 use crate::math::rotvec_log;
 use crate::pose::Pose;
 use crate::skeleton::{JointId, MAX_JOINT_DOF, PointId, Skeleton};
@@ -95,8 +100,17 @@ pub struct PositionDls {
     /// Per chain joint, per goal: whether the joint moves the goal's effector.
     carries: Vec<bool>,
     /// The goals' effectors and root setting the chain was built for.
-    chain_goals: Vec<PointId>,
-    chain_root_locked: Option<bool>,
+    chain_key: GoalsKey,
+    /// Goal indices in solving order: those sharing a moving joint adjacent.
+    order: Vec<usize>,
+    /// The goals in that order (a reused buffer).
+    ordered: Vec<FrameGoal>,
+    /// The goals' effectors and root setting the order was made for.
+    order_key: GoalsKey,
+    /// Row ranges of the diagonal blocks of `J Jᵀ`, in solving order.
+    blocks: Vec<(usize, usize)>,
+    /// Per column, the row range of its block (its other rows are zero).
+    col_rows: Vec<(usize, usize)>,
     /// Column-major `m x n` Jacobian.
     jacobian: Vec<f64>,
     locked: Vec<bool>,
@@ -130,8 +144,12 @@ impl Default for PositionDls {
             chain: Vec::new(),
             chain_ids: Vec::new(),
             carries: Vec::new(),
-            chain_goals: Vec::new(),
-            chain_root_locked: None,
+            chain_key: GoalsKey::default(),
+            order: Vec::new(),
+            ordered: Vec::new(),
+            order_key: GoalsKey::default(),
+            blocks: Vec::new(),
+            col_rows: Vec::new(),
             jacobian: Vec::new(),
             locked: Vec::new(),
             error: Vec::new(),
@@ -158,6 +176,10 @@ struct Work<'a> {
     /// `carries[c * goals + g]`: chain joint `c` moves goal `g`'s effector.
     carries: &'a [bool],
     columns: &'a [usize],
+    /// Row ranges of the diagonal blocks of `J Jᵀ`.
+    blocks: &'a [(usize, usize)],
+    /// Per column, its block's rows.
+    col_rows: &'a [(usize, usize)],
     jacobian: &'a mut [f64],
     locked: &'a mut [bool],
     error: &'a mut [f64],
@@ -258,23 +280,23 @@ impl Work<'_> {
             }
             self.toward[d] /= l;
         }
-        normal_matrix(self.jacobian, m, None, self.system);
+        normal_matrix_blocks(self.jacobian, m, self.col_rows, self.system);
         self.projector.copy_from_slice(self.system);
         for i in 0..m {
             self.system[i * m + i] += lambda2;
             self.projector[i * m + i] += eps2;
         }
-        if !cholesky(self.system, m) {
+        if !cholesky_blocks(self.system, m, self.blocks) {
             return false;
         }
         // The task: the damped step toward the targets.
         self.rhs.copy_from_slice(self.error);
-        cholesky_solve(self.system, m, self.rhs);
+        cholesky_solve_blocks(self.system, m, self.blocks, self.rhs);
         jt_times(self.jacobian, m, self.rhs, self.step);
         // The secondary task, projected (all but exactly) onto the null space of J.
-        if cholesky(self.projector, m) {
+        if cholesky_blocks(self.projector, m, self.blocks) {
             j_times(self.jacobian, m, self.toward, self.rhs);
-            cholesky_solve(self.projector, m, self.rhs);
+            cholesky_solve_blocks(self.projector, m, self.blocks, self.rhs);
             jt_times(self.jacobian, m, self.rhs, self.projected);
             for ((s, z), p) in self
                 .step
@@ -317,21 +339,49 @@ impl Work<'_> {
 }
 
 impl PositionDls {
-    /// Collects the joints that carry at least one goal and their columns.
-    fn build_chain(&mut self, skeleton: &Skeleton, goals: &[FrameGoal]) {
-        let same = self.chain_root_locked == Some(self.lock_root)
-            && self.chain_goals.len() == goals.len()
-            && self
-                .chain_goals
-                .iter()
-                .zip(goals)
-                .all(|(p, g)| *p == g.effector);
-        if same {
+    /// Orders the goals so that those whose paths share a moving joint are adjacent, and
+    /// records the blocks (kept while the goals' effectors stay the same). Two goals share
+    /// a moving joint exactly when the topmost moving joint above them is the same one.
+    fn order_goals(&mut self, skeleton: &Skeleton, goals: &[FrameGoal]) {
+        if !self.order_key.refresh(self.lock_root, goals) {
             return;
         }
-        self.chain_goals.clear();
-        self.chain_goals.extend(goals.iter().map(|g| g.effector));
-        self.chain_root_locked = Some(self.lock_root);
+        let lock_root = self.lock_root;
+        // Allocates, but only when the set of goals changes.
+        let tops: Vec<JointId> = goals
+            .iter()
+            .map(|g| {
+                let mut j = skeleton.point_anchor(g.effector).0;
+                while let Some(p) = skeleton.joint(j).parent() {
+                    if lock_root && p == JointId::ROOT {
+                        break;
+                    }
+                    j = p;
+                }
+                j
+            })
+            .collect();
+        let mut distinct: Vec<JointId> = Vec::new();
+        for t in &tops {
+            if !distinct.contains(t) {
+                distinct.push(*t);
+            }
+        }
+        self.order.clear();
+        self.blocks.clear();
+        for t in distinct {
+            let a = self.order.len();
+            self.order
+                .extend((0..goals.len()).filter(|&g| tops.get(g) == Some(&t)));
+            self.blocks.push((3 * a, 3 * self.order.len()));
+        }
+    }
+
+    /// Collects the joints that carry at least one goal and their columns.
+    fn build_chain(&mut self, skeleton: &Skeleton, goals: &[FrameGoal]) {
+        if !self.chain_key.refresh(self.lock_root, goals) {
+            return;
+        }
         // Which goals each joint carries: walk up from every goal's anchor (allocates, but
         // only when the set of goals changes).
         let mut carries = vec![false; skeleton.len() * goals.len()];
@@ -345,6 +395,7 @@ impl PositionDls {
             }
         }
         self.columns.clear();
+        self.col_rows.clear();
         self.chain.clear();
         self.chain_ids.clear();
         self.carries.clear();
@@ -355,10 +406,20 @@ impl PositionDls {
             let row = carries
                 .get(id.index() * goals.len()..(id.index() + 1) * goals.len())
                 .unwrap_or(&[]);
-            if row.iter().any(|c| *c) {
+            if let Some(g) = row.iter().position(|c| *c) {
+                let all = (0, 3 * goals.len());
+                let rows = self
+                    .blocks
+                    .iter()
+                    .copied()
+                    .find(|&(a, b)| (a..b).contains(&(3 * g)))
+                    .unwrap_or(all);
                 self.chain.push((id, self.columns.len()));
                 self.chain_ids.push(id);
+                let before = self.columns.len();
                 self.columns.extend(skeleton.joint(id).q_range());
+                let added = self.columns.len() - before;
+                self.col_rows.extend(std::iter::repeat_n(rows, added));
                 self.carries.extend_from_slice(row);
             }
         }
@@ -418,6 +479,33 @@ impl PositionDls {
     }
 }
 
+/// What a cached structure was built for: the goals' effectors and the root setting.
+#[derive(Debug, Clone, Default)]
+struct GoalsKey {
+    effectors: Vec<PointId>,
+    root_locked: Option<bool>,
+}
+
+impl GoalsKey {
+    /// Whether what was built for this key must be rebuilt for `goals` and `lock_root`; if
+    /// so, they become the key.
+    fn refresh(&mut self, lock_root: bool, goals: &[FrameGoal]) -> bool {
+        let same = self.root_locked == Some(lock_root)
+            && self.effectors.len() == goals.len()
+            && self
+                .effectors
+                .iter()
+                .zip(goals)
+                .all(|(p, g)| *p == g.effector);
+        if !same {
+            self.effectors.clear();
+            self.effectors.extend(goals.iter().map(|g| g.effector));
+            self.root_locked = Some(lock_root);
+        }
+        !same
+    }
+}
+
 /// Checks that every goal names a point of `skeleton`.
 fn check_goals(skeleton: &Skeleton, goals: &[FrameGoal]) -> Result<(), UnknownGoalPoint> {
     for (index, g) in goals.iter().enumerate() {
@@ -454,6 +542,8 @@ impl PositionDls {
             chain_ids: &self.chain_ids,
             carries: &self.carries,
             columns: &self.columns,
+            blocks: &self.blocks,
+            col_rows: &self.col_rows,
             jacobian: &mut self.jacobian,
             locked: &mut self.locked,
             error: &mut self.error,
@@ -617,6 +707,24 @@ impl FrameSolver for PositionDls {
         goals: &[FrameGoal],
     ) -> Result<FrameReport, UnknownGoalPoint> {
         check_goals(skeleton, goals)?;
+        self.order_goals(skeleton, goals);
+        let mut ordered = std::mem::take(&mut self.ordered);
+        ordered.clear();
+        ordered.extend(self.order.iter().filter_map(|&g| goals.get(g).copied()));
+        let report = self.solve_ordered(skeleton, pose, &ordered);
+        self.ordered = ordered;
+        Ok(report)
+    }
+}
+
+impl PositionDls {
+    /// [`FrameSolver::solve_frame`] on goals in solving order ([`Self::order_goals`]).
+    fn solve_ordered(
+        &mut self,
+        skeleton: &Skeleton,
+        pose: &mut Pose,
+        goals: &[FrameGoal],
+    ) -> FrameReport {
         let mut world = self
             .world
             .take()
@@ -678,11 +786,11 @@ impl FrameSolver for PositionDls {
         last.1.clone_from(pose);
         self.last = Some(last);
         self.reference = Some(reference);
-        Ok(FrameReport {
+        FrameReport {
             converged: worst <= self.tolerance,
             iterations: best.iterations,
             position_error: worst,
-        })
+        }
     }
 }
 

@@ -4,8 +4,10 @@
 use glam::{DQuat, DVec3};
 
 use super::key_times::{self, KeyTimes};
-use super::slerp::{nlerp_with_velocity, same_hemisphere, slerp_with_velocity};
-use super::squad::{squad_control, squad_with_velocity};
+use super::slerp::{
+    nlerp_with_velocity, quat_log, same_hemisphere, slerp_by_log, slerp_with_velocity,
+};
+use super::squad::{squad_by_logs, squad_control, squad_with_velocity};
 use super::{AnimError, Extrapolation};
 
 /// How the segment from a rotation key to the next is interpolated.
@@ -51,17 +53,30 @@ pub struct RotationSample {
 /// one, so every method takes the short arc and consecutive samples are
 /// hemisphere-continuous (what glTF rotation samplers want); a key `q` may thus be
 /// returned as `-q`, the same rotation. Squad control quaternions are computed
-/// once here.
+/// once here, and so is each key interval's `log(q_i* q_i+1)` (and its controls'), so a
+/// sample of the rotation alone ([`Self::rotation`], what a bake asks per frame) costs no
+/// `atan2` for slerp and one for squad.
 ///
 /// # Invariants
 /// At least one key; times finite and strictly increasing; `aligned[i] ·
-/// aligned[i+1] >= 0`.
+/// aligned[i+1] >= 0`; `logs` and `control_logs` have one entry per key interval.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RotationChannel {
     keys: Vec<RotationKey>,
     times: KeyTimes,
     aligned: Vec<DQuat>,
     controls: Vec<DQuat>,
+    /// `log(aligned[i]* aligned[i+1])` per key interval.
+    logs: Vec<DVec3>,
+    /// `log(controls[i]* controls[i+1])` per key interval.
+    control_logs: Vec<DVec3>,
+}
+
+/// `log(a[i]* a[i+1])` for each consecutive pair.
+fn interval_logs(a: &[DQuat]) -> Vec<DVec3> {
+    a.windows(2)
+        .map(|w| quat_log(w[0].conjugate() * w[1]))
+        .collect()
 }
 
 impl RotationChannel {
@@ -101,10 +116,12 @@ impl RotationChannel {
                 (Some(p), Some(&next)) => squad_control(aligned[p], aligned[i], next),
                 _ => aligned[i],
             })
-            .collect();
+            .collect::<Vec<DQuat>>();
         Ok(Self {
             times,
             keys,
+            logs: interval_logs(&aligned),
+            control_logs: interval_logs(&controls),
             aligned,
             controls,
         })
@@ -129,15 +146,45 @@ impl RotationChannel {
             times: KeyTimes::single(),
             aligned: vec![q],
             controls: vec![q],
+            logs: Vec::new(),
+            control_logs: Vec::new(),
         }
     }
 
     key_times::key_time_accessors!(RotationKey);
 
-    /// Rotation at time `t` (s).
+    /// Rotation at time `t` (s): [`Self::sample`]'s rotation, without the angular velocity
+    /// (squad's is numerical, five evaluations) and with the intervals' logarithms cached.
     #[must_use]
     pub fn rotation(&self, t: f64) -> DQuat {
-        self.sample(t).rotation
+        let last = || self.aligned.last().copied().unwrap_or(DQuat::IDENTITY);
+        let (Some(span), _) = self.times.locate(t) else {
+            return last();
+        };
+        let (i, u) = (span.index, span.u);
+        let (Some(&q0), Some(&q1), Some(key), Some(&v)) = (
+            self.aligned.get(i),
+            self.aligned.get(i + 1),
+            self.keys.get(i),
+            self.logs.get(i),
+        ) else {
+            return last();
+        };
+        if span.at_end {
+            return q1;
+        }
+        match key.interpolation {
+            RotationInterpolation::Step if u >= 1.0 => q1,
+            RotationInterpolation::Step => q0,
+            RotationInterpolation::Slerp => slerp_by_log(q0, v, u),
+            RotationInterpolation::Nlerp => nlerp_with_velocity(q0, q1, u, 0.0).0,
+            RotationInterpolation::Squad => {
+                match (self.controls.get(i), self.control_logs.get(i)) {
+                    (Some(&a0), Some(&va)) => squad_by_logs(q0, v, a0, va, u),
+                    _ => last(),
+                }
+            }
+        }
     }
 
     /// Rotation and angular velocity at time `t` (s). Never allocates.
@@ -228,6 +275,43 @@ mod tests {
         assert!(same(c.rotation(1.0), b));
         assert!(same(c.rotation(7.0), b));
         assert_eq!(c.sample(0.5).angular_velocity, DVec3::ZERO);
+    }
+
+    /// The rotation-only path (cached logs, no velocity) gives exactly the rotation of the
+    /// full sample, for every interpolation, inside, at and outside the keys, clamped and
+    /// cycling.
+    #[test]
+    fn rotation_alone_equals_the_samples_rotation() {
+        let axis = |x: f64, y: f64, z: f64| DVec3::new(x, y, z).normalize();
+        let rotations = [
+            DQuat::IDENTITY,
+            DQuat::from_axis_angle(axis(1.0, 2.0, 0.5), 1.1),
+            DQuat::from_axis_angle(axis(-0.3, 1.0, 0.2), 2.9),
+            -DQuat::from_axis_angle(axis(0.0, 0.2, 1.0), 0.4),
+            DQuat::from_axis_angle(axis(1.0, -1.0, 1.0), 3.1),
+        ];
+        let kinds = [
+            RotationInterpolation::Step,
+            RotationInterpolation::Slerp,
+            RotationInterpolation::Nlerp,
+            RotationInterpolation::Squad,
+        ];
+        for extrapolation in [Extrapolation::Clamp, Extrapolation::Cycle] {
+            for (shift, _) in kinds.iter().enumerate() {
+                let keys = rotations
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &q)| key(0.7 * i as f64, q, kinds[(i + shift) % kinds.len()]))
+                    .collect();
+                let c = RotationChannel::new(keys, extrapolation).unwrap();
+                for k in -50..400 {
+                    let t = f64::from(k) * 0.0123;
+                    assert_eq!(c.rotation(t), c.sample(t).rotation, "t = {t}");
+                }
+            }
+        }
+        let held = RotationChannel::constant(rotations[1]);
+        assert_eq!(held.rotation(3.0), held.sample(3.0).rotation);
     }
 
     #[test]

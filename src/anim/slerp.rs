@@ -33,12 +33,18 @@ pub fn quat_log(q: DQuat) -> DVec3 {
 }
 
 /// Exponential of a pure quaternion `(0, v)`: the unit quaternion
-/// `(cos|v|, sinc(|v|) v)`, a rotation by `2|v|` about `v`.
+/// `(cos|v|, sinc(|v|) v)`, a rotation by `2|v|` about `v`. Sine and cosine from one
+/// inlined reduction ([`crate::math::sincos`]).
 #[must_use]
 pub fn quat_exp(v: DVec3) -> DQuat {
     let theta = v.length();
-    let k = sinc(theta);
-    DQuat::from_xyzw(v.x * k, v.y * k, v.z * k, theta.cos())
+    let (s, c) = crate::math::sincos::sin_cos(theta);
+    let k = if theta.abs() < 1e-4 {
+        sinc(theta)
+    } else {
+        s / theta
+    };
+    DQuat::from_xyzw(v.x * k, v.y * k, v.z * k, c)
 }
 
 /// Angular velocity `ω = 2 (dq/dt) q*` (vector part), in the frame `q` maps into
@@ -62,7 +68,15 @@ pub fn same_hemisphere(q0: DQuat, q1: DQuat) -> DQuat {
 #[must_use]
 pub(crate) fn slerp_unflipped(q0: DQuat, q1: DQuat, s: f64) -> (DQuat, DVec3) {
     let v = quat_log(q0.conjugate() * q1);
-    ((q0 * quat_exp(v * s)).normalize(), v)
+    (slerp_by_log(q0, v, s), v)
+}
+
+/// `q0 exp(s v)` normalised, with `v = log(q0* q1)` computed once (per key interval, by
+/// the channel): slerp without its `atan2`, what sampling a long clip repeats per frame.
+#[must_use]
+#[inline]
+pub(crate) fn slerp_by_log(q0: DQuat, v: DVec3, s: f64) -> DQuat {
+    (q0 * quat_exp(v * s)).normalize()
 }
 
 /// Slerp from `q0` to `q1` at fraction `s` in `[0, 1]` along the SHORT arc

@@ -2,7 +2,7 @@
 
 use glam::{DQuat, DVec3};
 
-use super::slerp::{angular_velocity, quat_exp, quat_log, slerp_unflipped};
+use super::slerp::{angular_velocity, quat_exp, quat_log, slerp_by_log, slerp_unflipped};
 
 /// Squad's inner control quaternion at key `q` between neighbours `prev`, `next`
 /// (all in one hemisphere chain): `s = q exp(-(log(q* next) + log(q* prev)) / 4)`
@@ -23,6 +23,15 @@ pub fn squad_control(prev: DQuat, q: DQuat, next: DQuat) -> DQuat {
 pub fn squad(q0: DQuat, q1: DQuat, a0: DQuat, a1: DQuat, h: f64) -> DQuat {
     let (p, _) = slerp_unflipped(q0, q1, h);
     let (r, _) = slerp_unflipped(a0, a1, h);
+    slerp_unflipped(p, r, 2.0 * h * (1.0 - h)).0
+}
+
+/// [`squad`] with the two outer logarithms given (`v = log(q0* q1)`, `va = log(a0* a1)`,
+/// fixed per key interval): the same value, one `atan2` instead of three.
+#[must_use]
+pub(crate) fn squad_by_logs(q0: DQuat, v: DVec3, a0: DQuat, va: DVec3, h: f64) -> DQuat {
+    let p = slerp_by_log(q0, v, h);
+    let r = slerp_by_log(a0, va, h);
     slerp_unflipped(p, r, 2.0 * h * (1.0 - h)).0
 }
 

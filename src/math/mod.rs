@@ -7,6 +7,7 @@
 pub mod euler;
 pub mod quat;
 pub mod rotvec;
+pub mod sincos;
 
 pub use euler::{
     EulerOrder, euler_to_mat, euler_to_quat, gimbal_lock_distance, mat_to_euler, quat_to_euler,

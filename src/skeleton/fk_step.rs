@@ -87,10 +87,11 @@ impl StepMotion {
 }
 
 /// `m · R_axis(angle)` for a principal axis, in place: only two columns change
-/// (`R_x` has columns `e_x, (0, c, s), (0, -s, c)`, and cyclically for Y and Z).
+/// (`R_x` has columns `e_x, (0, c, s), (0, -s, c)`, and cyclically for Y and Z). The sine
+/// and cosine come from one inlined reduction ([`crate::math::sincos`]), not a libm call.
 #[inline(always)]
 pub(crate) fn rotate_principal(m: &mut DMat3, axis: u8, angle: f64) {
-    let (s, c) = angle.sin_cos();
+    let (s, c) = crate::math::sincos::sin_cos(angle);
     let (a, b) = match axis {
         0 => (m.y_axis, m.z_axis),
         1 => (m.z_axis, m.x_axis),
