@@ -25,7 +25,7 @@ pub fn rotvec_exp(v: DVec3) -> DQuat {
             1.0 - theta2 / 8.0 + theta2 * theta2 / 384.0,
         )
     } else {
-        let (sh, ch) = super::sincos::sin_cos(0.5 * theta);
+        let (sh, ch) = (0.5 * theta).sin_cos();
         (sh / theta, ch)
     };
     DQuat::from_xyzw(v.x * s, v.y * s, v.z * s, c)
