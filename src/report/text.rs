@@ -79,7 +79,8 @@ pub fn summary(model: &Model) -> String {
             a.name,
             dur,
             count(a.frames.len(), "frame"),
-            a.fps
+            // To the micro-frame: a BVH's `Frame Time 0.0166667` is 59.99999988 fps.
+            (a.fps * 1e6).round() / 1e6
         );
         for p in &a.pins {
             let _ = writeln!(
