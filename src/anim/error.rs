@@ -167,6 +167,16 @@ pub enum AnimError {
         /// Blend-out time (s).
         blend_out: f64,
     },
+    /// A balance track whose range, support or tolerance is not usable.
+    #[error("balance track over [{start}, {end}] s is invalid: {why}")]
+    BadBalanceTrack {
+        /// Range start (s).
+        start: f64,
+        /// Range end (s).
+        end: f64,
+        /// What is wrong.
+        why: &'static str,
+    },
     /// The frame solver refused a frame's goals (invalid input, not "unreachable").
     #[error("IK solve at t = {time} s failed: {message}")]
     Solver {

@@ -26,6 +26,7 @@
 //! | `position_dls.rs` | [`PositionDls`]: position goals, nearest the interpolated pose |
 //! | `ik_solver.rs` | [`IkFrameSolver`]: that, with `crate::ik`'s DLS as the fallback |
 //! | `bake.rs` | [`bake()`]: frames at a rate with IK solved per frame, and metrics |
+//! | `balance_track.rs` | [`BalanceTrack`], [`BalancePass`]: the CoM kept over the support along time |
 //! | `contacts.rs` | [`find_contacts`]: foot contacts found (low and slow), pinned ([`contact_tracks`]) |
 //! | `footskate.rs` | [`foot_skate`] (Kovar et al. 2002) and [`largest_step`] (pops) |
 //! | `cleanup.rs` | [`clean_up`]: contacts found, pinned, solved, skate before and after |
@@ -41,6 +42,7 @@
 //! pass through its keys); everything else interpolates.
 
 mod bake;
+mod balance_track;
 mod bezier;
 mod block_cholesky;
 mod bspline;
@@ -72,9 +74,10 @@ mod tridiagonal;
 mod curve_props;
 
 pub use bake::{
-    BakeMetrics, Baked, GIMBAL_WARNING_TOLERANCE, GOAL_MISS_TOLERANCE, GimbalWarning, GoalError,
-    PinDrift, SolveStats, bake, bake_plain, bake_until,
+    BakeMetrics, Baked, FramePass, GIMBAL_WARNING_TOLERANCE, GOAL_MISS_TOLERANCE, GimbalWarning,
+    GoalError, PinDrift, SolveStats, bake, bake_plain, bake_until, bake_with_pass,
 };
+pub use balance_track::{BalanceDrift, BalancePass, BalanceTrack};
 pub use budget::{
     DEFAULT_MAX_JOINT_FRAMES, FrameBudgetError, check_joint_frames, grid_frames, max_joint_frames,
     set_max_joint_frames,

@@ -1,0 +1,519 @@
+//! Balance along time: [`BalanceTrack`] (`balance over l_sole, r_sole during 1s..3s`) keeps
+//! the centre of mass's ground projection inside the support polygon of chosen points (or
+//! above a point) on every frame of its range, and [`BalancePass`] does it in the bake.
+//!
+//! # Where it sits in a frame
+//! The baker first solves the frame's pins and goals (the frame solver, [`super::bake`]);
+//! the pass then measures the CoM. Inside the support (within the track's tolerance) the
+//! frame is left alone: balance is an inequality, inactive where it already holds. Outside,
+//! the frame is solved again by the task-priority solver ([`PrioritySolver`], Siciliano &
+//! Slotine 1991) with the frame's goals and pins at level 0, each support point held where
+//! the first solve put it (a foot that carries the body does not slide to balance it), and
+//! the balance one level below ([`BalanceTask`]), so it only uses the motion that leaves
+//! the pins where they are. The result is kept only when no level-0 goal ends farther from
+//! its target than it was (or than [`HOLD_SLACK`]) and the CoM came closer to the support;
+//! otherwise the first solve's frame stays and the metrics say how far outside it is.
+//! The solver runs without random restarts: a restart may land in another pose family,
+//! and neighbouring frames must not jump between families.
+
+use super::AnimError;
+use super::bake::FramePass;
+use super::frame_solver::FrameGoal;
+use crate::fk::{WorldTransforms, forward};
+use crate::ik::balance::{BalanceTask, MassModel, Support, support};
+use crate::ik::{IkTask, PrioritySolver, TaskTarget};
+use crate::pose::Pose;
+use crate::skeleton::{PointId, Skeleton};
+
+/// How far the balance solve may leave a level-0 goal from its target before its frame is
+/// refused (m), when the goal was closer than that before: a tenth of
+/// [`super::GOAL_MISS_TOLERANCE`], so a pin that held still counts as held.
+pub const HOLD_SLACK: f64 = super::GOAL_MISS_TOLERANCE / 10.0;
+
+/// Default largest distance of the CoM's ground projection from the support that counts as
+/// inside (m): the balance task's own default ([`BalanceTask::new`]).
+pub const DEFAULT_BALANCE_TOLERANCE: f64 = 1e-4;
+
+/// A balance goal over a time range `[start, end]` (s) of a clip.
+///
+/// # Invariants
+/// `start <= end`, both finite; `tolerance > 0` and finite; a polygon support has at least
+/// one point of the skeleton, a point support is finite.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BalanceTrack {
+    support: Support,
+    start: f64,
+    end: f64,
+    tolerance: f64,
+}
+
+impl BalanceTrack {
+    /// Balance over `support` on `[start, end]` (s), inside when the distance is at most
+    /// `tolerance` (m; `None`: [`DEFAULT_BALANCE_TOLERANCE`]).
+    ///
+    /// # Errors
+    /// [`AnimError::BadBalanceTrack`] for a non-finite or reversed range, a tolerance that is
+    /// not positive and finite, an empty polygon, a point outside `skeleton` or a
+    /// non-finite support point.
+    pub fn new(
+        skeleton: &Skeleton,
+        start: f64,
+        end: f64,
+        support: Support,
+        tolerance: Option<f64>,
+    ) -> Result<Self, AnimError> {
+        let tolerance = tolerance.unwrap_or(DEFAULT_BALANCE_TOLERANCE);
+        let bad = |why| Err(AnimError::BadBalanceTrack { start, end, why });
+        if !(start.is_finite() && end.is_finite() && start <= end) {
+            return bad("the range needs finite times with start <= end");
+        }
+        if !(tolerance.is_finite() && tolerance > 0.0) {
+            return bad("the tolerance must be a positive finite number of metres");
+        }
+        match &support {
+            Support::Point(p) if !p.is_finite() => return bad("the support point is not finite"),
+            Support::Polygon(v) if v.is_empty() => {
+                return bad("a support polygon needs at least one point");
+            }
+            Support::Polygon(v) if !v.iter().all(|&p| known(skeleton, p)) => {
+                return bad("a support point is not in the skeleton");
+            }
+            _ => {}
+        }
+        Ok(Self {
+            support,
+            start,
+            end,
+            tolerance,
+        })
+    }
+
+    /// The range `[start, end]` (s).
+    #[must_use]
+    pub fn range(&self) -> [f64; 2] {
+        [self.start, self.end]
+    }
+
+    /// The support.
+    #[must_use]
+    pub fn support(&self) -> &Support {
+        &self.support
+    }
+
+    /// Largest distance from the support that counts as inside (m).
+    #[must_use]
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance
+    }
+
+    /// Whether `t` (s) lies in the range, or, in a clip looping with `period` (s; not finite
+    /// = no loop), in the same range one period earlier or later.
+    #[must_use]
+    pub fn holds_at(&self, t: f64, period: f64) -> bool {
+        let inside = |t: f64| (self.start..=self.end).contains(&t);
+        inside(t)
+            || (period.is_finite() && period > 0.0 && (inside(t - period) || inside(t + period)))
+    }
+
+    /// The distance of the CoM's ground projection from the support in the pose `world`
+    /// holds (m; 0 inside the polygon).
+    #[must_use]
+    pub fn distance(&self, masses: &MassModel, world: &WorldTransforms) -> f64 {
+        let com = support::ground(masses.com(world));
+        match &self.support {
+            Support::Point(p) => (com - support::ground(*p)).length(),
+            Support::Polygon(points) => {
+                let ground: Vec<_> = points
+                    .iter()
+                    .map(|&p| support::ground(world.position(p)))
+                    .collect();
+                support::distance(&support::convex_hull(&ground), com)
+            }
+        }
+    }
+}
+
+fn known(skeleton: &Skeleton, p: PointId) -> bool {
+    match p {
+        PointId::Joint(j) => j.index() < skeleton.len(),
+        PointId::Effector(e) => e.index() < skeleton.effectors().len(),
+    }
+}
+
+/// How well a balance track held, measured on the baked frames of its range.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BalanceDrift {
+    /// Index of the track in the pass's list.
+    pub track: usize,
+    /// The support as written: the points' names, or `(x, y, z)` for a point.
+    pub support: Vec<String>,
+    /// The track's range `[start, end]` (s): the range measured.
+    pub range: [f64; 2],
+    /// The track's tolerance (m).
+    pub tolerance: f64,
+    /// Frames measured (those inside the range).
+    pub frames: usize,
+    /// Largest distance of the CoM's ground projection from the support (m).
+    pub distance_max: f64,
+    /// Time of the frame with the largest distance (s); the range's start without frames.
+    pub worst_time: f64,
+    /// Frames where the distance exceeds the tolerance.
+    pub frames_outside: usize,
+    /// The largest distance on the frames as the pins and goals left them, before the
+    /// balance solve (m): what the balance corrected.
+    pub distance_max_without: f64,
+    /// Frames the balance solve changed.
+    pub frames_balanced: usize,
+}
+
+/// The bake's balance step ([`FramePass`]): see the module docs.
+#[derive(Debug, Clone)]
+pub struct BalancePass {
+    masses: MassModel,
+    tracks: Vec<BalanceTrack>,
+    tasks: Vec<BalanceTask>,
+    solver: PrioritySolver,
+    drift: Vec<BalanceDrift>,
+    trial: Option<(Pose, WorldTransforms)>,
+}
+
+impl BalancePass {
+    /// The pass of `tracks` on `skeleton` with the segment masses `masses`.
+    #[must_use]
+    pub fn new(skeleton: &Skeleton, masses: MassModel, tracks: Vec<BalanceTrack>) -> Self {
+        let tasks = tracks
+            .iter()
+            .map(|t| {
+                let mut task = BalanceTask::new(masses.clone(), t.support.clone()).with_priority(1);
+                task.tolerance = t.tolerance;
+                task
+            })
+            .collect();
+        let drift = tracks
+            .iter()
+            .enumerate()
+            .map(|(k, t)| BalanceDrift {
+                track: k,
+                support: support_names(skeleton, &t.support),
+                range: t.range(),
+                tolerance: t.tolerance,
+                frames: 0,
+                distance_max: 0.0,
+                worst_time: t.start,
+                frames_outside: 0,
+                distance_max_without: 0.0,
+                frames_balanced: 0,
+            })
+            .collect();
+        Self {
+            masses,
+            tracks,
+            tasks,
+            solver: PrioritySolver {
+                restarts: 0,
+                ..PrioritySolver::default()
+            },
+            drift,
+            trial: None,
+        }
+    }
+
+    /// What each track achieved, in track order.
+    #[must_use]
+    pub fn into_drift(self) -> Vec<BalanceDrift> {
+        self.drift
+    }
+
+    /// Solves the frame `pose` again with `goals` and the holds at level 0 and track `k`'s
+    /// balance at level 1; keeps the result as the module docs say. Returns whether it did.
+    ///
+    /// # Errors
+    /// The solver's refusal of the tasks (invalid input).
+    fn rebalance(
+        &mut self,
+        skeleton: &Skeleton,
+        k: usize,
+        pose: &mut Pose,
+        goals: &[FrameGoal],
+        world: &mut WorldTransforms,
+    ) -> Result<bool, crate::ik::IkError> {
+        let before = self.tracks[k].distance(&self.masses, world);
+        let mut tasks: Vec<IkTask> = goals.iter().map(goal_task).collect();
+        if let Support::Polygon(points) = &self.tracks[k].support {
+            for &p in points {
+                if !goals.iter().any(|g| g.effector == p) {
+                    tasks.push(IkTask::position(p, world.position(p)));
+                }
+            }
+        }
+        let miss = |w: &WorldTransforms| {
+            tasks
+                .iter()
+                .filter_map(|task| match task.target {
+                    TaskTarget::Position(p) | TaskTarget::Pose { position: p, .. } => {
+                        Some(w.position(task.effector).distance(p))
+                    }
+                    _ => None,
+                })
+                .fold(0.0_f64, f64::max)
+        };
+        let miss_before = miss(world);
+        let (trial, trial_world) = self
+            .trial
+            .get_or_insert_with(|| (pose.clone(), WorldTransforms::new(skeleton)));
+        trial.clone_from(pose);
+        self.solver
+            .solve_balanced(skeleton, trial, &tasks, &self.tasks[k])?;
+        forward(skeleton, trial, trial_world);
+        let after = self.tracks[k].distance(&self.masses, trial_world);
+        let kept = after < before && miss(trial_world) <= miss_before.max(HOLD_SLACK);
+        if kept {
+            pose.clone_from(trial);
+            world.clone_from(trial_world);
+        }
+        Ok(kept)
+    }
+}
+
+/// A frame goal as a level-0 task: its target, with its orientation, weight, tolerance and
+/// chain.
+fn goal_task(g: &FrameGoal) -> IkTask {
+    let target = match g.settings.orient {
+        Some(orientation) => TaskTarget::Pose {
+            position: g.target_world,
+            orientation,
+        },
+        None => TaskTarget::Position(g.target_world),
+    };
+    let mut task = IkTask::new(g.effector, target).with_weight(g.weight);
+    if let Some(tol) = g.settings.tolerance {
+        task.position_tolerance = tol;
+    }
+    if let Some(from) = g.settings.chain_from {
+        task = task.from_joint(from);
+    }
+    task
+}
+
+/// The support as written: point names, or the point's coordinates.
+fn support_names(skeleton: &Skeleton, s: &Support) -> Vec<String> {
+    match s {
+        Support::Point(p) => vec![format!("({}, {}, {})", p.x, p.y, p.z)],
+        Support::Polygon(points) => points
+            .iter()
+            .map(|&p| super::ik_track::point_name(skeleton, p))
+            .collect(),
+    }
+}
+
+impl FramePass for BalancePass {
+    fn after_solve(
+        &mut self,
+        skeleton: &Skeleton,
+        t: f64,
+        period: f64,
+        pose: &mut Pose,
+        goals: &[FrameGoal],
+        world: &mut WorldTransforms,
+    ) -> Result<(), AnimError> {
+        for k in 0..self.tracks.len() {
+            if !self.tracks[k].holds_at(t, period) {
+                continue;
+            }
+            let before = self.tracks[k].distance(&self.masses, world);
+            let d = &mut self.drift[k];
+            d.distance_max_without = d.distance_max_without.max(before);
+            if before <= self.tracks[k].tolerance {
+                continue;
+            }
+            let kept = self
+                .rebalance(skeleton, k, pose, goals, world)
+                .map_err(|e| AnimError::Solver {
+                    time: t,
+                    message: e.to_string(),
+                })?;
+            self.drift[k].frames_balanced += usize::from(kept);
+        }
+        // Measured once every track has run: on the frame as it is baked.
+        for (track, d) in self.tracks.iter().zip(&mut self.drift) {
+            if !track.holds_at(t, period) {
+                continue;
+            }
+            let dist = track.distance(&self.masses, world);
+            d.frames += 1;
+            if dist > d.distance_max {
+                d.distance_max = dist;
+                d.worst_time = t;
+            }
+            d.frames_outside += usize::from(dist > track.tolerance);
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use crate::anim::{Clip, IkFrameSolver, IkTarget, IkTrack, bake_with_pass};
+    use crate::ik::Cancel;
+    use crate::skeleton::{JointDef, JointKind, SkeletonBuilder};
+    use glam::DVec3;
+
+    /// A stick figure on two feet: a root (pelvis, free to move) at 1 m, two legs of
+    /// hinges to soles 0.2 m apart on X, and a torso that leans forward (+Z) about X.
+    fn figure() -> Skeleton {
+        let mut b = SkeletonBuilder::new("fig");
+        let root = b.add_root("pelvis", DVec3::new(0.0, 1.0, 0.0)).unwrap();
+        for (side, x) in [("l", 0.1), ("r", -0.1)] {
+            let hip = b
+                .add_joint(
+                    root,
+                    JointDef::new(
+                        format!("{side}_hip"),
+                        JointKind::Hinge { axis: DVec3::X },
+                        DVec3::new(x, 0.0, 0.0),
+                    ),
+                )
+                .unwrap();
+            let knee = b
+                .add_joint(
+                    hip,
+                    JointDef::new(
+                        format!("{side}_knee"),
+                        JointKind::Hinge { axis: DVec3::X },
+                        DVec3::new(0.0, -0.5, 0.0),
+                    ),
+                )
+                .unwrap();
+            b.add_effector(knee, format!("{side}_sole"), DVec3::new(0.0, -0.5, 0.0))
+                .unwrap();
+        }
+        let torso = b
+            .add_joint(
+                root,
+                JointDef::new("torso", JointKind::Hinge { axis: DVec3::X }, DVec3::ZERO),
+            )
+            .unwrap();
+        b.add_effector(torso, "head", DVec3::new(0.0, 0.8, 0.0))
+            .unwrap();
+        b.build().unwrap()
+    }
+
+    fn masses(s: &Skeleton) -> MassModel {
+        let j = |n: &str| s.find(n).unwrap();
+        MassModel::new(
+            s,
+            &[
+                (j("pelvis"), 10.0, None),
+                (j("torso"), 40.0, Some(DVec3::new(0.0, 0.5, 0.0))),
+                (j("l_hip"), 8.0, None),
+                (j("r_hip"), 8.0, None),
+            ],
+        )
+        .unwrap()
+    }
+
+    /// The torso leaning forward by 60 degrees from 0.5 s on: its CoM leaves the line
+    /// between the soles unless something moves the pelvis back.
+    fn lean_clip(s: &Skeleton) -> Clip {
+        let rest = Pose::rest(s);
+        let mut lean = rest.clone();
+        lean.set_coords(s, s.find("torso").unwrap(), &[60f64.to_radians()])
+            .unwrap();
+        clip_of(s, &[(0.0, &rest), (0.5, &lean), (1.0, &lean)])
+    }
+
+    fn clip_of(s: &Skeleton, keys: &[(f64, &Pose)]) -> Clip {
+        let mut b = crate::anim::ClipBuilder::new(s, "c");
+        for (t, p) in keys {
+            b.key_pose(*t, p).unwrap();
+        }
+        b.build().unwrap()
+    }
+
+    #[test]
+    fn the_com_stays_over_the_pinned_feet_and_the_pins_hold() {
+        let s = figure();
+        let clip = lean_clip(&s);
+        let soles: Vec<PointId> = ["l_sole", "r_sole"]
+            .iter()
+            .map(|n| s.find_point(n).unwrap())
+            .collect();
+        let pins: Vec<IkTrack> = soles
+            .iter()
+            .map(|&p| IkTrack::new(&s, p, 0.0, 1.0, IkTarget::Pin).unwrap())
+            .collect();
+        let m = masses(&s);
+        let track = BalanceTrack::new(&s, 0.0, 1.0, Support::Polygon(soles.clone()), None).unwrap();
+        let mut pass = BalancePass::new(&s, m.clone(), vec![track.clone()]);
+        let mut solver = IkFrameSolver::default();
+        let baked = bake_with_pass(
+            &s,
+            &clip,
+            20.0,
+            &pins,
+            &mut solver,
+            &Cancel::never(),
+            Some(&mut pass),
+        )
+        .unwrap();
+        let drift = pass.into_drift();
+        assert!(drift[0].distance_max_without > 0.05, "{drift:?}");
+        assert!(drift[0].frames_balanced > 0);
+        // Every frame recomputed from the baked pose, not from the pass's report.
+        let mut w = WorldTransforms::new(&s);
+        for f in &baked.frames {
+            forward(&s, f, &mut w);
+            assert!(track.distance(&m, &w) <= 1e-4 + 1e-9);
+        }
+        for p in &baked.metrics.pins {
+            assert!(p.drift_max < HOLD_SLACK, "{p:?}");
+        }
+        assert_eq!(drift[0].frames, baked.frames.len());
+        assert_eq!(drift[0].frames_outside, 0);
+    }
+
+    #[test]
+    fn inside_the_support_the_frame_is_left_alone() {
+        let s = figure();
+        let rest = Pose::rest(&s);
+        let clip = clip_of(&s, &[(0.0, &rest), (1.0, &rest)]);
+        let head = s.find_point("pelvis").unwrap();
+        // Above the pelvis's own ground point: the rest CoM is there already.
+        let m = masses(&s);
+        let mut w = WorldTransforms::new(&s);
+        forward(&s, &Pose::rest(&s), &mut w);
+        let track =
+            BalanceTrack::new(&s, 0.0, 1.0, Support::Point(w.position(head)), Some(0.01)).unwrap();
+        let mut pass = BalancePass::new(&s, m, vec![track]);
+        let baked = bake_with_pass(
+            &s,
+            &clip,
+            10.0,
+            &[],
+            &mut IkFrameSolver::default(),
+            &Cancel::never(),
+            Some(&mut pass),
+        )
+        .unwrap();
+        let plain = crate::anim::bake_plain(&s, &clip, 10.0).unwrap();
+        assert_eq!(baked.frames, plain.frames);
+        assert_eq!(pass.into_drift()[0].frames_balanced, 0);
+    }
+
+    #[test]
+    fn bad_tracks_are_refused() {
+        let s = figure();
+        let p = Support::Point(DVec3::ZERO);
+        assert!(BalanceTrack::new(&s, 1.0, 0.0, p.clone(), None).is_err());
+        assert!(BalanceTrack::new(&s, f64::NAN, 1.0, p.clone(), None).is_err());
+        assert!(BalanceTrack::new(&s, 0.0, 1.0, p, Some(0.0)).is_err());
+        assert!(BalanceTrack::new(&s, 0.0, 1.0, Support::Polygon(vec![]), None).is_err());
+        assert!(BalanceTrack::new(&s, 0.0, 1.0, Support::Point(DVec3::NAN), None).is_err());
+        let outside = Support::Polygon(vec![PointId::Effector(
+            crate::skeleton::EffectorId::from_index(99),
+        )]);
+        assert!(BalanceTrack::new(&s, 0.0, 1.0, outside, None).is_err());
+    }
+}
