@@ -239,6 +239,7 @@ fn walk(s: &Skeleton, seconds: f64, fps: f64) -> BakedAnimation {
         pins: Vec::new(),
         goals: Vec::new(),
         contacts: Vec::new(),
+        balance: Vec::new(),
     }
 }
 
@@ -278,6 +279,7 @@ fn walk_kin(seconds: f64) -> Model {
         pins: Vec::new(),
         goals: Vec::new(),
         contacts: Vec::new(),
+        balance: Vec::new(),
         ..cycle
     }];
     model

@@ -58,6 +58,9 @@ animation wave on arm {
   pin hand, tail auto(height: 2cm, speed: 0.3m/s, blend: 3f,)
   pin tail auto
   pin tail auto ( )
+  balance over tail, hand tolerance 1mm during 0s..0.5s
+  balance over (0, 0, 0.1) during 12f..1s
+  balance over hand weight 2 priority 1 during 1s..1.5s
   clamp
 }
 "#;

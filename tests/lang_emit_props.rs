@@ -210,6 +210,7 @@ fn random_program(seed: i64, joints: i64, rng: &mut Rng, mode: InterpMode) -> Pr
         ik: Vec::new(),
         pins: Vec::new(),
         auto_pins: Vec::new(),
+        balance: Vec::new(),
         origin: HERE,
     };
     for id in s.joint_ids() {

@@ -288,6 +288,22 @@ fn completion_by_context() {
             .map(String::as_str),
         Some("hand")
     );
+    // `balance over`: the support points, effectors first, after `over` and each comma;
+    // `balance` itself is a statement of animations and solves.
+    assert_eq!(
+        complete(&mut c, &format!("{anim}\n  balance "), "\n}\n"),
+        ["over"]
+    );
+    for line in ["balance over ", "balance over hand, "] {
+        let got = complete(&mut c, &format!("{anim}\n  {line}"), "\n}\n");
+        assert_eq!(got.first().map(String::as_str), Some("hand"), "{line}");
+        assert_eq!(got.len(), 8, "{line}");
+    }
+    assert!(complete(&mut c, &format!("{anim}\n  "), "\n}\n").contains(&"balance".to_owned()));
+    assert!(
+        complete(&mut c, &format!("{head}solve s from reach {{\n  "), "\n}\n")
+            .contains(&"balance".to_owned())
+    );
     assert_eq!(
         complete(
             &mut c,

@@ -135,6 +135,7 @@ fn take(model: &Model, options: &ExportOptions) -> Result<(usize, BakedAnimation
         pins: Vec::new(),
         goals: Vec::new(),
         contacts: Vec::new(),
+        balance: Vec::new(),
     };
     let anim = if let Some(name) = &options.animation {
         named_animation(model, name)?.clone()

@@ -153,6 +153,7 @@ impl ImportedAnimation {
             pins: Vec::new(),
             goals: Vec::new(),
             contacts: Vec::new(),
+            balance: Vec::new(),
         }
     }
 }

@@ -153,6 +153,7 @@ pub fn resample_until(
         pins: anim.pins.clone(),
         goals: anim.goals.clone(),
         contacts: anim.contacts.clone(),
+        balance: anim.balance.clone(),
     })
 }
 

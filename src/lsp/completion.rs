@@ -37,8 +37,16 @@ enum Offer {
 
 const SKELETON_BODY: &[&str] = &["joint", "effector", "root", "at", "rest", "limits"];
 const JOINT_TYPES: &[&str] = &["hinge", "universal", "gimbal", "free", "translational"];
-const ANIMATION_BODY: &[&str] = &["fps", "loop", "clamp", "interpolate", "ik", "pin"];
-const SOLVE_BODY: &[&str] = &["ik"];
+const ANIMATION_BODY: &[&str] = &[
+    "fps",
+    "loop",
+    "clamp",
+    "interpolate",
+    "ik",
+    "pin",
+    "balance",
+];
+const SOLVE_BODY: &[&str] = &["ik", "balance"];
 const TOP: &[&str] = &["import", "let", "skeleton", "pose", "solve", "animation"];
 const GOAL_OPTIONS: &[&str] = &[
     "orient",
@@ -96,12 +104,20 @@ fn offers(ctx: &Context<'_>, src: &str) -> Vec<Offer> {
     match prev {
         "using" => return vec![Offer::Methods],
         "ease" => return vec![Offer::Easings],
-        "ik" | "pin" => {
+        // `balance over A, B`: the support points, effectors (soles, toe tips) first.
+        "ik" | "pin" | "over" => {
             return vec![Offer::Joints {
                 effectors_first: true,
                 star: false,
             }];
         }
+        "," if in_balance_list(ctx) => {
+            return vec![Offer::Joints {
+                effectors_first: true,
+                star: false,
+            }];
+        }
+        "balance" => return vec![Offer::Keywords(&["over"])],
         "chain" => {
             return vec![Offer::Joints {
                 effectors_first: false,
@@ -161,6 +177,21 @@ fn in_auto(ctx: &Context<'_>) -> bool {
         .last()
         .and_then(|&open| ctx.item.get(open.checked_sub(1)?))
         .is_some_and(|t| t.text == "auto")
+}
+
+/// Whether the cursor follows `balance over A, B,`: a list of support points.
+fn in_balance_list(ctx: &Context<'_>) -> bool {
+    let mut k = 0;
+    while let Some(t) = ctx.back(k) {
+        match t.text {
+            "over" => return ctx.back(k + 1).is_some_and(|b| b.text == "balance"),
+            "," => {}
+            w if context::is_word(w) => {}
+            _ => return false,
+        }
+        k += 1;
+    }
+    false
 }
 
 /// Whether the innermost open parenthesis follows `retarget "FILE"`.

@@ -117,6 +117,7 @@ pub fn write_motion(
                     pins: pin_metrics(name, baked),
                     goals: Vec::new(),
                     contacts: Vec::new(),
+                    balance: Vec::new(),
                 }],
             };
             crate::export::write_model(&model, output, &crate::export::ExportOptions::default())

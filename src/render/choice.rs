@@ -225,6 +225,7 @@ mod tests {
                 pins: vec![],
                 goals: vec![],
                 contacts: vec![],
+                balance: Vec::new(),
             }],
             skeletons: vec![s],
         }

@@ -142,6 +142,15 @@ pub fn model_json(model: &Model, metrics: bool) -> Value {
                 "range": [num(c.range[0]), num(c.range[1])], "frames": c.frames,
             }));
         }
+        for b in &a.balance {
+            balances.push(json!({
+                "animation": b.animation, "support": b.support,
+                "range": [num(b.range[0]), num(b.range[1])], "frames": b.frames, "unit": "m",
+                "tolerance": num(b.tolerance), "distance_max": num(b.distance_max),
+                "worst_time": num(b.worst_time), "frames_outside": b.frames_outside,
+                "distance_max_without": num(b.distance_max_without),
+            }));
+        }
         for g in &a.goals {
             goals.push(json!({
                 "animation": g.animation, "effector": g.effector,

@@ -105,6 +105,21 @@ pub fn summary(model: &Model) -> String {
                 g.frames_missed
             );
         }
+        for b in &a.balance {
+            let _ = writeln!(
+                out,
+                "  balance over {} {:.3}..{:.3} s: CoM {:.2e} m from the support at worst (at {:.3} s) over {} frames, {} outside {:.0e} m (without the balance {:.2e} m)",
+                b.support.join(", "),
+                b.range[0],
+                b.range[1],
+                b.distance_max,
+                b.worst_time,
+                b.frames,
+                b.frames_outside,
+                b.tolerance,
+                b.distance_max_without
+            );
+        }
     }
     out
 }
@@ -132,7 +147,10 @@ pub fn eval_text(model: &Model, metrics: bool) -> String {
             .lines()
             .filter(|l| {
                 let l = l.trim_start();
-                !(l.starts_with("pin ") || l.starts_with("contact ") || l.starts_with("balance: "))
+                !(l.starts_with("pin ")
+                    || l.starts_with("contact ")
+                    || l.starts_with("balance: ")
+                    || l.starts_with("balance over "))
             })
             .map(|l| format!("{l}\n"))
             .collect();
@@ -201,6 +219,7 @@ mod tests {
                 }],
                 goals: vec![],
                 contacts: vec![],
+                balance: Vec::new(),
             }],
             skeletons: vec![s],
             masses: vec![],

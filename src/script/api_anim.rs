@@ -396,6 +396,7 @@ fn save_animation(a: &AnimHandle, s: &SharedSink) -> RhaiResult<()> {
             pins: Vec::new(),
             goals: Vec::new(),
             contacts: Vec::new(),
+            balance: Vec::new(),
         };
         return lock(s).add_animation(anim);
     }
@@ -415,6 +416,7 @@ fn save_animation(a: &AnimHandle, s: &SharedSink) -> RhaiResult<()> {
         pins: Vec::new(),
         goals: Vec::new(),
         contacts: Vec::new(),
+        balance: Vec::new(),
     };
     st.saved = true;
     lock(s).add_animation(anim)

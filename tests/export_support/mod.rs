@@ -199,6 +199,7 @@ pub fn walk(skeleton: &Skeleton, seconds: f64, fps: f64) -> BakedAnimation {
         pins: Vec::new(),
         goals: Vec::new(),
         contacts: Vec::new(),
+        balance: Vec::new(),
     }
 }
 

@@ -12,8 +12,8 @@ use crate::lang::check::expr::{Env, Poison, Sink, V, scalar, time, vec3};
 use crate::lang::check::goal::{goal, positive};
 use crate::lang::check::pose::{REST, body, find_joint};
 use crate::lang::check::program::{
-    AnimationDef, AutoPinDef, IkTrackDef, JointKindDef, KeyDef, KeyValueDef, Origin, PinDef,
-    SkeletonDef, TargetDef,
+    AnimationDef, AutoPinDef, BalanceTrackDef, IkTrackDef, JointKindDef, KeyDef, KeyValueDef,
+    Origin, PinDef, SkeletonDef, TargetDef,
 };
 use crate::lang::check::value::fmt_num;
 use crate::lang::check::{Checker, Namespace};
@@ -136,6 +136,22 @@ impl Checker<'_> {
                         blend,
                         origin,
                     });
+                }
+            }
+            AnimStmt::Balance {
+                balance, during, ..
+            } => {
+                let b = crate::lang::check::balance::balance(sk, balance, st.file, &env, sink);
+                let only = crate::lang::check::balance::animation_options(balance, sink);
+                let range = time_range(during, &env, sink);
+                if let (Ok(b), Ok(()), Ok(range)) = (b, only, range) {
+                    let _ = crate::lang::check::balance::no_overlap(
+                        &st.def.balance,
+                        range,
+                        during.span,
+                        sink,
+                    );
+                    st.def.balance.push(BalanceTrackDef { balance: b, range });
                 }
             }
             AnimStmt::PinAuto {
@@ -263,6 +279,7 @@ impl AnimState {
             ik: Vec::new(),
             pins: Vec::new(),
             auto_pins: Vec::new(),
+            balance: Vec::new(),
             origin: Origin {
                 file,
                 span: a.name.span,

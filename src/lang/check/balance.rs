@@ -3,6 +3,9 @@
 //! passes here is what [`crate::ik::balance::MassModel::new`], [`crate::ik::BalanceTask`]
 //! and [`crate::ik::PrioritySolver`] accept: positive finite masses, finite centres, at
 //! least one mass on the skeleton, support points of the skeleton, one balance per solve.
+//! In an animation (`balance over A, B [tolerance T] during t0..t1`,
+//! [`crate::anim::BalanceTrack`]) the balance is solved below the pins and goals, so it takes
+//! a tolerance only, and two balances may not hold at the same time.
 
 use glam::DVec3;
 
@@ -10,7 +13,7 @@ use crate::lang::ast::{Balance, BalanceSupport, Expr, GoalOption, Mass, Span};
 use crate::lang::check::expr::{Env, Poison, Sink, V, length, quantity, scalar, vec3};
 use crate::lang::check::goal::{positive, positive_weight};
 use crate::lang::check::pose::find_joint;
-use crate::lang::check::program::{BalanceDef, Origin, SkeletonDef, SupportDef};
+use crate::lang::check::program::{BalanceDef, BalanceTrackDef, Origin, SkeletonDef, SupportDef};
 use crate::lang::check::value::{Dim, fmt_num};
 use crate::lang::diag::LangError;
 
@@ -179,4 +182,63 @@ pub(crate) fn no_priority_in_animation(g: &crate::lang::ast::Goal, sink: &mut Si
             });
         }
     }
+}
+
+/// The options an animation's balance takes: `tolerance` only. Its level is fixed (below the
+/// animation's pins and goals) and it is alone on it, so `weight` and `priority` would be
+/// accepted and do nothing.
+pub(crate) fn animation_options(b: &Balance, sink: &mut Sink) -> V<()> {
+    let mut bad = false;
+    for o in &b.options {
+        if matches!(o, GoalOption::Weight(..) | GoalOption::Priority(..)) {
+            sink.errors.push(LangError::Value {
+                message: format!(
+                    "`{}` does not apply to an animation's `balance`: it is solved below the \
+                     animation's pins and goals, alone on its level",
+                    o.keyword()
+                ),
+                label: "not in an animation".to_owned(),
+                span: o.span().into(),
+                help: Some(format!(
+                    "remove `{}`; `tolerance` sets how far outside the support counts as \
+                     balanced",
+                    o.keyword()
+                )),
+            });
+            bad = true;
+        }
+    }
+    if bad { Err(Poison) } else { Ok(()) }
+}
+
+/// Two balances of one animation may not hold at the same time: the later one's solve would
+/// undo the earlier one's.
+pub(crate) fn no_overlap(
+    earlier: &[BalanceTrackDef],
+    range: (f64, f64),
+    span: Span,
+    sink: &mut Sink,
+) -> V<()> {
+    let Some(other) = earlier
+        .iter()
+        .find(|o| o.range.0 < range.1 && range.0 < o.range.1)
+    else {
+        return Ok(());
+    };
+    sink.push(LangError::Value {
+        message: format!(
+            "this balance's range {} s..{} s overlaps another balance's {} s..{} s",
+            fmt_num(range.0),
+            fmt_num(range.1),
+            fmt_num(other.range.0),
+            fmt_num(other.range.1)
+        ),
+        label: "overlapping balance".to_owned(),
+        span: span.into(),
+        help: Some(
+            "one balance holds at a time: split the ranges, or list every support point in one \
+             `balance over`"
+                .to_owned(),
+        ),
+    })
 }

@@ -290,6 +290,8 @@ pub struct AnimationDef {
     pub pins: Vec<PinDef>,
     /// Effectors pinned over the contacts found in the motion (`pin A, B auto(..)`).
     pub auto_pins: Vec<AutoPinDef>,
+    /// The centre of mass kept over a support over time ranges (`balance over .. during`).
+    pub balance: Vec<BalanceTrackDef>,
     /// Where it is declared.
     pub origin: Origin,
 }
@@ -343,6 +345,16 @@ pub struct AutoPinDef {
     pub params: crate::anim::ContactParams,
     /// Where it is written.
     pub origin: Origin,
+}
+
+/// `balance over A, B [tolerance T] during t0..t1`: the support and tolerance (its weight
+/// and priority are the defaults: an animation's balance is solved below its pins and goals).
+#[derive(Clone, Debug)]
+pub struct BalanceTrackDef {
+    /// The support, tolerance and origin.
+    pub balance: BalanceDef,
+    /// Start and end of the range (seconds).
+    pub range: (f64, f64),
 }
 
 /// `pin EFF during t0..t1 [blend T]`.

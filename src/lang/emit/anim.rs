@@ -1,6 +1,6 @@
 //! A checked animation ([`AnimationDef`]) as an `animation NAME on SKELETON { ... }` item:
 //! `fps`, `loop`, the interpolation statements, the keys (with their easing and segment
-//! interpolation), then the IK goals and pins over their time ranges.
+//! interpolation), then the IK goals, pins and balances over their time ranges.
 
 use super::goal::goal;
 use super::layout::Layout;
@@ -93,7 +93,7 @@ pub(super) fn animation(
     }
 }
 
-/// The IK goals and pins over their time ranges.
+/// The IK goals, pins and balances over their time ranges.
 fn tracks(
     a: &AnimationDef,
     names: &AnimNames<'_>,
@@ -119,6 +119,15 @@ fn tracks(
             during: range(pin.range, nums),
             blend: (pin.blend != 0.0).then(|| nums.seconds(pin.blend)),
             span: layout.leaf(),
+        });
+    }
+    for (k, b) in a.balance.iter().enumerate() {
+        nums.here = format!("animation {}, balance {k}", a.name);
+        let span = layout.leaf();
+        stmts.push(AnimStmt::Balance {
+            balance: super::goal::balance(&b.balance, names.joints, nums, span),
+            during: range(b.range, nums),
+            span,
         });
     }
     for (k, auto) in a.auto_pins.iter().enumerate() {

@@ -125,6 +125,7 @@ pub fn keyed_animation(
         ik: Vec::new(),
         pins: Vec::new(),
         auto_pins: Vec::new(),
+        balance: Vec::new(),
         origin: NOWHERE,
     }
 }

@@ -124,6 +124,18 @@ pub struct BakeRequest<'a> {
     pub pins: Vec<PinRequest>,
     /// Effectors pinned over the contacts found in the keyed motion.
     pub auto_pins: Vec<AutoPinRequest>,
+    /// The centre of mass kept over a support over time ranges.
+    pub balance: Vec<BalanceTrackRequest>,
+}
+
+/// `balance over .. [tolerance T] during t0..t1` lowered ([`crate::anim::BalanceTrack`]).
+#[derive(Clone, Debug)]
+pub struct BalanceTrackRequest {
+    /// The masses, support and tolerance (weight and priority are unused: the balance is
+    /// solved below the pins and goals).
+    pub balance: BalanceRequest,
+    /// `(t0, t1)`, seconds.
+    pub range: (f64, f64),
 }
 
 /// `ik ... during t0..t1 [blend T]` lowered.

@@ -16,7 +16,9 @@ use crate::lang::ast::InterpMode;
 use crate::lang::eval::backend::{
     Backend, BakeRequest, GoalRequest, KeyRequest, KeyframeRequest, SolveRequest, TargetRequest,
 };
-use crate::model::{BakedAnimation, ContactMetric, GoalMetric, PinMetric, SolveSummary};
+use crate::model::{
+    BakedAnimation, BalanceMetric, ContactMetric, GoalMetric, PinMetric, SolveSummary,
+};
 use crate::pose::Pose;
 use crate::skeleton::{JointId, JointKind};
 
@@ -115,10 +117,26 @@ impl Backend for CoreBackend {
         let contacts = auto_pins(req, &clip, fps, &mut tracks).map_err(|e| e.to_string())?;
         let mut solver = anim::IkFrameSolver::default();
         solver.cancel = self.cancel.clone();
-        let baked = anim::bake_until(req.skeleton, &clip, fps, &tracks, &mut solver, &self.cancel)
-            .map_err(|e| e.to_string())?;
+        let mut pass = balance_pass(req).map_err(|e| e.to_string())?;
+        let baked = anim::bake_with_pass(
+            req.skeleton,
+            &clip,
+            fps,
+            &tracks,
+            &mut solver,
+            &self.cancel,
+            pass.as_mut().map(|p| p as &mut dyn anim::FramePass),
+        )
+        .map_err(|e| e.to_string())?;
         let mut out = baked_animation(req, baked);
         out.contacts = contact_metrics(req.name, &contacts);
+        if let Some(pass) = pass {
+            out.balance = pass
+                .into_drift()
+                .iter()
+                .map(|d| BalanceMetric::of(req.name, d))
+                .collect();
+        }
         Ok(out)
     }
 
@@ -154,6 +172,31 @@ fn ik_tracks(req: &BakeRequest<'_>) -> Result<Vec<IkTrack>, anim::AnimError> {
         tracks.push(track);
     }
     Ok(tracks)
+}
+
+/// The balance pass of `req`'s `balance over .. during` statements, if it has any (they share
+/// the skeleton's masses).
+fn balance_pass(req: &BakeRequest<'_>) -> Result<Option<anim::BalancePass>, String> {
+    let Some(first) = req.balance.first() else {
+        return Ok(None);
+    };
+    let masses = crate::ik::balance::MassModel::new(req.skeleton, &first.balance.masses)
+        .map_err(|e| e.to_string())?;
+    let tracks = req
+        .balance
+        .iter()
+        .map(|b| {
+            anim::BalanceTrack::new(
+                req.skeleton,
+                b.range.0,
+                b.range.1,
+                b.balance.support.clone(),
+                b.balance.tolerance,
+            )
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| e.to_string())?;
+    Ok(Some(anim::BalancePass::new(req.skeleton, masses, tracks)))
 }
 
 /// The contacts of `req`'s `pin A, B auto(..)` statements, found in `clip` sampled at `fps`
@@ -251,6 +294,7 @@ fn baked_animation(req: &BakeRequest<'_>, baked: anim::Baked) -> BakedAnimation 
         pins,
         goals,
         contacts: Vec::new(),
+        balance: Vec::new(),
     }
 }
 

@@ -24,8 +24,8 @@ use crate::lang::check::program::{
 };
 use crate::lang::diag::LangError;
 use crate::lang::eval::backend::{
-    AutoPinRequest, Backend, BakeRequest, GoalRequest, IkTrackRequest, KeyRequest, KeyframeRequest,
-    PinRequest, SolveRequest, TargetRequest,
+    AutoPinRequest, Backend, BakeRequest, BalanceTrackRequest, GoalRequest, IkTrackRequest,
+    KeyRequest, KeyframeRequest, PinRequest, SolveRequest, TargetRequest,
 };
 use crate::lang::report::{Diagnostic, Diagnostics};
 use crate::model::{Model, NamedPose, SkeletonIndex};
@@ -245,6 +245,14 @@ impl Lowering<'_> {
                 .map(|p| AutoPinRequest {
                     effectors: p.effectors.iter().map(|&e| point(sk, sdef, e)).collect(),
                     params: p.params,
+                })
+                .collect(),
+            balance: a
+                .balance
+                .iter()
+                .map(|b| BalanceTrackRequest {
+                    balance: balance_request(sk, sdef, &b.balance),
+                    range: b.range,
                 })
                 .collect(),
         };

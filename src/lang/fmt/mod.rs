@@ -524,6 +524,15 @@ impl Printer<'_> {
                     self.out.push_str(&effector.name);
                     self.during(during, blend.as_ref());
                 }
+                AnimStmt::Balance {
+                    balance,
+                    during,
+                    span,
+                } => {
+                    self.begin(span.start);
+                    self.balance(balance);
+                    self.during(during, None);
+                }
                 AnimStmt::PinAuto {
                     effectors,
                     params,

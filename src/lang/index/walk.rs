@@ -451,6 +451,12 @@ impl Builder<'_> {
                 self.joint_ref(skel, effector);
                 self.times(&during.lo, &during.hi, blend.as_ref());
             }
+            AnimStmt::Balance {
+                balance, during, ..
+            } => {
+                self.balance(balance, skel);
+                self.times(&during.lo, &during.hi, None);
+            }
             AnimStmt::PinAuto {
                 effectors, params, ..
             } => {

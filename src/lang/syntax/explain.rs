@@ -484,6 +484,12 @@ fn after_keyword(pos: usize, cx: &Context<'_>, found: &str) -> Option<LangError>
     let label = format!("found `{found}`");
     let modes = InterpMode::ALL.map(InterpMode::as_str);
     let (message, help) = match kw {
+        "during" if crate::lang::ast::GOAL_OPTION_NAMES.contains(&found) => (
+            format!("`{found}` cannot follow `during t0..t1`"),
+            "the options of `ik` and `balance` go before `during`: e.g. `balance over l_sole, \
+             r_sole tolerance 1mm during 0s..1s`"
+                .to_owned(),
+        ),
         "during" => (
             "`during` takes a time range `t0..t1`".to_owned(),
             "e.g. `during 0.2s..0.6s`".to_owned(),

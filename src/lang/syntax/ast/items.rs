@@ -284,6 +284,17 @@ pub enum GoalOption {
     Priority(Expr, Span),
 }
 
+/// The keywords of the goal options (`goal_opt` in grammar/kinema.pest), as
+/// [`GoalOption::keyword`] names them.
+pub const GOAL_OPTION_NAMES: [&str; 6] = [
+    "orient",
+    "weight",
+    "tolerance",
+    "chain",
+    "using",
+    "priority",
+];
+
 impl GoalOption {
     /// The option's keyword.
     #[must_use]
@@ -422,6 +433,17 @@ pub enum AnimStmt {
         /// Span of the statement.
         span: Span,
     },
+    /// `balance over A, B [tolerance T] during t0..t1`: on every frame of the range the
+    /// centre of mass over the support, below the pins and goals
+    /// ([`crate::anim::BalancePass`]).
+    Balance {
+        /// The support and options (its span is the statement's).
+        balance: Balance,
+        /// When it holds.
+        during: Range,
+        /// Span of the statement.
+        span: Span,
+    },
     /// `pin EFF, EFF auto(name: value, ...)`: each effector pinned over the contacts found
     /// in the motion (low and slow: [`crate::anim::CONTACT_PARAMS`]).
     PinAuto {
@@ -540,5 +562,24 @@ impl InterpMode {
             self,
             InterpMode::Slerp | InterpMode::Nlerp | InterpMode::Squad
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_goal_option_names_are_the_grammars() {
+        let grammar = include_str!("../../../../grammar/kinema.pest");
+        let line = grammar
+            .lines()
+            .find(|l| l.starts_with("goal_opt "))
+            .unwrap_or_default();
+        let rules: Vec<&str> = line
+            .split(['{', '}', '|'])
+            .skip(1)
+            .map(str::trim)
+            .filter_map(|r| r.strip_suffix("_opt"))
+            .collect();
+        assert_eq!(rules, super::GOAL_OPTION_NAMES);
     }
 }

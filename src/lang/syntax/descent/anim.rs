@@ -80,7 +80,7 @@ fn retarget_src(c: &mut Cursor<'_>) -> Option<Retarget> {
 }
 
 /// `anim_stmt = _{ fps_stmt | loop_stmt | clamp_stmt | interp_stmt | ik_track |
-/// pin_track | pin_auto | key }`: a keyword statement is tried where its keyword stands, and a key
+/// pin_track | pin_auto | balance_track | key }`: a keyword statement is tried where its keyword stands, and a key
 /// (whose time may be a name such as `fps`) after it fails.
 fn stmt(c: &mut Cursor<'_>) -> Option<AnimStmt> {
     let start = c.pos;
@@ -135,6 +135,24 @@ fn stmt(c: &mut Cursor<'_>) -> Option<AnimStmt> {
                 })
             })
             .or_else(|| c.attempt(|c| pin_auto(c, start))),
+        b'b' if c.at_keyword("balance") => c.attempt(|c| {
+            // `balance_track = { kw_balance ~ kw_over ~ balance_support ~ balance_opt* ~
+            // during }`.
+            let (support, options) = crate::lang::syntax::descent::items::balance_head(c)?;
+            c.skip();
+            kw(c, "during")?;
+            let during = range(c)?;
+            let s = span(c);
+            Some(AnimStmt::Balance {
+                balance: Balance {
+                    support,
+                    options,
+                    span: s,
+                },
+                during,
+                span: s,
+            })
+        }),
         _ => None,
     };
     if keyword.is_some() || c.bail {

@@ -345,6 +345,17 @@ fn solve_item(c: &mut Cursor<'_>) -> Option<Solve> {
 /// tolerance_opt | priority_opt }`.
 fn balance_goal(c: &mut Cursor<'_>) -> Option<Balance> {
     let start = c.pos;
+    let (support, options) = balance_head(c)?;
+    Some(Balance {
+        support,
+        options,
+        span: Span::new(start, c.pos),
+    })
+}
+
+/// `kw_balance ~ kw_over ~ balance_support ~ balance_opt*`, the part a `balance_goal` and a
+/// `balance_track` share.
+pub(crate) fn balance_head(c: &mut Cursor<'_>) -> Option<(BalanceSupport, Vec<GoalOption>)> {
     kw(c, "balance")?;
     kw(c, "over")?;
     let support = if c.peek() == b'(' {
@@ -359,9 +370,5 @@ fn balance_goal(c: &mut Cursor<'_>) -> Option<Balance> {
         }
         _ => None,
     });
-    Some(Balance {
-        support,
-        options,
-        span: Span::new(start, c.pos),
-    })
+    Some((support, options))
 }

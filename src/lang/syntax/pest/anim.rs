@@ -87,7 +87,7 @@ fn during_blend(rest: Vec<P<'_>>) -> R<(Range, Option<Expr>)> {
     }
     match during {
         Some(d) => Ok((d, blend)),
-        None => unreachable!("ik_track and pin_track have `during`"),
+        None => unreachable!("ik_track, pin_track and balance_track have `during`"),
     }
 }
 
@@ -131,6 +131,15 @@ fn stmt(p: P<'_>) -> R<AnimStmt> {
                 effector,
                 during,
                 blend,
+                span,
+            }
+        }
+        Rule::balance_track => {
+            let (balance, rest) = super::body::balance_parts(span, children(p))?;
+            let (during, _) = during_blend(rest)?;
+            AnimStmt::Balance {
+                balance,
+                during,
                 span,
             }
         }

@@ -75,9 +75,18 @@ pub(crate) fn goal(p: P<'_>) -> R<(Goal, Vec<P<'_>>)> {
 /// Lowers `balance over SUPPORT options...`.
 pub(crate) fn balance(p: P<'_>) -> R<Balance> {
     let span = span_of(&p);
-    let mut it = children(p);
+    Ok(balance_parts(span, children(p))?.0)
+}
+
+/// The support and options of a `balance over ..` of span `span` from its children
+/// (`balance_support`, then options), and the children after the options (a
+/// `balance_track`'s `during`).
+pub(crate) fn balance_parts<'i>(
+    span: Span,
+    mut it: impl Iterator<Item = P<'i>>,
+) -> R<(Balance, Vec<P<'i>>)> {
     let sup = next(
-        &mut next(&mut it, "balance_goal").into_inner(),
+        &mut next(&mut it, "balance_support").into_inner(),
         "balance_support",
     );
     let support = match sup.as_rule() {
@@ -87,6 +96,7 @@ pub(crate) fn balance(p: P<'_>) -> R<Balance> {
         _ => BalanceSupport::Points(children(sup).map(|i| ident(&i)).collect()),
     };
     let mut options = Vec::new();
+    let mut rest = Vec::new();
     for o in it {
         let s = span_of(&o);
         options.push(match o.as_rule() {
@@ -97,14 +107,20 @@ pub(crate) fn balance(p: P<'_>) -> R<Balance> {
             Rule::priority_opt => {
                 GoalOption::Priority(expr(next(&mut children(o), "priority_opt"))?, s)
             }
-            r => unreachable!("balance option rule {r:?}"),
+            _ => {
+                rest.push(o);
+                continue;
+            }
         });
     }
-    Ok(Balance {
-        support,
-        options,
-        span,
-    })
+    Ok((
+        Balance {
+            support,
+            options,
+            span,
+        },
+        rest,
+    ))
 }
 
 pub(crate) fn target(p: P<'_>) -> R<Target> {

@@ -75,6 +75,7 @@ pub(crate) fn describe(rule: Rule) -> Option<&'static str> {
             "an interpolation: step, linear, bezier, catmull-rom, bspline, slerp, nlerp, squad or euler"
         }
         pin_track => "`pin`",
+        balance_track => "`balance over .. during`",
         pin_auto => "`pin EFFECTOR, ... auto(...)`",
         during => "`during`",
         blend_opt => "`blend`",
