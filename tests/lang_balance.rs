@@ -6,6 +6,8 @@
 
 use std::path::Path;
 
+mod lang_common;
+
 use glam::{DQuat, DVec3};
 use kinema::fk::WorldTransforms;
 use kinema::ik::balance::{MassModel, support};
@@ -27,13 +29,7 @@ fn load(path: &Path) -> (Program, Model) {
 }
 
 fn eval(src: &str) -> (Program, Model) {
-    let (program, _) = kinema::lang::check_source("t.kin", src)
-        .map_err(|d| kinema::lang::render_diagnostics(&d.items))
-        .unwrap();
-    let (model, _) = kinema::lang::eval_source("t.kin", src)
-        .map_err(|d| kinema::lang::render_diagnostics(&d.items))
-        .unwrap();
-    (program, model)
+    lang_common::check_and_eval("t.kin", src)
 }
 
 /// The mass model of program skeleton `si` on the model's skeleton, from the `mass`

@@ -7,6 +7,8 @@
 
 use std::path::Path;
 
+mod lang_common;
+
 use glam::{DVec2, DVec3};
 use kinema::fk::WorldTransforms;
 use kinema::ik::balance::MassModel;
@@ -25,14 +27,7 @@ fn script_path() -> std::path::PathBuf {
 fn load_src(src: &str) -> (Program, Model) {
     // Beside the script, so that its `import "humanoid.kin"` resolves.
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/lean_balance_variant.kin");
-    let name = path.to_str().unwrap();
-    let (program, _) = kinema::lang::check_source(name, src)
-        .map_err(|d| kinema::lang::render_diagnostics(&d.items))
-        .unwrap();
-    let (model, _) = kinema::lang::eval_source(name, src)
-        .map_err(|d| kinema::lang::render_diagnostics(&d.items))
-        .unwrap();
-    (program, model)
+    lang_common::check_and_eval(path.to_str().unwrap(), src)
 }
 
 /// `(joint index, kg, centre in the joint's frame)` of every massive segment, from the
@@ -119,7 +114,7 @@ fn every_frame_keeps_the_centre_of_mass_over_the_planted_feet() {
         }
     }
     // The metric is the same worst distance, over the same frames.
-    let m = &model.find_animation("lean").unwrap().balance[0];
+    let m = &model.find_animation("lean").unwrap().balance[0].held;
     assert_eq!(m.frames, 61);
     assert_eq!(m.frames_outside, 0);
     assert!((m.distance_max - worst).abs() < 1e-9, "{m:?} vs {worst}");
@@ -226,20 +221,13 @@ animation sway on legs {
         formatted.contains("  balance over l_sole, r_sole tolerance 1mm during 0s..1s\n"),
         "{formatted}"
     );
-    let (program, _) = kinema::lang::check_source("t.kin", src)
-        .map_err(|d| kinema::lang::render_diagnostics(&d.items))
-        .unwrap();
-    let (model, _) = kinema::lang::eval_source("t.kin", src)
-        .map_err(|d| kinema::lang::render_diagnostics(&d.items))
-        .unwrap();
+    let (program, model) = lang_common::check_and_eval("t.kin", src);
     let text = script(&program, &EmitOptions::default()).unwrap();
     assert!(
         text.contains("balance over l_sole, r_sole tolerance 0.001 during 0s..1s"),
         "{text}"
     );
-    let (again, _) = kinema::lang::eval_source("t.kin", &text)
-        .map_err(|d| kinema::lang::render_diagnostics(&d.items))
-        .unwrap();
+    let (_, again) = lang_common::check_and_eval("t.kin", &text);
     let (a, b) = (
         &model.find_animation("sway").unwrap(),
         &again.find_animation("sway").unwrap(),
@@ -247,6 +235,10 @@ animation sway on legs {
     assert_eq!(a.frames, b.frames);
     assert_eq!(a.balance, b.balance);
     // The hips keyed 0.2 m to the side: the balance brings them back over the feet.
-    assert!(a.balance[0].distance_max_without > 0.03, "{:?}", a.balance);
-    assert!(a.balance[0].distance_max <= 1e-3, "{:?}", a.balance);
+    assert!(
+        a.balance[0].held.distance_max_without > 0.03,
+        "{:?}",
+        a.balance
+    );
+    assert!(a.balance[0].held.distance_max <= 1e-3, "{:?}", a.balance);
 }

@@ -91,6 +91,15 @@ fn hover_on_solves_and_animations_summarises_the_model() {
         "{h}"
     );
     assert!(h.contains("pin `hand` 0.8..1 s: drift at most "), "{h}");
+    // A balance along time: its worst distance from the support.
+    let (u2, text2) = open_script(&mut c, "lean_balance.kin");
+    let (h, _) = hover_text(&mut c, &u2, pos(&text2, "lean on", 0, 1));
+    assert!(
+        h.contains(
+            "balance over l_sole, r_sole, l_toe_tip, r_toe_tip 0..2 s: centre of mass at most "
+        ),
+        "{h}"
+    );
     // Frames at the animation's rate.
     let (w, wt) = script("walk.kin");
     c.open(&w, &wt);

@@ -3,7 +3,7 @@
 
 use glam::DVec3;
 
-use super::frame_solver::{FrameGoal, FrameSolver};
+use super::frame_solver::{FrameGoal, FrameSolver, SolvedFrame};
 use super::ik_track::{Ramp, point_name};
 use super::{AnimError, Clip, Extrapolation, FrameTimes, IkTrack, PositionDls};
 use crate::fk::{WorldTransforms, forward};
@@ -233,44 +233,6 @@ pub fn bake_until<S: FrameSolver>(
     solver: &mut S,
     cancel: &Cancel,
 ) -> Result<Baked, AnimError> {
-    bake_with_pass(skeleton, clip, fps, tracks, solver, cancel, None)
-}
-
-/// A step the baker runs on every frame after its IK solve and before it measures the
-/// frame: [`super::BalancePass`] keeps the centre of mass over the feet there, below the
-/// frame's pins and goals.
-pub trait FramePass {
-    /// Adjusts `pose`, the frame at `t` (s) as solved for `goals`; `world` holds its world
-    /// transforms and must be left matching `pose`. `period` is the clip's loop period (s;
-    /// not finite when it does not loop).
-    ///
-    /// # Errors
-    /// An [`AnimError`] for input the pass cannot use; it ends the bake.
-    fn after_solve(
-        &mut self,
-        skeleton: &Skeleton,
-        t: f64,
-        period: f64,
-        pose: &mut Pose,
-        goals: &[FrameGoal],
-        world: &mut WorldTransforms,
-    ) -> Result<(), AnimError>;
-}
-
-/// [`bake_until`] with `pass` run on every frame after its solve (the pins and goals are
-/// measured on the frames it leaves).
-///
-/// # Errors
-/// As [`bake_until`], and the pass's errors.
-pub fn bake_with_pass<S: FrameSolver>(
-    skeleton: &Skeleton,
-    clip: &Clip,
-    fps: f64,
-    tracks: &[IkTrack],
-    solver: &mut S,
-    cancel: &Cancel,
-    mut pass: Option<&mut dyn FramePass>,
-) -> Result<Baked, AnimError> {
     // Every key at its exact time too: `fps` is a sampling rate, not a grid for the keys.
     let grid = FrameTimes::new(clip.start_time(), clip.end_time(), fps)?;
     super::check_joint_frames(grid.frame_count() as f64, skeleton.len())?;
@@ -329,9 +291,14 @@ pub fn bake_with_pass<S: FrameSolver>(
             stats.unconverged_frames += usize::from(!report.converged);
             forward(skeleton, &pose, &mut world);
         }
-        if let Some(pass) = pass.as_deref_mut() {
-            pass.after_solve(skeleton, t, period, &mut pose, &goals, &mut world)?;
-        }
+        solver.after_solve(&mut SolvedFrame {
+            skeleton,
+            t,
+            period,
+            pose: &mut pose,
+            goals: &goals,
+            world: &mut world,
+        })?;
         for &k in &active.indices {
             if in_declared_range(&tracks[k], t, period) {
                 states[k].measure(&tracks[k], t, &world, &world_anim);

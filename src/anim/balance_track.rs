@@ -1,6 +1,7 @@
 //! Balance along time: [`BalanceTrack`] (`balance over l_sole, r_sole during 1s..3s`) keeps
 //! the centre of mass's ground projection inside the support polygon of chosen points (or
-//! above a point) on every frame of its range, and [`BalancePass`] does it in the bake.
+//! above a point) on every frame of its range, and [`BalancePass`] does it in the bake, run by
+//! the frame solver [`Balanced`] after each frame's solve.
 //!
 //! # Where it sits in a frame
 //! The baker first solves the frame's pins and goals (the frame solver, [`super::bake`]);
@@ -17,8 +18,7 @@
 //! and neighbouring frames must not jump between families.
 
 use super::AnimError;
-use super::bake::FramePass;
-use super::frame_solver::FrameGoal;
+use super::frame_solver::{FrameGoal, FrameReport, FrameSolver, SolvedFrame};
 use crate::fk::{WorldTransforms, forward};
 use crate::ik::balance::{BalanceTask, MassModel, Support, support};
 use crate::ik::{IkTask, PrioritySolver, TaskTarget};
@@ -166,7 +166,7 @@ pub struct BalanceDrift {
     pub frames_balanced: usize,
 }
 
-/// The bake's balance step ([`FramePass`]): see the module docs.
+/// The bake's balance step ([`Balanced`] runs it): see the module docs.
 #[derive(Debug, Clone)]
 pub struct BalancePass {
     masses: MassModel,
@@ -306,28 +306,26 @@ fn support_names(skeleton: &Skeleton, s: &Support) -> Vec<String> {
     }
 }
 
-impl FramePass for BalancePass {
-    fn after_solve(
-        &mut self,
-        skeleton: &Skeleton,
-        t: f64,
-        period: f64,
-        pose: &mut Pose,
-        goals: &[FrameGoal],
-        world: &mut WorldTransforms,
-    ) -> Result<(), AnimError> {
+impl BalancePass {
+    /// The step on one frame: each track that holds at its time rebalances it if needed,
+    /// then each is measured on the frame as it is left.
+    ///
+    /// # Errors
+    /// [`AnimError::Solver`] when the solver refuses the tasks.
+    pub fn run(&mut self, frame: &mut SolvedFrame<'_>) -> Result<(), AnimError> {
+        let (t, period) = (frame.t, frame.period);
         for k in 0..self.tracks.len() {
             if !self.tracks[k].holds_at(t, period) {
                 continue;
             }
-            let before = self.tracks[k].distance(&self.masses, world);
+            let before = self.tracks[k].distance(&self.masses, frame.world);
             let d = &mut self.drift[k];
             d.distance_max_without = d.distance_max_without.max(before);
             if before <= self.tracks[k].tolerance {
                 continue;
             }
             let kept = self
-                .rebalance(skeleton, k, pose, goals, world)
+                .rebalance(frame.skeleton, k, frame.pose, frame.goals, frame.world)
                 .map_err(|e| AnimError::Solver {
                     time: t,
                     message: e.to_string(),
@@ -339,7 +337,7 @@ impl FramePass for BalancePass {
             if !track.holds_at(t, period) {
                 continue;
             }
-            let dist = track.distance(&self.masses, world);
+            let dist = track.distance(&self.masses, frame.world);
             d.frames += 1;
             if dist > d.distance_max {
                 d.distance_max = dist;
@@ -351,76 +349,64 @@ impl FramePass for BalancePass {
     }
 }
 
+/// A frame solver with a balance step: `solver` solves each frame's goals, then `pass` (if
+/// any) keeps the centre of mass over the support ([`FrameSolver::after_solve`]).
+#[derive(Debug, Clone)]
+pub struct Balanced<S> {
+    /// The frame solver of the goals and pins.
+    pub solver: S,
+    /// The balance step (`None`: the solver alone).
+    pub pass: Option<BalancePass>,
+}
+
+impl<S: FrameSolver> FrameSolver for Balanced<S> {
+    type Error = S::Error;
+
+    fn solve_frame(
+        &mut self,
+        skeleton: &Skeleton,
+        pose: &mut Pose,
+        goals: &[FrameGoal],
+    ) -> Result<FrameReport, Self::Error> {
+        self.solver.solve_frame(skeleton, pose, goals)
+    }
+
+    fn after_solve(&mut self, frame: &mut SolvedFrame<'_>) -> Result<(), AnimError> {
+        self.solver.after_solve(frame)?;
+        match &mut self.pass {
+            Some(pass) => pass.run(frame),
+            None => Ok(()),
+        }
+    }
+}
+
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
-    use crate::anim::{Clip, IkFrameSolver, IkTarget, IkTrack, bake_with_pass};
+    use crate::anim::{Clip, IkFrameSolver, IkTarget, IkTrack, bake_until};
     use crate::ik::Cancel;
-    use crate::skeleton::{JointDef, JointKind, SkeletonBuilder};
     use glam::DVec3;
 
-    /// A stick figure on two feet: a root (pelvis, free to move) at 1 m, two legs of
-    /// hinges to soles 0.2 m apart on X, and a torso that leans forward (+Z) about X.
-    fn figure() -> Skeleton {
-        let mut b = SkeletonBuilder::new("fig");
-        let root = b.add_root("pelvis", DVec3::new(0.0, 1.0, 0.0)).unwrap();
-        for (side, x) in [("l", 0.1), ("r", -0.1)] {
-            let hip = b
-                .add_joint(
-                    root,
-                    JointDef::new(
-                        format!("{side}_hip"),
-                        JointKind::Hinge { axis: DVec3::X },
-                        DVec3::new(x, 0.0, 0.0),
-                    ),
-                )
-                .unwrap();
-            let knee = b
-                .add_joint(
-                    hip,
-                    JointDef::new(
-                        format!("{side}_knee"),
-                        JointKind::Hinge { axis: DVec3::X },
-                        DVec3::new(0.0, -0.5, 0.0),
-                    ),
-                )
-                .unwrap();
-            b.add_effector(knee, format!("{side}_sole"), DVec3::new(0.0, -0.5, 0.0))
-                .unwrap();
-        }
-        let torso = b
-            .add_joint(
-                root,
-                JointDef::new("torso", JointKind::Hinge { axis: DVec3::X }, DVec3::ZERO),
-            )
-            .unwrap();
-        b.add_effector(torso, "head", DVec3::new(0.0, 0.8, 0.0))
-            .unwrap();
-        b.build().unwrap()
+    /// The 60-joint humanoid rig, every joint's segment 1 kg (the centre of mass is the
+    /// mean of the segment midpoints).
+    fn figure() -> (Skeleton, MassModel) {
+        let s = crate::rigs::humanoid().unwrap();
+        let segments: Vec<_> = s.joint_ids().map(|j| (j, 1.0, None)).collect();
+        let m = MassModel::new(&s, &segments).unwrap();
+        (s, m)
     }
 
-    fn masses(s: &Skeleton) -> MassModel {
-        let j = |n: &str| s.find(n).unwrap();
-        MassModel::new(
-            s,
-            &[
-                (j("pelvis"), 10.0, None),
-                (j("torso"), 40.0, Some(DVec3::new(0.0, 0.5, 0.0))),
-                (j("l_hip"), 8.0, None),
-                (j("r_hip"), 8.0, None),
-            ],
-        )
-        .unwrap()
-    }
-
-    /// The torso leaning forward by 60 degrees from 0.5 s on: its CoM leaves the line
-    /// between the soles unless something moves the pelvis back.
+    /// The spine bending forward by 40 degrees at each of its four joints from 0.5 s on:
+    /// the CoM leaves the segment between the soles unless something moves the pelvis back.
     fn lean_clip(s: &Skeleton) -> Clip {
         let rest = Pose::rest(s);
         let mut lean = rest.clone();
-        lean.set_coords(s, s.find("torso").unwrap(), &[60f64.to_radians()])
-            .unwrap();
+        for i in 1..=4 {
+            let spine = s.find(&format!("spine_{i:02}")).unwrap();
+            lean.set_coords(s, spine, &[0.0, 40f64.to_radians(), 0.0])
+                .unwrap();
+        }
         clip_of(s, &[(0.0, &rest), (0.5, &lean), (1.0, &lean)])
     }
 
@@ -434,9 +420,9 @@ mod tests {
 
     #[test]
     fn the_com_stays_over_the_pinned_feet_and_the_pins_hold() {
-        let s = figure();
+        let (s, m) = figure();
         let clip = lean_clip(&s);
-        let soles: Vec<PointId> = ["l_sole", "r_sole"]
+        let soles: Vec<PointId> = ["foot_l_sole", "foot_r_sole"]
             .iter()
             .map(|n| s.find_point(n).unwrap())
             .collect();
@@ -444,21 +430,13 @@ mod tests {
             .iter()
             .map(|&p| IkTrack::new(&s, p, 0.0, 1.0, IkTarget::Pin).unwrap())
             .collect();
-        let m = masses(&s);
         let track = BalanceTrack::new(&s, 0.0, 1.0, Support::Polygon(soles.clone()), None).unwrap();
-        let mut pass = BalancePass::new(&s, m.clone(), vec![track.clone()]);
-        let mut solver = IkFrameSolver::default();
-        let baked = bake_with_pass(
-            &s,
-            &clip,
-            20.0,
-            &pins,
-            &mut solver,
-            &Cancel::never(),
-            Some(&mut pass),
-        )
-        .unwrap();
-        let drift = pass.into_drift();
+        let mut solver = Balanced {
+            solver: IkFrameSolver::default(),
+            pass: Some(BalancePass::new(&s, m.clone(), vec![track.clone()])),
+        };
+        let baked = bake_until(&s, &clip, 20.0, &pins, &mut solver, &Cancel::never()).unwrap();
+        let drift = solver.pass.unwrap().into_drift();
         assert!(drift[0].distance_max_without > 0.05, "{drift:?}");
         assert!(drift[0].frames_balanced > 0);
         // Every frame recomputed from the baked pose, not from the pass's report.
@@ -476,35 +454,26 @@ mod tests {
 
     #[test]
     fn inside_the_support_the_frame_is_left_alone() {
-        let s = figure();
+        let (s, m) = figure();
         let rest = Pose::rest(&s);
         let clip = clip_of(&s, &[(0.0, &rest), (1.0, &rest)]);
-        let head = s.find_point("pelvis").unwrap();
-        // Above the pelvis's own ground point: the rest CoM is there already.
-        let m = masses(&s);
+        // Above the rest pose's own CoM.
         let mut w = WorldTransforms::new(&s);
         forward(&s, &Pose::rest(&s), &mut w);
-        let track =
-            BalanceTrack::new(&s, 0.0, 1.0, Support::Point(w.position(head)), Some(0.01)).unwrap();
-        let mut pass = BalancePass::new(&s, m, vec![track]);
-        let baked = bake_with_pass(
-            &s,
-            &clip,
-            10.0,
-            &[],
-            &mut IkFrameSolver::default(),
-            &Cancel::never(),
-            Some(&mut pass),
-        )
-        .unwrap();
+        let track = BalanceTrack::new(&s, 0.0, 1.0, Support::Point(m.com(&w)), None).unwrap();
+        let mut solver = Balanced {
+            solver: IkFrameSolver::default(),
+            pass: Some(BalancePass::new(&s, m, vec![track])),
+        };
+        let baked = bake_until(&s, &clip, 10.0, &[], &mut solver, &Cancel::never()).unwrap();
         let plain = crate::anim::bake_plain(&s, &clip, 10.0).unwrap();
         assert_eq!(baked.frames, plain.frames);
-        assert_eq!(pass.into_drift()[0].frames_balanced, 0);
+        assert_eq!(solver.pass.unwrap().into_drift()[0].frames_balanced, 0);
     }
 
     #[test]
     fn bad_tracks_are_refused() {
-        let s = figure();
+        let (s, _) = figure();
         let p = Support::Point(DVec3::ZERO);
         assert!(BalanceTrack::new(&s, 1.0, 0.0, p.clone(), None).is_err());
         assert!(BalanceTrack::new(&s, f64::NAN, 1.0, p.clone(), None).is_err());

@@ -6,6 +6,8 @@
 
 use glam::{DQuat, DVec3};
 
+use super::AnimError;
+use crate::fk::WorldTransforms;
 use crate::ik::MethodConfig;
 use crate::pose::Pose;
 use crate::skeleton::{JointId, PointId, Skeleton};
@@ -71,6 +73,23 @@ pub struct FrameReport {
     pub position_error: f64,
 }
 
+/// One baked frame after its solve, as [`FrameSolver::after_solve`] sees it.
+#[derive(Debug)]
+pub struct SolvedFrame<'a> {
+    /// The skeleton.
+    pub skeleton: &'a Skeleton,
+    /// The frame's time (s).
+    pub t: f64,
+    /// The clip's loop period (s; not finite when it does not loop).
+    pub period: f64,
+    /// The frame as solved for `goals` (as interpolated when there were none).
+    pub pose: &'a mut Pose,
+    /// The frame's goals (empty when none was active).
+    pub goals: &'a [FrameGoal],
+    /// The world transforms of `pose`: a step that changes `pose` updates them.
+    pub world: &'a mut WorldTransforms,
+}
+
 /// A solver the baker can call once per frame: move `pose` (warm-started with the
 /// interpolated pose) toward `goals`, keep joint limits, report.
 ///
@@ -90,6 +109,17 @@ pub trait FrameSolver {
         pose: &mut Pose,
         goals: &[FrameGoal],
     ) -> Result<FrameReport, Self::Error>;
+
+    /// A step after every frame's solve (frames without goals too), before the baker
+    /// measures the frame: none by default; [`super::Balanced`] keeps the centre of mass over
+    /// the support there, below the frame's goals.
+    ///
+    /// # Errors
+    /// An [`AnimError`] for input the step cannot use; it ends the bake.
+    fn after_solve(&mut self, frame: &mut SolvedFrame<'_>) -> Result<(), AnimError> {
+        let _ = frame;
+        Ok(())
+    }
 }
 
 /// Error of [`super::PositionDls`]: a goal names a point outside the skeleton.

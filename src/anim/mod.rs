@@ -26,7 +26,7 @@
 //! | `position_dls.rs` | [`PositionDls`]: position goals, nearest the interpolated pose |
 //! | `ik_solver.rs` | [`IkFrameSolver`]: that, with `crate::ik`'s DLS as the fallback |
 //! | `bake.rs` | [`bake()`]: frames at a rate with IK solved per frame, and metrics |
-//! | `balance_track.rs` | [`BalanceTrack`], [`BalancePass`]: the CoM kept over the support along time |
+//! | `balance_track.rs` | [`BalanceTrack`], [`BalancePass`], [`Balanced`]: the CoM kept over the support along time |
 //! | `contacts.rs` | [`find_contacts`]: foot contacts found (low and slow), pinned ([`contact_tracks`]) |
 //! | `footskate.rs` | [`foot_skate`] (Kovar et al. 2002) and [`largest_step`] (pops) |
 //! | `cleanup.rs` | [`clean_up`]: contacts found, pinned, solved, skate before and after |
@@ -74,10 +74,12 @@ mod tridiagonal;
 mod curve_props;
 
 pub use bake::{
-    BakeMetrics, Baked, FramePass, GIMBAL_WARNING_TOLERANCE, GOAL_MISS_TOLERANCE, GimbalWarning,
-    GoalError, PinDrift, SolveStats, bake, bake_plain, bake_until, bake_with_pass,
+    BakeMetrics, Baked, GIMBAL_WARNING_TOLERANCE, GOAL_MISS_TOLERANCE, GimbalWarning, GoalError,
+    PinDrift, SolveStats, bake, bake_plain, bake_until,
 };
-pub use balance_track::{BalanceDrift, BalancePass, BalanceTrack};
+pub use balance_track::{
+    BalanceDrift, BalancePass, BalanceTrack, Balanced, DEFAULT_BALANCE_TOLERANCE, HOLD_SLACK,
+};
 pub use budget::{
     DEFAULT_MAX_JOINT_FRAMES, FrameBudgetError, check_joint_frames, grid_frames, max_joint_frames,
     set_max_joint_frames,
@@ -93,7 +95,9 @@ pub use contacts::{
 pub use ease::CubicBezierEase;
 pub use error::AnimError;
 pub use footskate::{FootSkate, foot_skate, largest_step};
-pub use frame_solver::{FrameGoal, FrameReport, FrameSolver, GoalSettings, UnknownGoalPoint};
+pub use frame_solver::{
+    FrameGoal, FrameReport, FrameSolver, GoalSettings, SolvedFrame, UnknownGoalPoint,
+};
 pub use ik_solver::IkFrameSolver;
 pub use ik_track::{IkTarget, IkTrack, Ramp};
 pub use key::{Handle, Handles, Interpolation, ScalarKey};

@@ -285,6 +285,19 @@ fn animation_text(a: &Analysis, i: usize) -> String {
                     pin.frames
                 );
             }
+            for bal in b.balance.iter().map(|b| &b.held) {
+                let _ = write!(
+                    out,
+                    "\n\nbalance over {} {}..{} s: centre of mass at most {} mm outside the \
+                     support ({} mm without the balance, {} frames)",
+                    bal.support.join(", "),
+                    num(bal.range[0]),
+                    num(bal.range[1]),
+                    num(bal.distance_max * 1000.0),
+                    num(bal.distance_max_without * 1000.0),
+                    bal.frames
+                );
+            }
         }
         None => {
             if let Some(fps) = d.fps {

@@ -160,40 +160,8 @@ pub struct GoalMetric {
 pub struct BalanceMetric {
     /// The animation.
     pub animation: String,
-    /// The support as written: point names, or `(x, y, z)`.
-    pub support: Vec<String>,
-    /// The declared time range, seconds: the range measured.
-    pub range: [f64; 2],
-    /// The distance that counts as inside (m).
-    pub tolerance: f64,
-    /// Frames measured.
-    pub frames: usize,
-    /// Largest distance outside the support, metres (0: inside on every frame).
-    pub distance_max: f64,
-    /// Time of the frame with the largest distance, seconds.
-    pub worst_time: f64,
-    /// Frames whose distance exceeds the tolerance.
-    pub frames_outside: usize,
-    /// The same largest distance with the pins and goals solved but not the balance (m).
-    pub distance_max_without: f64,
-}
-
-impl BalanceMetric {
-    /// The model's form of a bake's balance drift, named by its animation.
-    #[must_use]
-    pub fn of(animation: &str, d: &crate::anim::BalanceDrift) -> Self {
-        Self {
-            animation: animation.to_owned(),
-            support: d.support.clone(),
-            range: d.range,
-            tolerance: d.tolerance,
-            frames: d.frames,
-            distance_max: d.distance_max,
-            worst_time: d.worst_time,
-            frames_outside: d.frames_outside,
-            distance_max_without: d.distance_max_without,
-        }
-    }
+    /// What the bake measured.
+    pub held: crate::anim::BalanceDrift,
 }
 
 /// A sampled animation: one pose per frame at `times` (seconds, strictly increasing), the

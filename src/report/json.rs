@@ -142,9 +142,9 @@ pub fn model_json(model: &Model, metrics: bool) -> Value {
                 "range": [num(c.range[0]), num(c.range[1])], "frames": c.frames,
             }));
         }
-        for b in &a.balance {
+        for (animation, b) in a.balance.iter().map(|b| (&b.animation, &b.held)) {
             balances.push(json!({
-                "animation": b.animation, "support": b.support,
+                "animation": animation, "support": b.support,
                 "range": [num(b.range[0]), num(b.range[1])], "frames": b.frames, "unit": "m",
                 "tolerance": num(b.tolerance), "distance_max": num(b.distance_max),
                 "worst_time": num(b.worst_time), "frames_outside": b.frames_outside,

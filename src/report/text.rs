@@ -105,7 +105,7 @@ pub fn summary(model: &Model) -> String {
                 g.frames_missed
             );
         }
-        for b in &a.balance {
+        for b in a.balance.iter().map(|b| &b.held) {
             let _ = writeln!(
                 out,
                 "  balance over {} {:.3}..{:.3} s: CoM {:.2e} m from the support at worst (at {:.3} s) over {} frames, {} outside {:.0e} m (without the balance {:.2e} m)",

@@ -1,5 +1,6 @@
-//! Shared helpers of the `lang_*` tests: the example scripts, and the check that the fast
-//! recursive descent (`kinema::lang::syntax::descent`) and pest agree.
+//! Shared helpers of the `lang_*` tests: the example scripts, the check that the fast
+//! recursive descent (`kinema::lang::syntax::descent`) and pest agree, and checking and
+//! evaluating a source.
 
 #![allow(dead_code)]
 
@@ -48,4 +49,19 @@ pub fn parsers_agree(src: &str) -> bool {
             ),
         }
     })
+}
+
+/// Checks and evaluates `src` as the file `name` (imports resolve beside it), panicking with
+/// the rendered diagnostics on an error.
+pub fn check_and_eval(
+    name: &str,
+    src: &str,
+) -> (kinema::lang::check::program::Program, kinema::model::Model) {
+    let (program, _) = kinema::lang::check_source(name, src)
+        .map_err(|d| kinema::lang::render_diagnostics(&d.items))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let (model, _) = kinema::lang::eval_source(name, src)
+        .map_err(|d| kinema::lang::render_diagnostics(&d.items))
+        .unwrap_or_else(|e| panic!("{e}"));
+    (program, model)
 }

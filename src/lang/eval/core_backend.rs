@@ -115,26 +115,23 @@ impl Backend for CoreBackend {
         let clip = build_clip(req).map_err(|e| e.to_string())?;
         let mut tracks = ik_tracks(req).map_err(|e| e.to_string())?;
         let contacts = auto_pins(req, &clip, fps, &mut tracks).map_err(|e| e.to_string())?;
-        let mut solver = anim::IkFrameSolver::default();
-        solver.cancel = self.cancel.clone();
-        let mut pass = balance_pass(req).map_err(|e| e.to_string())?;
-        let baked = anim::bake_with_pass(
-            req.skeleton,
-            &clip,
-            fps,
-            &tracks,
-            &mut solver,
-            &self.cancel,
-            pass.as_mut().map(|p| p as &mut dyn anim::FramePass),
-        )
-        .map_err(|e| e.to_string())?;
+        let mut solver = anim::Balanced {
+            solver: anim::IkFrameSolver::default(),
+            pass: balance_pass(req)?,
+        };
+        solver.solver.cancel = self.cancel.clone();
+        let baked = anim::bake_until(req.skeleton, &clip, fps, &tracks, &mut solver, &self.cancel)
+            .map_err(|e| e.to_string())?;
         let mut out = baked_animation(req, baked);
         out.contacts = contact_metrics(req.name, &contacts);
-        if let Some(pass) = pass {
+        if let Some(pass) = solver.pass {
             out.balance = pass
                 .into_drift()
-                .iter()
-                .map(|d| BalanceMetric::of(req.name, d))
+                .into_iter()
+                .map(|held| BalanceMetric {
+                    animation: req.name.to_owned(),
+                    held,
+                })
                 .collect();
         }
         Ok(out)
