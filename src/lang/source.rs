@@ -31,7 +31,17 @@ pub struct GenerateError {
 /// What [`Loader::generate`] hands back: the generated skeleton, or why there is none.
 /// Named so that the loaders (files, memory, the editor's buffers, the preview's
 /// recorder, Rhai) state the one signature on one line.
-pub type Generated = Result<Skeleton, GenerateError>;
+pub type Generated = Result<GeneratedSkeleton, GenerateError>;
+
+/// A generator's skeleton and the segment masses its script gave the joints.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GeneratedSkeleton {
+    /// The skeleton.
+    pub skeleton: Skeleton,
+    /// `(joint, mass in kg, centre in the joint's frame or None for the segment's
+    /// midpoint)`, as [`crate::ik::balance::MassModel::new`] takes them (empty: no masses).
+    pub masses: Vec<(crate::skeleton::JointId, f64, Option<glam::DVec3>)>,
+}
 
 /// How [`Loader::read_motion`] reads a motion file: the reading rows of
 /// [`crate::retarget::RETARGET_OPTIONS`].

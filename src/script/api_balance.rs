@@ -2,13 +2,18 @@
 //! masses in kg by joint name, each centred at its segment's midpoint, as `mass M` on a
 //! joint in a `.kin` script) and `p.support_distance(masses, points)` (the distance of its
 //! ground projection from the support polygon of the points, as `balance over` measures
-//! it), over [`crate::ik::balance`].
+//! it), over [`crate::ik::balance`]; and the masses of a built skeleton's segments:
+//! `free().mass(2.1)` / `.mass(2.1, vec3(0, -0.15, 0))` on a joint spec and
+//! `b.mass(joint, kg [, com])` on the builder (the root's too), as `mass M [com at C]` on a
+//! `.kin` joint, checked at the call by the rule [`MassModel::new`] applies.
 
 use glam::DVec3;
-use rhai::{Array, Engine, Map};
+use rhai::{Array, Dynamic, Engine, Map};
 
 use super::api_error::{RhaiResult, api};
 use super::api_pose::PoseValue;
+use super::api_skeleton::{BuilderHandle, JointSpec, check_mass};
+use super::value::{to_f64, to_vec3};
 use crate::ik::balance::{MassModel, support};
 use crate::skeleton::PointId;
 
@@ -67,7 +72,44 @@ fn support_distance(p: &mut PoseValue, masses: Map, points: Array) -> RhaiResult
     Ok(support::distance(&hull, support::ground(m.com(&world))))
 }
 
+/// A mass argument in kg: a number.
+fn kg(d: &Dynamic) -> RhaiResult<f64> {
+    to_f64(d, "the mass (kg)")
+}
+
 pub(crate) fn register(engine: &mut Engine) {
     engine.register_fn("com", com);
     engine.register_fn("support_distance", support_distance);
+    engine.register_fn(
+        "mass",
+        |s: &mut JointSpec, m: Dynamic| -> RhaiResult<JointSpec> {
+            let m = kg(&m)?;
+            check_mass(m, None)?;
+            let mut out = s.clone();
+            out.mass = Some((m, None));
+            Ok(out)
+        },
+    );
+    engine.register_fn(
+        "mass",
+        |s: &mut JointSpec, m: Dynamic, c: Dynamic| -> RhaiResult<JointSpec> {
+            let (m, c) = (kg(&m)?, to_vec3(&c, "the centre of mass")?);
+            check_mass(m, Some(c))?;
+            let mut out = s.clone();
+            out.mass = Some((m, Some(c)));
+            Ok(out)
+        },
+    );
+    engine.register_fn(
+        "mass",
+        |b: &mut BuilderHandle, joint: Dynamic, m: Dynamic| -> RhaiResult<()> {
+            b.set_mass(&joint, kg(&m)?, None)
+        },
+    );
+    engine.register_fn(
+        "mass",
+        |b: &mut BuilderHandle, joint: Dynamic, m: Dynamic, c: Dynamic| -> RhaiResult<()> {
+            b.set_mass(&joint, kg(&m)?, Some(to_vec3(&c, "the centre of mass")?))
+        },
+    );
 }

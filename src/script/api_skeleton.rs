@@ -35,6 +35,9 @@ pub struct JointSpec {
     pub limits: Vec<Option<Limit>>,
     /// Swing-twist limits of a free joint (`.swing(..)`, `.twist(..)`).
     pub swing_twist: Option<SwingTwist>,
+    /// The segment's mass (kg) and centre in the joint's frame (`None`: the midpoint), as
+    /// `mass M [com at C]` on a `.kin` joint (`.mass(kg)`, `.mass(kg, com)`).
+    pub mass: Option<(f64, Option<DVec3>)>,
 }
 
 impl JointSpec {
@@ -44,6 +47,7 @@ impl JointSpec {
             rest: DQuat::IDENTITY,
             limits: Vec::new(),
             swing_twist: None,
+            mass: None,
         }
     }
 
@@ -133,6 +137,8 @@ struct BuilderState {
     builder: Option<SkeletonBuilder>,
     joints: HashMap<String, DraftId>,
     effectors: Vec<String>,
+    /// Segment masses by joint name: `(name, kg, centre)`, the last one given per joint.
+    masses: Vec<(String, f64, Option<DVec3>)>,
 }
 
 /// A skeleton under construction, shared by its copies.
@@ -256,12 +262,64 @@ impl BuilderHandle {
         }
         .map_err(|e| from_skeleton(&e))?;
         st.joints.insert(name.clone(), draft);
+        if let Some((kg, com)) = spec.mass {
+            st.masses.push((name.clone(), kg, com));
+        }
         Ok(JointHandle {
             builder: id,
             draft,
             name: name.into(),
         })
     }
+}
+
+/// The masses given by joint name as `(joint, kg, centre)` of the built skeleton, the last
+/// one given for a joint winning.
+fn segments_of(
+    skeleton: &Skeleton,
+    masses: &[(String, f64, Option<DVec3>)],
+) -> Vec<(crate::skeleton::JointId, f64, Option<DVec3>)> {
+    let mut out: Vec<(crate::skeleton::JointId, f64, Option<DVec3>)> = Vec::new();
+    for (name, kg, com) in masses {
+        let Ok(j) = skeleton.find(name) else { continue };
+        out.retain(|s| s.0 != j);
+        out.push((j, *kg, *com));
+    }
+    out
+}
+
+impl BuilderHandle {
+    /// `b.mass(joint, kg [, com])`: the mass of `joint`'s segment (a handle or a name; the
+    /// root's too), checked at the call as [`crate::ik::balance::MassModel::new`] checks it.
+    pub(crate) fn set_mass(&self, joint: &Dynamic, kg: f64, com: Option<DVec3>) -> RhaiResult<()> {
+        check_mass(kg, com)?;
+        let mut st = lock(&self.0);
+        st.builder()?;
+        let draft = st.parent(joint)?;
+        let Some(name) = st
+            .joints
+            .iter()
+            .find(|(_, d)| **d == draft)
+            .map(|(n, _)| n.clone())
+        else {
+            return api(
+                "the joint is not in this skeleton",
+                "pass a joint of this builder",
+            );
+        };
+        st.masses.push((name, kg, com));
+        Ok(())
+    }
+}
+
+/// A segment mass as the balance layer takes it ([`crate::ik::balance::SegmentMass::check`]).
+pub(crate) fn check_mass(kg: f64, com: Option<DVec3>) -> RhaiResult<()> {
+    crate::ik::balance::SegmentMass::check(kg, com).or_else(|why| {
+        api(
+            why,
+            "masses are positive numbers of kilograms: free().mass(2.1) or .mass(2.1, vec3(0, -0.15, 0))",
+        )
+    })
 }
 
 fn spec_to_string(s: &JointSpec) -> String {
@@ -370,17 +428,25 @@ fn register_builder(engine: &mut Engine, sink: &SharedSink) {
     engine.register_fn(
         "build",
         move |b: &mut BuilderHandle| -> RhaiResult<SkeletonHandle> {
-            let builder = {
+            let (builder, masses) = {
                 let mut st = lock(&b.0);
                 st.builder()?;
-                st.builder.take()
+                (st.builder.take(), std::mem::take(&mut st.masses))
             };
             let Some(builder) = builder else {
                 return api("the skeleton is already built", "call build() once");
             };
             let skeleton = builder.build().map_err(|e| from_skeleton(&e))?;
             let arc = Arc::new(skeleton.clone());
-            let index = lock(&s).add_skeleton(skeleton)?;
+            let segments = segments_of(&skeleton, &masses);
+            let mut sink = lock(&s);
+            let index = sink.add_skeleton(skeleton)?;
+            if !segments.is_empty() {
+                sink.model.masses.push(crate::model::SkeletonMasses {
+                    skeleton: index,
+                    segments,
+                });
+            }
             Ok(SkeletonHandle {
                 index,
                 skeleton: arc,
@@ -473,6 +539,7 @@ fn new_builder(name: Dynamic) -> RhaiResult<BuilderHandle> {
         name,
         joints: HashMap::new(),
         effectors: Vec::new(),
+        masses: Vec::new(),
     }))))
 }
 

@@ -9,8 +9,9 @@ use std::time::SystemTime;
 
 use crate::files::{ALLOW_PATH_HELP, Inputs, OutsideScope, ReadScope};
 use crate::lang::check::value::Dim;
-use crate::lang::source::{GenArg, GenerateError, Generated, Loader, MotionRead, ReadMotion};
-use crate::skeleton::Skeleton;
+use crate::lang::source::{
+    GenArg, GenerateError, Generated, GeneratedSkeleton, Loader, MotionRead, ReadMotion,
+};
 
 use super::{ScriptArg, ScriptArgs, ScriptError};
 
@@ -26,7 +27,7 @@ use super::{ScriptArg, ScriptArgs, ScriptError};
 /// [`inputs`](Self::inputs), so that no output of the run replaces one.
 #[derive(Debug, Default)]
 pub struct ScriptLoader {
-    generated: Mutex<HashMap<GenKey, Skeleton>>,
+    generated: Mutex<HashMap<GenKey, GeneratedSkeleton>>,
     allowed: Vec<PathBuf>,
     inputs: Inputs,
 }
@@ -108,7 +109,7 @@ impl Loader for ScriptLoader {
         let out = super::Runner::with_stderr_echo()
             .run_file_in(path, &script_args, scope, Some(&self.inputs))
             .map_err(|e| generate_error(path, &e))?;
-        let skeleton = super::pick_skeleton(out, &path.display().to_string())
+        let skeleton = super::pick_generated(out, &path.display().to_string())
             .map_err(|e| generate_error(path, &e))?;
         if let Ok(mut cache) = self.generated.lock() {
             cache.insert(key, skeleton.clone());
@@ -175,10 +176,19 @@ mod tests {
         let loader = ScriptLoader::default();
         let scope = ReadScope::for_script(&path, &[]);
         write(2);
-        assert_eq!(loader.generate(&path, &[], &scope).unwrap().len(), 3);
-        assert_eq!(loader.generate(&path, &[], &scope).unwrap().len(), 3);
+        assert_eq!(
+            loader.generate(&path, &[], &scope).unwrap().skeleton.len(),
+            3
+        );
+        assert_eq!(
+            loader.generate(&path, &[], &scope).unwrap().skeleton.len(),
+            3
+        );
         write(5); // a different length, so a different key even within one mtime tick
-        assert_eq!(loader.generate(&path, &[], &scope).unwrap().len(), 6);
+        assert_eq!(
+            loader.generate(&path, &[], &scope).unwrap().skeleton.len(),
+            6
+        );
     }
 
     #[test]

@@ -77,7 +77,7 @@ pub use resolver::ImportPolicy;
 pub use run::{EchoFn, Runner, ScriptOutput};
 pub use value::Angle;
 
-use crate::model::Model;
+use crate::model::{Model, SkeletonIndex};
 use crate::skeleton::Skeleton;
 
 /// Runs the Rhai script at `path` with named arguments and default [`Limits`]; printed lines
@@ -115,10 +115,15 @@ pub fn generate_skeleton(
 ) -> Result<Skeleton, ScriptError> {
     let path = path.as_ref();
     let out = Runner::with_stderr_echo().run_file(path, args)?;
-    pick_skeleton(out, &path.display().to_string())
+    pick_generated(out, &path.display().to_string()).map(|g| g.skeleton)
 }
 
-pub(crate) fn pick_skeleton(mut out: ScriptOutput, name: &str) -> Result<Skeleton, ScriptError> {
+/// The one skeleton of a generator's output (as [`generate_skeleton`] picks it) with the
+/// segment masses the script gave its joints.
+pub(crate) fn pick_generated(
+    mut out: ScriptOutput,
+    name: &str,
+) -> Result<crate::lang::source::GeneratedSkeleton, ScriptError> {
     let index = match (out.returned_skeleton, out.model.skeletons.len()) {
         (Some(i), _) => i.0,
         (None, 1) => 0,
@@ -133,7 +138,15 @@ pub(crate) fn pick_skeleton(mut out: ScriptOutput, name: &str) -> Result<Skeleto
         }
     };
     if index < out.model.skeletons.len() {
-        Ok(out.model.skeletons.swap_remove(index))
+        let masses = out
+            .model
+            .masses_of(SkeletonIndex(index))
+            .map(|m| m.segments.clone())
+            .unwrap_or_default();
+        Ok(crate::lang::source::GeneratedSkeleton {
+            skeleton: out.model.skeletons.swap_remove(index),
+            masses,
+        })
     } else {
         Err(ScriptError::new(
             ScriptErrorKind::Output,

@@ -29,6 +29,23 @@ pub struct MassModel {
     total: f64,
 }
 
+impl SegmentMass {
+    /// Whether `mass` (kg) and `com_local` (metres, `None`: the midpoint) can be a segment's:
+    /// the rule [`MassModel::new`] applies, for callers that check at the call (Rhai).
+    ///
+    /// # Errors
+    /// Why not, as a sentence.
+    pub fn check(mass: f64, com_local: Option<DVec3>) -> Result<(), &'static str> {
+        if !(mass.is_finite() && mass > 0.0) {
+            return Err("a segment mass must be a positive finite number of kg");
+        }
+        if com_local.is_some_and(|c| !c.is_finite()) {
+            return Err("a segment centre must be finite");
+        }
+        Ok(())
+    }
+}
+
 impl MassModel {
     /// The model of `segments`: `(joint, mass in kg, centre in the joint's frame or None for
     /// the segment's midpoint)`.
@@ -49,9 +66,7 @@ impl MassModel {
             if skeleton.get(joint).is_none() {
                 return Err(bad("names a joint that is not in the skeleton"));
             }
-            if !(mass.is_finite() && mass > 0.0) {
-                return Err(bad("a segment mass must be a positive finite number of kg"));
-            }
+            SegmentMass::check(mass, com).map_err(bad)?;
             let com_local = com.unwrap_or_else(|| Self::midpoint(skeleton, joint));
             if !com_local.is_finite() {
                 return Err(bad("a segment centre must be finite"));

@@ -42,7 +42,9 @@ impl Checker<'_> {
             self.failed_skeletons.insert(g.name.name.clone());
             return;
         };
-        self.add_skeleton(skeleton_def(&g.name.name, &skeleton, origin), claimed);
+        let mut def = skeleton_def(&g.name.name, &skeleton.skeleton, origin);
+        with_masses(&mut def, &skeleton.masses);
+        self.add_skeleton(def, claimed);
     }
 
     /// Evaluates the arguments: numbers (with or without a unit), each name once.
@@ -90,6 +92,21 @@ impl Checker<'_> {
             }
         }
         ok.then_some(args)
+    }
+}
+
+/// Sets the `mass` of `def`'s joints from `masses` (`(joint, kg, centre)` of the skeleton
+/// `def` was made from by [`skeleton_def`], whose joint indices are the [`JointId`]s).
+///
+/// [`JointId`]: crate::skeleton::JointId
+pub(crate) fn with_masses(
+    def: &mut SkeletonDef,
+    masses: &[(crate::skeleton::JointId, f64, Option<glam::DVec3>)],
+) {
+    for &(j, kg, com) in masses {
+        if let Some(joint) = def.joints.get_mut(j.index()) {
+            joint.mass = Some((kg, com));
+        }
     }
 }
 

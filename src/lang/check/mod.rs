@@ -38,6 +38,7 @@ pub mod value;
 #[cfg(test)]
 pub(crate) use call::FUNCTIONS;
 pub(crate) use generate::skeleton_def as built_skeleton_def;
+pub(crate) use generate::with_masses;
 pub(crate) use pose::REST as REST_POSE;
 
 use foldhash::{HashMap, HashMapExt as _, HashSet, HashSetExt as _};

@@ -146,7 +146,7 @@ pub fn moving_joints<'p>(
         .collect()
 }
 
-/// An evaluated model as a program: its skeletons, its poses (from rest), and each baked
+/// An evaluated model as a program: its skeletons with their masses, its poses (from rest), and each baked
 /// animation as one linear key per frame over the joints that move (sampling it again at
 /// its rate gives back its frames).
 #[must_use]
@@ -155,6 +155,12 @@ pub fn program_from_model(model: &Model) -> Program {
         skeletons: model.skeletons.iter().map(skeleton_def).collect(),
         ..Program::default()
     };
+    // The segment masses (`mass` on joints) go with their skeletons.
+    for m in &model.masses {
+        if let Some(def) = program.skeletons.get_mut(m.skeleton.0) {
+            crate::lang::check::with_masses(def, &m.segments);
+        }
+    }
     for p in &model.poses {
         if let Some(s) = model.skeleton(p.skeleton) {
             program
