@@ -81,6 +81,16 @@ pub fn table(rows: &[&SetResult], crit: &Criterion, repeat: usize) -> String {
             ratio(st.bound_ratio_max),
         );
     }
+    // Blank `least_*` columns say why, once per set.
+    let mut noted: Vec<&str> = Vec::new();
+    for r in rows {
+        if let Some(why) = r.least_note
+            && !noted.contains(&r.set.as_str())
+        {
+            noted.push(&r.set);
+            let _ = writeln!(s, "least_* of {}: not computed: {why}", r.set);
+        }
+    }
     s
 }
 
@@ -107,6 +117,9 @@ pub fn summary(rows: &[&SetResult]) -> Value {
             });
             if let Some(why) = &r.skipped {
                 row["skipped"] = json!(why);
+            }
+            if let Some(why) = r.least_note {
+                row["unreachable"]["least_note"] = json!(why);
             }
             row
         })

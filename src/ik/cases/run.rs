@@ -66,6 +66,8 @@ pub struct SetResult {
     pub skipped: Option<String>,
     /// One outcome per case, in file order (empty when skipped).
     pub outcomes: Vec<Outcome>,
+    /// Why the set has no least-error ratio (`least_*`), when it has none ([`least_note`]).
+    pub least_note: Option<&'static str>,
 }
 
 impl Outcome {
@@ -111,6 +113,32 @@ pub fn least_errors(set: &SetSpec, spec: &ChainSpec) -> Vec<Option<f64>> {
         .collect()
 }
 
+/// Why `set` has no least error on any case (`least`: its [`least_errors`]), so that the
+/// report says so instead of leaving the `least_*` ratios blank: it has no unreachable case,
+/// or the search does not apply (several goals, or a chain with a free joint or a branch)
+/// and the file gives no `least_position_error`. `None` when some case has one.
+#[must_use]
+pub fn least_note(set: &SetSpec, spec: &ChainSpec, least: &[Option<f64>]) -> Option<&'static str> {
+    if least.iter().any(Option::is_some) {
+        return None;
+    }
+    if set.cases.iter().all(|c| c.reachable) {
+        Some("no unreachable cases")
+    } else if set.is_multi() {
+        Some(
+            "several goals: the least-error search takes one position goal, and the file gives \
+             no least_position_error",
+        )
+    } else if !spec.is_serial() {
+        Some(
+            "a free joint or a branch: the least-error search takes serial chains of 1-DOF \
+             joints, and the file gives no least_position_error",
+        )
+    } else {
+        None
+    }
+}
+
 /// Runs `method` on every case of `set`, each solved `repeat` times (at least once); `least`
 /// is [`least_errors`] of the set (or empty, to leave them out).
 #[must_use]
@@ -129,6 +157,7 @@ pub fn run_set(
         solver: method.name(),
         skipped: Some(why),
         outcomes: Vec::new(),
+        least_note: None,
     };
     if set.is_multi() {
         if method != Method::Dls {
@@ -190,6 +219,7 @@ pub fn run_set(
         solver: method.name(),
         skipped: None,
         outcomes,
+        least_note: None,
     }
 }
 
@@ -252,6 +282,7 @@ fn run_multi(
         solver: "priority",
         skipped: None,
         outcomes: Vec::new(),
+        least_note: None,
     };
     let mut problem = match MultiProblem::new(set, chain) {
         Ok(p) => p,
@@ -313,8 +344,11 @@ pub fn run_file(
             continue;
         };
         let least = least_errors(set, spec);
+        let note = least_note(set, spec, &least);
         for &m in methods {
-            results.push(run_set(set, spec, chain, m, &crit, repeat, &least));
+            let mut r = run_set(set, spec, chain, m, &crit, repeat, &least);
+            r.least_note = note;
+            results.push(r);
         }
     }
     Ok(results)
@@ -369,6 +403,43 @@ mod tests {
             CasesFile::parse(&bad, "two"),
             Err(CasesError::Invalid(m)) if m.contains("least_position_error")
         ));
+    }
+
+    #[test]
+    fn a_set_without_least_errors_says_why() {
+        let file = CasesFile::parse(TWO, "two").unwrap();
+        assert_eq!(
+            run_file(&file, &[Method::Dls], 1).unwrap()[0].least_note,
+            None
+        );
+        // Only the reachable case: nothing to compare.
+        let reach_only = TWO.replace(
+            r#",
+        {"id": "u", "reachable": false, "target": {"position": [3, 0, 0]}, "q0": [0, 0], "min_position_error": 1.0}"#,
+            "",
+        );
+        let file = CasesFile::parse(&reach_only, "two").unwrap();
+        let r = &run_file(&file, &[Method::Dls], 1).unwrap()[0];
+        assert_eq!(r.least_note, Some("no unreachable cases"));
+        // A free shoulder: the search does not apply, and the table and JSON say so.
+        let free = TWO
+            .replace(
+                r#"{"name": "a", "type": "revolute", "offset": [0, 0, 0], "axis": [0, 0, 1], "limits": [-3.14, 3.14]}"#,
+                r#"{"name": "a", "type": "free", "offset": [0, 0, 0], "swing": [1.0]}"#,
+            )
+            .replace("\"q0\": [0, 0]", "\"q0\": [0, 0, 0, 0]");
+        let file = CasesFile::parse(&free, "two").unwrap();
+        let rows = run_file(&file, &[Method::Dls], 1).unwrap();
+        let note = rows[0].least_note.unwrap();
+        assert!(note.starts_with("a free joint or a branch"), "{note}");
+        let shown: Vec<&SetResult> = rows.iter().collect();
+        let table = super::super::report::table(&shown, &file.criterion(), 1);
+        assert!(
+            table.contains("least_* of two: not computed: a free joint"),
+            "{table}"
+        );
+        let json = super::super::report::summary(&shown);
+        assert_eq!(json["results"][0]["unreachable"]["least_note"], note);
     }
 
     #[test]
