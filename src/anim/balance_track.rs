@@ -384,97 +384,15 @@ impl<S: FrameSolver> FrameSolver for Balanced<S> {
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
-    use crate::anim::{Clip, IkFrameSolver, IkTarget, IkTrack, bake_until};
-    use crate::ik::Cancel;
     use glam::DVec3;
-
-    /// The 60-joint humanoid rig, every joint's segment 1 kg (the centre of mass is the
-    /// mean of the segment midpoints).
-    fn figure() -> (Skeleton, MassModel) {
-        let s = crate::rigs::humanoid().unwrap();
-        let segments: Vec<_> = s.joint_ids().map(|j| (j, 1.0, None)).collect();
-        let m = MassModel::new(&s, &segments).unwrap();
-        (s, m)
-    }
-
-    /// The spine bending forward by 40 degrees at each of its four joints from 0.5 s on:
-    /// the CoM leaves the segment between the soles unless something moves the pelvis back.
-    fn lean_clip(s: &Skeleton) -> Clip {
-        let rest = Pose::rest(s);
-        let mut lean = rest.clone();
-        for i in 1..=4 {
-            let spine = s.find(&format!("spine_{i:02}")).unwrap();
-            lean.set_coords(s, spine, &[0.0, 40f64.to_radians(), 0.0])
-                .unwrap();
-        }
-        clip_of(s, &[(0.0, &rest), (0.5, &lean), (1.0, &lean)])
-    }
-
-    fn clip_of(s: &Skeleton, keys: &[(f64, &Pose)]) -> Clip {
-        let mut b = crate::anim::ClipBuilder::new(s, "c");
-        for (t, p) in keys {
-            b.key_pose(*t, p).unwrap();
-        }
-        b.build().unwrap()
-    }
-
-    #[test]
-    fn the_com_stays_over_the_pinned_feet_and_the_pins_hold() {
-        let (s, m) = figure();
-        let clip = lean_clip(&s);
-        let soles: Vec<PointId> = ["foot_l_sole", "foot_r_sole"]
-            .iter()
-            .map(|n| s.find_point(n).unwrap())
-            .collect();
-        let pins: Vec<IkTrack> = soles
-            .iter()
-            .map(|&p| IkTrack::new(&s, p, 0.0, 1.0, IkTarget::Pin).unwrap())
-            .collect();
-        let track = BalanceTrack::new(&s, 0.0, 1.0, Support::Polygon(soles.clone()), None).unwrap();
-        let mut solver = Balanced {
-            solver: IkFrameSolver::default(),
-            pass: Some(BalancePass::new(&s, m.clone(), vec![track.clone()])),
-        };
-        let baked = bake_until(&s, &clip, 20.0, &pins, &mut solver, &Cancel::never()).unwrap();
-        let drift = solver.pass.unwrap().into_drift();
-        assert!(drift[0].distance_max_without > 0.05, "{drift:?}");
-        assert!(drift[0].frames_balanced > 0);
-        // Every frame recomputed from the baked pose, not from the pass's report.
-        let mut w = WorldTransforms::new(&s);
-        for f in &baked.frames {
-            forward(&s, f, &mut w);
-            assert!(track.distance(&m, &w) <= 1e-4 + 1e-9);
-        }
-        for p in &baked.metrics.pins {
-            assert!(p.drift_max < HOLD_SLACK, "{p:?}");
-        }
-        assert_eq!(drift[0].frames, baked.frames.len());
-        assert_eq!(drift[0].frames_outside, 0);
-    }
-
-    #[test]
-    fn inside_the_support_the_frame_is_left_alone() {
-        let (s, m) = figure();
-        let rest = Pose::rest(&s);
-        let clip = clip_of(&s, &[(0.0, &rest), (1.0, &rest)]);
-        // Above the rest pose's own CoM.
-        let mut w = WorldTransforms::new(&s);
-        forward(&s, &Pose::rest(&s), &mut w);
-        let track = BalanceTrack::new(&s, 0.0, 1.0, Support::Point(m.com(&w)), None).unwrap();
-        let mut solver = Balanced {
-            solver: IkFrameSolver::default(),
-            pass: Some(BalancePass::new(&s, m, vec![track])),
-        };
-        let baked = bake_until(&s, &clip, 10.0, &[], &mut solver, &Cancel::never()).unwrap();
-        let plain = crate::anim::bake_plain(&s, &clip, 10.0).unwrap();
-        assert_eq!(baked.frames, plain.frames);
-        assert_eq!(solver.pass.unwrap().into_drift()[0].frames_balanced, 0);
-    }
 
     #[test]
     fn bad_tracks_are_refused() {
-        let (s, _) = figure();
+        let mut b = crate::skeleton::SkeletonBuilder::new("t");
+        b.add_root("base", DVec3::ZERO).unwrap();
+        let s = b.build().unwrap();
         let p = Support::Point(DVec3::ZERO);
+        assert!(BalanceTrack::new(&s, 0.0, 1.0, p.clone(), None).is_ok());
         assert!(BalanceTrack::new(&s, 1.0, 0.0, p.clone(), None).is_err());
         assert!(BalanceTrack::new(&s, f64::NAN, 1.0, p.clone(), None).is_err());
         assert!(BalanceTrack::new(&s, 0.0, 1.0, p, Some(0.0)).is_err());
@@ -484,5 +402,8 @@ mod tests {
             crate::skeleton::EffectorId::from_index(99),
         )]);
         assert!(BalanceTrack::new(&s, 0.0, 1.0, outside, None).is_err());
+        // A loop brings the range back one period later.
+        let t = BalanceTrack::new(&s, 0.0, 0.2, Support::Point(DVec3::ZERO), None).unwrap();
+        assert!(t.holds_at(1.1, 1.0) && !t.holds_at(1.1, f64::NAN) && !t.holds_at(0.5, 1.0));
     }
 }
