@@ -235,23 +235,14 @@ mod fixed_tests {
         let mut y2 = err;
         cholesky_solve(&a, 6, &mut y2);
         // Same algorithm, different summation order: agree to rounding of a damped 6x6.
-        for i in 0..6 {
-            assert!(
-                (y1[i] - y2[i]).abs() < 1e-9 * (1.0 + y2[i].abs()),
-                "{} vs {}",
-                y1[i],
-                y2[i]
-            );
-        }
+        let assert_close = |got: &[f64; 6], want: &[f64; 6]| {
+            for (g, w) in got.iter().zip(want) {
+                assert!((g - w).abs() < 1e-9 * (1.0 + w.abs()), "{g} vs {w}");
+            }
+        };
+        assert_close(&y1, &y2);
         let mut y3 = err;
         cholesky_solve(&f1, 6, &mut y3);
-        for i in 0..6 {
-            assert!(
-                (y3[i] - y2[i]).abs() < 1e-9 * (1.0 + y2[i].abs()),
-                "{} vs {}",
-                y3[i],
-                y2[i]
-            );
-        }
+        assert_close(&y3, &y2);
     }
 }

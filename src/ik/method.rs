@@ -5,6 +5,11 @@ use super::{
     Ccd, Dls, Fabrik, IkSolver, JacobianTranspose, PseudoInverse, TwoBone, WeightedPseudoInverse,
 };
 
+/// A solver whose settings print: what [`Method::configured`] builds.
+trait Configured: IkSolver + std::fmt::Debug + Send + Sync {}
+
+impl<T: IkSolver + std::fmt::Debug + Send + Sync> Configured for T {}
+
 /// Every IK method Kinema offers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Method {
@@ -65,6 +70,12 @@ impl Method {
     /// The method's solver with default settings and the given iteration budget.
     #[must_use]
     pub fn solver(self, max_iterations: usize) -> Box<dyn IkSolver + Send + Sync> {
+        self.configured(max_iterations)
+    }
+
+    /// [`solver`](Self::solver) with its settings printable, so that what
+    /// [`describe`](Self::describe) writes is what solves.
+    fn configured(self, max_iterations: usize) -> Box<dyn Configured> {
         let it = max_iterations.max(1);
         match self {
             Self::Dls => Box::new(Dls {
@@ -105,56 +116,46 @@ impl Method {
     /// The fixed damping of [`Method::DlsFixed`] (metres).
     pub const FIXED_DAMPING: f64 = 0.05;
 
-    /// The solver's settings as text (its `Debug` form), for result files.
+    /// The solver's settings as text (its `Debug` form), for result files. The weighted
+    /// pseudo-inverse is written as its base, [`PseudoInverse`] (its weights are unit).
     #[must_use]
     pub fn describe(self, max_iterations: usize) -> String {
-        let it = max_iterations.max(1);
-        match self {
-            Self::Dls => format!(
+        let shown = match self {
+            Self::WeightedPseudoInverse => Self::PseudoInverse,
+            other => other,
+        };
+        format!("{:?}", shown.configured(max_iterations))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn describe_prints_the_settings_the_solver_is_built_with() {
+        assert_eq!(
+            Method::DlsFixed.describe(7),
+            format!(
                 "{:?}",
                 Dls {
-                    max_iterations: it,
-                    ..Dls::default()
+                    max_iterations: 7,
+                    ..Dls::fixed(Method::FIXED_DAMPING)
                 }
-            ),
-            Self::DlsFixed => format!(
-                "{:?}",
-                Dls {
-                    max_iterations: it,
-                    ..Dls::fixed(Self::FIXED_DAMPING)
-                }
-            ),
-            Self::JacobianTranspose => format!(
-                "{:?}",
-                JacobianTranspose {
-                    max_iterations: it,
-                    ..Default::default()
-                }
-            ),
-            Self::PseudoInverse | Self::WeightedPseudoInverse => {
-                format!(
-                    "{:?}",
-                    PseudoInverse {
-                        max_iterations: it,
-                        ..Default::default()
-                    }
-                )
+            )
+        );
+        let pinv = format!(
+            "{:?}",
+            PseudoInverse {
+                max_iterations: 1,
+                ..PseudoInverse::default()
             }
-            Self::Ccd => format!(
-                "{:?}",
-                Ccd {
-                    max_iterations: it,
-                    ..Default::default()
-                }
-            ),
-            Self::Fabrik => format!(
-                "{:?}",
-                Fabrik {
-                    max_iterations: it,
-                    ..Default::default()
-                }
-            ),
-            Self::TwoBone => format!("{:?}", TwoBone::default()),
-        }
+        );
+        assert_eq!(Method::WeightedPseudoInverse.describe(0), pinv);
+        assert_eq!(Method::PseudoInverse.describe(0), pinv);
+        assert_eq!(
+            Method::TwoBone.describe(9),
+            format!("{:?}", TwoBone::default())
+        );
     }
 }

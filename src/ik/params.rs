@@ -515,6 +515,12 @@ impl MethodConfig {
     pub fn solver(&self) -> Box<dyn IkSolver + Send + Sync> {
         let it = self.max_iterations().max(1);
         let n = |name: &str| self.number(name);
+        // A parameter that is set overrides the method's default.
+        let set = |field: &mut f64, name: &str| {
+            if let Some(v) = n(name) {
+                *field = v;
+            }
+        };
         match self.method {
             Method::Dls | Method::DlsFixed => {
                 let mut s = if self.method == Method::DlsFixed {
@@ -528,9 +534,7 @@ impl MethodConfig {
                 } else if let Some(bias) = n("bias") {
                     s.damping = Damping::Adaptive { bias };
                 }
-                if let Some(m) = n("max_step") {
-                    s.max_step = m;
-                }
+                set(&mut s.max_step, "max_step");
                 Box::new(s)
             }
             Method::JacobianTranspose => {
@@ -538,9 +542,7 @@ impl MethodConfig {
                     max_iterations: it,
                     ..JacobianTranspose::default()
                 };
-                if let Some(m) = n("max_step") {
-                    s.max_step = m;
-                }
+                set(&mut s.max_step, "max_step");
                 Box::new(s)
             }
             Method::PseudoInverse | Method::WeightedPseudoInverse => {
@@ -548,12 +550,8 @@ impl MethodConfig {
                     max_iterations: it,
                     ..PseudoInverse::default()
                 };
-                if let Some(c) = n("cutoff") {
-                    s.cutoff = c;
-                }
-                if let Some(m) = n("max_step") {
-                    s.max_step = m;
-                }
+                set(&mut s.cutoff, "cutoff");
+                set(&mut s.max_step, "max_step");
                 if self.method == Method::PseudoInverse {
                     Box::new(s)
                 } else {
@@ -568,12 +566,8 @@ impl MethodConfig {
                     max_iterations: it,
                     ..Ccd::default()
                 };
-                if let Some(d) = n("damping") {
-                    s.damping = d;
-                }
-                if let Some(a) = n("max_angle") {
-                    s.max_angle = a;
-                }
+                set(&mut s.damping, "damping");
+                set(&mut s.max_angle, "max_angle");
                 Box::new(s)
             }
             Method::Fabrik => Box::new(Fabrik {
@@ -585,9 +579,7 @@ impl MethodConfig {
                 if let Some(ParamValue::Direction(d)) = self.get("pole") {
                     s.pole_world = Some(d);
                 }
-                if let Some(w) = n("weight") {
-                    s.weight = w;
-                }
+                set(&mut s.weight, "weight");
                 Box::new(s)
             }
         }

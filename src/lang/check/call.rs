@@ -2,7 +2,9 @@
 //! table, and their calls checked for name, arity and the dimension of each argument.
 
 use crate::lang::ast::{BinOp, Expr, Span};
-use crate::lang::check::expr::{Env, Mismatch, Sink, V, eval, finite, mismatch, num_dim};
+use crate::lang::check::expr::{
+    Env, Mismatch, Sink, V, eval, finite, mismatch, num_dim, with_units,
+};
 use crate::lang::check::value::{Dim, Value, fmt_num};
 use crate::lang::diag::LangError;
 use crate::lang::suggest::did_you_mean;
@@ -152,9 +154,8 @@ fn need(name: &str, sink: &mut Sink, (x, d, s): Arg, want: Dim) -> V<f64> {
             expected: "an angle",
             span: s.into(),
             help: Some(format!(
-                "write `{}deg` or `{}rad`; `{name}` takes an angle",
-                fmt_num(x),
-                fmt_num(x)
+                "write {}; `{name}` takes an angle",
+                with_units(x, Dim::Angle)
             )),
         })
     } else {

@@ -448,32 +448,35 @@ pub(crate) fn quantity(e: &Expr, want: Dim, env: &Env<'_>, sink: &mut Sink) -> V
     }
 }
 
+/// `x` written with each unit of [`Unit::ALL`] that measures `d`, for `missing_unit`'s
+/// help: "`2s`, `2ms` or `2f`".
+pub(crate) fn with_units(x: f64, d: Dim) -> String {
+    let n = fmt_num(x);
+    let written: Vec<String> = Unit::ALL
+        .into_iter()
+        .filter(|&u| Dim::of_unit(u) == d)
+        .map(|u| format!("`{n}{}`", u.as_str()))
+        .collect();
+    match written.split_last() {
+        Some((last, [])) => last.clone(),
+        Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
+        None => format!("`{n}`"),
+    }
+}
+
 /// Checks one number's dimension against `want`.
 pub(crate) fn dim_ok(x: f64, d: Dim, want: Dim, span: Span, sink: &mut Sink) -> V<f64> {
     match (d, want) {
         _ if d == want => Ok(x),
         (Dim::Scalar, Dim::Length) => Ok(x),
         (Dim::Scalar, _) if x == 0.0 => Ok(x),
-        (Dim::Scalar, Dim::Angle) => sink.push(LangError::MissingUnit {
-            expected: "an angle",
-            span: span.into(),
-            help: Some(format!("write `{0}deg` or `{0}rad`", fmt_num(x))),
-        }),
-        (Dim::Scalar, Dim::Time) => sink.push(LangError::MissingUnit {
-            expected: "a time",
-            span: span.into(),
-            help: Some(format!("write `{0}s`, `{0}ms` or `{0}f`", fmt_num(x))),
-        }),
-        (Dim::Scalar, Dim::Speed) => sink.push(LangError::MissingUnit {
-            expected: "a speed",
-            span: span.into(),
-            help: Some(format!("write `{0}m/s` or `{0}cm/s`", fmt_num(x))),
-        }),
-        (Dim::Scalar, Dim::Mass) => sink.push(LangError::MissingUnit {
-            expected: "a mass",
-            span: span.into(),
-            help: Some(format!("write `{0}kg` or `{0}g`", fmt_num(x))),
-        }),
+        (Dim::Scalar, Dim::Angle | Dim::Time | Dim::Speed | Dim::Mass) => {
+            sink.push(LangError::MissingUnit {
+                expected: want.article(),
+                span: span.into(),
+                help: Some(format!("write {}", with_units(x, want))),
+            })
+        }
         _ => mismatch(
             sink,
             Mismatch::Unit,

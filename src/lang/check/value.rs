@@ -6,7 +6,7 @@ use std::fmt;
 
 use glam::{DQuat, DVec3};
 
-use crate::lang::ast::RotOrder;
+use crate::lang::ast::{RotOrder, Unit};
 
 /// The physical dimension of a number.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -26,6 +26,18 @@ pub enum Dim {
 }
 
 impl Dim {
+    /// What `unit` measures.
+    #[must_use]
+    pub const fn of_unit(unit: Unit) -> Dim {
+        match unit {
+            Unit::Deg | Unit::Rad => Dim::Angle,
+            Unit::S | Unit::Ms | Unit::F => Dim::Time,
+            Unit::M | Unit::Cm | Unit::Mm => Dim::Length,
+            Unit::MPerS | Unit::CmPerS => Dim::Speed,
+            Unit::Kg | Unit::G => Dim::Mass,
+        }
+    }
+
     /// "a length", "an angle", ... for messages.
     #[must_use]
     pub const fn article(self) -> &'static str {

@@ -104,17 +104,34 @@ fn root_decl(c: &mut Cursor<'_>) -> Option<Joint> {
     let start = c.pos;
     kw(c, "root")?;
     let n = c.ident()?;
-    let mut j = Joint::new(n, JointKind::Root, Span::default());
+    Some(joint_tail(
+        c,
+        start,
+        Joint::new(n, JointKind::Root, Span::default()),
+    ))
+}
+
+/// The attributes after a declaration's head, in the grammar's order
+/// `at_attr? ~ rest_attr? ~ limits_attr? ~ mass_attr? ~ joint_body?`, as far as `j`'s kind
+/// has them: an effector only `at` (a point, no DOF, no children), a root no `limits` (its 6
+/// DOF are free); `j`'s span then runs from `start` to the last one read.
+fn joint_tail(c: &mut Cursor<'_>, start: usize, mut j: Joint) -> Joint {
     c.skip();
     j.offset = c.attempt(|c| keyword_expr(c, "at"));
-    c.skip();
-    j.rest = c.attempt(|c| keyword_expr(c, "rest"));
-    c.skip();
-    j.mass = c.attempt(mass);
-    c.skip();
-    body(c, &mut j);
+    if j.kind != JointKind::Effector {
+        c.skip();
+        j.rest = c.attempt(|c| keyword_expr(c, "rest"));
+        if matches!(j.kind, JointKind::Joint(_)) {
+            c.skip();
+            j.limits = c.attempt(limits);
+        }
+        c.skip();
+        j.mass = c.attempt(mass);
+        c.skip();
+        body(c, &mut j);
+    }
     j.span = Span::new(start, c.pos);
-    Some(j)
+    j
 }
 
 /// `mass_attr = { kw_mass ~ expr ~ com_attr? }` with `com_attr = { kw_com ~ kw_at ~ expr }`.
@@ -141,19 +158,11 @@ fn joint_decl(c: &mut Cursor<'_>) -> Option<Joint> {
     let n = ident(c)?;
     lit(c, b':')?;
     let ty = joint_type(c)?;
-    let mut j = Joint::new(n, JointKind::Joint(ty), Span::default());
-    c.skip();
-    j.offset = c.attempt(|c| keyword_expr(c, "at"));
-    c.skip();
-    j.rest = c.attempt(|c| keyword_expr(c, "rest"));
-    c.skip();
-    j.limits = c.attempt(limits);
-    c.skip();
-    j.mass = c.attempt(mass);
-    c.skip();
-    body(c, &mut j);
-    j.span = Span::new(start, c.pos);
-    Some(j)
+    Some(joint_tail(
+        c,
+        start,
+        Joint::new(n, JointKind::Joint(ty), Span::default()),
+    ))
 }
 
 /// `effector_decl = { kw_effector ~ ident ~ at_attr? }`.
@@ -161,11 +170,11 @@ fn effector_decl(c: &mut Cursor<'_>) -> Option<Joint> {
     let start = c.pos;
     kw(c, "effector")?;
     let n = c.ident()?;
-    let mut j = Joint::new(n, JointKind::Effector, Span::default());
-    c.skip();
-    j.offset = c.attempt(|c| keyword_expr(c, "at"));
-    j.span = Span::new(start, c.pos);
-    Some(j)
+    Some(joint_tail(
+        c,
+        start,
+        Joint::new(n, JointKind::Effector, Span::default()),
+    ))
 }
 
 /// `joint_body? = ("{" ~ (joint_decl | effector_decl)* ~ "}")?` into `j`.
