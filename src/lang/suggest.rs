@@ -57,6 +57,20 @@ pub fn did_you_mean_or_list<'a>(
     })
 }
 
+/// `listing` ("the methods are: a, b"), after "did you mean `x`?" when a candidate is
+/// close: the help of an unknown name that always shows what is accepted.
+#[must_use]
+pub fn did_you_mean_then<'a>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+    listing: String,
+) -> String {
+    match did_you_mean(name, candidates) {
+        Some(close) => format!("{close} {listing}"),
+        None => listing,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -23,6 +23,17 @@ fn lim(lo_deg: f64, hi_deg: f64) -> Option<Limit> {
     Some(Limit::new(deg(lo_deg), deg(hi_deg)))
 }
 
+/// `lo..hi` degrees on the left side (`x > 0`), and its mirror image `-hi..-lo` on the
+/// right: a hinge about an axis in the sagittal plane turns the other way there. (`0.0 - a`
+/// rather than `-a`, so that a zero bound stays `+0`.)
+fn mirrored(x: f64, lo_deg: f64, hi_deg: f64) -> Option<Limit> {
+    if x > 0.0 {
+        lim(lo_deg, hi_deg)
+    } else {
+        lim(0.0 - hi_deg, 0.0 - lo_deg)
+    }
+}
+
 /// The arm of `scripts/arm.kin`: one joint of every type. A 6-DOF `pelvis` at (0, 1, 0),
 /// `spine` gimbal(ZXY), `shoulder` free, `elbow` hinge(x) limited to -150..0 deg, `wrist`
 /// universal(x, z) with the effector `hand`, and `lift` translational(y) limited to 0..0.1 m.
@@ -150,11 +161,7 @@ fn arm(b: &mut SkeletonBuilder, chest: DraftId, side: &str, x: f64) -> Result<()
             JointKind::Hinge { axis: DVec3::Z },
             v(0.03 * x, 0.1, 0.0),
         )
-        .with_limits(vec![if x > 0.0 {
-            lim(-10.0, 30.0)
-        } else {
-            lim(-30.0, 10.0)
-        }]),
+        .with_limits(vec![mirrored(x, -10.0, 30.0)]),
     )?;
     let shoulder = b.add_joint(
         clav,
@@ -171,11 +178,7 @@ fn arm(b: &mut SkeletonBuilder, chest: DraftId, side: &str, x: f64) -> Result<()
             JointKind::Hinge { axis: DVec3::Y },
             v(0.28 * x, 0.0, 0.0),
         )
-        .with_limits(vec![if x > 0.0 {
-            lim(-150.0, 0.0)
-        } else {
-            lim(0.0, 150.0)
-        }]),
+        .with_limits(vec![mirrored(x, -150.0, 0.0)]),
     )?;
     let wrist = b.add_joint(
         elbow,
@@ -210,11 +213,7 @@ fn arm(b: &mut SkeletonBuilder, chest: DraftId, side: &str, x: f64) -> Result<()
                 JointKind::Hinge { axis: DVec3::Z },
                 offset,
             )
-            .with_limits(vec![if x > 0.0 {
-                lim(-90.0, 10.0)
-            } else {
-                lim(-10.0, 90.0)
-            }]);
+            .with_limits(vec![mirrored(x, -90.0, 10.0)]);
             parent = b.add_joint(parent, def)?;
         }
     }

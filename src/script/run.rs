@@ -287,11 +287,8 @@ fn unread_args(args: &ScriptArgs, asked: &[String], source: &str) -> Result<(), 
         } else {
             format!("it reads: {}", reads.join(", "))
         };
-        let hint = crate::lang::suggest::did_you_mean(name, reads.iter().map(String::as_str));
-        let help = match hint {
-            Some(d) => format!("{d} {list}"),
-            None => list,
-        };
+        let help =
+            crate::lang::suggest::did_you_mean_then(name, reads.iter().map(String::as_str), list);
         return Err(ScriptError::new(
             ScriptErrorKind::Arg,
             format!("the generator never reads the argument `{name}`"),

@@ -324,17 +324,10 @@ impl Skeleton {
     /// Whether `ancestor` is `id` or one of its ancestors.
     #[must_use]
     pub fn is_ancestor_or_self(&self, ancestor: JointId, id: JointId) -> bool {
-        let mut cur = Some(id);
-        while let Some(j) = cur {
-            if j == ancestor {
-                return true;
-            }
-            if j < ancestor {
-                return false; // parents come first: once below `ancestor`'s index, stop.
-            }
-            cur = self.joint(j).parent;
-        }
-        false
+        // Parents come first: once below `ancestor`'s index, the path cannot reach it.
+        std::iter::successors(Some(id), |&j| self.joint(j).parent)
+            .take_while(|&j| j >= ancestor)
+            .any(|j| j == ancestor)
     }
 
     /// Number of plain coordinates in a pose (all DOF except quaternion rotations).

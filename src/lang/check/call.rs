@@ -7,7 +7,7 @@ use crate::lang::check::expr::{
 };
 use crate::lang::check::value::{Dim, Value, fmt_num};
 use crate::lang::diag::LangError;
-use crate::lang::suggest::did_you_mean;
+use crate::lang::suggest::did_you_mean_then;
 
 /// The functions an expression may call, with their arity (min, max).
 pub(crate) const FUNCTIONS: [(&str, usize, usize); 14] = [
@@ -86,11 +86,8 @@ fn function(name: &str, name_span: Span, sink: &mut Sink) -> V<(usize, usize)> {
     }
     let mut names: Vec<&str> = FUNCTIONS.iter().map(|f| f.0).collect();
     names.extend(["quat", "rot", "euler"]);
-    let list = names.join(", ");
-    let help = match did_you_mean(name, names) {
-        Some(d) => format!("{d} the functions are: {list}"),
-        None => format!("the functions are: {list}"),
-    };
+    let list = format!("the functions are: {}", names.join(", "));
+    let help = did_you_mean_then(name, names, list);
     sink.push(LangError::UnknownFunction {
         name: name.to_owned(),
         span: name_span.into(),

@@ -10,7 +10,7 @@ use crate::lang::check::expr::{Env, Poison, Sink, V, quantity};
 use crate::lang::check::goal::given_once;
 use crate::lang::check::value::Dim;
 use crate::lang::diag::LangError;
-use crate::lang::suggest::did_you_mean;
+use crate::lang::suggest::did_you_mean_then;
 
 /// The language's dimension of a contact parameter's unit.
 fn dim(unit: ContactUnit) -> Dim {
@@ -41,11 +41,11 @@ pub(crate) fn contact_params(
     let mut bad = false;
     for (name, e) in params {
         let Some(spec) = ContactParams::spec(&name.name) else {
-            let list = param_list();
-            let help = match did_you_mean(&name.name, CONTACT_PARAMS.iter().map(|p| p.name)) {
-                Some(d) => format!("{d} `auto` takes: {list}"),
-                None => format!("`auto` takes: {list}"),
-            };
+            let help = did_you_mean_then(
+                &name.name,
+                CONTACT_PARAMS.iter().map(|p| p.name),
+                format!("`auto` takes: {}", param_list()),
+            );
             sink.errors.push(LangError::UnknownContactParam {
                 name: name.name.clone(),
                 span: name.span.into(),

@@ -12,7 +12,7 @@ use crate::lang::check::pose::find_joint;
 use crate::lang::check::program::{GoalDef, Origin, SkeletonDef, SolverSpec, TargetDef};
 use crate::lang::check::value::{Dim, fmt_num};
 use crate::lang::diag::LangError;
-use crate::lang::suggest::did_you_mean;
+use crate::lang::suggest::did_you_mean_then;
 
 /// Checks an IK goal (not its time range); returns the goal's own `using`, if any.
 pub(crate) fn goal(
@@ -158,11 +158,11 @@ pub(crate) fn using(u: &Using, env: &Env<'_>, sink: &mut Sink) -> V<SolverSpec> 
     let mut bad = false;
     for (pname, e) in &u.params {
         let Some(param) = row.param(&pname.name) else {
-            let list = row.param_list();
-            let help = match did_you_mean(&pname.name, row.params.iter().map(|p| p.name)) {
-                Some(d) => format!("{d} `{name}` takes: {list}"),
-                None => format!("`{name}` takes: {list}"),
-            };
+            let help = did_you_mean_then(
+                &pname.name,
+                row.params.iter().map(|p| p.name),
+                format!("`{name}` takes: {}", row.param_list()),
+            );
             sink.errors.push(LangError::UnknownParam {
                 method: name.to_owned(),
                 name: pname.name.clone(),
@@ -228,14 +228,14 @@ fn method_row(method: &Ident, sink: &mut Sink) -> V<&'static MethodSpec> {
     if let Some(row) = find_language_method(&method.name) {
         return Ok(row);
     }
-    let list = method_list();
     let names = METHODS
         .iter()
         .flat_map(|m| std::iter::once(m.name).chain(m.aliases.iter().copied()));
-    let help = match did_you_mean(&method.name, names) {
-        Some(d) => format!("{d} the methods are: {list}"),
-        None => format!("the methods are: {list}"),
-    };
+    let help = did_you_mean_then(
+        &method.name,
+        names,
+        format!("the methods are: {}", method_list()),
+    );
     sink.push(LangError::UnknownMethod {
         name: method.name.clone(),
         span: method.span.into(),

@@ -53,14 +53,8 @@ impl SkeletonDef {
     /// True when `ancestor` is `joint` or on its path to the root.
     #[must_use]
     pub fn is_ancestor(&self, ancestor: usize, joint: usize) -> bool {
-        let mut j = Some(joint);
-        while let Some(i) = j {
-            if i == ancestor {
-                return true;
-            }
-            j = self.joints.get(i).and_then(|d| d.parent);
-        }
-        false
+        std::iter::successors(Some(joint), |&i| self.joints.get(i).and_then(|d| d.parent))
+            .any(|i| i == ancestor)
     }
 }
 
