@@ -184,24 +184,19 @@ mod tests {
     #[test]
     fn permissions_are_kept_and_new_files_follow_the_umask() {
         use std::os::unix::fs::PermissionsExt as _;
+        let mode = |p: &Path| fs::metadata(p).unwrap().permissions().mode() & 0o777;
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("a.kin");
         fs::write(&p, b"old").unwrap();
         fs::set_permissions(&p, fs::Permissions::from_mode(0o640)).unwrap();
         write_atomic(&p, b"new").unwrap();
-        assert_eq!(
-            fs::metadata(&p).unwrap().permissions().mode() & 0o777,
-            0o640
-        );
+        assert_eq!(mode(&p), 0o640);
         let fresh = dir.path().join("b.kin");
         fs::write(&fresh, b"plain").unwrap();
-        let plain = fs::metadata(&fresh).unwrap().permissions().mode() & 0o777;
+        let plain = mode(&fresh);
         fs::remove_file(&fresh).unwrap();
         write_atomic(&fresh, b"new").unwrap();
-        assert_eq!(
-            fs::metadata(&fresh).unwrap().permissions().mode() & 0o777,
-            plain
-        );
+        assert_eq!(mode(&fresh), plain);
     }
 
     #[cfg(unix)]
