@@ -2,12 +2,10 @@
 //! contact parameters ([`crate::anim::CONTACT_PARAMS`], which `kinema cleanup`'s flags, the
 //! LSP and the REPL read too), in its row's unit and range, given once.
 
-use foldhash::{HashMap, HashMapExt as _};
-
 use crate::anim::{CONTACT_PARAMS, ContactParams, ContactUnit};
-use crate::lang::ast::{Expr, Ident, Span};
-use crate::lang::check::expr::{Env, Poison, Sink, V, quantity};
-use crate::lang::check::goal::given_once;
+use crate::lang::ast::{Expr, Ident};
+use crate::lang::check::expr::{Env, Sink, V, quantity};
+use crate::lang::check::goal::table_params;
 use crate::lang::check::value::Dim;
 use crate::lang::diag::LangError;
 use crate::lang::suggest::did_you_mean_then;
@@ -37,46 +35,37 @@ pub(crate) fn contact_params(
     sink: &mut Sink,
 ) -> V<ContactParams> {
     let mut out = ContactParams::default();
-    let mut seen: HashMap<&str, Span> = HashMap::new();
-    let mut bad = false;
-    for (name, e) in params {
-        let Some(spec) = ContactParams::spec(&name.name) else {
-            let help = did_you_mean_then(
-                &name.name,
-                CONTACT_PARAMS.iter().map(|p| p.name),
-                format!("`auto` takes: {}", param_list()),
-            );
-            sink.errors.push(LangError::UnknownContactParam {
+    table_params(
+        params,
+        sink,
+        |name| {
+            ContactParams::spec(&name.name).ok_or_else(|| LangError::UnknownContactParam {
                 name: name.name.clone(),
                 span: name.span.into(),
-                help: Some(help),
-            });
-            bad = true;
-            continue;
-        };
-        if !given_once(&mut seen, name, sink) {
-            bad = true;
-            continue;
-        }
-        let Ok(value) = quantity(e, dim(spec.unit), env, sink) else {
-            bad = true;
-            continue;
-        };
-        if let Err(err) = out.set(spec.name, value) {
-            sink.errors.push(LangError::Value {
-                message: err.to_string(),
-                label: "out of range".to_owned(),
-                span: e.span.into(),
-                help: Some(format!(
-                    "`{}`: {}, default {} ({})",
-                    spec.name,
-                    spec.range_text(),
-                    spec.default_text,
-                    spec.doc
+                help: Some(did_you_mean_then(
+                    &name.name,
+                    CONTACT_PARAMS.iter().map(|p| p.name),
+                    format!("`auto` takes: {}", param_list()),
                 )),
-            });
-            bad = true;
-        }
-    }
-    if bad { Err(Poison) } else { Ok(out) }
+            })
+        },
+        |spec, e, sink| {
+            let value = quantity(e, dim(spec.unit), env, sink)?;
+            out.set(spec.name, value).or_else(|err| {
+                sink.push(LangError::Value {
+                    message: err.to_string(),
+                    label: "out of range".to_owned(),
+                    span: e.span.into(),
+                    help: Some(format!(
+                        "`{}`: {}, default {} ({})",
+                        spec.name,
+                        spec.range_text(),
+                        spec.default_text,
+                        spec.doc
+                    )),
+                })
+            })
+        },
+    )?;
+    Ok(out)
 }

@@ -154,54 +154,76 @@ pub(crate) fn using(u: &Using, env: &Env<'_>, sink: &mut Sink) -> V<SolverSpec> 
     let row = method_row(&u.method, sink)?;
     let name = row.name;
     let mut spec = SolverSpec::new(row.method);
+    table_params(
+        &u.params,
+        sink,
+        |pname| {
+            row.param(&pname.name)
+                .ok_or_else(|| LangError::UnknownParam {
+                    method: name.to_owned(),
+                    name: pname.name.clone(),
+                    span: pname.span.into(),
+                    help: Some(did_you_mean_then(
+                        &pname.name,
+                        row.params.iter().map(|p| p.name),
+                        format!("`{name}` takes: {}", row.param_list()),
+                    )),
+                })
+        },
+        |param, e, sink| {
+            let value = param_value(param, e, env, sink)?;
+            spec.set(param.name, value).or_else(|message| {
+                let label = if message.contains("together") {
+                    "conflicting parameter"
+                } else {
+                    "out of range"
+                };
+                sink.push(LangError::Value {
+                    message,
+                    label: label.to_owned(),
+                    span: e.span.into(),
+                    help: Some(format!(
+                        "`{name}.{}`: {} ({}), default {}",
+                        param.name,
+                        param.range_text(),
+                        param.unit.name(),
+                        param.default
+                    )),
+                })
+            })
+        },
+    )?;
+    Ok(spec)
+}
+
+/// Checks `name: value` parameters against one table, reporting every bad one: `row` finds
+/// a name's row (else the unknown-name error to report), a name given twice is
+/// `kinema::duplicate_option`, and `apply` checks the value and keeps it. `Err(Poison)`
+/// when any was bad.
+pub(crate) fn table_params<'a, T, R>(
+    params: &'a [(Ident, T)],
+    sink: &mut Sink,
+    row: impl Fn(&'a Ident) -> Result<R, LangError>,
+    mut apply: impl FnMut(R, &'a T, &mut Sink) -> V<()>,
+) -> V<()> {
     let mut seen: HashMap<&str, Span> = HashMap::new();
     let mut bad = false;
-    for (pname, e) in &u.params {
-        let Some(param) = row.param(&pname.name) else {
-            let help = did_you_mean_then(
-                &pname.name,
-                row.params.iter().map(|p| p.name),
-                format!("`{name}` takes: {}", row.param_list()),
-            );
-            sink.errors.push(LangError::UnknownParam {
-                method: name.to_owned(),
-                name: pname.name.clone(),
-                span: pname.span.into(),
-                help: Some(help),
-            });
-            bad = true;
-            continue;
+    for (name, value) in params {
+        let found = match row(name) {
+            Ok(found) => found,
+            Err(unknown) => {
+                sink.errors.push(unknown);
+                bad = true;
+                continue;
+            }
         };
-        if !given_once(&mut seen, pname, sink) {
+        if !given_once(&mut seen, name, sink) {
             bad = true;
             continue;
         }
-        let Ok(value) = param_value(param, e, env, sink) else {
-            bad = true;
-            continue;
-        };
-        if let Err(message) = spec.set(param.name, value) {
-            let label = if message.contains("together") {
-                "conflicting parameter"
-            } else {
-                "out of range"
-            };
-            sink.errors.push(LangError::Value {
-                message,
-                label: label.to_owned(),
-                span: e.span.into(),
-                help: Some(format!(
-                    "`{name}.{}`: {} ({}), default {}",
-                    param.name,
-                    param.range_text(),
-                    param.unit.name(),
-                    param.default
-                )),
-            });
-            bad = true;
-        }
+        bad |= apply(found, value, sink).is_err();
     }
-    if bad { Err(Poison) } else { Ok(spec) }
+    if bad { Err(Poison) } else { Ok(()) }
 }
 
 /// Records the option `name` as given; `false` (after `kinema::duplicate_option`, pointing

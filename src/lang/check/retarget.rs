@@ -12,17 +12,15 @@
 
 use std::path::Path;
 
-use foldhash::{HashMap, HashMapExt as _};
-
 use crate::lang::ast::{Expr, ExprKind, Ident, InterpMode, Retarget, RetargetValue, Span};
 use crate::lang::check::contact::contact_params;
 use crate::lang::check::expr::{Env, Poison, Sink, V, scalar};
-use crate::lang::check::goal::{given_once, positive};
+use crate::lang::check::goal::{positive, table_params};
 use crate::lang::check::program::{KeyDef, KeyValueDef};
 use crate::lang::check::{Checker, Origin};
 use crate::lang::diag::LangError;
 use crate::lang::source::{MotionRead, resolve};
-use crate::lang::suggest::did_you_mean;
+use crate::lang::suggest::did_you_mean_then;
 use crate::retarget::{
     JointMap, RetargetOptionKind, RetargetOptions, option_list, option_names, option_spec,
 };
@@ -206,28 +204,35 @@ fn options(r: &Retarget, from: &Path, env: &Env<'_>, sink: &mut Sink) -> V<Check
         options: RetargetOptions::default(),
         map: None,
     };
-    let mut seen: HashMap<&str, Span> = HashMap::new();
     let mut contacts: Vec<(Ident, Expr)> = Vec::new();
-    let mut bad = false;
-    for (name, value) in &r.options {
-        if !option_names().any(|n| n == name.name) {
-            sink.errors.push(unknown_option(name));
-            bad = true;
-        } else if !given_once(&mut seen, name, sink) {
-            bad = true;
-        } else if option_spec(&name.name).is_none() {
+    let checked = table_params(
+        &r.options,
+        sink,
+        |name| {
+            if option_names().any(|n| n == name.name) {
+                Ok(name)
+            } else {
+                Err(unknown_option(name))
+            }
+        },
+        |name, value, sink| {
+            if option_spec(&name.name).is_some() {
+                return set(name, value, from, env, &mut out, sink);
+            }
             // A contact parameter: checked by its own table below.
             match value {
-                RetargetValue::Expr(e) => contacts.push((name.clone(), e.clone())),
+                RetargetValue::Expr(e) => {
+                    contacts.push((name.clone(), e.clone()));
+                    Ok(())
+                }
                 RetargetValue::Text(..) => {
                     mismatch(name, value, "a number with its unit (`2cm`)", sink);
-                    bad = true;
+                    Err(Poison)
                 }
             }
-        } else if set(name, value, from, env, &mut out, sink).is_err() {
-            bad = true;
-        }
-    }
+        },
+    );
+    let mut bad = checked.is_err();
     if !contacts.is_empty() {
         match contact_params(&contacts, env, sink) {
             Ok(p) => out.options.contacts = p,
@@ -239,10 +244,10 @@ fn options(r: &Retarget, from: &Path, env: &Env<'_>, sink: &mut Sink) -> V<Check
 
 /// `kinema::unknown_option` with the nearest name and the list.
 fn unknown_option(name: &Ident) -> LangError {
-    let list = option_list();
-    let help = did_you_mean(&name.name, option_names()).map_or_else(
-        || format!("`retarget` takes: {list}"),
-        |d| format!("{d} `retarget` takes: {list}"),
+    let help = did_you_mean_then(
+        &name.name,
+        option_names(),
+        format!("`retarget` takes: {}", option_list()),
     );
     LangError::UnknownRetargetOption {
         name: name.name.clone(),
