@@ -550,3 +550,19 @@ fn depth_first_order_as_declared() {
         &[JointId::from_index(1), JointId::from_index(3)]
     );
 }
+
+#[test]
+fn ancestors_are_the_joints_on_the_path_to_the_root() {
+    let s = kinema::rigs::humanoid().unwrap();
+    let id = |n: &str| s.find(n).unwrap();
+    let hand = id("hand_l");
+    assert!(s.is_ancestor_or_self(hand, hand));
+    assert!(s.is_ancestor_or_self(id("chest"), hand));
+    assert!(s.is_ancestor_or_self(JointId::ROOT, hand));
+    // Another branch, a descendant, a later sibling's subtree.
+    assert!(!s.is_ancestor_or_self(id("thigh_l"), hand));
+    assert!(!s.is_ancestor_or_self(hand, id("chest")));
+    assert!(!s.is_ancestor_or_self(id("hand_r"), hand));
+    // Declared earlier than the joint, on another arm: the walk passes it by.
+    assert!(!s.is_ancestor_or_self(hand, id("hand_r")));
+}

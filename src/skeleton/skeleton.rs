@@ -360,29 +360,3 @@ impl Skeleton {
         &self.coord_hi
     }
 }
-
-#[cfg(test)]
-#[allow(clippy::unwrap_used)]
-mod tests {
-    use super::*;
-    use crate::skeleton::{JointDef, JointKind, SkeletonBuilder};
-
-    #[test]
-    fn ancestors_are_found_on_the_path_to_the_root_only() {
-        // root -> a -> b, and root -> c: c is no ancestor of b, nor b of a.
-        let mut sb = SkeletonBuilder::new("s");
-        let root = sb.add_root("root", DVec3::ZERO).unwrap();
-        let hinge = |name: &str| JointDef::new(name, JointKind::Hinge { axis: DVec3::Z }, DVec3::X);
-        let a = sb.add_joint(root, hinge("a")).unwrap();
-        sb.add_joint(a, hinge("b")).unwrap();
-        sb.add_joint(root, hinge("c")).unwrap();
-        let s = sb.build().unwrap();
-        let id = |n: &str| s.find(n).unwrap();
-        assert!(s.is_ancestor_or_self(id("b"), id("b")));
-        assert!(s.is_ancestor_or_self(id("a"), id("b")));
-        assert!(s.is_ancestor_or_self(JointId::ROOT, id("b")));
-        assert!(!s.is_ancestor_or_self(id("c"), id("b")));
-        assert!(!s.is_ancestor_or_self(id("b"), id("a")));
-        assert!(!s.is_ancestor_or_self(id("a"), id("c")));
-    }
-}
