@@ -4,6 +4,14 @@
 //! frame and written as `.glb`, with `-j 1` and `-j 2`. Criterion reports the time per batch;
 //! frames per second are `200 * 7201 / time`, per core at `-j 1`, and the parallel efficiency
 //! is `t(-j 1) / (2 t(-j 2))`. Aims: 100,000 frames per second per core, 90 % efficiency.
+//!
+//! This measures what `kinema batch` does, so it runs with the binary's allocator (mimalloc,
+//! src/main.rs): with glibc's, two jobs' threads contend on its arenas and the bench measured
+//! an allocator the CLI does not use. `--no-default-features` measures the system allocator.
+
+#[cfg(feature = "mimalloc")]
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 #[path = "support/long_walk.rs"]
 mod long_walk;

@@ -622,9 +622,18 @@ impl PositionDls {
                 // least-squares pose of targets no pose meets exactly (blended pins of one
                 // rigid foot); the iterations left would change nothing a frame shows.
                 let stalled = largest <= reference_tolerance && new_worst > STALL_RATIO * worst;
+                // Converged: a full step this small that lands within tolerance. The next
+                // step only confirmed it (one more Jacobian and two factorisations, a third
+                // of a pinned frame's solve): after a full Gauss-Newton step toward both
+                // tasks the next is smaller still, so it would pass the test above and not
+                // be taken.
+                let settled = largest <= reference_tolerance
+                    && new_worst <= tolerance
+                    && scale >= 1.0
+                    && largest <= max_step;
                 (worst, cost) = (new_worst, new_cost);
                 scale = (scale * 2.0).min(1.0);
-                if stalled {
+                if stalled || settled {
                     break;
                 }
             } else {

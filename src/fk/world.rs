@@ -3,7 +3,7 @@
 use glam::{DAffine3, DMat3, DQuat, DVec3};
 
 use crate::pose::Pose;
-use crate::skeleton::fk_step::{FkStep, NO_PARENT, StepMotion, rotate_principal};
+use crate::skeleton::fk_step::{FkStep, StepMotion, rotate_principal};
 use crate::skeleton::{EffectorId, JointId, PointId, Skeleton};
 
 /// World transforms of every joint (and effector) of one skeleton: a caller-owned buffer
@@ -98,18 +98,25 @@ pub fn forward(skeleton: &Skeleton, pose: &Pose, world: &mut WorldTransforms) {
         *world = WorldTransforms::new(skeleton);
     }
     let (coords, rots) = (pose.coords_all(), pose.rotations_all());
+    let steps = skeleton.fk_steps();
     let joints = world.joints.as_mut_slice();
-    // The frame just computed, kept in registers: in a chain (most steps of a rig) the next
-    // joint's parent is the previous joint, and reading it back from `joints` right after
-    // storing it stalls on store-to-load forwarding (28 % of the arm's pass, perf).
-    let mut prev = DAffine3::IDENTITY;
-    for (i, step) in skeleton.fk_steps().iter().enumerate() {
-        let parent = parent_frame(step, i, prev, joints);
-        let w = step_world(step, parent, coords, rots);
-        if let Some(slot) = joints.get_mut(i) {
-            *slot = w;
+    // The frame just computed stays in registers (`m`, `t`): in a chain (most steps of a
+    // rig) the next joint's parent is the previous joint, and reading it back from `joints`
+    // right after storing it stalls on store-to-load forwarding (28 % of the arm's pass,
+    // perf). Whether a step's parent is the one before it is decided at build time
+    // ([`FkStep::chained`]).
+    let (mut m, mut t) = (DMat3::IDENTITY, DVec3::ZERO);
+    for (i, step) in steps.iter().enumerate() {
+        if !step.chained {
+            (m, t) = parent_frame(step, joints);
         }
-        prev = w;
+        apply_step(step, &mut m, &mut t, coords, rots);
+        if let Some(slot) = joints.get_mut(i) {
+            *slot = DAffine3 {
+                matrix3: m,
+                translation: t,
+            };
+        }
     }
     for (k, e) in skeleton.effectors().iter().enumerate() {
         let w = world.joints[e.joint().index()];
@@ -139,9 +146,12 @@ pub fn forward_joints(
         let Some(step) = steps.get(id.index()) else {
             continue;
         };
-        let parent = parent_frame(step, usize::MAX, DAffine3::IDENTITY, &world.joints);
-        let w = step_world(step, parent, coords, rots);
-        world.joints[id.index()] = w;
+        let (mut m, mut t) = parent_frame(step, &world.joints);
+        apply_step(step, &mut m, &mut t, coords, rots);
+        world.joints[id.index()] = DAffine3 {
+            matrix3: m,
+            translation: t,
+        };
     }
     for (k, e) in skeleton.effectors().iter().enumerate() {
         if joints.contains(&e.joint()) {
@@ -154,29 +164,23 @@ pub fn forward_joints(
     }
 }
 
-/// The world frame of step `i`'s parent: `prev` (step `i - 1`'s) when that is the parent,
-/// else read from `joints`; the identity for a root.
+/// The world frame of `step`'s parent read from `joints`; the identity for a root (whose
+/// parent index, `NO_PARENT`, is past any slice).
 #[inline(always)]
-fn parent_frame(step: &FkStep, i: usize, prev: DAffine3, joints: &[DAffine3]) -> DAffine3 {
-    if step.parent == NO_PARENT {
-        DAffine3::IDENTITY
-    } else if (step.parent as usize).wrapping_add(1) == i {
-        prev
-    } else {
-        joints
-            .get(step.parent as usize)
-            .copied()
-            .unwrap_or(DAffine3::IDENTITY)
-    }
+fn parent_frame(step: &FkStep, joints: &[DAffine3]) -> (DMat3, DVec3) {
+    joints
+        .get(step.parent as usize)
+        .map_or((DMat3::IDENTITY, DVec3::ZERO), |w| {
+            (w.matrix3, w.translation)
+        })
 }
 
-/// One joint's world transform from its parent's.
+/// One joint's world frame from its parent's `(m, t)`, in place.
 #[inline(always)]
-fn step_world(step: &FkStep, parent: DAffine3, coords: &[f64], rots: &[DQuat]) -> DAffine3 {
-    let mut m = parent.matrix3;
-    let mut t = parent.translation + m * step.offset;
+fn apply_step(step: &FkStep, m: &mut DMat3, t: &mut DVec3, coords: &[f64], rots: &[DQuat]) {
+    *t += *m * step.offset;
     if let Some(rest) = step.rest {
-        m *= rest;
+        *m *= rest;
     }
     let at = step.coord as usize;
     let c = |k: usize| coords.get(at + k).copied().unwrap_or(0.0);
@@ -186,37 +190,33 @@ fn step_world(step: &FkStep, parent: DAffine3, coords: &[f64], rots: &[DQuat]) -
             .unwrap_or(DQuat::IDENTITY)
     };
     match step.motion {
-        StepMotion::Principal(axis) => rotate_principal(&mut m, axis, c(0)),
+        StepMotion::Principal(axis) => rotate_principal(m, axis, c(0)),
         StepMotion::Principal2(a, b) => {
-            rotate_principal(&mut m, a, c(0));
-            rotate_principal(&mut m, b, c(1));
+            rotate_principal(m, a, c(0));
+            rotate_principal(m, b, c(1));
         }
         StepMotion::Euler([ai, aj, ak]) => {
             // R = R_k(c) R_j(b) R_i(a): the leftmost factor is applied to the frame first.
-            rotate_principal(&mut m, ak, c(2));
-            rotate_principal(&mut m, aj, c(1));
-            rotate_principal(&mut m, ai, c(0));
+            rotate_principal(m, ak, c(2));
+            rotate_principal(m, aj, c(1));
+            rotate_principal(m, ai, c(0));
         }
-        StepMotion::Axis(axis) => m *= DMat3::from_axis_angle(axis, c(0)),
+        StepMotion::Axis(axis) => *m *= DMat3::from_axis_angle(axis, c(0)),
         StepMotion::Axis2(a1, a2) => {
-            m *= DMat3::from_axis_angle(a1, c(0)) * DMat3::from_axis_angle(a2, c(1));
+            *m *= DMat3::from_axis_angle(a1, c(0)) * DMat3::from_axis_angle(a2, c(1));
         }
-        StepMotion::Free => m *= DMat3::from_quat(rot()),
+        StepMotion::Free => *m *= DMat3::from_quat(rot()),
         StepMotion::Root => {
-            t += m * DVec3::new(c(0), c(1), c(2));
-            m *= DMat3::from_quat(rot());
+            *t += *m * DVec3::new(c(0), c(1), c(2));
+            *m *= DMat3::from_quat(rot());
         }
         StepMotion::Slide { axes, count } => {
             let mut d = DVec3::ZERO;
             for (k, a) in axes.iter().take(usize::from(count)).enumerate() {
                 d += *a * c(k);
             }
-            t += m * d;
+            *t += *m * d;
         }
-    }
-    DAffine3 {
-        matrix3: m,
-        translation: t,
     }
 }
 
@@ -313,6 +313,48 @@ mod tests {
             let d = largest_difference(&skeleton, &q);
             proptest::prop_assert!(d < 1e-12, "{d}");
         }
+    }
+
+    /// A branching rig (each limb starts from a joint other than the step before it, so
+    /// the pass reads the parent back instead of keeping it in registers): the same.
+    #[test]
+    fn branching_rig_equals_the_matrix_product() {
+        let v = DVec3::new;
+        let mut b = SkeletonBuilder::new("branches");
+        let root = b.add_root("root", v(0.0, 1.0, 0.0)).unwrap();
+        let spine = JointKind::Gimbal {
+            order: EulerOrder::ALL[2],
+        };
+        let spine = b
+            .add_joint(root, JointDef::new("spine", spine, v(0.0, 0.1, 0.0)))
+            .unwrap();
+        let tilt = DQuat::from_axis_angle(v(1.0, 0.2, 0.0).normalize(), 0.4);
+        let limb = [
+            JointKind::Free,
+            JointKind::Hinge { axis: DVec3::X },
+            JointKind::Universal {
+                axis1: DVec3::Z,
+                axis2: DVec3::X,
+            },
+        ];
+        // Three limbs from the spine; the second and third start off the step before them.
+        for side in 0..3 {
+            let mut parent = spine;
+            for (k, kind) in limb.iter().enumerate() {
+                let at = v(0.2 * f64::from(side) - 0.2, -0.3, 0.05 * k as f64);
+                let mut def = JointDef::new(format!("l{side}_{k}"), *kind, at);
+                if k == 1 {
+                    def = def.with_rest(tilt);
+                }
+                parent = b.add_joint(parent, def).unwrap();
+            }
+        }
+        let skeleton = b.build().unwrap();
+        assert!(skeleton.fk_steps().iter().skip(1).any(|s| !s.chained));
+        let q: Vec<f64> = (0..skeleton.q_len())
+            .map(|i| 0.7 * ((i as f64) * 0.91 + 0.2).sin())
+            .collect();
+        assert!(largest_difference(&skeleton, &q) < 1e-13);
     }
 
     #[test]

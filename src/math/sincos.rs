@@ -30,6 +30,9 @@ const PIO2_3T: f64 = f64::from_bits(0x397B_839A_2520_49C1);
 /// `1.5 · 2^52`: adding and subtracting it rounds to the nearest integer (ties to even) for
 /// magnitudes below `2^51`, without a call to `round` (which SSE2 has no instruction for).
 const TO_INT: f64 = 6_755_399_441_055_744.0;
+/// Magnitude below which `x · 2/π` rounds to 0 (`π/4` is 0.785398...): the kernels
+/// take `x` as it is.
+const SMALL: f64 = 0.785;
 /// Magnitude up to which the reduction here is exact: `2^19 π` (fdlibm's medium range).
 const MEDIUM: f64 = 1_647_099.0;
 
@@ -57,6 +60,11 @@ const C: [u64; 6] = [
 #[inline(always)]
 #[must_use]
 pub fn sin_cos(x: f64) -> (f64, f64) {
+    // Most joint angles: no reduction. For `|x| < SMALL` it would give `n = 0`, `hi = x`,
+    // `lo = +0` exactly, so skipping it changes no bit (the test below checks it).
+    if x.abs() < SMALL {
+        return (kernel_sin(x, 0.0), kernel_cos(x, 0.0));
+    }
     if x.abs() >= MEDIUM || x.is_nan() {
         return x.sin_cos();
     }
@@ -181,6 +189,21 @@ mod tests {
         for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
             let (s, c) = sin_cos(x);
             assert!(s.is_nan() && c.is_nan());
+        }
+    }
+
+    /// The shortcut below `SMALL` is the reduction's own answer, bit for bit.
+    #[test]
+    fn small_angles_skip_the_reduction_without_changing_a_bit() {
+        let mut xs = vec![0.0, -0.0, SMALL.next_down(), -SMALL.next_down(), 1e-300];
+        xs.extend((-7850..7850).map(|i| f64::from(i) * 1e-4 + 3.7e-6));
+        for x in xs {
+            let (n, hi, lo) = reduce(x);
+            let want = (kernel_sin(hi, lo), kernel_cos(hi, lo));
+            assert_eq!(n, 0, "{x:e}");
+            let got = sin_cos(x);
+            assert_eq!(got.0.to_bits(), want.0.to_bits(), "sin {x:e}");
+            assert_eq!(got.1.to_bits(), want.1.to_bits(), "cos {x:e}");
         }
     }
 

@@ -11,10 +11,28 @@ use crate::skeleton::{JointId, JointKind, Limit, Skeleton, SkeletonError, SwingT
 /// `coords.len() == skeleton.coord_len()`, `rotations.len() == skeleton.rot_len()`, every
 /// quaternion unit length and every number finite, as long as it is changed through the
 /// checked setters.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub struct Pose {
     coords: Vec<f64>,
     rotations: Vec<DQuat>,
+}
+
+/// Written out for `clone_from`: the derived one is `*self = source.clone()`, two fresh
+/// vectors, and the frame solver copies poses into reused buffers several times a frame (10
+/// allocations per pinned frame of the batch bench, callgrind); `Vec::clone_from` copies
+/// into the capacity already there.
+impl Clone for Pose {
+    fn clone(&self) -> Self {
+        Self {
+            coords: self.coords.clone(),
+            rotations: self.rotations.clone(),
+        }
+    }
+
+    fn clone_from(&mut self, source: &Self) {
+        self.coords.clone_from(&source.coords);
+        self.rotations.clone_from(&source.rotations);
+    }
 }
 
 /// A coordinate outside its limit; for a free joint with swing-twist limits, coordinate 0
@@ -341,4 +359,26 @@ fn swing_twist_violations(
         .filter(|l| !l.contains(t, slack))
         .map(|l| (1, t, l));
     swing.into_iter().chain(twist)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `clone_from` copies into the buffers it has (no allocation) and gives the same pose.
+    #[test]
+    fn clone_from_reuses_the_buffers() {
+        let source = Pose {
+            coords: (0..9).map(|i| 0.1 * f64::from(i)).collect(),
+            rotations: vec![DQuat::from_rotation_y(0.3); 2],
+        };
+        let mut into = Pose {
+            coords: vec![0.0; 9],
+            rotations: vec![DQuat::IDENTITY; 2],
+        };
+        let (c, r) = (into.coords.as_ptr(), into.rotations.as_ptr());
+        into.clone_from(&source);
+        assert_eq!(into, source);
+        assert_eq!((c, r), (into.coords.as_ptr(), into.rotations.as_ptr()));
+    }
 }

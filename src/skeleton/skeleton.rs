@@ -139,11 +139,13 @@ impl Skeleton {
         }
         let fk_steps = joints
             .iter()
-            .map(|j| FkStep {
+            .enumerate()
+            .map(|(i, j)| FkStep {
                 parent: j
                     .parent
                     .and_then(|p| u32::try_from(p.index()).ok())
                     .unwrap_or(NO_PARENT),
+                chained: j.parent.is_some_and(|p| p.index() + 1 == i),
                 coord: u32::try_from(j.coord_start).unwrap_or(u32::MAX),
                 rot: j.rot_slot.and_then(|r| u32::try_from(r).ok()).unwrap_or(0),
                 offset: j.offset,
