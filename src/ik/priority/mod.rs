@@ -13,6 +13,7 @@
 
 mod report;
 mod solver;
+mod stacked;
 mod task;
 
 pub use report::{BalanceOutcome, PriorityReport, TaskOutcome};

@@ -36,12 +36,13 @@ use glam::{DMat3, DQuat, DVec3};
 use nalgebra::{DMatrix, DVector};
 
 use super::report::{BalanceOutcome, PriorityReport, TaskOutcome};
+use super::stacked::{stacked_goals, stacked_solver};
 use super::task::{IkTask, TaskTarget};
 use crate::ik::balance::{BalanceTask, Support, support};
 use crate::ik::iterate::randomize;
 use crate::ik::problem::{IkProblem, shortest_arc};
 use crate::ik::rng::SplitMix64;
-use crate::ik::{IkError, IkGoal, Movable};
+use crate::ik::{IkError, IkGoal, IkSolver, Movable};
 use crate::math::rotvec_log;
 use crate::pose::Pose;
 use crate::skeleton::{PointId, Skeleton};
@@ -75,6 +76,18 @@ impl Default for PrioritySolver {
     }
 }
 
+/// Iteration budget of the flat phase after a stacked solve that met every task but the
+/// balance: it starts next to a solution, so a few quadratic steps do.
+const FLAT_ITERATIONS: usize = 40;
+
+/// What one run of [`PrioritySolver::iterate`] reached.
+struct LoopOut {
+    states: States,
+    iterations: usize,
+    restarts: usize,
+    limited: bool,
+}
+
 /// Errors of one task, from the last forward pass.
 struct TaskState {
     /// Position error `target - p` (metres), position and pose tasks.
@@ -103,9 +116,25 @@ struct Setup<'a> {
     /// `affects[g][d]`: DOF `d` is movable and above compiled goal `g`'s effector.
     affects: Vec<Vec<bool>>,
     levels: Vec<u32>,
+    /// Every task and the balance solved as one level (the stacked phase, `stacked.rs`).
+    flat: bool,
 }
 
 impl Setup<'_> {
+    /// The levels solved: every level, or the first alone standing for all when flat.
+    fn levels(&self) -> &[u32] {
+        if self.flat {
+            &self.levels[..self.levels.len().min(1)]
+        } else {
+            &self.levels
+        }
+    }
+
+    /// Whether a task or balance of priority `priority` is solved on level `level`.
+    fn on(&self, priority: u32, level: u32) -> bool {
+        self.flat || priority == level
+    }
+
     fn segments_start(&self) -> usize {
         self.tasks.len()
     }
@@ -178,46 +207,102 @@ impl PrioritySolver {
         }
         let mut p = IkProblem::new(skeleton, &goals)?;
         p.load(pose)?;
+        // The stacked first try (`stacked.rs`): one damped least-squares problem over every
+        // row; kept only when it meets every task (and the balance).
+        let mut used = (0, 0);
+        let stacked = stacked_goals(tasks)
+            .map(|g| {
+                let mut trial = pose.clone();
+                let dls = stacked_solver(self.max_iterations, self.restarts, self.seed);
+                dls.solve(skeleton, &mut trial, &g).map(|r| (r, trial))
+            })
+            .transpose()?;
         let mut levels: Vec<u32> = tasks.iter().map(|t| t.priority).collect();
         levels.extend(balance.map(|b| b.priority));
         levels.sort_unstable();
         levels.dedup();
-        let setup = Setup {
+        let mut setup = Setup {
             tasks,
             balance,
             affects: affects_of(&p),
             levels,
+            flat: false,
         };
+        if let Some((r, trial)) = stacked {
+            p.load(&trial)?;
+            let states = measure(&p, &setup);
+            if all_met(&setup, &states) {
+                p.store(pose);
+                return Ok(self.report(&setup, &states, r.iterations, r.restarts, r.limited));
+            }
+            used = (r.iterations, r.restarts);
+            if r.converged && balance.is_some() {
+                // Every task met, only the balance not: the same stack as one level, with
+                // the balance's rows (inactive inside the polygon), from there.
+                setup.flat = true;
+                let out = self.iterate(&mut p, &setup, FLAT_ITERATIONS, 0);
+                used.0 += out.iterations;
+                setup.flat = false;
+                let states = measure(&p, &setup);
+                if all_met(&setup, &states) {
+                    p.store(pose);
+                    return Ok(self.report(&setup, &states, used.0, used.1, out.limited));
+                }
+            }
+            p.load(pose)?;
+        }
+        let out = self.iterate(&mut p, &setup, self.max_iterations, self.restarts);
+        let states = out.states;
+        let (iterations, restarts, limited) = (out.iterations, out.restarts, out.limited);
+        p.store(pose);
+        Ok(self.report(
+            &setup,
+            &states,
+            used.0 + iterations,
+            used.1 + restarts,
+            limited,
+        ))
+    }
+
+    /// The damped task-priority iteration (module docs) on `p` from its loaded state, within
+    /// `max_iterations` and `max_restarts`; leaves the best state found in `p`.
+    fn iterate(
+        &self,
+        p: &mut IkProblem,
+        setup: &Setup<'_>,
+        max_iterations: usize,
+        max_restarts: usize,
+    ) -> LoopOut {
         let n = p.dofs.len();
         let scale = p.length_scale;
         let (lam_min, lam_max) = (self.damping * scale, 1e3 * scale);
         // One damping per level: a rejected step first damps the lowest level that can
         // still be damped, so a stuck lower level cannot hold a higher one back.
         let lam0 = (10.0 * self.damping * scale).max(lam_min);
-        let mut lams = vec![lam0; setup.levels.len()];
-        let mut states = measure(&p, &setup);
-        let mut costs = level_costs(&setup, &states);
-        let eps = level_noise(&setup);
+        let mut lams = vec![lam0; setup.levels().len()];
+        let mut states = measure(p, setup);
+        let mut costs = level_costs(setup, &states);
+        let eps = level_noise(setup);
         let mut best: Option<Vec<f64>> = None;
         let mut rng = SplitMix64::new(self.seed);
         let (mut iterations, mut restarts) = (0, 0);
         let mut limited = false;
         let mut stalls = 0;
         let mut strict = false;
-        while iterations < self.max_iterations && !all_met(&setup, &states) && n > 0 {
+        while iterations < max_iterations && !all_met(setup, &states) && n > 0 {
             iterations += 1;
             let rows: Vec<(DMatrix<f64>, DVector<f64>)> = setup
-                .levels
+                .levels()
                 .iter()
-                .map(|&l| self.level_rows(&p, &setup, &states, l))
+                .map(|&l| self.level_rows(p, setup, &states, l))
                 .collect();
-            limited = step(&mut p, &rows, &lams);
+            limited = step(p, &rows, &lams);
             p.save_prev();
             p.locked.fill(false);
             p.apply_step(1.0);
             p.forward();
-            let trial = measure(&p, &setup);
-            let trial_costs = level_costs(&setup, &trial);
+            let trial = measure(p, setup);
+            let trial_costs = level_costs(setup, &trial);
             let mut stuck = false;
             if better(&costs, &trial_costs, &eps, strict) {
                 // Progress is judged per level: a higher level still closing in counts even
@@ -253,14 +338,14 @@ impl PrioritySolver {
                     p.save_best();
                     best = Some(costs.clone());
                 }
-                if restarts >= self.restarts {
+                if restarts >= max_restarts {
                     break;
                 }
                 restarts += 1;
-                randomize(&mut p, &mut rng);
+                randomize(p, &mut rng);
                 p.forward();
-                states = measure(&p, &setup);
-                costs = level_costs(&setup, &states);
+                states = measure(p, setup);
+                costs = level_costs(setup, &states);
                 lams.fill(lam0);
                 stalls = 0;
                 strict = false;
@@ -271,23 +356,41 @@ impl PrioritySolver {
         {
             p.restore_best();
             p.forward();
-            states = measure(&p, &setup);
+            states = measure(p, setup);
         }
-        p.store(pose);
-        let outcomes: Vec<TaskOutcome> = tasks
+        LoopOut {
+            states,
+            iterations,
+            restarts,
+            limited,
+        }
+    }
+
+    /// The report of the final states.
+    #[allow(clippy::unused_self)]
+    fn report(
+        &self,
+        setup: &Setup<'_>,
+        states: &States,
+        iterations: usize,
+        restarts: usize,
+        limited: bool,
+    ) -> PriorityReport {
+        let outcomes: Vec<TaskOutcome> = setup
+            .tasks
             .iter()
             .zip(&states.tasks)
             .map(|(t, s)| outcome(t, s))
             .collect();
-        let balance = balance_outcome(&setup, &states);
-        Ok(PriorityReport {
+        let balance = balance_outcome(setup, states);
+        PriorityReport {
             converged: outcomes.iter().all(|o| o.met) && balance.is_none_or(|b| b.met),
             iterations,
             restarts,
             tasks: outcomes,
             limited,
             balance,
-        })
+        }
     }
 
     fn check(&self) -> Result<(), IkError> {
@@ -316,11 +419,11 @@ impl PrioritySolver {
     ) -> (DMatrix<f64>, DVector<f64>) {
         let tasks = setup.tasks;
         let picked: Vec<usize> = (0..tasks.len())
-            .filter(|&i| tasks[i].priority == level && tasks[i].weight > 0.0)
+            .filter(|&i| setup.on(tasks[i].priority, level) && tasks[i].weight > 0.0)
             .collect();
         let balance = setup
             .balance
-            .filter(|b| b.priority == level && b.weight > 0.0);
+            .filter(|b| setup.on(b.priority, level) && b.weight > 0.0);
         let m: usize = picked.iter().map(|&i| tasks[i].rows()).sum::<usize>()
             + 3 * usize::from(balance.is_some());
         let n = p.dofs.len();
@@ -717,14 +820,14 @@ fn all_met(setup: &Setup<'_>, states: &States) -> bool {
 /// order.
 fn level_costs(setup: &Setup<'_>, states: &States) -> Vec<f64> {
     setup
-        .levels
+        .levels()
         .iter()
         .map(|&l| {
             let mut level: f64 = setup
                 .tasks
                 .iter()
                 .zip(&states.tasks)
-                .filter(|(t, _)| t.priority == l)
+                .filter(|(t, _)| setup.on(t.priority, l))
                 .map(|(t, s)| {
                     let e = s.pos.map_or(0.0, DVec3::length_squared)
                         + s.ang.map_or(0.0, DVec3::length_squared);
@@ -732,7 +835,7 @@ fn level_costs(setup: &Setup<'_>, states: &States) -> Vec<f64> {
                 })
                 .sum();
             if let (Some(b), Some(s)) = (setup.balance, &states.balance)
-                && b.priority == l
+                && setup.on(b.priority, l)
             {
                 level += b.weight * b.weight * s.err.length_squared();
             }
@@ -758,13 +861,13 @@ struct Noise {
 /// Each level's [`Noise`].
 fn level_noise(setup: &Setup<'_>) -> Vec<Noise> {
     setup
-        .levels
+        .levels()
         .iter()
         .map(|&l| {
             let mut tol2: f64 = setup
                 .tasks
                 .iter()
-                .filter(|t| t.priority == l)
+                .filter(|t| setup.on(t.priority, l))
                 .map(|t| {
                     let tol = if t.has_position() {
                         t.position_tolerance
@@ -774,7 +877,7 @@ fn level_noise(setup: &Setup<'_>) -> Vec<Noise> {
                     (t.weight * tol).powi(2)
                 })
                 .sum();
-            if let Some(b) = setup.balance.filter(|b| b.priority == l) {
+            if let Some(b) = setup.balance.filter(|b| setup.on(b.priority, l)) {
                 tol2 += (b.weight * b.tolerance).powi(2);
             }
             Noise {
