@@ -9,17 +9,20 @@ pub(crate) fn normal_matrix(jac: &[f64], m: usize, col_scale: Option<&[f64]>, ma
     mat[..m * m].fill(0.0);
     for (d, col) in jac.chunks_exact(m).enumerate() {
         let s = col_scale.map_or(1.0, |w| w.get(d).copied().unwrap_or(1.0));
-        if col.iter().all(|v| *v == 0.0) {
+        // The column's non-zero rows span `first..=last` (a DOF moves only the goals
+        // below it: on a tree most of a column is zero), and only that span is summed.
+        let Some(first) = col.iter().position(|v| *v != 0.0) else {
             continue;
-        }
-        for r in 0..m {
+        };
+        let last = col.iter().rposition(|v| *v != 0.0).unwrap_or(first);
+        for r in first..=last {
             let a = col[r] * s;
             if a == 0.0 {
                 continue; // a goal's rows that this DOF does not move
             }
             // Slices, not indices: no bounds check per product, so the row vectorises.
-            let row = &mut mat[r * m + r..r * m + m];
-            for (x, v) in row.iter_mut().zip(&col[r..]) {
+            let row = &mut mat[r * m + r..=r * m + last];
+            for (x, v) in row.iter_mut().zip(&col[r..=last]) {
                 *x += a * v;
             }
         }

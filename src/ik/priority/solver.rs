@@ -213,7 +213,10 @@ impl PrioritySolver {
         let stacked = stacked_goals(tasks)
             .map(|g| {
                 let mut trial = pose.clone();
-                let dls = stacked_solver(self.max_iterations, self.restarts, self.seed);
+                // Three quarters of the budget (restarts from a local minimum need it); the
+                // rest is the task-priority iteration's when the goals conflict.
+                let budget = (3 * self.max_iterations).div_ceil(4);
+                let dls = stacked_solver(budget, self.restarts, self.seed);
                 dls.solve(skeleton, &mut trial, &g).map(|r| (r, trial))
             })
             .transpose()?;
@@ -240,7 +243,8 @@ impl PrioritySolver {
                 // Every task met, only the balance not: the same stack as one level, with
                 // the balance's rows (inactive inside the polygon), from there.
                 setup.flat = true;
-                let out = self.iterate(&mut p, &setup, FLAT_ITERATIONS, 0);
+                let left = self.max_iterations.saturating_sub(used.0);
+                let out = self.iterate(&mut p, &setup, FLAT_ITERATIONS.min(left), 0);
                 used.0 += out.iterations;
                 setup.flat = false;
                 let states = measure(&p, &setup);
@@ -251,7 +255,9 @@ impl PrioritySolver {
             }
             p.load(pose)?;
         }
-        let out = self.iterate(&mut p, &setup, self.max_iterations, self.restarts);
+        // The whole budget counts every phase's iterations.
+        let left = self.max_iterations.saturating_sub(used.0);
+        let out = self.iterate(&mut p, &setup, left, self.restarts);
         let states = out.states;
         let (iterations, restarts, limited) = (out.iterations, out.restarts, out.limited);
         p.store(pose);
