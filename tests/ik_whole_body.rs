@@ -77,11 +77,13 @@ proptest! {
         prop_assert!(pos.is_finite() && rot.is_finite(), "seed {seed}");
     }
 
-    /// The acceptance of issue #19, not met yet: the task-priority solver meets about 84 %
-    /// of these within its 200 iterations (ik-bench, `humanoid_4goals`); the rest stop
-    /// short, inside the limits. Run with `cargo test --test ik_whole_body -- --ignored`.
+    /// The acceptance of issue #19, not met yet: the solver (its stacked damped
+    /// least-squares try, then the task-priority iteration) meets 97.9 % of these within its
+    /// 200 iterations (ik-bench, `humanoid_4goals`; 94.2 % of `humanoid_balance`); the rest
+    /// end in a local minimum against the limits, inside them. Seed 3885928875956972934
+    /// stops 7e-2 m short. Run with `cargo test --test ik_whole_body -- --ignored`.
     #[test]
-    #[ignore = "issue #19 acceptance not met yet: about 84 % of the cases are solved"]
+    #[ignore = "issue #19 acceptance not met yet: about 98 % of the cases are solved"]
     fn humanoid_fk_targets_of_in_limit_poses_are_solved_inside_the_limits(seed in any::<u64>()) {
         let s = humanoid();
         let (pos, rot) = solve_random(&s, seed);
