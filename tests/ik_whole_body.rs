@@ -81,7 +81,14 @@ proptest! {
     /// least-squares try, then the task-priority iteration) meets 97.9 % of these within its
     /// 200 iterations (ik-bench, `humanoid_4goals`; 94.2 % of `humanoid_balance`); the rest
     /// end in a local minimum against the limits, inside them. Seed 3885928875956972934
-    /// stops 7e-2 m short. Run with `cargo test --test ik_whole_body -- --ignored`.
+    /// stops 7e-2 m short. Tried without gain: restarting near the stuck pose (each
+    /// coordinate a fraction 0.1-0.8 of the way towards a random in-limit pose, instead of a
+    /// fresh random one) gives 95.3-99.0 % / 92.1-95.3 %, within the spread of the restart
+    /// sequence itself; stall counts 4/12 and step caps 0.2/0.4 rad are no better. In
+    /// `humanoid_balance` the stacked try meets every task but not the balance in about 60 %
+    /// of the cases, and the one-level phase that follows (3-4 iterations) is what makes its
+    /// median slower than `humanoid_4goals`'. Run with
+    /// `cargo test --test ik_whole_body -- --ignored`.
     #[test]
     #[ignore = "issue #19 acceptance not met yet: about 98 % of the cases are solved"]
     fn humanoid_fk_targets_of_in_limit_poses_are_solved_inside_the_limits(seed in any::<u64>()) {
