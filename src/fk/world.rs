@@ -3,7 +3,7 @@
 use glam::{DAffine3, DMat3, DQuat, DVec3};
 
 use crate::pose::Pose;
-use crate::skeleton::fk_step::{FkStep, StepMotion, rotate_principal};
+use crate::skeleton::fk_step::{FkStep, StepMotion, rotate_about, rotate_principal};
 use crate::skeleton::{EffectorId, JointId, PointId, Skeleton};
 
 /// World transforms of every joint (and effector) of one skeleton: a caller-owned buffer
@@ -190,7 +190,9 @@ fn apply_step(step: &FkStep, m: &mut DMat3, t: &mut DVec3, coords: &[f64], rots:
             .unwrap_or(DQuat::IDENTITY)
     };
     match step.motion {
-        StepMotion::Principal(axis) => rotate_principal(m, axis, c(0)),
+        StepMotion::RotX => rotate_about::<0>(m, c(0)),
+        StepMotion::RotY => rotate_about::<1>(m, c(0)),
+        StepMotion::RotZ => rotate_about::<2>(m, c(0)),
         StepMotion::Principal2(a, b) => {
             rotate_principal(m, a, c(0));
             rotate_principal(m, b, c(1));

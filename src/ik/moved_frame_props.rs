@@ -65,7 +65,11 @@ fn principal_kinds_take_the_principal_path() {
         assert!(
             matches!(
                 StepMotion::of(&kind),
-                StepMotion::Principal(_) | StepMotion::Principal2(..) | StepMotion::Euler(_)
+                StepMotion::RotX
+                    | StepMotion::RotY
+                    | StepMotion::RotZ
+                    | StepMotion::Principal2(..)
+                    | StepMotion::Euler(_)
             ),
             "{kind:?}"
         );

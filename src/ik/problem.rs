@@ -712,7 +712,9 @@ fn moved_frame(
         rotate_principal(m, k, x[d]);
     };
     match j.motion {
-        StepMotion::Principal(k) => turn(&mut m, k, d0),
+        StepMotion::RotX => turn(&mut m, 0, d0),
+        StepMotion::RotY => turn(&mut m, 1, d0),
+        StepMotion::RotZ => turn(&mut m, 2, d0),
         StepMotion::Principal2(a, b) => {
             turn(&mut m, a, d0);
             turn(&mut m, b, d0 + 1);

@@ -24,8 +24,14 @@ pub(crate) enum StepMotion {
     Free,
     /// Translation along up to three axes (joint frame).
     Slide { axes: [DVec3; 3], count: u8 },
-    /// A hinge about the principal axis `e_axis` (0 = X, 1 = Y, 2 = Z).
-    Principal(u8),
+    /// A hinge about `e_x`. One variant per principal axis, decided at build time, so the
+    /// forward pass dispatches once per step (on the motion) instead of twice (on the
+    /// motion, then on the axis).
+    RotX,
+    /// A hinge about `e_y`.
+    RotY,
+    /// A hinge about `e_z`.
+    RotZ,
     /// A hinge about a general unit axis.
     Axis(DVec3),
     /// A universal joint about two principal axes, `R = R_a1(q0) R_a2(q1)`.
@@ -71,9 +77,12 @@ impl StepMotion {
                 axes,
                 count: u8::try_from(count.min(3)).unwrap_or(3),
             },
-            JointKind::Hinge { axis } => {
-                principal_axis(axis).map_or(Self::Axis(axis), Self::Principal)
-            }
+            JointKind::Hinge { axis } => match principal_axis(axis) {
+                Some(0) => Self::RotX,
+                Some(1) => Self::RotY,
+                Some(_) => Self::RotZ,
+                None => Self::Axis(axis),
+            },
             JointKind::Universal { axis1, axis2 } => {
                 match (principal_axis(axis1), principal_axis(axis2)) {
                     (Some(a), Some(b)) => Self::Principal2(a, b),
@@ -99,12 +108,18 @@ impl StepMotion {
 /// `benches/fk.rs`).
 #[inline(always)]
 pub(crate) fn rotate_principal(m: &mut DMat3, axis: u8, angle: f64) {
-    let (s, c) = crate::math::sincos::sin_cos(angle);
     match axis {
-        0 => rotate_columns::<0>(m, s, c),
-        1 => rotate_columns::<1>(m, s, c),
-        _ => rotate_columns::<2>(m, s, c),
+        0 => rotate_about::<0>(m, angle),
+        1 => rotate_about::<1>(m, angle),
+        _ => rotate_about::<2>(m, angle),
     }
+}
+
+/// [`rotate_principal`] about an axis known at compile time (the hinge variants).
+#[inline(always)]
+pub(crate) fn rotate_about<const AXIS: u8>(m: &mut DMat3, angle: f64) {
+    let (s, c) = crate::math::sincos::sin_cos(angle);
+    rotate_columns::<AXIS>(m, s, c);
 }
 
 /// `m · R_AXIS` by the angle whose sine and cosine are `s`, `c`: columns `a, b` (the two
@@ -147,7 +162,15 @@ mod tests {
     fn kinds_specialise() {
         assert_eq!(
             StepMotion::of(&JointKind::Hinge { axis: DVec3::Y }),
-            StepMotion::Principal(1)
+            StepMotion::RotY
+        );
+        assert_eq!(
+            StepMotion::of(&JointKind::Hinge { axis: DVec3::X }),
+            StepMotion::RotX
+        );
+        assert_eq!(
+            StepMotion::of(&JointKind::Hinge { axis: DVec3::Z }),
+            StepMotion::RotZ
         );
         let a = DVec3::new(1.0, 1.0, 0.0).normalize();
         assert_eq!(
