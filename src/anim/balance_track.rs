@@ -16,6 +16,25 @@
 //! otherwise the first solve's frame stays and the metrics say how far outside it is.
 //! The solver runs without random restarts: a restart may land in another pose family,
 //! and neighbouring frames must not jump between families.
+//!
+//! # Blend ramps (`blend T`)
+//! Without a blend the correction switches on at the range's start: when the CoM is outside
+//! the support there, the frame before the range is the pins-only pose and the frame at the
+//! start the balanced one, and every joint pops. With `blend T` the correction is faded in
+//! over `[start, start + T]` and out over `[end - T, end]`, a displacement map as the pins'
+//! ramps are (Bruderlin and Williams, "Motion signal processing", SIGGRAPH 1995): each frame
+//! of a ramp is `q_pins(t) + w(t) (q_balanced(t) - q_pins(t))` (coordinates interpolated,
+//! rotations slerped), with the smoothstep `w` of [`super::IkTrack::blend_weight`], so the
+//! pose leaves the pins-only motion with zero velocity at the edge.
+//!
+//! Pins put their ramps outside their range, using the correction at the edge; balance puts
+//! them inside it, using each frame's own correction. The baker runs forward in time, and a
+//! pin's correction at its start is known before that frame is solved (it is the animated
+//! position there), while balance's is only known once the frame at the start has been
+//! solved and balanced. The cost: the balance holds fully on `[start + T, end - T]` only;
+//! the metrics ([`BalanceDrift`]) measure that part. The blended frames hold the pins to
+//! first order only (both ends of the blend hold them; their joint-space mix moves a pin by
+//! the curvature of the path between them, small for a small correction).
 
 use super::AnimError;
 use super::frame_solver::{FrameGoal, FrameReport, FrameSolver, SolvedFrame};
@@ -45,6 +64,7 @@ pub struct BalanceTrack {
     start: f64,
     end: f64,
     tolerance: f64,
+    blend: f64,
 }
 
 impl BalanceTrack {
@@ -85,7 +105,58 @@ impl BalanceTrack {
             start,
             end,
             tolerance,
+            blend: 0.0,
         })
+    }
+
+    /// The same track with ramps of `blend` (s) inside each edge of its range (module docs).
+    ///
+    /// # Errors
+    /// [`AnimError::BadBalanceTrack`] if `blend` is negative or not finite.
+    pub fn with_blend(mut self, blend: f64) -> Result<Self, AnimError> {
+        if !(blend.is_finite() && blend >= 0.0) {
+            return Err(AnimError::BadBalanceTrack {
+                start: self.start,
+                end: self.end,
+                why: "the blend must be a finite number of seconds, 0 or more",
+            });
+        }
+        self.blend = blend;
+        Ok(self)
+    }
+
+    /// The ramp length (s; 0: none).
+    #[must_use]
+    pub fn blend(&self) -> f64 {
+        self.blend
+    }
+
+    /// How much of the balance correction the frame at `t` (s) gets, in `[0, 1]`: 0 outside
+    /// the range, the smoothstep ramps of length `blend` inside its edges, 1 between them. A
+    /// blend longer than half the range never reaches 1: the smaller ramp wins. In a clip
+    /// looping with `period`, the largest over `t` and `t` one period earlier or later.
+    #[must_use]
+    pub fn weight_at(&self, t: f64, period: f64) -> f64 {
+        let w = |t: f64| {
+            if !(self.start..=self.end).contains(&t) {
+                return 0.0;
+            }
+            if self.blend <= 0.0 {
+                return 1.0;
+            }
+            let s = ((t - self.start).min(self.end - t) / self.blend).clamp(0.0, 1.0);
+            s * s * (3.0 - 2.0 * s)
+        };
+        if period.is_finite() && period > 0.0 {
+            w(t).max(w(t - period)).max(w(t + period))
+        } else {
+            w(t)
+        }
+    }
+
+    /// Whether `t` is where the balance holds fully: in the range, off its ramps.
+    fn fully_at(&self, t: f64, period: f64) -> bool {
+        self.weight_at(t, period) >= 1.0
     }
 
     /// The range `[start, end]` (s).
@@ -147,7 +218,8 @@ pub struct BalanceDrift {
     pub track: usize,
     /// The support as written: the points' names, or `(x, y, z)` for a point.
     pub support: Vec<String>,
-    /// The track's range `[start, end]` (s): the range measured.
+    /// The part of the track's range measured (s): `[start, end]`, or without its blend
+    /// ramps `[start + blend, end - blend]` (empty, start > end, when the ramps meet).
     pub range: [f64; 2],
     /// The track's tolerance (m).
     pub tolerance: f64,
@@ -155,7 +227,8 @@ pub struct BalanceDrift {
     pub frames: usize,
     /// Largest distance of the CoM's ground projection from the support (m).
     pub distance_max: f64,
-    /// Time of the frame with the largest distance (s); the range's start without frames.
+    /// Time of the frame with the largest distance (s); the measured part's start without
+    /// frames.
     pub worst_time: f64,
     /// Frames where the distance exceeds the tolerance.
     pub frames_outside: usize,
@@ -195,11 +268,11 @@ impl BalancePass {
             .map(|(k, t)| BalanceDrift {
                 track: k,
                 support: support_names(skeleton, &t.support),
-                range: t.range(),
+                range: [t.start + t.blend, t.end - t.blend],
                 tolerance: t.tolerance,
                 frames: 0,
                 distance_max: 0.0,
-                worst_time: t.start,
+                worst_time: t.start + t.blend,
                 frames_outside: 0,
                 distance_max_without: 0.0,
                 frames_balanced: 0,
@@ -236,6 +309,7 @@ impl BalancePass {
         pose: &mut Pose,
         goals: &[FrameGoal],
         world: &mut WorldTransforms,
+        weight: f64,
     ) -> Result<bool, crate::ik::IkError> {
         let before = self.tracks[k].distance(&self.masses, world);
         let mut tasks: Vec<IkTask> = goals.iter().map(goal_task).collect();
@@ -264,6 +338,9 @@ impl BalancePass {
         trial.clone_from(pose);
         self.solver
             .solve_balanced(skeleton, trial, &tasks, &self.tasks[k])?;
+        if weight < 1.0 {
+            mix(trial, pose, weight);
+        }
         forward(skeleton, trial, trial_world);
         let after = self.tracks[k].distance(&self.masses, trial_world);
         let kept = after < before && miss(trial_world) <= miss_before.max(HOLD_SLACK);
@@ -272,6 +349,17 @@ impl BalancePass {
             world.clone_from(trial_world);
         }
         Ok(kept)
+    }
+}
+
+/// `to` moved back toward `from` so that it is `from + w (to - from)`: coordinates
+/// interpolated, rotations slerped along the shorter arc (the module's blend ramps).
+fn mix(to: &mut Pose, from: &Pose, w: f64) {
+    for (b, &a) in to.coords_all_mut().iter_mut().zip(from.coords_all()) {
+        *b = a + w * (*b - a);
+    }
+    for (b, &a) in to.rotations_all_mut().iter_mut().zip(from.rotations_all()) {
+        *b = a.slerp(*b, w).normalize();
     }
 }
 
@@ -315,26 +403,37 @@ impl BalancePass {
     pub fn run(&mut self, frame: &mut SolvedFrame<'_>) -> Result<(), AnimError> {
         let (t, period) = (frame.t, frame.period);
         for k in 0..self.tracks.len() {
-            if !self.tracks[k].holds_at(t, period) {
+            let weight = self.tracks[k].weight_at(t, period);
+            if weight <= 0.0 {
                 continue;
             }
             let before = self.tracks[k].distance(&self.masses, frame.world);
-            let d = &mut self.drift[k];
-            d.distance_max_without = d.distance_max_without.max(before);
+            if weight >= 1.0 {
+                let d = &mut self.drift[k];
+                d.distance_max_without = d.distance_max_without.max(before);
+            }
             if before <= self.tracks[k].tolerance {
                 continue;
             }
             let kept = self
-                .rebalance(frame.skeleton, k, frame.pose, frame.goals, frame.world)
+                .rebalance(
+                    frame.skeleton,
+                    k,
+                    frame.pose,
+                    frame.goals,
+                    frame.world,
+                    weight,
+                )
                 .map_err(|e| AnimError::Solver {
                     time: t,
                     message: e.to_string(),
                 })?;
             self.drift[k].frames_balanced += usize::from(kept);
         }
-        // Measured once every track has run: on the frame as it is baked.
+        // Measured once every track has run: on the frame as it is baked, where the
+        // balance holds fully (off the ramps).
         for (track, d) in self.tracks.iter().zip(&mut self.drift) {
-            if !track.holds_at(t, period) {
+            if !track.fully_at(t, period) {
                 continue;
             }
             let dist = track.distance(&self.masses, frame.world);

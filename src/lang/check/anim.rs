@@ -139,19 +139,27 @@ impl Checker<'_> {
                 }
             }
             AnimStmt::Balance {
-                balance, during, ..
+                balance,
+                during,
+                blend,
+                ..
             } => {
                 let b = crate::lang::check::balance::balance(sk, balance, st.file, &env, sink);
                 let only = crate::lang::check::balance::animation_options(balance, sink);
                 let range = time_range(during, &env, sink);
-                if let (Ok(b), Ok(()), Ok(range)) = (b, only, range) {
+                let blend = balance_blend(blend.as_ref(), range.as_ref().ok(), &env, sink);
+                if let (Ok(b), Ok(()), Ok(range), Ok(blend)) = (b, only, range, blend) {
                     let _ = crate::lang::check::balance::no_overlap(
                         &st.def.balance,
                         range,
                         during.span,
                         sink,
                     );
-                    st.def.balance.push(BalanceTrackDef { balance: b, range });
+                    st.def.balance.push(BalanceTrackDef {
+                        balance: b,
+                        range,
+                        blend,
+                    });
                 }
             }
             AnimStmt::PinAuto {
@@ -526,6 +534,37 @@ fn blend_time(e: Option<&Expr>, env: &Env<'_>, sink: &mut Sink) -> V<f64> {
                     .to_owned(),
             ),
         });
+    }
+    Ok(b)
+}
+
+/// Checks a balance's `blend T`: a time, not negative (the pins' rule), whose two ramps fit
+/// inside the range `range` (they are inside it: [`crate::anim::BalanceTrack`]).
+fn balance_blend(
+    e: Option<&Expr>,
+    range: Option<&(f64, f64)>,
+    env: &Env<'_>,
+    sink: &mut Sink,
+) -> V<f64> {
+    let b = blend_time(e, env, sink)?;
+    if let (Some(e), Some(&(t0, t1))) = (e, range) {
+        if 2.0 * b > t1 - t0 {
+            return sink.push(LangError::Value {
+                message: format!(
+                    "blend {} s is longer than half the range {}s..{}s",
+                    fmt_num(b),
+                    fmt_num(t0),
+                    fmt_num(t1)
+                ),
+                label: "blend time".to_owned(),
+                span: e.span.into(),
+                help: Some(
+                    "a balance ramps in over the blend time after the range's start and out \
+                     over the same time before its end; both ramps must fit in the range"
+                        .to_owned(),
+                ),
+            });
+        }
     }
     Ok(b)
 }

@@ -341,7 +341,7 @@ pub struct AutoPinDef {
     pub origin: Origin,
 }
 
-/// `balance over A, B [tolerance T] during t0..t1`: the support and tolerance (its weight
+/// `balance over A, B [tolerance T] during t0..t1 [blend T]`: the support and tolerance (its weight
 /// and priority are the defaults: an animation's balance is solved below its pins and goals).
 #[derive(Clone, Debug)]
 pub struct BalanceTrackDef {
@@ -349,6 +349,8 @@ pub struct BalanceTrackDef {
     pub balance: BalanceDef,
     /// Start and end of the range (seconds).
     pub range: (f64, f64),
+    /// Ramp time inside each edge of the range (seconds; 0: none).
+    pub blend: f64,
 }
 
 /// `pin EFF during t0..t1 [blend T]`.

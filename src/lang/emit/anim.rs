@@ -127,6 +127,7 @@ fn tracks(
         stmts.push(AnimStmt::Balance {
             balance: super::goal::balance(&b.balance, names.joints, nums, span),
             during: range(b.range, nums),
+            blend: (b.blend != 0.0).then(|| nums.seconds(b.blend)),
             span,
         });
     }

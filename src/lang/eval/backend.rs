@@ -136,6 +136,8 @@ pub struct BalanceTrackRequest {
     pub balance: BalanceRequest,
     /// `(t0, t1)`, seconds.
     pub range: (f64, f64),
+    /// Ramp time inside each edge of the range, seconds (0: none).
+    pub blend: f64,
 }
 
 /// `ik ... during t0..t1 [blend T]` lowered.

@@ -190,6 +190,7 @@ fn balance_pass(req: &BakeRequest<'_>) -> Result<Option<anim::BalancePass>, Stri
                 b.balance.support.clone(),
                 b.balance.tolerance,
             )
+            .and_then(|t| t.with_blend(b.blend))
         })
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| e.to_string())?;

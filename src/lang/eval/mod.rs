@@ -253,6 +253,7 @@ impl Lowering<'_> {
                 .map(|b| BalanceTrackRequest {
                     balance: balance_request(sk, sdef, &b.balance),
                     range: b.range,
+                    blend: b.blend,
                 })
                 .collect(),
         };

@@ -527,11 +527,12 @@ impl Printer<'_> {
                 AnimStmt::Balance {
                     balance,
                     during,
+                    blend,
                     span,
                 } => {
                     self.begin(span.start);
                     self.balance(balance);
-                    self.during(during, None);
+                    self.during(during, blend.as_ref());
                 }
                 AnimStmt::PinAuto {
                     effectors,

@@ -452,10 +452,13 @@ impl Builder<'_> {
                 self.times(&during.lo, &during.hi, blend.as_ref());
             }
             AnimStmt::Balance {
-                balance, during, ..
+                balance,
+                during,
+                blend,
+                ..
             } => {
                 self.balance(balance, skel);
-                self.times(&during.lo, &during.hi, None);
+                self.times(&during.lo, &during.hi, blend.as_ref());
             }
             AnimStmt::PinAuto {
                 effectors, params, ..

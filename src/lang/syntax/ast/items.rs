@@ -433,14 +433,16 @@ pub enum AnimStmt {
         /// Span of the statement.
         span: Span,
     },
-    /// `balance over A, B [tolerance T] during t0..t1`: on every frame of the range the
-    /// centre of mass over the support, below the pins and goals
-    /// ([`crate::anim::BalancePass`]).
+    /// `balance over A, B [tolerance T] during t0..t1 [blend T]`: on every frame of the
+    /// range the centre of mass over the support, below the pins and goals
+    /// ([`crate::anim::BalancePass`]), faded in and out over the blend time inside the range.
     Balance {
         /// The support and options (its span is the statement's).
         balance: Balance,
         /// When it holds.
         during: Range,
+        /// Ramp time inside each edge of the range.
+        blend: Option<Expr>,
         /// Span of the statement.
         span: Span,
     },

@@ -137,11 +137,10 @@ fn stmt(c: &mut Cursor<'_>) -> Option<AnimStmt> {
             .or_else(|| c.attempt(|c| pin_auto(c, start))),
         b'b' if c.at_keyword("balance") => c.attempt(|c| {
             // `balance_track = { kw_balance ~ kw_over ~ balance_support ~ balance_opt* ~
-            // during }`.
+            // during ~ blend_opt? }`.
             let (support, options) = crate::lang::syntax::descent::items::balance_head(c)?;
             c.skip();
-            kw(c, "during")?;
-            let during = range(c)?;
+            let (during, blend) = during_blend(c)?;
             let s = span(c);
             Some(AnimStmt::Balance {
                 balance: Balance {
@@ -150,6 +149,7 @@ fn stmt(c: &mut Cursor<'_>) -> Option<AnimStmt> {
                     span: s,
                 },
                 during,
+                blend,
                 span: s,
             })
         }),

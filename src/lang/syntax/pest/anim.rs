@@ -136,10 +136,11 @@ fn stmt(p: P<'_>) -> R<AnimStmt> {
         }
         Rule::balance_track => {
             let (balance, rest) = super::body::balance_parts(span, children(p))?;
-            let (during, _) = during_blend(rest)?;
+            let (during, blend) = during_blend(rest)?;
             AnimStmt::Balance {
                 balance,
                 during,
+                blend,
                 span,
             }
         }
