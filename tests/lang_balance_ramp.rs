@@ -82,8 +82,19 @@ fn the_blend_leaves_no_pop_at_the_edges_and_no_blend_pops() {
         at_end(&hard),
         blended.iter().copied().fold(0.0, f64::max)
     );
-    // The balance corrects the start: without a blend the frame at 0.8 s jumps.
-    assert!(at_start(&hard) > 2.0 * own, "{} vs {own}", at_start(&hard));
+    // Without a blend the frames at both edges jump: farther than the animation ever steps
+    // on its own (measured: 3.9 and 4.6 cm against 3.4 cm), and more than 1.5 times what it
+    // steps there (2.0 and 1.2 cm).
+    for (edge, hard_step, plain_step) in [
+        (0.8, at_start(&hard), at_start(&plain)),
+        (2.5, at_end(&hard), at_end(&plain)),
+    ] {
+        assert!(hard_step > own, "at {edge} s: {hard_step} vs {own}");
+        assert!(
+            hard_step > 1.5 * plain_step,
+            "at {edge} s: {hard_step} vs {plain_step}"
+        );
+    }
     // With it, every frame of the clip, ramps included, steps no more than the lean does.
     for (k, s) in blended.iter().enumerate() {
         assert!(

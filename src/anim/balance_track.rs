@@ -32,9 +32,10 @@
 //! pin's correction at its start is known before that frame is solved (it is the animated
 //! position there), while balance's is only known once the frame at the start has been
 //! solved and balanced. The cost: the balance holds fully on `[start + T, end - T]` only;
-//! the metrics ([`BalanceDrift`]) measure that part. The blended frames hold the pins to
-//! first order only (both ends of the blend hold them; their joint-space mix moves a pin by
-//! the curvature of the path between them, small for a small correction).
+//! the metrics ([`BalanceDrift`]) measure that part. The joint-space mix holds the pins to
+//! first order only (both ends hold them; the mix moves a pin by the curvature of the path
+//! between them), so a ramp frame's pins and goals are solved again from the mixed pose,
+//! without the balance, before the kept-or-refused test above.
 
 use super::AnimError;
 use super::frame_solver::{FrameGoal, FrameReport, FrameSolver, SolvedFrame};
@@ -339,7 +340,10 @@ impl BalancePass {
         self.solver
             .solve_balanced(skeleton, trial, &tasks, &self.tasks[k])?;
         if weight < 1.0 {
+            // On a ramp: the correction faded, then the pins and goals solved again from
+            // there (the joint-space mix holds them only to first order).
             mix(trial, pose, weight);
+            self.solver.solve(skeleton, trial, &tasks)?;
         }
         forward(skeleton, trial, trial_world);
         let after = self.tracks[k].distance(&self.masses, trial_world);
