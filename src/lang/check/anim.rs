@@ -521,6 +521,17 @@ fn time_range(r: &Range, env: &Env<'_>, sink: &mut Sink) -> V<(f64, f64)> {
 }
 
 fn blend_time(e: Option<&Expr>, env: &Env<'_>, sink: &mut Sink) -> V<f64> {
+    blend_time_with(
+        e,
+        "the goal holds over its whole range and ramps in over the blend time before it and \
+         out over the same time after it",
+        env,
+        sink,
+    )
+}
+
+/// [`blend_time`] with its own `help` for a negative blend.
+fn blend_time_with(e: Option<&Expr>, help: &str, env: &Env<'_>, sink: &mut Sink) -> V<f64> {
     let Some(e) = e else { return Ok(0.0) };
     let b = time(e, env, sink)?;
     if b < 0.0 {
@@ -528,11 +539,7 @@ fn blend_time(e: Option<&Expr>, env: &Env<'_>, sink: &mut Sink) -> V<f64> {
             message: format!("blend {} s must not be negative", fmt_num(b)),
             label: "blend time".to_owned(),
             span: e.span.into(),
-            help: Some(
-                "the goal holds over its whole range and ramps in over the blend time before \
-                 it and out over the same time after it"
-                    .to_owned(),
-            ),
+            help: Some(help.to_owned()),
         });
     }
     Ok(b)
@@ -546,7 +553,9 @@ fn balance_blend(
     env: &Env<'_>,
     sink: &mut Sink,
 ) -> V<f64> {
-    let b = blend_time(e, env, sink)?;
+    const HELP: &str = "a balance ramps in over the blend time after the range's start and out \
+                        over the same time before its end; both ramps must fit in the range";
+    let b = blend_time_with(e, HELP, env, sink)?;
     if let (Some(e), Some(&(t0, t1))) = (e, range) {
         if 2.0 * b > t1 - t0 {
             return sink.push(LangError::Value {
@@ -558,11 +567,7 @@ fn balance_blend(
                 ),
                 label: "blend time".to_owned(),
                 span: e.span.into(),
-                help: Some(
-                    "a balance ramps in over the blend time after the range's start and out \
-                     over the same time before its end; both ramps must fit in the range"
-                        .to_owned(),
-                ),
+                help: Some(HELP.to_owned()),
             });
         }
     }
