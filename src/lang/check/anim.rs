@@ -556,20 +556,20 @@ fn balance_blend(
     const HELP: &str = "a balance ramps in over the blend time after the range's start and out \
                         over the same time before its end; both ramps must fit in the range";
     let b = blend_time_with(e, HELP, env, sink)?;
-    if let (Some(e), Some(&(t0, t1))) = (e, range) {
-        if 2.0 * b > t1 - t0 {
-            return sink.push(LangError::Value {
-                message: format!(
-                    "blend {} s is longer than half the range {}s..{}s",
-                    fmt_num(b),
-                    fmt_num(t0),
-                    fmt_num(t1)
-                ),
-                label: "blend time".to_owned(),
-                span: e.span.into(),
-                help: Some(HELP.to_owned()),
-            });
-        }
+    if let (Some(e), Some(&(t0, t1))) = (e, range)
+        && 2.0 * b > t1 - t0
+    {
+        return sink.push(LangError::Value {
+            message: format!(
+                "blend {} s is longer than half the range {}s..{}s",
+                fmt_num(b),
+                fmt_num(t0),
+                fmt_num(t1)
+            ),
+            label: "blend time".to_owned(),
+            span: e.span.into(),
+            help: Some(HELP.to_owned()),
+        });
     }
     Ok(b)
 }
