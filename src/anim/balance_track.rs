@@ -57,7 +57,7 @@ pub const DEFAULT_BALANCE_TOLERANCE: f64 = 1e-4;
 /// A balance goal over a time range `[start, end]` (s) of a clip.
 ///
 /// # Invariants
-/// `start <= end`, both finite; `tolerance > 0` and finite; a polygon support has at least
+/// `start < end`, both finite (the language's rule for a range: not empty); `tolerance > 0` and finite; a polygon support has at least
 /// one point of the skeleton, a point support is finite.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BalanceTrack {
@@ -73,7 +73,7 @@ impl BalanceTrack {
     /// `tolerance` (m; `None`: [`DEFAULT_BALANCE_TOLERANCE`]).
     ///
     /// # Errors
-    /// [`AnimError::BadBalanceTrack`] for a non-finite or reversed range, a tolerance that is
+    /// [`AnimError::BadBalanceTrack`] for a non-finite, reversed or empty range, a tolerance that is
     /// not positive and finite, an empty polygon, a point outside `skeleton` or a
     /// non-finite support point.
     pub fn new(
@@ -85,8 +85,8 @@ impl BalanceTrack {
     ) -> Result<Self, AnimError> {
         let tolerance = tolerance.unwrap_or(DEFAULT_BALANCE_TOLERANCE);
         let bad = |why| Err(AnimError::BadBalanceTrack { start, end, why });
-        if !(start.is_finite() && end.is_finite() && start <= end) {
-            return bad("the range needs finite times with start <= end");
+        if !(start.is_finite() && end.is_finite() && start < end) {
+            return bad("the range needs finite times with start < end");
         }
         if !(tolerance.is_finite() && tolerance > 0.0) {
             return bad("the tolerance must be a positive finite number of metres");
@@ -113,14 +113,21 @@ impl BalanceTrack {
     /// The same track with ramps of `blend` (s) inside each edge of its range (module docs).
     ///
     /// # Errors
-    /// [`AnimError::BadBalanceTrack`] if `blend` is negative or not finite.
+    /// [`AnimError::BadBalanceTrack`] if `blend` is negative or not finite, or longer than
+    /// half the range (both ramps lie inside it).
     pub fn with_blend(mut self, blend: f64) -> Result<Self, AnimError> {
-        if !(blend.is_finite() && blend >= 0.0) {
-            return Err(AnimError::BadBalanceTrack {
+        let bad = |why| {
+            Err(AnimError::BadBalanceTrack {
                 start: self.start,
                 end: self.end,
-                why: "the blend must be a finite number of seconds, 0 or more",
-            });
+                why,
+            })
+        };
+        if !(blend.is_finite() && blend >= 0.0) {
+            return bad("the blend must be a finite number of seconds, 0 or more");
+        }
+        if 2.0 * blend > self.end - self.start {
+            return bad("the blend is longer than half the range: both ramps must fit in it");
         }
         self.blend = blend;
         Ok(self)
@@ -164,6 +171,13 @@ impl BalanceTrack {
     #[must_use]
     pub fn range(&self) -> [f64; 2] {
         [self.start, self.end]
+    }
+
+    /// Whether this track's range and `other`'s share more than an edge: two balances may
+    /// not hold at once (the later one's solve would undo the earlier one's).
+    #[must_use]
+    pub fn overlaps(&self, other: &Self) -> bool {
+        self.start < other.end && other.start < self.end
     }
 
     /// The support.
@@ -497,6 +511,13 @@ mod tests {
         let p = Support::Point(DVec3::ZERO);
         assert!(BalanceTrack::new(&s, 0.0, 1.0, p.clone(), None).is_ok());
         assert!(BalanceTrack::new(&s, 1.0, 0.0, p.clone(), None).is_err());
+        assert!(BalanceTrack::new(&s, 1.0, 1.0, p.clone(), None).is_err());
+        let t = BalanceTrack::new(&s, 0.0, 1.0, p.clone(), None).unwrap();
+        assert!(t.clone().with_blend(0.5).is_ok() && t.clone().with_blend(0.6).is_err());
+        assert!(t.clone().with_blend(-0.1).is_err());
+        let later = BalanceTrack::new(&s, 1.0, 2.0, p.clone(), None).unwrap();
+        let inside = BalanceTrack::new(&s, 0.5, 0.7, p.clone(), None).unwrap();
+        assert!(!t.overlaps(&later) && t.overlaps(&inside) && inside.overlaps(&t));
         assert!(BalanceTrack::new(&s, f64::NAN, 1.0, p.clone(), None).is_err());
         assert!(BalanceTrack::new(&s, 0.0, 1.0, p, Some(0.0)).is_err());
         assert!(BalanceTrack::new(&s, 0.0, 1.0, Support::Polygon(vec![]), None).is_err());

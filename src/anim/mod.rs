@@ -26,6 +26,7 @@
 //! | `position_dls.rs` | [`PositionDls`]: position goals, nearest the interpolated pose |
 //! | `ik_solver.rs` | [`IkFrameSolver`]: that, with `crate::ik`'s DLS as the fallback |
 //! | `bake.rs` | [`bake()`]: frames at a rate with IK solved per frame, and metrics |
+//! | `balance_options.rs` | [`BALANCE_OPTIONS`]: the options of `balance over ..`, in solves and animations |
 //! | `balance_track.rs` | [`BalanceTrack`], [`BalancePass`], [`Balanced`]: the CoM kept over the support along time |
 //! | `contacts.rs` | [`find_contacts`]: foot contacts found (low and slow), pinned ([`contact_tracks`]) |
 //! | `footskate.rs` | [`foot_skate`] (Kovar et al. 2002) and [`largest_step`] (pops) |
@@ -42,6 +43,7 @@
 //! pass through its keys); everything else interpolates.
 
 mod bake;
+mod balance_options;
 mod balance_track;
 mod bezier;
 mod block_cholesky;
@@ -76,6 +78,10 @@ mod curve_props;
 pub use bake::{
     BakeMetrics, Baked, GIMBAL_WARNING_TOLERANCE, GOAL_MISS_TOLERANCE, GimbalWarning, GoalError,
     PinDrift, SolveStats, bake, bake_plain, bake_until,
+};
+pub use balance_options::{
+    BALANCE_OPTIONS, BalanceOptionSpec, BalanceOptionUnit, animation_balance_options,
+    balance_option,
 };
 pub use balance_track::{
     BalanceDrift, BalancePass, BalanceTrack, Balanced, DEFAULT_BALANCE_TOLERANCE, HOLD_SLACK,

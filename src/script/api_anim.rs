@@ -6,6 +6,11 @@
 //!   [`anim::bake_plain`](crate::anim::bake_plain) at the animation's rate;
 //! - baked by the script: `a.push(p)` appends the frame at `t_k = k / fps`.
 //!
+//! A keyed animation may also keep its centre of mass over a support along time:
+//! `a.balance(["l_sole", "r_sole"], 0.0, 2.0, #{tolerance: 0.001, blend: 0.2})`, the
+//! language's `balance over .. during` (`api_anim_balance.rs`); saving then bakes with the
+//! balance step ([`crate::anim::Balanced`]) and the model reports how it held.
+//!
 //! Either way the model gets a baked animation (CONVENTIONS.md, Animation: frames at
 //! `k / fps`, the last key included). An animation is a handle (copies share it), since it
 //! accumulates keys or frames as a builder does; frames count against
@@ -29,16 +34,18 @@ use crate::pose::Pose;
 use crate::skeleton::{JointId, JointKind};
 
 #[derive(Debug)]
-struct AnimState {
-    name: String,
-    skeleton: SkeletonHandle,
+pub(super) struct AnimState {
+    pub(super) name: String,
+    pub(super) skeleton: SkeletonHandle,
     fps: f64,
-    frames: Vec<Pose>,
+    pub(super) frames: Vec<Pose>,
     keys: Vec<(f64, Pose, Option<Vec<JointId>>)>,
     default_mode: Option<Mode>,
     joint_modes: Vec<(JointId, Mode)>,
     looping: bool,
-    saved: bool,
+    pub(super) saved: bool,
+    /// `a.balance(..)`: the centre of mass kept over a support over time ranges.
+    pub(super) balance: Vec<crate::anim::BalanceTrack>,
 }
 
 /// An interpolation name of the language (`step`, `linear`, `bezier`, `catmull-rom`,
@@ -100,8 +107,13 @@ fn anim_error(e: &crate::anim::AnimError) -> Box<rhai::EvalAltResult> {
 }
 
 impl AnimState {
-    /// Builds the clip of the keys and bakes it.
-    fn bake_keys(&self, max_frames: usize) -> RhaiResult<crate::anim::Baked> {
+    /// Builds the clip of the keys and bakes it, with the balance step when the animation
+    /// has balances (`bake` does that part).
+    fn bake_keys(
+        &self,
+        max_frames: usize,
+        bake: impl FnOnce(&crate::anim::Clip) -> RhaiResult<crate::anim::Baked>,
+    ) -> RhaiResult<crate::anim::Baked> {
         let sk = &self.skeleton.skeleton;
         let mut b = ClipBuilder::new(sk, self.name.clone());
         if self.looping {
@@ -173,28 +185,39 @@ impl AnimState {
             );
         }
         let clip = b.build().map_err(|e| anim_error(&e))?;
-        bake_plain(sk, &clip, self.fps).map_err(|e| anim_error(&e))
+        if self.balance.is_empty() {
+            bake_plain(sk, &clip, self.fps).map_err(|e| anim_error(&e))
+        } else {
+            bake(&clip)
+        }
+    }
+
+    /// The sampling rate (frames per second).
+    pub(super) fn fps(&self) -> f64 {
+        self.fps
     }
 }
 
 /// An animation under construction.
 #[derive(Debug, Clone)]
-pub struct AnimHandle(Arc<Mutex<AnimState>>);
+pub struct AnimHandle(pub(super) Arc<Mutex<AnimState>>);
 
 #[allow(clippy::cast_precision_loss)]
 fn frame_time(k: usize, fps: f64) -> f64 {
     k as f64 / fps
 }
 
-/// Registers `animation`, its methods and `save_animation`.
-pub(crate) fn register(engine: &mut Engine, sink: &SharedSink) {
+/// Registers `animation`, its methods (`a.balance(..)` too) and `save_animation`, whose
+/// balanced bakes stop at the run's `deadline`.
+pub(crate) fn register(engine: &mut Engine, sink: &SharedSink, deadline: std::time::Instant) {
     engine.register_type_with_name::<AnimHandle>("Animation");
     engine.register_fn("animation", new_animation);
     register_frames(engine, sink);
     register_keys(engine);
+    super::api_anim_balance::register(engine, sink);
     let s = Arc::clone(sink);
     engine.register_fn("save_animation", move |a: AnimHandle| {
-        save_animation(&a, &s)
+        save_animation(&a, &s, deadline)
     });
 }
 
@@ -218,6 +241,7 @@ fn new_animation(name: Dynamic, skeleton: SkeletonHandle, fps: Dynamic) -> RhaiR
         joint_modes: Vec::new(),
         looping: false,
         saved: false,
+        balance: Vec::new(),
     }))))
 }
 
@@ -250,7 +274,7 @@ fn register_frames(engine: &mut Engine, sink: &SharedSink) {
                 &p,
                 "push poses made with pose(sk) of the animation's skeleton",
             )?;
-            if !st.keys.is_empty() {
+            if !st.keys.is_empty() || !st.balance.is_empty() {
                 return api(
                     format!("animation `{}` is keyed; push() adds baked frames", st.name),
                     "use either a.key(t, pose) or a.push(pose) in one animation",
@@ -372,7 +396,7 @@ fn register_keys(engine: &mut Engine) {
 }
 
 /// `save_animation(a)`: bakes the keys (or takes the pushed frames) into the model, once.
-fn save_animation(a: &AnimHandle, s: &SharedSink) -> RhaiResult<()> {
+fn save_animation(a: &AnimHandle, s: &SharedSink, deadline: std::time::Instant) -> RhaiResult<()> {
     let mut st = lock(&a.0);
     if st.saved {
         return api(
@@ -382,7 +406,12 @@ fn save_animation(a: &AnimHandle, s: &SharedSink) -> RhaiResult<()> {
     }
     if !st.keys.is_empty() {
         let max_frames = lock(s).limits.max_frames;
-        let baked = st.bake_keys(max_frames)?;
+        let mut held = Vec::new();
+        let baked = st.bake_keys(max_frames, |clip| {
+            let (baked, drift) = super::api_anim_balance::bake(&st, clip, s, deadline)?;
+            held = drift;
+            Ok(baked)
+        })?;
         let per_frame = st.skeleton.skeleton.coord_len() + 4 * st.skeleton.skeleton.rot_len();
         lock(s).charge(baked.frames.len().saturating_mul(per_frame))?;
         st.saved = true;
@@ -396,7 +425,13 @@ fn save_animation(a: &AnimHandle, s: &SharedSink) -> RhaiResult<()> {
             pins: Vec::new(),
             goals: Vec::new(),
             contacts: Vec::new(),
-            balance: Vec::new(),
+            balance: held
+                .into_iter()
+                .map(|held| crate::model::BalanceMetric {
+                    animation: st.name.clone(),
+                    held,
+                })
+                .collect(),
         };
         return lock(s).add_animation(anim);
     }

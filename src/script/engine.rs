@@ -83,7 +83,7 @@ pub(crate) fn build(
     api_math::register(&mut engine);
     api_skeleton::register(&mut engine, sink);
     api_pose::register(&mut engine, sink);
-    api_anim::register(&mut engine, sink);
+    api_anim::register(&mut engine, sink, deadline);
     api_ik::register(&mut engine);
     api_balance::register(&mut engine);
     api_solve::register(&mut engine, deadline);

@@ -36,6 +36,7 @@
 //! | `api_skeleton.rs` | joint specs, the skeleton builder, joints, skeletons |
 //! | `api_pose.rs` | poses, FK queries, `save_pose` |
 //! | `api_anim.rs` | baked animations, `save_animation` |
+//! | `api_anim_balance.rs` | `a.balance(..)`: balance along time on a keyed animation |
 //! | `api_ik.rs` | IK goals |
 //! | `api_solve.rs` | `solve(pose, goals)` with the IK layer's solvers |
 //! | `rng.rs` | the seeded generator `rng(seed)` |
@@ -44,6 +45,7 @@
 //! The Rhai-side API is documented in `docs/rhai.md`.
 
 mod api_anim;
+mod api_anim_balance;
 mod api_balance;
 mod api_error;
 mod api_ik;

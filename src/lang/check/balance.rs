@@ -184,13 +184,14 @@ pub(crate) fn no_priority_in_animation(g: &crate::lang::ast::Goal, sink: &mut Si
     }
 }
 
-/// The options an animation's balance takes: `tolerance` only. Its level is fixed (below the
-/// animation's pins and goals) and it is alone on it, so `weight` and `priority` would be
+/// The options an animation's balance takes: those of [`crate::anim::BALANCE_OPTIONS`] marked
+/// `in_animation` (`tolerance`; `blend` is written after `during`). Its level is fixed (below
+/// the animation's pins and goals) and it is alone on it, so `weight` and `priority` would be
 /// accepted and do nothing.
 pub(crate) fn animation_options(b: &Balance, sink: &mut Sink) -> V<()> {
     let mut bad = false;
     for o in &b.options {
-        if matches!(o, GoalOption::Weight(..) | GoalOption::Priority(..)) {
+        if !crate::anim::balance_option(o.keyword()).is_some_and(|row| row.in_animation) {
             sink.errors.push(LangError::Value {
                 message: format!(
                     "`{}` does not apply to an animation's `balance`: it is solved below the \
