@@ -259,6 +259,17 @@ fn every_listed_command_runs_its_example() {
                 assert!(!out.is_error, "`{}` failed:\n{}", c.example, out.text);
                 continue;
             }
+            ":balance" => {
+                // Balance along time needs masses and keys: the humanoid, keyed twice.
+                let mut h = kinema::repl::ReplState::new();
+                for line in [":load scripts/lean_balance.kin", ":key 0s", ":key 1s"] {
+                    assert!(!h.eval_line(line).is_error, "{line}");
+                }
+                let out = h.eval_line(c.example);
+                assert!(!out.is_error, "`{}` failed:\n{}", c.example, out.text);
+                assert!(out.text.contains("balance over"), "{}", out.text);
+                continue;
+            }
             _ => c.example.to_string(),
         };
         let out = repl.eval_line(&line);

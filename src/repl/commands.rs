@@ -110,6 +110,13 @@ pub const COMMANDS: &[CommandInfo] = &[
         example: ":key 0.5s",
     },
     CommandInfo {
+        name: ":balance",
+        args: "[over POINT, ... [tolerance T] during T0..T1 [blend T] | clear]",
+        help: "keep the centre of mass over the points' support polygon along time in the current animation (`balance over .. during` of an `animation`), and say how it held; alone: list them",
+        aliases: &[],
+        example: ":balance over l_sole, r_sole, l_toe_tip, r_toe_tip during 0s..1s",
+    },
+    CommandInfo {
         name: ":undo",
         args: "",
         help: "undo the last change to the session",

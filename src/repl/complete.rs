@@ -222,6 +222,27 @@ fn candidates(names: &ScopeNames, command: Option<&str>, previous: &str) -> Vec<
             .chain(["rest".to_string()])
             .collect(),
         Some(":anim") => names.animations.clone(),
+        Some(":com") => names
+            .effectors
+            .iter()
+            .chain(&names.joints)
+            .cloned()
+            .collect(),
+        // `:balance over POINT, .. [OPTION ..] during ..`: the points, and the words and
+        // options (the table's, as the language takes them) after them.
+        Some(":balance") => names
+            .effectors
+            .iter()
+            .chain(&names.joints)
+            .cloned()
+            .chain(["over", "during", "clear"].map(str::to_string))
+            .chain(
+                crate::anim::BALANCE_OPTIONS
+                    .iter()
+                    .filter(|o| o.in_animation)
+                    .map(|o| o.name.to_string()),
+            )
+            .collect(),
         Some(_) => Vec::new(),
         None if previous == "using" => ik_methods(),
         None => {

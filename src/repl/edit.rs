@@ -198,6 +198,9 @@ impl ReplState {
                     crate::plural::count(t.keys.len(), "key"),
                     times.join(", ")
                 ));
+                for b in &t.balance {
+                    out.push_str(&format!("    {b}\n"));
+                }
             }
             return Ok(out);
         }
@@ -270,6 +273,7 @@ impl ReplState {
                         skeleton: skeleton_name.clone(),
                         fps: DEFAULT_FPS,
                         keys: Vec::new(),
+                        balance: Vec::new(),
                     });
                     let last = this.doc.takes.len() - 1;
                     &mut this.doc.takes[last]
@@ -284,6 +288,13 @@ impl ReplState {
                 times.join(", ")
             );
             this.bake_takes()?;
+            let mut summary = summary;
+            if let Some(baked) = this.doc.model.find_animation(&take_name) {
+                for l in super::take_balance::held_lines(baked) {
+                    summary.push_str("\n  ");
+                    summary.push_str(&l);
+                }
+            }
             Ok(summary)
         })
     }

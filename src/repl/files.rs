@@ -220,7 +220,11 @@ impl ReplState {
             };
             text.push('\n');
             text.push_str(&super::save::animation_text(
-                &take.name, skeleton, take.fps, &take.keys,
+                &take.name,
+                skeleton,
+                take.fps,
+                &take.keys,
+                &take.balance,
             )?);
         }
         Ok(self.format_source(&text).unwrap_or(text))
@@ -328,7 +332,21 @@ impl ReplState {
                 span: span(request.path_span.0, request.path_span.1),
                 label: "this export".into(),
             })?;
-        Ok(written.to_string())
+        // How each exported animation's balance held, as `kinema run` reports it.
+        let mut out = written.to_string();
+        for a in &model.animations {
+            if request
+                .options
+                .animation
+                .as_ref()
+                .is_none_or(|n| *n == a.name)
+            {
+                for l in super::take_balance::held_lines(a) {
+                    out.push_str(&format!("\nanimation {}: {l}", a.name));
+                }
+            }
+        }
+        Ok(out)
     }
 }
 

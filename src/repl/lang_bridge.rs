@@ -337,8 +337,14 @@ impl ReplState {
                 && !take.keys.is_empty()
             {
                 source.typed.push(
-                    super::save::animation_text(&take.name, skeleton, take.fps, &take.keys)
-                        .map_err(|e| Fail::Rendered(format!("error: {e}\n")))?,
+                    super::save::animation_text(
+                        &take.name,
+                        skeleton,
+                        take.fps,
+                        &take.keys,
+                        &take.balance,
+                    )
+                    .map_err(|e| Fail::Rendered(format!("error: {e}\n")))?,
                 );
             }
         }

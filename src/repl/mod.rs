@@ -12,7 +12,8 @@
 //! | `state.rs` | [`ReplState`], [`ReplOutput`], command dispatch, undoable changes |
 //! | `session.rs` | the undoable document: model, source, working pose, takes |
 //! | `commands.rs` | the command table (`:help`, completion, hints) |
-//! | `edit.rs`, `files.rs`, `ik.rs`, `rhai_eval.rs` | the commands |
+//! | `edit.rs`, `files.rs`, `ik.rs`, `balance.rs`, `rhai_eval.rs` | the commands |
+//! | `take_balance.rs` | `:balance over .. during ..`: balance along time in the current animation |
 //! | `inspect.rs` | `:joints`, `:coords`, `:fk` text |
 //! | `save.rs` | model and pose as `.kin` source (`:save`) |
 //! | `bake.rs` | blending two poses (linear, slerp) |
@@ -43,6 +44,7 @@ mod rhai_eval;
 pub mod save;
 pub mod session;
 mod state;
+mod take_balance;
 pub mod terminal;
 
 pub use diag::{RenderStyle, ReplError};

@@ -41,6 +41,9 @@ pub fn pose_text(name: &str, skeleton: &Skeleton, pose: &Pose) -> Result<String,
 /// naming only the joints off rest would hold nothing. Linear (slerp for rotations) is how
 /// the REPL means its keys: the session bakes its takes from this text.
 ///
+/// The statements in `body` (the take's `balance over .. during ..`, language source) go at
+/// the end of the item, where the language reads them like any animation statement.
+///
 /// # Errors
 /// [`EmitError`] when a key holds a number that is not finite.
 pub fn animation_text(
@@ -48,10 +51,27 @@ pub fn animation_text(
     skeleton: &Skeleton,
     fps: f64,
     keys: &[(f64, Pose)],
+    body: &[String],
 ) -> Result<String, EmitError> {
+    let (head, tail) = animation_parts(name, skeleton, fps, keys, body)?;
+    Ok(format!("{head}{tail}"))
+}
+
+/// [`animation_text`] cut where one more statement would go: before the item's closing
+/// `}` (which starts the second part).
+///
+/// # Errors
+/// [`EmitError`] when a key holds a number that is not finite.
+pub fn animation_parts(
+    name: &str,
+    skeleton: &Skeleton,
+    fps: f64,
+    keys: &[(f64, Pose)],
+    body: &[String],
+) -> Result<(String, String), EmitError> {
     let joints: Vec<JointId> = skeleton.joint_ids().collect();
     let keys: Vec<(f64, &Pose)> = keys.iter().map(|(t, p)| (*t, p)).collect();
-    fragment(skeleton, |p| {
+    let text = fragment(skeleton, |p| {
         p.animations.push(keyed_animation(
             name,
             0,
@@ -61,7 +81,16 @@ pub fn animation_text(
             InterpMode::Linear,
             &joints,
         ));
-    })
+    })?;
+    // The fragment is this one item: its last `}` closes it.
+    let close = text.rfind('}').unwrap_or(text.len());
+    let mut head = text[..close].to_string();
+    for stmt in body {
+        head.push_str("  ");
+        head.push_str(stmt.trim());
+        head.push('\n');
+    }
+    Ok((head, text[close..].to_string()))
 }
 
 /// Source text for a model: its skeletons, named poses and baked animations (one key per

@@ -30,6 +30,9 @@ pub struct Take {
     pub fps: f64,
     /// `(time in seconds, pose)`, strictly increasing in time.
     pub keys: Vec<(f64, Pose)>,
+    /// `:balance over ..`: the animation's `balance over .. during ..` statements, as the
+    /// language reads them (parsed and checked with the keys on every bake and `:save`).
+    pub balance: Vec<String>,
 }
 
 impl Take {

@@ -451,6 +451,7 @@ impl ReplState {
             ":ik" => self.ik_cmd(line),
             ":compare" => self.compare_cmd(line),
             ":com" => self.com_cmd(line),
+            ":balance" => self.balance_cmd(line),
             _ => Err(unknown_command(name, start, args_at).into()),
         }
     }

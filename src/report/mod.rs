@@ -11,4 +11,4 @@ mod json;
 mod text;
 
 pub use json::model_json;
-pub use text::{balance_line, eval_text, summary};
+pub use text::{balance_held_line, balance_line, eval_text, summary};

@@ -106,22 +106,28 @@ pub fn summary(model: &Model) -> String {
             );
         }
         for b in a.balance.iter().map(|b| &b.held) {
-            let _ = writeln!(
-                out,
-                "  balance over {} {:.3}..{:.3} s: CoM {:.2e} m from the support at worst (at {:.3} s) over {} frames, {} outside {:.0e} m (without the balance {:.2e} m)",
-                b.support.join(", "),
-                b.range[0],
-                b.range[1],
-                b.distance_max,
-                b.worst_time,
-                b.frames,
-                b.frames_outside,
-                b.tolerance,
-                b.distance_max_without
-            );
+            let _ = writeln!(out, "  {}", balance_held_line(b));
         }
     }
     out
+}
+
+/// How one `balance over .. during` held, as `kinema run` prints it under its animation:
+/// `balance over l_sole, r_sole 0.200..1.800 s: CoM 5.05e-4 m from the support at worst ..`.
+#[must_use]
+pub fn balance_held_line(b: &crate::anim::BalanceDrift) -> String {
+    format!(
+        "balance over {} {:.3}..{:.3} s: CoM {:.2e} m from the support at worst (at {:.3} s) over {} frames, {} outside {:.0e} m (without the balance {:.2e} m)",
+        b.support.join(", "),
+        b.range[0],
+        b.range[1],
+        b.distance_max,
+        b.worst_time,
+        b.frames,
+        b.frames_outside,
+        b.tolerance,
+        b.distance_max_without
+    )
 }
 
 /// `balance: CoM (x, y, z) m, its ground projection 0.00e0 m from the support (met)`.
