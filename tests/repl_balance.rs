@@ -5,26 +5,12 @@
 //! `:undo` takes it back, and a bad statement is a diagnostic on the typed line.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use kinema::fk::WorldTransforms;
-use kinema::ik::balance::{MassModel, support};
+mod balance_common;
+mod repl_common;
+
 use kinema::model::Model;
 use kinema::repl::ReplState;
-
-fn ok(repl: &mut ReplState, line: &str) -> String {
-    let out = repl.eval_line(line);
-    assert!(
-        !out.is_error && !out.needs_more,
-        "`{line}` failed:\n{}",
-        out.text
-    );
-    out.text
-}
-
-fn err(repl: &mut ReplState, line: &str) -> String {
-    let out = repl.eval_line(line);
-    assert!(out.is_error, "`{line}` should fail, got:\n{}", out.text);
-    out.text
-}
+use repl_common::{err, ok};
 
 const FEET: [&str; 4] = ["l_sole", "r_sole", "l_toe_tip", "r_toe_tip"];
 const BALANCE: &str = ":balance over l_sole, r_sole, l_toe_tip, r_toe_tip during 0s..2s blend 0.2s";
@@ -46,30 +32,15 @@ fn leaning() -> ReplState {
     repl
 }
 
-/// The worst distance of the CoM's ground projection from the feet's support polygon over
-/// the frames of animation `take` inside `range`, measured here from the frames alone.
+/// The worst distance from the feet's polygon over `range` of animation `take`.
 fn worst_distance(model: &Model, range: [f64; 2]) -> f64 {
     let a = model.find_animation("take").unwrap();
-    let s = model.skeleton(a.skeleton).unwrap();
-    let masses = MassModel::new(s, &model.masses_of(a.skeleton).unwrap().segments).unwrap();
-    let feet: Vec<_> = FEET.iter().map(|f| s.find_point(f).unwrap()).collect();
-    let mut worst: f64 = 0.0;
-    for (t, pose) in a.times.iter().zip(&a.frames) {
-        if *t < range[0] - 1e-9 || *t > range[1] + 1e-9 {
-            continue;
-        }
-        let world = WorldTransforms::compute(s, pose);
-        let ground: Vec<_> = feet
-            .iter()
-            .map(|&p| support::ground(world.position(p)))
-            .collect();
-        let hull = support::convex_hull(&ground);
-        worst = worst.max(support::distance(
-            &hull,
-            support::ground(masses.com(&world)),
-        ));
-    }
-    worst
+    balance_common::worst_distance(model, a, &FEET, range)
+}
+
+/// How many balances the baked `take` reports.
+fn balances(repl: &ReplState) -> usize {
+    repl.model().find_animation("take").unwrap().balance.len()
 }
 
 #[test]
@@ -77,13 +48,7 @@ fn balance_in_the_take_lowers_the_worst_distance_and_survives_save() {
     let dir = tempfile::tempdir().unwrap();
     let mut repl = leaning();
     let without = worst_distance(repl.model(), [0.2, 1.8]);
-    assert!(
-        repl.model()
-            .find_animation("take")
-            .unwrap()
-            .balance
-            .is_empty()
-    );
+    assert_eq!(balances(&repl), 0);
     let out = ok(&mut repl, BALANCE);
     assert!(
         out.contains("balance over l_sole, r_sole, l_toe_tip, r_toe_tip 0.200..1.800 s: CoM"),
@@ -98,19 +63,7 @@ fn balance_in_the_take_lowers_the_worst_distance_and_survives_save() {
     // The keyed lean leaves the support by centimetres; balanced, the worst frame is within
     // the default tolerance, and the metrics are what the frames show.
     assert!(without > 0.01, "the lean alone is {without} m outside");
-    assert!(
-        (held.distance_max_without - without).abs() < 1e-9,
-        "{held:?}"
-    );
-    assert!(
-        (held.distance_max - with).abs() < 1e-9,
-        "{held:?} vs {with}"
-    );
-    assert!(
-        with <= held.tolerance && held.frames_outside == 0,
-        "{held:?}"
-    );
-    assert!(with < without / 100.0, "{with} vs {without}");
+    balance_common::assert_held(&held, without, with, 100.0);
 
     // Listed, kept through a new key (re-baked with it), written by `:save`.
     assert!(ok(&mut repl, ":balance").contains("during 0s..2s blend 0.2s"));
@@ -137,18 +90,9 @@ fn balance_in_the_take_lowers_the_worst_distance_and_survives_save() {
 
     // `:balance clear` and `:undo` take it back.
     assert!(ok(&mut repl, ":balance clear").contains("removed 1 balance"));
-    assert!(
-        repl.model()
-            .find_animation("take")
-            .unwrap()
-            .balance
-            .is_empty()
-    );
+    assert_eq!(balances(&repl), 0);
     ok(&mut repl, ":undo");
-    assert_eq!(
-        repl.model().find_animation("take").unwrap().balance.len(),
-        1
-    );
+    assert_eq!(balances(&repl), 1);
 }
 
 #[test]
@@ -199,8 +143,7 @@ fn bad_balances_are_diagnostics_on_the_typed_line() {
         assert!(out.contains(&format!("1 │ {line}")), "{line}:\n{out}");
     }
     // Nothing of that was kept.
-    let take = repl.model().find_animation("take").unwrap();
-    assert_eq!(take.balance.len(), 1);
+    assert_eq!(balances(&repl), 1);
 
     // No keys yet, and no masses: REPL diagnostics with a hint.
     let mut empty = ReplState::new();

@@ -2,10 +2,13 @@
 //! language-backed session is in `repl_session.rs`).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod repl_common;
+
 use kinema::model::{Model, NamedPose, SkeletonIndex};
 use kinema::pose::Pose;
 use kinema::repl::{ReplOutput, ReplState};
 use kinema::skeleton::Skeleton;
+use repl_common::{err, ok};
 
 /// An arm with every joint type, like `scripts/arm.kin`.
 fn arm() -> Skeleton {
@@ -30,22 +33,6 @@ fn session() -> ReplState {
         animations: Vec::new(),
     };
     ReplState::with_model(model)
-}
-
-fn ok(repl: &mut ReplState, line: &str) -> String {
-    let out = repl.eval_line(line);
-    assert!(
-        !out.is_error && !out.needs_more,
-        "`{line}` failed:\n{}",
-        out.text
-    );
-    out.text
-}
-
-fn err(repl: &mut ReplState, line: &str) -> String {
-    let out = repl.eval_line(line);
-    assert!(out.is_error, "`{line}` should fail, got:\n{}", out.text);
-    out.text
 }
 
 fn elbow(repl: &ReplState) -> f64 {

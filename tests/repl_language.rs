@@ -3,24 +3,10 @@
 //! users bring from other REPLs (`:q` leaves, a bare `joint = value` sets).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod repl_common;
+
 use kinema::repl::ReplState;
-
-fn ok(repl: &mut ReplState, line: &str) -> String {
-    let out = repl.eval_line(line);
-    assert!(
-        !out.is_error && !out.needs_more,
-        "`{line}` failed:\n{}",
-        out.text
-    );
-    out.text
-}
-
-fn err(repl: &mut ReplState, line: &str) -> String {
-    let out = repl.eval_line(line);
-    assert!(out.is_error, "`{line}` should fail, got:\n{}", out.text);
-    assert!(!out.quit);
-    out.text
-}
+use repl_common::{err, ok};
 
 fn arm() -> ReplState {
     let mut repl = ReplState::new();

@@ -4,19 +4,12 @@
 //! baked animations of a model the session was opened on (only listed in a comment before).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod repl_common;
+
 use kinema::fk::WorldTransforms;
 use kinema::model::Model;
 use kinema::repl::ReplState;
-
-fn ok(repl: &mut ReplState, line: &str) -> String {
-    let out = repl.eval_line(line);
-    assert!(
-        !out.is_error && !out.needs_more,
-        "`{line}` failed:\n{}",
-        out.text
-    );
-    out.text
-}
+use repl_common::ok;
 
 /// World joint positions and orientations of every frame of `name`, in both models, agree.
 fn same_frames(a: &Model, b: &Model, name: &str) {

@@ -4,28 +4,14 @@
 //! `:com` and `:ik` with several goals (balance, priorities) on `scripts/reach_balance.kin`.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod repl_common;
+
 use std::time::Instant;
 
 use kinema::fk::WorldTransforms;
 use kinema::pose::Pose;
 use kinema::repl::ReplState;
-
-fn ok(repl: &mut ReplState, line: &str) -> String {
-    let out = repl.eval_line(line);
-    assert!(
-        !out.is_error && !out.needs_more,
-        "`{line}` failed:\n{}",
-        out.text
-    );
-    out.text
-}
-
-fn err(repl: &mut ReplState, line: &str) -> String {
-    let out = repl.eval_line(line);
-    assert!(out.is_error, "`{line}` should fail, got:\n{}", out.text);
-    assert!(!out.quit);
-    out.text
-}
+use repl_common::{err, ok};
 
 fn point(repl: &ReplState, name: &str) -> glam::DVec3 {
     let (s, p) = repl.current().unwrap();

@@ -6,10 +6,10 @@
 //! and a hint, checked by the language's rules (one table of options).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod balance_common;
 mod script_common;
 
 use kinema::fk::WorldTransforms;
-use kinema::ik::balance::{MassModel, support};
 use kinema::model::{BakedAnimation, Model};
 use kinema::script::{Runner, ScriptArg, ScriptErrorKind};
 use script_common::{check_model, script_path};
@@ -25,29 +25,9 @@ fn lean(balance: bool) -> Model {
 
 const FEET: [&str; 4] = ["l_sole", "r_sole", "l_toe", "r_toe"];
 
-/// The worst distance of the CoM's ground projection from the feet's support polygon over
-/// the frames whose time lies in `range`, measured here from the frames alone.
+/// The worst distance from the feet's polygon over `range` of `a`.
 fn worst_distance(model: &Model, a: &BakedAnimation, range: [f64; 2]) -> f64 {
-    let s = &model.skeletons[0];
-    let masses = MassModel::new(s, &model.masses_of(a.skeleton).unwrap().segments).unwrap();
-    let feet: Vec<_> = FEET.iter().map(|f| s.find_point(f).unwrap()).collect();
-    let mut worst: f64 = 0.0;
-    for (t, pose) in a.times.iter().zip(&a.frames) {
-        if *t < range[0] - 1e-9 || *t > range[1] + 1e-9 {
-            continue;
-        }
-        let world = WorldTransforms::compute(s, pose);
-        let ground: Vec<_> = feet
-            .iter()
-            .map(|&p| support::ground(world.position(p)))
-            .collect();
-        let hull = support::convex_hull(&ground);
-        worst = worst.max(support::distance(
-            &hull,
-            support::ground(masses.com(&world)),
-        ));
-    }
-    worst
+    balance_common::worst_distance(model, a, &FEET, range)
 }
 
 #[test]
@@ -66,16 +46,7 @@ fn balance_keeps_the_lean_over_the_feet() {
     let without = worst_distance(&plain, a0, held.range);
     let with = worst_distance(&balanced, a1, held.range);
     assert!(without > 0.05, "the lean alone is {without} m outside");
-    assert!((held.distance_max_without - without).abs() < 1e-9);
-    assert!(
-        (held.distance_max - with).abs() < 1e-9,
-        "{held:?} vs {with}"
-    );
-    assert!(
-        with <= held.tolerance && held.frames_outside == 0,
-        "{held:?}"
-    );
-    assert!(with < without / 50.0, "{with} vs {without}");
+    balance_common::assert_held(held, without, with, 50.0);
     // The feet stay where the keys put them (the plain bake's).
     let s = &balanced.skeletons[0];
     for (p0, p1) in a0.frames.iter().zip(&a1.frames) {

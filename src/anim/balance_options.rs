@@ -32,40 +32,42 @@ pub struct BalanceOptionSpec {
     pub doc: &'static str,
 }
 
-/// Every option of `balance over ..`, in the grammar's order.
+impl BalanceOptionSpec {
+    const fn new(
+        name: &'static str,
+        unit: BalanceOptionUnit,
+        (in_solve, in_animation): (bool, bool),
+        doc: &'static str,
+    ) -> Self {
+        Self {
+            name,
+            unit,
+            in_solve,
+            in_animation,
+            doc,
+        }
+    }
+}
+
+/// Why `weight` and `priority` are refused in an animation.
+const ALONE: &str = "an animation's balance is solved below its pins and goals, alone on its \
+                     level: it would do nothing there";
+const TOLERANCE: &str = "how far outside the support the CoM's ground projection may be and \
+                         count as balanced (default 0.1 mm)";
+const BLEND: &str = "ramps the correction in after the range's start and out before its end \
+                     (both ramps fit in the range)";
+
+/// Every option of `balance over ..`, in the grammar's order: (in a solve, in an animation).
 pub const BALANCE_OPTIONS: &[BalanceOptionSpec] = &[
-    BalanceOptionSpec {
-        name: "weight",
-        unit: BalanceOptionUnit::Number,
-        in_solve: true,
-        in_animation: false,
-        doc: "an animation's balance is solved below its pins and goals, alone on its level: \
-              a weight there would do nothing",
-    },
-    BalanceOptionSpec {
-        name: "tolerance",
-        unit: BalanceOptionUnit::Length,
-        in_solve: true,
-        in_animation: true,
-        doc: "how far outside the support the CoM's ground projection may be and count as \
-              balanced (default 0.1 mm)",
-    },
-    BalanceOptionSpec {
-        name: "priority",
-        unit: BalanceOptionUnit::Level,
-        in_solve: true,
-        in_animation: false,
-        doc: "an animation's balance is solved below its pins and goals, alone on its level: \
-              a priority there would do nothing",
-    },
-    BalanceOptionSpec {
-        name: "blend",
-        unit: BalanceOptionUnit::Time,
-        in_solve: false,
-        in_animation: true,
-        doc: "ramps the correction in after the range's start and out before its end (both \
-              ramps fit in the range)",
-    },
+    BalanceOptionSpec::new("weight", BalanceOptionUnit::Number, (true, false), ALONE),
+    BalanceOptionSpec::new(
+        "tolerance",
+        BalanceOptionUnit::Length,
+        (true, true),
+        TOLERANCE,
+    ),
+    BalanceOptionSpec::new("priority", BalanceOptionUnit::Level, (true, false), ALONE),
+    BalanceOptionSpec::new("blend", BalanceOptionUnit::Time, (false, true), BLEND),
 ];
 
 /// The row named `name`, if any.

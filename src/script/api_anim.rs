@@ -43,7 +43,7 @@ pub(super) struct AnimState {
     default_mode: Option<Mode>,
     joint_modes: Vec<(JointId, Mode)>,
     looping: bool,
-    pub(super) saved: bool,
+    saved: bool,
     /// `a.balance(..)`: the centre of mass kept over a support over time ranges.
     pub(super) balance: Vec<crate::anim::BalanceTrack>,
 }
@@ -195,6 +195,14 @@ impl AnimState {
     /// The sampling rate (frames per second).
     pub(super) fn fps(&self) -> f64 {
         self.fps
+    }
+
+    /// `Ok` unless the animation is saved already; else the error with `hint`.
+    pub(super) fn not_saved(&self, hint: &str) -> RhaiResult<()> {
+        if self.saved {
+            return api(format!("animation `{}` is already saved", self.name), hint);
+        }
+        Ok(())
     }
 }
 
@@ -398,12 +406,7 @@ fn register_keys(engine: &mut Engine) {
 /// `save_animation(a)`: bakes the keys (or takes the pushed frames) into the model, once.
 fn save_animation(a: &AnimHandle, s: &SharedSink, deadline: std::time::Instant) -> RhaiResult<()> {
     let mut st = lock(&a.0);
-    if st.saved {
-        return api(
-            format!("animation `{}` is already saved", st.name),
-            "save it once",
-        );
-    }
+    st.not_saved("save it once")?;
     if !st.keys.is_empty() {
         let max_frames = lock(s).limits.max_frames;
         let mut held = Vec::new();

@@ -113,12 +113,7 @@ fn add(
         to_f64(t1, "the range's end (s)")?,
     );
     let mut st = lock(&a.0);
-    if st.saved {
-        return api(
-            format!("animation `{}` is already saved", st.name),
-            "add balances before save_animation(a)",
-        );
-    }
+    st.not_saved("add balances before save_animation(a)")?;
     if !st.frames.is_empty() {
         return api(
             format!(
