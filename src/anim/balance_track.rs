@@ -140,8 +140,8 @@ impl BalanceTrack {
     }
 
     /// How much of the balance correction the frame at `t` (s) gets, in `[0, 1]`: 0 outside
-    /// the range, the smoothstep ramps of length `blend` inside its edges, 1 between them. A
-    /// blend longer than half the range never reaches 1: the smaller ramp wins. In a clip
+    /// the range, the smoothstep ramps of length `blend` inside its edges, 1 between them (a
+    /// blend of half the range reaches 1 at its middle only). In a clip
     /// looping with `period`, the largest over `t` and `t` one period earlier or later.
     #[must_use]
     pub fn weight_at(&self, t: f64, period: f64) -> f64 {
