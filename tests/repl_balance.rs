@@ -82,17 +82,17 @@ fn balance_in_the_take_lowers_the_worst_distance_and_survives_save() {
     assert_eq!(again.balance, session.balance);
     assert_eq!(again.frames, session.frames);
 
-    // `:export` reports it as `kinema run` does.
-    let glb = dir.path().join("s.glb");
-    let out = ok(&mut repl, &format!(":export {} --anim take", glb.display()));
-    assert!(out.contains("animation take: balance over l_sole"), "{out}");
-    assert!(glb.exists());
-
     // `:balance clear` and `:undo` take it back.
     assert!(ok(&mut repl, ":balance clear").contains("removed 1 balance"));
     assert_eq!(balances(&repl), 0);
     ok(&mut repl, ":undo");
     assert_eq!(balances(&repl), 1);
+
+    // `:export` reports it as `kinema run` does.
+    let glb = dir.path().join("s.glb");
+    let out = ok(&mut repl, &format!(":export {} --anim take", glb.display()));
+    assert!(out.contains("animation take: balance over l_sole"), "{out}");
+    assert!(glb.exists());
 }
 
 #[test]
