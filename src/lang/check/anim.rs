@@ -4,7 +4,8 @@
 use foldhash::{HashMap, HashMapExt as _};
 
 use crate::lang::ast::{
-    AnimStmt, Animation, Easing, Expr, Ident, InterpMode, Key, KeyValue, Path, Range, Span,
+    AnimStmt, Animation, Easing, Expr, Held, Ident, InterpMode, Key, KeyValue, Path, Range, Span,
+    Track,
 };
 use crate::lang::check::anim_tracks::{TrackSpan, warn_tracks};
 use crate::lang::check::contact::contact_params;
@@ -93,75 +94,7 @@ impl Checker<'_> {
                 span,
             } => st.interpolate(sk, joint.as_ref(), (*mode, *mode_span), *span, sink),
             AnimStmt::Key(k) => self.key(k, st, &env, sink),
-            AnimStmt::Ik {
-                goal: g,
-                during,
-                blend,
-                span,
-            } => {
-                let stmt_span = written(*span, during, blend.as_ref());
-                let r = goal(sk, g, st.file, &env, sink);
-                crate::lang::check::balance::no_priority_in_animation(g, sink);
-                let range = time_range(during, &env, sink);
-                let blend = blend_time(blend.as_ref(), &env, sink);
-                if let (Ok((goal, m)), Ok(range), Ok(blend)) = (r, range, blend) {
-                    st.track(false, goal.effector, range, blend, stmt_span);
-                    st.def.ik.push(IkTrackDef {
-                        goal,
-                        method: m.map(|m| m.0),
-                        range,
-                        blend,
-                    });
-                }
-            }
-            AnimStmt::Pin {
-                effector,
-                during,
-                blend,
-                span,
-            } => {
-                let stmt_span = written(*span, during, blend.as_ref());
-                let j = find_joint(sk, effector, sink);
-                let range = time_range(during, &env, sink);
-                let blend = blend_time(blend.as_ref(), &env, sink);
-                if let (Ok(effector), Ok(range), Ok(blend)) = (j, range, blend) {
-                    st.track(true, effector, range, blend, stmt_span);
-                    let origin = Origin {
-                        file: st.file,
-                        span: *span,
-                    };
-                    st.def.pins.push(PinDef {
-                        effector,
-                        range,
-                        blend,
-                        origin,
-                    });
-                }
-            }
-            AnimStmt::Balance {
-                balance,
-                during,
-                blend,
-                ..
-            } => {
-                let b = crate::lang::check::balance::balance(sk, balance, st.file, &env, sink);
-                let only = crate::lang::check::balance::animation_options(balance, sink);
-                let range = time_range(during, &env, sink);
-                let blend = balance_blend(blend.as_ref(), range.as_ref().ok(), &env, sink);
-                if let (Ok(b), Ok(()), Ok(range), Ok(blend)) = (b, only, range, blend) {
-                    let _ = crate::lang::check::balance::no_overlap(
-                        &st.def.balance,
-                        range,
-                        during.span,
-                        sink,
-                    );
-                    st.def.balance.push(BalanceTrackDef {
-                        balance: b,
-                        range,
-                        blend,
-                    });
-                }
-            }
+            AnimStmt::Track(t) => self.track(t, st, &env, sink),
             AnimStmt::PinAuto {
                 effectors,
                 params,
@@ -190,6 +123,67 @@ impl Checker<'_> {
                             file: st.file,
                             span: *span,
                         },
+                    });
+                }
+            }
+        }
+    }
+
+    /// Checks an `ik`, `pin` or `balance` held over a time range: what it holds (against
+    /// the skeleton), then the range, then the blend (a balance's must fit in its range).
+    fn track(&self, t: &Track, st: &mut AnimState, env: &Env<'_>, sink: &mut Sink) {
+        let sk = &self.program.skeletons[st.def.skeleton];
+        let stmt_span = written(t.span, &t.during, t.blend.as_ref());
+        match &t.what {
+            Held::Ik(g) => {
+                let r = goal(sk, g, st.file, env, sink);
+                crate::lang::check::balance::no_priority_in_animation(g, sink);
+                let range = time_range(&t.during, env, sink);
+                let blend = blend_time(t.blend.as_ref(), env, sink);
+                if let (Ok((goal, m)), Ok(range), Ok(blend)) = (r, range, blend) {
+                    st.track(false, goal.effector, range, blend, stmt_span);
+                    st.def.ik.push(IkTrackDef {
+                        goal,
+                        method: m.map(|m| m.0),
+                        range,
+                        blend,
+                    });
+                }
+            }
+            Held::Pin(effector) => {
+                let j = find_joint(sk, effector, sink);
+                let range = time_range(&t.during, env, sink);
+                let blend = blend_time(t.blend.as_ref(), env, sink);
+                if let (Ok(effector), Ok(range), Ok(blend)) = (j, range, blend) {
+                    st.track(true, effector, range, blend, stmt_span);
+                    let origin = Origin {
+                        file: st.file,
+                        span: t.span,
+                    };
+                    st.def.pins.push(PinDef {
+                        effector,
+                        range,
+                        blend,
+                        origin,
+                    });
+                }
+            }
+            Held::Balance(balance) => {
+                let b = crate::lang::check::balance::balance(sk, balance, st.file, env, sink);
+                let only = crate::lang::check::balance::animation_options(balance, sink);
+                let range = time_range(&t.during, env, sink);
+                let blend = balance_blend(t.blend.as_ref(), range.as_ref().ok(), env, sink);
+                if let (Ok(b), Ok(()), Ok(range), Ok(blend)) = (b, only, range, blend) {
+                    let _ = crate::lang::check::balance::no_overlap(
+                        &st.def.balance,
+                        range,
+                        t.during.span,
+                        sink,
+                    );
+                    st.def.balance.push(BalanceTrackDef {
+                        balance: b,
+                        range,
+                        blend,
                     });
                 }
             }

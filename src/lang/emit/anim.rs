@@ -8,7 +8,9 @@ use super::number::Numbers;
 use super::skeleton::ident;
 use super::values::body;
 use crate::anim::{CONTACT_PARAMS, ContactParams, ContactUnit};
-use crate::lang::ast::{AnimStmt, Animation, Easing, Expr, Ident, Key, KeyValue, Range, Span};
+use crate::lang::ast::{
+    AnimStmt, Animation, Easing, Expr, Held, Ident, Key, KeyValue, Range, Span, Track,
+};
 use crate::lang::check::program::{AnimationDef, KeyValueDef, SkeletonDef};
 
 /// Identifiers the animation refers to.
@@ -105,31 +107,20 @@ fn tracks(
     for (k, track) in a.ik.iter().enumerate() {
         nums.here = format!("animation {}, goal {k}", a.name);
         let span = layout.leaf();
-        stmts.push(AnimStmt::Ik {
-            goal: goal(&track.goal, track.method.as_ref(), names.joints, nums, span),
-            during: range(track.range, nums),
-            blend: (track.blend != 0.0).then(|| nums.seconds(track.blend)),
-            span,
-        });
+        let goal = goal(&track.goal, track.method.as_ref(), names.joints, nums, span);
+        stmts.push(held(Held::Ik(goal), track.range, track.blend, nums, span));
     }
     for (k, pin) in a.pins.iter().enumerate() {
         nums.here = format!("animation {}, pin {k}", a.name);
-        stmts.push(AnimStmt::Pin {
-            effector: joint(pin.effector).unwrap_or_else(|| ident("")),
-            during: range(pin.range, nums),
-            blend: (pin.blend != 0.0).then(|| nums.seconds(pin.blend)),
-            span: layout.leaf(),
-        });
+        let effector = joint(pin.effector).unwrap_or_else(|| ident(""));
+        let span = layout.leaf();
+        stmts.push(held(Held::Pin(effector), pin.range, pin.blend, nums, span));
     }
     for (k, b) in a.balance.iter().enumerate() {
         nums.here = format!("animation {}, balance {k}", a.name);
         let span = layout.leaf();
-        stmts.push(AnimStmt::Balance {
-            balance: super::goal::balance(&b.balance, names.joints, nums, span),
-            during: range(b.range, nums),
-            blend: (b.blend != 0.0).then(|| nums.seconds(b.blend)),
-            span,
-        });
+        let balance = super::goal::balance(&b.balance, names.joints, nums, span);
+        stmts.push(held(Held::Balance(balance), b.range, b.blend, nums, span));
     }
     for (k, auto) in a.auto_pins.iter().enumerate() {
         nums.here = format!("animation {}, auto pin {k}", a.name);
@@ -165,6 +156,16 @@ fn contact_params(params: &ContactParams, nums: &mut Numbers) -> Vec<(Ident, Exp
 }
 
 /// `t0..t1` in seconds.
+/// `what` held over `range` (seconds), with `blend T` written when the blend is not 0.
+fn held(what: Held, range: (f64, f64), blend: f64, nums: &mut Numbers, span: Span) -> AnimStmt {
+    AnimStmt::Track(Box::new(Track {
+        what,
+        during: self::range(range, nums),
+        blend: (blend != 0.0).then(|| nums.seconds(blend)),
+        span,
+    }))
+}
+
 fn range((lo, hi): (f64, f64), nums: &mut Numbers) -> Range {
     Range {
         lo: nums.seconds(lo),

@@ -503,36 +503,17 @@ impl Printer<'_> {
                     self.out.push_str(mode.as_str());
                 }
                 AnimStmt::Key(k) => self.key(k),
-                AnimStmt::Ik {
-                    goal,
-                    during,
-                    blend,
-                    span,
-                } => {
-                    self.begin(span.start);
-                    self.goal(goal);
-                    self.during(during, blend.as_ref());
-                }
-                AnimStmt::Pin {
-                    effector,
-                    during,
-                    blend,
-                    span,
-                } => {
-                    self.begin(span.start);
-                    self.out.push_str("pin ");
-                    self.out.push_str(&effector.name);
-                    self.during(during, blend.as_ref());
-                }
-                AnimStmt::Balance {
-                    balance,
-                    during,
-                    blend,
-                    span,
-                } => {
-                    self.begin(span.start);
-                    self.balance(balance);
-                    self.during(during, blend.as_ref());
+                AnimStmt::Track(t) => {
+                    self.begin(t.span.start);
+                    match &t.what {
+                        Held::Ik(goal) => self.goal(goal),
+                        Held::Pin(effector) => {
+                            self.out.push_str("pin ");
+                            self.out.push_str(&effector.name);
+                        }
+                        Held::Balance(balance) => self.balance(balance),
+                    }
+                    self.during(&t.during, t.blend.as_ref());
                 }
                 AnimStmt::PinAuto {
                     effectors,

@@ -6,8 +6,9 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use crate::lang::ast::{
-    AnimStmt, Axis, Balance, BalanceSupport, Easing, Expr, ExprKind, Goal, GoalOption, Ident, Item,
-    Joint, JointKind, KeyValue, LimitItem, PoseBase, PoseBody, RetargetValue, Span, Target, Unit,
+    AnimStmt, Axis, Balance, BalanceSupport, Easing, Expr, ExprKind, Goal, GoalOption, Held, Ident,
+    Item, Joint, JointKind, KeyValue, LimitItem, PoseBase, PoseBody, RetargetValue, Span, Target,
+    Unit,
 };
 use crate::lang::check::program::{JointKindDef, Origin, Program};
 use crate::lang::index::{Index, JointTypeAt, NumberLit, Occurrence, Symbol, SymbolKind};
@@ -433,32 +434,13 @@ impl Builder<'_> {
                     }
                 }
             }
-            AnimStmt::Ik {
-                goal,
-                during,
-                blend,
-                ..
-            } => {
-                self.goal(goal, skel);
-                self.times(&during.lo, &during.hi, blend.as_ref());
-            }
-            AnimStmt::Pin {
-                effector,
-                during,
-                blend,
-                ..
-            } => {
-                self.joint_ref(skel, effector);
-                self.times(&during.lo, &during.hi, blend.as_ref());
-            }
-            AnimStmt::Balance {
-                balance,
-                during,
-                blend,
-                ..
-            } => {
-                self.balance(balance, skel);
-                self.times(&during.lo, &during.hi, blend.as_ref());
+            AnimStmt::Track(t) => {
+                match &t.what {
+                    Held::Ik(goal) => self.goal(goal, skel),
+                    Held::Pin(effector) => self.joint_ref(skel, effector),
+                    Held::Balance(balance) => self.balance(balance, skel),
+                }
+                self.times(&t.during.lo, &t.during.hi, t.blend.as_ref());
             }
             AnimStmt::PinAuto {
                 effectors, params, ..

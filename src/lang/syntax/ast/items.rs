@@ -411,41 +411,8 @@ pub enum AnimStmt {
     },
     /// A keyframe.
     Key(Key),
-    /// `ik EFF -> TARGET [options] during t0..t1 [blend T]`.
-    Ik {
-        /// The goal.
-        goal: Goal,
-        /// When it is active.
-        during: Range,
-        /// Blend-in/out time.
-        blend: Option<Expr>,
-        /// Span of the statement.
-        span: Span,
-    },
-    /// `pin EFF during t0..t1 [blend T]`.
-    Pin {
-        /// The effector that keeps its world position.
-        effector: Ident,
-        /// When it is active.
-        during: Range,
-        /// Blend-in/out time.
-        blend: Option<Expr>,
-        /// Span of the statement.
-        span: Span,
-    },
-    /// `balance over A, B [tolerance T] during t0..t1 [blend T]`: on every frame of the
-    /// range the centre of mass over the support, below the pins and goals
-    /// ([`crate::anim::BalancePass`]), faded in and out over the blend time inside the range.
-    Balance {
-        /// The support and options (its span is the statement's).
-        balance: Balance,
-        /// When it holds.
-        during: Range,
-        /// Ramp time inside each edge of the range.
-        blend: Option<Expr>,
-        /// Span of the statement.
-        span: Span,
-    },
+    /// `ik ..`, `pin EFF` or `balance ..`, held `during t0..t1 [blend T]`.
+    Track(Box<Track>),
     /// `pin EFF, EFF auto(name: value, ...)`: each effector pinned over the contacts found
     /// in the motion (low and slow: [`crate::anim::CONTACT_PARAMS`]).
     PinAuto {
@@ -456,6 +423,34 @@ pub enum AnimStmt {
         /// Span of the statement.
         span: Span,
     },
+}
+
+/// What `ik`, `pin` and `balance` in an animation share: something held over a time range
+/// and faded in and out over a blend time. One node, so that every pass reads the range and
+/// the blend in one place and only the held thing differs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Track {
+    /// What is held.
+    pub what: Held,
+    /// When it is active.
+    pub during: Range,
+    /// Blend-in/out time (for a balance, the ramp time inside each edge of the range).
+    pub blend: Option<Expr>,
+    /// Span of the statement.
+    pub span: Span,
+}
+
+/// What a [`Track`] holds.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Held {
+    /// `ik EFF -> TARGET [options]`: the goal.
+    Ik(Goal),
+    /// `pin EFF`: the effector that keeps its world position.
+    Pin(Ident),
+    /// `balance over A, B [tolerance T]`: on every frame of the range the centre of mass
+    /// over the support, below the pins and goals ([`crate::anim::BalancePass`]); its span
+    /// is the statement's.
+    Balance(Balance),
 }
 
 /// `TIME: POSE` or `TIME: { partial pose }` with options.

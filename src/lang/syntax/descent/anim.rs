@@ -108,31 +108,20 @@ fn stmt(c: &mut Cursor<'_>) -> Option<AnimStmt> {
         b'i' if c.at_keyword("ik") => c.attempt(|c| {
             let (effector, target, options) = goal_head(c)?;
             c.skip();
-            let (during, blend) = during_blend(c)?;
-            let s = span(c);
-            Some(AnimStmt::Ik {
-                goal: Goal {
+            track(c, start, |span| {
+                Held::Ik(Goal {
                     effector,
                     target,
                     options,
-                    span: s,
-                },
-                during,
-                blend,
-                span: s,
+                    span,
+                })
             })
         }),
         b'p' if c.at_keyword("pin") => c
             .attempt(|c| {
                 kw(c, "pin")?;
                 let effector = ident(c)?;
-                let (during, blend) = during_blend(c)?;
-                Some(AnimStmt::Pin {
-                    effector,
-                    during,
-                    blend,
-                    span: span(c),
-                })
+                track(c, start, |_| Held::Pin(effector))
             })
             .or_else(|| c.attempt(|c| pin_auto(c, start))),
         b'b' if c.at_keyword("balance") => c.attempt(|c| {
@@ -140,17 +129,12 @@ fn stmt(c: &mut Cursor<'_>) -> Option<AnimStmt> {
             // during ~ blend_opt? }`.
             let (support, options) = crate::lang::syntax::descent::items::balance_head(c)?;
             c.skip();
-            let (during, blend) = during_blend(c)?;
-            let s = span(c);
-            Some(AnimStmt::Balance {
-                balance: Balance {
+            track(c, start, |span| {
+                Held::Balance(Balance {
                     support,
                     options,
-                    span: s,
-                },
-                during,
-                blend,
-                span: s,
+                    span,
+                })
             })
         }),
         _ => None,
@@ -178,8 +162,9 @@ fn pin_auto(c: &mut Cursor<'_>, start: usize) -> Option<AnimStmt> {
 }
 
 /// `during ~ blend_opt?` with `during = { kw_during ~ range }` and
-/// `blend_opt = { kw_blend ~ expr }`.
-fn during_blend(c: &mut Cursor<'_>) -> Option<(Range, Option<Expr>)> {
+/// `blend_opt = { kw_blend ~ expr }`, ending the [`Track`] that starts at `start`; `what`
+/// gets the statement's span (a goal's and a balance's span is the statement's).
+fn track(c: &mut Cursor<'_>, start: usize, what: impl FnOnce(Span) -> Held) -> Option<AnimStmt> {
     kw(c, "during")?;
     let during = range(c)?;
     c.skip();
@@ -187,7 +172,13 @@ fn during_blend(c: &mut Cursor<'_>) -> Option<(Range, Option<Expr>)> {
         kw(c, "blend")?;
         expr(c)
     });
-    Some((during, blend))
+    let span = Span::new(start, c.pos);
+    Some(AnimStmt::Track(Box::new(Track {
+        what: what(span),
+        during,
+        blend,
+        span,
+    })))
 }
 
 /// `key = { expr ~ ":" ~ (key_pose | pose_body) ~ (ease_opt ~ key_interp? | key_interp ~

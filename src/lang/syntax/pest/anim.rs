@@ -75,7 +75,8 @@ fn string_text(s: P<'_>) -> String {
         .unwrap_or_default()
 }
 
-fn during_blend(rest: Vec<P<'_>>) -> R<(Range, Option<Expr>)> {
+/// The [`Track`] holding `what` over the `during` and `blend_opt` pairs in `rest`.
+fn track(what: Held, rest: Vec<P<'_>>, span: Span) -> R<AnimStmt> {
     let mut during = None;
     let mut blend = None;
     for p in rest {
@@ -86,7 +87,12 @@ fn during_blend(rest: Vec<P<'_>>) -> R<(Range, Option<Expr>)> {
         }
     }
     match during {
-        Some(d) => Ok((d, blend)),
+        Some(during) => Ok(AnimStmt::Track(Box::new(Track {
+            what,
+            during,
+            blend,
+            span,
+        }))),
         None => unreachable!("ik_track, pin_track and balance_track have `during`"),
     }
 }
@@ -115,34 +121,16 @@ fn stmt(p: P<'_>) -> R<AnimStmt> {
         }
         Rule::ik_track => {
             let (goal, rest) = goal(p)?;
-            let (during, blend) = during_blend(rest)?;
-            AnimStmt::Ik {
-                goal,
-                during,
-                blend,
-                span,
-            }
+            track(Held::Ik(goal), rest, span)?
         }
         Rule::pin_track => {
             let mut it = children(p);
             let effector = ident(&next(&mut it, "pin_track"));
-            let (during, blend) = during_blend(it.collect())?;
-            AnimStmt::Pin {
-                effector,
-                during,
-                blend,
-                span,
-            }
+            track(Held::Pin(effector), it.collect(), span)?
         }
         Rule::balance_track => {
             let (balance, rest) = super::body::balance_parts(span, children(p))?;
-            let (during, blend) = during_blend(rest)?;
-            AnimStmt::Balance {
-                balance,
-                during,
-                blend,
-                span,
-            }
+            track(Held::Balance(balance), rest, span)?
         }
         Rule::pin_auto => {
             let mut effectors = Vec::new();
