@@ -136,7 +136,7 @@ fn the_body_builds_on_the_retargeted_motion() {
     let anim = model.find_animation("walk2").unwrap();
     assert_eq!(anim.frames.len(), 61, "a frame per key");
     assert_eq!(anim.pins.len(), 1);
-    let pin = &anim.pins[0];
+    let pin = &anim.pins[0].held;
     assert!(pin.drift_max < 1e-4, "{pin:?}");
     assert!(pin.drift_max_without > 0.05, "{pin:?}");
 }

@@ -70,7 +70,12 @@ fn the_walk_looks_right_at_its_own_rate_and_at_120_fps() {
         let report = check_walk(&samples(&model), &pins);
         eprintln!("{fps:?}: {report:#?}");
         // The metric names the range it measured and agrees with the frames.
-        for (metric, measured) in model.animations[0].pins.iter().zip(&report.drift) {
+        for (metric, measured) in model.animations[0]
+            .pins
+            .iter()
+            .map(|p| &p.held)
+            .zip(&report.drift)
+        {
             assert_eq!(metric.range, measured.1);
             assert_eq!(metric.frames, measured.2, "{metric:?}");
             assert!(metric.drift_max <= walk_support::DRIFT_MAX, "{metric:?}");
@@ -85,7 +90,7 @@ fn the_walk_looks_right_at_its_own_rate_and_at_120_fps() {
 #[test]
 fn plain_interpolation_slides_where_the_pins_hold() {
     let model = load(&walk_source(), Some(120.0));
-    for pin in &model.animations[0].pins {
+    for pin in model.animations[0].pins.iter().map(|p| &p.held) {
         assert!(pin.drift_max <= 1e-4, "{pin:?}");
         assert!(pin.drift_max_without > 5e-3, "{pin:?} would hardly slide");
     }

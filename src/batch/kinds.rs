@@ -82,30 +82,13 @@ impl OptionValues {
     }
 }
 
-/// A pin's drift in one output, for the report.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PinReport {
-    /// The animation.
-    pub animation: String,
-    /// The pinned effector.
-    pub effector: String,
-    /// The declared range measured, seconds.
-    pub range: [f64; 2],
-    /// Frames measured.
-    pub frames: usize,
-    /// Largest drift with the pin solved, metres.
-    pub drift_max: f64,
-    /// The same without the pin, metres.
-    pub drift_max_without: f64,
-}
-
 /// What a job that succeeded wrote and measured.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct JobDone {
     /// Frames written, over all exported animations.
     pub frames: usize,
-    /// Every pin of the exported animations.
-    pub pins: Vec<PinReport>,
+    /// Every pin of the exported animations, as the model measured it.
+    pub pins: Vec<crate::model::PinMetric>,
     /// Warnings, rendered in the job's diagnostic format (empty without any).
     pub warnings: String,
     /// The files written (a `.gltf` and its `.bin`, or one file).

@@ -30,9 +30,9 @@ pub fn report_json(run: &BatchRun, jobs_file: &str) -> Value {
                     "status": "ok",
                     "exit_status": 0,
                     "frames": d.frames,
-                    "pins": d.pins.iter().map(|pin| json!({
-                        "animation": pin.animation,
-                        "effector": pin.effector,
+                    "pins": d.pins.iter().map(|pin| (&pin.animation, &pin.held)).map(|(animation, pin)| json!({
+                        "animation": animation,
+                        "effector": pin.effector_name,
                         "range_s": pin.range,
                         "frames": pin.frames,
                         "drift_max_m": pin.drift_max,

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::kinds::{JobAction, JobDone, JobFailure, OptionValues, PinReport};
+use super::kinds::{JobAction, JobDone, JobFailure, OptionValues};
 use super::options::{
     DiagnosticFormat, FLAG_ALLOW_PATH, FLAG_ARG, FLAG_FPS, FLAG_MESSAGE_FORMAT, RunSettings,
 };
@@ -134,14 +134,7 @@ impl JobAction for RunJob {
             .iter()
             .filter(|a| exported.contains(&a.name.as_str()))
             .flat_map(|a| &a.pins)
-            .map(|p| PinReport {
-                animation: p.animation.clone(),
-                effector: p.effector.clone(),
-                range: p.range,
-                frames: p.frames,
-                drift_max: p.drift_max,
-                drift_max_without: p.drift_max_without,
-            })
+            .cloned()
             .collect();
         Ok(JobDone {
             frames,

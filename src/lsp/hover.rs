@@ -273,11 +273,11 @@ fn animation_text(a: &Analysis, i: usize) -> String {
     match baked {
         Some(b) => {
             let _ = write!(out, "\n\n{} fps, {} frames", num(b.fps), b.frames.len());
-            for pin in &b.pins {
+            for pin in b.pins.iter().map(|p| &p.held) {
                 let _ = write!(
                     out,
                     "\n\npin `{}` {}..{} s: drift at most {} mm ({} mm without the pin, {} frames)",
-                    pin.effector,
+                    pin.effector_name,
                     num(pin.range[0]),
                     num(pin.range[1]),
                     num(pin.drift_max * 1000.0),

@@ -68,24 +68,13 @@ pub struct BalanceSummary {
 
 /// Drift of a pinned effector over its declared range (where the pin's weight is 1),
 /// measured on the sampled frames, with the pin and without it (the numbers that show the
-/// foot-sliding fix).
+/// foot-sliding fix): the bake's measure, named by its animation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PinMetric {
     /// The animation.
     pub animation: String,
-    /// The pinned effector.
-    pub effector: String,
-    /// The pin's declared time range, seconds: the range measured.
-    pub range: [f64; 2],
-    /// Blend time (s) of the ramps outside the range, `[range.0 - blend, range.0]` and
-    /// `[range.1, range.1 + blend]`.
-    pub blend: f64,
-    /// Frames measured (the sampled frames inside the range).
-    pub frames: usize,
-    /// Largest distance from the pinned position over the range, metres, with the pin solved.
-    pub drift_max: f64,
-    /// The same with the pin switched off (plain interpolation).
-    pub drift_max_without: f64,
+    /// What the bake measured.
+    pub held: crate::anim::PinDrift,
 }
 
 /// A contact found by `pin A, B auto(..)` and pinned: an interval where the effector is low
@@ -122,36 +111,30 @@ impl PinMetric {
     pub fn of(animation: &str, p: &crate::anim::PinDrift) -> Self {
         Self {
             animation: animation.to_owned(),
-            effector: p.effector_name.clone(),
-            range: p.range,
-            blend: p.blend,
-            frames: p.frames,
-            drift_max: p.drift_max,
-            drift_max_without: p.drift_max_without,
+            held: p.clone(),
         }
     }
 }
 
-/// The worst error of an IK goal over its declared range, measured on the sampled frames.
+/// The worst error of an IK goal over its declared range, measured on the sampled frames:
+/// the bake's measure, named by its animation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GoalMetric {
     /// The animation.
     pub animation: String,
-    /// The goal's effector.
-    pub effector: String,
-    /// The goal's declared time range, seconds: the range measured.
-    pub range: [f64; 2],
-    /// Blend time (s) of the ramps outside the range.
-    pub blend: f64,
-    /// Frames measured (the sampled frames inside the range).
-    pub frames: usize,
-    /// Largest position error over the range's frames, metres.
-    pub error_max: f64,
-    /// Time of the frame with the largest error, seconds.
-    pub worst_time: f64,
-    /// Frames whose error exceeds [`crate::anim::GOAL_MISS_TOLERANCE`] (the goal is out of
-    /// reach there).
-    pub frames_missed: usize,
+    /// What the bake measured.
+    pub reached: crate::anim::GoalError,
+}
+
+impl GoalMetric {
+    /// The model's form of a bake's goal error, named by its animation.
+    #[must_use]
+    pub fn of(animation: &str, g: &crate::anim::GoalError) -> Self {
+        Self {
+            animation: animation.to_owned(),
+            reached: g.clone(),
+        }
+    }
 }
 
 /// How well an animation's `balance over .. during` held: the CoM's ground projection's

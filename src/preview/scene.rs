@@ -43,21 +43,23 @@ fn animation_json(s: &Skeleton, a: &BakedAnimation) -> Value {
     let pins: Vec<Value> = a
         .pins
         .iter()
+        .map(|p| &p.held)
         .map(|p| {
             // The pinned spot: where the effector is when the pin reaches full weight.
-            let position = s.find_point(&p.effector).ok().and_then(|id| {
+            let position = s.find_point(&p.effector_name).ok().and_then(|id| {
                 let pose = frame_at(a, p.range[0])?;
                 let w = WorldTransforms::compute(s, pose).position(id);
                 Some([w.x, w.y, w.z])
             });
-            json!({"effector": p.effector, "range": p.range, "position": position,
+            json!({"effector": p.effector_name, "range": p.range, "position": position,
                    "drift_max": p.drift_max})
         })
         .collect();
     let goals: Vec<Value> = a
         .goals
         .iter()
-        .map(|g| json!({"effector": g.effector, "range": g.range, "error_max": g.error_max}))
+        .map(|g| &g.reached)
+        .map(|g| json!({"effector": g.effector_name, "range": g.range, "error_max": g.error_max}))
         .collect();
     json!({
         "name": a.name,

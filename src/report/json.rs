@@ -128,9 +128,9 @@ pub fn model_json(model: &Model, metrics: bool) -> Value {
             a.name.clone(),
             json!({"skeleton": s.name(), "fps": num(a.fps), "frames": frames}),
         );
-        for p in &a.pins {
+        for (animation, p) in a.pins.iter().map(|p| (&p.animation, &p.held)) {
             pins.push(json!({
-                "animation": p.animation, "effector": p.effector,
+                "animation": animation, "effector": p.effector_name,
                 "range": [num(p.range[0]), num(p.range[1])], "blend": num(p.blend),
                 "frames": p.frames, "unit": "m",
                 "drift_max": num(p.drift_max), "drift_max_without": num(p.drift_max_without),
@@ -151,9 +151,9 @@ pub fn model_json(model: &Model, metrics: bool) -> Value {
                 "distance_max_without": num(b.distance_max_without),
             }));
         }
-        for g in &a.goals {
+        for (animation, g) in a.goals.iter().map(|g| (&g.animation, &g.reached)) {
             goals.push(json!({
-                "animation": g.animation, "effector": g.effector,
+                "animation": animation, "effector": g.effector_name,
                 "range": [num(g.range[0]), num(g.range[1])], "blend": num(g.blend),
                 "frames": g.frames, "unit": "m", "error_max": num(g.error_max),
                 "worst_time": num(g.worst_time), "frames_missed": g.frames_missed,

@@ -82,21 +82,21 @@ pub fn summary(model: &Model) -> String {
             // To the micro-frame: a BVH's `Frame Time 0.0166667` is 59.99999988 fps.
             (a.fps * 1e6).round() / 1e6
         );
-        for p in &a.pins {
+        for p in a.pins.iter().map(|p| &p.held) {
             let _ = writeln!(
                 out,
                 "  pin {} {:.3}..{:.3} s: drift {:.2e} m over {} frames (without the pin {:.2e} m)",
-                p.effector, p.range[0], p.range[1], p.drift_max, p.frames, p.drift_max_without
+                p.effector_name, p.range[0], p.range[1], p.drift_max, p.frames, p.drift_max_without
             );
         }
         for c in &a.contacts {
             let _ = writeln!(out, "  contact {c}");
         }
-        for g in &a.goals {
+        for g in a.goals.iter().map(|g| &g.reached) {
             let _ = writeln!(
                 out,
                 "  ik {} {:.3}..{:.3} s: error {:.2e} m over {} frames (worst at {:.3} s, {} frames missed)",
-                g.effector,
+                g.effector_name,
                 g.range[0],
                 g.range[1],
                 g.error_max,
@@ -190,11 +190,13 @@ pub fn eval_text(model: &Model, metrics: bool) -> String {
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
+    use crate::anim::PinDrift;
     use crate::model::{BakedAnimation, NamedPose, PinMetric, SkeletonIndex};
 
     fn model() -> Model {
         let s = crate::rigs::hinge_chain(2, 0.5).unwrap();
         let rest = Pose::rest(&s);
+        let tip = s.find_point("tip").unwrap();
         Model {
             poses: vec![NamedPose {
                 name: "still".into(),
@@ -210,12 +212,16 @@ mod tests {
                 frames: vec![rest.clone(), rest.clone(), rest],
                 pins: vec![PinMetric {
                     animation: "hold".into(),
-                    effector: "tip".into(),
-                    range: [0.0, 1.0],
-                    blend: 0.0,
-                    frames: 3,
-                    drift_max: 0.0,
-                    drift_max_without: 0.25,
+                    held: PinDrift {
+                        track: 0,
+                        effector: tip,
+                        effector_name: "tip".into(),
+                        range: [0.0, 1.0],
+                        blend: 0.0,
+                        frames: 3,
+                        drift_max: 0.0,
+                        drift_max_without: 0.25,
+                    },
                 }],
                 goals: vec![],
                 contacts: vec![],

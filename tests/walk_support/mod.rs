@@ -130,9 +130,9 @@ pub fn walk_pins(model: &kinema::model::Model) -> Vec<Pin> {
         .pins
         .iter()
         .map(|p| Pin {
-            effector: p.effector.clone(),
-            range: p.range,
-            blend: p.blend,
+            effector: p.held.effector_name.clone(),
+            range: p.held.range,
+            blend: p.held.blend,
         })
         .collect()
 }

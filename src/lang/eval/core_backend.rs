@@ -262,27 +262,9 @@ fn path_target(mode: InterpMode, keys: &[(f64, DVec3)]) -> Result<IkTarget, anim
 /// animation.
 fn baked_animation(req: &BakeRequest<'_>, baked: anim::Baked) -> BakedAnimation {
     let name = req.name.to_string();
-    let pins = baked
-        .metrics
-        .pins
-        .iter()
-        .map(|p| PinMetric::of(&name, p))
-        .collect();
-    let goals = baked
-        .metrics
-        .goals
-        .iter()
-        .map(|g| GoalMetric {
-            animation: name.clone(),
-            effector: g.effector_name.clone(),
-            range: g.range,
-            blend: g.blend,
-            frames: g.frames,
-            error_max: g.error_max,
-            worst_time: g.worst_time,
-            frames_missed: g.frames_missed,
-        })
-        .collect();
+    let anim::BakeMetrics { pins, goals, .. } = &baked.metrics;
+    let pins = pins.iter().map(|p| PinMetric::of(&name, p)).collect();
+    let goals = goals.iter().map(|g| GoalMetric::of(&name, g)).collect();
     BakedAnimation {
         name,
         skeleton: req.skeleton_index,

@@ -51,7 +51,7 @@ pub fn eval_warnings(program: &Program, model: &Model) -> Vec<Diagnostic> {
             continue;
         };
         // The backend reports goals in the order of the animation's `ik` statements.
-        for (metric, track) in baked.goals.iter().zip(&def.ik) {
+        for (metric, track) in baked.goals.iter().map(|g| &g.reached).zip(&def.ik) {
             if metric.frames_missed == 0 {
                 continue;
             }
@@ -62,7 +62,7 @@ pub fn eval_warnings(program: &Program, model: &Model) -> Vec<Diagnostic> {
                     message: format!(
                         "IK goal on `{}` misses its target by up to {:.3} m (at {:.3} s): {} of {} \
                          frames in {} s..{} s are farther than {} m",
-                        metric.effector,
+                        metric.effector_name,
                         metric.error_max,
                         metric.worst_time,
                         metric.frames_missed,
