@@ -97,6 +97,24 @@ impl Dls {
         }
     }
 
+    /// [`solve_problem`](IkSolver::solve_problem) with another schedule of the adaptive
+    /// damping's factor `μ`.
+    pub(crate) fn solve_scheduled(
+        &self,
+        problem: &mut IkProblem,
+        pose: &mut Pose,
+        schedule: MuSchedule,
+    ) -> Result<IkReport, IkError> {
+        self.check()?;
+        let mut rule = DlsRule {
+            damping: self.damping,
+            null_space: self.null_space,
+            mu: schedule.start,
+            schedule,
+        };
+        run(problem, pose, &self.budget(), &mut rule)
+    }
+
     pub(crate) fn budget(&self) -> Budget {
         Budget {
             max_iterations: self.max_iterations,
@@ -149,11 +167,28 @@ const MU_MIN: f64 = 0.1;
 /// Largest `μ` (the step is then negligible and the driver's stall rule takes over).
 const MU_MAX: f64 = 1e12;
 
+/// Where the Levenberg-Marquardt factor `μ` starts and how low it may fall: the defaults
+/// ([`MU_START`], [`MU_MIN`]) for one chain; a caller with many rows whose first steps are
+/// over-damped by `½ eᵀe` (the whole-body stack, `ik/priority/stacked.rs`) starts lower.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct MuSchedule {
+    pub(crate) start: f64,
+    pub(crate) min: f64,
+}
+
+impl MuSchedule {
+    pub(crate) const DEFAULT: Self = Self {
+        start: MU_START,
+        min: MU_MIN,
+    };
+}
+
 struct DlsRule {
     damping: Damping,
     null_space: Option<NullSpace>,
     /// Levenberg-Marquardt multiplier of the adaptive damping.
     mu: f64,
+    schedule: MuSchedule,
 }
 
 impl StepRule for DlsRule {
@@ -195,11 +230,11 @@ impl StepRule for DlsRule {
     }
 
     fn accept(&mut self) {
-        self.mu = (self.mu * MU_DOWN).max(MU_MIN);
+        self.mu = (self.mu * MU_DOWN).max(self.schedule.min);
     }
 
     fn reset(&mut self) {
-        self.mu = MU_START;
+        self.mu = self.schedule.start;
     }
 }
 
@@ -267,12 +302,6 @@ impl IkSolver for Dls {
     }
 
     fn solve_problem(&self, problem: &mut IkProblem, pose: &mut Pose) -> Result<IkReport, IkError> {
-        self.check()?;
-        let mut rule = DlsRule {
-            damping: self.damping,
-            null_space: self.null_space,
-            mu: MU_START,
-        };
-        run(problem, pose, &self.budget(), &mut rule)
+        self.solve_scheduled(problem, pose, MuSchedule::DEFAULT)
     }
 }

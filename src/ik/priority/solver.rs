@@ -36,13 +36,13 @@ use glam::{DMat3, DQuat, DVec3};
 use nalgebra::{DMatrix, DVector};
 
 use super::report::{BalanceOutcome, PriorityReport, TaskOutcome};
-use super::stacked::{stacked_goals, stacked_solver};
+use super::stacked::{stacked_goals, stacked_solve};
 use super::task::{IkTask, TaskTarget};
 use crate::ik::balance::{BalanceTask, Support, support};
 use crate::ik::iterate::randomize;
 use crate::ik::problem::{IkProblem, shortest_arc};
 use crate::ik::rng::SplitMix64;
-use crate::ik::{IkError, IkGoal, IkSolver, Movable};
+use crate::ik::{IkError, IkGoal, Movable};
 use crate::math::rotvec_log;
 use crate::pose::Pose;
 use crate::skeleton::{PointId, Skeleton};
@@ -216,8 +216,8 @@ impl PrioritySolver {
                 // Three quarters of the budget (restarts from a local minimum need it); the
                 // rest is the task-priority iteration's when the goals conflict.
                 let budget = (3 * self.max_iterations).div_ceil(4);
-                let dls = stacked_solver(budget, self.restarts, self.seed);
-                dls.solve(skeleton, &mut trial, &g).map(|r| (r, trial))
+                stacked_solve(skeleton, &mut trial, &g, (budget, self.restarts, self.seed))
+                    .map(|r| (r, trial))
             })
             .transpose()?;
         let mut levels: Vec<u32> = tasks.iter().map(|t| t.priority).collect();

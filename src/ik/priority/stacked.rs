@@ -14,7 +14,10 @@
 //! original start, so the priorities still hold whenever they matter.
 
 use super::task::{IkTask, TaskTarget};
-use crate::ik::{Dls, IkGoal};
+use crate::ik::dls::MuSchedule;
+use crate::ik::{Dls, IkError, IkGoal, IkProblem, IkReport};
+use crate::pose::Pose;
+use crate::skeleton::Skeleton;
 
 /// The tasks as plain goals of one stacked problem, or `None` when some task has no plain
 /// goal (orientation alone, look-at) and the stack must be solved level by level.
@@ -39,13 +42,36 @@ pub(super) fn stacked_goals(tasks: &[IkTask]) -> Option<Vec<IkGoal>> {
         .collect()
 }
 
-/// The damped least-squares solver of the stacked try, with the priority solver's budget
-/// and seed.
-pub(super) fn stacked_solver(max_iterations: usize, restarts: usize, seed: u64) -> Dls {
-    Dls {
+/// The schedule of the stacked try's Levenberg-Marquardt factor `μ` (`λ² = μ (½ eᵀe + bias
+/// L²)`, `ik/dls.rs`): with four pose goals (24 rows) from a far start, `½ eᵀe` is large and
+/// Sugihara's `μ = 1` damps the first steps into gradient steps; starting at 0.1 and letting
+/// it fall to 0.01 takes Gauss-Newton steps sooner. Measured on `benches/data/ik_whole_body.json`
+/// (`kinema ik-bench`, iterations are deterministic): `humanoid_4goals` median iterations 8 to
+/// 6 (mean 15.3 to 11.8) and 186 to 189 of 190 reachable cases met; `humanoid_balance` 11 to
+/// 9 (mean 24.4 to 22.6), 179 to 180. The single-chain solves keep the default: there it
+/// costs iterations (`tentacle40` mean 5.5 to 7.8).
+const STACKED_MU: MuSchedule = MuSchedule {
+    start: 0.1,
+    min: 0.01,
+};
+
+/// Solves the stacked `goals` from `pose` (written back with the best pose found) with the
+/// damped least-squares solver, the priority solver's budget and seed, and [`STACKED_MU`].
+///
+/// # Errors
+/// As [`IkProblem::new`] and [`Dls`]'s solve.
+pub(super) fn stacked_solve(
+    skeleton: &Skeleton,
+    pose: &mut Pose,
+    goals: &[IkGoal],
+    (max_iterations, restarts, seed): (usize, usize, u64),
+) -> Result<IkReport, IkError> {
+    let dls = Dls {
         max_iterations,
         restarts,
         seed,
         ..Dls::default()
-    }
+    };
+    let mut problem = IkProblem::new(skeleton, goals)?;
+    dls.solve_scheduled(&mut problem, pose, STACKED_MU)
 }
