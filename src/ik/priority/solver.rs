@@ -205,21 +205,6 @@ impl PrioritySolver {
                 goals.extend(points.iter().map(|&p| anchor(p)));
             }
         }
-        let mut p = IkProblem::new(skeleton, &goals)?;
-        p.load(pose)?;
-        // The stacked first try (`stacked.rs`): one damped least-squares problem over every
-        // row; kept only when it meets every task (and the balance).
-        let mut used = (0, 0);
-        let stacked = stacked_goals(tasks)
-            .map(|g| {
-                let mut trial = pose.clone();
-                // Three quarters of the budget (restarts from a local minimum need it); the
-                // rest is the task-priority iteration's when the goals conflict.
-                let budget = (3 * self.max_iterations).div_ceil(4);
-                stacked_solve(skeleton, &mut trial, &g, (budget, self.restarts, self.seed))
-                    .map(|r| (r, trial))
-            })
-            .transpose()?;
         let mut levels: Vec<u32> = tasks.iter().map(|t| t.priority).collect();
         levels.extend(balance.map(|b| b.priority));
         levels.sort_unstable();
@@ -227,9 +212,49 @@ impl PrioritySolver {
         let mut setup = Setup {
             tasks,
             balance,
-            affects: affects_of(&p),
+            affects: Vec::new(),
             levels,
             flat: false,
+        };
+        // The stacked first try (`stacked.rs`): one damped least-squares problem over every
+        // row; kept only when it meets every task (and the balance). Three quarters of the
+        // budget (restarts from a local minimum need it); the rest is the task-priority
+        // iteration's when the goals conflict.
+        let budget = (
+            (3 * self.max_iterations).div_ceil(4),
+            self.restarts,
+            self.seed,
+        );
+        let plain = stacked_goals(tasks);
+        let mut early = None;
+        if balance.is_none()
+            && let Some(g) = &plain
+        {
+            // Without a balance the stacked problem measures its own answer (its first goals
+            // are the tasks' effectors), and the priority problem is compiled only when the
+            // answer misses a task.
+            let mut trial = pose.clone();
+            let (r, mut sp) = stacked_solve(skeleton, &mut trial, g, budget)?;
+            sp.forward();
+            let states = measure(&sp, &setup);
+            if all_met(&setup, &states) {
+                *pose = trial;
+                return Ok(self.report(&setup, &states, r.iterations, r.restarts, r.limited));
+            }
+            early = Some((r, trial));
+        }
+        let mut p = IkProblem::new(skeleton, &goals)?;
+        p.load(pose)?;
+        setup.affects = affects_of(&p);
+        let mut used = (0, 0);
+        let stacked = match early {
+            Some(done) => Some(done),
+            None => plain
+                .map(|g| {
+                    let mut trial = pose.clone();
+                    stacked_solve(skeleton, &mut trial, &g, budget).map(|(r, _)| (r, trial))
+                })
+                .transpose()?,
         };
         if let Some((r, trial)) = stacked {
             p.load(&trial)?;

@@ -56,7 +56,8 @@ const STACKED_MU: MuSchedule = MuSchedule {
 };
 
 /// Solves the stacked `goals` from `pose` (written back with the best pose found) with the
-/// damped least-squares solver, the priority solver's budget and seed, and [`STACKED_MU`].
+/// damped least-squares solver, the priority solver's budget and seed, and [`STACKED_MU`];
+/// returns the report and the compiled problem, whose state is the answer's.
 ///
 /// # Errors
 /// As [`IkProblem::new`] and [`Dls`]'s solve.
@@ -65,7 +66,7 @@ pub(super) fn stacked_solve(
     pose: &mut Pose,
     goals: &[IkGoal],
     (max_iterations, restarts, seed): (usize, usize, u64),
-) -> Result<IkReport, IkError> {
+) -> Result<(IkReport, IkProblem), IkError> {
     let dls = Dls {
         max_iterations,
         restarts,
@@ -73,5 +74,6 @@ pub(super) fn stacked_solve(
         ..Dls::default()
     };
     let mut problem = IkProblem::new(skeleton, goals)?;
-    dls.solve_scheduled(&mut problem, pose, STACKED_MU)
+    let report = dls.solve_scheduled(&mut problem, pose, STACKED_MU)?;
+    Ok((report, problem))
 }
