@@ -78,19 +78,26 @@ proptest! {
     }
 
     /// The acceptance of issue #19, not met yet: the solver (its stacked damped
-    /// least-squares try, then the task-priority iteration) meets 97.9 % of these within its
-    /// 200 iterations (ik-bench, `humanoid_4goals`; 94.2 % of `humanoid_balance`); the rest
-    /// end in a local minimum against the limits, inside them. Seed 3885928875956972934
-    /// stops 7e-2 m short. Tried without gain: restarting near the stuck pose (each
-    /// coordinate a fraction 0.1-0.8 of the way towards a random in-limit pose, instead of a
-    /// fresh random one) gives 95.3-99.0 % / 92.1-95.3 %, within the spread of the restart
-    /// sequence itself; stall counts 4/12 and step caps 0.2/0.4 rad are no better. In
-    /// `humanoid_balance` the stacked try meets every task but not the balance in about 60 %
-    /// of the cases, and the one-level phase that follows (3-4 iterations) is what makes its
-    /// median slower than `humanoid_4goals`'. Run with
+    /// least-squares try, then the task-priority iteration) meets 960 of 1000 of these
+    /// (seeds `i * 0x9E3779B97F4A7C15 ^ 0x1234`, i < 1000, measured once by a loop over
+    /// `solve_random`) within its 200 iterations; on the bench (ik-bench) 99.47 % of
+    /// `humanoid_4goals` and 94.74 % of `humanoid_balance`. The rest end in a local minimum
+    /// against the limits, inside them (e.g. seed 16311569578696006201 stops 2.1e-2 m
+    /// short, seed 12984885827721329935 1.1 m). Tried without gain: restarting near the
+    /// stuck pose (each coordinate a fraction 0.1-0.8 of the way towards a random in-limit
+    /// pose, instead of a fresh random one) gives 95.3-99.0 % / 92.1-95.3 % on the bench,
+    /// within the spread of the restart sequence itself; stall counts 4/12 and step caps
+    /// 0.2/0.4 rad are no better; a Liégeois null-space pull toward the start or rest pose
+    /// in the stacked try (gain 0.02-0.2) drops `humanoid_4goals` to 77-88 %; after a failed
+    /// one-level balance phase, starting the task-priority iteration from the stacked
+    /// answer instead of the start gains one case of 190. In `humanoid_balance` the stacked
+    /// try meets every task but not the balance in about 60 % of the cases, and the
+    /// one-level phase that follows (3-4 iterations) is what makes its median slower than
+    /// `humanoid_4goals`'; a margin inside the polygon for its rows (5-100 tolerances), one
+    /// or two clamping passes, or another first damping do not shorten it. Run with
     /// `cargo test --test ik_whole_body -- --ignored`.
     #[test]
-    #[ignore = "issue #19 acceptance not met yet: about 98 % of the cases are solved"]
+    #[ignore = "issue #19 acceptance not met yet: 96.0 % of 1000 seeds are solved"]
     fn humanoid_fk_targets_of_in_limit_poses_are_solved_inside_the_limits(seed in any::<u64>()) {
         let s = humanoid();
         let (pos, rot) = solve_random(&s, seed);
