@@ -178,7 +178,7 @@ fn parent_frame(step: &FkStep, joints: &[DAffine3]) -> (DMat3, DVec3) {
 /// One joint's world frame from its parent's `(m, t)`, in place.
 #[inline(always)]
 fn apply_step(step: &FkStep, m: &mut DMat3, t: &mut DVec3, coords: &[f64], rots: &[DQuat]) {
-    *t += *m * step.offset;
+    step.offset.add_to(m, t);
     if let Some(rest) = step.rest {
         *m *= rest;
     }

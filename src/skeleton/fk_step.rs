@@ -54,12 +54,65 @@ pub(crate) struct FkStep {
     pub coord: u32,
     /// Rotation slot (free joints and the root), 0 otherwise.
     pub rot: u32,
-    /// Offset from the parent (parent frame, metres).
-    pub offset: DVec3,
+    /// Offset from the parent (parent frame, metres), specialised ([`StepOffset`]).
+    pub offset: StepOffset,
     /// Rest rotation, `None` when it is the identity.
     pub rest: Option<DMat3>,
     /// The motion.
     pub motion: StepMotion,
+}
+
+/// A step's offset from its parent, with its zero components resolved at build time.
+///
+/// Why: most rigs place a joint along one axis of its parent (every link of the 7-DOF arm
+/// is `(0, 0, l)`), and `t + m · (0, 0, l)` spends six of its nine products and four of its
+/// six sums on zeros. [`Self::add_to`] skips them without changing a bit of `t`.
+///
+/// # Invariants
+/// The translation the offset is added to is never `-0.0` (the forward pass starts every
+/// frame from `+0.0` and only ever adds to it, and `a + b` is `-0.0` only when both are),
+/// so a product with a zero component (`±0.0`) adds nothing; only zero components that are
+/// finite `±0.0` are dropped, and the remaining products are summed in glam's order.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum StepOffset {
+    /// The joint sits at its parent's origin.
+    Zero,
+    /// `l e_x`.
+    AlongX(f64),
+    /// `l e_y`.
+    AlongY(f64),
+    /// `l e_z`.
+    AlongZ(f64),
+    /// Any other offset.
+    Full(DVec3),
+}
+
+impl StepOffset {
+    /// The specialised form of `offset` (parent frame, metres).
+    pub(crate) fn of(offset: DVec3) -> Self {
+        match (offset.x == 0.0, offset.y == 0.0, offset.z == 0.0) {
+            (true, true, true) => Self::Zero,
+            (false, true, true) => Self::AlongX(offset.x),
+            (true, false, true) => Self::AlongY(offset.y),
+            (true, true, false) => Self::AlongZ(offset.z),
+            _ => Self::Full(offset),
+        }
+    }
+
+    /// `t += m · offset`, bit for bit, for any `t` that is not `-0.0` and a finite `m`
+    /// (see the invariants above): `(m_x·0 + m_y·0) + m_z·l` is `m_z·l` when that is not
+    /// zero, and some zero when it is, and adding a zero to a `t` that is not `-0.0`
+    /// leaves `t` as it is.
+    #[inline(always)]
+    pub(crate) fn add_to(self, m: &DMat3, t: &mut DVec3) {
+        match self {
+            Self::Zero => {}
+            Self::AlongX(l) => *t += m.x_axis * l,
+            Self::AlongY(l) => *t += m.y_axis * l,
+            Self::AlongZ(l) => *t += m.z_axis * l,
+            Self::Full(v) => *t += *m * v,
+        }
+    }
 }
 
 /// Index of `axis` if it is exactly a principal axis (0 = X, 1 = Y, 2 = Z).
@@ -154,6 +207,41 @@ mod tests {
                 rotate_principal(&mut got, axis, angle);
                 let want = m * DMat3::from_axis_angle(unit_axis(usize::from(axis)), angle);
                 assert!(got.abs_diff_eq(want, 1e-14), "axis {axis} angle {angle}");
+            }
+        }
+    }
+
+    /// `add_to` equals `t + m · offset` bit for bit, zeros in `m`, `t` and the offset
+    /// included (any `t` but `-0.0`, which the forward pass never holds).
+    #[test]
+    fn offset_add_is_the_full_product_bit_for_bit() {
+        let entries = [0.0, -0.0, 0.37, -1.25, 1e-300, -2.0];
+        let offsets = [
+            DVec3::ZERO,
+            DVec3::new(-0.0, 0.0, -0.0),
+            DVec3::new(0.3, 0.0, 0.0),
+            DVec3::new(-0.0, -0.2, 0.0),
+            DVec3::new(0.0, -0.0, 0.15),
+            DVec3::new(0.1, 0.0, -0.4),
+            DVec3::new(0.1, 0.2, 0.3),
+        ];
+        let mut k = 0usize;
+        let mut pick = || {
+            k = (k * 7 + 3) % entries.len();
+            entries[k]
+        };
+        for _ in 0..400 {
+            let m = DMat3::from_cols_array(&std::array::from_fn(|_| pick()));
+            let t = DVec3::new(pick(), pick(), pick()).map(|x| x + 0.0);
+            for offset in offsets {
+                let want = t + m * offset;
+                let mut got = t;
+                StepOffset::of(offset).add_to(&m, &mut got);
+                assert_eq!(
+                    got.to_array().map(f64::to_bits),
+                    want.to_array().map(f64::to_bits),
+                    "m {m} t {t} offset {offset}"
+                );
             }
         }
     }

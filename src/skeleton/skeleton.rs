@@ -2,7 +2,7 @@
 
 use glam::DVec3;
 
-use super::fk_step::{FkStep, NO_PARENT, StepMotion};
+use super::fk_step::{FkStep, NO_PARENT, StepMotion, StepOffset};
 use super::name_index::NameIndex;
 use super::{Joint, SkeletonError, closest_names};
 
@@ -148,7 +148,7 @@ impl Skeleton {
                 chained: j.parent.is_some_and(|p| p.index() + 1 == i),
                 coord: u32::try_from(j.coord_start).unwrap_or(u32::MAX),
                 rot: j.rot_slot.and_then(|r| u32::try_from(r).ok()).unwrap_or(0),
-                offset: j.offset,
+                offset: StepOffset::of(j.offset),
                 rest: (!j.pre_is_translation).then(|| glam::DMat3::from_quat(j.rest)),
                 motion: StepMotion::of(&j.kind),
             })
