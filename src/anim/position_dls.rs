@@ -41,7 +41,7 @@ use glam::DVec3;
 use super::block_cholesky::{cholesky_blocks, cholesky_solve_blocks, normal_matrix_blocks};
 use super::frame_solver::{FrameGoal, FrameReport, FrameSolver, UnknownGoalPoint};
 use crate::fk::{
-    DofAxis, DofKind, WorldTransforms, dof_axes, forward, forward_joints, point_jacobian_column,
+    DofAxis, DofKind, WorldTransforms, dof_axes, forward_joints, point_jacobian_column,
 };
 use crate::ik::linalg::{j_times, jt_times};
 use crate::math::rotvec_log;
@@ -97,6 +97,9 @@ pub struct PositionDls {
     /// Joints carrying goals, with their first column.
     chain: Vec<(JointId, usize)>,
     chain_ids: Vec<JointId>,
+    /// Every joint on a path from a goal's point to the root (the chain and the joints
+    /// above it, the root included), parents first: all a solve reads of the FK.
+    pass_ids: Vec<JointId>,
     /// Per chain joint, per goal: whether the joint moves the goal's effector.
     carries: Vec<bool>,
     /// The goals' effectors and root setting the chain was built for.
@@ -143,6 +146,7 @@ impl Default for PositionDls {
             columns: Vec::new(),
             chain: Vec::new(),
             chain_ids: Vec::new(),
+            pass_ids: Vec::new(),
             carries: Vec::new(),
             chain_key: GoalsKey::default(),
             order: Vec::new(),
@@ -173,6 +177,8 @@ struct Work<'a> {
     chain: &'a [(JointId, usize)],
     /// The chain's joints alone (parents first), for the partial forward pass.
     chain_ids: &'a [JointId],
+    /// The joints whose transforms the solve reads (`PositionDls::pass_ids`).
+    pass_ids: &'a [JointId],
     /// `carries[c * goals + g]`: chain joint `c` moves goal `g`'s effector.
     carries: &'a [bool],
     columns: &'a [usize],
@@ -398,14 +404,18 @@ impl PositionDls {
         self.col_rows.clear();
         self.chain.clear();
         self.chain_ids.clear();
+        self.pass_ids.clear();
         self.carries.clear();
         for id in skeleton.joint_ids() {
-            if self.lock_root && id == JointId::ROOT {
-                continue;
-            }
             let row = carries
                 .get(id.index() * goals.len()..(id.index() + 1) * goals.len())
                 .unwrap_or(&[]);
+            if row.contains(&true) {
+                self.pass_ids.push(id);
+            }
+            if self.lock_root && id == JointId::ROOT {
+                continue;
+            }
             if let Some(g) = row.iter().position(|c| *c) {
                 let all = (0, 3 * goals.len());
                 let rows = self
@@ -540,6 +550,7 @@ impl PositionDls {
             world,
             chain: &self.chain,
             chain_ids: &self.chain_ids,
+            pass_ids: &self.pass_ids,
             carries: &self.carries,
             columns: &self.columns,
             blocks: &self.blocks,
@@ -573,7 +584,9 @@ impl PositionDls {
         let (max_iters, max_step) = (self.max_iters, self.max_step);
         let lambda0 = self.damping * self.damping;
         let mut work = self.work(skeleton, goals, world);
-        forward(skeleton, pose, work.world);
+        // Only the goals' paths to the root: the goals' points and the chain's axes are all
+        // the solve reads, and the other limbs would be a third of a frame's FK.
+        forward_joints(skeleton, pose, work.world, work.pass_ids);
         let (mut worst, mut cost) = work.errors();
         // The projector's regularisation: tiny, so that the secondary task leaks nothing
         // measurable into the goals' directions (a damped projector would bias the solution
@@ -659,7 +672,7 @@ impl PositionDls {
         world: &mut WorldTransforms,
     ) -> f64 {
         let mut work = self.work(skeleton, goals, world);
-        forward(skeleton, pose, work.world);
+        forward_joints(skeleton, pose, work.world, work.pass_ids);
         work.linearise(pose, reference);
         work.toward
             .iter()

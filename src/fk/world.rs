@@ -127,6 +127,90 @@ pub fn forward(skeleton: &Skeleton, pose: &Pose, world: &mut WorldTransforms) {
     }
 }
 
+/// Fills `world` with the world transforms of `pose`, taking those of `base_world` (the
+/// transforms of `base`, from [`forward`]) for every joint whose coordinates and rotation
+/// are bit for bit those of `base` and whose parent was taken too: the result is
+/// [`forward`]'s, bit for bit (the same steps from the same inputs), at the cost of the
+/// joints that moved and those below them.
+///
+/// Why: the baker needs the world transforms of each solved frame, and the solve moves
+/// only the limbs that carry goals; the rest of the body is the interpolated frame, whose
+/// transforms the baker has already computed.
+///
+/// `base` must be a pose of the same skeleton and `base_world` its [`forward`] (any other
+/// buffer is not wrong, only slower: a size mismatch falls back to the full pass).
+pub fn forward_changed(
+    skeleton: &Skeleton,
+    pose: &Pose,
+    base: &Pose,
+    base_world: &WorldTransforms,
+    world: &mut WorldTransforms,
+) {
+    let n = skeleton.len();
+    let (coords, rots) = (pose.coords_all(), pose.rotations_all());
+    let (base_coords, base_rots) = (base.coords_all(), base.rotations_all());
+    if n > MOVED_BITS
+        || base_world.joints.len() != n
+        || base_world.effectors.len() != skeleton.effectors().len()
+        || base_coords.len() != coords.len()
+        || base_rots.len() != rots.len()
+    {
+        forward(skeleton, pose, world);
+        return;
+    }
+    if world.joints.len() != n || world.effectors.len() != skeleton.effectors().len() {
+        *world = WorldTransforms::new(skeleton);
+    }
+    let same_bits = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
+    // Bit `i`: joint `i`'s transform was computed here (it or a joint above it moved).
+    let mut moved: u128 = 0;
+    let joints = world.joints.as_mut_slice();
+    for (i, (step, joint)) in skeleton
+        .fk_steps()
+        .iter()
+        .zip(skeleton.joints())
+        .enumerate()
+    {
+        let range = joint.coord_range();
+        let own_same = same_bits(
+            coords.get(range.clone()).unwrap_or(&[]),
+            base_coords.get(range).unwrap_or(&[]),
+        ) && joint.rot_slot().is_none_or(|r| {
+            match (rots.get(r), base_rots.get(r)) {
+                (Some(a), Some(b)) => same_bits(&a.to_array(), &b.to_array()),
+                _ => false,
+            }
+        });
+        // A root's parent (`NO_PARENT`) is past any bit: the identity in both.
+        let parent_same = step.parent as usize >= n || (moved >> step.parent) & 1 == 0;
+        let frame = match base_world.joints.get(i) {
+            Some(old) if own_same && parent_same => *old,
+            _ => {
+                moved |= 1 << i;
+                let (mut m, mut t) = parent_frame(step, joints);
+                apply_step(step, &mut m, &mut t, coords, rots);
+                DAffine3 {
+                    matrix3: m,
+                    translation: t,
+                }
+            }
+        };
+        if let Some(slot) = joints.get_mut(i) {
+            *slot = frame;
+        }
+    }
+    for (k, e) in skeleton.effectors().iter().enumerate() {
+        let w = world.joints[e.joint().index()];
+        world.effectors[k] = DAffine3 {
+            matrix3: w.matrix3,
+            translation: w.transform_point3(e.offset()),
+        };
+    }
+}
+
+/// Most joints [`forward_changed`] tracks (one bit each); a larger skeleton takes the full pass.
+const MOVED_BITS: usize = 128;
+
 /// Recomputes only `joints` (each after its parent, e.g. one chain root to tip) and the
 /// effectors on them; every other transform in `world` must already hold the FK of `pose`.
 /// An IK solver that moves one limb per step pays for that limb, not the whole skeleton.
@@ -357,6 +441,47 @@ mod tests {
             .map(|i| 0.7 * ((i as f64) * 0.91 + 0.2).sin())
             .collect();
         assert!(largest_difference(&skeleton, &q) < 1e-13);
+    }
+
+    /// `forward_changed` from the FK of another pose is `forward` bit for bit: no joint
+    /// moved, one limb moved (the rest copied), every joint moved, and the root moved.
+    #[test]
+    fn forward_changed_equals_a_full_pass_bit_for_bit() {
+        let s = crate::rigs::humanoid().unwrap();
+        let q: Vec<f64> = (0..s.q_len())
+            .map(|i| 0.3 * ((i as f64) * 0.71 + 0.2).sin())
+            .collect();
+        let base = Pose::from_q(&s, &q).unwrap();
+        let base_world = WorldTransforms::compute(&s, &base);
+        let bits = |w: &WorldTransforms| {
+            w.joints()
+                .iter()
+                .chain(w.effectors())
+                .flat_map(|a| a.to_cols_array())
+                .map(f64::to_bits)
+                .collect::<Vec<_>>()
+        };
+        let limb = s.joint_ids().nth(s.len() / 2).unwrap();
+        let moved = |pick: &dyn Fn(usize) -> bool| {
+            let q: Vec<f64> = q
+                .iter()
+                .enumerate()
+                .map(|(i, x)| if pick(i) { x + 0.11 } else { *x })
+                .collect();
+            Pose::from_q(&s, &q).unwrap()
+        };
+        let limb_q = s.joint(limb).q_range();
+        let poses = [
+            base.clone(),
+            moved(&|i| limb_q.contains(&i)),
+            moved(&|_| true),
+            moved(&|i| i < 6),
+        ];
+        for pose in &poses {
+            let mut world = WorldTransforms::new(&s);
+            forward_changed(&s, pose, &base, &base_world, &mut world);
+            assert_eq!(bits(&world), bits(&WorldTransforms::compute(&s, pose)));
+        }
     }
 
     #[test]
