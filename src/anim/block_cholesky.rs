@@ -195,12 +195,12 @@ fn solve_fixed<const N: usize>(l: &[f64], m: usize, a: usize, y: &mut [f64]) {
     };
     let mut v = [0.0f64; N];
     v.copy_from_slice(y);
-    for i in 0..N {
-        let mut s = v[i];
-        for k in 0..i {
-            s -= blk[i][k] * v[k];
-        }
-        v[i] = s / blk[i][i];
+    for (i, row) in blk.iter().enumerate() {
+        let s = row[..i]
+            .iter()
+            .zip(&v[..i])
+            .fold(v[i], |s, (x, w)| s - x * w);
+        v[i] = s / row[i];
     }
     for i in (0..N).rev() {
         let mut s = v[i];

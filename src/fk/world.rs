@@ -447,7 +447,7 @@ mod tests {
     /// moved, one limb moved (the rest copied), every joint moved, and the root moved.
     #[test]
     fn forward_changed_equals_a_full_pass_bit_for_bit() {
-        let s = crate::rigs::humanoid().unwrap();
+        let s = all_kinds();
         let q: Vec<f64> = (0..s.q_len())
             .map(|i| 0.3 * ((i as f64) * 0.71 + 0.2).sin())
             .collect();
