@@ -355,6 +355,13 @@ mod tests {
         b.build().unwrap()
     }
 
+    /// Coordinates `amp · sin(step · i + phase)` for every `q` index `i`.
+    fn wave(skeleton: &Skeleton, amp: f64, step: f64, phase: f64) -> Vec<f64> {
+        (0..skeleton.q_len())
+            .map(|i| amp * ((i as f64) * step + phase).sin())
+            .collect()
+    }
+
     /// The specialised pass of `q` against the textbook product `W_parent · pre · M(q)`,
     /// joint by joint: the largest difference of any entry.
     fn largest_difference(skeleton: &Skeleton, q: &[f64]) -> f64 {
@@ -381,9 +388,7 @@ mod tests {
     #[test]
     fn specialised_pass_equals_the_matrix_product() {
         let skeleton = all_kinds();
-        let q: Vec<f64> = (0..skeleton.q_len())
-            .map(|i| 0.9 * ((i as f64) * 1.37 + 0.4).sin())
-            .collect();
+        let q = wave(&skeleton, 0.9, 1.37, 0.4);
         assert!(largest_difference(&skeleton, &q) < 1e-13);
     }
 
@@ -448,9 +453,7 @@ mod tests {
     #[test]
     fn forward_changed_equals_a_full_pass_bit_for_bit() {
         let s = all_kinds();
-        let q: Vec<f64> = (0..s.q_len())
-            .map(|i| 0.3 * ((i as f64) * 0.71 + 0.2).sin())
-            .collect();
+        let q = wave(&s, 0.3, 0.71, 0.2);
         let base = Pose::from_q(&s, &q).unwrap();
         let base_world = WorldTransforms::compute(&s, &base);
         let bits = |w: &WorldTransforms| {
