@@ -103,8 +103,8 @@ fn a_pin_holds_over_its_whole_declared_range_and_ramps_outside_it() {
         assert!(moved <= held_back + 1e-6, "{t} s: {moved} > {held_back}");
     }
     let metric = &pinned.0.animations[0].pins[0].held;
-    assert_eq!(metric.range, [0.3, 0.6]);
-    assert_eq!(metric.frames, 31);
+    assert_eq!(metric.measured.range, [0.3, 0.6]);
+    assert_eq!(metric.measured.frames, 31);
     assert!(metric.drift_max <= 1e-6, "{metric:?}");
     assert!(metric.drift_max_without > 0.1, "{metric:?}");
 }
@@ -135,7 +135,10 @@ fn an_ik_goal_holds_over_its_whole_declared_range() {
         assert!(p.distance(target) <= 1e-5, "{t} s: {p}");
     }
     let g = &model.animations[0].goals[0].reached;
-    assert_eq!((g.range, g.frames, g.frames_missed), ([0.4, 0.6], 21, 0));
+    assert_eq!(
+        (g.measured.range, g.measured.frames, g.frames_missed),
+        ([0.4, 0.6], 21, 0)
+    );
 }
 
 #[test]
@@ -291,7 +294,7 @@ fn an_unreachable_animation_goal_is_warned_about_and_run_prints_its_error() {
     let (model, w) = eval(&src);
     assert_eq!(codes(&w), ["kinema::ik_unreached"]);
     let g = &model.animations[0].goals[0].reached;
-    assert_eq!(g.frames, 41);
+    assert_eq!(g.measured.frames, 41);
     assert_eq!(g.frames_missed, 41);
     assert!((g.error_max - 2.0).abs() < 1e-3, "{g:?}");
     let dir = tempfile::tempdir().unwrap();

@@ -85,7 +85,7 @@ fn pinned_feet_do_not_slide_and_unpinned_ones_do() {
     assert_eq!(*baked.times.last().unwrap(), 4.0);
     assert_eq!(baked.metrics.pins.len(), 4);
     for pin in &baked.metrics.pins {
-        assert!(pin.frames > 90, "{pin:?}");
+        assert!(pin.measured.frames > 90, "{pin:?}");
         assert!(pin.drift_max <= 1e-4, "{pin:?}");
         assert!(pin.drift_max_without > 0.01, "{pin:?}");
     }
@@ -185,7 +185,7 @@ fn moving_target_is_followed_within_tolerance() {
         .unwrap();
     let baked = bake(&s, &clip, 60.0, &[track], &mut PositionDls::default()).unwrap();
     let goal = &baked.metrics.goals[0];
-    assert!(goal.frames > 40);
+    assert!(goal.measured.frames > 40);
     assert!(goal.error_max < 1e-4, "{goal:?}");
 }
 

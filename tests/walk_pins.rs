@@ -76,8 +76,8 @@ fn the_walk_looks_right_at_its_own_rate_and_at_120_fps() {
             .map(|p| &p.held)
             .zip(&report.drift)
         {
-            assert_eq!(metric.range, measured.1);
-            assert_eq!(metric.frames, measured.2, "{metric:?}");
+            assert_eq!(metric.measured.range, measured.1);
+            assert_eq!(metric.measured.frames, measured.2, "{metric:?}");
             assert!(metric.drift_max <= walk_support::DRIFT_MAX, "{metric:?}");
             assert!(
                 (metric.drift_max - measured.3).abs() <= 1e-6,

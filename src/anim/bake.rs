@@ -17,14 +17,14 @@ use crate::skeleton::{JointId, PointId, Skeleton};
 /// solver leaves on a reachable goal (1e-6 m) and below anything a viewer sees.
 pub const GOAL_MISS_TOLERANCE: f64 = 1e-4;
 
-/// How well a pin held: drift of the effector from its pinned position over the
-/// pin's declared range (where its weight is 1, [`IkTrack`]), measured on the baked
-/// frames themselves, with and without IK.
+/// What a track's metric ([`PinDrift`], [`GoalError`]) was measured over: the track, its
+/// point and its declared range (where its weight is 1, [`IkTrack`]), the same for pins and
+/// goals so the reports and the model read it in one place.
 #[derive(Debug, Clone, PartialEq)]
-pub struct PinDrift {
+pub struct MeasuredRange {
     /// Index of the track in the bake's track list.
     pub track: usize,
-    /// The pinned point.
+    /// The pinned point or the goal's point.
     pub effector: PointId,
     /// Its name.
     pub effector_name: String,
@@ -34,6 +34,15 @@ pub struct PinDrift {
     pub blend: f64,
     /// Frames measured (those inside the declared range).
     pub frames: usize,
+}
+
+/// How well a pin held: drift of the effector from its pinned position over the
+/// pin's declared range (where its weight is 1, [`IkTrack`]), measured on the baked
+/// frames themselves, with and without IK.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PinDrift {
+    /// The track and the range measured.
+    pub measured: MeasuredRange,
     /// Largest distance from the pinned position with the pin solved (m).
     pub drift_max: f64,
     /// The same in the interpolated pose, the pin switched off (m).
@@ -44,18 +53,8 @@ pub struct PinDrift {
 /// the baked frames.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GoalError {
-    /// Index of the track in the bake's track list.
-    pub track: usize,
-    /// The goal's point.
-    pub effector: PointId,
-    /// Its name.
-    pub effector_name: String,
-    /// The track's declared range `[start, end]` (s): the range measured.
-    pub range: [f64; 2],
-    /// Blend time of the ramps outside the range (s): the larger of blend-in and out.
-    pub blend: f64,
-    /// Frames measured (those inside the declared range).
-    pub frames: usize,
+    /// The track and the range measured.
+    pub measured: MeasuredRange,
     /// Largest distance from the target (m).
     pub error_max: f64,
     /// Time of the frame with the largest distance (s); the range's start without frames.
@@ -413,26 +412,23 @@ fn metrics_of(
         ..BakeMetrics::default()
     };
     for (index, (track, state)) in tracks.iter().zip(states).enumerate() {
-        let effector_name = point_name(skeleton, track.effector());
+        let measured = MeasuredRange {
+            track: index,
+            effector: track.effector(),
+            effector_name: point_name(skeleton, track.effector()),
+            range: track.range(),
+            blend: track.blend().0.max(track.blend().1),
+            frames: state.frames,
+        };
         if track.is_pin() {
             metrics.pins.push(PinDrift {
-                track: index,
-                effector: track.effector(),
-                effector_name,
-                range: track.range(),
-                blend: track.blend().0.max(track.blend().1),
-                frames: state.frames,
+                measured,
                 drift_max: state.worst,
                 drift_max_without: state.worst_without,
             });
         } else {
             metrics.goals.push(GoalError {
-                track: index,
-                effector: track.effector(),
-                effector_name,
-                range: track.range(),
-                blend: track.blend().0.max(track.blend().1),
-                frames: state.frames,
+                measured,
                 error_max: state.worst,
                 worst_time: state.worst_time,
                 frames_missed: state.missed,

@@ -77,7 +77,7 @@ mod curve_props;
 
 pub use bake::{
     BakeMetrics, Baked, GIMBAL_WARNING_TOLERANCE, GOAL_MISS_TOLERANCE, GimbalWarning, GoalError,
-    PinDrift, SolveStats, bake, bake_plain, bake_until,
+    MeasuredRange, PinDrift, SolveStats, bake, bake_plain, bake_until,
 };
 pub use balance_options::{
     BALANCE_OPTIONS, BalanceOptionSpec, BalanceOptionUnit, animation_balance_options,

@@ -32,9 +32,9 @@ pub fn report_json(run: &BatchRun, jobs_file: &str) -> Value {
                     "frames": d.frames,
                     "pins": d.pins.iter().map(|pin| (&pin.animation, &pin.held)).map(|(animation, pin)| json!({
                         "animation": animation,
-                        "effector": pin.effector_name,
-                        "range_s": pin.range,
-                        "frames": pin.frames,
+                        "effector": pin.measured.effector_name,
+                        "range_s": pin.measured.range,
+                        "frames": pin.measured.frames,
                         "drift_max_m": pin.drift_max,
                         "drift_max_without_pin_m": pin.drift_max_without,
                     })).collect::<Vec<_>>(),

@@ -277,12 +277,12 @@ fn animation_text(a: &Analysis, i: usize) -> String {
                 let _ = write!(
                     out,
                     "\n\npin `{}` {}..{} s: drift at most {} mm ({} mm without the pin, {} frames)",
-                    pin.effector_name,
-                    num(pin.range[0]),
-                    num(pin.range[1]),
+                    pin.measured.effector_name,
+                    num(pin.measured.range[0]),
+                    num(pin.measured.range[1]),
                     num(pin.drift_max * 1000.0),
                     num(pin.drift_max_without * 1000.0),
-                    pin.frames
+                    pin.measured.frames
                 );
             }
             for bal in b.balance.iter().map(|b| &b.held) {

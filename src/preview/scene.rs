@@ -46,12 +46,12 @@ fn animation_json(s: &Skeleton, a: &BakedAnimation) -> Value {
         .map(|p| &p.held)
         .map(|p| {
             // The pinned spot: where the effector is when the pin reaches full weight.
-            let position = s.find_point(&p.effector_name).ok().and_then(|id| {
-                let pose = frame_at(a, p.range[0])?;
+            let position = s.find_point(&p.measured.effector_name).ok().and_then(|id| {
+                let pose = frame_at(a, p.measured.range[0])?;
                 let w = WorldTransforms::compute(s, pose).position(id);
                 Some([w.x, w.y, w.z])
             });
-            json!({"effector": p.effector_name, "range": p.range, "position": position,
+            json!({"effector": p.measured.effector_name, "range": p.measured.range, "position": position,
                    "drift_max": p.drift_max})
         })
         .collect();
@@ -59,7 +59,7 @@ fn animation_json(s: &Skeleton, a: &BakedAnimation) -> Value {
         .goals
         .iter()
         .map(|g| &g.reached)
-        .map(|g| json!({"effector": g.effector_name, "range": g.range, "error_max": g.error_max}))
+        .map(|g| json!({"effector": g.measured.effector_name, "range": g.measured.range, "error_max": g.error_max}))
         .collect();
     json!({
         "name": a.name,

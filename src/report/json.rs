@@ -130,9 +130,9 @@ pub fn model_json(model: &Model, metrics: bool) -> Value {
         );
         for (animation, p) in a.pins.iter().map(|p| (&p.animation, &p.held)) {
             pins.push(json!({
-                "animation": animation, "effector": p.effector_name,
-                "range": [num(p.range[0]), num(p.range[1])], "blend": num(p.blend),
-                "frames": p.frames, "unit": "m",
+                "animation": animation, "effector": p.measured.effector_name,
+                "range": [num(p.measured.range[0]), num(p.measured.range[1])], "blend": num(p.measured.blend),
+                "frames": p.measured.frames, "unit": "m",
                 "drift_max": num(p.drift_max), "drift_max_without": num(p.drift_max_without),
             }));
         }
@@ -153,9 +153,9 @@ pub fn model_json(model: &Model, metrics: bool) -> Value {
         }
         for (animation, g) in a.goals.iter().map(|g| (&g.animation, &g.reached)) {
             goals.push(json!({
-                "animation": animation, "effector": g.effector_name,
-                "range": [num(g.range[0]), num(g.range[1])], "blend": num(g.blend),
-                "frames": g.frames, "unit": "m", "error_max": num(g.error_max),
+                "animation": animation, "effector": g.measured.effector_name,
+                "range": [num(g.measured.range[0]), num(g.measured.range[1])], "blend": num(g.measured.blend),
+                "frames": g.measured.frames, "unit": "m", "error_max": num(g.error_max),
                 "worst_time": num(g.worst_time), "frames_missed": g.frames_missed,
             }));
         }

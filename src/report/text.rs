@@ -83,33 +83,42 @@ pub fn summary(model: &Model) -> String {
             (a.fps * 1e6).round() / 1e6
         );
         for p in a.pins.iter().map(|p| &p.held) {
-            let _ = writeln!(
-                out,
-                "  pin {} {:.3}..{:.3} s: drift {:.2e} m over {} frames (without the pin {:.2e} m)",
-                p.effector_name, p.range[0], p.range[1], p.drift_max, p.frames, p.drift_max_without
-            );
+            let without = format!("without the pin {:.2e} m", p.drift_max_without);
+            metric_line(&mut out, "pin", &p.measured, "drift", p.drift_max, &without);
         }
         for c in &a.contacts {
             let _ = writeln!(out, "  contact {c}");
         }
         for g in a.goals.iter().map(|g| &g.reached) {
-            let _ = writeln!(
-                out,
-                "  ik {} {:.3}..{:.3} s: error {:.2e} m over {} frames (worst at {:.3} s, {} frames missed)",
-                g.effector_name,
-                g.range[0],
-                g.range[1],
-                g.error_max,
-                g.frames,
-                g.worst_time,
-                g.frames_missed
+            let worst = format!(
+                "worst at {:.3} s, {} frames missed",
+                g.worst_time, g.frames_missed
             );
+            metric_line(&mut out, "ik", &g.measured, "error", g.error_max, &worst);
         }
         for b in a.balance.iter().map(|b| &b.held) {
             let _ = writeln!(out, "  {}", balance_held_line(b));
         }
     }
     out
+}
+
+/// One pin's or goal's line of the summary, read from the range it measured (one format for
+/// both): `  pin tip 0.300..0.600 s: drift 1.00e-7 m over 31 frames (without the pin ..)`;
+/// `what` names the metric and `value` is its worst distance (m).
+fn metric_line(
+    out: &mut String,
+    kind: &str,
+    m: &crate::anim::MeasuredRange,
+    what: &str,
+    value: f64,
+    rest: &str,
+) {
+    let _ = writeln!(
+        out,
+        "  {kind} {} {:.3}..{:.3} s: {what} {value:.2e} m over {} frames ({rest})",
+        m.effector_name, m.range[0], m.range[1], m.frames
+    );
 }
 
 /// How one `balance over .. during` held, as `kinema run` prints it under its animation:
@@ -196,7 +205,7 @@ pub fn eval_text(model: &Model, metrics: bool) -> String {
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
-    use crate::anim::PinDrift;
+    use crate::anim::{MeasuredRange, PinDrift};
     use crate::model::{BakedAnimation, NamedPose, PinMetric, SkeletonIndex};
 
     fn model() -> Model {
@@ -219,12 +228,14 @@ mod tests {
                 pins: vec![PinMetric {
                     animation: "hold".into(),
                     held: PinDrift {
-                        track: 0,
-                        effector: tip,
-                        effector_name: "tip".into(),
-                        range: [0.0, 1.0],
-                        blend: 0.0,
-                        frames: 3,
+                        measured: MeasuredRange {
+                            track: 0,
+                            effector: tip,
+                            effector_name: "tip".into(),
+                            range: [0.0, 1.0],
+                            blend: 0.0,
+                            frames: 3,
+                        },
                         drift_max: 0.0,
                         drift_max_without: 0.25,
                     },
@@ -249,7 +260,10 @@ mod tests {
             lines[2],
             "animation hold on chain2: 1.000 s, 3 frames at 2 fps"
         );
-        assert!(lines[3].starts_with("  pin tip 0.000..1.000 s: drift 0.00e0 m over 3 frames"));
+        assert_eq!(
+            lines[3],
+            "  pin tip 0.000..1.000 s: drift 0.00e0 m over 3 frames (without the pin 2.50e-1 m)"
+        );
     }
 
     #[test]

@@ -130,9 +130,9 @@ pub fn walk_pins(model: &kinema::model::Model) -> Vec<Pin> {
         .pins
         .iter()
         .map(|p| Pin {
-            effector: p.held.effector_name.clone(),
-            range: p.held.range,
-            blend: p.held.blend,
+            effector: p.held.measured.effector_name.clone(),
+            range: p.held.measured.range,
+            blend: p.held.measured.blend,
         })
         .collect()
 }

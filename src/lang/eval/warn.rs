@@ -62,13 +62,13 @@ pub fn eval_warnings(program: &Program, model: &Model) -> Vec<Diagnostic> {
                     message: format!(
                         "IK goal on `{}` misses its target by up to {:.3} m (at {:.3} s): {} of {} \
                          frames in {} s..{} s are farther than {} m",
-                        metric.effector_name,
+                        metric.measured.effector_name,
                         metric.error_max,
                         metric.worst_time,
                         metric.frames_missed,
-                        metric.frames,
-                        metric.range[0],
-                        metric.range[1],
+                        metric.measured.frames,
+                        metric.measured.range[0],
+                        metric.measured.range[1],
                         GOAL_MISS_TOLERANCE
                     ),
                     span: origin.span.into(),
