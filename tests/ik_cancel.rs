@@ -70,11 +70,9 @@ fn a_cancel_flag_set_from_another_thread_stops_a_long_solve() {
             flag.store(true, Ordering::Relaxed);
         })
     };
-    let solver = Ccd {
-        max_iterations: 10_000_000,
-        restarts: 1_000_000,
-        ..Ccd::default()
-    };
+    let mut solver = Ccd::default();
+    solver.iterations.max_iterations = 10_000_000;
+    solver.iterations.restarts = 1_000_000;
     let mut pose = Pose::rest(&s);
     let start = Instant::now();
     let r = solver.solve_problem(&mut problem, &mut pose).unwrap();
@@ -91,10 +89,8 @@ fn fabrik_is_linear_in_the_chain_per_iteration() {
     let n = 10_000;
     let s = planar(n, 0.001);
     let goal = IkGoal::position(tip(), DVec3::new(2.0, 5.0, 0.0));
-    let solver = Fabrik {
-        max_iterations: 20,
-        ..Fabrik::default()
-    };
+    let mut solver = Fabrik::default();
+    solver.iterations.max_iterations = 20;
     let mut pose = Pose::rest(&s);
     let start = Instant::now();
     let r = solver.solve(&s, &mut pose, &[goal]).unwrap();

@@ -45,11 +45,9 @@ fn beyond_reach_from_the_singular_start_ends_on_the_boundary() {
         let mut pose = Pose::rest(&s);
         let mut prev = pose.coords_all().to_vec();
         for _ in 0..60 {
-            let one = Dls {
-                max_iterations: 1,
-                restarts: 0,
-                ..dls
-            };
+            let mut one = dls;
+            one.iterations.max_iterations = 1;
+            one.iterations.restarts = 0;
             let _ = one
                 .solve(&s, &mut pose, &[IkGoal::position(tip, t)])
                 .unwrap();
@@ -260,10 +258,8 @@ fn invalid_input_is_an_error_and_nothing_else_is() {
     let mut pose = Pose::rest(&other);
     let r = Dls::default().solve(&s, &mut pose, &[IkGoal::position(tip, DVec3::X)]);
     assert!(matches!(r, Err(IkError::PoseMismatch { .. })));
-    let bad = Dls {
-        max_iterations: 0,
-        ..Dls::default()
-    };
+    let mut bad = Dls::default();
+    bad.iterations.max_iterations = 0;
     let mut pose = Pose::rest(&s);
     assert!(matches!(
         bad.solve(&s, &mut pose, &[IkGoal::position(tip, DVec3::X)]),

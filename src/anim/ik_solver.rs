@@ -10,7 +10,8 @@
 //! changes.
 
 use crate::ik::{
-    Cancel, Dls, IkError, IkGoal, IkProblem, IkReport, IkSolver, Method, MethodConfig, Movable,
+    Cancel, Dls, IkError, IkGoal, IkProblem, IkReport, IkSolver, Iterations, Method, MethodConfig,
+    Movable,
 };
 use crate::pose::Pose;
 use crate::skeleton::{PointId, Skeleton};
@@ -51,7 +52,10 @@ impl Default for IkFrameSolver {
         Self {
             primary: PositionDls::default(),
             dls: Dls {
-                restarts: 0,
+                iterations: Iterations {
+                    restarts: 0,
+                    ..Dls::default().iterations
+                },
                 ..Dls::default()
             },
             tolerance: 1e-6,
@@ -222,9 +226,14 @@ impl IkFrameSolver {
         if !report.converged && report.position_error > FALLBACK_ABOVE {
             let dls = self.dls;
             let problem = self.problem(skeleton, goals)?;
-            for restarts in [dls.restarts, dls.restarts.max(30)] {
+            let tries = dls.iterations.restarts;
+            for restarts in [tries, tries.max(30)] {
                 let mut other = start.clone();
-                let r = Dls { restarts, ..dls }.solve_problem(problem, &mut other)?;
+                let iterations = Iterations {
+                    restarts,
+                    ..dls.iterations
+                };
+                let r = Dls { iterations, ..dls }.solve_problem(problem, &mut other)?;
                 report.iterations += r.iterations;
                 if r.position_error < report.position_error {
                     *pose = other;

@@ -12,7 +12,7 @@
 
 use glam::{DMat3, DQuat, DVec3};
 
-use super::iterate::{Budget, run_sweeps};
+use super::iterate::{Iterations, run_sweeps};
 use super::problem::IkProblem;
 use super::{IkError, IkReport, IkSolver};
 use crate::math::euler::unit_axis;
@@ -22,29 +22,22 @@ use crate::skeleton::JointKind;
 /// CCD solver.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Ccd {
-    /// Sweeps over the chain, restarts included (default 200).
-    pub max_iterations: usize,
+    /// Sweeps over the chain, restarts included (default 200), random restarts when the
+    /// error stalls (default 10) and sweeps without 0.1 % progress that count as a stall
+    /// (default 10).
+    pub iterations: Iterations,
     /// Fraction of each DOF's optimal angle applied (0 < damping <= 1, default 1).
     pub damping: f64,
     /// Largest rotation of one DOF in one update (radians, default π).
     pub max_angle: f64,
-    /// Random restarts inside the limits when the error stalls (default 10).
-    pub restarts: usize,
-    /// Sweeps without 0.1 % progress that count as a stall (default 10).
-    pub stall_iterations: usize,
-    /// Seed of the restarts.
-    pub seed: u64,
 }
 
 impl Default for Ccd {
     fn default() -> Self {
         Self {
-            max_iterations: 200,
+            iterations: Iterations::default(),
             damping: 1.0,
             max_angle: std::f64::consts::PI,
-            restarts: 10,
-            stall_iterations: 10,
-            seed: 0x5EED,
         }
     }
 }
@@ -203,13 +196,7 @@ impl IkSolver for Ccd {
                 why: "must be positive",
             });
         }
-        let budget = Budget {
-            max_iterations: self.max_iterations,
-            restarts: self.restarts,
-            stall_iterations: self.stall_iterations,
-            max_step: 1.0,
-            seed: self.seed,
-        };
+        let budget = self.iterations.budget(1.0);
         let (damping, max_angle) = (self.damping, self.max_angle);
         let frame_weight = problem.length_scale * problem.length_scale;
         run_sweeps(problem, pose, &budget, |p| {

@@ -10,7 +10,7 @@
 //! start or rest pose in the null space of the task, `dq += (I - J⁺J) z` with the damped
 //! pseudo-inverse `J⁺ = Jᵀ (J Jᵀ + λ² I)⁻¹` (Liégeois 1977).
 
-use super::iterate::{Budget, StepRule, run};
+use super::iterate::{Iterations, StepRule, run};
 use super::linalg::{
     cholesky, cholesky_solve, damped_solve_fixed, j_times, jt_times, normal_matrix,
 };
@@ -57,18 +57,13 @@ pub struct NullSpace {
 pub struct Dls {
     /// The damping rule.
     pub damping: Damping,
-    /// Iteration budget, restarts included (default 200, the bench README's budget).
-    pub max_iterations: usize,
-    /// Random restarts inside the limits when a solve stalls (default 30), also for a target
-    /// out of reach whose error is not yet at its lower bound (a limit can trap the chain in
-    /// a local minimum there too).
-    pub restarts: usize,
-    /// Iterations without 0.1 % progress that count as a stall (default 8).
-    pub stall_iterations: usize,
+    /// Iteration budget, restarts included (default 200, the bench README's budget), random
+    /// restarts when a solve stalls (default 30), also for a target out of reach whose error
+    /// is not yet at its lower bound (a limit can trap the chain in a local minimum there
+    /// too), and iterations without 0.1 % progress that count as a stall (default 8).
+    pub iterations: Iterations,
     /// Largest change of any coordinate in one iteration (radians or metres, default 0.8).
     pub max_step: f64,
-    /// Seed of the restarts (deterministic: same seed, same result).
-    pub seed: u64,
     /// Optional secondary objective in the null space (default none).
     pub null_space: Option<NullSpace>,
 }
@@ -77,11 +72,12 @@ impl Default for Dls {
     fn default() -> Self {
         Self {
             damping: Damping::Adaptive { bias: 1e-6 },
-            max_iterations: 200,
-            restarts: 30,
-            stall_iterations: 8,
+            iterations: Iterations {
+                restarts: 30,
+                stall_iterations: 8,
+                ..Iterations::default()
+            },
             max_step: 0.8,
-            seed: 0x5EED,
             null_space: None,
         }
     }
@@ -112,17 +108,8 @@ impl Dls {
             mu: schedule.start,
             schedule,
         };
-        run(problem, pose, &self.budget(), &mut rule)
-    }
-
-    pub(crate) fn budget(&self) -> Budget {
-        Budget {
-            max_iterations: self.max_iterations,
-            restarts: self.restarts,
-            stall_iterations: self.stall_iterations,
-            max_step: self.max_step,
-            seed: self.seed,
-        }
+        let budget = self.iterations.budget(self.max_step);
+        run(problem, pose, &budget, &mut rule)
     }
 
     fn check(&self) -> Result<(), IkError> {

@@ -21,34 +21,19 @@
 use glam::{DMat3, DVec3};
 
 use super::ccd::{Align, update_joint};
-use super::iterate::{Budget, run_sweeps};
+use super::iterate::{Iterations, run_sweeps};
 use super::problem::IkProblem;
 use super::{IkError, IkReport, IkSolver};
 use crate::pose::Pose;
 use crate::skeleton::JointKind;
 
 /// FABRIK solver (position goals).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Fabrik {
-    /// Iterations (backward + forward pass + joint update), restarts included (default 200).
-    pub max_iterations: usize,
-    /// Random restarts inside the limits when the error stalls (default 10).
-    pub restarts: usize,
-    /// Iterations without 0.1 % progress that count as a stall (default 10).
-    pub stall_iterations: usize,
-    /// Seed of the restarts.
-    pub seed: u64,
-}
-
-impl Default for Fabrik {
-    fn default() -> Self {
-        Self {
-            max_iterations: 200,
-            restarts: 10,
-            stall_iterations: 10,
-            seed: 0x5EED,
-        }
-    }
+    /// Iterations (backward + forward pass + joint update), restarts included (default 200),
+    /// random restarts when the error stalls (default 10) and iterations without 0.1 %
+    /// progress that count as a stall (default 10).
+    pub iterations: Iterations,
 }
 
 /// Groups of co-located movable chain joints along goal `g`'s path, base first.
@@ -174,13 +159,7 @@ impl IkSolver for Fabrik {
                 why: "FABRIK solves position goals only".into(),
             });
         }
-        let budget = Budget {
-            max_iterations: self.max_iterations,
-            restarts: self.restarts,
-            stall_iterations: self.stall_iterations,
-            max_step: 1.0,
-            seed: self.seed,
-        };
+        let budget = self.iterations.budget(1.0);
         // Node groups depend on positions only through coincidence, which joint motion keeps.
         problem.load(pose)?;
         let groups: Vec<Vec<Vec<usize>>> = (0..problem.goals.len())

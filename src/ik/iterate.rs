@@ -14,24 +14,65 @@ use std::f64::consts::PI;
 
 use glam::DQuat;
 
+use super::params::DEFAULT_ITERATIONS;
 use super::problem::{Eval, IkProblem};
 use super::rng::SplitMix64;
 use super::{IkError, IkReport, StopReason};
 use crate::pose::Pose;
 
-/// Budget and robustness settings common to the iterative solvers.
+/// The iteration budget and restart settings every iterative solver holds (its
+/// `iterations` field), read by [`drive`]: how many iterations in all, how many random
+/// restarts, after how many iterations without progress a solve counts as stalled, and the
+/// seed that makes the restarts the same on every run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Iterations {
+    /// Iteration budget, restarts included (one iteration = one update of the joints; a
+    /// sweep for CCD and FABRIK).
+    pub max_iterations: usize,
+    /// Random restarts inside the limits when a solve stalls.
+    pub restarts: usize,
+    /// Iterations without 0.1 % progress that count as a stall.
+    pub stall_iterations: usize,
+    /// Seed of the restarts (deterministic: same seed, same result).
+    pub seed: u64,
+}
+
+impl Default for Iterations {
+    /// [`DEFAULT_ITERATIONS`] iterations, 10 restarts, a stall after 10 iterations
+    /// without progress (the sweep solvers' settings; each Jacobian solver sets its own
+    /// restarts and stall count).
+    fn default() -> Self {
+        Self {
+            max_iterations: DEFAULT_ITERATIONS,
+            restarts: 10,
+            stall_iterations: 10,
+            seed: 0x5EED,
+        }
+    }
+}
+
+impl Iterations {
+    /// The budget of one solve whose steps change no coordinate by more than `max_step`
+    /// (radians or metres).
+    pub(crate) fn budget(self, max_step: f64) -> Budget {
+        Budget {
+            iterations: self,
+            max_step,
+        }
+    }
+}
+
+/// What [`drive`] runs within: the solver's [`Iterations`] and its step bound.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Budget {
-    pub(crate) max_iterations: usize,
-    pub(crate) restarts: usize,
-    pub(crate) stall_iterations: usize,
+    pub(crate) iterations: Iterations,
     pub(crate) max_step: f64,
-    pub(crate) seed: u64,
 }
 
 impl Budget {
     pub(crate) fn check(&self) -> Result<(), IkError> {
-        if self.max_iterations == 0 {
+        let it = &self.iterations;
+        if it.max_iterations == 0 {
             return Err(IkError::InvalidConfig {
                 name: "max_iterations",
                 why: "must be at least 1",
@@ -43,7 +84,7 @@ impl Budget {
                 why: "must be a positive finite number",
             });
         }
-        if self.stall_iterations == 0 {
+        if it.stall_iterations == 0 {
             return Err(IkError::InvalidConfig {
                 name: "stall_iterations",
                 why: "must be at least 1",
@@ -199,6 +240,7 @@ fn drive<I: Iteration>(
     it: &mut I,
 ) -> Result<IkReport, IkError> {
     budget.check()?;
+    let allowed = &budget.iterations;
     p.load(pose)?;
     p.locked.fill(false);
     let mut ev = p.evaluate();
@@ -206,7 +248,7 @@ fn drive<I: Iteration>(
     p.save_best();
     let unreachable = p.beyond_reach();
     let floor = p.cost_floor();
-    let mut rng = SplitMix64::new(budget.seed);
+    let mut rng = SplitMix64::new(allowed.seed);
     let (mut iterations, mut restarts, mut since) = (0, 0, 0);
     let mut stop = StopReason::MaxIterations;
     let n = p.dofs.len();
@@ -215,7 +257,7 @@ fn drive<I: Iteration>(
             stop = StopReason::Stalled;
             break;
         }
-        if iterations >= budget.max_iterations {
+        if iterations >= allowed.max_iterations {
             stop = StopReason::MaxIterations;
             break;
         }
@@ -255,8 +297,8 @@ fn drive<I: Iteration>(
             break;
         }
         let tiny = moved.is_none_or(|s| s < 1e-14);
-        if since >= budget.stall_iterations || tiny {
-            if restarts < budget.restarts {
+        if since >= allowed.stall_iterations || tiny {
+            if restarts < allowed.restarts {
                 restarts += 1;
                 randomize(p, &mut rng);
                 p.forward();

@@ -1,12 +1,10 @@
 //! [`Method`]: the solvers by name, for users who pick one per limb (the language layer and
 //! `kinema ik-bench`).
 
-use super::{
-    Ccd, Dls, Fabrik, IkSolver, JacobianTranspose, PseudoInverse, TwoBone, WeightedPseudoInverse,
-};
+use super::{IkSolver, MethodConfig};
 
 /// A solver whose settings print: what [`Method::configured`] builds.
-trait Configured: IkSolver + std::fmt::Debug + Send + Sync {}
+pub(super) trait Configured: IkSolver + std::fmt::Debug + Send + Sync {}
 
 impl<T: IkSolver + std::fmt::Debug + Send + Sync> Configured for T {}
 
@@ -74,43 +72,10 @@ impl Method {
     }
 
     /// [`solver`](Self::solver) with its settings printable, so that what
-    /// [`describe`](Self::describe) writes is what solves.
+    /// [`describe`](Self::describe) writes is what solves: the method's row of the
+    /// parameter table with no parameter set ([`MethodConfig::configured`]).
     fn configured(self, max_iterations: usize) -> Box<dyn Configured> {
-        let it = max_iterations.max(1);
-        match self {
-            Self::Dls => Box::new(Dls {
-                max_iterations: it,
-                ..Dls::default()
-            }),
-            Self::DlsFixed => Box::new(Dls {
-                max_iterations: it,
-                ..Dls::fixed(Self::FIXED_DAMPING)
-            }),
-            Self::JacobianTranspose => Box::new(JacobianTranspose {
-                max_iterations: it,
-                ..JacobianTranspose::default()
-            }),
-            Self::PseudoInverse => Box::new(PseudoInverse {
-                max_iterations: it,
-                ..PseudoInverse::default()
-            }),
-            Self::WeightedPseudoInverse => Box::new(WeightedPseudoInverse {
-                weights: Vec::new(),
-                base: PseudoInverse {
-                    max_iterations: it,
-                    ..PseudoInverse::default()
-                },
-            }),
-            Self::Ccd => Box::new(Ccd {
-                max_iterations: it,
-                ..Ccd::default()
-            }),
-            Self::Fabrik => Box::new(Fabrik {
-                max_iterations: it,
-                ..Fabrik::default()
-            }),
-            Self::TwoBone => Box::new(TwoBone::default()),
-        }
+        MethodConfig::new(self).configured(max_iterations)
     }
 
     /// The fixed damping of [`Method::DlsFixed`] (metres).
@@ -131,26 +96,16 @@ impl Method {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ik::{Dls, PseudoInverse, TwoBone};
 
     #[test]
     fn describe_prints_the_settings_the_solver_is_built_with() {
-        assert_eq!(
-            Method::DlsFixed.describe(7),
-            format!(
-                "{:?}",
-                Dls {
-                    max_iterations: 7,
-                    ..Dls::fixed(Method::FIXED_DAMPING)
-                }
-            )
-        );
-        let pinv = format!(
-            "{:?}",
-            PseudoInverse {
-                max_iterations: 1,
-                ..PseudoInverse::default()
-            }
-        );
+        let mut dls = Dls::fixed(Method::FIXED_DAMPING);
+        dls.iterations.max_iterations = 7;
+        assert_eq!(Method::DlsFixed.describe(7), format!("{dls:?}"));
+        let mut pinv = PseudoInverse::default();
+        pinv.iterations.max_iterations = 1;
+        let pinv = format!("{pinv:?}");
         assert_eq!(Method::WeightedPseudoInverse.describe(0), pinv);
         assert_eq!(Method::PseudoInverse.describe(0), pinv);
         assert_eq!(

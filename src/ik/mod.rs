@@ -68,6 +68,7 @@ pub use dls::{Damping, Dls, NullSpace, NullSpaceTarget};
 pub use error::IkError;
 pub use fabrik::Fabrik;
 pub use goal::{IkGoal, Movable};
+pub use iterate::Iterations;
 pub use method::Method;
 pub use params::{MethodConfig, ParamValue};
 pub use pinv::{PseudoInverse, WeightedPseudoInverse};

@@ -6,6 +6,7 @@
 
 use glam::DVec3;
 
+use super::method::Configured;
 use super::{
     Ccd, Damping, Dls, Fabrik, IkGoal, IkSolver, JacobianTranspose, Method, PseudoInverse, TwoBone,
     WeightedPseudoInverse,
@@ -513,7 +514,14 @@ impl MethodConfig {
     /// The solver with these settings (every set parameter is read here).
     #[must_use]
     pub fn solver(&self) -> Box<dyn IkSolver + Send + Sync> {
-        let it = self.max_iterations().max(1);
+        self.configured(self.max_iterations())
+    }
+
+    /// The solver with these settings and `max_iterations` iterations (at least one), its
+    /// settings printable: the one place a method's solver is built, for
+    /// [`Self::solver`] and [`Method::solver`].
+    pub(super) fn configured(&self, max_iterations: usize) -> Box<dyn Configured> {
+        let it = max_iterations.max(1);
         let n = |name: &str| self.number(name);
         // A parameter that is set overrides the method's default.
         let set = |field: &mut f64, name: &str| {
@@ -528,7 +536,7 @@ impl MethodConfig {
                 } else {
                     Dls::default()
                 };
-                s.max_iterations = it;
+                s.iterations.max_iterations = it;
                 if let Some(k) = n("damping") {
                     s.damping = Damping::Fixed(k);
                 } else if let Some(bias) = n("bias") {
@@ -538,18 +546,14 @@ impl MethodConfig {
                 Box::new(s)
             }
             Method::JacobianTranspose => {
-                let mut s = JacobianTranspose {
-                    max_iterations: it,
-                    ..JacobianTranspose::default()
-                };
+                let mut s = JacobianTranspose::default();
+                s.iterations.max_iterations = it;
                 set(&mut s.max_step, "max_step");
                 Box::new(s)
             }
             Method::PseudoInverse | Method::WeightedPseudoInverse => {
-                let mut s = PseudoInverse {
-                    max_iterations: it,
-                    ..PseudoInverse::default()
-                };
+                let mut s = PseudoInverse::default();
+                s.iterations.max_iterations = it;
                 set(&mut s.cutoff, "cutoff");
                 set(&mut s.max_step, "max_step");
                 if self.method == Method::PseudoInverse {
@@ -562,18 +566,17 @@ impl MethodConfig {
                 }
             }
             Method::Ccd => {
-                let mut s = Ccd {
-                    max_iterations: it,
-                    ..Ccd::default()
-                };
+                let mut s = Ccd::default();
+                s.iterations.max_iterations = it;
                 set(&mut s.damping, "damping");
                 set(&mut s.max_angle, "max_angle");
                 Box::new(s)
             }
-            Method::Fabrik => Box::new(Fabrik {
-                max_iterations: it,
-                ..Fabrik::default()
-            }),
+            Method::Fabrik => {
+                let mut s = Fabrik::default();
+                s.iterations.max_iterations = it;
+                Box::new(s)
+            }
             Method::TwoBone => {
                 let mut s = TwoBone::default();
                 if let Some(ParamValue::Direction(d)) = self.get("pole") {

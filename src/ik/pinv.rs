@@ -6,7 +6,7 @@
 
 use nalgebra::DMatrix;
 
-use super::iterate::{Budget, StepRule, run};
+use super::iterate::{Iterations, StepRule, run};
 use super::problem::{Eval, IkProblem};
 use super::{IkError, IkReport, IkSolver};
 use crate::pose::Pose;
@@ -16,27 +16,24 @@ use crate::pose::Pose;
 pub struct PseudoInverse {
     /// Singular values below `cutoff · σ_max` are treated as zero (default 1e-3).
     pub cutoff: f64,
-    /// Iteration budget, restarts included (default 200).
-    pub max_iterations: usize,
-    /// Random restarts inside the limits when a solve stalls (default 30).
-    pub restarts: usize,
-    /// Iterations without 0.1 % progress that count as a stall (default 8).
-    pub stall_iterations: usize,
+    /// Iteration budget, restarts included (default 200), random restarts when a solve
+    /// stalls (default 30) and iterations without 0.1 % progress that count as a stall
+    /// (default 8).
+    pub iterations: Iterations,
     /// Largest change of any coordinate in one iteration (step control; default 0.2).
     pub max_step: f64,
-    /// Seed of the restarts.
-    pub seed: u64,
 }
 
 impl Default for PseudoInverse {
     fn default() -> Self {
         Self {
             cutoff: 1e-3,
-            max_iterations: 200,
-            restarts: 30,
-            stall_iterations: 8,
+            iterations: Iterations {
+                restarts: 30,
+                stall_iterations: 8,
+                ..Iterations::default()
+            },
             max_step: 0.2,
-            seed: 0x5EED,
         }
     }
 }
@@ -92,16 +89,6 @@ impl StepRule for PinvRule<'_> {
     }
 }
 
-fn budget(b: &PseudoInverse) -> Budget {
-    Budget {
-        max_iterations: b.max_iterations,
-        restarts: b.restarts,
-        stall_iterations: b.stall_iterations,
-        max_step: b.max_step,
-        seed: b.seed,
-    }
-}
-
 fn check_cutoff(c: f64) -> Result<(), IkError> {
     if c.is_finite() && (0.0..1.0).contains(&c) {
         Ok(())
@@ -124,7 +111,12 @@ impl IkSolver for PseudoInverse {
             cutoff: self.cutoff,
             weights: &[],
         };
-        run(problem, pose, &budget(self), &mut rule)
+        run(
+            problem,
+            pose,
+            &self.iterations.budget(self.max_step),
+            &mut rule,
+        )
     }
 }
 
@@ -145,6 +137,7 @@ impl IkSolver for WeightedPseudoInverse {
             cutoff: self.base.cutoff,
             weights: &self.weights,
         };
-        run(problem, pose, &budget(&self.base), &mut rule)
+        let budget = self.base.iterations.budget(self.base.max_step);
+        run(problem, pose, &budget, &mut rule)
     }
 }

@@ -3,7 +3,7 @@
 //! (Buss, *Introduction to Inverse Kinematics with Jacobian Transpose, Pseudoinverse and
 //! Damped Least Squares methods*, 2004, §4), the step that minimises the linearised error.
 
-use super::iterate::{Budget, StepRule, run};
+use super::iterate::{Iterations, StepRule, run};
 use super::linalg::{j_times, jt_times};
 use super::problem::{Eval, IkProblem};
 use super::{IkError, IkReport, IkSolver};
@@ -12,26 +12,22 @@ use crate::pose::Pose;
 /// Jacobian-transpose solver.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JacobianTranspose {
-    /// Iteration budget, restarts included (default 200).
-    pub max_iterations: usize,
-    /// Random restarts inside the limits when a solve stalls (default 10).
-    pub restarts: usize,
-    /// Iterations without 0.1 % progress that count as a stall (default 20).
-    pub stall_iterations: usize,
+    /// Iteration budget, restarts included (default 200), random restarts when a solve
+    /// stalls (default 10) and iterations without 0.1 % progress that count as a stall
+    /// (default 20).
+    pub iterations: Iterations,
     /// Largest change of any coordinate in one iteration (radians or metres, default 0.2).
     pub max_step: f64,
-    /// Seed of the restarts.
-    pub seed: u64,
 }
 
 impl Default for JacobianTranspose {
     fn default() -> Self {
         Self {
-            max_iterations: 200,
-            restarts: 10,
-            stall_iterations: 20,
+            iterations: Iterations {
+                stall_iterations: 20,
+                ..Iterations::default()
+            },
             max_step: 0.2,
-            seed: 0x5EED,
         }
     }
 }
@@ -62,13 +58,7 @@ impl IkSolver for JacobianTranspose {
     }
 
     fn solve_problem(&self, problem: &mut IkProblem, pose: &mut Pose) -> Result<IkReport, IkError> {
-        let budget = Budget {
-            max_iterations: self.max_iterations,
-            restarts: self.restarts,
-            stall_iterations: self.stall_iterations,
-            max_step: self.max_step,
-            seed: self.seed,
-        };
+        let budget = self.iterations.budget(self.max_step);
         run(problem, pose, &budget, &mut TransposeRule)
     }
 }

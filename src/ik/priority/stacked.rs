@@ -67,12 +67,10 @@ pub(super) fn stacked_solve(
     goals: &[IkGoal],
     (max_iterations, restarts, seed): (usize, usize, u64),
 ) -> Result<(IkReport, IkProblem), IkError> {
-    let dls = Dls {
-        max_iterations,
-        restarts,
-        seed,
-        ..Dls::default()
-    };
+    let mut dls = Dls::default();
+    dls.iterations.max_iterations = max_iterations;
+    dls.iterations.restarts = restarts;
+    dls.iterations.seed = seed;
     let mut problem = IkProblem::new(skeleton, goals)?;
     let report = dls.solve_scheduled(&mut problem, pose, STACKED_MU)?;
     Ok((report, problem))
