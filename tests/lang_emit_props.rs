@@ -15,7 +15,7 @@ use kinema::ik::{Method, MethodConfig, ParamValue};
 use kinema::lang::ast::{InterpMode, Span};
 use kinema::lang::check::program::{
     AnimationDef, GoalDef, IkTrackDef, KeyDef, KeyValueDef, Origin, PinDef, PoseDef, Program,
-    SolveDef, TargetDef,
+    SolveDef, TargetDef, Timed,
 };
 use kinema::lang::emit::{pose_def, pose_values, skeleton_def};
 use kinema::pose::Pose;
@@ -223,17 +223,21 @@ fn random_program(seed: i64, joints: i64, rng: &mut Rng, mode: InterpMode) -> Pr
     }
     if n_eff >= 2 && rng.coin() {
         let target = effector_world(&s, &p0, 0) + DVec3::new(0.02, -0.01, 0.01);
-        anim.ik.push(IkTrackDef {
-            goal: goal(&s, rng, 0, target),
-            method: method(rng),
+        anim.ik.push(Timed {
+            what: IkTrackDef {
+                goal: goal(&s, rng, 0, target),
+                method: method(rng),
+            },
             range: (start, mid),
             blend: if rng.coin() { 0.0 } else { 0.1 },
         });
-        anim.pins.push(PinDef {
-            effector: effector_index(&s, n_eff - 1),
+        anim.pins.push(Timed {
+            what: PinDef {
+                effector: effector_index(&s, n_eff - 1),
+                origin: HERE,
+            },
             range: (mid, end),
             blend: if rng.coin() { 0.0 } else { 0.05 },
-            origin: HERE,
         });
     }
     Program {

@@ -13,8 +13,8 @@ use crate::lang::check::expr::{Env, Poison, Sink, V, scalar, time, vec3};
 use crate::lang::check::goal::{goal, positive};
 use crate::lang::check::pose::{REST, body, find_joint};
 use crate::lang::check::program::{
-    AnimationDef, AutoPinDef, BalanceTrackDef, IkTrackDef, JointKindDef, KeyDef, KeyValueDef,
-    Origin, PinDef, SkeletonDef, TargetDef,
+    AnimationDef, AutoPinDef, IkTrackDef, JointKindDef, KeyDef, KeyValueDef, Origin, PinDef,
+    SkeletonDef, TargetDef, Timed,
 };
 use crate::lang::check::value::fmt_num;
 use crate::lang::check::{Checker, Namespace};
@@ -142,12 +142,11 @@ impl Checker<'_> {
                 let blend = blend_time(t.blend.as_ref(), env, sink);
                 if let (Ok((goal, m)), Ok(range), Ok(blend)) = (r, range, blend) {
                     st.track(false, goal.effector, range, blend, stmt_span);
-                    st.def.ik.push(IkTrackDef {
+                    let what = IkTrackDef {
                         goal,
                         method: m.map(|m| m.0),
-                        range,
-                        blend,
-                    });
+                    };
+                    st.def.ik.push(Timed { what, range, blend });
                 }
             }
             Held::Pin(effector) => {
@@ -160,12 +159,8 @@ impl Checker<'_> {
                         file: st.file,
                         span: t.span,
                     };
-                    st.def.pins.push(PinDef {
-                        effector,
-                        range,
-                        blend,
-                        origin,
-                    });
+                    let what = PinDef { effector, origin };
+                    st.def.pins.push(Timed { what, range, blend });
                 }
             }
             Held::Balance(balance) => {
@@ -180,8 +175,8 @@ impl Checker<'_> {
                         t.during.span,
                         sink,
                     );
-                    st.def.balance.push(BalanceTrackDef {
-                        balance: b,
+                    st.def.balance.push(Timed {
+                        what: b,
                         range,
                         blend,
                     });

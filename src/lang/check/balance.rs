@@ -13,7 +13,7 @@ use crate::lang::ast::{Balance, BalanceSupport, Expr, GoalOption, Mass, Span};
 use crate::lang::check::expr::{Env, Poison, Sink, V, length, quantity, scalar, vec3};
 use crate::lang::check::goal::{positive, positive_weight};
 use crate::lang::check::pose::find_joint;
-use crate::lang::check::program::{BalanceDef, BalanceTrackDef, Origin, SkeletonDef, SupportDef};
+use crate::lang::check::program::{BalanceDef, Origin, SkeletonDef, SupportDef, Timed};
 use crate::lang::check::value::{Dim, fmt_num};
 use crate::lang::diag::LangError;
 
@@ -215,7 +215,7 @@ pub(crate) fn animation_options(b: &Balance, sink: &mut Sink) -> V<()> {
 /// Two balances of one animation may not hold at the same time: the later one's solve would
 /// undo the earlier one's.
 pub(crate) fn no_overlap(
-    earlier: &[BalanceTrackDef],
+    earlier: &[Timed<BalanceDef>],
     range: (f64, f64),
     span: Span,
     sink: &mut Sink,

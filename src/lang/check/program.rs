@@ -279,13 +279,15 @@ pub struct AnimationDef {
     /// Per-joint interpolation (`interpolate JOINT MODE`).
     pub interp: Vec<(usize, InterpMode)>,
     /// IK goals over time ranges.
-    pub ik: Vec<IkTrackDef>,
+    pub ik: Vec<Timed<IkTrackDef>>,
     /// Pinned effectors over time ranges.
-    pub pins: Vec<PinDef>,
+    pub pins: Vec<Timed<PinDef>>,
     /// Effectors pinned over the contacts found in the motion (`pin A, B auto(..)`).
     pub auto_pins: Vec<AutoPinDef>,
-    /// The centre of mass kept over a support over time ranges (`balance over .. during`).
-    pub balance: Vec<BalanceTrackDef>,
+    /// The centre of mass kept over a support over time ranges (`balance over .. during`;
+    /// its weight and priority are the defaults: an animation's balance is solved below its
+    /// pins and goals).
+    pub balance: Vec<Timed<BalanceDef>>,
     /// Where it is declared.
     pub origin: Origin,
 }
@@ -316,17 +318,39 @@ pub enum KeyValueDef {
     Partial(Vec<Assigned>),
 }
 
-/// `ik ... during t0..t1 [blend T]`.
+/// What an `ik`, `pin` or `balance` statement of an animation holds (`what`) and the time
+/// range it holds it over (`during t0..t1 [blend T]`), checked: the one timing of the AST's
+/// [`Track`](crate::lang::ast::Track), which the evaluator's requests keep
+/// ([`Timed::lower`]).
+#[derive(Clone, Debug)]
+pub struct Timed<T> {
+    /// What is held.
+    pub what: T,
+    /// Start and end of the range (seconds).
+    pub range: (f64, f64),
+    /// Blend-in/out time inside each edge of the range (seconds; 0: none).
+    pub blend: f64,
+}
+
+impl<T> Timed<T> {
+    /// `f` of what is held, over the same range and blend (a record lowered one layer
+    /// down).
+    pub fn lower<'a, U>(&'a self, f: impl FnOnce(&'a T) -> U) -> Timed<U> {
+        Timed {
+            what: f(&self.what),
+            range: self.range,
+            blend: self.blend,
+        }
+    }
+}
+
+/// What `ik ... during t0..t1 [blend T]` holds.
 #[derive(Clone, Debug)]
 pub struct IkTrackDef {
     /// The goal.
     pub goal: GoalDef,
     /// The solver.
     pub method: Option<SolverSpec>,
-    /// Start and end of the range (seconds).
-    pub range: (f64, f64),
-    /// Blend-in/out time (seconds).
-    pub blend: f64,
 }
 
 /// `pin A, B auto(name: value, ...)`: each effector pinned over the intervals where it is
@@ -341,27 +365,11 @@ pub struct AutoPinDef {
     pub origin: Origin,
 }
 
-/// `balance over A, B [tolerance T] during t0..t1 [blend T]`: the support and tolerance (its weight
-/// and priority are the defaults: an animation's balance is solved below its pins and goals).
-#[derive(Clone, Debug)]
-pub struct BalanceTrackDef {
-    /// The support, tolerance and origin.
-    pub balance: BalanceDef,
-    /// Start and end of the range (seconds).
-    pub range: (f64, f64),
-    /// Ramp time inside each edge of the range (seconds; 0: none).
-    pub blend: f64,
-}
-
-/// `pin EFF during t0..t1 [blend T]`.
+/// What `pin EFF during t0..t1 [blend T]` holds.
 #[derive(Clone, Debug)]
 pub struct PinDef {
     /// The effector.
     pub effector: usize,
-    /// Start and end of the range (seconds).
-    pub range: (f64, f64),
-    /// Blend-in/out time (seconds).
-    pub blend: f64,
     /// Where it is written.
     pub origin: Origin,
 }

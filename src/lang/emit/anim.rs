@@ -107,19 +107,20 @@ fn tracks(
     for (k, track) in a.ik.iter().enumerate() {
         nums.here = format!("animation {}, goal {k}", a.name);
         let span = layout.leaf();
-        let goal = goal(&track.goal, track.method.as_ref(), names.joints, nums, span);
+        let (g, method) = (&track.what.goal, track.what.method.as_ref());
+        let goal = goal(g, method, names.joints, nums, span);
         stmts.push(held(Held::Ik(goal), track.range, track.blend, nums, span));
     }
     for (k, pin) in a.pins.iter().enumerate() {
         nums.here = format!("animation {}, pin {k}", a.name);
-        let effector = joint(pin.effector).unwrap_or_else(|| ident(""));
+        let effector = joint(pin.what.effector).unwrap_or_else(|| ident(""));
         let span = layout.leaf();
         stmts.push(held(Held::Pin(effector), pin.range, pin.blend, nums, span));
     }
     for (k, b) in a.balance.iter().enumerate() {
         nums.here = format!("animation {}, balance {k}", a.name);
         let span = layout.leaf();
-        let balance = super::goal::balance(&b.balance, names.joints, nums, span);
+        let balance = super::goal::balance(&b.what, names.joints, nums, span);
         stmts.push(held(Held::Balance(balance), b.range, b.blend, nums, span));
     }
     for (k, auto) in a.auto_pins.iter().enumerate() {

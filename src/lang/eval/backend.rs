@@ -8,7 +8,7 @@
 use glam::{DQuat, DVec3};
 
 use crate::lang::ast::InterpMode;
-use crate::lang::check::program::SolverSpec;
+use crate::lang::check::program::{SolverSpec, Timed};
 use crate::model::{BakedAnimation, SkeletonIndex, SolveSummary};
 use crate::pose::Pose;
 use crate::skeleton::{JointId, PointId, Skeleton};
@@ -119,50 +119,24 @@ pub struct BakeRequest<'a> {
     /// Per-joint interpolation.
     pub interp: Vec<(JointId, InterpMode)>,
     /// IK goals over time ranges.
-    pub ik: Vec<IkTrackRequest<'a>>,
-    /// Pinned effectors over time ranges.
-    pub pins: Vec<PinRequest>,
+    pub ik: Vec<Timed<IkTrackRequest<'a>>>,
+    /// Pinned points over time ranges (each keeps the world position it has at the range's
+    /// start).
+    pub pins: Vec<Timed<PointId>>,
     /// Effectors pinned over the contacts found in the keyed motion.
     pub auto_pins: Vec<AutoPinRequest>,
-    /// The centre of mass kept over a support over time ranges.
-    pub balance: Vec<BalanceTrackRequest>,
+    /// The centre of mass kept over a support over time ranges ([`crate::anim::BalanceTrack`];
+    /// the balance's weight and priority are unused: it is solved below the pins and goals).
+    pub balance: Vec<Timed<BalanceRequest>>,
 }
 
-/// `balance over .. [tolerance T] during t0..t1` lowered ([`crate::anim::BalanceTrack`]).
-#[derive(Clone, Debug)]
-pub struct BalanceTrackRequest {
-    /// The masses, support and tolerance (weight and priority are unused: the balance is
-    /// solved below the pins and goals).
-    pub balance: BalanceRequest,
-    /// `(t0, t1)`, seconds.
-    pub range: (f64, f64),
-    /// Ramp time inside each edge of the range, seconds (0: none).
-    pub blend: f64,
-}
-
-/// `ik ... during t0..t1 [blend T]` lowered.
+/// What `ik ... during t0..t1 [blend T]` holds, lowered.
 #[derive(Clone, Debug)]
 pub struct IkTrackRequest<'a> {
     /// The goal.
     pub goal: GoalRequest,
     /// Its solver (`None` = the default).
     pub method: Option<&'a SolverSpec>,
-    /// `(t0, t1)`, seconds.
-    pub range: (f64, f64),
-    /// Blend-in/out time, seconds.
-    pub blend: f64,
-}
-
-/// `pin EFF during t0..t1 [blend T]` lowered: the point keeps the world position it has
-/// at `t0`.
-#[derive(Clone, Debug)]
-pub struct PinRequest {
-    /// The pinned point.
-    pub effector: PointId,
-    /// `(t0, t1)`, seconds.
-    pub range: (f64, f64),
-    /// Blend-in/out time, seconds.
-    pub blend: f64,
 }
 
 /// `pin A, B auto(..)` lowered: the contacts of each point are found in the motion the

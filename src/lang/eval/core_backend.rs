@@ -147,7 +147,7 @@ fn ik_tracks(req: &BakeRequest<'_>) -> Result<Vec<IkTrack>, anim::AnimError> {
     let skeleton = req.skeleton;
     let mut tracks = Vec::new();
     for track_req in &req.ik {
-        let (goal, (t0, t1), blend) = (&track_req.goal, &track_req.range, &track_req.blend);
+        let (goal, (t0, t1), blend) = (&track_req.what.goal, &track_req.range, &track_req.blend);
         let target = match &goal.target {
             TargetRequest::Point(p) => IkTarget::Point(*p),
             TargetRequest::Path(mode, keys) => path_target(*mode, keys)?,
@@ -155,7 +155,7 @@ fn ik_tracks(req: &BakeRequest<'_>) -> Result<Vec<IkTrack>, anim::AnimError> {
         let track = IkTrack::new(skeleton, goal.effector, *t0, *t1, target)
             .and_then(|t| t.with_blend(skeleton, *blend, *blend))?;
         let settings = anim::GoalSettings {
-            method: track_req.method.copied(),
+            method: track_req.what.method.copied(),
             chain_from: goal.chain_from,
             tolerance: goal.tolerance,
             orient: goal.orient,
@@ -163,7 +163,7 @@ fn ik_tracks(req: &BakeRequest<'_>) -> Result<Vec<IkTrack>, anim::AnimError> {
         tracks.push(track.with_weight(goal.weight).with_settings(settings));
     }
     for pin in &req.pins {
-        let (point, (t0, t1), blend) = (&pin.effector, &pin.range, &pin.blend);
+        let (point, (t0, t1), blend) = (&pin.what, &pin.range, &pin.blend);
         let track = IkTrack::new(skeleton, *point, *t0, *t1, IkTarget::Pin)
             .and_then(|t| t.with_blend(skeleton, *blend, *blend))?;
         tracks.push(track);
@@ -177,7 +177,7 @@ fn balance_pass(req: &BakeRequest<'_>) -> Result<Option<anim::BalancePass>, Stri
     let Some(first) = req.balance.first() else {
         return Ok(None);
     };
-    let masses = crate::ik::balance::MassModel::new(req.skeleton, &first.balance.masses)
+    let masses = crate::ik::balance::MassModel::new(req.skeleton, &first.what.masses)
         .map_err(|e| e.to_string())?;
     let tracks = req
         .balance
@@ -187,8 +187,8 @@ fn balance_pass(req: &BakeRequest<'_>) -> Result<Option<anim::BalancePass>, Stri
                 req.skeleton,
                 b.range.0,
                 b.range.1,
-                b.balance.support.clone(),
-                b.balance.tolerance,
+                b.what.support.clone(),
+                b.what.tolerance,
             )
             .and_then(|t| t.with_blend(b.blend))
         })

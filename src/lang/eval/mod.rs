@@ -24,8 +24,8 @@ use crate::lang::check::program::{
 };
 use crate::lang::diag::LangError;
 use crate::lang::eval::backend::{
-    AutoPinRequest, Backend, BakeRequest, BalanceTrackRequest, GoalRequest, IkTrackRequest,
-    KeyRequest, KeyframeRequest, PinRequest, SolveRequest, TargetRequest,
+    AutoPinRequest, Backend, BakeRequest, GoalRequest, IkTrackRequest, KeyRequest, KeyframeRequest,
+    SolveRequest, TargetRequest,
 };
 use crate::lang::report::{Diagnostic, Diagnostics};
 use crate::model::{Model, NamedPose, SkeletonIndex};
@@ -223,21 +223,17 @@ impl Lowering<'_> {
             ik: a
                 .ik
                 .iter()
-                .map(|t| IkTrackRequest {
-                    goal: goal_request(sk, sdef, &t.goal),
-                    method: t.method.as_ref(),
-                    range: t.range,
-                    blend: t.blend,
+                .map(|t| {
+                    t.lower(|t| IkTrackRequest {
+                        goal: goal_request(sk, sdef, &t.goal),
+                        method: t.method.as_ref(),
+                    })
                 })
                 .collect(),
             pins: a
                 .pins
                 .iter()
-                .map(|p| PinRequest {
-                    effector: point(sk, sdef, p.effector),
-                    range: p.range,
-                    blend: p.blend,
-                })
+                .map(|p| p.lower(|p| point(sk, sdef, p.effector)))
                 .collect(),
             auto_pins: a
                 .auto_pins
@@ -250,11 +246,7 @@ impl Lowering<'_> {
             balance: a
                 .balance
                 .iter()
-                .map(|b| BalanceTrackRequest {
-                    balance: balance_request(sk, sdef, &b.balance),
-                    range: b.range,
-                    blend: b.blend,
-                })
+                .map(|b| b.lower(|b| balance_request(sk, sdef, b)))
                 .collect(),
         };
         match self.backend.bake(&req) {

@@ -55,7 +55,7 @@ pub fn eval_warnings(program: &Program, model: &Model) -> Vec<Diagnostic> {
             if metric.frames_missed == 0 {
                 continue;
             }
-            let origin = track.goal.origin;
+            let origin = track.what.goal.origin;
             push(
                 origin,
                 LangError::GoalUnreached {
