@@ -161,3 +161,34 @@ fn bad_balances_are_diagnostics_on_the_typed_line() {
     assert!(out.contains("needs the masses"), "{out}");
     assert!(out.contains("mass 8kg"), "{out}");
 }
+
+#[test]
+fn a_bad_argument_gets_the_usage_hint_not_the_languages_parse_error() {
+    let mut repl = leaning();
+    for (line, bad) in [
+        (":balance foo", "foo"),
+        (":balance ovr l_sole during 0s..1s", "ovr"),
+        (":balance clear now", "clear now"),
+    ] {
+        let out = err(&mut repl, line);
+        // The help may wrap: read it with the white space collapsed.
+        let flat = out.split_whitespace().collect::<Vec<_>>().join(" ");
+        assert!(flat.contains(&format!("not `{bad}`")), "{line}:\n{out}");
+        assert!(
+            flat.contains("`:balance clear` removes them"),
+            "{line}:\n{out}"
+        );
+        assert!(
+            flat.contains("e.g. `:balance over l_sole"),
+            "{line}:\n{out}"
+        );
+        assert!(out.contains(&format!("1 │ {line}")), "{line}:\n{out}");
+    }
+    let out = err(&mut repl, ":balance ovr l_sole during 0s..1s");
+    assert!(out.contains("did you mean `over`?"), "{out}");
+    assert!(!err(&mut repl, ":balance foo").contains("did you mean"));
+    assert_eq!(balances(&repl), 0);
+    // The statement itself still goes to the language.
+    ok(&mut repl, ":balance over l_sole, r_sole during 0s..1s");
+    assert_eq!(balances(&repl), 1);
+}

@@ -7,12 +7,19 @@
 //! answer is how the balance held, the line `kinema run` prints for it. `:balance` lists
 //! the take's balances; `:balance clear` removes them.
 
-use super::diag::ReplError;
+use super::args::split_word;
+use super::diag::{ReplError, did_you_mean, span};
 use super::state::{CmdLine, CmdResult, Fail, ReplState};
 use crate::model::BakedAnimation;
 
 /// What `:balance` help shows when nothing more specific applies.
 const EXAMPLE: &str = "e.g. `:balance over l_sole, r_sole tolerance 1mm during 0s..2s blend 0.2s`";
+
+/// The first word of the statement `:balance` takes (the language's `balance over ..`).
+const OVER: &str = "over";
+
+/// `:balance clear` removes the take's balances.
+const CLEAR: &str = "clear";
 
 /// How each balance of `baked` held, one line each (empty without a balance).
 pub(super) fn held_lines(baked: &BakedAnimation) -> Vec<String> {
@@ -25,11 +32,11 @@ pub(super) fn held_lines(baked: &BakedAnimation) -> Vec<String> {
 
 impl ReplState {
     pub(super) fn balance_cmd(&mut self, line: CmdLine<'_>) -> CmdResult {
-        let (entry, args, cmd) = (line.entry, line.args, line.cmd);
+        let (entry, args, args_at, cmd) = (line.entry, line.args, line.args_at, line.cmd);
         let name = self.doc.take.clone();
         match args.trim() {
             "" => return Ok(self.balance_list(&name)),
-            "clear" => {
+            CLEAR => {
                 return self.change(entry, |this| {
                     let Some(take) = this.doc.takes.iter_mut().find(|t| t.name == name) else {
                         return Ok(format!("`{name}` has no balance"));
@@ -43,6 +50,28 @@ impl ReplState {
                 });
             }
             _ => {}
+        }
+        // Anything but `over ..` would reach the language's parser as `balance WORD`, whose
+        // syntax error says nothing of `:balance`.
+        let (word, lead, _) = split_word(args);
+        if word != OVER {
+            // `clear` with more after it: quote all of it.
+            let bad = if word == CLEAR { args.trim() } else { word };
+            let at = args_at + lead;
+            let hint =
+                did_you_mean(word, [OVER, CLEAR]).map_or_else(String::new, |d| format!("{d} "));
+            return Err(ReplError::usage(
+                format!(
+                    "`:balance` takes `over POINT, .. during T0..T1`, `clear` or nothing, not \
+                     `{bad}`"
+                ),
+                span(at, at + bad.len()),
+                Some(format!(
+                    "{hint}`:balance` alone lists the animation's balances, `:balance clear` \
+                     removes them; {EXAMPLE}"
+                )),
+            )
+            .into());
         }
         let Some(take) = self
             .doc
