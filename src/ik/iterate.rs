@@ -305,7 +305,7 @@ fn drive<I: Iteration>(
 }
 
 /// Locks every unlocked DOF at a limit whose step points outward; returns whether any was.
-fn lock_outward(p: &mut IkProblem) -> bool {
+pub(crate) fn lock_outward(p: &mut IkProblem) -> bool {
     let mut any = false;
     for d in 0..p.dofs.len() {
         let dof = p.dofs[d];

@@ -11,6 +11,7 @@
 //! - A [`BalanceTask`](crate::ik::balance::BalanceTask) joins the stack through
 //!   [`PrioritySolver::solve_balanced`].
 
+mod balance_rows;
 mod report;
 mod solver;
 mod stacked;

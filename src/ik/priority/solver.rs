@@ -35,17 +35,18 @@
 use glam::{DMat3, DQuat, DVec3};
 use nalgebra::{DMatrix, DVector};
 
+use super::balance_rows::{anchor_goals, balanced_solve, com_of, support_gap};
 use super::report::{BalanceOutcome, PriorityReport, TaskOutcome};
 use super::stacked::{stacked_goals, stacked_solve};
 use super::task::{IkTask, TaskTarget};
-use crate::ik::balance::{BalanceTask, Support, support};
+use crate::ik::balance::BalanceTask;
 use crate::ik::iterate::randomize;
 use crate::ik::problem::{IkProblem, shortest_arc};
 use crate::ik::rng::SplitMix64;
-use crate::ik::{IkError, IkGoal, Movable};
+use crate::ik::{IkError, IkGoal};
 use crate::math::rotvec_log;
 use crate::pose::Pose;
-use crate::skeleton::{PointId, Skeleton};
+use crate::skeleton::Skeleton;
 
 /// The task-priority solver (see the module docs for the method and its sources).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -188,22 +189,7 @@ impl PrioritySolver {
         let mut goals: Vec<IkGoal> = tasks.iter().map(IkTask::goal).collect();
         if let Some(b) = balance {
             b.check()?;
-            let anchor = |p: PointId| {
-                let mut g = IkGoal::position(p, DVec3::ZERO).with_weight(0.0);
-                g.movable = Movable::PathToRoot {
-                    include_root: b.move_root,
-                };
-                g
-            };
-            goals.extend(
-                b.masses
-                    .segments()
-                    .iter()
-                    .map(|s| anchor(PointId::Joint(s.joint))),
-            );
-            if let Support::Polygon(points) = &b.support {
-                goals.extend(points.iter().map(|&p| anchor(p)));
-            }
+            goals.extend(anchor_goals(b));
         }
         let mut levels: Vec<u32> = tasks.iter().map(|t| t.priority).collect();
         levels.extend(balance.map(|b| b.priority));
@@ -227,14 +213,16 @@ impl PrioritySolver {
         );
         let plain = stacked_goals(tasks);
         let mut early = None;
-        if balance.is_none()
-            && let Some(g) = &plain
-        {
-            // Without a balance the stacked problem measures its own answer (its first goals
-            // are the tasks' effectors), and the priority problem is compiled only when the
-            // answer misses a task.
+        if let Some(g) = &plain {
+            // The stacked problem measures its own answer (its first goals are the tasks'
+            // effectors, then the balance's anchors as in the priority problem), and the
+            // priority problem is compiled only when the answer misses a task. With a
+            // balance, the balance is one more row of the stack (`balance_rows.rs`).
             let mut trial = pose.clone();
-            let (r, mut sp) = stacked_solve(skeleton, &mut trial, g, budget)?;
+            let (r, mut sp) = match balance {
+                Some(b) => balanced_solve(skeleton, &mut trial, g, b, budget)?,
+                None => stacked_solve(skeleton, &mut trial, g, budget)?,
+            };
             sp.forward();
             let states = measure(&sp, &setup);
             if all_met(&setup, &states) {
@@ -247,22 +235,8 @@ impl PrioritySolver {
         p.load(pose)?;
         setup.affects = affects_of(&p);
         let mut used = (0, 0);
-        let stacked = match early {
-            Some(done) => Some(done),
-            None => plain
-                .map(|g| {
-                    let mut trial = pose.clone();
-                    stacked_solve(skeleton, &mut trial, &g, budget).map(|(r, _)| (r, trial))
-                })
-                .transpose()?,
-        };
-        if let Some((r, trial)) = stacked {
+        if let Some((r, trial)) = early {
             p.load(&trial)?;
-            let states = measure(&p, &setup);
-            if all_met(&setup, &states) {
-                p.store(pose);
-                return Ok(self.report(&setup, &states, r.iterations, r.restarts, r.limited));
-            }
             used = (r.iterations, r.restarts);
             if r.converged && balance.is_some() {
                 // Every task met, only the balance not: the same stack as one level, with
@@ -544,7 +518,7 @@ fn put_col(j: &mut DMatrix<f64>, r: usize, d: usize, v: DVec3) {
 }
 
 /// The linear and angular Jacobian columns of DOF `d` at the world point `at`.
-fn column(p: &IkProblem, d: usize, at: DVec3) -> (DVec3, DVec3) {
+pub(super) fn column(p: &IkProblem, d: usize, at: DVec3) -> (DVec3, DVec3) {
     let a = p.axis[d];
     if p.rotational[d] {
         (a.cross(at - p.origin[d]), a)
@@ -555,7 +529,7 @@ fn column(p: &IkProblem, d: usize, at: DVec3) -> (DVec3, DVec3) {
 
 /// `affects[g][d]` for every compiled goal: DOF `d` belongs to a movable joint on the path
 /// from the root to goal `g`'s effector.
-fn affects_of(p: &IkProblem) -> Vec<Vec<bool>> {
+pub(super) fn affects_of(p: &IkProblem) -> Vec<Vec<bool>> {
     let n = p.dofs.len();
     p.goals
         .iter()
@@ -775,30 +749,8 @@ fn measure(p: &IkProblem, setup: &Setup<'_>) -> States {
         })
         .collect();
     let balance = setup.balance.map(|b| {
-        let k0 = setup.segments_start();
-        let com = b
-            .masses
-            .segments()
-            .iter()
-            .enumerate()
-            .map(|(k, s)| {
-                let g = &p.goals[k0 + k];
-                (g.pos + g.rot * s.com_local) * s.mass
-            })
-            .sum::<DVec3>()
-            / b.masses.total();
-        let at = support::ground(com);
-        let to = match &b.support {
-            Support::Point(x) => support::ground(*x),
-            Support::Polygon(points) => {
-                let s0 = setup.support_start();
-                let ground: Vec<_> = (0..points.len())
-                    .map(|i| support::ground(p.goals[s0 + i].pos))
-                    .collect();
-                support::closest_point(&support::convex_hull(&ground), at)
-            }
-        };
-        let d = to - at;
+        let com = com_of(p, b, setup.segments_start());
+        let d = support_gap(p, b, setup.support_start(), com);
         BalanceState {
             com,
             err: DVec3::new(d.x, 0.0, d.y),

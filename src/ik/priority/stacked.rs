@@ -50,7 +50,7 @@ pub(super) fn stacked_goals(tasks: &[IkTask]) -> Option<Vec<IkGoal>> {
 /// 6 (mean 15.3 to 11.8) and 186 to 189 of 190 reachable cases met; `humanoid_balance` 11 to
 /// 9 (mean 24.4 to 22.6), 179 to 180. The single-chain solves keep the default: there it
 /// costs iterations (`tentacle40` mean 5.5 to 7.8).
-const STACKED_MU: MuSchedule = MuSchedule {
+pub(super) const STACKED_MU: MuSchedule = MuSchedule {
     start: 0.1,
     min: 0.01,
 };

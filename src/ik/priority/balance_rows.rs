@@ -1,0 +1,548 @@
+//! The balance as a row of the stacked first try (`stacked.rs`): when a balance task is in
+//! the stack, the first pass meets the feet, the hands and the balance together instead of
+//! leaving the balance to a second phase.
+//!
+//! The balance is an inequality: the centre of mass's ground projection `c` must lie inside
+//! the support polygon `S`. As a least-squares term it is the squared distance
+//! `d(c)² = |π_S(c) - c|²` to the polygon (`π_S` the closest point), zero inside: a
+//! one-sided task that is active only while violated, the usual active-set treatment of an
+//! inequality task (Kanoun, Lamiraux & Wieber, "Kinematic control of redundant manipulators:
+//! generalizing the task-priority framework to inequality tasks", IEEE T-RO 27(4), 2011).
+//! Outside, `d` is smooth and its gradient is `-uᵀ J_c`, with `u` the unit vector from `c`
+//! toward `π_S(c)` and `J_c` the horizontal rows (x, z) of the CoM Jacobian: one row
+//! `uᵀ J_c` with error `d` joins the tasks' rows, and the Levenberg-Marquardt iteration of
+//! [`Dls`](crate::ik::Dls) runs on the sum (inside the polygon the row is zero). The feet's
+//! motion, which moves the polygon, is left out of the row: their own rows pin them.
+//!
+//! The CoM Jacobian is `J_com = Σ mᵢ J(cᵢ) / M` over the segment centres `cᵢ`; column `d`
+//! of a rotational DOF with world axis `a` through `o` is `a × (Σ_{i below d} mᵢ cᵢ -
+//! M_d o) / M`, with `M_d` the mass below the DOF (a translational DOF: `a M_d / M`), so one
+//! pass down the chain accumulating the masses and moments below each joint builds every
+//! column in `O(joints + DOF)` instead of `O(segments × DOF)` (the composite-body form of the
+//! CoM Jacobian; Sugihara, Nakamura & Inoue, "Realtime humanoid motion generation through
+//! ZMP manipulation based on inverted pendulum control", ICRA 2002).
+
+use glam::{DVec2, DVec3};
+
+use super::stacked::STACKED_MU;
+use crate::ik::balance::{BalanceTask, Support, support};
+use crate::ik::iterate::{lock_outward, randomize};
+use crate::ik::linalg::{cholesky, cholesky_solve, jt_times, normal_matrix};
+use crate::ik::problem::IkProblem;
+use crate::ik::rng::SplitMix64;
+use crate::ik::{IkError, IkGoal, IkReport, Movable, StopReason};
+use crate::pose::Pose;
+use crate::skeleton::{PointId, Skeleton};
+
+/// The weight-0 goals that compile the balance's points into a problem after the tasks'
+/// goals: one per mass segment (its joint's origin), then one per support point.
+pub(super) fn anchor_goals(b: &BalanceTask) -> impl Iterator<Item = IkGoal> + '_ {
+    let anchor = |p: PointId| {
+        let mut g = IkGoal::position(p, DVec3::ZERO).with_weight(0.0);
+        g.movable = Movable::PathToRoot {
+            include_root: b.move_root,
+        };
+        g
+    };
+    let points = match &b.support {
+        Support::Polygon(points) => points.as_slice(),
+        Support::Point(_) => &[],
+    };
+    b.masses
+        .segments()
+        .iter()
+        .map(move |s| anchor(PointId::Joint(s.joint)))
+        .chain(points.iter().map(move |&p| anchor(p)))
+}
+
+/// The world centre of mass from the segment anchors of `p`, goals `k0..` (after a forward
+/// pass).
+pub(super) fn com_of(p: &IkProblem, b: &BalanceTask, k0: usize) -> DVec3 {
+    b.masses
+        .segments()
+        .iter()
+        .zip(&p.goals[k0..])
+        .map(|(s, g)| (g.pos + g.rot * s.com_local) * s.mass)
+        .sum::<DVec3>()
+        / b.masses.total()
+}
+
+/// `π_S(c) - c` on the ground (x, z): from the CoM's ground projection to the closest point
+/// of the support (zero inside the polygon); the support points are the anchors of `p` from
+/// goal `s0` on.
+pub(super) fn support_gap(p: &IkProblem, b: &BalanceTask, s0: usize, com: DVec3) -> DVec2 {
+    let at = support::ground(com);
+    let to = match &b.support {
+        Support::Point(x) => support::ground(*x),
+        Support::Polygon(points) => {
+            let ground: Vec<DVec2> = p.goals[s0..s0 + points.len()]
+                .iter()
+                .map(|g| support::ground(g.pos))
+                .collect();
+            support::closest_point(&support::convex_hull(&ground), at)
+        }
+    };
+    to - at
+}
+
+/// The CoM Jacobian's columns, built by the composite-body pass (module docs), with its
+/// buffers.
+struct ComJacobian {
+    /// Mass below each chain joint (kg).
+    mass: Vec<f64>,
+    /// `Σ mᵢ cᵢ` below each chain joint (kg m).
+    moment: Vec<DVec3>,
+    /// `∂com/∂q_d` per DOF (world, metres per unit of the DOF).
+    cols: Vec<DVec3>,
+}
+
+impl ComJacobian {
+    fn new(p: &IkProblem) -> Self {
+        Self {
+            mass: vec![0.0; p.joints.len()],
+            moment: vec![DVec3::ZERO; p.joints.len()],
+            cols: vec![DVec3::ZERO; p.dofs.len()],
+        }
+    }
+
+    /// The columns at the last forward pass of `p`.
+    fn update(&mut self, p: &IkProblem, b: &BalanceTask, k0: usize) {
+        self.mass.fill(0.0);
+        self.moment.fill(DVec3::ZERO);
+        for (s, g) in b.masses.segments().iter().zip(&p.goals[k0..]) {
+            self.mass[g.anchor] += s.mass;
+            self.moment[g.anchor] += (g.pos + g.rot * s.com_local) * s.mass;
+        }
+        // Chain joints come parents first: one backward sweep sums every subtree.
+        for i in (0..p.joints.len()).rev() {
+            if let Some(parent) = p.joints[i].parent {
+                let (m, c) = (self.mass[i], self.moment[i]);
+                self.mass[parent] += m;
+                self.moment[parent] += c;
+            }
+        }
+        let inv_total = 1.0 / b.masses.total();
+        for (i, j) in p.joints.iter().enumerate().filter(|(_, j)| j.movable) {
+            let (m, c) = (self.mass[i], self.moment[i]);
+            for d in j.dof_start..j.dof_start + j.kind.dof() {
+                let a = p.axis[d];
+                self.cols[d] = inv_total
+                    * if p.rotational[d] {
+                        a.cross(c - p.origin[d] * m)
+                    } else {
+                        a * m
+                    };
+            }
+        }
+    }
+}
+
+/// What one evaluation of the stack measured.
+#[derive(Clone, Copy)]
+struct StackEval {
+    /// `Σ |e_task|² + w² d²` (the tasks' rows as [`IkProblem`] weighs them).
+    cost: f64,
+    /// Every task within its tolerances.
+    converged: bool,
+    /// Every task at its error's lower bound and the balance met: nothing left to do.
+    done: bool,
+    max_pos: f64,
+    max_rot: f64,
+}
+
+/// The stacked problem with the balance row: the tasks' goals, then the anchors
+/// ([`anchor_goals`]), compiled once.
+///
+/// # Invariants
+/// While solving, `p.rows` is the compact stack, the tasks' rows and then the balance row:
+/// the anchors' rows are never built (their weight is 0), and the one row after the tasks is
+/// the balance's (the first anchor's zero error, which [`IkProblem::evaluate`] writes there,
+/// is overwritten). [`finish`](Self::finish) gives `p` back with its full row count.
+struct BalancedStack<'a> {
+    p: IkProblem,
+    balance: &'a BalanceTask,
+    /// Number of task goals (the first goals of `p`).
+    tasks: usize,
+    /// The balance row (= the tasks' row count).
+    row: usize,
+    full_rows: usize,
+    /// `affects[g][d]`: DOF `d` is movable and above task goal `g`'s effector (every movable
+    /// joint above an effector serves it, as in the task-priority iteration).
+    affects: Vec<Vec<bool>>,
+    com: ComJacobian,
+    /// Unit direction from the CoM's projection toward the support (x, z), zero inside.
+    toward: DVec2,
+    /// Levenberg-Marquardt factor of the damping (`ik/dls.rs`).
+    mu: f64,
+}
+
+/// Factor of `μ` after a step that lowered the cost, and after a rejected one (`ik/dls.rs`).
+const MU_DOWN: f64 = 0.5;
+const MU_UP: f64 = 4.0;
+/// Largest `μ`.
+const MU_MAX: f64 = 1e12;
+/// The damping's constant part relative to the squared length scale ([`Dls`]'s default).
+///
+/// [`Dls`]: crate::ik::Dls
+const BIAS: f64 = 1e-6;
+/// Iterations without [`MIN_PROGRESS`] that count as a stall ([`Dls`]'s default).
+///
+/// [`Dls`]: crate::ik::Dls
+const STALL_ITERATIONS: usize = 8;
+const MIN_PROGRESS: f64 = 1e-3;
+/// A solve whose best cost (above its floor) fell by less than this fraction over the last
+/// [`STALL_ITERATIONS`] is creeping and restarts, even when every few iterations make
+/// [`MIN_PROGRESS`]. The creep is a free joint sliding along its swing-twist boundary, the
+/// active set toggling between one and two normals and every other step rejected: on
+/// `benches/data/ik_whole_body.json` `humanoid_balance` case 95 gains under 1 % per three
+/// iterations for 150 iterations. A Levenberg-Marquardt solve that converges drops by
+/// orders of magnitude in that window.
+const WINDOW_DROP: f64 = 0.1;
+/// How far a restart moves from the start toward a uniformly random pose inside the limits
+/// (0: the start, 1: the random pose). A uniform pose of a 60-joint body (arms twisted
+/// behind the back) is a poor start for four pose goals and the balance; a pose between
+/// keeps the start's posture and still leaves its basin. Measured on `humanoid_balance`
+/// with [`WINDOW_DROP`]: reachable cases missed 2 (blend 1), 1 (blend 0.3); blend 0.3 and
+/// 0.6 were alike before the creep rule (4 each, against 6 with uniform restarts).
+const RESTART_BLEND: f64 = 0.3;
+/// Largest change of any coordinate in one step (radians or metres, [`Dls`]'s default).
+///
+/// [`Dls`]: crate::ik::Dls
+const MAX_STEP: f64 = 0.8;
+
+impl<'a> BalancedStack<'a> {
+    fn new(
+        skeleton: &Skeleton,
+        goals: &[IkGoal],
+        balance: &'a BalanceTask,
+    ) -> Result<Self, IkError> {
+        let mut all = goals.to_vec();
+        all.extend(anchor_goals(balance));
+        let mut p = IkProblem::new(skeleton, &all)?;
+        let row = goals.iter().map(IkGoal::rows).sum();
+        let full_rows = p.rows;
+        p.rows = row + 1;
+        let affects = super::solver::affects_of(&p)
+            .into_iter()
+            .take(goals.len())
+            .collect();
+        let com = ComJacobian::new(&p);
+        Ok(Self {
+            p,
+            balance,
+            tasks: goals.len(),
+            row,
+            full_rows,
+            affects,
+            com,
+            toward: DVec2::ZERO,
+            mu: STACKED_MU.start,
+        })
+    }
+
+    fn k0(&self) -> usize {
+        self.tasks
+    }
+
+    fn s0(&self) -> usize {
+        self.tasks + self.balance.masses.segments().len()
+    }
+
+    /// The errors after the last forward pass: the tasks' rows by [`IkProblem::evaluate`],
+    /// the balance row `w d`.
+    fn evaluate(&mut self) -> StackEval {
+        let ev = self.p.evaluate();
+        let b = self.balance;
+        let com = com_of(&self.p, b, self.k0());
+        let gap = support_gap(&self.p, b, self.s0(), com);
+        let d = gap.length();
+        let wb = b.weight;
+        self.toward = if d > 0.0 && wb > 0.0 {
+            gap / d
+        } else {
+            DVec2::ZERO
+        };
+        self.p.err[self.row] = wb * d;
+        // Weight-0 goals (the anchors) do not count; the tasks' own flags are their errors.
+        let converged = self.p.goals[..self.tasks].iter().all(|g| {
+            g.weight == 0.0
+                || (g.pos_err <= g.pos_tol && (g.orientation.is_none() || g.rot_err <= g.rot_tol))
+        });
+        StackEval {
+            cost: ev.cost + (wb * d).powi(2),
+            converged,
+            done: ev.at_floor && d <= b.tolerance,
+            max_pos: ev.max_pos,
+            max_rot: ev.max_rot,
+        }
+    }
+
+    /// The compact Jacobian (tasks' rows, then the balance row) into `p.jac`, from the last
+    /// forward pass, without locks.
+    fn jacobian(&mut self) {
+        let p = &mut self.p;
+        let m = p.rows;
+        p.jac[..m * p.dofs.len()].fill(0.0);
+        for (g, affects) in p.goals[..self.tasks].iter().zip(&self.affects) {
+            let (w, wr, r0) = (g.weight, g.weight * g.rot_weight, g.row_start);
+            for (d, _) in affects.iter().enumerate().filter(|(_, a)| **a) {
+                let (lin, ang) = super::solver::column(p, d, g.pos);
+                let col = &mut p.jac[d * m + r0..];
+                col[..3].copy_from_slice(&(lin * w).to_array());
+                if g.orientation.is_some() {
+                    col[3..6].copy_from_slice(&(ang * wr).to_array());
+                }
+            }
+        }
+        if self.toward != DVec2::ZERO && self.balance.weight > 0.0 {
+            self.com.update(p, self.balance, self.tasks);
+            let (u, w) = (self.toward, self.balance.weight);
+            for (d, c) in self.com.cols.iter().enumerate() {
+                p.jac[d * m + self.row] = w * (u.x * c.x + u.y * c.z);
+            }
+        }
+    }
+
+    /// `dq = Jᵀ (J Jᵀ + λ² I)⁻¹ e` with `λ² = μ (½ cost + bias L²)` (`ik/dls.rs`); `false`
+    /// when no factor exists.
+    fn solve(&mut self, cost: f64) -> bool {
+        let p = &mut self.p;
+        let m = p.rows;
+        let l2 = p.length_scale * p.length_scale;
+        let lambda2 = self.mu * (0.5 * cost + BIAS * l2);
+        normal_matrix(&p.jac, m, None, &mut p.mat);
+        for i in 0..m {
+            p.mat[i * m + i] += lambda2 + 1e-12 * l2;
+        }
+        if !cholesky(&mut p.mat, m) {
+            return false;
+        }
+        p.y[..m].copy_from_slice(&p.err[..m]);
+        cholesky_solve(&p.mat, m, &mut p.y);
+        jt_times(&p.jac, m, &p.y, &mut p.dq);
+        true
+    }
+
+    /// One step inside the limits (the active set of `ik/iterate.rs`); the largest
+    /// coordinate change made, `None` when nothing could move.
+    fn advance(&mut self, cost: f64) -> Option<f64> {
+        self.p.locked.fill(false);
+        self.jacobian();
+        self.p.gradient();
+        if self.p.update_active_set() {
+            self.p.zero_locked_columns();
+        }
+        let mut moved = self.solve(cost);
+        let mut rounds = 0;
+        while moved && rounds < 2 && lock_outward(&mut self.p) {
+            self.p.zero_locked_columns();
+            moved = self.solve(cost);
+            rounds += 1;
+        }
+        let largest = self.p.dq.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        (moved && largest.is_finite()).then(|| {
+            let scale = (MAX_STEP / largest).min(1.0);
+            self.p.apply_step(scale);
+            largest * scale
+        })
+    }
+
+    /// Gives the problem back with its full row count, and whether a limit holds the missed
+    /// tasks back.
+    fn finish(mut self, converged: bool) -> (IkProblem, bool) {
+        self.p.rows = self.full_rows;
+        let limited = !converged && {
+            self.p.evaluate();
+            self.p.held_by_limits()
+        };
+        (self.p, limited)
+    }
+}
+
+/// Whether the best costs `history` (above the floor, one per iteration) fell by less than
+/// [`WINDOW_DROP`] over the last [`STALL_ITERATIONS`].
+fn creeping(history: &[f64]) -> bool {
+    match history {
+        [.., then, _, _, _, _, _, _, _, now] => *now > (1.0 - WINDOW_DROP) * *then,
+        _ => false,
+    }
+}
+
+/// A restart: a random pose inside the limits ([`randomize`]), blended toward the start by
+/// [`RESTART_BLEND`] (coordinates linearly, which stays inside their intervals; rotations
+/// by slerp, projected back into their swing-twist limits).
+fn restart_near_start(p: &mut IkProblem, rng: &mut SplitMix64) {
+    randomize(p, rng);
+    for (x, x0) in p.x.iter_mut().zip(&p.start_x) {
+        *x = x0 + RESTART_BLEND * (*x - x0);
+    }
+    for (r, r0) in p.rots.iter_mut().zip(&p.start_rots) {
+        *r = r0.slerp(*r, RESTART_BLEND).normalize();
+    }
+    p.project_rotations();
+}
+
+/// The stacked solve of `goals` (the tasks as plain goals) with `balance` as one more row
+/// (module docs), from `pose` (written back with the best pose found), within `budget`
+/// `(max_iterations, restarts, seed)`: the Levenberg-Marquardt iteration, stall detection
+/// and random restarts of [`Dls`](crate::ik::Dls) on the whole stack. The report's
+/// `converged` is the tasks' (the balance is measured by the caller); the problem returned
+/// holds the answer's state, its goals the tasks' and then [`anchor_goals`].
+///
+/// # Errors
+/// As [`IkProblem::new`] and [`IkProblem::load`].
+pub(super) fn balanced_solve(
+    skeleton: &Skeleton,
+    pose: &mut Pose,
+    goals: &[IkGoal],
+    balance: &BalanceTask,
+    (max_iterations, restarts, seed): (usize, usize, u64),
+) -> Result<(IkReport, IkProblem), IkError> {
+    let mut s = BalancedStack::new(skeleton, goals, balance)?;
+    s.p.load(pose)?;
+    let n = s.p.dofs.len();
+    let floor = s.p.cost_floor();
+    let mut ev = s.evaluate();
+    let mut best = ev;
+    s.p.save_best();
+    let mut rng = SplitMix64::new(seed);
+    let (mut iterations, mut used, mut since) = (0, 0, 0);
+    // The best cost so far above the floor, after each iteration since the last restart.
+    let mut history: Vec<f64> = Vec::with_capacity(max_iterations);
+    while !best.done && iterations < max_iterations && n > 0 {
+        iterations += 1;
+        s.p.save_prev();
+        let moved = s.advance(ev.cost);
+        if moved.is_some() {
+            s.p.forward();
+            let next = s.evaluate();
+            if next.cost > ev.cost {
+                // Undo and damp harder (Levenberg-Marquardt).
+                s.mu = (s.mu * MU_UP).min(MU_MAX);
+                s.p.restore_prev();
+                s.p.forward();
+                ev = s.evaluate();
+            } else {
+                if next.cost < ev.cost {
+                    s.mu = (s.mu * MU_DOWN).max(STACKED_MU.min);
+                }
+                ev = next;
+            }
+        }
+        if ev.cost < best.cost {
+            let progress = ev.cost - floor < (best.cost - floor) * (1.0 - MIN_PROGRESS);
+            since = if progress { 0 } else { since + 1 };
+            best = ev;
+            s.p.save_best();
+        } else {
+            since += 1;
+        }
+        history.push(best.cost - floor);
+        let stalled =
+            creeping(&history) || since >= STALL_ITERATIONS || moved.is_none_or(|m| m < 1e-14);
+        if best.done || !stalled {
+            continue;
+        }
+        if used >= restarts {
+            break;
+        }
+        // A local minimum, or a creep: start again between the start and a random pose.
+        used += 1;
+        restart_near_start(&mut s.p, &mut rng);
+        s.p.forward();
+        ev = s.evaluate();
+        s.mu = STACKED_MU.start;
+        since = 0;
+        history.clear();
+        if ev.cost < best.cost {
+            best = ev;
+            s.p.save_best();
+        }
+    }
+    s.p.restore_best();
+    s.p.store(pose);
+    s.p.forward();
+    let (p, limited) = s.finish(best.converged);
+    let stop = if best.done {
+        StopReason::Tolerance
+    } else if iterations >= max_iterations {
+        StopReason::MaxIterations
+    } else {
+        StopReason::Stalled
+    };
+    let report = IkReport {
+        converged: best.converged,
+        iterations,
+        restarts: used,
+        position_error: best.max_pos,
+        orientation_error: best.max_rot,
+        stop,
+        limited,
+    };
+    Ok((report, p))
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use crate::ik::balance::MassModel;
+    use crate::skeleton::{JointDef, JointKind, SkeletonBuilder};
+
+    /// A slide, a hinge and a free joint: the CoM Jacobian of the composite-body pass
+    /// against central differences of the CoM (a free joint's columns as the solver steps
+    /// it, `q · exp(δ)`).
+    #[test]
+    fn the_com_jacobian_matches_finite_differences() {
+        let mut b = SkeletonBuilder::new("s");
+        let root = b.add_root("base", DVec3::ZERO).unwrap();
+        let slide = JointKind::translational(&[DVec3::X]);
+        let slide = b
+            .add_joint(root, JointDef::new("slide", slide, DVec3::ZERO))
+            .unwrap();
+        let hinge = JointKind::Hinge { axis: DVec3::Z };
+        let a = b
+            .add_joint(slide, JointDef::new("a", hinge, DVec3::Y * 0.5))
+            .unwrap();
+        let c = b
+            .add_joint(a, JointDef::new("b", JointKind::Free, DVec3::Y))
+            .unwrap();
+        b.add_effector(c, "tip", DVec3::new(0.2, 0.7, 0.1)).unwrap();
+        let s = b.build().unwrap();
+        let id = |n| s.find(n).unwrap();
+        let segments = [
+            (id("slide"), 2.0, None),
+            (id("a"), 3.0, None),
+            (id("b"), 1.5, None),
+        ];
+        let mut task = BalanceTask::new(
+            MassModel::new(&s, &segments).unwrap(),
+            Support::Point(DVec3::ZERO),
+        );
+        task.move_root = false;
+        let goals = [IkGoal::position(s.find_point("tip").unwrap(), DVec3::ONE)];
+        let mut st = BalancedStack::new(&s, &goals, &task).unwrap();
+        st.p.load(&Pose::rest(&s)).unwrap();
+        let n = st.p.dofs.len();
+        assert_eq!(n, 5);
+        // Away from the rest pose, where the columns are less special.
+        st.p.dq.copy_from_slice(&[0.1, 0.4, -0.7, 0.3, 0.2]);
+        st.p.apply_step(1.0);
+        st.p.forward();
+        st.com.update(&st.p, &task, st.k0());
+        for d in 0..n {
+            let at = |h: f64| {
+                let mut p = st.p.clone();
+                p.dq.fill(0.0);
+                p.dq[d] = h;
+                p.apply_step(1.0);
+                p.forward();
+                com_of(&p, &task, 1)
+            };
+            let h = 1e-6;
+            let fd = (at(h) - at(-h)) / (2.0 * h);
+            let col = st.com.cols[d];
+            assert!((fd - col).length() < 1e-8, "{d}: {fd} {col}");
+        }
+    }
+}
