@@ -9,7 +9,8 @@
 //!   clamped with an active set, free joints kept in their swing-twist limits).
 //! - [`PriorityReport`]: each task's error and whether it was met, and the balance.
 //! - A [`BalanceTask`](crate::ik::balance::BalanceTask) joins the stack through
-//!   [`PrioritySolver::solve_balanced`].
+//!   [`PrioritySolver::solve_balanced`]; in the stacked first try it is one one-sided row
+//!   (`balance_rows.rs`).
 
 mod balance_rows;
 mod report;

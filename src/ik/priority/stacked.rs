@@ -9,6 +9,9 @@
 //! with the error damped pseudoinverse", ICRA 1988; Sugihara, "Solvability-unconcerned
 //! inverse kinematics by the Levenberg-Marquardt method", IEEE T-RO 27(5), 2011).
 //!
+//! With a balance task, the balance is one more row of this stack, active only while the
+//! CoM's ground projection is outside the support polygon (`balance_rows.rs`).
+//!
 //! Only when that solve does not meet every task (a conflict, where the priorities decide,
 //! or a target out of reach) does the solver run the task-priority iteration from the
 //! original start, so the priorities still hold whenever they matter.
