@@ -9,6 +9,9 @@
 //! with the error damped pseudoinverse", ICRA 1988; Sugihara, "Solvability-unconcerned
 //! inverse kinematics by the Levenberg-Marquardt method", IEEE T-RO 27(5), 2011).
 //!
+//! With a balance task, the balance is one more row of this stack, active only while the
+//! CoM's ground projection is outside the support polygon (`balance_rows.rs`).
+//!
 //! Only when that solve does not meet every task (a conflict, where the priorities decide,
 //! or a target out of reach) does the solver run the task-priority iteration from the
 //! original start, so the priorities still hold whenever they matter.
@@ -50,7 +53,7 @@ pub(super) fn stacked_goals(tasks: &[IkTask]) -> Option<Vec<IkGoal>> {
 /// 6 (mean 15.3 to 11.8) and 186 to 189 of 190 reachable cases met; `humanoid_balance` 11 to
 /// 9 (mean 24.4 to 22.6), 179 to 180. The single-chain solves keep the default: there it
 /// costs iterations (`tentacle40` mean 5.5 to 7.8).
-const STACKED_MU: MuSchedule = MuSchedule {
+pub(super) const STACKED_MU: MuSchedule = MuSchedule {
     start: 0.1,
     min: 0.01,
 };
