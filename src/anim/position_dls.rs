@@ -57,6 +57,15 @@ const MIN_LEVER: f64 = 0.05;
 /// the error ends the solve (it has settled; see `iterate`).
 const STALL_RATIO: f64 = 0.5;
 
+/// A full step no larger than this many `reference_tolerance`s that lands within tolerance
+/// ends the solve. Near its solution the iteration converges quadratically (a Gauss-Newton
+/// step on both tasks, see the module docs): the next step is about `κ s²` for a step `s`,
+/// and the walk's pinned frames measured `κ` between 5 and 20 per radian, so after a step of
+/// `10 × 1e-4` the next would be 2e-5 at most, a fifth of `reference_tolerance`, and taking
+/// it (a Jacobian and two factorisations, half a frame's solve) would change nothing a frame
+/// shows.
+const SETTLE_RATIO: f64 = 10.0;
+
 /// How far inside its limits a coordinate starts a solve (rad or m).
 const START_MARGIN: f64 = 0.05;
 
@@ -92,6 +101,9 @@ pub struct PositionDls {
     probe: Option<Pose>,
     /// The previous frame's interpolated pose and solution, for the warm start.
     last: Option<(Pose, Pose)>,
+    /// The same of the frame before it: with both, the warm start extrapolates the
+    /// correction linearly.
+    before_last: Option<(Pose, Pose)>,
     /// Pose `q` index of every column.
     columns: Vec<usize>,
     /// Joints carrying goals, with their first column.
@@ -116,6 +128,9 @@ pub struct PositionDls {
     col_rows: Vec<(usize, usize)>,
     /// Column-major `m x n` Jacobian.
     jacobian: Vec<f64>,
+    /// The Jacobian and `toward` as linearised, before a solve scales and masks them.
+    linearised: Vec<f64>,
+    linearised_toward: Vec<f64>,
     locked: Vec<bool>,
     error: Vec<f64>,
     system: Vec<f64>,
@@ -143,6 +158,7 @@ impl Default for PositionDls {
             backup: None,
             probe: None,
             last: None,
+            before_last: None,
             columns: Vec::new(),
             chain: Vec::new(),
             chain_ids: Vec::new(),
@@ -155,6 +171,8 @@ impl Default for PositionDls {
             blocks: Vec::new(),
             col_rows: Vec::new(),
             jacobian: Vec::new(),
+            linearised: Vec::new(),
+            linearised_toward: Vec::new(),
             locked: Vec::new(),
             error: Vec::new(),
             system: Vec::new(),
@@ -187,6 +205,8 @@ struct Work<'a> {
     /// Per column, its block's rows.
     col_rows: &'a [(usize, usize)],
     jacobian: &'a mut [f64],
+    linearised: &'a mut [f64],
+    linearised_toward: &'a mut [f64],
     locked: &'a mut [bool],
     error: &'a mut [f64],
     system: &'a mut [f64],
@@ -319,6 +339,19 @@ impl Work<'_> {
         self.step.iter().all(|s| s.is_finite())
     }
 
+    /// Keeps the Jacobian and `toward` that [`solve`](Self::solve) scales and masks, for a
+    /// solve again at the same pose with more columns locked.
+    fn keep_linearisation(&mut self) {
+        self.linearised.copy_from_slice(self.jacobian);
+        self.linearised_toward.copy_from_slice(self.toward);
+    }
+
+    /// The kept linearisation back ([`keep_linearisation`](Self::keep_linearisation)).
+    fn restore_linearisation(&mut self) {
+        self.jacobian.copy_from_slice(self.linearised);
+        self.toward.copy_from_slice(self.linearised_toward);
+    }
+
     /// Locks the unlocked plain DOF at a limit that the step pushes outward; returns
     /// whether any was.
     fn lock_outward(&mut self, pose: &Pose) -> bool {
@@ -435,12 +468,18 @@ impl PositionDls {
         }
     }
 
-    /// Adds the previous frame's correction (solution relative to its interpolated pose) to
-    /// `pose`, for the joints of the chain.
+    /// Adds the correction this frame is predicted to need to `pose`, for the joints of the
+    /// chain: the previous frame's (solution relative to its interpolated pose), or, with the
+    /// frame before it too, the two extrapolated linearly, `2 c₁ − c₂` (for a rotation
+    /// `δ₁ (δ₂⁻¹ δ₁)`, `δ = a⁻¹ b`). The correction of a held foot changes smoothly from
+    /// frame to frame, so the prediction is off by its second difference (`O(h²)` at frame
+    /// step `h`, against `O(h)` for the previous correction alone), and most frames then need
+    /// a single step to settle.
     fn apply_warm_start(&self, skeleton: &Skeleton, pose: &mut Pose) {
         let Some((last_ref, last_sol)) = self.last.as_ref().filter(|_| self.warm_start) else {
             return;
         };
+        let before = self.before_last.as_ref();
         for &(id, _) in &self.chain {
             let range = skeleton.joint(id).coord_range();
             let coords = pose.coords_all_mut();
@@ -450,7 +489,13 @@ impl PositionDls {
                     last_ref.coords_all().get(c),
                     last_sol.coords_all().get(c),
                 ) {
-                    *x += b - a;
+                    let c1 = b - a;
+                    *x += match before
+                        .and_then(|(r, s)| Some(s.coords_all().get(c)? - r.coords_all().get(c)?))
+                    {
+                        Some(c2) => c1 + (c1 - c2),
+                        None => c1,
+                    };
                 }
             }
             if let Some(slot) = skeleton.joint(id).rot_slot() {
@@ -460,7 +505,17 @@ impl PositionDls {
                     last_ref.rotations_all().get(slot),
                     last_sol.rotations_all().get(slot),
                 ) {
-                    *r = (*r * (a.conjugate() * *b)).normalize();
+                    let d1 = a.conjugate() * *b;
+                    let d = match before.and_then(|(r, s)| {
+                        Some(
+                            r.rotations_all().get(slot)?.conjugate()
+                                * *s.rotations_all().get(slot)?,
+                        )
+                    }) {
+                        Some(d2) => d1 * (d2.conjugate() * d1),
+                        None => d1,
+                    };
+                    *r = (*r * d).normalize();
                 }
             }
         }
@@ -556,6 +611,8 @@ impl PositionDls {
             blocks: &self.blocks,
             col_rows: &self.col_rows,
             jacobian: &mut self.jacobian,
+            linearised: &mut self.linearised,
+            linearised_toward: &mut self.linearised_toward,
             locked: &mut self.locked,
             error: &mut self.error,
             system: &mut self.system,
@@ -599,6 +656,7 @@ impl PositionDls {
         while iterations < max_iters && n > 0 {
             iterations += 1;
             work.linearise(pose, reference);
+            work.keep_linearisation();
             work.locked.fill(false);
             let lambda2 = 0.5 * cost + lambda0;
             let mut solved = work.solve(lambda2, eps2);
@@ -606,7 +664,9 @@ impl PositionDls {
                 if !solved || !work.lock_outward(pose) {
                     break;
                 }
-                work.linearise(pose, reference);
+                // The pose has not moved: the same linearisation, as it was before the solve
+                // scaled and masked it.
+                work.restore_linearisation();
                 solved = work.solve(lambda2, eps2);
             }
             if !solved {
@@ -617,15 +677,18 @@ impl PositionDls {
                 break;
             }
             let s = scale * (max_step / largest).min(1.0);
-            work.dq.fill(0.0);
+            // Every chain joint's entries are written; the step reads no other.
             for (k, &q_index) in work.columns.iter().enumerate() {
                 if let Some(slot) = work.dq.get_mut(q_index) {
                     *slot = work.step[k] * s;
                 }
             }
             backup.clone_from(pose);
-            pose.apply_tangent_step(skeleton, work.dq, 1.0);
-            pose.clamp_to_limits(skeleton);
+            // Only the chain moves: the other joints keep their (clamped) interpolated
+            // rotations bit for bit, which also lets the baker reuse their transforms.
+            let chain_ids = work.chain_ids.iter().copied();
+            pose.apply_tangent_step_to(skeleton, chain_ids.clone(), work.dq, 1.0);
+            pose.clamp_joints_to_limits(skeleton, chain_ids);
             forward_joints(skeleton, pose, work.world, work.chain_ids);
             let (new_worst, new_cost) = work.errors();
             // Accept a step that lowers the error, or any step near the targets (there the
@@ -636,11 +699,10 @@ impl PositionDls {
                 // rigid foot); the iterations left would change nothing a frame shows.
                 let stalled = largest <= reference_tolerance && new_worst > STALL_RATIO * worst;
                 // Converged: a full step this small that lands within tolerance. The next
-                // step only confirmed it (one more Jacobian and two factorisations, a third
-                // of a pinned frame's solve): after a full Gauss-Newton step toward both
-                // tasks the next is smaller still, so it would pass the test above and not
-                // be taken.
-                let settled = largest <= reference_tolerance
+                // step would only confirm it: after a full Gauss-Newton step toward both
+                // tasks the next is of the order of its square (`SETTLE_RATIO`), so it would
+                // pass the test above and not be taken.
+                let settled = largest <= SETTLE_RATIO * reference_tolerance
                     && new_worst <= tolerance
                     && scale >= 1.0
                     && largest <= max_step;
@@ -763,6 +825,8 @@ impl PositionDls {
         self.projector.resize(m * m, 0.0);
         self.projected.resize(n, 0.0);
         self.jacobian.resize(m * n, 0.0);
+        self.linearised.resize(m * n, 0.0);
+        self.linearised_toward.resize(n, 0.0);
         self.locked.resize(n, false);
         self.toward.resize(n, 0.0);
         self.lever.resize(n, 1.0);
@@ -800,10 +864,12 @@ impl PositionDls {
         self.world = Some(world);
         self.backup = Some(backup);
         self.probe = Some(probe);
-        let mut last = self
-            .last
-            .take()
-            .unwrap_or_else(|| (reference.clone(), pose.clone()));
+        // The frame before the last takes the last's buffers.
+        let mut last = match self.last.take() {
+            Some(previous) => self.before_last.replace(previous),
+            None => None,
+        }
+        .unwrap_or_else(|| (reference.clone(), pose.clone()));
         last.0.clone_from(&reference);
         last.1.clone_from(pose);
         self.last = Some(last);

@@ -143,6 +143,40 @@ fn a_straight_knee_is_bent_again_rather_than_the_ankle_forced() {
     assert!(pose.limit_violations(&s, 1e-12).is_empty());
 }
 
+/// Frames of a knee bending steadily under a held sole: from the third frame on the warm
+/// start extrapolates the correction of the two before, and each frame settles in one step,
+/// on the pose a cold solve finds.
+#[test]
+fn a_smooth_correction_is_extrapolated_and_settles_in_one_step() {
+    let s = leg();
+    let target = {
+        let mut world = WorldTransforms::new(&s);
+        crate::fk::forward(&s, &animated(&s, 0.6), &mut world);
+        world.position(sole(&s)) + DVec3::new(0.0, 0.0, 0.02)
+    };
+    let mut warm = PositionDls::default();
+    let mut iterations = Vec::new();
+    for k in 0..20 {
+        let anim = animated(&s, 0.6 + 0.004 * f64::from(k));
+        let mut pose = anim.clone();
+        let r = warm
+            .solve_frame(&s, &mut pose, &[goal(sole(&s), target)])
+            .unwrap();
+        let mut cold = anim.clone();
+        let c = PositionDls {
+            warm_start: false,
+            ..PositionDls::default()
+        }
+        .solve_frame(&s, &mut cold, &[goal(sole(&s), target)])
+        .unwrap();
+        assert!(r.converged && c.converged, "{r:?} {c:?}");
+        assert!(q_distance(&pose, &cold) < 1e-4, "frame {k}");
+        iterations.push(r.iterations);
+    }
+    assert!(iterations[2..].iter().all(|&i| i == 1), "{iterations:?}");
+    assert!(iterations[0] > 1, "{iterations:?}");
+}
+
 #[test]
 fn unknown_points_are_errors() {
     let s = leg();

@@ -248,7 +248,21 @@ impl Pose {
     /// `dq` has [`Skeleton::q_len`] entries in the `q` layout; extra or missing entries are
     /// ignored. Non-finite entries are skipped.
     pub fn apply_tangent_step(&mut self, skeleton: &Skeleton, dq: &[f64], scale: f64) {
-        for j in skeleton.joints() {
+        self.apply_tangent_step_to(skeleton, skeleton.joint_ids(), dq, scale);
+    }
+
+    /// [`apply_tangent_step`](Self::apply_tangent_step) on `joints` alone, the others left
+    /// bit for bit as they are: a solver that moves one limb does not renormalise the
+    /// rotations of all the others on every step.
+    pub fn apply_tangent_step_to(
+        &mut self,
+        skeleton: &Skeleton,
+        joints: impl IntoIterator<Item = JointId>,
+        dq: &[f64],
+        scale: f64,
+    ) {
+        for id in joints {
+            let j = skeleton.joint(id);
             let q0 = j.q_range().start;
             let range = j.coord_range();
             let n = range.len();
@@ -280,12 +294,36 @@ impl Pose {
             *c = c.max(*lo).min(*hi);
         }
         for id in skeleton.joint_ids() {
-            let j = skeleton.joint(id);
-            if let (Some(st), Some(slot)) = (j.swing_twist(), j.rot_slot())
-                && let Some(r) = self.rotations.get_mut(slot)
-            {
-                *r = st.project(*r);
+            self.project_rotation(skeleton, id);
+        }
+    }
+
+    /// [`clamp_to_limits`](Self::clamp_to_limits) on `joints` alone (the coordinates and
+    /// rotations of the others are left as they are).
+    pub fn clamp_joints_to_limits(
+        &mut self,
+        skeleton: &Skeleton,
+        joints: impl IntoIterator<Item = JointId>,
+    ) {
+        let (lo, hi) = (skeleton.coord_lo(), skeleton.coord_hi());
+        for id in joints {
+            for c in skeleton.joint(id).coord_range() {
+                if let (Some(x), Some(l), Some(h)) = (self.coords.get_mut(c), lo.get(c), hi.get(c))
+                {
+                    *x = x.max(*l).min(*h);
+                }
             }
+            self.project_rotation(skeleton, id);
+        }
+    }
+
+    /// Projects the rotation of a free joint `id` into its swing-twist limits.
+    fn project_rotation(&mut self, skeleton: &Skeleton, id: JointId) {
+        let j = skeleton.joint(id);
+        if let (Some(st), Some(slot)) = (j.swing_twist(), j.rot_slot())
+            && let Some(r) = self.rotations.get_mut(slot)
+        {
+            *r = st.project(*r);
         }
     }
 
@@ -363,7 +401,52 @@ fn swing_twist_violations(
 
 #[cfg(test)]
 mod tests {
+    #![allow(clippy::unwrap_used)]
     use super::*;
+    use crate::skeleton::{JointDef, SkeletonBuilder};
+
+    /// Root, a free hip (rotation slot) and a limited knee hinge (0..2).
+    fn hip_knee() -> (Skeleton, JointId, JointId) {
+        let mut b = SkeletonBuilder::new("leg");
+        let root = b.add_root("pelvis", DVec3::Y).unwrap();
+        let hip = b
+            .add_joint(root, JointDef::new("hip", JointKind::Free, DVec3::ZERO))
+            .unwrap();
+        let knee = JointDef::new(
+            "knee",
+            JointKind::Hinge { axis: DVec3::X },
+            DVec3::new(0.0, -0.45, 0.0),
+        )
+        .with_limits(vec![Some(Limit::new(0.0, 2.0))]);
+        b.add_joint(hip, knee).unwrap();
+        let s = b.build().unwrap();
+        let (hip, knee) = (s.find("hip").unwrap(), s.find("knee").unwrap());
+        (s, hip, knee)
+    }
+
+    /// A step and a clamp on some joints change those as the whole-pose ones do, bit for
+    /// bit, and leave the others' bits alone (the whole-pose step renormalises them).
+    #[test]
+    fn a_step_and_a_clamp_on_some_joints_leave_the_others_alone() {
+        let (s, hip, knee) = hip_knee();
+        let mut pose = Pose::rest(&s);
+        // Not of unit length, so that a renormalisation shows.
+        let hip_rot = DQuat::from_xyzw(0.1, 0.2, 0.3, 0.9);
+        pose.rotations[s.joint(hip).rot_slot().unwrap()] = hip_rot;
+        let mut dq = vec![0.0; s.q_len()];
+        dq[s.joint(knee).q_range().start] = 2.5;
+        let (mut all, mut some) = (pose.clone(), pose.clone());
+        all.apply_tangent_step(&s, &dq, 1.0);
+        some.apply_tangent_step_to(&s, [knee], &dq, 1.0);
+        assert_eq!(all.coords(&s, knee), some.coords(&s, knee));
+        assert_eq!(some.rotation(&s, hip), hip_rot);
+        assert_ne!(all.rotation(&s, hip), hip_rot);
+        all.clamp_to_limits(&s);
+        some.clamp_joints_to_limits(&s, [knee]);
+        assert_eq!(some.coords(&s, knee), [2.0]);
+        assert_eq!(all.coords(&s, knee), some.coords(&s, knee));
+        assert_eq!(some.rotation(&s, hip), hip_rot);
+    }
 
     /// `clone_from` copies into the buffers it has (no allocation) and gives the same pose.
     #[test]
