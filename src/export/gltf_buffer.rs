@@ -41,14 +41,30 @@ impl BufferBuilder {
         bytes: &[u8],
         target: Option<Target>,
     ) -> Index<json::buffer::View> {
+        let offset = self.align();
+        self.bin.extend_from_slice(bytes);
+        self.view_of(root, offset, target)
+    }
+
+    /// Pads the buffer to a multiple of four bytes (every view's alignment); returns its
+    /// length, where the next view starts.
+    fn align(&mut self) -> usize {
         while !self.bin.len().is_multiple_of(4) {
             self.bin.push(0);
         }
-        let offset = self.bin.len();
-        self.bin.extend_from_slice(bytes);
+        self.bin.len()
+    }
+
+    /// A view of the bytes from `offset` to the buffer's end.
+    fn view_of(
+        &mut self,
+        root: &mut Root,
+        offset: usize,
+        target: Option<Target>,
+    ) -> Index<json::buffer::View> {
         root.push(json::buffer::View {
             buffer: Index::new(0),
-            byte_length: USize64::from(bytes.len()),
+            byte_length: USize64::from(self.bin.len() - offset),
             byte_offset: Some(USize64::from(offset)),
             byte_stride: None,
             name: None,
@@ -102,17 +118,25 @@ impl BufferBuilder {
         target: Option<Target>,
         with_bounds: bool,
     ) -> Index<json::Accessor> {
-        let mut bytes = Vec::with_capacity(data.len() * N * 4);
-        let mut lo = [f32::INFINITY; N];
-        let mut hi = [f32::NEG_INFINITY; N];
-        for e in data {
-            for (k, &x) in e.iter().enumerate() {
-                bytes.extend_from_slice(&x.to_le_bytes());
-                lo[k] = lo[k].min(x);
-                hi[k] = hi[k].max(x);
+        // Straight into the binary buffer, four bytes a component, no staging copy.
+        let offset = self.align();
+        self.bin.resize(offset + data.len() * N * 4, 0);
+        if let Some(out) = self.bin.get_mut(offset..) {
+            for (slot, x) in out.chunks_exact_mut(4).zip(data.iter().flatten()) {
+                slot.copy_from_slice(&x.to_le_bytes());
             }
         }
-        let view = self.view(root, &bytes, target);
+        let mut lo = [f32::INFINITY; N];
+        let mut hi = [f32::NEG_INFINITY; N];
+        if with_bounds {
+            for e in data {
+                for (k, &x) in e.iter().enumerate() {
+                    lo[k] = lo[k].min(x);
+                    hi[k] = hi[k].max(x);
+                }
+            }
+        }
+        let view = self.view_of(root, offset, target);
         let bounds = (with_bounds && !data.is_empty()).then(|| (lo.to_vec(), hi.to_vec()));
         Self::accessor(
             root,

@@ -19,13 +19,24 @@ pub fn local_trs(joint: &Joint, pose: &Pose) -> (DVec3, DQuat) {
         .rot_slot()
         .and_then(|s| pose.rotations_all().get(s).copied())
         .unwrap_or(DQuat::IDENTITY);
-    let m = joint.kind().motion(coords, rot);
-    let m_rot = match joint.kind() {
-        JointKind::Root | JointKind::Free => rot,
-        JointKind::Translational { .. } => DQuat::IDENTITY,
-        _ => DQuat::from_mat3(&m.matrix3),
+    // A root's or free joint's rotation is its quaternion as it is: its motion's matrix
+    // (`JointKind::motion`) is not needed, only the root's translation.
+    let (m_translation, m_rot) = match joint.kind() {
+        JointKind::Root => {
+            let c = |i: usize| coords.get(i).copied().unwrap_or(0.0);
+            (DVec3::new(c(0), c(1), c(2)), rot)
+        }
+        JointKind::Free => (DVec3::ZERO, rot),
+        kind => {
+            let m = kind.motion(coords, rot);
+            let m_rot = match kind {
+                JointKind::Translational { .. } => DQuat::IDENTITY,
+                _ => DQuat::from_mat3(&m.matrix3),
+            };
+            (m.translation, m_rot)
+        }
     };
-    let t = joint.offset() + joint.rest() * m.translation;
+    let t = joint.offset() + joint.rest() * m_translation;
     let r = (joint.rest() * m_rot).normalize();
     (t, r)
 }
