@@ -405,47 +405,44 @@ mod tests {
     use super::*;
     use crate::skeleton::{JointDef, SkeletonBuilder};
 
-    /// Root, a free hip (rotation slot) and a limited knee hinge (0..2).
-    fn hip_knee() -> (Skeleton, JointId, JointId) {
-        let mut b = SkeletonBuilder::new("leg");
-        let root = b.add_root("pelvis", DVec3::Y).unwrap();
-        let hip = b
-            .add_joint(root, JointDef::new("hip", JointKind::Free, DVec3::ZERO))
-            .unwrap();
-        let knee = JointDef::new(
-            "knee",
-            JointKind::Hinge { axis: DVec3::X },
-            DVec3::new(0.0, -0.45, 0.0),
-        )
-        .with_limits(vec![Some(Limit::new(0.0, 2.0))]);
-        b.add_joint(hip, knee).unwrap();
+    /// A root, a free shoulder (rotation slot) and an elbow hinge limited to `[0, 2]`.
+    fn shoulder_elbow() -> (Skeleton, JointId, JointId) {
+        let mut b = SkeletonBuilder::new("arm");
+        let mut parent = b.add_root("chest", DVec3::Y).unwrap();
+        let hinge = JointKind::Hinge { axis: DVec3::Z };
+        for def in [
+            JointDef::new("shoulder", JointKind::Free, DVec3::X),
+            JointDef::new("elbow", hinge, DVec3::X).with_limits(vec![Some(Limit::new(0.0, 2.0))]),
+        ] {
+            parent = b.add_joint(parent, def).unwrap();
+        }
         let s = b.build().unwrap();
-        let (hip, knee) = (s.find("hip").unwrap(), s.find("knee").unwrap());
-        (s, hip, knee)
+        let (shoulder, elbow) = (s.find("shoulder").unwrap(), s.find("elbow").unwrap());
+        (s, shoulder, elbow)
     }
 
     /// A step and a clamp on some joints change those as the whole-pose ones do, bit for
     /// bit, and leave the others' bits alone (the whole-pose step renormalises them).
     #[test]
     fn a_step_and_a_clamp_on_some_joints_leave_the_others_alone() {
-        let (s, hip, knee) = hip_knee();
+        let (s, shoulder, elbow) = shoulder_elbow();
         let mut pose = Pose::rest(&s);
         // Not of unit length, so that a renormalisation shows.
-        let hip_rot = DQuat::from_xyzw(0.1, 0.2, 0.3, 0.9);
-        pose.rotations[s.joint(hip).rot_slot().unwrap()] = hip_rot;
+        let shoulder_rot = DQuat::from_xyzw(0.1, 0.2, 0.3, 0.9);
+        pose.rotations[s.joint(shoulder).rot_slot().unwrap()] = shoulder_rot;
         let mut dq = vec![0.0; s.q_len()];
-        dq[s.joint(knee).q_range().start] = 2.5;
+        dq[s.joint(elbow).q_range().start] = 2.5;
         let (mut all, mut some) = (pose.clone(), pose.clone());
         all.apply_tangent_step(&s, &dq, 1.0);
-        some.apply_tangent_step_to(&s, [knee], &dq, 1.0);
-        assert_eq!(all.coords(&s, knee), some.coords(&s, knee));
-        assert_eq!(some.rotation(&s, hip), hip_rot);
-        assert_ne!(all.rotation(&s, hip), hip_rot);
+        some.apply_tangent_step_to(&s, [elbow], &dq, 1.0);
+        assert_eq!(all.coords(&s, elbow), some.coords(&s, elbow));
+        assert_eq!(some.rotation(&s, shoulder), shoulder_rot);
+        assert_ne!(all.rotation(&s, shoulder), shoulder_rot);
         all.clamp_to_limits(&s);
-        some.clamp_joints_to_limits(&s, [knee]);
-        assert_eq!(some.coords(&s, knee), [2.0]);
-        assert_eq!(all.coords(&s, knee), some.coords(&s, knee));
-        assert_eq!(some.rotation(&s, hip), hip_rot);
+        some.clamp_joints_to_limits(&s, [elbow]);
+        assert_eq!(some.coords(&s, elbow), [2.0]);
+        assert_eq!(all.coords(&s, elbow), some.coords(&s, elbow));
+        assert_eq!(some.rotation(&s, shoulder), shoulder_rot);
     }
 
     /// `clone_from` copies into the buffers it has (no allocation) and gives the same pose.
