@@ -13,8 +13,24 @@
 use glam::DVec3;
 
 use super::problem::IkProblem;
+use crate::skeleton::SwingTwist;
 
 impl IkProblem {
+    /// [`SwingTwist::active_normals`] of working quaternion `w` under its limits `st`,
+    /// remembered with the rotation they were computed for: one step asks for them up to
+    /// three times at the same rotation (the active set from the gradient, then after each
+    /// solve), and each computation is seven swing-twist decompositions.
+    pub(crate) fn limit_normals(&mut self, w: usize, st: &SwingTwist) -> [DVec3; 2] {
+        let q = self.rots[w];
+        let (at, normals) = self.rot_normals[w];
+        if at.to_array().map(f64::to_bits) == q.to_array().map(f64::to_bits) {
+            return normals;
+        }
+        let normals = st.active_normals(q);
+        self.rot_normals[w] = (q, normals);
+        normals
+    }
+
     /// Moves every limited working quaternion into its swing-twist limits.
     pub(crate) fn project_rotations(&mut self) {
         if !self.has_rot_limits {
@@ -37,8 +53,7 @@ impl IkProblem {
                 continue;
             };
             let g = DVec3::new(self.grad[d0], self.grad[d0 + 1], self.grad[d0 + 2]);
-            let normals = st.active_normals(self.rots[w]);
-            for n in normals {
+            for n in self.limit_normals(w, &st) {
                 if n != DVec3::ZERO && g.dot(n) > 0.0 {
                     any |= add_normal(&mut self.rot_active[w], n);
                 }
@@ -59,7 +74,7 @@ impl IkProblem {
             if s == DVec3::ZERO {
                 continue;
             }
-            for n in st.active_normals(self.rots[w]) {
+            for n in self.limit_normals(w, &st) {
                 if n != DVec3::ZERO && s.dot(n) > 1e-15 * s.length() {
                     any |= add_normal(&mut self.rot_active[w], n);
                 }
@@ -120,11 +135,7 @@ impl IkProblem {
                 continue;
             };
             let g = DVec3::new(self.grad[d0], self.grad[d0 + 1], self.grad[d0 + 2]);
-            if st
-                .active_normals(self.rots[w])
-                .iter()
-                .any(|n| g.dot(*n) > tiny)
-            {
+            if self.limit_normals(w, &st).iter().any(|n| g.dot(*n) > tiny) {
                 return true;
             }
         }

@@ -34,28 +34,129 @@ pub(crate) fn normal_matrix(jac: &[f64], m: usize, col_scale: Option<&[f64]>, ma
     }
 }
 
+/// The last `J Jᵀ` that [`normal_matrix_reusing`] formed and the Jacobian it was formed
+/// from, kept by the problem across the solves of one step.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct GramCache {
+    jac: Vec<f64>,
+    gram: Vec<f64>,
+    /// Corrections applied since the last full product (bounded, so rounding cannot pile up).
+    reused: usize,
+}
+
+/// Most corrections of a cached product before it is formed afresh.
+const MAX_REUSE: usize = 4;
+
+/// [`normal_matrix`] (unscaled), reusing the product of the previous call when `jac` differs
+/// from that call's Jacobian in at most a quarter of its columns: the active set solves a
+/// step again after zeroing the columns of the DOF it locked (and projecting the free
+/// joints' columns off their limit normals), so `J' J'ᵀ = J Jᵀ + Σ (c'c'ᵀ - ccᵀ)` over the
+/// changed columns costs `O(k m²)` instead of the whole product. Equal to the fresh product
+/// up to rounding (each entry within a few ulps of its largest term).
+pub(crate) fn normal_matrix_reusing(jac: &[f64], m: usize, cache: &mut GramCache, mat: &mut [f64]) {
+    let n = jac.len().checked_div(m).unwrap_or(0);
+    if m > 0
+        && cache.jac.len() == jac.len()
+        && cache.gram.len() == m * m
+        && cache.reused < MAX_REUSE
+    {
+        // Stops counting past the limit: a new Jacobian differs in its first columns.
+        let changed = jac
+            .chunks_exact(m)
+            .zip(cache.jac.chunks_exact(m))
+            .filter(|(a, b)| a != b)
+            .take(n / 4 + 1)
+            .count();
+        if changed <= n / 4 {
+            for (new, old) in jac.chunks_exact(m).zip(cache.jac.chunks_exact_mut(m)) {
+                if new == old {
+                    continue;
+                }
+                for r in 0..m {
+                    let (a, b) = (new[r], old[r]);
+                    if a == 0.0 && b == 0.0 {
+                        continue;
+                    }
+                    let row = &mut cache.gram[r * m + r..(r + 1) * m];
+                    for ((x, v), w) in row.iter_mut().zip(&new[r..]).zip(&old[r..]) {
+                        *x += a * v - b * w;
+                    }
+                }
+                old.copy_from_slice(new);
+            }
+            for r in 0..m {
+                for c in 0..r {
+                    cache.gram[r * m + c] = cache.gram[c * m + r];
+                }
+            }
+            cache.reused += 1;
+            mat[..m * m].copy_from_slice(&cache.gram);
+            return;
+        }
+    }
+    normal_matrix(jac, m, None, mat);
+    cache.jac.clear();
+    cache.jac.extend_from_slice(jac);
+    cache.gram.clear();
+    cache.gram.extend_from_slice(&mat[..m * m]);
+    cache.reused = 0;
+}
+
 /// Factorises the symmetric positive-definite row-major `m x m` matrix in place into its
-/// lower Cholesky factor `L` (`A = L Lᵀ`, Golub & Van Loan, *Matrix Computations*, §4.2).
-/// Returns `false` if a pivot is not positive (the matrix is not positive definite).
+/// lower Cholesky factor `L` (`A = L Lᵀ`, Golub & Van Loan, *Matrix Computations*, §4.2),
+/// written to the lower triangle; `A` is read from the upper triangle, which is left
+/// holding `Lᵀ`. Returns `false` if a pivot is not positive (the matrix is not positive
+/// definite).
+///
+/// Row `j` of `Lᵀ` is `(A[j][c] - Σ_{k<j} Lᵀ[k][j] Lᵀ[k][c]) / l_jj` for `c >= j` (the pivot
+/// `l_jj` the square root of the `c = j` entry): the rows `k` above are contiguous, so four
+/// entries `c` are summed at a time in registers ([`cholesky_row`]). Each entry receives its
+/// subtractions in ascending `k` and one division, so the factor is bit for bit that of the
+/// textbook's left-looking dot products.
 pub(crate) fn cholesky(mat: &mut [f64], m: usize) -> bool {
     for j in 0..m {
-        // Slices, not indices (no bounds checks), subtracting in the textbook's order so the
-        // rounding is that of the sequential loop.
-        let row_j = &mat[j * m..j * m + j];
-        let d = row_j.iter().fold(mat[j * m + j], |d, v| d - v * v);
-        if !(d > 0.0) || !d.is_finite() {
+        let (above, rest) = mat.split_at_mut(j * m);
+        if !cholesky_row(above, &mut rest[..m], m, j) {
             return false;
         }
-        let l = d.sqrt();
-        mat[j * m + j] = l;
-        for i in j + 1..m {
-            let (head, tail) = mat.split_at_mut(i * m);
-            let row_j = &head[j * m..j * m + j];
-            let s = tail[..j]
-                .iter()
-                .zip(row_j)
-                .fold(tail[j], |s, (a, b)| s - a * b);
-            tail[j] = s / l;
+        let (row, below) = rest.split_at_mut(m);
+        for (dst, u) in below.chunks_exact_mut(m).zip(&row[j + 1..]) {
+            dst[j] = *u;
+        }
+    }
+    true
+}
+
+/// Row `j` of [`cholesky`]'s `Lᵀ` into `row` (entries `j..m`), from the rows `above` (`j`
+/// rows of `m`, upper triangles already factored): the pivot, then single entries until a
+/// multiple of four is left, then four at a time. Returns `false` if the pivot is not
+/// positive.
+fn cholesky_row(above: &[f64], row: &mut [f64], m: usize, j: usize) -> bool {
+    let sum = |c: usize, x: f64| above.chunks_exact(m).fold(x, |s, u| s - u[j] * u[c]);
+    let d = sum(j, row[j]);
+    if !(d > 0.0) || !d.is_finite() {
+        return false;
+    }
+    let l = d.sqrt();
+    row[j] = l;
+    let c = j + 1;
+    let singles = (m - c) % 4;
+    for c in c..c + singles {
+        row[c] = sum(c, row[c]) / l;
+    }
+    let c = c + singles;
+    for (q, quad) in row[c..].chunks_exact_mut(4).enumerate() {
+        let c = c + 4 * q;
+        let mut x = [quad[0], quad[1], quad[2], quad[3]];
+        for u in above.chunks_exact(m) {
+            let (a, v) = (u[j], &u[c..c + 4]);
+            x[0] -= a * v[0];
+            x[1] -= a * v[1];
+            x[2] -= a * v[2];
+            x[3] -= a * v[3];
+        }
+        for (out, x) in quad.iter_mut().zip(x) {
+            *out = x / l;
         }
     }
     true
@@ -120,6 +221,120 @@ mod tests {
             let s: f64 = (0..3).map(|c| a0[r * 3 + c] * y[c]).sum();
             assert!((s - b[r]).abs() < 1e-12);
         }
+    }
+
+    /// The grouped product and the right-looking factor give the textbook loops' numbers bit
+    /// for bit, on a tree-shaped Jacobian (columns on row spans, some exact zeros inside a
+    /// span, spans repeated and longer than a group) with and without column scales.
+    #[test]
+    fn grouped_product_and_factor_equal_the_textbook_loops_bit_for_bit() {
+        let m = 15;
+        let spans = [(0, 15), (0, 15), (9, 15), (0, 6), (6, 9), (9, 15), (3, 12)];
+        let n = 40;
+        let mut jac = vec![0.0; m * n];
+        for d in 0..n {
+            let (a, b) = spans[(d / 3) % spans.len()];
+            for r in a..b {
+                if (d + r) % 7 != 3 || r == a || r + 1 == b {
+                    jac[d * m + r] = ((d * 11 + r * 5) as f64 * 0.61).sin();
+                }
+            }
+        }
+        let scales: Vec<f64> = (0..n).map(|d| 1.0 + 0.1 * d as f64).collect();
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        for col_scale in [None, Some(&scales[..])] {
+            let mut want = vec![0.0; m * m];
+            for (d, col) in jac.chunks_exact(m).enumerate() {
+                let s = col_scale.map_or(1.0, |w| w[d]);
+                for r in 0..m {
+                    if col[r] != 0.0 {
+                        for c in r..m {
+                            want[r * m + c] += col[r] * s * col[c];
+                        }
+                    }
+                }
+            }
+            for r in 0..m {
+                for c in 0..r {
+                    want[r * m + c] = want[c * m + r];
+                }
+            }
+            let mut got = vec![0.0; m * m];
+            normal_matrix(&jac, m, col_scale, &mut got);
+            assert_eq!(bits(&got), bits(&want));
+            for lambda2 in [1e-3, 0.0, -5.0] {
+                let mut a = want.clone();
+                for i in 0..m {
+                    a[i * m + i] += lambda2;
+                }
+                // Left-looking dot products (Golub & Van Loan, Algorithm 4.2.1).
+                let mut l = a.clone();
+                let mut ok = true;
+                'outer: for j in 0..m {
+                    let mut d = l[j * m + j];
+                    for k in 0..j {
+                        d -= l[j * m + k] * l[j * m + k];
+                    }
+                    if !(d > 0.0) {
+                        ok = false;
+                        break 'outer;
+                    }
+                    l[j * m + j] = d.sqrt();
+                    for i in j + 1..m {
+                        let mut s = l[i * m + j];
+                        for k in 0..j {
+                            s -= l[i * m + k] * l[j * m + k];
+                        }
+                        l[i * m + j] = s / l[j * m + j];
+                    }
+                }
+                assert_eq!(cholesky(&mut a, m), ok, "lambda2 {lambda2}");
+                if ok {
+                    let lower = |v: &[f64]| {
+                        (0..m)
+                            .flat_map(|i| (0..=i).map(move |j| v[i * m + j].to_bits()))
+                            .collect::<Vec<_>>()
+                    };
+                    assert_eq!(lower(&a), lower(&l), "lambda2 {lambda2}");
+                }
+            }
+        }
+    }
+
+    /// A product reused after some columns were zeroed or changed equals the fresh one to
+    /// rounding, and a new Jacobian is formed afresh.
+    #[test]
+    fn reused_product_follows_changed_columns() {
+        let (m, n) = (6, 12);
+        let mut jac: Vec<f64> = (0..m * n).map(|i| ((i * 7) as f64 * 0.43).sin()).collect();
+        let mut cache = GramCache::default();
+        let (mut got, mut want) = (vec![0.0; m * m], vec![0.0; m * m]);
+        normal_matrix_reusing(&jac, m, &mut cache, &mut got);
+        normal_matrix(&jac, m, None, &mut want);
+        assert_eq!(got, want);
+        // The active set zeroes two columns and changes a third.
+        jac[3 * m..4 * m].fill(0.0);
+        jac[7 * m..8 * m].fill(0.0);
+        jac[5 * m + 2] = 0.5;
+        normal_matrix_reusing(&jac, m, &mut cache, &mut got);
+        assert_eq!(cache.reused, 1);
+        normal_matrix(&jac, m, None, &mut want);
+        for (g, w) in got.iter().zip(&want) {
+            assert!((g - w).abs() < 1e-14, "{g} vs {w}");
+        }
+        for r in 0..m {
+            for c in 0..m {
+                assert_eq!(got[r * m + c], got[c * m + r]);
+            }
+        }
+        // Every column new: the product is formed afresh, bit for bit.
+        for v in &mut jac {
+            *v = *v * 0.9 + 0.01;
+        }
+        normal_matrix_reusing(&jac, m, &mut cache, &mut got);
+        assert_eq!(cache.reused, 0);
+        normal_matrix(&jac, m, None, &mut want);
+        assert_eq!(got, want);
     }
 
     #[test]

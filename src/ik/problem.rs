@@ -147,6 +147,8 @@ pub struct IkProblem {
     pub(crate) locked: Vec<bool>,
     /// `rows x rows` scratch (normal matrix / its Cholesky factor) and two `rows` vectors.
     pub(crate) mat: Vec<f64>,
+    /// The last `J Jᵀ` of the damped least-squares step (`ik/linalg.rs`).
+    pub(crate) gram: super::linalg::GramCache,
     pub(crate) y: Vec<f64>,
     pub(crate) tmp: Vec<f64>,
     pub(crate) rot_step: Vec<DVec3>,
@@ -155,6 +157,9 @@ pub struct IkProblem {
     /// Per working quaternion: the outward normals (local tangent space, orthonormal, zero
     /// when unused) of the swing-twist limits active in this iteration.
     pub(crate) rot_active: Vec<[DVec3; 2]>,
+    /// Per working quaternion: the last rotation whose limit normals were computed, and
+    /// those normals (`ik/limits.rs`, [`IkProblem::limit_normals`]).
+    pub(crate) rot_normals: Vec<(DQuat, [DVec3; 2])>,
     /// Whether any working quaternion has swing-twist limits.
     pub(crate) has_rot_limits: bool,
     /// When an iterative solve gives up early ([`Cancel`](super::Cancel)); never by default.
@@ -240,11 +245,13 @@ impl IkProblem {
             grad: vec![0.0; n],
             locked: vec![false; n],
             mat: vec![0.0; rows * rows],
+            gram: super::linalg::GramCache::default(),
             y: vec![0.0; rows],
             tmp: vec![0.0; rows.max(n)],
             rot_step: vec![DVec3::ZERO; n_rot],
             rot_limits,
             rot_active: vec![[DVec3::ZERO; 2]; n_rot],
+            rot_normals: vec![(DQuat::NAN, [DVec3::ZERO; 2]); n_rot],
             has_rot_limits,
             cancel: super::Cancel::never(),
         })
