@@ -12,7 +12,7 @@
 
 use super::iterate::{Budget, StepRule, run};
 use super::linalg::{
-    cholesky, cholesky_solve, damped_solve_fixed, j_times, jt_times, normal_matrix_reusing,
+    cholesky, cholesky_solve, damped_solve_fixed, j_times, jt_times, normal_matrix,
 };
 use super::problem::{Eval, IkProblem};
 use super::{IkError, IkReport, IkSolver};
@@ -240,13 +240,13 @@ impl StepRule for DlsRule {
 
 /// `p.y = (J Jᵀ + λ² I)⁻¹ e` for any row count, the factor left in `p.mat`.
 fn general_solve(p: &mut IkProblem, m: usize, lambda2: f64, l2: f64) -> bool {
-    normal_matrix_reusing(&p.jac, m, &mut p.gram, &mut p.mat);
+    normal_matrix(&p.jac, m, None, &mut p.mat);
     for i in 0..m {
         p.mat[i * m + i] += lambda2;
     }
     if !cholesky(&mut p.mat, m) {
         // Singular without damping (λ = 0 at a singularity): damp minimally and retry.
-        normal_matrix_reusing(&p.jac, m, &mut p.gram, &mut p.mat);
+        normal_matrix(&p.jac, m, None, &mut p.mat);
         for i in 0..m {
             p.mat[i * m + i] += lambda2 + 1e-10 * l2;
         }

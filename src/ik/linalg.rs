@@ -34,74 +34,6 @@ pub(crate) fn normal_matrix(jac: &[f64], m: usize, col_scale: Option<&[f64]>, ma
     }
 }
 
-/// The last `J Jᵀ` that [`normal_matrix_reusing`] formed and the Jacobian it was formed
-/// from, kept by the problem across the solves of one step.
-#[derive(Debug, Clone, Default)]
-pub(crate) struct GramCache {
-    jac: Vec<f64>,
-    gram: Vec<f64>,
-    /// Corrections applied since the last full product (bounded, so rounding cannot pile up).
-    reused: usize,
-}
-
-/// Most corrections of a cached product before it is formed afresh.
-const MAX_REUSE: usize = 4;
-
-/// [`normal_matrix`] (unscaled), reusing the product of the previous call when `jac` differs
-/// from that call's Jacobian in at most a quarter of its columns: the active set solves a
-/// step again after zeroing the columns of the DOF it locked (and projecting the free
-/// joints' columns off their limit normals), so `J' J'ᵀ = J Jᵀ + Σ (c'c'ᵀ - ccᵀ)` over the
-/// changed columns costs `O(k m²)` instead of the whole product. Equal to the fresh product
-/// up to rounding (each entry within a few ulps of its largest term).
-pub(crate) fn normal_matrix_reusing(jac: &[f64], m: usize, cache: &mut GramCache, mat: &mut [f64]) {
-    let n = jac.len().checked_div(m).unwrap_or(0);
-    if m > 0
-        && cache.jac.len() == jac.len()
-        && cache.gram.len() == m * m
-        && cache.reused < MAX_REUSE
-    {
-        // Stops counting past the limit: a new Jacobian differs in its first columns.
-        let changed = jac
-            .chunks_exact(m)
-            .zip(cache.jac.chunks_exact(m))
-            .filter(|(a, b)| a != b)
-            .take(n / 4 + 1)
-            .count();
-        if changed <= n / 4 {
-            for (new, old) in jac.chunks_exact(m).zip(cache.jac.chunks_exact_mut(m)) {
-                if new == old {
-                    continue;
-                }
-                for r in 0..m {
-                    let (a, b) = (new[r], old[r]);
-                    if a == 0.0 && b == 0.0 {
-                        continue;
-                    }
-                    let row = &mut cache.gram[r * m + r..(r + 1) * m];
-                    for ((x, v), w) in row.iter_mut().zip(&new[r..]).zip(&old[r..]) {
-                        *x += a * v - b * w;
-                    }
-                }
-                old.copy_from_slice(new);
-            }
-            for r in 0..m {
-                for c in 0..r {
-                    cache.gram[r * m + c] = cache.gram[c * m + r];
-                }
-            }
-            cache.reused += 1;
-            mat[..m * m].copy_from_slice(&cache.gram);
-            return;
-        }
-    }
-    normal_matrix(jac, m, None, mat);
-    cache.jac.clear();
-    cache.jac.extend_from_slice(jac);
-    cache.gram.clear();
-    cache.gram.extend_from_slice(&mat[..m * m]);
-    cache.reused = 0;
-}
-
 /// Factorises the symmetric positive-definite row-major `m x m` matrix in place into its
 /// lower Cholesky factor `L` (`A = L Lᵀ`, Golub & Van Loan, *Matrix Computations*, §4.2),
 /// written to the lower triangle; `A` is read from the upper triangle, which is left
@@ -299,42 +231,6 @@ mod tests {
                 }
             }
         }
-    }
-
-    /// A product reused after some columns were zeroed or changed equals the fresh one to
-    /// rounding, and a new Jacobian is formed afresh.
-    #[test]
-    fn reused_product_follows_changed_columns() {
-        let (m, n) = (6, 12);
-        let mut jac: Vec<f64> = (0..m * n).map(|i| ((i * 7) as f64 * 0.43).sin()).collect();
-        let mut cache = GramCache::default();
-        let (mut got, mut want) = (vec![0.0; m * m], vec![0.0; m * m]);
-        normal_matrix_reusing(&jac, m, &mut cache, &mut got);
-        normal_matrix(&jac, m, None, &mut want);
-        assert_eq!(got, want);
-        // The active set zeroes two columns and changes a third.
-        jac[3 * m..4 * m].fill(0.0);
-        jac[7 * m..8 * m].fill(0.0);
-        jac[5 * m + 2] = 0.5;
-        normal_matrix_reusing(&jac, m, &mut cache, &mut got);
-        assert_eq!(cache.reused, 1);
-        normal_matrix(&jac, m, None, &mut want);
-        for (g, w) in got.iter().zip(&want) {
-            assert!((g - w).abs() < 1e-14, "{g} vs {w}");
-        }
-        for r in 0..m {
-            for c in 0..m {
-                assert_eq!(got[r * m + c], got[c * m + r]);
-            }
-        }
-        // Every column new: the product is formed afresh, bit for bit.
-        for v in &mut jac {
-            *v = *v * 0.9 + 0.01;
-        }
-        normal_matrix_reusing(&jac, m, &mut cache, &mut got);
-        assert_eq!(cache.reused, 0);
-        normal_matrix(&jac, m, None, &mut want);
-        assert_eq!(got, want);
     }
 
     #[test]

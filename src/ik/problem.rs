@@ -147,8 +147,6 @@ pub struct IkProblem {
     pub(crate) locked: Vec<bool>,
     /// `rows x rows` scratch (normal matrix / its Cholesky factor) and two `rows` vectors.
     pub(crate) mat: Vec<f64>,
-    /// The last `J Jᵀ` of the damped least-squares step (`ik/linalg.rs`).
-    pub(crate) gram: super::linalg::GramCache,
     pub(crate) y: Vec<f64>,
     pub(crate) tmp: Vec<f64>,
     pub(crate) rot_step: Vec<DVec3>,
@@ -245,7 +243,6 @@ impl IkProblem {
             grad: vec![0.0; n],
             locked: vec![false; n],
             mat: vec![0.0; rows * rows],
-            gram: super::linalg::GramCache::default(),
             y: vec![0.0; rows],
             tmp: vec![0.0; rows.max(n)],
             rot_step: vec![DVec3::ZERO; n_rot],
