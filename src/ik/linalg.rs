@@ -94,7 +94,8 @@ fn cholesky_row(above: &[f64], row: &mut [f64], m: usize, j: usize) -> bool {
     true
 }
 
-/// Solves `L Lᵀ y = b` in place (`y` holds `b` on entry), with `l` from [`cholesky`].
+/// Solves `L Lᵀ y = b` in place (`y` holds `b` on entry), with `l` from [`cholesky`] or
+/// [`damped_solve_fixed`]'s factor: `L` in the lower triangle, `Lᵀ` in the upper.
 pub(crate) fn cholesky_solve(l: &[f64], m: usize, y: &mut [f64]) {
     for i in 0..m {
         let s = l[i * m..i * m + i]
@@ -103,11 +104,12 @@ pub(crate) fn cholesky_solve(l: &[f64], m: usize, y: &mut [f64]) {
             .fold(y[i], |s, (a, b)| s - a * b);
         y[i] = s / l[i * m + i];
     }
+    // Lᵀ's rows are the upper triangle (both factorisations leave it there): contiguous.
     for i in (0..m).rev() {
-        let mut s = y[i];
-        for k in i + 1..m {
-            s -= l[k * m + i] * y[k];
-        }
+        let s = l[i * m + i + 1..(i + 1) * m]
+            .iter()
+            .zip(&y[i + 1..m])
+            .fold(y[i], |s, (a, b)| s - a * b);
         y[i] = s / l[i * m + i];
     }
 }
@@ -253,8 +255,9 @@ mod tests {
 
 /// The damped least-squares core for a fixed row count `M` (3 or 6) on stack arrays:
 /// `y = (J Jᵀ + λ² I)⁻¹ e` by Cholesky, for the column-major `M x n` `jac`. With `factor`,
-/// the factor is also written there (row-major `M x M`) for a later solve (the null-space
-/// step). Returns `false` if the matrix is not positive definite.
+/// the factor is also written there (row-major `M x M`, `L` below the diagonal and `Lᵀ`
+/// above, as [`cholesky`] leaves it) for a later [`cholesky_solve`] (the null-space step).
+/// Returns `false` if the matrix is not positive definite.
 pub(crate) fn damped_solve_fixed<const M: usize>(
     jac: &[f64],
     err: &[f64],
@@ -317,7 +320,7 @@ pub(crate) fn damped_solve_fixed<const M: usize>(
     if let Some(factor) = factor {
         for r in 0..M {
             for c in 0..M {
-                factor[r * M + c] = if c <= r { a[r][c] } else { 0.0 };
+                factor[r * M + c] = if c <= r { a[r][c] } else { a[c][r] };
             }
         }
     }
