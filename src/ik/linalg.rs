@@ -35,33 +35,67 @@ pub(crate) fn normal_matrix(jac: &[f64], m: usize, col_scale: Option<&[f64]>, ma
 }
 
 /// Factorises the symmetric positive-definite row-major `m x m` matrix in place into its
-/// lower Cholesky factor `L` (`A = L Lᵀ`, Golub & Van Loan, *Matrix Computations*, §4.2).
-/// Returns `false` if a pivot is not positive (the matrix is not positive definite).
+/// lower Cholesky factor `L` (`A = L Lᵀ`, Golub & Van Loan, *Matrix Computations*, §4.2),
+/// written to the lower triangle; `A` is read from the upper triangle, which is left
+/// holding `Lᵀ`. Returns `false` if a pivot is not positive (the matrix is not positive
+/// definite).
+///
+/// Row `j` of `Lᵀ` is `(A[j][c] - Σ_{k<j} Lᵀ[k][j] Lᵀ[k][c]) / l_jj` for `c >= j` (the pivot
+/// `l_jj` the square root of the `c = j` entry): the rows `k` above are contiguous, so four
+/// entries `c` are summed at a time in registers ([`cholesky_row`]). Each entry receives its
+/// subtractions in ascending `k` and one division, so the factor is bit for bit that of the
+/// textbook's left-looking dot products.
 pub(crate) fn cholesky(mat: &mut [f64], m: usize) -> bool {
     for j in 0..m {
-        // Slices, not indices (no bounds checks), subtracting in the textbook's order so the
-        // rounding is that of the sequential loop.
-        let row_j = &mat[j * m..j * m + j];
-        let d = row_j.iter().fold(mat[j * m + j], |d, v| d - v * v);
-        if !(d > 0.0) || !d.is_finite() {
+        let (above, rest) = mat.split_at_mut(j * m);
+        if !cholesky_row(above, &mut rest[..m], m, j) {
             return false;
         }
-        let l = d.sqrt();
-        mat[j * m + j] = l;
-        for i in j + 1..m {
-            let (head, tail) = mat.split_at_mut(i * m);
-            let row_j = &head[j * m..j * m + j];
-            let s = tail[..j]
-                .iter()
-                .zip(row_j)
-                .fold(tail[j], |s, (a, b)| s - a * b);
-            tail[j] = s / l;
+        let (row, below) = rest.split_at_mut(m);
+        for (dst, u) in below.chunks_exact_mut(m).zip(&row[j + 1..]) {
+            dst[j] = *u;
         }
     }
     true
 }
 
-/// Solves `L Lᵀ y = b` in place (`y` holds `b` on entry), with `l` from [`cholesky`].
+/// Row `j` of [`cholesky`]'s `Lᵀ` into `row` (entries `j..m`), from the rows `above` (`j`
+/// rows of `m`, upper triangles already factored): the pivot, then single entries until a
+/// multiple of four is left, then four at a time. Returns `false` if the pivot is not
+/// positive.
+fn cholesky_row(above: &[f64], row: &mut [f64], m: usize, j: usize) -> bool {
+    let sum = |c: usize, x: f64| above.chunks_exact(m).fold(x, |s, u| s - u[j] * u[c]);
+    let d = sum(j, row[j]);
+    if !(d > 0.0) || !d.is_finite() {
+        return false;
+    }
+    let l = d.sqrt();
+    row[j] = l;
+    let c = j + 1;
+    let singles = (m - c) % 4;
+    for c in c..c + singles {
+        row[c] = sum(c, row[c]) / l;
+    }
+    let c = c + singles;
+    for (q, quad) in row[c..].chunks_exact_mut(4).enumerate() {
+        let c = c + 4 * q;
+        let mut x = [quad[0], quad[1], quad[2], quad[3]];
+        for u in above.chunks_exact(m) {
+            let (a, v) = (u[j], &u[c..c + 4]);
+            x[0] -= a * v[0];
+            x[1] -= a * v[1];
+            x[2] -= a * v[2];
+            x[3] -= a * v[3];
+        }
+        for (out, x) in quad.iter_mut().zip(x) {
+            *out = x / l;
+        }
+    }
+    true
+}
+
+/// Solves `L Lᵀ y = b` in place (`y` holds `b` on entry), with `l` from [`cholesky`] or
+/// [`damped_solve_fixed`]'s factor: `L` in the lower triangle, `Lᵀ` in the upper.
 pub(crate) fn cholesky_solve(l: &[f64], m: usize, y: &mut [f64]) {
     for i in 0..m {
         let s = l[i * m..i * m + i]
@@ -70,11 +104,12 @@ pub(crate) fn cholesky_solve(l: &[f64], m: usize, y: &mut [f64]) {
             .fold(y[i], |s, (a, b)| s - a * b);
         y[i] = s / l[i * m + i];
     }
+    // Lᵀ's rows are the upper triangle (both factorisations leave it there): contiguous.
     for i in (0..m).rev() {
-        let mut s = y[i];
-        for k in i + 1..m {
-            s -= l[k * m + i] * y[k];
-        }
+        let s = l[i * m + i + 1..(i + 1) * m]
+            .iter()
+            .zip(&y[i + 1..m])
+            .fold(y[i], |s, (a, b)| s - a * b);
         y[i] = s / l[i * m + i];
     }
 }
@@ -122,6 +157,84 @@ mod tests {
         }
     }
 
+    /// The grouped product and the right-looking factor give the textbook loops' numbers bit
+    /// for bit, on a tree-shaped Jacobian (columns on row spans, some exact zeros inside a
+    /// span, spans repeated and longer than a group) with and without column scales.
+    #[test]
+    fn grouped_product_and_factor_equal_the_textbook_loops_bit_for_bit() {
+        let m = 15;
+        let spans = [(0, 15), (0, 15), (9, 15), (0, 6), (6, 9), (9, 15), (3, 12)];
+        let n = 40;
+        let mut jac = vec![0.0; m * n];
+        for d in 0..n {
+            let (a, b) = spans[(d / 3) % spans.len()];
+            for r in a..b {
+                if (d + r) % 7 != 3 || r == a || r + 1 == b {
+                    jac[d * m + r] = ((d * 11 + r * 5) as f64 * 0.61).sin();
+                }
+            }
+        }
+        let scales: Vec<f64> = (0..n).map(|d| 1.0 + 0.1 * d as f64).collect();
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        for col_scale in [None, Some(&scales[..])] {
+            let mut want = vec![0.0; m * m];
+            for (d, col) in jac.chunks_exact(m).enumerate() {
+                let s = col_scale.map_or(1.0, |w| w[d]);
+                for r in 0..m {
+                    if col[r] != 0.0 {
+                        for c in r..m {
+                            want[r * m + c] += col[r] * s * col[c];
+                        }
+                    }
+                }
+            }
+            for r in 0..m {
+                for c in 0..r {
+                    want[r * m + c] = want[c * m + r];
+                }
+            }
+            let mut got = vec![0.0; m * m];
+            normal_matrix(&jac, m, col_scale, &mut got);
+            assert_eq!(bits(&got), bits(&want));
+            for lambda2 in [1e-3, 0.0, -5.0] {
+                let mut a = want.clone();
+                for i in 0..m {
+                    a[i * m + i] += lambda2;
+                }
+                // Left-looking dot products (Golub & Van Loan, Algorithm 4.2.1).
+                let mut l = a.clone();
+                let mut ok = true;
+                'outer: for j in 0..m {
+                    let mut d = l[j * m + j];
+                    for k in 0..j {
+                        d -= l[j * m + k] * l[j * m + k];
+                    }
+                    if !(d > 0.0) {
+                        ok = false;
+                        break 'outer;
+                    }
+                    l[j * m + j] = d.sqrt();
+                    for i in j + 1..m {
+                        let mut s = l[i * m + j];
+                        for k in 0..j {
+                            s -= l[i * m + k] * l[j * m + k];
+                        }
+                        l[i * m + j] = s / l[j * m + j];
+                    }
+                }
+                assert_eq!(cholesky(&mut a, m), ok, "lambda2 {lambda2}");
+                if ok {
+                    let lower = |v: &[f64]| {
+                        (0..m)
+                            .flat_map(|i| (0..=i).map(move |j| v[i * m + j].to_bits()))
+                            .collect::<Vec<_>>()
+                    };
+                    assert_eq!(lower(&a), lower(&l), "lambda2 {lambda2}");
+                }
+            }
+        }
+    }
+
     #[test]
     fn cholesky_rejects_singular() {
         let mut a = [1.0, 1.0, 1.0, 1.0];
@@ -142,8 +255,9 @@ mod tests {
 
 /// The damped least-squares core for a fixed row count `M` (3 or 6) on stack arrays:
 /// `y = (J Jᵀ + λ² I)⁻¹ e` by Cholesky, for the column-major `M x n` `jac`. With `factor`,
-/// the factor is also written there (row-major `M x M`) for a later solve (the null-space
-/// step). Returns `false` if the matrix is not positive definite.
+/// the factor is also written there (row-major `M x M`, `L` below the diagonal and `Lᵀ`
+/// above, as [`cholesky`] leaves it) for a later [`cholesky_solve`] (the null-space step).
+/// Returns `false` if the matrix is not positive definite.
 pub(crate) fn damped_solve_fixed<const M: usize>(
     jac: &[f64],
     err: &[f64],
@@ -206,7 +320,7 @@ pub(crate) fn damped_solve_fixed<const M: usize>(
     if let Some(factor) = factor {
         for r in 0..M {
             for c in 0..M {
-                factor[r * M + c] = if c <= r { a[r][c] } else { 0.0 };
+                factor[r * M + c] = if c <= r { a[r][c] } else { a[c][r] };
             }
         }
     }

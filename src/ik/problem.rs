@@ -155,6 +155,9 @@ pub struct IkProblem {
     /// Per working quaternion: the outward normals (local tangent space, orthonormal, zero
     /// when unused) of the swing-twist limits active in this iteration.
     pub(crate) rot_active: Vec<[DVec3; 2]>,
+    /// Per working quaternion: the last rotation whose limit normals were computed, and
+    /// those normals (`ik/limits.rs`, [`IkProblem::limit_normals`]).
+    pub(crate) rot_normals: Vec<(DQuat, [DVec3; 2])>,
     /// Whether any working quaternion has swing-twist limits.
     pub(crate) has_rot_limits: bool,
     /// When an iterative solve gives up early ([`Cancel`](super::Cancel)); never by default.
@@ -245,6 +248,7 @@ impl IkProblem {
             rot_step: vec![DVec3::ZERO; n_rot],
             rot_limits,
             rot_active: vec![[DVec3::ZERO; 2]; n_rot],
+            rot_normals: vec![(DQuat::NAN, [DVec3::ZERO; 2]); n_rot],
             has_rot_limits,
             cancel: super::Cancel::never(),
         })
