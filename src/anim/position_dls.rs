@@ -101,9 +101,6 @@ pub struct PositionDls {
     probe: Option<Pose>,
     /// The previous frame's interpolated pose and solution, for the warm start.
     last: Option<(Pose, Pose)>,
-    /// The same of the frame before it: with both, the warm start extrapolates the
-    /// correction linearly.
-    before_last: Option<(Pose, Pose)>,
     /// Pose `q` index of every column.
     columns: Vec<usize>,
     /// Joints carrying goals, with their first column.
@@ -158,7 +155,6 @@ impl Default for PositionDls {
             backup: None,
             probe: None,
             last: None,
-            before_last: None,
             columns: Vec::new(),
             chain: Vec::new(),
             chain_ids: Vec::new(),
@@ -468,18 +464,19 @@ impl PositionDls {
         }
     }
 
-    /// Adds the correction this frame is predicted to need to `pose`, for the joints of the
-    /// chain: the previous frame's (solution relative to its interpolated pose), or, with the
-    /// frame before it too, the two extrapolated linearly, `2 c₁ − c₂` (for a rotation
-    /// `δ₁ (δ₂⁻¹ δ₁)`, `δ = a⁻¹ b`). The correction of a held foot changes smoothly from
-    /// frame to frame, so the prediction is off by its second difference (`O(h²)` at frame
-    /// step `h`, against `O(h)` for the previous correction alone), and most frames then need
-    /// a single step to settle.
+    /// Adds the previous frame's correction (its solution relative to its interpolated
+    /// pose) to `pose`, for the joints of the chain. The correction of a held foot changes
+    /// smoothly from frame to frame, so the start is off by its first difference.
+    ///
+    /// Not extrapolated from the two frames before (`2 c₁ − c₂`): that start lands nearer
+    /// the goals but farther along the solution set from the nearest reaching pose, and on
+    /// `scripts/lean_balance.kin` the solves then stalled (`STALL_RATIO`) with the pins
+    /// 2.2e-5 m off instead of 1.3e-6 m: the warm start must change iteration counts, not
+    /// answers.
     fn apply_warm_start(&self, skeleton: &Skeleton, pose: &mut Pose) {
         let Some((last_ref, last_sol)) = self.last.as_ref().filter(|_| self.warm_start) else {
             return;
         };
-        let before = self.before_last.as_ref();
         for &(id, _) in &self.chain {
             let range = skeleton.joint(id).coord_range();
             let coords = pose.coords_all_mut();
@@ -489,13 +486,7 @@ impl PositionDls {
                     last_ref.coords_all().get(c),
                     last_sol.coords_all().get(c),
                 ) {
-                    let c1 = b - a;
-                    *x += match before
-                        .and_then(|(r, s)| Some(s.coords_all().get(c)? - r.coords_all().get(c)?))
-                    {
-                        Some(c2) => c1 + (c1 - c2),
-                        None => c1,
-                    };
+                    *x += b - a;
                 }
             }
             if let Some(slot) = skeleton.joint(id).rot_slot() {
@@ -505,21 +496,10 @@ impl PositionDls {
                     last_ref.rotations_all().get(slot),
                     last_sol.rotations_all().get(slot),
                 ) {
-                    let d1 = a.conjugate() * *b;
-                    let d = match before.and_then(|(r, s)| {
-                        Some(
-                            r.rotations_all().get(slot)?.conjugate()
-                                * *s.rotations_all().get(slot)?,
-                        )
-                    }) {
-                        Some(d2) => d1 * (d2.conjugate() * d1),
-                        None => d1,
-                    };
-                    *r = (*r * d).normalize();
+                    *r = (*r * (a.conjugate() * *b)).normalize();
                 }
             }
         }
-        pose.clamp_to_limits(skeleton);
     }
 
     /// Moves every chain coordinate that sits at a limit `START_MARGIN` inside it. A limb
@@ -864,12 +844,10 @@ impl PositionDls {
         self.world = Some(world);
         self.backup = Some(backup);
         self.probe = Some(probe);
-        // The frame before the last takes the last's buffers.
-        let mut last = match self.last.take() {
-            Some(previous) => self.before_last.replace(previous),
-            None => None,
-        }
-        .unwrap_or_else(|| (reference.clone(), pose.clone()));
+        let mut last = self
+            .last
+            .take()
+            .unwrap_or_else(|| (reference.clone(), pose.clone()));
         last.0.clone_from(&reference);
         last.1.clone_from(pose);
         self.last = Some(last);

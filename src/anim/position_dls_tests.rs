@@ -143,11 +143,11 @@ fn a_straight_knee_is_bent_again_rather_than_the_ankle_forced() {
     assert!(pose.limit_violations(&s, 1e-12).is_empty());
 }
 
-/// Frames of a knee bending steadily under a held sole: from the third frame on the warm
-/// start extrapolates the correction of the two before, and each frame settles in one step,
-/// on the pose a cold solve finds.
+/// Frames of a knee bending steadily under a held sole: from the second frame on the warm
+/// start adds the correction of the frame before, and each frame lands on the pose a cold
+/// solve finds, in fewer iterations than the first.
 #[test]
-fn a_smooth_correction_is_extrapolated_and_settles_in_one_step() {
+fn a_warm_started_frame_lands_where_a_cold_solve_does_in_fewer_iterations() {
     let s = leg();
     let target = {
         let mut world = WorldTransforms::new(&s);
@@ -173,8 +173,10 @@ fn a_smooth_correction_is_extrapolated_and_settles_in_one_step() {
         assert!(q_distance(&pose, &cold) < 1e-4, "frame {k}");
         iterations.push(r.iterations);
     }
-    assert!(iterations[2..].iter().all(|&i| i == 1), "{iterations:?}");
-    assert!(iterations[0] > 1, "{iterations:?}");
+    assert!(
+        iterations[1..].iter().all(|&i| i < iterations[0]),
+        "{iterations:?}"
+    );
 }
 
 #[test]
