@@ -12,7 +12,7 @@
 
 use super::iterate::{Iterations, StepRule, run};
 use super::linalg::{
-    cholesky, cholesky_solve, damped_solve_fixed, j_times, jt_times, normal_matrix,
+    cholesky_solve, damped_normal_solve, damped_solve_fixed, j_times, jt_times, normal_matrix,
 };
 use super::problem::{Eval, IkProblem};
 use super::{IkError, IkReport, IkSolver};
@@ -225,25 +225,19 @@ impl StepRule for DlsRule {
     }
 }
 
-/// `p.y = (J Jᵀ + λ² I)⁻¹ e` for any row count, the factor left in `p.mat`.
+/// `p.y = (J Jᵀ + λ² I)⁻¹ e` for any row count, the factor left in `p.mat`; singular
+/// without damping (λ = 0 at a singularity), it is damped minimally (`1e-10 L²`) and
+/// retried.
 fn general_solve(p: &mut IkProblem, m: usize, lambda2: f64, l2: f64) -> bool {
-    normal_matrix(&p.jac, m, None, &mut p.mat);
-    for i in 0..m {
-        p.mat[i * m + i] += lambda2;
-    }
-    if !cholesky(&mut p.mat, m) {
-        // Singular without damping (λ = 0 at a singularity): damp minimally and retry.
-        normal_matrix(&p.jac, m, None, &mut p.mat);
-        for i in 0..m {
-            p.mat[i * m + i] += lambda2 + 1e-10 * l2;
-        }
-        if !cholesky(&mut p.mat, m) {
-            return false;
-        }
-    }
-    p.y[..m].copy_from_slice(&p.err[..m]);
-    cholesky_solve(&p.mat, m, &mut p.y);
-    true
+    let jac = &p.jac;
+    damped_normal_solve(
+        m,
+        (lambda2, Some(lambda2 + 1e-10 * l2)),
+        |mat| normal_matrix(jac, m, None, mat),
+        &mut p.mat,
+        &p.err,
+        &mut p.y,
+    )
 }
 
 /// Adds `(I - J⁺J) z` to `p.dq`, `z` pulling toward the reference pose, with `p.mat` holding

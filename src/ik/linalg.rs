@@ -34,6 +34,77 @@ pub(crate) fn normal_matrix(jac: &[f64], m: usize, col_scale: Option<&[f64]>, ma
     }
 }
 
+/// [`normal_matrix`] (unscaled) for a Jacobian whose last row is a border: a row that is
+/// non-zero in most columns (the balance row of `ik/priority/balance_rows.rs`, built from
+/// the CoM Jacobian, which every DOF moves) below rows that are sparse per column (the
+/// goals'). In [`normal_matrix`] such a row stretches every column's span to the last row,
+/// so each of the column's non-zero rows sums `m - r` products; here the rows above the
+/// border are summed over their own span and the border's row and column `J_b Jᵀ` (and its
+/// diagonal `J_b J_bᵀ`) take one product per non-zero entry. Every entry receives the same
+/// non-zero products in the same column order (the products with a zero only add `+0`),
+/// so the result is bit for bit [`normal_matrix`]'s.
+pub(crate) fn normal_matrix_bordered(jac: &[f64], m: usize, mat: &mut [f64]) {
+    let Some(last_row) = m.checked_sub(1) else {
+        return;
+    };
+    mat[..m * m].fill(0.0);
+    for col in jac.chunks_exact(m) {
+        let (rows, b) = (&col[..last_row], col[last_row]);
+        if let Some(first) = rows.iter().position(|v| *v != 0.0) {
+            let last = rows.iter().rposition(|v| *v != 0.0).unwrap_or(first);
+            for r in first..=last {
+                let a = col[r];
+                if a == 0.0 {
+                    continue;
+                }
+                let row = &mut mat[r * m + r..=r * m + last];
+                for (x, v) in row.iter_mut().zip(&col[r..=last]) {
+                    *x += a * v;
+                }
+                if b != 0.0 {
+                    mat[r * m + last_row] += a * b;
+                }
+            }
+        }
+        if b != 0.0 {
+            mat[last_row * m + last_row] += b * b;
+        }
+    }
+    for r in 0..m {
+        for c in 0..r {
+            mat[r * m + c] = mat[c * m + r];
+        }
+    }
+}
+
+/// `y = (A + δ I)⁻¹ e` by Cholesky for the `m x m` normal matrix `A` that `fill` writes
+/// into `mat` (row-major), the factor left in `mat` for a later [`cholesky_solve`]. When
+/// `A + δ I` has no factor (`δ = λ² = 0` at a singularity) and `retry` is given, `A` is
+/// written again and damped by `retry` instead (the damped least-squares solvers' minimal
+/// extra damping). Returns `false` when no factor exists.
+pub(crate) fn damped_normal_solve(
+    m: usize,
+    (delta, retry): (f64, Option<f64>),
+    mut fill: impl FnMut(&mut [f64]),
+    mat: &mut [f64],
+    err: &[f64],
+    y: &mut [f64],
+) -> bool {
+    let mut factor = |mat: &mut [f64], delta: f64| {
+        fill(mat);
+        for i in 0..m {
+            mat[i * m + i] += delta;
+        }
+        cholesky(mat, m)
+    };
+    if !factor(mat, delta) && !retry.is_some_and(|delta| factor(mat, delta)) {
+        return false;
+    }
+    y[..m].copy_from_slice(&err[..m]);
+    cholesky_solve(mat, m, y);
+    true
+}
+
 /// Factorises the symmetric positive-definite row-major `m x m` matrix in place into its
 /// lower Cholesky factor `L` (`A = L Lᵀ`, Golub & Van Loan, *Matrix Computations*, §4.2),
 /// written to the lower triangle; `A` is read from the upper triangle, which is left
@@ -232,6 +303,63 @@ mod tests {
                     assert_eq!(lower(&a), lower(&l), "lambda2 {lambda2}");
                 }
             }
+        }
+    }
+
+    /// The bordered product gives [`normal_matrix`]'s numbers bit for bit on a tree-shaped
+    /// Jacobian under a dense last row (with zeros in it, and a column non-zero only there).
+    #[test]
+    fn bordered_product_equals_the_plain_one_bit_for_bit() {
+        let m = 13;
+        let spans = [(0, 12), (6, 12), (0, 3), (3, 6), (9, 12), (0, 0)];
+        let n = 30;
+        let mut jac = vec![0.0; m * n];
+        for d in 0..n {
+            let (a, b) = spans[d % spans.len()];
+            for r in a..b {
+                if (d + r) % 5 != 2 {
+                    jac[d * m + r] = ((d * 7 + r * 3) as f64 * 0.43).sin();
+                }
+            }
+            if d % 4 != 1 {
+                jac[d * m + m - 1] = (d as f64 * 0.29).cos();
+            }
+        }
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let (mut want, mut got) = (vec![0.0; m * m], vec![1.0; m * m]);
+        normal_matrix(&jac, m, None, &mut want);
+        normal_matrix_bordered(&jac, m, &mut got);
+        assert_eq!(bits(&got), bits(&want));
+    }
+
+    /// Without damping a rank-deficient `J Jᵀ` has no factor; the retry's damping gives one,
+    /// and the answer solves the retried system.
+    #[test]
+    fn damped_solve_retries_with_more_damping() {
+        let jac = [1.0, 1.0, 2.0, 2.0]; // 2 x 2, rank 1
+        let fill = |mat: &mut [f64]| normal_matrix(&jac, 2, None, mat);
+        let (mut mat, err, mut y) = ([0.0; 4], [1.0, -1.0], [0.0; 2]);
+        assert!(!damped_normal_solve(
+            2,
+            (0.0, None),
+            fill,
+            &mut mat,
+            &err,
+            &mut y
+        ));
+        assert!(damped_normal_solve(
+            2,
+            (0.0, Some(0.5)),
+            fill,
+            &mut mat,
+            &err,
+            &mut y
+        ));
+        let mut a = [0.0; 4];
+        normal_matrix(&jac, 2, None, &mut a);
+        for r in 0..2 {
+            let s = a[r * 2] * y[0] + a[r * 2 + 1] * y[1] + 0.5 * y[r];
+            assert!((s - err[r]).abs() < 1e-12, "{r}: {s}");
         }
     }
 

@@ -27,7 +27,7 @@ use glam::{DVec2, DVec3};
 use super::stacked::STACKED_MU;
 use crate::ik::balance::{BalanceTask, Support, support};
 use crate::ik::iterate::{lock_outward, randomize};
-use crate::ik::linalg::{cholesky, cholesky_solve, jt_times, normal_matrix};
+use crate::ik::linalg::{damped_normal_solve, jt_times, normal_matrix_bordered};
 use crate::ik::problem::IkProblem;
 use crate::ik::rng::SplitMix64;
 use crate::ik::{IkError, IkGoal, IkReport, Movable, StopReason};
@@ -304,23 +304,26 @@ impl<'a> BalancedStack<'a> {
     }
 
     /// `dq = Jᵀ (J Jᵀ + λ² I)⁻¹ e` with `λ² = μ (½ cost + bias L²)` (`ik/dls.rs`); `false`
-    /// when no factor exists.
+    /// when no factor exists. The balance row is the last, non-zero in nearly every column:
+    /// `J Jᵀ` is summed with it as a border ([`normal_matrix_bordered`]).
     fn solve(&mut self, cost: f64) -> bool {
         let p = &mut self.p;
         let m = p.rows;
         let l2 = p.length_scale * p.length_scale;
         let lambda2 = self.mu * (0.5 * cost + BIAS * l2);
-        normal_matrix(&p.jac, m, None, &mut p.mat);
-        for i in 0..m {
-            p.mat[i * m + i] += lambda2 + 1e-12 * l2;
+        let jac = &p.jac;
+        let solved = damped_normal_solve(
+            m,
+            (lambda2 + 1e-12 * l2, None),
+            |mat| normal_matrix_bordered(jac, m, mat),
+            &mut p.mat,
+            &p.err,
+            &mut p.y,
+        );
+        if solved {
+            jt_times(&p.jac, m, &p.y, &mut p.dq);
         }
-        if !cholesky(&mut p.mat, m) {
-            return false;
-        }
-        p.y[..m].copy_from_slice(&p.err[..m]);
-        cholesky_solve(&p.mat, m, &mut p.y);
-        jt_times(&p.jac, m, &p.y, &mut p.dq);
-        true
+        solved
     }
 
     /// One step inside the limits (the active set of `ik/iterate.rs`); the largest
