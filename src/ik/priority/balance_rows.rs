@@ -22,6 +22,8 @@
 //! CoM Jacobian; Sugihara, Nakamura & Inoue, "Realtime humanoid motion generation through
 //! ZMP manipulation based on inverted pendulum control", ICRA 2002).
 
+use std::ops::Range;
+
 use glam::{DVec2, DVec3};
 
 use super::stacked::STACKED_MU;
@@ -169,6 +171,10 @@ struct BalancedStack<'a> {
     /// `affects[g][d]`: DOF `d` is movable and above task goal `g`'s effector (every movable
     /// joint above an effector serves it, as in the task-priority iteration).
     affects: Vec<Vec<bool>>,
+    /// Per DOF, the task rows its column may fill (from the first to the last goal it
+    /// affects; empty for a DOF only the balance row has): the normal matrix's spans
+    /// ([`normal_matrix_bordered`]).
+    spans: Vec<Range<usize>>,
     com: ComJacobian,
     /// Unit direction from the CoM's projection toward the support (x, z), zero inside.
     toward: DVec2,
@@ -222,9 +228,21 @@ impl<'a> BalancedStack<'a> {
         let row = goals.iter().map(IkGoal::rows).sum();
         let full_rows = p.rows;
         p.rows = row + 1;
-        let affects = super::solver::affects_of(&p)
+        let affects: Vec<Vec<bool>> = super::solver::affects_of(&p)
             .into_iter()
             .take(goals.len())
+            .collect();
+        let spans = (0..p.dofs.len())
+            .map(|d| {
+                let mut rows = goals
+                    .iter()
+                    .zip(&p.goals)
+                    .zip(&affects)
+                    .filter(|(_, a)| a[d])
+                    .map(|((g, pg), _)| pg.row_start..pg.row_start + g.rows());
+                let first = rows.next().unwrap_or(0..0);
+                rows.fold(first, |s, r| s.start.min(r.start)..s.end.max(r.end))
+            })
             .collect();
         let com = ComJacobian::new(&p);
         Ok(Self {
@@ -234,6 +252,7 @@ impl<'a> BalancedStack<'a> {
             row,
             full_rows,
             affects,
+            spans,
             com,
             toward: DVec2::ZERO,
             mu: STACKED_MU.start,
@@ -311,11 +330,11 @@ impl<'a> BalancedStack<'a> {
         let m = p.rows;
         let l2 = p.length_scale * p.length_scale;
         let lambda2 = self.mu * (0.5 * cost + BIAS * l2);
-        let jac = &p.jac;
+        let (jac, spans) = (&p.jac, &self.spans);
         let solved = damped_normal_solve(
             m,
             (lambda2 + 1e-12 * l2, None),
-            |mat| normal_matrix_bordered(jac, m, mat),
+            |mat| normal_matrix_bordered(jac, m, spans, mat),
             &mut p.mat,
             &p.err,
             &mut p.y,
