@@ -5,6 +5,7 @@
 use glam::{DQuat, DVec3};
 
 use super::ExportError;
+use crate::math::{euler_quat, unit_axis_quat};
 use crate::model::BakedAnimation;
 use crate::pose::Pose;
 use crate::skeleton::{Joint, JointKind};
@@ -20,20 +21,22 @@ pub fn local_trs(joint: &Joint, pose: &Pose) -> (DVec3, DQuat) {
         .and_then(|s| pose.rotations_all().get(s).copied())
         .unwrap_or(DQuat::IDENTITY);
     // A root's or free joint's rotation is its quaternion as it is: its motion's matrix
-    // (`JointKind::motion`) is not needed, only the root's translation.
-    let (m_translation, m_rot) = match joint.kind() {
-        JointKind::Root => {
-            let c = |i: usize| coords.get(i).copied().unwrap_or(0.0);
-            (DVec3::new(c(0), c(1), c(2)), rot)
-        }
+    // (`JointKind::motion`) is not needed, only the root's translation. The rotating kinds
+    // build their quaternion from the half-angles ([`crate::math::axis_quat`]): the same
+    // rotation as `DQuat::from_mat3` of their motion's matrix to rounding (the test below
+    // measures it), without the matrix.
+    let c = |i: usize| coords.get(i).copied().unwrap_or(0.0);
+    let (m_translation, m_rot) = match *joint.kind() {
+        JointKind::Root => (DVec3::new(c(0), c(1), c(2)), rot),
         JointKind::Free => (DVec3::ZERO, rot),
-        kind => {
-            let m = kind.motion(coords, rot);
-            let m_rot = match kind {
-                JointKind::Translational { .. } => DQuat::IDENTITY,
-                _ => DQuat::from_mat3(&m.matrix3),
-            };
-            (m.translation, m_rot)
+        JointKind::Hinge { axis } => (DVec3::ZERO, unit_axis_quat(axis, c(0))),
+        JointKind::Universal { axis1, axis2 } => (
+            DVec3::ZERO,
+            unit_axis_quat(axis1, c(0)) * unit_axis_quat(axis2, c(1)),
+        ),
+        JointKind::Gimbal { order } => (DVec3::ZERO, euler_quat(order, [c(0), c(1), c(2)])),
+        kind @ JointKind::Translational { .. } => {
+            (kind.motion(coords, rot).translation, DQuat::IDENTITY)
         }
     };
     let t = joint.offset() + joint.rest() * m_translation;
@@ -172,6 +175,70 @@ pub fn resample_until(
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
+    use crate::math::EulerOrder;
+    use crate::skeleton::{JointDef, Skeleton, SkeletonBuilder};
+
+    /// Every rotating kind: gimbals in all six orders, principal and oblique hinges, a
+    /// universal, some with rest rotations.
+    fn rotating_rig() -> Skeleton {
+        let mut b = SkeletonBuilder::new("rot");
+        let mut parent = b
+            .add_root_def(JointDef::new("root", JointKind::Root, DVec3::ZERO))
+            .unwrap();
+        let mut kinds: Vec<JointKind> = EulerOrder::ALL
+            .into_iter()
+            .map(|order| JointKind::Gimbal { order })
+            .collect();
+        kinds.extend(
+            [DVec3::X, DVec3::Y, DVec3::Z, DVec3::new(0.6, 0.8, 0.0)]
+                .map(|axis| JointKind::Hinge { axis }),
+        );
+        kinds.push(JointKind::Universal {
+            axis1: -DVec3::Z,
+            axis2: DVec3::Y,
+        });
+        for (n, kind) in kinds.into_iter().enumerate() {
+            let mut def = JointDef::new(format!("j{n}"), kind, DVec3::new(0.0, 0.1, 0.0));
+            if n % 2 == 1 {
+                def = def.with_rest(DQuat::from_rotation_y(0.3 * n as f64));
+            }
+            parent = b.add_joint(parent, def).unwrap();
+        }
+        b.build().unwrap()
+    }
+
+    /// What `local_trs` computed before the half-angle route: the quaternion of the motion's
+    /// matrix.
+    fn by_matrix(joint: &Joint, pose: &Pose) -> DQuat {
+        let coords = &pose.coords_all()[joint.coord_range()];
+        let m = joint.kind().motion(coords, DQuat::IDENTITY);
+        (joint.rest() * DQuat::from_mat3(&m.matrix3)).normalize()
+    }
+
+    #[test]
+    fn rotations_from_half_angles_match_the_matrix_route() {
+        let s = rotating_rig();
+        let mut worst = 0.0_f64;
+        for k in 0..300 {
+            let mut pose = Pose::rest(&s);
+            for (i, c) in pose.coords_all_mut().iter_mut().enumerate() {
+                let x = (k * 31 + i * 7) as f64;
+                *c = (x * 0.618).sin() * if k % 3 == 0 { 6.0 } else { 1.5 };
+            }
+            for joint in s.joints().iter().skip(1) {
+                let (t, r) = local_trs(joint, &pose);
+                assert_eq!(t, joint.offset());
+                let old = by_matrix(joint, &pose);
+                let old = if old.dot(r) < 0.0 { -old } else { old };
+                for d in (r - old).to_array() {
+                    worst = worst.max(d.abs());
+                }
+            }
+        }
+        // Measured: 3.3e-16 (the f32 output can differ in its last place, no more).
+        eprintln!("max |diff| against the matrix route: {worst:e}");
+        assert!(worst <= 1e-12, "max |diff| {worst:e}");
+    }
 
     #[test]
     fn frame_times_include_the_end() {

@@ -4,11 +4,13 @@
 //!
 //! Everything is f64 (glam's `DVec3`, `DQuat`, `DMat3`). See `CONVENTIONS.md`, "Rotations".
 
+pub mod axis_quat;
 pub mod euler;
 pub mod quat;
 pub mod rotvec;
 pub mod sincos;
 
+pub use axis_quat::{euler_quat, principal_quat, unit_axis_quat};
 pub use euler::{
     EulerOrder, euler_to_mat, euler_to_quat, gimbal_lock_distance, mat_to_euler, quat_to_euler,
 };
