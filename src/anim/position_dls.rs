@@ -500,6 +500,7 @@ impl PositionDls {
                 }
             }
         }
+        pose.clamp_to_limits(skeleton);
     }
 
     /// Moves every chain coordinate that sits at a limit `START_MARGIN` inside it. A limb
