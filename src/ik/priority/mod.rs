@@ -14,6 +14,7 @@
 
 mod balance_rows;
 mod report;
+mod reseed;
 mod solver;
 mod stacked;
 mod task;

@@ -37,6 +37,7 @@ use nalgebra::{DMatrix, DVector};
 
 use super::balance_rows::{anchor_goals, balanced_solve, com_of, support_gap};
 use super::report::{BalanceOutcome, PriorityReport, TaskOutcome};
+use super::reseed::{POLES, limb_root, reseed_limb};
 use super::stacked::{stacked_goals, stacked_solve};
 use super::task::{IkTask, TaskTarget};
 use crate::ik::balance::BalanceTask;
@@ -46,7 +47,7 @@ use crate::ik::rng::SplitMix64;
 use crate::ik::{IkError, IkGoal};
 use crate::math::rotvec_log;
 use crate::pose::Pose;
-use crate::skeleton::Skeleton;
+use crate::skeleton::{JointId, Skeleton};
 
 /// The task-priority solver (see the module docs for the method and its sources).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -80,6 +81,14 @@ impl Default for PrioritySolver {
 /// Iteration budget of the flat phase after a stacked solve that met every task but the
 /// balance: it starts next to a solution, so a few quadratic steps do.
 const FLAT_ITERATIONS: usize = 40;
+
+/// The share of the iteration budget kept for the limb re-seeds after a miss
+/// ([`PrioritySolver::reseeded`]): `1 / RESEED_SHARE` of it, taken from the task-priority
+/// iteration's part. Measured on `benches/data/ik_whole_body.json` (`kinema ik-bench`,
+/// reachable cases met of 190): share 1/10 gave 190 (`humanoid_4goals`) and 189
+/// (`humanoid_balance`), 1/5 190 and 189, 1/4 190 and 190; without re-seeds 189 and 189.
+/// The priority tests (`tests/ik_priority.rs`) hold with it.
+const RESEED_SHARE: usize = 4;
 
 /// What one run of [`PrioritySolver::iterate`] reached.
 struct LoopOut {
@@ -254,19 +263,87 @@ impl PrioritySolver {
             }
             p.load(pose)?;
         }
-        // The whole budget counts every phase's iterations.
-        let left = self.max_iterations.saturating_sub(used.0);
+        // The whole budget counts every phase's iterations; the re-seeds after a miss keep
+        // [`RESEED_SHARE`] of it.
+        let reserve = if plain.is_some() {
+            self.max_iterations / RESEED_SHARE
+        } else {
+            0
+        };
+        let left = self.max_iterations.saturating_sub(used.0 + reserve);
         let out = self.iterate(&mut p, &setup, left, self.restarts);
         let states = out.states;
         let (iterations, restarts, limited) = (out.iterations, out.restarts, out.limited);
         p.store(pose);
+        let (states, reseed_iterations) = match &plain {
+            Some(g) if !all_met(&setup, &states) => {
+                let left = self.max_iterations.saturating_sub(used.0 + iterations);
+                self.reseeded(skeleton, pose, g, (&p, &setup, states), left)?
+            }
+            _ => (states, 0),
+        };
         Ok(self.report(
             &setup,
             &states,
-            used.0 + iterations,
+            used.0 + iterations + reseed_iterations,
             used.1 + restarts,
-            limited,
+            limited && !all_met(&setup, &states),
         ))
+    }
+
+    /// After a miss: the analytic limb re-seeds of the missed limb tasks (`reseed.rs`), one
+    /// per pole of [`POLES`], each refined by the stacked solve of `goals` (with the
+    /// balance row when there is one); `pose` and the states become a refined answer only
+    /// when it meets every task or is lexicographically better by level ([`better`],
+    /// strict), so the priorities hold and the answer is never worse. Returns the states of
+    /// the answer kept and the iterations the refinements used.
+    ///
+    /// # Errors
+    /// As the stacked solve's (invalid input, already checked by the first solve).
+    fn reseeded(
+        &self,
+        skeleton: &Skeleton,
+        pose: &mut Pose,
+        goals: &[IkGoal],
+        (p, setup, states): (&IkProblem, &Setup<'_>, States),
+        budget: usize,
+    ) -> Result<(States, usize), IkError> {
+        let limbs: Vec<(usize, JointId)> = (0..setup.tasks.len())
+            .filter(|&i| !outcome(&setup.tasks[i], &states.tasks[i]).met)
+            .filter_map(|i| limb_root(p, i).map(|j| (i, j)))
+            .collect();
+        let eps = level_noise(setup);
+        let (mut best, mut costs, mut used) = (states, None, 0);
+        let seed = pose.clone();
+        for (k, &pole) in POLES.iter().enumerate() {
+            if limbs.is_empty() || all_met(setup, &best) || used >= budget {
+                break;
+            }
+            let mut trial = seed.clone();
+            let mut moved = false;
+            for &(i, upper) in &limbs {
+                moved |= reseed_limb(skeleton, &mut trial, &setup.tasks[i], upper, pole);
+            }
+            if !moved {
+                break;
+            }
+            let left = (budget - used, 0, self.seed ^ (k as u64 + 1));
+            let (r, mut sp) = match setup.balance {
+                Some(b) => balanced_solve(skeleton, &mut trial, goals, b, left)?,
+                None => stacked_solve(skeleton, &mut trial, goals, left)?,
+            };
+            used += r.iterations;
+            sp.forward();
+            let next = measure(&sp, setup);
+            let old = costs.get_or_insert_with(|| level_costs(setup, &best));
+            let new = level_costs(setup, &next);
+            if all_met(setup, &next) || better(old, &new, &eps, true) {
+                *pose = trial;
+                best = next;
+                *old = new;
+            }
+        }
+        Ok((best, used))
     }
 
     /// The damped task-priority iteration (module docs) on `p` from its loaded state, within
