@@ -500,7 +500,11 @@ impl PositionDls {
                 }
             }
         }
-        pose.clamp_to_limits(skeleton);
+        // The chain alone, as every step clamps it: the other joints keep their interpolated
+        // values as in the first frame and in frames without goals, instead of being clamped
+        // (and every free joint's swing-twist projected, a third of the frame's clamping
+        // cost) only on warm-started frames.
+        pose.clamp_joints_to_limits(skeleton, self.chain.iter().map(|&(id, _)| id));
     }
 
     /// Moves every chain coordinate that sits at a limit `START_MARGIN` inside it. A limb
