@@ -10,7 +10,7 @@ use glam::DVec3;
 use ik_support::add_arms;
 use kinema::fk::WorldTransforms;
 use kinema::ik::balance::{BalanceTask, MassModel, Support, support};
-use kinema::ik::{IkTask, Movable, PrioritySolver};
+use kinema::ik::{IkTask, Movable, PrioritySolver, WithGoalTerms};
 use kinema::pose::Pose;
 use kinema::skeleton::{
     JointDef, JointKind, Limit, PointId, Skeleton, SkeletonBuilder, SwingTwist,

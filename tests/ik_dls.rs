@@ -9,6 +9,7 @@ use glam::{DQuat, DVec3};
 use kinema::fk::WorldTransforms;
 use kinema::ik::{
     Dls, IkError, IkGoal, IkProblem, IkSolver, NullSpace, NullSpaceTarget, StopReason,
+    WithGoalTerms,
 };
 use kinema::pose::Pose;
 use kinema::skeleton::{JointDef, JointKind, Skeleton, SkeletonBuilder};

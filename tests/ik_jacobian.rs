@@ -4,7 +4,7 @@
 
 use glam::{DQuat, DVec3};
 use kinema::fk::WorldTransforms;
-use kinema::ik::{IkGoal, IkProblem, Movable};
+use kinema::ik::{IkGoal, IkProblem, Movable, WithGoalTerms};
 use kinema::math::{EulerOrder, rotvec_log};
 use kinema::pose::Pose;
 use kinema::skeleton::{JointDef, JointKind, PointId, Skeleton, SkeletonBuilder};
@@ -131,12 +131,11 @@ fn jacobian_matches_finite_differences_for_every_joint_kind() {
     let s = every_kind();
     let tip = s.find_point("tip").unwrap();
     let all = Movable::PathToRoot { include_root: true };
-    let mut goal = IkGoal::position(tip, DVec3::ONE);
-    goal.movable = all;
-    check(&s, goal);
-    let mut pose_goal = IkGoal::pose(tip, DVec3::ONE, DQuat::IDENTITY);
-    pose_goal.movable = all;
-    check(&s, pose_goal);
+    check(&s, IkGoal::position(tip, DVec3::ONE).with_movable(all));
+    check(
+        &s,
+        IkGoal::pose(tip, DVec3::ONE, DQuat::IDENTITY).with_movable(all),
+    );
 }
 
 #[test]

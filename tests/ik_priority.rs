@@ -10,7 +10,7 @@ mod ik_support;
 use glam::{DQuat, DVec3};
 use ik_support::{Rng, add_arms, assert_inside, random_pose};
 use kinema::fk::WorldTransforms;
-use kinema::ik::{IkError, IkTask, PrioritySolver};
+use kinema::ik::{IkError, IkTask, PrioritySolver, WithGoalTerms};
 use kinema::pose::Pose;
 use kinema::skeleton::{JointDef, JointKind, Limit, Skeleton, SkeletonBuilder, SwingTwist};
 

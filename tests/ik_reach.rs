@@ -8,7 +8,7 @@
 
 use glam::{DMat3, DQuat, DVec3};
 use kinema::fk::WorldTransforms;
-use kinema::ik::{Dls, IkGoal, IkSolver, StopReason};
+use kinema::ik::{Dls, IkGoal, IkSolver, StopReason, WithGoalTerms};
 use kinema::pose::Pose;
 use kinema::skeleton::{JointDef, JointId, JointKind, Limit, Skeleton, SkeletonBuilder};
 use proptest::prelude::*;

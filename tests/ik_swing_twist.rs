@@ -11,7 +11,7 @@ use std::path::Path;
 use glam::{DQuat, DVec3};
 use ik_support::{Rng, assert_inside, random_pose};
 use kinema::fk::WorldTransforms;
-use kinema::ik::{Dls, IkGoal, IkSolver, Method, TwoBone};
+use kinema::ik::{Dls, IkGoal, IkSolver, Method, TwoBone, WithGoalTerms};
 use kinema::pose::Pose;
 use kinema::skeleton::{
     JointDef, JointId, JointKind, Limit, PointId, Skeleton, SkeletonBuilder, SwingTwist,

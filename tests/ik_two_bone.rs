@@ -5,7 +5,7 @@
 
 use glam::DVec3;
 use kinema::fk::WorldTransforms;
-use kinema::ik::{IkGoal, IkSolver, StopReason, TwoBone};
+use kinema::ik::{IkGoal, IkSolver, StopReason, TwoBone, WithGoalTerms};
 use kinema::pose::Pose;
 use kinema::skeleton::{JointDef, JointKind, Limit, PointId, Skeleton, SkeletonBuilder};
 

@@ -41,7 +41,7 @@ use super::AnimError;
 use super::frame_solver::{FrameGoal, FrameReport, FrameSolver, SolvedFrame};
 use crate::fk::{WorldTransforms, forward};
 use crate::ik::balance::{BalanceTask, MassModel, Support, support};
-use crate::ik::{IkTask, PrioritySolver, TaskTarget};
+use crate::ik::{IkTask, PrioritySolver, TaskTarget, WithGoalTerms};
 use crate::pose::Pose;
 use crate::skeleton::{PointId, Skeleton};
 
@@ -393,7 +393,7 @@ fn goal_task(g: &FrameGoal) -> IkTask {
     };
     let mut task = IkTask::new(g.effector, target).with_weight(g.weight);
     if let Some(tol) = g.settings.tolerance {
-        task.position_tolerance = tol;
+        task.terms.position_tolerance = tol;
     }
     if let Some(from) = g.settings.chain_from {
         task = task.from_joint(from);

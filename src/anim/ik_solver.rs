@@ -87,9 +87,9 @@ impl IkFrameSolver {
                 .iter()
                 .map(|g| {
                     let mut goal = IkGoal::position(g.effector, g.target_world);
-                    goal.weight = g.weight;
-                    goal.position_tolerance = self.tolerance;
-                    goal.movable = Movable::PathToRoot {
+                    goal.terms.weight = g.weight;
+                    goal.terms.position_tolerance = self.tolerance;
+                    goal.terms.movable = Movable::PathToRoot {
                         include_root: false,
                     };
                     goal
@@ -170,11 +170,11 @@ fn own_goal(g: &FrameGoal, config: &MethodConfig) -> IkGoal {
         Some(q) => IkGoal::pose(g.effector, g.target_world, q),
         None => IkGoal::position(g.effector, g.target_world),
     };
-    goal.weight = g.weight;
+    goal.terms.weight = g.weight;
     if let Some(t) = g.settings.tolerance.or(config.tolerance()) {
-        goal.position_tolerance = t;
+        goal.terms.position_tolerance = t;
     }
-    goal.movable = match g.settings.chain_from {
+    goal.terms.movable = match g.settings.chain_from {
         Some(from) => Movable::Chain { from },
         None => Movable::PathToRoot {
             include_root: false,

@@ -22,11 +22,92 @@ pub enum Movable {
     },
 }
 
+/// How a goal takes part in a solve, whatever its target: how much it counts, when it is
+/// reached and which joints it may move. [`IkGoal`] and
+/// [`IkTask`](crate::ik::IkTask) both hold one; a task's plain goal
+/// ([`IkProblem`](crate::ik::IkProblem) compiles tasks through it) copies it whole.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GoalTerms {
+    /// Relative importance (>= 0; default 1). Rows of the goal are scaled by it; weight 0
+    /// leaves the goal out of the solve, but the report still counts it: it is converged only
+    /// if the goal happens to be within tolerance.
+    pub weight: f64,
+    /// Position tolerance (metres, default 1e-5): the goal is reached when the distance to
+    /// the target is below it.
+    pub position_tolerance: f64,
+    /// Orientation or aiming tolerance (radians, default 1e-4), the angle of `R_target^T R`
+    /// (of the aiming axis to the target direction for a look-at task).
+    pub orientation_tolerance: f64,
+    /// The joints the goal may move (default: the path from the root's first child).
+    pub movable: Movable,
+}
+
+impl GoalTerms {
+    /// Default position tolerance (metres).
+    pub const DEFAULT_POSITION_TOLERANCE: f64 = 1e-5;
+    /// Default orientation tolerance (radians).
+    pub const DEFAULT_ORIENTATION_TOLERANCE: f64 = 1e-4;
+}
+
+impl Default for GoalTerms {
+    /// Weight 1, the default tolerances, the path below the root movable.
+    fn default() -> Self {
+        Self {
+            weight: 1.0,
+            position_tolerance: Self::DEFAULT_POSITION_TOLERANCE,
+            orientation_tolerance: Self::DEFAULT_ORIENTATION_TOLERANCE,
+            movable: Movable::PathToRoot {
+                include_root: false,
+            },
+        }
+    }
+}
+
+/// The builders of a goal's [`GoalTerms`], written once for [`IkGoal`] and
+/// [`IkTask`](crate::ik::IkTask): `IkGoal::position(tip, p).with_weight(2.0).from_joint(j)`.
+pub trait WithGoalTerms: Sized {
+    /// The goal's terms, to change.
+    fn terms_mut(&mut self) -> &mut GoalTerms;
+
+    /// The same goal with another weight.
+    #[must_use]
+    fn with_weight(mut self, weight: f64) -> Self {
+        self.terms_mut().weight = weight;
+        self
+    }
+
+    /// The same goal with other tolerances (metres, radians).
+    #[must_use]
+    fn with_tolerances(mut self, position: f64, orientation: f64) -> Self {
+        let terms = self.terms_mut();
+        terms.position_tolerance = position;
+        terms.orientation_tolerance = orientation;
+        self
+    }
+
+    /// The same goal with only the chain from `from` down to the effector movable.
+    // A builder, named (before it moved into this trait) for the joint it starts from; the
+    // lint expects `from_*` to construct.
+    #[allow(clippy::wrong_self_convention)]
+    #[must_use]
+    fn from_joint(self, from: JointId) -> Self {
+        self.with_movable(Movable::Chain { from })
+    }
+
+    /// The same goal with another movable set.
+    #[must_use]
+    fn with_movable(mut self, movable: Movable) -> Self {
+        self.terms_mut().movable = movable;
+        self
+    }
+}
+
 /// One IK goal: move an effector (a joint origin or an effector point) to a target position,
 /// optionally with a target orientation.
 ///
 /// Several goals are solved together (their rows are stacked); a joint moved by several goals
-/// serves all of them in the least-squares sense, weighted by [`weight`](Self::weight).
+/// serves all of them in the least-squares sense, weighted by its terms'
+/// [`weight`](GoalTerms::weight).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IkGoal {
     /// The point to move.
@@ -36,39 +117,20 @@ pub struct IkGoal {
     /// Target orientation of the effector's frame, in world space; `None` for a
     /// position-only goal.
     pub orientation_world: Option<DQuat>,
-    /// Relative importance (>= 0; default 1). Rows of the goal are scaled by it; weight 0
-    /// leaves the goal out of the solve, but the report still counts it: it is converged only
-    /// if the goal happens to be within tolerance.
-    pub weight: f64,
-    /// Position tolerance (metres, default 1e-5): the goal is reached when the distance to
-    /// the target is below it.
-    pub position_tolerance: f64,
-    /// Orientation tolerance (radians, default 1e-4), the angle of `R_target^T R`.
-    pub orientation_tolerance: f64,
-    /// The joints the goal may move.
-    pub movable: Movable,
+    /// Its weight, tolerances and movable joints.
+    pub terms: GoalTerms,
 }
 
 impl IkGoal {
-    /// Default position tolerance (metres).
-    pub const DEFAULT_POSITION_TOLERANCE: f64 = 1e-5;
-    /// Default orientation tolerance (radians).
-    pub const DEFAULT_ORIENTATION_TOLERANCE: f64 = 1e-4;
-
-    /// A position goal for `effector`, moving the whole path below the root, weight 1 and
-    /// the default tolerances.
+    /// A position goal for `effector` with the default [`GoalTerms`] (weight 1, the default
+    /// tolerances, the whole path below the root movable).
     #[must_use]
     pub fn position(effector: PointId, target_world: DVec3) -> Self {
         Self {
             effector,
             target_world,
             orientation_world: None,
-            weight: 1.0,
-            position_tolerance: Self::DEFAULT_POSITION_TOLERANCE,
-            orientation_tolerance: Self::DEFAULT_ORIENTATION_TOLERANCE,
-            movable: Movable::PathToRoot {
-                include_root: false,
-            },
+            terms: GoalTerms::default(),
         }
     }
 
@@ -81,28 +143,6 @@ impl IkGoal {
         }
     }
 
-    /// The same goal with only the chain from `from` down to the effector movable.
-    #[must_use]
-    pub fn from_joint(mut self, from: JointId) -> Self {
-        self.movable = Movable::Chain { from };
-        self
-    }
-
-    /// The same goal with another weight.
-    #[must_use]
-    pub fn with_weight(mut self, weight: f64) -> Self {
-        self.weight = weight;
-        self
-    }
-
-    /// The same goal with other tolerances (metres, radians).
-    #[must_use]
-    pub fn with_tolerances(mut self, position: f64, orientation: f64) -> Self {
-        self.position_tolerance = position;
-        self.orientation_tolerance = orientation;
-        self
-    }
-
     /// Number of rows the goal adds to the stacked Jacobian: 3, or 6 with an orientation.
     #[must_use]
     pub fn rows(&self) -> usize {
@@ -111,5 +151,11 @@ impl IkGoal {
         } else {
             3
         }
+    }
+}
+
+impl WithGoalTerms for IkGoal {
+    fn terms_mut(&mut self) -> &mut GoalTerms {
+        &mut self.terms
     }
 }

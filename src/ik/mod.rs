@@ -67,7 +67,7 @@ pub use ccd::Ccd;
 pub use dls::{Damping, Dls, NullSpace, NullSpaceTarget};
 pub use error::IkError;
 pub use fabrik::Fabrik;
-pub use goal::{IkGoal, Movable};
+pub use goal::{GoalTerms, IkGoal, Movable, WithGoalTerms};
 pub use iterate::Iterations;
 pub use method::Method;
 pub use params::{MethodConfig, ParamValue};

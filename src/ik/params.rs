@@ -505,7 +505,7 @@ impl MethodConfig {
         if let Some(t) = self.tolerance() {
             for (i, g) in goals.iter_mut().enumerate() {
                 if !explicit.get(i).copied().unwrap_or(false) {
-                    g.position_tolerance = t;
+                    g.terms.position_tolerance = t;
                 }
             }
         }

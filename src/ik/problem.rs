@@ -849,7 +849,7 @@ impl GoalPath {
             }
         };
         let path = skeleton.path_from_root(anchor);
-        let first = match goal.movable {
+        let first = match goal.terms.movable {
             Movable::Chain { from } => {
                 path.iter()
                     .position(|&j| j == from)
@@ -990,9 +990,9 @@ impl Chain {
             offset_local: p.offset_local,
             target: goal.target_world,
             orientation: goal.orientation_world.map(DQuat::normalize),
-            weight: goal.weight,
-            pos_tol: goal.position_tolerance,
-            rot_tol: goal.orientation_tolerance,
+            weight: goal.terms.weight,
+            pos_tol: goal.terms.position_tolerance,
+            rot_tol: goal.terms.orientation_tolerance,
             row_start,
             affects,
             base_joint,
@@ -1043,9 +1043,12 @@ fn check_goal(g: usize, goal: &IkGoal) -> Result<(), IkError> {
         }
     }
     for (v, what) in [
-        (goal.weight, "the weight"),
-        (goal.position_tolerance, "the position tolerance"),
-        (goal.orientation_tolerance, "the orientation tolerance"),
+        (goal.terms.weight, "the weight"),
+        (goal.terms.position_tolerance, "the position tolerance"),
+        (
+            goal.terms.orientation_tolerance,
+            "the orientation tolerance",
+        ),
     ] {
         if !v.is_finite() {
             return Err(IkError::NonFinite { goal: g, what });
@@ -1083,6 +1086,7 @@ pub(crate) fn shortest_arc(from: DVec3, to: DVec3) -> DVec3 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ik::WithGoalTerms;
 
     #[test]
     fn shortest_arc_cases() {

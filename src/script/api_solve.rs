@@ -11,7 +11,9 @@ use super::api_ik::GoalValue;
 use super::api_pose::PoseValue;
 use super::value::{describe, to_angle, to_f64, to_str, to_vec3};
 use crate::ik::params::{ParamUnit, find_language_method, method_list};
-use crate::ik::{Cancel, IkError, IkGoal, IkProblem, Method, MethodConfig, ParamValue, StopReason};
+use crate::ik::{
+    Cancel, IkError, IkGoal, IkProblem, Method, MethodConfig, ParamValue, StopReason, WithGoalTerms,
+};
 
 /// The goals, and for each whether it gave its own tolerance.
 fn goals_of(p: &PoseValue, goals: &Dynamic) -> RhaiResult<Vec<(IkGoal, bool)>> {
@@ -37,7 +39,7 @@ fn goals_of(p: &PoseValue, goals: &Dynamic) -> RhaiResult<Vec<(IkGoal, bool)>> {
             }
             .with_weight(g.weight);
             if let Some(t) = g.tolerance {
-                goal = goal.with_tolerances(t, goal.orientation_tolerance);
+                goal = goal.with_tolerances(t, goal.terms.orientation_tolerance);
             }
             Ok((goal, g.tolerance.is_some()))
         })

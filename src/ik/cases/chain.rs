@@ -9,7 +9,7 @@ use glam::{DQuat, DVec3};
 
 use super::format::{CaseSpec, CasesError, CasesFile, ChainSpec, SetSpec};
 use super::multi::MultiProblem;
-use crate::ik::{IkError, IkGoal, IkProblem};
+use crate::ik::{IkError, IkGoal, IkProblem, WithGoalTerms};
 use crate::math::{quat_from_wxyz, rotvec_exp, rotvec_log};
 use crate::pose::Pose;
 use crate::skeleton::{

@@ -32,7 +32,7 @@ use crate::ik::iterate::{lock_outward, randomize};
 use crate::ik::linalg::{damped_normal_solve, jt_times, normal_matrix_bordered};
 use crate::ik::problem::IkProblem;
 use crate::ik::rng::SplitMix64;
-use crate::ik::{IkError, IkGoal, IkReport, Movable, StopReason};
+use crate::ik::{IkError, IkGoal, IkReport, Movable, StopReason, WithGoalTerms};
 use crate::pose::Pose;
 use crate::skeleton::{PointId, Skeleton};
 
@@ -40,11 +40,11 @@ use crate::skeleton::{PointId, Skeleton};
 /// goals: one per mass segment (its joint's origin), then one per support point.
 pub(super) fn anchor_goals(b: &BalanceTask) -> impl Iterator<Item = IkGoal> + '_ {
     let anchor = |p: PointId| {
-        let mut g = IkGoal::position(p, DVec3::ZERO).with_weight(0.0);
-        g.movable = Movable::PathToRoot {
-            include_root: b.move_root,
-        };
-        g
+        IkGoal::position(p, DVec3::ZERO)
+            .with_weight(0.0)
+            .with_movable(Movable::PathToRoot {
+                include_root: b.move_root,
+            })
     };
     let points = match &b.support {
         Support::Polygon(points) => points.as_slice(),

@@ -22,7 +22,7 @@ use glam::DVec3;
 
 use super::task::{IkTask, TaskTarget};
 use crate::ik::problem::IkProblem;
-use crate::ik::{Dls, IkGoal, IkSolver, Movable, TwoBone};
+use crate::ik::{Dls, IkGoal, IkSolver, Movable, TwoBone, WithGoalTerms};
 use crate::pose::Pose;
 use crate::skeleton::{JointId, JointKind, Skeleton};
 
@@ -82,9 +82,12 @@ pub(super) fn reseed_limb(
         TaskTarget::Orientation(_) | TaskTarget::LookAt { .. } => return false,
     };
     let limb = Movable::Chain { from: upper };
-    let mut goal = IkGoal::position(task.effector, position)
-        .with_tolerances(task.position_tolerance, task.orientation_tolerance);
-    goal.movable = limb;
+    let goal = IkGoal::position(task.effector, position)
+        .with_tolerances(
+            task.terms.position_tolerance,
+            task.terms.orientation_tolerance,
+        )
+        .with_movable(limb);
     let two_bone = TwoBone {
         pole_world: pole,
         weight: 1.0,
@@ -95,9 +98,12 @@ pub(super) fn reseed_limb(
         return false;
     }
     if let Some(q) = orientation {
-        let mut goal = IkGoal::pose(task.effector, position, q)
-            .with_tolerances(task.position_tolerance, task.orientation_tolerance);
-        goal.movable = limb;
+        let goal = IkGoal::pose(task.effector, position, q)
+            .with_tolerances(
+                task.terms.position_tolerance,
+                task.terms.orientation_tolerance,
+            )
+            .with_movable(limb);
         let mut dls = Dls::default();
         dls.iterations.max_iterations = LIMB_ITERATIONS;
         dls.iterations.restarts = 0;

@@ -501,7 +501,7 @@ impl PrioritySolver {
     ) -> (DMatrix<f64>, DVector<f64>) {
         let tasks = setup.tasks;
         let picked: Vec<usize> = (0..tasks.len())
-            .filter(|&i| setup.on(tasks[i].priority, level) && tasks[i].weight > 0.0)
+            .filter(|&i| setup.on(tasks[i].priority, level) && tasks[i].terms.weight > 0.0)
             .collect();
         let balance = setup
             .balance
@@ -516,7 +516,7 @@ impl PrioritySolver {
         let mut r0 = 0;
         for &i in &picked {
             let (t, s, g) = (&tasks[i], &states.tasks[i], &p.goals[i]);
-            let w = t.weight;
+            let w = t.terms.weight;
             let pos_rows = s.pos.map(|v| {
                 put(&mut e, r0, w * clamp(v, max_pos));
                 r0
@@ -852,8 +852,8 @@ fn outcome(t: &IkTask, s: &TaskState) -> TaskOutcome {
     TaskOutcome {
         position_error,
         angle_error,
-        met: position_error.is_none_or(|e| e <= t.position_tolerance)
-            && angle_error.is_none_or(|e| e <= t.orientation_tolerance),
+        met: position_error.is_none_or(|e| e <= t.terms.position_tolerance)
+            && angle_error.is_none_or(|e| e <= t.terms.orientation_tolerance),
     }
 }
 
@@ -891,7 +891,7 @@ fn level_costs(setup: &Setup<'_>, states: &States) -> Vec<f64> {
                 .map(|(t, s)| {
                     let e = s.pos.map_or(0.0, DVec3::length_squared)
                         + s.ang.map_or(0.0, DVec3::length_squared);
-                    t.weight * t.weight * e
+                    t.terms.weight * t.terms.weight * e
                 })
                 .sum();
             if let (Some(b), Some(s)) = (setup.balance, &states.balance)
@@ -930,11 +930,11 @@ fn level_noise(setup: &Setup<'_>) -> Vec<Noise> {
                 .filter(|t| setup.on(t.priority, l))
                 .map(|t| {
                     let tol = if t.has_position() {
-                        t.position_tolerance
+                        t.terms.position_tolerance
                     } else {
-                        t.orientation_tolerance
+                        t.terms.orientation_tolerance
                     };
-                    (t.weight * tol).powi(2)
+                    (t.terms.weight * tol).powi(2)
                 })
                 .sum();
             if let Some(b) = setup.balance.filter(|b| setup.on(b.priority, l)) {

@@ -36,11 +36,10 @@ pub(super) fn stacked_goals(tasks: &[IkTask]) -> Option<Vec<IkGoal>> {
                 } => IkGoal::pose(t.effector, position, orientation),
                 TaskTarget::Orientation(_) | TaskTarget::LookAt { .. } => return None,
             };
-            let mut goal = goal
-                .with_weight(t.weight)
-                .with_tolerances(t.position_tolerance, t.orientation_tolerance);
-            goal.movable = t.movable;
-            Some(goal)
+            Some(IkGoal {
+                terms: t.terms,
+                ..goal
+            })
         })
         .collect()
 }

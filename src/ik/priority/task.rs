@@ -2,8 +2,8 @@
 
 use glam::{DQuat, DVec3};
 
-use crate::ik::{IkError, IkGoal, Movable};
-use crate::skeleton::{JointId, PointId};
+use crate::ik::{GoalTerms, IkError, IkGoal, WithGoalTerms};
+use crate::skeleton::PointId;
 
 /// What a task asks of its effector.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -36,35 +36,23 @@ pub struct IkTask {
     pub effector: PointId,
     /// What it should reach.
     pub target: TaskTarget,
-    /// Weight within its level (>= 0, default 1): its rows are scaled by it. Weight 0 leaves
-    /// the task out of the solve; the report still says whether it happens to be met.
-    pub weight: f64,
     /// Priority level: 0 (the default) is solved first; a larger level only uses the motion
     /// that leaves every smaller level unchanged (to first order).
     pub priority: u32,
-    /// Position tolerance (metres, default 1e-5).
-    pub position_tolerance: f64,
-    /// Orientation or aiming tolerance (radians, default 1e-4).
-    pub orientation_tolerance: f64,
-    /// The joints the task may move (default: the path from the root's first child).
-    pub movable: Movable,
+    /// Its weight within its level, tolerances and movable joints.
+    pub terms: GoalTerms,
 }
 
 impl IkTask {
-    /// A task of weight 1 at level 0 with the default tolerances, moving the path below the
-    /// root.
+    /// A task at level 0 with the default [`GoalTerms`] (weight 1, the default tolerances,
+    /// the path below the root movable).
     #[must_use]
     pub fn new(effector: PointId, target: TaskTarget) -> Self {
         Self {
             effector,
             target,
-            weight: 1.0,
             priority: 0,
-            position_tolerance: IkGoal::DEFAULT_POSITION_TOLERANCE,
-            orientation_tolerance: IkGoal::DEFAULT_ORIENTATION_TOLERANCE,
-            movable: Movable::PathToRoot {
-                include_root: false,
-            },
+            terms: GoalTerms::default(),
         }
     }
 
@@ -111,35 +99,6 @@ impl IkTask {
         self
     }
 
-    /// The same task with another weight.
-    #[must_use]
-    pub fn with_weight(mut self, weight: f64) -> Self {
-        self.weight = weight;
-        self
-    }
-
-    /// The same task with other tolerances (metres, radians).
-    #[must_use]
-    pub fn with_tolerances(mut self, position: f64, orientation: f64) -> Self {
-        self.position_tolerance = position;
-        self.orientation_tolerance = orientation;
-        self
-    }
-
-    /// The same task with only the chain from `from` down to the effector movable.
-    #[must_use]
-    pub fn from_joint(mut self, from: JointId) -> Self {
-        self.movable = Movable::Chain { from };
-        self
-    }
-
-    /// The same task with another movable set.
-    #[must_use]
-    pub fn with_movable(mut self, movable: Movable) -> Self {
-        self.movable = movable;
-        self
-    }
-
     /// Number of rows the task adds: 3, or 6 for a pose.
     #[must_use]
     pub fn rows(&self) -> usize {
@@ -172,11 +131,10 @@ impl IkTask {
             TaskTarget::LookAt { target, .. } => target,
             TaskTarget::Orientation(_) => DVec3::ZERO,
         };
-        let mut goal = IkGoal::position(self.effector, p)
-            .with_weight(self.weight)
-            .with_tolerances(self.position_tolerance, self.orientation_tolerance);
-        goal.movable = self.movable;
-        goal
+        IkGoal {
+            terms: self.terms,
+            ..IkGoal::position(self.effector, p)
+        }
     }
 
     /// Checks the numbers the goal check of [`IkProblem::new`](crate::ik::IkProblem::new)
@@ -207,5 +165,11 @@ impl IkTask {
             TaskTarget::Position(_) => {}
         }
         Ok(())
+    }
+}
+
+impl WithGoalTerms for IkTask {
+    fn terms_mut(&mut self) -> &mut GoalTerms {
+        &mut self.terms
     }
 }

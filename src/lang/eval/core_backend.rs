@@ -66,11 +66,11 @@ fn ik_goal(req: &GoalRequest, t: f64) -> IkGoal {
     };
     let mut goal = IkGoal::position(req.effector, target);
     goal.orientation_world = req.orient;
-    goal.weight = req.weight;
+    goal.terms.weight = req.weight;
     if let Some(tol) = req.tolerance {
-        goal.position_tolerance = tol;
+        goal.terms.position_tolerance = tol;
     }
-    goal.movable = match req.chain_from {
+    goal.terms.movable = match req.chain_from {
         Some(from) => Movable::Chain { from },
         None => Movable::PathToRoot {
             include_root: false,

@@ -3,7 +3,7 @@
 //! Slotine 1991), and the report in the model's terms.
 
 use crate::ik::balance::{BalanceTask, MassModel, Support};
-use crate::ik::{IkTask, PriorityReport, PrioritySolver, TaskTarget};
+use crate::ik::{IkTask, PriorityReport, PrioritySolver, TaskTarget, WithGoalTerms};
 use crate::lang::eval::backend::{GoalRequest, SolveRequest, TargetRequest};
 use crate::model::{BalanceSummary, SolveSummary};
 use crate::pose::Pose;
@@ -30,7 +30,7 @@ fn task(g: &GoalRequest) -> IkTask {
         .with_weight(g.weight)
         .with_priority(g.priority);
     if let Some(tol) = g.tolerance {
-        t.position_tolerance = tol;
+        t.terms.position_tolerance = tol;
     }
     if let Some(from) = g.chain_from {
         t = t.from_joint(from);
