@@ -7,6 +7,7 @@
 
 use glam::{DQuat, DVec3};
 
+use crate::ik::{GoalTerms, Movable};
 use crate::lang::ast::InterpMode;
 use crate::lang::check::program::{SolverSpec, Timed};
 use crate::model::{BakedAnimation, SkeletonIndex, SolveSummary};
@@ -30,6 +31,26 @@ pub struct GoalRequest {
     pub chain_from: Option<JointId>,
     /// Priority level (0 first; solves only).
     pub priority: u32,
+}
+
+impl GoalRequest {
+    /// Its weight, tolerance and chain as the IK layer's [`GoalTerms`], what a plain goal
+    /// and a task of the priority solver both take; what it leaves out keeps the default
+    /// (the orientation tolerance, the path below the root).
+    #[must_use]
+    pub fn terms(&self) -> GoalTerms {
+        let mut terms = GoalTerms {
+            weight: self.weight,
+            ..GoalTerms::default()
+        };
+        if let Some(tol) = self.tolerance {
+            terms.position_tolerance = tol;
+        }
+        if let Some(from) = self.chain_from {
+            terms.movable = Movable::Chain { from };
+        }
+        terms
+    }
 }
 
 /// `balance over ..` lowered: the skeleton's segment masses and the support.

@@ -11,7 +11,7 @@ use crate::anim::{
     self, ClipBuilder, CubicBezierEase, Extrapolation, GimbalMode, IkTarget, IkTrack,
     Interpolation, RotationInterpolation, RotationKey, ScalarChannel, ScalarKey,
 };
-use crate::ik::{Cancel, IkGoal, IkProblem, MethodConfig, Movable};
+use crate::ik::{Cancel, IkGoal, IkProblem, MethodConfig};
 use crate::lang::ast::InterpMode;
 use crate::lang::eval::backend::{
     Backend, BakeRequest, GoalRequest, KeyRequest, KeyframeRequest, SolveRequest, TargetRequest,
@@ -64,19 +64,12 @@ fn ik_goal(req: &GoalRequest, t: f64) -> IkGoal {
                 .map_or(glam::DVec3::ZERO, |(_, p)| *p)
         }
     };
-    let mut goal = IkGoal::position(req.effector, target);
-    goal.orientation_world = req.orient;
-    goal.terms.weight = req.weight;
-    if let Some(tol) = req.tolerance {
-        goal.terms.position_tolerance = tol;
+    IkGoal {
+        effector: req.effector,
+        target_world: target,
+        orientation_world: req.orient,
+        terms: req.terms(),
     }
-    goal.terms.movable = match req.chain_from {
-        Some(from) => Movable::Chain { from },
-        None => Movable::PathToRoot {
-            include_root: false,
-        },
-    };
-    goal
 }
 
 impl Backend for CoreBackend {

@@ -3,7 +3,7 @@
 //! Slotine 1991), and the report in the model's terms.
 
 use crate::ik::balance::{BalanceTask, MassModel, Support};
-use crate::ik::{IkTask, PriorityReport, PrioritySolver, TaskTarget, WithGoalTerms};
+use crate::ik::{IkTask, PriorityReport, PrioritySolver, TaskTarget};
 use crate::lang::eval::backend::{GoalRequest, SolveRequest, TargetRequest};
 use crate::model::{BalanceSummary, SolveSummary};
 use crate::pose::Pose;
@@ -26,16 +26,12 @@ fn task(g: &GoalRequest) -> IkTask {
         },
         None => TaskTarget::Position(position),
     };
-    let mut t = IkTask::new(g.effector, target)
-        .with_weight(g.weight)
-        .with_priority(g.priority);
-    if let Some(tol) = g.tolerance {
-        t.terms.position_tolerance = tol;
+    IkTask {
+        effector: g.effector,
+        target,
+        priority: g.priority,
+        terms: g.terms(),
     }
-    if let Some(from) = g.chain_from {
-        t = t.from_joint(from);
-    }
-    t
 }
 
 /// Solves `req` with the task-priority solver.
