@@ -136,7 +136,7 @@ fn no_solver_beats_the_least_error_on_shipped_unreachable_cases() {
         for o in r
             .outcomes
             .iter()
-            .filter(|o| !o.reachable && o.pos_err.is_finite())
+            .filter(|o| !o.reachable && o.verdict.position_error.is_finite())
         {
             let least = o.least_err.unwrap();
             let bound = o.min_err.unwrap();
@@ -146,13 +146,13 @@ fn no_solver_beats_the_least_error_on_shipped_unreachable_cases() {
                 "{}: least {least} < bound {bound}",
                 o.id
             );
-            let ratio = o.pos_err / least;
+            let ratio = o.verdict.position_error / least;
             assert!(
                 ratio >= 1.0 - 1e-9,
                 "{} {}: {} beats the least error {least}",
                 r.method.name(),
                 o.id,
-                o.pos_err
+                o.verdict.position_error
             );
             checked += 1;
         }

@@ -135,9 +135,18 @@ fn the_whole_body_cases_stay_inside_the_limits_and_never_claim_the_unreachable()
             r.set
         );
         for o in &r.outcomes {
-            assert!(o.error.is_none() && o.inside_limits, "{} {}", r.set, o.id);
+            assert!(
+                o.error.is_none() && o.verdict.inside_limits,
+                "{} {}",
+                r.set,
+                o.id
+            );
             if r.set == "shoulder_cone" && o.reachable {
-                assert!(o.success, "{}: {} m", o.id, o.pos_err);
+                assert!(
+                    o.verdict.success,
+                    "{}: {} m",
+                    o.id, o.verdict.position_error
+                );
             }
         }
     }

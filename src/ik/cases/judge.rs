@@ -228,7 +228,7 @@ pub struct Verdict {
 
 impl Verdict {
     /// Nothing judged yet: no errors, not inside, no success; `nan` from `q`.
-    fn unjudged(q: &[f64]) -> Self {
+    pub(super) fn unjudged(q: &[f64]) -> Self {
         Self {
             position_error: f64::NAN,
             orientation_error: None,

@@ -8,7 +8,7 @@ use glam::DVec3;
 
 use super::chain::{BuiltChain, orientation_of};
 use super::format::{CasesError, CasesFile, ChainSpec, Criterion, SetSpec};
-use super::judge::{judge, judge_multi};
+use super::judge::{Verdict, judge, judge_multi};
 use super::least::least_position_error;
 use super::multi::MultiProblem;
 use super::stats::SetStats;
@@ -35,16 +35,9 @@ pub struct Outcome {
     pub claimed: bool,
     /// The solver's error message, when it refused.
     pub error: Option<String>,
-    /// Position error by the judge's FK (NaN when not judged).
-    pub pos_err: f64,
-    /// Orientation error by the judge's FK (pose goals).
-    pub rot_err: Option<f64>,
-    /// The judge's verdict.
-    pub success: bool,
-    /// Whether the answer has a NaN or infinite value.
-    pub nan: bool,
-    /// Whether every joint value of the answer is inside its limits (the criterion's slack).
-    pub inside_limits: bool,
+    /// What the judge's FK finds in the answer; its errors and success stay unjudged (NaN,
+    /// `None`, `false`) when the solver refused or the answer has a NaN.
+    pub verdict: Verdict,
     /// The file's lower bound of the error (unreachable cases).
     pub min_err: Option<f64>,
     /// The least error any joint vector inside the limits reaches (unreachable cases): the
@@ -72,14 +65,16 @@ pub struct SetResult {
 
 impl Outcome {
     /// Takes the judge's verdict (its errors only when the solver returned an answer).
-    fn record(&mut self, v: &super::judge::Verdict) {
-        self.nan = v.nan;
-        self.inside_limits = v.inside_limits;
-        if self.error.is_none() && !v.nan {
-            self.pos_err = v.position_error;
-            self.rot_err = v.orientation_error;
-            self.success = v.success;
-        }
+    fn record(&mut self, v: &Verdict) {
+        self.verdict = if self.error.is_none() && !v.nan {
+            *v
+        } else {
+            Verdict {
+                nan: v.nan,
+                inside_limits: v.inside_limits,
+                ..self.verdict
+            }
+        };
     }
 }
 
@@ -256,11 +251,7 @@ fn blank(case: &super::format::CaseSpec, least: Option<f64>) -> Outcome {
         iters: 0,
         claimed: false,
         error: None,
-        pos_err: f64::NAN,
-        rot_err: None,
-        success: false,
-        nan: false,
-        inside_limits: false,
+        verdict: Verdict::unjudged(&[]),
         min_err: case.min_position_error,
         least_err: least,
     }
@@ -375,11 +366,12 @@ mod tests {
         assert_eq!(results.len(), 2);
         let dls = &results[0];
         assert!(dls.skipped.is_none());
-        assert!(dls.outcomes[0].success && dls.outcomes[0].pos_err < 1e-4);
+        assert!(dls.outcomes[0].verdict.success && dls.outcomes[0].verdict.position_error < 1e-4);
         let u = &dls.outcomes[1];
-        assert!(!u.success && !u.claimed && !u.nan);
+        assert!(!u.verdict.success && !u.claimed && !u.verdict.nan);
         // Stretched straight at the target: 1 short of it, the least error possible.
-        assert!((u.pos_err - 1.0).abs() < 1e-6, "{}", u.pos_err);
+        let e = u.verdict.position_error;
+        assert!((e - 1.0).abs() < 1e-6, "{e}");
         // The search finds the same least error (straight at the target is inside the box).
         let least = u.least_err.unwrap();
         assert!((least - 1.0).abs() < 1e-9, "{least}");

@@ -47,11 +47,15 @@ pub struct SetStats {
     pub bound_ratio_max: Option<f64>,
 }
 
-/// The sorted ratios `pos_err / denom` of `cases` that have a positive `denom`.
+/// The sorted ratios `position_error / denom` of `cases` that have a positive `denom`.
 fn ratios(cases: &[&Outcome], denom: impl Fn(&Outcome) -> Option<f64>) -> Vec<f64> {
     let mut r: Vec<f64> = cases
         .iter()
-        .filter_map(|o| denom(o).filter(|m| *m > 0.0).map(|m| o.pos_err / m))
+        .filter_map(|o| {
+            denom(o)
+                .filter(|m| *m > 0.0)
+                .map(|m| o.verdict.position_error / m)
+        })
         .collect();
     r.sort_by(f64::total_cmp);
     r
@@ -81,7 +85,7 @@ impl SetStats {
         let unreach: Vec<&Outcome> = outcomes.iter().filter(|o| !o.reachable).collect();
         let mut times: Vec<f64> = reach.iter().map(|o| o.us).collect();
         times.sort_by(f64::total_cmp);
-        let ok = reach.iter().filter(|o| o.success).count();
+        let ok = reach.iter().filter(|o| o.verdict.success).count();
         let least = ratios(&unreach, |o| o.least_err);
         let bound = ratios(&unreach, |o| o.min_err);
         let per_reachable = |x: f64| {
@@ -100,14 +104,17 @@ impl SetStats {
             mean_iters: per_reachable(reach.iter().map(|o| o.iters as f64).sum()),
             outside_limits: outcomes
                 .iter()
-                .filter(|o| o.error.is_none() && !o.inside_limits)
+                .filter(|o| o.error.is_none() && !o.verdict.inside_limits)
                 .count(),
             unreachable: unreach.len(),
             nan: unreach
                 .iter()
-                .filter(|o| o.nan || !o.pos_err.is_finite())
+                .filter(|o| o.verdict.nan || !o.verdict.position_error.is_finite())
                 .count(),
-            claimed: unreach.iter().filter(|o| o.claimed || o.success).count(),
+            claimed: unreach
+                .iter()
+                .filter(|o| o.claimed || o.verdict.success)
+                .count(),
             least_cases: least.len(),
             least_ratio_median: median(&least),
             least_ratio_max: least.last().copied(),
@@ -121,6 +128,7 @@ impl SetStats {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ik::cases::judge::Verdict;
 
     fn unreachable(pos_err: f64, min_err: f64, least_err: f64) -> Outcome {
         Outcome {
@@ -131,11 +139,14 @@ mod tests {
             iters: 3,
             claimed: false,
             error: None,
-            pos_err,
-            rot_err: None,
-            success: false,
-            nan: false,
-            inside_limits: true,
+            verdict: Verdict {
+                position_error: pos_err,
+                orientation_error: None,
+                inside_limits: true,
+                success: false,
+                nan: false,
+                balance_distance: None,
+            },
             min_err: Some(min_err),
             least_err: Some(least_err),
         }
