@@ -39,7 +39,7 @@ fn goals_of(p: &PoseValue, goals: &Dynamic) -> RhaiResult<Vec<(IkGoal, bool)>> {
             }
             .with_weight(g.weight);
             if let Some(t) = g.tolerance {
-                goal = goal.with_tolerances(t, goal.terms.orientation_tolerance);
+                goal.terms.position_tolerance = t;
             }
             Ok((goal, g.tolerance.is_some()))
         })
