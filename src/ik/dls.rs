@@ -229,11 +229,17 @@ impl StepRule for DlsRule {
 /// without damping (λ = 0 at a singularity), it is damped minimally (`1e-10 L²`) and
 /// retried.
 fn general_solve(p: &mut IkProblem, m: usize, lambda2: f64, l2: f64) -> bool {
-    let jac = &p.jac;
+    p.build_row_groups();
+    let (jac, groups) = (&p.jac, p.groups.as_ref());
     damped_normal_solve(
         m,
         (lambda2, Some(lambda2 + 1e-10 * l2)),
-        |mat| normal_matrix(jac, m, None, mat),
+        |mat| {
+            // By the goals' row groups (bit for bit the plain product, `row_groups.rs`).
+            if !groups.is_some_and(|g| g.normal_matrix(jac, m, mat)) {
+                normal_matrix(jac, m, None, mat);
+            }
+        },
         &mut p.mat,
         &p.err,
         &mut p.y,

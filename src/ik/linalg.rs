@@ -117,32 +117,118 @@ pub(crate) fn damped_normal_solve(
 /// lower Cholesky factor `L` (`A = L Lᵀ`, Golub & Van Loan, *Matrix Computations*, §4.2),
 /// written to the lower triangle; `A` is read from the upper triangle, which is left
 /// holding `Lᵀ`. Returns `false` if a pivot is not positive (the matrix is not positive
-/// definite).
+/// definite); the matrix is then left part-way.
 ///
 /// Row `j` of `Lᵀ` is `(A[j][c] - Σ_{k<j} Lᵀ[k][j] Lᵀ[k][c]) / l_jj` for `c >= j` (the pivot
-/// `l_jj` the square root of the `c = j` entry): the rows `k` above are contiguous, so four
-/// entries `c` are summed at a time in registers ([`cholesky_row`]). Each entry receives its
-/// subtractions in ascending `k` and one division, so the factor is bit for bit that of the
-/// textbook's left-looking dot products.
+/// `l_jj` the square root of the `c = j` entry): the rows `k` above are contiguous, so the
+/// row is summed four entries at a time in registers ([`cholesky_row`]), the pivot among
+/// them. Each entry receives its subtractions in ascending `k` and one division, so the
+/// factor is bit for bit that of the textbook's left-looking dot products (test).
 pub(crate) fn cholesky(mat: &mut [f64], m: usize) -> bool {
+    if mat.len() < m * m {
+        return false;
+    }
     for j in 0..m {
         let (above, rest) = mat.split_at_mut(j * m);
         if !cholesky_row(above, &mut rest[..m], m, j) {
             return false;
         }
-        let (row, below) = rest.split_at_mut(m);
-        for (dst, u) in below.chunks_exact_mut(m).zip(&row[j + 1..]) {
-            dst[j] = *u;
+    }
+    // `L` below the diagonal, the mirror of `Lᵀ` (the rows' lower parts held scratch).
+    for j in 1..m {
+        let (above, rest) = mat.split_at_mut(j * m);
+        for (x, u) in rest[..j].iter_mut().zip(above.chunks_exact(m)) {
+            *x = u[j];
         }
     }
     true
 }
 
 /// Row `j` of [`cholesky`]'s `Lᵀ` into `row` (entries `j..m`), from the rows `above` (`j`
-/// rows of `m`, upper triangles already factored): the pivot, then single entries until a
-/// multiple of four is left, then four at a time. Returns `false` if the pivot is not
-/// positive.
+/// rows of `m`, their entries right of their diagonal already factored), in groups of
+/// eight entries (the first may be four) aligned to the row's end: the first group holds
+/// the pivot and up to three entries left of it, which are scratch (lanes of their own:
+/// what they compute is never read). Returns `false` if the pivot is not positive.
 fn cholesky_row(above: &[f64], row: &mut [f64], m: usize, j: usize) -> bool {
+    // The first group reaches back at most three entries before `j`; where that is before
+    // the row's start (the first rows of a matrix whose order is not a multiple of four,
+    // or one narrower than four) the row is summed an entry at a time.
+    let Some(first) = m.checked_sub((m - j).next_multiple_of(4)) else {
+        return cholesky_row_narrow(above, row, m, j);
+    };
+    let ks = above.chunks_exact(m);
+    let mut rest = &mut row[first..];
+    let mut c = first;
+    // The pivot's group: four wide when an odd number of fours is left, else eight.
+    let l = if (m - first) % 8 == 4 {
+        let (quad, tail) = rest.split_at_mut(4);
+        rest = tail;
+        let Some(l) = group::<4>(ks.clone(), quad, (j, c), None) else {
+            return false;
+        };
+        c += 4;
+        l
+    } else {
+        let (oct, tail) = rest.split_at_mut(8);
+        rest = tail;
+        let Some(l) = group::<8>(ks.clone(), oct, (j, c), None) else {
+            return false;
+        };
+        c += 8;
+        l
+    };
+    for oct in rest.chunks_exact_mut(8) {
+        group::<8>(ks.clone(), oct, (j, c), Some(l));
+        c += 8;
+    }
+    true
+}
+
+/// The `W` entries `c..c + W` of row `j` of `Lᵀ` (`out`, holding `A`'s entries on entry):
+/// each minus its products with the rows `ks` above, summed in registers in ascending `k`,
+/// then divided by the pivot `l`; without `l` the group holds the pivot, which it computes
+/// (`None` when it is not positive) and returns.
+#[inline(always)]
+fn group<const W: usize>(
+    ks: std::slice::ChunksExact<'_, f64>,
+    out: &mut [f64],
+    (j, c): (usize, usize),
+    l: Option<f64>,
+) -> Option<f64> {
+    let Ok(out) = <&mut [f64; W]>::try_from(out) else {
+        return None;
+    };
+    let mut x = *out;
+    for u in ks {
+        let (Some(&a), Some(v)) = (u.get(j), u.get(c..c + W)) else {
+            return None;
+        };
+        for (x, v) in x.iter_mut().zip(v) {
+            *x -= a * v;
+        }
+    }
+    let l = match l {
+        Some(l) => l,
+        None => {
+            let d = x[j - c];
+            if !(d > 0.0) || !d.is_finite() {
+                return None;
+            }
+            d.sqrt()
+        }
+    };
+    for (out, x) in out.iter_mut().zip(x) {
+        *out = x / l;
+    }
+    if j >= c && j < c + W {
+        out[j - c] = l;
+    }
+    Some(l)
+}
+
+/// [`cholesky_row`] one entry at a time (the rows whose first group would begin before the
+/// row).
+fn cholesky_row_narrow(above: &[f64], row: &mut [f64], m: usize, j: usize) -> bool {
     let sum = |c: usize, x: f64| above.chunks_exact(m).fold(x, |s, u| s - u[j] * u[c]);
     let d = sum(j, row[j]);
     if !(d > 0.0) || !d.is_finite() {
@@ -150,25 +236,8 @@ fn cholesky_row(above: &[f64], row: &mut [f64], m: usize, j: usize) -> bool {
     }
     let l = d.sqrt();
     row[j] = l;
-    let c = j + 1;
-    let singles = (m - c) % 4;
-    for c in c..c + singles {
+    for c in j + 1..m {
         row[c] = sum(c, row[c]) / l;
-    }
-    let c = c + singles;
-    for (q, quad) in row[c..].chunks_exact_mut(4).enumerate() {
-        let c = c + 4 * q;
-        let mut x = [quad[0], quad[1], quad[2], quad[3]];
-        for u in above.chunks_exact(m) {
-            let (a, v) = (u[j], &u[c..c + 4]);
-            x[0] -= a * v[0];
-            x[1] -= a * v[1];
-            x[2] -= a * v[2];
-            x[3] -= a * v[3];
-        }
-        for (out, x) in quad.iter_mut().zip(x) {
-            *out = x / l;
-        }
     }
     true
 }
@@ -280,27 +349,7 @@ mod tests {
                 for i in 0..m {
                     a[i * m + i] += lambda2;
                 }
-                // Left-looking dot products (Golub & Van Loan, Algorithm 4.2.1).
-                let mut l = a.clone();
-                let mut ok = true;
-                'outer: for j in 0..m {
-                    let mut d = l[j * m + j];
-                    for k in 0..j {
-                        d -= l[j * m + k] * l[j * m + k];
-                    }
-                    if !(d > 0.0) {
-                        ok = false;
-                        break 'outer;
-                    }
-                    l[j * m + j] = d.sqrt();
-                    for i in j + 1..m {
-                        let mut s = l[i * m + j];
-                        for k in 0..j {
-                            s -= l[i * m + k] * l[j * m + k];
-                        }
-                        l[i * m + j] = s / l[j * m + j];
-                    }
-                }
+                let (l, ok) = textbook_cholesky(&a, m);
                 assert_eq!(cholesky(&mut a, m), ok, "lambda2 {lambda2}");
                 if ok {
                     let lower = |v: &[f64]| {
@@ -309,6 +358,63 @@ mod tests {
                             .collect::<Vec<_>>()
                     };
                     assert_eq!(lower(&a), lower(&l), "lambda2 {lambda2}");
+                }
+            }
+        }
+    }
+
+    /// The lower Cholesky factor by left-looking dot products (Golub & Van Loan, Algorithm
+    /// 4.2.1), in the lower triangle of a copy of `a`, and whether every pivot was positive.
+    fn textbook_cholesky(a: &[f64], m: usize) -> (Vec<f64>, bool) {
+        let mut l = a.to_vec();
+        for j in 0..m {
+            let mut d = l[j * m + j];
+            for k in 0..j {
+                d -= l[j * m + k] * l[j * m + k];
+            }
+            if !(d > 0.0) {
+                return (l, false);
+            }
+            l[j * m + j] = d.sqrt();
+            for i in j + 1..m {
+                let mut s = l[i * m + j];
+                for k in 0..j {
+                    s -= l[i * m + k] * l[j * m + k];
+                }
+                l[i * m + j] = s / l[j * m + j];
+            }
+        }
+        (l, true)
+    }
+
+    /// The grouped factor equals the textbook's left-looking dot products bit for bit on
+    /// every order from 1 (narrower than a group) to 26 (rows before the first group's
+    /// start, groups ending at the row's end), and fails where they fail.
+    #[test]
+    fn grouped_factor_equals_the_textbook_on_every_order() {
+        for m in 1..=26 {
+            // A = B Bᵀ + shift I for a random-ish B (m x m+2); a negative shift breaks it.
+            let b: Vec<f64> = (0..m * (m + 2)).map(|i| (i as f64 * 0.71).sin()).collect();
+            for shift in [1e-3, -0.5] {
+                let mut a = vec![0.0; m * m];
+                for r in 0..m {
+                    for c in 0..m {
+                        let dot: f64 = (0..m + 2)
+                            .map(|k| b[r * (m + 2) + k] * b[c * (m + 2) + k])
+                            .sum();
+                        a[r * m + c] = dot + if r == c { shift } else { 0.0 };
+                    }
+                }
+                let (l, ok) = textbook_cholesky(&a, m);
+                assert_eq!(cholesky(&mut a, m), ok, "m {m} shift {shift}");
+                if ok {
+                    for i in 0..m {
+                        for j in 0..=i {
+                            let want = l[i * m + j].to_bits();
+                            assert_eq!(a[i * m + j].to_bits(), want, "m {m} L[{i}][{j}]");
+                            assert_eq!(a[j * m + i].to_bits(), want, "m {m} Lt[{j}][{i}]");
+                        }
+                    }
                 }
             }
         }

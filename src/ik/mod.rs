@@ -58,6 +58,7 @@ pub mod priority;
 mod problem;
 mod report;
 mod rng;
+mod row_groups;
 mod solver;
 mod transpose;
 mod two_bone;

@@ -10,6 +10,7 @@
 
 use glam::{DAffine3, DMat3, DQuat, DVec3};
 
+use super::row_groups::{RowGroups, dof_bits};
 use super::{IkError, IkGoal, Movable};
 use crate::math::euler::unit_axis;
 use crate::math::{euler_to_mat, rotvec_exp, rotvec_log};
@@ -141,6 +142,10 @@ pub struct IkProblem {
     pub(crate) rotational: Vec<bool>,
     /// Column-major Jacobian, `rows x n`.
     pub(crate) jac: Vec<f64>,
+    /// Which DOF may be non-zero in which three rows of `jac` (the goals they move), for
+    /// the normal matrix of the damped least-squares step (`ik/row_groups.rs`); built on
+    /// first use ([`IkProblem::build_row_groups`]).
+    pub(crate) groups: Option<RowGroups>,
     pub(crate) err: Vec<f64>,
     pub(crate) dq: Vec<f64>,
     pub(crate) grad: Vec<f64>,
@@ -238,6 +243,7 @@ impl IkProblem {
             origin: vec![DVec3::ZERO; n],
             rotational: vec![false; n],
             jac: vec![0.0; rows * n],
+            groups: None,
             err: vec![0.0; rows],
             dq: vec![0.0; n],
             grad: vec![0.0; n],
@@ -570,6 +576,14 @@ impl IkProblem {
             max_rot,
             converged,
             at_floor,
+        }
+    }
+
+    /// Builds the row groups of [`jacobian`](Self::jacobian)'s pattern, once (only the
+    /// damped least-squares step reads them).
+    pub(crate) fn build_row_groups(&mut self) {
+        if self.groups.is_none() {
+            self.groups = Some(row_groups(&self.goals, &self.dofs, self.rows));
         }
     }
 
@@ -1006,6 +1020,28 @@ impl Chain {
             rot_err: 0.0,
         }
     }
+}
+
+/// The row groups of the stacked goals ([`IkProblem::jacobian`]'s pattern): a goal's
+/// position rows are moved by every DOF that moves it, its orientation rows by those that
+/// turn (a slide's angular rows are zero).
+fn row_groups(goals: &[GoalRows], dofs: &[Dof], rows: usize) -> RowGroups {
+    let n = dofs.len();
+    let turning = dof_bits(n, |d| dofs[d].angular);
+    let mut moved = vec![Vec::new(); rows / 3];
+    for g in goals {
+        let by = dof_bits(n, |d| g.affects[d]);
+        let first = g.row_start / 3;
+        if g.orientation.is_some()
+            && let Some(set) = moved.get_mut(first + 1)
+        {
+            *set = by.iter().zip(&turning).map(|(a, b)| a & b).collect();
+        }
+        if let Some(set) = moved.get_mut(first) {
+            *set = by;
+        }
+    }
+    RowGroups::new(rows, &moved)
 }
 
 /// Largest displacement a joint's slides can make (0 for rotational joints).

@@ -1,0 +1,182 @@
+//! [`RowGroups`]: the sparsity of a stacked Jacobian by groups of three rows, and the normal
+//! matrix `J Jᵀ` summed over it ([`RowGroups::normal_matrix`]).
+//!
+//! A goal's rows are one or two groups of three (position, then orientation), and a DOF's
+//! column is non-zero only in the groups of the goals it moves (a DOF moves only the goals
+//! below it on the tree), and in a goal's orientation group only when it turns. So the
+//! `3 x 3` block `(g, h)` of `J Jᵀ` is a sum over the DOF that move both groups alone:
+//! `Σ_{d ∈ D(g) ∩ D(h)} J_g(d) J_h(d)ᵀ`, the list `D(g) ∩ D(h)` compiled once with the
+//! problem (a sparse outer-product sum: George & Liu, *Computer Solution of Large Sparse
+//! Positive Definite Systems*, 1981, §2.1). On the whole-body stack (four pose goals on a
+//! humanoid, `benches/data/ik_whole_body.json`) a leg's DOF meets three of the 36 blocks and
+//! the hips' slides ten, where the row-span loop of [`normal_matrix`](super::linalg::normal_matrix)
+//! summed each column's whole span.
+
+/// The groups of three rows of a stacked Jacobian and, for every pair of groups `g <= h`, the
+/// DOF whose columns may be non-zero in both (ascending). Built once per compiled problem.
+///
+/// # Invariants
+/// `rows = 3 × groups`; every column's non-zero rows lie in the groups listed for it (a
+/// superset is fine: a listed column with zeros there adds only zero products, as do the
+/// zeroed columns of locked DOF).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct RowGroups {
+    rows: usize,
+    groups: usize,
+    /// `(first, end)` into `dofs` per pair, in the order `(0,0), (0,1), .., (0,G-1), (1,1), ..`.
+    pairs: Vec<(u32, u32)>,
+    dofs: Vec<u32>,
+}
+
+/// The bit set of the DOF `d < n` for which `f(d)`, 64 to a word (bit `d % 64` of word
+/// `d / 64`).
+pub(crate) fn dof_bits(n: usize, f: impl Fn(usize) -> bool) -> Vec<u64> {
+    let mut bits = vec![0u64; n.div_ceil(64)];
+    for d in (0..n).filter(|&d| f(d)) {
+        bits[d / 64] |= 1 << (d % 64);
+    }
+    bits
+}
+
+impl RowGroups {
+    /// The groups of a stack of `rows` rows (a multiple of 3) whose group `g` is moved by the
+    /// DOF of the bit set `moved[g]` ([`dof_bits`]; a missing or short set moves none).
+    pub(crate) fn new(rows: usize, moved: &[Vec<u64>]) -> Self {
+        let groups = rows / 3;
+        let none = Vec::new();
+        let set = |g: usize| moved.get(g).unwrap_or(&none);
+        // A pair's DOF are the set bits of the intersection of its groups' sets.
+        let both = |g: usize, h: usize| set(g).iter().zip(set(h)).map(|(x, y)| x & y);
+        let count: u32 = (0..groups)
+            .flat_map(|g| (g..groups).map(move |h| (g, h)))
+            .map(|(g, h)| both(g, h).map(u64::count_ones).sum::<u32>())
+            .sum();
+        let mut pairs = Vec::with_capacity(groups * (groups + 1) / 2);
+        let mut dofs = Vec::with_capacity(count as usize);
+        for g in 0..groups {
+            for h in g..groups {
+                let first = dofs.len();
+                for (w, mut bits) in both(g, h).enumerate() {
+                    while bits != 0 {
+                        dofs.push(to_u32(64 * w) + bits.trailing_zeros());
+                        bits &= bits - 1;
+                    }
+                }
+                pairs.push((to_u32(first), to_u32(dofs.len())));
+            }
+        }
+        Self {
+            rows: if rows.is_multiple_of(3) { rows } else { 0 },
+            groups,
+            pairs,
+            dofs,
+        }
+    }
+
+    /// Whether the groups describe an `m`-row stack.
+    pub(crate) fn covers(&self, m: usize) -> bool {
+        m > 0 && self.rows == m
+    }
+
+    /// `mat = J Jᵀ` (row-major `m x m`, every entry written) for the column-major `m x n`
+    /// Jacobian `jac` of the stack [`covers`](Self::covers) accepts. Each entry sums the
+    /// same products in the same (column) order as
+    /// [`normal_matrix`](super::linalg::normal_matrix), which adds only zeros besides (to a
+    /// sum that is never `-0`), so the result is bit for bit its (test); a lower entry is its
+    /// mirror's product sum with the factors swapped, which is the same number. Returns
+    /// `false` (and writes nothing) when the groups do not cover `m` rows or a buffer is
+    /// short.
+    pub(crate) fn normal_matrix(&self, jac: &[f64], m: usize, mat: &mut [f64]) -> bool {
+        if !self.covers(m) || mat.len() < m * m || !jac.len().is_multiple_of(m) {
+            return false;
+        }
+        // The Jacobian as rows of three: column `d`'s group `g` is `rows[d * G + g]`.
+        let (rows, _) = jac.as_chunks::<3>();
+        let stride = self.groups;
+        let mut pair = self.pairs.iter();
+        for g in 0..self.groups {
+            for h in g..self.groups {
+                let Some(&(first, end)) = pair.next() else {
+                    return false;
+                };
+                let dofs = self.dofs.get(first as usize..end as usize).unwrap_or(&[]);
+                let mut acc = [[0.0f64; 3]; 3];
+                for &d in dofs {
+                    let d = d as usize * stride;
+                    let (Some(a), Some(b)) = (rows.get(d + g), rows.get(d + h)) else {
+                        continue;
+                    };
+                    for (row, x) in acc.iter_mut().zip(a) {
+                        for (out, y) in row.iter_mut().zip(b) {
+                            *out += x * y;
+                        }
+                    }
+                }
+                // The block and its mirror, a row of three at a time.
+                for (r, row) in acc.iter().enumerate() {
+                    mat[(3 * g + r) * m + 3 * h..][..3].copy_from_slice(row);
+                }
+                for c in 0..3 {
+                    mat[(3 * h + c) * m + 3 * g..][..3]
+                        .copy_from_slice(&[acc[0][c], acc[1][c], acc[2][c]]);
+                }
+            }
+        }
+        true
+    }
+}
+
+fn to_u32(i: usize) -> u32 {
+    u32::try_from(i).unwrap_or(u32::MAX)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ik::linalg::normal_matrix;
+
+    /// On a tree-shaped Jacobian (groups moved by overlapping DOF sets, some columns with
+    /// zero orientation groups, exact zeros inside a moved group, zeroed columns of locked DOF) the
+    /// grouped product gives the row-span loop's numbers bit for bit.
+    #[test]
+    fn grouped_product_equals_the_span_loop_bit_for_bit() {
+        let (m, n) = (24, 41);
+        // Group g belongs to goal g / 2; DOF d moves goal k when `moves_goal(k, d)`; the
+        // orientation groups (odd g) only for "turning" DOF (d % 5 != 0).
+        let moves_goal = |k: usize, d: usize| match d {
+            0..6 => true,
+            6..13 => k < 2,
+            13..29 => k == (d - 13) / 8,
+            _ => k == 2 + (d - 29) / 6,
+        };
+        let moves = |g: usize, d: usize| {
+            moves_goal(g / 2, d) && (g.is_multiple_of(2) || !d.is_multiple_of(5))
+        };
+        let mut jac = vec![0.0; m * n];
+        for d in 0..n {
+            for r in 0..m {
+                if moves(r / 3, d) && (d + r) % 11 != 4 {
+                    jac[d * m + r] = ((d * 13 + r * 7) as f64 * 0.37).sin();
+                }
+            }
+        }
+        let moved: Vec<Vec<u64>> = (0..m / 3).map(|g| dof_bits(n, |d| moves(g, d))).collect();
+        let groups = RowGroups::new(m, &moved);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        for pass in 0..2 {
+            let mut want = vec![0.0; m * m];
+            normal_matrix(&jac, m, None, &mut want);
+            let mut got = vec![f64::NAN; m * m];
+            assert!(groups.normal_matrix(&jac, m, &mut got));
+            assert_eq!(bits(&got), bits(&want), "pass {pass}");
+            // Lock some DOF: their columns are zero.
+            for d in [2, 7, 20, 33] {
+                jac[d * m..(d + 1) * m].fill(0.0);
+            }
+        }
+        // Another row count is refused, and nothing is written.
+        let mut untouched = vec![1.0; 9];
+        assert!(!groups.normal_matrix(&jac[..3 * n], 3, &mut untouched));
+        assert_eq!(untouched, vec![1.0; 9]);
+    }
+}
