@@ -235,8 +235,9 @@ fn general_solve(p: &mut IkProblem, m: usize, lambda2: f64, l2: f64) -> bool {
         m,
         (lambda2, Some(lambda2 + 1e-10 * l2)),
         |mat| {
-            // By the goals' row groups (bit for bit the plain product, `row_groups.rs`).
-            if !groups.is_some_and(|g| g.normal_matrix(jac, m, mat)) {
+            // By the goals' row groups, the upper triangle the factor reads (bit for bit
+            // the plain product's, `row_groups.rs`).
+            if !groups.is_some_and(|g| g.normal_upper(jac, m, mat)) {
                 normal_matrix(jac, m, None, mat);
             }
         },

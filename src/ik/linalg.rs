@@ -86,7 +86,8 @@ pub(crate) fn normal_matrix_bordered(
 }
 
 /// `y = (A + δ I)⁻¹ e` by Cholesky for the `m x m` normal matrix `A` that `fill` writes
-/// into `mat` (row-major), the factor left in `mat` for a later [`cholesky_solve`]. When
+/// into `mat` (row-major; only its upper triangle is read), the factor `Lᵀ` left in `mat`'s
+/// upper triangle ([`cholesky_upper`]) for a later [`cholesky_solve`]. When
 /// `A + δ I` has no factor (`δ = λ² = 0` at a singularity) and `retry` is given, `A` is
 /// written again and damped by `retry` instead (the damped least-squares solvers' minimal
 /// extra damping). Returns `false` when no factor exists.
@@ -103,7 +104,7 @@ pub(crate) fn damped_normal_solve(
         for i in 0..m {
             mat[i * m + i] += delta;
         }
-        cholesky(mat, m)
+        cholesky_upper(mat, m)
     };
     if !factor(mat, delta) && !retry.is_some_and(|delta| factor(mat, delta)) {
         return false;
@@ -124,7 +125,25 @@ pub(crate) fn damped_normal_solve(
 /// row is summed four entries at a time in registers ([`cholesky_row`]), the pivot among
 /// them. Each entry receives its subtractions in ascending `k` and one division, so the
 /// factor is bit for bit that of the textbook's left-looking dot products (test).
+#[cfg(test)]
 pub(crate) fn cholesky(mat: &mut [f64], m: usize) -> bool {
+    if !cholesky_upper(mat, m) {
+        return false;
+    }
+    // `L` below the diagonal, the mirror of `Lᵀ`.
+    for j in 1..m {
+        let (above, rest) = mat.split_at_mut(j * m);
+        for (x, u) in rest[..j].iter_mut().zip(above.chunks_exact(m)) {
+            *x = u[j];
+        }
+    }
+    true
+}
+
+/// [`cholesky`] without `L` below the diagonal: `Lᵀ` in the upper triangle, the lower
+/// triangle scratch (what [`cholesky_solve`] needs). Returns `false` if a pivot is not
+/// positive.
+pub(crate) fn cholesky_upper(mat: &mut [f64], m: usize) -> bool {
     if mat.len() < m * m {
         return false;
     }
@@ -132,13 +151,6 @@ pub(crate) fn cholesky(mat: &mut [f64], m: usize) -> bool {
         let (above, rest) = mat.split_at_mut(j * m);
         if !cholesky_row(above, &mut rest[..m], m, j) {
             return false;
-        }
-    }
-    // `L` below the diagonal, the mirror of `Lᵀ` (the rows' lower parts held scratch).
-    for j in 1..m {
-        let (above, rest) = mat.split_at_mut(j * m);
-        for (x, u) in rest[..j].iter_mut().zip(above.chunks_exact(m)) {
-            *x = u[j];
         }
     }
     true
@@ -242,17 +254,23 @@ fn cholesky_row_narrow(above: &[f64], row: &mut [f64], m: usize, j: usize) -> bo
     true
 }
 
-/// Solves `L Lᵀ y = b` in place (`y` holds `b` on entry), with `l` from [`cholesky`] or
-/// [`damped_solve_fixed`]'s factor: `L` in the lower triangle, `Lᵀ` in the upper.
+/// Solves `L Lᵀ y = b` in place (`y` holds `b` on entry), with `Lᵀ` in the upper triangle
+/// of `l` (from [`cholesky`], [`cholesky_upper`] or [`damped_solve_fixed`]'s factor; the
+/// lower triangle is not read). The forward pass runs by columns of `L`, the rows of `Lᵀ`
+/// (contiguous): `y[k]` is final once divided, then taken off every `y[i]` below, so each
+/// `y[i]` receives the products `L[i][k] y[k]` in ascending `k` and one division, as the
+/// row-by-row dot products (bit for bit, test).
 pub(crate) fn cholesky_solve(l: &[f64], m: usize, y: &mut [f64]) {
-    for i in 0..m {
-        let s = l[i * m..i * m + i]
-            .iter()
-            .zip(&y[..i])
-            .fold(y[i], |s, (a, b)| s - a * b);
-        y[i] = s / l[i * m + i];
+    for (k, row) in l.chunks_exact(m).take(m).enumerate() {
+        let Some((yk, below)) = y[k..m].split_first_mut() else {
+            return;
+        };
+        *yk /= row[k];
+        let v = *yk;
+        for (x, u) in below.iter_mut().zip(&row[k + 1..]) {
+            *x -= u * v;
+        }
     }
-    // Lᵀ's rows are the upper triangle (both factorisations leave it there): contiguous.
     for i in (0..m).rev() {
         let s = l[i * m + i + 1..(i + 1) * m]
             .iter()
@@ -389,7 +407,8 @@ mod tests {
 
     /// The grouped factor equals the textbook's left-looking dot products bit for bit on
     /// every order from 1 (narrower than a group) to 26 (rows before the first group's
-    /// start, groups ending at the row's end), and fails where they fail.
+    /// start, groups ending at the row's end), and fails where they fail; the solve from
+    /// the upper triangle alone equals the row-by-row substitutions.
     #[test]
     fn grouped_factor_equals_the_textbook_on_every_order() {
         for m in 1..=26 {
@@ -415,6 +434,26 @@ mod tests {
                             assert_eq!(a[j * m + i].to_bits(), want, "m {m} Lt[{j}][{i}]");
                         }
                     }
+                    // The solve by columns equals the row-by-row dot products with `L`.
+                    let rhs: Vec<f64> = (0..m).map(|i| (i as f64 * 1.3).cos()).collect();
+                    let mut want = rhs.clone();
+                    for i in 0..m {
+                        let s = (0..i).fold(want[i], |s, k| s - l[i * m + k] * want[k]);
+                        want[i] = s / l[i * m + i];
+                    }
+                    for i in (0..m).rev() {
+                        let s = (i + 1..m).fold(want[i], |s, k| s - l[k * m + i] * want[k]);
+                        want[i] = s / l[i * m + i];
+                    }
+                    // From the upper triangle alone.
+                    let mut upper = a.clone();
+                    for i in 0..m {
+                        upper[i * m..i * m + i].fill(f64::NAN);
+                    }
+                    let mut got = rhs;
+                    cholesky_solve(&upper, m, &mut got);
+                    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(bits(&got), bits(&want), "m {m}");
                 }
             }
         }

@@ -1,12 +1,12 @@
 //! [`RowGroups`]: the sparsity of a stacked Jacobian by groups of three rows, and the normal
-//! matrix `J Jᵀ` summed over it ([`RowGroups::normal_matrix`]).
+//! matrix `J Jᵀ` summed over it ([`RowGroups::normal_upper`]).
 //!
 //! A goal's rows are one or two groups of three (position, then orientation), and a DOF's
 //! column is non-zero only in the groups of the goals it moves (a DOF moves only the goals
 //! below it on the tree), and in a goal's orientation group only when it turns. So the
 //! `3 x 3` block `(g, h)` of `J Jᵀ` is a sum over the DOF that move both groups alone:
 //! `Σ_{d ∈ D(g) ∩ D(h)} J_g(d) J_h(d)ᵀ`, the list `D(g) ∩ D(h)` compiled once with the
-//! problem (a sparse outer-product sum: George & Liu, *Computer Solution of Large Sparse
+//! problem (only the blocks `g <= h`: the Cholesky factor reads the upper triangle) (a sparse outer-product sum: George & Liu, *Computer Solution of Large Sparse
 //! Positive Definite Systems*, 1981, §2.1). On the whole-body stack (four pose goals on a
 //! humanoid, `benches/data/ik_whole_body.json`) a leg's DOF meets three of the 36 blocks and
 //! the hips' slides ten, where the row-span loop of [`normal_matrix`](super::linalg::normal_matrix)
@@ -78,15 +78,16 @@ impl RowGroups {
         m > 0 && self.rows == m
     }
 
-    /// `mat = J Jᵀ` (row-major `m x m`, every entry written) for the column-major `m x n`
-    /// Jacobian `jac` of the stack [`covers`](Self::covers) accepts. Each entry sums the
-    /// same products in the same (column) order as
-    /// [`normal_matrix`](super::linalg::normal_matrix), which adds only zeros besides (to a
-    /// sum that is never `-0`), so the result is bit for bit its (test); a lower entry is its
-    /// mirror's product sum with the factors swapped, which is the same number. Returns
-    /// `false` (and writes nothing) when the groups do not cover `m` rows or a buffer is
-    /// short.
-    pub(crate) fn normal_matrix(&self, jac: &[f64], m: usize, mat: &mut [f64]) -> bool {
+    /// The upper triangle of `mat = J Jᵀ` (row-major `m x m`: the blocks on and right of the
+    /// diagonal blocks, every entry of them written; the entries left of the diagonal blocks
+    /// are left as they are, [`cholesky_upper`](super::linalg::cholesky_upper) does not read
+    /// them) for the column-major `m x n` Jacobian `jac` of the stack
+    /// [`covers`](Self::covers) accepts. Each entry sums the same products in the same
+    /// (column) order as [`normal_matrix`](super::linalg::normal_matrix), which adds only
+    /// zeros besides (to a sum that is never `-0`), so the result is bit for bit its (test).
+    /// Returns `false` (and writes nothing) when the groups do not cover `m` rows or a buffer
+    /// is short.
+    pub(crate) fn normal_upper(&self, jac: &[f64], m: usize, mat: &mut [f64]) -> bool {
         if !self.covers(m) || mat.len() < m * m || !jac.len().is_multiple_of(m) {
             return false;
         }
@@ -94,7 +95,11 @@ impl RowGroups {
         let (rows, _) = jac.as_chunks::<3>();
         let stride = self.groups;
         let mut pair = self.pairs.iter();
-        for g in 0..self.groups {
+        for (g, strip) in mat.chunks_exact_mut(3 * m).take(self.groups).enumerate() {
+            // The three rows of group `g`, each as blocks of three columns.
+            let (r0, rest) = strip.split_at_mut(m);
+            let (r1, r2) = rest.split_at_mut(m);
+            let mut out = [r0, r1, r2].map(|row| row.as_chunks_mut::<3>().0);
             for h in g..self.groups {
                 let Some(&(first, end)) = pair.next() else {
                     return false;
@@ -112,13 +117,10 @@ impl RowGroups {
                         }
                     }
                 }
-                // The block and its mirror, a row of three at a time.
-                for (r, row) in acc.iter().enumerate() {
-                    mat[(3 * g + r) * m + 3 * h..][..3].copy_from_slice(row);
-                }
-                for c in 0..3 {
-                    mat[(3 * h + c) * m + 3 * g..][..3]
-                        .copy_from_slice(&[acc[0][c], acc[1][c], acc[2][c]]);
+                for (row, sums) in out.iter_mut().zip(acc) {
+                    if let Some(block) = row.get_mut(h) {
+                        *block = sums;
+                    }
                 }
             }
         }
@@ -162,13 +164,18 @@ mod tests {
         }
         let moved: Vec<Vec<u64>> = (0..m / 3).map(|g| dof_bits(n, |d| moves(g, d))).collect();
         let groups = RowGroups::new(m, &moved);
-        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        // The upper triangle (the lower one is left as it was: NaN here).
+        let upper = |v: &[f64]| {
+            (0..m)
+                .flat_map(|r| (r..m).map(move |c| v[r * m + c].to_bits()))
+                .collect::<Vec<_>>()
+        };
         for pass in 0..2 {
             let mut want = vec![0.0; m * m];
             normal_matrix(&jac, m, None, &mut want);
             let mut got = vec![f64::NAN; m * m];
-            assert!(groups.normal_matrix(&jac, m, &mut got));
-            assert_eq!(bits(&got), bits(&want), "pass {pass}");
+            assert!(groups.normal_upper(&jac, m, &mut got));
+            assert_eq!(upper(&got), upper(&want), "pass {pass}");
             // Lock some DOF: their columns are zero.
             for d in [2, 7, 20, 33] {
                 jac[d * m..(d + 1) * m].fill(0.0);
@@ -176,7 +183,7 @@ mod tests {
         }
         // Another row count is refused, and nothing is written.
         let mut untouched = vec![1.0; 9];
-        assert!(!groups.normal_matrix(&jac[..3 * n], 3, &mut untouched));
+        assert!(!groups.normal_upper(&jac[..3 * n], 3, &mut untouched));
         assert_eq!(untouched, vec![1.0; 9]);
     }
 }
