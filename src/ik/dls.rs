@@ -201,7 +201,15 @@ impl StepRule for DlsRule {
         if fixed != Some(true) && !general_solve(p, m, lambda2, l2) {
             return false;
         }
-        jt_times(&p.jac, m, &p.y, &mut p.dq);
+        // `Jᵀ y` by the row groups when the general solve built them: an entry whose
+        // products are all zero (a locked DOF's) may be `-0` for `+0`, which moves nothing.
+        let grouped = p
+            .groups
+            .as_ref()
+            .is_some_and(|g| g.jt_times(&p.jac, m, &p.y, &mut p.dq));
+        if !grouped {
+            jt_times(&p.jac, m, &p.y, &mut p.dq);
+        }
         if let Some(ns) = self.null_space {
             null_space_step(p, ns);
         }

@@ -625,7 +625,15 @@ impl IkProblem {
     /// `grad = Jᵀ e` (the steepest-descent direction of `½ eᵀe`), with the current Jacobian.
     pub(crate) fn gradient(&mut self) {
         let m = self.rows;
-        for d in 0..self.dofs.len() {
+        let n = self.dofs.len();
+        // By the row groups once built (the DLS step builds them): the same non-zero sums,
+        // and the sign of a zero one is not read (the active set compares with 0).
+        if let Some(groups) = &self.groups
+            && groups.jt_times(&self.jac, m, &self.err, &mut self.grad[..n])
+        {
+            return;
+        }
+        for d in 0..n {
             let col = &self.jac[d * m..d * m + m];
             self.grad[d] = col.iter().zip(&self.err).map(|(a, b)| a * b).sum();
         }

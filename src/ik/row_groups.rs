@@ -26,6 +26,9 @@ pub(crate) struct RowGroups {
     /// `(first, end)` into `dofs` per pair, in the order `(0,0), (0,1), .., (0,G-1), (1,1), ..`.
     pairs: Vec<(u32, u32)>,
     dofs: Vec<u32>,
+    /// `(first, end)` into `col_groups` per DOF: the groups its column may be non-zero in.
+    cols: Vec<(u32, u32)>,
+    col_groups: Vec<u32>,
 }
 
 /// The bit set of the DOF `d < n` for which `f(d)`, 64 to a word (bit `d % 64` of word
@@ -65,12 +68,81 @@ impl RowGroups {
                 pairs.push((to_u32(first), to_u32(dofs.len())));
             }
         }
+        // Per DOF, its groups (ascending): a counting sort of the groups' set bits by DOF.
+        let n = (0..groups).map(|g| 64 * set(g).len()).max().unwrap_or(0);
+        let bits_of = |g: usize| {
+            set(g).iter().enumerate().flat_map(|(w, &word)| {
+                let mut bits = word;
+                std::iter::from_fn(move || {
+                    (bits != 0).then(|| {
+                        let d = 64 * w + bits.trailing_zeros() as usize;
+                        bits &= bits - 1;
+                        d
+                    })
+                })
+            })
+        };
+        let mut ends = vec![0u32; n];
+        for d in (0..groups).flat_map(bits_of) {
+            ends[d] += 1;
+        }
+        let mut total = 0;
+        for e in &mut ends {
+            total += *e;
+            *e = total;
+        }
+        let mut col_groups = vec![0u32; total as usize];
+        let mut next: Vec<u32> = (0..n)
+            .map(|d| if d == 0 { 0 } else { ends[d - 1] })
+            .collect();
+        let cols = next.iter().zip(&ends).map(|(a, b)| (*a, *b)).collect();
+        for g in 0..groups {
+            for d in bits_of(g) {
+                col_groups[next[d] as usize] = to_u32(g);
+                next[d] += 1;
+            }
+        }
         Self {
             rows: if rows.is_multiple_of(3) { rows } else { 0 },
             groups,
             pairs,
             dofs,
+            cols,
+            col_groups,
         }
+    }
+
+    /// `out = Jᵀ y` (length `n`, one entry per column of the column-major `m x n` `jac`),
+    /// summing each column's groups only: the same non-zero products in the same (row)
+    /// order as [`jt_times`](super::linalg::jt_times), so every non-zero entry is bit for
+    /// bit its; an entry whose products are all zero may differ in the sign of its zero.
+    /// Returns `false` (and writes nothing) when the groups do not cover `m` rows or the
+    /// lengths do not fit.
+    pub(crate) fn jt_times(&self, jac: &[f64], m: usize, y: &[f64], out: &mut [f64]) -> bool {
+        let n = out.len();
+        if !self.covers(m) || jac.len() < m * n || y.len() < m || self.cols.len() < n {
+            return false;
+        }
+        let (rows, _) = jac.as_chunks::<3>();
+        let (ys, _) = y[..m].as_chunks::<3>();
+        for (d, (o, &(first, end))) in out.iter_mut().zip(&self.cols).enumerate() {
+            let groups = self
+                .col_groups
+                .get(first as usize..end as usize)
+                .unwrap_or(&[]);
+            let mut s = -0.0;
+            for &g in groups {
+                let g = g as usize;
+                let (Some(a), Some(b)) = (rows.get(d * self.groups + g), ys.get(g)) else {
+                    continue;
+                };
+                for (a, b) in a.iter().zip(b) {
+                    s += a * b;
+                }
+            }
+            *o = s;
+        }
+        true
     }
 
     /// Whether the groups describe an `m`-row stack.
@@ -135,11 +207,11 @@ fn to_u32(i: usize) -> u32 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ik::linalg::normal_matrix;
+    use crate::ik::linalg::{jt_times, normal_matrix};
 
     /// On a tree-shaped Jacobian (groups moved by overlapping DOF sets, some columns with
-    /// zero orientation groups, exact zeros inside a moved group, zeroed columns of locked DOF) the
-    /// grouped product gives the row-span loop's numbers bit for bit.
+    /// zero orientation groups, exact zeros inside a moved group, zeroed columns of locked
+    /// DOF) the grouped products give the full loops' numbers bit for bit.
     #[test]
     fn grouped_product_equals_the_span_loop_bit_for_bit() {
         let (m, n) = (24, 41);
@@ -176,6 +248,17 @@ mod tests {
             let mut got = vec![f64::NAN; m * m];
             assert!(groups.normal_upper(&jac, m, &mut got));
             assert_eq!(upper(&got), upper(&want), "pass {pass}");
+            // Jᵀ y: the non-zero entries bit for bit, the zero ones (locked columns) zero.
+            let y: Vec<f64> = (0..m).map(|r| (r as f64 * 0.83).cos()).collect();
+            let (mut want, mut got) = (vec![0.0; n], vec![f64::NAN; n]);
+            jt_times(&jac, m, &y, &mut want);
+            assert!(groups.jt_times(&jac, m, &y, &mut got));
+            for (d, (g, w)) in got.iter().zip(&want).enumerate() {
+                assert!(
+                    g.to_bits() == w.to_bits() || (*g == 0.0 && *w == 0.0),
+                    "{d}"
+                );
+            }
             // Lock some DOF: their columns are zero.
             for d in [2, 7, 20, 33] {
                 jac[d * m..(d + 1) * m].fill(0.0);
