@@ -223,7 +223,8 @@ fn group<const W: usize>(
         Some(l) => l,
         None => {
             let d = x[j - c];
-            if !(d > 0.0) || !d.is_finite() {
+            // Positive and finite (NaN fails both), in two comparisons.
+            if !(d > 0.0 && d < f64::INFINITY) {
                 return None;
             }
             d.sqrt()
@@ -243,7 +244,7 @@ fn group<const W: usize>(
 fn cholesky_row_narrow(above: &[f64], row: &mut [f64], m: usize, j: usize) -> bool {
     let sum = |c: usize, x: f64| above.chunks_exact(m).fold(x, |s, u| s - u[j] * u[c]);
     let d = sum(j, row[j]);
-    if !(d > 0.0) || !d.is_finite() {
+    if !(d > 0.0 && d < f64::INFINITY) {
         return false;
     }
     let l = d.sqrt();

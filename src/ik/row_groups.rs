@@ -25,6 +25,8 @@ pub(crate) struct RowGroups {
     groups: usize,
     /// `(first, end)` into `dofs` per pair, in the order `(0,0), (0,1), .., (0,G-1), (1,1), ..`.
     pairs: Vec<(u32, u32)>,
+    /// The pairs' DOF `d` (ascending), each stored as `d × groups`: the index of its
+    /// column's first group among the Jacobian's rows of three.
     dofs: Vec<u32>,
     /// `(first, end)` into `col_groups` per DOF: the groups its column may be non-zero in.
     cols: Vec<(u32, u32)>,
@@ -61,7 +63,7 @@ impl RowGroups {
                 let first = dofs.len();
                 for (w, mut bits) in both(g, h).enumerate() {
                     while bits != 0 {
-                        dofs.push(to_u32(64 * w) + bits.trailing_zeros());
+                        dofs.push(to_u32((64 * w + bits.trailing_zeros() as usize) * groups));
                         bits &= bits - 1;
                     }
                 }
@@ -165,7 +167,6 @@ impl RowGroups {
         }
         // The Jacobian as rows of three: column `d`'s group `g` is `rows[d * G + g]`.
         let (rows, _) = jac.as_chunks::<3>();
-        let stride = self.groups;
         let mut pair = self.pairs.iter();
         for (g, strip) in mat.chunks_exact_mut(3 * m).take(self.groups).enumerate() {
             // The three rows of group `g`, each as blocks of three columns.
@@ -179,7 +180,7 @@ impl RowGroups {
                 let dofs = self.dofs.get(first as usize..end as usize).unwrap_or(&[]);
                 let mut acc = [[0.0f64; 3]; 3];
                 for &d in dofs {
-                    let d = d as usize * stride;
+                    let d = d as usize;
                     let (Some(a), Some(b)) = (rows.get(d + g), rows.get(d + h)) else {
                         continue;
                     };
