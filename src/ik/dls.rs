@@ -201,7 +201,15 @@ impl StepRule for DlsRule {
         if fixed != Some(true) && !general_solve(p, m, lambda2, l2) {
             return false;
         }
-        jt_times(&p.jac, m, &p.y, &mut p.dq);
+        // `Jᵀ y` by the row groups when the general solve built them: an entry whose
+        // products are all zero (a locked DOF's) may be `-0` for `+0`, which moves nothing.
+        let grouped = p
+            .groups
+            .as_ref()
+            .is_some_and(|g| g.jt_times(&p.jac, m, &p.y, &mut p.dq));
+        if !grouped {
+            jt_times(&p.jac, m, &p.y, &mut p.dq);
+        }
         if let Some(ns) = self.null_space {
             null_space_step(p, ns);
         }
@@ -229,11 +237,18 @@ impl StepRule for DlsRule {
 /// without damping (λ = 0 at a singularity), it is damped minimally (`1e-10 L²`) and
 /// retried.
 fn general_solve(p: &mut IkProblem, m: usize, lambda2: f64, l2: f64) -> bool {
-    let jac = &p.jac;
+    p.build_row_groups();
+    let (jac, groups) = (&p.jac, p.groups.as_ref());
     damped_normal_solve(
         m,
         (lambda2, Some(lambda2 + 1e-10 * l2)),
-        |mat| normal_matrix(jac, m, None, mat),
+        |mat| {
+            // By the goals' row groups, the upper triangle the factor reads (bit for bit
+            // the plain product's, `row_groups.rs`).
+            if !groups.is_some_and(|g| g.normal_upper(jac, m, mat)) {
+                normal_matrix(jac, m, None, mat);
+            }
+        },
         &mut p.mat,
         &p.err,
         &mut p.y,

@@ -1,0 +1,273 @@
+//! [`RowGroups`]: the sparsity of a stacked Jacobian by groups of three rows, and the normal
+//! matrix `J Jᵀ` summed over it ([`RowGroups::normal_upper`]).
+//!
+//! A goal's rows are one or two groups of three (position, then orientation), and a DOF's
+//! column is non-zero only in the groups of the goals it moves (a DOF moves only the goals
+//! below it on the tree), and in a goal's orientation group only when it turns. So the
+//! `3 x 3` block `(g, h)` of `J Jᵀ` is a sum over the DOF that move both groups alone:
+//! `Σ_{d ∈ D(g) ∩ D(h)} J_g(d) J_h(d)ᵀ`, the list `D(g) ∩ D(h)` compiled once with the
+//! problem (only the blocks `g <= h`: the Cholesky factor reads the upper triangle) (a sparse outer-product sum: George & Liu, *Computer Solution of Large Sparse
+//! Positive Definite Systems*, 1981, §2.1). On the whole-body stack (four pose goals on a
+//! humanoid, `benches/data/ik_whole_body.json`) a leg's DOF meets three of the 36 blocks and
+//! the hips' slides ten, where the row-span loop of [`normal_matrix`](super::linalg::normal_matrix)
+//! summed each column's whole span.
+
+/// The groups of three rows of a stacked Jacobian and, for every pair of groups `g <= h`, the
+/// DOF whose columns may be non-zero in both (ascending). Built once per compiled problem.
+///
+/// # Invariants
+/// `rows = 3 × groups`; every column's non-zero rows lie in the groups listed for it (a
+/// superset is fine: a listed column with zeros there adds only zero products, as do the
+/// zeroed columns of locked DOF).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct RowGroups {
+    rows: usize,
+    groups: usize,
+    /// `(first, end)` into `dofs` per pair, in the order `(0,0), (0,1), .., (0,G-1), (1,1), ..`.
+    pairs: Vec<(u32, u32)>,
+    /// The pairs' DOF `d` (ascending), each stored as `d × groups`: the index of its
+    /// column's first group among the Jacobian's rows of three.
+    dofs: Vec<u32>,
+    /// `(first, end)` into `col_groups` per DOF: the groups its column may be non-zero in.
+    cols: Vec<(u32, u32)>,
+    col_groups: Vec<u32>,
+}
+
+/// The bit set of the DOF `d < n` for which `f(d)`, 64 to a word (bit `d % 64` of word
+/// `d / 64`).
+pub(crate) fn dof_bits(n: usize, f: impl Fn(usize) -> bool) -> Vec<u64> {
+    let mut bits = vec![0u64; n.div_ceil(64)];
+    for d in (0..n).filter(|&d| f(d)) {
+        bits[d / 64] |= 1 << (d % 64);
+    }
+    bits
+}
+
+impl RowGroups {
+    /// The groups of a stack of `rows` rows (a multiple of 3) whose group `g` is moved by the
+    /// DOF of the bit set `moved[g]` ([`dof_bits`]; a missing or short set moves none).
+    pub(crate) fn new(rows: usize, moved: &[Vec<u64>]) -> Self {
+        let groups = rows / 3;
+        let none = Vec::new();
+        let set = |g: usize| moved.get(g).unwrap_or(&none);
+        // A pair's DOF are the set bits of the intersection of its groups' sets.
+        let both = |g: usize, h: usize| set(g).iter().zip(set(h)).map(|(x, y)| x & y);
+        let count: u32 = (0..groups)
+            .flat_map(|g| (g..groups).map(move |h| (g, h)))
+            .map(|(g, h)| both(g, h).map(u64::count_ones).sum::<u32>())
+            .sum();
+        let mut pairs = Vec::with_capacity(groups * (groups + 1) / 2);
+        let mut dofs = Vec::with_capacity(count as usize);
+        for g in 0..groups {
+            for h in g..groups {
+                let first = dofs.len();
+                for (w, mut bits) in both(g, h).enumerate() {
+                    while bits != 0 {
+                        dofs.push(to_u32((64 * w + bits.trailing_zeros() as usize) * groups));
+                        bits &= bits - 1;
+                    }
+                }
+                pairs.push((to_u32(first), to_u32(dofs.len())));
+            }
+        }
+        // Per DOF, its groups (ascending): a counting sort of the groups' set bits by DOF.
+        let n = (0..groups).map(|g| 64 * set(g).len()).max().unwrap_or(0);
+        let bits_of = |g: usize| {
+            set(g).iter().enumerate().flat_map(|(w, &word)| {
+                let mut bits = word;
+                std::iter::from_fn(move || {
+                    (bits != 0).then(|| {
+                        let d = 64 * w + bits.trailing_zeros() as usize;
+                        bits &= bits - 1;
+                        d
+                    })
+                })
+            })
+        };
+        let mut ends = vec![0u32; n];
+        for d in (0..groups).flat_map(bits_of) {
+            ends[d] += 1;
+        }
+        let mut total = 0;
+        for e in &mut ends {
+            total += *e;
+            *e = total;
+        }
+        let mut col_groups = vec![0u32; total as usize];
+        let mut next: Vec<u32> = (0..n)
+            .map(|d| if d == 0 { 0 } else { ends[d - 1] })
+            .collect();
+        let cols = next.iter().zip(&ends).map(|(a, b)| (*a, *b)).collect();
+        for g in 0..groups {
+            for d in bits_of(g) {
+                col_groups[next[d] as usize] = to_u32(g);
+                next[d] += 1;
+            }
+        }
+        Self {
+            rows: if rows.is_multiple_of(3) { rows } else { 0 },
+            groups,
+            pairs,
+            dofs,
+            cols,
+            col_groups,
+        }
+    }
+
+    /// `out = Jᵀ y` (length `n`, one entry per column of the column-major `m x n` `jac`),
+    /// summing each column's groups only: the same non-zero products in the same (row)
+    /// order as [`jt_times`](super::linalg::jt_times), so every non-zero entry is bit for
+    /// bit its; an entry whose products are all zero may differ in the sign of its zero.
+    /// Returns `false` (and writes nothing) when the groups do not cover `m` rows or the
+    /// lengths do not fit.
+    pub(crate) fn jt_times(&self, jac: &[f64], m: usize, y: &[f64], out: &mut [f64]) -> bool {
+        let n = out.len();
+        if !self.covers(m) || jac.len() < m * n || y.len() < m || self.cols.len() < n {
+            return false;
+        }
+        let (rows, _) = jac.as_chunks::<3>();
+        let (ys, _) = y[..m].as_chunks::<3>();
+        for (d, (o, &(first, end))) in out.iter_mut().zip(&self.cols).enumerate() {
+            let groups = self
+                .col_groups
+                .get(first as usize..end as usize)
+                .unwrap_or(&[]);
+            let mut s = -0.0;
+            for &g in groups {
+                let g = g as usize;
+                let (Some(a), Some(b)) = (rows.get(d * self.groups + g), ys.get(g)) else {
+                    continue;
+                };
+                for (a, b) in a.iter().zip(b) {
+                    s += a * b;
+                }
+            }
+            *o = s;
+        }
+        true
+    }
+
+    /// Whether the groups describe an `m`-row stack.
+    pub(crate) fn covers(&self, m: usize) -> bool {
+        m > 0 && self.rows == m
+    }
+
+    /// The upper triangle of `mat = J Jᵀ` (row-major `m x m`: the blocks on and right of the
+    /// diagonal blocks, every entry of them written; the entries left of the diagonal blocks
+    /// are left as they are, [`cholesky_upper`](super::linalg::cholesky_upper) does not read
+    /// them) for the column-major `m x n` Jacobian `jac` of the stack
+    /// [`covers`](Self::covers) accepts. Each entry sums the same products in the same
+    /// (column) order as [`normal_matrix`](super::linalg::normal_matrix), which adds only
+    /// zeros besides (to a sum that is never `-0`), so the result is bit for bit its (test).
+    /// Returns `false` (and writes nothing) when the groups do not cover `m` rows or a buffer
+    /// is short.
+    pub(crate) fn normal_upper(&self, jac: &[f64], m: usize, mat: &mut [f64]) -> bool {
+        if !self.covers(m) || mat.len() < m * m || !jac.len().is_multiple_of(m) {
+            return false;
+        }
+        // The Jacobian as rows of three: column `d`'s group `g` is `rows[d * G + g]`.
+        let (rows, _) = jac.as_chunks::<3>();
+        let mut pair = self.pairs.iter();
+        for (g, strip) in mat.chunks_exact_mut(3 * m).take(self.groups).enumerate() {
+            // The three rows of group `g`, each as blocks of three columns.
+            let (r0, rest) = strip.split_at_mut(m);
+            let (r1, r2) = rest.split_at_mut(m);
+            let mut out = [r0, r1, r2].map(|row| row.as_chunks_mut::<3>().0);
+            for h in g..self.groups {
+                let Some(&(first, end)) = pair.next() else {
+                    return false;
+                };
+                let dofs = self.dofs.get(first as usize..end as usize).unwrap_or(&[]);
+                let mut acc = [[0.0f64; 3]; 3];
+                for &d in dofs {
+                    let d = d as usize;
+                    let (Some(a), Some(b)) = (rows.get(d + g), rows.get(d + h)) else {
+                        continue;
+                    };
+                    for (row, x) in acc.iter_mut().zip(a) {
+                        for (out, y) in row.iter_mut().zip(b) {
+                            *out += x * y;
+                        }
+                    }
+                }
+                for (row, sums) in out.iter_mut().zip(acc) {
+                    if let Some(block) = row.get_mut(h) {
+                        *block = sums;
+                    }
+                }
+            }
+        }
+        true
+    }
+}
+
+fn to_u32(i: usize) -> u32 {
+    u32::try_from(i).unwrap_or(u32::MAX)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ik::linalg::{jt_times, normal_matrix};
+
+    /// On a tree-shaped Jacobian (groups moved by overlapping DOF sets, some columns with
+    /// zero orientation groups, exact zeros inside a moved group, zeroed columns of locked
+    /// DOF) the grouped products give the full loops' numbers bit for bit.
+    #[test]
+    fn grouped_product_equals_the_span_loop_bit_for_bit() {
+        let (m, n) = (24, 41);
+        // Group g belongs to goal g / 2; DOF d moves goal k when `moves_goal(k, d)`; the
+        // orientation groups (odd g) only for "turning" DOF (d % 5 != 0).
+        let moves_goal = |k: usize, d: usize| match d {
+            0..6 => true,
+            6..13 => k < 2,
+            13..29 => k == (d - 13) / 8,
+            _ => k == 2 + (d - 29) / 6,
+        };
+        let moves = |g: usize, d: usize| {
+            moves_goal(g / 2, d) && (g.is_multiple_of(2) || !d.is_multiple_of(5))
+        };
+        let mut jac = vec![0.0; m * n];
+        for d in 0..n {
+            for r in 0..m {
+                if moves(r / 3, d) && (d + r) % 11 != 4 {
+                    jac[d * m + r] = ((d * 13 + r * 7) as f64 * 0.37).sin();
+                }
+            }
+        }
+        let moved: Vec<Vec<u64>> = (0..m / 3).map(|g| dof_bits(n, |d| moves(g, d))).collect();
+        let groups = RowGroups::new(m, &moved);
+        // The upper triangle (the lower one is left as it was: NaN here).
+        let upper = |v: &[f64]| {
+            (0..m)
+                .flat_map(|r| (r..m).map(move |c| v[r * m + c].to_bits()))
+                .collect::<Vec<_>>()
+        };
+        for pass in 0..2 {
+            let mut want = vec![0.0; m * m];
+            normal_matrix(&jac, m, None, &mut want);
+            let mut got = vec![f64::NAN; m * m];
+            assert!(groups.normal_upper(&jac, m, &mut got));
+            assert_eq!(upper(&got), upper(&want), "pass {pass}");
+            // Jᵀ y: the non-zero entries bit for bit, the zero ones (locked columns) zero.
+            let y: Vec<f64> = (0..m).map(|r| (r as f64 * 0.83).cos()).collect();
+            let (mut want, mut got) = (vec![0.0; n], vec![f64::NAN; n]);
+            jt_times(&jac, m, &y, &mut want);
+            assert!(groups.jt_times(&jac, m, &y, &mut got));
+            for (d, (g, w)) in got.iter().zip(&want).enumerate() {
+                assert!(
+                    g.to_bits() == w.to_bits() || (*g == 0.0 && *w == 0.0),
+                    "{d}"
+                );
+            }
+            // Lock some DOF: their columns are zero.
+            for d in [2, 7, 20, 33] {
+                jac[d * m..(d + 1) * m].fill(0.0);
+            }
+        }
+        // Another row count is refused, and nothing is written.
+        let mut untouched = vec![1.0; 9];
+        assert!(!groups.normal_upper(&jac[..3 * n], 3, &mut untouched));
+        assert_eq!(untouched, vec![1.0; 9]);
+    }
+}
