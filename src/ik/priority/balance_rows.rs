@@ -27,64 +27,156 @@ use std::ops::Range;
 use glam::{DVec2, DVec3};
 
 use super::stacked::STACKED_MU;
-use crate::ik::balance::{BalanceTask, Support, support};
+use crate::ik::balance::{BalanceTask, SegmentMass, Support, support};
 use crate::ik::iterate::{lock_outward, randomize};
 use crate::ik::linalg::{damped_normal_solve, jt_times, normal_matrix_bordered};
 use crate::ik::problem::IkProblem;
 use crate::ik::rng::SplitMix64;
 use crate::ik::{IkError, IkGoal, IkReport, Movable, StopReason};
 use crate::pose::Pose;
-use crate::skeleton::{PointId, Skeleton};
+use crate::skeleton::{JointId, PointId, Skeleton};
 
-/// The weight-0 goals that compile the balance's points into a problem after the tasks'
-/// goals: one per mass segment (its joint's origin), then one per support point.
-pub(super) fn anchor_goals(b: &BalanceTask) -> impl Iterator<Item = IkGoal> + '_ {
-    let anchor = |p: PointId| {
-        let mut g = IkGoal::position(p, DVec3::ZERO).with_weight(0.0);
-        g.movable = Movable::PathToRoot {
-            include_root: b.move_root,
-        };
-        g
+/// The weight-0 goal that compiles one of the balance's points into a problem: its motion
+/// moves the joints from the root (`move_root`) to the point.
+fn anchor(b: &BalanceTask, p: PointId) -> IkGoal {
+    let mut g = IkGoal::position(p, DVec3::ZERO).with_weight(0.0);
+    g.movable = Movable::PathToRoot {
+        include_root: b.move_root,
     };
-    let points = match &b.support {
-        Support::Polygon(points) => points.as_slice(),
-        Support::Point(_) => &[],
-    };
-    b.masses
-        .segments()
-        .iter()
-        .map(move |s| anchor(PointId::Joint(s.joint)))
-        .chain(points.iter().map(move |&p| anchor(p)))
+    g
 }
 
-/// The world centre of mass from the segment anchors of `p`, goals `k0..` (after a forward
-/// pass).
-pub(super) fn com_of(p: &IkProblem, b: &BalanceTask, k0: usize) -> DVec3 {
+/// The support polygon's points (none for a support point).
+fn support_points(b: &BalanceTask) -> &[PointId] {
+    match &b.support {
+        Support::Polygon(points) => points.as_slice(),
+        Support::Point(_) => &[],
+    }
+}
+
+/// The weight-0 goals that compile the balance's points into a problem after the tasks'
+/// goals: one per mass segment (its joint's origin), then one per support point (the
+/// layout of the task-priority iteration, `solver.rs`).
+pub(super) fn anchor_goals(b: &BalanceTask) -> impl Iterator<Item = IkGoal> + '_ {
     b.masses
         .segments()
         .iter()
-        .zip(&p.goals[k0..])
-        .map(|(s, g)| (g.pos + g.rot * s.com_local) * s.mass)
+        .map(move |s| anchor(b, PointId::Joint(s.joint)))
+        .chain(support_points(b).iter().map(move |&p| anchor(b, p)))
+}
+
+/// `Σ mᵢ cᵢ / M` over the segments, `centre` giving each segment's world centre.
+fn com_from(b: &BalanceTask, centre: impl Fn(usize, &SegmentMass) -> DVec3) -> DVec3 {
+    b.masses
+        .segments()
+        .iter()
+        .enumerate()
+        .map(|(k, s)| centre(k, s) * s.mass)
         .sum::<DVec3>()
         / b.masses.total()
 }
 
-/// `π_S(c) - c` on the ground (x, z): from the CoM's ground projection to the closest point
-/// of the support (zero inside the polygon); the support points are the anchors of `p` from
-/// goal `s0` on.
-pub(super) fn support_gap(p: &IkProblem, b: &BalanceTask, s0: usize, com: DVec3) -> DVec2 {
+/// `π_S(c) - c` on the ground (x, z) for the CoM `com`: from its ground projection to the
+/// closest point of the support (zero inside the polygon), the polygon's points at the world
+/// positions `points`.
+fn gap_from(b: &BalanceTask, com: DVec3, points: impl Iterator<Item = DVec3>) -> DVec2 {
     let at = support::ground(com);
     let to = match &b.support {
         Support::Point(x) => support::ground(*x),
-        Support::Polygon(points) => {
-            let ground: Vec<DVec2> = p.goals[s0..s0 + points.len()]
-                .iter()
-                .map(|g| support::ground(g.pos))
-                .collect();
+        Support::Polygon(_) => {
+            let ground: Vec<DVec2> = points.map(support::ground).collect();
             support::closest_point(&support::convex_hull(&ground), at)
         }
     };
     to - at
+}
+
+/// The world centre of mass from the segment anchors of `p`, goals `k0..` (after a forward
+/// pass; the layout of [`anchor_goals`]).
+pub(super) fn com_of(p: &IkProblem, b: &BalanceTask, k0: usize) -> DVec3 {
+    com_from(b, |k, s| {
+        let g = &p.goals[k0 + k];
+        g.pos + g.rot * s.com_local
+    })
+}
+
+/// [`gap_from`] with the support points at the anchors of `p` from goal `s0` on (the layout
+/// of [`anchor_goals`]).
+pub(super) fn support_gap(p: &IkProblem, b: &BalanceTask, s0: usize, com: DVec3) -> DVec2 {
+    let n = support_points(b).len();
+    gap_from(b, com, p.goals[s0..s0 + n].iter().map(|g| g.pos))
+}
+
+/// Where the stacked problem finds the balance's points. Its goals are the tasks', then only
+/// the anchors ([`anchor`]) that add a joint: a segment whose joint is on the path of a goal
+/// that moves the same joints as its anchor would (every joint from the root, or from the
+/// root's child without `move_root`) reads its frame from the chain, and a support point that
+/// is such a goal's effector reads that goal. With two pinned feet and two hands of the
+/// 60-joint humanoid that leaves the head and the toe tips: 3 anchors instead of 22, and the
+/// problem's row count (its normal matrix's buffer) 33 instead of 90. The chain (joints,
+/// movable DOF, their order) is the one the full [`anchor_goals`] compile.
+struct StackPoints {
+    /// Per mass segment, the chain index of its joint.
+    segments: Vec<usize>,
+    /// Per support point, the compiled goal whose effector it is.
+    support: Vec<usize>,
+}
+
+/// The stacked problem's goals, `goals` then the anchors [`StackPoints`] needs, and per
+/// support point the goal that carries it.
+fn stack_goals(
+    skeleton: &Skeleton,
+    goals: &[IkGoal],
+    b: &BalanceTask,
+) -> (Vec<IkGoal>, Vec<usize>) {
+    // A goal moves every joint its anchor would: the whole path to the root, the root itself
+    // whenever the anchors move it. Points and joints of another skeleton are kept as
+    // anchors, for `IkProblem::new` to report.
+    let like_anchor = |g: &IkGoal| matches!(g.movable, Movable::PathToRoot { include_root } if include_root || !b.move_root);
+    let joint_of = |p: PointId| match p {
+        PointId::Joint(j) => skeleton.get(j).map(|_| j),
+        PointId::Effector(e) => skeleton.effectors().get(e.index()).map(|e| e.joint()),
+    };
+    let carries = |g: &IkGoal, j: JointId| {
+        like_anchor(g) && joint_of(g.effector).is_some_and(|a| skeleton.is_ancestor_or_self(j, a))
+    };
+    let mut all = goals.to_vec();
+    let mut support = Vec::new();
+    for &point in support_points(b) {
+        let at = all
+            .iter()
+            .position(|g| g.effector == point && like_anchor(g) && joint_of(point).is_some())
+            .unwrap_or_else(|| {
+                all.push(anchor(b, point));
+                all.len() - 1
+            });
+        support.push(at);
+    }
+    let mut loose: Vec<JointId> = Vec::new();
+    for s in b.masses.segments() {
+        if skeleton.get(s.joint).is_none() {
+            all.push(anchor(b, PointId::Joint(s.joint)));
+        } else if !all.iter().any(|g| carries(g, s.joint)) {
+            loose.push(s.joint);
+        }
+    }
+    loose.sort_unstable();
+    loose.dedup();
+    // One anchor per leaf of the rest: it puts every joint above it on the chain.
+    for &j in &loose {
+        if !loose
+            .iter()
+            .any(|&o| o != j && skeleton.is_ancestor_or_self(j, o))
+        {
+            all.push(anchor(b, PointId::Joint(j)));
+        }
+    }
+    // At least one anchor: its rows hold the balance row (the [`BalancedStack`] invariant).
+    if all.len() == goals.len() {
+        let first = b.masses.segments().first().map(|s| s.joint);
+        all.extend(first.map(|j| anchor(b, PointId::Joint(j))));
+    }
+    (all, support)
 }
 
 /// The CoM Jacobian's columns, built by the composite-body pass (module docs), with its
@@ -107,13 +199,14 @@ impl ComJacobian {
         }
     }
 
-    /// The columns at the last forward pass of `p`.
-    fn update(&mut self, p: &IkProblem, b: &BalanceTask, k0: usize) {
+    /// The columns at the last forward pass of `p`, the segments' joints at the chain
+    /// indices `at` ([`StackPoints::segments`]).
+    fn update(&mut self, p: &IkProblem, b: &BalanceTask, at: &[usize]) {
         self.mass.fill(0.0);
         self.moment.fill(DVec3::ZERO);
-        for (s, g) in b.masses.segments().iter().zip(&p.goals[k0..]) {
-            self.mass[g.anchor] += s.mass;
-            self.moment[g.anchor] += (g.pos + g.rot * s.com_local) * s.mass;
+        for (s, &c) in b.masses.segments().iter().zip(at) {
+            self.mass[c] += s.mass;
+            self.moment[c] += p.frames[c].transform_point3(s.com_local) * s.mass;
         }
         // Chain joints come parents first: one backward sweep sums every subtree.
         for i in (0..p.joints.len()).rev() {
@@ -139,6 +232,15 @@ impl ComJacobian {
     }
 }
 
+/// The balance's state after a forward pass of a stacked problem.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct BalanceAt {
+    /// The world centre of mass.
+    pub(super) com: DVec3,
+    /// From the CoM's ground projection to the closest point of the support (x, z).
+    pub(super) gap: DVec2,
+}
+
 /// What one evaluation of the stack measured.
 #[derive(Clone, Copy)]
 struct StackEval {
@@ -153,7 +255,7 @@ struct StackEval {
 }
 
 /// The stacked problem with the balance row: the tasks' goals, then the anchors
-/// ([`anchor_goals`]), compiled once.
+/// [`StackPoints`] needs, compiled once.
 ///
 /// # Invariants
 /// While solving, `p.rows` is the compact stack, the tasks' rows and then the balance row:
@@ -176,6 +278,7 @@ struct BalancedStack<'a> {
     /// ([`normal_matrix_bordered`]).
     spans: Vec<Range<usize>>,
     com: ComJacobian,
+    points: StackPoints,
     /// Unit direction from the CoM's projection toward the support (x, z), zero inside.
     toward: DVec2,
     /// Levenberg-Marquardt factor of the damping (`ik/dls.rs`).
@@ -222,9 +325,19 @@ impl<'a> BalancedStack<'a> {
         goals: &[IkGoal],
         balance: &'a BalanceTask,
     ) -> Result<Self, IkError> {
-        let mut all = goals.to_vec();
-        all.extend(anchor_goals(balance));
+        let (all, support) = stack_goals(skeleton, goals, balance);
         let mut p = IkProblem::new(skeleton, &all)?;
+        let mut chain_index = vec![usize::MAX; skeleton.len()];
+        for (c, j) in p.joints.iter().enumerate() {
+            chain_index[j.id.index()] = c;
+        }
+        // Every segment's joint is on the chain (`stack_goals`); the problem checked them.
+        let segments = balance
+            .masses
+            .segments()
+            .iter()
+            .map(|s| chain_index[s.joint.index()])
+            .collect();
         let row = goals.iter().map(IkGoal::rows).sum();
         let full_rows = p.rows;
         p.rows = row + 1;
@@ -254,17 +367,20 @@ impl<'a> BalancedStack<'a> {
             affects,
             spans,
             com,
+            points: StackPoints { segments, support },
             toward: DVec2::ZERO,
             mu: STACKED_MU.start,
         })
     }
 
-    fn k0(&self) -> usize {
-        self.tasks
-    }
-
-    fn s0(&self) -> usize {
-        self.tasks + self.balance.masses.segments().len()
+    /// The CoM and its ground gap to the support ([`gap_from`]) after the last forward pass.
+    fn balance_at(&self) -> BalanceAt {
+        let (p, b, at) = (&self.p, self.balance, &self.points);
+        let com = com_from(b, |k, s| {
+            p.frames[at.segments[k]].transform_point3(s.com_local)
+        });
+        let gap = gap_from(b, com, at.support.iter().map(|&g| p.goals[g].pos));
+        BalanceAt { com, gap }
     }
 
     /// The errors after the last forward pass: the tasks' rows by [`IkProblem::evaluate`],
@@ -272,8 +388,7 @@ impl<'a> BalancedStack<'a> {
     fn evaluate(&mut self) -> StackEval {
         let ev = self.p.evaluate();
         let b = self.balance;
-        let com = com_of(&self.p, b, self.k0());
-        let gap = support_gap(&self.p, b, self.s0(), com);
+        let gap = self.balance_at().gap;
         let d = gap.length();
         let wb = b.weight;
         self.toward = if d > 0.0 && wb > 0.0 {
@@ -314,7 +429,7 @@ impl<'a> BalancedStack<'a> {
             }
         }
         if self.toward != DVec2::ZERO && self.balance.weight > 0.0 {
-            self.com.update(p, self.balance, self.tasks);
+            self.com.update(p, self.balance, &self.points.segments);
             let (u, w) = (self.toward, self.balance.weight);
             for (d, c) in self.com.cols.iter().enumerate() {
                 p.jac[d * m + self.row] = w * (u.x * c.x + u.y * c.z);
@@ -408,8 +523,8 @@ fn restart_near_start(p: &mut IkProblem, rng: &mut SplitMix64) {
 /// (module docs), from `pose` (written back with the best pose found), within `budget`
 /// `(max_iterations, restarts, seed)`: the Levenberg-Marquardt iteration, stall detection
 /// and random restarts of [`Dls`](crate::ik::Dls) on the whole stack. The report's
-/// `converged` is the tasks' (the balance is measured by the caller); the problem returned
-/// holds the answer's state, its goals the tasks' and then [`anchor_goals`].
+/// `converged` is the tasks'; the problem returned holds the answer's state (its goals the
+/// tasks' and then the anchors of [`StackPoints`]), with the balance's state there.
 ///
 /// # Errors
 /// As [`IkProblem::new`] and [`IkProblem::load`].
@@ -419,7 +534,7 @@ pub(super) fn balanced_solve(
     goals: &[IkGoal],
     balance: &BalanceTask,
     (max_iterations, restarts, seed): (usize, usize, u64),
-) -> Result<(IkReport, IkProblem), IkError> {
+) -> Result<(IkReport, IkProblem, BalanceAt), IkError> {
     let mut s = BalancedStack::new(skeleton, goals, balance)?;
     s.p.load(pose)?;
     let n = s.p.dofs.len();
@@ -484,6 +599,7 @@ pub(super) fn balanced_solve(
     s.p.restore_best();
     s.p.store(pose);
     s.p.forward();
+    let at = s.balance_at();
     let (p, limited) = s.finish(best.converged);
     let stop = if best.done {
         StopReason::Tolerance
@@ -501,13 +617,14 @@ pub(super) fn balanced_solve(
         stop,
         limited,
     };
-    Ok((report, p))
+    Ok((report, p, at))
 }
 
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
+    use crate::fk::WorldTransforms;
     use crate::ik::balance::MassModel;
     use crate::skeleton::{JointDef, JointKind, SkeletonBuilder};
 
@@ -551,7 +668,7 @@ mod tests {
         st.p.dq.copy_from_slice(&[0.1, 0.4, -0.7, 0.3, 0.2]);
         st.p.apply_step(1.0);
         st.p.forward();
-        st.com.update(&st.p, &task, st.k0());
+        st.com.update(&st.p, &task, &st.points.segments);
         for d in 0..n {
             let at = |h: f64| {
                 let mut p = st.p.clone();
@@ -559,12 +676,89 @@ mod tests {
                 p.dq[d] = h;
                 p.apply_step(1.0);
                 p.forward();
-                com_of(&p, &task, 1)
+                let mut pose = Pose::rest(&s);
+                p.store(&mut pose);
+                task.masses.com(&WorldTransforms::compute(&s, &pose))
             };
             let h = 1e-6;
             let fd = (at(h) - at(-h)) / (2.0 * h);
             let col = st.com.cols[d];
             assert!((fd - col).length() < 1e-8, "{d}: {fd} {col}");
         }
+    }
+
+    /// A pelvis with a leg (sole and toe), an arm and a neck with a head, masses on all but
+    /// the arm; the tasks pin the sole and the hand, the support is the sole and the toe.
+    #[test]
+    fn the_stack_compiles_only_the_anchors_that_add_joints() {
+        let mut b = SkeletonBuilder::new("s");
+        let root = b.add_root("base", DVec3::Y).unwrap();
+        let hinge = |axis| JointKind::Hinge { axis };
+        let mut add = |parent, name: &str, axis, offset| {
+            b.add_joint(parent, JointDef::new(name, hinge(axis), offset))
+                .unwrap()
+        };
+        let pelvis = add(root, "pelvis", DVec3::Y, DVec3::ZERO);
+        let hip = add(pelvis, "hip", DVec3::X, DVec3::X * 0.1);
+        let knee = add(hip, "knee", DVec3::X, DVec3::NEG_Y * 0.45);
+        let shoulder = add(pelvis, "shoulder", DVec3::Z, DVec3::new(0.2, 0.5, 0.0));
+        let neck = add(pelvis, "neck", DVec3::X, DVec3::Y * 0.6);
+        add(neck, "head", DVec3::Z, DVec3::Y * 0.1);
+        b.add_effector(knee, "sole", DVec3::NEG_Y * 0.5).unwrap();
+        b.add_effector(knee, "toe", DVec3::new(0.0, -0.5, 0.2))
+            .unwrap();
+        b.add_effector(shoulder, "hand", DVec3::NEG_Y * 0.6)
+            .unwrap();
+        let s = b.build().unwrap();
+        let (id, pt) = (|n| s.find(n).unwrap(), |n| s.find_point(n).unwrap());
+        let segments: Vec<_> = ["pelvis", "hip", "knee", "neck", "head"]
+            .iter()
+            .map(|n| (id(n), 2.0, None))
+            .collect();
+        let mut task = BalanceTask::new(
+            MassModel::new(&s, &segments).unwrap(),
+            Support::Polygon(vec![pt("sole"), pt("toe")]),
+        );
+        task.move_root = false;
+        let goals = [
+            IkGoal::position(pt("sole"), DVec3::ZERO),
+            IkGoal::position(pt("hand"), DVec3::ONE),
+        ];
+        let mut st = BalancedStack::new(&s, &goals, &task).unwrap();
+        // The toe (a support point no task carries) and the head (which carries the neck).
+        let anchors: Vec<PointId> = stack_goals(&s, &goals, &task).0[2..]
+            .iter()
+            .map(|g| g.effector)
+            .collect();
+        assert_eq!(anchors, [pt("toe"), PointId::Joint(id("head"))]);
+        assert_eq!(st.points.support, [0, 2]);
+        // The same chain as with every anchor, the same movable DOF and length scale.
+        let mut all = goals.to_vec();
+        all.extend(anchor_goals(&task));
+        let mut full = IkProblem::new(&s, &all).unwrap();
+        let ids = |p: &IkProblem| {
+            p.joints
+                .iter()
+                .map(|j| (j.id, j.movable))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(ids(&st.p), ids(&full));
+        assert_eq!(st.p.length_scale, full.length_scale);
+        // The balance's state as the full layout and the FK of the pose measure it.
+        let mut pose = Pose::rest(&s);
+        for (i, c) in pose.coords_all_mut().iter_mut().enumerate() {
+            *c = 0.7 * (i as f64 + 1.0).sin();
+        }
+        st.p.load(&pose).unwrap();
+        st.p.forward();
+        full.load(&pose).unwrap();
+        full.forward();
+        let at = st.balance_at();
+        let com = com_of(&full, &task, 2);
+        assert_eq!(at.com, com);
+        assert_eq!(at.gap, support_gap(&full, &task, 2 + segments.len(), com));
+        let fk = task.masses.com(&WorldTransforms::compute(&s, &pose));
+        assert!((at.com - fk).length() < 1e-12, "{} {fk}", at.com);
+        assert!(at.gap.length() > 0.0);
     }
 }

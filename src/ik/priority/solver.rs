@@ -35,7 +35,7 @@
 use glam::{DMat3, DQuat, DVec3};
 use nalgebra::{DMatrix, DVector};
 
-use super::balance_rows::{anchor_goals, balanced_solve, com_of, support_gap};
+use super::balance_rows::{BalanceAt, anchor_goals, balanced_solve, com_of, support_gap};
 use super::report::{BalanceOutcome, PriorityReport, TaskOutcome};
 use super::reseed::{POLES, limb_root, reseed_limb};
 use super::stacked::{stacked_goals, stacked_solve};
@@ -44,7 +44,7 @@ use crate::ik::balance::BalanceTask;
 use crate::ik::iterate::randomize;
 use crate::ik::problem::{IkProblem, shortest_arc};
 use crate::ik::rng::SplitMix64;
-use crate::ik::{IkError, IkGoal};
+use crate::ik::{IkError, IkGoal, IkReport};
 use crate::math::rotvec_log;
 use crate::pose::Pose;
 use crate::skeleton::{JointId, Skeleton};
@@ -228,12 +228,8 @@ impl PrioritySolver {
             // priority problem is compiled only when the answer misses a task. With a
             // balance, the balance is one more row of the stack (`balance_rows.rs`).
             let mut trial = pose.clone();
-            let (r, mut sp) = match balance {
-                Some(b) => balanced_solve(skeleton, &mut trial, g, b, budget)?,
-                None => stacked_solve(skeleton, &mut trial, g, budget)?,
-            };
-            sp.forward();
-            let states = measure(&sp, &setup);
+            let (r, sp, at) = stacked_or_balanced(skeleton, &mut trial, g, balance, budget)?;
+            let states = measure_stacked(&sp, &setup, at);
             if all_met(&setup, &states) {
                 *pose = trial;
                 return Ok(self.report(&setup, &states, r.iterations, r.restarts, r.limited));
@@ -328,13 +324,10 @@ impl PrioritySolver {
                 break;
             }
             let left = (budget - used, 0, self.seed ^ (k as u64 + 1));
-            let (r, mut sp) = match setup.balance {
-                Some(b) => balanced_solve(skeleton, &mut trial, goals, b, left)?,
-                None => stacked_solve(skeleton, &mut trial, goals, left)?,
-            };
+            let (r, sp, at) =
+                stacked_or_balanced(skeleton, &mut trial, goals, setup.balance, left)?;
             used += r.iterations;
-            sp.forward();
-            let next = measure(&sp, setup);
+            let next = measure_stacked(&sp, setup, at);
             let old = costs.get_or_insert_with(|| level_costs(setup, &best));
             let new = level_costs(setup, &next);
             if all_met(setup, &next) || better(old, &new, &eps, true) {
@@ -791,9 +784,63 @@ fn recursive_solve(
     dq
 }
 
+/// The stacked solve of `goals` (`stacked.rs`), with the balance row when there is a
+/// balance (`balance_rows.rs`): the report, the problem at the answer (after a forward pass)
+/// and, with a balance, its state there.
+///
+/// # Errors
+/// As [`stacked_solve`] and [`balanced_solve`].
+fn stacked_or_balanced(
+    skeleton: &Skeleton,
+    pose: &mut Pose,
+    goals: &[IkGoal],
+    balance: Option<&BalanceTask>,
+    budget: (usize, usize, u64),
+) -> Result<(IkReport, IkProblem, Option<BalanceAt>), IkError> {
+    Ok(match balance {
+        Some(b) => {
+            let (r, p, at) = balanced_solve(skeleton, pose, goals, b, budget)?;
+            (r, p, Some(at))
+        }
+        None => {
+            let (r, mut p) = stacked_solve(skeleton, pose, goals, budget)?;
+            p.forward();
+            (r, p, None)
+        }
+    })
+}
+
+/// The states of a stacked answer: the tasks' from `p` (its first goals), the balance's
+/// from `at` (the stacked problem compiles only the anchors it needs, `balance_rows.rs`).
+fn measure_stacked(p: &IkProblem, setup: &Setup<'_>, at: Option<BalanceAt>) -> States {
+    States {
+        tasks: task_states(p, setup),
+        balance: at.map(|a| BalanceState {
+            com: a.com,
+            err: DVec3::new(a.gap.x, 0.0, a.gap.y),
+        }),
+    }
+}
+
 /// Every state after the last forward pass.
 fn measure(p: &IkProblem, setup: &Setup<'_>) -> States {
-    let tasks = setup
+    let balance = setup.balance.map(|b| {
+        let com = com_of(p, b, setup.segments_start());
+        let d = support_gap(p, b, setup.support_start(), com);
+        BalanceState {
+            com,
+            err: DVec3::new(d.x, 0.0, d.y),
+        }
+    });
+    States {
+        tasks: task_states(p, setup),
+        balance,
+    }
+}
+
+/// Every task's state after the last forward pass of `p` (its first goals are the tasks').
+fn task_states(p: &IkProblem, setup: &Setup<'_>) -> Vec<TaskState> {
+    setup
         .tasks
         .iter()
         .zip(&p.goals)
@@ -824,16 +871,7 @@ fn measure(p: &IkProblem, setup: &Setup<'_>) -> States {
                 },
             }
         })
-        .collect();
-    let balance = setup.balance.map(|b| {
-        let com = com_of(p, b, setup.segments_start());
-        let d = support_gap(p, b, setup.support_start(), com);
-        BalanceState {
-            com,
-            err: DVec3::new(d.x, 0.0, d.y),
-        }
-    });
-    States { tasks, balance }
+        .collect()
 }
 
 /// The world aiming axis of an effector frame.
