@@ -29,7 +29,7 @@ use glam::{DVec2, DVec3};
 use super::stacked::STACKED_MU;
 use crate::ik::balance::{BalanceTask, SegmentMass, Support, support};
 use crate::ik::iterate::{lock_outward, randomize};
-use crate::ik::linalg::{damped_normal_solve, jt_times, normal_matrix_bordered};
+use crate::ik::linalg::{damped_normal_solve, normal_matrix_bordered};
 use crate::ik::problem::IkProblem;
 use crate::ik::rng::SplitMix64;
 use crate::ik::{IkError, IkGoal, IkReport, Movable, StopReason};
@@ -455,7 +455,7 @@ impl<'a> BalancedStack<'a> {
             &mut p.y,
         );
         if solved {
-            jt_times(&p.jac, m, &p.y, &mut p.dq);
+            jt_spans(&p.jac, m, &self.spans, &p.y, &mut p.dq);
         }
         solved
     }
@@ -465,7 +465,14 @@ impl<'a> BalancedStack<'a> {
     fn advance(&mut self, cost: f64) -> Option<f64> {
         self.p.locked.fill(false);
         self.jacobian();
-        self.p.gradient();
+        // `grad = Jᵀ e`, as `IkProblem::gradient` computes it.
+        jt_spans(
+            &self.p.jac,
+            self.p.rows,
+            &self.spans,
+            &self.p.err,
+            &mut self.p.grad,
+        );
         if self.p.update_active_set() {
             self.p.zero_locked_columns();
         }
@@ -493,6 +500,23 @@ impl<'a> BalancedStack<'a> {
             self.p.held_by_limits()
         };
         (self.p, limited)
+    }
+}
+
+/// `out = Jᵀ v` for the stack's column-major `m`-row Jacobian `jac`, each column summed over
+/// the task rows it can fill (its span, [`BalancedStack::spans`]) and then the balance row,
+/// the last: the dense product's sums without the zeros outside the spans (the same values;
+/// with four pose goals a column spans 6 to 24 of the 25 rows). Called for the gradient and
+/// after every solve, up to three times an iteration.
+fn jt_spans(jac: &[f64], m: usize, spans: &[Range<usize>], v: &[f64], out: &mut [f64]) {
+    let last = m - 1;
+    for ((o, col), span) in out.iter_mut().zip(jac.chunks_exact(m)).zip(spans) {
+        let within: f64 = col[span.clone()]
+            .iter()
+            .zip(&v[span.clone()])
+            .map(|(a, b)| a * b)
+            .sum();
+        *o = within + col[last] * v[last];
     }
 }
 
