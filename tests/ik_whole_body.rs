@@ -79,8 +79,9 @@ proptest! {
 
     /// The acceptance of issue #19, not met yet: the solver (its stacked damped
     /// least-squares try, then the task-priority iteration, then the analytic limb re-seeds
-    /// after a miss, `src/ik/priority/reseed.rs`) meets 981 of 1000 of these (960 before the
-    /// re-seeds)
+    /// after a miss, `src/ik/priority/reseed.rs`, each refinement capped so that every pole
+    /// gets its turn) meets 985 of 1000 of these (960 before the re-seeds, 981 without the
+    /// cap)
     /// (seeds `i * 0x9E3779B97F4A7C15 ^ 0x1234`, i < 1000, measured once by a loop over
     /// `solve_random`) within its 200 iterations; on the bench (ik-bench) 100 % of the
     /// reachable cases of `humanoid_4goals` and of `humanoid_balance`. The rest end in a local minimum
@@ -99,7 +100,7 @@ proptest! {
     /// or two clamping passes, or another first damping do not shorten it. Run with
     /// `cargo test --test ik_whole_body -- --ignored`.
     #[test]
-    #[ignore = "issue #19 acceptance not met yet: 98.1 % of 1000 seeds are solved"]
+    #[ignore = "issue #19 acceptance not met yet: 98.5 % of 1000 seeds are solved"]
     fn humanoid_fk_targets_of_in_limit_poses_are_solved_inside_the_limits(seed in any::<u64>()) {
         let s = humanoid();
         let (pos, rot) = solve_random(&s, seed);

@@ -90,6 +90,15 @@ const FLAT_ITERATIONS: usize = 40;
 /// The priority tests (`tests/ik_priority.rs`) hold with it.
 const RESEED_SHARE: usize = 4;
 
+/// Iteration budget of one re-seed's refinement ([`PrioritySolver::reseeded`]): a re-seed
+/// that leads to an answer converges quadratically from the analytic limb (most in a few
+/// iterations); one that does not would otherwise take the whole reserve, and the other
+/// poles would never be tried. Measured on the 1000 seeds of the whole-body property
+/// (`tests/ik_whole_body.rs`): solved 981 (no cap: the first pole took all 50 iterations in
+/// the 19 misses), 985 with a cap of 15 or 10, 984 with 7; `benches/data/ik_whole_body.json`
+/// stays at 100 % on every set.
+const POLE_ITERATIONS: usize = 15;
+
 /// What one run of [`PrioritySolver::iterate`] reached.
 struct LoopOut {
     states: States,
@@ -288,7 +297,7 @@ impl PrioritySolver {
     }
 
     /// After a miss: the analytic limb re-seeds of the missed limb tasks (`reseed.rs`), one
-    /// per pole of [`POLES`], each refined by the stacked solve of `goals` (with the
+    /// per pole of [`POLES`], each refined by the stacked solve of `goals` within [`POLE_ITERATIONS`] (with the
     /// balance row when there is one); `pose` and the states become a refined answer only
     /// when it meets every task or is lexicographically better by level ([`better`],
     /// strict), so the priorities hold and the answer is never worse. Returns the states of
@@ -323,7 +332,11 @@ impl PrioritySolver {
             if !moved {
                 break;
             }
-            let left = (budget - used, 0, self.seed ^ (k as u64 + 1));
+            let left = (
+                (budget - used).min(POLE_ITERATIONS),
+                0,
+                self.seed ^ (k as u64 + 1),
+            );
             let (r, sp, at) =
                 stacked_or_balanced(skeleton, &mut trial, goals, setup.balance, left)?;
             used += r.iterations;
