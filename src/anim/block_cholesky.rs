@@ -10,11 +10,12 @@
 //! A block is a row range `[a, b)`; every column's rows outside its block are zero.
 
 /// `mat = J Jᵀ` on the diagonal blocks (zero elsewhere): column `d` of `jac` has its
-/// nonzero rows in `col_rows[d]`.
+/// nonzero rows in `col_rows[d]`, one of `blocks`.
 pub(super) fn normal_matrix_blocks(
     jac: &[f64],
     m: usize,
     col_rows: &[(usize, usize)],
+    blocks: &[(usize, usize)],
     mat: &mut [f64],
 ) {
     mat[..m * m].fill(0.0);
@@ -37,9 +38,12 @@ pub(super) fn normal_matrix_blocks(
             }
         }
     }
-    for r in 0..m {
-        for c in 0..r {
-            mat[r * m + c] = mat[c * m + r];
+    // The lower triangle from the upper, block by block: outside the blocks both are zero.
+    for &(a, b) in blocks {
+        for r in a..b.min(m) {
+            for c in a..r {
+                mat[r * m + c] = mat[c * m + r];
+            }
         }
     }
 }
@@ -232,7 +236,7 @@ mod tests {
         }
         let (mut full, mut blocked) = (vec![0.0; m * m], vec![0.0; m * m]);
         normal_matrix(&jac, m, None, &mut full);
-        normal_matrix_blocks(&jac, m, &col_rows, &mut blocked);
+        normal_matrix_blocks(&jac, m, &col_rows, &[(0, 3), (3, 5)], &mut blocked);
         assert_eq!(full, blocked);
         for i in 0..m {
             full[i * m + i] += 0.1;
@@ -293,7 +297,7 @@ mod tests {
         };
         let (mut want, mut got) = (vec![0.0; m * m], vec![0.0; m * m]);
         general(&jac, &mut want);
-        normal_matrix_blocks(&jac, m, &col_rows, &mut got);
+        normal_matrix_blocks(&jac, m, &col_rows, &blocks, &mut got);
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&got), bits(&want));
         for lambda2 in [1e-3, 0.0, -5.0] {

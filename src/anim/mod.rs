@@ -47,6 +47,7 @@ mod balance_options;
 mod balance_track;
 mod bezier;
 mod block_cholesky;
+mod block_products;
 mod bspline;
 mod budget;
 mod cleanup;

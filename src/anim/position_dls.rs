@@ -39,11 +39,11 @@
 use glam::DVec3;
 
 use super::block_cholesky::{cholesky_blocks, cholesky_solve_blocks, normal_matrix_blocks};
+use super::block_products::{j_times_blocks, jt_times_blocks};
 use super::frame_solver::{FrameGoal, FrameReport, FrameSolver, UnknownGoalPoint};
 use crate::fk::{
     DofAxis, DofKind, WorldTransforms, dof_axes, forward_joints, point_jacobian_column,
 };
-use crate::ik::linalg::{j_times, jt_times};
 use crate::math::rotvec_log;
 use crate::pose::Pose;
 use crate::skeleton::{JointId, MAX_JOINT_DOF, PointId, Skeleton};
@@ -296,13 +296,16 @@ impl Work<'_> {
         }
         // The metric: `u = q / ℓ` per DOF (see `MIN_LEVER`), so columns scale by `ℓ`, the
         // pull toward the reference by `1 / ℓ`, and the step back by `ℓ`.
-        for (d, l) in self.lever.iter().enumerate() {
-            for v in &mut self.jacobian[d * m..(d + 1) * m] {
+        // A column's rows outside its block are `+0` and stay so (`ℓ > 0`): only its block's
+        // rows are scaled.
+        for (d, (l, &(a, b))) in self.lever.iter().zip(self.col_rows).enumerate() {
+            let (a, b) = (a.min(m), b.min(m));
+            for v in &mut self.jacobian[d * m + a..d * m + b] {
                 *v *= l;
             }
             self.toward[d] /= l;
         }
-        normal_matrix_blocks(self.jacobian, m, self.col_rows, self.system);
+        normal_matrix_blocks(self.jacobian, m, self.col_rows, self.blocks, self.system);
         self.projector.copy_from_slice(self.system);
         for i in 0..m {
             self.system[i * m + i] += lambda2;
@@ -314,12 +317,12 @@ impl Work<'_> {
         // The task: the damped step toward the targets.
         self.rhs.copy_from_slice(self.error);
         cholesky_solve_blocks(self.system, m, self.blocks, self.rhs);
-        jt_times(self.jacobian, m, self.rhs, self.step);
+        jt_times_blocks(self.jacobian, m, self.col_rows, self.rhs, self.step);
         // The secondary task, projected (all but exactly) onto the null space of J.
         if cholesky_blocks(self.projector, m, self.blocks) {
-            j_times(self.jacobian, m, self.toward, self.rhs);
+            j_times_blocks(self.jacobian, m, self.col_rows, self.toward, self.rhs);
             cholesky_solve_blocks(self.projector, m, self.blocks, self.rhs);
-            jt_times(self.jacobian, m, self.rhs, self.projected);
+            jt_times_blocks(self.jacobian, m, self.col_rows, self.rhs, self.projected);
             for ((s, z), p) in self
                 .step
                 .iter_mut()

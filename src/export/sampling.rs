@@ -39,9 +39,40 @@ pub fn local_trs(joint: &Joint, pose: &Pose) -> (DVec3, DQuat) {
             (kind.motion(coords, rot).translation, DQuat::IDENTITY)
         }
     };
-    let t = joint.offset() + joint.rest() * m_translation;
-    let r = (joint.rest() * m_rot).normalize();
-    (t, r)
+    // Most joints have no rest rotation; then `rest · m` is `m` and `rest · 0` is `+0`
+    // exactly (the products' other terms are signed zeros, which a sum that starts from a
+    // nonzero value or from `+0` ignores), so those products are skipped: bit for bit the
+    // same numbers (test below), except for a `-0` or non-finite component, computed in full.
+    let rest = joint.rest();
+    let identity = rest == DQuat::IDENTITY;
+    let t = if identity && !translates(joint.kind()) {
+        joint.offset() + DVec3::ZERO
+    } else {
+        joint.offset() + rest * m_translation
+    };
+    let r = if identity && identity_product_exact(m_rot) {
+        m_rot
+    } else {
+        rest * m_rot
+    };
+    (t, r.normalize())
+}
+
+/// Whether the joint's motion translates (its `m_t` may be nonzero).
+fn translates(kind: &JointKind) -> bool {
+    matches!(kind, JointKind::Root | JointKind::Translational { .. })
+}
+
+/// Whether `IDENTITY · q` is `q` bit for bit: every component finite and none `-0` (the
+/// sum `1 · (-0) + 0 · w + …` is `+0`).
+fn identity_product_exact(q: DQuat) -> bool {
+    // On the bits: `-0` is the sign bit alone, a non-finite value has every exponent bit.
+    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+    let bad = |c: f64| {
+        let b = c.to_bits();
+        (b == (-0.0f64).to_bits()) | (b & EXPONENT == EXPONENT)
+    };
+    !(bad(q.x) | bad(q.y) | bad(q.z) | bad(q.w))
 }
 
 /// The pose a fraction `u ∈ [0, 1]` of the way from `a` to `b`: plain coordinates linearly,
@@ -238,6 +269,45 @@ mod tests {
         // Measured: 3.3e-16 (the f32 output can differ in its last place, no more).
         eprintln!("max |diff| against the matrix route: {worst:e}");
         assert!(worst <= 1e-12, "max |diff| {worst:e}");
+    }
+
+    /// The products `local_trs` skips for a joint without rest rotation are exact: `1 · q`
+    /// is `q` whenever [`identity_product_exact`] says so, `-0` components refused, and
+    /// `offset + 1 · 0` is `offset + 0`, signed zeros included.
+    #[test]
+    fn skipped_identity_products_are_exact() {
+        let bits = |q: DQuat| q.to_array().map(f64::to_bits);
+        let values = [0.0, -0.0, 0.3, -0.7, 1.0, -1.0, 1e-300];
+        let mut refused = 0;
+        for (i, &x) in values.iter().enumerate() {
+            for (j, &y) in values.iter().enumerate() {
+                let q = DQuat::from_xyzw(x, y, values[(i + j) % 7], values[(i * 3 + j) % 7]);
+                if identity_product_exact(q) {
+                    assert_eq!(bits(DQuat::IDENTITY * q), bits(q), "{q:?}");
+                } else {
+                    refused += 1;
+                }
+            }
+        }
+        assert!(refused > 0);
+        assert!(!identity_product_exact(DQuat::from_xyzw(
+            f64::NAN,
+            0.0,
+            0.0,
+            1.0
+        )));
+        for offset in [
+            DVec3::ZERO,
+            DVec3::new(-0.0, 0.1, -0.0),
+            DVec3::new(-0.2, -0.0, 3.0),
+        ] {
+            let full = offset + DQuat::IDENTITY * DVec3::ZERO;
+            let skipped = offset + DVec3::ZERO;
+            assert_eq!(
+                full.to_array().map(f64::to_bits),
+                skipped.to_array().map(f64::to_bits)
+            );
+        }
     }
 
     #[test]
