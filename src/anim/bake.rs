@@ -6,7 +6,7 @@ use glam::DVec3;
 use super::frame_solver::{FrameGoal, FrameSolver, SolvedFrame};
 use super::ik_track::{Ramp, point_name};
 use super::{AnimError, Clip, Extrapolation, FrameTimes, IkTrack, PositionDls};
-use crate::fk::{WorldTransforms, forward, forward_changed};
+use crate::fk::{WorldTransforms, forward, forward_changed_reusing};
 use crate::ik::Cancel;
 pub use crate::pose::GIMBAL_WARNING_TOLERANCE;
 use crate::pose::{Pose, gimbal_near_lock};
@@ -289,7 +289,9 @@ pub fn bake_until<S: FrameSolver>(
             stats.iterations_max = stats.iterations_max.max(report.iterations);
             stats.unconverged_frames += usize::from(!report.converged);
             // The solve moved the limbs with goals: the rest is the interpolated frame's.
-            forward_changed(skeleton, &pose, &anim, &world_anim, &mut world);
+            // The solver's own FK of its limbs, where it has it for this pose.
+            let known = solver.solved_transforms();
+            forward_changed_reusing(skeleton, &pose, &anim, &world_anim, known, &mut world);
         }
         solver.after_solve(&mut SolvedFrame {
             skeleton,

@@ -43,7 +43,7 @@ use crate::fk::{WorldTransforms, forward};
 use crate::ik::balance::{BalanceTask, MassModel, Support, support};
 use crate::ik::{IkTask, PrioritySolver, TaskTarget};
 use crate::pose::Pose;
-use crate::skeleton::{PointId, Skeleton};
+use crate::skeleton::{JointId, PointId, Skeleton};
 
 /// How far the balance solve may leave a level-0 goal from its target before its frame is
 /// refused (m), when the goal was closer than that before: a tenth of
@@ -486,6 +486,10 @@ impl<S: FrameSolver> FrameSolver for Balanced<S> {
         goals: &[FrameGoal],
     ) -> Result<FrameReport, Self::Error> {
         self.solver.solve_frame(skeleton, pose, goals)
+    }
+
+    fn solved_transforms(&self) -> Option<(&WorldTransforms, &[JointId])> {
+        self.solver.solved_transforms()
     }
 
     fn after_solve(&mut self, frame: &mut SolvedFrame<'_>) -> Result<(), AnimError> {

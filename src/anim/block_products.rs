@@ -10,15 +10,17 @@
 //! `(+0) · v` is `-0` exactly when `v`'s sign bit is set (IEEE 754-2019, §6.3). `J x`
 //! starts from `+0`, which adding zeros never turns into `-0`: nothing to correct there.
 
-/// `out = Jᵀ y` for the column-major `m x n` `jac`, whose column `d` is `+0` outside the
-/// rows `col_rows[d]`: as [`crate::ik::linalg::jt_times`], bit for bit.
-pub(super) fn jt_times_blocks(
-    jac: &[f64],
-    m: usize,
-    col_rows: &[(usize, usize)],
-    y: &[f64],
-    out: &mut [f64],
-) {
+/// A column-major `m x n` Jacobian whose column `d` is `+0` outside the rows `col_rows[d]`.
+#[derive(Clone, Copy)]
+pub(super) struct BlockJacobian<'a> {
+    pub jac: &'a [f64],
+    pub m: usize,
+    pub col_rows: &'a [(usize, usize)],
+}
+
+/// `out = Jᵀ y`: as [`crate::ik::linalg::jt_times`], bit for bit.
+pub(super) fn jt_times_blocks(j: BlockJacobian<'_>, y: &[f64], out: &mut [f64]) {
+    let BlockJacobian { jac, m, col_rows } = j;
     let y = &y[..m.min(y.len())];
     for ((o, col), &(a, b)) in out.iter_mut().zip(jac.chunks_exact(m)).zip(col_rows) {
         let (a, b) = (a.min(y.len()), b.min(y.len()));
@@ -55,15 +57,9 @@ fn dot_fixed<const N: usize>(c: &[f64], v: &[f64]) -> f64 {
     s
 }
 
-/// `out = J x` (length `m`) for the column-major `m x n` `jac`, whose column `d` is `+0`
-/// outside the rows `col_rows[d]`: as [`crate::ik::linalg::j_times`], bit for bit.
-pub(super) fn j_times_blocks(
-    jac: &[f64],
-    m: usize,
-    col_rows: &[(usize, usize)],
-    x: &[f64],
-    out: &mut [f64],
-) {
+/// `out = J x` (length `m`): as [`crate::ik::linalg::j_times`], bit for bit.
+pub(super) fn j_times_blocks(j: BlockJacobian<'_>, x: &[f64], out: &mut [f64]) {
+    let BlockJacobian { jac, m, col_rows } = j;
     out[..m].fill(0.0);
     for ((col, xi), &(a, b)) in jac.chunks_exact(m).zip(x).zip(col_rows) {
         if *xi != 0.0 {
@@ -125,10 +121,15 @@ mod tests {
                 .map(|i| if i % 2 == 0 { -1.0 } else { 0.0 })
                 .collect(),
         ];
+        let blocked = BlockJacobian {
+            jac: &jac,
+            m,
+            col_rows: &col_rows,
+        };
         for y in &inputs {
             let (mut want, mut got) = (vec![7.0; n], vec![7.0; n]);
             jt_times(&jac, m, y, &mut want);
-            jt_times_blocks(&jac, m, &col_rows, y, &mut got);
+            jt_times_blocks(blocked, y, &mut got);
             assert_eq!(bits(&got), bits(&want), "Jᵀ y for {y:?}");
         }
         let xs: [Vec<f64>; 3] = [
@@ -141,7 +142,7 @@ mod tests {
         for x in &xs {
             let (mut want, mut got) = (vec![7.0; m], vec![7.0; m]);
             j_times(&jac, m, x, &mut want);
-            j_times_blocks(&jac, m, &col_rows, x, &mut got);
+            j_times_blocks(blocked, x, &mut got);
             assert_eq!(bits(&got), bits(&want), "J x for {x:?}");
         }
     }

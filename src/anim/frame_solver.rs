@@ -110,6 +110,14 @@ pub trait FrameSolver {
         goals: &[FrameGoal],
     ) -> Result<FrameReport, Self::Error>;
 
+    /// The world transforms of the pose the last [`solve_frame`](Self::solve_frame) left,
+    /// for the joints listed (parents before children), when the solver has them: the
+    /// baker takes them instead of computing them again. `None` (the default) when it has
+    /// not, e.g. when it returned another pose than the one it last ran the FK of.
+    fn solved_transforms(&self) -> Option<(&WorldTransforms, &[JointId])> {
+        None
+    }
+
     /// A step after every frame's solve (frames without goals too), before the baker
     /// measures the frame: none by default; [`super::Balanced`] keeps the centre of mass over
     /// the support there, below the frame's goals.

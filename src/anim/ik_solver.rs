@@ -9,12 +9,13 @@
 //! ([`IkProblem::set_target`]); it is recompiled when the set of effectors or their weights
 //! changes.
 
+use crate::fk::WorldTransforms;
 use crate::ik::{
     Cancel, Dls, IkError, IkGoal, IkProblem, IkReport, IkSolver, Iterations, Method, MethodConfig,
     Movable,
 };
 use crate::pose::Pose;
-use crate::skeleton::{PointId, Skeleton};
+use crate::skeleton::{JointId, PointId, Skeleton};
 
 use super::{FrameGoal, FrameReport, FrameSolver, PositionDls};
 
@@ -45,6 +46,8 @@ pub struct IkFrameSolver {
     goals: Vec<IkGoal>,
     /// The interpolated pose of the frame being solved (a reused buffer).
     start: Option<Pose>,
+    /// The last frame's pose is the primary's solution as it returned it.
+    primary_pose: bool,
 }
 
 impl Default for IkFrameSolver {
@@ -64,6 +67,7 @@ impl Default for IkFrameSolver {
             problem: None,
             goals: Vec::new(),
             start: None,
+            primary_pose: false,
         }
     }
 }
@@ -136,6 +140,8 @@ impl FrameSolver for IkFrameSolver {
             .copied()
             .collect();
         let mut report = self.solve_plain(skeleton, pose, &plain)?;
+        // The goals with their own solver move the pose after the primary.
+        self.primary_pose = false;
         let own: Vec<&FrameGoal> = goals.iter().filter(|g| !g.settings.is_default()).collect();
         let config_of = |g: &FrameGoal| {
             g.settings
@@ -161,6 +167,14 @@ impl FrameSolver for IkFrameSolver {
             merge(&mut report, &r);
         }
         Ok(report)
+    }
+
+    fn solved_transforms(&self) -> Option<(&WorldTransforms, &[JointId])> {
+        if self.primary_pose {
+            self.primary.solved_transforms()
+        } else {
+            None
+        }
     }
 }
 
@@ -197,6 +211,7 @@ impl IkFrameSolver {
         pose: &mut Pose,
         goals: &[FrameGoal],
     ) -> Result<FrameReport, IkError> {
+        self.primary_pose = false;
         if goals.is_empty() {
             return Ok(FrameReport {
                 converged: true,
@@ -215,7 +230,10 @@ impl IkFrameSolver {
                 skeleton: skeleton.name().into(),
             });
         let mut report = match first {
-            Ok(r) => r,
+            Ok(r) => {
+                self.primary_pose = true;
+                r
+            }
             Err(e) => {
                 self.start = Some(start);
                 return Err(e);
@@ -225,6 +243,8 @@ impl IkFrameSolver {
         //    the limits, as a last resort (a target out of reach, a limb stuck at a limit).
         if !report.converged && report.position_error > FALLBACK_ABOVE {
             let dls = self.dls;
+            let mut replaced = false;
+            self.primary_pose = false;
             let problem = self.problem(skeleton, goals)?;
             let tries = dls.iterations.restarts;
             for restarts in [tries, tries.max(30)] {
@@ -237,6 +257,7 @@ impl IkFrameSolver {
                 report.iterations += r.iterations;
                 if r.position_error < report.position_error {
                     *pose = other;
+                    replaced = true;
                     report.position_error = r.position_error;
                     report.converged = r.converged;
                 }
@@ -244,6 +265,7 @@ impl IkFrameSolver {
                     break;
                 }
             }
+            self.primary_pose = !replaced;
         }
         self.start = Some(start);
         Ok(report)

@@ -39,7 +39,7 @@
 use glam::DVec3;
 
 use super::block_cholesky::{cholesky_blocks, cholesky_solve_blocks, normal_matrix_blocks};
-use super::block_products::{j_times_blocks, jt_times_blocks};
+use super::block_products::{BlockJacobian, j_times_blocks, jt_times_blocks};
 use super::frame_solver::{FrameGoal, FrameReport, FrameSolver, UnknownGoalPoint};
 use crate::fk::{
     DofAxis, DofKind, WorldTransforms, dof_axes, forward_joints, point_jacobian_column,
@@ -101,6 +101,8 @@ pub struct PositionDls {
     probe: Option<Pose>,
     /// The previous frame's interpolated pose and solution, for the warm start.
     last: Option<(Pose, Pose)>,
+    /// `world` holds the FK of the pose the last solve returned, for `pass_ids`.
+    world_is_solution: bool,
     /// Pose `q` index of every column.
     columns: Vec<usize>,
     /// Joints carrying goals, with their first column.
@@ -155,6 +157,7 @@ impl Default for PositionDls {
             backup: None,
             probe: None,
             last: None,
+            world_is_solution: false,
             columns: Vec::new(),
             chain: Vec::new(),
             chain_ids: Vec::new(),
@@ -317,12 +320,17 @@ impl Work<'_> {
         // The task: the damped step toward the targets.
         self.rhs.copy_from_slice(self.error);
         cholesky_solve_blocks(self.system, m, self.blocks, self.rhs);
-        jt_times_blocks(self.jacobian, m, self.col_rows, self.rhs, self.step);
+        let blocked = BlockJacobian {
+            jac: self.jacobian,
+            m,
+            col_rows: self.col_rows,
+        };
+        jt_times_blocks(blocked, self.rhs, self.step);
         // The secondary task, projected (all but exactly) onto the null space of J.
         if cholesky_blocks(self.projector, m, self.blocks) {
-            j_times_blocks(self.jacobian, m, self.col_rows, self.toward, self.rhs);
+            j_times_blocks(blocked, self.toward, self.rhs);
             cholesky_solve_blocks(self.projector, m, self.blocks, self.rhs);
-            jt_times_blocks(self.jacobian, m, self.col_rows, self.rhs, self.projected);
+            jt_times_blocks(blocked, self.rhs, self.projected);
             for ((s, z), p) in self
                 .step
                 .iter_mut()
@@ -778,6 +786,7 @@ impl FrameSolver for PositionDls {
         pose: &mut Pose,
         goals: &[FrameGoal],
     ) -> Result<FrameReport, UnknownGoalPoint> {
+        self.world_is_solution = false;
         check_goals(skeleton, goals)?;
         self.order_goals(skeleton, goals);
         let mut ordered = std::mem::take(&mut self.ordered);
@@ -786,6 +795,13 @@ impl FrameSolver for PositionDls {
         let report = self.solve_ordered(skeleton, pose, &ordered);
         self.ordered = ordered;
         Ok(report)
+    }
+
+    fn solved_transforms(&self) -> Option<(&WorldTransforms, &[JointId])> {
+        match &self.world {
+            Some(world) if self.world_is_solution => Some((world, &self.pass_ids)),
+            _ => None,
+        }
     }
 }
 
@@ -823,6 +839,9 @@ impl PositionDls {
         self.apply_warm_start(skeleton, pose);
         self.start_inside_limits(skeleton, pose);
         let mut best = self.iterate(skeleton, goals, pose, &reference, &mut world, &mut backup);
+        // `world` holds the FK of `pose` for the paths to the root (the iteration's last FK),
+        // unless the second start below runs and loses.
+        let mut world_is_solution = true;
         // A solution resting on a limit may be a local minimum that a bent limb beats (see
         // `start_inside_limits`): try once more from the reference with those coordinates
         // well inside, and keep the nearer of the two reaching poses.
@@ -845,11 +864,14 @@ impl PositionDls {
             {
                 std::mem::swap(pose, &mut probe);
                 best = other;
+            } else {
+                world_is_solution = false;
             }
             best.iterations = iterations;
         }
         let worst = best.worst;
         self.world = Some(world);
+        self.world_is_solution = world_is_solution;
         self.backup = Some(backup);
         self.probe = Some(probe);
         let mut last = self

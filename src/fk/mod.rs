@@ -8,4 +8,6 @@ mod axes;
 mod world;
 
 pub use axes::{DofAxis, DofKind, dof_axes, point_jacobian_column};
-pub use world::{WorldTransforms, forward, forward_changed, forward_joints};
+pub use world::{
+    WorldTransforms, forward, forward_changed, forward_changed_reusing, forward_joints,
+};

@@ -146,6 +146,24 @@ pub fn forward_changed(
     base_world: &WorldTransforms,
     world: &mut WorldTransforms,
 ) {
+    forward_changed_reusing(skeleton, pose, base, base_world, None, world);
+}
+
+/// [`forward_changed`] that takes the transforms of the joints in `known` (if any) from its
+/// buffer instead of computing them: `known` must hold [`forward`]'s transforms of `pose`
+/// for those joints (as a solver's [`forward_joints`] over them leaves it), and then the
+/// result is [`forward_changed`]'s, bit for bit (the same steps from the same inputs).
+///
+/// Why: an IK solve ends with the FK of its limbs already done for the pose it returns; the
+/// baker would compute it again.
+pub fn forward_changed_reusing(
+    skeleton: &Skeleton,
+    pose: &Pose,
+    base: &Pose,
+    base_world: &WorldTransforms,
+    known: Option<(&WorldTransforms, &[JointId])>,
+    world: &mut WorldTransforms,
+) {
     let n = skeleton.len();
     let (coords, rots) = (pose.coords_all(), pose.rotations_all());
     let (base_coords, base_rots) = (base.coords_all(), base.rotations_all());
@@ -162,6 +180,16 @@ pub fn forward_changed(
         *world = WorldTransforms::new(skeleton);
     }
     let same_bits = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
+    // Bit `i`: joint `i`'s transform of `pose` is in `known_world`.
+    let (known_world, known_bits) = match known {
+        Some((w, ids)) if w.joints.len() == n => (
+            w,
+            ids.iter()
+                .filter(|id| id.index() < n)
+                .fold(0u128, |bits, id| bits | 1 << id.index()),
+        ),
+        _ => (base_world, 0),
+    };
     // Bit `i`: joint `i`'s transform was computed here (it or a joint above it moved).
     let mut moved: u128 = 0;
     let joints = world.joints.as_mut_slice();
@@ -185,6 +213,10 @@ pub fn forward_changed(
         let parent_same = step.parent as usize >= n || (moved >> step.parent) & 1 == 0;
         let frame = match base_world.joints.get(i) {
             Some(old) if own_same && parent_same => *old,
+            _ if (known_bits >> i) & 1 == 1 => {
+                moved |= 1 << i;
+                known_world.joints[i]
+            }
             _ => {
                 moved |= 1 << i;
                 let (mut m, mut t) = parent_frame(step, joints);
@@ -480,10 +512,31 @@ mod tests {
             moved(&|_| true),
             moved(&|i| i < 6),
         ];
+        // The limb's path to the root, root first: what a solver's FK of one limb covers.
+        let mut path = vec![limb];
+        while let Some(p) = path.last().and_then(|&j| s.joint(j).parent()) {
+            path.push(p);
+        }
+        path.reverse();
         for pose in &poses {
             let mut world = WorldTransforms::new(&s);
             forward_changed(&s, pose, &base, &base_world, &mut world);
-            assert_eq!(bits(&world), bits(&WorldTransforms::compute(&s, pose)));
+            let full = bits(&WorldTransforms::compute(&s, pose));
+            assert_eq!(bits(&world), full);
+            // The path's transforms taken from a buffer that holds nothing else (identities
+            // elsewhere): still `forward` bit for bit.
+            let mut known = WorldTransforms::new(&s);
+            forward_joints(&s, pose, &mut known, &path);
+            let mut reused = WorldTransforms::new(&s);
+            forward_changed_reusing(
+                &s,
+                pose,
+                &base,
+                &base_world,
+                Some((&known, &path)),
+                &mut reused,
+            );
+            assert_eq!(bits(&reused), full);
         }
     }
 
