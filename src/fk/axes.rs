@@ -65,7 +65,10 @@ pub fn dof_axes(
 ) -> usize {
     let j = skeleton.joint(joint);
     let parent = j.parent().map_or(DAffine3::IDENTITY, |p| world.joint(p));
-    let frame = parent * j.pre();
+    // The parent's frame after the fixed part: only its rotation is read, and a free joint
+    // (the axes of its own frame) does not need it, so it is formed where it is read (the
+    // same product as `(parent * pre).matrix3`).
+    let frame = || parent.matrix3 * j.pre().matrix3;
     let w = world.joint(joint);
     let o = w.translation;
     let rot = |axis: DVec3| DofAxis {
@@ -83,8 +86,9 @@ pub fn dof_axes(
     out.fill(DofAxis::NONE);
     match *j.kind() {
         JointKind::Root => {
+            let frame = frame();
             for k in 0..3 {
-                out[k] = slide(frame.matrix3 * unit_axis(k));
+                out[k] = slide(frame * unit_axis(k));
                 out[3 + k] = rot(w.matrix3 * unit_axis(k));
             }
         }
@@ -94,21 +98,23 @@ pub fn dof_axes(
             }
         }
         JointKind::Translational { axes, count } => {
+            let frame = frame();
             for k in 0..count {
-                out[k] = slide(frame.matrix3 * axes[k]);
+                out[k] = slide(frame * axes[k]);
             }
         }
-        JointKind::Hinge { axis } => out[0] = rot(frame.matrix3 * axis),
+        JointKind::Hinge { axis } => out[0] = rot(frame() * axis),
         JointKind::Universal { axis1, axis2 } => {
-            out[0] = rot(frame.matrix3 * axis1);
+            out[0] = rot(frame() * axis1);
             out[1] = rot(w.matrix3 * axis2);
         }
         JointKind::Gimbal { order } => {
             // R = R_k(c) R_j(b) R_i(a): axis of c is e_k, of b is R_k(c) e_j, of a is R e_i.
             let [i, jj, k] = order.axes();
             let cc = c.get(2).copied().unwrap_or(0.0);
-            out[2] = rot(frame.matrix3 * unit_axis(k));
-            out[1] = rot(frame.matrix3 * (joint_axis_rotation(unit_axis(k), cc) * unit_axis(jj)));
+            let frame = frame();
+            out[2] = rot(frame * unit_axis(k));
+            out[1] = rot(frame * (joint_axis_rotation(unit_axis(k), cc) * unit_axis(jj)));
             out[0] = rot(w.matrix3 * unit_axis(i));
         }
     }
