@@ -157,7 +157,7 @@ pub fn resample(
     resample_until(anim, fps, joints, &crate::ik::Cancel::never())
 }
 
-/// [`resample`] that stops when `cancel` fires (checked every [`CANCEL_EVERY`] frames).
+/// [`resample`] that stops when `cancel` fires (checked every `CANCEL_EVERY` frames).
 ///
 /// # Errors
 /// As [`resample`], and [`ExportError::Cancelled`].

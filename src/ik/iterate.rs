@@ -21,7 +21,7 @@ use super::{IkError, IkReport, StopReason};
 use crate::pose::Pose;
 
 /// The iteration budget and restart settings every iterative solver holds (its
-/// `iterations` field), read by [`drive`]: how many iterations in all, how many random
+/// `iterations` field), read by `drive`: how many iterations in all, how many random
 /// restarts, after how many iterations without progress a solve counts as stalled, and the
 /// seed that makes the restarts the same on every run.
 #[derive(Debug, Clone, Copy, PartialEq)]

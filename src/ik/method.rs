@@ -82,7 +82,7 @@ impl Method {
     pub const FIXED_DAMPING: f64 = 0.05;
 
     /// The solver's settings as text (its `Debug` form), for result files. The weighted
-    /// pseudo-inverse is written as its base, [`PseudoInverse`] (its weights are unit).
+    /// pseudo-inverse is written as its base, [`Method::PseudoInverse`] (its weights are unit).
     #[must_use]
     pub fn describe(self, max_iterations: usize) -> String {
         let shown = match self {

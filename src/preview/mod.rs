@@ -7,11 +7,11 @@
 //! same `.glb` bytes `run -o x.glb` writes) and `script` (Rhai generators a script runs),
 //! never the CLI.
 //!
-//! - [`build`]: one rebuild and the files it read (what to watch next).
+//! - [`build`](mod@build): one rebuild and the files it read (what to watch next).
 //! - [`scene`]: the JSON the page needs beside the `.glb`: poses, animations, markers.
 //! - [`diag_json`]: diagnostics as JSON (code, message, `line:col`).
 //! - [`watch`]: debounced file watching with `notify`.
-//! - [`run_watch`]: the `run --watch` loop.
+//! - [`run_watch`](mod@run_watch): the `run --watch` loop.
 //! - [`http`]: a minimal HTTP/1.1 request reader and response writer over `std::net`.
 //! - [`assets`]: the page and the vendored three.js, embedded in the binary.
 //! - [`server`]: routes, the `Host` check and server-sent events.

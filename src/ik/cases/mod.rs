@@ -3,7 +3,7 @@
 //! them up per set. `kinema ik-bench` is a thin command over this module; `benches/ik.rs` and
 //! the tests use [`prepare_sets`].
 //!
-//! - [`format`]: the file's data model and its validation ([`CasesFile::load`]).
+//! - [`format`](mod@format): the file's data model and its validation ([`CasesFile::load`]).
 //! - [`chain`]: a chain of the file as a Kinema skeleton; [`PreparedSet`] for benches.
 //! - [`judge`]: the README's FK, written apart from the library's, and the success criterion.
 //! - [`least`]: the least position error of an unreachable case, by a search apart from

@@ -69,7 +69,7 @@ impl Idents {
 
     /// Identifiers for `names`, in order: the names that are valid identifiers keep
     /// themselves (the first of duplicates wins), then the others are mangled
-    /// ([`ident_base`] with `fallback`) and made unique with `_2`, `_3`, ...
+    /// (`ident_base` with `fallback`) and made unique with `_2`, `_3`, ...
     /// So a valid name never loses its spelling to a mangled one (`Bone-1` and `Bone_1`).
     pub fn assign(&mut self, names: &[&str], fallback: &str) -> Vec<String> {
         let mut out: Vec<Option<String>> = vec![None; names.len()];
