@@ -3,8 +3,6 @@
 //! slices, so the iteration loop never allocates. Larger problems (the SVD of the
 //! pseudo-inverse solvers) use nalgebra.
 
-use std::ops::Range;
-
 /// `mat = J Jᵀ` (row-major `m x m`) for the column-major `m x n` Jacobian `jac`, each column
 /// scaled by `col_scale[d]` (1 for the plain product; `1/w_d` for a weighted one).
 pub(crate) fn normal_matrix(jac: &[f64], m: usize, col_scale: Option<&[f64]>, mat: &mut [f64]) {
@@ -27,55 +25,6 @@ pub(crate) fn normal_matrix(jac: &[f64], m: usize, col_scale: Option<&[f64]>, ma
             for (x, v) in row.iter_mut().zip(&col[r..=last]) {
                 *x += a * v;
             }
-        }
-    }
-    for r in 0..m {
-        for c in 0..r {
-            mat[r * m + c] = mat[c * m + r];
-        }
-    }
-}
-
-/// [`normal_matrix`] (unscaled) for a Jacobian whose last row is a border: a row that is
-/// non-zero in most columns (the balance row of `ik/priority/balance_rows.rs`, built from
-/// the CoM Jacobian, which every DOF moves) below rows that are sparse per column (the
-/// goals'), with `spans[d]` the rows above the border that may be non-zero in column `d`
-/// (the goals it moves; a superset is fine, an empty range for a column only the border
-/// has). In [`normal_matrix`] the border stretches every column's span to the last row, so
-/// each of the column's non-zero rows sums `m - r` products, and each column is scanned for
-/// its span; here the rows above the border are summed over their given span and the
-/// border's row and column `J_b Jᵀ` (and its diagonal `J_b J_bᵀ`) take one product per
-/// entry. Every entry receives the same non-zero products in the same column order (a
-/// product with a zero only adds `±0` to a sum that is never `-0`), so the result is bit
-/// for bit [`normal_matrix`]'s.
-pub(crate) fn normal_matrix_bordered(
-    jac: &[f64],
-    m: usize,
-    spans: &[Range<usize>],
-    mat: &mut [f64],
-) {
-    let Some(last_row) = m.checked_sub(1) else {
-        return;
-    };
-    mat[..m * m].fill(0.0);
-    for (col, span) in jac.chunks_exact(m).zip(spans) {
-        let b = col[last_row];
-        let end = span.end.min(last_row);
-        for r in span.start..end {
-            let a = col[r];
-            if a == 0.0 {
-                continue;
-            }
-            let row = &mut mat[r * m + r..r * m + end];
-            for (x, v) in row.iter_mut().zip(&col[r..end]) {
-                *x += a * v;
-            }
-            if b != 0.0 {
-                mat[r * m + last_row] += a * b;
-            }
-        }
-        if b != 0.0 {
-            mat[last_row * m + last_row] += b * b;
         }
     }
     for r in 0..m {
@@ -458,39 +407,6 @@ mod tests {
                 }
             }
         }
-    }
-
-    /// The bordered product gives [`normal_matrix`]'s numbers bit for bit on a tree-shaped
-    /// Jacobian under a dense last row (with zeros in it, and a column non-zero only there).
-    #[test]
-    fn bordered_product_equals_the_plain_one_bit_for_bit() {
-        let m = 13;
-        let spans: [(usize, usize); 6] = [(0, 12), (6, 12), (0, 3), (3, 6), (9, 12), (0, 0)];
-        let n = 30;
-        let mut jac = vec![0.0; m * n];
-        let mut given = Vec::new();
-        for d in 0..n {
-            let (a, b) = spans[d % spans.len()];
-            // Some spans wider than the column's non-zero rows (a superset is allowed).
-            given.push(if d % 3 == 0 {
-                a.saturating_sub(2)..b + 1
-            } else {
-                a..b
-            });
-            for r in a..b {
-                if (d + r) % 5 != 2 {
-                    jac[d * m + r] = ((d * 7 + r * 3) as f64 * 0.43).sin();
-                }
-            }
-            if d % 4 != 1 {
-                jac[d * m + m - 1] = (d as f64 * 0.29).cos();
-            }
-        }
-        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-        let (mut want, mut got) = (vec![0.0; m * m], vec![1.0; m * m]);
-        normal_matrix(&jac, m, None, &mut want);
-        normal_matrix_bordered(&jac, m, &given, &mut got);
-        assert_eq!(bits(&got), bits(&want));
     }
 
     /// Without damping a rank-deficient `J Jᵀ` has no factor; the retry's damping gives one,

@@ -25,8 +25,7 @@ pub(crate) struct RowGroups {
     groups: usize,
     /// `(first, end)` into `dofs` per pair, in the order `(0,0), (0,1), .., (0,G-1), (1,1), ..`.
     pairs: Vec<(u32, u32)>,
-    /// The pairs' DOF `d` (ascending), each stored as `d × groups`: the index of its
-    /// column's first group among the Jacobian's rows of three.
+    /// The pairs' DOF `d` (ascending).
     dofs: Vec<u32>,
     /// `(first, end)` into `col_groups` per DOF: the groups its column may be non-zero in.
     cols: Vec<(u32, u32)>,
@@ -63,7 +62,7 @@ impl RowGroups {
                 let first = dofs.len();
                 for (w, mut bits) in both(g, h).enumerate() {
                     while bits != 0 {
-                        dofs.push(to_u32((64 * w + bits.trailing_zeros() as usize) * groups));
+                        dofs.push(to_u32(64 * w + bits.trailing_zeros() as usize));
                         bits &= bits - 1;
                     }
                 }
@@ -121,13 +120,42 @@ impl RowGroups {
     /// Returns `false` (and writes nothing) when the groups do not cover `m` rows or the
     /// lengths do not fit.
     pub(crate) fn jt_times(&self, jac: &[f64], m: usize, y: &[f64], out: &mut [f64]) -> bool {
+        self.covers(m) && self.jt_into(jac, m, y, out, None)
+    }
+
+    /// [`jt_times`](Self::jt_times) for the `m`-row stack of the groups' rows and one dense
+    /// border row below them (the balance row of `ik/priority/balance_rows.rs`): each
+    /// column's groups, then the border's product, the sums of the span loop it replaces
+    /// (the same non-zero products in the same row order). Returns `false` (and writes
+    /// nothing) when the groups do not cover `m - 1` rows or the lengths do not fit.
+    pub(crate) fn jt_times_bordered(
+        &self,
+        jac: &[f64],
+        m: usize,
+        y: &[f64],
+        out: &mut [f64],
+    ) -> bool {
+        self.covers(m.wrapping_sub(1)) && self.jt_into(jac, m, y, out, Some(m - 1))
+    }
+
+    /// `out = Jᵀ y` for the column-major Jacobian of `stride` rows per column, over the
+    /// groups and then the `border` row.
+    fn jt_into(
+        &self,
+        jac: &[f64],
+        stride: usize,
+        y: &[f64],
+        out: &mut [f64],
+        border: Option<usize>,
+    ) -> bool {
         let n = out.len();
-        if !self.covers(m) || jac.len() < m * n || y.len() < m || self.cols.len() < n {
+        if jac.len() < stride * n || y.len() < stride || self.cols.len() < n {
             return false;
         }
-        let (rows, _) = jac.as_chunks::<3>();
-        let (ys, _) = y[..m].as_chunks::<3>();
+        let (ys, _) = y[..self.rows].as_chunks::<3>();
         for (d, (o, &(first, end))) in out.iter_mut().zip(&self.cols).enumerate() {
+            let col = &jac[d * stride..(d + 1) * stride];
+            let (rows, _) = col[..self.rows].as_chunks::<3>();
             let groups = self
                 .col_groups
                 .get(first as usize..end as usize)
@@ -135,14 +163,17 @@ impl RowGroups {
             let mut s = -0.0;
             for &g in groups {
                 let g = g as usize;
-                let (Some(a), Some(b)) = (rows.get(d * self.groups + g), ys.get(g)) else {
+                let (Some(a), Some(b)) = (rows.get(g), ys.get(g)) else {
                     continue;
                 };
                 for (a, b) in a.iter().zip(b) {
                     s += a * b;
                 }
             }
-            *o = s;
+            *o = match border {
+                Some(last) => s + col[last] * y[last],
+                None => s,
+            };
         }
         true
     }
@@ -162,26 +193,57 @@ impl RowGroups {
     /// Returns `false` (and writes nothing) when the groups do not cover `m` rows or a buffer
     /// is short.
     pub(crate) fn normal_upper(&self, jac: &[f64], m: usize, mat: &mut [f64]) -> bool {
-        if !self.covers(m) || mat.len() < m * m || !jac.len().is_multiple_of(m) {
+        self.covers(m) && self.normal_into(jac, m, mat, None)
+    }
+
+    /// [`normal_upper`](Self::normal_upper) for the `m`-row stack of the groups' rows and one
+    /// dense border row below them (the balance row, non-zero in nearly every column): the
+    /// groups' blocks as there, the border's column `J Jᵀ_b` from each group's own DOF
+    /// (the pair `(g, g)`) and its diagonal `J_b J_bᵀ` over every column, in column order:
+    /// bit for bit [`normal_matrix_bordered`](super::linalg::normal_matrix_bordered)'s upper
+    /// triangle (test), without its zero-fill and mirror. Returns `false` (and writes
+    /// nothing) when the groups do not cover `m - 1` rows or a buffer is short.
+    pub(crate) fn normal_upper_bordered(&self, jac: &[f64], m: usize, mat: &mut [f64]) -> bool {
+        self.covers(m.wrapping_sub(1)) && self.normal_into(jac, m, mat, Some(m - 1))
+    }
+
+    /// The upper triangle of `J Jᵀ` into the row-major `stride x stride` `mat`, for the
+    /// column-major Jacobian of `stride` rows per column: the groups' blocks, and with a
+    /// `border` row its column and diagonal.
+    fn normal_into(
+        &self,
+        jac: &[f64],
+        stride: usize,
+        mat: &mut [f64],
+        border: Option<usize>,
+    ) -> bool {
+        let m = stride;
+        if mat.len() < m * m || !jac.len().is_multiple_of(m) {
             return false;
         }
-        // The Jacobian as rows of three: column `d`'s group `g` is `rows[d * G + g]`.
-        let (rows, _) = jac.as_chunks::<3>();
+        // Column `d`'s group `g`: its three rows.
+        let block = |d: usize, g: usize| -> Option<&[f64; 3]> {
+            jac.get(d * m + 3 * g..d * m + 3 * g + 3)
+                .and_then(|s| s.try_into().ok())
+        };
         let mut pair = self.pairs.iter();
         for (g, strip) in mat.chunks_exact_mut(3 * m).take(self.groups).enumerate() {
             // The three rows of group `g`, each as blocks of three columns.
             let (r0, rest) = strip.split_at_mut(m);
             let (r1, r2) = rest.split_at_mut(m);
-            let mut out = [r0, r1, r2].map(|row| row.as_chunks_mut::<3>().0);
+            let mut out = [r0, r1, r2];
             for h in g..self.groups {
                 let Some(&(first, end)) = pair.next() else {
                     return false;
                 };
                 let dofs = self.dofs.get(first as usize..end as usize).unwrap_or(&[]);
                 let mut acc = [[0.0f64; 3]; 3];
+                // On the diagonal pair (the group's own DOF), the border's column too.
+                let mut side = [0.0f64; 3];
+                let last = border.filter(|_| h == g);
                 for &d in dofs {
                     let d = d as usize;
-                    let (Some(a), Some(b)) = (rows.get(d + g), rows.get(d + h)) else {
+                    let (Some(a), Some(b)) = (block(d, g), block(d, h)) else {
                         continue;
                     };
                     for (row, x) in acc.iter_mut().zip(a) {
@@ -189,13 +251,29 @@ impl RowGroups {
                             *out += x * y;
                         }
                     }
+                    if let Some(last) = last {
+                        let z = jac[d * m + last];
+                        for (s, x) in side.iter_mut().zip(a) {
+                            *s += x * z;
+                        }
+                    }
                 }
                 for (row, sums) in out.iter_mut().zip(acc) {
-                    if let Some(block) = row.get_mut(h) {
-                        *block = sums;
+                    if let Some(entries) = row.get_mut(3 * h..3 * h + 3) {
+                        entries.copy_from_slice(&sums);
+                    }
+                }
+                if let Some(last) = last {
+                    for (row, s) in out.iter_mut().zip(side) {
+                        row[last] = s;
                     }
                 }
             }
+        }
+        if let Some(last) = border {
+            mat[last * m + last] = jac
+                .chunks_exact(m)
+                .fold(0.0, |s, col| s + col[last] * col[last]);
         }
         true
     }
@@ -265,6 +343,41 @@ mod tests {
                 jac[d * m..(d + 1) * m].fill(0.0);
             }
         }
+        // Under a dense border row (zeros in it, one column non-zero only there), and with
+        // the Jacobian's buffer longer than its columns (the balance stack's).
+        let mb = m + 1;
+        let mut bordered = vec![f64::NAN; mb * n + 7];
+        for d in 0..n {
+            bordered[d * mb..d * mb + m].copy_from_slice(&jac[d * m..(d + 1) * m]);
+            bordered[d * mb + m] = if d % 4 == 1 {
+                0.0
+            } else {
+                (d as f64 * 0.29).cos()
+            };
+        }
+        bordered[7 * mb..8 * mb - 1].fill(0.0);
+        let cols = &bordered[..mb * n];
+        let upper_b = |v: &[f64]| {
+            (0..mb)
+                .flat_map(|r| (r..mb).map(move |c| v[r * mb + c].to_bits()))
+                .collect::<Vec<_>>()
+        };
+        let mut want = vec![0.0; mb * mb];
+        normal_matrix(cols, mb, None, &mut want);
+        let mut got = vec![f64::NAN; mb * mb];
+        assert!(groups.normal_upper_bordered(cols, mb, &mut got));
+        assert_eq!(upper_b(&got), upper_b(&want));
+        let y: Vec<f64> = (0..mb).map(|r| (r as f64 * 0.61).sin()).collect();
+        let (mut want, mut got) = (vec![0.0; n], vec![f64::NAN; n]);
+        jt_times(cols, mb, &y, &mut want);
+        assert!(groups.jt_times_bordered(&bordered, mb, &y, &mut got));
+        for (d, (g, w)) in got.iter().zip(&want).enumerate() {
+            assert!(
+                g.to_bits() == w.to_bits() || (*g == 0.0 && *w == 0.0),
+                "{d}"
+            );
+        }
+        assert!(!groups.normal_upper_bordered(cols, m, &mut got));
         // Another row count is refused, and nothing is written.
         let mut untouched = vec![1.0; 9];
         assert!(!groups.normal_upper(&jac[..3 * n], 3, &mut untouched));

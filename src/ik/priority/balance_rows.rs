@@ -22,16 +22,15 @@
 //! CoM Jacobian; Sugihara, Nakamura & Inoue, "Realtime humanoid motion generation through
 //! ZMP manipulation based on inverted pendulum control", ICRA 2002).
 
-use std::ops::Range;
-
 use glam::{DVec2, DVec3};
 
 use super::stacked::STACKED_MU;
 use crate::ik::balance::{BalanceTask, SegmentMass, Support, support};
 use crate::ik::iterate::{lock_outward, randomize};
-use crate::ik::linalg::{damped_normal_solve, normal_matrix_bordered};
+use crate::ik::linalg::{damped_normal_solve, jt_times, normal_matrix};
 use crate::ik::problem::IkProblem;
 use crate::ik::rng::SplitMix64;
+use crate::ik::row_groups::{RowGroups, dof_bits};
 use crate::ik::{IkError, IkGoal, IkReport, Movable, StopReason, WithGoalTerms};
 use crate::pose::Pose;
 use crate::skeleton::{JointId, PointId, Skeleton};
@@ -273,10 +272,11 @@ struct BalancedStack<'a> {
     /// `affects[g][d]`: DOF `d` is movable and above task goal `g`'s effector (every movable
     /// joint above an effector serves it, as in the task-priority iteration).
     affects: Vec<Vec<bool>>,
-    /// Per DOF, the task rows its column may fill (from the first to the last goal it
-    /// affects; empty for a DOF only the balance row has): the normal matrix's spans
-    /// ([`normal_matrix_bordered`]).
-    spans: Vec<Range<usize>>,
+    /// The task rows by groups of three and the DOF that move each (a goal's position
+    /// rows by the DOF it [`affects`](Self::affects), its orientation rows by those that
+    /// turn), the balance row the border below them: the normal matrix and `Jᵀ v` sum
+    /// only those ([`RowGroups::normal_upper_bordered`]).
+    groups: RowGroups,
     com: ComJacobian,
     points: StackPoints,
     /// Unit direction from the CoM's projection toward the support (x, z), zero inside.
@@ -345,18 +345,7 @@ impl<'a> BalancedStack<'a> {
             .into_iter()
             .take(goals.len())
             .collect();
-        let spans = (0..p.dofs.len())
-            .map(|d| {
-                let mut rows = goals
-                    .iter()
-                    .zip(&p.goals)
-                    .zip(&affects)
-                    .filter(|(_, a)| a[d])
-                    .map(|((g, pg), _)| pg.row_start..pg.row_start + g.rows());
-                let first = rows.next().unwrap_or(0..0);
-                rows.fold(first, |s, r| s.start.min(r.start)..s.end.max(r.end))
-            })
-            .collect();
+        let groups = task_groups(&p, &affects, row);
         let com = ComJacobian::new(&p);
         Ok(Self {
             p,
@@ -365,7 +354,7 @@ impl<'a> BalancedStack<'a> {
             row,
             full_rows,
             affects,
-            spans,
+            groups,
             com,
             points: StackPoints { segments, support },
             toward: DVec2::ZERO,
@@ -439,23 +428,28 @@ impl<'a> BalancedStack<'a> {
 
     /// `dq = Jᵀ (J Jᵀ + λ² I)⁻¹ e` with `λ² = μ (½ cost + bias L²)` (`ik/dls.rs`); `false`
     /// when no factor exists. The balance row is the last, non-zero in nearly every column:
-    /// `J Jᵀ` is summed with it as a border ([`normal_matrix_bordered`]).
+    /// `J Jᵀ` is summed with it as a border ([`RowGroups::normal_upper_bordered`]).
     fn solve(&mut self, cost: f64) -> bool {
         let p = &mut self.p;
         let m = p.rows;
         let l2 = p.length_scale * p.length_scale;
         let lambda2 = self.mu * (0.5 * cost + BIAS * l2);
-        let (jac, spans) = (&p.jac, &self.spans);
+        // The compact Jacobian only (`p.jac` is sized for the full row count).
+        let (jac, groups) = (&p.jac[..m * p.dofs.len()], &self.groups);
         let solved = damped_normal_solve(
             m,
             (lambda2 + 1e-12 * l2, None),
-            |mat| normal_matrix_bordered(jac, m, spans, mat),
+            |mat| {
+                if !groups.normal_upper_bordered(jac, m, mat) {
+                    normal_matrix(jac, m, None, mat);
+                }
+            },
             &mut p.mat,
             &p.err,
             &mut p.y,
         );
         if solved {
-            jt_spans(&p.jac, m, &self.spans, &p.y, &mut p.dq);
+            jt_bordered(&self.groups, &p.jac, m, &p.y, &mut p.dq);
         }
         solved
     }
@@ -466,10 +460,10 @@ impl<'a> BalancedStack<'a> {
         self.p.locked.fill(false);
         self.jacobian();
         // `grad = Jᵀ e`, as `IkProblem::gradient` computes it.
-        jt_spans(
+        jt_bordered(
+            &self.groups,
             &self.p.jac,
             self.p.rows,
-            &self.spans,
             &self.p.err,
             &mut self.p.grad,
         );
@@ -504,20 +498,34 @@ impl<'a> BalancedStack<'a> {
 }
 
 /// `out = Jᵀ v` for the stack's column-major `m`-row Jacobian `jac`, each column summed over
-/// the task rows it can fill (its span, [`BalancedStack::spans`]) and then the balance row,
-/// the last: the dense product's sums without the zeros outside the spans (the same values;
-/// with four pose goals a column spans 6 to 24 of the 25 rows). Called for the gradient and
-/// after every solve, up to three times an iteration.
-fn jt_spans(jac: &[f64], m: usize, spans: &[Range<usize>], v: &[f64], out: &mut [f64]) {
-    let last = m - 1;
-    for ((o, col), span) in out.iter_mut().zip(jac.chunks_exact(m)).zip(spans) {
-        let within: f64 = col[span.clone()]
-            .iter()
-            .zip(&v[span.clone()])
-            .map(|(a, b)| a * b)
-            .sum();
-        *o = within + col[last] * v[last];
+/// its groups of task rows and then the balance row ([`RowGroups::jt_times_bordered`]; the
+/// dense product when the groups do not fit). Called for the gradient and after every
+/// solve, up to three times an iteration.
+fn jt_bordered(groups: &RowGroups, jac: &[f64], m: usize, v: &[f64], out: &mut [f64]) {
+    if !groups.jt_times_bordered(jac, m, v, out) {
+        jt_times(jac, m, v, out);
     }
+}
+
+/// The row groups of the stack's `rows` task rows ([`BalancedStack::jacobian`]'s pattern):
+/// task goal `k`'s position rows are moved by the DOF of `affects[k]`, its orientation rows
+/// by those of them that turn (a slide's angular rows are zero; `p.rotational` is the
+/// last forward pass's, not yet set when the stack is compiled).
+fn task_groups(p: &IkProblem, affects: &[Vec<bool>], rows: usize) -> RowGroups {
+    let n = p.dofs.len();
+    let mut moved = vec![Vec::new(); rows / 3];
+    for (g, a) in p.goals.iter().zip(affects) {
+        let first = g.row_start / 3;
+        if g.orientation.is_some()
+            && let Some(set) = moved.get_mut(first + 1)
+        {
+            *set = dof_bits(n, |d| a[d] && p.dofs[d].angular);
+        }
+        if let Some(set) = moved.get_mut(first) {
+            *set = dof_bits(n, |d| a[d]);
+        }
+    }
+    RowGroups::new(rows, &moved)
 }
 
 /// Whether the best costs `history` (above the floor, one per iteration) fell by less than
