@@ -401,11 +401,25 @@ impl<'a> BalancedStack<'a> {
     }
 
     /// The compact Jacobian (tasks' rows, then the balance row) into `p.jac`, from the last
-    /// forward pass, without locks.
+    /// forward pass, without locks. With the row groups (every stack with a task) only the
+    /// entries they read are written: every group's entries of its DOF (below) and the
+    /// balance row, zero while it is inactive; the rest of the buffer is stale and never
+    /// read ([`RowGroups::normal_upper_bordered`], [`RowGroups::jt_times_bordered`]), which
+    /// saves the `m x n` zero-fill per iteration (4.5 % of the instructions of
+    /// `humanoid_balance`). Without the groups the dense fallbacks read everything: it is
+    /// zeroed first.
     fn jacobian(&mut self) {
         let p = &mut self.p;
         let m = p.rows;
-        p.jac[..m * p.dofs.len()].fill(0.0);
+        let n = p.dofs.len();
+        let active = self.toward != DVec2::ZERO && self.balance.weight > 0.0;
+        if !self.groups.covers(m - 1) {
+            p.jac[..m * n].fill(0.0);
+        } else if !active {
+            for col in p.jac[..m * n].chunks_exact_mut(m) {
+                col[self.row] = 0.0;
+            }
+        }
         for (g, affects) in p.goals[..self.tasks].iter().zip(&self.affects) {
             let (w, wr, r0) = (g.weight, g.weight * g.rot_weight, g.row_start);
             for (d, _) in affects.iter().enumerate().filter(|(_, a)| **a) {
@@ -417,7 +431,7 @@ impl<'a> BalancedStack<'a> {
                 }
             }
         }
-        if self.toward != DVec2::ZERO && self.balance.weight > 0.0 {
+        if active {
             self.com.update(p, self.balance, &self.points.segments);
             let (u, w) = (self.toward, self.balance.weight);
             for (d, c) in self.com.cols.iter().enumerate() {
