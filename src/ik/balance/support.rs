@@ -16,25 +16,38 @@ pub fn ground(p: DVec3) -> DVec2 {
 /// none).
 #[must_use]
 pub fn convex_hull(points: &[DVec2]) -> Vec<DVec2> {
-    let mut pts: Vec<DVec2> = points.iter().copied().filter(|p| p.is_finite()).collect();
-    pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
-    pts.dedup_by(|a, b| (*a - *b).length() < 1e-12);
-    if pts.len() < 3 {
-        return pts;
-    }
-    let mut lower = half_hull(pts.iter().copied());
-    let mut upper = half_hull(pts.iter().rev().copied());
-    lower.pop();
-    upper.pop();
-    lower.extend(upper);
-    lower
+    let mut hull = Vec::new();
+    convex_hull_in(&mut points.to_vec(), &mut hull);
+    hull
 }
 
-/// One half of the monotone chain: the points kept while turning left only.
-fn half_hull(points: impl Iterator<Item = DVec2>) -> Vec<DVec2> {
-    let mut h: Vec<DVec2> = Vec::new();
+/// [`convex_hull`] of the points `pts` into `hull`, on the caller's buffers (`pts` is left
+/// sorted and filtered, `hull` replaced): the balance stack measures the hull at every
+/// evaluation, and two allocations each were 1.5 % of `humanoid_balance`'s instructions.
+/// The lower chain and then the upper one are built in `hull` itself, the upper popping
+/// only its own points: the same points in the same order as two separate chains joined.
+pub fn convex_hull_in(pts: &mut Vec<DVec2>, hull: &mut Vec<DVec2>) {
+    pts.retain(|p| p.is_finite());
+    pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    pts.dedup_by(|a, b| (*a - *b).length() < 1e-12);
+    hull.clear();
+    if pts.len() < 3 {
+        hull.extend_from_slice(pts);
+        return;
+    }
+    half_hull(hull, 0, pts.iter().copied());
+    // The upper chain starts at the lower one's last point (the rightmost).
+    let start = hull.len() - 1;
+    half_hull(hull, start, pts.iter().rev().skip(1).copied());
+    // Its last point is the leftmost again, the hull's first.
+    hull.pop();
+}
+
+/// One half of the monotone chain onto `h`, whose points from `start` on are the chain's so
+/// far: the points kept while turning left only.
+fn half_hull(h: &mut Vec<DVec2>, start: usize, points: impl Iterator<Item = DVec2>) {
     for p in points {
-        while let [.., a, b] = h[..] {
+        while let [.., a, b] = h[start..] {
             if (b - a).perp_dot(p - a) > 1e-15 {
                 break;
             }
@@ -42,7 +55,6 @@ fn half_hull(points: impl Iterator<Item = DVec2>) -> Vec<DVec2> {
         }
         h.push(p);
     }
-    h
 }
 
 /// The point of the hull `hull` (from [`convex_hull`]) closest to `p`: `p` itself when it
@@ -111,6 +123,35 @@ mod tests {
         let line = convex_hull(&[DVec2::ZERO, DVec2::X, DVec2::X * 2.0]);
         assert_eq!(line, vec![DVec2::ZERO, DVec2::X * 2.0]);
         assert_eq!(convex_hull(&[DVec2::X, DVec2::X]), vec![DVec2::X]);
+    }
+
+    /// Buffers reused across point sets (left dirty by the last) give each set's own hull:
+    /// convex, counter-clockwise, every point inside.
+    #[test]
+    fn hulls_on_reused_buffers_are_each_sets_own() {
+        let (mut pts, mut hull) = (Vec::new(), vec![DVec2::NAN; 5]);
+        for k in 0..20 {
+            let set: Vec<DVec2> = (0..3 + k % 6)
+                .map(|i| {
+                    let t = (i * 7 + k * 13) as f64;
+                    DVec2::new((t * 0.37).sin(), (t * 0.71).cos())
+                })
+                .collect();
+            pts.clear();
+            pts.extend_from_slice(&set);
+            convex_hull_in(&mut pts, &mut hull);
+            assert_eq!(hull, convex_hull(&set), "{k}");
+            let n = hull.len();
+            assert!(n >= 3, "{k}");
+            for i in 0..n {
+                let (a, b) = (hull[i], hull[(i + 1) % n]);
+                assert!((b - a).perp_dot(hull[(i + 2) % n] - b) > 0.0, "{k}");
+                assert!(
+                    set.iter().all(|p| (b - a).perp_dot(*p - a) >= -1e-12),
+                    "{k}"
+                );
+            }
+        }
     }
 
     #[test]

@@ -78,13 +78,22 @@ fn com_from(b: &BalanceTask, centre: impl Fn(usize, &SegmentMass) -> DVec3) -> D
 /// `π_S(c) - c` on the ground (x, z) for the CoM `com`: from its ground projection to the
 /// closest point of the support (zero inside the polygon), the polygon's points at the world
 /// positions `points`.
-fn gap_from(b: &BalanceTask, com: DVec3, points: impl Iterator<Item = DVec3>) -> DVec2 {
+/// `hull` holds the buffers of [`support::convex_hull_in`] (the points' projections, the
+/// hull).
+fn gap_from(
+    b: &BalanceTask,
+    com: DVec3,
+    points: impl Iterator<Item = DVec3>,
+    (ground, hull): (&mut Vec<DVec2>, &mut Vec<DVec2>),
+) -> DVec2 {
     let at = support::ground(com);
     let to = match &b.support {
         Support::Point(x) => support::ground(*x),
         Support::Polygon(_) => {
-            let ground: Vec<DVec2> = points.map(support::ground).collect();
-            support::closest_point(&support::convex_hull(&ground), at)
+            ground.clear();
+            ground.extend(points.map(support::ground));
+            support::convex_hull_in(ground, hull);
+            support::closest_point(hull, at)
         }
     };
     to - at
@@ -103,7 +112,8 @@ pub(super) fn com_of(p: &IkProblem, b: &BalanceTask, k0: usize) -> DVec3 {
 /// of [`anchor_goals`]).
 pub(super) fn support_gap(p: &IkProblem, b: &BalanceTask, s0: usize, com: DVec3) -> DVec2 {
     let n = support_points(b).len();
-    gap_from(b, com, p.goals[s0..s0 + n].iter().map(|g| g.pos))
+    let points = p.goals[s0..s0 + n].iter().map(|g| g.pos);
+    gap_from(b, com, points, (&mut Vec::new(), &mut Vec::new()))
 }
 
 /// Where the stacked problem finds the balance's points. Its goals are the tasks', then only
@@ -283,6 +293,8 @@ struct BalancedStack<'a> {
     toward: DVec2,
     /// Levenberg-Marquardt factor of the damping (`ik/dls.rs`).
     mu: f64,
+    /// The support hull's buffers ([`gap_from`]), reused by every evaluation.
+    hull: (Vec<DVec2>, Vec<DVec2>),
 }
 
 /// Factor of `μ` after a step that lowered the cost, and after a rejected one (`ik/dls.rs`).
@@ -359,16 +371,19 @@ impl<'a> BalancedStack<'a> {
             points: StackPoints { segments, support },
             toward: DVec2::ZERO,
             mu: STACKED_MU.start,
+            hull: (Vec::new(), Vec::new()),
         })
     }
 
     /// The CoM and its ground gap to the support ([`gap_from`]) after the last forward pass.
-    fn balance_at(&self) -> BalanceAt {
+    fn balance_at(&mut self) -> BalanceAt {
         let (p, b, at) = (&self.p, self.balance, &self.points);
         let com = com_from(b, |k, s| {
             p.frames[at.segments[k]].transform_point3(s.com_local)
         });
-        let gap = gap_from(b, com, at.support.iter().map(|&g| p.goals[g].pos));
+        let points = at.support.iter().map(|&g| p.goals[g].pos);
+        let (ground, hull) = &mut self.hull;
+        let gap = gap_from(b, com, points, (ground, hull));
         BalanceAt { com, gap }
     }
 
