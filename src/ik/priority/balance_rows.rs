@@ -22,16 +22,15 @@
 //! CoM Jacobian; Sugihara, Nakamura & Inoue, "Realtime humanoid motion generation through
 //! ZMP manipulation based on inverted pendulum control", ICRA 2002).
 
-use std::ops::Range;
-
 use glam::{DVec2, DVec3};
 
 use super::stacked::STACKED_MU;
 use crate::ik::balance::{BalanceTask, SegmentMass, Support, support};
 use crate::ik::iterate::{lock_outward, randomize};
-use crate::ik::linalg::{damped_normal_solve, normal_matrix_bordered};
+use crate::ik::linalg::{damped_normal_solve, jt_times, normal_matrix};
 use crate::ik::problem::IkProblem;
 use crate::ik::rng::SplitMix64;
+use crate::ik::row_groups::{RowGroups, dof_bits};
 use crate::ik::{IkError, IkGoal, IkReport, Movable, StopReason, WithGoalTerms};
 use crate::pose::Pose;
 use crate::skeleton::{JointId, PointId, Skeleton};
@@ -79,13 +78,22 @@ fn com_from(b: &BalanceTask, centre: impl Fn(usize, &SegmentMass) -> DVec3) -> D
 /// `π_S(c) - c` on the ground (x, z) for the CoM `com`: from its ground projection to the
 /// closest point of the support (zero inside the polygon), the polygon's points at the world
 /// positions `points`.
-fn gap_from(b: &BalanceTask, com: DVec3, points: impl Iterator<Item = DVec3>) -> DVec2 {
+/// `hull` holds the buffers of [`support::convex_hull_in`] (the points' projections, the
+/// hull).
+fn gap_from(
+    b: &BalanceTask,
+    com: DVec3,
+    points: impl Iterator<Item = DVec3>,
+    (ground, hull): (&mut Vec<DVec2>, &mut Vec<DVec2>),
+) -> DVec2 {
     let at = support::ground(com);
     let to = match &b.support {
         Support::Point(x) => support::ground(*x),
         Support::Polygon(_) => {
-            let ground: Vec<DVec2> = points.map(support::ground).collect();
-            support::closest_point(&support::convex_hull(&ground), at)
+            ground.clear();
+            ground.extend(points.map(support::ground));
+            support::convex_hull_in(ground, hull);
+            support::closest_point(hull, at)
         }
     };
     to - at
@@ -104,7 +112,8 @@ pub(super) fn com_of(p: &IkProblem, b: &BalanceTask, k0: usize) -> DVec3 {
 /// of [`anchor_goals`]).
 pub(super) fn support_gap(p: &IkProblem, b: &BalanceTask, s0: usize, com: DVec3) -> DVec2 {
     let n = support_points(b).len();
-    gap_from(b, com, p.goals[s0..s0 + n].iter().map(|g| g.pos))
+    let points = p.goals[s0..s0 + n].iter().map(|g| g.pos);
+    gap_from(b, com, points, (&mut Vec::new(), &mut Vec::new()))
 }
 
 /// Where the stacked problem finds the balance's points. Its goals are the tasks', then only
@@ -273,16 +282,19 @@ struct BalancedStack<'a> {
     /// `affects[g][d]`: DOF `d` is movable and above task goal `g`'s effector (every movable
     /// joint above an effector serves it, as in the task-priority iteration).
     affects: Vec<Vec<bool>>,
-    /// Per DOF, the task rows its column may fill (from the first to the last goal it
-    /// affects; empty for a DOF only the balance row has): the normal matrix's spans
-    /// ([`normal_matrix_bordered`]).
-    spans: Vec<Range<usize>>,
+    /// The task rows by groups of three and the DOF that move each (a goal's position
+    /// rows by the DOF it [`affects`](Self::affects), its orientation rows by those that
+    /// turn), the balance row the border below them: the normal matrix and `Jᵀ v` sum
+    /// only those ([`RowGroups::normal_upper_bordered`]).
+    groups: RowGroups,
     com: ComJacobian,
     points: StackPoints,
     /// Unit direction from the CoM's projection toward the support (x, z), zero inside.
     toward: DVec2,
     /// Levenberg-Marquardt factor of the damping (`ik/dls.rs`).
     mu: f64,
+    /// The support hull's buffers ([`gap_from`]), reused by every evaluation.
+    hull: (Vec<DVec2>, Vec<DVec2>),
 }
 
 /// Factor of `μ` after a step that lowered the cost, and after a rejected one (`ik/dls.rs`).
@@ -345,18 +357,7 @@ impl<'a> BalancedStack<'a> {
             .into_iter()
             .take(goals.len())
             .collect();
-        let spans = (0..p.dofs.len())
-            .map(|d| {
-                let mut rows = goals
-                    .iter()
-                    .zip(&p.goals)
-                    .zip(&affects)
-                    .filter(|(_, a)| a[d])
-                    .map(|((g, pg), _)| pg.row_start..pg.row_start + g.rows());
-                let first = rows.next().unwrap_or(0..0);
-                rows.fold(first, |s, r| s.start.min(r.start)..s.end.max(r.end))
-            })
-            .collect();
+        let groups = task_groups(&p, &affects, row);
         let com = ComJacobian::new(&p);
         Ok(Self {
             p,
@@ -365,21 +366,24 @@ impl<'a> BalancedStack<'a> {
             row,
             full_rows,
             affects,
-            spans,
+            groups,
             com,
             points: StackPoints { segments, support },
             toward: DVec2::ZERO,
             mu: STACKED_MU.start,
+            hull: (Vec::new(), Vec::new()),
         })
     }
 
     /// The CoM and its ground gap to the support ([`gap_from`]) after the last forward pass.
-    fn balance_at(&self) -> BalanceAt {
+    fn balance_at(&mut self) -> BalanceAt {
         let (p, b, at) = (&self.p, self.balance, &self.points);
         let com = com_from(b, |k, s| {
             p.frames[at.segments[k]].transform_point3(s.com_local)
         });
-        let gap = gap_from(b, com, at.support.iter().map(|&g| p.goals[g].pos));
+        let points = at.support.iter().map(|&g| p.goals[g].pos);
+        let (ground, hull) = &mut self.hull;
+        let gap = gap_from(b, com, points, (ground, hull));
         BalanceAt { com, gap }
     }
 
@@ -412,11 +416,25 @@ impl<'a> BalancedStack<'a> {
     }
 
     /// The compact Jacobian (tasks' rows, then the balance row) into `p.jac`, from the last
-    /// forward pass, without locks.
+    /// forward pass, without locks. With the row groups (every stack with a task) only the
+    /// entries they read are written: every group's entries of its DOF (below) and the
+    /// balance row, zero while it is inactive; the rest of the buffer is stale and never
+    /// read ([`RowGroups::normal_upper_bordered`], [`RowGroups::jt_times_bordered`]), which
+    /// saves the `m x n` zero-fill per iteration (4.5 % of the instructions of
+    /// `humanoid_balance`). Without the groups the dense fallbacks read everything: it is
+    /// zeroed first.
     fn jacobian(&mut self) {
         let p = &mut self.p;
         let m = p.rows;
-        p.jac[..m * p.dofs.len()].fill(0.0);
+        let n = p.dofs.len();
+        let active = self.toward != DVec2::ZERO && self.balance.weight > 0.0;
+        if !self.groups.covers(m - 1) {
+            p.jac[..m * n].fill(0.0);
+        } else if !active {
+            for col in p.jac[..m * n].chunks_exact_mut(m) {
+                col[self.row] = 0.0;
+            }
+        }
         for (g, affects) in p.goals[..self.tasks].iter().zip(&self.affects) {
             let (w, wr, r0) = (g.weight, g.weight * g.rot_weight, g.row_start);
             for (d, _) in affects.iter().enumerate().filter(|(_, a)| **a) {
@@ -428,7 +446,7 @@ impl<'a> BalancedStack<'a> {
                 }
             }
         }
-        if self.toward != DVec2::ZERO && self.balance.weight > 0.0 {
+        if active {
             self.com.update(p, self.balance, &self.points.segments);
             let (u, w) = (self.toward, self.balance.weight);
             for (d, c) in self.com.cols.iter().enumerate() {
@@ -439,23 +457,28 @@ impl<'a> BalancedStack<'a> {
 
     /// `dq = Jᵀ (J Jᵀ + λ² I)⁻¹ e` with `λ² = μ (½ cost + bias L²)` (`ik/dls.rs`); `false`
     /// when no factor exists. The balance row is the last, non-zero in nearly every column:
-    /// `J Jᵀ` is summed with it as a border ([`normal_matrix_bordered`]).
+    /// `J Jᵀ` is summed with it as a border ([`RowGroups::normal_upper_bordered`]).
     fn solve(&mut self, cost: f64) -> bool {
         let p = &mut self.p;
         let m = p.rows;
         let l2 = p.length_scale * p.length_scale;
         let lambda2 = self.mu * (0.5 * cost + BIAS * l2);
-        let (jac, spans) = (&p.jac, &self.spans);
+        // The compact Jacobian only (`p.jac` is sized for the full row count).
+        let (jac, groups) = (&p.jac[..m * p.dofs.len()], &self.groups);
         let solved = damped_normal_solve(
             m,
             (lambda2 + 1e-12 * l2, None),
-            |mat| normal_matrix_bordered(jac, m, spans, mat),
+            |mat| {
+                if !groups.normal_upper_bordered(jac, m, mat) {
+                    normal_matrix(jac, m, None, mat);
+                }
+            },
             &mut p.mat,
             &p.err,
             &mut p.y,
         );
         if solved {
-            jt_spans(&p.jac, m, &self.spans, &p.y, &mut p.dq);
+            jt_bordered(&self.groups, &p.jac, m, &p.y, &mut p.dq);
         }
         solved
     }
@@ -466,10 +489,10 @@ impl<'a> BalancedStack<'a> {
         self.p.locked.fill(false);
         self.jacobian();
         // `grad = Jᵀ e`, as `IkProblem::gradient` computes it.
-        jt_spans(
+        jt_bordered(
+            &self.groups,
             &self.p.jac,
             self.p.rows,
-            &self.spans,
             &self.p.err,
             &mut self.p.grad,
         );
@@ -504,20 +527,34 @@ impl<'a> BalancedStack<'a> {
 }
 
 /// `out = Jᵀ v` for the stack's column-major `m`-row Jacobian `jac`, each column summed over
-/// the task rows it can fill (its span, [`BalancedStack::spans`]) and then the balance row,
-/// the last: the dense product's sums without the zeros outside the spans (the same values;
-/// with four pose goals a column spans 6 to 24 of the 25 rows). Called for the gradient and
-/// after every solve, up to three times an iteration.
-fn jt_spans(jac: &[f64], m: usize, spans: &[Range<usize>], v: &[f64], out: &mut [f64]) {
-    let last = m - 1;
-    for ((o, col), span) in out.iter_mut().zip(jac.chunks_exact(m)).zip(spans) {
-        let within: f64 = col[span.clone()]
-            .iter()
-            .zip(&v[span.clone()])
-            .map(|(a, b)| a * b)
-            .sum();
-        *o = within + col[last] * v[last];
+/// its groups of task rows and then the balance row ([`RowGroups::jt_times_bordered`]; the
+/// dense product when the groups do not fit). Called for the gradient and after every
+/// solve, up to three times an iteration.
+fn jt_bordered(groups: &RowGroups, jac: &[f64], m: usize, v: &[f64], out: &mut [f64]) {
+    if !groups.jt_times_bordered(jac, m, v, out) {
+        jt_times(jac, m, v, out);
     }
+}
+
+/// The row groups of the stack's `rows` task rows ([`BalancedStack::jacobian`]'s pattern):
+/// task goal `k`'s position rows are moved by the DOF of `affects[k]`, its orientation rows
+/// by those of them that turn (a slide's angular rows are zero; `p.rotational` is the
+/// last forward pass's, not yet set when the stack is compiled).
+fn task_groups(p: &IkProblem, affects: &[Vec<bool>], rows: usize) -> RowGroups {
+    let n = p.dofs.len();
+    let mut moved = vec![Vec::new(); rows / 3];
+    for (g, a) in p.goals.iter().zip(affects) {
+        let first = g.row_start / 3;
+        if g.orientation.is_some()
+            && let Some(set) = moved.get_mut(first + 1)
+        {
+            *set = dof_bits(n, |d| a[d] && p.dofs[d].angular);
+        }
+        if let Some(set) = moved.get_mut(first) {
+            *set = dof_bits(n, |d| a[d]);
+        }
+    }
+    RowGroups::new(rows, &moved)
 }
 
 /// Whether the best costs `history` (above the floor, one per iteration) fell by less than
