@@ -238,14 +238,15 @@ impl StepRule for DlsRule {
 /// retried.
 fn general_solve(p: &mut IkProblem, m: usize, lambda2: f64, l2: f64) -> bool {
     p.build_row_groups();
-    let (jac, groups) = (&p.jac, p.groups.as_ref());
+    let (jac, groups, cache) = (&p.jac, p.groups.as_ref(), &mut p.normal_cache);
     damped_normal_solve(
         m,
         (lambda2, Some(lambda2 + 1e-10 * l2)),
         |mat| {
             // By the goals' row groups, the upper triangle the factor reads (bit for bit
-            // the plain product's, `row_groups.rs`).
-            if !groups.is_some_and(|g| g.normal_upper(jac, m, mat)) {
+            // the plain product's, `row_groups.rs`); an active-set re-solve sums again only
+            // the pairs of groups its newly locked columns meet.
+            if !groups.is_some_and(|g| cache.normal_upper(g, jac, m, mat, false)) {
                 normal_matrix(jac, m, None, mat);
             }
         },

@@ -10,7 +10,7 @@
 
 use glam::{DAffine3, DMat3, DQuat, DVec3};
 
-use super::row_groups::{RowGroups, dof_bits};
+use super::row_groups::{NormalCache, RowGroups, dof_bits};
 use super::{IkError, IkGoal, Movable};
 use crate::math::euler::unit_axis;
 use crate::math::{euler_to_mat, rotvec_exp, rotvec_log};
@@ -146,6 +146,8 @@ pub struct IkProblem {
     /// the normal matrix of the damped least-squares step (`ik/row_groups.rs`); built on
     /// first use ([`IkProblem::build_row_groups`]).
     pub(crate) groups: Option<RowGroups>,
+    /// The last grouped `J Jᵀ`, for the active set's re-solves (`row_groups.rs`).
+    pub(crate) normal_cache: NormalCache,
     pub(crate) err: Vec<f64>,
     pub(crate) dq: Vec<f64>,
     pub(crate) grad: Vec<f64>,
@@ -244,6 +246,7 @@ impl IkProblem {
             rotational: vec![false; n],
             jac: vec![0.0; rows * n],
             groups: None,
+            normal_cache: NormalCache::default(),
             err: vec![0.0; rows],
             dq: vec![0.0; n],
             grad: vec![0.0; n],
@@ -591,6 +594,7 @@ impl IkProblem {
     /// Locked DOF get a zero column.
     pub(crate) fn jacobian(&mut self) {
         let m = self.rows;
+        self.normal_cache.invalidate();
         self.jac.fill(0.0);
         for g in &self.goals {
             let w = g.weight;
@@ -664,11 +668,18 @@ impl IkProblem {
     pub(crate) fn zero_locked_columns(&mut self) {
         let m = self.rows;
         for d in 0..self.dofs.len() {
-            if self.locked[d] {
+            if self.locked[d] && self.normal_cache.zero_column(d) {
                 self.jac[d * m..d * m + m].fill(0.0);
             }
         }
         if self.has_rot_limits {
+            for (lim, active) in self.rot_limits.iter().zip(&self.rot_active) {
+                if let (Some((_, d0)), true) = (lim, *active != [DVec3::ZERO; 2]) {
+                    for d in *d0..*d0 + 3 {
+                        self.normal_cache.column_changed(d);
+                    }
+                }
+            }
             self.project_active_columns();
         }
     }

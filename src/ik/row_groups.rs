@@ -192,8 +192,9 @@ impl RowGroups {
     /// zeros besides (to a sum that is never `-0`), so the result is bit for bit its (test).
     /// Returns `false` (and writes nothing) when the groups do not cover `m` rows or a buffer
     /// is short.
+    #[cfg(test)]
     pub(crate) fn normal_upper(&self, jac: &[f64], m: usize, mat: &mut [f64]) -> bool {
-        self.covers(m) && self.normal_into(jac, m, mat, None)
+        self.covers(m) && self.normal_into(jac, m, mat, None, None)
     }
 
     /// [`normal_upper`](Self::normal_upper) for the `m`-row stack of the groups' rows and one
@@ -203,8 +204,33 @@ impl RowGroups {
     /// bit for bit [`normal_matrix_bordered`](super::linalg::normal_matrix_bordered)'s upper
     /// triangle (test), without its zero-fill and mirror. Returns `false` (and writes
     /// nothing) when the groups do not cover `m - 1` rows or a buffer is short.
+    #[cfg(test)]
     pub(crate) fn normal_upper_bordered(&self, jac: &[f64], m: usize, mat: &mut [f64]) -> bool {
-        self.covers(m.wrapping_sub(1)) && self.normal_into(jac, m, mat, Some(m - 1))
+        self.covers(m.wrapping_sub(1)) && self.normal_into(jac, m, mat, Some(m - 1), None)
+    }
+
+    /// Marks in `out` (one flag per pair, in [`Self::pairs`]'s order) the pairs whose sums
+    /// read a column `d` with `changed[d]`: the pairs `(g, h)` of two of its groups.
+    fn mark_pairs(&self, changed: &[bool], out: &mut Vec<bool>) {
+        out.clear();
+        out.resize(self.pairs.len(), false);
+        let big = self.groups;
+        for (&(first, end), _) in self.cols.iter().zip(changed).filter(|(_, c)| **c) {
+            let groups = self
+                .col_groups
+                .get(first as usize..end as usize)
+                .unwrap_or(&[]);
+            for (i, &g) in groups.iter().enumerate() {
+                let g = g as usize;
+                // Row `g` of the pairs starts after the `big - k` pairs of each row `k < g`.
+                let row = g * (2 * big + 1 - g) / 2;
+                for &h in &groups[i..] {
+                    if let Some(flag) = out.get_mut(row + h as usize - g) {
+                        *flag = true;
+                    }
+                }
+            }
+        }
     }
 
     /// The upper triangle of `J Jᵀ` into the row-major `stride x stride` `mat`, for the
@@ -216,6 +242,7 @@ impl RowGroups {
         stride: usize,
         mat: &mut [f64],
         border: Option<usize>,
+        only: Option<&[bool]>,
     ) -> bool {
         let m = stride;
         if mat.len() < m * m || !jac.len().is_multiple_of(m) {
@@ -226,16 +253,20 @@ impl RowGroups {
             jac.get(d * m + 3 * g..d * m + 3 * g + 3)
                 .and_then(|s| s.try_into().ok())
         };
-        let mut pair = self.pairs.iter();
+        let mut pair = self.pairs.iter().enumerate();
         for (g, strip) in mat.chunks_exact_mut(3 * m).take(self.groups).enumerate() {
             // The three rows of group `g`, each as blocks of three columns.
             let (r0, rest) = strip.split_at_mut(m);
             let (r1, r2) = rest.split_at_mut(m);
             let mut out = [r0, r1, r2];
             for h in g..self.groups {
-                let Some(&(first, end)) = pair.next() else {
+                let Some((k, &(first, end))) = pair.next() else {
                     return false;
                 };
+                // A pair none of whose columns changed keeps the sums already in `mat`.
+                if only.is_some_and(|o| !o.get(k).copied().unwrap_or(true)) {
+                    continue;
+                }
                 let dofs = self.dofs.get(first as usize..end as usize).unwrap_or(&[]);
                 let mut acc = [[0.0f64; 3]; 3];
                 // On the diagonal pair (the group's own DOF), the border's column too.
@@ -276,6 +307,104 @@ impl RowGroups {
                 .fold(0.0, |s, col| s + col[last] * col[last]);
         }
         true
+    }
+}
+
+/// The upper triangle of the last `J Jᵀ` summed by the row groups, kept for the active
+/// set's second and third solves of one iteration ([`JacobianStep`](super::iterate)): a DOF
+/// locked at its limit (its column zeroed) or a free joint with a swing-twist normal taken
+/// out changes only the columns of those DOF, so only the pairs of groups that such a
+/// column meets are summed again ([`RowGroups::mark_pairs`]); every other pair's sum reads
+/// the same columns as before and is the same number. On `humanoid_4goals` a third of the
+/// solves are such re-solves, and a limb's DOF meets three of the 36 pairs.
+///
+/// # Invariants
+/// While `valid`, `a` holds the sums of the Jacobian as it was then, except in the columns
+/// marked in `changed` ([`column_changed`](Self::column_changed)); anything else that writes
+/// the Jacobian calls [`invalidate`](Self::invalidate).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct NormalCache {
+    /// The sums, row-major `m x m` (the upper triangle; the rest unread).
+    a: Vec<f64>,
+    m: usize,
+    valid: bool,
+    /// Per column: changed since the last sum.
+    changed: Vec<bool>,
+    /// Per column: zeroed (a locked DOF's) since the Jacobian was built.
+    zeroed: Vec<bool>,
+    /// Per pair: summed again by the next re-solve.
+    pairs: Vec<bool>,
+}
+
+impl NormalCache {
+    /// The Jacobian was rebuilt: the next sum is a full one, and no column is zeroed yet.
+    pub(crate) fn invalidate(&mut self) {
+        self.valid = false;
+        self.zeroed.fill(false);
+    }
+
+    /// Column `d` of the Jacobian changed since the last sum.
+    pub(crate) fn column_changed(&mut self, d: usize) {
+        if self.valid {
+            if self.changed.len() <= d {
+                self.changed.resize(d + 1, false);
+            }
+            self.changed[d] = true;
+        }
+    }
+
+    /// Column `d` is to be zeroed: returns `false` when it already was since the Jacobian
+    /// was built (it is still zero: nothing writes a zeroed column but the projection of
+    /// a free joint's columns, which keeps it zero), else marks it zeroed and changed.
+    pub(crate) fn zero_column(&mut self, d: usize) -> bool {
+        if self.zeroed.len() <= d {
+            self.zeroed.resize(d + 1, false);
+        }
+        if self.zeroed[d] {
+            return false;
+        }
+        self.zeroed[d] = true;
+        self.column_changed(d);
+        true
+    }
+
+    /// [`RowGroups::normal_upper`] (or with the `bordered` row below the groups'
+    /// [`RowGroups::normal_upper_bordered`]) into `mat`, summing again only the pairs that a
+    /// changed column meets when the last sum is still valid; the same numbers bit for bit
+    /// (test). Returns `false` (and forgets the sum) when the groups refuse the stack.
+    pub(crate) fn normal_upper(
+        &mut self,
+        groups: &RowGroups,
+        jac: &[f64],
+        m: usize,
+        mat: &mut [f64],
+        bordered: bool,
+    ) -> bool {
+        let size = m * m;
+        let (border, covered) = if bordered {
+            (Some(m.wrapping_sub(1)), groups.covers(m.wrapping_sub(1)))
+        } else {
+            (None, groups.covers(m))
+        };
+        if !covered || mat.len() < size {
+            self.valid = false;
+            return false;
+        }
+        let reuse = self.valid && self.m == m && self.a.len() == size;
+        let ok = if reuse {
+            groups.mark_pairs(&self.changed, &mut self.pairs);
+            groups.normal_into(jac, m, &mut self.a, border, Some(&self.pairs))
+        } else {
+            self.a.resize(size, 0.0);
+            groups.normal_into(jac, m, &mut self.a, border, None)
+        };
+        self.valid = ok;
+        if ok {
+            mat[..size].copy_from_slice(&self.a);
+            self.m = m;
+            self.changed.fill(false);
+        }
+        ok
     }
 }
 
@@ -378,9 +507,70 @@ mod tests {
             );
         }
         assert!(!groups.normal_upper_bordered(cols, m, &mut got));
+        // The cache of an active-set re-solve: after zeroing and rewriting some columns,
+        // summing again only the pairs they meet gives the full sum bit for bit, plain and
+        // under the border; a rebuilt Jacobian sums everything.
+        for bordered in [false, true] {
+            let (rows, mut cols) = if bordered {
+                (mb, bordered_cols(&jac, m, n))
+            } else {
+                (m, jac.clone())
+            };
+            let full = |cols: &[f64]| {
+                let mut want = vec![0.0; rows * rows];
+                normal_matrix(cols, rows, None, &mut want);
+                want
+            };
+            let mut cache = NormalCache::default();
+            cache.invalidate();
+            let mut got = vec![f64::NAN; rows * rows];
+            assert!(cache.normal_upper(&groups, &cols, rows, &mut got, bordered));
+            assert_eq!(picked(&got, rows), picked(&full(&cols), rows));
+            for d in [0, 9, 17, 30] {
+                assert!(cache.zero_column(d));
+                cols[d * rows..(d + 1) * rows].fill(0.0);
+            }
+            assert!(!cache.zero_column(9), "zeroed once per Jacobian");
+            for r in 0..rows {
+                if cols[35 * rows + r] != 0.0 {
+                    cols[35 * rows + r] *= 0.5;
+                }
+            }
+            cache.column_changed(35);
+            let mut again = vec![f64::NAN; rows * rows];
+            assert!(cache.normal_upper(&groups, &cols, rows, &mut again, bordered));
+            assert_eq!(picked(&again, rows), picked(&full(&cols), rows));
+            // Changed without being marked: the stale pairs show that only marked ones
+            // were summed, until the Jacobian is rebuilt.
+            cols[3 * rows] += 1.0;
+            assert!(cache.normal_upper(&groups, &cols, rows, &mut again, bordered));
+            assert_ne!(picked(&again, rows), picked(&full(&cols), rows));
+            cache.invalidate();
+            assert!(cache.zero_column(9));
+            assert!(cache.normal_upper(&groups, &cols, rows, &mut again, bordered));
+            assert_eq!(picked(&again, rows), picked(&full(&cols), rows));
+        }
         // Another row count is refused, and nothing is written.
         let mut untouched = vec![1.0; 9];
         assert!(!groups.normal_upper(&jac[..3 * n], 3, &mut untouched));
         assert_eq!(untouched, vec![1.0; 9]);
+    }
+
+    /// The upper triangle's bits of the row-major `rows x rows` `v`.
+    fn picked(v: &[f64], rows: usize) -> Vec<u64> {
+        (0..rows)
+            .flat_map(|r| (r..rows).map(move |c| v[r * rows + c].to_bits()))
+            .collect()
+    }
+
+    /// `jac` (`m` rows) with a dense border row below it.
+    fn bordered_cols(jac: &[f64], m: usize, n: usize) -> Vec<f64> {
+        let mb = m + 1;
+        let mut out = vec![0.0; mb * n];
+        for d in 0..n {
+            out[d * mb..d * mb + m].copy_from_slice(&jac[d * m..(d + 1) * m]);
+            out[d * mb + m] = (d as f64 * 0.41).sin();
+        }
+        out
     }
 }

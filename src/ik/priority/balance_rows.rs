@@ -427,6 +427,7 @@ impl<'a> BalancedStack<'a> {
         let p = &mut self.p;
         let m = p.rows;
         let n = p.dofs.len();
+        p.normal_cache.invalidate();
         let active = self.toward != DVec2::ZERO && self.balance.weight > 0.0;
         if !self.groups.covers(m - 1) {
             p.jac[..m * n].fill(0.0);
@@ -465,11 +466,13 @@ impl<'a> BalancedStack<'a> {
         let lambda2 = self.mu * (0.5 * cost + BIAS * l2);
         // The compact Jacobian only (`p.jac` is sized for the full row count).
         let (jac, groups) = (&p.jac[..m * p.dofs.len()], &self.groups);
+        let cache = &mut p.normal_cache;
         let solved = damped_normal_solve(
             m,
             (lambda2 + 1e-12 * l2, None),
             |mat| {
-                if !groups.normal_upper_bordered(jac, m, mat) {
+                // An active-set re-solve sums again only the pairs its changed columns meet.
+                if !cache.normal_upper(groups, jac, m, mat, true) {
                     normal_matrix(jac, m, None, mat);
                 }
             },
