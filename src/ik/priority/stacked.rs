@@ -52,6 +52,16 @@ pub(super) fn stacked_goals(tasks: &[IkTask]) -> Option<Vec<IkGoal>> {
 /// 6 (mean 15.3 to 11.8) and 186 to 189 of 190 reachable cases met; `humanoid_balance` 11 to
 /// 9 (mean 24.4 to 22.6), 179 to 180. The single-chain solves keep the default: there it
 /// costs iterations (`tentacle40` mean 5.5 to 7.8).
+///
+/// Measured again with the stack as it is now (`benches/data/ik_whole_body.json`, median
+/// iterations 6 and 7, 190 of 190 reachable cases met on both sets): no other schedule
+/// takes fewer. Start 0.01, 0.03 or 0.3 (with a floor of 0.01 or 0.001), shrink factors
+/// 0.25, 0.33 or 0.7, growth 2, 3 or 8, a step bound of 0.5 to 3 instead of 0.8, and
+/// Nielsen's gain-ratio update (`μ ← μ max(1/3, 1 - (2ρ - 1)³)`, `ν` doubling on
+/// rejection; Madsen, Nielsen & Tingleff, *Methods for non-linear least squares
+/// problems*, 2004, §3.2) with starts 0.03 to 0.3 each kept the medians at 6 / 7 or
+/// raised them, and most met one or two reachable cases fewer. The median case is six
+/// near-quadratic Gauss-Newton steps from the rest pose; what it costs is the steps.
 pub(super) const STACKED_MU: MuSchedule = MuSchedule {
     start: 0.1,
     min: 0.01,
