@@ -105,13 +105,25 @@ pub struct JobFailure {
     pub diagnostics: String,
 }
 
+/// A job that succeeded, its output written beside the destination but not yet published:
+/// the runner publishes it (`batch/execute.rs`) on a thread that waits on the disk, so that
+/// the worker goes on to the next job meanwhile.
+#[derive(Debug)]
+pub struct JobOutput {
+    /// What it wrote and measured.
+    pub done: JobDone,
+    /// Its files, to publish.
+    pub staged: crate::export::Staged,
+}
+
 /// What a prepared job does with one input.
 pub trait JobAction: Send + Sync {
-    /// Reads `input` and writes `output` (atomically: on failure nothing is written).
+    /// Reads `input` and stages `output` (nothing is written over any file before the
+    /// returned [`JobOutput::staged`] is published; on failure nothing is left).
     ///
     /// # Errors
     /// The job's failure, with its diagnostics and exit status.
-    fn run(&self, input: &Path, output: &Path) -> Result<JobDone, JobFailure>;
+    fn run(&self, input: &Path, output: &Path) -> Result<JobOutput, JobFailure>;
 }
 
 /// A kind of job.

@@ -31,7 +31,7 @@ mod run_job;
 pub use diag::{JobsFileError, render_all};
 pub use execute::{BatchOptions, BatchRun, JobRecord, JobStatus, run_batch};
 pub use jobs_file::{JobSpec, JobsFile, read_jobs};
-pub use kinds::{JOB_KINDS, JobAction, JobDone, JobFailure, JobKind, OptionValues};
+pub use kinds::{JOB_KINDS, JobAction, JobDone, JobFailure, JobKind, JobOutput, OptionValues};
 pub use options::{
     DiagnosticFormat, FLAG_ALLOW_PATH, FLAG_ARG, FLAG_FPS, FLAG_MESSAGE_FORMAT, FLAG_OUTPUT,
     FLAG_WATCH, InBatch, OptionValue, RUN_OPTIONS, RunOption, RunSettings, run_option,

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::kinds::{JobAction, JobDone, JobFailure, OptionValues};
+use super::kinds::{JobAction, JobDone, JobFailure, JobOutput, OptionValues};
 use super::options::{
     DiagnosticFormat, FLAG_ALLOW_PATH, FLAG_ARG, FLAG_FPS, FLAG_MESSAGE_FORMAT, RunSettings,
 };
@@ -97,7 +97,7 @@ impl RunJob {
 }
 
 impl JobAction for RunJob {
-    fn run(&self, input: &Path, output: &Path) -> Result<JobDone, JobFailure> {
+    fn run(&self, input: &Path, output: &Path) -> Result<JobOutput, JobFailure> {
         for fps in [self.settings.fps, self.settings.bake]
             .into_iter()
             .flatten()
@@ -119,14 +119,16 @@ impl JobAction for RunJob {
                 output.display()
             )));
         }
-        let written = crate::export::export_model(&model, output, &self.settings.export_options())
-            .map_err(|e| JobFailure {
-                status: match e {
-                    crate::export::ExportError::FrameBudget(_) => STATUS_INPUT,
-                    _ => STATUS_USAGE,
+        let (written, staged) =
+            crate::export::stage_export(&model, output, &self.settings.export_options()).map_err(
+                |e| JobFailure {
+                    status: match e {
+                        crate::export::ExportError::FrameBudget(_) => STATUS_INPUT,
+                        _ => STATUS_USAGE,
+                    },
+                    diagnostics: format!("error: cannot write `{}`: {e}\n", output.display()),
                 },
-                diagnostics: format!("error: cannot write `{}`: {e}\n", output.display()),
-            })?;
+            )?;
         let frames = written.animations.iter().map(|(_, n)| n).sum();
         let exported: Vec<&str> = written.animations.iter().map(|(n, _)| n.as_str()).collect();
         let pins = model
@@ -136,7 +138,7 @@ impl JobAction for RunJob {
             .flat_map(|a| &a.pins)
             .cloned()
             .collect();
-        Ok(JobDone {
+        let done = JobDone {
             frames,
             pins,
             warnings,
@@ -145,6 +147,7 @@ impl JobAction for RunJob {
                 .into_iter()
                 .map(|(p, _)| p)
                 .collect::<Vec<PathBuf>>(),
-        })
+        };
+        Ok(JobOutput { done, staged })
     }
 }

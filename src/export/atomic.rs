@@ -84,17 +84,53 @@ pub(super) fn sync_folder(dir: &Path) {
 /// # Errors
 /// [`ExportError::Io`] naming the file; the destination is then unchanged.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ExportError> {
-    let dir = folder_of(path);
-    let name = name_of(path);
-    let mut tmp =
-        exclusive_file(dir, &format!(".{name}."), TEMP_SUFFIX, path).map_err(io_err(path))?;
-    tmp.write_all(bytes)
-        .and_then(|()| tmp.as_file().sync_all())
-        .map_err(io_err(path))?;
-    tmp.persist(path).map_err(|e| io_err(path)(e.error))?;
-    sync_folder(dir);
-    remove_stale_temporaries(dir, &name);
-    Ok(())
+    stage_file(path, bytes)?.publish()
+}
+
+/// A file's bytes written to its temporary beside `path`, not yet flushed nor published:
+/// the first half of [`write_atomic`]. Dropping it removes the temporary.
+#[derive(Debug)]
+pub(super) struct StagedFile {
+    tmp: tempfile::NamedTempFile,
+    path: PathBuf,
+}
+
+/// Writes `bytes` to a new temporary beside `path` (the destination is not touched).
+///
+/// # Errors
+/// [`ExportError::Io`] naming the file; no temporary is then left.
+pub(super) fn stage_file(path: &Path, bytes: &[u8]) -> Result<StagedFile, ExportError> {
+    let mut tmp = exclusive_file(
+        folder_of(path),
+        &format!(".{}.", name_of(path)),
+        TEMP_SUFFIX,
+        path,
+    )
+    .map_err(io_err(path))?;
+    tmp.write_all(bytes).map_err(io_err(path))?;
+    Ok(StagedFile {
+        tmp,
+        path: path.to_path_buf(),
+    })
+}
+
+impl StagedFile {
+    /// The second half of [`write_atomic`]: flushes the temporary to disk, renames it over
+    /// the destination and flushes the folder, so the name never points at data a power
+    /// cut could lose.
+    ///
+    /// # Errors
+    /// [`ExportError::Io`] naming the file; the destination is then unchanged and the
+    /// temporary removed.
+    pub(super) fn publish(self) -> Result<(), ExportError> {
+        let Self { tmp, path } = self;
+        tmp.as_file().sync_all().map_err(io_err(&path))?;
+        tmp.persist(&path).map_err(|e| io_err(&path)(e.error))?;
+        let dir = folder_of(&path);
+        sync_folder(dir);
+        remove_stale_temporaries(dir, &name_of(&path));
+        Ok(())
+    }
 }
 
 /// Whether `file_name` is one of our temporaries for the destination `name`: the current

@@ -16,7 +16,9 @@ use std::path::{Path, PathBuf};
 use std::time::SystemTime;
 
 use super::ExportError;
-use super::atomic::{STALE_AFTER, exclusive_file, folder_of, io_err, sync_folder, write_atomic};
+use super::atomic::{
+    STALE_AFTER, StagedFile, exclusive_file, folder_of, io_err, stage_file, sync_folder,
+};
 
 /// Writes the pair: `build(bin_name)` returns the `.gltf` JSON (naming `bin_name`) and the
 /// binary data. Returns the `.bin` path.
@@ -28,6 +30,35 @@ pub fn write_gltf_pair(
     gltf: &Path,
     build: impl FnOnce(&str) -> Result<(Vec<u8>, Vec<u8>), ExportError>,
 ) -> Result<PathBuf, ExportError> {
+    let staged = stage_gltf_pair(gltf, build)?;
+    let bin = staged.bin_path().to_path_buf();
+    staged.publish()?;
+    Ok(bin)
+}
+
+/// A `.gltf` and its new `.bin` written to files of their own beside the destination, not
+/// yet flushed nor published: the first half of [`write_gltf_pair`]. Dropping it removes
+/// both.
+#[derive(Debug)]
+pub(super) struct StagedPair {
+    bin: tempfile::NamedTempFile,
+    gltf: StagedFile,
+    /// The destination `.gltf`.
+    path: PathBuf,
+    /// The `.bin` the destination named when the pair was staged, if one of ours.
+    old_bin: Option<PathBuf>,
+    sizes: (u64, u64),
+}
+
+/// Builds the pair (`build` as in [`write_gltf_pair`]) and writes both files under names of
+/// their own: the `.bin` under its final, unique name, the `.gltf` as a temporary.
+///
+/// # Errors
+/// The error of `build`, or [`ExportError::Io`]; no new file is then left.
+pub(super) fn stage_gltf_pair(
+    gltf: &Path,
+    build: impl FnOnce(&str) -> Result<(Vec<u8>, Vec<u8>), ExportError>,
+) -> Result<StagedPair, ExportError> {
     let dir = folder_of(gltf);
     let stem = stem_of(gltf);
     let old_bin = our_bin_named_by(gltf, &stem);
@@ -38,23 +69,60 @@ pub fn write_gltf_pair(
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     let (json, data) = build(&bin_name)?;
-    bin.write_all(&data)
-        .and_then(|()| bin.as_file().sync_all())
-        .map_err(io_err(&bin_path))?;
-    // Kept from here on; removed by hand if the `.gltf` cannot be published.
-    let (_, bin_path) = bin.keep().map_err(|e| io_err(&bin_path)(e.error))?;
-    sync_folder(dir);
-    if let Err(e) = write_atomic(gltf, &json) {
-        let _ = fs::remove_file(&bin_path);
-        return Err(e);
+    bin.write_all(&data).map_err(io_err(&bin_path))?;
+    let staged = stage_file(gltf, &json)?;
+    Ok(StagedPair {
+        bin,
+        gltf: staged,
+        path: gltf.to_path_buf(),
+        old_bin,
+        sizes: (json.len() as u64, data.len() as u64),
+    })
+}
+
+impl StagedPair {
+    /// Where the `.bin` is (its final name).
+    pub(super) fn bin_path(&self) -> &Path {
+        self.bin.path()
     }
-    if let Some(old) = old_bin
-        && old != bin_path
-    {
-        let _ = fs::remove_file(old);
+
+    /// The sizes of the `.gltf` and of the `.bin`, in bytes.
+    pub(super) fn sizes(&self) -> (u64, u64) {
+        self.sizes
     }
-    remove_stale_bins(dir, &stem, gltf);
-    Ok(bin_path)
+
+    /// The second half of [`write_gltf_pair`]: the `.bin` flushed and kept, then the
+    /// `.gltf` that names it published, then the old `.bin` removed (the order the module
+    /// docs give).
+    ///
+    /// # Errors
+    /// [`ExportError::Io`]; the old pair is then unchanged and no new file is left.
+    pub(super) fn publish(self) -> Result<(), ExportError> {
+        let Self {
+            bin,
+            gltf: staged,
+            path: gltf,
+            old_bin,
+            ..
+        } = self;
+        let dir = folder_of(&gltf);
+        let bin_path = bin.path().to_path_buf();
+        bin.as_file().sync_all().map_err(io_err(&bin_path))?;
+        // Kept from here on; removed by hand if the `.gltf` cannot be published.
+        let (_, bin_path) = bin.keep().map_err(|e| io_err(&bin_path)(e.error))?;
+        sync_folder(dir);
+        if let Err(e) = staged.publish() {
+            let _ = fs::remove_file(&bin_path);
+            return Err(e);
+        }
+        if let Some(old) = old_bin
+            && old != bin_path
+        {
+            let _ = fs::remove_file(old);
+        }
+        remove_stale_bins(dir, &stem_of(&gltf), &gltf);
+        Ok(())
+    }
 }
 
 fn stem_of(gltf: &Path) -> String {

@@ -44,6 +44,7 @@ mod imported;
 mod mesh;
 mod sampling;
 mod skinning;
+mod staged;
 mod written;
 
 use std::path::Path;
@@ -62,7 +63,8 @@ pub use imported::{Imported, ImportedAnimation, reduce_keys};
 pub use mesh::{BodyMesh, Side, body_mesh};
 pub use sampling::{frame_times, interpolate_pose, local_trs, resample, resample_until, sample_at};
 pub use skinning::{Influences, bone_influences};
-pub use written::{FLAG_ANIM, FLAG_BAKE, FLAG_POSE, MAX_FPS, Written, export_model};
+pub use staged::Staged;
+pub use written::{FLAG_ANIM, FLAG_BAKE, FLAG_POSE, MAX_FPS, Written, export_model, stage_export};
 
 use crate::model::Model;
 
@@ -170,6 +172,22 @@ pub fn write_model_files(
     path: &Path,
     options: &ExportOptions,
 ) -> Result<Vec<std::path::PathBuf>, ExportError> {
+    let staged = stage_model(model, path, options)?;
+    let paths = staged.files().iter().map(|(p, _)| p.clone()).collect();
+    staged.publish()?;
+    Ok(paths)
+}
+
+/// The first half of [`write_model_files`]: `model` built, checked and written to temporaries
+/// beside `path`, published by [`Staged::publish`].
+///
+/// # Errors
+/// As [`write_model`]; no file is then left.
+pub fn stage_model(
+    model: &Model,
+    path: &Path,
+    options: &ExportOptions,
+) -> Result<Staged, ExportError> {
     let format = Format::from_path(path).ok_or_else(|| ExportError::UnknownFormat {
         path: path.to_path_buf(),
         extension: path
@@ -179,13 +197,13 @@ pub fn write_model_files(
     })?;
     match format {
         Format::Gltf => {
-            let bin = write_gltf_pair(path, |bin_name| gltf_bytes(model, options, bin_name))?;
-            Ok(vec![path.to_path_buf(), bin])
+            let pair = gltf_publish::stage_gltf_pair(path, |bin_name| {
+                gltf_bytes(model, options, bin_name)
+            })?;
+            Ok(Staged::pair(path, pair))
         }
-        Format::Glb => write_atomic(path, &glb_bytes(model, options)?).map(|()| vec![path.into()]),
-        Format::Bvh => {
-            write_atomic(path, bvh_string(model, options)?.as_bytes()).map(|()| vec![path.into()])
-        }
+        Format::Glb => Staged::one(path, &glb_bytes(model, options)?),
+        Format::Bvh => Staged::one(path, bvh_string(model, options)?.as_bytes()),
     }
 }
 

@@ -5,7 +5,7 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-use super::{ExportError, ExportOptions, Format, write_model_files};
+use super::{ExportError, ExportOptions, Format, Staged, stage_model};
 use crate::model::Model;
 use crate::plural::count;
 
@@ -46,15 +46,24 @@ pub fn export_model(
     path: &Path,
     options: &ExportOptions,
 ) -> Result<Written, ExportError> {
-    let paths = write_model_files(model, path, options)?;
+    let (written, staged) = stage_export(model, path, options)?;
+    staged.publish()?;
+    Ok(written)
+}
+
+/// [`export_model`] up to its files' publication: what will have been written, and the
+/// files staged beside `path` ([`Staged::publish`] makes them the destinations).
+///
+/// # Errors
+/// As [`export_model`]; no file is then left.
+pub fn stage_export(
+    model: &Model,
+    path: &Path,
+    options: &ExportOptions,
+) -> Result<(Written, Staged), ExportError> {
+    let staged = stage_model(model, path, options)?;
     let format = Format::from_path(path).unwrap_or(Format::Glb);
-    let files = paths
-        .into_iter()
-        .map(|p| {
-            let size = std::fs::metadata(&p).map_or(0, |m| m.len());
-            (p, size)
-        })
-        .collect();
+    let files = staged.files().to_vec();
     let chosen: Vec<_> = match &options.animation {
         Some(name) => model
             .animations
@@ -69,7 +78,7 @@ pub fn export_model(
     } else {
         model.skeletons.iter().collect()
     };
-    Ok(Written {
+    let written = Written {
         format,
         files,
         skeletons: skeletons.iter().map(|s| s.name().to_string()).collect(),
@@ -79,7 +88,8 @@ pub fn export_model(
             .collect(),
         pose: options.pose.clone(),
         bake_fps: options.bake_fps,
-    })
+    };
+    Ok((written, staged))
 }
 
 impl fmt::Display for Written {
