@@ -27,9 +27,10 @@
 //!
 //! `λ` follows Sugihara's adaptive rule (2011), `λ² = ½ eᵀe + λ₀²`. Limits are clamped after
 //! every step, with an active set: a DOF at a limit whose step points outward gets a zero
-//! column and the step is solved again. The solve is warm-started with the previous frame's
-//! IK correction added to this frame's interpolated pose, so consecutive frames need a few
-//! iterations. Buffers are owned by the solver and reused: a bake does not allocate per frame
+//! column and the step is solved again. The solve is warm-started with the IK correction
+//! predicted from the two frames before (extrapolated linearly) added to this frame's
+//! interpolated pose, so most frames settle in one iteration; a solve from that start that
+//! does not converge is done again from the previous frame's correction alone. Buffers are owned by the solver and reused: a bake does not allocate per frame
 //! once they have grown.
 //!
 //! Goals are solved in an order that groups those on limbs sharing no moving joint (each
@@ -92,8 +93,9 @@ pub struct PositionDls {
     pub max_step: f64,
     /// Keep the root's six DOF out of the solve (the usual choice for limbs).
     pub lock_root: bool,
-    /// Start each frame from its interpolated pose plus the previous frame's correction
-    /// (default true). The result does not depend on it, only the iteration count does.
+    /// Start each frame from its interpolated pose plus the correction predicted from the
+    /// frames before (default true; see `apply_warm_start`). The result does not depend on
+    /// it beyond the settle test's precision, only the iteration count does.
     pub warm_start: bool,
     world: Option<WorldTransforms>,
     reference: Option<Pose>,
@@ -101,6 +103,12 @@ pub struct PositionDls {
     probe: Option<Pose>,
     /// The previous frame's interpolated pose and solution, for the warm start.
     last: Option<(Pose, Pose)>,
+    /// The same of the frame before it, and whether both solves converged: then the warm
+    /// start extrapolates the correction (`apply_warm_start`).
+    before_last: Option<(Pose, Pose)>,
+    /// Whether the solves that `last` and `before_last` hold converged (each within
+    /// `tolerance`).
+    last_converged: (bool, bool),
     /// `world` holds the FK of the pose the last solve returned, for `pass_ids`.
     world_is_solution: bool,
     /// Pose `q` index of every column.
@@ -157,6 +165,8 @@ impl Default for PositionDls {
             backup: None,
             probe: None,
             last: None,
+            before_last: None,
+            last_converged: (false, false),
             world_is_solution: false,
             columns: Vec::new(),
             chain: Vec::new(),
@@ -475,19 +485,26 @@ impl PositionDls {
         }
     }
 
-    /// Adds the previous frame's correction (its solution relative to its interpolated
-    /// pose) to `pose`, for the joints of the chain. The correction of a held foot changes
-    /// smoothly from frame to frame, so the start is off by its first difference.
+    /// Adds the correction this frame is predicted to need to `pose`, for the joints of the
+    /// chain: the previous frame's (its solution relative to its interpolated pose), or, when
+    /// `extrapolate` and the frame before it is known too, the two extrapolated linearly,
+    /// `2 c₁ − c₂` (for a rotation `δ₁ (δ₂⁻¹ δ₁)`, `δ = a⁻¹ b`). The correction of a held
+    /// foot changes smoothly from frame to frame, so the previous correction alone is off
+    /// by its first difference (`O(h)` at frame step `h`) and the extrapolation by its
+    /// second (`O(h²)`): most frames then settle in one step (`SETTLE_RATIO`) instead of two.
     ///
-    /// Not extrapolated from the two frames before (`2 c₁ − c₂`): that start lands nearer
-    /// the goals but farther along the solution set from the nearest reaching pose, and on
-    /// `scripts/lean_balance.kin` the solves then stalled (`STALL_RATIO`) with the pins
-    /// 2.2e-5 m off instead of 1.3e-6 m: the warm start must change iteration counts, not
-    /// answers.
-    fn apply_warm_start(&self, skeleton: &Skeleton, pose: &mut Pose) {
+    /// The extrapolated start alone changed answers: on `scripts/lean_balance.kin` its
+    /// solves stalled (`STALL_RATIO`) with the pins 2.2e-5 m off instead of 1.3e-6 m
+    /// (5667277). So it is only a first try (`solve_ordered`): taken when the two frames
+    /// before converged, and a solve from it that does not converge is done again from the
+    /// previous correction alone, whose answer is then the frame's, as without the
+    /// extrapolation. A converged answer is the reaching pose nearest the reference to the
+    /// settle test's precision from either start.
+    fn apply_warm_start(&self, skeleton: &Skeleton, pose: &mut Pose, extrapolate: bool) {
         let Some((last_ref, last_sol)) = self.last.as_ref().filter(|_| self.warm_start) else {
             return;
         };
+        let before = self.before_last.as_ref().filter(|_| extrapolate);
         for &(id, _) in &self.chain {
             let range = skeleton.joint(id).coord_range();
             let coords = pose.coords_all_mut();
@@ -497,7 +514,13 @@ impl PositionDls {
                     last_ref.coords_all().get(c),
                     last_sol.coords_all().get(c),
                 ) {
-                    *x += b - a;
+                    let c1 = b - a;
+                    *x += match before
+                        .and_then(|(r, s)| Some(s.coords_all().get(c)? - r.coords_all().get(c)?))
+                    {
+                        Some(c2) => c1 + (c1 - c2),
+                        None => c1,
+                    };
                 }
             }
             if let Some(slot) = skeleton.joint(id).rot_slot() {
@@ -507,7 +530,17 @@ impl PositionDls {
                     last_ref.rotations_all().get(slot),
                     last_sol.rotations_all().get(slot),
                 ) {
-                    *r = (*r * (a.conjugate() * *b)).normalize();
+                    let d1 = a.conjugate() * *b;
+                    let d = match before.and_then(|(r, s)| {
+                        Some(
+                            r.rotations_all().get(slot)?.conjugate()
+                                * *s.rotations_all().get(slot)?,
+                        )
+                    }) {
+                        Some(d2) => d1 * (d2.conjugate() * d1),
+                        None => d1,
+                    };
+                    *r = (*r * d).normalize();
                 }
             }
         }
@@ -836,9 +869,21 @@ impl PositionDls {
         self.lever.resize(n, 1.0);
         self.step.resize(n, 0.0);
         self.dq.resize(skeleton.q_len(), 0.0);
-        self.apply_warm_start(skeleton, pose);
+        // The extrapolated start first, when the two frames before converged; a solve from
+        // it that does not converge is done again from the previous correction alone (see
+        // `apply_warm_start`).
+        let extrapolate = self.last_converged == (true, true) && self.before_last.is_some();
+        self.apply_warm_start(skeleton, pose, extrapolate);
         self.start_inside_limits(skeleton, pose);
         let mut best = self.iterate(skeleton, goals, pose, &reference, &mut world, &mut backup);
+        if extrapolate && best.worst > self.tolerance {
+            let spent = best.iterations;
+            pose.clone_from(&reference);
+            self.apply_warm_start(skeleton, pose, false);
+            self.start_inside_limits(skeleton, pose);
+            best = self.iterate(skeleton, goals, pose, &reference, &mut world, &mut backup);
+            best.iterations += spent;
+        }
         // `world` holds the FK of `pose` for the paths to the root (the iteration's last FK),
         // unless the second start below runs and loses.
         let mut world_is_solution = true;
@@ -874,13 +919,16 @@ impl PositionDls {
         self.world_is_solution = world_is_solution;
         self.backup = Some(backup);
         self.probe = Some(probe);
-        let mut last = self
-            .last
-            .take()
-            .unwrap_or_else(|| (reference.clone(), pose.clone()));
+        // The frame before the last takes the last's buffers.
+        let mut last = match self.last.take() {
+            Some(previous) => self.before_last.replace(previous),
+            None => None,
+        }
+        .unwrap_or_else(|| (reference.clone(), pose.clone()));
         last.0.clone_from(&reference);
         last.1.clone_from(pose);
         self.last = Some(last);
+        self.last_converged = (worst <= self.tolerance, self.last_converged.0);
         self.reference = Some(reference);
         FrameReport {
             converged: worst <= self.tolerance,

@@ -145,7 +145,9 @@ fn a_straight_knee_is_bent_again_rather_than_the_ankle_forced() {
 
 /// Frames of a knee bending steadily under a held sole: from the second frame on the warm
 /// start adds the correction of the frame before, and each frame lands on the pose a cold
-/// solve finds, in fewer iterations than the first.
+/// solve finds, in fewer iterations than the first; from the third on it extrapolates the
+/// two corrections before (`2 c₁ − c₂`), off by their second difference only, and a frame
+/// settles in a single step.
 #[test]
 fn a_warm_started_frame_lands_where_a_cold_solve_does_in_fewer_iterations() {
     let s = leg();
@@ -177,6 +179,45 @@ fn a_warm_started_frame_lands_where_a_cold_solve_does_in_fewer_iterations() {
         iterations[1..].iter().all(|&i| i < iterations[0]),
         "{iterations:?}"
     );
+    assert!(iterations[2..].iter().all(|&i| i == 1), "{iterations:?}");
+}
+
+/// A frame whose solve from the extrapolated start does not converge (a target out of
+/// reach) is solved again from the previous correction alone, and that answer is the
+/// frame's: bit for bit what a solver that never extrapolated returns from the same
+/// previous frame.
+#[test]
+fn an_unconverged_extrapolated_solve_falls_back_to_the_previous_correction() {
+    let s = leg();
+    let reach = |z: f64| {
+        let mut world = WorldTransforms::new(&s);
+        crate::fk::forward(&s, &animated(&s, 0.6), &mut world);
+        world.position(sole(&s)) + DVec3::new(0.0, 0.0, z)
+    };
+    let mut a = PositionDls::default();
+    let mut b = PositionDls::default();
+    for k in 0..3 {
+        let anim = animated(&s, 0.6 + 0.004 * f64::from(k));
+        for solver in [&mut a, &mut b] {
+            let mut pose = anim.clone();
+            let r = solver
+                .solve_frame(&s, &mut pose, &[goal(sole(&s), reach(0.02))])
+                .unwrap();
+            assert!(r.converged, "frame {k}: {r:?}");
+        }
+    }
+    assert_eq!(a.last_converged, (true, true));
+    // `b` forgets the frame before the last: it can only start from the last correction.
+    b.before_last = None;
+    let anim = animated(&s, 0.612);
+    let far = [goal(sole(&s), reach(1.5))];
+    let (mut pa, mut pb) = (anim.clone(), anim.clone());
+    let ra = a.solve_frame(&s, &mut pa, &far).unwrap();
+    let rb = b.solve_frame(&s, &mut pb, &far).unwrap();
+    assert!(!ra.converged && !rb.converged, "{ra:?} {rb:?}");
+    assert_eq!(pa, pb);
+    assert_eq!(ra.position_error.to_bits(), rb.position_error.to_bits());
+    assert!(ra.iterations > rb.iterations, "{ra:?} {rb:?}");
 }
 
 #[test]
