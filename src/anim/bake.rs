@@ -6,7 +6,9 @@ use glam::DVec3;
 use super::frame_solver::{FrameGoal, FrameSolver, SolvedFrame};
 use super::ik_track::{Ramp, point_name};
 use super::{AnimError, Clip, Extrapolation, FrameTimes, IkTrack, PositionDls};
-use crate::fk::{WorldTransforms, forward, forward_changed_reusing};
+use crate::fk::{
+    WorldTransforms, forward, forward_changed_reusing, forward_changed_reusing_on, forward_joints,
+};
 use crate::ik::Cancel;
 pub use crate::pose::GIMBAL_WARNING_TOLERANCE;
 use crate::pose::{Pose, gimbal_near_lock};
@@ -252,12 +254,20 @@ pub fn bake_until<S: FrameSolver>(
     let mut times = Vec::with_capacity(grid.len());
     let mut frames = Vec::with_capacity(grid.len());
     let mut active = ActiveTracks::new(tracks, period);
+    // The FK of the interpolated frame is read at the tracks' effectors (their goals, their
+    // metrics, the solved frame's transforms taken from it where the solve left a joint as
+    // it was), so it runs over their paths to the root alone, unless the step after the
+    // solve reads more: a third of the humanoid's joints for two feet.
+    let paths = (!solver.after_solve_reads_world()).then(|| track_paths(skeleton, tracks));
     for t in grid {
         if cancel.is_cancelled() {
             return Err(AnimError::Cancelled { time: t });
         }
         clip.sample(t, &mut anim)?;
-        forward(skeleton, &anim, &mut world_anim);
+        match &paths {
+            Some(ids) => forward_joints(skeleton, &anim, &mut world_anim, ids),
+            None => forward(skeleton, &anim, &mut world_anim),
+        }
         goals.clear();
         active.advance(tracks, t);
         for &k in &active.indices {
@@ -291,7 +301,20 @@ pub fn bake_until<S: FrameSolver>(
             // The solve moved the limbs with goals: the rest is the interpolated frame's.
             // The solver's own FK of its limbs, where it has it for this pose.
             let known = solver.solved_transforms();
-            forward_changed_reusing(skeleton, &pose, &anim, &world_anim, known, &mut world);
+            match &paths {
+                Some(ids) => forward_changed_reusing_on(
+                    skeleton,
+                    &pose,
+                    &anim,
+                    &world_anim,
+                    known,
+                    ids,
+                    &mut world,
+                ),
+                None => {
+                    forward_changed_reusing(skeleton, &pose, &anim, &world_anim, known, &mut world);
+                }
+            }
         }
         solver.after_solve(&mut SolvedFrame {
             skeleton,
@@ -322,6 +345,26 @@ pub fn bake_until<S: FrameSolver>(
         frames,
         metrics,
     })
+}
+
+/// The joints on the paths from the root to the tracks' effectors, parents first (joint
+/// order), for [`forward_joints`]; tracks checked ([`check_tracks`]).
+fn track_paths(skeleton: &Skeleton, tracks: &[IkTrack]) -> Vec<JointId> {
+    let mut on_path = vec![false; skeleton.len()];
+    for track in tracks {
+        let mut cur = Some(skeleton.point_anchor(track.effector()).0);
+        while let Some(j) = cur {
+            match on_path.get_mut(j.index()) {
+                Some(slot) if !*slot => *slot = true,
+                _ => break,
+            }
+            cur = skeleton.joint(j).parent();
+        }
+    }
+    skeleton
+        .joint_ids()
+        .filter(|id| on_path.get(id.index()).copied().unwrap_or(false))
+        .collect()
 }
 
 /// Every track's effector is a joint or effector of `skeleton`.

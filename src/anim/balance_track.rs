@@ -41,7 +41,7 @@ use super::AnimError;
 use super::frame_solver::{FrameGoal, FrameReport, FrameSolver, SolvedFrame};
 use crate::fk::{WorldTransforms, forward};
 use crate::ik::balance::{BalanceTask, MassModel, Support, support};
-use crate::ik::{IkTask, PrioritySolver, TaskTarget, WithGoalTerms};
+use crate::ik::{IkTask, PrioritySolver, TaskTarget};
 use crate::pose::Pose;
 use crate::skeleton::{JointId, PointId, Skeleton};
 
@@ -391,13 +391,8 @@ fn goal_task(g: &FrameGoal) -> IkTask {
         },
         None => TaskTarget::Position(g.target_world),
     };
-    let mut task = IkTask::new(g.effector, target).with_weight(g.weight);
-    if let Some(tol) = g.settings.tolerance {
-        task.terms.position_tolerance = tol;
-    }
-    if let Some(from) = g.settings.chain_from {
-        task = task.from_joint(from);
-    }
+    let mut task = IkTask::new(g.effector, target);
+    task.terms = g.terms();
     task
 }
 
@@ -498,6 +493,11 @@ impl<S: FrameSolver> FrameSolver for Balanced<S> {
             Some(pass) => pass.run(frame),
             None => Ok(()),
         }
+    }
+
+    fn after_solve_reads_world(&self) -> bool {
+        // The balance step measures the centre of mass: every segment's transform.
+        self.pass.is_some() || self.solver.after_solve_reads_world()
     }
 }
 

@@ -8,7 +8,7 @@ use glam::{DQuat, DVec3};
 
 use super::AnimError;
 use crate::fk::WorldTransforms;
-use crate::ik::MethodConfig;
+use crate::ik::{GoalTerms, MethodConfig, Movable};
 use crate::pose::Pose;
 use crate::skeleton::{JointId, PointId, Skeleton};
 
@@ -60,6 +60,25 @@ impl FrameGoal {
             settings: GoalSettings::default(),
         }
     }
+
+    /// Its weight, tolerance and chain as the IK layer's [`GoalTerms`], what a plain goal
+    /// and a task of the priority solver both take (as `GoalRequest::terms` in
+    /// `lang::eval::backend` makes them from a script's goal); what it leaves out keeps the
+    /// default (the orientation tolerance, the path below the root).
+    #[must_use]
+    pub fn terms(&self) -> GoalTerms {
+        let mut terms = GoalTerms {
+            weight: self.weight,
+            ..GoalTerms::default()
+        };
+        if let Some(tol) = self.settings.tolerance {
+            terms.position_tolerance = tol;
+        }
+        if let Some(from) = self.settings.chain_from {
+            terms.movable = Movable::Chain { from };
+        }
+        terms
+    }
 }
 
 /// What a frame solve reported.
@@ -86,7 +105,9 @@ pub struct SolvedFrame<'a> {
     pub pose: &'a mut Pose,
     /// The frame's goals (empty when none was active).
     pub goals: &'a [FrameGoal],
-    /// The world transforms of `pose`: a step that changes `pose` updates them.
+    /// The world transforms of `pose`: a step that changes `pose` updates them. Those of
+    /// every joint when the solver's [`FrameSolver::after_solve_reads_world`], else of the
+    /// joints on the paths from the root to the tracks' effectors (the others are stale).
     pub world: &'a mut WorldTransforms,
 }
 
@@ -127,6 +148,14 @@ pub trait FrameSolver {
     fn after_solve(&mut self, frame: &mut SolvedFrame<'_>) -> Result<(), AnimError> {
         let _ = frame;
         Ok(())
+    }
+
+    /// Whether [`after_solve`](Self::after_solve) reads the transforms of joints other than
+    /// those on the paths from the root to the tracks' effectors ([`SolvedFrame::world`]).
+    /// When it does not (the default, as the default step reads nothing), the baker
+    /// computes the FK of those paths alone.
+    fn after_solve_reads_world(&self) -> bool {
+        false
     }
 }
 

@@ -184,16 +184,13 @@ fn own_goal(g: &FrameGoal, config: &MethodConfig) -> IkGoal {
         Some(q) => IkGoal::pose(g.effector, g.target_world, q),
         None => IkGoal::position(g.effector, g.target_world),
     };
-    goal.terms.weight = g.weight;
-    if let Some(t) = g.settings.tolerance.or(config.tolerance()) {
+    goal.terms = g.terms();
+    // A goal without a tolerance of its own takes its method's.
+    if g.settings.tolerance.is_none()
+        && let Some(t) = config.tolerance()
+    {
         goal.terms.position_tolerance = t;
     }
-    goal.terms.movable = match g.settings.chain_from {
-        Some(from) => Movable::Chain { from },
-        None => Movable::PathToRoot {
-            include_root: false,
-        },
-    };
     goal
 }
 

@@ -9,5 +9,6 @@ mod world;
 
 pub use axes::{DofAxis, DofKind, dof_axes, point_jacobian_column};
 pub use world::{
-    WorldTransforms, forward, forward_changed, forward_changed_reusing, forward_joints,
+    WorldTransforms, forward, forward_changed, forward_changed_reusing, forward_changed_reusing_on,
+    forward_joints,
 };

@@ -164,6 +164,61 @@ pub fn forward_changed_reusing(
     known: Option<(&WorldTransforms, &[JointId])>,
     world: &mut WorldTransforms,
 ) {
+    let base = ChangedBase {
+        base,
+        base_world,
+        known,
+    };
+    changed_pass(skeleton, pose, &base, 0..skeleton.len(), world);
+}
+
+/// [`forward_changed_reusing`] for `joints` alone (each after its parent, e.g. the paths
+/// from the root to some points) and the effectors: their transforms are
+/// [`forward_changed_reusing`]'s bit for bit, those of the other joints are left stale, and
+/// `base_world` need hold [`forward`]'s transforms of `base` for `joints` only (as
+/// [`forward_joints`] over them leaves it).
+///
+/// Why: the baker reads a solved frame's transforms at its tracks' effectors only, unless
+/// a step after the solve reads more.
+pub fn forward_changed_reusing_on(
+    skeleton: &Skeleton,
+    pose: &Pose,
+    base: &Pose,
+    base_world: &WorldTransforms,
+    known: Option<(&WorldTransforms, &[JointId])>,
+    joints: &[JointId],
+    world: &mut WorldTransforms,
+) {
+    let base = ChangedBase {
+        base,
+        base_world,
+        known,
+    };
+    changed_pass(
+        skeleton,
+        pose,
+        &base,
+        joints.iter().map(|id| id.index()),
+        world,
+    );
+}
+
+/// What [`changed_pass`] reuses: the base pose, its transforms, and the known ones.
+struct ChangedBase<'a> {
+    base: &'a Pose,
+    base_world: &'a WorldTransforms,
+    known: Option<(&'a WorldTransforms, &'a [JointId])>,
+}
+
+/// The pass of [`forward_changed_reusing`] over the joint indices `order` (parents first).
+fn changed_pass(
+    skeleton: &Skeleton,
+    pose: &Pose,
+    reuse: &ChangedBase<'_>,
+    order: impl Iterator<Item = usize>,
+    world: &mut WorldTransforms,
+) {
+    let (base, base_world, known) = (reuse.base, reuse.base_world, reuse.known);
     let n = skeleton.len();
     let (coords, rots) = (pose.coords_all(), pose.rotations_all());
     let (base_coords, base_rots) = (base.coords_all(), base.rotations_all());
@@ -193,12 +248,11 @@ pub fn forward_changed_reusing(
     // Bit `i`: joint `i`'s transform was computed here (it or a joint above it moved).
     let mut moved: u128 = 0;
     let joints = world.joints.as_mut_slice();
-    for (i, (step, joint)) in skeleton
-        .fk_steps()
-        .iter()
-        .zip(skeleton.joints())
-        .enumerate()
-    {
+    let (steps, all) = (skeleton.fk_steps(), skeleton.joints());
+    for i in order {
+        let (Some(step), Some(joint)) = (steps.get(i), all.get(i)) else {
+            continue;
+        };
         let range = joint.coord_range();
         let own_same = same_bits(
             coords.get(range.clone()).unwrap_or(&[]),
@@ -537,6 +591,31 @@ mod tests {
                 &mut reused,
             );
             assert_eq!(bits(&reused), full);
+            // The path alone, from a base whose transforms hold the path's alone: the path's
+            // transforms are `forward`'s bit for bit (the rest is not computed).
+            let mut base_path = WorldTransforms::new(&s);
+            forward_joints(&s, &base, &mut base_path, &path);
+            let mut on_path = WorldTransforms::new(&s);
+            forward_changed_reusing_on(
+                &s,
+                pose,
+                &base,
+                &base_path,
+                Some((&known, &path)),
+                &path,
+                &mut on_path,
+            );
+            let full_world = WorldTransforms::compute(&s, pose);
+            for id in &path {
+                let (got, want) = (
+                    on_path.joints()[id.index()],
+                    full_world.joints()[id.index()],
+                );
+                assert_eq!(
+                    got.to_cols_array().map(f64::to_bits),
+                    want.to_cols_array().map(f64::to_bits)
+                );
+            }
         }
     }
 
