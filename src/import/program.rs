@@ -55,6 +55,15 @@ pub enum ImportEmitError {
         /// The animation.
         name: String,
     },
+    /// An animation lasts so long that sampling it at its rate would exceed the frame
+    /// budget, so its script would not check (`kinema::frame_budget`) nor run.
+    #[error("animation `{name}`: {budget}")]
+    FrameBudget {
+        /// The animation.
+        name: String,
+        /// What it asks of the budget, and the hint.
+        budget: crate::anim::FrameBudgetError,
+    },
 }
 
 /// Backticked names in an importer note (`` `Leg.L` is named `Leg_L` ``).
@@ -101,6 +110,19 @@ pub fn imported_program(
             return Err(ImportEmitError::FrameRate {
                 name: a.name.clone(),
                 fps: a.fps,
+            });
+        }
+        // The checker refuses what sampling cannot afford; say so here, of the file, rather
+        // than write a script that does not check (a key time of 3e8 s, say).
+        if let (Some(&first), Some(&last)) = (a.times.first(), a.times.last())
+            && let Err(budget) = crate::anim::check_joint_frames(
+                crate::anim::grid_frames(first, last, a.fps),
+                s.len(),
+            )
+        {
+            return Err(ImportEmitError::FrameBudget {
+                name: a.name.clone(),
+                budget,
             });
         }
         let kept = kept_frames(s, a, reduce);

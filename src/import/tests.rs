@@ -189,6 +189,14 @@ fn non_finite_numbers_and_empty_imports_are_errors() {
         kin_source(&imp, None),
         Err(ImportEmitError::FrameRate { .. })
     ));
+    // A key time far out (a mutated file): 3e8 s at 5 fps is over any frame budget.
+    let mut long = imported(Interpolation::Linear);
+    long.animations[0].times[5] = 3e8;
+    let Err(ImportEmitError::FrameBudget { name, budget }) = kin_source(&long, None) else {
+        panic!("a take over the frame budget imported");
+    };
+    assert_eq!(name, "take 1");
+    assert!(budget.to_string().contains("--max-frames"), "{budget}");
     imp.animations[0].times.clear();
     let (text, summary) = kin_source(&imp, None).unwrap();
     assert_eq!(summary.animations, 0);
