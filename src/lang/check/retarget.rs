@@ -16,7 +16,7 @@ use crate::lang::ast::{Expr, ExprKind, Ident, InterpMode, Retarget, RetargetValu
 use crate::lang::check::contact::contact_params;
 use crate::lang::check::expr::{Env, Poison, Sink, V, scalar};
 use crate::lang::check::goal::{positive, table_params};
-use crate::lang::check::program::{KeyDef, KeyValueDef};
+use crate::lang::check::program::{KeyDef, KeyValueDef, SkeletonDef};
 use crate::lang::check::{Checker, Origin};
 use crate::lang::diag::LangError;
 use crate::lang::source::{MotionRead, resolve};
@@ -24,6 +24,7 @@ use crate::lang::suggest::did_you_mean_then;
 use crate::retarget::{
     JointMap, RetargetOptionKind, RetargetOptions, option_list, option_names, option_spec,
 };
+use crate::skeleton::{JointId, Skeleton};
 
 /// The keys and rate of a retargeted animation.
 pub(crate) struct RetargetedKeys {
@@ -42,7 +43,8 @@ struct Checked {
 
 impl Checker<'_> {
     /// The keys of `= retarget "FILE" (..)` on program skeleton `si`, written in `from`
-    /// (file index `file`); `None` after reporting why there are none.
+    /// (file index `file`); `None` after reporting why there are none. The steps: the
+    /// options, the target skeleton, the motion file, the map file, the retarget, the keys.
     pub(crate) fn retargeted(
         &self,
         r: &Retarget,
@@ -57,16 +59,6 @@ impl Checker<'_> {
             fps: None,
         };
         let checked = options(r, from, &env, sink).ok()?;
-        let fail =
-            |path: &str, message: String, span: Span, label: &'static str, help: Option<String>| {
-                LangError::Retarget {
-                    path: path.to_owned(),
-                    message,
-                    label,
-                    span: span.into(),
-                    help,
-                }
-            };
         // The checker built this skeleton's definition: the core refuses it only where the
         // evaluator reports it too.
         let sdef = &self.program.skeletons[si];
@@ -81,44 +73,13 @@ impl Checker<'_> {
             .loader
             .read_motion(&resolve(from, &r.path), &read, &self.scope)
             .map_err(|e| {
-                sink.errors
-                    .push(fail(&r.path, e.message, r.path_span, "this file", e.help))
+                let err = retarget_error(&r.path, e.message, r.path_span, "this file", e.help);
+                sink.errors.push(err);
             })
             .ok()?;
         let explicit = match (&o.map, &checked.map) {
             (Some(path), Some((rel, span))) => {
-                let text = self
-                    .loader
-                    .load(path, &self.scope)
-                    .map_err(|e| {
-                        let help = crate::files::OutsideScope::is(&e)
-                            .then(|| crate::files::ALLOW_PATH_HELP.to_owned())
-                            .or_else(|| {
-                                Some("map file paths are relative to the script".to_owned())
-                            });
-                        sink.errors.push(fail(
-                            rel,
-                            format!("cannot read the map file: {e}"),
-                            *span,
-                            "this map file",
-                            help,
-                        ));
-                    })
-                    .ok()?;
-                JointMap::parse_map(&text, &motion.skeleton, &target)
-                    .map_err(|e| {
-                        sink.errors.push(fail(
-                            rel,
-                            e.to_string(),
-                            *span,
-                            "this map file",
-                            Some(
-                                "a map file holds `target_joint = \"source_joint\"` lines"
-                                    .to_owned(),
-                            ),
-                        ));
-                    })
-                    .ok()?
+                self.map_file(path, (rel, *span), (&motion.skeleton, &target), sink)?
             }
             _ => Vec::new(),
         };
@@ -133,7 +94,7 @@ impl Checker<'_> {
             &o.contacts,
         )
         .map_err(|e| {
-            sink.errors.push(fail(
+            sink.errors.push(retarget_error(
                 &r.path,
                 format!("onto skeleton `{}`: {e}", target.name()),
                 r.path_span,
@@ -145,57 +106,114 @@ impl Checker<'_> {
             ));
         })
         .ok()?;
-        let frames: Vec<(f64, &crate::pose::Pose)> = done
-            .baked
-            .times
-            .iter()
-            .copied()
-            .zip(&done.baked.frames)
-            .collect();
-        let joints: Vec<_> = target.joint_ids().collect();
-        let def = crate::lang::emit::keyed_animation(
-            "",
-            si,
-            &target,
-            Some(done.baked.fps),
-            &frames,
-            InterpMode::Linear,
-            &joints,
-        );
         let origin = Origin {
             file,
             span: r.path_span,
         };
-        // `keyed_animation` numbers joints as the core does; the program numbers them as
-        // declared, effectors among them.
-        let index: Vec<Option<usize>> = target
-            .joints()
-            .iter()
-            .map(|j| sdef.find(j.name()))
-            .collect();
-        let keys = def
-            .keys
-            .into_iter()
-            .map(|mut k| {
-                if let KeyValueDef::Partial(values) = &mut k.value {
-                    values.retain_mut(|v| {
-                        v.origin = origin;
-                        index
-                            .get(v.joint)
-                            .copied()
-                            .flatten()
-                            .map(|i| v.joint = i)
-                            .is_some()
-                    });
-                }
-                KeyDef { origin, ..k }
-            })
-            .collect();
         Some(RetargetedKeys {
-            keys,
+            keys: keys_of(&done.baked, si, &target, sdef, origin),
             fps: done.baked.fps,
         })
     }
+
+    /// The explicit pairs of the map file at `path` (written `rel` at `span`) between the
+    /// skeletons `(source, target)`; `None` after reporting why it cannot be read or parsed.
+    fn map_file(
+        &self,
+        path: &Path,
+        (rel, span): (&str, Span),
+        (source, target): (&Skeleton, &Skeleton),
+        sink: &mut Sink,
+    ) -> Option<Vec<(JointId, JointId)>> {
+        let text = self
+            .loader
+            .load(path, &self.scope)
+            .map_err(|e| {
+                let help = crate::files::OutsideScope::is(&e)
+                    .then(|| crate::files::ALLOW_PATH_HELP.to_owned())
+                    .or_else(|| Some("map file paths are relative to the script".to_owned()));
+                let message = format!("cannot read the map file: {e}");
+                sink.errors
+                    .push(retarget_error(rel, message, span, "this map file", help));
+            })
+            .ok()?;
+        JointMap::parse_map(&text, source, target)
+            .map_err(|e| {
+                let help = "a map file holds `target_joint = \"source_joint\"` lines".to_owned();
+                sink.errors.push(retarget_error(
+                    rel,
+                    e.to_string(),
+                    span,
+                    "this map file",
+                    Some(help),
+                ));
+            })
+            .ok()
+    }
+}
+
+/// `kinema::retarget` at `span`, naming the file `path`.
+fn retarget_error(
+    path: &str,
+    message: String,
+    span: Span,
+    label: &'static str,
+    help: Option<String>,
+) -> LangError {
+    LangError::Retarget {
+        path: path.to_owned(),
+        message,
+        label,
+        span: span.into(),
+        help,
+    }
+}
+
+/// The retarget's frames `baked` on `target` as the program's keys of skeleton `si`
+/// (definition `sdef`): one linear key per frame, every value at `origin`.
+fn keys_of(
+    baked: &crate::anim::Baked,
+    si: usize,
+    target: &Skeleton,
+    sdef: &SkeletonDef,
+    origin: Origin,
+) -> Vec<KeyDef> {
+    let frames: Vec<(f64, &crate::pose::Pose)> =
+        baked.times.iter().copied().zip(&baked.frames).collect();
+    let joints: Vec<_> = target.joint_ids().collect();
+    let def = crate::lang::emit::keyed_animation(
+        "",
+        si,
+        target,
+        Some(baked.fps),
+        &frames,
+        InterpMode::Linear,
+        &joints,
+    );
+    // `keyed_animation` numbers joints as the core does; the program numbers them as
+    // declared, effectors among them.
+    let index: Vec<Option<usize>> = target
+        .joints()
+        .iter()
+        .map(|j| sdef.find(j.name()))
+        .collect();
+    def.keys
+        .into_iter()
+        .map(|mut k| {
+            if let KeyValueDef::Partial(values) = &mut k.value {
+                values.retain_mut(|v| {
+                    v.origin = origin;
+                    index
+                        .get(v.joint)
+                        .copied()
+                        .flatten()
+                        .map(|i| v.joint = i)
+                        .is_some()
+                });
+            }
+            KeyDef { origin, ..k }
+        })
+        .collect()
 }
 
 /// The options of `r` over the table's defaults, every bad one reported.
