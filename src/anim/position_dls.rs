@@ -855,20 +855,7 @@ impl PositionDls {
         let mut backup = self.backup.take().unwrap_or_else(|| pose.clone());
         let mut probe = self.probe.take().unwrap_or_else(|| pose.clone());
         self.build_chain(skeleton, goals);
-        let (m, n) = (3 * goals.len(), self.columns.len());
-        self.error.resize(m, 0.0);
-        self.rhs.resize(m, 0.0);
-        self.system.resize(m * m, 0.0);
-        self.projector.resize(m * m, 0.0);
-        self.projected.resize(n, 0.0);
-        self.jacobian.resize(m * n, 0.0);
-        self.linearised.resize(m * n, 0.0);
-        self.linearised_toward.resize(n, 0.0);
-        self.locked.resize(n, false);
-        self.toward.resize(n, 0.0);
-        self.lever.resize(n, 1.0);
-        self.step.resize(n, 0.0);
-        self.dq.resize(skeleton.q_len(), 0.0);
+        self.size_buffers(3 * goals.len(), skeleton.q_len());
         // The extrapolated start first, when the two frames before converged; a solve from
         // it that does not converge is done again from the previous correction alone (see
         // `apply_warm_start`).
@@ -919,22 +906,46 @@ impl PositionDls {
         self.world_is_solution = world_is_solution;
         self.backup = Some(backup);
         self.probe = Some(probe);
-        // The frame before the last takes the last's buffers.
-        let mut last = match self.last.take() {
-            Some(previous) => self.before_last.replace(previous),
-            None => None,
-        }
-        .unwrap_or_else(|| (reference.clone(), pose.clone()));
-        last.0.clone_from(&reference);
-        last.1.clone_from(pose);
-        self.last = Some(last);
-        self.last_converged = (worst <= self.tolerance, self.last_converged.0);
+        self.remember_frame(&reference, pose, worst <= self.tolerance);
         self.reference = Some(reference);
         FrameReport {
             converged: worst <= self.tolerance,
             iterations: best.iterations,
             position_error: worst,
         }
+    }
+
+    /// Sizes the work buffers for `m` goal rows, the chain's columns and a pose of `q_len`
+    /// coordinates (kept from frame to frame: no allocation once they are large enough).
+    fn size_buffers(&mut self, m: usize, q_len: usize) {
+        let n = self.columns.len();
+        self.error.resize(m, 0.0);
+        self.rhs.resize(m, 0.0);
+        self.system.resize(m * m, 0.0);
+        self.projector.resize(m * m, 0.0);
+        self.projected.resize(n, 0.0);
+        self.jacobian.resize(m * n, 0.0);
+        self.linearised.resize(m * n, 0.0);
+        self.linearised_toward.resize(n, 0.0);
+        self.locked.resize(n, false);
+        self.toward.resize(n, 0.0);
+        self.lever.resize(n, 1.0);
+        self.step.resize(n, 0.0);
+        self.dq.resize(q_len, 0.0);
+    }
+
+    /// Keeps this frame's `reference` and solved `pose` (and whether it `converged`) for the
+    /// next frame's warm start; the frame before the last takes the last's buffers.
+    fn remember_frame(&mut self, reference: &Pose, pose: &Pose, converged: bool) {
+        let mut last = match self.last.take() {
+            Some(previous) => self.before_last.replace(previous),
+            None => None,
+        }
+        .unwrap_or_else(|| (reference.clone(), pose.clone()));
+        last.0.clone_from(reference);
+        last.1.clone_from(pose);
+        self.last = Some(last);
+        self.last_converged = (converged, self.last_converged.0);
     }
 }
 

@@ -208,6 +208,46 @@ fn hand_over(to: Option<&SyncSender<Finished>>, publisher: &Publisher<'_>, finis
     }
 }
 
+/// Runs the job at `position` of the shard with its kind's action (`actions`, `kinds`: one
+/// per table of the file), or skips it when its outputs are up to date; the record's time is
+/// set when it is published.
+fn run_job(
+    position: usize,
+    job: &PlannedJob,
+    jobs_path: &Path,
+    options: &BatchOptions,
+    actions: &[Box<dyn JobAction>],
+    kinds: &[&'static str],
+) -> Finished {
+    let t0 = Instant::now();
+    let (status, staged) = if !options.force && up_to_date(job, jobs_path) {
+        (JobStatus::Skipped, None)
+    } else {
+        match actions.get(job.job) {
+            Some(action) => run_one(action.as_ref(), job),
+            None => (
+                JobStatus::Failed(JobFailure {
+                    status: 2,
+                    diagnostics: "error: the job's table is missing\n".into(),
+                }),
+                None,
+            ),
+        }
+    };
+    let record = JobRecord {
+        planned: job.clone(),
+        kind: kinds.get(job.job).copied().unwrap_or("run"),
+        status,
+        seconds: 0.0,
+    };
+    Finished {
+        position,
+        record,
+        staged,
+        started: t0,
+    }
+}
+
 /// Runs this shard of `jobs` (planned from `file`, read from `jobs_path`).
 ///
 /// # Errors
@@ -258,33 +298,7 @@ pub fn run_batch(
                 .enumerate()
                 .with_max_len(1)
                 .for_each(|(position, job)| {
-                    let t0 = Instant::now();
-                    let (status, staged) = if !options.force && up_to_date(job, jobs_path) {
-                        (JobStatus::Skipped, None)
-                    } else {
-                        match actions.get(job.job) {
-                            Some(action) => run_one(action.as_ref(), job),
-                            None => (
-                                JobStatus::Failed(JobFailure {
-                                    status: 2,
-                                    diagnostics: "error: the job's table is missing\n".into(),
-                                }),
-                                None,
-                            ),
-                        }
-                    };
-                    let record = JobRecord {
-                        planned: (*job).clone(),
-                        kind: kinds.get(job.job).copied().unwrap_or("run"),
-                        status,
-                        seconds: 0.0,
-                    };
-                    let finished = Finished {
-                        position,
-                        record,
-                        staged,
-                        started: t0,
-                    };
+                    let finished = run_job(position, job, jobs_path, options, &actions, &kinds);
                     hand_over(to.as_ref(), &publisher, finished);
                 });
         });

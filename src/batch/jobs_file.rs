@@ -158,6 +158,46 @@ fn read_job(
         )]);
     };
     let mut errors = Vec::new();
+    let (inputs, output, kind) = read_job_keys(reporter, dir, t, &mut errors);
+    missing_keys(reporter, table, t, &mut errors);
+    if let Some(out) = &output
+        && let Err(e) = super::pattern::check(&out.text)
+    {
+        errors.push(reporter.error(
+            "kinema::batch_output",
+            out.span.clone(),
+            e.message,
+            e.label,
+            Some(e.help),
+        ));
+    }
+    match (inputs, output, kind) {
+        (Some(inputs), Some(output), Some((kind, values))) if errors.is_empty() => Ok(JobSpec {
+            index,
+            kind,
+            values,
+            inputs,
+            output,
+        }),
+        _ => Err(errors),
+    }
+}
+
+/// A job's `inputs`, `output` and kind with its options, as read so far.
+type JobKeys = (
+    Option<Vec<Located>>,
+    Option<Located>,
+    Option<(&'static JobKind, OptionValues)>,
+);
+
+/// The keys of a job's table `t`, in the file's order: its `inputs`, its `output` and its one
+/// kind (with its options), each `None` when absent or wrong (the error is in `errors`).
+fn read_job_keys(
+    reporter: &Reporter,
+    dir: &std::path::Path,
+    t: &DeTable<'_>,
+    errors: &mut Vec<JobsFileError>,
+) -> JobKeys {
     let mut known: Vec<&str> = JOB_KEYS.to_vec();
     known.extend(JOB_KINDS.iter().map(|k| k.name));
     let (mut inputs, mut output, mut kind) = (None, None, None);
@@ -202,6 +242,17 @@ fn read_job(
             },
         }
     }
+    (inputs, output, kind)
+}
+
+/// An error (spanning the job `table`) for each key its table `t` lacks: `inputs`,
+/// `output`, and a kind. A key present but wrong has its own error already.
+fn missing_keys(
+    reporter: &Reporter,
+    table: &Spanned<DeValue<'_>>,
+    t: &DeTable<'_>,
+    errors: &mut Vec<JobsFileError>,
+) {
     let missing = |what: &str, example: &str| {
         reporter.error(
             "kinema::batch_missing_key",
@@ -211,13 +262,13 @@ fn read_job(
             Some(format!("add `{what} = {example}`")),
         )
     };
-    if inputs.is_none() && !t.contains_key("inputs") {
+    if !t.contains_key("inputs") {
         errors.push(missing("inputs", "[\"clips/*.kin\"]"));
     }
-    if output.is_none() && !t.contains_key("output") {
+    if !t.contains_key("output") {
         errors.push(missing("output", "\"out/{stem}.glb\""));
     }
-    if kind.is_none() && !JOB_KINDS.iter().any(|k| t.contains_key(k.name)) {
+    if !JOB_KINDS.iter().any(|k| t.contains_key(k.name)) {
         let names: Vec<String> = JOB_KINDS
             .iter()
             .map(|k| format!("`{} = {{}}`", k.name))
@@ -229,27 +280,6 @@ fn read_job(
             "in this job",
             Some(format!("add one of {}", names.join(", "))),
         ));
-    }
-    if let Some(out) = &output
-        && let Err(e) = super::pattern::check(&out.text)
-    {
-        errors.push(reporter.error(
-            "kinema::batch_output",
-            out.span.clone(),
-            e.message,
-            e.label,
-            Some(e.help),
-        ));
-    }
-    match (inputs, output, kind) {
-        (Some(inputs), Some(output), Some((kind, values))) if errors.is_empty() => Ok(JobSpec {
-            index,
-            kind,
-            values,
-            inputs,
-            output,
-        }),
-        _ => Err(errors),
     }
 }
 

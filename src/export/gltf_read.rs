@@ -298,9 +298,9 @@ pub(super) struct Reader<'a> {
 }
 
 impl Reader<'_> {
-    /// Reads accessor `index` as floats, `expect` components per element. 111 lines: each
-    /// bound (type, view, buffer, stride, offset, count) is checked with its own JSON path
-    /// before a byte is read.
+    /// Reads accessor `index` as floats, `expect` components per element. Each bound (type,
+    /// view, buffer, stride, offset, count) is checked with its own JSON path before a byte
+    /// is read.
     fn accessor(
         &self,
         index: usize,
@@ -342,27 +342,7 @@ impl Reader<'_> {
             return Ok((vec![0.0; count * comps], comps));
         };
         let vp = format!("bufferViews[{}]", view_index.value());
-        let view = self
-            .root
-            .buffer_views
-            .get(view_index.value())
-            .ok_or_else(|| err(format!("{p}.bufferView"), "the buffer view does not exist"))?;
-        let data = self
-            .buffers
-            .get(view.buffer.value())
-            .ok_or_else(|| err(format!("{vp}.buffer"), "the buffer does not exist"))?;
-        let v_off = view.byte_offset.map_or(0, |o| o.0);
-        let v_len = view.byte_length.0;
-        let v_end = v_off
-            .checked_add(v_len)
-            .filter(|e| *e <= data.len() as u64)
-            .ok_or_else(|| {
-                err(
-                    format!("{vp}.byteLength"),
-                    "the view runs past the end of its buffer",
-                )
-            })?;
-        let view_bytes = &data[v_off as usize..v_end as usize];
+        let (view, view_bytes) = self.view_bytes(view_index.value(), &p, &vp)?;
         let size = ct.size();
         let elem = comps * size;
         let stride = view.byte_stride.map_or(elem, |s| s.0);
@@ -379,38 +359,49 @@ impl Reader<'_> {
                 "the offset is not a multiple of the component size",
             ));
         }
-        if count > 0 {
-            let needed = (count - 1)
-                .checked_mul(stride)
-                .and_then(|x| x.checked_add(a_off))
-                .and_then(|x| x.checked_add(elem));
-            if needed.is_none_or(|n| n > view_bytes.len()) {
-                return Err(err(
-                    format!("{p}.count"),
-                    format!(
-                        "{count} elements do not fit in buffer view {} ({} bytes)",
-                        view_index.value(),
-                        view_bytes.len()
-                    ),
-                ));
-            }
-        }
-        let mut out = Vec::with_capacity(count * comps);
-        for e in 0..count {
-            let start = a_off + e * stride;
-            for c in 0..comps {
-                let o = start + c * size;
-                let x = component(ct, a.normalized, &view_bytes[o..o + size]);
-                if !x.is_finite() {
-                    return Err(err(
-                        p.clone(),
-                        format!("element {e} is not a finite number"),
-                    ));
-                }
-                out.push(x);
-            }
-        }
-        Ok((out, comps))
+        let layout = Layout {
+            ct,
+            normalized: a.normalized,
+            offset: a_off,
+            stride,
+            count,
+            comps,
+        };
+        Ok((
+            elements(view_bytes, view_index.value(), &layout, &p)?,
+            comps,
+        ))
+    }
+
+    /// Buffer view `index` (JSON path `vp`, named by accessor `p`) and its bytes, checked to
+    /// lie inside its buffer.
+    fn view_bytes(
+        &self,
+        index: usize,
+        p: &str,
+        vp: &str,
+    ) -> Result<(&json::buffer::View, &[u8]), ImportError> {
+        let view = self
+            .root
+            .buffer_views
+            .get(index)
+            .ok_or_else(|| err(format!("{p}.bufferView"), "the buffer view does not exist"))?;
+        let data = self
+            .buffers
+            .get(view.buffer.value())
+            .ok_or_else(|| err(format!("{vp}.buffer"), "the buffer does not exist"))?;
+        let v_off = view.byte_offset.map_or(0, |o| o.0);
+        let v_len = view.byte_length.0;
+        let v_end = v_off
+            .checked_add(v_len)
+            .filter(|e| *e <= data.len() as u64)
+            .ok_or_else(|| {
+                err(
+                    format!("{vp}.byteLength"),
+                    "the view runs past the end of its buffer",
+                )
+            })?;
+        Ok((view, &data[v_off as usize..v_end as usize]))
     }
 
     fn node_trs(&self, i: usize) -> Result<Trs, ImportError> {
@@ -667,6 +658,55 @@ impl Reader<'_> {
         }
         Ok(out)
     }
+}
+
+/// Where an accessor's elements lie in its view's bytes.
+struct Layout {
+    ct: ComponentType,
+    normalized: bool,
+    /// Bytes from the view's start to the first element.
+    offset: usize,
+    /// Bytes from one element to the next.
+    stride: usize,
+    count: usize,
+    /// Components per element.
+    comps: usize,
+}
+
+/// The accessor `p`'s elements, `comps` numbers each, every one finite, once they are
+/// checked to fit in the bytes of buffer view `view`.
+fn elements(view_bytes: &[u8], view: usize, l: &Layout, p: &str) -> Result<Vec<f64>, ImportError> {
+    let size = l.ct.size();
+    let elem = l.comps * size;
+    if l.count > 0 {
+        let needed = (l.count - 1)
+            .checked_mul(l.stride)
+            .and_then(|x| x.checked_add(l.offset))
+            .and_then(|x| x.checked_add(elem));
+        if needed.is_none_or(|n| n > view_bytes.len()) {
+            return Err(err(
+                format!("{p}.count"),
+                format!(
+                    "{} elements do not fit in buffer view {view} ({} bytes)",
+                    l.count,
+                    view_bytes.len()
+                ),
+            ));
+        }
+    }
+    let mut out = Vec::with_capacity(l.count * l.comps);
+    for e in 0..l.count {
+        let start = l.offset + e * l.stride;
+        for c in 0..l.comps {
+            let o = start + c * size;
+            let x = component(l.ct, l.normalized, &view_bytes[o..o + size]);
+            if !x.is_finite() {
+                return Err(err(p, format!("element {e} is not a finite number")));
+            }
+            out.push(x);
+        }
+    }
+    Ok(out)
 }
 
 /// One accessor component from its little-endian bytes `b` (`ct.size()` of them), as a

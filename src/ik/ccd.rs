@@ -17,7 +17,7 @@ use super::problem::IkProblem;
 use super::{IkError, IkReport, IkSolver};
 use crate::math::euler::unit_axis;
 use crate::pose::Pose;
-use crate::skeleton::JointKind;
+use crate::skeleton::{JointKind, SwingTwist};
 
 /// CCD solver.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -142,38 +142,51 @@ pub(crate) fn update_joint(
             };
             if let Some(w) = j.work_rot {
                 let origin = p.origin[d0 + base];
-                let mut world = p.frames[ji].matrix3;
-                for k in 0..3 {
-                    let axis = world * unit_axis(k);
-                    let theta =
-                        (al.best_angle(axis, origin) * damping).clamp(-max_angle, max_angle);
-                    if theta == 0.0 {
-                        continue;
-                    }
-                    // World rotation exp(axis θ) = local tangent step e_k θ.
-                    let old = p.rots[w];
-                    let turned = (old * DQuat::from_axis_angle(unit_axis(k), theta)).normalize();
-                    if let Some(st) = j.swing_twist {
-                        // Clamped into the cone and twist range: the turn actually made is
-                        // `old⁻¹ new` in the joint's frame, `world · that · worldᵀ` in the world.
-                        let new = st.project(turned);
-                        p.rots[w] = new;
-                        let delta =
-                            world * DMat3::from_quat(old.conjugate() * new) * world.transpose();
-                        world = delta * world;
-                        al.rotate_by(delta, origin);
-                    } else {
-                        p.rots[w] = turned;
-                        world = DMat3::from_axis_angle(axis, theta) * world;
-                        al.rotate(axis, origin, theta);
-                    }
-                }
+                turn_rotation(p, ji, w, j.swing_twist, origin, al, (damping, max_angle));
             }
             if base == 3 {
                 for k in 0..3 {
                     slide(p, al, d0 + k);
                 }
             }
+        }
+    }
+}
+
+/// The CCD update of a rotation joint's quaternion (`w` among the working ones) about its
+/// frame's three axes in turn, each turn kept inside `swing_twist` when the joint has one;
+/// `step` is the damping and the largest angle of one turn.
+fn turn_rotation(
+    p: &mut IkProblem,
+    ji: usize,
+    w: usize,
+    swing_twist: Option<SwingTwist>,
+    origin: DVec3,
+    al: &mut Align,
+    (damping, max_angle): (f64, f64),
+) {
+    let mut world = p.frames[ji].matrix3;
+    for k in 0..3 {
+        let axis = world * unit_axis(k);
+        let theta = (al.best_angle(axis, origin) * damping).clamp(-max_angle, max_angle);
+        if theta == 0.0 {
+            continue;
+        }
+        // World rotation exp(axis θ) = local tangent step e_k θ.
+        let old = p.rots[w];
+        let turned = (old * DQuat::from_axis_angle(unit_axis(k), theta)).normalize();
+        if let Some(st) = swing_twist {
+            // Clamped into the cone and twist range: the turn actually made is
+            // `old⁻¹ new` in the joint's frame, `world · that · worldᵀ` in the world.
+            let new = st.project(turned);
+            p.rots[w] = new;
+            let delta = world * DMat3::from_quat(old.conjugate() * new) * world.transpose();
+            world = delta * world;
+            al.rotate_by(delta, origin);
+        } else {
+            p.rots[w] = turned;
+            world = DMat3::from_axis_angle(axis, theta) * world;
+            al.rotate(axis, origin, theta);
         }
     }
 }

@@ -176,90 +176,120 @@ impl IkSolver for Fabrik {
                 if nodes.is_empty() || p.goals[g].weight == 0.0 {
                     continue;
                 }
-                p.forward();
-                pts.clear();
-                pts.extend(nodes.iter().map(|n| p.frames[n[0]].translation));
-                pts.push(p.goals[g].pos);
-                lens.clear();
-                lens.extend(pts.windows(2).map(|w| (w[1] - w[0]).length()));
-                let (base, target) = (pts[0], p.goals[g].target);
-                let k = pts.len() - 1;
-                // Backward pass: tip on the target.
-                pts[k] = target;
-                for i in (0..k).rev() {
-                    let dir = (pts[i] - pts[i + 1]).normalize_or_zero();
-                    pts[i] = pts[i + 1] + dir * lens[i];
-                }
-                // Forward pass: base back in place.
-                pts[0] = base;
-                for i in 0..k {
-                    let dir = (pts[i + 1] - pts[i]).normalize_or_zero();
-                    pts[i + 1] = pts[i] + dir * lens[i];
-                }
-                // Joints, base first: each node's group aims the next node at its new place.
-                // Only the frames from the group just turned up to the nodes this step reads
-                // (the next two, or the effector) are recomputed: a whole forward pass per
-                // node made an iteration O(n^2) (16 s for one solve of 10,000 joints).
-                let anchor = p.goals[g].anchor;
-                let upto = |i: usize| nodes.get(i).map_or(anchor, |n| n[0]).min(anchor) + 1;
-                for (i, group) in nodes.iter().enumerate() {
-                    let span = (group[0], upto(i + 2).max(group[group.len() - 1] + 1));
-                    if i > 0 {
-                        p.forward_span(nodes[i - 1][0], span.1);
-                    }
-                    let next = if i + 1 < nodes.len() {
-                        p.frames[nodes[i + 1][0]].translation
-                    } else {
-                        p.goals[g].pos
-                    };
-                    let mut al = Align {
-                        point: next,
-                        frame: DMat3::IDENTITY,
-                        target: pts[i + 1],
-                        target_frame: None,
-                        frame_weight: 0.0,
-                    };
-                    if twists[g][i] && i + 1 < nodes.len() {
-                        // The lone hinge below: turn its plane onto the new points' plane.
-                        let o = p.frames[group[0]].translation;
-                        let hinge = nodes[i + 1][0];
-                        let d = p.joints[hinge].dof_start;
-                        let after = match nodes.get(i + 2) {
-                            Some(n) => p.frames[n[0]].translation,
-                            None => p.goals[g].pos,
-                        };
-                        let limits = p.dofs[d];
-                        if let Some(turn) = hinge_plane_turn(
-                            next - o,
-                            after - next,
-                            p.axis[d],
-                            pts[i + 1] - o,
-                            pts[i + 2] - pts[i + 1],
-                            limits.hi > 0.0 && limits.lo >= -limits.hi,
-                        ) {
-                            let last = group[group.len() - 1];
-                            al.frame = p.frames[last].matrix3;
-                            al.target_frame = Some(turn * al.frame);
-                            al.target = o + turn * (next - o);
-                            al.frame_weight = (next - o).length_squared();
-                        }
-                    }
-                    // Several DOF aiming a point and a frame: a few CCD passes converge on it.
-                    let passes = if group.len() > 1 && al.target_frame.is_some() {
-                        4
-                    } else {
-                        1
-                    };
-                    for _ in 0..passes {
-                        for &ji in group.iter().rev() {
-                            update_joint(p, ji, &mut al, 1.0, std::f64::consts::PI);
-                        }
-                        if passes > 1 {
-                            p.forward_span(span.0, span.1);
-                        }
-                    }
-                }
+                sweep_goal(p, g, nodes, &twists[g], &mut pts, &mut lens);
             }
         })
+    }
+}
+
+/// One FABRIK sweep of goal `g` over its node groups `nodes` (`twists`: which groups turn
+/// the plane of the lone hinge below them): the points are moved by the backward and forward
+/// passes (Aristidou & Lasenby 2011), then the joints follow, base first. `pts` and `lens`
+/// are reused buffers.
+fn sweep_goal(
+    p: &mut IkProblem,
+    g: usize,
+    nodes: &[Vec<usize>],
+    twists: &[bool],
+    pts: &mut Vec<DVec3>,
+    lens: &mut Vec<f64>,
+) {
+    p.forward();
+    pts.clear();
+    pts.extend(nodes.iter().map(|n| p.frames[n[0]].translation));
+    pts.push(p.goals[g].pos);
+    lens.clear();
+    lens.extend(pts.windows(2).map(|w| (w[1] - w[0]).length()));
+    let (base, target) = (pts[0], p.goals[g].target);
+    let k = pts.len() - 1;
+    // Backward pass: tip on the target.
+    pts[k] = target;
+    for i in (0..k).rev() {
+        let dir = (pts[i] - pts[i + 1]).normalize_or_zero();
+        pts[i] = pts[i + 1] + dir * lens[i];
+    }
+    // Forward pass: base back in place.
+    pts[0] = base;
+    for i in 0..k {
+        let dir = (pts[i + 1] - pts[i]).normalize_or_zero();
+        pts[i + 1] = pts[i] + dir * lens[i];
+    }
+    // Joints, base first: each node's group aims the next node at its new place.
+    // Only the frames from the group just turned up to the nodes this step reads
+    // (the next two, or the effector) are recomputed: a whole forward pass per
+    // node made an iteration O(n^2) (16 s for one solve of 10,000 joints).
+    let anchor = p.goals[g].anchor;
+    let upto = |i: usize| nodes.get(i).map_or(anchor, |n| n[0]).min(anchor) + 1;
+    for (i, group) in nodes.iter().enumerate() {
+        let span = (group[0], upto(i + 2).max(group[group.len() - 1] + 1));
+        if i > 0 {
+            p.forward_span(nodes[i - 1][0], span.1);
+        }
+        let next = if i + 1 < nodes.len() {
+            p.frames[nodes[i + 1][0]].translation
+        } else {
+            p.goals[g].pos
+        };
+        let mut al = Align {
+            point: next,
+            frame: DMat3::IDENTITY,
+            target: pts[i + 1],
+            target_frame: None,
+            frame_weight: 0.0,
+        };
+        if twists[i] && i + 1 < nodes.len() {
+            turn_hinge_plane(p, g, nodes, i, pts, &mut al);
+        }
+        // Several DOF aiming a point and a frame: a few CCD passes converge on it.
+        let passes = if group.len() > 1 && al.target_frame.is_some() {
+            4
+        } else {
+            1
+        };
+        for _ in 0..passes {
+            for &ji in group.iter().rev() {
+                update_joint(p, ji, &mut al, 1.0, std::f64::consts::PI);
+            }
+            if passes > 1 {
+                p.forward_span(span.0, span.1);
+            }
+        }
+    }
+}
+
+/// The lone hinge below node group `i` of goal `g`: `al` (aiming the next node at its new
+/// place `pts[i + 1]`) also turns the group's frame so that the hinge's plane lies on the
+/// new points' plane, when [`hinge_plane_turn`] finds such a turn.
+fn turn_hinge_plane(
+    p: &IkProblem,
+    g: usize,
+    nodes: &[Vec<usize>],
+    i: usize,
+    pts: &[DVec3],
+    al: &mut Align,
+) {
+    let group = &nodes[i];
+    let next = al.point;
+    let o = p.frames[group[0]].translation;
+    let hinge = nodes[i + 1][0];
+    let d = p.joints[hinge].dof_start;
+    let after = match nodes.get(i + 2) {
+        Some(n) => p.frames[n[0]].translation,
+        None => p.goals[g].pos,
+    };
+    let limits = p.dofs[d];
+    if let Some(turn) = hinge_plane_turn(
+        next - o,
+        after - next,
+        p.axis[d],
+        pts[i + 1] - o,
+        pts[i + 2] - pts[i + 1],
+        limits.hi > 0.0 && limits.lo >= -limits.hi,
+    ) {
+        let last = group[group.len() - 1];
+        al.frame = p.frames[last].matrix3;
+        al.target_frame = Some(turn * al.frame);
+        al.target = o + turn * (next - o);
+        al.frame_weight = (next - o).length_squared();
     }
 }

@@ -266,30 +266,9 @@ fn drive<I: Iteration>(
             break;
         }
         iterations += 1;
-        p.save_prev();
-        let moved = it.advance(p, &ev);
-        if moved.is_some() {
-            p.forward();
-            let next = p.evaluate();
-            if next.cost > ev.cost && it.reject() {
-                p.restore_prev();
-                p.forward();
-                ev = p.evaluate();
-            } else {
-                if next.cost < ev.cost {
-                    it.accept();
-                }
-                ev = next;
-            }
-        }
-        if ev.cost < best.cost {
-            if ev.cost - floor < (best.cost - floor) * (1.0 - MIN_PROGRESS) {
-                since = 0;
-            } else {
-                since += 1;
-            }
-            best = ev;
-            p.save_best();
+        let moved = step(p, it, &mut ev);
+        if keep_best(p, ev, &mut best, floor) {
+            since = 0;
         } else {
             since += 1;
         }
@@ -323,27 +302,74 @@ fn drive<I: Iteration>(
         p.evaluate();
         p.held_by_limits()
     };
-    let stop = if best.converged {
-        StopReason::Tolerance
-    } else if stop == StopReason::Cancelled {
-        stop
-    } else if unreachable {
-        StopReason::Unreachable
-    } else if iterations == 0 {
-        // Nothing to do (every unmet goal has weight 0): no iteration ran out.
-        StopReason::Stalled
-    } else {
-        stop
-    };
     Ok(IkReport {
         converged: best.converged,
         iterations,
         restarts,
         position_error: best.max_pos,
         orientation_error: best.max_rot,
-        stop,
+        stop: reported_stop(best.converged, stop, unreachable, iterations),
         limited,
     })
+}
+
+/// One iteration's step: advance, evaluate, and undo the step when it raised the cost and
+/// the solver rejects it (Levenberg-Marquardt); `ev` becomes the evaluation of the pose
+/// kept. Returns the step's size (`None`: nothing moved).
+fn step<I: Iteration>(p: &mut IkProblem, it: &mut I, ev: &mut Eval) -> Option<f64> {
+    p.save_prev();
+    let moved = it.advance(p, ev);
+    if moved.is_some() {
+        p.forward();
+        let next = p.evaluate();
+        if next.cost > ev.cost && it.reject() {
+            p.restore_prev();
+            p.forward();
+            *ev = p.evaluate();
+        } else {
+            if next.cost < ev.cost {
+                it.accept();
+            }
+            *ev = next;
+        }
+    }
+    moved
+}
+
+/// Keeps `ev` as the best pose when it is better; returns whether it is progress, a cut of
+/// at least [`MIN_PROGRESS`] of the cost above its lower bound `floor` (anything else counts
+/// towards a stall).
+fn keep_best(p: &mut IkProblem, ev: Eval, best: &mut Eval, floor: f64) -> bool {
+    if ev.cost < best.cost {
+        let progress = ev.cost - floor < (best.cost - floor) * (1.0 - MIN_PROGRESS);
+        *best = ev;
+        p.save_best();
+        progress
+    } else {
+        false
+    }
+}
+
+/// The stop reason reported: reaching the goals comes first, then a cancel, then a target
+/// out of reach; a solve that ran no iteration (every unmet goal has weight 0) stalled, as
+/// no iteration ran out.
+fn reported_stop(
+    converged: bool,
+    stop: StopReason,
+    unreachable: bool,
+    iterations: usize,
+) -> StopReason {
+    if converged {
+        StopReason::Tolerance
+    } else if stop == StopReason::Cancelled {
+        stop
+    } else if unreachable {
+        StopReason::Unreachable
+    } else if iterations == 0 {
+        StopReason::Stalled
+    } else {
+        stop
+    }
 }
 
 /// Locks every unlocked DOF at a limit whose step points outward; returns whether any was.

@@ -237,6 +237,41 @@ fn turn_upper(p: &mut IkProblem, upper: &[usize], delta: DMat3, target: DVec3) -
     clamped
 }
 
+/// Step 2's rotation of the upper group about its base `s`: the shortest arc that turns the
+/// effector onto `target`, then the twist about the base-target line that puts the middle
+/// joint (`mid`) on the side of `pole`.
+fn upper_turn(p: &IkProblem, mid: usize, s: DVec3, target: DVec3, pole: Option<DVec3>) -> DMat3 {
+    let e = p.goals[0].pos;
+    let r1 = DMat3::from_quat(rotvec_exp(shortest_arc(e - s, target - s)));
+    let mut rot = r1;
+    if let Some(pole) = pole {
+        let n = (target - s).normalize_or_zero();
+        let m1 = r1 * (p.frames[mid].translation - s);
+        let (a, b) = (m1 - n * n.dot(m1), pole - n * n.dot(pole));
+        if n != DVec3::ZERO && a.length() > 1e-9 && b.length() > 1e-9 {
+            // The twist is about n (a and b are normal to it), also when they are opposite.
+            let angle = n.dot(a.cross(b)).atan2(a.dot(b));
+            rot = DMat3::from_axis_angle(n, angle) * r1;
+        }
+    }
+    rot
+}
+
+/// Step 3: the solved pose blended with the start pose by `w` in [0, 1] (coordinates
+/// linearly, rotations by slerp); 0 is the start pose, 1 the solved one.
+fn blend_with_start(p: &mut IkProblem, w: f64) {
+    if w == 0.0 {
+        p.restore_start();
+    } else if w < 1.0 {
+        for d in 0..p.dofs.len() {
+            p.x[d] = p.start_x[d] + w * (p.x[d] - p.start_x[d]);
+        }
+        for (r, r0) in p.rots.iter_mut().zip(&p.start_rots) {
+            *r = r0.slerp(*r, w).normalize();
+        }
+    }
+}
+
 impl IkSolver for TwoBone {
     fn name(&self) -> &'static str {
         "two-bone"
@@ -284,32 +319,10 @@ impl IkSolver for TwoBone {
         let mut clamped = p.x[md] <= p.dofs[md].lo || p.x[md] >= p.dofs[md].hi;
         p.forward();
         // 2. The upper group turns e onto the target, then twists toward the pole.
-        let e = p.goals[0].pos;
-        let r1 = DMat3::from_quat(rotvec_exp(shortest_arc(e - s, target - s)));
-        let mut rot = r1;
-        if let Some(pole) = self.pole_world {
-            let n = (target - s).normalize_or_zero();
-            let m1 = r1 * (p.frames[lay.mid].translation - s);
-            let (a, b) = (m1 - n * n.dot(m1), pole - n * n.dot(pole));
-            if n != DVec3::ZERO && a.length() > 1e-9 && b.length() > 1e-9 {
-                // The twist is about n (a and b are normal to it), also when they are opposite.
-                let angle = n.dot(a.cross(b)).atan2(a.dot(b));
-                rot = DMat3::from_axis_angle(n, angle) * r1;
-            }
-        }
+        let rot = upper_turn(p, lay.mid, s, target, self.pole_world);
         clamped |= turn_upper(p, &lay.upper, rot, target);
         // 3. Blend with the start pose.
-        let w = self.weight.clamp(0.0, 1.0);
-        if w == 0.0 {
-            p.restore_start();
-        } else if w < 1.0 {
-            for d in 0..p.dofs.len() {
-                p.x[d] = p.start_x[d] + w * (p.x[d] - p.start_x[d]);
-            }
-            for (r, r0) in p.rots.iter_mut().zip(&p.start_rots) {
-                *r = r0.slerp(*r, w).normalize();
-            }
-        }
+        blend_with_start(p, self.weight.clamp(0.0, 1.0));
         p.forward();
         let ev = p.evaluate();
         p.store(pose);

@@ -106,36 +106,14 @@ pub fn imported_program(
             ));
             continue;
         }
-        if !(a.fps.is_finite() && a.fps > 0.0) {
-            return Err(ImportEmitError::FrameRate {
-                name: a.name.clone(),
-                fps: a.fps,
-            });
-        }
-        // The checker refuses what sampling cannot afford; say so here, of the file, rather
-        // than write a script that does not check (a key time of 3e8 s, say).
-        if let (Some(&first), Some(&last)) = (a.times.first(), a.times.last())
-            && let Err(budget) = crate::anim::check_joint_frames(
-                crate::anim::grid_frames(first, last, a.fps),
-                s.len(),
-            )
-        {
-            return Err(ImportEmitError::FrameBudget {
-                name: a.name.clone(),
-                budget,
-            });
-        }
+        check_take(a, s)?;
         let kept = kept_frames(s, a, reduce);
         let keys: Vec<(f64, &Pose)> = kept
             .iter()
             .filter_map(|&k| Some((*a.times.get(k)?, a.frames.get(k)?)))
             .collect();
         let joints = moving_joints(s, keys.iter().map(|(_, p)| *p));
-        let mode = if a.interpolation == Interpolation::Step {
-            InterpMode::Step
-        } else {
-            InterpMode::Linear
-        };
+        let mode = interp_mode(a.interpolation);
         let mut def = keyed_animation(&a.name, a.skeleton.0, s, Some(a.fps), &keys, mode, &joints);
         // Joints keyed otherwise than the animation's default (glTF STEP and LINEAR channels
         // in one animation): `interpolate JOINT step|linear`.
@@ -143,14 +121,7 @@ pub fn imported_program(
             .iter()
             .filter_map(|&id| {
                 let own = a.joint_mode(id.index());
-                (own != a.interpolation).then_some((
-                    id.index(),
-                    if own == Interpolation::Step {
-                        InterpMode::Step
-                    } else {
-                        InterpMode::Linear
-                    },
-                ))
+                (own != a.interpolation).then_some((id.index(), interp_mode(own)))
             })
             .collect();
         program.animations.push(def);
@@ -159,6 +130,37 @@ pub fn imported_program(
         summary.frames += a.times.len().min(a.frames.len());
     }
     Ok((program, options, summary))
+}
+
+/// A take that can be written: a frame rate above zero, and a key range whose sampling
+/// fits in the frame budget. The checker refuses what sampling cannot afford; say so here,
+/// of the file, rather than write a script that does not check (a key time of 3e8 s, say).
+fn check_take(a: &ImportedAnimation, s: &Skeleton) -> Result<(), ImportEmitError> {
+    if !(a.fps.is_finite() && a.fps > 0.0) {
+        return Err(ImportEmitError::FrameRate {
+            name: a.name.clone(),
+            fps: a.fps,
+        });
+    }
+    if let (Some(&first), Some(&last)) = (a.times.first(), a.times.last())
+        && let Err(budget) =
+            crate::anim::check_joint_frames(crate::anim::grid_frames(first, last, a.fps), s.len())
+    {
+        return Err(ImportEmitError::FrameBudget {
+            name: a.name.clone(),
+            budget,
+        });
+    }
+    Ok(())
+}
+
+/// The language's interpolation mode of an imported one (STEP, or linear for the rest).
+fn interp_mode(i: Interpolation) -> InterpMode {
+    if i == Interpolation::Step {
+        InterpMode::Step
+    } else {
+        InterpMode::Linear
+    }
 }
 
 /// The header (with the notes that name no joint) and the notes above joints.

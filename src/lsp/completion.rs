@@ -237,38 +237,48 @@ fn item(label: &str, kind: CompletionItemKind, detail: Option<String>) -> Comple
     }
 }
 
-// One arm per kind of offer, each a few lines over its table: one match reads best.
+/// The joints (and effectors) of the skeleton in scope, effectors first when they are what
+/// is asked for, after `*` when every joint may be named.
+fn joint_items(
+    a: &Analysis,
+    ctx: &Context<'_>,
+    effectors_first: bool,
+    star: bool,
+    out: &mut Vec<CompletionItem>,
+) {
+    if star {
+        out.push(item(
+            "*",
+            CompletionItemKind::OPERATOR,
+            Some("every joint".into()),
+        ));
+    }
+    let Some(s) = skeleton_in_scope(a, ctx).and_then(|i| a.program.skeletons.get(i)) else {
+        return;
+    };
+    let mut joints: Vec<&crate::lang::check::program::JointDef> = s.joints.iter().collect();
+    if effectors_first {
+        joints.sort_by_key(|j| j.kind != JointKindDef::Effector);
+    }
+    for j in joints {
+        let kind = if j.kind == JointKindDef::Effector {
+            CompletionItemKind::CONSTANT
+        } else {
+            CompletionItemKind::FIELD
+        };
+        let detail = format!("{} of `{}`, {} DOF", j.kind.name(), s.name, j.kind.dof());
+        out.push(item(&j.name, kind, Some(detail)));
+    }
+}
+
+/// The items of offer `o`: one arm per kind of offer, each a few lines over its table.
 fn items(a: &Analysis, ctx: &Context<'_>, o: Offer, out: &mut Vec<CompletionItem>) {
     let p = &a.program;
     match o {
         Offer::Joints {
             effectors_first,
             star,
-        } => {
-            if star {
-                out.push(item(
-                    "*",
-                    CompletionItemKind::OPERATOR,
-                    Some("every joint".into()),
-                ));
-            }
-            let Some(s) = skeleton_in_scope(a, ctx).and_then(|i| p.skeletons.get(i)) else {
-                return;
-            };
-            let mut joints: Vec<&crate::lang::check::program::JointDef> = s.joints.iter().collect();
-            if effectors_first {
-                joints.sort_by_key(|j| j.kind != JointKindDef::Effector);
-            }
-            for j in joints {
-                let kind = if j.kind == JointKindDef::Effector {
-                    CompletionItemKind::CONSTANT
-                } else {
-                    CompletionItemKind::FIELD
-                };
-                let detail = format!("{} of `{}`, {} DOF", j.kind.name(), s.name, j.kind.dof());
-                out.push(item(&j.name, kind, Some(detail)));
-            }
-        }
+        } => joint_items(a, ctx, effectors_first, star, out),
         Offer::Interpolations => {
             for m in InterpMode::ALL {
                 out.push(item(m.as_str(), CompletionItemKind::ENUM_MEMBER, None));

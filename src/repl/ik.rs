@@ -19,7 +19,7 @@ use crate::model::{BakedAnimation, SolveSummary};
 use crate::plural::count;
 use crate::pose::Pose;
 use crate::render::RenderTarget;
-use crate::skeleton::PointId;
+use crate::skeleton::{PointId, Skeleton};
 
 /// The pose the REPL's solve starts from (the working pose, written as a pose block).
 const IK_START: &str = "__repl_ik_start";
@@ -191,8 +191,8 @@ impl ReplState {
 
     pub(super) fn ik_cmd(&mut self, line: CmdLine<'_>) -> CmdResult {
         let (entry, args_at, cmd) = (line.entry, line.args_at, line.cmd);
-        let solved = self.solve_typed(line, Vec::new())?;
-        let Some(run) = solved.runs.into_iter().next() else {
+        let mut solved = self.solve_typed(line, Vec::new())?;
+        let Some(run) = std::mem::take(&mut solved.runs).into_iter().next() else {
             return Err(Fail::Rendered("error: nothing was solved\n".into()));
         };
         let (pose, report) = run.result.map_err(|message| ReplError::Failed {
@@ -201,59 +201,7 @@ impl ReplState {
             label: "this goal".into(),
         })?;
         let (_, skeleton, _) = self.need_current(cmd)?;
-        let name = skeleton.point_name(solved.effector).to_string();
-        let reached =
-            crate::fk::WorldTransforms::compute(skeleton, &pose).position(solved.effector);
-        let mut text = format!(
-            "{}: {} in {} ({}), position error {:.2e} m",
-            run.method,
-            if report.converged {
-                "converged"
-            } else {
-                "did not converge"
-            },
-            count(report.iterations, "iteration"),
-            report.stop_reason,
-            report.position_error,
-        );
-        if report.orientation_error > 0.0 {
-            let _ = write!(
-                text,
-                ", orientation error {:.2e} rad",
-                report.orientation_error
-            );
-        }
-        let _ = write!(
-            text,
-            ", {:.0} µs\n{name} at ({:.4}, {:.4}, {:.4})",
-            run.micros, reached.x, reached.y, reached.z
-        );
-        if let Some(t) = solved.target {
-            let _ = write!(text, ", target ({}, {}, {})", t.x, t.y, t.z);
-        }
-        let world = crate::fk::WorldTransforms::compute(skeleton, &pose);
-        for (p, t) in &solved.more {
-            let at = world.position(*p);
-            let _ = write!(
-                text,
-                "\n{} at ({:.4}, {:.4}, {:.4})",
-                skeleton.point_name(*p),
-                at.x,
-                at.y,
-                at.z
-            );
-            if let Some(t) = t {
-                let _ = write!(text, ", target ({}, {}, {})", t.x, t.y, t.z);
-            }
-        }
-        if let Some(b) = &report.balance {
-            text.push('\n');
-            text.push_str(&crate::report::balance_line(b));
-        }
-        for w in &solved.warnings {
-            text.push('\n');
-            text.push_str(w.trim_end());
-        }
+        let text = ik_text(&run.method, run.micros, &report, skeleton, &pose, &solved);
         let goals: Vec<(PointId, Option<DVec3>)> =
             std::iter::once((solved.effector, solved.target))
                 .chain(solved.more.iter().copied())
@@ -339,4 +287,69 @@ impl ReplState {
         }
         Ok(out)
     }
+}
+
+/// What `:ik` prints of a solve by `method` (in `micros` µs): whether it converged and its
+/// errors, where each goal's point ended (and its target), the balance, the warnings.
+fn ik_text(
+    method: &str,
+    micros: f64,
+    report: &SolveSummary,
+    skeleton: &Skeleton,
+    pose: &Pose,
+    solved: &Solved,
+) -> String {
+    let name = skeleton.point_name(solved.effector).to_string();
+    let reached = crate::fk::WorldTransforms::compute(skeleton, pose).position(solved.effector);
+    let mut text = format!(
+        "{}: {} in {} ({}), position error {:.2e} m",
+        method,
+        if report.converged {
+            "converged"
+        } else {
+            "did not converge"
+        },
+        count(report.iterations, "iteration"),
+        report.stop_reason,
+        report.position_error,
+    );
+    if report.orientation_error > 0.0 {
+        let _ = write!(
+            text,
+            ", orientation error {:.2e} rad",
+            report.orientation_error
+        );
+    }
+    let _ = write!(
+        text,
+        ", {:.0} µs\n{name} at ({:.4}, {:.4}, {:.4})",
+        micros, reached.x, reached.y, reached.z
+    );
+    if let Some(t) = solved.target {
+        let _ = write!(text, ", target ({}, {}, {})", t.x, t.y, t.z);
+    }
+    let world = crate::fk::WorldTransforms::compute(skeleton, pose);
+    for (p, t) in &solved.more {
+        let at = world.position(*p);
+        let _ = write!(
+            text,
+            "\n{} at ({:.4}, {:.4}, {:.4})",
+            skeleton.point_name(*p),
+            at.x,
+            at.y,
+            at.z
+        );
+        if let Some(t) = t {
+            let _ = write!(text, ", target ({}, {}, {})", t.x, t.y, t.z);
+        }
+    }
+    if let Some(b) = &report.balance {
+        text.push('\n');
+        text.push_str(&crate::report::balance_line(b));
+    }
+    for w in &solved.warnings {
+        text.push('\n');
+        text.push_str(w.trim_end());
+    }
+    text
 }

@@ -125,37 +125,18 @@ const MAX_NOT_TEXT: usize = 100;
 /// also read the `allowed` folders (`--allow-path`, `KINEMA_PATH`). Returns the
 /// process exit code: 0 when the user leaves (Ctrl-D or `:quit`), 2 when the terminal
 /// cannot be used. Errors inside the session never end it.
-// 99 lines: the session's life in order (terminal, state, history, the loop over the
-// editor's outcomes, history saved), each arm short; the loop is where Ctrl-C is handled.
+///
+/// The session's life in order: the terminal, the state (with Ctrl-C and the style), the
+/// file, the history, the loop over the editor's outcomes, the history saved.
 #[must_use]
 pub fn run_interactive(file: Option<&Path>, allowed: Vec<PathBuf>) -> ExitCode {
     // The REPL prints diagnostics on stdout: colour, width and ASCII art follow it.
     let style = crate::lang::style::Style::for_stdout();
-    let config = Config::builder()
-        .history_ignore_space(true)
-        .completion_type(CompletionType::List)
-        .edit_mode(EditMode::Emacs)
-        .auto_add_history(false)
-        .build();
-    let mut editor: Editor<KinemaHelper, DefaultHistory> = match Editor::with_config(config) {
-        Ok(e) => e,
-        Err(e) => {
-            eprintln!("error: cannot open the terminal: {e}");
-            return ExitCode::from(2);
-        }
+    let Some(mut editor) = open_editor() else {
+        return ExitCode::from(2);
     };
     let mut state = ReplState::with_allowed(allowed);
-    // Ctrl-C while a command runs cancels it (see `interrupt.rs`).
-    let interrupt = match super::interrupt::Interrupt::install() {
-        Ok(i) => {
-            state.set_cancel(i.cancel());
-            Some(i)
-        }
-        Err(e) => {
-            eprintln!("warning: Ctrl-C cannot stop commands in this session: {e}");
-            None
-        }
-    };
+    let interrupt = install_interrupt(&mut state);
     state.set_style(RenderStyle {
         colour: style.colour,
         width: style.width,
@@ -194,21 +175,7 @@ pub fn run_interactive(file: Option<&Path>, allowed: Vec<PathBuf>) -> ExitCode {
                 let Some(helper) = editor.helper_mut() else {
                     break;
                 };
-                let running = interrupt.as_ref().map(super::interrupt::Interrupt::command);
-                let out = helper.state.eval_line(&entry);
-                drop(running);
-                if out.needs_more {
-                    // The validator normally prevents this; drop the fragment.
-                    helper.state.cancel_pending();
-                }
-                if !out.text.is_empty() {
-                    if out.text.ends_with('\n') {
-                        print!("{}", out.text);
-                    } else {
-                        println!("{}", out.text);
-                    }
-                }
-                if out.quit {
+                if run_entry(helper, &entry, interrupt.as_ref()) {
                     break;
                 }
             }
@@ -240,4 +207,61 @@ pub fn run_interactive(file: Option<&Path>, allowed: Vec<PathBuf>) -> ExitCode {
         let _ = editor.save_history(h);
     }
     ExitCode::SUCCESS
+}
+
+/// The line editor (Emacs keys, a list of completions, history added by the loop), or
+/// `None` with the reason printed when the terminal cannot be used.
+fn open_editor() -> Option<Editor<KinemaHelper, DefaultHistory>> {
+    let config = Config::builder()
+        .history_ignore_space(true)
+        .completion_type(CompletionType::List)
+        .edit_mode(EditMode::Emacs)
+        .auto_add_history(false)
+        .build();
+    match Editor::with_config(config) {
+        Ok(e) => Some(e),
+        Err(e) => {
+            eprintln!("error: cannot open the terminal: {e}");
+            None
+        }
+    }
+}
+
+/// Ctrl-C while a command runs cancels it (see `interrupt.rs`); a session where it cannot
+/// be installed runs on with a warning.
+fn install_interrupt(state: &mut ReplState) -> Option<super::interrupt::Interrupt> {
+    match super::interrupt::Interrupt::install() {
+        Ok(i) => {
+            state.set_cancel(i.cancel());
+            Some(i)
+        }
+        Err(e) => {
+            eprintln!("warning: Ctrl-C cannot stop commands in this session: {e}");
+            None
+        }
+    }
+}
+
+/// Evaluates one entered line (Ctrl-C cancels it while it runs) and prints its output;
+/// returns whether the line asked to leave.
+fn run_entry(
+    helper: &mut KinemaHelper,
+    entry: &str,
+    interrupt: Option<&super::interrupt::Interrupt>,
+) -> bool {
+    let running = interrupt.map(super::interrupt::Interrupt::command);
+    let out = helper.state.eval_line(entry);
+    drop(running);
+    if out.needs_more {
+        // The validator normally prevents this; drop the fragment.
+        helper.state.cancel_pending();
+    }
+    if !out.text.is_empty() {
+        if out.text.ends_with('\n') {
+            print!("{}", out.text);
+        } else {
+            println!("{}", out.text);
+        }
+    }
+    out.quit
 }

@@ -77,8 +77,43 @@ pub fn model_json(model: &Model, metrics: bool) -> Value {
     for s in &model.skeletons {
         skeletons.insert(s.name().to_string(), skeleton_json(s));
     }
+    let mut m = Metrics::default();
+    let poses = poses_json(model, &mut m.balances);
+    let mut animations = Map::new();
+    for a in &model.animations {
+        let Some(s) = model.skeleton(a.skeleton) else {
+            continue;
+        };
+        let mut world = WorldTransforms::new(s);
+        let frames: Vec<Value> = a
+            .times
+            .iter()
+            .zip(&a.frames)
+            .map(|(t, pose)| json!({"t": num(*t), "joints": joints_json(s, pose, &mut world)}))
+            .collect();
+        animations.insert(
+            a.name.clone(),
+            json!({"skeleton": s.name(), "fps": num(a.fps), "frames": frames}),
+        );
+        m.add_animation(a);
+    }
+    let mut doc = Map::new();
+    doc.insert("skeletons".into(), Value::Object(skeletons));
+    doc.insert("poses".into(), Value::Object(poses));
+    doc.insert("animations".into(), Value::Object(animations));
+    if metrics {
+        doc.insert(
+            "metrics".into(),
+            json!({"pins": m.pins, "goals": m.goals, "contacts": m.contacts, "balance": m.balances}),
+        );
+    }
+    Value::Object(doc)
+}
+
+/// The `poses` object: each pose's skeleton, joints and solve report; a solve with a balance
+/// adds its entry to `balances`.
+fn poses_json(model: &Model, balances: &mut Vec<Value>) -> Map<String, Value> {
     let mut poses = Map::new();
-    let mut balances = Vec::new();
     for p in &model.poses {
         let Some(s) = model.skeleton(p.skeleton) else {
             continue;
@@ -109,27 +144,23 @@ pub fn model_json(model: &Model, metrics: bool) -> Value {
         }
         poses.insert(p.name.clone(), Value::Object(entry));
     }
-    let mut animations = Map::new();
-    let mut pins = Vec::new();
-    let mut goals = Vec::new();
-    let mut contacts = Vec::new();
-    for a in &model.animations {
-        let Some(s) = model.skeleton(a.skeleton) else {
-            continue;
-        };
-        let mut world = WorldTransforms::new(s);
-        let frames: Vec<Value> = a
-            .times
-            .iter()
-            .zip(&a.frames)
-            .map(|(t, pose)| json!({"t": num(*t), "joints": joints_json(s, pose, &mut world)}))
-            .collect();
-        animations.insert(
-            a.name.clone(),
-            json!({"skeleton": s.name(), "fps": num(a.fps), "frames": frames}),
-        );
+    poses
+}
+
+/// The lists of the `metrics` object, filled pose by pose, then animation by animation.
+#[derive(Default)]
+struct Metrics {
+    pins: Vec<Value>,
+    goals: Vec<Value>,
+    contacts: Vec<Value>,
+    balances: Vec<Value>,
+}
+
+impl Metrics {
+    /// The pins, contacts, balance spans and goals of animation `a`.
+    fn add_animation(&mut self, a: &crate::model::BakedAnimation) {
         for (animation, p) in a.pins.iter().map(|p| (&p.animation, &p.held)) {
-            pins.push(json!({
+            self.pins.push(json!({
                 "animation": animation, "effector": p.measured.effector_name,
                 "range": [num(p.measured.range[0]), num(p.measured.range[1])], "blend": num(p.measured.blend),
                 "frames": p.measured.frames, "unit": "m",
@@ -137,13 +168,13 @@ pub fn model_json(model: &Model, metrics: bool) -> Value {
             }));
         }
         for c in &a.contacts {
-            contacts.push(json!({
+            self.contacts.push(json!({
                 "animation": c.animation, "effector": c.effector,
                 "range": [num(c.range[0]), num(c.range[1])], "frames": c.frames,
             }));
         }
         for (animation, b) in a.balance.iter().map(|b| (&b.animation, &b.held)) {
-            balances.push(json!({
+            self.balances.push(json!({
                 "animation": animation, "support": b.support,
                 "range": [num(b.range[0]), num(b.range[1])], "frames": b.frames, "unit": "m",
                 "tolerance": num(b.tolerance), "distance_max": num(b.distance_max),
@@ -152,7 +183,7 @@ pub fn model_json(model: &Model, metrics: bool) -> Value {
             }));
         }
         for (animation, g) in a.goals.iter().map(|g| (&g.animation, &g.reached)) {
-            goals.push(json!({
+            self.goals.push(json!({
                 "animation": animation, "effector": g.measured.effector_name,
                 "range": [num(g.measured.range[0]), num(g.measured.range[1])], "blend": num(g.measured.blend),
                 "frames": g.measured.frames, "unit": "m", "error_max": num(g.error_max),
@@ -160,17 +191,6 @@ pub fn model_json(model: &Model, metrics: bool) -> Value {
             }));
         }
     }
-    let mut doc = Map::new();
-    doc.insert("skeletons".into(), Value::Object(skeletons));
-    doc.insert("poses".into(), Value::Object(poses));
-    doc.insert("animations".into(), Value::Object(animations));
-    if metrics {
-        doc.insert(
-            "metrics".into(),
-            json!({"pins": pins, "goals": goals, "contacts": contacts, "balance": balances}),
-        );
-    }
-    Value::Object(doc)
 }
 
 #[cfg(test)]

@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use crate::export::{BvhReadOptions, Format, read_bvh_str, read_gltf_slice};
+use crate::export::{BvhReadOptions, Format, Imported, read_bvh_str, read_gltf_slice};
 use crate::files::{ALLOW_PATH_HELP, Inputs, MAX_DATA_BYTES, OutsideScope, ReadScope};
 use crate::lang::source::{GenerateError, MotionFile, MotionRead, ReadMotion};
 
@@ -24,10 +24,26 @@ pub fn read_motion_file(
     scope: &ReadScope,
     inputs: &Inputs,
 ) -> ReadMotion {
-    let fail = |message: String, help: Option<&str>| GenerateError {
+    let imported = read_imported(path, read, scope, inputs)?;
+    pick_animation(&imported, read, path)
+}
+
+/// A script error: `message`, and `help` when there is a fix to suggest.
+fn fail(message: String, help: Option<&str>) -> GenerateError {
+    GenerateError {
         message,
         help: help.map(str::to_owned),
-    };
+    }
+}
+
+/// The motion file `path` read inside `scope` (recorded in `inputs`, a `.gltf`'s buffer
+/// files too) and imported by the reader of its format.
+fn read_imported(
+    path: &Path,
+    read: &MotionRead,
+    scope: &ReadScope,
+    inputs: &Inputs,
+) -> Result<Imported, GenerateError> {
     let Some(format) = Format::from_path(path) else {
         return Err(fail(
             format!("`{}` is not a motion file", path.display()),
@@ -46,7 +62,7 @@ pub fn read_motion_file(
     };
     let (bytes, id) = scope.read(path, MAX_DATA_BYTES).map_err(|e| outside(&e))?;
     inputs.record(id, path);
-    let imported = match format {
+    match format {
         Format::Bvh => {
             let text = crate::files::utf8(bytes).map_err(|e| outside(&e))?;
             let options = BvhReadOptions {
@@ -74,7 +90,12 @@ pub fn read_motion_file(
             format!("cannot import `{}`: {e}", path.display()),
             Some(&format!("retarget reads {MOTION_FILES} files")),
         )
-    })?;
+    })
+}
+
+/// The animation `read.anim` (default: the first) of the `imported` file `path`, with its
+/// skeleton; an error names the animations the file has.
+fn pick_animation(imported: &Imported, read: &MotionRead, path: &Path) -> ReadMotion {
     let mut model = imported.to_model();
     let index = match &read.anim {
         Some(name) => model.animations.iter().position(|a| a.name == *name),

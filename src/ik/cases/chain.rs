@@ -7,7 +7,7 @@ use std::path::Path;
 
 use glam::{DQuat, DVec3};
 
-use super::format::{CaseSpec, CasesError, CasesFile, ChainSpec, SetSpec};
+use super::format::{CaseSpec, CasesError, CasesFile, ChainSpec, JointSpec, SetSpec};
 use super::multi::MultiProblem;
 use crate::ik::{IkError, IkGoal, IkProblem, WithGoalTerms};
 use crate::math::{quat_from_wxyz, rotvec_exp, rotvec_log};
@@ -75,30 +75,9 @@ impl BuiltChain {
         let mut drafts = Vec::with_capacity(spec.joints.len());
         let mut names = Vec::new();
         for (i, j) in spec.joints.iter().enumerate() {
-            let axis = DVec3::from_array(j.axis);
-            let kind = match j.kind.as_str() {
-                "revolute" => JointKind::Hinge { axis },
-                "prismatic" => JointKind::translational(&[axis]),
-                "free" => JointKind::Free,
-                other => {
-                    return Err(format!(
-                        "chain `{name}`, joint {i} (`{}`): unknown type `{other}` (expected \"revolute\", \"prismatic\" or \"free\")",
-                        j.name
-                    ));
-                }
-            };
+            let kind = joint_kind(name, i, j)?;
             let jname = unique(&j.name, format!("ik_bench_j{i}"));
-            let mut def = JointDef::new(jname.clone(), kind, DVec3::from_array(j.offset));
-            if j.is_free() {
-                if j.cone().is_some() || j.twist.is_some() {
-                    def = def.with_swing_twist(SwingTwist {
-                        swing: j.cone(),
-                        twist: j.twist.map(|[lo, hi]| Limit::new(lo, hi)),
-                    });
-                }
-            } else {
-                def = def.with_limits(vec![Some(Limit::new(j.limits[0], j.limits[1]))]);
-            }
+            let def = joint_def(j, jname.clone(), kind);
             let parent = parents[i].map_or(root, |p| drafts[p]);
             let id = b
                 .add_joint(parent, def)
@@ -130,32 +109,19 @@ impl BuiltChain {
             .map(|n| skeleton.find(n))
             .collect::<Result<_, _>>()
             .map_err(|e| e.to_string())?;
-        let slots = ids
-            .iter()
-            .map(|&id| {
-                let j = skeleton.joint(id);
-                j.rot_slot()
-                    .map_or_else(|| Slot::Coord(j.coord_range().start), Slot::Rot)
-            })
-            .collect();
+        let slots = slots(&skeleton, &ids);
         let tip = skeleton.find_point(&tip_name).map_err(|e| e.to_string())?;
         let effectors = effector_names
             .into_iter()
             .map(|(file, n)| skeleton.find_point(&n).map(|p| (file, p)))
             .collect::<Result<_, _>>()
             .map_err(|e| e.to_string())?;
-        let masses = spec
-            .joints
-            .iter()
-            .zip(&ids)
-            .filter_map(|(j, &id)| j.mass.map(|m| (id, m, j.com.map(DVec3::from_array))))
-            .collect();
         Ok(Self {
             first: ids[0],
             skeleton,
             tip,
             effectors,
-            masses,
+            masses: masses(spec, &ids),
             slots,
         })
     }
@@ -197,6 +163,59 @@ impl BuiltChain {
         }
         .from_joint(self.first)
     }
+}
+
+/// The skeleton joint kind of file joint `i` of chain `name` (`"revolute"`, `"prismatic"`
+/// or `"free"`).
+fn joint_kind(name: &str, i: usize, j: &JointSpec) -> Result<JointKind, String> {
+    let axis = DVec3::from_array(j.axis);
+    match j.kind.as_str() {
+        "revolute" => Ok(JointKind::Hinge { axis }),
+        "prismatic" => Ok(JointKind::translational(&[axis])),
+        "free" => Ok(JointKind::Free),
+        other => Err(format!(
+            "chain `{name}`, joint {i} (`{}`): unknown type `{other}` (expected \"revolute\", \"prismatic\" or \"free\")",
+            j.name
+        )),
+    }
+}
+
+/// The joint `jname` of file joint `j`: a free joint with its swing cone and twist range
+/// when the file gives one, any other with its one limit.
+fn joint_def(j: &JointSpec, jname: String, kind: JointKind) -> JointDef {
+    let def = JointDef::new(jname, kind, DVec3::from_array(j.offset));
+    if j.is_free() {
+        if j.cone().is_some() || j.twist.is_some() {
+            return def.with_swing_twist(SwingTwist {
+                swing: j.cone(),
+                twist: j.twist.map(|[lo, hi]| Limit::new(lo, hi)),
+            });
+        }
+        def
+    } else {
+        def.with_limits(vec![Some(Limit::new(j.limits[0], j.limits[1]))])
+    }
+}
+
+/// The joints of `spec` with a mass (`ids`: their skeleton joints, in the same order).
+fn masses(spec: &ChainSpec, ids: &[JointId]) -> Vec<(JointId, f64, Option<DVec3>)> {
+    spec.joints
+        .iter()
+        .zip(ids)
+        .filter_map(|(j, &id)| j.mass.map(|m| (id, m, j.com.map(DVec3::from_array))))
+        .collect()
+}
+
+/// Where the values of each joint `ids` live in a pose: its rotation slot, or its first
+/// coordinate.
+fn slots(skeleton: &Skeleton, ids: &[JointId]) -> Vec<Slot> {
+    ids.iter()
+        .map(|&id| {
+            let j = skeleton.joint(id);
+            j.rot_slot()
+                .map_or_else(|| Slot::Coord(j.coord_range().start), Slot::Rot)
+        })
+        .collect()
 }
 
 /// Writes the file's joint values `q` into the pose slots `slots` of `pose`.

@@ -432,6 +432,17 @@ fn check_set(set: &SetSpec, chain: &ChainSpec) -> Result<(), String> {
             set.name
         ));
     }
+    check_goals(set, chain)?;
+    let dof = chain.dof();
+    for c in &set.cases {
+        check_case(c, set, dof)?;
+    }
+    Ok(())
+}
+
+/// The goals of a multi-goal set (each a position or a pose of an effector of the chain)
+/// and its balance (support effectors of the chain, and a chain with masses).
+fn check_goals(set: &SetSpec, chain: &ChainSpec) -> Result<(), String> {
     let known = |e: &str| chain.effectors.contains_key(e);
     for g in &set.goals {
         if g.kind != "position" && g.kind != "pose" {
@@ -467,50 +478,54 @@ fn check_set(set: &SetSpec, chain: &ChainSpec) -> Result<(), String> {
             ));
         }
     }
-    let dof = chain.dof();
-    for c in &set.cases {
-        if c.q0.len() != dof {
+    Ok(())
+}
+
+/// One case of `set`: a start value per DOF (`dof` of them), a valid least error, and a
+/// target per goal (with an orientation for a pose goal).
+fn check_case(c: &CaseSpec, set: &SetSpec, dof: usize) -> Result<(), String> {
+    let multi = set.is_multi();
+    if c.q0.len() != dof {
+        return Err(format!(
+            "case `{}`: q0 has {} values for {dof} degrees of freedom",
+            c.id,
+            c.q0.len(),
+        ));
+    }
+    if c.least_position_error
+        .is_some_and(|v| !(v.is_finite() && v >= 0.0))
+    {
+        return Err(format!(
+            "case `{}`: least_position_error must be a finite number >= 0",
+            c.id
+        ));
+    }
+    if multi {
+        if c.targets.len() != set.goals.len() {
             return Err(format!(
-                "case `{}`: q0 has {} values for {dof} degrees of freedom",
+                "case `{}`: {} targets for {} goals",
                 c.id,
-                c.q0.len(),
+                c.targets.len(),
+                set.goals.len()
             ));
         }
-        if c.least_position_error
-            .is_some_and(|v| !(v.is_finite() && v >= 0.0))
-        {
-            return Err(format!(
-                "case `{}`: least_position_error must be a finite number >= 0",
-                c.id
-            ));
-        }
-        if multi {
-            if c.targets.len() != set.goals.len() {
-                return Err(format!(
-                    "case `{}`: {} targets for {} goals",
-                    c.id,
-                    c.targets.len(),
-                    set.goals.len()
-                ));
-            }
-            for (t, g) in c.targets.iter().zip(&set.goals) {
-                if g.is_pose() && t.orientation.is_none() {
-                    return Err(format!(
-                        "case `{}`: a pose goal without an orientation",
-                        c.id
-                    ));
-                }
-            }
-        } else {
-            let Some(t) = &c.target else {
-                return Err(format!("case `{}`: no `target`", c.id));
-            };
-            if set.is_pose() && t.orientation.is_none() {
+        for (t, g) in c.targets.iter().zip(&set.goals) {
+            if g.is_pose() && t.orientation.is_none() {
                 return Err(format!(
                     "case `{}`: a pose goal without an orientation",
                     c.id
                 ));
             }
+        }
+    } else {
+        let Some(t) = &c.target else {
+            return Err(format!("case `{}`: no `target`", c.id));
+        };
+        if set.is_pose() && t.orientation.is_none() {
+            return Err(format!(
+                "case `{}`: a pose goal without an orientation",
+                c.id
+            ));
         }
     }
     Ok(())
