@@ -656,6 +656,9 @@ impl PositionDls {
     }
 
     /// Iterates from `pose` toward the goals and the reference (the buffers sized).
+    // Long: one damped least-squares iteration after another in its order (linearise, solve
+    // with the active set of limits, stop tests, capped step, accept or undo and halve the
+    // trust scale); `worst`, `cost` and `scale` carry from each step to the next.
     fn iterate(
         &mut self,
         skeleton: &Skeleton,

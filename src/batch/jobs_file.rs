@@ -381,6 +381,8 @@ fn read_options(
 }
 
 /// One option's value, or `(message, example)`.
+// Long: one arm per `OptionValue` kind of the options table, each its type's check and the
+// message and example that say how to write it.
 fn setting(
     option: &RunOption,
     v: &Spanned<DeValue<'_>>,

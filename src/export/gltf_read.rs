@@ -573,8 +573,10 @@ impl Reader<'_> {
         Ok(imported)
     }
 
-    /// Every animation's channels, read and checked. 83 lines: one check after another in
-    /// the order the specification lists them, each with its own JSON path.
+    /// Every animation's channels, read and checked.
+    // Long: one check after another of a channel and its sampler (target node and path,
+    // sampler, interpolation, input key times, output values per key), each with its own
+    // JSON path, ending in the channel's keys.
     fn read_channels(&self) -> Result<Vec<(String, Vec<ChannelKeys>)>, ImportError> {
         let mut out = Vec::new();
         for (a, anim) in self.root.animations.iter().enumerate() {

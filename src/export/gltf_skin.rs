@@ -43,8 +43,9 @@ pub(super) struct SkeletonReader<'r, 'a> {
 }
 
 impl<'r, 'a> SkeletonReader<'r, 'a> {
-    /// The joints and effectors of joint set `set`. 85 lines: the root choice and the one
-    /// depth-first walk that sorts nodes into joints, folded nodes and effectors.
+    /// The joints and effectors of joint set `set`.
+    // Long: the root choice, then the one depth-first walk over the node tree that sorts each
+    // node into a joint, a folded node or an effector; the walk's state is its stack.
     pub(super) fn new(
         reader: &'r Reader<'a>,
         parent: &'r [Option<usize>],

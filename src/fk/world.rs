@@ -211,6 +211,9 @@ struct ChangedBase<'a> {
 }
 
 /// The pass of [`forward_changed_reusing`] over the joint indices `order` (parents first).
+// Long: one pass in order: the fallback to a full pass, the two bit sets (joints known, joints
+// moved), then per joint copy the base frame, take the known one or compute it, then the
+// effectors; the bit sets tie the steps together.
 fn changed_pass(
     skeleton: &Skeleton,
     pose: &Pose,
@@ -536,6 +539,8 @@ mod tests {
 
     /// `forward_changed` from the FK of another pose is `forward` bit for bit: no joint
     /// moved, one limb moved (the rest copied), every joint moved, and the root moved.
+    // Long: a table of four cases (no joint, one limb, every joint, the root moved), each
+    // checked bit for bit against a full pass.
     #[test]
     fn forward_changed_equals_a_full_pass_bit_for_bit() {
         let s = all_kinds();

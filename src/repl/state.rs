@@ -369,6 +369,8 @@ impl ReplState {
         }
     }
 
+    // Long: the dispatch of every `:command` of `commands.rs`'s table, one short arm each,
+    // after the split of the entry into the command's name and its arguments.
     fn command(&mut self, entry: &str) -> CmdResult {
         let start = entry.len() - entry.trim_start().len();
         let body = &entry[start..];

@@ -30,6 +30,25 @@ pub(super) fn held_lines(baked: &BakedAnimation) -> Vec<String> {
         .collect()
 }
 
+/// The usage error of `:balance` followed by anything but `over ..` (`word`, at `at`).
+fn not_over(word: &str, args: &str, at: usize) -> Fail {
+    // `clear` with more after it: quote all of it.
+    let bad = if word == CLEAR { args.trim() } else { word };
+    let hint = did_you_mean(word, [OVER, CLEAR]).map_or_else(String::new, |d| format!("{d} "));
+    ReplError::usage(
+        format!(
+            "`:balance` takes `over POINT, .. during T0..T1`, `clear` or nothing, not \
+             `{bad}`"
+        ),
+        span(at, at + bad.len()),
+        Some(format!(
+            "{hint}`:balance` alone lists the animation's balances, `:balance clear` \
+             removes them; {EXAMPLE}"
+        )),
+    )
+    .into()
+}
+
 impl ReplState {
     pub(super) fn balance_cmd(&mut self, line: CmdLine<'_>) -> CmdResult {
         let (entry, args, args_at, cmd) = (line.entry, line.args, line.args_at, line.cmd);
@@ -55,23 +74,7 @@ impl ReplState {
         // syntax error says nothing of `:balance`.
         let (word, lead, _) = split_word(args);
         if word != OVER {
-            // `clear` with more after it: quote all of it.
-            let bad = if word == CLEAR { args.trim() } else { word };
-            let at = args_at + lead;
-            let hint =
-                did_you_mean(word, [OVER, CLEAR]).map_or_else(String::new, |d| format!("{d} "));
-            return Err(ReplError::usage(
-                format!(
-                    "`:balance` takes `over POINT, .. during T0..T1`, `clear` or nothing, not \
-                     `{bad}`"
-                ),
-                span(at, at + bad.len()),
-                Some(format!(
-                    "{hint}`:balance` alone lists the animation's balances, `:balance clear` \
-                     removes them; {EXAMPLE}"
-                )),
-            )
-            .into());
+            return Err(not_over(word, args, args_at + lead));
         }
         let Some(take) = self
             .doc

@@ -127,6 +127,38 @@ impl AnimState {
                 b.set_default_rotation_interpolation(r);
             }
         }
+        self.set_joint_modes(&mut b)?;
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for (t, pose, joints) in &self.keys {
+            lo = lo.min(*t);
+            hi = hi.max(*t);
+            match joints {
+                None => b.key_pose(*t, pose),
+                Some(j) => b.key_joints(*t, pose, j),
+            }
+            .map_err(|e| anim_error(&e))?;
+        }
+        let frames = ((hi - lo) * self.fps).ceil() + 1.0;
+        #[allow(clippy::cast_precision_loss)]
+        if !(frames <= max_frames as f64) {
+            return limit(
+                format!("the animation would bake {frames} frames, over the limit of {max_frames}"),
+                "lower the frame rate or the duration, or raise Limits::max_frames",
+            );
+        }
+        let clip = b.build().map_err(|e| anim_error(&e))?;
+        if self.balance.is_empty() {
+            bake_plain(sk, &clip, self.fps).map_err(|e| anim_error(&e))
+        } else {
+            bake(&clip)
+        }
+    }
+
+    /// Each joint's own interpolation (`interpolate JOINT ...`) set on the clip builder `b`:
+    /// `euler` or a rotation mode for a gimbal, a scalar and a rotation mode for a joint
+    /// with a rotation, a scalar mode for the rest; a mode the joint cannot take is an error.
+    fn set_joint_modes(&self, b: &mut ClipBuilder<'_>) -> RhaiResult<()> {
+        let sk = &self.skeleton.skeleton;
         for (joint, m) in &self.joint_modes {
             let kind = *sk.joint(*joint).kind();
             let res = match kind {
@@ -166,30 +198,7 @@ impl AnimState {
             };
             res.map_err(|e| anim_error(&e))?;
         }
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for (t, pose, joints) in &self.keys {
-            lo = lo.min(*t);
-            hi = hi.max(*t);
-            match joints {
-                None => b.key_pose(*t, pose),
-                Some(j) => b.key_joints(*t, pose, j),
-            }
-            .map_err(|e| anim_error(&e))?;
-        }
-        let frames = ((hi - lo) * self.fps).ceil() + 1.0;
-        #[allow(clippy::cast_precision_loss)]
-        if !(frames <= max_frames as f64) {
-            return limit(
-                format!("the animation would bake {frames} frames, over the limit of {max_frames}"),
-                "lower the frame rate or the duration, or raise Limits::max_frames",
-            );
-        }
-        let clip = b.build().map_err(|e| anim_error(&e))?;
-        if self.balance.is_empty() {
-            bake_plain(sk, &clip, self.fps).map_err(|e| anim_error(&e))
-        } else {
-            bake(&clip)
-        }
+        Ok(())
     }
 
     /// The sampling rate (frames per second).

@@ -136,6 +136,8 @@ pub fn least_note(set: &SetSpec, spec: &ChainSpec, least: &[Option<f64>]) -> Opt
 
 /// Runs `method` on every case of `set`, each solved `repeat` times (at least once); `least`
 /// is [`least_errors`] of the set (or empty, to leave them out).
+// Long: the checks that pick the solver or skip the set, then the loop over its cases, each
+// through the same steps (target, timed solve from q0, report, judged answer).
 #[must_use]
 pub fn run_set(
     set: &SetSpec,

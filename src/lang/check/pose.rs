@@ -144,27 +144,7 @@ impl Checker<'_> {
                 goals,
                 balance,
             };
-            let prioritized = !s.balance.is_empty()
-                || s.goals.iter().any(|g| {
-                    g.options
-                        .iter()
-                        .any(|o| matches!(o, crate::lang::ast::GoalOption::Priority(..)))
-                });
-            if prioritized {
-                let usings = s
-                    .using
-                    .iter()
-                    .map(|u| u.span)
-                    .chain(s.goals.iter().flat_map(|g| {
-                        g.options.iter().filter_map(|o| match o {
-                            crate::lang::ast::GoalOption::Using(u) => Some(u.span),
-                            _ => None,
-                        })
-                    }));
-                for span in usings {
-                    crate::lang::check::balance::using_refused(span, sink);
-                }
-            }
+            refuse_usings(s, sink);
             def
         }
     }
@@ -572,5 +552,31 @@ fn free_limits(j: &JointDef, q: DQuat, span: Span, sink: &mut Sink) {
             span: span.into(),
             help: Some(SWING_TWIST_HELP.to_owned()),
         });
+    }
+}
+
+/// A solve with priorities (a balance, or a goal's `priority`) is solved by the priority
+/// solver alone: each `using` in it (the solve's or a goal's) is refused.
+fn refuse_usings(s: &Solve, sink: &mut Sink) {
+    let prioritized = !s.balance.is_empty()
+        || s.goals.iter().any(|g| {
+            g.options
+                .iter()
+                .any(|o| matches!(o, crate::lang::ast::GoalOption::Priority(..)))
+        });
+    if prioritized {
+        let usings = s
+            .using
+            .iter()
+            .map(|u| u.span)
+            .chain(s.goals.iter().flat_map(|g| {
+                g.options.iter().filter_map(|o| match o {
+                    crate::lang::ast::GoalOption::Using(u) => Some(u.span),
+                    _ => None,
+                })
+            }));
+        for span in usings {
+            crate::lang::check::balance::using_refused(span, sink);
+        }
     }
 }

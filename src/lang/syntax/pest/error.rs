@@ -9,6 +9,7 @@ use crate::lang::diag::LangError;
 use crate::lang::syntax::pest::grammar::Rule;
 
 /// What a rule means to a user, or `None` for rules never reported on their own.
+// Long: one arm per rule of `grammar/kinema.pest` that a syntax error can name.
 #[must_use]
 pub(crate) fn describe(rule: Rule) -> Option<&'static str> {
     use Rule::*;
