@@ -3,7 +3,7 @@
 
 use glam::DVec3;
 
-use super::frame_solver::{FrameGoal, FrameSolver, SolvedFrame};
+use super::frame_solver::{FrameGoal, FrameReport, FrameSolver, SolvedFrame};
 use super::ik_track::{Ramp, point_name};
 use super::{AnimError, Clip, Extrapolation, FrameTimes, IkTrack, PositionDls};
 use crate::fk::{
@@ -187,6 +187,35 @@ impl ActiveTracks {
             }
         }
     }
+
+    /// The goals of the frame at time `t` of a clip of loop `period` into `goals`: each
+    /// active track's target inside its range, and on its ramps the animated point
+    /// (`world_anim`) moved by the faded-in or faded-out correction; a track off at `t` has
+    /// none.
+    fn goals(
+        &self,
+        tracks: &[IkTrack],
+        states: &[TrackState],
+        world_anim: &WorldTransforms,
+        (t, period): (f64, f64),
+        goals: &mut Vec<FrameGoal>,
+    ) {
+        goals.clear();
+        for &k in &self.indices {
+            let (track, state) = (&tracks[k], &states[k]);
+            let p = world_anim.position(track.effector());
+            let goal = match track.ramp_in_loop(t, period) {
+                Ramp::Off => continue,
+                Ramp::Inside => track.target_at(t, state.pin),
+                Ramp::In(w) => p + w * state.start_correction,
+                Ramp::Out(w) => p + w * state.end_correction,
+            };
+            goals.push(FrameGoal {
+                settings: *track.settings(),
+                ..FrameGoal::new(track.effector(), goal, track.weight())
+            });
+        }
+    }
 }
 
 /// Bakes `clip` on `skeleton` at `fps` frames per second over the clip's key range,
@@ -224,8 +253,6 @@ pub fn bake<S: FrameSolver>(
 ///
 /// # Errors
 /// As [`bake`], and [`AnimError::Cancelled`] when `cancel` fires.
-// Long: one pass over the frames that samples, solves and measures each (kept together so
-// that a frame is touched once).
 pub fn bake_until<S: FrameSolver>(
     skeleton: &Skeleton,
     clip: &Clip,
@@ -243,10 +270,7 @@ pub fn bake_until<S: FrameSolver>(
     let mut world = WorldTransforms::new(skeleton);
     check_tracks(skeleton, tracks)?;
     let mut states = track_states(skeleton, clip, tracks, &mut anim, &mut world_anim)?;
-    let period = match clip.extrapolation() {
-        Extrapolation::Cycle => clip.duration(),
-        Extrapolation::Clamp => f64::NAN,
-    };
+    let period = loop_period(clip);
     // Per joint: the first time near lock and the smallest distance.
     let mut near_lock: Vec<Option<(f64, f64)>> = vec![None; skeleton.len()];
     let mut goals: Vec<FrameGoal> = Vec::with_capacity(tracks.len());
@@ -264,26 +288,9 @@ pub fn bake_until<S: FrameSolver>(
             return Err(AnimError::Cancelled { time: t });
         }
         clip.sample(t, &mut anim)?;
-        match &paths {
-            Some(ids) => forward_joints(skeleton, &anim, &mut world_anim, ids),
-            None => forward(skeleton, &anim, &mut world_anim),
-        }
-        goals.clear();
+        interpolated_world(skeleton, &anim, paths.as_deref(), &mut world_anim);
         active.advance(tracks, t);
-        for &k in &active.indices {
-            let (track, state) = (&tracks[k], &states[k]);
-            let p = world_anim.position(track.effector());
-            let goal = match track.ramp_in_loop(t, period) {
-                Ramp::Off => continue,
-                Ramp::Inside => track.target_at(t, state.pin),
-                Ramp::In(w) => p + w * state.start_correction,
-                Ramp::Out(w) => p + w * state.end_correction,
-            };
-            goals.push(FrameGoal {
-                settings: *track.settings(),
-                ..FrameGoal::new(track.effector(), goal, track.weight())
-            });
-        }
+        active.goals(tracks, &states, &world_anim, (t, period), &mut goals);
         let mut pose = anim.clone();
         if goals.is_empty() {
             world.clone_from(&world_anim);
@@ -294,27 +301,10 @@ pub fn bake_until<S: FrameSolver>(
                     time: t,
                     message: e.to_string(),
                 })?;
-            stats.frames_solved += 1;
-            stats.iterations_total += report.iterations;
-            stats.iterations_max = stats.iterations_max.max(report.iterations);
-            stats.unconverged_frames += usize::from(!report.converged);
-            // The solve moved the limbs with goals: the rest is the interpolated frame's.
-            // The solver's own FK of its limbs, where it has it for this pose.
+            stats.add(&report);
             let known = solver.solved_transforms();
-            match &paths {
-                Some(ids) => forward_changed_reusing_on(
-                    skeleton,
-                    &pose,
-                    &anim,
-                    &world_anim,
-                    known,
-                    ids,
-                    &mut world,
-                ),
-                None => {
-                    forward_changed_reusing(skeleton, &pose, &anim, &world_anim, known, &mut world);
-                }
-            }
+            let base = (&anim, &world_anim);
+            solved_world(skeleton, &pose, base, known, paths.as_deref(), &mut world);
         }
         solver.after_solve(&mut SolvedFrame {
             skeleton,
@@ -329,12 +319,7 @@ pub fn bake_until<S: FrameSolver>(
                 states[k].measure(&tracks[k], t, &world, &world_anim);
             }
         }
-        for lock in gimbal_near_lock(skeleton, &pose, GIMBAL_WARNING_TOLERANCE) {
-            if let Some(slot) = near_lock.get_mut(lock.joint.index()) {
-                let d = lock.distance;
-                *slot = Some(slot.map_or((t, d), |(first, min)| (first, min.min(d))));
-            }
-        }
+        note_near_locks(skeleton, &pose, t, &mut near_lock);
         times.push(t);
         frames.push(pose);
     }
@@ -345,6 +330,68 @@ pub fn bake_until<S: FrameSolver>(
         frames,
         metrics,
     })
+}
+
+impl SolveStats {
+    /// Counts one frame's solve.
+    fn add(&mut self, report: &FrameReport) {
+        self.frames_solved += 1;
+        self.iterations_total += report.iterations;
+        self.iterations_max = self.iterations_max.max(report.iterations);
+        self.unconverged_frames += usize::from(!report.converged);
+    }
+}
+
+/// The loop period of `clip`: its duration when it cycles, NaN when it clamps.
+fn loop_period(clip: &Clip) -> f64 {
+    match clip.extrapolation() {
+        Extrapolation::Cycle => clip.duration(),
+        Extrapolation::Clamp => f64::NAN,
+    }
+}
+
+/// The FK of the interpolated frame `anim`, over the tracks' `paths` alone when given.
+fn interpolated_world(
+    skeleton: &Skeleton,
+    anim: &Pose,
+    paths: Option<&[JointId]>,
+    world_anim: &mut WorldTransforms,
+) {
+    match paths {
+        Some(ids) => forward_joints(skeleton, anim, world_anim, ids),
+        None => forward(skeleton, anim, world_anim),
+    }
+}
+
+/// The FK of the solved `pose`. The solve moved the limbs with goals: the rest is the
+/// interpolated frame's (`base`: its pose and FK); the moved limbs' transforms are the
+/// solver's own (`known`) where it has them for this pose. Over the tracks' `paths` alone
+/// when given.
+fn solved_world(
+    skeleton: &Skeleton,
+    pose: &Pose,
+    (anim, world_anim): (&Pose, &WorldTransforms),
+    known: Option<(&WorldTransforms, &[JointId])>,
+    paths: Option<&[JointId]>,
+    world: &mut WorldTransforms,
+) {
+    match paths {
+        Some(ids) => {
+            forward_changed_reusing_on(skeleton, pose, anim, world_anim, known, ids, world);
+        }
+        None => forward_changed_reusing(skeleton, pose, anim, world_anim, known, world),
+    }
+}
+
+/// Notes the gimbal joints of `pose` (the frame at `t`) near lock: per joint, the first
+/// time and the smallest distance so far.
+fn note_near_locks(skeleton: &Skeleton, pose: &Pose, t: f64, near_lock: &mut [Option<(f64, f64)>]) {
+    for lock in gimbal_near_lock(skeleton, pose, GIMBAL_WARNING_TOLERANCE) {
+        if let Some(slot) = near_lock.get_mut(lock.joint.index()) {
+            let d = lock.distance;
+            *slot = Some(slot.map_or((t, d), |(first, min)| (first, min.min(d))));
+        }
+    }
 }
 
 /// The joints on the paths from the root to the tracks' effectors, parents first (joint

@@ -369,6 +369,41 @@ impl Work<'_> {
         self.toward.copy_from_slice(self.linearised_toward);
     }
 
+    /// The step at the current linearisation (damping `lambda2`, projector regularisation
+    /// `eps2`), solved again up to twice with the DOF that it pushes out through a limit
+    /// locked; returns `false` if a damped system is not positive definite.
+    fn solve_locked(&mut self, pose: &Pose, lambda2: f64, eps2: f64) -> bool {
+        self.keep_linearisation();
+        self.locked.fill(false);
+        let mut solved = self.solve(lambda2, eps2);
+        for _ in 0..2 {
+            if !solved || !self.lock_outward(pose) {
+                break;
+            }
+            // The pose has not moved: the same linearisation, as it was before the solve
+            // scaled and masked it.
+            self.restore_linearisation();
+            solved = self.solve(lambda2, eps2);
+        }
+        solved
+    }
+
+    /// Moves the chain by the step times `s`, inside the limits, and recomputes its FK.
+    /// Only the chain moves: the other joints keep their (clamped) interpolated rotations
+    /// bit for bit, which also lets the baker reuse their transforms.
+    fn take_step(&mut self, pose: &mut Pose, s: f64) {
+        // Every chain joint's entries are written; the step reads no other.
+        for (k, &q_index) in self.columns.iter().enumerate() {
+            if let Some(slot) = self.dq.get_mut(q_index) {
+                *slot = self.step[k] * s;
+            }
+        }
+        let chain_ids = self.chain_ids.iter().copied();
+        pose.apply_tangent_step_to(self.skeleton, chain_ids.clone(), self.dq, 1.0);
+        pose.clamp_joints_to_limits(self.skeleton, chain_ids);
+        forward_joints(self.skeleton, pose, self.world, self.chain_ids);
+    }
+
     /// Locks the unlocked plain DOF at a limit that the step pushes outward; returns
     /// whether any was.
     fn lock_outward(&mut self, pose: &Pose) -> bool {
@@ -656,9 +691,6 @@ impl PositionDls {
     }
 
     /// Iterates from `pose` toward the goals and the reference (the buffers sized).
-    // Long: one damped least-squares iteration after another in its order (linearise, solve
-    // with the active set of limits, stop tests, capped step, accept or undo and halve the
-    // trust scale); `worst`, `cost` and `scale` carry from each step to the next.
     fn iterate(
         &mut self,
         skeleton: &Skeleton,
@@ -688,40 +720,15 @@ impl PositionDls {
         while iterations < max_iters && n > 0 {
             iterations += 1;
             work.linearise(pose, reference);
-            work.keep_linearisation();
-            work.locked.fill(false);
-            let lambda2 = 0.5 * cost + lambda0;
-            let mut solved = work.solve(lambda2, eps2);
-            for _ in 0..2 {
-                if !solved || !work.lock_outward(pose) {
-                    break;
-                }
-                // The pose has not moved: the same linearisation, as it was before the solve
-                // scaled and masked it.
-                work.restore_linearisation();
-                solved = work.solve(lambda2, eps2);
-            }
-            if !solved {
+            if !work.solve_locked(pose, 0.5 * cost + lambda0, eps2) {
                 break;
             }
             let largest = work.step.iter().fold(0.0f64, |a, s| a.max(s.abs()));
             if worst <= tolerance && largest <= reference_tolerance {
                 break;
             }
-            let s = scale * (max_step / largest).min(1.0);
-            // Every chain joint's entries are written; the step reads no other.
-            for (k, &q_index) in work.columns.iter().enumerate() {
-                if let Some(slot) = work.dq.get_mut(q_index) {
-                    *slot = work.step[k] * s;
-                }
-            }
             backup.clone_from(pose);
-            // Only the chain moves: the other joints keep their (clamped) interpolated
-            // rotations bit for bit, which also lets the baker reuse their transforms.
-            let chain_ids = work.chain_ids.iter().copied();
-            pose.apply_tangent_step_to(skeleton, chain_ids.clone(), work.dq, 1.0);
-            pose.clamp_joints_to_limits(skeleton, chain_ids);
-            forward_joints(skeleton, pose, work.world, work.chain_ids);
+            work.take_step(pose, scale * (max_step / largest).min(1.0));
             let (new_worst, new_cost) = work.errors();
             // Accept a step that lowers the error, or any step near the targets (there the
             // step mostly moves along the solution set, toward the reference).
