@@ -43,9 +43,9 @@ pub(super) struct SkeletonReader<'r, 'a> {
 }
 
 impl<'r, 'a> SkeletonReader<'r, 'a> {
-    /// The joints and effectors of joint set `set`.
-    // Long: the root choice, then the one depth-first walk over the node tree that sorts each
-    // node into a joint, a folded node or an effector; the walk's state is its stack.
+    /// The joints and effectors of joint set `set`: the root choice, then the one
+    /// depth-first walk over the node tree that sorts each node into a joint, a folded node
+    /// or an effector.
     pub(super) fn new(
         reader: &'r Reader<'a>,
         parent: &'r [Option<usize>],
@@ -63,12 +63,8 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         let animated = animated_nodes(reader);
         let path = skin_root.map_or_else(Vec::new, |r| animated_path(parent, r, &animated));
         let root = path.last().copied().or(skin_root);
-        if let Some(top) = path.last() {
-            notes.push(format!(
-                "node {} above the skin's joints is animated: imported as the root joint `{}` so that its motion composes exactly",
-                top,
-                reader.root.nodes[*top].name.clone().unwrap_or_else(|| format!("node{top}"))
-            ));
+        if let Some(&top) = path.last() {
+            notes.push(animated_root_note(reader, top));
         }
         let mut s = Self {
             reader,
@@ -89,12 +85,7 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             s.joints.push(None);
             s.kparent.push(None);
         }
-        let mut has_joint_below = vec![false; parent.len()];
-        for &j in set {
-            for a in ancestors(parent, j) {
-                has_joint_below[a] = true;
-            }
-        }
+        let has_joint_below = has_joint_below(parent, set);
         let mut stack: Vec<(usize, Option<usize>)> = starts
             .iter()
             .rev()
@@ -590,6 +581,29 @@ fn top_joints(parent: &[Option<usize>], set: &[usize], in_set: &HashSet<usize>) 
         .copied()
         .filter(|j| joint_ancestor(*j).is_none())
         .collect()
+}
+
+/// The note that animated node `top` above the skin's joints became the root joint.
+fn animated_root_note(reader: &Reader<'_>, top: usize) -> String {
+    format!(
+        "node {} above the skin's joints is animated: imported as the root joint `{}` so that its motion composes exactly",
+        top,
+        reader.root.nodes[top]
+            .name
+            .clone()
+            .unwrap_or_else(|| format!("node{top}"))
+    )
+}
+
+/// Per node, whether a joint of `set` lies below it (its ancestors' flags).
+fn has_joint_below(parent: &[Option<usize>], set: &[usize]) -> Vec<bool> {
+    let mut below = vec![false; parent.len()];
+    for &j in set {
+        for a in ancestors(parent, j) {
+            below[a] = true;
+        }
+    }
+    below
 }
 
 /// Node `x` and its ancestors, nearest first (cut at the node count, so a cycle ends).

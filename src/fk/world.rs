@@ -539,8 +539,9 @@ mod tests {
 
     /// `forward_changed` from the FK of another pose is `forward` bit for bit: no joint
     /// moved, one limb moved (the rest copied), every joint moved, and the root moved.
-    // Long: a table of four cases (no joint, one limb, every joint, the root moved), each
-    // checked bit for bit against a full pass.
+    // Long: a table of four poses (no joint, one limb, every joint, the root moved), each
+    // checked bit for bit against a full pass three ways: from the base, with the limb's
+    // path known, and over the path alone.
     #[test]
     fn forward_changed_equals_a_full_pass_bit_for_bit() {
         let s = all_kinds();
