@@ -373,6 +373,25 @@ impl Reader<'_> {
         ))
     }
 
+    /// A sampler's input (accessor `index`, JSON path `ip`): its key times, at least one,
+    /// strictly increasing, from 0 on.
+    fn key_times(&self, index: usize, ip: &str) -> Result<Vec<f64>, ImportError> {
+        let (times, _) = self.accessor(index, ip, &[Type::Scalar])?;
+        if times.is_empty() {
+            return Err(err(ip, "an animation input without keys"));
+        }
+        if let Some(k) = times.windows(2).position(|w| w[1] <= w[0]) {
+            return Err(err(
+                ip,
+                format!("key times are not strictly increasing at key {}", k + 1),
+            ));
+        }
+        if times[0] < 0.0 {
+            return Err(err(ip, "a negative key time"));
+        }
+        Ok(times)
+    }
+
     /// Buffer view `index` (JSON path `vp`, named by accessor `p`) and its bytes, checked to
     /// lie inside its buffer.
     fn view_bytes(
@@ -573,10 +592,9 @@ impl Reader<'_> {
         Ok(imported)
     }
 
-    /// Every animation's channels, read and checked.
-    // Long: one check after another of a channel and its sampler (target node and path,
-    // sampler, interpolation, input key times, output values per key), each with its own
-    // JSON path, ending in the channel's keys.
+    /// Every animation's channels, read and checked: one check after another of a channel
+    /// and its sampler (target node and path, sampler, interpolation, input key times, output
+    /// values per key), each with its own JSON path.
     fn read_channels(&self) -> Result<Vec<(String, Vec<ChannelKeys>)>, ImportError> {
         let mut out = Vec::new();
         for (a, anim) in self.root.animations.iter().enumerate() {
@@ -604,26 +622,7 @@ impl Reader<'_> {
                 let Checked::Valid(interpolation) = sampler.interpolation else {
                     return Err(err(format!("{sp}.interpolation"), "invalid interpolation"));
                 };
-                let (times, _) = self.accessor(
-                    sampler.input.value(),
-                    &format!("{sp}.input"),
-                    &[Type::Scalar],
-                )?;
-                if times.is_empty() {
-                    return Err(err(
-                        format!("{sp}.input"),
-                        "an animation input without keys",
-                    ));
-                }
-                if let Some(k) = times.windows(2).position(|w| w[1] <= w[0]) {
-                    return Err(err(
-                        format!("{sp}.input"),
-                        format!("key times are not strictly increasing at key {}", k + 1),
-                    ));
-                }
-                if times[0] < 0.0 {
-                    return Err(err(format!("{sp}.input"), "a negative key time"));
-                }
+                let times = self.key_times(sampler.input.value(), &format!("{sp}.input"))?;
                 let ty = if property == Property::Rotation {
                     Type::Vec4
                 } else {
