@@ -239,21 +239,29 @@ impl StepRule for DlsRule {
 fn general_solve(p: &mut IkProblem, m: usize, lambda2: f64, l2: f64) -> bool {
     p.build_row_groups();
     let (jac, groups, cache) = (&p.jac, p.groups.as_ref(), &mut p.normal_cache);
-    damped_normal_solve(
+    let solved = damped_normal_solve(
         m,
         (lambda2, Some(lambda2 + 1e-10 * l2)),
-        |mat| {
+        |mat, delta| {
             // By the goals' row groups, the upper triangle the factor reads (bit for bit
             // the plain product's, `row_groups.rs`); an active-set re-solve sums again only
-            // the pairs of groups its newly locked columns meet.
-            if !groups.is_some_and(|g| cache.normal_upper(g, jac, m, mat, false)) {
-                normal_matrix(jac, m, None, mat);
-            }
+            // the pairs of groups its newly locked columns meet, and factors again only the
+            // rows from the first of them.
+            groups
+                .and_then(|g| cache.normal_upper_from(g, jac, m, mat, (false, delta)))
+                .unwrap_or_else(|| {
+                    normal_matrix(jac, m, None, mat);
+                    0
+                })
         },
         &mut p.mat,
         &p.err,
         &mut p.y,
-    )
+    );
+    if solved {
+        cache.keep_factor();
+    }
+    solved
 }
 
 /// Adds `(I - J⁺J) z` to `p.dq`, `z` pulling toward the reference pose, with `p.mat` holding

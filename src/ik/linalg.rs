@@ -36,24 +36,30 @@ pub(crate) fn normal_matrix(jac: &[f64], m: usize, col_scale: Option<&[f64]>, ma
 
 /// `y = (A + δ I)⁻¹ e` by Cholesky for the `m x m` normal matrix `A` that `fill` writes
 /// into `mat` (row-major; only its upper triangle is read), the factor `Lᵀ` left in `mat`'s
-/// upper triangle ([`cholesky_upper`]) for a later [`cholesky_solve`]. When
+/// upper triangle ([`cholesky_upper_from`]) for a later [`cholesky_solve`]. When
 /// `A + δ I` has no factor (`δ = λ² = 0` at a singularity) and `retry` is given, `A` is
 /// written again and damped by `retry` instead (the damped least-squares solvers' minimal
 /// extra damping). Returns `false` when no factor exists.
+///
+/// `fill(mat, δ)` returns the first row it wrote, `r` (0 for all of `A`): the rows above
+/// it must already hold the factor of `A + δ I` (an active-set re-solve whose changed
+/// columns meet only rows `r..`: row `j` of `Lᵀ` reads only `A`'s row `j` and the factor's
+/// rows above, so those rows are the same numbers), and only rows `r..` are damped and
+/// factored ([`cholesky_upper_from`]), bit for bit the full factor.
 pub(crate) fn damped_normal_solve(
     m: usize,
     (delta, retry): (f64, Option<f64>),
-    mut fill: impl FnMut(&mut [f64]),
+    mut fill: impl FnMut(&mut [f64], f64) -> usize,
     mat: &mut [f64],
     err: &[f64],
     y: &mut [f64],
 ) -> bool {
     let mut factor = |mat: &mut [f64], delta: f64| {
-        fill(mat);
-        for i in 0..m {
+        let from = fill(mat, delta).min(m);
+        for i in from..m {
             mat[i * m + i] += delta;
         }
-        cholesky_upper(mat, m)
+        cholesky_upper_from(mat, m, from)
     };
     if !factor(mat, delta) && !retry.is_some_and(|delta| factor(mat, delta)) {
         return false;
@@ -76,7 +82,7 @@ pub(crate) fn damped_normal_solve(
 /// factor is bit for bit that of the textbook's left-looking dot products (test).
 #[cfg(test)]
 pub(crate) fn cholesky(mat: &mut [f64], m: usize) -> bool {
-    if !cholesky_upper(mat, m) {
+    if !cholesky_upper_from(mat, m, 0) {
         return false;
     }
     // `L` below the diagonal, the mirror of `Lᵀ`.
@@ -92,11 +98,14 @@ pub(crate) fn cholesky(mat: &mut [f64], m: usize) -> bool {
 /// [`cholesky`] without `L` below the diagonal: `Lᵀ` in the upper triangle, the lower
 /// triangle scratch (what [`cholesky_solve`] needs). Returns `false` if a pivot is not
 /// positive.
-pub(crate) fn cholesky_upper(mat: &mut [f64], m: usize) -> bool {
+///
+/// With `from > 0`, only rows `from..m`: the rows above already hold their part of `Lᵀ`
+/// (row `j` reads `A`'s row `j` and the factor's rows above it, nothing else).
+pub(crate) fn cholesky_upper_from(mat: &mut [f64], m: usize, from: usize) -> bool {
     if mat.len() < m * m {
         return false;
     }
-    for j in 0..m {
+    for j in from..m {
         let (above, rest) = mat.split_at_mut(j * m);
         if !cholesky_row(above, &mut rest[..m], m, j) {
             return false;
@@ -205,7 +214,7 @@ fn cholesky_row_narrow(above: &[f64], row: &mut [f64], m: usize, j: usize) -> bo
 }
 
 /// Solves `L Lᵀ y = b` in place (`y` holds `b` on entry), with `Lᵀ` in the upper triangle
-/// of `l` (from [`cholesky`], [`cholesky_upper`] or [`damped_solve_fixed`]'s factor; the
+/// of `l` (from [`cholesky`], [`cholesky_upper_from`] or [`damped_solve_fixed`]'s factor; the
 /// lower triangle is not read). The forward pass runs by columns of `L`, the rows of `Lᵀ`
 /// (contiguous): `y[k]` is final once divided, then taken off every `y[i]` below, so each
 /// `y[i]` receives the products `L[i][k] y[k]` in ascending `k` and one division, as the
@@ -414,7 +423,10 @@ mod tests {
     #[test]
     fn damped_solve_retries_with_more_damping() {
         let jac = [1.0, 1.0, 2.0, 2.0]; // 2 x 2, rank 1
-        let fill = |mat: &mut [f64]| normal_matrix(&jac, 2, None, mat);
+        let fill = |mat: &mut [f64], _: f64| {
+            normal_matrix(&jac, 2, None, mat);
+            0
+        };
         let (mut mat, err, mut y) = ([0.0; 4], [1.0, -1.0], [0.0; 2]);
         assert!(!damped_normal_solve(
             2,

@@ -142,6 +142,11 @@ pub struct IkProblem {
     pub(crate) rotational: Vec<bool>,
     /// Column-major Jacobian, `rows x n`.
     pub(crate) jac: Vec<f64>,
+    /// `jac` is zero outside the goals' pattern (the rows of each goal in the columns of the
+    /// DOF that move it), as built and as [`IkProblem::jacobian`] leaves it; whoever writes
+    /// it otherwise (the balance stack's compact rows) clears the flag, and the next
+    /// [`IkProblem::jacobian`] zeroes it whole again.
+    pub(crate) jac_patterned: bool,
     /// Which DOF may be non-zero in which three rows of `jac` (the goals they move), for
     /// the normal matrix of the damped least-squares step (`ik/row_groups.rs`); built on
     /// first use ([`IkProblem::build_row_groups`]).
@@ -245,6 +250,7 @@ impl IkProblem {
             origin: vec![DVec3::ZERO; n],
             rotational: vec![false; n],
             jac: vec![0.0; rows * n],
+            jac_patterned: true,
             groups: None,
             normal_cache: NormalCache::default(),
             err: vec![0.0; rows],
@@ -595,17 +601,27 @@ impl IkProblem {
     pub(crate) fn jacobian(&mut self) {
         let m = self.rows;
         self.normal_cache.invalidate();
-        self.jac.fill(0.0);
+        // Only the goals' pattern is written below (a locked DOF's entries as zeros), the
+        // rest is zero already: no `rows x n` fill per iteration (on `humanoid_4goals` 9 kB
+        // a step) unless another writer left it dirty.
+        if !self.jac_patterned {
+            self.jac.fill(0.0);
+            self.jac_patterned = true;
+        }
         for g in &self.goals {
             let w = g.weight;
             let wr = w * g.rot_weight;
             let r0 = g.row_start;
             let has_rot = g.orientation.is_some();
             for d in 0..self.dofs.len() {
-                if !g.affects[d] || self.locked[d] {
+                if !g.affects[d] {
                     continue;
                 }
                 let col = &mut self.jac[d * m + r0..d * m + r0 + if has_rot { 6 } else { 3 }];
+                if self.locked[d] {
+                    col.fill(0.0);
+                    continue;
+                }
                 let a = self.axis[d];
                 if self.rotational[d] {
                     let v = a.cross(g.pos - self.origin[d]) * w;
@@ -621,6 +637,9 @@ impl IkProblem {
                     col[0] = a.x * w;
                     col[1] = a.y * w;
                     col[2] = a.z * w;
+                    if has_rot {
+                        col[3..6].fill(0.0);
+                    }
                 }
             }
         }
@@ -930,10 +949,18 @@ impl Chain {
                 }
             }
         }
+        // Sized up front (a free joint's three rotation-vector DOF beside its coordinates):
+        // the joints are large, and growing their vector copied it several times a compile.
+        let count = on_path.iter().filter(|&&on| on).count();
+        let dofs: usize = skeleton
+            .joint_ids()
+            .filter(|id| moves[id.index()])
+            .map(|id| skeleton.joint(id).dof() + 3)
+            .sum();
         let mut chain = Self {
-            joints: Vec::new(),
-            names: Vec::new(),
-            dofs: Vec::new(),
+            joints: Vec::with_capacity(count),
+            names: Vec::with_capacity(count),
+            dofs: Vec::with_capacity(dofs),
             n_rot: 0,
             chain_index: vec![usize::MAX; skeleton.len()],
         };

@@ -185,7 +185,7 @@ impl RowGroups {
 
     /// The upper triangle of `mat = J Jᵀ` (row-major `m x m`: the blocks on and right of the
     /// diagonal blocks, every entry of them written; the entries left of the diagonal blocks
-    /// are left as they are, [`cholesky_upper`](super::linalg::cholesky_upper) does not read
+    /// are left as they are, [`cholesky_upper_from`](super::linalg::cholesky_upper_from) does not read
     /// them) for the column-major `m x n` Jacobian `jac` of the stack
     /// [`covers`](Self::covers) accepts. Each entry sums the same products in the same
     /// (column) order as [`normal_matrix`](super::linalg::normal_matrix), which adds only
@@ -231,6 +231,22 @@ impl RowGroups {
                 }
             }
         }
+    }
+
+    /// The group of the first pair flagged in `pairs` ([`mark_pairs`](Self::mark_pairs)'s
+    /// order), the group count when none is.
+    fn first_marked_group(&self, pairs: &[bool]) -> usize {
+        let Some(k) = pairs.iter().position(|&p| p) else {
+            return self.groups;
+        };
+        let big = self.groups;
+        // Row `g` of the pairs holds `big - g` of them.
+        let (mut g, mut start) = (0, 0);
+        while g < big && start + (big - g) <= k {
+            start += big - g;
+            g += 1;
+        }
+        g
     }
 
     /// The upper triangle of `J Jᵀ` into the row-major `stride x stride` `mat`, for the
@@ -334,13 +350,29 @@ pub(crate) struct NormalCache {
     zeroed: Vec<bool>,
     /// Per pair: summed again by the next re-solve.
     pairs: Vec<bool>,
+    /// The damping `δ` (its bits) whose factor of `a + δ I` the solve's matrix holds
+    /// ([`keep_factor`](Self::keep_factor)), while `valid`: a re-solve with the same `δ`
+    /// factors only the rows from the first one a changed pair meets.
+    factor: Option<u64>,
+    /// The `δ` of the last fill, the factor's once the solve succeeds.
+    pending: Option<u64>,
 }
 
 impl NormalCache {
     /// The Jacobian was rebuilt: the next sum is a full one, and no column is zeroed yet.
     pub(crate) fn invalidate(&mut self) {
         self.valid = false;
+        self.factor = None;
         self.zeroed.fill(false);
+    }
+
+    /// The last fill's matrix was factored (damped by the `δ` it was given): a re-solve with
+    /// the same `δ` keeps the factor's rows above the first changed one
+    /// ([`normal_upper_from`](Self::normal_upper_from)).
+    pub(crate) fn keep_factor(&mut self) {
+        if self.valid {
+            self.factor = self.pending.take();
+        }
     }
 
     /// Column `d` of the Jacobian changed since the last sum.
@@ -372,6 +404,7 @@ impl NormalCache {
     /// [`RowGroups::normal_upper_bordered`]) into `mat`, summing again only the pairs that a
     /// changed column meets when the last sum is still valid; the same numbers bit for bit
     /// (test). Returns `false` (and forgets the sum) when the groups refuse the stack.
+    #[cfg(test)]
     pub(crate) fn normal_upper(
         &mut self,
         groups: &RowGroups,
@@ -380,6 +413,27 @@ impl NormalCache {
         mat: &mut [f64],
         bordered: bool,
     ) -> bool {
+        self.normal_upper_from(groups, jac, m, mat, (bordered, f64::NAN))
+            .is_some()
+    }
+
+    /// [`normal_upper`](Self::normal_upper) for the solve damped by `delta`
+    /// ([`damped_normal_solve`](super::linalg::damped_normal_solve)'s `fill`): returns the
+    /// first row written (`None` when the groups refuse the stack). A re-solve whose last
+    /// factor ([`keep_factor`](Self::keep_factor)) had the same `delta` writes only the rows
+    /// from the first group that a changed pair meets (the border row, the last, always:
+    /// its diagonal reads every column); the rows above still hold that factor, which is
+    /// the new one's there.
+    pub(crate) fn normal_upper_from(
+        &mut self,
+        groups: &RowGroups,
+        jac: &[f64],
+        m: usize,
+        mat: &mut [f64],
+        (bordered, delta): (bool, f64),
+    ) -> Option<usize> {
+        // `mat` is written now: its factor is gone unless kept below.
+        let factor = self.factor.take();
         let size = m * m;
         let (border, covered) = if bordered {
             (Some(m.wrapping_sub(1)), groups.covers(m.wrapping_sub(1)))
@@ -388,23 +442,39 @@ impl NormalCache {
         };
         if !covered || mat.len() < size {
             self.valid = false;
-            return false;
+            return None;
         }
         let reuse = self.valid && self.m == m && self.a.len() == size;
-        let ok = if reuse {
+        let (ok, from) = if reuse {
             groups.mark_pairs(&self.changed, &mut self.pairs);
-            groups.normal_into(jac, m, &mut self.a, border, Some(&self.pairs))
+            let ok = groups.normal_into(jac, m, &mut self.a, border, Some(&self.pairs));
+            // Pairs run group by group (`(g, g..)`): the first marked one's group `g`.
+            let first = groups.first_marked_group(&self.pairs);
+            let from = match border {
+                Some(last) => (3 * first).min(last),
+                None => (3 * first).min(m),
+            };
+            (
+                ok,
+                if factor == Some(delta.to_bits()) {
+                    from
+                } else {
+                    0
+                },
+            )
         } else {
             self.a.resize(size, 0.0);
-            groups.normal_into(jac, m, &mut self.a, border, None)
+            (groups.normal_into(jac, m, &mut self.a, border, None), 0)
         };
         self.valid = ok;
-        if ok {
-            mat[..size].copy_from_slice(&self.a);
-            self.m = m;
-            self.changed.fill(false);
+        if !ok {
+            return None;
         }
-        ok
+        mat[from * m..size].copy_from_slice(&self.a[from * m..]);
+        self.m = m;
+        self.changed.fill(false);
+        self.pending = Some(delta.to_bits());
+        Some(from)
     }
 }
 
@@ -554,6 +624,66 @@ mod tests {
         let mut untouched = vec![1.0; 9];
         assert!(!groups.normal_upper(&jac[..3 * n], 3, &mut untouched));
         assert_eq!(untouched, vec![1.0; 9]);
+    }
+
+    /// A re-solve with the last factor kept factors only the rows from the first group its
+    /// changed columns meet, and its factor is the full one's bit for bit; another damping,
+    /// or no kept factor, factors every row.
+    #[test]
+    fn a_kept_factor_is_refactored_from_the_first_changed_group_only() {
+        use crate::ik::linalg::cholesky_upper_from;
+        // Four groups; DOF 0..4 move every group, 4..8 groups 0-1, 8..12 groups 2-3.
+        let (m, n) = (12, 12);
+        let moves = |g: usize, d: usize| d < 4 || (d < 8) == (g < 2);
+        let mut jac = vec![0.0; m * n];
+        for d in 0..n {
+            for r in 0..m {
+                if moves(r / 3, d) {
+                    jac[d * m + r] = ((d * 7 + r * 3) as f64 * 0.53).sin();
+                }
+            }
+        }
+        let moved: Vec<Vec<u64>> = (0..m / 3).map(|g| dof_bits(n, |d| moves(g, d))).collect();
+        let groups = RowGroups::new(m, &moved);
+        let full = |jac: &[f64], delta: f64| {
+            let mut a = vec![0.0; m * m];
+            normal_matrix(jac, m, None, &mut a);
+            for i in 0..m {
+                a[i * m + i] += delta;
+            }
+            assert!(cholesky_upper_from(&mut a, m, 0));
+            picked(&a, m)
+        };
+        let solve = |cache: &mut NormalCache, jac: &[f64], mat: &mut [f64], delta: f64| {
+            let from = cache
+                .normal_upper_from(&groups, jac, m, mat, (false, delta))
+                .unwrap();
+            for i in from..m {
+                mat[i * m + i] += delta;
+            }
+            assert!(cholesky_upper_from(mat, m, from));
+            cache.keep_factor();
+            from
+        };
+        let mut cache = NormalCache::default();
+        cache.invalidate();
+        let mut mat = vec![f64::NAN; m * m];
+        assert_eq!(solve(&mut cache, &jac, &mut mat, 0.1), 0);
+        assert_eq!(picked(&mat, m), full(&jac, 0.1));
+        // DOF 9 (groups 2-3) locked: rows 6.. only.
+        assert!(cache.zero_column(9));
+        jac[9 * m..10 * m].fill(0.0);
+        assert_eq!(solve(&mut cache, &jac, &mut mat, 0.1), 6);
+        assert_eq!(picked(&mat, m), full(&jac, 0.1));
+        // Another damping: every row.
+        assert!(cache.zero_column(10));
+        jac[10 * m..11 * m].fill(0.0);
+        assert_eq!(solve(&mut cache, &jac, &mut mat, 0.2), 0);
+        assert_eq!(picked(&mat, m), full(&jac, 0.2));
+        // A rebuilt Jacobian: every row.
+        cache.invalidate();
+        assert_eq!(solve(&mut cache, &jac, &mut mat, 0.2), 0);
+        assert_eq!(picked(&mat, m), full(&jac, 0.2));
     }
 
     /// The upper triangle's bits of the row-major `rows x rows` `v`.

@@ -428,6 +428,8 @@ impl<'a> BalancedStack<'a> {
         let m = p.rows;
         let n = p.dofs.len();
         p.normal_cache.invalidate();
+        // Compact rows: `IkProblem::jacobian`'s pattern no longer holds.
+        p.jac_patterned = false;
         let active = self.toward != DVec2::ZERO && self.balance.weight > 0.0;
         if !self.groups.covers(m - 1) {
             p.jac[..m * n].fill(0.0);
@@ -470,17 +472,22 @@ impl<'a> BalancedStack<'a> {
         let solved = damped_normal_solve(
             m,
             (lambda2 + 1e-12 * l2, None),
-            |mat| {
-                // An active-set re-solve sums again only the pairs its changed columns meet.
-                if !cache.normal_upper(groups, jac, m, mat, true) {
-                    normal_matrix(jac, m, None, mat);
-                }
+            |mat, delta| {
+                // An active-set re-solve sums again only the pairs its changed columns meet
+                // and factors again only the rows from the first of them.
+                cache
+                    .normal_upper_from(groups, jac, m, mat, (true, delta))
+                    .unwrap_or_else(|| {
+                        normal_matrix(jac, m, None, mat);
+                        0
+                    })
             },
             &mut p.mat,
             &p.err,
             &mut p.y,
         );
         if solved {
+            cache.keep_factor();
             jt_bordered(&self.groups, &p.jac, m, &p.y, &mut p.dq);
         }
         solved
