@@ -218,7 +218,13 @@ fn cholesky_row_narrow(above: &[f64], row: &mut [f64], m: usize, j: usize) -> bo
 /// lower triangle is not read). The forward pass runs by columns of `L`, the rows of `Lᵀ`
 /// (contiguous): `y[k]` is final once divided, then taken off every `y[i]` below, so each
 /// `y[i]` receives the products `L[i][k] y[k]` in ascending `k` and one division, as the
-/// row-by-row dot products (bit for bit, test).
+/// row-by-row dot products (bit for bit, test). The backward pass runs by columns of `Lᵀ`
+/// likewise: `y[i]` final once divided, then taken off every `y[k]` above (the products in
+/// descending index, test). Its row-by-row form (`y[i] -= Σ_{c>i} Lᵀ[i][c] y[c]` in
+/// ascending `c`) is one chain of dependent subtractions per row that can only start once
+/// the row below is final: about four times the latency on a 25-row stack, where the
+/// column form's only chain is the divisions (`humanoid_balance`: 10 % of the time in this
+/// function before, latency-bound).
 pub(crate) fn cholesky_solve(l: &[f64], m: usize, y: &mut [f64]) {
     for (k, row) in l.chunks_exact(m).take(m).enumerate() {
         let Some((yk, below)) = y[k..m].split_first_mut() else {
@@ -231,11 +237,14 @@ pub(crate) fn cholesky_solve(l: &[f64], m: usize, y: &mut [f64]) {
         }
     }
     for i in (0..m).rev() {
-        let s = l[i * m + i + 1..(i + 1) * m]
-            .iter()
-            .zip(&y[i + 1..m])
-            .fold(y[i], |s, (a, b)| s - a * b);
-        y[i] = s / l[i * m + i];
+        let Some((yi, above)) = y[..=i].split_last_mut() else {
+            return;
+        };
+        *yi /= l[i * m + i];
+        let v = *yi;
+        for (x, u) in above.iter_mut().zip(l[i..].iter().step_by(m)) {
+            *x -= u * v;
+        }
     }
 }
 
@@ -367,7 +376,7 @@ mod tests {
     /// The grouped factor equals the textbook's left-looking dot products bit for bit on
     /// every order from 1 (narrower than a group) to 26 (rows before the first group's
     /// start, groups ending at the row's end), and fails where they fail; the solve from
-    /// the upper triangle alone equals the row-by-row substitutions.
+    /// the upper triangle alone equals the substitutions in its order.
     #[test]
     fn grouped_factor_equals_the_textbook_on_every_order() {
         for m in 1..=26 {
@@ -393,15 +402,19 @@ mod tests {
                             assert_eq!(a[j * m + i].to_bits(), want, "m {m} Lt[{j}][{i}]");
                         }
                     }
-                    // The solve by columns equals the row-by-row dot products with `L`.
+                    // The forward solve by columns equals the row-by-row dot products with `L`.
                     let rhs: Vec<f64> = (0..m).map(|i| (i as f64 * 1.3).cos()).collect();
                     let mut want = rhs.clone();
                     for i in 0..m {
                         let s = (0..i).fold(want[i], |s, k| s - l[i * m + k] * want[k]);
                         want[i] = s / l[i * m + i];
                     }
+                    // Backward by columns of `Lᵀ`: each `y[i]` takes the products of the
+                    // final `y[k]` below it in descending `k`.
                     for i in (0..m).rev() {
-                        let s = (i + 1..m).fold(want[i], |s, k| s - l[k * m + i] * want[k]);
+                        let s = (i + 1..m)
+                            .rev()
+                            .fold(want[i], |s, k| s - l[k * m + i] * want[k]);
                         want[i] = s / l[i * m + i];
                     }
                     // From the upper triangle alone.

@@ -462,6 +462,17 @@ impl IkProblem {
         self.best_rots.copy_from_slice(&self.rots);
     }
 
+    /// Whether the working state is the best one bit for bit (its forward pass would give
+    /// the same frames).
+    pub(crate) fn at_best(&self) -> bool {
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+        self.x.iter().zip(&self.best_x).all(|(a, b)| same(*a, *b))
+            && self.rots.iter().zip(&self.best_rots).all(|(a, b)| {
+                let (a, b) = (a.to_array(), b.to_array());
+                a.iter().zip(&b).all(|(a, b)| same(*a, *b))
+            })
+    }
+
     /// Restores the best state.
     pub(crate) fn restore_best(&mut self) {
         self.x.copy_from_slice(&self.best_x);

@@ -667,9 +667,14 @@ pub(super) fn balanced_solve(
             s.p.save_best();
         }
     }
+    // The last forward pass is the best state's when nothing came after it (a solve that
+    // met its tasks on its last step, the usual case): its frames are the answer's.
+    let at_best = s.p.at_best();
     s.p.restore_best();
     s.p.store(pose);
-    s.p.forward();
+    if !at_best {
+        s.p.forward();
+    }
     let at = s.balance_at();
     let (p, limited) = s.finish(best.converged);
     let stop = if best.done {
