@@ -26,19 +26,35 @@ impl IkProblem {
         if at.to_array().map(f64::to_bits) == q.to_array().map(f64::to_bits) {
             return normals;
         }
-        let normals = st.active_normals(q);
+        let (split_at, parts) = self.rot_split[w];
+        let normals = if split_at.to_array().map(f64::to_bits) == q.to_array().map(f64::to_bits) {
+            st.active_normals_of(q, parts)
+        } else {
+            st.active_normals(q)
+        };
         self.rot_normals[w] = (q, normals);
         normals
     }
 
-    /// Moves every limited working quaternion into its swing-twist limits.
+    /// Moves every limited working quaternion into its swing-twist limits; one left as it
+    /// was keeps its decomposition for [`limit_normals`](Self::limit_normals) (after a step,
+    /// the next ask is at that rotation).
     pub(crate) fn project_rotations(&mut self) {
         if !self.has_rot_limits {
             return;
         }
-        for (r, lim) in self.rots.iter_mut().zip(&self.rot_limits) {
+        for ((r, lim), split) in self
+            .rots
+            .iter_mut()
+            .zip(&self.rot_limits)
+            .zip(&mut self.rot_split)
+        {
             if let Some((st, _)) = lim {
-                *r = st.project(*r);
+                let (q, parts) = st.project_split(*r);
+                *r = q;
+                if let Some(parts) = parts {
+                    *split = (q, parts);
+                }
             }
         }
     }

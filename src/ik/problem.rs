@@ -170,6 +170,9 @@ pub struct IkProblem {
     /// Per working quaternion: the last rotation whose limit normals were computed, and
     /// those normals (`ik/limits.rs`, [`IkProblem::limit_normals`]).
     pub(crate) rot_normals: Vec<(DQuat, [DVec3; 2])>,
+    /// Per working quaternion: the last rotation left as it was by the projection into its
+    /// limits, and its swing-twist decomposition (`ik/limits.rs`).
+    pub(crate) rot_split: Vec<(DQuat, (DVec3, f64))>,
     /// Whether any working quaternion has swing-twist limits.
     pub(crate) has_rot_limits: bool,
     /// When an iterative solve gives up early ([`Cancel`](super::Cancel)); never by default.
@@ -264,6 +267,7 @@ impl IkProblem {
             rot_limits,
             rot_active: vec![[DVec3::ZERO; 2]; n_rot],
             rot_normals: vec![(DQuat::NAN, [DVec3::ZERO; 2]); n_rot],
+            rot_split: vec![(DQuat::NAN, (DVec3::ZERO, 0.0)); n_rot],
             has_rot_limits,
             cancel: super::Cancel::never(),
         })

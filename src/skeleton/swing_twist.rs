@@ -136,12 +136,20 @@ impl SwingTwist {
     /// for a circular cone). A rotation inside is returned as it is.
     #[must_use]
     pub fn project(&self, q: DQuat) -> DQuat {
+        self.project_split(q).0
+    }
+
+    /// [`project`](Self::project), with `q`'s [`decompose`](Self::decompose) when `q` is
+    /// returned as it is (inside the limits), for a caller that asks
+    /// [`active_normals_of`](Self::active_normals_of) the same rotation next.
+    #[must_use]
+    pub fn project_split(&self, q: DQuat) -> (DQuat, Option<(DVec3, f64)>) {
         let (s, t) = Self::decompose(q);
         let (s2, t2) = self.project_parts(s, t);
         if s2 == s && t2 == t {
-            return q;
+            return (q, Some((s, t)));
         }
-        Self::compose(s2, t2)
+        (Self::compose(s2, t2), None)
     }
 
     /// The projection of [`project`](Self::project) on the decomposed parts.
@@ -197,6 +205,13 @@ impl SwingTwist {
     #[must_use]
     pub fn active_normals(&self, q: DQuat) -> [DVec3; 2] {
         let (s, t) = Self::decompose(q);
+        self.active_normals_of(q, (s, t))
+    }
+
+    /// [`active_normals`](Self::active_normals) of `q` given its
+    /// [`decompose`](Self::decompose) `(s, t)` (the same numbers, one decomposition fewer).
+    #[must_use]
+    pub fn active_normals_of(&self, q: DQuat, (s, t): (DVec3, f64)) -> [DVec3; 2] {
         let mut out = [DVec3::ZERO; 2];
         let on_cone = self.swing.is_some() && self.swing_ratio(s) >= 1.0 - 1e-9;
         let twist_end = self.twist.and_then(|l| {
@@ -284,6 +299,25 @@ mod tests {
         // Inside stays exactly as it is.
         let inside = SwingTwist::compose(DVec3::new(0.1, 0.0, 0.2), 0.1);
         assert_eq!(lim.project(inside), inside);
+    }
+
+    /// The split projection gives the decomposition of a rotation it leaves as it is (none
+    /// for one it moves), and the normals from it are those from the rotation.
+    #[test]
+    fn a_split_projection_hands_on_the_decomposition() {
+        let lim = SwingTwist::cone(0.5).with_twist(-0.2, 0.2);
+        let bits = |v: [DVec3; 2]| v.map(|n| n.to_array().map(f64::to_bits));
+        let outside = SwingTwist::compose(DVec3::new(0.9, 0.0, -0.6), 1.0);
+        let (p, parts) = lim.project_split(outside);
+        assert_eq!((p, parts), (lim.project(outside), None));
+        for q in [p, SwingTwist::compose(DVec3::new(0.1, 0.0, 0.2), 0.1)] {
+            let (same, parts) = lim.project_split(q);
+            assert_eq!((same, parts), (q, Some(SwingTwist::decompose(q))));
+            let normals = lim.active_normals_of(q, SwingTwist::decompose(q));
+            assert_eq!(bits(normals), bits(lim.active_normals(q)));
+        }
+        // The projected rotation sits on its limits: normals there.
+        assert_ne!(lim.active_normals(p), [DVec3::ZERO; 2]);
     }
 
     #[test]
