@@ -36,24 +36,30 @@ pub(crate) fn normal_matrix(jac: &[f64], m: usize, col_scale: Option<&[f64]>, ma
 
 /// `y = (A + δ I)⁻¹ e` by Cholesky for the `m x m` normal matrix `A` that `fill` writes
 /// into `mat` (row-major; only its upper triangle is read), the factor `Lᵀ` left in `mat`'s
-/// upper triangle ([`cholesky_upper`]) for a later [`cholesky_solve`]. When
+/// upper triangle ([`cholesky_upper_from`]) for a later [`cholesky_solve`]. When
 /// `A + δ I` has no factor (`δ = λ² = 0` at a singularity) and `retry` is given, `A` is
 /// written again and damped by `retry` instead (the damped least-squares solvers' minimal
 /// extra damping). Returns `false` when no factor exists.
+///
+/// `fill(mat, δ)` returns the first row it wrote, `r` (0 for all of `A`): the rows above
+/// it must already hold the factor of `A + δ I` (an active-set re-solve whose changed
+/// columns meet only rows `r..`: row `j` of `Lᵀ` reads only `A`'s row `j` and the factor's
+/// rows above, so those rows are the same numbers), and only rows `r..` are damped and
+/// factored ([`cholesky_upper_from`]), bit for bit the full factor.
 pub(crate) fn damped_normal_solve(
     m: usize,
     (delta, retry): (f64, Option<f64>),
-    mut fill: impl FnMut(&mut [f64]),
+    mut fill: impl FnMut(&mut [f64], f64) -> usize,
     mat: &mut [f64],
     err: &[f64],
     y: &mut [f64],
 ) -> bool {
     let mut factor = |mat: &mut [f64], delta: f64| {
-        fill(mat);
-        for i in 0..m {
+        let from = fill(mat, delta).min(m);
+        for i in from..m {
             mat[i * m + i] += delta;
         }
-        cholesky_upper(mat, m)
+        cholesky_upper_from(mat, m, from)
     };
     if !factor(mat, delta) && !retry.is_some_and(|delta| factor(mat, delta)) {
         return false;
@@ -76,7 +82,7 @@ pub(crate) fn damped_normal_solve(
 /// factor is bit for bit that of the textbook's left-looking dot products (test).
 #[cfg(test)]
 pub(crate) fn cholesky(mat: &mut [f64], m: usize) -> bool {
-    if !cholesky_upper(mat, m) {
+    if !cholesky_upper_from(mat, m, 0) {
         return false;
     }
     // `L` below the diagonal, the mirror of `Lᵀ`.
@@ -92,11 +98,14 @@ pub(crate) fn cholesky(mat: &mut [f64], m: usize) -> bool {
 /// [`cholesky`] without `L` below the diagonal: `Lᵀ` in the upper triangle, the lower
 /// triangle scratch (what [`cholesky_solve`] needs). Returns `false` if a pivot is not
 /// positive.
-pub(crate) fn cholesky_upper(mat: &mut [f64], m: usize) -> bool {
+///
+/// With `from > 0`, only rows `from..m`: the rows above already hold their part of `Lᵀ`
+/// (row `j` reads `A`'s row `j` and the factor's rows above it, nothing else).
+pub(crate) fn cholesky_upper_from(mat: &mut [f64], m: usize, from: usize) -> bool {
     if mat.len() < m * m {
         return false;
     }
-    for j in 0..m {
+    for j in from..m {
         let (above, rest) = mat.split_at_mut(j * m);
         if !cholesky_row(above, &mut rest[..m], m, j) {
             return false;
@@ -205,11 +214,17 @@ fn cholesky_row_narrow(above: &[f64], row: &mut [f64], m: usize, j: usize) -> bo
 }
 
 /// Solves `L Lᵀ y = b` in place (`y` holds `b` on entry), with `Lᵀ` in the upper triangle
-/// of `l` (from [`cholesky`], [`cholesky_upper`] or [`damped_solve_fixed`]'s factor; the
+/// of `l` (from [`cholesky`], [`cholesky_upper_from`] or [`damped_solve_fixed`]'s factor; the
 /// lower triangle is not read). The forward pass runs by columns of `L`, the rows of `Lᵀ`
 /// (contiguous): `y[k]` is final once divided, then taken off every `y[i]` below, so each
 /// `y[i]` receives the products `L[i][k] y[k]` in ascending `k` and one division, as the
-/// row-by-row dot products (bit for bit, test).
+/// row-by-row dot products (bit for bit, test). The backward pass runs by columns of `Lᵀ`
+/// likewise: `y[i]` final once divided, then taken off every `y[k]` above (the products in
+/// descending index, test). Its row-by-row form (`y[i] -= Σ_{c>i} Lᵀ[i][c] y[c]` in
+/// ascending `c`) is one chain of dependent subtractions per row that can only start once
+/// the row below is final: about four times the latency on a 25-row stack, where the
+/// column form's only chain is the divisions (`humanoid_balance`: 10 % of the time in this
+/// function before, latency-bound).
 pub(crate) fn cholesky_solve(l: &[f64], m: usize, y: &mut [f64]) {
     for (k, row) in l.chunks_exact(m).take(m).enumerate() {
         let Some((yk, below)) = y[k..m].split_first_mut() else {
@@ -222,11 +237,14 @@ pub(crate) fn cholesky_solve(l: &[f64], m: usize, y: &mut [f64]) {
         }
     }
     for i in (0..m).rev() {
-        let s = l[i * m + i + 1..(i + 1) * m]
-            .iter()
-            .zip(&y[i + 1..m])
-            .fold(y[i], |s, (a, b)| s - a * b);
-        y[i] = s / l[i * m + i];
+        let Some((yi, above)) = y[..=i].split_last_mut() else {
+            return;
+        };
+        *yi /= l[i * m + i];
+        let v = *yi;
+        for (x, u) in above.iter_mut().zip(l[i..].iter().step_by(m)) {
+            *x -= u * v;
+        }
     }
 }
 
@@ -358,7 +376,7 @@ mod tests {
     /// The grouped factor equals the textbook's left-looking dot products bit for bit on
     /// every order from 1 (narrower than a group) to 26 (rows before the first group's
     /// start, groups ending at the row's end), and fails where they fail; the solve from
-    /// the upper triangle alone equals the row-by-row substitutions.
+    /// the upper triangle alone equals the substitutions in its order.
     #[test]
     fn grouped_factor_equals_the_textbook_on_every_order() {
         for m in 1..=26 {
@@ -384,15 +402,19 @@ mod tests {
                             assert_eq!(a[j * m + i].to_bits(), want, "m {m} Lt[{j}][{i}]");
                         }
                     }
-                    // The solve by columns equals the row-by-row dot products with `L`.
+                    // The forward solve by columns equals the row-by-row dot products with `L`.
                     let rhs: Vec<f64> = (0..m).map(|i| (i as f64 * 1.3).cos()).collect();
                     let mut want = rhs.clone();
                     for i in 0..m {
                         let s = (0..i).fold(want[i], |s, k| s - l[i * m + k] * want[k]);
                         want[i] = s / l[i * m + i];
                     }
+                    // Backward by columns of `Lᵀ`: each `y[i]` takes the products of the
+                    // final `y[k]` below it in descending `k`.
                     for i in (0..m).rev() {
-                        let s = (i + 1..m).fold(want[i], |s, k| s - l[k * m + i] * want[k]);
+                        let s = (i + 1..m)
+                            .rev()
+                            .fold(want[i], |s, k| s - l[k * m + i] * want[k]);
                         want[i] = s / l[i * m + i];
                     }
                     // From the upper triangle alone.
@@ -414,7 +436,10 @@ mod tests {
     #[test]
     fn damped_solve_retries_with_more_damping() {
         let jac = [1.0, 1.0, 2.0, 2.0]; // 2 x 2, rank 1
-        let fill = |mat: &mut [f64]| normal_matrix(&jac, 2, None, mat);
+        let fill = |mat: &mut [f64], _: f64| {
+            normal_matrix(&jac, 2, None, mat);
+            0
+        };
         let (mut mat, err, mut y) = ([0.0; 4], [1.0, -1.0], [0.0; 2]);
         assert!(!damped_normal_solve(
             2,

@@ -428,6 +428,8 @@ impl<'a> BalancedStack<'a> {
         let m = p.rows;
         let n = p.dofs.len();
         p.normal_cache.invalidate();
+        // Compact rows: `IkProblem::jacobian`'s pattern no longer holds.
+        p.jac_patterned = false;
         let active = self.toward != DVec2::ZERO && self.balance.weight > 0.0;
         if !self.groups.covers(m - 1) {
             p.jac[..m * n].fill(0.0);
@@ -470,17 +472,22 @@ impl<'a> BalancedStack<'a> {
         let solved = damped_normal_solve(
             m,
             (lambda2 + 1e-12 * l2, None),
-            |mat| {
-                // An active-set re-solve sums again only the pairs its changed columns meet.
-                if !cache.normal_upper(groups, jac, m, mat, true) {
-                    normal_matrix(jac, m, None, mat);
-                }
+            |mat, delta| {
+                // An active-set re-solve sums again only the pairs its changed columns meet
+                // and factors again only the rows from the first of them.
+                cache
+                    .normal_upper_from(groups, jac, m, mat, (true, delta))
+                    .unwrap_or_else(|| {
+                        normal_matrix(jac, m, None, mat);
+                        0
+                    })
             },
             &mut p.mat,
             &p.err,
             &mut p.y,
         );
         if solved {
+            cache.keep_factor();
             jt_bordered(&self.groups, &p.jac, m, &p.y, &mut p.dq);
         }
         solved
@@ -660,9 +667,14 @@ pub(super) fn balanced_solve(
             s.p.save_best();
         }
     }
+    // The last forward pass is the best state's when nothing came after it (a solve that
+    // met its tasks on its last step, the usual case): its frames are the answer's.
+    let at_best = s.p.at_best();
     s.p.restore_best();
     s.p.store(pose);
-    s.p.forward();
+    if !at_best {
+        s.p.forward();
+    }
     let at = s.balance_at();
     let (p, limited) = s.finish(best.converged);
     let stop = if best.done {
