@@ -487,11 +487,10 @@ mod tests {
     use super::*;
     use crate::ik::linalg::{jt_times, normal_matrix};
 
-    /// On a tree-shaped Jacobian (groups moved by overlapping DOF sets, some columns with
-    /// zero orientation groups, exact zeros inside a moved group, zeroed columns of locked
-    /// DOF) the grouped products give the full loops' numbers bit for bit.
-    #[test]
-    fn grouped_product_equals_the_span_loop_bit_for_bit() {
+    /// A tree-shaped Jacobian, 24 rows by 41 DOF (groups moved by overlapping DOF sets,
+    /// some columns with zero orientation groups, exact zeros inside a moved group), with
+    /// the columns of DOF 2, 7, 20 and 33 zeroed as locked when `locked`, and its groups.
+    fn tree_jacobian(locked: bool) -> (usize, usize, Vec<f64>, RowGroups) {
         let (m, n) = (24, 41);
         // Group g belongs to goal g / 2; DOF d moves goal k when `moves_goal(k, d)`; the
         // orientation groups (odd g) only for "turning" DOF (d % 5 != 0).
@@ -512,38 +511,55 @@ mod tests {
                 }
             }
         }
+        if locked {
+            for d in [2, 7, 20, 33] {
+                jac[d * m..(d + 1) * m].fill(0.0);
+            }
+        }
         let moved: Vec<Vec<u64>> = (0..m / 3).map(|g| dof_bits(n, |d| moves(g, d))).collect();
-        let groups = RowGroups::new(m, &moved);
-        // The upper triangle (the lower one is left as it was: NaN here).
-        let upper = |v: &[f64]| {
-            (0..m)
-                .flat_map(|r| (r..m).map(move |c| v[r * m + c].to_bits()))
-                .collect::<Vec<_>>()
-        };
-        for pass in 0..2 {
+        (m, n, jac, RowGroups::new(m, &moved))
+    }
+
+    /// `got` equals `want` bit for bit where `want` is non-zero, and is zero where it is
+    /// (a locked column's entry may be either zero).
+    fn assert_same_or_both_zero(got: &[f64], want: &[f64]) {
+        for (d, (g, w)) in got.iter().zip(want).enumerate() {
+            assert!(
+                g.to_bits() == w.to_bits() || (*g == 0.0 && *w == 0.0),
+                "{d}"
+            );
+        }
+    }
+
+    /// On the tree-shaped Jacobian, free and with locked columns, the grouped products give
+    /// the full loops' numbers bit for bit; another row count is refused, nothing written.
+    #[test]
+    fn grouped_product_equals_the_span_loop_bit_for_bit() {
+        for locked in [false, true] {
+            let (m, n, jac, groups) = tree_jacobian(locked);
             let mut want = vec![0.0; m * m];
             normal_matrix(&jac, m, None, &mut want);
             let mut got = vec![f64::NAN; m * m];
             assert!(groups.normal_upper(&jac, m, &mut got));
-            assert_eq!(upper(&got), upper(&want), "pass {pass}");
+            assert_eq!(picked(&got, m), picked(&want, m), "locked {locked}");
             // Jᵀ y: the non-zero entries bit for bit, the zero ones (locked columns) zero.
             let y: Vec<f64> = (0..m).map(|r| (r as f64 * 0.83).cos()).collect();
             let (mut want, mut got) = (vec![0.0; n], vec![f64::NAN; n]);
             jt_times(&jac, m, &y, &mut want);
             assert!(groups.jt_times(&jac, m, &y, &mut got));
-            for (d, (g, w)) in got.iter().zip(&want).enumerate() {
-                assert!(
-                    g.to_bits() == w.to_bits() || (*g == 0.0 && *w == 0.0),
-                    "{d}"
-                );
-            }
-            // Lock some DOF: their columns are zero.
-            for d in [2, 7, 20, 33] {
-                jac[d * m..(d + 1) * m].fill(0.0);
-            }
+            assert_same_or_both_zero(&got, &want);
+            let mut untouched = vec![1.0; 9];
+            assert!(!groups.normal_upper(&jac[..3 * n], 3, &mut untouched));
+            assert_eq!(untouched, vec![1.0; 9]);
         }
-        // Under a dense border row (zeros in it, one column non-zero only there), and with
-        // the Jacobian's buffer longer than its columns (the balance stack's).
+    }
+
+    /// Under a dense border row (zeros in it, one column non-zero only there), and with
+    /// the Jacobian's buffer longer than its columns (the balance stack's), the grouped
+    /// products give the full loops' numbers bit for bit.
+    #[test]
+    fn bordered_product_equals_the_span_loop_bit_for_bit() {
+        let (m, n, jac, groups) = tree_jacobian(true);
         let mb = m + 1;
         let mut bordered = vec![f64::NAN; mb * n + 7];
         for d in 0..n {
@@ -556,33 +572,28 @@ mod tests {
         }
         bordered[7 * mb..8 * mb - 1].fill(0.0);
         let cols = &bordered[..mb * n];
-        let upper_b = |v: &[f64]| {
-            (0..mb)
-                .flat_map(|r| (r..mb).map(move |c| v[r * mb + c].to_bits()))
-                .collect::<Vec<_>>()
-        };
         let mut want = vec![0.0; mb * mb];
         normal_matrix(cols, mb, None, &mut want);
         let mut got = vec![f64::NAN; mb * mb];
         assert!(groups.normal_upper_bordered(cols, mb, &mut got));
-        assert_eq!(upper_b(&got), upper_b(&want));
+        assert_eq!(picked(&got, mb), picked(&want, mb));
         let y: Vec<f64> = (0..mb).map(|r| (r as f64 * 0.61).sin()).collect();
         let (mut want, mut got) = (vec![0.0; n], vec![f64::NAN; n]);
         jt_times(cols, mb, &y, &mut want);
         assert!(groups.jt_times_bordered(&bordered, mb, &y, &mut got));
-        for (d, (g, w)) in got.iter().zip(&want).enumerate() {
-            assert!(
-                g.to_bits() == w.to_bits() || (*g == 0.0 && *w == 0.0),
-                "{d}"
-            );
-        }
+        assert_same_or_both_zero(&got, &want);
         assert!(!groups.normal_upper_bordered(cols, m, &mut got));
-        // The cache of an active-set re-solve: after zeroing and rewriting some columns,
-        // summing again only the pairs they meet gives the full sum bit for bit, plain and
-        // under the border; a rebuilt Jacobian sums everything.
+    }
+
+    /// The cache of an active-set re-solve: after zeroing and rewriting some columns,
+    /// summing again only the pairs they meet gives the full sum bit for bit, plain and
+    /// under the border; a rebuilt Jacobian sums everything.
+    #[test]
+    fn the_normal_cache_resums_only_the_changed_pairs() {
+        let (m, n, jac, groups) = tree_jacobian(true);
         for bordered in [false, true] {
             let (rows, mut cols) = if bordered {
-                (mb, bordered_cols(&jac, m, n))
+                (m + 1, bordered_cols(&jac, m, n))
             } else {
                 (m, jac.clone())
             };
@@ -620,10 +631,6 @@ mod tests {
             assert!(cache.normal_upper(&groups, &cols, rows, &mut again, bordered));
             assert_eq!(picked(&again, rows), picked(&full(&cols), rows));
         }
-        // Another row count is refused, and nothing is written.
-        let mut untouched = vec![1.0; 9];
-        assert!(!groups.normal_upper(&jac[..3 * n], 3, &mut untouched));
-        assert_eq!(untouched, vec![1.0; 9]);
     }
 
     /// A re-solve with the last factor kept factors only the rows from the first group its

@@ -619,24 +619,7 @@ pub(super) fn balanced_solve(
     let mut history: Vec<f64> = Vec::with_capacity(max_iterations);
     while !best.done && iterations < max_iterations && n > 0 {
         iterations += 1;
-        s.p.save_prev();
-        let moved = s.advance(ev.cost);
-        if moved.is_some() {
-            s.p.forward();
-            let next = s.evaluate();
-            if next.cost > ev.cost {
-                // Undo and damp harder (Levenberg-Marquardt).
-                s.mu = (s.mu * MU_UP).min(MU_MAX);
-                s.p.restore_prev();
-                s.p.forward();
-                ev = s.evaluate();
-            } else {
-                if next.cost < ev.cost {
-                    s.mu = (s.mu * MU_DOWN).max(STACKED_MU.min);
-                }
-                ev = next;
-            }
-        }
+        let moved = s.lm_step(&mut ev);
         if ev.cost < best.cost {
             let progress = ev.cost - floor < (best.cost - floor) * (1.0 - MIN_PROGRESS);
             since = if progress { 0 } else { since + 1 };
@@ -667,16 +650,6 @@ pub(super) fn balanced_solve(
             s.p.save_best();
         }
     }
-    // The last forward pass is the best state's when nothing came after it (a solve that
-    // met its tasks on its last step, the usual case): its frames are the answer's.
-    let at_best = s.p.at_best();
-    s.p.restore_best();
-    s.p.store(pose);
-    if !at_best {
-        s.p.forward();
-    }
-    let at = s.balance_at();
-    let (p, limited) = s.finish(best.converged);
     let stop = if best.done {
         StopReason::Tolerance
     } else if iterations >= max_iterations {
@@ -684,16 +657,65 @@ pub(super) fn balanced_solve(
     } else {
         StopReason::Stalled
     };
-    let report = IkReport {
-        converged: best.converged,
-        iterations,
-        restarts: used,
-        position_error: best.max_pos,
-        orientation_error: best.max_rot,
-        stop,
-        limited,
-    };
-    Ok((report, p, at))
+    Ok(s.answer(pose, &best, (iterations, used), stop))
+}
+
+impl BalancedStack<'_> {
+    /// One Levenberg-Marquardt step from the state evaluated as `ev`: kept when it does not
+    /// raise the cost (the damping eased when it lowers it), undone with the damping raised
+    /// when it does; `ev` becomes the state's. Returns the step's size (`None`: no step).
+    fn lm_step(&mut self, ev: &mut StackEval) -> Option<f64> {
+        self.p.save_prev();
+        let moved = self.advance(ev.cost);
+        if moved.is_some() {
+            self.p.forward();
+            let next = self.evaluate();
+            if next.cost > ev.cost {
+                self.mu = (self.mu * MU_UP).min(MU_MAX);
+                self.p.restore_prev();
+                self.p.forward();
+                *ev = self.evaluate();
+            } else {
+                if next.cost < ev.cost {
+                    self.mu = (self.mu * MU_DOWN).max(STACKED_MU.min);
+                }
+                *ev = next;
+            }
+        }
+        moved
+    }
+
+    /// The answer of a solve whose best state was `best`, after `(iterations, restarts)`,
+    /// stopped for `stop`: that state written to `pose`, its frames in the problem, the
+    /// balance's state and the report.
+    fn answer(
+        mut self,
+        pose: &mut Pose,
+        best: &StackEval,
+        (iterations, restarts): (usize, usize),
+        stop: StopReason,
+    ) -> (IkReport, IkProblem, BalanceAt) {
+        // The last forward pass is the best state's when nothing came after it (a solve that
+        // met its tasks on its last step, the usual case): its frames are the answer's.
+        let at_best = self.p.at_best();
+        self.p.restore_best();
+        self.p.store(pose);
+        if !at_best {
+            self.p.forward();
+        }
+        let at = self.balance_at();
+        let (p, limited) = self.finish(best.converged);
+        let report = IkReport {
+            converged: best.converged,
+            iterations,
+            restarts,
+            position_error: best.max_pos,
+            orientation_error: best.max_rot,
+            stop,
+            limited,
+        };
+        (report, p, at)
+    }
 }
 
 #[cfg(test)]
