@@ -30,6 +30,13 @@ fn humanoid() -> Skeleton {
 /// Solves the FK targets of a random in-limit pose drawn from `seed`; returns the largest
 /// position and orientation errors.
 fn solve_random(s: &Skeleton, seed: u64) -> (f64, f64) {
+    let (pos, rot, _) = solve_random_diag(s, seed);
+    (pos, rot)
+}
+
+/// [`solve_random`], with what a miss needs to be understood: the tasks missed (name, m,
+/// rad), the joints on a limit, and the root's distance from the truth's.
+fn solve_random_diag(s: &Skeleton, seed: u64) -> (f64, f64, String) {
     let mut rng = Rng(seed);
     let truth = random_pose(s, &mut rng);
     let world = WorldTransforms::compute(s, &truth);
@@ -63,7 +70,33 @@ fn solve_random(s: &Skeleton, seed: u64) -> (f64, f64) {
     }
     // The report says what was measured here.
     assert_eq!(report.converged, report.tasks.iter().all(|t| t.met));
-    (pos, rot)
+    let mut diag = String::new();
+    for (t, o) in ["l_sole", "r_sole", "l_hand", "r_hand"]
+        .iter()
+        .zip(&report.tasks)
+    {
+        if !o.met {
+            diag += &format!(
+                " {t}:{:.1e}m/{:.1e}rad",
+                o.position_error.unwrap_or(0.0),
+                o.angle_error.unwrap_or(0.0)
+            );
+        }
+    }
+    let on: Vec<String> = pose
+        .limit_violations(s, -1e-6)
+        .iter()
+        .map(|v| format!("{}[{}]", s.joint(v.joint).name(), v.coord))
+        .collect();
+    let root = s.joint_ids().next().unwrap();
+    let dr = (got.joint(root).translation - world.joint(root).translation).length();
+    diag += &format!(
+        " | on limit: {} | root off {dr:.3} m | iters {} restarts {}",
+        on.join(" "),
+        report.iterations,
+        report.restarts
+    );
+    (pos, rot, diag)
 }
 
 proptest! {
@@ -78,21 +111,26 @@ proptest! {
     }
 
     /// The acceptance of issue #19, not met yet: the solver (its stacked damped
-    /// least-squares try, then the task-priority iteration, then the analytic limb re-seeds
-    /// after a miss, `src/ik/priority/reseed.rs`, each refinement capped so that every pole
-    /// gets its turn) meets 985 of 1000 of these (960 before the re-seeds, 981 without the
-    /// cap)
-    /// (seeds `i * 0x9E3779B97F4A7C15 ^ 0x1234`, i < 1000, measured once by a loop over
-    /// `solve_random`) within its 200 iterations; on the bench (ik-bench) 100 % of the
-    /// reachable cases of `humanoid_4goals` and of `humanoid_balance`. The rest end in a local minimum
-    /// against the limits, inside them (e.g. seed 16311569578696006201 stops 2.1e-2 m
-    /// short, seed 12984885827721329935 1.1 m). Tried without gain: restarting near the
-    /// stuck pose (each coordinate a fraction 0.1-0.8 of the way towards a random in-limit
-    /// pose, instead of a fresh random one) gives 95.3-99.0 % / 92.1-95.3 % on the bench,
-    /// within the spread of the restart sequence itself; stall counts 4/12 and step caps
-    /// 0.2/0.4 rad are no better; a Liégeois null-space pull toward the start or rest pose
-    /// in the stacked try (gain 0.02-0.2) drops `humanoid_4goals` to 77-88 %; after a failed
-    /// one-level balance phase, starting the task-priority iteration from the stacked
+    /// least-squares try, then the task-priority iteration, then after a miss the analytic
+    /// limb re-seeds and the trunk re-seeds, `src/ik/priority/reseed.rs`, each refinement
+    /// capped so that every pole and trunk sample gets its turn, within one more budget of
+    /// its own) meets 997 of 1000 of these (seeds `i * 0x9E3779B97F4A7C15 ^ 0x1234`,
+    /// i < 1000; 998 of i in 1000..2000; `humanoid_seed_sweep` below prints each miss):
+    /// 960 before the limb re-seeds, 985 with them (990 on the second set), 992 with the
+    /// trunk re-seeds and 100 more iterations. On the bench (ik-bench) 100 % of the
+    /// reachable cases of `humanoid_4goals` and of `humanoid_balance`. The misses left are
+    /// hands 8e-3 to 0.1 m short with the chest, upper chest and clavicles on their stops
+    /// (e.g. seed 14220159662641842292, i = 320: the left hand 9.9e-2 m short), and the root
+    /// is where the truth has it (the humanoid's root is fixed). Tried without gain:
+    /// restarting near the stuck pose (each coordinate a fraction 0.1-0.8 of the way towards
+    /// a random in-limit pose, instead of a fresh random one) gives 95.3-99.0 % / 92.1-95.3 %
+    /// on the bench, within the spread of the restart sequence itself; stall counts 4/12 and
+    /// step caps 0.2/0.4 rad are no better; a Liégeois null-space pull toward the start or
+    /// rest pose in the stacked try (gain 0.02-0.2) drops `humanoid_4goals` to 77-88 %;
+    /// fewer random restarts in the stacked try (2 or 5 of 10) to leave the trunk re-seeds
+    /// more budget: 993 / 994; trunk refinements of 8, 25, 30 or 60 iterations instead of
+    /// 15: 995 or less; 1, 16 or 64 reach-checked trunk draws: 996, 997, 997. After a
+    /// failed one-level balance phase, starting the task-priority iteration from the stacked
     /// answer instead of the start gains one case of 190. In `humanoid_balance` the stacked
     /// try meets every task but not the balance in about 60 % of the cases, and the
     /// one-level phase that follows (3-4 iterations) is what makes its median slower than
@@ -100,12 +138,47 @@ proptest! {
     /// or two clamping passes, or another first damping do not shorten it. Run with
     /// `cargo test --test ik_whole_body -- --ignored`.
     #[test]
-    #[ignore = "issue #19 acceptance not met yet: 98.5 % of 1000 seeds are solved"]
+    #[ignore = "issue #19 acceptance not met yet: 99.7 % of 1000 seeds are solved"]
     fn humanoid_fk_targets_of_in_limit_poses_are_solved_inside_the_limits(seed in any::<u64>()) {
         let s = humanoid();
         let (pos, rot) = solve_random(&s, seed);
         prop_assert!(pos < 1e-4 && rot < 1e-3, "seed {seed}: {pos:e} m, {rot:e} rad");
     }
+}
+
+/// The 1000-seed sweeps of the property above (`i * 0x9E3779B97F4A7C15 ^ 0x1234` for `i` in
+/// `KINEMA_SEEDS_FROM..KINEMA_SEEDS_TO`, default 0..1000), printing each miss: the tasks
+/// missed and by how much, the joints on a limit, the root's distance from the truth's, the
+/// iterations and restarts (`KINEMA_SWEEP_ALL` prints the solved seeds too). Held to the
+/// acceptance's 99.9 %: not met yet (997 of i < 1000, 998 of 1000..2000), hence ignored;
+/// run it in release (`cargo test --release --test ik_whole_body humanoid_seed_sweep --
+/// --ignored --nocapture`, one second).
+#[test]
+#[ignore = "issue #19 acceptance not met yet: 997 and 998 of 1000 seeds are solved"]
+fn humanoid_seed_sweep() {
+    let s = humanoid();
+    let env = |k: &str, d: u64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(d)
+    };
+    let (from, to) = (env("KINEMA_SEEDS_FROM", 0), env("KINEMA_SEEDS_TO", 1000));
+    let mut solved = 0;
+    for i in from..to {
+        let seed = i.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ 0x1234;
+        let (pos, rot, diag) = solve_random_diag(&s, seed);
+        if pos < 1e-4 && rot < 1e-3 {
+            solved += 1;
+            if std::env::var("KINEMA_SWEEP_ALL").is_ok() {
+                println!("ok i={i}:{diag}");
+            }
+        } else {
+            println!("miss i={i} seed={seed}:{diag}");
+        }
+    }
+    println!("solved {solved} of {}", to - from);
+    assert!(solved * 1000 >= 999 * (to - from), "{solved}");
 }
 
 /// On `benches/data/ik_whole_body.json`, judged by the file's own FK: every answer inside

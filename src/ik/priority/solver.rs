@@ -37,7 +37,9 @@ use nalgebra::{DMatrix, DVector};
 
 use super::balance_rows::{BalanceAt, anchor_goals, balanced_solve, com_of, support_gap};
 use super::report::{BalanceOutcome, PriorityReport, TaskOutcome};
-use super::reseed::{POLES, limb_root, reseed_limb};
+use super::reseed::{
+    POLES, draw_trunk, limb_reach, limb_root, reseed_limb, reseed_trunk, trunk_of,
+};
 use super::stacked::{stacked_goals, stacked_solve};
 use super::task::{IkTask, TaskTarget};
 use crate::ik::balance::BalanceTask;
@@ -52,7 +54,9 @@ use crate::skeleton::{JointId, Skeleton};
 /// The task-priority solver (see the module docs for the method and its sources).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PrioritySolver {
-    /// Iteration budget, rejected trial steps included (default 200).
+    /// Iteration budget, rejected trial steps included (default 200). After a miss, the
+    /// analytic re-seeds (`reseed.rs`) get what is left of it and one more budget of this
+    /// size, so a solve that misses reports up to twice this many iterations.
     pub max_iterations: usize,
     /// Smallest damping, relative to the problem's length scale (default 1e-3).
     pub damping: f64,
@@ -105,6 +109,46 @@ struct LoopOut {
     iterations: usize,
     restarts: usize,
     limited: bool,
+}
+
+/// The best answer of the re-seeds so far ([`PrioritySolver::reseeded`]): its states and
+/// level costs, the levels' noise floors, and the iterations the refinements used.
+struct Kept {
+    best: States,
+    costs: Vec<f64>,
+    eps: Vec<Noise>,
+    used: usize,
+}
+
+impl Kept {
+    /// Refines the re-seed `trial` by the stacked solve of `goals` within [`POLE_ITERATIONS`]
+    /// (and `left.0`), seeded by `left.1`; `pose` and the best states become its answer when
+    /// it meets every task or is strictly better by level.
+    ///
+    /// # Errors
+    /// As the stacked solve's.
+    fn refine(
+        &mut self,
+        skeleton: &Skeleton,
+        pose: &mut Pose,
+        mut trial: Pose,
+        goals: &[IkGoal],
+        setup: &Setup<'_>,
+        left: (usize, u64),
+    ) -> Result<(), IkError> {
+        let budget = (left.0.min(POLE_ITERATIONS), 0, left.1);
+        let (r, sp, at) = stacked_or_balanced(skeleton, &mut trial, goals, setup.balance, budget)?;
+        // At least one per refinement, so that a re-seed loop always ends.
+        self.used += r.iterations.max(1);
+        let next = measure_stacked(&sp, setup, at);
+        let new = level_costs(setup, &next);
+        if all_met(setup, &next) || better(&self.costs, &new, &self.eps, true) {
+            *pose = trial;
+            self.best = next;
+            self.costs = new;
+        }
+        Ok(())
+    }
 }
 
 /// Errors of one task, from the last forward pass.
@@ -282,7 +326,14 @@ impl PrioritySolver {
         p.store(pose);
         let (states, reseed_iterations) = match &plain {
             Some(g) if !all_met(&setup, &states) => {
-                let left = self.max_iterations.saturating_sub(used.0 + iterations);
+                // The re-seeds run only after a miss, with what is left of the budget and
+                // one more budget of their own: on the 1000 seeds of the whole-body
+                // property (`tests/ik_whole_body.rs`) the trunk re-seeds solved 985 with
+                // what is left alone (the poles spend it), 992 with 100 more iterations,
+                // 996-997 with 200, 997 with 400; the reachable bench cases are met before
+                // the re-seeds and do not change.
+                let left =
+                    self.max_iterations.saturating_sub(used.0 + iterations) + self.max_iterations;
                 self.reseeded(skeleton, pose, g, (&p, &setup, states), left)?
             }
             _ => (states, 0),
@@ -297,11 +348,13 @@ impl PrioritySolver {
     }
 
     /// After a miss: the analytic limb re-seeds of the missed limb tasks (`reseed.rs`), one
-    /// per pole of [`POLES`], each refined by the stacked solve of `goals` within [`POLE_ITERATIONS`] (with the
-    /// balance row when there is one); `pose` and the states become a refined answer only
-    /// when it meets every task or is lexicographically better by level ([`better`],
-    /// strict), so the priorities hold and the answer is never worse. Returns the states of
-    /// the answer kept and the iterations the refinements used.
+    /// per pole of [`POLES`], then the trunk re-seeds (the limbs' common trunk at rest, then
+    /// at samples of its limits chosen by reach, [`draw_trunk`], with every limb it carries
+    /// re-seeded, the poles in turn), each refined by the stacked solve of `goals` within
+    /// [`POLE_ITERATIONS`] (with the balance row when there is one); `pose` and the states
+    /// become a refined answer only when it meets every task or is lexicographically better
+    /// by level ([`better`], strict), so the priorities hold and the answer is never worse.
+    /// Returns the states of the answer kept and the iterations the refinements used.
     ///
     /// # Errors
     /// As the stacked solve's (invalid input, already checked by the first solve).
@@ -317,11 +370,15 @@ impl PrioritySolver {
             .filter(|&i| !outcome(&setup.tasks[i], &states.tasks[i]).met)
             .filter_map(|i| limb_root(p, i).map(|j| (i, j)))
             .collect();
-        let eps = level_noise(setup);
-        let (mut best, mut costs, mut used) = (states, None, 0);
+        let mut keep = Kept {
+            eps: level_noise(setup),
+            costs: level_costs(setup, &states),
+            best: states,
+            used: 0,
+        };
         let seed = pose.clone();
         for (k, &pole) in POLES.iter().enumerate() {
-            if limbs.is_empty() || all_met(setup, &best) || used >= budget {
+            if limbs.is_empty() || all_met(setup, &keep.best) || keep.used >= budget {
                 break;
             }
             let mut trial = seed.clone();
@@ -332,24 +389,40 @@ impl PrioritySolver {
             if !moved {
                 break;
             }
-            let left = (
-                (budget - used).min(POLE_ITERATIONS),
-                0,
-                self.seed ^ (k as u64 + 1),
-            );
-            let (r, sp, at) =
-                stacked_or_balanced(skeleton, &mut trial, goals, setup.balance, left)?;
-            used += r.iterations;
-            let next = measure_stacked(&sp, setup, at);
-            let old = costs.get_or_insert_with(|| level_costs(setup, &best));
-            let new = level_costs(setup, &next);
-            if all_met(setup, &next) || better(old, &new, &eps, true) {
-                *pose = trial;
-                best = next;
-                *old = new;
-            }
+            let left = (budget - keep.used, self.seed ^ (k as u64 + 1));
+            keep.refine(skeleton, pose, trial, goals, setup, left)?;
         }
-        Ok((best, used))
+        // The trunk re-seeds: a limb re-seed holds the trunk, and a trunk on its stops can
+        // hold every limb out of reach at once.
+        let uppers: Vec<JointId> = limbs.iter().map(|&(_, u)| u).collect();
+        let trunk = trunk_of(p, &uppers);
+        let carried: Vec<(usize, JointId, f64)> = (0..setup.tasks.len())
+            .filter_map(|i| limb_root(p, i).map(|j| (i, j, limb_reach(p, i, j))))
+            .filter(|&(i, _, _)| trunk.iter().any(|&k| p.moves_goal(k, i)))
+            .collect();
+        let mut rng = SplitMix64::new(self.seed ^ 0x7A0C);
+        let mut k = 0;
+        while !trunk.is_empty() && !all_met(setup, &keep.best) && keep.used < budget {
+            let mut trial = seed.clone();
+            if k == 0 {
+                reseed_trunk(skeleton, &mut trial, p, &trunk, None);
+            } else {
+                trial = draw_trunk(skeleton, &seed, p, (&trunk, &carried), &mut rng);
+            }
+            for &(i, upper, _) in &carried {
+                reseed_limb(
+                    skeleton,
+                    &mut trial,
+                    &setup.tasks[i],
+                    upper,
+                    POLES[k % POLES.len()],
+                );
+            }
+            k += 1;
+            let left = (budget - keep.used, self.seed ^ (k as u64 + 0x100));
+            keep.refine(skeleton, pose, trial, goals, setup, left)?;
+        }
+        Ok((keep.best, keep.used))
     }
 
     /// The damped task-priority iteration (module docs) on `p` from its loaded state, within
