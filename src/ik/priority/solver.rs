@@ -54,9 +54,20 @@ use crate::skeleton::{JointId, Skeleton};
 /// The task-priority solver (see the module docs for the method and its sources).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PrioritySolver {
-    /// Iteration budget, rejected trial steps included (default 200). After a miss, the
-    /// analytic re-seeds (`reseed.rs`) get what is left of it and one more budget of this
-    /// size, so a solve that misses reports up to twice this many iterations.
+    /// Iteration budget of the whole solve, rejected trial steps and every phase included
+    /// (the stacked try, the task-priority iteration and the re-seeds after a miss): the
+    /// reported `iterations` never exceed it. Default 400: the first two phases keep the
+    /// shares they have under 200 ([`STACKED_ITERATIONS`], [`reseed_reserve`]) and the
+    /// re-seeds get the rest, which they need to meet the whole-body property of issue #19
+    /// (`tests/ik_whole_body.rs`, seeds `i * 0x9E3779B97F4A7C15 ^ 0x1234`): a budget of 200
+    /// met 985 of i < 1000 and 990 of 1000..2000; 300 (a re-seed reserve of 75) 988 and 993;
+    /// 400 999 and 999; 500 (a reserve of 300) 999 and 999. Only a solve that still misses
+    /// after the stacked try and the task-priority iteration spends more than 200; an
+    /// unreachable target spends all of it: on the 10 unreachable cases of each humanoid set
+    /// of `benches/data/ik_whole_body.json` (release, median of 3 solves) 12.6 ms
+    /// (`humanoid_4goals`) and 14.9 ms (`humanoid_balance`) per case with 400, 4.6 and
+    /// 8.6 ms with 200. The bench (`kinema ik-bench`) sets its own budget per case file
+    /// (200 in `benches/data`), under which every phase is as before.
     pub max_iterations: usize,
     /// Smallest damping, relative to the problem's length scale (default 1e-3).
     pub damping: f64,
@@ -73,7 +84,7 @@ pub struct PrioritySolver {
 impl Default for PrioritySolver {
     fn default() -> Self {
         Self {
-            max_iterations: 200,
+            max_iterations: 400,
             damping: 1e-3,
             max_step: 0.2,
             restarts: 10,
@@ -86,8 +97,30 @@ impl Default for PrioritySolver {
 /// balance: it starts next to a solution, so a few quadratic steps do.
 const FLAT_ITERATIONS: usize = 40;
 
-/// The share of the iteration budget kept for the limb re-seeds after a miss
-/// ([`PrioritySolver::reseeded`]): `1 / RESEED_SHARE` of it, taken from the task-priority
+/// The stacked try's iteration budget: three quarters of the solve's budget, at most 150
+/// (three quarters of 200). Its random restarts rarely meet a whole-body case the first 150
+/// iterations did not (a random 60-joint pose is far from any answer), and the analytic
+/// re-seeds do: with a budget of 400 and a re-seed reserve of 100, letting the stacked try
+/// take 300 met 993 and 993 of the whole-body property's two seed sets
+/// (`tests/ik_whole_body.rs`), capping it at 150 995 and 993 (999 and 999 with the reserve
+/// of [`reseed_reserve`]).
+const STACKED_ITERATIONS: usize = 150;
+
+/// The part of a budget of `max` iterations kept for the re-seeds after a miss
+/// ([`PrioritySolver::reseeded`]), taken from the task-priority iteration's part: a quarter
+/// of the first 200 ([`RESEED_SHARE`]) and three quarters of the rest, so that a budget of
+/// 400 keeps 200 (the task-priority iteration gets at most 50 after a stacked try of 150,
+/// as under 200 without the re-seeds). Measured with a budget of 400 on the whole-body
+/// property's two seed sets (`tests/ik_whole_body.rs`): a reserve of 100 (the iteration up
+/// to 150) met 995 and 993, 150 997 and 1000, 200 999 and 999, 248 (up to 2) 994 and 998;
+/// the iteration's restarts meet a few cases the re-seeds do not, and a long one spends
+/// the re-seeds' share.
+fn reseed_reserve(max: usize) -> usize {
+    max.min(200) / RESEED_SHARE + max.saturating_sub(200) * 3 / 4
+}
+
+/// The share of the first 200 iterations of the budget kept for the limb re-seeds after a
+/// miss ([`reseed_reserve`]): `1 / RESEED_SHARE` of it, taken from the task-priority
 /// iteration's part. Measured on `benches/data/ik_whole_body.json` (`kinema ik-bench`,
 /// reachable cases met of 190): share 1/10 gave 190 (`humanoid_4goals`) and 189
 /// (`humanoid_balance`), 1/5 190 and 189, 1/4 190 and 190; without re-seeds 189 and 189.
@@ -100,7 +133,8 @@ const RESEED_SHARE: usize = 4;
 /// poles would never be tried. Measured on the 1000 seeds of the whole-body property
 /// (`tests/ik_whole_body.rs`): solved 981 (no cap: the first pole took all 50 iterations in
 /// the 19 misses), 985 with a cap of 15 or 10, 984 with 7; `benches/data/ik_whole_body.json`
-/// stays at 100 % on every set.
+/// stays at 100 % on every set. With the default budget of 400, on both seed sets
+/// (i < 1000 and 1000..2000): 999 and 999 with a cap of 12 or 15, 998 and 999 with 20.
 const POLE_ITERATIONS: usize = 15;
 
 /// What one run of [`PrioritySolver::iterate`] reached.
@@ -266,10 +300,12 @@ impl PrioritySolver {
         };
         // The stacked first try (`stacked.rs`): one damped least-squares problem over every
         // row; kept only when it meets every task (and the balance). Three quarters of the
-        // budget (restarts from a local minimum need it); the rest is the task-priority
-        // iteration's when the goals conflict.
+        // budget (restarts from a local minimum need it), at most [`STACKED_ITERATIONS`];
+        // the rest is the task-priority iteration's and the re-seeds' when it misses.
         let budget = (
-            (3 * self.max_iterations).div_ceil(4),
+            (3 * self.max_iterations)
+                .div_ceil(4)
+                .min(STACKED_ITERATIONS),
             self.restarts,
             self.seed,
         );
@@ -313,9 +349,9 @@ impl PrioritySolver {
             p.load(pose)?;
         }
         // The whole budget counts every phase's iterations; the re-seeds after a miss keep
-        // [`RESEED_SHARE`] of it.
+        // [`reseed_reserve`] of it.
         let reserve = if plain.is_some() {
-            self.max_iterations / RESEED_SHARE
+            reseed_reserve(self.max_iterations)
         } else {
             0
         };
@@ -326,14 +362,10 @@ impl PrioritySolver {
         p.store(pose);
         let (states, reseed_iterations) = match &plain {
             Some(g) if !all_met(&setup, &states) => {
-                // The re-seeds run only after a miss, with what is left of the budget and
-                // one more budget of their own: on the 1000 seeds of the whole-body
-                // property (`tests/ik_whole_body.rs`) the trunk re-seeds solved 985 with
-                // what is left alone (the poles spend it), 992 with 100 more iterations,
-                // 996-997 with 200, 997 with 400; the reachable bench cases are met before
-                // the re-seeds and do not change.
-                let left =
-                    self.max_iterations.saturating_sub(used.0 + iterations) + self.max_iterations;
+                // The re-seeds run only after a miss, with what is left of the budget (at
+                // least [`reseed_reserve`]); the reachable bench cases are met before the
+                // re-seeds and do not change.
+                let left = self.max_iterations.saturating_sub(used.0 + iterations);
                 self.reseeded(skeleton, pose, g, (&p, &setup, states), left)?
             }
             _ => (states, 0),
