@@ -182,7 +182,8 @@ fn humanoid_fk_targets_of_in_limit_poses_are_solved_inside_the_limits() {
 /// to 99.9 %. Prints each miss: the tasks missed and by how much, the joints on a limit,
 /// the root's distance from the truth's, the iterations and restarts (`KINEMA_SWEEP_ALL`
 /// prints the solved seeds too). Run it in release (`cargo test --release --test
-/// ik_whole_body humanoid_seed_sweep -- --ignored --nocapture`, about two seconds).
+/// ik_whole_body humanoid_seed_sweep -- --ignored --nocapture`, about two seconds; 48 s in
+/// a debug build).
 #[test]
 #[ignore = "2000 whole-body solves: run with `cargo test --release --test ik_whole_body -- --ignored`"]
 fn humanoid_seed_sweep() {

@@ -1160,6 +1160,24 @@ mod tests {
     }
 
     #[test]
+    fn the_phases_fit_in_the_budget_and_keep_their_shares_under_200() {
+        for max in 0..=1000usize {
+            let stacked = (3 * max).div_ceil(4).min(STACKED_ITERATIONS);
+            assert!(stacked + reseed_reserve(max) <= max, "{max}");
+            if max <= 200 {
+                assert_eq!(reseed_reserve(max), max / RESEED_SHARE, "{max}");
+                assert_eq!(stacked, (3 * max).div_ceil(4), "{max}");
+            }
+        }
+        // The default keeps 200 for the re-seeds: at most 50 for the task-priority iteration
+        // after a stacked try that spends its 150.
+        assert_eq!(
+            reseed_reserve(PrioritySolver::default().max_iterations),
+            200
+        );
+    }
+
+    #[test]
     fn steps_are_judged_level_by_level() {
         let e = || Noise {
             noise: 1e-12,
