@@ -11,9 +11,7 @@
 //! pseudo-inverse `J⁺ = Jᵀ (J Jᵀ + λ² I)⁻¹` (Liégeois 1977).
 
 use super::iterate::{Iterations, StepRule, run};
-use super::linalg::{
-    cholesky_solve, damped_normal_solve, damped_solve_fixed, j_times, jt_times, normal_matrix,
-};
+use super::linalg::{cholesky_solve, damped_normal_solve, damped_solve_fixed, j_times, jt_times};
 use super::problem::{Eval, IkProblem};
 use super::{IkError, IkReport, IkSolver};
 use crate::math::rotvec_log;
@@ -242,18 +240,9 @@ fn general_solve(p: &mut IkProblem, m: usize, lambda2: f64, l2: f64) -> bool {
     let solved = damped_normal_solve(
         m,
         (lambda2, Some(lambda2 + 1e-10 * l2)),
-        |mat, delta| {
-            // By the goals' row groups, the upper triangle the factor reads (bit for bit
-            // the plain product's, `row_groups.rs`); an active-set re-solve sums again only
-            // the pairs of groups its newly locked columns meet, and factors again only the
-            // rows from the first of them.
-            groups
-                .and_then(|g| cache.normal_upper_from(g, jac, m, mat, (false, delta)))
-                .unwrap_or_else(|| {
-                    normal_matrix(jac, m, None, mat);
-                    0
-                })
-        },
+        // By the goals' row groups, the upper triangle the factor reads (bit for bit the
+        // plain product's, `row_groups.rs`).
+        |mat, delta| cache.fill_normal(groups, (jac, m), mat, (false, delta)),
         &mut p.mat,
         &p.err,
         &mut p.y,

@@ -476,6 +476,27 @@ impl NormalCache {
         self.pending = Some(delta.to_bits());
         Some(from)
     }
+
+    /// [`damped_normal_solve`](super::linalg::damped_normal_solve)'s `fill` for the
+    /// Jacobian `jac` of `m` rows (`bordered`: its last row the balance's dense one), damped
+    /// by `delta`: by `groups` when there are any and they take the stack (an active-set
+    /// re-solve sums again only the pairs its changed columns meet and factors again only
+    /// the rows from the first of them), else the plain product. Returns the first row
+    /// written.
+    pub(crate) fn fill_normal(
+        &mut self,
+        groups: Option<&RowGroups>,
+        (jac, m): (&[f64], usize),
+        mat: &mut [f64],
+        (bordered, delta): (bool, f64),
+    ) -> usize {
+        groups
+            .and_then(|g| self.normal_upper_from(g, jac, m, mat, (bordered, delta)))
+            .unwrap_or_else(|| {
+                super::linalg::normal_matrix(jac, m, None, mat);
+                0
+            })
+    }
 }
 
 fn to_u32(i: usize) -> u32 {

@@ -27,7 +27,7 @@ use glam::{DVec2, DVec3};
 use super::stacked::STACKED_MU;
 use crate::ik::balance::{BalanceTask, SegmentMass, Support, support};
 use crate::ik::iterate::{lock_outward, randomize};
-use crate::ik::linalg::{damped_normal_solve, jt_times, normal_matrix};
+use crate::ik::linalg::{damped_normal_solve, jt_times};
 use crate::ik::problem::IkProblem;
 use crate::ik::rng::SplitMix64;
 use crate::ik::row_groups::{RowGroups, dof_bits};
@@ -472,16 +472,7 @@ impl<'a> BalancedStack<'a> {
         let solved = damped_normal_solve(
             m,
             (lambda2 + 1e-12 * l2, None),
-            |mat, delta| {
-                // An active-set re-solve sums again only the pairs its changed columns meet
-                // and factors again only the rows from the first of them.
-                cache
-                    .normal_upper_from(groups, jac, m, mat, (true, delta))
-                    .unwrap_or_else(|| {
-                        normal_matrix(jac, m, None, mat);
-                        0
-                    })
-            },
+            |mat, delta| cache.fill_normal(Some(groups), (jac, m), mat, (true, delta)),
             &mut p.mat,
             &p.err,
             &mut p.y,
