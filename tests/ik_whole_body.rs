@@ -30,13 +30,14 @@ fn humanoid() -> Skeleton {
 /// Solves the FK targets of a random in-limit pose drawn from `seed`; returns the largest
 /// position and orientation errors.
 fn solve_random(s: &Skeleton, seed: u64) -> (f64, f64) {
-    let (pos, rot, _) = solve_random_diag(s, seed);
+    let (pos, rot, _) = solve_random_diag(s, seed, &PrioritySolver::default());
     (pos, rot)
 }
 
 /// [`solve_random`], with what a miss needs to be understood: the tasks missed (name, m,
-/// rad), the joints on a limit, and the root's distance from the truth's.
-fn solve_random_diag(s: &Skeleton, seed: u64) -> (f64, f64, String) {
+/// rad), the joints on a limit, and the root's distance from the truth's; solved by
+/// `solver`.
+fn solve_random_diag(s: &Skeleton, seed: u64, solver: &PrioritySolver) -> (f64, f64, String) {
     let mut rng = Rng(seed);
     let truth = random_pose(s, &mut rng);
     let world = WorldTransforms::compute(s, &truth);
@@ -50,7 +51,6 @@ fn solve_random_diag(s: &Skeleton, seed: u64) -> (f64, f64, String) {
         .collect();
     let mut pose = Pose::rest(s);
     pose.clamp_to_limits(s);
-    let solver = PrioritySolver::default();
     let report = solver.solve(s, &mut pose, &tasks).unwrap();
     // The budget is the solver's own: every phase, the re-seeds included, counts in it.
     assert!(
@@ -123,11 +123,11 @@ fn sweep_seed(i: u64) -> u64 {
 
 /// Solves the cases `range` of the sweep; prints each miss (and, with `KINEMA_SWEEP_ALL`,
 /// each solved case) with [`solve_random_diag`]'s diagnosis; returns how many were solved.
-fn sweep(s: &Skeleton, range: std::ops::Range<u64>) -> usize {
+fn sweep(s: &Skeleton, range: std::ops::Range<u64>, solver: &PrioritySolver) -> usize {
     let mut solved = 0;
     for i in range {
         let seed = sweep_seed(i);
-        let (pos, rot, diag) = solve_random_diag(s, seed);
+        let (pos, rot, diag) = solve_random_diag(s, seed, solver);
         if pos < 1e-4 && rot < 1e-3 {
             solved += 1;
             if std::env::var("KINEMA_SWEEP_ALL").is_ok() {
@@ -146,12 +146,13 @@ fn sweep(s: &Skeleton, range: std::ops::Range<u64>) -> usize {
 /// `src/ik/priority/reseed.rs`, each refinement capped so that every pole and trunk sample
 /// gets its turn), every phase within the solver's own budget of 400 iterations (asserted
 /// in `solve_random_diag`). Measured on the seeds `i * 0x9E3779B97F4A7C15 ^ 0x1234`: 999 of
-/// i < 1000 and 999 of i in 1000..2000 (`humanoid_seed_sweep` below; the misses are
-/// i = 270, both hands 8e-2 and 9.6e-2 m short, and i = 1843, both hands 1.4e-3 and
-/// 2.1e-3 m short, each with the upper chest and clavicles on their stops and the budget
-/// spent). Within a budget of 200 the same solver meets 985 and 990 (the re-seeds get 50
-/// iterations, which the limb poles spend before the trunk re-seeds run), 300 988 and 993;
-/// before the re-seeds 960. This test runs every 20th seed of both sets (100 solves, a
+/// i < 1000, 999 of i in 1000..2000 and 999 of 2000..3000 (`humanoid_seed_sweep` below; the
+/// misses are i = 270, both hands 8e-2 and 9.6e-2 m short, i = 1843, both hands 1.4e-3 and
+/// 2.1e-3 m short, and i = 2007, the hands 9.3e-2 and 2.1e-2 m short, each with the upper
+/// chest or the spine and the clavicles on their stops and the budget spent). Within a
+/// budget of 200 the same solver meets 985, 990 and 986 (the re-seeds get 50 iterations,
+/// which the limb poles spend before the trunk re-seeds run), 300 988 and 993; before the
+/// re-seeds 960. This test runs every 20th seed of both sets (100 solves, a
 /// deterministic list, not proptest's random seeds: at 99.9 % a random 64-case run would
 /// fail one run in sixteen). Tried without gain, within 200 iterations: the trunk re-seeds
 /// before the limb poles when a trunk joint is on its stop (981 / 987); skipping the
@@ -169,7 +170,7 @@ fn humanoid_fk_targets_of_in_limit_poses_are_solved_inside_the_limits() {
     let s = humanoid();
     for i in (0..2000).step_by(20) {
         let seed = sweep_seed(i);
-        let (pos, rot, diag) = solve_random_diag(&s, seed);
+        let (pos, rot, diag) = solve_random_diag(&s, seed, &PrioritySolver::default());
         assert!(
             pos < 1e-4 && rot < 1e-3,
             "i={i} seed {seed}: {pos:e} m, {rot:e} rad;{diag}"
@@ -177,28 +178,38 @@ fn humanoid_fk_targets_of_in_limit_poses_are_solved_inside_the_limits() {
     }
 }
 
-/// The two 1000-seed sweeps of the property above (`i < 1000` and `1000..2000`), held to
-/// 99.9 % and 99.8 %; `KINEMA_SEEDS_FROM` / `KINEMA_SEEDS_TO` run one range instead, held
-/// to 99.9 %. Prints each miss: the tasks missed and by how much, the joints on a limit,
+/// The three 1000-seed sweeps of the property above (`i < 1000`, `1000..2000` and
+/// `2000..3000`, the third one unseen by the tuning of the solver's budget shares), held to
+/// 99.9 %, 99.8 % and 99.8 %; `KINEMA_SEEDS_FROM` / `KINEMA_SEEDS_TO` run one range
+/// instead, held to 99.9 %, and `KINEMA_SWEEP_BUDGET` sets the solver's `max_iterations`
+/// (default 400) to measure another budget. Prints each miss: the tasks missed and by how much, the joints on a limit,
 /// the root's distance from the truth's, the iterations and restarts (`KINEMA_SWEEP_ALL`
 /// prints the solved seeds too). Run it in release (`cargo test --release --test
-/// ik_whole_body humanoid_seed_sweep -- --ignored --nocapture`, about two seconds; 48 s in
-/// a debug build).
+/// ik_whole_body humanoid_seed_sweep -- --ignored --nocapture`, about two seconds; a debug
+/// build took 48 s for the first two sets).
 #[test]
-#[ignore = "2000 whole-body solves: run with `cargo test --release --test ik_whole_body -- --ignored`"]
+#[ignore = "3000 whole-body solves: run with `cargo test --release --test ik_whole_body -- --ignored`"]
 fn humanoid_seed_sweep() {
     let s = humanoid();
     let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<u64>().ok());
+    let mut solver = PrioritySolver::default();
+    if let Some(budget) = env("KINEMA_SWEEP_BUDGET") {
+        solver.max_iterations = usize::try_from(budget).unwrap();
+    }
     if let (Some(from), Some(to)) = (env("KINEMA_SEEDS_FROM"), env("KINEMA_SEEDS_TO")) {
-        let solved = sweep(&s, from..to);
+        let solved = sweep(&s, from..to, &solver);
         println!("solved {solved} of {}", to - from);
         assert!(solved as u64 * 1000 >= 999 * (to - from), "{solved}");
         return;
     }
-    let first = sweep(&s, 0..1000);
-    let second = sweep(&s, 1000..2000);
-    println!("solved {first} of i < 1000, {second} of 1000..2000");
-    assert!(first >= 999 && second >= 998, "{first} {second}");
+    let first = sweep(&s, 0..1000, &solver);
+    let second = sweep(&s, 1000..2000, &solver);
+    let third = sweep(&s, 2000..3000, &solver);
+    println!("solved {first} of i < 1000, {second} of 1000..2000, {third} of 2000..3000");
+    assert!(
+        first >= 999 && second >= 998 && third >= 998,
+        "{first} {second} {third}"
+    );
 }
 
 /// On `benches/data/ik_whole_body.json`, judged by the file's own FK: every answer inside
