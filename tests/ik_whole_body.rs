@@ -142,19 +142,28 @@ fn sweep(s: &Skeleton, range: std::ops::Range<u64>, solver: &PrioritySolver) -> 
 
 /// The acceptance of issue #19: the FK targets of random in-limit poses are met by
 /// `PrioritySolver::default()` (its stacked damped least-squares try, then the task-priority
-/// iteration, then after a miss the analytic limb re-seeds and the trunk re-seeds,
-/// `src/ik/priority/reseed.rs`, each refinement capped so that every pole and trunk sample
-/// gets its turn), every phase within the solver's own budget of 400 iterations (asserted
-/// in `solve_random_diag`). Measured on the seeds `i * 0x9E3779B97F4A7C15 ^ 0x1234`: 999 of
-/// i < 1000, 999 of i in 1000..2000 and 999 of 2000..3000 (`humanoid_seed_sweep` below; the
-/// misses are i = 270, both hands 8e-2 and 9.6e-2 m short, i = 1843, both hands 1.4e-3 and
-/// 2.1e-3 m short, and i = 2007, the hands 9.3e-2 and 2.1e-2 m short, each with the upper
-/// chest or the spine and the clavicles on their stops and the budget spent). Within a
-/// budget of 200 the same solver meets 985, 990 and 986 (the re-seeds get 50 iterations,
-/// which the limb poles spend before the trunk re-seeds run), 300 988 and 993; before the
-/// re-seeds 960. This test runs every 20th seed of both sets (100 solves, a
-/// deterministic list, not proptest's random seeds: at 99.9 % a random 64-case run would
-/// fail one run in sixteen). Tried without gain, within 200 iterations: the trunk re-seeds
+/// iteration, then after a miss the geometric trunk fits, `src/ik/priority/trunk_fit.rs`,
+/// the analytic limb re-seeds and the trunk re-seeds, `src/ik/priority/reseed.rs`, each
+/// refinement capped so that every pole and trunk sample gets its turn), every phase within
+/// the solver's own budget of 400 iterations (asserted in `solve_random_diag`). Measured on
+/// the seeds `i * 0x9E3779B97F4A7C15 ^ 0x1234`: 999 of i < 1000, 1000 of i in 1000..2000
+/// and 1000 of 2000..3000 (`humanoid_seed_sweep` below; the miss is i = 296, the hands
+/// 8.9e-3 and 2.3e-2 m short with the spine and the left clavicle on their stops and the
+/// budget spent). Without the trunk fits 999, 999 and 999 (the misses i = 270, both hands
+/// 8e-2 and 9.6e-2 m short, i = 1843, 1.4e-3 and 2.1e-3 m, and i = 2007, 9.3e-2 and
+/// 2.1e-2 m, which the fits meet: the last three seeds of this test). Within a budget of
+/// 200 the solver meets 993, 996 and 998 (985, 990 and 986 without the fits: the re-seeds
+/// get 50 iterations, which the limb poles spent before the trunk re-seeds ran), 300 995,
+/// 998 and 997 (988 and 993 on the first two without them); before the re-seeds 960.
+/// Tried with the fits: the re-seeds from the better of the stacked and the task-priority
+/// answers (`wbgeo7`'s choice; alone, without the fits, 1000, 1000 and 1000 at 400 but
+/// 975, 975 and 966 at 200) 999, 1000 and 999 at 400, 991, 991 and 995 at 200; only the
+/// fits' first start from the better of the two, 999, 1000, 1000 and 995, 997, 997; the
+/// fits after the limb poles instead of before, 998, 1000, 999 and 985, 990, 986.
+/// This test runs every 20th seed of the first two sets and the three seeds the fits newly
+/// meet (103 solves, a deterministic list, not proptest's random seeds: at 99.9 % a random
+/// 64-case run would fail one run in sixteen). Tried without gain before the fits, within
+/// 200 iterations: the trunk re-seeds
 /// before the limb poles when a trunk joint is on its stop (981 / 987); skipping the
 /// task-priority iteration for the re-seeds (976 / 980); 3 or 5 stacked restarts instead
 /// of 10 for a larger reserve (984 / 983); and earlier, restarting near the stuck pose
@@ -168,7 +177,7 @@ fn sweep(s: &Skeleton, range: std::ops::Range<u64>, solver: &PrioritySolver) -> 
 #[test]
 fn humanoid_fk_targets_of_in_limit_poses_are_solved_inside_the_limits() {
     let s = humanoid();
-    for i in (0..2000).step_by(20) {
+    for i in (0..2000).step_by(20).chain([270, 1843, 2007]) {
         let seed = sweep_seed(i);
         let (pos, rot, diag) = solve_random_diag(&s, seed, &PrioritySolver::default());
         assert!(

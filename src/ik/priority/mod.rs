@@ -18,6 +18,7 @@ mod reseed;
 mod solver;
 mod stacked;
 mod task;
+mod trunk_fit;
 
 pub use report::{BalanceOutcome, PriorityReport, TaskOutcome};
 pub use solver::PrioritySolver;

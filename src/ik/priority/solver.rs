@@ -42,6 +42,7 @@ use super::reseed::{
 };
 use super::stacked::{stacked_goals, stacked_solve};
 use super::task::{IkTask, TaskTarget};
+use super::trunk_fit::fit_trunk;
 use crate::ik::balance::BalanceTask;
 use crate::ik::iterate::randomize;
 use crate::ik::problem::{IkProblem, shortest_arc};
@@ -59,9 +60,12 @@ pub struct PrioritySolver {
     /// reported `iterations` never exceed it. Default 400: the first two phases keep the
     /// shares they have under 200 ([`STACKED_ITERATIONS`], [`reseed_reserve`]) and the
     /// re-seeds get the rest, which they need to meet the whole-body property of issue #19
-    /// (`tests/ik_whole_body.rs`, seeds `i * 0x9E3779B97F4A7C15 ^ 0x1234`): a budget of 200
-    /// met 985 of i < 1000 and 990 of 1000..2000; 300 (a re-seed reserve of 75) 988 and 993;
-    /// 400 999 and 999; 500 (a reserve of 300) 999 and 999. Only a solve that still misses
+    /// (`tests/ik_whole_body.rs`, seeds `i * 0x9E3779B97F4A7C15 ^ 0x1234`, sets i < 1000,
+    /// 1000..2000 and 2000..3000): with the geometric trunk fits ([`PrioritySolver::fitted`])
+    /// a budget of 200 met 993, 996 and 998, 300 995, 998 and 997, 400 999, 1000 and 1000;
+    /// without them 985, 990 and 986 with 200, 988 and 993 (first two sets) with 300 (a
+    /// re-seed reserve of 75), 999, 999 and 999 with 400, 999 and 999 with 500 (a reserve
+    /// of 300). Only a solve that still misses
     /// after the stacked try and the task-priority iteration spends more than 200; an
     /// unreachable target spends all of it: on the 10 unreachable cases of each humanoid set
     /// of `benches/data/ik_whole_body.json` (release, median of 3 solves) 12.6 ms
@@ -136,6 +140,21 @@ const RESEED_SHARE: usize = 4;
 /// stays at 100 % on every set. With the default budget of 400, on both seed sets
 /// (i < 1000 and 1000..2000): 999 and 999 with a cap of 12 or 15, 998 and 999 with 20.
 const POLE_ITERATIONS: usize = 15;
+
+/// Starts of the geometric trunk re-seed ([`fit_trunk`]): the stuck answer, the trunk at
+/// rest, then reach-checked uniform samples of the trunk's limits ([`draw_trunk`]). On the
+/// misses the first two mostly end in the stuck answer's own basin; the samples are what
+/// find the exact fits (one in about eight), hence several within the budget.
+const FIT_STARTS: usize = 8;
+
+/// The largest residual (metres, `trunk_fit.rs`) of a geometric re-seed worth refining.
+const FIT_REFINE: f64 = 0.01;
+
+/// Levenberg-Marquardt iterations of one geometric trunk re-seed ([`fit_trunk`]), each
+/// counted as one iteration of the solve's budget (one costs a forward-difference Jacobian:
+/// one FK pass per unknown, 17 on `humanoid.kin`). The exact fits take 3 to 8; a start
+/// that stalls is given up after 4 (`trunk_fit.rs`).
+const FIT_ITERATIONS: usize = 10;
 
 /// What one run of [`PrioritySolver::iterate`] reached.
 struct LoopOut {
@@ -379,8 +398,9 @@ impl PrioritySolver {
         ))
     }
 
-    /// After a miss: the analytic limb re-seeds of the missed limb tasks (`reseed.rs`), one
-    /// per pole of [`POLES`], then the trunk re-seeds (the limbs' common trunk at rest, then
+    /// After a miss: first the geometric trunk fits ([`Self::fitted`], `trunk_fit.rs`), then
+    /// the analytic limb re-seeds of the missed limb tasks (`reseed.rs`), one per pole of
+    /// [`POLES`], then the trunk re-seeds (the limbs' common trunk at rest, then
     /// at samples of its limits chosen by reach, [`draw_trunk`], with every limb it carries
     /// re-seeded, the poles in turn), each refined by the stacked solve of `goals` within
     /// [`POLE_ITERATIONS`] (with the balance row when there is one); `pose` and the states
@@ -409,6 +429,20 @@ impl PrioritySolver {
             used: 0,
         };
         let seed = pose.clone();
+        let uppers: Vec<JointId> = limbs.iter().map(|&(_, u)| u).collect();
+        let trunk = trunk_of(p, &uppers);
+        let carried: Vec<(usize, JointId, f64)> = (0..setup.tasks.len())
+            .filter_map(|i| limb_root(p, i).map(|j| (i, j, limb_reach(p, i, j))))
+            .filter(|&(i, _, _)| trunk.iter().any(|&k| p.moves_goal(k, i)))
+            .collect();
+        self.fitted(
+            skeleton,
+            pose,
+            goals,
+            (p, setup, &carried),
+            &mut keep,
+            budget,
+        )?;
         for (k, &pole) in POLES.iter().enumerate() {
             if limbs.is_empty() || all_met(setup, &keep.best) || keep.used >= budget {
                 break;
@@ -426,12 +460,6 @@ impl PrioritySolver {
         }
         // The trunk re-seeds: a limb re-seed holds the trunk, and a trunk on its stops can
         // hold every limb out of reach at once.
-        let uppers: Vec<JointId> = limbs.iter().map(|&(_, u)| u).collect();
-        let trunk = trunk_of(p, &uppers);
-        let carried: Vec<(usize, JointId, f64)> = (0..setup.tasks.len())
-            .filter_map(|i| limb_root(p, i).map(|j| (i, j, limb_reach(p, i, j))))
-            .filter(|&(i, _, _)| trunk.iter().any(|&k| p.moves_goal(k, i)))
-            .collect();
         let mut rng = SplitMix64::new(self.seed ^ 0x7A0C);
         let mut k = 0;
         while !trunk.is_empty() && !all_met(setup, &keep.best) && keep.used < budget {
@@ -455,6 +483,72 @@ impl PrioritySolver {
             keep.refine(skeleton, pose, trial, goals, setup, left)?;
         }
         Ok((keep.best, keep.used))
+    }
+
+    /// The geometric trunk re-seeds ([`fit_trunk`], `trunk_fit.rs`): the trunk carrying the
+    /// limbs `carried` and every limb fitted to the limb tasks' target frames together,
+    /// from the answer so far (`pose`), the trunk at rest, then reach-checked trunk samples
+    /// ([`draw_trunk`]), [`FIT_STARTS`] in all, each fit's iterations counted in `budget`;
+    /// a fit within [`FIT_REFINE`] is refined as the other re-seeds are ([`Kept::refine`]).
+    /// They run first, from the answer of the task-priority iteration: measured on the
+    /// whole-body property's three seed sets (`tests/ik_whole_body.rs`) this met 999, 1000
+    /// and 1000 with the default budget of 400 and 993, 996 and 998 with 200 (without the
+    /// fits 999, 999, 999 and 985, 990, 986); after the limb poles 998, 1000, 999 and 985,
+    /// 990, 986 (the poles spend a budget of 200); starting every re-seed from the better of
+    /// the stacked and the task-priority answers 999, 1000, 999 and 991, 991, 995. The
+    /// reachable cases of `benches/data/ik_whole_body.json` met before the re-seeds do not
+    /// change.
+    ///
+    /// # Errors
+    /// As the stacked solve's.
+    fn fitted(
+        &self,
+        skeleton: &Skeleton,
+        pose: &mut Pose,
+        goals: &[IkGoal],
+        (p, setup, carried): (&IkProblem, &Setup<'_>, &[(usize, JointId, f64)]),
+        keep: &mut Kept,
+        budget: usize,
+    ) -> Result<(), IkError> {
+        // Every limb task is fitted: the missed ones, and those the trunk carries (a met
+        // limb on the trunk must stay met while the trunk moves).
+        let limb_tasks: Vec<(usize, JointId, f64)> = (0..setup.tasks.len())
+            .filter_map(|i| limb_root(p, i).map(|j| (i, j, limb_reach(p, i, j))))
+            .collect();
+        let fitted: Vec<(&IkTask, JointId, f64)> = limb_tasks
+            .iter()
+            .map(|&(i, u, r)| (&setup.tasks[i], u, r))
+            .collect();
+        let fit_uppers: Vec<JointId> = carried.iter().map(|&(_, u, _)| u).collect();
+        let fit_joints = trunk_of(p, &fit_uppers);
+        let seed = pose.clone();
+        let mut draws = SplitMix64::new(self.seed ^ 0x6E0F);
+        for start in 0..FIT_STARTS {
+            if fitted.is_empty() || all_met(setup, &keep.best) || keep.used >= budget {
+                break;
+            }
+            let from = match start {
+                0 => seed.clone(),
+                1 => {
+                    let mut from = seed.clone();
+                    reseed_trunk(skeleton, &mut from, p, &fit_joints, None);
+                    from
+                }
+                _ => draw_trunk(skeleton, &seed, p, (&fit_joints, carried), &mut draws),
+            };
+            let cap = FIT_ITERATIONS.min(budget - keep.used);
+            let Some((trial, used, miss)) =
+                fit_trunk(skeleton, &from, p, &fit_joints, &fitted, cap)
+            else {
+                break;
+            };
+            keep.used += used;
+            if miss <= FIT_REFINE && keep.used < budget {
+                let left = (budget - keep.used, self.seed ^ (start as u64 + 0x200));
+                keep.refine(skeleton, pose, trial, goals, setup, left)?;
+            }
+        }
+        Ok(())
     }
 
     /// The damped task-priority iteration (module docs) on `p` from its loaded state, within
