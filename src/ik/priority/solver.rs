@@ -110,6 +110,12 @@ const FLAT_ITERATIONS: usize = 40;
 /// of [`reseed_reserve`]).
 const STACKED_ITERATIONS: usize = 150;
 
+/// The stacked try's part of a budget of `max` iterations: three quarters (restarts from a
+/// local minimum need it), at most [`STACKED_ITERATIONS`].
+fn stacked_budget(max: usize) -> usize {
+    (3 * max).div_ceil(4).min(STACKED_ITERATIONS)
+}
+
 /// The part of a budget of `max` iterations kept for the re-seeds after a miss
 /// ([`PrioritySolver::reseeded`]), taken from the task-priority iteration's part: a quarter
 /// of the first 200 ([`RESEED_SHARE`]) and three quarters of the rest, so that a budget of
@@ -297,34 +303,13 @@ impl PrioritySolver {
         tasks: &[IkTask],
         balance: Option<&BalanceTask>,
     ) -> Result<PriorityReport, IkError> {
-        self.check()?;
-        for (i, t) in tasks.iter().enumerate() {
-            t.check(i)?;
-        }
-        let mut goals: Vec<IkGoal> = tasks.iter().map(IkTask::goal).collect();
-        if let Some(b) = balance {
-            b.check()?;
-            goals.extend(anchor_goals(b));
-        }
-        let mut levels: Vec<u32> = tasks.iter().map(|t| t.priority).collect();
-        levels.extend(balance.map(|b| b.priority));
-        levels.sort_unstable();
-        levels.dedup();
-        let mut setup = Setup {
-            tasks,
-            balance,
-            affects: Vec::new(),
-            levels,
-            flat: false,
-        };
+        let (goals, mut setup) = self.compile(tasks, balance)?;
         // The stacked first try (`stacked.rs`): one damped least-squares problem over every
-        // row; kept only when it meets every task (and the balance). Three quarters of the
-        // budget (restarts from a local minimum need it), at most [`STACKED_ITERATIONS`];
-        // the rest is the task-priority iteration's and the re-seeds' when it misses.
+        // row; kept only when it meets every task (and the balance). The rest of the budget
+        // ([`stacked_budget`]) is the task-priority iteration's and the re-seeds' when it
+        // misses.
         let budget = (
-            (3 * self.max_iterations)
-                .div_ceil(4)
-                .min(STACKED_ITERATIONS),
+            stacked_budget(self.max_iterations),
             self.restarts,
             self.seed,
         );
@@ -351,19 +336,11 @@ impl PrioritySolver {
         if let Some((r, trial)) = early {
             p.load(&trial)?;
             used = (r.iterations, r.restarts);
-            if r.converged && balance.is_some() {
-                // Every task met, only the balance not: the same stack as one level, with
-                // the balance's rows (inactive inside the polygon), from there.
-                setup.flat = true;
-                let left = self.max_iterations.saturating_sub(used.0);
-                let out = self.iterate(&mut p, &setup, FLAT_ITERATIONS.min(left), 0);
-                used.0 += out.iterations;
-                setup.flat = false;
-                let states = measure(&p, &setup);
-                if all_met(&setup, &states) {
-                    p.store(pose);
-                    return Ok(self.report(&setup, &states, used.0, used.1, out.limited));
-                }
+            if r.converged
+                && balance.is_some()
+                && let Some(report) = self.flat_phase(&mut p, &mut setup, pose, &mut used)
+            {
+                return Ok(report);
             }
             p.load(pose)?;
         }
@@ -396,6 +373,64 @@ impl PrioritySolver {
             used.1 + restarts,
             limited && !all_met(&setup, &states),
         ))
+    }
+
+    /// After a stacked answer (loaded in `p`) that met every task but the balance: the same
+    /// stack as one level, with the balance's rows (inactive inside the polygon), from there,
+    /// within [`FLAT_ITERATIONS`], counted in `used`. Returns the report when that meets
+    /// everything (`pose` then holds the answer).
+    fn flat_phase(
+        &self,
+        p: &mut IkProblem,
+        setup: &mut Setup<'_>,
+        pose: &mut Pose,
+        used: &mut (usize, usize),
+    ) -> Option<PriorityReport> {
+        setup.flat = true;
+        let left = self.max_iterations.saturating_sub(used.0);
+        let out = self.iterate(p, setup, FLAT_ITERATIONS.min(left), 0);
+        used.0 += out.iterations;
+        setup.flat = false;
+        let states = measure(p, setup);
+        if all_met(setup, &states) {
+            p.store(pose);
+            return Some(self.report(setup, &states, used.0, used.1, out.limited));
+        }
+        None
+    }
+
+    /// Checks the settings, `tasks` and `balance`, and compiles them: the goals of the
+    /// priority problem (the tasks' effectors, then the balance's anchors) and the setup
+    /// with its levels in order (its `affects` filled later, from the problem).
+    ///
+    /// # Errors
+    /// As [`solve`](Self::solve) and [`solve_balanced`](Self::solve_balanced).
+    fn compile<'a>(
+        &self,
+        tasks: &'a [IkTask],
+        balance: Option<&'a BalanceTask>,
+    ) -> Result<(Vec<IkGoal>, Setup<'a>), IkError> {
+        self.check()?;
+        for (i, t) in tasks.iter().enumerate() {
+            t.check(i)?;
+        }
+        let mut goals: Vec<IkGoal> = tasks.iter().map(IkTask::goal).collect();
+        if let Some(b) = balance {
+            b.check()?;
+            goals.extend(anchor_goals(b));
+        }
+        let mut levels: Vec<u32> = tasks.iter().map(|t| t.priority).collect();
+        levels.extend(balance.map(|b| b.priority));
+        levels.sort_unstable();
+        levels.dedup();
+        let setup = Setup {
+            tasks,
+            balance,
+            affects: Vec::new(),
+            levels,
+            flat: false,
+        };
+        Ok((goals, setup))
     }
 
     /// After a miss: first the geometric trunk fits ([`Self::fitted`], `trunk_fit.rs`), then
@@ -553,6 +588,9 @@ impl PrioritySolver {
 
     /// The damped task-priority iteration (module docs) on `p` from its loaded state, within
     /// `max_iterations` and `max_restarts`; leaves the best state found in `p`.
+    // Long: one Levenberg-Marquardt loop whose state (the per-level dampings, the stall
+    // count, the loose/strict phase, the best state and the restarts) every branch reads
+    // and writes; cut apart, each piece would take and return all of it.
     fn iterate(
         &self,
         p: &mut IkProblem,
@@ -762,28 +800,39 @@ impl PrioritySolver {
             r0 += t.rows();
         }
         if let (Some(b), Some(bs)) = (balance, &states.balance) {
-            let w = b.weight;
-            put(&mut e, r0, w * clamp(bs.err, max_pos));
-            // Inside the polygon the error is zero and the rows stay zero: an inequality
-            // does not take motion away from the levels below.
-            if bs.err != DVec3::ZERO {
-                let k0 = setup.segments_start();
-                let total = b.masses.total();
-                for (k, seg) in b.masses.segments().iter().enumerate() {
-                    let g = &p.goals[k0 + k];
-                    let c = g.pos + g.rot * seg.com_local;
-                    let share = w * seg.mass / total;
-                    for d in 0..n {
-                        if setup.affects[k0 + k][d] {
-                            let (lin, _) = column(p, d, c);
-                            j[(r0, d)] += share * lin.x;
-                            j[(r0 + 2, d)] += share * lin.z;
-                        }
-                    }
-                }
-            }
+            put(&mut e, r0, b.weight * clamp(bs.err, max_pos));
+            com_rows(p, setup, (b, bs), r0, &mut j);
         }
         (j, e)
+    }
+}
+
+/// The balance task `b`'s rows of the centre of mass (module docs), from row `r0` of `j`,
+/// in its state `bs`: inside the polygon the error is zero and the rows stay zero, so that
+/// an inequality does not take motion away from the levels below.
+fn com_rows(
+    p: &IkProblem,
+    setup: &Setup<'_>,
+    (b, bs): (&BalanceTask, &BalanceState),
+    r0: usize,
+    j: &mut DMatrix<f64>,
+) {
+    if bs.err == DVec3::ZERO {
+        return;
+    }
+    let k0 = setup.segments_start();
+    let total = b.masses.total();
+    for (k, seg) in b.masses.segments().iter().enumerate() {
+        let g = &p.goals[k0 + k];
+        let c = g.pos + g.rot * seg.com_local;
+        let share = b.weight * seg.mass / total;
+        for d in 0..p.dofs.len() {
+            if setup.affects[k0 + k][d] {
+                let (lin, _) = column(p, d, c);
+                j[(r0, d)] += share * lin.x;
+                j[(r0 + 2, d)] += share * lin.z;
+            }
+        }
     }
 }
 
@@ -1256,7 +1305,7 @@ mod tests {
     #[test]
     fn the_phases_fit_in_the_budget_and_keep_their_shares_under_200() {
         for max in 0..=1000usize {
-            let stacked = (3 * max).div_ceil(4).min(STACKED_ITERATIONS);
+            let stacked = stacked_budget(max);
             assert!(stacked + reseed_reserve(max) <= max, "{max}");
             if max <= 200 {
                 assert_eq!(reseed_reserve(max), max / RESEED_SHARE, "{max}");

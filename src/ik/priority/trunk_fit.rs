@@ -128,7 +128,8 @@ impl Fit<'_> {
 /// The geometric re-seed of `start` (module docs) for the pose tasks `limbs` (task, upper
 /// joint, reach), over the trunk joints `trunk` (indices into `p`'s joints) and the limbs'
 /// lower joints, within `max_iterations` Levenberg-Marquardt iterations. Returns the seed
-/// (`None` when no limb has a pose target or nothing can move) and the iterations used.
+/// (`None` when no limb has a pose target or nothing can move), the iterations used and the
+/// residual norm left (metres).
 pub(super) fn fit_trunk(
     skeleton: &Skeleton,
     start: &Pose,
@@ -137,142 +138,8 @@ pub(super) fn fit_trunk(
     limbs: &[(&IkTask, JointId, f64)],
     max_iterations: usize,
 ) -> Option<(Pose, usize, f64)> {
-    let mut unknowns = Unknowns {
-        coord: Vec::new(),
-        lo: Vec::new(),
-        hi: Vec::new(),
-    };
-    for &k in trunk {
-        unknowns.push_joint(skeleton, p.joints[k].id);
-    }
-    let mut fit_limbs = Vec::new();
-    let mut pose = start.clone();
-    for &(task, upper, reach) in limbs {
-        let TaskTarget::Pose {
-            position,
-            orientation,
-        } = task.target
-        else {
-            continue;
-        };
-        if skeleton.joint(upper).rot_slot().is_none() {
-            continue;
-        }
-        let (anchor, offset) = skeleton.point_anchor(task.effector);
-        // The start of the limb's lower joints: the two-bone solve that puts the anchor
-        // (the wrist) where the target frame has it, `position - orientation · offset`,
-        // so that the fit starts with the shoulder-to-wrist distance right.
-        let wrist = position - orientation.normalize() * offset;
-        let to_wrist = IkTask::position(PointId::Joint(anchor), wrist);
-        reseed_limb(skeleton, &mut pose, &to_wrist, upper, None);
-        let mut c = Some(anchor);
-        while let Some(j) = c.filter(|&j| j != upper) {
-            unknowns.push_joint(skeleton, j);
-            c = skeleton.joint(j).parent;
-        }
-        if c != Some(upper) {
-            continue;
-        }
-        fit_limbs.push(Limb {
-            effector: task.effector,
-            target: DAffine3::from_rotation_translation(orientation.normalize(), position),
-            upper,
-            reach,
-        });
-    }
-    // The upper rotations are solved in closed form: left out of FK (identity).
-    for l in &fit_limbs {
-        if let Some(slot) = skeleton.joint(l.upper).rot_slot() {
-            pose.rotations_all_mut()[slot] = DQuat::IDENTITY;
-        }
-    }
-    let n = unknowns.coord.len();
-    if fit_limbs.is_empty() || n == 0 {
-        return None;
-    }
-    let m = 4 * fit_limbs.len();
-    let mut x: Vec<f64> = unknowns
-        .coord
-        .iter()
-        .zip(unknowns.lo.iter().zip(&unknowns.hi))
-        .map(|(&c, (&lo, &hi))| pose.coords_all()[c].clamp(lo, hi))
-        .collect();
-    let mut fit = Fit {
-        skeleton,
-        limbs: fit_limbs,
-        unknowns,
-        pose,
-        world: WorldTransforms::new(skeleton),
-    };
-    let mut r = DVector::zeros(m);
-    let mut rots = fit.residuals(&x, &mut r);
-    let mut cost = r.norm_squared();
-    let mut lam = 1e-3;
-    let mut iterations = 0;
-    let mut jac = DMatrix::zeros(m, n);
-    let mut rt = DVector::zeros(m);
-    while iterations < max_iterations && cost > EXACT * EXACT {
-        if iterations >= PATIENCE.0 && cost > PATIENCE.1 * PATIENCE.1 {
-            // Too slow to finish within the budget: another start does better.
-            break;
-        }
-        iterations += 1;
-        for k in 0..n {
-            let (lo, hi) = (fit.unknowns.lo[k], fit.unknowns.hi[k]);
-            let h = if x[k] + STEP <= hi { STEP } else { -STEP };
-            let keep = x[k];
-            x[k] = (keep + h).clamp(lo, hi);
-            fit.residuals(&x, &mut rt);
-            x[k] = keep;
-            let col = (&rt - &r) / h;
-            jac.set_column(k, &col);
-        }
-        let grad = jac.transpose() * &r;
-        // The active set: a coordinate on a bound whose descent direction leaves it is held.
-        let free: Vec<usize> = (0..n)
-            .filter(|&k| {
-                let (lo, hi) = (fit.unknowns.lo[k], fit.unknowns.hi[k]);
-                !((x[k] <= lo && grad[k] > 0.0) || (x[k] >= hi && grad[k] < 0.0))
-            })
-            .collect();
-        if free.is_empty() {
-            break;
-        }
-        let jf = jac.select_columns(&free);
-        let jtj = jf.transpose() * &jf;
-        let gf = jf.transpose() * &r;
-        let mut improved = false;
-        for _ in 0..6 {
-            let mut a = jtj.clone();
-            for i in 0..free.len() {
-                a[(i, i)] += lam * (jtj[(i, i)] + 1e-9);
-            }
-            let Some(ch) = a.cholesky() else {
-                lam *= 10.0;
-                continue;
-            };
-            let delta = ch.solve(&(-&gf));
-            let mut trial = x.clone();
-            for (i, &k) in free.iter().enumerate() {
-                trial[k] = (x[k] + delta[i]).clamp(fit.unknowns.lo[k], fit.unknowns.hi[k]);
-            }
-            let trial_rots = fit.residuals(&trial, &mut rt);
-            let trial_cost = rt.norm_squared();
-            if trial_cost.is_finite() && trial_cost < cost {
-                x = trial;
-                std::mem::swap(&mut r, &mut rt);
-                rots = trial_rots;
-                cost = trial_cost;
-                lam = (lam * 0.3).max(1e-12);
-                improved = true;
-                break;
-            }
-            lam *= 10.0;
-        }
-        if !improved {
-            break;
-        }
-    }
+    let (mut fit, x) = Fit::new(skeleton, start, p, trunk, limbs)?;
+    let (x, rots, iterations, cost) = fit.solve(x, max_iterations);
     let mut out = fit.pose;
     for (k, &c) in fit.unknowns.coord.iter().enumerate() {
         out.coords_all_mut()[c] = x[k];
@@ -285,6 +152,176 @@ pub(super) fn fit_trunk(
         }
     }
     Some((out, iterations, cost.sqrt()))
+}
+
+impl<'a> Fit<'a> {
+    /// The fit of [`fit_trunk`]'s arguments and its start inside the boxes: the unknowns
+    /// (the trunk's coordinates, then each pose limb's lower ones, started by the two-bone
+    /// solve that puts the wrist where the target frame has it) and the upper rotations left
+    /// out of FK (identity). `None` when no limb has a pose target or nothing can move.
+    fn new(
+        skeleton: &'a Skeleton,
+        start: &Pose,
+        p: &IkProblem,
+        trunk: &[usize],
+        limbs: &[(&IkTask, JointId, f64)],
+    ) -> Option<(Self, Vec<f64>)> {
+        let mut unknowns = Unknowns {
+            coord: Vec::new(),
+            lo: Vec::new(),
+            hi: Vec::new(),
+        };
+        for &k in trunk {
+            unknowns.push_joint(skeleton, p.joints[k].id);
+        }
+        let mut fit_limbs = Vec::new();
+        let mut pose = start.clone();
+        for &(task, upper, reach) in limbs {
+            let TaskTarget::Pose {
+                position,
+                orientation,
+            } = task.target
+            else {
+                continue;
+            };
+            if skeleton.joint(upper).rot_slot().is_none() {
+                continue;
+            }
+            let (anchor, offset) = skeleton.point_anchor(task.effector);
+            // The start of the limb's lower joints: the two-bone solve that puts the anchor
+            // (the wrist) where the target frame has it, `position - orientation · offset`,
+            // so that the fit starts with the shoulder-to-wrist distance right.
+            let wrist = position - orientation.normalize() * offset;
+            let to_wrist = IkTask::position(PointId::Joint(anchor), wrist);
+            reseed_limb(skeleton, &mut pose, &to_wrist, upper, None);
+            let mut c = Some(anchor);
+            while let Some(j) = c.filter(|&j| j != upper) {
+                unknowns.push_joint(skeleton, j);
+                c = skeleton.joint(j).parent;
+            }
+            if c != Some(upper) {
+                continue;
+            }
+            fit_limbs.push(Limb {
+                effector: task.effector,
+                target: DAffine3::from_rotation_translation(orientation.normalize(), position),
+                upper,
+                reach,
+            });
+        }
+        // The upper rotations are solved in closed form: left out of FK (identity).
+        for l in &fit_limbs {
+            if let Some(slot) = skeleton.joint(l.upper).rot_slot() {
+                pose.rotations_all_mut()[slot] = DQuat::IDENTITY;
+            }
+        }
+        if fit_limbs.is_empty() || unknowns.coord.is_empty() {
+            return None;
+        }
+        let x: Vec<f64> = unknowns
+            .coord
+            .iter()
+            .zip(unknowns.lo.iter().zip(&unknowns.hi))
+            .map(|(&c, (&lo, &hi))| pose.coords_all()[c].clamp(lo, hi))
+            .collect();
+        let fit = Fit {
+            skeleton,
+            limbs: fit_limbs,
+            unknowns,
+            pose,
+            world: WorldTransforms::new(skeleton),
+        };
+        Some((fit, x))
+    }
+
+    /// The projected Levenberg-Marquardt iteration (module docs) from `x`, within
+    /// `max_iterations`: the unknowns reached, the upper rotations there, the iterations
+    /// used and the cost (the residuals' squared norm).
+    fn solve(
+        &mut self,
+        mut x: Vec<f64>,
+        max_iterations: usize,
+    ) -> (Vec<f64>, Vec<DQuat>, usize, f64) {
+        let (n, m) = (self.unknowns.coord.len(), 4 * self.limbs.len());
+        let mut r = DVector::zeros(m);
+        let mut rots = self.residuals(&x, &mut r);
+        let mut cost = r.norm_squared();
+        let mut lam = 1e-3;
+        let mut iterations = 0;
+        let mut jac = DMatrix::zeros(m, n);
+        let mut rt = DVector::zeros(m);
+        while iterations < max_iterations && cost > EXACT * EXACT {
+            if iterations >= PATIENCE.0 && cost > PATIENCE.1 * PATIENCE.1 {
+                // Too slow to finish within the budget: another start does better.
+                break;
+            }
+            iterations += 1;
+            self.jacobian(&mut x, &r, &mut jac);
+            let grad = jac.transpose() * &r;
+            // The active set: a coordinate on a bound whose descent direction leaves it is
+            // held.
+            let free: Vec<usize> = (0..n)
+                .filter(|&k| {
+                    let (lo, hi) = (self.unknowns.lo[k], self.unknowns.hi[k]);
+                    !((x[k] <= lo && grad[k] > 0.0) || (x[k] >= hi && grad[k] < 0.0))
+                })
+                .collect();
+            if free.is_empty() {
+                break;
+            }
+            let jf = jac.select_columns(&free);
+            let jtj = jf.transpose() * &jf;
+            let gf = jf.transpose() * &r;
+            let mut improved = false;
+            for _ in 0..6 {
+                let mut a = jtj.clone();
+                for i in 0..free.len() {
+                    a[(i, i)] += lam * (jtj[(i, i)] + 1e-9);
+                }
+                let Some(ch) = a.cholesky() else {
+                    lam *= 10.0;
+                    continue;
+                };
+                let delta = ch.solve(&(-&gf));
+                let mut trial = x.clone();
+                for (i, &k) in free.iter().enumerate() {
+                    trial[k] = (x[k] + delta[i]).clamp(self.unknowns.lo[k], self.unknowns.hi[k]);
+                }
+                let trial_rots = self.residuals(&trial, &mut rt);
+                let trial_cost = rt.norm_squared();
+                if trial_cost.is_finite() && trial_cost < cost {
+                    x = trial;
+                    std::mem::swap(&mut r, &mut rt);
+                    rots = trial_rots;
+                    cost = trial_cost;
+                    lam = (lam * 0.3).max(1e-12);
+                    improved = true;
+                    break;
+                }
+                lam *= 10.0;
+            }
+            if !improved {
+                break;
+            }
+        }
+        (x, rots, iterations, cost)
+    }
+
+    /// The forward-difference Jacobian of the residuals at `x` (whose residuals are `r`)
+    /// into `jac`, each step inside the box (backwards on an upper bound); `x` is restored.
+    fn jacobian(&mut self, x: &mut [f64], r: &DVector<f64>, jac: &mut DMatrix<f64>) {
+        let mut rt = DVector::zeros(r.len());
+        for k in 0..x.len() {
+            let (lo, hi) = (self.unknowns.lo[k], self.unknowns.hi[k]);
+            let h = if x[k] + STEP <= hi { STEP } else { -STEP };
+            let keep = x[k];
+            x[k] = (keep + h).clamp(lo, hi);
+            self.residuals(x, &mut rt);
+            x[k] = keep;
+            let col = (&rt - r) / h;
+            jac.set_column(k, &col);
+        }
+    }
 }
 
 #[cfg(test)]
