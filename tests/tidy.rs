@@ -13,6 +13,8 @@
 
 #[path = "tidy_support/cli_rules.rs"]
 mod cli_rules;
+#[path = "tidy_support/lengths.rs"]
+mod lengths;
 #[path = "tidy_support/paths.rs"]
 mod paths;
 
@@ -53,6 +55,15 @@ fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
             out.push(p);
         }
     }
+}
+
+/// `src/` and its `.rs` files below `src/DIR` (`""`: all of them), sorted.
+fn src_files(dir: &str) -> (PathBuf, Vec<PathBuf>) {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    rust_files(&src.join(dir), &mut files);
+    files.sort();
+    (src, files)
 }
 
 /// The module path of a file under `src/` (`src/ik/problem.rs` -> `["ik", "problem"]`,
@@ -133,10 +144,7 @@ fn marked_lines(text: &str, marker: &str) -> Vec<usize> {
 
 #[test]
 fn layers_depend_only_downwards() {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let mut files = Vec::new();
-    rust_files(&src, &mut files);
-    files.sort();
+    let (src, files) = src_files("");
     let mut problems = Vec::new();
     let mut checked = 0;
     for file in &files {
@@ -194,10 +202,7 @@ fn every_evasion_fails_the_check() {
 
 #[test]
 fn cli_holds_argument_handling_only() {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let mut files = Vec::new();
-    rust_files(&src.join("cli"), &mut files);
-    files.sort();
+    let (src, files) = src_files("cli");
     let mut problems = Vec::new();
     let mut checked = 0;
     for file in &files {
@@ -228,6 +233,89 @@ fn every_piece_of_logic_fails_the_cli_check() {
         let module = vec!["cli".to_owned(), "cli_logic".to_owned()];
         cli_rules::cli_problems("cli_logic.rs", text, &module)
     });
+}
+
+/// No function of `src/` is over 120 lines, and each of 80 or more says why in a `// Long:`
+/// comment (issue #16).
+#[test]
+fn every_long_function_is_cut_or_says_why() {
+    let (src, files) = src_files("");
+    let mut problems = Vec::new();
+    for file in &files {
+        let Ok(text) = fs::read_to_string(file) else {
+            continue;
+        };
+        let name = file
+            .strip_prefix(&src)
+            .unwrap_or(file)
+            .display()
+            .to_string();
+        problems.extend(lengths::length_problems(&name, &text));
+    }
+    assert!(
+        files.len() >= 200,
+        "only {} files of src/ were read",
+        files.len()
+    );
+    assert!(
+        problems.is_empty(),
+        "{} long functions:\n{}",
+        problems.len(),
+        problems.join("\n")
+    );
+}
+
+/// The length rule itself, on functions written here: these are flagged (too long even
+/// with a reason, long without one, a reason only in a string, a doc comment that only
+/// names the marker), and none else (reasons above the
+/// doc comment and attributes or atop the body, 79 lines).
+#[test]
+fn every_breach_of_the_length_rule_fails_it() {
+    // `fn NAME` with `head` lines at the top of its body, filled to `lines` in all.
+    let func = |above: &str, name: &str, head: &[&str], lines: usize| {
+        let fill = (0..lines - 2 - head.len()).map(|i| format!("    let _v{i} = {i};\n"));
+        let head: String = head.iter().map(|l| format!("    {l}\n")).collect();
+        format!(
+            "{above}fn {name}() {{\n{head}{}}}\n\n",
+            fill.collect::<String>()
+        )
+    };
+    let reason = "// Long: the steps in order.\n";
+    let text = [
+        func(reason, "too_long", &[], 121),
+        func("/// No reason.\n", "long_without_reason", &[], 85),
+        func(
+            &format!("{reason}/// Doc.\n#[allow(dead_code)]\n"),
+            "reason_above",
+            &[],
+            85,
+        ),
+        func("", "reason_inside", &[reason.trim_end()], 85),
+        func("", "short_enough", &[], 79),
+        func(
+            "",
+            "reason_in_a_string",
+            &["let _s = \"// Long: not one\";"],
+            85,
+        ),
+        func("/// Says `Long:` ... \n", "doc_only_names_it", &[], 85),
+    ]
+    .concat();
+    let found = lengths::length_problems("t.rs", &text);
+    let names: Vec<&str> = found
+        .iter()
+        .filter_map(|p| p.split("fn ").nth(1)?.split(' ').next())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "too_long",
+            "long_without_reason",
+            "reason_in_a_string",
+            "doc_only_names_it"
+        ],
+        "{found:#?}"
+    );
 }
 
 /// Function lengths are measured from `fn` to its closing brace, braces in strings and
