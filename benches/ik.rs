@@ -21,6 +21,10 @@ use kinema::ik::cases::{PreparedSet, prepare_sets};
 use kinema::ik::{IkSolver, Method, PrioritySolver};
 use kinema::pose::Pose;
 
+/// The iteration budget of every solver here: the case files' (`success.max_iterations`),
+/// which `kinema ik-bench` gives them.
+const BUDGET: usize = 200;
+
 /// Benches `solver` on the reachable cases of `set` as `group/name`; skips a method that
 /// cannot express the set (two-bone on a 40-DOF chain, FABRIK on a slide, ...).
 fn bench_solver(
@@ -51,7 +55,12 @@ fn bench_priority(group: &mut BenchmarkGroup<'_, WallTime>, set: &mut PreparedSe
     if set.multi.is_none() || !set.cases.iter().any(|c| c.reachable) {
         return;
     }
-    let solver = PrioritySolver::default();
+    // The case files' budget, as `kinema ik-bench` gives it (the solver's own default, 400,
+    // leaves more to the re-seeds of a miss).
+    let solver = PrioritySolver {
+        max_iterations: BUDGET,
+        ..PrioritySolver::default()
+    };
     let name = set.name.clone();
     cycle(group, &name, set, |set, pose| {
         set.multi
@@ -109,7 +118,7 @@ fn ik(c: &mut Criterion) {
         .into_iter()
         .partition(|s| s.multi.is_some());
     sets.extend(single);
-    let default = Method::Dls.solver(200);
+    let default = Method::Dls.solver(BUDGET);
     let mut group = c.benchmark_group(Method::Dls.name());
     group.sample_size(20);
     for set in &mut sets {
@@ -130,7 +139,7 @@ fn ik(c: &mut Criterion) {
         let mut group = c.benchmark_group(set.name.clone());
         group.sample_size(20);
         for method in Method::ALL.into_iter().filter(|m| *m != Method::Dls) {
-            let solver = method.solver(200);
+            let solver = method.solver(BUDGET);
             bench_solver(&mut group, method.name(), set, solver.as_ref());
         }
         group.finish();
