@@ -58,11 +58,12 @@ pub struct PrioritySolver {
     /// Iteration budget of the whole solve, rejected trial steps and every phase included
     /// (the stacked try, the task-priority iteration and the re-seeds after a miss): the
     /// reported `iterations` never exceed it. Default 400: the first two phases keep the
-    /// shares they have under 200 ([`STACKED_ITERATIONS`], [`reseed_reserve`]) and the
+    /// shares they have under 200 (`STACKED_ITERATIONS`, `reseed_reserve`) and the
     /// re-seeds get the rest, which they need to meet the whole-body property of issue #19
     /// (`tests/ik_whole_body.rs`, seeds `i * 0x9E3779B97F4A7C15 ^ 0x1234`, sets i < 1000,
-    /// 1000..2000 and 2000..3000): with the geometric trunk fits ([`PrioritySolver::fitted`])
-    /// a budget of 200 met 993, 996 and 998, 300 995, 998 and 997, 400 999, 1000 and 1000;
+    /// 1000..2000 and 2000..3000): with the geometric trunk fits (`PrioritySolver::fitted`,
+    /// `trunk_fit.rs`) a budget of 200 met 993, 996 and 998, 300 995, 998 and 997, 400 999,
+    /// 1000 and 1000;
     /// without them 985, 990 and 986 with 200, 988 and 993 (first two sets) with 300 (a
     /// re-seed reserve of 75), 999, 999 and 999 with 400, 999 and 999 with 500 (a reserve
     /// of 300). Only a solve that still misses
