@@ -156,7 +156,6 @@ pub fn read_stdin_source() -> std::io::Result<String> {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

@@ -502,7 +502,6 @@ impl<S: FrameSolver> FrameSolver for Balanced<S> {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use glam::DVec3;

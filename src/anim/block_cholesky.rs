@@ -217,7 +217,6 @@ fn solve_fixed<const N: usize>(l: &[f64], m: usize, a: usize, y: &mut [f64]) {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use crate::ik::linalg::{cholesky, cholesky_solve, normal_matrix};

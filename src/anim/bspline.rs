@@ -100,7 +100,6 @@ pub(crate) fn interpolating_run(times: &[f64], values: &[f64]) -> Option<Vec<[f6
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

@@ -1,7 +1,5 @@
 //! Property tests of the curve library (the acceptance list of issue 5).
 
-#![allow(clippy::unwrap_used)]
-
 use glam::{DQuat, DVec4};
 use proptest::prelude::*;
 

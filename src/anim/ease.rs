@@ -80,7 +80,6 @@ impl CubicBezierEase {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

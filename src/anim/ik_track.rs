@@ -324,7 +324,6 @@ pub(crate) fn point_name(skeleton: &Skeleton, p: PointId) -> String {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use crate::skeleton::JointId;

@@ -199,7 +199,6 @@ impl KeyTimes {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

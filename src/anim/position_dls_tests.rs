@@ -1,5 +1,4 @@
 //! Unit tests of [`super::PositionDls`] on a small leg (free hip, knee, ankle, sole).
-#![allow(clippy::unwrap_used)]
 
 use glam::{DQuat, DVec3};
 

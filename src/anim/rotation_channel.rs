@@ -225,7 +225,6 @@ impl RotationChannel {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

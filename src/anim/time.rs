@@ -180,7 +180,6 @@ pub fn with_key_times(grid: FrameTimes, keys: &[f64]) -> Vec<f64> {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

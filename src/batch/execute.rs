@@ -323,7 +323,6 @@ pub fn run_batch(
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

@@ -177,7 +177,6 @@ fn remove_stale_temporaries(dir: &Path, name: &str) {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

@@ -111,7 +111,6 @@ pub fn from_glb(bytes: &[u8]) -> Result<(&[u8], Option<&[u8]>), ImportError> {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

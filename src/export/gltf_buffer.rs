@@ -204,7 +204,6 @@ fn narrowest<T: Copy, const S: usize, const L: usize>(
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

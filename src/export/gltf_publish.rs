@@ -221,7 +221,6 @@ fn remove_stale_bins(dir: &Path, stem: &str, gltf: &Path) {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

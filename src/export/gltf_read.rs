@@ -791,7 +791,6 @@ pub(super) fn sample(ch: &ChannelKeys, t: f64) -> Vec<f64> {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

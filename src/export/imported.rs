@@ -326,7 +326,6 @@ pub(super) fn unique_name(
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use crate::skeleton::{JointDef, JointKind, SkeletonBuilder};

@@ -258,7 +258,6 @@ fn capsule(
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use crate::pose::Pose;

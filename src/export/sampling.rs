@@ -203,7 +203,6 @@ pub fn resample_until(
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use crate::math::EulerOrder;

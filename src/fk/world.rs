@@ -396,7 +396,6 @@ fn apply_step(step: &FkStep, m: &mut DMat3, t: &mut DVec3, coords: &[f64], rots:
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use crate::math::euler::EulerOrder;

@@ -1,6 +1,5 @@
 //! The import's program evaluates back to the imported frames; reduction keeps what moves;
 //! malformed takes are errors (moved here from the old `cli/kin_emit.rs` with the writer).
-#![allow(clippy::unwrap_used)]
 
 use glam::{DQuat, DVec3};
 

@@ -252,7 +252,6 @@ impl Diagnostic for CutView<'_> {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use crate::lang::report::{Diagnostic as LangDiagnostic, source_file};

@@ -202,7 +202,6 @@ pub fn gimbal_lock_distance(angles: [f64; 3]) -> f64 {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use proptest::prelude::*;

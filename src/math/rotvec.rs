@@ -50,7 +50,6 @@ pub fn rotvec_log(q: DQuat) -> DVec3 {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use proptest::prelude::*;

@@ -45,7 +45,6 @@ pub fn gimbal_near_lock<'a>(
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

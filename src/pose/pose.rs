@@ -401,7 +401,6 @@ fn swing_twist_violations(
 
 #[cfg(test)]
 mod tests {
-    #![allow(clippy::unwrap_used)]
     use super::*;
     use crate::skeleton::{JointDef, SkeletonBuilder};
 

@@ -54,7 +54,6 @@ pub fn asset(route: &str) -> Option<&'static Asset> {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

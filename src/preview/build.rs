@@ -125,7 +125,6 @@ pub fn build(path: &Path, fps: Option<f64>, options: &ExportOptions, allowed: &[
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

@@ -42,7 +42,6 @@ pub fn diagnostics_json(diags: &[Diagnostic]) -> Value {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

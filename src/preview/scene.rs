@@ -106,7 +106,6 @@ pub fn scene_json(model: &Model) -> Value {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

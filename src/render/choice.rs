@@ -176,7 +176,6 @@ pub fn pose_at(times: &[f64], frames: &[Pose], t: f64) -> Option<Pose> {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use crate::model::{BakedAnimation, NamedPose};

@@ -233,7 +233,6 @@ pub fn value_shape(skeleton: &Skeleton, joint: JointId) -> &'static str {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use crate::math::EulerOrder;

@@ -202,7 +202,6 @@ pub fn eval_text(model: &Model, metrics: bool) -> String {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use crate::anim::{MeasuredRange, PinDrift};

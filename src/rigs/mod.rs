@@ -323,7 +323,6 @@ pub fn hinge_chain(n: usize, link: f64) -> Result<Skeleton, SkeletonError> {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

@@ -136,7 +136,6 @@ pub fn from_lang(
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

@@ -190,7 +190,6 @@ fn rotate_columns<const AXIS: u8>(m: &mut DMat3, s: f64, c: f64) {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

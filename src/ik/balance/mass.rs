@@ -130,7 +130,6 @@ impl MassModel {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use crate::pose::Pose;

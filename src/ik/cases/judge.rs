@@ -340,7 +340,6 @@ pub fn judge_multi(
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::super::chain::BuiltChain;
     use super::*;

@@ -144,7 +144,6 @@ pub fn least_position_error(spec: &ChainSpec, q0: &[f64], target: [f64; 3]) -> f
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::super::judge::judge_fk;
     use super::*;

@@ -348,7 +348,6 @@ pub fn run_file(
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

@@ -710,7 +710,6 @@ impl BalancedStack<'_> {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use crate::fk::WorldTransforms;

@@ -245,7 +245,6 @@ pub(super) fn draw_trunk(
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use crate::fk::WorldTransforms;

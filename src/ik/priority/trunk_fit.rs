@@ -325,7 +325,6 @@ impl<'a> Fit<'a> {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use crate::ik::IkGoal;

@@ -137,7 +137,6 @@ pub fn exact_degrees(rad: f64) -> Option<f64> {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 
