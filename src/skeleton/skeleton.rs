@@ -6,45 +6,61 @@ use super::fk_step::{FkStep, NO_PARENT, StepMotion, StepOffset};
 use super::name_index::NameIndex;
 use super::{Joint, SkeletonError, closest_names};
 
-/// Handle of a joint in one [`Skeleton`]: its index in depth-first order (parents first).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct JointId(u32);
+/// Defines a typed index handle: a `u32` newtype with `from_index` and `index`, one type per
+/// kind of index so that a joint index is never taken for an effector index (STYLE.md,
+/// typed handles; rustc's `newtype_index!` is the model). Each type and method keeps its own
+/// doc comment, written at the call.
+macro_rules! index_handle {
+    (
+        $(#[$doc:meta])*
+        pub struct $name:ident;
+        $(#[$from_doc:meta])*
+        fn from_index;
+        $(#[$index_doc:meta])*
+        fn index;
+    ) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        pub struct $name(u32);
+
+        impl $name {
+            $(#[$from_doc])*
+            #[must_use]
+            pub const fn from_index(index: usize) -> Self {
+                Self(index as u32)
+            }
+
+            $(#[$index_doc])*
+            #[must_use]
+            pub const fn index(self) -> usize {
+                self.0 as usize
+            }
+        }
+    };
+}
+
+index_handle! {
+    /// Handle of a joint in one [`Skeleton`]: its index in depth-first order (parents first).
+    pub struct JointId;
+    /// The handle of the joint at `index` in depth-first order. Not checked against any
+    /// skeleton; prefer [`Skeleton::find`].
+    fn from_index;
+    /// Index in depth-first order.
+    fn index;
+}
 
 impl JointId {
     /// The root joint of every skeleton.
     pub const ROOT: JointId = JointId(0);
-
-    /// The handle of the joint at `index` in depth-first order. Not checked against any
-    /// skeleton; prefer [`Skeleton::find`].
-    #[must_use]
-    pub const fn from_index(index: usize) -> Self {
-        Self(index as u32)
-    }
-
-    /// Index in depth-first order.
-    #[must_use]
-    pub const fn index(self) -> usize {
-        self.0 as usize
-    }
 }
 
-// Same shape as `JointId` on purpose: two handle types, so a joint index is never taken
-// for an effector index (STYLE.md, typed handles).
-/// Handle of an effector point in one [`Skeleton`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct EffectorId(u32);
-
-impl EffectorId {
+index_handle! {
+    /// Handle of an effector point in one [`Skeleton`].
+    pub struct EffectorId;
     /// The handle of the effector at `index`.
-    #[must_use]
-    pub const fn from_index(index: usize) -> Self {
-        Self(index as u32)
-    }
+    fn from_index;
     /// Index among the skeleton's effectors.
-    #[must_use]
-    pub const fn index(self) -> usize {
-        self.0 as usize
-    }
+    fn index;
 }
 
 /// A point that IK goals and exporters can name: a joint's origin or an effector.
