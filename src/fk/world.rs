@@ -47,28 +47,24 @@ impl WorldTransforms {
     /// World transform of a joint's frame (after its motion).
     #[must_use]
     pub fn joint(&self, id: JointId) -> DAffine3 {
-        self.joints
-            .get(id.index())
-            .copied()
-            .unwrap_or(DAffine3::IDENTITY)
+        self.point(PointId::Joint(id))
     }
 
     /// World transform of an effector.
     #[must_use]
     pub fn effector(&self, id: EffectorId) -> DAffine3 {
-        self.effectors
-            .get(id.index())
-            .copied()
-            .unwrap_or(DAffine3::IDENTITY)
+        self.point(PointId::Effector(id))
     }
 
-    /// World transform of a joint or effector.
+    /// World transform of a joint or effector (the identity for a handle this buffer does
+    /// not hold, one of another skeleton).
     #[must_use]
     pub fn point(&self, p: PointId) -> DAffine3 {
-        match p {
-            PointId::Joint(j) => self.joint(j),
-            PointId::Effector(e) => self.effector(e),
-        }
+        let (frames, index) = match p {
+            PointId::Joint(j) => (&self.joints, j.index()),
+            PointId::Effector(e) => (&self.effectors, e.index()),
+        };
+        frames.get(index).copied().unwrap_or(DAffine3::IDENTITY)
     }
 
     /// World position of a joint or effector (metres).
