@@ -258,6 +258,20 @@ impl Setup<'_> {
         self.flat || priority == level
     }
 
+    /// The tasks solved on level `level`, with their index in `tasks` (and in a
+    /// [`States`]' `tasks`).
+    fn tasks_on(&self, level: u32) -> impl Iterator<Item = (usize, &IkTask)> {
+        self.tasks
+            .iter()
+            .enumerate()
+            .filter(move |(_, t)| self.on(t.priority, level))
+    }
+
+    /// The balance task, if there is one and it is solved on level `level`.
+    fn balance_on(&self, level: u32) -> Option<&BalanceTask> {
+        self.balance.filter(|b| self.on(b.priority, level))
+    }
+
     fn segments_start(&self) -> usize {
         self.tasks.len()
     }
@@ -744,12 +758,12 @@ impl PrioritySolver {
         level: u32,
     ) -> (DMatrix<f64>, DVector<f64>) {
         let tasks = setup.tasks;
-        let picked: Vec<usize> = (0..tasks.len())
-            .filter(|&i| setup.on(tasks[i].priority, level) && tasks[i].terms.weight > 0.0)
+        let picked: Vec<usize> = setup
+            .tasks_on(level)
+            .filter(|(_, t)| t.terms.weight > 0.0)
+            .map(|(i, _)| i)
             .collect();
-        let balance = setup
-            .balance
-            .filter(|b| setup.on(b.priority, level) && b.weight > 0.0);
+        let balance = setup.balance_on(level).filter(|b| b.weight > 0.0);
         let m: usize = picked.iter().map(|&i| tasks[i].rows()).sum::<usize>()
             + 3 * usize::from(balance.is_some());
         let n = p.dofs.len();
@@ -1176,32 +1190,42 @@ fn all_met(setup: &Setup<'_>, states: &States) -> bool {
         && balance_outcome(setup, states).is_none_or(|b| b.met)
 }
 
+/// Each level's sum of `task(i, t)` over its tasks, plus `balance(b)` for the balance task
+/// if it is on the level (and `balance` gives a term), in level order: the shape of both a
+/// level's cost and its thresholds.
+fn level_sums<'s>(
+    setup: &'s Setup<'_>,
+    task: impl Fn(usize, &IkTask) -> f64 + 's,
+    balance: impl Fn(&BalanceTask) -> Option<f64> + 's,
+) -> impl Iterator<Item = f64> + 's {
+    setup.levels().iter().map(move |&l| {
+        let mut sum: f64 = setup.tasks_on(l).map(|(i, t)| task(i, t)).sum();
+        if let Some(b) = setup.balance_on(l).and_then(&balance) {
+            sum += b;
+        }
+        sum
+    })
+}
+
 /// Each level's cost `Σ_{tasks of the level} w² |e|²` (full, unclamped errors), in level
 /// order.
 fn level_costs(setup: &Setup<'_>, states: &States) -> Vec<f64> {
-    setup
-        .levels()
-        .iter()
-        .map(|&l| {
-            let mut level: f64 = setup
-                .tasks
-                .iter()
-                .zip(&states.tasks)
-                .filter(|(t, _)| setup.on(t.priority, l))
-                .map(|(t, s)| {
-                    let e = s.pos.map_or(0.0, DVec3::length_squared)
-                        + s.ang.map_or(0.0, DVec3::length_squared);
-                    t.terms.weight * t.terms.weight * e
-                })
-                .sum();
-            if let (Some(b), Some(s)) = (setup.balance, &states.balance)
-                && setup.on(b.priority, l)
-            {
-                level += b.weight * b.weight * s.err.length_squared();
-            }
-            level
-        })
-        .collect()
+    level_sums(
+        setup,
+        |i, t| {
+            let s = &states.tasks[i];
+            let e =
+                s.pos.map_or(0.0, DVec3::length_squared) + s.ang.map_or(0.0, DVec3::length_squared);
+            t.terms.weight * t.terms.weight * e
+        },
+        |b| {
+            states
+                .balance
+                .as_ref()
+                .map(|s| b.weight * b.weight * s.err.length_squared())
+        },
+    )
+    .collect()
 }
 
 /// A level's cost thresholds, from `T = Σ w² tol²` over its tasks (the position tolerance
@@ -1220,33 +1244,24 @@ struct Noise {
 
 /// Each level's [`Noise`].
 fn level_noise(setup: &Setup<'_>) -> Vec<Noise> {
-    setup
-        .levels()
-        .iter()
-        .map(|&l| {
-            let mut tol2: f64 = setup
-                .tasks
-                .iter()
-                .filter(|t| setup.on(t.priority, l))
-                .map(|t| {
-                    let tol = if t.has_position() {
-                        t.terms.position_tolerance
-                    } else {
-                        t.terms.orientation_tolerance
-                    };
-                    (t.terms.weight * tol).powi(2)
-                })
-                .sum();
-            if let Some(b) = setup.balance.filter(|b| setup.on(b.priority, l)) {
-                tol2 += (b.weight * b.tolerance).powi(2);
-            }
-            Noise {
-                noise: 0.01 * tol2,
-                strict: 0.09 * tol2,
-                loose: 100.0 * tol2,
-            }
-        })
-        .collect()
+    level_sums(
+        setup,
+        |_, t| {
+            let tol = if t.has_position() {
+                t.terms.position_tolerance
+            } else {
+                t.terms.orientation_tolerance
+            };
+            (t.terms.weight * tol).powi(2)
+        },
+        |b| Some((b.weight * b.tolerance).powi(2)),
+    )
+    .map(|tol2| Noise {
+        noise: 0.01 * tol2,
+        strict: 0.09 * tol2,
+        loose: 100.0 * tol2,
+    })
+    .collect()
 }
 
 /// Whether the level costs `new` are lexicographically below `old`: levels below their floor
