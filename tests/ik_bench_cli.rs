@@ -163,9 +163,9 @@ fn no_solver_beats_the_least_error_on_shipped_unreachable_cases() {
         .find(|r| r.set == "arm7" && r.method == Method::Dls)
         .unwrap()
         .stats();
-    assert_eq!(dls_arm7.least_cases, 10);
+    assert_eq!(dls_arm7.least.cases, 10);
     // On arm7 the limits keep the least error above the straight-reach bound.
-    assert!(dls_arm7.bound_ratio_median.unwrap() > dls_arm7.least_ratio_median.unwrap());
+    assert!(dls_arm7.bound.median.unwrap() > dls_arm7.least.median.unwrap());
 }
 
 #[test]

@@ -28,4 +28,4 @@ pub use chain::{PreparedCase, PreparedSet, prepare_sets};
 pub use format::{CasesError, CasesFile, Criterion};
 pub use multi::MultiProblem;
 pub use run::{MAX_REPEAT, SetResult, run_file};
-pub use stats::SetStats;
+pub use stats::{RatioSample, SetStats};

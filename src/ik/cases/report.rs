@@ -75,10 +75,10 @@ pub fn table(rows: &[&SetResult], crit: &Criterion, repeat: usize) -> String {
             st.unreachable,
             st.nan,
             st.claimed,
-            ratio(st.least_ratio_median),
-            ratio(st.least_ratio_max),
-            ratio(st.bound_ratio_median),
-            ratio(st.bound_ratio_max),
+            ratio(st.least.median),
+            ratio(st.least.max),
+            ratio(st.bound.median),
+            ratio(st.bound.max),
         );
     }
     // Blank `least_*` columns say why, once per set.
@@ -108,12 +108,12 @@ pub fn summary(rows: &[&SetResult]) -> Value {
                 "p95_us": num(s.p95_us), "mean_iters": num(s.mean_iters),
                 "outside_limits": s.outside_limits,
                 "unreachable": {"cases": s.unreachable, "nan": s.nan, "claimed_success": s.claimed,
-                                "least_cases": s.least_cases,
-                                "least_ratio_median": opt(s.least_ratio_median),
-                                "least_ratio_max": opt(s.least_ratio_max),
-                                "bound_cases": s.bound_cases,
-                                "bound_ratio_median": opt(s.bound_ratio_median),
-                                "bound_ratio_max": opt(s.bound_ratio_max)},
+                                "least_cases": s.least.cases,
+                                "least_ratio_median": opt(s.least.median),
+                                "least_ratio_max": opt(s.least.max),
+                                "bound_cases": s.bound.cases,
+                                "bound_ratio_median": opt(s.bound.median),
+                                "bound_ratio_max": opt(s.bound.max)},
             });
             if let Some(why) = &r.skipped {
                 row["skipped"] = json!(why);

@@ -4,6 +4,7 @@
 //! the acceptance is on the median): to the least error the limits allow
 //! ([`super::least`], `least_*`), and to the file's lower bound `min_position_error`
 //! (`bound_*`, kept for comparison: it is 15-40 % below the least error on limited chains).
+//! Each ratio is one [`RatioSample`].
 
 use super::run::Outcome;
 
@@ -30,35 +31,46 @@ pub struct SetStats {
     pub nan: usize,
     /// Unreachable cases whose answer claimed success.
     pub claimed: usize,
-    /// Unreachable cases with a positive least error: the sample of the `least_*` ratios.
-    pub least_cases: usize,
-    /// Median over those of final position error / least possible error (>= 1 when the
-    /// least error is exact: 1 is as close as the limits let the effector come).
-    pub least_ratio_median: Option<f64>,
-    /// Max of the same ratio.
-    pub least_ratio_max: Option<f64>,
-    /// Unreachable cases with a positive `min_position_error`: the sample of the `bound_*`
-    /// ratios.
-    pub bound_cases: usize,
-    /// Median over those of final position error / `min_position_error`, the file's lower
-    /// bound (above 1 even for a perfect answer wherever the bound is not tight).
-    pub bound_ratio_median: Option<f64>,
-    /// Max of the same ratio.
-    pub bound_ratio_max: Option<f64>,
+    /// Final position error / least possible error, over the unreachable cases with a
+    /// positive least error (`least_*`; >= 1 when the least error is exact: 1 is as close
+    /// as the limits let the effector come).
+    pub least: RatioSample,
+    /// Final position error / `min_position_error`, the file's lower bound, over the
+    /// unreachable cases with a positive one (`bound_*`; above 1 even for a perfect answer
+    /// wherever the bound is not tight).
+    pub bound: RatioSample,
 }
 
-/// The sorted ratios `position_error / denom` of `cases` that have a positive `denom`.
-fn ratios(cases: &[&Outcome], denom: impl Fn(&Outcome) -> Option<f64>) -> Vec<f64> {
-    let mut r: Vec<f64> = cases
-        .iter()
-        .filter_map(|o| {
-            denom(o)
-                .filter(|m| *m > 0.0)
-                .map(|m| o.verdict.position_error / m)
-        })
-        .collect();
-    r.sort_by(f64::total_cmp);
-    r
+/// A ratio `position_error / denominator` over the cases that have a positive denominator:
+/// how many, and the ratio's median and max (`None` without a case).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RatioSample {
+    /// The cases in the sample.
+    pub cases: usize,
+    /// Median ratio over them.
+    pub median: Option<f64>,
+    /// Max ratio over them.
+    pub max: Option<f64>,
+}
+
+impl RatioSample {
+    /// The sample of `cases` that have a positive `denom`.
+    fn of(cases: &[&Outcome], denom: impl Fn(&Outcome) -> Option<f64>) -> Self {
+        let mut r: Vec<f64> = cases
+            .iter()
+            .filter_map(|o| {
+                denom(o)
+                    .filter(|m| *m > 0.0)
+                    .map(|m| o.verdict.position_error / m)
+            })
+            .collect();
+        r.sort_by(f64::total_cmp);
+        Self {
+            cases: r.len(),
+            median: median(&r),
+            max: r.last().copied(),
+        }
+    }
 }
 
 fn median(sorted: &[f64]) -> Option<f64> {
@@ -86,8 +98,6 @@ impl SetStats {
         let mut times: Vec<f64> = reach.iter().map(|o| o.us).collect();
         times.sort_by(f64::total_cmp);
         let ok = reach.iter().filter(|o| o.verdict.success).count();
-        let least = ratios(&unreach, |o| o.least_err);
-        let bound = ratios(&unreach, |o| o.min_err);
         let per_reachable = |x: f64| {
             if reach.is_empty() {
                 f64::NAN
@@ -115,12 +125,8 @@ impl SetStats {
                 .iter()
                 .filter(|o| o.claimed || o.verdict.success)
                 .count(),
-            least_cases: least.len(),
-            least_ratio_median: median(&least),
-            least_ratio_max: least.last().copied(),
-            bound_cases: bound.len(),
-            bound_ratio_median: median(&bound),
-            bound_ratio_max: bound.last().copied(),
+            least: RatioSample::of(&unreach, |o| o.least_err),
+            bound: RatioSample::of(&unreach, |o| o.min_err),
         }
     }
 }
@@ -163,11 +169,11 @@ mod tests {
             unreachable(0.52, 0.5, 0.0),
         ];
         let s = SetStats::of(&o);
-        assert_eq!((s.unreachable, s.bound_cases, s.least_cases), (4, 4, 3));
-        assert!((s.bound_ratio_median.unwrap_or(0.0) - 1.03).abs() < 1e-12);
-        assert_eq!(s.bound_ratio_max, Some(3.0));
-        assert_eq!(s.least_ratio_median, Some(1.0));
-        assert_eq!(s.least_ratio_max, Some(1.5));
+        assert_eq!((s.unreachable, s.bound.cases, s.least.cases), (4, 4, 3));
+        assert!((s.bound.median.unwrap_or(0.0) - 1.03).abs() < 1e-12);
+        assert_eq!(s.bound.max, Some(3.0));
+        assert_eq!(s.least.median, Some(1.0));
+        assert_eq!(s.least.max, Some(1.5));
         assert!(s.success_rate.is_nan());
     }
 
