@@ -330,8 +330,7 @@ mod tests {
     fn an_output_that_cannot_be_published_fails_its_job() {
         let dir = tempfile::tempdir().unwrap();
         let output = dir.path().join("out.glb");
-        std::fs::create_dir(&output).unwrap();
-        std::fs::write(output.join("inside"), b"x").unwrap();
+        crate::export::block_renames_onto(&output);
         let planned = PlannedJob {
             id: 0,
             job: 0,

@@ -64,6 +64,8 @@ pub use mesh::{BodyMesh, Side, body_mesh};
 pub use sampling::{frame_times, interpolate_pose, local_trs, resample, resample_until, sample_at};
 pub use skinning::{Influences, bone_influences};
 pub use staged::Staged;
+#[cfg(test)]
+pub(crate) use staged::block_renames_onto;
 pub use written::{FLAG_ANIM, FLAG_BAKE, FLAG_POSE, MAX_FPS, Written, export_model, stage_export};
 
 use crate::model::Model;

@@ -66,6 +66,14 @@ impl Staged {
     }
 }
 
+/// Makes `path` a directory with a file inside, which no file can be renamed onto: the
+/// tests' way to make a publication to `path` fail.
+#[cfg(test)]
+pub(crate) fn block_renames_onto(path: &Path) {
+    std::fs::create_dir(path).unwrap();
+    std::fs::write(path.join("inside"), b"x").unwrap();
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -117,8 +125,7 @@ mod tests {
     fn a_publication_that_cannot_rename_fails_and_leaves_no_temporary() {
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("taken");
-        std::fs::create_dir(&out).unwrap();
-        std::fs::write(out.join("inside"), b"x").unwrap();
+        block_renames_onto(&out);
         let err = Staged::one(&out, b"new").unwrap().publish().unwrap_err();
         assert!(matches!(err, ExportError::Io { .. }), "{err}");
         assert_eq!(names(dir.path()), ["taken"]);
