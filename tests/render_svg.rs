@@ -245,6 +245,29 @@ fn a_single_joint_and_a_big_rig_render() {
     );
     assert!(!doc_text.contains("NaN") && !doc_text.contains("inf"));
 
+    // Finite but past the fit's reach: two joints at x = 1e308 (the view's centre
+    // (lo + hi) / 2 overflowed, and the SVG held `cx="NaN"`) are left out.
+    let mut b = SkeletonBuilder::new("far");
+    let root = b.add_root("far_root", DVec3::new(1e308, 0.0, 0.0)).unwrap();
+    b.add_joint(
+        root,
+        JointDef::new("up", JointKind::Hinge { axis: DVec3::X }, DVec3::Y),
+    )
+    .unwrap();
+    let s = b.build().unwrap();
+    let doc_text = svg(&s, &Pose::rest(&s), &RenderOptions::default());
+    let doc = roxmltree::Document::parse(&doc_text).unwrap();
+    assert!(
+        !doc_text.contains("NaN") && !doc_text.contains("inf"),
+        "{doc_text}"
+    );
+    assert_eq!(
+        doc.descendants()
+            .filter(|n| n.attribute("data-joint").is_some())
+            .count(),
+        0
+    );
+
     // A 2,000-joint chain with branches renders quickly and shows every joint.
     let mut b = SkeletonBuilder::new("chain");
     let mut parent = b.add_root("j0", DVec3::ZERO).unwrap();

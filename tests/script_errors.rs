@@ -143,3 +143,13 @@ fn unreadable_file_is_an_io_error() {
     assert_eq!(e.kind(), ScriptErrorKind::Io);
     assert_eq!(e.line(), None);
 }
+
+#[test]
+fn a_frame_rate_without_a_finite_frame_time_is_refused() {
+    let e = check("fps_subnormal.rhai", ScriptErrorKind::Api, 5);
+    assert!(
+        e.message().contains("from 0.001 to 1000"),
+        "{}",
+        e.message()
+    );
+}

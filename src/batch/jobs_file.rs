@@ -407,12 +407,11 @@ fn setting(
                 _ => None,
             };
             match x {
-                Some(x) if x.is_finite() && x > 0.0 && x <= crate::export::MAX_FPS => {
-                    Ok(OptionSetting::Number(x))
-                }
+                Some(x) if crate::export::fps_fits(x) => Ok(OptionSetting::Number(x)),
                 _ => Err((
                     format!(
-                        "`{name}` is a positive number of frames per second up to {}",
+                        "`{name}` is a number of frames per second from {} to {}",
+                        crate::export::MIN_FPS,
                         crate::export::MAX_FPS
                     ),
                     format!("{name} = 30"),

@@ -102,9 +102,10 @@ impl JobAction for RunJob {
             .into_iter()
             .flatten()
         {
-            if !(fps.is_finite() && fps > 0.0 && fps <= crate::export::MAX_FPS) {
+            if !crate::export::fps_fits(fps) {
                 return Err(Self::usage(format!(
-                    "fps and bake take a positive number of frames per second up to {}, got {fps}",
+                    "fps and bake take a number of frames per second from {} to {}, got {fps}",
+                    crate::export::MIN_FPS,
                     crate::export::MAX_FPS
                 )));
             }

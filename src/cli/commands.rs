@@ -116,9 +116,10 @@ pub fn parse_key_value(s: &str) -> Result<(String, String), String> {
 
 fn valid_fps(fps: Option<f64>) -> Result<(), ExitCode> {
     match fps {
-        Some(f) if !(f.is_finite() && f > 0.0 && f <= crate::export::MAX_FPS) => {
+        Some(f) if !crate::export::fps_fits(f) => {
             eprintln!(
-                "error: --fps and --bake take a positive number of frames per second up to {}, got {f}",
+                "error: --fps and --bake take a number of frames per second from {} to {}, got {f}",
+                crate::export::MIN_FPS,
                 crate::export::MAX_FPS
             );
             Err(ExitCode::from(EXIT_USAGE))

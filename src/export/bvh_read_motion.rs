@@ -134,6 +134,24 @@ fn motion_header(c: &mut Cursor<'_>) -> Result<(usize, f64, usize), ImportError>
             format!("the frame time {dt} is not positive"),
         ));
     }
+    // Its rate `1 / dt` must be one every layer takes: a frame time of 1e-300 s put keys
+    // closer than the 1 ns the language keeps them apart (the import wrote a script that
+    // did not check), and 1e300 s put them past f32 in a glTF.
+    if !super::fps_fits(1.0 / dt) {
+        return Err(ImportError::bvh(
+            dt_tok.line,
+            dt_tok.column,
+            format!(
+                "the frame time {} s is outside {} s to {} s (a rate of {} to {} frames per \
+                 second)",
+                dt_tok.text,
+                1.0 / super::MAX_FPS,
+                1.0 / super::MIN_FPS,
+                super::MIN_FPS,
+                super::MAX_FPS
+            ),
+        ));
+    }
     Ok((frame_count, dt, dt_tok.line))
 }
 

@@ -64,7 +64,10 @@ pub use mesh::{BodyMesh, Side, body_mesh};
 pub use sampling::{frame_times, interpolate_pose, local_trs, resample, resample_until, sample_at};
 pub use skinning::{Influences, bone_influences};
 pub use staged::Staged;
-pub use written::{FLAG_ANIM, FLAG_BAKE, FLAG_POSE, MAX_FPS, Written, export_model, stage_export};
+pub use written::{
+    FLAG_ANIM, FLAG_BAKE, FLAG_POSE, MAX_FPS, MIN_FPS, Written, export_model, fps_fits,
+    stage_export,
+};
 
 use crate::model::Model;
 

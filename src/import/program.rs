@@ -41,8 +41,12 @@ pub enum ImportEmitError {
         /// Where, e.g. `animation walk, key 3`.
         what: String,
     },
-    /// An animation's frame rate is not a positive number.
-    #[error("animation `{name}` has the frame rate {fps}, not a positive number")]
+    /// An animation's frame rate is not a finite number of at least
+    /// [`crate::export::MIN_FPS`] frames per second.
+    #[error(
+        "animation `{name}` has the frame rate {fps}, not a number of at least {min} frames per second",
+        min = crate::export::MIN_FPS
+    )]
     FrameRate {
         /// The animation.
         name: String,
@@ -136,7 +140,9 @@ pub fn imported_program(
 /// fits in the frame budget. The checker refuses what sampling cannot afford; say so here,
 /// of the file, rather than write a script that does not check (a key time of 3e8 s, say).
 fn check_take(a: &ImportedAnimation, s: &Skeleton) -> Result<(), ImportEmitError> {
-    if !(a.fps.is_finite() && a.fps > 0.0) {
+    // The checker's own floor (`fps` below MIN_FPS is refused); too high a rate is the
+    // frame budget's, below.
+    if !(a.fps.is_finite() && a.fps >= crate::export::MIN_FPS) {
         return Err(ImportEmitError::FrameRate {
             name: a.name.clone(),
             fps: a.fps,

@@ -49,6 +49,19 @@ impl Panel {
     }
 }
 
+/// The farthest a drawn point may be from the origin on any axis (metres). A finite point
+/// beyond it (a root at `(1e308, 0, 0)`) overflowed the fit: its view's centre
+/// `(lo + hi) / 2` was infinite and the SVG held `cx="NaN"`. Within it every sum and
+/// difference of the fit is at most `f64::MAX / 2`, so its extents, scale and pixels are
+/// finite.
+const MAX_DRAWN: f64 = f64::MAX / 4.0;
+
+/// Whether a world point is drawn: finite and within [`MAX_DRAWN`] of the origin on each
+/// axis. Points that are not are left out, like points that are not finite.
+fn drawable(p: DVec3) -> bool {
+    p.is_finite() && p.abs().max_element() <= MAX_DRAWN
+}
+
 /// Pixels, two decimals.
 fn n(v: f64) -> String {
     format!("{v:.2}")
@@ -63,7 +76,8 @@ fn m(v: DVec3) -> String {
 /// [`render`](super) for the views). Every joint appears in every view as a `<circle>` with
 /// class `joint` and attribute `data-joint` holding its name; effectors are `<polygon
 /// class="effector">` with `data-effector`; targets are `<g class="target">`. Points that are
-/// not finite are left out, so the output is always well-formed XML.
+/// not finite, or farther than `f64::MAX / 4` metres out on an axis, are left out, so the
+/// output is always well-formed XML with finite numbers.
 #[must_use]
 pub fn svg(skeleton: &Skeleton, pose: &Pose, options: &RenderOptions) -> String {
     let world = WorldTransforms::compute(skeleton, pose);
@@ -88,7 +102,10 @@ pub fn svg(skeleton: &Skeleton, pose: &Pose, options: &RenderOptions) -> String 
     };
     let bounds: Vec<Bounds2> = View::ALL
         .iter()
-        .map(|v| Bounds2::around(all().map(|p| v.project(p))).unwrap_or(fallback))
+        .map(|v| {
+            Bounds2::around(all().filter(|p| drawable(*p)).map(|p| v.project(p)))
+                .unwrap_or(fallback)
+        })
         .collect();
     let scale = common_scale(&bounds, size);
     let panel_w = size + 2.0 * margin;
@@ -219,7 +236,7 @@ impl PanelWriter<'_> {
             let Some(&from) = joints.get(parent.index()) else {
                 continue;
             };
-            if from.is_finite() && to.is_finite() {
+            if drawable(from) && drawable(to) {
                 let title = format!(
                     "{} \u{2192} {}",
                     escape(skeleton.joint(parent).name()),
@@ -236,7 +253,7 @@ impl PanelWriter<'_> {
             let Some(&from) = self.joints.get(e.joint().index()) else {
                 continue;
             };
-            if from.is_finite() && p.is_finite() {
+            if drawable(from) && drawable(p) {
                 self.line(out, "link", from, p, None);
             }
         }
@@ -245,7 +262,7 @@ impl PanelWriter<'_> {
     /// A circle per joint (larger for the root), titled with its type, DOF and position.
     fn joint_marks(&self, out: &mut String, labels: bool) {
         for (i, joint) in self.skeleton.joints().iter().enumerate() {
-            let Some(&p) = self.joints.get(i).filter(|p| p.is_finite()) else {
+            let Some(&p) = self.joints.get(i).filter(|p| drawable(**p)) else {
                 continue;
             };
             let c = self.panel.px(p);
@@ -275,7 +292,7 @@ impl PanelWriter<'_> {
     /// A diamond per effector, titled with its joint and position.
     fn effector_marks(&self, out: &mut String, labels: bool) {
         for (e, &p) in self.skeleton.effectors().iter().zip(self.effectors) {
-            if !p.is_finite() {
+            if !drawable(p) {
                 continue;
             }
             let c = self.panel.px(p);
@@ -306,7 +323,7 @@ impl PanelWriter<'_> {
     fn targets(&self, out: &mut String, options: &RenderOptions) {
         for target in &options.targets {
             let p = target.position_world;
-            if !p.is_finite() {
+            if !drawable(p) {
                 continue;
             }
             if let Some(point) = target.point
@@ -347,14 +364,14 @@ impl PanelWriter<'_> {
     fn balance(&self, out: &mut String, b: &super::RenderBalance) {
         use crate::ik::balance::support;
         let c = b.com_world;
-        if !c.is_finite() {
+        if !drawable(c) {
             return;
         }
         let pts: Vec<DVec3> = b
             .support_world
             .iter()
             .copied()
-            .filter(|p| p.is_finite())
+            .filter(|p| drawable(*p))
             .collect();
         let floor = if pts.is_empty() {
             c.y
@@ -404,7 +421,7 @@ fn point_position(
         PointId::Effector(e) if e.index() < skeleton.effectors().len() => effectors.get(e.index()),
         PointId::Effector(_) => None,
     };
-    p.copied().filter(|p| p.is_finite())
+    p.copied().filter(|p| drawable(*p))
 }
 
 fn name_text(out: &mut String, at: DVec2, escaped_name: &str) {

@@ -395,13 +395,13 @@ fn usage(message: String, start: usize, end: usize, help: Option<String>) -> Rep
     ReplError::usage(message, span(start, end), help)
 }
 
-/// The rate of `--bake FPS`: a positive number of frames per second, at most `MAX_FPS`.
+/// The rate of `--bake FPS`: frames per second from `MIN_FPS` to `MAX_FPS`.
 fn bake_fps(value: &str, start: usize, end: usize) -> Result<f64, ReplError> {
-    use crate::export::{FLAG_BAKE, MAX_FPS};
+    use crate::export::{FLAG_BAKE, MAX_FPS, fps_fits};
     value
         .parse::<f64>()
         .ok()
-        .filter(|f| f.is_finite() && *f > 0.0 && *f <= MAX_FPS)
+        .filter(|f| fps_fits(*f))
         .ok_or_else(|| {
             usage(
                 format!("`--{FLAG_BAKE}` needs frames per second, got `{value}`"),

@@ -242,9 +242,18 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink, deadline: std::ti
 fn new_animation(name: Dynamic, skeleton: SkeletonHandle, fps: Dynamic) -> RhaiResult<AnimHandle> {
     let name = to_str(&name, "the animation name")?;
     let fps = to_f64(&fps, "the frame rate")?;
-    if !(fps.is_finite() && fps > 0.0 && fps <= 1000.0) {
+    if !(fps.is_finite() && (crate::export::MIN_FPS..=1000.0).contains(&fps)) {
+        // `1e-320` in full is 320 digits.
+        let got = if fps != 0.0 && fps.abs() < 1e-3 {
+            format!("{fps:e}")
+        } else {
+            format!("{fps}")
+        };
         return api(
-            format!("the frame rate must be in (0, 1000] frames per second, got {fps}"),
+            format!(
+                "the frame rate must be from {} to 1000 frames per second, got {got}",
+                crate::export::MIN_FPS
+            ),
             "use a rate such as 24, 30 or 60",
         );
     }

@@ -313,8 +313,9 @@ impl AnimState {
             // A bad fps (reported) still stands for one, so that frame times do not report
             // "no fps"; any positive rate keeps the keys' order, and the program has an
             // error, so it is never sampled.
-            self.def.fps =
-                Some(positive(scalar(e, env, sink), "`fps`", e.span, sink).unwrap_or(1.0));
+            let fps = positive(scalar(e, env, sink), "`fps`", e.span, sink)
+                .and_then(|fps| slow_enough(fps, e.span, sink));
+            self.def.fps = Some(fps.unwrap_or(1.0));
         }
     }
 
@@ -377,6 +378,26 @@ fn key_order(prev_key: Option<(f64, Span)>, t: f64, span: Span, sink: &mut Sink)
             help: Some("move the key later, or merge it with the previous one".to_owned()),
         });
     }
+}
+
+/// A positive `fps` of at least [`crate::export::MIN_FPS`]: `fps 1e-320` is positive, but
+/// its frame time `1 / fps` is infinite (a BVH's `Frame Time: inf`). Too high a rate is the
+/// frame budget's to refuse ([`frame_budget`]), as it depends on the time range.
+fn slow_enough(fps: f64, span: Span, sink: &mut Sink) -> V<f64> {
+    if fps >= crate::export::MIN_FPS {
+        return Ok(fps);
+    }
+    sink.push(LangError::Value {
+        message: format!(
+            "`fps` must be at least {} (one frame every {} s), found {}",
+            crate::export::MIN_FPS,
+            fmt_num(1.0 / crate::export::MIN_FPS),
+            fmt_num(fps)
+        ),
+        label: "too low a rate".to_owned(),
+        span: span.into(),
+        help: Some("use a rate such as 24, 30 or 60 frames per second".to_owned()),
+    })
 }
 
 /// Reports an animation whose frames (at its `fps`, or the evaluator's default rate) times
