@@ -410,7 +410,7 @@ fn setting(
                 Some(x) if crate::export::fps_fits(x) => Ok(OptionSetting::Number(x)),
                 _ => Err((
                     format!(
-                        "`{name}` is a number of frames per second from {} to {}",
+                        "`{name}` is a positive number of frames per second from {} to {}",
                         crate::export::MIN_FPS,
                         crate::export::MAX_FPS
                     ),

@@ -104,7 +104,7 @@ impl JobAction for RunJob {
         {
             if !crate::export::fps_fits(fps) {
                 return Err(Self::usage(format!(
-                    "fps and bake take a number of frames per second from {} to {}, got {fps}",
+                    "fps and bake take a positive number of frames per second from {} to {}, got {fps}",
                     crate::export::MIN_FPS,
                     crate::export::MAX_FPS
                 )));

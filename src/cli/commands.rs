@@ -118,7 +118,7 @@ fn valid_fps(fps: Option<f64>) -> Result<(), ExitCode> {
     match fps {
         Some(f) if !crate::export::fps_fits(f) => {
             eprintln!(
-                "error: --fps and --bake take a number of frames per second from {} to {}, got {f}",
+                "error: --fps and --bake take a positive number of frames per second from {} to {}, got {f}",
                 crate::export::MIN_FPS,
                 crate::export::MAX_FPS
             );
