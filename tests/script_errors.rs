@@ -153,3 +153,58 @@ fn a_frame_rate_without_a_finite_frame_time_is_refused() {
         e.message()
     );
 }
+
+/// A three-joint rig and an animation at 30 fps, the start of the key tests below.
+const KEYED: &str = "let b = skeleton(\"s\");
+let r = b.root(\"r\", vec3(0, 1, 0));
+b.effector(\"e\", b.joint(\"a\", r, hinge(\"x\"), vec3(0, 0.3, 0)), vec3(0, 0.1, 0));
+let sk = b.build();
+let an = animation(\"w\", sk, 30);
+let p = pose(sk);
+";
+
+fn keyed(limits: kinema::script::Limits, rest: &str) -> ScriptError {
+    let runner = Runner {
+        limits,
+        ..Runner::default()
+    };
+    match runner.run_source("keys.rhai", &format!("{KEYED}{rest}"), &Vec::new()) {
+        Ok(_) => panic!("{rest} ran without an error"),
+        Err(e) => e,
+    }
+}
+
+#[test]
+fn keys_count_against_the_frame_limit_and_the_number_budget() {
+    let small = kinema::script::Limits {
+        max_frames: 50,
+        ..Default::default()
+    };
+    // Keys 1 ms apart over 0.1 s: the 30 fps grid is 4 frames, the keys 100. The keys
+    // stopped only at the time limit (0.9 GB on a 2,000-joint rig) and baked them all.
+    let e = keyed(
+        small.clone(),
+        "for i in 0..100 { an.key(i * 0.001, p); }\nsave_animation(an);\n",
+    );
+    assert_eq!((e.kind(), e.line()), (ScriptErrorKind::Limit, Some(7)));
+    assert!(e.message().contains("at most 50 keys"), "{}", e.message());
+    // 40 keys are allowed, but the grid and their times bake 41 + 40 - 1 frames.
+    let e = keyed(
+        small,
+        "for i in 0..40 { an.key(i * 0.0331, p); }\nsave_animation(an);\n",
+    );
+    assert_eq!(e.kind(), ScriptErrorKind::Limit, "{}", e.message());
+    assert!(
+        e.message().contains("over the limit of 50"),
+        "{}",
+        e.message()
+    );
+    // Each key holds a pose: it is charged to the model's numbers like a pushed frame.
+    let tight = kinema::script::Limits {
+        max_model_values: 100,
+        ..Default::default()
+    };
+    let e = keyed(tight, "for i in 0..100 { an.key(i * 0.1, p); }\n");
+    assert_eq!((e.kind(), e.line()), (ScriptErrorKind::Limit, Some(7)));
+    assert!(e.message().contains("numbers"), "{}", e.message());
+}

@@ -147,11 +147,26 @@ impl AnimState {
             );
         }
         let clip = b.build().map_err(|e| anim_error(&e))?;
-        if self.balance.is_empty() {
-            bake_plain(sk, &clip, self.fps).map_err(|e| anim_error(&e))
+        let baked = if self.balance.is_empty() {
+            bake_plain(sk, &clip, self.fps).map_err(|e| anim_error(&e))?
         } else {
-            bake(&clip)
+            bake(&clip)?
+        };
+        // The bake samples the grid and every key's own time: up to `frames` plus the
+        // keys (each at most `max_frames`, so the work above is bounded): 30,000 grid
+        // frames and 1,000,000 keys baked 1,020,000 frames. The limit is on what is baked.
+        if baked.frames.len() > max_frames {
+            return limit(
+                format!(
+                    "the animation would bake {} frames (its frame grid and its keys' times), \
+                     over the limit of {max_frames}",
+                    baked.frames.len()
+                ),
+                "lower the frame rate or the duration, key fewer times, or raise \
+                 Limits::max_frames",
+            );
         }
+        Ok(baked)
     }
 
     /// Each joint's own interpolation (`interpolate JOINT ...`) set on the clip builder `b`:
@@ -230,7 +245,7 @@ pub(crate) fn register(engine: &mut Engine, sink: &SharedSink, deadline: std::ti
     engine.register_type_with_name::<AnimHandle>("Animation");
     engine.register_fn("animation", new_animation);
     register_frames(engine, sink);
-    register_keys(engine);
+    register_keys(engine, sink);
     super::api_anim_balance::register(engine, sink);
     let s = Arc::clone(sink);
     engine.register_fn("save_animation", move |a: AnimHandle| {
@@ -348,6 +363,7 @@ fn register_frames(engine: &mut Engine, sink: &SharedSink) {
 /// Adds a key at `t` seconds: the whole pose, or only `joints`.
 fn add_key(
     a: &AnimHandle,
+    s: &SharedSink,
     t: &Dynamic,
     p: PoseValue,
     joints: Option<Vec<JointId>>,
@@ -367,17 +383,31 @@ fn add_key(
         );
     }
     check_skeleton(&st, &p, "key poses of the animation's skeleton")?;
+    // Each key is a frame of the bake and holds a whole pose until then: a loop of
+    // `a.key(..)` on a 2,000-joint rig held 0.9 GB within the time limit, past the frame
+    // limit and the number budget that `push` keeps.
+    let max = lock(s).limits.max_frames;
+    if st.keys.len() >= max {
+        return limit(
+            format!("an animation has at most {max} keys"),
+            "key fewer times (the bake adds the frames between them), or raise \
+             Limits::max_frames",
+        );
+    }
+    lock(s).charge(p.pose.coords_all().len() + 4 * p.pose.rotations_all().len())?;
     st.keys.push((t, p.pose, joints));
     Ok(())
 }
 
 /// The keyed style: `key` (whole or partial), `interpolate` (default or per joint),
 /// `looping`, `key_count`.
-fn register_keys(engine: &mut Engine) {
+fn register_keys(engine: &mut Engine, sink: &SharedSink) {
+    let s = Arc::clone(sink);
     engine.register_fn(
         "key",
-        move |a: &mut AnimHandle, t: Dynamic, p: PoseValue| add_key(a, &t, p, None),
+        move |a: &mut AnimHandle, t: Dynamic, p: PoseValue| add_key(a, &s, &t, p, None),
     );
+    let s = Arc::clone(sink);
     engine.register_fn(
         "key",
         move |a: &mut AnimHandle,
@@ -392,7 +422,7 @@ fn register_keys(engine: &mut Engine) {
                         .joint_id(&super::value::to_str(j, "a joint name")?)
                 })
                 .collect::<RhaiResult<Vec<_>>>()?;
-            add_key(a, &t, p, Some(ids))
+            add_key(a, &s, &t, p, Some(ids))
         },
     );
     engine.register_fn(
