@@ -344,6 +344,9 @@ fn fifos_and_devices_fail_at_once_everywhere() {
         ),
         (vec!["ik-bench", "pipe.json"], None),
         (vec!["render", "pipe.kin"], None),
+        // A report to merge was read with no bound: `/dev/zero` read forever.
+        (vec!["batch", "--merge", "pipe.json"], None),
+        (vec!["batch", "--merge", "/dev/zero"], None),
     ];
     for (args, file) in cases {
         if let Some((name, text)) = file {

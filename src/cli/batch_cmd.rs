@@ -115,7 +115,9 @@ pub fn batch(args: &BatchArgs) -> ExitCode {
 fn read_reports(paths: &[PathBuf]) -> Result<Vec<(String, serde_json::Value)>, ExitCode> {
     let mut reports = Vec::new();
     for path in paths {
-        let parsed = std::fs::read_to_string(path)
+        // Through the bounded reader as every other input: `--merge /dev/zero` read forever.
+        let parsed = crate::files::read_bytes(path, crate::files::MAX_DATA_BYTES)
+            .and_then(crate::files::utf8)
             .map_err(|e| e.to_string())
             .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).map_err(|e| e.to_string()));
         match parsed {
