@@ -279,12 +279,7 @@ pub fn file_type(path: &Path) -> Option<&'static FileType> {
 /// # Errors
 /// A message naming what the file is and what `command` takes.
 pub fn accept(path: &Path, command: &str, accepted: &[FileKind]) -> Result<FileKind, String> {
-    let takes: Vec<String> = FILE_TYPES
-        .iter()
-        .filter(|t| accepted.contains(&t.kind))
-        .map(|t| format!("`.{}` ({})", t.ext, t.what))
-        .collect();
-    let takes = takes.join(" or ");
+    let takes = kinds_text(accepted);
     match file_type(path) {
         Some(t) if accepted.contains(&t.kind) => Ok(t.kind),
         Some(t) => Err(format!(
@@ -296,5 +291,34 @@ pub fn accept(path: &Path, command: &str, accepted: &[FileKind]) -> Result<FileK
             "`{}`: unknown file type; `{command}` takes {takes}",
             path.display()
         )),
+    }
+}
+
+/// The extensions of `kinds` with what they are: "`.kin` (a Kinema script)".
+fn kinds_text(kinds: &[FileKind]) -> String {
+    let names: Vec<String> = FILE_TYPES
+        .iter()
+        .filter(|t| kinds.contains(&t.kind))
+        .map(|t| format!("`.{}` ({})", t.ext, t.what))
+        .collect();
+    names.join(" or ")
+}
+
+/// Refuses to write `kind` to `path` when the path's extension names another kind:
+/// `kinema render -o walk.kin` replaced a script with SVG, and `:save take.glb` wrote a
+/// script into a `.glb` that every glTF reader then refused. A path whose extension Kinema
+/// does not know is written as named.
+///
+/// # Errors
+/// A message naming what the path is and what `command` writes.
+pub fn output_kind(path: &Path, command: &str, kind: FileKind) -> Result<(), String> {
+    match file_type(path) {
+        Some(t) if t.kind != kind => Err(format!(
+            "`{}` names {}; `{command}` writes {}",
+            path.display(),
+            t.what,
+            kinds_text(&[kind])
+        )),
+        _ => Ok(()),
     }
 }

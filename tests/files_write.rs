@@ -260,3 +260,57 @@ fn racing_writers_never_leave_an_invalid_pair() {
     assert!(a.wait().unwrap().success() && b.wait().unwrap().success());
     assert_valid_pair(&p);
 }
+
+#[test]
+fn an_output_named_for_another_kind_of_file_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // `other.kin` is a script this run does not read: `render -o` replaced it with SVG.
+    for (name, body) in [("arm.kin", ARM), ("other.kin", "let keep = 1\n")] {
+        std::fs::write(d.join(name), body).unwrap();
+    }
+    for name in ["other.kin", "x.glb", "x.bvh"] {
+        let out = kinema(d, &["render", "arm.kin", "-o", name]);
+        assert_eq!(out.status.code(), Some(2), "{name}: {}", text(&out));
+        assert!(
+            text(&out).contains("`render` writes `.svg`"),
+            "{}",
+            text(&out)
+        );
+    }
+    assert_eq!(
+        std::fs::read_to_string(d.join("other.kin")).unwrap(),
+        "let keep = 1\n"
+    );
+    assert!(!d.join("x.glb").exists() && !d.join("x.bvh").exists());
+    let out = kinema(d, &["render", "arm.kin", "-o", "x.svg"]);
+    assert!(out.status.success(), "{}", text(&out));
+
+    // The REPL's `:save` wrote the script into a `.glb`, `:show` the SVG into a `.kin`.
+    let mut repl = kinema::repl::ReplState::new();
+    assert!(repl.load(&d.join("arm.kin")).is_ok());
+    for (line, wants) in [
+        (
+            format!(":save {}", d.join("s.glb").display()),
+            "`:save` writes `.kin`",
+        ),
+        (
+            format!(":show {}", d.join("other.kin").display()),
+            "`:show` writes `.svg`",
+        ),
+    ] {
+        let out = repl.eval_line(&line);
+        assert!(
+            out.is_error && out.text.contains(wants),
+            "{line}: {}",
+            out.text
+        );
+    }
+    assert!(!d.join("s.glb").exists());
+    assert_eq!(
+        std::fs::read_to_string(d.join("other.kin")).unwrap(),
+        "let keep = 1\n"
+    );
+    let out = repl.eval_line(&format!(":save {}", d.join("s.kin").display()));
+    assert!(!out.is_error, "{}", out.text);
+}

@@ -60,8 +60,10 @@ pub fn run_render(
         out!("{text}");
         return ExitCode::SUCCESS;
     };
-    let written = state
-        .check_writable(path, true)
-        .and_then(|()| write_svg(path, &text));
+    let written = state.check_writable(path, true).and_then(|()| {
+        crate::files::output_kind(path, "render", FileKind::Svg)
+            .map_err(|m| std::io::Error::new(std::io::ErrorKind::InvalidInput, m))?;
+        write_svg(path, &text)
+    });
     super::stdout::write_outcome(path, written, &format!("wrote {}", path.display()))
 }

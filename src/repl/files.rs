@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use super::diag::{ReplError, did_you_mean, span};
 use super::session::{Document, Source};
 use super::state::{CmdLine, CmdResult, Fail, ReplState};
+use crate::files::FileKind;
 use crate::lang::emit::EmitError;
 use crate::plural::count;
 use crate::render::{RenderOptions, svg};
@@ -43,12 +44,24 @@ fn need_path(
     })
 }
 
-/// Writes `text` to `path` atomically, unless the session read that file (with
-/// `loaded_too`, the loaded script counts as read).
+/// Refuses an output path whose extension names another kind than `kind`
+/// ([`crate::files::output_kind`]), at the path.
+fn wrong_kind(
+    path: &Path,
+    (name, kind, help): (&str, FileKind, &str),
+    (start, end): (usize, usize),
+) -> Result<(), ReplError> {
+    crate::files::output_kind(path, name, kind)
+        .map_err(|m| ReplError::usage(m, span(start, end), Some(help.to_owned())))
+}
+
+/// Writes `text` (of `what`: the command, the kind it writes and a help) to `path`
+/// atomically, unless the session read that file (with `loaded_too`, the loaded script
+/// counts as read) or the path's extension names another kind.
 fn write_file(
     state: &ReplState,
-    path: &Path,
-    text: &str,
+    (path, text): (&Path, &str),
+    what: (&str, FileKind, &str),
     (start, end): (usize, usize),
     loaded_too: bool,
 ) -> Result<(), ReplError> {
@@ -61,6 +74,7 @@ fn write_file(
     state
         .check_writable(path, loaded_too)
         .map_err(|e| fail(e.to_string()))?;
+    wrong_kind(path, what, (start, end))?;
     crate::export::write_atomic(path, text.as_bytes()).map_err(|e| {
         fail(match e {
             crate::export::ExportError::Io { source, .. } => source.to_string(),
@@ -84,7 +98,6 @@ impl ReplState {
     }
 
     fn load_path(&mut self, path: &Path, start: usize, end: usize, label: &str) -> CmdResult {
-        use crate::files::FileKind;
         let kind = crate::files::accept(path, ":load", &[FileKind::Script, FileKind::Generator])
             .map_err(|message| ReplError::Usage {
                 message,
@@ -252,7 +265,9 @@ impl ReplState {
             span: cmd,
             label: "nothing was written".into(),
         })?;
-        write_file(self, &path, &text, (start, end), false)?;
+        let help = "name the file `.kin`; `:export FILE` writes glTF (`.glb`, `.gltf`) and BVH";
+        let what = (":save", FileKind::Script, help);
+        write_file(self, (&path, &text), what, (start, end), false)?;
         Ok(format!(
             "wrote {} ({}; `:load` it and `:pose {}` to continue)",
             path.display(),
@@ -294,7 +309,12 @@ impl ReplState {
             cmd.offset(),
             cmd.offset() + cmd.len(),
         ));
-        write_file(self, &path, &text, (start, end), true)?;
+        let what = (
+            ":show",
+            FileKind::Svg,
+            "name the file `.svg`, e.g. `:show pose.svg`",
+        );
+        write_file(self, (&path, &text), what, (start, end), true)?;
         Ok(format!(
             "wrote {}: front, side and top views ({summary}); open it in a browser, hover for names",
             path.display()
