@@ -33,6 +33,7 @@
 //! | `cleanup.rs` | [`clean_up`]: contacts found, pinned, solved, skate before and after |
 //! | `cleanup_report.rs` | [`Cleaned::report`]: what a cleanup found and measured, as text |
 //! | `budget.rs` | the frame budget every sampler checks before it allocates ([`check_joint_frames`]) |
+//! | `rates.rs` | the frame rates every layer accepts ([`fps_fits`], [`MIN_FPS`], [`MAX_FPS`]) |
 //!
 //! # Conventions
 //! Time in seconds, f64 throughout. A channel is an immutable runtime object built
@@ -64,6 +65,7 @@ mod ik_track;
 mod key;
 mod key_times;
 mod position_dls;
+mod rates;
 mod rotation_channel;
 mod scalar_channel;
 mod segment;
@@ -110,6 +112,7 @@ pub use ik_track::{IkTarget, IkTrack, Ramp};
 pub use key::{Handle, Handles, Interpolation, ScalarKey};
 pub use key_times::MIN_KEY_GAP;
 pub use position_dls::PositionDls;
+pub use rates::{MAX_FPS, MIN_FPS, fps_fits};
 pub use rotation_channel::{RotationChannel, RotationInterpolation, RotationKey, RotationSample};
 pub use scalar_channel::{ScalarChannel, ScalarSample};
 pub use slerp::{

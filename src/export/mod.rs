@@ -49,6 +49,7 @@ mod written;
 
 use std::path::Path;
 
+pub use crate::anim::{MAX_FPS, MIN_FPS, fps_fits};
 pub use atomic::{STALE_AFTER, write_atomic};
 pub use bvh_read::{BvhPositions, BvhReadOptions, read_bvh, read_bvh_str};
 pub use bvh_write::{BvhWriteOptions, MAX_INDENT as MAX_BVH_INDENT, bvh_string};
@@ -64,10 +65,7 @@ pub use mesh::{BodyMesh, Side, body_mesh};
 pub use sampling::{frame_times, interpolate_pose, local_trs, resample, resample_until, sample_at};
 pub use skinning::{Influences, bone_influences};
 pub use staged::Staged;
-pub use written::{
-    FLAG_ANIM, FLAG_BAKE, FLAG_POSE, MAX_FPS, MIN_FPS, Written, export_model, fps_fits,
-    stage_export,
-};
+pub use written::{FLAG_ANIM, FLAG_BAKE, FLAG_POSE, Written, export_model, stage_export};
 
 use crate::model::Model;
 

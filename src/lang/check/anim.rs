@@ -380,18 +380,18 @@ fn key_order(prev_key: Option<(f64, Span)>, t: f64, span: Span, sink: &mut Sink)
     }
 }
 
-/// A positive `fps` of at least [`crate::export::MIN_FPS`]: `fps 1e-320` is positive, but
+/// A positive `fps` of at least [`crate::anim::MIN_FPS`]: `fps 1e-320` is positive, but
 /// its frame time `1 / fps` is infinite (a BVH's `Frame Time: inf`). Too high a rate is the
 /// frame budget's to refuse ([`frame_budget`]), as it depends on the time range.
 fn slow_enough(fps: f64, span: Span, sink: &mut Sink) -> V<f64> {
-    if fps >= crate::export::MIN_FPS {
+    if fps >= crate::anim::MIN_FPS {
         return Ok(fps);
     }
     sink.push(LangError::Value {
         message: format!(
             "`fps` must be at least {} (one frame every {} s), found {}",
-            crate::export::MIN_FPS,
-            fmt_num(1.0 / crate::export::MIN_FPS),
+            crate::anim::MIN_FPS,
+            fmt_num(1.0 / crate::anim::MIN_FPS),
             fmt_num(fps)
         ),
         label: "too low a rate".to_owned(),
