@@ -420,3 +420,27 @@ fn a_repl_line_far_right_renders_its_diagnostic_and_the_session_goes_on() {
     assert!(all.contains("zzz"), "{all}");
     assert!(out.contains("elbow = -45.00deg"), "{all}");
 }
+
+/// Each offset is finite; their sum up the chain is not (joint `a` at y = inf).
+const OVERFLOWING: &str = "skeleton t {\n  root r at (0, 1e308, 0) {\n    joint a: hinge(x) at \
+    (0, 1e308, 0) {\n      effector e at (0, 0.1, 0)\n    }\n  }\n}\npose p on t from rest {\n  \
+    a = 90deg\n}\n";
+
+#[test]
+fn eval_refuses_world_positions_that_overflow() {
+    // `eval --json` wrote `null` for them and `eval` printed `inf`, both with exit 0.
+    let dir = tempfile::tempdir().unwrap();
+    let far = write(dir.path(), "far.kin", OVERFLOWING);
+    for json in [false, true] {
+        let mut cmd = Command::new(KINEMA);
+        cmd.arg("eval").arg(&far);
+        if json {
+            cmd.arg("--json");
+        }
+        let o = cmd.output().unwrap();
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "json {json}: {err}");
+        assert!(err.contains("pose `p`: joint `a`"), "{err}");
+        assert!(o.stdout.is_empty(), "json {json}: nothing printed");
+    }
+}

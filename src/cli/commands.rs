@@ -166,6 +166,13 @@ pub fn eval(args: &EvalArgs) -> ExitCode {
         Ok(m) => m,
         Err(e) => return e.exit_code(),
     };
+    if let Some(at) = crate::report::first_non_finite_world(&model) {
+        eprintln!(
+            "error: {at}: its world position or rotation is not a finite number (the offsets \
+             and coordinates up the chain add up past 1.8e308); nothing was printed"
+        );
+        return ExitCode::from(EXIT_SCRIPT_ERROR);
+    }
     if !args.json {
         out!("{}", crate::report::eval_text(&model, args.metrics));
         return ExitCode::SUCCESS;

@@ -7,8 +7,10 @@
 //! language and the commands: the CLI only chooses one and prints it, and the fuzz support
 //! ([`crate::fuzz`]) checks the same JSON for non-finite numbers.
 
+mod finite;
 mod json;
 mod text;
 
+pub use finite::first_non_finite_world;
 pub use json::model_json;
 pub use text::{balance_held_line, balance_line, eval_text, summary};
