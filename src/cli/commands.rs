@@ -116,9 +116,10 @@ pub fn parse_key_value(s: &str) -> Result<(String, String), String> {
 
 fn valid_fps(fps: Option<f64>) -> Result<(), ExitCode> {
     match fps {
-        Some(f) if !(f.is_finite() && f > 0.0 && f <= crate::export::MAX_FPS) => {
+        Some(f) if !crate::export::fps_fits(f) => {
             eprintln!(
-                "error: --fps and --bake take a positive number of frames per second up to {}, got {f}",
+                "error: --fps and --bake take a positive number of frames per second from {} to {}, got {f}",
+                crate::export::MIN_FPS,
                 crate::export::MAX_FPS
             );
             Err(ExitCode::from(EXIT_USAGE))
@@ -165,6 +166,13 @@ pub fn eval(args: &EvalArgs) -> ExitCode {
         Ok(m) => m,
         Err(e) => return e.exit_code(),
     };
+    if let Some(at) = crate::report::first_non_finite_world(&model) {
+        eprintln!(
+            "error: {at}: its world position or rotation is not a finite number (the offsets \
+             and coordinates up the chain add up past 1.8e308); nothing was printed"
+        );
+        return ExitCode::from(EXIT_SCRIPT_ERROR);
+    }
     if !args.json {
         out!("{}", crate::report::eval_text(&model, args.metrics));
         return ExitCode::SUCCESS;

@@ -16,9 +16,6 @@ pub const FLAG_POSE: &str = "pose";
 /// The flag that resamples the exported animations: `--bake FPS`.
 pub const FLAG_BAKE: &str = "bake";
 
-/// The highest frame rate `--fps` and `--bake` accept (frames per second).
-pub const MAX_FPS: f64 = 10_000.0;
-
 /// What an export wrote: the files with their sizes and what they hold.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Written {
