@@ -337,6 +337,7 @@ impl CasesFile {
                 file.format
             )));
         }
+        check_criterion(&file.criterion()).map_err(bad)?;
         for (cname, chain) in &file.chains {
             check_chain(cname, chain).map_err(bad)?;
         }
@@ -359,20 +360,103 @@ impl CasesFile {
     }
 }
 
-/// The checks of one chain: known joint types, limits where they are needed, cones and
-/// twists in range, parents and effectors that name joints, masses > 0.
+/// Most degrees of freedom of one chain. The least-error search of an unreachable case
+/// (`least.rs`) costs about 22 000 forward passes of the whole chain, so a file with a
+/// million joints would run for hours: it is refused with this bound instead. A humanoid
+/// has about 50, the tentacle of `ik_cases.json` 40.
+pub const MAX_DOF: usize = 1024;
+
+/// Largest magnitude of a length (offsets, slide limits, targets, start values) or an angle
+/// limit: far beyond any chain (a million km), and small enough that squared errors and the
+/// sums of reach stay finite, so that no answer or ratio becomes NaN or infinite.
+pub const MAX_MAGNITUDE: f64 = 1e9;
+
+/// How far a unit vector's length (a joint axis, a target quaternion) may be from 1: the
+/// rounding of 6 printed digits; a longer or shorter vector is not what the file's FK means
+/// (Rodrigues' formula needs a unit axis).
+pub const UNIT_SLACK: f64 = 1e-6;
+
+/// The success criterion must make sense: tolerances finite and > 0, the limit slack finite
+/// and >= 0, an iteration budget of 1 to [`MAX_ITERATIONS`](crate::ik::params::MAX_ITERATIONS).
+fn check_criterion(c: &Criterion) -> Result<(), String> {
+    let positive = |v: f64| v.is_finite() && v > 0.0;
+    if !(positive(c.position_tolerance) && positive(c.orientation_tolerance)) {
+        return Err("`success`: the tolerances must be finite numbers > 0".into());
+    }
+    if !(c.limit_slack.is_finite() && c.limit_slack >= 0.0) {
+        return Err("`success`: `limit_slack` must be a finite number >= 0".into());
+    }
+    let most = crate::ik::params::MAX_ITERATIONS;
+    if !(1..=most).contains(&c.max_iterations) {
+        return Err(format!(
+            "`success`: `max_iterations` must be 1 to {most} (it is {})",
+            c.max_iterations
+        ));
+    }
+    Ok(())
+}
+
+/// Whether every value of `v` is at most [`MAX_MAGNITUDE`] in size.
+fn bounded(v: &[f64]) -> bool {
+    v.iter().all(|x| x.abs() <= MAX_MAGNITUDE)
+}
+
+/// Whether `v` is a unit vector within [`UNIT_SLACK`].
+fn unit(v: &[f64]) -> bool {
+    let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    (n - 1.0).abs() <= UNIT_SLACK
+}
+
+/// The checks of one chain: at most [`MAX_DOF`] degrees of freedom, unique joint names, known
+/// joint types, unit axes and finite limits where they are needed, lengths within
+/// [`MAX_MAGNITUDE`], cones and twists in range, parents and effectors that name joints,
+/// masses > 0.
+// Long: one check after the other over the chain's joints and effectors, each with its
+// message.
 fn check_chain(name: &str, chain: &ChainSpec) -> Result<(), String> {
+    if chain.dof() > MAX_DOF {
+        return Err(format!(
+            "chain `{name}` has {} degrees of freedom; at most {MAX_DOF} are supported",
+            chain.dof()
+        ));
+    }
     chain
         .parents()
         .map_err(|e| format!("chain `{name}`: {e}"))?;
+    let mut seen = std::collections::HashSet::new();
+    if !bounded(&chain.effector_offset) {
+        return Err(format!(
+            "chain `{name}`: `effector_offset` is larger than {MAX_MAGNITUDE:e}"
+        ));
+    }
     for j in &chain.joints {
         let at = || format!("chain `{name}`, joint `{}`", j.name);
+        if !seen.insert(j.name.as_str()) {
+            return Err(format!(
+                "{}: the name is used twice (parents and effectors name joints)",
+                at()
+            ));
+        }
+        if !(bounded(&j.offset) && (j.is_free() || bounded(&j.limits))) {
+            return Err(format!(
+                "{}: `offset` and `limits` must be at most {MAX_MAGNITUDE:e} in size",
+                at()
+            ));
+        }
         match j.kind.as_str() {
             "revolute" | "prismatic" if !(j.limits[0].is_finite() && j.limits[1].is_finite()) => {
                 return Err(format!(
                     "{}: a {} joint needs finite `limits`",
                     at(),
                     j.kind
+                ));
+            }
+            "revolute" | "prismatic" if !unit(&j.axis) => {
+                return Err(format!(
+                    "{}: `axis` {:?} is not a unit vector (docs/ik-cases.md: the FK's Rodrigues \
+                     formula needs one); divide it by its length",
+                    at(),
+                    j.axis
                 ));
             }
             "free" => {
@@ -492,6 +576,23 @@ fn check_case(c: &CaseSpec, set: &SetSpec, dof: usize) -> Result<(), String> {
             c.q0.len(),
         ));
     }
+    if !bounded(&c.q0) {
+        return Err(format!(
+            "case `{}`: q0 has a value larger than {MAX_MAGNITUDE:e}",
+            c.id
+        ));
+    }
+    if c.min_position_error
+        .is_some_and(|v| !(v.is_finite() && v >= 0.0))
+    {
+        return Err(format!(
+            "case `{}`: min_position_error must be a finite number >= 0",
+            c.id
+        ));
+    }
+    for t in c.target.iter().chain(&c.targets) {
+        check_target(&c.id, t)?;
+    }
     if c.least_position_error
         .is_some_and(|v| !(v.is_finite() && v >= 0.0))
     {
@@ -531,6 +632,24 @@ fn check_case(c: &CaseSpec, set: &SetSpec, dof: usize) -> Result<(), String> {
     Ok(())
 }
 
+/// A target of case `id`: a position within [`MAX_MAGNITUDE`], a unit orientation
+/// quaternion.
+fn check_target(id: &str, t: &TargetSpec) -> Result<(), String> {
+    if !bounded(&t.position) {
+        return Err(format!(
+            "case `{id}`: the target position is larger than {MAX_MAGNITUDE:e}"
+        ));
+    }
+    if let Some(o) = t.orientation
+        && !unit(&o)
+    {
+        return Err(format!(
+            "case `{id}`: the target orientation {o:?} is not a unit quaternion [w, x, y, z]"
+        ));
+    }
+    Ok(())
+}
+
 impl CaseSpec {
     /// The target of a single-goal case (the first target of a multi-goal one; the origin
     /// when there is none, which [`CasesFile::parse`] refuses).
@@ -566,6 +685,70 @@ mod tests {
             CasesFile::load(&dir.path().join("missing.json")),
             Err(CasesError::Read { .. })
         ));
+    }
+
+    /// A valid one-joint file that the next test breaks in one place at a time.
+    const ONE: &str = r#"{"format": "ik-cases/1",
+      "success": {"position_tolerance": 1e-4, "orientation_tolerance": 1e-3, "max_iterations": 200, "limit_slack": 1e-9},
+      "chains": {"c": {"joints": [
+        {"name": "a", "type": "revolute", "offset": [0, 0, 0], "axis": [0.6, 0, 0.8], "limits": [-1, 1]},
+        {"name": "b", "type": "prismatic", "offset": [1, 0, 0], "axis": [0, 1, 0], "limits": [0, 1]}],
+        "effector_offset": [1, 0, 0]}},
+      "sets": [{"name": "s", "chain": "c", "goal": "pose", "cases": [
+        {"id": "u", "reachable": false, "target": {"position": [9, 0, 0], "orientation": [1, 0, 0, 0]},
+         "q0": [0, 0.5], "min_position_error": 6.0}]}]}"#;
+
+    #[test]
+    fn numbers_the_fk_cannot_use_are_refused_with_what_is_wrong() {
+        CasesFile::parse(ONE, "f").unwrap();
+        // `from => to => what the message says`, one change of ONE a line.
+        let table = r#"
+[0.6, 0, 0.8] => [0, 0, 5] => not a unit vector
+[0.6, 0, 0.8] => [0, 0, 0] => not a unit vector
+[1, 0, 0, 0] => [2, 0, 0, 0] => not a unit quaternion
+[1, 0, 0, 0] => [0, 0, 0, 0] => not a unit quaternion
+"offset": [1, 0, 0] => "offset": [1e308, 1e308, 0] => at most 1e9
+"limits": [0, 1] => "limits": [-1e300, 1e300] => at most 1e9
+"effector_offset": [1, 0, 0] => "effector_offset": [1e10, 0, 0] => effector_offset
+[9, 0, 0] => [1e300, 0, 0] => target position
+"q0": [0, 0.5] => "q0": [1e300, 0.5] => q0
+"min_position_error": 6.0 => "min_position_error": -1 => min_position_error
+"position_tolerance": 1e-4 => "position_tolerance": -1 => tolerances
+"orientation_tolerance": 1e-3 => "orientation_tolerance": 0 => tolerances
+"limit_slack": 1e-9 => "limit_slack": -1 => limit_slack
+"max_iterations": 200 => "max_iterations": 0 => max_iterations
+"max_iterations": 200 => "max_iterations": 1000000000000000 => max_iterations
+"name": "b" => "name": "a" => used twice
+"#;
+        for row in table.lines().filter(|l| !l.is_empty()) {
+            let [from, to, says]: [&str; 3] =
+                row.split(" => ").collect::<Vec<_>>().try_into().unwrap();
+            let text = ONE.replace(from, to);
+            assert_ne!(text, ONE, "{from}");
+            match CasesFile::parse(&text, "f") {
+                Err(CasesError::Invalid(m)) => assert!(m.contains(says), "{to}: {m}"),
+                other => panic!("{to}: {other:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn a_chain_of_more_than_max_dof_is_refused_before_anything_is_built() {
+        let joint = r#"{"name": "j", "type": "revolute", "offset": [0.1, 0, 0], "axis": [0, 0, 1], "limits": [-1, 1]}"#;
+        let chain = |n: usize| {
+            let joints: Vec<String> = (0..n)
+                .map(|i| joint.replace("\"j\"", &format!("\"j{i}\"")))
+                .collect();
+            format!(
+                r#"{{"format": "ik-cases/1", "chains": {{"c": {{"joints": [{}]}}}}, "sets": []}}"#,
+                joints.join(",")
+            )
+        };
+        CasesFile::parse(&chain(MAX_DOF), "f").unwrap();
+        match CasesFile::parse(&chain(MAX_DOF + 1), "f") {
+            Err(CasesError::Invalid(m)) => assert!(m.contains("at most 1024"), "{m}"),
+            other => panic!("{other:?}"),
+        }
     }
 
     #[test]

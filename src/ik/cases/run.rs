@@ -318,7 +318,8 @@ fn run_multi(
 /// `repeat` times.
 ///
 /// # Errors
-/// [`CasesError::Invalid`] when a chain cannot be built.
+/// [`CasesError::Invalid`] when a chain cannot be built, or the file has no set (nothing to
+/// measure: a run that printed an empty table would pass for one that measured).
 pub fn run_file(
     file: &CasesFile,
     methods: &[Method],
@@ -329,6 +330,11 @@ pub fn run_file(
     for (name, spec) in &file.chains {
         let built = BuiltChain::build(name, spec).map_err(CasesError::Invalid)?;
         chains.insert(name.clone(), built);
+    }
+    if file.sets.is_empty() {
+        return Err(CasesError::Invalid(
+            "the file has no sets: nothing to measure".into(),
+        ));
     }
     let mut results = Vec::new();
     for set in &file.sets {
@@ -433,6 +439,16 @@ mod tests {
         );
         let json = super::super::report::summary(&shown);
         assert_eq!(json["results"][0]["unreachable"]["least_note"], note);
+    }
+
+    #[test]
+    fn a_file_without_sets_is_an_error_not_an_empty_table() {
+        let file =
+            CasesFile::parse(r#"{"format": "ik-cases/1", "chains": {}, "sets": []}"#, "f").unwrap();
+        assert!(matches!(
+            run_file(&file, &[Method::Dls], 1),
+            Err(CasesError::Invalid(m)) if m.contains("no sets")
+        ));
     }
 
     #[test]
