@@ -10,6 +10,17 @@ fn kinema() -> Command {
     Command::new(env!("CARGO_BIN_EXE_kinema"))
 }
 
+/// Runs `kinema` with `args`, which must succeed, and reads its standard output as JSON.
+fn bench_json(args: &[&str]) -> Value {
+    let out = kinema().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
 /// A two-set file defined only here: a 2-link planar arm and a slider, 3 reachable + 1 not.
 const SMALL: &str = r#"{
   "format": "ik-cases/1", "seed": 99, "n_reachable_per_set": 3,
@@ -41,24 +52,15 @@ fn scores_a_file_of_another_size_as_json_and_raw() {
     let cases = dir.path().join("small.json");
     std::fs::write(&cases, SMALL).unwrap();
     let raw = dir.path().join("raw.json");
-    let out = kinema()
-        .args([
-            "ik-bench",
-            cases.to_str().unwrap(),
-            "--methods",
-            "dls,ccd",
-            "--json",
-            "--raw",
-        ])
-        .arg(&raw)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = bench_json(&[
+        "ik-bench",
+        cases.to_str().unwrap(),
+        "--methods",
+        "dls,ccd",
+        "--json",
+        "--raw",
+        raw.to_str().unwrap(),
+    ]);
     let rows = v["results"].as_array().unwrap();
     assert_eq!(rows.len(), 4);
     let dls_two = rows
@@ -216,4 +218,42 @@ fn malformed_input_is_a_clean_error() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
+}
+
+/// Held-out chains of another scale (`tests/fixtures/ik_cases_scale.json`, made by a
+/// generator of random serial chains: random unit axes, links of 1e-3 to 100 m, slides of
+/// up to ±80 m): the tolerances are absolute, so only a solver whose step is the same at any
+/// scale meets them all. With the slides' Jacobian columns and steps in metres beside hinge
+/// columns of tens of metres per radian, `dls` met 37.5 % of `slides_80m` and 75 % of
+/// `links_100m`; in reach lengths every method below meets every case.
+#[test]
+fn chains_of_tiny_and_huge_scale_are_solved_like_metre_ones() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/ik_cases_scale.json"
+    );
+    let v = bench_json(&[
+        "ik-bench",
+        path,
+        "--methods",
+        "dls,pinv,wpinv,dls-fixed",
+        "--json",
+    ]);
+    let rows = v["results"].as_array().unwrap();
+    assert_eq!(rows.len(), 16);
+    for r in rows {
+        let at = format!("{} {}", r["set"], r["method"]);
+        assert_eq!(r["success_rate"], 1.0, "{at}");
+        assert_eq!(r["outside_limits"], 0, "{at}");
+        let u = &r["unreachable"];
+        assert_eq!(
+            (u["nan"].as_u64(), u["claimed_success"].as_u64()),
+            (Some(0), Some(0)),
+            "{at}"
+        );
+        if r["method"] == "dls" || r["method"] == "pinv" {
+            let least = u["least_ratio_median"].as_f64().unwrap();
+            assert!(least <= 1.05, "{at}: {least}");
+        }
+    }
 }

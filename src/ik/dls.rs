@@ -60,7 +60,8 @@ pub struct Dls {
     /// is not yet at its lower bound (a limit can trap the chain in a local minimum there
     /// too), and iterations without 0.1 % progress that count as a stall (default 8).
     pub iterations: Iterations,
-    /// Largest change of any coordinate in one iteration (radians or metres, default 0.8).
+    /// Largest change of any angle in one iteration (radians, default 0.8); a slide may move
+    /// `max_step` times the chain's reach (`ik/iterate.rs`, `step_size`).
     pub max_step: f64,
     /// Optional secondary objective in the null space (default none).
     pub null_space: Option<NullSpace>,
@@ -93,11 +94,14 @@ impl Dls {
 
     /// [`solve_problem`](IkSolver::solve_problem) with another schedule of the adaptive
     /// damping's factor `μ`.
+    /// `reach_units`: whether the slides are measured in reach lengths
+    /// ([`StepRule::slides_in_reach_units`]).
     pub(crate) fn solve_scheduled(
         &self,
         problem: &mut IkProblem,
         pose: &mut Pose,
         schedule: MuSchedule,
+        reach_units: bool,
     ) -> Result<IkReport, IkError> {
         self.check()?;
         let mut rule = DlsRule {
@@ -105,6 +109,7 @@ impl Dls {
             null_space: self.null_space,
             mu: schedule.start,
             schedule,
+            reach_units,
         };
         let budget = self.iterations.budget(self.max_step);
         run(problem, pose, &budget, &mut rule)
@@ -174,9 +179,15 @@ struct DlsRule {
     /// Levenberg-Marquardt multiplier of the adaptive damping.
     mu: f64,
     schedule: MuSchedule,
+    /// See [`StepRule::slides_in_reach_units`].
+    reach_units: bool,
 }
 
 impl StepRule for DlsRule {
+    fn slides_in_reach_units(&self) -> bool {
+        self.reach_units
+    }
+
     fn step(&mut self, p: &mut IkProblem, eval: &Eval) -> bool {
         let m = p.rows;
         let l2 = p.length_scale * p.length_scale;
@@ -209,7 +220,7 @@ impl StepRule for DlsRule {
             jt_times(&p.jac, m, &p.y, &mut p.dq);
         }
         if let Some(ns) = self.null_space {
-            null_space_step(p, ns);
+            null_space_step(p, ns, self.reach_units);
         }
         true
     }
@@ -255,7 +266,7 @@ fn general_solve(p: &mut IkProblem, m: usize, lambda2: f64, l2: f64) -> bool {
 
 /// Adds `(I - J⁺J) z` to `p.dq`, `z` pulling toward the reference pose, with `p.mat` holding
 /// the Cholesky factor of `J Jᵀ + λ² I`.
-fn null_space_step(p: &mut IkProblem, ns: NullSpace) {
+fn null_space_step(p: &mut IkProblem, ns: NullSpace, rule_reach_units: bool) {
     let (m, n) = (p.rows, p.dofs.len());
     // z into p.grad (free to reuse: the gradient was consumed by the active set).
     for d in 0..n {
@@ -277,7 +288,13 @@ fn null_space_step(p: &mut IkProblem, ns: NullSpace) {
             }
             _ => 0.0,
         };
-        p.grad[d] = if p.locked[d] { 0.0 } else { ns.gain * z };
+        // In the step's units: a slide's in reach lengths (`slide_columns_in_reach_units`).
+        let unit = if dof.angular || !rule_reach_units {
+            1.0
+        } else {
+            p.length_scale
+        };
+        p.grad[d] = if p.locked[d] { 0.0 } else { ns.gain * z / unit };
     }
     j_times(&p.jac, m, &p.grad, &mut p.y);
     cholesky_solve(&p.mat, m, &mut p.y);
@@ -296,6 +313,6 @@ impl IkSolver for Dls {
     }
 
     fn solve_problem(&self, problem: &mut IkProblem, pose: &mut Pose) -> Result<IkReport, IkError> {
-        self.solve_scheduled(problem, pose, MuSchedule::DEFAULT)
+        self.solve_scheduled(problem, pose, MuSchedule::DEFAULT, true)
     }
 }

@@ -99,6 +99,13 @@ impl Budget {
 pub(crate) trait StepRule {
     /// Writes `p.dq`; returns `false` if no step could be computed.
     fn step(&mut self, p: &mut IkProblem, eval: &Eval) -> bool;
+    /// Whether the rule sees the slides in reach lengths
+    /// ([`IkProblem::slide_columns_in_reach_units`]): its step is then the same at any scale
+    /// of the chain. The default; the Jacobian transpose and the task-priority solver's
+    /// stacked solve keep metres.
+    fn slides_in_reach_units(&self) -> bool {
+        true
+    }
     /// The last step raised the cost: return `true` to have it undone and the iteration
     /// retried from the previous pose (a Levenberg-Marquardt rule raises its damping here).
     /// The default keeps every step.
@@ -139,6 +146,10 @@ impl<R: StepRule> Iteration for JacobianStep<'_, R> {
         p.locked.fill(false);
         p.jacobian();
         p.gradient();
+        let reach_units = self.rule.slides_in_reach_units();
+        if reach_units {
+            p.slide_columns_in_reach_units();
+        }
         if p.update_active_set() {
             p.zero_locked_columns();
         }
@@ -151,7 +162,10 @@ impl<R: StepRule> Iteration for JacobianStep<'_, R> {
             p.zero_locked_columns();
             moved = self.rule.step(p, eval);
         }
-        let largest = p.dq.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        if reach_units {
+            p.slide_steps_to_metres();
+        }
+        let largest = step_size(p, reach_units);
         if !moved || !largest.is_finite() {
             return None;
         }
@@ -175,6 +189,28 @@ impl<R: StepRule> Iteration for JacobianStep<'_, R> {
     fn reset(&mut self) {
         self.rule.reset();
     }
+}
+
+/// The size of the step `p.dq` that `max_step` bounds: the largest change of an angle
+/// (radians), or, for a rule that works in reach lengths (`reach_units`), of a slide in
+/// units of the problem's length scale (its reach, `L`), so that a slide may move as far in
+/// one iteration as a rotation of `max_step` swings a point at the reach (`max_step · L`
+/// metres, the task-priority solver's bound on a position error). A bound in plain metres
+/// stalls a chain metres long whose slides span tens of metres, and lets a millimetre
+/// chain's slides jump past their whole range. Other rules bound a slide in metres.
+fn step_size(p: &IkProblem, reach_units: bool) -> f64 {
+    let per_metre = if reach_units {
+        1.0 / p.length_scale
+    } else {
+        1.0
+    };
+    p.dq.iter().zip(&p.dofs).fold(0.0f64, |a, (v, dof)| {
+        a.max(if dof.angular {
+            v.abs()
+        } else {
+            v.abs() * per_metre
+        })
+    })
 }
 
 /// A sweep solver's iteration (CCD, FABRIK): the sweep updates the state in place.

@@ -20,7 +20,8 @@ pub struct PseudoInverse {
     /// stalls (default 30) and iterations without 0.1 % progress that count as a stall
     /// (default 8).
     pub iterations: Iterations,
-    /// Largest change of any coordinate in one iteration (step control; default 0.2).
+    /// Largest change of any angle in one iteration (radians, default 0.2); a slide may move
+    /// `max_step` times the chain's reach.
     pub max_step: f64,
 }
 

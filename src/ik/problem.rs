@@ -697,6 +697,34 @@ impl IkProblem {
         changed
     }
 
+    /// Measures the slides of the Jacobian step in reach lengths (`L`, [`Self::length_scale`]):
+    /// multiplies their columns by `L`, so that a step rule solves for `δq / L`, and
+    /// [`Self::slide_steps_to_metres`] turns its answer back. A hinge's column is `w × r`,
+    /// metres per radian, growing with the chain's size; a slide's is its unit direction
+    /// whatever the size, so without this a damping or step bound in metres (Sugihara's
+    /// `½ eᵀe`) starves the slides of a chain tens of metres long and over-drives a
+    /// millimetre one. With it every column scales as `L` and the step is the same at any
+    /// scale (Buss 2004, §9: weighting the joints as a change of variables).
+    pub(crate) fn slide_columns_in_reach_units(&mut self) {
+        let (m, l) = (self.rows, self.length_scale);
+        for d in 0..self.dofs.len() {
+            if !self.rotational[d] {
+                self.jac[d * m..d * m + m].iter_mut().for_each(|v| *v *= l);
+            }
+        }
+    }
+
+    /// The slide entries of the step `dq` from reach lengths back to metres (see
+    /// [`Self::slide_columns_in_reach_units`]).
+    pub(crate) fn slide_steps_to_metres(&mut self) {
+        let l = self.length_scale;
+        for d in 0..self.dofs.len() {
+            if !self.rotational[d] {
+                self.dq[d] *= l;
+            }
+        }
+    }
+
     /// Zeroes the Jacobian columns of locked DOF, and takes the active swing-twist normals
     /// out of the free joints' columns.
     pub(crate) fn zero_locked_columns(&mut self) {

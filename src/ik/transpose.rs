@@ -16,7 +16,8 @@ pub struct JacobianTranspose {
     /// stalls (default 10) and iterations without 0.1 % progress that count as a stall
     /// (default 20).
     pub iterations: Iterations,
-    /// Largest change of any coordinate in one iteration (radians or metres, default 0.2).
+    /// Largest change of any angle in one iteration (radians, default 0.2); a slide may move
+    /// `max_step` times the chain's reach.
     pub max_step: f64,
 }
 
@@ -49,6 +50,13 @@ impl StepRule for TransposeRule {
             *v *= alpha;
         }
         true
+    }
+
+    /// Metres: steepest descent depends on the metric, and in reach lengths the slide of
+    /// `slider_arm` (`benches/data/ik_cases.json`, reach 2.5 m) took steps 6 times longer
+    /// and the method met 64 % of the set instead of 89 %.
+    fn slides_in_reach_units(&self) -> bool {
+        false
     }
 }
 

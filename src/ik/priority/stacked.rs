@@ -84,6 +84,9 @@ pub(super) fn stacked_solve(
     dls.iterations.restarts = restarts;
     dls.iterations.seed = seed;
     let mut problem = IkProblem::new(skeleton, goals)?;
-    let report = dls.solve_scheduled(&mut problem, pose, STACKED_MU)?;
+    // Slides in metres: in reach lengths, on held-out chains with slides and two or three
+    // goals (random axes, 8 to 30 DOF) the stack met 1 to 2 cases in 40 fewer and took up to
+    // twice the iterations (`StepRule::slides_in_reach_units`).
+    let report = dls.solve_scheduled(&mut problem, pose, STACKED_MU, false)?;
     Ok((report, problem))
 }
