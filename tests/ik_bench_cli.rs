@@ -225,7 +225,8 @@ fn malformed_input_is_a_clean_error() {
 /// up to ±80 m): the tolerances are absolute, so only a solver whose step is the same at any
 /// scale meets them all. With the slides' Jacobian columns and steps in metres beside hinge
 /// columns of tens of metres per radian, `dls` met 37.5 % of `slides_80m` and 75 % of
-/// `links_100m`; in reach lengths every method below meets every case.
+/// `links_100m`; in reach lengths every method below meets every case. The least-error
+/// search (`least.rs`) descends in reach lengths too.
 #[test]
 fn chains_of_tiny_and_huge_scale_are_solved_like_metre_ones() {
     let path = concat!(
@@ -251,8 +252,11 @@ fn chains_of_tiny_and_huge_scale_are_solved_like_metre_ones() {
             (Some(0), Some(0)),
             "{at}"
         );
+        // No answer beats the least error by more than rounding: with the slides in
+        // metres the search missed the minimum of `links_100m`, which dls beat by 0.7 %.
+        let least = u["least_ratio_median"].as_f64().unwrap();
+        assert!(least >= 1.0 - 1e-4, "{at}: {least}");
         if r["method"] == "dls" || r["method"] == "pinv" {
-            let least = u["least_ratio_median"].as_f64().unwrap();
             assert!(least <= 1.05, "{at}: {least}");
         }
     }

@@ -437,12 +437,6 @@ fn check_chain(name: &str, chain: &ChainSpec) -> Result<(), String> {
                 at()
             ));
         }
-        if !(bounded(&j.offset) && (j.is_free() || bounded(&j.limits))) {
-            return Err(format!(
-                "{}: `offset` and `limits` must be at most {MAX_MAGNITUDE:e} in size",
-                at()
-            ));
-        }
         match j.kind.as_str() {
             "revolute" | "prismatic" if !(j.limits[0].is_finite() && j.limits[1].is_finite()) => {
                 return Err(format!(
@@ -475,6 +469,13 @@ fn check_chain(name: &str, chain: &ChainSpec) -> Result<(), String> {
             }
             // The builder names the unknown type with what it expects.
             _ => {}
+        }
+        let limited = matches!(j.kind.as_str(), "revolute" | "prismatic");
+        if !(bounded(&j.offset) && (!limited || bounded(&j.limits))) {
+            return Err(format!(
+                "{}: `offset` and `limits` must be at most {MAX_MAGNITUDE:e} in size",
+                at()
+            ));
         }
         if j.mass.is_some_and(|m| !(m.is_finite() && m > 0.0)) {
             return Err(format!("{}: `mass` must be a positive number of kg", at()));

@@ -69,19 +69,52 @@ fn value_and_gradient(spec: &ChainSpec, q: &[f64], t: DVec3, grad: &mut [f64]) -
     f
 }
 
+/// The chain's reach bound `L`: the lengths of its offsets and effector offset plus the
+/// largest travel of each slide (1 for a chain of no length).
+fn reach(spec: &ChainSpec) -> f64 {
+    let len = |v: [f64; 3]| DVec3::from_array(v).length();
+    let l = spec
+        .joints
+        .iter()
+        .map(|j| {
+            let travel = if j.kind == "prismatic" {
+                j.limits[0].abs().max(j.limits[1].abs())
+            } else {
+                0.0
+            };
+            len(j.offset) + travel
+        })
+        .sum::<f64>()
+        + len(spec.effector_offset);
+    if l.is_finite() && l > 0.0 { l } else { 1.0 }
+}
+
 /// `steps` projected descent steps from `q` (kept inside the box); returns the final error.
+///
+/// The descent runs with each slide measured in reach lengths (`u = q / L`, [`reach`]): a
+/// hinge's partial derivative grows with the chain's size and a slide's does not, so in
+/// plain metres the steepest direction of a chain of 100 m links all but ignores its slides
+/// and of a millimetre one its hinges. In `u` the path is the same at any scale.
 fn descend(spec: &ChainSpec, q: &mut [f64], t: DVec3, steps: usize) -> f64 {
     let n = q.len();
+    let l = reach(spec);
+    let scale: Vec<f64> = spec
+        .joints
+        .iter()
+        .map(|j| if j.kind == "prismatic" { l } else { 1.0 })
+        .collect();
     let (mut g, mut scratch) = (vec![0.0; n], vec![0.0; n]);
     let mut cand = vec![0.0; n];
     let mut f = value_and_gradient(spec, q, t, &mut g);
     let mut step = 0.1;
     for _ in 0..steps {
-        // Components pushing out of an active bound do not move (projected gradient).
-        for ((gi, &qi), j) in g.iter_mut().zip(q.iter()).zip(&spec.joints) {
+        // Components pushing out of an active bound do not move (projected gradient); the
+        // rest in reach lengths: `∂f/∂u = L ∂f/∂q` for a slide.
+        for (((gi, &qi), j), s) in g.iter_mut().zip(q.iter()).zip(&spec.joints).zip(&scale) {
             if (qi <= j.limits[0] && *gi > 0.0) || (qi >= j.limits[1] && *gi < 0.0) {
                 *gi = 0.0;
             }
+            *gi *= s;
         }
         let norm = g.iter().map(|x| x * x).sum::<f64>().sqrt();
         if norm < 1e-14 {
@@ -89,8 +122,14 @@ fn descend(spec: &ChainSpec, q: &mut [f64], t: DVec3, steps: usize) -> f64 {
         }
         let mut moved = false;
         while step > 1e-14 {
-            for (((c, &qi), &gi), j) in cand.iter_mut().zip(q.iter()).zip(&g).zip(&spec.joints) {
-                *c = (qi - step * gi / norm).clamp(j.limits[0], j.limits[1]);
+            for ((((c, &qi), &gi), j), s) in cand
+                .iter_mut()
+                .zip(q.iter())
+                .zip(&g)
+                .zip(&spec.joints)
+                .zip(&scale)
+            {
+                *c = (qi - s * step * gi / norm).clamp(j.limits[0], j.limits[1]);
             }
             let fc = value_and_gradient(spec, &cand, t, &mut scratch);
             if fc < f {
@@ -216,6 +255,36 @@ mod tests {
         );
         // The limits matter here: the reach bound (|t| - 2.4) is far below.
         assert!(found > t.length() - 2.4 + 0.1, "{found}");
+    }
+
+    #[test]
+    fn the_search_is_the_same_at_any_scale() {
+        // Random axes, a slide of ±80 m beside links of 3 to 34 m (a held-out chain of
+        // `tests/fixtures/ik_cases_scale.json`), and the same chain 1000 times smaller: the
+        // least error must scale with it. (That the search now finds the minimum a solver
+        // finds on such chains is checked end to end, `tests/ik_bench_cli.rs`.)
+        let big = r#"{"joints": [
+            {"name": "a", "type": "revolute", "offset": [0, 0, 0], "axis": [0.0021, 0.3422, 0.9396], "limits": [-2.36, 2.23]},
+            {"name": "b", "type": "revolute", "offset": [33.16, 12.69, -12.37], "axis": [-0.3091, -0.9505, -0.0319], "limits": [-2.14, 1.86]},
+            {"name": "c", "type": "prismatic", "offset": [1.56, -15.43, -2.99], "axis": [0.5461, 0.8250, -0.1453], "limits": [-15.8, 15.8]},
+            {"name": "d", "type": "prismatic", "offset": [0, 0, 0], "axis": [0.6191, -0.0871, -0.7804], "limits": [-79.9, 79.9]},
+            {"name": "e", "type": "revolute", "offset": [-3.515, -0.1175, 4.3815], "axis": [-0.0373, -0.6475, -0.7611], "limits": [-2.46, 2.08]}],
+            "effector_offset": [0.277, 0.1086, 0.1467]}"#;
+        let mut small = chain(big);
+        for j in &mut small.joints {
+            j.offset = j.offset.map(|v| v * 1e-3);
+            if j.kind == "prismatic" {
+                j.limits = j.limits.map(|v| v * 1e-3);
+            }
+        }
+        small.effector_offset = small.effector_offset.map(|v| v * 1e-3);
+        let target = [260.0, -140.0, 95.0];
+        let q0 = [0.0; 5];
+        let f_big = least_position_error(&chain(big), &q0, target);
+        let f_small = least_position_error(&small, &q0, target.map(|v| v * 1e-3));
+        assert!(f_big > 1.0, "{f_big}");
+        let ratio = f_small * 1e3 / f_big;
+        assert!((ratio - 1.0).abs() < 1e-6, "{f_small} vs {f_big}: {ratio}");
     }
 
     #[test]
