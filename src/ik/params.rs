@@ -214,7 +214,7 @@ const fn max_step(default: &'static str) -> ParamSpec {
         max: 10.0,
         default,
         example: ParamValue::Number(0.01),
-        doc: "largest change of any angle in one iteration (radians); a slide moves at most this many reach lengths",
+        doc: "largest change of any angle in one iteration; of a slide, in reach lengths (jt: in metres)",
     }
 }
 

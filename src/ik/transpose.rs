@@ -16,8 +16,8 @@ pub struct JacobianTranspose {
     /// stalls (default 10) and iterations without 0.1 % progress that count as a stall
     /// (default 20).
     pub iterations: Iterations,
-    /// Largest change of any angle in one iteration (radians, default 0.2); a slide may move
-    /// `max_step` times the chain's reach.
+    /// Largest change of any coordinate in one iteration (radians or metres, default 0.2): the
+    /// transpose keeps slides in metres (its `slides_in_reach_units`).
     pub max_step: f64,
 }
 
