@@ -8,7 +8,7 @@
 //! node. The scene lists each skeleton's root joint and its mesh node; the mesh node sits at
 //! the scene root without a transform, as glTF 2.0 §3.7.3 asks of skinned meshes.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashSet};
 
 use glam::{DMat4, DQuat, DVec3};
 use gltf_json as json;
@@ -150,6 +150,7 @@ pub fn build_gltf(model: &Model, options: &ExportOptions) -> Result<GltfDocument
         materials: BTreeMap::new(),
     };
     let mut scene_nodes = Vec::new();
+    let mut taken = point_names(model);
     for (si, skeleton) in model.skeletons.iter().enumerate() {
         let index = SkeletonIndex(si);
         if skeleton.len() > usize::from(u16::MAX) {
@@ -163,7 +164,8 @@ pub fn build_gltf(model: &Model, options: &ExportOptions) -> Result<GltfDocument
         scene_nodes.push(joint_nodes[0]);
         let rest = WorldTransforms::compute(skeleton, &Pose::rest(skeleton));
         let skin = doc.push_skin(skeleton, &rest, &joint_nodes)?;
-        scene_nodes.push(doc.push_body(skeleton, &rest, skin)?);
+        let body = mesh_node_name(skeleton.name(), &mut taken);
+        scene_nodes.push(doc.push_body(skeleton, &rest, skin, &body)?);
         for (_, tracks) in animations.iter().filter(|(s, _)| *s == index) {
             write_animation(
                 &mut doc.root,
@@ -175,6 +177,40 @@ pub fn build_gltf(model: &Model, options: &ExportOptions) -> Result<GltfDocument
         }
     }
     doc.finish(scene_nodes)
+}
+
+/// Every joint's and effector's name in `model` (the names its nodes carry).
+fn point_names(model: &Model) -> HashSet<String> {
+    let mut names = HashSet::new();
+    for s in &model.skeletons {
+        names.extend(s.joints().iter().map(|j| j.name().to_string()));
+        names.extend(s.effectors().iter().map(|e| e.name().to_string()));
+    }
+    names
+}
+
+/// The name of a skeleton's mesh node: `SKELETON_body`, or `SKELETON_body_2`, `_3`, ... while
+/// a joint, an effector or an earlier mesh node has it (the name is then taken), at most 63
+/// bytes (the skeleton's name cut at a character). Why: readers key objects by name, and a
+/// second node of one name is renamed on import (three.js `arm_body_1`, Blender
+/// `arm_body.001`), so a joint or effector named like the mesh node lost its name there;
+/// Blender also cuts object names at 63 bytes.
+fn mesh_node_name(skeleton: &str, taken: &mut HashSet<String>) -> String {
+    let named = |suffix: &str| {
+        let mut end = skeleton.len().min(63 - suffix.len());
+        while !skeleton.is_char_boundary(end) {
+            end -= 1;
+        }
+        format!("{}{suffix}", &skeleton[..end])
+    };
+    let mut name = named("_body");
+    let mut k = 2;
+    while taken.contains(&name) {
+        name = named(&format!("_body_{k}"));
+        k += 1;
+    }
+    taken.insert(name.clone());
+    name
 }
 
 /// The document under construction: the JSON root, buffer 0, and one material per body side
@@ -281,6 +317,7 @@ impl DocBuilder {
         skeleton: &Skeleton,
         rest: &WorldTransforms,
         skin: Index<json::Skin>,
+        name: &str,
     ) -> Result<Index<json::Node>, ExportError> {
         let body = body_mesh(skeleton, rest);
         let what = || format!("the body mesh of skeleton `{}`", skeleton.name());
@@ -328,11 +365,11 @@ impl DocBuilder {
         let mesh = self.root.push(json::Mesh {
             extensions: None,
             extras: Default::default(),
-            name: Some(format!("{}_body", skeleton.name())),
+            name: Some(name.to_string()),
             primitives,
             weights: None,
         });
-        let mut mesh_node = node(&format!("{}_body", skeleton.name()));
+        let mut mesh_node = node(name);
         mesh_node.mesh = Some(mesh);
         mesh_node.skin = Some(skin);
         Ok(self.root.push(mesh_node))
@@ -382,5 +419,23 @@ impl DocBuilder {
             root: self.root,
             bin,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mesh_node_names_avoid_every_taken_name_and_fit_63_bytes() {
+        let mut taken: HashSet<String> = ["arm_body".to_string(), "arm_body_2".to_string()].into();
+        assert_eq!(mesh_node_name("arm", &mut taken), "arm_body_3");
+        assert_eq!(mesh_node_name("arm", &mut taken), "arm_body_4");
+        assert_eq!(mesh_node_name("leg", &mut taken), "leg_body");
+        let long = "é".repeat(31); // 62 bytes
+        let name = mesh_node_name(&long, &mut taken);
+        assert!(name.len() <= 63 && name.ends_with("_body"), "{name}");
+        let again = mesh_node_name(&long, &mut taken);
+        assert!(again.len() <= 63 && again.ends_with("_body_2"), "{again}");
     }
 }

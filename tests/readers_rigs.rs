@@ -1,0 +1,198 @@
+//! What other programs show of the files Kinema writes is what Kinema computed, on rigs
+//! nobody tuned the exporters for: every joint type and gimbal order, rest orientations,
+//! 1-3 DOF slides, a 60-joint chain, a 30-child star, zero-length and 100 m bones,
+//! non-ASCII and 63-byte names, one-frame and 40 s takes, step, bezier, catmull-rom, squad
+//! and nlerp keys, IK goals and pins (`readers_support::rigs`).
+//!
+//! For each rig and each exported frame, every joint's world position (and every
+//! effector's, where the reader shows it) is compared with Kinema's own FK, within
+//! `Truth::tolerance` (f32 storage: 2e-6 of the rig's extent per tree level). The readers:
+//! Kinema's own importer (always run), three.js (GLTFLoader, BVHLoader and AnimationMixer
+//! under node), Blender 3.4 (its glTF and BVH importers) and the Khronos glTF-Validator (0
+//! errors, 0 warnings). The last three need tools outside cargo, so they are ignored in a
+//! plain `cargo test`; `cargo test --test readers_rigs -- --ignored` runs them where
+//! `npm ci --prefix .ci` and `apt-get install blender python3-numpy` have run.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+mod export_support;
+mod readers_support;
+
+use std::path::{Path, PathBuf};
+
+use kinema::export::{BvhReadOptions, ExportOptions, read_file, write_model};
+use kinema::fk::WorldTransforms;
+use readers_support::{
+    Compared, Rig, Truth, bvh_joints, compare, points_of, rigs, times_file, truth,
+};
+
+/// Writes `rig`'s animation as `NAME.glb` and `NAME.bvh` into `dir`.
+fn export(rig: &Rig, truth: &Truth, dir: &Path) -> (PathBuf, PathBuf) {
+    let options = ExportOptions {
+        animation: Some(rig.anim.into()),
+        ..Default::default()
+    };
+    let glb = dir.join(format!("{}.glb", rig.name));
+    let bvh = dir.join(format!("{}.bvh", rig.name));
+    write_model(&truth.model, &glb, &options).unwrap();
+    write_model(&truth.model, &bvh, &options).unwrap();
+    (glb, bvh)
+}
+
+/// Prints one reader's result per rig and fails on any point past its tolerance or missing.
+fn judge(reader: &str, results: &[(String, Compared)]) {
+    let mut bad = Vec::new();
+    for (rig, c) in results {
+        eprintln!(
+            "{reader:>16} {rig:<20} max {:.2e} m ({:.2} of the bound) at `{}` frame {}",
+            c.worst, c.worst_ratio, c.at, c.frame
+        );
+        if c.worst_ratio > 1.0 || !c.missing.is_empty() {
+            bad.push(format!(
+                "{rig}: {:.3e} m at `{}` frame {} ({:.1}x the bound), missing {:?}",
+                c.worst, c.at, c.frame, c.worst_ratio, c.missing
+            ));
+        }
+    }
+    assert!(bad.is_empty(), "{reader}:\n{}", bad.join("\n"));
+}
+
+/// Kinema's importer reads back what its exporter wrote: the same world positions at every
+/// frame (glTF: joints and effectors at the take's own times; BVH: joints on its frame grid).
+#[test]
+fn kinema_reads_back_what_it_wrote() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut gltf, mut bvh) = (Vec::new(), Vec::new());
+    for rig in rigs() {
+        let truth = truth(&rig);
+        let (glb_file, bvh_file) = export(&rig, &truth, dir.path());
+        for (file, want, out) in [
+            (&glb_file, &truth, &mut gltf),
+            (&bvh_file, &truth.on_grid(rig.anim), &mut bvh),
+        ] {
+            let imported = read_file(file, &BvhReadOptions::default()).unwrap();
+            let skeleton = &imported.skeletons[0];
+            let anim = &imported.animations[0];
+            let mut points = std::collections::BTreeMap::<String, Vec<_>>::new();
+            for &t in &want.times {
+                let pose = anim.pose_at(skeleton, t).unwrap();
+                let w = WorldTransforms::compute(skeleton, &pose);
+                let joints = skeleton.joints().iter().map(|j| j.name()).zip(w.joints());
+                let effectors = skeleton
+                    .effectors()
+                    .iter()
+                    .map(|e| e.name())
+                    .zip(w.effectors());
+                for (name, x) in joints.chain(effectors) {
+                    points.entry(name.into()).or_default().push(x.translation);
+                }
+            }
+            let joints = bvh_joints(&bvh_file);
+            let is_bvh = file.extension().is_some_and(|e| e == "bvh");
+            let c = compare(want, &points, |n| !is_bvh || joints.iter().any(|j| j == n));
+            out.push((rig.name.to_string(), c));
+        }
+    }
+    judge("kinema glTF", &gltf);
+    judge("kinema BVH", &bvh);
+}
+
+#[test]
+#[ignore = "needs node and three.js (npm ci --prefix .ci); run with --ignored"]
+fn three_js_shows_what_kinema_computed() {
+    assert!(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join(".ci/node_modules/three/package.json")
+            .exists(),
+        "three.js is not installed: run `npm ci --prefix .ci`"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let (mut gltf, mut bvh, mut skins) = (Vec::new(), Vec::new(), Vec::new());
+    for rig in rigs() {
+        let truth = truth(&rig);
+        let (glb_file, bvh_file) = export(&rig, &truth, dir.path());
+        let times = times_file(dir.path(), &truth.times);
+        let shown = readers_support::three(&glb_file, &times);
+        gltf.push((
+            rig.name.to_string(),
+            compare(&truth, &points_of(&shown), |_| true),
+        ));
+        let stride = shown["skin"]["stride"].as_u64().unwrap() as usize;
+        let (want, tol) = readers_support::skin_truth(&truth, rig.anim, stride);
+        let (d, frame, row) = readers_support::compare_skin(&want, &shown["skin"]);
+        eprintln!(
+            "   three.js skin {:<20} max {d:.2e} m (bound {tol:.1e}) at frame {frame}, vertex {}",
+            rig.name,
+            row * stride
+        );
+        if d.is_nan() || d > tol {
+            skins.push(format!(
+                "{}: vertex {} is {d:.3e} m off at frame {frame}",
+                rig.name,
+                row * stride
+            ));
+        }
+        let grid = truth.on_grid(rig.anim);
+        let times = times_file(dir.path(), &grid.times);
+        let shown = readers_support::three(&bvh_file, &times);
+        let joints = bvh_joints(&bvh_file);
+        let only = |n: &str| joints.iter().any(|j| j == n);
+        bvh.push((
+            rig.name.to_string(),
+            compare(&grid, &points_of(&shown), only),
+        ));
+    }
+    judge("three.js glTF", &gltf);
+    judge("three.js BVH", &bvh);
+    assert!(skins.is_empty(), "three.js skinning:\n{}", skins.join("\n"));
+}
+
+#[test]
+#[ignore = "needs Blender (apt-get install blender python3-numpy); run with --ignored"]
+fn blender_shows_what_kinema_computed() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut gltf, mut bvh) = (Vec::new(), Vec::new());
+    for rig in rigs() {
+        let truth = truth(&rig);
+        let (glb_file, bvh_file) = export(&rig, &truth, dir.path());
+        let times = times_file(dir.path(), &truth.times);
+        let shown = readers_support::blender(&glb_file, &times, truth.fps, dir.path());
+        gltf.push((
+            rig.name.to_string(),
+            compare(&truth, &points_of(&shown), |_| true),
+        ));
+        let grid = truth.on_grid(rig.anim);
+        let times = times_file(dir.path(), &grid.times);
+        let shown = readers_support::blender(&bvh_file, &times, grid.fps, dir.path());
+        let joints = bvh_joints(&bvh_file);
+        let only = |n: &str| joints.iter().any(|j| j == n);
+        bvh.push((
+            rig.name.to_string(),
+            compare(&grid, &points_of(&shown), only),
+        ));
+    }
+    judge("Blender glTF", &gltf);
+    judge("Blender BVH", &bvh);
+}
+
+#[test]
+#[ignore = "needs node and .ci/node_modules/gltf-validator (npm ci --prefix .ci); run with --ignored"]
+fn validator_passes_every_rig() {
+    let (node, script) = export_support::validator::validator();
+    let dir = tempfile::tempdir().unwrap();
+    let mut bad = Vec::new();
+    for rig in rigs() {
+        let truth = truth(&rig);
+        let (glb_file, _) = export(&rig, &truth, dir.path());
+        let (errors, warnings, report) =
+            export_support::validator::validate(&node, &script, &glb_file);
+        eprintln!(
+            "validator {:<20} {errors} errors, {warnings} warnings",
+            rig.name
+        );
+        if (errors, warnings) != (0, 0) {
+            bad.push(format!("{}: {}", rig.name, report["issues"]["messages"]));
+        }
+    }
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}

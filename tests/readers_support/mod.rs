@@ -1,0 +1,403 @@
+//! Test support for tests/readers_rigs.rs: a spread of rigs and motions (the shipped
+//! scripts and `tests/fixtures/readers/general_rig.rhai` with arguments), Kinema's own world
+//! positions of every joint and effector at every exported frame, the positions other
+//! programs show (three.js through `three_points.mjs`, Blender through `blender_points.py`),
+//! and their comparison against a tolerance stated from f32 storage.
+
+#![allow(dead_code, clippy::unwrap_used, clippy::expect_used)]
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use glam::DVec3;
+use kinema::export::{frame_times, resample};
+use kinema::fk::WorldTransforms;
+use kinema::model::{BakedAnimation, Model};
+use kinema::script::{Runner, ScriptLoader, load_file};
+
+/// One rig and motion: a script, its generator arguments, the animation to export.
+pub struct Rig {
+    pub name: &'static str,
+    pub script: PathBuf,
+    pub args: Vec<(String, String)>,
+    pub anim: &'static str,
+}
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn general(name: &'static str, args: &[(&str, &str)]) -> Rig {
+    Rig {
+        name,
+        script: root().join("tests/fixtures/readers/general_rig.rhai"),
+        args: args
+            .iter()
+            .map(|(k, v)| ((*k).to_string(), (*v).to_string()))
+            .collect(),
+        anim: "take",
+    }
+}
+
+/// The spread: every joint type and gimbal order (each general rig has a hinge, a universal,
+/// a free joint, a 1-3 DOF slide and gimbals in all six orders, 40 % with rest rotations),
+/// a 60-joint chain, a 30-child star, zero-length and 100 m bones, non-ASCII and 63-byte
+/// names, a one-frame and a 40 s take, bezier, linear, step, catmull-rom, squad and nlerp
+/// keys, 24 and 60 fps, the shipped scripts' IK goals and pins, and joints named like the
+/// exporter's mesh nodes.
+pub fn rigs() -> Vec<Rig> {
+    let mut rigs = vec![
+        general("seed1", &[("seed", "1")]),
+        general("seed2", &[("seed", "2")]),
+        general("step", &[("seed", "12"), ("mode", "2")]),
+        general("linear", &[("seed", "11"), ("mode", "1")]),
+        general("catmull_rom", &[("seed", "13"), ("mode", "3")]),
+        general("squad", &[("seed", "14"), ("mode", "4")]),
+        general("nlerp", &[("seed", "15"), ("mode", "5")]),
+        general("non_ascii_names", &[("seed", "21"), ("names", "1")]),
+        general("long_names", &[("seed", "22"), ("names", "2")]),
+        general("zero_and_100m_bones", &[("seed", "23"), ("bones", "1")]),
+        general(
+            "chain60",
+            &[("seed", "24"), ("shape", "1"), ("joints", "60")],
+        ),
+        general(
+            "star30",
+            &[("seed", "25"), ("shape", "2"), ("joints", "30")],
+        ),
+        general("one_frame", &[("seed", "26"), ("keys", "1")]),
+        general(
+            "forty_seconds",
+            &[
+                ("seed", "27"),
+                ("keys", "30"),
+                ("duration", "40"),
+                ("joints", "10"),
+            ],
+        ),
+        general("fps24", &[("seed", "28"), ("fps", "24")]),
+        general("fps60", &[("seed", "29"), ("fps", "60")]),
+    ];
+    for (name, script, anim) in [
+        ("arm_wave", "scripts/arm_wave.kin", "wave"),
+        ("centipede_crawl", "scripts/centipede_crawl.kin", "crawl"),
+        ("tentacle_wave", "scripts/tentacle_wave.rhai", "wave"),
+        (
+            "name_clash",
+            "tests/fixtures/readers/name_clash.kin",
+            "swing",
+        ),
+    ] {
+        rigs.push(Rig {
+            name,
+            script: root().join(script),
+            args: Vec::new(),
+            anim,
+        });
+    }
+    rigs
+}
+
+/// Kinema's side of one rig: the model, and the exported animation's times, every joint's
+/// and effector's world position per frame, and each point's depth below the root.
+pub struct Truth {
+    pub model: Model,
+    pub fps: f64,
+    pub times: Vec<f64>,
+    pub points: BTreeMap<String, Vec<DVec3>>,
+    pub depth: BTreeMap<String, usize>,
+    /// The largest distance of any point from the origin at any frame (m).
+    pub extent: f64,
+}
+
+/// Evaluates `rig` as `kinema run` does and runs Kinema's FK at every frame.
+pub fn truth(rig: &Rig) -> Truth {
+    let loaded = load_file(
+        &rig.script,
+        "run",
+        None,
+        &rig.args,
+        &ScriptLoader::default(),
+        &Runner::default(),
+    )
+    .unwrap_or_else(|e| panic!("{}: {e}", rig.name));
+    let model = loaded.model;
+    let anim = model
+        .animations
+        .iter()
+        .find(|a| a.name == rig.anim)
+        .unwrap_or_else(|| panic!("{}: no animation {}", rig.name, rig.anim))
+        .clone();
+    Truth::of(model, &anim)
+}
+
+impl Truth {
+    /// Kinema's FK of every frame of `anim`, an animation of `model`.
+    pub fn of(model: Model, anim: &BakedAnimation) -> Truth {
+        let skeleton = &model.skeletons[anim.skeleton.0];
+        let mut points: BTreeMap<String, Vec<DVec3>> = BTreeMap::new();
+        let mut extent: f64 = 0.0;
+        for pose in &anim.frames {
+            let w = WorldTransforms::compute(skeleton, pose);
+            let joints = skeleton.joints().iter().map(|j| j.name()).zip(w.joints());
+            let effectors = skeleton
+                .effectors()
+                .iter()
+                .map(|e| e.name())
+                .zip(w.effectors());
+            for (name, t) in joints.chain(effectors) {
+                points.entry(name.into()).or_default().push(t.translation);
+                extent = extent.max(t.translation.length());
+            }
+        }
+        let mut depth = BTreeMap::new();
+        for j in skeleton.joints() {
+            depth.insert(j.name().to_string(), j.depth());
+        }
+        for e in skeleton.effectors() {
+            depth.insert(e.name().to_string(), skeleton.joint(e.joint()).depth() + 1);
+        }
+        Truth {
+            fps: anim.fps,
+            times: anim.times.clone(),
+            points,
+            depth,
+            extent,
+            model,
+        }
+    }
+
+    /// What a BVH file of the same take holds: BVH frames stand one `Frame Time` apart, so
+    /// a take whose keys are off its frame grid is resampled onto it (as the writer does).
+    pub fn on_grid(&self, anim: &str) -> Truth {
+        let a = self
+            .model
+            .animations
+            .iter()
+            .find(|a| a.name == anim)
+            .unwrap();
+        let grid = frame_times(a.times[0], *a.times.last().unwrap(), a.fps);
+        if grid.len() == a.times.len() {
+            return Truth::of(self.model.clone(), a);
+        }
+        let joints = self.model.skeletons[a.skeleton.0].len();
+        Truth::of(self.model.clone(), &resample(a, a.fps, joints).unwrap())
+    }
+
+    /// The tolerance at a point (m): f32 keeps about 7 digits, and each level of the tree
+    /// composes one more rounded transform, so 2e-6 of the rig's extent per level (BVH's six
+    /// decimals, 5e-7 m and 1.7e-8 rad, fit in it). A wrong rotation order, a unit or a
+    /// frame off are centimetres.
+    pub fn tolerance(&self, name: &str) -> f64 {
+        2e-6 * (1.0 + self.extent) * (1.0 + self.depth.get(name).copied().unwrap_or(0) as f64)
+    }
+}
+
+/// How far a reader's positions are from Kinema's.
+#[derive(Debug, Default)]
+pub struct Compared {
+    /// The largest error (m), where, at which frame, and that point's tolerance.
+    pub worst: f64,
+    pub at: String,
+    pub frame: usize,
+    /// The largest error relative to its point's tolerance (1 is the bound).
+    pub worst_ratio: f64,
+    /// Names Kinema has and the reader does not show (or shows a different frame count of).
+    pub missing: Vec<String>,
+}
+
+/// Compares the reader's `points` with Kinema's, for the names `only` keeps.
+pub fn compare(
+    truth: &Truth,
+    points: &BTreeMap<String, Vec<DVec3>>,
+    only: impl Fn(&str) -> bool,
+) -> Compared {
+    let mut c = Compared::default();
+    for (name, want) in &truth.points {
+        if !only(name) {
+            continue;
+        }
+        let Some(got) = points.get(name).filter(|g| g.len() == want.len()) else {
+            c.missing.push(name.clone());
+            continue;
+        };
+        let tol = truth.tolerance(name);
+        for (k, (a, b)) in want.iter().zip(got).enumerate() {
+            let d = a.distance(*b);
+            if d / tol > c.worst_ratio || d.is_nan() {
+                c.worst_ratio = if d.is_nan() { f64::INFINITY } else { d / tol };
+            }
+            if d > c.worst || d.is_nan() {
+                c.worst = d;
+                c.at = name.clone();
+                c.frame = k;
+            }
+        }
+    }
+    c
+}
+
+/// `{"points": {"name": [[x, y, z], ...]}}` as a map.
+pub fn points_of(v: &serde_json::Value) -> BTreeMap<String, Vec<DVec3>> {
+    v["points"]
+        .as_object()
+        .unwrap()
+        .iter()
+        .map(|(k, list)| {
+            let seq = list
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|p| {
+                    let a: Vec<f64> = p
+                        .as_array()
+                        .unwrap()
+                        .iter()
+                        .map(|x| x.as_f64().unwrap_or(f64::NAN))
+                        .collect();
+                    DVec3::new(a[0], a[1], a[2])
+                })
+                .collect();
+            (k.clone(), seq)
+        })
+        .collect()
+}
+
+/// The joint names of a BVH file (ROOT and JOINT lines; End Sites have none).
+pub fn bvh_joints(file: &Path) -> Vec<String> {
+    std::fs::read_to_string(file)
+        .unwrap()
+        .lines()
+        .filter_map(|l| {
+            let mut w = l.split_whitespace();
+            matches!(w.next(), Some("ROOT" | "JOINT")).then(|| w.next().unwrap_or("").to_string())
+        })
+        .collect()
+}
+
+/// Writes the times as a JSON array into `dir`; returns the file.
+pub fn times_file(dir: &Path, times: &[f64]) -> PathBuf {
+    let path = dir.join("times.json");
+    std::fs::write(&path, serde_json::to_string(times).unwrap()).unwrap();
+    path
+}
+
+/// `node three_points.mjs FILE TIMES`; panics with node's stderr when it fails.
+pub fn three(file: &Path, times: &Path) -> serde_json::Value {
+    let out = Command::new("node")
+        .arg(root().join("tests/readers_support/three_points.mjs"))
+        .arg(file)
+        .arg(times)
+        .output()
+        .expect("node runs");
+    assert!(
+        out.status.success(),
+        "three.js on {}: {}",
+        file.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// Blender (`blender_points.py`) on `file`, sampled at `times` with the scene at `fps`.
+pub fn blender(file: &Path, times: &Path, fps: f64, dir: &Path) -> serde_json::Value {
+    let json = dir.join("blender.json");
+    let out = Command::new("blender")
+        .args([
+            "-b",
+            "--factory-startup",
+            "--python-exit-code",
+            "1",
+            "--python",
+        ])
+        .arg(root().join("tests/readers_support/blender_points.py"))
+        .arg("--")
+        .arg(file)
+        .arg(times)
+        .arg(fps.to_string())
+        .arg(&json)
+        .output()
+        .expect("blender runs (apt-get install blender python3-numpy)");
+    assert!(
+        out.status.success(),
+        "Blender on {}:\n{}\n{}",
+        file.display(),
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap()
+}
+
+/// Where Kinema's skin puts every `stride`-th vertex of the generated body mesh at each frame
+/// of `anim`: `sum_j w_j W_j(t) W_j(rest)^-1 v`, the glTF skinning equation over Kinema's own
+/// FK, weights and bind pose; and the tolerance of the deepest joint that moves it.
+pub fn skin_truth(truth: &Truth, anim: &str, stride: usize) -> (Vec<Vec<DVec3>>, f64) {
+    let a = truth
+        .model
+        .animations
+        .iter()
+        .find(|a| a.name == anim)
+        .unwrap();
+    let skeleton = &truth.model.skeletons[a.skeleton.0];
+    let rest = WorldTransforms::compute(skeleton, &kinema::pose::Pose::rest(skeleton));
+    let body = kinema::export::body_mesh(skeleton, &rest);
+    let bind: Vec<glam::DAffine3> = rest.joints().iter().map(|w| w.inverse()).collect();
+    let picked: Vec<usize> = (0..body.positions.len()).step_by(stride.max(1)).collect();
+    let depth = skeleton
+        .joints()
+        .iter()
+        .map(|j| j.depth())
+        .max()
+        .unwrap_or(0);
+    let tol = 2e-6 * (1.0 + truth.extent) * (2.0 + depth as f64);
+    let frames = a
+        .frames
+        .iter()
+        .map(|pose| {
+            let w = WorldTransforms::compute(skeleton, pose);
+            picked
+                .iter()
+                .map(|&i| {
+                    let v = body.positions[i];
+                    let inf = &body.influences[i];
+                    inf.joints
+                        .iter()
+                        .zip(inf.weights)
+                        .map(|(&j, wt)| {
+                            let j = usize::from(j);
+                            f64::from(wt)
+                                * w.joints()[j].transform_point3(bind[j].transform_point3(v))
+                        })
+                        .sum()
+                })
+                .collect()
+        })
+        .collect();
+    (frames, tol)
+}
+
+/// The largest distance between Kinema's skinned vertices and a reader's (`skin` as
+/// `three_points.mjs` prints it), with the frame and vertex row where it is.
+pub fn compare_skin(want: &[Vec<DVec3>], skin: &serde_json::Value) -> (f64, usize, usize) {
+    let got = skin["vertices"].as_array().unwrap();
+    assert_eq!(got.len(), want.len(), "skinned frames");
+    let mut worst = (0.0, 0, 0);
+    for (k, (w, g)) in want.iter().zip(got).enumerate() {
+        let g = g.as_array().unwrap();
+        assert_eq!(g.len(), w.len(), "skinned vertices at frame {k}");
+        for (i, (a, b)) in w.iter().zip(g).enumerate() {
+            let b: Vec<f64> = b
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap_or(f64::NAN))
+                .collect();
+            let d = a.distance(DVec3::new(b[0], b[1], b[2]));
+            if d > worst.0 || d.is_nan() {
+                worst = (d, k, i);
+            }
+        }
+    }
+    worst
+}
