@@ -82,12 +82,22 @@ fn document_structure_follows_the_conventions() {
     let doc = build_gltf(&model, &ExportOptions::default()).unwrap();
     let root = &doc.root;
     let s = &model.skeletons[0];
-    // One node per joint and effector, and the mesh node, per skeleton.
+    // One node per joint and effector, the mesh node and the rig node, per skeleton.
     let marker = &model.skeletons[1];
     assert_eq!(
         root.nodes.len(),
-        s.len() + s.effectors().len() + 1 + marker.len() + 1
+        s.len() + s.effectors().len() + 2 + marker.len() + 2
     );
+    // The scene holds each skeleton's rig node (its one child the root joint, no transform)
+    // and its mesh node.
+    let scene = &root.scenes[0].nodes;
+    assert_eq!(scene.len(), 4);
+    for (k, skin) in root.skins.iter().enumerate() {
+        let rig = &root.nodes[scene[2 * k].value()];
+        assert_eq!(rig.children.as_deref(), Some(&[skin.joints[0]][..]));
+        assert!(rig.translation.is_none() && rig.rotation.is_none());
+        assert!(root.nodes[scene[2 * k + 1].value()].skin.is_some());
+    }
     let skin = &root.skins[0];
     assert_eq!(skin.joints.len(), s.len());
     for (k, j) in skin.joints.iter().enumerate() {

@@ -71,8 +71,13 @@ fn kinema_reads_back_what_it_wrote() {
             (&bvh_file, &truth.on_grid(rig.anim), &mut bvh),
         ] {
             let imported = read_file(file, &BvhReadOptions::default()).unwrap();
-            let skeleton = &imported.skeletons[0];
-            let anim = &imported.animations[0];
+            // The take by its name (a BVH holds one take, named after the file).
+            let anim = imported
+                .animations
+                .iter()
+                .find(|a| a.name == rig.anim)
+                .unwrap_or(&imported.animations[0]);
+            let skeleton = &imported.skeletons[anim.skeleton.0];
             let mut points = std::collections::BTreeMap::<String, Vec<_>>::new();
             for &t in &want.times {
                 let pose = anim.pose_at(skeleton, t).unwrap();
@@ -115,11 +120,25 @@ fn three_js_shows_what_kinema_computed() {
         let shown = readers_support::three(&glb_file, &times);
         gltf.push((
             rig.name.to_string(),
-            compare(&truth, &points_of(&shown), |_| true),
+            compare(
+                &truth,
+                &readers_support::three_points(&truth, &shown),
+                |_| true,
+            ),
         ));
-        let stride = shown["skin"]["stride"].as_u64().unwrap() as usize;
-        let (want, tol) = readers_support::skin_truth(&truth, rig.anim, stride);
-        let (d, frame, row) = readers_support::compare_skin(&want, &shown["skin"]);
+        // Each skinned mesh three.js made; this take's skeleton's is the closest one.
+        let (d, frame, row, stride, tol) = shown["skins"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|skin| {
+                let stride = skin["stride"].as_u64().unwrap() as usize;
+                let (want, tol) = readers_support::skin_truth(&truth, rig.anim, stride);
+                let (d, frame, row) = readers_support::compare_skin(&want, skin);
+                (d, frame, row, stride, tol)
+            })
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .unwrap();
         eprintln!(
             "   three.js skin {:<20} max {d:.2e} m (bound {tol:.1e}) at frame {frame}, vertex {}",
             rig.name,
@@ -159,7 +178,11 @@ fn blender_shows_what_kinema_computed() {
         let shown = readers_support::blender(&glb_file, &times, truth.fps, dir.path());
         gltf.push((
             rig.name.to_string(),
-            compare(&truth, &points_of(&shown), |_| true),
+            compare(
+                &truth,
+                &readers_support::blender_points(&truth, &shown),
+                |_| true,
+            ),
         ));
         let grid = truth.on_grid(rig.anim);
         let times = times_file(dir.path(), &grid.times);
@@ -168,7 +191,7 @@ fn blender_shows_what_kinema_computed() {
         let only = |n: &str| joints.iter().any(|j| j == n);
         bvh.push((
             rig.name.to_string(),
-            compare(&grid, &points_of(&shown), only),
+            compare(&grid, &readers_support::blender_points(&grid, &shown), only),
         ));
     }
     judge("Blender glTF", &gltf);

@@ -5,8 +5,16 @@
 //! side), and one animation per exported Kinema animation.
 //!
 //! Node layout per skeleton: joints first (in skeleton order), then effectors, then the mesh
-//! node. The scene lists each skeleton's root joint and its mesh node; the mesh node sits at
-//! the scene root without a transform, as glTF 2.0 §3.7.3 asks of skinned meshes.
+//! node, then the rig node: a node without a transform whose one child is the root joint.
+//! The scene lists each skeleton's rig node and its mesh node; the mesh node sits at the
+//! scene root without a transform, as glTF 2.0 §3.7.3 asks of skinned meshes.
+//!
+//! Why a rig node: Blender makes one armature of the nearest common ancestor of a skin's
+//! joints above them, the scene itself for a root joint at the scene root, so two skeletons
+//! became one armature (the second one's `hips` renamed `hips.001`) and the armature object
+//! took the skin's name (an effector of the skeleton's name renamed `arm.001`). Under its own
+//! rig node, named like no joint, effector or other node, each skeleton is its own armature
+//! named after that node.
 
 use std::collections::{BTreeMap, HashSet};
 
@@ -161,11 +169,15 @@ pub fn build_gltf(model: &Model, options: &ExportOptions) -> Result<GltfDocument
         }
         let pose = node_pose(model, index, skeleton, options)?;
         let joint_nodes = doc.push_joint_nodes(skeleton, &pose)?;
-        scene_nodes.push(joint_nodes[0]);
         let rest = WorldTransforms::compute(skeleton, &Pose::rest(skeleton));
         let skin = doc.push_skin(skeleton, &rest, &joint_nodes)?;
-        let body = mesh_node_name(skeleton.name(), &mut taken);
-        scene_nodes.push(doc.push_body(skeleton, &rest, skin, &body)?);
+        let body = unique_node_name(skeleton.name(), "_body", &mut taken);
+        let body = doc.push_body(skeleton, &rest, skin, &body)?;
+        let rig = rig_node_name(skeleton.name(), &mut taken);
+        let mut rig = node(&rig);
+        rig.children = Some(vec![joint_nodes[0]]);
+        scene_nodes.push(doc.root.push(rig));
+        scene_nodes.push(body);
         for (_, tracks) in animations.iter().filter(|(s, _)| *s == index) {
             write_animation(
                 &mut doc.root,
@@ -189,28 +201,37 @@ fn point_names(model: &Model) -> HashSet<String> {
     names
 }
 
-/// The name of a skeleton's mesh node: `SKELETON_body`, or `SKELETON_body_2`, `_3`, ... while
-/// a joint, an effector or an earlier mesh node has it (the name is then taken), at most 63
-/// bytes (the skeleton's name cut at a character). Why: readers key objects by name, and a
+/// `BASE` + `suffix`, or `BASE` + `suffix_2`, `_3`, ... while a joint, an effector or an
+/// earlier node of the file has it (the name is then taken), at most 63 bytes (`base` cut at
+/// a character). The mesh node is `SKELETON_body`. Why: readers key objects by name, and a
 /// second node of one name is renamed on import (three.js `arm_body_1`, Blender
 /// `arm_body.001`), so a joint or effector named like the mesh node lost its name there;
 /// Blender also cuts object names at 63 bytes.
-fn mesh_node_name(skeleton: &str, taken: &mut HashSet<String>) -> String {
+fn unique_node_name(base: &str, suffix: &str, taken: &mut HashSet<String>) -> String {
     let named = |suffix: &str| {
-        let mut end = skeleton.len().min(63 - suffix.len());
-        while !skeleton.is_char_boundary(end) {
+        let mut end = base.len().min(63 - suffix.len());
+        while !base.is_char_boundary(end) {
             end -= 1;
         }
-        format!("{}{suffix}", &skeleton[..end])
+        format!("{}{suffix}", &base[..end])
     };
-    let mut name = named("_body");
+    let mut name = named(suffix);
     let mut k = 2;
     while taken.contains(&name) {
-        name = named(&format!("_body_{k}"));
+        name = named(&format!("{suffix}_{k}"));
         k += 1;
     }
     taken.insert(name.clone());
     name
+}
+
+/// The rig node's name (Blender's armature object): the skeleton's own name when no joint,
+/// effector or earlier node has it, else `SKELETON_rig`, `SKELETON_rig_2`, ...
+fn rig_node_name(skeleton: &str, taken: &mut HashSet<String>) -> String {
+    if taken.insert(skeleton.to_string()) {
+        return skeleton.to_string();
+    }
+    unique_node_name(skeleton, "_rig", taken)
 }
 
 /// The document under construction: the JSON root, buffer 0, and one material per body side
@@ -427,15 +448,40 @@ mod tests {
     use super::*;
 
     #[test]
-    fn mesh_node_names_avoid_every_taken_name_and_fit_63_bytes() {
+    fn node_names_avoid_every_taken_name_and_fit_63_bytes() {
         let mut taken: HashSet<String> = ["arm_body".to_string(), "arm_body_2".to_string()].into();
-        assert_eq!(mesh_node_name("arm", &mut taken), "arm_body_3");
-        assert_eq!(mesh_node_name("arm", &mut taken), "arm_body_4");
-        assert_eq!(mesh_node_name("leg", &mut taken), "leg_body");
+        assert_eq!(unique_node_name("arm", "_body", &mut taken), "arm_body_3");
+        assert_eq!(unique_node_name("arm", "_body", &mut taken), "arm_body_4");
+        assert_eq!(unique_node_name("leg", "_body", &mut taken), "leg_body");
         let long = "é".repeat(31); // 62 bytes
-        let name = mesh_node_name(&long, &mut taken);
+        let name = unique_node_name(&long, "_body", &mut taken);
         assert!(name.len() <= 63 && name.ends_with("_body"), "{name}");
-        let again = mesh_node_name(&long, &mut taken);
+        let again = unique_node_name(&long, "_body", &mut taken);
         assert!(again.len() <= 63 && again.ends_with("_body_2"), "{again}");
+        assert_eq!(rig_node_name("arm", &mut taken), "arm");
+        assert_eq!(rig_node_name("arm", &mut taken), "arm_rig");
+    }
+
+    /// Each skeleton hangs under its own rig node, which is at the scene root with its mesh
+    /// node, named like no joint or effector; the skin keeps the skeleton's name.
+    #[test]
+    fn every_skeleton_has_its_own_rig_node() {
+        let src = "skeleton a {\n  root hips at (0, 1, 0) {\n    joint j: hinge(x) at (0, 1, 0) {\n      effector a at (0, 1, 0)\n    }\n  }\n}\n\
+                   skeleton b {\n  root hips at (1, 1, 0)\n}\n";
+        let (model, _) = crate::lang::eval_source("two.kin", src).unwrap();
+        let doc = build_gltf(&model, &ExportOptions::default()).unwrap();
+        let nodes = &doc.root.nodes;
+        let scene = &doc.root.scenes[0].nodes;
+        let names: Vec<_> = scene
+            .iter()
+            .map(|n| nodes[n.value()].name.clone().unwrap())
+            .collect();
+        assert_eq!(names, ["a_rig", "a_body", "b", "b_body"]);
+        for (k, skin) in doc.root.skins.iter().enumerate() {
+            let rig = &nodes[scene[2 * k].value()];
+            assert_eq!(rig.children.as_deref(), Some(&[skin.joints[0]][..]));
+            assert!(rig.translation.is_none() && rig.rotation.is_none());
+            assert_eq!(skin.name.as_deref(), Some(model.skeletons[k].name()));
+        }
     }
 }

@@ -1,7 +1,8 @@
 # Imports a .glb/.gltf (bpy.ops.import_scene.gltf) or a .bvh (bpy.ops.import_anim.bvh) into
 # Blender, plays its animation and writes the world position of every bone head and of every
-# other imported object at the given times as JSON: {"points": {"name": [[x, y, z], ...]}}
-# in the file's axes (+Y up: Blender's (x, y, z) is written (x, z, -y)).
+# other imported object at the given times as JSON: {"armatures": {"armature": {"bone":
+# [[x, y, z], ...]}}, "objects": {"name": [[x, y, z], ...]}} in the file's axes (+Y up:
+# Blender's (x, y, z) is written (x, z, -y)).
 # Usage: blender -b --factory-startup --python-exit-code 1 --python blender_points.py -- \
 #        FILE TIMES.json FPS OUT.json
 # A glTF's times become frames at the scene's rate (FPS); a BVH's frame k is frame 1 + k.
@@ -55,21 +56,20 @@ def frame_of(t):
     return start + (t - times[0]) * fps
 
 
-where = {}
-for arm in armatures:
-    for bone in arm.pose.bones:
-        where[bone.name] = lambda arm=arm, bone=bone: arm.matrix_world @ bone.head
-for obj in scene.objects:
-    if obj.type != "ARMATURE" and obj.name not in where:
-        where[obj.name] = lambda obj=obj: obj.matrix_world.translation
+# Bones by armature (bone names are unique within one), other objects by name.
+where = {("bone", arm.name, bone.name): (lambda arm=arm, bone=bone: arm.matrix_world @ bone.head)
+         for arm in armatures for bone in arm.pose.bones}
+where.update({("object", None, obj.name): (lambda obj=obj: obj.matrix_world.translation)
+              for obj in scene.objects if obj.type != "ARMATURE"})
 
-points = {n: [] for n in where}
+bones = {a.name: {b.name: [] for b in a.pose.bones} for a in armatures}
+objects = {k[2]: [] for k in where if k[0] == "object"}
 for t in times:
     f = frame_of(t)
     whole = math.floor(f + 1e-9)
     scene.frame_set(int(whole), subframe=max(0.0, f - whole))
-    for n, at in where.items():
+    for (kind, arm, name), at in where.items():
         p = at()
-        points[n].append([p.x, p.z, -p.y])
+        (bones[arm][name] if kind == "bone" else objects[name]).append([p.x, p.z, -p.y])
 with open(out, "w") as f:
-    json.dump({"points": points, "armatures": [a.name for a in armatures]}, f)
+    json.dump({"armatures": bones, "objects": objects}, f)

@@ -45,7 +45,7 @@ fn general(name: &'static str, args: &[(&str, &str)]) -> Rig {
 /// a 60-joint chain, a 30-child star, zero-length and 100 m bones, non-ASCII and 63-byte
 /// names, a one-frame and a 40 s take, bezier, linear, step, catmull-rom, squad and nlerp
 /// keys, 24 and 60 fps, the shipped scripts' IK goals and pins, and joints named like the
-/// exporter's mesh nodes.
+/// exporter's mesh nodes or its skeleton, and two skeletons with the same joint names.
 pub fn rigs() -> Vec<Rig> {
     let mut rigs = vec![
         general("seed1", &[("seed", "1")]),
@@ -88,6 +88,11 @@ pub fn rigs() -> Vec<Rig> {
             "tests/fixtures/readers/name_clash.kin",
             "swing",
         ),
+        (
+            "two_skeletons",
+            "tests/fixtures/readers/two_skeletons.kin",
+            "bow",
+        ),
     ] {
         rigs.push(Rig {
             name,
@@ -107,6 +112,9 @@ pub struct Truth {
     pub times: Vec<f64>,
     pub points: BTreeMap<String, Vec<DVec3>>,
     pub depth: BTreeMap<String, usize>,
+    /// The skeleton's name and its joint names (the other points are effectors).
+    pub skeleton: String,
+    pub joints: Vec<String>,
     /// The largest distance of any point from the origin at any frame (m).
     pub extent: f64,
 }
@@ -163,6 +171,12 @@ impl Truth {
             times: anim.times.clone(),
             points,
             depth,
+            skeleton: skeleton.name().to_string(),
+            joints: skeleton
+                .joints()
+                .iter()
+                .map(|j| j.name().to_string())
+                .collect(),
             extent,
             model,
         }
@@ -262,6 +276,47 @@ pub fn points_of(v: &serde_json::Value) -> BTreeMap<String, Vec<DVec3>> {
             (k.clone(), seq)
         })
         .collect()
+}
+
+/// What three.js shows of `truth`'s skeleton: the smallest tree at the scene root that holds
+/// every one of its names (two skeletons may share joint names), else the file-wide names.
+pub fn three_points(truth: &Truth, shown: &serde_json::Value) -> BTreeMap<String, Vec<DVec3>> {
+    let trees = shown["trees"].as_array().cloned().unwrap_or_default();
+    let best = trees
+        .iter()
+        .map(|t| points_of(&serde_json::json!({ "points": t })))
+        .filter(|t| truth.points.keys().all(|n| t.contains_key(n)))
+        .min_by_key(BTreeMap::len);
+    best.unwrap_or_else(|| points_of(shown))
+}
+
+/// What Blender shows of `truth`'s skeleton: the bones of its armature (bone names are
+/// unique within one armature only), the one named after the skeleton (its rig node's name:
+/// the skeleton's, or `SKELETON_rig`) if there is one, else the smallest that has a bone of
+/// every joint name (a BVH's, named after the file); and the effectors among the other
+/// objects (object names are unique in the file).
+pub fn blender_points(truth: &Truth, shown: &serde_json::Value) -> BTreeMap<String, Vec<DVec3>> {
+    let armatures = shown["armatures"].as_object().unwrap();
+    let bones = |v: &serde_json::Value| points_of(&serde_json::json!({ "points": v }));
+    let rig = format!("{}_rig", truth.skeleton);
+    let named = armatures
+        .get(&truth.skeleton)
+        .or_else(|| armatures.get(&rig));
+    let mut points = named.map(bones).unwrap_or_else(|| {
+        armatures
+            .values()
+            .map(bones)
+            .filter(|b| truth.joints.iter().all(|n| b.contains_key(n)))
+            .min_by_key(BTreeMap::len)
+            .unwrap_or_default()
+    });
+    let objects = points_of(&serde_json::json!({ "points": shown["objects"] }));
+    for (name, seq) in objects {
+        if !truth.joints.contains(&name) {
+            points.insert(name, seq);
+        }
+    }
+    points
 }
 
 /// The joint names of a BVH file (ROOT and JOINT lines; End Sites have none).
@@ -377,15 +432,20 @@ pub fn skin_truth(truth: &Truth, anim: &str, stride: usize) -> (Vec<Vec<DVec3>>,
     (frames, tol)
 }
 
-/// The largest distance between Kinema's skinned vertices and a reader's (`skin` as
-/// `three_points.mjs` prints it), with the frame and vertex row where it is.
+/// The largest distance between Kinema's skinned vertices and a reader's (one of `skins` as
+/// `three_points.mjs` prints them), with the frame and vertex row where it is; infinite for
+/// another mesh (another vertex count).
 pub fn compare_skin(want: &[Vec<DVec3>], skin: &serde_json::Value) -> (f64, usize, usize) {
     let got = skin["vertices"].as_array().unwrap();
-    assert_eq!(got.len(), want.len(), "skinned frames");
+    if got.len() != want.len() {
+        return (f64::INFINITY, 0, 0);
+    }
     let mut worst = (0.0, 0, 0);
     for (k, (w, g)) in want.iter().zip(got).enumerate() {
         let g = g.as_array().unwrap();
-        assert_eq!(g.len(), w.len(), "skinned vertices at frame {k}");
+        if g.len() != w.len() {
+            return (f64::INFINITY, k, 0);
+        }
         for (i, (a, b)) in w.iter().zip(g).enumerate() {
             let b: Vec<f64> = b
                 .as_array()

@@ -41,12 +41,16 @@ resize();
 const animation = () => view.choice.startsWith('anim:')
   ? view.doc.scene.animations.find((a) => 'anim:' + a.name === view.choice) : null;
 
-// The node of each joint and effector of skeleton `s`, looked up under its root node.
+// The node of each joint and effector of skeleton `s`, looked up under its root node (the
+// one child of its rig node at the scene root), by the name in the file: GLTFLoader renames
+// a second node of one name (two skeletons' `hips`: `hips_1`) and keeps the file's name in
+// userData.name.
+const fileName = (o) => o.userData.name ?? o.name;
 function nodesOf(s) {
-  const root = view.root.children.find((c) => c.name === s.root);
+  const root = view.root.children.flatMap((c) => c.children).find((c) => fileName(c) === s.root);
   const out = {};
   if (!root) return out;
-  root.traverse((o) => { if (o.name) out[o.name] = o; });
+  root.traverse((o) => { if (fileName(o)) out[fileName(o)] = o; });
   return out;
 }
 
