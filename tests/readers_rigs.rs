@@ -63,6 +63,7 @@ fn judge(reader: &str, results: &[(String, Compared)]) {
 fn kinema_reads_back_what_it_wrote() {
     let dir = tempfile::tempdir().unwrap();
     let (mut gltf, mut bvh) = (Vec::new(), Vec::new());
+    let (mut rates, mut bad_rates) = (Vec::new(), Vec::new());
     for rig in rigs() {
         let truth = truth(&rig);
         let (glb_file, bvh_file) = export(&rig, &truth, dir.path());
@@ -78,6 +79,20 @@ fn kinema_reads_back_what_it_wrote() {
                 .find(|a| a.name == rig.anim)
                 .unwrap_or(&imported.animations[0]);
             let skeleton = &imported.skeletons[anim.skeleton.0];
+            let is_bvh = file.extension().is_some_and(|e| e == "bvh");
+            // The take's rate comes back too (a glTF holds none: read from its times).
+            rates.push(format!(
+                "{} {}: {} fps, read {} fps",
+                rig.name,
+                file.extension().unwrap().to_string_lossy(),
+                want.fps,
+                anim.fps
+            ));
+            // A one-frame glTF take holds no rate at all.
+            let one_frame_gltf = !is_bvh && want.times.len() == 1;
+            if (anim.fps - want.fps).abs() > 1e-6 * want.fps && !one_frame_gltf {
+                bad_rates.push(rates.last().unwrap().clone());
+            }
             let mut points = std::collections::BTreeMap::<String, Vec<_>>::new();
             for &t in &want.times {
                 let pose = anim.pose_at(skeleton, t).unwrap();
@@ -93,13 +108,14 @@ fn kinema_reads_back_what_it_wrote() {
                 }
             }
             let joints = bvh_joints(&bvh_file);
-            let is_bvh = file.extension().is_some_and(|e| e == "bvh");
             let c = compare(want, &points, |n| !is_bvh || joints.iter().any(|j| j == n));
             out.push((rig.name.to_string(), c));
         }
     }
+    eprintln!("{}", rates.join("\n"));
     judge("kinema glTF", &gltf);
     judge("kinema BVH", &bvh);
+    assert!(bad_rates.is_empty(), "rates:\n{}", bad_rates.join("\n"));
 }
 
 #[test]

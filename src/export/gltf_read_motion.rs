@@ -114,7 +114,8 @@ pub(super) fn union_times(channels: &[&ChannelKeys]) -> Vec<f64> {
 
 /// The sampling rate of an imported animation: the first of [`COMMON_RATES`] whose frame
 /// grid holds every key time (to 1e-3 frames and f32 rounding), else the whole rate of
-/// the median key spacing if its grid does, else 30. The keys keep their own times
+/// the median key spacing if its grid does, else the rate of the densest frame grid whose
+/// every frame is a key ([`full_grid_rate`]), else 30. The keys keep their own times
 /// whichever rate this is (CONVENTIONS.md, Animation).
 pub(super) fn sampling_rate(times: &[f64]) -> f64 {
     let holds = |fps: f64| {
@@ -134,8 +135,43 @@ pub(super) fn sampling_rate(times: &[f64]) -> f64 {
     dts.sort_by(f64::total_cmp);
     match dts.get(dts.len() / 2) {
         Some(dt) if (1.0 / dt).round() >= 1.0 && holds((1.0 / dt).round()) => (1.0 / dt).round(),
-        _ => 30.0,
+        _ => full_grid_rate(times).unwrap_or(30.0),
     }
+}
+
+/// The rate `r` of the densest frame grid `t0 + k / r` over the keys' span (at least three
+/// frames, the last within a frame of the end) of which every frame is a key time, rounded
+/// to 4 decimals when that grid is whole too. Why: a take Kinema writes holds its frames at
+/// its rate and, between them, its keys' own times (`fps` is a sampling rate, never a grid
+/// the keys are moved onto), so its times are not all on one grid and the rules above fell
+/// back to 30: an export at 10 fps read back at 30, at 29.97 at 30. The candidates are the
+/// first gaps from `t0` (a key may come before the first frame).
+pub(super) fn full_grid_rate(times: &[f64]) -> Option<f64> {
+    let (&t0, &end) = (times.first()?, times.last()?);
+    let present = |r: f64| {
+        let frames = ((end - t0) * r + 1e-3).floor();
+        (2.0..1e8).contains(&frames)
+            && (0..=frames as u64).all(|k| {
+                let t = t0 + k as f64 / r;
+                let i = times.partition_point(|&x| x < t);
+                [i.checked_sub(1), Some(i)]
+                    .into_iter()
+                    .flatten()
+                    .filter_map(|j| times.get(j))
+                    .any(|&x| ((x - t) * r).abs() <= 1e-3 + (t * r).abs() * 2e-7)
+            })
+    };
+    times
+        .iter()
+        .skip(1)
+        .take(4)
+        .map(|t| 1.0 / (t - t0))
+        .filter(|r| r.is_finite() && (crate::anim::MIN_FPS..=crate::anim::MAX_FPS).contains(r))
+        .find(|&r| present(r))
+        .map(|r| {
+            let rounded = (r * 1e4).round() / 1e4;
+            if present(rounded) { rounded } else { r }
+        })
 }
 
 /// The world positions of joints given their locals `(offset, rotation)` relative to
@@ -231,6 +267,28 @@ mod tests {
         let t: Vec<f64> = (0..10).map(|k| k as f64 / 90.0).collect();
         assert_eq!(sampling_rate(&t), 90.0);
         assert_eq!(sampling_rate(&[0.0]), 24.0);
+    }
+
+    /// Kinema's own export of a take whose keys are off its frame grid: the frames at its
+    /// rate with the keys' times between them, in f32 as a glTF holds them.
+    #[test]
+    fn the_rate_of_a_grid_with_keys_between_its_frames_is_the_grid_s() {
+        let take = |fps: f64, end: f64, keys: &[f64]| {
+            let mut t: Vec<f64> = crate::export::frame_times(0.0, end, fps);
+            t.extend_from_slice(keys);
+            t.sort_by(f64::total_cmp);
+            t.dedup();
+            t.into_iter()
+                .map(|x| f64::from(x as f32))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(sampling_rate(&take(10.0, 1.37, &[0.4567, 0.9133])), 10.0);
+        assert_eq!(sampling_rate(&take(29.97, 2.0, &[])), 29.97);
+        assert_eq!(sampling_rate(&take(29.97, 40.0, &[1.2345, 17.001])), 29.97);
+        assert_eq!(sampling_rate(&take(12.5, 3.0, &[0.013, 0.027])), 12.5);
+        // Hand-placed keys with no grid wholly among them.
+        assert_eq!(full_grid_rate(&[0.0, 0.37, 1.2]), None);
+        assert_eq!(full_grid_rate(&[0.0, 0.013, 0.5]), None);
     }
 
     #[test]

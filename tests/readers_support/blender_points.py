@@ -53,7 +53,10 @@ else:
 
 def frame_of(t):
     # BVH: one frame per file frame; glTF: seconds at the scene's rate, from the first key.
-    return start + (t - times[0]) * fps
+    # Blender 3.4's glTF importer turns seconds into frames by `scene.render.fps` alone,
+    # without `fps_base`: at 29.97 fps (30 / 1.001) a key at t s lands on frame 30 t, and
+    # plays 0.1 % late; the file's time t is read where the importer put it.
+    return start + (t - times[0]) * (fps if bvh else scene.render.fps)
 
 
 # Bones by armature (bone names are unique within one), other objects by name.

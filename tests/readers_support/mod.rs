@@ -44,7 +44,7 @@ fn general(name: &'static str, args: &[(&str, &str)]) -> Rig {
 /// a free joint, a 1-3 DOF slide and gimbals in all six orders, 40 % with rest rotations),
 /// a 60-joint chain, a 30-child star, zero-length and 100 m bones, non-ASCII and 63-byte
 /// names, a one-frame and a 40 s take, bezier, linear, step, catmull-rom, squad and nlerp
-/// keys, 24 and 60 fps, the shipped scripts' IK goals and pins, and joints named like the
+/// keys, 24, 60 and 29.97 fps, keys off the frame grid, the shipped scripts' IK goals and pins, and joints named like the
 /// exporter's mesh nodes or its skeleton, and two skeletons with the same joint names.
 pub fn rigs() -> Vec<Rig> {
     let mut rigs = vec![
@@ -76,8 +76,13 @@ pub fn rigs() -> Vec<Rig> {
                 ("joints", "10"),
             ],
         ),
-        general("fps24", &[("seed", "28"), ("fps", "24")]),
-        general("fps60", &[("seed", "29"), ("fps", "60")]),
+        general("fps24", &[("seed", "28"), ("fps", "24.0")]),
+        general("fps60", &[("seed", "29"), ("fps", "60.0")]),
+        general("fps29_97", &[("seed", "30"), ("fps", "29.97")]),
+        general(
+            "keys_off_the_grid",
+            &[("seed", "31"), ("duration", "1.37"), ("fps", "10.0")],
+        ),
     ];
     for (name, script, anim) in [
         ("arm_wave", "scripts/arm_wave.kin", "wave"),
@@ -183,7 +188,9 @@ impl Truth {
     }
 
     /// What a BVH file of the same take holds: BVH frames stand one `Frame Time` apart, so
-    /// a take whose keys are off its frame grid is resampled onto it (as the writer does).
+    /// a take whose keys are off its frame grid is resampled onto it (as the writer does),
+    /// and frame `k` is at `k / fps`: an end off the grid (1.37 s at 10 fps) is the next
+    /// frame's time (1.4 s), where a clamped take holds its end pose.
     pub fn on_grid(&self, anim: &str) -> Truth {
         let a = self
             .model
@@ -192,11 +199,17 @@ impl Truth {
             .find(|a| a.name == anim)
             .unwrap();
         let grid = frame_times(a.times[0], *a.times.last().unwrap(), a.fps);
-        if grid.len() == a.times.len() {
-            return Truth::of(self.model.clone(), a);
+        let mut a = if grid.len() == a.times.len() {
+            a.clone()
+        } else {
+            let joints = self.model.skeletons[a.skeleton.0].len();
+            resample(a, a.fps, joints).unwrap()
+        };
+        let t0 = a.times[0];
+        for (k, t) in a.times.iter_mut().enumerate() {
+            *t = t0 + k as f64 / a.fps;
         }
-        let joints = self.model.skeletons[a.skeleton.0].len();
-        Truth::of(self.model.clone(), &resample(a, a.fps, joints).unwrap())
+        Truth::of(self.model.clone(), &a)
     }
 
     /// The tolerance at a point (m): f32 keeps about 7 digits, and each level of the tree
