@@ -261,3 +261,35 @@ fn chains_of_tiny_and_huge_scale_are_solved_like_metre_ones() {
         }
     }
 }
+
+/// Held-out pose goals (`tests/fixtures/ik_cases_pose_scale.json`, from a generator of gimbal
+/// and universal joints in several rotation orders, slides, free joints, tight limits, 2 to
+/// 200 DOF and mm to km scales): a 7-DOF gimbal arm in millimetres, kilometres and metres.
+/// With a radian weighing as a metre the millimetre arm's position rows were a thousandth of
+/// its orientation rows and dls met 1 of these 6 reachable cases (5 of 5 missed at km); the
+/// unreachable cases ended 9 % (m) to 105 % (mm) above the least position error, the
+/// orientation pulling the effector off the closest point. In reach lengths (the goal's reach
+/// per radian within reach, 1 % of it beyond) every case is met and every unreachable one
+/// ends at the least error.
+#[test]
+fn pose_goals_are_solved_at_any_scale_and_unreachable_ones_end_closest() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/ik_cases_pose_scale.json"
+    );
+    let v = bench_json(&["ik-bench", path, "--methods", "dls", "--json"]);
+    let rows = v["results"].as_array().unwrap();
+    assert_eq!(rows.len(), 3);
+    for r in rows {
+        let at = &r["set"];
+        assert_eq!(r["success_rate"], 1.0, "{at}");
+        assert_eq!(r["outside_limits"], 0, "{at}");
+        let u = &r["unreachable"];
+        assert_eq!(u["least_cases"], 3, "{at}");
+        assert_eq!(u["claimed_success"], 0, "{at}");
+        for key in ["least_ratio_median", "least_ratio_max"] {
+            let ratio = u[key].as_f64().unwrap();
+            assert!((1.0 - 1e-4..=1.001).contains(&ratio), "{at} {key}: {ratio}");
+        }
+    }
+}

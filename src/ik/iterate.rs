@@ -100,9 +100,10 @@ pub(crate) trait StepRule {
     /// Writes `p.dq`; returns `false` if no step could be computed.
     fn step(&mut self, p: &mut IkProblem, eval: &Eval) -> bool;
     /// Whether the rule sees the slides in reach lengths
-    /// ([`IkProblem::slide_columns_in_reach_units`]): its step is then the same at any scale
-    /// of the chain. The default; the Jacobian transpose and the task-priority solver's
-    /// stacked solve keep metres.
+    /// ([`IkProblem::slide_columns_in_reach_units`]) and the orientation rows weighted by the
+    /// reach ([`IkProblem::load_in_reach_units`]): its step is then the same at any scale of
+    /// the chain. The default; the Jacobian transpose and the task-priority solver's stacked
+    /// solve keep metres and radians.
     fn slides_in_reach_units(&self) -> bool {
         true
     }
@@ -132,6 +133,11 @@ trait Iteration {
     fn accept(&mut self) {}
     /// Called after a restart.
     fn reset(&mut self) {}
+    /// Whether the problem's orientation rows are weighted in reach lengths
+    /// ([`IkProblem::load_in_reach_units`]); the sweeps keep radians.
+    fn reach_units(&self) -> bool {
+        false
+    }
 }
 
 /// A Jacobian solver's iteration: Jacobian, active set, the rule's step, bounded by
@@ -188,6 +194,10 @@ impl<R: StepRule> Iteration for JacobianStep<'_, R> {
 
     fn reset(&mut self) {
         self.rule.reset();
+    }
+
+    fn reach_units(&self) -> bool {
+        self.rule.slides_in_reach_units()
     }
 }
 
@@ -277,7 +287,7 @@ fn drive<I: Iteration>(
 ) -> Result<IkReport, IkError> {
     budget.check()?;
     let allowed = &budget.iterations;
-    p.load(pose)?;
+    p.load_in_reach_units(pose, it.reach_units())?;
     p.locked.fill(false);
     let mut ev = p.evaluate();
     let mut best = ev;

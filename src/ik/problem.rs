@@ -58,6 +58,13 @@ pub(crate) struct Dof {
     pub(crate) angular: bool,
 }
 
+/// The orientation rows' factor, in reach lengths per radian, for a target beyond reach: small,
+/// so that the position is minimised first and the orientation turned as far as that point
+/// allows. The position error's excess over the least error falls as its square: measured on
+/// unreachable held-out pose cases of arms at mm, m and km scale (and `arm7_pose`), a factor of
+/// 0.1 ended 1-4 % above the least error, 0.03 within 0.05 %, 0.01 within 0.01 %.
+const BEYOND_REACH_ROT: f64 = 0.01;
+
 /// A goal compiled against the chain.
 #[derive(Debug, Clone)]
 pub(crate) struct GoalRows {
@@ -80,12 +87,16 @@ pub(crate) struct GoalRows {
     /// `max(0, |target - base_world| - reach)`: a lower bound of the position error (metres),
     /// positive when the target is provably out of reach; set by `load`.
     pub(crate) gap: f64,
-    /// Factor of the orientation rows (set by `load`): 1 for a target within reach; for one
-    /// beyond it, `pos_tol / rot_tol` (at most 1), which weighs a radian as the goal's success
-    /// criterion does (one tolerance of each costs the same). Equal weights would let the
-    /// orientation pull the effector off the closest point (the bench's unreachable
-    /// `arm7_pose` cases ended 1.2x farther than the least position error); with 0.1 the
-    /// position is minimised first and the orientation turned as far as that point allows.
+    /// Factor of the orientation rows (set by `load`). In reach units (the Jacobian rules that
+    /// see the slides in reach lengths: dls, dls-fixed, pinv, wpinv): the goal's reach `L` for
+    /// a target within reach, so that a radian weighs as the arc it moves the effector through
+    /// and the rows, metres and radians, keep one ratio at any scale (with a factor 1 a
+    /// millimetre arm's position rows were a thousandth of its orientation rows and the
+    /// damping buried them: held-out pose sets at mm and km scale met 30-40 % and 81-90 %, now
+    /// 100 % and 99-100 %); `BEYOND_REACH_ROT · L` for a target beyond reach, where the bench
+    /// judges the position alone and an orientation weighed as much pulls the effector off the
+    /// closest point. Otherwise (the transpose, the sweeps, the task-priority solver, whose
+    /// thresholds are in radians): 1 within reach, `pos_tol / rot_tol` (at most 1) beyond it.
     pub(crate) rot_weight: f64,
     /// Position and orientation of the effector after the last forward pass.
     pub(crate) pos: DVec3,
@@ -383,8 +394,19 @@ impl IkProblem {
     }
 
     /// Checks the pose's shape and reads the working state (and the fixed joints' transforms)
-    /// from it.
+    /// from it; orientation rows in radians ([`Self::load_in_reach_units`]).
     pub(crate) fn load(&mut self, pose: &Pose) -> Result<(), IkError> {
+        self.load_in_reach_units(pose, false)
+    }
+
+    /// [`Self::load`], with the orientation rows weighted in reach lengths when `reach_units`
+    /// (the rules that see the slides in reach lengths, [`Self::slide_columns_in_reach_units`]):
+    /// see [`GoalRows::rot_weight`].
+    pub(crate) fn load_in_reach_units(
+        &mut self,
+        pose: &Pose,
+        reach_units: bool,
+    ) -> Result<(), IkError> {
         let (coords, rots) = (pose.coords_all(), pose.rotations_all());
         if coords.len() != self.coord_len || rots.len() != self.rot_len {
             return Err(IkError::PoseMismatch {
@@ -418,6 +440,7 @@ impl IkProblem {
         self.start_x.copy_from_slice(&self.x);
         self.start_rots.copy_from_slice(&self.rots);
         self.forward();
+        let length_scale = self.length_scale;
         for g in 0..self.goals.len() {
             let base = self.goals[g].base_joint.map_or(DVec3::ZERO, |b| {
                 let j = &self.joints[b];
@@ -431,10 +454,18 @@ impl IkProblem {
             } else {
                 0.0
             };
-            goal.rot_weight = if goal.gap > 0.0 && goal.rot_tol > 0.0 {
-                (goal.pos_tol / goal.rot_tol).min(1.0)
+            // In reach units a radian weighs as the goal's reach (a length): the rows are
+            // then the same at any scale (see `rot_weight`).
+            let arm = if goal.reach.is_finite() && goal.reach > 1e-9 {
+                goal.reach
             } else {
-                1.0
+                length_scale
+            };
+            goal.rot_weight = match (reach_units, goal.gap > 0.0) {
+                (true, true) => BEYOND_REACH_ROT * arm,
+                (true, false) => arm,
+                (false, true) if goal.rot_tol > 0.0 => (goal.pos_tol / goal.rot_tol).min(1.0),
+                (false, _) => 1.0,
             };
         }
         Ok(())
@@ -1225,29 +1256,44 @@ mod tests {
     }
 
     #[test]
-    fn orientation_rows_weigh_by_the_tolerances_only_beyond_reach()
-    -> Result<(), Box<dyn std::error::Error>> {
+    fn orientation_rows_weigh_a_radian_as_the_reach() -> Result<(), Box<dyn std::error::Error>> {
         use crate::skeleton::{JointDef, SkeletonBuilder};
-        // One hinge about z with the tip 1 m along x: it reaches the unit circle only.
-        let mut b = SkeletonBuilder::new("arm");
-        let hinge = JointDef::new("j", JointKind::Hinge { axis: DVec3::Z }, DVec3::ZERO);
-        let root = b.add_root("base", DVec3::ZERO)?;
-        let j = b.add_joint(root, hinge)?;
-        b.add_effector(j, "tip", DVec3::X)?;
-        let s = b.build()?;
-        let (tip, j) = (s.find_point("tip")?, s.find("j")?);
-        let turn = DQuat::from_rotation_x(0.5);
-        let pose = Pose::rest(&s);
-        for (target, rot_weight) in [(DVec3::X, 1.0), (DVec3::X * 3.0, 1e-4 / 1e-3)] {
-            let mut p = IkProblem::new(&s, &[IkGoal::pose(tip, target, turn).from_joint(j)])?;
-            p.load(&pose)?;
-            assert!((p.goals[0].rot_weight - rot_weight).abs() < 1e-15);
-            // The rest pose is off by 0.5 rad about x, and by 2 m along x beyond reach.
-            let ev = p.evaluate();
-            let pos = (target - DVec3::X).length();
-            let want = pos * pos + (rot_weight * 0.5) * (rot_weight * 0.5);
-            assert!((ev.cost - want).abs() < 1e-12, "{} vs {want}", ev.cost);
-            assert!((p.goals[0].rot_err - 0.5).abs() < 1e-12);
+        // One hinge about z with the tip 2 m along x: it reaches the circle of radius 2 only.
+        // Within reach a radian weighs 2 (m), beyond it 0.01 of that; the same arm 1000 times
+        // smaller weighs 1000 times less, so its rows keep their ratio.
+        for scale in [1.0, 1e-3] {
+            let mut b = SkeletonBuilder::new("arm");
+            let hinge = JointDef::new("j", JointKind::Hinge { axis: DVec3::Z }, DVec3::ZERO);
+            let root = b.add_root("base", DVec3::ZERO)?;
+            let j = b.add_joint(root, hinge)?;
+            let tip_at = DVec3::X * 2.0 * scale;
+            b.add_effector(j, "tip", tip_at)?;
+            let s = b.build()?;
+            let (tip, j) = (s.find_point("tip")?, s.find("j")?);
+            let turn = DQuat::from_rotation_x(0.5);
+            let pose = Pose::rest(&s);
+            for (target, rot_weight) in [
+                (tip_at, 2.0 * scale),
+                (tip_at * 3.0, BEYOND_REACH_ROT * 2.0 * scale),
+            ] {
+                let mut p = IkProblem::new(&s, &[IkGoal::pose(tip, target, turn).from_joint(j)])?;
+                p.load(&pose)?;
+                let radians = p.goals[0].rot_weight;
+                let old = if target == tip_at { 1.0 } else { 1e-4 / 1e-3 };
+                assert!((radians - old).abs() < 1e-15, "{radians}");
+                p.load_in_reach_units(&pose, true)?;
+                let got = p.goals[0].rot_weight;
+                assert!(
+                    (got - rot_weight).abs() < 1e-12 * scale,
+                    "{got} vs {rot_weight}"
+                );
+                // The rest pose is off by 0.5 rad about x (and beyond reach by 4 lengths).
+                let ev = p.evaluate();
+                let pos = (target - tip_at).length();
+                let want = pos * pos + (rot_weight * 0.5) * (rot_weight * 0.5);
+                assert!((ev.cost - want).abs() < 1e-12, "{} vs {want}", ev.cost);
+                assert!((p.goals[0].rot_err - 0.5).abs() < 1e-12);
+            }
         }
         Ok(())
     }
