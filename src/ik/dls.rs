@@ -94,14 +94,14 @@ impl Dls {
 
     /// [`solve_problem`](IkSolver::solve_problem) with another schedule of the adaptive
     /// damping's factor `μ`.
-    /// `reach_units`: whether the slides are measured in reach lengths
-    /// ([`StepRule::slides_in_reach_units`]).
+    /// `units`: whether the slides and the orientation rows are measured in reach lengths
+    /// ([`StepRule::slides_in_reach_units`], [`StepRule::orientation_in_reach_units`]).
     pub(crate) fn solve_scheduled(
         &self,
         problem: &mut IkProblem,
         pose: &mut Pose,
         schedule: MuSchedule,
-        reach_units: bool,
+        units: Units,
     ) -> Result<IkReport, IkError> {
         self.check()?;
         let mut rule = DlsRule {
@@ -109,7 +109,8 @@ impl Dls {
             null_space: self.null_space,
             mu: schedule.start,
             schedule,
-            reach_units,
+            reach_units: units.slides,
+            rot_reach_units: units.orientation,
         };
         let budget = self.iterations.budget(self.max_step);
         run(problem, pose, &budget, &mut rule)
@@ -173,6 +174,25 @@ impl MuSchedule {
     };
 }
 
+/// What a damped least-squares solve measures in reach lengths (see [`solve_scheduled`]).
+///
+/// [`solve_scheduled`]: Dls::solve_scheduled
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Units {
+    /// The slides' columns and steps.
+    pub(crate) slides: bool,
+    /// The orientation rows ([`IkProblem::load_in_reach_units`]).
+    pub(crate) orientation: bool,
+}
+
+impl Units {
+    /// Both in reach lengths: the step is the same at any scale (the solvers' default).
+    pub(crate) const REACH: Self = Self {
+        slides: true,
+        orientation: true,
+    };
+}
+
 struct DlsRule {
     damping: Damping,
     null_space: Option<NullSpace>,
@@ -181,11 +201,16 @@ struct DlsRule {
     schedule: MuSchedule,
     /// See [`StepRule::slides_in_reach_units`].
     reach_units: bool,
+    rot_reach_units: bool,
 }
 
 impl StepRule for DlsRule {
     fn slides_in_reach_units(&self) -> bool {
         self.reach_units
+    }
+
+    fn orientation_in_reach_units(&self) -> bool {
+        self.rot_reach_units
     }
 
     fn step(&mut self, p: &mut IkProblem, eval: &Eval) -> bool {
@@ -313,6 +338,6 @@ impl IkSolver for Dls {
     }
 
     fn solve_problem(&self, problem: &mut IkProblem, pose: &mut Pose) -> Result<IkReport, IkError> {
-        self.solve_scheduled(problem, pose, MuSchedule::DEFAULT, true)
+        self.solve_scheduled(problem, pose, MuSchedule::DEFAULT, Units::REACH)
     }
 }

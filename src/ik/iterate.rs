@@ -100,12 +100,16 @@ pub(crate) trait StepRule {
     /// Writes `p.dq`; returns `false` if no step could be computed.
     fn step(&mut self, p: &mut IkProblem, eval: &Eval) -> bool;
     /// Whether the rule sees the slides in reach lengths
-    /// ([`IkProblem::slide_columns_in_reach_units`]) and the orientation rows weighted by the
-    /// reach ([`IkProblem::load_in_reach_units`]): its step is then the same at any scale of
-    /// the chain. The default; the Jacobian transpose and the task-priority solver's stacked
-    /// solve keep metres and radians.
+    /// ([`IkProblem::slide_columns_in_reach_units`]): its step is then the same at any scale
+    /// of the chain. The default; the Jacobian transpose and the task-priority solver's
+    /// stacked solve keep metres.
     fn slides_in_reach_units(&self) -> bool {
         true
+    }
+    /// Whether the problem's orientation rows are weighted by the reach
+    /// ([`IkProblem::load_in_reach_units`]); by default as the slides.
+    fn orientation_in_reach_units(&self) -> bool {
+        self.slides_in_reach_units()
     }
     /// The last step raised the cost: return `true` to have it undone and the iteration
     /// retried from the previous pose (a Levenberg-Marquardt rule raises its damping here).
@@ -197,7 +201,7 @@ impl<R: StepRule> Iteration for JacobianStep<'_, R> {
     }
 
     fn reach_units(&self) -> bool {
-        self.rule.slides_in_reach_units()
+        self.rule.orientation_in_reach_units()
     }
 }
 

@@ -33,6 +33,7 @@ use glam::{DQuat, DVec3};
 
 use super::task::{IkTask, TaskTarget};
 use crate::fk::WorldTransforms;
+use crate::ik::dls::{MuSchedule, Units};
 use crate::ik::problem::IkProblem;
 use crate::ik::rng::SplitMix64;
 use crate::ik::{Dls, IkGoal, IkSolver, Movable, TwoBone, WithGoalTerms};
@@ -121,7 +122,16 @@ pub(super) fn reseed_limb(
         dls.iterations.max_iterations = LIMB_ITERATIONS;
         dls.iterations.restarts = 0;
         let mut trial = pose.clone();
-        if dls.solve(skeleton, &mut trial, &[goal]).is_ok() {
+        // The wrist's orientation in radians, as the rest of the priority solver: weighted
+        // by the reach, the whole-body sweep (tests/ik_whole_body.rs) met 998 of its first
+        // 1000 seeds instead of 999.
+        let units = Units {
+            slides: true,
+            orientation: false,
+        };
+        let solved = IkProblem::new(skeleton, &[goal])
+            .and_then(|mut p| dls.solve_scheduled(&mut p, &mut trial, MuSchedule::DEFAULT, units));
+        if solved.is_ok() {
             *pose = trial;
         }
     }

@@ -17,7 +17,7 @@
 //! original start, so the priorities still hold whenever they matter.
 
 use super::task::{IkTask, TaskTarget};
-use crate::ik::dls::MuSchedule;
+use crate::ik::dls::{MuSchedule, Units};
 use crate::ik::{Dls, IkError, IkGoal, IkProblem, IkReport};
 use crate::pose::Pose;
 use crate::skeleton::Skeleton;
@@ -87,6 +87,11 @@ pub(super) fn stacked_solve(
     // Slides in metres: in reach lengths, on held-out chains with slides and two or three
     // goals (random axes, 8 to 30 DOF) the stack met 1 to 2 cases in 40 fewer and took up to
     // twice the iterations (`StepRule::slides_in_reach_units`).
-    let report = dls.solve_scheduled(&mut problem, pose, STACKED_MU, false)?;
+    // Orientation rows in radians, as the priority levels' thresholds are.
+    let units = Units {
+        slides: false,
+        orientation: false,
+    };
+    let report = dls.solve_scheduled(&mut problem, pose, STACKED_MU, units)?;
     Ok((report, problem))
 }
