@@ -106,6 +106,11 @@ pub(crate) trait StepRule {
     fn slides_in_reach_units(&self) -> bool {
         true
     }
+    /// Whether the problem's orientation rows are weighted by the reach
+    /// ([`IkProblem::load_in_reach_units`]); by default as the slides.
+    fn orientation_in_reach_units(&self) -> bool {
+        self.slides_in_reach_units()
+    }
     /// The last step raised the cost: return `true` to have it undone and the iteration
     /// retried from the previous pose (a Levenberg-Marquardt rule raises its damping here).
     /// The default keeps every step.
@@ -132,6 +137,11 @@ trait Iteration {
     fn accept(&mut self) {}
     /// Called after a restart.
     fn reset(&mut self) {}
+    /// Whether the problem's orientation rows are weighted in reach lengths
+    /// ([`IkProblem::load_in_reach_units`]); the sweeps keep radians.
+    fn reach_units(&self) -> bool {
+        false
+    }
 }
 
 /// A Jacobian solver's iteration: Jacobian, active set, the rule's step, bounded by
@@ -188,6 +198,10 @@ impl<R: StepRule> Iteration for JacobianStep<'_, R> {
 
     fn reset(&mut self) {
         self.rule.reset();
+    }
+
+    fn reach_units(&self) -> bool {
+        self.rule.orientation_in_reach_units()
     }
 }
 
@@ -277,7 +291,7 @@ fn drive<I: Iteration>(
 ) -> Result<IkReport, IkError> {
     budget.check()?;
     let allowed = &budget.iterations;
-    p.load(pose)?;
+    p.load_in_reach_units(pose, it.reach_units())?;
     p.locked.fill(false);
     let mut ev = p.evaluate();
     let mut best = ev;
