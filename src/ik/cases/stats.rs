@@ -41,8 +41,8 @@ pub struct SetStats {
     pub bound: RatioSample,
 }
 
-/// A ratio `position_error / denominator` over the cases that have a positive denominator:
-/// how many, and the ratio's median and max (`None` without a case).
+/// A ratio `position_error / denominator` over the cases that have a positive denominator
+/// and a finite error: how many, and the ratio's median and max (`None` without a case).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RatioSample {
     /// The cases in the sample.
@@ -54,10 +54,14 @@ pub struct RatioSample {
 }
 
 impl RatioSample {
-    /// The sample of `cases` that have a positive `denom`.
+    /// The sample of `cases` that have a positive `denom` and a finite final error. A
+    /// refused or NaN answer has no ratio: it is counted in [`SetStats::nan`], and left in
+    /// here it would sort past every number and make the max (and maybe the median) NaN,
+    /// which `--json` writes as `null`, hiding the ratios of the cases that did answer.
     fn of(cases: &[&Outcome], denom: impl Fn(&Outcome) -> Option<f64>) -> Self {
         let mut r: Vec<f64> = cases
             .iter()
+            .filter(|o| o.verdict.position_error.is_finite())
             .filter_map(|o| {
                 denom(o)
                     .filter(|m| *m > 0.0)
@@ -175,6 +179,19 @@ mod tests {
         assert_eq!(s.least.median, Some(1.0));
         assert_eq!(s.least.max, Some(1.5));
         assert!(s.success_rate.is_nan());
+    }
+
+    #[test]
+    fn a_refused_answer_is_counted_as_nan_not_in_the_ratios() {
+        let o = [
+            unreachable(1.0, 1.0, 1.0),
+            unreachable(f64::NAN, 1.0, 1.0),
+            unreachable(1.2, 1.0, 1.0),
+        ];
+        let s = SetStats::of(&o);
+        assert_eq!((s.nan, s.least.cases, s.bound.cases), (1, 2, 2));
+        assert_eq!(s.least.max, Some(1.2));
+        assert!((s.bound.median.unwrap_or(f64::NAN) - 1.1).abs() < 1e-12);
     }
 
     #[test]
