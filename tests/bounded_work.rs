@@ -203,6 +203,30 @@ fn a_600000_value_bvh_frame_line_is_read_in_linear_time() {
 }
 
 #[test]
+fn a_bvh_hierarchy_line_of_400000_tokens_is_read_in_linear_time() {
+    // Every token's column was counted from its line's start: one line of 100,000
+    // `OFFSET 0 0 0` (or of `End Site { OFFSET 0 1 0 }`) ran for minutes.
+    for (item, n) in [
+        ("OFFSET 0 0 0 ", 100_000),
+        ("End Site { OFFSET 0 1 0 } ", 60_000),
+    ] {
+        let mut text = String::from(
+            "HIERARCHY\nROOT hips\n{\n  CHANNELS 6 Xposition Yposition Zposition Zrotation \
+             Xrotation Yrotation\n",
+        );
+        for _ in 0..n {
+            text.push_str(item);
+        }
+        text.push_str("\n}\nMOTION\nFrames: 1\nFrame Time: 0.0333\n0 0 0 0 0 0\n");
+        let start = Instant::now();
+        let r = kinema::export::read_bvh_str(&text, &kinema::export::BvhReadOptions::default());
+        let took = start.elapsed();
+        assert!(r.is_ok(), "{item}: {:?}", r.err());
+        assert!(took < Duration::from_secs(10), "{item}: took {took:?}");
+    }
+}
+
+#[test]
 fn ik_bench_repeat_is_bounded_with_a_clear_error() {
     let o = Command::new(KINEMA)
         .args([

@@ -27,6 +27,10 @@ pub(super) struct Cursor<'a> {
     pub(super) lines: Vec<&'a str>,
     pub(super) line: usize,
     byte: usize,
+    /// Characters before `byte` on the current line, advanced with it: a column counted
+    /// from the line's start for every token made a 3.9 MB line of `OFFSET`s (or of
+    /// `End Site`s) quadratic, minutes for one file.
+    chars: usize,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -42,6 +46,7 @@ impl<'a> Cursor<'a> {
             lines: text.lines().collect(),
             line: 0,
             byte: 0,
+            chars: 0,
         }
     }
 
@@ -62,15 +67,18 @@ impl<'a> Cursor<'a> {
             if start >= l.len() {
                 self.line += 1;
                 self.byte = 0;
+                self.chars = 0;
                 continue;
             }
             let tail = &l[start..];
             let len = tail.find(char::is_whitespace).unwrap_or(tail.len());
+            let column = self.chars + rest[..skip].chars().count() + 1;
             self.byte = start + len;
+            self.chars = column - 1 + tail[..len].chars().count();
             return Some(Token {
                 text: &tail[..len],
                 line: self.line + 1,
-                column: l[..start].chars().count() + 1,
+                column,
             });
         }
         None
@@ -101,6 +109,9 @@ impl<'a> Cursor<'a> {
         } else {
             ""
         };
+        if after.line == self.line + 1 {
+            self.chars += l.get(self.byte..).unwrap_or("").chars().count();
+        }
         self.byte = l.len();
         let (name, brace) = match rest.strip_suffix('{') {
             Some(n) => (n.trim(), true),
@@ -353,5 +364,41 @@ impl Channel {
             Self::Rotation(a) => Some(*a),
             Self::Position(_) => None,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn columns_count_characters_across_a_line_and_restart_on_the_next() {
+        let mut c = Cursor::new("  ROOT é{ ü  OFFSET\n\tx  yz");
+        let got: Vec<(&str, usize, usize)> = std::iter::from_fn(|| c.next_token())
+            .map(|t| (t.text, t.line, t.column))
+            .collect();
+        assert_eq!(
+            got,
+            [
+                ("ROOT", 1, 3),
+                ("é{", 1, 8),
+                ("ü", 1, 11),
+                ("OFFSET", 1, 14),
+                ("x", 2, 2),
+                ("yz", 2, 5),
+            ]
+        );
+    }
+
+    #[test]
+    fn a_name_read_to_the_end_of_its_line_leaves_the_next_line_counted_from_one() {
+        let mut c = Cursor::new("ROOT ünï cödé {\nOFFSET 1");
+        let root = c.next_token().unwrap();
+        assert_eq!(
+            c.rest_of_line(root).unwrap(),
+            ("ünï cödé".to_string(), true)
+        );
+        let t = c.next_token().unwrap();
+        assert_eq!((t.text, t.line, t.column), ("OFFSET", 2, 1));
     }
 }
