@@ -379,6 +379,56 @@ fn a_small_gltf_with_spread_keys_is_refused_by_the_budget() {
     assert!(e.contains("budget of 10,000,000"), "{e}");
 }
 
+#[test]
+fn gltf_channels_sharing_one_long_sampler_are_refused_before_decoding() {
+    // 20,000 channels, all naming one sampler of 100,000 keys: a 2.8 MB file that decoded
+    // 2 x 10^9 keys (5.8 GB within 20 s) before the frame budget was asked.
+    let keys = 100_000;
+    let mut bin: Vec<u8> = Vec::new();
+    for i in 0..keys {
+        bin.extend_from_slice(&(i as f32 / 30.0).to_le_bytes());
+    }
+    let times_len = bin.len();
+    bin.resize(times_len + keys * 12, 0);
+    let channel = serde_json::json!({"sampler": 0, "target": {"node": 0, "path": "translation"}});
+    let doc = serde_json::json!({
+        "asset": {"version": "2.0"}, "nodes": [{"name": "a"}],
+        "buffers": [{"byteLength": bin.len()}],
+        "bufferViews": [
+            {"buffer": 0, "byteLength": times_len},
+            {"buffer": 0, "byteOffset": times_len, "byteLength": keys * 12}
+        ],
+        "accessors": [
+            {"bufferView": 0, "componentType": 5126, "count": keys, "type": "SCALAR"},
+            {"bufferView": 1, "componentType": 5126, "count": keys, "type": "VEC3"}
+        ],
+        "animations": [{"samplers": [{"input": 0, "output": 1}],
+                        "channels": vec![channel; 20_000]}]
+    });
+    let glb = kinema::export::to_glb(&serde_json::to_vec(&doc).unwrap(), &bin);
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("shared.glb");
+    std::fs::write(&input, glb).unwrap();
+    let out = dir.path().join("shared.kin");
+    let start = Instant::now();
+    let o = limited(&[
+        "import",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("animations[0].channels["), "{err}");
+    assert!(err.contains("--max-frames"), "{err}");
+    assert!(!out.exists());
+    assert!(
+        start.elapsed() < Duration::from_secs(60),
+        "{:?}",
+        start.elapsed()
+    );
+}
+
 /// Base64 (standard alphabet, padded), enough for a data URI.
 mod base64_like {
     pub fn encode(bytes: &[u8]) -> String {

@@ -597,6 +597,7 @@ impl Reader<'_> {
     /// values per key), each with its own JSON path.
     fn read_channels(&self) -> Result<Vec<(String, Vec<ChannelKeys>)>, ImportError> {
         let mut out = Vec::new();
+        let mut keys = KeyBudget::default();
         for (a, anim) in self.root.animations.iter().enumerate() {
             let mut list = Vec::new();
             for (c, ch) in anim.channels.iter().enumerate() {
@@ -622,7 +623,11 @@ impl Reader<'_> {
                 let Checked::Valid(interpolation) = sampler.interpolation else {
                     return Err(err(format!("{sp}.interpolation"), "invalid interpolation"));
                 };
-                let times = self.key_times(sampler.input.value(), &format!("{sp}.input"))?;
+                let input = sampler.input.value();
+                if let Some(acc) = self.root.accessors.get(input) {
+                    keys.charge(acc.count.0, &p)?;
+                }
+                let times = self.key_times(input, &format!("{sp}.input"))?;
                 let ty = if property == Property::Rotation {
                     Type::Vec4
                 } else {
@@ -658,6 +663,40 @@ impl Reader<'_> {
             out.push((name, list));
         }
         Ok(out)
+    }
+}
+
+/// Keys (one per channel per key time) the file's channels may hold together: three per
+/// joint-frame of the frame budget (a joint's translation, rotation and scale). Channels
+/// may share one accessor, so a 2.8 MB GLB whose 20,000 channels all name one 100,000-key
+/// sampler decoded 2 x 10^9 keys (5.8 GB in 20 s) before any budget was asked; each
+/// channel is charged before its keys are read.
+const KEYS_PER_JOINT_FRAME: u64 = 3;
+
+/// The keys charged so far against [`KEYS_PER_JOINT_FRAME`] x the frame budget.
+#[derive(Default)]
+struct KeyBudget {
+    charged: u64,
+}
+
+impl KeyBudget {
+    /// Charges `keys` keys of the channel at JSON path `path`.
+    fn charge(&mut self, keys: u64, path: &str) -> Result<(), ImportError> {
+        let limit = crate::anim::max_joint_frames().saturating_mul(KEYS_PER_JOINT_FRAME);
+        self.charged = self.charged.saturating_add(keys);
+        if self.charged <= limit {
+            return Ok(());
+        }
+        Err(err(
+            path,
+            format!(
+                "the channels hold {} keys so far, over the {limit} keys a file's channels may \
+                 hold together ({KEYS_PER_JOINT_FRAME} per joint-frame of the budget of {}; \
+                 raise it with --max-frames)",
+                self.charged,
+                crate::anim::max_joint_frames()
+            ),
+        ))
     }
 }
 
