@@ -227,6 +227,39 @@ fn a_bvh_hierarchy_line_of_400000_tokens_is_read_in_linear_time() {
 }
 
 #[test]
+fn a_note_on_each_of_60000_joints_is_written_in_linear_time() {
+    // An import puts a note above every joint it read oddly (a BVH joint without channels,
+    // a renamed glTF node); each note searched the joints for its name: 7 s for 50,000
+    // joints (release), quadratic.
+    let n = 60_000;
+    let mut src = String::from("skeleton wide {\n  root hips {\n");
+    for i in 0..n {
+        src.push_str(&format!("    joint j{i}: hinge(x) at (0, 1, 0)\n"));
+    }
+    src.push_str("  }\n}\n");
+    let (program, _) = kinema::lang::check_source("wide.kin", &src).unwrap();
+    let options = kinema::lang::emit::EmitOptions {
+        notes: (0..n)
+            .map(|i| kinema::lang::emit::JointNote {
+                skeleton: 0,
+                joint: format!("j{i}"),
+                text: format!("note {i}"),
+            })
+            .collect(),
+        ..kinema::lang::emit::EmitOptions::default()
+    };
+    let start = Instant::now();
+    let text = kinema::lang::emit::script(&program, &options).unwrap();
+    let took = start.elapsed();
+    assert!(
+        text.contains("// note 59999\n    joint j59999"),
+        "{}",
+        &text[..300]
+    );
+    assert!(took < Duration::from_secs(5), "took {took:?}");
+}
+
+#[test]
 fn ik_bench_repeat_is_bounded_with_a_clear_error() {
     let o = Command::new(KINEMA)
         .args([

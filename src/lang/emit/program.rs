@@ -2,6 +2,8 @@
 //! their order, then animations. Imports and `let`s are gone by then (the program holds
 //! their values), and a generated skeleton is written out joint by joint.
 
+use std::collections::HashMap;
+
 use super::anim::{AnimNames, animation};
 use super::goal::{goal, using};
 use super::layout::Layout;
@@ -51,18 +53,28 @@ impl Names {
     }
 }
 
-/// The notes of `options` by skeleton and joint index.
+/// The notes of `options` by skeleton and joint index (a note goes to the first joint of
+/// its name). Joints are found through one name index per skeleton: a search through the
+/// joints for every note made an import of 50,000 joints with a note each take 7 s.
 fn notes_by_joint(program: &Program, notes: &[JointNote]) -> Vec<Vec<Vec<String>>> {
     let mut out: Vec<Vec<Vec<String>>> = program
         .skeletons
         .iter()
         .map(|s| vec![Vec::new(); s.joints.len()])
         .collect();
+    let mut index: Vec<Option<HashMap<&str, usize>>> = vec![None; program.skeletons.len()];
     for n in notes {
         let Some(def) = program.skeletons.get(n.skeleton) else {
             continue;
         };
-        if let Some(j) = def.joints.iter().position(|j| j.name == n.joint) {
+        let by_name = index[n.skeleton].get_or_insert_with(|| {
+            let mut m = HashMap::with_capacity(def.joints.len());
+            for (j, joint) in def.joints.iter().enumerate() {
+                m.entry(joint.name.as_str()).or_insert(j);
+            }
+            m
+        });
+        if let Some(&j) = by_name.get(n.joint.as_str()) {
             out[n.skeleton][j].push(n.text.clone());
         }
     }
