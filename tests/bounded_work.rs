@@ -260,6 +260,49 @@ fn a_note_on_each_of_60000_joints_is_written_in_linear_time() {
 }
 
 #[test]
+fn a_two_key_gltf_of_30000_joints_imports_in_linear_time() {
+    // Which joints move was asked joint by joint and frame by frame, each time against a
+    // new rest pose of every joint (a quaternion each for glTF's free joints): 3.2 s for a
+    // 2-frame BVH of 50,000 joints (release), quadratic.
+    let n = 30_000;
+    let nodes: Vec<serde_json::Value> = (0..n)
+        .map(|i| serde_json::json!({"name": format!("n{i}"), "translation": [0, 0.01, 0]}))
+        .collect();
+    let mut doc = serde_json::json!({
+        "asset": {"version": "2.0"}, "nodes": nodes,
+        "skins": [{"joints": (0..n).collect::<Vec<_>>()}]
+    });
+    doc["nodes"][0]["children"] = serde_json::json!((1..n).collect::<Vec<_>>());
+    let mut bin: Vec<u8> = Vec::new();
+    for v in [0.0f32, 1.0, 0.0, 0.0, 0.0, 0.0, 0.01, 0.0] {
+        bin.extend_from_slice(&v.to_le_bytes());
+    }
+    doc["buffers"] = serde_json::json!([{
+        "byteLength": bin.len(),
+        "uri": format!("data:application/octet-stream;base64,{}", base64_like::encode(&bin))
+    }]);
+    doc["bufferViews"] = serde_json::json!([
+        {"buffer": 0, "byteLength": 8}, {"buffer": 0, "byteOffset": 8, "byteLength": 24}
+    ]);
+    doc["accessors"] = serde_json::json!([
+        {"bufferView": 0, "componentType": 5126, "count": 2, "type": "SCALAR",
+         "min": [0.0], "max": [1.0]},
+        {"bufferView": 1, "componentType": 5126, "count": 2, "type": "VEC3"}
+    ]);
+    doc["animations"] = serde_json::json!([{
+        "samplers": [{"input": 0, "output": 1}],
+        "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}]
+    }]);
+    let imported =
+        kinema::export::read_gltf_slice(&serde_json::to_vec(&doc).unwrap(), None).unwrap();
+    let start = Instant::now();
+    let (script, _) = kinema::import::imported_text(&imported, "chain.gltf", None).unwrap();
+    let took = start.elapsed();
+    assert!(script.contains("n29999"), "{}", &script[..300]);
+    assert!(took < Duration::from_secs(12), "took {took:?}");
+}
+
+#[test]
 fn ik_bench_repeat_is_bounded_with_a_clear_error() {
     let o = Command::new(KINEMA)
         .args([

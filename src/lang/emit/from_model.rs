@@ -34,7 +34,13 @@ pub fn skeleton_def(skeleton: &Skeleton) -> SkeletonDef {
 /// Whether joint `id` of `pose` differs from the rest pose.
 #[must_use]
 pub fn is_off_rest(skeleton: &Skeleton, pose: &Pose, id: JointId) -> bool {
-    let rest = Pose::rest(skeleton);
+    differs_from(skeleton, pose, &Pose::rest(skeleton), id)
+}
+
+/// Whether joint `id` of `pose` differs from `rest` (the skeleton's rest pose, made once by
+/// the caller that asks for every joint: one rest pose per joint and frame made importing a
+/// 2-frame BVH of 50,000 joints take 3.2 s, quadratic in the joints).
+fn differs_from(skeleton: &Skeleton, pose: &Pose, rest: &Pose, id: JointId) -> bool {
     pose.coords(skeleton, id) != rest.coords(skeleton, id)
         || (skeleton.joint(id).kind().has_rotation()
             && pose.rotation(skeleton, id) != rest.rotation(skeleton, id))
@@ -73,9 +79,10 @@ pub fn pose_values(skeleton: &Skeleton, pose: &Pose, joints: &[JointId]) -> Vec<
 /// The joints of `pose` that are off rest (a `pose NAME from rest` names only these).
 #[must_use]
 pub fn off_rest_joints(skeleton: &Skeleton, pose: &Pose) -> Vec<JointId> {
+    let rest = Pose::rest(skeleton);
     skeleton
         .joint_ids()
-        .filter(|&id| is_off_rest(skeleton, pose, id))
+        .filter(|&id| differs_from(skeleton, pose, &rest, id))
         .collect()
 }
 
@@ -137,11 +144,12 @@ pub fn moving_joints<'p>(
     skeleton: &Skeleton,
     poses: impl Iterator<Item = &'p Pose> + Clone,
 ) -> Vec<JointId> {
+    let rest = Pose::rest(skeleton);
     skeleton
         .joint_ids()
         .filter(|&id| {
             skeleton.joint(id).parent().is_none()
-                || poses.clone().any(|p| is_off_rest(skeleton, p, id))
+                || poses.clone().any(|p| differs_from(skeleton, p, &rest, id))
         })
         .collect()
 }
