@@ -314,3 +314,65 @@ fn an_output_named_for_another_kind_of_file_is_refused() {
     let out = repl.eval_line(&format!(":save {}", d.join("s.kin").display()));
     assert!(!out.is_error, "{}", out.text);
 }
+
+#[cfg(unix)]
+#[test]
+fn an_output_that_is_not_a_regular_file_is_refused_and_left_as_it_was() {
+    use std::os::unix::fs::FileTypeExt as _;
+    // The rename that publishes a write replaced whatever had the name: `-o /dev/null` run
+    // as root turned the device into a regular file holding the output. A FIFO (directly
+    // or through a link) stands for a device here.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(d.join("arm.kin"), ARM).unwrap();
+    for name in ["pipe.svg", "pipe.glb", "pipe.gltf", "pipe.kin"] {
+        let made = Command::new("mkfifo").arg(d.join(name)).status().unwrap();
+        assert!(made.success());
+    }
+    std::os::unix::fs::symlink(d.join("pipe.svg"), d.join("link.svg")).unwrap();
+    std::fs::create_dir(d.join("folder.glb")).unwrap();
+    let runs: [&[&str]; 5] = [
+        &["render", "arm.kin", "-o", "pipe.svg"],
+        &["render", "arm.kin", "-o", "link.svg"],
+        &["run", "arm.kin", "-o", "pipe.glb"],
+        &["run", "arm.kin", "-o", "pipe.gltf"],
+        &["run", "arm.kin", "-o", "folder.glb"],
+    ];
+    for args in runs {
+        let o = kinema(d, args);
+        let out = text(&o);
+        assert!(!o.status.success(), "{args:?}: {out}");
+        assert!(!out.contains("panicked"), "{args:?}: {out}");
+        assert!(out.contains("not a regular file"), "{args:?}: {out}");
+    }
+    let o = Command::new(env!("CARGO_BIN_EXE_kinema"))
+        .current_dir(d)
+        .args(["repl", "arm.kin"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .and_then(|mut child| {
+            use std::io::Write as _;
+            child
+                .stdin
+                .take()
+                .unwrap()
+                .write_all(b":save pipe.kin\n:show link.svg\n")?;
+            child.wait_with_output()
+        })
+        .unwrap();
+    let out = text(&o);
+    assert_eq!(out.matches("not a regular file").count(), 2, "{out}");
+    for name in ["pipe.svg", "pipe.glb", "pipe.gltf", "pipe.kin"] {
+        let t = std::fs::symlink_metadata(d.join(name)).unwrap().file_type();
+        assert!(t.is_fifo(), "{name} was replaced");
+    }
+    assert!(d.join("folder.glb").is_dir());
+    let left: Vec<_> = std::fs::read_dir(d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains("kinema-tmp") || n.ends_with(".bin"))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
+}

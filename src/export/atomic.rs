@@ -95,11 +95,36 @@ pub(super) struct StagedFile {
     path: PathBuf,
 }
 
+/// Refuses a destination that exists and is not a regular file (through links): the
+/// rename that publishes a write replaces the name, so `-o /dev/null` run as root replaced
+/// the device node with a regular file holding the output (and `/dev/full` said it wrote).
+///
+/// # Errors
+/// [`std::io::ErrorKind::InvalidInput`] saying what the destination is.
+fn replaceable(path: &Path) -> std::io::Result<()> {
+    let Ok(meta) = fs::metadata(path) else {
+        return Ok(()); // Nothing there (or a dangling link): the rename makes the file.
+    };
+    if meta.is_file() {
+        return Ok(());
+    }
+    let what = if meta.is_dir() {
+        "a folder"
+    } else {
+        "a device, FIFO or socket"
+    };
+    Err(std::io::Error::new(
+        std::io::ErrorKind::InvalidInput,
+        format!("it is {what}, not a regular file; Kinema writes only regular files"),
+    ))
+}
+
 /// Writes `bytes` to a new temporary beside `path` (the destination is not touched).
 ///
 /// # Errors
 /// [`ExportError::Io`] naming the file; no temporary is then left.
 pub(super) fn stage_file(path: &Path, bytes: &[u8]) -> Result<StagedFile, ExportError> {
+    replaceable(path).map_err(io_err(path))?;
     let mut tmp = exclusive_file(
         folder_of(path),
         &format!(".{}.", name_of(path)),
