@@ -8,6 +8,7 @@
 //! | `worker.rs` | the worker: checking, publishing, answering, the panic guard |
 //! | `handlers.rs` | requests by method |
 //! | `capabilities.rs` | what the server offers |
+//! | `transport.rs` | stdio framing with bounds on headers and bodies |
 //! | `documents.rs` | open documents and incremental sync |
 //! | `position.rs` | positions in UTF-8 or UTF-16 columns to byte offsets and back |
 //! | `analysis.rs` | one document checked with what it imports, its index of names |
@@ -35,6 +36,7 @@ pub mod position;
 pub mod rename;
 pub mod server;
 pub mod tokens;
+pub mod transport;
 pub mod worker;
 
 pub use server::run;
@@ -42,17 +44,19 @@ pub use server::run;
 /// Runs the server over stdin and stdout until the client exits; errors go to stderr.
 #[must_use]
 pub fn run_stdio() -> std::process::ExitCode {
-    let (conn, io) = lsp_server::Connection::stdio();
+    let (conn, io) = transport::stdio();
     let outcome = run(&conn);
     drop(conn);
     let joined = io.join();
     match (outcome, joined) {
         (Ok(()), Ok(())) => std::process::ExitCode::SUCCESS,
-        (Err(e), _) => {
+        // The transport's error first: it says why input stopped, where the server only
+        // sees its channel close.
+        (_, Err(e)) => {
             eprintln!("kinema lsp: {e}");
             std::process::ExitCode::FAILURE
         }
-        (_, Err(e)) => {
+        (Err(e), _) => {
             eprintln!("kinema lsp: {e}");
             std::process::ExitCode::FAILURE
         }
