@@ -182,3 +182,24 @@ fn a_bad_jobs_file_exits_1_and_writes_nothing() {
         assert_eq!(out.status.code(), Some(2), "--shard {bad}");
     }
 }
+
+#[test]
+fn a_jobs_file_of_50000_unknown_keys_shows_100_errors_and_counts_the_rest() {
+    // Every error was rendered, each reading the file from its start: minutes for 50,000.
+    let toml: String = (0..50_000).map(|i| format!("k{i} = 1\n")).collect();
+    let start = std::time::Instant::now();
+    let r = errors_of(&toml);
+    let took = start.elapsed();
+    assert_eq!(
+        r.matches("kinema::batch_unknown_key").count(),
+        100,
+        "{}",
+        &r[..500]
+    );
+    assert!(
+        r.ends_with("... and 49,900 more errors (not shown)\n"),
+        "{}",
+        &r[r.len() - 300..]
+    );
+    assert!(took < std::time::Duration::from_secs(20), "took {took:?}");
+}

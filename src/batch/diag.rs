@@ -102,8 +102,21 @@ impl Reporter {
     }
 }
 
-/// Every error, rendered one after the other.
+/// The errors rendered one after the other, at most the language's
+/// [`MAX_RENDERED`](crate::lang::report::MAX_RENDERED), then how many were not shown: each
+/// rendering reads the file from its start to find its line, so a jobs file of 50,000
+/// unknown keys rendered all of them for minutes.
 #[must_use]
 pub fn render_all(errors: &[JobsFileError], width: usize) -> String {
-    errors.iter().map(|e| e.render(width)).collect()
+    let shown = crate::lang::report::MAX_RENDERED;
+    let mut out: String = errors.iter().take(shown).map(|e| e.render(width)).collect();
+    let rest = errors.len().saturating_sub(shown);
+    if rest > 0 {
+        let s = if rest == 1 { "" } else { "s" };
+        out.push_str(&format!(
+            "... and {} more error{s} (not shown)\n",
+            crate::lang::report::thousands(rest)
+        ));
+    }
+    out
 }

@@ -194,7 +194,8 @@ pub fn render_styled(items: &[Diagnostic], style: Style) -> String {
 }
 
 /// `n` with a comma between groups of three digits (`15,900`).
-fn thousands(n: usize) -> String {
+#[must_use]
+pub fn thousands(n: usize) -> String {
     let digits = n.to_string();
     let mut out = String::with_capacity(digits.len() + digits.len() / 3);
     for (i, c) in digits.chars().enumerate() {
