@@ -203,6 +203,106 @@ fn a_600000_value_bvh_frame_line_is_read_in_linear_time() {
 }
 
 #[test]
+fn a_bvh_hierarchy_line_of_400000_tokens_is_read_in_linear_time() {
+    // Every token's column was counted from its line's start: one line of 100,000
+    // `OFFSET 0 0 0` (or of `End Site { OFFSET 0 1 0 }`) ran for minutes.
+    for (item, n) in [
+        ("OFFSET 0 0 0 ", 100_000),
+        ("End Site { OFFSET 0 1 0 } ", 60_000),
+    ] {
+        let mut text = String::from(
+            "HIERARCHY\nROOT hips\n{\n  CHANNELS 6 Xposition Yposition Zposition Zrotation \
+             Xrotation Yrotation\n",
+        );
+        for _ in 0..n {
+            text.push_str(item);
+        }
+        text.push_str("\n}\nMOTION\nFrames: 1\nFrame Time: 0.0333\n0 0 0 0 0 0\n");
+        let start = Instant::now();
+        let r = kinema::export::read_bvh_str(&text, &kinema::export::BvhReadOptions::default());
+        let took = start.elapsed();
+        assert!(r.is_ok(), "{item}: {:?}", r.err());
+        assert!(took < Duration::from_secs(10), "{item}: took {took:?}");
+    }
+}
+
+#[test]
+fn a_note_on_each_of_60000_joints_is_written_in_linear_time() {
+    // An import puts a note above every joint it read oddly (a BVH joint without channels,
+    // a renamed glTF node); each note searched the joints for its name: 7 s for 50,000
+    // joints (release), quadratic.
+    let n = 60_000;
+    let mut src = String::from("skeleton wide {\n  root hips {\n");
+    for i in 0..n {
+        src.push_str(&format!("    joint j{i}: hinge(x) at (0, 1, 0)\n"));
+    }
+    src.push_str("  }\n}\n");
+    let (program, _) = kinema::lang::check_source("wide.kin", &src).unwrap();
+    let options = kinema::lang::emit::EmitOptions {
+        notes: (0..n)
+            .map(|i| kinema::lang::emit::JointNote {
+                skeleton: 0,
+                joint: format!("j{i}"),
+                text: format!("note {i}"),
+            })
+            .collect(),
+        ..kinema::lang::emit::EmitOptions::default()
+    };
+    let start = Instant::now();
+    let text = kinema::lang::emit::script(&program, &options).unwrap();
+    let took = start.elapsed();
+    assert!(
+        text.contains("// note 59999\n    joint j59999"),
+        "{}",
+        &text[..300]
+    );
+    assert!(took < Duration::from_secs(5), "took {took:?}");
+}
+
+#[test]
+fn a_two_key_gltf_of_30000_joints_imports_in_linear_time() {
+    // Which joints move was asked joint by joint and frame by frame, each time against a
+    // new rest pose of every joint (a quaternion each for glTF's free joints): 3.2 s for a
+    // 2-frame BVH of 50,000 joints (release), quadratic.
+    let n = 30_000;
+    let nodes: Vec<serde_json::Value> = (0..n)
+        .map(|i| serde_json::json!({"name": format!("n{i}"), "translation": [0, 0.01, 0]}))
+        .collect();
+    let mut doc = serde_json::json!({
+        "asset": {"version": "2.0"}, "nodes": nodes,
+        "skins": [{"joints": (0..n).collect::<Vec<_>>()}]
+    });
+    doc["nodes"][0]["children"] = serde_json::json!((1..n).collect::<Vec<_>>());
+    let mut bin: Vec<u8> = Vec::new();
+    for v in [0.0f32, 1.0, 0.0, 0.0, 0.0, 0.0, 0.01, 0.0] {
+        bin.extend_from_slice(&v.to_le_bytes());
+    }
+    doc["buffers"] = serde_json::json!([{
+        "byteLength": bin.len(),
+        "uri": format!("data:application/octet-stream;base64,{}", base64_like::encode(&bin))
+    }]);
+    doc["bufferViews"] = serde_json::json!([
+        {"buffer": 0, "byteLength": 8}, {"buffer": 0, "byteOffset": 8, "byteLength": 24}
+    ]);
+    doc["accessors"] = serde_json::json!([
+        {"bufferView": 0, "componentType": 5126, "count": 2, "type": "SCALAR",
+         "min": [0.0], "max": [1.0]},
+        {"bufferView": 1, "componentType": 5126, "count": 2, "type": "VEC3"}
+    ]);
+    doc["animations"] = serde_json::json!([{
+        "samplers": [{"input": 0, "output": 1}],
+        "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}]
+    }]);
+    let imported =
+        kinema::export::read_gltf_slice(&serde_json::to_vec(&doc).unwrap(), None).unwrap();
+    let start = Instant::now();
+    let (script, _) = kinema::import::imported_text(&imported, "chain.gltf", None).unwrap();
+    let took = start.elapsed();
+    assert!(script.contains("n29999"), "{}", &script[..300]);
+    assert!(took < Duration::from_secs(12), "took {took:?}");
+}
+
+#[test]
 fn ik_bench_repeat_is_bounded_with_a_clear_error() {
     let o = Command::new(KINEMA)
         .args([
@@ -353,6 +453,56 @@ fn a_small_gltf_with_spread_keys_is_refused_by_the_budget() {
         .to_string();
     assert!(e.contains("10,000 frames x 10,000 joints"), "{e}");
     assert!(e.contains("budget of 10,000,000"), "{e}");
+}
+
+#[test]
+fn gltf_channels_sharing_one_long_sampler_are_refused_before_decoding() {
+    // 20,000 channels, all naming one sampler of 100,000 keys: a 2.8 MB file that decoded
+    // 2 x 10^9 keys (5.8 GB within 20 s) before the frame budget was asked.
+    let keys = 100_000;
+    let mut bin: Vec<u8> = Vec::new();
+    for i in 0..keys {
+        bin.extend_from_slice(&(i as f32 / 30.0).to_le_bytes());
+    }
+    let times_len = bin.len();
+    bin.resize(times_len + keys * 12, 0);
+    let channel = serde_json::json!({"sampler": 0, "target": {"node": 0, "path": "translation"}});
+    let doc = serde_json::json!({
+        "asset": {"version": "2.0"}, "nodes": [{"name": "a"}],
+        "buffers": [{"byteLength": bin.len()}],
+        "bufferViews": [
+            {"buffer": 0, "byteLength": times_len},
+            {"buffer": 0, "byteOffset": times_len, "byteLength": keys * 12}
+        ],
+        "accessors": [
+            {"bufferView": 0, "componentType": 5126, "count": keys, "type": "SCALAR"},
+            {"bufferView": 1, "componentType": 5126, "count": keys, "type": "VEC3"}
+        ],
+        "animations": [{"samplers": [{"input": 0, "output": 1}],
+                        "channels": vec![channel; 20_000]}]
+    });
+    let glb = kinema::export::to_glb(&serde_json::to_vec(&doc).unwrap(), &bin);
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("shared.glb");
+    std::fs::write(&input, glb).unwrap();
+    let out = dir.path().join("shared.kin");
+    let start = Instant::now();
+    let o = limited(&[
+        "import",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("animations[0].channels["), "{err}");
+    assert!(err.contains("--max-frames"), "{err}");
+    assert!(!out.exists());
+    assert!(
+        start.elapsed() < Duration::from_secs(60),
+        "{:?}",
+        start.elapsed()
+    );
 }
 
 /// Base64 (standard alphabet, padded), enough for a data URI.
