@@ -207,10 +207,16 @@ fn a_pose_exports_as_a_static_scene() {
     };
     let bytes = glb_bytes(&model, &options).unwrap();
     let imported = read_gltf_slice(&bytes, None).unwrap();
-    // The imported rest pose is the exported pose.
+    // The imported rest is the skin's bind pose (the script's rest); the exported pose,
+    // which the nodes hold, is kept as a pose (named `file_pose`: bytes have no file name).
     let s = &model.skeletons[0];
     let t = &imported.skeletons[0];
-    let err = max_joint_error(s, &model.poses[0].pose, t, &kinema::pose::Pose::rest(t));
+    let rest = kinema::pose::Pose::rest;
+    let err = max_joint_error(s, &rest(s), t, &rest(t));
+    assert!(err < 1e-5, "{err}");
+    assert_eq!(imported.poses.len(), 1, "{:?}", imported.notes);
+    assert_eq!(imported.poses[0].name, "file_pose");
+    let err = max_joint_error(s, &model.poses[0].pose, t, &imported.poses[0].pose);
     assert!(err < 1e-5, "{err}");
 }
 

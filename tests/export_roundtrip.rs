@@ -6,7 +6,8 @@
 //! is compared at the baked frames.
 //!
 //! Scripts without animations (the humanoid, the Rhai rigs) are compared at rest, and at an
-//! exported pose (`--pose stand`, which becomes the glTF rest and a one-frame BVH take).
+//! exported pose (`--pose stand`: the glTF nodes' state off the skin's bind pose, read back as a
+//! pose; a one-frame BVH take).
 //! Every test prints the largest error it measured (`cargo test -- --nocapture`).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -274,17 +275,25 @@ fn humanoid_round_trips_at_rest_and_in_a_pose() {
     let fk = points(s, stand);
     assert!(point_error(&expected, &fk, None) < 1e-12);
     let rest = points(s, &Pose::rest(s));
-    for (file, extra, reference, tol) in [
-        ("human.glb", &[][..], &rest, GLTF_TOL),
-        ("human.gltf", &[][..], &rest, GLTF_TOL),
-        ("stand.glb", &["--pose", "stand"][..], &expected, GLTF_TOL),
+    for (file, extra, posed) in [
+        ("human.glb", &[][..], false),
+        ("human.gltf", &[][..], false),
+        ("stand.glb", &["--pose", "stand"][..], true),
     ] {
-        // A static glTF scene: the imported skeleton's rest is the exported pose.
+        // A static glTF scene: the imported skeleton rests at the skin's bind pose (the
+        // script's rest); a pose the nodes hold comes back as a pose named for the file.
         let back = load(&export_import(&src, dir.path(), file, extra, &[]));
         let t = &back.skeletons[0];
-        let err = point_error(reference, &points(t, &Pose::rest(t)), None);
-        println!("humanoid via {file}: max world joint error {err:.3e} m");
-        assert!(err < tol, "{file}: {err} m");
+        let err = point_error(&rest, &points(t, &Pose::rest(t)), None);
+        println!("humanoid via {file}: max world joint error at rest {err:.3e} m");
+        assert!(err < GLTF_TOL, "{file}: {err} m");
+        let kept = back.find_pose("stand");
+        assert_eq!(kept.is_some(), posed, "{file}: {:?}", back.poses);
+        if let Some(p) = kept {
+            let err = point_error(&expected, &points(t, &p.pose), None);
+            println!("humanoid via {file}: max world joint error in its pose {err:.3e} m");
+            assert!(err < GLTF_TOL, "{file}: {err} m");
+        }
     }
     // BVH: a pose is a one-frame take; compared through `eval --json`.
     let back = eval_json(&export_import(

@@ -164,6 +164,13 @@ fn print_written(name: &str, script: &ImportedScript) {
         count(s.keys, "key"),
         count(s.frames, "frame")
     );
+    if s.poses > 0 {
+        let _ = writeln!(
+            stdout,
+            "the file's nodes are posed off the skin's bind pose (the rest): kept as {}",
+            count(s.poses, "pose")
+        );
+    }
     if !script.notes.is_empty() {
         let _ = writeln!(
             stdout,

@@ -191,6 +191,7 @@ fn read_named(text: &str, options: &BvhReadOptions, name: &str) -> Result<Import
     Ok(Imported {
         skeletons,
         animations,
+        poses: Vec::new(),
         notes,
         lossy: Vec::new(),
     })

@@ -33,8 +33,12 @@ use json::validation::Checked;
 use super::ImportError;
 use super::error::FilePosition;
 use super::glb::{from_glb, is_glb};
+use super::gltf_bind::{SkinBinds, bind_rest};
 use super::gltf_skin::SkeletonReader;
-use super::imported::Imported;
+use super::imported::{Imported, unique_name};
+use crate::model::{NamedPose, SkeletonIndex};
+use crate::pose::Pose;
+use std::collections::HashSet;
 
 /// Reads a `.gltf` or `.glb` file (told apart by the GLB magic); external buffers are
 /// resolved relative to the file's folder.
@@ -48,8 +52,13 @@ pub fn read_gltf(path: &Path) -> Result<Imported, ImportError> {
             source,
         }
     })?;
-    read_gltf_slice(&bytes, path.parent())
+    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned());
+    read_gltf_bytes(&bytes, path.parent(), stem.as_deref().unwrap_or(FILE_POSE))
 }
+
+/// The name of the pose a file's nodes hold off their bind pose when the file has no name
+/// to give it (see [`read_gltf_bytes`]).
+const FILE_POSE: &str = "file_pose";
 
 /// Reads glTF JSON or GLB bytes; `base` is the folder external `.bin` URIs are relative to
 /// (`None`: only embedded data and the GLB chunk are available).
@@ -59,6 +68,16 @@ pub fn read_gltf(path: &Path) -> Result<Imported, ImportError> {
 /// [`ImportError::Unsupported`] (sparse accessors, external files without a base folder);
 /// [`ImportError::Skeleton`].
 pub fn read_gltf_slice(bytes: &[u8], base: Option<&Path>) -> Result<Imported, ImportError> {
+    read_gltf_bytes(bytes, base, FILE_POSE)
+}
+
+/// [`read_gltf_slice`], naming the pose the file's nodes hold (when a skin's nodes are not
+/// at its bind pose) for the file: `pose_name`, made a valid and unused Kinema name.
+fn read_gltf_bytes(
+    bytes: &[u8],
+    base: Option<&Path>,
+    pose_name: &str,
+) -> Result<Imported, ImportError> {
     let (json_bytes, glb_bin) = if is_glb(bytes) {
         from_glb(bytes)?
     } else {
@@ -76,6 +95,7 @@ pub fn read_gltf_slice(bytes: &[u8], base: Option<&Path>) -> Result<Imported, Im
     Reader {
         root: &root,
         buffers,
+        pose_name,
     }
     .read()
 }
@@ -295,6 +315,8 @@ pub(super) struct ChannelKeys {
 pub(super) struct Reader<'a> {
     pub(super) root: &'a json::Root,
     buffers: Vec<Vec<u8>>,
+    /// The name for the pose the nodes hold off the bind pose (the file's name).
+    pose_name: &'a str,
 }
 
 impl Reader<'_> {
@@ -521,7 +543,7 @@ impl Reader<'_> {
     fn read(&self) -> Result<Imported, ImportError> {
         let (parent, order) = self.hierarchy()?;
         let n = self.root.nodes.len();
-        let rest: Vec<Trs> = (0..n).map(|i| self.node_trs(i)).collect::<Result<_, _>>()?;
+        let nodes: Vec<Trs> = (0..n).map(|i| self.node_trs(i)).collect::<Result<_, _>>()?;
         let mut notes = Vec::new();
         let mut children: Vec<Vec<usize>> = vec![Vec::new(); n];
         for &c in &order {
@@ -530,7 +552,49 @@ impl Reader<'_> {
             }
         }
 
-        // Joint sets: one per skin, or one per root subtree.
+        let sets = self.joint_sets(&parent, &children, &mut notes)?;
+        let rest = self.bind_rest(&nodes, &parent, &order, &sets, &mut notes);
+        let anims = self.read_channels()?;
+        let mut imported = Imported::default();
+        for (name, joints) in sets {
+            let sk = SkeletonReader::new(
+                self,
+                (&parent, &children),
+                (&rest, &nodes),
+                name,
+                &joints,
+                &mut notes,
+            );
+            if let Some((skeleton, animations, pose)) = sk.build(
+                &anims,
+                imported.skeletons.len(),
+                &order,
+                &mut notes,
+                &mut imported.lossy,
+            )? {
+                imported.skeletons.push(skeleton);
+                imported.animations.extend(animations);
+                if let Some(pose) = pose {
+                    let index = imported.skeletons.len() - 1;
+                    imported
+                        .poses
+                        .push(self.file_pose(&imported, index, pose, &mut notes));
+                }
+            }
+        }
+        imported.notes = notes;
+        Ok(imported)
+    }
+
+    /// The joint sets the skeletons are read from, each with its name: one per skin (its
+    /// joints, checked to exist), or, in a file without skins, one per root node's subtree.
+    fn joint_sets(
+        &self,
+        parent: &[Option<usize>],
+        children: &[Vec<usize>],
+        notes: &mut Vec<String>,
+    ) -> Result<Vec<(String, Vec<usize>)>, ImportError> {
+        let n = self.root.nodes.len();
         let mut sets: Vec<(String, Vec<usize>)> = Vec::new();
         for (s, skin) in self.root.skins.iter().enumerate() {
             let mut joints = Vec::with_capacity(skin.joints.len());
@@ -571,25 +635,78 @@ impl Reader<'_> {
                 );
             }
         }
+        Ok(sets)
+    }
 
-        let anims = self.read_channels()?;
-        let mut imported = Imported::default();
-        for (name, joints) in sets {
-            let sk =
-                SkeletonReader::new(self, &parent, &children, &rest, name, &joints, &mut notes);
-            if let Some((skeleton, animations)) = sk.build(
-                &anims,
-                imported.skeletons.len(),
-                &order,
-                &mut notes,
-                &mut imported.lossy,
-            )? {
-                imported.skeletons.push(skeleton);
-                imported.animations.extend(animations);
-            }
+    /// The pose skeleton `index` of `imported` holds in the file's node TRS, named for the
+    /// file (unused by the skeletons, animations and poses so far), and the note saying so.
+    fn file_pose(
+        &self,
+        imported: &Imported,
+        index: usize,
+        pose: Pose,
+        notes: &mut Vec<String>,
+    ) -> NamedPose {
+        let mut used: HashSet<String> = imported
+            .skeletons
+            .iter()
+            .map(|s| s.name().to_owned())
+            .chain(imported.animations.iter().map(|a| a.name.clone()))
+            .chain(imported.poses.iter().map(|p| p.name.clone()))
+            .collect();
+        let name = unique_name(self.pose_name, &mut used, &mut Vec::new());
+        let skeleton = imported.skeletons[index].name();
+        notes.push(format!(
+            "skeleton `{skeleton}` rests at its skin's bind pose (inverse bind matrices); the file's nodes hold another pose, kept as pose `{name}`"
+        ));
+        NamedPose {
+            name,
+            skeleton: SkeletonIndex(index),
+            pose,
+            solve: None,
         }
-        imported.notes = notes;
-        Ok(imported)
+    }
+
+    /// The rest local of every node: the skins' bind pose from their inverse bind matrices
+    /// where they have them (see `gltf_bind.rs`), else the node TRS `nodes`. `sets` are the
+    /// skins' names and joints, in skin order (the root subtrees of a file without skins,
+    /// which have no matrices). A matrix accessor that cannot be read is noted, and its
+    /// skin keeps its node TRS, as for matrices that are not a bind.
+    fn bind_rest(
+        &self,
+        nodes: &[Trs],
+        parent: &[Option<usize>],
+        order: &[usize],
+        sets: &[(String, Vec<usize>)],
+        notes: &mut Vec<String>,
+    ) -> Vec<Trs> {
+        let skins: Vec<SkinBinds<'_>> = self
+            .root
+            .skins
+            .iter()
+            .zip(sets)
+            .enumerate()
+            .map(|(s, (skin, (name, joints)))| {
+                let matrices = skin.inverse_bind_matrices.and_then(|a| {
+                    let path = format!("skins[{s}].inverseBindMatrices");
+                    match self.accessor(a.value(), &path, &[Type::Mat4]) {
+                        Ok((values, _)) => Some((values, format!("accessors[{}]", a.value()))),
+                        Err(e) => {
+                            notes.push(format!(
+                                "skin `{name}`: its inverse bind matrices cannot be read ({e}): its joints rest at their node TRS instead of the bind pose"
+                            ));
+                            None
+                        }
+                    }
+                });
+                SkinBinds {
+                    name: name.clone(),
+                    joints,
+                    matrices,
+                }
+            })
+            .collect();
+        bind_rest(nodes, parent, order, &skins, notes)
     }
 
     /// Every animation's channels, read and checked: one check after another of a channel

@@ -8,6 +8,7 @@ use gltf_json::animation::{Interpolation as GltfInterpolation, Property};
 
 use super::ImportError;
 use super::channels::Interpolation;
+use super::gltf_bind::differs;
 use super::gltf_read::{ChannelKeys, Reader, Trs, sample};
 use super::gltf_read_motion::{
     DENSE_TOLERANCE, JointKeys, Keyed, needs_dense, pieces, sampling_rate, scale_moves, union_times,
@@ -32,7 +33,11 @@ fn frame_of(m: &DMat4) -> (DVec3, DQuat) {
 pub(super) struct SkeletonReader<'r, 'a> {
     reader: &'r Reader<'a>,
     parent: &'r [Option<usize>],
+    /// Every node's rest local: the bind pose for skinned joints (see `gltf_bind.rs`).
     rest: &'r [Trs],
+    /// Every node's own TRS: the state the file shows, and what unanimated channels hold
+    /// while an animation plays.
+    nodes: &'r [Trs],
     name: String,
     /// Kinema joints in build order: the node each one reads, `None` for a synthetic root.
     joints: Vec<Option<usize>>,
@@ -48,9 +53,8 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
     /// or an effector.
     pub(super) fn new(
         reader: &'r Reader<'a>,
-        parent: &'r [Option<usize>],
-        children: &'r [Vec<usize>],
-        rest: &'r [Trs],
+        (parent, children): (&'r [Option<usize>], &'r [Vec<usize>]),
+        (rest, nodes): (&'r [Trs], &'r [Trs]),
         name: String,
         set: &[usize],
         notes: &mut Vec<String>,
@@ -70,6 +74,7 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             reader,
             parent,
             rest,
+            nodes,
             name,
             joints: Vec::new(),
             kparent: Vec::new(),
@@ -162,9 +167,10 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             .collect()
     }
 
-    /// Builds the skeleton (joint kinds from what moves, effectors) and its animations as
-    /// keyed poses; `None` for an empty joint set. What the script cannot carry exactly
-    /// goes to `lossy` (and to `notes`).
+    /// Builds the skeleton (joint kinds from what moves, effectors), its animations as
+    /// keyed poses, and the pose its nodes hold when that is not its rest (a file posed
+    /// away from its bind pose); `None` for an empty joint set. What the script cannot carry
+    /// exactly goes to `lossy` (and to `notes`).
     pub(super) fn build(
         self,
         anims: &[(String, Vec<ChannelKeys>)],
@@ -172,7 +178,7 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         order: &[usize],
         notes: &mut Vec<String>,
         lossy: &mut Vec<String>,
-    ) -> Result<Option<(Skeleton, Vec<ImportedAnimation>)>, ImportError> {
+    ) -> Result<Option<BuiltSkeleton>, ImportError> {
         if self.joints.is_empty() {
             return Ok(None);
         }
@@ -185,8 +191,19 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
                 sampled.push(s);
             }
         }
+        let node_state = self.node_state(&relevant, order);
         self.scale_notes(&relevant, anims, lossy);
-        let (skeleton, names) = self.build_skeleton(&sampled, &rest_worlds, &rest_locals, notes)?;
+        let (skeleton, names) = self.build_skeleton(
+            &sampled,
+            node_state.as_deref(),
+            &rest_worlds,
+            &rest_locals,
+            notes,
+        )?;
+        let pose = match &node_state {
+            Some(f) => Some(keyed_pose(&skeleton, f, &rest_locals, &names)?),
+            None => None,
+        };
         let built = Built {
             skeleton,
             names,
@@ -201,7 +218,20 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         }
         lossy.dedup();
         notes.extend(lossy.iter().cloned());
-        Ok(Some((built.skeleton, animations)))
+        Ok(Some((built.skeleton, animations, pose)))
+    }
+
+    /// The Kinema joint locals the file's node TRS give, when a node of this skeleton holds
+    /// other than its rest (its bind pose): the pose the file shows, kept beside the rest.
+    fn node_state(
+        &self,
+        relevant: &HashSet<usize>,
+        order: &[usize],
+    ) -> Option<Vec<(DVec3, DQuat)>> {
+        relevant
+            .iter()
+            .any(|&n| differs(&self.nodes[n], &self.rest[n]))
+            .then(|| self.locals(&self.worlds(self.nodes, order)))
     }
 
     /// The skeleton: the root, each joint as what moves in the samples makes it, the
@@ -209,11 +239,16 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
     fn build_skeleton(
         &self,
         sampled: &[Sampled],
+        node_state: Option<&[(DVec3, DQuat)]>,
         rest_worlds: &[DMat4],
         rest_locals: &[(DVec3, DQuat)],
         notes: &mut Vec<String>,
     ) -> Result<(Skeleton, Vec<JointNames>), ImportError> {
-        let (moves_t, moves_r) = moving_joints(sampled, rest_locals);
+        let frames = sampled
+            .iter()
+            .flat_map(|a| a.frames.iter().map(Vec::as_slice))
+            .chain(node_state);
+        let (moves_t, moves_r) = moving_joints(frames, rest_locals);
         let mut used = HashSet::new();
         let mut b = SkeletonBuilder::new(unique_name(
             &self.name,
@@ -343,7 +378,7 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         // One frame per distinct key time, each of every joint: bounded by the frame
         // budget before allocating (keys spread over many channels multiply).
         crate::anim::check_joint_frames(keys.len() as f64, self.joints.len())?;
-        let mut locals = self.rest.to_vec();
+        let mut locals = self.nodes.to_vec();
         let mut eval = |t: f64| {
             for c in &mine {
                 let v = sample(c, t);
@@ -512,6 +547,10 @@ impl Built {
     }
 }
 
+/// A skeleton read from a skin, its animations as keyed poses, and the pose its nodes hold
+/// when that is not its rest.
+pub(super) type BuiltSkeleton = (Skeleton, Vec<ImportedAnimation>, Option<Pose>);
+
 /// One glTF animation sampled for one skeleton.
 struct Sampled {
     name: String,
@@ -650,20 +689,22 @@ fn choose_root(
     (root, root.is_none())
 }
 
-/// Which Kinema joints move in any sampled frame: `(offset moves, rotation moves)` per
-/// joint, the root (joint 0) never flagged (it is a 6-DOF root either way).
-fn moving_joints(sampled: &[Sampled], rest_locals: &[(DVec3, DQuat)]) -> (Vec<bool>, Vec<bool>) {
+/// Which Kinema joints move in any of `frames` (joint locals: the sampled animations' and
+/// the file's node state): `(offset moves, rotation moves)` per joint, the root (joint 0)
+/// never flagged (it is a 6-DOF root either way).
+fn moving_joints<'f>(
+    frames: impl Iterator<Item = &'f [(DVec3, DQuat)]>,
+    rest_locals: &[(DVec3, DQuat)],
+) -> (Vec<bool>, Vec<bool>) {
     let k_len = rest_locals.len();
     let mut moves_t = vec![false; k_len];
     let mut moves_r = vec![false; k_len];
-    for anim in sampled {
-        for f in &anim.frames {
-            for k in 1..k_len {
-                let (o, r) = f[k];
-                let (o0, r0) = rest_locals[k];
-                moves_t[k] |= (o - o0).length() > 1e-6 * (1.0 + o0.length());
-                moves_r[k] |= r.dot(r0).abs() < 1.0 - 1e-12;
-            }
+    for f in frames {
+        for k in 1..k_len {
+            let (o, r) = f[k];
+            let (o0, r0) = rest_locals[k];
+            moves_t[k] |= (o - o0).length() > 1e-6 * (1.0 + o0.length());
+            moves_r[k] |= r.dot(r0).abs() < 1.0 - 1e-12;
         }
     }
     (moves_t, moves_r)

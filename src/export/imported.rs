@@ -5,7 +5,7 @@
 use std::collections::HashSet;
 
 use crate::fk::{WorldTransforms, forward};
-use crate::model::{BakedAnimation, Model, SkeletonIndex};
+use crate::model::{BakedAnimation, Model, NamedPose, SkeletonIndex};
 use crate::pose::Pose;
 use crate::skeleton::{Skeleton, validate_name};
 
@@ -183,6 +183,9 @@ pub struct Imported {
     pub skeletons: Vec<Skeleton>,
     /// The animations.
     pub animations: Vec<ImportedAnimation>,
+    /// Poses the file holds besides its rest: a glTF file's node state when it is not the
+    /// skin's bind pose (the rest), as `kinema run --pose` writes it.
+    pub poses: Vec<NamedPose>,
     /// What the importer guessed, renamed or dropped, one sentence each (joint-type guesses,
     /// names changed to fit the name rules, unsupported channels), for the user to read.
     pub notes: Vec<String>,
@@ -198,7 +201,7 @@ impl Imported {
     pub fn to_model(&self) -> Model {
         Model {
             skeletons: self.skeletons.clone(),
-            poses: Vec::new(),
+            poses: self.poses.clone(),
             animations: self
                 .animations
                 .iter()

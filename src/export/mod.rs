@@ -34,6 +34,7 @@ mod bvh_write;
 mod channels;
 mod error;
 mod glb;
+mod gltf_bind;
 mod gltf_buffer;
 mod gltf_doc;
 mod gltf_publish;

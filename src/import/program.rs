@@ -8,7 +8,10 @@ use crate::export::{Imported, ImportedAnimation, Interpolation, point_positions}
 use crate::fk::WorldTransforms;
 use crate::lang::ast::InterpMode;
 use crate::lang::check::program::Program;
-use crate::lang::emit::{EmitOptions, JointNote, keyed_animation, moving_joints, skeleton_def};
+use crate::lang::emit::{
+    EmitOptions, JointNote, keyed_animation, moving_joints, pose_def, skeleton_def,
+};
+use crate::model::NamedPose;
 use crate::pose::Pose;
 use crate::skeleton::Skeleton;
 
@@ -21,6 +24,8 @@ pub struct ImportSummary {
     pub joints: usize,
     /// Effectors written, over all skeletons.
     pub effectors: usize,
+    /// Poses written (a glTF file's node state off its bind pose).
+    pub poses: usize,
     /// Animations written.
     pub animations: usize,
     /// Keys written, over all animations.
@@ -97,6 +102,18 @@ pub fn imported_program(
         summary.joints += s.len();
         summary.effectors += s.effectors().len();
     }
+    for p in &imported.poses {
+        let Some(s) = imported.skeletons.get(p.skeleton.0) else {
+            return Err(ImportEmitError::MissingSkeleton {
+                name: p.name.clone(),
+            });
+        };
+        check_pose(p)?;
+        program
+            .poses
+            .push(pose_def(&p.name, p.skeleton.0, s, &p.pose));
+        summary.poses += 1;
+    }
     for a in &imported.animations {
         let Some(s) = imported.skeletons.get(a.skeleton.0) else {
             return Err(ImportEmitError::MissingSkeleton {
@@ -134,6 +151,19 @@ pub fn imported_program(
         summary.frames += a.times.len().min(a.frames.len());
     }
     Ok((program, options, summary))
+}
+
+/// A pose that can be written: every coordinate and rotation finite.
+fn check_pose(p: &NamedPose) -> Result<(), ImportEmitError> {
+    let finite = p.pose.coords_all().iter().all(|x| x.is_finite())
+        && p.pose.rotations_all().iter().all(|q| q.is_finite());
+    if finite {
+        Ok(())
+    } else {
+        Err(ImportEmitError::NonFinite {
+            what: format!("pose `{}`", p.name),
+        })
+    }
 }
 
 /// A take that can be written: a frame rate above zero, and a key range whose sampling

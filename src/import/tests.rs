@@ -103,6 +103,7 @@ fn imported(interpolation: Interpolation) -> Imported {
         skeletons: vec![s],
         notes: vec!["`1knee` was guessed\nover two lines".into()],
         lossy: Vec::new(),
+        poses: Vec::new(),
     }
 }
 

@@ -99,6 +99,7 @@ pub fn write_motion(
                 }],
                 notes: Vec::new(),
                 lossy: Vec::new(),
+                poses: Vec::new(),
             };
             let text = kin_text(&imported, source, output)?;
             crate::export::write_atomic(output, text.as_bytes()).map_err(|e| cannot(e.to_string()))
