@@ -330,6 +330,8 @@ mod tests {
     fn an_output_that_cannot_be_published_fails_its_job() {
         let dir = tempfile::tempdir().unwrap();
         let output = dir.path().join("out.glb");
+        // Staged while the name is free (staging refuses a folder up front), then taken.
+        let staged = crate::export::Staged::one(&output, b"glb").unwrap();
         crate::export::block_renames_onto(&output);
         let planned = PlannedJob {
             id: 0,
@@ -347,7 +349,7 @@ mod tests {
                 status: JobStatus::Done(JobDone::default()),
                 seconds: 0.0,
             },
-            staged: Some(crate::export::Staged::one(&output, b"glb").unwrap()),
+            staged: Some(staged),
             started: Instant::now(),
         };
         let (position, record) = finished.publish();

@@ -125,8 +125,10 @@ mod tests {
     fn a_publication_that_cannot_rename_fails_and_leaves_no_temporary() {
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("taken");
+        // Staged while the name is free (staging refuses a folder up front), then taken.
+        let staged = Staged::one(&out, b"new").unwrap();
         block_renames_onto(&out);
-        let err = Staged::one(&out, b"new").unwrap().publish().unwrap_err();
+        let err = staged.publish().unwrap_err();
         assert!(matches!(err, ExportError::Io { .. }), "{err}");
         assert_eq!(names(dir.path()), ["taken"]);
     }
