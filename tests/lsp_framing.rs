@@ -1,7 +1,7 @@
 //! The server's framing on hostile bytes: a `Content-Length` past the bound ends the
 //! session at once with the reason (it once allocated the length: 21 GB for
 //! `Content-Length: 99999999999`, never ending), and a body that is not JSON-RPC is
-//! skipped while the session goes on.
+//! answered with a JSON-RPC error and skipped while the session goes on.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::io::Write as _;
@@ -45,11 +45,13 @@ fn a_length_past_the_bound_ends_the_session_with_the_reason() {
 }
 
 #[test]
-fn a_body_that_is_not_json_rpc_is_skipped_and_the_session_goes_on() {
+fn a_body_that_is_not_json_rpc_is_answered_and_skipped_and_the_session_goes_on() {
     let mut input = framed("{{{{");
     input.extend(framed(
         r#"{"jsonrpc":"2.0","method":"x","params":{"s":"\ud800"}}"#,
     ));
+    input.extend(framed("[1, 2]"));
+    input.extend(framed(r#"{"id":"q","method":5,"error":2}"#));
     input.extend(framed(
         r#"{"jsonrpc":"2.0","id":1,"method":"initialize","params":{"capabilities":{}}}"#,
     ));
@@ -65,8 +67,30 @@ fn a_body_that_is_not_json_rpc_is_skipped_and_the_session_goes_on() {
     assert_eq!(
         err.matches("skipped a message that is not JSON-RPC")
             .count(),
-        2,
+        4,
         "{err}"
+    );
+    // Each is answered (JSON-RPC 2.0, 5.1): not JSON (the first two), JSON but no message.
+    let replies: Vec<serde_json::Value> = out
+        .split("Content-Length: ")
+        .filter_map(|m| m.split_once("\r\n\r\n"))
+        .map(|(_, body)| serde_json::from_str(body).unwrap())
+        .collect();
+    let errors: Vec<(i64, &serde_json::Value)> = replies
+        .iter()
+        .filter_map(|r| Some((r["error"]["code"].as_i64()?, &r["id"])))
+        .collect();
+    let null = serde_json::Value::Null;
+    let q = serde_json::json!("q");
+    assert_eq!(
+        errors,
+        [
+            (-32700, &null),
+            (-32700, &null),
+            (-32600, &null),
+            (-32600, &q)
+        ],
+        "{out}"
     );
     assert!(out.contains("\"capabilities\""), "{out}");
     assert!(out.contains("\"id\":2"), "{out}");

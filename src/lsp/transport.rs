@@ -6,7 +6,10 @@
 //! Here a header line is at most [`MAX_HEADER_LINE`] bytes, a body at most
 //! [`MAX_BODY_BYTES`], and the body grows only as its bytes arrive. A body that is not a
 //! JSON-RPC message (malformed JSON, a lone UTF-16 surrogate escape) is reported on stderr
-//! and skipped, so the session goes on; broken framing ends it with the reason.
+//! and answered as JSON-RPC 2.0 asks (section 5.1: `-32700` for a body that is not JSON,
+//! `-32600` for JSON that is not a message, the request's `id` when it has one, else
+//! `null`), so the client knows, and the session goes on; broken framing ends it with the
+//! reason.
 
 use std::io::{self, BufRead, Read, Write};
 use std::thread;
@@ -49,9 +52,10 @@ impl Transport {
 pub fn stdio() -> (Connection, Transport) {
     let (server, client) = Connection::memory();
     let Connection { sender, receiver } = client;
+    // stdout is locked per message: the reader writes its error replies between them.
     let writer = thread::spawn(move || {
-        let mut out = io::stdout().lock();
         for msg in receiver {
+            let mut out = io::stdout().lock();
             msg.write(&mut out)?;
             out.flush()?;
         }
@@ -64,6 +68,9 @@ pub fn stdio() -> (Connection, Transport) {
                 Ok(msg) => msg,
                 Err(e) => {
                     eprintln!("kinema lsp: skipped a message that is not JSON-RPC: {e}");
+                    let mut out = io::stdout().lock();
+                    out.write_all(&framed(&error_reply(&body, &e)))?;
+                    out.flush()?;
                     continue;
                 }
             };
@@ -75,6 +82,37 @@ pub fn stdio() -> (Connection, Transport) {
         Ok(())
     });
     (server, Transport { reader, writer })
+}
+
+/// The JSON-RPC error response to a body that is not a message: `-32700` (parse error)
+/// when it is not JSON, else `-32600` (invalid request) with the body's `id` when that is a
+/// number or a string, `null` otherwise (JSON-RPC 2.0, sections 5 and 5.1).
+fn error_reply(body: &[u8], e: &serde_json::Error) -> serde_json::Value {
+    let (code, what, id) = match serde_json::from_slice::<serde_json::Value>(body) {
+        Err(_) => (-32700, "Parse error", serde_json::Value::Null),
+        Ok(v) => {
+            let id = match v.get("id") {
+                Some(id @ (serde_json::Value::Number(_) | serde_json::Value::String(_))) => {
+                    id.clone()
+                }
+                _ => serde_json::Value::Null,
+            };
+            (-32600, "Invalid Request", id)
+        }
+    };
+    serde_json::json!({
+        "jsonrpc": "2.0",
+        "id": id,
+        "error": {"code": code, "message": format!("{what}: {e}")},
+    })
+}
+
+/// `value` as one base-protocol message: its `Content-Length` header, then the JSON.
+fn framed(value: &serde_json::Value) -> Vec<u8> {
+    let body = value.to_string();
+    let mut out = format!("Content-Length: {}\r\n\r\n", body.len()).into_bytes();
+    out.extend_from_slice(body.as_bytes());
+    out
 }
 
 fn invalid(message: String) -> io::Error {
@@ -145,6 +183,29 @@ pub fn read_body(input: &mut impl BufRead) -> io::Result<Option<Vec<u8>>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_body_that_is_not_a_message_gets_the_json_rpc_error_for_it() {
+        let reply = |body: &str| {
+            let e = serde_json::from_str::<Message>(body).unwrap_err();
+            error_reply(body.as_bytes(), &e)
+        };
+        let parse = reply("{{");
+        assert_eq!(parse["error"]["code"], -32700);
+        assert!(parse["id"].is_null());
+        assert_eq!(parse["jsonrpc"], "2.0");
+        assert_eq!(reply("[1]")["error"]["code"], -32600);
+        let with_id = reply(r#"{"id":3,"method":[]}"#);
+        assert_eq!(
+            (with_id["error"]["code"].clone(), with_id["id"].clone()),
+            (serde_json::json!(-32600), serde_json::json!(3))
+        );
+        assert!(reply(r#"{"id":{},"method":[]}"#)["id"].is_null());
+        let framed = framed(&parse);
+        let text = String::from_utf8(framed).unwrap();
+        let (head, body) = text.split_once("\r\n\r\n").unwrap();
+        assert_eq!(head, format!("Content-Length: {}", body.len()));
+    }
 
     fn read(bytes: &[u8]) -> io::Result<Option<Vec<u8>>> {
         read_body(&mut io::Cursor::new(bytes))
