@@ -1,8 +1,11 @@
 //! Just enough HTTP/1.1 for a local page: read one request's head (method, path, `Host`),
 //! write one response and close. Bodies are never read (the server only answers `GET` and
-//! `HEAD`); the head is capped at [`MAX_HEAD`] bytes and must arrive within the read timeout.
+//! `HEAD`); the head is capped at [`MAX_HEAD`] bytes and must arrive whole before one
+//! deadline ([`Deadline`]).
 
 use std::io::{self, BufRead, BufReader, Read, Write};
+use std::net::TcpStream;
+use std::time::{Duration, Instant};
 
 /// The largest request head accepted, bytes.
 pub const MAX_HEAD: u64 = 16 * 1024;
@@ -16,6 +19,51 @@ pub struct Request {
     pub path: String,
     /// The `Host` header, when there was one (lower-cased).
     pub host: Option<String>,
+}
+
+/// A socket read against one deadline for the whole request head. A socket's read timeout
+/// bounds each read alone, so a client that sent a byte every few seconds (slowloris) kept
+/// its connection, one of the server's few, for as long as it liked; here each read may
+/// wait only for what is left of the time the head was given.
+pub struct Deadline<'a> {
+    stream: &'a TcpStream,
+    until: Instant,
+}
+
+impl<'a> Deadline<'a> {
+    /// Reads from `stream` until `within` from now.
+    #[must_use]
+    pub fn new(stream: &'a TcpStream, within: Duration) -> Self {
+        Self {
+            stream,
+            until: Instant::now() + within,
+        }
+    }
+}
+
+impl Read for Deadline<'_> {
+    fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+        let left = self.until.saturating_duration_since(Instant::now());
+        if left.is_zero() {
+            return Err(io::Error::new(
+                io::ErrorKind::TimedOut,
+                "the request head did not arrive in time",
+            ));
+        }
+        self.stream.set_read_timeout(Some(left))?;
+        let mut stream = self.stream;
+        stream.read(buf)
+    }
+}
+
+/// Whether `e` is a read that ran out of time (a socket timeout is `WouldBlock` on Unix,
+/// `TimedOut` on Windows and from [`Deadline`]).
+#[must_use]
+pub fn timed_out(e: &io::Error) -> bool {
+    matches!(
+        e.kind(),
+        io::ErrorKind::TimedOut | io::ErrorKind::WouldBlock
+    )
 }
 
 /// Reads one request head from `stream`.
@@ -68,6 +116,7 @@ pub fn reason(status: u16) -> &'static str {
         403 => "Forbidden",
         404 => "Not Found",
         405 => "Method Not Allowed",
+        408 => "Request Timeout",
         503 => "Service Unavailable",
         _ => "Error",
     }
@@ -110,6 +159,31 @@ pub fn write_response(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_head_dripped_byte_by_byte_times_out_at_the_deadline() {
+        let listener = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+        let addr = listener.local_addr().unwrap();
+        let client = std::thread::spawn(move || {
+            let mut c = TcpStream::connect(addr).unwrap();
+            // Each byte well within a per-read timeout, the head never finished.
+            for b in b"GET / HTTP/1.1\r\nX-Slow: aaaaaaaaaaaaaaaaaaaaaaaaaaaa".iter() {
+                if c.write_all(&[*b]).is_err() {
+                    break;
+                }
+                std::thread::sleep(Duration::from_millis(20));
+            }
+        });
+        let (server, _) = listener.accept().unwrap();
+        let start = Instant::now();
+        let err = read_request(Deadline::new(&server, Duration::from_millis(200))).unwrap_err();
+        let took = start.elapsed();
+        assert!(timed_out(&err), "{err}");
+        assert!(took >= Duration::from_millis(200), "{took:?}");
+        assert!(took < Duration::from_millis(900), "{took:?}");
+        drop(server);
+        client.join().unwrap();
+    }
 
     #[test]
     fn reads_method_path_and_host() {

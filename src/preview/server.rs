@@ -25,14 +25,14 @@ use serde_json::{Value, json};
 use super::assets::asset;
 use super::build::{Build, build};
 use super::diag_json::diagnostics_json;
-use super::http::{COMMON_HEADERS, Request, read_request, write_response};
+use super::http::{COMMON_HEADERS, Deadline, Request, read_request, timed_out, write_response};
 use super::scene::scene_json;
 use super::watch::Watcher;
 use crate::export::ExportOptions;
 
 /// Connections served at once; more are answered 503 and closed.
 pub const MAX_CONNECTIONS: usize = 64;
-/// How long a client may take to send its request head.
+/// How long a client may take to send its whole request head (one deadline, not per read).
 const READ_TIMEOUT: Duration = Duration::from_secs(5);
 /// How often an idle event stream gets a comment line (so a dead client is noticed).
 const KEEPALIVE: Duration = Duration::from_secs(15);
@@ -240,11 +240,20 @@ fn text(stream: &mut TcpStream, status: u16, body: &str, head_only: bool) -> io:
 }
 
 fn handle(stream: &mut TcpStream, shared: &Shared) -> io::Result<()> {
-    stream.set_read_timeout(Some(READ_TIMEOUT))?;
     stream.set_write_timeout(Some(READ_TIMEOUT))?;
-    let Ok(req) = read_request(&mut *stream) else {
-        return text(stream, 400, "bad request\n", false);
+    let req = match read_request(Deadline::new(stream, READ_TIMEOUT)) {
+        Ok(req) => req,
+        Err(e) if timed_out(&e) => {
+            return text(
+                stream,
+                408,
+                "the request head did not arrive in time\n",
+                false,
+            );
+        }
+        Err(_) => return text(stream, 400, "bad request\n", false),
     };
+    stream.set_read_timeout(Some(READ_TIMEOUT))?;
     respond(stream, shared, &req)
 }
 
