@@ -35,7 +35,8 @@ pub(super) struct SkinBinds<'a> {
 /// [`SAME_AS_NODES`] keeps its exact node TRS). A skin whose matrices are missing, too few, not finite,
 /// not invertible or not affine, or whose bind is not a translation-rotation-scale under its
 /// parent, keeps its joints' node TRS, and a note says why. A joint in several skins takes
-/// its first skin's bind. `order` lists parents before children.
+/// its first skin's bind, and a note names each later skin that binds it elsewhere.
+/// `order` lists parents before children.
 pub(super) fn bind_rest(
     nodes: &[Trs],
     parent: &[Option<usize>],
@@ -48,23 +49,7 @@ pub(super) fn bind_rest(
         let above = parent[i].map_or(DMat4::IDENTITY, |p| node_world[p]);
         node_world[i] = above * nodes[i].matrix();
     }
-    let mut bind_world: Vec<Option<DMat4>> = vec![None; nodes.len()];
-    let mut bound = vec![false; nodes.len()];
-    for skin in skins {
-        let Some((values, path)) = &skin.matrices else {
-            continue;
-        };
-        match skin_worlds(values, skin.joints.len()) {
-            Ok(worlds) => {
-                for (&j, w) in skin.joints.iter().zip(worlds) {
-                    if !std::mem::replace(&mut bound[j], true) && !same(&w, &node_world[j]) {
-                        bind_world[j] = Some(w);
-                    }
-                }
-            }
-            Err(why) => notes.push(fallback_note(&skin.name, path, &why)),
-        }
-    }
+    let mut bind_world = bind_worlds(skins, &node_world, notes);
     let mut rest = nodes.to_vec();
     let mut world = vec![DMat4::IDENTITY; nodes.len()];
     // Skins whose bind cannot be read as TRS locals fall back whole, then the tree is
@@ -108,6 +93,59 @@ pub(super) fn bind_rest(
         bind_world[i] = None;
     }
     rest
+}
+
+/// Each node's bind world matrix from the first skin that binds it (`None`: not bound, or
+/// bound where its node TRS already put it, [`same`]); a skin whose matrices cannot be read
+/// binds nothing and gets a note, as does a later skin that binds a joint elsewhere.
+fn bind_worlds(
+    skins: &[SkinBinds<'_>],
+    node_world: &[DMat4],
+    notes: &mut Vec<String>,
+) -> Vec<Option<DMat4>> {
+    let mut bind_world: Vec<Option<DMat4>> = vec![None; node_world.len()];
+    // Per node, the first skin that bound it and that bind.
+    let mut bound: Vec<Option<(usize, DMat4)>> = vec![None; node_world.len()];
+    for (k, skin) in skins.iter().enumerate() {
+        let Some((values, path)) = &skin.matrices else {
+            continue;
+        };
+        match skin_worlds(values, skin.joints.len()) {
+            Ok(worlds) => {
+                let mut conflicts: Vec<(usize, usize)> = Vec::new();
+                for (&j, w) in skin.joints.iter().zip(worlds) {
+                    match bound[j] {
+                        None => {
+                            bound[j] = Some((k, w));
+                            if !same(&w, &node_world[j]) {
+                                bind_world[j] = Some(w);
+                            }
+                        }
+                        Some((first, w0)) if !same(&w, &w0) => conflicts.push((first, j)),
+                        Some(_) => {}
+                    }
+                }
+                if let Some(&(first, j)) = conflicts.first() {
+                    notes.push(conflict_note(skin, &skins[first].name, j, conflicts.len()));
+                }
+            }
+            Err(why) => notes.push(fallback_note(&skin.name, path, &why)),
+        }
+    }
+    bind_world
+}
+
+/// The note that `skin` binds `count` joints (the first: node `node`) at another pose than
+/// the skin `first` that bound them before: a skeleton has one rest, so they rest at the
+/// first skin's bind and this skin's mesh was bound elsewhere (glTF lets skins share joints
+/// with different inverse bind matrices; the reader cannot keep both).
+fn conflict_note(skin: &SkinBinds<'_>, first: &str, node: usize, count: usize) -> String {
+    let path = skin.matrices.as_ref().map_or("", |(_, p)| p.as_str());
+    format!(
+        "skin `{}`: {path} binds {count} joint(s) (the first: node {node}) at another pose than \
+         skin `{first}`, which binds them too: they rest at `{first}`'s bind",
+        skin.name
+    )
 }
 
 /// The note that skin `name` keeps its node TRS as rest, and why.
@@ -332,5 +370,41 @@ mod tests {
         for (r, n) in rest.iter().zip(&nodes) {
             assert!(!differs(r, n));
         }
+    }
+
+    #[test]
+    fn a_later_skin_binding_a_shared_joint_elsewhere_is_noted_and_the_first_bind_kept() {
+        let (nodes, parent, order) = posed_chain();
+        let a = DMat4::from_translation(DVec3::new(0.0, 1.0, 1.0));
+        let b = DMat4::from_translation(DVec3::new(0.0, 1.5, 1.0));
+        let b_elsewhere = DMat4::from_translation(DVec3::new(0.3, 1.5, 1.0));
+        let (first, second, third) = ([1, 2], [2], [1, 2]);
+        let skins = [
+            SkinBinds {
+                name: "body".into(),
+                joints: &first,
+                matrices: Some((ibm_values(&[a, b]), "accessors[0]".into())),
+            },
+            SkinBinds {
+                name: "cloth".into(),
+                joints: &second,
+                matrices: Some((ibm_values(&[b_elsewhere]), "accessors[1]".into())),
+            },
+            // The same bind again: no conflict.
+            SkinBinds {
+                name: "eyes".into(),
+                joints: &third,
+                matrices: Some((ibm_values(&[a, b]), "accessors[2]".into())),
+            },
+        ];
+        let mut notes = Vec::new();
+        let rest = bind_rest(&nodes, &parent, &order, &skins, &mut notes);
+        assert_eq!(notes.len(), 1, "{notes:?}");
+        assert!(
+            notes[0].starts_with("skin `cloth`: accessors[1] binds 1 joint(s) (the first: node 2)"),
+            "{notes:?}"
+        );
+        assert!(notes[0].contains("rest at `body`'s bind"), "{notes:?}");
+        assert!((rest[2].t - DVec3::new(0.0, 0.5, 0.0)).length() < 1e-12);
     }
 }
