@@ -576,11 +576,35 @@ const OVERFLOWING: &str = "skeleton t {\n  root r at (0, 1e308, 0) {\n    joint 
     (0, 1e308, 0) {\n      effector e at (0, 0.1, 0)\n    }\n  }\n}\npose p on t from rest {\n  \
     a = 90deg\n}\n";
 
+/// A finite rest (`lift` at y = 1e308) that a pose's slide takes past f64.
+const POSE_OVERFLOWING: &str = "skeleton t {\n  root r {\n    joint a: translational(y) at \
+    (0, 1e308, 0) {\n      effector e at (0, 0.1, 0)\n    }\n  }\n}\npose p on t from rest {\n  \
+    a = 1e308\n}\n";
+
+#[test]
+fn check_refuses_offsets_that_add_up_past_f64() {
+    // `check` passed them and `eval` refused them: now both refuse, at the offset.
+    let dir = tempfile::tempdir().unwrap();
+    let far = write(dir.path(), "far.kin", OVERFLOWING);
+    for cmd in ["check", "eval"] {
+        let o = Command::new(KINEMA).arg(cmd).arg(&far).output().unwrap();
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{cmd}: {err}");
+        assert!(err.contains("kinema::value"), "{cmd}: {err}");
+        assert!(
+            err.contains("rests past the largest number"),
+            "{cmd}: {err}"
+        );
+        assert!(err.contains("far.kin:3:26"), "{cmd}: {err}");
+        assert!(o.stdout.is_empty(), "{cmd}: nothing printed");
+    }
+}
+
 #[test]
 fn eval_refuses_world_positions_that_overflow() {
     // `eval --json` wrote `null` for them and `eval` printed `inf`, both with exit 0.
     let dir = tempfile::tempdir().unwrap();
-    let far = write(dir.path(), "far.kin", OVERFLOWING);
+    let far = write(dir.path(), "far.kin", POSE_OVERFLOWING);
     for json in [false, true] {
         let mut cmd = Command::new(KINEMA);
         cmd.arg("eval").arg(&far);

@@ -389,3 +389,119 @@ fn bad_files_are_diagnostics_and_leave_the_output_alone() {
         .collect();
     assert!(leftovers.is_empty(), "{leftovers:?}");
 }
+
+/// A hierarchy whose joints all have `CHANNELS 0` holds no motion: its frames are blank
+/// lines, or missing (writers differ). It imports as the skeleton alone, with a note that
+/// says why; values on a frame line are still an error at that line.
+#[test]
+fn a_hierarchy_without_channels_imports_as_its_skeleton() {
+    let dir = tempfile::tempdir().unwrap();
+    let head = "HIERARCHY\nROOT hips\n{\n  OFFSET 0 0 0\n  CHANNELS 0\n  JOINT spine\n  {\n    \
+                OFFSET 0 10 0\n    CHANNELS 0\n    End Site\n    {\n      OFFSET 0 5 0\n    }\n  \
+                }\n}\nMOTION\nFrames: 3\nFrame Time: 0.033333\n";
+    for (name, frames) in [("blank", "\n\n\n"), ("none", ""), ("spaces", "  \n \n")] {
+        let input = dir.path().join(format!("{name}.bvh"));
+        let out = dir.path().join(format!("{name}.kin"));
+        std::fs::write(&input, format!("{head}{frames}")).unwrap();
+        let (code, stdout, err) = kinema(&[
+            "import",
+            input.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{name}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+        let script = std::fs::read_to_string(&out).unwrap();
+        assert!(script.contains(&format!("skeleton {name} {{")), "{script}");
+        assert!(script.contains("root hips {"), "{script}");
+        assert!(script.contains("joint spine:"), "{script}");
+        assert!(
+            !script
+                .lines()
+                .any(|l| l.trim_start().starts_with("animation ")),
+            "{script}"
+        );
+        assert!(
+            script.contains("no channels, so its 3 frames hold no values"),
+            "{name}: {script}\n{stdout}"
+        );
+        let (code, _, err) = kinema(&["check", out.to_str().unwrap()]);
+        assert_eq!(code, 0, "{err}");
+    }
+    let input = dir.path().join("values.bvh");
+    std::fs::write(&input, format!("{head}\n  1 2 3\n\n")).unwrap();
+    let (code, err) = import_fails(&input, &dir.path().join("values.kin"));
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("hierarchy has no channels"), "{err}");
+    assert!(err.contains("values.bvh:20:3"), "{err}");
+}
+
+/// A file that reads but holds a take no script can carry (a key at 3e38 s: more frames
+/// than the budget) is a `kinema::import` diagnostic like an unreadable one, exit 1, the
+/// output left alone.
+#[test]
+fn a_take_past_the_frame_budget_is_an_import_diagnostic() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut bytes = Vec::new();
+    for x in [0.0f32, 3e38, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0] {
+        bytes.extend_from_slice(&x.to_le_bytes());
+    }
+    std::fs::write(dir.path().join("far.bin"), &bytes).unwrap();
+    let doc = serde_json::json!({
+        "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+        "nodes": [{"name": "root", "children": [1]}, {"name": "tip", "translation": [0, 1, 0]}],
+        "buffers": [{"byteLength": 32, "uri": "far.bin"}],
+        "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 8},
+                        {"buffer": 0, "byteOffset": 8, "byteLength": 24}],
+        "accessors": [
+            {"bufferView": 0, "componentType": 5126, "count": 2, "type": "SCALAR",
+             "min": [0.0], "max": [3e38]},
+            {"bufferView": 1, "componentType": 5126, "count": 2, "type": "VEC3"}],
+        "animations": [{"name": "a", "samplers": [{"input": 0, "output": 1}],
+                        "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}]}]
+    });
+    let input = dir.path().join("far.gltf");
+    std::fs::write(&input, serde_json::to_vec(&doc).unwrap()).unwrap();
+    let out = dir.path().join("far.kin");
+    let (code, err) = import_fails(&input, &out);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.starts_with("error[kinema::import]: cannot import"),
+        "{err}"
+    );
+    assert!(
+        err.contains("animation `a`") && err.contains("--max-frames"),
+        "{err}"
+    );
+    assert!(!out.exists());
+}
+
+/// Offsets each finite whose sum along the chain passes f64 (`OFFSET 0 1e308 0` twice) are
+/// refused by the import, of the file, rather than written as a script `check` passes and
+/// `eval` refuses; likewise a frame whose root position takes a joint past f64.
+#[test]
+fn offsets_that_add_up_past_f64_are_refused_by_the_import() {
+    let dir = tempfile::tempdir().unwrap();
+    let bvh = |root: &str, frame: &str| {
+        format!(
+            "HIERARCHY\nROOT hips\n{{\n  OFFSET 0 {root} 0\n  CHANNELS 3 Xposition Yposition \
+             Zposition\n  JOINT spine\n  {{\n    OFFSET 0 1e308 0\n    CHANNELS 1 Zrotation\n    \
+             End Site\n    {{\n      OFFSET 0 1 0\n    }}\n  }}\n}}\nMOTION\nFrames: 2\nFrame \
+             Time: 0.1\n0 0 0 0\n{frame}\n"
+        )
+    };
+    for (name, text, says) in [
+        ("rest", bvh("1e308", "0 0 0 0"), "the rest of skeleton"),
+        ("frame", bvh("0", "0 1e308 0 0"), "frame 2"),
+    ] {
+        let input = dir.path().join(format!("{name}.bvh"));
+        std::fs::write(&input, text).unwrap();
+        let out = dir.path().join(format!("{name}.kin"));
+        let (code, err) = import_fails(&input, &out);
+        assert_eq!(code, 1, "{name}: {err}");
+        assert!(err.starts_with("error[kinema::import]"), "{err}");
+        assert!(err.contains(says) && err.contains("add up past"), "{err}");
+        assert!(!err.contains("a bug in"), "{err}");
+        assert!(!out.exists());
+    }
+}

@@ -100,7 +100,10 @@ fn print_failure(file: &Path, failure: &ImportFailure) {
     match failure {
         ImportFailure::Input(e) => eprint!("{}", import_diagnostic(file, e)),
         ImportFailure::Emit(e) => {
-            eprintln!("error: cannot import `{}`: {e}", file.display());
+            eprint!(
+                "{}",
+                crate::import::emit_diagnostic(&file.display().to_string(), e)
+            );
         }
         ImportFailure::Internal(d) => {
             print_diagnostics(d);

@@ -27,6 +27,9 @@ pub(super) fn read_motion(
 ) -> Result<Vec<ImportedAnimation>, ImportError> {
     let (frame_count, dt, mut line) = motion_header(c)?;
     let total: usize = raw.iter().map(|j| j.channels.len()).sum();
+    if total == 0 {
+        return no_channels(c, line, frame_count, notes).map(|()| Vec::new());
+    }
     let mut frames: Vec<Vec<Pose>> = skeletons
         .iter()
         .map(|_| Vec::with_capacity(frame_count.min(c.lines.len())))
@@ -86,6 +89,37 @@ pub(super) fn read_motion(
             joint_interpolation: Vec::new(),
         })
         .collect())
+}
+
+/// A hierarchy without channels (every joint `CHANNELS 0`): its frames hold no values, so
+/// writers put a blank line per frame or none at all, and nothing moves. The skeleton is
+/// imported without an animation, with a note; a data line is still an error, since no
+/// channel can take its values. (Counting blank lines as frames would let `Frames: 10^12`
+/// ask for that many poses with nothing in the file to bound it.)
+fn no_channels(
+    c: &Cursor<'_>,
+    line: usize,
+    frame_count: usize,
+    notes: &mut Vec<String>,
+) -> Result<(), ImportError> {
+    let rest = c.lines.get(line..).unwrap_or_default();
+    if let Some((i, l)) = rest.iter().enumerate().find(|(_, l)| !l.trim().is_empty()) {
+        let column = l.chars().take_while(|ch| ch.is_whitespace()).count() + 1;
+        return Err(ImportError::bvh(
+            line + i + 1,
+            column,
+            "a frame line with values, but the hierarchy has no channels (every joint has \
+             `CHANNELS 0`) to take them"
+                .to_owned(),
+        ));
+    }
+    if frame_count > 0 {
+        notes.push(format!(
+            "the hierarchy has no channels, so its {frame_count} frames hold no values: the \
+             skeleton was imported without an animation"
+        ));
+    }
+    Ok(())
 }
 
 /// `Frames: N` and `Frame Time: DT` (either with its colon apart): the frame count, the

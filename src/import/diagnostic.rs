@@ -54,6 +54,14 @@ pub fn diagnostic_text(name: &str, e: &ImportError, line_text: Option<&str>) -> 
     out
 }
 
+/// The diagnostic of an import whose file was read but holds nothing a script can carry
+/// (no skeleton, a take too long for the frame budget, ...): the same `kinema::import` code
+/// as [`diagnostic_text`], without a position, since the fault is the file's whole content.
+#[must_use]
+pub fn emit_diagnostic(name: &str, e: &super::ImportEmitError) -> String {
+    format!("error[kinema::import]: cannot import `{name}`: {e}\n")
+}
+
 /// Line `line` (1-based) of a text file, tabs as spaces, at most [`MAX_LINE_SHOWN`]
 /// characters.
 fn source_line(file: &Path, line: usize) -> Option<String> {

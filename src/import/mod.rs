@@ -12,7 +12,7 @@ mod program;
 #[cfg(test)]
 mod tests;
 
-pub use diagnostic::{diagnostic_text, import_diagnostic};
+pub use diagnostic::{diagnostic_text, emit_diagnostic, import_diagnostic};
 pub use program::{ImportEmitError, ImportSummary, imported_program};
 
 use std::path::Path;

@@ -97,6 +97,12 @@ pub fn imported_program(
     let mut summary = ImportSummary::default();
     let mut program = Program::default();
     for s in &imported.skeletons {
+        far_from_origin(
+            s,
+            [&Pose::rest(s)],
+            &format!("the rest of skeleton `{}`", s.name()),
+            false,
+        )?;
         program.skeletons.push(skeleton_def(s));
         summary.skeletons += 1;
         summary.joints += s.len();
@@ -109,6 +115,7 @@ pub fn imported_program(
             });
         };
         check_pose(p)?;
+        far_from_origin(s, [&p.pose], &format!("pose `{}`", p.name), false)?;
         program
             .poses
             .push(pose_def(&p.name, p.skeleton.0, s, &p.pose));
@@ -128,6 +135,7 @@ pub fn imported_program(
             continue;
         }
         check_take(a, s)?;
+        far_from_origin(s, &a.frames, &format!("animation `{}`", a.name), true)?;
         let kept = kept_frames(s, a, reduce);
         let keys: Vec<(f64, &Pose)> = kept
             .iter()
@@ -151,6 +159,32 @@ pub fn imported_program(
         summary.frames += a.times.len().min(a.frames.len());
     }
     Ok((program, options, summary))
+}
+
+/// Refuses poses of `s` that put a joint or effector past f64 from the origin: each offset
+/// and coordinate is finite, but their sum along a chain is not (BVH `OFFSET 0 1e308 0`
+/// twice), and `eval` refuses the script `check` passes. Said of the file, not written;
+/// `frames`: the poses are a take's frames, named by number.
+fn far_from_origin<'a>(
+    s: &Skeleton,
+    poses: impl IntoIterator<Item = &'a Pose>,
+    what: &str,
+    frames: bool,
+) -> Result<(), ImportEmitError> {
+    match crate::report::first_non_finite_pose(s, poses) {
+        None => Ok(()),
+        Some((k, point)) => Err(ImportEmitError::NonFinite {
+            what: format!(
+                "{what}{}: the world position of {point} (its offsets and coordinates add up past {:.1e} m)",
+                if frames {
+                    format!(", frame {}", k + 1)
+                } else {
+                    String::new()
+                },
+                f64::MAX
+            ),
+        }),
+    }
 }
 
 /// A pose that can be written: every coordinate and rotation finite.

@@ -18,7 +18,7 @@ pub fn first_non_finite_world(model: &Model) -> Option<String> {
         let Some(s) = model.skeleton(p.skeleton) else {
             continue;
         };
-        if let Some(point) = non_finite_point(s, &p.pose, &mut WorldTransforms::new(s)) {
+        if let Some((_, point)) = first_non_finite_pose(s, [&p.pose]) {
             return Some(format!("pose `{}`: {point}", p.name));
         }
     }
@@ -26,14 +26,27 @@ pub fn first_non_finite_world(model: &Model) -> Option<String> {
         let Some(s) = model.skeleton(a.skeleton) else {
             continue;
         };
-        let mut world = WorldTransforms::new(s);
-        for (t, pose) in a.times.iter().zip(&a.frames) {
-            if let Some(point) = non_finite_point(s, pose, &mut world) {
-                return Some(format!("animation `{}` at {t} s: {point}", a.name));
-            }
+        if let Some((k, point)) = first_non_finite_pose(s, &a.frames) {
+            let t = a.times.get(k).copied().unwrap_or(f64::NAN);
+            return Some(format!("animation `{}` at {t} s: {point}", a.name));
         }
     }
     None
+}
+
+/// The first of `poses` (its index) in which a joint or effector of `s` has a world
+/// transform that is not finite, with the point named ("joint `a`"), or `None`. What the
+/// importer asks of a file's rest, poses and frames before it writes a script `eval` would
+/// refuse.
+pub fn first_non_finite_pose<'a>(
+    s: &Skeleton,
+    poses: impl IntoIterator<Item = &'a Pose>,
+) -> Option<(usize, String)> {
+    let mut world = WorldTransforms::new(s);
+    poses
+        .into_iter()
+        .enumerate()
+        .find_map(|(k, pose)| Some((k, non_finite_point(s, pose, &mut world)?)))
 }
 
 /// The first point of `s` whose world transform in `pose` is not finite, named.
