@@ -505,3 +505,51 @@ fn offsets_that_add_up_past_f64_are_refused_by_the_import() {
         assert!(!out.exists());
     }
 }
+
+/// A joint renamed because an earlier joint has its name gets the comment that says so (it
+/// went on the earlier joint, saying "Kinema's name rules"), and a name holding a bidi
+/// override is shown escaped in its comment, so no editor shows the script reordered.
+#[test]
+fn renamed_duplicates_and_invisible_characters_are_said_where_they_are() {
+    let dir = tempfile::tempdir().unwrap();
+    let limb = |name: &str, x: u8| {
+        format!(
+            "  JOINT {name}\n  {{\n    OFFSET {x} 1 0\n    CHANNELS 3 Zrotation Xrotation \
+             Yrotation\n    End Site\n    {{\n      OFFSET 0 1 0\n    }}\n  }}\n"
+        )
+    };
+    let text = format!(
+        "HIERARCHY\nROOT hips\n{{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition \
+         Zrotation Xrotation Yrotation\n{}{}{}}}\nMOTION\nFrames: 1\nFrame Time: 0.1\n{}\n",
+        limb("arm", 0),
+        limb("arm", 1),
+        limb("le\u{202E}ft", 2),
+        ["0"; 15].join(" ")
+    );
+    let input = dir.path().join("dup.bvh");
+    std::fs::write(&input, text).unwrap();
+    let out = dir.path().join("dup.kin");
+    let (code, _, err) = kinema(&[
+        "import",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let script = std::fs::read_to_string(&out).unwrap();
+    let lines: Vec<&str> = script.lines().map(str::trim).collect();
+    let at = |prefix: &str| lines.iter().position(|l| l.starts_with(prefix)).unwrap();
+    assert_eq!(
+        lines[at("joint arm_2:") - 1],
+        "// `arm_2` is `arm` in the file (an earlier joint has that name)",
+        "{script}"
+    );
+    assert!(
+        lines[at("joint arm:") - 1].starts_with("root hips"),
+        "{script}"
+    );
+    assert!(!script.contains('\u{202E}'), "{script}");
+    assert!(script.contains("le\\u{202E}ft"), "{script}");
+    let (code, _, err) = kinema(&["check", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+}

@@ -482,7 +482,7 @@ fn check_blender_style(text: &str, doc: &Value) {
     // Names that are not identifiers are mangled, and the original kept in a comment.
     assert!(text.contains("// Named `Left-Foot` in the file."), "{text}");
     assert!(
-        text.contains("`mixamorig:Hips` is named `mixamorig_Hips`"),
+        text.contains("`mixamorig_Hips` is `mixamorig:Hips` in the file (Kinema's name rules)"),
         "{text}"
     );
     // The animated translation of a non-root joint is a guess the script states.

@@ -177,8 +177,13 @@ fn print_written(name: &str, script: &ImportedScript) {
     if !script.notes.is_empty() {
         let _ = writeln!(
             stdout,
-            "{} from the importer (guessed joint types, renamed joints) are comments in the script",
-            count(script.notes.len(), "note")
+            "{} from the importer (guessed joint types, renamed joints) {} in the script",
+            count(script.notes.len(), "note"),
+            if script.notes.len() == 1 {
+                "is a comment"
+            } else {
+                "are comments"
+            }
         );
     }
 }

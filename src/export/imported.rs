@@ -321,8 +321,15 @@ pub(super) fn unique_name(
         name = format!("{}{suffix}", cut(&base, 63 - suffix.len()));
         k += 1;
     }
+    // The script's name first: an importer note goes on the joint of the first name it
+    // quotes, and a duplicate's file name is the earlier joint's.
     if name != raw {
-        notes.push(format!("`{raw}` is named `{name}` (Kinema's name rules)"));
+        let why = if used.contains(&base) {
+            "an earlier joint has that name"
+        } else {
+            "Kinema's name rules"
+        };
+        notes.push(format!("`{name}` is `{raw}` in the file ({why})"));
     }
     used.insert(name.clone());
     name

@@ -75,7 +75,7 @@ pub enum ImportEmitError {
     },
 }
 
-/// Backticked names in an importer note (`` `Leg.L` is named `Leg_L` ``).
+/// Backticked names in an importer note (`` `Leg_L` is `Leg.L` in the file ``).
 fn quoted_names(note: &str) -> Vec<&str> {
     note.split('`').skip(1).step_by(2).collect()
 }

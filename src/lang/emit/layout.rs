@@ -49,10 +49,43 @@ impl Layout {
     }
 }
 
-/// `text` on one line: line breaks (and other control characters) become spaces.
+/// `text` on one line: line breaks (and other control characters) become spaces, and the
+/// invisible characters that reorder or hide text (bidirectional overrides and isolates,
+/// zero-width marks, a byte-order mark) are written as `\u{..}` escapes. A name read from a
+/// file is copied into a comment, and a U+202E there made an editor show the code after it
+/// reversed ("Trojan Source", CVE-2021-42574).
 #[must_use]
 pub fn one_line(text: &str) -> String {
-    text.chars()
-        .map(|c| if c.is_control() { ' ' } else { c })
-        .collect()
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        if c.is_control() {
+            out.push(' ');
+        } else if invisible(c) {
+            out.push_str(&format!("\\u{{{:X}}}", u32::from(c)));
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// Unicode's format characters that change how text around them is shown: U+061C, U+200B
+/// to U+200F, U+202A to U+202E, U+2060 to U+2069, U+FEFF.
+fn invisible(c: char) -> bool {
+    matches!(
+        c,
+        '\u{061C}' | '\u{200B}'..='\u{200F}' | '\u{202A}'..='\u{202E}' | '\u{2060}'..='\u{2069}' | '\u{FEFF}'
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn comments_show_what_would_reorder_or_hide_text_as_escapes() {
+        assert_eq!(one_line("le\u{202E}ft\nx"), "le\\u{202E}ft x");
+        assert_eq!(one_line("a\u{200B}b\u{FEFF}"), "a\\u{200B}b\\u{FEFF}");
+        assert_eq!(one_line("Schulter_links é"), "Schulter_links é");
+    }
 }
