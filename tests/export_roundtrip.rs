@@ -16,11 +16,12 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use glam::DVec3;
-use kinema::fk::WorldTransforms;
 use kinema::model::Model;
 use kinema::pose::Pose;
 use kinema::skeleton::Skeleton;
 use serde_json::Value;
+
+mod export_support;
 
 const GLTF_TOL: f64 = 1e-5;
 const BVH_TOL: f64 = 1e-4;
@@ -144,21 +145,9 @@ fn load(path: &Path) -> Model {
     }
 }
 
+/// World positions of every joint and effector, by name.
 fn points(s: &Skeleton, pose: &Pose) -> BTreeMap<String, DVec3> {
-    let w = WorldTransforms::compute(s, pose);
-    let mut out: BTreeMap<String, DVec3> = s
-        .joints()
-        .iter()
-        .zip(w.joints())
-        .map(|(j, m)| (j.name().to_owned(), m.translation))
-        .collect();
-    out.extend(
-        s.effectors()
-            .iter()
-            .zip(w.effectors())
-            .map(|(e, m)| (e.name().to_owned(), m.translation)),
-    );
-    out
+    export_support::named_points(s, pose).into_iter().collect()
 }
 
 /// Largest error between the points named in `only` (all of `expected` when `None`) and

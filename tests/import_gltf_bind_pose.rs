@@ -11,10 +11,11 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use glam::{DMat4, DQuat, DVec3};
-use kinema::fk::WorldTransforms;
 use kinema::model::Model;
 use kinema::pose::Pose;
 use kinema::skeleton::Skeleton;
+
+mod export_support;
 
 /// f32 in the file.
 const TOL: f64 = 1e-5;
@@ -38,20 +39,7 @@ fn load(path: &Path) -> Model {
 
 /// World positions of every joint and effector, by name.
 fn points(s: &Skeleton, pose: &Pose) -> BTreeMap<String, DVec3> {
-    let w = WorldTransforms::compute(s, pose);
-    let mut out: BTreeMap<String, DVec3> = s
-        .joints()
-        .iter()
-        .zip(w.joints())
-        .map(|(j, m)| (j.name().to_owned(), m.translation))
-        .collect();
-    out.extend(
-        s.effectors()
-            .iter()
-            .zip(w.effectors())
-            .map(|(e, m)| (e.name().to_owned(), m.translation)),
-    );
-    out
+    export_support::named_points(s, pose).into_iter().collect()
 }
 
 /// The largest distance between the points `expected` names and the same points of `got`.
