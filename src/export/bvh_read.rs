@@ -20,14 +20,13 @@
 //! ([`BvhReadOptions::z_up`]) is turned at the root, by -90° about X, so the core stays +Y up.
 //! Every malformed input is an [`ImportError`] with its line and column, never a panic.
 
-use std::collections::HashSet;
 use std::path::Path;
 
 use glam::{DQuat, DVec3};
 
 use super::bvh_read_motion::read_motion;
 use super::bvh_read_syntax::{Channel, Cursor, RawJoint, parse_hierarchy};
-use super::imported::{Imported, unique_name};
+use super::imported::{Imported, UsedNames, unique_name};
 use super::{ImportError, bvh_write::y_up_to_z_up};
 use crate::math::EulerOrder;
 use crate::skeleton::{DraftId, JointDef, JointKind, Skeleton, SkeletonBuilder, SkeletonError};
@@ -203,7 +202,7 @@ struct Build {
     /// The draft joint each raw joint's children hang from.
     drafts: Vec<DraftId>,
     slots: Vec<Slot>,
-    used_by: Vec<HashSet<String>>,
+    used_by: Vec<UsedNames>,
     notes: Vec<String>,
     to_y_up: DQuat,
     scale: f64,
@@ -285,8 +284,8 @@ impl Build {
         } else {
             format!("{name}_{}", self.builders.len() + 1)
         };
-        let skel_name = unique_name(&skel_name, &mut HashSet::new(), &mut Vec::new());
-        let mut used = HashSet::new();
+        let skel_name = unique_name(&skel_name, &mut UsedNames::default(), &mut Vec::new());
+        let mut used = UsedNames::default();
         let mut b = SkeletonBuilder::new(skel_name);
         let jn = unique_name(&j.name, &mut used, &mut self.notes);
         let def = JointDef::new(

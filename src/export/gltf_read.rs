@@ -22,7 +22,9 @@
 //! `accessors[2]`), JSON syntax errors name line and column, GLB errors the byte offset.
 //! Nothing in a file can make the reader panic or allocate beyond the file's own data.
 
+use std::collections::HashMap;
 use std::path::Path;
+use std::rc::Rc;
 
 use glam::{DMat4, DQuat, DVec3};
 use gltf_json as json;
@@ -35,10 +37,9 @@ use super::error::FilePosition;
 use super::glb::{from_glb, is_glb};
 use super::gltf_bind::{SkinBinds, bind_rest};
 use super::gltf_skin::SkeletonReader;
-use super::imported::{Imported, unique_name};
+use super::imported::{Imported, UsedNames, unique_name};
 use crate::model::{NamedPose, SkeletonIndex};
 use crate::pose::Pose;
-use std::collections::HashSet;
 
 /// Reads a `.gltf` or `.glb` file (told apart by the GLB magic); external buffers are
 /// resolved relative to the file's folder.
@@ -301,15 +302,76 @@ impl Trs {
     }
 }
 
-/// One channel's keys, read and checked.
+/// One channel's keys, read and checked. Channels whose samplers name the same accessor
+/// share its decoded numbers.
 pub(super) struct ChannelKeys {
     pub(super) node: usize,
     pub(super) property: Property,
     pub(super) interpolation: GltfInterpolation,
-    pub(super) times: Vec<f64>,
+    pub(super) times: Rc<[f64]>,
     /// Values, `width` numbers each (three per key for CUBICSPLINE).
-    pub(super) values: Vec<f64>,
+    pub(super) values: Rc<[f64]>,
     pub(super) width: usize,
+}
+
+/// A file's node tree: each node's parent, its children (in index order) and an order of
+/// all nodes with parents first. The children lie in one list (a node's are a slice of
+/// it), not a vector per node: 100,000 nodes made 200,000 small allocations.
+pub(super) struct NodeTree {
+    pub(super) parent: Vec<Option<usize>>,
+    /// Every node, parents before children (depth-first from each root, children in
+    /// index order).
+    pub(super) order: Vec<usize>,
+    /// Node `i`'s children are `child_list[child_start[i]..child_start[i + 1]]`.
+    child_start: Vec<usize>,
+    child_list: Vec<usize>,
+}
+
+impl NodeTree {
+    /// The tree of `parent` (acyclic or not; a cycle's nodes are left out of `order`).
+    fn new(parent: Vec<Option<usize>>) -> Self {
+        let n = parent.len();
+        let mut child_start = vec![0usize; n + 1];
+        for p in parent.iter().flatten() {
+            child_start[p + 1] += 1;
+        }
+        for i in 0..n {
+            child_start[i + 1] += child_start[i];
+        }
+        let mut fill = child_start.clone();
+        let mut child_list = vec![0usize; child_start[n]];
+        for (c, p) in parent.iter().enumerate() {
+            if let Some(p) = *p {
+                child_list[fill[p]] = c;
+                fill[p] += 1;
+            }
+        }
+        let mut tree = Self {
+            parent,
+            order: Vec::with_capacity(n),
+            child_start,
+            child_list,
+        };
+        let mut stack = Vec::new();
+        for start in (0..n).filter(|i| tree.parent[*i].is_none()) {
+            stack.push(start);
+            while let Some(x) = stack.pop() {
+                tree.order.push(x);
+                stack.extend(tree.children(x).iter().rev());
+            }
+        }
+        tree
+    }
+
+    /// The children of node `x`, in index order.
+    pub(super) fn children(&self, x: usize) -> &[usize] {
+        &self.child_list[self.child_start[x]..self.child_start[x + 1]]
+    }
+
+    /// The number of nodes.
+    pub(super) fn len(&self) -> usize {
+        self.parent.len()
+    }
 }
 
 pub(super) struct Reader<'a> {
@@ -447,12 +509,13 @@ impl Reader<'_> {
 
     fn node_trs(&self, i: usize) -> Result<Trs, ImportError> {
         let n = &self.root.nodes[i];
-        let p = format!("nodes[{i}]");
+        // The path is made only for an error: formatting it for each of 100,000 nodes was
+        // a tenth of the tree's reading.
         let finite = |v: &[f32], what: &str| {
             if v.iter().all(|x| x.is_finite()) {
                 Ok(())
             } else {
-                Err(err(format!("{p}.{what}"), "not a finite number"))
+                Err(err(format!("nodes[{i}].{what}"), "not a finite number"))
             }
         };
         if let Some(m) = n.matrix {
@@ -461,7 +524,7 @@ impl Reader<'_> {
             let (s, r, t) = m.to_scale_rotation_translation();
             if !(s.is_finite() && r.is_finite() && s.abs().min_element() > 1e-12) {
                 return Err(err(
-                    format!("{p}.matrix"),
+                    format!("nodes[{i}].matrix"),
                     "the matrix is not an invertible TRS transform",
                 ));
             }
@@ -479,7 +542,7 @@ impl Reader<'_> {
         finite(&s, "scale")?;
         let q = DQuat::from_xyzw(r[0].into(), r[1].into(), r[2].into(), r[3].into());
         if q.length() < 1e-6 {
-            return Err(err(format!("{p}.rotation"), "a zero quaternion"));
+            return Err(err(format!("nodes[{i}].rotation"), "a zero quaternion"));
         }
         Ok(Trs {
             t: DVec3::from_array(t.map(f64::from)),
@@ -488,24 +551,23 @@ impl Reader<'_> {
         })
     }
 
-    /// Parent of every node, with children indices checked and cycles rejected; and the
-    /// nodes in an order where parents come first.
-    fn hierarchy(&self) -> Result<(Vec<Option<usize>>, Vec<usize>), ImportError> {
+    /// The node tree, with children indices checked and cycles rejected.
+    fn hierarchy(&self) -> Result<NodeTree, ImportError> {
         let n = self.root.nodes.len();
         let mut parent: Vec<Option<usize>> = vec![None; n];
         for (i, node) in self.root.nodes.iter().enumerate() {
             for (k, c) in node.children.iter().flatten().enumerate() {
                 let c = c.value();
-                let path = format!("nodes[{i}].children[{k}]");
+                let path = || format!("nodes[{i}].children[{k}]");
                 if c >= n {
-                    return Err(err(path, format!("node {c} does not exist ({n} nodes)")));
+                    return Err(err(path(), format!("node {c} does not exist ({n} nodes)")));
                 }
                 if c == i {
-                    return Err(err(path, format!("node {i} is its own child (a cycle)")));
+                    return Err(err(path(), format!("node {i} is its own child (a cycle)")));
                 }
                 if let Some(p) = parent[c] {
                     return Err(err(
-                        path,
+                        path(),
                         format!(
                             "node {c} already has the parent {p}: a node has at most one parent"
                         ),
@@ -514,61 +576,38 @@ impl Reader<'_> {
                 parent[c] = Some(i);
             }
         }
-        // With at most one parent each, a cycle is a loop of parents never reaching a root.
-        let mut order = Vec::with_capacity(n);
-        let mut placed = vec![false; n];
-        let mut children: Vec<Vec<usize>> = vec![Vec::new(); n];
-        for (c, p) in parent.iter().enumerate() {
-            if let Some(p) = p {
-                children[*p].push(c);
-            }
-        }
-        for start in (0..n).filter(|i| parent[*i].is_none()) {
-            let mut stack = vec![start];
-            while let Some(x) = stack.pop() {
+        // With at most one parent each, a cycle is a loop of parents never reaching a root:
+        // its nodes are the ones the walk from the roots leaves out.
+        let tree = NodeTree::new(parent);
+        if tree.order.len() < n {
+            let mut placed = vec![false; n];
+            for &x in &tree.order {
                 placed[x] = true;
-                order.push(x);
-                stack.extend(children[x].iter().rev());
+            }
+            if let Some(i) = placed.iter().position(|p| !p) {
+                return Err(err(
+                    format!("nodes[{i}]"),
+                    format!("node {i} is part of a cycle in the node tree"),
+                ));
             }
         }
-        if let Some(i) = placed.iter().position(|p| !p) {
-            return Err(err(
-                format!("nodes[{i}]"),
-                format!("node {i} is part of a cycle in the node tree"),
-            ));
-        }
-        Ok((parent, order))
+        Ok(tree)
     }
 
     fn read(&self) -> Result<Imported, ImportError> {
-        let (parent, order) = self.hierarchy()?;
+        let tree = self.hierarchy()?;
         let n = self.root.nodes.len();
         let nodes: Vec<Trs> = (0..n).map(|i| self.node_trs(i)).collect::<Result<_, _>>()?;
         let mut notes = Vec::new();
-        let mut children: Vec<Vec<usize>> = vec![Vec::new(); n];
-        for &c in &order {
-            if let Some(p) = parent[c] {
-                children[p].push(c);
-            }
-        }
-
-        let sets = self.joint_sets(&parent, &children, &mut notes)?;
-        let rest = self.bind_rest(&nodes, &parent, &order, &sets, &mut notes);
+        let sets = self.joint_sets(&tree, &mut notes)?;
+        let rest = self.bind_rest(&nodes, &tree, &sets, &mut notes);
         let anims = self.read_channels()?;
         let mut imported = Imported::default();
         for (name, joints) in sets {
-            let sk = SkeletonReader::new(
-                self,
-                (&parent, &children),
-                (&rest, &nodes),
-                name,
-                &joints,
-                &mut notes,
-            );
+            let sk = SkeletonReader::new(self, &tree, (&rest, &nodes), name, &joints, &mut notes);
             if let Some((skeleton, animations, pose)) = sk.build(
                 &anims,
                 imported.skeletons.len(),
-                &order,
                 &mut notes,
                 &mut imported.lossy,
             )? {
@@ -590,8 +629,7 @@ impl Reader<'_> {
     /// joints, checked to exist), or, in a file without skins, one per root node's subtree.
     fn joint_sets(
         &self,
-        parent: &[Option<usize>],
-        children: &[Vec<usize>],
+        tree: &NodeTree,
         notes: &mut Vec<String>,
     ) -> Result<Vec<(String, Vec<usize>)>, ImportError> {
         let n = self.root.nodes.len();
@@ -616,12 +654,12 @@ impl Reader<'_> {
             ));
         }
         if sets.is_empty() {
-            for r in (0..n).filter(|i| parent[*i].is_none()) {
+            for r in (0..n).filter(|i| tree.parent[*i].is_none()) {
                 let mut sub = Vec::new();
                 let mut stack = vec![r];
                 while let Some(x) = stack.pop() {
                     sub.push(x);
-                    stack.extend(children[x].iter().rev());
+                    stack.extend(tree.children(x).iter().rev());
                 }
                 let name = self.root.nodes[r]
                     .name
@@ -647,7 +685,7 @@ impl Reader<'_> {
         pose: Pose,
         notes: &mut Vec<String>,
     ) -> NamedPose {
-        let mut used: HashSet<String> = imported
+        let mut used: UsedNames = imported
             .skeletons
             .iter()
             .map(|s| s.name().to_owned())
@@ -675,8 +713,7 @@ impl Reader<'_> {
     fn bind_rest(
         &self,
         nodes: &[Trs],
-        parent: &[Option<usize>],
-        order: &[usize],
+        tree: &NodeTree,
         sets: &[(String, Vec<usize>)],
         notes: &mut Vec<String>,
     ) -> Vec<Trs> {
@@ -706,15 +743,18 @@ impl Reader<'_> {
                 }
             })
             .collect();
-        bind_rest(nodes, parent, order, &skins, notes)
+        bind_rest(nodes, &tree.parent, &tree.order, &skins, notes)
     }
 
     /// Every animation's channels, read and checked: one check after another of a channel
     /// and its sampler (target node and path, sampler, interpolation, input key times, output
-    /// values per key), each with its own JSON path.
+    /// values per key), each with its own JSON path. An accessor is decoded once however
+    /// many samplers name it (Blender writes one time accessor for all the channels of an
+    /// action): each channel is still charged its keys (see [`KEYS_PER_JOINT_FRAME`]).
     fn read_channels(&self) -> Result<Vec<(String, Vec<ChannelKeys>)>, ImportError> {
         let mut out = Vec::new();
         let mut keys = KeyBudget::default();
+        let mut decoded = DecodedAccessors::default();
         for (a, anim) in self.root.animations.iter().enumerate() {
             let mut list = Vec::new();
             for (c, ch) in anim.channels.iter().enumerate() {
@@ -744,14 +784,10 @@ impl Reader<'_> {
                 if let Some(acc) = self.root.accessors.get(input) {
                     keys.charge(acc.count.0, &p)?;
                 }
-                let times = self.key_times(input, &format!("{sp}.input"))?;
-                let ty = if property == Property::Rotation {
-                    Type::Vec4
-                } else {
-                    Type::Vec3
-                };
+                let times = decoded.times(self, input, &sp)?;
+                let rotation = property == Property::Rotation;
                 let (values, width) =
-                    self.accessor(sampler.output.value(), &format!("{sp}.output"), &[ty])?;
+                    decoded.values(self, sampler.output.value(), rotation, &sp)?;
                 let per_key = if interpolation == GltfInterpolation::CubicSpline {
                     3
                 } else {
@@ -780,6 +816,54 @@ impl Reader<'_> {
             out.push((name, list));
         }
         Ok(out)
+    }
+}
+
+/// The accessors decoded so far for the channels, each once however many samplers name
+/// it: key times by accessor, values by accessor and element type (a VEC4 rotation or a
+/// VEC3), with how many numbers make one element.
+#[derive(Default)]
+struct DecodedAccessors {
+    times: HashMap<usize, Rc<[f64]>>,
+    values: HashMap<(usize, bool), Values>,
+}
+
+/// An accessor's numbers and how many make one element.
+type Values = (Rc<[f64]>, usize);
+
+impl DecodedAccessors {
+    /// The key times of accessor `input`, the input of sampler `sp` (JSON path).
+    fn times(
+        &mut self,
+        reader: &Reader<'_>,
+        input: usize,
+        sp: &str,
+    ) -> Result<Rc<[f64]>, ImportError> {
+        if let Some(t) = self.times.get(&input) {
+            return Ok(Rc::clone(t));
+        }
+        let t: Rc<[f64]> = reader.key_times(input, &format!("{sp}.input"))?.into();
+        self.times.insert(input, Rc::clone(&t));
+        Ok(t)
+    }
+
+    /// The values of accessor `output`, the output of sampler `sp` of a rotation channel
+    /// (`rotation`) or a translation or scale channel, and their width.
+    fn values(
+        &mut self,
+        reader: &Reader<'_>,
+        output: usize,
+        rotation: bool,
+        sp: &str,
+    ) -> Result<Values, ImportError> {
+        if let Some((v, w)) = self.values.get(&(output, rotation)) {
+            return Ok((Rc::clone(v), *w));
+        }
+        let ty = if rotation { Type::Vec4 } else { Type::Vec3 };
+        let (v, w) = reader.accessor(output, &format!("{sp}.output"), &[ty])?;
+        let v: Rc<[f64]> = v.into();
+        self.values.insert((output, rotation), (Rc::clone(&v), w));
+        Ok((v, w))
     }
 }
 
@@ -886,18 +970,25 @@ fn component(ct: ComponentType, normalized: bool, b: &[u8]) -> f64 {
 }
 
 /// Samples one channel at time `t` (seconds): exact at keys, held outside the key range.
-pub(super) fn sample(ch: &ChannelKeys, t: f64) -> Vec<f64> {
-    let w = ch.width;
+/// The first `ch.width` numbers are the value (a quaternion `x, y, z, w` for rotations);
+/// an array, not a vector, since it is asked for every channel at every sampled time.
+pub(super) fn sample(ch: &ChannelKeys, t: f64) -> [f64; 4] {
+    let w = ch.width.min(4);
     let n = ch.times.len();
     let cubic = ch.interpolation == GltfInterpolation::CubicSpline;
     let value = |k: usize| -> &[f64] {
-        let base = if cubic { (3 * k + 1) * w } else { k * w };
+        let base = if cubic {
+            (3 * k + 1) * ch.width
+        } else {
+            k * ch.width
+        };
         &ch.values[base..base + w]
     };
-    let mut out = if t <= ch.times[0] {
-        value(0).to_vec()
+    let mut out = [0.0; 4];
+    if t <= ch.times[0] {
+        out[..w].copy_from_slice(value(0));
     } else if t >= ch.times[n - 1] {
-        value(n - 1).to_vec()
+        out[..w].copy_from_slice(value(n - 1));
     } else {
         let k = ch.times.partition_point(|&x| x <= t) - 1;
         let (t0, t1) = (ch.times[k], ch.times[k + 1]);
@@ -905,7 +996,7 @@ pub(super) fn sample(ch: &ChannelKeys, t: f64) -> Vec<f64> {
         let u = (t - t0) / dt;
         let (a, b) = (value(k), value(k + 1));
         match ch.interpolation {
-            GltfInterpolation::Step => a.to_vec(),
+            GltfInterpolation::Step => out[..w].copy_from_slice(a),
             GltfInterpolation::Linear if w == 4 => {
                 let qa = DQuat::from_xyzw(a[0], a[1], a[2], a[3]).normalize();
                 let mut qb = DQuat::from_xyzw(b[0], b[1], b[2], b[3]).normalize();
@@ -913,34 +1004,37 @@ pub(super) fn sample(ch: &ChannelKeys, t: f64) -> Vec<f64> {
                     qb = -qb;
                 }
                 let q = qa.slerp(qb, u);
-                vec![q.x, q.y, q.z, q.w]
+                out = [q.x, q.y, q.z, q.w];
             }
-            GltfInterpolation::Linear => a.iter().zip(b).map(|(x, y)| x + (y - x) * u).collect(),
+            GltfInterpolation::Linear => {
+                for i in 0..w {
+                    out[i] = a[i] + (b[i] - a[i]) * u;
+                }
+            }
             GltfInterpolation::CubicSpline => {
-                let out_tangent = &ch.values[(3 * k + 2) * w..(3 * k + 3) * w];
-                let in_tangent = &ch.values[(3 * (k + 1)) * w..(3 * (k + 1) + 1) * w];
+                let cw = ch.width;
+                let out_tangent = &ch.values[(3 * k + 2) * cw..(3 * k + 2) * cw + w];
+                let in_tangent = &ch.values[(3 * (k + 1)) * cw..(3 * (k + 1)) * cw + w];
                 let (u2, u3) = (u * u, u * u * u);
                 let h00 = 2.0 * u3 - 3.0 * u2 + 1.0;
                 let h10 = u3 - 2.0 * u2 + u;
                 let h01 = -2.0 * u3 + 3.0 * u2;
                 let h11 = u3 - u2;
-                (0..w)
-                    .map(|i| {
-                        h00 * a[i]
-                            + h10 * dt * out_tangent[i]
-                            + h01 * b[i]
-                            + h11 * dt * in_tangent[i]
-                    })
-                    .collect()
+                for i in 0..w {
+                    out[i] = h00 * a[i]
+                        + h10 * dt * out_tangent[i]
+                        + h01 * b[i]
+                        + h11 * dt * in_tangent[i];
+                }
             }
         }
-    };
+    }
     if w == 4 {
         let len = out.iter().map(|x| x * x).sum::<f64>().sqrt();
         if len > 1e-12 {
             out.iter_mut().for_each(|x| *x /= len);
         } else {
-            out = vec![0.0, 0.0, 0.0, 1.0];
+            out = [0.0, 0.0, 0.0, 1.0];
         }
     }
     out

@@ -1,7 +1,7 @@
 //! glTF skins into Kinema skeletons, and sampled glTF channels into keyed poses (the second
 //! half of the glTF reader, see `gltf_read.rs` for what becomes what).
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 
 use glam::{DMat4, DQuat, DVec3};
 use gltf_json::animation::{Interpolation as GltfInterpolation, Property};
@@ -9,14 +9,14 @@ use gltf_json::animation::{Interpolation as GltfInterpolation, Property};
 use super::ImportError;
 use super::channels::Interpolation;
 use super::gltf_bind::differs;
-use super::gltf_read::{ChannelKeys, Reader, Trs, sample};
+use super::gltf_read::{ChannelKeys, NodeTree, Reader, Trs, sample};
 use super::gltf_read_motion::{
     DENSE_TOLERANCE, JointKeys, Keyed, needs_dense, pieces, sampling_rate, scale_moves, union_times,
 };
-use super::imported::{ImportedAnimation, unique_name};
+use super::imported::{ImportedAnimation, UsedNames, unique_name};
 use crate::model::SkeletonIndex;
 use crate::pose::Pose;
-use crate::skeleton::{DraftId, JointDef, JointKind, Skeleton, SkeletonBuilder};
+use crate::skeleton::{DraftId, JointDef, JointId, JointKind, Skeleton, SkeletonBuilder};
 
 /// Rigid frame (position, rotation) of a world matrix, scale removed.
 fn frame_of(m: &DMat4) -> (DVec3, DQuat) {
@@ -33,6 +33,8 @@ fn frame_of(m: &DMat4) -> (DVec3, DQuat) {
 pub(super) struct SkeletonReader<'r, 'a> {
     reader: &'r Reader<'a>,
     parent: &'r [Option<usize>],
+    /// Every node, parents first.
+    order: &'r [usize],
     /// Every node's rest local: the bind pose for skinned joints (see `gltf_bind.rs`).
     rest: &'r [Trs],
     /// Every node's own TRS: the state the file shows, and what unanimated channels hold
@@ -45,6 +47,19 @@ pub(super) struct SkeletonReader<'r, 'a> {
     kparent: Vec<Option<usize>>,
     /// Effector nodes and their joint.
     effectors: Vec<(usize, usize)>,
+    /// Per node, what it is in this skeleton.
+    role: Vec<Role>,
+}
+
+/// What a glTF node is in the skeleton being read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Role {
+    /// A Kinema joint.
+    Joint,
+    /// An effector.
+    Effector,
+    /// Neither: folded into the offsets below it, or not part of this skeleton.
+    Other,
 }
 
 impl<'r, 'a> SkeletonReader<'r, 'a> {
@@ -53,19 +68,24 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
     /// or an effector.
     pub(super) fn new(
         reader: &'r Reader<'a>,
-        (parent, children): (&'r [Option<usize>], &'r [Vec<usize>]),
+        tree: &'r NodeTree,
         (rest, nodes): (&'r [Trs], &'r [Trs]),
         name: String,
         set: &[usize],
         notes: &mut Vec<String>,
     ) -> Self {
-        let in_set: HashSet<usize> = set.iter().copied().collect();
-        let tops = top_joints(parent, set, &in_set);
+        let parent = tree.parent.as_slice();
+        let mut in_set = vec![false; tree.len()];
+        for &j in set {
+            in_set[j] = true;
+        }
+        let tops = top_joints(tree, set, &in_set);
         let (skin_root, synthetic) = choose_root(parent, &tops, &name, notes);
         // Animated nodes above the root are joints too (the topmost becomes the root), so
         // that their motion composes exactly between keys instead of being folded in.
         let animated = animated_nodes(reader);
         let path = skin_root.map_or_else(Vec::new, |r| animated_path(parent, r, &animated));
+        let on_path: HashSet<usize> = path.iter().copied().collect();
         let root = path.last().copied().or(skin_root);
         if let Some(&top) = path.last() {
             notes.push(animated_root_note(reader, top));
@@ -73,12 +93,14 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         let mut s = Self {
             reader,
             parent,
+            order: &tree.order,
             rest,
             nodes,
             name,
             joints: Vec::new(),
             kparent: Vec::new(),
             effectors: Vec::new(),
+            role: vec![Role::Other; tree.len()],
         };
         // Depth-first over the node tree from the root, keeping joints (and the root).
         let starts: Vec<usize> = if synthetic {
@@ -97,12 +119,12 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             .map(|n| (*n, if synthetic { Some(0) } else { None }))
             .collect();
         while let Some((x, kp)) = stack.pop() {
-            let on_path = path.contains(&x);
-            let is_joint =
-                in_set.contains(&x) || Some(x) == root || (on_path && animated.contains(&x));
+            let on_path_x = on_path.contains(&x);
+            let is_joint = in_set[x] || Some(x) == root || (on_path_x && animated.contains(&x));
             let here = if is_joint {
                 s.joints.push(Some(x));
                 s.kparent.push(kp);
+                s.role[x] = Role::Joint;
                 Some(s.joints.len() - 1)
             } else {
                 let node = &reader.root.nodes[x];
@@ -113,14 +135,15 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
                 {
                     if let Some(j) = kp {
                         s.effectors.push((x, j));
+                        s.role[x] = Role::Effector;
                     }
                     continue;
                 }
                 kp
             };
-            for &c in children[x].iter().rev() {
+            for &c in tree.children(x).iter().rev() {
                 // Above the skin's root only the way down to it is followed.
-                if !on_path || path.contains(&c) || Some(c) == skin_root {
+                if !on_path_x || on_path.contains(&c) || Some(c) == skin_root {
                     stack.push((c, here));
                 }
             }
@@ -129,9 +152,9 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
     }
 
     /// World matrices of every node for the given local transforms (parents first).
-    fn worlds(&self, locals: &[Trs], order: &[usize]) -> Vec<DMat4> {
+    fn worlds(&self, locals: &[Trs]) -> Vec<DMat4> {
         let mut w = vec![DMat4::IDENTITY; locals.len()];
-        for &i in order {
+        for &i in self.order {
             let m = locals[i].matrix();
             w[i] = match self.parent[i] {
                 Some(p) => w[p] * m,
@@ -175,23 +198,22 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         self,
         anims: &[(String, Vec<ChannelKeys>)],
         skeleton_index: usize,
-        order: &[usize],
         notes: &mut Vec<String>,
         lossy: &mut Vec<String>,
     ) -> Result<Option<BuiltSkeleton>, ImportError> {
         if self.joints.is_empty() {
             return Ok(None);
         }
-        let rest_worlds = self.worlds(self.rest, order);
+        let rest_worlds = self.worlds(self.rest);
         let rest_locals = self.locals(&rest_worlds);
         let relevant = self.relevant_nodes();
         let mut sampled: Vec<Sampled> = Vec::new();
         for (name, channels) in anims {
-            if let Some(s) = self.sample(name, channels, &relevant, order)? {
+            if let Some(s) = self.sample(name, channels, &relevant)? {
                 sampled.push(s);
             }
         }
-        let node_state = self.node_state(&relevant, order);
+        let node_state = self.node_state(&relevant);
         self.scale_notes(&relevant, anims, lossy);
         let (skeleton, names) = self.build_skeleton(
             &sampled,
@@ -200,18 +222,20 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             &rest_locals,
             notes,
         )?;
+        let ids = joint_ids(&skeleton, &names)?;
         let pose = match &node_state {
-            Some(f) => Some(keyed_pose(&skeleton, f, &rest_locals, &names)?),
+            Some(f) => Some(keyed_pose(&skeleton, f, &rest_locals, &ids)?),
             None => None,
         };
         let built = Built {
             skeleton,
             names,
+            ids,
             rest_locals,
             index: SkeletonIndex(skeleton_index),
         };
         let mut animations = Vec::new();
-        let mut used_anim = HashSet::new();
+        let mut used_anim = UsedNames::default();
         for anim in sampled {
             let name = unique_name(&anim.name, &mut used_anim, notes);
             animations.push(built.animation(anim, name, lossy)?);
@@ -223,15 +247,11 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
 
     /// The Kinema joint locals the file's node TRS give, when a node of this skeleton holds
     /// other than its rest (its bind pose): the pose the file shows, kept beside the rest.
-    fn node_state(
-        &self,
-        relevant: &HashSet<usize>,
-        order: &[usize],
-    ) -> Option<Vec<(DVec3, DQuat)>> {
+    fn node_state(&self, relevant: &HashSet<usize>) -> Option<Vec<(DVec3, DQuat)>> {
         relevant
             .iter()
             .any(|&n| differs(&self.nodes[n], &self.rest[n]))
-            .then(|| self.locals(&self.worlds(self.nodes, order)))
+            .then(|| self.locals(&self.worlds(self.nodes)))
     }
 
     /// The skeleton: the root, each joint as what moves in the samples makes it, the
@@ -249,10 +269,10 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             .flat_map(|a| a.frames.iter().map(Vec::as_slice))
             .chain(node_state);
         let (moves_t, moves_r) = moving_joints(frames, rest_locals);
-        let mut used = HashSet::new();
+        let mut used = UsedNames::default();
         let mut b = SkeletonBuilder::new(unique_name(
             &self.name,
-            &mut HashSet::new(),
+            &mut UsedNames::default(),
             &mut Vec::new(),
         ));
         let mut drafts: Vec<DraftId> = Vec::with_capacity(self.joints.len());
@@ -300,6 +320,14 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
     ) {
         let mut nodes: Vec<usize> = relevant.iter().copied().collect();
         nodes.sort_unstable();
+        // The nodes with a scale channel that changes, found once (asked node by node of
+        // every channel, 100,000 nodes and 10,000 channels took 10^9 steps).
+        let scaled: HashSet<usize> = anims
+            .iter()
+            .flat_map(|(_, chs)| chs.iter())
+            .filter(|c| c.property == Property::Scale && scale_moves(c))
+            .map(|c| c.node)
+            .collect();
         for n in nodes {
             let s = self.rest[n].s;
             if (s - DVec3::ONE).abs().max_element() > 1e-6 {
@@ -308,11 +336,7 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
                     self.node_name(n), s.x, s.y, s.z
                 ));
             }
-            let animated = anims.iter().any(|(_, chs)| {
-                chs.iter()
-                    .any(|c| c.node == n && c.property == Property::Scale && scale_moves(c))
-            });
-            if animated {
+            if scaled.contains(&n) {
                 lossy.push(format!(
                     "node `{}` has a scale channel: Kinema joints carry no scale, so its effect on the joints below it is sampled densely into their offsets (within {DENSE_TOLERANCE} m) and dropped from the joints' own frames",
                     self.node_name(n)
@@ -358,7 +382,6 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         name: &str,
         channels: &[ChannelKeys],
         relevant: &HashSet<usize>,
-        order: &[usize],
     ) -> Result<Option<Sampled>, ImportError> {
         let mine: Vec<&ChannelKeys> = channels
             .iter()
@@ -390,7 +413,7 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
                     Property::MorphTargetWeights => {}
                 }
             }
-            self.locals(&self.worlds(&locals, order))
+            self.locals(&self.worlds(&locals))
         };
         let mut times = Vec::with_capacity(keys.len());
         let mut added = 0;
@@ -426,8 +449,26 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
     /// How each Kinema joint's offset and rotation are keyed by `mine`: its node's own
     /// translation and rotation channels; channels of nodes folded between it and its
     /// Kinema parent, and a changing scale of its parent node, make it dense.
+    ///
+    /// Linear in the nodes and channels: the channels are looked up by node, and whether a
+    /// folded node between a node and the joint above it is animated is carried down the
+    /// tree once (asked of every channel for every joint, a 100,000-node file with 10,000
+    /// channels took 10^9 steps).
     fn joint_keys(&self, mine: &[&ChannelKeys]) -> Vec<JointKeys> {
-        let on = |node: usize| mine.iter().filter(move |c| c.node == node);
+        let mut on: HashMap<usize, Vec<&ChannelKeys>> = HashMap::new();
+        for c in mine {
+            on.entry(c.node).or_default().push(c);
+        }
+        let on = |node: usize| on.get(&node).map_or(&[][..], Vec::as_slice);
+        // Per node: some node strictly between it and its nearest joint ancestor (or the
+        // top, when none) has a channel.
+        let mut folded_above = vec![false; self.parent.len()];
+        for &x in self.order {
+            if let Some(p) = self.parent[x] {
+                folded_above[x] =
+                    self.role[p] != Role::Joint && (folded_above[p] || !on(p).is_empty());
+            }
+        }
         (0..self.joints.len())
             .map(|k| {
                 let mut keys = JointKeys::default();
@@ -441,20 +482,15 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
                         _ => {}
                     }
                 }
+                if folded_above[n] {
+                    keys.t = keys.t.and(Keyed::Dense);
+                    keys.r = keys.r.and(Keyed::Dense);
+                }
                 let stop = self.kparent[k].and_then(|p| self.joints[p]);
-                let mut cur = self.parent[n];
-                while let Some(a) = cur {
-                    if Some(a) == stop {
-                        if on(a).any(|c| c.property == Property::Scale) {
-                            keys.t = keys.t.and(Keyed::Dense);
-                        }
-                        break;
-                    }
-                    if on(a).next().is_some() {
-                        keys.t = keys.t.and(Keyed::Dense);
-                        keys.r = keys.r.and(Keyed::Dense);
-                    }
-                    cur = self.parent[a];
+                if let Some(a) = stop
+                    && on(a).iter().any(|c| c.property == Property::Scale)
+                {
+                    keys.t = keys.t.and(Keyed::Dense);
                 }
                 keys
             })
@@ -464,7 +500,7 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
     /// Whether `node` is folded into a joint: neither a joint nor an effector of this
     /// skeleton (an animated one then moves the joints below it as no joint of theirs can).
     fn is_folded(&self, node: usize) -> bool {
-        !self.joints.contains(&Some(node)) && !self.effectors.iter().any(|e| e.0 == node)
+        self.role[node] == Role::Other
     }
 }
 
@@ -481,6 +517,8 @@ fn spans(c: &ChannelKeys, t0: f64, t1: f64) -> bool {
 struct Built {
     skeleton: Skeleton,
     names: Vec<JointNames>,
+    /// The joints of `names`, found once.
+    ids: Vec<JointIds>,
     rest_locals: Vec<(DVec3, DQuat)>,
     index: SkeletonIndex,
 }
@@ -497,19 +535,17 @@ impl Built {
         let frames = anim
             .frames
             .iter()
-            .map(|f| keyed_pose(&self.skeleton, f, &self.rest_locals, &self.names))
+            .map(|f| keyed_pose(&self.skeleton, f, &self.rest_locals, &self.ids))
             .collect::<Result<Vec<_>, _>>()?;
         let mut modes = vec![Interpolation::Linear; self.skeleton.len()];
-        for ((slide, turn), keys) in self.names.iter().zip(&anim.joint_keys) {
-            let mut set = |joint: &str, keyed: Keyed| {
-                if let Ok(id) = self.skeleton.find(joint) {
-                    modes[id.index()] = keyed.interpolation();
-                }
-            };
-            match slide {
-                Some(s) if s != turn => {
+        for (((_, turn), &(slide_id, turn_id)), keys) in
+            self.names.iter().zip(&self.ids).zip(&anim.joint_keys)
+        {
+            let mut set = |id: JointId, keyed: Keyed| modes[id.index()] = keyed.interpolation();
+            match slide_id {
+                Some(s) if s != turn_id => {
                     set(s, keys.t);
-                    set(turn, keys.r);
+                    set(turn_id, keys.r);
                 }
                 _ => {
                     let both = keys.t.and(keys.r);
@@ -521,7 +557,7 @@ impl Built {
                             "animation `{name}`: `{turn}` has STEP and LINEAR channels but one interpolation in Kinema: both are interpolated linearly"
                         ));
                     }
-                    set(turn, both);
+                    set(turn_id, both);
                 }
             }
         }
@@ -573,6 +609,22 @@ struct Sampled {
 /// moves, `None` for one that only turns) and `turn` the joint carrying its rotation.
 type JointNames = (Option<String>, String);
 
+/// The joints of [`JointNames`]: `(slide, turn)`, `slide` the same joint as `turn` for a
+/// joint that only moves.
+type JointIds = (Option<JointId>, JointId);
+
+/// The joint of each name in `names`, found once for all frames (each frame's pose looked
+/// every joint up by name).
+fn joint_ids(skeleton: &Skeleton, names: &[JointNames]) -> Result<Vec<JointIds>, ImportError> {
+    names
+        .iter()
+        .map(|(slide, turn)| {
+            let slide = slide.as_deref().map(|s| skeleton.find(s)).transpose()?;
+            Ok((slide, skeleton.find(turn)?))
+        })
+        .collect()
+}
+
 /// The nodes any animation channel (translation, rotation, scale) targets.
 fn animated_nodes(reader: &Reader<'_>) -> HashSet<usize> {
     reader
@@ -600,26 +652,17 @@ fn animated_path(parent: &[Option<usize>], root: usize, animated: &HashSet<usize
     }
 }
 
-/// Nodes in the skin's set with no ancestor in the set.
-fn top_joints(parent: &[Option<usize>], set: &[usize], in_set: &HashSet<usize>) -> Vec<usize> {
-    let joint_ancestor = |mut x: usize| {
-        let mut steps = 0;
-        while let Some(p) = parent[x] {
-            if in_set.contains(&p) {
-                return Some(p);
-            }
-            x = p;
-            steps += 1;
-            if steps > parent.len() {
-                break;
-            }
+/// Nodes in the skin's set with no ancestor in the set (`in_set`, per node), found by
+/// carrying "below a joint" down the tree once (walking up from every joint took a chain's
+/// depth per joint: 5 x 10^9 steps for a chain of 100,000).
+fn top_joints(tree: &NodeTree, set: &[usize], in_set: &[bool]) -> Vec<usize> {
+    let mut below = vec![false; tree.len()];
+    for &x in &tree.order {
+        if let Some(p) = tree.parent[x] {
+            below[x] = in_set[p] || below[p];
         }
-        None
-    };
-    set.iter()
-        .copied()
-        .filter(|j| joint_ancestor(*j).is_none())
-        .collect()
+    }
+    set.iter().copied().filter(|&j| !below[j]).collect()
 }
 
 /// The note that animated node `top` above the skin's joints became the root joint.
@@ -634,12 +677,18 @@ fn animated_root_note(reader: &Reader<'_>, top: usize) -> String {
     )
 }
 
-/// Per node, whether a joint of `set` lies below it (its ancestors' flags).
+/// Per node, whether a joint of `set` lies below it (or is it): each joint's ancestors are
+/// flagged up to the first one flagged already, so each node is flagged once.
 fn has_joint_below(parent: &[Option<usize>], set: &[usize]) -> Vec<bool> {
     let mut below = vec![false; parent.len()];
     for &j in set {
-        for a in ancestors(parent, j) {
+        let mut cur = Some(j);
+        while let Some(a) = cur {
+            if below[a] {
+                break;
+            }
             below[a] = true;
+            cur = parent[a];
         }
     }
     below
@@ -670,15 +719,10 @@ fn choose_root(
     if tops.len() == 1 {
         return (tops.first().copied(), false);
     }
-    let Some(first) = tops.first() else {
+    let Some(&first) = tops.first() else {
         return (None, false);
     };
-    let common: Vec<usize> = ancestors(parent, *first)
-        .into_iter()
-        .skip(1)
-        .filter(|a| tops.iter().all(|t| ancestors(parent, *t).contains(a)))
-        .collect();
-    let root = common.first().copied();
+    let root = common_ancestor(parent, first, &tops[1..]);
     notes.push(format!(
         "skin `{name}` has {} top joints: {} is used as the root",
         tops.len(),
@@ -687,6 +731,46 @@ fn choose_root(
         ))
     ));
     (root, root.is_none())
+}
+
+/// The nearest node above `first` that is an ancestor of every node in `others` (or is
+/// one), if any: each node is visited once, however deep the tree (the ancestors of every
+/// top were listed and searched for each ancestor of the first, cubic in the depth).
+fn common_ancestor(parent: &[Option<usize>], first: usize, others: &[usize]) -> Option<usize> {
+    const NONE: usize = usize::MAX;
+    const UNSEEN: usize = usize::MAX - 1;
+    // The ancestors of `first`, nearest first, and each one's place among them.
+    let above: Vec<usize> = ancestors(parent, first).into_iter().skip(1).collect();
+    let mut place = vec![UNSEEN; parent.len()];
+    for (k, &a) in above.iter().enumerate() {
+        place[a] = k;
+    }
+    // For every node walked from the others: the place of its nearest ancestor (or itself)
+    // among `above`, NONE when it has none. The common ancestors are those from the
+    // furthest such place up.
+    let mut need = 0;
+    let mut walked = Vec::new();
+    for &t in others {
+        let mut cur = Some(t);
+        let hit = loop {
+            match cur {
+                None => break NONE,
+                Some(x) if place[x] != UNSEEN => break place[x],
+                Some(x) => {
+                    walked.push(x);
+                    cur = parent[x];
+                }
+            }
+        };
+        for x in walked.drain(..) {
+            place[x] = hit;
+        }
+        if hit == NONE {
+            return None;
+        }
+        need = need.max(hit);
+    }
+    above.get(need).copied()
 }
 
 /// Which Kinema joints move in any of `frames` (joint locals: the sampled animations' and
@@ -719,7 +803,7 @@ fn add_imported_joint(
     bone: (DraftId, DVec3, DQuat),
     raw: &str,
     (moves_t, moves_r): (bool, bool),
-    used: &mut HashSet<String>,
+    used: &mut UsedNames,
     notes: &mut Vec<String>,
 ) -> Result<(DraftId, JointNames), ImportError> {
     let (parent, offset, rest) = bone;
@@ -763,13 +847,12 @@ fn keyed_pose(
     skeleton: &Skeleton,
     f: &[(DVec3, DQuat)],
     rest_locals: &[(DVec3, DQuat)],
-    names: &[JointNames],
+    ids: &[JointIds],
 ) -> Result<Pose, ImportError> {
     let mut pose = Pose::rest(skeleton);
-    for (k, (slide, turn)) in names.iter().enumerate() {
+    for (k, &(slide, turn_id)) in ids.iter().enumerate() {
         let (o, r) = f[k];
         let (o0, r0) = rest_locals[k];
-        let turn_id = skeleton.find(turn)?;
         if k == 0 {
             let inv = r0.inverse();
             pose.set_coords(skeleton, turn_id, &(inv * (o - o0)).to_array())?;
@@ -777,8 +860,7 @@ fn keyed_pose(
             continue;
         }
         match slide {
-            Some(s) if s != turn => {
-                let sid = skeleton.find(s)?;
+            Some(sid) if sid != turn_id => {
                 pose.set_coords(skeleton, sid, &(o - o0).to_array())?;
                 pose.set_rotation(skeleton, turn_id, r0.inverse() * r)?;
             }

@@ -2,7 +2,7 @@
 //! so the `.kin` writer (in the CLI) and any other consumer can turn them into a script or a
 //! [`Model`].
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 
 use crate::fk::{WorldTransforms, forward};
 use crate::model::{BakedAnimation, Model, NamedPose, SkeletonIndex};
@@ -285,14 +285,36 @@ fn reduce_keys_with(
     keep
 }
 
+/// The names taken in one namespace (a skeleton's joints and effectors, say), and for each
+/// base name the next `_N` suffix to try, so that many joints of one name are named in
+/// linear time (counting up from `_2` for each of 100,000 joints named `Bone` made
+/// 5 x 10^9 names).
+#[derive(Debug, Default)]
+pub(super) struct UsedNames {
+    names: HashSet<String>,
+    next_suffix: HashMap<String, usize>,
+}
+
+impl UsedNames {
+    /// Whether `name` is taken.
+    fn contains(&self, name: &str) -> bool {
+        self.names.contains(name)
+    }
+}
+
+impl FromIterator<String> for UsedNames {
+    fn from_iter<I: IntoIterator<Item = String>>(names: I) -> Self {
+        Self {
+            names: names.into_iter().collect(),
+            next_suffix: HashMap::new(),
+        }
+    }
+}
+
 /// Makes `raw` a valid Kinema name not in `used` (white space, control characters and
-/// `[ ] . : /` become `_`, at most 63 bytes, `_2`, `_3`, ... against clashes), records it in
-/// `used`, and notes the change when the name had to change.
-pub(super) fn unique_name(
-    raw: &str,
-    used: &mut HashSet<String>,
-    notes: &mut Vec<String>,
-) -> String {
+/// `[ ] . : /` become `_`, at most 63 bytes, `_2`, `_3`, ... against clashes: the first
+/// free one), records it in `used`, and notes the change when the name had to change.
+pub(super) fn unique_name(raw: &str, used: &mut UsedNames, notes: &mut Vec<String>) -> String {
     let mut base: String = raw
         .chars()
         .map(|c| {
@@ -315,11 +337,19 @@ pub(super) fn unique_name(
     };
     base = cut(&base, 63);
     let mut name = base.clone();
-    let mut k = 2;
-    while used.contains(&name) || validate_name(&name).is_err() {
-        let suffix = format!("_{k}");
-        name = format!("{}{suffix}", cut(&base, 63 - suffix.len()));
-        k += 1;
+    if used.contains(&name) || validate_name(&name).is_err() {
+        // The suffixes below `next` were taken when last tried, and names are never given
+        // back: the first free one is at `next` or above.
+        let mut k = used.next_suffix.get(&base).copied().unwrap_or(2);
+        loop {
+            let suffix = format!("_{k}");
+            name = format!("{}{suffix}", cut(&base, 63 - suffix.len()));
+            k += 1;
+            if !(used.contains(&name) || validate_name(&name).is_err()) {
+                break;
+            }
+        }
+        used.next_suffix.insert(base.clone(), k);
     }
     // The script's name first: an importer note goes on the joint of the first name it
     // quotes, and a duplicate's file name is the earlier joint's.
@@ -331,7 +361,7 @@ pub(super) fn unique_name(
         };
         notes.push(format!("`{name}` is `{raw}` in the file ({why})"));
     }
-    used.insert(name.clone());
+    used.names.insert(name.clone());
     name
 }
 
