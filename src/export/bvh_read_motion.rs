@@ -11,7 +11,7 @@ use super::channels::Interpolation;
 use super::imported::ImportedAnimation;
 use crate::model::SkeletonIndex;
 use crate::pose::Pose;
-use crate::skeleton::Skeleton;
+use crate::skeleton::{JointId, Skeleton};
 
 #[cfg(doc)]
 use super::bvh_read::BvhPositions;
@@ -35,6 +35,8 @@ pub(super) fn read_motion(
         .map(|_| Vec::with_capacity(frame_count.min(c.lines.len())))
         .collect();
     let mut values = Vec::with_capacity(total);
+    let ids = slot_ids(slots, skeletons)?;
+    let mut scratch = Scratch::default();
     let lines = &c.lines;
     let mut read = 0;
     while read < frame_count {
@@ -61,7 +63,13 @@ pub(super) fn read_motion(
                 ),
             ));
         }
-        let poses = frame_poses(&values, raw, slots, skeletons, options)?;
+        let poses = frame_poses(
+            &values,
+            (raw, slots, &ids),
+            skeletons,
+            options,
+            &mut scratch,
+        )?;
         for (list, p) in frames.iter_mut().zip(poses) {
             list.push(p);
         }
@@ -73,9 +81,20 @@ pub(super) fn read_motion(
     {
         notes.push(format!("the file has more data lines than its {frame_count} frames; the extra lines were ignored"));
     }
+    Ok(takes(frames, skeletons, frame_count, dt))
+}
+
+/// One animation per skeleton with frames (`frames[k]`: skeleton `k`'s, `frame_count` of
+/// them `dt` seconds apart), named after its skeleton.
+fn takes(
+    frames: Vec<Vec<Pose>>,
+    skeletons: &[Skeleton],
+    frame_count: usize,
+    dt: f64,
+) -> Vec<ImportedAnimation> {
     let fps = 1.0 / dt;
     let times: Vec<f64> = (0..frame_count).map(|k| k as f64 * dt).collect();
-    Ok(frames
+    frames
         .into_iter()
         .enumerate()
         .filter(|(_, f)| !f.is_empty())
@@ -88,7 +107,7 @@ pub(super) fn read_motion(
             interpolation: Interpolation::Linear,
             joint_interpolation: Vec::new(),
         })
-        .collect())
+        .collect()
 }
 
 /// A hierarchy without channels (every joint `CHANNELS 0`): its frames hold no values, so
@@ -189,46 +208,89 @@ fn motion_header(c: &mut Cursor<'_>) -> Result<(usize, f64, usize), ImportError>
     Ok((frame_count, dt, dt_tok.line))
 }
 
-/// The numbers of one frame line (`line`, 1-based) into `values`.
+/// The numbers of one frame line (`line`, 1-based) into `values`. A token's column is
+/// counted only for the error it makes (searching the line for each token and counting
+/// its characters was most of the reading of a 300,000-value line).
 fn frame_values(l: &str, line: usize, values: &mut Vec<f64>) -> Result<(), ImportError> {
     values.clear();
-    // Byte and character position after the last token, advanced token by token so a
-    // long line is read in linear time (a 600,000-value line once took 18 s).
-    let (mut col, mut chars) = (0, 0);
-    for tok in l.split_whitespace() {
-        let at = l[col..].find(tok).map_or(col, |p| col + p);
-        chars += l[col..at].chars().count();
-        let t = Token {
-            text: tok,
-            line,
-            column: chars + 1,
+    let mut rest = l;
+    loop {
+        let tail = rest.trim_start();
+        if tail.is_empty() {
+            return Ok(());
+        }
+        let len = tail.find(char::is_whitespace).unwrap_or(tail.len());
+        let tok = &tail[..len];
+        let x = match tok.parse::<f64>() {
+            Ok(x) if x.is_finite() => x,
+            _ => {
+                let at = l.len() - tail.len();
+                let t = Token {
+                    text: tok,
+                    line,
+                    column: l[..at].chars().count() + 1,
+                };
+                parse_number(t, "a channel value")?
+            }
         };
-        chars += tok.chars().count();
-        col = at + tok.len();
-        values.push(parse_number(t, "a channel value")?);
+        values.push(x);
+        rest = &tail[len..];
     }
-    Ok(())
+}
+
+/// The joints of a raw joint's [`Slot`], found once for every frame: `(slide, turn)`.
+type SlotIds = (Option<JointId>, Option<JointId>);
+
+/// Each slot's joints, looked up by name once (each frame looked every joint up again).
+fn slot_ids(slots: &[Slot], skeletons: &[Skeleton]) -> Result<Vec<SlotIds>, ImportError> {
+    slots
+        .iter()
+        .map(|slot| {
+            let sk = &skeletons[slot.skeleton];
+            if slot.kind == TurnKind::Root {
+                return Ok((None, Some(sk.find(slot.turn.as_deref().unwrap_or(""))?)));
+            }
+            let slide = slot.slide.as_deref().map(|n| sk.find(n)).transpose()?;
+            let turn = slot.turn.as_deref().map(|n| sk.find(n)).transpose()?;
+            Ok((slide, turn))
+        })
+        .collect()
+}
+
+/// The per-joint lists of [`frame_poses`], kept from joint to joint and frame to frame.
+#[derive(Default)]
+struct Scratch {
+    pos: Vec<(usize, f64)>,
+    rot_axes: Vec<usize>,
+    rot_vals: Vec<f64>,
+    slide: Vec<f64>,
 }
 
 /// One frame's values as one pose per skeleton.
 fn frame_poses(
     values: &[f64],
-    raw: &[RawJoint],
-    slots: &[Slot],
+    (raw, slots, ids): (&[RawJoint], &[Slot], &[SlotIds]),
     skeletons: &[Skeleton],
     options: &BvhReadOptions,
+    scratch: &mut Scratch,
 ) -> Result<Vec<Pose>, ImportError> {
     let s = options.scale;
     let mut next = 0;
     let mut poses: Vec<Pose> = skeletons.iter().map(Pose::rest).collect();
-    for (j, slot) in raw.iter().zip(slots) {
+    let Scratch {
+        pos,
+        rot_axes,
+        rot_vals,
+        slide,
+    } = scratch;
+    for ((j, slot), &(slide_id, turn_id)) in raw.iter().zip(slots).zip(ids) {
         let sk = &skeletons[slot.skeleton];
         let pose = &mut poses[slot.skeleton];
         let v = &values[next..next + j.channels.len()];
         next += j.channels.len();
-        let mut pos = Vec::new();
-        let mut rot_axes = Vec::new();
-        let mut rot_vals = Vec::new();
+        pos.clear();
+        rot_axes.clear();
+        rot_vals.clear();
         for (ch, x) in j.channels.iter().zip(v) {
             match ch {
                 Channel::Position(a) => {
@@ -242,34 +304,33 @@ fn frame_poses(
         }
         let quat = rot_axes
             .iter()
-            .zip(&rot_vals)
+            .zip(rot_vals.iter())
             .fold(DQuat::IDENTITY, |q, (a, x)| {
                 q * DQuat::from_axis_angle(axis_vec(*a), *x)
             });
         if slot.kind == TurnKind::Root {
-            let id = sk.find(slot.turn.as_deref().unwrap_or(""))?;
+            let Some(id) = turn_id else { continue };
             let mut p = DVec3::ZERO;
-            for (a, x) in &pos {
+            for (a, x) in pos.iter() {
                 p[*a] += x;
             }
             pose.set_coords(sk, id, &p.to_array())?;
             pose.set_rotation(sk, id, quat)?;
             continue;
         }
-        if let Some(n) = &slot.slide {
-            let id = sk.find(n)?;
-            let p: Vec<f64> = pos.iter().map(|x| x.1).collect();
-            pose.set_coords(sk, id, &p)?;
+        if let Some(id) = slide_id {
+            slide.clear();
+            slide.extend(pos.iter().map(|x| x.1));
+            pose.set_coords(sk, id, slide)?;
         }
-        if let Some(n) = &slot.turn {
-            let id = sk.find(n)?;
+        if let Some(id) = turn_id {
             match slot.kind {
                 TurnKind::Gimbal => {
                     pose.set_coords(sk, id, &[rot_vals[2], rot_vals[1], rot_vals[0]])?;
                 }
                 TurnKind::Free => pose.set_rotation(sk, id, quat)?,
                 TurnKind::Axes if rot_vals.is_empty() => {}
-                _ => pose.set_coords(sk, id, &rot_vals)?,
+                _ => pose.set_coords(sk, id, rot_vals)?,
             }
         }
     }
