@@ -77,13 +77,16 @@ pub fn import_script(
     let imported = read_file(file, bvh).map_err(ImportFailure::Input)?;
     let (text, summary) =
         imported_text(&imported, &file_label(file), reduce).map_err(ImportFailure::Emit)?;
+    // The skeletons and frames are written: let them go before the check, which holds the
+    // script's syntax tree and program at once (the peak of an import).
+    let crate::export::Imported { notes, lossy, .. } = imported;
     let (_, warnings) =
         lang::check_source(output_name, &text).map_err(|d| ImportFailure::Internal(d.items))?;
     Ok(ImportedScript {
         text,
         summary,
-        notes: imported.notes,
-        lossy: imported.lossy,
+        notes,
+        lossy,
         warnings,
     })
 }

@@ -6,6 +6,8 @@
 //! up. Only joints whose parents come first are reachable; the checker and the
 //! [`SkeletonBuilder`](crate::skeleton::SkeletonBuilder) guarantee that.
 
+use std::fmt::Write as _;
+
 use glam::{DQuat, DVec3};
 
 use super::layout::Layout;
@@ -83,14 +85,27 @@ pub(super) fn skeleton(
         }
         starts.push(layout.mark());
     }
-    // Assemble from the leaves up: each node takes its finished children.
+    // Assemble from the leaves up: each node takes its finished children, in a vector of
+    // their number (pushed one by one from empty, every joint of a chain held room for
+    // four: 2.5 KB a joint, a quarter of it used).
     let mut built: Vec<Option<ast::Joint>> = vec![None; 0];
     built.resize_with(order.len(), || None);
-    let mut kids: Vec<Vec<ast::Joint>> = vec![Vec::new(); order.len()];
+    let mut child_count = vec![0usize; order.len()];
+    for k in 0..order.len() {
+        if let Some(pk) = def.joints[order[k]]
+            .parent
+            .and_then(|p| position.get(p).copied())
+            && pk < k
+        {
+            child_count[pk] += 1;
+        }
+    }
+    let mut kids: Vec<Vec<ast::Joint>> = child_count.into_iter().map(Vec::with_capacity).collect();
     for k in (0..order.len()).rev() {
         let i = order[k];
         let j = &def.joints[i];
-        nums.here = format!("skeleton {}, joint {}", def.name, j.name);
+        nums.here.clear();
+        let _ = write!(nums.here, "skeleton {}, joint {}", def.name, j.name);
         let end = starts[k + size[k] - 1] + 1;
         let mut node = joint(j, &names.joints[i], Span::new(starts[k], end), nums);
         let mut children = std::mem::take(&mut kids[k]);

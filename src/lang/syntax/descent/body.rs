@@ -12,7 +12,7 @@ use crate::lang::syntax::descent::tokens::{ident, kw, lit, word};
 pub(crate) fn pose_body(c: &mut Cursor<'_>) -> Option<PoseBody> {
     let start = c.pos;
     lit(c, b'{')?;
-    let assignments = c.many(|c| {
+    let mut assignments = c.many(|c| {
         let start = c.pos;
         let joint = c.ident()?;
         let field = c.attempt(|c| {
@@ -32,6 +32,9 @@ pub(crate) fn pose_body(c: &mut Cursor<'_>) -> Option<PoseBody> {
         })
     });
     c.close(b'}')?;
+    // Grown by doubling, a long body (a key of 100,000 joints) held up to twice its room
+    // while the rest of the file was read and checked.
+    assignments.shrink_to_fit();
     Some(PoseBody {
         assignments,
         span: Span::new(start, c.pos),

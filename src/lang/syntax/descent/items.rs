@@ -104,34 +104,48 @@ fn root_decl(c: &mut Cursor<'_>) -> Option<Joint> {
     let start = c.pos;
     kw(c, "root")?;
     let n = c.ident()?;
-    Some(joint_tail(
-        c,
-        start,
-        Joint::new(n, JointKind::Root, Span::default()),
-    ))
+    let mut j = Joint::new(n, JointKind::Root, Span::default());
+    joint_tail(c, start, &mut j);
+    Some(j)
 }
+
+// A joint's children are parsed by recursion, one level per joint, on the language's big
+// stack (`limits.rs`): each level's frames are what a chain's depth multiplies. Joints are
+// built where they end up (pushed into their parent's list, then filled in), and the
+// attributes' temporaries live in frames of their own, not on the recursive path: passing
+// each `Joint` (640 bytes) up by value through the parse functions took 4 KB of stack a
+// level, 400 MB for a chain of 100,000 joints.
 
 /// The attributes after a declaration's head, in the grammar's order
 /// `at_attr? ~ rest_attr? ~ limits_attr? ~ mass_attr? ~ joint_body?`, as far as `j`'s kind
 /// has them: an effector only `at` (a point, no DOF, no children), a root no `limits` (its 6
 /// DOF are free); `j`'s span then runs from `start` to the last one read.
-fn joint_tail(c: &mut Cursor<'_>, start: usize, mut j: Joint) -> Joint {
-    c.skip();
-    j.offset = c.attempt(|c| keyword_expr(c, "at"));
-    if j.kind != JointKind::Effector {
+fn joint_tail(c: &mut Cursor<'_>, start: usize, j: &mut Joint) {
+    if attributes(c, j) {
         c.skip();
-        j.rest = c.attempt(|c| keyword_expr(c, "rest"));
-        if matches!(j.kind, JointKind::Joint(_)) {
-            c.skip();
-            j.limits = c.attempt(limits);
-        }
-        c.skip();
-        j.mass = c.attempt(mass);
-        c.skip();
-        body(c, &mut j);
+        body(c, j);
     }
     j.span = Span::new(start, c.pos);
-    j
+}
+
+/// `at_attr? ~ rest_attr? ~ limits_attr? ~ mass_attr?` into `j`, as far as its kind has
+/// them; whether a `joint_body?` may follow (not for an effector).
+#[inline(never)]
+fn attributes(c: &mut Cursor<'_>, j: &mut Joint) -> bool {
+    c.skip();
+    j.offset = c.attempt(|c| keyword_expr(c, "at"));
+    if j.kind == JointKind::Effector {
+        return false;
+    }
+    c.skip();
+    j.rest = c.attempt(|c| keyword_expr(c, "rest"));
+    if matches!(j.kind, JointKind::Joint(_)) {
+        c.skip();
+        j.limits = c.attempt(limits);
+    }
+    c.skip();
+    j.mass = c.attempt(mass);
+    true
 }
 
 /// `mass_attr = { kw_mass ~ expr ~ com_attr? }` with `com_attr = { kw_com ~ kw_at ~ expr }`.
@@ -150,46 +164,63 @@ fn mass(c: &mut Cursor<'_>) -> Option<Mass> {
     })
 }
 
-/// `joint_decl = { kw_joint ~ ident ~ ":" ~ joint_type ~ at_attr? ~ rest_attr? ~
-/// limits_attr? ~ mass_attr? ~ joint_body? }`.
-fn joint_decl(c: &mut Cursor<'_>) -> Option<Joint> {
-    let start = c.pos;
-    kw(c, "joint")?;
-    let n = ident(c)?;
-    lit(c, b':')?;
-    let ty = joint_type(c)?;
-    Some(joint_tail(
-        c,
-        start,
-        Joint::new(n, JointKind::Joint(ty), Span::default()),
-    ))
+/// The head of `joint_decl = { kw_joint ~ ident ~ ":" ~ joint_type ~ at_attr? ~
+/// rest_attr? ~ limits_attr? ~ mass_attr? ~ joint_body? }` or of `effector_decl = {
+/// kw_effector ~ ident ~ at_attr? }`, as the joint it starts, pushed onto `out`.
+#[inline(never)]
+fn child_head<'v>(c: &mut Cursor<'_>, out: &'v mut Vec<Joint>) -> Option<&'v mut Joint> {
+    let (n, kind) = match c.peek() {
+        b'j' => {
+            kw(c, "joint")?;
+            let n = ident(c)?;
+            lit(c, b':')?;
+            (n, JointKind::Joint(joint_type(c)?))
+        }
+        b'e' => {
+            kw(c, "effector")?;
+            (c.ident()?, JointKind::Effector)
+        }
+        _ => return None,
+    };
+    // Room for one at first (a first push makes room for four, and a chain joint's list
+    // stays open, holding that room, until the chain's end is parsed).
+    if out.capacity() == 0 {
+        out.reserve_exact(1);
+    }
+    out.push(Joint::new(n, kind, Span::default()));
+    out.last_mut()
 }
 
-/// `effector_decl = { kw_effector ~ ident ~ at_attr? }`.
-fn effector_decl(c: &mut Cursor<'_>) -> Option<Joint> {
+/// `(joint_decl | effector_decl)`, pushed onto `out`.
+fn child(c: &mut Cursor<'_>, out: &mut Vec<Joint>) -> Option<()> {
     let start = c.pos;
-    kw(c, "effector")?;
-    let n = c.ident()?;
-    Some(joint_tail(
-        c,
-        start,
-        Joint::new(n, JointKind::Effector, Span::default()),
-    ))
+    let j = child_head(c, out)?;
+    joint_tail(c, start, j);
+    Some(())
 }
 
 /// `joint_body? = ("{" ~ (joint_decl | effector_decl)* ~ "}")?` into `j`.
 fn body(c: &mut Cursor<'_>, j: &mut Joint) {
-    let children = c.attempt(|c| {
+    let mut children = Vec::new();
+    let braced = c.attempt(|c| {
         lit(c, b'{')?;
-        let children = c.many(|c| match c.peek() {
-            b'j' => joint_decl(c),
-            b'e' => effector_decl(c),
-            _ => None,
-        });
+        // `x*` as `Cursor::many`: the first try right here, the later ones after a skip
+        // that a failed try undoes.
+        if c.attempt(|c| child(c, &mut children)).is_some() {
+            loop {
+                let save = c.pos;
+                c.skip();
+                if c.attempt(|c| child(c, &mut children)).is_none() {
+                    c.pos = save;
+                    break;
+                }
+            }
+        }
         c.skip();
-        c.eat(b'}').then_some(children)
+        c.eat(b'}').then_some(())
     });
-    if let Some(children) = children {
+    if braced.is_some() {
+        children.shrink_to_fit();
         j.children = children;
         j.has_body = true;
     }
