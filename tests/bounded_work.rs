@@ -303,6 +303,57 @@ fn a_two_key_gltf_of_30000_joints_imports_in_linear_time() {
 }
 
 #[test]
+fn a_gltf_crowd_of_1000_skins_imports_in_linear_time() {
+    // Each skin's skeleton computed world matrices, copies and flags of every node of the
+    // file, per frame: 1,000 skins of 30 nodes took 3.8 s (release), 500 of 200 took 14 s,
+    // quadratic in the crowd.
+    let (skins, per) = (1_000, 30);
+    let mut nodes = Vec::new();
+    let mut skin_list = Vec::new();
+    let mut channels = Vec::new();
+    for s in 0..skins {
+        let armature = nodes.len();
+        nodes.push(serde_json::json!({"name": format!("Armature{s}"),
+            "translation": [s % 40, 0, s / 40], "children": [armature + 1]}));
+        for i in 0..per {
+            let mut node = serde_json::json!({"name": format!("b{i}"), "translation": [0, 0.1, 0]});
+            if i + 1 < per {
+                node["children"] = serde_json::json!([armature + 2 + i]);
+            }
+            nodes.push(node);
+        }
+        skin_list.push(
+            serde_json::json!({"joints": (armature + 1..armature + 1 + per).collect::<Vec<_>>()}),
+        );
+        channels.push(serde_json::json!({"sampler": 0, "target": {"node": armature + 1, "path": "translation"}}));
+    }
+    let mut bin: Vec<u8> = Vec::new();
+    for v in [0.0f32, 1.0, 0.0, 0.0, 0.0, 0.5, 0.1, 0.0] {
+        bin.extend_from_slice(&v.to_le_bytes());
+    }
+    let doc = serde_json::json!({
+        "asset": {"version": "2.0"}, "nodes": nodes, "skins": skin_list,
+        "buffers": [{"byteLength": bin.len(),
+            "uri": format!("data:application/octet-stream;base64,{}", base64_like::encode(&bin))}],
+        "bufferViews": [{"buffer": 0, "byteLength": 8}, {"buffer": 0, "byteOffset": 8, "byteLength": 24}],
+        "accessors": [
+            {"bufferView": 0, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0.0], "max": [1.0]},
+            {"bufferView": 1, "componentType": 5126, "count": 2, "type": "VEC3"}
+        ],
+        "animations": [{"samplers": [{"input": 0, "output": 1}], "channels": channels}]
+    });
+    let bytes = serde_json::to_vec(&doc).unwrap();
+    let start = Instant::now();
+    let imported = kinema::export::read_gltf_slice(&bytes, None).unwrap();
+    let (script, _) = kinema::import::imported_text(&imported, "crowd.gltf", None).unwrap();
+    let took = start.elapsed();
+    assert_eq!(imported.skeletons.len(), skins);
+    assert_eq!(imported.animations.len(), skins);
+    assert!(script.contains("skeleton skin999 {"), "{}", &script[..300]);
+    assert!(took < Duration::from_secs(15), "took {took:?}");
+}
+
+#[test]
 fn ik_bench_repeat_is_bounded_with_a_clear_error() {
     let o = Command::new(KINEMA)
         .args([

@@ -22,7 +22,7 @@
 //! `accessors[2]`), JSON syntax errors name line and column, GLB errors the byte offset.
 //! Nothing in a file can make the reader panic or allocate beyond the file's own data.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::path::Path;
 use std::rc::Rc;
 
@@ -314,6 +314,38 @@ pub(super) struct ChannelKeys {
     pub(super) width: usize,
 }
 
+/// One animation's channels, read and checked, in file order, with the channels of each
+/// node (indices into `list`): a skeleton finds its own channels by its nodes, not by
+/// asking every channel of the file (a crowd of 500 skins asked each one 500 times).
+pub(super) struct AnimChannels {
+    pub(super) name: String,
+    pub(super) list: Vec<ChannelKeys>,
+    pub(super) by_node: HashMap<usize, Vec<usize>>,
+}
+
+impl AnimChannels {
+    fn new(name: String, list: Vec<ChannelKeys>) -> Self {
+        let mut by_node: HashMap<usize, Vec<usize>> = HashMap::new();
+        for (i, c) in list.iter().enumerate() {
+            by_node.entry(c.node).or_default().push(i);
+        }
+        Self {
+            name,
+            list,
+            by_node,
+        }
+    }
+
+    /// The channels of `node`, in file order.
+    pub(super) fn of(&self, node: usize) -> impl Iterator<Item = &ChannelKeys> {
+        self.by_node
+            .get(&node)
+            .into_iter()
+            .flatten()
+            .filter_map(|&i| self.list.get(i))
+    }
+}
+
 /// A file's node tree: each node's parent, its children (in index order) and an order of
 /// all nodes with parents first. The children lie in one list (a node's are a slice of
 /// it), not a vector per node: 100,000 nodes made 200,000 small allocations.
@@ -366,11 +398,6 @@ impl NodeTree {
     /// The children of node `x`, in index order.
     pub(super) fn children(&self, x: usize) -> &[usize] {
         &self.child_list[self.child_start[x]..self.child_start[x + 1]]
-    }
-
-    /// The number of nodes.
-    pub(super) fn len(&self) -> usize {
-        self.parent.len()
     }
 }
 
@@ -602,9 +629,21 @@ impl Reader<'_> {
         let sets = self.joint_sets(&tree, &mut notes)?;
         let rest = self.bind_rest(&nodes, &tree, &sets, &mut notes);
         let anims = self.read_channels()?;
+        // The nodes any channel (translation, rotation, scale) targets.
+        let animated: HashSet<usize> = anims
+            .iter()
+            .flat_map(|a| a.by_node.keys().copied())
+            .collect();
         let mut imported = Imported::default();
         for (name, joints) in sets {
-            let sk = SkeletonReader::new(self, &tree, (&rest, &nodes), name, &joints, &mut notes);
+            let sk = SkeletonReader::new(
+                self,
+                (&tree, &animated),
+                (&rest, &nodes),
+                name,
+                &joints,
+                &mut notes,
+            );
             if let Some((skeleton, animations, pose)) = sk.build(
                 &anims,
                 imported.skeletons.len(),
@@ -751,7 +790,7 @@ impl Reader<'_> {
     /// values per key), each with its own JSON path. An accessor is decoded once however
     /// many samplers name it (Blender writes one time accessor for all the channels of an
     /// action): each channel is still charged its keys (see [`KEYS_PER_JOINT_FRAME`]).
-    fn read_channels(&self) -> Result<Vec<(String, Vec<ChannelKeys>)>, ImportError> {
+    fn read_channels(&self) -> Result<Vec<AnimChannels>, ImportError> {
         let mut out = Vec::new();
         let mut keys = KeyBudget::default();
         let mut decoded = DecodedAccessors::default();
@@ -813,7 +852,7 @@ impl Reader<'_> {
                 });
             }
             let name = anim.name.clone().unwrap_or_else(|| format!("animation{a}"));
-            out.push((name, list));
+            out.push(AnimChannels::new(name, list));
         }
         Ok(out)
     }

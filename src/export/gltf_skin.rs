@@ -9,7 +9,7 @@ use gltf_json::animation::{Interpolation as GltfInterpolation, Property};
 use super::ImportError;
 use super::channels::Interpolation;
 use super::gltf_bind::differs;
-use super::gltf_read::{ChannelKeys, NodeTree, Reader, Trs, sample};
+use super::gltf_read::{AnimChannels, ChannelKeys, NodeTree, Reader, Trs, sample};
 use super::gltf_read_motion::{
     DENSE_TOLERANCE, JointKeys, Keyed, needs_dense, pieces, sampling_rate, scale_moves, union_times,
 };
@@ -30,11 +30,13 @@ fn frame_of(m: &DMat4) -> (DVec3, DQuat) {
 }
 
 /// Builds one skeleton from a joint set.
+///
+/// Its work is proportional to the skeleton's own nodes (its joints, effectors and their
+/// ancestors, [`Self::local`]), not to the file's: a crowd of 500 skins of 200 nodes each
+/// made every skin compute world matrices, copies and flags of all 100,000 nodes per
+/// frame (14 s).
 pub(super) struct SkeletonReader<'r, 'a> {
     reader: &'r Reader<'a>,
-    parent: &'r [Option<usize>],
-    /// Every node, parents first.
-    order: &'r [usize],
     /// Every node's rest local: the bind pose for skinned joints (see `gltf_bind.rs`).
     rest: &'r [Trs],
     /// Every node's own TRS: the state the file shows, and what unanimated channels hold
@@ -47,8 +49,18 @@ pub(super) struct SkeletonReader<'r, 'a> {
     kparent: Vec<Option<usize>>,
     /// Effector nodes and their joint.
     effectors: Vec<(usize, usize)>,
-    /// Per node, what it is in this skeleton.
+    /// The nodes that move this skeleton: its joints, its effectors and their ancestors,
+    /// parents first. World matrices and sampled locals are kept for these alone, by place
+    /// in this list.
+    local: Vec<usize>,
+    /// The place in [`Self::local`] of each of its nodes.
+    place: HashMap<usize, usize>,
+    /// The place of each local node's parent.
+    local_parent: Vec<Option<usize>>,
+    /// What each local node is in this skeleton.
     role: Vec<Role>,
+    /// The place of each joint's node (`None` for a synthetic root).
+    joint_place: Vec<Option<usize>>,
 }
 
 /// What a glTF node is in the skeleton being read.
@@ -58,50 +70,37 @@ enum Role {
     Joint,
     /// An effector.
     Effector,
-    /// Neither: folded into the offsets below it, or not part of this skeleton.
+    /// Neither: folded into the offsets below it (or above the root).
     Other,
 }
 
 impl<'r, 'a> SkeletonReader<'r, 'a> {
     /// The joints and effectors of joint set `set`: the root choice, then the one
     /// depth-first walk over the node tree that sorts each node into a joint, a folded node
-    /// or an effector.
+    /// or an effector. `animated`: the nodes any channel of the file targets.
     pub(super) fn new(
         reader: &'r Reader<'a>,
-        tree: &'r NodeTree,
+        (tree, animated): (&NodeTree, &HashSet<usize>),
         (rest, nodes): (&'r [Trs], &'r [Trs]),
         name: String,
         set: &[usize],
         notes: &mut Vec<String>,
     ) -> Self {
         let parent = tree.parent.as_slice();
-        let mut in_set = vec![false; tree.len()];
-        for &j in set {
-            in_set[j] = true;
-        }
-        let tops = top_joints(tree, set, &in_set);
+        let in_set: HashSet<usize> = set.iter().copied().collect();
+        let tops = top_joints(parent, set, &in_set);
         let (skin_root, synthetic) = choose_root(parent, &tops, &name, notes);
         // Animated nodes above the root are joints too (the topmost becomes the root), so
         // that their motion composes exactly between keys instead of being folded in.
-        let animated = animated_nodes(reader);
-        let path = skin_root.map_or_else(Vec::new, |r| animated_path(parent, r, &animated));
+        let path = skin_root.map_or_else(Vec::new, |r| animated_path(parent, r, animated));
         let on_path: HashSet<usize> = path.iter().copied().collect();
         let root = path.last().copied().or(skin_root);
         if let Some(&top) = path.last() {
             notes.push(animated_root_note(reader, top));
         }
-        let mut s = Self {
-            reader,
-            parent,
-            order: &tree.order,
-            rest,
-            nodes,
-            name,
-            joints: Vec::new(),
-            kparent: Vec::new(),
-            effectors: Vec::new(),
-            role: vec![Role::Other; tree.len()],
-        };
+        let mut joints: Vec<Option<usize>> = Vec::new();
+        let mut kparent: Vec<Option<usize>> = Vec::new();
+        let mut effectors: Vec<(usize, usize)> = Vec::new();
         // Depth-first over the node tree from the root, keeping joints (and the root).
         let starts: Vec<usize> = if synthetic {
             tops.clone()
@@ -109,8 +108,8 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             root.into_iter().collect()
         };
         if synthetic {
-            s.joints.push(None);
-            s.kparent.push(None);
+            joints.push(None);
+            kparent.push(None);
         }
         let has_joint_below = has_joint_below(parent, set);
         let mut stack: Vec<(usize, Option<usize>)> = starts
@@ -120,22 +119,21 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             .collect();
         while let Some((x, kp)) = stack.pop() {
             let on_path_x = on_path.contains(&x);
-            let is_joint = in_set[x] || Some(x) == root || (on_path_x && animated.contains(&x));
+            let is_joint =
+                in_set.contains(&x) || Some(x) == root || (on_path_x && animated.contains(&x));
             let here = if is_joint {
-                s.joints.push(Some(x));
-                s.kparent.push(kp);
-                s.role[x] = Role::Joint;
-                Some(s.joints.len() - 1)
+                joints.push(Some(x));
+                kparent.push(kp);
+                Some(joints.len() - 1)
             } else {
                 let node = &reader.root.nodes[x];
-                if !has_joint_below[x]
+                if !has_joint_below.contains(&x)
                     && node.mesh.is_none()
                     && node.camera.is_none()
                     && node.skin.is_none()
                 {
                     if let Some(j) = kp {
-                        s.effectors.push((x, j));
-                        s.role[x] = Role::Effector;
+                        effectors.push((x, j));
                     }
                     continue;
                 }
@@ -148,26 +146,86 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
                 }
             }
         }
-        s
+        Self::with_local_nodes(
+            (reader, parent),
+            (rest, nodes),
+            name,
+            (joints, kparent),
+            effectors,
+        )
     }
 
-    /// World matrices of every node for the given local transforms (parents first).
+    /// The reader of the joints and effectors found, with its local nodes: the joints,
+    /// effectors and their ancestors, parents first, and what each one is.
+    fn with_local_nodes(
+        (reader, parent): (&'r Reader<'a>, &[Option<usize>]),
+        (rest, nodes): (&'r [Trs], &'r [Trs]),
+        name: String,
+        (joints, kparent): (Vec<Option<usize>>, Vec<Option<usize>>),
+        effectors: Vec<(usize, usize)>,
+    ) -> Self {
+        let points = joints
+            .iter()
+            .flatten()
+            .chain(effectors.iter().map(|e| &e.0));
+        let (local, place) = relevant_nodes(parent, points.copied());
+        let local_parent = local
+            .iter()
+            .map(|&n| parent[n].and_then(|p| place.get(&p).copied()))
+            .collect();
+        let mut role = vec![Role::Other; local.len()];
+        let joint_place: Vec<Option<usize>> = joints
+            .iter()
+            .map(|j| j.and_then(|n| place.get(&n).copied()))
+            .collect();
+        for &l in joint_place.iter().flatten() {
+            role[l] = Role::Joint;
+        }
+        for (n, _) in &effectors {
+            if let Some(&l) = place.get(n) {
+                role[l] = Role::Effector;
+            }
+        }
+        Self {
+            reader,
+            rest,
+            nodes,
+            name,
+            joints,
+            kparent,
+            effectors,
+            local,
+            place,
+            local_parent,
+            role,
+            joint_place,
+        }
+    }
+
+    /// The local nodes' entries of `all` (one per node of the file), by place.
+    fn local_trs(&self, all: &[Trs]) -> Vec<Trs> {
+        self.local.iter().map(|&n| all[n]).collect()
+    }
+
+    /// World matrices of the local nodes (by place) for their local transforms `locals`
+    /// (by place).
     fn worlds(&self, locals: &[Trs]) -> Vec<DMat4> {
-        let mut w = vec![DMat4::IDENTITY; locals.len()];
-        for &i in self.order {
-            let m = locals[i].matrix();
-            w[i] = match self.parent[i] {
+        let mut w: Vec<DMat4> = Vec::with_capacity(locals.len());
+        for (l, trs) in locals.iter().enumerate() {
+            let m = trs.matrix();
+            let world = match self.local_parent[l] {
                 Some(p) => w[p] * m,
                 None => m,
             };
+            w.push(world);
         }
         w
     }
 
     /// Rigid world frame of Kinema joint `k`.
     fn joint_frame(&self, k: usize, worlds: &[DMat4]) -> (DVec3, DQuat) {
-        match self.joints[k] {
-            Some(node) => frame_of(&worlds[node]),
+        match self.joint_place[k] {
+            Some(l) => frame_of(&worlds[l]),
             None => (DVec3::ZERO, DQuat::IDENTITY),
         }
     }
@@ -196,7 +254,7 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
     /// exactly goes to `lossy` (and to `notes`).
     pub(super) fn build(
         self,
-        anims: &[(String, Vec<ChannelKeys>)],
+        anims: &[AnimChannels],
         skeleton_index: usize,
         notes: &mut Vec<String>,
         lossy: &mut Vec<String>,
@@ -204,17 +262,16 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         if self.joints.is_empty() {
             return Ok(None);
         }
-        let rest_worlds = self.worlds(self.rest);
+        let rest_worlds = self.worlds(&self.local_trs(self.rest));
         let rest_locals = self.locals(&rest_worlds);
-        let relevant = self.relevant_nodes();
         let mut sampled: Vec<Sampled> = Vec::new();
-        for (name, channels) in anims {
-            if let Some(s) = self.sample(name, channels, &relevant)? {
+        for anim in anims {
+            if let Some(s) = self.sample(anim)? {
                 sampled.push(s);
             }
         }
-        let node_state = self.node_state(&relevant);
-        self.scale_notes(&relevant, anims, lossy);
+        let node_state = self.node_state();
+        self.scale_notes(anims, lossy);
         let (skeleton, names) = self.build_skeleton(
             &sampled,
             node_state.as_deref(),
@@ -247,11 +304,11 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
 
     /// The Kinema joint locals the file's node TRS give, when a node of this skeleton holds
     /// other than its rest (its bind pose): the pose the file shows, kept beside the rest.
-    fn node_state(&self, relevant: &HashSet<usize>) -> Option<Vec<(DVec3, DQuat)>> {
-        relevant
+    fn node_state(&self) -> Option<Vec<(DVec3, DQuat)>> {
+        self.local
             .iter()
             .any(|&n| differs(&self.nodes[n], &self.rest[n]))
-            .then(|| self.locals(&self.worlds(self.nodes)))
+            .then(|| self.locals(&self.worlds(&self.local_trs(self.nodes))))
     }
 
     /// The skeleton: the root, each joint as what moves in the samples makes it, the
@@ -303,7 +360,12 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         for &(node, j) in &self.effectors {
             let n = unique_name(&self.node_name(node), &mut used, notes);
             let (jp, jr) = rest_world_frames[j];
-            let (ep, _) = frame_of(&rest_worlds[node]);
+            let (ep, _) = self
+                .place
+                .get(&node)
+                .map_or((DVec3::ZERO, DQuat::IDENTITY), |&l| {
+                    frame_of(&rest_worlds[l])
+                });
             b.add_effector(drafts[j], n, jr.inverse() * (ep - jp))?;
         }
         Ok((b.build()?, names))
@@ -312,22 +374,9 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
     /// Says which scales the joints cannot carry: a node's rest scale other than 1 (kept in
     /// the offsets below it, so the world joint positions are the file's, but not in the
     /// joints' own frames) and scale channels that change (sampled into offsets).
-    fn scale_notes(
-        &self,
-        relevant: &HashSet<usize>,
-        anims: &[(String, Vec<ChannelKeys>)],
-        lossy: &mut Vec<String>,
-    ) {
-        let mut nodes: Vec<usize> = relevant.iter().copied().collect();
+    fn scale_notes(&self, anims: &[AnimChannels], lossy: &mut Vec<String>) {
+        let mut nodes = self.local.clone();
         nodes.sort_unstable();
-        // The nodes with a scale channel that changes, found once (asked node by node of
-        // every channel, 100,000 nodes and 10,000 channels took 10^9 steps).
-        let scaled: HashSet<usize> = anims
-            .iter()
-            .flat_map(|(_, chs)| chs.iter())
-            .filter(|c| c.property == Property::Scale && scale_moves(c))
-            .map(|c| c.node)
-            .collect();
         for n in nodes {
             let s = self.rest[n].s;
             if (s - DVec3::ONE).abs().max_element() > 1e-6 {
@@ -336,7 +385,13 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
                     self.node_name(n), s.x, s.y, s.z
                 ));
             }
-            if scaled.contains(&n) {
+            // Each node's own channels (asked of every channel for every node, 100,000
+            // nodes and 10,000 channels took 10^9 steps).
+            let scaled = anims.iter().any(|a| {
+                a.of(n)
+                    .any(|c| c.property == Property::Scale && scale_moves(c))
+            });
+            if scaled {
                 lossy.push(format!(
                     "node `{}` has a scale channel: Kinema joints carry no scale, so its effect on the joints below it is sampled densely into their offsets (within {DENSE_TOLERANCE} m) and dropped from the joints' own frames",
                     self.node_name(n)
@@ -353,39 +408,24 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             .unwrap_or_else(|| format!("node{node}"))
     }
 
-    /// The nodes that move this skeleton: its joints, its effectors and their ancestors.
-    fn relevant_nodes(&self) -> HashSet<usize> {
-        let mut relevant = HashSet::new();
-        for x in self
-            .joints
-            .iter()
-            .flatten()
-            .chain(self.effectors.iter().map(|e| &e.0))
-        {
-            let mut cur = Some(*x);
-            while let Some(c) = cur {
-                if !relevant.insert(c) {
-                    break;
-                }
-                cur = self.parent[c];
-            }
-        }
-        relevant
-    }
-
-    /// Samples animation `name` at the union of its key times (within 1e-7 s), plus the
+    /// Samples animation `anim` at the union of its key times (within 1e-7 s), plus the
     /// dense samples of the stretches the language cannot interpolate as the file does
     /// (see `gltf_read_motion.rs`), as Kinema joint locals per time; `None` when none of its
     /// channels touches this skeleton.
-    fn sample(
-        &self,
-        name: &str,
-        channels: &[ChannelKeys],
-        relevant: &HashSet<usize>,
-    ) -> Result<Option<Sampled>, ImportError> {
-        let mine: Vec<&ChannelKeys> = channels
+    fn sample(&self, anim: &AnimChannels) -> Result<Option<Sampled>, ImportError> {
+        // The channels of this skeleton's nodes, in file order (a later channel of a
+        // node's property overrides an earlier one, as before).
+        let mut own: Vec<usize> = self
+            .local
             .iter()
-            .filter(|c| relevant.contains(&c.node))
+            .filter_map(|n| anim.by_node.get(n))
+            .flatten()
+            .copied()
+            .collect();
+        own.sort_unstable();
+        let mine: Vec<&ChannelKeys> = own
+            .iter()
+            .filter_map(|&i| anim.list.get(i))
             .filter(|c| c.property != Property::Scale || scale_moves(c))
             .collect();
         if mine.is_empty() {
@@ -401,11 +441,15 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         // One frame per distinct key time, each of every joint: bounded by the frame
         // budget before allocating (keys spread over many channels multiply).
         crate::anim::check_joint_frames(keys.len() as f64, self.joints.len())?;
-        let mut locals = self.nodes.to_vec();
+        let mut locals = self.local_trs(self.nodes);
+        let at: Vec<(&ChannelKeys, usize)> = mine
+            .iter()
+            .filter_map(|&c| Some((c, *self.place.get(&c.node)?)))
+            .collect();
         let mut eval = |t: f64| {
-            for c in &mine {
+            for &(c, l) in &at {
                 let v = sample(c, t);
-                let l = &mut locals[c.node];
+                let l = &mut locals[l];
                 match c.property {
                     Property::Translation => l.t = DVec3::new(v[0], v[1], v[2]),
                     Property::Scale => l.s = DVec3::new(v[0], v[1], v[2]),
@@ -434,7 +478,7 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             v
         };
         Ok(Some(Sampled {
-            name: name.to_string(),
+            name: anim.name.clone(),
             fps: sampling_rate(&keys),
             times,
             frames,
@@ -460,13 +504,13 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             on.entry(c.node).or_default().push(c);
         }
         let on = |node: usize| on.get(&node).map_or(&[][..], Vec::as_slice);
-        // Per node: some node strictly between it and its nearest joint ancestor (or the
-        // top, when none) has a channel.
-        let mut folded_above = vec![false; self.parent.len()];
-        for &x in self.order {
-            if let Some(p) = self.parent[x] {
-                folded_above[x] =
-                    self.role[p] != Role::Joint && (folded_above[p] || !on(p).is_empty());
+        // Per local node (by place): some node strictly between it and its nearest joint
+        // ancestor (or the top, when none) has a channel.
+        let mut folded_above = vec![false; self.local.len()];
+        for l in 0..self.local.len() {
+            if let Some(p) = self.local_parent[l] {
+                folded_above[l] = self.role[p] != Role::Joint
+                    && (folded_above[p] || !on(self.local[p]).is_empty());
             }
         }
         (0..self.joints.len())
@@ -482,7 +526,7 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
                         _ => {}
                     }
                 }
-                if folded_above[n] {
+                if self.joint_place[k].is_some_and(|l| folded_above[l]) {
                     keys.t = keys.t.and(Keyed::Dense);
                     keys.r = keys.r.and(Keyed::Dense);
                 }
@@ -500,7 +544,9 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
     /// Whether `node` is folded into a joint: neither a joint nor an effector of this
     /// skeleton (an animated one then moves the joints below it as no joint of theirs can).
     fn is_folded(&self, node: usize) -> bool {
-        self.role[node] == Role::Other
+        self.place
+            .get(&node)
+            .is_none_or(|&l| self.role[l] == Role::Other)
     }
 }
 
@@ -625,23 +671,6 @@ fn joint_ids(skeleton: &Skeleton, names: &[JointNames]) -> Result<Vec<JointIds>,
         .collect()
 }
 
-/// The nodes any animation channel (translation, rotation, scale) targets.
-fn animated_nodes(reader: &Reader<'_>) -> HashSet<usize> {
-    reader
-        .root
-        .animations
-        .iter()
-        .flat_map(|a| a.channels.iter())
-        .filter(|c| {
-            !matches!(
-                c.target.path,
-                gltf_json::validation::Checked::Valid(Property::MorphTargetWeights)
-            )
-        })
-        .map(|c| c.target.node.value())
-        .collect()
-}
-
 /// The ancestors of `root` up to the topmost animated one, nearest first (empty when none
 /// above `root` is animated).
 fn animated_path(parent: &[Option<usize>], root: usize, animated: &HashSet<usize>) -> Vec<usize> {
@@ -652,17 +681,35 @@ fn animated_path(parent: &[Option<usize>], root: usize, animated: &HashSet<usize
     }
 }
 
-/// Nodes in the skin's set with no ancestor in the set (`in_set`, per node), found by
-/// carrying "below a joint" down the tree once (walking up from every joint took a chain's
-/// depth per joint: 5 x 10^9 steps for a chain of 100,000).
-fn top_joints(tree: &NodeTree, set: &[usize], in_set: &[bool]) -> Vec<usize> {
-    let mut below = vec![false; tree.len()];
-    for &x in &tree.order {
-        if let Some(p) = tree.parent[x] {
-            below[x] = in_set[p] || below[p];
-        }
-    }
-    set.iter().copied().filter(|&j| !below[j]).collect()
+/// Nodes in the skin's set with no ancestor in the set. Each node above a joint is walked
+/// once, whether it has a joint above it remembered (walking up from every joint to the
+/// nearest one in the set took a chain's depth per joint when the skin skips nodes).
+fn top_joints(parent: &[Option<usize>], set: &[usize], in_set: &HashSet<usize>) -> Vec<usize> {
+    let mut below: HashMap<usize, bool> = HashMap::new();
+    let mut walked = Vec::new();
+    set.iter()
+        .copied()
+        .filter(|&j| {
+            let mut cur = parent[j];
+            let has = loop {
+                match cur {
+                    None => break false,
+                    Some(p) if in_set.contains(&p) => break true,
+                    Some(p) => match below.get(&p) {
+                        Some(&b) => break b,
+                        None => {
+                            walked.push(p);
+                            cur = parent[p];
+                        }
+                    },
+                }
+            };
+            for x in walked.drain(..) {
+                below.insert(x, has);
+            }
+            !has
+        })
+        .collect()
 }
 
 /// The note that animated node `top` above the skin's joints became the root joint.
@@ -677,21 +724,48 @@ fn animated_root_note(reader: &Reader<'_>, top: usize) -> String {
     )
 }
 
-/// Per node, whether a joint of `set` lies below it (or is it): each joint's ancestors are
-/// flagged up to the first one flagged already, so each node is flagged once.
-fn has_joint_below(parent: &[Option<usize>], set: &[usize]) -> Vec<bool> {
-    let mut below = vec![false; parent.len()];
+/// The nodes with a joint of `set` below them (or that are one): each joint's ancestors
+/// are taken up to the first one taken already, so each node is visited once.
+fn has_joint_below(parent: &[Option<usize>], set: &[usize]) -> HashSet<usize> {
+    let mut below = HashSet::new();
     for &j in set {
         let mut cur = Some(j);
         while let Some(a) = cur {
-            if below[a] {
+            if !below.insert(a) {
                 break;
             }
-            below[a] = true;
             cur = parent[a];
         }
     }
     below
+}
+
+/// The nodes of `points` and their ancestors, parents first, and each one's place in
+/// that list; each node is visited once.
+fn relevant_nodes(
+    parent: &[Option<usize>],
+    points: impl Iterator<Item = usize>,
+) -> (Vec<usize>, HashMap<usize, usize>) {
+    let mut local = Vec::new();
+    let mut place = HashMap::new();
+    let mut path = Vec::new();
+    for x in points {
+        let mut cur = Some(x);
+        while let Some(c) = cur {
+            if place.contains_key(&c) {
+                break;
+            }
+            path.push(c);
+            cur = parent[c];
+        }
+        // The top of the path hangs from a node placed already (or is a root).
+        for &c in path.iter().rev() {
+            place.insert(c, local.len());
+            local.push(c);
+        }
+        path.clear();
+    }
+    (local, place)
 }
 
 /// Node `x` and its ancestors, nearest first (cut at the node count, so a cycle ends).
@@ -738,13 +812,9 @@ fn choose_root(
 /// top were listed and searched for each ancestor of the first, cubic in the depth).
 fn common_ancestor(parent: &[Option<usize>], first: usize, others: &[usize]) -> Option<usize> {
     const NONE: usize = usize::MAX;
-    const UNSEEN: usize = usize::MAX - 1;
     // The ancestors of `first`, nearest first, and each one's place among them.
     let above: Vec<usize> = ancestors(parent, first).into_iter().skip(1).collect();
-    let mut place = vec![UNSEEN; parent.len()];
-    for (k, &a) in above.iter().enumerate() {
-        place[a] = k;
-    }
+    let mut place: HashMap<usize, usize> = above.iter().enumerate().map(|(k, &a)| (a, k)).collect();
     // For every node walked from the others: the place of its nearest ancestor (or itself)
     // among `above`, NONE when it has none. The common ancestors are those from the
     // furthest such place up.
@@ -755,15 +825,17 @@ fn common_ancestor(parent: &[Option<usize>], first: usize, others: &[usize]) -> 
         let hit = loop {
             match cur {
                 None => break NONE,
-                Some(x) if place[x] != UNSEEN => break place[x],
-                Some(x) => {
-                    walked.push(x);
-                    cur = parent[x];
-                }
+                Some(x) => match place.get(&x) {
+                    Some(&k) => break k,
+                    None => {
+                        walked.push(x);
+                        cur = parent[x];
+                    }
+                },
             }
         };
         for x in walked.drain(..) {
-            place[x] = hit;
+            place.insert(x, hit);
         }
         if hit == NONE {
             return None;
@@ -869,4 +941,76 @@ fn keyed_pose(
         }
     }
     Ok(pose)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Random forests of `n` nodes (parents before children, some roots), from a seed.
+    fn forest(seed: u64, n: usize) -> Vec<Option<usize>> {
+        let mut x = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+        let mut next = move || {
+            x = x
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (x >> 33) as usize
+        };
+        (0..n)
+            .map(|i| (i > 0 && next() % 8 != 0).then(|| next() % i))
+            .collect()
+    }
+
+    #[test]
+    fn tops_and_their_common_ancestor_match_a_search_of_every_ancestor() {
+        for seed in 0..200 {
+            let n = 2 + (seed as usize * 7) % 60;
+            let parent = forest(seed, n);
+            let set: Vec<usize> = (0..n)
+                .filter(|i| (i * 31 + seed as usize).is_multiple_of(3))
+                .collect();
+            let in_set: HashSet<usize> = set.iter().copied().collect();
+            let tops = top_joints(&parent, &set, &in_set);
+            let slow_tops: Vec<usize> = set
+                .iter()
+                .copied()
+                .filter(|&j| {
+                    !ancestors(&parent, j)
+                        .iter()
+                        .skip(1)
+                        .any(|a| in_set.contains(a))
+                })
+                .collect();
+            assert_eq!(tops, slow_tops, "seed {seed}");
+            let Some((&first, others)) = tops.split_first() else {
+                continue;
+            };
+            let slow = ancestors(&parent, first)
+                .into_iter()
+                .skip(1)
+                .find(|a| tops.iter().all(|t| ancestors(&parent, *t).contains(a)));
+            assert_eq!(common_ancestor(&parent, first, others), slow, "seed {seed}");
+        }
+    }
+
+    #[test]
+    fn relevant_nodes_come_parents_first() {
+        let parent = forest(7, 50);
+        let (local, place) = relevant_nodes(&parent, [49, 30, 12, 49].into_iter());
+        for (k, &n) in local.iter().enumerate() {
+            assert_eq!(place[&n], k);
+            if let Some(p) = parent[n] {
+                assert!(place[&p] < k, "{n}'s parent {p} after it");
+            }
+        }
+        let mut all: Vec<usize> = [49, 30, 12]
+            .iter()
+            .flat_map(|&x| ancestors(&parent, x))
+            .collect();
+        all.sort_unstable();
+        all.dedup();
+        let mut got = local.clone();
+        got.sort_unstable();
+        assert_eq!(got, all);
+    }
 }

@@ -398,4 +398,31 @@ mod tests {
         let kept = reduce_keys(&s, &times, &bent, 1e-3);
         assert!(kept.contains(&5), "{kept:?}");
     }
+
+    #[test]
+    fn names_taken_many_times_get_the_first_free_suffix() {
+        let mut used = UsedNames::default();
+        let mut notes = Vec::new();
+        // `Bone_3` is taken by a joint of that name before the third `Bone` comes.
+        let names: Vec<String> = ["Bone", "Bone", "Bone_3", "Bone", "Bone", "a.b", "a_b"]
+            .iter()
+            .map(|n| unique_name(n, &mut used, &mut notes))
+            .collect();
+        assert_eq!(
+            names,
+            [
+                "Bone", "Bone_2", "Bone_3", "Bone_4", "Bone_5", "a_b", "a_b_2"
+            ]
+        );
+        assert_eq!(
+            notes[0],
+            "`Bone_2` is `Bone` in the file (an earlier joint has that name)"
+        );
+        // Linear: 20,000 of one name (counting up from `_2` for each took 2 x 10^8 tries).
+        for _ in 0..20_000 {
+            unique_name("Bone", &mut used, &mut notes);
+        }
+        assert!(used.contains("Bone_20005"));
+        assert!(!used.contains("Bone_20006"));
+    }
 }
