@@ -4,6 +4,8 @@
 //! only the joints that leave their rest, and the importer's notes as comments (above the
 //! joint a note names, else at the top).
 
+use std::collections::HashMap;
+
 use crate::export::{Imported, ImportedAnimation, Interpolation, point_positions};
 use crate::fk::WorldTransforms;
 use crate::lang::ast::InterpMode;
@@ -242,14 +244,21 @@ fn options(imported: &Imported, source: &str) -> EmitOptions {
         ],
         ..EmitOptions::default()
     };
+    // The first skeleton with each joint or effector name, found once: each note asked
+    // every skeleton, and a skeleton without the name computed the edit distance to each
+    // of its names for an error's suggestions (a 100-skin crowd with a note per skin and
+    // joint took seconds).
+    let mut first: HashMap<&str, usize> = HashMap::new();
+    for (si, s) in imported.skeletons.iter().enumerate() {
+        let names = s.joints().iter().map(|j| j.name());
+        for n in names.chain(s.effectors().iter().map(|e| e.name())) {
+            first.entry(n).or_insert(si);
+        }
+    }
     for note in &imported.notes {
-        let target = quoted_names(note).into_iter().find_map(|n| {
-            let si = imported
-                .skeletons
-                .iter()
-                .position(|s| s.find_point(n).is_ok())?;
-            Some((si, n))
-        });
+        let target = quoted_names(note)
+            .into_iter()
+            .find_map(|n| Some((*first.get(n)?, n)));
         match target {
             Some((skeleton, joint)) => options.notes.push(JointNote {
                 skeleton,
