@@ -1093,6 +1093,30 @@ mod tests {
     }
 
     #[test]
+    fn each_skins_lossy_sentences_are_noted_once() {
+        // Two characters under scaled armature nodes, a skin each: the second skin's
+        // skeleton noted the first one's sentences again (a crowd of 300 such characters
+        // wrote 99,300 notes, quadratic).
+        let doc = serde_json::json!({
+            "asset": {"version": "2.0"},
+            "nodes": [
+                {"name": "ArmA", "scale": [2.0, 2.0, 2.0], "children": [1]},
+                {"name": "a0", "children": [2]}, {"name": "a1", "translation": [0, 1, 0]},
+                {"name": "ArmB", "scale": [3.0, 3.0, 3.0], "children": [4]},
+                {"name": "b0", "children": [5]}, {"name": "b1", "translation": [0, 1, 0]}
+            ],
+            "skins": [{"joints": [1, 2]}, {"joints": [4, 5]}]
+        });
+        let imported = read_gltf_slice(&serde_json::to_vec(&doc).unwrap(), None).unwrap();
+        assert_eq!(imported.skeletons.len(), 2);
+        assert_eq!(imported.lossy.len(), 2, "{:?}", imported.lossy);
+        for l in &imported.lossy {
+            let times = imported.notes.iter().filter(|n| *n == l).count();
+            assert_eq!(times, 1, "{l}: {:?}", imported.notes);
+        }
+    }
+
+    #[test]
     fn percent_decoding() {
         assert_eq!(percent_decode("my%20walk.bin"), "my walk.bin");
         assert_eq!(percent_decode("bad%zz"), "bad%zz");

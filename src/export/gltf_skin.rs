@@ -262,6 +262,8 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         if self.joints.is_empty() {
             return Ok(None);
         }
+        // `lossy` holds the earlier skeletons' sentences too: only this one's go to `notes`.
+        let earlier = lossy.len();
         let rest_worlds = self.worlds(&self.local_trs(self.rest));
         let rest_locals = self.locals(&rest_worlds);
         let mut sampled: Vec<Sampled> = Vec::new();
@@ -297,8 +299,10 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             let name = unique_name(&anim.name, &mut used_anim, notes);
             animations.push(built.animation(anim, name, lossy)?);
         }
+        // (The earlier sentences are deduplicated already, so `dedup` leaves them as they
+        // are; it may drop this skeleton's first if it repeats the last earlier one.)
         lossy.dedup();
-        notes.extend(lossy.iter().cloned());
+        notes.extend(lossy.iter().skip(earlier).cloned());
         Ok(Some((built.skeleton, animations, pose)))
     }
 
