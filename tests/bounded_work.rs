@@ -183,23 +183,31 @@ fn a_99999_joint_chain_exports_as_bvh_in_linear_size() {
 
 #[test]
 fn a_600000_value_bvh_frame_line_is_read_in_linear_time() {
-    let mut text = String::from(
-        "HIERARCHY\nROOT hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition \
-         Zrotation Xrotation Yrotation\n  End Site\n  {\n    OFFSET 0 1 0\n  }\n}\nMOTION\n\
-         Frames: 1\nFrame Time: 0.0333\n",
-    );
-    for _ in 0..600_000 {
-        text.push_str("0.5 ");
-    }
-    text.push('\n');
-    let start = Instant::now();
-    let r = kinema::export::read_bvh_str(&text, &kinema::export::BvhReadOptions::default());
-    let took = start.elapsed();
-    let e = r
+    let frame_line = |n: usize| {
+        let mut text = String::from(
+            "HIERARCHY\nROOT hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition \
+             Zposition Zrotation Xrotation Yrotation\n  End Site\n  {\n    OFFSET 0 1 0\n  }\n}\n\
+             MOTION\nFrames: 1\nFrame Time: 0.0333\n",
+        );
+        for _ in 0..n {
+            text.push_str("0.5 ");
+        }
+        text.push('\n');
+        text
+    };
+    let read = |text: &String| {
+        let r = kinema::export::read_bvh_str(text, &kinema::export::BvhReadOptions::default());
+        let e = r
+            .expect_err("more values than 6 channels is an error")
+            .to_string();
+        assert!(e.contains("values"), "{e}");
+    };
+    let text = frame_line(600_000);
+    let e = kinema::export::read_bvh_str(&text, &kinema::export::BvhReadOptions::default())
         .expect_err("600,000 values for 6 channels is an error")
         .to_string();
     assert!(e.contains("600000 values"), "{e}");
-    assert!(took < Duration::from_secs(30), "took {took:?}");
+    linear::assert_linear("a frame line of n values", 600_000, frame_line, read);
 }
 
 #[test]
@@ -210,19 +218,22 @@ fn a_bvh_hierarchy_line_of_400000_tokens_is_read_in_linear_time() {
         ("OFFSET 0 0 0 ", 100_000),
         ("End Site { OFFSET 0 1 0 } ", 60_000),
     ] {
-        let mut text = String::from(
-            "HIERARCHY\nROOT hips\n{\n  CHANNELS 6 Xposition Yposition Zposition Zrotation \
-             Xrotation Yrotation\n",
-        );
-        for _ in 0..n {
-            text.push_str(item);
-        }
-        text.push_str("\n}\nMOTION\nFrames: 1\nFrame Time: 0.0333\n0 0 0 0 0 0\n");
-        let start = Instant::now();
-        let r = kinema::export::read_bvh_str(&text, &kinema::export::BvhReadOptions::default());
-        let took = start.elapsed();
-        assert!(r.is_ok(), "{item}: {:?}", r.err());
-        assert!(took < Duration::from_secs(10), "{item}: took {took:?}");
+        let hierarchy = |n: usize| {
+            let mut text = String::from(
+                "HIERARCHY\nROOT hips\n{\n  CHANNELS 6 Xposition Yposition Zposition \
+                 Zrotation Xrotation Yrotation\n",
+            );
+            for _ in 0..n {
+                text.push_str(item);
+            }
+            text.push_str("\n}\nMOTION\nFrames: 1\nFrame Time: 0.0333\n0 0 0 0 0 0\n");
+            text
+        };
+        let read = |text: &String| {
+            let r = kinema::export::read_bvh_str(text, &kinema::export::BvhReadOptions::default());
+            assert!(r.is_ok(), "{item}: {:?}", r.err());
+        };
+        linear::assert_linear(&format!("a line of n `{item}`"), n, hierarchy, read);
     }
 }
 
@@ -231,32 +242,31 @@ fn a_note_on_each_of_60000_joints_is_written_in_linear_time() {
     // An import puts a note above every joint it read oddly (a BVH joint without channels,
     // a renamed glTF node); each note searched the joints for its name: 7 s for 50,000
     // joints (release), quadratic.
-    let n = 60_000;
-    let mut src = String::from("skeleton wide {\n  root hips {\n");
-    for i in 0..n {
-        src.push_str(&format!("    joint j{i}: hinge(x) at (0, 1, 0)\n"));
-    }
-    src.push_str("  }\n}\n");
-    let (program, _) = kinema::lang::check_source("wide.kin", &src).unwrap();
-    let options = kinema::lang::emit::EmitOptions {
-        notes: (0..n)
-            .map(|i| kinema::lang::emit::JointNote {
-                skeleton: 0,
-                joint: format!("j{i}"),
-                text: format!("note {i}"),
-            })
-            .collect(),
-        ..kinema::lang::emit::EmitOptions::default()
+    let noted = |n: usize| {
+        let mut src = String::from("skeleton wide {\n  root hips {\n");
+        for i in 0..n {
+            src.push_str(&format!("    joint j{i}: hinge(x) at (0, 1, 0)\n"));
+        }
+        src.push_str("  }\n}\n");
+        let (program, _) = kinema::lang::check_source("wide.kin", &src).unwrap();
+        let options = kinema::lang::emit::EmitOptions {
+            notes: (0..n)
+                .map(|i| kinema::lang::emit::JointNote {
+                    skeleton: 0,
+                    joint: format!("j{i}"),
+                    text: format!("note {i}"),
+                })
+                .collect(),
+            ..kinema::lang::emit::EmitOptions::default()
+        };
+        (program, options, n)
     };
-    let start = Instant::now();
-    let text = kinema::lang::emit::script(&program, &options).unwrap();
-    let took = start.elapsed();
-    assert!(
-        text.contains("// note 59999\n    joint j59999"),
-        "{}",
-        &text[..300]
-    );
-    assert!(took < Duration::from_secs(5), "took {took:?}");
+    let emit = |(program, options, n): &(_, _, usize)| {
+        let text = kinema::lang::emit::script(program, options).unwrap();
+        let last = format!("// note {}\n    joint j{}", n - 1, n - 1);
+        assert!(text.contains(&last), "{}", &text[..300]);
+    };
+    linear::assert_linear("n joints with a note each", 60_000, noted, emit);
 }
 
 #[test]
@@ -264,42 +274,47 @@ fn a_two_key_gltf_of_30000_joints_imports_in_linear_time() {
     // Which joints move was asked joint by joint and frame by frame, each time against a
     // new rest pose of every joint (a quaternion each for glTF's free joints): 3.2 s for a
     // 2-frame BVH of 50,000 joints (release), quadratic.
-    let n = 30_000;
-    let nodes: Vec<serde_json::Value> = (0..n)
-        .map(|i| serde_json::json!({"name": format!("n{i}"), "translation": [0, 0.01, 0]}))
-        .collect();
-    let mut doc = serde_json::json!({
-        "asset": {"version": "2.0"}, "nodes": nodes,
-        "skins": [{"joints": (0..n).collect::<Vec<_>>()}]
-    });
-    doc["nodes"][0]["children"] = serde_json::json!((1..n).collect::<Vec<_>>());
-    let mut bin: Vec<u8> = Vec::new();
-    for v in [0.0f32, 1.0, 0.0, 0.0, 0.0, 0.0, 0.01, 0.0] {
-        bin.extend_from_slice(&v.to_le_bytes());
-    }
-    doc["buffers"] = serde_json::json!([{
-        "byteLength": bin.len(),
-        "uri": format!("data:application/octet-stream;base64,{}", base64_like::encode(&bin))
-    }]);
-    doc["bufferViews"] = serde_json::json!([
-        {"buffer": 0, "byteLength": 8}, {"buffer": 0, "byteOffset": 8, "byteLength": 24}
-    ]);
-    doc["accessors"] = serde_json::json!([
-        {"bufferView": 0, "componentType": 5126, "count": 2, "type": "SCALAR",
-         "min": [0.0], "max": [1.0]},
-        {"bufferView": 1, "componentType": 5126, "count": 2, "type": "VEC3"}
-    ]);
-    doc["animations"] = serde_json::json!([{
-        "samplers": [{"input": 0, "output": 1}],
-        "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}]
-    }]);
-    let imported =
-        kinema::export::read_gltf_slice(&serde_json::to_vec(&doc).unwrap(), None).unwrap();
-    let start = Instant::now();
-    let (script, _) = kinema::import::imported_text(&imported, "chain.gltf", None).unwrap();
-    let took = start.elapsed();
-    assert!(script.contains("n29999"), "{}", &script[..300]);
-    assert!(took < Duration::from_secs(12), "took {took:?}");
+    let two_keys = |n: usize| {
+        let nodes: Vec<serde_json::Value> = (0..n)
+            .map(|i| serde_json::json!({"name": format!("n{i}"), "translation": [0, 0.01, 0]}))
+            .collect();
+        let mut doc = serde_json::json!({
+            "asset": {"version": "2.0"}, "nodes": nodes,
+            "skins": [{"joints": (0..n).collect::<Vec<_>>()}]
+        });
+        doc["nodes"][0]["children"] = serde_json::json!((1..n).collect::<Vec<_>>());
+        let mut bin: Vec<u8> = Vec::new();
+        for v in [0.0f32, 1.0, 0.0, 0.0, 0.0, 0.0, 0.01, 0.0] {
+            bin.extend_from_slice(&v.to_le_bytes());
+        }
+        doc["buffers"] = serde_json::json!([{
+            "byteLength": bin.len(),
+            "uri": format!("data:application/octet-stream;base64,{}", base64_like::encode(&bin))
+        }]);
+        doc["bufferViews"] = serde_json::json!([
+            {"buffer": 0, "byteLength": 8}, {"buffer": 0, "byteOffset": 8, "byteLength": 24}
+        ]);
+        doc["accessors"] = serde_json::json!([
+            {"bufferView": 0, "componentType": 5126, "count": 2, "type": "SCALAR",
+             "min": [0.0], "max": [1.0]},
+            {"bufferView": 1, "componentType": 5126, "count": 2, "type": "VEC3"}
+        ]);
+        doc["animations"] = serde_json::json!([{
+            "samplers": [{"input": 0, "output": 1}],
+            "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}]
+        }]);
+        let bytes = serde_json::to_vec(&doc).unwrap();
+        (kinema::export::read_gltf_slice(&bytes, None).unwrap(), n)
+    };
+    let import = |(imported, n): &(kinema::export::Imported, usize)| {
+        let (script, _) = kinema::import::imported_text(imported, "chain.gltf", None).unwrap();
+        assert!(
+            script.contains(&format!("n{}", n - 1)),
+            "{}",
+            &script[..300]
+        );
+    };
+    linear::assert_linear("a two-key glTF of n joints", 30_000, two_keys, import);
 }
 
 #[test]
@@ -503,6 +518,43 @@ fn gltf_channels_sharing_one_long_sampler_are_refused_before_decoding() {
         "{:?}",
         start.elapsed()
     );
+}
+
+/// Linear work, told by growth rather than by a wall-clock bound.
+mod linear {
+    use std::time::{Duration, Instant};
+
+    /// How much longer four times the input may take: linear work takes about 4 times as
+    /// long, `n log n` about 4.5, quadratic work 16.
+    const MAX_GROWTH: f64 = 9.0;
+
+    /// Times `run` on the inputs `make(n / 4)` and `make(n)` (built outside the timing),
+    /// alternately and the best of three each, and fails if the larger took more than
+    /// [`MAX_GROWTH`] times as long. A ratio holds on a slow or loaded machine, where a
+    /// bound in seconds does not (both sizes run under the same load, and the best of three
+    /// drops a run that another process slowed); it also fails a quadratic on a fast one.
+    pub fn assert_linear<I>(what: &str, n: usize, make: impl Fn(usize) -> I, run: impl Fn(&I)) {
+        let (small, large) = (make(n / 4), make(n));
+        let time = |input: &I| {
+            let start = Instant::now();
+            run(input);
+            start.elapsed()
+        };
+        let (mut best_small, mut best_large) = (Duration::MAX, Duration::MAX);
+        for _ in 0..3 {
+            best_small = best_small.min(time(&small));
+            best_large = best_large.min(time(&large));
+        }
+        // A floor of 1 ms keeps timer noise on a very fast small run from failing the test.
+        let floor = Duration::from_millis(1);
+        let growth = best_large.as_secs_f64() / best_small.max(floor).as_secs_f64();
+        assert!(
+            growth < MAX_GROWTH,
+            "{what}: n = {} took {best_small:?}, n = {n} took {best_large:?}: {growth:.1} times \
+             as long for 4 times the input (linear: about 4; at most {MAX_GROWTH})",
+            n / 4
+        );
+    }
 }
 
 /// Base64 (standard alphabet, padded), enough for a data URI.
