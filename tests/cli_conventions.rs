@@ -17,7 +17,12 @@ fn kinema(args: &[&str], stdin: &str) -> (i32, String, String) {
         .spawn()
         .unwrap();
     let mut input = child.stdin.take().unwrap();
-    input.write_all(stdin.as_bytes()).unwrap();
+    // A command that refuses its arguments exits without reading its input (`fmt --write
+    // -`): the pipe is then closed, which is not the test's failure.
+    match input.write_all(stdin.as_bytes()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}
+        r => r.unwrap(),
+    }
     drop(input);
     let out = child.wait_with_output().unwrap();
     (
