@@ -8,10 +8,12 @@
 //! effector's, where the reader shows it) is compared with Kinema's own FK, within
 //! `Truth::tolerance` (f32 storage: 2e-6 of the rig's extent per tree level). The readers:
 //! Kinema's own importer (always run), three.js (GLTFLoader, BVHLoader and AnimationMixer
-//! under node), Blender 3.4 (its glTF and BVH importers) and the Khronos glTF-Validator (0
-//! errors, 0 warnings). The last three need tools outside cargo, so they are ignored in a
-//! plain `cargo test`; `cargo test --test readers_rigs -- --ignored` runs them where
-//! `npm ci --prefix .ci` and `apt-get install blender python3-numpy` have run.
+//! under node), Blender 3.4 (its glTF and BVH importers), Assimp 5.2 (its glTF and BVH
+//! importers, the library under many engines, viewers and converters) and the Khronos
+//! glTF-Validator (0 errors, 0 warnings). The last four need tools outside cargo, so they
+//! are ignored in a plain `cargo test`; `cargo test --test readers_rigs -- --ignored` runs
+//! them where `npm ci --prefix .ci` and `apt-get install blender python3-numpy
+//! libassimp-dev` have run.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -234,4 +236,53 @@ fn validator_passes_every_rig() {
         }
     }
     assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
+
+/// Assimp 5.2 (Debian's libassimp, `readers_support/assimp_points.c` on its C API, no
+/// post-processing) shows Kinema's FK, except where it is known to read a valid file wrong:
+/// a BVH joint with position channels but not 6 channels keeps its OFFSET (Kinema's
+/// translational joints without rest orientation: `readers_support::assimp_bvh_view`), and
+/// a glTF channel binds to the first node of its target's name (two skeletons with the same
+/// joint names: `readers_support::assimp_gltf_view`). Those cases are compared with what
+/// Assimp's code is known to make of them (so the rest of each rig is still checked, and a
+/// fixed Assimp fails the test until the view is removed); the raw distance is printed.
+#[test]
+#[ignore = "needs Assimp (apt-get install libassimp-dev) and cc; run with --ignored"]
+fn assimp_shows_what_kinema_computed() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut gltf, mut bvh) = (Vec::new(), Vec::new());
+    let known = |format: &str, rig: &str, names: &[String], raw: &Compared| {
+        if !names.is_empty() {
+            eprintln!(
+                "Assimp {format} {rig}: misreads {} ({} m off Kinema at `{}` frame {}, \
+                 {:.0}x the bound); judged against Assimp's known reading",
+                names.join(", "),
+                raw.worst,
+                raw.at,
+                raw.frame,
+                raw.worst_ratio
+            );
+        }
+    };
+    for rig in rigs() {
+        let truth = truth(&rig);
+        let (glb_file, bvh_file) = export(&rig, &truth, dir.path());
+        let times = times_file(dir.path(), &truth.times);
+        let shown = readers_support::assimp(&glb_file, &times);
+        let points = readers_support::three_points(&truth, &shown);
+        let (view, held) = readers_support::assimp_gltf_view(&truth, rig.anim);
+        known("glTF", rig.name, &held, &compare(&truth, &points, |_| true));
+        gltf.push((rig.name.to_string(), compare(&view, &points, |_| true)));
+        let grid = truth.on_grid(rig.anim);
+        let times = times_file(dir.path(), &grid.times);
+        let shown = readers_support::assimp(&bvh_file, &times);
+        let points = points_of(&shown);
+        let joints = bvh_joints(&bvh_file);
+        let only = |n: &str| joints.iter().any(|j| j == n);
+        let (view, dropped) = readers_support::assimp_bvh_view(&grid, &bvh_file);
+        known("BVH", rig.name, &dropped, &compare(&grid, &points, only));
+        bvh.push((rig.name.to_string(), compare(&view, &points, only)));
+    }
+    judge("Assimp glTF", &gltf);
+    judge("Assimp BVH", &bvh);
 }

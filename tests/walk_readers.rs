@@ -5,11 +5,15 @@
 //! pins hold over their declared ranges, no foot point below its planted height, 2 cm of
 //! swing clearance, no pop at a pin's edges.
 //!
-//! Both need tools outside cargo (node with three.js installed by `npm ci --prefix .ci`,
-//! Blender), so they are ignored in a plain `cargo test`; `.ci/run` installs the tools and
-//! runs them with `--ignored`.
+//! Assimp 5.2 (Debian's libassimp, through `tests/readers_support/assimp_points.c`) plays
+//! it at Kinema's own frame times, as an engine on Assimp would.
+//!
+//! All three need tools outside cargo (node with three.js installed by `npm ci --prefix .ci`,
+//! Blender, libassimp-dev and cc), so they are ignored in a plain `cargo test`; `.ci/run`
+//! installs the tools and runs them with `--ignored`.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod readers_support;
 mod walk_support;
 
 use std::path::{Path, PathBuf};
@@ -109,4 +113,28 @@ fn blender_plays_the_exported_walk_as_kinema_does() {
     assert_eq!(samples.times.len(), 121);
     let report = check_walk(&samples, &pins());
     eprintln!("Blender: {report:#?}");
+}
+
+#[test]
+#[ignore = "needs Assimp (apt-get install libassimp-dev) and cc; .ci/run runs it with --ignored"]
+fn assimp_plays_the_exported_walk_as_kinema_does() {
+    let (dir, glb) = export_walk();
+    let (model, _) =
+        kinema::lang::load_file_with_fps(&walk_path(), Some(120.0)).expect("walk.kin evaluates");
+    let times = model.animations[0].times.clone();
+    let file = readers_support::times_file(dir.path(), &times);
+    let shown = readers_support::points_of(&readers_support::assimp(&glb, &file));
+    let points = all_foot_points()
+        .into_iter()
+        .map(|n| {
+            let seq = shown
+                .get(&n)
+                .unwrap_or_else(|| panic!("Assimp shows no node `{n}`"));
+            (n, seq.clone())
+        })
+        .collect();
+    let samples = Samples { times, points };
+    assert_eq!(samples.times.len(), 121);
+    let report = check_walk(&samples, &pins());
+    eprintln!("Assimp: {report:#?}");
 }

@@ -1,8 +1,10 @@
 //! Test support for tests/readers_rigs.rs: a spread of rigs and motions (the shipped
 //! scripts and `tests/fixtures/readers/general_rig.rhai` with arguments), Kinema's own world
 //! positions of every joint and effector at every exported frame, the positions other
-//! programs show (three.js through `three_points.mjs`, Blender through `blender_points.py`),
-//! and their comparison against a tolerance stated from f32 storage.
+//! programs show (three.js through `three_points.mjs`, Blender through `blender_points.py`,
+//! Assimp through `assimp_points.c`, with what Assimp is known to misread stated in
+//! `assimp_bvh_view` and `assimp_gltf_view`), and their comparison against a tolerance
+//! stated from f32 storage.
 
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used)]
 
@@ -473,4 +475,203 @@ pub fn compare_skin(want: &[Vec<DVec3>], skin: &serde_json::Value) -> (f64, usiz
         }
     }
     worst
+}
+
+/// The Assimp reader, `assimp_points.c` built against Debian's libassimp-dev (once per test
+/// binary, into cargo's temporary folder for tests, named after a hash of its source: built
+/// under a name of this process and renamed into place, so that test binaries of other
+/// checkouts sharing the target folder never run a half-written or another version); panics
+/// with the compiler's output when it does not build.
+fn assimp_program() -> &'static Path {
+    use std::hash::{Hash, Hasher};
+    static PROGRAM: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    PROGRAM.get_or_init(|| {
+        let source = root().join("tests/readers_support/assimp_points.c");
+        let mut hash = std::collections::hash_map::DefaultHasher::new();
+        std::fs::read(&source).unwrap().hash(&mut hash);
+        let dir = Path::new(env!("CARGO_TARGET_TMPDIR"));
+        let exe = dir.join(format!("assimp_points-{:016x}", hash.finish()));
+        let building = dir.join(format!("assimp_points.{}.tmp", std::process::id()));
+        let out = Command::new("cc")
+            .args(["-O2", "-Wall", "-Wextra", "-o"])
+            .arg(&building)
+            .arg(&source)
+            .args(["-lassimp", "-lm"])
+            .output()
+            .expect("cc runs");
+        assert!(
+            out.status.success(),
+            "assimp_points.c does not build (apt-get install libassimp-dev):\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        std::fs::rename(&building, &exe).unwrap();
+        exe
+    })
+}
+
+/// `assimp_points FILE TIMES`: what Assimp (5.2, Debian's libassimp) shows of `file`;
+/// panics with its stderr when it fails.
+pub fn assimp(file: &Path, times: &Path) -> serde_json::Value {
+    let out = Command::new(assimp_program())
+        .arg(file)
+        .arg(times)
+        .output()
+        .expect("assimp_points runs");
+    assert!(
+        out.status.success(),
+        "Assimp on {}: {}",
+        file.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// A joint of a BVH file as its HIERARCHY declares it.
+pub struct BvhJoint {
+    pub name: String,
+    /// Its parent joint (an index into the list; parents come first).
+    pub parent: Option<usize>,
+    /// Its CHANNELS, in the file's order (`Xposition`, `Zrotation`, ...).
+    pub channels: Vec<String>,
+}
+
+/// The ROOT and JOINT blocks of a BVH file with their parents and channels (End Sites have
+/// no name and no channels, and are left out).
+pub fn bvh_tree(file: &Path) -> Vec<BvhJoint> {
+    let text = std::fs::read_to_string(file).unwrap();
+    let mut tokens = text.split_whitespace();
+    let mut joints: Vec<BvhJoint> = Vec::new();
+    // One entry per open brace: the joint whose block it opens, None for an End Site.
+    let mut open: Vec<Option<usize>> = Vec::new();
+    let mut next: Option<usize> = None;
+    while let Some(t) = tokens.next() {
+        match t {
+            "ROOT" | "JOINT" => {
+                joints.push(BvhJoint {
+                    name: tokens.next().unwrap_or("").to_string(),
+                    parent: open.last().copied().flatten(),
+                    channels: Vec::new(),
+                });
+                next = Some(joints.len() - 1);
+            }
+            "End" => next = None,
+            "{" => open.push(next.take()),
+            "}" => {
+                open.pop();
+            }
+            "CHANNELS" => {
+                let n: usize = tokens.next().and_then(|n| n.parse().ok()).unwrap_or(0);
+                let list = tokens.by_ref().take(n).map(str::to_string).collect();
+                if let Some(Some(j)) = open.last() {
+                    joints[*j].channels = list;
+                }
+            }
+            "MOTION" => break,
+            _ => {}
+        }
+    }
+    joints
+}
+
+/// What Assimp 5.2 shows of `grid`'s BVH file (`file`), where it reads it wrong in a way that
+/// is known and stated: `BVHLoader::CreateAnimation` (code/AssetLib/BVH/BVHLoader.cpp) makes
+/// position keys only for a node of exactly 6 channels (`if (node.mChannels.size() == 6)`);
+/// any other node, such as Kinema's translational joint without rest orientation
+/// (`CHANNELS 3 Xposition Yposition Zposition`, OFFSET 0 0 0), gets its OFFSET as its one
+/// position key, so Assimp drops the joint's translation: the joint sits at its parent's
+/// origin (no rotation channels: no rotation, as in Kinema) and its subtree moves with it,
+/// by a translation only. Returns Kinema's positions so displaced (each joint's own, less
+/// those of each such joint above it or at it, `K(S) - K(parent of S)`, parents first) and
+/// the joints Assimp drops the translation of. Everything else is still Kinema's own FK, so
+/// any other error Assimp makes in the same rig still fails the comparison, and the day
+/// Assimp reads these joints right, this view stops matching it and the test fails.
+pub fn assimp_bvh_view(grid: &Truth, file: &Path) -> (Truth, Vec<String>) {
+    let tree = bvh_tree(file);
+    let frames = grid.times.len();
+    let mut points = grid.points.clone();
+    let mut dropped = Vec::new();
+    let mut shift: Vec<Vec<DVec3>> = Vec::with_capacity(tree.len());
+    for j in &tree {
+        let here = &grid.points[&j.name];
+        let above = j.parent.map(|p| &grid.points[&tree[p].name]);
+        let mut s = j
+            .parent
+            .map_or_else(|| vec![DVec3::ZERO; frames], |p| shift[p].clone());
+        let positions = j.channels.iter().any(|c| c.ends_with("position"));
+        if positions && j.channels.len() != 6 {
+            dropped.push(j.name.clone());
+            for (k, s) in s.iter_mut().enumerate() {
+                *s += here[k] - above.map_or(DVec3::ZERO, |a| a[k]);
+            }
+        }
+        let p = points.get_mut(&j.name).unwrap();
+        for (x, s) in p.iter_mut().zip(&s) {
+            *x -= *s;
+        }
+        shift.push(s);
+    }
+    (grid.with_points(points), dropped)
+}
+
+/// What Assimp 5.2 shows of `truth`'s glTF (its take `anim`), where it reads it wrong in a
+/// way that is known and stated: an Assimp animation channel names its node
+/// (`aiNodeAnim::mNodeName`, the glTF node's name: `CreateNodeAnim` in
+/// code/AssetLib/glTF2/glTF2Importer.cpp), where glTF's channel gives the node's index, and
+/// glTF names are "not necessarily unique" (glTF 2.0, `name`; Assimp issues #869 and #3368,
+/// the latter open). A channel then drives the first node of its name (`aiNode::FindNode`,
+/// depth first): the joints of the take's skeleton that an earlier skeleton has a joint or
+/// effector name of stay at their node's transform, the rest pose, while the earlier
+/// skeleton's node of that name plays their motion. Returns Kinema's FK of the take with
+/// those joints held at rest, and their names (none when every name is unique).
+pub fn assimp_gltf_view(truth: &Truth, anim: &str) -> (Truth, Vec<String>) {
+    let a = truth
+        .model
+        .animations
+        .iter()
+        .find(|a| a.name == anim)
+        .unwrap();
+    let skeletons = &truth.model.skeletons;
+    let earlier: std::collections::HashSet<&str> = skeletons[..a.skeleton.0]
+        .iter()
+        .flat_map(|s| {
+            let joints = s.joints().iter().map(|j| j.name());
+            joints.chain(s.effectors().iter().map(|e| e.name()))
+        })
+        .collect();
+    let skeleton = &skeletons[a.skeleton.0];
+    let shared: Vec<_> = skeleton
+        .joints()
+        .iter()
+        .filter(|j| earlier.contains(j.name()))
+        .collect();
+    let rest = kinema::pose::Pose::rest(skeleton);
+    let mut held = a.clone();
+    for pose in &mut held.frames {
+        for j in &shared {
+            let coords = j.coord_range();
+            pose.coords_all_mut()[coords.clone()].copy_from_slice(&rest.coords_all()[coords]);
+            if let Some(r) = j.rot_slot() {
+                pose.rotations_all_mut()[r] = rest.rotations_all()[r];
+            }
+        }
+    }
+    let names = shared.iter().map(|j| j.name().to_string()).collect();
+    let points = Truth::of(truth.model.clone(), &held).points;
+    (truth.with_points(points), names)
+}
+
+impl Truth {
+    /// The same rig, times and tolerances with other positions.
+    fn with_points(&self, points: BTreeMap<String, Vec<DVec3>>) -> Truth {
+        Truth {
+            model: self.model.clone(),
+            fps: self.fps,
+            times: self.times.clone(),
+            points,
+            depth: self.depth.clone(),
+            skeleton: self.skeleton.clone(),
+            joints: self.joints.clone(),
+            extent: self.extent,
+        }
+    }
 }
