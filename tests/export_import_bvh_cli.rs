@@ -473,6 +473,19 @@ fn a_take_past_the_frame_budget_is_an_import_diagnostic() {
         err.contains("animation `a`") && err.contains("--max-frames"),
         "{err}"
     );
+    // Where: the animation by index and name, the key, its sampler's input accessor and
+    // its channel.
+    assert!(
+        err.contains("animation `a` (animations[0] `a` in the file), key 1 at 3.000e38 s:"),
+        "{err}"
+    );
+    assert!(
+        err.contains("--> ")
+            && err.contains(
+                "far.gltf: at animations[0].samplers[0].input (accessor 0), key 1 (channels[0])"
+            ),
+        "{err}"
+    );
     assert!(!out.exists());
 }
 

@@ -27,9 +27,10 @@ use glam::{DQuat, DVec3};
 
 use super::bvh_read_motion::read_motion;
 use super::bvh_read_syntax::{Channel, Cursor, RawJoint, parse_hierarchy};
-use super::imported::{Imported, unique_name};
+use super::imported::{Imported, Renamed, fit_name, mark_notes, point_name, unique_name};
 use super::{ImportError, bvh_write::y_up_to_z_up};
 use crate::math::EulerOrder;
+use crate::model::SkeletonIndex;
 use crate::skeleton::{DraftId, JointDef, JointKind, Skeleton, SkeletonBuilder, SkeletonError};
 
 /// BVH input options.
@@ -181,6 +182,8 @@ fn read_named(text: &str, options: &BvhReadOptions, name: &str) -> Result<Import
         builders,
         slots,
         mut notes,
+        note_skeletons,
+        renamed,
         ..
     } = build;
     let skeletons: Vec<Skeleton> = builders
@@ -194,6 +197,8 @@ fn read_named(text: &str, options: &BvhReadOptions, name: &str) -> Result<Import
         poses: Vec::new(),
         notes,
         lossy: Vec::new(),
+        note_skeletons,
+        renamed,
     })
 }
 
@@ -205,6 +210,10 @@ struct Build {
     slots: Vec<Slot>,
     used_by: Vec<HashSet<String>>,
     notes: Vec<String>,
+    /// Which skeleton the notes are about (see [`Imported::note_skeletons`]).
+    note_skeletons: Vec<(std::ops::Range<usize>, SkeletonIndex)>,
+    /// The joint names changed.
+    renamed: Vec<Renamed>,
     to_y_up: DQuat,
     scale: f64,
 }
@@ -217,6 +226,8 @@ impl Build {
             slots: Vec::new(),
             used_by: Vec::new(),
             notes: Vec::new(),
+            note_skeletons: Vec::new(),
+            renamed: Vec::new(),
             to_y_up: if options.z_up {
                 y_up_to_z_up().inverse()
             } else {
@@ -229,9 +240,23 @@ impl Build {
     /// Adds raw joint `j` (its parent already added): a new skeleton for a ROOT, else the
     /// translational and rotating joints its channels ask for.
     fn add(&mut self, j: &RawJoint, name: &str) -> Result<(), ImportError> {
+        let start = self.notes.len();
         let Some(p) = j.parent else {
-            return self.add_root(j, name);
+            self.add_root(j, name)?;
+            let s = SkeletonIndex(self.builders.len() - 1);
+            mark_notes(&mut self.note_skeletons, start..self.notes.len(), s);
+            return Ok(());
         };
+        self.add_joint(j, p)?;
+        let s = SkeletonIndex(self.slots[p].skeleton);
+        mark_notes(&mut self.note_skeletons, start..self.notes.len(), s);
+        Ok(())
+    }
+
+    /// Adds raw joint `j` under the raw joint `p`: the translational and rotating joints its
+    /// channels ask for. The rotating joint is named first and its slide after it
+    /// (`NAME_slide`), so that the file's name is said renamed only where it is.
+    fn add_joint(&mut self, j: &RawJoint, p: usize) -> Result<(), ImportError> {
         let positions: Vec<usize> = j.channels.iter().filter_map(Channel::position).collect();
         let rotations: Vec<usize> = j.channels.iter().filter_map(Channel::rotation).collect();
         let skeleton = self.slots[p].skeleton;
@@ -244,27 +269,36 @@ impl Build {
             kind: TurnKind::Axes,
         };
         let err = |e| joint_error(j, e);
+        let index = SkeletonIndex(skeleton);
+        let name = |b: &mut Self| {
+            point_name(
+                &j.name,
+                &mut b.used_by[skeleton],
+                &mut b.notes,
+                &mut b.renamed,
+                index,
+            )
+        };
+        let rotates = !rotations.is_empty() || positions.is_empty();
+        let turn_name = rotates.then(|| name(self));
         if !positions.is_empty() {
-            let slide_name = if rotations.is_empty() {
-                j.name.clone()
-            } else {
-                format!("{}_slide", j.name)
+            let n = match &turn_name {
+                Some(turn) => fit_name(&format!("{turn}_slide"), &mut self.used_by[skeleton]).0,
+                None => name(self),
             };
-            let n = unique_name(&slide_name, &mut self.used_by[skeleton], &mut self.notes);
             let axes: Vec<DVec3> = positions.iter().map(|a| axis_vec(*a)).collect();
             let def = JointDef::new(n.clone(), JointKind::translational(&axes), offset);
             parent = self.builders[skeleton]
                 .add_joint(parent, def)
                 .map_err(err)?;
             offset = DVec3::ZERO;
-            if !rotations.is_empty() {
-                self.notes.push(format!("`{}` has position and rotation channels: imported as translational `{n}` carrying the rotating joint", j.name));
+            if let Some(turn) = &turn_name {
+                self.notes.push(format!("`{turn}` has position and rotation channels: imported as translational `{n}` carrying the rotating joint"));
             }
             slot.slide = Some(n);
         }
-        if !rotations.is_empty() || positions.is_empty() {
-            let n = unique_name(&j.name, &mut self.used_by[skeleton], &mut self.notes);
-            let (kind, turn) = rotating_kind(j, &rotations, &mut self.notes);
+        if let Some(n) = turn_name {
+            let (kind, turn) = rotating_kind(&n, &rotations, &mut self.notes);
             let def = JointDef::new(n.clone(), kind, offset);
             parent = self.builders[skeleton]
                 .add_joint(parent, def)
@@ -288,7 +322,14 @@ impl Build {
         let skel_name = unique_name(&skel_name, &mut HashSet::new(), &mut Vec::new());
         let mut used = HashSet::new();
         let mut b = SkeletonBuilder::new(skel_name);
-        let jn = unique_name(&j.name, &mut used, &mut self.notes);
+        let index = SkeletonIndex(self.builders.len());
+        let jn = point_name(
+            &j.name,
+            &mut used,
+            &mut self.notes,
+            &mut self.renamed,
+            index,
+        );
         let def = JointDef::new(
             jn.clone(),
             JointKind::Root,
@@ -344,10 +385,11 @@ fn joint_error(j: &RawJoint, e: SkeletonError) -> ImportError {
 }
 
 /// The rotating joint a list of rotation channel axes makes (with the note saying what
-/// was guessed): three distinct axes a gimbal of that order, two a universal joint, one a
-/// hinge, none a hinge held at 0, anything else a free joint.
+/// was guessed, of the joint's Kinema name `name`): three distinct axes a gimbal of that
+/// order, two a universal joint, one a hinge, none a hinge held at 0, anything else a free
+/// joint.
 fn rotating_kind(
-    j: &RawJoint,
+    name: &str,
     rotations: &[usize],
     notes: &mut Vec<String>,
 ) -> (JointKind, TurnKind) {
@@ -357,7 +399,7 @@ fn rotating_kind(
             None => {
                 notes.push(format!(
                     "`{}` repeats a rotation axis: imported as a free joint",
-                    j.name
+                    name
                 ));
                 (JointKind::Free, TurnKind::Free)
             }
@@ -365,7 +407,7 @@ fn rotating_kind(
         [a, b] if a != b => {
             notes.push(format!(
                 "`{}` has two rotation channels: imported as a universal joint",
-                j.name
+                name
             ));
             let kind = JointKind::Universal {
                 axis1: axis_vec(*a),
@@ -376,21 +418,21 @@ fn rotating_kind(
         [a] => {
             notes.push(format!(
                 "`{}` has one rotation channel: imported as a hinge",
-                j.name
+                name
             ));
             (JointKind::Hinge { axis: axis_vec(*a) }, TurnKind::Axes)
         }
         [] => {
             notes.push(format!(
                 "`{}` has no channels: imported as a hinge about X held at 0",
-                j.name
+                name
             ));
             (JointKind::Hinge { axis: DVec3::X }, TurnKind::Axes)
         }
         _ => {
             notes.push(format!(
                 "`{}` has {} rotation channels: imported as a free joint",
-                j.name,
+                name,
                 rotations.len()
             ));
             (JointKind::Free, TurnKind::Free)

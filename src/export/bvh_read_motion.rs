@@ -87,6 +87,7 @@ pub(super) fn read_motion(
             frames,
             interpolation: Interpolation::Linear,
             joint_interpolation: Vec::new(),
+            source: None,
         })
         .collect())
 }

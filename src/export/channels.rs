@@ -77,6 +77,10 @@ pub struct Track {
 pub struct AnimationTracks {
     /// The animation's name.
     pub name: String,
+    /// Its frame rate (frames per second), written in the glTF animation's `extras` as
+    /// `{"kinema": {"fps": 30.0}}` when [`crate::anim::fps_fits`] accepts it: the keys of a
+    /// one-frame take carry no rate, and a reader would guess one.
+    pub fps: f64,
     /// The tracks, at most one translation and one rotation track per joint.
     pub tracks: Vec<Track>,
 }
@@ -121,6 +125,7 @@ pub fn tracks_from_baked(
     }
     Ok(AnimationTracks {
         name: anim.name.clone(),
+        fps: anim.fps,
         tracks,
     })
 }
@@ -224,12 +229,23 @@ pub fn write_animation(
     }
     root.push(json::Animation {
         extensions: None,
-        extras: Default::default(),
+        extras: rate_extras(anim.fps)?,
         channels,
         name: Some(anim.name.clone()),
         samplers,
     });
     Ok(())
+}
+
+/// The `extras` of an animation of frame rate `fps`: `{"kinema": {"fps": 30.0}}`, read back
+/// by the glTF importer (extras are the glTF 2.0 place for application data, §3.12, and
+/// other readers pass them over); none for a rate no layer accepts.
+fn rate_extras(fps: f64) -> Result<json::extras::Extras, ExportError> {
+    if !crate::anim::fps_fits(fps) {
+        return Ok(None);
+    }
+    let text = serde_json::to_string(&serde_json::json!({ "kinema": { "fps": fps } }))?;
+    Ok(Some(json::extras::RawValue::from_string(text)?))
 }
 
 /// The channel that animates `property` of `node` by `sampler`.

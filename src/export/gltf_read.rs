@@ -15,11 +15,20 @@
 //! - Animations are sampled at the union of their channels' key times (exact at keys for
 //!   LINEAR, STEP and CUBICSPLINE), world transforms are computed with the full node tree
 //!   (scales included), and each key's pose is read back from the world transforms, so the
-//!   world joint positions match the file's at every key.
+//!   world joint positions match the file's at every key. Their rate is the one their
+//!   `extras` state (`{"kinema": {"fps": 30}}`) when the keys agree, else inferred from the
+//!   keys (`gltf_read_motion.rs`).
+//! - Names are made valid and unique (`imported.rs`), each change said in a note and
+//!   recorded in [`Imported::renamed`], each note kept with the skeleton it is about
+//!   ([`Imported::note_skeletons`]).
 //!
 //! # Errors
 //! Structural problems are [`ImportError`]s naming the JSON path (`nodes[4].children[1]`,
-//! `accessors[2]`), JSON syntax errors name line and column, GLB errors the byte offset.
+//! `accessors[2]`), a key also its accessor and index
+//! (`animations[2].samplers[0].input (accessor 7), key 12`); JSON syntax errors name line and
+//! column, GLB errors the byte offset. Each imported take keeps where its keys are in the
+//! file ([`crate::export::AnimationSource`]), so that a later refusal (a take too long for
+//! the frame budget) can name the key.
 //! Nothing in a file can make the reader panic or allocate beyond the file's own data.
 
 use std::path::Path;
@@ -34,8 +43,12 @@ use super::ImportError;
 use super::error::FilePosition;
 use super::glb::{from_glb, is_glb};
 use super::gltf_bind::{SkinBinds, bind_rest};
+use super::gltf_read_motion::stated_fps;
 use super::gltf_skin::SkeletonReader;
-use super::imported::{Imported, unique_name};
+use super::imported::{
+    AnimationSource, ChannelSource, Imported, NamedItem, RenameReason, Renamed, mark_notes,
+    unique_name,
+};
 use crate::model::{NamedPose, SkeletonIndex};
 use crate::pose::Pose;
 use std::collections::HashSet;
@@ -102,6 +115,11 @@ fn read_gltf_bytes(
 
 fn err(path: impl Into<String>, message: impl Into<String>) -> ImportError {
     ImportError::gltf(path, message)
+}
+
+/// A skeleton error of the joint or effector read from node `node`, at `nodes[N]`.
+pub(super) fn node_error(node: usize, e: &crate::skeleton::SkeletonError) -> ImportError {
+    err(format!("nodes[{node}]"), e.to_string())
 }
 
 fn unsupported(path: impl Into<String>, message: impl Into<String>) -> ImportError {
@@ -287,6 +305,32 @@ pub(super) fn percent_decode(s: &str) -> String {
     String::from_utf8_lossy(&out).into_owned()
 }
 
+/// One glTF animation, read and checked: its channels' keys, and the frame rate its
+/// `extras` state (`{"kinema": {"fps": 30}}`, as Kinema writes it), when they state one
+/// Kinema accepts.
+pub(super) struct FileAnimation {
+    /// Its index in the file's `animations`.
+    pub(super) index: usize,
+    /// Its name in the file, if it has one.
+    pub(super) file_name: Option<String>,
+    /// Its name: the file's, or `animation<N>`.
+    pub(super) name: String,
+    pub(super) fps: Option<f64>,
+    pub(super) channels: Vec<ChannelKeys>,
+}
+
+impl FileAnimation {
+    /// `animations[2] `walk``, as messages name it.
+    pub(super) fn label(&self) -> String {
+        AnimationSource {
+            index: self.index,
+            name: self.file_name.clone(),
+            ..AnimationSource::default()
+        }
+        .label()
+    }
+}
+
 /// A node's local transform as translation, rotation, scale.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Trs {
@@ -303,6 +347,9 @@ impl Trs {
 
 /// One channel's keys, read and checked.
 pub(super) struct ChannelKeys {
+    /// Where it is in the file: its channel and sampler in the animation, and its input
+    /// accessor.
+    pub(super) source: ChannelSource,
     pub(super) node: usize,
     pub(super) property: Property,
     pub(super) interpolation: GltfInterpolation,
@@ -390,26 +437,36 @@ impl Reader<'_> {
             comps,
         };
         Ok((
-            elements(view_bytes, view_index.value(), &layout, &p)?,
+            elements(view_bytes, view_index.value(), &layout, &p, path)?,
             comps,
         ))
     }
 
     /// A sampler's input (accessor `index`, JSON path `ip`): its key times, at least one,
-    /// strictly increasing, from 0 on.
+    /// strictly increasing, from 0 on. An error names the accessor and the key:
+    /// `animations[2].samplers[0].input (accessor 7), key 12`.
     fn key_times(&self, index: usize, ip: &str) -> Result<Vec<f64>, ImportError> {
         let (times, _) = self.accessor(index, ip, &[Type::Scalar])?;
+        let at = |k: usize| format!("{ip} (accessor {index}), key {k}");
         if times.is_empty() {
-            return Err(err(ip, "an animation input without keys"));
+            return Err(err(
+                format!("{ip} (accessor {index})"),
+                "an animation input without keys",
+            ));
         }
         if let Some(k) = times.windows(2).position(|w| w[1] <= w[0]) {
             return Err(err(
-                ip,
-                format!("key times are not strictly increasing at key {}", k + 1),
+                at(k + 1),
+                format!(
+                    "key times are not strictly increasing: key {} at {} s is not after key {k} at {} s",
+                    k + 1,
+                    times[k + 1],
+                    times[k]
+                ),
             ));
         }
         if times[0] < 0.0 {
-            return Err(err(ip, "a negative key time"));
+            return Err(err(at(0), format!("a negative key time ({} s)", times[0])));
         }
         Ok(times)
     }
@@ -554,9 +611,11 @@ impl Reader<'_> {
 
         let sets = self.joint_sets(&parent, &children, &mut notes)?;
         let rest = self.bind_rest(&nodes, &parent, &order, &sets, &mut notes);
-        let anims = self.read_channels()?;
+        let anims = self.read_channels(&mut notes)?;
         let mut imported = Imported::default();
-        for (name, joints) in sets {
+        for (name, joints, file_name) in sets {
+            let start = notes.len();
+            let index = SkeletonIndex(imported.skeletons.len());
             let sk = SkeletonReader::new(
                 self,
                 (&parent, &children),
@@ -567,35 +626,47 @@ impl Reader<'_> {
             );
             if let Some((skeleton, animations, pose)) = sk.build(
                 &anims,
-                imported.skeletons.len(),
+                index,
                 &order,
                 &mut notes,
                 &mut imported.lossy,
+                &mut imported.renamed,
             )? {
+                if let Some(file) = file_name.filter(|f| f != skeleton.name()) {
+                    imported.renamed.push(Renamed {
+                        skeleton: index,
+                        item: NamedItem::Skeleton,
+                        name: skeleton.name().to_owned(),
+                        file,
+                        why: RenameReason::Rules,
+                        note: None,
+                    });
+                }
                 imported.skeletons.push(skeleton);
                 imported.animations.extend(animations);
                 if let Some(pose) = pose {
-                    let index = imported.skeletons.len() - 1;
                     imported
                         .poses
-                        .push(self.file_pose(&imported, index, pose, &mut notes));
+                        .push(self.file_pose(&imported, index.0, pose, &mut notes));
                 }
+                mark_notes(&mut imported.note_skeletons, start..notes.len(), index);
             }
         }
         imported.notes = notes;
         Ok(imported)
     }
 
-    /// The joint sets the skeletons are read from, each with its name: one per skin (its
-    /// joints, checked to exist), or, in a file without skins, one per root node's subtree.
+    /// The joint sets the skeletons are read from, each with its name and the name the file
+    /// gives it (none for `skin<N>`): one per skin (its joints, checked to exist), or, in a
+    /// file without skins, one per root node's subtree.
     fn joint_sets(
         &self,
         parent: &[Option<usize>],
         children: &[Vec<usize>],
         notes: &mut Vec<String>,
-    ) -> Result<Vec<(String, Vec<usize>)>, ImportError> {
+    ) -> Result<Vec<JointSet>, ImportError> {
         let n = self.root.nodes.len();
-        let mut sets: Vec<(String, Vec<usize>)> = Vec::new();
+        let mut sets: Vec<JointSet> = Vec::new();
         for (s, skin) in self.root.skins.iter().enumerate() {
             let mut joints = Vec::with_capacity(skin.joints.len());
             for (k, j) in skin.joints.iter().enumerate() {
@@ -613,6 +684,7 @@ impl Reader<'_> {
             sets.push((
                 skin.name.clone().unwrap_or_else(|| format!("skin{s}")),
                 joints,
+                skin.name.clone(),
             ));
         }
         if sets.is_empty() {
@@ -623,11 +695,9 @@ impl Reader<'_> {
                     sub.push(x);
                     stack.extend(children[x].iter().rev());
                 }
-                let name = self.root.nodes[r]
-                    .name
-                    .clone()
-                    .unwrap_or_else(|| format!("node{r}"));
-                sets.push((name, sub));
+                let file_name = self.root.nodes[r].name.clone();
+                let name = file_name.clone().unwrap_or_else(|| format!("node{r}"));
+                sets.push((name, sub, file_name));
             }
             if !sets.is_empty() {
                 notes.push(
@@ -677,7 +747,7 @@ impl Reader<'_> {
         nodes: &[Trs],
         parent: &[Option<usize>],
         order: &[usize],
-        sets: &[(String, Vec<usize>)],
+        sets: &[JointSet],
         notes: &mut Vec<String>,
     ) -> Vec<Trs> {
         let skins: Vec<SkinBinds<'_>> = self
@@ -686,7 +756,7 @@ impl Reader<'_> {
             .iter()
             .zip(sets)
             .enumerate()
-            .map(|(s, (skin, (name, joints)))| {
+            .map(|(s, (skin, (name, joints, _)))| {
                 let matrices = skin.inverse_bind_matrices.and_then(|a| {
                     let path = format!("skins[{s}].inverseBindMatrices");
                     match self.accessor(a.value(), &path, &[Type::Mat4]) {
@@ -711,75 +781,110 @@ impl Reader<'_> {
 
     /// Every animation's channels, read and checked: one check after another of a channel
     /// and its sampler (target node and path, sampler, interpolation, input key times, output
-    /// values per key), each with its own JSON path.
-    fn read_channels(&self) -> Result<Vec<(String, Vec<ChannelKeys>)>, ImportError> {
+    /// values per key), each with its own JSON path; and the frame rate its extras state
+    /// ([`stated_fps`], ignored with a note in `notes` when it is not a rate).
+    fn read_channels(&self, notes: &mut Vec<String>) -> Result<Vec<FileAnimation>, ImportError> {
         let mut out = Vec::new();
         let mut keys = KeyBudget::default();
         for (a, anim) in self.root.animations.iter().enumerate() {
             let mut list = Vec::new();
             for (c, ch) in anim.channels.iter().enumerate() {
-                let p = format!("animations[{a}].channels[{c}]");
-                let node = ch.target.node.value();
-                if node >= self.root.nodes.len() {
-                    return Err(err(
-                        format!("{p}.target.node"),
-                        format!("node {node} does not exist"),
-                    ));
+                if let Some(read) = self.read_channel((a, anim), (c, ch), &mut keys)? {
+                    list.push(read);
                 }
-                let Checked::Valid(property) = ch.target.path else {
-                    return Err(err(format!("{p}.target.path"), "invalid target path"));
-                };
-                if property == Property::MorphTargetWeights {
-                    continue;
-                }
-                let sp = format!("animations[{a}].samplers[{}]", ch.sampler.value());
-                let sampler = anim
-                    .samplers
-                    .get(ch.sampler.value())
-                    .ok_or_else(|| err(format!("{p}.sampler"), "the sampler does not exist"))?;
-                let Checked::Valid(interpolation) = sampler.interpolation else {
-                    return Err(err(format!("{sp}.interpolation"), "invalid interpolation"));
-                };
-                let input = sampler.input.value();
-                if let Some(acc) = self.root.accessors.get(input) {
-                    keys.charge(acc.count.0, &p)?;
-                }
-                let times = self.key_times(input, &format!("{sp}.input"))?;
-                let ty = if property == Property::Rotation {
-                    Type::Vec4
-                } else {
-                    Type::Vec3
-                };
-                let (values, width) =
-                    self.accessor(sampler.output.value(), &format!("{sp}.output"), &[ty])?;
-                let per_key = if interpolation == GltfInterpolation::CubicSpline {
-                    3
-                } else {
-                    1
-                };
-                if values.len() != times.len() * per_key * width {
-                    return Err(err(
-                        format!("{sp}.output"),
-                        format!(
-                            "{} values for {} keys",
-                            values.len() / width.max(1),
-                            times.len()
-                        ),
-                    ));
-                }
-                list.push(ChannelKeys {
-                    node,
-                    property,
-                    interpolation,
-                    times,
-                    values,
-                    width,
-                });
             }
             let name = anim.name.clone().unwrap_or_else(|| format!("animation{a}"));
-            out.push((name, list));
+            let mut file = FileAnimation {
+                index: a,
+                file_name: anim.name.clone(),
+                name,
+                fps: None,
+                channels: list,
+            };
+            file.fps = stated_fps(&anim.extras, a, &file.label(), notes);
+            out.push(file);
         }
         Ok(out)
+    }
+
+    /// Channel `c` of animation `a`, read and checked (see [`Self::read_channels`]), its
+    /// keys charged to `keys`; `None` for a morph target weights channel (not read).
+    fn read_channel(
+        &self,
+        (a, anim): (usize, &json::Animation),
+        (c, ch): (usize, &json::animation::Channel),
+        keys: &mut KeyBudget,
+    ) -> Result<Option<ChannelKeys>, ImportError> {
+        let p = format!("animations[{a}].channels[{c}]");
+        let node = ch.target.node.value();
+        if node >= self.root.nodes.len() {
+            return Err(err(
+                format!("{p}.target.node"),
+                format!("node {node} does not exist"),
+            ));
+        }
+        let Checked::Valid(property) = ch.target.path else {
+            return Err(err(format!("{p}.target.path"), "invalid target path"));
+        };
+        if property == Property::MorphTargetWeights {
+            return Ok(None);
+        }
+        let sp = format!("animations[{a}].samplers[{}]", ch.sampler.value());
+        let sampler = anim.samplers.get(ch.sampler.value()).ok_or_else(|| {
+            err(
+                format!("{p}.sampler"),
+                format!(
+                    "sampler {} does not exist (the animation has {})",
+                    ch.sampler.value(),
+                    anim.samplers.len()
+                ),
+            )
+        })?;
+        let Checked::Valid(interpolation) = sampler.interpolation else {
+            return Err(err(format!("{sp}.interpolation"), "invalid interpolation"));
+        };
+        let input = sampler.input.value();
+        if let Some(acc) = self.root.accessors.get(input) {
+            keys.charge(acc.count.0, &p)?;
+        }
+        let times = self.key_times(input, &format!("{sp}.input"))?;
+        let ty = if property == Property::Rotation {
+            Type::Vec4
+        } else {
+            Type::Vec3
+        };
+        let output = sampler.output.value();
+        let (values, width) = self.accessor(output, &format!("{sp}.output"), &[ty])?;
+        let cubic = interpolation == GltfInterpolation::CubicSpline;
+        let per_key = if cubic { 3 } else { 1 };
+        if values.len() != times.len() * per_key * width {
+            let cubic = if cubic {
+                ": CUBICSPLINE takes three per key"
+            } else {
+                ""
+            };
+            return Err(err(
+                format!("{sp}.output (accessor {output})"),
+                format!(
+                    "{} values for {} keys (input accessor {input}){cubic}",
+                    values.len() / width.max(1),
+                    times.len(),
+                ),
+            ));
+        }
+        Ok(Some(ChannelKeys {
+            source: ChannelSource {
+                channel: c,
+                sampler: ch.sampler.value(),
+                input,
+            },
+            node,
+            property,
+            interpolation,
+            times,
+            values,
+            width,
+        }))
     }
 }
 
@@ -789,6 +894,10 @@ impl Reader<'_> {
 /// sampler decoded 2 x 10^9 keys (5.8 GB in 20 s) before any budget was asked; each
 /// channel is charged before its keys are read.
 const KEYS_PER_JOINT_FRAME: u64 = 3;
+
+/// A joint set the skeletons are read from: its name, its joints (node indices), and the
+/// name the file gives it, if any.
+type JointSet = (String, Vec<usize>, Option<String>);
 
 /// The keys charged so far against [`KEYS_PER_JOINT_FRAME`] x the frame budget.
 #[derive(Default)]
@@ -831,8 +940,15 @@ struct Layout {
 }
 
 /// The accessor `p`'s elements, `comps` numbers each, every one finite, once they are
-/// checked to fit in the bytes of buffer view `view`.
-fn elements(view_bytes: &[u8], view: usize, l: &Layout, p: &str) -> Result<Vec<f64>, ImportError> {
+/// checked to fit in the bytes of buffer view `view`; `path` is what reads them
+/// (`animations[0].samplers[1].output`), named in the errors.
+fn elements(
+    view_bytes: &[u8],
+    view: usize,
+    l: &Layout,
+    p: &str,
+    path: &str,
+) -> Result<Vec<f64>, ImportError> {
     let size = l.ct.size();
     let elem = l.comps * size;
     if l.count > 0 {
@@ -844,7 +960,7 @@ fn elements(view_bytes: &[u8], view: usize, l: &Layout, p: &str) -> Result<Vec<f
             return Err(err(
                 format!("{p}.count"),
                 format!(
-                    "{} elements do not fit in buffer view {view} ({} bytes)",
+                    "{} elements do not fit in buffer view {view} ({} bytes), read as {path}",
                     l.count,
                     view_bytes.len()
                 ),
@@ -858,7 +974,10 @@ fn elements(view_bytes: &[u8], view: usize, l: &Layout, p: &str) -> Result<Vec<f
             let o = start + c * size;
             let x = component(l.ct, l.normalized, &view_bytes[o..o + size]);
             if !x.is_finite() {
-                return Err(err(p, format!("element {e} is not a finite number")));
+                return Err(err(
+                    p,
+                    format!("element {e} is not a finite number (read as {path})"),
+                ));
             }
             out.push(x);
         }

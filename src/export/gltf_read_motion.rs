@@ -12,6 +12,11 @@
 //! `step`. Everything else is sampled: each key interval is cut into 2, 4, ... 256 equal
 //! pieces until the world joint positions interpolated between the pieces' ends stay within
 //! [`DENSE_TOLERANCE`] of the file's own at every piece's middle.
+//!
+//! The rate: a glTF file holds key times only, so an animation's rate is inferred from them
+//! ([`sampling_rate`]), unless its `extras` state one ([`stated_fps`], as Kinema writes
+//! them) that its keys agree with ([`take_rate`]): a one-key take has no spacing to infer
+//! a rate from.
 
 use glam::{DQuat, DVec3};
 use gltf_json::animation::{Interpolation as GltfInterpolation, Property};
@@ -101,15 +106,49 @@ pub(super) fn needs_dense(c: &ChannelKeys) -> bool {
         || (c.property == Property::Scale && c.interpolation != GltfInterpolation::Step)
 }
 
-/// The sorted union of the channels' key times, times within 1e-7 s merged.
-pub(super) fn union_times(channels: &[&ChannelKeys]) -> Vec<f64> {
-    let mut times: Vec<f64> = channels
+/// The sorted union of the channels' key times, times within 1e-7 s merged, each with the
+/// channel (its index in `channels`) and key that hold it (the first channel that does).
+pub(super) fn union_times(channels: &[&ChannelKeys]) -> Vec<(f64, (u32, u32))> {
+    let mut times: Vec<(f64, (u32, u32))> = channels
         .iter()
-        .flat_map(|c| c.times.iter().copied())
+        .enumerate()
+        .flat_map(|(c, ch)| {
+            ch.times
+                .iter()
+                .enumerate()
+                .map(move |(k, &t)| (t, (c as u32, k as u32)))
+        })
         .collect();
-    times.sort_by(f64::total_cmp);
-    times.dedup_by(|a, b| (*a - *b).abs() < 1e-7);
+    times.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    times.dedup_by(|a, b| (a.0 - b.0).abs() < 1e-7);
     times
+}
+
+/// The rate of an imported animation whose extras state `stated` frames per second (a
+/// rate [`crate::anim::fps_fits`] accepts, see `gltf_read.rs`): that rate when the keys
+/// agree with it ([`keys_agree`]), else [`sampling_rate`]'s inference; and whether the
+/// stated rate was taken.
+pub(super) fn take_rate(times: &[f64], stated: Option<f64>) -> (f64, bool) {
+    match stated {
+        Some(fps) if keys_agree(times, fps) => (fps, true),
+        _ => (sampling_rate(times), false),
+    }
+}
+
+/// Whether key times `times` (sorted) agree with the rate `fps`: every key but the last on
+/// its frame grid `t0 + k / fps` (to 1e-3 frames and f32 rounding; the last key is always
+/// a frame, on the grid or not: CONVENTIONS.md, Animation), which a single key is; or every
+/// frame of that grid over the keys' span a key ([`grid_present`]: Kinema's export of keys
+/// off the grid, its frames with the keys' own times between them).
+pub(super) fn keys_agree(times: &[f64], fps: f64) -> bool {
+    let Some(&t0) = times.first() else {
+        return true;
+    };
+    let on_grid = times[..times.len() - 1].iter().all(|&t| {
+        let f = (t - t0) * fps;
+        (f - f.round()).abs() <= 1e-3 + (t * fps).abs() * 2e-7
+    });
+    on_grid || grid_present(times, fps)
 }
 
 /// The sampling rate of an imported animation: the first of [`COMMON_RATES`] whose frame
@@ -147,31 +186,118 @@ pub(super) fn sampling_rate(times: &[f64]) -> f64 {
 /// back to 30: an export at 10 fps read back at 30, at 29.97 at 30. The candidates are the
 /// first gaps from `t0` (a key may come before the first frame).
 pub(super) fn full_grid_rate(times: &[f64]) -> Option<f64> {
-    let (&t0, &end) = (times.first()?, times.last()?);
-    let present = |r: f64| {
-        let frames = ((end - t0) * r + 1e-3).floor();
-        (2.0..1e8).contains(&frames)
-            && (0..=frames as u64).all(|k| {
-                let t = t0 + k as f64 / r;
-                let i = times.partition_point(|&x| x < t);
-                [i.checked_sub(1), Some(i)]
-                    .into_iter()
-                    .flatten()
-                    .filter_map(|j| times.get(j))
-                    .any(|&x| ((x - t) * r).abs() <= 1e-3 + (t * r).abs() * 2e-7)
-            })
-    };
+    let &t0 = times.first()?;
     times
         .iter()
         .skip(1)
         .take(4)
         .map(|t| 1.0 / (t - t0))
         .filter(|r| r.is_finite() && (crate::anim::MIN_FPS..=crate::anim::MAX_FPS).contains(r))
-        .find(|&r| present(r))
+        .find(|&r| grid_present(times, r))
         .map(|r| {
             let rounded = (r * 1e4).round() / 1e4;
-            if present(rounded) { rounded } else { r }
+            if grid_present(times, rounded) {
+                rounded
+            } else {
+                r
+            }
         })
+}
+
+/// Whether every frame of the grid `t0 + k / r` over the keys' span (at least three
+/// frames, the last within a frame of the end) is a key time (to 1e-3 frames and f32
+/// rounding).
+pub(super) fn grid_present(times: &[f64], r: f64) -> bool {
+    let (Some(&t0), Some(&end)) = (times.first(), times.last()) else {
+        return false;
+    };
+    let frames = ((end - t0) * r + 1e-3).floor();
+    (2.0..1e8).contains(&frames)
+        && frames < times.len() as f64
+        && (0..=frames as u64).all(|k| {
+            let t = t0 + k as f64 / r;
+            let i = times.partition_point(|&x| x < t);
+            [i.checked_sub(1), Some(i)]
+                .into_iter()
+                .flatten()
+                .filter_map(|j| times.get(j))
+                .any(|&x| ((x - t) * r).abs() <= 1e-3 + (t * r).abs() * 2e-7)
+        })
+}
+
+/// The frame rate the `extras` of animation `a` (its label `label`) state, as Kinema
+/// writes it: `{"kinema": {"fps": 30}}`. Extras of other tools (no `kinema` member, or not
+/// an object) state none; a `kinema` member that is no object, or an `fps` that is not a
+/// rate every layer accepts ([`crate::anim::fps_fits`]: a number from
+/// [`crate::anim::MIN_FPS`] to [`crate::anim::MAX_FPS`]; not a string, 0, negative, 1e-320
+/// or 1e400), is ignored with a note: the file is not trusted with a rate.
+pub(super) fn stated_fps(
+    extras: &gltf_json::extras::Extras,
+    a: usize,
+    label: &str,
+    notes: &mut Vec<String>,
+) -> Option<f64> {
+    use std::collections::BTreeMap;
+    type Members = BTreeMap<String, Box<serde_json::value::RawValue>>;
+    let raw = extras.as_ref()?;
+    let outer: Members = serde_json::from_str(raw.get()).ok()?;
+    let kinema = outer.get("kinema")?;
+    let path = format!("animations[{a}].extras.kinema");
+    let ignored = |notes: &mut Vec<String>, what: String| {
+        notes.push(format!(
+            "{label}: {what}: ignored, its rate is read from its key times"
+        ));
+        None
+    };
+    let Ok(members) = serde_json::from_str::<Members>(kinema.get()) else {
+        return ignored(
+            notes,
+            format!(
+                "its extras hold `{}` as {path}, not an object stating a frame rate",
+                shown_json(kinema.get())
+            ),
+        );
+    };
+    let fps = members.get("fps")?;
+    let text = fps.get().trim();
+    // A JSON number's text is a Rust float's; out of range it is infinite or 0, refused
+    // below. A string (`"30"`, `"NaN"`), `true`, an array or an object is no number.
+    let value = text
+        .starts_with(|c: char| c == '-' || c.is_ascii_digit())
+        .then(|| text.parse::<f64>().ok())
+        .flatten();
+    match value {
+        Some(v) if crate::anim::fps_fits(v) => Some(v),
+        _ => ignored(
+            notes,
+            format!(
+                "its extras state the frame rate `{}` ({path}.fps), not one Kinema accepts (a number from {} to {} frames per second)",
+                shown_json(text),
+                crate::anim::MIN_FPS,
+                crate::anim::MAX_FPS
+            ),
+        ),
+    }
+}
+
+/// JSON text from a file as a note shows it: white space and control characters as one
+/// space, at most 40 characters.
+fn shown_json(text: &str) -> String {
+    let mut out = String::new();
+    for (k, c) in text.chars().enumerate() {
+        if k == 40 {
+            out.push_str("...");
+            break;
+        }
+        if c.is_whitespace() || c.is_control() {
+            if !out.ends_with(' ') {
+                out.push(' ');
+            }
+        } else if c != '`' {
+            out.push(c);
+        }
+    }
+    out
 }
 
 /// The world positions of joints given their locals `(offset, rotation)` relative to
@@ -289,6 +415,65 @@ mod tests {
         // Hand-placed keys with no grid wholly among them.
         assert_eq!(full_grid_rate(&[0.0, 0.37, 1.2]), None);
         assert_eq!(full_grid_rate(&[0.0, 0.013, 0.5]), None);
+    }
+
+    /// A stated rate is taken when the keys agree with it: a single key, every key but the
+    /// last on its grid from the first key, or its whole grid among the keys (keys off the
+    /// grid between its frames); else the inference.
+    #[test]
+    fn a_stated_rate_is_taken_when_the_keys_agree() {
+        let f32s = |t: &[f64]| t.iter().map(|x| f64::from(*x as f32)).collect::<Vec<_>>();
+        assert_eq!(take_rate(&[0.0], Some(30.0)), (30.0, true));
+        assert_eq!(take_rate(&[0.3], Some(50.0)), (50.0, true));
+        assert_eq!(take_rate(&[0.0], None), (24.0, false));
+        assert_eq!(
+            take_rate(&f32s(&[0.0, 1.0 / 12.0]), Some(12.0)),
+            (12.0, true)
+        );
+        assert_eq!(take_rate(&f32s(&[0.0, 1.0 / 12.0]), None), (24.0, false));
+        // The end is a frame whether on the grid or not.
+        assert_eq!(take_rate(&f32s(&[0.0, 0.02]), Some(30.0)), (30.0, true));
+        // Keys from 0.05 s on the grid of 0.05 s + k / 30.
+        let late: Vec<f64> = (0..5).map(|k| 0.05 + f64::from(k) / 30.0).collect();
+        assert_eq!(take_rate(&f32s(&late), Some(30.0)), (30.0, true));
+        // Kinema's export at 10 fps with keys between its frames.
+        let mut t: Vec<f64> = crate::export::frame_times(0.0, 1.37, 10.0);
+        t.extend([0.4567, 0.9133]);
+        t.sort_by(f64::total_cmp);
+        assert_eq!(take_rate(&f32s(&t), Some(10.0)), (10.0, true));
+        // Keys the rate's grid does not hold: the inference.
+        assert_eq!(take_rate(&f32s(&[0.0, 0.1, 0.2]), Some(7.0)), (30.0, false));
+        assert!(!keys_agree(&[0.0, 0.013, 0.5], 30.0));
+    }
+
+    #[test]
+    fn the_union_of_key_times_says_which_channel_and_key_hold_each() {
+        let ch = |times: Vec<f64>| ChannelKeys {
+            source: super::super::imported::ChannelSource {
+                channel: 0,
+                sampler: 0,
+                input: 0,
+            },
+            node: 0,
+            property: Property::Rotation,
+            interpolation: GltfInterpolation::Linear,
+            values: vec![0.0; times.len() * 4],
+            times,
+            width: 4,
+        };
+        let a = ch(vec![0.0, 0.5, 1.0]);
+        let b = ch(vec![0.25, 0.5 + 1e-8, 2.0]);
+        let u = union_times(&[&a, &b]);
+        assert_eq!(
+            u,
+            [
+                (0.0, (0, 0)),
+                (0.25, (1, 0)),
+                (0.5, (0, 1)),
+                (1.0, (0, 2)),
+                (2.0, (1, 2))
+            ]
+        );
     }
 
     #[test]

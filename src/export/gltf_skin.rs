@@ -9,14 +9,17 @@ use gltf_json::animation::{Interpolation as GltfInterpolation, Property};
 use super::ImportError;
 use super::channels::Interpolation;
 use super::gltf_bind::differs;
-use super::gltf_read::{ChannelKeys, Reader, Trs, sample};
+use super::gltf_read::{ChannelKeys, FileAnimation, Reader, Trs, sample};
 use super::gltf_read_motion::{
-    DENSE_TOLERANCE, JointKeys, Keyed, needs_dense, pieces, sampling_rate, scale_moves, union_times,
+    DENSE_TOLERANCE, JointKeys, Keyed, needs_dense, pieces, scale_moves, take_rate, union_times,
 };
-use super::imported::{ImportedAnimation, unique_name};
+use super::imported::{
+    AnimationSource, ImportedAnimation, NamedItem, Renamed, fit_name, point_name, rename_note,
+    unique_name,
+};
 use crate::model::SkeletonIndex;
 use crate::pose::Pose;
-use crate::skeleton::{DraftId, JointDef, JointKind, Skeleton, SkeletonBuilder};
+use crate::skeleton::{DraftId, JointDef, JointKind, Skeleton, SkeletonBuilder, SkeletonError};
 
 /// Rigid frame (position, rotation) of a world matrix, scale removed.
 fn frame_of(m: &DMat4) -> (DVec3, DQuat) {
@@ -170,24 +173,27 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
     /// Builds the skeleton (joint kinds from what moves, effectors), its animations as
     /// keyed poses, and the pose its nodes hold when that is not its rest (a file posed
     /// away from its bind pose); `None` for an empty joint set. What the script cannot carry
-    /// exactly goes to `lossy` (and to `notes`).
+    /// exactly goes to `lossy` (and to `notes`), the names changed to `renamed`.
     pub(super) fn build(
         self,
-        anims: &[(String, Vec<ChannelKeys>)],
-        skeleton_index: usize,
+        anims: &[FileAnimation],
+        index: SkeletonIndex,
         order: &[usize],
         notes: &mut Vec<String>,
         lossy: &mut Vec<String>,
+        renamed: &mut Vec<Renamed>,
     ) -> Result<Option<BuiltSkeleton>, ImportError> {
         if self.joints.is_empty() {
             return Ok(None);
         }
+        // This skeleton's sentences of `lossy` (it holds the earlier skeletons' too).
+        let lossy_start = lossy.len();
         let rest_worlds = self.worlds(self.rest, order);
         let rest_locals = self.locals(&rest_worlds);
         let relevant = self.relevant_nodes();
         let mut sampled: Vec<Sampled> = Vec::new();
-        for (name, channels) in anims {
-            if let Some(s) = self.sample(name, channels, &relevant, order)? {
+        for anim in anims {
+            if let Some(s) = self.sample(anim, &relevant, order, notes)? {
                 sampled.push(s);
             }
         }
@@ -196,28 +202,49 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         let (skeleton, names) = self.build_skeleton(
             &sampled,
             node_state.as_deref(),
-            &rest_worlds,
-            &rest_locals,
-            notes,
+            (&rest_worlds, &rest_locals),
+            index,
+            (notes, renamed),
         )?;
         let pose = match &node_state {
-            Some(f) => Some(keyed_pose(&skeleton, f, &rest_locals, &names)?),
+            Some(f) => Some(keyed_pose(&skeleton, f, &rest_locals, &names).map_err(|e| {
+                ImportError::gltf("nodes", format!("the pose the nodes hold: {e}"))
+            })?),
             None => None,
         };
         let built = Built {
             skeleton,
             names,
             rest_locals,
-            index: SkeletonIndex(skeleton_index),
+            index,
         };
         let mut animations = Vec::new();
         let mut used_anim = HashSet::new();
         for anim in sampled {
-            let name = unique_name(&anim.name, &mut used_anim, notes);
+            let (name, why) = fit_name(&anim.name, &mut used_anim);
+            if let Some(why) = why {
+                renamed.push(Renamed {
+                    skeleton: index,
+                    item: NamedItem::Animation,
+                    name: name.clone(),
+                    file: anim.name.clone(),
+                    why,
+                    note: Some(notes.len()),
+                });
+                notes.push(rename_note(
+                    "animation ",
+                    &name,
+                    &anim.name,
+                    why,
+                    "animation",
+                ));
+            }
             animations.push(built.animation(anim, name, lossy)?);
         }
-        lossy.dedup();
-        notes.extend(lossy.iter().cloned());
+        let mut mine = lossy.split_off(lossy_start);
+        mine.dedup();
+        notes.extend(mine.iter().cloned());
+        lossy.extend(mine);
         Ok(Some((built.skeleton, animations, pose)))
     }
 
@@ -240,9 +267,9 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         &self,
         sampled: &[Sampled],
         node_state: Option<&[(DVec3, DQuat)]>,
-        rest_worlds: &[DMat4],
-        rest_locals: &[(DVec3, DQuat)],
-        notes: &mut Vec<String>,
+        (rest_worlds, rest_locals): (&[DMat4], &[(DVec3, DQuat)]),
+        index: SkeletonIndex,
+        (notes, renamed): (&mut Vec<String>, &mut Vec<Renamed>),
     ) -> Result<(Skeleton, Vec<JointNames>), ImportError> {
         let frames = sampled
             .iter()
@@ -258,20 +285,34 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         let mut drafts: Vec<DraftId> = Vec::with_capacity(self.joints.len());
         let mut names: Vec<JointNames> = Vec::with_capacity(self.joints.len());
         for (k, &(offset, rest)) in rest_locals.iter().enumerate() {
+            // A skeleton error (an offset past f64, say) names the node it was read from.
+            let at = |e: SkeletonError| match self.joints[k] {
+                Some(node) => super::gltf_read::node_error(node, &e),
+                None => ImportError::Skeleton(e),
+            };
+            let synthetic = self.joints[k].is_none();
             let raw = match self.joints[k] {
                 Some(node) => self.node_name(node),
                 None => "root".into(),
             };
+            let mut namer = Namer {
+                used: &mut used,
+                notes: &mut *notes,
+                renamed: &mut *renamed,
+                skeleton: index,
+                // The synthetic root has no name in the file.
+                from_file: !synthetic,
+            };
             let (d, n) = match self.kparent[k] {
                 None => {
-                    let n = unique_name(&raw, &mut used, notes);
+                    let n = namer.name(&raw);
                     let def = JointDef::new(n.clone(), JointKind::Root, offset).with_rest(rest);
-                    (b.add_root_def(def)?, (Some(n.clone()), n))
+                    (b.add_root_def(def).map_err(at)?, (Some(n.clone()), n))
                 }
                 Some(p) => {
                     let motion = (moves_t[k], moves_r[k]);
                     let bone = (drafts[p], offset, rest);
-                    add_imported_joint(&mut b, bone, &raw, motion, &mut used, notes)?
+                    add_imported_joint(&mut b, bone, &raw, motion, &mut namer).map_err(at)?
                 }
             };
             drafts.push(d);
@@ -281,10 +322,11 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             .map(|k| self.joint_frame(k, rest_worlds))
             .collect();
         for &(node, j) in &self.effectors {
-            let n = unique_name(&self.node_name(node), &mut used, notes);
+            let n = point_name(&self.node_name(node), &mut used, notes, renamed, index);
             let (jp, jr) = rest_world_frames[j];
             let (ep, _) = frame_of(&rest_worlds[node]);
-            b.add_effector(drafts[j], n, jr.inverse() * (ep - jp))?;
+            b.add_effector(drafts[j], n, jr.inverse() * (ep - jp))
+                .map_err(|e| super::gltf_read::node_error(node, &e))?;
         }
         Ok((b.build()?, names))
     }
@@ -295,7 +337,7 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
     fn scale_notes(
         &self,
         relevant: &HashSet<usize>,
-        anims: &[(String, Vec<ChannelKeys>)],
+        anims: &[FileAnimation],
         lossy: &mut Vec<String>,
     ) {
         let mut nodes: Vec<usize> = relevant.iter().copied().collect();
@@ -308,8 +350,9 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
                     self.node_name(n), s.x, s.y, s.z
                 ));
             }
-            let animated = anims.iter().any(|(_, chs)| {
-                chs.iter()
+            let animated = anims.iter().any(|a| {
+                a.channels
+                    .iter()
                     .any(|c| c.node == n && c.property == Property::Scale && scale_moves(c))
             });
             if animated {
@@ -355,12 +398,13 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
     /// channels touches this skeleton.
     fn sample(
         &self,
-        name: &str,
-        channels: &[ChannelKeys],
+        anim: &FileAnimation,
         relevant: &HashSet<usize>,
         order: &[usize],
+        notes: &mut Vec<String>,
     ) -> Result<Option<Sampled>, ImportError> {
-        let mine: Vec<&ChannelKeys> = channels
+        let mine: Vec<&ChannelKeys> = anim
+            .channels
             .iter()
             .filter(|c| relevant.contains(&c.node))
             .filter(|c| c.property != Property::Scale || scale_moves(c))
@@ -368,7 +412,8 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         if mine.is_empty() {
             return Ok(None);
         }
-        let keys = union_times(&mine);
+        let union = union_times(&mine);
+        let keys: Vec<f64> = union.iter().map(|k| k.0).collect();
         let joint_keys = self.joint_keys(&mine);
         let dense: Vec<&ChannelKeys> = mine
             .iter()
@@ -377,7 +422,13 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             .collect();
         // One frame per distinct key time, each of every joint: bounded by the frame
         // budget before allocating (keys spread over many channels multiply).
-        crate::anim::check_joint_frames(keys.len() as f64, self.joints.len())?;
+        crate::anim::check_joint_frames(keys.len() as f64, self.joints.len()).map_err(|e| {
+            over_budget(
+                anim,
+                &e,
+                &format!("its channels have {} distinct key times", keys.len()),
+            )
+        })?;
         let mut locals = self.nodes.to_vec();
         let mut eval = |t: f64| {
             for c in &mine {
@@ -392,27 +443,24 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             }
             self.locals(&self.worlds(&locals, order))
         };
-        let mut times = Vec::with_capacity(keys.len());
-        let mut added = 0;
-        for (i, &t0) in keys.iter().enumerate() {
-            times.push(t0);
-            let Some(&t1) = keys.get(i + 1) else { break };
-            if dense.iter().any(|c| spans(c, t0, t1)) {
-                let n = pieces(t0, t1, &self.kparent, &joint_keys, &mut eval);
-                times.extend((1..n).map(|k| t0 + (t1 - t0) * k as f64 / n as f64));
-                added += n - 1;
-                crate::anim::check_joint_frames(times.len() as f64, self.joints.len())?;
-            }
-        }
+        let (times, from, added) =
+            self.with_dense_samples(anim, &union, &dense, &joint_keys, &mut eval)?;
         let frames = times.iter().map(|&t| eval(t)).collect();
         let dense_nodes: Vec<String> = {
             let mut v: Vec<String> = dense.iter().map(|c| self.node_name(c.node)).collect();
             v.dedup();
             v
         };
+        let fps = rate_of(anim, &keys, notes);
         Ok(Some(Sampled {
-            name: name.to_string(),
-            fps: sampling_rate(&keys),
+            name: anim.name.clone(),
+            source: AnimationSource {
+                index: anim.index,
+                name: anim.file_name.clone(),
+                channels: mine.iter().map(|c| c.source).collect(),
+                keys: from,
+            },
+            fps,
             times,
             frames,
             step: mine
@@ -421,6 +469,48 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             joint_keys,
             dense: (added > 0).then_some((dense_nodes, added)),
         }))
+    }
+
+    /// The key times `union` (with the channel and key each comes from) and, between two keys
+    /// where a channel of `dense` changes, the samples [`pieces`] asks for (from no key of
+    /// the file); and how many samples that added. Bounded by the frame budget as it grows.
+    fn with_dense_samples<F>(
+        &self,
+        anim: &FileAnimation,
+        union: &[(f64, (u32, u32))],
+        dense: &[&ChannelKeys],
+        joint_keys: &[JointKeys],
+        eval: &mut F,
+    ) -> Result<KeyedTimes, ImportError>
+    where
+        F: FnMut(f64) -> Vec<(DVec3, DQuat)>,
+    {
+        let mut times = Vec::with_capacity(union.len());
+        let mut from: Vec<Option<(u32, u32)>> = Vec::with_capacity(union.len());
+        let mut added = 0;
+        for (i, &(t0, key)) in union.iter().enumerate() {
+            times.push(t0);
+            from.push(Some(key));
+            let Some(&(t1, _)) = union.get(i + 1) else {
+                break;
+            };
+            if dense.iter().any(|c| spans(c, t0, t1)) {
+                let n = pieces(t0, t1, &self.kparent, joint_keys, eval);
+                times.extend((1..n).map(|k| t0 + (t1 - t0) * k as f64 / n as f64));
+                from.resize(times.len(), None);
+                added += n - 1;
+                crate::anim::check_joint_frames(times.len() as f64, self.joints.len()).map_err(
+                    |e| {
+                        let what = format!(
+                            "its keys and the samples between them up to {t1} s number {}",
+                            times.len()
+                        );
+                        over_budget(anim, &e, &what)
+                    },
+                )?;
+            }
+        }
+        Ok((times, from, added))
     }
 
     /// How each Kinema joint's offset and rotation are keyed by `mine`: its node's own
@@ -468,6 +558,32 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
     }
 }
 
+/// A take's times, where the file holds each (channel and key; `None` for a sample
+/// added between keys), and how many samples were added.
+type KeyedTimes = (Vec<f64>, Vec<Option<(u32, u32)>>, usize);
+
+/// The error of animation `anim` when sampling it (`what`) would exceed the frame budget,
+/// at `animations[N]`.
+fn over_budget(anim: &FileAnimation, e: &crate::anim::FrameBudgetError, what: &str) -> ImportError {
+    ImportError::gltf(
+        format!("animations[{}]", anim.index),
+        format!("{}: {what}: {e}", anim.label()),
+    )
+}
+
+/// The rate of animation `anim` sampled at key times `keys` ([`take_rate`]), and the note
+/// when its extras state a rate the keys do not agree with.
+fn rate_of(anim: &FileAnimation, keys: &[f64], notes: &mut Vec<String>) -> f64 {
+    let (fps, stated) = take_rate(keys, anim.fps);
+    if let (Some(said), false) = (anim.fps, stated) {
+        notes.push(format!(
+            "{}: its extras state {said} frames per second, but its keys are not on that rate's frame grid: its rate is read from its key times ({fps})",
+            anim.label()
+        ));
+    }
+    fps
+}
+
 /// Whether channel `c` has keys on both sides of some time inside `(t0, t1)`, so that it
 /// changes there.
 fn spans(c: &ChannelKeys, t0: f64, t1: f64) -> bool {
@@ -497,7 +613,23 @@ impl Built {
         let frames = anim
             .frames
             .iter()
-            .map(|f| keyed_pose(&self.skeleton, f, &self.rest_locals, &self.names))
+            .enumerate()
+            .map(|(k, f)| {
+                keyed_pose(&self.skeleton, f, &self.rest_locals, &self.names).map_err(|e| {
+                    let at = anim
+                        .source
+                        .key_path(k)
+                        .unwrap_or_else(|| format!("animations[{}]", anim.source.index));
+                    ImportError::gltf(
+                        at,
+                        format!(
+                            "{}, the pose at {} s: {e}",
+                            anim.source.label(),
+                            anim.times.get(k).copied().unwrap_or(f64::NAN)
+                        ),
+                    )
+                })
+            })
             .collect::<Result<Vec<_>, _>>()?;
         let mut modes = vec![Interpolation::Linear; self.skeleton.len()];
         for ((slide, turn), keys) in self.names.iter().zip(&anim.joint_keys) {
@@ -543,6 +675,7 @@ impl Built {
                 Interpolation::Linear
             },
             joint_interpolation: modes,
+            source: Some(anim.source),
         })
     }
 }
@@ -554,6 +687,8 @@ pub(super) type BuiltSkeleton = (Skeleton, Vec<ImportedAnimation>, Option<Pose>)
 /// One glTF animation sampled for one skeleton.
 struct Sampled {
     name: String,
+    /// Where it and its keys are in the file.
+    source: AnimationSource,
     /// The sampling rate (frames per second) its keys suggest.
     fps: f64,
     /// Key times, seconds, strictly increasing.
@@ -710,24 +845,52 @@ fn moving_joints<'f>(
     (moves_t, moves_r)
 }
 
+/// Names the points of one skeleton: valid and unique, each change said in `notes` and,
+/// for a name from the file, recorded in `renamed`.
+struct Namer<'n> {
+    used: &'n mut HashSet<String>,
+    notes: &'n mut Vec<String>,
+    renamed: &'n mut Vec<Renamed>,
+    skeleton: SkeletonIndex,
+    /// Whether the names given are the file's (not the synthetic root's `root`).
+    from_file: bool,
+}
+
+impl Namer<'_> {
+    /// The Kinema name of a point the file calls `raw`.
+    fn name(&mut self, raw: &str) -> String {
+        if self.from_file {
+            point_name(raw, self.used, self.notes, self.renamed, self.skeleton)
+        } else {
+            unique_name(raw, self.used, self.notes)
+        }
+    }
+
+    /// The name of the translational joint carrying joint `turn` (a Kinema name): a joint
+    /// the file does not have, said by the note of the pair, so no rename of a file name.
+    fn slide(&mut self, turn: &str) -> String {
+        fit_name(&format!("{turn}_slide"), self.used).0
+    }
+}
+
 /// Adds the joint(s) of one non-root imported node under `parent`, by what moves in its
 /// animations `(offset, rotation)`: both, a translational joint carrying a free one; the
 /// offset only, a translational joint; else a free joint. `bone` is `(parent, rest offset
-/// (m, parent frame), rest rotation)`.
+/// (m, parent frame), rest rotation)`. The rotating joint is named first, and its slide
+/// after it (`NAME_slide`), so that a name the file gives is said renamed only where it is.
 fn add_imported_joint(
     b: &mut SkeletonBuilder,
     bone: (DraftId, DVec3, DQuat),
     raw: &str,
     (moves_t, moves_r): (bool, bool),
-    used: &mut HashSet<String>,
-    notes: &mut Vec<String>,
-) -> Result<(DraftId, JointNames), ImportError> {
+    namer: &mut Namer<'_>,
+) -> Result<(DraftId, JointNames), SkeletonError> {
     let (parent, offset, rest) = bone;
     let slide_axes = || JointKind::translational(&[DVec3::X, DVec3::Y, DVec3::Z]);
     if moves_t && moves_r {
-        let slide = unique_name(&format!("{raw}_slide"), used, notes);
-        let turn = unique_name(raw, used, notes);
-        notes.push(format!(
+        let turn = namer.name(raw);
+        let slide = namer.slide(&turn);
+        namer.notes.push(format!(
             "`{turn}` moves and turns: imported as translational `{slide}` carrying free `{turn}`"
         ));
         let s = b.add_joint(parent, JointDef::new(slide.clone(), slide_axes(), offset))?;
@@ -737,8 +900,8 @@ fn add_imported_joint(
         )?;
         Ok((d, (Some(slide), turn)))
     } else if moves_t {
-        let n = unique_name(raw, used, notes);
-        notes.push(format!(
+        let n = namer.name(raw);
+        namer.notes.push(format!(
             "`{n}` moves without turning: imported as a translational joint"
         ));
         let d = b.add_joint(
@@ -747,7 +910,7 @@ fn add_imported_joint(
         )?;
         Ok((d, (Some(n.clone()), n)))
     } else {
-        let n = unique_name(raw, used, notes);
+        let n = namer.name(raw);
         let d = b.add_joint(
             parent,
             JointDef::new(n.clone(), JointKind::Free, offset).with_rest(rest),

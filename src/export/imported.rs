@@ -3,6 +3,7 @@
 //! [`Model`].
 
 use std::collections::HashSet;
+use std::ops::Range;
 
 use crate::fk::{WorldTransforms, forward};
 use crate::model::{BakedAnimation, Model, NamedPose, SkeletonIndex};
@@ -20,8 +21,10 @@ pub struct ImportedAnimation {
     /// The skeleton it animates, an index into [`Imported::skeletons`].
     pub skeleton: SkeletonIndex,
     /// A sampling rate in frames per second, never a grid the keys are moved onto: the
-    /// file's frame rate (BVH `Frame Time`), or for glTF the smallest common rate whose
-    /// frame grid holds every key time (30 when none does).
+    /// file's frame rate (BVH `Frame Time`), or for glTF the rate the animation's extras
+    /// state (as Kinema writes them) when its keys agree with it, else the rate inferred
+    /// from the key times (the smallest common rate whose frame grid holds every key time,
+    /// ..., 30 when none does; see `gltf_read_motion.rs`).
     pub fps: f64,
     /// Key times in seconds, strictly increasing, exactly the file's (glTF: the union of
     /// its channels' key times, plus the dense samples of channels the language cannot
@@ -38,6 +41,79 @@ pub struct ImportedAnimation {
     /// [`Interpolation::Linear`] (CUBICSPLINE ones are sampled densely and
     /// [`Interpolation::Linear`]). Empty: every joint as [`Self::interpolation`].
     pub joint_interpolation: Vec<Interpolation>,
+    /// Where the animation and each of its keys are in the file it was read from, so that
+    /// what is wrong with a take can be pointed at there (glTF; `None` for BVH, whose
+    /// frames are its lines, and for takes made by Kinema).
+    pub source: Option<AnimationSource>,
+}
+
+/// Where an imported glTF animation and its keys are in the file.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct AnimationSource {
+    /// Its index in the file's `animations`.
+    pub index: usize,
+    /// Its name in the file, if it has one (the take's name is that name made valid and
+    /// unique).
+    pub name: Option<String>,
+    /// The channels its keys come from.
+    pub channels: Vec<ChannelSource>,
+    /// Per key of the take (as [`ImportedAnimation::times`]), the channel (an index into
+    /// [`Self::channels`]) and the key of its sampler's input that holds that time; `None`
+    /// for a sample the importer added between the file's keys.
+    pub keys: Vec<Option<(u32, u32)>>,
+}
+
+/// One glTF animation channel an imported take read its keys from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ChannelSource {
+    /// Its index in the animation's `channels`.
+    pub channel: usize,
+    /// Its sampler: an index into the animation's `samplers`.
+    pub sampler: usize,
+    /// The accessor of the sampler's input (the key times).
+    pub input: usize,
+}
+
+impl AnimationSource {
+    /// `animations[2]` (and ` `walk`` when it has a name), as messages name the take.
+    #[must_use]
+    pub fn label(&self) -> String {
+        match &self.name {
+            Some(n) => format!("animations[{}] `{}`", self.index, shown_name(n)),
+            None => format!("animations[{}]", self.index),
+        }
+    }
+
+    /// Where key `k` of the take is in the file: `animations[2].samplers[0].input (accessor
+    /// 7), key 12 (channels[3])`; for a sample the importer added, the file's next key
+    /// after it (the end of the stretch it was sampled in).
+    #[must_use]
+    pub fn key_path(&self, k: usize) -> Option<String> {
+        let (c, key) = self.keys.get(k..)?.iter().find_map(|x| *x)?;
+        let ch = self.channels.get(c as usize)?;
+        Some(format!(
+            "animations[{}].samplers[{}].input (accessor {}), key {key} (channels[{}])",
+            self.index, ch.sampler, ch.input, ch.channel
+        ))
+    }
+}
+
+/// A name read from a file as a message shows it: at most 64 characters, control
+/// characters as `\u{..}`.
+fn shown_name(name: &str) -> String {
+    let mut out = String::new();
+    for (k, c) in name.chars().enumerate() {
+        if k == 64 {
+            out.push_str("...");
+            break;
+        }
+        if c.is_control() {
+            out.push_str(&format!("\\u{{{:X}}}", u32::from(c)));
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }
 
 impl ImportedAnimation {
@@ -193,6 +269,95 @@ pub struct Imported {
     /// sampled densely because the language cannot interpolate them as the file does, node
     /// scale dropped): also in [`Self::notes`]; `kinema import` prints these on stderr.
     pub lossy: Vec<String>,
+    /// Which skeleton notes are about, as runs of [`Self::notes`] (index ranges, in order,
+    /// apart): the joint a note in a run names is one of that skeleton's, even when another
+    /// skeleton has a joint of the same name. Notes in no run are about the file.
+    pub note_skeletons: Vec<(Range<usize>, SkeletonIndex)>,
+    /// The names the importer changed (to fit Kinema's name rules, or because an earlier
+    /// joint or animation has them), with their names in the file; each also said in
+    /// [`Self::notes`] where it has a note.
+    pub renamed: Vec<Renamed>,
+}
+
+/// A name the importer changed.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Renamed {
+    /// The skeleton it is, or is part of, or animates.
+    pub skeleton: SkeletonIndex,
+    /// What it names.
+    pub item: NamedItem,
+    /// Its name now (Kinema's).
+    pub name: String,
+    /// Its name in the file.
+    pub file: String,
+    /// Why it changed.
+    pub why: RenameReason,
+    /// The index in [`Imported::notes`] of the sentence that says so, if there is one.
+    pub note: Option<usize>,
+}
+
+/// What a [`Renamed`] name names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum NamedItem {
+    /// The skeleton itself.
+    Skeleton,
+    /// One of its joints or effectors.
+    Point,
+    /// One of its animations.
+    Animation,
+}
+
+/// Why the importer changed a name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RenameReason {
+    /// The file's name breaks Kinema's name rules (white space, control characters,
+    /// `[ ] . : /`, more than 63 bytes, empty).
+    Rules,
+    /// An earlier item of its kind has that name.
+    Taken,
+}
+
+impl RenameReason {
+    /// The reason as the notes give it, for an item of `kind` (`joint`, `animation`).
+    #[must_use]
+    pub fn says(self, kind: &str) -> String {
+        match self {
+            Self::Rules => "Kinema's name rules".to_owned(),
+            Self::Taken => format!("an earlier {kind} has that name"),
+        }
+    }
+}
+
+impl Imported {
+    /// The skeleton note `index` is about (see [`Self::note_skeletons`], whose runs are in
+    /// order and apart: found by bisection, so placing every note of an import of 50,000
+    /// skeletons stays linear).
+    #[must_use]
+    pub fn note_skeleton(&self, index: usize) -> Option<SkeletonIndex> {
+        let k = self
+            .note_skeletons
+            .partition_point(|(run, _)| run.end <= index);
+        self.note_skeletons
+            .get(k)
+            .filter(|(run, _)| run.contains(&index))
+            .map(|(_, s)| *s)
+    }
+}
+
+/// Marks the notes `run` as about `skeleton` in `runs` (see [`Imported::note_skeletons`]),
+/// joined to the last run when they follow it.
+pub(super) fn mark_notes(
+    runs: &mut Vec<(Range<usize>, SkeletonIndex)>,
+    run: Range<usize>,
+    skeleton: SkeletonIndex,
+) {
+    if run.is_empty() {
+        return;
+    }
+    match runs.last_mut() {
+        Some((last, s)) if *s == skeleton && last.end == run.start => last.end = run.end,
+        _ => runs.push((run, skeleton)),
+    }
 }
 
 impl Imported {
@@ -293,6 +458,56 @@ pub(super) fn unique_name(
     used: &mut HashSet<String>,
     notes: &mut Vec<String>,
 ) -> String {
+    let (name, why) = fit_name(raw, used);
+    if let Some(why) = why {
+        notes.push(rename_note("", &name, raw, why, "joint"));
+    }
+    name
+}
+
+/// [`unique_name`] for a point (joint or effector) of skeleton `skeleton`, the change also
+/// recorded in `renamed`.
+pub(super) fn point_name(
+    raw: &str,
+    used: &mut HashSet<String>,
+    notes: &mut Vec<String>,
+    renamed: &mut Vec<Renamed>,
+    skeleton: SkeletonIndex,
+) -> String {
+    let (name, why) = fit_name(raw, used);
+    if let Some(why) = why {
+        renamed.push(Renamed {
+            skeleton,
+            item: NamedItem::Point,
+            name: name.clone(),
+            file: raw.to_owned(),
+            why,
+            note: Some(notes.len()),
+        });
+        notes.push(rename_note("", &name, raw, why, "joint"));
+    }
+    name
+}
+
+/// The sentence of a rename: `` `arm_2` is `arm` in the file (an earlier joint has that
+/// name) ``, after `prefix` (`animation `). The name the script has comes first: an
+/// importer note goes on the joint of the first name it quotes.
+pub(super) fn rename_note(
+    prefix: &str,
+    name: &str,
+    raw: &str,
+    why: RenameReason,
+    kind: &str,
+) -> String {
+    format!(
+        "{prefix}`{name}` is `{raw}` in the file ({})",
+        why.says(kind)
+    )
+}
+
+/// `raw` made a valid Kinema name not in `used` (see [`unique_name`]), recorded in `used`,
+/// and why it had to change, if it did.
+pub(super) fn fit_name(raw: &str, used: &mut HashSet<String>) -> (String, Option<RenameReason>) {
     let mut base: String = raw
         .chars()
         .map(|c| {
@@ -321,18 +536,15 @@ pub(super) fn unique_name(
         name = format!("{}{suffix}", cut(&base, 63 - suffix.len()));
         k += 1;
     }
-    // The script's name first: an importer note goes on the joint of the first name it
-    // quotes, and a duplicate's file name is the earlier joint's.
-    if name != raw {
-        let why = if used.contains(&base) {
-            "an earlier joint has that name"
+    let why = (name != raw).then(|| {
+        if used.contains(&base) {
+            RenameReason::Taken
         } else {
-            "Kinema's name rules"
-        };
-        notes.push(format!("`{name}` is `{raw}` in the file ({why})"));
-    }
+            RenameReason::Rules
+        }
+    });
     used.insert(name.clone());
-    name
+    (name, why)
 }
 
 #[cfg(test)]

@@ -61,7 +61,10 @@ pub use gltf_doc::{GltfDocument, build_gltf};
 pub use gltf_publish::{bin_path, buffer_files, write_gltf_pair};
 pub use gltf_read::{read_gltf, read_gltf_slice};
 pub(crate) use imported::point_positions;
-pub use imported::{Imported, ImportedAnimation, reduce_keys};
+pub use imported::{
+    AnimationSource, ChannelSource, Imported, ImportedAnimation, NamedItem, RenameReason, Renamed,
+    reduce_keys,
+};
 pub use mesh::{BodyMesh, Side, body_mesh};
 pub use sampling::{frame_times, interpolate_pose, local_trs, resample, resample_until, sample_at};
 pub use skinning::{Influences, bone_influences};

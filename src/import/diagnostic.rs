@@ -56,10 +56,16 @@ pub fn diagnostic_text(name: &str, e: &ImportError, line_text: Option<&str>) -> 
 
 /// The diagnostic of an import whose file was read but holds nothing a script can carry
 /// (no skeleton, a take too long for the frame budget, ...): the same `kinema::import` code
-/// as [`diagnostic_text`], without a position, since the fault is the file's whole content.
+/// as [`diagnostic_text`], with the position in the file when the error has one (the glTF
+/// key that takes a take past the frame budget), else without, since the fault is the
+/// file's whole content.
 #[must_use]
 pub fn emit_diagnostic(name: &str, e: &super::ImportEmitError) -> String {
-    format!("error[kinema::import]: cannot import `{name}`: {e}\n")
+    let mut out = format!("error[kinema::import]: cannot import `{name}`: {e}\n");
+    if let Some(at) = e.position() {
+        let _ = writeln!(out, "  --> {name}: at {at}");
+    }
+    out
 }
 
 /// Line `line` (1-based) of a text file, tabs as spaces, at most [`MAX_LINE_SHOWN`]

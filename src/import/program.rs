@@ -4,12 +4,14 @@
 //! only the joints that leave their rest, and the importer's notes as comments (above the
 //! joint a note names, else at the top).
 
-use crate::export::{Imported, ImportedAnimation, Interpolation, point_positions};
+use std::collections::HashMap;
+
+use crate::export::{Imported, ImportedAnimation, Interpolation, NamedItem, point_positions};
 use crate::fk::WorldTransforms;
 use crate::lang::ast::InterpMode;
 use crate::lang::check::program::Program;
 use crate::lang::emit::{
-    EmitOptions, JointNote, keyed_animation, moving_joints, pose_def, skeleton_def,
+    EmitOptions, FileName, JointNote, keyed_animation, moving_joints, pose_def, skeleton_def,
 };
 use crate::model::NamedPose;
 use crate::pose::Pose;
@@ -66,13 +68,30 @@ pub enum ImportEmitError {
     },
     /// An animation lasts so long that sampling it at its rate would exceed the frame
     /// budget, so its script would not check (`kinema::frame_budget`) nor run.
-    #[error("animation `{name}`: {budget}")]
+    #[error("animation `{name}`{}: {budget}", .key.as_deref().unwrap_or(""))]
     FrameBudget {
         /// The animation.
         name: String,
+        /// Where it is in the file and the key that takes it past the budget
+        /// (` (animations[0] `a` in the file), key 1 at 3e38 s`), or empty.
+        key: Option<String>,
+        /// That key's position in the file (`animations[0].samplers[0].input (accessor 0),
+        /// key 1 (channels[0])`), when the file says where its keys are.
+        at: Option<String>,
         /// What it asks of the budget, and the hint.
         budget: crate::anim::FrameBudgetError,
     },
+}
+
+impl ImportEmitError {
+    /// Where in the file the problem is, when the file says (a glTF key's JSON path).
+    #[must_use]
+    pub fn position(&self) -> Option<&str> {
+        match self {
+            Self::FrameBudget { at, .. } => at.as_deref(),
+            _ => None,
+        }
+    }
 }
 
 /// Backticked names in an importer note (`` `Leg_L` is `Leg.L` in the file ``).
@@ -94,20 +113,10 @@ pub fn imported_program(
         return Err(ImportEmitError::NoSkeleton);
     }
     let mut options = options(imported, source);
+    let renamed = file_names(imported);
     let mut summary = ImportSummary::default();
     let mut program = Program::default();
-    for s in &imported.skeletons {
-        far_from_origin(
-            s,
-            [&Pose::rest(s)],
-            &format!("the rest of skeleton `{}`", s.name()),
-            false,
-        )?;
-        program.skeletons.push(skeleton_def(s));
-        summary.skeletons += 1;
-        summary.joints += s.len();
-        summary.effectors += s.effectors().len();
-    }
+    skeleton_defs(imported, &renamed, &mut program, &mut summary)?;
     for p in &imported.poses {
         let Some(s) = imported.skeletons.get(p.skeleton.0) else {
             return Err(ImportEmitError::MissingSkeleton {
@@ -115,7 +124,7 @@ pub fn imported_program(
             });
         };
         check_pose(p)?;
-        far_from_origin(s, [&p.pose], &format!("pose `{}`", p.name), false)?;
+        far_from_origin(s, [&p.pose], &format!("pose `{}`", p.name), None)?;
         program
             .poses
             .push(pose_def(&p.name, p.skeleton.0, s, &p.pose));
@@ -135,7 +144,7 @@ pub fn imported_program(
             continue;
         }
         check_take(a, s)?;
-        far_from_origin(s, &a.frames, &format!("animation `{}`", a.name), true)?;
+        far_from_origin(s, &a.frames, &take_label(a), Some(a))?;
         let kept = kept_frames(s, a, reduce);
         let keys: Vec<(f64, &Pose)> = kept
             .iter()
@@ -143,7 +152,11 @@ pub fn imported_program(
             .collect();
         let joints = moving_joints(s, keys.iter().map(|(_, p)| *p));
         let mode = interp_mode(a.interpolation);
-        let mut def = keyed_animation(&a.name, a.skeleton.0, s, Some(a.fps), &keys, mode, &joints);
+        let name = renamed
+            .get(&(a.skeleton.0, NamedItem::Animation, a.name.as_str()))
+            .copied()
+            .unwrap_or(&a.name);
+        let mut def = keyed_animation(name, a.skeleton.0, s, Some(a.fps), &keys, mode, &joints);
         // Joints keyed otherwise than the animation's default (glTF STEP and LINEAR channels
         // in one animation): `interpolate JOINT step|linear`.
         def.interp = joints
@@ -161,25 +174,83 @@ pub fn imported_program(
     Ok((program, options, summary))
 }
 
+/// The names in the file of the skeletons and animations the importer renamed, by
+/// skeleton, item and the importer's name (an index: a file of 50,000 renamed skeletons).
+type FileNames<'i> = HashMap<(usize, NamedItem, &'i str), &'i str>;
+
+fn file_names(imported: &Imported) -> FileNames<'_> {
+    imported
+        .renamed
+        .iter()
+        .filter(|r| r.item != NamedItem::Point)
+        .map(|r| ((r.skeleton.0, r.item, r.name.as_str()), r.file.as_str()))
+        .collect()
+}
+
+/// `animation `walk``, and where it is in the file when the file says: `animation `walk`
+/// (animations[2] `walk.001` in the file)`.
+fn take_label(a: &ImportedAnimation) -> String {
+    match &a.source {
+        Some(src) => format!("animation `{}` ({} in the file)", a.name, src.label()),
+        None => format!("animation `{}`", a.name),
+    }
+}
+
+/// The skeletons of `imported` into `program` (and counted in `summary`), each under the
+/// name the file gives it when the importer changed that: the emitter makes the file's
+/// name an identifier and says so, in one place.
+fn skeleton_defs(
+    imported: &Imported,
+    renamed: &FileNames<'_>,
+    program: &mut Program,
+    summary: &mut ImportSummary,
+) -> Result<(), ImportEmitError> {
+    for (si, s) in imported.skeletons.iter().enumerate() {
+        far_from_origin(
+            s,
+            [&Pose::rest(s)],
+            &format!("the rest of skeleton `{}`", s.name()),
+            None,
+        )?;
+        let mut def = skeleton_def(s);
+        if let Some(file) = renamed.get(&(si, NamedItem::Skeleton, s.name())) {
+            def.name = (*file).to_owned();
+        }
+        program.skeletons.push(def);
+        summary.skeletons += 1;
+        summary.joints += s.len();
+        summary.effectors += s.effectors().len();
+    }
+    Ok(())
+}
+
 /// Refuses poses of `s` that put a joint or effector past f64 from the origin: each offset
 /// and coordinate is finite, but their sum along a chain is not (BVH `OFFSET 0 1e308 0`
 /// twice), and `eval` refuses the script `check` passes. Said of the file, not written;
-/// `frames`: the poses are a take's frames, named by number.
+/// `take`: the poses are that take's frames, named by number (and where the file holds
+/// the frame's key, when it says).
 fn far_from_origin<'a>(
     s: &Skeleton,
     poses: impl IntoIterator<Item = &'a Pose>,
     what: &str,
-    frames: bool,
+    take: Option<&ImportedAnimation>,
 ) -> Result<(), ImportEmitError> {
     match crate::report::first_non_finite_pose(s, poses) {
         None => Ok(()),
         Some((k, point)) => Err(ImportEmitError::NonFinite {
             what: format!(
                 "{what}{}: the world position of {point} (its offsets and coordinates add up past {:.1e} m)",
-                if frames {
-                    format!(", frame {}", k + 1)
-                } else {
-                    String::new()
+                match take {
+                    Some(a) => format!(
+                        ", frame {}{}",
+                        k + 1,
+                        a.source
+                            .as_ref()
+                            .and_then(|src| src.key_path(k))
+                            .map(|p| format!(" (at {p})"))
+                            .unwrap_or_default()
+                    ),
+                    None => String::new(),
                 },
                 f64::MAX
             ),
@@ -212,16 +283,48 @@ fn check_take(a: &ImportedAnimation, s: &Skeleton) -> Result<(), ImportEmitError
             fps: a.fps,
         });
     }
-    if let (Some(&first), Some(&last)) = (a.times.first(), a.times.last())
-        && let Err(budget) =
-            crate::anim::check_joint_frames(crate::anim::grid_frames(first, last, a.fps), s.len())
+    let fits = |end: f64| {
+        let first = a.times.first().copied().unwrap_or(end);
+        crate::anim::check_joint_frames(crate::anim::grid_frames(first, end, a.fps), s.len())
+    };
+    if let Some(&last) = a.times.last()
+        && let Err(budget) = fits(last)
     {
+        // The first key whose frames from the first key on are past the budget: the one
+        // to look at in the file (a key time of 3e38 s in a mutated file, say).
+        let k = a.times.partition_point(|&t| fits(t).is_ok());
+        let t = a.times.get(k).copied().unwrap_or(last);
+        let first = a.times.first().copied().unwrap_or(t);
+        let key = a.source.as_ref().map(|src| {
+            format!(
+                " ({} in the file), key {k} at {} s{}",
+                src.label(),
+                seconds(t),
+                if first == 0.0 {
+                    String::new()
+                } else {
+                    format!(" ({} s after its first key)", seconds(t - first))
+                }
+            )
+        });
         return Err(ImportEmitError::FrameBudget {
             name: a.name.clone(),
+            key,
+            at: a.source.as_ref().and_then(|src| src.key_path(k)),
             budget,
         });
     }
     Ok(())
+}
+
+/// A time in seconds as a message shows it: `e` notation from 1e9 s on (`3.000e38`, not 39
+/// digits).
+fn seconds(t: f64) -> String {
+    if t.abs() >= 1e9 {
+        format!("{t:.3e}")
+    } else {
+        format!("{t}")
+    }
 }
 
 /// The language's interpolation mode of an imported one (STEP, or linear for the rest).
@@ -233,7 +336,11 @@ fn interp_mode(i: Interpolation) -> InterpMode {
     }
 }
 
-/// The header (with the notes that name no joint) and the notes above joints.
+/// The header (with the notes that name no joint), the notes above joints, and the file's
+/// names of the joints the importer renamed. A note about one skeleton
+/// ([`Imported::note_skeleton`]) goes on the joint of that skeleton it names, not on a
+/// joint of the same name in another; a rename is said at its joint by the emitter, with
+/// the identifier the script writes ([`FileName`]).
 fn options(imported: &Imported, source: &str) -> EmitOptions {
     let mut options = EmitOptions {
         header: vec![
@@ -242,12 +349,37 @@ fn options(imported: &Imported, source: &str) -> EmitOptions {
         ],
         ..EmitOptions::default()
     };
-    for note in &imported.notes {
+    let mut stated = vec![false; imported.notes.len()];
+    for r in &imported.renamed {
+        if let Some(slot) = r.note.and_then(|i| stated.get_mut(i)) {
+            *slot = true;
+        }
+        if r.item == NamedItem::Point {
+            options.file_names.push(FileName {
+                skeleton: r.skeleton.0,
+                joint: r.name.clone(),
+                file: r.file.clone(),
+                why: r.why.says("joint"),
+            });
+        }
+    }
+    for (i, note) in imported.notes.iter().enumerate() {
+        if stated[i] {
+            continue;
+        }
+        let own = imported.note_skeleton(i);
         let target = quoted_names(note).into_iter().find_map(|n| {
-            let si = imported
-                .skeletons
-                .iter()
-                .position(|s| s.find_point(n).is_ok())?;
+            let si = match own {
+                Some(s) => imported
+                    .skeletons
+                    .get(s.0)
+                    .is_some_and(|sk| sk.find_point(n).is_ok())
+                    .then_some(s.0)?,
+                None => imported
+                    .skeletons
+                    .iter()
+                    .position(|s| s.find_point(n).is_ok())?,
+            };
             Some((si, n))
         });
         match target {

@@ -99,11 +99,11 @@ fn imported(interpolation: Interpolation) -> Imported {
             frames,
             interpolation,
             joint_interpolation: Vec::new(),
+            source: None,
         }],
         skeletons: vec![s],
         notes: vec!["`1knee` was guessed\nover two lines".into()],
-        lossy: Vec::new(),
-        poses: Vec::new(),
+        ..Imported::default()
     }
 }
 
@@ -192,7 +192,7 @@ fn non_finite_numbers_and_empty_imports_are_errors() {
     // A key time far out (a mutated file): 3e8 s at 5 fps is over any frame budget.
     let mut long = imported(Interpolation::Linear);
     long.animations[0].times[5] = 3e8;
-    let Err(ImportEmitError::FrameBudget { name, budget }) = kin_source(&long, None) else {
+    let Err(ImportEmitError::FrameBudget { name, budget, .. }) = kin_source(&long, None) else {
         panic!("a take over the frame budget imported");
     };
     assert_eq!(name, "take 1");

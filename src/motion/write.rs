@@ -96,10 +96,9 @@ pub fn write_motion(
                     frames: baked.frames.clone(),
                     interpolation: crate::export::Interpolation::Linear,
                     joint_interpolation: Vec::new(),
+                    source: None,
                 }],
-                notes: Vec::new(),
-                lossy: Vec::new(),
-                poses: Vec::new(),
+                ..Imported::default()
             };
             let text = kin_text(&imported, source, output)?;
             crate::export::write_atomic(output, text.as_bytes()).map_err(|e| cannot(e.to_string()))

@@ -2,6 +2,7 @@
 //! single-joint skeleton, and world-position comparison.
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used)]
 
+pub mod gltf_json;
 pub mod validator;
 
 use std::f64::consts::{PI, TAU};

@@ -3,7 +3,7 @@
 //! interpolation), then the IK goals, pins and balances over their time ranges.
 
 use super::goal::goal;
-use super::layout::Layout;
+use super::layout::{Layout, quoted_name};
 use super::number::Numbers;
 use super::skeleton::ident;
 use super::values::body;
@@ -34,7 +34,10 @@ pub(super) fn animation(
     layout: &mut Layout,
 ) -> Animation {
     if names.ident != a.name {
-        layout.comment(&format!("Animation `{}` in the file.", a.name));
+        layout.comment(&format!(
+            "Animation `{}` in the file.",
+            quoted_name(&a.name)
+        ));
     }
     let start = layout.mark();
     let mut stmts = Vec::new();

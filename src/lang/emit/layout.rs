@@ -69,6 +69,26 @@ pub fn one_line(text: &str) -> String {
     out
 }
 
+/// A name read from a file as a comment quotes it (`Named `NAME` in the file.`), written so
+/// that the comment gives the name back exactly: `\\` for a backslash, `\u{..}` for a
+/// control character and for the invisible characters [`one_line`] escapes. (A comment
+/// showing a tab as a space, or a name holding the text `\u{202E}` as the escape, named
+/// two names alike.)
+#[must_use]
+pub fn quoted_name(name: &str) -> String {
+    let mut out = String::with_capacity(name.len());
+    for c in name.chars() {
+        if c == '\\' {
+            out.push_str("\\\\");
+        } else if c.is_control() || invisible(c) {
+            out.push_str(&format!("\\u{{{:X}}}", u32::from(c)));
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
 /// Unicode's format characters that change how text around them is shown: U+061C, U+200B
 /// to U+200F, U+202A to U+202E, U+2060 to U+2069, U+FEFF.
 fn invisible(c: char) -> bool {
@@ -81,6 +101,45 @@ fn invisible(c: char) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A quoted name reads back as the name: `\\` and `\u{..}` undone give it exactly.
+    #[test]
+    fn quoted_names_give_the_name_back() {
+        let unquote = |q: &str| {
+            let mut out = String::new();
+            let mut rest = q;
+            while let Some(i) = rest.find('\\') {
+                out.push_str(&rest[..i]);
+                rest = &rest[i + 1..];
+                if let Some(r) = rest.strip_prefix('\\') {
+                    out.push('\\');
+                    rest = r;
+                } else {
+                    let end = rest.find('}').unwrap();
+                    let hex = &rest["u{".len()..end];
+                    out.push(char::from_u32(u32::from_str_radix(hex, 16).unwrap()).unwrap());
+                    rest = &rest[end + 1..];
+                }
+            }
+            out.push_str(rest);
+            out
+        };
+        for name in [
+            "le\u{202E}ft",
+            "a\tb",
+            "x\\u{202E}y",
+            "Épaule",
+            "a\nb\\",
+            "`q`",
+        ] {
+            let q = quoted_name(name);
+            assert!(!q.chars().any(|c| c.is_control() || invisible(c)), "{q}");
+            assert_eq!(one_line(&q), q);
+            assert_eq!(unquote(&q), name, "{q}");
+        }
+        assert_eq!(quoted_name("le\u{202E}ft"), "le\\u{202E}ft");
+        assert_eq!(quoted_name("a\tb"), "a\\u{9}b");
+    }
 
     #[test]
     fn comments_show_what_would_reorder_or_hide_text_as_escapes() {

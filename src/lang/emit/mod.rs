@@ -55,6 +55,11 @@ pub struct EmitOptions {
     pub header: Vec<String>,
     /// Comment lines above joints (importer notes).
     pub notes: Vec<JointNote>,
+    /// The names joints and effectors have in the file a script is imported from, where
+    /// the importer changed them: the comment at the joint says the file's name with the
+    /// identifier the script writes (the program's name may be the importer's, not yet an
+    /// identifier).
+    pub file_names: Vec<FileName>,
     /// Whether to write the skeleton items (false for a fragment that adds poses or
     /// animations to a script that already declares the skeletons).
     pub skeletons: bool,
@@ -65,6 +70,7 @@ impl Default for EmitOptions {
         Self {
             header: Vec::new(),
             notes: Vec::new(),
+            file_names: Vec::new(),
             skeletons: true,
         }
     }
@@ -79,6 +85,20 @@ pub struct JointNote {
     pub joint: String,
     /// The text, one line (line breaks become spaces).
     pub text: String,
+}
+
+/// A joint's (or effector's) name in the file a script is imported from, and why the
+/// importer changed it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FileName {
+    /// Index of the skeleton in the program.
+    pub skeleton: usize,
+    /// The joint's (or effector's) name in the program.
+    pub joint: String,
+    /// Its name in the file.
+    pub file: String,
+    /// Why it changed, as the comment gives it (`an earlier joint has that name`).
+    pub why: String,
 }
 
 /// Why no script could be written.

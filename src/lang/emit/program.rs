@@ -6,12 +6,12 @@ use std::collections::HashMap;
 
 use super::anim::{AnimNames, animation};
 use super::goal::{goal, using};
-use super::layout::Layout;
+use super::layout::{Layout, quoted_name};
 use super::names::Idents;
 use super::number::Numbers;
 use super::skeleton::{SkeletonNames, ident, skeleton};
 use super::values::body;
-use super::{EmitOptions, JointNote};
+use super::{EmitOptions, FileName, JointNote};
 use crate::lang::ast::{File, Item, Pose, PoseBase, Solve, Span};
 use crate::lang::check::program::{PoseDef, Program, SkeletonDef};
 
@@ -81,6 +81,36 @@ fn notes_by_joint(program: &Program, notes: &[JointNote]) -> Vec<Vec<Vec<String>
     out
 }
 
+/// The file names of `names` by skeleton and joint index: `(file's name, why)` (see
+/// [`notes_by_joint`] for the name index).
+fn file_names_by_joint(
+    program: &Program,
+    names: &[FileName],
+) -> Vec<Vec<Option<(String, String)>>> {
+    let mut out: Vec<Vec<Option<(String, String)>>> = program
+        .skeletons
+        .iter()
+        .map(|s| vec![None; s.joints.len()])
+        .collect();
+    let mut index: Vec<Option<HashMap<&str, usize>>> = vec![None; program.skeletons.len()];
+    for n in names {
+        let Some(def) = program.skeletons.get(n.skeleton) else {
+            continue;
+        };
+        let by_name = index[n.skeleton].get_or_insert_with(|| {
+            let mut m = HashMap::with_capacity(def.joints.len());
+            for (j, joint) in def.joints.iter().enumerate() {
+                m.entry(joint.name.as_str()).or_insert(j);
+            }
+            m
+        });
+        if let Some(&j) = by_name.get(n.joint.as_str()) {
+            out[n.skeleton][j] = Some((n.file.clone(), n.why.clone()));
+        }
+    }
+    out
+}
+
 /// The tree of `program`, and the [`Layout`] that places its comments.
 pub(super) fn file(program: &Program, options: &EmitOptions, nums: &mut Numbers) -> (File, Layout) {
     let mut layout = Layout::default();
@@ -89,6 +119,7 @@ pub(super) fn file(program: &Program, options: &EmitOptions, nums: &mut Numbers)
     }
     let names = Names::of(program);
     let notes = notes_by_joint(program, &options.notes);
+    let file_names = file_names_by_joint(program, &options.file_names);
     let mut items = Vec::new();
     for (si, def) in program.skeletons.iter().enumerate() {
         if !options.skeletons {
@@ -98,6 +129,7 @@ pub(super) fn file(program: &Program, options: &EmitOptions, nums: &mut Numbers)
             ident: &names.skeletons[si],
             joints: &names.joints[si],
             notes: &notes[si],
+            file_names: &file_names[si],
         };
         let s = skeleton(def, &sk, nums, &mut layout);
         items.push(Item::Skeleton(Box::new(s)));
@@ -142,7 +174,7 @@ fn pose(
 ) -> Item {
     let ident_text = &names.poses[pi];
     if *ident_text != p.name {
-        layout.comment(&format!("Pose `{}` in the file.", p.name));
+        layout.comment(&format!("Pose `{}` in the file.", quoted_name(&p.name)));
     }
     let start = layout.mark();
     nums.here = format!("pose {}", p.name);

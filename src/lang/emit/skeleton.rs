@@ -8,7 +8,7 @@
 
 use glam::{DQuat, DVec3};
 
-use super::layout::Layout;
+use super::layout::{Layout, quoted_name};
 use super::number::Numbers;
 use crate::lang::ast::{
     self, Axis, Expr, Ident, JointType, JointTypeKind, LimitItem, Limits, Range, Span,
@@ -23,6 +23,9 @@ pub(super) struct SkeletonNames<'a> {
     pub joints: &'a [String],
     /// Comment lines to write above a joint, by index (importer notes).
     pub notes: &'a [Vec<String>],
+    /// A joint's name in the file it was imported from and why the importer changed it, by
+    /// index, where it did.
+    pub file_names: &'a [Option<(String, String)>],
 }
 
 /// Depth-first order of the joints (children in index order), without recursion.
@@ -53,7 +56,10 @@ pub(super) fn skeleton(
     layout: &mut Layout,
 ) -> ast::Skeleton {
     if names.ident != def.name {
-        layout.comment(&format!("Skeleton `{}` in the file.", def.name));
+        layout.comment(&format!(
+            "Skeleton `{}` in the file.",
+            quoted_name(&def.name)
+        ));
     }
     let start = layout.mark();
     let order = depth_first(def);
@@ -73,14 +79,7 @@ pub(super) fn skeleton(
     }
     let mut starts = Vec::with_capacity(order.len());
     for &i in &order {
-        for note in names.notes.get(i).into_iter().flatten() {
-            layout.comment(note);
-        }
-        let ident = &names.joints[i];
-        let j = &def.joints[i];
-        if *ident != j.name {
-            layout.comment(&format!("Named `{}` in the file.", j.name));
-        }
+        joint_comments(def, names, i, layout);
         starts.push(layout.mark());
     }
     // Assemble from the leaves up: each node takes its finished children.
@@ -110,6 +109,31 @@ pub(super) fn skeleton(
         name: ident(names.ident),
         root,
         span: layout.since(start),
+    }
+}
+
+/// The comment lines above joint `i`: its notes, then the name the file gives it when
+/// the script's identifier differs.
+fn joint_comments(def: &SkeletonDef, names: &SkeletonNames<'_>, i: usize, layout: &mut Layout) {
+    for note in names.notes.get(i).into_iter().flatten() {
+        layout.comment(note);
+    }
+    let ident = &names.joints[i];
+    let j = &def.joints[i];
+    match names.file_names.get(i).and_then(Option::as_ref) {
+        // The one sentence of the change, with the identifier written here: the importer's
+        // own name may not be an identifier (`é.x` read as `é_x`, written `__x`), and a
+        // comment naming it would name a joint the script does not have.
+        Some((file, why)) if ident != file => {
+            layout.comment(&format!(
+                "`{ident}` is `{}` in the file ({why})",
+                quoted_name(file)
+            ));
+        }
+        _ if *ident != j.name => {
+            layout.comment(&format!("Named `{}` in the file.", quoted_name(&j.name)));
+        }
+        _ => {}
     }
 }
 
