@@ -10,8 +10,15 @@
 //!   ([`EulerOrder::from_bvh_channels`]), two a universal joint, one a hinge; other
 //!   rotation lists (a repeated axis) a free joint;
 //! - position channels make a translational joint along the listed axes, replacing (or
-//!   adding to) the OFFSET the same way; a joint with both position and rotation channels becomes a translational joint
-//!   `NAME_slide` carrying a rotating joint `NAME`;
+//!   adding to) the OFFSET the same way;
+//! - a joint with both position and rotation channels (6 channels: what Blender writes for
+//!   every unconnected bone and Kinema for a translational joint) is one joint when one kind
+//!   holds one value in every frame (each channel within 1e-9 of its first frame's value,
+//!   relative to its size, absolute below 1: the same number printed again): positions
+//!   held, a rotating joint at that position (also when the rotations are held too: they
+//!   are its pose); only rotations held, a translational joint whose rest orientation is
+//!   that rotation (none when it is the identity). When both change (or the file has no
+//!   frame), it becomes a translational joint `NAME_slide` carrying a rotating joint `NAME`;
 //! - each `End Site` becomes an effector `PARENT_end` (`PARENT_end2`, ... when there are
 //!   several).
 //!
@@ -25,7 +32,7 @@ use std::path::Path;
 
 use glam::{DQuat, DVec3};
 
-use super::bvh_read_motion::read_motion;
+use super::bvh_read_motion::read_values;
 use super::bvh_read_syntax::{Channel, Cursor, RawJoint, parse_hierarchy};
 use super::imported::{Imported, Renamed, fit_name, mark_notes, point_name, unique_name};
 use super::{ImportError, bvh_write::y_up_to_z_up};
@@ -173,9 +180,20 @@ fn read_named(text: &str, options: &BvhReadOptions, name: &str) -> Result<Import
     }
     let mut c = Cursor::new(text.strip_prefix('\u{feff}').unwrap_or(text));
     let raw = parse_hierarchy(&mut c)?;
+    // The frames are read before the joints are built (a joint whose position or rotation
+    // channels hold one value becomes one joint), but the hierarchy's errors still come
+    // first: with a MOTION error, the joints are built as if nothing were held.
+    let motion = read_values(&mut c, &raw);
+    let held = match &motion {
+        Ok(m) => m.held(),
+        Err(_) => vec![None; raw.iter().map(|j| j.channels.len()).sum()],
+    };
     let mut build = Build::new(options);
+    let mut next = 0;
     for j in &raw {
-        build.add(j, name)?;
+        let n = j.channels.len();
+        build.add(j, name, &held[next..next + n])?;
+        next += n;
     }
     build.add_end_sites(&raw)?;
     let Build {
@@ -190,7 +208,9 @@ fn read_named(text: &str, options: &BvhReadOptions, name: &str) -> Result<Import
         .into_iter()
         .map(SkeletonBuilder::build)
         .collect::<Result<_, _>>()?;
-    let animations = read_motion(&mut c, &raw, &slots, &skeletons, options, &mut notes)?;
+    let motion = motion?;
+    let animations = motion.animations(&raw, &slots, &skeletons, options)?;
+    notes.extend(motion.notes);
     Ok(Imported {
         skeletons,
         animations,
@@ -216,6 +236,7 @@ struct Build {
     renamed: Vec<Renamed>,
     to_y_up: DQuat,
     scale: f64,
+    positions: BvhPositions,
 }
 
 impl Build {
@@ -234,12 +255,14 @@ impl Build {
                 DQuat::IDENTITY
             },
             scale: options.scale,
+            positions: options.positions,
         }
     }
 
     /// Adds raw joint `j` (its parent already added): a new skeleton for a ROOT, else the
-    /// translational and rotating joints its channels ask for.
-    fn add(&mut self, j: &RawJoint, name: &str) -> Result<(), ImportError> {
+    /// translational and rotating joints its channels ask for (`held`: the value each of its
+    /// channels holds in every frame, if it does).
+    fn add(&mut self, j: &RawJoint, name: &str, held: &[Option<f64>]) -> Result<(), ImportError> {
         let start = self.notes.len();
         let Some(p) = j.parent else {
             self.add_root(j, name)?;
@@ -247,16 +270,24 @@ impl Build {
             mark_notes(&mut self.note_skeletons, start..self.notes.len(), s);
             return Ok(());
         };
-        self.add_joint(j, p)?;
+        self.add_joint(j, p, held)?;
         let s = SkeletonIndex(self.slots[p].skeleton);
         mark_notes(&mut self.note_skeletons, start..self.notes.len(), s);
         Ok(())
     }
 
     /// Adds raw joint `j` under the raw joint `p`: the translational and rotating joints its
-    /// channels ask for. The rotating joint is named first and its slide after it
-    /// (`NAME_slide`), so that the file's name is said renamed only where it is.
-    fn add_joint(&mut self, j: &RawJoint, p: usize) -> Result<(), ImportError> {
+    /// channels ask for (`held`: the value each channel holds in every frame, if it does).
+    /// A joint with both position and rotation channels is one joint when one kind holds
+    /// one value ([`Fold`]), else a slide carrying the rotating joint: the rotating joint is
+    /// named first and its slide after it (`NAME_slide`), so that the file's name is said
+    /// renamed only where it is.
+    fn add_joint(
+        &mut self,
+        j: &RawJoint,
+        p: usize,
+        held: &[Option<f64>],
+    ) -> Result<(), ImportError> {
         let positions: Vec<usize> = j.channels.iter().filter_map(Channel::position).collect();
         let rotations: Vec<usize> = j.channels.iter().filter_map(Channel::rotation).collect();
         let skeleton = self.slots[p].skeleton;
@@ -279,32 +310,98 @@ impl Build {
                 index,
             )
         };
-        let rotates = !rotations.is_empty() || positions.is_empty();
-        let turn_name = rotates.then(|| name(self));
-        if !positions.is_empty() {
-            let n = match &turn_name {
-                Some(turn) => fit_name(&format!("{turn}_slide"), &mut self.used_by[skeleton]).0,
-                None => name(self),
-            };
-            let axes: Vec<DVec3> = positions.iter().map(|a| axis_vec(*a)).collect();
-            let def = JointDef::new(n.clone(), JointKind::translational(&axes), offset);
-            parent = self.builders[skeleton]
-                .add_joint(parent, def)
-                .map_err(err)?;
-            offset = DVec3::ZERO;
-            if let Some(turn) = &turn_name {
-                self.notes.push(format!("`{turn}` has position and rotation channels: imported as translational `{n}` carrying the rotating joint"));
+        match Fold::of(j, held) {
+            Fold::At(values) => {
+                let n = name(self);
+                for (a, x) in positions.iter().zip(&values) {
+                    offset[*a] += self.positions.displacement(*a, *x, j.offset, self.scale);
+                }
+                let at = match self.positions {
+                    BvhPositions::Replace => "that position",
+                    BvhPositions::Add => "its OFFSET plus that",
+                };
+                self.notes.push(format!(
+                    "`{n}` has position channels that hold {} in every frame: imported as a \
+                     rotating joint at {at}, without a slide",
+                    value_list(&values)
+                ));
+                let (kind, turn) = rotating_kind(&n, &rotations, &mut self.notes);
+                let def = JointDef::new(n.clone(), kind, offset);
+                parent = self.builders[skeleton]
+                    .add_joint(parent, def)
+                    .map_err(err)?;
+                slot.turn = Some(n);
+                slot.kind = turn;
             }
-            slot.slide = Some(n);
-        }
-        if let Some(n) = turn_name {
-            let (kind, turn) = rotating_kind(&n, &rotations, &mut self.notes);
-            let def = JointDef::new(n.clone(), kind, offset);
-            parent = self.builders[skeleton]
-                .add_joint(parent, def)
-                .map_err(err)?;
-            slot.turn = Some(n);
-            slot.kind = turn;
+            Fold::Rest(values) => {
+                let n = name(self);
+                let rest = rotations
+                    .iter()
+                    .zip(&values)
+                    .fold(DQuat::IDENTITY, |q, (a, x)| {
+                        q * DQuat::from_axis_angle(axis_vec(*a), x.to_radians())
+                    });
+                // The position channels move the joint along its parent's axes; the
+                // translational joint's axes are in its rest frame.
+                let axes: Vec<DVec3> = positions
+                    .iter()
+                    .map(|a| clean_axis(rest.inverse() * axis_vec(*a)))
+                    .collect();
+                let mut def = JointDef::new(n.clone(), JointKind::translational(&axes), offset);
+                let with_rest = rest.xyz().length() > 1e-12;
+                if with_rest {
+                    def = def.with_rest(rest);
+                }
+                self.notes.push(format!(
+                    "`{n}` has rotation channels that hold {} in every frame: imported as a \
+                     translational joint{}",
+                    value_list(&values),
+                    if with_rest {
+                        " with that rest orientation"
+                    } else {
+                        ""
+                    }
+                ));
+                parent = self.builders[skeleton]
+                    .add_joint(parent, def)
+                    .map_err(err)?;
+                slot.slide = Some(n);
+            }
+            Fold::None => {
+                let rotates = !rotations.is_empty() || positions.is_empty();
+                let turn_name = rotates.then(|| name(self));
+                if !positions.is_empty() {
+                    let n = match &turn_name {
+                        Some(turn) => {
+                            fit_name(&format!("{turn}_slide"), &mut self.used_by[skeleton]).0
+                        }
+                        None => name(self),
+                    };
+                    let axes: Vec<DVec3> = positions.iter().map(|a| axis_vec(*a)).collect();
+                    let def = JointDef::new(n.clone(), JointKind::translational(&axes), offset);
+                    parent = self.builders[skeleton]
+                        .add_joint(parent, def)
+                        .map_err(err)?;
+                    offset = DVec3::ZERO;
+                    if let Some(turn) = &turn_name {
+                        self.notes.push(format!(
+                            "`{turn}` has position and rotation channels, and neither kind \
+                             holds one value in every frame: imported as translational `{n}` \
+                             carrying the rotating joint"
+                        ));
+                    }
+                    slot.slide = Some(n);
+                }
+                if let Some(n) = turn_name {
+                    let (kind, turn) = rotating_kind(&n, &rotations, &mut self.notes);
+                    let def = JointDef::new(n.clone(), kind, offset);
+                    parent = self.builders[skeleton]
+                        .add_joint(parent, def)
+                        .map_err(err)?;
+                    slot.turn = Some(n);
+                    slot.kind = turn;
+                }
+            }
         }
         self.drafts.push(parent);
         self.slots.push(slot);
@@ -372,6 +469,78 @@ impl Build {
         }
         Ok(())
     }
+}
+
+/// What a non-root joint with both position and rotation channels becomes, from the
+/// values its channels hold in every frame (within
+/// [`super::bvh_read_motion::HELD_TOLERANCE`]).
+enum Fold {
+    /// Its position channels hold these values (in channel order): one rotating joint at
+    /// that position (the position channels replace the OFFSET, or add to it, as they do
+    /// for a slide). Also when the rotation channels hold one value too: they become the
+    /// rotating joint's pose, frame by frame.
+    At(Vec<f64>),
+    /// Only its rotation channels hold one value (degrees, in channel order): one
+    /// translational joint with that rotation as its rest orientation.
+    Rest(Vec<f64>),
+    /// Both change (or there is no frame, or the joint lacks one kind): a translational
+    /// `NAME_slide` carrying the rotating `NAME`.
+    None,
+}
+
+impl Fold {
+    fn of(j: &RawJoint, held: &[Option<f64>]) -> Self {
+        let kind = |position: bool| -> Option<Vec<f64>> {
+            let mut values = Vec::new();
+            for (c, h) in j.channels.iter().zip(held) {
+                if c.position().is_some() == position {
+                    values.push((*h)?);
+                }
+            }
+            (!values.is_empty()).then_some(values)
+        };
+        let has = |position: bool| {
+            j.channels
+                .iter()
+                .any(|c| c.position().is_some() == position)
+        };
+        if !(has(true) && has(false)) || held.len() != j.channels.len() {
+            return Self::None;
+        }
+        if let Some(v) = kind(true) {
+            Self::At(v)
+        } else if let Some(v) = kind(false) {
+            Self::Rest(v)
+        } else {
+            Self::None
+        }
+    }
+}
+
+/// `x`, or `(x, y, z)`, as a note says the values a joint's channels hold.
+fn value_list(values: &[f64]) -> String {
+    // `+ 0.0` writes -0 as 0.
+    let text: Vec<String> = values.iter().map(|x| format!("{}", x + 0.0)).collect();
+    match text.as_slice() {
+        [one] => one.clone(),
+        _ => format!("({})", text.join(", ")),
+    }
+}
+
+/// A unit axis with the rounding of a rotation taken off (components within 1e-12 of 0 or
+/// ±1 are those), so that an axis the rest orientation turns onto a coordinate axis is
+/// written `x`, `-y`, ...
+fn clean_axis(a: DVec3) -> DVec3 {
+    let snap = |c: f64| {
+        if c.abs() < 1e-12 {
+            0.0
+        } else if (c.abs() - 1.0).abs() < 1e-12 {
+            c.signum()
+        } else {
+            c
+        }
+    };
+    DVec3::new(snap(a.x), snap(a.y), snap(a.z)).normalize()
 }
 
 /// A skeleton error at raw joint `j`: name errors as they are, the others at its line.

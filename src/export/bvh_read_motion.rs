@@ -16,24 +16,45 @@ use crate::skeleton::Skeleton;
 #[cfg(doc)]
 use super::bvh_read::BvhPositions;
 
-/// Reads the MOTION section after the hierarchy: one animation per skeleton with a frame.
-pub(super) fn read_motion(
-    c: &mut Cursor<'_>,
-    raw: &[RawJoint],
-    slots: &[Slot],
-    skeletons: &[Skeleton],
-    options: &BvhReadOptions,
-    notes: &mut Vec<String>,
-) -> Result<Vec<ImportedAnimation>, ImportError> {
+/// How far a channel's value may stray from its first frame's and still count as holding
+/// one value in every frame, relative to the value's size (absolute below one file unit or
+/// degree): far below the 6 decimals most files print, so only the same number written
+/// again (or a writer's rounding in its 10th significant digit) is one value.
+pub(super) const HELD_TOLERANCE: f64 = 1e-9;
+
+/// Whether `x` is `first` within [`HELD_TOLERANCE`].
+fn same(first: f64, x: f64) -> bool {
+    (x - first).abs() <= HELD_TOLERANCE * first.abs().max(x.abs()).max(1.0)
+}
+
+/// The MOTION section's numbers, read before the joints are built: whether a joint's
+/// position or rotation channels hold one value in every frame decides what it becomes.
+pub(super) struct Motion {
+    frame_count: usize,
+    dt: f64,
+    /// Channels per frame.
+    total: usize,
+    /// The channel values, frame after frame (`total` a frame).
+    values: Vec<f64>,
+    /// What the reading noticed (extra lines, a hierarchy without channels).
+    pub(super) notes: Vec<String>,
+}
+
+/// Reads the MOTION section after the hierarchy: every frame line's values.
+pub(super) fn read_values(c: &mut Cursor<'_>, raw: &[RawJoint]) -> Result<Motion, ImportError> {
     let (frame_count, dt, mut line) = motion_header(c)?;
     let total: usize = raw.iter().map(|j| j.channels.len()).sum();
+    let mut motion = Motion {
+        frame_count,
+        dt,
+        total,
+        values: Vec::new(),
+        notes: Vec::new(),
+    };
     if total == 0 {
-        return no_channels(c, line, frame_count, notes).map(|()| Vec::new());
+        no_channels(c, line, frame_count, &mut motion.notes)?;
+        return Ok(motion);
     }
-    let mut frames: Vec<Vec<Pose>> = skeletons
-        .iter()
-        .map(|_| Vec::with_capacity(frame_count.min(c.lines.len())))
-        .collect();
     let mut values = Vec::with_capacity(total);
     let lines = &c.lines;
     let mut read = 0;
@@ -61,35 +82,78 @@ pub(super) fn read_motion(
                 ),
             ));
         }
-        let poses = frame_poses(&values, raw, slots, skeletons, options)?;
-        for (list, p) in frames.iter_mut().zip(poses) {
-            list.push(p);
-        }
+        motion.values.extend_from_slice(&values);
         read += 1;
     }
     if lines[line.min(lines.len())..]
         .iter()
         .any(|l| !l.trim().is_empty())
     {
-        notes.push(format!("the file has more data lines than its {frame_count} frames; the extra lines were ignored"));
+        motion.notes.push(format!("the file has more data lines than its {frame_count} frames; the extra lines were ignored"));
     }
-    let fps = 1.0 / dt;
-    let times: Vec<f64> = (0..frame_count).map(|k| k as f64 * dt).collect();
-    Ok(frames
-        .into_iter()
-        .enumerate()
-        .filter(|(_, f)| !f.is_empty())
-        .map(|(k, frames)| ImportedAnimation {
-            name: skeletons[k].name().to_string(),
-            skeleton: SkeletonIndex(k),
-            fps,
-            times: times.clone(),
-            frames,
-            interpolation: Interpolation::Linear,
-            joint_interpolation: Vec::new(),
-            source: None,
-        })
-        .collect())
+    Ok(motion)
+}
+
+impl Motion {
+    /// For each channel of the hierarchy (file order): its value when every frame holds
+    /// that one value (within [`HELD_TOLERANCE`] of the first frame's), `None` when it
+    /// changes or there is no frame.
+    pub(super) fn held(&self) -> Vec<Option<f64>> {
+        let Some(first) = self.values.get(..self.total) else {
+            return vec![None; self.total];
+        };
+        let mut held = vec![true; self.total];
+        for frame in self.values.chunks_exact(self.total.max(1)).skip(1) {
+            for ((h, x), f) in held.iter_mut().zip(frame).zip(first) {
+                *h &= same(*f, *x);
+            }
+        }
+        held.iter()
+            .zip(first)
+            .map(|(h, f)| h.then_some(*f))
+            .collect()
+    }
+
+    /// One animation per skeleton with a frame: each frame's values as one pose per
+    /// skeleton.
+    pub(super) fn animations(
+        &self,
+        raw: &[RawJoint],
+        slots: &[Slot],
+        skeletons: &[Skeleton],
+        options: &BvhReadOptions,
+    ) -> Result<Vec<ImportedAnimation>, ImportError> {
+        if self.total == 0 {
+            return Ok(Vec::new());
+        }
+        let mut frames: Vec<Vec<Pose>> = skeletons
+            .iter()
+            .map(|_| Vec::with_capacity(self.frame_count))
+            .collect();
+        for values in self.values.chunks_exact(self.total) {
+            let poses = frame_poses(values, raw, slots, skeletons, options)?;
+            for (list, p) in frames.iter_mut().zip(poses) {
+                list.push(p);
+            }
+        }
+        let (fps, dt) = (1.0 / self.dt, self.dt);
+        let times: Vec<f64> = (0..self.frame_count).map(|k| k as f64 * dt).collect();
+        Ok(frames
+            .into_iter()
+            .enumerate()
+            .filter(|(_, f)| !f.is_empty())
+            .map(|(k, frames)| ImportedAnimation {
+                name: skeletons[k].name().to_string(),
+                skeleton: SkeletonIndex(k),
+                fps,
+                times: times.clone(),
+                frames,
+                interpolation: Interpolation::Linear,
+                joint_interpolation: Vec::new(),
+                source: None,
+            })
+            .collect())
+    }
 }
 
 /// A hierarchy without channels (every joint `CHANNELS 0`): its frames hold no values, so

@@ -7,12 +7,18 @@
 //!   disagree on whether position channels add to the OFFSET or replace it;
 //! - a gimbal joint writes its three rotation channels in its declared order
 //!   ([`EulerOrder::bvh_channels`]: BVH lists rotations in multiplication order);
-//! - hinge, universal and free joints (and the root) write three rotation channels in
-//!   [`BvhWriteOptions::rotation_order`] (default `YXZ`, i.e. `Zrotation Xrotation Yrotation`,
-//!   the order of most motion-capture files): BVH has no hinge or quaternion channel, and
-//!   three channels are what every reader accepts;
-//! - a translational joint writes `Xposition Yposition Zposition` with OFFSET `0 0 0` (for
-//!   the same reason as the root), plus rotation channels if it has a rest orientation;
+//! - hinge, universal and free joints (and the root and translational joints) write three
+//!   rotation channels in [`BvhWriteOptions::rotation_order`] (default `YXZ`, i.e.
+//!   `Zrotation Xrotation Yrotation`, the order of most motion-capture files): BVH has no
+//!   hinge or quaternion channel, and three channels are what every reader accepts;
+//! - a translational joint writes 6 channels, `Xposition Yposition Zposition` with OFFSET
+//!   `0 0 0` (for the same reason as the root), then three rotation channels in
+//!   [`BvhWriteOptions::rotation_order`] holding its rest orientation (zeros without one):
+//!   6 channels is what readers expect of a joint that translates (Blender writes every
+//!   unconnected bone so; Assimp 5.2 reads position channels only on a joint of exactly 6),
+//!   and Kinema's reader makes one joint of it again, since its rotation channels hold one
+//!   value in every frame (a translational joint; a rotating one at its place when its
+//!   position channels hold one value too: a slide that does not move in the take);
 //! - each effector becomes an `End Site` under its joint, and a leaf joint without one gets an
 //!   `End Site` at its origin, since many readers expect a leaf to end in one;
 //! - angles in degrees, lengths in metres times [`BvhWriteOptions::scale`],
@@ -44,8 +50,8 @@ pub struct BvhWriteOptions {
     /// Write for a Z-up tool: the root's position and rotation are turned by +90° about X
     /// (Kinema's +Y up, +Z forward becomes +Z up, -Y forward). Default false.
     pub z_up: bool,
-    /// The Euler order of root, hinge, universal and free joints. Default [`EulerOrder::YXZ`]
-    /// (`Zrotation Xrotation Yrotation`).
+    /// The Euler order of root, translational, hinge, universal and free joints. Default
+    /// [`EulerOrder::YXZ`] (`Zrotation Xrotation Yrotation`).
     pub rotation_order: EulerOrder,
     /// Frame rate of a single-pose export, frames per second. Default 30.
     pub pose_fps: f64,
@@ -86,9 +92,10 @@ fn channels_of(skeleton: &Skeleton, id: JointId, order: EulerOrder) -> Channels 
             rotation: Some(order),
             direct: false,
         },
+        // 6 channels, rest orientation or not (module docs).
         JointKind::Translational { .. } => Channels {
             position: true,
-            rotation: has_rest.then_some(order),
+            rotation: Some(order),
             direct: false,
         },
         JointKind::Gimbal { order: own } => Channels {
