@@ -32,6 +32,22 @@ fn round_trip(write: BvhWriteOptions, read: &BvhReadOptions) {
     let imported = read_bvh_str(&text, read).unwrap();
     let s = &model.skeletons[0];
     let t = &imported.skeletons[0];
+    // One joint per joint: the translational joints (6 channels, their rotation channels
+    // holding the rest orientation in every frame) come back as translational joints, not
+    // as `NAME_slide` carrying `NAME`.
+    let names = |s: &kinema::skeleton::Skeleton| -> Vec<String> {
+        s.joints().iter().map(|j| j.name().to_string()).collect()
+    };
+    assert_eq!(names(t), names(s), "{:?}", imported.notes);
+    for name in ["prop_slide", "prop_tilt"] {
+        let j = t.joint(t.find(name).unwrap());
+        assert_eq!(j.kind().type_name(), "translational", "{name}");
+    }
+    let tilt = t.joint(t.find("prop_tilt").unwrap()).rest();
+    let want = s.joint(s.find("prop_tilt").unwrap()).rest();
+    assert!(tilt.dot(want).abs() > 1.0 - 1e-9, "{tilt} {want}");
+    let slide = t.joint(t.find("prop_slide").unwrap());
+    assert_eq!(slide.rest(), DQuat::IDENTITY);
     let anim = &imported.animations[0];
     assert_eq!(anim.frames.len(), model.animations[0].frames.len());
     assert!((anim.fps - 30.0).abs() < 1e-6);
@@ -103,9 +119,44 @@ fn written_layout_follows_the_conventions() {
     // Gimbal joints keep their order: spine is ZXY (applied Z, X, Y: R = Ry Rx Rz).
     let spine = lines.iter().position(|l| *l == "JOINT spine").unwrap();
     assert_eq!(lines[spine + 3], "CHANNELS 3 Yrotation Xrotation Zrotation");
-    let slide = lines.iter().position(|l| *l == "JOINT prop_slide").unwrap();
-    assert_eq!(lines[slide + 2], "OFFSET 0.000000 0.000000 0.000000");
-    assert_eq!(lines[slide + 3], "CHANNELS 3 Xposition Yposition Zposition");
+    // A translational joint has 6 channels (Assimp reads position channels only on a joint
+    // of 6), its rotation in the writer's order: zeros without a rest orientation, the rest
+    // orientation with one (prop_tilt: 0.4 rad about Y).
+    for name in ["prop_slide", "prop_tilt"] {
+        let at = lines
+            .iter()
+            .position(|l| *l == format!("JOINT {name}"))
+            .unwrap();
+        assert_eq!(lines[at + 2], "OFFSET 0.000000 0.000000 0.000000");
+        assert_eq!(
+            lines[at + 3],
+            "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation"
+        );
+    }
+    let channels = |l: &&str| {
+        l.strip_prefix("CHANNELS ")
+            .and_then(|r| r.split(' ').next())
+            .map_or(0, |n| n.parse::<usize>().unwrap())
+    };
+    let before = |name: &str| -> usize {
+        let at = lines
+            .iter()
+            .position(|l| *l == format!("JOINT {name}"))
+            .unwrap();
+        lines[..at].iter().map(channels).sum()
+    };
+    let frame_line = lines
+        .iter()
+        .position(|l| l.starts_with("Frame Time"))
+        .unwrap()
+        + 1;
+    let values: Vec<&str> = lines[frame_line].split(' ').collect();
+    let (slide, tilt) = (before("prop_slide"), before("prop_tilt"));
+    assert_eq!(values[slide + 3..slide + 6], ["0.000000"; 3]);
+    assert_eq!(
+        values[tilt + 3..tilt + 6],
+        ["0.000000", "0.000000", "22.918312"]
+    );
     assert!(lines.iter().filter(|l| **l == "End Site").count() >= s_effectors(&model));
     assert!(lines.contains(&"Frames: 31"));
     assert!(lines.contains(&"Frame Time: 0.0333333333"));
@@ -331,5 +382,228 @@ fn shipped_scripts_round_trip_through_bvh() {
                 .unwrap_or_else(|e| panic!("{name}: {e}"));
             assert_animations_match(&model, &imported, 1e-4, Some(&anim.name));
         }
+    }
+}
+
+/// A ROOT and one JOINT `arm` at OFFSET (0, 0.5, 0) with `channels`, then a frame line per
+/// entry of `arm_values` (the root's six values all 0, then the joint's).
+fn six_channel_file(channels: &str, arm_values: &[&str]) -> String {
+    let mut text = format!(
+        "HIERARCHY\nROOT hips\n{{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition \
+         Zrotation Xrotation Yrotation\n  JOINT arm\n  {{\n    OFFSET 0 0.5 0\n    CHANNELS \
+         {channels}\n    End Site\n    {{\n      OFFSET 0 1 0\n    }}\n  }}\n}}\nMOTION\n\
+         Frames: {}\nFrame Time: 0.1\n",
+        arm_values.len()
+    );
+    for v in arm_values {
+        text.push_str("0 0 0 0 0 0 ");
+        text.push_str(v);
+        text.push('\n');
+    }
+    text
+}
+
+fn joint_names(imported: &kinema::export::Imported) -> Vec<&str> {
+    imported.skeletons[0]
+        .joints()
+        .iter()
+        .map(|j| j.name())
+        .collect()
+}
+
+/// The world position of `name` (a joint or an effector) in frame `k`.
+fn world(imported: &kinema::export::Imported, k: usize, name: &str) -> DVec3 {
+    named_points(&imported.skeletons[0], &imported.animations[0].frames[k])
+        .into_iter()
+        .find(|(n, _)| n == name)
+        .unwrap()
+        .1
+}
+
+const SIX: &str = "6 Xposition Yposition Zposition Zrotation Xrotation Yrotation";
+
+/// Position channels that hold one value in every frame (Blender writes every unconnected
+/// bone so): one rotating joint at that position, with a note saying so.
+#[test]
+fn held_positions_make_one_rotating_joint_at_that_position() {
+    let text = six_channel_file(SIX, &["0 0.5 0 0 0 0", "0 0.5 0 90 0 0", "0 0.5 0 45 0 0"]);
+    let imported = read_bvh_str(&text, &BvhReadOptions::default()).unwrap();
+    assert_eq!(joint_names(&imported), ["hips", "arm"]);
+    let s = &imported.skeletons[0];
+    let arm = s.joint(s.find("arm").unwrap());
+    assert_eq!(arm.kind().type_name(), "gimbal");
+    assert_eq!(arm.offset(), DVec3::new(0.0, 0.5, 0.0));
+    assert!(
+        imported.notes.iter().any(|n| n
+            == "`arm` has position channels that hold (0, 0.5, 0) in every frame: imported \
+                as a rotating joint at that position, without a slide"),
+        "{:?}",
+        imported.notes
+    );
+    // Frame 1: 90° about Z turns the end site (0, 1, 0) to (-1, 0, 0).
+    let end = world(&imported, 1, "arm_end");
+    assert!((end - DVec3::new(-1.0, 0.5, 0.0)).length() < 1e-9, "{end}");
+    // Held positions that differ from the OFFSET replace it (the default reading) or add
+    // to it (three.js's).
+    let moved = six_channel_file(SIX, &["0.1 0.2 0 0 0 0", "0.1 0.2 0 10 0 0"]);
+    let replace = read_bvh_str(&moved, &BvhReadOptions::default()).unwrap();
+    let s = &replace.skeletons[0];
+    assert_eq!(
+        s.joint(s.find("arm").unwrap()).offset(),
+        DVec3::new(0.1, 0.2, 0.0)
+    );
+    let add = BvhReadOptions {
+        positions: BvhPositions::Add,
+        ..BvhReadOptions::default()
+    };
+    let added = read_bvh_str(&moved, &add).unwrap();
+    let s = &added.skeletons[0];
+    let at = s.joint(s.find("arm").unwrap()).offset();
+    assert!((at - DVec3::new(0.1, 0.7, 0.0)).length() < 1e-12, "{at}");
+}
+
+/// Rotation channels that hold one value (Kinema writes a translational joint so): one
+/// translational joint, with that rotation as its rest orientation, moving along the
+/// parent's axes as the position channels say.
+#[test]
+fn held_rotations_make_one_translational_joint() {
+    let frames = ["0 0.5 0 90 0 0", "0.2 0.5 0 90 0 0", "0.2 0.7 -0.1 90 0 0"];
+    let imported =
+        read_bvh_str(&six_channel_file(SIX, &frames), &BvhReadOptions::default()).unwrap();
+    assert_eq!(joint_names(&imported), ["hips", "arm"]);
+    let s = &imported.skeletons[0];
+    let arm = s.joint(s.find("arm").unwrap());
+    assert_eq!(arm.kind().type_name(), "translational");
+    let rest = DQuat::from_rotation_z(std::f64::consts::FRAC_PI_2);
+    assert!(arm.rest().dot(rest).abs() > 1.0 - 1e-12, "{}", arm.rest());
+    assert!(
+        imported.notes.iter().any(|n| n
+            == "`arm` has rotation channels that hold (90, 0, 0) in every frame: imported as \
+                a translational joint with that rest orientation"),
+        "{:?}",
+        imported.notes
+    );
+    for (k, want) in [
+        (0, [0.0, 0.5, 0.0]),
+        (1, [0.2, 0.5, 0.0]),
+        (2, [0.2, 0.7, -0.1]),
+    ] {
+        let at = world(&imported, k, "arm");
+        assert!((at - DVec3::from(want)).length() < 1e-12, "frame {k}: {at}");
+        // The end site (0, 1, 0) turned 90° about Z.
+        let end = world(&imported, k, "arm_end");
+        assert!(
+            (end - at - DVec3::new(-1.0, 0.0, 0.0)).length() < 1e-12,
+            "{end}"
+        );
+    }
+    // Zeros are no rest orientation.
+    let zeros = ["0 0.5 0 0 0 0", "0.3 0.5 0 0 0 0"];
+    let imported =
+        read_bvh_str(&six_channel_file(SIX, &zeros), &BvhReadOptions::default()).unwrap();
+    let s = &imported.skeletons[0];
+    let arm = s.joint(s.find("arm").unwrap());
+    assert_eq!(
+        (arm.kind().type_name(), arm.rest()),
+        ("translational", DQuat::IDENTITY)
+    );
+    assert!(
+        imported.notes.iter().any(|n| n
+            == "`arm` has rotation channels that hold (0, 0, 0) in every frame: imported as \
+                a translational joint"),
+        "{:?}",
+        imported.notes
+    );
+}
+
+/// Both kinds moving: the slide carrying the rotating joint, as before; a value that
+/// changes by more than 1e-9 of itself changes, one within it is held.
+#[test]
+fn moving_positions_and_rotations_stay_two_joints() {
+    let frames = ["0 0.5 0 0 0 0", "0.1 0.5 0 10 0 0"];
+    let imported =
+        read_bvh_str(&six_channel_file(SIX, &frames), &BvhReadOptions::default()).unwrap();
+    assert_eq!(joint_names(&imported), ["hips", "arm_slide", "arm"]);
+    // 1e-6 apart (the last of six decimals) is a change; 1e-10 is the same value.
+    let barely = ["0 0.5 0 0 0 0", "0 0.500001 0 10 0 0"];
+    let imported =
+        read_bvh_str(&six_channel_file(SIX, &barely), &BvhReadOptions::default()).unwrap();
+    assert_eq!(joint_names(&imported), ["hips", "arm_slide", "arm"]);
+    let same = ["0 0.5 0 0 0 0", "0 0.5000000001 0 10 0 0"];
+    let imported = read_bvh_str(&six_channel_file(SIX, &same), &BvhReadOptions::default()).unwrap();
+    assert_eq!(joint_names(&imported), ["hips", "arm"]);
+    // No frame: nothing is known to hold, so the joint stays split.
+    let imported = read_bvh_str(&six_channel_file(SIX, &[]), &BvhReadOptions::default());
+    assert_eq!(
+        joint_names(&imported.unwrap()),
+        ["hips", "arm_slide", "arm"]
+    );
+}
+
+/// A slide with one to three axes, with and without rest orientation, moving or held in
+/// the take: exported and imported back, the same joints at the same world positions in
+/// every frame (before, each slide came back as 3 channels Assimp drops, and one with a
+/// rest orientation as two joints).
+#[test]
+fn slides_round_trip_as_one_joint_each() {
+    let src = r#"
+skeleton rig {
+  root hips at (0, 1, 0) {
+    joint one: translational(x) at (0, 0.1, 0) {
+      joint two: translational(x, z) at (0.1, 0, 0) rest rot(y, 45deg) {
+        joint three: translational(x, y, z) at (0, 0.2, 0) rest rot(x, 30deg) {
+          joint bend: hinge(z) at (0, 0.3, 0) {
+            effector tip at (0, 0.2, 0)
+          }
+        }
+      }
+    }
+    joint still: translational(y) at (0.3, 0, 0) rest rot(z, 20deg) {
+      effector still_tip at (0, 0.1, 0)
+    }
+  }
+}
+
+pose a on rig from rest {
+  one = 0.2
+  two = (0.1, -0.05)
+  three = (0.03, 0.04, -0.02)
+  bend = 40deg
+}
+
+animation go on rig {
+  fps 10
+  0s: rest
+  1s: a
+}
+"#;
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("slides.kin");
+    std::fs::write(&file, src).unwrap();
+    let model = match kinema::lang::load_file(&file) {
+        Ok((model, _)) => model,
+        Err(d) => panic!("{}", kinema::lang::render_diagnostics(&d.items)),
+    };
+    let text = bvh_string(&model, &ExportOptions::default()).unwrap();
+    assert_eq!(text.matches("CHANNELS 6").count(), 5, "{text}");
+    let imported = read_bvh_str(&text, &BvhReadOptions::default()).unwrap();
+    let s = &model.skeletons[0];
+    let t = &imported.skeletons[0];
+    assert_eq!(t.len(), s.len(), "{:?}", imported.notes);
+    for name in ["one", "two", "three"] {
+        let j = t.joint(t.find(name).unwrap());
+        assert_eq!(j.kind().type_name(), "translational", "{name}");
+    }
+    // `still` does not move in the take: its positions hold too, so it comes back as a
+    // rotating joint at its place (its rest orientation the pose of every frame).
+    assert_eq!(
+        t.joint(t.find("still").unwrap()).kind().type_name(),
+        "gimbal"
+    );
+    let anim = &imported.animations[0];
+    assert_eq!(anim.frames.len(), model.animations[0].frames.len());
+    for (k, pose) in model.animations[0].frames.iter().enumerate() {
+        let err = max_joint_error(s, pose, t, &anim.frames[k]);
+        assert!(err < 1e-5, "frame {k}: {err}");
     }
 }
