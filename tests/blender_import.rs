@@ -113,6 +113,35 @@ fn blender_bvh_matches_blender_at_every_frame() {
     }
 }
 
+/// Blender writes 6 channels on every unconnected bone (spine, arm, leg here), their
+/// position channels holding the bone's offset in every frame: each BVH joint is one
+/// Kinema joint, a rotating joint at that offset with a note saying so (it was a
+/// `NAME_slide` carrying `NAME`, 10 joints for 7 bones).
+#[test]
+fn blender_bvh_imports_one_joint_per_bvh_joint() {
+    let file = fixtures().join("rig.bvh");
+    let imported = kinema::export::read_bvh(&file, &z_up()).unwrap();
+    let s = &imported.skeletons[0];
+    let names: Vec<&str> = s.joints().iter().map(|j| j.name()).collect();
+    assert_eq!(
+        names,
+        ["hips", "spine", "arm", "hand", "tip", "leg", "foot"],
+        "{:?}",
+        imported.notes
+    );
+    for bone in ["spine", "arm", "leg"] {
+        assert_eq!(s.joint(s.find(bone).unwrap()).kind().type_name(), "gimbal");
+        assert!(
+            imported
+                .notes
+                .iter()
+                .any(|n| n.starts_with(&format!("`{bone}` has position channels that hold ("))),
+            "{bone}: {:?}",
+            imported.notes
+        );
+    }
+}
+
 /// Blender writes each joint's position channels as its whole position (OFFSET included):
 /// the three.js reading (adding them to the OFFSET) puts the hips 1 m too high and every
 /// joint further off; it stays available as `--bvh-positions add`.

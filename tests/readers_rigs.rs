@@ -60,12 +60,15 @@ fn judge(reader: &str, results: &[(String, Compared)]) {
 }
 
 /// Kinema's importer reads back what its exporter wrote: the same world positions at every
-/// frame (glTF: joints and effectors at the take's own times; BVH: joints on its frame grid).
+/// frame (glTF: joints and effectors at the take's own times; BVH: joints on its frame grid),
+/// and from a BVH one joint per ROOT or JOINT block (a translational joint's 6 channels,
+/// their rotations held, are one joint, not `NAME_slide` carrying `NAME`).
 #[test]
 fn kinema_reads_back_what_it_wrote() {
     let dir = tempfile::tempdir().unwrap();
     let (mut gltf, mut bvh) = (Vec::new(), Vec::new());
     let (mut rates, mut bad_rates) = (Vec::new(), Vec::new());
+    let mut bad_counts = Vec::new();
     for rig in rigs() {
         let truth = truth(&rig);
         let (glb_file, bvh_file) = export(&rig, &truth, dir.path());
@@ -110,6 +113,14 @@ fn kinema_reads_back_what_it_wrote() {
                 }
             }
             let joints = bvh_joints(&bvh_file);
+            let blocks = joints.len();
+            let kept: usize = imported.skeletons.iter().map(|s| s.len()).sum();
+            if is_bvh && kept != blocks {
+                bad_counts.push(format!(
+                    "{}: {blocks} BVH joints, {kept} imported",
+                    rig.name
+                ));
+            }
             let c = compare(want, &points, |n| !is_bvh || joints.iter().any(|j| j == n));
             out.push((rig.name.to_string(), c));
         }
@@ -118,6 +129,7 @@ fn kinema_reads_back_what_it_wrote() {
     judge("kinema glTF", &gltf);
     judge("kinema BVH", &bvh);
     assert!(bad_rates.is_empty(), "rates:\n{}", bad_rates.join("\n"));
+    assert!(bad_counts.is_empty(), "joints:\n{}", bad_counts.join("\n"));
 }
 
 #[test]
@@ -239,12 +251,12 @@ fn validator_passes_every_rig() {
 }
 
 /// Assimp 5.2 (Debian's libassimp, `readers_support/assimp_points.c` on its C API, no
-/// post-processing) shows Kinema's FK, except where it is known to read a valid file wrong:
-/// a BVH joint with position channels but not 6 channels keeps its OFFSET (Kinema's
-/// translational joints without rest orientation: `readers_support::assimp_bvh_view`), and
-/// a glTF channel binds to the first node of its target's name (two skeletons with the same
-/// joint names: `readers_support::assimp_gltf_view`). Those cases are compared with what
-/// Assimp's code is known to make of them (so the rest of each rig is still checked, and a
+/// post-processing) shows Kinema's FK: the BVH compared with Kinema's FK as it is (Assimp
+/// reads position channels only on a joint of exactly 6 channels, and Kinema writes every
+/// translational joint with 6), the glTF except where Assimp is known to read a valid file
+/// wrong: a glTF channel binds to the first node of its target's name (two skeletons with
+/// the same joint names: `readers_support::assimp_gltf_view`). That case is compared with
+/// what Assimp's code is known to make of it (so the rest of the rig is still checked, and a
 /// fixed Assimp fails the test until the view is removed); the raw distance is printed.
 #[test]
 #[ignore = "needs Assimp (apt-get install libassimp-dev) and cc; run with --ignored"]
@@ -279,9 +291,7 @@ fn assimp_shows_what_kinema_computed() {
         let points = points_of(&shown);
         let joints = bvh_joints(&bvh_file);
         let only = |n: &str| joints.iter().any(|j| j == n);
-        let (view, dropped) = readers_support::assimp_bvh_view(&grid, &bvh_file);
-        known("BVH", rig.name, &dropped, &compare(&grid, &points, only));
-        bvh.push((rig.name.to_string(), compare(&view, &points, only)));
+        bvh.push((rig.name.to_string(), compare(&grid, &points, only)));
     }
     judge("Assimp glTF", &gltf);
     judge("Assimp BVH", &bvh);
