@@ -478,8 +478,8 @@ fn held_rotations_make_one_translational_joint() {
     assert!(arm.rest().dot(rest).abs() > 1.0 - 1e-12, "{}", arm.rest());
     assert!(
         imported.notes.iter().any(|n| n
-            == "`arm` has rotation channels that hold (90, 0, 0) in every frame: imported as \
-                a translational joint with that rest orientation"),
+            == "`arm` has rotation channels that hold (90, 0, 0) degrees in every frame: imported \
+                as a translational joint with that rest orientation"),
         "{:?}",
         imported.notes
     );
@@ -509,8 +509,8 @@ fn held_rotations_make_one_translational_joint() {
     );
     assert!(
         imported.notes.iter().any(|n| n
-            == "`arm` has rotation channels that hold (0, 0, 0) in every frame: imported as \
-                a translational joint"),
+            == "`arm` has rotation channels that hold (0, 0, 0) degrees in every frame: imported \
+                as a translational joint"),
         "{:?}",
         imported.notes
     );

@@ -353,8 +353,8 @@ impl Build {
                     def = def.with_rest(rest);
                 }
                 self.notes.push(format!(
-                    "`{n}` has rotation channels that hold {} in every frame: imported as a \
-                     translational joint{}",
+                    "`{n}` has rotation channels that hold {} degrees in every frame: imported \
+                     as a translational joint{}",
                     value_list(&values),
                     if with_rest {
                         " with that rest orientation"
