@@ -1,18 +1,24 @@
 //! Damped least squares from the fully stretched, singular start: targets beyond reach end at
 //! the reach boundary with no NaN and bounded steps; planar3's unreachable error is within 1 %
-//! of `distance - reach`; stacked goals, weights, the null-space objective and invalid input.
+//! of `distance - reach`; a fixed damping meets the same cases in millimetres, metres and
+//! kilometres; stacked goals, weights, the null-space objective and invalid input.
 #![allow(clippy::unwrap_used)]
 
+use std::collections::BTreeMap;
 use std::path::Path;
 
 use glam::{DQuat, DVec3};
 use kinema::fk::WorldTransforms;
+use kinema::ik::cases::CasesFile;
+use kinema::ik::cases::chain::BuiltChain;
+use kinema::ik::cases::judge::judge;
 use kinema::ik::{
-    Dls, IkError, IkGoal, IkProblem, IkSolver, NullSpace, NullSpaceTarget, StopReason,
-    WithGoalTerms,
+    Dls, GoalTerms, IkError, IkGoal, IkProblem, IkSolver, Method, MethodConfig, NullSpace,
+    NullSpaceTarget, ParamValue, StopReason, WithGoalTerms,
 };
 use kinema::pose::Pose;
 use kinema::skeleton::{JointDef, JointKind, Skeleton, SkeletonBuilder};
+use serde_json::Value;
 
 fn planar(n: usize) -> Skeleton {
     let mut b = SkeletonBuilder::new("planar");
@@ -133,6 +139,126 @@ fn unreachable_cases_of_the_data_set() {
         }
     }
     assert!(checked >= 20, "{checked}");
+}
+
+/// `benches/data/ik_cases.json` with every length times `s` (docs/ik-cases.md: the joints'
+/// offsets, the effector offset, a prismatic joint's limits and its values in `q0` and
+/// `q_star`, the targets, the error bounds, and the criterion's position tolerance): the same
+/// problems in other units. Kept: every `every`-th reachable case of each set, and the
+/// unreachable ones.
+fn shipped_cases_scaled(s: f64, every: usize) -> CasesFile {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/data/ik_cases.json");
+    let mut v: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let times = |x: &mut Value| *x = Value::from(x.as_f64().unwrap() * s);
+    let times_all = |a: &mut Value| a.as_array_mut().unwrap().iter_mut().for_each(times);
+    let mut slides = BTreeMap::new();
+    for (name, chain) in v["chains"].as_object_mut().unwrap() {
+        let mut is_slide = Vec::new();
+        for j in chain["joints"].as_array_mut().unwrap() {
+            times_all(&mut j["offset"]);
+            is_slide.push(j["type"] == "prismatic");
+            if j["type"] == "prismatic" {
+                times_all(&mut j["limits"]);
+            }
+        }
+        times_all(&mut chain["effector_offset"]);
+        slides.insert(name.clone(), is_slide);
+    }
+    times(&mut v["success"]["position_tolerance"]);
+    for set in v["sets"].as_array_mut().unwrap() {
+        let is_slide = &slides[set["chain"].as_str().unwrap()];
+        let cases = set["cases"].as_array_mut().unwrap();
+        let mut k = 0;
+        cases.retain(|c| {
+            k += usize::from(c["reachable"] == true);
+            c["reachable"] == false || (k - 1) % every == 0
+        });
+        for c in cases {
+            times_all(&mut c["target"]["position"]);
+            for key in ["q0", "q_star"] {
+                if let Some(q) = c.get_mut(key).and_then(Value::as_array_mut) {
+                    q.iter_mut()
+                        .zip(is_slide)
+                        .filter(|(_, slide)| **slide)
+                        .for_each(|(x, _)| times(x));
+                }
+            }
+            for key in ["min_position_error", "least_position_error"] {
+                if let Some(e) = c.get_mut(key).filter(|e| e.is_number()) {
+                    times(e);
+                }
+            }
+        }
+    }
+    CasesFile::parse(&v.to_string(), "scaled").unwrap()
+}
+
+/// Solves every case of `file` with `config` from its `q0`, the goals' tolerances the
+/// defaults with the position's times `s`; per case its id, whether the file's criterion
+/// calls the answer a success, and the final position error divided by `s`.
+fn solve_cases(file: &CasesFile, config: &MethodConfig, s: f64) -> Vec<(String, bool, f64)> {
+    let crit = file.criterion();
+    let solver = config.solver();
+    let mut out = Vec::new();
+    for set in &file.sets {
+        let spec = &file.chains[&set.chain];
+        let chain = BuiltChain::build(&set.chain, spec).unwrap();
+        for case in &set.cases {
+            let t = case.single();
+            let orientation = t
+                .orientation
+                .filter(|_| set.is_pose())
+                .map(|[w, x, y, z]| DQuat::from_xyzw(x, y, z, w).normalize());
+            let goal = chain
+                .goal(DVec3::from_array(t.position), orientation)
+                .with_tolerances(
+                    GoalTerms::DEFAULT_POSITION_TOLERANCE * s,
+                    GoalTerms::DEFAULT_ORIENTATION_TOLERANCE,
+                );
+            let mut problem = IkProblem::new(&chain.skeleton, &[goal]).unwrap();
+            let mut pose = chain.pose_at(&case.q0);
+            let report = solver.solve_problem(&mut problem, &mut pose).unwrap();
+            let q = chain.values_of(&pose);
+            let v = judge(spec, case, set.is_pose(), &q, report.iterations, &crit);
+            out.push((case.id.clone(), v.success, v.position_error / s));
+        }
+    }
+    out
+}
+
+/// A fixed damping is a fraction of the chain's reach, so a rig in millimetres or kilometres
+/// is solved as the same rig in metres: on the shipped sets scaled by 1e-3 and 1e3 (the
+/// criterion's and the goals' position tolerances with them), `dls_fixed` and `dls` given a
+/// `damping` (a fixed damping too) meet the same cases as at 1 m and end every case as close
+/// (within 1 %: rounding can send a restart elsewhere). With the damping in metres, 0.05 m
+/// buried a millimetre chain's singular values: `dls_fixed` met 0 of these 150 reachable cases
+/// at 1e-3 (0 to 6 % of each whole set), and 0.1 m left `dls(damping: 0.1)` 0 too.
+#[test]
+fn a_fixed_damping_meets_the_same_cases_in_mm_m_and_km() {
+    let mut explicit = MethodConfig::new(Method::Dls);
+    explicit.set("damping", ParamValue::Number(0.1)).unwrap();
+    for config in [MethodConfig::new(Method::DlsFixed), explicit] {
+        let at_m = solve_cases(&shipped_cases_scaled(1.0, 8), &config, 1.0);
+        let met = at_m.iter().filter(|c| c.1).count();
+        // 150 reachable cases (25 per set) and 60 unreachable ones.
+        assert!(met >= 145, "{}: {met} met at 1 m", config.to_source());
+        for s in [1e-3, 1e3] {
+            let at_s = solve_cases(&shipped_cases_scaled(s, 8), &config, s);
+            assert_eq!(at_s.len(), at_m.len());
+            for (m, here) in at_m.iter().zip(&at_s) {
+                assert!(
+                    m.1 == here.1 && (here.2 - m.2).abs() <= 0.01 * m.2.max(1e-4),
+                    "{} {} at scale {s}: met {}, error {} (in the 1 m rig's metres); at 1 m: met {}, error {}",
+                    config.to_source(),
+                    m.0,
+                    here.1,
+                    here.2,
+                    m.1,
+                    m.2
+                );
+            }
+        }
+    }
 }
 
 #[test]

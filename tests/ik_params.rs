@@ -116,6 +116,15 @@ fn out_of_range_parameters_are_errors_naming_the_range() {
         eval_source("t.kin", &src).is_err(),
         "damping and bias together"
     );
+    // A fixed damping is a fraction of the reach, not a length.
+    for method in ["dls", "dls_fixed"] {
+        let src = format!(
+            "{LEG}solve a from p0 on leg using {method}(damping: 5cm) {{ ik foot -> {TARGET} }}\n"
+        );
+        let d = eval_source("t.kin", &src).expect_err("a length is refused");
+        let text = kinema::lang::render_diagnostics(&d.items);
+        assert!(text.contains("found a length"), "{text}");
+    }
 }
 
 #[test]

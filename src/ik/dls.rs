@@ -1,9 +1,9 @@
 //! Damped least squares, `dq = Jᵀ (J Jᵀ + λ² I)⁻¹ e` (Wampler 1986; Nakamura & Hanafusa
-//! 1986), with a fixed damping `λ = k` or the adaptive Levenberg-Marquardt damping of
-//! Sugihara (2011), `λ² = ½ eᵀe + w̄`, which damps hard far from the target (robust at
-//! singularities and for unreachable targets) and vanishes near it (quadratic convergence),
-//! scaled by a Levenberg-Marquardt factor that undoes steps which raise the cost (see
-//! [`MU_START`]). The default solver of Kinema.
+//! 1986), with a fixed damping `λ = k L` (`L` the chain's reach, see [`Damping::Fixed`]) or
+//! the adaptive Levenberg-Marquardt damping of Sugihara (2011), `λ² = ½ eᵀe + w̄`, which
+//! damps hard far from the target (robust at singularities and for unreachable targets) and
+//! vanishes near it (quadratic convergence), scaled by a Levenberg-Marquardt factor that
+//! undoes steps which raise the cost (see [`MU_START`]). The default solver of Kinema.
 //!
 //! Only the `m x m` matrix `J Jᵀ + λ² I` (m = 3 or 6 per goal) is factorised (Cholesky), so
 //! an iteration costs `O(m² n)`. An optional secondary objective pulls the joints toward the
@@ -20,7 +20,14 @@ use crate::pose::Pose;
 /// How [`Dls`] damps.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Damping {
-    /// A fixed damping factor `k` (metres: it competes with the singular values of `J`).
+    /// A fixed damping `λ = k L`, `k` a fraction of the chain's reach bound `L` (the
+    /// problem's length scale, as for `bias` below): `0.05` damps by 5 % of the reach. `λ`
+    /// competes with the singular values of `J`, which the solver sees in metres per radian
+    /// or per reach length (slides and orientation rows in reach lengths), of the order of
+    /// `L`: `k` is the damping relative to the largest singular value a chain of that reach
+    /// can have, and the step is the same at any scale. A `k` in metres (before) buried a
+    /// millimetre arm's singular values (a held-out gimbal arm at mm scale: 0 % met) and
+    /// vanished beside a kilometre one's.
     Fixed(f64),
     /// Sugihara's adaptive damping `λ² = ½ eᵀe + bias · L²`, with `L` the chain's reach bound
     /// (so `bias` is scale-free), times a Levenberg-Marquardt factor that grows when a step
@@ -83,7 +90,8 @@ impl Default for Dls {
 }
 
 impl Dls {
-    /// DLS with a fixed damping `k` and otherwise default settings.
+    /// DLS with a fixed damping `λ = k L` ([`Damping::Fixed`]: `k` a fraction of the reach)
+    /// and otherwise default settings.
     #[must_use]
     pub fn fixed(k: f64) -> Self {
         Self {
@@ -217,7 +225,7 @@ impl StepRule for DlsRule {
         let m = p.rows;
         let l2 = p.length_scale * p.length_scale;
         let lambda2 = match self.damping {
-            Damping::Fixed(k) => k * k,
+            Damping::Fixed(k) => k * k * l2,
             Damping::Adaptive { bias } => self.mu * (0.5 * eval.cost + bias * l2),
         };
         // Fast paths on stack arrays for one position or pose goal; the factor is kept only

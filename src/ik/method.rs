@@ -78,8 +78,14 @@ impl Method {
         MethodConfig::new(self).configured(max_iterations)
     }
 
-    /// The fixed damping of [`Method::DlsFixed`] (metres).
-    pub const FIXED_DAMPING: f64 = 0.05;
+    /// The fixed damping of [`Method::DlsFixed`], a fraction of the chain's reach `L`
+    /// ([`Damping::Fixed`](super::Damping::Fixed): `λ = 0.02 L`). The metre-scale rigs of
+    /// `benches/data/ik_cases.json` (reach 1.03 to 3 m) had 0.05 m before the damping was
+    /// measured in reaches, 1.7 to 4.9 % of their reach; 0.02 is the largest of 0.01, 0.015,
+    /// 0.02, 0.025, 0.03, 0.04, 0.05 with which no set of that file, nor 300 new targets per
+    /// set on its chains, met fewer cases than before (0.05 met 3 fewer of `slider_arm`,
+    /// whose reach is 2.5 m).
+    pub const FIXED_DAMPING: f64 = 0.02;
 
     /// The solver's settings as text (its `Debug` form), for result files. The weighted
     /// pseudo-inverse is written as its base, [`Method::PseudoInverse`] (its weights are unit).

@@ -220,13 +220,13 @@ const fn max_step(default: &'static str) -> ParamSpec {
 
 const DAMPING_FIXED: ParamSpec = ParamSpec {
     name: "damping",
-    unit: ParamUnit::Length,
+    unit: ParamUnit::Ratio,
     min: 0.0,
     min_exclusive: false,
     max: 10.0,
     default: "adaptive",
     example: ParamValue::Number(0.5),
-    doc: "a fixed damping factor (competes with the Jacobian's singular values)",
+    doc: "a fixed damping λ as a fraction of the chain's reach (λ = damping × reach; competes with the Jacobian's singular values)",
 };
 
 const CUTOFF: ParamSpec = ParamSpec {
@@ -269,12 +269,12 @@ pub const METHODS: [MethodSpec; 8] = [
         method: Method::DlsFixed,
         name: "dls_fixed",
         aliases: &["dls-fixed"],
-        doc: "damped least squares with a fixed damping",
+        doc: "damped least squares with a fixed damping, a fraction of the chain's reach",
         params: &[
             MAX_ITERS,
             TOLERANCE,
             ParamSpec {
-                default: "0.05",
+                default: "0.02",
                 ..DAMPING_FIXED
             },
             max_step("0.8"),
@@ -668,6 +668,20 @@ mod tests {
                 assert!(p.check(p.example).is_ok(), "{}.{} example", r.name, p.name);
             }
         }
+    }
+
+    /// The table's default of `dls_fixed`'s damping is the one the solver is built with.
+    #[test]
+    fn the_fixed_damping_default_is_the_solvers() {
+        let row = Method::DlsFixed.spec();
+        let damping = row.param("damping").unwrap();
+        assert_eq!(damping.default.parse::<f64>(), Ok(Method::FIXED_DAMPING));
+        assert_eq!(damping.unit, ParamUnit::Ratio);
+        let built = format!("{:?}", MethodConfig::new(Method::DlsFixed).configured(1));
+        assert!(
+            built.contains(&format!("Fixed({:?})", Method::FIXED_DAMPING)),
+            "{built}"
+        );
     }
 
     #[test]
