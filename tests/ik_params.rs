@@ -124,6 +124,7 @@ fn out_of_range_parameters_are_errors_naming_the_range() {
         let d = eval_source("t.kin", &src).expect_err("a length is refused");
         let text = kinema::lang::render_diagnostics(&d.items);
         assert!(text.contains("found a length"), "{text}");
+        assert!(text.contains("fraction of the chain's reach"), "{text}");
     }
 }
 

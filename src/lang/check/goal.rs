@@ -274,7 +274,22 @@ fn param_value(param: &ParamSpec, e: &Expr, env: &Env<'_>, sink: &mut Sink) -> V
         ParamUnit::Length => quantity(e, Dim::Length, env, sink).map(ParamValue::Number),
         ParamUnit::Angle => quantity(e, Dim::Angle, env, sink).map(ParamValue::Number),
         ParamUnit::Count | ParamUnit::Ratio | ParamUnit::Coordinate => {
-            quantity(e, Dim::Scalar, env, sink).map(ParamValue::Number)
+            let first = sink.errors.len();
+            let v = quantity(e, Dim::Scalar, env, sink);
+            // A number with a unit: say what the bare number means (a fixed damping is a
+            // fraction of the reach, not a length).
+            if let Some(LangError::UnitMismatch {
+                help: help @ None, ..
+            }) = sink.errors.get_mut(first)
+            {
+                *help = Some(format!(
+                    "`{}` is a bare number ({}): {}",
+                    param.name,
+                    param.unit.name(),
+                    param.doc
+                ));
+            }
+            v.map(ParamValue::Number)
         }
     }
 }
