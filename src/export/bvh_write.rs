@@ -29,8 +29,9 @@ use glam::{DQuat, DVec3};
 
 use super::channels::check_frames;
 use super::error::{named_animation, named_pose};
-use super::sampling::{CANCEL_EVERY, local_trs, resample_until};
+use super::sampling::{CANCEL_EVERY, resample_until};
 use super::{ExportError, ExportOptions};
+use crate::fk::local_trs;
 use crate::math::{EulerOrder, quat_to_euler};
 use crate::model::{BakedAnimation, Model};
 use crate::pose::Pose;

@@ -23,7 +23,7 @@ use json::{Index, Root};
 
 use super::ExportError;
 use super::gltf_buffer::{BufferBuilder, to_f32};
-use super::sampling::local_trs;
+use crate::fk::local_trs;
 use crate::math::hemisphere_continuous;
 use crate::model::BakedAnimation;
 use crate::skeleton::{JointId, JointKind, Skeleton};

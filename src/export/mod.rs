@@ -13,7 +13,7 @@
 //! | `mesh.rs` | the generated body mesh (tapered capsules, normals, sides) |
 //! | `skinning.rs` | smooth skin weights (≤ 4 influences, normalised) |
 //! | `channels.rs` | animation tracks and glTF animation channels |
-//! | `sampling.rs` | local TRS of a joint, pose interpolation, resampling (`--bake`) |
+//! | `sampling.rs` | pose interpolation, resampling (`--bake`); a joint's local TRS is `fk::local_trs` |
 //! | `glb.rs` | the GLB container |
 //! | `bvh_write.rs` / `bvh_read.rs` | BVH writer and reader (reader: joints from channels) |
 //! | `bvh_read_syntax.rs` / `bvh_read_motion.rs` | BVH reader: tokens and HIERARCHY; MOTION |
@@ -51,6 +51,7 @@ mod written;
 use std::path::Path;
 
 pub use crate::anim::{MAX_FPS, MIN_FPS, fps_fits};
+pub use crate::fk::local_trs;
 pub use atomic::{STALE_AFTER, write_atomic};
 pub use bvh_read::{BvhPositions, BvhReadOptions, read_bvh, read_bvh_str};
 pub use bvh_write::{BvhWriteOptions, MAX_INDENT as MAX_BVH_INDENT, bvh_string};
@@ -63,7 +64,7 @@ pub use gltf_read::{read_gltf, read_gltf_slice};
 pub(crate) use imported::point_positions;
 pub use imported::{Imported, ImportedAnimation, reduce_keys};
 pub use mesh::{BodyMesh, Side, body_mesh};
-pub use sampling::{frame_times, interpolate_pose, local_trs, resample, resample_until, sample_at};
+pub use sampling::{frame_times, interpolate_pose, resample, resample_until, sample_at};
 pub use skinning::{Influences, bone_influences};
 pub use staged::Staged;
 #[cfg(test)]
