@@ -571,19 +571,21 @@ fn a_repl_line_far_right_renders_its_diagnostic_and_the_session_goes_on() {
     assert!(out.contains("elbow = -45.00deg"), "{all}");
 }
 
-/// Each offset is finite; their sum up the chain is not (joint `a` at y = inf).
-const OVERFLOWING: &str = "skeleton t {\n  root r at (0, 1e308, 0) {\n    joint a: hinge(x) at \
-    (0, 1e308, 0) {\n      effector e at (0, 0.1, 0)\n    }\n  }\n}\npose p on t from rest {\n  \
+/// Each offset fits f32 (what glTF holds); their sum up the chain does not (joint `a` at
+/// y = 6e38, past any glTF skin's inverse bind matrix).
+const OVERFLOWING: &str = "skeleton t {\n  root r at (0, 3e38, 0) {\n    joint a: hinge(x) at \
+    (0, 3e38, 0) {\n      effector e at (0, 0.1, 0)\n    }\n  }\n}\npose p on t from rest {\n  \
     a = 90deg\n}\n";
 
-/// A finite rest (`lift` at y = 1e308) that a pose's slide takes past f64.
+/// A finite rest that a pose's slide takes past f64 (and f32): `lift` slid by 1e308.
 const POSE_OVERFLOWING: &str = "skeleton t {\n  root r {\n    joint a: translational(y) at \
-    (0, 1e308, 0) {\n      effector e at (0, 0.1, 0)\n    }\n  }\n}\npose p on t from rest {\n  \
+    (0, 1, 0) {\n      effector e at (0, 0.1, 0)\n    }\n  }\n}\npose p on t from rest {\n  \
     a = 1e308\n}\n";
 
 #[test]
-fn check_refuses_offsets_that_add_up_past_f64() {
-    // `check` passed them and `eval` refused them: now both refuse, at the offset.
+fn check_refuses_offsets_that_add_up_past_what_files_hold() {
+    // `check` passed them and `eval` (or `run -o out.glb`) refused them: now both refuse, at
+    // the offset.
     let dir = tempfile::tempdir().unwrap();
     let far = write(dir.path(), "far.kin", OVERFLOWING);
     for cmd in ["check", "eval"] {
@@ -592,7 +594,7 @@ fn check_refuses_offsets_that_add_up_past_f64() {
         assert_eq!(o.status.code(), Some(1), "{cmd}: {err}");
         assert!(err.contains("kinema::value"), "{cmd}: {err}");
         assert!(
-            err.contains("rests past the largest number"),
+            err.contains("rests farther than 3.4e38 m from the origin"),
             "{cmd}: {err}"
         );
         assert!(err.contains("far.kin:3:26"), "{cmd}: {err}");
@@ -601,20 +603,49 @@ fn check_refuses_offsets_that_add_up_past_f64() {
 }
 
 #[test]
-fn eval_refuses_world_positions_that_overflow() {
-    // `eval --json` wrote `null` for them and `eval` printed `inf`, both with exit 0.
+fn check_refuses_a_generator_whose_model_files_cannot_hold() {
+    // A Rhai generator's skeleton at 1e308 m: `check` and `eval` passed it (its rest is
+    // printed by no report) and `run -o out.glb` refused it, exit 2. Now each command
+    // refuses it as the script's error, exit 1.
+    let dir = tempfile::tempdir().unwrap();
+    let far = write(
+        dir.path(),
+        "far.rhai",
+        "let b = skeleton(\"t\");\nlet r = b.root(\"r\", vec3(0, 1e308, 0));\nlet a = \
+         b.joint(\"a\", r, hinge(\"x\"), vec3(0, 1, 0));\nb.effector(\"e\", a, vec3(0, 0.1, \
+         0));\nb.build()\n",
+    );
+    let glb = dir.path().join("far.glb");
+    for args in [
+        &["check"][..],
+        &["eval"],
+        &["run", "-o", glb.to_str().unwrap()],
+    ] {
+        let o = Command::new(KINEMA).args(args).arg(&far).output().unwrap();
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.contains("kinema::rhai_output"), "{err}");
+        assert!(err.contains("skeleton `t` at rest"), "{err}");
+        assert!(err.contains("past 3.4e38 m"), "{err}");
+        assert!(o.stdout.is_empty(), "{args:?}: nothing printed");
+    }
+    assert!(!glb.exists());
+}
+
+#[test]
+fn check_refuses_poses_that_overflow() {
+    // `check` passed it; `eval` refused it without a span ("pose `p`: joint `a`: its world
+    // position ... is not a finite number") and `eval --json` had written `null` before
+    // that. Now `check` and `eval` refuse it at the value, and print nothing.
     let dir = tempfile::tempdir().unwrap();
     let far = write(dir.path(), "far.kin", POSE_OVERFLOWING);
-    for json in [false, true] {
-        let mut cmd = Command::new(KINEMA);
-        cmd.arg("eval").arg(&far);
-        if json {
-            cmd.arg("--json");
-        }
-        let o = cmd.output().unwrap();
+    for args in [&["check"][..], &["eval"], &["eval", "--json"]] {
+        let o = Command::new(KINEMA).args(args).arg(&far).output().unwrap();
         let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(1), "json {json}: {err}");
-        assert!(err.contains("pose `p`: joint `a`"), "{err}");
-        assert!(o.stdout.is_empty(), "json {json}: nothing printed");
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.contains("kinema::value"), "{err}");
+        assert!(err.contains("pose `p` moves `a`"), "{err}");
+        assert!(err.contains("far.kin:9:7"), "{err}");
+        assert!(o.stdout.is_empty(), "{args:?}: nothing printed");
     }
 }

@@ -476,23 +476,29 @@ fn a_take_past_the_frame_budget_is_an_import_diagnostic() {
     assert!(!out.exists());
 }
 
-/// Offsets each finite whose sum along the chain passes f64 (`OFFSET 0 1e308 0` twice) are
-/// refused by the import, of the file, rather than written as a script `check` passes and
-/// `eval` refuses; likewise a frame whose root position takes a joint past f64.
+/// Offsets each finite whose sum along the chain passes f64 (`OFFSET 0 1e308 0` twice), or
+/// one past the f32 that glTF holds (`OFFSET 0 1e39 0`), are refused by the import, of the
+/// file, rather than written as a script `check` refuses (it passed them, and `eval` or
+/// `run -o out.glb` refused them); likewise a frame whose root position takes a joint there.
 #[test]
-fn offsets_that_add_up_past_f64_are_refused_by_the_import() {
+fn offsets_past_what_files_hold_are_refused_by_the_import() {
     let dir = tempfile::tempdir().unwrap();
-    let bvh = |root: &str, frame: &str| {
+    let bvh = |root: &str, spine: &str, frame: &str| {
         format!(
             "HIERARCHY\nROOT hips\n{{\n  OFFSET 0 {root} 0\n  CHANNELS 3 Xposition Yposition \
-             Zposition\n  JOINT spine\n  {{\n    OFFSET 0 1e308 0\n    CHANNELS 1 Zrotation\n    \
+             Zposition\n  JOINT spine\n  {{\n    OFFSET 0 {spine} 0\n    CHANNELS 1 Zrotation\n    \
              End Site\n    {{\n      OFFSET 0 1 0\n    }}\n  }}\n}}\nMOTION\nFrames: 2\nFrame \
              Time: 0.1\n0 0 0 0\n{frame}\n"
         )
     };
     for (name, text, says) in [
-        ("rest", bvh("1e308", "0 0 0 0"), "the rest of skeleton"),
-        ("frame", bvh("0", "0 1e308 0 0"), "frame 2"),
+        (
+            "rest",
+            bvh("1e308", "1e308", "0 0 0 0"),
+            "the rest of skeleton",
+        ),
+        ("frame", bvh("0", "1", "0 1e308 0 0"), "frame 2"),
+        ("f32", bvh("0", "1e39", "0 0 0 0"), "the rest of skeleton"),
     ] {
         let input = dir.path().join(format!("{name}.bvh"));
         std::fs::write(&input, text).unwrap();
@@ -500,7 +506,10 @@ fn offsets_that_add_up_past_f64_are_refused_by_the_import() {
         let (code, err) = import_fails(&input, &out);
         assert_eq!(code, 1, "{name}: {err}");
         assert!(err.starts_with("error[kinema::import]"), "{err}");
-        assert!(err.contains(says) && err.contains("add up past"), "{err}");
+        assert!(
+            err.contains(says) && err.contains("past 3.4e38 m, the largest number a glTF file"),
+            "{err}"
+        );
         assert!(!err.contains("a bug in"), "{err}");
         assert!(!out.exists());
     }

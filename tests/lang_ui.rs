@@ -9,8 +9,9 @@ use kinema::lang;
 use kinema::script::ScriptLoader;
 
 /// Every diagnostic code the checker can report; each must appear in some UI test.
-/// (`kinema::eval` wraps an error of the kinematics core during evaluation; the checker
-/// rejects everything the core refuses first, so no script reaches it.)
+/// (`kinema::eval` is the evaluation's: the kinematics core refusing what it was handed,
+/// which the checker refuses first, or a solve or a sampled frame past what the files hold,
+/// which only evaluating finds: `tests/lang_eval.rs` and `tests/lang_check_agrees.rs`.)
 const CODES: &[&str] = &[
     "kinema::syntax",
     "kinema::nesting",

@@ -120,4 +120,4 @@ pub use slerp::{
     slerp_with_velocity,
 };
 pub use squad::{squad, squad_control, squad_with_velocity};
-pub use time::{Extrapolation, FrameTimes};
+pub use time::{Extrapolation, FrameTimes, with_key_times};

@@ -46,6 +46,13 @@ pub enum ImportEmitError {
         /// Where, e.g. `animation walk, key 3`.
         what: String,
     },
+    /// A rest, pose or frame that no script could hold: a joint past f64 from the origin, or
+    /// a translation past the f32 that glTF holds ([`crate::report::first_unfit`]).
+    #[error("{what}")]
+    Unfit {
+        /// Where and why, e.g. `animation `walk`, frame 3: joint `hips`: its translation ...`.
+        what: String,
+    },
     /// An animation's frame rate is not a finite number of at least
     /// [`crate::export::MIN_FPS`] frames per second.
     #[error(
@@ -101,7 +108,7 @@ pub fn imported_program(
             s,
             [&Pose::rest(s)],
             &format!("the rest of skeleton `{}`", s.name()),
-            false,
+            Held::Rest,
         )?;
         program.skeletons.push(skeleton_def(s));
         summary.skeletons += 1;
@@ -115,7 +122,7 @@ pub fn imported_program(
             });
         };
         check_pose(p)?;
-        far_from_origin(s, [&p.pose], &format!("pose `{}`", p.name), false)?;
+        far_from_origin(s, [&p.pose], &format!("pose `{}`", p.name), Held::Pose)?;
         program
             .poses
             .push(pose_def(&p.name, p.skeleton.0, s, &p.pose));
@@ -135,7 +142,7 @@ pub fn imported_program(
             continue;
         }
         check_take(a, s)?;
-        far_from_origin(s, &a.frames, &format!("animation `{}`", a.name), true)?;
+        far_from_origin(s, &a.frames, &format!("animation `{}`", a.name), Held::Take)?;
         let kept = kept_frames(s, a, reduce);
         let keys: Vec<(f64, &Pose)> = kept
             .iter()
@@ -161,30 +168,61 @@ pub fn imported_program(
     Ok((program, options, summary))
 }
 
-/// Refuses poses of `s` that put a joint or effector past f64 from the origin: each offset
-/// and coordinate is finite, but their sum along a chain is not (BVH `OFFSET 0 1e308 0`
-/// twice), and `eval` refuses the script `check` passes. Said of the file, not written;
-/// `frames`: the poses are a take's frames, named by number.
+/// What [`far_from_origin`] is given.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Held {
+    /// The skeleton's rest: its world positions must fit the files too.
+    Rest,
+    /// A pose.
+    Pose,
+    /// A take's frames, named by number.
+    Take,
+}
+
+/// Refuses poses of `s` that no script could hold ([`crate::report::first_unfit`], the
+/// checker's rule): a joint past f64 from the origin (each offset and coordinate finite,
+/// their sum along a chain not: BVH `OFFSET 0 1e308 0` twice), or a translation past the
+/// f32 that glTF holds (`OFFSET 0 1e39 0`); `check` would refuse the script written. Said of
+/// the file, not written.
 fn far_from_origin<'a>(
     s: &Skeleton,
     poses: impl IntoIterator<Item = &'a Pose>,
     what: &str,
-    frames: bool,
+    held: Held,
 ) -> Result<(), ImportEmitError> {
-    match crate::report::first_non_finite_pose(s, poses) {
-        None => Ok(()),
-        Some((k, point)) => Err(ImportEmitError::NonFinite {
+    let mut world = crate::fk::WorldTransforms::new(s);
+    let unfit = poses.into_iter().enumerate().find_map(|(k, pose)| {
+        crate::report::first_unfit(s, pose, &mut world, held == Held::Rest).map(|u| (k, u))
+    });
+    let Some((k, (point, why))) = unfit else {
+        return Ok(());
+    };
+    let frame = if held == Held::Take {
+        format!(", frame {}", k + 1)
+    } else {
+        String::new()
+    };
+    // A world transform that is not a number (a NaN in the file, or a sum past f64) is the
+    // file's non-finite number; a finite one past f32 is what no script holds.
+    if why == crate::report::Unfit::World {
+        let kind = match point {
+            crate::skeleton::PointId::Joint(_) => "joint",
+            crate::skeleton::PointId::Effector(_) => "effector",
+        };
+        return Err(ImportEmitError::NonFinite {
             what: format!(
-                "{what}{}: the world position of {point} (its offsets and coordinates add up past {:.1e} m)",
-                if frames {
-                    format!(", frame {}", k + 1)
-                } else {
-                    String::new()
-                },
-                f64::MAX
+                "{what}{frame}: the world position of {kind} `{}` (its offsets and coordinates \
+                 add up past {} m)",
+                crate::report::point_name(s, point),
+                why.bound()
             ),
-        }),
+        });
     }
+    let what = format!(
+        "{what}{frame}: {}",
+        crate::report::unfit_message(s, point, why)
+    );
+    Err(ImportEmitError::Unfit { what })
 }
 
 /// A pose that can be written: every coordinate and rotation finite.

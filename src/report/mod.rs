@@ -11,6 +11,9 @@ mod finite;
 mod json;
 mod text;
 
-pub use finite::{first_non_finite_pose, first_non_finite_world};
+pub use finite::{
+    FILE_MAX, Unfit, first_non_finite_pose, first_non_finite_world, first_unfit, first_unfit_model,
+    point_name, unfit_message,
+};
 pub use json::model_json;
 pub use text::{balance_held_line, balance_line, eval_text, summary};

@@ -113,6 +113,21 @@ pub fn load_file(
     let out = runner
         .run_file_in(path, &script_args, &scope, Some(loader.inputs()))
         .map_err(LoadError::Generator)?;
+    // What a `.kin` script's checker refuses, a generator's model may not hold either:
+    // `check` passed a skeleton at 1e308 m that `run -o out.glb` could not write.
+    if let Some(why) = crate::report::first_unfit_model(&out.model) {
+        let e = ScriptError::new(
+            super::ScriptErrorKind::Output,
+            format!(
+                "the model `{}` makes cannot be printed or written: {why}",
+                path.display()
+            ),
+        )
+        .with_help(
+            "lengths are in metres; a length this large is a slip of the exponent or the unit",
+        );
+        return Err(LoadError::Generator(e));
+    }
     Ok(Loaded {
         gimbal: out.model.gimbal_findings(),
         model: out.model,

@@ -10,6 +10,7 @@ use crate::lang::ast::{
 use crate::lang::check::anim_tracks::{TrackSpan, warn_tracks};
 use crate::lang::check::contact::contact_params;
 use crate::lang::check::expr::{Env, Poison, Sink, V, scalar, time, vec3};
+use crate::lang::check::fits;
 use crate::lang::check::goal::{goal, positive};
 use crate::lang::check::pose::{REST, body, find_joint};
 use crate::lang::check::program::{
@@ -41,6 +42,19 @@ impl Checker<'_> {
         let mut st = AnimState::new(a, si, file);
         if let Some(r) = &a.source {
             if let Some(got) = self.retargeted(r, si, file, from, sink) {
+                // The file's frames, each a key: the first that does not fit is said at the
+                // file's name.
+                for k in &got.keys {
+                    if let KeyValueDef::Partial(values) = &k.value {
+                        let before = sink.errors.len();
+                        let what =
+                            format!("the frame of `{}` at {} s", st.def.name, fmt_num(k.time));
+                        self.key_fits(si, what, values, &[], r.path_span, sink);
+                        if sink.errors.len() > before {
+                            break;
+                        }
+                    }
+                }
                 st.def.keys = got.keys;
                 st.def.fps = Some(got.fps);
                 st.def.default_interp = Some(InterpMode::Linear);
@@ -209,9 +223,21 @@ impl Checker<'_> {
             .as_ref()
             .and_then(|(e, s)| easing(e, *s, env, sink).ok());
         let Ok(t) = t else { return };
+        if let (Some(KeyValueDef::Partial(values)), KeyValue::Partial(b)) = (&value, &k.value) {
+            let what = format!("the key of `{}` at {} s", st.def.name, fmt_num(t));
+            self.key_fits(
+                si,
+                what,
+                values,
+                &fits::value_spans(b, values),
+                k.span,
+                sink,
+            );
+        }
         key_order(st.prev_key, t, k.time.span, sink);
         st.prev_key = Some((t, k.time.span));
         if let Some(value) = value {
+            st.time_spans.push(k.time.span);
             st.def.keys.push(KeyDef {
                 time: t,
                 value,
@@ -225,12 +251,40 @@ impl Checker<'_> {
         }
     }
 
+    /// Checks that a key setting `values` fits what the files hold on its own (over the
+    /// rest pose, the other joints at rest): the frame at its time holds these values, and
+    /// a slide of `1e308` there overflows whatever the other keys do (`fits.rs`). What the
+    /// interpolation between keys makes is the evaluator's to check.
+    fn key_fits(
+        &self,
+        si: usize,
+        what: String,
+        values: &[crate::lang::check::program::Assigned],
+        spans: &[Span],
+        fallback: Span,
+        sink: &mut Sink,
+    ) {
+        let Some(sk) = self.cores.get(si).and_then(Option::as_ref) else {
+            return;
+        };
+        let key = fits::Posed {
+            what,
+            values,
+            spans,
+            fallback,
+        };
+        let rest = crate::pose::Pose::rest(sk);
+        let _ = fits::pose(sk, &self.program.skeletons[si], rest, &key, sink);
+    }
+
     /// The checks on the whole clip (frame budget, tracks against the key range, at least one
     /// key), then the clip joins the program.
     fn finish_animation(&mut self, a: &Animation, st: AnimState, sink: &mut Sink) {
         let def = st.def;
         let sk = &self.program.skeletons[def.skeleton];
-        frame_budget(&def, sk, st.fps_span, sink);
+        if frame_budget(&def, sk, st.fps_span, sink) {
+            crate::lang::check::anim_times::file_times(&def, &st.time_spans, st.fps_span, sink);
+        }
         let key_times = def.keys.iter().map(|k| k.time);
         let first = key_times.clone().fold(f64::INFINITY, f64::min);
         let last = key_times.fold(f64::NEG_INFINITY, f64::max);
@@ -259,6 +313,8 @@ struct AnimState {
     prev_key: Option<(f64, Span)>,
     /// Where `fps` was written.
     fps_span: Option<Span>,
+    /// The time expression of each key of `def.keys`, by key (none for a retargeted clip's).
+    time_spans: Vec<Span>,
     /// The IK and pin tracks, for the overlap warnings.
     tracks: Vec<TrackSpan>,
 }
@@ -288,6 +344,7 @@ impl AnimState {
             seen: HashMap::new(),
             prev_key: None,
             fps_span: None,
+            time_spans: Vec::new(),
             tracks: Vec::new(),
         }
     }
@@ -402,9 +459,15 @@ fn slow_enough(fps: f64, span: Span, sink: &mut Sink) -> V<f64> {
 
 /// Reports an animation whose frames (at its `fps`, or the evaluator's default rate) times
 /// its skeleton's joints exceed the frame budget, as `eval` would refuse it.
-fn frame_budget(def: &AnimationDef, sk: &SkeletonDef, fps_span: Option<Span>, sink: &mut Sink) {
+/// True when the budget holds (or there is nothing to sample).
+fn frame_budget(
+    def: &AnimationDef,
+    sk: &SkeletonDef,
+    fps_span: Option<Span>,
+    sink: &mut Sink,
+) -> bool {
     let (Some(first), Some(last)) = (def.keys.first(), def.keys.last()) else {
-        return;
+        return true;
     };
     let fps = def
         .fps
@@ -421,7 +484,9 @@ fn frame_budget(def: &AnimationDef, sk: &SkeletonDef, fps_span: Option<Span>, si
             span: last.origin.span.into(),
             fps: fps_span.map(Into::into),
         });
+        return false;
     }
+    true
 }
 
 /// A goal statement's span from its start to the end of its range or blend time (the
@@ -594,17 +659,11 @@ pub(crate) fn path(p: &Path, env: &Env<'_>, sink: &mut Sink) -> V<TargetDef> {
         let pv = vec3(v, &"a path point takes", env, sink);
         match (tv, pv) {
             (Ok(tv), Ok(pv)) => {
-                if let Some((pt, ps)) = prev
-                    && tv <= pt
-                {
-                    bad = true;
-                    sink.errors.push(LangError::TimeOrder {
-                        time: round(tv),
-                        prev: round(pt),
-                        span: t.span.into(),
-                        prev_span: ps.into(),
-                    });
-                }
+                // In order and at least 1 ns apart, as an animation's keys: the path's curves
+                // refused keys closer than that at `eval` where `check` had passed them.
+                let before = sink.errors.len();
+                key_order(prev, tv, t.span, sink);
+                bad |= sink.errors.len() > before;
                 prev = Some((tv, t.span));
                 keys.push((tv, pv));
             }

@@ -630,7 +630,16 @@ pub(crate) fn axis(a: &Axis, env: &Env<'_>, sink: &mut Sink) -> V<DVec3> {
         Axis::Vector(e) => {
             let v = tuple_of(e, 3, Dim::Scalar, &"an axis takes", env, sink)?;
             let v = DVec3::new(v[0], v[1], v[2]);
-            let n = v.length();
+            // Scaled by the largest component first, as the quaternions above: the square
+            // of `(0, 1e308, 1)` overflows, and `v / inf` was a zero axis that the core
+            // refused where `check` had passed it.
+            let big = v.abs().max_element();
+            let plain = v.length();
+            let n = if plain.is_finite() || big == 0.0 {
+                plain
+            } else {
+                (v / big).length() * big
+            };
             if n < 1e-9 {
                 return sink.push(LangError::Axis {
                     message: "an axis must not be the zero vector".to_owned(),
@@ -643,8 +652,10 @@ pub(crate) fn axis(a: &Axis, env: &Env<'_>, sink: &mut Sink) -> V<DVec3> {
             // Unit to rounding: as written (see the quaternions above).
             Ok(if (n - 1.0).abs() <= UNIT_AS_WRITTEN {
                 v
+            } else if plain.is_finite() {
+                v / plain
             } else {
-                v / n
+                (v / big).normalize()
             })
         }
     }

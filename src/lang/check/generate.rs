@@ -44,7 +44,12 @@ impl Checker<'_> {
         };
         let mut def = skeleton_def(&g.name.name, &skeleton.skeleton, origin);
         with_masses(&mut def, &skeleton.masses);
-        self.add_skeleton(def, claimed);
+        let core = crate::lang::check::fits::rest(
+            &def,
+            crate::lang::check::fits::RestSpans::Generated(g.path_span),
+            sink,
+        );
+        self.add_skeleton(def, core, claimed);
     }
 
     /// Evaluates the arguments: numbers (with or without a unit), each name once.

@@ -13,19 +13,23 @@
 //! | `expr.rs` | constant expressions, their dimensions, the "expect a ..." helpers |
 //! | `call.rs` | the built-in functions (`sin`, `min`, ...): their one table and their calls |
 //! | `skeleton.rs` | skeletons: joints, types, axes, limits |
+//! | `fits.rs` | rests, poses and keys whose world transforms `eval` could not print nor `run` write |
 //! | `pose.rs` | poses and solves: joint values by type, limit and gimbal-lock warnings |
 //! | `goal.rs` | IK goals and `using METHOD(params)` against the one table of methods |
 //! | `anim.rs` | animations: options, keys in time order, interpolations, IK and pin tracks |
+//! | `anim_times.rs` | key times and sampled frames a glTF file holds (f32, from 0 s) |
 //! | `anim_tracks.rs` | warnings on overlapping tracks and tracks outside the keys |
 //! | `generate.rs` | `skeleton NAME = generate "FILE.rhai"` |
 //! | `retarget.rs` | `animation NAME on S = retarget "FILE.bvh" (..)`: options, files, the keys |
 
 mod anim;
+mod anim_times;
 mod anim_tracks;
 mod balance;
 mod call;
 mod contact;
 mod expr;
+mod fits;
 mod generate;
 mod goal;
 mod pose;
@@ -75,6 +79,12 @@ pub(crate) struct Checker<'l> {
     /// pose names stay quiet from then on.
     pub(crate) failed_import: bool,
     pub(crate) anim_names: HashMap<String, usize>,
+    /// The core skeleton of each program skeleton (by index), when it builds and its rest
+    /// fits what the files hold (`fits.rs`); poses on the others are not computed.
+    pub(crate) cores: Vec<Option<crate::skeleton::Skeleton>>,
+    /// Each program pose (by index) as the evaluator will make it, when that is known
+    /// without solving (not a solve, nor a pose from one) and it fits (`fits.rs`).
+    pub(crate) static_poses: Vec<Option<crate::pose::Pose>>,
     loading: Vec<PathBuf>,
     loaded: HashSet<PathBuf>,
     /// What imports and generators may read: the main script's folder and the loader's
@@ -98,6 +108,8 @@ pub(crate) fn check_program(path: &Path, src: &str, loader: &dyn Loader) -> (Pro
         failed_lets: HashSet::new(),
         failed_import: false,
         anim_names: HashMap::new(),
+        cores: Vec::new(),
+        static_poses: Vec::new(),
         loading: Vec::new(),
         loaded: HashSet::new(),
         scope: crate::files::ReadScope::for_script(path, loader.allowed_folders()),

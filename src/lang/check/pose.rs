@@ -7,6 +7,7 @@ use glam::DQuat;
 
 use crate::lang::ast::{Assignment, Ident, Pose, PoseBase, PoseBody, Solve, Span, Target};
 use crate::lang::check::expr::{Env, Poison, Sink, V, eval, rotation, tuple_of, vec3};
+use crate::lang::check::fits;
 use crate::lang::check::goal::{goal, using};
 use crate::lang::check::program::{
     Assigned, JointDef, JointKindDef, JointValue, Origin, PoseDef, SkeletonDef, SolveDef,
@@ -44,7 +45,39 @@ impl Checker<'_> {
             }
             None => Vec::new(),
         };
-        self.register_pose(&p.name, skel, base, values, None, file, sink);
+        // Its base unknown (reported), the pose is not computed.
+        let based = base.is_some() || !matches!(p.base, Some(PoseBase::Pose(_)));
+        let computed = skel
+            .filter(|_| based)
+            .and_then(|s| self.static_pose(s, base, &p.name, &p.body, &values, sink));
+        self.register_pose(&p.name, skel, base, values, None, computed, file, sink);
+    }
+
+    /// Pose `name` as the evaluator will make it on skeleton `s` (its `values` on `base`,
+    /// or on the rest), when that is known without solving and every point of it fits what
+    /// the files hold; the value that does not fit is reported (`fits.rs`).
+    fn static_pose(
+        &self,
+        s: usize,
+        base: Option<usize>,
+        name: &Ident,
+        b: &PoseBody,
+        values: &[Assigned],
+        sink: &mut Sink,
+    ) -> Option<crate::pose::Pose> {
+        let sk = self.cores.get(s)?.as_ref()?;
+        let start = match base {
+            Some(b) => self.static_poses.get(b)?.clone()?,
+            None => crate::pose::Pose::rest(sk),
+        };
+        let spans = fits::value_spans(b, values);
+        let posed = fits::Posed {
+            what: format!("pose `{}`", name.name),
+            values,
+            spans: &spans,
+            fallback: name.span,
+        };
+        fits::pose(sk, &self.program.skeletons[s], start, &posed, sink)
     }
 
     pub(crate) fn solve(&mut self, s: &Solve, file: usize, sink: &mut Sink) {
@@ -68,7 +101,7 @@ impl Checker<'_> {
                 }
             };
             let solve = skel.map(|si| self.solve_def(s, si, file, sink));
-            self.register_pose(&s.name, skel, None, Vec::new(), solve, file, sink);
+            self.register_pose(&s.name, skel, None, Vec::new(), solve, None, file, sink);
             return;
         }
         let from = self.find_pose(&s.from, sink);
@@ -82,7 +115,7 @@ impl Checker<'_> {
             }
         }
         let solve = skel.map(|si| self.solve_def(s, si, file, sink));
-        self.register_pose(&s.name, skel, from, Vec::new(), solve, file, sink);
+        self.register_pose(&s.name, skel, from, Vec::new(), solve, None, file, sink);
     }
 
     /// The goals and method of solve `s` on skeleton `si`.
@@ -157,6 +190,7 @@ impl Checker<'_> {
         base: Option<usize>,
         values: Vec<Assigned>,
         solve: Option<SolveDef>,
+        computed: Option<crate::pose::Pose>,
         file: usize,
         sink: &mut Sink,
     ) {
@@ -181,6 +215,7 @@ impl Checker<'_> {
             self.pose_names
                 .insert(name.name.clone(), self.program.poses.len());
         }
+        self.static_poses.push(computed);
         self.program.poses.push(PoseDef {
             name: name.name.clone(),
             skeleton,

@@ -24,13 +24,20 @@ impl Checker<'_> {
         name_ok && fresh
     }
 
-    /// Adds a checked skeleton to the program; names it when `claimed`.
-    pub(crate) fn add_skeleton(&mut self, def: SkeletonDef, claimed: bool) {
+    /// Adds a checked skeleton to the program, with its core skeleton when it builds and
+    /// fits (`fits.rs`); names it when `claimed`.
+    pub(crate) fn add_skeleton(
+        &mut self,
+        def: SkeletonDef,
+        core: Option<crate::skeleton::Skeleton>,
+        claimed: bool,
+    ) {
         if claimed {
             self.skeleton_names
                 .insert(def.name.clone(), self.program.skeletons.len());
         }
         self.program.skeletons.push(def);
+        self.cores.push(core);
     }
 
     pub(crate) fn skeleton(&mut self, s: &Skeleton, file: usize, sink: &mut Sink) {
@@ -44,9 +51,8 @@ impl Checker<'_> {
         // Indexed as they come: a name already there is a duplicate.
         let mut by_name = NameIndex::default();
         let mut stack: Vec<(&Joint, Option<usize>)> = vec![(&s.root, None)];
-        // Each joint's rest frame in the world, to find offsets that sum past f64.
-        let mut rest_world: Vec<(DVec3, DQuat)> = Vec::new();
-        let mut overflow_reported = false;
+        // Where each joint's offset is written, for an error of the rest (`fits.rs`).
+        let mut offsets: Vec<Span> = Vec::new();
         while let Some((j, parent)) = stack.pop() {
             let origin = Origin {
                 file,
@@ -54,13 +60,7 @@ impl Checker<'_> {
             };
             self.name_ok(&j.name, "joint", sink);
             let def = joint(j, parent, origin, &env, sink);
-            let above = parent.and_then(|p| rest_world.get(p).copied());
-            let frame = rest_frame(above, &def);
-            if !overflow_reported && def.offset_parent.is_finite() && !frame.0.is_finite() {
-                overflow_reported = true;
-                sink.errors.push(overflow(j));
-            }
-            rest_world.push(frame);
+            offsets.push(j.offset.as_ref().map_or(j.name.span, |e| e.span));
             let idx = joints.len();
             joints.push(def);
             let name_at = |k: usize| joints.get(k).map_or("", |d: &JointDef| d.name.as_str());
@@ -82,37 +82,12 @@ impl Checker<'_> {
                 span: s.name.span,
             },
         };
-        self.add_skeleton(def, claimed);
-    }
-}
-
-/// A joint's rest frame in the world (position, orientation) from its parent's, as the
-/// forward kinematics places it with every coordinate at 0: `p = p_parent + R_parent ·
-/// offset`, `R = R_parent · rest`.
-fn rest_frame(parent: Option<(DVec3, DQuat)>, def: &JointDef) -> (DVec3, DQuat) {
-    let (p, r) = parent.unwrap_or((DVec3::ZERO, DQuat::IDENTITY));
-    (p + r * def.offset_parent, r * def.rest)
-}
-
-/// The error of a joint whose offsets, each finite, add up past f64 along its chain (a
-/// root at `y = 1e308` with a child `1e308` above it): no pose, export or report of the
-/// skeleton could hold its place, and `eval` refused it where `check` had passed it.
-fn overflow(j: &Joint) -> LangError {
-    let span = j.offset.as_ref().map_or(j.name.span, |e| e.span);
-    LangError::Value {
-        message: format!(
-            "`{}` rests past the largest number from the origin: the offsets up the chain add \
-             up past {:.1e} m",
-            j.name.name,
-            f64::MAX
-        ),
-        label: "this offset takes the chain past f64".to_owned(),
-        span: span.into(),
-        help: Some(
-            "offsets are in metres (a unit suffix converts: `mm`, `cm`); a length this large is \
-             a slip of the exponent or the unit"
-                .to_owned(),
-        ),
+        let core = crate::lang::check::fits::rest(
+            &def,
+            crate::lang::check::fits::RestSpans::Offsets(&offsets),
+            sink,
+        );
+        self.add_skeleton(def, core, claimed);
     }
 }
 

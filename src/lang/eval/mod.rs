@@ -18,6 +18,7 @@ mod warn;
 
 pub(crate) use warn::eval_warnings;
 
+use crate::fk::WorldTransforms;
 use crate::lang::check::program::{
     AnimationDef, Assigned, GoalDef, JointKindDef, JointValue, KeyValueDef, Origin, PoseDef,
     Program, SkeletonDef, TargetDef,
@@ -30,6 +31,7 @@ use crate::lang::eval::backend::{
 use crate::lang::report::{Diagnostic, Diagnostics};
 use crate::model::{Model, NamedPose, SkeletonIndex};
 use crate::pose::Pose;
+use crate::report::{first_unfit, unfit_message};
 use crate::skeleton::{
     DraftId, JointDef, JointId, JointKind, Limit, PointId, Skeleton, SkeletonBuilder, SwingTwist,
 };
@@ -113,7 +115,14 @@ impl Lowering<'_> {
     }
 
     fn skeleton(&mut self, s: &SkeletonDef) {
-        match build_skeleton(s) {
+        let built = build_skeleton(s).and_then(|sk| {
+            let rest = Pose::rest(&sk);
+            match first_unfit(&sk, &rest, &mut WorldTransforms::new(&sk), true) {
+                None => Ok(sk),
+                Some((at, why)) => Err((s.origin, unfit_message(&sk, at, why))),
+            }
+        });
+        match built {
             Ok(sk) => {
                 let index = SkeletonIndex(self.model.skeletons.len());
                 let segments = segment_masses(&sk, s);
@@ -139,19 +148,17 @@ impl Lowering<'_> {
         let si = self.skeletons.get(p.skeleton).copied().flatten()?;
         let program = self.program;
         let sdef = &program.skeletons[p.skeleton];
-        let mut pose = match p.base {
+        let pose = match p.base {
             Some(b) => self.model_pose(b)?,
             None => Pose::rest(&self.model.skeletons[si]),
         };
-        let mut ok = true;
-        for a in &p.values {
-            if let Err(m) = apply(&self.model.skeletons[si], sdef, &mut pose, a) {
-                self.fail(a.origin, m, false);
-                ok = false;
-            }
+        let (posed, refused) = posed(&self.model.skeletons[si], sdef, pose, &p.values);
+        let mut pose = posed;
+        let mut ok = refused.is_empty();
+        for (origin, m) in refused {
+            self.fail(origin, m, false);
         }
         let sk = &self.model.skeletons[si];
-        pose.clamp_to_limits(sk);
         let mut summary = None;
         if let Some(solve) = &p.solve {
             let goals: Vec<GoalRequest> = solve
@@ -180,6 +187,22 @@ impl Lowering<'_> {
             }
         }
         if !ok {
+            return None;
+        }
+        // The checker refuses a pose whose values overflow; a solve's result is only known
+        // here (a slide that IK pushes past what a file holds).
+        let sk = &self.model.skeletons[si];
+        if let Some((at, why)) = first_unfit(sk, &pose, &mut WorldTransforms::new(sk), false) {
+            let what = unfit_message(sk, at, why);
+            let m = if p.solve.is_some() {
+                format!(
+                    "solve `{}` ends in a pose the files cannot hold: {what}",
+                    p.name
+                )
+            } else {
+                format!("pose `{}` is a pose the files cannot hold: {what}", p.name)
+            };
+            self.fail(p.origin, m, false);
             return None;
         }
         self.model.poses.push(NamedPose {
@@ -250,7 +273,16 @@ impl Lowering<'_> {
                 .collect(),
         };
         match self.backend.bake(&req) {
-            Ok(baked) => self.model.animations.push(baked),
+            Ok(baked) => match unfit_frame(sk, &baked) {
+                None => self.model.animations.push(baked),
+                Some(m) => {
+                    let m = format!(
+                        "animation `{}` samples a frame the files cannot hold: {m}",
+                        a.name
+                    );
+                    self.fail(a.origin, m, false);
+                }
+            },
             Err(m) => self.fail(a.origin, m, true),
         }
     }
@@ -295,6 +327,38 @@ impl Lowering<'_> {
         }
         ok.then_some(keys)
     }
+}
+
+/// The first baked frame of `baked` with a point unfit to print or write, said as "at
+/// 0.5 s: joint `a`: ...", or `None`. The checker refuses keys that overflow on their own;
+/// what interpolation and IK make of them is only known here.
+fn unfit_frame(sk: &Skeleton, baked: &crate::model::BakedAnimation) -> Option<String> {
+    let mut world = WorldTransforms::new(sk);
+    baked.frames.iter().enumerate().find_map(|(k, pose)| {
+        let (at, why) = first_unfit(sk, pose, &mut world, false)?;
+        let t = baked.times.get(k).copied().unwrap_or(f64::NAN);
+        Some(format!("at {t} s, {}", unfit_message(sk, at, why)))
+    })
+}
+
+/// `base` with `values` set (each as [`apply`] sets it) and clamped to the skeleton's
+/// limits: a `pose` item before its solve, and what the checker computes of one (its
+/// world transforms must fit, [`crate::report::first_unfit`]). The values the core refuses
+/// come back with where they are written and why.
+pub(crate) fn posed(
+    sk: &Skeleton,
+    sdef: &SkeletonDef,
+    mut pose: Pose,
+    values: &[Assigned],
+) -> (Pose, Vec<(Origin, String)>) {
+    let mut refused = Vec::new();
+    for a in values {
+        if let Err(m) = apply(sk, sdef, &mut pose, a) {
+            refused.push((a.origin, m));
+        }
+    }
+    pose.clamp_to_limits(sk);
+    (pose, refused)
 }
 
 /// Builds one skeleton; the error names the joint the core refused.
@@ -461,18 +525,28 @@ fn apply(sk: &Skeleton, sdef: &SkeletonDef, pose: &mut Pose, a: &Assigned) -> Re
     Ok(())
 }
 
+/// A key's value of one joint, clamped into the joint's limits as a pose's values are
+/// ([`posed`]; the checker's `kinema::limit` warning says so).
 fn partial(
     sk: &Skeleton,
     sdef: &SkeletonDef,
     a: &Assigned,
 ) -> Result<(JointId, Vec<f64>, Option<glam::DQuat>), String> {
     let id = joint_id(sk, sdef, a.joint)?;
-    Ok(match &a.value {
-        JointValue::Coords(c) => (id, c.clone(), None),
-        JointValue::Rotation(q) => (id, Vec::new(), Some(*q)),
-        v => {
-            let (c, q) = root_coords(sk, id, v).ok_or_else(|| "not a root".to_owned())?;
-            (id, c, q)
+    let (mut coords, mut rot) = match &a.value {
+        JointValue::Coords(c) => (c.clone(), None),
+        JointValue::Rotation(q) => (Vec::new(), Some(*q)),
+        v => root_coords(sk, id, v).ok_or_else(|| "not a root".to_owned())?,
+    };
+    let j = sk.joint(id);
+    let start = j.coord_range().start;
+    for (i, c) in coords.iter_mut().enumerate() {
+        if let (Some(lo), Some(hi)) = (sk.coord_lo().get(start + i), sk.coord_hi().get(start + i)) {
+            *c = c.max(*lo).min(*hi);
         }
-    })
+    }
+    if let (Some(st), Some(q)) = (j.swing_twist(), rot.as_mut()) {
+        *q = st.project(*q);
+    }
+    Ok((id, coords, rot))
 }
