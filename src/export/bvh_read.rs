@@ -276,6 +276,24 @@ impl Build {
         Ok(())
     }
 
+    /// Adds the rotating joint `n` of `slot`'s skeleton under `parent`, typed by its rotation
+    /// channels ([`rotating_kind`]), and returns it.
+    fn add_turn(
+        &mut self,
+        slot: &mut Slot,
+        parent: DraftId,
+        n: String,
+        rotations: &[usize],
+        offset: DVec3,
+    ) -> Result<DraftId, SkeletonError> {
+        let (kind, turn) = rotating_kind(&n, rotations, &mut self.notes);
+        let def = JointDef::new(n.clone(), kind, offset);
+        let id = self.builders[slot.skeleton].add_joint(parent, def)?;
+        slot.turn = Some(n);
+        slot.kind = turn;
+        Ok(id)
+    }
+
     /// Adds raw joint `j` under the raw joint `p`: the translational and rotating joints its
     /// channels ask for (`held`: the value each channel holds in every frame, if it does).
     /// A joint with both position and rotation channels is one joint when one kind holds
@@ -325,13 +343,9 @@ impl Build {
                      rotating joint at {at}, without a slide",
                     value_list(&values)
                 ));
-                let (kind, turn) = rotating_kind(&n, &rotations, &mut self.notes);
-                let def = JointDef::new(n.clone(), kind, offset);
-                parent = self.builders[skeleton]
-                    .add_joint(parent, def)
+                parent = self
+                    .add_turn(&mut slot, parent, n, &rotations, offset)
                     .map_err(err)?;
-                slot.turn = Some(n);
-                slot.kind = turn;
             }
             Fold::Rest(values) => {
                 let n = name(self);
@@ -393,13 +407,9 @@ impl Build {
                     slot.slide = Some(n);
                 }
                 if let Some(n) = turn_name {
-                    let (kind, turn) = rotating_kind(&n, &rotations, &mut self.notes);
-                    let def = JointDef::new(n.clone(), kind, offset);
-                    parent = self.builders[skeleton]
-                        .add_joint(parent, def)
+                    parent = self
+                        .add_turn(&mut slot, parent, n, &rotations, offset)
                         .map_err(err)?;
-                    slot.turn = Some(n);
-                    slot.kind = turn;
                 }
             }
         }

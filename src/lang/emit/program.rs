@@ -54,58 +54,59 @@ impl Names {
 }
 
 /// The notes of `options` by skeleton and joint index (a note goes to the first joint of
-/// its name). Joints are found through one name index per skeleton: a search through the
-/// joints for every note made an import of 50,000 joints with a note each take 7 s.
+/// its name).
 fn notes_by_joint(program: &Program, notes: &[JointNote]) -> Vec<Vec<Vec<String>>> {
-    let mut out: Vec<Vec<Vec<String>>> = program
-        .skeletons
-        .iter()
-        .map(|s| vec![Vec::new(); s.joints.len()])
-        .collect();
-    let mut index: Vec<Option<HashMap<&str, usize>>> = vec![None; program.skeletons.len()];
-    for n in notes {
-        let Some(def) = program.skeletons.get(n.skeleton) else {
-            continue;
-        };
-        let by_name = index[n.skeleton].get_or_insert_with(|| {
-            let mut m = HashMap::with_capacity(def.joints.len());
-            for (j, joint) in def.joints.iter().enumerate() {
-                m.entry(joint.name.as_str()).or_insert(j);
-            }
-            m
-        });
-        if let Some(&j) = by_name.get(n.joint.as_str()) {
-            out[n.skeleton][j].push(n.text.clone());
-        }
-    }
-    out
+    by_joint(
+        program,
+        notes.iter().map(|n| (n.skeleton, n.joint.as_str(), n)),
+        Vec::new(),
+        |slot, n| slot.push(n.text.clone()),
+    )
 }
 
-/// The file names of `names` by skeleton and joint index: `(file's name, why)` (see
-/// [`notes_by_joint`] for the name index).
+/// The file names of `names` by skeleton and joint index: `(file's name, why)`.
 fn file_names_by_joint(
     program: &Program,
     names: &[FileName],
 ) -> Vec<Vec<Option<(String, String)>>> {
-    let mut out: Vec<Vec<Option<(String, String)>>> = program
+    by_joint(
+        program,
+        names.iter().map(|n| (n.skeleton, n.joint.as_str(), n)),
+        None,
+        |slot, n| *slot = Some((n.file.clone(), n.why.clone())),
+    )
+}
+
+/// One `empty` slot per joint of each skeleton of `program`, and each item `(skeleton,
+/// joint name, item)` put into the slot of the first joint of that name. Joints are found
+/// through one name index per skeleton, made when a skeleton's first item comes: a search
+/// through the joints for every item made an import of 50,000 joints with a note each take
+/// 7 s.
+fn by_joint<'i, T: Clone, I: 'i>(
+    program: &Program,
+    items: impl Iterator<Item = (usize, &'i str, &'i I)>,
+    empty: T,
+    mut put: impl FnMut(&mut T, &I),
+) -> Vec<Vec<T>> {
+    let mut out: Vec<Vec<T>> = program
         .skeletons
         .iter()
-        .map(|s| vec![None; s.joints.len()])
+        .map(|s| vec![empty.clone(); s.joints.len()])
         .collect();
     let mut index: Vec<Option<HashMap<&str, usize>>> = vec![None; program.skeletons.len()];
-    for n in names {
-        let Some(def) = program.skeletons.get(n.skeleton) else {
+    for (skeleton, joint, item) in items {
+        let Some(def) = program.skeletons.get(skeleton) else {
             continue;
         };
-        let by_name = index[n.skeleton].get_or_insert_with(|| {
+        let by_name = index[skeleton].get_or_insert_with(|| {
             let mut m = HashMap::with_capacity(def.joints.len());
             for (j, joint) in def.joints.iter().enumerate() {
                 m.entry(joint.name.as_str()).or_insert(j);
             }
             m
         });
-        if let Some(&j) = by_name.get(n.joint.as_str()) {
-            out[n.skeleton][j] = Some((n.file.clone(), n.why.clone()));
+        if let Some(&j) = by_name.get(joint) {
+            put(&mut out[skeleton][j], item);
         }
     }
     out
