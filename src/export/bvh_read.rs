@@ -300,6 +300,9 @@ impl Build {
     /// one value ([`Fold`]), else a slide carrying the rotating joint: the rotating joint is
     /// named first and its slide after it (`NAME_slide`), so that the file's name is said
     /// renamed only where it is.
+    // Long: one match over the three readings of a joint's channels ([`Fold`]: held
+    // positions, held rotations, neither), each arm the joints it adds and the note that says
+    // why, in the order the doc above gives them.
     fn add_joint(
         &mut self,
         j: &RawJoint,
