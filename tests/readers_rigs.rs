@@ -8,10 +8,12 @@
 //! effector's, where the reader shows it) is compared with Kinema's own FK, within
 //! `Truth::tolerance` (f32 storage: 2e-6 of the rig's extent per tree level). The readers:
 //! Kinema's own importer (always run), three.js (GLTFLoader, BVHLoader and AnimationMixer
-//! under node), Blender 3.4 (its glTF and BVH importers) and the Khronos glTF-Validator (0
-//! errors, 0 warnings). The last three need tools outside cargo, so they are ignored in a
-//! plain `cargo test`; `cargo test --test readers_rigs -- --ignored` runs them where
-//! `npm ci --prefix .ci` and `apt-get install blender python3-numpy` have run.
+//! under node), Blender 3.4 (its glTF and BVH importers), Assimp 5.2 (its glTF and BVH
+//! importers, the library under many engines, viewers and converters) and the Khronos
+//! glTF-Validator (0 errors, 0 warnings). The last four need tools outside cargo, so they
+//! are ignored in a plain `cargo test`; `cargo test --test readers_rigs -- --ignored` runs
+//! them where `npm ci --prefix .ci` and `apt-get install blender python3-numpy
+//! libassimp-dev` have run.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -58,12 +60,15 @@ fn judge(reader: &str, results: &[(String, Compared)]) {
 }
 
 /// Kinema's importer reads back what its exporter wrote: the same world positions at every
-/// frame (glTF: joints and effectors at the take's own times; BVH: joints on its frame grid).
+/// frame (glTF: joints and effectors at the take's own times; BVH: joints on its frame grid),
+/// and from a BVH one joint per ROOT or JOINT block (a translational joint's 6 channels,
+/// their rotations held, are one joint, not `NAME_slide` carrying `NAME`).
 #[test]
 fn kinema_reads_back_what_it_wrote() {
     let dir = tempfile::tempdir().unwrap();
     let (mut gltf, mut bvh) = (Vec::new(), Vec::new());
     let (mut rates, mut bad_rates) = (Vec::new(), Vec::new());
+    let mut bad_counts = Vec::new();
     for rig in rigs() {
         let truth = truth(&rig);
         let (glb_file, bvh_file) = export(&rig, &truth, dir.path());
@@ -108,6 +113,14 @@ fn kinema_reads_back_what_it_wrote() {
                 }
             }
             let joints = bvh_joints(&bvh_file);
+            let blocks = joints.len();
+            let kept: usize = imported.skeletons.iter().map(|s| s.len()).sum();
+            if is_bvh && kept != blocks {
+                bad_counts.push(format!(
+                    "{}: {blocks} BVH joints, {kept} imported",
+                    rig.name
+                ));
+            }
             let c = compare(want, &points, |n| !is_bvh || joints.iter().any(|j| j == n));
             out.push((rig.name.to_string(), c));
         }
@@ -116,6 +129,7 @@ fn kinema_reads_back_what_it_wrote() {
     judge("kinema glTF", &gltf);
     judge("kinema BVH", &bvh);
     assert!(bad_rates.is_empty(), "rates:\n{}", bad_rates.join("\n"));
+    assert!(bad_counts.is_empty(), "joints:\n{}", bad_counts.join("\n"));
 }
 
 #[test]
@@ -234,4 +248,51 @@ fn validator_passes_every_rig() {
         }
     }
     assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
+
+/// Assimp 5.2 (Debian's libassimp, `readers_support/assimp_points.c` on its C API, no
+/// post-processing) shows Kinema's FK: the BVH compared with Kinema's FK as it is (Assimp
+/// reads position channels only on a joint of exactly 6 channels, and Kinema writes every
+/// translational joint with 6), the glTF except where Assimp is known to read a valid file
+/// wrong: a glTF channel binds to the first node of its target's name (two skeletons with
+/// the same joint names: `readers_support::assimp_gltf_view`). That case is compared with
+/// what Assimp's code is known to make of it (so the rest of the rig is still checked, and a
+/// fixed Assimp fails the test until the view is removed); the raw distance is printed.
+#[test]
+#[ignore = "needs Assimp (apt-get install libassimp-dev) and cc; run with --ignored"]
+fn assimp_shows_what_kinema_computed() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut gltf, mut bvh) = (Vec::new(), Vec::new());
+    let known = |format: &str, rig: &str, names: &[String], raw: &Compared| {
+        if !names.is_empty() {
+            eprintln!(
+                "Assimp {format} {rig}: misreads {} ({} m off Kinema at `{}` frame {}, \
+                 {:.0}x the bound); judged against Assimp's known reading",
+                names.join(", "),
+                raw.worst,
+                raw.at,
+                raw.frame,
+                raw.worst_ratio
+            );
+        }
+    };
+    for rig in rigs() {
+        let truth = truth(&rig);
+        let (glb_file, bvh_file) = export(&rig, &truth, dir.path());
+        let times = times_file(dir.path(), &truth.times);
+        let shown = readers_support::assimp(&glb_file, &times);
+        let points = readers_support::three_points(&truth, &shown);
+        let (view, held) = readers_support::assimp_gltf_view(&truth, rig.anim);
+        known("glTF", rig.name, &held, &compare(&truth, &points, |_| true));
+        gltf.push((rig.name.to_string(), compare(&view, &points, |_| true)));
+        let grid = truth.on_grid(rig.anim);
+        let times = times_file(dir.path(), &grid.times);
+        let shown = readers_support::assimp(&bvh_file, &times);
+        let points = points_of(&shown);
+        let joints = bvh_joints(&bvh_file);
+        let only = |n: &str| joints.iter().any(|j| j == n);
+        bvh.push((rig.name.to_string(), compare(&grid, &points, only)));
+    }
+    judge("Assimp glTF", &gltf);
+    judge("Assimp BVH", &bvh);
 }

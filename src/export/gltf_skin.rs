@@ -9,14 +9,20 @@ use gltf_json::animation::{Interpolation as GltfInterpolation, Property};
 use super::ImportError;
 use super::channels::Interpolation;
 use super::gltf_bind::differs;
-use super::gltf_read::{AnimChannels, ChannelKeys, NodeTree, Reader, Trs, sample};
+use super::gltf_read::{ChannelKeys, FileAnimation, NodeTree, Reader, Trs, sample};
 use super::gltf_read_motion::{
-    DENSE_TOLERANCE, JointKeys, Keyed, needs_dense, pieces, sampling_rate, scale_moves, union_times,
+    DENSE_TOLERANCE, JointKeys, Keyed, needs_dense, pieces, scale_moves, take_rate, union_times,
 };
-use super::imported::{ImportedAnimation, UsedNames, unique_name};
+use super::imported::UsedNames;
+use super::imported::{
+    AnimationSource, ImportedAnimation, NamedItem, Renamed, fit_name, point_name, rename_note,
+    unique_name,
+};
 use crate::model::SkeletonIndex;
 use crate::pose::Pose;
-use crate::skeleton::{DraftId, JointDef, JointId, JointKind, Skeleton, SkeletonBuilder};
+use crate::skeleton::{
+    DraftId, JointDef, JointId, JointKind, Skeleton, SkeletonBuilder, SkeletonError,
+};
 
 /// Rigid frame (position, rotation) of a world matrix, scale removed.
 fn frame_of(m: &DMat4) -> (DVec3, DQuat) {
@@ -251,24 +257,25 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
     /// Builds the skeleton (joint kinds from what moves, effectors), its animations as
     /// keyed poses, and the pose its nodes hold when that is not its rest (a file posed
     /// away from its bind pose); `None` for an empty joint set. What the script cannot carry
-    /// exactly goes to `lossy` (and to `notes`).
+    /// exactly goes to `lossy` (and to `notes`), the names changed to `renamed`.
     pub(super) fn build(
         self,
-        anims: &[AnimChannels],
-        skeleton_index: usize,
+        anims: &[FileAnimation],
+        index: SkeletonIndex,
         notes: &mut Vec<String>,
         lossy: &mut Vec<String>,
+        renamed: &mut Vec<Renamed>,
     ) -> Result<Option<BuiltSkeleton>, ImportError> {
         if self.joints.is_empty() {
             return Ok(None);
         }
-        // `lossy` holds the earlier skeletons' sentences too: only this one's go to `notes`.
-        let earlier = lossy.len();
+        // This skeleton's sentences of `lossy` (it holds the earlier skeletons' too).
+        let lossy_start = lossy.len();
         let rest_worlds = self.worlds(&self.local_trs(self.rest));
         let rest_locals = self.locals(&rest_worlds);
         let mut sampled: Vec<Sampled> = Vec::new();
         for anim in anims {
-            if let Some(s) = self.sample(anim)? {
+            if let Some(s) = self.sample(anim, notes)? {
                 sampled.push(s);
             }
         }
@@ -277,13 +284,15 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         let (skeleton, names) = self.build_skeleton(
             &sampled,
             node_state.as_deref(),
-            &rest_worlds,
-            &rest_locals,
-            notes,
+            (&rest_worlds, &rest_locals),
+            index,
+            (notes, renamed),
         )?;
         let ids = joint_ids(&skeleton, &names)?;
         let pose = match &node_state {
-            Some(f) => Some(keyed_pose(&skeleton, f, &rest_locals, &ids)?),
+            Some(f) => Some(keyed_pose(&skeleton, f, &rest_locals, &ids).map_err(|e| {
+                ImportError::gltf("nodes", format!("the pose the nodes hold: {e}"))
+            })?),
             None => None,
         };
         let built = Built {
@@ -291,18 +300,35 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             names,
             ids,
             rest_locals,
-            index: SkeletonIndex(skeleton_index),
+            index,
         };
         let mut animations = Vec::new();
         let mut used_anim = UsedNames::default();
         for anim in sampled {
-            let name = unique_name(&anim.name, &mut used_anim, notes);
+            let (name, why) = fit_name(&anim.name, &mut used_anim);
+            if let Some(why) = why {
+                renamed.push(Renamed {
+                    skeleton: index,
+                    item: NamedItem::Animation,
+                    name: name.clone(),
+                    file: anim.name.clone(),
+                    why,
+                    note: Some(notes.len()),
+                });
+                notes.push(rename_note(
+                    "animation ",
+                    &name,
+                    &anim.name,
+                    why,
+                    "animation",
+                ));
+            }
             animations.push(built.animation(anim, name, lossy)?);
         }
-        // (The earlier sentences are deduplicated already, so `dedup` leaves them as they
-        // are; it may drop this skeleton's first if it repeats the last earlier one.)
-        lossy.dedup();
-        notes.extend(lossy.iter().skip(earlier).cloned());
+        let mut mine = lossy.split_off(lossy_start);
+        mine.dedup();
+        notes.extend(mine.iter().cloned());
+        lossy.extend(mine);
         Ok(Some((built.skeleton, animations, pose)))
     }
 
@@ -321,9 +347,9 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         &self,
         sampled: &[Sampled],
         node_state: Option<&[(DVec3, DQuat)]>,
-        rest_worlds: &[DMat4],
-        rest_locals: &[(DVec3, DQuat)],
-        notes: &mut Vec<String>,
+        (rest_worlds, rest_locals): (&[DMat4], &[(DVec3, DQuat)]),
+        index: SkeletonIndex,
+        (notes, renamed): (&mut Vec<String>, &mut Vec<Renamed>),
     ) -> Result<(Skeleton, Vec<JointNames>), ImportError> {
         let frames = sampled
             .iter()
@@ -339,20 +365,34 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         let mut drafts: Vec<DraftId> = Vec::with_capacity(self.joints.len());
         let mut names: Vec<JointNames> = Vec::with_capacity(self.joints.len());
         for (k, &(offset, rest)) in rest_locals.iter().enumerate() {
+            // A skeleton error (an offset past f64, say) names the node it was read from.
+            let at = |e: SkeletonError| match self.joints[k] {
+                Some(node) => super::gltf_read::node_error(node, &e),
+                None => ImportError::Skeleton(e),
+            };
+            let synthetic = self.joints[k].is_none();
             let raw = match self.joints[k] {
                 Some(node) => self.node_name(node),
                 None => "root".into(),
             };
+            let mut namer = Namer {
+                used: &mut used,
+                notes: &mut *notes,
+                renamed: &mut *renamed,
+                skeleton: index,
+                // The synthetic root has no name in the file.
+                from_file: !synthetic,
+            };
             let (d, n) = match self.kparent[k] {
                 None => {
-                    let n = unique_name(&raw, &mut used, notes);
+                    let n = namer.name(&raw);
                     let def = JointDef::new(n.clone(), JointKind::Root, offset).with_rest(rest);
-                    (b.add_root_def(def)?, (Some(n.clone()), n))
+                    (b.add_root_def(def).map_err(at)?, (Some(n.clone()), n))
                 }
                 Some(p) => {
                     let motion = (moves_t[k], moves_r[k]);
                     let bone = (drafts[p], offset, rest);
-                    add_imported_joint(&mut b, bone, &raw, motion, &mut used, notes)?
+                    add_imported_joint(&mut b, bone, &raw, motion, &mut namer).map_err(at)?
                 }
             };
             drafts.push(d);
@@ -362,7 +402,7 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             .map(|k| self.joint_frame(k, rest_worlds))
             .collect();
         for &(node, j) in &self.effectors {
-            let n = unique_name(&self.node_name(node), &mut used, notes);
+            let n = point_name(&self.node_name(node), &mut used, notes, renamed, index);
             let (jp, jr) = rest_world_frames[j];
             let (ep, _) = self
                 .place
@@ -370,7 +410,8 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
                 .map_or((DVec3::ZERO, DQuat::IDENTITY), |&l| {
                     frame_of(&rest_worlds[l])
                 });
-            b.add_effector(drafts[j], n, jr.inverse() * (ep - jp))?;
+            b.add_effector(drafts[j], n, jr.inverse() * (ep - jp))
+                .map_err(|e| super::gltf_read::node_error(node, &e))?;
         }
         Ok((b.build()?, names))
     }
@@ -378,7 +419,7 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
     /// Says which scales the joints cannot carry: a node's rest scale other than 1 (kept in
     /// the offsets below it, so the world joint positions are the file's, but not in the
     /// joints' own frames) and scale channels that change (sampled into offsets).
-    fn scale_notes(&self, anims: &[AnimChannels], lossy: &mut Vec<String>) {
+    fn scale_notes(&self, anims: &[FileAnimation], lossy: &mut Vec<String>) {
         let mut nodes = self.local.clone();
         nodes.sort_unstable();
         for n in nodes {
@@ -412,13 +453,10 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             .unwrap_or_else(|| format!("node{node}"))
     }
 
-    /// Samples animation `anim` at the union of its key times (within 1e-7 s), plus the
-    /// dense samples of the stretches the language cannot interpolate as the file does
-    /// (see `gltf_read_motion.rs`), as Kinema joint locals per time; `None` when none of its
-    /// channels touches this skeleton.
-    fn sample(&self, anim: &AnimChannels) -> Result<Option<Sampled>, ImportError> {
-        // The channels of this skeleton's nodes, in file order (a later channel of a
-        // node's property overrides an earlier one, as before).
+    /// The channels of `anim` on this skeleton's nodes that change something (a scale
+    /// channel that holds 1 does not), in file order: a later channel of a node's property
+    /// overrides an earlier one.
+    fn own_channels<'f>(&self, anim: &'f FileAnimation) -> Vec<&'f ChannelKeys> {
         let mut own: Vec<usize> = self
             .local
             .iter()
@@ -427,15 +465,27 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             .copied()
             .collect();
         own.sort_unstable();
-        let mine: Vec<&ChannelKeys> = own
-            .iter()
-            .filter_map(|&i| anim.list.get(i))
+        own.iter()
+            .filter_map(|&i| anim.channels.get(i))
             .filter(|c| c.property != Property::Scale || scale_moves(c))
-            .collect();
+            .collect()
+    }
+
+    /// Samples animation `anim` at the union of its key times (within 1e-7 s), plus the
+    /// dense samples of the stretches the language cannot interpolate as the file does
+    /// (see `gltf_read_motion.rs`), as Kinema joint locals per time; `None` when none of its
+    /// channels touches this skeleton.
+    fn sample(
+        &self,
+        anim: &FileAnimation,
+        notes: &mut Vec<String>,
+    ) -> Result<Option<Sampled>, ImportError> {
+        let mine = self.own_channels(anim);
         if mine.is_empty() {
             return Ok(None);
         }
-        let keys = union_times(&mine);
+        let union = union_times(&mine);
+        let keys: Vec<f64> = union.iter().map(|k| k.0).collect();
         let joint_keys = self.joint_keys(&mine);
         let dense: Vec<&ChannelKeys> = mine
             .iter()
@@ -444,7 +494,13 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             .collect();
         // One frame per distinct key time, each of every joint: bounded by the frame
         // budget before allocating (keys spread over many channels multiply).
-        crate::anim::check_joint_frames(keys.len() as f64, self.joints.len())?;
+        crate::anim::check_joint_frames(keys.len() as f64, self.joints.len()).map_err(|e| {
+            over_budget(
+                anim,
+                &e,
+                &format!("its channels have {} distinct key times", keys.len()),
+            )
+        })?;
         let mut locals = self.local_trs(self.nodes);
         let at: Vec<(&ChannelKeys, usize)> = mine
             .iter()
@@ -463,27 +519,24 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             }
             self.locals(&self.worlds(&locals))
         };
-        let mut times = Vec::with_capacity(keys.len());
-        let mut added = 0;
-        for (i, &t0) in keys.iter().enumerate() {
-            times.push(t0);
-            let Some(&t1) = keys.get(i + 1) else { break };
-            if dense.iter().any(|c| spans(c, t0, t1)) {
-                let n = pieces(t0, t1, &self.kparent, &joint_keys, &mut eval);
-                times.extend((1..n).map(|k| t0 + (t1 - t0) * k as f64 / n as f64));
-                added += n - 1;
-                crate::anim::check_joint_frames(times.len() as f64, self.joints.len())?;
-            }
-        }
+        let (times, from, added) =
+            self.with_dense_samples(anim, &union, &dense, &joint_keys, &mut eval)?;
         let frames = times.iter().map(|&t| eval(t)).collect();
         let dense_nodes: Vec<String> = {
             let mut v: Vec<String> = dense.iter().map(|c| self.node_name(c.node)).collect();
             v.dedup();
             v
         };
+        let fps = rate_of(anim, &keys, notes);
         Ok(Some(Sampled {
             name: anim.name.clone(),
-            fps: sampling_rate(&keys),
+            source: AnimationSource {
+                index: anim.index,
+                name: anim.file_name.clone(),
+                channels: mine.iter().map(|c| c.source).collect(),
+                keys: from,
+            },
+            fps,
             times,
             frames,
             step: mine
@@ -492,6 +545,48 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             joint_keys,
             dense: (added > 0).then_some((dense_nodes, added)),
         }))
+    }
+
+    /// The key times `union` (with the channel and key each comes from) and, between two keys
+    /// where a channel of `dense` changes, the samples [`pieces`] asks for (from no key of
+    /// the file); and how many samples that added. Bounded by the frame budget as it grows.
+    fn with_dense_samples<F>(
+        &self,
+        anim: &FileAnimation,
+        union: &[(f64, (u32, u32))],
+        dense: &[&ChannelKeys],
+        joint_keys: &[JointKeys],
+        eval: &mut F,
+    ) -> Result<KeyedTimes, ImportError>
+    where
+        F: FnMut(f64) -> Vec<(DVec3, DQuat)>,
+    {
+        let mut times = Vec::with_capacity(union.len());
+        let mut from: Vec<Option<(u32, u32)>> = Vec::with_capacity(union.len());
+        let mut added = 0;
+        for (i, &(t0, key)) in union.iter().enumerate() {
+            times.push(t0);
+            from.push(Some(key));
+            let Some(&(t1, _)) = union.get(i + 1) else {
+                break;
+            };
+            if dense.iter().any(|c| spans(c, t0, t1)) {
+                let n = pieces(t0, t1, &self.kparent, joint_keys, eval);
+                times.extend((1..n).map(|k| t0 + (t1 - t0) * k as f64 / n as f64));
+                from.resize(times.len(), None);
+                added += n - 1;
+                crate::anim::check_joint_frames(times.len() as f64, self.joints.len()).map_err(
+                    |e| {
+                        let what = format!(
+                            "its keys and the samples between them up to {t1} s number {}",
+                            times.len()
+                        );
+                        over_budget(anim, &e, &what)
+                    },
+                )?;
+            }
+        }
+        Ok((times, from, added))
     }
 
     /// How each Kinema joint's offset and rotation are keyed by `mine`: its node's own
@@ -554,6 +649,32 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
     }
 }
 
+/// A take's times, where the file holds each (channel and key; `None` for a sample
+/// added between keys), and how many samples were added.
+type KeyedTimes = (Vec<f64>, Vec<Option<(u32, u32)>>, usize);
+
+/// The error of animation `anim` when sampling it (`what`) would exceed the frame budget,
+/// at `animations[N]`.
+fn over_budget(anim: &FileAnimation, e: &crate::anim::FrameBudgetError, what: &str) -> ImportError {
+    ImportError::gltf(
+        format!("animations[{}]", anim.index),
+        format!("{}: {what}: {e}", anim.label()),
+    )
+}
+
+/// The rate of animation `anim` sampled at key times `keys` ([`take_rate`]), and the note
+/// when its extras state a rate the keys do not agree with.
+fn rate_of(anim: &FileAnimation, keys: &[f64], notes: &mut Vec<String>) -> f64 {
+    let (fps, stated) = take_rate(keys, anim.fps);
+    if let (Some(said), false) = (anim.fps, stated) {
+        notes.push(format!(
+            "{}: its extras state {said} frames per second, but its keys are not on that rate's frame grid: its rate is read from its key times ({fps})",
+            anim.label()
+        ));
+    }
+    fps
+}
+
 /// Whether channel `c` has keys on both sides of some time inside `(t0, t1)`, so that it
 /// changes there.
 fn spans(c: &ChannelKeys, t0: f64, t1: f64) -> bool {
@@ -585,7 +706,23 @@ impl Built {
         let frames = anim
             .frames
             .iter()
-            .map(|f| keyed_pose(&self.skeleton, f, &self.rest_locals, &self.ids))
+            .enumerate()
+            .map(|(k, f)| {
+                keyed_pose(&self.skeleton, f, &self.rest_locals, &self.ids).map_err(|e| {
+                    let at = anim
+                        .source
+                        .key_path(k)
+                        .unwrap_or_else(|| format!("animations[{}]", anim.source.index));
+                    ImportError::gltf(
+                        at,
+                        format!(
+                            "{}, the pose at {} s: {e}",
+                            anim.source.label(),
+                            anim.times.get(k).copied().unwrap_or(f64::NAN)
+                        ),
+                    )
+                })
+            })
             .collect::<Result<Vec<_>, _>>()?;
         let mut modes = vec![Interpolation::Linear; self.skeleton.len()];
         for (((_, turn), &(slide_id, turn_id)), keys) in
@@ -629,6 +766,7 @@ impl Built {
                 Interpolation::Linear
             },
             joint_interpolation: modes,
+            source: Some(anim.source),
         })
     }
 }
@@ -640,6 +778,8 @@ pub(super) type BuiltSkeleton = (Skeleton, Vec<ImportedAnimation>, Option<Pose>)
 /// One glTF animation sampled for one skeleton.
 struct Sampled {
     name: String,
+    /// Where it and its keys are in the file.
+    source: AnimationSource,
     /// The sampling rate (frames per second) its keys suggest.
     fps: f64,
     /// Key times, seconds, strictly increasing.
@@ -870,24 +1010,52 @@ fn moving_joints<'f>(
     (moves_t, moves_r)
 }
 
+/// Names the points of one skeleton: valid and unique, each change said in `notes` and,
+/// for a name from the file, recorded in `renamed`.
+struct Namer<'n> {
+    used: &'n mut UsedNames,
+    notes: &'n mut Vec<String>,
+    renamed: &'n mut Vec<Renamed>,
+    skeleton: SkeletonIndex,
+    /// Whether the names given are the file's (not the synthetic root's `root`).
+    from_file: bool,
+}
+
+impl Namer<'_> {
+    /// The Kinema name of a point the file calls `raw`.
+    fn name(&mut self, raw: &str) -> String {
+        if self.from_file {
+            point_name(raw, self.used, self.notes, self.renamed, self.skeleton)
+        } else {
+            unique_name(raw, self.used, self.notes)
+        }
+    }
+
+    /// The name of the translational joint carrying joint `turn` (a Kinema name): a joint
+    /// the file does not have, said by the note of the pair, so no rename of a file name.
+    fn slide(&mut self, turn: &str) -> String {
+        fit_name(&format!("{turn}_slide"), self.used).0
+    }
+}
+
 /// Adds the joint(s) of one non-root imported node under `parent`, by what moves in its
 /// animations `(offset, rotation)`: both, a translational joint carrying a free one; the
 /// offset only, a translational joint; else a free joint. `bone` is `(parent, rest offset
-/// (m, parent frame), rest rotation)`.
+/// (m, parent frame), rest rotation)`. The rotating joint is named first, and its slide
+/// after it (`NAME_slide`), so that a name the file gives is said renamed only where it is.
 fn add_imported_joint(
     b: &mut SkeletonBuilder,
     bone: (DraftId, DVec3, DQuat),
     raw: &str,
     (moves_t, moves_r): (bool, bool),
-    used: &mut UsedNames,
-    notes: &mut Vec<String>,
-) -> Result<(DraftId, JointNames), ImportError> {
+    namer: &mut Namer<'_>,
+) -> Result<(DraftId, JointNames), SkeletonError> {
     let (parent, offset, rest) = bone;
     let slide_axes = || JointKind::translational(&[DVec3::X, DVec3::Y, DVec3::Z]);
     if moves_t && moves_r {
-        let slide = unique_name(&format!("{raw}_slide"), used, notes);
-        let turn = unique_name(raw, used, notes);
-        notes.push(format!(
+        let turn = namer.name(raw);
+        let slide = namer.slide(&turn);
+        namer.notes.push(format!(
             "`{turn}` moves and turns: imported as translational `{slide}` carrying free `{turn}`"
         ));
         let s = b.add_joint(parent, JointDef::new(slide.clone(), slide_axes(), offset))?;
@@ -897,8 +1065,8 @@ fn add_imported_joint(
         )?;
         Ok((d, (Some(slide), turn)))
     } else if moves_t {
-        let n = unique_name(raw, used, notes);
-        notes.push(format!(
+        let n = namer.name(raw);
+        namer.notes.push(format!(
             "`{n}` moves without turning: imported as a translational joint"
         ));
         let d = b.add_joint(
@@ -907,7 +1075,7 @@ fn add_imported_joint(
         )?;
         Ok((d, (Some(n.clone()), n)))
     } else {
-        let n = unique_name(raw, used, notes);
+        let n = namer.name(raw);
         let d = b.add_joint(
             parent,
             JointDef::new(n.clone(), JointKind::Free, offset).with_rest(rest),

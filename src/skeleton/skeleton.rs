@@ -265,6 +265,14 @@ impl Skeleton {
             .find(name, |p| point_name(&self.joints, &self.effectors, p))
     }
 
+    /// Whether a joint or an effector is named `name`: [`Self::find_point`] without the
+    /// suggestions its error computes (an edit distance to every name), for callers that
+    /// ask many skeletons.
+    #[must_use]
+    pub fn has_point(&self, name: &str) -> bool {
+        self.lookup(name).is_some()
+    }
+
     /// Looks up a joint or an effector by name.
     ///
     /// # Errors

@@ -1,8 +1,10 @@
 //! Test support for tests/readers_rigs.rs: a spread of rigs and motions (the shipped
 //! scripts and `tests/fixtures/readers/general_rig.rhai` with arguments), Kinema's own world
 //! positions of every joint and effector at every exported frame, the positions other
-//! programs show (three.js through `three_points.mjs`, Blender through `blender_points.py`),
-//! and their comparison against a tolerance stated from f32 storage.
+//! programs show (three.js through `three_points.mjs`, Blender through `blender_points.py`,
+//! Assimp through `assimp_points.c`, with what Assimp is known to misread stated in
+//! `assimp_bvh_view` and `assimp_gltf_view`), and their comparison against a tolerance
+//! stated from f32 storage.
 
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used)]
 
@@ -473,4 +475,116 @@ pub fn compare_skin(want: &[Vec<DVec3>], skin: &serde_json::Value) -> (f64, usiz
         }
     }
     worst
+}
+
+/// The Assimp reader, `assimp_points.c` built against Debian's libassimp-dev (once per test
+/// binary, into cargo's temporary folder for tests, named after a hash of its source: built
+/// under a name of this process and renamed into place, so that test binaries of other
+/// checkouts sharing the target folder never run a half-written or another version); panics
+/// with the compiler's output when it does not build.
+fn assimp_program() -> &'static Path {
+    use std::hash::{Hash, Hasher};
+    static PROGRAM: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    PROGRAM.get_or_init(|| {
+        let source = root().join("tests/readers_support/assimp_points.c");
+        let mut hash = std::collections::hash_map::DefaultHasher::new();
+        std::fs::read(&source).unwrap().hash(&mut hash);
+        let dir = Path::new(env!("CARGO_TARGET_TMPDIR"));
+        let exe = dir.join(format!("assimp_points-{:016x}", hash.finish()));
+        let building = dir.join(format!("assimp_points.{}.tmp", std::process::id()));
+        let out = Command::new("cc")
+            .args(["-O2", "-Wall", "-Wextra", "-o"])
+            .arg(&building)
+            .arg(&source)
+            .args(["-lassimp", "-lm"])
+            .output()
+            .expect("cc runs");
+        assert!(
+            out.status.success(),
+            "assimp_points.c does not build (apt-get install libassimp-dev):\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        std::fs::rename(&building, &exe).unwrap();
+        exe
+    })
+}
+
+/// `assimp_points FILE TIMES`: what Assimp (5.2, Debian's libassimp) shows of `file`;
+/// panics with its stderr when it fails.
+pub fn assimp(file: &Path, times: &Path) -> serde_json::Value {
+    let out = Command::new(assimp_program())
+        .arg(file)
+        .arg(times)
+        .output()
+        .expect("assimp_points runs");
+    assert!(
+        out.status.success(),
+        "Assimp on {}: {}",
+        file.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// What Assimp 5.2 shows of `truth`'s glTF (its take `anim`), where it reads it wrong in a
+/// way that is known and stated: an Assimp animation channel names its node
+/// (`aiNodeAnim::mNodeName`, the glTF node's name: `CreateNodeAnim` in
+/// code/AssetLib/glTF2/glTF2Importer.cpp), where glTF's channel gives the node's index, and
+/// glTF names are "not necessarily unique" (glTF 2.0, `name`; Assimp issues #869 and #3368,
+/// the latter open). A channel then drives the first node of its name (`aiNode::FindNode`,
+/// depth first): the joints of the take's skeleton that an earlier skeleton has a joint or
+/// effector name of stay at their node's transform, the rest pose, while the earlier
+/// skeleton's node of that name plays their motion. Returns Kinema's FK of the take with
+/// those joints held at rest, and their names (none when every name is unique).
+pub fn assimp_gltf_view(truth: &Truth, anim: &str) -> (Truth, Vec<String>) {
+    let a = truth
+        .model
+        .animations
+        .iter()
+        .find(|a| a.name == anim)
+        .unwrap();
+    let skeletons = &truth.model.skeletons;
+    let earlier: std::collections::HashSet<&str> = skeletons[..a.skeleton.0]
+        .iter()
+        .flat_map(|s| {
+            let joints = s.joints().iter().map(|j| j.name());
+            joints.chain(s.effectors().iter().map(|e| e.name()))
+        })
+        .collect();
+    let skeleton = &skeletons[a.skeleton.0];
+    let shared: Vec<_> = skeleton
+        .joints()
+        .iter()
+        .filter(|j| earlier.contains(j.name()))
+        .collect();
+    let rest = kinema::pose::Pose::rest(skeleton);
+    let mut held = a.clone();
+    for pose in &mut held.frames {
+        for j in &shared {
+            let coords = j.coord_range();
+            pose.coords_all_mut()[coords.clone()].copy_from_slice(&rest.coords_all()[coords]);
+            if let Some(r) = j.rot_slot() {
+                pose.rotations_all_mut()[r] = rest.rotations_all()[r];
+            }
+        }
+    }
+    let names = shared.iter().map(|j| j.name().to_string()).collect();
+    let points = Truth::of(truth.model.clone(), &held).points;
+    (truth.with_points(points), names)
+}
+
+impl Truth {
+    /// The same rig, times and tolerances with other positions.
+    fn with_points(&self, points: BTreeMap<String, Vec<DVec3>>) -> Truth {
+        Truth {
+            model: self.model.clone(),
+            fps: self.fps,
+            times: self.times.clone(),
+            points,
+            depth: self.depth.clone(),
+            skeleton: self.skeleton.clone(),
+            joints: self.joints.clone(),
+            extent: self.extent,
+        }
+    }
 }
