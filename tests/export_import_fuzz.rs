@@ -51,6 +51,20 @@ fn the_unmutated_fixtures_import() {
     }
 }
 
+/// Files the random-file sweeps found that once made a script that does not check, each
+/// named for what it has (`tests/fixtures/found/`).
+#[test]
+fn the_files_the_sweeps_found_import() {
+    // 24 nodes, no skin; an all-STEP take beside CUBICSPLINE ones: a free joint no channel
+    // of the STEP take keys was written `interpolate n20 linear` (1 file in 24 of such
+    // random files), which the checker refuses for a free joint.
+    import(
+        "step_take_unkeyed_free_joint.glb",
+        &fixture("found/step_take_unkeyed_free_joint.glb"),
+    )
+    .unwrap();
+}
+
 #[test]
 fn every_truncation_of_a_bvh_take_is_handled() {
     let text = fixture("mocap_two_roots.bvh");

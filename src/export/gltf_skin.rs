@@ -724,11 +724,23 @@ impl Built {
                 })
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let mut modes = vec![Interpolation::Linear; self.skeleton.len()];
+        let interpolation = if anim.step {
+            Interpolation::Step
+        } else {
+            Interpolation::Linear
+        };
+        // A joint no channel keys holds one value: it interpolates as the animation does
+        // (a joint of an all-STEP animation written `interpolate J linear` needed an
+        // exception for nothing, and a free joint cannot take `linear` at all).
+        let mut modes = vec![interpolation; self.skeleton.len()];
         for (((_, turn), &(slide_id, turn_id)), keys) in
             self.names.iter().zip(&self.ids).zip(&anim.joint_keys)
         {
-            let mut set = |id: JointId, keyed: Keyed| modes[id.index()] = keyed.interpolation();
+            let mut set = |id: JointId, keyed: Keyed| {
+                if keyed != Keyed::Not {
+                    modes[id.index()] = keyed.interpolation();
+                }
+            };
             match slide_id {
                 Some(s) if s != turn_id => {
                     set(s, keys.t);
@@ -760,11 +772,7 @@ impl Built {
             fps: anim.fps,
             times: anim.times,
             frames,
-            interpolation: if anim.step {
-                Interpolation::Step
-            } else {
-                Interpolation::Linear
-            },
+            interpolation,
             joint_interpolation: modes,
             source: Some(anim.source),
         })

@@ -15,7 +15,7 @@ use crate::lang::emit::{
 };
 use crate::model::NamedPose;
 use crate::pose::Pose;
-use crate::skeleton::Skeleton;
+use crate::skeleton::{JointKind, Skeleton};
 
 /// What the script holds, for the command's summary line.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -170,7 +170,8 @@ pub fn imported_program(
             .iter()
             .filter_map(|&id| {
                 let own = a.joint_mode(id.index());
-                (own != a.interpolation).then_some((id.index(), interp_mode(own)))
+                let mode = joint_interp_mode(own, s.joint(id).kind());
+                (own != a.interpolation).then_some((id.index(), mode))
             })
             .collect();
         program.animations.push(def);
@@ -371,6 +372,17 @@ fn interp_mode(i: Interpolation) -> InterpMode {
         InterpMode::Step
     } else {
         InterpMode::Linear
+    }
+}
+
+/// The mode a joint of kind `kind` is written with when it interpolates as `i` says, in
+/// its own `interpolate JOINT MODE` line: what [`interp_mode`] says, but `slerp` for a
+/// free joint, whose rotation the language does not interpolate `linear` (the importer's
+/// [`Interpolation::Linear`] is slerp for rotations, see [`crate::export::interpolate_pose`]).
+fn joint_interp_mode(i: Interpolation, kind: &JointKind) -> InterpMode {
+    match (interp_mode(i), kind) {
+        (InterpMode::Linear, JointKind::Free) => InterpMode::Slerp,
+        (mode, _) => mode,
     }
 }
 

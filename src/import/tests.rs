@@ -202,3 +202,46 @@ fn non_finite_numbers_and_empty_imports_are_errors() {
     assert_eq!(summary.animations, 0);
     assert!(text.contains("has no keys in the file"), "{text}");
 }
+
+/// Joints keyed otherwise than their take (glTF STEP and LINEAR channels in one
+/// animation) get their own `interpolate` lines: every joint kind, each way round, checks
+/// and plays as the importer interpolates it, between the keys too. A free joint's line
+/// once said `linear`, which the checker refuses for a free joint.
+#[test]
+fn joints_keyed_otherwise_than_their_take_check_and_play_so() {
+    for (take, joints) in [
+        (Interpolation::Step, Interpolation::Linear),
+        (Interpolation::Linear, Interpolation::Step),
+    ] {
+        let mut imp = imported(take);
+        let s = imp.skeletons[0].clone();
+        let a = &mut imp.animations[0];
+        a.joint_interpolation = vec![joints; s.len()];
+        // Keys at 5 per second, played at 10: every other frame lies between two keys.
+        a.fps = 10.0;
+        let (src, _) = kin_source(&imp, None).unwrap();
+        let text = crate::lang::format_source(&src).unwrap();
+        let written = if joints == Interpolation::Step {
+            "interpolate ball step"
+        } else {
+            "interpolate ball slerp"
+        };
+        assert!(text.contains(written), "{text}");
+        let (model, _) = crate::lang::eval_source("t.kin", &text)
+            .unwrap_or_else(|e| panic!("{take:?} take, {joints:?} joints: {e:?}\n{text}"));
+        let back = &model.animations[0];
+        assert_eq!(back.frames.len(), 11);
+        for (m, f) in back.frames.iter().enumerate() {
+            let want = imp.animations[0].pose_at(&s, m as f64 / 10.0).unwrap();
+            let err = points(&s, &want)
+                .iter()
+                .zip(points(&model.skeletons[0], f))
+                .map(|(a, b)| (*a - b).length())
+                .fold(0.0, f64::max);
+            assert!(
+                err < 1e-9,
+                "{take:?} take, {joints:?} joints, frame {m}: {err}"
+            );
+        }
+    }
+}
