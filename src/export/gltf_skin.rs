@@ -3,7 +3,7 @@
 
 use std::collections::{HashMap, HashSet};
 
-use glam::{DMat4, DQuat, DVec3};
+use glam::{DMat3, DMat4, DQuat, DVec3};
 use gltf_json::animation::{Interpolation as GltfInterpolation, Property};
 
 use super::ImportError;
@@ -236,22 +236,74 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         }
     }
 
-    /// Local (offset, rotation) of every Kinema joint relative to its Kinema parent.
-    fn locals(&self, worlds: &[DMat4]) -> Vec<(DVec3, DQuat)> {
+    /// Local (offset, rotation) of every Kinema joint relative to its Kinema parent, for
+    /// the local nodes' transforms `trs` and their world matrices `worlds` (by place).
+    ///
+    /// A joint whose node hangs straight from its Kinema parent's node (or, for a top
+    /// joint, from no node), under a parent without scale, has its node's own translation
+    /// and rotation as its local, exactly as the file holds them. Any other joint (folded
+    /// nodes between, a scaled parent) is recovered from the world matrices,
+    /// `inverse(parent) * child`: that adds noise (1e-18 where the file holds 0), which
+    /// wrote rests such as `quat(1, 0, 6.9e-18, 0)` and offsets of `1.4e-17`.
+    fn locals(&self, trs: &[Trs], worlds: &[DMat4]) -> Vec<(DVec3, DQuat)> {
         let frames: Vec<(DVec3, DQuat)> = (0..self.joints.len())
             .map(|k| self.joint_frame(k, worlds))
             .collect();
         (0..self.joints.len())
-            .map(|k| match self.kparent[k] {
-                None => frames[k],
-                Some(p) => {
-                    let (pp, pr) = frames[p];
-                    let (cp, cr) = frames[k];
-                    let inv = pr.inverse();
-                    (inv * (cp - pp), (inv * cr).normalize())
+            .map(|k| {
+                if let Some(direct) = self.direct_local(k, trs, worlds) {
+                    return direct;
+                }
+                match self.kparent[k] {
+                    None => frames[k],
+                    Some(p) => {
+                        let (pp, pr) = frames[p];
+                        let (cp, cr) = frames[k];
+                        let inv = pr.inverse();
+                        (inv * (cp - pp), (inv * cr).normalize())
+                    }
                 }
             })
             .collect()
+    }
+
+    /// Joint `k`'s local as its node's own translation and rotation, when its node hangs
+    /// straight from its Kinema parent's node (or a top joint's from none) and that node's
+    /// world matrix has no scale (within 1e-12): see [`Self::locals`].
+    fn direct_local(&self, k: usize, trs: &[Trs], worlds: &[DMat4]) -> Option<(DVec3, DQuat)> {
+        let l = self.joint_place[k]?;
+        let parent_place = self.kparent[k].and_then(|p| self.joint_place[p]);
+        if self.local_parent[l] != parent_place {
+            return None;
+        }
+        if let Some(pl) = parent_place {
+            // A rotation: orthonormal (no scale, no shear) and not a mirror.
+            let m = DMat3::from_mat4(worlds[pl]);
+            let gram = m.transpose() * m - DMat3::IDENTITY;
+            let rigid = [gram.x_axis, gram.y_axis, gram.z_axis]
+                .iter()
+                .all(|c| c.abs().max_element() < 1e-12)
+                && m.determinant() > 0.0;
+            if !rigid {
+                return None;
+            }
+        }
+        let r = trs[l].r;
+        (r.is_finite() && r.length() > 1e-9).then(|| (trs[l].t, r.normalize()))
+    }
+
+    /// The rest's world matrices (by place) and joint locals; a rest rotation at the
+    /// identity but for the noise of the world-to-local step is the identity (see
+    /// [`STILL`]).
+    fn rest_frames(&self) -> (Vec<DMat4>, Vec<(DVec3, DQuat)>) {
+        let rest_trs = self.local_trs(self.rest);
+        let rest_worlds = self.worlds(&rest_trs);
+        let rest_locals = self
+            .locals(&rest_trs, &rest_worlds)
+            .into_iter()
+            .map(|(o, r)| (o, snap_rotation(r)))
+            .collect();
+        (rest_worlds, rest_locals)
     }
 
     /// Builds the skeleton (joint kinds from what moves, effectors), its animations as
@@ -271,8 +323,7 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         }
         // This skeleton's sentences of `lossy` (it holds the earlier skeletons' too).
         let lossy_start = lossy.len();
-        let rest_worlds = self.worlds(&self.local_trs(self.rest));
-        let rest_locals = self.locals(&rest_worlds);
+        let (rest_worlds, rest_locals) = self.rest_frames();
         let mut sampled: Vec<Sampled> = Vec::new();
         for anim in anims {
             if let Some(s) = self.sample(anim, notes)? {
@@ -338,7 +389,10 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         self.local
             .iter()
             .any(|&n| differs(&self.nodes[n], &self.rest[n]))
-            .then(|| self.locals(&self.worlds(&self.local_trs(self.nodes))))
+            .then(|| {
+                let trs = self.local_trs(self.nodes);
+                self.locals(&trs, &self.worlds(&trs))
+            })
     }
 
     /// The skeleton: the root, each joint as what moves in the samples makes it, the
@@ -517,7 +571,7 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
                     Property::MorphTargetWeights => {}
                 }
             }
-            self.locals(&self.worlds(&locals))
+            self.locals(&locals, &self.worlds(&locals))
         };
         let (times, from, added) =
             self.with_dense_samples(anim, &union, &dense, &joint_keys, &mut eval)?;
@@ -729,6 +783,34 @@ impl Built {
         } else {
             Interpolation::Linear
         };
+        let modes = self.joint_modes(&anim, &name, interpolation, lossy);
+        if let Some((nodes, added)) = &anim.dense {
+            lossy.push(format!(
+                "animation `{name}`: the channels of {} are sampled densely ({added} keys added between the file's keys, within {DENSE_TOLERANCE} m of the file's curves): the language has no CUBICSPLINE tangents, joint scale or folded animated nodes",
+                nodes.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+            ));
+        }
+        Ok(ImportedAnimation {
+            name,
+            skeleton: self.index,
+            fps: anim.fps,
+            times: anim.times,
+            frames,
+            interpolation,
+            joint_interpolation: modes,
+            source: Some(anim.source),
+        })
+    }
+
+    /// How each joint of take `anim` (named `name`, interpolated as `interpolation` where
+    /// no channel says otherwise) interpolates: as the channels it was read from.
+    fn joint_modes(
+        &self,
+        anim: &Sampled,
+        name: &str,
+        interpolation: Interpolation,
+        lossy: &mut Vec<String>,
+    ) -> Vec<Interpolation> {
         // A joint no channel keys holds one value: it interpolates as the animation does
         // (a joint of an all-STEP animation written `interpolate J linear` needed an
         // exception for nothing, and a free joint cannot take `linear` at all).
@@ -760,22 +842,7 @@ impl Built {
                 }
             }
         }
-        if let Some((nodes, added)) = &anim.dense {
-            lossy.push(format!(
-                "animation `{name}`: the channels of {} are sampled densely ({added} keys added between the file's keys, within {DENSE_TOLERANCE} m of the file's curves): the language has no CUBICSPLINE tangents, joint scale or folded animated nodes",
-                nodes.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
-            ));
-        }
-        Ok(ImportedAnimation {
-            name,
-            skeleton: self.index,
-            fps: anim.fps,
-            times: anim.times,
-            frames,
-            interpolation,
-            joint_interpolation: modes,
-            source: Some(anim.source),
-        })
+        modes
     }
 }
 
@@ -1092,9 +1159,35 @@ fn add_imported_joint(
     }
 }
 
+/// How far a joint's local may stray from its rest and still be its rest, in radians and
+/// in metres per metre of the offset: the noise of recovering a local from world matrices
+/// (`inverse(parent) * child`, 1e-18 to 1e-16 on a value the file holds exactly) is far
+/// below, anything a file means far above (1e-12 rad moves a point a kilometre away by a
+/// nanometre). Without it every joint of an animated chain was keyed in every frame, at
+/// its rest plus noise.
+const STILL: f64 = 1e-12;
+
+/// `q`, or the identity when `q` turns by less than [`STILL`].
+fn snap_rotation(q: DQuat) -> DQuat {
+    if 2.0 * q.xyz().length() < STILL {
+        DQuat::IDENTITY
+    } else {
+        q
+    }
+}
+
+/// `d`, an offset change from the offset `o0`, or zero when it is below [`STILL`] of it.
+fn snap_offset(d: DVec3, o0: DVec3) -> DVec3 {
+    if d.length() < STILL * (1.0 + o0.length()) {
+        DVec3::ZERO
+    } else {
+        d
+    }
+}
+
 /// The pose of one sampled frame `f` (joint locals) on the imported skeleton: the root's
 /// coordinates and rotation relative to its rest, each slide's offset change and each
-/// turn's rotation relative to its rest.
+/// turn's rotation relative to its rest (each its rest exactly within [`STILL`]).
 fn keyed_pose(
     skeleton: &Skeleton,
     f: &[(DVec3, DQuat)],
@@ -1105,19 +1198,21 @@ fn keyed_pose(
     for (k, &(slide, turn_id)) in ids.iter().enumerate() {
         let (o, r) = f[k];
         let (o0, r0) = rest_locals[k];
+        let inv = r0.inverse();
+        let turn = snap_rotation(inv * r);
+        let moved = snap_offset(o - o0, o0);
         if k == 0 {
-            let inv = r0.inverse();
-            pose.set_coords(skeleton, turn_id, &(inv * (o - o0)).to_array())?;
-            pose.set_rotation(skeleton, turn_id, inv * r)?;
+            pose.set_coords(skeleton, turn_id, &(inv * moved).to_array())?;
+            pose.set_rotation(skeleton, turn_id, turn)?;
             continue;
         }
         match slide {
             Some(sid) if sid != turn_id => {
-                pose.set_coords(skeleton, sid, &(o - o0).to_array())?;
-                pose.set_rotation(skeleton, turn_id, r0.inverse() * r)?;
+                pose.set_coords(skeleton, sid, &moved.to_array())?;
+                pose.set_rotation(skeleton, turn_id, turn)?;
             }
-            Some(_) => pose.set_coords(skeleton, turn_id, &(r0.inverse() * (o - o0)).to_array())?,
-            None => pose.set_rotation(skeleton, turn_id, r0.inverse() * r)?,
+            Some(_) => pose.set_coords(skeleton, turn_id, &(inv * moved).to_array())?,
+            None => pose.set_rotation(skeleton, turn_id, turn)?,
         }
     }
     Ok(pose)
