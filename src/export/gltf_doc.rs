@@ -162,7 +162,7 @@ pub fn build_gltf(model: &Model, options: &ExportOptions) -> Result<GltfDocument
     let mut taken = point_names(model);
     for (si, skeleton) in model.skeletons.iter().enumerate() {
         let index = SkeletonIndex(si);
-        if skeleton.len() > usize::from(u16::MAX) {
+        if skeleton.len() > crate::report::MAX_SKIN_JOINTS {
             return Err(ExportError::TooManyJoints {
                 skeleton: skeleton.name().into(),
                 count: skeleton.len(),

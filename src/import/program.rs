@@ -67,6 +67,18 @@ pub enum ImportEmitError {
         /// Its rate, frames per second.
         fps: f64,
     },
+    /// A skeleton has more joints than a script may declare
+    /// ([`crate::report::MAX_SKIN_JOINTS`], what a glTF skin addresses).
+    #[error(
+        "skeleton `{name}` has {joints} joints; a Kinema skeleton has at most {max} (the joints a glTF skin addresses)",
+        max = crate::report::MAX_SKIN_JOINTS
+    )]
+    TooManyJoints {
+        /// The skeleton, as the importer names it.
+        name: String,
+        /// Its joints.
+        joints: usize,
+    },
     /// An animation refers to a skeleton the import does not have.
     #[error("animation `{name}` refers to a missing skeleton")]
     MissingSkeleton {
@@ -214,6 +226,12 @@ fn skeleton_defs(
     summary: &mut ImportSummary,
 ) -> Result<(), ImportEmitError> {
     for (si, s) in imported.skeletons.iter().enumerate() {
+        if s.len() > crate::report::MAX_SKIN_JOINTS {
+            return Err(ImportEmitError::TooManyJoints {
+                name: s.name().to_owned(),
+                joints: s.len(),
+            });
+        }
         far_from_origin(
             s,
             [&Pose::rest(s)],

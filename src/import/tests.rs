@@ -245,3 +245,28 @@ fn joints_keyed_otherwise_than_their_take_check_and_play_so() {
         }
     }
 }
+
+/// A skeleton past what a script may declare is refused as the file's, not written into a
+/// script that does not check (which `kinema import` then called its own bug).
+#[test]
+fn a_skeleton_past_the_skin_limit_is_the_file_s_error() {
+    let n = crate::report::MAX_SKIN_JOINTS + 1;
+    let mut b = SkeletonBuilder::new("long");
+    let mut last = b
+        .add_root_def(JointDef::new("j0", JointKind::Root, DVec3::ZERO))
+        .unwrap();
+    for k in 1..n {
+        let def = JointDef::new(format!("j{k}"), JointKind::Free, DVec3::Y * 0.01);
+        last = b.add_joint(last, def).unwrap();
+    }
+    let imp = Imported {
+        skeletons: vec![b.build().unwrap()],
+        ..Imported::default()
+    };
+    match kin_source(&imp, None) {
+        Err(ImportEmitError::TooManyJoints { name, joints }) => {
+            assert_eq!((name.as_str(), joints), ("long", n));
+        }
+        other => panic!("{:?}", other.map(|(_, s)| s)),
+    }
+}

@@ -18,6 +18,11 @@ use crate::skeleton::{PointId, Skeleton};
 /// The largest magnitude a file holds: glTF stores f32 (about 3.4e38).
 pub const FILE_MAX: f64 = f32::MAX as f64;
 
+/// The most joints a skeleton may have: a glTF skin addresses its joints with 16-bit
+/// indices (`JOINTS_0` as unsigned short). The one limit that the checker
+/// (`lang/check/fits.rs`), the glTF writer and the importer ask.
+pub const MAX_SKIN_JOINTS: usize = u16::MAX as usize;
+
 /// Why a point of a pose can be neither printed nor written.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Unfit {

@@ -12,8 +12,8 @@ mod json;
 mod text;
 
 pub use finite::{
-    FILE_MAX, Unfit, first_non_finite_pose, first_non_finite_world, first_unfit, first_unfit_model,
-    point_name, unfit_message,
+    FILE_MAX, MAX_SKIN_JOINTS, Unfit, first_non_finite_pose, first_non_finite_world, first_unfit,
+    first_unfit_model, point_name, unfit_message,
 };
 pub use json::model_json;
 pub use text::{balance_held_line, balance_line, eval_text, summary};

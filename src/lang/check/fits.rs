@@ -16,11 +16,8 @@ use crate::lang::check::expr::Sink;
 use crate::lang::check::program::{Assigned, JointKindDef, SkeletonDef};
 use crate::lang::diag::LangError;
 use crate::pose::Pose;
-use crate::report::{Unfit, first_unfit, point_name};
+use crate::report::{MAX_SKIN_JOINTS, Unfit, first_unfit, point_name};
 use crate::skeleton::Skeleton;
-
-/// The most joints a glTF skin addresses (its joint indices are 16-bit).
-const MAX_SKIN_JOINTS: usize = u16::MAX as usize;
 
 /// The help of an offset that does not fit.
 const OFFSET_HELP: &str = "offsets are in metres (a unit suffix converts: `mm`, `cm`); a length \
