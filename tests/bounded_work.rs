@@ -270,6 +270,29 @@ fn a_note_on_each_of_60000_joints_is_written_in_linear_time() {
 }
 
 #[test]
+fn a_key_of_40000_joint_values_checks_in_linear_time() {
+    // The checker found each value's expression by searching the key's assignments: a key
+    // of 20,000 joints took 4 x 10^8 comparisons, 80 % of importing a 20,000-joint BVH
+    // (1.8 s release), quadratic.
+    let keyed = |n: usize| {
+        let mut src = String::from("skeleton wide {\n  root hips {\n");
+        for i in 0..n {
+            src.push_str(&format!("    joint j{i}: hinge(x) at (0, 1, 0)\n"));
+        }
+        src.push_str("  }\n}\nanimation a on wide {\n  0s: {\n");
+        for i in 0..n {
+            src.push_str(&format!("    j{i} = 0.1rad\n"));
+        }
+        src.push_str("  }\n  1s: {}\n}\n");
+        src
+    };
+    let check = |src: &String| {
+        kinema::lang::check_source("keyed.kin", src).unwrap();
+    };
+    linear::assert_linear("a key of n joint values", 40_000, keyed, check);
+}
+
+#[test]
 fn a_two_key_gltf_of_30000_joints_imports_in_linear_time() {
     // Which joints move was asked joint by joint and frame by frame, each time against a
     // new rest pose of every joint (a quaternion each for glTF's free joints): 3.2 s for a

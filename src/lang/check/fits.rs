@@ -107,15 +107,23 @@ pub(crate) fn rest(def: &SkeletonDef, spans: RestSpans<'_>, sink: &mut Sink) -> 
 }
 
 /// The spans of `values`' expressions in `body` (where a value's assignment is not found,
-/// the assignment's span): what a pose error points at.
+/// the assignment's span): what a pose error points at. The assignments are looked up by
+/// span through one map (a search of the body for each value made a key of 20,000 joints
+/// cost 4 x 10^8 comparisons: 80 % of importing a 20,000-joint BVH).
 pub(crate) fn value_spans(body: &PoseBody, values: &[Assigned]) -> Vec<Span> {
+    let by_span: std::collections::HashMap<Span, Span> = body
+        .assignments
+        .iter()
+        .rev()
+        .map(|a| (a.span, a.value.span))
+        .collect();
     values
         .iter()
         .map(|v| {
-            body.assignments
-                .iter()
-                .find(|a| a.span == v.origin.span)
-                .map_or(v.origin.span, |a| a.value.span)
+            by_span
+                .get(&v.origin.span)
+                .copied()
+                .unwrap_or(v.origin.span)
         })
         .collect()
 }
