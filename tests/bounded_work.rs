@@ -270,6 +270,29 @@ fn a_note_on_each_of_60000_joints_is_written_in_linear_time() {
 }
 
 #[test]
+fn a_key_of_40000_joint_values_checks_in_linear_time() {
+    // The checker found each value's expression by searching the key's assignments: a key
+    // of 20,000 joints took 4 x 10^8 comparisons, 80 % of importing a 20,000-joint BVH
+    // (1.8 s release), quadratic.
+    let keyed = |n: usize| {
+        let mut src = String::from("skeleton wide {\n  root hips {\n");
+        for i in 0..n {
+            src.push_str(&format!("    joint j{i}: hinge(x) at (0, 1, 0)\n"));
+        }
+        src.push_str("  }\n}\nanimation a on wide {\n  0s: {\n");
+        for i in 0..n {
+            src.push_str(&format!("    j{i} = 0.1rad\n"));
+        }
+        src.push_str("  }\n  1s: {}\n}\n");
+        src
+    };
+    let check = |src: &String| {
+        kinema::lang::check_source("keyed.kin", src).unwrap();
+    };
+    linear::assert_linear("a key of n joint values", 40_000, keyed, check);
+}
+
+#[test]
 fn a_two_key_gltf_of_30000_joints_imports_in_linear_time() {
     // Which joints move was asked joint by joint and frame by frame, each time against a
     // new rest pose of every joint (a quaternion each for glTF's free joints): 3.2 s for a
@@ -315,6 +338,57 @@ fn a_two_key_gltf_of_30000_joints_imports_in_linear_time() {
         );
     };
     linear::assert_linear("a two-key glTF of n joints", 30_000, two_keys, import);
+}
+
+#[test]
+fn a_gltf_crowd_of_1000_skins_imports_in_linear_time() {
+    // Each skin's skeleton computed world matrices, copies and flags of every node of the
+    // file, per frame: 1,000 skins of 30 nodes took 3.8 s (release), 500 of 200 took 14 s,
+    // quadratic in the crowd.
+    let (skins, per) = (1_000, 30);
+    let mut nodes = Vec::new();
+    let mut skin_list = Vec::new();
+    let mut channels = Vec::new();
+    for s in 0..skins {
+        let armature = nodes.len();
+        nodes.push(serde_json::json!({"name": format!("Armature{s}"),
+            "translation": [s % 40, 0, s / 40], "children": [armature + 1]}));
+        for i in 0..per {
+            let mut node = serde_json::json!({"name": format!("b{i}"), "translation": [0, 0.1, 0]});
+            if i + 1 < per {
+                node["children"] = serde_json::json!([armature + 2 + i]);
+            }
+            nodes.push(node);
+        }
+        skin_list.push(
+            serde_json::json!({"joints": (armature + 1..armature + 1 + per).collect::<Vec<_>>()}),
+        );
+        channels.push(serde_json::json!({"sampler": 0, "target": {"node": armature + 1, "path": "translation"}}));
+    }
+    let mut bin: Vec<u8> = Vec::new();
+    for v in [0.0f32, 1.0, 0.0, 0.0, 0.0, 0.5, 0.1, 0.0] {
+        bin.extend_from_slice(&v.to_le_bytes());
+    }
+    let doc = serde_json::json!({
+        "asset": {"version": "2.0"}, "nodes": nodes, "skins": skin_list,
+        "buffers": [{"byteLength": bin.len(),
+            "uri": format!("data:application/octet-stream;base64,{}", base64_like::encode(&bin))}],
+        "bufferViews": [{"buffer": 0, "byteLength": 8}, {"buffer": 0, "byteOffset": 8, "byteLength": 24}],
+        "accessors": [
+            {"bufferView": 0, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0.0], "max": [1.0]},
+            {"bufferView": 1, "componentType": 5126, "count": 2, "type": "VEC3"}
+        ],
+        "animations": [{"samplers": [{"input": 0, "output": 1}], "channels": channels}]
+    });
+    let bytes = serde_json::to_vec(&doc).unwrap();
+    let start = Instant::now();
+    let imported = kinema::export::read_gltf_slice(&bytes, None).unwrap();
+    let (script, _) = kinema::import::imported_text(&imported, "crowd.gltf", None).unwrap();
+    let took = start.elapsed();
+    assert_eq!(imported.skeletons.len(), skins);
+    assert_eq!(imported.animations.len(), skins);
+    assert!(script.contains("skeleton skin999 {"), "{}", &script[..300]);
+    assert!(took < Duration::from_secs(15), "took {took:?}");
 }
 
 #[test]

@@ -457,8 +457,8 @@ mod tests {
             node: 0,
             property: Property::Rotation,
             interpolation: GltfInterpolation::Linear,
-            values: vec![0.0; times.len() * 4],
-            times,
+            values: vec![0.0; times.len() * 4].into(),
+            times: times.into(),
             width: 4,
         };
         let a = ch(vec![0.0, 0.5, 1.0]);

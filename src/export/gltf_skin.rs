@@ -1,25 +1,28 @@
 //! glTF skins into Kinema skeletons, and sampled glTF channels into keyed poses (the second
 //! half of the glTF reader, see `gltf_read.rs` for what becomes what).
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 
-use glam::{DMat4, DQuat, DVec3};
+use glam::{DMat3, DMat4, DQuat, DVec3};
 use gltf_json::animation::{Interpolation as GltfInterpolation, Property};
 
 use super::ImportError;
 use super::channels::Interpolation;
 use super::gltf_bind::differs;
-use super::gltf_read::{ChannelKeys, FileAnimation, Reader, Trs, sample};
+use super::gltf_read::{ChannelKeys, FileAnimation, NodeTree, Reader, Trs, sample};
 use super::gltf_read_motion::{
     DENSE_TOLERANCE, JointKeys, Keyed, needs_dense, pieces, scale_moves, take_rate, union_times,
 };
+use super::imported::UsedNames;
 use super::imported::{
     AnimationSource, ImportedAnimation, NamedItem, Renamed, fit_name, point_name, rename_note,
     unique_name,
 };
 use crate::model::SkeletonIndex;
 use crate::pose::Pose;
-use crate::skeleton::{DraftId, JointDef, JointKind, Skeleton, SkeletonBuilder, SkeletonError};
+use crate::skeleton::{
+    DraftId, JointDef, JointId, JointKind, Skeleton, SkeletonBuilder, SkeletonError,
+};
 
 /// Rigid frame (position, rotation) of a world matrix, scale removed.
 fn frame_of(m: &DMat4) -> (DVec3, DQuat) {
@@ -33,9 +36,13 @@ fn frame_of(m: &DMat4) -> (DVec3, DQuat) {
 }
 
 /// Builds one skeleton from a joint set.
+///
+/// Its work is proportional to the skeleton's own nodes (its joints, effectors and their
+/// ancestors, [`Self::local`]), not to the file's: a crowd of 500 skins of 200 nodes each
+/// made every skin compute world matrices, copies and flags of all 100,000 nodes per
+/// frame (14 s).
 pub(super) struct SkeletonReader<'r, 'a> {
     reader: &'r Reader<'a>,
-    parent: &'r [Option<usize>],
     /// Every node's rest local: the bind pose for skinned joints (see `gltf_bind.rs`).
     rest: &'r [Trs],
     /// Every node's own TRS: the state the file shows, and what unanimated channels hold
@@ -48,41 +55,58 @@ pub(super) struct SkeletonReader<'r, 'a> {
     kparent: Vec<Option<usize>>,
     /// Effector nodes and their joint.
     effectors: Vec<(usize, usize)>,
+    /// The nodes that move this skeleton: its joints, its effectors and their ancestors,
+    /// parents first. World matrices and sampled locals are kept for these alone, by place
+    /// in this list.
+    local: Vec<usize>,
+    /// The place in [`Self::local`] of each of its nodes.
+    place: HashMap<usize, usize>,
+    /// The place of each local node's parent.
+    local_parent: Vec<Option<usize>>,
+    /// What each local node is in this skeleton.
+    role: Vec<Role>,
+    /// The place of each joint's node (`None` for a synthetic root).
+    joint_place: Vec<Option<usize>>,
+}
+
+/// What a glTF node is in the skeleton being read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Role {
+    /// A Kinema joint.
+    Joint,
+    /// An effector.
+    Effector,
+    /// Neither: folded into the offsets below it (or above the root).
+    Other,
 }
 
 impl<'r, 'a> SkeletonReader<'r, 'a> {
     /// The joints and effectors of joint set `set`: the root choice, then the one
     /// depth-first walk over the node tree that sorts each node into a joint, a folded node
-    /// or an effector.
+    /// or an effector. `animated`: the nodes any channel of the file targets.
     pub(super) fn new(
         reader: &'r Reader<'a>,
-        (parent, children): (&'r [Option<usize>], &'r [Vec<usize>]),
+        (tree, animated): (&NodeTree, &HashSet<usize>),
         (rest, nodes): (&'r [Trs], &'r [Trs]),
         name: String,
         set: &[usize],
         notes: &mut Vec<String>,
     ) -> Self {
+        let parent = tree.parent.as_slice();
         let in_set: HashSet<usize> = set.iter().copied().collect();
         let tops = top_joints(parent, set, &in_set);
         let (skin_root, synthetic) = choose_root(parent, &tops, &name, notes);
         // Animated nodes above the root are joints too (the topmost becomes the root), so
         // that their motion composes exactly between keys instead of being folded in.
-        let animated = animated_nodes(reader);
-        let path = skin_root.map_or_else(Vec::new, |r| animated_path(parent, r, &animated));
+        let path = skin_root.map_or_else(Vec::new, |r| animated_path(parent, r, animated));
+        let on_path: HashSet<usize> = path.iter().copied().collect();
         let root = path.last().copied().or(skin_root);
         if let Some(&top) = path.last() {
             notes.push(animated_root_note(reader, top));
         }
-        let mut s = Self {
-            reader,
-            parent,
-            rest,
-            nodes,
-            name,
-            joints: Vec::new(),
-            kparent: Vec::new(),
-            effectors: Vec::new(),
-        };
+        let mut joints: Vec<Option<usize>> = Vec::new();
+        let mut kparent: Vec<Option<usize>> = Vec::new();
+        let mut effectors: Vec<(usize, usize)> = Vec::new();
         // Depth-first over the node tree from the root, keeping joints (and the root).
         let starts: Vec<usize> = if synthetic {
             tops.clone()
@@ -90,8 +114,8 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             root.into_iter().collect()
         };
         if synthetic {
-            s.joints.push(None);
-            s.kparent.push(None);
+            joints.push(None);
+            kparent.push(None);
         }
         let has_joint_below = has_joint_below(parent, set);
         let mut stack: Vec<(usize, Option<usize>)> = starts
@@ -100,74 +124,186 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             .map(|n| (*n, if synthetic { Some(0) } else { None }))
             .collect();
         while let Some((x, kp)) = stack.pop() {
-            let on_path = path.contains(&x);
+            let on_path_x = on_path.contains(&x);
             let is_joint =
-                in_set.contains(&x) || Some(x) == root || (on_path && animated.contains(&x));
+                in_set.contains(&x) || Some(x) == root || (on_path_x && animated.contains(&x));
             let here = if is_joint {
-                s.joints.push(Some(x));
-                s.kparent.push(kp);
-                Some(s.joints.len() - 1)
+                joints.push(Some(x));
+                kparent.push(kp);
+                Some(joints.len() - 1)
             } else {
                 let node = &reader.root.nodes[x];
-                if !has_joint_below[x]
+                if !has_joint_below.contains(&x)
                     && node.mesh.is_none()
                     && node.camera.is_none()
                     && node.skin.is_none()
                 {
                     if let Some(j) = kp {
-                        s.effectors.push((x, j));
+                        effectors.push((x, j));
                     }
                     continue;
                 }
                 kp
             };
-            for &c in children[x].iter().rev() {
+            for &c in tree.children(x).iter().rev() {
                 // Above the skin's root only the way down to it is followed.
-                if !on_path || path.contains(&c) || Some(c) == skin_root {
+                if !on_path_x || on_path.contains(&c) || Some(c) == skin_root {
                     stack.push((c, here));
                 }
             }
         }
-        s
+        Self::with_local_nodes(
+            (reader, parent),
+            (rest, nodes),
+            name,
+            (joints, kparent),
+            effectors,
+        )
     }
 
-    /// World matrices of every node for the given local transforms (parents first).
-    fn worlds(&self, locals: &[Trs], order: &[usize]) -> Vec<DMat4> {
-        let mut w = vec![DMat4::IDENTITY; locals.len()];
-        for &i in order {
-            let m = locals[i].matrix();
-            w[i] = match self.parent[i] {
+    /// The reader of the joints and effectors found, with its local nodes: the joints,
+    /// effectors and their ancestors, parents first, and what each one is.
+    fn with_local_nodes(
+        (reader, parent): (&'r Reader<'a>, &[Option<usize>]),
+        (rest, nodes): (&'r [Trs], &'r [Trs]),
+        name: String,
+        (joints, kparent): (Vec<Option<usize>>, Vec<Option<usize>>),
+        effectors: Vec<(usize, usize)>,
+    ) -> Self {
+        let points = joints
+            .iter()
+            .flatten()
+            .chain(effectors.iter().map(|e| &e.0));
+        let (local, place) = relevant_nodes(parent, points.copied());
+        let local_parent = local
+            .iter()
+            .map(|&n| parent[n].and_then(|p| place.get(&p).copied()))
+            .collect();
+        let mut role = vec![Role::Other; local.len()];
+        let joint_place: Vec<Option<usize>> = joints
+            .iter()
+            .map(|j| j.and_then(|n| place.get(&n).copied()))
+            .collect();
+        for &l in joint_place.iter().flatten() {
+            role[l] = Role::Joint;
+        }
+        for (n, _) in &effectors {
+            if let Some(&l) = place.get(n) {
+                role[l] = Role::Effector;
+            }
+        }
+        Self {
+            reader,
+            rest,
+            nodes,
+            name,
+            joints,
+            kparent,
+            effectors,
+            local,
+            place,
+            local_parent,
+            role,
+            joint_place,
+        }
+    }
+
+    /// The local nodes' entries of `all` (one per node of the file), by place.
+    fn local_trs(&self, all: &[Trs]) -> Vec<Trs> {
+        self.local.iter().map(|&n| all[n]).collect()
+    }
+
+    /// World matrices of the local nodes (by place) for their local transforms `locals`
+    /// (by place).
+    fn worlds(&self, locals: &[Trs]) -> Vec<DMat4> {
+        let mut w: Vec<DMat4> = Vec::with_capacity(locals.len());
+        for (l, trs) in locals.iter().enumerate() {
+            let m = trs.matrix();
+            let world = match self.local_parent[l] {
                 Some(p) => w[p] * m,
                 None => m,
             };
+            w.push(world);
         }
         w
     }
 
     /// Rigid world frame of Kinema joint `k`.
     fn joint_frame(&self, k: usize, worlds: &[DMat4]) -> (DVec3, DQuat) {
-        match self.joints[k] {
-            Some(node) => frame_of(&worlds[node]),
+        match self.joint_place[k] {
+            Some(l) => frame_of(&worlds[l]),
             None => (DVec3::ZERO, DQuat::IDENTITY),
         }
     }
 
-    /// Local (offset, rotation) of every Kinema joint relative to its Kinema parent.
-    fn locals(&self, worlds: &[DMat4]) -> Vec<(DVec3, DQuat)> {
+    /// Local (offset, rotation) of every Kinema joint relative to its Kinema parent, for
+    /// the local nodes' transforms `trs` and their world matrices `worlds` (by place).
+    ///
+    /// A joint whose node hangs straight from its Kinema parent's node (or, for a top
+    /// joint, from no node), under a parent without scale, has its node's own translation
+    /// and rotation as its local, exactly as the file holds them. Any other joint (folded
+    /// nodes between, a scaled parent) is recovered from the world matrices,
+    /// `inverse(parent) * child`: that adds noise (1e-18 where the file holds 0), which
+    /// wrote rests such as `quat(1, 0, 6.9e-18, 0)` and offsets of `1.4e-17`.
+    fn locals(&self, trs: &[Trs], worlds: &[DMat4]) -> Vec<(DVec3, DQuat)> {
         let frames: Vec<(DVec3, DQuat)> = (0..self.joints.len())
             .map(|k| self.joint_frame(k, worlds))
             .collect();
         (0..self.joints.len())
-            .map(|k| match self.kparent[k] {
-                None => frames[k],
-                Some(p) => {
-                    let (pp, pr) = frames[p];
-                    let (cp, cr) = frames[k];
-                    let inv = pr.inverse();
-                    (inv * (cp - pp), (inv * cr).normalize())
+            .map(|k| {
+                if let Some(direct) = self.direct_local(k, trs, worlds) {
+                    return direct;
+                }
+                match self.kparent[k] {
+                    None => frames[k],
+                    Some(p) => {
+                        let (pp, pr) = frames[p];
+                        let (cp, cr) = frames[k];
+                        let inv = pr.inverse();
+                        (inv * (cp - pp), (inv * cr).normalize())
+                    }
                 }
             })
             .collect()
+    }
+
+    /// Joint `k`'s local as its node's own translation and rotation, when its node hangs
+    /// straight from its Kinema parent's node (or a top joint's from none) and that node's
+    /// world matrix has no scale (within 1e-12): see [`Self::locals`].
+    fn direct_local(&self, k: usize, trs: &[Trs], worlds: &[DMat4]) -> Option<(DVec3, DQuat)> {
+        let l = self.joint_place[k]?;
+        let parent_place = self.kparent[k].and_then(|p| self.joint_place[p]);
+        if self.local_parent[l] != parent_place {
+            return None;
+        }
+        if let Some(pl) = parent_place {
+            // A rotation: orthonormal (no scale, no shear) and not a mirror.
+            let m = DMat3::from_mat4(worlds[pl]);
+            let gram = m.transpose() * m - DMat3::IDENTITY;
+            let rigid = [gram.x_axis, gram.y_axis, gram.z_axis]
+                .iter()
+                .all(|c| c.abs().max_element() < 1e-12)
+                && m.determinant() > 0.0;
+            if !rigid {
+                return None;
+            }
+        }
+        let r = trs[l].r;
+        (r.is_finite() && r.length() > 1e-9).then(|| (trs[l].t, r.normalize()))
+    }
+
+    /// The rest's world matrices (by place) and joint locals; a rest rotation at the
+    /// identity but for the noise of the world-to-local step is the identity (see
+    /// [`STILL`]).
+    fn rest_frames(&self) -> (Vec<DMat4>, Vec<(DVec3, DQuat)>) {
+        let rest_trs = self.local_trs(self.rest);
+        let rest_worlds = self.worlds(&rest_trs);
+        let rest_locals = self
+            .locals(&rest_trs, &rest_worlds)
+            .into_iter()
+            .map(|(o, r)| (o, snap_rotation(r)))
+            .collect();
+        (rest_worlds, rest_locals)
     }
 
     /// Builds the skeleton (joint kinds from what moves, effectors), its animations as
@@ -178,7 +314,6 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         self,
         anims: &[FileAnimation],
         index: SkeletonIndex,
-        order: &[usize],
         notes: &mut Vec<String>,
         lossy: &mut Vec<String>,
         renamed: &mut Vec<Renamed>,
@@ -188,17 +323,15 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         }
         // This skeleton's sentences of `lossy` (it holds the earlier skeletons' too).
         let lossy_start = lossy.len();
-        let rest_worlds = self.worlds(self.rest, order);
-        let rest_locals = self.locals(&rest_worlds);
-        let relevant = self.relevant_nodes();
+        let (rest_worlds, rest_locals) = self.rest_frames();
         let mut sampled: Vec<Sampled> = Vec::new();
         for anim in anims {
-            if let Some(s) = self.sample(anim, &relevant, order, notes)? {
+            if let Some(s) = self.sample(anim, notes)? {
                 sampled.push(s);
             }
         }
-        let node_state = self.node_state(&relevant, order);
-        self.scale_notes(&relevant, anims, lossy);
+        let node_state = self.node_state();
+        self.scale_notes(anims, lossy);
         let (skeleton, names) = self.build_skeleton(
             &sampled,
             node_state.as_deref(),
@@ -206,8 +339,9 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             index,
             (notes, renamed),
         )?;
+        let ids = joint_ids(&skeleton, &names)?;
         let pose = match &node_state {
-            Some(f) => Some(keyed_pose(&skeleton, f, &rest_locals, &names).map_err(|e| {
+            Some(f) => Some(keyed_pose(&skeleton, f, &rest_locals, &ids).map_err(|e| {
                 ImportError::gltf("nodes", format!("the pose the nodes hold: {e}"))
             })?),
             None => None,
@@ -215,11 +349,12 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         let built = Built {
             skeleton,
             names,
+            ids,
             rest_locals,
             index,
         };
         let mut animations = Vec::new();
-        let mut used_anim = HashSet::new();
+        let mut used_anim = UsedNames::default();
         for anim in sampled {
             let (name, why) = fit_name(&anim.name, &mut used_anim);
             if let Some(why) = why {
@@ -250,15 +385,14 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
 
     /// The Kinema joint locals the file's node TRS give, when a node of this skeleton holds
     /// other than its rest (its bind pose): the pose the file shows, kept beside the rest.
-    fn node_state(
-        &self,
-        relevant: &HashSet<usize>,
-        order: &[usize],
-    ) -> Option<Vec<(DVec3, DQuat)>> {
-        relevant
+    fn node_state(&self) -> Option<Vec<(DVec3, DQuat)>> {
+        self.local
             .iter()
             .any(|&n| differs(&self.nodes[n], &self.rest[n]))
-            .then(|| self.locals(&self.worlds(self.nodes, order)))
+            .then(|| {
+                let trs = self.local_trs(self.nodes);
+                self.locals(&trs, &self.worlds(&trs))
+            })
     }
 
     /// The skeleton: the root, each joint as what moves in the samples makes it, the
@@ -276,10 +410,10 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             .flat_map(|a| a.frames.iter().map(Vec::as_slice))
             .chain(node_state);
         let (moves_t, moves_r) = moving_joints(frames, rest_locals);
-        let mut used = HashSet::new();
+        let mut used = UsedNames::default();
         let mut b = SkeletonBuilder::new(unique_name(
             &self.name,
-            &mut HashSet::new(),
+            &mut UsedNames::default(),
             &mut Vec::new(),
         ));
         let mut drafts: Vec<DraftId> = Vec::with_capacity(self.joints.len());
@@ -324,7 +458,12 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
         for &(node, j) in &self.effectors {
             let n = point_name(&self.node_name(node), &mut used, notes, renamed, index);
             let (jp, jr) = rest_world_frames[j];
-            let (ep, _) = frame_of(&rest_worlds[node]);
+            let (ep, _) = self
+                .place
+                .get(&node)
+                .map_or((DVec3::ZERO, DQuat::IDENTITY), |&l| {
+                    frame_of(&rest_worlds[l])
+                });
             b.add_effector(drafts[j], n, jr.inverse() * (ep - jp))
                 .map_err(|e| super::gltf_read::node_error(node, &e))?;
         }
@@ -334,13 +473,8 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
     /// Says which scales the joints cannot carry: a node's rest scale other than 1 (kept in
     /// the offsets below it, so the world joint positions are the file's, but not in the
     /// joints' own frames) and scale channels that change (sampled into offsets).
-    fn scale_notes(
-        &self,
-        relevant: &HashSet<usize>,
-        anims: &[FileAnimation],
-        lossy: &mut Vec<String>,
-    ) {
-        let mut nodes: Vec<usize> = relevant.iter().copied().collect();
+    fn scale_notes(&self, anims: &[FileAnimation], lossy: &mut Vec<String>) {
+        let mut nodes = self.local.clone();
         nodes.sort_unstable();
         for n in nodes {
             let s = self.rest[n].s;
@@ -350,12 +484,13 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
                     self.node_name(n), s.x, s.y, s.z
                 ));
             }
-            let animated = anims.iter().any(|a| {
-                a.channels
-                    .iter()
-                    .any(|c| c.node == n && c.property == Property::Scale && scale_moves(c))
+            // Each node's own channels (asked of every channel for every node, 100,000
+            // nodes and 10,000 channels took 10^9 steps).
+            let scaled = anims.iter().any(|a| {
+                a.of(n)
+                    .any(|c| c.property == Property::Scale && scale_moves(c))
             });
-            if animated {
+            if scaled {
                 lossy.push(format!(
                     "node `{}` has a scale channel: Kinema joints carry no scale, so its effect on the joints below it is sampled densely into their offsets (within {DENSE_TOLERANCE} m) and dropped from the joints' own frames",
                     self.node_name(n)
@@ -372,43 +507,34 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             .unwrap_or_else(|| format!("node{node}"))
     }
 
-    /// The nodes that move this skeleton: its joints, its effectors and their ancestors.
-    fn relevant_nodes(&self) -> HashSet<usize> {
-        let mut relevant = HashSet::new();
-        for x in self
-            .joints
+    /// The channels of `anim` on this skeleton's nodes that change something (a scale
+    /// channel that holds 1 does not), in file order: a later channel of a node's property
+    /// overrides an earlier one.
+    fn own_channels<'f>(&self, anim: &'f FileAnimation) -> Vec<&'f ChannelKeys> {
+        let mut own: Vec<usize> = self
+            .local
             .iter()
+            .filter_map(|n| anim.by_node.get(n))
             .flatten()
-            .chain(self.effectors.iter().map(|e| &e.0))
-        {
-            let mut cur = Some(*x);
-            while let Some(c) = cur {
-                if !relevant.insert(c) {
-                    break;
-                }
-                cur = self.parent[c];
-            }
-        }
-        relevant
+            .copied()
+            .collect();
+        own.sort_unstable();
+        own.iter()
+            .filter_map(|&i| anim.channels.get(i))
+            .filter(|c| c.property != Property::Scale || scale_moves(c))
+            .collect()
     }
 
-    /// Samples animation `name` at the union of its key times (within 1e-7 s), plus the
+    /// Samples animation `anim` at the union of its key times (within 1e-7 s), plus the
     /// dense samples of the stretches the language cannot interpolate as the file does
     /// (see `gltf_read_motion.rs`), as Kinema joint locals per time; `None` when none of its
     /// channels touches this skeleton.
     fn sample(
         &self,
         anim: &FileAnimation,
-        relevant: &HashSet<usize>,
-        order: &[usize],
         notes: &mut Vec<String>,
     ) -> Result<Option<Sampled>, ImportError> {
-        let mine: Vec<&ChannelKeys> = anim
-            .channels
-            .iter()
-            .filter(|c| relevant.contains(&c.node))
-            .filter(|c| c.property != Property::Scale || scale_moves(c))
-            .collect();
+        let mine = self.own_channels(anim);
         if mine.is_empty() {
             return Ok(None);
         }
@@ -429,11 +555,15 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
                 &format!("its channels have {} distinct key times", keys.len()),
             )
         })?;
-        let mut locals = self.nodes.to_vec();
+        let mut locals = self.local_trs(self.nodes);
+        let at: Vec<(&ChannelKeys, usize)> = mine
+            .iter()
+            .filter_map(|&c| Some((c, *self.place.get(&c.node)?)))
+            .collect();
         let mut eval = |t: f64| {
-            for c in &mine {
+            for &(c, l) in &at {
                 let v = sample(c, t);
-                let l = &mut locals[c.node];
+                let l = &mut locals[l];
                 match c.property {
                     Property::Translation => l.t = DVec3::new(v[0], v[1], v[2]),
                     Property::Scale => l.s = DVec3::new(v[0], v[1], v[2]),
@@ -441,7 +571,7 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
                     Property::MorphTargetWeights => {}
                 }
             }
-            self.locals(&self.worlds(&locals, order))
+            self.locals(&locals, &self.worlds(&locals))
         };
         let (times, from, added) =
             self.with_dense_samples(anim, &union, &dense, &joint_keys, &mut eval)?;
@@ -516,8 +646,26 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
     /// How each Kinema joint's offset and rotation are keyed by `mine`: its node's own
     /// translation and rotation channels; channels of nodes folded between it and its
     /// Kinema parent, and a changing scale of its parent node, make it dense.
+    ///
+    /// Linear in the nodes and channels: the channels are looked up by node, and whether a
+    /// folded node between a node and the joint above it is animated is carried down the
+    /// tree once (asked of every channel for every joint, a 100,000-node file with 10,000
+    /// channels took 10^9 steps).
     fn joint_keys(&self, mine: &[&ChannelKeys]) -> Vec<JointKeys> {
-        let on = |node: usize| mine.iter().filter(move |c| c.node == node);
+        let mut on: HashMap<usize, Vec<&ChannelKeys>> = HashMap::new();
+        for c in mine {
+            on.entry(c.node).or_default().push(c);
+        }
+        let on = |node: usize| on.get(&node).map_or(&[][..], Vec::as_slice);
+        // Per local node (by place): some node strictly between it and its nearest joint
+        // ancestor (or the top, when none) has a channel.
+        let mut folded_above = vec![false; self.local.len()];
+        for l in 0..self.local.len() {
+            if let Some(p) = self.local_parent[l] {
+                folded_above[l] = self.role[p] != Role::Joint
+                    && (folded_above[p] || !on(self.local[p]).is_empty());
+            }
+        }
         (0..self.joints.len())
             .map(|k| {
                 let mut keys = JointKeys::default();
@@ -531,20 +679,15 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
                         _ => {}
                     }
                 }
+                if self.joint_place[k].is_some_and(|l| folded_above[l]) {
+                    keys.t = keys.t.and(Keyed::Dense);
+                    keys.r = keys.r.and(Keyed::Dense);
+                }
                 let stop = self.kparent[k].and_then(|p| self.joints[p]);
-                let mut cur = self.parent[n];
-                while let Some(a) = cur {
-                    if Some(a) == stop {
-                        if on(a).any(|c| c.property == Property::Scale) {
-                            keys.t = keys.t.and(Keyed::Dense);
-                        }
-                        break;
-                    }
-                    if on(a).next().is_some() {
-                        keys.t = keys.t.and(Keyed::Dense);
-                        keys.r = keys.r.and(Keyed::Dense);
-                    }
-                    cur = self.parent[a];
+                if let Some(a) = stop
+                    && on(a).iter().any(|c| c.property == Property::Scale)
+                {
+                    keys.t = keys.t.and(Keyed::Dense);
                 }
                 keys
             })
@@ -554,7 +697,9 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
     /// Whether `node` is folded into a joint: neither a joint nor an effector of this
     /// skeleton (an animated one then moves the joints below it as no joint of theirs can).
     fn is_folded(&self, node: usize) -> bool {
-        !self.joints.contains(&Some(node)) && !self.effectors.iter().any(|e| e.0 == node)
+        self.place
+            .get(&node)
+            .is_none_or(|&l| self.role[l] == Role::Other)
     }
 }
 
@@ -597,6 +742,8 @@ fn spans(c: &ChannelKeys, t0: f64, t1: f64) -> bool {
 struct Built {
     skeleton: Skeleton,
     names: Vec<JointNames>,
+    /// The joints of `names`, found once.
+    ids: Vec<JointIds>,
     rest_locals: Vec<(DVec3, DQuat)>,
     index: SkeletonIndex,
 }
@@ -615,7 +762,7 @@ impl Built {
             .iter()
             .enumerate()
             .map(|(k, f)| {
-                keyed_pose(&self.skeleton, f, &self.rest_locals, &self.names).map_err(|e| {
+                keyed_pose(&self.skeleton, f, &self.rest_locals, &self.ids).map_err(|e| {
                     let at = anim
                         .source
                         .key_path(k)
@@ -631,32 +778,12 @@ impl Built {
                 })
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let mut modes = vec![Interpolation::Linear; self.skeleton.len()];
-        for ((slide, turn), keys) in self.names.iter().zip(&anim.joint_keys) {
-            let mut set = |joint: &str, keyed: Keyed| {
-                if let Ok(id) = self.skeleton.find(joint) {
-                    modes[id.index()] = keyed.interpolation();
-                }
-            };
-            match slide {
-                Some(s) if s != turn => {
-                    set(s, keys.t);
-                    set(turn, keys.r);
-                }
-                _ => {
-                    let both = keys.t.and(keys.r);
-                    if matches!(
-                        (keys.t, keys.r),
-                        (Keyed::Step, Keyed::Linear) | (Keyed::Linear, Keyed::Step)
-                    ) {
-                        lossy.push(format!(
-                            "animation `{name}`: `{turn}` has STEP and LINEAR channels but one interpolation in Kinema: both are interpolated linearly"
-                        ));
-                    }
-                    set(turn, both);
-                }
-            }
-        }
+        let interpolation = if anim.step {
+            Interpolation::Step
+        } else {
+            Interpolation::Linear
+        };
+        let modes = self.joint_modes(&anim, &name, interpolation, lossy);
         if let Some((nodes, added)) = &anim.dense {
             lossy.push(format!(
                 "animation `{name}`: the channels of {} are sampled densely ({added} keys added between the file's keys, within {DENSE_TOLERANCE} m of the file's curves): the language has no CUBICSPLINE tangents, joint scale or folded animated nodes",
@@ -669,14 +796,53 @@ impl Built {
             fps: anim.fps,
             times: anim.times,
             frames,
-            interpolation: if anim.step {
-                Interpolation::Step
-            } else {
-                Interpolation::Linear
-            },
+            interpolation,
             joint_interpolation: modes,
             source: Some(anim.source),
         })
+    }
+
+    /// How each joint of take `anim` (named `name`, interpolated as `interpolation` where
+    /// no channel says otherwise) interpolates: as the channels it was read from.
+    fn joint_modes(
+        &self,
+        anim: &Sampled,
+        name: &str,
+        interpolation: Interpolation,
+        lossy: &mut Vec<String>,
+    ) -> Vec<Interpolation> {
+        // A joint no channel keys holds one value: it interpolates as the animation does
+        // (a joint of an all-STEP animation written `interpolate J linear` needed an
+        // exception for nothing, and a free joint cannot take `linear` at all).
+        let mut modes = vec![interpolation; self.skeleton.len()];
+        for (((_, turn), &(slide_id, turn_id)), keys) in
+            self.names.iter().zip(&self.ids).zip(&anim.joint_keys)
+        {
+            let mut set = |id: JointId, keyed: Keyed| {
+                if keyed != Keyed::Not {
+                    modes[id.index()] = keyed.interpolation();
+                }
+            };
+            match slide_id {
+                Some(s) if s != turn_id => {
+                    set(s, keys.t);
+                    set(turn_id, keys.r);
+                }
+                _ => {
+                    let both = keys.t.and(keys.r);
+                    if matches!(
+                        (keys.t, keys.r),
+                        (Keyed::Step, Keyed::Linear) | (Keyed::Linear, Keyed::Step)
+                    ) {
+                        lossy.push(format!(
+                            "animation `{name}`: `{turn}` has STEP and LINEAR channels but one interpolation in Kinema: both are interpolated linearly"
+                        ));
+                    }
+                    set(turn_id, both);
+                }
+            }
+        }
+        modes
     }
 }
 
@@ -708,20 +874,19 @@ struct Sampled {
 /// moves, `None` for one that only turns) and `turn` the joint carrying its rotation.
 type JointNames = (Option<String>, String);
 
-/// The nodes any animation channel (translation, rotation, scale) targets.
-fn animated_nodes(reader: &Reader<'_>) -> HashSet<usize> {
-    reader
-        .root
-        .animations
+/// The joints of [`JointNames`]: `(slide, turn)`, `slide` the same joint as `turn` for a
+/// joint that only moves.
+type JointIds = (Option<JointId>, JointId);
+
+/// The joint of each name in `names`, found once for all frames (each frame's pose looked
+/// every joint up by name).
+fn joint_ids(skeleton: &Skeleton, names: &[JointNames]) -> Result<Vec<JointIds>, ImportError> {
+    names
         .iter()
-        .flat_map(|a| a.channels.iter())
-        .filter(|c| {
-            !matches!(
-                c.target.path,
-                gltf_json::validation::Checked::Valid(Property::MorphTargetWeights)
-            )
+        .map(|(slide, turn)| {
+            let slide = slide.as_deref().map(|s| skeleton.find(s)).transpose()?;
+            Ok((slide, skeleton.find(turn)?))
         })
-        .map(|c| c.target.node.value())
         .collect()
 }
 
@@ -735,25 +900,34 @@ fn animated_path(parent: &[Option<usize>], root: usize, animated: &HashSet<usize
     }
 }
 
-/// Nodes in the skin's set with no ancestor in the set.
+/// Nodes in the skin's set with no ancestor in the set. Each node above a joint is walked
+/// once, whether it has a joint above it remembered (walking up from every joint to the
+/// nearest one in the set took a chain's depth per joint when the skin skips nodes).
 fn top_joints(parent: &[Option<usize>], set: &[usize], in_set: &HashSet<usize>) -> Vec<usize> {
-    let joint_ancestor = |mut x: usize| {
-        let mut steps = 0;
-        while let Some(p) = parent[x] {
-            if in_set.contains(&p) {
-                return Some(p);
-            }
-            x = p;
-            steps += 1;
-            if steps > parent.len() {
-                break;
-            }
-        }
-        None
-    };
+    let mut below: HashMap<usize, bool> = HashMap::new();
+    let mut walked = Vec::new();
     set.iter()
         .copied()
-        .filter(|j| joint_ancestor(*j).is_none())
+        .filter(|&j| {
+            let mut cur = parent[j];
+            let has = loop {
+                match cur {
+                    None => break false,
+                    Some(p) if in_set.contains(&p) => break true,
+                    Some(p) => match below.get(&p) {
+                        Some(&b) => break b,
+                        None => {
+                            walked.push(p);
+                            cur = parent[p];
+                        }
+                    },
+                }
+            };
+            for x in walked.drain(..) {
+                below.insert(x, has);
+            }
+            !has
+        })
         .collect()
 }
 
@@ -769,15 +943,48 @@ fn animated_root_note(reader: &Reader<'_>, top: usize) -> String {
     )
 }
 
-/// Per node, whether a joint of `set` lies below it (its ancestors' flags).
-fn has_joint_below(parent: &[Option<usize>], set: &[usize]) -> Vec<bool> {
-    let mut below = vec![false; parent.len()];
+/// The nodes with a joint of `set` below them (or that are one): each joint's ancestors
+/// are taken up to the first one taken already, so each node is visited once.
+fn has_joint_below(parent: &[Option<usize>], set: &[usize]) -> HashSet<usize> {
+    let mut below = HashSet::new();
     for &j in set {
-        for a in ancestors(parent, j) {
-            below[a] = true;
+        let mut cur = Some(j);
+        while let Some(a) = cur {
+            if !below.insert(a) {
+                break;
+            }
+            cur = parent[a];
         }
     }
     below
+}
+
+/// The nodes of `points` and their ancestors, parents first, and each one's place in
+/// that list; each node is visited once.
+fn relevant_nodes(
+    parent: &[Option<usize>],
+    points: impl Iterator<Item = usize>,
+) -> (Vec<usize>, HashMap<usize, usize>) {
+    let mut local = Vec::new();
+    let mut place = HashMap::new();
+    let mut path = Vec::new();
+    for x in points {
+        let mut cur = Some(x);
+        while let Some(c) = cur {
+            if place.contains_key(&c) {
+                break;
+            }
+            path.push(c);
+            cur = parent[c];
+        }
+        // The top of the path hangs from a node placed already (or is a root).
+        for &c in path.iter().rev() {
+            place.insert(c, local.len());
+            local.push(c);
+        }
+        path.clear();
+    }
+    (local, place)
 }
 
 /// Node `x` and its ancestors, nearest first (cut at the node count, so a cycle ends).
@@ -805,15 +1012,10 @@ fn choose_root(
     if tops.len() == 1 {
         return (tops.first().copied(), false);
     }
-    let Some(first) = tops.first() else {
+    let Some(&first) = tops.first() else {
         return (None, false);
     };
-    let common: Vec<usize> = ancestors(parent, *first)
-        .into_iter()
-        .skip(1)
-        .filter(|a| tops.iter().all(|t| ancestors(parent, *t).contains(a)))
-        .collect();
-    let root = common.first().copied();
+    let root = common_ancestor(parent, first, &tops[1..]);
     notes.push(format!(
         "skin `{name}` has {} top joints: {} is used as the root",
         tops.len(),
@@ -822,6 +1024,44 @@ fn choose_root(
         ))
     ));
     (root, root.is_none())
+}
+
+/// The nearest node above `first` that is an ancestor of every node in `others` (or is
+/// one), if any: each node is visited once, however deep the tree (the ancestors of every
+/// top were listed and searched for each ancestor of the first, cubic in the depth).
+fn common_ancestor(parent: &[Option<usize>], first: usize, others: &[usize]) -> Option<usize> {
+    const NONE: usize = usize::MAX;
+    // The ancestors of `first`, nearest first, and each one's place among them.
+    let above: Vec<usize> = ancestors(parent, first).into_iter().skip(1).collect();
+    let mut place: HashMap<usize, usize> = above.iter().enumerate().map(|(k, &a)| (a, k)).collect();
+    // For every node walked from the others: the place of its nearest ancestor (or itself)
+    // among `above`, NONE when it has none. The common ancestors are those from the
+    // furthest such place up.
+    let mut need = 0;
+    let mut walked = Vec::new();
+    for &t in others {
+        let mut cur = Some(t);
+        let hit = loop {
+            match cur {
+                None => break NONE,
+                Some(x) => match place.get(&x) {
+                    Some(&k) => break k,
+                    None => {
+                        walked.push(x);
+                        cur = parent[x];
+                    }
+                },
+            }
+        };
+        for x in walked.drain(..) {
+            place.insert(x, hit);
+        }
+        if hit == NONE {
+            return None;
+        }
+        need = need.max(hit);
+    }
+    above.get(need).copied()
 }
 
 /// Which Kinema joints move in any of `frames` (joint locals: the sampled animations' and
@@ -848,7 +1088,7 @@ fn moving_joints<'f>(
 /// Names the points of one skeleton: valid and unique, each change said in `notes` and,
 /// for a name from the file, recorded in `renamed`.
 struct Namer<'n> {
-    used: &'n mut HashSet<String>,
+    used: &'n mut UsedNames,
     notes: &'n mut Vec<String>,
     renamed: &'n mut Vec<Renamed>,
     skeleton: SkeletonIndex,
@@ -919,35 +1159,133 @@ fn add_imported_joint(
     }
 }
 
+/// How far a joint's local may stray from its rest and still be its rest, in radians and
+/// in metres per metre of the offset: the noise of recovering a local from world matrices
+/// (`inverse(parent) * child`, 1e-18 to 1e-16 on a value the file holds exactly) is far
+/// below, anything a file means far above (1e-12 rad moves a point a kilometre away by a
+/// nanometre). Without it every joint of an animated chain was keyed in every frame, at
+/// its rest plus noise.
+const STILL: f64 = 1e-12;
+
+/// `q`, or the identity when `q` turns by less than [`STILL`].
+fn snap_rotation(q: DQuat) -> DQuat {
+    if 2.0 * q.xyz().length() < STILL {
+        DQuat::IDENTITY
+    } else {
+        q
+    }
+}
+
+/// `d`, an offset change from the offset `o0`, or zero when it is below [`STILL`] of it.
+fn snap_offset(d: DVec3, o0: DVec3) -> DVec3 {
+    if d.length() < STILL * (1.0 + o0.length()) {
+        DVec3::ZERO
+    } else {
+        d
+    }
+}
+
 /// The pose of one sampled frame `f` (joint locals) on the imported skeleton: the root's
 /// coordinates and rotation relative to its rest, each slide's offset change and each
-/// turn's rotation relative to its rest.
+/// turn's rotation relative to its rest (each its rest exactly within [`STILL`]).
 fn keyed_pose(
     skeleton: &Skeleton,
     f: &[(DVec3, DQuat)],
     rest_locals: &[(DVec3, DQuat)],
-    names: &[JointNames],
+    ids: &[JointIds],
 ) -> Result<Pose, ImportError> {
     let mut pose = Pose::rest(skeleton);
-    for (k, (slide, turn)) in names.iter().enumerate() {
+    for (k, &(slide, turn_id)) in ids.iter().enumerate() {
         let (o, r) = f[k];
         let (o0, r0) = rest_locals[k];
-        let turn_id = skeleton.find(turn)?;
+        let inv = r0.inverse();
+        let turn = snap_rotation(inv * r);
+        let moved = snap_offset(o - o0, o0);
         if k == 0 {
-            let inv = r0.inverse();
-            pose.set_coords(skeleton, turn_id, &(inv * (o - o0)).to_array())?;
-            pose.set_rotation(skeleton, turn_id, inv * r)?;
+            pose.set_coords(skeleton, turn_id, &(inv * moved).to_array())?;
+            pose.set_rotation(skeleton, turn_id, turn)?;
             continue;
         }
         match slide {
-            Some(s) if s != turn => {
-                let sid = skeleton.find(s)?;
-                pose.set_coords(skeleton, sid, &(o - o0).to_array())?;
-                pose.set_rotation(skeleton, turn_id, r0.inverse() * r)?;
+            Some(sid) if sid != turn_id => {
+                pose.set_coords(skeleton, sid, &moved.to_array())?;
+                pose.set_rotation(skeleton, turn_id, turn)?;
             }
-            Some(_) => pose.set_coords(skeleton, turn_id, &(r0.inverse() * (o - o0)).to_array())?,
-            None => pose.set_rotation(skeleton, turn_id, r0.inverse() * r)?,
+            Some(_) => pose.set_coords(skeleton, turn_id, &(inv * moved).to_array())?,
+            None => pose.set_rotation(skeleton, turn_id, turn)?,
         }
     }
     Ok(pose)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Random forests of `n` nodes (parents before children, some roots), from a seed.
+    fn forest(seed: u64, n: usize) -> Vec<Option<usize>> {
+        let mut x = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+        let mut next = move || {
+            x = x
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (x >> 33) as usize
+        };
+        (0..n)
+            .map(|i| (i > 0 && next() % 8 != 0).then(|| next() % i))
+            .collect()
+    }
+
+    #[test]
+    fn tops_and_their_common_ancestor_match_a_search_of_every_ancestor() {
+        for seed in 0..200 {
+            let n = 2 + (seed as usize * 7) % 60;
+            let parent = forest(seed, n);
+            let set: Vec<usize> = (0..n)
+                .filter(|i| (i * 31 + seed as usize).is_multiple_of(3))
+                .collect();
+            let in_set: HashSet<usize> = set.iter().copied().collect();
+            let tops = top_joints(&parent, &set, &in_set);
+            let slow_tops: Vec<usize> = set
+                .iter()
+                .copied()
+                .filter(|&j| {
+                    !ancestors(&parent, j)
+                        .iter()
+                        .skip(1)
+                        .any(|a| in_set.contains(a))
+                })
+                .collect();
+            assert_eq!(tops, slow_tops, "seed {seed}");
+            let Some((&first, others)) = tops.split_first() else {
+                continue;
+            };
+            let slow = ancestors(&parent, first)
+                .into_iter()
+                .skip(1)
+                .find(|a| tops.iter().all(|t| ancestors(&parent, *t).contains(a)));
+            assert_eq!(common_ancestor(&parent, first, others), slow, "seed {seed}");
+        }
+    }
+
+    #[test]
+    fn relevant_nodes_come_parents_first() {
+        let parent = forest(7, 50);
+        let (local, place) = relevant_nodes(&parent, [49, 30, 12, 49].into_iter());
+        for (k, &n) in local.iter().enumerate() {
+            assert_eq!(place[&n], k);
+            if let Some(p) = parent[n] {
+                assert!(place[&p] < k, "{n}'s parent {p} after it");
+            }
+        }
+        let mut all: Vec<usize> = [49, 30, 12]
+            .iter()
+            .flat_map(|&x| ancestors(&parent, x))
+            .collect();
+        all.sort_unstable();
+        all.dedup();
+        let mut got = local.clone();
+        got.sort_unstable();
+        assert_eq!(got, all);
+    }
 }

@@ -2,7 +2,7 @@
 //! so the `.kin` writer (in the CLI) and any other consumer can turn them into a script or a
 //! [`Model`].
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 use std::ops::Range;
 
 use crate::fk::{WorldTransforms, forward};
@@ -450,14 +450,36 @@ fn reduce_keys_with(
     keep
 }
 
+/// The names taken in one namespace (a skeleton's joints and effectors, say), and for each
+/// base name the next `_N` suffix to try, so that many joints of one name are named in
+/// linear time (counting up from `_2` for each of 100,000 joints named `Bone` made
+/// 5 x 10^9 names).
+#[derive(Debug, Default)]
+pub(super) struct UsedNames {
+    names: HashSet<String>,
+    next_suffix: HashMap<String, usize>,
+}
+
+impl UsedNames {
+    /// Whether `name` is taken.
+    fn contains(&self, name: &str) -> bool {
+        self.names.contains(name)
+    }
+}
+
+impl FromIterator<String> for UsedNames {
+    fn from_iter<I: IntoIterator<Item = String>>(names: I) -> Self {
+        Self {
+            names: names.into_iter().collect(),
+            next_suffix: HashMap::new(),
+        }
+    }
+}
+
 /// Makes `raw` a valid Kinema name not in `used` (white space, control characters and
-/// `[ ] . : /` become `_`, at most 63 bytes, `_2`, `_3`, ... against clashes), records it in
-/// `used`, and notes the change when the name had to change.
-pub(super) fn unique_name(
-    raw: &str,
-    used: &mut HashSet<String>,
-    notes: &mut Vec<String>,
-) -> String {
+/// `[ ] . : /` become `_`, at most 63 bytes, `_2`, `_3`, ... against clashes: the first
+/// free one), records it in `used`, and notes the change when the name had to change.
+pub(super) fn unique_name(raw: &str, used: &mut UsedNames, notes: &mut Vec<String>) -> String {
     let (name, why) = fit_name(raw, used);
     if let Some(why) = why {
         notes.push(rename_note("", &name, raw, why, "joint"));
@@ -469,7 +491,7 @@ pub(super) fn unique_name(
 /// recorded in `renamed`.
 pub(super) fn point_name(
     raw: &str,
-    used: &mut HashSet<String>,
+    used: &mut UsedNames,
     notes: &mut Vec<String>,
     renamed: &mut Vec<Renamed>,
     skeleton: SkeletonIndex,
@@ -507,7 +529,7 @@ pub(super) fn rename_note(
 
 /// `raw` made a valid Kinema name not in `used` (see [`unique_name`]), recorded in `used`,
 /// and why it had to change, if it did.
-pub(super) fn fit_name(raw: &str, used: &mut HashSet<String>) -> (String, Option<RenameReason>) {
+pub(super) fn fit_name(raw: &str, used: &mut UsedNames) -> (String, Option<RenameReason>) {
     let mut base: String = raw
         .chars()
         .map(|c| {
@@ -530,11 +552,19 @@ pub(super) fn fit_name(raw: &str, used: &mut HashSet<String>) -> (String, Option
     };
     base = cut(&base, 63);
     let mut name = base.clone();
-    let mut k = 2;
-    while used.contains(&name) || validate_name(&name).is_err() {
-        let suffix = format!("_{k}");
-        name = format!("{}{suffix}", cut(&base, 63 - suffix.len()));
-        k += 1;
+    if used.contains(&name) || validate_name(&name).is_err() {
+        // The suffixes below `next` were taken when last tried, and names are never given
+        // back: the first free one is at `next` or above.
+        let mut k = used.next_suffix.get(&base).copied().unwrap_or(2);
+        loop {
+            let suffix = format!("_{k}");
+            name = format!("{}{suffix}", cut(&base, 63 - suffix.len()));
+            k += 1;
+            if !(used.contains(&name) || validate_name(&name).is_err()) {
+                break;
+            }
+        }
+        used.next_suffix.insert(base.clone(), k);
     }
     let why = (name != raw).then(|| {
         if used.contains(&base) {
@@ -543,7 +573,7 @@ pub(super) fn fit_name(raw: &str, used: &mut HashSet<String>) -> (String, Option
             RenameReason::Rules
         }
     });
-    used.insert(name.clone());
+    used.names.insert(name.clone());
     (name, why)
 }
 
@@ -579,5 +609,32 @@ mod tests {
         bent[5].set_coords(&s, root, &[0.5, 0.3, 0.0]).unwrap();
         let kept = reduce_keys(&s, &times, &bent, 1e-3);
         assert!(kept.contains(&5), "{kept:?}");
+    }
+
+    #[test]
+    fn names_taken_many_times_get_the_first_free_suffix() {
+        let mut used = UsedNames::default();
+        let mut notes = Vec::new();
+        // `Bone_3` is taken by a joint of that name before the third `Bone` comes.
+        let names: Vec<String> = ["Bone", "Bone", "Bone_3", "Bone", "Bone", "a.b", "a_b"]
+            .iter()
+            .map(|n| unique_name(n, &mut used, &mut notes))
+            .collect();
+        assert_eq!(
+            names,
+            [
+                "Bone", "Bone_2", "Bone_3", "Bone_4", "Bone_5", "a_b", "a_b_2"
+            ]
+        );
+        assert_eq!(
+            notes[0],
+            "`Bone_2` is `Bone` in the file (an earlier joint has that name)"
+        );
+        // Linear: 20,000 of one name (counting up from `_2` for each took 2 x 10^8 tries).
+        for _ in 0..20_000 {
+            unique_name("Bone", &mut used, &mut notes);
+        }
+        assert!(used.contains("Bone_20005"));
+        assert!(!used.contains("Bone_20006"));
     }
 }

@@ -15,7 +15,7 @@ use crate::lang::emit::{
 };
 use crate::model::NamedPose;
 use crate::pose::Pose;
-use crate::skeleton::Skeleton;
+use crate::skeleton::{JointKind, Skeleton};
 
 /// What the script holds, for the command's summary line.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -66,6 +66,18 @@ pub enum ImportEmitError {
         name: String,
         /// Its rate, frames per second.
         fps: f64,
+    },
+    /// A skeleton has more joints than a script may declare
+    /// ([`crate::report::MAX_SKIN_JOINTS`], what a glTF skin addresses).
+    #[error(
+        "skeleton `{name}` has {joints} joints; a Kinema skeleton has at most {max} (the joints a glTF skin addresses)",
+        max = crate::report::MAX_SKIN_JOINTS
+    )]
+    TooManyJoints {
+        /// The skeleton, as the importer names it.
+        name: String,
+        /// Its joints.
+        joints: usize,
     },
     /// An animation refers to a skeleton the import does not have.
     #[error("animation `{name}` refers to a missing skeleton")]
@@ -170,7 +182,8 @@ pub fn imported_program(
             .iter()
             .filter_map(|&id| {
                 let own = a.joint_mode(id.index());
-                (own != a.interpolation).then_some((id.index(), interp_mode(own)))
+                let mode = joint_interp_mode(own, s.joint(id).kind());
+                (own != a.interpolation).then_some((id.index(), mode))
             })
             .collect();
         program.animations.push(def);
@@ -213,6 +226,12 @@ fn skeleton_defs(
     summary: &mut ImportSummary,
 ) -> Result<(), ImportEmitError> {
     for (si, s) in imported.skeletons.iter().enumerate() {
+        if s.len() > crate::report::MAX_SKIN_JOINTS {
+            return Err(ImportEmitError::TooManyJoints {
+                name: s.name().to_owned(),
+                joints: s.len(),
+            });
+        }
         far_from_origin(
             s,
             [&Pose::rest(s)],
@@ -374,6 +393,17 @@ fn interp_mode(i: Interpolation) -> InterpMode {
     }
 }
 
+/// The mode a joint of kind `kind` is written with when it interpolates as `i` says, in
+/// its own `interpolate JOINT MODE` line: what [`interp_mode`] says, but `slerp` for a
+/// free joint, whose rotation the language does not interpolate `linear` (the importer's
+/// [`Interpolation::Linear`] is slerp for rotations, see [`crate::export::interpolate_pose`]).
+fn joint_interp_mode(i: Interpolation, kind: &JointKind) -> InterpMode {
+    match (interp_mode(i), kind) {
+        (InterpMode::Linear, JointKind::Free) => InterpMode::Slerp,
+        (mode, _) => mode,
+    }
+}
+
 /// The header (with the notes that name no joint), the notes above joints, and the file's
 /// names of the joints the importer renamed. A note about one skeleton
 /// ([`Imported::note_skeleton`]) goes on the joint of that skeleton it names, not on a
@@ -401,6 +431,17 @@ fn options(imported: &Imported, source: &str) -> EmitOptions {
             });
         }
     }
+    // The first skeleton with each joint or effector name, found once: each note asked
+    // every skeleton, and a skeleton without the name computed the edit distance to each
+    // of its names for an error's suggestions (a 100-skin crowd with a note per skin and
+    // joint took seconds).
+    let mut first: HashMap<&str, usize> = HashMap::new();
+    for (si, s) in imported.skeletons.iter().enumerate() {
+        let names = s.joints().iter().map(|j| j.name());
+        for n in names.chain(s.effectors().iter().map(|e| e.name())) {
+            first.entry(n).or_insert(si);
+        }
+    }
     for (i, note) in imported.notes.iter().enumerate() {
         if stated[i] {
             continue;
@@ -411,12 +452,9 @@ fn options(imported: &Imported, source: &str) -> EmitOptions {
                 Some(s) => imported
                     .skeletons
                     .get(s.0)
-                    .is_some_and(|sk| sk.find_point(n).is_ok())
+                    .is_some_and(|sk| sk.has_point(n))
                     .then_some(s.0)?,
-                None => imported
-                    .skeletons
-                    .iter()
-                    .position(|s| s.find_point(n).is_ok())?,
+                None => *first.get(n)?,
             };
             Some((si, n))
         });

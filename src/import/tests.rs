@@ -202,3 +202,71 @@ fn non_finite_numbers_and_empty_imports_are_errors() {
     assert_eq!(summary.animations, 0);
     assert!(text.contains("has no keys in the file"), "{text}");
 }
+
+/// Joints keyed otherwise than their take (glTF STEP and LINEAR channels in one
+/// animation) get their own `interpolate` lines: every joint kind, each way round, checks
+/// and plays as the importer interpolates it, between the keys too. A free joint's line
+/// once said `linear`, which the checker refuses for a free joint.
+#[test]
+fn joints_keyed_otherwise_than_their_take_check_and_play_so() {
+    for (take, joints) in [
+        (Interpolation::Step, Interpolation::Linear),
+        (Interpolation::Linear, Interpolation::Step),
+    ] {
+        let mut imp = imported(take);
+        let s = imp.skeletons[0].clone();
+        let a = &mut imp.animations[0];
+        a.joint_interpolation = vec![joints; s.len()];
+        // Keys at 5 per second, played at 10: every other frame lies between two keys.
+        a.fps = 10.0;
+        let (src, _) = kin_source(&imp, None).unwrap();
+        let text = crate::lang::format_source(&src).unwrap();
+        let written = if joints == Interpolation::Step {
+            "interpolate ball step"
+        } else {
+            "interpolate ball slerp"
+        };
+        assert!(text.contains(written), "{text}");
+        let (model, _) = crate::lang::eval_source("t.kin", &text)
+            .unwrap_or_else(|e| panic!("{take:?} take, {joints:?} joints: {e:?}\n{text}"));
+        let back = &model.animations[0];
+        assert_eq!(back.frames.len(), 11);
+        for (m, f) in back.frames.iter().enumerate() {
+            let want = imp.animations[0].pose_at(&s, m as f64 / 10.0).unwrap();
+            let err = points(&s, &want)
+                .iter()
+                .zip(points(&model.skeletons[0], f))
+                .map(|(a, b)| (*a - b).length())
+                .fold(0.0, f64::max);
+            assert!(
+                err < 1e-9,
+                "{take:?} take, {joints:?} joints, frame {m}: {err}"
+            );
+        }
+    }
+}
+
+/// A skeleton past what a script may declare is refused as the file's, not written into a
+/// script that does not check (which `kinema import` then called its own bug).
+#[test]
+fn a_skeleton_past_the_skin_limit_is_the_file_s_error() {
+    let n = crate::report::MAX_SKIN_JOINTS + 1;
+    let mut b = SkeletonBuilder::new("long");
+    let mut last = b
+        .add_root_def(JointDef::new("j0", JointKind::Root, DVec3::ZERO))
+        .unwrap();
+    for k in 1..n {
+        let def = JointDef::new(format!("j{k}"), JointKind::Free, DVec3::Y * 0.01);
+        last = b.add_joint(last, def).unwrap();
+    }
+    let imp = Imported {
+        skeletons: vec![b.build().unwrap()],
+        ..Imported::default()
+    };
+    match kin_source(&imp, None) {
+        Err(ImportEmitError::TooManyJoints { name, joints }) => {
+            assert_eq!((name.as_str(), joints), ("long", n));
+        }
+        other => panic!("{:?}", other.map(|(_, s)| s)),
+    }
+}
