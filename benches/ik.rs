@@ -8,6 +8,10 @@
 //!   `priority`, the task-priority solver on the multi-goal sets (`priority/humanoid_4goals`,
 //!   `priority/humanoid_balance`), as `kinema ik-bench` runs them.
 //!
+//! Every goal keeps the library's default tolerances (1e-5 m, 1e-4 rad: what a script's
+//! solve gets), where `kinema ik-bench` gives them 0.9 of the file's criterion
+//! (`kinema::ik::cases::GoalTolerances`), so these times are of solves that go further.
+//!
 //! Short runs, as on a shared machine:
 //! `cargo bench --bench ik -- --warm-up-time 1 --measurement-time 3 '^dls/'`.
 

@@ -10,7 +10,12 @@ use crate::ik::cases::{self, CasesError, CasesFile, MAX_REPEAT};
 
 /// Arguments of `kinema ik-bench`.
 #[derive(Debug, Clone, clap::Args)]
-#[command(after_help = "Example: kinema ik-bench cases.json --methods dls,ccd")]
+#[command(
+    after_help = "Every goal is solved to 0.9 of the file's success tolerances (position and \
+orientation), so that a solve that stops meets the criterion, which is judged with `<`; the \
+table's `solved to:` line says what was asked.\n\n\
+Example: kinema ik-bench cases.json --methods dls,ccd --param dls.max_step=0.2"
+)]
 pub struct IkBenchArgs {
     /// The cases file (format `ik-cases/1`, see docs/ik-cases.md).
     pub cases: PathBuf,
@@ -27,6 +32,15 @@ pub struct IkBenchArgs {
     /// The method whose per-case results `--raw` writes (default: dls).
     #[arg(long)]
     pub method: Option<String>,
+    /// A solver parameter from the table of docs/language.md ("IK methods and their
+    /// parameters"), in SI units (m, rad) or as a direction `(x, y, z)`; repeatable, or
+    /// comma-separated. `METHOD.NAME=VALUE` sets it for one method (which must run);
+    /// `NAME=VALUE` for every method run, refused unless each of them has it. `tolerance`
+    /// replaces 0.9 of the criterion as the goals' position tolerance; `max_iters` is
+    /// refused (the budget is the file's `max_iterations`, which the judge counts). The
+    /// task-priority solver of multi-goal sets takes none.
+    #[arg(long = "param", value_name = "[METHOD.]NAME=VALUE")]
+    pub param: Vec<String>,
     /// Solve every case this many times (from the same start; the solvers are
     /// deterministic) and record the median time, to filter out a loaded machine's noise
     /// (1 to 10000).
@@ -93,6 +107,11 @@ fn input(e: CasesError) -> (u8, String) {
 
 fn run_inner(args: &IkBenchArgs) -> Result<(), (u8, String)> {
     let (methods, raw_method) = methods_of(args)?;
+    let mut run_methods = methods.clone();
+    if args.raw.is_some() && !run_methods.contains(&raw_method) {
+        run_methods.push(raw_method);
+    }
+    let configs = cases::method_configs(&run_methods, &args.param).map_err(|e| (EXIT_USAGE, e))?;
     let file = CasesFile::load(&args.cases).map_err(input)?;
     if let Some(raw) = &args.raw {
         let inputs = crate::files::Inputs::new();
@@ -101,11 +120,7 @@ fn run_inner(args: &IkBenchArgs) -> Result<(), (u8, String)> {
             .check_writable(raw)
             .map_err(|e| (EXIT_USAGE, format!("cannot write `{}`: {e}", raw.display())))?;
     }
-    let mut run_methods = methods.clone();
-    if args.raw.is_some() && !run_methods.contains(&raw_method) {
-        run_methods.push(raw_method);
-    }
-    let results = cases::run_file(&file, &run_methods, args.repeat).map_err(input)?;
+    let results = cases::run_configs(&file, &configs, args.repeat).map_err(input)?;
     let shown: Vec<&cases::SetResult> = results
         .iter()
         .filter(|r| methods.contains(&r.method))

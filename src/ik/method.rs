@@ -87,15 +87,12 @@ impl Method {
     /// whose reach is 2.5 m).
     pub const FIXED_DAMPING: f64 = 0.02;
 
-    /// The solver's settings as text (its `Debug` form), for result files. The weighted
-    /// pseudo-inverse is written as its base, [`Method::PseudoInverse`] (its weights are unit).
+    /// The default solver's settings as text (its `Debug` form), for result files: the
+    /// method's row with no parameter set ([`MethodConfig::describe`], which writes the
+    /// weighted pseudo-inverse as its base, [`Method::PseudoInverse`]).
     #[must_use]
     pub fn describe(self, max_iterations: usize) -> String {
-        let shown = match self {
-            Self::WeightedPseudoInverse => Self::PseudoInverse,
-            other => other,
-        };
-        format!("{:?}", shown.configured(max_iterations))
+        MethodConfig::new(self).describe(max_iterations)
     }
 }
 

@@ -588,6 +588,23 @@ impl MethodConfig {
         }
     }
 
+    /// The settings of the solver [`Self::configured`] builds with `max_iterations`, as text
+    /// (its `Debug` form), for result files: what solves is what is written. The weighted
+    /// pseudo-inverse is written as its base, [`Method::PseudoInverse`] with the same
+    /// parameters (its weights are unit).
+    #[must_use]
+    pub fn describe(&self, max_iterations: usize) -> String {
+        let shown = match self.method {
+            // The two rows list the same parameters in the same order (a test holds it).
+            Method::WeightedPseudoInverse => Self {
+                method: Method::PseudoInverse,
+                values: self.values,
+            },
+            _ => *self,
+        };
+        format!("{:?}", shown.configured(max_iterations))
+    }
+
     /// `name(k: v, ..)` as a script writes it (SI units), for messages and summaries.
     #[must_use]
     pub fn to_source(&self) -> String {
@@ -682,6 +699,25 @@ mod tests {
             built.contains(&format!("Fixed({:?})", Method::FIXED_DAMPING)),
             "{built}"
         );
+    }
+
+    /// [`MethodConfig::describe`] writes `wpinv` as `pinv` with the same values: the two
+    /// rows must list the same parameters.
+    #[test]
+    fn describe_prints_the_parameters_set() {
+        assert_eq!(
+            Method::WeightedPseudoInverse.spec().params,
+            Method::PseudoInverse.spec().params
+        );
+        let mut c = MethodConfig::new(Method::WeightedPseudoInverse);
+        c.set("max_step", ParamValue::Number(0.05)).unwrap();
+        let mut pinv = PseudoInverse::default();
+        pinv.iterations.max_iterations = 9;
+        pinv.max_step = 0.05;
+        assert_eq!(c.describe(9), format!("{pinv:?}"));
+        let mut c = MethodConfig::new(Method::Dls);
+        c.set("damping", ParamValue::Number(0.25)).unwrap();
+        assert!(c.describe(9).contains("Fixed(0.25)"), "{}", c.describe(9));
     }
 
     #[test]

@@ -268,7 +268,10 @@ pub struct PreparedCase {
 
 /// A set of a cases file built for solving (used by `benches/ik.rs`): the chain as a
 /// skeleton, the goal compiled into an [`IkProblem`] (single-goal sets) or into
-/// task-priority tasks ([`MultiProblem`], multi-goal sets), and the cases.
+/// task-priority tasks ([`MultiProblem`], multi-goal sets), and the cases. The goals keep
+/// the library's default tolerances (1e-5 m, 1e-4 rad), what a script's solve gets: the
+/// benches time the solvers as users run them, where `kinema ik-bench` gives the goals a
+/// fraction of the file's criterion ([`super::GoalTolerances`]).
 pub struct PreparedSet {
     /// The set's name.
     pub name: String,

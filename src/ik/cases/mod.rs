@@ -9,6 +9,8 @@
 //! - [`least`]: the least position error of an unreachable case, by a search apart from
 //!   the solvers.
 //! - [`multi`]: a multi-goal set's goals and balance as task-priority tasks.
+//! - [`tolerances`]: the tolerances the solvers' goals get, a fraction of the criterion.
+//! - [`param_args`]: `--param [METHOD.]NAME=VALUE`, read through the parameter table.
 //! - [`run`]: one method on one set ([`SetResult`]), and every method on every set.
 //! - [`stats`]: a set's numbers ([`SetStats`]): success rate, time percentiles, and the
 //!   median and max ratio of final to least possible error on unreachable cases (and to the
@@ -20,12 +22,16 @@ pub mod format;
 pub mod judge;
 pub mod least;
 pub mod multi;
+pub mod param_args;
 pub mod report;
 pub mod run;
 pub mod stats;
+pub mod tolerances;
 
 pub use chain::{PreparedCase, PreparedSet, prepare_sets};
 pub use format::{CasesError, CasesFile, Criterion};
 pub use multi::MultiProblem;
-pub use run::{MAX_REPEAT, SetResult, run_file};
+pub use param_args::method_configs;
+pub use run::{MAX_REPEAT, SetResult, run_configs, run_file};
 pub use stats::{RatioSample, SetStats};
+pub use tolerances::{CRITERION_FRACTION, GoalTolerances};

@@ -6,8 +6,9 @@ use glam::DVec3;
 
 use super::chain::BuiltChain;
 use super::format::{CaseSpec, SetSpec};
+use super::tolerances::GoalTolerances;
 use crate::ik::balance::{BalanceTask, MassModel, Support};
-use crate::ik::{IkError, IkTask, PriorityReport, PrioritySolver};
+use crate::ik::{IkError, IkTask, PriorityReport, PrioritySolver, WithGoalTerms};
 use crate::math::quat_from_wxyz;
 use crate::pose::Pose;
 use crate::skeleton::Skeleton;
@@ -66,6 +67,17 @@ impl MultiProblem {
             out.point_at(c);
         }
         Ok(out)
+    }
+
+    /// Gives every task, and the balance goal, the tolerances `t` (the library's defaults
+    /// until then: 1e-5 m, 1e-4 rad, and 1e-4 m for the balance).
+    pub fn set_tolerances(&mut self, t: GoalTolerances) {
+        for task in &mut self.tasks {
+            *task = task.with_tolerances(t.position, t.orientation);
+        }
+        if let Some(b) = &mut self.balance {
+            b.tolerance = t.position;
+        }
     }
 
     /// Points every task at `case`'s targets.

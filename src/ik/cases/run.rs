@@ -12,7 +12,8 @@ use super::judge::{Verdict, judge, judge_multi};
 use super::least::least_position_error;
 use super::multi::MultiProblem;
 use super::stats::SetStats;
-use crate::ik::{IkError, IkProblem, Method, PrioritySolver};
+use super::tolerances::GoalTolerances;
+use crate::ik::{IkError, IkProblem, Method, MethodConfig, PrioritySolver, WithGoalTerms};
 
 /// Largest number of solves per case (`--repeat`): the per-case times are kept to take their
 /// median.
@@ -52,6 +53,12 @@ pub struct SetResult {
     pub set: String,
     /// The method run.
     pub method: Method,
+    /// The method's row of the parameter table with the parameters it was given
+    /// (`--param`); a row of the task-priority solver takes none of them (it has no row in
+    /// the table), and keeps the method's here only for the report to say so.
+    pub config: MethodConfig,
+    /// The tolerances every goal was given: [`GoalTolerances::of`] the criterion.
+    pub tolerances: GoalTolerances,
     /// The solver's name in the table: the method's, or `priority` where a multi-goal set
     /// runs the task-priority solver in the default method's row.
     pub solver: &'static str,
@@ -134,8 +141,9 @@ pub fn least_note(set: &SetSpec, spec: &ChainSpec, least: &[Option<f64>]) -> Opt
     }
 }
 
-/// Runs `method` on every case of `set`, each solved `repeat` times (at least once); `least`
-/// is [`least_errors`] of the set (or empty, to leave them out).
+/// Runs the method of `config`, with its parameters, on every case of `set`, each solved
+/// `repeat` times (at least once), every goal given [`GoalTolerances::of`] the criterion;
+/// `least` is [`least_errors`] of the set (or empty, to leave them out).
 // Long: the checks that pick the solver or skip the set, then the loop over its cases, each
 // through the same steps (target, timed solve from q0, report, judged answer).
 #[must_use]
@@ -143,14 +151,18 @@ pub fn run_set(
     set: &SetSpec,
     spec: &ChainSpec,
     chain: &BuiltChain,
-    method: Method,
+    config: &MethodConfig,
     crit: &Criterion,
     repeat: usize,
     least: &[Option<f64>],
 ) -> SetResult {
+    let method = config.method;
+    let tol = GoalTolerances::of(crit, config);
     let skipped = |why: String| SetResult {
         set: set.name.clone(),
         method,
+        config: *config,
+        tolerances: tol,
         solver: method.name(),
         skipped: Some(why),
         outcomes: Vec::new(),
@@ -163,15 +175,17 @@ pub fn run_set(
                     .into(),
             );
         }
-        return run_multi(set, spec, chain, crit, repeat, least);
+        return run_multi(set, spec, chain, config, crit, repeat, least);
     }
-    let solver = method.solver(crit.max_iterations);
+    let solver = config.configured(crit.max_iterations);
     let goal_of = |c: &super::format::CaseSpec| {
         let t = c.single();
-        chain.goal(
-            DVec3::from_array(t.position),
-            orientation_of(set, t.orientation),
-        )
+        chain
+            .goal(
+                DVec3::from_array(t.position),
+                orientation_of(set, t.orientation),
+            )
+            .with_tolerances(tol.position, tol.orientation)
     };
     let Some(first) = set.cases.first() else {
         return skipped("no cases".into());
@@ -213,6 +227,8 @@ pub fn run_set(
     SetResult {
         set: set.name.clone(),
         method,
+        config: *config,
+        tolerances: tol,
         solver: method.name(),
         skipped: None,
         outcomes,
@@ -260,19 +276,25 @@ fn blank(case: &super::format::CaseSpec, least: Option<f64>) -> Outcome {
 }
 
 /// Runs the task-priority solver on every case of the multi-goal `set` (docs/ik-cases.md):
-/// in the default method's row, named `priority`.
+/// in the default method's row, named `priority`. The solver has no row in the parameter
+/// table, so `config`'s parameters do not reach it (as a script's `using` does not apply to
+/// a prioritized solve): its goals get [`GoalTolerances::of`] the criterion alone.
 fn run_multi(
     set: &SetSpec,
     spec: &ChainSpec,
     chain: &BuiltChain,
+    config: &MethodConfig,
     crit: &Criterion,
     repeat: usize,
     least: &[Option<f64>],
 ) -> SetResult {
+    let tol = GoalTolerances::of(crit, &MethodConfig::new(Method::Dls));
     let mut result = SetResult {
         set: set.name.clone(),
         method: Method::Dls,
-        solver: "priority",
+        config: *config,
+        tolerances: tol,
+        solver: PRIORITY,
         skipped: None,
         outcomes: Vec::new(),
         least_note: None,
@@ -284,10 +306,8 @@ fn run_multi(
             return result;
         }
     };
-    let solver = PrioritySolver {
-        max_iterations: crit.max_iterations,
-        ..PrioritySolver::default()
-    };
+    problem.set_tolerances(tol);
+    let solver = priority_solver(crit);
     for (i, case) in set.cases.iter().enumerate() {
         let mut out = blank(case, least.get(i).copied().flatten());
         problem.point_at(case);
@@ -314,15 +334,50 @@ fn run_multi(
     result
 }
 
-/// Runs every method of `methods` on every set of `file`, set by set, each case solved
-/// `repeat` times.
+/// The task-priority solver of multi-goal sets: its defaults under the file's budget.
+pub(super) fn priority_solver(crit: &Criterion) -> PrioritySolver {
+    PrioritySolver {
+        max_iterations: crit.max_iterations,
+        ..PrioritySolver::default()
+    }
+}
+
+/// Why a row's parameters did not reach its solver: a row of the task-priority solver
+/// whose method was given `--param`s. `None` when they did, or none were given.
+#[must_use]
+pub fn param_note(r: &SetResult) -> Option<&'static str> {
+    (r.solver == PRIORITY && r.config.values().next().is_some()).then_some(
+        "--param does not apply: the task-priority solver has no row in the parameter table \
+         (as `using` does not apply to a prioritized solve in a script)",
+    )
+}
+
+/// The solver name of a multi-goal set's row.
+pub const PRIORITY: &str = "priority";
+
+/// Runs every method of `methods`, each with its default parameters, on every set of
+/// `file` ([`run_configs`]).
+///
+/// # Errors
+/// As [`run_configs`].
+pub fn run_file(
+    file: &CasesFile,
+    methods: &[Method],
+    repeat: usize,
+) -> Result<Vec<SetResult>, CasesError> {
+    let configs: Vec<MethodConfig> = methods.iter().map(|&m| MethodConfig::new(m)).collect();
+    run_configs(file, &configs, repeat)
+}
+
+/// Runs every method of `configs`, with its parameters, on every set of `file`, set by set,
+/// each case solved `repeat` times.
 ///
 /// # Errors
 /// [`CasesError::Invalid`] when a chain cannot be built, or the file has no set (nothing to
 /// measure: a run that printed an empty table would pass for one that measured).
-pub fn run_file(
+pub fn run_configs(
     file: &CasesFile,
-    methods: &[Method],
+    configs: &[MethodConfig],
     repeat: usize,
 ) -> Result<Vec<SetResult>, CasesError> {
     let crit = file.criterion();
@@ -344,8 +399,8 @@ pub fn run_file(
         };
         let least = least_errors(set, spec);
         let note = least_note(set, spec, &least);
-        for &m in methods {
-            let mut r = run_set(set, spec, chain, m, &crit, repeat, &least);
+        for config in configs {
+            let mut r = run_set(set, spec, chain, config, &crit, repeat, &least);
             r.least_note = note;
             results.push(r);
         }
