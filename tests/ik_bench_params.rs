@@ -211,7 +211,9 @@ fn a_bad_param_is_a_usage_error_naming_it() {
     let e = refused(&["--methods", "dls", "--param", "dls.nope=1"]);
     assert!(e.contains("`dls` has no parameter `nope`; it takes: max_iters, tolerance"));
     let e = refused(&["--methods", "dls", "--param", "dls.max_step=20"]);
-    assert!(e.contains("`max_step` must be a number (rad or m) > 0 and <= 10, found 20"));
+    assert!(
+        e.contains("`max_step` must be a number (rad or reach lengths) > 0 and <= 10, found 20")
+    );
     assert!(e.contains("for `dls`"), "{e}");
     let e = refused(&["--methods", "dls", "--param", "damping=0.1,bias=0.1"]);
     assert!(

@@ -25,6 +25,10 @@ pub enum ParamUnit {
     Ratio,
     /// A per-coordinate step: radians for a rotation, metres for a slide (a bare number).
     Coordinate,
+    /// A per-coordinate step: radians for a rotation, reach lengths for a slide (a bare
+    /// number; the solvers that measure a slide's column in reaches, see
+    /// `IkProblem::slide_columns_in_reach_units`).
+    ReachStep,
     /// A direction in world space, `(x, y, z)`.
     Direction,
 }
@@ -39,6 +43,7 @@ impl ParamUnit {
             Self::Angle => "rad",
             Self::Ratio => "ratio",
             Self::Coordinate => "rad or m",
+            Self::ReachStep => "rad or reach lengths",
             Self::Direction => "direction",
         }
     }
@@ -205,18 +210,27 @@ const TOLERANCE: ParamSpec = ParamSpec {
     doc: "position tolerance of every goal that does not give its own",
 };
 
+/// `max_step` of the solvers that step in the chain's reach lengths (dls, pinv): a slide's
+/// step is a fraction of the reach, so the same number suits a rig of any size.
 const fn max_step(default: &'static str) -> ParamSpec {
     ParamSpec {
         name: "max_step",
-        unit: ParamUnit::Coordinate,
+        unit: ParamUnit::ReachStep,
         min: 0.0,
         min_exclusive: true,
         max: 10.0,
         default,
         example: ParamValue::Number(0.01),
-        doc: "largest change of any angle in one iteration; of a slide, in reach lengths (jt: in metres)",
+        doc: "largest change of any angle in one iteration, and of a slide in reach lengths",
     }
 }
+
+/// `max_step` of the Jacobian transpose, whose slide steps are in metres.
+const MAX_STEP_METRES: ParamSpec = ParamSpec {
+    unit: ParamUnit::Coordinate,
+    doc: "largest change of any angle (rad) or slide (m) in one iteration",
+    ..max_step("0.2")
+};
 
 const DAMPING_FIXED: ParamSpec = ParamSpec {
     name: "damping",
@@ -286,7 +300,7 @@ pub const METHODS: [MethodSpec; 8] = [
         name: "transpose",
         aliases: &["jt"],
         doc: "Jacobian transpose (steepest descent with Buss's step)",
-        params: &[MAX_ITERS, TOLERANCE, max_step("0.2")],
+        params: &[MAX_ITERS, TOLERANCE, MAX_STEP_METRES],
         conflicts: &[],
     },
     MethodSpec {

@@ -273,7 +273,7 @@ fn param_value(param: &ParamSpec, e: &Expr, env: &Env<'_>, sink: &mut Sink) -> V
         }
         ParamUnit::Length => quantity(e, Dim::Length, env, sink).map(ParamValue::Number),
         ParamUnit::Angle => quantity(e, Dim::Angle, env, sink).map(ParamValue::Number),
-        ParamUnit::Count | ParamUnit::Ratio | ParamUnit::Coordinate => {
+        ParamUnit::Count | ParamUnit::Ratio | ParamUnit::Coordinate | ParamUnit::ReachStep => {
             let first = sink.errors.len();
             let v = quantity(e, Dim::Scalar, env, sink);
             // A number with a unit: say what the bare number means (a fixed damping is a
