@@ -291,7 +291,9 @@ mod tests {
             "{e}"
         );
         let e = err(&run, &["dls.max_step=20"]);
-        assert!(e.contains("`max_step` must be a number (rad or m) > 0 and <= 10, found 20"));
+        assert!(e.contains(
+            "`max_step` must be a number (rad or reach lengths) > 0 and <= 10, found 20"
+        ));
         assert!(e.contains("for `dls`"), "{e}");
         let e = err(&run, &["dls.damping=0.1,dls.bias=0.1"]);
         assert!(
@@ -300,7 +302,7 @@ mod tests {
         );
         let e = err(&run, &["dls.max_step=fast"]);
         assert!(
-            e.contains("`max_step` of `dls` takes a number (rad or m)"),
+            e.contains("`max_step` of `dls` takes a number (rad or reach lengths)"),
             "{e}"
         );
         assert!(e.contains("found `fast`"), "{e}");
