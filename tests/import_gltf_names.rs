@@ -290,3 +290,58 @@ b.build()
     );
     assert!(!script.contains('\u{202E}'), "{script}");
 }
+
+/// A name the file gives keeps it: a duplicate's `_N` suffix skips the file's other names,
+/// so the `arm_2` of `arm, arm, arm_2` stays `arm_2` (it was `arm_2_2`, and the second
+/// `arm` took its name), in BVH and glTF alike.
+#[test]
+fn a_duplicate_s_suffix_does_not_take_another_joint_s_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let joint = |name: &str, x: i32| {
+        format!(
+            "  JOINT {name}\n  {{\n    OFFSET {x} 1 0\n    CHANNELS 1 Zrotation\n    End Site\n    {{\n      OFFSET 0 1 0\n    }}\n  }}\n"
+        )
+    };
+    let text = format!(
+        "HIERARCHY\nROOT hips\n{{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n{}{}{}}}\nMOTION\nFrames: 1\nFrame Time: 0.1\n{}\n",
+        joint("arm", 1),
+        joint("arm", -1),
+        joint("arm_2", 2),
+        ["0"; 9].join(" ")
+    );
+    let bvh = import(dir.path(), "arms.bvh", text.as_bytes());
+    let nodes = json!([
+        {"name": "hips", "children": [1, 2, 3]},
+        {"name": "arm", "translation": [1.0, 1.0, 0.0]},
+        {"name": "arm", "translation": [-1.0, 1.0, 0.0]},
+        {"name": "arm_2", "translation": [2.0, 1.0, 0.0]}
+    ]);
+    let take = Animation {
+        name: Some("wave"),
+        extras: None,
+        channels: vec![
+            rotation(1, &[0.0, 1.0]),
+            rotation(2, &[0.0, 1.0]),
+            rotation(3, &[0.0, 1.0]),
+        ],
+    };
+    let doc = document(nodes, json!([]), &[take]);
+    let gltf = import(dir.path(), "arms.gltf", &serde_json::to_vec(&doc).unwrap());
+    for script in [&bvh, &gltf] {
+        assert!(
+            script.contains("// `arm_3` is `arm` in the file (an earlier joint has that name)"),
+            "{script}"
+        );
+        assert!(script.contains("joint arm_2: "), "{script}");
+        assert!(!script.contains("arm_2_2"), "{script}");
+        let arm_2 = script
+            .lines()
+            .position(|l| l.contains("joint arm_2: "))
+            .unwrap();
+        let above = script.lines().nth(arm_2 - 1).unwrap();
+        assert!(
+            !above.contains("in the file"),
+            "`arm_2` keeps its name: {script}"
+        );
+    }
+}

@@ -27,7 +27,9 @@
 //! ([`BvhReadOptions::z_up`]) is turned at the root, by -90° about X, so the core stays +Y up.
 //! Every malformed input is an [`ImportError`] with its line and column, never a panic.
 
+use std::collections::HashSet;
 use std::path::Path;
+use std::rc::Rc;
 
 use glam::{DQuat, DVec3};
 
@@ -190,6 +192,7 @@ fn read_named(text: &str, options: &BvhReadOptions, name: &str) -> Result<Import
         Err(_) => vec![None; raw.iter().map(|j| j.channels.len()).sum()],
     };
     let mut build = Build::new(options);
+    build.file_names = Rc::new(raw.iter().map(|j| j.name.clone()).collect());
     let mut next = 0;
     for j in &raw {
         let n = j.channels.len();
@@ -230,6 +233,8 @@ struct Build {
     drafts: Vec<DraftId>,
     slots: Vec<Slot>,
     used_by: Vec<UsedNames>,
+    /// The joint names the file gives, which no `_N` suffix makes (see [`UsedNames`]).
+    file_names: Rc<HashSet<String>>,
     notes: Vec<String>,
     /// Which skeleton the notes are about (see [`Imported::note_skeletons`]).
     note_skeletons: Vec<(std::ops::Range<usize>, SkeletonIndex)>,
@@ -247,6 +252,7 @@ impl Build {
             drafts: Vec::new(),
             slots: Vec::new(),
             used_by: Vec::new(),
+            file_names: Rc::default(),
             notes: Vec::new(),
             note_skeletons: Vec::new(),
             renamed: Vec::new(),
@@ -431,7 +437,7 @@ impl Build {
             format!("{name}_{}", self.builders.len() + 1)
         };
         let skel_name = unique_name(&skel_name, &mut UsedNames::default(), &mut Vec::new());
-        let mut used = UsedNames::default();
+        let mut used = UsedNames::reserving(Rc::clone(&self.file_names));
         let mut b = SkeletonBuilder::new(skel_name);
         let index = SkeletonIndex(self.builders.len());
         let jn = point_name(

@@ -2,6 +2,7 @@
 //! half of the glTF reader, see `gltf_read.rs` for what becomes what).
 
 use std::collections::{HashMap, HashSet};
+use std::rc::Rc;
 
 use glam::{DMat3, DMat4, DQuat, DVec3};
 use gltf_json::animation::{Interpolation as GltfInterpolation, Property};
@@ -410,7 +411,13 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
             .flat_map(|a| a.frames.iter().map(Vec::as_slice))
             .chain(node_state);
         let (moves_t, moves_r) = moving_joints(frames, rest_locals);
-        let mut used = UsedNames::default();
+        let file_names = self
+            .joints
+            .iter()
+            .flatten()
+            .chain(self.effectors.iter().map(|e| &e.0));
+        let mut used =
+            UsedNames::reserving(Rc::new(file_names.map(|&n| self.node_name(n)).collect()));
         let mut b = SkeletonBuilder::new(unique_name(
             &self.name,
             &mut UsedNames::default(),

@@ -4,6 +4,7 @@
 
 use std::collections::{HashMap, HashSet};
 use std::ops::Range;
+use std::rc::Rc;
 
 use crate::fk::{WorldTransforms, forward};
 use crate::model::{BakedAnimation, Model, NamedPose, SkeletonIndex};
@@ -458,9 +459,23 @@ fn reduce_keys_with(
 pub(super) struct UsedNames {
     names: HashSet<String>,
     next_suffix: HashMap<String, usize>,
+    /// The names the file gives, which a suffix never makes: a second `arm` becomes
+    /// `arm_3` in a file that also has an `arm_2`, so that the file's `arm_2` keeps its name
+    /// (it became `arm_2_2`, and a script or a retarget map that names it found another
+    /// joint).
+    reserved: Rc<HashSet<String>>,
 }
 
 impl UsedNames {
+    /// A namespace where no suffix makes one of `reserved` (the file's names; shared by
+    /// the namespaces of one file).
+    pub(super) fn reserving(reserved: Rc<HashSet<String>>) -> Self {
+        Self {
+            reserved,
+            ..Self::default()
+        }
+    }
+
     /// Whether `name` is taken.
     fn contains(&self, name: &str) -> bool {
         self.names.contains(name)
@@ -472,6 +487,7 @@ impl FromIterator<String> for UsedNames {
         Self {
             names: names.into_iter().collect(),
             next_suffix: HashMap::new(),
+            reserved: Rc::default(),
         }
     }
 }
@@ -560,7 +576,8 @@ pub(super) fn fit_name(raw: &str, used: &mut UsedNames) -> (String, Option<Renam
             let suffix = format!("_{k}");
             name = format!("{}{suffix}", cut(&base, 63 - suffix.len()));
             k += 1;
-            if !(used.contains(&name) || validate_name(&name).is_err()) {
+            let free = !(used.contains(&name) || used.reserved.contains(&name));
+            if free && validate_name(&name).is_ok() {
                 break;
             }
         }
