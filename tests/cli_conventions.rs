@@ -88,6 +88,23 @@ fn run_without_output_says_nothing_was_written() {
     );
 }
 
+/// What the script makes cannot be written: an error in the input (exit 1), as the README
+/// says, not a usage or I/O error (2); a name the flags give that the script lacks is the
+/// usage error. (A model with nothing to write exited 2.)
+#[test]
+fn an_export_the_script_cannot_make_exits_1_and_a_bad_flag_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let glb = dir.path().join("out.glb");
+    let glb = glb.to_str().unwrap();
+    let (code, _, err) = kinema(&["run", "-", "-o", glb], "// no skeleton\n");
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("no skeleton to export"), "{err}");
+    let (code, _, err) = kinema(&["run", "-", "-o", glb, "--anim", "walk"], ARM);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("no animation named `walk`"), "{err}");
+    assert!(!std::path::Path::new(glb).exists());
+}
+
 #[test]
 fn eval_without_json_is_a_readable_summary() {
     let (code, out, err) = kinema(&["eval", "-"], ARM);

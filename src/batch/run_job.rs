@@ -123,9 +123,10 @@ impl JobAction for RunJob {
         let (written, staged) =
             crate::export::stage_export(&model, output, &self.settings.export_options()).map_err(
                 |e| JobFailure {
-                    status: match e {
-                        crate::export::ExportError::FrameBudget(_) => STATUS_INPUT,
-                        _ => STATUS_USAGE,
+                    status: if e.blames_input() {
+                        STATUS_INPUT
+                    } else {
+                        STATUS_USAGE
                     },
                     diagnostics: format!("error: cannot write `{}`: {e}\n", output.display()),
                 },

@@ -293,14 +293,13 @@ fn write_output(model: &Model, out: &Path, args: &RunArgs) -> ExitCode {
             outln!("{written}");
             ExitCode::SUCCESS
         }
-        // Over the frame budget: the input asks for too much, an error in the script.
-        Err(e @ crate::export::ExportError::FrameBudget(_)) => {
-            eprintln!("error: cannot write `{}`: {e}", out.display());
-            ExitCode::from(EXIT_SCRIPT_ERROR)
-        }
         Err(e) => {
             eprintln!("error: cannot write `{}`: {e}", out.display());
-            ExitCode::from(EXIT_USAGE)
+            ExitCode::from(if e.blames_input() {
+                EXIT_SCRIPT_ERROR
+            } else {
+                EXIT_USAGE
+            })
         }
     }
 }

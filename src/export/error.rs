@@ -94,6 +94,33 @@ pub enum ExportError {
     Json(#[from] serde_json::Error),
 }
 
+impl ExportError {
+    /// Whether the model being written is at fault (a number past what the file holds, a
+    /// skeleton too large for a skin, more frames than the budget, nothing to write), so
+    /// that the command exits as for an error in the script or its input (1); otherwise the
+    /// request or the system is (an unknown name or format, a bad rate, a file that cannot
+    /// be written, a cancel), and it exits as a usage or I/O error (2). The one rule of
+    /// `kinema run` and `kinema batch`.
+    #[must_use]
+    pub const fn blames_input(&self) -> bool {
+        match self {
+            Self::NonFinite { .. }
+            | Self::EmptyModel
+            | Self::Inconsistent { .. }
+            | Self::TooManyJoints { .. }
+            | Self::TooLarge { .. }
+            | Self::FrameBudget(_) => true,
+            Self::UnknownFormat { .. }
+            | Self::Io { .. }
+            | Self::UnknownAnimation { .. }
+            | Self::UnknownPose { .. }
+            | Self::Cancelled
+            | Self::InvalidFps { .. }
+            | Self::Json(_) => false,
+        }
+    }
+}
+
 fn list(names: &[String]) -> String {
     if names.is_empty() {
         "none".into()
