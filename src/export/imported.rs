@@ -205,13 +205,24 @@ impl ImportedAnimation {
 
     /// The animation as baked frames on `skeleton`: every key at its exact time, and the
     /// frames of its rate in between (CONVENTIONS.md, Animation: `fps` is a sampling rate).
-    #[must_use]
-    pub fn to_baked(&self, skeleton: &Skeleton) -> BakedAnimation {
+    ///
+    /// # Errors
+    /// [`TakeOverBudget`] when those frames of every joint exceed the frame budget
+    /// ([`crate::anim::check_joint_frames`], the rule of every sampling): two keys a
+    /// million seconds apart at 30 fps asked for 3 x 10^7 poses (the limit was 10^7 frames
+    /// whatever the joints, and above it the keys were kept alone, not baked at the rate).
+    pub fn to_baked(&self, skeleton: &Skeleton) -> Result<BakedAnimation, TakeOverBudget> {
         let n = self.times.len().min(self.frames.len());
         let (times, frames) = match (self.times.first(), self.times.get(n.wrapping_sub(1))) {
-            (Some(&start), Some(&end))
-                if self.fps.is_finite() && self.fps > 0.0 && (end - start) * self.fps < 1e7 =>
-            {
+            (Some(&start), Some(&end)) if self.fps.is_finite() && self.fps > 0.0 => {
+                let grid = crate::anim::grid_frames(start, end, self.fps);
+                crate::anim::check_joint_frames(grid + n as f64, skeleton.len()).map_err(
+                    |budget| TakeOverBudget {
+                        name: self.name.clone(),
+                        file: self.source.as_ref().map(AnimationSource::label),
+                        budget,
+                    },
+                )?;
                 let times = merge_times(&frame_times(start, end, self.fps), &self.times[..n]);
                 let frames = times
                     .iter()
@@ -221,7 +232,7 @@ impl ImportedAnimation {
             }
             _ => (self.times[..n].to_vec(), self.frames[..n].to_vec()),
         };
-        BakedAnimation {
+        Ok(BakedAnimation {
             name: self.name.clone(),
             skeleton: self.skeleton,
             fps: self.fps,
@@ -231,8 +242,23 @@ impl ImportedAnimation {
             goals: Vec::new(),
             contacts: Vec::new(),
             balance: Vec::new(),
-        }
+        })
     }
+}
+
+/// An imported take too long to bake at its rate within the frame budget.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "animation `{name}`{}: baked at its rate: {budget}",
+    .file.as_ref().map(|f| format!(" ({f} in the file)")).unwrap_or_default()
+)]
+pub struct TakeOverBudget {
+    /// The take, as the importer names it.
+    pub name: String,
+    /// Where it is in the file (glTF), as messages name it.
+    pub file: Option<String>,
+    /// What it asks of the budget.
+    pub budget: crate::anim::FrameBudgetError,
 }
 
 /// The sorted union of frame times and key times, a frame within 1e-9 s of a key giving
@@ -363,18 +389,22 @@ pub(super) fn mark_notes(
 
 impl Imported {
     /// The imported data as a [`Model`]: the skeletons, and each animation baked at its rate.
-    #[must_use]
-    pub fn to_model(&self) -> Model {
-        Model {
+    ///
+    /// # Errors
+    /// [`TakeOverBudget`] for the first take that the frame budget cannot bake.
+    pub fn to_model(&self) -> Result<Model, TakeOverBudget> {
+        let mut animations = Vec::with_capacity(self.animations.len());
+        for a in &self.animations {
+            if let Some(s) = self.skeletons.get(a.skeleton.0) {
+                animations.push(a.to_baked(s)?);
+            }
+        }
+        Ok(Model {
             skeletons: self.skeletons.clone(),
             poses: self.poses.clone(),
-            animations: self
-                .animations
-                .iter()
-                .filter_map(|a| Some(a.to_baked(self.skeletons.get(a.skeleton.0)?)))
-                .collect(),
+            animations,
             masses: Vec::new(),
-        }
+        })
     }
 }
 
@@ -653,5 +683,44 @@ mod tests {
         }
         assert!(used.contains("Bone_20005"));
         assert!(!used.contains("Bone_20006"));
+    }
+
+    /// Baking at the take's rate asks the frame budget first: two keys a million seconds
+    /// apart at 30 fps are an error naming the take, not 3 x 10^7 poses (nor, past 10^7
+    /// frames, the two keys alone under a rate they do not have).
+    #[test]
+    fn a_take_too_long_to_bake_is_an_error_naming_it() {
+        let mut b = SkeletonBuilder::new("s");
+        let root = b
+            .add_root_def(JointDef::new("root", JointKind::Root, DVec3::ZERO))
+            .unwrap();
+        b.add_joint(root, JointDef::new("j", JointKind::Free, DVec3::Y))
+            .unwrap();
+        let sk = b.build().unwrap();
+        let take = |end: f64| ImportedAnimation {
+            name: "long".into(),
+            skeleton: SkeletonIndex(0),
+            fps: 30.0,
+            times: vec![0.0, end],
+            frames: vec![Pose::rest(&sk), Pose::rest(&sk)],
+            interpolation: Interpolation::Linear,
+            joint_interpolation: Vec::new(),
+            source: None,
+        };
+        assert_eq!(take(1.0).to_baked(&sk).unwrap().frames.len(), 31);
+        let e = take(1e6).to_baked(&sk).unwrap_err();
+        assert_eq!(e.name, "long");
+        let text = e.to_string();
+        assert!(
+            text.starts_with("animation `long`: baked at its rate: "),
+            "{text}"
+        );
+        assert!(text.contains("--max-frames"), "{text}");
+        let imported = Imported {
+            skeletons: vec![sk.clone()],
+            animations: vec![take(1e6)],
+            ..Imported::default()
+        };
+        assert!(imported.to_model().is_err());
     }
 }

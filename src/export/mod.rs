@@ -64,7 +64,7 @@ pub use gltf_read::{read_gltf, read_gltf_slice};
 pub(crate) use imported::point_positions;
 pub use imported::{
     AnimationSource, ChannelSource, Imported, ImportedAnimation, NamedItem, RenameReason, Renamed,
-    reduce_keys,
+    TakeOverBudget, reduce_keys,
 };
 pub use mesh::{BodyMesh, Side, body_mesh};
 pub use sampling::{frame_times, interpolate_pose, resample, resample_until, sample_at};

@@ -165,7 +165,10 @@ pub fn load_motion(
         for buffer in crate::export::buffer_files(path) {
             inputs.record_path(&buffer);
         }
-        (imported.to_model(), Vec::new(), Vec::new())
+        let model = imported
+            .to_model()
+            .map_err(|e| MotionError::Input(format!("`{}`: {e}", path.display())))?;
+        (model, Vec::new(), Vec::new())
     };
     let (skeleton, animation) = pick(model, path, anim)?;
     Ok(MotionIn {

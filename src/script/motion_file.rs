@@ -96,13 +96,13 @@ fn read_imported(
 /// The animation `read.anim` (default: the first) of the `imported` file `path`, with its
 /// skeleton; an error names the animations the file has.
 fn pick_animation(imported: &Imported, read: &MotionRead, path: &Path) -> ReadMotion {
-    let mut model = imported.to_model();
+    let takes = &imported.animations;
     let index = match &read.anim {
-        Some(name) => model.animations.iter().position(|a| a.name == *name),
-        None => (!model.animations.is_empty()).then_some(0),
+        Some(name) => takes.iter().position(|a| a.name == *name),
+        None => (!takes.is_empty()).then_some(0),
     };
     let Some(index) = index else {
-        let names: Vec<&str> = model.animations.iter().map(|a| a.name.as_str()).collect();
+        let names: Vec<&str> = takes.iter().map(|a| a.name.as_str()).collect();
         let has = if names.is_empty() {
             "none".to_owned()
         } else {
@@ -122,8 +122,25 @@ fn pick_animation(imported: &Imported, read: &MotionRead, path: &Path) -> ReadMo
             ),
         });
     };
-    let anim = model.animations.swap_remove(index);
-    let skeleton = model.skeleton(anim.skeleton).cloned();
+    // Only the take asked for is baked (at its rate, within the frame budget).
+    let take = &takes[index];
+    let skeleton = imported.skeletons.get(take.skeleton.0).cloned();
+    let anim = match &skeleton {
+        // The budget's message says how to raise it.
+        Some(s) => take
+            .to_baked(s)
+            .map_err(|e| fail(format!("`{}`: {e}", path.display()), None))?,
+        None => {
+            return Err(fail(
+                format!(
+                    "`{}`: animation `{}` has no skeleton",
+                    path.display(),
+                    take.name
+                ),
+                None,
+            ));
+        }
+    };
     match skeleton {
         Some(skeleton) if !anim.frames.is_empty() => Ok(MotionFile {
             skeleton,

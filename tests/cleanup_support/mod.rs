@@ -147,6 +147,7 @@ pub fn read_motion(path: &Path) -> Model {
     kinema::export::read_file(path, &kinema::export::BvhReadOptions::default())
         .unwrap()
         .to_model()
+        .unwrap()
 }
 
 /// World positions of the point `name` at each frame of the first animation.
