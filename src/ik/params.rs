@@ -602,7 +602,7 @@ impl MethodConfig {
         }
     }
 
-    /// The settings of the solver [`Self::configured`] builds with `max_iterations`, as text
+    /// The settings of the solver [`Self::solver`] builds with `max_iterations`, as text
     /// (its `Debug` form), for result files: what solves is what is written. The weighted
     /// pseudo-inverse is written as its base, [`Method::PseudoInverse`] with the same
     /// parameters (its weights are unit).
