@@ -141,21 +141,41 @@ pub fn least_note(set: &SetSpec, spec: &ChainSpec, least: &[Option<f64>]) -> Opt
     }
 }
 
+/// One method's run of one set: what [`run_set`] takes.
+#[derive(Clone, Copy)]
+pub struct SetRun<'a> {
+    /// The set.
+    pub set: &'a SetSpec,
+    /// Its chain as the file gives it.
+    pub spec: &'a ChainSpec,
+    /// Its chain built.
+    pub chain: &'a BuiltChain,
+    /// The method and its parameters.
+    pub config: &'a MethodConfig,
+    /// The file's success criterion.
+    pub crit: &'a Criterion,
+    /// Solves per case (at least one).
+    pub repeat: usize,
+    /// [`least_errors`] of the set (or empty, to leave them out).
+    pub least: &'a [Option<f64>],
+}
+
 /// Runs the method of `config`, with its parameters, on every case of `set`, each solved
 /// `repeat` times (at least once), every goal given [`GoalTolerances::of`] the criterion;
 /// `least` is [`least_errors`] of the set (or empty, to leave them out).
 // Long: the checks that pick the solver or skip the set, then the loop over its cases, each
 // through the same steps (target, timed solve from q0, report, judged answer).
 #[must_use]
-pub fn run_set(
-    set: &SetSpec,
-    spec: &ChainSpec,
-    chain: &BuiltChain,
-    config: &MethodConfig,
-    crit: &Criterion,
-    repeat: usize,
-    least: &[Option<f64>],
-) -> SetResult {
+pub fn run_set(run: &SetRun<'_>) -> SetResult {
+    let SetRun {
+        set,
+        spec,
+        chain,
+        config,
+        crit,
+        repeat,
+        least,
+    } = *run;
     let method = config.method;
     let tol = GoalTolerances::of(crit, config);
     let skipped = |why: String| SetResult {
@@ -175,7 +195,7 @@ pub fn run_set(
                     .into(),
             );
         }
-        return run_multi(set, spec, chain, config, crit, repeat, least);
+        return run_multi(run);
     }
     let solver = config.configured(crit.max_iterations);
     let goal_of = |c: &super::format::CaseSpec| {
@@ -279,20 +299,13 @@ fn blank(case: &super::format::CaseSpec, least: Option<f64>) -> Outcome {
 /// in the default method's row, named `priority`. The solver has no row in the parameter
 /// table, so `config`'s parameters do not reach it (as a script's `using` does not apply to
 /// a prioritized solve): its goals get [`GoalTolerances::of`] the criterion alone.
-fn run_multi(
-    set: &SetSpec,
-    spec: &ChainSpec,
-    chain: &BuiltChain,
-    config: &MethodConfig,
-    crit: &Criterion,
-    repeat: usize,
-    least: &[Option<f64>],
-) -> SetResult {
+fn run_multi(run: &SetRun<'_>) -> SetResult {
+    let (set, chain, crit) = (run.set, run.chain, run.crit);
     let tol = GoalTolerances::of(crit, &MethodConfig::new(Method::Dls));
     let mut result = SetResult {
         set: set.name.clone(),
         method: Method::Dls,
-        config: *config,
+        config: *run.config,
         tolerances: tol,
         solver: PRIORITY,
         skipped: None,
@@ -309,11 +322,11 @@ fn run_multi(
     problem.set_tolerances(tol);
     let solver = priority_solver(crit);
     for (i, case) in set.cases.iter().enumerate() {
-        let mut out = blank(case, least.get(i).copied().flatten());
+        let mut out = blank(case, run.least.get(i).copied().flatten());
         problem.point_at(case);
         let mut pose = chain.pose_at(&case.q0);
         let (report, us) = timed(
-            repeat,
+            run.repeat,
             &mut pose,
             |p| *p = chain.pose_at(&case.q0),
             |p| problem.solve(&solver, &chain.skeleton, p),
@@ -327,7 +340,7 @@ fn run_multi(
             Err(e) => out.error = Some(e.to_string()),
         }
         out.q = chain.values_of(&pose);
-        let v = judge_multi(spec, set, case, &out.q, out.iters, crit);
+        let v = judge_multi(run.spec, set, case, &out.q, out.iters, crit);
         out.record(&v);
         result.outcomes.push(out);
     }
@@ -400,7 +413,15 @@ pub fn run_configs(
         let least = least_errors(set, spec);
         let note = least_note(set, spec, &least);
         for config in configs {
-            let mut r = run_set(set, spec, chain, config, &crit, repeat, &least);
+            let mut r = run_set(&SetRun {
+                set,
+                spec,
+                chain,
+                config,
+                crit: &crit,
+                repeat,
+                least: &least,
+            });
             r.least_note = note;
             results.push(r);
         }
