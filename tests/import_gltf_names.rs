@@ -345,3 +345,26 @@ fn a_duplicate_s_suffix_does_not_take_another_joint_s_name() {
         );
     }
 }
+
+/// An empty name (`"name": ""`) is no name: the node, skin or animation is named by its
+/// index, as one without a name is, and no message quotes ``` `` ```.
+#[test]
+fn an_empty_name_is_named_by_its_index() {
+    let dir = tempfile::tempdir().unwrap();
+    let nodes = json!([
+        {"name": "", "children": [1]},
+        {"name": "", "translation": [0.0, 1.0, 0.0], "children": [2]},
+        {"name": "tip", "translation": [0.0, 1.0, 0.0]}
+    ]);
+    let take = Animation {
+        name: Some(""),
+        extras: None,
+        channels: vec![rotation(1, &[0.0, 0.5, 1.0])],
+    };
+    let doc = document(nodes, json!([]), &[take]);
+    let script = import(dir.path(), "empty.gltf", &serde_json::to_vec(&doc).unwrap());
+    assert!(!script.contains("``"), "{script}");
+    assert!(script.contains("skeleton node0 {"), "{script}");
+    assert!(script.contains("joint node1: "), "{script}");
+    assert!(script.contains("animation animation0 on node0"), "{script}");
+}

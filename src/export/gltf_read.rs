@@ -119,6 +119,23 @@ fn err(path: impl Into<String>, message: impl Into<String>) -> ImportError {
 }
 
 /// A skeleton error of the joint or effector read from node `node`, at `nodes[N]`.
+/// A name as the file gives it (a node's, a skin's, an animation's), `None` when it has
+/// none or an empty one (`"name": ""`, which messages showed as ``` `` ``` and the importer
+/// named `joint`): an empty name is no name, and the item is named by its index.
+fn named(name: &Option<String>) -> Option<String> {
+    name.clone().filter(|n| !n.is_empty())
+}
+
+/// The name of node `node` as the file gives it ([`named`]).
+pub(super) fn node_file_name(root: &json::Root, node: usize) -> Option<String> {
+    root.nodes.get(node).and_then(|n| named(&n.name))
+}
+
+/// The name of node `node`: the file's ([`node_file_name`]), or `node<N>`.
+pub(super) fn node_name(root: &json::Root, node: usize) -> String {
+    node_file_name(root, node).unwrap_or_else(|| format!("node{node}"))
+}
+
 pub(super) fn node_error(node: usize, e: &crate::skeleton::SkeletonError) -> ImportError {
     err(format!("nodes[{node}]"), e.to_string())
 }
@@ -763,9 +780,9 @@ impl Reader<'_> {
                 return Err(err(format!("skins[{s}].joints"), "a skin without joints"));
             }
             sets.push((
-                skin.name.clone().unwrap_or_else(|| format!("skin{s}")),
+                named(&skin.name).unwrap_or_else(|| format!("skin{s}")),
                 joints,
-                skin.name.clone(),
+                named(&skin.name),
             ));
         }
         if sets.is_empty() {
@@ -776,8 +793,8 @@ impl Reader<'_> {
                     sub.push(x);
                     stack.extend(tree.children(x).iter().rev());
                 }
-                let file_name = self.root.nodes[r].name.clone();
-                let name = file_name.clone().unwrap_or_else(|| format!("node{r}"));
+                let file_name = node_file_name(self.root, r);
+                let name = node_name(self.root, r);
                 sets.push((name, sub, file_name));
             }
             if !sets.is_empty() {
@@ -879,8 +896,8 @@ impl Reader<'_> {
                     list.push(read);
                 }
             }
-            let name = anim.name.clone().unwrap_or_else(|| format!("animation{a}"));
-            let mut file = FileAnimation::new(a, anim.name.clone(), name, list);
+            let name = named(&anim.name).unwrap_or_else(|| format!("animation{a}"));
+            let mut file = FileAnimation::new(a, named(&anim.name), name, list);
             file.fps = stated_fps(&anim.extras, a, &file.label(), notes);
             out.push(file);
         }

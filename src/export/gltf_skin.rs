@@ -508,10 +508,7 @@ impl<'r, 'a> SkeletonReader<'r, 'a> {
 
     /// The name of glTF node `node`, or `node<N>` for an unnamed one.
     fn node_name(&self, node: usize) -> String {
-        self.reader.root.nodes[node]
-            .name
-            .clone()
-            .unwrap_or_else(|| format!("node{node}"))
+        super::gltf_read::node_name(self.reader.root, node)
     }
 
     /// The channels of `anim` on this skeleton's nodes that change something (a scale
@@ -943,10 +940,7 @@ fn animated_root_note(reader: &Reader<'_>, top: usize) -> String {
     format!(
         "node {} above the skin's joints is animated: imported as the root joint `{}` so that its motion composes exactly",
         top,
-        reader.root.nodes[top]
-            .name
-            .clone()
-            .unwrap_or_else(|| format!("node{top}"))
+        super::gltf_read::node_name(reader.root, top)
     )
 }
 
