@@ -171,14 +171,16 @@ fn renames_are_said_once_at_their_joint_in_their_own_skeleton() {
     assert_eq!(script.matches("an earlier joint has that name").count(), 2);
 }
 
+/// A BVH `JOINT name` at `(x, 1, 0)` with one Z rotation channel and an end site.
+fn joint(name: &str, x: i32) -> String {
+    format!(
+        "  JOINT {name}\n  {{\n    OFFSET {x} 1 0\n    CHANNELS 1 Zrotation\n    End Site\n    {{\n      OFFSET 0 1 0\n    }}\n  }}\n"
+    )
+}
+
 #[test]
 fn bvh_notes_of_a_renamed_joint_go_to_it_in_its_own_skeleton() {
     let dir = tempfile::tempdir().unwrap();
-    let joint = |name: &str, x: i32| {
-        format!(
-            "  JOINT {name}\n  {{\n    OFFSET {x} 1 0\n    CHANNELS 1 Zrotation\n    End Site\n    {{\n      OFFSET 0 1 0\n    }}\n  }}\n"
-        )
-    };
     let root = |x: i32| {
         format!(
             "ROOT hips\n{{\n  OFFSET {x} 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n{}{}}}\n",
@@ -297,11 +299,6 @@ b.build()
 #[test]
 fn a_duplicate_s_suffix_does_not_take_another_joint_s_name() {
     let dir = tempfile::tempdir().unwrap();
-    let joint = |name: &str, x: i32| {
-        format!(
-            "  JOINT {name}\n  {{\n    OFFSET {x} 1 0\n    CHANNELS 1 Zrotation\n    End Site\n    {{\n      OFFSET 0 1 0\n    }}\n  }}\n"
-        )
-    };
     let text = format!(
         "HIERARCHY\nROOT hips\n{{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n{}{}{}}}\nMOTION\nFrames: 1\nFrame Time: 0.1\n{}\n",
         joint("arm", 1),
